@@ -1,0 +1,105 @@
+/* ss_stepper.h -- one interface over the integrators.
+ *
+ * A stepper type is a vtable exported as a const instance, as GSL's
+ * gsl_odeiv2_step_rk4.  An analysis holds an ss_stepper and never knows
+ * which type is behind it.
+ *
+ * Types:
+ *   ss_stepper_rk4    classical fourth-order Runge-Kutta with fixed step h
+ *                     (Abramowitz & Stegun 25.5.10), the paper's method.
+ *   ss_stepper_cvode  SUNDIALS CVODE, variable-order variable-step BDF
+ *                     (orders 1-5) with Newton iteration and a dense direct
+ *                     linear solver; analytic or difference-quotient Jacobian.
+ *
+ * Failure contract (as GSL's gsl_odeiv2_driver_apply): when
+ * ss_stepper_advance() returns a negative status, *t and y hold the last
+ * point the integrator accepted, and ss_stepper_error() says where (time,
+ * state) and why.
+ */
+#ifndef STICKSLIP_SS_STEPPER_H
+#define STICKSLIP_SS_STEPPER_H
+
+#include "ss_system.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum {
+	SS_JAC_ANALYTIC = 0,   /* the system's jac function */
+	SS_JAC_FD = 1          /* the integrator's own difference quotients */
+};
+
+typedef struct {
+	double h;          /* fixed step (rk4); > 0; default 1e-3 as the paper */
+	double rtol;       /* relative tolerance (cvode); > 0; default 1e-8 */
+	double atol;       /* absolute tolerance (cvode); > 0; default 1e-10 */
+	int jac;           /* SS_JAC_ANALYTIC or SS_JAC_FD (cvode) */
+	long max_steps;    /* steps allowed per advance call (cvode); default 1e7 */
+	double h_max;      /* largest step (cvode); 0 = unlimited */
+} ss_stepper_config;
+
+typedef struct {
+	long steps;           /* accepted steps */
+	long rhs_evals;       /* right-hand-side evaluations, all included */
+	long jac_evals;       /* Jacobian evaluations (analytic or difference) */
+	long lin_setups;      /* linear solver setups (cvode) */
+	long err_test_fails;  /* local error test failures (cvode) */
+	long conv_fails;      /* nonlinear convergence failures (cvode) */
+	double last_h;        /* size of the last step taken */
+} ss_stepper_stats;
+
+typedef struct ss_stepper ss_stepper;
+
+typedef struct {
+	const char *name;
+	/* Validate cfg for this type: SS_SUCCESS, or SS_EINVAL with a message
+	 * naming the field and its accepted range in msg[len]. */
+	int (*check)(const ss_stepper_config *cfg, char *msg, size_t len);
+	void *(*alloc)(const ss_system *sys, const ss_stepper_config *cfg,
+		       char *msg, size_t len);
+	int (*reset)(void *state, double t0, const double y0[]);
+	/* Integrate up to t_out; on return y is the solution at *t = t_out, or
+	 * on error at the last accepted point; reason[len] says why. */
+	int (*advance)(void *state, double t_out, double *t, double y[],
+		       char *reason, size_t len);
+	void (*stats)(const void *state, ss_stepper_stats *st);
+	void (*free)(void *state);
+} ss_stepper_type;
+
+SS_API extern const ss_stepper_type *const ss_stepper_rk4;
+SS_API extern const ss_stepper_type *const ss_stepper_cvode;
+
+/* Look a type up by its name ("rk4", "cvode"); NULL if unknown. */
+SS_API const ss_stepper_type *ss_stepper_type_by_name(const char *name);
+/* NULL-terminated list of every type; transfer none. */
+SS_API const ss_stepper_type *const *ss_stepper_types(void);
+
+/* The defaults above. */
+SS_API void ss_stepper_config_default(ss_stepper_config *cfg);
+
+/* Create a stepper for sys (borrowed: it and its params must outlive the
+ * stepper).  Returns NULL on a bad configuration or allocation failure;
+ * then, when msg is not NULL, msg[len] says why.  Transfer full: free with
+ * ss_stepper_free(). */
+SS_API ss_stepper *ss_stepper_alloc(const ss_stepper_type *type, const ss_system *sys,
+				    const ss_stepper_config *cfg, char *msg, size_t len);
+SS_API void ss_stepper_free(ss_stepper *s);   /* accepts NULL */
+
+/* Start (or restart) at (t0, y0[dim]).  Every y0 must be finite. */
+SS_API int ss_stepper_reset(ss_stepper *s, double t0, const double y0[]);
+
+/* Advance to t_out >= the current time.  See the failure contract above. */
+SS_API int ss_stepper_advance(ss_stepper *s, double t_out, double *t, double y[]);
+
+SS_API void ss_stepper_get_stats(const ss_stepper *s, ss_stepper_stats *st);
+SS_API const char *ss_stepper_name(const ss_stepper *s);
+SS_API const ss_system *ss_stepper_system(const ss_stepper *s);
+/* Message of the last failure ("" when none): time, state and reason.
+ * Transfer none; valid until the next call on s. */
+SS_API const char *ss_stepper_error(const ss_stepper *s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

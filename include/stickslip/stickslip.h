@@ -1,0 +1,11 @@
+/* stickslip.h -- umbrella header of the stickslip library. */
+#ifndef STICKSLIP_H
+#define STICKSLIP_H
+
+#include "ss_common.h"
+#include "ss_system.h"
+#include "ss_model.h"
+#include "ss_stepper.h"
+#include "ss_trajectory.h"
+
+#endif

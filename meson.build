@@ -1,0 +1,51 @@
+# stickslip -- a C engine for the 4-DOF sliding system with dry friction of
+# Grzelczyk, Awrejcewicz & Kudra: eq. (7) with the smoothing of eqs. (8)-(9),
+# integrated by classical RK4 and SUNDIALS CVODE behind one stepper interface.
+project('stickslip', 'c',
+  version: '0.1.0',
+  license: 'MIT',
+  meson_version: '>= 1.0.0',   # Debian 12 ships 1.0.1
+  default_options: [
+    'c_std=gnu11',             # C11 plus POSIX (getopt_long, rename, isatty)
+    'warning_level=3',
+    'buildtype=debugoptimized',
+    'b_ndebug=if-release',
+  ])
+
+cc = meson.get_compiler('c')
+add_project_arguments(
+  cc.get_supported_arguments(['-Wshadow', '-Wstrict-prototypes', '-Wno-unused-parameter']),
+  language: 'c')
+
+libm = cc.find_library('m', required: true)
+
+# SUNDIALS ships CMake config files only.  >= 6.0: the SUNContext API;
+# 6.4.1 on Debian 12; the 6/7 differences live in src/sun_compat.c.
+sundials = dependency('SUNDIALS', method: 'cmake', version: '>= 6.0',
+  modules: ['SUNDIALS::cvode_shared', 'SUNDIALS::nvecserial_shared',
+            'SUNDIALS::sunmatrixdense_shared', 'SUNDIALS::sunlinsoldense_shared'])
+
+# GSL >= 2.5 (gsl_odeiv2, multiroot, eigen); 2.7.1 on Debian 12.
+gsl = dependency('gsl', version: '>= 2.5')
+
+# HDF5 >= 1.10 (H5Dset_extent, SWMR-era API); Debian 12 has 1.10.8.  The
+# default hdf5.pc is the OpenMPI build: the serial one is chosen on purpose.
+hdf5 = dependency('hdf5-serial', version: '>= 1.10')
+
+# The interpreter that draws the plots and runs the pytest harness; the
+# README's scripts point it at the pinned virtual environment.
+python_prog = find_program(get_option('python'), required: true)
+
+inc = include_directories('include')
+
+subdir('include')
+subdir('src')
+subdir('tests')
+subdir('bench')
+
+summary({
+  'SUNDIALS': sundials.version(),
+  'GSL': gsl.version(),
+  'HDF5 (serial)': hdf5.version(),
+  'Python for plots and tests': python_prog.full_path(),
+}, section: 'Dependencies')

@@ -1,0 +1,189 @@
+/* cmd_trajectory.c -- `stickslip trajectory`: one trajectory of eq. (7) to
+ * an HDF5 file. */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmds.h"
+#include "opts.h"
+#include "run.h"
+
+static const char usage[] =
+"Usage: stickslip trajectory [OPTIONS] -o FILE.h5\n"
+"\n"
+"Integrate eq. (7) of Grzelczyk, Awrejcewicz & Kudra (smoothing eqs. (8)-(9))\n"
+"from Y0 at tau = 0 and write the state on a uniform grid to FILE.h5.\n"
+"\n"
+"Model:\n"
+"  --v0 V            belt velocity V0 (default 0.015)\n"
+"  --eps E           smoothing width of eqs. (8)-(9), > 0 (default 1e-4)\n"
+"  --set NAME=VALUE  any model parameter (a1 a2 a3 b1 b2 c1 c2 c3 c4 fg e1 e2\n"
+"                    mu0 alpha beta eps v0); repeatable\n"
+"  --y0 A,B,...      the 8 initial values X1,Y1,phi,X2,V1,Z1,omega,V2\n"
+"                    (default: all zero, as the paper)\n"
+"Integrator:\n"
+"  --method M        rk4 (fixed step, the paper's) or cvode (BDF); default rk4\n"
+"  --h H             rk4 step, > 0 (default 0.001, the paper's)\n"
+"  --rtol R          cvode relative tolerance, in (0, 1) (default 1e-8)\n"
+"  --atol A          cvode absolute tolerance, > 0 (default 1e-10)\n"
+"  --jacobian J      cvode Jacobian: analytic (default) or fd\n"
+"  --max-steps N     cvode steps allowed between two outputs (default 1e7)\n"
+"Output:\n"
+"  --t-out-start T   first output time, >= 0 (default 0)\n"
+"  --t-end T         last output time, > t-out-start (default 1000)\n"
+"  --dt-out D        output interval, > 0 (default 0.01)\n"
+"  -o, --output F    the HDF5 file to write (required)\n"
+"  -q, --quiet       no progress on stderr\n"
+"  -h, --help        this text\n"
+"\n"
+"Exit status: 0 success, 2 bad usage or input, 3 solver failure (the message\n"
+"gives time and state), 4 output error, 130 interrupted.  Nothing is written\n"
+"to FILE.h5 unless the run succeeds.\n";
+
+enum {
+	O_V0 = 256, O_EPS, O_SET, O_Y0, O_METHOD, O_H, O_RTOL, O_ATOL, O_JAC,
+	O_MAXSTEPS, O_TSTART, O_TEND, O_DTOUT
+};
+
+static const struct option longopts[] = {
+	{ "v0", required_argument, NULL, O_V0 },
+	{ "eps", required_argument, NULL, O_EPS },
+	{ "set", required_argument, NULL, O_SET },
+	{ "y0", required_argument, NULL, O_Y0 },
+	{ "method", required_argument, NULL, O_METHOD },
+	{ "h", required_argument, NULL, O_H },
+	{ "rtol", required_argument, NULL, O_RTOL },
+	{ "atol", required_argument, NULL, O_ATOL },
+	{ "jacobian", required_argument, NULL, O_JAC },
+	{ "max-steps", required_argument, NULL, O_MAXSTEPS },
+	{ "t-out-start", required_argument, NULL, O_TSTART },
+	{ "t-end", required_argument, NULL, O_TEND },
+	{ "dt-out", required_argument, NULL, O_DTOUT },
+	{ "output", required_argument, NULL, 'o' },
+	{ "quiet", no_argument, NULL, 'q' },
+	{ "help", no_argument, NULL, 'h' },
+	{ NULL, 0, NULL, 0 },
+};
+
+int
+opts_model_set(ss_params *p, const char *arg)
+{
+	char name[32];
+	const char *eq = strchr(arg, '=');
+	double v;
+	size_t n = eq ? (size_t)(eq - arg) : 0;
+	if (!eq || n == 0 || n >= sizeof name) {
+		opts_error("--set: expected NAME=VALUE, got '%s'", arg);
+		return -1;
+	}
+	memcpy(name, arg, n);
+	name[n] = '\0';
+	int known = 0;
+	for (size_t i = 0; i < ss_params_count(); i++)
+		known |= strcmp(name, ss_params_name(i)) == 0;
+	if (!known) {
+		opts_error("--set: unknown parameter '%s' (known: a1 a2 a3 b1 b2 c1 c2 c3 "
+			   "c4 fg e1 e2 mu0 alpha beta eps v0)", name);
+		return -1;
+	}
+	char optname[48];
+	snprintf(optname, sizeof optname, "--set %s", name);
+	if (strcmp(name, "eps") == 0 ? opts_double_gt(optname, eq + 1, 0, &v)
+				     : opts_double(optname, eq + 1, &v))
+		return -1;
+	return ss_params_set(p, name, v) == SS_SUCCESS ? 0 : -1;
+}
+
+int
+opts_method(const char *arg, const ss_stepper_type **type)
+{
+	*type = ss_stepper_type_by_name(arg);
+	if (*type)
+		return 0;
+	opts_error("--method: expected rk4 or cvode, got '%s'", arg);
+	return -1;
+}
+
+int
+opts_jacobian(const char *arg, int *jac)
+{
+	if (strcmp(arg, "analytic") == 0)
+		*jac = SS_JAC_ANALYTIC;
+	else if (strcmp(arg, "fd") == 0)
+		*jac = SS_JAC_FD;
+	else {
+		opts_error("--jacobian: expected analytic or fd, got '%s'", arg);
+		return -1;
+	}
+	return 0;
+}
+
+int
+cmd_trajectory(int argc, char **argv, const char *command_line)
+{
+	traj_job job;
+	memset(&job, 0, sizeof job);
+	ss_params_default(&job.params);
+	ss_stepper_config_default(&job.cfg);
+	job.type = ss_stepper_rk4;
+	job.spec.t0 = 0;
+	job.spec.t_out_start = 0;
+	job.spec.t_end = 1000;
+	job.spec.dt_out = 0.01;
+	job.command_line = command_line;
+	job.label = "trajectory";
+	opts_set_command("trajectory");
+	int c, bad = 0;
+	optind = 1;
+	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+		switch (c) {
+		case O_V0: bad = opts_double("--v0", optarg, &job.params.v0); break;
+		case O_EPS: bad = opts_double_gt("--eps", optarg, 0, &job.params.eps); break;
+		case O_SET: bad = opts_model_set(&job.params, optarg); break;
+		case O_Y0: bad = opts_double_list("--y0", optarg, job.y0, SS_MODEL_DIM); break;
+		case O_METHOD: bad = opts_method(optarg, &job.type); break;
+		case O_H: bad = opts_double_gt("--h", optarg, 0, &job.cfg.h); break;
+		case O_RTOL: bad = opts_double_gt("--rtol", optarg, 0, &job.cfg.rtol); break;
+		case O_ATOL: bad = opts_double_gt("--atol", optarg, 0, &job.cfg.atol); break;
+		case O_JAC: bad = opts_jacobian(optarg, &job.cfg.jac); break;
+		case O_MAXSTEPS: bad = opts_long_ge("--max-steps", optarg, 1, &job.cfg.max_steps); break;
+		case O_TSTART: bad = opts_double_ge("--t-out-start", optarg, 0, &job.spec.t_out_start); break;
+		case O_TEND: bad = opts_double_gt("--t-end", optarg, 0, &job.spec.t_end); break;
+		case O_DTOUT: bad = opts_double_gt("--dt-out", optarg, 0, &job.spec.dt_out); break;
+		case 'o': job.out_path = optarg; break;
+		case 'q': job.quiet = 1; break;
+		case 'h': fputs(usage, stdout); return EXIT_OK;
+		default: bad = 1; break;   /* getopt printed the reason */
+		}
+	}
+	if (bad) {
+		fprintf(stderr, "Try 'stickslip trajectory --help'.\n");
+		return EXIT_USAGE;
+	}
+	if (optind < argc) {
+		opts_error("unexpected argument '%s'", argv[optind]);
+		return EXIT_USAGE;
+	}
+	if (job.cfg.rtol >= 1) {
+		opts_error("--rtol: expected a number in (0, 1), got %g", job.cfg.rtol);
+		return EXIT_USAGE;
+	}
+	if (!(job.spec.t_end > job.spec.t_out_start)) {
+		opts_error("--t-end: expected a time > --t-out-start = %g, got %g",
+			   job.spec.t_out_start, job.spec.t_end);
+		return EXIT_USAGE;
+	}
+	long n = ss_trajectory_count(&job.spec);
+	if (n <= 0 || n > 1000000000L) {
+		opts_error("--dt-out: %g gives %ld samples over [%g, %g]; accepted: 1 to 1e9",
+			   job.spec.dt_out, n, job.spec.t_out_start, job.spec.t_end);
+		return EXIT_USAGE;
+	}
+	if (!job.out_path) {
+		opts_error("missing -o FILE.h5 (try 'stickslip trajectory --help')");
+		return EXIT_USAGE;
+	}
+	run_install_signals();
+	return run_trajectory(&job);
+}

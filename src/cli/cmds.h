@@ -1,0 +1,16 @@
+/* cmds.h -- the subcommands of the stickslip program, and option parsers
+ * they share. */
+#ifndef SS_CLI_CMDS_H
+#define SS_CLI_CMDS_H
+
+#include "stickslip/stickslip.h"
+
+int cmd_trajectory(int argc, char **argv, const char *command_line);
+int cmd_reproduce(int argc, char **argv, const char *command_line);
+
+/* --set NAME=VALUE, --method, --jacobian; 0 or -1 after a message. */
+int opts_model_set(ss_params *p, const char *arg);
+int opts_method(const char *arg, const ss_stepper_type **type);
+int opts_jacobian(const char *arg, int *jac);
+
+#endif

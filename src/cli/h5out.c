@@ -1,0 +1,316 @@
+/* h5out.c -- see h5out.h. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <hdf5.h>
+
+#include "h5out.h"
+
+/* Rows per chunk and per write: 4096 rows x 8 doubles = 256 KiB, large
+ * enough to amortise the HDF5 call, small enough to stay in cache. */
+#define BLOCK_ROWS 4096
+
+#define MAX_SERIES 16
+
+struct h5series {
+	h5out *owner;
+	hid_t dset;
+	size_t ncols;
+	hsize_t rows;        /* rows written to the file */
+	size_t nbuf;         /* rows waiting in buf */
+	double *buf;
+};
+
+struct h5out {
+	hid_t file;
+	char *path, *tmp;
+	char err[512];
+	h5series series[MAX_SERIES];
+	size_t nseries;
+	int failed;
+};
+
+static int
+fail(h5out *h, const char *what, const char *name)
+{
+	snprintf(h->err, sizeof h->err, "HDF5: cannot %s '%s' in %s", what, name, h->tmp);
+	h->failed = 1;
+	return -1;
+}
+
+h5out *
+h5out_create(const char *path, char *err, size_t len)
+{
+	H5Eset_auto2(H5E_DEFAULT, NULL, NULL);   /* our messages, not HDF5's stack */
+	h5out *h = calloc(1, sizeof *h);
+	size_t n = strlen(path) + 32;
+	if (!h || !(h->path = strdup(path)) || !(h->tmp = malloc(n))) {
+		if (h)
+			free(h->path);
+		free(h);
+		snprintf(err, len, "out of memory");
+		return NULL;
+	}
+	snprintf(h->tmp, n, "%s.tmp-%ld", path, (long)getpid());
+	h->file = H5Fcreate(h->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+	if (h->file < 0) {
+		snprintf(err, len, "cannot create '%s' (is its directory writable?)", h->tmp);
+		free(h->path);
+		free(h->tmp);
+		free(h);
+		return NULL;
+	}
+	return h;
+}
+
+const char *
+h5out_error(const h5out *h)
+{
+	return h->err;
+}
+
+const char *
+h5out_tmp_path(const h5out *h)
+{
+	return h->tmp;
+}
+
+static int
+flush_series(h5series *s)
+{
+	if (s->nbuf == 0)
+		return 0;
+	hsize_t newdims[2] = { s->rows + s->nbuf, s->ncols };
+	hsize_t start[2] = { s->rows, 0 }, count[2] = { s->nbuf, s->ncols };
+	int rank = s->ncols == 1 ? 1 : 2;
+	if (H5Dset_extent(s->dset, newdims) < 0)
+		return -1;
+	hid_t fs = H5Dget_space(s->dset);
+	hid_t ms = H5Screate_simple(rank, count, NULL);
+	herr_t r = H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
+	if (r >= 0)
+		r = H5Dwrite(s->dset, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, s->buf);
+	H5Sclose(ms);
+	H5Sclose(fs);
+	if (r < 0)
+		return -1;
+	s->rows += s->nbuf;
+	s->nbuf = 0;
+	return 0;
+}
+
+static void
+close_all(h5out *h)
+{
+	for (size_t i = 0; i < h->nseries; i++) {
+		H5Dclose(h->series[i].dset);
+		free(h->series[i].buf);
+	}
+	h->nseries = 0;
+}
+
+static void
+destroy(h5out *h)
+{
+	free(h->path);
+	free(h->tmp);
+	free(h);
+}
+
+int
+h5out_commit(h5out *h, char *err, size_t len)
+{
+	int bad = h->failed;
+	for (size_t i = 0; i < h->nseries && !bad; i++)
+		if (flush_series(&h->series[i]) < 0)
+			bad = fail(h, "write", "a dataset (disk full?)");
+	close_all(h);
+	if (H5Fclose(h->file) < 0 && !bad)
+		bad = fail(h, "close", h->tmp);
+	if (!bad && rename(h->tmp, h->path) != 0) {
+		snprintf(h->err, sizeof h->err, "cannot rename '%s' to '%s'", h->tmp, h->path);
+		bad = -1;
+	}
+	if (bad) {
+		unlink(h->tmp);
+		snprintf(err, len, "%s", h->err);
+	}
+	destroy(h);
+	return bad ? -1 : 0;
+}
+
+void
+h5out_abort(h5out *h)
+{
+	if (!h)
+		return;
+	close_all(h);
+	H5Fclose(h->file);
+	unlink(h->tmp);
+	destroy(h);
+}
+
+/* Open the group at path, creating it and its parents when missing. */
+static hid_t
+open_group(h5out *h, const char *path)
+{
+	if (strcmp(path, "/") == 0)
+		return H5Gopen2(h->file, "/", H5P_DEFAULT);
+	if (H5Lexists(h->file, path, H5P_DEFAULT) > 0)
+		return H5Gopen2(h->file, path, H5P_DEFAULT);
+	hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+	H5Pset_create_intermediate_group(lcpl, 1);
+	hid_t g = H5Gcreate2(h->file, path, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+	H5Pclose(lcpl);
+	return g;
+}
+
+static int
+put_attr(h5out *h, hid_t obj, const char *name, hid_t type, hid_t space, const void *v)
+{
+	if (H5Aexists(obj, name) > 0)
+		H5Adelete(obj, name);
+	hid_t a = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+	herr_t r = a < 0 ? -1 : H5Awrite(a, type, v);
+	if (a >= 0)
+		H5Aclose(a);
+	return r < 0 ? fail(h, "write attribute", name) : 0;
+}
+
+static int
+group_attr(h5out *h, const char *group, const char *name, hid_t type, hsize_t n,
+	   const void *v)
+{
+	hid_t g = open_group(h, group);
+	if (g < 0)
+		return fail(h, "open group", group);
+	hid_t sp = n == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, NULL);
+	int r = put_attr(h, g, name, type, sp, v);
+	H5Sclose(sp);
+	H5Gclose(g);
+	return r;
+}
+
+static hid_t
+vlen_utf8(void)
+{
+	hid_t t = H5Tcopy(H5T_C_S1);
+	H5Tset_size(t, H5T_VARIABLE);
+	H5Tset_cset(t, H5T_CSET_UTF8);
+	return t;
+}
+
+int
+h5out_attr_double(h5out *h, const char *group, const char *name, double v)
+{
+	return group_attr(h, group, name, H5T_NATIVE_DOUBLE, 0, &v);
+}
+
+int
+h5out_attr_long(h5out *h, const char *group, const char *name, long v)
+{
+	return group_attr(h, group, name, H5T_NATIVE_LONG, 0, &v);
+}
+
+int
+h5out_attr_doubles(h5out *h, const char *group, const char *name, const double *v,
+		   size_t n)
+{
+	return group_attr(h, group, name, H5T_NATIVE_DOUBLE, n, v);
+}
+
+int
+h5out_attr_string(h5out *h, const char *group, const char *name, const char *v)
+{
+	hid_t t = vlen_utf8();
+	int r = group_attr(h, group, name, t, 0, &v);
+	H5Tclose(t);
+	return r;
+}
+
+int
+h5out_attr_strings(h5out *h, const char *dset, const char *name, const char *const *v,
+		   size_t n)
+{
+	hid_t d = H5Dopen2(h->file, dset, H5P_DEFAULT);
+	if (d < 0)
+		return fail(h, "open dataset", dset);
+	hid_t t = vlen_utf8();
+	hsize_t dims = n;
+	hid_t sp = H5Screate_simple(1, &dims, NULL);
+	int r = put_attr(h, d, name, t, sp, v);
+	H5Sclose(sp);
+	H5Tclose(t);
+	H5Dclose(d);
+	return r;
+}
+
+static hid_t
+create_dataset(h5out *h, const char *path, int rank, const hsize_t *dims,
+	       const hsize_t *maxdims, const hsize_t *chunk)
+{
+	hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+	H5Pset_create_intermediate_group(lcpl, 1);
+	hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+	if (chunk)
+		H5Pset_chunk(dcpl, rank, chunk);
+	hid_t sp = H5Screate_simple(rank, dims, maxdims);
+	hid_t d = H5Dcreate2(h->file, path, H5T_IEEE_F64LE, sp, lcpl, dcpl, H5P_DEFAULT);
+	H5Sclose(sp);
+	H5Pclose(dcpl);
+	H5Pclose(lcpl);
+	return d;
+}
+
+h5series *
+h5out_series(h5out *h, const char *path, size_t ncols)
+{
+	if (h->nseries == MAX_SERIES) {
+		fail(h, "create (too many series)", path);
+		return NULL;
+	}
+	int rank = ncols == 1 ? 1 : 2;
+	hsize_t dims[2] = { 0, ncols }, maxd[2] = { H5S_UNLIMITED, ncols };
+	hsize_t chunk[2] = { BLOCK_ROWS, ncols };
+	hid_t d = create_dataset(h, path, rank, dims, maxd, chunk);
+	if (d < 0) {
+		fail(h, "create dataset", path);
+		return NULL;
+	}
+	h5series *s = &h->series[h->nseries];
+	memset(s, 0, sizeof *s);
+	s->owner = h;
+	s->dset = d;
+	s->ncols = ncols;
+	s->buf = malloc(BLOCK_ROWS * ncols * sizeof(double));
+	if (!s->buf) {
+		H5Dclose(d);
+		fail(h, "allocate a buffer for", path);
+		return NULL;
+	}
+	h->nseries++;
+	return s;
+}
+
+int
+h5series_append(h5series *s, const double *row)
+{
+	memcpy(s->buf + s->nbuf * s->ncols, row, s->ncols * sizeof(double));
+	if (++s->nbuf == BLOCK_ROWS && flush_series(s) < 0)
+		return fail(s->owner, "write", "a dataset (disk full?)");
+	return 0;
+}
+
+int
+h5out_dataset(h5out *h, const char *path, const double *v, size_t n)
+{
+	hsize_t dims = n;
+	hid_t d = create_dataset(h, path, 1, &dims, NULL, NULL);
+	if (d < 0)
+		return fail(h, "create dataset", path);
+	herr_t r = n ? H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : 0;
+	H5Dclose(d);
+	return r < 0 ? fail(h, "write", path) : 0;
+}

@@ -1,0 +1,57 @@
+/* main.c -- the stickslip program: dispatch to the subcommands. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmds.h"
+#include "opts.h"
+
+static const char usage[] =
+"Usage: stickslip COMMAND [OPTIONS]\n"
+"\n"
+"Integrate and analyse the 4-DOF sliding system with dry friction of\n"
+"Grzelczyk, Awrejcewicz & Kudra (eq. (7), smoothing eqs. (8)-(9)).\n"
+"\n"
+"Commands:\n"
+"  trajectory   one trajectory to an HDF5 file\n"
+"  reproduce    regenerate the paper's scenes, plots and a report\n"
+"\n"
+"Options:\n"
+"  -h, --help     this text ('stickslip COMMAND --help' for a command's)\n"
+"  -V, --version  the version\n";
+
+static const struct {
+	const char *name;
+	int (*fn)(int, char **, const char *);
+} commands[] = {
+	{ "trajectory", cmd_trajectory },
+	{ "reproduce", cmd_reproduce },
+};
+
+int
+main(int argc, char **argv)
+{
+	if (argc < 2) {
+		fputs(usage, stderr);
+		return EXIT_USAGE;
+	}
+	if (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
+		fputs(usage, stdout);
+		return EXIT_OK;
+	}
+	if (strcmp(argv[1], "-V") == 0 || strcmp(argv[1], "--version") == 0) {
+		printf("stickslip %s\n", ss_version());
+		return EXIT_OK;
+	}
+	for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
+		if (strcmp(argv[1], commands[i].name) != 0)
+			continue;
+		char *line = opts_command_line(argc, argv);
+		int code = commands[i].fn(argc - 1, argv + 1, line ? line : "");
+		free(line);
+		return code;
+	}
+	fprintf(stderr, "stickslip: unknown command '%s' (known: trajectory, reproduce; "
+		"try 'stickslip --help')\n", argv[1]);
+	return EXIT_USAGE;
+}

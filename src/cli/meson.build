@@ -1,0 +1,6 @@
+stickslip_exe = executable('stickslip',
+  'main.c', 'opts.c', 'h5out.c', 'run.c', 'cmd_trajectory.c', 'cmd_reproduce.c',
+  c_args: ['-DSS_DEFAULT_PYTHON="' + python_prog.full_path() + '"'],
+  include_directories: include_directories('..'),
+  dependencies: [stickslip_dep, hdf5],
+  install: true)

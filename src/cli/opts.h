@@ -1,0 +1,36 @@
+/* opts.h -- strict option parsing for the command-line drivers.
+ *
+ * Every parse reports a bad value as
+ *   stickslip CMD: --OPTION: expected RANGE, got 'TEXT'
+ * on stderr and returns -1; the caller then exits with EXIT_USAGE.
+ */
+#ifndef SS_CLI_OPTS_H
+#define SS_CLI_OPTS_H
+
+#include <stddef.h>
+
+enum {
+	EXIT_OK = 0,
+	EXIT_USAGE = 2,      /* bad usage or bad input */
+	EXIT_SOLVER = 3,     /* the integrator failed */
+	EXIT_OUTPUT = 4,     /* the output could not be written */
+	EXIT_INTERRUPT = 130 /* SIGINT or SIGTERM; nothing was left behind */
+};
+
+/* The command name used in messages ("trajectory"). */
+void opts_set_command(const char *cmd);
+/* "stickslip CMD: " + message, on stderr. */
+void opts_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* A finite number; lo/hi bounds with open (excl) or closed ends. */
+int opts_double(const char *opt, const char *text, double *out);
+int opts_double_gt(const char *opt, const char *text, double lo, double *out);
+int opts_double_ge(const char *opt, const char *text, double lo, double *out);
+int opts_long_ge(const char *opt, const char *text, long lo, long *out);
+/* Exactly n finite numbers separated by commas. */
+int opts_double_list(const char *opt, const char *text, double *out, size_t n);
+
+/* The full command line, quoted for a shell where needed; transfer full. */
+char *opts_command_line(int argc, char **argv);
+
+#endif

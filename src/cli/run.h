@@ -1,0 +1,40 @@
+/* run.h -- the work shared by the subcommands: one trajectory to one HDF5
+ * file, with every parameter and setting recorded, progress on a terminal,
+ * clean interruption. */
+#ifndef SS_CLI_RUN_H
+#define SS_CLI_RUN_H
+
+#include "stickslip/stickslip.h"
+
+typedef struct {
+	ss_params params;
+	const ss_stepper_type *type;
+	ss_stepper_config cfg;
+	ss_trajectory_spec spec;
+	double y0[SS_MODEL_DIM];
+	const char *out_path;
+	const char *command_line;
+	const char *label;       /* for progress and messages */
+	int quiet;               /* no progress */
+} traj_job;
+
+/* Install SIGINT/SIGTERM handlers that make long loops stop cleanly. */
+void run_install_signals(void);
+int run_interrupted(void);
+
+/* Run it; returns an exit code (EXIT_OK, EXIT_SOLVER, EXIT_OUTPUT,
+ * EXIT_INTERRUPT) after printing any error. */
+int run_trajectory(const traj_job *job);
+
+/* Common root attributes of every output file: version, command line,
+ * creation time, every model parameter, the method and its settings. */
+struct h5out;
+int run_write_provenance(struct h5out *h, const char *kind, const ss_params *p,
+			 const ss_stepper_type *type, const ss_stepper_config *cfg,
+			 const char *command_line);
+int run_write_stats(struct h5out *h, const ss_stepper_stats *st, double cpu_s);
+
+double run_cpu_seconds(void);
+double run_wall_seconds(void);
+
+#endif

@@ -1,0 +1,25 @@
+/* common.c -- status names and the library version. */
+#include "stickslip/ss_common.h"
+#include "ss_config.h"
+
+const char *
+ss_status_name(int status)
+{
+	switch (status) {
+	case SS_SUCCESS: return "SS_SUCCESS";
+	case SS_EINVAL: return "SS_EINVAL";
+	case SS_ENOMEM: return "SS_ENOMEM";
+	case SS_ESOLVER: return "SS_ESOLVER";
+	case SS_ENONFINITE: return "SS_ENONFINITE";
+	case SS_EMAXSTEPS: return "SS_EMAXSTEPS";
+	case SS_ERHS: return "SS_ERHS";
+	case SS_EIO: return "SS_EIO";
+	default: return status > 0 ? "SS_INFO" : "SS_EUNKNOWN";
+	}
+}
+
+const char *
+ss_version(void)
+{
+	return SS_VERSION;
+}

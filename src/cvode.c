@@ -1,0 +1,237 @@
+/* cvode.c -- SUNDIALS CVODE behind the stepper interface.
+ *
+ * Method: variable-order (1-5), variable-step BDF (CV_BDF) with Newton
+ * iteration and a dense direct linear solver (SUNLinSol_Dense), the
+ * iteration matrix I - gamma J built from the system's analytic Jacobian or,
+ * with SS_JAC_FD, from CVODE's own difference quotients.  Local error is
+ * controlled in CVODE's weighted RMS norm with weights 1/(rtol |y_i| + atol).
+ *
+ * Output at t_out comes from CVODE's interpolating polynomial (CV_NORMAL):
+ * the integrator steps past t_out and interpolates, so output times do not
+ * perturb the step sequence.
+ *
+ * The right-hand side wrapper returns +1 (recoverable: CVODE retries with a
+ * smaller step) when f is not finite, -1 (unrecoverable) when the system
+ * itself reports an error.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "stickslip/ss_stepper.h"
+#include "stepper_impl.h"
+#include "sun_compat.h"
+
+typedef struct {
+	ss_system sys;
+	ss_stepper_config cfg;
+	SUNContext ctx;
+	void *mem;
+	N_Vector y;
+	SUNMatrix A;
+	SUNLinearSolver LS;
+	double *jbuf;          /* row-major Jacobian from the system */
+	ss_sun_route route;
+	char last_msg[512];    /* CVODE's last error message */
+	int initialised;
+} cvode_state;
+
+static int
+rhs_wrap(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
+{
+	cvode_state *s = data;
+	double *f = N_VGetArrayPointer(ydot);
+	if (s->sys.rhs(t, N_VGetArrayPointer(y), f, s->sys.params) != SS_SUCCESS)
+		return -1;
+	return ss_all_finite(f, s->sys.dim) ? 0 : 1;
+}
+
+static int
+jac_wrap(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *data,
+	 N_Vector t1, N_Vector t2, N_Vector t3)
+{
+	cvode_state *s = data;
+	const size_t n = s->sys.dim;
+	(void)fy; (void)t1; (void)t2; (void)t3;
+	if (s->sys.jac(t, N_VGetArrayPointer(y), s->jbuf, NULL, s->sys.params) != SS_SUCCESS)
+		return -1;
+	for (size_t i = 0; i < n; i++)
+		for (size_t j = 0; j < n; j++)
+			SM_ELEMENT_D(J, (sunindextype)i, (sunindextype)j) = s->jbuf[i * n + j];
+	return ss_all_finite(s->jbuf, n * n) ? 0 : 1;
+}
+
+static void
+keep_msg(const char *msg, void *data)
+{
+	cvode_state *s = data;
+	ss_msg(s->last_msg, sizeof s->last_msg, "%s", msg);
+}
+
+static int
+cvode_check(const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	if (!(cfg->rtol > 0) || !isfinite(cfg->rtol) || cfg->rtol >= 1) {
+		ss_msg(msg, len, "cvode: rtol = %g must lie in (0, 1)", cfg->rtol);
+		return SS_EINVAL;
+	}
+	if (!(cfg->atol > 0) || !isfinite(cfg->atol)) {
+		ss_msg(msg, len, "cvode: atol = %g must be a finite number > 0", cfg->atol);
+		return SS_EINVAL;
+	}
+	if (cfg->jac != SS_JAC_ANALYTIC && cfg->jac != SS_JAC_FD) {
+		ss_msg(msg, len, "cvode: jac must be analytic or fd");
+		return SS_EINVAL;
+	}
+	if (cfg->max_steps < 1) {
+		ss_msg(msg, len, "cvode: max_steps = %ld must be >= 1", cfg->max_steps);
+		return SS_EINVAL;
+	}
+	if (!(cfg->h_max >= 0) || !isfinite(cfg->h_max)) {
+		ss_msg(msg, len, "cvode: h_max = %g must be >= 0 (0: unlimited)", cfg->h_max);
+		return SS_EINVAL;
+	}
+	return SS_SUCCESS;
+}
+
+static void
+cvode_free(void *vs)
+{
+	cvode_state *s = vs;
+	if (!s)
+		return;
+	CVodeFree(&s->mem);
+	if (s->LS)
+		SUNLinSolFree(s->LS);
+	if (s->A)
+		SUNMatDestroy(s->A);
+	if (s->y)
+		N_VDestroy(s->y);
+	if (s->ctx)
+		SUNContext_Free(&s->ctx);
+	free(s->jbuf);
+	free(s);
+}
+
+static void *
+cvode_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	cvode_state *s = calloc(1, sizeof *s);
+	if (!s)
+		goto nomem;
+	s->sys = *sys;
+	s->cfg = *cfg;
+	if (cfg->jac == SS_JAC_ANALYTIC && !sys->jac) {
+		ss_msg(msg, len, "cvode: analytic Jacobian asked for, but the system has none");
+		cvode_free(s);
+		return NULL;
+	}
+	s->jbuf = malloc(sys->dim * sys->dim * sizeof(double));
+	if (!s->jbuf || ss_sun_context_create(&s->ctx) != 0)
+		goto nomem;
+	s->y = N_VNew_Serial((sunindextype)sys->dim, s->ctx);
+	s->mem = CVodeCreate(CV_BDF, s->ctx);
+	if (!s->y || !s->mem)
+		goto nomem;
+	s->route.fn = keep_msg;
+	s->route.data = s;
+	ss_sun_route_errors(s->ctx, s->mem, &s->route);
+	return s;
+nomem:
+	ss_msg(msg, len, "cvode: out of memory");
+	cvode_free(s);
+	return NULL;
+}
+
+/* Full set-up on the first reset, CVodeReInit afterwards. */
+static int
+cvode_reset(void *vs, double t0, const double y0[])
+{
+	cvode_state *s = vs;
+	memcpy(N_VGetArrayPointer(s->y), y0, s->sys.dim * sizeof(double));
+	if (s->initialised)
+		return CVodeReInit(s->mem, t0, s->y) == CV_SUCCESS ? SS_SUCCESS : SS_ESOLVER;
+	sunindextype n = (sunindextype)s->sys.dim;
+	if (CVodeInit(s->mem, rhs_wrap, t0, s->y) != CV_SUCCESS
+	    || CVodeSetUserData(s->mem, s) != CV_SUCCESS
+	    || CVodeSStolerances(s->mem, s->cfg.rtol, s->cfg.atol) != CV_SUCCESS
+	    || CVodeSetMaxNumSteps(s->mem, s->cfg.max_steps) != CV_SUCCESS)
+		return SS_ESOLVER;
+	if (s->cfg.h_max > 0 && CVodeSetMaxStep(s->mem, s->cfg.h_max) != CV_SUCCESS)
+		return SS_ESOLVER;
+	s->A = SUNDenseMatrix(n, n, s->ctx);
+	s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx);
+	if (!s->A || !s->LS)
+		return SS_ENOMEM;
+	if (CVodeSetLinearSolver(s->mem, s->LS, s->A) != CV_SUCCESS)
+		return SS_ESOLVER;
+	if (s->cfg.jac == SS_JAC_ANALYTIC && CVodeSetJacFn(s->mem, jac_wrap) != CV_SUCCESS)
+		return SS_ESOLVER;
+	s->initialised = 1;
+	return SS_SUCCESS;
+}
+
+static int
+cvode_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
+{
+	cvode_state *s = vs;
+	sunrealtype tret = 0;
+	s->last_msg[0] = '\0';
+	int flag = CVode(s->mem, t_out, s->y, &tret, CV_NORMAL);
+	memcpy(y, N_VGetArrayPointer(s->y), s->sys.dim * sizeof(double));
+	*t = tret;
+	if (flag >= 0)
+		return SS_SUCCESS;
+	/* On failure CVODE leaves (tret, y) at the last step it accepted. */
+	ss_msg(reason, len, "%s%s%s", CVodeGetReturnFlagName(flag),
+	       s->last_msg[0] ? ": " : "", s->last_msg);
+	switch (flag) {
+	case CV_TOO_MUCH_WORK:
+		return SS_EMAXSTEPS;
+	case CV_RHSFUNC_FAIL:
+	case CV_UNREC_RHSFUNC_ERR:
+	case CV_REPTD_RHSFUNC_ERR:
+	case CV_FIRST_RHSFUNC_ERR:
+	case CV_LSETUP_FAIL:
+		return SS_ERHS;
+	default:
+		return SS_ESOLVER;
+	}
+}
+
+static void
+cvode_stats(const void *vs, ss_stepper_stats *st)
+{
+	const cvode_state *s = vs;
+	long v = 0, lrhs = 0;
+	sunrealtype h = 0;
+	if (!s->initialised)
+		return;
+	CVodeGetNumSteps(s->mem, &v);
+	st->steps = v;
+	CVodeGetNumRhsEvals(s->mem, &v);
+	CVodeGetNumLinRhsEvals(s->mem, &lrhs);   /* difference-quotient Jacobian */
+	st->rhs_evals = v + lrhs;
+	CVodeGetNumJacEvals(s->mem, &v);
+	st->jac_evals = v;
+	CVodeGetNumLinSolvSetups(s->mem, &v);
+	st->lin_setups = v;
+	CVodeGetNumErrTestFails(s->mem, &v);
+	st->err_test_fails = v;
+	CVodeGetNumNonlinSolvConvFails(s->mem, &v);
+	st->conv_fails = v;
+	CVodeGetLastStep(s->mem, &h);
+	st->last_h = h;
+}
+
+const ss_stepper_type ss_cvode_type = {
+	"cvode", cvode_check, cvode_alloc, cvode_reset, cvode_advance, cvode_stats,
+	cvode_free,
+};
+
+const ss_stepper_type *const ss_stepper_cvode = &ss_cvode_type;

@@ -1,0 +1,19 @@
+conf = configuration_data()
+conf.set_quoted('SS_VERSION', meson.project_version())
+conf.set_quoted('SS_PYTHON_DIR', meson.project_source_root() / 'python')
+configure_file(output: 'ss_config.h', configuration: conf)
+
+libstickslip = library('stickslip',
+  'common.c', 'model.c', 'stepper.c', 'rk4.c', 'cvode.c', 'sun_compat.c',
+  'trajectory.c',
+  include_directories: inc,
+  c_args: ['-DSS_BUILDING_LIBRARY'],
+  gnu_symbol_visibility: 'hidden',
+  dependencies: [sundials, gsl, libm],
+  version: meson.project_version(),
+  install: true)
+
+stickslip_dep = declare_dependency(link_with: libstickslip,
+  include_directories: inc, dependencies: [libm])
+
+subdir('cli')

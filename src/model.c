@@ -1,0 +1,217 @@
+/* model.c -- right-hand side and analytic Jacobian of eq. (7) with the
+ * smoothing of eqs. (8)-(9) (Grzelczyk, Awrejcewicz & Kudra).
+ *
+ * Only the last equation is nonlinear:
+ *   V2' = X1 + phi - X2 + G(N) fk(u),   u = V0 - V2,  N = fg - e1 Y1 + e2 phi,
+ *   G(N) = N fn(N) = N tanh(N/eps)^3 for N > 0, else 0.
+ * Its derivatives:
+ *   fk'(u) = (mu0/eps) sech^2(u/eps) - alpha + 3 beta u^2
+ *   G'(N)  = th^3 + 3 (N/eps) th^2 (1 - th^2),  th = tanh(N/eps),  N > 0
+ *   dV2'/dY1 = -e1 G'(N) fk(u),  dV2'/dphi = 1 + e2 G'(N) fk(u),
+ *   dV2'/dV2 = -G(N) fk'(u).
+ * G is C^3 at N = 0 (G ~ N^4/eps^3), so the Jacobian is continuous there.
+ */
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "stickslip/ss_model.h"
+
+/* Section 4 of the paper; V0 = 0.015 is one of its periodic cases (Fig. 3). */
+static const ss_params paper_defaults = {
+	.a1 = 0.07836, .a2 = 0.03344, .a3 = 0.04058,
+	.b1 = 0.09375, .b2 = 0.03314,
+	.c1 = 0.02689, .c2 = 0.02666, .c3 = 0.06181, .c4 = 0.03264,
+	.fg = 0.00529, .e1 = 1.37931, .e2 = 0.47237,
+	.mu0 = 0.8, .alpha = 15.59, .beta = 4252.12, .eps = 1e-4,
+	.v0 = 0.015,
+};
+
+static const struct {
+	const char *name;
+	size_t offset;
+	const char *text;
+} param_table[] = {
+#define P(n, t) { #n, offsetof(ss_params, n), t }
+	P(a1, "eq. (7) X1 stiffness"), P(a2, "eq. (7) X1-phi coupling"),
+	P(a3, "eq. (7) X1-X2 coupling"), P(b1, "eq. (7) Y1 stiffness"),
+	P(b2, "eq. (7) Y1-phi coupling"), P(c1, "eq. (7) phi-X1 coupling"),
+	P(c2, "eq. (7) phi-Y1 coupling"), P(c3, "eq. (7) phi stiffness"),
+	P(c4, "eq. (7) phi-X2 coupling"), P(fg, "eq. (7) weight of body 2"),
+	P(e1, "eq. (7) normal force from Y1"), P(e2, "eq. (7) normal force from phi"),
+	P(mu0, "eq. (8) static friction level"), P(alpha, "eq. (8) linear Stribeck term"),
+	P(beta, "eq. (8) cubic Stribeck term"), P(eps, "eqs. (8)-(9) smoothing width, > 0"),
+	P(v0, "belt velocity V0"),
+#undef P
+};
+
+#define N_PARAMS (sizeof param_table / sizeof param_table[0])
+
+void
+ss_params_default(ss_params *p)
+{
+	*p = paper_defaults;
+}
+
+size_t
+ss_params_count(void)
+{
+	return N_PARAMS;
+}
+
+const char *
+ss_params_name(size_t i)
+{
+	return i < N_PARAMS ? param_table[i].name : NULL;
+}
+
+const char *
+ss_params_describe(size_t i)
+{
+	return i < N_PARAMS ? param_table[i].text : NULL;
+}
+
+static double *
+param_slot(ss_params *p, size_t i)
+{
+	return (double *)((char *)p + param_table[i].offset);
+}
+
+double
+ss_params_get(const ss_params *p, size_t i)
+{
+	return i < N_PARAMS ? *param_slot((ss_params *)p, i) : NAN;
+}
+
+int
+ss_params_set(ss_params *p, const char *name, double value)
+{
+	for (size_t i = 0; i < N_PARAMS; i++) {
+		if (strcmp(name, param_table[i].name) != 0)
+			continue;
+		if (!isfinite(value) || (param_slot(p, i) == &p->eps && !(value > 0)))
+			return SS_EINVAL;
+		*param_slot(p, i) = value;
+		return SS_SUCCESS;
+	}
+	return SS_EINVAL;
+}
+
+int
+ss_params_check(const ss_params *p, const char **bad_name)
+{
+	for (size_t i = 0; i < N_PARAMS; i++) {
+		double v = ss_params_get(p, i);
+		if (!isfinite(v) || (param_slot((ss_params *)p, i) == &p->eps && !(v > 0))) {
+			if (bad_name)
+				*bad_name = param_table[i].name;
+			return SS_EINVAL;
+		}
+	}
+	return SS_SUCCESS;
+}
+
+ss_system
+ss_model_system(ss_params *p)
+{
+	ss_system sys = { ss_model_rhs, ss_model_jac, SS_MODEL_DIM, p };
+	return sys;
+}
+
+double
+ss_model_normal_force(const ss_params *p, const double y[])
+{
+	return p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);
+}
+
+double
+ss_model_stribeck(const ss_params *p, double u)
+{
+	return p->mu0 * tanh(u / p->eps) - p->alpha * u + p->beta * u * u * u;
+}
+
+double
+ss_model_contact(const ss_params *p, double n)
+{
+	if (!(n > 0))
+		return 0.0;
+	double th = tanh(n / p->eps);
+	return th * th * th;
+}
+
+double
+ss_model_friction(const ss_params *p, const double y[])
+{
+	double n = ss_model_normal_force(p, y);
+	if (!(n > 0))
+		return 0.0;
+	return ss_model_stribeck(p, p->v0 - y[SS_V2]) * n * ss_model_contact(p, n);
+}
+
+int
+ss_model_rhs(double t, const double y[], double dydt[], void *params)
+{
+	const ss_params *p = params;
+	(void)t;
+	double n = p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);
+	double fr = 0.0;
+	if (n > 0) {   /* eq. (9): no contact, no friction, no tanh to pay */
+		double th = tanh(n / p->eps);
+		double u = p->v0 - y[SS_V2];
+		fr = (p->mu0 * tanh(u / p->eps) - p->alpha * u + p->beta * u * u * u)
+		     * n * th * th * th;
+	}
+	dydt[SS_X1] = y[SS_V1];
+	dydt[SS_Y1] = y[SS_Z1];
+	dydt[SS_PHI] = y[SS_OMEGA];
+	dydt[SS_X2] = y[SS_V2];
+	dydt[SS_V1] = -p->a1 * y[SS_X1] - p->a2 * y[SS_PHI] + p->a3 * y[SS_X2];
+	dydt[SS_Z1] = -p->b1 * y[SS_Y1] + p->b2 * y[SS_PHI] - p->fg;
+	dydt[SS_OMEGA] = -p->c1 * y[SS_X1] + p->c2 * y[SS_Y1] - p->c3 * y[SS_PHI]
+			 + p->c4 * y[SS_X2];
+	dydt[SS_V2] = y[SS_X1] + y[SS_PHI] - y[SS_X2] + fr;
+	return SS_SUCCESS;
+}
+
+int
+ss_model_jac(double t, const double y[], double *J, double dfdt[], void *params)
+{
+	const ss_params *p = params;
+	const int n8 = SS_MODEL_DIM;
+	(void)t;
+	memset(J, 0, sizeof(double) * n8 * n8);
+#define JE(i, j) J[(i) * n8 + (j)]
+	JE(SS_X1, SS_V1) = 1.0;
+	JE(SS_Y1, SS_Z1) = 1.0;
+	JE(SS_PHI, SS_OMEGA) = 1.0;
+	JE(SS_X2, SS_V2) = 1.0;
+	JE(SS_V1, SS_X1) = -p->a1;
+	JE(SS_V1, SS_PHI) = -p->a2;
+	JE(SS_V1, SS_X2) = p->a3;
+	JE(SS_Z1, SS_Y1) = -p->b1;
+	JE(SS_Z1, SS_PHI) = p->b2;
+	JE(SS_OMEGA, SS_X1) = -p->c1;
+	JE(SS_OMEGA, SS_Y1) = p->c2;
+	JE(SS_OMEGA, SS_PHI) = -p->c3;
+	JE(SS_OMEGA, SS_X2) = p->c4;
+	JE(SS_V2, SS_X1) = 1.0;
+	JE(SS_V2, SS_PHI) = 1.0;
+	JE(SS_V2, SS_X2) = -1.0;
+	double n = p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);
+	if (n > 0) {
+		double th = tanh(n / p->eps);
+		double g = n * th * th * th;
+		double dg = th * th * (th + 3.0 * (n / p->eps) * (1.0 - th * th));
+		double u = p->v0 - y[SS_V2];
+		double tu = tanh(u / p->eps);
+		double fk = p->mu0 * tu - p->alpha * u + p->beta * u * u * u;
+		double dfk = p->mu0 / p->eps * (1.0 - tu * tu) - p->alpha + 3.0 * p->beta * u * u;
+		JE(SS_V2, SS_Y1) = -p->e1 * dg * fk;
+		JE(SS_V2, SS_PHI) += p->e2 * dg * fk;
+		JE(SS_V2, SS_V2) = -g * dfk;
+	}
+#undef JE
+	if (dfdt)
+		memset(dfdt, 0, sizeof(double) * n8);
+	return SS_SUCCESS;
+}

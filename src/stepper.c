@@ -1,0 +1,194 @@
+/* stepper.c -- the generic stepper handle: argument checks, the failure
+ * contract and the error message with time and state, over any type. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stickslip/ss_stepper.h"
+#include "stepper_impl.h"
+
+#define ERR_LEN 1024
+
+struct ss_stepper {
+	const ss_stepper_type *type;
+	void *state;
+	ss_system sys;
+	double t;          /* time of the last successful reset/advance */
+	int ready;         /* reset has been called */
+	char err[ERR_LEN];
+};
+
+/* The table of types: adding a stepper is one file and one line here. */
+static const ss_stepper_type *const all_types[] = {
+	&ss_rk4_type,
+	&ss_cvode_type,
+	NULL,
+};
+
+void
+ss_msg(char *msg, size_t len, const char *fmt, ...)
+{
+	va_list ap;
+	if (!msg || len == 0)
+		return;
+	va_start(ap, fmt);
+	vsnprintf(msg, len, fmt, ap);
+	va_end(ap);
+}
+
+int
+ss_all_finite(const double y[], size_t n)
+{
+	for (size_t i = 0; i < n; i++)
+		if (!isfinite(y[i]))
+			return 0;
+	return 1;
+}
+
+void
+ss_stepper_config_default(ss_stepper_config *cfg)
+{
+	cfg->h = 1e-3;          /* the paper's RK4 step */
+	cfg->rtol = 1e-8;
+	cfg->atol = 1e-10;      /* states are O(1e-3..1e-1): atol far below them */
+	cfg->jac = SS_JAC_ANALYTIC;
+	cfg->max_steps = 10000000L;
+	cfg->h_max = 0.0;
+}
+
+const ss_stepper_type *
+ss_stepper_type_by_name(const char *name)
+{
+	for (const ss_stepper_type *const *t = all_types; *t; t++)
+		if (strcmp((*t)->name, name) == 0)
+			return *t;
+	return NULL;
+}
+
+const ss_stepper_type *const *
+ss_stepper_types(void)
+{
+	return all_types;
+}
+
+ss_stepper *
+ss_stepper_alloc(const ss_stepper_type *type, const ss_system *sys,
+		 const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	ss_stepper_config def;
+	if (!type || !sys || !sys->rhs || sys->dim == 0) {
+		ss_msg(msg, len, "stepper: no type or an empty system");
+		return NULL;
+	}
+	if (!cfg) {
+		ss_stepper_config_default(&def);
+		cfg = &def;
+	}
+	if (type->check(cfg, msg, len) != SS_SUCCESS)
+		return NULL;
+	ss_stepper *s = calloc(1, sizeof *s);
+	if (!s) {
+		ss_msg(msg, len, "stepper: out of memory");
+		return NULL;
+	}
+	s->type = type;
+	s->sys = *sys;
+	s->state = type->alloc(&s->sys, cfg, msg, len);
+	if (!s->state) {
+		free(s);
+		return NULL;
+	}
+	return s;
+}
+
+void
+ss_stepper_free(ss_stepper *s)
+{
+	if (!s)
+		return;
+	s->type->free(s->state);
+	free(s);
+}
+
+int
+ss_stepper_reset(ss_stepper *s, double t0, const double y0[])
+{
+	s->err[0] = '\0';
+	if (!isfinite(t0) || !ss_all_finite(y0, s->sys.dim)) {
+		ss_msg(s->err, sizeof s->err, "reset: initial time or state is not finite");
+		return SS_EINVAL;
+	}
+	int status = s->type->reset(s->state, t0, y0);
+	if (status == SS_SUCCESS) {
+		s->t = t0;
+		s->ready = 1;
+	} else {
+		ss_msg(s->err, sizeof s->err, "reset failed: %s", ss_status_name(status));
+	}
+	return status;
+}
+
+/* "at t = T, y = [..]: reason" with 17 significant digits, so that the
+ * failing point can be fed back with --y0 and reproduced. */
+static void
+format_failure(ss_stepper *s, double t, const double y[], const char *reason)
+{
+	size_t off = 0;
+	off += (size_t)snprintf(s->err, sizeof s->err, "%s failed at t = %.17g, y = [",
+				s->type->name, t);
+	for (size_t i = 0; i < s->sys.dim && off < sizeof s->err; i++)
+		off += (size_t)snprintf(s->err + off, sizeof s->err - off, "%s%.17g",
+					i ? ", " : "", y[i]);
+	if (off < sizeof s->err)
+		snprintf(s->err + off, sizeof s->err - off, "]: %s", reason);
+}
+
+int
+ss_stepper_advance(ss_stepper *s, double t_out, double *t, double y[])
+{
+	char reason[512] = "";
+	s->err[0] = '\0';
+	if (!s->ready) {
+		ss_msg(s->err, sizeof s->err, "advance before reset");
+		return SS_EINVAL;
+	}
+	if (!isfinite(t_out) || t_out < s->t) {
+		ss_msg(s->err, sizeof s->err,
+		       "advance: t_out = %.17g must be finite and >= the current time %.17g",
+		       t_out, s->t);
+		return SS_EINVAL;
+	}
+	int status = s->type->advance(s->state, t_out, t, y, reason, sizeof reason);
+	if (status < 0)
+		format_failure(s, *t, y, reason[0] ? reason : ss_status_name(status));
+	else
+		s->t = *t;
+	return status;
+}
+
+void
+ss_stepper_get_stats(const ss_stepper *s, ss_stepper_stats *st)
+{
+	memset(st, 0, sizeof *st);
+	s->type->stats(s->state, st);
+}
+
+const char *
+ss_stepper_name(const ss_stepper *s)
+{
+	return s->type->name;
+}
+
+const ss_system *
+ss_stepper_system(const ss_stepper *s)
+{
+	return &s->sys;
+}
+
+const char *
+ss_stepper_error(const ss_stepper *s)
+{
+	return s->err;
+}
+
