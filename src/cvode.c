@@ -38,6 +38,7 @@ typedef struct {
 	double *jbuf;          /* row-major Jacobian from the system */
 	ss_sun_route route;
 	char last_msg[512];    /* CVODE's last error message */
+	double t_last;         /* time of the solution in y (reset or output) */
 	int initialised;
 } cvode_state;
 
@@ -154,6 +155,7 @@ cvode_reset(void *vs, double t0, const double y0[])
 {
 	cvode_state *s = vs;
 	memcpy(N_VGetArrayPointer(s->y), y0, s->sys.dim * sizeof(double));
+	s->t_last = t0;
 	if (s->initialised)
 		return CVodeReInit(s->mem, t0, s->y) == CV_SUCCESS ? SS_SUCCESS : SS_ESOLVER;
 	sunindextype n = (sunindextype)s->sys.dim;
@@ -182,11 +184,18 @@ cvode_advance(void *vs, double t_out, double *t, double y[], char *reason, size_
 	cvode_state *s = vs;
 	sunrealtype tret = 0;
 	s->last_msg[0] = '\0';
+	if (t_out == s->t_last) {   /* CVode refuses tout == t0 (CV_TOO_CLOSE) */
+		memcpy(y, N_VGetArrayPointer(s->y), s->sys.dim * sizeof(double));
+		*t = t_out;
+		return SS_SUCCESS;
+	}
 	int flag = CVode(s->mem, t_out, s->y, &tret, CV_NORMAL);
 	memcpy(y, N_VGetArrayPointer(s->y), s->sys.dim * sizeof(double));
 	*t = tret;
-	if (flag >= 0)
+	if (flag >= 0) {
+		s->t_last = tret;
 		return SS_SUCCESS;
+	}
 	/* On failure CVODE leaves (tret, y) at the last step it accepted. */
 	ss_msg(reason, len, "%s%s%s", CVodeGetReturnFlagName(flag),
 	       s->last_msg[0] ? ": " : "", s->last_msg);

@@ -144,7 +144,11 @@ rk4_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t 
 		if (st != SS_SUCCESS) {
 			*t = tn;
 			memcpy(y, s->y, dim * sizeof(double));
-			ss_msg(reason, len, "the partial step to t_out = %.17g failed", t_out);
+			ss_msg(reason, len, st == SS_ENONFINITE
+			       ? "the partial step to t_out = %.17g gave a non-finite state "
+				 "(unstable: h |lambda| beyond RK4's bound 2.785?)"
+			       : "the right-hand side failed in the partial step to t_out = %.17g",
+			       t_out);
 			return st;
 		}
 		*t = t_out;

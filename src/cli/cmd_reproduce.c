@@ -1,2 +1,297 @@
+/* cmd_reproduce.c -- `stickslip reproduce`: the paper's scenes, one command.
+ *
+ * Each scene is one run of eq. (7) from zero initial conditions, as the
+ * paper's Section 5.  The scale chooses the integrator:
+ *   paper  RK4, h = 0.001, output every 0.01: the paper's own method;
+ *   quick  CVODE BDF, rtol 1e-8, atol 1e-10, output every 0.02: about 3x
+ *          less CPU for the same windows (see README, "Scales").
+ * The windows are the paper's; Fig. 3 gives none, we use [10000, 12000] as
+ * Fig. 2, far past the transient.
+ *
+ * Output in DIR: one HDF5 file per scene, manifest.json (the scene list the
+ * report reads), and, unless --no-plots, PNG phase portraits and report.md
+ * made by python -m stickslip_tools.report.
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "cmds.h"
-int cmd_reproduce(int argc, char **argv, const char *command_line) { (void)argc; (void)argv; (void)command_line; return 2; }
+#include "opts.h"
+#include "run.h"
+#include "ss_config.h"
+
+extern char **environ;
+
+typedef struct {
+	const char *id, *figure;
+	double v0, t_start, t_end;
+	double windows[2][2];
+	int nwin;
+	const char *claim, *text;
+} scene;
+
+static const scene scenes[] = {
+	{ "fig2_v0_0.002", "Fig. 2 (left)", 0.002, 10000, 12000, { { 10000, 12000 } }, 1,
+	  "irregular", "The obtained results indicate an irregular dynamics of the considered "
+	  "mechanical system. Numerical simulations ... carried out for longer periods of "
+	  "time also did not detect the periodic orbits." },
+	{ "fig2_v0_0.01", "Fig. 2 (right)", 0.01, 10000, 12000, { { 10000, 12000 } }, 1,
+	  "irregular", "The obtained results indicate an irregular dynamics of the considered "
+	  "mechanical system." },
+	{ "fig3_v0_0.015", "Fig. 3 (left)", 0.015, 10000, 12000, { { 10000, 12000 } }, 1,
+	  "periodic", "Fig. 3 show two chosen interesting periodic solutions for the values of "
+	  "the parameter V0 equal to 0.015 and 0.032." },
+	{ "fig3_v0_0.032", "Fig. 3 (right)", 0.032, 10000, 12000, { { 10000, 12000 } }, 1,
+	  "periodic", "Fig. 3 show two chosen interesting periodic solutions for the values of "
+	  "the parameter V0 equal to 0.015 and 0.032." },
+	{ "fig4_v0_0.05", "Fig. 4", 0.05, 0, 2000, { { 0, 1000 }, { 1000, 2000 } }, 2,
+	  "fixed point", "During simulation (here for V0 = 0.05), after a transitional period, "
+	  "the system goes to steady state (fixed point)." },
+};
+
+#define N_SCENES (sizeof scenes / sizeof scenes[0])
+
+static const char usage[] =
+"Usage: stickslip reproduce [OPTIONS]\n"
+"\n"
+"Regenerate the paper's trajectory scenes (Fig. 2: V0 = 0.002, 0.01; Fig. 3:\n"
+"V0 = 0.015, 0.032; Fig. 4: V0 = 0.05) as HDF5 files, PNG phase portraits and\n"
+"a Markdown report that sets each scene beside the paper's claim.\n"
+"\n"
+"Options:\n"
+"  --scale S      quick (default: CVODE BDF, rtol 1e-8) or paper (RK4,\n"
+"                 h = 0.001, the paper's method)\n"
+"  --out DIR      output directory, created if missing (default reproduce-out)\n"
+"  --no-plots     only the HDF5 files and manifest.json, no Python needed\n"
+"  --python P     interpreter for the plots and report (default: $STICKSLIP_PYTHON,\n"
+"                 else the one configured at build time)\n"
+"  -q, --quiet    no progress on stderr\n"
+"  -h, --help     this text\n"
+"\n"
+"Exit status: 0 success, 2 bad usage, 3 solver failure, 4 output error\n"
+"(including a failed report), 130 interrupted.\n";
+
+enum { O_SCALE = 256, O_OUT, O_NOPLOTS, O_PYTHON };
+
+static const struct option longopts[] = {
+	{ "scale", required_argument, NULL, O_SCALE },
+	{ "out", required_argument, NULL, O_OUT },
+	{ "no-plots", no_argument, NULL, O_NOPLOTS },
+	{ "python", required_argument, NULL, O_PYTHON },
+	{ "quiet", no_argument, NULL, 'q' },
+	{ "help", no_argument, NULL, 'h' },
+	{ NULL, 0, NULL, 0 },
+};
+
+/* mkdir -p */
+static int
+make_dirs(const char *path)
+{
+	char *p = strdup(path);
+	int r = 0;
+	if (!p)
+		return -1;
+	for (char *s = p + 1; *s && r == 0; s++) {
+		if (*s != '/')
+			continue;
+		*s = '\0';
+		if (mkdir(p, 0777) != 0 && errno != EEXIST)
+			r = -1;
+		*s = '/';
+	}
+	if (r == 0 && mkdir(p, 0777) != 0 && errno != EEXIST)
+		r = -1;
+	free(p);
+	struct stat st;
+	return r == 0 && stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
+}
+
+static void
+json_string(FILE *f, const char *s)
+{
+	fputc('"', f);
+	for (; *s; s++) {
+		if (*s == '"' || *s == '\\')
+			fprintf(f, "\\%c", *s);
+		else if ((unsigned char)*s < 0x20)
+			fprintf(f, "\\u%04x", *s);
+		else
+			fputc(*s, f);
+	}
+	fputc('"', f);
+}
+
+static int
+write_manifest(const char *dir, const char *scale, const char *method,
+	       const char *settings, const char *command_line)
+{
+	char path[4096], tmp[4200];
+	snprintf(path, sizeof path, "%s/manifest.json", dir);
+	snprintf(tmp, sizeof tmp, "%s.tmp-%ld", path, (long)getpid());
+	FILE *f = fopen(tmp, "w");
+	if (!f)
+		return -1;
+	fprintf(f, "{\n  \"stickslip_version\": ");
+	json_string(f, ss_version());
+	fprintf(f, ",\n  \"scale\": ");
+	json_string(f, scale);
+	fprintf(f, ",\n  \"command_line\": ");
+	json_string(f, command_line);
+	fprintf(f, ",\n  \"method\": ");
+	json_string(f, method);
+	fprintf(f, ",\n  \"settings\": ");
+	json_string(f, settings);
+	fprintf(f, ",\n  \"scenes\": [\n");
+	for (size_t i = 0; i < N_SCENES; i++) {
+		const scene *sc = &scenes[i];
+		fprintf(f, "    {\"kind\": \"trajectory\", \"id\": ");
+		json_string(f, sc->id);
+		fprintf(f, ", \"figure\": ");
+		json_string(f, sc->figure);
+		fprintf(f, ", \"v0\": %.17g, \"file\": \"%s.h5\", \"windows\": [", sc->v0, sc->id);
+		for (int w = 0; w < sc->nwin; w++)
+			fprintf(f, "%s[%.17g, %.17g]", w ? ", " : "", sc->windows[w][0],
+				sc->windows[w][1]);
+		fprintf(f, "], \"paper_claim\": ");
+		json_string(f, sc->claim);
+		fprintf(f, ", \"paper_text\": ");
+		json_string(f, sc->text);
+		fprintf(f, "}%s\n", i + 1 < N_SCENES ? "," : "");
+	}
+	fprintf(f, "  ]\n}\n");
+	if (fclose(f) != 0 || rename(tmp, path) != 0) {
+		unlink(tmp);
+		return -1;
+	}
+	return 0;
+}
+
+/* PYTHONPATH=<source>/python PY -m stickslip_tools.report DIR */
+static int
+run_report(const char *python, const char *dir)
+{
+	const char *old = getenv("PYTHONPATH");
+	size_t n = strlen(SS_PYTHON_DIR) + (old ? strlen(old) : 0) + 2;
+	char *pp = malloc(n);
+	if (!pp)
+		return -1;
+	snprintf(pp, n, "%s%s%s", SS_PYTHON_DIR, old && *old ? ":" : "", old && *old ? old : "");
+	setenv("PYTHONPATH", pp, 1);
+	free(pp);
+	char *argv[] = { (char *)python, "-m", "stickslip_tools.report", (char *)dir, NULL };
+	pid_t pid;
+	if (posix_spawnp(&pid, python, NULL, NULL, argv, environ) != 0) {
+		opts_error("--python: cannot run '%s'", python);
+		return -1;
+	}
+	int status;
+	while (waitpid(pid, &status, 0) < 0)
+		if (errno != EINTR)
+			return -1;
+	return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
+}
+
+int
+cmd_reproduce(int argc, char **argv, const char *command_line)
+{
+	const char *scale = "quick", *out = "reproduce-out", *python = NULL;
+	int plots = 1, quiet = 0, c, bad = 0;
+	opts_set_command("reproduce");
+	optind = 1;
+	while (!bad && (c = getopt_long(argc, argv, "qh", longopts, NULL)) != -1) {
+		switch (c) {
+		case O_SCALE:
+			scale = optarg;
+			if (strcmp(scale, "quick") != 0 && strcmp(scale, "paper") != 0) {
+				opts_error("--scale: expected quick or paper, got '%s'", scale);
+				bad = 1;
+			}
+			break;
+		case O_OUT: out = optarg; break;
+		case O_NOPLOTS: plots = 0; break;
+		case O_PYTHON: python = optarg; break;
+		case 'q': quiet = 1; break;
+		case 'h': fputs(usage, stdout); return EXIT_OK;
+		default: bad = 1; break;
+		}
+	}
+	if (bad) {
+		fprintf(stderr, "Try 'stickslip reproduce --help'.\n");
+		return EXIT_USAGE;
+	}
+	if (optind < argc) {
+		opts_error("unexpected argument '%s'", argv[optind]);
+		return EXIT_USAGE;
+	}
+	if (!python)
+		python = getenv("STICKSLIP_PYTHON");
+	if (!python || !*python)
+		python = SS_DEFAULT_PYTHON;
+	if (make_dirs(out) != 0) {
+		opts_error("--out: cannot create directory '%s': %s", out, strerror(errno));
+		return EXIT_OUTPUT;
+	}
+	int paper = strcmp(scale, "paper") == 0;
+	traj_job job;
+	memset(&job, 0, sizeof job);
+	ss_params_default(&job.params);
+	ss_stepper_config_default(&job.cfg);
+	job.type = paper ? ss_stepper_rk4 : ss_stepper_cvode;
+	job.cfg.h = 1e-3;
+	job.cfg.rtol = 1e-8;
+	job.cfg.atol = 1e-10;
+	job.spec.dt_out = paper ? 0.01 : 0.02;
+	job.command_line = command_line;
+	job.quiet = quiet;
+	run_install_signals();
+	double wall0 = run_wall_seconds();
+	for (size_t i = 0; i < N_SCENES; i++) {
+		const scene *sc = &scenes[i];
+		char path[4096], label[128];
+		snprintf(path, sizeof path, "%s/%s.h5", out, sc->id);
+		snprintf(label, sizeof label, "%s", sc->id);
+		job.params.v0 = sc->v0;
+		job.spec.t0 = 0;
+		job.spec.t_out_start = sc->t_start;
+		job.spec.t_end = sc->t_end;
+		job.out_path = path;
+		job.label = label;
+		if (!quiet)
+			fprintf(stderr, "[%zu/%zu] %s: V0 = %g, tau in [%g, %g], %s\n", i + 1,
+				N_SCENES, sc->figure, sc->v0, sc->t_start, sc->t_end,
+				paper ? "rk4 h = 0.001" : "cvode rtol 1e-8");
+		int code = run_trajectory(&job);
+		if (code != EXIT_OK)
+			return code;
+	}
+	char settings[128];
+	if (paper)
+		snprintf(settings, sizeof settings, "h=%g dt_out=%g", job.cfg.h, job.spec.dt_out);
+	else
+		snprintf(settings, sizeof settings, "rtol=%g atol=%g jacobian=analytic dt_out=%g",
+			 job.cfg.rtol, job.cfg.atol, job.spec.dt_out);
+	if (write_manifest(out, scale, job.type->name, settings, command_line) != 0) {
+		opts_error("--out: cannot write '%s/manifest.json'", out);
+		return EXIT_OUTPUT;
+	}
+	if (plots) {
+		if (!quiet)
+			fprintf(stderr, "report: %s -m stickslip_tools.report %s\n", python, out);
+		if (run_report(python, out) != 0) {
+			opts_error("the report failed (the HDF5 files and manifest.json in '%s' "
+				   "are complete; rerun with --no-plots to skip it)", out);
+			return EXIT_OUTPUT;
+		}
+	}
+	if (!quiet)
+		fprintf(stderr, "done in %.1f s: %s/%s\n", run_wall_seconds() - wall0, out,
+			plots ? "report.md" : "manifest.json");
+	return EXIT_OK;
+}

@@ -132,7 +132,6 @@ cmd_trajectory(int argc, char **argv, const char *command_line)
 	job.spec.t_end = 1000;
 	job.spec.dt_out = 0.01;
 	job.command_line = command_line;
-	job.label = "trajectory";
 	opts_set_command("trajectory");
 	int c, bad = 0;
 	optind = 1;

@@ -1,4 +1,5 @@
 /* h5out.c -- see h5out.h. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,6 +22,7 @@ struct h5series {
 	hsize_t rows;        /* rows written to the file */
 	size_t nbuf;         /* rows waiting in buf */
 	double *buf;
+	char name[128];      /* dataset path, for messages */
 };
 
 struct h5out {
@@ -35,7 +37,11 @@ struct h5out {
 static int
 fail(h5out *h, const char *what, const char *name)
 {
-	snprintf(h->err, sizeof h->err, "HDF5: cannot %s '%s' in %s", what, name, h->tmp);
+	/* errno from the failing write(2), when HDF5 left it: "No space left
+	 * on device", "File too large", ... */
+	int e = errno;
+	snprintf(h->err, sizeof h->err, "HDF5: cannot %s %s in %s%s%s", what, name, h->tmp,
+		 e ? ": " : "", e ? strerror(e) : "");
 	h->failed = 1;
 	return -1;
 }
@@ -43,6 +49,11 @@ fail(h5out *h, const char *what, const char *name)
 h5out *
 h5out_create(const char *path, char *err, size_t len)
 {
+	/* HDF5 1.10.8 crashes in its atexit handler (H5F__close_cb) when a file
+	 * whose close failed on a full disk is still registered; the files are
+	 * closed or removed by us, so its exit-time cleanup is not wanted.  Must
+	 * come before the first call that initialises the library. */
+	H5dont_atexit();
 	H5Eset_auto2(H5E_DEFAULT, NULL, NULL);   /* our messages, not HDF5's stack */
 	h5out *h = calloc(1, sizeof *h);
 	size_t n = strlen(path) + 32;
@@ -80,6 +91,7 @@ h5out_tmp_path(const h5out *h)
 static int
 flush_series(h5series *s)
 {
+	errno = 0;   /* so that fail() reports only this call's errno */
 	if (s->nbuf == 0)
 		return 0;
 	hsize_t newdims[2] = { s->rows + s->nbuf, s->ncols };
@@ -95,7 +107,7 @@ flush_series(h5series *s)
 	H5Sclose(ms);
 	H5Sclose(fs);
 	if (r < 0)
-		return -1;
+		return -1;   /* the caller names the dataset; errno says why */
 	s->rows += s->nbuf;
 	s->nbuf = 0;
 	return 0;
@@ -125,10 +137,10 @@ h5out_commit(h5out *h, char *err, size_t len)
 	int bad = h->failed;
 	for (size_t i = 0; i < h->nseries && !bad; i++)
 		if (flush_series(&h->series[i]) < 0)
-			bad = fail(h, "write", "a dataset (disk full?)");
+			bad = fail(h, "write", h->series[i].name);
 	close_all(h);
 	if (H5Fclose(h->file) < 0 && !bad)
-		bad = fail(h, "close", h->tmp);
+		bad = fail(h, "close", "the file");
 	if (!bad && rename(h->tmp, h->path) != 0) {
 		snprintf(h->err, sizeof h->err, "cannot rename '%s' to '%s'", h->tmp, h->path);
 		bad = -1;
@@ -156,6 +168,7 @@ h5out_abort(h5out *h)
 static hid_t
 open_group(h5out *h, const char *path)
 {
+	errno = 0;   /* so that fail() reports only this call's errno */
 	if (strcmp(path, "/") == 0)
 		return H5Gopen2(h->file, "/", H5P_DEFAULT);
 	if (H5Lexists(h->file, path, H5P_DEFAULT) > 0)
@@ -170,6 +183,7 @@ open_group(h5out *h, const char *path)
 static int
 put_attr(h5out *h, hid_t obj, const char *name, hid_t type, hid_t space, const void *v)
 {
+	errno = 0;   /* so that fail() reports only this call's errno */
 	if (H5Aexists(obj, name) > 0)
 		H5Adelete(obj, name);
 	hid_t a = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
@@ -251,6 +265,7 @@ static hid_t
 create_dataset(h5out *h, const char *path, int rank, const hsize_t *dims,
 	       const hsize_t *maxdims, const hsize_t *chunk)
 {
+	errno = 0;   /* so that fail() reports only this call's errno */
 	hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
 	H5Pset_create_intermediate_group(lcpl, 1);
 	hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
@@ -265,7 +280,7 @@ create_dataset(h5out *h, const char *path, int rank, const hsize_t *dims,
 }
 
 h5series *
-h5out_series(h5out *h, const char *path, size_t ncols)
+h5out_series(h5out *h, const char *path, size_t ncols, size_t rows_hint)
 {
 	if (h->nseries == MAX_SERIES) {
 		fail(h, "create (too many series)", path);
@@ -273,7 +288,8 @@ h5out_series(h5out *h, const char *path, size_t ncols)
 	}
 	int rank = ncols == 1 ? 1 : 2;
 	hsize_t dims[2] = { 0, ncols }, maxd[2] = { H5S_UNLIMITED, ncols };
-	hsize_t chunk[2] = { BLOCK_ROWS, ncols };
+	hsize_t chunk[2] = { rows_hint > 0 && rows_hint < BLOCK_ROWS ? rows_hint : BLOCK_ROWS,
+			     ncols };
 	hid_t d = create_dataset(h, path, rank, dims, maxd, chunk);
 	if (d < 0) {
 		fail(h, "create dataset", path);
@@ -284,6 +300,7 @@ h5out_series(h5out *h, const char *path, size_t ncols)
 	s->owner = h;
 	s->dset = d;
 	s->ncols = ncols;
+	snprintf(s->name, sizeof s->name, "%s", path);
 	s->buf = malloc(BLOCK_ROWS * ncols * sizeof(double));
 	if (!s->buf) {
 		H5Dclose(d);
@@ -299,7 +316,7 @@ h5series_append(h5series *s, const double *row)
 {
 	memcpy(s->buf + s->nbuf * s->ncols, row, s->ncols * sizeof(double));
 	if (++s->nbuf == BLOCK_ROWS && flush_series(s) < 0)
-		return fail(s->owner, "write", "a dataset (disk full?)");
+		return fail(s->owner, "write", s->name);
 	return 0;
 }
 

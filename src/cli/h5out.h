@@ -33,8 +33,9 @@ int h5out_attr_strings(h5out *h, const char *dset, const char *name,
 		       const char *const *v, size_t n);   /* on a dataset */
 
 /* A growing dataset of rows of ncols doubles (ncols = 1: a 1-D dataset),
- * chunked, written in blocks; owned by h, closed at commit. */
-h5series *h5out_series(h5out *h, const char *path, size_t ncols);
+ * chunked, written in blocks; owned by h, closed at commit.  rows_hint, the
+ * rows expected (0: unknown), keeps chunks of small datasets small. */
+h5series *h5out_series(h5out *h, const char *path, size_t ncols, size_t rows_hint);
 int h5series_append(h5series *s, const double *row);
 
 /* A fixed 1-D dataset of n doubles. */

@@ -128,7 +128,7 @@ report_progress(sink_ctx *c, double t, int final)
 	double el = now - c->wall0;
 	double eta = frac > 0 ? el * (1 - frac) / frac : 0;
 	fprintf(stderr, "\r%s: t = %.6g / %.6g (%3.0f%%), %.1f s elapsed, ~%.1f s left   %s",
-		c->job->label, t, sp->t_end, 100 * frac, el, eta, final ? "\n" : "");
+		c->job->label ? c->job->label : "trajectory", t, sp->t_end, 100 * frac, el, eta, final ? "\n" : "");
 	fflush(stderr);
 }
 
@@ -172,10 +172,11 @@ run_trajectory(const traj_job *job)
 	sink_ctx c = { .job = job, .h = h };
 	c.progress = !job->quiet && isatty(STDERR_FILENO);
 	c.wall0 = run_wall_seconds();
-	c.t = h5out_series(h, "/trajectory/t", 1);
-	c.y = h5out_series(h, "/trajectory/y", SS_MODEL_DIM);
-	c.nf = h5out_series(h, "/trajectory/normal_force", 1);
-	c.fr = h5out_series(h, "/trajectory/friction", 1);
+	size_t rows = (size_t)ss_trajectory_count(&job->spec);
+	c.t = h5out_series(h, "/trajectory/t", 1, rows);
+	c.y = h5out_series(h, "/trajectory/y", SS_MODEL_DIM, rows);
+	c.nf = h5out_series(h, "/trajectory/normal_force", 1, rows);
+	c.fr = h5out_series(h, "/trajectory/friction", 1, rows);
 	if (!c.t || !c.y || !c.nf || !c.fr
 	    || h5out_attr_strings(h, "/trajectory/y", "columns", columns, SS_MODEL_DIM)) {
 		opts_error("%s", h5out_error(h));
@@ -183,18 +184,19 @@ run_trajectory(const traj_job *job)
 		ss_stepper_free(s);
 		return EXIT_OUTPUT;
 	}
+	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";
 	double cpu0 = run_cpu_seconds();
 	int st = ss_trajectory_run(s, &job->spec, job->y0, sink, &c);
 	double cpu = run_cpu_seconds() - cpu0;
 	int code = EXIT_OK;
 	if (st == SINK_INTERRUPT) {
-		opts_error("%s: interrupted; no output written", job->label);
+		opts_error("%s%sinterrupted; no output written", pre, sep);
 		code = EXIT_INTERRUPT;
 	} else if (st == SINK_IO) {
 		opts_error("-o %s: %s", job->out_path, h5out_error(h));
 		code = EXIT_OUTPUT;
 	} else if (st != SS_SUCCESS) {
-		opts_error("%s: %s (%s)", job->label, ss_stepper_error(s), ss_status_name(st));
+		opts_error("%s%s%s (%s)", pre, sep, ss_stepper_error(s), ss_status_name(st));
 		code = EXIT_SOLVER;
 	}
 	if (code != EXIT_OK) {

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# scripts/setup.sh -- bring a fresh Debian 12 machine to a built stickslip.
+#
+# Idempotent: installs only what is missing, so a second run costs seconds.
+#   1. Debian packages (apt-get; needs root or sudo):
+#        meson ninja-build pkg-config cmake gcc    build (cmake: Meson finds
+#                                                   SUNDIALS through its CMake config)
+#        libsundials-dev libgsl-dev libhdf5-dev     the libraries
+#   2. a Python virtual environment .venv from the pinned requirements.txt
+#      (rebuilt when requirements.txt changes)
+#   3. meson setup + compile in build/ (BUILD_DIR overrides; extra meson
+#      options in MESON_OPTIONS)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+top=$PWD
+build=${BUILD_DIR:-build}
+
+log() { printf '[setup] %s\n' "$*" >&2; }
+
+pkgs=(meson ninja-build pkg-config cmake gcc libc6-dev libsundials-dev libgsl-dev libhdf5-dev)
+missing=()
+for p in "${pkgs[@]}"; do
+	dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+	log "installing Debian packages: ${missing[*]}"
+	sudo=""
+	[ "$(id -u)" -eq 0 ] || sudo=sudo
+	export DEBIAN_FRONTEND=noninteractive
+	$sudo apt-get update -qq
+	$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+venv=$top/.venv
+stamp=$venv/.requirements.sha256
+want=$(sha256sum requirements.txt | cut -d' ' -f1)
+if [ ! -x "$venv/bin/python" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
+	log "creating the Python environment .venv from requirements.txt"
+	rm -rf "$venv"
+	py=$(command -v python3 || true)
+	if [ -z "$py" ] || ! "$py" -m venv "$venv" >/dev/null 2>&1; then
+		log "python3 cannot make a venv here: installing Debian's python3-venv"
+		rm -rf "$venv"
+		sudo=""
+		[ "$(id -u)" -eq 0 ] || sudo=sudo
+		$sudo apt-get update -qq
+		DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq python3-venv >/dev/null
+		/usr/bin/python3 -m venv "$venv"
+	fi
+	"$venv/bin/python" -m pip install -q --disable-pip-version-check -r requirements.txt
+	echo "$want" > "$stamp"
+fi
+
+if [ ! -f "$build/build.ninja" ]; then
+	log "configuring $build/"
+	# shellcheck disable=SC2086
+	meson setup "$build" -Dpython="$venv/bin/python" ${MESON_OPTIONS:-} >/dev/null
+fi
+log "building $build/"
+meson compile -C "$build" >/dev/null
