@@ -153,8 +153,10 @@ rk4_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t 
 		}
 		*t = t_out;
 	} else {
+		/* t_out is this grid point up to rounding (< GRID_SNAP h): report
+		 * the time asked for, so that output grids come out exact. */
 		memcpy(y, s->y, dim * sizeof(double));
-		*t = tn;
+		*t = t_out;
 	}
 	return SS_SUCCESS;
 }
