@@ -1,0 +1,42 @@
+/* example_api.c -- the C API example of the README, compiled and run as a
+ * test so that the README cannot drift from the library.
+ *
+ * Integrates eq. (7) at V0 = 0.05 with CVODE to tau = 2000 and checks what
+ * Fig. 4 shows there: the body has settled into steady sliding on the belt,
+ * V2 small against V0 (|V2| < 0.1 V0: the decay rate 0.0035 of Table 1 over
+ * 2000 time units leaves ~1e-3 of the initial O(V0) motion) and the
+ * contact closed (N > 0).  The failure paths print the library's message. */
+#include <math.h>
+#include <stdio.h>
+#include <stickslip/stickslip.h>
+
+int
+main(void)
+{
+	ss_params p;
+	ss_params_default(&p);               /* the paper's values */
+	p.v0 = 0.05;
+	ss_system sys = ss_model_system(&p);
+
+	ss_stepper_config cfg;
+	ss_stepper_config_default(&cfg);
+	cfg.rtol = 1e-10;
+	char msg[256];
+	ss_stepper *s = ss_stepper_alloc(ss_stepper_cvode, &sys, &cfg, msg, sizeof msg);
+	if (!s) {
+		fprintf(stderr, "%s\n", msg);
+		return 1;
+	}
+	double y[SS_MODEL_DIM] = { 0 }, t;   /* zero initial conditions */
+	ss_stepper_reset(s, 0.0, y);
+	if (ss_stepper_advance(s, 2000.0, &t, y) != SS_SUCCESS) {
+		fprintf(stderr, "%s\n", ss_stepper_error(s));
+		return 1;
+	}
+	ss_stepper_stats st;
+	ss_stepper_get_stats(s, &st);
+	printf("tau = %g: X1 = %.9f, V2 = %.3e, N = %.6f, %ld steps\n", t, y[SS_X1],
+	       y[SS_V2], ss_model_normal_force(&p, y), st.steps);
+	ss_stepper_free(s);
+	return fabs(y[SS_V2]) < 0.1 * p.v0 && ss_model_normal_force(&p, y) > 0 ? 0 : 1;
+}
