@@ -197,8 +197,10 @@ cvode_advance(void *vs, double t_out, double *t, double y[], char *reason, size_
 		return SS_SUCCESS;
 	}
 	/* On failure CVODE leaves (tret, y) at the last step it accepted. */
-	ss_msg(reason, len, "%s%s%s", CVodeGetReturnFlagName(flag),
+	char *name = CVodeGetReturnFlagName(flag);   /* malloc'ed by SUNDIALS */
+	ss_msg(reason, len, "%s%s%s", name ? name : "CVODE error",
 	       s->last_msg[0] ? ": " : "", s->last_msg);
+	free(name);
 	switch (flag) {
 	case CV_TOO_MUCH_WORK:
 		return SS_EMAXSTEPS;
