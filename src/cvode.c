@@ -10,6 +10,12 @@
  * the integrator steps past t_out and interpolates, so output times do not
  * perturb the step sequence.
  *
+ * Events: CVODE's root finder (CVodeRootInit, one function, with
+ * CVodeSetRootDirection) checks g at every step and locates a sign change
+ * on the interpolant by a modified secant method (Illinois), to a time
+ * tolerance of 100 uround (|t| + |h|); CVode then returns CV_ROOT_RETURN
+ * with the interpolated state at the root.
+ *
  * The right-hand side wrapper returns +1 (recoverable: CVODE retries with a
  * smaller step) when f is not finite, -1 (unrecoverable) when the system
  * itself reports an error.
@@ -40,6 +46,10 @@ typedef struct {
 	char last_msg[512];    /* CVODE's last error message */
 	double t_last;         /* time of the solution in y (reset or output) */
 	int initialised;
+	ss_event_fn ev_g;
+	int ev_dir;
+	void *ev_data;
+	int roots_on;          /* CVodeRootInit done with the current ev_g */
 } cvode_state;
 
 static int
@@ -65,6 +75,43 @@ jac_wrap(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *data,
 		for (size_t j = 0; j < n; j++)
 			SM_ELEMENT_D(J, (sunindextype)i, (sunindextype)j) = s->jbuf[i * n + j];
 	return ss_all_finite(s->jbuf, n * n) ? 0 : 1;
+}
+
+static int
+root_wrap(sunrealtype t, N_Vector y, sunrealtype *g, void *data)
+{
+	cvode_state *s = data;
+	g[0] = s->ev_g(t, N_VGetArrayPointer(y), s->ev_data);
+	return isfinite(g[0]) ? 0 : -1;
+}
+
+static int
+cvode_set_event(void *vs, ss_event_fn g, int direction, void *data)
+{
+	cvode_state *s = vs;
+	s->ev_g = g;
+	s->ev_dir = direction;
+	s->ev_data = data;
+	return SS_SUCCESS;
+}
+
+/* (Re)install the root function after CVodeInit/ReInit, as the event says. */
+static int
+setup_roots(cvode_state *s)
+{
+	if (!s->ev_g) {
+		if (s->roots_on && CVodeRootInit(s->mem, 0, NULL) != CV_SUCCESS)
+			return SS_ESOLVER;
+		s->roots_on = 0;
+		return SS_SUCCESS;
+	}
+	int dir = s->ev_dir;
+	if (CVodeRootInit(s->mem, 1, root_wrap) != CV_SUCCESS
+	    || CVodeSetRootDirection(s->mem, &dir) != CV_SUCCESS
+	    || CVodeSetNoInactiveRootWarn(s->mem) != CV_SUCCESS)
+		return SS_ESOLVER;
+	s->roots_on = 1;
+	return SS_SUCCESS;
 }
 
 static void
@@ -157,7 +204,7 @@ cvode_reset(void *vs, double t0, const double y0[])
 	memcpy(N_VGetArrayPointer(s->y), y0, s->sys.dim * sizeof(double));
 	s->t_last = t0;
 	if (s->initialised)
-		return CVodeReInit(s->mem, t0, s->y) == CV_SUCCESS ? SS_SUCCESS : SS_ESOLVER;
+		return CVodeReInit(s->mem, t0, s->y) == CV_SUCCESS ? setup_roots(s) : SS_ESOLVER;
 	sunindextype n = (sunindextype)s->sys.dim;
 	if (CVodeInit(s->mem, rhs_wrap, t0, s->y) != CV_SUCCESS
 	    || CVodeSetUserData(s->mem, s) != CV_SUCCESS
@@ -175,7 +222,7 @@ cvode_reset(void *vs, double t0, const double y0[])
 	if (s->cfg.jac == SS_JAC_ANALYTIC && CVodeSetJacFn(s->mem, jac_wrap) != CV_SUCCESS)
 		return SS_ESOLVER;
 	s->initialised = 1;
-	return SS_SUCCESS;
+	return setup_roots(s);
 }
 
 static int
@@ -194,7 +241,7 @@ cvode_advance(void *vs, double t_out, double *t, double y[], char *reason, size_
 	*t = tret;
 	if (flag >= 0) {
 		s->t_last = tret;
-		return SS_SUCCESS;
+		return flag == CV_ROOT_RETURN ? SS_EVENT : SS_SUCCESS;
 	}
 	/* On failure CVODE leaves (tret, y) at the last step it accepted. */
 	char *name = CVodeGetReturnFlagName(flag);   /* malloc'ed by SUNDIALS */
@@ -242,7 +289,7 @@ cvode_stats(const void *vs, ss_stepper_stats *st)
 
 const ss_stepper_type ss_cvode_type = {
 	"cvode", cvode_check, cvode_alloc, cvode_reset, cvode_advance, cvode_stats,
-	cvode_free,
+	cvode_free, cvode_set_event,
 };
 
 const ss_stepper_type *const ss_stepper_cvode = &ss_cvode_type;

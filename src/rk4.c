@@ -9,11 +9,21 @@
  * point into a scratch vector; the grid itself is never moved, so the
  * trajectory does not depend on the output times asked for.
  *
+ * Events: g is checked at every grid point; when it changes sign in the
+ * asked direction over the step [t_n, t_n + h] (or over the partial step to
+ * an output time), the crossing is located on the integrator's own
+ * continuous solution tau -> RK4 step of length tau from (t_n, y_n), by the
+ * Illinois variant of regula falsi (Dowell & Jarratt 1971: superlinear, and
+ * it keeps a bracket), down to a few ulps of t.  The state returned is the
+ * bracket end on the far side of the crossing (g >= 0 for a rising event),
+ * as CVODE's root finder does.  The grid is never moved by an event.
+ *
  * Stability: for the real eigenvalue lambda of the sticking phase,
  * lambda ~ -mu0 N / eps (about -42 at the paper's values), RK4 needs
  * h |lambda| < 2.785; h = 0.001 is far inside.  A step whose result is not
  * finite fails with SS_ENONFINITE, the state left at the last finite step.
  */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,9 +38,15 @@ typedef struct {
 	long n;            /* grid index of y */
 	double *y;         /* solution at t0 + n h */
 	double *k1, *k2, *k3, *k4, *tmp;
+	double *ynext, *ev_y;  /* the step being taken; event scratch */
 	long rhs_evals;
 	long steps;
 	double last_h;
+	ss_event_fn ev_g;
+	int ev_dir;
+	void *ev_data;
+	double g_n;        /* g at the grid point n */
+	double t_cur;      /* last time reported (reset, output or event) */
 } rk4_state;
 
 /* A grid point within this fraction of h of t_out counts as t_out: far
@@ -51,7 +67,7 @@ static void *
 rk4_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
 {
 	rk4_state *s = calloc(1, sizeof *s);
-	double *mem = calloc(6 * sys->dim, sizeof(double));
+	double *mem = calloc(8 * sys->dim, sizeof(double));
 	if (!s || !mem) {
 		free(s);
 		free(mem);
@@ -66,6 +82,8 @@ rk4_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t 
 	s->k3 = mem + 3 * sys->dim;
 	s->k4 = mem + 4 * sys->dim;
 	s->tmp = mem + 5 * sys->dim;
+	s->ynext = mem + 6 * sys->dim;
+	s->ev_y = mem + 7 * sys->dim;
 	return s;
 }
 
@@ -75,7 +93,20 @@ rk4_reset(void *vs, double t0, const double y0[])
 	rk4_state *s = vs;
 	s->t0 = t0;
 	s->n = 0;
+	s->t_cur = t0;
 	memcpy(s->y, y0, s->sys.dim * sizeof(double));
+	if (s->ev_g)
+		s->g_n = s->ev_g(t0, y0, s->ev_data);
+	return SS_SUCCESS;
+}
+
+static int
+rk4_set_event(void *vs, ss_event_fn g, int direction, void *data)
+{
+	rk4_state *s = vs;
+	s->ev_g = g;
+	s->ev_dir = direction;
+	s->ev_data = data;
 	return SS_SUCCESS;
 }
 
@@ -107,6 +138,95 @@ rk4_step(rk4_state *s, double t, const double *y, double h, double *out)
 	return SS_SUCCESS;
 }
 
+/* Does g cross zero in the event's direction between values gl and gr? */
+static int
+crossed(int dir, double gl, double gr)
+{
+	int rising = gl < 0 && gr >= 0, falling = gl > 0 && gr <= 0;
+	return dir > 0 ? rising : dir < 0 ? falling : rising || falling;
+}
+
+/* Locate the crossing in tau in (0, b] of phi(tau) = g(tn + tau, RK4 step of
+ * length tau from (tn, s->y)), given phi(0) = gl and phi(b) = gr, which
+ * straddle zero.  On success *te and ye hold the far end of the final
+ * bracket. */
+static int
+locate(rk4_state *s, double tn, double b, double gl, double gr, double *te, double *ye)
+{
+	const size_t dim = s->sys.dim;
+	/* psi = sign * phi has psi(a) < 0 <= psi(b) throughout. */
+	double sign = gl < 0 ? 1.0 : -1.0;
+	double a = 0.0, fa = sign * gl, fb = sign * gr;
+	int side = 0, st;
+	memcpy(ye, s->ynext, dim * sizeof(double));   /* the state at b, kept current */
+	/* Stop at a bracket of a few ulps of t: nothing finer is representable
+	 * in the time reported.  100 iterations: Illinois needs ~10; bisection
+	 * steps guarantee the rest. */
+	double tol = 4.0 * DBL_EPSILON * (fabs(tn) + s->h);
+	for (int it = 0; it < 100 && b - a > tol && fb != 0; it++) {
+		double c = b - fb * (b - a) / (fb - fa);
+		if (!(c > a && c < b))
+			c = 0.5 * (a + b);
+		if ((st = rk4_step(s, tn, s->y, c, s->ev_y)) != SS_SUCCESS)
+			return st;
+		double fc = sign * s->ev_g(tn + c, s->ev_y, s->ev_data);
+		if (!isfinite(fc))
+			return SS_ENONFINITE;
+		if (fc >= 0) {
+			b = c;
+			fb = fc;
+			memcpy(ye, s->ev_y, dim * sizeof(double));
+			if (side == 1)
+				fa *= 0.5;   /* Illinois: the stale end is halved */
+			side = 1;
+		} else {
+			a = c;
+			fa = fc;
+			if (side == -1)
+				fb *= 0.5;
+			side = -1;
+		}
+	}
+	*te = tn + b;
+	return SS_SUCCESS;
+}
+
+static int
+fail_step(rk4_state *s, int st, double tn, double t_to, double *t, double y[],
+	  char *reason, size_t len, const char *what)
+{
+	*t = tn;
+	memcpy(y, s->y, s->sys.dim * sizeof(double));
+	ss_msg(reason, len, st == SS_ENONFINITE
+	       ? "the %s from here to %.17g gave a non-finite state "
+		 "(unstable: h |lambda| beyond RK4's bound 2.785?)"
+	       : "the right-hand side failed in the %s from here to %.17g", what, t_to);
+	return st;
+}
+
+/* After a step from the grid point to tn + tau landed in s->ynext: if the
+ * event fired after t_cur, report it.  Returns SS_EVENT, SS_SUCCESS (none),
+ * or an error. */
+static int
+check_event(rk4_state *s, double tn, double tau, double *gr, double *t, double y[])
+{
+	*gr = s->ev_g(tn + tau, s->ynext, s->ev_data);
+	if (!crossed(s->ev_dir, s->g_n, *gr))
+		return SS_SUCCESS;
+	double te;
+	int st = locate(s, tn, tau, s->g_n, *gr, &te, y);
+	if (st != SS_SUCCESS)
+		return st;
+	/* A crossing at or before t_cur was reported already (it is found again
+	 * when the step is retaken after the event, or after an output inside
+	 * the step); GRID_SNAP h absorbs the locator's last-ulp differences. */
+	if (te <= s->t_cur + GRID_SNAP * s->h)
+		return SS_SUCCESS;
+	*t = te;
+	s->t_cur = te;
+	return SS_EVENT;
+}
+
 static int
 rk4_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
 {
@@ -114,23 +234,25 @@ rk4_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t 
 	const size_t dim = s->sys.dim;
 	const double h = s->h;
 	int st;
+	double gr = 0;
 	/* Whole steps while the next grid point is not past t_out. */
 	while (s->t0 + (double)(s->n + 1) * h <= t_out + GRID_SNAP * h) {
 		double tn = s->t0 + (double)s->n * h;
-		st = rk4_step(s, tn, s->y, h, y);
-		if (st == SS_SUCCESS && !ss_all_finite(y, dim))
+		st = rk4_step(s, tn, s->y, h, s->ynext);
+		if (st == SS_SUCCESS && !ss_all_finite(s->ynext, dim))
 			st = SS_ENONFINITE;
-		if (st != SS_SUCCESS) {
-			*t = tn;
-			memcpy(y, s->y, dim * sizeof(double));
-			ss_msg(reason, len, st == SS_ENONFINITE
-			       ? "the step from here to t + h = %.17g gave a non-finite state "
-				 "(unstable: h |lambda| beyond RK4's bound 2.785?)"
-			       : "the right-hand side failed in the step to t + h = %.17g",
-			       tn + h);
-			return st;
+		if (st != SS_SUCCESS)
+			return fail_step(s, st, tn, tn + h, t, y, reason, len, "step");
+		if (s->ev_g) {
+			st = check_event(s, tn, h, &gr, t, y);
+			if (st == SS_EVENT)
+				return SS_EVENT;   /* the step is retaken next call */
+			if (st != SS_SUCCESS)
+				return fail_step(s, st, tn, tn + h, t, y, reason, len,
+						 "event location in the step");
+			s->g_n = gr;
 		}
-		memcpy(s->y, y, dim * sizeof(double));
+		memcpy(s->y, s->ynext, dim * sizeof(double));
 		s->n++;
 		s->steps++;
 		s->last_h = h;
@@ -138,26 +260,27 @@ rk4_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t 
 	double tn = s->t0 + (double)s->n * h;
 	double rest = t_out - tn;
 	if (rest > GRID_SNAP * h) {
-		st = rk4_step(s, tn, s->y, rest, y);
-		if (st == SS_SUCCESS && !ss_all_finite(y, dim))
+		st = rk4_step(s, tn, s->y, rest, s->ynext);
+		if (st == SS_SUCCESS && !ss_all_finite(s->ynext, dim))
 			st = SS_ENONFINITE;
-		if (st != SS_SUCCESS) {
-			*t = tn;
-			memcpy(y, s->y, dim * sizeof(double));
-			ss_msg(reason, len, st == SS_ENONFINITE
-			       ? "the partial step to t_out = %.17g gave a non-finite state "
-				 "(unstable: h |lambda| beyond RK4's bound 2.785?)"
-			       : "the right-hand side failed in the partial step to t_out = %.17g",
-			       t_out);
-			return st;
+		if (st != SS_SUCCESS)
+			return fail_step(s, st, tn, t_out, t, y, reason, len, "partial step");
+		if (s->ev_g) {
+			st = check_event(s, tn, rest, &gr, t, y);
+			if (st == SS_EVENT)
+				return SS_EVENT;
+			if (st != SS_SUCCESS)
+				return fail_step(s, st, tn, t_out, t, y, reason, len,
+						 "event location in the partial step");
 		}
-		*t = t_out;
+		memcpy(y, s->ynext, dim * sizeof(double));
 	} else {
 		/* t_out is this grid point up to rounding (< GRID_SNAP h): report
 		 * the time asked for, so that output grids come out exact. */
 		memcpy(y, s->y, dim * sizeof(double));
-		*t = t_out;
 	}
+	*t = t_out;
+	s->t_cur = t_out;
 	return SS_SUCCESS;
 }
 
@@ -182,6 +305,7 @@ rk4_free(void *vs)
 
 const ss_stepper_type ss_rk4_type = {
 	"rk4", rk4_check, rk4_alloc, rk4_reset, rk4_advance, rk4_stats, rk4_free,
+	rk4_set_event,
 };
 
 const ss_stepper_type *const ss_stepper_rk4 = &ss_rk4_type;

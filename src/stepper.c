@@ -167,6 +167,19 @@ ss_stepper_advance(ss_stepper *s, double t_out, double *t, double y[])
 	return status;
 }
 
+int
+ss_stepper_set_event(ss_stepper *s, ss_event_fn g, int direction, void *data)
+{
+	if (direction < -1 || direction > 1) {
+		ss_msg(s->err, sizeof s->err,
+		       "set_event: direction = %d must be -1 (falling), 0 (either) or 1 (rising)",
+		       direction);
+		return SS_EINVAL;
+	}
+	s->ready = 0;   /* an event changes the problem: reset before advancing */
+	return s->type->set_event(s->state, g, direction, data);
+}
+
 void
 ss_stepper_get_stats(const ss_stepper *s, ss_stepper_stats *st)
 {

@@ -33,7 +33,9 @@ ss_trajectory_run(ss_stepper *s, const ss_trajectory_spec *sp, const double y0[]
 	int st = ss_stepper_reset(s, sp->t0, y0);
 	for (long k = 0; st == SS_SUCCESS && k < n; k++) {
 		double tk = sp->t_out_start + (double)k * sp->dt_out;
-		st = ss_stepper_advance(s, tk, &t, y);
+		do   /* an installed event only interrupts the way to tk */
+			st = ss_stepper_advance(s, tk, &t, y);
+		while (st == SS_EVENT);
 		if (st == SS_SUCCESS)
 			st = sink(t, y, data);
 	}

@@ -11,6 +11,16 @@
  *                     (orders 1-5) with Newton iteration and a dense direct
  *                     linear solver; analytic or difference-quotient Jacobian.
  *
+ * Events: ss_stepper_set_event() installs one event function g(t, y) and a
+ * direction; ss_stepper_advance() then stops at each crossing of g = 0 in
+ * that direction before t_out and returns SS_EVENT with the crossing time
+ * and the full state there, both from the integrator's own solution (RK4:
+ * partial RK4 steps from the grid point, polished by Illinois regula falsi;
+ * CVODE: its root finder, CVodeRootInit, on its interpolant).  The next
+ * call goes on from the crossing.  A crossing is found when g changes sign
+ * over one internal step, so two crossings closer together than a step
+ * (one of each direction) are not seen.
+ *
  * Failure contract (as GSL's gsl_odeiv2_driver_apply): when
  * ss_stepper_advance() returns a negative status, *t and y hold the last
  * point the integrator accepted, and ss_stepper_error() says where (time,
@@ -51,6 +61,16 @@ typedef struct {
 
 typedef struct ss_stepper ss_stepper;
 
+/* An event function; crossings of g = 0 are located. */
+typedef double (*ss_event_fn)(double t, const double y[], void *data);
+
+enum {
+	SS_EVENT = 1,          /* ss_stepper_advance() stopped at an event */
+	SS_EVENT_RISING = 1,   /* g goes from < 0 to >= 0 */
+	SS_EVENT_FALLING = -1, /* g goes from > 0 to <= 0 */
+	SS_EVENT_EITHER = 0
+};
+
 typedef struct {
 	const char *name;
 	/* Validate cfg for this type: SS_SUCCESS, or SS_EINVAL with a message
@@ -65,6 +85,9 @@ typedef struct {
 		       char *reason, size_t len);
 	void (*stats)(const void *state, ss_stepper_stats *st);
 	void (*free)(void *state);
+	/* Install (g != NULL) or remove the event; takes effect at the next
+	 * reset. */
+	int (*set_event)(void *state, ss_event_fn g, int direction, void *data);
 } ss_stepper_type;
 
 SS_API extern const ss_stepper_type *const ss_stepper_rk4;
@@ -89,7 +112,13 @@ SS_API void ss_stepper_free(ss_stepper *s);   /* accepts NULL */
 /* Start (or restart) at (t0, y0[dim]).  Every y0 must be finite. */
 SS_API int ss_stepper_reset(ss_stepper *s, double t0, const double y0[]);
 
-/* Advance to t_out >= the current time.  See the failure contract above. */
+/* Install the event g with direction SS_EVENT_RISING, _FALLING or _EITHER
+ * (g = NULL removes it); call before ss_stepper_reset().  data is borrowed. */
+SS_API int ss_stepper_set_event(ss_stepper *s, ss_event_fn g, int direction, void *data);
+
+/* Advance to t_out >= the current time: SS_SUCCESS with *t = t_out, or
+ * SS_EVENT with *t the crossing (< = t_out) when an event is installed.
+ * See the failure contract above. */
 SS_API int ss_stepper_advance(ss_stepper *s, double t_out, double *t, double y[]);
 
 SS_API void ss_stepper_get_stats(const ss_stepper *s, ss_stepper_stats *st);

@@ -7,5 +7,6 @@
 #include "ss_model.h"
 #include "ss_stepper.h"
 #include "ss_trajectory.h"
+#include "ss_section.h"
 
 #endif

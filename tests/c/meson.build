@@ -1,1 +1,16 @@
-
+# The C unit tests: one small executable each, suite 'c'.  Each is a
+# property that fails when the code is wrong; every tolerance is derived in
+# the file's opening comment.  Timeouts are ~10x the CPU time measured on a
+# 2-core machine, leaving room for the AddressSanitizer+UBSan CI build (~3x).
+c_tests = {
+  'test_jacobian': 10,
+  'test_rk4_order': 30,
+  'test_agreement': 120,
+  'test_stepper': 30,
+}
+foreach name, timeout : c_tests
+  exe = executable(name, name + '.c',
+    dependencies: [stickslip_dep, libm],
+    build_by_default: true)
+  test(name, exe, suite: 'c', timeout: timeout)
+endforeach

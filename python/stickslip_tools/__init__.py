@@ -1,0 +1,18 @@
+"""stickslip_tools: plots and the reproduction report for stickslip.
+
+Pure Python on numpy, h5py and matplotlib (pinned in requirements.txt).
+
+  python -m stickslip_tools.report DIR        DIR/manifest.json -> DIR/report.md + PNGs
+  python -m stickslip_tools.plot FILE.h5      phase portraits of one trajectory file
+
+Modules: classify (the motion classifier), trajio (reading trajectory files),
+plotting (phase portraits), atomic (write-then-rename), scenes (the scene
+kinds a report knows), report and plot (the two entry points).
+"""
+
+__version__ = "0.1.0"
+
+# Exit statuses, the same as the C command line's where they overlap.
+EXIT_OK = 0
+EXIT_USAGE = 2      # bad usage or input; the message names the input
+EXIT_OUTPUT = 4     # an output could not be written

@@ -1,0 +1,104 @@
+"""python -m stickslip_tools.plot FILE.h5 [-o OUT.png] [--window T0 T1] [--classify]
+
+Phase portraits (X1, V1), (Y1, Z1), (phi, omega), (X2, V2) of one trajectory
+file from `stickslip trajectory`.  Without -o the figure goes next to the
+file: FILE.png, or FILE_<T0>_<T1>.png with --window.  --classify also prints
+the class of the motion in the window (see classify.py) and its numbers.
+
+Exit status: 0 success, 2 bad usage or input (the message names the file), 4
+the output could not be written.  The PNG is written to a temporary name and
+renamed, so it is never half-written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+from pathlib import Path
+
+from . import EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, __version__
+from .classify import classify_motion
+from .plotting import phase_portraits, save_png
+from .scenes import fmt, fmt_time
+from .trajio import TrajectoryError, TrajectoryFile
+
+PROG = "python -m stickslip_tools.plot"
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog=PROG,
+        description="Draw the phase portraits of a stickslip trajectory file (HDF5).",
+        epilog="Exit status: 0 success, 2 bad usage or input, 4 output error.")
+    ap.add_argument("file", metavar="FILE.h5", help="a file written by `stickslip trajectory`")
+    ap.add_argument("-o", "--output", metavar="OUT.png",
+                    help="the PNG to write (default: next to FILE.h5, see above)")
+    ap.add_argument("--window", nargs=2, type=float, metavar=("T0", "T1"),
+                    help="plot only T0 <= tau <= T1 (default: the whole file)")
+    ap.add_argument("--title", help="the figure's title (default: V0, window and method)")
+    ap.add_argument("--classify", action="store_true",
+                    help="also print the class of the motion in the window")
+    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    return ap
+
+
+def main(argv=None) -> int:
+    ap = _parser()
+    args = ap.parse_args(argv)
+    if args.window and not (all(map(math.isfinite, args.window))
+                            and args.window[0] < args.window[1]):
+        ap.error(f"--window {args.window[0]:g} {args.window[1]:g}: need finite T0 < T1")
+    src = Path(args.file)
+    try:
+        tf = TrajectoryFile(src)
+        win = tf.window(*(args.window or (None, None)))
+    except TrajectoryError as e:
+        print(f"{PROG}: {e}", file=sys.stderr)
+        return EXIT_USAGE
+    t0, t1 = float(win.t[0]), float(win.t[-1])
+    if args.output:
+        out = Path(args.output)
+    elif args.window:
+        out = src.with_name(f"{src.stem}_{fmt_time(args.window[0])}_{fmt_time(args.window[1])}.png")
+    else:
+        out = src.with_suffix(".png")
+    if out.resolve() == src.resolve():
+        print(f"{PROG}: {out}: the output would overwrite the input", file=sys.stderr)
+        return EXIT_USAGE
+    title = args.title or (rf"$V_0$ = {fmt(tf.attrs.get('v0'), 6)},   "
+                           rf"$\tau \in$ [{fmt_time(t0)}, {fmt_time(t1)}],   "
+                           f"{tf.attrs.get('method', '?')} ({tf.settings()})")
+    if args.classify:
+        if len(win.t) < 16:
+            print(f"{PROG}: {src}: {len(win.t)} samples in the window, too few to classify",
+                  file=sys.stderr)
+            return EXIT_USAGE
+        c = classify_motion(win.t, win.y, win.col("X1"), win.col("V1"))
+        print(f"class: {c.label}")
+        print(f"  last eighth / window spread {fmt(c.tail_ratio)}, shrinking {fmt(c.shrinking)}, "
+              f"e-folding time {fmt(c.decay_time)}")
+        print(f"  section points {c.n_section}, distinct at tol_sample {c.n_distinct_sample}, "
+              f"at tol_period {c.n_distinct_period}; best k {fmt(c.best_k)}, mismatch "
+              f"{fmt(c.best_mismatch, 2)} (tol_sample {fmt(c.tol_sample, 2)}, "
+              f"tol_period {fmt(c.tol_period, 2)})")
+        print(f"  return time {fmt(c.return_mean, 4)} +- {fmt(c.return_std, 2)} "
+              f"[{fmt(c.return_min, 4)}, {fmt(c.return_max, 4)}]")
+        for n in c.notes:
+            print(f"  note: {n}")
+    try:
+        save_png(phase_portraits(win, title), out)
+    except OSError as e:
+        print(f"{PROG}: {out}: cannot write ({e.strerror or e})", file=sys.stderr)
+        return EXIT_OUTPUT
+    print(out)
+    return EXIT_OK
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main())
+    except BrokenPipeError:          # stdout closed early (| head): not an error of ours
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        sys.exit(EXIT_OK)

@@ -1,0 +1,41 @@
+"""Phase portraits of a trajectory window: 2 x 2 panels (X1, V1), (Y1, Z1),
+(phi, omega), (X2, V2), thin lines, the window's last state marked.
+
+Drawn with matplotlib's object API on the Agg canvas: no pyplot, no display,
+no global figure state.
+"""
+
+from __future__ import annotations
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from .atomic import atomic_path
+
+PANELS = (("X1", "V1"), ("Y1", "Z1"), ("phi", "omega"), ("X2", "V2"))
+LABELS = {"X1": r"$X_1$", "V1": r"$V_1$", "Y1": r"$Y_1$", "Z1": r"$Z_1$",
+          "phi": r"$\varphi$", "omega": r"$\omega$", "X2": r"$X_2$", "V2": r"$V_2$"}
+LINE_WIDTH = 0.3   # points: thin enough that dense orbits stay readable
+
+
+def phase_portraits(window, title: str) -> Figure:
+    fig = Figure(figsize=(10, 8.5), dpi=110, layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(2, 2)
+    for ax, (a, b) in zip(axes.flat, PANELS):
+        x, v = window.y[:, window.col(a)], window.y[:, window.col(b)]
+        ax.plot(x, v, lw=LINE_WIDTH, color="C0")
+        ax.plot(x[-1:], v[-1:], "o", ms=3, color="C3", label="last state")
+        ax.set_xlabel(LABELS[a])
+        ax.set_ylabel(LABELS[b])
+        ax.grid(True, lw=0.3, alpha=0.5)
+        ax.ticklabel_format(style="sci", scilimits=(-3, 3), useMathText=True)
+    axes[0, 0].legend(loc="best", fontsize="small", frameon=False)
+    fig.suptitle(title, fontsize="medium")
+    return fig
+
+
+def save_png(fig: Figure, target) -> None:
+    """Write fig as PNG to target, whole or not at all."""
+    with atomic_path(target) as tmp:
+        fig.savefig(tmp, format="png")

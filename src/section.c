@@ -1,0 +1,58 @@
+/* section.c -- Poincare sections by event location (ss_section.h). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stickslip/ss_section.h"
+
+double
+ss_event_component(double t, const double y[], void *data)
+{
+	(void)t;
+	return y[*(const size_t *)data];
+}
+
+/* Progress interval when the spec gives none: 1000 time units are ~30
+ * oscillations of eq. (7), a fraction of a second of CPU. */
+#define DEFAULT_CHUNK 1000.0
+
+int
+ss_section_run(ss_stepper *s, double t0, const double y0[], const ss_section_spec *sp,
+	       ss_crossing_fn sink, void *data, ss_section_result *res, double y_end[])
+{
+	const ss_system *sys = ss_stepper_system(s);
+	ss_section_result r = { 0, 0, t0 };
+	if (!sp->g || sp->skip < 0 || sp->keep < 1 || !(sp->t_max > t0) || !isfinite(sp->t_max)
+	    || sp->chunk < 0 || !sink)
+		return SS_EINVAL;
+	double *y = malloc(sys->dim * sizeof(double));
+	if (!y)
+		return SS_ENOMEM;
+	double chunk = sp->chunk > 0 ? sp->chunk : DEFAULT_CHUNK, t = t0;
+	int st = ss_stepper_set_event(s, sp->g, sp->direction, sp->g_data);
+	if (st == SS_SUCCESS)
+		st = ss_stepper_reset(s, t0, y0);
+	memcpy(y, y0, sys->dim * sizeof(double));
+	while (st == SS_SUCCESS && r.kept < sp->keep && t < sp->t_max) {
+		double target = fmin(sp->t_max, t + chunk);
+		int a = ss_stepper_advance(s, target, &t, y);
+		if (a == SS_EVENT) {
+			if (r.found++ >= sp->skip)
+				st = sink(r.kept++, t, y, data);
+		} else if (a != SS_SUCCESS) {
+			st = a;
+		} else if (sp->progress) {
+			st = sp->progress(t, r.found, sp->progress_data);
+		}
+	}
+	if (st == SS_SUCCESS && r.kept < sp->keep)
+		st = SS_SECTION_SHORT;
+	r.t_reached = t;
+	if (res)
+		*res = r;
+	if (y_end)
+		memcpy(y_end, y, sys->dim * sizeof(double));
+	free(y);
+	ss_stepper_set_event(s, NULL, 0, NULL);
+	return st;
+}
