@@ -12,18 +12,14 @@
  * Events: g is checked at every grid point; when it changes sign in the
  * asked direction over the step [t_n, t_n + h] (or over the partial step to
  * an output time), the crossing is located on the integrator's own
- * continuous solution tau -> RK4 step of length tau from (t_n, y_n), by the
- * Illinois variant of regula falsi (Dowell & Jarratt 1971: superlinear, and
- * it keeps a bracket), down to a few ulps of t.  The state returned is the
- * bracket end on the far side of the crossing (g >= 0 for a rising event),
- * as CVODE's root finder does.  The grid is never moved by an event.
+ * continuous solution tau -> RK4 step of length tau from (t_n, y_n) by
+ * ss_event_check() (event.c).  The grid is never moved by an event.
  *
  * Stability: for the real eigenvalue lambda of the sticking phase,
  * lambda ~ -mu0 N / eps (about -42 at the paper's values), RK4 needs
  * h |lambda| < 2.785; h = 0.001 is far inside.  A step whose result is not
  * finite fails with SS_ENONFINITE, the state left at the last finite step.
  */
-#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -138,57 +134,13 @@ rk4_step(rk4_state *s, double t, const double *y, double h, double *out)
 	return SS_SUCCESS;
 }
 
-/* Does g cross zero in the event's direction between values gl and gr? */
+/* One RK4 step of length tau from the grid point: the integrator's own
+ * continuous solution, for the event locator. */
 static int
-crossed(int dir, double gl, double gr)
+partial(void *ctx, double tau, double *out)
 {
-	int rising = gl < 0 && gr >= 0, falling = gl > 0 && gr <= 0;
-	return dir > 0 ? rising : dir < 0 ? falling : rising || falling;
-}
-
-/* Locate the crossing in tau in (0, b] of phi(tau) = g(tn + tau, RK4 step of
- * length tau from (tn, s->y)), given phi(0) = gl and phi(b) = gr, which
- * straddle zero.  On success *te and ye hold the far end of the final
- * bracket. */
-static int
-locate(rk4_state *s, double tn, double b, double gl, double gr, double *te, double *ye)
-{
-	const size_t dim = s->sys.dim;
-	/* psi = sign * phi has psi(a) < 0 <= psi(b) throughout. */
-	double sign = gl < 0 ? 1.0 : -1.0;
-	double a = 0.0, fa = sign * gl, fb = sign * gr;
-	int side = 0, st;
-	memcpy(ye, s->ynext, dim * sizeof(double));   /* the state at b, kept current */
-	/* Stop at a bracket of a few ulps of t: nothing finer is representable
-	 * in the time reported.  100 iterations: Illinois needs ~10; bisection
-	 * steps guarantee the rest. */
-	double tol = 4.0 * DBL_EPSILON * (fabs(tn) + s->h);
-	for (int it = 0; it < 100 && b - a > tol && fb != 0; it++) {
-		double c = b - fb * (b - a) / (fb - fa);
-		if (!(c > a && c < b))
-			c = 0.5 * (a + b);
-		if ((st = rk4_step(s, tn, s->y, c, s->ev_y)) != SS_SUCCESS)
-			return st;
-		double fc = sign * s->ev_g(tn + c, s->ev_y, s->ev_data);
-		if (!isfinite(fc))
-			return SS_ENONFINITE;
-		if (fc >= 0) {
-			b = c;
-			fb = fc;
-			memcpy(ye, s->ev_y, dim * sizeof(double));
-			if (side == 1)
-				fa *= 0.5;   /* Illinois: the stale end is halved */
-			side = 1;
-		} else {
-			a = c;
-			fa = fc;
-			if (side == -1)
-				fb *= 0.5;
-			side = -1;
-		}
-	}
-	*te = tn + b;
-	return SS_SUCCESS;
+	rk4_state *s = ctx;
+	return rk4_step(s, s->t0 + (double)s->n * s->h, s->y, tau, out);
 }
 
 static int
@@ -211,20 +163,9 @@ static int
 check_event(rk4_state *s, double tn, double tau, double *gr, double *t, double y[])
 {
 	*gr = s->ev_g(tn + tau, s->ynext, s->ev_data);
-	if (!crossed(s->ev_dir, s->g_n, *gr))
-		return SS_SUCCESS;
-	double te;
-	int st = locate(s, tn, tau, s->g_n, *gr, &te, y);
-	if (st != SS_SUCCESS)
-		return st;
-	/* A crossing at or before t_cur was reported already (it is found again
-	 * when the step is retaken after the event, or after an output inside
-	 * the step); GRID_SNAP h absorbs the locator's last-ulp differences. */
-	if (te <= s->t_cur + GRID_SNAP * s->h)
-		return SS_SUCCESS;
-	*t = te;
-	s->t_cur = te;
-	return SS_EVENT;
+	return ss_event_check(partial, s, s->sys.dim, tn, tau, s->g_n, *gr, s->ynext,
+			      s->ev_g, s->ev_dir, s->ev_data, s->ev_y, s->t_cur,
+			      GRID_SNAP * s->h, &s->t_cur, t, y);
 }
 
 static int

@@ -23,6 +23,9 @@ struct ss_stepper {
 static const ss_stepper_type *const all_types[] = {
 	&ss_rk4_type,
 	&ss_cvode_type,
+	&ss_rkck_type,
+	&ss_rk8pd_type,
+	&ss_rkf45_type,
 	NULL,
 };
 

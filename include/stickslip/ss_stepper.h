@@ -10,6 +10,9 @@
  *   ss_stepper_cvode  SUNDIALS CVODE, variable-order variable-step BDF
  *                     (orders 1-5) with Newton iteration and a dense direct
  *                     linear solver; analytic or difference-quotient Jacobian.
+ *   ss_stepper_rkck   GSL's Cash-Karp 5(4) pair, adaptive, explicit;
+ *   ss_stepper_rk8pd  GSL's Prince-Dormand 8(7) pair;
+ *   ss_stepper_rkf45  GSL's Fehlberg 4(5) pair (rtol/atol as CVODE's).
  *
  * Events: ss_stepper_set_event() installs one event function g(t, y) and a
  * direction; ss_stepper_advance() then stops at each crossing of g = 0 in
@@ -41,12 +44,14 @@ enum {
 };
 
 typedef struct {
-	double h;          /* fixed step (rk4); > 0; default 1e-3 as the paper */
-	double rtol;       /* relative tolerance (cvode); > 0; default 1e-8 */
-	double atol;       /* absolute tolerance (cvode); > 0; default 1e-10 */
+	double h;          /* fixed step (rk4), first trial step (rkck, rk8pd,
+			      rkf45); > 0; default 1e-3 as the paper */
+	double rtol;       /* relative tolerance (adaptive types); default 1e-8 */
+	double atol;       /* absolute tolerance (adaptive types); default 1e-10 */
 	int jac;           /* SS_JAC_ANALYTIC or SS_JAC_FD (cvode) */
-	long max_steps;    /* steps allowed per advance call (cvode); default 1e7 */
-	double h_max;      /* largest step (cvode); 0 = unlimited */
+	long max_steps;    /* steps allowed per advance call (adaptive types);
+			      default 1e7 */
+	double h_max;      /* largest step (adaptive types); 0 = unlimited */
 } ss_stepper_config;
 
 typedef struct {
@@ -92,6 +97,9 @@ typedef struct {
 
 SS_API extern const ss_stepper_type *const ss_stepper_rk4;
 SS_API extern const ss_stepper_type *const ss_stepper_cvode;
+SS_API extern const ss_stepper_type *const ss_stepper_rkck;
+SS_API extern const ss_stepper_type *const ss_stepper_rk8pd;
+SS_API extern const ss_stepper_type *const ss_stepper_rkf45;
 
 /* Look a type up by its name ("rk4", "cvode"); NULL if unknown. */
 SS_API const ss_stepper_type *ss_stepper_type_by_name(const char *name);

@@ -44,7 +44,12 @@ is applied in this order; the first test that passes decides.
    the linear-interpolation remainder for x plus the effect of the error in
    the crossing time, with the derivatives estimated by divided differences
    of the samples around the bracket (so crossings in the first or last
-   sample interval are dropped).  The sampling tolerance is
+   sample interval are dropped), times SAMPLING_SAFETY = 2: the divided
+   differences give x'' at the samples, not its maximum in between, which
+   for an oscillation of angular frequency w falls short by about
+   (w h)^2/8 relative (5e-3 at w h = 0.2; 1e-6 for this system, w ~ 0.3 and
+   h = 0.01), and a factor 2 covers a shortfall up to half, i.e. sampling as
+   coarse as w h ~ 1 and orbits far from sinusoidal.  The sampling tolerance is
      tol_sample = 2 max_i e_i + 2 NOISE_REL max|x|,   NOISE_REL = 1e-8,
    the worst difference of two estimates of one value plus the solver's
    relative tolerance (a floor only: on a weakly contracting orbit CVODE's
@@ -97,6 +102,7 @@ NOISE_REL = 1e-8
 PERIODIC_REL_TOL = 1e-3
 MAX_PERIOD = 16
 MIN_REPEATS = 3
+SAMPLING_SAFETY = 2.0
 
 FIXED_POINT = "fixed point"
 PERIODIC = "periodic"
@@ -185,7 +191,7 @@ def poincare_section(t, x, v) -> Section:
     xpp = np.maximum(_second_derivative(t, x, i), _second_derivative(t, x, i + 1))
     vpp = np.maximum(_second_derivative(t, v, i), _second_derivative(t, v, i + 1))
     dt_cross = h * h / 8.0 * vpp / (dv / h)
-    err = h * h / 8.0 * xpp + np.abs(x[i + 1] - x[i]) / h * dt_cross
+    err = SAMPLING_SAFETY * (h * h / 8.0 * xpp + np.abs(x[i + 1] - x[i]) / h * dt_cross)
     return Section(tc, xc, err)
 
 

@@ -34,7 +34,8 @@ def _parser() -> argparse.ArgumentParser:
         epilog="Exit status: 0 success, 2 bad usage or input, 4 output error.")
     ap.add_argument("file", metavar="FILE.h5", help="a file written by `stickslip trajectory`")
     ap.add_argument("-o", "--output", metavar="OUT.png",
-                    help="the PNG to write (default: next to FILE.h5, see above)")
+                    help="the PNG to write (default: FILE.png next to FILE.h5, "
+                         "or FILE_T0_T1.png with --window)")
     ap.add_argument("--window", nargs=2, type=float, metavar=("T0", "T1"),
                     help="plot only T0 <= tau <= T1 (default: the whole file)")
     ap.add_argument("--title", help="the figure's title (default: V0, window and method)")
@@ -67,8 +68,8 @@ def main(argv=None) -> int:
     if out.resolve() == src.resolve():
         print(f"{PROG}: {out}: the output would overwrite the input", file=sys.stderr)
         return EXIT_USAGE
-    title = args.title or (rf"$V_0$ = {fmt(tf.attrs.get('v0'), 6)},   "
-                           rf"$\tau \in$ [{fmt_time(t0)}, {fmt_time(t1)}],   "
+    title = args.title or (f"V\u2080 = {fmt(tf.attrs.get('v0'), 6)},   "
+                           f"\u03c4 \u2208 [{fmt_time(t0)}, {fmt_time(t1)}],   "
                            f"{tf.attrs.get('method', '?')} ({tf.settings()})")
     if args.classify:
         if len(win.t) < 16:

@@ -13,8 +13,9 @@ from matplotlib.figure import Figure
 from .atomic import atomic_path
 
 PANELS = (("X1", "V1"), ("Y1", "Z1"), ("phi", "omega"), ("X2", "V2"))
-LABELS = {"X1": r"$X_1$", "V1": r"$V_1$", "Y1": r"$Y_1$", "Z1": r"$Z_1$",
-          "phi": r"$\varphi$", "omega": r"$\omega$", "X2": r"$X_2$", "V2": r"$V_2$"}
+# Unicode, not mathtext: no TeX parsing (pyparsing) for a handful of symbols.
+LABELS = {"X1": "X\u2081", "V1": "V\u2081", "Y1": "Y\u2081", "Z1": "Z\u2081",
+          "phi": "\u03c6", "omega": "\u03c9", "X2": "X\u2082", "V2": "V\u2082"}
 LINE_WIDTH = 0.3   # points: thin enough that dense orbits stay readable
 
 
@@ -29,7 +30,7 @@ def phase_portraits(window, title: str) -> Figure:
         ax.set_xlabel(LABELS[a])
         ax.set_ylabel(LABELS[b])
         ax.grid(True, lw=0.3, alpha=0.5)
-        ax.ticklabel_format(style="sci", scilimits=(-3, 3), useMathText=True)
+        ax.ticklabel_format(style="sci", scilimits=(-3, 3), useMathText=False)
     axes[0, 0].legend(loc="best", fontsize="small", frameon=False)
     fig.suptitle(title, fontsize="medium")
     return fig

@@ -100,8 +100,9 @@ def _method_text() -> list:
         "(the paper's section V1 = 0 rising), interpolated linearly between samples, satisfies "
         f"max abs(s[n+k] - s[n]) <= tol_period for the smallest k <= {cl.MAX_PERIOD} with at "
         f"least {cl.MIN_REPEATS} repeats in the window. tol_sample = 2 x the largest "
-        "interpolation-error bound of a section point (h^2/8 max|x''| plus the crossing-time "
-        f"error) + {cl.NOISE_REL:g} of max|X1| for the solver; tol_period = max(tol_sample, "
+        "interpolation-error bound of a section point ((h^2/8 max|x''| plus the crossing-time "
+        f"error) x {cl.SAMPLING_SAFETY:g}, as x'' is estimated from the samples) + "
+        f"{cl.NOISE_REL:g} of max|X1| for the solver; tol_period = max(tol_sample, "
         f"{cl.PERIODIC_REL_TOL:g} x spread of X1). Within tol_sample the orbit is *settled*; "
         "between the two it repeats to 0.1 % of its size but is still converging, and the "
         "report says so;",
@@ -168,7 +169,11 @@ def run(d: Path) -> int:
             print(f"{PROG}: scene {r.id}: {r.error}", file=sys.stderr)
             status = EXIT_USAGE
         results.append(r)
-    write_text(d / "report.md", build_report(m, results, skipped))
+    target = d / "report.md"
+    try:
+        write_text(target, build_report(m, results, skipped))
+    except OSError as e:
+        raise OutputError(f"{target}: cannot write ({e.strerror or e})") from None
     return status
 
 

@@ -221,8 +221,8 @@ def run_trajectory(scene: dict, ctx: Context) -> SceneResult:
     for (t0, t1), win in data:
         c = cl.classify_motion(win.t, win.y, win.col("X1"), win.col("V1"), scale=scale)
         png = f"{sid}_{fmt_time(t0)}_{fmt_time(t1)}.png"
-        fig = phase_portraits(win, rf"{res.figure}   $V_0$ = {fmt(res.v0, 6)},   "
-                                   rf"$\tau \in$ [{fmt_time(t0)}, {fmt_time(t1)}],   "
+        fig = phase_portraits(win, f"{res.figure}   V\u2080 = {fmt(res.v0, 6)},   "
+                                   f"\u03c4 \u2208 [{fmt_time(t0)}, {fmt_time(t1)}],   "
                                    f"{method} ({settings})")
         ctx.save_figure(fig, png)
         results.append(((t0, t1), c, png))

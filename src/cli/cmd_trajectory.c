@@ -23,12 +23,16 @@ static const char usage[] =
 "  --y0 A,B,...      the 8 initial values X1,Y1,phi,X2,V1,Z1,omega,V2\n"
 "                    (default: all zero, as the paper)\n"
 "Integrator:\n"
-"  --method M        rk4 (fixed step, the paper's) or cvode (BDF); default rk4\n"
-"  --h H             rk4 step, > 0 (default 0.001, the paper's)\n"
-"  --rtol R          cvode relative tolerance, in (0, 1) (default 1e-8)\n"
-"  --atol A          cvode absolute tolerance, > 0 (default 1e-10)\n"
+"  --method M        rk4 (fixed step, the paper's; default), cvode (BDF),\n"
+"                    rkck, rk8pd, rkf45 (GSL's adaptive explicit pairs)\n"
+"  --h H             rk4 step, > 0 (default 0.001, the paper's); first trial\n"
+"                    step of the GSL pairs\n"
+"  --rtol R          relative tolerance of the adaptive methods, in (0, 1)\n"
+"                    (default 1e-8)\n"
+"  --atol A          absolute tolerance of the adaptive methods, > 0\n"
+"                    (default 1e-10)\n"
 "  --jacobian J      cvode Jacobian: analytic (default) or fd\n"
-"  --max-steps N     cvode steps allowed between two outputs (default 1e7)\n"
+"  --max-steps N     adaptive steps allowed between two outputs (default 1e7)\n"
 "Output:\n"
 "  --t-out-start T   first output time, >= 0 (default 0)\n"
 "  --t-end T         last output time, > t-out-start (default 1000)\n"
@@ -101,7 +105,12 @@ opts_method(const char *arg, const ss_stepper_type **type)
 	*type = ss_stepper_type_by_name(arg);
 	if (*type)
 		return 0;
-	opts_error("--method: expected rk4 or cvode, got '%s'", arg);
+	char names[256] = "";
+	const ss_stepper_type *const *t = ss_stepper_types();
+	for (size_t i = 0; t[i]; i++)
+		snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
+			 i == 0 ? "" : t[i + 1] ? ", " : " or ", t[i]->name);
+	opts_error("--method: expected %s, got '%s'", names, arg);
 	return -1;
 }
 

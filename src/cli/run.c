@@ -82,8 +82,11 @@ run_write_provenance(struct h5out *h, const char *kind, const ss_params *p,
 	} else {
 		r |= h5out_attr_double(h, "/", "rtol", cfg->rtol);
 		r |= h5out_attr_double(h, "/", "atol", cfg->atol);
-		r |= h5out_attr_string(h, "/", "jacobian",
-				       cfg->jac == SS_JAC_FD ? "fd" : "analytic");
+		if (strcmp(type->name, "cvode") == 0)
+			r |= h5out_attr_string(h, "/", "jacobian",
+					       cfg->jac == SS_JAC_FD ? "fd" : "analytic");
+		else
+			r |= h5out_attr_double(h, "/", "h_init", cfg->h);
 		r |= h5out_attr_long(h, "/", "max_steps", cfg->max_steps);
 		r |= h5out_attr_double(h, "/", "h_max", cfg->h_max);
 	}

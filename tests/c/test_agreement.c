@@ -43,15 +43,17 @@
  *   within 1e-5 of zero, i.e. a weight of rtol at every size that matters.
  *   A larger atol limits the error instead of rtol: with atol = 1e-12
  *   fixed, rtol = 1e-10 gave 1e-8 at V0 = 0.015 instead of 3e-9.
- * Checks: |y_method - y_ref| <= E_method + E_ref for both methods, and
- *   |y_rk4 - y_cvode| <= E_rk4 + E_cv.
+ * Checks: |y_method - y_ref| <= E_method + E_ref for both methods,
+ *   |y_rk4 - y_cvode| <= E_rk4 + E_cv, E_cv(1e-10) >= 2^3 E_cv(1e-13) (the
+ *   assumption q >= 2 over three decades) and E_ref < E_method / 10.
  *
- * Defects caught: either stepper converging to a different solution (a
- * wrong RK4 stage or weight that still gives a consistent method, CVODE
- * output taken from the wrong point or not interpolated to tau = 200, a
- * changed model between the two code paths), an RK4 whose error at h = 1e-3
- * does not follow its h^4 estimate, a CVODE whose error is not governed by
- * rtol (e.g. tolerances passed in the wrong order or atol ignored).
+ * Defects caught: either stepper converging to a different solution (an
+ * RK4 stage taken at the wrong state, CVODE output taken from the wrong
+ * point or not interpolated to tau = 200), an RK4 whose error at h = 1e-3
+ * exceeds its own Richardson estimate, a CVODE whose error does not follow
+ * rtol (atol fixed or ignored).  Not caught here: an RK4 of lower but
+ * consistent order (test_rk4_order catches that), rtol and atol swapped
+ * (the error then still scales with the tolerances).
  */
 #include "check.h"
 
@@ -109,6 +111,12 @@ case_v0(double v0)
 	      v0, d_cv, e_cv, e_ref);
 	CHECK(d_rc <= e_rk4 + e_cv, "V0 = %g: rk4 vs cvode %.17g > %.17g", v0, d_rc,
 	      e_rk4 + e_cv);
+	/* The assumption behind E_cvode, q >= 2 per decade, checked where it
+	 * can be: from rtol 1e-10 to 1e-13 the estimate must fall by >= 2^3.
+	 * (It fails if the error does not follow rtol, e.g. atol ignored.) */
+	CHECK(e_cv >= 8 * e_cv13,
+	      "V0 = %g: CVODE error estimate %.17g at 1e-10 vs %.17g at 1e-13: "
+	      "not proportional to rtol", v0, e_cv, e_cv13);
 	/* The bounds are informative only if the reference is far better than
 	 * the methods tested: E_ref below a tenth of each method's bound.
 	 * (CVODE at 1e-13 is not: at V0 = 0.002 its error, ~2e-10, is that of

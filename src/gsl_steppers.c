@@ -1,0 +1,302 @@
+/* gsl_steppers.c -- GSL's adaptive explicit Runge-Kutta pairs behind the
+ * stepper interface:
+ *   rkck   Cash-Karp 5(4)           (gsl_odeiv2_step_rkck)
+ *   rk8pd  Prince-Dormand 8(7)      (gsl_odeiv2_step_rk8pd)
+ *   rkf45  Runge-Kutta-Fehlberg 4(5) (gsl_odeiv2_step_rkf45)
+ * Step-size control: gsl_odeiv2_control_standard_new with epsabs = atol,
+ * epsrel = rtol, a_y = 1, a_dydt = 0: the local error of each component is
+ * kept below atol + rtol |y_i| (GSL's "y" control).
+ *
+ * The step sequence never depends on the output times: each step is taken
+ * freely (gsl_odeiv2_evolve_apply towards a far target), and an output time
+ * or an event inside the step [t_n, t_n+1] is served by a step of the same
+ * method of the needed length from (t_n, y_n) (gsl_odeiv2_step_apply), its
+ * own continuous extension.  A step that lands past t_out is kept pending
+ * and committed by the next call.
+ *
+ * Stiffness: these are explicit methods; while sticking the stiff
+ * eigenvalue -mu0 N / eps (|lambda| up to ~200 when N is large) bounds the
+ * step by stability, h |lambda| <~ 3-5, which the error control finds by
+ * itself (more steps, not wrong answers).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+
+#include "stickslip/ss_stepper.h"
+#include "stepper_impl.h"
+
+typedef struct {
+	ss_system sys;
+	ss_stepper_config cfg;
+	const gsl_odeiv2_step_type *T;
+	gsl_odeiv2_system gsys;
+	gsl_odeiv2_step *step;
+	gsl_odeiv2_control *control;
+	gsl_odeiv2_evolve *evolve;
+	gsl_odeiv2_driver *driver;   /* owns step, control, evolve */
+	double t_n, h;
+	double *y, *ynext, *yerr, *out, *ev_y;
+	int have_next;               /* a step to t_next waits in ynext */
+	double t_next;
+	int rhs_status;              /* last status of the system's rhs */
+	long steps, rhs_evals;
+	double last_h;
+	ss_event_fn ev_g;
+	int ev_dir;
+	void *ev_data;
+	double g_n, t_cur;
+} gsl_state;
+
+static int
+rhs_wrap(double t, const double y[], double dydt[], void *params)
+{
+	gsl_state *s = params;
+	s->rhs_evals++;
+	int st = s->sys.rhs(t, y, dydt, s->sys.params);
+	s->rhs_status = st;
+	if (st != SS_SUCCESS)
+		return GSL_EBADFUNC;   /* evolve returns at once */
+	return ss_all_finite(dydt, s->sys.dim) ? GSL_SUCCESS : GSL_FAILURE;
+}
+
+static int
+gsl_check(const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	if (!(cfg->rtol > 0) || !isfinite(cfg->rtol) || cfg->rtol >= 1) {
+		ss_msg(msg, len, "rtol = %g must lie in (0, 1)", cfg->rtol);
+		return SS_EINVAL;
+	}
+	if (!(cfg->atol > 0) || !isfinite(cfg->atol)) {
+		ss_msg(msg, len, "atol = %g must be a finite number > 0", cfg->atol);
+		return SS_EINVAL;
+	}
+	if (cfg->max_steps < 1) {
+		ss_msg(msg, len, "max_steps = %ld must be >= 1", cfg->max_steps);
+		return SS_EINVAL;
+	}
+	if (!(cfg->h_max >= 0) || !isfinite(cfg->h_max)) {
+		ss_msg(msg, len, "h_max = %g must be >= 0 (0: unlimited)", cfg->h_max);
+		return SS_EINVAL;
+	}
+	return SS_SUCCESS;
+}
+
+static void
+gsl_free_state(void *vs)
+{
+	gsl_state *s = vs;
+	if (!s)
+		return;
+	if (s->driver)
+		gsl_odeiv2_driver_free(s->driver);
+	free(s->y);
+	free(s);
+}
+
+static void *
+gsl_alloc_common(const gsl_odeiv2_step_type *T, const ss_system *sys,
+		 const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	gsl_set_error_handler_off();   /* statuses, never abort() */
+	gsl_state *s = calloc(1, sizeof *s);
+	double *mem = calloc(5 * sys->dim, sizeof(double));
+	if (!s || !mem) {
+		free(s);
+		free(mem);
+		ss_msg(msg, len, "%s: out of memory", T->name);
+		return NULL;
+	}
+	s->sys = *sys;
+	s->cfg = *cfg;
+	s->T = T;
+	s->y = mem;
+	s->ynext = mem + sys->dim;
+	s->yerr = mem + 2 * sys->dim;
+	s->out = mem + 3 * sys->dim;
+	s->ev_y = mem + 4 * sys->dim;
+	s->gsys.function = rhs_wrap;
+	s->gsys.jacobian = NULL;
+	s->gsys.dimension = sys->dim;
+	s->gsys.params = s;
+	/* The driver ties step, control and evolve together (GSL 2 requires
+	 * it); its own apply loop is not used. */
+	s->driver = gsl_odeiv2_driver_alloc_standard_new(&s->gsys, T, cfg->h, cfg->atol,
+							 cfg->rtol, 1.0, 0.0);
+	if (!s->driver) {
+		gsl_free_state(s);
+		ss_msg(msg, len, "%s: out of memory", T->name);
+		return NULL;
+	}
+	s->step = s->driver->s;
+	s->control = s->driver->c;
+	s->evolve = s->driver->e;
+	return s;
+}
+
+static int
+gsl_reset(void *vs, double t0, const double y0[])
+{
+	gsl_state *s = vs;
+	s->t_n = t0;
+	s->t_cur = t0;
+	s->h = s->cfg.h;   /* first trial step; the control adapts it */
+	s->have_next = 0;
+	memcpy(s->y, y0, s->sys.dim * sizeof(double));
+	gsl_odeiv2_evolve_reset(s->evolve);
+	gsl_odeiv2_step_reset(s->step);
+	if (s->ev_g)
+		s->g_n = s->ev_g(t0, y0, s->ev_data);
+	return SS_SUCCESS;
+}
+
+static int
+gsl_set_event(void *vs, ss_event_fn g, int direction, void *data)
+{
+	gsl_state *s = vs;
+	s->ev_g = g;
+	s->ev_dir = direction;
+	s->ev_data = data;
+	return SS_SUCCESS;
+}
+
+/* The method's step of length tau from (t_n, y_n) into out. */
+static int
+partial(void *ctx, double tau, double *out)
+{
+	gsl_state *s = ctx;
+	memcpy(out, s->y, s->sys.dim * sizeof(double));
+	int st = gsl_odeiv2_step_apply(s->step, s->t_n, tau, out, s->yerr, NULL, NULL, &s->gsys);
+	if (st == GSL_EBADFUNC)
+		return SS_ERHS;
+	if (st != GSL_SUCCESS || !ss_all_finite(out, s->sys.dim))
+		return SS_ENONFINITE;
+	return SS_SUCCESS;
+}
+
+/* Take the next adaptive step into ynext / t_next. */
+static int
+take_step(gsl_state *s, char *reason, size_t len)
+{
+	double t = s->t_n;
+	/* A far target: the step is limited by the error control only. */
+	double target = s->t_n + 1e6 * (fabs(s->t_n) + 1.0);
+	if (s->cfg.h_max > 0 && s->h > s->cfg.h_max)
+		s->h = s->cfg.h_max;
+	memcpy(s->ynext, s->y, s->sys.dim * sizeof(double));
+	int st = gsl_odeiv2_evolve_apply(s->evolve, s->control, s->step, &s->gsys, &t, target,
+					 &s->h, s->ynext);
+	if (st == GSL_EBADFUNC) {
+		ss_msg(reason, len, "the right-hand side failed (%s)", ss_status_name(s->rhs_status));
+		return SS_ERHS;
+	}
+	if (st != GSL_SUCCESS || !ss_all_finite(s->ynext, s->sys.dim)) {
+		ss_msg(reason, len, "%s could not take a step (GSL status %d: %s, h = %.3g)",
+		       s->T->name, st, gsl_strerror(st), s->h);
+		return st == GSL_SUCCESS ? SS_ENONFINITE : SS_ESOLVER;
+	}
+	s->last_h = t - s->t_n;
+	s->t_next = t;
+	s->have_next = 1;
+	return SS_SUCCESS;
+}
+
+static int
+gsl_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
+{
+	gsl_state *s = vs;
+	const size_t dim = s->sys.dim;
+	long taken = 0;
+	int st;
+	double gr;
+	for (;;) {
+		if (!s->have_next) {
+			if (taken++ >= s->cfg.max_steps) {
+				ss_msg(reason, len, "max_steps = %ld steps taken before t_out = %.17g",
+				       s->cfg.max_steps, t_out);
+				st = SS_EMAXSTEPS;
+				goto fail;
+			}
+			if ((st = take_step(s, reason, len)) != SS_SUCCESS)
+				goto fail;
+		}
+		if (s->t_next > t_out)
+			break;
+		if (s->ev_g) {
+			gr = s->ev_g(s->t_next, s->ynext, s->ev_data);
+			st = ss_event_check(partial, s, dim, s->t_n, s->t_next - s->t_n, s->g_n, gr,
+					    s->ynext, s->ev_g, s->ev_dir, s->ev_data, s->ev_y,
+					    s->t_cur, 0.0, &s->t_cur, t, y);
+			if (st == SS_EVENT)
+				return SS_EVENT;   /* the pending step is committed next call */
+			if (st != SS_SUCCESS) {
+				ss_msg(reason, len, "event location failed (%s)", ss_status_name(st));
+				goto fail;
+			}
+			s->g_n = gr;
+		}
+		memcpy(s->y, s->ynext, dim * sizeof(double));
+		s->t_n = s->t_next;
+		s->have_next = 0;
+		s->steps++;
+	}
+	/* t_n <= t_out < t_next: serve t_out from the pending step's start. */
+	double tau = t_out - s->t_n;
+	if (tau > 0) {
+		if ((st = partial(s, tau, s->out)) != SS_SUCCESS) {
+			ss_msg(reason, len, "the partial step to t_out = %.17g failed", t_out);
+			goto fail;
+		}
+		if (s->ev_g) {
+			gr = s->ev_g(t_out, s->out, s->ev_data);
+			st = ss_event_check(partial, s, dim, s->t_n, tau, s->g_n, gr, s->out, s->ev_g,
+					    s->ev_dir, s->ev_data, s->ev_y, s->t_cur, 0.0, &s->t_cur,
+					    t, y);
+			if (st == SS_EVENT)
+				return SS_EVENT;
+			if (st != SS_SUCCESS) {
+				ss_msg(reason, len, "event location failed (%s)", ss_status_name(st));
+				goto fail;
+			}
+		}
+		memcpy(y, s->out, dim * sizeof(double));
+	} else {
+		memcpy(y, s->y, dim * sizeof(double));
+	}
+	*t = t_out;
+	s->t_cur = t_out;
+	return SS_SUCCESS;
+fail:
+	*t = s->t_n;
+	memcpy(y, s->y, dim * sizeof(double));
+	return st;
+}
+
+static void
+gsl_stats(const void *vs, ss_stepper_stats *st)
+{
+	const gsl_state *s = vs;
+	st->steps = s->steps;
+	st->rhs_evals = s->rhs_evals;
+	st->err_test_fails = (long)s->evolve->failed_steps;
+	st->last_h = s->last_h;
+}
+
+#define GSL_TYPE(NAME, STEP)                                                        \
+	static void *NAME##_alloc(const ss_system *sys, const ss_stepper_config *cfg, \
+				  char *msg, size_t len)                              \
+	{                                                                           \
+		return gsl_alloc_common(STEP, sys, cfg, msg, len);                  \
+	}                                                                           \
+	const ss_stepper_type ss_##NAME##_type = {                                  \
+		#NAME, gsl_check, NAME##_alloc, gsl_reset, gsl_advance, gsl_stats,  \
+		gsl_free_state, gsl_set_event,                                      \
+	};                                                                          \
+	const ss_stepper_type *const ss_stepper_##NAME = &ss_##NAME##_type;
+
+GSL_TYPE(rkck, gsl_odeiv2_step_rkck)
+GSL_TYPE(rk8pd, gsl_odeiv2_step_rk8pd)
+GSL_TYPE(rkf45, gsl_odeiv2_step_rkf45)
