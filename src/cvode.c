@@ -20,6 +20,7 @@
  * smaller step) when f is not finite, -1 (unrecoverable) when the system
  * itself reports an error.
  */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -236,6 +237,13 @@ cvode_advance(void *vs, double t_out, double *t, double y[], char *reason, size_
 		*t = t_out;
 		return SS_SUCCESS;
 	}
+	/* No step shorter than 4 ulps of the times in this call: CVODE would
+	 * take one with t + h == t, moving y but not t, and only warn -- as
+	 * when f turns non-finite beyond some time and the retries shrink h
+	 * until t + h rounds to t; the run then spun to max_steps (1e7 by
+	 * default) at a state no longer the solution at t.  With hmin it stops
+	 * with CV_REPTD_RHSFUNC_ERR at its last real step instead. */
+	CVodeSetMinStep(s->mem, 4 * DBL_EPSILON * fmax(fabs(t_out), fabs(s->t_last)));
 	int flag = CVode(s->mem, t_out, s->y, &tret, CV_NORMAL);
 	memcpy(y, N_VGetArrayPointer(s->y), s->sys.dim * sizeof(double));
 	*t = tret;

@@ -5,11 +5,11 @@ configure_file(output: 'ss_config.h', configuration: conf)
 
 libstickslip = library('stickslip',
   'common.c', 'model.c', 'stepper.c', 'rk4.c', 'cvode.c', 'sun_compat.c',
-  'trajectory.c', 'section.c', 'event.c', 'gsl_steppers.c',
+  'trajectory.c', 'section.c', 'event.c', 'gsl_steppers.c', 'sweep.c',
   include_directories: inc,
   c_args: ['-DSS_BUILDING_LIBRARY'],
   gnu_symbol_visibility: 'hidden',
-  dependencies: [sundials, gsl, libm],
+  dependencies: [sundials, gsl, libm, dependency('threads')],
   version: meson.project_version(),
   install: true)
 

@@ -8,5 +8,6 @@
 #include "ss_stepper.h"
 #include "ss_trajectory.h"
 #include "ss_section.h"
+#include "ss_sweep.h"
 
 #endif

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cmds.h"
+#include "common.h"
 #include "opts.h"
 #include "run.h"
 
@@ -15,24 +16,8 @@ static const char usage[] =
 "Integrate eq. (7) of Grzelczyk, Awrejcewicz & Kudra (smoothing eqs. (8)-(9))\n"
 "from Y0 at tau = 0 and write the state on a uniform grid to FILE.h5.\n"
 "\n"
-"Model:\n"
-"  --v0 V            belt velocity V0 (default 0.015)\n"
-"  --eps E           smoothing width of eqs. (8)-(9), > 0 (default 1e-4)\n"
-"  --set NAME=VALUE  any model parameter (a1 a2 a3 b1 b2 c1 c2 c3 c4 fg e1 e2\n"
-"                    mu0 alpha beta eps v0); repeatable\n"
-"  --y0 A,B,...      the 8 initial values X1,Y1,phi,X2,V1,Z1,omega,V2\n"
-"                    (default: all zero, as the paper)\n"
-"Integrator:\n"
-"  --method M        rk4 (fixed step, the paper's; default), cvode (BDF),\n"
-"                    rkck, rk8pd, rkf45 (GSL's adaptive explicit pairs)\n"
-"  --h H             rk4 step, > 0 (default 0.001, the paper's); first trial\n"
-"                    step of the GSL pairs\n"
-"  --rtol R          relative tolerance of the adaptive methods, in (0, 1)\n"
-"                    (default 1e-8)\n"
-"  --atol A          absolute tolerance of the adaptive methods, > 0\n"
-"                    (default 1e-10)\n"
-"  --jacobian J      cvode Jacobian: analytic (default) or fd\n"
-"  --max-steps N     adaptive steps allowed between two outputs (default 1e7)\n"
+COMMON_USAGE_MODEL
+COMMON_USAGE_INTEGRATOR
 "Output:\n"
 "  --t-out-start T   first output time, >= 0 (default 0)\n"
 "  --t-end T         last output time, > t-out-start (default 1000)\n"
@@ -45,22 +30,10 @@ static const char usage[] =
 "gives time and state), 4 output error, 130 interrupted.  Nothing is written\n"
 "to FILE.h5 unless the run succeeds.\n";
 
-enum {
-	O_V0 = 256, O_EPS, O_SET, O_Y0, O_METHOD, O_H, O_RTOL, O_ATOL, O_JAC,
-	O_MAXSTEPS, O_TSTART, O_TEND, O_DTOUT
-};
+enum { O_TSTART = O_COMMON_END, O_TEND, O_DTOUT };
 
 static const struct option longopts[] = {
-	{ "v0", required_argument, NULL, O_V0 },
-	{ "eps", required_argument, NULL, O_EPS },
-	{ "set", required_argument, NULL, O_SET },
-	{ "y0", required_argument, NULL, O_Y0 },
-	{ "method", required_argument, NULL, O_METHOD },
-	{ "h", required_argument, NULL, O_H },
-	{ "rtol", required_argument, NULL, O_RTOL },
-	{ "atol", required_argument, NULL, O_ATOL },
-	{ "jacobian", required_argument, NULL, O_JAC },
-	{ "max-steps", required_argument, NULL, O_MAXSTEPS },
+	COMMON_LONGOPTS,
 	{ "t-out-start", required_argument, NULL, O_TSTART },
 	{ "t-end", required_argument, NULL, O_TEND },
 	{ "dt-out", required_argument, NULL, O_DTOUT },
@@ -132,10 +105,9 @@ int
 cmd_trajectory(int argc, char **argv, const char *command_line)
 {
 	traj_job job;
+	common_settings cs;
 	memset(&job, 0, sizeof job);
-	ss_params_default(&job.params);
-	ss_stepper_config_default(&job.cfg);
-	job.type = ss_stepper_rk4;
+	common_defaults(&cs);
 	job.spec.t0 = 0;
 	job.spec.t_out_start = 0;
 	job.spec.t_end = 1000;
@@ -145,17 +117,12 @@ cmd_trajectory(int argc, char **argv, const char *command_line)
 	int c, bad = 0;
 	optind = 1;
 	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+		int r = common_option(c, optarg, &cs);
+		if (r) {
+			bad = r < 0;
+			continue;
+		}
 		switch (c) {
-		case O_V0: bad = opts_double("--v0", optarg, &job.params.v0); break;
-		case O_EPS: bad = opts_double_gt("--eps", optarg, 0, &job.params.eps); break;
-		case O_SET: bad = opts_model_set(&job.params, optarg); break;
-		case O_Y0: bad = opts_double_list("--y0", optarg, job.y0, SS_MODEL_DIM); break;
-		case O_METHOD: bad = opts_method(optarg, &job.type); break;
-		case O_H: bad = opts_double_gt("--h", optarg, 0, &job.cfg.h); break;
-		case O_RTOL: bad = opts_double_gt("--rtol", optarg, 0, &job.cfg.rtol); break;
-		case O_ATOL: bad = opts_double_gt("--atol", optarg, 0, &job.cfg.atol); break;
-		case O_JAC: bad = opts_jacobian(optarg, &job.cfg.jac); break;
-		case O_MAXSTEPS: bad = opts_long_ge("--max-steps", optarg, 1, &job.cfg.max_steps); break;
 		case O_TSTART: bad = opts_double_ge("--t-out-start", optarg, 0, &job.spec.t_out_start); break;
 		case O_TEND: bad = opts_double_gt("--t-end", optarg, 0, &job.spec.t_end); break;
 		case O_DTOUT: bad = opts_double_gt("--dt-out", optarg, 0, &job.spec.dt_out); break;
@@ -173,10 +140,8 @@ cmd_trajectory(int argc, char **argv, const char *command_line)
 		opts_error("unexpected argument '%s'", argv[optind]);
 		return EXIT_USAGE;
 	}
-	if (job.cfg.rtol >= 1) {
-		opts_error("--rtol: expected a number in (0, 1), got %g", job.cfg.rtol);
+	if (common_validate(&cs))
 		return EXIT_USAGE;
-	}
 	if (!(job.spec.t_end > job.spec.t_out_start)) {
 		opts_error("--t-end: expected a time > --t-out-start = %g, got %g",
 			   job.spec.t_out_start, job.spec.t_end);
@@ -192,6 +157,10 @@ cmd_trajectory(int argc, char **argv, const char *command_line)
 		opts_error("missing -o FILE.h5 (try 'stickslip trajectory --help')");
 		return EXIT_USAGE;
 	}
+	job.params = cs.params;
+	job.type = cs.type;
+	job.cfg = cs.cfg;
+	memcpy(job.y0, cs.y0, sizeof job.y0);
 	run_install_signals();
 	return run_trajectory(&job);
 }

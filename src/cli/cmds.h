@@ -7,10 +7,19 @@
 
 int cmd_trajectory(int argc, char **argv, const char *command_line);
 int cmd_reproduce(int argc, char **argv, const char *command_line);
+int cmd_section(int argc, char **argv, const char *command_line);
+int cmd_bifurcation(int argc, char **argv, const char *command_line);
 
 /* --set NAME=VALUE, --method, --jacobian; 0 or -1 after a message. */
 int opts_model_set(ss_params *p, const char *arg);
 int opts_method(const char *arg, const ss_stepper_type **type);
 int opts_jacobian(const char *arg, int *jac);
+/* --var, --direction (cmd_section.c). */
+int opts_section_var(const char *arg, size_t *comp);
+int opts_direction(const char *arg, int *dir);
+const char *direction_name(int dir);
+
+/* "X1", "Y1", ..., "V2": the `columns` attribute of every state dataset. */
+extern const char *const ss_cli_columns[SS_MODEL_DIM];
 
 #endif

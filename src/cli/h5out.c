@@ -331,3 +331,43 @@ h5out_dataset(h5out *h, const char *path, const double *v, size_t n)
 	H5Dclose(d);
 	return r < 0 ? fail(h, "write", path) : 0;
 }
+
+int
+h5out_dataset_nd(h5out *h, const char *path, int rank, const size_t *dims, const double *v)
+{
+	hsize_t d[3];
+	if (rank < 1 || rank > 3)
+		return fail(h, "create (rank 1-3 only)", path);
+	for (int i = 0; i < rank; i++)
+		d[i] = dims[i];
+	/* chunked, so that h5py slices of a large sweep read only what they need */
+	hsize_t chunk[3] = { d[0] < 64 ? (d[0] ? d[0] : 1) : 64, rank > 1 ? d[1] : 0,
+			     rank > 2 ? d[2] : 0 };
+	int any_zero = 0;
+	for (int i = 0; i < rank; i++)
+		any_zero |= d[i] == 0;
+	hid_t ds = create_dataset(h, path, rank, d, NULL, any_zero ? NULL : chunk);
+	if (ds < 0)
+		return fail(h, "create dataset", path);
+	herr_t r = any_zero ? 0 : H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
+	H5Dclose(ds);
+	return r < 0 ? fail(h, "write", path) : 0;
+}
+
+int
+h5out_dataset_long(h5out *h, const char *path, const long *v, size_t n)
+{
+	hsize_t dims = n;
+	errno = 0;
+	hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+	H5Pset_create_intermediate_group(lcpl, 1);
+	hid_t sp = H5Screate_simple(1, &dims, NULL);
+	hid_t d = H5Dcreate2(h->file, path, H5T_STD_I64LE, sp, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+	H5Sclose(sp);
+	H5Pclose(lcpl);
+	if (d < 0)
+		return fail(h, "create dataset", path);
+	herr_t r = n ? H5Dwrite(d, H5T_NATIVE_LONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : 0;
+	H5Dclose(d);
+	return r < 0 ? fail(h, "write", path) : 0;
+}

@@ -40,5 +40,10 @@ int h5series_append(h5series *s, const double *row);
 
 /* A fixed 1-D dataset of n doubles. */
 int h5out_dataset(h5out *h, const char *path, const double *v, size_t n);
+/* A fixed dataset of doubles of rank 1-3, row-major. */
+int h5out_dataset_nd(h5out *h, const char *path, int rank, const size_t *dims,
+		     const double *v);
+/* A fixed 1-D dataset of n 64-bit integers. */
+int h5out_dataset_long(h5out *h, const char *path, const long *v, size_t n);
 
 #endif

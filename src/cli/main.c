@@ -14,6 +14,8 @@ static const char usage[] =
 "\n"
 "Commands:\n"
 "  trajectory   one trajectory to an HDF5 file\n"
+"  section      a Poincare section (V1 = 0 rising by default) to HDF5\n"
+"  bifurcation  a bifurcation sweep of sections over V0 (Fig. 5) to HDF5\n"
 "  reproduce    regenerate the paper's scenes, plots and a report\n"
 "\n"
 "Options:\n"
@@ -26,6 +28,8 @@ static const struct {
 } commands[] = {
 	{ "trajectory", cmd_trajectory },
 	{ "reproduce", cmd_reproduce },
+	{ "section", cmd_section },
+	{ "bifurcation", cmd_bifurcation },
 };
 
 int
@@ -51,7 +55,7 @@ main(int argc, char **argv)
 		free(line);
 		return code;
 	}
-	fprintf(stderr, "stickslip: unknown command '%s' (known: trajectory, reproduce; "
-		"try 'stickslip --help')\n", argv[1]);
+	fprintf(stderr, "stickslip: unknown command '%s' (try 'stickslip --help' "
+		"for the commands)\n", argv[1]);
 	return EXIT_USAGE;
 }

@@ -9,6 +9,7 @@
 #include <hdf5.h>
 
 #include "h5out.h"
+#include "cmds.h"
 #include "opts.h"
 #include "run.h"
 
@@ -151,10 +152,6 @@ sink(double t, const double y[], void *data)
 	return 0;
 }
 
-static const char *const columns[SS_MODEL_DIM] = {
-	"X1", "Y1", "phi", "X2", "V1", "Z1", "omega", "V2",
-};
-
 int
 run_trajectory(const traj_job *job)
 {
@@ -181,7 +178,7 @@ run_trajectory(const traj_job *job)
 	c.nf = h5out_series(h, "/trajectory/normal_force", 1, rows);
 	c.fr = h5out_series(h, "/trajectory/friction", 1, rows);
 	if (!c.t || !c.y || !c.nf || !c.fr
-	    || h5out_attr_strings(h, "/trajectory/y", "columns", columns, SS_MODEL_DIM)) {
+	    || h5out_attr_strings(h, "/trajectory/y", "columns", ss_cli_columns, SS_MODEL_DIM)) {
 		opts_error("%s", h5out_error(h));
 		h5out_abort(h);
 		ss_stepper_free(s);

@@ -38,12 +38,16 @@
  *    what a twin run advanced to tau = 1 returns (same operations: bitwise).
  *    The same holds when the failing step is a partial one (t_out = 1.05).
  *    CVODE: the last accepted point is not known in advance, but it must be
- *    an accepted point: a twin run with the same calls up to the failing
- *    one, then advanced to the returned *t, retraces the same steps
- *    (CVODE's step sequence does not depend on tout after the first call,
- *    which both runs share) and ends exactly on that step, where the
- *    interpolant returns the step's own y.  Returning a trial state, a
- *    state at another time or an extrapolation fails this.
+ *    an accepted point, which two things show: asked for that *t again, the
+ *    same stepper returns y exactly (the interpolant at its current step,
+ *    s = 0, is the step's own y); and, for the error-status failure, a twin
+ *    run with the same calls up to the failing one, then advanced to *t,
+ *    retraces the same steps (CVODE's step sequence does not depend on
+ *    tout after the first call, which both runs share) and ends exactly on
+ *    that step.  Returning a trial state, a state at another time or an
+ *    extrapolation fails this.  With NaN, CVODE (recoverable failure, step
+ *    cut by 4, retried) closes in on t_fail; the run must stop there within
+ *    a few hundred steps, not spin at a fixed t until max_steps.
  *
  * 3. Arguments: bad configurations give NULL and a message naming the field;
  *    CVODE with max_steps too small gives SS_EMAXSTEPS at a time before
@@ -235,10 +239,17 @@ static void
 check_message_names_time(const ss_stepper *s, double t, const char *what)
 {
 	char tstr[64];
-	snprintf(tstr, sizeof tstr, "t = %.17g", t);
-	const char *err = ss_stepper_error(s);
-	CHECK(strstr(err, tstr) != NULL, "%s: error message \"%s\" does not contain \"%s\"",
-	      what, err, tstr);
+	snprintf(tstr, sizeof tstr, "%.17g", t);
+	const char *err = ss_stepper_error(s), *hit = err;
+	size_t n = strlen(tstr);
+	int found = 0;
+	/* tstr as a whole number, not the start of a longer one */
+	while (!found && (hit = strstr(hit, tstr)) != NULL) {
+		char next = hit[n];
+		found = !(next >= '0' && next <= '9') && next != '.' && next != 'e';
+		hit++;
+	}
+	CHECK(found, "%s: error message \"%s\" does not name the time %s", what, err, tstr);
 }
 
 static void
@@ -290,22 +301,48 @@ test_failure_cvode(int mode)
 	CHECK(solve(s, y0, t_first, y, &t) == SS_SUCCESS, "%s: first call: %s", what,
 	      ss_stepper_error(s));
 	int st = ss_stepper_advance(s, t_out, &t, y);
-	CHECK(st < 0, "%s: status %s, want an error", what, ss_status_name(st));
+	ss_stepper_stats stats;
+	ss_stepper_get_stats(s, &stats);
+	printf("%s: %s at t = %.17g after %ld steps\n", what, ss_status_name(st), t,
+	       stats.steps);
+	CHECK(st < 0 && st != SS_EMAXSTEPS, "%s: status %s, want an error other than "
+	      "SS_EMAXSTEPS", what, ss_status_name(st));
 	if (mode == FAIL_STATUS)
 		CHECK(st == SS_ERHS, "%s: status %s, want SS_ERHS", what, ss_status_name(st));
-	printf("%s: %s at t = %.17g\n", what, ss_status_name(st), t);
+	/* To t_fail = 1.03 at rtol 1e-8 CVODE needs ~50 steps, plus ~30 to
+	 * close in on t_fail by factors of 4 when f is NaN beyond it: 1000
+	 * means it did not spin at a fixed t (it did, 1e7 steps, before
+	 * cvode.c set hmin). */
+	CHECK(stats.steps < 1000, "%s: %ld steps: the run spun instead of stopping", what,
+	      stats.steps);
 	CHECK(t >= t_first && t <= p.t_fail, "%s: t = %.17g outside [%g, %g]", what, t,
 	      t_first, p.t_fail);
 	CHECK(isfinite(y[0]) && isfinite(y[1]), "%s: y not finite", what);
 	check_message_names_time(s, t, what);
 
-	CHECK(solve(tw, y0, t_first, yt, &tt) == SS_SUCCESS, "%s: twin: %s", what,
-	      ss_stepper_error(tw));
-	CHECK(ss_stepper_advance(tw, t, &tt, yt) == SS_SUCCESS, "%s: twin to t: %s", what,
-	      ss_stepper_error(tw));
-	CHECK_SAME(what, tt, t);
-	CHECK_SAME(what, y[0], yt[0]);
-	CHECK_SAME(what, y[1], yt[1]);
+	/* (t, y) is the integrator's own last step: asked for t again, the
+	 * same stepper returns the value of its interpolant at its current
+	 * step, s = 0, which is that step's y exactly. */
+	double ya[2], ta = -1;
+	CHECK(ss_stepper_advance(s, t, &ta, ya) == SS_SUCCESS, "%s: advance to t again: %s",
+	      what, ss_stepper_error(s));
+	CHECK_SAME(what, ta, t);
+	CHECK_SAME(what, ya[0], y[0]);
+	CHECK_SAME(what, ya[1], y[1]);
+
+	/* And a twin run with the same calls retraces the steps to it.  Only
+	 * when the failure is an error status: with NaN CVODE closes in on
+	 * t_fail with steps down to its hmin, which cvode.c ties to t_out,
+	 * so a twin asked for t instead of 2.0 takes other last steps. */
+	if (mode == FAIL_STATUS) {
+		CHECK(solve(tw, y0, t_first, yt, &tt) == SS_SUCCESS, "%s: twin: %s", what,
+		      ss_stepper_error(tw));
+		CHECK(ss_stepper_advance(tw, t, &tt, yt) == SS_SUCCESS, "%s: twin to t: %s",
+		      what, ss_stepper_error(tw));
+		CHECK_SAME(what, tt, t);
+		CHECK_SAME(what, y[0], yt[0]);
+		CHECK_SAME(what, y[1], yt[1]);
+	}
 	ss_stepper_free(tw);
 	ss_stepper_free(s);
 }

@@ -1,0 +1,201 @@
+/* ss_lyapunov.h -- tangent dynamics and the Lyapunov spectrum with error
+ * bars (the paper's Table 1; Benettin et al. 1980, Shimada & Nagashima 1979).
+ *
+ * Tangent dynamics.  For dy/dt = f(t, y), y in R^n, k tangent vectors
+ * V = (v_1 .. v_k) obey the variational equations dV/dt = J(t, y) V with
+ * J = df/dy.  They are advanced together with the state as one extended
+ * system of dimension n (1 + k) + 1:
+ *   z = (y, v_1, ..., v_k, q),   dq/dt = tr J(t, y),
+ * the last component integrating the divergence so that the sum rule
+ * (Liouville: sum of all n exponents = time average of tr J) can be checked
+ * on the same steps.  The extended system is an ordinary ss_system, so any
+ * stepper drives it.  The product J V is dense by default (n^2 k
+ * multiply-adds); a system may supply a fused function that returns f, J V
+ * and tr J at once exploiting its structure (ss_model_tangent: only the
+ * last row of the sliding model's Jacobian depends on the state).
+ *
+ * The spectrum.  Every dt_ortho the tangent vectors are re-orthonormalised,
+ * V = Q R (classical Gram-Schmidt as the paper, modified Gram-Schmidt, or
+ * Householder QR), V is replaced by Q and ln |R_ii| is accumulated:
+ *   lambda_i = (1 / T) sum over intervals of ln |R_ii|,
+ * natural logarithm per unit of time.  Conditioning limit: over one
+ * interval the columns of V spread like exp((lambda_1 - lambda_k) dt_ortho)
+ * (the local rates, not the averages); once that exceeds ~1/DBL_EPSILON the
+ * last R_kk is rounding noise and lambda_k sticks at about
+ * ln(DBL_EPSILON) / dt_ortho.  The result reports the largest spread seen.
+ *
+ * Error bars are batch means: the window [t_start, t_start + T] is cut
+ * into n_blocks batches of whole intervals, lambda_i is estimated on each,
+ * and se_i = sqrt(sum_b w_b^2 (l_b - lambda_i)^2 B / (B - 1)), w_b the
+ * batch's share of T (the usual s / sqrt(B) for equal batches).  It is a
+ * valid standard error when a batch is much longer than the correlation
+ * time of the local rates (here T / 32 = 3125 time units at the paper's
+ * T = 1e5, against orbit periods of ~20-50).  A non-chaotic orbit has an
+ * O(1/T) bias (the alignment of V, the flow speed along a cycle) that the
+ * batches do not see; the estimate from the second half of the window
+ * alone, whose alignment is done, measures it: the classification treats
+ * lambda_i as zero when
+ *   |lambda_i| <= tol_i = z se_i + |lambda_i - lambda_i(second half)|.
+ *
+ * Classification (from the counts of positive, zero, negative exponents):
+ * all negative: fixed point; one zero, rest negative: periodic; m >= 2
+ * zeros, none positive: quasi-periodic (m-torus); one positive: chaotic;
+ * p >= 2 positive: hyper-chaotic.
+ */
+#ifndef STICKSLIP_SS_LYAPUNOV_H
+#define STICKSLIP_SS_LYAPUNOV_H
+
+#include "ss_model.h"
+#include "ss_stepper.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* f, J V and tr J in one call.  V and JV are n x k, column-major (column c
+ * at V + c n).  Returns SS_SUCCESS or a negative status. */
+typedef int (*ss_tangent_fn)(double t, const double y[], size_t k, const double *V,
+			     double dydt[], double *JV, double *trace, void *params);
+
+/* The sliding model's fused tangent function: rows 1-7 of J are constant,
+ * row 8 depends on (Y1, phi, V2); 15 multiply-adds per vector instead of
+ * 64.  params is an ss_params *. */
+SS_API int ss_model_tangent(double t, const double y[], size_t k, const double *V,
+			    double dydt[], double *JV, double *trace, void *params);
+
+typedef struct ss_tangent ss_tangent;
+
+/* The extended system of base with k tangent vectors (1 <= k <= n).  fused
+ * may be NULL: then J V is the dense product with base->jac, which must
+ * exist.  base is copied; its params are borrowed.  Returns NULL on bad
+ * input or no memory, with the reason in msg[len].  Transfer full. */
+SS_API ss_tangent *ss_tangent_create(const ss_system *base, size_t k, ss_tangent_fn fused,
+				     char *msg, size_t len);
+SS_API void ss_tangent_free(ss_tangent *tg);   /* accepts NULL */
+
+/* The extended system, dimension n (1 + k) + 1, with an approximate block
+ * Jacobian for implicit steppers: J on the state block and on each tangent
+ * block, the second-derivative couplings d(J v)/dy and d(tr J)/dy left out
+ * (the coupling is one-way, so a modified Newton iteration still converges,
+ * one iteration behind the state).  Transfer none; valid while tg lives. */
+SS_API const ss_system *ss_tangent_system(const ss_tangent *tg);
+SS_API size_t ss_tangent_k(const ss_tangent *tg);
+SS_API const ss_system *ss_tangent_base(const ss_tangent *tg);
+
+/* Re-orthonormalisation. */
+enum {
+	SS_ORTHO_CGS = 0,          /* classical Gram-Schmidt (the paper's) */
+	SS_ORTHO_MGS = 1,          /* modified Gram-Schmidt */
+	SS_ORTHO_HOUSEHOLDER = 2   /* Householder QR (GSL gsl_linalg_QR_decomp) */
+};
+SS_API const char *ss_ortho_name(int method);        /* "cgs", ...; NULL if unknown */
+SS_API int ss_ortho_by_name(const char *name);       /* -1 if unknown */
+
+/* QR of the n x k column-major V in place: V becomes Q, logr[i] = ln|R_ii|.
+ * single_precision: V is rounded to float and orthonormalised in float
+ * arithmetic (an emulation of a single-precision program, to test what
+ * such a program reports).  SS_ENONFINITE when a column collapses to zero
+ * or is not finite. */
+SS_API int ss_ortho_qr(int method, int single_precision, size_t n, size_t k, double *V,
+		       double logr[]);
+
+/* Classification of a spectrum. */
+enum {
+	SS_LYAP_FIXED_POINT = 0,
+	SS_LYAP_PERIODIC = 1,
+	SS_LYAP_QUASI_PERIODIC = 2,
+	SS_LYAP_CHAOTIC = 3,
+	SS_LYAP_HYPERCHAOTIC = 4
+};
+SS_API const char *ss_lyap_kind_name(int kind);   /* "fixed point", ...; never NULL */
+
+typedef struct {
+	double t_transient;   /* state alone from t0 before the tangent starts, >= 0 */
+	double t_total;       /* T: the averaging window, > 0, a whole number of dt_ortho */
+	double dt_ortho;      /* re-orthonormalisation interval, > 0 */
+	size_t k;             /* exponents wanted, 1 <= k <= n */
+	int ortho;            /* SS_ORTHO_* */
+	int last_from_trace;  /* k == n only: lambda_n = <tr J> - sum of the others,
+				 and only n - 1 tangent vectors are integrated */
+	int single_precision; /* see ss_ortho_qr */
+	size_t n_blocks;      /* batches for the standard errors, 2 <= B <= T / dt_ortho */
+	size_t n_running;     /* running estimates recorded, 1 <= R <= T / dt_ortho */
+	double z;             /* error-bar multiplier of the classification, > 0 */
+} ss_lyap_spec;
+
+/* The paper's settings: T = 1e5, dt_ortho = 0.5, classical Gram-Schmidt,
+ * all n exponents; t_transient = 1e4 (the paper says only "after ignoring
+ * the initial motion"; 1e4 is where its Fig. 2 window starts); B = 32,
+ * R = 1000, z = 3. */
+SS_API void ss_lyap_spec_default(ss_lyap_spec *spec, size_t n);
+
+/* Number of tangent vectors the spec integrates (k, or n - 1 with
+ * last_from_trace): the k of ss_tangent_create. */
+SS_API size_t ss_lyap_spec_vectors(const ss_lyap_spec *spec);
+
+typedef struct {
+	size_t n, k, n_blocks, n_running;
+	double t_start, t_end;   /* the averaging window */
+	long intervals;          /* T / dt_ortho */
+	double *exponents;       /* [k] natural log per unit time, in QR order */
+	double *se;              /* [k] batch-means standard errors */
+	double *second_half;     /* [k] from the second half of the window alone */
+	double *tolerance;       /* [k] z se + |exponents - second_half| */
+	double *block_means;     /* [n_blocks * k] row-major */
+	double *block_edges;     /* [n_blocks + 1] batch boundaries in time */
+	double *running_t;       /* [n_running] */
+	double *running;         /* [n_running * k] the estimates at running_t */
+	double mean_div, mean_div_se;   /* <tr J> over the window */
+	double sum_residual;     /* k == n: sum lambda_i - <tr J> (0 with last_from_trace);
+				    NaN when k < n */
+	double last_from_trace;  /* k == n: <tr J> - sum_{i<n} lambda_i; else NaN */
+	double last_from_trace_se;
+	double max_log_spread;   /* largest max_i ln R_ii - min_i ln R_ii of one interval */
+	int saturated;           /* max_log_spread > SS_LYAP_SPREAD_LIMIT */
+	double ky_dim;           /* Kaplan-Yorke dimension (from the sorted exponents) */
+	int n_positive, n_zero, n_negative;
+	int kind;                /* SS_LYAP_* */
+	double *y_end;           /* [n] the state at t_end */
+} ss_lyap_result;
+
+/* ln(1 / DBL_EPSILON) - ln(1e3) = 29.1: beyond this spread within one
+ * interval the smallest R_kk has fewer than 3 significant digits left. */
+#define SS_LYAP_SPREAD_LIMIT 29.1
+
+/* Called once per interval with the time done and the running exponents;
+ * a non-zero return stops the run with that value. */
+typedef int (*ss_lyap_progress_fn)(double t_done, double t_total, const double *running,
+				   size_t k, void *data);
+
+/* Run the spec from (t0, y0[n]).  base_stepper drives the base system over
+ * the transient (may be NULL when t_transient == 0); ext_stepper drives
+ * ss_tangent_system(tg), whose k must be ss_lyap_spec_vectors(spec).  Each
+ * re-orthonormalisation changes the state, so ext_stepper is reset after
+ * each (free for rk4, a restart for cvode).  On success *out holds the
+ * result (transfer full, ss_lyap_result_free).  Returns SS_SUCCESS,
+ * SS_EINVAL with the reason in msg, a stepper's negative status (see
+ * ss_stepper_error of the stepper that failed; *failed_stepper says which),
+ * SS_ENONFINITE when the tangent vectors degenerate, or the progress
+ * function's value. */
+SS_API int ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper,
+			   const ss_tangent *tg, const ss_lyap_spec *spec, double t0,
+			   const double y0[], ss_lyap_progress_fn progress, void *data,
+			   ss_lyap_result **out, ss_stepper **failed_stepper,
+			   char *msg, size_t len);
+
+SS_API void ss_lyap_result_free(ss_lyap_result *r);   /* accepts NULL */
+
+/* Kaplan-Yorke dimension of lambda[k] (any order): j + S_j / |lambda_{j+1}|
+ * with j the largest index whose partial sum S_j of the sorted exponents is
+ * >= 0; 0 when lambda_1 < 0, k when every partial sum is >= 0. */
+SS_API double ss_kaplan_yorke(const double lambda[], size_t k);
+
+/* The classification rule above, from lambda[k] and tol[k]; the counts go
+ * to *pos, *zero, *neg when not NULL. */
+SS_API int ss_lyap_classify(const double lambda[], const double tol[], size_t k,
+			    int *pos, int *zero, int *neg);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

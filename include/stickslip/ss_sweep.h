@@ -1,0 +1,75 @@
+/* ss_sweep.h -- bifurcation sweeps: one Poincare section of eq. (7) per
+ * value of a model parameter (V0 for the paper's Fig. 5), in parallel.
+ *
+ * Each value is an independent problem (its own stepper, its own copy of
+ * the parameters) when every value starts from the same y0 (the paper:
+ * zero initial conditions), so the values are shared out to threads on
+ * demand and the results do not depend on the number of threads: the same
+ * value gives bitwise the same section whichever thread computes it.
+ * With SS_START_CONTINUE each value starts from the last state of the
+ * previous one (index order); that chain is sequential and runs on the
+ * calling thread whatever `threads` says.
+ */
+#ifndef STICKSLIP_SS_SWEEP_H
+#define STICKSLIP_SS_SWEEP_H
+
+#include "ss_model.h"
+#include "ss_section.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum { SS_START_ZERO = 0, SS_START_CONTINUE = 1 };
+
+typedef struct {
+	const ss_stepper_type *type;
+	ss_stepper_config cfg;
+	ss_params base;          /* every parameter but the swept one */
+	size_t param;            /* index of the swept parameter (ss_params_name) */
+	const double *values;    /* n values of it; borrowed */
+	size_t n;
+	size_t component;        /* section g = y[component] (SS_V1 for Fig. 5) */
+	int direction;           /* SS_EVENT_RISING for Fig. 5 */
+	long skip, keep;         /* 1000, 150 in Fig. 5 */
+	double t_max;            /* give up on a value at this time */
+	int start;               /* SS_START_ZERO or SS_START_CONTINUE */
+	double y0[SS_MODEL_DIM]; /* start of the first (or every) value */
+	int threads;             /* >= 1 */
+} ss_sweep_spec;
+
+typedef struct {
+	size_t index;            /* into values */
+	double value;
+	int status;              /* SS_SUCCESS, SS_SECTION_SHORT, or < 0 */
+	long found, kept;
+	double t_reached;
+	double y_end[SS_MODEL_DIM];
+	const double *t;         /* kept crossing times */
+	const double *y;         /* kept states, kept x SS_MODEL_DIM, row-major */
+	const char *message;     /* the stepper's error when status < 0, else "" */
+	double cpu_seconds;      /* of this value, on its thread */
+} ss_sweep_result;
+
+/* Receives each finished value, on the calling thread, one at a time, in
+ * completion order; a non-zero return stops the sweep (values under way are
+ * abandoned, not reported) and ss_sweep_run returns it.  r is valid only
+ * during the call. */
+typedef int (*ss_sweep_done_fn)(const ss_sweep_result *r, void *data);
+
+/* Polled by the workers about every 1000 time units; non-zero abandons the
+ * sweep (an interrupt).  May be NULL. */
+typedef int (*ss_sweep_stop_fn)(void *data);
+
+/* Run the values whose todo[i] is non-zero (todo NULL: all).  Returns
+ * SS_SUCCESS when every value was reported (solver failures of single
+ * values are reported through done, not here), SS_EINVAL for a bad spec
+ * (with SS_START_CONTINUE the values to do must follow all those done), or
+ * the non-zero value of done/stop. */
+SS_API int ss_sweep_run(const ss_sweep_spec *spec, const unsigned char *todo,
+			ss_sweep_done_fn done, ss_sweep_stop_fn stop, void *data);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

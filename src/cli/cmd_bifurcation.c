@@ -1,0 +1,480 @@
+/* cmd_bifurcation.c -- `stickslip bifurcation`: the paper's Fig. 5.
+ *
+ * For each of N values of V0, evenly spaced over [V0_MIN, V0_MAX] (ends
+ * included), one Poincare section (V1 = 0 rising by default) from zero
+ * initial conditions: the first SKIP crossings dropped, the next KEEP kept.
+ * The paper gives no range; the default [0.001, 0.05] spans every V0 of its
+ * Table 1 (0.001 ... 0.05) and N = 400 is its count.
+ *
+ * Values are shared out to threads (ss_sweep.h); each finished value goes to
+ * the journal FILE.h5.partial at once (journal.h), and when all are done the
+ * HDF5 file is written from it and the journal removed.  --resume picks up
+ * a journal left by a killed or interrupted run.
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cmds.h"
+#include "common.h"
+#include "h5out.h"
+#include "journal.h"
+#include "opts.h"
+#include "run.h"
+
+static const char usage[] =
+"Usage: stickslip bifurcation [OPTIONS] -o FILE.h5\n"
+"\n"
+"A bifurcation diagram of eq. (7) over V0 (the paper's Fig. 5): for each of N\n"
+"values in [V0_MIN, V0_MAX], a Poincare section from the initial state Y0\n"
+"(zero by default, as the paper); the first SKIP crossings are dropped and\n"
+"the next KEEP stored.\n"
+"\n"
+COMMON_USAGE_MODEL
+COMMON_USAGE_INTEGRATOR
+"Sweep:\n"
+"  --v0-min V        first V0 (default 0.001)\n"
+"  --v0-max V        last V0, >= v0-min (default 0.05)\n"
+"  --n N             number of values, >= 1 (default 400, the paper's)\n"
+"  --start S         zero (default: every V0 from Y0, as the paper) or\n"
+"                    continue (each V0 from the last state of the previous:\n"
+"                    sequential, --threads does not apply)\n"
+"  --threads N       worker threads, >= 1 (default: all cores); the results\n"
+"                    do not depend on N\n"
+"  --resume          continue the interrupted sweep in FILE.h5.partial\n"
+"Section:\n"
+"  --var VAR         X1 Y1 phi X2 V1 Z1 omega V2 (default V1)\n"
+"  --direction D     rising (default), falling or either\n"
+"  --skip N          crossings dropped first, >= 0 (default 1000)\n"
+"  --keep N          crossings kept, >= 1 (default 150)\n"
+"  --max-time T      give up on a value at this time, > 0 (default 1e5)\n"
+"Output:\n"
+"  -o, --output F    the HDF5 file to write (required)\n"
+"  -q, --quiet       no progress on stderr\n"
+"  -h, --help        this text\n"
+"\n"
+"Exit status: 0 success, 2 bad usage or input, 3 a solver failure at some V0\n"
+"(the file is written, the failures are listed), 4 output error, 130\n"
+"interrupted (finished values are kept in FILE.h5.partial: add --resume).\n";
+
+enum {
+	O_VMIN = O_COMMON_END, O_VMAX, O_N, O_START, O_THREADS, O_RESUME, O_VAR, O_DIR,
+	O_SKIP, O_KEEP, O_MAXTIME
+};
+
+static const struct option longopts[] = {
+	COMMON_LONGOPTS,
+	{ "v0-min", required_argument, NULL, O_VMIN },
+	{ "v0-max", required_argument, NULL, O_VMAX },
+	{ "n", required_argument, NULL, O_N },
+	{ "start", required_argument, NULL, O_START },
+	{ "threads", required_argument, NULL, O_THREADS },
+	{ "resume", no_argument, NULL, O_RESUME },
+	{ "var", required_argument, NULL, O_VAR },
+	{ "direction", required_argument, NULL, O_DIR },
+	{ "skip", required_argument, NULL, O_SKIP },
+	{ "keep", required_argument, NULL, O_KEEP },
+	{ "max-time", required_argument, NULL, O_MAXTIME },
+	{ "output", required_argument, NULL, 'o' },
+	{ "quiet", no_argument, NULL, 'q' },
+	{ "help", no_argument, NULL, 'h' },
+	{ NULL, 0, NULL, 0 },
+};
+
+/* Everything the results depend on, one "key = value" a line, %.17g: the
+ * journal's header, compared on --resume. */
+static char *
+settings_text(const ss_sweep_spec *sp, double vmin, double vmax)
+{
+	size_t cap = 4096, len = 0;
+	char *s = malloc(cap);
+	if (!s)
+		return NULL;
+#define ADD(...) len += (size_t)snprintf(s + len, cap - len, __VA_ARGS__)
+	for (size_t i = 0; i < ss_params_count(); i++)
+		if (i != sp->param)
+			ADD("%s = %.17g\n", ss_params_name(i), ss_params_get(&sp->base, i));
+	ADD("swept = %s\nmin = %.17g\nmax = %.17g\nn = %zu\n", ss_params_name(sp->param), vmin,
+	    vmax, sp->n);
+	ADD("method = %s\nh = %.17g\nrtol = %.17g\natol = %.17g\njacobian = %d\n",
+	    sp->type->name, sp->cfg.h, sp->cfg.rtol, sp->cfg.atol, sp->cfg.jac);
+	ADD("max_steps = %ld\nh_max = %.17g\n", sp->cfg.max_steps, sp->cfg.h_max);
+	ADD("var = %s\ndirection = %d\nskip = %ld\nkeep = %ld\nmax_time = %.17g\nstart = %s\n",
+	    ss_cli_columns[sp->component], sp->direction, sp->skip, sp->keep, sp->t_max,
+	    sp->start == SS_START_CONTINUE ? "continue" : "zero");
+	ADD("y0 =");
+	for (int i = 0; i < SS_MODEL_DIM; i++)
+		ADD(" %.17g", sp->y0[i]);
+	ADD("\n");
+#undef ADD
+	return s;
+}
+
+typedef struct {
+	const ss_sweep_spec *sp;
+	journal *j;
+	/* all results, filled from the journal and as values finish */
+	double *t, *y, *t_reached, *y_end, *cpu;
+	long *found, *kept, *status;
+	unsigned char *done;
+	size_t ndone, nfailed, nshort, total_todo, finished_now;
+	int progress;
+	double wall0, next_report;
+	char failures[4096];
+} bif_ctx;
+
+static void
+store(bif_ctx *c, const ss_sweep_result *r)
+{
+	const long keep = c->sp->keep;
+	size_t i = r->index;
+	for (long k = 0; k < keep; k++) {
+		c->t[i * keep + k] = k < r->kept ? r->t[k] : NAN;
+		for (int d = 0; d < SS_MODEL_DIM; d++)
+			c->y[(i * keep + k) * SS_MODEL_DIM + d] =
+				k < r->kept ? r->y[k * SS_MODEL_DIM + d] : NAN;
+	}
+	memcpy(c->y_end + i * SS_MODEL_DIM, r->y_end, sizeof r->y_end);
+	c->t_reached[i] = r->t_reached;
+	c->cpu[i] = r->cpu_seconds;
+	c->found[i] = r->found;
+	c->kept[i] = r->kept;
+	c->status[i] = r->status;
+	if (!c->done[i])
+		c->ndone++;
+	c->done[i] = 1;
+	if (r->status < 0)
+		c->nfailed++;
+	if (r->status == SS_SECTION_SHORT)
+		c->nshort++;
+}
+
+static void
+load(const ss_sweep_result *r, void *data)
+{
+	store(data, r);
+}
+
+static void
+report_progress(bif_ctx *c, int final)
+{
+	double now = run_wall_seconds();
+	if (!final && now < c->next_report)
+		return;
+	c->next_report = now + 0.5;
+	double el = now - c->wall0;
+	double eta = c->finished_now ? el * (double)(c->total_todo - c->finished_now)
+				      / (double)c->finished_now : 0;
+	fprintf(stderr, "\rbifurcation: %zu / %zu values, %.1f s elapsed, ~%.0f s left   %s",
+		c->ndone, c->sp->n, el, eta, final ? "\n" : "");
+	fflush(stderr);
+}
+
+static int
+on_done(const ss_sweep_result *r, void *data)
+{
+	bif_ctx *c = data;
+	if (r->status < 0) {
+		fprintf(stderr, "%sstickslip bifurcation: V0 = %.17g: %s\n", c->progress ? "\n" : "",
+			r->value, r->message);
+		size_t l = strlen(c->failures);
+		snprintf(c->failures + l, sizeof c->failures - l, "%sV0 = %.17g: %s",
+			 l ? "; " : "", r->value, r->message);
+	}
+	if (journal_append(c->j, r) != 0)
+		return EXIT_OUTPUT;
+	store(c, r);
+	c->finished_now++;
+	if (c->progress)
+		report_progress(c, 0);
+	return run_interrupted() ? EXIT_INTERRUPT : 0;
+}
+
+static int
+stop_requested(void *data)
+{
+	(void)data;
+	return run_interrupted();
+}
+
+static int
+write_result(const char *out, bif_ctx *c, const common_settings *cs, const double *v0,
+	     double vmin, double vmax, int nthreads, double cpu, const char *command_line)
+{
+	const ss_sweep_spec *sp = c->sp;
+	char err[1024];
+	h5out *h = h5out_create(out, err, sizeof err);
+	if (!h) {
+		opts_error("-o %s: %s", out, err);
+		return EXIT_OUTPUT;
+	}
+	size_t n = sp->n, keep = (size_t)sp->keep;
+	size_t d2[2] = { n, keep }, d3[3] = { n, keep, SS_MODEL_DIM }, de[2] = { n, SS_MODEL_DIM };
+	double total_cpu = 0;
+	for (size_t i = 0; i < n; i++)
+		total_cpu += c->cpu[i];
+	int r = h5out_dataset(h, "/bifurcation/v0", v0, n);
+	r |= h5out_dataset_nd(h, "/bifurcation/t", 2, d2, c->t);
+	r |= h5out_dataset_nd(h, "/bifurcation/y", 3, d3, c->y);
+	r |= h5out_attr_strings(h, "/bifurcation/y", "columns", ss_cli_columns, SS_MODEL_DIM);
+	r |= h5out_dataset_long(h, "/bifurcation/found", c->found, n);
+	r |= h5out_dataset_long(h, "/bifurcation/kept", c->kept, n);
+	r |= h5out_dataset_long(h, "/bifurcation/status", c->status, n);
+	r |= h5out_dataset(h, "/bifurcation/t_reached", c->t_reached, n);
+	r |= h5out_dataset_nd(h, "/bifurcation/y_end", 2, de, c->y_end);
+	r |= h5out_dataset(h, "/bifurcation/cpu_seconds", c->cpu, n);
+	r |= run_write_provenance(h, "bifurcation", &cs->params, cs->type, &cs->cfg, command_line);
+	r |= h5out_attr_double(h, "/", "v0_min", vmin);
+	r |= h5out_attr_double(h, "/", "v0_max", vmax);
+	r |= h5out_attr_long(h, "/", "n", (long)n);
+	r |= h5out_attr_string(h, "/", "start", sp->start == SS_START_CONTINUE ? "continue" : "zero");
+	r |= h5out_attr_doubles(h, "/", "y0", sp->y0, SS_MODEL_DIM);
+	r |= h5out_attr_long(h, "/", "threads", nthreads);
+	r |= h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
+	r |= h5out_attr_double(h, "/", "cpu_seconds_this_run", cpu);
+	r |= h5out_attr_string(h, "/bifurcation", "variable", ss_cli_columns[sp->component]);
+	r |= h5out_attr_string(h, "/bifurcation", "direction", direction_name(sp->direction));
+	r |= h5out_attr_long(h, "/bifurcation", "skip", sp->skip);
+	r |= h5out_attr_long(h, "/bifurcation", "keep", sp->keep);
+	r |= h5out_attr_double(h, "/bifurcation", "max_time", sp->t_max);
+	r |= h5out_attr_string(h, "/bifurcation", "status_codes",
+			       "0 complete, 2 short (max_time reached first), < 0 solver failure");
+	r |= h5out_attr_string(h, "/bifurcation", "failures", c->failures);
+	if (r) {
+		opts_error("-o %s: %s", out, h5out_error(h));
+		h5out_abort(h);
+		return EXIT_OUTPUT;
+	}
+	if (h5out_commit(h, err, sizeof err) != 0) {
+		opts_error("-o %s: %s", out, err);
+		return EXIT_OUTPUT;
+	}
+	return EXIT_OK;
+}
+
+int
+cmd_bifurcation(int argc, char **argv, const char *command_line)
+{
+	common_settings cs;
+	common_defaults(&cs);
+	ss_sweep_spec sp;
+	memset(&sp, 0, sizeof sp);
+	double vmin = 0.001, vmax = 0.05;
+	long n = 400, threads = sysconf(_SC_NPROCESSORS_ONLN);
+	int resume = 0, quiet = 0, c, bad = 0, v0_given = 0;
+	const char *out = NULL;
+	sp.component = SS_V1;
+	sp.direction = SS_EVENT_RISING;
+	sp.skip = 1000;
+	sp.keep = 150;
+	sp.t_max = 1e5;
+	sp.start = SS_START_ZERO;
+	opts_set_command("bifurcation");
+	optind = 1;
+	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+		if (c == O_V0)
+			v0_given = 1;
+		int r = common_option(c, optarg, &cs);
+		if (r) {
+			bad = r < 0;
+			continue;
+		}
+		switch (c) {
+		case O_VMIN: bad = opts_double("--v0-min", optarg, &vmin); break;
+		case O_VMAX: bad = opts_double("--v0-max", optarg, &vmax); break;
+		case O_N: bad = opts_long_ge("--n", optarg, 1, &n); break;
+		case O_START:
+			if (strcmp(optarg, "zero") == 0)
+				sp.start = SS_START_ZERO;
+			else if (strcmp(optarg, "continue") == 0)
+				sp.start = SS_START_CONTINUE;
+			else {
+				opts_error("--start: expected zero or continue, got '%s'", optarg);
+				bad = 1;
+			}
+			break;
+		case O_THREADS: bad = opts_long_ge("--threads", optarg, 1, &threads); break;
+		case O_RESUME: resume = 1; break;
+		case O_VAR: bad = opts_section_var(optarg, &sp.component); break;
+		case O_DIR: bad = opts_direction(optarg, &sp.direction); break;
+		case O_SKIP: bad = opts_long_ge("--skip", optarg, 0, &sp.skip); break;
+		case O_KEEP: bad = opts_long_ge("--keep", optarg, 1, &sp.keep); break;
+		case O_MAXTIME: bad = opts_double_gt("--max-time", optarg, 0, &sp.t_max); break;
+		case 'o': out = optarg; break;
+		case 'q': quiet = 1; break;
+		case 'h': fputs(usage, stdout); return EXIT_OK;
+		default: bad = 1; break;
+		}
+	}
+	if (bad) {
+		fprintf(stderr, "Try 'stickslip bifurcation --help'.\n");
+		return EXIT_USAGE;
+	}
+	if (optind < argc) {
+		opts_error("unexpected argument '%s'", argv[optind]);
+		return EXIT_USAGE;
+	}
+	if (common_validate(&cs))
+		return EXIT_USAGE;
+	if (v0_given) {
+		opts_error("--v0: V0 is the swept parameter here; give its range with --v0-min "
+			   "and --v0-max");
+		return EXIT_USAGE;
+	}
+	if (vmax < vmin) {
+		opts_error("--v0-max: expected a value >= --v0-min = %g, got %g", vmin, vmax);
+		return EXIT_USAGE;
+	}
+	if (n > 100000000L || threads > 1024) {
+		opts_error("%s: at most %s", n > 100000000L ? "--n" : "--threads",
+			   n > 100000000L ? "1e8 values" : "1024 threads");
+		return EXIT_USAGE;
+	}
+	if (n == 1 && vmax != vmin) {
+		opts_error("--n: 1 value needs --v0-min = --v0-max");
+		return EXIT_USAGE;
+	}
+	if (!out) {
+		opts_error("missing -o FILE.h5 (try 'stickslip bifurcation --help')");
+		return EXIT_USAGE;
+	}
+	char err[1024];
+	{   /* check the integrator settings once, before any work */
+		ss_system sys = ss_model_system(&cs.params);
+		ss_stepper *s = ss_stepper_alloc(cs.type, &sys, &cs.cfg, err, sizeof err);
+		if (!s) {
+			opts_error("%s", err);
+			return EXIT_USAGE;
+		}
+		ss_stepper_free(s);
+	}
+	double *v0 = malloc((size_t)n * sizeof(double));
+	bif_ctx ctx;
+	memset(&ctx, 0, sizeof ctx);
+	size_t keep = (size_t)sp.keep, nn = (size_t)n;
+	ctx.t = malloc(nn * keep * sizeof(double));
+	ctx.y = malloc(nn * keep * SS_MODEL_DIM * sizeof(double));
+	ctx.t_reached = calloc(nn, sizeof(double));
+	ctx.y_end = calloc(nn * SS_MODEL_DIM, sizeof(double));
+	ctx.cpu = calloc(nn, sizeof(double));
+	ctx.found = calloc(nn, sizeof(long));
+	ctx.kept = calloc(nn, sizeof(long));
+	ctx.status = calloc(nn, sizeof(long));
+	ctx.done = calloc(nn, 1);
+	unsigned char *todo = calloc(nn, 1);
+	int code = EXIT_OK;
+	char *header = NULL, *jpath = NULL;
+	if (!v0 || !ctx.t || !ctx.y || !ctx.t_reached || !ctx.y_end || !ctx.cpu || !ctx.found
+	    || !ctx.kept || !ctx.status || !ctx.done || !todo) {
+		opts_error("out of memory for %ld values of %ld crossings", n, sp.keep);
+		code = EXIT_USAGE;
+		goto out;
+	}
+	for (size_t i = 0; i < nn; i++) {
+		/* i (vmax - vmin) / (n - 1): both ends exact */
+		v0[i] = n == 1 ? vmin : vmin + (vmax - vmin) * (double)i / (double)(n - 1);
+		ctx.t[i * keep] = NAN;
+	}
+	for (size_t i = 0; i < nn * keep; i++)
+		ctx.t[i] = NAN;
+	for (size_t i = 0; i < nn * keep * SS_MODEL_DIM; i++)
+		ctx.y[i] = NAN;
+	sp.type = cs.type;
+	sp.cfg = cs.cfg;
+	sp.base = cs.params;
+	for (size_t i = 0; i < ss_params_count(); i++)
+		if (strcmp(ss_params_name(i), "v0") == 0)
+			sp.param = i;
+	sp.values = v0;
+	sp.n = nn;
+	memcpy(sp.y0, cs.y0, sizeof sp.y0);
+	sp.threads = sp.start == SS_START_CONTINUE ? 1 : (int)threads;
+	ctx.sp = &sp;
+	header = settings_text(&sp, vmin, vmax);
+	size_t plen = strlen(out) + 16;
+	jpath = malloc(plen);
+	if (!header || !jpath) {
+		opts_error("out of memory");
+		code = EXIT_USAGE;
+		goto out;
+	}
+	snprintf(jpath, plen, "%s.partial", out);
+	ctx.j = journal_open(jpath, header, nn, sp.keep, resume, load, &ctx, err, sizeof err);
+	if (!ctx.j) {
+		opts_error("%s", err);
+		/* "cannot create/repair": the disk; anything else: the options */
+		code = strstr(err, "cannot ") ? EXIT_OUTPUT : EXIT_USAGE;
+		goto out;
+	}
+	if (resume && !quiet)
+		fprintf(stderr, "bifurcation: resuming, %zu of %zu values already in %s\n",
+			journal_loaded(ctx.j), nn, jpath);
+	for (size_t i = 0; i < nn; i++) {
+		todo[i] = !ctx.done[i];
+		ctx.total_todo += todo[i];
+	}
+	if (sp.start == SS_START_CONTINUE) {
+		/* the chain goes on from the last value done */
+		for (size_t i = nn; i-- > 0;)
+			if (ctx.done[i]) {
+				memcpy(sp.y0, ctx.y_end + i * SS_MODEL_DIM, sizeof sp.y0);
+				break;
+			}
+	}
+	ctx.progress = !quiet && isatty(STDERR_FILENO);
+	ctx.wall0 = run_wall_seconds();
+	run_install_signals();
+	double cpu0 = run_cpu_seconds();
+	int st = ctx.total_todo ? ss_sweep_run(&sp, todo, on_done, stop_requested, &ctx) : SS_SUCCESS;
+	double cpu = run_cpu_seconds() - cpu0;
+	if (ctx.progress)
+		report_progress(&ctx, 1);
+	if (st != SS_SUCCESS) {
+		if (st == EXIT_INTERRUPT || run_interrupted()) {
+			opts_error("interrupted: %zu of %zu values are kept in %s; rerun with --resume "
+				   "to finish", ctx.ndone, nn, jpath);
+			code = EXIT_INTERRUPT;
+		} else if (st == EXIT_OUTPUT) {
+			opts_error("cannot write the journal %s: %s", jpath, strerror(errno));
+			code = EXIT_OUTPUT;
+		} else {
+			opts_error("the sweep failed: %s", ss_status_name(st));
+			code = EXIT_SOLVER;
+		}
+		journal_close(ctx.j, 0);
+		ctx.j = NULL;
+		goto out;
+	}
+	code = write_result(out, &ctx, &cs, v0, vmin, vmax, sp.threads, cpu, command_line);
+	journal_close(ctx.j, code == EXIT_OK);
+	ctx.j = NULL;
+	if (code == EXIT_OK) {
+		if (!quiet)
+			fprintf(stderr, "bifurcation: %zu values in %.1f s (CPU %.1f s on %d "
+				"thread%s), %zu short, %zu failed: %s\n", nn,
+				run_wall_seconds() - ctx.wall0, cpu, sp.threads,
+				sp.threads == 1 ? "" : "s", ctx.nshort, ctx.nfailed, out);
+		if (ctx.nfailed)
+			code = EXIT_SOLVER;
+	}
+out:
+	journal_close(ctx.j, 0);
+	free(header);
+	free(jpath);
+	free(v0);
+	free(ctx.t);
+	free(ctx.y);
+	free(ctx.t_reached);
+	free(ctx.y_end);
+	free(ctx.cpu);
+	free(ctx.found);
+	free(ctx.kept);
+	free(ctx.status);
+	free(ctx.done);
+	free(todo);
+	return code;
+}

@@ -1,0 +1,256 @@
+/* cmd_section.c -- `stickslip section`: one Poincare section of eq. (7).
+ *
+ * The section is g = y[VAR] (V1 by default, as the paper's Fig. 5) crossed
+ * in one direction (rising by default); the first --skip crossings are
+ * dropped and the next --keep written, each at its exact crossing time
+ * with the full state (the integrator's own solution, see ss_stepper.h).
+ */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cmds.h"
+#include "common.h"
+#include "h5out.h"
+#include "opts.h"
+#include "run.h"
+
+static const char usage[] =
+"Usage: stickslip section [OPTIONS] -o FILE.h5\n"
+"\n"
+"A Poincare section of eq. (7): the crossings of VAR = 0 in one direction,\n"
+"located exactly (event location on the integrator's own solution).  The\n"
+"first SKIP crossings are dropped and the next KEEP written to FILE.h5.\n"
+"\n"
+COMMON_USAGE_MODEL
+COMMON_USAGE_INTEGRATOR
+"Section:\n"
+"  --var VAR         the state variable that defines the section: X1 Y1 phi\n"
+"                    X2 V1 Z1 omega V2 (default V1, as the paper's Fig. 5)\n"
+"  --direction D     rising (default), falling or either\n"
+"  --skip N          crossings dropped first, >= 0 (default 1000, the paper's)\n"
+"  --keep N          crossings kept, >= 1 (default 150, the paper's)\n"
+"  --max-time T      stop at this time if fewer crossings came, > 0\n"
+"                    (default 1e5; the file then says status = short)\n"
+"Output:\n"
+"  -o, --output F    the HDF5 file to write (required)\n"
+"  -q, --quiet       no progress on stderr\n"
+"  -h, --help        this text\n"
+"\n"
+"Exit status: 0 success (also when --max-time came first: see the message),\n"
+"2 bad usage or input, 3 solver failure (time and state given), 4 output\n"
+"error, 130 interrupted.\n";
+
+enum { O_VAR = O_COMMON_END, O_DIR, O_SKIP, O_KEEP, O_MAXTIME };
+
+static const struct option longopts[] = {
+	COMMON_LONGOPTS,
+	{ "var", required_argument, NULL, O_VAR },
+	{ "direction", required_argument, NULL, O_DIR },
+	{ "skip", required_argument, NULL, O_SKIP },
+	{ "keep", required_argument, NULL, O_KEEP },
+	{ "max-time", required_argument, NULL, O_MAXTIME },
+	{ "output", required_argument, NULL, 'o' },
+	{ "quiet", no_argument, NULL, 'q' },
+	{ "help", no_argument, NULL, 'h' },
+	{ NULL, 0, NULL, 0 },
+};
+
+const char *const ss_cli_columns[SS_MODEL_DIM] = {
+	"X1", "Y1", "phi", "X2", "V1", "Z1", "omega", "V2",
+};
+
+int
+opts_section_var(const char *arg, size_t *comp)
+{
+	for (size_t i = 0; i < SS_MODEL_DIM; i++)
+		if (strcmp(arg, ss_cli_columns[i]) == 0) {
+			*comp = i;
+			return 0;
+		}
+	opts_error("--var: expected one of X1 Y1 phi X2 V1 Z1 omega V2, got '%s'", arg);
+	return -1;
+}
+
+int
+opts_direction(const char *arg, int *dir)
+{
+	if (strcmp(arg, "rising") == 0)
+		*dir = SS_EVENT_RISING;
+	else if (strcmp(arg, "falling") == 0)
+		*dir = SS_EVENT_FALLING;
+	else if (strcmp(arg, "either") == 0)
+		*dir = SS_EVENT_EITHER;
+	else {
+		opts_error("--direction: expected rising, falling or either, got '%s'", arg);
+		return -1;
+	}
+	return 0;
+}
+
+const char *
+direction_name(int dir)
+{
+	return dir > 0 ? "rising" : dir < 0 ? "falling" : "either";
+}
+
+typedef struct {
+	h5series *t, *y;
+	double wall0, next_report, t_max;
+	long need;
+	int progress;
+} sec_ctx;
+
+static int
+keep_crossing(long k, double t, const double y[], void *data)
+{
+	sec_ctx *c = data;
+	(void)k;
+	if (run_interrupted())
+		return EXIT_INTERRUPT;
+	return h5series_append(c->t, &t) || h5series_append(c->y, y) ? EXIT_OUTPUT : 0;
+}
+
+static int
+progress(double t, long found, void *data)
+{
+	sec_ctx *c = data;
+	if (run_interrupted())
+		return EXIT_INTERRUPT;
+	double now = run_wall_seconds();
+	if (c->progress && now >= c->next_report) {
+		c->next_report = now + 0.5;
+		fprintf(stderr, "\rsection: t = %.6g, %ld of %ld crossings, %.1f s elapsed   ", t,
+			found, c->need, now - c->wall0);
+		fflush(stderr);
+	}
+	return 0;
+}
+
+int
+cmd_section(int argc, char **argv, const char *command_line)
+{
+	common_settings cs;
+	common_defaults(&cs);
+	size_t comp = SS_V1;
+	int dir = SS_EVENT_RISING, quiet = 0, c, bad = 0;
+	long skip = 1000, keep = 150;
+	double t_max = 1e5;
+	const char *out = NULL;
+	opts_set_command("section");
+	optind = 1;
+	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+		int r = common_option(c, optarg, &cs);
+		if (r) {
+			bad = r < 0;
+			continue;
+		}
+		switch (c) {
+		case O_VAR: bad = opts_section_var(optarg, &comp); break;
+		case O_DIR: bad = opts_direction(optarg, &dir); break;
+		case O_SKIP: bad = opts_long_ge("--skip", optarg, 0, &skip); break;
+		case O_KEEP: bad = opts_long_ge("--keep", optarg, 1, &keep); break;
+		case O_MAXTIME: bad = opts_double_gt("--max-time", optarg, 0, &t_max); break;
+		case 'o': out = optarg; break;
+		case 'q': quiet = 1; break;
+		case 'h': fputs(usage, stdout); return EXIT_OK;
+		default: bad = 1; break;
+		}
+	}
+	if (bad) {
+		fprintf(stderr, "Try 'stickslip section --help'.\n");
+		return EXIT_USAGE;
+	}
+	if (optind < argc) {
+		opts_error("unexpected argument '%s'", argv[optind]);
+		return EXIT_USAGE;
+	}
+	if (common_validate(&cs))
+		return EXIT_USAGE;
+	if (!out) {
+		opts_error("missing -o FILE.h5 (try 'stickslip section --help')");
+		return EXIT_USAGE;
+	}
+	char err[1024];
+	ss_system sys = ss_model_system(&cs.params);
+	ss_stepper *s = ss_stepper_alloc(cs.type, &sys, &cs.cfg, err, sizeof err);
+	if (!s) {
+		opts_error("%s", err);
+		return EXIT_USAGE;
+	}
+	run_install_signals();
+	h5out *h = h5out_create(out, err, sizeof err);
+	if (!h) {
+		opts_error("-o %s: %s", out, err);
+		ss_stepper_free(s);
+		return EXIT_OUTPUT;
+	}
+	sec_ctx ctx = { 0 };
+	ctx.t = h5out_series(h, "/section/t", 1, (size_t)keep);
+	ctx.y = h5out_series(h, "/section/y", SS_MODEL_DIM, (size_t)keep);
+	ctx.wall0 = run_wall_seconds();
+	ctx.need = skip + keep;
+	ctx.t_max = t_max;
+	ctx.progress = !quiet && isatty(STDERR_FILENO);
+	int code = EXIT_OK;
+	if (!ctx.t || !ctx.y
+	    || h5out_attr_strings(h, "/section/y", "columns", ss_cli_columns, SS_MODEL_DIM)) {
+		opts_error("-o %s: %s", out, h5out_error(h));
+		code = EXIT_OUTPUT;
+	}
+	ss_section_spec spec = { ss_event_component, dir, &comp, skip, keep, t_max, 0,
+				 progress, &ctx };
+	ss_section_result res = { 0, 0, 0 };
+	double cpu0 = run_cpu_seconds();
+	int st = code ? code : ss_section_run(s, 0.0, cs.y0, &spec, keep_crossing, &ctx, &res, NULL);
+	double cpu = run_cpu_seconds() - cpu0;
+	if (ctx.progress)
+		fputc('\n', stderr);
+	if (st == EXIT_INTERRUPT) {
+		opts_error("interrupted; no output written");
+		code = EXIT_INTERRUPT;
+	} else if (st == EXIT_OUTPUT) {
+		opts_error("-o %s: %s", out, h5out_error(h));
+		code = EXIT_OUTPUT;
+	} else if (st < 0) {
+		opts_error("%s (%s)", ss_stepper_error(s), ss_status_name(st));
+		code = EXIT_SOLVER;
+	}
+	if (code != EXIT_OK) {
+		h5out_abort(h);
+		ss_stepper_free(s);
+		return code;
+	}
+	ss_stepper_stats stats;
+	ss_stepper_get_stats(s, &stats);
+	ss_stepper_free(s);
+	int r = run_write_provenance(h, "section", &cs.params, cs.type, &cs.cfg, command_line);
+	r |= run_write_stats(h, &stats, cpu);
+	r |= h5out_attr_string(h, "/section", "variable", ss_cli_columns[comp]);
+	r |= h5out_attr_string(h, "/section", "direction", direction_name(dir));
+	r |= h5out_attr_long(h, "/section", "skip", skip);
+	r |= h5out_attr_long(h, "/section", "keep", keep);
+	r |= h5out_attr_double(h, "/section", "max_time", t_max);
+	r |= h5out_attr_long(h, "/section", "found", res.found);
+	r |= h5out_attr_long(h, "/section", "kept", res.kept);
+	r |= h5out_attr_double(h, "/section", "t_reached", res.t_reached);
+	r |= h5out_attr_string(h, "/section", "status", st == SS_SECTION_SHORT ? "short" : "complete");
+	r |= h5out_attr_doubles(h, "/", "y0", cs.y0, SS_MODEL_DIM);
+	if (r) {
+		opts_error("-o %s: %s", out, h5out_error(h));
+		h5out_abort(h);
+		return EXIT_OUTPUT;
+	}
+	if (h5out_commit(h, err, sizeof err) != 0) {
+		opts_error("-o %s: %s", out, err);
+		return EXIT_OUTPUT;
+	}
+	if (st == SS_SECTION_SHORT)
+		opts_error("only %ld crossings of %s = 0 (%s) by --max-time %g, fewer than skip + "
+			   "keep = %ld (a fixed point, or a motion that does not cross the section?); "
+			   "%s holds the %ld kept, status = short", res.found, ss_cli_columns[comp],
+			   direction_name(dir), t_max, skip + keep, out, res.kept);
+	return EXIT_OK;
+}

@@ -1,0 +1,46 @@
+/* common.c -- see common.h. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cmds.h"
+#include "common.h"
+#include "opts.h"
+
+void
+common_defaults(common_settings *cs)
+{
+	memset(cs, 0, sizeof *cs);
+	ss_params_default(&cs->params);
+	ss_stepper_config_default(&cs->cfg);
+	cs->type = ss_stepper_rk4;
+}
+
+int
+common_option(int c, const char *arg, common_settings *cs)
+{
+	int bad;
+	switch (c) {
+	case O_V0: bad = opts_double("--v0", arg, &cs->params.v0); break;
+	case O_EPS: bad = opts_double_gt("--eps", arg, 0, &cs->params.eps); break;
+	case O_SET: bad = opts_model_set(&cs->params, arg); break;
+	case O_Y0: bad = opts_double_list("--y0", arg, cs->y0, SS_MODEL_DIM); break;
+	case O_METHOD: bad = opts_method(arg, &cs->type); break;
+	case O_H: bad = opts_double_gt("--h", arg, 0, &cs->cfg.h); break;
+	case O_RTOL: bad = opts_double_gt("--rtol", arg, 0, &cs->cfg.rtol); break;
+	case O_ATOL: bad = opts_double_gt("--atol", arg, 0, &cs->cfg.atol); break;
+	case O_JAC: bad = opts_jacobian(arg, &cs->cfg.jac); break;
+	case O_MAXSTEPS: bad = opts_long_ge("--max-steps", arg, 1, &cs->cfg.max_steps); break;
+	default: return 0;
+	}
+	return bad ? -1 : 1;
+}
+
+int
+common_validate(const common_settings *cs)
+{
+	if (cs->cfg.rtol >= 1) {
+		opts_error("--rtol: expected a number in (0, 1), got %g", cs->cfg.rtol);
+		return -1;
+	}
+	return 0;
+}

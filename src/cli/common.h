@@ -1,0 +1,65 @@
+/* common.h -- the model and integrator options every subcommand shares:
+ * --v0 --eps --set --y0 --method --h --rtol --atol --jacobian --max-steps. */
+#ifndef SS_CLI_COMMON_H
+#define SS_CLI_COMMON_H
+
+#include <getopt.h>
+#include "stickslip/stickslip.h"
+
+typedef struct {
+	ss_params params;
+	const ss_stepper_type *type;
+	ss_stepper_config cfg;
+	double y0[SS_MODEL_DIM];
+} common_settings;
+
+enum {
+	O_V0 = 256, O_EPS, O_SET, O_Y0, O_METHOD, O_H, O_RTOL, O_ATOL, O_JAC, O_MAXSTEPS,
+	O_COMMON_END   /* first value free for a command's own options */
+};
+
+#define COMMON_LONGOPTS                                             \
+	{ "v0", required_argument, NULL, O_V0 },                    \
+	{ "eps", required_argument, NULL, O_EPS },                  \
+	{ "set", required_argument, NULL, O_SET },                  \
+	{ "y0", required_argument, NULL, O_Y0 },                    \
+	{ "method", required_argument, NULL, O_METHOD },            \
+	{ "h", required_argument, NULL, O_H },                      \
+	{ "rtol", required_argument, NULL, O_RTOL },                \
+	{ "atol", required_argument, NULL, O_ATOL },                \
+	{ "jacobian", required_argument, NULL, O_JAC },             \
+	{ "max-steps", required_argument, NULL, O_MAXSTEPS }
+
+#define COMMON_USAGE_MODEL                                                          \
+	"Model:\n"                                                                  \
+	"  --v0 V            belt velocity V0 (default 0.015)\n"                    \
+	"  --eps E           smoothing width of eqs. (8)-(9), > 0 (default 1e-4)\n" \
+	"  --set NAME=VALUE  any model parameter (a1 a2 a3 b1 b2 c1 c2 c3 c4 fg e1 e2\n" \
+	"                    mu0 alpha beta eps v0); repeatable\n"                  \
+	"  --y0 A,B,...      the 8 initial values X1,Y1,phi,X2,V1,Z1,omega,V2\n"   \
+	"                    (default: all zero, as the paper)\n"
+
+#define COMMON_USAGE_INTEGRATOR                                                     \
+	"Integrator:\n"                                                             \
+	"  --method M        rk4 (fixed step, the paper's), cvode (BDF), rkck,\n"   \
+	"                    rk8pd, rkf45 (GSL's adaptive explicit pairs)\n"        \
+	"  --h H             rk4 step, > 0 (default 0.001, the paper's); first trial\n" \
+	"                    step of the GSL pairs\n"                               \
+	"  --rtol R          relative tolerance of the adaptive methods, in (0, 1)\n" \
+	"                    (default 1e-8)\n"                                      \
+	"  --atol A          absolute tolerance of the adaptive methods, > 0\n"     \
+	"                    (default 1e-10)\n"                                     \
+	"  --jacobian J      cvode Jacobian: analytic (default) or fd\n"            \
+	"  --max-steps N     adaptive steps allowed between two outputs (default 1e7)\n"
+
+/* The paper's model, RK4 at h = 0.001, zero initial conditions. */
+void common_defaults(common_settings *cs);
+
+/* Handle option c if it is a common one: 1 handled, -1 bad (message
+ * printed), 0 not a common option. */
+int common_option(int c, const char *arg, common_settings *cs);
+
+/* Checks that need all options: 0 or -1 after a message. */
+int common_validate(const common_settings *cs);
+
+#endif

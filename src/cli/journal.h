@@ -1,0 +1,39 @@
+/* journal.h -- the append-only checkpoint of a long sweep.
+ *
+ * A sweep writes each finished value as one fixed-size record to
+ * FILE.h5.partial, flushed to disk (fdatasync) before the next is taken, so
+ * a killed job loses at most the values under way.  The journal opens with
+ * the sweep's full settings as text; a resume checks them line by line.
+ * Each record ends with an FNV-1a checksum: a torn last record (the job
+ * died mid-write) is detected and cut off.
+ *
+ * Record: index, status, found, kept, t_reached, cpu_seconds, y_end[8],
+ * t[keep], y[keep][8] -- all as 8-byte fields.
+ */
+#ifndef SS_CLI_JOURNAL_H
+#define SS_CLI_JOURNAL_H
+
+#include <stddef.h>
+#include "stickslip/ss_sweep.h"
+
+typedef struct journal journal;
+
+/* Open path for a sweep whose settings are `header` with n values of
+ * `keep` crossings.  resume = 0: the file must not exist (else -1 with a
+ * message); resume = 1: an existing journal is read (its header must equal
+ * `header`), a missing one is created.  For every valid record, load() is
+ * called (it may be NULL).  Returns NULL with err[len] on failure. */
+journal *journal_open(const char *path, const char *header, size_t n, long keep, int resume,
+		      void (*load)(const ss_sweep_result *r, void *data), void *data,
+		      char *err, size_t len);
+
+/* Append a result and flush it to disk; 0 or -1 (errno set). */
+int journal_append(journal *j, const ss_sweep_result *r);
+
+/* Number of records read at open. */
+size_t journal_loaded(const journal *j);
+
+/* Close; remove the file when `remove_file` (the sweep completed). */
+void journal_close(journal *j, int remove_file);
+
+#endif

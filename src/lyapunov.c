@@ -1,0 +1,461 @@
+/* lyapunov.c -- the Lyapunov spectrum by re-orthonormalised tangent
+ * vectors (Benettin, Galgani, Giorgilli & Strelcyn 1980; Shimada &
+ * Nagashima 1979), the method of the paper's Section 4, with batch-means
+ * error bars, the sum rule and a classification (ss_lyapunov.h).
+ *
+ * Procedure, with M = T / dt_ortho intervals:
+ *   1. the state alone from (t0, y0) over t_transient (base stepper);
+ *   2. z = (y, e_1 .. e_m, 0) with m tangent vectors, m = k or n - 1;
+ *   3. for each interval j: advance the extended system by dt_ortho;
+ *      V = Q R; l_ij = ln|R_ii|; d_j = q (the integral of tr J over the
+ *      interval); V <- Q, q <- 0; reset the stepper there;
+ *   4. lambda_i = sum_j l_ij / T, <tr J> = sum_j d_j / T; with
+ *      last_from_trace, l_nj = d_j - sum_{i<n} l_ij, so lambda_n is the
+ *      sum rule's and every statistic below treats it like the others.
+ * Interval ends are t_start + j dt_ortho (multiplied, not summed, so the
+ * grid does not drift); T / dt_ortho must be a whole number to 1e-9.
+ * Batches: interval j belongs to batch floor(j B / M), so batches differ by
+ * at most one interval.  Running estimates: at the end of interval
+ * ceil((r + 1) M / R) - 1, r = 0 .. R - 1 (the last is the final value).
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stickslip/ss_lyapunov.h"
+#include "stepper_impl.h"
+
+/* A whole number of intervals to this relative accuracy: far above the
+ * rounding of T / dt_ortho (~1e-16 M), far below one interval. */
+#define WHOLE_SLACK 1e-9
+
+void
+ss_lyap_spec_default(ss_lyap_spec *spec, size_t n)
+{
+	memset(spec, 0, sizeof *spec);
+	spec->t_transient = 1e4;
+	spec->t_total = 1e5;
+	spec->dt_ortho = 0.5;
+	spec->k = n;
+	spec->ortho = SS_ORTHO_CGS;
+	spec->n_blocks = 32;
+	spec->n_running = 1000;
+	spec->z = 3.0;
+}
+
+size_t
+ss_lyap_spec_vectors(const ss_lyap_spec *spec)
+{
+	return spec->last_from_trace ? spec->k - 1 : spec->k;
+}
+
+const char *
+ss_lyap_kind_name(int kind)
+{
+	switch (kind) {
+	case SS_LYAP_FIXED_POINT: return "fixed point";
+	case SS_LYAP_PERIODIC: return "periodic";
+	case SS_LYAP_QUASI_PERIODIC: return "quasi-periodic";
+	case SS_LYAP_CHAOTIC: return "chaotic";
+	case SS_LYAP_HYPERCHAOTIC: return "hyper-chaotic";
+	default: return "unknown";
+	}
+}
+
+static int
+cmp_desc(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return x < y ? 1 : x > y ? -1 : 0;
+}
+
+double
+ss_kaplan_yorke(const double lambda[], size_t k)
+{
+	double *s = malloc(k * sizeof(double));
+	if (!s || k == 0) {
+		free(s);
+		return NAN;
+	}
+	memcpy(s, lambda, k * sizeof(double));
+	qsort(s, k, sizeof(double), cmp_desc);
+	double sum = 0, d = 0;
+	size_t j = 0;
+	while (j < k && sum + s[j] >= 0) {
+		sum += s[j];
+		j++;
+	}
+	if (j == 0)
+		d = 0;
+	else if (j == k)
+		d = (double)k;
+	else
+		d = (double)j + sum / fabs(s[j]);
+	free(s);
+	return d;
+}
+
+int
+ss_lyap_classify(const double lambda[], const double tol[], size_t k, int *pos, int *zero,
+		 int *neg)
+{
+	int p = 0, z = 0, m = 0;
+	for (size_t i = 0; i < k; i++) {
+		if (lambda[i] > tol[i])
+			p++;
+		else if (lambda[i] < -tol[i])
+			m++;
+		else
+			z++;
+	}
+	if (pos)
+		*pos = p;
+	if (zero)
+		*zero = z;
+	if (neg)
+		*neg = m;
+	if (p >= 2)
+		return SS_LYAP_HYPERCHAOTIC;
+	if (p == 1)
+		return SS_LYAP_CHAOTIC;
+	if (z >= 2)
+		return SS_LYAP_QUASI_PERIODIC;
+	if (z == 1)
+		return SS_LYAP_PERIODIC;
+	return SS_LYAP_FIXED_POINT;
+}
+
+void
+ss_lyap_result_free(ss_lyap_result *r)
+{
+	if (!r)
+		return;
+	free(r->exponents);
+	free(r->se);
+	free(r->second_half);
+	free(r->tolerance);
+	free(r->block_means);
+	free(r->block_edges);
+	free(r->running_t);
+	free(r->running);
+	free(r->y_end);
+	free(r);
+}
+
+static ss_lyap_result *
+result_alloc(size_t n, size_t k, size_t nb, size_t nr)
+{
+	ss_lyap_result *r = calloc(1, sizeof *r);
+	if (!r)
+		return NULL;
+	r->n = n;
+	r->k = k;
+	r->n_blocks = nb;
+	r->n_running = nr;
+	r->exponents = calloc(k, sizeof(double));
+	r->se = calloc(k, sizeof(double));
+	r->second_half = calloc(k, sizeof(double));
+	r->tolerance = calloc(k, sizeof(double));
+	r->block_means = calloc(nb * k, sizeof(double));
+	r->block_edges = calloc(nb + 1, sizeof(double));
+	r->running_t = calloc(nr, sizeof(double));
+	r->running = calloc(nr * k, sizeof(double));
+	r->y_end = calloc(n, sizeof(double));
+	if (!r->exponents || !r->se || !r->second_half || !r->tolerance || !r->block_means
+	    || !r->block_edges || !r->running_t || !r->running || !r->y_end) {
+		ss_lyap_result_free(r);
+		return NULL;
+	}
+	return r;
+}
+
+static int
+check_spec(const ss_lyap_spec *sp, size_t n, long *intervals, char *msg, size_t len)
+{
+	if (!(sp->t_transient >= 0) || !isfinite(sp->t_transient)) {
+		ss_msg(msg, len, "lyapunov: t_transient = %g must be a finite number >= 0",
+		       sp->t_transient);
+		return SS_EINVAL;
+	}
+	if (!(sp->t_total > 0) || !isfinite(sp->t_total)) {
+		ss_msg(msg, len, "lyapunov: t_total = %g must be a finite number > 0", sp->t_total);
+		return SS_EINVAL;
+	}
+	if (!(sp->dt_ortho > 0) || !isfinite(sp->dt_ortho) || sp->dt_ortho > sp->t_total) {
+		ss_msg(msg, len, "lyapunov: dt_ortho = %g must lie in (0, t_total = %g]",
+		       sp->dt_ortho, sp->t_total);
+		return SS_EINVAL;
+	}
+	double m = sp->t_total / sp->dt_ortho;
+	if (fabs(m - nearbyint(m)) > WHOLE_SLACK * m || m > 1e12) {
+		ss_msg(msg, len, "lyapunov: t_total = %g must be a whole multiple of dt_ortho = %g "
+		       "(and at most 1e12 intervals)", sp->t_total, sp->dt_ortho);
+		return SS_EINVAL;
+	}
+	*intervals = (long)nearbyint(m);
+	if (sp->k < 1 || sp->k > n) {
+		ss_msg(msg, len, "lyapunov: k = %zu exponents must lie in [1, n = %zu]", sp->k, n);
+		return SS_EINVAL;
+	}
+	if (sp->last_from_trace && (sp->k != n || n < 2)) {
+		ss_msg(msg, len, "lyapunov: the last exponent from the trace needs all n = %zu "
+		       "exponents (k = %zu) and n >= 2", n, sp->k);
+		return SS_EINVAL;
+	}
+	if (!ss_ortho_name(sp->ortho)) {
+		ss_msg(msg, len, "lyapunov: unknown orthonormalisation %d", sp->ortho);
+		return SS_EINVAL;
+	}
+	if (sp->single_precision && sp->ortho == SS_ORTHO_HOUSEHOLDER) {
+		ss_msg(msg, len, "lyapunov: single precision is emulated for cgs and mgs only");
+		return SS_EINVAL;
+	}
+	if (sp->n_blocks < 2 || (long)sp->n_blocks > *intervals) {
+		ss_msg(msg, len, "lyapunov: n_blocks = %zu must lie in [2, T / dt_ortho = %ld]",
+		       sp->n_blocks, *intervals);
+		return SS_EINVAL;
+	}
+	if (sp->n_running < 1 || (long)sp->n_running > *intervals) {
+		ss_msg(msg, len, "lyapunov: n_running = %zu must lie in [1, T / dt_ortho = %ld]",
+		       sp->n_running, *intervals);
+		return SS_EINVAL;
+	}
+	if (!(sp->z > 0) || !isfinite(sp->z)) {
+		ss_msg(msg, len, "lyapunov: z = %g must be a finite number > 0", sp->z);
+		return SS_EINVAL;
+	}
+	return SS_SUCCESS;
+}
+
+/* Batch means: mean, and the standard error with weights w_b = T_b / T. */
+static void
+batch_stats(const double *means, const double *edges, size_t nb, size_t stride,
+	    double total, double *mean, double *se)
+{
+	double m = 0, v = 0;
+	for (size_t b = 0; b < nb; b++)
+		m += means[b * stride] * (edges[b + 1] - edges[b]) / total;
+	for (size_t b = 0; b < nb; b++) {
+		double w = (edges[b + 1] - edges[b]) / total, d = means[b * stride] - m;
+		v += w * w * d * d;
+	}
+	*mean = m;
+	*se = sqrt(v * (double)nb / (double)(nb - 1));
+}
+
+int
+ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tangent *tg,
+		const ss_lyap_spec *sp, double t0, const double y0[],
+		ss_lyap_progress_fn progress, void *data, ss_lyap_result **out,
+		ss_stepper **failed_stepper, char *msg, size_t len)
+{
+	const ss_system *base = ss_tangent_base(tg);
+	const size_t n = base->dim, k = sp->k, m = ss_lyap_spec_vectors(sp);
+	long M = 0;
+	int st;
+	*out = NULL;
+	if (failed_stepper)
+		*failed_stepper = NULL;
+	if ((st = check_spec(sp, n, &M, msg, len)) != SS_SUCCESS)
+		return st;
+	if (ss_tangent_k(tg) != m || ss_stepper_system(ext_stepper)->dim != n * (1 + m) + 1) {
+		ss_msg(msg, len, "lyapunov: the extended stepper must integrate %zu tangent "
+		       "vectors (dimension %zu)", m, n * (1 + m) + 1);
+		return SS_EINVAL;
+	}
+	if (sp->t_transient > 0 && (!base_stepper || ss_stepper_system(base_stepper)->dim != n)) {
+		ss_msg(msg, len, "lyapunov: a transient needs a stepper on the base system");
+		return SS_EINVAL;
+	}
+	if (!isfinite(t0) || !ss_all_finite(y0, n)) {
+		ss_msg(msg, len, "lyapunov: the initial time and state must be finite");
+		return SS_EINVAL;
+	}
+	const size_t B = sp->n_blocks, R = sp->n_running, dim = n * (1 + m) + 1;
+	ss_lyap_result *r = result_alloc(n, k, B, R);
+	double *z = calloc(dim, sizeof(double));
+	double *logr = calloc(k, sizeof(double));
+	double *sum = calloc(k, sizeof(double));      /* over the window */
+	double *sum2 = calloc(k, sizeof(double));     /* over its second half */
+	double *bsum = calloc(B * (k + 1), sizeof(double));   /* per batch; [k] = div */
+	if (!r || !z || !logr || !sum || !sum2 || !bsum) {
+		st = SS_ENOMEM;
+		ss_msg(msg, len, "lyapunov: out of memory");
+		goto fail;
+	}
+	double t = t0;
+	memcpy(z, y0, n * sizeof(double));
+	if (sp->t_transient > 0) {
+		st = ss_stepper_reset(base_stepper, t0, y0);
+		if (st == SS_SUCCESS)
+			st = ss_stepper_advance(base_stepper, t0 + sp->t_transient, &t, z);
+		if (st != SS_SUCCESS) {
+			if (failed_stepper)
+				*failed_stepper = base_stepper;
+			ss_msg(msg, len, "lyapunov: transient: %s", ss_stepper_error(base_stepper));
+			goto fail;
+		}
+	}
+	const double t_start = t;
+	const double T = (double)M * sp->dt_ortho;
+	for (size_t c = 0; c < m; c++)
+		z[n + c * n + c] = 1.0;
+	if ((st = ss_stepper_reset(ext_stepper, t_start, z)) != SS_SUCCESS) {
+		if (failed_stepper)
+			*failed_stepper = ext_stepper;
+		ss_msg(msg, len, "lyapunov: %s", ss_stepper_error(ext_stepper));
+		goto fail;
+	}
+	double div_sum = 0, spread_max = 0;
+	size_t next_run = 0;
+	for (long j = 0; j < M; j++) {
+		double t_next = t_start + (double)(j + 1) * sp->dt_ortho;
+		st = ss_stepper_advance(ext_stepper, t_next, &t, z);
+		if (st != SS_SUCCESS) {
+			if (failed_stepper)
+				*failed_stepper = ext_stepper;
+			ss_msg(msg, len, "lyapunov: %s", ss_stepper_error(ext_stepper));
+			goto fail;
+		}
+		st = ss_ortho_qr(sp->ortho, sp->single_precision, n, m, z + n, logr);
+		if (st != SS_SUCCESS) {
+			ss_msg(msg, len, "lyapunov: the tangent vectors degenerated (a zero or "
+			       "non-finite column) at t = %.17g, interval %ld", t, j);
+			goto fail;
+		}
+		double d = z[dim - 1];
+		if (m < k) {   /* last_from_trace: lambda_n by the sum rule */
+			double s = 0;
+			for (size_t i = 0; i < m; i++)
+				s += logr[i];
+			logr[k - 1] = d - s;
+		}
+		double lo = logr[0], hi = logr[0];
+		for (size_t i = 1; i < m; i++) {
+			lo = fmin(lo, logr[i]);
+			hi = fmax(hi, logr[i]);
+		}
+		spread_max = fmax(spread_max, hi - lo);
+		size_t b = (size_t)((double)j * (double)B / (double)M);
+		if (b >= B)
+			b = B - 1;
+		for (size_t i = 0; i < k; i++) {
+			sum[i] += logr[i];
+			if (j >= M / 2)
+				sum2[i] += logr[i];
+			bsum[b * (k + 1) + i] += logr[i];
+		}
+		bsum[b * (k + 1) + k] += d;
+		div_sum += d;
+		z[dim - 1] = 0;
+		if (next_run < R) {
+			long jr = (long)ceil((double)(next_run + 1) * (double)M / (double)R) - 1;
+			if (j >= jr) {
+				double el = (double)(j + 1) * sp->dt_ortho;
+				r->running_t[next_run] = t_start + el;
+				for (size_t i = 0; i < k; i++)
+					r->running[next_run * k + i] = sum[i] / el;
+				next_run++;
+			}
+		}
+		if (j + 1 < M && (st = ss_stepper_reset(ext_stepper, t_next, z)) != SS_SUCCESS) {
+			if (failed_stepper)
+				*failed_stepper = ext_stepper;
+			ss_msg(msg, len, "lyapunov: %s", ss_stepper_error(ext_stepper));
+			goto fail;
+		}
+		if (progress) {
+			double el = (double)(j + 1) * sp->dt_ortho;
+			for (size_t i = 0; i < k; i++)
+				logr[i] = sum[i] / el;
+			if ((st = progress(el, T, logr, k, data)) != 0)
+				goto fail;
+		}
+	}
+	r->t_start = t_start;
+	r->t_end = t_start + T;
+	r->intervals = M;
+	for (size_t b = 0; b <= B; b++) {
+		long jb = (long)ceil((double)b * (double)M / (double)B);
+		/* first interval of batch b: the smallest j with floor(j B / M) >= b */
+		while (jb > 0 && (size_t)((double)(jb - 1) * (double)B / (double)M) >= b)
+			jb--;
+		while (jb < M && (size_t)((double)jb * (double)B / (double)M) < b)
+			jb++;
+		r->block_edges[b] = t_start + (double)jb * sp->dt_ortho;
+	}
+	double half = (double)(M - M / 2) * sp->dt_ortho;
+	for (size_t i = 0; i < k; i++) {
+		for (size_t b = 0; b < B; b++) {
+			double tb = r->block_edges[b + 1] - r->block_edges[b];
+			r->block_means[b * k + i] = bsum[b * (k + 1) + i] / tb;
+		}
+		double mean;
+		batch_stats(r->block_means + i, r->block_edges, B, k, T, &mean, &r->se[i]);
+		r->exponents[i] = sum[i] / T;
+		r->second_half[i] = sum2[i] / half;
+		r->tolerance[i] = sp->z * r->se[i] + fabs(r->exponents[i] - r->second_half[i]);
+	}
+	{
+		double *dm = calloc(B, sizeof(double));
+		if (!dm) {
+			st = SS_ENOMEM;
+			goto fail;
+		}
+		for (size_t b = 0; b < B; b++)
+			dm[b] = bsum[b * (k + 1) + k]
+				/ (r->block_edges[b + 1] - r->block_edges[b]);
+		double mean;
+		batch_stats(dm, r->block_edges, B, 1, T, &mean, &r->mean_div_se);
+		free(dm);
+	}
+	r->mean_div = div_sum / T;
+	r->sum_residual = NAN;
+	r->last_from_trace = NAN;
+	r->last_from_trace_se = NAN;
+	if (k == n) {
+		double s = 0;
+		for (size_t i = 0; i < k; i++)
+			s += r->exponents[i];
+		r->sum_residual = s - r->mean_div;
+		r->last_from_trace = r->mean_div - (s - r->exponents[k - 1]);
+		/* its batch means, for an error bar of its own */
+		double *lm = calloc(B, sizeof(double));
+		if (!lm) {
+			st = SS_ENOMEM;
+			goto fail;
+		}
+		for (size_t b = 0; b < B; b++) {
+			double tb = r->block_edges[b + 1] - r->block_edges[b];
+			double v = bsum[b * (k + 1) + k];
+			for (size_t i = 0; i + 1 < k; i++)
+				v -= bsum[b * (k + 1) + i];
+			lm[b] = v / tb;
+		}
+		double mean;
+		batch_stats(lm, r->block_edges, B, 1, T, &mean, &r->last_from_trace_se);
+		free(lm);
+	}
+	r->max_log_spread = spread_max;
+	r->saturated = spread_max > SS_LYAP_SPREAD_LIMIT;
+	r->ky_dim = ss_kaplan_yorke(r->exponents, k);
+	r->kind = ss_lyap_classify(r->exponents, r->tolerance, k, &r->n_positive, &r->n_zero,
+				   &r->n_negative);
+	memcpy(r->y_end, z, n * sizeof(double));
+	free(z);
+	free(logr);
+	free(sum);
+	free(sum2);
+	free(bsum);
+	*out = r;
+	return SS_SUCCESS;
+fail:
+	ss_lyap_result_free(r);
+	free(z);
+	free(logr);
+	free(sum);
+	free(sum2);
+	free(bsum);
+	return st;
+}
