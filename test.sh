@@ -4,6 +4,6 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 scripts/setup.sh
-meson test -C build --suite c --print-errorlogs --num-processes 2
+meson test -C build --no-suite python --print-errorlogs --num-processes 2
 STICKSLIP_EXE=$PWD/build/src/cli/stickslip PYTHONPATH=$PWD/python \
 	exec .venv/bin/python -m pytest tests/python -q "$@"

@@ -7,8 +7,9 @@
  * controlled in CVODE's weighted RMS norm with weights 1/(rtol |y_i| + atol).
  *
  * Output at t_out comes from CVODE's interpolating polynomial (CV_NORMAL):
- * the integrator steps past t_out and interpolates, so output times do not
- * perturb the step sequence.
+ * the integrator steps past t_out and interpolates, and the first step is
+ * fixed (cfg.h, CVodeSetInitStep), so output times do not perturb the step
+ * sequence.
  *
  * Events: CVODE's root finder (CVodeRootInit, one function, with
  * CVodeSetRootDirection) checks g at every step and locates a sign change
@@ -60,7 +61,21 @@ rhs_wrap(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
 	double *f = N_VGetArrayPointer(ydot);
 	if (s->sys.rhs(t, N_VGetArrayPointer(y), f, s->sys.params) != SS_SUCCESS)
 		return -1;
-	return ss_all_finite(f, s->sys.dim) ? 0 : 1;
+	if (ss_all_finite(f, s->sys.dim))
+		return 0;
+	/* Not finite: recoverable, unless the step being tried (h = gamma/rl1)
+	 * is down to a few ulps of t.  Retried once more, it would round to
+	 * t + h == t, which CVODE takes with a warning only, moving y but not
+	 * t: when f is NaN beyond some time, the run spun there to max_steps
+	 * (1e7 steps) at a state no longer the solution at t. */
+	sunrealtype tcur, gamma = 0, rl1 = 0;
+	N_Vector ypred, yn, fn, zn1;
+	void *ud;
+	if (CVodeGetNonlinearSystemData(s->mem, &tcur, &ypred, &yn, &fn, &gamma, &rl1, &zn1,
+					&ud) == CV_SUCCESS
+	    && fabs(gamma) <= 4 * DBL_EPSILON * fabs(t) * fabs(rl1))
+		return -1;
+	return 1;
 }
 
 static int
@@ -141,6 +156,10 @@ cvode_check(const ss_stepper_config *cfg, char *msg, size_t len)
 		ss_msg(msg, len, "cvode: max_steps = %ld must be >= 1", cfg->max_steps);
 		return SS_EINVAL;
 	}
+	if (!(cfg->h > 0) || !isfinite(cfg->h)) {
+		ss_msg(msg, len, "cvode: h = %g (the first step) must be a finite number > 0", cfg->h);
+		return SS_EINVAL;
+	}
 	if (!(cfg->h_max >= 0) || !isfinite(cfg->h_max)) {
 		ss_msg(msg, len, "cvode: h_max = %g must be >= 0 (0: unlimited)", cfg->h_max);
 		return SS_EINVAL;
@@ -214,6 +233,11 @@ cvode_reset(void *vs, double t0, const double y0[])
 		return SS_ESOLVER;
 	if (s->cfg.h_max > 0 && CVodeSetMaxStep(s->mem, s->cfg.h_max) != CV_SUCCESS)
 		return SS_ESOLVER;
+	/* A fixed first step: CVODE's own estimate depends on the first tout,
+	 * which would make the trajectory depend on the output times (and a
+	 * chaotic one visibly so). */
+	if (CVodeSetInitStep(s->mem, s->cfg.h) != CV_SUCCESS)
+		return SS_ESOLVER;
 	s->A = SUNDenseMatrix(n, n, s->ctx);
 	s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx);
 	if (!s->A || !s->LS)
@@ -237,13 +261,6 @@ cvode_advance(void *vs, double t_out, double *t, double y[], char *reason, size_
 		*t = t_out;
 		return SS_SUCCESS;
 	}
-	/* No step shorter than 4 ulps of the times in this call: CVODE would
-	 * take one with t + h == t, moving y but not t, and only warn -- as
-	 * when f turns non-finite beyond some time and the retries shrink h
-	 * until t + h rounds to t; the run then spun to max_steps (1e7 by
-	 * default) at a state no longer the solution at t.  With hmin it stops
-	 * with CV_REPTD_RHSFUNC_ERR at its last real step instead. */
-	CVodeSetMinStep(s->mem, 4 * DBL_EPSILON * fmax(fabs(t_out), fabs(s->t_last)));
 	int flag = CVode(s->mem, t_out, s->y, &tret, CV_NORMAL);
 	memcpy(y, N_VGetArrayPointer(s->y), s->sys.dim * sizeof(double));
 	*t = tret;

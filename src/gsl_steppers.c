@@ -74,6 +74,10 @@ gsl_check(const ss_stepper_config *cfg, char *msg, size_t len)
 		ss_msg(msg, len, "atol = %g must be a finite number > 0", cfg->atol);
 		return SS_EINVAL;
 	}
+	if (!(cfg->h > 0) || !isfinite(cfg->h)) {
+		ss_msg(msg, len, "h = %g (the first trial step) must be a finite number > 0", cfg->h);
+		return SS_EINVAL;
+	}
 	if (cfg->max_steps < 1) {
 		ss_msg(msg, len, "max_steps = %ld must be >= 1", cfg->max_steps);
 		return SS_EINVAL;

@@ -15,7 +15,7 @@
  * Interval ends are t_start + j dt_ortho (multiplied, not summed, so the
  * grid does not drift); T / dt_ortho must be a whole number to 1e-9.
  * Batches: interval j belongs to batch floor(j B / M), so batches differ by
- * at most one interval.  Running estimates: at the end of interval
+ * at most one interval (integer arithmetic: no rounding at the edges).  Running estimates: at the end of interval
  * ceil((r + 1) M / R) - 1, r = 0 .. R - 1 (the last is the final value).
  */
 #include <float.h>
@@ -29,6 +29,11 @@
 /* A whole number of intervals to this relative accuracy: far above the
  * rounding of T / dt_ortho (~1e-16 M), far below one interval. */
 #define WHOLE_SLACK 1e-9
+
+/* At most 1e12 intervals and 1e6 batches or running points: their products
+ * (<= 1e18) stay inside long long in the index arithmetic below. */
+#define MAX_INTERVALS 1e12
+#define MAX_ROWS 1000000u
 
 void
 ss_lyap_spec_default(ss_lyap_spec *spec, size_t n)
@@ -188,7 +193,7 @@ check_spec(const ss_lyap_spec *sp, size_t n, long *intervals, char *msg, size_t 
 		return SS_EINVAL;
 	}
 	double m = sp->t_total / sp->dt_ortho;
-	if (fabs(m - nearbyint(m)) > WHOLE_SLACK * m || m > 1e12) {
+	if (fabs(m - nearbyint(m)) > WHOLE_SLACK * m || m > MAX_INTERVALS) {
 		ss_msg(msg, len, "lyapunov: t_total = %g must be a whole multiple of dt_ortho = %g "
 		       "(and at most 1e12 intervals)", sp->t_total, sp->dt_ortho);
 		return SS_EINVAL;
@@ -211,14 +216,14 @@ check_spec(const ss_lyap_spec *sp, size_t n, long *intervals, char *msg, size_t 
 		ss_msg(msg, len, "lyapunov: single precision is emulated for cgs and mgs only");
 		return SS_EINVAL;
 	}
-	if (sp->n_blocks < 2 || (long)sp->n_blocks > *intervals) {
-		ss_msg(msg, len, "lyapunov: n_blocks = %zu must lie in [2, T / dt_ortho = %ld]",
-		       sp->n_blocks, *intervals);
+	if (sp->n_blocks < 2 || sp->n_blocks > MAX_ROWS || (long)sp->n_blocks > *intervals) {
+		ss_msg(msg, len, "lyapunov: n_blocks = %zu must lie in [2, min(1e6, T / dt_ortho "
+		       "= %ld)]", sp->n_blocks, *intervals);
 		return SS_EINVAL;
 	}
-	if (sp->n_running < 1 || (long)sp->n_running > *intervals) {
-		ss_msg(msg, len, "lyapunov: n_running = %zu must lie in [1, T / dt_ortho = %ld]",
-		       sp->n_running, *intervals);
+	if (sp->n_running < 1 || sp->n_running > MAX_ROWS || (long)sp->n_running > *intervals) {
+		ss_msg(msg, len, "lyapunov: n_running = %zu must lie in [1, min(1e6, T / dt_ortho "
+		       "= %ld)]", sp->n_running, *intervals);
 		return SS_EINVAL;
 	}
 	if (!(sp->z > 0) || !isfinite(sp->z)) {
@@ -297,6 +302,8 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 			goto fail;
 		}
 	}
+	if (sp->t_transient > 0)
+		ss_stepper_get_stats(base_stepper, &r->transient_stats);
 	const double t_start = t;
 	const double T = (double)M * sp->dt_ortho;
 	for (size_t c = 0; c < m; c++)
@@ -309,6 +316,12 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 	}
 	double div_sum = 0, spread_max = 0;
 	size_t next_run = 0;
+	/* Counters over resets: some types zero theirs at a reset (cvode),
+	 * some do not (rk4); the difference from just after each reset is the
+	 * interval's work either way. */
+	ss_stepper_stats st_reset, st_now, acc;
+	memset(&acc, 0, sizeof acc);
+	ss_stepper_get_stats(ext_stepper, &st_reset);
 	for (long j = 0; j < M; j++) {
 		double t_next = t_start + (double)(j + 1) * sp->dt_ortho;
 		st = ss_stepper_advance(ext_stepper, t_next, &t, z);
@@ -318,6 +331,14 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 			ss_msg(msg, len, "lyapunov: %s", ss_stepper_error(ext_stepper));
 			goto fail;
 		}
+		ss_stepper_get_stats(ext_stepper, &st_now);
+		acc.steps += st_now.steps - st_reset.steps;
+		acc.rhs_evals += st_now.rhs_evals - st_reset.rhs_evals;
+		acc.jac_evals += st_now.jac_evals - st_reset.jac_evals;
+		acc.lin_setups += st_now.lin_setups - st_reset.lin_setups;
+		acc.err_test_fails += st_now.err_test_fails - st_reset.err_test_fails;
+		acc.conv_fails += st_now.conv_fails - st_reset.conv_fails;
+		acc.last_h = st_now.last_h;
 		st = ss_ortho_qr(sp->ortho, sp->single_precision, n, m, z + n, logr);
 		if (st != SS_SUCCESS) {
 			ss_msg(msg, len, "lyapunov: the tangent vectors degenerated (a zero or "
@@ -337,9 +358,7 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 			hi = fmax(hi, logr[i]);
 		}
 		spread_max = fmax(spread_max, hi - lo);
-		size_t b = (size_t)((double)j * (double)B / (double)M);
-		if (b >= B)
-			b = B - 1;
+		size_t b = (size_t)((long long)j * (long long)B / M);
 		for (size_t i = 0; i < k; i++) {
 			sum[i] += logr[i];
 			if (j >= M / 2)
@@ -350,7 +369,8 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 		div_sum += d;
 		z[dim - 1] = 0;
 		if (next_run < R) {
-			long jr = (long)ceil((double)(next_run + 1) * (double)M / (double)R) - 1;
+			long long jr = ((long long)(next_run + 1) * M + (long long)R - 1)
+				       / (long long)R - 1;
 			if (j >= jr) {
 				double el = (double)(j + 1) * sp->dt_ortho;
 				r->running_t[next_run] = t_start + el;
@@ -359,11 +379,14 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 				next_run++;
 			}
 		}
-		if (j + 1 < M && (st = ss_stepper_reset(ext_stepper, t_next, z)) != SS_SUCCESS) {
-			if (failed_stepper)
-				*failed_stepper = ext_stepper;
-			ss_msg(msg, len, "lyapunov: %s", ss_stepper_error(ext_stepper));
-			goto fail;
+		if (j + 1 < M) {
+			if ((st = ss_stepper_reset(ext_stepper, t_next, z)) != SS_SUCCESS) {
+				if (failed_stepper)
+					*failed_stepper = ext_stepper;
+				ss_msg(msg, len, "lyapunov: %s", ss_stepper_error(ext_stepper));
+				goto fail;
+			}
+			ss_stepper_get_stats(ext_stepper, &st_reset);
 		}
 		if (progress) {
 			double el = (double)(j + 1) * sp->dt_ortho;
@@ -377,12 +400,9 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 	r->t_end = t_start + T;
 	r->intervals = M;
 	for (size_t b = 0; b <= B; b++) {
-		long jb = (long)ceil((double)b * (double)M / (double)B);
-		/* first interval of batch b: the smallest j with floor(j B / M) >= b */
-		while (jb > 0 && (size_t)((double)(jb - 1) * (double)B / (double)M) >= b)
-			jb--;
-		while (jb < M && (size_t)((double)jb * (double)B / (double)M) < b)
-			jb++;
+		/* the first interval of batch b: the smallest j with
+		 * floor(j B / M) >= b, i.e. ceil(b M / B) */
+		long long jb = ((long long)b * M + (long long)B - 1) / (long long)B;
 		r->block_edges[b] = t_start + (double)jb * sp->dt_ortho;
 	}
 	double half = (double)(M - M / 2) * sp->dt_ortho;
@@ -437,6 +457,7 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 		batch_stats(lm, r->block_edges, B, 1, T, &mean, &r->last_from_trace_se);
 		free(lm);
 	}
+	r->stats = acc;
 	r->max_log_spread = spread_max;
 	r->saturated = spread_max > SS_LYAP_SPREAD_LIMIT;
 	r->ky_dim = ss_kaplan_yorke(r->exponents, k);
@@ -457,5 +478,39 @@ fail:
 	free(sum);
 	free(sum2);
 	free(bsum);
+	return st;
+}
+
+int
+ss_lyapunov_compute(const ss_stepper_type *type, const ss_stepper_type *ext_type,
+		    const ss_stepper_config *cfg,
+		    const ss_system *sys, ss_tangent_fn fused, const ss_lyap_spec *spec,
+		    double t0, const double y0[], ss_lyap_progress_fn progress, void *data,
+		    ss_lyap_result **out, char *msg, size_t len)
+{
+	*out = NULL;
+	if (spec->k < 1 || spec->k > sys->dim || (spec->last_from_trace && spec->k < 2)) {
+		ss_msg(msg, len, "lyapunov: k = %zu exponents must lie in [1, n = %zu]", spec->k,
+		       sys->dim);
+		return SS_EINVAL;
+	}
+	ss_tangent *tg = ss_tangent_create(sys, ss_lyap_spec_vectors(spec), fused, msg, len);
+	if (!tg)
+		return SS_EINVAL;
+	ss_stepper *sb = NULL,
+		   *se = ss_stepper_alloc(ext_type ? ext_type : type, ss_tangent_system(tg), cfg,
+					  msg, len);
+	if (se && spec->t_transient > 0)
+		sb = ss_stepper_alloc(type, sys, cfg, msg, len);
+	int st;
+	if (!se || (spec->t_transient > 0 && !sb)) {
+		st = SS_EINVAL;
+	} else {
+		st = ss_lyapunov_run(sb, se, tg, spec, t0, y0, progress, data, out, NULL, msg,
+				     len);
+	}
+	ss_stepper_free(sb);
+	ss_stepper_free(se);
+	ss_tangent_free(tg);
 	return st;
 }

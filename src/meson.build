@@ -6,6 +6,7 @@ configure_file(output: 'ss_config.h', configuration: conf)
 libstickslip = library('stickslip',
   'common.c', 'model.c', 'stepper.c', 'rk4.c', 'cvode.c', 'sun_compat.c',
   'trajectory.c', 'section.c', 'event.c', 'gsl_steppers.c', 'sweep.c',
+  'tangent.c', 'ortho.c', 'lyapunov.c', 'fixedpoint.c', 'cvode_block.c',
   include_directories: inc,
   c_args: ['-DSS_BUILDING_LIBRARY'],
   gnu_symbol_visibility: 'hidden',

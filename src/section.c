@@ -29,20 +29,27 @@ ss_section_run(ss_stepper *s, double t0, const double y0[], const ss_section_spe
 	if (!y)
 		return SS_ENOMEM;
 	double chunk = sp->chunk > 0 ? sp->chunk : DEFAULT_CHUNK, t = t0;
+	/* Progress times on a fixed grid t0 + k chunk: crossings come far more
+	 * often than chunks, so a target measured from the last crossing would
+	 * never be reached.  Output times do not perturb the integration (see
+	 * ss_stepper.h), so this grid does not change the section. */
+	long k_next = 1;
 	int st = ss_stepper_set_event(s, sp->g, sp->direction, sp->g_data);
 	if (st == SS_SUCCESS)
 		st = ss_stepper_reset(s, t0, y0);
 	memcpy(y, y0, sys->dim * sizeof(double));
 	while (st == SS_SUCCESS && r.kept < sp->keep && t < sp->t_max) {
-		double target = fmin(sp->t_max, t + chunk);
+		double target = fmin(sp->t_max, t0 + (double)k_next * chunk);
 		int a = ss_stepper_advance(s, target, &t, y);
 		if (a == SS_EVENT) {
 			if (r.found++ >= sp->skip)
 				st = sink(r.kept++, t, y, data);
 		} else if (a != SS_SUCCESS) {
 			st = a;
-		} else if (sp->progress) {
-			st = sp->progress(t, r.found, sp->progress_data);
+		} else {
+			k_next++;
+			if (sp->progress)
+				st = sp->progress(t, r.found, sp->progress_data);
 		}
 	}
 	if (st == SS_SUCCESS && r.kept < sp->keep)

@@ -21,6 +21,7 @@
 
 #include "stickslip/ss_lyapunov.h"
 #include "stepper_impl.h"
+#include "tangent_impl.h"
 
 struct ss_tangent {
 	ss_system base;
@@ -143,6 +144,13 @@ const ss_system *
 ss_tangent_base(const ss_tangent *tg)
 {
 	return &tg->base;
+}
+
+const ss_tangent *
+ss_tangent_of_system(const ss_system *sys)
+{
+	const ss_tangent *tg = sys->params;
+	return sys->rhs == ext_rhs && tg ? tg : NULL;
 }
 
 /* The sliding model, fused.  With th = tanh(N/eps), tu = tanh(u/eps),

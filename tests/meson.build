@@ -1,3 +1,4 @@
+subdir('section')
 subdir('c')
 subdir('python')
 test('example_api', executable('example_api', 'example_api.c', dependencies: stickslip_dep),

@@ -82,6 +82,13 @@ SS_API const ss_system *ss_tangent_system(const ss_tangent *tg);
 SS_API size_t ss_tangent_k(const ss_tangent *tg);
 SS_API const ss_system *ss_tangent_base(const ss_tangent *tg);
 
+/* CVODE (BDF) for tangent systems only, with a linear solver that factors
+ * the n x n block I - gamma J once for all k + 1 blocks of the extended
+ * Newton matrix instead of its dense N x N form (cvode_block.c); otherwise
+ * as ss_stepper_cvode (rtol, atol, h as its first step, max_steps, h_max;
+ * analytic Jacobian only; no events).  Counters are summed over resets. */
+SS_API extern const ss_stepper_type *const ss_stepper_cvode_block;
+
 /* Re-orthonormalisation. */
 enum {
 	SS_ORTHO_CGS = 0,          /* classical Gram-Schmidt (the paper's) */
@@ -118,8 +125,10 @@ typedef struct {
 	int last_from_trace;  /* k == n only: lambda_n = <tr J> - sum of the others,
 				 and only n - 1 tangent vectors are integrated */
 	int single_precision; /* see ss_ortho_qr */
-	size_t n_blocks;      /* batches for the standard errors, 2 <= B <= T / dt_ortho */
-	size_t n_running;     /* running estimates recorded, 1 <= R <= T / dt_ortho */
+	size_t n_blocks;      /* batches for the standard errors, 2 <= B <= T / dt_ortho,
+				 B <= 1e6 */
+	size_t n_running;     /* running estimates recorded, 1 <= R <= T / dt_ortho,
+				 R <= 1e6 */
 	double z;             /* error-bar multiplier of the classification, > 0 */
 } ss_lyap_spec;
 
@@ -156,6 +165,8 @@ typedef struct {
 	int n_positive, n_zero, n_negative;
 	int kind;                /* SS_LYAP_* */
 	double *y_end;           /* [n] the state at t_end */
+	ss_stepper_stats transient_stats;   /* the base stepper over the transient */
+	ss_stepper_stats stats;  /* the extended stepper, summed over the intervals */
 } ss_lyap_result;
 
 /* ln(1 / DBL_EPSILON) - ln(1e3) = 29.1: beyond this spread within one
@@ -184,6 +195,18 @@ SS_API int ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper,
 			   char *msg, size_t len);
 
 SS_API void ss_lyap_result_free(ss_lyap_result *r);   /* accepts NULL */
+
+/* The whole procedure in one call: the tangent system of sys (fused may be
+ * NULL), a stepper of `type` with cfg for the transient and one of
+ * `ext_type` (NULL: `type`) for the extended system, the run, and
+ * everything freed again.  On failure msg holds the reason (a stepper's
+ * message gives time and state).  Returns as ss_lyapunov_run. */
+SS_API int ss_lyapunov_compute(const ss_stepper_type *type, const ss_stepper_type *ext_type,
+			       const ss_stepper_config *cfg,
+			       const ss_system *sys, ss_tangent_fn fused,
+			       const ss_lyap_spec *spec, double t0, const double y0[],
+			       ss_lyap_progress_fn progress, void *data,
+			       ss_lyap_result **out, char *msg, size_t len);
 
 /* Kaplan-Yorke dimension of lambda[k] (any order): j + S_j / |lambda_{j+1}|
  * with j the largest index whose partial sum S_j of the sorted exponents is

@@ -44,8 +44,9 @@ enum {
 };
 
 typedef struct {
-	double h;          /* fixed step (rk4), first trial step (rkck, rk8pd,
-			      rkf45); > 0; default 1e-3 as the paper */
+	double h;          /* fixed step (rk4), first step (cvode), first trial
+			      step (rkck, rk8pd, rkf45); > 0; default 1e-3 as
+			      the paper */
 	double rtol;       /* relative tolerance (adaptive types); default 1e-8 */
 	double atol;       /* absolute tolerance (adaptive types); default 1e-10 */
 	int jac;           /* SS_JAC_ANALYTIC or SS_JAC_FD (cvode) */

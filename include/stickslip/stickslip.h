@@ -9,5 +9,7 @@
 #include "ss_trajectory.h"
 #include "ss_section.h"
 #include "ss_sweep.h"
+#include "ss_lyapunov.h"
+#include "ss_fixedpoint.h"
 
 #endif

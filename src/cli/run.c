@@ -78,16 +78,13 @@ run_write_provenance(struct h5out *h, const char *kind, const ss_params *p,
 	for (size_t i = 0; i < ss_params_count(); i++)
 		r |= h5out_attr_double(h, "/", ss_params_name(i), ss_params_get(p, i));
 	r |= h5out_attr_string(h, "/", "method", type->name);
-	if (strcmp(type->name, "rk4") == 0) {
-		r |= h5out_attr_double(h, "/", "h", cfg->h);
-	} else {
+	r |= h5out_attr_double(h, "/", "h", cfg->h);   /* rk4's step, else the first */
+	if (strcmp(type->name, "rk4") != 0) {
 		r |= h5out_attr_double(h, "/", "rtol", cfg->rtol);
 		r |= h5out_attr_double(h, "/", "atol", cfg->atol);
 		if (strcmp(type->name, "cvode") == 0)
 			r |= h5out_attr_string(h, "/", "jacobian",
 					       cfg->jac == SS_JAC_FD ? "fd" : "analytic");
-		else
-			r |= h5out_attr_double(h, "/", "h_init", cfg->h);
 		r |= h5out_attr_long(h, "/", "max_steps", cfg->max_steps);
 		r |= h5out_attr_double(h, "/", "h_max", cfg->h_max);
 	}

@@ -87,10 +87,19 @@ cpu_seconds(void)
 	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* CVODE's error estimate from tolerance proportionality (derived in
+ * test_agreement.c): if the global error falls by at least a factor q when
+ * rtol and atol fall by 10, then err(r) <= |y(r) - y(r/10)| q/(q - 1).
+ * q = 1.5 is below every per-decade factor measured on the sliding model
+ * (V0 = 0.015 and 0.002, tau = 200, atol = 1e-5 rtol, rtol 1e-6 .. 1e-14:
+ * 16 factors from 1.77 to 55); q/(q - 1) = 3. */
+#define CVODE_Q 1.5
+#define CVODE_EST_FACTOR (CVODE_Q / (CVODE_Q - 1))
+
 /* The sliding model at belt velocity v0 from zero initial conditions (the
  * paper's Section 4 set-up) integrated to t_end in one advance; y[8] out.
  * Returns the stepper status; on failure prints ss_stepper_error().  h is
- * used by rk4, rtol and atol by cvode. */
+ * rk4's step and cvode's first step, rtol and atol are cvode's. */
 static inline int
 run_model(const ss_stepper_type *type, double v0, double t_end, double h, double rtol,
 	  double atol, double y[SS_MODEL_DIM], ss_stepper_stats *stats)
@@ -105,6 +114,8 @@ run_model(const ss_stepper_type *type, double v0, double t_end, double h, double
 	cfg.h = h;
 	cfg.rtol = rtol;
 	cfg.atol = atol;
+	if (stats)
+		memset(stats, 0, sizeof *stats);
 	ss_stepper *s = ss_stepper_alloc(type, &sys, &cfg, msg, sizeof msg);
 	if (!s) {
 		fprintf(stderr, "run_model: %s\n", msg);

@@ -22,12 +22,13 @@
  *   CVODE at rtol r: tolerance proportionality, error ~ C r^p.  Then
  *     |y(r) - y(r/10)| >= err(r) - err(r/10) >= err(r) (1 - 1/q) where q is
  *     the factor by which the error falls per decade of tolerance, so
- *     E_cvode(r) = |y(r) - y(r/10)| q/(q - 1).  We take q = 2, E = 2 |diff|.
- *     Why 2: BDF's global error is only roughly proportional to the
- *     tolerance (the step sequence is discrete); measured here with atol =
- *     1e-5 rtol over rtol = 1e-6 .. 1e-14, the error fell per decade by
- *     factors 3.2 .. 29 (V0 = 0.015) and 2.4 .. 19 (V0 = 0.002); the
- *     smallest, 2.4, rounded down.  (p = 1 would be q = 10, factor 10/9.)
+ *     E_cvode(r) = |y(r) - y(r/10)| q/(q - 1).  We take q = 1.5, E = 3 |diff|
+ *     (CVODE_Q in check.h).  Why 1.5: BDF's global error is only roughly
+ *     proportional to the tolerance (the step sequence is discrete);
+ *     measured here with atol = 1e-5 rtol over rtol = 1e-6 .. 1e-14, the
+ *     error fell per decade by factors 1.8 .. 55 (V0 = 0.015) and 2.6 .. 17
+ *     (V0 = 0.002); the smallest, 1.77, rounded down.  (p = 1 would be
+ *     q = 10, factor 10/9.)
  *   Agreement of the two references: |y_rk4ref - y_cv13| <= E_ref + E_cv13.
  * Cost is why h_ref = 4e-5 rather than 1e-5 or 2e-5: at those steps the
  * truncation error is already below the rounding, so they buy nothing and
@@ -36,7 +37,7 @@
  * RK4 at h = 1e-3: E_rk4 = (8/7) |y(h) - y(h/2)| (as E_ref).  Measured
  *   ratios err(h)/err(h/2) near h = 1e-3 are 16.2 .. 19.8, so 8/7 holds
  *   with room; the estimate itself is within 1% of the true error.
- * CVODE at rtol = 1e-10: E_cv = 2 |y(1e-10) - y(1e-11)| (as above).
+ * CVODE at rtol = 1e-10: E_cv = 3 |y(1e-10) - y(1e-11)| (as above).
  *   atol = 1e-5 rtol (1e-15), scaled together with rtol in every run so
  *   that proportionality can hold at all: the components swing over
  *   1e-2 .. 1e-1 but start at 0 and cross 0, and atol then only takes over
@@ -44,8 +45,8 @@
  *   A larger atol limits the error instead of rtol: with atol = 1e-12
  *   fixed, rtol = 1e-10 gave 1e-8 at V0 = 0.015 instead of 3e-9.
  * Checks: |y_method - y_ref| <= E_method + E_ref for both methods,
- *   |y_rk4 - y_cvode| <= E_rk4 + E_cv, E_cv(1e-10) >= 2^3 E_cv(1e-13) (the
- *   assumption q >= 2 over three decades) and E_ref < E_method / 10.
+ *   |y_rk4 - y_cvode| <= E_rk4 + E_cv, E_cv(1e-10) >= 1.5^3 E_cv(1e-13)
+ *   (the assumption q >= 1.5, over three decades) and E_ref < E_method/10.
  *
  * Defects caught: either stepper converging to a different solution (an
  * RK4 stage taken at the wrong state, CVODE output taken from the wrong
@@ -58,6 +59,9 @@
 #include "check.h"
 
 #define H_REF 4e-5
+/* CVODE's first step (cfg.h), the library default: since cvode.c fixes it,
+ * the step sequence does not depend on t_out. */
+#define CV_H0 1e-3
 
 static void
 case_v0(double v0)
@@ -71,12 +75,12 @@ case_v0(double v0)
 
 	ok &= run_model(ss_stepper_rk4, v0, T, H_REF, 1, 1, yref, NULL) == SS_SUCCESS;
 	ok &= run_model(ss_stepper_rk4, v0, T, 2 * H_REF, 1, 1, yref2, NULL) == SS_SUCCESS;
-	ok &= run_model(ss_stepper_cvode, v0, T, 0, 1e-13, 1e-18, ycv13, &st13) == SS_SUCCESS;
-	ok &= run_model(ss_stepper_cvode, v0, T, 0, 1e-14, 1e-19, ycv14, NULL) == SS_SUCCESS;
+	ok &= run_model(ss_stepper_cvode, v0, T, CV_H0, 1e-13, 1e-18, ycv13, &st13) == SS_SUCCESS;
+	ok &= run_model(ss_stepper_cvode, v0, T, CV_H0, 1e-14, 1e-19, ycv14, NULL) == SS_SUCCESS;
 	ok &= run_model(ss_stepper_rk4, v0, T, 1e-3, 1, 1, yr, NULL) == SS_SUCCESS;
 	ok &= run_model(ss_stepper_rk4, v0, T, 5e-4, 1, 1, yr2, NULL) == SS_SUCCESS;
-	ok &= run_model(ss_stepper_cvode, v0, T, 0, 1e-10, 1e-15, ycv, &st10) == SS_SUCCESS;
-	ok &= run_model(ss_stepper_cvode, v0, T, 0, 1e-11, 1e-16, ycv11, NULL) == SS_SUCCESS;
+	ok &= run_model(ss_stepper_cvode, v0, T, CV_H0, 1e-10, 1e-15, ycv, &st10) == SS_SUCCESS;
+	ok &= run_model(ss_stepper_cvode, v0, T, CV_H0, 1e-11, 1e-16, ycv11, NULL) == SS_SUCCESS;
 	CHECK(ok, "V0 = %g: a run failed", v0);
 
 	double ymax = 0;
@@ -85,9 +89,9 @@ case_v0(double v0)
 	const double lambda1 = 0.0214;   /* paper's Table 1, the largest */
 	double e_round = sqrt(T / H_REF) * DBL_EPSILON * ymax * exp(lambda1 * T);
 	double e_ref = 8.0 / 7.0 * max_abs_diff(yref, yref2, 8) + e_round;
-	double e_cv13 = 2.0 * max_abs_diff(ycv13, ycv14, 8);
+	double e_cv13 = CVODE_EST_FACTOR * max_abs_diff(ycv13, ycv14, 8);
 	double e_rk4 = 8.0 / 7.0 * max_abs_diff(yr, yr2, 8);
-	double e_cv = 2.0 * max_abs_diff(ycv, ycv11, 8);
+	double e_cv = CVODE_EST_FACTOR * max_abs_diff(ycv, ycv11, 8);
 	double d_refs = max_abs_diff(yref, ycv13, 8);
 	double d_rk4 = max_abs_diff(yr, yref, 8);
 	double d_cv = max_abs_diff(ycv, yref, 8);
@@ -111,10 +115,10 @@ case_v0(double v0)
 	      v0, d_cv, e_cv, e_ref);
 	CHECK(d_rc <= e_rk4 + e_cv, "V0 = %g: rk4 vs cvode %.17g > %.17g", v0, d_rc,
 	      e_rk4 + e_cv);
-	/* The assumption behind E_cvode, q >= 2 per decade, checked where it
-	 * can be: from rtol 1e-10 to 1e-13 the estimate must fall by >= 2^3.
+	/* The assumption behind E_cvode, q >= 1.5 per decade, checked where it
+	 * can be: from rtol 1e-10 to 1e-13 the estimate must fall by >= q^3.
 	 * (It fails if the error does not follow rtol, e.g. atol ignored.) */
-	CHECK(e_cv >= 8 * e_cv13,
+	CHECK(e_cv >= CVODE_Q * CVODE_Q * CVODE_Q * e_cv13,
 	      "V0 = %g: CVODE error estimate %.17g at 1e-10 vs %.17g at 1e-13: "
 	      "not proportional to rtol", v0, e_cv, e_cv13);
 	/* The bounds are informative only if the reference is far better than

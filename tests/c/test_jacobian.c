@@ -8,9 +8,12 @@
  * velocity u = V0 - V2 directly:
  *   sliding        N = 0.1,        u = +300 eps and u = -200 eps
  *   transition     N = 0.1,        u = 2 eps   (largest curvature of tanh)
- *   sticking       N = 0.1,        u = 0.3 eps (fk' ~ mu0/eps, J_V2V2 ~ -800)
- *   contact loss   N = -20 eps,    u = 30 eps  (friction and its derivatives 0)
- *   near N = 0     N = 0.5 eps and N = 2 eps (0 < N ~ eps), N = 1e-3 eps
+ *   sticking       N = 0.1,        u = 0.3 eps (fk' ~ mu0/eps, J_V2V2 = -730)
+ *                  N = fg (at rest), u = -0.5 eps
+ *   contact loss   N = -20 eps,    u = 30 eps and u = 0.1 eps (friction and
+ *                                  its derivatives exactly 0)
+ *   near N = 0     N = 0.5 eps, u = 10 eps; N = 2 eps, u = 0.3 eps (0 < N ~
+ *                  eps); N = 1e-3 eps, u = 10 eps (G ~ N^4/eps^3 -> 0)
  *
  * Finite differences.  D_ij(h) = (f_i(y + h e_j) - f_i(y - h e_j)) / (2h)
  * has error D(h) - J = c h^2 + O(h^4) + r(h), the truncation c h^2 =
@@ -100,7 +103,9 @@ make_state(double N, double u, double y[D])
 	y[SS_V2] = P.v0 - u;
 }
 
-/* Central difference of column j with step h into col[D]. */
+/* Central difference of column j with step h into col[D].  y[j] +- h is
+ * rounded; the doubles actually used are the inputs, and their actual
+ * distance is the divisor. */
 static void
 central_diff(const double y[D], int j, double h, double col[D])
 {

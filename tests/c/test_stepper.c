@@ -21,14 +21,15 @@
  *        the local error e^z - R(z) = sum_{k>=5} z^k / k! is at most
  *        |z|^5/120 e^{|z|}, and with |R| <= 1, |e^z| <= 1 the n local errors
  *        add at most.
- *    CVODE, rtol = 1e-10, atol = 1e-5 rtol (y3 decays to e^{-20} = 2e-9,
- *    below which only atol matters; scaled with rtol in every run as in
- *    test_agreement): E = 2 |y(r) - y(r/10)| (tolerance proportionality
- *    with the error falling by q >= 2 per decade, as derived in
+ *    CVODE, rtol = 1e-10, atol = 1e-5 rtol (relative control while |y_i| >
+ *    1e-5; y3 = e^{-2t} drops below that at t = 5.8 and is then held to
+ *    1e-15 absolute; atol scaled with rtol in every run, as in
+ *    test_agreement): E = 3 |y(r) - y(r/10)| (tolerance proportionality
+ *    with the error falling by q >= 1.5 per decade, as derived in
  *    test_agreement.c); checked |y_cvode - exp(AT) y0| <= E, for the
  *    analytic and the difference-quotient Jacobian.
  *
- * 2. Failure contract (ss_stepper.h): a system y' = -y (dim 2) whose
+ * 2. Failure contract (ss_stepper.h): y1' = -y1, y2' = -y2/2, whose
  *    right-hand side fails for t > t_fail = 1.03, by returning NaN in dydt
  *    or by returning SS_ERHS.  ss_stepper_advance() must return a negative
  *    status with *t and y, to tolerance 0, the last point the integrator
@@ -40,10 +41,9 @@
  *    CVODE: the last accepted point is not known in advance, but it must be
  *    an accepted point, which two things show: asked for that *t again, the
  *    same stepper returns y exactly (the interpolant at its current step,
- *    s = 0, is the step's own y); and, for the error-status failure, a twin
- *    run with the same calls up to the failing one, then advanced to *t,
- *    retraces the same steps (CVODE's step sequence does not depend on
- *    tout after the first call, which both runs share) and ends exactly on
+ *    s = 0, is the step's own y); and a twin run advanced to *t retraces the
+ *    same steps (the step sequence does not depend on tout: cvode.c fixes
+ *    the first step, and the failure lies beyond *t) and ends exactly on
  *    that step.  Returning a trial state, a state at another time or an
  *    extrapolation fails this.  With NaN, CVODE (recoverable failure, step
  *    cut by 4, retried) closes in on t_fail; the run must stop there within
@@ -60,11 +60,24 @@
  *    tau = 20 with outputs every 20, 1, 0.3, 0.0123 and 0.001 ends on the
  *    same state, to tolerance 0 (the grid steps are the same operations;
  *    off-grid outputs are computed into scratch).
+ *
+ * Defects caught: a wrong RK4 weight or stage (R(z) changes, check 1a);
+ * CVODE not meeting its own error estimate on a problem with a known
+ * answer, with either Jacobian; on failure, y taken from the failed step or
+ * t moved past the last good point, a missing or timeless error message,
+ * CVODE spinning at a fixed t when f is NaN beyond some time (it did, for
+ * 1e7 steps, before the fix in cvode.c's rhs_wrap); a configuration check missing (h, rtol,
+ * atol, max_steps, h_max, jac), non-finite y0 or t0 accepted, a type not
+ * found by its name, a status code without its name; RK4 output times that
+ * move the grid.
  */
 #include <complex.h>
 #include <stdlib.h>
 
 #include "check.h"
+
+/* CVODE's first step (cfg.h): the library default. */
+#define CV_H0 1e-3
 
 /* ---- 1. the linear system ------------------------------------------- */
 
@@ -182,19 +195,19 @@ test_linear(void)
 	for (int jac = SS_JAC_ANALYTIC; jac <= SS_JAC_FD; jac++) {
 		double yr[3], yr10[3];
 		const double rtol = 1e-10;
-		ss_stepper *c1 = make(ss_stepper_cvode, &sys, 1, rtol, 1e-5 * rtol, jac);
-		ss_stepper *c2 = make(ss_stepper_cvode, &sys, 1, rtol / 10, 1e-5 * rtol / 10, jac);
+		ss_stepper *c1 = make(ss_stepper_cvode, &sys, CV_H0, rtol, 1e-5 * rtol, jac);
+		ss_stepper *c2 = make(ss_stepper_cvode, &sys, CV_H0, rtol / 10, 1e-5 * rtol / 10, jac);
 		if (!c1 || !c2)
 			continue;
 		CHECK(solve(c1, y0, T, yr, &t) == SS_SUCCESS, "cvode: %s", ss_stepper_error(c1));
 		CHECK_SAME("cvode linear: final time", t, T);
 		CHECK(solve(c2, y0, T, yr10, &t) == SS_SUCCESS, "cvode: %s",
 		      ss_stepper_error(c2));
-		double e = 2 * max_abs_diff(yr, yr10, 3);
+		double e = CVODE_EST_FACTOR * max_abs_diff(yr, yr10, 3);
 		double d = max_abs_diff(yr, exact, 3);
 		printf("linear cvode (%s Jacobian): |y - exp(AT) y0| = %.3e <= %.3e\n",
 		       jac == SS_JAC_FD ? "fd" : "analytic", d, e);
-		CHECK(d <= e, "cvode linear (jac %d): error %.17g > 2 |y(r) - y(r/10)| = %.17g",
+		CHECK(d <= e, "cvode linear (jac %d): error %.17g > 3 |y(r) - y(r/10)| = %.17g",
 		      jac, d, e);
 		ss_stepper_free(c1);
 		ss_stepper_free(c2);
@@ -293,10 +306,22 @@ test_failure_cvode(int mode)
 	char what[80];
 	snprintf(what, sizeof what, "cvode failure (%s)", mode == FAIL_NAN ? "NaN" : "status");
 
-	ss_stepper *s = make(ss_stepper_cvode, &sys, 1, 1e-8, 1e-12, SS_JAC_ANALYTIC);
-	ss_stepper *tw = make(ss_stepper_cvode, &sys, 1, 1e-8, 1e-12, SS_JAC_ANALYTIC);
-	if (!s || !tw)
+	/* max_steps 1e5, not 1e7: should the run spin (see below), it fails in
+	 * 0.2 s instead of 20. */
+	ss_stepper_config cfg;
+	ss_stepper_config_default(&cfg);
+	cfg.h = CV_H0;
+	cfg.rtol = 1e-8;
+	cfg.atol = 1e-12;
+	cfg.max_steps = 100000;
+	ss_stepper *s = ss_stepper_alloc(ss_stepper_cvode, &sys, &cfg, NULL, 0);
+	ss_stepper *tw = ss_stepper_alloc(ss_stepper_cvode, &sys, &cfg, NULL, 0);
+	CHECK(s && tw, "%s: alloc failed", what);
+	if (!s || !tw) {
+		ss_stepper_free(s);
+		ss_stepper_free(tw);
 		return;
+	}
 	double y[2], t = -1, yt[2], tt = -1;
 	CHECK(solve(s, y0, t_first, y, &t) == SS_SUCCESS, "%s: first call: %s", what,
 	      ss_stepper_error(s));
@@ -312,7 +337,7 @@ test_failure_cvode(int mode)
 	/* To t_fail = 1.03 at rtol 1e-8 CVODE needs ~50 steps, plus ~30 to
 	 * close in on t_fail by factors of 4 when f is NaN beyond it: 1000
 	 * means it did not spin at a fixed t (it did, 1e7 steps, before
-	 * cvode.c set hmin). */
+	 * rhs_wrap in cvode.c stopped retrying steps of a few ulps). */
 	CHECK(stats.steps < 1000, "%s: %ld steps: the run spun instead of stopping", what,
 	      stats.steps);
 	CHECK(t >= t_first && t <= p.t_fail, "%s: t = %.17g outside [%g, %g]", what, t,
@@ -330,19 +355,14 @@ test_failure_cvode(int mode)
 	CHECK_SAME(what, ya[0], y[0]);
 	CHECK_SAME(what, ya[1], y[1]);
 
-	/* And a twin run with the same calls retraces the steps to it.  Only
-	 * when the failure is an error status: with NaN CVODE closes in on
-	 * t_fail with steps down to its hmin, which cvode.c ties to t_out,
-	 * so a twin asked for t instead of 2.0 takes other last steps. */
-	if (mode == FAIL_STATUS) {
-		CHECK(solve(tw, y0, t_first, yt, &tt) == SS_SUCCESS, "%s: twin: %s", what,
-		      ss_stepper_error(tw));
-		CHECK(ss_stepper_advance(tw, t, &tt, yt) == SS_SUCCESS, "%s: twin to t: %s",
-		      what, ss_stepper_error(tw));
-		CHECK_SAME(what, tt, t);
-		CHECK_SAME(what, y[0], yt[0]);
-		CHECK_SAME(what, y[1], yt[1]);
-	}
+	/* And a twin run retraces the steps to it and ends exactly on it. */
+	CHECK(solve(tw, y0, t_first, yt, &tt) == SS_SUCCESS, "%s: twin: %s", what,
+	      ss_stepper_error(tw));
+	CHECK(ss_stepper_advance(tw, t, &tt, yt) == SS_SUCCESS, "%s: twin to t: %s", what,
+	      ss_stepper_error(tw));
+	CHECK_SAME(what, tt, t);
+	CHECK_SAME(what, y[0], yt[0]);
+	CHECK_SAME(what, y[1], yt[1]);
 	ss_stepper_free(tw);
 	ss_stepper_free(s);
 }
@@ -503,7 +523,7 @@ test_names(void)
 	CHECK(saw_rk4 && saw_cvode, "ss_stepper_types() misses rk4 or cvode");
 	lin_params p = { 0.1, 1, 2 };
 	ss_system sys = { lin_rhs, lin_jac, 3, &p };
-	ss_stepper *s = make(ss_stepper_cvode, &sys, 1, 1e-8, 1e-10, SS_JAC_ANALYTIC);
+	ss_stepper *s = make(ss_stepper_cvode, &sys, CV_H0, 1e-8, 1e-10, SS_JAC_ANALYTIC);
 	if (s) {
 		CHECK(strcmp(ss_stepper_name(s), "cvode") == 0, "name %s", ss_stepper_name(s));
 		CHECK(ss_stepper_system(s)->dim == 3 && ss_stepper_system(s)->params == &p,

@@ -1,0 +1,401 @@
+/* cvode_block.c -- SUNDIALS CVODE for tangent systems (ss_tangent_create)
+ * with a block-diagonal linear solver.
+ *
+ * The extended system z = (y, v_1 .. v_k, q) of dimension N = n (1 + k) + 1
+ * has the Newton matrix M = I - gamma J_ext.  With the block-diagonal
+ * J_ext of tangent.c (J in every n x n block, 0 for q), M is k + 1 copies of
+ * the n x n matrix I - gamma J(y) and a 1 for q: one n x n LU serves all
+ * blocks.  A dense N x N factorisation (the plain cvode stepper) costs
+ * N^3 / 3 = 1e5 flops for n = 8, k = 8 and N^2 = 5e3 per solve; here it is
+ * n^3 / 3 = 170 and (k + 1) n^2 = 600.  Measured on the sliding model
+ * (bench/bench_lyapunov.c), this is what makes BDF pay for the tangent.
+ *
+ * The linear solver is SUNDIALS' "matrix-embedded" kind: CVODE calls its
+ * setup when it wants a fresh Jacobian (convergence failure, gamma off by
+ * 30 %, every 20 steps), and the setup evaluates J at CVODE's predicted
+ * state (CVodeGetNonlinearSystemData).  Each solve factors I - gamma J
+ * with the current gamma (CVodeGetCurrentGamma): 170 flops, so the solve
+ * is never off by a stale gamma.  The second-derivative blocks d(J v)/dy
+ * are left out (see tangent.c): the state block is exact; the tangent
+ * blocks converge one Newton iteration behind it.
+ *
+ * Everything else is the cvode stepper's: BDF orders 1-5, weighted RMS
+ * error control over all N components, a fixed first step cfg.h after
+ * every reset, output by CVODE's interpolant, the same failure contract.
+ * The counters are summed over resets (CVodeReInit zeroes CVODE's).
+ * Events are not supported (the tangent analyses need none).
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_linearsolver.h>
+
+#include "stickslip/ss_lyapunov.h"
+#include "stepper_impl.h"
+#include "sun_compat.h"
+#include "tangent_impl.h"
+
+typedef struct {
+	ss_system sys;          /* the extended system */
+	const ss_system *base;
+	size_t n, k;
+	ss_stepper_config cfg;
+	SUNContext ctx;
+	void *mem;
+	N_Vector y;
+	SUNLinearSolver LS;
+	double *J;              /* n x n base Jacobian from the last setup */
+	double *LU;             /* n x n factors of I - gamma J */
+	size_t *piv;
+	long jac_evals;
+	ss_stepper_stats acc;   /* counters of the runs before the last reset */
+	ss_sun_route route;
+	char last_msg[512];
+	double t_last;
+	int initialised;
+} cvb_state;
+
+/* LU with partial pivoting of the n x n row-major A in place; 0, or -1
+ * when a pivot is 0 (singular). */
+static int
+lu_factor(size_t n, double *A, size_t *piv)
+{
+	for (size_t c = 0; c < n; c++) {
+		size_t p = c;
+		for (size_t i = c + 1; i < n; i++)
+			if (fabs(A[i * n + c]) > fabs(A[p * n + c]))
+				p = i;
+		piv[c] = p;
+		if (A[p * n + c] == 0)
+			return -1;
+		if (p != c)
+			for (size_t j = 0; j < n; j++) {
+				double t = A[c * n + j];
+				A[c * n + j] = A[p * n + j];
+				A[p * n + j] = t;
+			}
+		for (size_t i = c + 1; i < n; i++) {
+			double l = A[i * n + c] /= A[c * n + c];
+			for (size_t j = c + 1; j < n; j++)
+				A[i * n + j] -= l * A[c * n + j];
+		}
+	}
+	return 0;
+}
+
+static void
+lu_solve(size_t n, const double *LU, const size_t *piv, double *b)
+{
+	for (size_t c = 0; c < n; c++) {
+		if (piv[c] != c) {
+			double t = b[c];
+			b[c] = b[piv[c]];
+			b[piv[c]] = t;
+		}
+		for (size_t i = c + 1; i < n; i++)
+			b[i] -= LU[i * n + c] * b[c];
+	}
+	for (size_t c = n; c-- > 0;) {
+		for (size_t j = c + 1; j < n; j++)
+			b[c] -= LU[c * n + j] * b[j];
+		b[c] /= LU[c * n + c];
+	}
+}
+
+static SUNLinearSolver_Type
+ls_type(SUNLinearSolver S)
+{
+	(void)S;
+	return SUNLINEARSOLVER_MATRIX_EMBEDDED;
+}
+
+static int
+ls_setup(SUNLinearSolver S, SUNMatrix A)
+{
+	cvb_state *s = S->content;
+	sunrealtype tcur, gamma, rl1;
+	N_Vector ypred, yn, fn, zn1;
+	void *ud;
+	(void)A;
+	if (CVodeGetNonlinearSystemData(s->mem, &tcur, &ypred, &yn, &fn, &gamma, &rl1, &zn1,
+					&ud) != CV_SUCCESS)
+		return -1;
+	if (s->base->jac(tcur, N_VGetArrayPointer(ypred), s->J, NULL, s->base->params)
+	    != SS_SUCCESS)
+		return -1;
+	s->jac_evals++;
+	return ss_all_finite(s->J, s->n * s->n) ? 0 : 1;   /* 1: recoverable */
+}
+
+static int
+ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol)
+{
+	cvb_state *s = S->content;
+	const size_t n = s->n;
+	sunrealtype gamma;
+	(void)A;
+	(void)tol;
+	if (CVodeGetCurrentGamma(s->mem, &gamma) != CV_SUCCESS)
+		return -1;
+	for (size_t i = 0; i < n * n; i++)
+		s->LU[i] = -gamma * s->J[i];
+	for (size_t i = 0; i < n; i++)
+		s->LU[i * n + i] += 1.0;
+	if (lu_factor(n, s->LU, s->piv) != 0)
+		return 1;   /* recoverable: CVODE retries with a fresh setup or smaller h */
+	double *xb = N_VGetArrayPointer(x);
+	memcpy(xb, N_VGetArrayPointer(b), s->sys.dim * sizeof(double));
+	for (size_t blk = 0; blk <= s->k; blk++)
+		lu_solve(n, s->LU, s->piv, xb + blk * n);
+	/* q has a zero row in J_ext: M = 1 there, x = b */
+	return 0;
+}
+
+static int
+ls_free(SUNLinearSolver S)
+{
+	SUNLinSolFreeEmpty(S);
+	return 0;
+}
+
+static int
+rhs_wrap(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
+{
+	cvb_state *s = data;
+	double *f = N_VGetArrayPointer(ydot);
+	if (s->sys.rhs(t, N_VGetArrayPointer(y), f, s->sys.params) != SS_SUCCESS)
+		return -1;
+	if (ss_all_finite(f, s->sys.dim))
+		return 0;
+	/* As cvode.c: recoverable unless the step is down to a few ulps of t. */
+	sunrealtype tcur, gamma = 0, rl1 = 0;
+	N_Vector ypred, yn, fn, zn1;
+	void *ud;
+	if (CVodeGetNonlinearSystemData(s->mem, &tcur, &ypred, &yn, &fn, &gamma, &rl1, &zn1,
+					&ud) == CV_SUCCESS
+	    && fabs(gamma) <= 4 * DBL_EPSILON * fabs(t) * fabs(rl1))
+		return -1;
+	return 1;
+}
+
+static void
+keep_msg(const char *msg, void *data)
+{
+	cvb_state *s = data;
+	ss_msg(s->last_msg, sizeof s->last_msg, "%s", msg);
+}
+
+static int
+cvb_check(const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	if (!(cfg->rtol > 0) || !isfinite(cfg->rtol) || cfg->rtol >= 1) {
+		ss_msg(msg, len, "cvode-block: rtol = %g must lie in (0, 1)", cfg->rtol);
+		return SS_EINVAL;
+	}
+	if (!(cfg->atol > 0) || !isfinite(cfg->atol)) {
+		ss_msg(msg, len, "cvode-block: atol = %g must be a finite number > 0", cfg->atol);
+		return SS_EINVAL;
+	}
+	if (cfg->jac != SS_JAC_ANALYTIC) {
+		ss_msg(msg, len, "cvode-block: the Jacobian must be analytic (its blocks are "
+		       "the base system's jac)");
+		return SS_EINVAL;
+	}
+	if (cfg->max_steps < 1) {
+		ss_msg(msg, len, "cvode-block: max_steps = %ld must be >= 1", cfg->max_steps);
+		return SS_EINVAL;
+	}
+	if (!(cfg->h > 0) || !isfinite(cfg->h)) {
+		ss_msg(msg, len, "cvode-block: h = %g (the first step) must be a finite number > 0",
+		       cfg->h);
+		return SS_EINVAL;
+	}
+	if (!(cfg->h_max >= 0) || !isfinite(cfg->h_max)) {
+		ss_msg(msg, len, "cvode-block: h_max = %g must be >= 0 (0: unlimited)", cfg->h_max);
+		return SS_EINVAL;
+	}
+	return SS_SUCCESS;
+}
+
+static void
+cvb_free(void *vs)
+{
+	cvb_state *s = vs;
+	if (!s)
+		return;
+	CVodeFree(&s->mem);
+	if (s->LS)
+		SUNLinSolFree(s->LS);
+	if (s->y)
+		N_VDestroy(s->y);
+	if (s->ctx)
+		SUNContext_Free(&s->ctx);
+	free(s->J);
+	free(s->LU);
+	free(s->piv);
+	free(s);
+}
+
+static void *
+cvb_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	const ss_tangent *tg = ss_tangent_of_system(sys);
+	if (!tg) {
+		ss_msg(msg, len, "cvode-block: integrates only systems made by ss_tangent_create");
+		return NULL;
+	}
+	cvb_state *s = calloc(1, sizeof *s);
+	if (!s)
+		goto nomem;
+	s->sys = *sys;
+	s->base = ss_tangent_base(tg);
+	s->n = s->base->dim;
+	s->k = ss_tangent_k(tg);
+	s->cfg = *cfg;
+	s->J = calloc(s->n * s->n, sizeof(double));
+	s->LU = malloc(s->n * s->n * sizeof(double));
+	s->piv = malloc(s->n * sizeof(size_t));
+	if (!s->J || !s->LU || !s->piv || ss_sun_context_create(&s->ctx) != 0)
+		goto nomem;
+	s->y = N_VNew_Serial((sunindextype)sys->dim, s->ctx);
+	s->mem = CVodeCreate(CV_BDF, s->ctx);
+	s->LS = SUNLinSolNewEmpty(s->ctx);
+	if (!s->y || !s->mem || !s->LS)
+		goto nomem;
+	s->LS->content = s;
+	s->LS->ops->gettype = ls_type;
+	s->LS->ops->setup = ls_setup;
+	s->LS->ops->solve = ls_solve;
+	s->LS->ops->free = ls_free;
+	s->route.fn = keep_msg;
+	s->route.data = s;
+	ss_sun_route_errors(s->ctx, s->mem, &s->route);
+	return s;
+nomem:
+	ss_msg(msg, len, "cvode-block: out of memory");
+	cvb_free(s);
+	return NULL;
+}
+
+static void cvb_stats_now(const cvb_state *s, ss_stepper_stats *st);
+
+static int
+cvb_reset(void *vs, double t0, const double y0[])
+{
+	cvb_state *s = vs;
+	memcpy(N_VGetArrayPointer(s->y), y0, s->sys.dim * sizeof(double));
+	s->t_last = t0;
+	if (s->initialised) {
+		ss_stepper_stats now;
+		cvb_stats_now(s, &now);
+		s->acc.steps += now.steps;
+		s->acc.rhs_evals += now.rhs_evals;
+		s->acc.lin_setups += now.lin_setups;
+		s->acc.err_test_fails += now.err_test_fails;
+		s->acc.conv_fails += now.conv_fails;
+		return CVodeReInit(s->mem, t0, s->y) == CV_SUCCESS ? SS_SUCCESS : SS_ESOLVER;
+	}
+	if (CVodeInit(s->mem, rhs_wrap, t0, s->y) != CV_SUCCESS
+	    || CVodeSetUserData(s->mem, s) != CV_SUCCESS
+	    || CVodeSStolerances(s->mem, s->cfg.rtol, s->cfg.atol) != CV_SUCCESS
+	    || CVodeSetMaxNumSteps(s->mem, s->cfg.max_steps) != CV_SUCCESS
+	    || CVodeSetInitStep(s->mem, s->cfg.h) != CV_SUCCESS
+	    || CVodeSetLinearSolver(s->mem, s->LS, NULL) != CV_SUCCESS)
+		return SS_ESOLVER;
+	if (s->cfg.h_max > 0 && CVodeSetMaxStep(s->mem, s->cfg.h_max) != CV_SUCCESS)
+		return SS_ESOLVER;
+	s->initialised = 1;
+	return SS_SUCCESS;
+}
+
+static int
+cvb_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
+{
+	cvb_state *s = vs;
+	sunrealtype tret = 0;
+	s->last_msg[0] = '\0';
+	if (t_out == s->t_last) {   /* CVode refuses tout == t0 (CV_TOO_CLOSE) */
+		memcpy(y, N_VGetArrayPointer(s->y), s->sys.dim * sizeof(double));
+		*t = t_out;
+		return SS_SUCCESS;
+	}
+	int flag = CVode(s->mem, t_out, s->y, &tret, CV_NORMAL);
+	memcpy(y, N_VGetArrayPointer(s->y), s->sys.dim * sizeof(double));
+	*t = tret;
+	if (flag >= 0) {
+		s->t_last = tret;
+		return SS_SUCCESS;
+	}
+	char *name = CVodeGetReturnFlagName(flag);   /* malloc'ed by SUNDIALS */
+	ss_msg(reason, len, "%s%s%s", name ? name : "CVODE error",
+	       s->last_msg[0] ? ": " : "", s->last_msg);
+	free(name);
+	switch (flag) {
+	case CV_TOO_MUCH_WORK:
+		return SS_EMAXSTEPS;
+	case CV_RHSFUNC_FAIL:
+	case CV_UNREC_RHSFUNC_ERR:
+	case CV_REPTD_RHSFUNC_ERR:
+	case CV_FIRST_RHSFUNC_ERR:
+	case CV_LSETUP_FAIL:
+		return SS_ERHS;
+	default:
+		return SS_ESOLVER;
+	}
+}
+
+/* CVODE's counters since the last (re)initialisation. */
+static void
+cvb_stats_now(const cvb_state *s, ss_stepper_stats *st)
+{
+	long v = 0;
+	sunrealtype h = 0;
+	memset(st, 0, sizeof *st);
+	if (!s->initialised)
+		return;
+	CVodeGetNumSteps(s->mem, &v);
+	st->steps = v;
+	CVodeGetNumRhsEvals(s->mem, &v);
+	st->rhs_evals = v;
+	CVodeGetNumLinSolvSetups(s->mem, &v);
+	st->lin_setups = v;
+	CVodeGetNumErrTestFails(s->mem, &v);
+	st->err_test_fails = v;
+	CVodeGetNumNonlinSolvConvFails(s->mem, &v);
+	st->conv_fails = v;
+	CVodeGetLastStep(s->mem, &h);
+	st->last_h = h;
+}
+
+static void
+cvb_stats(const void *vs, ss_stepper_stats *st)
+{
+	const cvb_state *s = vs;
+	cvb_stats_now(s, st);
+	st->steps += s->acc.steps;
+	st->rhs_evals += s->acc.rhs_evals;
+	st->lin_setups += s->acc.lin_setups;
+	st->err_test_fails += s->acc.err_test_fails;
+	st->conv_fails += s->acc.conv_fails;
+	st->jac_evals = s->jac_evals;
+}
+
+static int
+cvb_set_event(void *vs, ss_event_fn g, int direction, void *data)
+{
+	(void)vs;
+	(void)direction;
+	(void)data;
+	return g ? SS_EINVAL : SS_SUCCESS;
+}
+
+static const ss_stepper_type cvb_type = {
+	"cvode-block", cvb_check, cvb_alloc, cvb_reset, cvb_advance, cvb_stats, cvb_free,
+	cvb_set_event,
+};
+
+const ss_stepper_type *const ss_stepper_cvode_block = &cvb_type;
