@@ -18,8 +18,9 @@
  * with the interpolated state at the root.
  *
  * The right-hand side wrapper returns +1 (recoverable: CVODE retries with a
- * smaller step) when f is not finite, -1 (unrecoverable) when the system
- * itself reports an error.
+ * smaller step) when f is not finite -- -1 once the step tried is down to a
+ * few ulps of t -- and -1 (unrecoverable) when the system itself reports an
+ * error.
  */
 #include <float.h>
 #include <math.h>

@@ -10,17 +10,16 @@
  * n^3 / 3 = 170 and (k + 1) n^2 = 600.  Measured on the sliding model
  * (bench/bench_lyapunov.c), this is what makes BDF pay for the tangent.
  *
- * The linear solver is SUNDIALS' "matrix-embedded" kind: CVODE calls its
- * setup when it wants a fresh Jacobian (convergence failure, gamma off by
- * 30 %, every 20 steps), and the setup evaluates J at CVODE's predicted
- * state (CVodeGetNonlinearSystemData).  Each solve factors I - gamma J
- * with the current gamma (CVodeGetCurrentGamma): 170 flops, so the solve
- * is never off by a stale gamma.  The second-derivative blocks d(J v)/dy
- * are left out (see tangent.c): the state block is exact; the tangent
- * blocks converge one Newton iteration behind it.
+ * The linear solver is SUNDIALS' "matrix-embedded" kind, which forms and
+ * solves its system at each solve: J at CVODE's predicted state, I -
+ * gamma J with the current gamma, one LU (see ls_solve).  The Newton
+ * matrix is thus never stale; the second-derivative blocks d(J v)/dy are
+ * left out (see tangent.c): the state block is exact, the tangent blocks
+ * converge one Newton iteration behind it.
  *
  * Everything else is the cvode stepper's: BDF orders 1-5, weighted RMS
- * error control over all N components, a fixed first step cfg.h after
+ * error control over all N components (with the tangent's own absolute
+ * tolerance, see set_tolerances), a fixed first step cfg.h after
  * every reset, output by CVODE's interpolant, the same failure contract.
  * The counters are summed over resets (CVodeReInit zeroes CVODE's).
  * Events are not supported (the tangent analyses need none).
@@ -113,14 +112,23 @@ ls_type(SUNLinearSolver S)
 	return SUNLINEARSOLVER_MATRIX_EMBEDDED;
 }
 
+/* Every solve: J at CVODE's predicted state (CVodeGetNonlinearSystemData),
+ * I - gamma J with the current gamma, its LU, and the k + 1 block solves.
+ * (CVODE never calls the setup of a matrix-embedded solver without a
+ * preconditioner: lsetup is switched off for it, so the solve is where the
+ * Jacobian has to be formed.  It costs one base Jacobian and 170 flops per
+ * Newton iteration, against the N-dimensional right-hand side that the
+ * iteration evaluates anyway.) */
 static int
-ls_setup(SUNLinearSolver S, SUNMatrix A)
+ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol)
 {
 	cvb_state *s = S->content;
+	const size_t n = s->n;
 	sunrealtype tcur, gamma, rl1;
 	N_Vector ypred, yn, fn, zn1;
 	void *ud;
 	(void)A;
+	(void)tol;
 	if (CVodeGetNonlinearSystemData(s->mem, &tcur, &ypred, &yn, &fn, &gamma, &rl1, &zn1,
 					&ud) != CV_SUCCESS)
 		return -1;
@@ -128,25 +136,14 @@ ls_setup(SUNLinearSolver S, SUNMatrix A)
 	    != SS_SUCCESS)
 		return -1;
 	s->jac_evals++;
-	return ss_all_finite(s->J, s->n * s->n) ? 0 : 1;   /* 1: recoverable */
-}
-
-static int
-ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol)
-{
-	cvb_state *s = S->content;
-	const size_t n = s->n;
-	sunrealtype gamma;
-	(void)A;
-	(void)tol;
-	if (CVodeGetCurrentGamma(s->mem, &gamma) != CV_SUCCESS)
-		return -1;
+	if (!ss_all_finite(s->J, n * n))
+		return 1;   /* recoverable: CVODE retries with a smaller step */
 	for (size_t i = 0; i < n * n; i++)
 		s->LU[i] = -gamma * s->J[i];
 	for (size_t i = 0; i < n; i++)
 		s->LU[i * n + i] += 1.0;
 	if (lu_factor(n, s->LU, s->piv) != 0)
-		return 1;   /* recoverable: CVODE retries with a fresh setup or smaller h */
+		return 1;
 	double *xb = N_VGetArrayPointer(x);
 	memcpy(xb, N_VGetArrayPointer(b), s->sys.dim * sizeof(double));
 	for (size_t blk = 0; blk <= s->k; blk++)
@@ -268,7 +265,6 @@ cvb_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t 
 		goto nomem;
 	s->LS->content = s;
 	s->LS->ops->gettype = ls_type;
-	s->LS->ops->setup = ls_setup;
 	s->LS->ops->solve = ls_solve;
 	s->LS->ops->free = ls_free;
 	s->route.fn = keep_msg;
@@ -282,6 +278,28 @@ nomem:
 }
 
 static void cvb_stats_now(const cvb_state *s, ss_stepper_stats *st);
+
+/* Tolerances: rtol everywhere; atol = cfg.atol for the state and q, and
+ * atol = rtol for the tangent vectors.  These have norm 1 after every
+ * re-orthonormalisation, so atol = rtol asks for their error relative to
+ * their norm, as rtol does for the state relative to its size; the
+ * state's atol (1e-10 by default) would instead hold every decayed, tiny
+ * component of a tangent vector to 1e-10 absolute, which on the sliding
+ * model costs ~2x the steps (bench/bench_lyapunov.c) for no gain in the
+ * exponents. */
+static int
+set_tolerances(cvb_state *s)
+{
+	N_Vector a = N_VClone(s->y);
+	if (!a)
+		return CV_MEM_FAIL;
+	double *av = N_VGetArrayPointer(a);
+	for (size_t i = 0; i < s->sys.dim; i++)
+		av[i] = i < s->n || i + 1 == s->sys.dim ? s->cfg.atol : s->cfg.rtol;
+	int r = CVodeSVtolerances(s->mem, s->cfg.rtol, a);
+	N_VDestroy(a);
+	return r;
+}
 
 static int
 cvb_reset(void *vs, double t0, const double y0[])
@@ -301,7 +319,7 @@ cvb_reset(void *vs, double t0, const double y0[])
 	}
 	if (CVodeInit(s->mem, rhs_wrap, t0, s->y) != CV_SUCCESS
 	    || CVodeSetUserData(s->mem, s) != CV_SUCCESS
-	    || CVodeSStolerances(s->mem, s->cfg.rtol, s->cfg.atol) != CV_SUCCESS
+	    || set_tolerances(s) != CV_SUCCESS
 	    || CVodeSetMaxNumSteps(s->mem, s->cfg.max_steps) != CV_SUCCESS
 	    || CVodeSetInitStep(s->mem, s->cfg.h) != CV_SUCCESS
 	    || CVodeSetLinearSolver(s->mem, s->LS, NULL) != CV_SUCCESS)

@@ -40,6 +40,7 @@ COMMON_USAGE_INTEGRATOR
 "  --v0-min V        first V0 (default 0.001)\n"
 "  --v0-max V        last V0, >= v0-min (default 0.05)\n"
 "  --n N             number of values, >= 1 (default 400, the paper's)\n"
+"  --values A,B,...  explicit V0 values instead of the range (any order)\n"
 "  --start S         zero (default: every V0 from Y0, as the paper) or\n"
 "                    continue (each V0 from the last state of the previous:\n"
 "                    sequential, --threads does not apply)\n"
@@ -62,7 +63,7 @@ COMMON_USAGE_INTEGRATOR
 "interrupted (finished values are kept in FILE.h5.partial: add --resume).\n";
 
 enum {
-	O_VMIN = O_COMMON_END, O_VMAX, O_N, O_START, O_THREADS, O_RESUME, O_VAR, O_DIR,
+	O_VMIN = O_COMMON_END, O_VMAX, O_N, O_VALUES, O_START, O_THREADS, O_RESUME, O_VAR, O_DIR,
 	O_SKIP, O_KEEP, O_MAXTIME
 };
 
@@ -71,6 +72,7 @@ static const struct option longopts[] = {
 	{ "v0-min", required_argument, NULL, O_VMIN },
 	{ "v0-max", required_argument, NULL, O_VMAX },
 	{ "n", required_argument, NULL, O_N },
+	{ "values", required_argument, NULL, O_VALUES },
 	{ "start", required_argument, NULL, O_START },
 	{ "threads", required_argument, NULL, O_THREADS },
 	{ "resume", no_argument, NULL, O_RESUME },
@@ -100,6 +102,18 @@ settings_text(const ss_sweep_spec *sp, double vmin, double vmax)
 			ADD("%s = %.17g\n", ss_params_name(i), ss_params_get(&sp->base, i));
 	ADD("swept = %s\nmin = %.17g\nmax = %.17g\nn = %zu\n", ss_params_name(sp->param), vmin,
 	    vmax, sp->n);
+	/* the values themselves (explicit lists need them; cheap for ranges) */
+	for (size_t i = 0; i < sp->n; i++) {
+		if (cap - len < 1024) {   /* room for this value and the rest */
+			char *bigger = realloc(s, cap *= 2);
+			if (!bigger) {
+				free(s);
+				return NULL;
+			}
+			s = bigger;
+		}
+		ADD("%s%.17g%s", i ? " " : "values = ", sp->values[i], i + 1 == sp->n ? "\n" : "");
+	}
 	ADD("method = %s\nh = %.17g\nrtol = %.17g\natol = %.17g\njacobian = %d\n",
 	    sp->type->name, sp->cfg.h, sp->cfg.rtol, sp->cfg.atol, sp->cfg.jac);
 	ADD("max_steps = %ld\nh_max = %.17g\n", sp->cfg.max_steps, sp->cfg.h_max);
@@ -266,7 +280,7 @@ cmd_bifurcation(int argc, char **argv, const char *command_line)
 	double vmin = 0.001, vmax = 0.05;
 	long n = 400, threads = sysconf(_SC_NPROCESSORS_ONLN);
 	int resume = 0, quiet = 0, c, bad = 0, v0_given = 0;
-	const char *out = NULL;
+	const char *out = NULL, *values_arg = NULL;
 	sp.component = SS_V1;
 	sp.direction = SS_EVENT_RISING;
 	sp.skip = 1000;
@@ -287,6 +301,7 @@ cmd_bifurcation(int argc, char **argv, const char *command_line)
 		case O_VMIN: bad = opts_double("--v0-min", optarg, &vmin); break;
 		case O_VMAX: bad = opts_double("--v0-max", optarg, &vmax); break;
 		case O_N: bad = opts_long_ge("--n", optarg, 1, &n); break;
+		case O_VALUES: values_arg = optarg; break;
 		case O_START:
 			if (strcmp(optarg, "zero") == 0)
 				sp.start = SS_START_ZERO;
@@ -334,6 +349,23 @@ cmd_bifurcation(int argc, char **argv, const char *command_line)
 			   n > 100000000L ? "1e8 values" : "1024 threads");
 		return EXIT_USAGE;
 	}
+	double *given = NULL;
+	if (values_arg) {
+		size_t count = 1;
+		for (const char *c2 = values_arg; *c2; c2++)
+			count += *c2 == ',';
+		given = malloc(count * sizeof(double));
+		if (!given || opts_double_list("--values", values_arg, given, count)) {
+			free(given);
+			return EXIT_USAGE;
+		}
+		n = (long)count;
+		vmin = vmax = given[0];
+		for (size_t i = 0; i < count; i++) {
+			vmin = fmin(vmin, given[i]);
+			vmax = fmax(vmax, given[i]);
+		}
+	}
 	if (n == 1 && vmax != vmin) {
 		opts_error("--n: 1 value needs --v0-min = --v0-max");
 		return EXIT_USAGE;
@@ -374,11 +406,9 @@ cmd_bifurcation(int argc, char **argv, const char *command_line)
 		code = EXIT_USAGE;
 		goto out;
 	}
-	for (size_t i = 0; i < nn; i++) {
-		/* i (vmax - vmin) / (n - 1): both ends exact */
-		v0[i] = n == 1 ? vmin : vmin + (vmax - vmin) * (double)i / (double)(n - 1);
-		ctx.t[i * keep] = NAN;
-	}
+	for (size_t i = 0; i < nn; i++)   /* i (vmax - vmin) / (n - 1): both ends exact */
+		v0[i] = given ? given[i]
+			      : n == 1 ? vmin : vmin + (vmax - vmin) * (double)i / (double)(n - 1);
 	for (size_t i = 0; i < nn * keep; i++)
 		ctx.t[i] = NAN;
 	for (size_t i = 0; i < nn * keep * SS_MODEL_DIM; i++)
@@ -463,6 +493,7 @@ cmd_bifurcation(int argc, char **argv, const char *command_line)
 	}
 out:
 	journal_close(ctx.j, 0);
+	free(given);
 	free(header);
 	free(jpath);
 	free(v0);

@@ -13,7 +13,8 @@
  *     (8e-5/1e-3)^4 = 4e-5 of RK4's at h = 1e-3, 1e-14 .. 3e-13 here.
  *   E_round = sqrt(n) macheps max|y| e^{lambda_1 T}: n = T/h_ref steps of
  *     independent roundings of relative size macheps (a random walk),
- *     amplified at most as the largest Lyapunov exponent allows; lambda_1 =
+ *     amplified as the largest Lyapunov exponent says (an average rate,
+ *     so an estimate, not a bound; hence the cross-check); lambda_1 =
  *     0.0214, the largest of the paper's Table 1 (V0 = 0.002), used for
  *     both cases: 2236 * 2.2e-16 * max|y| * 72 <= 6e-12 (max|y| <= 0.17
  *     along these runs; max|y| is taken at tau = T).  (Measured spread of

@@ -1,0 +1,48 @@
+/* lyap_cli.h -- what `stickslip lyapunov`, `stickslip fixed-point` and the
+ * Table 1 scene of `stickslip reproduce` share: the method choice, the run
+ * with progress and interruption, the table on stdout, the HDF5 group. */
+#ifndef SS_CLI_LYAP_CLI_H
+#define SS_CLI_LYAP_CLI_H
+
+#include <stdio.h>
+#include "stickslip/stickslip.h"
+
+struct h5out;
+
+/* The method as the user names it, and the stepper types behind it: the
+ * transient runs on `base`, the tangent system on `ext`. */
+typedef struct {
+	const char *name;             /* "rk4", "cvode", "cvode-dense", ... */
+	const ss_stepper_type *base;
+	const ss_stepper_type *ext;
+} lyap_method;
+
+/* --method for the tangent commands: rk4, cvode (BDF with the block
+ * linear solver on the tangent system), cvode-dense (BDF with the dense
+ * one), rkck, rk8pd, rkf45.  0, or -1 after a message. */
+int lyap_method_parse(const char *arg, lyap_method *m);
+
+typedef struct {
+	ss_params params;
+	ss_stepper_config cfg;
+	lyap_method method;
+	int dense_tangent;       /* the generic dense J v instead of ss_model_tangent */
+	ss_lyap_spec spec;
+	double y0[SS_MODEL_DIM];
+	const char *label;       /* progress and messages */
+	int progress;            /* a progress line on stderr */
+} lyap_job;
+
+/* Run it: an exit code (EXIT_OK, EXIT_USAGE, EXIT_SOLVER, EXIT_INTERRUPT)
+ * after printing any error; *out the result on EXIT_OK; *cpu the CPU
+ * seconds (of the calling thread). */
+int lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu);
+
+/* The readable table. */
+void lyap_print(FILE *f, const lyap_job *job, const ss_lyap_result *r, double cpu);
+
+/* The result as datasets and attributes under `group` ("/lyapunov"). */
+int lyap_write(struct h5out *h, const char *group, const lyap_job *job,
+	       const ss_lyap_result *r);
+
+#endif
