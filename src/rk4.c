@@ -16,9 +16,11 @@
  * ss_event_check() (event.c).  The grid is never moved by an event.
  *
  * Stability: for the real eigenvalue lambda of the sticking phase,
- * lambda ~ -mu0 N / eps (about -42 at the paper's values), RK4 needs
- * h |lambda| < 2.785; h = 0.001 is far inside.  A step whose result is not
- * finite fails with SS_ENONFINITE, the state left at the last finite step.
+ * lambda ~ -mu0 N / eps, RK4 needs h |lambda| < 2.785.  N = fg gives -42,
+ * but N reaches ~0.17 along the paper's runs (lambda ~ -1350), so h = 0.001
+ * runs at h |lambda| ~ 1.35: inside the bound, not far inside it; h = 0.002
+ * is at its edge.  A step whose result is not finite fails with
+ * SS_ENONFINITE, the state left at the last finite step.
  */
 #include <math.h>
 #include <stdlib.h>
