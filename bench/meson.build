@@ -5,3 +5,8 @@ bench_engine = executable('bench_engine', 'bench_engine.c',
   dependencies: [stickslip_dep, libm],
   build_by_default: true)
 benchmark('bench_engine', bench_engine, timeout: 300)
+
+bench_sections = executable('bench_sections', 'bench_sections.c',
+  dependencies: [stickslip_dep, libm],
+  build_by_default: true)
+benchmark('bench_sections', bench_sections, timeout: 1800)

@@ -8,9 +8,16 @@
  * The windows are the paper's; Fig. 3 gives none, we use [10000, 12000] as
  * Fig. 2, far past the transient.
  *
+ * Fig. 5 and the sections at Table 1's V0 values are `stickslip
+ * bifurcation` runs (400 values of V0 in [0.001, 0.05], skip 1000, keep
+ * 150, zero initial conditions, as the paper):
+ *   paper  RK4, h = 0.001, all 400 values;
+ *   quick  GSL's Cash-Karp pair, rtol 1e-8, 100 values (about 5x less CPU
+ *          per value than RK4; bench/bench_sections measures it).
+ *
  * Output in DIR: one HDF5 file per scene, manifest.json (the scene list the
- * report reads), and, unless --no-plots, PNG phase portraits and report.md
- * made by python -m stickslip_tools.report.
+ * report reads), and, unless --no-plots, PNG figures and report.md made by
+ * python -m stickslip_tools.report.
  */
 #include <errno.h>
 #include <getopt.h>
@@ -58,16 +65,31 @@ static const scene scenes[] = {
 
 #define N_SCENES (sizeof scenes / sizeof scenes[0])
 
+/* Table 1's V0 values and the paper's class of each (Section 5's text). */
+static const struct {
+	const char *v0, *claim;
+} table1[] = {
+	{ "0.001", "chaotic" }, { "0.002", "chaotic" }, { "0.004", "chaotic" },
+	{ "0.005", "periodic" }, { "0.01", "chaotic" }, { "0.015", "periodic" },
+	{ "0.02", "periodic" }, { "0.025", "periodic" }, { "0.03", "periodic" },
+	{ "0.032", "periodic" }, { "0.04", "fixed point" }, { "0.05", "fixed point" },
+};
+
+#define N_TABLE1 (sizeof table1 / sizeof table1[0])
+
 static const char usage[] =
 "Usage: stickslip reproduce [OPTIONS]\n"
 "\n"
-"Regenerate the paper's trajectory scenes (Fig. 2: V0 = 0.002, 0.01; Fig. 3:\n"
-"V0 = 0.015, 0.032; Fig. 4: V0 = 0.05) as HDF5 files, PNG phase portraits and\n"
-"a Markdown report that sets each scene beside the paper's claim.\n"
+"Regenerate the paper's scenes as HDF5 files, PNG figures and a Markdown\n"
+"report that sets each beside the paper's claim: the trajectories of Fig. 2\n"
+"(V0 = 0.002, 0.01), Fig. 3 (V0 = 0.015, 0.032) and Fig. 4 (V0 = 0.05), the\n"
+"bifurcation diagram of Fig. 5 and the sections at Table 1's V0 values.\n"
 "\n"
 "Options:\n"
-"  --scale S      quick (default: CVODE BDF, rtol 1e-8) or paper (RK4,\n"
-"                 h = 0.001, the paper's method)\n"
+"  --scale S      quick (default: CVODE BDF rtol 1e-8 for trajectories; Cash-\n"
+"                 Karp rtol 1e-8 and 100 values for Fig. 5; about 1 minute)\n"
+"                 or paper (RK4, h = 0.001, 400 values: the paper's method;\n"
+"                 about 15 minutes on 2 cores)\n"
 "  --out DIR      output directory, created if missing (default reproduce-out)\n"
 "  --no-plots     only the HDF5 files and manifest.json, no Python needed\n"
 "  --python P     interpreter for the plots and report (default: $STICKSLIP_PYTHON,\n"
@@ -163,9 +185,25 @@ write_manifest(const char *dir, const char *scale, const char *method,
 		json_string(f, sc->claim);
 		fprintf(f, ", \"paper_text\": ");
 		json_string(f, sc->text);
-		fprintf(f, "}%s\n", i + 1 < N_SCENES ? "," : "");
+		fprintf(f, "},\n");
 	}
-	fprintf(f, "  ]\n}\n");
+	fprintf(f, "    {\"kind\": \"bifurcation\", \"id\": \"fig5\", \"figure\": \"Fig. 5\", "
+		   "\"file\": \"fig5_bifurcation.h5\", \"paper_text\": ");
+	json_string(f, "The presented bifurcational diagram consists of 400 Poincare sections "
+		    "defined as V1 = 0 (rising). Each the Poincare section is computed by the use of "
+		    "simulation starting from zero initial conditions. Then the first 1000 points "
+		    "are ignored and last 150 ones are presented in the diagram.");
+	fprintf(f, "},\n    {\"kind\": \"sections\", \"id\": \"table1_sections\", "
+		   "\"figure\": \"Table 1 V0 values\", \"file\": \"table1_sections.h5\", "
+		   "\"paper_claims\": {");
+	for (size_t i = 0; i < N_TABLE1; i++)
+		fprintf(f, "%s\"%s\": \"%s\"", i ? ", " : "", table1[i].v0, table1[i].claim);
+	fprintf(f, "}, \"paper_text\": ");
+	json_string(f, "Among the selected parameter values of V0 chaotic behaviors are detected "
+		    "for V0 equal to 0.001, 0.002, 0.004, 0.01, while periodic behaviors are "
+		    "detected for V0 equal to 0.005, 0.015, 0.02, 0.025, 0.03, 0.032. For V0 = 0.04 "
+		    "and V0 = 0.05 trajectories goes to a fixed point.");
+	fprintf(f, "}\n  ]\n}\n");
 	if (fclose(f) != 0 || rename(tmp, path) != 0) {
 		unlink(tmp);
 		return -1;
@@ -265,9 +303,47 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 		job.label = label;
 		if (!quiet)
 			fprintf(stderr, "[%zu/%zu] %s: V0 = %g, tau in [%g, %g], %s\n", i + 1,
-				N_SCENES, sc->figure, sc->v0, sc->t_start, sc->t_end,
+				N_SCENES + 2, sc->figure, sc->v0, sc->t_start, sc->t_end,
 				paper ? "rk4 h = 0.001" : "cvode rtol 1e-8");
 		int code = run_trajectory(&job);
+		if (code != EXIT_OK)
+			return code;
+	}
+	/* Fig. 5 and the Table 1 sections: `stickslip bifurcation` runs. */
+	for (int job2 = 0; job2 < 2; job2++) {
+		char path[4096], values[256] = "", *av[32];
+		int ac = 0;
+		snprintf(path, sizeof path, "%s/%s", out, job2 ? "table1_sections.h5" : "fig5_bifurcation.h5");
+		for (size_t i = 0; i < N_TABLE1; i++)
+			snprintf(values + strlen(values), sizeof values - strlen(values), "%s%s",
+				 i ? "," : "", table1[i].v0);
+		av[ac++] = "bifurcation";
+		if (paper) {
+			av[ac++] = "--method"; av[ac++] = "rk4"; av[ac++] = "--h"; av[ac++] = "0.001";
+		} else {
+			av[ac++] = "--method"; av[ac++] = "rkck"; av[ac++] = "--rtol"; av[ac++] = "1e-8";
+			av[ac++] = "--atol"; av[ac++] = "1e-10";
+		}
+		if (job2) {
+			av[ac++] = "--values"; av[ac++] = values;
+		} else {
+			av[ac++] = "--n"; av[ac++] = paper ? "400" : "100";
+		}
+		if (quiet)
+			av[ac++] = "-q";
+		av[ac++] = "-o"; av[ac++] = path;
+		av[ac] = NULL;
+		remove(path);   /* a rerun replaces the old result, not resumes it */
+		char partial[4200];
+		snprintf(partial, sizeof partial, "%s.partial", path);
+		remove(partial);
+		if (!quiet)
+			fprintf(stderr, "[%s] %s: %s, %s\n", job2 ? "7/7" : "6/7",
+				job2 ? "sections at Table 1's V0" : "Fig. 5 bifurcation diagram",
+				paper ? "rk4 h = 0.001" : "rkck rtol 1e-8",
+				job2 ? "12 values" : paper ? "400 values" : "100 values");
+		int code = cmd_bifurcation(ac, av, command_line);
+		opts_set_command("reproduce");
 		if (code != EXIT_OK)
 			return code;
 	}

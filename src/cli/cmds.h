@@ -9,6 +9,8 @@ int cmd_trajectory(int argc, char **argv, const char *command_line);
 int cmd_reproduce(int argc, char **argv, const char *command_line);
 int cmd_section(int argc, char **argv, const char *command_line);
 int cmd_bifurcation(int argc, char **argv, const char *command_line);
+int cmd_lyapunov(int argc, char **argv, const char *command_line);
+int cmd_fixed_point(int argc, char **argv, const char *command_line);
 
 /* --set NAME=VALUE, --method, --jacobian; 0 or -1 after a message. */
 int opts_model_set(ss_params *p, const char *arg);

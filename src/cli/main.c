@@ -16,6 +16,8 @@ static const char usage[] =
 "  trajectory   one trajectory to an HDF5 file\n"
 "  section      a Poincare section (V1 = 0 rising by default) to HDF5\n"
 "  bifurcation  a bifurcation sweep of sections over V0 (Fig. 5) to HDF5\n"
+"  lyapunov     the Lyapunov spectrum with error bars (Table 1)\n"
+"  fixed-point  an equilibrium and the eigenvalues of the Jacobian there\n"
 "  reproduce    regenerate the paper's scenes, plots and a report\n"
 "\n"
 "Options:\n"
@@ -30,6 +32,8 @@ static const struct {
 	{ "reproduce", cmd_reproduce },
 	{ "section", cmd_section },
 	{ "bifurcation", cmd_bifurcation },
+	{ "lyapunov", cmd_lyapunov },
+	{ "fixed-point", cmd_fixed_point },
 };
 
 int

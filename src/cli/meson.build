@@ -1,6 +1,7 @@
 stickslip_exe = executable('stickslip',
   'main.c', 'opts.c', 'common.c', 'h5out.c', 'run.c', 'cmd_trajectory.c', 'cmd_reproduce.c',
   'cmd_section.c', 'cmd_bifurcation.c', 'journal.c',
+  'cmd_lyapunov.c', 'cmd_fixed_point.c',
   c_args: ['-DSS_DEFAULT_PYTHON="' + python_prog.full_path() + '"'],
   include_directories: include_directories('..'),
   dependencies: [stickslip_dep, hdf5],

@@ -1,0 +1,460 @@
+/* cmd_lyapunov.c -- `stickslip lyapunov`: the Lyapunov spectrum of eq. (7)
+ * with error bars, the sum rule, the Kaplan-Yorke dimension and a
+ * classification (ss_lyapunov.h), as a table on stdout and, with -o, an
+ * HDF5 file.
+ *
+ * Defaults are the paper's Section 4/5 settings: RK4 with h = 0.001, all 8
+ * exponents, classical Gram-Schmidt every 0.5, T = 1e5, zero initial
+ * conditions; the transient (the paper: "after ignoring the initial
+ * motion", no length) is 1e4, where its Fig. 2 window starts.
+ *
+ * Exponents are natural logarithms per unit of tau.  The table also shows
+ * lambda / ln 2, the units Table 1 turns out to be printed in (README,
+ * "Lyapunov spectra": at the fixed points V0 = 0.04 and 0.05 Table 1 equals
+ * the real parts of the Jacobian's eigenvalues divided by ln 2).
+ */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cmds.h"
+#include "common.h"
+#include "h5out.h"
+#include "lyap_cli.h"
+#include "opts.h"
+#include "run.h"
+
+static const char usage[] =
+"Usage: stickslip lyapunov [OPTIONS] [-o FILE.h5]\n"
+"\n"
+"The Lyapunov spectrum of eq. (7) (Grzelczyk, Awrejcewicz & Kudra) by\n"
+"re-orthonormalised tangent vectors, as the paper's Table 1: exponents\n"
+"(natural log per unit of tau) with batch-means standard errors, the mean\n"
+"divergence and the sum rule, the Kaplan-Yorke dimension and a\n"
+"classification.  A table on stdout; with -o, everything to FILE.h5.\n"
+"\n"
+COMMON_USAGE_MODEL
+"Integrator:\n"
+"  --method M        rk4 (default: fixed step, the paper's), cvode (BDF with a\n"
+"                    block linear solver for the tangent system, the fast one),\n"
+"                    cvode-dense (BDF, dense solver of the whole system), rkck,\n"
+"                    rk8pd, rkf45 (GSL's adaptive explicit pairs)\n"
+"  --h H             rk4 step, > 0 (default 0.001, the paper's); first step of\n"
+"                    the adaptive methods after each re-orthonormalisation\n"
+"  --rtol R          relative tolerance of the adaptive methods, in (0, 1)\n"
+"                    (default 1e-8)\n"
+"  --atol A          absolute tolerance of the state, > 0 (default 1e-10)\n"
+"  --max-steps N     adaptive steps allowed per interval (default 1e7)\n"
+"  --tangent T       structured (default: the model's 15-term J v) or dense\n"
+"                    (the generic n x n product, for comparison)\n"
+"Spectrum:\n"
+"  --t-transient T   time integrated before the tangent starts, >= 0\n"
+"                    (default 1e4)\n"
+"  --t-total T       averaging time, > 0, a multiple of dt-ortho (default 1e5)\n"
+"  --dt-ortho D      re-orthonormalisation interval, > 0 (default 0.5)\n"
+"  --ortho O         cgs (default, the paper's Gram-Schmidt), mgs, householder\n"
+"  --exponents K     the K leading exponents, 1..8 (default 8)\n"
+"  --last L          qr (default: lambda_8 from the 8th tangent vector) or\n"
+"                    trace (lambda_8 = <tr J> - sum of the others; 7 vectors,\n"
+"                    and dt-ortho no longer limited by lambda_8's contraction)\n"
+"  --precision P     double (default) or single: round the tangent vectors to\n"
+"                    float and orthonormalise in float (an emulation, to show\n"
+"                    what a single-precision program reports)\n"
+"  --blocks B        batches for the standard errors, 2..min(1e6, T/dt-ortho)\n"
+"                    (default 32)\n"
+"  --running R       running estimates stored, 1..min(1e6, T/dt-ortho)\n"
+"                    (default 1000)\n"
+"  --z Z             error-bar multiplier of the classification, > 0 (default 3)\n"
+"Output:\n"
+"  -o, --output F    the HDF5 file to write\n"
+"  -q, --quiet       no progress on stderr\n"
+"  -h, --help        this text\n"
+"\n"
+"Exit status: 0 success, 2 bad usage or input, 3 solver failure (the message\n"
+"gives time and state), 4 output error, 130 interrupted.  Nothing is written\n"
+"to FILE.h5 unless the run succeeds.\n";
+
+enum {
+	O_TTRANS = O_COMMON_END, O_TTOTAL, O_DTORTHO, O_ORTHO, O_EXPONENTS, O_LAST,
+	O_PRECISION, O_BLOCKS, O_RUNNING, O_Z, O_TANGENT
+};
+
+static const struct option longopts[] = {
+	COMMON_LONGOPTS,
+	{ "t-transient", required_argument, NULL, O_TTRANS },
+	{ "t-total", required_argument, NULL, O_TTOTAL },
+	{ "dt-ortho", required_argument, NULL, O_DTORTHO },
+	{ "ortho", required_argument, NULL, O_ORTHO },
+	{ "exponents", required_argument, NULL, O_EXPONENTS },
+	{ "last", required_argument, NULL, O_LAST },
+	{ "precision", required_argument, NULL, O_PRECISION },
+	{ "blocks", required_argument, NULL, O_BLOCKS },
+	{ "running", required_argument, NULL, O_RUNNING },
+	{ "z", required_argument, NULL, O_Z },
+	{ "tangent", required_argument, NULL, O_TANGENT },
+	{ "output", required_argument, NULL, 'o' },
+	{ "quiet", no_argument, NULL, 'q' },
+	{ "help", no_argument, NULL, 'h' },
+	{ NULL, 0, NULL, 0 },
+};
+
+int
+lyap_method_parse(const char *arg, lyap_method *m)
+{
+	m->name = arg;
+	if (strcmp(arg, "cvode") == 0) {
+		m->base = ss_stepper_cvode;
+		m->ext = ss_stepper_cvode_block;
+		return 0;
+	}
+	if (strcmp(arg, "cvode-dense") == 0) {
+		m->base = m->ext = ss_stepper_cvode;
+		return 0;
+	}
+	const ss_stepper_type *t = ss_stepper_type_by_name(arg);
+	if (t) {
+		m->base = m->ext = t;
+		return 0;
+	}
+	opts_error("--method: expected rk4, cvode, cvode-dense, rkck, rk8pd or rkf45, got '%s'",
+		   arg);
+	return -1;
+}
+
+typedef struct {
+	const lyap_job *job;
+	double wall0, next_report;
+} progress_ctx;
+
+static int
+on_progress(double done, double total, const double *run, size_t k, void *data)
+{
+	progress_ctx *c = data;
+	(void)k;
+	if (run_interrupted())
+		return EXIT_INTERRUPT;
+	if (!c->job->progress)
+		return 0;
+	double now = run_wall_seconds();
+	if (now < c->next_report && done < total)
+		return 0;
+	c->next_report = now + 0.5;   /* at most two lines a second */
+	double frac = done / total, el = now - c->wall0;
+	fprintf(stderr, "\r%s: tau = %.6g / %.6g (%3.0f%%), lambda_1 = %+.5f, %.1f s, ~%.1f s "
+		"left   %s", c->job->label ? c->job->label : "lyapunov", done, total, 100 * frac,
+		run[0], el, frac > 0 ? el * (1 - frac) / frac : 0, done >= total ? "\n" : "");
+	fflush(stderr);
+	return 0;
+}
+
+static double
+thread_cpu(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int
+lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu)
+{
+	char msg[2048];
+	ss_params p = job->params;
+	ss_system sys = ss_model_system(&p);
+	progress_ctx pc = { job, run_wall_seconds(), 0 };
+	double c0 = thread_cpu();
+	int st = ss_lyapunov_compute(job->method.base, job->method.ext, &job->cfg, &sys,
+				     job->dense_tangent ? NULL : ss_model_tangent, &job->spec, 0.0,
+				     job->y0, on_progress, &pc, out, msg, sizeof msg);
+	if (cpu)
+		*cpu = thread_cpu() - c0;
+	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";
+	if (st == EXIT_INTERRUPT) {
+		if (job->progress)
+			fputc('\n', stderr);
+		opts_error("%s%sinterrupted; no output written", pre, sep);
+		return EXIT_INTERRUPT;
+	}
+	if (st == SS_EINVAL) {
+		opts_error("%s%s%s", pre, sep, msg);
+		return EXIT_USAGE;
+	}
+	if (st != SS_SUCCESS) {
+		if (job->progress)
+			fputc('\n', stderr);
+		opts_error("%s%s%s (%s)", pre, sep, msg, ss_status_name(st));
+		return EXIT_SOLVER;
+	}
+	return EXIT_OK;
+}
+
+void
+lyap_print(FILE *f, const lyap_job *job, const ss_lyap_result *r, double cpu)
+{
+	const ss_lyap_spec *sp = &job->spec;
+	char meth[96];
+	if (strcmp(job->method.name, "rk4") == 0)
+		snprintf(meth, sizeof meth, "rk4 h = %g", job->cfg.h);
+	else
+		snprintf(meth, sizeof meth, "%s rtol = %g atol = %g", job->method.name,
+			 job->cfg.rtol, job->cfg.atol);
+	fprintf(f, "Lyapunov spectrum of eq. (7), V0 = %g: %s, %s%s every %g,\n"
+		"T = %g after a transient of %g (window [%g, %g]), %s tangent\n\n",
+		job->params.v0, meth, ss_ortho_name(sp->ortho),
+		sp->single_precision ? " (single precision)" : "", sp->dt_ortho, sp->t_total,
+		sp->t_transient, r->t_start, r->t_end,
+		job->dense_tangent ? "dense" : "structured");
+	fprintf(f, "   i      lambda_i        std. error   zero band     lambda_i/ln2\n");
+	for (size_t i = 0; i < r->k; i++)
+		fprintf(f, "  %2zu  %+14.7e   %.3e   %.3e   %+12.5f%s\n", i + 1, r->exponents[i],
+			r->se[i], r->tolerance[i], r->exponents[i] / M_LN2,
+			sp->last_from_trace && i + 1 == r->k ? "   (sum rule)" : "");
+	fprintf(f, "\n  lambda_i: natural log per unit of tau; std. error: batch means over %zu "
+		"batches;\n  zero band: |lambda_i| within it counts as 0 (z = %g std. errors + the "
+		"change\n  from the second half of the window).\n\n", r->n_blocks, sp->z);
+	fprintf(f, "  mean divergence <tr J>      = %+.7e +- %.2e\n", r->mean_div, r->mean_div_se);
+	if (r->k == r->n) {
+		double s = 0;
+		for (size_t i = 0; i < r->k; i++)
+			s += r->exponents[i];
+		fprintf(f, "  sum of the exponents        = %+.7e (residual %+.3e)\n", s,
+			r->sum_residual);
+		if (!sp->last_from_trace)
+			fprintf(f, "  lambda_%zu by the sum rule    = %+.7e +- %.2e\n", r->k,
+				r->last_from_trace, r->last_from_trace_se);
+	}
+	fprintf(f, "  largest spread in one interval: max_i ln R_ii - min_i ln R_ii = %.2f%s\n",
+		r->max_log_spread, r->saturated
+		? "\n  WARNING: beyond 29.1 the smallest R_ii is rounding noise: the last exponent"
+		  "\n  is a floor set by dt-ortho, not a rate; use a smaller --dt-ortho or --last trace"
+		: "");
+	fprintf(f, "  Kaplan-Yorke dimension      = %.4f\n", r->ky_dim);
+	fprintf(f, "  classification: %s (%d positive, %d zero, %d negative)\n",
+		ss_lyap_kind_name(r->kind), r->n_positive, r->n_zero, r->n_negative);
+	fprintf(f, "  cpu %.2f s; %ld steps, %ld rhs evaluations, %ld intervals\n", cpu,
+		r->stats.steps + r->transient_stats.steps,
+		r->stats.rhs_evals + r->transient_stats.rhs_evals, r->intervals);
+}
+
+int
+lyap_write(h5out *h, const char *group, const lyap_job *job, const ss_lyap_result *r)
+{
+	char path[256];
+	const ss_lyap_spec *sp = &job->spec;
+	int e = 0;
+#define DSET(name, v, n) \
+	(snprintf(path, sizeof path, "%s/%s", group, name), h5out_dataset(h, path, v, n))
+	e |= DSET("exponents", r->exponents, r->k);
+	e |= DSET("stderr", r->se, r->k);
+	e |= DSET("second_half", r->second_half, r->k);
+	e |= DSET("zero_band", r->tolerance, r->k);
+	e |= DSET("block_edges", r->block_edges, r->n_blocks + 1);
+	e |= DSET("running_t", r->running_t, r->n_running);
+	e |= DSET("y_end", r->y_end, r->n);
+#undef DSET
+	size_t d2[2] = { r->n_blocks, r->k };
+	snprintf(path, sizeof path, "%s/block_means", group);
+	e |= h5out_dataset_nd(h, path, 2, d2, r->block_means);
+	size_t d3[2] = { r->n_running, r->k };
+	snprintf(path, sizeof path, "%s/running", group);
+	e |= h5out_dataset_nd(h, path, 2, d3, r->running);
+	e |= h5out_attr_string(h, group, "units", "natural logarithm per unit of tau");
+	e |= h5out_attr_double(h, group, "mean_divergence", r->mean_div);
+	e |= h5out_attr_double(h, group, "mean_divergence_stderr", r->mean_div_se);
+	e |= h5out_attr_double(h, group, "sum_rule_residual", r->sum_residual);
+	e |= h5out_attr_double(h, group, "last_from_trace", r->last_from_trace);
+	e |= h5out_attr_double(h, group, "last_from_trace_stderr", r->last_from_trace_se);
+	e |= h5out_attr_double(h, group, "max_log_spread", r->max_log_spread);
+	e |= h5out_attr_long(h, group, "saturated", r->saturated);
+	e |= h5out_attr_double(h, group, "kaplan_yorke_dimension", r->ky_dim);
+	e |= h5out_attr_string(h, group, "classification", ss_lyap_kind_name(r->kind));
+	e |= h5out_attr_long(h, group, "n_positive", r->n_positive);
+	e |= h5out_attr_long(h, group, "n_zero", r->n_zero);
+	e |= h5out_attr_long(h, group, "n_negative", r->n_negative);
+	e |= h5out_attr_double(h, group, "t_start", r->t_start);
+	e |= h5out_attr_double(h, group, "t_end", r->t_end);
+	e |= h5out_attr_long(h, group, "intervals", r->intervals);
+	e |= h5out_attr_double(h, group, "t_transient", sp->t_transient);
+	e |= h5out_attr_double(h, group, "t_total", sp->t_total);
+	e |= h5out_attr_double(h, group, "dt_ortho", sp->dt_ortho);
+	e |= h5out_attr_string(h, group, "ortho", ss_ortho_name(sp->ortho));
+	e |= h5out_attr_string(h, group, "last", sp->last_from_trace ? "trace" : "qr");
+	e |= h5out_attr_string(h, group, "precision", sp->single_precision ? "single" : "double");
+	e |= h5out_attr_long(h, group, "n_blocks", (long)sp->n_blocks);
+	e |= h5out_attr_double(h, group, "z", sp->z);
+	e |= h5out_attr_string(h, group, "method", job->method.name);
+	e |= h5out_attr_string(h, group, "tangent_stepper", job->method.ext->name);
+	e |= h5out_attr_string(h, group, "tangent", job->dense_tangent ? "dense" : "structured");
+	e |= h5out_attr_double(h, group, "v0", job->params.v0);
+	e |= h5out_attr_doubles(h, group, "y0", job->y0, SS_MODEL_DIM);
+	e |= h5out_attr_long(h, group, "stats_steps", r->stats.steps);
+	e |= h5out_attr_long(h, group, "stats_rhs_evals", r->stats.rhs_evals);
+	e |= h5out_attr_long(h, group, "stats_jac_evals", r->stats.jac_evals);
+	e |= h5out_attr_long(h, group, "stats_err_test_fails", r->stats.err_test_fails);
+	e |= h5out_attr_long(h, group, "stats_conv_fails", r->stats.conv_fails);
+	e |= h5out_attr_long(h, group, "transient_steps", r->transient_stats.steps);
+	return e ? -1 : 0;
+}
+
+static int
+parse_choice(const char *opt, const char *arg, const char *a, const char *b, int *out)
+{
+	if (strcmp(arg, a) == 0)
+		*out = 0;
+	else if (strcmp(arg, b) == 0)
+		*out = 1;
+	else {
+		opts_error("%s: expected %s or %s, got '%s'", opt, a, b, arg);
+		return -1;
+	}
+	return 0;
+}
+
+int
+cmd_lyapunov(int argc, char **argv, const char *command_line)
+{
+	common_settings cs;
+	common_defaults(&cs);
+	lyap_job job;
+	memset(&job, 0, sizeof job);
+	ss_lyap_spec_default(&job.spec, SS_MODEL_DIM);
+	lyap_method_parse("rk4", &job.method);
+	const char *out = NULL;
+	int quiet = 0, c, bad = 0;
+	long kexp = SS_MODEL_DIM, blocks = 32, running = 1000;
+	opts_set_command("lyapunov");
+	optind = 1;
+	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+		if (c == O_METHOD) {
+			bad = lyap_method_parse(optarg, &job.method);
+			continue;
+		}
+		int r = common_option(c, optarg, &cs);
+		if (r) {
+			bad = r < 0;
+			continue;
+		}
+		switch (c) {
+		case O_TTRANS: bad = opts_double_ge("--t-transient", optarg, 0, &job.spec.t_transient); break;
+		case O_TTOTAL: bad = opts_double_gt("--t-total", optarg, 0, &job.spec.t_total); break;
+		case O_DTORTHO: bad = opts_double_gt("--dt-ortho", optarg, 0, &job.spec.dt_ortho); break;
+		case O_ORTHO:
+			job.spec.ortho = ss_ortho_by_name(optarg);
+			if (job.spec.ortho < 0) {
+				opts_error("--ortho: expected cgs, mgs or householder, got '%s'", optarg);
+				bad = 1;
+			}
+			break;
+		case O_EXPONENTS:
+			bad = opts_long_ge("--exponents", optarg, 1, &kexp);
+			if (!bad && kexp > SS_MODEL_DIM) {
+				opts_error("--exponents: expected a whole number in 1..8, got '%s'", optarg);
+				bad = 1;
+			}
+			break;
+		case O_LAST: bad = parse_choice("--last", optarg, "qr", "trace", &job.spec.last_from_trace); break;
+		case O_PRECISION: bad = parse_choice("--precision", optarg, "double", "single", &job.spec.single_precision); break;
+		case O_TANGENT: bad = parse_choice("--tangent", optarg, "structured", "dense", &job.dense_tangent); break;
+		case O_BLOCKS: bad = opts_long_ge("--blocks", optarg, 2, &blocks); break;
+		case O_RUNNING: bad = opts_long_ge("--running", optarg, 1, &running); break;
+		case O_Z: bad = opts_double_gt("--z", optarg, 0, &job.spec.z); break;
+		case 'o': out = optarg; break;
+		case 'q': quiet = 1; break;
+		case 'h': fputs(usage, stdout); return EXIT_OK;
+		default: bad = 1; break;
+		}
+	}
+	if (bad) {
+		fprintf(stderr, "Try 'stickslip lyapunov --help'.\n");
+		return EXIT_USAGE;
+	}
+	if (optind < argc) {
+		opts_error("unexpected argument '%s'", argv[optind]);
+		return EXIT_USAGE;
+	}
+	if (common_validate(&cs))
+		return EXIT_USAGE;
+	job.params = cs.params;
+	job.cfg = cs.cfg;
+	memcpy(job.y0, cs.y0, sizeof job.y0);
+	job.spec.k = (size_t)kexp;
+	if (job.spec.last_from_trace && kexp != SS_MODEL_DIM) {
+		opts_error("--last: trace needs all 8 exponents (--exponents 8), got %ld", kexp);
+		return EXIT_USAGE;
+	}
+	if (job.spec.single_precision && job.spec.ortho == SS_ORTHO_HOUSEHOLDER) {
+		opts_error("--precision: single is emulated for --ortho cgs and mgs only");
+		return EXIT_USAGE;
+	}
+	if (job.cfg.jac != SS_JAC_ANALYTIC && job.method.ext == ss_stepper_cvode_block) {
+		opts_error("--jacobian: the cvode method needs the analytic Jacobian (its block "
+			   "solver uses the model's); fd is accepted with cvode-dense");
+		return EXIT_USAGE;
+	}
+	double m = job.spec.t_total / job.spec.dt_ortho;
+	if (fabs(m - nearbyint(m)) > 1e-9 * m || m > 1e12) {
+		opts_error("--t-total: expected a whole multiple of --dt-ortho = %g (at most 1e12 "
+			   "intervals), got %g", job.spec.dt_ortho, job.spec.t_total);
+		return EXIT_USAGE;
+	}
+	long M = (long)nearbyint(m);
+	if (blocks > M || blocks > 1000000) {
+		opts_error("--blocks: expected a whole number in 2..min(1e6, T/dt-ortho = %ld), "
+			   "got %ld", M, blocks);
+		return EXIT_USAGE;
+	}
+	if (running > M || running > 1000000) {
+		if (running == 1000 && M < 1000) {
+			running = M;   /* the default adapts to a short run */
+		} else {
+			opts_error("--running: expected a whole number in 1..min(1e6, T/dt-ortho = "
+				   "%ld), got %ld", M, running);
+			return EXIT_USAGE;
+		}
+	}
+	job.spec.n_blocks = (size_t)blocks;
+	job.spec.n_running = (size_t)running;
+	job.progress = !quiet && isatty(STDERR_FILENO);
+	job.label = "lyapunov";
+	char err[1024];
+	run_install_signals();
+	h5out *h = NULL;
+	if (out && !(h = h5out_create(out, err, sizeof err))) {
+		opts_error("-o %s: %s", out, err);
+		return EXIT_OUTPUT;
+	}
+	ss_lyap_result *r = NULL;
+	double cpu = 0;
+	int code = lyap_job_run(&job, &r, &cpu);
+	if (code != EXIT_OK) {
+		h5out_abort(h);
+		return code;
+	}
+	lyap_print(stdout, &job, r, cpu);
+	if (h) {
+		ss_stepper_stats st = r->stats;
+		st.steps += r->transient_stats.steps;
+		st.rhs_evals += r->transient_stats.rhs_evals;
+		int e = run_write_provenance(h, "lyapunov", &job.params, job.method.ext, &job.cfg,
+					     command_line);
+		e |= run_write_stats(h, &st, cpu);
+		e |= lyap_write(h, "/lyapunov", &job, r);
+		if (e) {
+			opts_error("-o %s: %s", out, h5out_error(h));
+			h5out_abort(h);
+			ss_lyap_result_free(r);
+			return EXIT_OUTPUT;
+		}
+		if (h5out_commit(h, err, sizeof err) != 0) {
+			opts_error("-o %s: %s", out, err);
+			ss_lyap_result_free(r);
+			return EXIT_OUTPUT;
+		}
+	}
+	ss_lyap_result_free(r);
+	return EXIT_OK;
+}
