@@ -242,6 +242,9 @@ write_result(const char *out, bif_ctx *c, const common_settings *cs, const doubl
 	r |= h5out_dataset_nd(h, "/bifurcation/y_end", 2, de, c->y_end);
 	r |= h5out_dataset(h, "/bifurcation/cpu_seconds", c->cpu, n);
 	r |= run_write_provenance(h, "bifurcation", &cs->params, cs->type, &cs->cfg, command_line);
+	/* V0 is swept: the single value in the provenance would mislead */
+	r |= h5out_attr_double(h, "/", "v0", NAN);
+	r |= h5out_attr_string(h, "/", "swept_parameter", "v0");
 	r |= h5out_attr_double(h, "/", "v0_min", vmin);
 	r |= h5out_attr_double(h, "/", "v0_max", vmax);
 	r |= h5out_attr_long(h, "/", "n", (long)n);
