@@ -221,9 +221,8 @@ check_spec(const ss_lyap_spec *sp, size_t n, long *intervals, char *msg, size_t 
 		       "= %ld)]", sp->n_blocks, *intervals);
 		return SS_EINVAL;
 	}
-	if (sp->n_running < 1 || sp->n_running > MAX_ROWS || (long)sp->n_running > *intervals) {
-		ss_msg(msg, len, "lyapunov: n_running = %zu must lie in [1, min(1e6, T / dt_ortho "
-		       "= %ld)]", sp->n_running, *intervals);
+	if (sp->n_running < 1 || sp->n_running > MAX_ROWS) {
+		ss_msg(msg, len, "lyapunov: n_running = %zu must lie in [1, 1e6]", sp->n_running);
 		return SS_EINVAL;
 	}
 	if (!(sp->z > 0) || !isfinite(sp->z)) {
@@ -277,7 +276,9 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 		ss_msg(msg, len, "lyapunov: the initial time and state must be finite");
 		return SS_EINVAL;
 	}
-	const size_t B = sp->n_blocks, R = sp->n_running, dim = n * (1 + m) + 1;
+	/* at most one running estimate per interval */
+	const size_t B = sp->n_blocks, dim = n * (1 + m) + 1;
+	const size_t R = (long)sp->n_running > M ? (size_t)M : sp->n_running;
 	ss_lyap_result *r = result_alloc(n, k, B, R);
 	double *z = calloc(dim, sizeof(double));
 	double *logr = calloc(k, sizeof(double));

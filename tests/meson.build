@@ -1,5 +1,6 @@
 subdir('section')
 subdir('c')
+subdir('lyap')
 subdir('python')
 test('example_api', executable('example_api', 'example_api.c', dependencies: stickslip_dep),
   suite: 'c')

@@ -127,8 +127,8 @@ typedef struct {
 	int single_precision; /* see ss_ortho_qr */
 	size_t n_blocks;      /* batches for the standard errors, 2 <= B <= T / dt_ortho,
 				 B <= 1e6 */
-	size_t n_running;     /* running estimates recorded, 1 <= R <= T / dt_ortho,
-				 R <= 1e6 */
+	size_t n_running;     /* running estimates recorded, 1 <= R <= 1e6; at most
+				 one per interval (R > T / dt_ortho records each) */
 	double z;             /* error-bar multiplier of the classification, > 0 */
 } ss_lyap_spec;
 

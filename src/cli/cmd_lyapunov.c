@@ -65,9 +65,9 @@ COMMON_USAGE_MODEL
 "                    float and orthonormalise in float (an emulation, to show\n"
 "                    what a single-precision program reports)\n"
 "  --blocks B        batches for the standard errors, 2..min(1e6, T/dt-ortho)\n"
-"                    (default 32)\n"
-"  --running R       running estimates stored, 1..min(1e6, T/dt-ortho)\n"
-"                    (default 1000)\n"
+"                    (default 32, or T/dt-ortho when that is smaller)\n"
+"  --running R       running estimates stored, 1..1e6, at most one per\n"
+"                    interval (default 1000)\n"
 "  --z Z             error-bar multiplier of the classification, > 0 (default 3)\n"
 "Output:\n"
 "  -o, --output F    the HDF5 file to write\n"
@@ -325,7 +325,7 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 	lyap_method_parse("rk4", &job.method);
 	const char *out = NULL;
 	int quiet = 0, c, bad = 0;
-	long kexp = SS_MODEL_DIM, blocks = 32, running = 1000;
+	long kexp = SS_MODEL_DIM, blocks = 0, running = 1000;   /* blocks 0: the default */
 	opts_set_command("lyapunov");
 	optind = 1;
 	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
@@ -386,6 +386,17 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		opts_error("--last: trace needs all 8 exponents (--exponents 8), got %ld", kexp);
 		return EXIT_USAGE;
 	}
+	if (job.method.base == ss_stepper_rk4) {
+		/* an interval's end between two grid points costs a partial step,
+		 * and from there the grid restarts: the trajectory would depend
+		 * on dt-ortho */
+		double q = job.spec.dt_ortho / job.cfg.h;
+		if (fabs(q - nearbyint(q)) > 1e-9 * q) {
+			opts_error("--dt-ortho: with --method rk4 expected a whole multiple of --h = "
+				   "%g, got %g", job.cfg.h, job.spec.dt_ortho);
+			return EXIT_USAGE;
+		}
+	}
 	if (job.spec.single_precision && job.spec.ortho == SS_ORTHO_HOUSEHOLDER) {
 		opts_error("--precision: single is emulated for --ortho cgs and mgs only");
 		return EXIT_USAGE;
@@ -402,19 +413,16 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		return EXIT_USAGE;
 	}
 	long M = (long)nearbyint(m);
-	if (blocks > M || blocks > 1000000) {
+	if (blocks == 0)   /* the default, 32 batches, or one per interval when fewer */
+		blocks = M < 32 ? M : 32;
+	if (blocks < 2 || blocks > M || blocks > 1000000) {
 		opts_error("--blocks: expected a whole number in 2..min(1e6, T/dt-ortho = %ld), "
 			   "got %ld", M, blocks);
 		return EXIT_USAGE;
 	}
-	if (running > M || running > 1000000) {
-		if (running == 1000 && M < 1000) {
-			running = M;   /* the default adapts to a short run */
-		} else {
-			opts_error("--running: expected a whole number in 1..min(1e6, T/dt-ortho = "
-				   "%ld), got %ld", M, running);
-			return EXIT_USAGE;
-		}
+	if (running > 1000000) {
+		opts_error("--running: expected a whole number in 1..1e6, got %ld", running);
+		return EXIT_USAGE;
 	}
 	job.spec.n_blocks = (size_t)blocks;
 	job.spec.n_running = (size_t)running;

@@ -12,8 +12,9 @@
  * bifurcation` runs (400 values of V0 in [0.001, 0.05], skip 1000, keep
  * 150, zero initial conditions, as the paper):
  *   paper  RK4, h = 0.001, all 400 values;
- *   quick  GSL's Cash-Karp pair, rtol 1e-8, 100 values (about 5x less CPU
- *          per value than RK4; bench/bench_sections measures it).
+ *   quick  GSL's Cash-Karp pair, rtol 1e-8, 100 values (4x less CPU per
+ *          value than RK4, section error ~6e-7 against RK4's 5e-10: enough
+ *          for a picture; bench/bench_sections measures both).
  *
  * Output in DIR: one HDF5 file per scene, manifest.json (the scene list the
  * report reads), and, unless --no-plots, PNG figures and report.md made by
