@@ -35,6 +35,7 @@
 
 #include "stickslip/ss_lyapunov.h"
 #include "stepper_impl.h"
+#include "nvector_fast.h"
 #include "sun_compat.h"
 #include "tangent_impl.h"
 
@@ -263,6 +264,7 @@ cvb_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t 
 	s->LS = SUNLinSolNewEmpty(s->ctx);
 	if (!s->y || !s->mem || !s->LS)
 		goto nomem;
+	ss_nvector_fast(s->y);   /* before CVodeInit clones it */
 	s->LS->content = s;
 	s->LS->ops->gettype = ls_type;
 	s->LS->ops->solve = ls_solve;

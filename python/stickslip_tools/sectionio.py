@@ -94,12 +94,6 @@ class SectionFile:
         return 1e-6, 0.0
 
 
-def _int_attr(g, name, path, default=None):
-    v = g.attrs.get(name, default)
-    if v is None:
-        raise SectionFileError(f"{path}: /{g.name.strip('/')} has no `{name}` attribute")
-    return int(_plain(v))
-
 
 def _columns(d, path) -> tuple:
     cols = d.attrs.get("columns")
