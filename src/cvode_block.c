@@ -18,8 +18,8 @@
  * converge one Newton iteration behind it.
  *
  * Everything else is the cvode stepper's: BDF orders 1-5, weighted RMS
- * error control over all N components (with the tangent's own absolute
- * tolerance, see set_tolerances), a fixed first step cfg.h after
+ * error control over all N components (each tangent vector relative to its
+ * own norm, see ewt_fn), a fixed first step cfg.h after
  * every reset, output by CVODE's interpolant, the same failure contract.
  * The counters are summed over resets (CVodeReInit zeroes CVODE's).
  * Events are not supported (the tangent analyses need none).
@@ -281,26 +281,41 @@ nomem:
 
 static void cvb_stats_now(const cvb_state *s, ss_stepper_stats *st);
 
-/* Tolerances: rtol everywhere; atol = cfg.atol for the state and q, and
- * atol = rtol for the tangent vectors.  These have norm 1 after every
- * re-orthonormalisation, so atol = rtol asks for their error relative to
- * their norm, as rtol does for the state relative to its size; the
- * state's atol (1e-10 by default) would instead hold every decayed, tiny
- * component of a tangent vector to 1e-10 absolute, which on the sliding
- * model costs ~2x the steps (bench/bench_lyapunov.c) for no gain in the
- * exponents. */
+/* Error weights (CVodeWFtolerances, recomputed by CVODE at every step):
+ * 1 / (rtol |z_i| + atol) for the state and q, as CVODE's own; for each
+ * tangent vector v_c, 1 / (rtol |v_c|_inf + atol) for all its components:
+ * the error of a tangent vector is measured relative to the vector's own
+ * size.  Componentwise weights would either hold every decayed, tiny
+ * component of a vector to atol absolute (with atol = 1e-10 that costs ~2x
+ * the steps on the sliding model, bench/bench_lyapunov.c, for nothing) or,
+ * with an absolute tolerance of order 1, let a vector that shrinks within
+ * an interval (by exp(lambda_k dt_ortho): e^-31 for lambda_7 at V0 = 0.05
+ * and dt = 50) lose all its digits -- which biased lambda_7 there by 0.6 %
+ * before these weights.  The exponents depend on each vector's direction
+ * and relative growth, which is what a norm-relative error controls. */
 static int
-set_tolerances(cvb_state *s)
+ewt_fn(N_Vector z, N_Vector w, void *data)
 {
-	N_Vector a = N_VClone(s->y);
-	if (!a)
-		return CV_MEM_FAIL;
-	double *av = N_VGetArrayPointer(a);
-	for (size_t i = 0; i < s->sys.dim; i++)
-		av[i] = i < s->n || i + 1 == s->sys.dim ? s->cfg.atol : s->cfg.rtol;
-	int r = CVodeSVtolerances(s->mem, s->cfg.rtol, a);
-	N_VDestroy(a);
-	return r;
+	cvb_state *s = data;
+	const double *zd = N_VGetArrayPointer(z);
+	double *wd = N_VGetArrayPointer(w);
+	const size_t n = s->n, dim = s->sys.dim;
+	const double rtol = s->cfg.rtol, atol = s->cfg.atol;
+	for (size_t i = 0; i < n; i++)
+		wd[i] = 1.0 / (rtol * fabs(zd[i]) + atol);
+	for (size_t c = 0; c < s->k; c++) {
+		const double *v = zd + n + c * n;
+		double m = 0;
+		for (size_t i = 0; i < n; i++)
+			m = fmax(m, fabs(v[i]));
+		/* m > 0: a linear flow does not zero a re-orthonormalised vector;
+		 * the floor only keeps an underflow from dividing by 0 */
+		double wc = 1.0 / fmax(rtol * m, DBL_MIN);
+		for (size_t i = 0; i < n; i++)
+			wd[n + c * n + i] = wc;
+	}
+	wd[dim - 1] = 1.0 / (rtol * fabs(zd[dim - 1]) + atol);
+	return 0;
 }
 
 static int
@@ -321,7 +336,7 @@ cvb_reset(void *vs, double t0, const double y0[])
 	}
 	if (CVodeInit(s->mem, rhs_wrap, t0, s->y) != CV_SUCCESS
 	    || CVodeSetUserData(s->mem, s) != CV_SUCCESS
-	    || set_tolerances(s) != CV_SUCCESS
+	    || CVodeWFtolerances(s->mem, ewt_fn) != CV_SUCCESS
 	    || CVodeSetMaxNumSteps(s->mem, s->cfg.max_steps) != CV_SUCCESS
 	    || CVodeSetInitStep(s->mem, s->cfg.h) != CV_SUCCESS
 	    || CVodeSetLinearSolver(s->mem, s->LS, NULL) != CV_SUCCESS)

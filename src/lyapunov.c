@@ -212,10 +212,6 @@ check_spec(const ss_lyap_spec *sp, size_t n, long *intervals, char *msg, size_t 
 		ss_msg(msg, len, "lyapunov: unknown orthonormalisation %d", sp->ortho);
 		return SS_EINVAL;
 	}
-	if (sp->single_precision && sp->ortho == SS_ORTHO_HOUSEHOLDER) {
-		ss_msg(msg, len, "lyapunov: single precision is emulated for cgs and mgs only");
-		return SS_EINVAL;
-	}
 	if (sp->n_blocks < 2 || sp->n_blocks > MAX_ROWS || (long)sp->n_blocks > *intervals) {
 		ss_msg(msg, len, "lyapunov: n_blocks = %zu must lie in [2, min(1e6, T / dt_ortho "
 		       "= %ld)]", sp->n_blocks, *intervals);

@@ -1,6 +1,7 @@
 conf = configuration_data()
 conf.set_quoted('SS_VERSION', meson.project_version())
 conf.set_quoted('SS_PYTHON_DIR', meson.project_source_root() / 'python')
+conf.set_quoted('SS_SOURCE_DIR', meson.project_source_root())
 configure_file(output: 'ss_config.h', configuration: conf)
 
 libstickslip = library('stickslip',

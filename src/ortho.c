@@ -15,9 +15,19 @@
  * next step.  What does bias them is a spread of the column norms beyond
  * 1/eps (see ss_lyapunov.h).
  *
- * single_precision rounds V to float and runs cgs or mgs in float
- * arithmetic, then writes Q back; an emulation of a program that stores
- * its tangent vectors in single precision.
+ * single_precision rounds V to float before the QR and each q_c as soon as
+ * it is computed (Gram-Schmidt projects the later columns on the stored,
+ * rounded q_j; Householder's Q is rounded at the end), the arithmetic
+ * staying double: an emulation of a program that stores its tangent
+ * vectors in single precision and computes in a wider format (as the x87
+ * FPU does with Fortran REAL or Pascal "single" variables).
+ * The state and the integration stay double; the rounding that matters is
+ * the one of the stored vectors: once the last column has shrunk below
+ * 2^-24 of the others, its residual after the projections is the rounding
+ * of the stored data, and ln R_kk sticks at ~ln(2^-24) + O(1).  Rounding
+ * only at the end (projecting on unrounded q_j) gives a floor near
+ * 2^-36 instead: how a program stores Q matters, and this is the simplest
+ * single-precision one (README, "Lyapunov spectra").
  */
 #include <math.h>
 #include <stdlib.h>
@@ -46,8 +56,11 @@ ss_ortho_by_name(const char *name)
 	return -1;
 }
 
+/* store_float: each q_c is rounded to float as soon as it is computed, as a
+ * program storing Q in single precision does, so the later columns are
+ * projected on the stored (rounded) q_j. */
 static int
-gram_schmidt(int modified, size_t n, size_t k, double *V, double logr[])
+gram_schmidt(int modified, int store_float, size_t n, size_t k, double *V, double logr[])
 {
 	for (size_t c = 0; c < k; c++) {
 		double *v = V + c * n;
@@ -80,55 +93,10 @@ gram_schmidt(int modified, size_t n, size_t k, double *V, double logr[])
 		if (!(nn > 0) || !isfinite(nn))
 			return SS_ENONFINITE;
 		for (size_t i = 0; i < n; i++)
-			v[i] /= nn;
+			v[i] = store_float ? (double)(float)(v[i] / nn) : v[i] / nn;
 		logr[c] = log(nn);
 	}
 	return SS_SUCCESS;
-}
-
-/* The same in float arithmetic on float storage. */
-static int
-gram_schmidt_float(int modified, size_t n, size_t k, double *V, double logr[])
-{
-	float *W = malloc(n * k * sizeof(float));
-	if (!W)
-		return SS_ENOMEM;
-	for (size_t i = 0; i < n * k; i++)
-		W[i] = (float)V[i];
-	int st = SS_SUCCESS;
-	for (size_t c = 0; c < k && st == SS_SUCCESS; c++) {
-		float *v = W + c * n;
-		float r[c > 0 ? c : 1];
-		for (size_t j = 0; j < c; j++) {
-			const float *q = W + j * n;
-			float s = 0;
-			for (size_t i = 0; i < n; i++)
-				s += q[i] * v[i];
-			if (modified)
-				for (size_t i = 0; i < n; i++)
-					v[i] -= s * q[i];
-			r[j] = s;
-		}
-		if (!modified)
-			for (size_t j = 0; j < c; j++)
-				for (size_t i = 0; i < n; i++)
-					v[i] -= r[j] * W[j * n + i];
-		float nn = 0;
-		for (size_t i = 0; i < n; i++)
-			nn += v[i] * v[i];
-		nn = sqrtf(nn);
-		if (!(nn > 0) || !isfinite(nn)) {
-			st = SS_ENONFINITE;
-			break;
-		}
-		for (size_t i = 0; i < n; i++)
-			v[i] /= nn;
-		logr[c] = log((double)nn);
-	}
-	for (size_t i = 0; i < n * k && st == SS_SUCCESS; i++)
-		V[i] = W[i];
-	free(W);
-	return st;
 }
 
 static int
@@ -176,20 +144,33 @@ out:
 	return st;
 }
 
+static void
+round_to_float(size_t n, double *v)
+{
+	for (size_t i = 0; i < n; i++)
+		v[i] = (float)v[i];
+}
+
 int
 ss_ortho_qr(int method, int single_precision, size_t n, size_t k, double *V, double logr[])
 {
+	int st;
 	if (k < 1 || k > n)
 		return SS_EINVAL;
+	if (single_precision)
+		round_to_float(n * k, V);
 	switch (method) {
 	case SS_ORTHO_CGS:
 	case SS_ORTHO_MGS:
-		return single_precision
-			? gram_schmidt_float(method == SS_ORTHO_MGS, n, k, V, logr)
-			: gram_schmidt(method == SS_ORTHO_MGS, n, k, V, logr);
+		st = gram_schmidt(method == SS_ORTHO_MGS, single_precision, n, k, V, logr);
+		break;
 	case SS_ORTHO_HOUSEHOLDER:
-		return single_precision ? SS_EINVAL : householder(n, k, V, logr);
+		st = householder(n, k, V, logr);
+		break;
 	default:
 		return SS_EINVAL;
 	}
+	if (single_precision && st == SS_SUCCESS && method == SS_ORTHO_HOUSEHOLDER)
+		round_to_float(n * k, V);   /* Gram-Schmidt rounded each q_c as it went */
+	return st;
 }

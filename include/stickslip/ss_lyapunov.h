@@ -99,10 +99,10 @@ SS_API const char *ss_ortho_name(int method);        /* "cgs", ...; NULL if unkn
 SS_API int ss_ortho_by_name(const char *name);       /* -1 if unknown */
 
 /* QR of the n x k column-major V in place: V becomes Q, logr[i] = ln|R_ii|.
- * single_precision: V is rounded to float and orthonormalised in float
- * arithmetic (an emulation of a single-precision program, to test what
- * such a program reports).  SS_ENONFINITE when a column collapses to zero
- * or is not finite. */
+ * single_precision: V is rounded to float before and Q after (arithmetic
+ * in double): an emulation of a program that stores its tangent vectors in
+ * single precision, to test what such a program reports.  SS_ENONFINITE
+ * when a column collapses to zero or is not finite. */
 SS_API int ss_ortho_qr(int method, int single_precision, size_t n, size_t k, double *V,
 		       double logr[]);
 
@@ -124,7 +124,7 @@ typedef struct {
 	int ortho;            /* SS_ORTHO_* */
 	int last_from_trace;  /* k == n only: lambda_n = <tr J> - sum of the others,
 				 and only n - 1 tangent vectors are integrated */
-	int single_precision; /* see ss_ortho_qr */
+	int single_precision; /* tangent vectors stored in float: see ss_ortho_qr */
 	size_t n_blocks;      /* batches for the standard errors, 2 <= B <= T / dt_ortho,
 				 B <= 1e6 */
 	size_t n_running;     /* running estimates recorded, 1 <= R <= 1e6; at most

@@ -1,7 +1,9 @@
 """python -m stickslip_tools.plot FILE.h5 [-o OUT.png] [--window T0 T1] [--classify]
 
 Phase portraits (X1, V1), (Y1, Z1), (phi, omega), (X2, V2) of one trajectory
-file from `stickslip trajectory`.  Without -o the figure goes next to the
+file from `stickslip trajectory`.  A file of `stickslip section` or
+`stickslip bifurcation` is handed to plot_section or plot_bifurcation (with
+-o, --title and --classify; --window does not apply).  Without -o the figure goes next to the
 file: FILE.png, or FILE_<T0>_<T1>.png with --window.  --classify also prints
 the class of the motion in the window (see classify.py) and its numbers.
 
@@ -22,6 +24,7 @@ from . import EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, __version__
 from .classify import classify_motion
 from .plotting import phase_portraits, save_png
 from .scenes import fmt, fmt_time
+from .sectionio import file_kind
 from .trajio import TrajectoryError, TrajectoryFile
 
 PROG = "python -m stickslip_tools.plot"
@@ -30,7 +33,8 @@ PROG = "python -m stickslip_tools.plot"
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog=PROG,
-        description="Draw the phase portraits of a stickslip trajectory file (HDF5).",
+        description="Draw the phase portraits of a stickslip trajectory file (HDF5); a "
+                    "section or bifurcation file is drawn by plot_section or plot_bifurcation.",
         epilog="Exit status: 0 success, 2 bad usage or input, 4 output error.")
     ap.add_argument("file", metavar="FILE.h5", help="a file written by `stickslip trajectory`")
     ap.add_argument("-o", "--output", metavar="OUT.png",
@@ -52,6 +56,18 @@ def main(argv=None) -> int:
                             and args.window[0] < args.window[1]):
         ap.error(f"--window {args.window[0]:g} {args.window[1]:g}: need finite T0 < T1")
     src = Path(args.file)
+    kind = file_kind(src) if src.is_file() else None
+    if kind in ("section", "bifurcation"):
+        # Not a trajectory: the entry point for that kind draws it.
+        if args.window:
+            print(f"{PROG}: {src}: --window applies to trajectory files; this is a "
+                  f"{kind} file", file=sys.stderr)
+            return EXIT_USAGE
+        from . import plot_bifurcation, plot_section
+        forward = [str(src)] + (["-o", args.output] if args.output else []) \
+            + (["--title", args.title] if args.title else []) \
+            + (["--classify"] if args.classify else [])
+        return (plot_section if kind == "section" else plot_bifurcation).main(forward)
     try:
         tf = TrajectoryFile(src)
         win = tf.window(*(args.window or (None, None)))

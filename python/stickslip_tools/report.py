@@ -9,7 +9,9 @@ Reads DIR/manifest.json (written by `stickslip reproduce`):
    "paper_text": ...}, ...]}
 
 and writes DIR/report.md plus the figures of each scene (for trajectory
-scenes DIR/<id>_<t0>_<t1>.png).  Every output is written to a temporary name
+scenes DIR/<id>_<t0>_<t1>.png).  Scenes of kind "bifurcation" (Fig. 5) and
+"sections" (the sections at Table 1's V0, with "paper_claims") are described
+in scenes_bifurcation.py.  Every output is written to a temporary name
 in DIR and renamed into place, so none is ever half-written.
 
 Exit status: 0 success; 2 bad usage or input (no DIR, no or malformed

@@ -266,3 +266,9 @@ def run_trajectory(scene: dict, ctx: Context) -> SceneResult:
 
 
 register(SceneKind(DEFAULT_KIND, validate_trajectory, run_trajectory))
+
+
+# The kinds for Poincare-section output ("bifurcation", "sections") live in
+# their own module, which registers them through register() above; imported
+# last, so that every name it takes from here exists.
+from . import scenes_bifurcation  # noqa: E402,F401

@@ -14,8 +14,10 @@ decides.
 
 1. Fixed point.  At an equilibrium of eq. (7) every velocity is 0.  U = V0
    is the velocity scale: in a stick phase body 2 moves with the belt
-   (V2 = V0), so the stick-slip motions have velocities of order V0 (the
-   samples: max |V2| at the crossings 0.4 V0 to 1.2 V0).  With
+   (V2 = V0), so the stick-slip motions have velocities of order V0 or more
+   (the samples: the largest velocity at the crossings is 0.11 V0 to 27 V0
+   on every motion that is not at rest; at rest 3e-4 V0 at most, at
+   V0 = 0.0356 where the decay is slowest, and 1e-7 at Table 1's 0.04).  With
    v_n = max(|Z1|, |omega|, |V2|, |V1|) at crossing n (the section variable
    left out), the section is a fixed point when
      a. max_n v_n <= FP_VEL_REL U, FP_VEL_REL = 1e-3: the oscillation left is
@@ -50,20 +52,48 @@ decides.
    convergence of the transient keeps the points off the cycle long after it
    is visibly periodic; here 1e-6 to 7e-6 of D at tau ~ 2.5e4 for V0 = 0.015,
    0.025, 0.032).  MIN_REPEATS = 2: every one of the k phases is seen at
-   least twice (150 points allow k <= 75; Table 1's orbits have k = 4 to 11
-   and a few tens).  MAX_PERIOD = 100 bounds the chance that a quasi-periodic
+   least twice (150 points allow k <= 75; the samples have k = 5, 8, 11 at
+   Table 1's values and up to 72 in the diagram).  MAX_PERIOD = 100 bounds the chance that a quasi-periodic
    torus passes as periodic: a rotation number within PERIODIC_REL_TOL/pi
    of some p/k, k <= K, has probability about 2 K PERIODIC_REL_TOL / pi
    (5 % for K = 75).  The cluster spread reported is the largest distance
-   between two points of one of the k phases.
+   between two points of one of the k phases; a spread above WEAK_PERIOD =
+   1/3 of the tolerance is flagged as weak evidence (a torus that passes the
+   test sits near the tolerance, a settled cycle orders of magnitude below
+   it: 1e-6 of D for the samples).
 
-3. Period k, converging.  For the smallest k <= K_MAX with n - k >= MIN_TREND
-   differences whose d_n = |P_{n+k} - P_n| decay through the window by the
-   same envelope test as 1c (last third <= CONVERGE_RATIO x first third):
-   the points approach k points (a node or a spiral of the return map, as
-   the focus-like convergence with Table 1's complex pair lambda_2,3 at
-   V0 = 0.02).  Reported with the e-folding number of returns of d_n.  It
-   cannot exclude an approach to a small invariant circle instead.
+3. Period k, converging (or fixed point, converging).  Near a periodic
+   orbit the return map is linear: P_{n+k} - P*_r = A_r (P_n - P*_r) for the
+   points of phase r = n mod k, up to terms of second order in the distance.
+   For k = 1 .. K_LIN (every phase with at least LIN_EQ_PER_UNKNOWN = 3
+   equations per unknown), the points are centred, projected on their m
+   principal axes with a singular value >= LIN_SV_REL = 1e-3 of the first
+   (the directions below the 0.1 % resolution of test 2 are noise), at most
+   LIN_MAX_DIM = 4 (a node or focus is approached along its slowest one or
+   two eigen-directions; 4 allows two complex pairs), and an affine map
+   P_{n+k} = A_r P_n + b_r is fitted by least squares per phase.  The points
+   converge to k points when
+     - the largest residual (plus what lies outside the m axes) is at most
+       LIN_RES = 1e-2 of D: the points follow one linear map to 1 %, the
+       linear regime of a node or a focus.  Chaos needs the map's
+       nonlinearity (folding) across the whole set: the model's chaotic
+       sections leave residuals of 0.4 to 0.6 D, 40 times more;
+     - and the spectral radius rho of A_r makes the window contract:
+       rho^(n/k) <= CONVERGE_RATIO, the decay test of 1c (an invariant
+       ellipse, rho = 1, is a torus, left to test 4).
+   The limit points P*_r = (I - A_r)^-1 b_r are computed: if their
+   velocities are all <= FP_VEL_REL U the section converges to an
+   equilibrium: "fixed point (converging)"; otherwise "period k
+   (converging)", as the section of V0 = 0.02, which spirals in by
+   rho = 0.995 per return (e-folding time 1.3e3; Table 1 lists a complex
+   pair lambda_2,3 = -0.0013 there).  Failing the fit, for k <= K_MAX the
+   distances d_n = |P_{n+k} - P_n| are put to the strict envelope test of
+   1c (every late one <= CONVERGE_RATIO x every early one; a stationary
+   sequence cannot pass it, whatever k).  Reported with the e-folding number
+   of returns, and, when the tail of the window already repeats within
+   tol_period, the crossing from which it does (a transient that ended in
+   the window).  Neither test excludes an approach to a small invariant
+   circle instead.
 
 4. Quasi-periodic: the points lie on a closed curve.  P is standardized
    (each coordinate divided by its standard deviation), projected on its two
@@ -117,6 +147,11 @@ MAX_ANGLE_GAP = math.pi / 2
 MIN_CURVE_POINTS = 20
 LONG_MIN_PAIRS = 30
 LONG_GAIN = 3.0
+WEAK_PERIOD = 1 / 3         # a period whose spread is this close to the tolerance ...
+LIN_RES = 1e-2
+LIN_SV_REL = 1e-3
+LIN_MAX_DIM = 4
+LIN_EQ_PER_UNKNOWN = 3
 
 VELOCITIES = ("V1", "Z1", "omega", "V2")
 
@@ -153,6 +188,11 @@ class SectionClass:
     long_k: int | None = None
     long_mismatch: float = math.nan
     long_pairs: int = 0
+    lin_residual: float = math.nan   # affine-map residual / D (converging)
+    lin_dim: int = 0
+    rho: float = math.nan            # its spectral radius
+    limit_vel: float = math.nan      # the limit points' largest velocity / U
+    settled_from: int | None = None  # crossing from which period k holds
     notes: list = field(default_factory=list)
 
     @property
@@ -174,17 +214,36 @@ class SectionClass:
                 return f"last state: max velocity {g(self.vel_end)} V0"
             s = f"max velocity {g(self.vel_max)} V0, size {g(self.size)}"
             if self.how == "converging":
-                s += f", velocities late/early {g(self.vel_decay)}"
+                if math.isfinite(self.rho):
+                    s += (f", affine return map to {g(self.lin_residual)} of size, rho = "
+                          f"{self.rho:.4g}, limit's velocity {g(self.limit_vel)} V0")
+                else:
+                    s += f", velocities late/early <= {g(self.vel_decay)}"
                 if self.efold_time:
                     s += f", e-folding time {g(self.efold_time, 3)}"
             return s
         if self.kind == PERIODIC:
             if self.converging:
-                s = (f"k = {self.period}: distances late/early {g(self.decay)}, e-folding "
-                     f"{g(self.efold_returns, 3)} returns")
-                return s + f"; mismatch {g(self.best_mismatch)} of size"
+                s = f"k = {self.period}: "
+                if math.isfinite(self.rho):
+                    s += (f"affine return map to {g(self.lin_residual)} of size, rho = "
+                          f"{self.rho:.4g}: contracts to {g(self.decay)} over the window")
+                else:
+                    s += f"distances late/early <= {g(self.decay)}"
+                if self.efold_returns:
+                    s += f", e-folding {g(self.efold_returns, 3)} returns"
+                    if self.efold_time:
+                        s += f" (tau {g(self.efold_time, 3)})"
+                if self.settled_from is not None:
+                    s += f"; repeats from crossing {self.settled_from} on"
+                return s
+            rel_tol = self.tol_period / self.size if self.size > 0 else math.inf
+            if self.tol_int >= PERIODIC_REL_TOL * self.size:
+                return (f"k = {self.period}: cluster spread {g(self.cluster_spread * self.size)}"
+                        f" <= integrator tolerance {g(self.tol_int)} (absolute)")
+            weak = any(n.startswith("weak evidence") for n in self.notes)
             return (f"k = {self.period}: cluster spread {g(self.cluster_spread)} of size "
-                    f"(tolerance {g(self.tol_period / self.size if self.size > 0 else math.nan)})")
+                    f"(tolerance {g(rel_tol)})" + ("; weak: near the tolerance" if weak else ""))
         if self.kind in (QUASI_PERIODIC, CHAOTIC):
             s = (f"Q = {g(self.curve_q, 3)}, gap {g(self.angle_gap)} rad; best k = "
                  f"{self.best_k} at {g(self.best_mismatch)} of size")
@@ -290,6 +349,55 @@ def curve_test(q: np.ndarray) -> tuple[float, float]:
     return (poly / hull if hull > 0 else math.inf), gap
 
 
+@dataclass
+class AffineFit:
+    dim: int                 # principal directions used
+    residual: float          # largest residual + what lies outside them
+    rho: float               # largest |eigenvalue| over the phases' maps
+    limits: np.ndarray | None  # (k, d) fixed points of the phases' maps, if rho < 1
+
+
+def affine_fit(P: np.ndarray, k: int) -> AffineFit | None:
+    """Fit P_{n+k} = A_r P_n + b_r per phase r = n mod k in the principal
+    subspace (see the module documentation, test 3); None when a phase has
+    fewer than LIN_EQ_PER_UNKNOWN equations per unknown or all points are
+    equal."""
+    mu = P.mean(axis=0)
+    Z = P - mu
+    _, sv, vt = np.linalg.svd(Z, full_matrices=False)
+    if not sv[0] > 0:
+        return None
+    m = int(min(LIN_MAX_DIM, np.count_nonzero(sv >= LIN_SV_REL * sv[0])))
+    V = vt[:m]
+    q = Z @ V.T
+    outside = float(np.max(np.linalg.norm(Z - q @ V, axis=1)))
+    res, rho, limits = 0.0, 0.0, []
+    for r in range(k):
+        Q = q[r::k]
+        if len(Q) - 1 < LIN_EQ_PER_UNKNOWN * (m + 1):
+            return None
+        X = np.column_stack([Q[:-1], np.ones(len(Q) - 1)])
+        coef, *_ = np.linalg.lstsq(X, Q[1:], rcond=None)
+        A, b = coef[:m].T, coef[m]
+        res = max(res, float(np.max(np.linalg.norm(Q[1:] - X @ coef, axis=1))))
+        rho_r = float(np.max(np.abs(np.linalg.eigvals(A))))
+        rho = max(rho, rho_r)
+        if rho_r < 1.0:
+            limits.append(mu + np.linalg.solve(np.eye(m) - A, b) @ V)
+    lim = np.array(limits) if len(limits) == k else None
+    return AffineFit(dim=m, residual=res + outside, rho=rho, limits=lim)
+
+
+def settled_from(P: np.ndarray, k: int, tol: float) -> int | None:
+    """The first crossing n0 from which P[n0:] repeats with period k within
+    tol (with at least MIN_TREND points and MIN_REPEATS periods left)."""
+    n = len(P)
+    for n0 in range(0, n - max(MIN_TREND, MIN_REPEATS * k) + 1):
+        if float(shift_mismatch(P[n0:], k).max()) <= tol:
+            return n0
+    return None
+
+
 def classify_section(y, v0: float, columns=COLUMNS, variable: str = "V1",
                      status: str = COMPLETE, y_end=None, t=None,
                      rel_acc: float = 1e-8, abs_acc: float = 0.0) -> SectionClass:
@@ -312,6 +420,7 @@ def classify_section(y, v0: float, columns=COLUMNS, variable: str = "V1",
         return c
     coords = [j for j, name in enumerate(columns) if name != variable]
     vel = [j for j, name in enumerate(columns) if name in VELOCITIES and name != variable]
+    vel_p = [coords.index(j) for j in vel]          # the same columns within P
     P = y[:, coords]
     ret = float(np.mean(np.diff(t))) if t is not None and len(t) > 1 else None
 
@@ -332,6 +441,11 @@ def classify_section(y, v0: float, columns=COLUMNS, variable: str = "V1",
         c.size = float(np.linalg.norm(np.ptp(P, axis=0)))
         c.notes.append(f"every velocity at every crossing is <= {c.vel_max:.2g} V0 "
                        f"(fixed point if <= {FP_VEL_REL:g})")
+        if n >= MIN_TREND:
+            c.vel_decay = envelope_ratio(vn)
+            if c.vel_decay <= CONVERGE_RATIO:
+                c.notes.append(f"the velocities are still decaying (late/early <= "
+                               f"{c.vel_decay:.2g}): the rest point is being approached")
         return c
     if status == SHORT and c.vel_end <= FP_VEL_REL:
         c.kind, c.how = FIXED_POINT, "crossings stopped"
@@ -372,34 +486,89 @@ def classify_section(y, v0: float, columns=COLUMNS, variable: str = "V1",
         c.kind, c.period = PERIODIC, k
         c.best_mismatch = float(rel[k - 1])
         c.cluster_spread = cluster_spread(P, k) / D if D > 0 else 0.0
-        c.notes.append(f"period {k}: the points of each of the {k} phases lie within "
-                       f"{c.cluster_spread:.2g} of the section's size (tolerance "
-                       f"{c.tol_period / D if D > 0 else 0:.2g}: max of "
-                       f"{PERIODIC_REL_TOL:g} and the integrator's {c.tol_int:.2g} absolute)")
+        if c.tol_int >= PERIODIC_REL_TOL * D:
+            c.notes.append(f"period {k}: the points" + (f" of each of the {k} phases" if k > 1
+                                                         else "") +
+                           f" lie within {c.cluster_spread * D:.2g} of each other, inside the "
+                           f"integrator's tolerance {c.tol_int:.2g} (absolute; the section's "
+                           f"size is {D:.2g})")
+        else:
+            c.notes.append(f"period {k}: the points" + (f" of each of the {k} phases" if k > 1
+                                                         else "") +
+                           f" lie within {c.cluster_spread:.2g} of the section's size of each "
+                           f"other (tolerance {c.tol_period / D:.2g}: the larger of "
+                           f"{PERIODIC_REL_TOL:g} and the integrator's {c.tol_int / D:.2g})")
+        if c.cluster_spread * D > WEAK_PERIOD * c.tol_period:
+            c.notes.append(f"weak evidence: the spread is within a factor {1 / WEAK_PERIOD:g} of "
+                           f"the tolerance ({n / k:.3g} periods in the window); a torus near a "
+                           f"resonance p/{k} would look the same")
         return c
 
-    # -- 3. period k, converging ---------------------------------------------
+    # -- 3. convergence to k points ------------------------------------------
+    conv = None
     for k in range(1, kmax + 1):
-        if n - k < MIN_TREND:
+        fit = affine_fit(P, k)
+        if fit is None:
+            break                       # too few points per phase, and more so for k + 1
+        if fit.residual <= LIN_RES * D and fit.rho ** (n / k) <= CONVERGE_RATIO:
+            conv = (k, fit)
             break
-        d = shift_mismatch(P, k)
-        r = envelope_ratio(d)
-        if r <= CONVERGE_RATIO:
-            c.kind, c.period, c.converging = PERIODIC, k, True
-            c.decay = r
-            c.best_mismatch = float(rel[k - 1])
-            c.efold_returns = efolding(d)
-            c.efold_time = c.efold_returns * ret if c.efold_returns and ret else None
-            c.cluster_spread = cluster_spread(P, k) / D if D > 0 else 0.0
-            c.notes.append(
-                f"converging to period {k}: every |P(n+{k}) - P(n)| of the last third is <= "
-                f"{r:.2g} x every one of the first third"
-                + (f" (e-folding {c.efold_returns:.3g} returns" +
-                   (f", tau {c.efold_time:.3g})" if c.efold_time else ")")
-                   if c.efold_returns else "")
-                + f"; still {c.best_mismatch:.2g} of the size apart: not settled, and an "
-                "approach to a small invariant circle would look the same")
+    if conv is None:
+        for k in range(1, kmax + 1):
+            if n - k < MIN_TREND:
+                break
+            r = envelope_ratio(shift_mismatch(P, k))
+            if r <= CONVERGE_RATIO:
+                conv = (k, r)
+                break
+    if conv is not None:
+        k, how = conv
+        c.period, c.converging = k, True
+        c.best_mismatch = float(rel[k - 1])
+        c.cluster_spread = cluster_spread(P, k) / D if D > 0 else 0.0
+        if isinstance(how, AffineFit):
+            c.lin_residual, c.rho, c.lin_dim = how.residual / D, how.rho, how.dim
+            c.decay = how.rho ** (n / k)
+            c.efold_returns = -k / math.log(how.rho) if 0 < how.rho < 1 else None
+            lim_vel = (float(np.max(np.abs(how.limits[:, vel_p]))) / u
+                       if how.limits is not None and vel_p else math.nan)
+            c.limit_vel = lim_vel
+            per = "return" if k == 1 else f"{k} returns"
+            evid = (f"the points follow one affine map of the return map"
+                    + ("" if k == 1 else f" iterated {k} times") + f" to "
+                    f"{c.lin_residual:.2g} of the size (<= {LIN_RES:g}, in {how.dim} principal "
+                    f"directions), contracting by rho = {how.rho:.4g} per {per}: "
+                    f"{c.decay:.2g} over the window")
+        else:
+            c.decay = how
+            c.efold_returns = efolding(shift_mismatch(P, k))
+            lim_vel = math.nan
+            evid = (f"every |P(n+{k}) - P(n)| of the last third is <= {how:.2g} x every one "
+                    "of the first third")
+        c.efold_time = c.efold_returns * ret if c.efold_returns and ret else None
+        efs = ""
+        if c.efold_returns:
+            efs = f" (e-folding {c.efold_returns:.3g} returns" + (
+                f", tau {c.efold_time:.3g})" if c.efold_time else ")")
+        if lim_vel <= FP_VEL_REL:
+            c.kind, c.how, c.period = FIXED_POINT, "converging", None
+            c.notes.append(f"converging to a point{efs}: {evid}; the limit's velocities are "
+                           f"<= {lim_vel:.2g} V0: an equilibrium, approached as a focus or node")
             return c
+        c.kind = PERIODIC
+        tail = settled_from(P, k, c.tol_period)
+        if tail is not None and tail > 0:
+            c.settled_from = tail
+            c.efold_returns = c.efold_time = None      # a transient's end, not a decay rate
+            c.notes.append(f"converging to period {k}: {evid}; from crossing {tail} of {n} on"
+                           + (f" (tau = {float(t[tail]):.6g})" if t is not None else "")
+                           + f" the points repeat with period {k} within the tolerance: the "
+                           "earlier ones are a transient that ended in the window")
+        else:
+            c.notes.append(f"converging to period {k}{efs}: {evid}; still {c.best_mismatch:.2g} "
+                           "of the size from repeating: not settled (an approach to a small "
+                           "invariant circle would look the same)")
+        return c
 
     # -- longer shifts, partly covered: evidence only ------------------------
     for k in range(kmax + 1, n - LONG_MIN_PAIRS + 1):

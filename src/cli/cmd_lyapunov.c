@@ -61,9 +61,9 @@ COMMON_USAGE_MODEL
 "  --last L          qr (default: lambda_8 from the 8th tangent vector) or\n"
 "                    trace (lambda_8 = <tr J> - sum of the others; 7 vectors,\n"
 "                    and dt-ortho no longer limited by lambda_8's contraction)\n"
-"  --precision P     double (default) or single: round the tangent vectors to\n"
-"                    float and orthonormalise in float (an emulation, to show\n"
-"                    what a single-precision program reports)\n"
+"  --precision P     double (default) or single: store the tangent vectors in\n"
+"                    float at each re-orthonormalisation (an emulation, to\n"
+"                    show what a single-precision program reports)\n"
 "  --blocks B        batches for the standard errors, 2..min(1e6, T/dt-ortho)\n"
 "                    (default 32, or T/dt-ortho when that is smaller)\n"
 "  --running R       running estimates stored, 1..1e6, at most one per\n"
@@ -396,10 +396,6 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 				   "%g, got %g", job.cfg.h, job.spec.dt_ortho);
 			return EXIT_USAGE;
 		}
-	}
-	if (job.spec.single_precision && job.spec.ortho == SS_ORTHO_HOUSEHOLDER) {
-		opts_error("--precision: single is emulated for --ortho cgs and mgs only");
-		return EXIT_USAGE;
 	}
 	if (job.cfg.jac != SS_JAC_ANALYTIC && job.method.ext == ss_stepper_cvode_block) {
 		opts_error("--jacobian: the cvode method needs the analytic Jacobian (its block "

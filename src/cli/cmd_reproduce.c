@@ -16,6 +16,9 @@
  *          value than RK4, section error ~6e-7 against RK4's 5e-10: enough
  *          for a picture; bench/bench_sections measures both).
  *
+ * Table 1 (table1_scene.c): the Lyapunov spectra at its 12 values of V0,
+ * the paper's method at the paper scale, the fast one at the quick scale.
+ *
  * Output in DIR: one HDF5 file per scene, manifest.json (the scene list the
  * report reads), and, unless --no-plots, PNG figures and report.md made by
  * python -m stickslip_tools.report.
@@ -31,6 +34,7 @@
 #include <unistd.h>
 
 #include "cmds.h"
+#include "lyap_cli.h"
 #include "opts.h"
 #include "run.h"
 #include "ss_config.h"
@@ -84,7 +88,9 @@ static const char usage[] =
 "Regenerate the paper's scenes as HDF5 files, PNG figures and a Markdown\n"
 "report that sets each beside the paper's claim: the trajectories of Fig. 2\n"
 "(V0 = 0.002, 0.01), Fig. 3 (V0 = 0.015, 0.032) and Fig. 4 (V0 = 0.05), the\n"
-"bifurcation diagram of Fig. 5 and the sections at Table 1's V0 values.\n"
+"bifurcation diagram of Fig. 5, the sections at Table 1's V0 values and\n"
+"Table 1's Lyapunov spectra beside the published ones (quick: the fast\n"
+"method, T = 1e4, ~30 s; paper: the paper's method, T = 1e5, ~15 min more).\n"
 "\n"
 "Options:\n"
 "  --scale S      quick (default: CVODE BDF rtol 1e-8 for trajectories; Cash-\n"
@@ -204,7 +210,9 @@ write_manifest(const char *dir, const char *scale, const char *method,
 		    "for V0 equal to 0.001, 0.002, 0.004, 0.01, while periodic behaviors are "
 		    "detected for V0 equal to 0.005, 0.015, 0.02, 0.025, 0.03, 0.032. For V0 = 0.04 "
 		    "and V0 = 0.05 trajectories goes to a fixed point.");
-	fprintf(f, "}\n  ]\n}\n");
+	fprintf(f, "},\n");
+	table1_manifest_entry(f, SS_SOURCE_DIR "/data/table1.csv");
+	fprintf(f, "\n  ]\n}\n");
 	if (fclose(f) != 0 || rename(tmp, path) != 0) {
 		unlink(tmp);
 		return -1;
@@ -348,6 +356,11 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 		if (code != EXIT_OK)
 			return code;
 	}
+	/* Table 1: the Lyapunov spectra (table1_scene.c). */
+	int code1 = table1_scene(out, paper, quiet, command_line);
+	opts_set_command("reproduce");
+	if (code1 != EXIT_OK)
+		return code1;
 	char settings[128];
 	if (paper)
 		snprintf(settings, sizeof settings, "h=%g dt_out=%g", job.cfg.h, job.spec.dt_out);

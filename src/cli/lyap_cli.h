@@ -45,4 +45,11 @@ void lyap_print(FILE *f, const lyap_job *job, const ss_lyap_result *r, double cp
 int lyap_write(struct h5out *h, const char *group, const lyap_job *job,
 	       const ss_lyap_result *r);
 
+/* The Table 1 scene of `stickslip reproduce` (table1_scene.c): DIR/table1.h5;
+ * an exit code after printing any error. */
+int table1_scene(const char *dir, int paper, int quiet, const char *command_line);
+/* Its manifest.json entry (no trailing comma or newline); table_csv is the
+ * path of data/table1.csv. */
+void table1_manifest_entry(FILE *f, const char *table_csv);
+
 #endif

@@ -1,8 +1,8 @@
 stickslip_exe = executable('stickslip',
   'main.c', 'opts.c', 'common.c', 'h5out.c', 'run.c', 'cmd_trajectory.c', 'cmd_reproduce.c',
   'cmd_section.c', 'cmd_bifurcation.c', 'journal.c',
-  'cmd_lyapunov.c', 'cmd_fixed_point.c',
+  'cmd_lyapunov.c', 'cmd_fixed_point.c', 'table1_scene.c',
   c_args: ['-DSS_DEFAULT_PYTHON="' + python_prog.full_path() + '"'],
   include_directories: include_directories('..'),
-  dependencies: [stickslip_dep, hdf5],
+  dependencies: [stickslip_dep, hdf5, dependency('threads')],
   install: true)

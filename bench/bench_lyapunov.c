@@ -1,0 +1,314 @@
+/* bench_lyapunov.c -- Table 1 at the paper's settings: the paper's method
+ * against our fastest method with the same exponents, in one run.
+ *
+ *   paper  RK4, h = 0.001, classical Gram-Schmidt every 0.5, 8 tangent
+ *          vectors with the model's structured J v (tangent.c), the state
+ *          transient 1e4 by RK4;
+ *   fast   CVODE (BDF) with the block linear solver on the tangent system
+ *          (cvode_block.c) and compiled vector kernels (nvector_fast.c),
+ *          rtol 1e-6, atol 1e-10, 7 vectors re-orthonormalised every 50 and
+ *          lambda_8 by the sum rule, the transient by CVODE.
+ * Both at the paper's T = 1e5 (5e5 for V0 = 0.03), zero initial conditions;
+ * V0 = 0.005 with a transient of 3e5 (its chaotic transient, README).  The
+ * rows run on 2 threads (this machine's cores); CPU time is per thread
+ * (CLOCK_THREAD_CPUTIME_ID), so the two threads do not charge each other.
+ *
+ * "The same exponents": lambda_1..7 of the two runs within 3 combined
+ * standard errors sqrt(se_p^2 + se_f^2) where the motion is chaotic (the
+ * two are independent samples of the attractor), within the combined zero
+ * bands sqrt(b_p^2 + b_f^2) where it is not (both converge on the same
+ * orbit from the same start, so the O(1/T) biases are alike); lambda_8 by
+ * the sum rule in both (the paper method's QR lambda_8 is printed too: it
+ * sticks at the double-precision floor, ln(eps)/0.5, see README).
+ *
+ * Modes:
+ *   bench_lyapunov            both methods, all 12 rows at the paper's T
+ *                             (~15 min on 2 cores: the paper method is
+ *                             ~900 s of CPU)
+ *   bench_lyapunov --subset F the paper method on a fraction F of each T
+ *                             (its cost is linear in T: a fixed step), the
+ *                             CPU extrapolated by 1/F and its exponents not
+ *                             compared; the fast method as in full mode
+ *   bench_lyapunov --methods  the cost per unit time of every way to get
+ *                             the spectrum, at V0 = 0.002 over 2000
+ *                             (the measurements behind the choice above)
+ */
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "stickslip/stickslip.h"
+
+#define NROWS 12
+#define NE SS_MODEL_DIM
+
+static const double V0S[NROWS] = { 0.001, 0.002, 0.004, 0.005, 0.01, 0.015, 0.02, 0.025,
+				   0.03, 0.032, 0.04, 0.05 };
+static const int CHAOTIC[NROWS] = { 1, 1, 1, 0, 1, 0, 0, 0, 0, 0, 0, 0 };
+
+static double
+thread_cpu(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double
+wall(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+typedef struct {
+	const char *name;
+	const ss_stepper_type *base, *ext;
+	double rtol;
+	double dt;
+	int last_trace, dense;
+} method;
+
+static const method PAPER = { "paper: rk4 h=0.001, cgs/0.5, 8 vectors", NULL, NULL, 0, 0.5, 0, 0 };
+static const method FAST = { "fast: cvode-block rtol 1e-6, cgs/50, 7 vectors + sum rule", NULL,
+			     NULL, 1e-6, 50, 1, 0 };
+
+static ss_lyap_result *
+run(const method *m, double v0, double T, double t_tr, double *cpu)
+{
+	ss_params p;
+	ss_params_default(&p);
+	p.v0 = v0;
+	ss_system sys = ss_model_system(&p);
+	ss_stepper_config cfg;
+	ss_stepper_config_default(&cfg);
+	if (m->rtol > 0)
+		cfg.rtol = m->rtol;
+	ss_lyap_spec sp;
+	ss_lyap_spec_default(&sp, NE);
+	sp.t_total = T;
+	sp.t_transient = t_tr;
+	sp.dt_ortho = m->dt;
+	sp.last_from_trace = m->last_trace;
+	const ss_stepper_type *base = m->base ? m->base : ss_stepper_rk4;
+	const ss_stepper_type *ext = m->ext ? m->ext : base;
+	if (m == &FAST) {
+		base = ss_stepper_cvode;
+		ext = ss_stepper_cvode_block;
+	}
+	double y0[NE] = { 0 };
+	ss_lyap_result *r = NULL;
+	char msg[2048];
+	double c0 = thread_cpu();
+	int st = ss_lyapunov_compute(base, ext, &cfg, &sys, m->dense ? NULL : ss_model_tangent,
+				     &sp, 0, y0, NULL, NULL, &r, msg, sizeof msg);
+	*cpu = thread_cpu() - c0;
+	if (st != SS_SUCCESS)
+		fprintf(stderr, "V0 = %g, %s: %s\n", v0, m->name, msg);
+	return r;
+}
+
+typedef struct {
+	double frac;            /* the paper method's share of T (1: full) */
+	ss_lyap_result *res[2][NROWS];
+	double cpu[2][NROWS];
+	size_t next;
+	pthread_mutex_t lock;
+} table_state;
+
+static double
+row_T(size_t r)
+{
+	return V0S[r] == 0.03 ? 5e5 : 1e5;
+}
+
+static double
+row_transient(size_t r)
+{
+	return V0S[r] == 0.005 ? 3e5 : 1e4;
+}
+
+static void *
+table_worker(void *data)
+{
+	table_state *s = data;
+	for (;;) {
+		pthread_mutex_lock(&s->lock);
+		size_t i = s->next++;
+		pthread_mutex_unlock(&s->lock);
+		if (i >= 2 * NROWS)
+			return NULL;
+		/* the long paper runs first, so the two threads end together */
+		int which = i < NROWS ? 0 : 1;
+		size_t r = i % NROWS;
+		double T = row_T(r) * (which == 0 ? s->frac : 1);
+		double cpu;
+		ss_lyap_result *res = run(which == 0 ? &PAPER : &FAST, V0S[r], T, row_transient(r),
+					  &cpu);
+		pthread_mutex_lock(&s->lock);
+		s->res[which][r] = res;
+		s->cpu[which][r] = cpu;
+		fprintf(stderr, "  V0 = %-5g %-5s T = %-7g %7.1f s cpu\n", V0S[r],
+			which ? "fast" : "paper", T, cpu);
+		pthread_mutex_unlock(&s->lock);
+	}
+}
+
+static int
+table(double frac)
+{
+	table_state s;
+	memset(&s, 0, sizeof s);
+	s.frac = frac;
+	pthread_mutex_init(&s.lock, NULL);
+	double w0 = wall();
+	pthread_t th[2];
+	for (int i = 0; i < 2; i++)
+		pthread_create(&th[i], NULL, table_worker, &s);
+	for (int i = 0; i < 2; i++)
+		pthread_join(th[i], NULL);
+	double w_all = wall() - w0;
+	/* the fast table alone on 2 threads: its own wall time */
+	table_state f;
+	memset(&f, 0, sizeof f);
+	f.frac = 0;
+	f.next = NROWS;   /* fast items only */
+	pthread_mutex_init(&f.lock, NULL);
+	double w1 = wall();
+	for (int i = 0; i < 2; i++)
+		pthread_create(&th[i], NULL, table_worker, &f);
+	for (int i = 0; i < 2; i++)
+		pthread_join(th[i], NULL);
+	double w_fast = wall() - w1;
+
+	printf("\nTable 1 at the paper's settings (T = 1e5, 5e5 at V0 = 0.03), %s\n",
+	       frac < 1 ? "the paper method on a subset, extrapolated" : "both methods in full");
+	printf("  %s\n  %s\n\n", PAPER.name, FAST.name);
+	printf("  V0      cpu paper   cpu fast   ratio   max |dev| (units of the combined error)\n");
+	double cp = 0, cf = 0;
+	int all_same = 1;
+	for (size_t r = 0; r < NROWS; r++) {
+		ss_lyap_result *a = s.res[0][r], *b = s.res[1][r];
+		if (!a || !b)
+			return 1;
+		double cpu_p = s.cpu[0][r] / frac, cpu_f = s.cpu[1][r];
+		cp += cpu_p;
+		cf += cpu_f;
+		double worst = 0;
+		int worst_i = 0;
+		if (frac >= 1) {
+			for (int i = 0; i < NE; i++) {
+				double xa = i == NE - 1 ? a->last_from_trace : a->exponents[i];
+				double sa = i == NE - 1 ? a->last_from_trace_se : a->se[i];
+				double tol = CHAOTIC[r] ? 3 * hypot(sa, b->se[i])
+							: hypot(a->tolerance[i], b->tolerance[i]);
+				double dv = fabs(xa - b->exponents[i]) / tol;
+				if (dv > worst) {
+					worst = dv;
+					worst_i = i + 1;
+				}
+			}
+			all_same &= worst <= 1;
+			printf("  %-6g %9.1f s %9.1f s %7.1f   %.2f (lambda_%d)%s\n", V0S[r], cpu_p,
+			       cpu_f, cpu_p / cpu_f, worst, worst_i, worst <= 1 ? "" : "  DIFFERS");
+		} else {
+			printf("  %-6g %9.1f s %9.1f s %7.1f   (not compared: subset)\n", V0S[r],
+			       cpu_p, cpu_f, cpu_p / cpu_f);
+		}
+	}
+	printf("\n  total  %9.1f s %9.1f s %7.1f   CPU ratio paper / fast\n", cp, cf, cp / cf);
+	printf("  wall time of the fast table alone on 2 threads: %.1f s (goal: < 60 s)\n",
+	       w_fast);
+	printf("  wall time of this run: %.1f s\n", w_all + w_fast);
+	if (frac >= 1) {
+		printf("  exponents: %s\n", all_same ? "the same within error bars in every row"
+			       : "DIFFER in a row (see above)");
+		printf("\n  lambda_8 (log2 units): paper method QR | paper sum rule | fast sum rule\n");
+		for (size_t r = 0; r < NROWS; r++)
+			printf("  %-6g %9.2f %12.2f %12.2f\n", V0S[r],
+			       s.res[0][r]->exponents[NE - 1] / M_LN2,
+			       s.res[0][r]->last_from_trace / M_LN2,
+			       s.res[1][r]->exponents[NE - 1] / M_LN2);
+	}
+	for (size_t r = 0; r < NROWS; r++) {
+		ss_lyap_result_free(s.res[0][r]);
+		ss_lyap_result_free(s.res[1][r]);
+		ss_lyap_result_free(f.res[1][r]);
+	}
+	return 0;
+}
+
+/* The ways to compute the spectrum, per unit time, at V0 = 0.002 (chaotic:
+ * the most sticking, the hardest) over T = 2000 after 1000. */
+static int
+methods(void)
+{
+	static const struct {
+		const char *name;
+		method m;
+	} M[] = {
+		{ "rk4 h=0.001, cgs/0.5, 8 vectors, dense J v (generic)",
+		  { "", NULL, NULL, 0, 0.5, 0, 1 } },
+		{ "rk4 h=0.001, cgs/0.5, 8 vectors, structured J v (paper)",
+		  { "", NULL, NULL, 0, 0.5, 0, 0 } },
+		{ "rk4 h=0.001, cgs/0.5, 7 vectors + sum rule",
+		  { "", NULL, NULL, 0, 0.5, 1, 0 } },
+		{ "cvode dense solver, rtol 1e-8, cgs/0.5, 8 vectors (a restart each 0.5)",
+		  { "", NULL, NULL, 1e-8, 0.5, 0, 0 } },
+		{ "cvode dense solver, rtol 1e-8, cgs/10, 7 vectors + sum rule",
+		  { "", NULL, NULL, 1e-8, 10, 1, 0 } },
+		{ "cvode-block, rtol 1e-8, cgs/0.5, 8 vectors", { "", NULL, NULL, 1e-8, 0.5, 0, 0 } },
+		{ "cvode-block, rtol 1e-8, cgs/10, 7 vectors + sum rule",
+		  { "", NULL, NULL, 1e-8, 10, 1, 0 } },
+		{ "cvode-block, rtol 1e-7, cgs/50, 7 vectors + sum rule",
+		  { "", NULL, NULL, 1e-7, 50, 1, 0 } },
+		{ "cvode-block, rtol 1e-6, cgs/10, 7 vectors + sum rule",
+		  { "", NULL, NULL, 1e-6, 10, 1, 0 } },
+		{ "cvode-block, rtol 1e-6, cgs/50, 7 vectors + sum rule (fast)",
+		  { "", NULL, NULL, 1e-6, 50, 1, 0 } },
+	};
+	printf("Cost of the spectrum at V0 = 0.002, T = 2000 after a transient of 1000\n\n");
+	printf("  %-72s %9s %9s %9s %8s\n", "method", "cpu", "ms/tau", "steps", "lambda_1");
+	for (size_t i = 0; i < sizeof M / sizeof M[0]; i++) {
+		method m = M[i].m;
+		m.name = M[i].name;
+		if (m.rtol > 0) {
+			m.base = ss_stepper_cvode;
+			m.ext = strncmp(m.name, "cvode-block", 11) == 0 ? ss_stepper_cvode_block
+									 : ss_stepper_cvode;
+		}
+		double cpu, T = 2000;
+		ss_lyap_result *r = run(&m, 0.002, T, 1000, &cpu);
+		if (!r)
+			return 1;
+		printf("  %-72s %8.2fs %9.3f %9ld %+8.4f\n", m.name, cpu, 1e3 * cpu / (T + 1000),
+		       r->stats.steps + r->transient_stats.steps, r->exponents[0]);
+		ss_lyap_result_free(r);
+	}
+	return 0;
+}
+
+int
+main(int argc, char **argv)
+{
+	if (argc > 1 && strcmp(argv[1], "--methods") == 0)
+		return methods();
+	if (argc > 2 && strcmp(argv[1], "--subset") == 0) {
+		double f = atof(argv[2]);
+		if (!(f > 0 && f <= 1)) {
+			fprintf(stderr, "bench_lyapunov: --subset: expected a fraction in (0, 1], "
+				"got '%s'\n", argv[2]);
+			return 2;
+		}
+		return table(f);
+	}
+	if (argc > 1) {
+		fprintf(stderr, "Usage: bench_lyapunov [--subset F | --methods]\n");
+		return 2;
+	}
+	return table(1.0);
+}

@@ -1,0 +1,390 @@
+/* table1_scene.c -- the Table 1 scene of `stickslip reproduce`: the
+ * Lyapunov spectrum at the paper's 12 values of V0, set beside the
+ * published values (data/table1.csv, as printed), with the deviation of
+ * each in units of our error bar and a verdict per value and per row.
+ *
+ * Runs, per row, from zero initial conditions (the paper's), transient 1e4:
+ *   paper scale  the paper's method: RK4 h = 0.001, classical Gram-Schmidt
+ *                every 0.5, all 8 exponents from the QR, T = 1e5 (5e5 for
+ *                V0 = 0.03, as the paper); lambda_8 also by the sum rule.
+ *   quick scale  the fast method (bench/bench_lyapunov.c: the same exponents
+ *                within error bars): CVODE with the block solver, rtol 1e-6,
+ *                7 vectors every 50 and lambda_8 by the sum rule, T = 1e4
+ *                (5e4 for V0 = 0.03).
+ * plus a single-precision check of lambda_8 (RK4, Gram-Schmidt every 0.5 in
+ * float: ss_ortho_qr), T = 1e4 after 1e4 (paper) or 500 after 1000 (quick).
+ * V0 = 0.005 gets a transient of 3e5 instead of 1e4: from zero initial
+ * conditions its motion is chaotic for ~1e5 time units before it settles
+ * on the periodic orbit the paper reports (README, "Lyapunov spectra").
+ * Rows run on two threads (this machine has 2 cores).
+ *
+ * The comparison is in the table's units, log2 per unit of tau (README):
+ * x = lambda / ln 2, sigma = se / ln 2, b = zero band / ln 2, p the printed
+ * value with d decimals, u = 10^-d.  Value verdicts:
+ *   agrees   |x - p| <= sqrt(2) b + u / 2: within the error bars of two
+ *            estimates of the same quantity at the same T (the paper's is
+ *            taken to be as uncertain as ours: its method and T are ours),
+ *            plus the rounding of the printed value;
+ *   close    within a further 5 u: beyond the error bars but within five
+ *            units of the last printed digit;
+ *   differs  otherwise.
+ * Row verdict: "reproduces" when lambda_1..7 all agree, "reproduces to the
+ * printed digits" when none differs, else "differs" naming the values;
+ * lambda_8 is judged on its own (the published lambda_8 is a rounding
+ * floor, not a rate: see the single-precision check).
+ */
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "h5out.h"
+#include "lyap_cli.h"
+#include "opts.h"
+#include "run.h"
+
+#define NROWS 12
+#define NE SS_MODEL_DIM
+
+/* Table 1 as printed (data/table1.csv holds the same text; the test
+ * tests/python/test_lyapunov.py checks that they agree). */
+static const struct {
+	const char *v0, *claim;
+	const char *val[NE];
+} published[NROWS] = {
+	{ "0.001", "chaotic", { "0.0174", "0.0070", "0.0020", "0.0007", "0.0000", "-0.0007", "-0.0044", "-44.79" } },
+	{ "0.002", "chaotic", { "0.0214", "0.0081", "0.0028", "0.0006", "0.0000", "-0.0014", "-0.0010", "-43.97" } },
+	{ "0.004", "chaotic", { "0.0161", "0.0054", "0.0014", "0.0001", "-0.0021", "-0.0086", "-0.0324", "-43.11" } },
+	{ "0.005", "periodic", { "0.0000", "-0.0024", "-0.0025", "-0.0028", "-0.0031", "-0.0118", "-0.0121", "-38.59" } },
+	{ "0.01", "chaotic", { "0.0060", "0.0012", "0.0000", "-0.0021", "-0.0051", "-0.0091", "-0.0193", "-36.20" } },
+	{ "0.015", "periodic", { "0.0000", "-0.0012", "-0.0039", "-0.0041", "-0.0164", "-0.0168", "-0.0416", "-28.03" } },
+	{ "0.02", "periodic", { "0.0000", "-0.0013", "-0.0013", "-0.0095", "-0.0102", "-0.0240", "-0.0246", "-29.77" } },
+	{ "0.025", "periodic", { "0.0000", "-0.0027", "-0.0027", "-0.0033", "-0.0082", "-0.0210", "-0.1094", "-16.15" } },
+	{ "0.03", "periodic", { "0.00000", "-0.00003", "-0.00238", "-0.01311", "-0.01674", "-0.03976", "-0.15922", "-13.035" } },
+	{ "0.032", "periodic", { "0.0000", "-0.0010", "-0.0045", "-0.078", "-0.0250", "-0.0272", "-0.1146", "-10.07" } },
+	{ "0.04", "fixed point", { "-0.0011", "-0.0011", "-0.0067", "-0.0067", "-0.0148", "-0.0149", "-0.266", "-0.266" } },
+	{ "0.05", "fixed point", { "-0.0035", "-0.0035", "-0.0188", "-0.0188", "-0.0638", "-0.0638", "-0.899", "-0.899" } },
+};
+
+/* The transient: 1e4 (where Fig. 2's window starts), 3e5 for 0.005, whose
+ * chaotic transient lasted 6.5e4 (RK4, h = 0.001) and 9.5e4 (CVODE, rtol
+ * 1e-6) time units in our runs: lifetimes of chaotic transients are
+ * roughly exponentially distributed, so 3e5, three mean lifetimes, leaves a
+ * few per cent chance that a run is still chaotic; the half-window term of
+ * the zero band (and the row's verdict) shows it when it is. */
+static double
+row_transient(size_t r)
+{
+	return strcmp(published[r].v0, "0.005") == 0 ? 3e5 : 1e4;
+}
+
+enum { V_AGREE = 0, V_CLOSE = 1, V_DIFFERS = 2 };
+static const char *const verdict_names[] = { "agrees", "close", "differs" };
+
+typedef struct {
+	int paper;
+	/* results, per row */
+	ss_lyap_result *main[NROWS], *single[NROWS];
+	double cpu[NROWS], cpu_single[NROWS];
+	int code[NROWS];
+	/* the work queue: item i < NROWS is row i's main run, NROWS + i its
+	 * single-precision check */
+	size_t next;
+	int stop;
+	pthread_mutex_t lock;
+	int quiet;
+} scene_state;
+
+static void
+make_job(const scene_state *s, size_t r, int single, lyap_job *job)
+{
+	memset(job, 0, sizeof *job);
+	ss_params_default(&job->params);
+	job->params.v0 = atof(published[r].v0);
+	ss_stepper_config_default(&job->cfg);
+	ss_lyap_spec_default(&job->spec, NE);
+	job->spec.t_transient = row_transient(r);
+	int is03 = strcmp(published[r].v0, "0.03") == 0;
+	if (single) {
+		lyap_method_parse("rk4", &job->method);
+		job->spec.single_precision = 1;
+		/* lambda_8's floor needs only the statistics of sticking: short
+		 * at the quick scale (0.005's is then that of its transient) */
+		job->spec.t_total = s->paper ? 1e4 : 500;
+		if (!s->paper)
+			job->spec.t_transient = 1000;
+	} else if (s->paper) {
+		lyap_method_parse("rk4", &job->method);
+		job->spec.t_total = is03 ? 5e5 : 1e5;
+	} else {
+		lyap_method_parse("cvode", &job->method);
+		job->cfg.rtol = 1e-6;
+		job->spec.last_from_trace = 1;
+		job->spec.dt_ortho = 50;
+		job->spec.t_total = is03 ? 5e4 : 1e4;
+	}
+	job->label = published[r].v0;
+}
+
+static void *
+worker(void *data)
+{
+	scene_state *s = data;
+	for (;;) {
+		pthread_mutex_lock(&s->lock);
+		size_t i = s->stop ? 2 * NROWS : s->next++;
+		pthread_mutex_unlock(&s->lock);
+		if (i >= 2 * NROWS)
+			return NULL;
+		size_t r = i % NROWS;
+		int single = i >= NROWS;
+		lyap_job job;
+		make_job(s, r, single, &job);
+		ss_lyap_result *res = NULL;
+		double cpu = 0;
+		int code = lyap_job_run(&job, &res, &cpu);
+		pthread_mutex_lock(&s->lock);
+		if (single) {
+			s->single[r] = res;
+			s->cpu_single[r] = cpu;
+		} else {
+			s->main[r] = res;
+			s->cpu[r] = cpu;
+		}
+		if (code != EXIT_OK) {
+			s->code[r] = code;
+			s->stop = 1;
+		} else if (!s->quiet) {
+			fprintf(stderr, "  table1: V0 = %s %s done in %.1f s cpu: lambda_1 = %+.5f, "
+				"lambda_8 = %+.4g (log2 units: %+.5f, %+.4g)\n", published[r].v0,
+				single ? "single-precision check" : job.method.name, cpu,
+				res->exponents[0], res->exponents[NE - 1], res->exponents[0] / M_LN2,
+				res->exponents[NE - 1] / M_LN2);
+		}
+		pthread_mutex_unlock(&s->lock);
+	}
+}
+
+static int
+decimals(const char *text)
+{
+	const char *dot = strchr(text, '.');
+	return dot ? (int)strlen(dot + 1) : 0;
+}
+
+static int
+value_verdict(double x, double band, double p, int d)
+{
+	double u = pow(10, -d), tol = sqrt(2) * band + u / 2, dev = fabs(x - p);
+	return dev <= tol ? V_AGREE : dev <= tol + 5 * u ? V_CLOSE : V_DIFFERS;
+}
+
+static const char *
+class_of(int kind)
+{
+	switch (kind) {
+	case SS_LYAP_CHAOTIC:
+	case SS_LYAP_HYPERCHAOTIC: return "chaotic";
+	case SS_LYAP_PERIODIC: return "periodic";
+	case SS_LYAP_QUASI_PERIODIC: return "quasi-periodic";
+	default: return "fixed point";
+	}
+}
+
+static int
+write_file(const scene_state *s, const char *path, const char *command_line)
+{
+	char err[1024];
+	h5out *h = h5out_create(path, err, sizeof err);
+	if (!h) {
+		opts_error("%s: %s", path, err);
+		return EXIT_OUTPUT;
+	}
+	double v0[NROWS], pub[NROWS * NE], dec[NROWS * NE], ex[NROWS * NE], se[NROWS * NE];
+	double band[NROWS * NE], dev[NROWS * NE], verd[NROWS * NE], div[NROWS], l8s[NROWS];
+	double l8s_se[NROWS], l8qr[NROWS], l8s_verd[NROWS], tt[NROWS], ttr[NROWS], cpu[NROWS];
+	double npos[NROWS], ky[NROWS], fpre[NROWS * NE], fpim[NROWS * NE];
+	char rowv[NROWS][256], cls[NROWS][96];
+	const char *rowv_p[NROWS], *cls_p[NROWS], *claim_p[NROWS];
+	for (size_t r = 0; r < NROWS; r++) {
+		const ss_lyap_result *m = s->main[r], *g = s->single[r];
+		v0[r] = atof(published[r].v0);
+		div[r] = m->mean_div;
+		tt[r] = m->t_end - m->t_start;
+		ttr[r] = row_transient(r);
+		cpu[r] = s->cpu[r];
+		npos[r] = m->n_positive;
+		ky[r] = m->ky_dim;
+		/* lambda_8 by the QR when the run has all 8 vectors (paper) */
+		l8qr[r] = s->paper ? m->exponents[NE - 1] : NAN;
+		l8s[r] = g->exponents[NE - 1];
+		l8s_se[r] = g->se[NE - 1];
+		int nd = 0, nc = 0;
+		char bad[200] = "";
+		for (size_t i = 0; i < NE; i++) {
+			size_t k = r * NE + i;
+			double p = atof(published[r].val[i]);
+			int d = decimals(published[r].val[i]);
+			/* lambda_8: the sum-rule value, the rate (with 8 vectors the
+			 * QR value is stored too, l8qr) */
+			double x = i == NE - 1 ? m->last_from_trace : m->exponents[i];
+			double sx = i == NE - 1 ? m->last_from_trace_se : m->se[i];
+			pub[k] = p;
+			dec[k] = d;
+			ex[k] = x;
+			se[k] = sx;
+			band[k] = m->tolerance[i];
+			dev[k] = (x / M_LN2 - p) / (sx / M_LN2);
+			int v = value_verdict(x / M_LN2, m->tolerance[i] / M_LN2, p, d);
+			verd[k] = v;
+			if (i < NE - 1 && v == V_DIFFERS) {
+				nd++;
+				snprintf(bad + strlen(bad), sizeof bad - strlen(bad), "%slambda_%zu",
+					 nd > 1 ? ", " : "", i + 1);
+			} else if (i < NE - 1 && v == V_CLOSE) {
+				nc++;
+			}
+		}
+		double p8 = atof(published[r].val[NE - 1]);
+		l8s_verd[r] = value_verdict(l8s[r] / M_LN2, s->single[r]->tolerance[NE - 1] / M_LN2,
+					    p8, decimals(published[r].val[NE - 1]));
+		const char *mine = class_of(m->kind);
+		int same = strcmp(mine, published[r].claim) == 0;
+		if (nd)
+			snprintf(rowv[r], sizeof rowv[r], "differs (%s)", bad);
+		else if (nc)
+			snprintf(rowv[r], sizeof rowv[r], "reproduces to the printed digits (%d of "
+				 "lambda_1..7 beyond our error bars)", nc);
+		else
+			snprintf(rowv[r], sizeof rowv[r], "reproduces (lambda_1..7 within error bars)");
+		snprintf(cls[r], sizeof cls[r], "%s (%d positive, %d zero); paper: %s%s",
+			 ss_lyap_kind_name(m->kind), m->n_positive, m->n_zero, published[r].claim,
+			 same ? "" : " -- differs");
+		rowv_p[r] = rowv[r];
+		cls_p[r] = cls[r];
+		claim_p[r] = published[r].claim;
+		/* the equilibrium and its eigenvalues: at a stable one (0.04,
+		 * 0.05) the exponents are their real parts; NaN if none is found
+		 * from the zero guess */
+		ss_params p;
+		ss_params_default(&p);
+		p.v0 = v0[r];
+		ss_system sys = ss_model_system(&p);
+		double y[NE] = { 0 };
+		char msg[512];
+		if (ss_fixed_point_solve(&sys, 0, y, NULL, NULL, NULL, msg, sizeof msg) != SS_SUCCESS
+		    || ss_jacobian_eigenvalues(&sys, 0, y, fpre + r * NE, fpim + r * NE, msg,
+					       sizeof msg) != SS_SUCCESS)
+			for (size_t i = 0; i < NE; i++)
+				fpre[r * NE + i] = fpim[r * NE + i] = NAN;
+	}
+	size_t d2[2] = { NROWS, NE };
+	int e = 0;
+	e |= h5out_attr_string(h, "/", "kind", "table1");
+	e |= h5out_attr_string(h, "/", "stickslip_version", ss_version());
+	e |= h5out_attr_string(h, "/", "command_line", command_line);
+	e |= h5out_dataset(h, "/table1/v0", v0, NROWS);
+	e |= h5out_attr_strings(h, "/table1/v0", "verdict", rowv_p, NROWS);
+	e |= h5out_attr_strings(h, "/table1/v0", "classification", cls_p, NROWS);
+	e |= h5out_attr_strings(h, "/table1/v0", "paper_claim", claim_p, NROWS);
+	e |= h5out_dataset_nd(h, "/table1/published", 2, d2, pub);
+	e |= h5out_dataset_nd(h, "/table1/published_decimals", 2, d2, dec);
+	e |= h5out_dataset_nd(h, "/table1/exponents", 2, d2, ex);
+	e |= h5out_dataset_nd(h, "/table1/stderr", 2, d2, se);
+	e |= h5out_dataset_nd(h, "/table1/zero_band", 2, d2, band);
+	e |= h5out_dataset_nd(h, "/table1/deviation_sigma", 2, d2, dev);
+	e |= h5out_dataset_nd(h, "/table1/verdict", 2, d2, verd);
+	e |= h5out_dataset(h, "/table1/mean_divergence", div, NROWS);
+	e |= h5out_dataset_nd(h, "/table1/fixed_point_eig_re", 2, d2, fpre);
+	e |= h5out_dataset_nd(h, "/table1/fixed_point_eig_im", 2, d2, fpim);
+	e |= h5out_dataset(h, "/table1/lambda8_qr", l8qr, NROWS);
+	e |= h5out_dataset(h, "/table1/lambda8_single", l8s, NROWS);
+	e |= h5out_dataset(h, "/table1/lambda8_single_stderr", l8s_se, NROWS);
+	e |= h5out_dataset(h, "/table1/lambda8_single_verdict", l8s_verd, NROWS);
+	e |= h5out_dataset(h, "/table1/n_positive", npos, NROWS);
+	e |= h5out_dataset(h, "/table1/kaplan_yorke_dimension", ky, NROWS);
+	e |= h5out_dataset(h, "/table1/t_total", tt, NROWS);
+	e |= h5out_dataset(h, "/table1/t_transient", ttr, NROWS);
+	e |= h5out_dataset(h, "/table1/cpu_seconds", cpu, NROWS);
+	e |= h5out_attr_strings(h, "/table1/verdict", "names", verdict_names, 3);
+	lyap_job j0, j1;
+	make_job(s, 0, 0, &j0);
+	make_job(s, 0, 1, &j1);
+	char settings[256];
+	if (s->paper)
+		snprintf(settings, sizeof settings, "rk4 h = %g, cgs every %g, 8 vectors, T = 1e5 "
+			 "(5e5 at V0 = 0.03)", j0.cfg.h, j0.spec.dt_ortho);
+	else
+		snprintf(settings, sizeof settings, "cvode (block solver) rtol = %g atol = %g, cgs "
+			 "every %g, 7 vectors + sum rule, T = 1e4 (5e4 at V0 = 0.03)", j0.cfg.rtol,
+			 j0.cfg.atol, j0.spec.dt_ortho);
+	e |= h5out_attr_string(h, "/table1", "settings", settings);
+	e |= h5out_attr_string(h, "/table1", "scale", s->paper ? "paper" : "quick");
+	e |= h5out_attr_string(h, "/table1", "units", "exponents, stderr, zero_band, "
+			       "mean_divergence, lambda8_*: natural log per unit of tau; published: "
+			       "as printed (log2 per unit of tau, see README)");
+	e |= h5out_attr_double(h, "/table1", "single_t_total", j1.spec.t_total);
+	e |= h5out_attr_double(h, "/table1", "single_t_transient", j1.spec.t_transient);
+	e |= h5out_attr_double(h, "/table1", "z", j0.spec.z);
+	e |= h5out_attr_double(h, "/table1", "close_units", 5);
+	if (e) {
+		opts_error("%s: %s", path, h5out_error(h));
+		h5out_abort(h);
+		return EXIT_OUTPUT;
+	}
+	if (h5out_commit(h, err, sizeof err) != 0) {
+		opts_error("%s: %s", path, err);
+		return EXIT_OUTPUT;
+	}
+	return EXIT_OK;
+}
+
+int
+table1_scene(const char *dir, int paper, int quiet, const char *command_line)
+{
+	scene_state s;
+	memset(&s, 0, sizeof s);
+	s.paper = paper;
+	s.quiet = quiet;
+	pthread_mutex_init(&s.lock, NULL);
+	if (!quiet)
+		fprintf(stderr, "[Table 1] 12 rows and a single-precision check of lambda_8, "
+			"on 2 threads: %s\n", paper ? "rk4 h = 0.001, cgs every 0.5, T = 1e5 (the "
+			"paper's method; ~15 min)" : "cvode rtol 1e-6, T = 1e4 (~15 s)");
+	pthread_t th[2];
+	int nth = 0;
+	for (int i = 0; i < 2; i++)
+		if (pthread_create(&th[i], NULL, worker, &s) == 0)
+			nth++;
+	if (nth == 0)
+		worker(&s);
+	for (int i = 0; i < nth; i++)
+		pthread_join(th[i], NULL);
+	pthread_mutex_destroy(&s.lock);
+	int code = EXIT_OK;
+	for (size_t r = 0; r < NROWS && code == EXIT_OK; r++)
+		if (s.code[r] != EXIT_OK)
+			code = s.code[r];
+	if (code == EXIT_OK) {
+		char path[4096];
+		snprintf(path, sizeof path, "%s/table1.h5", dir);
+		code = write_file(&s, path, command_line);
+	}
+	for (size_t r = 0; r < NROWS; r++) {
+		ss_lyap_result_free(s.main[r]);
+		ss_lyap_result_free(s.single[r]);
+	}
+	return code;
+}
+
+void
+table1_manifest_entry(FILE *f, const char *table_csv)
+{
+	fprintf(f, "    {\"kind\": \"table1\", \"id\": \"table1\", \"figure\": \"Table 1\", "
+		"\"file\": \"table1.h5\", \"published\": \"%s\", \"paper_text\": \"The Lyapunov "
+		"exponents for chosen V0 parameters have been computed using period Delta T of the "
+		"Gram-Schmidt reorthonormalization equal to 0.5, along the trajectory of length "
+		"10^5 (for V0 = 0.03 exceptionally 5 10^5) and after ignoring the initial motion, "
+		"starting from the zero initial conditions.\"}", table_csv);
+}

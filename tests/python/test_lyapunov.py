@@ -1,0 +1,317 @@
+"""`stickslip lyapunov`, `stickslip fixed-point` and Table 1 (issue 4).
+
+1. The command-line contract (exit 2 with the option and its range, 3 on a
+   solver failure with time and state, 4 on output errors, 130 on SIGINT,
+   nothing half-written) and the HDF5 layout.
+2. The log base of Table 1, from its fixed-point rows: at a stable fixed
+   point the exponents are the real parts of the Jacobian's eigenvalues;
+   Table 1 is those divided by ln 2.
+3. Table 1 rows against the published values, with the quick scale's fast
+   method (T = 1e4 after 1e4; the paper's T is 1e5, `stickslip reproduce
+   --scale paper` and bench/bench_lyapunov run that) and the rule of
+   src/cli/table1_scene.c, in the table's units (log2 per unit of tau):
+     agrees  |x - p| <= sqrt(2) b + u / 2,  b our zero band, u the unit of the
+             last printed digit;
+   values that reproduce are asserted to agree, values that do not are
+   asserted to differ, each with the reason beside it, so the test fails
+   if either the transcription (data/table1.csv) or our numbers change.
+4. lambda_8: the published values are a rounding floor, not a rate.
+Together ~10 s of CPU.
+"""
+import csv
+import math
+import pathlib
+import re
+import signal
+import subprocess
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+LN2 = math.log(2)
+QUICK = ["--method", "cvode", "--rtol", "1e-6", "--last", "trace", "--dt-ortho", "50",
+         "--t-transient", "1e4", "--t-total", "1e4", "-q"]
+
+
+def published():
+    with open(ROOT / "data" / "table1.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == ["V0"] + [f"lambda_{i}" for i in range(1, 9)]
+    return {r[0]: r[1:] for r in rows[1:]}
+
+
+def decimals(text):
+    return len(text.split(".")[1])
+
+
+def spectrum(run, tmp_path, v0, *args):
+    out = tmp_path / f"l_{v0}.h5"
+    r = run("lyapunov", "--v0", v0, *args, "-o", out, timeout=600)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out) as f:
+        g = f["lyapunov"]
+        return {k: g[k][:] for k in g} | {"attrs": dict(g.attrs)}
+
+
+def agrees(x_natural, band_natural, text):
+    """table1_scene.c's rule, in log2 units."""
+    p, u = float(text), 10.0 ** -decimals(text)
+    return abs(x_natural / LN2 - p) <= math.sqrt(2) * band_natural / LN2 + u / 2
+
+
+# --- 1. the command-line contract ---------------------------------------------
+
+def test_help(run):
+    r = run("--help")
+    assert r.returncode == 0 and "lyapunov" in r.stdout and "fixed-point" in r.stdout
+    for cmd in ("lyapunov", "fixed-point"):
+        r = run(cmd, "--help")
+        assert r.returncode == 0 and f"Usage: stickslip {cmd}" in r.stdout
+
+
+BAD = [
+    (["--dt-ortho", "0"], "--dt-ortho: expected a finite number > 0"),
+    (["--dt-ortho", "nan"], "--dt-ortho: expected a finite number > 0, got 'nan'"),
+    (["--t-total", "10", "--dt-ortho", "3"], "--t-total: expected a whole multiple of --dt-ortho"),
+    (["--t-transient", "-1"], "--t-transient: expected a finite number >= 0"),
+    (["--ortho", "qr"], "--ortho: expected cgs, mgs or householder, got 'qr'"),
+    (["--exponents", "9"], "--exponents: expected a whole number in 1..8"),
+    (["--exponents", "0"], "--exponents: expected a whole number >= 1"),
+    (["--last", "sum"], "--last: expected qr or trace, got 'sum'"),
+    (["--last", "trace", "--exponents", "3"], "--last: trace needs all 8 exponents"),
+    (["--precision", "half"], "--precision: expected double or single"),
+    (["--tangent", "sparse"], "--tangent: expected structured or dense"),
+    (["--blocks", "1"], "--blocks: expected a whole number >= 2"),
+    (["--t-total", "10", "--blocks", "100"], "--blocks: expected a whole number in 2..min(1e6, T/dt-ortho = 20)"),
+    (["--z", "0"], "--z: expected a finite number > 0"),
+    (["--method", "euler"], "--method: expected rk4, cvode, cvode-dense, rkck, rk8pd or rkf45"),
+    (["--dt-ortho", "0.0015"], "--dt-ortho: with --method rk4 expected a whole multiple of --h"),
+    (["--method", "cvode", "--jacobian", "fd"], "--jacobian: the cvode method needs the analytic"),
+    (["--rtol", "2"], "--rtol: expected a number in (0, 1)"),
+    (["--bogus"], "unrecognized option"),
+    (["extra"], "unexpected argument 'extra'"),
+]
+
+
+@pytest.mark.parametrize("args,message", BAD)
+def test_bad_input_exit_2(run, tmp_path, args, message):
+    out = tmp_path / "x.h5"
+    r = run("lyapunov", *args, "-o", out)
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert message in r.stderr, r.stderr
+    assert not any(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--tol", "0"], "--tol: expected a finite number > 0"),
+    (["--max-iter", "0"], "--max-iter: expected a whole number >= 1"),
+    (["--method", "rk4"], "do not apply: fixed-point integrates nothing"),
+    (["--y0", "1,2"], "--y0: expected 8 finite numbers"),
+])
+def test_fixed_point_bad_input_exit_2(run, args, message):
+    r = run("fixed-point", *args)
+    assert r.returncode == 2 and message in r.stderr, r.stderr
+
+
+def test_fixed_point_no_root_exit_3(run):
+    """max-iter 1 from a guess far away: not converged, exit 3 naming why."""
+    r = run("fixed-point", "--max-iter", "1", "--y0", "5,5,5,5,5,5,5,5")
+    assert r.returncode == 3 and "not converged" in r.stderr, r.stderr
+
+
+def test_unwritable_output_exit_4_before_computing(run, tmp_path):
+    t0 = time.time()
+    r = run("lyapunov", "--t-total", "1e5", "-o", tmp_path / "no" / "such" / "dir.h5")
+    assert r.returncode == 4 and "-o " in r.stderr
+    assert time.time() - t0 < 5   # refused before the 1e5-unit run
+
+
+def test_solver_failure_exit_3_with_time_and_state(run, tmp_path):
+    """CVODE allowed one step per interval: CV_TOO_MUCH_WORK at the first."""
+    r = run("lyapunov", "--method", "cvode", "--max-steps", "1", "--t-transient", "0",
+            "--t-total", "10", "--dt-ortho", "1", "-o", tmp_path / "x.h5")
+    assert r.returncode == 3, r.stderr
+    assert re.search(r"failed at t = [0-9.e+-]+, y = \[", r.stderr), r.stderr
+    assert "CV_TOO_MUCH_WORK" in r.stderr
+    assert not any(tmp_path.iterdir())
+
+
+def test_interrupt_leaves_nothing(exe, tmp_path):
+    out = tmp_path / "long.h5"
+    p = subprocess.Popen([exe, "lyapunov", "--t-total", "1e6", "-q", "-o", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 30
+    while not any(tmp_path.iterdir()) and time.time() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.3)   # into the transient
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 130 and "interrupted" in err
+    assert not any(tmp_path.iterdir())
+
+
+def test_file_layout_and_table(run, tmp_path):
+    """The file holds what the table prints, and what is needed to rerun."""
+    out = tmp_path / "l.h5"
+    r = run("lyapunov", "--v0", "0.025", "--t-transient", "100", "--t-total", "100",
+            "--dt-ortho", "0.5", "--blocks", "8", "--running", "20", "-o", out)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out) as f:
+        a, g = f.attrs, f["lyapunov"]
+        assert a["kind"] == "lyapunov" and a["method"] == "rk4" and a["h"] == 0.001
+        assert a["v0"] == 0.025 and "command_line" in a and "stats_steps" in a
+        for name, shape in (("exponents", (8,)), ("stderr", (8,)), ("second_half", (8,)),
+                            ("zero_band", (8,)), ("block_means", (8, 8)),
+                            ("block_edges", (9,)), ("running", (20, 8)), ("running_t", (20,)),
+                            ("y_end", (8,))):
+            assert g[name].shape == shape, name
+        for key in ("mean_divergence", "sum_rule_residual", "last_from_trace",
+                    "kaplan_yorke_dimension", "classification", "t_total", "dt_ortho",
+                    "ortho", "last", "precision", "units", "max_log_spread"):
+            assert key in g.attrs, key
+        assert g.attrs["units"] == "natural logarithm per unit of tau"
+        e = g["exponents"][:]
+        # the mean of the batch means (equal batches here) is the estimate
+        assert np.allclose(g["block_means"][:].mean(axis=0), e, rtol=1e-12, atol=1e-15)
+        assert g["running"][-1] == pytest.approx(e, rel=0, abs=0)
+        assert g["block_edges"][0] == 100 and g["block_edges"][-1] == 200
+    for i, line in enumerate(l for l in r.stdout.splitlines() if re.match(r"^ +[1-8] ", l)):
+        assert float(line.split()[1]) == pytest.approx(e[i], rel=1e-7)
+
+
+# --- 2. the log base ------------------------------------------------------------
+
+def fixed_point(run, tmp_path, v0):
+    out = tmp_path / f"fp_{v0}.h5"
+    r = run("fixed-point", "--v0", v0, "-o", out)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out) as f:
+        return f["fixed_point/eigenvalues_re"][:], f["fixed_point/eigenvalues_im"][:]
+
+
+# The paper's own finite-T error, seen in its own numbers: the members of a
+# conjugate pair have equal exponents, and Table 1 prints them up to 1e-4
+# apart (-0.0148 / -0.0149 at V0 = 0.04).
+PAPER_FINITE_T = 1e-4
+
+
+def test_table1_is_in_log2_units(run, tmp_path):
+    tab = published()
+    re04, _ = fixed_point(run, tmp_path, "0.04")
+    # V0 = 0.04: every printed value is Re(mu)/ln 2 within its rounding and
+    # the paper's finite-T error ...
+    for i, text in enumerate(tab["0.04"]):
+        tol = 0.5 * 10.0 ** -decimals(text) + PAPER_FINITE_T
+        assert abs(re04[i] / LN2 - float(text)) <= tol, (i, text, re04[i] / LN2)
+    # ... and the scale factor printed / Re(mu) from the largest pair
+    # (-0.266 against -0.18468: the best-resolved ratio) is 1/ln 2 within
+    # its error, ruling out the natural log (1) and log10 (1/ln 10 = 0.434).
+    c = float(tab["0.04"][6]) / re04[6]
+    dc = (0.0005 + PAPER_FINITE_T) / abs(re04[6])
+    assert abs(c - 1 / LN2) <= dc, (c, dc)
+    assert abs(c - 1) > 50 * dc and abs(c - 1 / math.log(10)) > 50 * dc
+    # V0 = 0.05: lambda_1..6 the same way; lambda_7, lambda_8 are printed
+    # -0.899 against Re/ln 2 = -0.8887, 20 times the rounding: asserted to
+    # differ.  Reason: apparently a misprint of -0.889 (one digit); neither
+    # the transient (it shifts the sum by 6e-5, the other way), nor single
+    # precision (the same to 7 digits here), nor T explains 0.0103.
+    re05, _ = fixed_point(run, tmp_path, "0.05")
+    for i, text in enumerate(tab["0.05"]):
+        tol = 0.5 * 10.0 ** -decimals(text) + PAPER_FINITE_T
+        if i < 6:
+            assert abs(re05[i] / LN2 - float(text)) <= tol, (i, text, re05[i] / LN2)
+        else:
+            assert abs(re05[i] / LN2 - float(text)) > 10 * tol, (i, text)
+            assert abs(re05[i] / LN2 - (-0.889)) <= tol
+
+
+def test_spectrum_at_the_fixed_point_from_zero_initial_conditions(run, tmp_path):
+    """V0 = 0.05 from rest, the fast method: the exponents are Re(mu) within
+    the run's zero band (lambda_8 by the sum rule)."""
+    re05, _ = fixed_point(run, tmp_path, "0.05")
+    s = spectrum(run, tmp_path, "0.05", *QUICK[:-5], "--t-transient", "1e4", "--t-total",
+                 "2e4", "-q")
+    for i in range(8):
+        assert abs(s["exponents"][i] - re05[i]) <= s["zero_band"][i], i
+    assert s["attrs"]["classification"] == "fixed point"
+
+
+# --- 3. Table 1 rows ------------------------------------------------------------
+
+def test_transcription_matches_the_scene(run):
+    """data/table1.csv and the copy the Table 1 scene carries are the same
+    text (the scene runs without the source tree)."""
+    src = (ROOT / "src" / "cli" / "table1_scene.c").read_text()
+    for v0, vals in published().items():
+        line = next(l for l in src.splitlines() if l.strip().startswith(f'{{ "{v0}",'))
+        assert re.findall(r'"(-?[0-9.]+)"', line)[1:] == vals, v0
+
+
+# (V0, {exponent index (1-based): why it does not agree}); every other
+# exponent of the row is asserted to agree.  The runs: QUICK (T = 1e4).
+ROWS = [
+    ("0.002", {7: "printed -0.0010, out of order (lambda_6 = -0.0014 > lambda_7 is "
+                  "impossible); ours -0.0100: a misprint of -0.0100",
+               8: "lambda_8 is a rounding floor (section 4)"}),
+    ("0.025", {8: "lambda_8 is a rounding floor"}),
+    ("0.032", {4: "printed -0.078, three decimals and out of order; ours -0.0078: a "
+                  "misprint of -0.0078",
+               8: "lambda_8 is a rounding floor"}),
+    ("0.04", {}),
+    ("0.05", {7: "printed -0.899 against the fixed point's -0.8887 (see "
+                 "test_table1_is_in_log2_units)", 8: "as lambda_7"}),
+]
+CORRECTED = {("0.002", 7): "-0.0100", ("0.032", 4): "-0.0078", ("0.05", 7): "-0.889",
+             ("0.05", 8): "-0.889"}
+
+
+@pytest.mark.parametrize("v0,differs", ROWS, ids=[r[0] for r in ROWS])
+def test_table1_row(run, tmp_path, v0, differs):
+    tab = published()[v0]
+    s = spectrum(run, tmp_path, v0, *QUICK)
+    for i in range(1, 9):
+        x, b = s["exponents"][i - 1], s["zero_band"][i - 1]
+        if i in differs:
+            assert not agrees(x, b, tab[i - 1]), (v0, i, differs[i])
+            if (v0, i) in CORRECTED:   # and the corrected value does agree
+                assert agrees(x, b, CORRECTED[(v0, i)]), (v0, i, x / LN2)
+        else:
+            assert agrees(x, b, tab[i - 1]), (v0, i, tab[i - 1], x / LN2, b / LN2)
+
+
+def test_chaotic_transient_at_0005(run, tmp_path):
+    """V0 = 0.005, which the paper calls periodic: over [1e4, 2e4] the motion
+    is still chaotic (a positive lambda_1 beyond its zero band); it settles
+    on the paper's periodic orbit only after ~1e5 (the scene's transient is
+    3e5: README)."""
+    s = spectrum(run, tmp_path, "0.005", *QUICK)
+    assert s["exponents"][0] > s["zero_band"][0]
+    assert not agrees(s["exponents"][0], s["zero_band"][0], published()["0.005"][0])
+
+
+# --- 4. lambda_8 -----------------------------------------------------------------
+
+def test_published_lambda8_is_a_rounding_floor(run, tmp_path):
+    """V0 = 0.001 with the paper's method (RK4, Gram-Schmidt every 0.5) over
+    T = 500 after 1000.  The sum rule puts lambda_8 at <tr J> - sum of the
+    others, about -460 in log2 units; the 8th vector's R_88 is below the
+    arithmetic's precision in most intervals, so the QR value sticks at a
+    floor: ~log2(2^-52)/0.5 = -104 in double, ~log2(2^-24)/0.5 = -48 with
+    the tangent vectors stored in float.  The printed -44.79 is the single-
+    precision floor (within 2 of our emulation, whose floor depends on how a
+    program stores Q, README) and 10 times smaller than the rate."""
+    p8 = float(published()["0.001"][7])
+    args = ["--t-transient", "1000", "--t-total", "500", "-q"]
+    dbl = spectrum(run, tmp_path, "0.001", *args)
+    sgl = spectrum(run, tmp_path / "..", "0.001", "--precision", "single", *args)
+    rate = dbl["attrs"]["last_from_trace"] / LN2
+    assert dbl["attrs"]["saturated"] == 1 and sgl["attrs"]["saturated"] == 1
+    assert rate < 8 * p8                       # the true rate: ~10x the printed value
+    assert -104 < dbl["exponents"][7] / LN2 < -80      # the double floor
+    assert abs(sgl["exponents"][7] / LN2 - p8) < 2     # the single floor: the printed one
+    # the sum rule holds for the trace value, not for the printed one
+    assert abs(sum(float(t) for t in published()["0.001"]) * LN2
+               - dbl["attrs"]["mean_divergence"]) > 200
