@@ -22,7 +22,7 @@ libm = cc.find_library('m', required: true)
 # SUNDIALS ships CMake config files only.  >= 6.0: the SUNContext API;
 # 6.4.1 on Debian 12; the 6/7 differences live in src/sun_compat.c.
 sundials = dependency('SUNDIALS', method: 'cmake', version: '>= 6.0',
-  modules: ['SUNDIALS::cvode_shared', 'SUNDIALS::nvecserial_shared',
+  modules: ['SUNDIALS::cvode_shared', 'SUNDIALS::arkode_shared', 'SUNDIALS::nvecserial_shared',
             'SUNDIALS::sunmatrixdense_shared', 'SUNDIALS::sunlinsoldense_shared'])
 
 # GSL >= 2.5 (gsl_odeiv2, multiroot, eigen); 2.7.1 on Debian 12.

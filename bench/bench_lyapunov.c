@@ -6,8 +6,10 @@
  *          transient 1e4 by RK4;
  *   fast   CVODE (BDF) with the block linear solver on the tangent system
  *          (cvode_block.c) and compiled vector kernels (nvector_fast.c),
- *          rtol 1e-6, atol 1e-10, 7 vectors re-orthonormalised every 50 and
- *          lambda_8 by the sum rule, the transient by CVODE.
+ *          rtol 1e-8 (the tangent vectors 1e-6 relative to their norms),
+ *          atol 1e-10, 7 vectors re-orthonormalised every 10 and
+ *          lambda_8 by the sum rule, the transient by CVODE (dt = 10: the
+ *          7 vectors spread by at most e^6 in an interval, at V0 = 0.05).
  * Both at the paper's T = 1e5 (5e5 for V0 = 0.03), zero initial conditions;
  * V0 = 0.005 with a transient of 3e5 (its chaotic transient, README).  The
  * rows run on 2 threads (this machine's cores); CPU time is per thread
@@ -74,8 +76,8 @@ typedef struct {
 } method;
 
 static const method PAPER = { "paper: rk4 h=0.001, cgs/0.5, 8 vectors", NULL, NULL, 0, 0.5, 0, 0 };
-static const method FAST = { "fast: cvode-block rtol 1e-6, cgs/50, 7 vectors + sum rule", NULL,
-			     NULL, 1e-6, 50, 1, 0 };
+static const method FAST = { "fast: cvode-block rtol 1e-8, cgs/10, 7 vectors + sum rule", NULL,
+			     NULL, 1e-8, 10, 1, 0 };
 
 static ss_lyap_result *
 run(const method *m, double v0, double T, double t_tr, double *cpu)
@@ -268,8 +270,10 @@ methods(void)
 		  { "", NULL, NULL, 1e-7, 50, 1, 0 } },
 		{ "cvode-block, rtol 1e-6, cgs/10, 7 vectors + sum rule",
 		  { "", NULL, NULL, 1e-6, 10, 1, 0 } },
-		{ "cvode-block, rtol 1e-6, cgs/50, 7 vectors + sum rule (fast)",
+		{ "cvode-block, rtol 1e-6, cgs/50, 7 vectors + sum rule",
 		  { "", NULL, NULL, 1e-6, 50, 1, 0 } },
+		{ "cvode-block, rtol 1e-8, cgs/10, 7 vectors + sum rule (fast)",
+		  { "", NULL, NULL, 1e-8, 10, 1, 0 } },
 	};
 	printf("Cost of the spectrum at V0 = 0.002, T = 2000 after a transient of 1000\n\n");
 	printf("  %-72s %9s %9s %9s %8s\n", "method", "cpu", "ms/tau", "steps", "lambda_1");

@@ -17,3 +17,14 @@ bench_lyapunov = executable('bench_lyapunov', 'bench_lyapunov.c',
   dependencies: [stickslip_dep, libm, dependency('threads')],
   build_by_default: true)
 benchmark('bench_lyapunov', bench_lyapunov, args: ['--subset', '0.1'], timeout: 1800)
+
+# The work-precision and stability study (issue 5): the C half; the one
+# command is bench/work_precision.py (README, "Which integrator").
+bench_work_precision = executable('bench_work_precision', 'bench_work_precision.c',
+  dependencies: [stickslip_dep, gsl, libm],
+  build_by_default: true)
+benchmark('work_precision', python_prog,
+  args: [meson.current_source_dir() / 'work_precision.py', '--quick',
+         '--bench', bench_work_precision.full_path(),
+         '--out', meson.current_build_dir() / 'work_precision'],
+  depends: bench_work_precision, timeout: 1800)

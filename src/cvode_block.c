@@ -12,7 +12,8 @@
  *
  * The linear solver is SUNDIALS' "matrix-embedded" kind, which forms and
  * solves its system at each solve: J at CVODE's predicted state, I -
- * gamma J with the current gamma, one LU (see ls_solve).  The Newton
+ * gamma J with the current gamma, one LU, reused by the later Newton
+ * iterations of the same step (see ls_solve).  The Newton
  * matrix is thus never stale; the second-derivative blocks d(J v)/dy are
  * left out (see tangent.c): the state block is exact, the tangent blocks
  * converge one Newton iteration behind it.
@@ -48,9 +49,11 @@ typedef struct {
 	void *mem;
 	N_Vector y;
 	SUNLinearSolver LS;
-	double *J;              /* n x n base Jacobian from the last setup */
+	double *J;              /* n x n base Jacobian at ypred of the last solve */
 	double *LU;             /* n x n factors of I - gamma J */
 	size_t *piv;
+	double *ypred_last;     /* the state J and LU were made at */
+	double gamma_last;      /* ... and gamma; NAN: none yet */
 	long jac_evals;
 	ss_stepper_stats acc;   /* counters of the runs before the last reset */
 	ss_sun_route route;
@@ -60,50 +63,66 @@ typedef struct {
 } cvb_state;
 
 /* LU with partial pivoting of the n x n row-major A in place; 0, or -1
- * when a pivot is 0 (singular). */
+ * when a pivot is 0 (singular).  Instantiated for the sliding model's
+ * n = 8 (constant trip counts: gcc unrolls them; the solves are a fifth of
+ * a run's instructions otherwise) and for any n. */
+#define LU_BODY(n)                                                              \
+	for (size_t c = 0; c < (n); c++) {                                      \
+		size_t p = c;                                                   \
+		for (size_t i = c + 1; i < (n); i++)                            \
+			if (fabs(A[i * (n) + c]) > fabs(A[p * (n) + c]))        \
+				p = i;                                          \
+		piv[c] = p;                                                     \
+		if (A[p * (n) + c] == 0)                                        \
+			return -1;                                              \
+		if (p != c)                                                     \
+			for (size_t j = 0; j < (n); j++) {                      \
+				double t = A[c * (n) + j];                      \
+				A[c * (n) + j] = A[p * (n) + j];                \
+				A[p * (n) + j] = t;                             \
+			}                                                       \
+		for (size_t i = c + 1; i < (n); i++) {                          \
+			double l = A[i * (n) + c] /= A[c * (n) + c];            \
+			for (size_t j = c + 1; j < (n); j++)                    \
+				A[i * (n) + j] -= l * A[c * (n) + j];           \
+		}                                                               \
+	}                                                                       \
+	return 0;
+
+#define SOLVE_BODY(n)                                                           \
+	for (size_t c = 0; c < (n); c++) {                                      \
+		if (piv[c] != c) {                                              \
+			double t = b[c];                                        \
+			b[c] = b[piv[c]];                                       \
+			b[piv[c]] = t;                                          \
+		}                                                               \
+		for (size_t i = c + 1; i < (n); i++)                            \
+			b[i] -= LU[i * (n) + c] * b[c];                         \
+	}                                                                       \
+	for (size_t c = (n); c-- > 0;) {                                        \
+		for (size_t j = c + 1; j < (n); j++)                            \
+			b[c] -= LU[c * (n) + j] * b[j];                         \
+		b[c] /= LU[c * (n) + c];                                        \
+	}
+
+static int lu_factor8(double *A, size_t *piv) { LU_BODY(8) }
+static int lu_factor_n(size_t n, double *A, size_t *piv) { LU_BODY(n) }
+static void lu_solve8(const double *LU, const size_t *piv, double *b) { SOLVE_BODY(8) }
+static void lu_solve_n(size_t n, const double *LU, const size_t *piv, double *b) { SOLVE_BODY(n) }
+
 static int
 lu_factor(size_t n, double *A, size_t *piv)
 {
-	for (size_t c = 0; c < n; c++) {
-		size_t p = c;
-		for (size_t i = c + 1; i < n; i++)
-			if (fabs(A[i * n + c]) > fabs(A[p * n + c]))
-				p = i;
-		piv[c] = p;
-		if (A[p * n + c] == 0)
-			return -1;
-		if (p != c)
-			for (size_t j = 0; j < n; j++) {
-				double t = A[c * n + j];
-				A[c * n + j] = A[p * n + j];
-				A[p * n + j] = t;
-			}
-		for (size_t i = c + 1; i < n; i++) {
-			double l = A[i * n + c] /= A[c * n + c];
-			for (size_t j = c + 1; j < n; j++)
-				A[i * n + j] -= l * A[c * n + j];
-		}
-	}
-	return 0;
+	return n == 8 ? lu_factor8(A, piv) : lu_factor_n(n, A, piv);
 }
 
 static void
 lu_solve(size_t n, const double *LU, const size_t *piv, double *b)
 {
-	for (size_t c = 0; c < n; c++) {
-		if (piv[c] != c) {
-			double t = b[c];
-			b[c] = b[piv[c]];
-			b[piv[c]] = t;
-		}
-		for (size_t i = c + 1; i < n; i++)
-			b[i] -= LU[i * n + c] * b[c];
-	}
-	for (size_t c = n; c-- > 0;) {
-		for (size_t j = c + 1; j < n; j++)
-			b[c] -= LU[c * n + j] * b[j];
-		b[c] /= LU[c * n + c];
-	}
+	if (n == 8)
+		lu_solve8(LU, piv, b);
+	else
+		lu_solve_n(n, LU, piv, b);
 }
 
 static SUNLinearSolver_Type
@@ -133,18 +152,29 @@ ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol
 	if (CVodeGetNonlinearSystemData(s->mem, &tcur, &ypred, &yn, &fn, &gamma, &rl1, &zn1,
 					&ud) != CV_SUCCESS)
 		return -1;
-	if (s->base->jac(tcur, N_VGetArrayPointer(ypred), s->J, NULL, s->base->params)
-	    != SS_SUCCESS)
-		return -1;
-	s->jac_evals++;
-	if (!ss_all_finite(s->J, n * n))
-		return 1;   /* recoverable: CVODE retries with a smaller step */
-	for (size_t i = 0; i < n * n; i++)
-		s->LU[i] = -gamma * s->J[i];
-	for (size_t i = 0; i < n; i++)
-		s->LU[i * n + i] += 1.0;
-	if (lu_factor(n, s->LU, s->piv) != 0)
-		return 1;
+	/* The Newton iterations of one step share ypred and gamma: factor
+	 * once per step (a memcmp of n doubles against n^3/3 flops and a
+	 * Jacobian) -- bitwise the same solves. */
+	const double *yp = N_VGetArrayPointer(ypred);
+	if (gamma != s->gamma_last || memcmp(yp, s->ypred_last, n * sizeof(double)) != 0) {
+		if (s->base->jac(tcur, yp, s->J, NULL, s->base->params) != SS_SUCCESS)
+			return -1;
+		s->jac_evals++;
+		s->gamma_last = NAN;
+		double sum = 0;   /* NaN and inf propagate; |J| ~ 1e3 cannot overflow */
+		for (size_t i = 0; i < n * n; i++)
+			sum += s->J[i];
+		if (!isfinite(sum))
+			return 1;   /* recoverable: CVODE retries with a smaller step */
+		for (size_t i = 0; i < n * n; i++)
+			s->LU[i] = -gamma * s->J[i];
+		for (size_t i = 0; i < n; i++)
+			s->LU[i * n + i] += 1.0;
+		if (lu_factor(n, s->LU, s->piv) != 0)
+			return 1;
+		memcpy(s->ypred_last, yp, n * sizeof(double));
+		s->gamma_last = gamma;
+	}
 	double *xb = N_VGetArrayPointer(x);
 	memcpy(xb, N_VGetArrayPointer(b), s->sys.dim * sizeof(double));
 	for (size_t blk = 0; blk <= s->k; blk++)
@@ -235,6 +265,7 @@ cvb_free(void *vs)
 	free(s->J);
 	free(s->LU);
 	free(s->piv);
+	free(s->ypred_last);
 	free(s);
 }
 
@@ -257,7 +288,9 @@ cvb_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t 
 	s->J = calloc(s->n * s->n, sizeof(double));
 	s->LU = malloc(s->n * s->n * sizeof(double));
 	s->piv = malloc(s->n * sizeof(size_t));
-	if (!s->J || !s->LU || !s->piv || ss_sun_context_create(&s->ctx) != 0)
+	s->ypred_last = calloc(s->n, sizeof(double));
+	s->gamma_last = NAN;
+	if (!s->J || !s->LU || !s->piv || !s->ypred_last || ss_sun_context_create(&s->ctx) != 0)
 		goto nomem;
 	s->y = N_VNew_Serial((sunindextype)sys->dim, s->ctx);
 	s->mem = CVodeCreate(CV_BDF, s->ctx);
@@ -283,16 +316,27 @@ static void cvb_stats_now(const cvb_state *s, ss_stepper_stats *st);
 
 /* Error weights (CVodeWFtolerances, recomputed by CVODE at every step):
  * 1 / (rtol |z_i| + atol) for the state and q, as CVODE's own; for each
- * tangent vector v_c, 1 / (rtol |v_c|_inf + atol) for all its components:
- * the error of a tangent vector is measured relative to the vector's own
- * size.  Componentwise weights would either hold every decayed, tiny
+ * tangent vector v_c, 1 / (f rtol |v_c|_inf) for all its components, f =
+ * TANGENT_RTOL_FACTOR below: the error of a tangent vector is measured
+ * relative to the vector's own size.  Componentwise weights would either hold every decayed, tiny
  * component of a vector to atol absolute (with atol = 1e-10 that costs ~2x
  * the steps on the sliding model, bench/bench_lyapunov.c, for nothing) or,
  * with an absolute tolerance of order 1, let a vector that shrinks within
  * an interval (by exp(lambda_k dt_ortho): e^-31 for lambda_7 at V0 = 0.05
  * and dt = 50) lose all its digits -- which biased lambda_7 there by 0.6 %
  * before these weights.  The exponents depend on each vector's direction
- * and relative growth, which is what a norm-relative error controls. */
+ * and relative growth, which is what a norm-relative error controls.
+ *
+ * The tangent vectors' relative tolerance is this times rtol.  Measured on
+ * the sliding model at rtol 1e-8 (V0 = 0.02 and 0.03, T = 1e4): factors 1,
+ * 10, 100 give exponents equal to 2e-5 (log2 units, the zero bands there
+ * are ~1e-3 at this T, ~1e-5 at the paper's) and cost 1 : 0.91 : 0.74;
+ * the state's accuracy is what moves them (rtol 1e-7 shifts lambda_2 at
+ * V0 = 0.03 by 6e-4 whatever the factor): the orbit must be right, its
+ * tangent vectors need less.  bench/bench_lyapunov.c checks the result
+ * against the paper's method at the paper's T. */
+#define TANGENT_RTOL_FACTOR 100.0
+
 static int
 ewt_fn(N_Vector z, N_Vector w, void *data)
 {
@@ -310,7 +354,7 @@ ewt_fn(N_Vector z, N_Vector w, void *data)
 			m = fmax(m, fabs(v[i]));
 		/* m > 0: a linear flow does not zero a re-orthonormalised vector;
 		 * the floor only keeps an underflow from dividing by 0 */
-		double wc = 1.0 / fmax(rtol * m, DBL_MIN);
+		double wc = 1.0 / fmax(TANGENT_RTOL_FACTOR * rtol * m, DBL_MIN);
 		for (size_t i = 0; i < n; i++)
 			wd[n + c * n + i] = wc;
 	}

@@ -20,6 +20,7 @@
  */
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -228,6 +229,32 @@ check_spec(const ss_lyap_spec *sp, size_t n, long *intervals, char *msg, size_t 
 	return SS_SUCCESS;
 }
 
+/* "the <type> stepper failed at t = T, y = [the n state values] (+ m n
+ * tangent components and q not shown): why".  The stepper's own message
+ * holds the whole extended state, which for n (1 + m) + 1 = 73 numbers
+ * does not fit its buffer and loses the reason at its end; the reason is
+ * taken from it when it survived, else from the status. */
+static void
+stepper_failure(char *msg, size_t len, ss_stepper *s, int st, double t, const double *z,
+		size_t n, size_t extra)
+{
+	const char *em = ss_stepper_error(s), *why = strstr(em, "]: ");
+	size_t off = 0;
+	if (!msg || len == 0)
+		return;
+	off += (size_t)snprintf(msg, len, "lyapunov: the %s stepper failed at t = %.17g, y = [",
+				ss_stepper_name(s), t);
+	for (size_t i = 0; i < n && off < len; i++)
+		off += (size_t)snprintf(msg + off, len - off, "%s%.17g", i ? ", " : "", z[i]);
+	if (off < len)
+		snprintf(msg + off, len - off, "]%s: %s", extra ? " (tangent components not "
+			 "shown)" : "", why ? why + 3
+			 : st == SS_EMAXSTEPS ? "too much work: more than max_steps steps in one call"
+			 : st == SS_ENONFINITE ? "the state became non-finite"
+			 : st == SS_ERHS ? "the right-hand side or Jacobian failed"
+			 : ss_status_name(st));
+}
+
 /* Batch means: mean, and the standard error with weights w_b = T_b / T. */
 static void
 batch_stats(const double *means, const double *edges, size_t nb, size_t stride,
@@ -295,7 +322,7 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 		if (st != SS_SUCCESS) {
 			if (failed_stepper)
 				*failed_stepper = base_stepper;
-			ss_msg(msg, len, "lyapunov: transient: %s", ss_stepper_error(base_stepper));
+			stepper_failure(msg, len, base_stepper, st, t, z, n, 0);
 			goto fail;
 		}
 	}
@@ -325,7 +352,7 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 		if (st != SS_SUCCESS) {
 			if (failed_stepper)
 				*failed_stepper = ext_stepper;
-			ss_msg(msg, len, "lyapunov: %s", ss_stepper_error(ext_stepper));
+			stepper_failure(msg, len, ext_stepper, st, t, z, n, dim - n);
 			goto fail;
 		}
 		ss_stepper_get_stats(ext_stepper, &st_now);
@@ -456,7 +483,8 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 	}
 	r->stats = acc;
 	r->max_log_spread = spread_max;
-	r->saturated = spread_max > SS_LYAP_SPREAD_LIMIT;
+	r->saturated = spread_max > (sp->single_precision ? SS_LYAP_SPREAD_LIMIT_SINGLE
+							 : SS_LYAP_SPREAD_LIMIT);
 	r->ky_dim = ss_kaplan_yorke(r->exponents, k);
 	r->kind = ss_lyap_classify(r->exponents, r->tolerance, k, &r->n_positive, &r->n_zero,
 				   &r->n_negative);

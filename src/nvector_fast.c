@@ -23,6 +23,18 @@
 #include "nvector_fast.h"
 
 #define LEN(v) ((size_t)NV_LENGTH_S(v))
+
+/* z may be x or y (CVODE updates in place) but never overlaps them
+ * partially, so an element depends only on the same element of the
+ * inputs: tell gcc, which otherwise keeps these loops scalar. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define SS_IVDEP _Pragma("GCC ivdep")
+/* -O2's "very cheap" vectoriser declines loops of unknown length; these
+ * are the loops worth vectorising (65 elements, millions of calls). */
+#pragma GCC optimize("tree-vectorize")
+#else
+#define SS_IVDEP
+#endif
 #define DATA(v) NV_DATA_S(v)
 
 static void
@@ -31,6 +43,7 @@ f_linearsum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)
 	const sunrealtype *xd = DATA(x), *yd = DATA(y);
 	sunrealtype *zd = DATA(z);
 	const size_t n = LEN(x);
+	SS_IVDEP
 	for (size_t i = 0; i < n; i++)
 		zd[i] = a * xd[i] + b * yd[i];
 }
@@ -40,6 +53,7 @@ f_const(sunrealtype c, N_Vector z)
 {
 	sunrealtype *zd = DATA(z);
 	const size_t n = LEN(z);
+	SS_IVDEP
 	for (size_t i = 0; i < n; i++)
 		zd[i] = c;
 }
@@ -50,6 +64,7 @@ f_prod(N_Vector x, N_Vector y, N_Vector z)
 	const sunrealtype *xd = DATA(x), *yd = DATA(y);
 	sunrealtype *zd = DATA(z);
 	const size_t n = LEN(x);
+	SS_IVDEP
 	for (size_t i = 0; i < n; i++)
 		zd[i] = xd[i] * yd[i];
 }
@@ -60,6 +75,7 @@ f_scale(sunrealtype c, N_Vector x, N_Vector z)
 	const sunrealtype *xd = DATA(x);
 	sunrealtype *zd = DATA(z);
 	const size_t n = LEN(x);
+	SS_IVDEP
 	for (size_t i = 0; i < n; i++)
 		zd[i] = c * xd[i];
 }
@@ -70,6 +86,7 @@ f_abs(N_Vector x, N_Vector z)
 	const sunrealtype *xd = DATA(x);
 	sunrealtype *zd = DATA(z);
 	const size_t n = LEN(x);
+	SS_IVDEP
 	for (size_t i = 0; i < n; i++)
 		zd[i] = fabs(xd[i]);
 }
@@ -80,6 +97,7 @@ f_inv(N_Vector x, N_Vector z)
 	const sunrealtype *xd = DATA(x);
 	sunrealtype *zd = DATA(z);
 	const size_t n = LEN(x);
+	SS_IVDEP
 	for (size_t i = 0; i < n; i++)
 		zd[i] = 1.0 / xd[i];
 }
@@ -90,6 +108,7 @@ f_addconst(N_Vector x, sunrealtype b, N_Vector z)
 	const sunrealtype *xd = DATA(x);
 	sunrealtype *zd = DATA(z);
 	const size_t n = LEN(x);
+	SS_IVDEP
 	for (size_t i = 0; i < n; i++)
 		zd[i] = xd[i] + b;
 }
@@ -141,16 +160,19 @@ f_linearcombination(int nv, sunrealtype *c, N_Vector *X, N_Vector z)
 				zd[i] *= c0;
 		for (int j = 1; j < nv; j++) {
 			const sunrealtype *xd = DATA(X[j]), cj = c[j];
+			SS_IVDEP
 			for (size_t i = 0; i < n; i++)
 				zd[i] += cj * xd[i];
 		}
 		return 0;
 	}
 	const sunrealtype *x0 = DATA(X[0]), c0 = c[0];
+	SS_IVDEP
 	for (size_t i = 0; i < n; i++)
 		zd[i] = c0 * x0[i];
 	for (int j = 1; j < nv; j++) {
 		const sunrealtype *xd = DATA(X[j]), cj = c[j];
+		SS_IVDEP
 		for (size_t i = 0; i < n; i++)
 			zd[i] += cj * xd[i];
 	}
@@ -166,6 +188,7 @@ f_scaleaddmulti(int nv, sunrealtype *a, N_Vector x, N_Vector *Y, N_Vector *Z)
 	for (int j = 0; j < nv; j++) {
 		const sunrealtype *yd = DATA(Y[j]), aj = a[j];
 		sunrealtype *zd = DATA(Z[j]);
+		SS_IVDEP
 		for (size_t i = 0; i < n; i++)
 			zd[i] = aj * xd[i] + yd[i];
 	}

@@ -1,4 +1,5 @@
 /* sun_compat.c -- see sun_compat.h. */
+#include <arkode/arkode_arkstep.h>
 #include <cvode/cvode.h>
 #include <sundials/sundials_config.h>
 
@@ -35,6 +36,14 @@ ss_sun_route_errors(SUNContext ctx, void *cvode_mem, ss_sun_route *r)
 	return SUNContext_PushErrHandler(ctx, handler, r);
 }
 
+int
+ss_sun_route_arkode_errors(SUNContext ctx, void *arkode_mem, ss_sun_route *r)
+{
+	(void)arkode_mem;
+	SUNContext_ClearErrHandlers(ctx);
+	return SUNContext_PushErrHandler(ctx, handler, r);
+}
+
 #else /* SUNDIALS 6.x */
 
 static void
@@ -56,6 +65,13 @@ ss_sun_route_errors(SUNContext ctx, void *cvode_mem, ss_sun_route *r)
 {
 	(void)ctx;
 	return CVodeSetErrHandlerFn(cvode_mem, handler, r);
+}
+
+int
+ss_sun_route_arkode_errors(SUNContext ctx, void *arkode_mem, ss_sun_route *r)
+{
+	(void)ctx;
+	return ARKStepSetErrHandlerFn(arkode_mem, handler, r);
 }
 
 #endif

@@ -1,7 +1,7 @@
 /* sun_compat.h -- the one place that knows SUNDIALS 6 from SUNDIALS 7.
  *
  * Debian 12 ships 6.4.1: SUNContext_Create(void *comm, ...), errors through
- * CVodeSetErrHandlerFn.  Upstream 7.x: SUNContext_Create(SUN_COMM_NULL, ...)
+ * CVodeSetErrHandlerFn (ARKStepSetErrHandlerFn).  Upstream 7.x: SUNContext_Create(SUN_COMM_NULL, ...)
  * and errors through SUNContext_PushErrHandler.  Nothing else in stickslip
  * tests SUNDIALS_VERSION_MAJOR.
  */
@@ -24,6 +24,9 @@ int ss_sun_context_create(SUNContext *ctx);
 /* Send the errors of cvode_mem (created in ctx) to r instead of stderr;
  * 0 on success. */
 int ss_sun_route_errors(SUNContext ctx, void *cvode_mem, ss_sun_route *r);
+
+/* The same for an ARKStep integrator arkode_mem (arkode.c); 0 on success. */
+int ss_sun_route_arkode_errors(SUNContext ctx, void *arkode_mem, ss_sun_route *r);
 
 /* "x.y.z" of the SUNDIALS headers built against. */
 const char *ss_sun_version(void);

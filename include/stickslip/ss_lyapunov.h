@@ -22,7 +22,12 @@
  * interval the columns of V spread like exp((lambda_1 - lambda_k) dt_ortho)
  * (the local rates, not the averages); once that exceeds ~1/DBL_EPSILON the
  * last R_kk is rounding noise and lambda_k sticks at about
- * ln(DBL_EPSILON) / dt_ortho.  The result reports the largest spread seen.
+ * ln(DBL_EPSILON) / dt_ortho; well before, it loses digits (eps e^spread
+ * relative per interval).  The result reports the largest spread seen.
+ * With all n vectors the spread includes the most contracting exponent
+ * (~ -300 on the sliding model: dt_ortho <= ~0.05 for a correct lambda_n);
+ * with last_from_trace it is lambda_1 - lambda_{n-1} only, so dt_ortho can
+ * be ~20 / (lambda_1 - lambda_{n-1}).
  *
  * Error bars are batch means: the window [t_start, t_start + T] is cut
  * into n_blocks batches of whole intervals, lambda_i is estimated on each,
@@ -160,7 +165,8 @@ typedef struct {
 	double last_from_trace;  /* k == n: <tr J> - sum_{i<n} lambda_i; else NaN */
 	double last_from_trace_se;
 	double max_log_spread;   /* largest max_i ln R_ii - min_i ln R_ii of one interval */
-	int saturated;           /* max_log_spread > SS_LYAP_SPREAD_LIMIT */
+	int saturated;           /* max_log_spread > SS_LYAP_SPREAD_LIMIT (or its single-
+				    precision value with single_precision) */
 	double ky_dim;           /* Kaplan-Yorke dimension (from the sorted exponents) */
 	int n_positive, n_zero, n_negative;
 	int kind;                /* SS_LYAP_* */
@@ -170,8 +176,10 @@ typedef struct {
 } ss_lyap_result;
 
 /* ln(1 / DBL_EPSILON) - ln(1e3) = 29.1: beyond this spread within one
- * interval the smallest R_kk has fewer than 3 significant digits left. */
+ * interval the smallest R_kk has fewer than 3 significant digits left;
+ * ln(2^24) - ln(1e3) = 9.7 for vectors stored in float. */
 #define SS_LYAP_SPREAD_LIMIT 29.1
+#define SS_LYAP_SPREAD_LIMIT_SINGLE 9.7
 
 /* Called once per interval with the time done and the running exponents;
  * a non-zero return stops the run with that value. */

@@ -13,6 +13,10 @@
  *   ss_stepper_rkck   GSL's Cash-Karp 5(4) pair, adaptive, explicit;
  *   ss_stepper_rk8pd  GSL's Prince-Dormand 8(7) pair;
  *   ss_stepper_rkf45  GSL's Fehlberg 4(5) pair (rtol/atol as CVODE's).
+ *   ss_stepper_arkode_erk     SUNDIALS ARKODE, explicit Dormand-Prince 5(4);
+ *   ss_stepper_arkode_esdirk  ARKODE, implicit ESDIRK 5(4) (Kennedy-Carpenter
+ *                     ESDIRK547L2SA2), Newton with a dense solver; analytic or
+ *                     difference-quotient Jacobian (arkode.c).
  *
  * Events: ss_stepper_set_event() installs one event function g(t, y) and a
  * direction; ss_stepper_advance() then stops at each crossing of g = 0 in
@@ -101,6 +105,8 @@ SS_API extern const ss_stepper_type *const ss_stepper_cvode;
 SS_API extern const ss_stepper_type *const ss_stepper_rkck;
 SS_API extern const ss_stepper_type *const ss_stepper_rk8pd;
 SS_API extern const ss_stepper_type *const ss_stepper_rkf45;
+SS_API extern const ss_stepper_type *const ss_stepper_arkode_erk;
+SS_API extern const ss_stepper_type *const ss_stepper_arkode_esdirk;
 
 /* Look a type up by its name ("rk4", "cvode"); NULL if unknown. */
 SS_API const ss_stepper_type *ss_stepper_type_by_name(const char *name);

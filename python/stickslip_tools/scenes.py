@@ -272,3 +272,4 @@ register(SceneKind(DEFAULT_KIND, validate_trajectory, run_trajectory))
 # their own module, which registers them through register() above; imported
 # last, so that every name it takes from here exists.
 from . import scenes_bifurcation  # noqa: E402,F401
+from . import scenes_work_precision  # noqa: E402,F401  (issue 5)

@@ -144,8 +144,9 @@ on_progress(double done, double total, const double *run, size_t k, void *data)
 		return 0;
 	c->next_report = now + 0.5;   /* at most two lines a second */
 	double frac = done / total, el = now - c->wall0;
-	fprintf(stderr, "\r%s: tau = %.6g / %.6g (%3.0f%%), lambda_1 = %+.5f, %.1f s, ~%.1f s "
-		"left   %s", c->job->label ? c->job->label : "lyapunov", done, total, 100 * frac,
+	fprintf(stderr, "\r%s%s: tau = %.6g / %.6g (%3.0f%%), lambda_1 = %+.5f, %.1f s, ~%.1f s "
+		"left   %s", c->job->label ? "V0 = " : "lyapunov", c->job->label ? c->job->label : "",
+		done, total, 100 * frac,
 		run[0], el, frac > 0 ? el * (1 - frac) / frac : 0, done >= total ? "\n" : "");
 	fflush(stderr);
 	return 0;
@@ -173,6 +174,7 @@ lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu)
 	if (cpu)
 		*cpu = thread_cpu() - c0;
 	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";
+	const char *m = strncmp(msg, "lyapunov: ", 10) == 0 ? msg + 10 : msg;
 	if (st == EXIT_INTERRUPT) {
 		if (job->progress)
 			fputc('\n', stderr);
@@ -180,13 +182,13 @@ lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu)
 		return EXIT_INTERRUPT;
 	}
 	if (st == SS_EINVAL) {
-		opts_error("%s%s%s", pre, sep, msg);
+		opts_error("%s%s%s", pre, sep, m);
 		return EXIT_USAGE;
 	}
 	if (st != SS_SUCCESS) {
 		if (job->progress)
 			fputc('\n', stderr);
-		opts_error("%s%s%s (%s)", pre, sep, msg, ss_status_name(st));
+		opts_error("%s%s%s (%s)", pre, sep, m, ss_status_name(st));
 		return EXIT_SOLVER;
 	}
 	return EXIT_OK;
@@ -229,7 +231,7 @@ lyap_print(FILE *f, const lyap_job *job, const ss_lyap_result *r, double cpu)
 	}
 	fprintf(f, "  largest spread in one interval: max_i ln R_ii - min_i ln R_ii = %.2f%s\n",
 		r->max_log_spread, r->saturated
-		? "\n  WARNING: beyond 29.1 the smallest R_ii is rounding noise: the last exponent"
+		? "\n  WARNING: beyond 29.1 (9.7 in single precision) the smallest R_ii is rounding\n  noise: the last exponent"
 		  "\n  is a floor set by dt-ortho, not a rate; use a smaller --dt-ortho or --last trace"
 		: "");
 	fprintf(f, "  Kaplan-Yorke dimension      = %.4f\n", r->ky_dim);
@@ -423,7 +425,7 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 	job.spec.n_blocks = (size_t)blocks;
 	job.spec.n_running = (size_t)running;
 	job.progress = !quiet && isatty(STDERR_FILENO);
-	job.label = "lyapunov";
+	job.label = NULL;   /* messages: "stickslip lyapunov: ..." already */
 	char err[1024];
 	run_install_signals();
 	h5out *h = NULL;

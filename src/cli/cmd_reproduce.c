@@ -212,6 +212,11 @@ write_manifest(const char *dir, const char *scale, const char *method,
 		    "and V0 = 0.05 trajectories goes to a fixed point.");
 	fprintf(f, "},\n");
 	table1_manifest_entry(f, SS_SOURCE_DIR "/data/table1.csv");
+	/* The committed work-precision study (issue 5; bench/work_precision.py). */
+	fprintf(f, ",\n    {\"kind\": \"work_precision\", \"id\": \"work_precision\", "
+		   "\"figure\": \"Which integrator\", \"dir\": ");
+	json_string(f, SS_SOURCE_DIR "/data/work_precision");
+	fprintf(f, "}");
 	fprintf(f, "\n  ]\n}\n");
 	if (fclose(f) != 0 || rename(tmp, path) != 0) {
 		unlink(tmp);

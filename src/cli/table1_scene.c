@@ -8,9 +8,13 @@
  *                every 0.5, all 8 exponents from the QR, T = 1e5 (5e5 for
  *                V0 = 0.03, as the paper); lambda_8 also by the sum rule.
  *   quick scale  the fast method (bench/bench_lyapunov.c: the same exponents
- *                within error bars): CVODE with the block solver, rtol 1e-6,
- *                7 vectors every 50 and lambda_8 by the sum rule, T = 1e4
- *                (5e4 for V0 = 0.03).
+ *                within error bars): CVODE with the block solver, rtol 1e-8,
+ *                7 vectors every 10 and lambda_8 by the sum rule, T = 1e4
+ *                (5e4 for V0 = 0.03).  dt = 10 keeps the spread of the 7
+ *                vectors within an interval, (lambda_1 - lambda_7) dt, at
+ *                most 6 (at V0 = 0.05; ~1 on the moving rows), far from the
+ *                rounding limit ~30: dt = 50 at V0 = 0.05 reaches 31 and
+ *                biases lambda_7 by 0.3 %.
  * plus a single-precision check of lambda_8 (RK4, Gram-Schmidt every 0.5 in
  * float: ss_ortho_qr), T = 1e4 after 1e4 (paper) or 500 after 1000 (quick).
  * V0 = 0.005 gets a transient of 3e5 instead of 1e4: from zero initial
@@ -119,9 +123,9 @@ make_job(const scene_state *s, size_t r, int single, lyap_job *job)
 		job->spec.t_total = is03 ? 5e5 : 1e5;
 	} else {
 		lyap_method_parse("cvode", &job->method);
-		job->cfg.rtol = 1e-6;
+		job->cfg.rtol = 1e-8;
 		job->spec.last_from_trace = 1;
-		job->spec.dt_ortho = 50;
+		job->spec.dt_ortho = 10;
 		job->spec.t_total = is03 ? 5e4 : 1e4;
 	}
 	job->label = published[r].v0;
@@ -351,7 +355,7 @@ table1_scene(const char *dir, int paper, int quiet, const char *command_line)
 	if (!quiet)
 		fprintf(stderr, "[Table 1] 12 rows and a single-precision check of lambda_8, "
 			"on 2 threads: %s\n", paper ? "rk4 h = 0.001, cgs every 0.5, T = 1e5 (the "
-			"paper's method; ~15 min)" : "cvode rtol 1e-6, T = 1e4 (~15 s)");
+			"paper's method; ~15 min)" : "cvode rtol 1e-8, T = 1e4 (~30 s)");
 	pthread_t th[2];
 	int nth = 0;
 	for (int i = 0; i < 2; i++)

@@ -7,6 +7,7 @@ c_tests = {
   'test_rk4_order': 30,
   'test_agreement': 120,
   'test_stepper': 30,
+  'test_arkode': 10,
 }
 foreach name, timeout : c_tests
   exe = executable(name, name + '.c',

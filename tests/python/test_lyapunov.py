@@ -32,7 +32,7 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 LN2 = math.log(2)
-QUICK = ["--method", "cvode", "--rtol", "1e-6", "--last", "trace", "--dt-ortho", "50",
+QUICK = ["--method", "cvode", "--rtol", "1e-8", "--last", "trace", "--dt-ortho", "10",
          "--t-transient", "1e4", "--t-total", "1e4", "-q"]
 
 
@@ -47,8 +47,8 @@ def decimals(text):
     return len(text.split(".")[1])
 
 
-def spectrum(run, tmp_path, v0, *args):
-    out = tmp_path / f"l_{v0}.h5"
+def spectrum(run, tmp_path, v0, *args, name=None):
+    out = tmp_path / f"{name or 'l'}_{v0}.h5"
     r = run("lyapunov", "--v0", v0, *args, "-o", out, timeout=600)
     assert r.returncode == 0, r.stderr
     with h5py.File(out) as f:
@@ -135,7 +135,7 @@ def test_solver_failure_exit_3_with_time_and_state(run, tmp_path):
             "--t-total", "10", "--dt-ortho", "1", "-o", tmp_path / "x.h5")
     assert r.returncode == 3, r.stderr
     assert re.search(r"failed at t = [0-9.e+-]+, y = \[", r.stderr), r.stderr
-    assert "CV_TOO_MUCH_WORK" in r.stderr
+    assert "too much work" in r.stderr and "(SS_EMAXSTEPS)" in r.stderr
     assert not any(tmp_path.iterdir())
 
 
@@ -229,13 +229,19 @@ def test_table1_is_in_log2_units(run, tmp_path):
 
 
 def test_spectrum_at_the_fixed_point_from_zero_initial_conditions(run, tmp_path):
-    """V0 = 0.05 from rest, the fast method: the exponents are Re(mu) within
-    the run's zero band (lambda_8 by the sum rule)."""
+    """V0 = 0.05 from rest, the fast method: each conjugate pair of exponents
+    has the sum 2 Re(mu) within the sum of the two zero bands (lambda_8 by
+    the sum rule).  Pairs, not members: the split of a pair's growth
+    between its two exponents oscillates with the pair's rotation, a bias of
+    order ln(cond)/T that batches see only in part; the C test
+    test_lyap_fixedpoint.c checks the members, from the fixed point itself
+    and over 1e5."""
     re05, _ = fixed_point(run, tmp_path, "0.05")
-    s = spectrum(run, tmp_path, "0.05", *QUICK[:-5], "--t-transient", "1e4", "--t-total",
-                 "2e4", "-q")
-    for i in range(8):
-        assert abs(s["exponents"][i] - re05[i]) <= s["zero_band"][i], i
+    s = spectrum(run, tmp_path, "0.05", "--method", "cvode", "--rtol", "1e-8", "--last",
+                 "trace", "--dt-ortho", "10", "--t-transient", "1e4", "--t-total", "2e4", "-q")
+    e, b = s["exponents"], s["zero_band"]
+    for i in range(0, 8, 2):
+        assert abs(e[i] + e[i + 1] - 2 * re05[i]) <= b[i] + b[i + 1], i
     assert s["attrs"]["classification"] == "fixed point"
 
 
@@ -250,28 +256,30 @@ def test_transcription_matches_the_scene(run):
         assert re.findall(r'"(-?[0-9.]+)"', line)[1:] == vals, v0
 
 
-# (V0, {exponent index (1-based): why it does not agree}); every other
-# exponent of the row is asserted to agree.  The runs: QUICK (T = 1e4).
+# (V0, T, {exponent index (1-based): why it does not agree}); every other
+# exponent of the row is asserted to agree.  The runs: QUICK, T = 1e4 but
+# for 0.002, whose zero bands at T = 1e4 (~0.01) cover the misprint: at the
+# paper's T = 1e5 they are ~0.002.
 ROWS = [
-    ("0.002", {7: "printed -0.0010, out of order (lambda_6 = -0.0014 > lambda_7 is "
-                  "impossible); ours -0.0100: a misprint of -0.0100",
-               8: "lambda_8 is a rounding floor (section 4)"}),
-    ("0.025", {8: "lambda_8 is a rounding floor"}),
-    ("0.032", {4: "printed -0.078, three decimals and out of order; ours -0.0078: a "
-                  "misprint of -0.0078",
-               8: "lambda_8 is a rounding floor"}),
-    ("0.04", {}),
-    ("0.05", {7: "printed -0.899 against the fixed point's -0.8887 (see "
-                 "test_table1_is_in_log2_units)", 8: "as lambda_7"}),
+    ("0.002", "1e5", {7: "printed -0.0010, out of order (lambda_6 = -0.0014 > lambda_7 is "
+                         "impossible); ours -0.0100: a misprint of -0.0100",
+                      8: "lambda_8 is a rounding floor (section 4)"}),
+    ("0.025", "1e4", {8: "lambda_8 is a rounding floor"}),
+    ("0.032", "1e4", {4: "printed -0.078, three decimals and out of order; ours -0.0078: a "
+                         "misprint of -0.0078",
+                      8: "lambda_8 is a rounding floor"}),
+    ("0.04", "1e4", {}),
+    ("0.05", "1e4", {7: "printed -0.899 against the fixed point's -0.8887 (see "
+                        "test_table1_is_in_log2_units)", 8: "as lambda_7"}),
 ]
 CORRECTED = {("0.002", 7): "-0.0100", ("0.032", 4): "-0.0078", ("0.05", 7): "-0.889",
              ("0.05", 8): "-0.889"}
 
 
-@pytest.mark.parametrize("v0,differs", ROWS, ids=[r[0] for r in ROWS])
-def test_table1_row(run, tmp_path, v0, differs):
+@pytest.mark.parametrize("v0,T,differs", ROWS, ids=[r[0] for r in ROWS])
+def test_table1_row(run, tmp_path, v0, T, differs):
     tab = published()[v0]
-    s = spectrum(run, tmp_path, v0, *QUICK)
+    s = spectrum(run, tmp_path, v0, *QUICK, "--t-total", T)
     for i in range(1, 9):
         x, b = s["exponents"][i - 1], s["zero_band"][i - 1]
         if i in differs:
@@ -306,7 +314,7 @@ def test_published_lambda8_is_a_rounding_floor(run, tmp_path):
     p8 = float(published()["0.001"][7])
     args = ["--t-transient", "1000", "--t-total", "500", "-q"]
     dbl = spectrum(run, tmp_path, "0.001", *args)
-    sgl = spectrum(run, tmp_path / "..", "0.001", "--precision", "single", *args)
+    sgl = spectrum(run, tmp_path, "0.001", "--precision", "single", *args, name="single")
     rate = dbl["attrs"]["last_from_trace"] / LN2
     assert dbl["attrs"]["saturated"] == 1 and sgl["attrs"]["saturated"] == 1
     assert rate < 8 * p8                       # the true rate: ~10x the printed value

@@ -1,0 +1,413 @@
+/* arkode.c -- SUNDIALS ARKODE (ARKStep) behind the stepper interface: the
+ * two additive Runge-Kutta peers of the work-precision study (issue 5).
+ *
+ *   arkode-erk     explicit Dormand-Prince 5(4), 7 stages, FSAL
+ *                  (ARKODE_DORMAND_PRINCE_7_4_5; Dormand & Prince 1980),
+ *                  the pair behind MATLAB's ode45 and scipy's RK45;
+ *   arkode-esdirk  implicit ESDIRK 5(4), 7 stages, L-stable and stiffly
+ *                  accurate (ARKODE_ESDIRK547L2SA2_7_4_5; Kennedy &
+ *                  Carpenter 2019), Newton iteration with a dense direct
+ *                  linear solver on I - gamma J, J the system's analytic
+ *                  Jacobian or, with SS_JAC_FD, ARKODE's difference
+ *                  quotients.
+ *
+ * Local error control: ARKODE's weighted RMS norm with weights
+ * 1 / (rtol |y_i| + atol) and its default PID step controller.  The first
+ * step is fixed (cfg.h, ARKStepSetInitStep), and output at t_out comes from
+ * ARKODE's Hermite interpolant (ARK_NORMAL: it steps past t_out and
+ * interpolates), so the step sequence never depends on the output times.
+ *
+ * Events: ARKODE's root finder (ARKStepRootInit, one function, with
+ * ARKStepSetRootDirection) checks g after every step and locates a sign
+ * change on the interpolant (Illinois), as CVODE's does.
+ *
+ * Failure contract (ss_stepper.h): on a negative ARKStepEvolve return,
+ * ARKODE's tret is the time of the stage that failed, not of any accepted
+ * state, so the last accepted step is recorded by a post-step hook
+ * (ARKStepSetPostprocessStepFn, which does not alter y) and returned.  The
+ * right-hand side wrapper returns +1 (recoverable: ARKODE retries with a
+ * smaller step) when f is not finite, -1 when the system reports an error
+ * or the step is down to a few ulps of t.  (ARKODE 6's explicit stages do
+ * not recover: ERK stops with ARK_UNREC_RHSFUNC_ERR at the first NaN.)
+ *
+ * Newton: the maximum-order predictor and a new iteration matrix every
+ * step, not ARKODE's defaults (see ark_reset for why).
+ *
+ * Stability: ERK's real-axis stability interval is about [-3.3, 0], so
+ * while sticking (lambda ~ -mu0 N / eps, down to ~ -1350 at eps = 1e-4)
+ * its steps are capped near 2.5e-3 by stability, found by the error
+ * control (more steps, not wrong answers); the ESDIRK is L-stable and has
+ * no such cap.
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <arkode/arkode_arkstep.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "stickslip/ss_stepper.h"
+#include "stepper_impl.h"
+#include "sun_compat.h"
+
+typedef struct {
+	const char *name;
+	int implicit;
+	ss_system sys;
+	ss_stepper_config cfg;
+	SUNContext ctx;
+	void *mem;
+	N_Vector y;
+	SUNMatrix A;
+	SUNLinearSolver LS;
+	double *jbuf;          /* row-major Jacobian from the system */
+	ss_sun_route route;
+	char last_msg[512];    /* ARKODE's last error message */
+	double t_last;         /* time of the solution in y (reset or output) */
+	double t_acc, *y_acc;  /* the last accepted step (ARKStepSetPostprocessStepFn):
+				  on failure ARKODE's tret is the time of the failed
+				  stage, not of its y */
+	int initialised;
+	ss_event_fn ev_g;
+	int ev_dir;
+	void *ev_data;
+	int roots_on;
+} ark_state;
+
+static int
+rhs_wrap(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
+{
+	ark_state *s = data;
+	double *f = N_VGetArrayPointer(ydot);
+	if (s->sys.rhs(t, N_VGetArrayPointer(y), f, s->sys.params) != SS_SUCCESS)
+		return -1;
+	if (ss_all_finite(f, s->sys.dim))
+		return 0;
+	/* Not finite: recoverable (a smaller step), unless the step tried is
+	 * down to a few ulps of t, where ARKODE would go on cutting it and spin
+	 * at a fixed t until max_steps (it did: 1e5 steps at t = 1.03 in
+	 * test_arkode.c), as CVODE did before the same check in cvode.c. */
+	sunrealtype h = 0;
+	if (ARKStepGetCurrentStep(s->mem, &h) == ARK_SUCCESS
+	    && fabs(h) <= 4 * DBL_EPSILON * fabs(t))
+		return -1;
+	return 1;
+}
+
+static int
+post_step(sunrealtype t, N_Vector y, void *data)
+{
+	ark_state *s = data;
+	s->t_acc = t;
+	memcpy(s->y_acc, N_VGetArrayPointer(y), s->sys.dim * sizeof(double));
+	return 0;
+}
+
+static int
+jac_wrap(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *data,
+	 N_Vector t1, N_Vector t2, N_Vector t3)
+{
+	ark_state *s = data;
+	const size_t n = s->sys.dim;
+	(void)fy; (void)t1; (void)t2; (void)t3;
+	if (s->sys.jac(t, N_VGetArrayPointer(y), s->jbuf, NULL, s->sys.params) != SS_SUCCESS)
+		return -1;
+	for (size_t i = 0; i < n; i++)
+		for (size_t j = 0; j < n; j++)
+			SM_ELEMENT_D(J, (sunindextype)i, (sunindextype)j) = s->jbuf[i * n + j];
+	return ss_all_finite(s->jbuf, n * n) ? 0 : 1;
+}
+
+static int
+root_wrap(sunrealtype t, N_Vector y, sunrealtype *g, void *data)
+{
+	ark_state *s = data;
+	g[0] = s->ev_g(t, N_VGetArrayPointer(y), s->ev_data);
+	return isfinite(g[0]) ? 0 : -1;
+}
+
+static int
+ark_set_event(void *vs, ss_event_fn g, int direction, void *data)
+{
+	ark_state *s = vs;
+	s->ev_g = g;
+	s->ev_dir = direction;
+	s->ev_data = data;
+	return SS_SUCCESS;
+}
+
+static int
+setup_roots(ark_state *s)
+{
+	if (!s->ev_g) {
+		if (s->roots_on && ARKStepRootInit(s->mem, 0, NULL) != ARK_SUCCESS)
+			return SS_ESOLVER;
+		s->roots_on = 0;
+		return SS_SUCCESS;
+	}
+	int dir = s->ev_dir;
+	if (ARKStepRootInit(s->mem, 1, root_wrap) != ARK_SUCCESS
+	    || ARKStepSetRootDirection(s->mem, &dir) != ARK_SUCCESS
+	    || ARKStepSetNoInactiveRootWarn(s->mem) != ARK_SUCCESS)
+		return SS_ESOLVER;
+	s->roots_on = 1;
+	return SS_SUCCESS;
+}
+
+static void
+keep_msg(const char *msg, void *data)
+{
+	ark_state *s = data;
+	ss_msg(s->last_msg, sizeof s->last_msg, "%s", msg);
+}
+
+static int
+check_common(const char *name, const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	if (!(cfg->rtol > 0) || !isfinite(cfg->rtol) || cfg->rtol >= 1) {
+		ss_msg(msg, len, "%s: rtol = %g must lie in (0, 1)", name, cfg->rtol);
+		return SS_EINVAL;
+	}
+	if (!(cfg->atol > 0) || !isfinite(cfg->atol)) {
+		ss_msg(msg, len, "%s: atol = %g must be a finite number > 0", name, cfg->atol);
+		return SS_EINVAL;
+	}
+	if (cfg->jac != SS_JAC_ANALYTIC && cfg->jac != SS_JAC_FD) {
+		ss_msg(msg, len, "%s: jac must be analytic or fd", name);
+		return SS_EINVAL;
+	}
+	if (cfg->max_steps < 1) {
+		ss_msg(msg, len, "%s: max_steps = %ld must be >= 1", name, cfg->max_steps);
+		return SS_EINVAL;
+	}
+	if (!(cfg->h > 0) || !isfinite(cfg->h)) {
+		ss_msg(msg, len, "%s: h = %g (the first step) must be a finite number > 0", name,
+		       cfg->h);
+		return SS_EINVAL;
+	}
+	if (!(cfg->h_max >= 0) || !isfinite(cfg->h_max)) {
+		ss_msg(msg, len, "%s: h_max = %g must be >= 0 (0: unlimited)", name, cfg->h_max);
+		return SS_EINVAL;
+	}
+	return SS_SUCCESS;
+}
+
+static int
+erk_check(const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	return check_common("arkode-erk", cfg, msg, len);
+}
+
+static int
+esdirk_check(const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	return check_common("arkode-esdirk", cfg, msg, len);
+}
+
+static void
+ark_free(void *vs)
+{
+	ark_state *s = vs;
+	if (!s)
+		return;
+	if (s->mem)
+		ARKStepFree(&s->mem);
+	if (s->LS)
+		SUNLinSolFree(s->LS);
+	if (s->A)
+		SUNMatDestroy(s->A);
+	if (s->y)
+		N_VDestroy(s->y);
+	if (s->ctx)
+		SUNContext_Free(&s->ctx);
+	free(s->jbuf);
+	free(s->y_acc);
+	free(s);
+}
+
+static void *
+ark_alloc(const char *name, int implicit, const ss_system *sys, const ss_stepper_config *cfg,
+	  char *msg, size_t len)
+{
+	ark_state *s = calloc(1, sizeof *s);
+	if (!s)
+		goto nomem;
+	s->name = name;
+	s->implicit = implicit;
+	s->sys = *sys;
+	s->cfg = *cfg;
+	if (implicit && cfg->jac == SS_JAC_ANALYTIC && !sys->jac) {
+		ss_msg(msg, len, "%s: analytic Jacobian asked for, but the system has none", name);
+		ark_free(s);
+		return NULL;
+	}
+	s->jbuf = malloc(sys->dim * sys->dim * sizeof(double));
+	s->y_acc = malloc(sys->dim * sizeof(double));
+	if (!s->jbuf || !s->y_acc || ss_sun_context_create(&s->ctx) != 0)
+		goto nomem;
+	s->y = N_VNew_Serial((sunindextype)sys->dim, s->ctx);
+	if (!s->y)
+		goto nomem;
+	return s;
+nomem:
+	ss_msg(msg, len, "%s: out of memory", name);
+	ark_free(s);
+	return NULL;
+}
+
+static void *
+erk_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	return ark_alloc("arkode-erk", 0, sys, cfg, msg, len);
+}
+
+static void *
+esdirk_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	return ark_alloc("arkode-esdirk", 1, sys, cfg, msg, len);
+}
+
+/* ARKStepCreate needs y0, so the integrator is made on the first reset and
+ * re-initialised (ARKStepReInit: counters, step history and first step as
+ * new) on later ones. */
+static int
+ark_reset(void *vs, double t0, const double y0[])
+{
+	ark_state *s = vs;
+	memcpy(N_VGetArrayPointer(s->y), y0, s->sys.dim * sizeof(double));
+	memcpy(s->y_acc, y0, s->sys.dim * sizeof(double));
+	s->t_last = s->t_acc = t0;
+	ARKRhsFn fe = s->implicit ? NULL : rhs_wrap, fi = s->implicit ? rhs_wrap : NULL;
+	if (s->initialised) {
+		if (ARKStepReInit(s->mem, fe, fi, t0, s->y) != ARK_SUCCESS
+		    || ARKStepSetInitStep(s->mem, s->cfg.h) != ARK_SUCCESS)
+			return SS_ESOLVER;
+		return setup_roots(s);
+	}
+	s->mem = ARKStepCreate(fe, fi, t0, s->y, s->ctx);
+	if (!s->mem)
+		return SS_ENOMEM;
+	s->route.fn = keep_msg;
+	s->route.data = s;
+	ss_sun_route_arkode_errors(s->ctx, s->mem, &s->route);
+	if (ARKStepSetUserData(s->mem, s) != ARK_SUCCESS
+	    || ARKStepSStolerances(s->mem, s->cfg.rtol, s->cfg.atol) != ARK_SUCCESS
+	    || ARKStepSetMaxNumSteps(s->mem, s->cfg.max_steps) != ARK_SUCCESS
+	    || ARKStepSetPostprocessStepFn(s->mem, post_step) != ARK_SUCCESS
+	    || ARKStepSetInitStep(s->mem, s->cfg.h) != ARK_SUCCESS)
+		return SS_ESOLVER;
+	if (s->cfg.h_max > 0 && ARKStepSetMaxStep(s->mem, s->cfg.h_max) != ARK_SUCCESS)
+		return SS_ESOLVER;
+	if (s->implicit) {
+		if (ARKStepSetTableNum(s->mem, ARKODE_ESDIRK547L2SA2_7_4_5, ARKODE_ERK_NONE)
+		    != ARK_SUCCESS)
+			return SS_ESOLVER;
+		sunindextype n = (sunindextype)s->sys.dim;
+		s->A = SUNDenseMatrix(n, n, s->ctx);
+		s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx);
+		if (!s->A || !s->LS)
+			return SS_ENOMEM;
+		if (ARKStepSetLinearSolver(s->mem, s->LS, s->A) != ARK_SUCCESS)
+			return SS_ESOLVER;
+		if (s->cfg.jac == SS_JAC_ANALYTIC && ARKStepSetJacFn(s->mem, jac_wrap) != ARK_SUCCESS)
+			return SS_ESOLVER;
+		/* ARKODE's defaults (trivial predictor, Newton matrix kept up to 20
+		 * steps) let the modified Newton iteration stop short: on the
+		 * linear oscillator of tests/c/test_arkode.c at rtol 1e-8 the error
+		 * was 1.3e-4, 1e4 times the tolerance, and the V0 = 0.015 section
+		 * drifted by 1e-4 (bench_work_precision).  The maximum-order
+		 * predictor and a fresh matrix each step (the Jacobian jumps at
+		 * every stick-slip transition; an 8 x 8 LU costs little) bring both
+		 * to the tolerance: 2.9e-10 and 4e-11 (README, "Which integrator"). */
+		if (ARKStepSetPredictorMethod(s->mem, 1) != ARK_SUCCESS
+		    || ARKStepSetLSetupFrequency(s->mem, 1) != ARK_SUCCESS)
+			return SS_ESOLVER;
+	} else if (ARKStepSetTableNum(s->mem, ARKODE_DIRK_NONE, ARKODE_DORMAND_PRINCE_7_4_5)
+		   != ARK_SUCCESS) {
+		return SS_ESOLVER;
+	}
+	s->initialised = 1;
+	return setup_roots(s);
+}
+
+static int
+ark_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
+{
+	ark_state *s = vs;
+	sunrealtype tret = 0;
+	s->last_msg[0] = '\0';
+	if (t_out == s->t_last) {   /* ARKODE refuses tout == t0 (ARK_TOO_CLOSE) */
+		memcpy(y, N_VGetArrayPointer(s->y), s->sys.dim * sizeof(double));
+		*t = t_out;
+		return SS_SUCCESS;
+	}
+	int flag = ARKStepEvolve(s->mem, t_out, s->y, &tret, ARK_NORMAL);
+	if (flag >= 0) {
+		memcpy(y, N_VGetArrayPointer(s->y), s->sys.dim * sizeof(double));
+		*t = tret;
+		s->t_last = tret;
+		return flag == ARK_ROOT_RETURN ? SS_EVENT : SS_SUCCESS;
+	}
+	/* The failure contract: the last accepted step, as post_step saw it. */
+	memcpy(y, s->y_acc, s->sys.dim * sizeof(double));
+	*t = s->t_acc;
+	char *name = ARKStepGetReturnFlagName(flag);   /* malloc'ed by SUNDIALS */
+	ss_msg(reason, len, "%s%s%s", name ? name : "ARKODE error",
+	       s->last_msg[0] ? ": " : "", s->last_msg);
+	free(name);
+	switch (flag) {
+	case ARK_TOO_MUCH_WORK:
+		return SS_EMAXSTEPS;
+	case ARK_RHSFUNC_FAIL:
+	case ARK_UNREC_RHSFUNC_ERR:
+	case ARK_REPTD_RHSFUNC_ERR:
+	case ARK_FIRST_RHSFUNC_ERR:
+	case ARK_LSETUP_FAIL:
+		return SS_ERHS;
+	default:
+		return SS_ESOLVER;
+	}
+}
+
+static void
+ark_stats(const void *vs, ss_stepper_stats *st)
+{
+	const ark_state *s = vs;
+	long v = 0, fe = 0, fi = 0, lrhs = 0;
+	sunrealtype h = 0;
+	if (!s->initialised)
+		return;
+	ARKStepGetNumSteps(s->mem, &v);
+	st->steps = v;
+	ARKStepGetNumRhsEvals(s->mem, &fe, &fi);
+	if (s->implicit) {
+		ARKStepGetNumLinRhsEvals(s->mem, &lrhs);   /* difference-quotient Jacobian */
+		ARKStepGetNumJacEvals(s->mem, &v);
+		st->jac_evals = v;
+		ARKStepGetNumLinSolvSetups(s->mem, &v);
+		st->lin_setups = v;
+		ARKStepGetNumNonlinSolvConvFails(s->mem, &v);
+		st->conv_fails = v;
+	}
+	st->rhs_evals = fe + fi + lrhs;
+	ARKStepGetNumErrTestFails(s->mem, &v);
+	st->err_test_fails = v;
+	ARKStepGetLastStep(s->mem, &h);
+	st->last_h = h;
+}
+
+const ss_stepper_type ss_arkode_erk_type = {
+	"arkode-erk", erk_check, erk_alloc, ark_reset, ark_advance, ark_stats, ark_free,
+	ark_set_event,
+};
+
+const ss_stepper_type ss_arkode_esdirk_type = {
+	"arkode-esdirk", esdirk_check, esdirk_alloc, ark_reset, ark_advance, ark_stats, ark_free,
+	ark_set_event,
+};
+
+const ss_stepper_type *const ss_stepper_arkode_erk = &ss_arkode_erk_type;
+const ss_stepper_type *const ss_stepper_arkode_esdirk = &ss_arkode_esdirk_type;
