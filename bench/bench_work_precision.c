@@ -905,13 +905,12 @@ mode_lyapunov(int argc, char **argv)
 
 /* ---- mode: stability --------------------------------------------------- */
 
-/* Real-axis stability bounds b (h |lambda| < b for lambda < 0) of the
- * explicit methods' propagating formulas (Hairer & Wanner, Solving ODEs II,
- * IV.2, and the stability polynomials of the tableaus): RK4 2.785,
- * Fehlberg 4(5) (5th-order solution propagated by GSL's rkf45? GSL
- * propagates the 4th-order one) ~3.0, Cash-Karp 5th order ~3.9,
- * Dormand-Prince 5 ~3.3, Prince-Dormand 8 ~5.9.  Used only to estimate the
- * steps the stability bound forces, never to decide a verdict. */
+/* Approximate real-axis stability bounds b (h |lambda| < b for lambda < 0)
+ * of the explicit methods' propagated formulas (the intervals of their
+ * stability polynomials, Hairer & Wanner, Solving ODEs II, IV.2): RK4 2.785
+ * (exact), Fehlberg 4(5) ~3.0, Cash-Karp ~3.9, Dormand-Prince 5 ~3.3,
+ * Prince-Dormand 8 ~5.9.  Used only for the step-count estimate in the
+ * notes (int |lambda| dt / b), never to decide a verdict. */
 static double
 explicit_bound(const char *type)
 {

@@ -29,7 +29,7 @@ method) measured in the same run: the C modes measure it themselves, and for sci
 this script runs the C baseline (bench_work_precision baseline) before and after
 its scipy block, so that both are timed side by side on the same machine state.
 
-Scales: full (default, ~8 min on this machine), --quick (~2 min: fewer settings,
+Scales: full (default, ~5 min on this machine: 281 s), --quick (~3 min: fewer settings,
 shorter Lyapunov runs), --tiny (seconds: the test harness's correctness check).
 """
 
@@ -448,7 +448,7 @@ def summarize(out: Path, tables: dict, meta: dict) -> str:
                         f"{fnum(r['cpu_min']) / fnum(r['cpu_median']):.2f}..."
                         f"{fnum(r['cpu_max']) / fnum(r['cpu_median']):.2f}"]
                        for r in cheapest_at(rows, tgt)])
-        L += ["", f"![{title}]({key}.png)", ""]
+        L += ["", f"![{key}]({key}.png)", ""]
     rows = tables.get("section")
     if rows:
         chk = next(r for r in rows if r.get("verdict") == "reference_check")
@@ -513,7 +513,7 @@ def summarize(out: Path, tables: dict, meta: dict) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     g = ap.add_mutually_exclusive_group()
-    g.add_argument("--quick", action="store_true", help="fewer settings (~2 min)")
+    g.add_argument("--quick", action="store_true", help="fewer settings (~3 min)")
     g.add_argument("--tiny", action="store_true", help="a correctness check (seconds)")
     ap.add_argument("--bench", default=str(ROOT / "build/bench/bench_work_precision"),
                     help="the C half (default build/bench/bench_work_precision)")
