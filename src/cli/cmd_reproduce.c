@@ -3,8 +3,10 @@
  * Each scene is one run of eq. (7) from zero initial conditions, as the
  * paper's Section 5.  The scale chooses the integrator:
  *   paper  RK4, h = 0.001, output every 0.01: the paper's own method;
- *   quick  CVODE BDF, rtol 1e-8, atol 1e-10, output every 0.02: about 3x
- *          less CPU for the same windows (see README, "Scales").
+ *   quick  GSL's Cash-Karp pair, rtol 1e-8, atol 1e-10, output every 0.02:
+ *          at V0 = 0.015 over tau in [0, 200] it reaches RK4 (h = 0.001)'s
+ *          accuracy at 0.20 of its CPU, CVODE needs 1.65
+ *          (data/work_precision/, README "Which integrator").
  * The windows are the paper's; Fig. 3 gives none, we use [10000, 12000] as
  * Fig. 2, far past the transient.
  *
@@ -93,10 +95,10 @@ static const char usage[] =
 "method, T = 1e4, ~30 s; paper: the paper's method, T = 1e5, ~15 min more).\n"
 "\n"
 "Options:\n"
-"  --scale S      quick (default: CVODE BDF rtol 1e-8 for trajectories; Cash-\n"
-"                 Karp rtol 1e-8 and 100 values for Fig. 5; about 1 minute)\n"
+"  --scale S      quick (default: GSL's Cash-Karp pair, rtol 1e-8, for the\n"
+"                 trajectories and Fig. 5 with 100 values; a few minutes)\n"
 "                 or paper (RK4, h = 0.001, 400 values: the paper's method;\n"
-"                 about 15 minutes on 2 cores)\n"
+"                 tens of minutes on 2 cores)\n"
 "  --out DIR      output directory, created if missing (default reproduce-out)\n"
 "  --no-plots     only the HDF5 files and manifest.json, no Python needed\n"
 "  --python P     interpreter for the plots and report (default: $STICKSLIP_PYTHON,\n"
@@ -295,7 +297,7 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 	memset(&job, 0, sizeof job);
 	ss_params_default(&job.params);
 	ss_stepper_config_default(&job.cfg);
-	job.type = paper ? ss_stepper_rk4 : ss_stepper_cvode;
+	job.type = paper ? ss_stepper_rk4 : ss_stepper_rkck;
 	job.cfg.h = 1e-3;
 	job.cfg.rtol = 1e-8;
 	job.cfg.atol = 1e-10;
@@ -318,7 +320,7 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 		if (!quiet)
 			fprintf(stderr, "[%zu/%zu] %s: V0 = %g, tau in [%g, %g], %s\n", i + 1,
 				N_SCENES + 2, sc->figure, sc->v0, sc->t_start, sc->t_end,
-				paper ? "rk4 h = 0.001" : "cvode rtol 1e-8");
+				paper ? "rk4 h = 0.001" : "rkck rtol 1e-8");
 		int code = run_trajectory(&job);
 		if (code != EXIT_OK)
 			return code;
@@ -370,7 +372,7 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 	if (paper)
 		snprintf(settings, sizeof settings, "h=%g dt_out=%g", job.cfg.h, job.spec.dt_out);
 	else
-		snprintf(settings, sizeof settings, "rtol=%g atol=%g jacobian=analytic dt_out=%g",
+		snprintf(settings, sizeof settings, "rtol=%g atol=%g dt_out=%g",
 			 job.cfg.rtol, job.cfg.atol, job.spec.dt_out);
 	if (write_manifest(out, scale, job.type->name, settings, command_line) != 0) {
 		opts_error("--out: cannot write '%s/manifest.json'", out);
