@@ -51,10 +51,20 @@ if [ ! -x "$venv/bin/python" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; 
 	echo "$want" > "$stamp"
 fi
 
-if [ ! -f "$build/build.ninja" ]; then
+# Quiet when all is well; the whole output when a step fails.
+quiet() {
+	local out
+	if ! out=$("$@" 2>&1); then
+		printf '%s\n' "$out" >&2
+		log "failed: $*"
+		exit 1
+	fi
+}
+if [ ! -f "$build/meson-private/build.dat" ]; then
 	log "configuring $build/"
+	rm -rf "$build"
 	# shellcheck disable=SC2086
-	meson setup "$build" -Dpython="$venv/bin/python" ${MESON_OPTIONS:-} >/dev/null
+	quiet meson setup "$build" -Dpython="$venv/bin/python" ${MESON_OPTIONS:-}
 fi
 log "building $build/"
-meson compile -C "$build" >/dev/null
+quiet meson compile -C "$build"
