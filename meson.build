@@ -32,6 +32,12 @@ gsl = dependency('gsl', version: '>= 2.5')
 # default hdf5.pc is the OpenMPI build: the serial one is chosen on purpose.
 hdf5 = dependency('hdf5-serial', version: '>= 1.10')
 
+# MPI for the sweeps (-Dmpi=enabled; off by default so that the normal build
+# and CI need none).  MPI-3 for MPI_Ibcast and MPI_Get_library_version: Open
+# MPI >= 1.7, Debian 12 has 4.1.4.  HDF5 stays the serial one: rank 0 alone
+# writes the file.
+mpi = dependency('mpi', language: 'c', required: get_option('mpi'))
+
 # The interpreter that draws the plots and runs the pytest harness; the
 # README's scripts point it at the pinned virtual environment.
 python_prog = find_program(get_option('python'), required: true)
@@ -47,5 +53,6 @@ summary({
   'SUNDIALS': sundials.version(),
   'GSL': gsl.version(),
   'HDF5 (serial)': hdf5.version(),
+  'MPI sweeps': mpi.found() ? mpi.version() : 'no (-Dmpi=enabled)',
   'Python for plots and tests': python_prog.full_path(),
 }, section: 'Dependencies')

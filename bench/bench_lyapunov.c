@@ -195,8 +195,10 @@ table(double frac)
 	int all_same = 1;
 	for (size_t r = 0; r < NROWS; r++) {
 		ss_lyap_result *a = s.res[0][r], *b = s.res[1][r];
-		if (!a || !b)
+		if (!a || !b) {
+			fprintf(stderr, "bench_lyapunov: V0 = %g failed (see above)\n", V0S[r]);
 			return 1;
+		}
 		double cpu_p = s.cpu[0][r] / frac, cpu_f = s.cpu[1][r];
 		cp += cpu_p;
 		cf += cpu_f;

@@ -62,7 +62,7 @@ quiet() {
 }
 if [ ! -f "$build/meson-private/build.dat" ]; then
 	log "configuring $build/"
-	rm -rf "$build"
+	[ -d "$build/meson-private" ] && rm -rf "$build"   # a half-made meson dir only
 	# shellcheck disable=SC2086
 	quiet meson setup "$build" -Dpython="$venv/bin/python" ${MESON_OPTIONS:-}
 fi

@@ -316,9 +316,18 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 	double t = t0;
 	memcpy(z, y0, n * sizeof(double));
 	if (sp->t_transient > 0) {
+		/* in pieces of dt_ortho, as the intervals: max_steps is per piece,
+		 * and an interrupt is seen within one */
 		st = ss_stepper_reset(base_stepper, t0, y0);
-		if (st == SS_SUCCESS)
-			st = ss_stepper_advance(base_stepper, t0 + sp->t_transient, &t, z);
+		long pieces = (long)ceil(sp->t_transient / sp->dt_ortho - WHOLE_SLACK);
+		for (long j = 1; st == SS_SUCCESS && j <= pieces; j++) {
+			double tj = j == pieces ? t0 + sp->t_transient : t0 + (double)j * sp->dt_ortho;
+			st = ss_stepper_advance(base_stepper, tj, &t, z);
+			if (st == SS_SUCCESS && progress
+			    && (st = progress(-(t0 + sp->t_transient - tj), sp->t_total, NULL, k, data))
+			    != 0)
+				goto fail;
+		}
 		if (st != SS_SUCCESS) {
 			if (failed_stepper)
 				*failed_stepper = base_stepper;

@@ -181,13 +181,16 @@ typedef struct {
 #define SS_LYAP_SPREAD_LIMIT 29.1
 #define SS_LYAP_SPREAD_LIMIT_SINGLE 9.7
 
-/* Called once per interval with the time done and the running exponents;
- * a non-zero return stops the run with that value. */
+/* Called once per interval with the time done and the running exponents,
+ * and during the transient once per dt_ortho with t_done = minus the
+ * transient time left and running = NULL; a non-zero return stops the run
+ * with that value. */
 typedef int (*ss_lyap_progress_fn)(double t_done, double t_total, const double *running,
 				   size_t k, void *data);
 
 /* Run the spec from (t0, y0[n]).  base_stepper drives the base system over
- * the transient (may be NULL when t_transient == 0); ext_stepper drives
+ * the transient, in pieces of dt_ortho (may be NULL when t_transient ==
+ * 0); ext_stepper drives
  * ss_tangent_system(tg), whose k must be ss_lyap_spec_vectors(spec).  Each
  * re-orthonormalisation changes the state, so ext_stepper is reset after
  * each (free for rk4, a restart for cvode).  On success *out holds the

@@ -10,6 +10,12 @@
  * the journal FILE.h5.partial at once (journal.h), and when all are done the
  * HDF5 file is written from it and the journal removed.  --resume picks up
  * a journal left by a killed or interrupted run.
+ *
+ * Started by an MPI launcher (a -Dmpi=enabled build; dist.h), every rank
+ * parses the same options, rank 0 alone keeps the journal and writes the
+ * file, and the values go to the ranks' threads on demand as farm records
+ * (the journal's own record, journal_sweep_encode): each value is the same
+ * ss_sweep_run computation as without MPI, so the datasets are identical.
  */
 #include <errno.h>
 #include <getopt.h>
@@ -21,6 +27,8 @@
 
 #include "cmds.h"
 #include "common.h"
+#include "dist.h"
+#include "farm.h"
 #include "h5out.h"
 #include "journal.h"
 #include "opts.h"
@@ -45,7 +53,8 @@ COMMON_USAGE_INTEGRATOR
 "                    continue (each V0 from the last state of the previous:\n"
 "                    sequential, --threads does not apply)\n"
 "  --threads N       worker threads, >= 1 (default: all cores); the results\n"
-"                    do not depend on N\n"
+"                    do not depend on N; under mpirun/srun, per rank (default:\n"
+"                    the cores the rank is bound to)\n"
 "  --resume          continue the interrupted sweep in FILE.h5.partial\n"
 "Section:\n"
 "  --var VAR         X1 Y1 phi X2 V1 Z1 omega V2 (default V1)\n"
@@ -215,6 +224,66 @@ stop_requested(void *data)
 	return run_interrupted();
 }
 
+/* ---- values as farm records, for MPI ranks (dist.h) ---- */
+
+typedef struct {
+	double *rec;
+	char *msg;
+	long keep;
+	size_t index;
+	farm_poll_fn poll;
+	void *poll_data;
+} one_value;
+
+static int
+one_done(const ss_sweep_result *r, void *data)
+{
+	one_value *o = data;
+	ss_sweep_result copy = *r;
+	copy.index = o->index;
+	journal_sweep_encode(o->keep, &copy, o->rec);
+	snprintf(o->msg, FARM_MSG, "%s", r->message);
+	return 0;
+}
+
+static int
+one_stop(void *data)
+{
+	one_value *o = data;
+	return o->poll(o->poll_data);
+}
+
+/* Value i alone: the sweep of one value, exactly what ss_sweep_run computes
+ * for it within the whole sweep (values are independent from Y0). */
+static int
+farm_compute(size_t i, double *rec, char *msg, farm_poll_fn poll, void *poll_data, void *ctx)
+{
+	const ss_sweep_spec *sp = ctx;
+	ss_sweep_spec one = *sp;
+	one.values = sp->values + i;
+	one.n = 1;
+	one.threads = 1;
+	one_value o = { rec, msg, sp->keep, i, poll, poll_data };
+	int st = ss_sweep_run(&one, NULL, one_done, one_stop, &o);
+	if (st == SS_SUCCESS)
+		return 0;
+	if (poll(poll_data))
+		return FARM_ABANDONED;
+	snprintf(msg, FARM_MSG, "V0 = %.17g: %s", sp->values[i], ss_status_name(st));
+	return EXIT_SOLVER;
+}
+
+static int
+farm_done(const double *rec, const char *msg, void *data)
+{
+	bif_ctx *c = data;
+	ss_sweep_result r;
+	journal_sweep_decode(c->sp->keep, rec, &r);
+	r.value = c->sp->values[r.index];
+	r.message = msg;
+	return on_done(&r, c);
+}
+
 static int
 write_result(const char *out, bif_ctx *c, const common_settings *cs, const double *v0,
 	     double vmin, double vmax, int nthreads, double cpu, const char *command_line)
@@ -251,6 +320,7 @@ write_result(const char *out, bif_ctx *c, const common_settings *cs, const doubl
 	r |= h5out_attr_string(h, "/", "start", sp->start == SS_START_CONTINUE ? "continue" : "zero");
 	r |= h5out_attr_doubles(h, "/", "y0", sp->y0, SS_MODEL_DIM);
 	r |= h5out_attr_long(h, "/", "threads", nthreads);
+	r |= h5out_attr_long(h, "/", "ranks", dist_size());
 	r |= h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
 	r |= h5out_attr_double(h, "/", "cpu_seconds_this_run", cpu);
 	r |= h5out_attr_string(h, "/bifurcation", "variable", ss_cli_columns[sp->component]);
@@ -273,15 +343,26 @@ write_result(const char *out, bif_ctx *c, const common_settings *cs, const doubl
 	return EXIT_OK;
 }
 
+static int bifurcation(int argc, char **argv, const char *command_line);
+
 int
 cmd_bifurcation(int argc, char **argv, const char *command_line)
+{
+	int code = dist_begin("bifurcation");
+	if (code == EXIT_OK)
+		code = bifurcation(argc, argv, command_line);
+	return dist_end(code);
+}
+
+static int
+bifurcation(int argc, char **argv, const char *command_line)
 {
 	common_settings cs;
 	common_defaults(&cs);
 	ss_sweep_spec sp;
 	memset(&sp, 0, sizeof sp);
 	double vmin = 0.001, vmax = 0.05;
-	long n = 400, threads = sysconf(_SC_NPROCESSORS_ONLN);
+	long n = 400, threads = farm_default_threads();
 	int resume = 0, quiet = 0, c, bad = 0, v0_given = 0;
 	const char *out = NULL, *values_arg = NULL;
 	sp.component = SS_V1;
@@ -377,6 +458,11 @@ cmd_bifurcation(int argc, char **argv, const char *command_line)
 		opts_error("missing -o FILE.h5 (try 'stickslip bifurcation --help')");
 		return EXIT_USAGE;
 	}
+	if (sp.start == SS_START_CONTINUE && dist_size() > 1) {
+		opts_error("--start continue: a sequential chain, one value after the other; run "
+			   "it without mpirun/srun");
+		return EXIT_USAGE;
+	}
 	char err[1024];
 	{   /* check the integrator settings once, before any work */
 		ss_system sys = ss_model_system(&cs.params);
@@ -391,31 +477,17 @@ cmd_bifurcation(int argc, char **argv, const char *command_line)
 	bif_ctx ctx;
 	memset(&ctx, 0, sizeof ctx);
 	size_t keep = (size_t)sp.keep, nn = (size_t)n;
-	ctx.t = malloc(nn * keep * sizeof(double));
-	ctx.y = malloc(nn * keep * SS_MODEL_DIM * sizeof(double));
-	ctx.t_reached = calloc(nn, sizeof(double));
-	ctx.y_end = calloc(nn * SS_MODEL_DIM, sizeof(double));
-	ctx.cpu = calloc(nn, sizeof(double));
-	ctx.found = calloc(nn, sizeof(long));
-	ctx.kept = calloc(nn, sizeof(long));
-	ctx.status = calloc(nn, sizeof(long));
-	ctx.done = calloc(nn, 1);
-	unsigned char *todo = calloc(nn, 1);
+	unsigned char *todo = NULL;
 	int code = EXIT_OK;
 	char *header = NULL, *jpath = NULL;
-	if (!v0 || !ctx.t || !ctx.y || !ctx.t_reached || !ctx.y_end || !ctx.cpu || !ctx.found
-	    || !ctx.kept || !ctx.status || !ctx.done || !todo) {
-		opts_error("out of memory for %ld values of %ld crossings", n, sp.keep);
+	if (!v0) {
+		opts_error("out of memory for %ld values", n);
 		code = EXIT_USAGE;
 		goto out;
 	}
 	for (size_t i = 0; i < nn; i++)   /* i (vmax - vmin) / (n - 1): both ends exact */
 		v0[i] = given ? given[i]
 			      : n == 1 ? vmin : vmin + (vmax - vmin) * (double)i / (double)(n - 1);
-	for (size_t i = 0; i < nn * keep; i++)
-		ctx.t[i] = NAN;
-	for (size_t i = 0; i < nn * keep * SS_MODEL_DIM; i++)
-		ctx.y[i] = NAN;
 	sp.type = cs.type;
 	sp.cfg = cs.cfg;
 	sp.base = cs.params;
@@ -428,9 +500,41 @@ cmd_bifurcation(int argc, char **argv, const char *command_line)
 	sp.threads = sp.start == SS_START_CONTINUE ? 1 : (int)threads;
 	ctx.sp = &sp;
 	header = settings_text(&sp, vmin, vmax);
+	if (!header) {
+		opts_error("out of memory");
+		code = EXIT_USAGE;
+		goto out;
+	}
+	farm_spec farm = { nn, journal_sweep_fields(sp.keep), NULL, sp.threads, farm_compute, &sp,
+			   farm_done, &ctx, stop_requested, header };
+	if (dist_rank() > 0) {   /* an MPI worker rank: compute what rank 0 hands out */
+		run_install_signals();
+		code = dist_run(&farm);
+		goto out;
+	}
+	ctx.t = malloc(nn * keep * sizeof(double));
+	ctx.y = malloc(nn * keep * SS_MODEL_DIM * sizeof(double));
+	ctx.t_reached = calloc(nn, sizeof(double));
+	ctx.y_end = calloc(nn * SS_MODEL_DIM, sizeof(double));
+	ctx.cpu = calloc(nn, sizeof(double));
+	ctx.found = calloc(nn, sizeof(long));
+	ctx.kept = calloc(nn, sizeof(long));
+	ctx.status = calloc(nn, sizeof(long));
+	ctx.done = calloc(nn, 1);
+	todo = calloc(nn, 1);
+	if (!ctx.t || !ctx.y || !ctx.t_reached || !ctx.y_end || !ctx.cpu || !ctx.found
+	    || !ctx.kept || !ctx.status || !ctx.done || !todo) {
+		opts_error("out of memory for %ld values of %ld crossings", n, sp.keep);
+		code = EXIT_USAGE;
+		goto out;
+	}
+	for (size_t i = 0; i < nn * keep; i++)
+		ctx.t[i] = NAN;
+	for (size_t i = 0; i < nn * keep * SS_MODEL_DIM; i++)
+		ctx.y[i] = NAN;
 	size_t plen = strlen(out) + 16;
 	jpath = malloc(plen);
-	if (!header || !jpath) {
+	if (!jpath) {
 		opts_error("out of memory");
 		code = EXIT_USAGE;
 		goto out;
@@ -462,12 +566,24 @@ cmd_bifurcation(int argc, char **argv, const char *command_line)
 	ctx.wall0 = run_wall_seconds();
 	run_install_signals();
 	double cpu0 = run_cpu_seconds();
-	int st = ctx.total_todo ? ss_sweep_run(&sp, todo, on_done, stop_requested, &ctx) : SS_SUCCESS;
+	int st, mpi_code = EXIT_OK;
+	if (dist_mpi()) {   /* rank 0 of an MPI job: the master */
+		farm.todo = todo;
+		mpi_code = dist_run(&farm);
+		st = mpi_code == EXIT_OK ? SS_SUCCESS : mpi_code;
+	} else
+		st = ctx.total_todo ? ss_sweep_run(&sp, todo, on_done, stop_requested, &ctx)
+				    : SS_SUCCESS;
 	double cpu = run_cpu_seconds() - cpu0;
 	if (ctx.progress)
 		report_progress(&ctx, 1);
 	if (st != SS_SUCCESS) {
-		if (st == EXIT_INTERRUPT || run_interrupted()) {
+		if (mpi_code != EXIT_OK && mpi_code != EXIT_INTERRUPT && mpi_code != EXIT_OUTPUT) {
+			/* a rank failed; the message named it */
+			opts_error("the sweep stopped: %zu of %zu values are kept in %s; rerun with "
+				   "--resume to finish", ctx.ndone, nn, jpath);
+			code = mpi_code;
+		} else if (st == EXIT_INTERRUPT || run_interrupted()) {
 			opts_error("interrupted: %zu of %zu values are kept in %s; rerun with --resume "
 				   "to finish", ctx.ndone, nn, jpath);
 			code = EXIT_INTERRUPT;
@@ -486,7 +602,11 @@ cmd_bifurcation(int argc, char **argv, const char *command_line)
 	journal_close(ctx.j, code == EXIT_OK);
 	ctx.j = NULL;
 	if (code == EXIT_OK) {
-		if (!quiet)
+		if (!quiet && dist_mpi())
+			fprintf(stderr, "bifurcation: %zu values in %.1f s on %d ranks x %d threads, "
+				"%zu short, %zu failed: %s\n", nn, run_wall_seconds() - ctx.wall0,
+				dist_size(), sp.threads, ctx.nshort, ctx.nfailed, out);
+		else if (!quiet)
 			fprintf(stderr, "bifurcation: %zu values in %.1f s (CPU %.1f s on %d "
 				"thread%s), %zu short, %zu failed: %s\n", nn,
 				run_wall_seconds() - ctx.wall0, cpu, sp.threads,

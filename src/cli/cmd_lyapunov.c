@@ -48,7 +48,8 @@ COMMON_USAGE_MODEL
 "  --rtol R          relative tolerance of the adaptive methods, in (0, 1)\n"
 "                    (default 1e-8)\n"
 "  --atol A          absolute tolerance of the state, > 0 (default 1e-10)\n"
-"  --max-steps N     adaptive steps allowed per interval (default 1e7)\n"
+"  --max-steps N     adaptive steps allowed per interval (and per dt-ortho of\n"
+"                    the transient; default 1e7)\n"
 "  --tangent T       structured (default: the model's 15-term J v) or dense\n"
 "                    (the generic n x n product, for comparison)\n"
 "Spectrum:\n"
@@ -140,6 +141,16 @@ on_progress(double done, double total, const double *run, size_t k, void *data)
 	if (!c->job->progress)
 		return 0;
 	double now = run_wall_seconds();
+	if (!run) {   /* the transient: done is minus the time left of it */
+		if (now >= c->next_report) {
+			c->next_report = now + 0.5;
+			fprintf(stderr, "\r%s%s: transient, %.6g left, %.1f s   ",
+				c->job->label ? "V0 = " : "lyapunov", c->job->label ? c->job->label : "",
+				-done, now - c->wall0);
+			fflush(stderr);
+		}
+		return 0;
+	}
 	if (now < c->next_report && done < total)
 		return 0;
 	c->next_report = now + 0.5;   /* at most two lines a second */

@@ -371,3 +371,26 @@ h5out_dataset_long(h5out *h, const char *path, const long *v, size_t n)
 	H5Dclose(d);
 	return r < 0 ? fail(h, "write", path) : 0;
 }
+
+int
+h5out_dataset_long_nd(h5out *h, const char *path, int rank, const size_t *dims, const long *v)
+{
+	hsize_t d[3];
+	if (rank < 1 || rank > 3)
+		return fail(h, "create (rank 1-3 only)", path);
+	size_t total = 1;
+	for (int i = 0; i < rank; i++)
+		total *= (d[i] = dims[i]);
+	errno = 0;
+	hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+	H5Pset_create_intermediate_group(lcpl, 1);
+	hid_t sp = H5Screate_simple(rank, d, NULL);
+	hid_t ds = H5Dcreate2(h->file, path, H5T_STD_I64LE, sp, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+	H5Sclose(sp);
+	H5Pclose(lcpl);
+	if (ds < 0)
+		return fail(h, "create dataset", path);
+	herr_t r = total ? H5Dwrite(ds, H5T_NATIVE_LONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : 0;
+	H5Dclose(ds);
+	return r < 0 ? fail(h, "write", path) : 0;
+}

@@ -45,5 +45,8 @@ int h5out_dataset_nd(h5out *h, const char *path, int rank, const size_t *dims,
 		     const double *v);
 /* A fixed 1-D dataset of n 64-bit integers. */
 int h5out_dataset_long(h5out *h, const char *path, const long *v, size_t n);
+/* A fixed dataset of 64-bit integers of rank 1-3, row-major. */
+int h5out_dataset_long_nd(h5out *h, const char *path, int rank, const size_t *dims,
+			  const long *v);
 
 #endif

@@ -17,7 +17,7 @@ struct journal {
 	int fd;
 	char *path;
 	size_t n;
-	long keep;
+	long keep;            /* journal_open's records; 0 for journal_open_records */
 	size_t rec_doubles;   /* 8-byte fields per record, checksum included */
 	double *buf;
 	size_t loaded;
@@ -35,11 +35,46 @@ fnv1a(const void *p, size_t len)
 	return h;
 }
 
-/* 6 scalars + y_end + t[keep] + y[keep][8] + checksum */
-static size_t
-record_fields(long keep)
+/* 6 scalars + y_end + t[keep] + y[keep][8]; the checksum comes on top */
+size_t
+journal_sweep_fields(long keep)
 {
-	return 6 + SS_MODEL_DIM + (size_t)keep * (1 + SS_MODEL_DIM) + 1;
+	return 6 + SS_MODEL_DIM + (size_t)keep * (1 + SS_MODEL_DIM);
+}
+
+void
+journal_sweep_encode(long keep, const ss_sweep_result *r, double *b)
+{
+	memset(b, 0, journal_sweep_fields(keep) * sizeof(double));
+	b[0] = (double)r->index;   /* exact: indices < 2^53 */
+	b[1] = r->status;
+	b[2] = (double)r->found;
+	b[3] = (double)r->kept;
+	b[4] = r->t_reached;
+	b[5] = r->cpu_seconds;
+	memcpy(b + 6, r->y_end, sizeof r->y_end);
+	double *t = b + 6 + SS_MODEL_DIM, *y = t + keep;
+	for (long k = 0; k < keep; k++) {
+		t[k] = k < r->kept ? r->t[k] : NAN;
+		for (int c = 0; c < SS_MODEL_DIM; c++)
+			y[k * SS_MODEL_DIM + c] = k < r->kept ? r->y[k * SS_MODEL_DIM + c] : NAN;
+	}
+}
+
+void
+journal_sweep_decode(long keep, const double *b, ss_sweep_result *r)
+{
+	memset(r, 0, sizeof *r);
+	r->index = (size_t)b[0];
+	r->status = (int)b[1];
+	r->found = (long)b[2];
+	r->kept = (long)b[3];
+	r->t_reached = b[4];
+	r->cpu_seconds = b[5];
+	memcpy(r->y_end, b + 6, sizeof r->y_end);
+	r->t = b + 6 + SS_MODEL_DIM;
+	r->y = r->t + keep;
+	r->message = "";
 }
 
 static int
@@ -104,9 +139,9 @@ first_difference(const char *a, const char *b, char *out, size_t len)
 }
 
 journal *
-journal_open(const char *path, const char *header, size_t n, long keep, int resume,
-	     void (*load)(const ss_sweep_result *r, void *data), void *data, char *err,
-	     size_t len)
+journal_open_records(const char *path, const char *header, size_t n, size_t rec_len,
+		     int resume, void (*load)(const double *rec, void *data), void *data,
+		     char *err, size_t len)
 {
 	journal *j = calloc(1, sizeof *j);
 	if (!j || !(j->path = strdup(path))) {
@@ -116,8 +151,7 @@ journal_open(const char *path, const char *header, size_t n, long keep, int resu
 	}
 	j->fd = -1;
 	j->n = n;
-	j->keep = keep;
-	j->rec_doubles = record_fields(keep);
+	j->rec_doubles = rec_len + 1;
 	j->buf = malloc(j->rec_doubles * sizeof(double));
 	if (!j->buf) {
 		snprintf(err, len, "out of memory");
@@ -190,23 +224,10 @@ journal_open(const char *path, const char *header, size_t n, long keep, int resu
 		memcpy(&sum, &j->buf[j->rec_doubles - 1], sizeof sum);
 		if (sum != fnv1a(j->buf, rec_bytes - sizeof sum))
 			break;
-		double *b = j->buf;
-		ss_sweep_result r;
-		memset(&r, 0, sizeof r);
-		r.index = (size_t)b[0];
-		if (r.index >= n)
+		if (!(j->buf[0] >= 0 && j->buf[0] < (double)n))
 			break;
-		r.status = (int)b[1];
-		r.found = (long)b[2];
-		r.kept = (long)b[3];
-		r.t_reached = b[4];
-		r.cpu_seconds = b[5];
-		memcpy(r.y_end, b + 6, sizeof r.y_end);
-		r.t = b + 6 + SS_MODEL_DIM;
-		r.y = r.t + keep;
-		r.message = "";
 		if (load)
-			load(&r, data);
+			load(j->buf, data);
 		j->loaded++;
 		good += (off_t)rec_bytes;
 	}
@@ -219,24 +240,47 @@ journal_open(const char *path, const char *header, size_t n, long keep, int resu
 	return j;
 }
 
+typedef struct {
+	long keep;
+	void (*load)(const ss_sweep_result *r, void *data);
+	void *data;
+} sweep_loader;
+
+static void
+load_sweep_record(const double *rec, void *data)
+{
+	sweep_loader *l = data;
+	ss_sweep_result r;
+	journal_sweep_decode(l->keep, rec, &r);
+	l->load(&r, l->data);
+}
+
+journal *
+journal_open(const char *path, const char *header, size_t n, long keep, int resume,
+	     void (*load)(const ss_sweep_result *r, void *data), void *data, char *err,
+	     size_t len)
+{
+	sweep_loader l = { keep, load, data };
+	journal *j = journal_open_records(path, header, n, journal_sweep_fields(keep), resume,
+					  load ? load_sweep_record : NULL, &l, err, len);
+	if (j)
+		j->keep = keep;
+	return j;
+}
+
 int
 journal_append(journal *j, const ss_sweep_result *r)
 {
+	journal_sweep_encode(j->keep, r, j->buf);
+	return journal_append_record(j, j->buf);
+}
+
+int
+journal_append_record(journal *j, const double *rec)
+{
 	double *b = j->buf;
-	memset(b, 0, j->rec_doubles * sizeof(double));
-	b[0] = (double)r->index;   /* exact: indices < 2^53 */
-	b[1] = r->status;
-	b[2] = (double)r->found;
-	b[3] = (double)r->kept;
-	b[4] = r->t_reached;
-	b[5] = r->cpu_seconds;
-	memcpy(b + 6, r->y_end, sizeof r->y_end);
-	double *t = b + 6 + SS_MODEL_DIM, *y = t + j->keep;
-	for (long k = 0; k < j->keep; k++) {
-		t[k] = k < r->kept ? r->t[k] : NAN;
-		for (int c = 0; c < SS_MODEL_DIM; c++)
-			y[k * SS_MODEL_DIM + c] = k < r->kept ? r->y[k * SS_MODEL_DIM + c] : NAN;
-	}
+	if (rec != b)
+		memcpy(b, rec, (j->rec_doubles - 1) * sizeof(double));
 	size_t rec_bytes = j->rec_doubles * sizeof(double);
 	uint64_t sum = fnv1a(b, rec_bytes - sizeof sum);
 	memcpy(&b[j->rec_doubles - 1], &sum, sizeof sum);

@@ -30,6 +30,22 @@ journal *journal_open(const char *path, const char *header, size_t n, long keep,
 /* Append a result and flush it to disk; 0 or -1 (errno set). */
 int journal_append(journal *j, const ss_sweep_result *r);
 
+/* The same journal for any sweep: records of rec_len doubles (the
+ * checksum comes on top), the first the value's index (< n).  load() gets
+ * each valid record.  journal_open above is this with the bifurcation's
+ * record (journal_sweep_encode). */
+journal *journal_open_records(const char *path, const char *header, size_t n, size_t rec_len,
+			      int resume, void (*load)(const double *rec, void *data), void *data,
+			      char *err, size_t len);
+int journal_append_record(journal *j, const double *rec);
+
+/* The bifurcation's record, as listed at the top: its length for `keep`
+ * crossings, and the result to and from it (decode: r->t and r->y point
+ * into rec, r->message is ""). */
+size_t journal_sweep_fields(long keep);
+void journal_sweep_encode(long keep, const ss_sweep_result *r, double *rec);
+void journal_sweep_decode(long keep, const double *rec, ss_sweep_result *r);
+
 /* Number of records read at open. */
 size_t journal_loaded(const journal *j);
 

@@ -16,10 +16,20 @@ opts_set_command(const char *cmd)
 	command = cmd;
 }
 
+static int silent;
+
+void
+opts_set_silent(int s)
+{
+	silent = s;
+}
+
 void
 opts_error(const char *fmt, ...)
 {
 	va_list ap;
+	if (silent)
+		return;
 	fprintf(stderr, "stickslip%s%s: ", command[0] ? " " : "", command);
 	va_start(ap, fmt);
 	vfprintf(stderr, fmt, ap);
