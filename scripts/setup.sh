@@ -10,6 +10,9 @@
 #      (rebuilt when requirements.txt changes)
 #   3. meson setup + compile in build/ (BUILD_DIR overrides; extra meson
 #      options in MESON_OPTIONS)
+# STICKSLIP_MPI=1 also installs Open MPI (openmpi-bin: mpirun; libopenmpi-dev)
+# and builds the MPI variants of the sweeps (-Dmpi=enabled; README, "Sweeps
+# on a cluster"); without it nothing of MPI is needed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 top=$PWD
@@ -18,6 +21,11 @@ build=${BUILD_DIR:-build}
 log() { printf '[setup] %s\n' "$*" >&2; }
 
 pkgs=(meson ninja-build pkg-config cmake gcc libc6-dev libsundials-dev libgsl-dev libhdf5-dev)
+mpi_opt=""
+if [ "${STICKSLIP_MPI:-0}" = 1 ]; then
+	pkgs+=(openmpi-bin libopenmpi-dev)
+	mpi_opt="-Dmpi=enabled"
+fi
 missing=()
 for p in "${pkgs[@]}"; do
 	dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -64,7 +72,9 @@ if [ ! -f "$build/meson-private/build.dat" ]; then
 	log "configuring $build/"
 	[ -d "$build/meson-private" ] && rm -rf "$build"   # a half-made meson dir only
 	# shellcheck disable=SC2086
-	quiet meson setup "$build" -Dpython="$venv/bin/python" ${MESON_OPTIONS:-}
+	quiet meson setup "$build" -Dpython="$venv/bin/python" $mpi_opt ${MESON_OPTIONS:-}
+elif [ -n "$mpi_opt" ]; then
+	quiet meson configure "$build" $mpi_opt   # an existing build/ gains MPI
 fi
 log "building $build/"
 quiet meson compile -C "$build"

@@ -328,14 +328,17 @@ static void cvb_stats_now(const cvb_state *s, ss_stepper_stats *st);
  * and relative growth, which is what a norm-relative error controls.
  *
  * The tangent vectors' relative tolerance is this times rtol.  Measured on
- * the sliding model at rtol 1e-8 (V0 = 0.02 and 0.03, T = 1e4): factors 1,
- * 10, 100 give exponents equal to 2e-5 (log2 units, the zero bands there
- * are ~1e-3 at this T, ~1e-5 at the paper's) and cost 1 : 0.91 : 0.74;
- * the state's accuracy is what moves them (rtol 1e-7 shifts lambda_2 at
- * V0 = 0.03 by 6e-4 whatever the factor): the orbit must be right, its
- * tangent vectors need less.  bench/bench_lyapunov.c checks the result
- * against the paper's method at the paper's T. */
-#define TANGENT_RTOL_FACTOR 100.0
+ * the sliding model at rtol 1e-8: at V0 = 0.02 and 0.03 (T = 1e4) factors
+ * 1, 10, 100 give exponents equal to 2e-5 (log2 units; the zero bands are
+ * ~1e-3 at this T, ~1e-5 at the paper's) and cost 1 : 0.91 : 0.74 -- the
+ * state's accuracy is what moves them there (rtol 1e-7 shifts lambda_2 at
+ * V0 = 0.03 by 6e-4 whatever the factor); but at the fixed point V0 = 0.05
+ * (T = 1e5) factor 100 splits the fast conjugate pair, -0.61566 / -0.61633
+ * against -0.61598 / -0.61601 with RK4 (their sum is right to 1e-6), 4 zero
+ * bands off, while factor 10 gives -0.61593 / -0.61606, within them.  So
+ * 10.  bench/bench_lyapunov.c checks every row against the paper's method
+ * at the paper's T. */
+#define TANGENT_RTOL_FACTOR 10.0
 
 static int
 ewt_fn(N_Vector z, N_Vector w, void *data)

@@ -1,6 +1,7 @@
 subdir('section')
 subdir('c')
 subdir('lyap')
+subdir('mpi')
 subdir('python')
 test('example_api', executable('example_api', 'example_api.c', dependencies: stickslip_dep),
   suite: 'c')

@@ -410,7 +410,8 @@ bifurcation(int argc, char **argv, const char *command_line)
 		}
 	}
 	if (bad) {
-		fprintf(stderr, "Try 'stickslip bifurcation --help'.\n");
+		if (dist_rank() == 0)
+			fprintf(stderr, "Try 'stickslip bifurcation --help'.\n");
 		return EXIT_USAGE;
 	}
 	if (optind < argc) {
@@ -547,6 +548,8 @@ bifurcation(int argc, char **argv, const char *command_line)
 		code = strstr(err, "cannot ") ? EXIT_OUTPUT : EXIT_USAGE;
 		goto out;
 	}
+	if (dist_size() > 1)   /* the appends of every rank: group commit (journal.h) */
+		journal_set_sync_interval(ctx.j, 1.0);
 	if (resume && !quiet)
 		fprintf(stderr, "bifurcation: resuming, %zu of %zu values already in %s\n",
 			journal_loaded(ctx.j), nn, jpath);
@@ -603,9 +606,10 @@ bifurcation(int argc, char **argv, const char *command_line)
 	ctx.j = NULL;
 	if (code == EXIT_OK) {
 		if (!quiet && dist_mpi())
-			fprintf(stderr, "bifurcation: %zu values in %.1f s on %d ranks x %d threads, "
+			fprintf(stderr, "bifurcation: %zu values in %.1f s on %d ranks x %d thread%s, "
 				"%zu short, %zu failed: %s\n", nn, run_wall_seconds() - ctx.wall0,
-				dist_size(), sp.threads, ctx.nshort, ctx.nfailed, out);
+				dist_size(), sp.threads, sp.threads == 1 ? "" : "s", ctx.nshort,
+				ctx.nfailed, out);
 		else if (!quiet)
 			fprintf(stderr, "bifurcation: %zu values in %.1f s (CPU %.1f s on %d "
 				"thread%s), %zu short, %zu failed: %s\n", nn,

@@ -11,6 +11,7 @@ int cmd_section(int argc, char **argv, const char *command_line);
 int cmd_bifurcation(int argc, char **argv, const char *command_line);
 int cmd_lyapunov(int argc, char **argv, const char *command_line);
 int cmd_fixed_point(int argc, char **argv, const char *command_line);
+int cmd_lyapunov_sweep(int argc, char **argv, const char *command_line);
 
 /* --set NAME=VALUE, --method, --jacobian; 0 or -1 after a message. */
 int opts_model_set(ss_params *p, const char *arg);

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "journal.h"
@@ -21,7 +22,18 @@ struct journal {
 	size_t rec_doubles;   /* 8-byte fields per record, checksum included */
 	double *buf;
 	size_t loaded;
+	double sync_interval; /* journal_set_sync_interval; 0: every record */
+	double last_sync;     /* CLOCK_MONOTONIC seconds */
+	int dirty;            /* written since the last fdatasync */
 };
+
+static double
+monotonic(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static uint64_t
 fnv1a(const void *p, size_t len)
@@ -284,9 +296,25 @@ journal_append_record(journal *j, const double *rec)
 	size_t rec_bytes = j->rec_doubles * sizeof(double);
 	uint64_t sum = fnv1a(b, rec_bytes - sizeof sum);
 	memcpy(&b[j->rec_doubles - 1], &sum, sizeof sum);
-	if (write_all(j->fd, b, rec_bytes) != 0 || fdatasync(j->fd) != 0)
+	if (write_all(j->fd, b, rec_bytes) != 0)
 		return -1;
-	return 0;
+	if (j->sync_interval > 0) {   /* group commit: see journal_set_sync_interval */
+		double now = monotonic();
+		if (now - j->last_sync < j->sync_interval) {
+			j->dirty = 1;
+			return 0;
+		}
+		j->last_sync = now;
+	}
+	j->dirty = 0;
+	return fdatasync(j->fd) != 0 ? -1 : 0;
+}
+
+void
+journal_set_sync_interval(journal *j, double seconds)
+{
+	j->sync_interval = seconds;
+	j->last_sync = monotonic();
 }
 
 size_t
@@ -302,5 +330,7 @@ journal_close(journal *j, int remove_file)
 		return;
 	if (remove_file)
 		unlink(j->path);
+	else if (j->dirty)
+		fdatasync(j->fd);
 	free_journal(j);
 }

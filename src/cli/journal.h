@@ -46,6 +46,15 @@ size_t journal_sweep_fields(long keep);
 void journal_sweep_encode(long keep, const ss_sweep_result *r, double *rec);
 void journal_sweep_decode(long keep, const double *rec, ss_sweep_result *r);
 
+/* Group commit: fdatasync after an append only when `seconds` have passed
+ * since the last one (0, the default: after every append).  A record is
+ * written (write(2)) at once either way, so a killed or interrupted process
+ * loses none; only a crash of the machine itself can lose those appended
+ * since the last sync.  For the master rank of an MPI job, whose appends
+ * come at the rate of all ranks together: one fdatasync costs ~4 ms here,
+ * which would cap the job at ~250 values a second. */
+void journal_set_sync_interval(journal *j, double seconds);
+
 /* Number of records read at open. */
 size_t journal_loaded(const journal *j);
 

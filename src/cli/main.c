@@ -17,6 +17,7 @@ static const char usage[] =
 "  section      a Poincare section (V1 = 0 rising by default) to HDF5\n"
 "  bifurcation  a bifurcation sweep of sections over V0 (Fig. 5) to HDF5\n"
 "  lyapunov     the Lyapunov spectrum with error bars (Table 1)\n"
+"  lyapunov-sweep  Lyapunov spectra over one or two parameters (maps) to HDF5\n"
 "  fixed-point  an equilibrium and the eigenvalues of the Jacobian there\n"
 "  reproduce    regenerate the paper's scenes, plots and a report\n"
 "\n"
@@ -34,6 +35,7 @@ static const struct {
 	{ "bifurcation", cmd_bifurcation },
 	{ "lyapunov", cmd_lyapunov },
 	{ "fixed-point", cmd_fixed_point },
+	{ "lyapunov-sweep", cmd_lyapunov_sweep },
 };
 
 int

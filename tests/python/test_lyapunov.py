@@ -323,3 +323,45 @@ def test_published_lambda8_is_a_rounding_floor(run, tmp_path):
     # the sum rule holds for the trace value, not for the printed one
     assert abs(sum(float(t) for t in published()["0.001"]) * LN2
                - dbl["attrs"]["mean_divergence"]) > 200
+
+
+# --- 5. the report section --------------------------------------------------------
+
+def test_table1_render(tmp_path):
+    """python/stickslip_tools/table1.py on a table1.h5 of the scene's layout:
+    the rows, the verdicts, a note only where its value does not agree, the
+    figure written whole."""
+    from stickslip_tools import table1
+
+    tab = published()
+    v0 = np.array([float(v) for v in tab])
+    pub = np.array([[float(x) for x in tab[v]] for v in tab])
+    dec = np.array([[decimals(x) for x in tab[v]] for v in tab], dtype=float)
+    ver = np.zeros_like(pub)
+    ver[1, 6] = 2          # 0.002 lambda_7 differs: its note must show
+    n = len(v0)
+    with h5py.File(tmp_path / "table1.h5", "w") as f:
+        g = f.create_group("table1")
+        d = g.create_dataset("v0", data=v0)
+        d.attrs["verdict"] = ["reproduces (lambda_1..7 within error bars)"] * n
+        d.attrs["classification"] = ["chaotic (1 positive, 1 zero); paper: chaotic"] * n
+        for name, val in (("published", pub), ("published_decimals", dec),
+                          ("exponents", pub * LN2), ("stderr", np.full_like(pub, 1e-4)),
+                          ("zero_band", np.full_like(pub, 3e-4)), ("verdict", ver),
+                          ("deviation_sigma", np.zeros_like(pub)),
+                          ("fixed_point_eig_re", np.full_like(pub, np.nan))):
+            g[name] = val
+        for name in ("mean_divergence", "lambda8_qr", "lambda8_single", "lambda8_single_stderr",
+                     "t_total", "t_transient", "cpu_seconds"):
+            g[name] = np.ones(n)
+        g.attrs["settings"] = "synthetic"
+        g.attrs["scale"] = "quick"
+        g.attrs["single_t_total"] = 500.0
+        g.attrs["single_t_transient"] = 1000.0
+    md = table1.render({"file": "table1.h5", "figure": "Table 1"}, tmp_path)
+    assert md.startswith("## Table 1: Lyapunov spectra")
+    assert md.count("\n| 0.0") >= 3 * n       # the summary, the matrix, lambda_8
+    assert "misprint of -0.0100" in md         # 0.002 lambda_7 does not agree
+    assert "misprint of -0.0078" not in md     # 0.032 lambda_4 agrees here: no note
+    assert "DIFFERS" in md and (tmp_path / "table1.png").stat().st_size > 1000
+    assert not [p for p in tmp_path.iterdir() if ".tmp-" in p.name]

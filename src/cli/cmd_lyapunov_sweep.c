@@ -1,0 +1,830 @@
+/* cmd_lyapunov_sweep.c -- `stickslip lyapunov-sweep`: the Lyapunov spectrum
+ * of eq. (7) (ss_lyapunov.h) over a line or a grid of one or two model
+ * parameters, for maps of the largest exponent and of the number of
+ * positive exponents (python -m stickslip_tools.plot_lyapmap).
+ *
+ * Each point is one ss_lyapunov_compute() from Y0 (zero by default, as the
+ * paper) with the swept parameters set: an independent problem.  Points go
+ * to worker threads on demand (their costs differ 10x: a fixed point is
+ * cheap for CVODE, a chaotic orbit is not) -- and under mpirun/srun with a
+ * -Dmpi=enabled build to the threads of every rank (dist.h) -- so the
+ * result does not depend on how many threads or ranks there are.  Points
+ * are numbered p = i n2 + j over (P1[i], P2[j]) (row-major; n2 = 1 for a
+ * line); each finished one is a record of the journal FILE.h5.partial
+ * (journal.h) at once, and the HDF5 file is written from them at the end.
+ *
+ * Quick defaults (a map, not Table 1): CVODE with the block solver at
+ * rtol 1e-8, 7 tangent vectors with lambda_8 from the sum rule, Gram-Schmidt
+ * every 10, T = 5e3 after a transient of 5e3.  That is the quick scale of
+ * Table 1 (table1_scene.c; README "Which integrator": the cheapest method
+ * for lambda_1 within its error bars) with T halved; the error bars and
+ * zero bands stored with each point say what the short T costs.  The
+ * paper's settings: --method rk4 --dt-ortho 0.5 --last qr --t-total 1e5
+ * --t-transient 1e4.
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cmds.h"
+#include "common.h"
+#include "dist.h"
+#include "farm.h"
+#include "h5out.h"
+#include "journal.h"
+#include "lyap_cli.h"
+#include "opts.h"
+#include "run.h"
+
+static const char usage[] =
+"Usage: stickslip lyapunov-sweep [OPTIONS] -o FILE.h5\n"
+"\n"
+"Lyapunov spectra of eq. (7) over N values of one model parameter, or an\n"
+"N x N2 grid of two: for maps of the largest exponent and of the number of\n"
+"positive exponents (python -m stickslip_tools.plot_lyapmap FILE.h5).\n"
+"Every point starts from Y0 (zero by default, as the paper).\n"
+"\n"
+"The defaults are quick (about 0.1-1.5 s a point here), not the paper's:\n"
+"cvode rtol 1e-8, --last trace, --dt-ortho 10, --t-total 5e3 after\n"
+"--t-transient 5e3.  The paper's: --method rk4 --dt-ortho 0.5 --last qr\n"
+"--t-total 1e5 --t-transient 1e4.\n"
+"\n"
+COMMON_USAGE_MODEL
+"Integrator:\n"
+"  --method M        cvode (default: BDF, block solver for the tangent system),\n"
+"                    cvode-dense, rk4 (the paper's), rkck, rk8pd, rkf45\n"
+"  --h H             rk4 step, > 0 (default 0.001); first step of the adaptive\n"
+"                    methods after each re-orthonormalisation\n"
+"  --rtol R          relative tolerance, in (0, 1) (default 1e-8)\n"
+"  --atol A          absolute tolerance of the state, > 0 (default 1e-10)\n"
+"  --max-steps N     adaptive steps allowed per interval (default 1e7)\n"
+"  --tangent T       structured (default) or dense J v\n"
+"Sweep:\n"
+"  --param NAME      the swept parameter (default v0): a1 a2 a3 b1 b2 c1 c2 c3\n"
+"                    c4 fg e1 e2 mu0 alpha beta eps v0\n"
+"  --from A --to B   its range, ends included (default 0.001 .. 0.05 for v0;\n"
+"                    required for any other)\n"
+"  --n N             number of values, >= 1 (default 50)\n"
+"  --param2 NAME     a second parameter for a 2-D map, with --from2 A --to2 B\n"
+"                    (required) and --n2 N (default 10)\n"
+"  --threads N       worker threads, >= 1 (default: all cores; under\n"
+"                    mpirun/srun per rank: the cores it is bound to); the\n"
+"                    results do not depend on N, nor on the number of ranks\n"
+"  --resume          continue the interrupted sweep in FILE.h5.partial\n"
+"Spectrum (as 'stickslip lyapunov'):\n"
+"  --t-transient T   time before the tangent starts, >= 0 (default 5e3)\n"
+"  --t-total T       averaging time, a multiple of dt-ortho (default 5e3)\n"
+"  --dt-ortho D      re-orthonormalisation interval, > 0 (default 10)\n"
+"  --ortho O         cgs (default), mgs, householder\n"
+"  --exponents K     the K leading exponents, 1..8 (default 8)\n"
+"  --last L          trace (default: lambda_8 by the sum rule, 7 vectors) or qr\n"
+"  --blocks B        batches for the standard errors (default min(32, T/dt-ortho))\n"
+"  --z Z             error-bar multiplier of the classification (default 3)\n"
+"Output:\n"
+"  -o, --output F    the HDF5 file to write (required)\n"
+"  -q, --quiet       no progress on stderr\n"
+"  -h, --help        this text\n"
+"\n"
+"Exit status: 0 success, 2 bad usage or input, 3 a solver failure at some\n"
+"point (the file is written, the failures are listed) or a failed MPI rank,\n"
+"4 output error, 130 interrupted (finished points are kept in\n"
+"FILE.h5.partial: add --resume).\n";
+
+enum {
+	O_TTRANS = O_COMMON_END, O_TTOTAL, O_DTORTHO, O_ORTHO, O_EXPONENTS, O_LAST, O_BLOCKS,
+	O_Z, O_TANGENT, O_PARAM, O_FROM, O_TO, O_N, O_PARAM2, O_FROM2, O_TO2, O_N2, O_THREADS,
+	O_RESUME
+};
+
+static const struct option longopts[] = {
+	COMMON_LONGOPTS,
+	{ "t-transient", required_argument, NULL, O_TTRANS },
+	{ "t-total", required_argument, NULL, O_TTOTAL },
+	{ "dt-ortho", required_argument, NULL, O_DTORTHO },
+	{ "ortho", required_argument, NULL, O_ORTHO },
+	{ "exponents", required_argument, NULL, O_EXPONENTS },
+	{ "last", required_argument, NULL, O_LAST },
+	{ "blocks", required_argument, NULL, O_BLOCKS },
+	{ "z", required_argument, NULL, O_Z },
+	{ "tangent", required_argument, NULL, O_TANGENT },
+	{ "param", required_argument, NULL, O_PARAM },
+	{ "from", required_argument, NULL, O_FROM },
+	{ "to", required_argument, NULL, O_TO },
+	{ "n", required_argument, NULL, O_N },
+	{ "param2", required_argument, NULL, O_PARAM2 },
+	{ "from2", required_argument, NULL, O_FROM2 },
+	{ "to2", required_argument, NULL, O_TO2 },
+	{ "n2", required_argument, NULL, O_N2 },
+	{ "threads", required_argument, NULL, O_THREADS },
+	{ "resume", no_argument, NULL, O_RESUME },
+	{ "output", required_argument, NULL, 'o' },
+	{ "quiet", no_argument, NULL, 'q' },
+	{ "help", no_argument, NULL, 'h' },
+	{ NULL, 0, NULL, 0 },
+};
+
+/* A point's record (farm.h, journal.h): these scalars, y_end, then
+ * exponents[k], stderr[k], zero_band[k]. */
+enum {
+	R_INDEX, R_STATUS, R_CPU, R_KIND, R_NPOS, R_NZERO, R_NNEG, R_KY, R_DIV, R_DIV_SE,
+	R_SUMRES, R_SPREAD, R_SAT, R_STEPS, R_RHS, R_YEND, R_EXP = R_YEND + SS_MODEL_DIM
+};
+#define REC_LEN(k) ((size_t)R_EXP + 3 * (k))
+
+/* Returned by the interval hook to abandon a point. */
+#define ABANDON 77
+
+typedef struct {
+	lyap_job job;          /* the base parameters, integrator and spectrum */
+	int two;               /* a 2-D map */
+	size_t param[2];       /* the swept parameters */
+	double from[2], to[2];
+	size_t n[2];           /* values of each; n[1] = 1 for a line */
+	double *v[2];
+	size_t npts;           /* n[0] n[1] */
+} map_spec;
+
+static int
+param_index(const char *opt, const char *name, size_t *out)
+{
+	for (size_t i = 0; i < ss_params_count(); i++)
+		if (strcmp(ss_params_name(i), name) == 0) {
+			*out = i;
+			return 0;
+		}
+	opts_error("%s: unknown parameter '%s' (known: a1 a2 a3 b1 b2 c1 c2 c3 c4 fg e1 e2 "
+		   "mu0 alpha beta eps v0)", opt, name);
+	return -1;
+}
+
+static void
+point_params(const map_spec *m, size_t p, ss_params *prm)
+{
+	*prm = m->job.params;
+	ss_params_set(prm, ss_params_name(m->param[0]), m->v[0][p / m->n[1]]);
+	if (m->two)
+		ss_params_set(prm, ss_params_name(m->param[1]), m->v[1][p % m->n[1]]);
+}
+
+static void
+point_label(const map_spec *m, size_t p, char *s, size_t len)
+{
+	int l = snprintf(s, len, "%s = %.17g", ss_params_name(m->param[0]), m->v[0][p / m->n[1]]);
+	if (m->two && l > 0 && (size_t)l < len)
+		snprintf(s + l, len - (size_t)l, ", %s = %.17g", ss_params_name(m->param[1]),
+			 m->v[1][p % m->n[1]]);
+}
+
+typedef struct {
+	farm_poll_fn poll;
+	void *poll_data;
+} poll_ctx;
+
+static int
+on_interval(double done, double total, const double *running, size_t k, void *data)
+{
+	poll_ctx *pc = data;
+	(void)done; (void)total; (void)running; (void)k;
+	return pc->poll(pc->poll_data) ? ABANDON : 0;
+}
+
+static double
+thread_cpu(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Point p into its record (farm_compute_fn). */
+static int
+compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_data, void *ctx)
+{
+	const map_spec *m = ctx;
+	const lyap_job *job = &m->job;
+	size_t k = job->spec.k;
+	ss_params prm;
+	point_params(m, p, &prm);
+	ss_system sys = ss_model_system(&prm);
+	poll_ctx pc = { poll, poll_data };
+	ss_lyap_result *r = NULL;
+	char emsg[FARM_MSG - 128];
+	emsg[0] = '\0';
+	double c0 = thread_cpu();
+	int st = ss_lyapunov_compute(job->method.base, job->method.ext, &job->cfg, &sys,
+				     job->dense_tangent ? NULL : ss_model_tangent, &job->spec, 0.0,
+				     job->y0, on_interval, &pc, &r, emsg, sizeof emsg);
+	double cpu = thread_cpu() - c0;
+	if (st == ABANDON) {
+		ss_lyap_result_free(r);
+		return FARM_ABANDONED;
+	}
+	for (size_t i = 0; i < REC_LEN(k); i++)
+		rec[i] = NAN;
+	rec[R_INDEX] = (double)p;
+	rec[R_STATUS] = st;
+	rec[R_CPU] = cpu;
+	msg[0] = '\0';
+	if (st == SS_SUCCESS) {
+		rec[R_KIND] = r->kind;
+		rec[R_NPOS] = r->n_positive;
+		rec[R_NZERO] = r->n_zero;
+		rec[R_NNEG] = r->n_negative;
+		rec[R_KY] = r->ky_dim;
+		rec[R_DIV] = r->mean_div;
+		rec[R_DIV_SE] = r->mean_div_se;
+		rec[R_SUMRES] = r->sum_residual;
+		rec[R_SPREAD] = r->max_log_spread;
+		rec[R_SAT] = r->saturated;
+		rec[R_STEPS] = (double)(r->stats.steps + r->transient_stats.steps);
+		rec[R_RHS] = (double)(r->stats.rhs_evals + r->transient_stats.rhs_evals);
+		memcpy(rec + R_YEND, r->y_end, SS_MODEL_DIM * sizeof(double));
+		memcpy(rec + R_EXP, r->exponents, k * sizeof(double));
+		memcpy(rec + R_EXP + k, r->se, k * sizeof(double));
+		memcpy(rec + R_EXP + 2 * k, r->tolerance, k * sizeof(double));
+		ss_lyap_result_free(r);
+		return 0;
+	}
+	ss_lyap_result_free(r);
+	char label[128];
+	point_label(m, p, label, sizeof label);
+	const char *e = strncmp(emsg, "lyapunov: ", 10) == 0 ? emsg + 10 : emsg;
+	snprintf(msg, FARM_MSG, "%s: %s (%s)", label, e, ss_status_name(st));
+	/* a spec the checks let through would fail at every point: stop */
+	return st == SS_EINVAL ? EXIT_USAGE : 0;
+}
+
+/* Everything the results depend on, one "key = value" a line, %.17g: the
+ * journal's header (compared on --resume) and the ranks' fingerprint. */
+static char *
+settings_text(const map_spec *m)
+{
+	size_t cap = 8192, len = 0;
+	char *s = malloc(cap);
+	if (!s)
+		return NULL;
+	const lyap_job *j = &m->job;
+	const ss_lyap_spec *sp = &j->spec;
+#define ADD(...) len += (size_t)snprintf(s + len, len < cap ? cap - len : 0, __VA_ARGS__)
+	ADD("kind = lyapunov-sweep\n");
+	for (size_t i = 0; i < ss_params_count(); i++)
+		if (i != m->param[0] && !(m->two && i == m->param[1]))
+			ADD("%s = %.17g\n", ss_params_name(i), ss_params_get(&j->params, i));
+	for (int a = 0; a < 1 + m->two; a++)
+		ADD("swept%d = %s\nfrom%d = %.17g\nto%d = %.17g\nn%d = %zu\n", a + 1,
+		    ss_params_name(m->param[a]), a + 1, m->from[a], a + 1, m->to[a], a + 1, m->n[a]);
+	ADD("method = %s\ntangent_stepper = %s\nh = %.17g\nrtol = %.17g\natol = %.17g\n",
+	    j->method.name, j->method.ext->name, j->cfg.h, j->cfg.rtol, j->cfg.atol);
+	ADD("jacobian = %d\nmax_steps = %ld\nh_max = %.17g\ntangent = %s\n", j->cfg.jac,
+	    j->cfg.max_steps, j->cfg.h_max, j->dense_tangent ? "dense" : "structured");
+	ADD("t_transient = %.17g\nt_total = %.17g\ndt_ortho = %.17g\nexponents = %zu\n",
+	    sp->t_transient, sp->t_total, sp->dt_ortho, sp->k);
+	ADD("ortho = %s\nlast = %s\nblocks = %zu\nz = %.17g\ny0 =", ss_ortho_name(sp->ortho),
+	    sp->last_from_trace ? "trace" : "qr", sp->n_blocks, sp->z);
+	for (int i = 0; i < SS_MODEL_DIM; i++)
+		ADD(" %.17g", j->y0[i]);
+	ADD("\n");
+#undef ADD
+	if (len >= cap) {
+		free(s);
+		return NULL;
+	}
+	return s;
+}
+
+/* ---- rank 0: the results, the journal, the file ---- */
+
+typedef struct {
+	const map_spec *m;
+	size_t k;
+	journal *j;
+	double *cpu, *ky, *div, *div_se, *sumres, *spread, *yend, *exp, *se, *zb;
+	long *status, *kind, *npos, *nzero, *nneg, *sat, *steps;
+	unsigned char *done;
+	size_t ndone, nfailed, total_todo, finished_now;
+	int progress;
+	double wall0, next_report;
+	char failures[4096];
+} map_ctx;
+
+static void
+store(map_ctx *c, const double *rec)
+{
+	size_t p = (size_t)rec[R_INDEX], k = c->k;
+	c->status[p] = (long)rec[R_STATUS];
+	c->cpu[p] = rec[R_CPU];
+	int ok = c->status[p] == SS_SUCCESS;
+	c->kind[p] = ok ? (long)rec[R_KIND] : -1;
+	c->npos[p] = ok ? (long)rec[R_NPOS] : -1;
+	c->nzero[p] = ok ? (long)rec[R_NZERO] : -1;
+	c->nneg[p] = ok ? (long)rec[R_NNEG] : -1;
+	c->sat[p] = ok ? (long)rec[R_SAT] : -1;
+	c->steps[p] = ok ? (long)rec[R_STEPS] : -1;
+	c->ky[p] = rec[R_KY];
+	c->div[p] = rec[R_DIV];
+	c->div_se[p] = rec[R_DIV_SE];
+	c->sumres[p] = rec[R_SUMRES];
+	c->spread[p] = rec[R_SPREAD];
+	memcpy(c->yend + p * SS_MODEL_DIM, rec + R_YEND, SS_MODEL_DIM * sizeof(double));
+	memcpy(c->exp + p * k, rec + R_EXP, k * sizeof(double));
+	memcpy(c->se + p * k, rec + R_EXP + k, k * sizeof(double));
+	memcpy(c->zb + p * k, rec + R_EXP + 2 * k, k * sizeof(double));
+	if (!c->done[p])
+		c->ndone++;
+	c->done[p] = 1;
+	if (!ok)
+		c->nfailed++;
+}
+
+static void
+load(const double *rec, void *data)
+{
+	store(data, rec);
+}
+
+static void
+report_progress(map_ctx *c, int final)
+{
+	double now = run_wall_seconds();
+	if (!final && now < c->next_report)
+		return;
+	c->next_report = now + 0.5;
+	double el = now - c->wall0;
+	double eta = c->finished_now ? el * (double)(c->total_todo - c->finished_now)
+				      / (double)c->finished_now : 0;
+	fprintf(stderr, "\rlyapunov-sweep: %zu / %zu points, %.1f s elapsed, ~%.0f s left   %s",
+		c->ndone, c->m->npts, el, eta, final ? "\n" : "");
+	fflush(stderr);
+}
+
+static int
+on_done(const double *rec, const char *msg, void *data)
+{
+	map_ctx *c = data;
+	if (rec[R_STATUS] < 0) {
+		fprintf(stderr, "%sstickslip lyapunov-sweep: %s\n", c->progress ? "\n" : "", msg);
+		size_t l = strlen(c->failures);
+		snprintf(c->failures + l, sizeof c->failures - l, "%s%s", l ? "; " : "", msg);
+	}
+	if (journal_append_record(c->j, rec) != 0)
+		return EXIT_OUTPUT;
+	store(c, rec);
+	c->finished_now++;
+	if (c->progress)
+		report_progress(c, 0);
+	return run_interrupted() ? EXIT_INTERRUPT : 0;
+}
+
+static int
+stop_requested(void *data)
+{
+	(void)data;
+	return run_interrupted();
+}
+
+static int
+write_result(const char *out, map_ctx *c, int threads, const char *command_line)
+{
+	const map_spec *m = c->m;
+	const lyap_job *job = &m->job;
+	const ss_lyap_spec *sp = &job->spec;
+	size_t np = m->npts, k = c->k;
+	char err[1024];
+	h5out *h = h5out_create(out, err, sizeof err);
+	if (!h) {
+		opts_error("-o %s: %s", out, err);
+		return EXIT_OUTPUT;
+	}
+	double *lmax = malloc(np * sizeof(double)), *lmax_se = malloc(np * sizeof(double));
+	if (!lmax || !lmax_se) {
+		free(lmax);
+		free(lmax_se);
+		h5out_abort(h);
+		opts_error("out of memory");
+		return EXIT_OUTPUT;
+	}
+	double total_cpu = 0;
+	for (size_t p = 0; p < np; p++) {   /* the largest exponent and its error bar */
+		lmax[p] = lmax_se[p] = NAN;
+		for (size_t i = 0; i < k; i++)
+			if (isfinite(c->exp[p * k + i]) && !(c->exp[p * k + i] <= lmax[p])) {
+				lmax[p] = c->exp[p * k + i];
+				lmax_se[p] = c->se[p * k + i];
+			}
+		total_cpu += c->cpu[p];
+	}
+	int rank = 1 + m->two;
+	size_t d[3] = { m->n[0], m->n[1], 0 }, dk[3] = { m->n[0], m->two ? m->n[1] : k, k },
+	       dy[3] = { m->n[0], m->two ? m->n[1] : SS_MODEL_DIM, SS_MODEL_DIM };
+	const char *g = "/lyapunov_sweep";
+	int r = h5out_dataset(h, "/lyapunov_sweep/p1", m->v[0], m->n[0]);
+	r |= h5out_attr_string(h, g, "p1_name", ss_params_name(m->param[0]));
+	if (m->two) {
+		r |= h5out_dataset(h, "/lyapunov_sweep/p2", m->v[1], m->n[1]);
+		r |= h5out_attr_string(h, g, "p2_name", ss_params_name(m->param[1]));
+	}
+#define D(name, v) r |= h5out_dataset_nd(h, "/lyapunov_sweep/" name, rank, d, v)
+#define L(name, v) r |= h5out_dataset_long_nd(h, "/lyapunov_sweep/" name, rank, d, v)
+	D("lambda_max", lmax);
+	D("lambda_max_stderr", lmax_se);
+	L("n_positive", c->npos);
+	L("n_zero", c->nzero);
+	L("n_negative", c->nneg);
+	L("kind", c->kind);
+	L("status", c->status);
+	L("saturated", c->sat);
+	L("steps", c->steps);
+	D("ky_dim", c->ky);
+	D("mean_divergence", c->div);
+	D("mean_divergence_stderr", c->div_se);
+	D("sum_rule_residual", c->sumres);
+	D("max_log_spread", c->spread);
+	D("cpu_seconds", c->cpu);
+#undef D
+#undef L
+	r |= h5out_dataset_nd(h, "/lyapunov_sweep/exponents", rank + 1, dk, c->exp);
+	r |= h5out_dataset_nd(h, "/lyapunov_sweep/stderr", rank + 1, dk, c->se);
+	r |= h5out_dataset_nd(h, "/lyapunov_sweep/zero_band", rank + 1, dk, c->zb);
+	r |= h5out_dataset_nd(h, "/lyapunov_sweep/y_end", rank + 1, dy, c->yend);
+	r |= h5out_attr_strings(h, "/lyapunov_sweep/y_end", "columns", ss_cli_columns,
+				SS_MODEL_DIM);
+	free(lmax);
+	free(lmax_se);
+	r |= run_write_provenance(h, "lyapunov-sweep", &job->params, job->method.ext, &job->cfg,
+				  command_line);
+	for (int a = 0; a < 1 + m->two; a++)   /* swept: the single value would mislead */
+		r |= h5out_attr_double(h, "/", ss_params_name(m->param[a]), NAN);
+	r |= h5out_attr_string(h, "/", "swept_parameter", ss_params_name(m->param[0]));
+	if (m->two)
+		r |= h5out_attr_string(h, "/", "swept_parameter2", ss_params_name(m->param[1]));
+	r |= h5out_attr_doubles(h, "/", "y0", job->y0, SS_MODEL_DIM);
+	r |= h5out_attr_long(h, "/", "threads", threads);
+	r |= h5out_attr_long(h, "/", "ranks", dist_size());
+	r |= h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
+	r |= h5out_attr_double(h, g, "p1_from", m->from[0]);
+	r |= h5out_attr_double(h, g, "p1_to", m->to[0]);
+	r |= h5out_attr_long(h, g, "n1", (long)m->n[0]);
+	if (m->two) {
+		r |= h5out_attr_double(h, g, "p2_from", m->from[1]);
+		r |= h5out_attr_double(h, g, "p2_to", m->to[1]);
+		r |= h5out_attr_long(h, g, "n2", (long)m->n[1]);
+	}
+	r |= h5out_attr_string(h, g, "units", "natural logarithm per unit of tau");
+	r |= h5out_attr_string(h, g, "method", job->method.name);
+	r |= h5out_attr_string(h, g, "tangent_stepper", job->method.ext->name);
+	r |= h5out_attr_string(h, g, "tangent", job->dense_tangent ? "dense" : "structured");
+	r |= h5out_attr_double(h, g, "t_transient", sp->t_transient);
+	r |= h5out_attr_double(h, g, "t_total", sp->t_total);
+	r |= h5out_attr_double(h, g, "dt_ortho", sp->dt_ortho);
+	r |= h5out_attr_long(h, g, "exponents", (long)sp->k);
+	r |= h5out_attr_string(h, g, "ortho", ss_ortho_name(sp->ortho));
+	r |= h5out_attr_string(h, g, "last", sp->last_from_trace ? "trace" : "qr");
+	r |= h5out_attr_long(h, g, "n_blocks", (long)sp->n_blocks);
+	r |= h5out_attr_double(h, g, "z", sp->z);
+	r |= h5out_attr_string(h, g, "point_order", "p1 major: point (i, j) is p1[i], p2[j]");
+	r |= h5out_attr_string(h, g, "kind_codes", "-1 failed, 0 fixed point, 1 periodic, "
+			       "2 quasi-periodic, 3 chaotic, 4 hyper-chaotic");
+	r |= h5out_attr_string(h, g, "status_codes", "0 complete, < 0 solver failure "
+			       "(ss_status_name; the counts are -1, the numbers NaN)");
+	r |= h5out_attr_string(h, g, "failures", c->failures);
+	if (r) {
+		opts_error("-o %s: %s", out, h5out_error(h));
+		h5out_abort(h);
+		return EXIT_OUTPUT;
+	}
+	if (h5out_commit(h, err, sizeof err) != 0) {
+		opts_error("-o %s: %s", out, err);
+		return EXIT_OUTPUT;
+	}
+	return EXIT_OK;
+}
+
+static int
+parse_choice(const char *opt, const char *arg, const char *a, const char *b, int *out)
+{
+	if (strcmp(arg, a) == 0)
+		*out = 0;
+	else if (strcmp(arg, b) == 0)
+		*out = 1;
+	else {
+		opts_error("%s: expected %s or %s, got '%s'", opt, a, b, arg);
+		return -1;
+	}
+	return 0;
+}
+
+static int lyapunov_sweep(int argc, char **argv, const char *command_line);
+
+int
+cmd_lyapunov_sweep(int argc, char **argv, const char *command_line)
+{
+	int code = dist_begin("lyapunov-sweep");
+	if (code == EXIT_OK)
+		code = lyapunov_sweep(argc, argv, command_line);
+	return dist_end(code);
+}
+
+static void
+free_ctx(map_ctx *c)
+{
+	free(c->cpu); free(c->ky); free(c->div); free(c->div_se); free(c->sumres);
+	free(c->spread); free(c->yend); free(c->exp); free(c->se); free(c->zb);
+	free(c->status); free(c->kind); free(c->npos); free(c->nzero); free(c->nneg);
+	free(c->sat); free(c->steps); free(c->done);
+}
+
+static int
+lyapunov_sweep(int argc, char **argv, const char *command_line)
+{
+	common_settings cs;
+	common_defaults(&cs);
+	map_spec m;
+	memset(&m, 0, sizeof m);
+	lyap_job *job = &m.job;
+	ss_lyap_spec_default(&job->spec, SS_MODEL_DIM);
+	lyap_method_parse("cvode", &job->method);
+	job->spec.t_transient = 5e3;
+	job->spec.t_total = 5e3;
+	job->spec.dt_ortho = 10;
+	job->spec.last_from_trace = 1;
+	const char *out = NULL, *pname[2] = { "v0", NULL };
+	int quiet = 0, c, bad = 0, resume = 0, have_from[2] = { 0, 0 }, have_to[2] = { 0, 0 };
+	int have_n2 = 0;
+	long kexp = SS_MODEL_DIM, blocks = 0, n[2] = { 50, 10 }, threads = farm_default_threads();
+	double from[2] = { 0.001, 0 }, to[2] = { 0.05, 0 };
+	opts_set_command("lyapunov-sweep");
+	optind = 1;
+	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+		if (c == O_METHOD) {
+			bad = lyap_method_parse(optarg, &job->method);
+			continue;
+		}
+		int r = common_option(c, optarg, &cs);
+		if (r) {
+			bad = r < 0;
+			continue;
+		}
+		switch (c) {
+		case O_TTRANS: bad = opts_double_ge("--t-transient", optarg, 0, &job->spec.t_transient); break;
+		case O_TTOTAL: bad = opts_double_gt("--t-total", optarg, 0, &job->spec.t_total); break;
+		case O_DTORTHO: bad = opts_double_gt("--dt-ortho", optarg, 0, &job->spec.dt_ortho); break;
+		case O_ORTHO:
+			job->spec.ortho = ss_ortho_by_name(optarg);
+			if (job->spec.ortho < 0) {
+				opts_error("--ortho: expected cgs, mgs or householder, got '%s'", optarg);
+				bad = 1;
+			}
+			break;
+		case O_EXPONENTS:
+			bad = opts_long_ge("--exponents", optarg, 1, &kexp);
+			if (!bad && kexp > SS_MODEL_DIM) {
+				opts_error("--exponents: expected a whole number in 1..8, got '%s'", optarg);
+				bad = 1;
+			}
+			break;
+		case O_LAST: bad = parse_choice("--last", optarg, "qr", "trace", &job->spec.last_from_trace); break;
+		case O_TANGENT: bad = parse_choice("--tangent", optarg, "structured", "dense", &job->dense_tangent); break;
+		case O_BLOCKS: bad = opts_long_ge("--blocks", optarg, 2, &blocks); break;
+		case O_Z: bad = opts_double_gt("--z", optarg, 0, &job->spec.z); break;
+		case O_PARAM: pname[0] = optarg; break;
+		case O_PARAM2: pname[1] = optarg; break;
+		case O_FROM: bad = opts_double("--from", optarg, &from[0]); have_from[0] = 1; break;
+		case O_TO: bad = opts_double("--to", optarg, &to[0]); have_to[0] = 1; break;
+		case O_FROM2: bad = opts_double("--from2", optarg, &from[1]); have_from[1] = 1; break;
+		case O_TO2: bad = opts_double("--to2", optarg, &to[1]); have_to[1] = 1; break;
+		case O_N: bad = opts_long_ge("--n", optarg, 1, &n[0]); break;
+		case O_N2: bad = opts_long_ge("--n2", optarg, 1, &n[1]); have_n2 = 1; break;
+		case O_THREADS: bad = opts_long_ge("--threads", optarg, 1, &threads); break;
+		case O_RESUME: resume = 1; break;
+		case 'o': out = optarg; break;
+		case 'q': quiet = 1; break;
+		case 'h':
+			fputs(usage, stdout);
+			printf("\nThis build: %s.\n", dist_build());
+			return EXIT_OK;
+		default: bad = 1; break;
+		}
+	}
+	if (bad) {
+		if (dist_rank() == 0)
+			fprintf(stderr, "Try 'stickslip lyapunov-sweep --help'.\n");
+		return EXIT_USAGE;
+	}
+	if (optind < argc) {
+		opts_error("unexpected argument '%s'", argv[optind]);
+		return EXIT_USAGE;
+	}
+	if (common_validate(&cs))
+		return EXIT_USAGE;
+	m.two = pname[1] != NULL;
+	if (param_index("--param", pname[0], &m.param[0])
+	    || (m.two && param_index("--param2", pname[1], &m.param[1])))
+		return EXIT_USAGE;
+	if (strcmp(pname[0], "v0") != 0 && !(have_from[0] && have_to[0])) {
+		opts_error("--param %s: give its range with --from and --to (the defaults are V0's)",
+			   pname[0]);
+		return EXIT_USAGE;
+	}
+	if (!m.two && (have_from[1] || have_to[1] || have_n2)) {
+		opts_error("--from2/--to2/--n2: they belong to --param2, which is not given");
+		return EXIT_USAGE;
+	}
+	if (m.two && !(have_from[1] && have_to[1])) {
+		opts_error("--param2 %s: give its range with --from2 and --to2", pname[1]);
+		return EXIT_USAGE;
+	}
+	if (m.two && m.param[0] == m.param[1]) {
+		opts_error("--param2: expected another parameter than --param, got '%s' twice",
+			   pname[1]);
+		return EXIT_USAGE;
+	}
+	if (!m.two) {
+		n[1] = 1;
+		m.n[1] = 1;
+	}
+	for (int a = 0; a < 1 + m.two; a++) {
+		ss_params probe = cs.params;
+		if (n[a] == 1 && from[a] != to[a]) {
+			opts_error("%s: 1 value needs %s", a ? "--n2" : "--n",
+				   a ? "--from2 = --to2" : "--from = --to");
+			return EXIT_USAGE;
+		}
+		if (ss_params_set(&probe, pname[a], from[a]) != SS_SUCCESS
+		    || ss_params_set(&probe, pname[a], to[a]) != SS_SUCCESS) {
+			opts_error("%s: %s must be > 0 at both ends, got %g and %g",
+				   a ? "--from2/--to2" : "--from/--to", pname[a], from[a], to[a]);
+			return EXIT_USAGE;
+		}
+		m.from[a] = from[a];
+		m.to[a] = to[a];
+		m.n[a] = (size_t)n[a];
+	}
+	if ((double)n[0] * (double)n[1] > 1e8 || threads > 1024) {
+		opts_error("%s", threads > 1024 ? "--threads: at most 1024"
+						: "--n x --n2: at most 1e8 points");
+		return EXIT_USAGE;
+	}
+	m.npts = m.n[0] * m.n[1];
+	job->params = cs.params;
+	job->cfg = cs.cfg;
+	memcpy(job->y0, cs.y0, sizeof job->y0);
+	job->spec.k = (size_t)kexp;
+	job->spec.n_running = 1;   /* a map keeps no running estimates */
+	if (job->spec.last_from_trace && kexp != SS_MODEL_DIM) {
+		opts_error("--last: trace needs all 8 exponents (--exponents 8), got %ld; add "
+			   "--last qr", kexp);
+		return EXIT_USAGE;
+	}
+	if (job->method.base == ss_stepper_rk4) {
+		/* as `stickslip lyapunov`: interval ends on RK4's grid */
+		double q = job->spec.dt_ortho / job->cfg.h;
+		if (fabs(q - nearbyint(q)) > 1e-9 * q) {
+			opts_error("--dt-ortho: with --method rk4 expected a whole multiple of --h = "
+				   "%g, got %g", job->cfg.h, job->spec.dt_ortho);
+			return EXIT_USAGE;
+		}
+	}
+	if (job->cfg.jac != SS_JAC_ANALYTIC && job->method.ext == ss_stepper_cvode_block) {
+		opts_error("--jacobian: the cvode method needs the analytic Jacobian (its block "
+			   "solver uses the model's); fd is accepted with cvode-dense");
+		return EXIT_USAGE;
+	}
+	double mm = job->spec.t_total / job->spec.dt_ortho;
+	if (fabs(mm - nearbyint(mm)) > 1e-9 * mm || mm > 1e12) {
+		opts_error("--t-total: expected a whole multiple of --dt-ortho = %g (at most 1e12 "
+			   "intervals), got %g", job->spec.dt_ortho, job->spec.t_total);
+		return EXIT_USAGE;
+	}
+	long M = (long)nearbyint(mm);
+	if (blocks == 0)
+		blocks = M < 32 ? M : 32;
+	if (blocks < 2 || blocks > M || blocks > 1000000) {
+		opts_error("--blocks: expected a whole number in 2..min(1e6, T/dt-ortho = %ld), "
+			   "got %ld", M, blocks);
+		return EXIT_USAGE;
+	}
+	job->spec.n_blocks = (size_t)blocks;
+	if (!out) {
+		opts_error("missing -o FILE.h5 (try 'stickslip lyapunov-sweep --help')");
+		return EXIT_USAGE;
+	}
+	char err[1024];
+	{   /* the integrator settings, once, before any work */
+		ss_system sys = ss_model_system(&job->params);
+		ss_stepper *s = ss_stepper_alloc(job->method.base, &sys, &job->cfg, err, sizeof err);
+		if (!s) {
+			opts_error("%s", err);
+			return EXIT_USAGE;
+		}
+		ss_stepper_free(s);
+	}
+
+	map_ctx ctx;
+	memset(&ctx, 0, sizeof ctx);
+	ctx.m = &m;
+	ctx.k = job->spec.k;
+	int code = EXIT_OK;
+	char *header = NULL, *jpath = NULL;
+	unsigned char *todo = NULL;
+	m.v[0] = malloc(m.n[0] * sizeof(double));
+	m.v[1] = malloc(m.n[1] * sizeof(double));
+	header = m.v[0] && m.v[1] ? settings_text(&m) : NULL;
+	if (!header) {
+		opts_error("out of memory");
+		code = EXIT_USAGE;
+		goto out;
+	}
+	for (int a = 0; a < 2; a++)   /* from + (to - from) i / (n - 1): both ends exact */
+		for (size_t i = 0; i < m.n[a]; i++)
+			m.v[a][i] = m.n[a] == 1 ? m.from[a]
+				  : m.from[a] + (m.to[a] - m.from[a]) * (double)i / (double)(m.n[a] - 1);
+	if (!m.two)
+		m.v[1][0] = NAN;
+	farm_spec farm = { m.npts, REC_LEN(ctx.k), NULL, (int)threads, compute_point, &m,
+			   on_done, &ctx, stop_requested, header };
+	run_install_signals();
+	if (dist_rank() > 0) {   /* an MPI worker rank: compute what rank 0 hands out */
+		code = dist_run(&farm);
+		goto out;
+	}
+	size_t np = m.npts, k = ctx.k;
+#define A(p, count) ((p) = calloc((count), sizeof *(p)))
+	int ok = A(ctx.cpu, np) && A(ctx.ky, np) && A(ctx.div, np) && A(ctx.div_se, np)
+		 && A(ctx.sumres, np) && A(ctx.spread, np) && A(ctx.yend, np * SS_MODEL_DIM)
+		 && A(ctx.exp, np * k) && A(ctx.se, np * k) && A(ctx.zb, np * k)
+		 && A(ctx.status, np) && A(ctx.kind, np) && A(ctx.npos, np) && A(ctx.nzero, np)
+		 && A(ctx.nneg, np) && A(ctx.sat, np) && A(ctx.steps, np) && A(ctx.done, np)
+		 && A(todo, np);
+#undef A
+	size_t plen = strlen(out) + 16;
+	if (!ok || !(jpath = malloc(plen))) {
+		opts_error("out of memory for %zu points", np);
+		code = EXIT_USAGE;
+		goto out;
+	}
+	snprintf(jpath, plen, "%s.partial", out);
+	ctx.j = journal_open_records(jpath, header, np, REC_LEN(k), resume, load, &ctx, err,
+				     sizeof err);
+	if (!ctx.j) {
+		opts_error("%s", err);
+		code = strstr(err, "cannot ") ? EXIT_OUTPUT : EXIT_USAGE;
+		goto out;
+	}
+	if (dist_size() > 1)   /* the appends of every rank: group commit (journal.h) */
+		journal_set_sync_interval(ctx.j, 1.0);
+	if (resume && !quiet)
+		fprintf(stderr, "lyapunov-sweep: resuming, %zu of %zu points already in %s\n",
+			journal_loaded(ctx.j), np, jpath);
+	for (size_t p = 0; p < np; p++) {
+		todo[p] = !ctx.done[p];
+		ctx.total_todo += todo[p];
+	}
+	farm.todo = todo;
+	ctx.progress = !quiet && isatty(STDERR_FILENO);
+	ctx.wall0 = run_wall_seconds();
+	int st = dist_run(&farm);
+	if (ctx.progress)
+		report_progress(&ctx, 1);
+	if (st != EXIT_OK) {
+		if (st == EXIT_INTERRUPT)
+			opts_error("interrupted: %zu of %zu points are kept in %s; rerun with --resume "
+				   "to finish", ctx.ndone, np, jpath);
+		else if (st == EXIT_OUTPUT)
+			opts_error("cannot write the journal %s: %s", jpath, strerror(errno));
+		else
+			opts_error("the sweep stopped: %zu of %zu points are kept in %s; rerun with "
+				   "--resume to finish", ctx.ndone, np, jpath);
+		code = st;
+		goto out;
+	}
+	code = write_result(out, &ctx, (int)threads, command_line);
+	journal_close(ctx.j, code == EXIT_OK);
+	ctx.j = NULL;
+	if (code == EXIT_OK) {
+		double cpu = 0;
+		for (size_t p = 0; p < np; p++)
+			cpu += ctx.cpu[p];
+		if (!quiet)
+			fprintf(stderr, "lyapunov-sweep: %zu points in %.1f s (CPU %.1f s in the "
+				"points; %d rank%s x %ld thread%s), %zu failed: %s\n", np,
+				run_wall_seconds() - ctx.wall0, cpu, dist_size(),
+				dist_size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s",
+				ctx.nfailed, out);
+		if (ctx.nfailed)
+			code = EXIT_SOLVER;
+	}
+out:
+	journal_close(ctx.j, 0);
+	free_ctx(&ctx);
+	free(todo);
+	free(header);
+	free(jpath);
+	free(m.v[0]);
+	free(m.v[1]);
+	return code;
+}

@@ -1,0 +1,32 @@
+# How sweeps spread their values (issue 6): the worker threads of one
+# process (src/cli/farm.c) always; with -Dmpi=enabled the MPI hand-out
+# (src/cli/mpi_sweep.c) under `mpirun -n 2`, one test per mode of
+# test_mpi_farm.c (what each catches is in its opening comment).  The
+# sources come from src/cli: these layers belong to the program, not the
+# library.
+cli = meson.project_source_root() / 'src' / 'cli'
+cli_inc = include_directories('../../src/cli')
+
+test('test_farm', executable('test_farm', 'test_farm.c', cli / 'farm.c', cli / 'opts.c',
+    include_directories: cli_inc, dependencies: [stickslip_dep, dependency('threads')]),
+  suite: 'mpi', timeout: 60)
+
+if mpi.found()
+  mpirun = find_program('mpirun', 'mpiexec', required: false)
+  test_mpi_farm = executable('test_mpi_farm', 'test_mpi_farm.c', cli / 'farm.c',
+    cli / 'opts.c', cli / 'mpi_sweep.c',
+    include_directories: cli_inc, dependencies: [stickslip_dep, mpi, dependency('threads')])
+  if mpirun.found()
+    # Open MPI refuses root without these; --oversubscribe: 2 ranks on what
+    # may be fewer free cores (the ranks poll without spinning)
+    mpi_env = {'OMPI_ALLOW_RUN_AS_ROOT': '1', 'OMPI_ALLOW_RUN_AS_ROOT_CONFIRM': '1',
+               'OMPI_MCA_rmaps_base_oversubscribe': '1'}
+    foreach mode : ['ok', 'fail', 'mismatch', 'leave0', 'leave1']
+      test('mpi_farm_' + mode, mpirun, args: ['-n', '2', test_mpi_farm, mode],
+        env: mpi_env, suite: 'mpi', timeout: 60, is_parallel: false)
+    endforeach
+  else
+    warning('-Dmpi=enabled but no mpirun/mpiexec: the MPI tests are not registered '
+            + '(Debian: apt-get install openmpi-bin)')
+  endif
+endif

@@ -1,0 +1,128 @@
+/* test_mpi_farm.c -- the MPI hand-out of a sweep (src/cli/mpi_sweep.c), run
+ * as `mpirun -n 2 test_mpi_farm MODE` (ranks may share cores).
+ *
+ * Synthetic values as test_farm.c (rec[1] = i^2 + 0.5; rec[2] = the rank
+ * that computed it; 0-15 ms each).  Modes, each with the defect it catches:
+ *   ok        every value delivered to rank 0 exactly once with its own
+ *             record, and both ranks computed some: lost, duplicated or
+ *             misplaced records; a hand-out that leaves a rank idle
+ *   fail      rank 1's compute fails at its 3rd value: rank 0's dist_run
+ *             returns that exit code, rank 1's too, within seconds: a
+ *             failing rank that makes the job hang
+ *   mismatch  rank 1 runs other settings (fingerprint): refused with
+ *             EXIT_USAGE: ranks silently computing a different sweep
+ *   leave0    rank 0 returns without dist_run (its journal could not be
+ *             opened): rank 1's dist_run returns EXIT_OK, no hang
+ *   leave1    rank 1 returns without dist_run: rank 0's dist_run fails
+ *             instead of waiting for it
+ * Each rank exits 0 when it saw what it should, 1 otherwise; mpirun's exit
+ * status is then the test's.  The whole run is bounded by meson's timeout.
+ */
+#include <stdlib.h>
+#include <unistd.h>
+
+#include "../c/check.h"
+#include "dist.h"
+#include "farm.h"
+#include "opts.h"
+
+enum { N = 60 };
+
+typedef struct {
+	int fail;            /* rank 1 fails at its 3rd value */
+	int seen;            /* values this rank computed */
+	int count[N], by_rank[2], bad;
+} tctx;
+
+static double
+wall(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static int
+compute(size_t i, double *rec, char *msg, farm_poll_fn poll, void *pd, void *ctx)
+{
+	tctx *c = ctx;
+	for (int k = 0; k < (int)(i % 4) * 5; k++) {
+		if (poll(pd))
+			return FARM_ABANDONED;
+		usleep(1000);
+	}
+	/* one thread a rank in this test: no race on seen */
+	if (c->fail && dist_rank() == 1 && ++c->seen == 3) {
+		snprintf(msg, FARM_MSG, "value %zu: injected failure", i);
+		return EXIT_SOLVER;
+	}
+	rec[0] = (double)i;
+	rec[1] = (double)i * (double)i + 0.5;
+	rec[2] = dist_rank();
+	return 0;
+}
+
+static int
+done(const double *rec, const char *msg, void *data)
+{
+	tctx *c = data;
+	(void)msg;
+	size_t i = (size_t)rec[0];
+	int r = (int)rec[2];
+	if (i >= N || rec[1] != (double)i * (double)i + 0.5 || r < 0 || r > 1)
+		c->bad++;
+	else {
+		c->count[i]++;
+		c->by_rank[r]++;
+	}
+	return 0;
+}
+
+int
+main(int argc, char **argv)
+{
+	const char *mode = argc > 1 ? argv[1] : "ok";
+	opts_set_command("test_mpi_farm");
+	if (dist_begin("test_mpi_farm") != EXIT_OK)
+		return 1;
+	if (dist_size() != 2) {
+		fprintf(stderr, "test_mpi_farm: run me as mpirun -n 2 (size is %d)\n", dist_size());
+		return dist_end(1);
+	}
+	int rank = dist_rank();
+	tctx c;
+	memset(&c, 0, sizeof c);
+	c.fail = strcmp(mode, "fail") == 0;
+	farm_spec f = { N, 3, NULL, 1, compute, &c, done, &c, NULL, "settings" };
+	if (strcmp(mode, "mismatch") == 0 && rank == 1)
+		f.fingerprint = "other settings";
+	if ((strcmp(mode, "leave0") == 0 && rank == 0) || (strcmp(mode, "leave1") == 0 && rank == 1))
+		return dist_end(EXIT_USAGE) == EXIT_USAGE ? 0 : 1;   /* dist_end sees to the rest */
+	double t0 = wall();
+	int r = dist_run(&f);
+	double el = wall() - t0;
+	CHECK(el < 20, "%s, rank %d: dist_run took %.1f s", mode, rank, el);
+	if (strcmp(mode, "ok") == 0) {
+		CHECK(r == EXIT_OK, "ok, rank %d: dist_run returned %d", rank, r);
+		if (rank == 0) {
+			CHECK(c.bad == 0, "ok: %d damaged records", c.bad);
+			for (int i = 0; i < N; i++)
+				CHECK(c.count[i] == 1, "ok: value %d delivered %d times", i, c.count[i]);
+			CHECK(c.by_rank[0] > 0 && c.by_rank[1] > 0,
+			      "ok: rank 0 computed %d values, rank 1 %d: one of them idle",
+			      c.by_rank[0], c.by_rank[1]);
+		}
+	} else if (strcmp(mode, "fail") == 0) {
+		CHECK(r == EXIT_SOLVER, "fail, rank %d: dist_run returned %d, want %d", rank, r,
+		      EXIT_SOLVER);
+	} else if (strcmp(mode, "mismatch") == 0) {
+		CHECK(r == EXIT_USAGE, "mismatch, rank %d: dist_run returned %d, want %d", rank, r,
+		      EXIT_USAGE);
+	} else if (strcmp(mode, "leave0") == 0) {
+		CHECK(r == EXIT_OK, "leave0, rank 1: dist_run returned %d, want 0", r);
+	} else if (strcmp(mode, "leave1") == 0) {
+		CHECK(r != EXIT_OK, "leave1, rank 0: dist_run returned 0 without rank 1");
+	}
+	int failures = check_done(mode);
+	return dist_end(failures ? 1 : 0);
+}
