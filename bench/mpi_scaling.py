@@ -247,7 +247,7 @@ def main() -> int:
         f"A 10^4 x 10^2 map (10^6 points) at the quick defaults: {est['quick_mean']:.3f} s x "
         f"10^6 = {est['quick_cpu_hours']:.0f} CPU hours; at T = 1e5: {est['long_cpu_hours']:.0f}"
         " CPU hours.  Wall time on P cores, if the values keep every core busy (the "
-        "hand-out costs ~1 ms a value against ~0.6 s of work):",
+        f"hand-out costs ~1 ms a value against ~{est['quick_mean']:.1f} s of work):",
         "",
         "| cores | quick defaults | T = 1e5 |",
         "| --- | --- | --- |",

@@ -11,8 +11,8 @@
 #   3. meson setup + compile in build/ (BUILD_DIR overrides; extra meson
 #      options in MESON_OPTIONS)
 # STICKSLIP_MPI=1 also installs Open MPI (openmpi-bin: mpirun; libopenmpi-dev)
-# and builds the MPI variants of the sweeps (-Dmpi=enabled; README, "Sweeps
-# on a cluster"); without it nothing of MPI is needed.
+# and builds the MPI variants of the sweeps (-Dmpi=enabled; README, "Lyapunov
+# maps, and sweeps on a cluster"); without it nothing of MPI is needed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 top=$PWD

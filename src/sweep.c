@@ -244,13 +244,15 @@ ss_sweep_run(const ss_sweep_spec *sp, const unsigned char *todo, ss_sweep_done_f
 	if (!tid)
 		return SS_ENOMEM;
 	p.running = 0;
+	/* under the lock: a worker may finish its values, and decrement running,
+	 * before pthread_create returns here */
+	pthread_mutex_lock(&p.lock);
 	for (int k = 0; k < nt; k++)
 		if (pthread_create(&tid[k], NULL, worker, &p) == 0)
 			p.running++;
 		else
 			tid[k] = 0;
 	int result = p.running ? SS_SUCCESS : SS_ENOMEM;
-	pthread_mutex_lock(&p.lock);
 	while (remaining > 0 && result == SS_SUCCESS) {
 		while (!p.head && p.running > 0)
 			pthread_cond_wait(&p.ready, &p.lock);

@@ -8,6 +8,8 @@ Pure Python on numpy, h5py and matplotlib (pinned in requirements.txt).
                                               to the two entry points below)
   python -m stickslip_tools.plot_bifurcation FILE.h5   a bifurcation diagram (Fig. 5)
   python -m stickslip_tools.plot_section FILE.h5       section points, (X1, X2) and (X1, V2)
+  python -m stickslip_tools.plot_lyapmap FILE.h5       maps of lambda_max and of the number of
+                                                       positive exponents (lyapunov-sweep)
 
 Modules: classify (the motion classifier), trajio (reading trajectory files),
 plotting (phase portraits), atomic (write-then-rename), scenes (the scene

@@ -18,9 +18,12 @@ if mpi.found()
     include_directories: cli_inc, dependencies: [stickslip_dep, mpi, dependency('threads')])
   if mpirun.found()
     # Open MPI refuses root without these; --oversubscribe: 2 ranks on what
-    # may be fewer free cores (the ranks poll without spinning)
+    # may be fewer free cores (the ranks poll without spinning).  Under
+    # -Db_sanitize=address no leak report: Open MPI leaks ~120 kB at
+    # MPI_Finalize in components it has unloaded by then, which LSan cannot
+    # name to suppress; farm.c's own leaks are checked by test_farm.
     mpi_env = {'OMPI_ALLOW_RUN_AS_ROOT': '1', 'OMPI_ALLOW_RUN_AS_ROOT_CONFIRM': '1',
-               'OMPI_MCA_rmaps_base_oversubscribe': '1'}
+               'OMPI_MCA_rmaps_base_oversubscribe': '1', 'ASAN_OPTIONS': 'detect_leaks=0'}
     foreach mode : ['ok', 'fail', 'mismatch', 'leave0', 'leave1']
       test('mpi_farm_' + mode, mpirun, args: ['-n', '2', test_mpi_farm, mode],
         env: mpi_env, suite: 'mpi', timeout: 60, is_parallel: false)
