@@ -243,6 +243,11 @@ main(void)
 		       vs[i], a.n, b, c.n, d);
 		free(a.t); free(a.y); free(c.t); free(c.y);
 	}
+	crossings *all[] = { &r1, &r2, &ref, &cv, &cv100, &ck };
+	for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
+		free(all[i]->t);
+		free(all[i]->y);
+	}
 	printf("%d passed, %d failed\n", checks - failures, failures);
 	return failures ? 1 : 0;
 }
