@@ -266,8 +266,6 @@ methods(void)
 		{ "cvode dense solver, rtol 1e-8, cgs/10, 7 vectors + sum rule",
 		  { "", NULL, NULL, 1e-8, 10, 1, 0 } },
 		{ "cvode-block, rtol 1e-8, cgs/0.5, 8 vectors", { "", NULL, NULL, 1e-8, 0.5, 0, 0 } },
-		{ "cvode-block, rtol 1e-8, cgs/10, 7 vectors + sum rule",
-		  { "", NULL, NULL, 1e-8, 10, 1, 0 } },
 		{ "cvode-block, rtol 1e-7, cgs/50, 7 vectors + sum rule",
 		  { "", NULL, NULL, 1e-7, 50, 1, 0 } },
 		{ "cvode-block, rtol 1e-6, cgs/10, 7 vectors + sum rule",

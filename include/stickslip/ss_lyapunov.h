@@ -25,7 +25,7 @@
  * ln(DBL_EPSILON) / dt_ortho; well before, it loses digits (eps e^spread
  * relative per interval).  The result reports the largest spread seen.
  * With all n vectors the spread includes the most contracting exponent
- * (~ -300 on the sliding model: dt_ortho <= ~0.05 for a correct lambda_n);
+ * (~ -300 on the sliding model: dt_ortho <= ~0.02 for a correct lambda_n);
  * with last_from_trace it is lambda_1 - lambda_{n-1} only, so dt_ortho can
  * be ~20 / (lambda_1 - lambda_{n-1}).
  *
@@ -41,6 +41,10 @@
  * alone, whose alignment is done, measures it: the classification treats
  * lambda_i as zero when
  *   |lambda_i| <= tol_i = z se_i + |lambda_i - lambda_i(second half)|.
+ * (A complex-conjugate pair, at a fixed point or as Floquet multipliers,
+ * shares its growth between its two exponents in a proportion that
+ * oscillates with the pair's rotation: an O(1/T) split the band can miss;
+ * the pair's sum has no such term.)
  *
  * Classification (from the counts of positive, zero, negative exponents):
  * all negative: fixed point; one zero, rest negative: periodic; m >= 2

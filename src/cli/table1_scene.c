@@ -355,7 +355,7 @@ table1_scene(const char *dir, int paper, int quiet, const char *command_line)
 	if (!quiet)
 		fprintf(stderr, "[Table 1] 12 rows and a single-precision check of lambda_8, "
 			"on 2 threads: %s\n", paper ? "rk4 h = 0.001, cgs every 0.5, T = 1e5 (the "
-			"paper's method; ~15 min)" : "cvode rtol 1e-8, T = 1e4 (~30 s)");
+			"paper's method; ~8 min on 2 cores)" : "cvode rtol 1e-8, T = 1e4 (~30 s)");
 	pthread_t th[2];
 	int nth = 0;
 	for (int i = 0; i < 2; i++)

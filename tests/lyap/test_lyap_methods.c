@@ -16,9 +16,12 @@
  *   (3 se + the half-window change): tolerance sqrt(tol_a^2 + tol_b^2).
  * Both would miss a defect shared by the two paths; the known-answer tests
  * (linear, Lorenz, fixed points) cover those.  What this catches: the
- * block linear solver or the extended Jacobian being wrong (CVODE then
- * integrates another tangent flow, or fails), the transient or reset
- * handling differing between stepper types.
+ * CVODE path integrating another flow (a wrong tangent layout or error
+ * weights that let the vectors drift), the transient, reset or counter
+ * handling differing between stepper types.  A poor Newton matrix in the
+ * block solver is not caught: CVODE's error test still holds the result,
+ * the run only takes more steps (a mutant that skips the tangent blocks
+ * passes, 3x slower): bench/bench_lyapunov.c is where that shows.
  *
  * Structured vs dense: V0 = 0.025, T = 100 after 100, RK4: the same
  * arithmetic up to the order of the sums, on an orbit that does not
