@@ -273,3 +273,4 @@ register(SceneKind(DEFAULT_KIND, validate_trajectory, run_trajectory))
 # last, so that every name it takes from here exists.
 from . import scenes_bifurcation  # noqa: E402,F401
 from . import scenes_work_precision  # noqa: E402,F401  (issue 5)
+from . import scenes_table1  # noqa: E402,F401  (issue 4)

@@ -1,0 +1,56 @@
+"""The "table1" scene kind (registered with scenes.register): the Lyapunov
+spectra at Table 1's 12 values of V0 beside the published ones.
+
+Manifest entry (written by src/cli/table1_scene.c):
+{"kind": "table1", "id": "table1", "figure": "Table 1", "file": "table1.h5",
+ "published": <path of data/table1.csv>, "paper_text": ...}
+
+The Markdown comes from table1.render(); this module only wraps it as a
+scene and reads the verdicts for the summary table: the scene agrees when
+every row's verdict is "reproduces" (table1_scene.c decides the verdicts;
+values that differ are listed with their explanations in the scene).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from . import table1
+from .scenes import Context, ManifestError, SceneKind, SceneResult, _string, register
+
+
+def validate_table1(scene: dict, where: str) -> None:
+    _string(scene, "file", where, True)
+    _string(scene, "figure", where, False)
+    if Path(scene["file"]).name != scene["file"]:
+        raise ManifestError(f"{where}: 'file' must be a file name in the report directory")
+
+
+def run_table1(scene: dict, ctx: Context) -> SceneResult:
+    res = SceneResult(id=scene["id"], kind="table1", figure=scene.get("figure", "Table 1"),
+                      paper="published Lyapunov exponents")
+    text = table1.render(scene, ctx.dir)
+    lines = text.splitlines()
+    if lines and lines[0].startswith("## "):
+        lines[0] = "#" + lines[0]   # the report's scenes are '###' sections
+    # and their subsections '####'
+    res.lines += [("#" + line if line.startswith("###") else line) if i else line
+                  for i, line in enumerate(lines)] + [""]
+    try:
+        import h5py
+        with h5py.File(Path(ctx.dir) / scene["file"], "r") as f:
+            rows = [str(s) for s in f["table1/v0"].attrs["verdict"]]
+            f_v0 = f["table1/v0"][:]
+    except (OSError, KeyError) as e:
+        res.measured = "not measured"
+        res.error = f"{scene['file']}: {e}"
+        return res
+    ok = sum(r.startswith("reproduces") for r in rows)
+    bad = [f"{v:g}: {r}" for v, r in zip(f_v0, rows) if not r.startswith("reproduces")]
+    res.measured = (f"{ok} of {len(rows)} rows reproduce"
+                    + (f"; {'; '.join(bad)}" if bad else "") + " (per-value verdicts in the scene)")
+    res.agree = ok == len(rows)
+    return res
+
+
+register(SceneKind("table1", validate_table1, run_table1))
