@@ -185,16 +185,8 @@ load(const ss_sweep_result *r, void *data)
 static void
 report_progress(bif_ctx *c, int final)
 {
-	double now = run_wall_seconds();
-	if (!final && now < c->next_report)
-		return;
-	c->next_report = now + 0.5;
-	double el = now - c->wall0;
-	double eta = c->finished_now ? el * (double)(c->total_todo - c->finished_now)
-				      / (double)c->finished_now : 0;
-	fprintf(stderr, "\rbifurcation: %zu / %zu values, %.1f s elapsed, ~%.0f s left   %s",
-		c->ndone, c->sp->n, el, eta, final ? "\n" : "");
-	fflush(stderr);
+	run_sweep_progress("bifurcation", "values", c->ndone, c->sp->n, c->finished_now, c->total_todo,
+			   c->wall0, &c->next_report, final);
 }
 
 static int

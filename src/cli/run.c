@@ -55,6 +55,21 @@ run_wall_seconds(void)
 	return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+void
+run_sweep_progress(const char *label, const char *unit, size_t done, size_t total,
+		   size_t finished_now, size_t todo, double wall0, double *next_report, int final)
+{
+	double now = run_wall_seconds();
+	if (!final && now < *next_report)
+		return;
+	*next_report = now + 0.5;
+	double el = now - wall0;
+	double eta = finished_now ? el * (double)(todo - finished_now) / (double)finished_now : 0;
+	fprintf(stderr, "\r%s: %zu / %zu %s, %.1f s elapsed, ~%.0f s left   %s", label, done,
+		total, unit, el, eta, final ? "\n" : "");
+	fflush(stderr);
+}
+
 int
 run_write_provenance(struct h5out *h, const char *kind, const ss_params *p,
 		     const ss_stepper_type *type, const ss_stepper_config *cfg,

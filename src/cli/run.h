@@ -34,6 +34,13 @@ int run_write_provenance(struct h5out *h, const char *kind, const ss_params *p,
 			 const char *command_line);
 int run_write_stats(struct h5out *h, const ss_stepper_stats *st, double cpu_s);
 
+/* The progress line of a sweep on stderr, at most twice a second (always
+ * when final): "LABEL: DONE / TOTAL UNIT, E s elapsed, ~R s left", the
+ * estimate from the FINISHED_NOW of TODO values done by this run. */
+void run_sweep_progress(const char *label, const char *unit, size_t done, size_t total,
+			size_t finished_now, size_t todo, double wall0, double *next_report,
+			int final);
+
 double run_cpu_seconds(void);
 double run_wall_seconds(void);
 
