@@ -11,5 +11,6 @@
 #include "ss_sweep.h"
 #include "ss_lyapunov.h"
 #include "ss_fixedpoint.h"
+#include "ss_orbit.h"
 
 #endif
