@@ -4,7 +4,15 @@
  *   paper  RK4, h = 0.001, classical Gram-Schmidt every 0.5, 8 tangent
  *          vectors with the model's structured J v (tangent.c), the state
  *          transient 1e4 by RK4;
- *   fast   CVODE (BDF) with the block linear solver on the tangent system
+ *   fast   first the attractor shortcut (ss_orbit_spectrum, as
+ *          `stickslip lyapunov --attractor auto`): the trajectory by rkck
+ *          at rtol 1e-8 from zero, looking for a stable fixed point or
+ *          periodic orbit (section V1 = 0 rising, cycles of up to 400
+ *          crossings) within the transient + T, giving up when no
+ *          near-return comes for 5000 after the transient; when one is
+ *          found, its exact exponents (Jacobian eigenvalues, Floquet
+ *          multipliers by rk8pd at rtol 1e-11) are the answer.  Otherwise:
+ *          CVODE (BDF) with the block linear solver on the tangent system
  *          (cvode_block.c) and compiled vector kernels (nvector_fast.c),
  *          rtol 1e-8 (the tangent vectors 1e-6 relative to their norms),
  *          atol 1e-10, 7 vectors re-orthonormalised every 10 and
@@ -28,7 +36,8 @@
  *                             (~15 min on 2 cores: the paper method is
  *                             ~900 s of CPU)
  *   bench_lyapunov --subset F the paper method on a fraction F of each T
- *                             (its cost is linear in T: a fixed step), the
+ *                             and transient (its cost is linear in the
+ *                             time integrated: a fixed step), the
  *                             CPU extrapolated by 1/F and its exponents not
  *                             compared; the fast method as in full mode
  *   bench_lyapunov --methods  the cost per unit time of every way to get
@@ -76,11 +85,105 @@ typedef struct {
 } method;
 
 static const method PAPER = { "paper: rk4 h=0.001, cgs/0.5, 8 vectors", NULL, NULL, 0, 0.5, 0, 0 };
-static const method FAST = { "fast: cvode-block rtol 1e-8, cgs/10, 7 vectors + sum rule", NULL,
+static const method FAST = { "fast: attractor shortcut (rk8pd 1e-11 maps, rkck 1e-8 search), "
+			     "else cvode-block rtol 1e-8, cgs/10, 7 vectors + sum rule", NULL,
 			     NULL, 1e-8, 10, 1, 0 };
 
-static ss_lyap_result *
+/* A row's answer, from either path. */
+typedef struct {
+	double ex[NE], se[NE], tol[NE];
+	int orbit;               /* SS_ORBIT_*: how the fast method got it */
+	ss_lyap_result *lyap;    /* the time average's, when it ran */
+} answer;
+
+static void
+answer_free(answer *a)
+{
+	if (a)
+		ss_lyap_result_free(a->lyap);
+	free(a);
+}
+
+static ss_lyap_result *run_average(const method *m, double v0, double T, double t_tr,
+				   double *cpu);
+
+/* The fast method's attractor shortcut; NULL when it found nothing (or
+ * failed, with a message). */
+static answer *
+run_orbit(double v0, double T, double t_tr, double *cpu)
+{
+	ss_params p;
+	ss_params_default(&p);
+	p.v0 = v0;
+	ss_system sys = ss_model_system(&p);
+	ss_stepper_config sc, oc;
+	ss_stepper_config_default(&sc);
+	sc.rtol = 1e-8;
+	sc.atol = 1e-10;
+	oc = sc;
+	oc.rtol = 1e-11;
+	oc.atol = 1e-13;
+	ss_orbit_spec sp;
+	ss_orbit_spec_default(&sp);
+	sp.index = SS_V1;
+	sp.max_period = 400;
+	sp.t_search = t_tr + T;
+	sp.t_quiet = 5000;
+	sp.t_quiet_after = t_tr;
+	double y0[NE] = { 0 };
+	ss_orbit_result *r = NULL;
+	char msg[2048];
+	double c0 = thread_cpu();
+	int st = ss_orbit_spectrum(&sys, ss_model_tangent, ss_stepper_rkck, &sc, ss_stepper_rk8pd,
+				   &oc, &sp, 3.0, 0, y0, &r, msg, sizeof msg);
+	*cpu = thread_cpu() - c0;
+	answer *a = NULL;
+	if (st != SS_SUCCESS)
+		fprintf(stderr, "V0 = %g, attractor search: %s\n", v0, msg);
+	else if (r->kind != SS_ORBIT_NONE && (a = calloc(1, sizeof *a))) {
+		for (int i = 0; i < NE; i++) {
+			a->ex[i] = r->exponents[i];
+			a->se[i] = r->error[i];
+			a->tol[i] = r->tolerance[i];
+		}
+		a->orbit = r->kind;
+	}
+	ss_orbit_result_free(r);
+	return a;
+}
+
+static answer *
 run(const method *m, double v0, double T, double t_tr, double *cpu)
+{
+	double c_orbit = 0;
+	if (m == &FAST) {
+		answer *a = run_orbit(v0, T, t_tr, &c_orbit);
+		if (a) {
+			*cpu = c_orbit;
+			return a;
+		}
+	}
+	ss_lyap_result *r = run_average(m, v0, T, t_tr, cpu);
+	*cpu += c_orbit;
+	if (!r)
+		return NULL;
+	answer *a = calloc(1, sizeof *a);
+	if (!a) {
+		ss_lyap_result_free(r);
+		return NULL;
+	}
+	for (int i = 0; i < NE; i++) {
+		a->ex[i] = r->exponents[i];
+		a->se[i] = r->se[i];
+		a->tol[i] = r->tolerance[i];
+	}
+	a->orbit = SS_ORBIT_NONE;
+	a->lyap = r;
+	return a;
+}
+
+static ss_lyap_result *
+run_average(const method *m, double v0, double T, double t_tr, double *cpu)
 {
 	ss_params p;
 	ss_params_default(&p);
@@ -116,7 +219,7 @@ run(const method *m, double v0, double T, double t_tr, double *cpu)
 
 typedef struct {
 	double frac;            /* the paper method's share of T (1: full) */
-	ss_lyap_result *res[2][NROWS];
+	answer *res[2][NROWS];
 	double cpu[2][NROWS];
 	size_t next;
 	pthread_mutex_t lock;
@@ -149,15 +252,28 @@ table_worker(void *data)
 		size_t r = i % NROWS;
 		double T = row_T(r) * (which == 0 ? s->frac : 1);
 		double cpu;
-		ss_lyap_result *res = run(which == 0 ? &PAPER : &FAST, V0S[r], T, row_transient(r),
-					  &cpu);
+		/* subset: the transient shrinks with T, so that the paper method's
+		 * cost (linear in the time integrated: a fixed step) extrapolates
+		 * by 1 / frac as a whole */
+		double t_tr = row_transient(r) * (which == 0 ? s->frac : 1);
+		answer *res = run(which == 0 ? &PAPER : &FAST, V0S[r], T, t_tr, &cpu);
 		pthread_mutex_lock(&s->lock);
 		s->res[which][r] = res;
 		s->cpu[which][r] = cpu;
-		fprintf(stderr, "  V0 = %-5g %-5s T = %-7g %7.1f s cpu\n", V0S[r],
-			which ? "fast" : "paper", T, cpu);
+		fprintf(stderr, "  V0 = %-5g %-5s T = %-7g %7.1f s cpu %s\n", V0S[r],
+			which ? "fast" : "paper", T, cpu,
+			!res ? "FAILED" : res->orbit == SS_ORBIT_PERIODIC ? "(periodic orbit)"
+			: res->orbit == SS_ORBIT_FIXED_POINT ? "(fixed point)" : "(time average)");
 		pthread_mutex_unlock(&s->lock);
 	}
+}
+
+static const char *
+how(const answer *b)
+{
+	return b->orbit == SS_ORBIT_PERIODIC ? "periodic orbit (Floquet)"
+	       : b->orbit == SS_ORBIT_FIXED_POINT ? "fixed point (eigenvalues)"
+	       : "time average (cvode-block)";
 }
 
 static int
@@ -190,11 +306,13 @@ table(double frac)
 	printf("\nTable 1 at the paper's settings (T = 1e5, 5e5 at V0 = 0.03), %s\n",
 	       frac < 1 ? "the paper method on a subset, extrapolated" : "both methods in full");
 	printf("  %s\n  %s\n\n", PAPER.name, FAST.name);
-	printf("  V0      cpu paper   cpu fast   ratio   max |dev| (units of the combined error)\n");
+	printf("  V0      cpu paper   cpu fast   ratio   max |dev| (units of the combined error)"
+	       "   fast by\n");
 	double cp = 0, cf = 0;
 	int all_same = 1;
 	for (size_t r = 0; r < NROWS; r++) {
-		ss_lyap_result *a = s.res[0][r], *b = s.res[1][r];
+		ss_lyap_result *a = s.res[0][r] ? s.res[0][r]->lyap : NULL;
+		answer *b = s.res[1][r];
 		if (!a || !b) {
 			fprintf(stderr, "bench_lyapunov: V0 = %g failed (see above)\n", V0S[r]);
 			return 1;
@@ -209,19 +327,20 @@ table(double frac)
 				double xa = i == NE - 1 ? a->last_from_trace : a->exponents[i];
 				double sa = i == NE - 1 ? a->last_from_trace_se : a->se[i];
 				double tol = CHAOTIC[r] ? 3 * hypot(sa, b->se[i])
-							: hypot(a->tolerance[i], b->tolerance[i]);
-				double dv = fabs(xa - b->exponents[i]) / tol;
+							: hypot(a->tolerance[i], b->tol[i]);
+				double dv = fabs(xa - b->ex[i]) / tol;
 				if (dv > worst) {
 					worst = dv;
 					worst_i = i + 1;
 				}
 			}
 			all_same &= worst <= 1;
-			printf("  %-6g %9.1f s %9.1f s %7.1f   %.2f (lambda_%d)%s\n", V0S[r], cpu_p,
-			       cpu_f, cpu_p / cpu_f, worst, worst_i, worst <= 1 ? "" : "  DIFFERS");
+			printf("  %-6g %9.1f s %9.1f s %7.1f   %.2f (lambda_%d)%s   %s\n", V0S[r],
+			       cpu_p, cpu_f, cpu_p / cpu_f, worst, worst_i,
+			       worst <= 1 ? "" : "  DIFFERS", how(b));
 		} else {
-			printf("  %-6g %9.1f s %9.1f s %7.1f   (not compared: subset)\n", V0S[r],
-			       cpu_p, cpu_f, cpu_p / cpu_f);
+			printf("  %-6g %9.1f s %9.1f s %7.1f   (not compared: subset)   %s\n", V0S[r],
+			       cpu_p, cpu_f, cpu_p / cpu_f, how(b));
 		}
 	}
 	printf("\n  total  %9.1f s %9.1f s %7.1f   CPU ratio paper / fast\n", cp, cf, cp / cf);
@@ -234,14 +353,14 @@ table(double frac)
 		printf("\n  lambda_8 (log2 units): paper method QR | paper sum rule | fast sum rule\n");
 		for (size_t r = 0; r < NROWS; r++)
 			printf("  %-6g %9.2f %12.2f %12.2f\n", V0S[r],
-			       s.res[0][r]->exponents[NE - 1] / M_LN2,
-			       s.res[0][r]->last_from_trace / M_LN2,
-			       s.res[1][r]->exponents[NE - 1] / M_LN2);
+			       s.res[0][r]->lyap->exponents[NE - 1] / M_LN2,
+			       s.res[0][r]->lyap->last_from_trace / M_LN2,
+			       s.res[1][r]->ex[NE - 1] / M_LN2);
 	}
 	for (size_t r = 0; r < NROWS; r++) {
-		ss_lyap_result_free(s.res[0][r]);
-		ss_lyap_result_free(s.res[1][r]);
-		ss_lyap_result_free(f.res[1][r]);
+		answer_free(s.res[0][r]);
+		answer_free(s.res[1][r]);
+		answer_free(f.res[1][r]);
 	}
 	return 0;
 }
@@ -286,7 +405,7 @@ methods(void)
 									 : ss_stepper_cvode;
 		}
 		double cpu, T = 2000;
-		ss_lyap_result *r = run(&m, 0.002, T, 1000, &cpu);
+		ss_lyap_result *r = run_average(&m, 0.002, T, 1000, &cpu);
 		if (!r)
 			return 1;
 		printf("  %-72s %8.2fs %9.3f %9ld %+8.4f\n", m.name, cpu, 1e3 * cpu / (T + 1000),

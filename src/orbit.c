@@ -58,6 +58,7 @@ ss_orbit_spec_default(ss_orbit_spec *spec)
 	spec->max_newton = 20;
 	spec->t_quiet = 0;
 	spec->t_quiet_after = 0;
+	spec->resolution = 1e-9;
 }
 
 void
@@ -137,6 +138,10 @@ spec_check(const ss_orbit_spec *sp, size_t n, char *msg, size_t len)
 	    || !isfinite(sp->t_quiet_after)) {
 		ss_msg(msg, len, "orbit: t_quiet = %g and t_quiet_after = %g must be finite "
 		       "numbers >= 0", sp->t_quiet, sp->t_quiet_after);
+		return SS_EINVAL;
+	}
+	if (!(sp->resolution > 0 && sp->resolution < 1)) {
+		ss_msg(msg, len, "orbit: resolution = %g must lie in (0, 1)", sp->resolution);
 		return SS_EINVAL;
 	}
 	if (sp->max_newton < 1) {
@@ -227,9 +232,18 @@ monodromy(ss_stepper *ext, const double *x, double T, double *z, double *M, doub
 }
 
 
-/* The maps Phi_s (row-major n x n) over [times[s-1], times[s]] (times[-1]
- * = 0) of the tangent system from x, the tangent vectors reset to I at
- * each crossing, their product into M and the trace integral. */
+/* Each return is cut into this many pieces of equal length for the
+ * periodic QR: a direction that contracts by more than the resolution
+ * within one piece cannot be resolved from maps started at I (its column
+ * is below the integration's error), so the pieces should be short next
+ * to 1 / |lambda_i| ln(1 / resolution); 16 a return is ~1.4 time units on
+ * the sliding model (returns ~22). */
+#define PIECES 16
+
+/* The maps Phi_s (row-major n x n), s = 0 .. PIECES k - 1, over the
+ * pieces of the returns [times[c-1], times[c]] (times[-1] = 0) of the
+ * tangent system from x, the tangent vectors reset to I at each piece's
+ * start, their product into M and the trace integral. */
 static int
 segments(ss_stepper *ext, const double *x, const double *times, long k, double *z,
 	 double *phis, double *M, double *trint, ss_orbit_result *r, char *msg, size_t len)
@@ -248,13 +262,16 @@ segments(ss_stepper *ext, const double *x, const double *times, long k, double *
 	ss_stepper_get_stats(ext, &before);
 	double t = 0;
 	int st = SS_SUCCESS;
-	for (long sg = 0; sg < k && st == SS_SUCCESS; sg++) {
+	for (long sg = 0; sg < PIECES * k && st == SS_SUCCESS; sg++) {
 		memset(z + n, 0, (n * n + 1) * sizeof(double));
 		for (size_t c = 0; c < n; c++)
 			z[n + c * n + c] = 1.0;
+		long cr = sg / PIECES, pc = sg % PIECES;
+		double ta = cr == 0 ? 0.0 : times[cr - 1], tb = times[cr];
+		double t_to = pc == PIECES - 1 ? tb : ta + (tb - ta) * (double)(pc + 1) / PIECES;
 		st = ss_stepper_reset(ext, t, z);
 		if (st == SS_SUCCESS)
-			st = ss_stepper_advance(ext, times[sg], &t, z);
+			st = ss_stepper_advance(ext, t_to, &t, z);
 		if (st != SS_SUCCESS)
 			break;
 		double *P = phis + (size_t)sg * n * n;
@@ -292,16 +309,18 @@ segments(ss_stepper *ext, const double *x, const double *times, long k, double *
  * and lambda_n by the sum rule. */
 static int
 periodic_qr(ss_orbit_result *r, const double *phis, long k, double T, double trint,
-	    char *msg, size_t len)
+	    double resolution, char *msg, size_t len)
 {
+	double lres = log(fmax(1e3 * DBL_EPSILON, resolution));
 	size_t n = r->n, m = n - 1;
 	double rr = fmax(PQR_MIN, ceil(PQR_TIME / T));
 	rr = fmin(rr, fmax(2.0, floor(PQR_STEPS / (double)k)));
 	long R = (long)rr;
 	double *Q = calloc(n * m, sizeof(double)), *Z = malloc(n * m * sizeof(double));
 	double *lr = malloc(m * sizeof(double)), *acc = calloc(m, sizeof(double));
+	int *lost = calloc(m, sizeof(int));
 	int st = SS_SUCCESS;
-	if (!Q || !Z || !lr || !acc) {
+	if (!Q || !Z || !lr || !acc || !lost) {
 		st = SS_ENOMEM;
 		goto done;
 	}
@@ -320,6 +339,15 @@ periodic_qr(ss_orbit_result *r, const double *phis, long k, double T, double tri
 			if ((st = ss_ortho_qr(SS_ORTHO_MGS, 0, n, m, Z, lr)) != SS_SUCCESS)
 				break;
 			memcpy(Q, Z, n * m * sizeof(double));
+			/* a vector that shrank past the resolution against the
+			 * largest within one piece is integration noise */
+			if (rep == 0) {
+				double top = lr[0];
+				for (size_t c = 1; c < m; c++)
+					top = fmax(top, lr[c]);
+				for (size_t c = 0; c < m; c++)
+					lost[c] |= lr[c] - top < lres;
+			}
 			if (rep >= R / 2)
 				for (size_t c = 0; c < m; c++)
 					acc[c] += lr[c];
@@ -337,8 +365,11 @@ periodic_qr(ss_orbit_result *r, const double *phis, long k, double T, double tri
 	r->exponents[n - 1] = trint / T - sum;
 	r->last_from_trace = 1;
 	r->unresolved = 0;
+	for (size_t c = 0; c < m; c++)
+		r->unresolved += lost[c];
 	r->qr_repetitions = R;
 done:
+	free(lost);
 	free(Q);
 	free(Z);
 	free(lr);
@@ -362,7 +393,7 @@ cmp_mod_desc(const void *a, const void *b)
 /* Multipliers and exponents from M, T and the trace integral. */
 static int
 exponents_from_monodromy(ss_orbit_result *r, const double *M, double T, double trint,
-			 char *msg, size_t len)
+			 double resolution, char *msg, size_t len)
 {
 	size_t n = r->n;
 	gsl_matrix *A = gsl_matrix_alloc(n, n);
@@ -392,7 +423,7 @@ exponents_from_monodromy(ss_orbit_result *r, const double *M, double T, double t
 		m[i].mod = hypot(m[i].re, m[i].im);
 	}
 	qsort(m, n, sizeof *m, cmp_mod_desc);
-	r->resolution = 1e3 * DBL_EPSILON * fro;
+	r->resolution = fmax(1e3 * DBL_EPSILON, resolution) * fro;
 	r->unresolved = 0;
 	double sum = 0;
 	for (size_t i = 0; i < n; i++) {
@@ -453,7 +484,7 @@ newton(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp, double *x, lo
 	double *p = malloc(n * sizeof(double)), *f = malloc(n * sizeof(double));
 	double *z = malloc(nz * sizeof(double)), *M = malloc(n * n * sizeof(double));
 	double *times = malloc((size_t)k * sizeof(double));
-	double *phis = malloc((size_t)k * n * n * sizeof(double));
+	double *phis = malloc((size_t)(PIECES * k) * n * n * sizeof(double));
 	gsl_matrix *A = gsl_matrix_alloc(m > 0 ? m : 1, m > 0 ? m : 1);
 	gsl_vector *b = gsl_vector_alloc(m > 0 ? m : 1), *dx = gsl_vector_alloc(m > 0 ? m : 1);
 	gsl_permutation *perm = gsl_permutation_alloc(m > 0 ? m : 1);
@@ -544,9 +575,9 @@ newton(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp, double *x, lo
 	 * the product cannot */
 	st = segments(ext, x, times, k, z, phis, M, &trint, r, msg, len);
 	if (st == SS_SUCCESS)
-		st = exponents_from_monodromy(r, M, T, trint, msg, len);
+		st = exponents_from_monodromy(r, M, T, trint, sp->resolution, msg, len);
 	if (st == SS_SUCCESS && r->unresolved > 0)
-		st = periodic_qr(r, phis, k, T, trint, msg, len);
+		st = periodic_qr(r, phis, PIECES * k, T, trint, sp->resolution, msg, len);
 done:
 	free(times);
 	free(phis);
@@ -600,6 +631,25 @@ ss_orbit_solve(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
 	st = ss_stepper_set_event(base, ss_event_component, spec->direction, &ix);
 	if (st == SS_SUCCESS)
 		st = newton(base, ext, spec, r->x, k, r, msg, len);
+	/* The orbit traversed more than once (a multiplier near -1 makes the
+	 * returns after 2 periods closer than after 1): the smallest d | k
+	 * whose map already closes within 1e3 newton_tol is the period. */
+	for (long d = 1; st == SS_SUCCESS && d < k; d++) {
+		if (k % d != 0)
+			continue;
+		double Td, *pd = malloc(sys->dim * sizeof(double));
+		if (!pd) {
+			st = SS_ENOMEM;
+			break;
+		}
+		int s2 = return_map(base, spec, r->x, d, r->period, &Td, pd, NULL, r, msg, len);
+		double dd = s2 == SS_SUCCESS ? dist(pd, r->x, sys->dim) : INFINITY;
+		free(pd);
+		if (dd <= 1e3 * spec->newton_tol) {
+			st = newton(base, ext, spec, r->x, d, r, msg, len);
+			break;
+		}
+	}
 	ss_stepper_set_event(base, NULL, 0, NULL);
 	r->kind = st == SS_SUCCESS ? SS_ORBIT_PERIODIC : SS_ORBIT_NONE;
 	*out = r;
@@ -852,6 +902,9 @@ ss_orbit_spectrum(const ss_system *sys, ss_tangent_fn fused, const ss_stepper_ty
 		ss_msg(msg, len, "orbit: z = %g must be a finite number > 0", z);
 		return SS_EINVAL;
 	}
+	ss_orbit_spec spm = *spec;   /* the maps' tangents are good to ~100 rtol */
+	spm.resolution = fmax(spec->resolution, 100 * orbit_cfg->rtol);
+	spec = &spm;
 	ss_stepper_config loose = *orbit_cfg;
 	loose.rtol = fmin(0.1, 100 * orbit_cfg->rtol);
 	loose.atol = 100 * orbit_cfg->atol;
@@ -896,6 +949,7 @@ ss_orbit_spectrum(const ss_system *sys, ss_tangent_fn fused, const ss_stepper_ty
 		char m2[512];
 		ss_orbit_spec sp2 = *spec;
 		sp2.newton_tol = fmin(0.1, fmax(spec->newton_tol, 100 * loose.rtol));
+		sp2.resolution = fmin(0.1, fmax(spec->resolution, 100 * loose.rtol));
 		int s2 = ss_orbit_solve(base2, ext2, tg, &sp2, r->x, r->crossings, &r2, m2, sizeof m2);
 		if (s2 != SS_SUCCESS) {
 			ss_msg(msg, len, "orbit: the error-bar run (rtol %g) failed: %s", loose.rtol, m2);

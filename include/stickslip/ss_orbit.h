@@ -40,21 +40,28 @@
  * map on the section is DP = (I - f e^T / f_index) M (e = e_index); the
  * step solves (DP - I) dx = x - P^k(x) on the n - 1 components other than
  * index (dx_index = 0: x stays on the section).  Converged when
- * d(P^k(x), x) <= newton_tol.
+ * d(P^k(x), x) <= newton_tol.  When a divisor d of k already closes the
+ * orbit (d(P^d(x), x) <= 1e3 newton_tol: a multiplier near -1 makes the
+ * returns after two periods closer than after one), Newton runs again
+ * with the smallest such d, so `crossings` is the orbit's own.
  *
  * Exponents.  The multipliers are the eigenvalues of M at the converged x
  * (gsl_eigen_nonsymm), sorted by decreasing modulus; lambda_i = ln|mu_i|/T.
- * A multiplier below resolution_i = 1e3 DBL_EPSILON ||M||_F is rounding
- * noise (on the sliding model the sticking direction contracts by e^-1000
- * per unit of time): when only the last one is, lambda_n is taken from the
+ * A multiplier below resolution ||M||_F (resolution: the relative accuracy
+ * of the computed M, at least 1e3 DBL_EPSILON) is noise (on the sliding
+ * model the sticking direction contracts by e^-1000 per unit of time):
+ * when only the last one is, lambda_n is taken from the
  * sum rule, (1/T) int_0^T tr J dt - sum_{i<n} lambda_i.  When more than
  * one is, the exponents come from the periodic QR algorithm instead:
  * M = Phi_k ... Phi_1, Phi_s the map from one crossing to the next, and
  * Benettin's re-orthonormalisation with n - 1 vectors applied to that
- * exact periodic sequence, repeated R times (R T >= 1e7, at least 64, at
+ * exact periodic sequence (each return cut into 16 pieces), repeated R times (R T >= 1e7, at least 64, at
  * most 2e6 QR steps), averaged over the second half of the repetitions;
  * lambda_n from the sum rule.  (A complex pair's two exponents, equal in
- * truth, come out within O(1) / (R T) of each other.)
+ * truth, come out within O(1) / (R T) of each other.)  A vector that
+ * shrinks past the resolution against the largest within one piece is
+ * noise too: `unresolved` counts those, and the search rejects an orbit
+ * with unresolved exponents.
  * The mean divergence comes from the tangent system's trace component.
  */
 #ifndef STICKSLIP_SS_ORBIT_H
@@ -85,11 +92,14 @@ typedef struct {
 	double t_quiet;      /* > 0: give up when no near-return comes for t_quiet
 				after t0 + t_quiet_after (0: never) */
 	double t_quiet_after;   /* >= 0 */
+	double resolution;   /* relative accuracy of the tangent maps, in (0, 1):
+				multipliers below it (times ||M||_F) are noise */
 } ss_orbit_spec;
 
 /* index 0, rising, max_period 32, t_search 5000, detect_tol 1e-3,
  * basin_tol 0.05, newton_tol 1e-10, max_newton 20, t_quiet 0 (never give
- * up early).  Set index (SS_V1 for the paper's section). */
+ * up early), resolution 1e-9 (ss_orbit_spectrum raises it to 100 times
+ * the maps' rtol).  Set index (SS_V1 for the paper's section). */
 SS_API void ss_orbit_spec_default(ss_orbit_spec *spec);
 
 typedef struct {

@@ -70,6 +70,23 @@ COMMON_USAGE_MODEL
 "  --running R       running estimates stored, 1..1e6, at most one per\n"
 "                    interval (default 1000)\n"
 "  --z Z             error-bar multiplier of the classification, > 0 (default 3)\n"
+"";
+
+static const char usage2[] =
+"Attractor shortcut:\n"
+"  --attractor A     off (default: the time average above) or auto: first look\n"
+"                    for a stable fixed point or periodic orbit reached from Y0\n"
+"                    within t-transient + t-total (section V1 = 0 rising, Newton\n"
+"                    on the return map); when one is found its exact exponents\n"
+"                    (Jacobian eigenvalues, Floquet multipliers) are the answer,\n"
+"                    with error bars from a 100x looser rerun; otherwise the\n"
+"                    time average above runs exactly as without this option\n"
+"  --orbit-rtol R    rtol of the orbit's maps (rk8pd), in [1e-14, 1e-6]\n"
+"                    (default 1e-11; atol 1e-2 R); the search's trajectory is\n"
+"                    rkck at --rtol and --atol\n"
+"  --max-period K    longest cycle sought, in crossings, 1..1000 (default 400)\n"
+"  --quiet-time Q    give up the search when no near-return has come for Q\n"
+"                    after t-transient, >= 0, 0 = never (default 5000)\n"
 "Output:\n"
 "  -o, --output F    the HDF5 file to write\n"
 "  -q, --quiet       no progress on stderr\n"
@@ -81,7 +98,8 @@ COMMON_USAGE_MODEL
 
 enum {
 	O_TTRANS = O_COMMON_END, O_TTOTAL, O_DTORTHO, O_ORTHO, O_EXPONENTS, O_LAST,
-	O_PRECISION, O_BLOCKS, O_RUNNING, O_Z, O_TANGENT
+	O_PRECISION, O_BLOCKS, O_RUNNING, O_Z, O_TANGENT, O_ATTRACTOR, O_ORBIT_RTOL,
+	O_MAX_PERIOD, O_QUIET
 };
 
 static const struct option longopts[] = {
@@ -97,6 +115,10 @@ static const struct option longopts[] = {
 	{ "running", required_argument, NULL, O_RUNNING },
 	{ "z", required_argument, NULL, O_Z },
 	{ "tangent", required_argument, NULL, O_TANGENT },
+	{ "attractor", required_argument, NULL, O_ATTRACTOR },
+	{ "orbit-rtol", required_argument, NULL, O_ORBIT_RTOL },
+	{ "max-period", required_argument, NULL, O_MAX_PERIOD },
+	{ "quiet-time", required_argument, NULL, O_QUIET },
 	{ "output", required_argument, NULL, 'o' },
 	{ "quiet", no_argument, NULL, 'q' },
 	{ "help", no_argument, NULL, 'h' },
@@ -313,6 +335,158 @@ lyap_write(h5out *h, const char *group, const lyap_job *job, const ss_lyap_resul
 	return e ? -1 : 0;
 }
 
+int
+lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu)
+{
+	char msg[2048];
+	ss_params p = job->params;
+	ss_system sys = ss_model_system(&p);
+	ss_stepper_config sc = job->cfg, oc = job->cfg;
+	oc.rtol = job->orbit_rtol;
+	oc.atol = 1e-2 * job->orbit_rtol;
+	ss_orbit_spec sp;
+	ss_orbit_spec_default(&sp);
+	sp.index = SS_V1;
+	sp.direction = SS_EVENT_RISING;
+	sp.max_period = job->max_period;
+	sp.t_search = job->spec.t_transient + job->spec.t_total;
+	sp.t_quiet = job->quiet_time;
+	sp.t_quiet_after = job->spec.t_transient;
+	if (job->progress)
+		fprintf(stderr, "%s%s: looking for a stable fixed point or periodic orbit ...\n",
+			job->label ? "V0 = " : "lyapunov", job->label ? job->label : "");
+	double c0 = thread_cpu();
+	int st = ss_orbit_spectrum(&sys, job->dense_tangent ? NULL : ss_model_tangent,
+				   ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp, job->spec.z,
+				   0.0, job->y0, out, msg, sizeof msg);
+	if (cpu)
+		*cpu = thread_cpu() - c0;
+	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";
+	if (st == SS_EINVAL) {
+		opts_error("%s%s%s", pre, sep, msg);
+		ss_orbit_result_free(*out);
+		*out = NULL;
+		return EXIT_USAGE;
+	}
+	if (st != SS_SUCCESS) {
+		opts_error("%s%sattractor search: %s (%s)", pre, sep, msg, ss_status_name(st));
+		ss_orbit_result_free(*out);
+		*out = NULL;
+		return EXIT_SOLVER;
+	}
+	return EXIT_OK;
+}
+
+void
+lyap_orbit_print(FILE *f, const lyap_job *job, const ss_orbit_result *r, double cpu)
+{
+	int periodic = r->kind == SS_ORBIT_PERIODIC;
+	fprintf(f, "Lyapunov spectrum of eq. (7), V0 = %g, from its attractor: a stable %s\n",
+		job->params.v0, periodic ? "periodic orbit" : "fixed point");
+	if (periodic)
+		fprintf(f, "of period T = %.10g (%ld crossings of V1 = 0 rising), found at tau = %.6g\n"
+			"(distance %.2e, %.2e four periods later; Newton residual %.2e after %d\n"
+			"iterations); exponents ln|mu_i| / T from its Floquet multipliers mu_i%s.\n"
+			"Maps: rk8pd rtol = %g; trajectory: rkck rtol = %g.\n\n",
+			r->period, r->crossings, r->t_found, r->distance, r->distance_later,
+			r->residual, r->iterations,
+			r->qr_repetitions > 0 ? " (by the periodic QR\nalgorithm: some are below "
+			"the monodromy matrix's resolution)" : "", job->orbit_rtol, job->cfg.rtol);
+	else
+		fprintf(f, "reached by tau = %.6g (distance %.2e; residual %.2e); exponents: the real\n"
+			"parts of the Jacobian's eigenvalues there.\n\n", r->t_found, r->distance,
+			r->residual);
+	fprintf(f, "   i      lambda_i        error bar    zero band     lambda_i/ln2    %s\n",
+		periodic ? "multiplier mu_i" : "eigenvalue");
+	for (size_t i = 0; i < r->n; i++)
+		fprintf(f, "  %2zu  %+14.7e   %.3e   %.3e   %+12.5f   %+.6e %+.6ei%s\n", i + 1,
+			r->exponents[i], r->error[i], r->tolerance[i], r->exponents[i] / M_LN2,
+			r->mult_re[i], r->mult_im[i],
+			r->last_from_trace && i + 1 == r->n ? "   (sum rule)" : "");
+	fprintf(f, "\n  error bar: %s\n  zero band: z = %g error bars%s.\n\n",
+		periodic ? "the change when the maps' tolerances are 100x looser"
+			 : "1e3 DBL_EPSILON ||J||_F (the eigenvalues' rounding)",
+		job->spec.z, periodic ? " + |the trivial exponent| (0 in exact arithmetic)" : "");
+	fprintf(f, "  mean divergence <tr J>      = %+.7e\n", r->mean_div);
+	fprintf(f, "  Kaplan-Yorke dimension      = %.4f\n", r->ky_dim);
+	fprintf(f, "  classification: %s (%d positive, %d zero, %d negative)\n",
+		ss_lyap_kind_name(r->lyap_kind), r->n_positive, r->n_zero, r->n_negative);
+	fprintf(f, "  cpu %.2f s; %ld steps, %ld rhs evaluations, %ld candidates tried\n", cpu,
+		r->stats.steps, r->stats.rhs_evals, r->candidates);
+}
+
+int
+lyap_orbit_write(h5out *h, const char *group, const lyap_job *job, const ss_orbit_result *r)
+{
+	char path[256];
+	int e = 0;
+#define DSET(name, v, n) \
+	(snprintf(path, sizeof path, "%s/%s", group, name), h5out_dataset(h, path, v, n))
+	e |= DSET("exponents", r->exponents, r->n);
+	e |= DSET("stderr", r->error, r->n);
+	e |= DSET("zero_band", r->tolerance, r->n);
+	e |= DSET("multipliers_re", r->mult_re, r->n);
+	e |= DSET("multipliers_im", r->mult_im, r->n);
+	e |= DSET("orbit_point", r->x, r->n);
+	e |= DSET("y_end", r->y_end, r->n);
+#undef DSET
+	e |= h5out_attr_string(h, group, "units", "natural logarithm per unit of tau");
+	e |= h5out_attr_string(h, group, "attractor_search",
+			       r->kind == SS_ORBIT_PERIODIC ? "auto: periodic orbit, Floquet exponents"
+							    : "auto: fixed point, eigenvalues");
+	e |= h5out_attr_string(h, group, "stderr_meaning",
+			       r->kind == SS_ORBIT_PERIODIC
+			       ? "error bar: change when the maps' rtol and atol are 100x looser"
+			       : "error bar: 1e3 DBL_EPSILON ||J||_F");
+	e |= h5out_attr_double(h, group, "period", r->period);
+	e |= h5out_attr_long(h, group, "crossings", r->crossings);
+	e |= h5out_attr_double(h, group, "t_found", r->t_found);
+	e |= h5out_attr_double(h, group, "distance", r->distance);
+	e |= h5out_attr_double(h, group, "distance_later", r->distance_later);
+	e |= h5out_attr_double(h, group, "residual", r->residual);
+	e |= h5out_attr_long(h, group, "iterations", r->iterations);
+	e |= h5out_attr_long(h, group, "candidates", r->candidates);
+	e |= h5out_attr_long(h, group, "qr_repetitions", r->qr_repetitions);
+	e |= h5out_attr_long(h, group, "last_from_trace", r->last_from_trace);
+	e |= h5out_attr_double(h, group, "mean_divergence", r->mean_div);
+	e |= h5out_attr_double(h, group, "kaplan_yorke_dimension", r->ky_dim);
+	e |= h5out_attr_string(h, group, "classification", ss_lyap_kind_name(r->lyap_kind));
+	e |= h5out_attr_long(h, group, "n_positive", r->n_positive);
+	e |= h5out_attr_long(h, group, "n_zero", r->n_zero);
+	e |= h5out_attr_long(h, group, "n_negative", r->n_negative);
+	e |= h5out_attr_double(h, group, "t_transient", job->spec.t_transient);
+	e |= h5out_attr_double(h, group, "t_total", job->spec.t_total);
+	e |= h5out_attr_double(h, group, "z", job->spec.z);
+	e |= h5out_attr_double(h, group, "orbit_rtol", job->orbit_rtol);
+	e |= h5out_attr_long(h, group, "max_period", job->max_period);
+	e |= h5out_attr_double(h, group, "quiet_time", job->quiet_time);
+	e |= h5out_attr_string(h, group, "method", job->method.name);
+	e |= h5out_attr_double(h, group, "v0", job->params.v0);
+	e |= h5out_attr_doubles(h, group, "y0", job->y0, SS_MODEL_DIM);
+	return e ? -1 : 0;
+}
+
+static int
+write_orbit_file(h5out *h, const char *out, const lyap_job *job, const ss_orbit_result *r,
+		 double cpu, const char *command_line)
+{
+	char err[1024];
+	int e = run_write_provenance(h, "lyapunov", &job->params, ss_stepper_rk8pd, &job->cfg,
+				     command_line);
+	e |= run_write_stats(h, &r->stats, cpu);
+	e |= lyap_orbit_write(h, "/lyapunov", job, r);
+	if (e) {
+		opts_error("-o %s: %s", out, h5out_error(h));
+		h5out_abort(h);
+		return EXIT_OUTPUT;
+	}
+	if (h5out_commit(h, err, sizeof err) != 0) {
+		opts_error("-o %s: %s", out, err);
+		return EXIT_OUTPUT;
+	}
+	return EXIT_OK;
+}
+
 static int
 parse_choice(const char *opt, const char *arg, const char *a, const char *b, int *out)
 {
@@ -336,6 +510,9 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 	memset(&job, 0, sizeof job);
 	ss_lyap_spec_default(&job.spec, SS_MODEL_DIM);
 	lyap_method_parse("rk4", &job.method);
+	job.orbit_rtol = 1e-11;
+	job.max_period = 400;
+	job.quiet_time = 5000;
 	const char *out = NULL;
 	int quiet = 0, c, bad = 0;
 	long kexp = SS_MODEL_DIM, blocks = 0, running = 1000;   /* blocks 0: the default */
@@ -375,9 +552,25 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		case O_BLOCKS: bad = opts_long_ge("--blocks", optarg, 2, &blocks); break;
 		case O_RUNNING: bad = opts_long_ge("--running", optarg, 1, &running); break;
 		case O_Z: bad = opts_double_gt("--z", optarg, 0, &job.spec.z); break;
+		case O_ATTRACTOR: bad = parse_choice("--attractor", optarg, "off", "auto", &job.attractor); break;
+		case O_ORBIT_RTOL:
+			bad = opts_double_gt("--orbit-rtol", optarg, 0, &job.orbit_rtol);
+			if (!bad && !(job.orbit_rtol >= 1e-14 && job.orbit_rtol <= 1e-6)) {
+				opts_error("--orbit-rtol: expected a number in [1e-14, 1e-6], got '%s'", optarg);
+				bad = 1;
+			}
+			break;
+		case O_MAX_PERIOD:
+			bad = opts_long_ge("--max-period", optarg, 1, &job.max_period);
+			if (!bad && job.max_period > 1000) {
+				opts_error("--max-period: expected a whole number in 1..1000, got '%s'", optarg);
+				bad = 1;
+			}
+			break;
+		case O_QUIET: bad = opts_double_ge("--quiet-time", optarg, 0, &job.quiet_time); break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
-		case 'h': fputs(usage, stdout); return EXIT_OK;
+		case 'h': fputs(usage, stdout); fputs(usage2, stdout); return EXIT_OK;
 		default: bad = 1; break;
 		}
 	}
@@ -445,12 +638,33 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		return EXIT_OUTPUT;
 	}
 	ss_lyap_result *r = NULL;
-	double cpu = 0;
-	int code = lyap_job_run(&job, &r, &cpu);
+	double cpu = 0, cpu_orbit = 0;
+	int code;
+	if (job.attractor) {
+		ss_orbit_result *orb = NULL;
+		code = lyap_orbit_run(&job, &orb, &cpu_orbit);
+		if (code != EXIT_OK) {
+			h5out_abort(h);
+			return code;
+		}
+		if (orb->kind != SS_ORBIT_NONE) {
+			lyap_orbit_print(stdout, &job, orb, cpu_orbit);
+			code = h ? write_orbit_file(h, out, &job, orb, cpu_orbit, command_line) : EXIT_OK;
+			ss_orbit_result_free(orb);
+			return code;
+		}
+		fprintf(stdout, "attractor search: no stable fixed point or periodic orbit by tau = "
+			"%.6g (%s; %.2f s): the time average follows\n\n", orb->t_end,
+			orb->gave_up ? "no near-return for --quiet-time" : "t-transient + t-total",
+			cpu_orbit);
+		ss_orbit_result_free(orb);
+	}
+	code = lyap_job_run(&job, &r, &cpu);
 	if (code != EXIT_OK) {
 		h5out_abort(h);
 		return code;
 	}
+	cpu += cpu_orbit;
 	lyap_print(stdout, &job, r, cpu);
 	if (h) {
 		ss_stepper_stats st = r->stats;
@@ -460,6 +674,8 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 					     command_line);
 		e |= run_write_stats(h, &st, cpu);
 		e |= lyap_write(h, "/lyapunov", &job, r);
+		e |= h5out_attr_string(h, "/lyapunov", "attractor_search",
+				       job.attractor ? "auto: nothing found, time average" : "off");
 		if (e) {
 			opts_error("-o %s: %s", out, h5out_error(h));
 			h5out_abort(h);

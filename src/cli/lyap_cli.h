@@ -31,12 +31,27 @@ typedef struct {
 	double y0[SS_MODEL_DIM];
 	const char *label;       /* progress and messages */
 	int progress;            /* a progress line on stderr */
+	int attractor;           /* --attractor auto: try ss_orbit_spectrum first */
+	double orbit_rtol;       /* its maps' rtol (atol = 1e-2 rtol) */
+	long max_period;         /* its longest cycle, in crossings */
+	double quiet_time;       /* its t_quiet */
 } lyap_job;
 
 /* Run it: an exit code (EXIT_OK, EXIT_USAGE, EXIT_SOLVER, EXIT_INTERRUPT)
  * after printing any error; *out the result on EXIT_OK; *cpu the CPU
  * seconds (of the calling thread). */
 int lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu);
+
+/* --attractor auto: the search for a stable fixed point or periodic orbit
+ * (ss_orbit_spectrum: the trajectory by rkck at the job's rtol and atol,
+ * the maps by rk8pd at orbit_rtol, the section V1 = 0 rising, t_search =
+ * t_transient + t_total, t_quiet after t_transient).  An exit code after
+ * printing any error; on EXIT_OK *out holds the result, whose kind may be
+ * SS_ORBIT_NONE; *cpu its CPU seconds. */
+int lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu);
+void lyap_orbit_print(FILE *f, const lyap_job *job, const ss_orbit_result *r, double cpu);
+int lyap_orbit_write(struct h5out *h, const char *group, const lyap_job *job,
+		     const ss_orbit_result *r);
 
 /* The readable table. */
 void lyap_print(FILE *f, const lyap_job *job, const ss_lyap_result *r, double cpu);

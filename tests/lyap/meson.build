@@ -9,6 +9,7 @@ lyap_tests = [
   'test_lyap_sumrule',
   'test_lyap_fixedpoint',
   'test_lyap_methods',
+  'test_orbit',
 ]
 foreach t : lyap_tests
   test(t, executable(t, t + '.c', dependencies: [stickslip_dep, libm]),

@@ -1,0 +1,95 @@
+"""`stickslip lyapunov --attractor auto`: the attractor shortcut as a user
+runs it (the library's numerics are tested in tests/lyap/test_orbit.c).
+
+- a fixed-point row (V0 = 0.05) and a periodic row (V0 = 0.02) answer from
+  the attractor: the HDF5 file says how and carries the multipliers, the
+  period and the settings; the fixed point's exponents equal the real
+  parts of the eigenvalues `stickslip fixed-point` writes (to 1e-10: two
+  root solves from different starts, each to a residual of 1e-14, and
+  eigenvalues of J ~ 1e3 in norm, rounding ~1e-13); the periodic orbit's trivial multiplier is 1 and its
+  complex pairs have equal exponents (the comparison with time averages
+  and with Table 1 is in tests/lyap/test_orbit.c and the Table 1 scene);
+- a chaotic row with a short run falls back to the time average and says
+  so;
+- bad values of the new options exit 2 with a message naming the option and
+  write nothing.
+"""
+import math
+
+import h5py
+import pytest
+
+LN2 = math.log(2)
+
+
+def test_fixed_point_row(run, tmp_path):
+    out = tmp_path / "fp.h5"
+    p = run("lyapunov", "--attractor", "auto", "--v0", "0.05", "-o", out, "-q")
+    assert p.returncode == 0, p.stderr
+    assert "stable fixed point" in p.stdout
+    with h5py.File(out) as f:
+        g = f["lyapunov"]
+        assert g.attrs["attractor_search"] == "auto: fixed point, eigenvalues"
+        assert g.attrs["classification"] == "fixed point"
+        ex = g["exponents"][:]
+        assert g["stderr"][:].max() < 1e-9
+    fp = run("fixed-point", "--v0", "0.05", "-o", tmp_path / "fp2.h5")
+    assert fp.returncode == 0, fp.stderr
+    with h5py.File(tmp_path / "fp2.h5") as f2:
+        re = f2["fixed_point/eigenvalues_re"][:]
+    # the same eigenvalues through an independent path (the fixed-point
+    # command's own root and eigen solve from its own start)
+    assert max(abs(a - b) for a, b in zip(ex, re)) < 1e-10
+    with h5py.File(out) as f:
+        assert "command_line" in f.attrs or any("command" in k for k in f.attrs)
+
+
+def test_periodic_row(run, tmp_path):
+    out = tmp_path / "po.h5"
+    p = run("lyapunov", "--attractor", "auto", "--v0", "0.02", "-o", out, "-q")
+    assert p.returncode == 0, p.stderr
+    assert "stable periodic orbit" in p.stdout
+    with h5py.File(out) as f:
+        g = f["lyapunov"]
+        assert g.attrs["attractor_search"] == "auto: periodic orbit, Floquet exponents"
+        assert g.attrs["classification"] == "periodic"
+        assert g.attrs["crossings"] >= 1 and g.attrs["period"] > 0
+        ex = g["exponents"][:]
+        err = g["stderr"][:]
+        mre, mim = g["multipliers_re"][:], g["multipliers_im"][:]
+        # the trivial multiplier is 1 to the maps' accuracy (rtol 1e-11)
+        assert min(math.hypot(a - 1, b) for a, b in zip(mre, mim)) < 1e-6
+        # complex pairs: equal moduli, so equal exponents (to the error bars)
+        for i in range(len(ex) - 1):
+            if mim[i] != 0 and mim[i] == -mim[i + 1]:
+                assert abs(ex[i] - ex[i + 1]) <= err[i] + err[i + 1] + 1e-15
+        assert abs(ex[0]) <= g["zero_band"][0]
+        assert all(ex[1:] < -g["zero_band"][1:])
+
+
+def test_chaotic_falls_back(run, tmp_path):
+    out = tmp_path / "ch.h5"
+    p = run("lyapunov", "--attractor", "auto", "--v0", "0.002", "--method", "cvode",
+            "--last", "trace", "--dt-ortho", "10", "--t-transient", "1000", "--t-total",
+            "1000", "--quiet-time", "500", "-o", out, "-q")
+    assert p.returncode == 0, p.stderr
+    assert "the time average follows" in p.stdout
+    with h5py.File(out) as f:
+        assert f["lyapunov"].attrs["attractor_search"] == "auto: nothing found, time average"
+
+
+@pytest.mark.parametrize("opt,val,word", [
+    ("--attractor", "maybe", "--attractor"),
+    ("--orbit-rtol", "1e-3", "--orbit-rtol"),
+    ("--orbit-rtol", "abc", "--orbit-rtol"),
+    ("--max-period", "0", "--max-period"),
+    ("--max-period", "1001", "--max-period"),
+    ("--quiet-time", "-1", "--quiet-time"),
+])
+def test_bad_options(run, tmp_path, opt, val, word):
+    out = tmp_path / "bad.h5"
+    p = run("lyapunov", "--attractor", "auto", opt, val, "-o", out)
+    assert p.returncode == 2
+    assert word in p.stderr
+    assert not out.exists()
+    assert not list(tmp_path.iterdir())
