@@ -82,6 +82,46 @@ def _plot(v0, pub, ours, sig, path: Path) -> None:
     save_png(fig, path)
 
 
+def _attractor_section(names, pub, dec, ex, sig, akind, aex, aerr, aper, across, afound,
+                       acpu, cpu):
+    """The exact exponents of the stable fixed points and periodic orbits
+    (`lyapunov --attractor auto`) beside the printed values and our time
+    averages."""
+    rows = [r for r in range(len(names)) if akind[r] > 0]
+    out = ["### The attractors' exact exponents (`stickslip lyapunov --attractor auto`)", "",
+           "Where the motion settles on a stable fixed point or periodic orbit, its exponents "
+           "need no time average: the real parts of the Jacobian's eigenvalues, or ln|mu| / T "
+           "from the Floquet multipliers mu of the orbit (found by Newton on the return map "
+           "to V1 = 0; error bars: the change when the maps' tolerance is 100 times looser). "
+           "A time average by tangent vectors converges to these; the printed values and ours "
+           "above are such averages, with their O(1/T) bias (a complex pair's two exponents, "
+           "equal here, come out split). Cells: printed / exact (difference from the printed "
+           "value in units of its last digit) / our time average.", ""]
+    if not rows:
+        return out + ["(no stable fixed point or periodic orbit found on any row)", ""]
+    out += ["| V0 | attractor | " + " | ".join(f"lambda_{i + 1}" for i in range(7)) + " | cpu |",
+            "| --- | --- |" + " --- |" * 8]
+    for r in range(len(names)):
+        if akind[r] == 0:
+            out.append(f"| {names[r]} | none found (time average only) |" + " |" * 7
+                       + f" {acpu[r]:.1f} s |")
+            continue
+        what = ("fixed point" if akind[r] == 1 else
+                f"periodic, T = {aper[r]:.6g} ({across[r]:.0f} crossings), on it by tau = "
+                f"{afound[r]:.3g}")
+        cells = []
+        for i in range(7):
+            u = 10.0 ** -dec[r, i]
+            p = f"{pub[r, i]:.{dec[r, i]}f}"
+            cells.append(f"{p} / {aex[r, i]:+.{max(dec[r, i] + 1, 5)}f} "
+                         f"({(aex[r, i] - pub[r, i]) / u:+.1f}) / {ex[r, i]:+.{max(dec[r, i], 4)}f}")
+        out.append(f"| {names[r]} | {what} | " + " | ".join(cells)
+                   + f" | {acpu[r]:.1f} s (time average: {cpu[r]:.0f} s) |")
+    worst = max(float(np.nanmax(aerr[r, :7])) for r in rows)
+    out += ["", f"Largest error bar of the exact exponents: {worst:.1e} (log2 units).", ""]
+    return out
+
+
 def render(scene: dict, dirpath) -> str:
     import h5py
 
@@ -110,6 +150,16 @@ def render(scene: dict, dirpath) -> str:
         fpre = (g["fixed_point_eig_re"][:] / LN2 if "fixed_point_eig_re" in g
                 else np.full_like(pub, np.nan))
         tt, ttr, cpu = g["t_total"][:], g["t_transient"][:], g["cpu_seconds"][:]
+        if "attractor_kind" in g:
+            akind = g["attractor_kind"][:].astype(int)
+            aex = g["attractor_exponents"][:] / LN2
+            aerr = g["attractor_error"][:] / LN2
+            aper = g["attractor_period"][:]
+            across = g["attractor_crossings"][:]
+            afound = g["attractor_t_found"][:]
+            acpu = g["attractor_cpu_seconds"][:]
+        else:
+            akind = None
         settings = str(g.attrs.get("settings", ""))
         scale = str(g.attrs.get("scale", ""))
         s_T, s_tr = g.attrs.get("single_t_total"), g.attrs.get("single_t_transient")
@@ -167,6 +217,10 @@ def render(scene: dict, dirpath) -> str:
         out += [f"- V0 = {n}, lambda_{i}: {t}." for n, i, t in notes if i < 8]
         out += [f"- V0 = {n}: {t}." for n, t in rnotes]
         out.append("")
+
+    if akind is not None:
+        out += _attractor_section(names, pub, dec, ex, sig, akind, aex, aerr, aper, across,
+                                  afound, acpu, cpu)
 
     out += ["### lambda_8", "", LAMBDA8_NOTE, ""]
     out += ["| V0 | printed | <tr J> | ours: sum rule | QR, dt 0.5, double | "

@@ -16,7 +16,10 @@
  *                rounding limit ~30: dt = 50 at V0 = 0.05 reaches 31 and
  *                biases lambda_7 by 0.3 %.
  * plus a single-precision check of lambda_8 (RK4, Gram-Schmidt every 0.5 in
- * float: ss_ortho_qr), T = 1e4 after 1e4 (paper) or 500 after 1000 (quick).
+ * float: ss_ortho_qr), T = 1e4 after 1e4 (paper) or 500 after 1000 (quick),
+ * and the attractor shortcut (`lyapunov --attractor auto`: the exact
+ * exponents of a stable fixed point or periodic orbit reached within the
+ * same transient + T; none on the chaotic rows), reported beside.
  * V0 = 0.005 gets a transient of 3e5 instead of 1e4: from zero initial
  * conditions its motion is chaotic for ~1e5 time units before it settles
  * on the periodic orbit the paper reports (README, "Lyapunov spectra").
@@ -90,10 +93,11 @@ typedef struct {
 	int paper;
 	/* results, per row */
 	ss_lyap_result *main[NROWS], *single[NROWS];
-	double cpu[NROWS], cpu_single[NROWS];
+	ss_orbit_result *orbit[NROWS];
+	double cpu[NROWS], cpu_single[NROWS], cpu_orbit[NROWS];
 	int code[NROWS];
 	/* the work queue: item i < NROWS is row i's main run, NROWS + i its
-	 * single-precision check */
+	 * single-precision check, 2 NROWS + i its attractor search */
 	size_t next;
 	int stop;
 	pthread_mutex_t lock;
@@ -137,16 +141,38 @@ worker(void *data)
 	scene_state *s = data;
 	for (;;) {
 		pthread_mutex_lock(&s->lock);
-		size_t i = s->stop ? 2 * NROWS : s->next++;
+		size_t i = s->stop ? 3 * NROWS : s->next++;
 		pthread_mutex_unlock(&s->lock);
-		if (i >= 2 * NROWS)
+		if (i >= 3 * NROWS)
 			return NULL;
 		size_t r = i % NROWS;
-		int single = i >= NROWS;
+		int single = i >= NROWS && i < 2 * NROWS;
 		lyap_job job;
 		make_job(s, r, single, &job);
 		ss_lyap_result *res = NULL;
 		double cpu = 0;
+		if (i >= 2 * NROWS) {
+			/* the attractor shortcut, as `lyapunov --attractor auto`
+			 * with its defaults, over the same transient + T */
+			job.attractor = 1;
+			job.orbit_rtol = 1e-11;
+			job.max_period = 400;
+			job.quiet_time = 5000;
+			ss_orbit_result *o = NULL;
+			int code = lyap_orbit_run(&job, &o, &cpu);
+			pthread_mutex_lock(&s->lock);
+			s->orbit[r] = o;
+			s->cpu_orbit[r] = cpu;
+			if (code != EXIT_OK) {
+				s->code[r] = code;
+				s->stop = 1;
+			} else if (!s->quiet) {
+				fprintf(stderr, "  table1: V0 = %s attractor search done in %.1f s cpu: %s\n",
+					published[r].v0, cpu, ss_orbit_kind_name(o->kind));
+			}
+			pthread_mutex_unlock(&s->lock);
+			continue;
+		}
 		int code = lyap_job_run(&job, &res, &cpu);
 		pthread_mutex_lock(&s->lock);
 		if (single) {
@@ -209,6 +235,8 @@ write_file(const scene_state *s, const char *path, const char *command_line)
 	double band[NROWS * NE], dev[NROWS * NE], verd[NROWS * NE], div[NROWS], l8s[NROWS];
 	double l8s_se[NROWS], l8qr[NROWS], l8s_verd[NROWS], tt[NROWS], ttr[NROWS], cpu[NROWS];
 	double npos[NROWS], ky[NROWS], fpre[NROWS * NE], fpim[NROWS * NE];
+	double akind[NROWS], aex[NROWS * NE], aerr[NROWS * NE], aper[NROWS], across[NROWS];
+	double afound[NROWS], acpu[NROWS];
 	char rowv[NROWS][256], cls[NROWS][96];
 	const char *rowv_p[NROWS], *cls_p[NROWS], *claim_p[NROWS];
 	for (size_t r = 0; r < NROWS; r++) {
@@ -267,6 +295,16 @@ write_file(const scene_state *s, const char *path, const char *command_line)
 			 same ? "" : " -- differs");
 		rowv_p[r] = rowv[r];
 		cls_p[r] = cls[r];
+		const ss_orbit_result *o = s->orbit[r];
+		akind[r] = o->kind;
+		aper[r] = o->kind == SS_ORBIT_NONE ? NAN : o->period;
+		across[r] = o->kind == SS_ORBIT_NONE ? NAN : (double)o->crossings;
+		afound[r] = o->kind == SS_ORBIT_NONE ? NAN : o->t_found;
+		acpu[r] = s->cpu_orbit[r];
+		for (size_t i = 0; i < NE; i++) {
+			aex[r * NE + i] = o->kind == SS_ORBIT_NONE ? NAN : o->exponents[i];
+			aerr[r * NE + i] = o->kind == SS_ORBIT_NONE ? NAN : o->error[i];
+		}
 		claim_p[r] = published[r].claim;
 		/* the equilibrium and its eigenvalues: at a stable one (0.04,
 		 * 0.05) the exponents are their real parts; NaN if none is found
@@ -312,6 +350,18 @@ write_file(const scene_state *s, const char *path, const char *command_line)
 	e |= h5out_dataset(h, "/table1/t_transient", ttr, NROWS);
 	e |= h5out_dataset(h, "/table1/cpu_seconds", cpu, NROWS);
 	e |= h5out_attr_strings(h, "/table1/verdict", "names", verdict_names, 3);
+	e |= h5out_dataset(h, "/table1/attractor_kind", akind, NROWS);
+	static const char *const kind_meaning[] = {
+		"0: none found (time average only), 1: stable fixed point, 2: stable periodic "
+		"orbit (ss_orbit.h; `lyapunov --attractor auto`)"
+	};
+	e |= h5out_attr_strings(h, "/table1/attractor_kind", "meaning", kind_meaning, 1);
+	e |= h5out_dataset_nd(h, "/table1/attractor_exponents", 2, d2, aex);
+	e |= h5out_dataset_nd(h, "/table1/attractor_error", 2, d2, aerr);
+	e |= h5out_dataset(h, "/table1/attractor_period", aper, NROWS);
+	e |= h5out_dataset(h, "/table1/attractor_crossings", across, NROWS);
+	e |= h5out_dataset(h, "/table1/attractor_t_found", afound, NROWS);
+	e |= h5out_dataset(h, "/table1/attractor_cpu_seconds", acpu, NROWS);
 	lyap_job j0, j1;
 	make_job(s, 0, 0, &j0);
 	make_job(s, 0, 1, &j1);
@@ -378,6 +428,7 @@ table1_scene(const char *dir, int paper, int quiet, const char *command_line)
 	for (size_t r = 0; r < NROWS; r++) {
 		ss_lyap_result_free(s.main[r]);
 		ss_lyap_result_free(s.single[r]);
+		ss_orbit_result_free(s.orbit[r]);
 	}
 	return code;
 }
