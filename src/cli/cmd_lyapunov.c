@@ -466,15 +466,31 @@ lyap_orbit_write(h5out *h, const char *group, const lyap_job *job, const ss_orbi
 	return e ? -1 : 0;
 }
 
+/* The file of either answer (exactly one of r, orb non-NULL): provenance,
+ * counters, the /lyapunov group, commit; an exit code after any message. */
 static int
-write_orbit_file(h5out *h, const char *out, const lyap_job *job, const ss_orbit_result *r,
-		 double cpu, const char *command_line)
+write_file(h5out *h, const char *out, const lyap_job *job, const ss_lyap_result *r,
+	   const ss_orbit_result *orb, double cpu, const char *command_line)
 {
 	char err[1024];
-	int e = run_write_provenance(h, "lyapunov", &job->params, ss_stepper_rk8pd, &job->cfg,
-				     command_line);
-	e |= run_write_stats(h, &r->stats, cpu);
-	e |= lyap_orbit_write(h, "/lyapunov", job, r);
+	ss_stepper_stats st;
+	if (r) {
+		st = r->stats;
+		st.steps += r->transient_stats.steps;
+		st.rhs_evals += r->transient_stats.rhs_evals;
+	} else {
+		st = orb->stats;
+	}
+	int e = run_write_provenance(h, "lyapunov", &job->params,
+				     r ? job->method.ext : ss_stepper_rk8pd, &job->cfg, command_line);
+	e |= run_write_stats(h, &st, cpu);
+	if (r) {
+		e |= lyap_write(h, "/lyapunov", job, r);
+		e |= h5out_attr_string(h, "/lyapunov", "attractor_search",
+				       job->attractor ? "auto: nothing found, time average" : "off");
+	} else {
+		e |= lyap_orbit_write(h, "/lyapunov", job, orb);
+	}
 	if (e) {
 		opts_error("-o %s: %s", out, h5out_error(h));
 		h5out_abort(h);
@@ -649,7 +665,7 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		}
 		if (orb->kind != SS_ORBIT_NONE) {
 			lyap_orbit_print(stdout, &job, orb, cpu_orbit);
-			code = h ? write_orbit_file(h, out, &job, orb, cpu_orbit, command_line) : EXIT_OK;
+			code = h ? write_file(h, out, &job, NULL, orb, cpu_orbit, command_line) : EXIT_OK;
 			ss_orbit_result_free(orb);
 			return code;
 		}
@@ -666,28 +682,7 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 	}
 	cpu += cpu_orbit;
 	lyap_print(stdout, &job, r, cpu);
-	if (h) {
-		ss_stepper_stats st = r->stats;
-		st.steps += r->transient_stats.steps;
-		st.rhs_evals += r->transient_stats.rhs_evals;
-		int e = run_write_provenance(h, "lyapunov", &job.params, job.method.ext, &job.cfg,
-					     command_line);
-		e |= run_write_stats(h, &st, cpu);
-		e |= lyap_write(h, "/lyapunov", &job, r);
-		e |= h5out_attr_string(h, "/lyapunov", "attractor_search",
-				       job.attractor ? "auto: nothing found, time average" : "off");
-		if (e) {
-			opts_error("-o %s: %s", out, h5out_error(h));
-			h5out_abort(h);
-			ss_lyap_result_free(r);
-			return EXIT_OUTPUT;
-		}
-		if (h5out_commit(h, err, sizeof err) != 0) {
-			opts_error("-o %s: %s", out, err);
-			ss_lyap_result_free(r);
-			return EXIT_OUTPUT;
-		}
-	}
+	code = h ? write_file(h, out, &job, r, NULL, cpu, command_line) : EXIT_OK;
 	ss_lyap_result_free(r);
-	return EXIT_OK;
+	return code;
 }

@@ -365,3 +365,57 @@ def test_table1_render(tmp_path):
     assert "misprint of -0.0078" not in md     # 0.032 lambda_4 agrees here: no note
     assert "DIFFERS" in md and (tmp_path / "table1.png").stat().st_size > 1000
     assert not [p for p in tmp_path.iterdir() if ".tmp-" in p.name]
+    # without the attractor datasets (older files) no such section
+    assert "attractors' exact exponents" not in md
+
+
+def test_table1_render_attractors(tmp_path):
+    """The attractor section: rows with a fixed point or periodic orbit get the
+    exact exponents beside the printed values (difference in printed units),
+    rows without one say so."""
+    from stickslip_tools import table1
+
+    tab = published()
+    v0 = np.array([float(v) for v in tab])
+    pub = np.array([[float(x) for x in tab[v]] for v in tab])
+    dec = np.array([[decimals(x) for x in tab[v]] for v in tab], dtype=float)
+    n = len(v0)
+    kind = np.zeros(n)
+    kind[5] = 2            # 0.015: periodic
+    kind[11] = 1           # 0.05: fixed point
+    aex = np.full_like(pub, np.nan)
+    aex[5] = (pub[5] + 1e-4) * LN2    # one printed unit above each printed value
+    aex[11] = pub[11] * LN2
+    with h5py.File(tmp_path / "table1.h5", "w") as f:
+        g = f.create_group("table1")
+        d = g.create_dataset("v0", data=v0)
+        d.attrs["verdict"] = ["reproduces (lambda_1..7 within error bars)"] * n
+        d.attrs["classification"] = ["periodic (0 positive, 1 zero); paper: periodic"] * n
+        for name, val in (("published", pub), ("published_decimals", dec),
+                          ("exponents", pub * LN2), ("stderr", np.full_like(pub, 1e-4)),
+                          ("zero_band", np.full_like(pub, 3e-4)),
+                          ("verdict", np.zeros_like(pub)),
+                          ("deviation_sigma", np.zeros_like(pub)),
+                          ("fixed_point_eig_re", np.full_like(pub, np.nan)),
+                          ("attractor_exponents", aex),
+                          ("attractor_error", np.where(np.isnan(aex), np.nan, 1e-12))):
+            g[name] = val
+        for name in ("mean_divergence", "lambda8_qr", "lambda8_single", "lambda8_single_stderr",
+                     "t_total", "t_transient", "cpu_seconds", "attractor_cpu_seconds"):
+            g[name] = np.ones(n)
+        g["attractor_kind"] = kind
+        g["attractor_period"] = np.where(kind == 2, 101.9, np.nan)
+        g["attractor_crossings"] = np.where(kind == 2, 5.0, np.nan)
+        g["attractor_t_found"] = np.where(kind > 0, 1e4, np.nan)
+        g.attrs["settings"] = "synthetic"
+        g.attrs["scale"] = "quick"
+        g.attrs["single_t_total"] = 500.0
+        g.attrs["single_t_transient"] = 1000.0
+    md = table1.render({"file": "table1.h5", "figure": "Table 1"}, tmp_path)
+    sec = md.split("attractors' exact exponents")[1].split("### lambda_8")[0]
+    lines = {ln.split("|")[1].strip(): ln for ln in sec.splitlines() if ln.startswith("| 0.")}
+    assert "periodic, T = 101.9 (5 crossings" in lines["0.015"]
+    assert "(+1.0)" in lines["0.015"] and "(-1.0)" not in lines["0.015"]
+    assert "fixed point" in lines["0.05"] and "(+0.0)" in lines["0.05"]
+    assert "none found" in lines["0.002"]
+    assert "1.4e-12" in sec              # 1e-12 natural = 1.44e-12 log2
