@@ -13,7 +13,17 @@
  *    25th value (16 values), its CPU time extrapolated by 400/16 -- said
  *    so in the output.
  *
- * Usage: bench_sections [threads] [fast-method rtol]   (default: 2, rkck 1e-8)
+ * 3. Where the steps go: the fast method stepped one accepted step at a
+ *    time (max_steps = 1: each advance returns SS_EMAXSTEPS at the step
+ *    just taken, which the failure contract makes the last accepted point)
+ *    over tau in [1000, 6000] at V0 = 0.015: the share of steps and of time
+ *    spent sticking (|V0 - V2| < 5e-4 = 5 eps at the step's start), and
+ *    there h against the explicit stability limit b / |J88|, J88 = dV2'/dV2
+ *    from ss_model_jac, b the method's real stability interval (3.3 for
+ *    Dormand-Prince 5(4), 3.9 for Cash-Karp, 6.0 for rk8pd, 2.785 for RK4).
+ *
+ * Usage: bench_sections [threads] [fast-method rtol] [sections]
+ *   (default: 2, rkck 1e-8; "sections": parts 1 and 3 only, no diagram)
  */
 #include <math.h>
 #include <stdio.h>
@@ -103,6 +113,70 @@ count_done(const ss_sweep_result *r, void *data)
 	return 0;
 }
 
+/* Part 3: where the steps of method at tol go (see the opening comment). */
+static void
+steps_report(const char *method, double tol, double v0)
+{
+	const double t_a = 1000, t_b = 6000, stick_u = 5e-4;
+	ss_params p;
+	ss_params_default(&p);
+	p.v0 = v0;
+	ss_system sys = ss_model_system(&p);
+	ss_stepper_config cfg;
+	ss_stepper_config_default(&cfg);
+	cfg.rtol = tol;
+	cfg.atol = tol * 1e-2;
+	cfg.max_steps = 1;
+	const ss_stepper_type *type = ss_stepper_type_by_name(method);
+	if (type == ss_stepper_rk4 || type == ss_stepper_cvode)
+		return;
+	double b = type == ss_stepper_dopri5 ? 3.3 : type == ss_stepper_rkck ? 3.9
+		 : type == ss_stepper_rk8pd ? 6.0 : 3.0;
+	ss_stepper *s = ss_stepper_alloc(type, &sys, &cfg, NULL, 0);
+	double y[SS_MODEL_DIM] = { 0 }, yp[SS_MODEL_DIM] = { 0 }, t = 0, tp = 0;
+	double J[SS_MODEL_DIM * SS_MODEL_DIM], t_stick = 0, q_stick = 0;
+	long n = 0, n_stick = 0, n_limit = 0;
+	ss_stepper_reset(s, 0.0, y);
+	while (t < t_b) {
+		int st = ss_stepper_advance(s, 2 * t_b, &t, y);
+		if (st != SS_EMAXSTEPS && st != SS_SUCCESS)
+			break;
+		double h = t - tp;
+		if (tp >= t_a && t <= t_b) {
+			n++;
+			if (fabs(v0 - yp[SS_V2]) < stick_u) {
+				ss_model_jac(0, yp, J, NULL, &p);
+				double q = h * fabs(J[SS_MODEL_DIM * SS_MODEL_DIM - 1]) / b;
+				n_stick++;
+				t_stick += h;
+				q_stick += q;
+				n_limit += q > 0.9;
+			}
+		}
+		tp = t;
+		memcpy(yp, y, sizeof y);
+	}
+	ss_stepper_stats stats;
+	ss_stepper_get_stats(s, &stats);
+	double per_step = (double)stats.rhs_evals / (double)stats.steps;   /* over [0, t] */
+	ss_stepper_free(s);
+	double span = t_b - t_a;
+	/* The explicit ceiling: every sticking step at the stability limit
+	 * (h = b / |J88|) is sum q steps instead of n_stick. */
+	double n_ceil = (double)(n - n_stick) + q_stick;
+	printf("\nwhere the steps go (%s rtol %.0e, V0 = %g, tau in [%g, %g]): %ld steps; sticking "
+	       "(|V0 - V2| < %g): %.1f%% of the steps in %.1f%% of the time; there mean h = %.3g, "
+	       "mean h |J88| / %.2f = %.2f, %.1f%% of them at > 0.9 of the stability limit; "
+	       "elsewhere mean h = %.3g\n", method, tol, v0, t_a, t_b, n, stick_u,
+	       100.0 * n_stick / n, 100.0 * t_stick / span, t_stick / n_stick, b, q_stick / n_stick,
+	       100.0 * n_limit / n_stick, (span - t_stick) / (n - n_stick));
+	printf("  rk4 h = 1e-3 over the same stretch: %.0f steps, %.1f%% of them sticking; "
+	       "rhs evaluations rk4 / %s = %.1f (%.2f a step)\n", span / 1e-3,
+	       100.0 * t_stick / span, method, 4 * span / 1e-3 / (per_step * n), per_step);
+	printf("  if every sticking step ran at the stability limit: %.0f steps, rk4 / %s = "
+	       "%.1f in evaluations\n", n_ceil, method, 4 * span / 1e-3 / (per_step * n_ceil));
+}
+
 /* A sweep over values[n]; wall and CPU seconds. */
 static void
 sweep(const char *method, double tol, const double *values, size_t n, int threads,
@@ -153,6 +227,8 @@ main(int argc, char **argv)
 		{ "rkck", 1e-6 }, { "rkck", 1e-8 }, { "rkck", 1e-10 }, { "rkck", 1e-12 },
 		{ "rk8pd", 1e-8 }, { "rk8pd", 1e-10 }, { "rk8pd", 1e-12 },
 		{ "rkf45", 1e-8 }, { "rkf45", 1e-10 },
+		{ "dopri5", 1e-8 }, { "dopri5", 1e-9 }, { "dopri5", 1e-10 }, { "dopri5", 5e-11 },
+		{ "dopri5", 2e-11 }, { "dopri5", 1e-11 },
 	};
 	printf("stickslip %s bench_sections: V0 = %g, skip %d, keep %d\n", ss_version(), v0, SKIP,
 	       KEEP);
@@ -183,6 +259,10 @@ main(int argc, char **argv)
 	else
 		printf("\nno candidate reaches rk4(1e-3)'s section accuracy (%.2e) with less CPU "
 		       "than rk4 itself\n", e_rk4);
+
+	steps_report(fast, fast_tol, v0);
+	if (argc > 4 && strcmp(argv[4], "sections") == 0)
+		return 0;
 
 	double values[400], sub[16];
 	for (int i = 0; i < 400; i++)

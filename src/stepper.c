@@ -26,6 +26,7 @@ static const ss_stepper_type *const all_types[] = {
 	&ss_rkck_type,
 	&ss_rk8pd_type,
 	&ss_rkf45_type,
+	&ss_dopri5_type,                               /* dopri5.c */
 	&ss_arkode_erk_type, &ss_arkode_esdirk_type,   /* arkode.c */
 	NULL,
 };

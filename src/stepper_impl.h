@@ -37,6 +37,7 @@ extern const ss_stepper_type ss_cvode_type;
 extern const ss_stepper_type ss_rkck_type;
 extern const ss_stepper_type ss_rk8pd_type;
 extern const ss_stepper_type ss_rkf45_type;
+extern const ss_stepper_type ss_dopri5_type;
 extern const ss_stepper_type ss_arkode_erk_type, ss_arkode_esdirk_type;
 
 #endif

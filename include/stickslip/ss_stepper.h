@@ -13,6 +13,9 @@
  *   ss_stepper_rkck   GSL's Cash-Karp 5(4) pair, adaptive, explicit;
  *   ss_stepper_rk8pd  GSL's Prince-Dormand 8(7) pair;
  *   ss_stepper_rkf45  GSL's Fehlberg 4(5) pair (rtol/atol as CVODE's).
+ *   ss_stepper_dopri5 Dormand-Prince 5(4), FSAL, written out by hand
+ *                     (dopri5.c): the same error norm as the GSL pairs, a PI
+ *                     step controller, no driver overhead.
  *   ss_stepper_arkode_erk     SUNDIALS ARKODE, explicit Dormand-Prince 5(4);
  *   ss_stepper_arkode_esdirk  ARKODE, implicit ESDIRK 5(4) (Kennedy-Carpenter
  *                     ESDIRK547L2SA2), Newton with a dense solver; analytic or
@@ -49,7 +52,7 @@ enum {
 
 typedef struct {
 	double h;          /* fixed step (rk4), first step (cvode), first trial
-			      step (rkck, rk8pd, rkf45); > 0; default 1e-3 as
+			      step (rkck, rk8pd, rkf45, dopri5); > 0; default 1e-3 as
 			      the paper */
 	double rtol;       /* relative tolerance (adaptive types); default 1e-8 */
 	double atol;       /* absolute tolerance (adaptive types); default 1e-10 */
@@ -105,6 +108,7 @@ SS_API extern const ss_stepper_type *const ss_stepper_cvode;
 SS_API extern const ss_stepper_type *const ss_stepper_rkck;
 SS_API extern const ss_stepper_type *const ss_stepper_rk8pd;
 SS_API extern const ss_stepper_type *const ss_stepper_rkf45;
+SS_API extern const ss_stepper_type *const ss_stepper_dopri5;
 SS_API extern const ss_stepper_type *const ss_stepper_arkode_erk;
 SS_API extern const ss_stepper_type *const ss_stepper_arkode_esdirk;
 

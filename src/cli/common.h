@@ -42,9 +42,11 @@ enum {
 #define COMMON_USAGE_INTEGRATOR                                                     \
 	"Integrator:\n"                                                             \
 	"  --method M        rk4 (fixed step, the paper's), cvode (BDF), rkck,\n"   \
-	"                    rk8pd, rkf45 (GSL's adaptive explicit pairs)\n"        \
+	"                    rk8pd, rkf45 (GSL's adaptive explicit pairs), dopri5\n" \
+	"                    (Dormand-Prince 5(4), hand-written, GSL's error norm),\n" \
+	"                    arkode-erk, arkode-esdirk (ARKODE)\n"                   \
 	"  --h H             rk4 step, > 0 (default 0.001, the paper's); first trial\n" \
-	"                    step of the GSL pairs\n"                               \
+	"                    step of the adaptive pairs\n"                          \
 	"  --rtol R          relative tolerance of the adaptive methods, in (0, 1)\n" \
 	"                    (default 1e-8)\n"                                      \
 	"  --atol A          absolute tolerance of the adaptive methods, > 0\n"     \

@@ -15,3 +15,11 @@ foreach name, timeout : c_tests
     build_by_default: true)
   test(name, exe, suite: 'c', timeout: timeout)
 endforeach
+
+# The Dormand-Prince stepper: its test evaluates the order conditions from
+# the tableau the stepper computes with (src/dopri5_tableau.h, internal).
+test('test_dopri5', executable('test_dopri5', 'test_dopri5.c',
+    include_directories: include_directories('../../src'),
+    dependencies: [stickslip_dep, libm],
+    build_by_default: true),
+  suite: 'c', timeout: 30)

@@ -1,0 +1,450 @@
+/* dopri5.c -- the Dormand-Prince 5(4) embedded pair, written out by hand
+ * (the "dopri5" stepper type).  Dormand & Prince 1980; Hairer, Norsett &
+ * Wanner, Solving ODEs I, Section II.5 and II.4 (step control):
+ *
+ *   k1 = f(t_n, y_n)                    (= k7 of the previous step: FSAL)
+ *   k_i = f(t_n + c_i h, y_n + h sum_{j<i} a_ij k_j),  i = 2..7
+ *   y_{n+1} = y_n + h sum_j b_j k_j     (order 5; the stage of k7)
+ *   err_i   = h sum_j (b_j - bhat_j) k_j  (the order-4 solution's distance)
+ * with the tableau of dopri5_tableau.h: 6 evaluations of f per step.
+ *
+ * Error norm: GSL's "y" control (gsl_odeiv2_control_standard_new with
+ * a_y = 1, a_dydt = 0, what gsl_steppers.c uses): the step is accepted when
+ *   err = max_i |err_i| / (atol + rtol |y_{n+1,i}|) <= 1,
+ * so rtol and atol mean the same as for rkck, rk8pd and rkf45.
+ *
+ * Step control: Gustafsson's PI controller (Hairer & Wanner II, Section
+ * IV.2; the form of Hairer's DOPRI5 code):
+ *   h_new = h S err^-(1/5 - 0.75 beta) err_prev^beta,  beta = 0.04,
+ * safety S = 0.9 (aim at 0.9 of the tolerance so that the next step is
+ * rarely rejected), the change bounded to [1/5, 10] per step, err_prev
+ * the last accepted step's err (floored at 1e-4): all DOPRI5's defaults.
+ * A rejected step shrinks by S err^-(1/5 - 0.75 beta), at most 5x, and
+ * the step after a rejection may not grow.  Why PI and this beta,
+ * measured on Poincare sections (V0 = 0.015, the 150 points after 1000
+ * against rk8pd at rtol 1e-13, max over 5 runs with first steps
+ * 0.7e-3 .. 1.3e-3, whose spread is the accept/reject noise of the step
+ * sequence that this weakly stable orbit accumulates): to stay below RK4
+ * h = 1e-3's 4.9e-10, beta = 0 (I controller) needs rtol 2e-11 (1.36 s),
+ * beta = 0.04 5e-11 (1.25 s, max 8.3e-11), beta = 0.08 2e-11 (1.64 s).
+ *
+ * The step sequence never depends on the output times, as in
+ * gsl_steppers.c: each step is chosen by the controller alone (the first
+ * trial step is cfg.h), and an output time or an event inside the step
+ * [t_n, t_n+1] is served by a step of the same method of the needed length
+ * from (t_n, y_n), its own continuous extension (5 evaluations: k1 is
+ * known and b_7 = 0).  A step that lands past t_out is kept pending and
+ * committed by the next call.
+ *
+ * Failures, reported with the last accepted point (stepper.c adds the time
+ * and state): more than cfg.max_steps accepted steps in one advance call
+ * (SS_EMAXSTEPS); the right-hand side returning an error (SS_ERHS, at
+ * once); a trial step with a non-finite stage or result is retried with
+ * h / 5, and when the step falls below a few ulps of t (or after 1000
+ * rejections in a row, each of which cuts h by >= 10 %, so h has fallen by
+ * >= 1e-45) the run stops: SS_ENONFINITE when non-finite values forced it,
+ * else SS_ESOLVER.
+ *
+ * Stiffness: explicit; the real stability interval of DOPRI5 is about
+ * [-3.3, 0], so while sticking (lambda ~ -mu0 N / eps, |lambda| up to
+ * ~1350) h |lambda| must stay below 3.3.  Measured (bench_sections, rtol
+ * 5e-11, V0 = 0.015): 83 % of the steps are taken while sticking, at
+ * h |J88| = 0.43 of that bound on average: the error estimate of V2, not
+ * stability, limits them.
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stickslip/ss_stepper.h"
+#include "stepper_impl.h"
+#include "dopri5_tableau.h"
+
+/* Controller constants (Hairer's DOPRI5 defaults), see above. */
+#define DP5_SAFETY 0.9
+#define DP5_BETA 0.04
+#define DP5_EXPO (0.2 - 0.75 * DP5_BETA)   /* 0.2 = 1 / (order of bhat + 1) */
+#define DP5_LOG_ERR_MIN (-9.210340371976184)  /* log(1e-4): floor of err_prev, so
+						that a nearly exact step does not
+						inflate the next one */
+#define DP5_FAC_MIN 0.2     /* largest decrease: h / 5 */
+#define DP5_FAC_MAX 10.0    /* largest increase */
+#define DP5_MAX_REJECT 1000 /* see the opening comment */
+
+typedef struct {
+	ss_system sys;
+	ss_stepper_config cfg;
+	double t_n, h;        /* current point; the next trial step */
+	double *y, *k1;       /* y_n and f(t_n, y_n) */
+	double *ynext, *k7;   /* the pending step: y_{n+1}, f(t_{n+1}, y_{n+1}) */
+	double *k2, *k3, *k4, *k5, *k6, *tmp, *out, *ev_y;
+	double t_next;
+	int have_k1;          /* k1 = f(t_n, y_n) is computed */
+	int have_next;        /* a step to t_next waits in ynext, k7 */
+	int rejected;         /* the last trial was rejected */
+	double log_err_prev;  /* log err of the last accepted step (PI term) */
+	long steps, rhs_evals, rejects;
+	double last_h;
+	ss_event_fn ev_g;
+	int ev_dir;
+	void *ev_data;
+	double g_n, t_cur;
+	int ev_done;          /* the pending step's event has been reported */
+} dp5_state;
+
+static int
+dp5_check(const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	if (!(cfg->rtol > 0) || !isfinite(cfg->rtol) || cfg->rtol >= 1) {
+		ss_msg(msg, len, "dopri5: rtol = %g must lie in (0, 1)", cfg->rtol);
+		return SS_EINVAL;
+	}
+	if (!(cfg->atol > 0) || !isfinite(cfg->atol)) {
+		ss_msg(msg, len, "dopri5: atol = %g must be a finite number > 0", cfg->atol);
+		return SS_EINVAL;
+	}
+	if (!(cfg->h > 0) || !isfinite(cfg->h)) {
+		ss_msg(msg, len, "dopri5: h = %g (the first trial step) must be a finite number > 0",
+		       cfg->h);
+		return SS_EINVAL;
+	}
+	if (cfg->max_steps < 1) {
+		ss_msg(msg, len, "dopri5: max_steps = %ld must be >= 1", cfg->max_steps);
+		return SS_EINVAL;
+	}
+	if (!(cfg->h_max >= 0) || !isfinite(cfg->h_max)) {
+		ss_msg(msg, len, "dopri5: h_max = %g must be >= 0 (0: unlimited)", cfg->h_max);
+		return SS_EINVAL;
+	}
+	return SS_SUCCESS;
+}
+
+static void *
+dp5_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	const size_t n = sys->dim;
+	dp5_state *s = calloc(1, sizeof *s);
+	double *mem = calloc(14 * n, sizeof(double));
+	if (!s || !mem) {
+		free(s);
+		free(mem);
+		ss_msg(msg, len, "dopri5: out of memory");
+		return NULL;
+	}
+	s->sys = *sys;
+	s->cfg = *cfg;
+	double **v[] = { &s->y, &s->k1, &s->ynext, &s->k7, &s->k2, &s->k3, &s->k4, &s->k5,
+			 &s->k6, &s->tmp, &s->out, &s->ev_y };
+	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+		*v[i] = mem + i * n;
+	return s;
+}
+
+static void
+dp5_free(void *vs)
+{
+	dp5_state *s = vs;
+	if (!s)
+		return;
+	/* y, k1, ynext and k7 are swapped by commits: free the block's start. */
+	double *base = s->y;
+	double *cand[] = { s->k1, s->ynext, s->k7 };
+	for (size_t i = 0; i < 3; i++)
+		if (cand[i] < base)
+			base = cand[i];
+	free(base);
+	free(s);
+}
+
+static int
+dp5_reset(void *vs, double t0, const double y0[])
+{
+	dp5_state *s = vs;
+	s->t_n = t0;
+	s->t_cur = t0;
+	s->h = s->cfg.h;   /* first trial step; the controller adapts it */
+	s->have_k1 = 0;
+	s->have_next = 0;
+	s->rejected = 0;
+	s->log_err_prev = DP5_LOG_ERR_MIN;
+	s->ev_done = 0;
+	memcpy(s->y, y0, s->sys.dim * sizeof(double));
+	if (s->ev_g)
+		s->g_n = s->ev_g(t0, y0, s->ev_data);
+	return SS_SUCCESS;
+}
+
+static int
+dp5_set_event(void *vs, ss_event_fn g, int direction, void *data)
+{
+	dp5_state *s = vs;
+	s->ev_g = g;
+	s->ev_dir = direction;
+	s->ev_data = data;
+	return SS_SUCCESS;
+}
+
+/* Stages 2..6 of a step of length h from (t_n, y_n), k1 known. */
+static int
+stages(dp5_state *s, double h)
+{
+	const size_t n = s->sys.dim;
+	const double *y = s->y, *k1 = s->k1;
+	double *k2 = s->k2, *k3 = s->k3, *k4 = s->k4, *k5 = s->k5, *k6 = s->k6, *tmp = s->tmp;
+	const double t = s->t_n;
+	ss_rhs_fn f = s->sys.rhs;
+	void *p = s->sys.params;
+	int st;
+	for (size_t i = 0; i < n; i++)
+		tmp[i] = y[i] + h * ss_dp5_a[1][0] * k1[i];
+	if ((st = f(t + ss_dp5_c[1] * h, tmp, k2, p)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		tmp[i] = y[i] + h * (ss_dp5_a[2][0] * k1[i] + ss_dp5_a[2][1] * k2[i]);
+	if ((st = f(t + ss_dp5_c[2] * h, tmp, k3, p)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		tmp[i] = y[i] + h * (ss_dp5_a[3][0] * k1[i] + ss_dp5_a[3][1] * k2[i]
+				     + ss_dp5_a[3][2] * k3[i]);
+	if ((st = f(t + ss_dp5_c[3] * h, tmp, k4, p)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		tmp[i] = y[i] + h * (ss_dp5_a[4][0] * k1[i] + ss_dp5_a[4][1] * k2[i]
+				     + ss_dp5_a[4][2] * k3[i] + ss_dp5_a[4][3] * k4[i]);
+	if ((st = f(t + ss_dp5_c[4] * h, tmp, k5, p)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		tmp[i] = y[i] + h * (ss_dp5_a[5][0] * k1[i] + ss_dp5_a[5][1] * k2[i]
+				     + ss_dp5_a[5][2] * k3[i] + ss_dp5_a[5][3] * k4[i]
+				     + ss_dp5_a[5][4] * k5[i]);
+	if ((st = f(t + ss_dp5_c[5] * h, tmp, k6, p)) != SS_SUCCESS)
+		return st;
+	s->rhs_evals += 5;
+	return SS_SUCCESS;
+}
+
+/* The order-5 solution of a step of length h (stages done) into out;
+ * b_2 = b_7 = 0. */
+static void
+combine(const dp5_state *s, double h, double *out)
+{
+	const size_t n = s->sys.dim;
+	const double *y = s->y, *k1 = s->k1, *k3 = s->k3, *k4 = s->k4, *k5 = s->k5,
+		     *k6 = s->k6;
+	for (size_t i = 0; i < n; i++)
+		out[i] = y[i] + h * (ss_dp5_b[0] * k1[i] + ss_dp5_b[2] * k3[i]
+				     + ss_dp5_b[3] * k4[i] + ss_dp5_b[4] * k5[i]
+				     + ss_dp5_b[5] * k6[i]);
+}
+
+/* The method's step of length tau from (t_n, y_n) into out, for output
+ * times and the event locator.  k1 is valid whenever a step is pending. */
+static int
+partial(void *ctx, double tau, double *out)
+{
+	dp5_state *s = ctx;
+	int st = stages(s, tau);
+	if (st != SS_SUCCESS)
+		return st;
+	combine(s, tau, out);
+	return ss_all_finite(out, s->sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
+}
+
+/* Take the next accepted step into ynext, k7 and t_next. */
+static int
+take_step(dp5_state *s, char *reason, size_t len)
+{
+	const size_t n = s->sys.dim;
+	const double rtol = s->cfg.rtol, atol = s->cfg.atol;
+	int st, nonfinite = 0;
+	if (!s->have_k1) {
+		if ((st = s->sys.rhs(s->t_n, s->y, s->k1, s->sys.params)) != SS_SUCCESS)
+			goto rhs_fail;
+		s->rhs_evals++;
+		s->have_k1 = 1;
+	}
+	for (int tries = 0;; tries++) {
+		double h = s->h;
+		if (s->cfg.h_max > 0 && h > s->cfg.h_max)
+			h = s->h = s->cfg.h_max;
+		if (tries >= DP5_MAX_REJECT || h < 4.0 * DBL_EPSILON * fabs(s->t_n)
+		    || !(s->t_n + h > s->t_n)) {
+			ss_msg(reason, len, nonfinite
+			       ? "dopri5: step size too small (h = %.3g) after non-finite trial "
+				 "states (unstable, or the right-hand side gave NaN or inf)"
+			       : "dopri5: step size too small (h = %.3g): the error test keeps failing",
+			       h);
+			return nonfinite ? SS_ENONFINITE : SS_ESOLVER;
+		}
+		if ((st = stages(s, h)) != SS_SUCCESS)
+			goto rhs_fail;
+		double *yn = s->ynext;
+		combine(s, h, yn);
+		if ((st = s->sys.rhs(s->t_n + h, yn, s->k7, s->sys.params)) != SS_SUCCESS)
+			goto rhs_fail;
+		s->rhs_evals++;
+		const double *k1 = s->k1, *k3 = s->k3, *k4 = s->k4, *k5 = s->k5, *k6 = s->k6,
+			     *k7 = s->k7;
+		double err = 0, fin = 0;
+		for (size_t i = 0; i < n; i++) {
+			double e = h * (ss_dp5_e[0] * k1[i] + ss_dp5_e[2] * k3[i]
+					+ ss_dp5_e[3] * k4[i] + ss_dp5_e[4] * k5[i]
+					+ ss_dp5_e[5] * k6[i] + ss_dp5_e[6] * k7[i]);
+			double r = fabs(e) / (atol + rtol * fabs(yn[i]));
+			if (!(r <= err))   /* also takes up NaN */
+				err = r;
+			fin += 0.0 * yn[i];   /* NaN when a component is not finite */
+		}
+		if (!(err <= DBL_MAX) || fin != 0) {
+			/* A non-finite stage or result: no error estimate to scale by. */
+			nonfinite = 1;
+			s->rejected = 1;
+			s->rejects++;
+			s->h = DP5_FAC_MIN * h;
+			continue;
+		}
+		/* fac = h / h_new, bounded to [1/10, 5]; one log and one exp
+		 * instead of two pow; err = 0 gives -inf, fac 1/10. */
+		double lerr = log(err);
+		if (err <= 1.0) {
+			double fac = exp(DP5_EXPO * lerr - DP5_BETA * s->log_err_prev) / DP5_SAFETY;
+			fac = fmax(1.0 / DP5_FAC_MAX, fmin(1.0 / DP5_FAC_MIN, fac));
+			double hnew = h / fac;
+			if (s->rejected && hnew > h)
+				hnew = h;
+			s->log_err_prev = fmax(lerr, DP5_LOG_ERR_MIN);
+			s->rejected = 0;
+			s->h = hnew;
+			s->t_next = s->t_n + h;
+			s->last_h = h;
+			s->have_next = 1;
+			return SS_SUCCESS;
+		}
+		s->rejected = 1;
+		s->rejects++;
+		s->h = h / fmin(1.0 / DP5_FAC_MIN, exp(DP5_EXPO * lerr) / DP5_SAFETY);
+	}
+rhs_fail:
+	ss_msg(reason, len, "the right-hand side failed (%s)", ss_status_name(st));
+	return SS_ERHS;
+}
+
+/* Make the pending step the current point: pointer swaps, no copies. */
+static void
+commit(dp5_state *s)
+{
+	double *p = s->y;
+	s->y = s->ynext;
+	s->ynext = p;
+	p = s->k1;
+	s->k1 = s->k7;
+	s->k7 = p;
+	s->t_n = s->t_next;
+	s->have_next = 0;
+	s->ev_done = 0;
+	s->steps++;
+}
+
+static int
+dp5_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
+{
+	dp5_state *s = vs;
+	const size_t dim = s->sys.dim;
+	long taken = 0;
+	int st;
+	double gr;
+	for (;;) {
+		if (!s->have_next) {
+			if (taken++ >= s->cfg.max_steps) {
+				ss_msg(reason, len, "max_steps = %ld steps taken before t_out = %.17g",
+				       s->cfg.max_steps, t_out);
+				st = SS_EMAXSTEPS;
+				goto fail;
+			}
+			if ((st = take_step(s, reason, len)) != SS_SUCCESS)
+				goto fail;
+		}
+		if (s->t_next > t_out)
+			break;
+		if (s->ev_g) {
+			gr = s->ev_g(s->t_next, s->ynext, s->ev_data);
+			/* At most one event per internal step (a crossing is seen when
+			 * g changes sign over a step): once the pending step's event
+			 * is reported, from the full step or from a partial one to an
+			 * output time, it is not located again when the step is
+			 * committed -- a second location on another bracket could
+			 * land an ulp later and report the crossing twice. */
+			if (!s->ev_done) {
+				st = ss_event_check(partial, s, dim, s->t_n, s->t_next - s->t_n,
+						    s->g_n, gr, s->ynext, s->ev_g, s->ev_dir,
+						    s->ev_data, s->ev_y, s->t_cur, 0.0, &s->t_cur,
+						    t, y);
+				if (st == SS_EVENT) {
+					s->ev_done = 1;
+					return SS_EVENT;   /* committed by the next call */
+				}
+				if (st != SS_SUCCESS) {
+					ss_msg(reason, len, "event location failed (%s)",
+					       ss_status_name(st));
+					goto fail;
+				}
+			}
+			s->g_n = gr;
+		}
+		commit(s);
+		/* A step that ends on t_out exactly: done, without computing the
+		 * next step now (the next call takes it, the same step). */
+		if (s->t_n == t_out)
+			break;
+	}
+	/* t_n <= t_out < t_next: serve t_out from the pending step's start. */
+	double tau = t_out - s->t_n;
+	if (tau > 0) {
+		if ((st = partial(s, tau, s->out)) != SS_SUCCESS) {
+			ss_msg(reason, len, "the partial step to t_out = %.17g failed (%s)", t_out,
+			       ss_status_name(st));
+			goto fail;
+		}
+		if (s->ev_g && !s->ev_done) {
+			gr = s->ev_g(t_out, s->out, s->ev_data);
+			st = ss_event_check(partial, s, dim, s->t_n, tau, s->g_n, gr, s->out, s->ev_g,
+					    s->ev_dir, s->ev_data, s->ev_y, s->t_cur, 0.0, &s->t_cur,
+					    t, y);
+			if (st == SS_EVENT) {
+				s->ev_done = 1;
+				return SS_EVENT;
+			}
+			if (st != SS_SUCCESS) {
+				ss_msg(reason, len, "event location failed (%s)", ss_status_name(st));
+				goto fail;
+			}
+		}
+		memcpy(y, s->out, dim * sizeof(double));
+	} else {
+		memcpy(y, s->y, dim * sizeof(double));
+	}
+	*t = t_out;
+	s->t_cur = t_out;
+	return SS_SUCCESS;
+fail:
+	*t = s->t_n;
+	memcpy(y, s->y, dim * sizeof(double));
+	return st;
+}
+
+static void
+dp5_stats(const void *vs, ss_stepper_stats *st)
+{
+	const dp5_state *s = vs;
+	st->steps = s->steps;
+	st->rhs_evals = s->rhs_evals;
+	st->err_test_fails = s->rejects;
+	st->last_h = s->last_h;
+}
+
+const ss_stepper_type ss_dopri5_type = {
+	"dopri5", dp5_check, dp5_alloc, dp5_reset, dp5_advance, dp5_stats, dp5_free,
+	dp5_set_event,
+};
+const ss_stepper_type *const ss_stepper_dopri5 = &ss_dopri5_type;

@@ -1,0 +1,585 @@
+/* test_dopri5.c -- the hand-written Dormand-Prince 5(4) stepper (src/dopri5.c,
+ * tableau in src/dopri5_tableau.h, included here: the test evaluates the
+ * very arrays the stepper computes with).
+ *
+ * 1. Order conditions (Butcher; Hairer, Norsett & Wanner I, Table II.2.2):
+ *    the 17 rooted trees of order <= 5 for b, the 8 of order <= 4 for bhat,
+ *    c_i = sum_j a_ij, FSAL (row 7 of A = b, c_7 = 1, b_7 = 0), e = b - bhat.
+ *    Each condition is a sum of products of coefficients, each rounded once
+ *    from its rational (relative error <= macheps/2); the sum of k-factor
+ *    products over up to 7^4 index tuples carries <= ~12 roundings per term,
+ *    so |computed - exact| <= 16 macheps S, S the same sum with every
+ *    factor replaced by its absolute value (computed alongside).  A wrong
+ *    digit in any coefficient moves some condition by >= ~1e-5 S.  bhat must
+ *    fail order 5 (some condition off by > 1e-6): else b - bhat would
+ *    estimate nothing.
+ *
+ * 2. Linear system y' = A y (dim 3, as test_stepper.c: A = [[-a, b, 0],
+ *    [-b, -a, 0], [0, 0, -c]], a = 0.1, b = 1, c = 2), T = 10, with the
+ *    stepper held at a fixed step h: h_max = h = the first step, rtol 0.5
+ *    and atol 1e10 so that every step passes the error test (err <= |e|
+ *    1e-10 << 1) and the controller's growth is capped by h_max.  An explicit
+ *    Runge-Kutta step on a linear problem is y -> R(hA) y with R(z) =
+ *    1 + z + z^2/2 + z^3/6 + z^4/24 + z^5/120 + z^6/600 for DOPRI5 (Hairer,
+ *    Norsett & Wanner I, Section IV.2; the z^6 coefficient is b A^5 1,
+ *    checked against the tableau too).
+ *    (a) At h = 1/16 (n = 160 steps): |y - R(hA)^n y0| <= n 2 macheps |y0|,
+ *        the rounding argument of test_stepper.c (|R| <= 1 here, every
+ *        component rounded a few times relative to |y| a step).  Any error
+ *        in a stage or in the combination changes R by O(z^k), k <= 6,
+ *        >= 1e-10 of |y0| over the run.
+ *    (b) Observed order: global errors at h = 1/8, 1/16, 1/32, 1/64 (exact
+ *        in binary, so the runs land on T without a partial step) against
+ *        exp(AT) y0; each ratio err(h)/err(h/2) must lie in [22.6, 45.3],
+ *        the geometric midpoints between the ratios 16, 32, 64 of orders 4,
+ *        5, 6: an order-5 method's ratio tends to 32 (1 + O(h)), and order
+ *        4 or 6 fails.  (Measured: see the output.)
+ *
+ * 3. The model at V0 = 0.015 (periodic, Fig. 3), zero initial conditions,
+ *    tau = 200, against rk8pd at rtol 1e-13 (the reference of the
+ *    work-precision study).  Tolerance proportionality as in
+ *    test_agreement.c: if the error falls by >= q = 1.5 per decade of rtol,
+ *    err(r) <= 3 |y(r) - y(r/10)| (CVODE_EST_FACTOR in check.h).  Checked:
+ *    |y_dp5(1e-9) - y_ref| <= 3 |y_dp5(1e-9) - y_dp5(1e-10)| + E_ref, with
+ *    E_ref = 3 |y_rk8pd(1e-12) - y_rk8pd(1e-13)| (the same argument bounds
+ *    the 1e-12 run's error, so a fortiori the 1e-13 one's); and the
+ *    assumption itself: |y(1e-9) - y(1e-10)| >= 1.5 |y(1e-10) - y(1e-11)|.
+ *    atol = 1e-2 rtol, as bench_sections (states are O(0.01 - 0.1)).
+ *
+ * 4. Events on the model (V0 = 0.015, V1 = 0 rising, tau <= 2000, rtol
+ *    1e-10): the number of crossings equals rk8pd's at rtol 1e-10 (a
+ *    crossing missed or reported twice changes it); |V1| <= 1e-10 at every
+ *    crossing (the bound README.md states for sections: the locator stops
+ *    at a bracket of a few ulps of t, ~1e-12 at tau = 2000, times |V1'| <
+ *    0.01, so ~1e-14 is expected); each crossing time within 3 |t(r) -
+ *    t(r/10)| + 1e-9 of rk8pd's (proportionality as in 3; 1e-9 covers
+ *    rk8pd's own error at 1e-10 on the crossing time, measured ~1e-10 here
+ *    against rk8pd 1e-13).  And output times do not move the steps: the
+ *    same run with an output every 0.37 (inside steps, so served by partial
+ *    steps) gives bitwise the same crossings and the same final state.
+ *
+ * 5. Failure contract (ss_stepper.h), as test_arkode.c: y1' = -y1, y2' =
+ *    -y2/2 with a right-hand side giving NaN (or returning SS_ERHS) for
+ *    t > 1.03: a negative status, *t in [0.5, 1.03], y finite, a message
+ *    with the time, *t and y the last accepted step (a twin run advanced to
+ *    *t ends on it, tolerance 0), and fewer than 1000 steps (the NaN case
+ *    shrinks h by 5 per failed trial, so it reaches ulps of t in ~20
+ *    trials).  max_steps = 10 gives SS_EMAXSTEPS before t_out with a
+ *    message naming max_steps, and a further call goes on.
+ *
+ * 6. Bad configurations: check() gives SS_EINVAL and a message naming the
+ *    field; alloc gives NULL with that message.
+ *
+ * Defects caught: a wrong coefficient (1), a stage or weight wrongly coded
+ * in dopri5.c (2a, 2b), a broken error control or FSAL bookkeeping on a
+ * nonlinear problem (3), events lost, doubled or located on the wrong state,
+ * output times perturbing the step sequence (4), the failure contract
+ * broken (5), a config check missing (6).
+ */
+#include <complex.h>
+#include <stdlib.h>
+
+#include "check.h"
+#include "dopri5_tableau.h"
+
+#define NS SS_DP5_STAGES
+
+/* ---- 1. order conditions -------------------------------------------- */
+
+/* phi[i] for the trees, as vectors over the stages: the weight vector w
+ * (b or bhat) times phi gives the condition's value. */
+typedef struct {
+	double v[NS], av[NS];   /* value and its absolute-value twin */
+} vec;
+
+static vec
+v_c(void)
+{
+	vec r;
+	for (int i = 0; i < NS; i++) {
+		r.v[i] = ss_dp5_c[i];
+		r.av[i] = fabs(ss_dp5_c[i]);
+	}
+	return r;
+}
+
+static vec
+v_one(void)
+{
+	vec r;
+	for (int i = 0; i < NS; i++)
+		r.v[i] = r.av[i] = 1.0;
+	return r;
+}
+
+static vec
+v_mul(vec x, vec y)
+{
+	vec r;
+	for (int i = 0; i < NS; i++) {
+		r.v[i] = x.v[i] * y.v[i];
+		r.av[i] = x.av[i] * y.av[i];
+	}
+	return r;
+}
+
+static vec
+v_A(vec x)
+{
+	vec r;
+	for (int i = 0; i < NS; i++) {
+		r.v[i] = r.av[i] = 0;
+		for (int j = 0; j < NS; j++) {
+			r.v[i] += ss_dp5_a[i][j] * x.v[j];
+			r.av[i] += fabs(ss_dp5_a[i][j]) * x.av[j];
+		}
+	}
+	return r;
+}
+
+/* Check w . x == want within 16 macheps S; returns |w . x - want| / S. */
+static double
+cond(const char *wname, const double *w, vec x, double want, const char *tree, int enforce)
+{
+	double s = 0, as = 0;
+	for (int i = 0; i < NS; i++) {
+		s += w[i] * x.v[i];
+		as += fabs(w[i]) * x.av[i];
+	}
+	double d = fabs(s - want);
+	if (enforce)
+		CHECK(d <= 16 * DBL_EPSILON * as, "%s: order condition %s = %.17g, want %.17g "
+		      "(|diff| %.3g > 16 macheps S = %.3g)", wname, tree, s, want, d,
+		      16 * DBL_EPSILON * as);
+	return d / as;
+}
+
+/* Conditions of order <= order; returns the largest relative defect among
+ * those of order order + 1 .. 5 that are not enforced. */
+static double
+order_conditions(const char *wname, const double *w, int order)
+{
+	vec c = v_c(), one = v_one();
+	vec c2 = v_mul(c, c), c3 = v_mul(c2, c), c4 = v_mul(c3, c);
+	vec Ac = v_A(c), Ac2 = v_A(c2), Ac3 = v_A(c3), AAc = v_A(Ac), AAc2 = v_A(Ac2);
+	vec AAAc = v_A(AAc), AcAc = v_A(v_mul(c, Ac));
+	struct { int p; vec x; double want; const char *tree; } t[] = {
+		{ 1, one, 1.0, "b.1" },
+		{ 2, c, 1.0 / 2, "b.c" },
+		{ 3, c2, 1.0 / 3, "b.c^2" }, { 3, Ac, 1.0 / 6, "b.Ac" },
+		{ 4, c3, 1.0 / 4, "b.c^3" }, { 4, v_mul(c, Ac), 1.0 / 8, "b.(c Ac)" },
+		{ 4, Ac2, 1.0 / 12, "b.Ac^2" }, { 4, AAc, 1.0 / 24, "b.AAc" },
+		{ 5, c4, 1.0 / 5, "b.c^4" }, { 5, v_mul(c2, Ac), 1.0 / 10, "b.(c^2 Ac)" },
+		{ 5, v_mul(c, Ac2), 1.0 / 15, "b.(c Ac^2)" },
+		{ 5, v_mul(c, AAc), 1.0 / 30, "b.(c AAc)" },
+		{ 5, v_mul(Ac, Ac), 1.0 / 20, "b.(Ac)^2" }, { 5, Ac3, 1.0 / 20, "b.Ac^3" },
+		{ 5, AcAc, 1.0 / 40, "b.A(c Ac)" }, { 5, AAc2, 1.0 / 60, "b.AAc^2" },
+		{ 5, AAAc, 1.0 / 120, "b.AAAc" },
+	};
+	double worst = 0;
+	int n = 0;
+	for (size_t k = 0; k < sizeof t / sizeof t[0]; k++) {
+		double r = cond(wname, w, t[k].x, t[k].want, t[k].tree, t[k].p <= order);
+		if (t[k].p <= order)
+			n++;
+		else if (r > worst)
+			worst = r;
+	}
+	printf("%s: %d order conditions of order <= %d hold\n", wname, n, order);
+	return worst;
+}
+
+static void
+test_tableau(void)
+{
+	for (int i = 0; i < NS; i++) {
+		double s = 0, as = 0;
+		for (int j = 0; j < NS; j++) {
+			s += ss_dp5_a[i][j];
+			as += fabs(ss_dp5_a[i][j]);
+			if (j >= i)
+				CHECK(ss_dp5_a[i][j] == 0, "a[%d][%d] = %g: A not strictly lower", i, j,
+				      ss_dp5_a[i][j]);
+		}
+		CHECK(fabs(s - ss_dp5_c[i]) <= 16 * DBL_EPSILON * (as + ss_dp5_c[i]),
+		      "row %d: sum_j a_ij = %.17g, c_i = %.17g", i + 1, s, ss_dp5_c[i]);
+		CHECK_SAME("FSAL: a_7j = b_j", ss_dp5_a[NS - 1][i], ss_dp5_b[i]);
+		CHECK(fabs(ss_dp5_e[i] - (ss_dp5_b[i] - ss_dp5_bhat[i]))
+		      <= 2 * DBL_EPSILON * (fabs(ss_dp5_b[i]) + fabs(ss_dp5_bhat[i])),
+		      "e_%d = %.17g, b - bhat = %.17g", i + 1, ss_dp5_e[i],
+		      ss_dp5_b[i] - ss_dp5_bhat[i]);
+	}
+	CHECK_SAME("c_7", ss_dp5_c[NS - 1], 1.0);
+	CHECK_SAME("b_7", ss_dp5_b[NS - 1], 0.0);
+	order_conditions("b", ss_dp5_b, 5);
+	double defect = order_conditions("bhat", ss_dp5_bhat, 4);
+	printf("bhat: largest relative defect of an order-5 condition %.3g\n", defect);
+	CHECK(defect > 1e-6, "bhat satisfies the order-5 conditions: b - bhat estimates nothing");
+}
+
+/* ---- 2. linear system, fixed step ------------------------------------ */
+
+typedef struct { double a, b, c; } lin_params;
+
+static int
+lin_rhs(double t, const double y[], double f[], void *data)
+{
+	const lin_params *p = data;
+	(void)t;
+	f[0] = -p->a * y[0] + p->b * y[1];
+	f[1] = -p->b * y[0] - p->a * y[1];
+	f[2] = -p->c * y[2];
+	return SS_SUCCESS;
+}
+
+static ss_stepper *
+make(ss_system *sys, double h, double h_max, double rtol, double atol, long max_steps)
+{
+	char msg[256] = "";
+	ss_stepper_config cfg;
+	ss_stepper_config_default(&cfg);
+	cfg.h = h;
+	cfg.h_max = h_max;
+	cfg.rtol = rtol;
+	cfg.atol = atol;
+	if (max_steps > 0)
+		cfg.max_steps = max_steps;
+	ss_stepper *s = ss_stepper_alloc(ss_stepper_dopri5, sys, &cfg, msg, sizeof msg);
+	CHECK(s != NULL, "dopri5: alloc failed: %s", msg);
+	return s;
+}
+
+/* y at T with the fixed step h; 0 on success. */
+static int
+fixed_run(double h, double T, const double *y0, double *y)
+{
+	lin_params p = { 0.1, 1, 2 };
+	ss_system sys = { lin_rhs, NULL, 3, &p };
+	ss_stepper *s = make(&sys, h, h, 0.5, 1e10, 0);
+	if (!s)
+		return -1;
+	double t = -1;
+	memcpy(y, y0, 3 * sizeof(double));
+	int st = ss_stepper_reset(s, 0.0, y);
+	if (st == SS_SUCCESS)
+		st = ss_stepper_advance(s, T, &t, y);
+	CHECK(st == SS_SUCCESS, "fixed step h = %g: %s", h, ss_stepper_error(s));
+	CHECK_SAME("final time", t, T);
+	ss_stepper_stats stats;
+	ss_stepper_get_stats(s, &stats);
+	long n = lround(T / h);
+	CHECK(stats.steps == n && stats.err_test_fails == 0 && stats.rhs_evals == 6 * n + 1,
+	      "fixed step h = %g: %ld steps (want %ld), %ld rejected, %ld evaluations (want "
+	      "6 n + 1 = %ld: FSAL)", h, stats.steps, n, stats.err_test_fails, stats.rhs_evals,
+	      6 * n + 1);
+	ss_stepper_free(s);
+	return st == SS_SUCCESS ? 0 : -1;
+}
+
+static void
+test_linear(void)
+{
+	const double T = 10, y0[3] = { 1, 0.5, 1 };
+	const lin_params p = { 0.1, 1, 2 };
+	/* b A^5 1 from the tableau: the z^6 coefficient of R. */
+	double v[NS], w[NS], r6 = 0;
+	for (int i = 0; i < NS; i++)
+		v[i] = 1;
+	for (int k = 0; k < 5; k++) {
+		for (int i = 0; i < NS; i++) {
+			w[i] = 0;
+			for (int j = 0; j < NS; j++)
+				w[i] += ss_dp5_a[i][j] * v[j];
+		}
+		memcpy(v, w, sizeof v);
+	}
+	for (int i = 0; i < NS; i++)
+		r6 += ss_dp5_b[i] * v[i];
+	/* 1e-15: the 7-term sums of products of <= 6 coefficients (|a_ij| <= 12,
+	 * |b_i| <= 0.7) have absolute terms below ~1e-2 here, each rounded a
+	 * dozen times: ~1e-16; a wrong coefficient moves b A^5 1 by >= 1e-6. */
+	CHECK(fabs(r6 - 1.0 / 600) <= 1e-15, "b A^5 1 = %.17g, want 1/600", r6);
+
+	/* (a) the stability polynomial, h = 1/16 */
+	const double h = 1.0 / 16;
+	const long n = 160;
+	double complex lam = -p.a - I * p.b;
+	double complex z = h * lam, zr = -p.c * h;
+	double complex R = 1 + z + z * z / 2 + z * z * z / 6 + z * z * z * z / 24
+			   + z * z * z * z * z / 120 + z * z * z * z * z * z / 600;
+	double complex R3 = 1 + zr + zr * zr / 2 + zr * zr * zr / 6 + zr * zr * zr * zr / 24
+			    + zr * zr * zr * zr * zr / 120 + zr * zr * zr * zr * zr * zr / 600;
+	double complex wn = (y0[0] + I * y0[1]) * cpow(R, n);
+	double want[3] = { creal(wn), cimag(wn), creal(cpow(R3, n)) * y0[2] };
+	double y[3];
+	if (fixed_run(h, T, y0, y) == 0) {
+		/* 1.2 >= |y0| (the pair's 2-norm |(1, 0.5)| = 1.118, and y3 = 1) */
+		double d = max_abs_diff(y, want, 3), tol = n * 2 * DBL_EPSILON * 1.2;
+		printf("linear h = 1/16: |y - R(hA)^n y0| = %.3g <= %.3g\n", d, tol);
+		CHECK(d <= tol, "|y - R(hA)^n y0| = %.17g > n 2 macheps |y0| = %.17g", d, tol);
+	}
+
+	/* (b) observed order */
+	double complex we = (y0[0] + I * y0[1]) * cexp(lam * T);
+	const double exact[3] = { creal(we), cimag(we), y0[2] * exp(-p.c * T) };
+	double err[4];
+	for (int k = 0; k < 4; k++) {
+		double hk = 1.0 / (8 << k);
+		err[k] = fixed_run(hk, T, y0, y) == 0 ? max_abs_diff(y, exact, 3) : NAN;
+		printf("linear h = 1/%d: error %.3e%s", 8 << k, err[k], k ? "" : "\n");
+		if (k) {
+			double q = err[k - 1] / err[k];
+			printf(", ratio %.2f\n", q);
+			CHECK(q >= 22.6 && q <= 45.3, "error ratio at h = 1/%d: %.17g, want 32 "
+			      "(order 5) within [22.6, 45.3]", 8 << k, q);
+		}
+	}
+}
+
+/* ---- 3. the model against rk8pd -------------------------------------- */
+
+static void
+test_model(void)
+{
+	const double T = 200, v0 = 0.015;
+	double yd9[8], yd10[8], yd11[8], yr12[8], yr13[8];
+	ss_stepper_stats st;
+	int ok = 1;
+	ok &= run_model(ss_stepper_dopri5, v0, T, 1e-3, 1e-9, 1e-11, yd9, &st) == SS_SUCCESS;
+	ok &= run_model(ss_stepper_dopri5, v0, T, 1e-3, 1e-10, 1e-12, yd10, NULL) == SS_SUCCESS;
+	ok &= run_model(ss_stepper_dopri5, v0, T, 1e-3, 1e-11, 1e-13, yd11, NULL) == SS_SUCCESS;
+	ok &= run_model(ss_stepper_rk8pd, v0, T, 1e-3, 1e-12, 1e-14, yr12, NULL) == SS_SUCCESS;
+	ok &= run_model(ss_stepper_rk8pd, v0, T, 1e-3, 1e-13, 1e-15, yr13, NULL) == SS_SUCCESS;
+	CHECK(ok, "model runs failed");
+	if (!ok)
+		return;
+	double err = max_abs_diff(yd9, yr13, 8);
+	double e9 = CVODE_EST_FACTOR * max_abs_diff(yd9, yd10, 8);
+	double e10 = CVODE_EST_FACTOR * max_abs_diff(yd10, yd11, 8);
+	double eref = CVODE_EST_FACTOR * max_abs_diff(yr12, yr13, 8);
+	printf("model V0 = %g, tau = %g: dopri5 1e-9 %ld steps %ld evaluations; |y - y_ref| = %.3e "
+	       "<= E = %.3e + E_ref %.3e; E(1e-10) = %.3e\n", v0, T, st.steps, st.rhs_evals, err,
+	       e9, eref, e10);
+	CHECK(err <= e9 + eref, "dopri5 rtol 1e-9: |y - y_rk8pd| = %.17g > 3 |y(r) - y(r/10)| "
+	      "+ E_ref = %.17g", err, e9 + eref);
+	CHECK(e9 >= CVODE_Q * e10, "tolerance proportionality: E(1e-9) = %.17g < 1.5 E(1e-10) = "
+	      "%.17g", e9, CVODE_Q * e10);
+	CHECK(eref < e9 / 10, "reference not 10x more accurate: E_ref %.3g, E %.3g", eref, e9);
+}
+
+/* ---- 4. events on the model ------------------------------------------ */
+
+#define MAXC 200
+
+typedef struct {
+	int n;
+	double t[MAXC], v1max, y_end[8];
+} crossings;
+
+static int
+sections(const ss_stepper_type *type, double rtol, double dt_out, crossings *c)
+{
+	ss_params p;
+	ss_params_default(&p);
+	p.v0 = 0.015;
+	ss_system sys = ss_model_system(&p);
+	ss_stepper_config cfg;
+	ss_stepper_config_default(&cfg);
+	cfg.rtol = rtol;
+	cfg.atol = 1e-2 * rtol;
+	char msg[256] = "";
+	ss_stepper *s = ss_stepper_alloc(type, &sys, &cfg, msg, sizeof msg);
+	CHECK(s != NULL, "%s: %s", type->name, msg);
+	if (!s)
+		return -1;
+	size_t v1 = SS_V1;
+	ss_stepper_set_event(s, ss_event_component, SS_EVENT_RISING, &v1);
+	double y[8] = { 0 }, t = 0, T = 2000;
+	memset(c, 0, sizeof *c);
+	int st = ss_stepper_reset(s, 0.0, y);
+	long k = 1;
+	while (st >= 0 && t < T) {
+		double target = dt_out > 0 ? fmin(T, k * dt_out) : T;
+		st = ss_stepper_advance(s, target, &t, y);
+		if (st == SS_EVENT) {
+			if (c->n < MAXC)
+				c->t[c->n] = t;
+			c->n++;
+			c->v1max = fmax(c->v1max, fabs(y[SS_V1]));
+		} else if (st == SS_SUCCESS) {
+			k++;
+		}
+	}
+	CHECK(st == SS_SUCCESS, "%s events: %s", type->name, ss_stepper_error(s));
+	memcpy(c->y_end, y, sizeof y);
+	ss_stepper_free(s);
+	return st;
+}
+
+static void
+test_events(void)
+{
+	static crossings d10, d11, r10, dout;
+	sections(ss_stepper_dopri5, 1e-10, 0, &d10);
+	sections(ss_stepper_dopri5, 1e-11, 0, &d11);
+	sections(ss_stepper_rk8pd, 1e-10, 0, &r10);
+	sections(ss_stepper_dopri5, 1e-10, 0.37, &dout);
+	printf("events: dopri5 %d crossings (max |V1| %.3g), rk8pd %d\n", d10.n, d10.v1max, r10.n);
+	CHECK(d10.n == r10.n && d10.n > 10 && d10.n <= MAXC, "dopri5 %d crossings, rk8pd %d",
+	      d10.n, r10.n);
+	CHECK(d10.v1max <= 1e-10, "|V1| = %.17g at a crossing > 1e-10", d10.v1max);
+	double worst = 0;
+	for (int k = 0; k < d10.n && k < r10.n && k < d11.n && k < MAXC; k++) {
+		double bound = CVODE_EST_FACTOR * fabs(d10.t[k] - d11.t[k]) + 1e-9;
+		double d = fabs(d10.t[k] - r10.t[k]);
+		worst = fmax(worst, d / bound);
+		CHECK(d <= bound, "crossing %d at %.17g, rk8pd %.17g: |diff| > %.3g", k + 1,
+		      d10.t[k], r10.t[k], bound);
+	}
+	printf("events: crossing times within %.2f of their bounds\n", worst);
+	CHECK(dout.n == d10.n, "outputs every 0.37 changed the crossing count: %d, %d", dout.n,
+	      d10.n);
+	for (int k = 0; k < dout.n && k < d10.n && k < MAXC; k++)
+		CHECK_SAME("crossing time with outputs every 0.37", dout.t[k], d10.t[k]);
+	for (int i = 0; i < 8; i++)
+		CHECK_SAME("state at 2000 with outputs every 0.37", dout.y_end[i], d10.y_end[i]);
+}
+
+/* ---- 5. failure contract --------------------------------------------- */
+
+enum { FAIL_NAN, FAIL_STATUS };
+typedef struct { double t_fail; int mode; } fail_params;
+
+static int
+fail_rhs(double t, const double y[], double f[], void *data)
+{
+	const fail_params *p = data;
+	if (t > p->t_fail) {
+		if (p->mode == FAIL_STATUS)
+			return SS_ERHS;
+		f[0] = f[1] = NAN;
+		return SS_SUCCESS;
+	}
+	f[0] = -y[0];
+	f[1] = -0.5 * y[1];
+	return SS_SUCCESS;
+}
+
+static int
+solve(ss_stepper *s, const double *y0, size_t n, double T, double *y, double *t)
+{
+	memcpy(y, y0, n * sizeof(double));
+	int st = ss_stepper_reset(s, 0.0, y);
+	return st == SS_SUCCESS ? ss_stepper_advance(s, T, t, y) : st;
+}
+
+static void
+test_failure(int mode)
+{
+	fail_params p = { 1.03, mode };
+	ss_system sys = { fail_rhs, NULL, 2, &p };
+	const double y0[2] = { 1.0, 2.0 }, t_first = 0.5;
+	const char *what = mode == FAIL_NAN ? "failure (NaN)" : "failure (status)";
+	ss_stepper *s = make(&sys, 1e-3, 0, 1e-8, 1e-12, 100000);
+	ss_stepper *tw = make(&sys, 1e-3, 0, 1e-8, 1e-12, 100000);
+	if (!s || !tw)
+		goto out;
+	double y[2], t = -1, yt[2], tt = -1;
+	CHECK(solve(s, y0, 2, t_first, y, &t) == SS_SUCCESS, "%s: first call: %s", what,
+	      ss_stepper_error(s));
+	int st = ss_stepper_advance(s, 2.0, &t, y);
+	ss_stepper_stats stats;
+	ss_stepper_get_stats(s, &stats);
+	printf("%s: %s at t = %.17g after %ld steps: %s\n", what, ss_status_name(st), t,
+	       stats.steps, ss_stepper_error(s));
+	CHECK(st == (mode == FAIL_NAN ? SS_ENONFINITE : SS_ERHS), "%s: status %s", what,
+	      ss_status_name(st));
+	CHECK(stats.steps < 1000, "%s: %ld steps: the run spun", what, stats.steps);
+	CHECK(t >= t_first && t <= p.t_fail, "%s: t = %.17g outside [%g, %g]", what, t, t_first,
+	      p.t_fail);
+	CHECK(isfinite(y[0]) && isfinite(y[1]), "%s: y not finite", what);
+	char tstr[64];
+	snprintf(tstr, sizeof tstr, "t = %.17g", t);
+	CHECK(strstr(ss_stepper_error(s), tstr) != NULL, "%s: message \"%s\" lacks \"%s\"", what,
+	      ss_stepper_error(s), tstr);
+	CHECK(solve(tw, y0, 2, t_first, yt, &tt) == SS_SUCCESS, "%s: twin: %s", what,
+	      ss_stepper_error(tw));
+	CHECK(ss_stepper_advance(tw, t, &tt, yt) == SS_SUCCESS, "%s: twin to t: %s", what,
+	      ss_stepper_error(tw));
+	CHECK_SAME(what, tt, t);
+	CHECK_SAME(what, yt[0], y[0]);
+	CHECK_SAME(what, yt[1], y[1]);
+out:
+	ss_stepper_free(tw);
+	ss_stepper_free(s);
+}
+
+static void
+test_max_steps(void)
+{
+	lin_params p = { 0.1, 1, 2 };
+	ss_system sys = { lin_rhs, NULL, 3, &p };
+	ss_stepper *s = make(&sys, 1e-3, 0, 1e-8, 1e-12, 10);
+	if (!s)
+		return;
+	double y0[3] = { 1, 0.5, 1 }, y[3], t = -1, t2 = -1;
+	int st = solve(s, y0, 3, 100.0, y, &t);
+	CHECK(st == SS_EMAXSTEPS && t > 0 && t < 100, "max_steps = 10: %s at t = %g",
+	      ss_status_name(st), t);
+	CHECK(strstr(ss_stepper_error(s), "max_steps = 10") != NULL, "message \"%s\"",
+	      ss_stepper_error(s));
+	st = ss_stepper_advance(s, 100.0, &t2, y);
+	CHECK(st == SS_EMAXSTEPS && t2 > t, "second call: %s, t %.17g -> %.17g",
+	      ss_status_name(st), t, t2);
+	ss_stepper_free(s);
+}
+
+/* ---- 6. configuration ------------------------------------------------ */
+
+static void
+test_config(void)
+{
+	ss_params mp;
+	ss_params_default(&mp);
+	ss_system sys = ss_model_system(&mp);
+	const char *field[] = { "rtol", "rtol", "atol", "max_steps", "h", "h", "h_max" };
+	for (size_t i = 0; i < sizeof field / sizeof field[0]; i++) {
+		ss_stepper_config c;
+		ss_stepper_config_default(&c);
+		switch (i) {
+		case 0: c.rtol = 0; break;
+		case 1: c.rtol = 1; break;
+		case 2: c.atol = NAN; break;
+		case 3: c.max_steps = 0; break;
+		case 4: c.h = -1; break;
+		case 5: c.h = INFINITY; break;
+		default: c.h_max = -1; break;
+		}
+		char msg[256] = "", msg2[256] = "";
+		int st = ss_stepper_dopri5->check(&c, msg, sizeof msg);
+		CHECK(st == SS_EINVAL && strstr(msg, field[i]), "bad %s (case %zu): %s \"%s\"",
+		      field[i], i, ss_status_name(st), msg);
+		ss_stepper *s = ss_stepper_alloc(ss_stepper_dopri5, &sys, &c, msg2, sizeof msg2);
+		CHECK(s == NULL && strcmp(msg, msg2) == 0, "alloc with bad %s: \"%s\"", field[i],
+		      msg2);
+		ss_stepper_free(s);
+	}
+	ss_stepper_config c;
+	ss_stepper_config_default(&c);
+	CHECK(ss_stepper_dopri5->check(&c, NULL, 0) == SS_SUCCESS, "defaults refused");
+	CHECK(ss_stepper_type_by_name("dopri5") == ss_stepper_dopri5, "dopri5 not found by name");
+}
+
+int
+main(void)
+{
+	test_tableau();
+	test_linear();
+	test_model();
+	test_events();
+	test_failure(FAIL_NAN);
+	test_failure(FAIL_STATUS);
+	test_max_steps();
+	test_config();
+	return check_done("test_dopri5");
+}
