@@ -35,6 +35,10 @@
  * first took has left the cycle (a fixed point, an escape). */
 #define MAP_TIME_FACTOR 100.0
 
+/* The search calls spec->progress every this many time units: ~40
+ * oscillations of eq. (7), a few hundredths of a second of CPU. */
+#define PROGRESS_CHUNK 1000.0
+
 const char *
 ss_orbit_kind_name(int kind)
 {
@@ -59,6 +63,8 @@ ss_orbit_spec_default(ss_orbit_spec *spec)
 	spec->t_quiet = 0;
 	spec->t_quiet_after = 0;
 	spec->resolution = 1e-9;
+	spec->progress = NULL;
+	spec->progress_data = NULL;
 }
 
 void
@@ -742,10 +748,22 @@ ss_orbit_find(ss_stepper *search, ss_stepper *base, ss_stepper *ext, const ss_ta
 		st = ss_stepper_reset(search, t0, y0);
 	double t_last_near = -INFINITY;
 	long fails = 0;
+	long k_prog = 1;   /* progress on the grid t0 + k chunk (as ss_section_run) */
 	while (st == SS_SUCCESS && r->kind == SS_ORBIT_NONE && t < t_end) {
 		double quiet_end = fmax(t0 + spec->t_quiet_after, t_last_near) + spec->t_quiet;
+		while (t0 + (double)k_prog * PROGRESS_CHUNK <= t)   /* a candidate's check ran on */
+			k_prog++;
+		double t_prog = spec->progress ? t0 + (double)k_prog * PROGRESS_CHUNK : INFINITY;
 		double target = spec->t_quiet > 0 ? fmin(t_end, quiet_end) : t_end;
+		int at_prog = t_prog < target;
+		if (at_prog)
+			target = t_prog;
 		int a = ss_stepper_advance(search, target, &t, y);
+		if (a == SS_SUCCESS && at_prog) {
+			k_prog++;
+			st = spec->progress(t, t_end, r->candidates, spec->progress_data);
+			continue;
+		}
 		if (a == SS_SUCCESS && target < t_end) {
 			r->gave_up = 1;   /* no near-return for t_quiet */
 			break;

@@ -92,6 +92,11 @@ typedef struct {
 	double t_quiet;      /* > 0: give up when no near-return comes for t_quiet
 				after t0 + t_quiet_after (0: never) */
 	double t_quiet_after;   /* >= 0 */
+	/* called every 1000 time units of the search with the time reached,
+	 * the search's end and the candidates tried; a non-zero return
+	 * stops the search, which returns it (an interrupt).  May be NULL. */
+	int (*progress)(double t, double t_end, long candidates, void *data);
+	void *progress_data;
 	double resolution;   /* relative accuracy of the tangent maps, in (0, 1):
 				multipliers below it (times ||M||_F) are noise */
 } ss_orbit_spec;
@@ -143,7 +148,8 @@ SS_API void ss_orbit_result_free(ss_orbit_result *r);   /* accepts NULL */
  * *out: the result, also when nothing was found (kind SS_ORBIT_NONE);
  * transfer full.  Returns SS_SUCCESS (whatever was found), SS_EINVAL (bad
  * spec or tg, msg says which), a stepper's negative status (msg gives its
- * message: time and state), or SS_ENOMEM. */
+ * message: time and state), SS_ENOMEM, or the progress function's
+ * non-zero value (*out then holds what the search had reached). */
 SS_API int ss_orbit_find(ss_stepper *search, ss_stepper *base, ss_stepper *ext,
 			 const ss_tangent *tg,
 			 const ss_orbit_spec *spec, double t0, const double y0[],

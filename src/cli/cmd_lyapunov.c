@@ -335,6 +335,25 @@ lyap_write(h5out *h, const char *group, const lyap_job *job, const ss_lyap_resul
 	return e ? -1 : 0;
 }
 
+static int
+orbit_progress(double t, double t_end, long candidates, void *data)
+{
+	progress_ctx *c = data;
+	if (run_interrupted())
+		return EXIT_INTERRUPT;
+	if (!c->job->progress)
+		return 0;
+	double now = run_wall_seconds();
+	if (now >= c->next_report) {
+		c->next_report = now + 0.5;
+		fprintf(stderr, "\r%s%s: attractor search, tau = %.6g of at most %.6g, %ld "
+			"candidates, %.1f s   ", c->job->label ? "V0 = " : "lyapunov",
+			c->job->label ? c->job->label : "", t, t_end, candidates, now - c->wall0);
+		fflush(stderr);
+	}
+	return 0;
+}
+
 int
 lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu)
 {
@@ -352,9 +371,9 @@ lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu)
 	sp.t_search = job->spec.t_transient + job->spec.t_total;
 	sp.t_quiet = job->quiet_time;
 	sp.t_quiet_after = job->spec.t_transient;
-	if (job->progress)
-		fprintf(stderr, "%s%s: looking for a stable fixed point or periodic orbit ...\n",
-			job->label ? "V0 = " : "lyapunov", job->label ? job->label : "");
+	progress_ctx pc = { job, run_wall_seconds(), 0 };
+	sp.progress = orbit_progress;
+	sp.progress_data = &pc;
 	double c0 = thread_cpu();
 	int st = ss_orbit_spectrum(&sys, job->dense_tangent ? NULL : ss_model_tangent,
 				   ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp, job->spec.z,
@@ -362,6 +381,14 @@ lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu)
 	if (cpu)
 		*cpu = thread_cpu() - c0;
 	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";
+	if (job->progress)
+		fputc('\n', stderr);
+	if (st == EXIT_INTERRUPT) {
+		opts_error("%s%sinterrupted; no output written", pre, sep);
+		ss_orbit_result_free(*out);
+		*out = NULL;
+		return EXIT_INTERRUPT;
+	}
 	if (st == SS_EINVAL) {
 		opts_error("%s%s%s", pre, sep, msg);
 		ss_orbit_result_free(*out);

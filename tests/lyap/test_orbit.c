@@ -36,6 +36,7 @@
  *    pair, whose split between its two exponents the average leaves to
  *    the pair's rotation, by the pair's mean; classification periodic.
  * 5. Bad specs are refused with SS_EINVAL and a message naming the field.
+ * 6. The progress function (below).
  *
  * Defects caught: a wrong Newton matrix (no convergence, or to the wrong
  * point), a wrong section projection (period off by one crossing), wrong
@@ -322,6 +323,59 @@ test_model(void)
 	ss_orbit_result_free(r);
 }
 
+typedef struct {
+	int calls, stop_at;
+	double last_t;
+} prog_count;
+
+static int
+count_progress(double t, double t_end, long candidates, void *data)
+{
+	prog_count *c = data;
+	(void)t_end;
+	(void)candidates;
+	c->calls++;
+	c->last_t = t;
+	return c->calls == c->stop_at ? 7 : 0;
+}
+
+/* 6. The progress function: called on the grid of 1000 time units, and a
+ * non-zero return ends the search with that status (the CLI's interrupt). */
+static void
+test_progress(void)
+{
+	ss_params p;
+	ss_params_default(&p);
+	p.v0 = 0.002;   /* chaotic: the search runs to its end */
+	ss_system sys = ss_model_system(&p);
+	ss_stepper_config sc, oc;
+	configs(&sc, &oc);
+	double y0[SS_MODEL_DIM] = { 0 };
+	char msg[1024];
+	for (int stop = 0; stop <= 2; stop += 2) {
+		ss_orbit_spec sp;
+		spec_for(&sp, SS_V1);
+		sp.t_search = 3500;
+		prog_count c = { 0, stop, 0 };
+		sp.progress = count_progress;
+		sp.progress_data = &c;
+		ss_orbit_result *r = NULL;
+		int st = ss_orbit_spectrum(&sys, ss_model_tangent, ss_stepper_rkck, &sc,
+					   ss_stepper_rk8pd, &oc, &sp, 3.0, 0, y0, &r, msg, sizeof msg);
+		if (stop == 0) {
+			CHECK(st == SS_SUCCESS && r && r->kind == SS_ORBIT_NONE,
+			      "progress: status %d (%s)", st, msg);
+			CHECK(c.calls == 3 && c.last_t == 3000, "progress: %d calls, last at %g; want "
+			      "3, at 3000", c.calls, c.last_t);
+		} else {
+			CHECK(st == 7 && c.calls == 2 && r && r->t_end == 2000,
+			      "progress stop: status %d after %d calls, search ended at %g", st,
+			      c.calls, r ? r->t_end : -1);
+		}
+		ss_orbit_result_free(r);
+	}
+}
+
 static void
 test_bad_spec(void)
 {
@@ -374,6 +428,7 @@ main(void)
 	test_focus();
 	test_lorenz();
 	test_model();
+	test_progress();
 	test_bad_spec();
 	return check_done("test_orbit");
 }

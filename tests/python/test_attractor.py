@@ -93,3 +93,21 @@ def test_bad_options(run, tmp_path, opt, val, word):
     assert word in p.stderr
     assert not out.exists()
     assert not list(tmp_path.iterdir())
+
+
+def test_interrupt_during_search(exe, tmp_path):
+    """SIGINT while the search runs (a chaotic row with --quiet-time 0 searches
+    the whole 1.1e5 time units, ~4 s): exit 130, the message, no file."""
+    import signal
+    import subprocess
+    import time
+
+    out = tmp_path / "int.h5"
+    p = subprocess.Popen([exe, "lyapunov", "--attractor", "auto", "--v0", "0.002",
+                          "--quiet-time", "0", "-q", "-o", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.0)   # well inside the search
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 130 and "interrupted" in err
+    assert list(tmp_path.iterdir()) == []
