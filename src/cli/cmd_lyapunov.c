@@ -72,7 +72,7 @@ COMMON_USAGE_MODEL
 "  --z Z             error-bar multiplier of the classification, > 0 (default 3)\n"
 "";
 
-static const char usage2[] =
+const char lyap_attractor_usage[] =
 "Attractor shortcut:\n"
 "  --attractor A     off (default: the time average above) or auto: first look\n"
 "                    for a stable fixed point or periodic orbit reached from Y0\n"
@@ -87,6 +87,9 @@ static const char usage2[] =
 "  --max-period K    longest cycle sought, in crossings, 1..1000 (default 400)\n"
 "  --quiet-time Q    give up the search when no near-return has come for Q\n"
 "                    after t-transient, >= 0, 0 = never (default 5000)\n"
+"";
+
+static const char usage2[] =
 "Output:\n"
 "  -o, --output F    the HDF5 file to write\n"
 "  -q, --quiet       no progress on stderr\n"
@@ -98,8 +101,7 @@ static const char usage2[] =
 
 enum {
 	O_TTRANS = O_COMMON_END, O_TTOTAL, O_DTORTHO, O_ORTHO, O_EXPONENTS, O_LAST,
-	O_PRECISION, O_BLOCKS, O_RUNNING, O_Z, O_TANGENT, O_ATTRACTOR, O_ORBIT_RTOL,
-	O_MAX_PERIOD, O_QUIET
+	O_PRECISION, O_BLOCKS, O_RUNNING, O_Z, O_TANGENT
 };
 
 static const struct option longopts[] = {
@@ -115,10 +117,7 @@ static const struct option longopts[] = {
 	{ "running", required_argument, NULL, O_RUNNING },
 	{ "z", required_argument, NULL, O_Z },
 	{ "tangent", required_argument, NULL, O_TANGENT },
-	{ "attractor", required_argument, NULL, O_ATTRACTOR },
-	{ "orbit-rtol", required_argument, NULL, O_ORBIT_RTOL },
-	{ "max-period", required_argument, NULL, O_MAX_PERIOD },
-	{ "quiet-time", required_argument, NULL, O_QUIET },
+	LYAP_ATTRACTOR_LONGOPTS,
 	{ "output", required_argument, NULL, 'o' },
 	{ "quiet", no_argument, NULL, 'q' },
 	{ "help", no_argument, NULL, 'h' },
@@ -336,6 +335,75 @@ lyap_write(h5out *h, const char *group, const lyap_job *job, const ss_lyap_resul
 }
 
 static int
+parse_choice(const char *opt, const char *arg, const char *a, const char *b, int *out)
+{
+	if (strcmp(arg, a) == 0)
+		*out = 0;
+	else if (strcmp(arg, b) == 0)
+		*out = 1;
+	else {
+		opts_error("%s: expected %s or %s, got '%s'", opt, a, b, arg);
+		return -1;
+	}
+	return 0;
+}
+
+void
+lyap_attractor_defaults(lyap_job *job)
+{
+	job->attractor = 0;
+	job->orbit_rtol = 1e-11;
+	job->max_period = 400;
+	job->quiet_time = 5000;
+}
+
+int
+lyap_attractor_option(int c, const char *arg, lyap_job *job)
+{
+	switch (c) {
+	case O_ATTRACTOR:
+		return parse_choice("--attractor", arg, "off", "auto", &job->attractor) ? -1 : 1;
+	case O_ORBIT_RTOL:
+		if (opts_double_gt("--orbit-rtol", arg, 0, &job->orbit_rtol))
+			return -1;
+		if (!(job->orbit_rtol >= 1e-14 && job->orbit_rtol <= 1e-6)) {
+			opts_error("--orbit-rtol: expected a number in [1e-14, 1e-6], got '%s'", arg);
+			return -1;
+		}
+		return 1;
+	case O_MAX_PERIOD:
+		if (opts_long_ge("--max-period", arg, 1, &job->max_period))
+			return -1;
+		if (job->max_period > 1000) {
+			opts_error("--max-period: expected a whole number in 1..1000, got '%s'", arg);
+			return -1;
+		}
+		return 1;
+	case O_QUIET:
+		return opts_double_ge("--quiet-time", arg, 0, &job->quiet_time) ? -1 : 1;
+	default:
+		return 0;
+	}
+}
+
+void
+lyap_orbit_settings(const lyap_job *job, ss_orbit_spec *sp, ss_stepper_config *search,
+		    ss_stepper_config *maps)
+{
+	*search = job->cfg;
+	*maps = job->cfg;
+	maps->rtol = job->orbit_rtol;
+	maps->atol = 1e-2 * job->orbit_rtol;
+	ss_orbit_spec_default(sp);
+	sp->index = SS_V1;
+	sp->direction = SS_EVENT_RISING;
+	sp->max_period = job->max_period;
+	sp->t_search = job->spec.t_transient + job->spec.t_total;
+	sp->t_quiet = job->quiet_time;
+	sp->t_quiet_after = job->spec.t_transient;
+}
+
+static int
 orbit_progress(double t, double t_end, long candidates, void *data)
 {
 	progress_ctx *c = data;
@@ -360,17 +428,9 @@ lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu)
 	char msg[2048];
 	ss_params p = job->params;
 	ss_system sys = ss_model_system(&p);
-	ss_stepper_config sc = job->cfg, oc = job->cfg;
-	oc.rtol = job->orbit_rtol;
-	oc.atol = 1e-2 * job->orbit_rtol;
+	ss_stepper_config sc, oc;
 	ss_orbit_spec sp;
-	ss_orbit_spec_default(&sp);
-	sp.index = SS_V1;
-	sp.direction = SS_EVENT_RISING;
-	sp.max_period = job->max_period;
-	sp.t_search = job->spec.t_transient + job->spec.t_total;
-	sp.t_quiet = job->quiet_time;
-	sp.t_quiet_after = job->spec.t_transient;
+	lyap_orbit_settings(job, &sp, &sc, &oc);
 	progress_ctx pc = { job, run_wall_seconds(), 0 };
 	sp.progress = orbit_progress;
 	sp.progress_data = &pc;
@@ -530,19 +590,6 @@ write_file(h5out *h, const char *out, const lyap_job *job, const ss_lyap_result 
 	return EXIT_OK;
 }
 
-static int
-parse_choice(const char *opt, const char *arg, const char *a, const char *b, int *out)
-{
-	if (strcmp(arg, a) == 0)
-		*out = 0;
-	else if (strcmp(arg, b) == 0)
-		*out = 1;
-	else {
-		opts_error("%s: expected %s or %s, got '%s'", opt, a, b, arg);
-		return -1;
-	}
-	return 0;
-}
 
 int
 cmd_lyapunov(int argc, char **argv, const char *command_line)
@@ -553,9 +600,7 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 	memset(&job, 0, sizeof job);
 	ss_lyap_spec_default(&job.spec, SS_MODEL_DIM);
 	lyap_method_parse("rk4", &job.method);
-	job.orbit_rtol = 1e-11;
-	job.max_period = 400;
-	job.quiet_time = 5000;
+	lyap_attractor_defaults(&job);
 	const char *out = NULL;
 	int quiet = 0, c, bad = 0;
 	long kexp = SS_MODEL_DIM, blocks = 0, running = 1000;   /* blocks 0: the default */
@@ -567,6 +612,8 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 			continue;
 		}
 		int r = common_option(c, optarg, &cs);
+		if (!r)
+			r = lyap_attractor_option(c, optarg, &job);
 		if (r) {
 			bad = r < 0;
 			continue;
@@ -595,25 +642,13 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		case O_BLOCKS: bad = opts_long_ge("--blocks", optarg, 2, &blocks); break;
 		case O_RUNNING: bad = opts_long_ge("--running", optarg, 1, &running); break;
 		case O_Z: bad = opts_double_gt("--z", optarg, 0, &job.spec.z); break;
-		case O_ATTRACTOR: bad = parse_choice("--attractor", optarg, "off", "auto", &job.attractor); break;
-		case O_ORBIT_RTOL:
-			bad = opts_double_gt("--orbit-rtol", optarg, 0, &job.orbit_rtol);
-			if (!bad && !(job.orbit_rtol >= 1e-14 && job.orbit_rtol <= 1e-6)) {
-				opts_error("--orbit-rtol: expected a number in [1e-14, 1e-6], got '%s'", optarg);
-				bad = 1;
-			}
-			break;
-		case O_MAX_PERIOD:
-			bad = opts_long_ge("--max-period", optarg, 1, &job.max_period);
-			if (!bad && job.max_period > 1000) {
-				opts_error("--max-period: expected a whole number in 1..1000, got '%s'", optarg);
-				bad = 1;
-			}
-			break;
-		case O_QUIET: bad = opts_double_ge("--quiet-time", optarg, 0, &job.quiet_time); break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
-		case 'h': fputs(usage, stdout); fputs(usage2, stdout); return EXIT_OK;
+		case 'h':
+			fputs(usage, stdout);
+			fputs(lyap_attractor_usage, stdout);
+			fputs(usage2, stdout);
+			return EXIT_OK;
 		default: bad = 1; break;
 		}
 	}

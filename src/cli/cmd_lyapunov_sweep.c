@@ -84,7 +84,9 @@ COMMON_USAGE_MODEL
 "  --exponents K     the K leading exponents, 1..8 (default 8)\n"
 "  --last L          trace (default: lambda_8 by the sum rule, 7 vectors) or qr\n"
 "  --blocks B        batches for the standard errors (default min(32, T/dt-ortho))\n"
-"  --z Z             error-bar multiplier of the classification (default 3)\n"
+"  --z Z             error-bar multiplier of the classification (default 3)\n";
+
+static const char usage2[] =
 "Output:\n"
 "  -o, --output F    the HDF5 file to write (required)\n"
 "  -q, --quiet       no progress on stderr\n"
@@ -122,6 +124,7 @@ static const struct option longopts[] = {
 	{ "n2", required_argument, NULL, O_N2 },
 	{ "threads", required_argument, NULL, O_THREADS },
 	{ "resume", no_argument, NULL, O_RESUME },
+	LYAP_ATTRACTOR_LONGOPTS,
 	{ "output", required_argument, NULL, 'o' },
 	{ "quiet", no_argument, NULL, 'q' },
 	{ "help", no_argument, NULL, 'h' },
@@ -129,10 +132,12 @@ static const struct option longopts[] = {
 };
 
 /* A point's record (farm.h, journal.h): these scalars, y_end, then
- * exponents[k], stderr[k], zero_band[k]. */
+ * exponents[k], stderr[k], zero_band[k].  R_HOW: SS_ORBIT_* of the
+ * attractor shortcut (0: the time average). */
 enum {
 	R_INDEX, R_STATUS, R_CPU, R_KIND, R_NPOS, R_NZERO, R_NNEG, R_KY, R_DIV, R_DIV_SE,
-	R_SUMRES, R_SPREAD, R_SAT, R_STEPS, R_RHS, R_YEND, R_EXP = R_YEND + SS_MODEL_DIM
+	R_SUMRES, R_SPREAD, R_SAT, R_STEPS, R_RHS, R_HOW, R_YEND,
+	R_EXP = R_YEND + SS_MODEL_DIM
 };
 #define REC_LEN(k) ((size_t)R_EXP + 3 * (k))
 
@@ -201,6 +206,58 @@ thread_cpu(void)
 	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+static int
+orbit_poll(double t, double t_end, long candidates, void *data)
+{
+	poll_ctx *pc = data;
+	(void)t; (void)t_end; (void)candidates;
+	return pc->poll(pc->poll_data) ? ABANDON : 0;
+}
+
+/* The attractor shortcut for one point: 1 when it found one (rec filled
+ * but for R_INDEX and R_CPU), 0 when not (the time average follows),
+ * ABANDON, or a negative status with the reason in emsg. */
+static int
+orbit_point(const lyap_job *job, const ss_system *sys, poll_ctx *pc, double *rec, char *emsg,
+	    size_t elen)
+{
+	size_t k = job->spec.k;
+	ss_orbit_spec sp;
+	ss_stepper_config sc, oc;
+	lyap_orbit_settings(job, &sp, &sc, &oc);
+	sp.progress = orbit_poll;
+	sp.progress_data = pc;
+	ss_orbit_result *o = NULL;
+	int st = ss_orbit_spectrum(sys, job->dense_tangent ? NULL : ss_model_tangent,
+				   ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp, job->spec.z,
+				   0.0, job->y0, &o, emsg, elen);
+	if (st == ABANDON || st != SS_SUCCESS || o->kind == SS_ORBIT_NONE) {
+		ss_orbit_result_free(o);
+		return st == SS_SUCCESS ? 0 : st;
+	}
+	for (size_t i = 0; i < REC_LEN(k); i++)
+		rec[i] = NAN;
+	rec[R_STATUS] = SS_SUCCESS;
+	rec[R_KIND] = o->lyap_kind;
+	rec[R_NPOS] = o->n_positive;
+	rec[R_NZERO] = o->n_zero;
+	rec[R_NNEG] = o->n_negative;
+	rec[R_KY] = o->ky_dim;
+	rec[R_DIV] = o->mean_div;
+	rec[R_DIV_SE] = 0;          /* exact, up to the error bars */
+	rec[R_SUMRES] = 0;          /* lambda_n is the sum rule's, or the eigenvalues' sum */
+	rec[R_SAT] = 0;
+	rec[R_STEPS] = (double)o->stats.steps;
+	rec[R_RHS] = (double)o->stats.rhs_evals;
+	rec[R_HOW] = o->kind;
+	memcpy(rec + R_YEND, o->y_end, SS_MODEL_DIM * sizeof(double));
+	memcpy(rec + R_EXP, o->exponents, k * sizeof(double));
+	memcpy(rec + R_EXP + k, o->error, k * sizeof(double));
+	memcpy(rec + R_EXP + 2 * k, o->tolerance, k * sizeof(double));
+	ss_orbit_result_free(o);
+	return 1;
+}
+
 /* Point p into its record (farm_compute_fn). */
 static int
 compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_data, void *ctx)
@@ -216,6 +273,29 @@ compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_da
 	char emsg[FARM_MSG - 128];
 	emsg[0] = '\0';
 	double c0 = thread_cpu();
+	if (job->attractor) {
+		int so = orbit_point(job, &sys, &pc, rec, emsg, sizeof emsg);
+		if (so == ABANDON)
+			return FARM_ABANDONED;
+		if (so == 1) {   /* found: the record is filled */
+			rec[R_INDEX] = (double)p;
+			rec[R_CPU] = thread_cpu() - c0;
+			msg[0] = '\0';
+			return 0;
+		}
+		if (so < 0) {
+			char label[128];
+			point_label(m, p, label, sizeof label);
+			for (size_t i = 0; i < REC_LEN(k); i++)
+				rec[i] = NAN;
+			rec[R_INDEX] = (double)p;
+			rec[R_STATUS] = so;
+			rec[R_CPU] = thread_cpu() - c0;
+			snprintf(msg, FARM_MSG, "%s: attractor search: %s (%s)", label, emsg,
+				 ss_status_name(so));
+			return so == SS_EINVAL ? EXIT_USAGE : 0;
+		}
+	}
 	int st = ss_lyapunov_compute(job->method.base, job->method.ext, &job->cfg, &sys,
 				     job->dense_tangent ? NULL : ss_model_tangent, &job->spec, 0.0,
 				     job->y0, on_interval, &pc, &r, emsg, sizeof emsg);
@@ -243,6 +323,7 @@ compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_da
 		rec[R_SAT] = r->saturated;
 		rec[R_STEPS] = (double)(r->stats.steps + r->transient_stats.steps);
 		rec[R_RHS] = (double)(r->stats.rhs_evals + r->transient_stats.rhs_evals);
+		rec[R_HOW] = SS_ORBIT_NONE;
 		memcpy(rec + R_YEND, r->y_end, SS_MODEL_DIM * sizeof(double));
 		memcpy(rec + R_EXP, r->exponents, k * sizeof(double));
 		memcpy(rec + R_EXP + k, r->se, k * sizeof(double));
@@ -284,6 +365,10 @@ settings_text(const map_spec *m)
 	    j->cfg.max_steps, j->cfg.h_max, j->dense_tangent ? "dense" : "structured");
 	ADD("t_transient = %.17g\nt_total = %.17g\ndt_ortho = %.17g\nexponents = %zu\n",
 	    sp->t_transient, sp->t_total, sp->dt_ortho, sp->k);
+	ADD("attractor = %s\n", j->attractor ? "auto" : "off");
+	if (j->attractor)
+		ADD("orbit_rtol = %.17g\nmax_period = %ld\nquiet_time = %.17g\n", j->orbit_rtol,
+		    j->max_period, j->quiet_time);
 	ADD("ortho = %s\nlast = %s\nblocks = %zu\nz = %.17g\ny0 =", ss_ortho_name(sp->ortho),
 	    sp->last_from_trace ? "trace" : "qr", sp->n_blocks, sp->z);
 	for (int i = 0; i < SS_MODEL_DIM; i++)
@@ -304,7 +389,7 @@ typedef struct {
 	size_t k;
 	journal *j;
 	double *cpu, *ky, *div, *div_se, *sumres, *spread, *yend, *exp, *se, *zb;
-	long *status, *kind, *npos, *nzero, *nneg, *sat, *steps;
+	long *status, *kind, *npos, *nzero, *nneg, *sat, *steps, *how;
 	unsigned char *done;
 	size_t ndone, nfailed, total_todo, finished_now;
 	int progress;
@@ -325,6 +410,7 @@ store(map_ctx *c, const double *rec)
 	c->nneg[p] = ok ? (long)rec[R_NNEG] : -1;
 	c->sat[p] = ok ? (long)rec[R_SAT] : -1;
 	c->steps[p] = ok ? (long)rec[R_STEPS] : -1;
+	c->how[p] = ok ? (long)rec[R_HOW] : -1;
 	c->ky[p] = rec[R_KY];
 	c->div[p] = rec[R_DIV];
 	c->div_se[p] = rec[R_DIV_SE];
@@ -431,6 +517,7 @@ write_result(const char *out, map_ctx *c, int threads, const char *command_line)
 	L("status", c->status);
 	L("saturated", c->sat);
 	L("steps", c->steps);
+	L("attractor", c->how);
 	D("ky_dim", c->ky);
 	D("mean_divergence", c->div);
 	D("mean_divergence_stderr", c->div_se);
@@ -478,6 +565,15 @@ write_result(const char *out, map_ctx *c, int threads, const char *command_line)
 	r |= h5out_attr_string(h, g, "last", sp->last_from_trace ? "trace" : "qr");
 	r |= h5out_attr_long(h, g, "n_blocks", (long)sp->n_blocks);
 	r |= h5out_attr_double(h, g, "z", sp->z);
+	r |= h5out_attr_string(h, g, "attractor_search", job->attractor ? "auto" : "off");
+	r |= h5out_attr_string(h, g, "attractor_meaning", "per point: 0 time average, 1 stable "
+			       "fixed point (eigenvalues), 2 stable periodic orbit (Floquet), -1 "
+			       "failed; stderr then holds the error bars (lyapunov --attractor auto)");
+	if (job->attractor) {
+		r |= h5out_attr_double(h, g, "orbit_rtol", job->orbit_rtol);
+		r |= h5out_attr_long(h, g, "max_period", job->max_period);
+		r |= h5out_attr_double(h, g, "quiet_time", job->quiet_time);
+	}
 	r |= h5out_attr_string(h, g, "point_order", "p1 major: point (i, j) is p1[i], p2[j]");
 	r |= h5out_attr_string(h, g, "kind_codes", "-1 failed, 0 fixed point, 1 periodic, "
 			       "2 quasi-periodic, 3 chaotic, 4 hyper-chaotic");
@@ -527,7 +623,7 @@ free_ctx(map_ctx *c)
 	free(c->cpu); free(c->ky); free(c->div); free(c->div_se); free(c->sumres);
 	free(c->spread); free(c->yend); free(c->exp); free(c->se); free(c->zb);
 	free(c->status); free(c->kind); free(c->npos); free(c->nzero); free(c->nneg);
-	free(c->sat); free(c->steps); free(c->done);
+	free(c->sat); free(c->steps); free(c->done); free(c->how);
 }
 
 static int
@@ -540,6 +636,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	lyap_job *job = &m.job;
 	ss_lyap_spec_default(&job->spec, SS_MODEL_DIM);
 	lyap_method_parse("cvode", &job->method);
+	lyap_attractor_defaults(job);
 	job->spec.t_transient = 5e3;
 	job->spec.t_total = 5e3;
 	job->spec.dt_ortho = 10;
@@ -557,6 +654,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 			continue;
 		}
 		int r = common_option(c, optarg, &cs);
+		if (!r)
+			r = lyap_attractor_option(c, optarg, job);
 		if (r) {
 			bad = r < 0;
 			continue;
@@ -597,6 +696,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		case 'q': quiet = 1; break;
 		case 'h':
 			fputs(usage, stdout);
+			fputs(lyap_attractor_usage, stdout);
+			fputs(usage2, stdout);
 			printf("\nThis build: %s.\n", dist_build());
 			return EXIT_OK;
 		default: bad = 1; break;
@@ -751,6 +852,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		 && A(ctx.exp, np * k) && A(ctx.se, np * k) && A(ctx.zb, np * k)
 		 && A(ctx.status, np) && A(ctx.kind, np) && A(ctx.npos, np) && A(ctx.nzero, np)
 		 && A(ctx.nneg, np) && A(ctx.sat, np) && A(ctx.steps, np) && A(ctx.done, np)
+		 && A(ctx.how, np)
 		 && A(todo, np);
 #undef A
 	size_t plen = strlen(out) + 16;

@@ -42,6 +42,25 @@ typedef struct {
  * seconds (of the calling thread). */
 int lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu);
 
+/* The attractor options, shared by `lyapunov` and `lyapunov-sweep`: their
+ * getopt values lie above any command's own (which start at
+ * O_COMMON_END, < 100). */
+enum { O_ATTRACTOR = 1000, O_ORBIT_RTOL, O_MAX_PERIOD, O_QUIET };
+#define LYAP_ATTRACTOR_LONGOPTS                                         \
+	{ "attractor", required_argument, NULL, O_ATTRACTOR },          \
+	{ "orbit-rtol", required_argument, NULL, O_ORBIT_RTOL },        \
+	{ "max-period", required_argument, NULL, O_MAX_PERIOD },        \
+	{ "quiet-time", required_argument, NULL, O_QUIET }
+extern const char lyap_attractor_usage[];
+
+/* Their defaults into job: off, 1e-11, 400, 5000. */
+void lyap_attractor_defaults(lyap_job *job);
+/* One of them: 1 handled, 0 not one of them, -1 bad (after a message). */
+int lyap_attractor_option(int c, const char *arg, lyap_job *job);
+/* The search's spec and its two stepper configurations, from job. */
+void lyap_orbit_settings(const lyap_job *job, ss_orbit_spec *sp, ss_stepper_config *search,
+			 ss_stepper_config *maps);
+
 /* --attractor auto: the search for a stable fixed point or periodic orbit
  * (ss_orbit_spectrum: the trajectory by rkck at the job's rtol and atol,
  * the maps by rk8pd at orbit_rtol, the section V1 = 0 rising, t_search =

@@ -111,3 +111,36 @@ def test_interrupt_during_search(exe, tmp_path):
     _, err = p.communicate(timeout=60)
     assert p.returncode == 130 and "interrupted" in err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_sweep_attractor(run, tmp_path):
+    """lyapunov-sweep --attractor auto: per point the shortcut or the time average,
+    recorded in /lyapunov_sweep/attractor; the same exponents as `lyapunov
+    --attractor auto` with the same settings (bitwise: the same code path); the
+    same datasets for 1 and 2 threads."""
+    a, b = tmp_path / "a.h5", tmp_path / "b.h5"
+    args = ["lyapunov-sweep", "--attractor", "auto", "--from", "0.015", "--to", "0.05",
+            "--n", "3", "-q"]
+    for out, th in ((a, 1), (b, 2)):
+        p = run(*args, "--threads", th, "-o", out)
+        assert p.returncode == 0, p.stderr
+    single = tmp_path / "one.h5"
+    p = run("lyapunov", "--attractor", "auto", "--v0", "0.0325", "--t-transient", "5e3",
+            "--t-total", "5e3", "--method", "cvode", "--last", "trace", "--dt-ortho", "10",
+            "-q", "-o", single)
+    assert p.returncode == 0, p.stderr
+    with h5py.File(a) as fa, h5py.File(b) as fb, h5py.File(single) as fs:
+        ga, gb = fa["lyapunov_sweep"], fb["lyapunov_sweep"]
+        assert list(ga["attractor"][:]) == [2, 2, 1]      # periodic, periodic, fixed point
+        assert list(ga["kind"][:]) == [1, 1, 0]           # SS_LYAP_PERIODIC, .., FIXED_POINT
+        assert ga.attrs["attractor_search"] == "auto"
+        for name in ("exponents", "stderr", "zero_band", "attractor", "kind"):
+            assert (ga[name][:] == gb[name][:]).all(), name
+        assert (ga["exponents"][1] == fs["lyapunov/exponents"][:]).all()
+
+
+def test_sweep_attractor_bad_option(run, tmp_path):
+    out = tmp_path / "s.h5"
+    p = run("lyapunov-sweep", "--attractor", "auto", "--max-period", "0", "-o", out)
+    assert p.returncode == 2 and "--max-period" in p.stderr
+    assert not list(tmp_path.iterdir())
