@@ -845,7 +845,10 @@ ss_orbit_find(ss_stepper *search, ss_stepper *base, ss_stepper *ext, const ss_ta
 		if (st != SS_SUCCESS)
 			break;
 		double d1 = got == need ? dist(y, trial->x, n) : INFINITY;
-		j = 0;   /* the ring restarts: the resumed trajectory is a new one */
+		/* the ring restarts: the resumed trajectory is a new one; the
+		 * wait for the next candidate keeps its length */
+		next_try -= j;
+		j = 0;
 		if (d1 <= d0) {
 			ss_stepper_stats keep = r->stats;
 			long cands = r->candidates;
