@@ -16,6 +16,11 @@
  *   ss_stepper_dopri5 Dormand-Prince 5(4), FSAL, written out by hand
  *                     (dopri5.c): the same error norm as the GSL pairs, a PI
  *                     step controller, no driver overhead.
+ *   ss_stepper_rodas4 the Rosenbrock method RODAS4 (Hairer & Wanner), order
+ *                     4(3), L-stable, written out by hand (rodas4.c): one
+ *                     Jacobian (analytic or differences) and one LU a step,
+ *                     no Newton iteration; dopri5's error norm and
+ *                     controller.
  *   ss_stepper_arkode_erk     SUNDIALS ARKODE, explicit Dormand-Prince 5(4);
  *   ss_stepper_arkode_esdirk  ARKODE, implicit ESDIRK 5(4) (Kennedy-Carpenter
  *                     ESDIRK547L2SA2), Newton with a dense solver; analytic or
@@ -109,6 +114,7 @@ SS_API extern const ss_stepper_type *const ss_stepper_rkck;
 SS_API extern const ss_stepper_type *const ss_stepper_rk8pd;
 SS_API extern const ss_stepper_type *const ss_stepper_rkf45;
 SS_API extern const ss_stepper_type *const ss_stepper_dopri5;
+SS_API extern const ss_stepper_type *const ss_stepper_rodas4;
 SS_API extern const ss_stepper_type *const ss_stepper_arkode_erk;
 SS_API extern const ss_stepper_type *const ss_stepper_arkode_esdirk;
 

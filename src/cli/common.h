@@ -44,6 +44,7 @@ enum {
 	"  --method M        rk4 (fixed step, the paper's), cvode (BDF), rkck,\n"   \
 	"                    rk8pd, rkf45 (GSL's adaptive explicit pairs), dopri5\n" \
 	"                    (Dormand-Prince 5(4), hand-written, GSL's error norm),\n" \
+	"                    rodas4 (Rosenbrock 4(3), L-stable: for eps <= 1e-5),\n" \
 	"                    arkode-erk, arkode-esdirk (ARKODE)\n"                   \
 	"  --h H             rk4 step, > 0 (default 0.001, the paper's); first trial\n" \
 	"                    step of the adaptive pairs\n"                          \
@@ -51,7 +52,8 @@ enum {
 	"                    (default 1e-8)\n"                                      \
 	"  --atol A          absolute tolerance of the adaptive methods, > 0\n"     \
 	"                    (default 1e-10)\n"                                     \
-	"  --jacobian J      cvode Jacobian: analytic (default) or fd\n"            \
+	"  --jacobian J      Jacobian of the implicit methods (cvode, rodas4,\n"    \
+	"                    arkode-esdirk): analytic (default) or fd\n"          \
 	"  --max-steps N     adaptive steps allowed between two outputs (default 1e7)\n"
 
 /* The paper's model, RK4 at h = 0.001, zero initial conditions. */

@@ -23,3 +23,10 @@ test('test_dopri5', executable('test_dopri5', 'test_dopri5.c',
     dependencies: [stickslip_dep, libm],
     build_by_default: true),
   suite: 'c', timeout: 30)
+
+# The Rosenbrock stepper RODAS4 (src/rodas4.c): order, stiffness, the model,
+# events, Jacobians and its contract, through the public interface.
+test('test_rodas4', executable('test_rodas4', 'test_rodas4.c',
+    dependencies: [stickslip_dep, libm],
+    build_by_default: true),
+  suite: 'c', timeout: 40)

@@ -1,0 +1,548 @@
+/* rodas4.c -- the Rosenbrock method RODAS4 of Hairer & Wanner, written out
+ * by hand (the "rodas4" stepper type).  Hairer & Wanner, Solving ODEs II,
+ * Section IV.7 (Rosenbrock methods, the transformed form) and VI.4 (RODAS:
+ * order 4 with an embedded order-3 solution, 6 stages, stiffly accurate,
+ * L-stable); the coefficients are those of Hairer's rodas.f (METH = 1).
+ *
+ * In the transformed form (H&W IV.7, (7.25)), with W = I / (gamma h) - J,
+ * J = df/dy and f_t = df/dt at (t_n, y_n):
+ *   W u_1 = f(t_n, y_n) + h d_1 f_t
+ *   W u_i = f(t_n + c_i h, y_n + sum_{j<i} a_ij u_j) + (1/h) sum_{j<i} c_ij u_j
+ *           + h d_i f_t,  i = 2..6  (d_5 = d_6 = 0)
+ *   y_{n+1} = y_n + sum_{j<=5} a_6j u_j + u_6   (a_6j = a_5j + [j = 5])
+ *   err = u_6   (the distance to the embedded order-3 solution)
+ * One Jacobian, one LU of the dim x dim matrix W, six evaluations of f and
+ * six triangular solves per step.  Because the stages use J, a stiff
+ * component (a sticking contact: lambda ~ -mu0 N / eps) is damped as by
+ * an implicit method, without a Newton iteration: the step is bound by the
+ * accuracy of the slow motion, not by h |lambda|.
+ *
+ * Error norm and step control as dopri5.c (GSL's "y" control, the same
+ * rtol and atol; the PI controller of Gustafsson with the exponent of an
+ * order-3 estimate, 1/4), so that the two are compared at equal settings.
+ * Output times and events are served by a step of the needed length from
+ * (t_n, y_n) with its own LU: the method's own solution, as dopri5.c.
+ *
+ * The Jacobian comes from the system's jac (SS_JAC_ANALYTIC; f_t is what
+ * it writes into dfdt, zero if it leaves dfdt alone, as the autonomous
+ * systems here do) or forward differences of f (SS_JAC_FD, dim + 1 more
+ * evaluations of f per step; f_t = 0 exactly for an autonomous f).
+ * Without f_t a t-dependent f would be stepped at order 1.
+ * Failures as dopri5.c, and a singular W (the step is retried with h / 5).
+ *
+ * Where it pays (measured, bench_sections and bench_work_precision): a step
+ * costs ~3.3 dopri5 steps here (the 8x8 LU, six solves, the Jacobian), so
+ * at the paper's eps = 1e-4, where the sticking eigenvalue (~ -1.1e3)
+ * leaves explicit steps accuracy-bound, it loses to dopri5 (V0 = 0.015,
+ * the section after 1000 crossings: rodas4 takes h ~ 5e-3 while sticking
+ * at rtol 1e-10, barely above dopri5's 3.4e-3 at 5e-11); from eps = 1e-5,
+ * where the explicit pairs are held to h < 3.3 / |lambda|, it is the
+ * cheapest one-step method.
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stickslip/ss_stepper.h"
+#include "stepper_impl.h"
+
+/* RODAS4 (rodas.f, METH = 1). */
+static const double R_GAMMA = 0.25;
+static const double R_A[6][5] = {
+	{ 0 },
+	{ 0.1544000000000000e+01 },
+	{ 0.9466785280815826e+00, 0.2557011698983284e+00 },
+	{ 0.3314825187068521e+01, 0.2896124015972201e+01, 0.9986419139977817e+00 },
+	{ 0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02,
+	  -0.6878860361058950e+00 },
+	{ 0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02,
+	  -0.6878860361058950e+00, 1.0 },
+};
+static const double R_C[6][5] = {
+	{ 0 },
+	{ -0.5668800000000000e+01 },
+	{ -0.2430093356833875e+01, -0.2063599157091915e+00 },
+	{ -0.1073529058151375e+00, -0.9594562251023355e+01, -0.2047028614809616e+02 },
+	{ 0.7496443313967647e+01, -0.1024680431464352e+02, -0.3399990352819905e+02,
+	  0.1170890893206160e+02 },
+	{ 0.8083246795921522e+01, -0.7981132988064893e+01, -0.3152159432874371e+02,
+	  0.1631930543123136e+02, -0.6058818238834054e+01 },
+};
+/* Stage abscissae c_i (rodas.f C2, C3, C4; stages 5 and 6 at t + h). */
+static const double R_ALPHA[6] = { 0.0, 0.386, 0.21, 0.63, 1.0, 1.0 };
+/* The f_t weights d_i (rodas.f D1..D4, with D4's sign as printed there). */
+static const double R_D[6] = { 0.25, -0.1043, 0.1035, -0.3620000000000023e-01, 0.0, 0.0 };
+
+#define R_SAFETY 0.9
+#define R_BETA 0.04
+#define R_EXPO (0.25 - 0.75 * R_BETA)   /* 0.25 = 1 / (order of the estimate + 1) */
+#define R_LOG_ERR_MIN (-9.210340371976184)  /* log(1e-4), as dopri5.c */
+#define R_FAC_MIN 0.2
+#define R_FAC_MAX 10.0
+#define R_MAX_REJECT 1000
+
+typedef struct {
+	ss_system sys;
+	ss_stepper_config cfg;
+	double t_n, h;
+	double *y, *f0;        /* y_n and f(t_n, y_n) */
+	double *jac;           /* J at (t_n, y_n), row-major */
+	double *ft;            /* df/dt there */
+	double *lu;            /* LU of W for the step length lu_h */
+	size_t *perm;
+	double lu_h;           /* 0: no valid LU */
+	double *u[6], *tmp, *fs, *ynext, *out, *ev_y, *err;
+	double t_next;
+	int have_f0, have_jac, have_next, rejected;
+	double log_err_prev;
+	long steps, rhs_evals, jac_evals, lin_setups, rejects;
+	double last_h;
+	ss_event_fn ev_g;
+	int ev_dir;
+	void *ev_data;
+	double g_n, t_cur;
+	int ev_done;
+} ros_state;
+
+static int
+ros_check(const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	if (!(cfg->rtol > 0) || !isfinite(cfg->rtol) || cfg->rtol >= 1) {
+		ss_msg(msg, len, "rodas4: rtol = %g must lie in (0, 1)", cfg->rtol);
+		return SS_EINVAL;
+	}
+	if (!(cfg->atol > 0) || !isfinite(cfg->atol)) {
+		ss_msg(msg, len, "rodas4: atol = %g must be a finite number > 0", cfg->atol);
+		return SS_EINVAL;
+	}
+	if (!(cfg->h > 0) || !isfinite(cfg->h)) {
+		ss_msg(msg, len, "rodas4: h = %g (the first trial step) must be a finite number > 0",
+		       cfg->h);
+		return SS_EINVAL;
+	}
+	if (cfg->max_steps < 1) {
+		ss_msg(msg, len, "rodas4: max_steps = %ld must be >= 1", cfg->max_steps);
+		return SS_EINVAL;
+	}
+	if (!(cfg->h_max >= 0) || !isfinite(cfg->h_max)) {
+		ss_msg(msg, len, "rodas4: h_max = %g must be >= 0 (0: unlimited)", cfg->h_max);
+		return SS_EINVAL;
+	}
+	if (cfg->jac != SS_JAC_ANALYTIC && cfg->jac != SS_JAC_FD) {
+		ss_msg(msg, len, "rodas4: jac = %d must be SS_JAC_ANALYTIC (0) or SS_JAC_FD (1)",
+		       cfg->jac);
+		return SS_EINVAL;
+	}
+	return SS_SUCCESS;
+}
+
+static void *
+ros_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	const size_t n = sys->dim;
+	ros_state *s = calloc(1, sizeof *s);
+	double *mem = calloc(15 * n + 2 * n * n, sizeof(double));
+	size_t *perm = calloc(n, sizeof(size_t));
+	if (!s || !mem || !perm) {
+		free(s);
+		free(mem);
+		free(perm);
+		ss_msg(msg, len, "rodas4: out of memory");
+		return NULL;
+	}
+	s->sys = *sys;
+	s->cfg = *cfg;
+	if (!sys->jac)
+		s->cfg.jac = SS_JAC_FD;
+	s->perm = perm;
+	s->jac = mem;
+	s->lu = mem + n * n;
+	double *v = mem + 2 * n * n;
+	double **vec[] = { &s->y, &s->f0, &s->u[0], &s->u[1], &s->u[2], &s->u[3], &s->u[4],
+			   &s->u[5], &s->tmp, &s->fs, &s->ynext, &s->out, &s->ev_y, &s->err,
+			   &s->ft };
+	for (size_t i = 0; i < sizeof vec / sizeof vec[0]; i++)
+		*vec[i] = v + i * n;
+	return s;
+}
+
+static void
+ros_free(void *vs)
+{
+	ros_state *s = vs;
+	if (!s)
+		return;
+	free(s->jac);   /* the block's start: jac is never swapped */
+	free(s->perm);
+	free(s);
+}
+
+static int
+ros_reset(void *vs, double t0, const double y0[])
+{
+	ros_state *s = vs;
+	s->t_n = t0;
+	s->t_cur = t0;
+	s->h = s->cfg.h;
+	s->have_f0 = s->have_jac = s->have_next = 0;
+	s->lu_h = 0;
+	s->rejected = 0;
+	s->log_err_prev = R_LOG_ERR_MIN;
+	s->ev_done = 0;
+	memcpy(s->y, y0, s->sys.dim * sizeof(double));
+	if (s->ev_g)
+		s->g_n = s->ev_g(t0, y0, s->ev_data);
+	return SS_SUCCESS;
+}
+
+static int
+ros_set_event(void *vs, ss_event_fn g, int direction, void *data)
+{
+	ros_state *s = vs;
+	s->ev_g = g;
+	s->ev_dir = direction;
+	s->ev_data = data;
+	return SS_SUCCESS;
+}
+
+/* f(t_n, y_n) and J there, once per point. */
+static int
+point_setup(ros_state *s)
+{
+	const size_t n = s->sys.dim;
+	int st;
+	if (!s->have_f0) {
+		if ((st = s->sys.rhs(s->t_n, s->y, s->f0, s->sys.params)) != SS_SUCCESS)
+			return st;
+		s->rhs_evals++;
+		s->have_f0 = 1;
+	}
+	if (s->have_jac)
+		return SS_SUCCESS;
+	memset(s->ft, 0, n * sizeof(double));
+	if (s->cfg.jac == SS_JAC_ANALYTIC) {
+		if ((st = s->sys.jac(s->t_n, s->y, s->jac, s->ft, s->sys.params)) != SS_SUCCESS)
+			return st;
+	} else {
+		/* f_t: a forward difference in t (exactly 0 when f ignores t). */
+		double dt = sqrt(DBL_EPSILON) * fmax(fabs(s->t_n), 1.0);
+		double t1 = s->t_n + dt;
+		dt = t1 - s->t_n;
+		if ((st = s->sys.rhs(t1, s->y, s->fs, s->sys.params)) != SS_SUCCESS)
+			return st;
+		for (size_t i = 0; i < n; i++)
+			s->ft[i] = (s->fs[i] - s->f0[i]) / dt;
+		s->rhs_evals++;
+		/* Forward differences, column j: (f(y + d e_j) - f(y)) / d. */
+		for (size_t j = 0; j < n; j++) {
+			double yj = s->y[j];
+			double d = sqrt(DBL_EPSILON) * fmax(fabs(yj), s->cfg.atol / s->cfg.rtol);
+			memcpy(s->tmp, s->y, n * sizeof(double));
+			s->tmp[j] = yj + d;
+			d = s->tmp[j] - yj;   /* the representable increment */
+			if ((st = s->sys.rhs(s->t_n, s->tmp, s->fs, s->sys.params)) != SS_SUCCESS)
+				return st;
+			for (size_t i = 0; i < n; i++)
+				s->jac[i * n + j] = (s->fs[i] - s->f0[i]) / d;
+		}
+		s->rhs_evals += (long)n;
+	}
+	s->jac_evals++;
+	s->have_jac = 1;
+	s->lu_h = 0;
+	return SS_SUCCESS;
+}
+
+/* LU with partial pivoting of W = I / (gamma h) - J; 0, or -1 when
+ * singular. */
+static int
+factor(ros_state *s, double h)
+{
+	const size_t n = s->sys.dim;
+	double *a = s->lu;
+	const double d = 1.0 / (R_GAMMA * h);
+	for (size_t i = 0; i < n * n; i++)
+		a[i] = -s->jac[i];
+	for (size_t i = 0; i < n; i++)
+		a[i * n + i] += d;
+	for (size_t k = 0; k < n; k++) {
+		size_t p = k;
+		double m = fabs(a[k * n + k]);
+		for (size_t i = k + 1; i < n; i++)
+			if (fabs(a[i * n + k]) > m) {
+				m = fabs(a[i * n + k]);
+				p = i;
+			}
+		s->perm[k] = p;
+		if (!(m > 0) || !isfinite(m))
+			return -1;
+		if (p != k)
+			for (size_t j = 0; j < n; j++) {
+				double t = a[k * n + j];
+				a[k * n + j] = a[p * n + j];
+				a[p * n + j] = t;
+			}
+		double piv = 1.0 / a[k * n + k];
+		for (size_t i = k + 1; i < n; i++) {
+			double l = a[i * n + k] * piv;
+			a[i * n + k] = l;
+			if (l != 0)
+				for (size_t j = k + 1; j < n; j++)
+					a[i * n + j] -= l * a[k * n + j];
+		}
+	}
+	s->lin_setups++;
+	s->lu_h = h;
+	return 0;
+}
+
+/* x = W^-1 x in place, with the factors of factor(). */
+static void
+solve(const ros_state *s, double *x)
+{
+	const size_t n = s->sys.dim;
+	const double *a = s->lu;
+	for (size_t k = 0; k < n; k++) {
+		size_t p = s->perm[k];
+		if (p != k) {
+			double t = x[k];
+			x[k] = x[p];
+			x[p] = t;
+		}
+		for (size_t i = k + 1; i < n; i++)
+			x[i] -= a[i * n + k] * x[k];
+	}
+	for (size_t k = n; k-- > 0;) {
+		double v = x[k];
+		for (size_t j = k + 1; j < n; j++)
+			v -= a[k * n + j] * x[j];
+		x[k] = v / a[k * n + k];
+	}
+}
+
+/* A step of length h from (t_n, y_n) into out, the error estimate into
+ * s->err; point_setup() done.  SS_SUCCESS, SS_ESOLVER (singular W) or the
+ * right-hand side's status. */
+static int
+ros_step(ros_state *s, double h, double *out)
+{
+	const size_t n = s->sys.dim;
+	int st;
+	if (s->lu_h != h && factor(s, h) != 0) {
+		s->lu_h = 0;
+		return SS_ESOLVER;
+	}
+	double **u = s->u, *tmp = s->tmp, *fs = s->fs;
+	const double ih = 1.0 / h;
+	for (size_t k = 0; k < n; k++)
+		u[0][k] = s->f0[k] + h * R_D[0] * s->ft[k];
+	solve(s, u[0]);
+	for (int i = 1; i < 6; i++) {
+		for (size_t k = 0; k < n; k++) {
+			double v = s->y[k];
+			for (int j = 0; j < i; j++)
+				v += R_A[i][j] * u[j][k];
+			tmp[k] = v;
+		}
+		if ((st = s->sys.rhs(s->t_n + R_ALPHA[i] * h, tmp, fs, s->sys.params)) != SS_SUCCESS)
+			return st;
+		for (size_t k = 0; k < n; k++) {
+			double v = 0;
+			for (int j = 0; j < i; j++)
+				v += R_C[i][j] * u[j][k];
+			u[i][k] = fs[k] + ih * v + h * R_D[i] * s->ft[k];
+		}
+		solve(s, u[i]);
+	}
+	s->rhs_evals += 5;
+	/* tmp holds the stage-6 argument y_n + sum a_6j u_j. */
+	for (size_t k = 0; k < n; k++) {
+		out[k] = tmp[k] + u[5][k];
+		s->err[k] = u[5][k];
+	}
+	return SS_SUCCESS;
+}
+
+static int
+partial(void *ctx, double tau, double *out)
+{
+	ros_state *s = ctx;
+	int st = ros_step(s, tau, out);
+	if (st != SS_SUCCESS)
+		return st == SS_ESOLVER ? SS_ENONFINITE : st;
+	return ss_all_finite(out, s->sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
+}
+
+static int
+take_step(ros_state *s, char *reason, size_t len)
+{
+	const size_t n = s->sys.dim;
+	const double rtol = s->cfg.rtol, atol = s->cfg.atol;
+	int st, nonfinite = 0;
+	if ((st = point_setup(s)) != SS_SUCCESS)
+		goto rhs_fail;
+	for (int tries = 0;; tries++) {
+		double h = s->h;
+		if (s->cfg.h_max > 0 && h > s->cfg.h_max)
+			h = s->h = s->cfg.h_max;
+		if (tries >= R_MAX_REJECT || h < 4.0 * DBL_EPSILON * fabs(s->t_n)
+		    || !(s->t_n + h > s->t_n)) {
+			ss_msg(reason, len, nonfinite
+			       ? "rodas4: step size too small (h = %.3g) after non-finite trial "
+				 "states or a singular iteration matrix"
+			       : "rodas4: step size too small (h = %.3g): the error test keeps failing",
+			       h);
+			return nonfinite ? SS_ENONFINITE : SS_ESOLVER;
+		}
+		st = ros_step(s, h, s->ynext);
+		if (st != SS_SUCCESS && st != SS_ESOLVER)
+			goto rhs_fail;
+		double err = 0, fin = 0;
+		if (st == SS_SUCCESS)
+			for (size_t i = 0; i < n; i++) {
+				double r = fabs(s->err[i]) / (atol + rtol * fabs(s->ynext[i]));
+				if (!(r <= err))
+					err = r;
+				fin += 0.0 * s->ynext[i];
+			}
+		if (st != SS_SUCCESS || !(err <= DBL_MAX) || fin != 0) {
+			nonfinite = 1;
+			s->rejected = 1;
+			s->rejects++;
+			s->h = R_FAC_MIN * h;
+			continue;
+		}
+		double lerr = log(err);
+		if (err <= 1.0) {
+			double fac = exp(R_EXPO * lerr - R_BETA * s->log_err_prev) / R_SAFETY;
+			fac = fmax(1.0 / R_FAC_MAX, fmin(1.0 / R_FAC_MIN, fac));
+			double hnew = h / fac;
+			if (s->rejected && hnew > h)
+				hnew = h;
+			s->log_err_prev = fmax(lerr, R_LOG_ERR_MIN);
+			s->rejected = 0;
+			s->h = hnew;
+			s->t_next = s->t_n + h;
+			s->last_h = h;
+			s->have_next = 1;
+			return SS_SUCCESS;
+		}
+		s->rejected = 1;
+		s->rejects++;
+		s->h = h / fmin(1.0 / R_FAC_MIN, exp(R_EXPO * lerr) / R_SAFETY);
+	}
+rhs_fail:
+	ss_msg(reason, len, "the right-hand side or Jacobian failed (%s)", ss_status_name(st));
+	return SS_ERHS;
+}
+
+static void
+commit(ros_state *s)
+{
+	double *p = s->y;
+	s->y = s->ynext;
+	s->ynext = p;
+	s->t_n = s->t_next;
+	s->have_next = 0;
+	s->have_f0 = s->have_jac = 0;
+	s->lu_h = 0;
+	s->ev_done = 0;
+	s->steps++;
+}
+
+static int
+ros_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
+{
+	ros_state *s = vs;
+	const size_t dim = s->sys.dim;
+	long taken = 0;
+	int st;
+	double gr;
+	for (;;) {
+		if (!s->have_next) {
+			if (taken++ >= s->cfg.max_steps) {
+				ss_msg(reason, len, "max_steps = %ld steps taken before t_out = %.17g",
+				       s->cfg.max_steps, t_out);
+				st = SS_EMAXSTEPS;
+				goto fail;
+			}
+			if ((st = take_step(s, reason, len)) != SS_SUCCESS)
+				goto fail;
+		}
+		if (s->t_next > t_out)
+			break;
+		if (s->ev_g) {
+			gr = s->ev_g(s->t_next, s->ynext, s->ev_data);
+			if (!s->ev_done) {
+				st = ss_event_check(partial, s, dim, s->t_n, s->t_next - s->t_n,
+						    s->g_n, gr, s->ynext, s->ev_g, s->ev_dir,
+						    s->ev_data, s->ev_y, s->t_cur, 0.0, &s->t_cur,
+						    t, y);
+				if (st == SS_EVENT) {
+					s->ev_done = 1;
+					return SS_EVENT;
+				}
+				if (st != SS_SUCCESS) {
+					ss_msg(reason, len, "event location failed (%s)",
+					       ss_status_name(st));
+					goto fail;
+				}
+			}
+			s->g_n = gr;
+		}
+		commit(s);
+		if (s->t_n == t_out)
+			break;
+	}
+	double tau = t_out - s->t_n;
+	if (tau > 0) {
+		if ((st = partial(s, tau, s->out)) != SS_SUCCESS) {
+			ss_msg(reason, len, "the partial step to t_out = %.17g failed (%s)", t_out,
+			       ss_status_name(st));
+			goto fail;
+		}
+		if (s->ev_g && !s->ev_done) {
+			gr = s->ev_g(t_out, s->out, s->ev_data);
+			st = ss_event_check(partial, s, dim, s->t_n, tau, s->g_n, gr, s->out, s->ev_g,
+					    s->ev_dir, s->ev_data, s->ev_y, s->t_cur, 0.0, &s->t_cur,
+					    t, y);
+			if (st == SS_EVENT) {
+				s->ev_done = 1;
+				return SS_EVENT;
+			}
+			if (st != SS_SUCCESS) {
+				ss_msg(reason, len, "event location failed (%s)", ss_status_name(st));
+				goto fail;
+			}
+		}
+		memcpy(y, s->out, dim * sizeof(double));
+	} else {
+		memcpy(y, s->y, dim * sizeof(double));
+	}
+	*t = t_out;
+	s->t_cur = t_out;
+	return SS_SUCCESS;
+fail:
+	*t = s->t_n;
+	memcpy(y, s->y, dim * sizeof(double));
+	return st;
+}
+
+static void
+ros_stats(const void *vs, ss_stepper_stats *st)
+{
+	const ros_state *s = vs;
+	st->steps = s->steps;
+	st->rhs_evals = s->rhs_evals;
+	st->jac_evals = s->jac_evals;
+	st->lin_setups = s->lin_setups;
+	st->err_test_fails = s->rejects;
+	st->last_h = s->last_h;
+}
+
+const ss_stepper_type ss_rodas4_type = {
+	"rodas4", ros_check, ros_alloc, ros_reset, ros_advance, ros_stats, ros_free,
+	ros_set_event,
+};
+const ss_stepper_type *const ss_stepper_rodas4 = &ss_rodas4_type;
