@@ -471,6 +471,7 @@ wp_settings(setting *s)
 		n = add(s, n, "arkode-erk", 1e-8, 0);
 		n = add(s, n, "arkode-esdirk", 1e-8, SS_JAC_ANALYTIC);
 		n = add(s, n, "msbdf", 1e-8, 0);
+		n = add(s, n, "rodas4", 1e-8, SS_JAC_ANALYTIC);
 		return n;
 	}
 	static const double hs[] = { 4e-3, 3e-3, 2e-3, 1.5e-3, 7e-4, 5e-4, 3e-4, 2e-4, 1e-4 };
@@ -486,6 +487,8 @@ wp_settings(setting *s)
 	n = add_decades(s, n, "arkode-erk", 0, 4, 12, step);
 	n = add_decades(s, n, "arkode-esdirk", SS_JAC_ANALYTIC, 4, 12, step);
 	n = add_decades(s, n, "msbdf", 0, 4, 12, step);
+	n = add_decades(s, n, "dopri5", 0, 4, 12, step);
+	n = add_decades(s, n, "rodas4", SS_JAC_ANALYTIC, 4, 12, step);
 	return n;
 }
 
@@ -744,9 +747,10 @@ mode_section(int argc, char **argv)
 		for (size_t i = 0; i < 3; i++)
 			ns = add(s, ns, "rk4", hs[i], 0);
 		static const char *types[] = { "cvode", "rkck", "rk8pd", "rkf45", "arkode-erk",
-					       "arkode-esdirk" };
+					       "arkode-esdirk", "dopri5", "rodas4" };
 		for (size_t i = 0; i < sizeof types / sizeof types[0]; i++) {
-			int imp = strcmp(types[i], "cvode") == 0 || strcmp(types[i], "arkode-esdirk") == 0;
+			int imp = strcmp(types[i], "cvode") == 0 || strcmp(types[i], "arkode-esdirk") == 0
+				  || strcmp(types[i], "rodas4") == 0;
 			int from = 6, to = imp ? 10 : 12;
 			ns = add_decades(s, ns, types[i], SS_JAC_ANALYTIC, from, to,
 					 g_scale == SCALE_FULL ? 2 : 4);
@@ -920,7 +924,7 @@ explicit_bound(const char *type)
 		return 3.0;
 	if (strcmp(type, "rkck") == 0)
 		return 3.9;
-	if (strcmp(type, "arkode-erk") == 0)
+	if (strcmp(type, "arkode-erk") == 0 || strcmp(type, "dopri5") == 0)
 		return 3.3;
 	if (strcmp(type, "rk8pd") == 0)
 		return 5.9;
@@ -945,6 +949,7 @@ mode_stability(int argc, char **argv)
 		ns = add(s, ns, "rk4", 1e-3, 0);
 		ns = add(s, ns, "cvode", 1e-6, SS_JAC_ANALYTIC);
 		ns = add(s, ns, "rkck", 1e-6, 0);
+		ns = add(s, ns, "rodas4", 1e-6, SS_JAC_ANALYTIC);
 	} else {
 		static const double hs[] = { 4e-3, 2e-3, 1e-3, 5e-4, 2e-4, 1e-4, 5e-5 };
 		for (size_t i = 0; i < sizeof hs / sizeof hs[0]; i++)
@@ -961,6 +966,9 @@ mode_stability(int argc, char **argv)
 		ns = add(s, ns, "rk8pd", 1e-8, 0);
 		ns = add(s, ns, "rkf45", 1e-6, 0);
 		ns = add(s, ns, "arkode-erk", 1e-6, 0);
+		ns = add(s, ns, "dopri5", 1e-6, 0);
+		ns = add(s, ns, "rodas4", 1e-6, SS_JAC_ANALYTIC);
+		ns = add(s, ns, "rodas4", 1e-8, SS_JAC_ANALYTIC);
 	}
 	double *ref = malloc(sizeof(double) * (size_t)(ne * D));
 	double *refc = malloc(sizeof(double) * (size_t)(n * D));

@@ -266,7 +266,7 @@ FAMILY_STYLE = {
     "arkode-erk": ("tab:purple", "D"), "arkode-esdirk": ("tab:pink", "P"),
     "msbdf": ("tab:olive", "X"), "scipy-LSODA": ("tab:green", "h"),
     "scipy-DOP853": ("tab:gray", "*"), "scipy-Radau": ("darkgreen", "p"),
-    "scipy-RK45": ("gold", "d"),
+    "scipy-RK45": ("gold", "d"), "dopri5": ("tab:gray", "o"), "rodas4": ("magenta", "s"),
 }
 
 
