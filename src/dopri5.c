@@ -34,7 +34,8 @@
  * [t_n, t_n+1] is served by a step of the same method of the needed length
  * from (t_n, y_n), its own continuous extension (5 evaluations: k1 is
  * known and b_7 = 0).  A step that lands past t_out is kept pending and
- * committed by the next call.
+ * committed by the next call (the loop shared with rodas4.c and
+ * gsl_steppers.c, onestep.c).
  *
  * Failures, reported with the last accepted point (stepper.c adds the time
  * and state): more than cfg.max_steps accepted steps in one advance call
@@ -61,64 +62,35 @@
 #include "stepper_impl.h"
 #include "dopri5_tableau.h"
 
-/* Controller constants (Hairer's DOPRI5 defaults), see above. */
-#define DP5_SAFETY 0.9
-#define DP5_BETA 0.04
-#define DP5_EXPO (0.2 - 0.75 * DP5_BETA)   /* 0.2 = 1 / (order of bhat + 1) */
-#define DP5_LOG_ERR_MIN (-9.210340371976184)  /* log(1e-4): floor of err_prev, so
-						that a nearly exact step does not
-						inflate the next one */
-#define DP5_FAC_MIN 0.2     /* largest decrease: h / 5 */
-#define DP5_FAC_MAX 10.0    /* largest increase */
+/* The controller is ss_pi_control (onestep.c), with q = 4. */
 #define DP5_MAX_REJECT 1000 /* see the opening comment */
 
 typedef struct {
 	ss_system sys;
 	ss_stepper_config cfg;
-	double t_n, h;        /* current point; the next trial step */
+	ss_onestep os;        /* the advance loop; os.t_n is the current time */
+	double h;             /* the next trial step */
 	double *y, *k1;       /* y_n and f(t_n, y_n) */
 	double *ynext, *k7;   /* the pending step: y_{n+1}, f(t_{n+1}, y_{n+1}) */
 	double *k2, *k3, *k4, *k5, *k6, *tmp, *out, *ev_y;
-	double t_next;
 	int have_k1;          /* k1 = f(t_n, y_n) is computed */
-	int have_next;        /* a step to t_next waits in ynext, k7 */
-	int rejected;         /* the last trial was rejected */
-	double log_err_prev;  /* log err of the last accepted step (PI term) */
-	long steps, rhs_evals, rejects;
+	ss_pi_control pi;     /* the step-size controller, q = 4 */
+	long rhs_evals;
 	double last_h;
-	ss_event_fn ev_g;
-	int ev_dir;
-	void *ev_data;
-	double g_n, t_cur;
-	int ev_done;          /* the pending step's event has been reported */
 } dp5_state;
 
 static int
 dp5_check(const ss_stepper_config *cfg, char *msg, size_t len)
 {
-	if (!(cfg->rtol > 0) || !isfinite(cfg->rtol) || cfg->rtol >= 1) {
-		ss_msg(msg, len, "dopri5: rtol = %g must lie in (0, 1)", cfg->rtol);
+	if (ss_check_adaptive("dopri5", cfg, msg, len) != SS_SUCCESS)
 		return SS_EINVAL;
-	}
-	if (!(cfg->atol > 0) || !isfinite(cfg->atol)) {
-		ss_msg(msg, len, "dopri5: atol = %g must be a finite number > 0", cfg->atol);
-		return SS_EINVAL;
-	}
-	if (!(cfg->h > 0) || !isfinite(cfg->h)) {
-		ss_msg(msg, len, "dopri5: h = %g (the first trial step) must be a finite number > 0",
-		       cfg->h);
-		return SS_EINVAL;
-	}
-	if (cfg->max_steps < 1) {
-		ss_msg(msg, len, "dopri5: max_steps = %ld must be >= 1", cfg->max_steps);
-		return SS_EINVAL;
-	}
-	if (!(cfg->h_max >= 0) || !isfinite(cfg->h_max)) {
-		ss_msg(msg, len, "dopri5: h_max = %g must be >= 0 (0: unlimited)", cfg->h_max);
-		return SS_EINVAL;
-	}
 	return SS_SUCCESS;
 }
+
+static int take_step(void *ctx, char *reason, size_t len);
+static void commit(void *ctx);
+static int partial(void *ctx, double tau, double *out);
+static const ss_onestep_ops dp5_ops = { take_step, commit, partial };
 
 static void *
 dp5_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
@@ -138,6 +110,8 @@ dp5_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t 
 			 &s->k6, &s->tmp, &s->out, &s->ev_y };
 	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
 		*v[i] = mem + i * n;
+	ss_onestep_init(&s->os, &dp5_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
+			s->ev_y);
 	return s;
 }
 
@@ -161,17 +135,11 @@ static int
 dp5_reset(void *vs, double t0, const double y0[])
 {
 	dp5_state *s = vs;
-	s->t_n = t0;
-	s->t_cur = t0;
 	s->h = s->cfg.h;   /* first trial step; the controller adapts it */
 	s->have_k1 = 0;
-	s->have_next = 0;
-	s->rejected = 0;
-	s->log_err_prev = DP5_LOG_ERR_MIN;
-	s->ev_done = 0;
+	ss_pi_reset(&s->pi, 4);
 	memcpy(s->y, y0, s->sys.dim * sizeof(double));
-	if (s->ev_g)
-		s->g_n = s->ev_g(t0, y0, s->ev_data);
+	ss_onestep_reset(&s->os, t0);
 	return SS_SUCCESS;
 }
 
@@ -179,9 +147,7 @@ static int
 dp5_set_event(void *vs, ss_event_fn g, int direction, void *data)
 {
 	dp5_state *s = vs;
-	s->ev_g = g;
-	s->ev_dir = direction;
-	s->ev_data = data;
+	ss_onestep_set_event(&s->os, g, direction, data);
 	return SS_SUCCESS;
 }
 
@@ -192,7 +158,7 @@ stages(dp5_state *s, double h)
 	const size_t n = s->sys.dim;
 	const double *y = s->y, *k1 = s->k1;
 	double *k2 = s->k2, *k3 = s->k3, *k4 = s->k4, *k5 = s->k5, *k6 = s->k6, *tmp = s->tmp;
-	const double t = s->t_n;
+	const double t = s->os.t_n;
 	ss_rhs_fn f = s->sys.rhs;
 	void *p = s->sys.params;
 	int st;
@@ -253,13 +219,14 @@ partial(void *ctx, double tau, double *out)
 
 /* Take the next accepted step into ynext, k7 and t_next. */
 static int
-take_step(dp5_state *s, char *reason, size_t len)
+take_step(void *ctx, char *reason, size_t len)
 {
+	dp5_state *s = ctx;
 	const size_t n = s->sys.dim;
 	const double rtol = s->cfg.rtol, atol = s->cfg.atol;
 	int st, nonfinite = 0;
 	if (!s->have_k1) {
-		if ((st = s->sys.rhs(s->t_n, s->y, s->k1, s->sys.params)) != SS_SUCCESS)
+		if ((st = s->sys.rhs(s->os.t_n, s->y, s->k1, s->sys.params)) != SS_SUCCESS)
 			goto rhs_fail;
 		s->rhs_evals++;
 		s->have_k1 = 1;
@@ -268,8 +235,8 @@ take_step(dp5_state *s, char *reason, size_t len)
 		double h = s->h;
 		if (s->cfg.h_max > 0 && h > s->cfg.h_max)
 			h = s->h = s->cfg.h_max;
-		if (tries >= DP5_MAX_REJECT || h < 4.0 * DBL_EPSILON * fabs(s->t_n)
-		    || !(s->t_n + h > s->t_n)) {
+		if (tries >= DP5_MAX_REJECT || h < 4.0 * DBL_EPSILON * fabs(s->os.t_n)
+		    || !(s->os.t_n + h > s->os.t_n)) {
 			ss_msg(reason, len, nonfinite
 			       ? "dopri5: step size too small (h = %.3g) after non-finite trial "
 				 "states (unstable, or the right-hand side gave NaN or inf)"
@@ -281,7 +248,7 @@ take_step(dp5_state *s, char *reason, size_t len)
 			goto rhs_fail;
 		double *yn = s->ynext;
 		combine(s, h, yn);
-		if ((st = s->sys.rhs(s->t_n + h, yn, s->k7, s->sys.params)) != SS_SUCCESS)
+		if ((st = s->sys.rhs(s->os.t_n + h, yn, s->k7, s->sys.params)) != SS_SUCCESS)
 			goto rhs_fail;
 		s->rhs_evals++;
 		const double *k1 = s->k1, *k3 = s->k3, *k4 = s->k4, *k5 = s->k5, *k6 = s->k6,
@@ -296,34 +263,13 @@ take_step(dp5_state *s, char *reason, size_t len)
 				err = r;
 			fin += 0.0 * yn[i];   /* NaN when a component is not finite */
 		}
-		if (!(err <= DBL_MAX) || fin != 0) {
-			/* A non-finite stage or result: no error estimate to scale by. */
-			nonfinite = 1;
-			s->rejected = 1;
-			s->rejects++;
-			s->h = DP5_FAC_MIN * h;
-			continue;
-		}
-		/* fac = h / h_new, bounded to [1/10, 5]; one log and one exp
-		 * instead of two pow; err = 0 gives -inf, fac 1/10. */
-		double lerr = log(err);
-		if (err <= 1.0) {
-			double fac = exp(DP5_EXPO * lerr - DP5_BETA * s->log_err_prev) / DP5_SAFETY;
-			fac = fmax(1.0 / DP5_FAC_MAX, fmin(1.0 / DP5_FAC_MIN, fac));
-			double hnew = h / fac;
-			if (s->rejected && hnew > h)
-				hnew = h;
-			s->log_err_prev = fmax(lerr, DP5_LOG_ERR_MIN);
-			s->rejected = 0;
-			s->h = hnew;
-			s->t_next = s->t_n + h;
+		int ok = ss_pi_judge(&s->pi, h, fin != 0 ? INFINITY : err, &s->h);
+		if (ok == 1) {
+			s->os.t_next = s->os.t_n + h;
 			s->last_h = h;
-			s->have_next = 1;
 			return SS_SUCCESS;
 		}
-		s->rejected = 1;
-		s->rejects++;
-		s->h = h / fmin(1.0 / DP5_FAC_MIN, exp(DP5_EXPO * lerr) / DP5_SAFETY);
+		nonfinite |= ok < 0;
 	}
 rhs_fail:
 	ss_msg(reason, len, "the right-hand side failed (%s)", ss_status_name(st));
@@ -332,114 +278,31 @@ rhs_fail:
 
 /* Make the pending step the current point: pointer swaps, no copies. */
 static void
-commit(dp5_state *s)
+commit(void *ctx)
 {
+	dp5_state *s = ctx;
 	double *p = s->y;
 	s->y = s->ynext;
 	s->ynext = p;
 	p = s->k1;
 	s->k1 = s->k7;
 	s->k7 = p;
-	s->t_n = s->t_next;
-	s->have_next = 0;
-	s->ev_done = 0;
-	s->steps++;
 }
 
 static int
 dp5_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
 {
 	dp5_state *s = vs;
-	const size_t dim = s->sys.dim;
-	long taken = 0;
-	int st;
-	double gr;
-	for (;;) {
-		if (!s->have_next) {
-			if (taken++ >= s->cfg.max_steps) {
-				ss_msg(reason, len, "max_steps = %ld steps taken before t_out = %.17g",
-				       s->cfg.max_steps, t_out);
-				st = SS_EMAXSTEPS;
-				goto fail;
-			}
-			if ((st = take_step(s, reason, len)) != SS_SUCCESS)
-				goto fail;
-		}
-		if (s->t_next > t_out)
-			break;
-		if (s->ev_g) {
-			gr = s->ev_g(s->t_next, s->ynext, s->ev_data);
-			/* At most one event per internal step (a crossing is seen when
-			 * g changes sign over a step): once the pending step's event
-			 * is reported, from the full step or from a partial one to an
-			 * output time, it is not located again when the step is
-			 * committed -- a second location on another bracket could
-			 * land an ulp later and report the crossing twice. */
-			if (!s->ev_done) {
-				st = ss_event_check(partial, s, dim, s->t_n, s->t_next - s->t_n,
-						    s->g_n, gr, s->ynext, s->ev_g, s->ev_dir,
-						    s->ev_data, s->ev_y, s->t_cur, 0.0, &s->t_cur,
-						    t, y);
-				if (st == SS_EVENT) {
-					s->ev_done = 1;
-					return SS_EVENT;   /* committed by the next call */
-				}
-				if (st != SS_SUCCESS) {
-					ss_msg(reason, len, "event location failed (%s)",
-					       ss_status_name(st));
-					goto fail;
-				}
-			}
-			s->g_n = gr;
-		}
-		commit(s);
-		/* A step that ends on t_out exactly: done, without computing the
-		 * next step now (the next call takes it, the same step). */
-		if (s->t_n == t_out)
-			break;
-	}
-	/* t_n <= t_out < t_next: serve t_out from the pending step's start. */
-	double tau = t_out - s->t_n;
-	if (tau > 0) {
-		if ((st = partial(s, tau, s->out)) != SS_SUCCESS) {
-			ss_msg(reason, len, "the partial step to t_out = %.17g failed (%s)", t_out,
-			       ss_status_name(st));
-			goto fail;
-		}
-		if (s->ev_g && !s->ev_done) {
-			gr = s->ev_g(t_out, s->out, s->ev_data);
-			st = ss_event_check(partial, s, dim, s->t_n, tau, s->g_n, gr, s->out, s->ev_g,
-					    s->ev_dir, s->ev_data, s->ev_y, s->t_cur, 0.0, &s->t_cur,
-					    t, y);
-			if (st == SS_EVENT) {
-				s->ev_done = 1;
-				return SS_EVENT;
-			}
-			if (st != SS_SUCCESS) {
-				ss_msg(reason, len, "event location failed (%s)", ss_status_name(st));
-				goto fail;
-			}
-		}
-		memcpy(y, s->out, dim * sizeof(double));
-	} else {
-		memcpy(y, s->y, dim * sizeof(double));
-	}
-	*t = t_out;
-	s->t_cur = t_out;
-	return SS_SUCCESS;
-fail:
-	*t = s->t_n;
-	memcpy(y, s->y, dim * sizeof(double));
-	return st;
+	return ss_onestep_advance(&s->os, t_out, t, y, reason, len);
 }
 
 static void
 dp5_stats(const void *vs, ss_stepper_stats *st)
 {
 	const dp5_state *s = vs;
-	st->steps = s->steps;
+	st->steps = s->os.steps;
 	st->rhs_evals = s->rhs_evals;
-	st->err_test_fails = s->rejects;
+	st->err_test_fails = s->pi.rejects;
 	st->last_h = s->last_h;
 }
 

@@ -12,7 +12,8 @@
  * or an event inside the step [t_n, t_n+1] is served by a step of the same
  * method of the needed length from (t_n, y_n) (gsl_odeiv2_step_apply), its
  * own continuous extension.  A step that lands past t_out is kept pending
- * and committed by the next call.
+ * and committed by the next call (the loop of onestep.c, shared with
+ * dopri5.c and rodas4.c).
  *
  * Stiffness: these are explicit methods; while sticking the stiff
  * eigenvalue -mu0 N / eps (|lambda| up to ~200 when N is large) bounds the
@@ -38,17 +39,12 @@ typedef struct {
 	gsl_odeiv2_control *control;
 	gsl_odeiv2_evolve *evolve;
 	gsl_odeiv2_driver *driver;   /* owns step, control, evolve */
-	double t_n, h;
+	ss_onestep os;               /* the advance loop; os.t_n is the current time */
+	double h;
 	double *y, *ynext, *yerr, *out, *ev_y;
-	int have_next;               /* a step to t_next waits in ynext */
-	double t_next;
 	int rhs_status;              /* last status of the system's rhs */
-	long steps, rhs_evals;
+	long rhs_evals;
 	double last_h;
-	ss_event_fn ev_g;
-	int ev_dir;
-	void *ev_data;
-	double g_n, t_cur;
 } gsl_state;
 
 static int
@@ -63,32 +59,6 @@ rhs_wrap(double t, const double y[], double dydt[], void *params)
 	return ss_all_finite(dydt, s->sys.dim) ? GSL_SUCCESS : GSL_FAILURE;
 }
 
-static int
-gsl_check(const ss_stepper_config *cfg, char *msg, size_t len)
-{
-	if (!(cfg->rtol > 0) || !isfinite(cfg->rtol) || cfg->rtol >= 1) {
-		ss_msg(msg, len, "rtol = %g must lie in (0, 1)", cfg->rtol);
-		return SS_EINVAL;
-	}
-	if (!(cfg->atol > 0) || !isfinite(cfg->atol)) {
-		ss_msg(msg, len, "atol = %g must be a finite number > 0", cfg->atol);
-		return SS_EINVAL;
-	}
-	if (!(cfg->h > 0) || !isfinite(cfg->h)) {
-		ss_msg(msg, len, "h = %g (the first trial step) must be a finite number > 0", cfg->h);
-		return SS_EINVAL;
-	}
-	if (cfg->max_steps < 1) {
-		ss_msg(msg, len, "max_steps = %ld must be >= 1", cfg->max_steps);
-		return SS_EINVAL;
-	}
-	if (!(cfg->h_max >= 0) || !isfinite(cfg->h_max)) {
-		ss_msg(msg, len, "h_max = %g must be >= 0 (0: unlimited)", cfg->h_max);
-		return SS_EINVAL;
-	}
-	return SS_SUCCESS;
-}
-
 static void
 gsl_free_state(void *vs)
 {
@@ -100,6 +70,11 @@ gsl_free_state(void *vs)
 	free(s->y);
 	free(s);
 }
+
+static int take_step(void *ctx, char *reason, size_t len);
+static void commit(void *ctx);
+static int partial(void *ctx, double tau, double *out);
+static const ss_onestep_ops gsl_ops = { take_step, commit, partial };
 
 static void *
 gsl_alloc_common(const gsl_odeiv2_step_type *T, const ss_system *sys,
@@ -122,6 +97,8 @@ gsl_alloc_common(const gsl_odeiv2_step_type *T, const ss_system *sys,
 	s->yerr = mem + 2 * sys->dim;
 	s->out = mem + 3 * sys->dim;
 	s->ev_y = mem + 4 * sys->dim;
+	ss_onestep_init(&s->os, &gsl_ops, s, sys->dim, cfg->max_steps, &s->y, &s->ynext, s->out,
+			s->ev_y);
 	s->gsys.function = rhs_wrap;
 	s->gsys.jacobian = NULL;
 	s->gsys.dimension = sys->dim;
@@ -145,15 +122,11 @@ static int
 gsl_reset(void *vs, double t0, const double y0[])
 {
 	gsl_state *s = vs;
-	s->t_n = t0;
-	s->t_cur = t0;
 	s->h = s->cfg.h;   /* first trial step; the control adapts it */
-	s->have_next = 0;
 	memcpy(s->y, y0, s->sys.dim * sizeof(double));
 	gsl_odeiv2_evolve_reset(s->evolve);
 	gsl_odeiv2_step_reset(s->step);
-	if (s->ev_g)
-		s->g_n = s->ev_g(t0, y0, s->ev_data);
+	ss_onestep_reset(&s->os, t0);
 	return SS_SUCCESS;
 }
 
@@ -161,9 +134,7 @@ static int
 gsl_set_event(void *vs, ss_event_fn g, int direction, void *data)
 {
 	gsl_state *s = vs;
-	s->ev_g = g;
-	s->ev_dir = direction;
-	s->ev_data = data;
+	ss_onestep_set_event(&s->os, g, direction, data);
 	return SS_SUCCESS;
 }
 
@@ -173,7 +144,7 @@ partial(void *ctx, double tau, double *out)
 {
 	gsl_state *s = ctx;
 	memcpy(out, s->y, s->sys.dim * sizeof(double));
-	int st = gsl_odeiv2_step_apply(s->step, s->t_n, tau, out, s->yerr, NULL, NULL, &s->gsys);
+	int st = gsl_odeiv2_step_apply(s->step, s->os.t_n, tau, out, s->yerr, NULL, NULL, &s->gsys);
 	if (st == GSL_EBADFUNC)
 		return SS_ERHS;
 	if (st != GSL_SUCCESS || !ss_all_finite(out, s->sys.dim))
@@ -183,11 +154,12 @@ partial(void *ctx, double tau, double *out)
 
 /* Take the next adaptive step into ynext / t_next. */
 static int
-take_step(gsl_state *s, char *reason, size_t len)
+take_step(void *ctx, char *reason, size_t len)
 {
-	double t = s->t_n;
+	gsl_state *s = ctx;
+	double t = s->os.t_n;
 	/* A far target: the step is limited by the error control only. */
-	double target = s->t_n + 1e6 * (fabs(s->t_n) + 1.0);
+	double target = s->os.t_n + 1e6 * (fabs(s->os.t_n) + 1.0);
 	if (s->cfg.h_max > 0 && s->h > s->cfg.h_max)
 		s->h = s->cfg.h_max;
 	memcpy(s->ynext, s->y, s->sys.dim * sizeof(double));
@@ -202,101 +174,48 @@ take_step(gsl_state *s, char *reason, size_t len)
 		       s->T->name, st, gsl_strerror(st), s->h);
 		return st == GSL_SUCCESS ? SS_ENONFINITE : SS_ESOLVER;
 	}
-	s->last_h = t - s->t_n;
-	s->t_next = t;
-	s->have_next = 1;
+	s->last_h = t - s->os.t_n;
+	s->os.t_next = t;
 	return SS_SUCCESS;
+}
+
+/* The pending step becomes the current point. */
+static void
+commit(void *ctx)
+{
+	gsl_state *s = ctx;
+	memcpy(s->y, s->ynext, s->sys.dim * sizeof(double));
 }
 
 static int
 gsl_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
 {
 	gsl_state *s = vs;
-	const size_t dim = s->sys.dim;
-	long taken = 0;
-	int st;
-	double gr;
-	for (;;) {
-		if (!s->have_next) {
-			if (taken++ >= s->cfg.max_steps) {
-				ss_msg(reason, len, "max_steps = %ld steps taken before t_out = %.17g",
-				       s->cfg.max_steps, t_out);
-				st = SS_EMAXSTEPS;
-				goto fail;
-			}
-			if ((st = take_step(s, reason, len)) != SS_SUCCESS)
-				goto fail;
-		}
-		if (s->t_next > t_out)
-			break;
-		if (s->ev_g) {
-			gr = s->ev_g(s->t_next, s->ynext, s->ev_data);
-			st = ss_event_check(partial, s, dim, s->t_n, s->t_next - s->t_n, s->g_n, gr,
-					    s->ynext, s->ev_g, s->ev_dir, s->ev_data, s->ev_y,
-					    s->t_cur, 0.0, &s->t_cur, t, y);
-			if (st == SS_EVENT)
-				return SS_EVENT;   /* the pending step is committed next call */
-			if (st != SS_SUCCESS) {
-				ss_msg(reason, len, "event location failed (%s)", ss_status_name(st));
-				goto fail;
-			}
-			s->g_n = gr;
-		}
-		memcpy(s->y, s->ynext, dim * sizeof(double));
-		s->t_n = s->t_next;
-		s->have_next = 0;
-		s->steps++;
-	}
-	/* t_n <= t_out < t_next: serve t_out from the pending step's start. */
-	double tau = t_out - s->t_n;
-	if (tau > 0) {
-		if ((st = partial(s, tau, s->out)) != SS_SUCCESS) {
-			ss_msg(reason, len, "the partial step to t_out = %.17g failed", t_out);
-			goto fail;
-		}
-		if (s->ev_g) {
-			gr = s->ev_g(t_out, s->out, s->ev_data);
-			st = ss_event_check(partial, s, dim, s->t_n, tau, s->g_n, gr, s->out, s->ev_g,
-					    s->ev_dir, s->ev_data, s->ev_y, s->t_cur, 0.0, &s->t_cur,
-					    t, y);
-			if (st == SS_EVENT)
-				return SS_EVENT;
-			if (st != SS_SUCCESS) {
-				ss_msg(reason, len, "event location failed (%s)", ss_status_name(st));
-				goto fail;
-			}
-		}
-		memcpy(y, s->out, dim * sizeof(double));
-	} else {
-		memcpy(y, s->y, dim * sizeof(double));
-	}
-	*t = t_out;
-	s->t_cur = t_out;
-	return SS_SUCCESS;
-fail:
-	*t = s->t_n;
-	memcpy(y, s->y, dim * sizeof(double));
-	return st;
+	return ss_onestep_advance(&s->os, t_out, t, y, reason, len);
 }
 
 static void
 gsl_stats(const void *vs, ss_stepper_stats *st)
 {
 	const gsl_state *s = vs;
-	st->steps = s->steps;
+	st->steps = s->os.steps;
 	st->rhs_evals = s->rhs_evals;
 	st->err_test_fails = (long)s->evolve->failed_steps;
 	st->last_h = s->last_h;
 }
 
 #define GSL_TYPE(NAME, STEP)                                                        \
+	static int NAME##_check(const ss_stepper_config *cfg, char *msg, size_t len) \
+	{                                                                           \
+		return ss_check_adaptive(#NAME, cfg, msg, len);                     \
+	}                                                                           \
 	static void *NAME##_alloc(const ss_system *sys, const ss_stepper_config *cfg, \
 				  char *msg, size_t len)                              \
 	{                                                                           \
 		return gsl_alloc_common(STEP, sys, cfg, msg, len);                  \
 	}                                                                           \
 	const ss_stepper_type ss_##NAME##_type = {                                  \
-		#NAME, gsl_check, NAME##_alloc, gsl_reset, gsl_advance, gsl_stats,  \
+		#NAME, NAME##_check, NAME##_alloc, gsl_reset, gsl_advance, gsl_stats,  \
 		gsl_free_state, gsl_set_event,                                      \
 	};                                                                          \
 	const ss_stepper_type *const ss_stepper_##NAME = &ss_##NAME##_type;

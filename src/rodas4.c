@@ -74,18 +74,14 @@ static const double R_ALPHA[6] = { 0.0, 0.386, 0.21, 0.63, 1.0, 1.0 };
 /* The f_t weights d_i (rodas.f D1..D4, with D4's sign as printed there). */
 static const double R_D[6] = { 0.25, -0.1043, 0.1035, -0.3620000000000023e-01, 0.0, 0.0 };
 
-#define R_SAFETY 0.9
-#define R_BETA 0.04
-#define R_EXPO (0.25 - 0.75 * R_BETA)   /* 0.25 = 1 / (order of the estimate + 1) */
-#define R_LOG_ERR_MIN (-9.210340371976184)  /* log(1e-4), as dopri5.c */
-#define R_FAC_MIN 0.2
-#define R_FAC_MAX 10.0
+/* The controller is ss_pi_control (onestep.c), with q = 3. */
 #define R_MAX_REJECT 1000
 
 typedef struct {
 	ss_system sys;
 	ss_stepper_config cfg;
-	double t_n, h;
+	ss_onestep os;         /* the advance loop; os.t_n is the current time */
+	double h;
 	double *y, *f0;        /* y_n and f(t_n, y_n) */
 	double *jac;           /* J at (t_n, y_n), row-major */
 	double *ft;            /* df/dt there */
@@ -93,42 +89,17 @@ typedef struct {
 	size_t *perm;
 	double lu_h;           /* 0: no valid LU */
 	double *u[6], *tmp, *fs, *ynext, *out, *ev_y, *err;
-	double t_next;
-	int have_f0, have_jac, have_next, rejected;
-	double log_err_prev;
-	long steps, rhs_evals, jac_evals, lin_setups, rejects;
+	int have_f0, have_jac;
+	ss_pi_control pi;      /* the step-size controller, q = 3 */
+	long rhs_evals, jac_evals, lin_setups;
 	double last_h;
-	ss_event_fn ev_g;
-	int ev_dir;
-	void *ev_data;
-	double g_n, t_cur;
-	int ev_done;
 } ros_state;
 
 static int
 ros_check(const ss_stepper_config *cfg, char *msg, size_t len)
 {
-	if (!(cfg->rtol > 0) || !isfinite(cfg->rtol) || cfg->rtol >= 1) {
-		ss_msg(msg, len, "rodas4: rtol = %g must lie in (0, 1)", cfg->rtol);
+	if (ss_check_adaptive("rodas4", cfg, msg, len) != SS_SUCCESS)
 		return SS_EINVAL;
-	}
-	if (!(cfg->atol > 0) || !isfinite(cfg->atol)) {
-		ss_msg(msg, len, "rodas4: atol = %g must be a finite number > 0", cfg->atol);
-		return SS_EINVAL;
-	}
-	if (!(cfg->h > 0) || !isfinite(cfg->h)) {
-		ss_msg(msg, len, "rodas4: h = %g (the first trial step) must be a finite number > 0",
-		       cfg->h);
-		return SS_EINVAL;
-	}
-	if (cfg->max_steps < 1) {
-		ss_msg(msg, len, "rodas4: max_steps = %ld must be >= 1", cfg->max_steps);
-		return SS_EINVAL;
-	}
-	if (!(cfg->h_max >= 0) || !isfinite(cfg->h_max)) {
-		ss_msg(msg, len, "rodas4: h_max = %g must be >= 0 (0: unlimited)", cfg->h_max);
-		return SS_EINVAL;
-	}
 	if (cfg->jac != SS_JAC_ANALYTIC && cfg->jac != SS_JAC_FD) {
 		ss_msg(msg, len, "rodas4: jac = %d must be SS_JAC_ANALYTIC (0) or SS_JAC_FD (1)",
 		       cfg->jac);
@@ -136,6 +107,11 @@ ros_check(const ss_stepper_config *cfg, char *msg, size_t len)
 	}
 	return SS_SUCCESS;
 }
+
+static int take_step(void *ctx, char *reason, size_t len);
+static void commit(void *ctx);
+static int partial(void *ctx, double tau, double *out);
+static const ss_onestep_ops ros_ops = { take_step, commit, partial };
 
 static void *
 ros_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
@@ -164,6 +140,8 @@ ros_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t 
 			   &s->ft };
 	for (size_t i = 0; i < sizeof vec / sizeof vec[0]; i++)
 		*vec[i] = v + i * n;
+	ss_onestep_init(&s->os, &ros_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
+			s->ev_y);
 	return s;
 }
 
@@ -182,17 +160,12 @@ static int
 ros_reset(void *vs, double t0, const double y0[])
 {
 	ros_state *s = vs;
-	s->t_n = t0;
-	s->t_cur = t0;
 	s->h = s->cfg.h;
-	s->have_f0 = s->have_jac = s->have_next = 0;
+	s->have_f0 = s->have_jac = 0;
 	s->lu_h = 0;
-	s->rejected = 0;
-	s->log_err_prev = R_LOG_ERR_MIN;
-	s->ev_done = 0;
+	ss_pi_reset(&s->pi, 3);
 	memcpy(s->y, y0, s->sys.dim * sizeof(double));
-	if (s->ev_g)
-		s->g_n = s->ev_g(t0, y0, s->ev_data);
+	ss_onestep_reset(&s->os, t0);
 	return SS_SUCCESS;
 }
 
@@ -200,9 +173,7 @@ static int
 ros_set_event(void *vs, ss_event_fn g, int direction, void *data)
 {
 	ros_state *s = vs;
-	s->ev_g = g;
-	s->ev_dir = direction;
-	s->ev_data = data;
+	ss_onestep_set_event(&s->os, g, direction, data);
 	return SS_SUCCESS;
 }
 
@@ -213,7 +184,7 @@ point_setup(ros_state *s)
 	const size_t n = s->sys.dim;
 	int st;
 	if (!s->have_f0) {
-		if ((st = s->sys.rhs(s->t_n, s->y, s->f0, s->sys.params)) != SS_SUCCESS)
+		if ((st = s->sys.rhs(s->os.t_n, s->y, s->f0, s->sys.params)) != SS_SUCCESS)
 			return st;
 		s->rhs_evals++;
 		s->have_f0 = 1;
@@ -222,13 +193,13 @@ point_setup(ros_state *s)
 		return SS_SUCCESS;
 	memset(s->ft, 0, n * sizeof(double));
 	if (s->cfg.jac == SS_JAC_ANALYTIC) {
-		if ((st = s->sys.jac(s->t_n, s->y, s->jac, s->ft, s->sys.params)) != SS_SUCCESS)
+		if ((st = s->sys.jac(s->os.t_n, s->y, s->jac, s->ft, s->sys.params)) != SS_SUCCESS)
 			return st;
 	} else {
 		/* f_t: a forward difference in t (exactly 0 when f ignores t). */
-		double dt = sqrt(DBL_EPSILON) * fmax(fabs(s->t_n), 1.0);
-		double t1 = s->t_n + dt;
-		dt = t1 - s->t_n;
+		double dt = sqrt(DBL_EPSILON) * fmax(fabs(s->os.t_n), 1.0);
+		double t1 = s->os.t_n + dt;
+		dt = t1 - s->os.t_n;
 		if ((st = s->sys.rhs(t1, s->y, s->fs, s->sys.params)) != SS_SUCCESS)
 			return st;
 		for (size_t i = 0; i < n; i++)
@@ -241,7 +212,7 @@ point_setup(ros_state *s)
 			memcpy(s->tmp, s->y, n * sizeof(double));
 			s->tmp[j] = yj + d;
 			d = s->tmp[j] - yj;   /* the representable increment */
-			if ((st = s->sys.rhs(s->t_n, s->tmp, s->fs, s->sys.params)) != SS_SUCCESS)
+			if ((st = s->sys.rhs(s->os.t_n, s->tmp, s->fs, s->sys.params)) != SS_SUCCESS)
 				return st;
 			for (size_t i = 0; i < n; i++)
 				s->jac[i * n + j] = (s->fs[i] - s->f0[i]) / d;
@@ -345,7 +316,7 @@ ros_step(ros_state *s, double h, double *out)
 				v += R_A[i][j] * u[j][k];
 			tmp[k] = v;
 		}
-		if ((st = s->sys.rhs(s->t_n + R_ALPHA[i] * h, tmp, fs, s->sys.params)) != SS_SUCCESS)
+		if ((st = s->sys.rhs(s->os.t_n + R_ALPHA[i] * h, tmp, fs, s->sys.params)) != SS_SUCCESS)
 			return st;
 		for (size_t k = 0; k < n; k++) {
 			double v = 0;
@@ -375,8 +346,9 @@ partial(void *ctx, double tau, double *out)
 }
 
 static int
-take_step(ros_state *s, char *reason, size_t len)
+take_step(void *ctx, char *reason, size_t len)
 {
+	ros_state *s = ctx;
 	const size_t n = s->sys.dim;
 	const double rtol = s->cfg.rtol, atol = s->cfg.atol;
 	int st, nonfinite = 0;
@@ -386,8 +358,8 @@ take_step(ros_state *s, char *reason, size_t len)
 		double h = s->h;
 		if (s->cfg.h_max > 0 && h > s->cfg.h_max)
 			h = s->h = s->cfg.h_max;
-		if (tries >= R_MAX_REJECT || h < 4.0 * DBL_EPSILON * fabs(s->t_n)
-		    || !(s->t_n + h > s->t_n)) {
+		if (tries >= R_MAX_REJECT || h < 4.0 * DBL_EPSILON * fabs(s->os.t_n)
+		    || !(s->os.t_n + h > s->os.t_n)) {
 			ss_msg(reason, len, nonfinite
 			       ? "rodas4: step size too small (h = %.3g) after non-finite trial "
 				 "states or a singular iteration matrix"
@@ -406,31 +378,14 @@ take_step(ros_state *s, char *reason, size_t len)
 					err = r;
 				fin += 0.0 * s->ynext[i];
 			}
-		if (st != SS_SUCCESS || !(err <= DBL_MAX) || fin != 0) {
-			nonfinite = 1;
-			s->rejected = 1;
-			s->rejects++;
-			s->h = R_FAC_MIN * h;
-			continue;
-		}
-		double lerr = log(err);
-		if (err <= 1.0) {
-			double fac = exp(R_EXPO * lerr - R_BETA * s->log_err_prev) / R_SAFETY;
-			fac = fmax(1.0 / R_FAC_MAX, fmin(1.0 / R_FAC_MIN, fac));
-			double hnew = h / fac;
-			if (s->rejected && hnew > h)
-				hnew = h;
-			s->log_err_prev = fmax(lerr, R_LOG_ERR_MIN);
-			s->rejected = 0;
-			s->h = hnew;
-			s->t_next = s->t_n + h;
+		/* A singular W counts as a non-finite trial: retried with h / 5. */
+		int ok = ss_pi_judge(&s->pi, h, st != SS_SUCCESS || fin != 0 ? INFINITY : err, &s->h);
+		if (ok == 1) {
+			s->os.t_next = s->os.t_n + h;
 			s->last_h = h;
-			s->have_next = 1;
 			return SS_SUCCESS;
 		}
-		s->rejected = 1;
-		s->rejects++;
-		s->h = h / fmin(1.0 / R_FAC_MIN, exp(R_EXPO * lerr) / R_SAFETY);
+		nonfinite |= ok < 0;
 	}
 rhs_fail:
 	ss_msg(reason, len, "the right-hand side or Jacobian failed (%s)", ss_status_name(st));
@@ -438,106 +393,32 @@ rhs_fail:
 }
 
 static void
-commit(ros_state *s)
+commit(void *ctx)
 {
+	ros_state *s = ctx;
 	double *p = s->y;
 	s->y = s->ynext;
 	s->ynext = p;
-	s->t_n = s->t_next;
-	s->have_next = 0;
 	s->have_f0 = s->have_jac = 0;
 	s->lu_h = 0;
-	s->ev_done = 0;
-	s->steps++;
 }
 
 static int
 ros_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
 {
 	ros_state *s = vs;
-	const size_t dim = s->sys.dim;
-	long taken = 0;
-	int st;
-	double gr;
-	for (;;) {
-		if (!s->have_next) {
-			if (taken++ >= s->cfg.max_steps) {
-				ss_msg(reason, len, "max_steps = %ld steps taken before t_out = %.17g",
-				       s->cfg.max_steps, t_out);
-				st = SS_EMAXSTEPS;
-				goto fail;
-			}
-			if ((st = take_step(s, reason, len)) != SS_SUCCESS)
-				goto fail;
-		}
-		if (s->t_next > t_out)
-			break;
-		if (s->ev_g) {
-			gr = s->ev_g(s->t_next, s->ynext, s->ev_data);
-			if (!s->ev_done) {
-				st = ss_event_check(partial, s, dim, s->t_n, s->t_next - s->t_n,
-						    s->g_n, gr, s->ynext, s->ev_g, s->ev_dir,
-						    s->ev_data, s->ev_y, s->t_cur, 0.0, &s->t_cur,
-						    t, y);
-				if (st == SS_EVENT) {
-					s->ev_done = 1;
-					return SS_EVENT;
-				}
-				if (st != SS_SUCCESS) {
-					ss_msg(reason, len, "event location failed (%s)",
-					       ss_status_name(st));
-					goto fail;
-				}
-			}
-			s->g_n = gr;
-		}
-		commit(s);
-		if (s->t_n == t_out)
-			break;
-	}
-	double tau = t_out - s->t_n;
-	if (tau > 0) {
-		if ((st = partial(s, tau, s->out)) != SS_SUCCESS) {
-			ss_msg(reason, len, "the partial step to t_out = %.17g failed (%s)", t_out,
-			       ss_status_name(st));
-			goto fail;
-		}
-		if (s->ev_g && !s->ev_done) {
-			gr = s->ev_g(t_out, s->out, s->ev_data);
-			st = ss_event_check(partial, s, dim, s->t_n, tau, s->g_n, gr, s->out, s->ev_g,
-					    s->ev_dir, s->ev_data, s->ev_y, s->t_cur, 0.0, &s->t_cur,
-					    t, y);
-			if (st == SS_EVENT) {
-				s->ev_done = 1;
-				return SS_EVENT;
-			}
-			if (st != SS_SUCCESS) {
-				ss_msg(reason, len, "event location failed (%s)", ss_status_name(st));
-				goto fail;
-			}
-		}
-		memcpy(y, s->out, dim * sizeof(double));
-	} else {
-		memcpy(y, s->y, dim * sizeof(double));
-	}
-	*t = t_out;
-	s->t_cur = t_out;
-	return SS_SUCCESS;
-fail:
-	*t = s->t_n;
-	memcpy(y, s->y, dim * sizeof(double));
-	return st;
+	return ss_onestep_advance(&s->os, t_out, t, y, reason, len);
 }
 
 static void
 ros_stats(const void *vs, ss_stepper_stats *st)
 {
 	const ros_state *s = vs;
-	st->steps = s->steps;
+	st->steps = s->os.steps;
 	st->rhs_evals = s->rhs_evals;
 	st->jac_evals = s->jac_evals;
 	st->lin_setups = s->lin_setups;
-	st->err_test_fails = s->rejects;
+	st->err_test_fails = s->pi.rejects;
 	st->last_h = s->last_h;
 }
 

@@ -44,6 +44,33 @@ ss_msg(char *msg, size_t len, const char *fmt, ...)
 }
 
 int
+ss_check_adaptive(const char *name, const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	if (!(cfg->rtol > 0) || !isfinite(cfg->rtol) || cfg->rtol >= 1) {
+		ss_msg(msg, len, "%s: rtol = %g must lie in (0, 1)", name, cfg->rtol);
+		return SS_EINVAL;
+	}
+	if (!(cfg->atol > 0) || !isfinite(cfg->atol)) {
+		ss_msg(msg, len, "%s: atol = %g must be a finite number > 0", name, cfg->atol);
+		return SS_EINVAL;
+	}
+	if (!(cfg->h > 0) || !isfinite(cfg->h)) {
+		ss_msg(msg, len, "%s: h = %g (the first trial step) must be a finite number > 0",
+		       name, cfg->h);
+		return SS_EINVAL;
+	}
+	if (cfg->max_steps < 1) {
+		ss_msg(msg, len, "%s: max_steps = %ld must be >= 1", name, cfg->max_steps);
+		return SS_EINVAL;
+	}
+	if (!(cfg->h_max >= 0) || !isfinite(cfg->h_max)) {
+		ss_msg(msg, len, "%s: h_max = %g must be >= 0 (0: unlimited)", name, cfg->h_max);
+		return SS_EINVAL;
+	}
+	return SS_SUCCESS;
+}
+
+int
 ss_all_finite(const double y[], size_t n)
 {
 	for (size_t i = 0; i < n; i++)

@@ -10,6 +10,10 @@
 void ss_msg(char *msg, size_t len, const char *fmt, ...)
 	__attribute__((format(printf, 3, 4)));
 
+/* The checks of the adaptive types' settings (rtol, atol, h, max_steps,
+ * h_max): SS_SUCCESS, or SS_EINVAL with "NAME: FIELD = ... must ..." in msg. */
+int ss_check_adaptive(const char *name, const ss_stepper_config *cfg, char *msg, size_t len);
+
 /* 1 if all of y[n] are finite. */
 int ss_all_finite(const double y[], size_t n);
 
@@ -30,6 +34,75 @@ int ss_event_check(ss_partial_fn partial, void *ctx, size_t dim, double tn, doub
 		   double gl, double gr, const double *y_tau, ss_event_fn g, int dir,
 		   void *gdata, double *scratch, double t_cur, double slack,
 		   double *t_cur_out, double *t, double y[]);
+
+/* The advance loop of the adaptive one-step steppers (onestep.c), as
+ * GSL's gsl_odeiv2_evolve sits over gsl_odeiv2_step.  The step sequence
+ * never depends on the output times: each step is chosen by the stepper's
+ * error control alone; an output time or an event inside the pending step
+ * [t_n, t_next] is served by a step of the method of the needed length
+ * from (t_n, y_n) (partial); a step that lands past t_out is kept pending
+ * and committed by a later call.  A stepper embeds one ss_onestep, fills
+ * the first block at alloc and keeps its current time in t_n. */
+typedef struct {
+	/* The next accepted step from (t_n, *y): its end into os->t_next, its
+	 * state into *ynext; SS_SUCCESS or a negative status with reason. */
+	int (*take_step)(void *ctx, char *reason, size_t len);
+	/* The pending step becomes the current point (*y; the stepper may swap
+	 * the y and ynext buffers); the loop then sets t_n = t_next. */
+	void (*commit)(void *ctx);
+	ss_partial_fn partial;   /* the method's step of length tau from t_n */
+} ss_onestep_ops;
+
+typedef struct {
+	/* set by ss_onestep_init */
+	const ss_onestep_ops *ops;
+	void *ctx;               /* the stepper's state, passed to ops */
+	size_t dim;
+	long max_steps;          /* steps allowed per advance call */
+	double **y, **ynext;     /* where the stepper keeps y_n and the pending step */
+	double *out, *ev_y;      /* scratch, dim each */
+	/* the loop's state */
+	double t_n, t_next;      /* current point; end of the pending step */
+	int have_next;           /* a step to t_next is pending */
+	int ev_done;             /* the pending step's event has been reported */
+	double g_n, t_cur;       /* g at t_n; the time last returned */
+	long steps;              /* accepted (committed) steps */
+	ss_event_fn ev_g;
+	int ev_dir;
+	void *ev_data;
+} ss_onestep;
+
+void ss_onestep_init(ss_onestep *os, const ss_onestep_ops *ops, void *ctx, size_t dim,
+		     long max_steps, double **y, double **ynext, double *out, double *ev_y);
+/* After the stepper has put y0 into *y. */
+void ss_onestep_reset(ss_onestep *os, double t0);
+void ss_onestep_set_event(ss_onestep *os, ss_event_fn g, int direction, void *data);
+/* The type's advance (see ss_stepper_type): up to t_out or the next event;
+ * on failure *t, y are the last accepted point. */
+int ss_onestep_advance(ss_onestep *os, double t_out, double *t, double y[], char *reason,
+		       size_t len);
+
+/* The PI step-size controller of dopri5.c and rodas4.c (onestep.c):
+ * Gustafsson's, in the form of Hairer's DOPRI5 (Hairer, Norsett & Wanner I,
+ * Section IV.2), on GSL's error ratio err = max_i |e_i| / (atol + rtol
+ * |y_i|):  h_new = h S err^-(1/(q+1) - 0.75 beta) err_prev^beta, q the order
+ * of the error estimate, beta = 0.04, safety S = 0.9, the change bounded to
+ * [1/5, 10] per step, err_prev the last accepted step's err (floored at
+ * 1e-4); a rejected step shrinks by S err^-(1/(q+1) - 0.75 beta), at most 5x,
+ * a non-finite err by 5x, and the step after a rejection may not grow. */
+typedef struct {
+	double expo;           /* 1/(q+1) - 0.75 beta */
+	double log_err_prev;   /* log err of the last accepted step */
+	int rejected;          /* the last trial was rejected */
+	long rejects;          /* rejected trials, all told */
+} ss_pi_control;
+
+/* For an estimate of order q; resets the history (rejects are kept). */
+void ss_pi_reset(ss_pi_control *c, int q);
+/* Judge a trial step of length h with error ratio err: 1 accepted, 0
+ * rejected, -1 rejected because err is not finite; *h_next the next trial
+ * step either way. */
+int ss_pi_judge(ss_pi_control *c, double h, double err, double *h_next);
 
 /* The type instances, one per stepper file. */
 extern const ss_stepper_type ss_rk4_type;

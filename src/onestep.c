@@ -1,0 +1,187 @@
+/* onestep.c -- the advance loop shared by the adaptive one-step steppers
+ * (dopri5.c, rodas4.c, gsl_steppers.c): steps chosen by the error control
+ * alone, output times and events served by partial steps from the last
+ * accepted point, at most one event per internal step.  See
+ * stepper_impl.h for the contract between a stepper and this loop. */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include "stickslip/ss_stepper.h"
+#include "stepper_impl.h"
+
+void
+ss_onestep_init(ss_onestep *os, const ss_onestep_ops *ops, void *ctx, size_t dim,
+		long max_steps, double **y, double **ynext, double *out, double *ev_y)
+{
+	memset(os, 0, sizeof *os);
+	os->ops = ops;
+	os->ctx = ctx;
+	os->dim = dim;
+	os->max_steps = max_steps;
+	os->y = y;
+	os->ynext = ynext;
+	os->out = out;
+	os->ev_y = ev_y;
+}
+
+void
+ss_onestep_reset(ss_onestep *os, double t0)
+{
+	os->t_n = t0;
+	os->t_cur = t0;
+	os->have_next = 0;
+	os->ev_done = 0;
+	if (os->ev_g)
+		os->g_n = os->ev_g(t0, *os->y, os->ev_data);
+}
+
+void
+ss_onestep_set_event(ss_onestep *os, ss_event_fn g, int direction, void *data)
+{
+	os->ev_g = g;
+	os->ev_dir = direction;
+	os->ev_data = data;
+}
+
+/* Locate an event on the step [t_n, t_n + tau] ending in y_tau with g = gr
+ * there; SS_EVENT (reported, *t and y set), SS_SUCCESS or an error. */
+static int
+event_on(ss_onestep *os, double tau, double gr, const double *y_tau, double *t, double y[],
+	 char *reason, size_t len)
+{
+	int st = ss_event_check(os->ops->partial, os->ctx, os->dim, os->t_n, tau, os->g_n, gr, y_tau,
+				os->ev_g, os->ev_dir, os->ev_data, os->ev_y, os->t_cur, 0.0,
+				&os->t_cur, t, y);
+	if (st == SS_EVENT)
+		os->ev_done = 1;   /* the pending step is committed by the next call */
+	else if (st != SS_SUCCESS)
+		ss_msg(reason, len, "event location failed (%s)", ss_status_name(st));
+	return st;
+}
+
+int
+ss_onestep_advance(ss_onestep *os, double t_out, double *t, double y[], char *reason,
+		   size_t len)
+{
+	const size_t dim = os->dim;
+	long taken = 0;
+	int st;
+	for (;;) {
+		if (!os->have_next) {
+			if (taken++ >= os->max_steps) {
+				ss_msg(reason, len, "max_steps = %ld steps taken before t_out = %.17g",
+				       os->max_steps, t_out);
+				st = SS_EMAXSTEPS;
+				goto fail;
+			}
+			if ((st = os->ops->take_step(os->ctx, reason, len)) != SS_SUCCESS)
+				goto fail;
+			os->have_next = 1;
+		}
+		if (os->t_next > t_out)
+			break;
+		if (os->ev_g) {
+			double gr = os->ev_g(os->t_next, *os->ynext, os->ev_data);
+			/* At most one event per internal step (a crossing is seen when
+			 * g changes sign over a step): once the pending step's event
+			 * is reported, from the full step or from a partial one to an
+			 * output time, it is not located again when the step is
+			 * committed -- a second location on another bracket could
+			 * land an ulp later and report the crossing twice. */
+			if (!os->ev_done) {
+				st = event_on(os, os->t_next - os->t_n, gr, *os->ynext, t, y, reason,
+					      len);
+				if (st == SS_EVENT)
+					return SS_EVENT;
+				if (st != SS_SUCCESS)
+					goto fail;
+			}
+			os->g_n = gr;
+		}
+		os->ops->commit(os->ctx);
+		os->t_n = os->t_next;
+		os->have_next = 0;
+		os->ev_done = 0;
+		os->steps++;
+		/* A step that ends on t_out exactly: done, without computing the
+		 * next step now (the next call takes it, the same step). */
+		if (os->t_n == t_out)
+			break;
+	}
+	/* t_n <= t_out < t_next: serve t_out from the pending step's start. */
+	double tau = t_out - os->t_n;
+	if (tau > 0) {
+		if ((st = os->ops->partial(os->ctx, tau, os->out)) != SS_SUCCESS) {
+			ss_msg(reason, len, "the partial step to t_out = %.17g failed (%s)", t_out,
+			       ss_status_name(st));
+			goto fail;
+		}
+		if (os->ev_g && !os->ev_done) {
+			double gr = os->ev_g(t_out, os->out, os->ev_data);
+			st = event_on(os, tau, gr, os->out, t, y, reason, len);
+			if (st == SS_EVENT)
+				return SS_EVENT;
+			if (st != SS_SUCCESS)
+				goto fail;
+		}
+		memcpy(y, os->out, dim * sizeof(double));
+	} else {
+		memcpy(y, *os->y, dim * sizeof(double));
+	}
+	*t = t_out;
+	os->t_cur = t_out;
+	return SS_SUCCESS;
+fail:
+	*t = os->t_n;
+	memcpy(y, *os->y, dim * sizeof(double));
+	return st;
+}
+
+/* ---- the PI controller (stepper_impl.h) ------------------------------ */
+
+#define PI_SAFETY 0.9
+#define PI_BETA 0.04
+#define PI_LOG_ERR_MIN (-9.210340371976184)   /* log(1e-4): floor of err_prev, so
+						  that a nearly exact step does not
+						  inflate the next one */
+#define PI_FAC_MIN 0.2    /* largest decrease: h / 5 */
+#define PI_FAC_MAX 10.0   /* largest increase */
+
+void
+ss_pi_reset(ss_pi_control *c, int q)
+{
+	c->expo = 1.0 / (q + 1) - 0.75 * PI_BETA;
+	c->log_err_prev = PI_LOG_ERR_MIN;
+	c->rejected = 0;
+}
+
+int
+ss_pi_judge(ss_pi_control *c, double h, double err, double *h_next)
+{
+	if (!(err <= DBL_MAX)) {
+		/* A non-finite stage or result: no error estimate to scale by. */
+		c->rejected = 1;
+		c->rejects++;
+		*h_next = PI_FAC_MIN * h;
+		return -1;
+	}
+	/* fac = h / h_new, bounded to [1/10, 5]; one log and one exp instead
+	 * of two pow; err = 0 gives -inf, fac 1/10. */
+	double lerr = log(err);
+	if (err <= 1.0) {
+		double fac = exp(c->expo * lerr - PI_BETA * c->log_err_prev) / PI_SAFETY;
+		fac = fmax(1.0 / PI_FAC_MAX, fmin(1.0 / PI_FAC_MIN, fac));
+		double hnew = h / fac;
+		if (c->rejected && hnew > h)
+			hnew = h;
+		c->log_err_prev = fmax(lerr, PI_LOG_ERR_MIN);
+		c->rejected = 0;
+		*h_next = hnew;
+		return 1;
+	}
+	c->rejected = 1;
+	c->rejects++;
+	*h_next = h / fmin(1.0 / PI_FAC_MIN, exp(c->expo * lerr) / PI_SAFETY);
+	return 0;
+}
