@@ -47,14 +47,15 @@
  *    atol = 1e-2 rtol, as bench_sections (states are O(0.01 - 0.1)).
  *
  * 4. Events on the model (V0 = 0.015, V1 = 0 rising, tau <= 2000, rtol
- *    1e-10): the number of crossings equals rk8pd's at rtol 1e-10 (a
+ *    1e-10): the number of crossings equals rk8pd's at rtol 1e-13 (a
  *    crossing missed or reported twice changes it); |V1| <= 1e-10 at every
  *    crossing (the bound README.md states for sections: the locator stops
  *    at a bracket of a few ulps of t, ~1e-12 at tau = 2000, times |V1'| <
- *    0.01, so ~1e-14 is expected); each crossing time within 3 |t(r) -
- *    t(r/10)| + 1e-9 of rk8pd's (proportionality as in 3; 1e-9 covers
- *    rk8pd's own error at 1e-10 on the crossing time, measured ~1e-10 here
- *    against rk8pd 1e-13).  And output times do not move the steps: the
+ *    0.01, so ~1e-14 is expected); each crossing time within 3 (|t(r) -
+ *    t(r/10)| + |t_ref(1e-12) - t_ref(1e-13)|) of rk8pd's at 1e-13
+ *    (proportionality as in 3, for both runs: an earlier version used
+ *    rk8pd at 1e-10 with a measured 1e-9 for its error, which is ~1e-8 on
+ *    crossing times here).  And output times do not move the steps: the
  *    same run with an output every 0.37 (inside steps, so served by partial
  *    steps) gives bitwise the same crossings and the same final state.
  *
@@ -419,18 +420,21 @@ sections(const ss_stepper_type *type, double rtol, double dt_out, crossings *c)
 static void
 test_events(void)
 {
-	static crossings d10, d11, r10, dout;
+	static crossings d10, d11, r10, r12, dout;
 	sections(ss_stepper_dopri5, 1e-10, 0, &d10);
 	sections(ss_stepper_dopri5, 1e-11, 0, &d11);
-	sections(ss_stepper_rk8pd, 1e-10, 0, &r10);
+	sections(ss_stepper_rk8pd, 1e-13, 0, &r10);   /* the reference */
+	sections(ss_stepper_rk8pd, 1e-12, 0, &r12);
 	sections(ss_stepper_dopri5, 1e-10, 0.37, &dout);
 	printf("events: dopri5 %d crossings (max |V1| %.3g), rk8pd %d\n", d10.n, d10.v1max, r10.n);
 	CHECK(d10.n == r10.n && d10.n > 10 && d10.n <= MAXC, "dopri5 %d crossings, rk8pd %d",
 	      d10.n, r10.n);
 	CHECK(d10.v1max <= 1e-10, "|V1| = %.17g at a crossing > 1e-10", d10.v1max);
 	double worst = 0;
-	for (int k = 0; k < d10.n && k < r10.n && k < d11.n && k < MAXC; k++) {
-		double bound = CVODE_EST_FACTOR * fabs(d10.t[k] - d11.t[k]) + 1e-9;
+	CHECK(r12.n == r10.n, "rk8pd: %d crossings at 1e-12, %d at 1e-13", r12.n, r10.n);
+	for (int k = 0; k < d10.n && k < r10.n && k < d11.n && k < r12.n && k < MAXC; k++) {
+		double bound = CVODE_EST_FACTOR * (fabs(d10.t[k] - d11.t[k])
+						   + fabs(r12.t[k] - r10.t[k]));
 		double d = fabs(d10.t[k] - r10.t[k]);
 		worst = fmax(worst, d / bound);
 		CHECK(d <= bound, "crossing %d at %.17g, rk8pd %.17g: |diff| > %.3g", k + 1,
