@@ -118,12 +118,26 @@ ss_onestep_advance(ss_onestep *os, double t_out, double *t, double y[], char *re
 			goto fail;
 		}
 		if (os->ev_g && !os->ev_done) {
-			double gr = os->ev_g(t_out, os->out, os->ev_data);
-			st = event_on(os, tau, gr, os->out, t, y, reason, len);
-			if (st == SS_EVENT)
+			/* A crossing before t_out is located on the whole pending
+			 * step, the bracket a run without this output uses, so that
+			 * output times do not move crossings (not even by an ulp);
+			 * one after t_out is left to the call that commits the step
+			 * (same bracket, same result). */
+			double gr = os->ev_g(os->t_next, *os->ynext, os->ev_data);
+			double te = 0, tc = os->t_cur;
+			st = ss_event_check(os->ops->partial, os->ctx, dim, os->t_n,
+					    os->t_next - os->t_n, os->g_n, gr, *os->ynext, os->ev_g,
+					    os->ev_dir, os->ev_data, os->ev_y, tc, 0.0, &tc, &te, y);
+			if (st == SS_EVENT && te <= t_out) {
+				*t = te;
+				os->t_cur = te;
+				os->ev_done = 1;
 				return SS_EVENT;
-			if (st != SS_SUCCESS)
+			}
+			if (st < 0) {
+				ss_msg(reason, len, "event location failed (%s)", ss_status_name(st));
 				goto fail;
+			}
 		}
 		memcpy(y, os->out, dim * sizeof(double));
 	} else {

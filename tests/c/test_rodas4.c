@@ -119,15 +119,9 @@
  *    (proportionality as in 3, on the crossing time).  Output times do not
  *    move the steps: the same run with an output every 0.37 takes the same
  *    number of steps, ends on bitwise the same state at 2000, and finds
- *    the same crossings; their times agree within the locator's bracket,
- *    not bitwise: an output inside a step with a crossing makes event.c
- *    locate it on [t_n, t_out] instead of [t_n, t_n+1] -- the same
- *    function of tau (the method's step of length tau from (t_n, y_n)),
- *    another start, another final bracket, each of width <= 4 macheps
- *    (t_n + h) and both holding the root: |diff| <= 4 macheps (t + h) plus
- *    the rounding of t_n + b (macheps t) <= 10 macheps t (h < 1 <= t
- *    here).  Measured: 1 of 96 crossings differs, by 1 ulp (dopri5 does the
- *    same at other output spacings).
+ *    bitwise the same crossings: onestep.c locates a crossing on the whole
+ *    pending step even when an output falls inside it (before that fix,
+ *    a location on [t_n, t_out] moved 1 of the 96 crossings by 1 ulp).
  *
  * 5. Jacobian: the analytic one (ss_model_jac) against SS_JAC_FD on the
  *    model over tau in [0, 200], rtol 1e-9: each run is within E = 3 |y(r)
@@ -777,15 +771,8 @@ test_events(void)
 	      "%d crossings, %ld steps; without %d, %ld", rout.n, rout.steps, r10.n, r10.steps);
 	for (int i = 0; i < 8; i++)
 		CHECK_SAME("state at 2000 with outputs every 0.37", rout.y_end[i], r10.y_end[i]);
-	int ndiff = 0;
-	for (int k = 0; k < rout.n && k < r10.n && k < MAXC; k++) {
-		double d = fabs(rout.t[k] - r10.t[k]), tol = 10 * DBL_EPSILON * r10.t[k];
-		ndiff += d != 0;
-		CHECK(d <= tol, "crossing %d with outputs every 0.37 at %.17g, without %.17g: "
-		      "|diff| %.3g > 10 macheps t = %.3g", k + 1, rout.t[k], r10.t[k], d, tol);
-	}
-	printf("events: with outputs every 0.37, same steps and end state; %d crossing time(s) "
-	       "not bitwise equal\n", ndiff);
+	for (int k = 0; k < rout.n && k < r10.n && k < MAXC; k++)
+		CHECK_SAME("crossing time with outputs every 0.37", rout.t[k], r10.t[k]);
 }
 
 /* ---- 5. analytic Jacobian against differences ------------------------ */

@@ -8,6 +8,10 @@
  *    early (errors above the method's own error bound).
  *  - counts: missed or double-counted crossings, e.g. after an output time
  *    inside a step, or when a step is retaken after an event.
+ *  - outputs_move_nothing: an output time inside a step that holds a
+ *    crossing changes the crossing (located on another bracket: it moved
+ *    up to 6 of 96 crossings by 1-5 ulps before onestep.c located on the
+ *    whole step), or the steps, for the adaptive one-step types.
  */
 #include <math.h>
 #include <stdio.h>
@@ -146,9 +150,75 @@ crossing_state(const char *method, const crossings *c, double v0)
 	CHECK(wrong_dir == 0, "%s V0 = %g: %d crossings with V1' <= 0", method, v0, wrong_dir);
 }
 
+/* Crossings to tau = 2000 at V0 = 0.015, rtol 1e-10, with an advance to
+ * every multiple of dt (dt = 0: one advance to the end, events only);
+ * returns the count, times in tc[max], the end state in y_end. */
+static long
+crossings_with_outputs(const char *method, double dt, double *tc, long max, double *y_end)
+{
+	ss_params p;
+	ss_params_default(&p);
+	ss_system sys = ss_model_system(&p);
+	ss_stepper_config cfg;
+	ss_stepper_config_default(&cfg);
+	cfg.rtol = 1e-10;
+	cfg.atol = 1e-12;
+	ss_stepper *s = ss_stepper_alloc(ss_stepper_type_by_name(method), &sys, &cfg, NULL, 0);
+	ss_stepper_set_event(s, ss_event_component, SS_EVENT_RISING, &v1);
+	double y[SS_MODEL_DIM] = { 0 }, t = 0, next = dt > 0 ? dt : 2000;
+	long n = 0;
+	ss_stepper_reset(s, 0.0, y);
+	while (t < 2000) {
+		int st = ss_stepper_advance(s, fmin(next, 2000), &t, y);
+		if (st == SS_EVENT) {
+			if (n < max)
+				tc[n] = t;
+			n++;
+		} else if (st == SS_SUCCESS) {
+			next += dt > 0 ? dt : 2000;
+		} else {
+			n = -1;
+			break;
+		}
+	}
+	memcpy(y_end, y, sizeof y);
+	ss_stepper_free(s);
+	return n;
+}
+
+/* The adaptive one-step types (one of each kind: hand-written explicit,
+ * Rosenbrock, GSL; rk8pd and rkf45 share rkck's code path), with outputs
+ * every 0.37 and 0.013 (inside most steps: dopri5's are ~3e-3 .. 3e-2):
+ * bitwise the same crossings and end state as without outputs.  Before
+ * the fix: dopri5 at 0.013 moved 6 crossings, rodas4 at 0.37 1, rkck at
+ * 0.013 2. */
+static void
+outputs_move_nothing(void)
+{
+	static const char *types[] = { "dopri5", "rodas4", "rkck" };
+	static const double dts[] = { 0.37, 0.013 };
+	static double a[256], b[256];
+	double ya[SS_MODEL_DIM], yb[SS_MODEL_DIM];
+	for (size_t i = 0; i < sizeof types / sizeof types[0]; i++) {
+		long na = crossings_with_outputs(types[i], 0, a, 256, ya);
+		for (size_t j = 0; j < sizeof dts / sizeof dts[0]; j++) {
+			long nb = crossings_with_outputs(types[i], dts[j], b, 256, yb);
+			long moved = 0;
+			for (long k = 0; k < na && k < nb && k < 256; k++)
+				moved += a[k] != b[k];
+			CHECK(na > 50 && nb == na && moved == 0
+			      && memcmp(ya, yb, sizeof ya) == 0,
+			      "%s, outputs every %g: %ld crossings (without %ld), %ld moved, end "
+			      "state %s", types[i], dts[j], nb, na, moved,
+			      memcmp(ya, yb, sizeof ya) == 0 ? "same" : "differs");
+		}
+	}
+}
+
 int
 main(void)
 {
+	outputs_move_nothing();
 	/* V0 = 0.015 (periodic) over the first 30 crossings, tau <~ 640: the
 	 * transient is not yet sensitive there (measured: errors grow only
 	 * around tau ~ 2000), so method errors show as they are. */
