@@ -167,32 +167,9 @@ keep_msg(const char *msg, void *data)
 static int
 check_common(const char *name, const ss_stepper_config *cfg, char *msg, size_t len)
 {
-	if (!(cfg->rtol > 0) || !isfinite(cfg->rtol) || cfg->rtol >= 1) {
-		ss_msg(msg, len, "%s: rtol = %g must lie in (0, 1)", name, cfg->rtol);
+	if (ss_check_adaptive(name, cfg, msg, len) != SS_SUCCESS)
 		return SS_EINVAL;
-	}
-	if (!(cfg->atol > 0) || !isfinite(cfg->atol)) {
-		ss_msg(msg, len, "%s: atol = %g must be a finite number > 0", name, cfg->atol);
-		return SS_EINVAL;
-	}
-	if (cfg->jac != SS_JAC_ANALYTIC && cfg->jac != SS_JAC_FD) {
-		ss_msg(msg, len, "%s: jac must be analytic or fd", name);
-		return SS_EINVAL;
-	}
-	if (cfg->max_steps < 1) {
-		ss_msg(msg, len, "%s: max_steps = %ld must be >= 1", name, cfg->max_steps);
-		return SS_EINVAL;
-	}
-	if (!(cfg->h > 0) || !isfinite(cfg->h)) {
-		ss_msg(msg, len, "%s: h = %g (the first step) must be a finite number > 0", name,
-		       cfg->h);
-		return SS_EINVAL;
-	}
-	if (!(cfg->h_max >= 0) || !isfinite(cfg->h_max)) {
-		ss_msg(msg, len, "%s: h_max = %g must be >= 0 (0: unlimited)", name, cfg->h_max);
-		return SS_EINVAL;
-	}
-	return SS_SUCCESS;
+	return ss_check_jac(name, cfg, msg, len);
 }
 
 static int

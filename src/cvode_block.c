@@ -220,30 +220,11 @@ keep_msg(const char *msg, void *data)
 static int
 cvb_check(const ss_stepper_config *cfg, char *msg, size_t len)
 {
-	if (!(cfg->rtol > 0) || !isfinite(cfg->rtol) || cfg->rtol >= 1) {
-		ss_msg(msg, len, "cvode-block: rtol = %g must lie in (0, 1)", cfg->rtol);
+	if (ss_check_adaptive("cvode-block", cfg, msg, len) != SS_SUCCESS)
 		return SS_EINVAL;
-	}
-	if (!(cfg->atol > 0) || !isfinite(cfg->atol)) {
-		ss_msg(msg, len, "cvode-block: atol = %g must be a finite number > 0", cfg->atol);
-		return SS_EINVAL;
-	}
 	if (cfg->jac != SS_JAC_ANALYTIC) {
 		ss_msg(msg, len, "cvode-block: the Jacobian must be analytic (its blocks are "
 		       "the base system's jac)");
-		return SS_EINVAL;
-	}
-	if (cfg->max_steps < 1) {
-		ss_msg(msg, len, "cvode-block: max_steps = %ld must be >= 1", cfg->max_steps);
-		return SS_EINVAL;
-	}
-	if (!(cfg->h > 0) || !isfinite(cfg->h)) {
-		ss_msg(msg, len, "cvode-block: h = %g (the first step) must be a finite number > 0",
-		       cfg->h);
-		return SS_EINVAL;
-	}
-	if (!(cfg->h_max >= 0) || !isfinite(cfg->h_max)) {
-		ss_msg(msg, len, "cvode-block: h_max = %g must be >= 0 (0: unlimited)", cfg->h_max);
 		return SS_EINVAL;
 	}
 	return SS_SUCCESS;

@@ -82,9 +82,7 @@ typedef struct {
 static int
 dp5_check(const ss_stepper_config *cfg, char *msg, size_t len)
 {
-	if (ss_check_adaptive("dopri5", cfg, msg, len) != SS_SUCCESS)
-		return SS_EINVAL;
-	return SS_SUCCESS;
+	return ss_check_adaptive("dopri5", cfg, msg, len);
 }
 
 static int take_step(void *ctx, char *reason, size_t len);

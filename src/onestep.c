@@ -44,18 +44,30 @@ ss_onestep_set_event(ss_onestep *os, ss_event_fn g, int direction, void *data)
 	os->ev_data = data;
 }
 
-/* Locate an event on the step [t_n, t_n + tau] ending in y_tau with g = gr
- * there; SS_EVENT (reported, *t and y set), SS_SUCCESS or an error. */
+/* Locate an event on the whole pending step [t_n, t_next] (g = gr at its
+ * end) and report it when it lies after t_cur and at or before t_limit:
+ * SS_EVENT (*t and y set), SS_SUCCESS (none, or one after t_limit, left to
+ * the call that commits the step: the same bracket gives the same result)
+ * or an error.  Always the whole step, also when an output time falls
+ * inside it, so that output times do not move crossings (not even by an
+ * ulp). */
 static int
-event_on(ss_onestep *os, double tau, double gr, const double *y_tau, double *t, double y[],
-	 char *reason, size_t len)
+event_on(ss_onestep *os, double gr, double t_limit, double *t, double y[], char *reason,
+	 size_t len)
 {
-	int st = ss_event_check(os->ops->partial, os->ctx, os->dim, os->t_n, tau, os->g_n, gr, y_tau,
-				os->ev_g, os->ev_dir, os->ev_data, os->ev_y, os->t_cur, 0.0,
-				&os->t_cur, t, y);
-	if (st == SS_EVENT)
+	double te = 0, tc = os->t_cur;
+	int st = ss_event_check(os->ops->partial, os->ctx, os->dim, os->t_n, os->t_next - os->t_n,
+				os->g_n, gr, *os->ynext, os->ev_g, os->ev_dir, os->ev_data,
+				os->ev_y, tc, 0.0, &tc, &te, y);
+	if (st == SS_EVENT) {
+		if (te > t_limit)
+			return SS_SUCCESS;
+		*t = te;
+		os->t_cur = te;
 		os->ev_done = 1;   /* the pending step is committed by the next call */
-	else if (st != SS_SUCCESS)
+		return SS_EVENT;
+	}
+	if (st != SS_SUCCESS)
 		ss_msg(reason, len, "event location failed (%s)", ss_status_name(st));
 	return st;
 }
@@ -85,13 +97,10 @@ ss_onestep_advance(ss_onestep *os, double t_out, double *t, double y[], char *re
 			double gr = os->ev_g(os->t_next, *os->ynext, os->ev_data);
 			/* At most one event per internal step (a crossing is seen when
 			 * g changes sign over a step): once the pending step's event
-			 * is reported, from the full step or from a partial one to an
-			 * output time, it is not located again when the step is
-			 * committed -- a second location on another bracket could
-			 * land an ulp later and report the crossing twice. */
+			 * is reported, here or by an earlier call that served an
+			 * output time inside the step, it is not reported again. */
 			if (!os->ev_done) {
-				st = event_on(os, os->t_next - os->t_n, gr, *os->ynext, t, y, reason,
-					      len);
+				st = event_on(os, gr, INFINITY, t, y, reason, len);
 				if (st == SS_EVENT)
 					return SS_EVENT;
 				if (st != SS_SUCCESS)
@@ -112,32 +121,18 @@ ss_onestep_advance(ss_onestep *os, double t_out, double *t, double y[], char *re
 	/* t_n <= t_out < t_next: serve t_out from the pending step's start. */
 	double tau = t_out - os->t_n;
 	if (tau > 0) {
+		if (os->ev_g && !os->ev_done) {
+			double gr = os->ev_g(os->t_next, *os->ynext, os->ev_data);
+			st = event_on(os, gr, t_out, t, y, reason, len);
+			if (st == SS_EVENT)
+				return SS_EVENT;
+			if (st != SS_SUCCESS)
+				goto fail;
+		}
 		if ((st = os->ops->partial(os->ctx, tau, os->out)) != SS_SUCCESS) {
 			ss_msg(reason, len, "the partial step to t_out = %.17g failed (%s)", t_out,
 			       ss_status_name(st));
 			goto fail;
-		}
-		if (os->ev_g && !os->ev_done) {
-			/* A crossing before t_out is located on the whole pending
-			 * step, the bracket a run without this output uses, so that
-			 * output times do not move crossings (not even by an ulp);
-			 * one after t_out is left to the call that commits the step
-			 * (same bracket, same result). */
-			double gr = os->ev_g(os->t_next, *os->ynext, os->ev_data);
-			double te = 0, tc = os->t_cur;
-			st = ss_event_check(os->ops->partial, os->ctx, dim, os->t_n,
-					    os->t_next - os->t_n, os->g_n, gr, *os->ynext, os->ev_g,
-					    os->ev_dir, os->ev_data, os->ev_y, tc, 0.0, &tc, &te, y);
-			if (st == SS_EVENT && te <= t_out) {
-				*t = te;
-				os->t_cur = te;
-				os->ev_done = 1;
-				return SS_EVENT;
-			}
-			if (st < 0) {
-				ss_msg(reason, len, "event location failed (%s)", ss_status_name(st));
-				goto fail;
-			}
 		}
 		memcpy(y, os->out, dim * sizeof(double));
 	} else {

@@ -100,12 +100,7 @@ ros_check(const ss_stepper_config *cfg, char *msg, size_t len)
 {
 	if (ss_check_adaptive("rodas4", cfg, msg, len) != SS_SUCCESS)
 		return SS_EINVAL;
-	if (cfg->jac != SS_JAC_ANALYTIC && cfg->jac != SS_JAC_FD) {
-		ss_msg(msg, len, "rodas4: jac = %d must be SS_JAC_ANALYTIC (0) or SS_JAC_FD (1)",
-		       cfg->jac);
-		return SS_EINVAL;
-	}
-	return SS_SUCCESS;
+	return ss_check_jac("rodas4", cfg, msg, len);
 }
 
 static int take_step(void *ctx, char *reason, size_t len);

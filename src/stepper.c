@@ -55,8 +55,8 @@ ss_check_adaptive(const char *name, const ss_stepper_config *cfg, char *msg, siz
 		return SS_EINVAL;
 	}
 	if (!(cfg->h > 0) || !isfinite(cfg->h)) {
-		ss_msg(msg, len, "%s: h = %g (the first trial step) must be a finite number > 0",
-		       name, cfg->h);
+		ss_msg(msg, len, "%s: h = %g (the first step) must be a finite number > 0", name,
+		       cfg->h);
 		return SS_EINVAL;
 	}
 	if (cfg->max_steps < 1) {
@@ -65,6 +65,17 @@ ss_check_adaptive(const char *name, const ss_stepper_config *cfg, char *msg, siz
 	}
 	if (!(cfg->h_max >= 0) || !isfinite(cfg->h_max)) {
 		ss_msg(msg, len, "%s: h_max = %g must be >= 0 (0: unlimited)", name, cfg->h_max);
+		return SS_EINVAL;
+	}
+	return SS_SUCCESS;
+}
+
+int
+ss_check_jac(const char *name, const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	if (cfg->jac != SS_JAC_ANALYTIC && cfg->jac != SS_JAC_FD) {
+		ss_msg(msg, len, "%s: jac = %d must be SS_JAC_ANALYTIC (0) or SS_JAC_FD (1)", name,
+		       cfg->jac);
 		return SS_EINVAL;
 	}
 	return SS_SUCCESS;

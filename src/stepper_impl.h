@@ -13,6 +13,8 @@ void ss_msg(char *msg, size_t len, const char *fmt, ...)
 /* The checks of the adaptive types' settings (rtol, atol, h, max_steps,
  * h_max): SS_SUCCESS, or SS_EINVAL with "NAME: FIELD = ... must ..." in msg. */
 int ss_check_adaptive(const char *name, const ss_stepper_config *cfg, char *msg, size_t len);
+/* cfg->jac is SS_JAC_ANALYTIC or SS_JAC_FD (the implicit types). */
+int ss_check_jac(const char *name, const ss_stepper_config *cfg, char *msg, size_t len);
 
 /* 1 if all of y[n] are finite. */
 int ss_all_finite(const double y[], size_t n);
