@@ -4,7 +4,7 @@ report.
 
 Manifest entry: {"kind": "work_precision", "id": ..., "figure": ..., "dir": DIR}
 with DIR the directory that `bench/work_precision.py` wrote (the repository's
-data/work_precision).  Nothing is computed here: the study takes ~5 minutes
+data/work_precision).  Nothing is computed here: the study takes ~10 minutes
 and its numbers are CPU times of one machine, so the report shows the
 committed run -- its conclusions (DIR/conclusions.md, written from those
 numbers), its tables (DIR/summary.md) and its charts (DIR/*.png, copied into
@@ -85,7 +85,7 @@ def run_work_precision(scene: dict, ctx: Context) -> SceneResult:
     L += [f"Committed run: `{meta.get('command', '?')}`, {meta.get('date_utc', '?')}, "
           f"{meta.get('scale', '?')} scale, {meta.get('machine', '?')}, "
           f"{meta.get('wall_seconds', '?')} s wall. Not recomputed by `reproduce` (CPU times "
-          "of one machine; ~5 minutes).", ""]
+          "of one machine; ~10 minutes).", ""]
     copied: dict = {}
     L += _demote(_embed(conclusions, src, ctx, sid, copied)) + [""]
     L += ["#### The measurements", ""]
