@@ -43,56 +43,15 @@
 #include <stdlib.h>
 
 #include "check.h"
+#include "systems.h"
 
 #define H0 1e-3
-
-typedef struct { double a, b, c; } lin_params;
-
-static int
-lin_rhs(double t, const double y[], double f[], void *data)
-{
-	const lin_params *p = data;
-	(void)t;
-	f[0] = -p->a * y[0] + p->b * y[1];
-	f[1] = -p->b * y[0] - p->a * y[1];
-	f[2] = -p->c * y[2];
-	return SS_SUCCESS;
-}
-
-static int
-lin_jac(double t, const double y[], double *J, double dfdt[], void *data)
-{
-	const lin_params *p = data;
-	(void)t; (void)y; (void)dfdt;
-	const double A[9] = { -p->a, p->b, 0, -p->b, -p->a, 0, 0, 0, -p->c };
-	memcpy(J, A, sizeof A);
-	return SS_SUCCESS;
-}
 
 static ss_stepper *
 make(const ss_stepper_type *type, ss_system *sys, double rtol, double atol, int jac,
      long max_steps)
 {
-	char msg[256] = "";
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
-	cfg.h = H0;
-	cfg.rtol = rtol;
-	cfg.atol = atol;
-	cfg.jac = jac;
-	if (max_steps > 0)
-		cfg.max_steps = max_steps;
-	ss_stepper *s = ss_stepper_alloc(type, sys, &cfg, msg, sizeof msg);
-	CHECK(s != NULL, "%s: alloc failed: %s", type->name, msg);
-	return s;
-}
-
-static int
-solve(ss_stepper *s, const double *y0, size_t n, double T, double *y, double *t)
-{
-	memcpy(y, y0, n * sizeof(double));
-	int st = ss_stepper_reset(s, 0.0, y);
-	return st == SS_SUCCESS ? ss_stepper_advance(s, T, t, y) : st;
+	return make_stepper(type, sys, H0, 0, rtol, atol, jac, max_steps);
 }
 
 static void
@@ -200,36 +159,10 @@ test_events(const ss_stepper_type *type)
 
 /* ---- 3. failure contract ------------------------------------------- */
 
-enum { FAIL_NAN, FAIL_STATUS };
-typedef struct { double t_fail; int mode; } fail_params;
-
-static int
-fail_rhs(double t, const double y[], double f[], void *data)
-{
-	const fail_params *p = data;
-	if (t > p->t_fail) {
-		if (p->mode == FAIL_STATUS)
-			return SS_ERHS;
-		f[0] = f[1] = NAN;
-		return SS_SUCCESS;
-	}
-	f[0] = -y[0];
-	f[1] = -0.5 * y[1];
-	return SS_SUCCESS;
-}
-
-static int
-fail_jac(double t, const double y[], double *J, double dfdt[], void *data)
-{
-	(void)t; (void)y; (void)dfdt; (void)data;
-	J[0] = -1; J[1] = 0; J[2] = 0; J[3] = -0.5;
-	return SS_SUCCESS;
-}
-
 static void
 test_failure(const ss_stepper_type *type, int mode)
 {
-	fail_params p = { 1.03, mode };
+	fail_params p = { 1.03, mode, 0 };
 	ss_system sys = { fail_rhs, fail_jac, 2, &p };
 	const double y0[2] = { 1.0, 2.0 }, t_first = 0.5;
 	char what[80];
@@ -239,7 +172,7 @@ test_failure(const ss_stepper_type *type, int mode)
 	ss_stepper *tw = make(type, &sys, 1e-8, 1e-12, SS_JAC_ANALYTIC, 100000);
 	if (!s || !tw)
 		goto out;
-	double y[2], t = -1, yt[2], tt = -1;
+	double y[2], t = -1;
 	CHECK(solve(s, y0, 2, t_first, y, &t) == SS_SUCCESS, "%s: first call: %s", what,
 	      ss_stepper_error(s));
 	int st = ss_stepper_advance(s, 2.0, &t, y);
@@ -251,18 +184,7 @@ test_failure(const ss_stepper_type *type, int mode)
 	      stats.steps);
 	CHECK(t >= t_first && t <= p.t_fail, "%s: t = %.17g outside [%g, %g]", what, t, t_first,
 	      p.t_fail);
-	CHECK(isfinite(y[0]) && isfinite(y[1]), "%s: y not finite", what);
-	char tstr[64];
-	snprintf(tstr, sizeof tstr, "t = %.17g", t);
-	CHECK(strstr(ss_stepper_error(s), tstr) != NULL, "%s: message \"%s\" lacks \"%s\"", what,
-	      ss_stepper_error(s), tstr);
-	CHECK(solve(tw, y0, 2, t_first, yt, &tt) == SS_SUCCESS, "%s: twin: %s", what,
-	      ss_stepper_error(tw));
-	CHECK(ss_stepper_advance(tw, t, &tt, yt) == SS_SUCCESS, "%s: twin to t: %s", what,
-	      ss_stepper_error(tw));
-	CHECK_SAME(what, tt, t);
-	CHECK_SAME(what, yt[0], y[0]);
-	CHECK_SAME(what, yt[1], y[1]);
+	check_last_step(s, tw, y0, t_first, t, y, what);
 out:
 	ss_stepper_free(tw);
 	ss_stepper_free(s);

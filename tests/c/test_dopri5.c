@@ -82,6 +82,7 @@
 
 #include "check.h"
 #include "dopri5_tableau.h"
+#include "systems.h"
 
 #define NS SS_DP5_STAGES
 
@@ -220,34 +221,11 @@ test_tableau(void)
 
 /* ---- 2. linear system, fixed step ------------------------------------ */
 
-typedef struct { double a, b, c; } lin_params;
-
-static int
-lin_rhs(double t, const double y[], double f[], void *data)
-{
-	const lin_params *p = data;
-	(void)t;
-	f[0] = -p->a * y[0] + p->b * y[1];
-	f[1] = -p->b * y[0] - p->a * y[1];
-	f[2] = -p->c * y[2];
-	return SS_SUCCESS;
-}
-
 static ss_stepper *
 make(ss_system *sys, double h, double h_max, double rtol, double atol, long max_steps)
 {
-	char msg[256] = "";
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
-	cfg.h = h;
-	cfg.h_max = h_max;
-	cfg.rtol = rtol;
-	cfg.atol = atol;
-	if (max_steps > 0)
-		cfg.max_steps = max_steps;
-	ss_stepper *s = ss_stepper_alloc(ss_stepper_dopri5, sys, &cfg, msg, sizeof msg);
-	CHECK(s != NULL, "dopri5: alloc failed: %s", msg);
-	return s;
+	return make_stepper(ss_stepper_dopri5, sys, h, h_max, rtol, atol, SS_JAC_ANALYTIC,
+			    max_steps);
 }
 
 /* y at T with the fixed step h; 0 on success. */
@@ -370,53 +348,6 @@ test_model(void)
 
 /* ---- 4. events on the model ------------------------------------------ */
 
-#define MAXC 200
-
-typedef struct {
-	int n;
-	double t[MAXC], v1max, y_end[8];
-} crossings;
-
-static int
-sections(const ss_stepper_type *type, double rtol, double dt_out, crossings *c)
-{
-	ss_params p;
-	ss_params_default(&p);
-	p.v0 = 0.015;
-	ss_system sys = ss_model_system(&p);
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
-	cfg.rtol = rtol;
-	cfg.atol = 1e-2 * rtol;
-	char msg[256] = "";
-	ss_stepper *s = ss_stepper_alloc(type, &sys, &cfg, msg, sizeof msg);
-	CHECK(s != NULL, "%s: %s", type->name, msg);
-	if (!s)
-		return -1;
-	size_t v1 = SS_V1;
-	ss_stepper_set_event(s, ss_event_component, SS_EVENT_RISING, &v1);
-	double y[8] = { 0 }, t = 0, T = 2000;
-	memset(c, 0, sizeof *c);
-	int st = ss_stepper_reset(s, 0.0, y);
-	long k = 1;
-	while (st >= 0 && t < T) {
-		double target = dt_out > 0 ? fmin(T, k * dt_out) : T;
-		st = ss_stepper_advance(s, target, &t, y);
-		if (st == SS_EVENT) {
-			if (c->n < MAXC)
-				c->t[c->n] = t;
-			c->n++;
-			c->v1max = fmax(c->v1max, fabs(y[SS_V1]));
-		} else if (st == SS_SUCCESS) {
-			k++;
-		}
-	}
-	CHECK(st == SS_SUCCESS, "%s events: %s", type->name, ss_stepper_error(s));
-	memcpy(c->y_end, y, sizeof y);
-	ss_stepper_free(s);
-	return st;
-}
-
 static void
 test_events(void)
 {
@@ -451,36 +382,10 @@ test_events(void)
 
 /* ---- 5. failure contract --------------------------------------------- */
 
-enum { FAIL_NAN, FAIL_STATUS };
-typedef struct { double t_fail; int mode; } fail_params;
-
-static int
-fail_rhs(double t, const double y[], double f[], void *data)
-{
-	const fail_params *p = data;
-	if (t > p->t_fail) {
-		if (p->mode == FAIL_STATUS)
-			return SS_ERHS;
-		f[0] = f[1] = NAN;
-		return SS_SUCCESS;
-	}
-	f[0] = -y[0];
-	f[1] = -0.5 * y[1];
-	return SS_SUCCESS;
-}
-
-static int
-solve(ss_stepper *s, const double *y0, size_t n, double T, double *y, double *t)
-{
-	memcpy(y, y0, n * sizeof(double));
-	int st = ss_stepper_reset(s, 0.0, y);
-	return st == SS_SUCCESS ? ss_stepper_advance(s, T, t, y) : st;
-}
-
 static void
 test_failure(int mode)
 {
-	fail_params p = { 1.03, mode };
+	fail_params p = { 1.03, mode, 0 };
 	ss_system sys = { fail_rhs, NULL, 2, &p };
 	const double y0[2] = { 1.0, 2.0 }, t_first = 0.5;
 	const char *what = mode == FAIL_NAN ? "failure (NaN)" : "failure (status)";
@@ -488,7 +393,7 @@ test_failure(int mode)
 	ss_stepper *tw = make(&sys, 1e-3, 0, 1e-8, 1e-12, 100000);
 	if (!s || !tw)
 		goto out;
-	double y[2], t = -1, yt[2], tt = -1;
+	double y[2], t = -1;
 	CHECK(solve(s, y0, 2, t_first, y, &t) == SS_SUCCESS, "%s: first call: %s", what,
 	      ss_stepper_error(s));
 	int st = ss_stepper_advance(s, 2.0, &t, y);
@@ -501,18 +406,7 @@ test_failure(int mode)
 	CHECK(stats.steps < 1000, "%s: %ld steps: the run spun", what, stats.steps);
 	CHECK(t >= t_first && t <= p.t_fail, "%s: t = %.17g outside [%g, %g]", what, t, t_first,
 	      p.t_fail);
-	CHECK(isfinite(y[0]) && isfinite(y[1]), "%s: y not finite", what);
-	char tstr[64];
-	snprintf(tstr, sizeof tstr, "t = %.17g", t);
-	CHECK(strstr(ss_stepper_error(s), tstr) != NULL, "%s: message \"%s\" lacks \"%s\"", what,
-	      ss_stepper_error(s), tstr);
-	CHECK(solve(tw, y0, 2, t_first, yt, &tt) == SS_SUCCESS, "%s: twin: %s", what,
-	      ss_stepper_error(tw));
-	CHECK(ss_stepper_advance(tw, t, &tt, yt) == SS_SUCCESS, "%s: twin to t: %s", what,
-	      ss_stepper_error(tw));
-	CHECK_SAME(what, tt, t);
-	CHECK_SAME(what, yt[0], y[0]);
-	CHECK_SAME(what, yt[1], y[1]);
+	check_last_step(s, tw, y0, t_first, t, y, what);
 out:
 	ss_stepper_free(tw);
 	ss_stepper_free(s);
@@ -559,14 +453,7 @@ test_config(void)
 		case 5: c.h = INFINITY; break;
 		default: c.h_max = -1; break;
 		}
-		char msg[256] = "", msg2[256] = "";
-		int st = ss_stepper_dopri5->check(&c, msg, sizeof msg);
-		CHECK(st == SS_EINVAL && strstr(msg, field[i]), "bad %s (case %zu): %s \"%s\"",
-		      field[i], i, ss_status_name(st), msg);
-		ss_stepper *s = ss_stepper_alloc(ss_stepper_dopri5, &sys, &c, msg2, sizeof msg2);
-		CHECK(s == NULL && strcmp(msg, msg2) == 0, "alloc with bad %s: \"%s\"", field[i],
-		      msg2);
-		ss_stepper_free(s);
+		check_config_refused(ss_stepper_dopri5, &sys, &c, field[i], i);
 	}
 	ss_stepper_config c;
 	ss_stepper_config_default(&c);

@@ -182,6 +182,7 @@
 #include <stdlib.h>
 
 #include "check.h"
+#include "systems.h"
 
 /* ---- helpers --------------------------------------------------------- */
 
@@ -189,53 +190,10 @@ static ss_stepper *
 make(const ss_system *sys, double h, double h_max, double rtol, double atol, int jac,
      long max_steps)
 {
-	char msg[256] = "";
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
-	cfg.h = h;
-	cfg.h_max = h_max;
-	cfg.rtol = rtol;
-	cfg.atol = atol;
-	cfg.jac = jac;
-	if (max_steps > 0)
-		cfg.max_steps = max_steps;
-	ss_stepper *s = ss_stepper_alloc(ss_stepper_rodas4, sys, &cfg, msg, sizeof msg);
-	CHECK(s != NULL, "rodas4: alloc failed: %s", msg);
-	return s;
-}
-
-static int
-solve(ss_stepper *s, const double *y0, size_t n, double T, double *y, double *t)
-{
-	memcpy(y, y0, n * sizeof(double));
-	int st = ss_stepper_reset(s, 0.0, y);
-	return st == SS_SUCCESS ? ss_stepper_advance(s, T, t, y) : st;
+	return make_stepper(ss_stepper_rodas4, sys, h, h_max, rtol, atol, jac, max_steps);
 }
 
 /* ---- 1. linear system, fixed step ------------------------------------ */
-
-typedef struct { double a, b, c; } lin_params;
-
-static int
-lin_rhs(double t, const double y[], double f[], void *data)
-{
-	const lin_params *p = data;
-	(void)t;
-	f[0] = -p->a * y[0] + p->b * y[1];
-	f[1] = -p->b * y[0] - p->a * y[1];
-	f[2] = -p->c * y[2];
-	return SS_SUCCESS;
-}
-
-static int
-lin_jac(double t, const double y[], double *J, double dfdt[], void *data)
-{
-	const lin_params *p = data;
-	(void)t; (void)y; (void)dfdt;
-	const double A[9] = { -p->a, p->b, 0, -p->b, -p->a, 0, 0, 0, -p->c };
-	memcpy(J, A, sizeof A);
-	return SS_SUCCESS;
-}
 
 /* y at T with the fixed step h; 0 on success. */
 static int
@@ -679,57 +637,6 @@ test_model(void)
 
 /* ---- 4. events on the model ------------------------------------------ */
 
-#define MAXC 200
-
-typedef struct {
-	int n;
-	double t[MAXC], v1max, y_end[8];
-	long steps;
-} crossings;
-
-static int
-sections(const ss_stepper_type *type, double rtol, double dt_out, crossings *c)
-{
-	ss_params p;
-	ss_params_default(&p);
-	p.v0 = 0.015;
-	ss_system sys = ss_model_system(&p);
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
-	cfg.rtol = rtol;
-	cfg.atol = 1e-2 * rtol;
-	char msg[256] = "";
-	ss_stepper *s = ss_stepper_alloc(type, &sys, &cfg, msg, sizeof msg);
-	CHECK(s != NULL, "%s: %s", type->name, msg);
-	if (!s)
-		return -1;
-	size_t v1 = SS_V1;
-	ss_stepper_set_event(s, ss_event_component, SS_EVENT_RISING, &v1);
-	double y[8] = { 0 }, t = 0, T = 2000;
-	memset(c, 0, sizeof *c);
-	int st = ss_stepper_reset(s, 0.0, y);
-	long k = 1;
-	while (st >= 0 && t < T) {
-		double target = dt_out > 0 ? fmin(T, k * dt_out) : T;
-		st = ss_stepper_advance(s, target, &t, y);
-		if (st == SS_EVENT) {
-			if (c->n < MAXC)
-				c->t[c->n] = t;
-			c->n++;
-			c->v1max = fmax(c->v1max, fabs(y[SS_V1]));
-		} else if (st == SS_SUCCESS) {
-			k++;
-		}
-	}
-	CHECK(st == SS_SUCCESS, "%s events: %s", type->name, ss_stepper_error(s));
-	memcpy(c->y_end, y, sizeof y);
-	ss_stepper_stats S;
-	ss_stepper_get_stats(s, &S);
-	c->steps = S.steps;
-	ss_stepper_free(s);
-	return st;
-}
-
 static void
 test_events(void)
 {
@@ -824,40 +731,6 @@ test_jacobian(void)
 
 /* ---- 6. failure contract, singular W, configuration ------------------ */
 
-enum { FAIL_NAN, FAIL_STATUS, FAIL_JAC, FAIL_PARTIAL };
-typedef struct { double t_fail; int mode, armed; } fail_params;
-
-static int
-fail_rhs(double t, const double y[], double f[], void *data)
-{
-	const fail_params *p = data;
-	if (p->armed)
-		return SS_ERHS;
-	if (t > p->t_fail && (p->mode == FAIL_NAN || p->mode == FAIL_STATUS)) {
-		if (p->mode == FAIL_STATUS)
-			return SS_ERHS;
-		f[0] = f[1] = NAN;
-		return SS_SUCCESS;
-	}
-	f[0] = -y[0];
-	f[1] = -0.5 * y[1];
-	return SS_SUCCESS;
-}
-
-static int
-fail_jac(double t, const double y[], double *J, double dfdt[], void *data)
-{
-	const fail_params *p = data;
-	(void)y; (void)dfdt;
-	if (t > p->t_fail && p->mode == FAIL_JAC)
-		return SS_ERHS;
-	J[0] = -1;
-	J[1] = 0;
-	J[2] = 0;
-	J[3] = -0.5;
-	return SS_SUCCESS;
-}
-
 static void
 test_failure(int mode)
 {
@@ -871,7 +744,7 @@ test_failure(int mode)
 	ss_stepper *tw = make(&sys, 1e-3, 0, 1e-8, 1e-12, SS_JAC_ANALYTIC, 100000);
 	if (!s || !tw)
 		goto out;
-	double y[2], t = -1, yt[2], tt = -1;
+	double y[2], t = -1;
 	CHECK(solve(s, y0, 2, t_first, y, &t) == SS_SUCCESS, "%s: first call: %s", what,
 	      ss_stepper_error(s));
 	/* FAIL_PARTIAL: every evaluation fails from now on, and t_out lies
@@ -898,25 +771,9 @@ test_failure(int mode)
 	else
 		CHECK(t >= t_first && t <= p.t_fail, "%s: t = %.17g outside [%g, %g]", what, t,
 		      t_first, p.t_fail);
-	CHECK(isfinite(y[0]) && isfinite(y[1]), "%s: y not finite", what);
-	char tstr[64];
-	snprintf(tstr, sizeof tstr, "t = %.17g", t);
-	CHECK(strstr(ss_stepper_error(s), tstr) != NULL, "%s: message \"%s\" lacks \"%s\"", what,
-	      ss_stepper_error(s), tstr);
 	/* The twin goes to t_first first (an output inside a step), except
 	 * where t lies before it. */
-	if (mode == FAIL_PARTIAL) {
-		CHECK(solve(tw, y0, 2, t, yt, &tt) == SS_SUCCESS, "%s: twin to t: %s", what,
-		      ss_stepper_error(tw));
-	} else {
-		CHECK(solve(tw, y0, 2, t_first, yt, &tt) == SS_SUCCESS, "%s: twin: %s", what,
-		      ss_stepper_error(tw));
-		CHECK(ss_stepper_advance(tw, t, &tt, yt) == SS_SUCCESS, "%s: twin to t: %s", what,
-		      ss_stepper_error(tw));
-	}
-	CHECK_SAME(what, tt, t);
-	CHECK_SAME(what, yt[0], y[0]);
-	CHECK_SAME(what, yt[1], y[1]);
+	check_last_step(s, tw, y0, mode == FAIL_PARTIAL ? 0 : t_first, t, y, what);
 out:
 	ss_stepper_free(tw);
 	ss_stepper_free(s);
@@ -1011,14 +868,7 @@ test_config(void)
 		case 9: c.jac = 7; break;
 		default: c.jac = -1; break;
 		}
-		char msg[256] = "", msg2[256] = "";
-		int st = ss_stepper_rodas4->check(&c, msg, sizeof msg);
-		CHECK(st == SS_EINVAL && strstr(msg, field[i]), "bad %s (case %zu): %s \"%s\"",
-		      field[i], i, ss_status_name(st), msg);
-		ss_stepper *s = ss_stepper_alloc(ss_stepper_rodas4, &sys, &c, msg2, sizeof msg2);
-		CHECK(s == NULL && strcmp(msg, msg2) == 0, "alloc with bad %s: \"%s\"", field[i],
-		      msg2);
-		ss_stepper_free(s);
+		check_config_refused(ss_stepper_rodas4, &sys, &c, field[i], i);
 	}
 	ss_stepper_config c;
 	ss_stepper_config_default(&c);

@@ -75,63 +75,18 @@
 #include <stdlib.h>
 
 #include "check.h"
+#include "systems.h"
 
 /* CVODE's first step (cfg.h): the library default. */
 #define CV_H0 1e-3
 
 /* ---- 1. the linear system ------------------------------------------- */
 
-typedef struct { double a, b, c; } lin_params;
-
-static int
-lin_rhs(double t, const double y[], double f[], void *data)
-{
-	const lin_params *p = data;
-	(void)t;
-	f[0] = -p->a * y[0] + p->b * y[1];
-	f[1] = -p->b * y[0] - p->a * y[1];
-	f[2] = -p->c * y[2];
-	return SS_SUCCESS;
-}
-
-static int
-lin_jac(double t, const double y[], double *J, double dfdt[], void *data)
-{
-	const lin_params *p = data;
-	(void)t; (void)y;
-	const double A[9] = { -p->a, p->b, 0, -p->b, -p->a, 0, 0, 0, -p->c };
-	memcpy(J, A, sizeof A);
-	if (dfdt)
-		dfdt[0] = dfdt[1] = dfdt[2] = 0;
-	return SS_SUCCESS;
-}
-
 static ss_stepper *
 make(const ss_stepper_type *type, ss_system *sys, double h, double rtol, double atol,
      int jac)
 {
-	char msg[256] = "";
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
-	cfg.h = h;
-	cfg.rtol = rtol;
-	cfg.atol = atol;
-	cfg.jac = jac;
-	ss_stepper *s = ss_stepper_alloc(type, sys, &cfg, msg, sizeof msg);
-	CHECK(s != NULL, "%s: alloc failed: %s", type->name, msg);
-	return s;
-}
-
-/* One advance from (0, y0) to T; returns the status. */
-static int
-solve(ss_stepper *s, const double y0[], double T, double y[], double *t)
-{
-	size_t n = ss_stepper_system(s)->dim;
-	memcpy(y, y0, n * sizeof(double));
-	int st = ss_stepper_reset(s, 0.0, y0);
-	if (st == SS_SUCCESS)
-		st = ss_stepper_advance(s, T, t, y);
-	return st;
+	return make_stepper(type, sys, h, 0, rtol, atol, jac, 0);
 }
 
 static double
@@ -160,7 +115,7 @@ test_linear(void)
 
 	/* RK4 */
 	ss_stepper *s = make(ss_stepper_rk4, &sys, h, 1, 1, SS_JAC_ANALYTIC);
-	CHECK(solve(s, y0, T, y, &t) == SS_SUCCESS, "rk4 linear: %s", ss_stepper_error(s));
+	CHECK(solve(s, y0, 3, T, y, &t) == SS_SUCCESS, "rk4 linear: %s", ss_stepper_error(s));
 	CHECK_SAME("rk4 linear: final time", t, T);
 	ss_stepper_stats st;
 	ss_stepper_get_stats(s, &st);
@@ -199,9 +154,9 @@ test_linear(void)
 		ss_stepper *c2 = make(ss_stepper_cvode, &sys, CV_H0, rtol / 10, 1e-5 * rtol / 10, jac);
 		if (!c1 || !c2)
 			continue;
-		CHECK(solve(c1, y0, T, yr, &t) == SS_SUCCESS, "cvode: %s", ss_stepper_error(c1));
+		CHECK(solve(c1, y0, 3, T, yr, &t) == SS_SUCCESS, "cvode: %s", ss_stepper_error(c1));
 		CHECK_SAME("cvode linear: final time", t, T);
-		CHECK(solve(c2, y0, T, yr10, &t) == SS_SUCCESS, "cvode: %s",
+		CHECK(solve(c2, y0, 3, T, yr10, &t) == SS_SUCCESS, "cvode: %s",
 		      ss_stepper_error(c2));
 		double e = CVODE_EST_FACTOR * max_abs_diff(yr, yr10, 3);
 		double d = max_abs_diff(yr, exact, 3);
@@ -216,15 +171,10 @@ test_linear(void)
 
 /* ---- 2. the failure contract ---------------------------------------- */
 
-enum { FAIL_NAN, FAIL_STATUS };
-
-typedef struct {
-	double t_fail;
-	int mode;
-} fail_params;
-
+/* The failure system of systems.h (fail_params, fail_jac) with this
+ * right-hand side: past t_fail, SS_ERHS or NaN in y2' alone (y1' finite). */
 static int
-fail_rhs(double t, const double y[], double f[], void *data)
+fail_rhs_y2(double t, const double y[], double f[], void *data)
 {
 	const fail_params *p = data;
 	f[0] = -y[0];
@@ -234,16 +184,6 @@ fail_rhs(double t, const double y[], double f[], void *data)
 			return SS_ERHS;
 		f[1] = NAN;
 	}
-	return SS_SUCCESS;
-}
-
-static int
-fail_jac(double t, const double y[], double *J, double dfdt[], void *data)
-{
-	(void)t; (void)y; (void)data;
-	J[0] = -1; J[1] = 0; J[2] = 0; J[3] = -0.5;
-	if (dfdt)
-		dfdt[0] = dfdt[1] = 0;
 	return SS_SUCCESS;
 }
 
@@ -268,8 +208,8 @@ check_message_names_time(const ss_stepper *s, double t, const char *what)
 static void
 test_failure_rk4(int mode, double t_out)
 {
-	fail_params p = { 1.03, mode };
-	ss_system sys = { fail_rhs, fail_jac, 2, &p };
+	fail_params p = { 1.03, mode, 0 };
+	ss_system sys = { fail_rhs_y2, fail_jac, 2, &p };
 	const double y0[2] = { 1.0, 2.0 };
 	const double h = 1.0 / 8;
 	char what[80];
@@ -278,7 +218,7 @@ test_failure_rk4(int mode, double t_out)
 
 	ss_stepper *s = make(ss_stepper_rk4, &sys, h, 1, 1, SS_JAC_ANALYTIC);
 	double y[2], t = -1;
-	int st = solve(s, y0, t_out, y, &t);
+	int st = solve(s, y0, 2, t_out, y, &t);
 	int want = mode == FAIL_NAN ? SS_ENONFINITE : SS_ERHS;
 	CHECK(st == want, "%s: status %s, want %s", what, ss_status_name(st),
 	      ss_status_name(want));
@@ -288,7 +228,7 @@ test_failure_rk4(int mode, double t_out)
 	/* The twin: the same system advanced exactly to that grid point. */
 	ss_stepper *tw = make(ss_stepper_rk4, &sys, h, 1, 1, SS_JAC_ANALYTIC);
 	double yt[2], tt = -1;
-	CHECK(solve(tw, y0, 1.0, yt, &tt) == SS_SUCCESS, "%s: twin failed", what);
+	CHECK(solve(tw, y0, 2, 1.0, yt, &tt) == SS_SUCCESS, "%s: twin failed", what);
 	CHECK_SAME(what, tt, t);
 	CHECK_SAME(what, y[0], yt[0]);
 	CHECK_SAME(what, y[1], yt[1]);
@@ -299,8 +239,8 @@ test_failure_rk4(int mode, double t_out)
 static void
 test_failure_cvode(int mode)
 {
-	fail_params p = { 1.03, mode };
-	ss_system sys = { fail_rhs, fail_jac, 2, &p };
+	fail_params p = { 1.03, mode, 0 };
+	ss_system sys = { fail_rhs_y2, fail_jac, 2, &p };
 	const double y0[2] = { 1.0, 2.0 };
 	const double t_first = 0.5, t_out = 2.0;
 	char what[80];
@@ -323,7 +263,7 @@ test_failure_cvode(int mode)
 		return;
 	}
 	double y[2], t = -1, yt[2], tt = -1;
-	CHECK(solve(s, y0, t_first, y, &t) == SS_SUCCESS, "%s: first call: %s", what,
+	CHECK(solve(s, y0, 2, t_first, y, &t) == SS_SUCCESS, "%s: first call: %s", what,
 	      ss_stepper_error(s));
 	int st = ss_stepper_advance(s, t_out, &t, y);
 	ss_stepper_stats stats;
@@ -356,7 +296,7 @@ test_failure_cvode(int mode)
 	CHECK_SAME(what, ya[1], y[1]);
 
 	/* And a twin run retraces the steps to it and ends exactly on it. */
-	CHECK(solve(tw, y0, t_first, yt, &tt) == SS_SUCCESS, "%s: twin: %s", what,
+	CHECK(solve(tw, y0, 2, t_first, yt, &tt) == SS_SUCCESS, "%s: twin: %s", what,
 	      ss_stepper_error(tw));
 	CHECK(ss_stepper_advance(tw, t, &tt, yt) == SS_SUCCESS, "%s: twin to t: %s", what,
 	      ss_stepper_error(tw));
@@ -454,7 +394,7 @@ test_max_steps(void)
 	if (!s)
 		return;
 	double y0[8] = { 0 }, y[8], t = -1;
-	int st = solve(s, y0, 200.0, y, &t);
+	int st = solve(s, y0, 8, 200.0, y, &t);
 	CHECK(st == SS_EMAXSTEPS, "max_steps 50 to tau = 200: status %s, want SS_EMAXSTEPS",
 	      ss_status_name(st));
 	CHECK(t > 0 && t < 200, "max_steps: t = %.17g", t);

@@ -1,0 +1,229 @@
+/* systems.h -- the test systems, run and check helpers the stepper tests share.
+ *
+ * test_stepper.c, test_arkode.c, test_dopri5.c and test_rodas4.c put their
+ * steppers through the same problems: the linear system with a known answer,
+ * the failure contract's system, the model's V1 crossings.  One copy here, so
+ * that the problem a test's opening comment derives its tolerances from is
+ * the same in every file.  The tolerances stay with the tests.
+ */
+#ifndef SS_TEST_SYSTEMS_H
+#define SS_TEST_SYSTEMS_H
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "stickslip/stickslip.h"
+
+#include "check.h"
+
+/* ---- the linear system ----------------------------------------------- */
+
+/* y' = A y, dim 3, A = [[-a, b, 0], [-b, -a, 0], [0, 0, -c]]: w = y1 + i y2
+ * obeys w' = (-a - i b) w and y3' = -c y3, so y(T) = exp(AT) y0 is known.
+ * Autonomous: lin_jac zeroes dfdt when asked for it. */
+typedef struct { double a, b, c; } lin_params;
+
+static inline int
+lin_rhs(double t, const double y[], double f[], void *data)
+{
+	const lin_params *p = data;
+	(void)t;
+	f[0] = -p->a * y[0] + p->b * y[1];
+	f[1] = -p->b * y[0] - p->a * y[1];
+	f[2] = -p->c * y[2];
+	return SS_SUCCESS;
+}
+
+static inline int
+lin_jac(double t, const double y[], double *J, double dfdt[], void *data)
+{
+	const lin_params *p = data;
+	(void)t; (void)y;
+	const double A[9] = { -p->a, p->b, 0, -p->b, -p->a, 0, 0, 0, -p->c };
+	memcpy(J, A, sizeof A);
+	if (dfdt)
+		dfdt[0] = dfdt[1] = dfdt[2] = 0;
+	return SS_SUCCESS;
+}
+
+/* ---- the failure contract's system ------------------------------------ */
+
+/* y1' = -y1, y2' = -y2/2, J = diag(-1, -1/2), failing for t > t_fail as mode
+ * says: FAIL_NAN, f gives NaN; FAIL_STATUS, f returns SS_ERHS; FAIL_JAC, the
+ * Jacobian returns SS_ERHS.  While armed is nonzero f returns SS_ERHS at any
+ * t (test_rodas4.c's FAIL_PARTIAL sets it).  Autonomous: dfdt zeroed. */
+enum { FAIL_NAN, FAIL_STATUS, FAIL_JAC, FAIL_PARTIAL };
+typedef struct { double t_fail; int mode, armed; } fail_params;
+
+static inline int
+fail_rhs(double t, const double y[], double f[], void *data)
+{
+	const fail_params *p = data;
+	if (p->armed)
+		return SS_ERHS;
+	if (t > p->t_fail && (p->mode == FAIL_NAN || p->mode == FAIL_STATUS)) {
+		if (p->mode == FAIL_STATUS)
+			return SS_ERHS;
+		f[0] = f[1] = NAN;
+		return SS_SUCCESS;
+	}
+	f[0] = -y[0];
+	f[1] = -0.5 * y[1];
+	return SS_SUCCESS;
+}
+
+static inline int
+fail_jac(double t, const double y[], double *J, double dfdt[], void *data)
+{
+	const fail_params *p = data;
+	(void)y;
+	if (t > p->t_fail && p->mode == FAIL_JAC)
+		return SS_ERHS;
+	J[0] = -1;
+	J[1] = 0;
+	J[2] = 0;
+	J[3] = -0.5;
+	if (dfdt)
+		dfdt[0] = dfdt[1] = 0;
+	return SS_SUCCESS;
+}
+
+/* ---- running a stepper ------------------------------------------------ */
+
+/* A stepper of type on sys with the library defaults but for these; h_max
+ * 0 is unlimited (the default), max_steps <= 0 keeps the default.  NULL,
+ * counted as a failed check, when alloc refuses. */
+static inline ss_stepper *
+make_stepper(const ss_stepper_type *type, const ss_system *sys, double h, double h_max,
+	     double rtol, double atol, int jac, long max_steps)
+{
+	char msg[256] = "";
+	ss_stepper_config cfg;
+	ss_stepper_config_default(&cfg);
+	cfg.h = h;
+	cfg.h_max = h_max;
+	cfg.rtol = rtol;
+	cfg.atol = atol;
+	cfg.jac = jac;
+	if (max_steps > 0)
+		cfg.max_steps = max_steps;
+	ss_stepper *s = ss_stepper_alloc(type, sys, &cfg, msg, sizeof msg);
+	CHECK(s != NULL, "%s: alloc failed: %s", type->name, msg);
+	return s;
+}
+
+/* One advance from (0, y0) to T, y and *t out (dim n); returns the status. */
+static inline int
+solve(ss_stepper *s, const double *y0, size_t n, double T, double *y, double *t)
+{
+	memcpy(y, y0, n * sizeof(double));
+	int st = ss_stepper_reset(s, 0.0, y);
+	return st == SS_SUCCESS ? ss_stepper_advance(s, T, t, y) : st;
+}
+
+/* The end of the failure contract (ss_stepper.h) once an advance of s on the
+ * failure system has failed at (t, y): y finite, a message naming the time,
+ * and (t, y) the integrator's own accepted step: the twin tw, run from
+ * (0, y0) to t_first and from there to t, ends on it, tolerance 0.  t_first
+ * <= 0: the twin runs to t at once. */
+static inline void
+check_last_step(const ss_stepper *s, ss_stepper *tw, const double y0[2], double t_first,
+		double t, const double y[2], const char *what)
+{
+	CHECK(isfinite(y[0]) && isfinite(y[1]), "%s: y not finite", what);
+	char tstr[64];
+	snprintf(tstr, sizeof tstr, "t = %.17g", t);
+	CHECK(strstr(ss_stepper_error(s), tstr) != NULL, "%s: message \"%s\" lacks \"%s\"", what,
+	      ss_stepper_error(s), tstr);
+	double yt[2], tt = -1;
+	if (t_first > 0) {
+		CHECK(solve(tw, y0, 2, t_first, yt, &tt) == SS_SUCCESS, "%s: twin: %s", what,
+		      ss_stepper_error(tw));
+		CHECK(ss_stepper_advance(tw, t, &tt, yt) == SS_SUCCESS, "%s: twin to t: %s", what,
+		      ss_stepper_error(tw));
+	} else {
+		CHECK(solve(tw, y0, 2, t, yt, &tt) == SS_SUCCESS, "%s: twin to t: %s", what,
+		      ss_stepper_error(tw));
+	}
+	CHECK_SAME(what, tt, t);
+	CHECK_SAME(what, yt[0], y[0]);
+	CHECK_SAME(what, yt[1], y[1]);
+}
+
+/* A bad configuration c (case i of a test's list, on sys): type's check
+ * gives SS_EINVAL and a message naming field; alloc refuses it with the
+ * same message. */
+static inline void
+check_config_refused(const ss_stepper_type *type, const ss_system *sys,
+		     const ss_stepper_config *c, const char *field, size_t i)
+{
+	char msg[256] = "", msg2[256] = "";
+	int st = type->check(c, msg, sizeof msg);
+	CHECK(st == SS_EINVAL && strstr(msg, field), "bad %s (case %zu): %s \"%s\"", field, i,
+	      ss_status_name(st), msg);
+	ss_stepper *s = ss_stepper_alloc(type, sys, c, msg2, sizeof msg2);
+	CHECK(s == NULL && strcmp(msg, msg2) == 0, "alloc with bad %s: \"%s\"", field, msg2);
+	ss_stepper_free(s);
+}
+
+/* ---- events on the model ---------------------------------------------- */
+
+#define MAXC 200
+
+/* The V1 = 0 rising crossings of a run: their number n, the first MAXC
+ * times, the largest |V1| found at one, the state at the end and the steps
+ * taken. */
+typedef struct {
+	int n;
+	double t[MAXC], v1max, y_end[8];
+	long steps;
+} crossings;
+
+/* The model at V0 = 0.015 from zero initial conditions to tau = 2000 with
+ * type at rtol, atol = 1e-2 rtol, the crossings into *c; dt_out > 0: an
+ * output every dt_out as well.  Returns the final status. */
+static inline int
+sections(const ss_stepper_type *type, double rtol, double dt_out, crossings *c)
+{
+	ss_params p;
+	ss_params_default(&p);
+	p.v0 = 0.015;
+	ss_system sys = ss_model_system(&p);
+	ss_stepper_config cfg;
+	ss_stepper_config_default(&cfg);
+	cfg.rtol = rtol;
+	cfg.atol = 1e-2 * rtol;
+	char msg[256] = "";
+	ss_stepper *s = ss_stepper_alloc(type, &sys, &cfg, msg, sizeof msg);
+	CHECK(s != NULL, "%s: %s", type->name, msg);
+	if (!s)
+		return -1;
+	size_t v1 = SS_V1;
+	ss_stepper_set_event(s, ss_event_component, SS_EVENT_RISING, &v1);
+	double y[8] = { 0 }, t = 0, T = 2000;
+	memset(c, 0, sizeof *c);
+	int st = ss_stepper_reset(s, 0.0, y);
+	long k = 1;
+	while (st >= 0 && t < T) {
+		double target = dt_out > 0 ? fmin(T, k * dt_out) : T;
+		st = ss_stepper_advance(s, target, &t, y);
+		if (st == SS_EVENT) {
+			if (c->n < MAXC)
+				c->t[c->n] = t;
+			c->n++;
+			c->v1max = fmax(c->v1max, fabs(y[SS_V1]));
+		} else if (st == SS_SUCCESS) {
+			k++;
+		}
+	}
+	CHECK(st == SS_SUCCESS, "%s events: %s", type->name, ss_stepper_error(s));
+	memcpy(c->y_end, y, sizeof y);
+	ss_stepper_stats S;
+	ss_stepper_get_stats(s, &S);
+	c->steps = S.steps;
+	ss_stepper_free(s);
+	return st;
+}
+
+#endif
