@@ -244,8 +244,19 @@ main(void)
 	 * CVODE: its global error is not proportional to rtol crossing by
 	 * crossing (measured: r -> r/10 changed t by 6.4e-9 where the error was
 	 * 1.1e-7), so the estimate compares r with r/100: if e(r/100) <= e(r)/10
-	 * (p >= 0.5 in e = C r^p), e(r) <= |t(r) - t(r/100)| / 0.9; the bound
-	 * allows 1.5 |t(r) - t(r/100)|. */
+	 * (p >= 0.5 in e = C r^p), e(r) <= |t(r) - t(r/100)| / 0.9.  That
+	 * premise is one about the error's size over the run, not at each
+	 * crossing: where e(r) changes sign from one crossing to the next it is
+	 * small by accident and e(r/100) need not be ten times smaller there
+	 * (measured: a rounding-level change of the right-hand side, a tanh 2 ulp
+	 * off libm's, gave crossing 7 an error 4.5e-9 between neighbours of
+	 * 7e-8 and 6.8e-7, with |t(r) - t(r/100)| = 2.5e-9).  So e(r/100) is
+	 * bounded by a tenth of the largest error over the 30 crossings, itself
+	 * <= max_j |t_j(r) - t_j(r/100)| / 0.9: the bound at crossing k is
+	 * 1.5 |t_k(r) - t_k(r/100)| + max_j |t_j(r) - t_j(r/100)| / 9. */
+	double cv_scale = 0;
+	for (long k = 0; k < n; k++)
+		cv_scale = fmax(cv_scale, fabs(cv.t[k] - cv100.t[k]) / 9.0);
 	int bad_rk4 = 0, bad_cv = 0;
 	double w_rk4 = 0, w_cv = 0;
 	for (long k = 0; k < n; k++) {
@@ -255,7 +266,7 @@ main(void)
 		if (err > 1.5 * est + ref_err + 4 * 2.2e-16 * ref.t[k])
 			bad_rk4++;
 		w_rk4 = fmax(w_rk4, err);
-		double est_cv = 1.5 * fabs(cv.t[k] - cv100.t[k]);
+		double est_cv = 1.5 * fabs(cv.t[k] - cv100.t[k]) + cv_scale;
 		double err_cv = fabs(cv.t[k] - ref.t[k]);
 		if (err_cv > est_cv + ref_err + 4 * 2.2e-16 * ref.t[k]) {
 			bad_cv++;
