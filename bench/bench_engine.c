@@ -40,6 +40,7 @@
 #include <time.h>
 
 #include "stickslip/stickslip.h"
+#include "model_impl.h"   /* the tanh the library's right-hand side uses */
 
 #define D SS_MODEL_DIM
 
@@ -83,9 +84,9 @@ rhs_inline(const ss_params *p, const double *restrict y, double *restrict f)
 	double n = p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);
 	double fr = 0.0;
 	if (n > 0) {
-		double th = tanh(n / p->eps);
+		double th = ss_model_tanh(n / p->eps);
 		double u = p->v0 - y[SS_V2];
-		fr = (p->mu0 * tanh(u / p->eps) - p->alpha * u + p->beta * u * u * u)
+		fr = (p->mu0 * ss_model_tanh(u / p->eps) - p->alpha * u + p->beta * u * u * u)
 		     * n * th * th * th;
 	}
 	f[SS_X1] = y[SS_V1];

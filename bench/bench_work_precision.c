@@ -12,11 +12,17 @@
  * within 1e-3 of a component's zero) and a first step of 1e-3.
  *
  * Modes:
- *   trajectory --v0 V --t-end T [--start-at TA] [--reps R] [--ref-out F]
+ *   trajectory --v0 V --t-end T [--start-at TA | --y0 A,B,..] [--reps R]
+ *              [--ref-out F]
  *       The error of each method and setting over the grid tau = 0, 1, ..,
  *       T: max over the grid of the max-norm |y - y_ref|.  y0 = 0, or with
  *       --start-at the state at tau = TA from zero (rk8pd, rtol 1e-10: any
- *       point of the attractor will do, it is the start of every run).
+ *       point of the attractor will do, it is the start of every run), or
+ *       --y0 the 8 given values.  On a chaotic attractor the state at TA
+ *       depends on every rounding before it (a right-hand side 2 ulps
+ *       different moved the V0 = 0.002 scene's state at 5000 to a stretch
+ *       without sticking): work_precision.py passes the state it was defined
+ *       with as --y0.
  *       The reference is rk8pd at rtol 1e-13, atol 1e-16; its error is
  *       shown by a second, independent method, RK4 at h = 2.5e-5 (fixed
  *       step, fourth order: its error is (1/40)^4 of RK4 at 1e-3's, about
@@ -537,10 +543,26 @@ mode_trajectory(int argc, char **argv)
 	long n = (long)floor(t_end / dt + 1e-9) + 1;
 	char scene[64];
 	snprintf(scene, sizeof scene, "trajectory_v0_%g", v0);
+	const char *y0_text = opt(argc, argv, "--y0", NULL);
 	double y0[D];
-	state_at(v0, ta, y0);
-	fprintf(stderr, "trajectory: V0 = %g, tau in [0, %g], y0 = state at %g from zero:", v0,
-		t_end, ta);
+	if (y0_text) {
+		const char *c = y0_text;
+		for (int i = 0; i < D; i++) {
+			char *end;
+			y0[i] = strtod(c, &end);
+			if (end == c || !isfinite(y0[i]) || *end != (i + 1 < D ? ',' : '\0')) {
+				fprintf(stderr, "bench_work_precision: --y0: expected %d finite numbers "
+					"separated by commas, got '%s'\n", D, y0_text);
+				return 2;
+			}
+			c = end + 1;
+		}
+		fprintf(stderr, "trajectory: V0 = %g, tau in [0, %g], y0 given:", v0, t_end);
+	} else {
+		state_at(v0, ta, y0);
+		fprintf(stderr, "trajectory: V0 = %g, tau in [0, %g], y0 = state at %g from zero:",
+			v0, t_end, ta);
+	}
 	for (int i = 0; i < D; i++)
 		fprintf(stderr, " %.17g", y0[i]);
 	fputc('\n', stderr);

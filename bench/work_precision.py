@@ -58,6 +58,16 @@ P = dict(a1=0.07836, a2=0.03344, a3=0.04058, b1=0.09375, b2=0.03314, c1=0.02689,
          mu0=0.8, alpha=15.59, beta=4252.12)
 ATOL_REL = 1e-3          # atol = ATOL_REL rtol, as the C half (bench_work_precision.c)
 MODEL_RTOL = 1e-13       # see check_model()
+# The chaotic scene's start (V0 = 0.002): the state at tau = 5000 from zero
+# (rk8pd rtol 1e-10, libm's tanh), the first row of the committed
+# data/work_precision/trajectory_v0_0.002_reference.csv.  Given as numbers,
+# not as "the state at 5000": on the chaotic attractor that state depends on
+# every rounding before it, and with the library's tanh (2 ulps from libm's)
+# it fell in a stretch without sticking, where RK4 at h = 1e-3 is exact to
+# rounding and the scene charts nothing.
+Y0_CHAOTIC = (0.042122465157485502, -0.056807626935432502, 0.0064631992613654928,
+              0.095390381576255456, 0.0096538478755947062, 0.0044782638406869156,
+              -0.00038753073700878823, 0.001917722894309854)
 HOLDS, WRONG = 1e-3, 1e-1   # stability verdict thresholds, as the C half
 
 
@@ -73,6 +83,19 @@ def make_model(v0: float, eps: float):
     fg, e1, e2 = P["fg"], P["e1"], P["e2"]
     mu0, alpha, beta = P["mu0"], P["alpha"], P["beta"]
     tanh = math.tanh
+
+    def ctanh(x):
+        """The C library's tanh (src/model_impl.h), within 2 ulps of libm's:
+        the Jacobian's 1 - tanh^2 cancels those ulps into mu0/eps times
+        them, which check_model would see; the rhs keeps libm's (faster in
+        Python, and there 2 ulps move f by < 1e-16, see check_model)."""
+        a = abs(x)
+        if a < 0.55:
+            return tanh(x)
+        if a >= 20.0:
+            return math.copysign(1.0, x)
+        e = math.exp(-2.0 * a)
+        return math.copysign((1.0 - e) / (1.0 + e), x)
 
     def rhs(t, y):
         X1, Y1, phi, X2, V1, Z1, om, V2 = y
@@ -99,7 +122,7 @@ def make_model(v0: float, eps: float):
         N = fg - (e1 * Y1 - e2 * phi)
         if N > 0:
             u = v0 - V2
-            tu, tn = tanh(u / eps), tanh(N / eps)
+            tu, tn = ctanh(u / eps), ctanh(N / eps)
             fk = mu0 * tu - alpha * u + beta * u ** 3
             dfk = mu0 / eps * (1 - tu * tu) - alpha + 3 * beta * u * u   # d fk / du
             G = N * tn ** 3
@@ -157,8 +180,10 @@ def check_model(bench: str, states: list, out: Path) -> dict:
     """numpy rhs and Jacobian against the C model on `states` (eps, v0, y).
 
     Tolerance: |f_py - f_c| <= MODEL_RTOL * (1 + |f_c|) per component, the
-    same for J.  Both evaluate the same formula in double precision with the
-    same libm tanh; the order of the operations differs in places (u ** 3
+    same for J.  Both evaluate the same formula in double precision, the
+    Jacobians with the same tanh; the rhs here takes libm's, which the C
+    library's is within 2 ulps of (src/model_impl.h), moving f_8 by at most
+    2 macheps mu0 N, < 1e-16.  The order of the operations differs in places (u ** 3
     against u * u * u), which moves a result by a few roundings of its
     largest term (terms are O(1): fk is at most mu0 + ~1 here), i.e. ~1e-15.
     1e-13 leaves a factor 100 for that and still catches any wrong
@@ -551,14 +576,15 @@ def main(argv=None) -> int:
                 with open(out / f"{key}.csv") as f:
                     tables[key] = list(csv.DictReader(f))
         parts = set()
-    scenes = [("trajectory_v0_0.015", 0.015, 200 if scale != "tiny" else 20, 0),
-              ("trajectory_v0_0.002", 0.002, 50, 5000)]
+    scenes = [("trajectory_v0_0.015", 0.015, 200 if scale != "tiny" else 20, None),
+              ("trajectory_v0_0.002", 0.002, 50, Y0_CHAOTIC)]
     refs = {}
     if parts & {"trajectory", "scipy", "model"}:
         for key, v0, t_end, ta in scenes:
             refp = out / f"{key}_reference.csv"
+            start = [] if ta is None else ["--y0", ",".join(f"{x:.17g}" for x in ta)]
             rows = run_c(bench, ["trajectory", *sc, "--v0", str(v0), "--t-end", str(t_end),
-                                 "--start-at", str(ta), "--reps", str(reps),
+                                 *start, "--reps", str(reps),
                                  "--ref-out", str(refp)], key)
             tables[key] = rows
             refs[v0] = read_ref(refp)

@@ -10,12 +10,15 @@
  *   dV2'/dY1 = -e1 G'(N) fk(u),  dV2'/dphi = 1 + e2 G'(N) fk(u),
  *   dV2'/dV2 = -G(N) fk'(u).
  * G is C^3 at N = 0 (G ~ N^4/eps^3), so the Jacobian is continuous there.
+ * tanh is ss_model_tanh (model_impl.h): within 2 ulps of libm's, 1.2x
+ * faster right-hand sides.
  */
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
 
 #include "stickslip/ss_model.h"
+#include "model_impl.h"
 
 /* Section 4 of the paper; V0 = 0.015 is one of its periodic cases (Fig. 3). */
 static const ss_params paper_defaults = {
@@ -127,7 +130,7 @@ ss_model_normal_force(const ss_params *p, const double y[])
 double
 ss_model_stribeck(const ss_params *p, double u)
 {
-	return p->mu0 * tanh(u / p->eps) - p->alpha * u + p->beta * u * u * u;
+	return p->mu0 * ss_model_tanh(u / p->eps) - p->alpha * u + p->beta * u * u * u;
 }
 
 double
@@ -135,7 +138,7 @@ ss_model_contact(const ss_params *p, double n)
 {
 	if (!(n > 0))
 		return 0.0;
-	double th = tanh(n / p->eps);
+	double th = ss_model_tanh(n / p->eps);
 	return th * th * th;
 }
 
@@ -156,9 +159,9 @@ ss_model_rhs(double t, const double y[], double dydt[], void *params)
 	double n = p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);
 	double fr = 0.0;
 	if (n > 0) {   /* eq. (9): no contact, no friction, no tanh to pay */
-		double th = tanh(n / p->eps);
+		double th = ss_model_tanh(n / p->eps);
 		double u = p->v0 - y[SS_V2];
-		fr = (p->mu0 * tanh(u / p->eps) - p->alpha * u + p->beta * u * u * u)
+		fr = (p->mu0 * ss_model_tanh(u / p->eps) - p->alpha * u + p->beta * u * u * u)
 		     * n * th * th * th;
 	}
 	dydt[SS_X1] = y[SS_V1];
@@ -199,11 +202,11 @@ ss_model_jac(double t, const double y[], double *J, double dfdt[], void *params)
 	JE(SS_V2, SS_X2) = -1.0;
 	double n = p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);
 	if (n > 0) {
-		double th = tanh(n / p->eps);
+		double th = ss_model_tanh(n / p->eps);
 		double g = n * th * th * th;
 		double dg = th * th * (th + 3.0 * (n / p->eps) * (1.0 - th * th));
 		double u = p->v0 - y[SS_V2];
-		double tu = tanh(u / p->eps);
+		double tu = ss_model_tanh(u / p->eps);
 		double fk = p->mu0 * tu - p->alpha * u + p->beta * u * u * u;
 		double dfk = p->mu0 / p->eps * (1.0 - tu * tu) - p->alpha + 3.0 * p->beta * u * u;
 		JE(SS_V2, SS_Y1) = -p->e1 * dg * fk;

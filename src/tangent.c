@@ -21,6 +21,7 @@
 
 #include "stickslip/ss_lyapunov.h"
 #include "stepper_impl.h"
+#include "model_impl.h"
 #include "tangent_impl.h"
 
 struct ss_tangent {
@@ -174,9 +175,9 @@ ss_model_tangent(double t, const double y[], size_t k, const double *V, double d
 	double n = p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);
 	double fr = 0, j_y1 = 0, j_phi = 1.0, j_v2 = 0;
 	if (n > 0) {   /* eq. (9): out of contact the friction row is constant */
-		double th = tanh(n / p->eps);
+		double th = ss_model_tanh(n / p->eps);
 		double u = p->v0 - y[SS_V2];
-		double tu = tanh(u / p->eps);
+		double tu = ss_model_tanh(u / p->eps);
 		double g = n * th * th * th;
 		double dg = th * th * (th + 3.0 * (n / p->eps) * (1.0 - th * th));
 		double fk = p->mu0 * tu - p->alpha * u + p->beta * u * u * u;

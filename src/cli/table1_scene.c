@@ -76,10 +76,12 @@ static const struct {
 
 /* The transient: 1e4 (where Fig. 2's window starts), 3e5 for 0.005, whose
  * chaotic transient lasted 6.5e4 (RK4, h = 0.001) and 9.5e4 (CVODE, rtol
- * 1e-6) time units in our runs: lifetimes of chaotic transients are
- * roughly exponentially distributed, so 3e5, three mean lifetimes, leaves a
- * few per cent chance that a run is still chaotic; the half-window term of
- * the zero band (and the row's verdict) shows it when it is. */
+ * 1e-6) time units from the zero state in our runs.  Over 20 states 1e-13
+ * apart it lasted from 8.5e3 to 2.3e5, and 3 were still chaotic at 3e5
+ * (README, "What Table 1 is"): 3e5 is ~2.7 mean lifetimes, so a state
+ * other than zero (or a build whose roundings differ) may still be chaotic
+ * there; the half-window term of the zero band (and the row's verdict)
+ * shows it when it is. */
 static double
 row_transient(size_t r)
 {

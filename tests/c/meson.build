@@ -3,7 +3,6 @@
 # the file's opening comment.  Timeouts are ~10x the CPU time measured on a
 # 2-core machine, leaving room for the AddressSanitizer+UBSan CI build (~3x).
 c_tests = {
-  'test_jacobian': 10,
   'test_rk4_order': 30,
   'test_agreement': 120,
   'test_stepper': 30,
@@ -15,6 +14,13 @@ foreach name, timeout : c_tests
     build_by_default: true)
   test(name, exe, suite: 'c', timeout: timeout)
 endforeach
+
+# The model: its right-hand side, Jacobian and tanh (src/model_impl.h, internal).
+test('test_jacobian', executable('test_jacobian', 'test_jacobian.c',
+    include_directories: include_directories('../../src'),
+    dependencies: [stickslip_dep, libm],
+    build_by_default: true),
+  suite: 'c', timeout: 10)
 
 # The Dormand-Prince stepper: its test evaluates the order conditions from
 # the tableau the stepper computes with (src/dopri5_tableau.h, internal).

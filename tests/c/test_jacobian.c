@@ -24,7 +24,8 @@
  *        row, |G fk'| |u| for the rounding of u = V0 - V2.  The inputs
  *        y +- h e_j are exact doubles, so only the evaluation rounds;
  *   K    = 16: each evaluation of the longest row (V2') rounds ~25 times,
- *        each time by <= macheps/2 relative to F_i, tanh within an ulp, so
+ *        each time by <= macheps/2 relative to F_i, tanh within 3 ulps
+ *        (the library's, 2 of libm's: part 3 below), so
  *        one f_i is within 16 macheps F_i; the difference of two such values
  *        divided by 2h gives 16 macheps F_i / h.
  * With two steps h and h/2 (Richardson) c h^2/4 is eliminated:
@@ -47,10 +48,22 @@
  * friction left on when N <= 0; tanh^2 instead of tanh^3 in eq. (9).
  * A guard checks that the derived tolerances are tight enough to see an
  * error of 1e-4 max(|J_ij|, 1) in every nonlinear entry of the V2' row.
+ *
+ * The model's tanh (ss_model_tanh, src/model_impl.h: libm's below 0.55, one
+ * exp up to 20, +-1 beyond) against libm's tanh on a grid of 5e6 points
+ * over [-25, 25] plus 0, tiny and huge arguments: within 2 ulps of libm's
+ * (its derivation: the roundings of exp, 1 - e, 1 + e and the quotient),
+ * libm's bit for bit where it is libm's or rounds to +-1, odd exactly.  A
+ * wrong branch (1 + e for 1 - e, exp(-a) for exp(-2a)) is off by O(1).
+ * Where the tests below compare the model with eqs. (8)-(9) typed in with
+ * libm's tanh, each tanh value contributes <= 2 ulps <= 2 macheps relative
+ * (the values compared are >= 0.5 in magnitude wherever the library's
+ * branch differs from libm's), which their tolerances add.
  */
 #include <stdlib.h>
 
 #include "check.h"
+#include "model_impl.h"
 
 #define D SS_MODEL_DIM
 
@@ -163,14 +176,16 @@ check_state(const char *name, double N, double u)
 		double uu = P.v0 - y[SS_V2];
 		double fk = P.mu0 * tanh(uu / P.eps) - P.alpha * uu + P.beta * uu * uu * uu;
 		double th = tanh(Nget / P.eps);
-		/* Stribeck sum: 8 roundings over its terms' magnitudes. */
+		/* Stribeck sum: 8 roundings over its terms' magnitudes, plus
+		 * 2 macheps mu0 for its tanh (see the opening comment);
+		 * the contact's cube: 4 roundings plus 3 x 2 macheps. */
 		double fk_mag = P.mu0 + P.alpha * fabs(uu) + P.beta * fabs(uu * uu * uu);
 		CHECK_CLOSE("eq. (8) stribeck", ss_model_stribeck(&P, uu), fk,
-			    8 * DBL_EPSILON * fk_mag);
+			    10 * DBL_EPSILON * fk_mag);
 		CHECK_CLOSE("eq. (9) contact", ss_model_contact(&P, Nget), th * th * th,
-			    4 * DBL_EPSILON * th * th * th);
+			    10 * DBL_EPSILON * th * th * th);
 		CHECK_CLOSE("friction = fk N fn", fr, fk * Nget * th * th * th,
-			    8 * DBL_EPSILON * fk_mag * Nget * th * th * th);
+			    16 * DBL_EPSILON * fk_mag * Nget * th * th * th);
 	}
 	/* N by definition; four roundings in each of two orderings. */
 	CHECK_CLOSE("normal force", Nget, P.fg - P.e1 * y[SS_Y1] + P.e2 * y[SS_PHI],
@@ -225,10 +240,62 @@ check_state(const char *name, double N, double u)
 	}
 }
 
+/* ulps between two doubles of the same sign (their distance in the
+ * ordered bit patterns). */
+static double
+ulps_apart(double a, double b)
+{
+	if (a == b)
+		return 0;
+	if ((a < 0) != (b < 0))
+		return INFINITY;
+	long long ia, ib;
+	a = fabs(a);
+	b = fabs(b);
+	memcpy(&ia, &a, sizeof ia);
+	memcpy(&ib, &b, sizeof ib);
+	return (double)llabs(ia - ib);
+}
+
+static void
+check_tanh(void)
+{
+	double worst = 0, x_worst = 0;
+	long libm_changed = 0, odd_broken = 0;
+	for (long i = -2500000; i <= 2500000; i++) {
+		double x = 1e-5 * (double)i + 3.7e-7;   /* off the grid's round numbers */
+		double got = ss_model_tanh(x), want = tanh(x);
+		double d = ulps_apart(got, want);
+		if (d > worst) {
+			worst = d;
+			x_worst = x;
+		}
+		if ((fabs(x) < 0.55 || fabs(x) >= 20) && got != want)
+			libm_changed++;
+		if (ss_model_tanh(-x) != -got)
+			odd_broken++;
+	}
+	printf("ss_model_tanh vs libm over [-25, 25]: at most %.0f ulp apart (x = %.6g)\n",
+	       worst, x_worst);
+	CHECK(worst <= 2, "ss_model_tanh is %.0f ulps off libm's tanh at x = %.17g", worst,
+	      x_worst);
+	CHECK(libm_changed == 0, "ss_model_tanh differs from libm where it should be libm's "
+	      "(|x| < 0.55 or >= 20): %ld points", libm_changed);
+	CHECK(odd_broken == 0, "ss_model_tanh not odd at %ld points", odd_broken);
+	const double special[] = { 0.0, 1e-300, 1e-10, 0.55, 19.06, 20.0, 1e3, INFINITY };
+	for (size_t k = 0; k < sizeof special / sizeof special[0]; k++) {
+		double x = special[k];
+		CHECK(ulps_apart(ss_model_tanh(x), tanh(x)) <= 2,
+		      "ss_model_tanh(%.17g) = %.17g, libm %.17g", x, ss_model_tanh(x), tanh(x));
+	}
+	CHECK_SAME("ss_model_tanh(-0) keeps the sign", copysign(1.0, ss_model_tanh(-0.0)), -1.0);
+}
+
 int
 main(void)
 {
 	ss_params_default(&P);
+	check_tanh();
 	const double e = P.eps;
 	check_state("sliding u > 0", 0.1, 300 * e);
 	check_state("sliding u < 0", 0.1, -200 * e);

@@ -291,13 +291,24 @@ def test_table1_row(run, tmp_path, v0, T, differs):
 
 
 def test_chaotic_transient_at_0005(run, tmp_path):
-    """V0 = 0.005, which the paper calls periodic: over [1e4, 2e4] the motion
-    is still chaotic (a positive lambda_1 beyond its zero band); it settles
-    on the paper's periodic orbit only after ~1e5 (the scene's transient is
-    3e5: README)."""
-    s = spectrum(run, tmp_path, "0.005", *QUICK)
-    assert s["exponents"][0] > s["zero_band"][0]
-    assert not agrees(s["exponents"][0], s["zero_band"][0], published()["0.005"][0])
+    """V0 = 0.005, which the paper calls periodic, has a chaotic transient
+    before it settles on the paper's 2-crossing cycle (the scene's transient
+    is 3e5: README).  How long the transient lasts depends on the initial
+    state to the last bits (README: the onset of the cycle over 20 states
+    X1(0) = k 1e-13): of the windows [1e4, 2e4] of X1(0) = k 1e-13, k = 0..7,
+    with libm's tanh and with the library's (2 ulps apart), 5 of 16 were
+    already periodic (lambda_1 within its zero band), the rest chaotic.  So
+    one realisation proves nothing either way (the tanh change flipped k = 0);
+    six do: at least one window is chaotic, lambda_1 positive beyond its
+    combined error band, i.e. not the printed 0.0000 (that all six settled
+    early has a chance of (5/16)^6 ~ 1e-3)."""
+    chaotic = []
+    for k in range(6):
+        y0 = f"{k * 1e-13:.0e},0,0,0,0,0,0,0"
+        s = spectrum(run, tmp_path, "0.005", *QUICK, "--y0", y0, name=f"k{k}")
+        x, b = s["exponents"][0], s["zero_band"][0]
+        chaotic.append(x > b and not agrees(x, b, published()["0.005"][0]))
+    assert any(chaotic), chaotic
 
 
 # --- 4. lambda_8 -----------------------------------------------------------------
