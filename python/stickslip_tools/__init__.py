@@ -13,7 +13,8 @@ Pure Python on numpy, h5py and matplotlib (pinned in requirements.txt).
 
 Modules: classify (the motion classifier), trajio (reading trajectory files),
 plotting (phase portraits), atomic (write-then-rename), scenes (the scene
-kinds a report knows), report and plot (the two entry points); for Poincare
+kinds a report knows), report and plot (the two entry points), _cli (what
+the entry points share: options, messages, exit statuses); for Poincare
 sections: sectionio (reading bifurcation and section files), section_classify
 (fixed point / period k / quasi-periodic / chaotic), bifplot (their figures),
 scenes_bifurcation (the "bifurcation" and "sections" kinds), plot_bifurcation

@@ -14,15 +14,14 @@ renamed, so it is never half-written.
 
 from __future__ import annotations
 
-import argparse
 import math
-import os
 import sys
 from pathlib import Path
 
-from . import EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, __version__
+from . import EXIT_USAGE
+from ._cli import add_common, h5_parser, overwrites_input, run_main, write_figure
 from .classify import classify_motion
-from .plotting import phase_portraits, save_png
+from .plotting import phase_portraits
 from .scenes import fmt, fmt_time
 from .sectionio import file_kind
 from .trajio import TrajectoryError, TrajectoryFile
@@ -30,23 +29,17 @@ from .trajio import TrajectoryError, TrajectoryFile
 PROG = "python -m stickslip_tools.plot"
 
 
-def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(
-        prog=PROG,
-        description="Draw the phase portraits of a stickslip trajectory file (HDF5); a "
-                    "section or bifurcation file is drawn by plot_section or plot_bifurcation.",
-        epilog="Exit status: 0 success, 2 bad usage or input, 4 output error.")
-    ap.add_argument("file", metavar="FILE.h5", help="a file written by `stickslip trajectory`")
-    ap.add_argument("-o", "--output", metavar="OUT.png",
-                    help="the PNG to write (default: FILE.png next to FILE.h5, "
-                         "or FILE_T0_T1.png with --window)")
+def _parser():
+    ap = h5_parser(PROG,
+                   "Draw the phase portraits of a stickslip trajectory file (HDF5); a "
+                   "section or bifurcation file is drawn by plot_section or plot_bifurcation.",
+                   "a file written by `stickslip trajectory`",
+                   "the PNG to write (default: FILE.png next to FILE.h5, "
+                   "or FILE_T0_T1.png with --window)")
     ap.add_argument("--window", nargs=2, type=float, metavar=("T0", "T1"),
                     help="plot only T0 <= tau <= T1 (default: the whole file)")
-    ap.add_argument("--title", help="the figure's title (default: V0, window and method)")
-    ap.add_argument("--classify", action="store_true",
-                    help="also print the class of the motion in the window")
-    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
-    return ap
+    return add_common(ap, "the figure's title (default: V0, window and method)",
+                      "also print the class of the motion in the window")
 
 
 def main(argv=None) -> int:
@@ -81,8 +74,7 @@ def main(argv=None) -> int:
         out = src.with_name(f"{src.stem}_{fmt_time(args.window[0])}_{fmt_time(args.window[1])}.png")
     else:
         out = src.with_suffix(".png")
-    if out.resolve() == src.resolve():
-        print(f"{PROG}: {out}: the output would overwrite the input", file=sys.stderr)
+    if overwrites_input(PROG, src, out):
         return EXIT_USAGE
     title = args.title or (f"V\u2080 = {fmt(tf.attrs.get('v0'), 6)},   "
                            f"\u03c4 \u2208 [{fmt_time(t0)}, {fmt_time(t1)}],   "
@@ -104,18 +96,8 @@ def main(argv=None) -> int:
               f"[{fmt(c.return_min, 4)}, {fmt(c.return_max, 4)}]")
         for n in c.notes:
             print(f"  note: {n}")
-    try:
-        save_png(phase_portraits(win, title), out)
-    except OSError as e:
-        print(f"{PROG}: {out}: cannot write ({e.strerror or e})", file=sys.stderr)
-        return EXIT_OUTPUT
-    print(out)
-    return EXIT_OK
+    return write_figure(PROG, phase_portraits(win, title), out)
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main())
-    except BrokenPipeError:          # stdout closed early (| head): not an error of ours
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        sys.exit(EXIT_OK)
+    run_main(main)

@@ -13,34 +13,28 @@ renamed, so it is never half-written.
 
 from __future__ import annotations
 
-import argparse
-import os
 import sys
 from pathlib import Path
 
-from . import EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, __version__
+from . import EXIT_USAGE
+from ._cli import (add_common, h5_parser, overwrites_input, read_sections, run_main,
+                   write_figure)
 
 PROG = "python -m stickslip_tools.plot_bifurcation"
 VARIABLES = ("X1", "Y1", "phi", "X2", "V1", "Z1", "omega", "V2")
 
 
-def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(
-        prog=PROG,
-        description="Draw the bifurcation diagram of a `stickslip bifurcation` file (HDF5): "
-                    "a coordinate at the Poincare section against V0.",
-        epilog="Exit status: 0 success, 2 bad usage or input, 4 output error.")
-    ap.add_argument("file", metavar="FILE.h5", help="a file written by `stickslip bifurcation`")
-    ap.add_argument("-o", "--output", metavar="OUT.png",
-                    help="the PNG to write (default: FILE.png next to FILE.h5)")
+def _parser():
+    ap = h5_parser(PROG,
+                   "Draw the bifurcation diagram of a `stickslip bifurcation` file (HDF5): "
+                   "a coordinate at the Poincare section against V0.",
+                   "a file written by `stickslip bifurcation`",
+                   "the PNG to write (default: FILE.png next to FILE.h5)")
     ap.add_argument("--var", action="append", choices=VARIABLES, metavar="VAR",
                     help="the coordinate to plot, one panel each; repeatable "
                          f"({' '.join(VARIABLES)}; default X1)")
-    ap.add_argument("--title", help="the figure's title (default: the settings)")
-    ap.add_argument("--classify", action="store_true",
-                    help="also print the class of every value's section")
-    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
-    return ap
+    return add_common(ap, "the figure's title (default: the settings)",
+                      "also print the class of every value's section")
 
 
 def print_classes(sf, classes, out=None) -> None:
@@ -58,22 +52,14 @@ def print_classes(sf, classes, out=None) -> None:
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     from .bifplot import bifurcation_figure
-    from .plotting import save_png
     from .section_classify import classify_set
-    from .sectionio import SectionFileError, read_section_file
 
     src = Path(args.file)
-    try:
-        sf = read_section_file(src, want="bifurcation")
-    except SectionFileError as e:
-        print(f"{PROG}: {e}", file=sys.stderr)
-        return EXIT_USAGE
-    if not sf.sets:
-        print(f"{PROG}: {src}: the file holds no value of V0", file=sys.stderr)
+    sf = read_sections(PROG, src, want="bifurcation")
+    if sf is None:
         return EXIT_USAGE
     out = Path(args.output) if args.output else src.with_suffix(".png")
-    if out.resolve() == src.resolve():
-        print(f"{PROG}: {out}: the output would overwrite the input", file=sys.stderr)
+    if overwrites_input(PROG, src, out):
         return EXIT_USAGE
     g = sf.group
     title = args.title or (f"{len(sf.sets)} values of V\u2080, section {g.get('variable', 'V1')}"
@@ -81,18 +67,8 @@ def main(argv=None) -> int:
                            f"keep {g.get('keep', '?')},   {sf.method} ({sf.settings()})")
     if args.classify:
         print_classes(sf, [classify_set(s, sf) for s in sf.sets])
-    try:
-        save_png(bifurcation_figure(sf, tuple(args.var or ("X1",)), title), out)
-    except OSError as e:
-        print(f"{PROG}: {out}: cannot write ({e.strerror or e})", file=sys.stderr)
-        return EXIT_OUTPUT
-    print(out)
-    return EXIT_OK
+    return write_figure(PROG, bifurcation_figure(sf, tuple(args.var or ("X1",)), title), out)
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main())
-    except BrokenPipeError:          # stdout closed early (| head): not an error of ours
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        sys.exit(EXIT_OK)
+    run_main(main)

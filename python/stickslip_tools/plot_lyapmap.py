@@ -24,15 +24,14 @@ so it is never half-written.
 
 from __future__ import annotations
 
-import argparse
-import os
 import sys
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from . import EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, __version__
+from . import EXIT_USAGE
+from ._cli import add_common, h5_parser, overwrites_input, run_main, write_figure
 
 PROG = "python -m stickslip_tools.plot_lyapmap"
 GROUP = "lyapunov_sweep"
@@ -168,23 +167,17 @@ def lyapmap_figure(m: LyapMap, title: str):
     return fig
 
 
-def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(
-        prog=PROG,
-        description="Draw the maps of a `stickslip lyapunov-sweep` file (HDF5): the largest "
-                    "Lyapunov exponent and the number of positive exponents.",
-        epilog="Exit status: 0 success, 2 bad usage or input, 4 output error.")
-    ap.add_argument("file", metavar="FILE.h5", help="a file written by `stickslip lyapunov-sweep`")
-    ap.add_argument("-o", "--output", metavar="OUT.png",
-                    help="the PNG to write (default: FILE.png next to FILE.h5)")
-    ap.add_argument("--title", help="the figure's title (default: the settings)")
-    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
-    return ap
+def _parser():
+    ap = h5_parser(PROG,
+                   "Draw the maps of a `stickslip lyapunov-sweep` file (HDF5): the largest "
+                   "Lyapunov exponent and the number of positive exponents.",
+                   "a file written by `stickslip lyapunov-sweep`",
+                   "the PNG to write (default: FILE.png next to FILE.h5)")
+    return add_common(ap, "the figure's title (default: the settings)")
 
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
-    from .plotting import save_png
 
     src = Path(args.file)
     try:
@@ -193,8 +186,7 @@ def main(argv=None) -> int:
         print(f"{PROG}: {e}", file=sys.stderr)
         return EXIT_USAGE
     out = Path(args.output) if args.output else src.with_suffix(".png")
-    if out.resolve() == src.resolve():
-        print(f"{PROG}: {out}: the output would overwrite the input", file=sys.stderr)
+    if overwrites_input(PROG, src, out):
         return EXIT_USAGE
     failed = int(np.count_nonzero(m.status < 0))
     shape = " x ".join(str(s) for s in m.lambda_max.shape)
@@ -202,18 +194,8 @@ def main(argv=None) -> int:
                            + (f" x {m.p2_name}" if m.two else "")
                            + f" ({shape} points{f', {failed} failed' if failed else ''}),  "
                            + m.settings())
-    try:
-        save_png(lyapmap_figure(m, title), out)
-    except OSError as e:
-        print(f"{PROG}: {out}: cannot write ({e.strerror or e})", file=sys.stderr)
-        return EXIT_OUTPUT
-    print(out)
-    return EXIT_OK
+    return write_figure(PROG, lyapmap_figure(m, title), out)
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main())
-    except BrokenPipeError:          # stdout closed early (| head): not an error of ours
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        sys.exit(EXIT_OK)
+    run_main(main)

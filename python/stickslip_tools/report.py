@@ -24,12 +24,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from pathlib import Path
 
 from . import EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, __version__
 from . import classify as cl
+from ._cli import run_main
 from .atomic import write_text
 from .scenes import (DEFAULT_KIND, ID_PATTERN, KINDS, Context, ManifestError, OutputError,
                      SceneResult, fmt)
@@ -210,8 +210,4 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main())
-    except BrokenPipeError:          # stdout closed early (| head): not an error of ours
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        sys.exit(EXIT_OK)
+    run_main(main)

@@ -80,6 +80,14 @@ def register(kind: SceneKind) -> None:
     KINDS[kind.name] = kind
 
 
+def input_error(res: SceneResult, e) -> SceneResult:
+    """res marked not measured: the scene's data could not be used (e says why)."""
+    res.error = str(e)
+    res.measured = "not measured (input error)"
+    res.lines += [f"**Measured: nothing.** The data could not be used: {e}", ""]
+    return res
+
+
 def fmt_time(x: float) -> str:
     """A time for file names and titles: 10000, 0, 1000.5 (no exponent)."""
     x = float(x)
@@ -208,10 +216,7 @@ def run_trajectory(scene: dict, ctx: Context) -> SceneResult:
         data = [(w, tf.window(*w)) for w in windows]
         scale = tf.spread()
     except TrajectoryError as e:
-        res.error = str(e)
-        res.measured = "not measured (input error)"
-        L += [f"**Measured: nothing.** The data could not be used: {e}", ""]
-        return res
+        return input_error(res, e)
 
     method = tf.attrs.get("method", "?")
     settings = tf.settings()

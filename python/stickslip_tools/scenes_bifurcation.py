@@ -28,7 +28,7 @@ import numpy as np
 from . import section_classify as sc
 from .bifplot import bifurcation_figure, section_pages, sections_figure
 from .scenes import (Context, ManifestError, SceneKind, SceneResult, _string, _table, fmt,
-                     register)
+                     input_error, register)
 from .sectionio import FAILED, SHORT, SectionFileError, read_section_file
 
 CLAIM_KINDS = {"chaotic": sc.CHAOTIC, "periodic": sc.PERIODIC,
@@ -52,6 +52,18 @@ def _run_line(scene, sf) -> str:
     a = sf.attrs
     return (f"Run: `{scene['file']}`, stickslip {a.get('stickslip_version', '?')}, "
             f"command `{a.get('command_line', '?')}`, cpu_seconds {fmt(a.get('cpu_seconds'))}.")
+
+
+def _quote_and_read(scene: dict, ctx: Context, res: SceneResult, want: str | None = None):
+    """Quote the paper's text in res, then read the scene's file: the
+    SectionFile, or None with res marked as an input error."""
+    if scene.get("paper_text"):
+        res.lines += ["**Paper:**", "", "> " + scene["paper_text"].replace("\n", " "), ""]
+    try:
+        return read_section_file(ctx.dir / scene["file"], want=want)
+    except SectionFileError as e:
+        input_error(res, e)
+        return None
 
 
 def _classify_all(sf) -> list:
@@ -144,14 +156,8 @@ def run_bifurcation(scene: dict, ctx: Context) -> SceneResult:
                       paper="diagram (no claim by itself)")
     L = res.lines
     L += [f"### {res.figure + ': ' if res.figure else ''}bifurcation diagram (`{sid}`)", ""]
-    if scene.get("paper_text"):
-        L += ["**Paper:**", "", "> " + scene["paper_text"].replace("\n", " "), ""]
-    try:
-        sf = read_section_file(ctx.dir / scene["file"], want="bifurcation")
-    except SectionFileError as e:
-        res.error = str(e)
-        res.measured = "not measured (input error)"
-        L += [f"**Measured: nothing.** The data could not be used: {e}", ""]
+    sf = _quote_and_read(scene, ctx, res, want="bifurcation")
+    if sf is None:
         return res
     classes = _classify_all(sf)
     v0 = np.array([s.v0 for s in sf.sets])
@@ -299,14 +305,8 @@ def run_sections(scene: dict, ctx: Context) -> SceneResult:
                       paper=f"{len(claims)} claims")
     L = res.lines
     L += [f"### {res.figure + ': ' if res.figure else ''}Poincare sections (`{sid}`)", ""]
-    if scene.get("paper_text"):
-        L += ["**Paper:**", "", "> " + scene["paper_text"].replace("\n", " "), ""]
-    try:
-        sf = read_section_file(ctx.dir / scene["file"])
-    except SectionFileError as e:
-        res.error = str(e)
-        res.measured = "not measured (input error)"
-        L += [f"**Measured: nothing.** The data could not be used: {e}", ""]
+    sf = _quote_and_read(scene, ctx, res)
+    if sf is None:
         return res
     classes = _classify_all(sf)
     labels = {s.v0: c.label for s, c in zip(sf.sets, classes)}
