@@ -33,6 +33,7 @@
 #include "journal.h"
 #include "opts.h"
 #include "run.h"
+#include "sweep_cli.h"
 
 static const char usage[] =
 "Usage: stickslip bifurcation [OPTIONS] -o FILE.h5\n"
@@ -209,13 +210,6 @@ on_done(const ss_sweep_result *r, void *data)
 	return run_interrupted() ? EXIT_INTERRUPT : 0;
 }
 
-static int
-stop_requested(void *data)
-{
-	(void)data;
-	return run_interrupted();
-}
-
 /* ---- values as farm records, for MPI ranks (dist.h) ---- */
 
 typedef struct {
@@ -323,16 +317,7 @@ write_result(const char *out, bif_ctx *c, const common_settings *cs, const doubl
 	r |= h5out_attr_string(h, "/bifurcation", "status_codes",
 			       "0 complete, 2 short (max_time reached first), < 0 solver failure");
 	r |= h5out_attr_string(h, "/bifurcation", "failures", c->failures);
-	if (r) {
-		opts_error("-o %s: %s", out, h5out_error(h));
-		h5out_abort(h);
-		return EXIT_OUTPUT;
-	}
-	if (h5out_commit(h, err, sizeof err) != 0) {
-		opts_error("-o %s: %s", out, err);
-		return EXIT_OUTPUT;
-	}
-	return EXIT_OK;
+	return run_commit(h, r, "-o", out);
 }
 
 static int bifurcation(int argc, char **argv, const char *command_line);
@@ -340,10 +325,7 @@ static int bifurcation(int argc, char **argv, const char *command_line);
 int
 cmd_bifurcation(int argc, char **argv, const char *command_line)
 {
-	int code = dist_begin("bifurcation");
-	if (code == EXIT_OK)
-		code = bifurcation(argc, argv, command_line);
-	return dist_end(code);
+	return sweep_main("bifurcation", bifurcation, argc, argv, command_line);
 }
 
 static int
@@ -355,7 +337,7 @@ bifurcation(int argc, char **argv, const char *command_line)
 	memset(&sp, 0, sizeof sp);
 	double vmin = 0.001, vmax = 0.05;
 	long n = 400, threads = farm_default_threads();
-	int resume = 0, quiet = 0, c, bad = 0, v0_given = 0;
+	int resume = 0, quiet = 0, c, bad = 0, v0_given = 0, cont = 0;
 	const char *out = NULL, *values_arg = NULL;
 	sp.component = SS_V1;
 	sp.direction = SS_EVENT_RISING;
@@ -379,14 +361,8 @@ bifurcation(int argc, char **argv, const char *command_line)
 		case O_N: bad = opts_long_ge("--n", optarg, 1, &n); break;
 		case O_VALUES: values_arg = optarg; break;
 		case O_START:
-			if (strcmp(optarg, "zero") == 0)
-				sp.start = SS_START_ZERO;
-			else if (strcmp(optarg, "continue") == 0)
-				sp.start = SS_START_CONTINUE;
-			else {
-				opts_error("--start: expected zero or continue, got '%s'", optarg);
-				bad = 1;
-			}
+			bad = opts_choice("--start", optarg, "zero", "continue", &cont);
+			sp.start = cont ? SS_START_CONTINUE : SS_START_ZERO;
 			break;
 		case O_THREADS: bad = opts_long_ge("--threads", optarg, 1, &threads); break;
 		case O_RESUME: resume = 1; break;
@@ -401,15 +377,8 @@ bifurcation(int argc, char **argv, const char *command_line)
 		default: bad = 1; break;
 		}
 	}
-	if (bad) {
-		if (dist_rank() == 0)
-			fprintf(stderr, "Try 'stickslip bifurcation --help'.\n");
+	if (opts_end(bad, argc, argv))
 		return EXIT_USAGE;
-	}
-	if (optind < argc) {
-		opts_error("unexpected argument '%s'", argv[optind]);
-		return EXIT_USAGE;
-	}
 	if (common_validate(&cs))
 		return EXIT_USAGE;
 	if (v0_given) {
@@ -456,16 +425,8 @@ bifurcation(int argc, char **argv, const char *command_line)
 			   "it without mpirun/srun");
 		return EXIT_USAGE;
 	}
-	char err[1024];
-	{   /* check the integrator settings once, before any work */
-		ss_system sys = ss_model_system(&cs.params);
-		ss_stepper *s = ss_stepper_alloc(cs.type, &sys, &cs.cfg, err, sizeof err);
-		if (!s) {
-			opts_error("%s", err);
-			return EXIT_USAGE;
-		}
-		ss_stepper_free(s);
-	}
+	if (sweep_check_stepper(cs.type, &cs.params, &cs.cfg))
+		return EXIT_USAGE;
 	double *v0 = malloc((size_t)n * sizeof(double));
 	bif_ctx ctx;
 	memset(&ctx, 0, sizeof ctx);
@@ -499,7 +460,7 @@ bifurcation(int argc, char **argv, const char *command_line)
 		goto out;
 	}
 	farm_spec farm = { nn, journal_sweep_fields(sp.keep), NULL, sp.threads, farm_compute, &sp,
-			   farm_done, &ctx, stop_requested, header };
+			   farm_done, &ctx, sweep_stop_requested, header };
 	if (dist_rank() > 0) {   /* an MPI worker rank: compute what rank 0 hands out */
 		run_install_signals();
 		code = dist_run(&farm);
@@ -525,19 +486,16 @@ bifurcation(int argc, char **argv, const char *command_line)
 		ctx.t[i] = NAN;
 	for (size_t i = 0; i < nn * keep * SS_MODEL_DIM; i++)
 		ctx.y[i] = NAN;
-	size_t plen = strlen(out) + 16;
-	jpath = malloc(plen);
+	jpath = sweep_journal_path(out);
 	if (!jpath) {
 		opts_error("out of memory");
 		code = EXIT_USAGE;
 		goto out;
 	}
-	snprintf(jpath, plen, "%s.partial", out);
+	char err[1024];
 	ctx.j = journal_open(jpath, header, nn, sp.keep, resume, load, &ctx, err, sizeof err);
 	if (!ctx.j) {
-		opts_error("%s", err);
-		/* "cannot create/repair": the disk; anything else: the options */
-		code = strstr(err, "cannot ") ? EXIT_OUTPUT : EXIT_USAGE;
+		code = sweep_journal_failed(err);
 		goto out;
 	}
 	if (dist_size() > 1)   /* the appends of every rank: group commit (journal.h) */
@@ -545,10 +503,7 @@ bifurcation(int argc, char **argv, const char *command_line)
 	if (resume && !quiet)
 		fprintf(stderr, "bifurcation: resuming, %zu of %zu values already in %s\n",
 			journal_loaded(ctx.j), nn, jpath);
-	for (size_t i = 0; i < nn; i++) {
-		todo[i] = !ctx.done[i];
-		ctx.total_todo += todo[i];
-	}
+	ctx.total_todo = sweep_todo(ctx.done, nn, todo);
 	if (sp.start == SS_START_CONTINUE) {
 		/* the chain goes on from the last value done */
 		for (size_t i = nn; i-- > 0;)
@@ -567,7 +522,7 @@ bifurcation(int argc, char **argv, const char *command_line)
 		mpi_code = dist_run(&farm);
 		st = mpi_code == EXIT_OK ? SS_SUCCESS : mpi_code;
 	} else
-		st = ctx.total_todo ? ss_sweep_run(&sp, todo, on_done, stop_requested, &ctx)
+		st = ctx.total_todo ? ss_sweep_run(&sp, todo, on_done, sweep_stop_requested, &ctx)
 				    : SS_SUCCESS;
 	double cpu = run_cpu_seconds() - cpu0;
 	if (ctx.progress)

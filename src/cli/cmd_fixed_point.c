@@ -81,14 +81,8 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 		default: bad = 1; break;
 		}
 	}
-	if (bad) {
-		fprintf(stderr, "Try 'stickslip fixed-point --help'.\n");
+	if (opts_end(bad, argc, argv))
 		return EXIT_USAGE;
-	}
-	if (optind < argc) {
-		opts_error("unexpected argument '%s'", argv[optind]);
-		return EXIT_USAGE;
-	}
 	char msg[1024];
 	h5out *h = NULL;
 	if (out && !(h = h5out_create(out, msg, sizeof msg))) {
@@ -136,15 +130,7 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 		e |= h5out_attr_double(h, "/fixed_point", "normal_force", n);
 		e |= h5out_attr_doubles(h, "/fixed_point", "y0_guess", cs.y0, SS_MODEL_DIM);
 		e |= h5out_attr_double(h, "/fixed_point", "tol", fc.tol_f);
-		if (e) {
-			opts_error("-o %s: %s", out, h5out_error(h));
-			h5out_abort(h);
-			return EXIT_OUTPUT;
-		}
-		if (h5out_commit(h, msg, sizeof msg) != 0) {
-			opts_error("-o %s: %s", out, msg);
-			return EXIT_OUTPUT;
-		}
+		return run_commit(h, e, "-o", out);
 	}
 	return EXIT_OK;
 }

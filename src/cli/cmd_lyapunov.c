@@ -18,7 +18,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cmds.h"
@@ -147,6 +146,28 @@ lyap_method_parse(const char *arg, lyap_method *m)
 	return -1;
 }
 
+int
+lyap_ortho_parse(const char *arg, int *ortho)
+{
+	*ortho = ss_ortho_by_name(arg);
+	if (*ortho >= 0)
+		return 0;
+	opts_error("--ortho: expected cgs, mgs or householder, got '%s'", arg);
+	return -1;
+}
+
+int
+lyap_exponents_parse(const char *arg, long *k)
+{
+	if (opts_long_ge("--exponents", arg, 1, k))
+		return -1;
+	if (*k > SS_MODEL_DIM) {
+		opts_error("--exponents: expected a whole number in 1..8, got '%s'", arg);
+		return -1;
+	}
+	return 0;
+}
+
 typedef struct {
 	const lyap_job *job;
 	double wall0, next_report;
@@ -184,14 +205,6 @@ on_progress(double done, double total, const double *run, size_t k, void *data)
 	return 0;
 }
 
-static double
-thread_cpu(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 int
 lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu)
 {
@@ -199,12 +212,12 @@ lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu)
 	ss_params p = job->params;
 	ss_system sys = ss_model_system(&p);
 	progress_ctx pc = { job, run_wall_seconds(), 0 };
-	double c0 = thread_cpu();
+	double c0 = run_thread_cpu_seconds();
 	int st = ss_lyapunov_compute(job->method.base, job->method.ext, &job->cfg, &sys,
 				     job->dense_tangent ? NULL : ss_model_tangent, &job->spec, 0.0,
 				     job->y0, on_progress, &pc, out, msg, sizeof msg);
 	if (cpu)
-		*cpu = thread_cpu() - c0;
+		*cpu = run_thread_cpu_seconds() - c0;
 	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";
 	const char *m = strncmp(msg, "lyapunov: ", 10) == 0 ? msg + 10 : msg;
 	if (st == EXIT_INTERRUPT) {
@@ -334,20 +347,6 @@ lyap_write(h5out *h, const char *group, const lyap_job *job, const ss_lyap_resul
 	return e ? -1 : 0;
 }
 
-static int
-parse_choice(const char *opt, const char *arg, const char *a, const char *b, int *out)
-{
-	if (strcmp(arg, a) == 0)
-		*out = 0;
-	else if (strcmp(arg, b) == 0)
-		*out = 1;
-	else {
-		opts_error("%s: expected %s or %s, got '%s'", opt, a, b, arg);
-		return -1;
-	}
-	return 0;
-}
-
 void
 lyap_attractor_defaults(lyap_job *job)
 {
@@ -362,7 +361,7 @@ lyap_attractor_option(int c, const char *arg, lyap_job *job)
 {
 	switch (c) {
 	case O_ATTRACTOR:
-		return parse_choice("--attractor", arg, "off", "auto", &job->attractor) ? -1 : 1;
+		return opts_choice("--attractor", arg, "off", "auto", &job->attractor) ? -1 : 1;
 	case O_ORBIT_RTOL:
 		if (opts_double_gt("--orbit-rtol", arg, 0, &job->orbit_rtol))
 			return -1;
@@ -434,12 +433,12 @@ lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu)
 	progress_ctx pc = { job, run_wall_seconds(), 0 };
 	sp.progress = orbit_progress;
 	sp.progress_data = &pc;
-	double c0 = thread_cpu();
+	double c0 = run_thread_cpu_seconds();
 	int st = ss_orbit_spectrum(&sys, job->dense_tangent ? NULL : ss_model_tangent,
 				   ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp, job->spec.z,
 				   0.0, job->y0, out, msg, sizeof msg);
 	if (cpu)
-		*cpu = thread_cpu() - c0;
+		*cpu = run_thread_cpu_seconds() - c0;
 	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";
 	if (job->progress)
 		fputc('\n', stderr);
@@ -559,7 +558,6 @@ static int
 write_file(h5out *h, const char *out, const lyap_job *job, const ss_lyap_result *r,
 	   const ss_orbit_result *orb, double cpu, const char *command_line)
 {
-	char err[1024];
 	ss_stepper_stats st;
 	if (r) {
 		st = r->stats;
@@ -578,16 +576,7 @@ write_file(h5out *h, const char *out, const lyap_job *job, const ss_lyap_result 
 	} else {
 		e |= lyap_orbit_write(h, "/lyapunov", job, orb);
 	}
-	if (e) {
-		opts_error("-o %s: %s", out, h5out_error(h));
-		h5out_abort(h);
-		return EXIT_OUTPUT;
-	}
-	if (h5out_commit(h, err, sizeof err) != 0) {
-		opts_error("-o %s: %s", out, err);
-		return EXIT_OUTPUT;
-	}
-	return EXIT_OK;
+	return run_commit(h, e, "-o", out);
 }
 
 
@@ -622,23 +611,11 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		case O_TTRANS: bad = opts_double_ge("--t-transient", optarg, 0, &job.spec.t_transient); break;
 		case O_TTOTAL: bad = opts_double_gt("--t-total", optarg, 0, &job.spec.t_total); break;
 		case O_DTORTHO: bad = opts_double_gt("--dt-ortho", optarg, 0, &job.spec.dt_ortho); break;
-		case O_ORTHO:
-			job.spec.ortho = ss_ortho_by_name(optarg);
-			if (job.spec.ortho < 0) {
-				opts_error("--ortho: expected cgs, mgs or householder, got '%s'", optarg);
-				bad = 1;
-			}
-			break;
-		case O_EXPONENTS:
-			bad = opts_long_ge("--exponents", optarg, 1, &kexp);
-			if (!bad && kexp > SS_MODEL_DIM) {
-				opts_error("--exponents: expected a whole number in 1..8, got '%s'", optarg);
-				bad = 1;
-			}
-			break;
-		case O_LAST: bad = parse_choice("--last", optarg, "qr", "trace", &job.spec.last_from_trace); break;
-		case O_PRECISION: bad = parse_choice("--precision", optarg, "double", "single", &job.spec.single_precision); break;
-		case O_TANGENT: bad = parse_choice("--tangent", optarg, "structured", "dense", &job.dense_tangent); break;
+		case O_ORTHO: bad = lyap_ortho_parse(optarg, &job.spec.ortho); break;
+		case O_EXPONENTS: bad = lyap_exponents_parse(optarg, &kexp); break;
+		case O_LAST: bad = opts_choice("--last", optarg, "qr", "trace", &job.spec.last_from_trace); break;
+		case O_PRECISION: bad = opts_choice("--precision", optarg, "double", "single", &job.spec.single_precision); break;
+		case O_TANGENT: bad = opts_choice("--tangent", optarg, "structured", "dense", &job.dense_tangent); break;
 		case O_BLOCKS: bad = opts_long_ge("--blocks", optarg, 2, &blocks); break;
 		case O_RUNNING: bad = opts_long_ge("--running", optarg, 1, &running); break;
 		case O_Z: bad = opts_double_gt("--z", optarg, 0, &job.spec.z); break;
@@ -652,14 +629,8 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		default: bad = 1; break;
 		}
 	}
-	if (bad) {
-		fprintf(stderr, "Try 'stickslip lyapunov --help'.\n");
+	if (opts_end(bad, argc, argv))
 		return EXIT_USAGE;
-	}
-	if (optind < argc) {
-		opts_error("unexpected argument '%s'", argv[optind]);
-		return EXIT_USAGE;
-	}
 	if (common_validate(&cs))
 		return EXIT_USAGE;
 	job.params = cs.params;

@@ -28,7 +28,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cmds.h"
@@ -40,6 +39,7 @@
 #include "lyap_cli.h"
 #include "opts.h"
 #include "run.h"
+#include "sweep_cli.h"
 
 static const char usage[] =
 "Usage: stickslip lyapunov-sweep [OPTIONS] -o FILE.h5\n"
@@ -198,14 +198,6 @@ on_interval(double done, double total, const double *running, size_t k, void *da
 	return pc->poll(pc->poll_data) ? ABANDON : 0;
 }
 
-static double
-thread_cpu(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static int
 orbit_poll(double t, double t_end, long candidates, void *data)
 {
@@ -272,14 +264,14 @@ compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_da
 	ss_lyap_result *r = NULL;
 	char emsg[FARM_MSG - 128];
 	emsg[0] = '\0';
-	double c0 = thread_cpu();
+	double c0 = run_thread_cpu_seconds();
 	if (job->attractor) {
 		int so = orbit_point(job, &sys, &pc, rec, emsg, sizeof emsg);
 		if (so == ABANDON)
 			return FARM_ABANDONED;
 		if (so == 1) {   /* found: the record is filled */
 			rec[R_INDEX] = (double)p;
-			rec[R_CPU] = thread_cpu() - c0;
+			rec[R_CPU] = run_thread_cpu_seconds() - c0;
 			msg[0] = '\0';
 			return 0;
 		}
@@ -290,7 +282,7 @@ compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_da
 				rec[i] = NAN;
 			rec[R_INDEX] = (double)p;
 			rec[R_STATUS] = so;
-			rec[R_CPU] = thread_cpu() - c0;
+			rec[R_CPU] = run_thread_cpu_seconds() - c0;
 			snprintf(msg, FARM_MSG, "%s: attractor search: %s (%s)", label, emsg,
 				 ss_status_name(so));
 			return so == SS_EINVAL ? EXIT_USAGE : 0;
@@ -299,7 +291,7 @@ compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_da
 	int st = ss_lyapunov_compute(job->method.base, job->method.ext, &job->cfg, &sys,
 				     job->dense_tangent ? NULL : ss_model_tangent, &job->spec, 0.0,
 				     job->y0, on_interval, &pc, &r, emsg, sizeof emsg);
-	double cpu = thread_cpu() - c0;
+	double cpu = run_thread_cpu_seconds() - c0;
 	if (st == ABANDON) {
 		ss_lyap_result_free(r);
 		return FARM_ABANDONED;
@@ -459,13 +451,6 @@ on_done(const double *rec, const char *msg, void *data)
 }
 
 static int
-stop_requested(void *data)
-{
-	(void)data;
-	return run_interrupted();
-}
-
-static int
 write_result(const char *out, map_ctx *c, int threads, const char *command_line)
 {
 	const map_spec *m = c->m;
@@ -580,30 +565,7 @@ write_result(const char *out, map_ctx *c, int threads, const char *command_line)
 	r |= h5out_attr_string(h, g, "status_codes", "0 complete, < 0 solver failure "
 			       "(ss_status_name; the counts are -1, the numbers NaN)");
 	r |= h5out_attr_string(h, g, "failures", c->failures);
-	if (r) {
-		opts_error("-o %s: %s", out, h5out_error(h));
-		h5out_abort(h);
-		return EXIT_OUTPUT;
-	}
-	if (h5out_commit(h, err, sizeof err) != 0) {
-		opts_error("-o %s: %s", out, err);
-		return EXIT_OUTPUT;
-	}
-	return EXIT_OK;
-}
-
-static int
-parse_choice(const char *opt, const char *arg, const char *a, const char *b, int *out)
-{
-	if (strcmp(arg, a) == 0)
-		*out = 0;
-	else if (strcmp(arg, b) == 0)
-		*out = 1;
-	else {
-		opts_error("%s: expected %s or %s, got '%s'", opt, a, b, arg);
-		return -1;
-	}
-	return 0;
+	return run_commit(h, r, "-o", out);
 }
 
 static int lyapunov_sweep(int argc, char **argv, const char *command_line);
@@ -611,10 +573,7 @@ static int lyapunov_sweep(int argc, char **argv, const char *command_line);
 int
 cmd_lyapunov_sweep(int argc, char **argv, const char *command_line)
 {
-	int code = dist_begin("lyapunov-sweep");
-	if (code == EXIT_OK)
-		code = lyapunov_sweep(argc, argv, command_line);
-	return dist_end(code);
+	return sweep_main("lyapunov-sweep", lyapunov_sweep, argc, argv, command_line);
 }
 
 static void
@@ -664,22 +623,10 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		case O_TTRANS: bad = opts_double_ge("--t-transient", optarg, 0, &job->spec.t_transient); break;
 		case O_TTOTAL: bad = opts_double_gt("--t-total", optarg, 0, &job->spec.t_total); break;
 		case O_DTORTHO: bad = opts_double_gt("--dt-ortho", optarg, 0, &job->spec.dt_ortho); break;
-		case O_ORTHO:
-			job->spec.ortho = ss_ortho_by_name(optarg);
-			if (job->spec.ortho < 0) {
-				opts_error("--ortho: expected cgs, mgs or householder, got '%s'", optarg);
-				bad = 1;
-			}
-			break;
-		case O_EXPONENTS:
-			bad = opts_long_ge("--exponents", optarg, 1, &kexp);
-			if (!bad && kexp > SS_MODEL_DIM) {
-				opts_error("--exponents: expected a whole number in 1..8, got '%s'", optarg);
-				bad = 1;
-			}
-			break;
-		case O_LAST: bad = parse_choice("--last", optarg, "qr", "trace", &job->spec.last_from_trace); break;
-		case O_TANGENT: bad = parse_choice("--tangent", optarg, "structured", "dense", &job->dense_tangent); break;
+		case O_ORTHO: bad = lyap_ortho_parse(optarg, &job->spec.ortho); break;
+		case O_EXPONENTS: bad = lyap_exponents_parse(optarg, &kexp); break;
+		case O_LAST: bad = opts_choice("--last", optarg, "qr", "trace", &job->spec.last_from_trace); break;
+		case O_TANGENT: bad = opts_choice("--tangent", optarg, "structured", "dense", &job->dense_tangent); break;
 		case O_BLOCKS: bad = opts_long_ge("--blocks", optarg, 2, &blocks); break;
 		case O_Z: bad = opts_double_gt("--z", optarg, 0, &job->spec.z); break;
 		case O_PARAM: pname[0] = optarg; break;
@@ -703,15 +650,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		default: bad = 1; break;
 		}
 	}
-	if (bad) {
-		if (dist_rank() == 0)
-			fprintf(stderr, "Try 'stickslip lyapunov-sweep --help'.\n");
+	if (opts_end(bad, argc, argv))
 		return EXIT_USAGE;
-	}
-	if (optind < argc) {
-		opts_error("unexpected argument '%s'", argv[optind]);
-		return EXIT_USAGE;
-	}
 	if (common_validate(&cs))
 		return EXIT_USAGE;
 	m.two = pname[1] != NULL;
@@ -806,16 +746,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		opts_error("missing -o FILE.h5 (try 'stickslip lyapunov-sweep --help')");
 		return EXIT_USAGE;
 	}
-	char err[1024];
-	{   /* the integrator settings, once, before any work */
-		ss_system sys = ss_model_system(&job->params);
-		ss_stepper *s = ss_stepper_alloc(job->method.base, &sys, &job->cfg, err, sizeof err);
-		if (!s) {
-			opts_error("%s", err);
-			return EXIT_USAGE;
-		}
-		ss_stepper_free(s);
-	}
+	if (sweep_check_stepper(job->method.base, &job->params, &job->cfg))
+		return EXIT_USAGE;
 
 	map_ctx ctx;
 	memset(&ctx, 0, sizeof ctx);
@@ -839,7 +771,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	if (!m.two)
 		m.v[1][0] = NAN;
 	farm_spec farm = { m.npts, REC_LEN(ctx.k), NULL, (int)threads, compute_point, &m,
-			   on_done, &ctx, stop_requested, header };
+			   on_done, &ctx, sweep_stop_requested, header };
 	run_install_signals();
 	if (dist_rank() > 0) {   /* an MPI worker rank: compute what rank 0 hands out */
 		code = dist_run(&farm);
@@ -855,18 +787,16 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		 && A(ctx.how, np)
 		 && A(todo, np);
 #undef A
-	size_t plen = strlen(out) + 16;
-	if (!ok || !(jpath = malloc(plen))) {
+	if (!ok || !(jpath = sweep_journal_path(out))) {
 		opts_error("out of memory for %zu points", np);
 		code = EXIT_USAGE;
 		goto out;
 	}
-	snprintf(jpath, plen, "%s.partial", out);
+	char err[1024];
 	ctx.j = journal_open_records(jpath, header, np, REC_LEN(k), resume, load, &ctx, err,
 				     sizeof err);
 	if (!ctx.j) {
-		opts_error("%s", err);
-		code = strstr(err, "cannot ") ? EXIT_OUTPUT : EXIT_USAGE;
+		code = sweep_journal_failed(err);
 		goto out;
 	}
 	if (dist_size() > 1)   /* the appends of every rank: group commit (journal.h) */
@@ -874,10 +804,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	if (resume && !quiet)
 		fprintf(stderr, "lyapunov-sweep: resuming, %zu of %zu points already in %s\n",
 			journal_loaded(ctx.j), np, jpath);
-	for (size_t p = 0; p < np; p++) {
-		todo[p] = !ctx.done[p];
-		ctx.total_todo += todo[p];
-	}
+	ctx.total_todo = sweep_todo(ctx.done, np, todo);
 	farm.todo = todo;
 	ctx.progress = !quiet && isatty(STDERR_FILENO);
 	ctx.wall0 = run_wall_seconds();

@@ -277,14 +277,8 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 		default: bad = 1; break;
 		}
 	}
-	if (bad) {
-		fprintf(stderr, "Try 'stickslip reproduce --help'.\n");
+	if (opts_end(bad, argc, argv))
 		return EXIT_USAGE;
-	}
-	if (optind < argc) {
-		opts_error("unexpected argument '%s'", argv[optind]);
-		return EXIT_USAGE;
-	}
 	if (!python)
 		python = getenv("STICKSLIP_PYTHON");
 	if (!python || !*python)

@@ -159,14 +159,8 @@ cmd_section(int argc, char **argv, const char *command_line)
 		default: bad = 1; break;
 		}
 	}
-	if (bad) {
-		fprintf(stderr, "Try 'stickslip section --help'.\n");
+	if (opts_end(bad, argc, argv))
 		return EXIT_USAGE;
-	}
-	if (optind < argc) {
-		opts_error("unexpected argument '%s'", argv[optind]);
-		return EXIT_USAGE;
-	}
 	if (common_validate(&cs))
 		return EXIT_USAGE;
 	if (!out) {
@@ -238,15 +232,8 @@ cmd_section(int argc, char **argv, const char *command_line)
 	r |= h5out_attr_double(h, "/section", "t_reached", res.t_reached);
 	r |= h5out_attr_string(h, "/section", "status", st == SS_SECTION_SHORT ? "short" : "complete");
 	r |= h5out_attr_doubles(h, "/", "y0", cs.y0, SS_MODEL_DIM);
-	if (r) {
-		opts_error("-o %s: %s", out, h5out_error(h));
-		h5out_abort(h);
+	if (run_commit(h, r, "-o", out) != EXIT_OK)
 		return EXIT_OUTPUT;
-	}
-	if (h5out_commit(h, err, sizeof err) != 0) {
-		opts_error("-o %s: %s", out, err);
-		return EXIT_OUTPUT;
-	}
 	if (st == SS_SECTION_SHORT)
 		opts_error("only %ld crossings of %s = 0 (%s) by --max-time %g, fewer than skip + "
 			   "keep = %ld (a fixed point, or a motion that does not cross the section?); "

@@ -132,14 +132,8 @@ cmd_trajectory(int argc, char **argv, const char *command_line)
 		default: bad = 1; break;   /* getopt printed the reason */
 		}
 	}
-	if (bad) {
-		fprintf(stderr, "Try 'stickslip trajectory --help'.\n");
+	if (opts_end(bad, argc, argv))
 		return EXIT_USAGE;
-	}
-	if (optind < argc) {
-		opts_error("unexpected argument '%s'", argv[optind]);
-		return EXIT_USAGE;
-	}
 	if (common_validate(&cs))
 		return EXIT_USAGE;
 	if (!(job.spec.t_end > job.spec.t_out_start)) {

@@ -357,19 +357,7 @@ h5out_dataset_nd(h5out *h, const char *path, int rank, const size_t *dims, const
 int
 h5out_dataset_long(h5out *h, const char *path, const long *v, size_t n)
 {
-	hsize_t dims = n;
-	errno = 0;
-	hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
-	H5Pset_create_intermediate_group(lcpl, 1);
-	hid_t sp = H5Screate_simple(1, &dims, NULL);
-	hid_t d = H5Dcreate2(h->file, path, H5T_STD_I64LE, sp, lcpl, H5P_DEFAULT, H5P_DEFAULT);
-	H5Sclose(sp);
-	H5Pclose(lcpl);
-	if (d < 0)
-		return fail(h, "create dataset", path);
-	herr_t r = n ? H5Dwrite(d, H5T_NATIVE_LONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : 0;
-	H5Dclose(d);
-	return r < 0 ? fail(h, "write", path) : 0;
+	return h5out_dataset_long_nd(h, path, 1, &n, v);   /* one dimension of n */
 }
 
 int

@@ -37,6 +37,11 @@ typedef struct {
 	double quiet_time;       /* its t_quiet */
 } lyap_job;
 
+/* --ortho (cgs, mgs, householder) and --exponents (the K leading ones,
+ * 1..8) of `lyapunov` and `lyapunov-sweep`: 0, or -1 after a message. */
+int lyap_ortho_parse(const char *arg, int *ortho);
+int lyap_exponents_parse(const char *arg, long *k);
+
 /* Run it: an exit code (EXIT_OK, EXIT_USAGE, EXIT_SOLVER, EXIT_INTERRUPT)
  * after printing any error; *out the result on EXIT_OK; *cpu the CPU
  * seconds (of the calling thread). */

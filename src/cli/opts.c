@@ -1,5 +1,6 @@
 /* opts.c -- strict option parsing; see opts.h. */
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -115,6 +116,35 @@ opts_double_list(const char *opt, const char *text, double *out, size_t n)
 		return 0;
 	opts_error("%s: expected %zu finite numbers separated by commas, got '%s'", opt, n, text);
 	return -1;
+}
+
+int
+opts_choice(const char *opt, const char *text, const char *a, const char *b, int *out)
+{
+	if (strcmp(text, a) == 0)
+		*out = 0;
+	else if (strcmp(text, b) == 0)
+		*out = 1;
+	else {
+		opts_error("%s: expected %s or %s, got '%s'", opt, a, b, text);
+		return -1;
+	}
+	return 0;
+}
+
+int
+opts_end(int bad, int argc, char **argv)
+{
+	if (bad) {
+		if (!silent)   /* as opts_error: only the MPI master says it */
+			fprintf(stderr, "Try 'stickslip %s --help'.\n", command);
+		return -1;
+	}
+	if (optind < argc) {
+		opts_error("unexpected argument '%s'", argv[optind]);
+		return -1;
+	}
+	return 0;
 }
 
 static int

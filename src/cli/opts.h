@@ -32,6 +32,13 @@ int opts_double_ge(const char *opt, const char *text, double lo, double *out);
 int opts_long_ge(const char *opt, const char *text, long lo, long *out);
 /* Exactly n finite numbers separated by commas. */
 int opts_double_list(const char *opt, const char *text, double *out, size_t n);
+/* One of two words: *out = 0 for a, 1 for b. */
+int opts_choice(const char *opt, const char *text, const char *a, const char *b, int *out);
+
+/* After a command's getopt_long loop: bad non-zero (a bad option, its
+ * message printed) adds "Try 'stickslip CMD --help'."; left-over operands
+ * (from optind on) are refused, no command takes any.  0, or -1. */
+int opts_end(int bad, int argc, char **argv);
 
 /* The full command line, quoted for a shell where needed; transfer full. */
 char *opts_command_line(int argc, char **argv);

@@ -55,6 +55,14 @@ run_wall_seconds(void)
 	return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+double
+run_thread_cpu_seconds(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 void
 run_sweep_progress(const char *label, const char *unit, size_t done, size_t total,
 		   size_t finished_now, size_t todo, double wall0, double *next_report, int final)
@@ -104,6 +112,25 @@ run_write_provenance(struct h5out *h, const char *kind, const ss_params *p,
 		r |= h5out_attr_double(h, "/", "h_max", cfg->h_max);
 	}
 	return r ? -1 : 0;
+}
+
+int
+run_commit(struct h5out *h, int failed, const char *opt, const char *path)
+{
+	char err[1024];
+	const char *sep = opt ? " " : "";
+	opt = opt ? opt : "";
+	if (failed) {
+		/* the message is h's: read it before h5out_abort frees h */
+		opts_error("%s%s%s: %s", opt, sep, path, h5out_error(h));
+		h5out_abort(h);
+		return EXIT_OUTPUT;
+	}
+	if (h5out_commit(h, err, sizeof err) != 0) {
+		opts_error("%s%s%s: %s", opt, sep, path, err);
+		return EXIT_OUTPUT;
+	}
+	return EXIT_OK;
 }
 
 int
@@ -229,14 +256,5 @@ run_trajectory(const traj_job *job)
 	r |= h5out_attr_double(h, "/", "t_end", sp->t_end);
 	r |= h5out_attr_double(h, "/", "dt_out", sp->dt_out);
 	r |= h5out_attr_doubles(h, "/", "y0", job->y0, SS_MODEL_DIM);
-	if (r) {
-		opts_error("-o %s: %s", job->out_path, h5out_error(h));
-		h5out_abort(h);
-		return EXIT_OUTPUT;
-	}
-	if (h5out_commit(h, err, sizeof err) != 0) {
-		opts_error("-o %s: %s", job->out_path, err);
-		return EXIT_OUTPUT;
-	}
-	return EXIT_OK;
+	return run_commit(h, r, "-o", job->out_path);
 }

@@ -34,6 +34,13 @@ int run_write_provenance(struct h5out *h, const char *kind, const ss_params *p,
 			 const char *command_line);
 int run_write_stats(struct h5out *h, const ss_stepper_stats *st, double cpu_s);
 
+/* The end of every output file: when failed (a write into h went wrong)
+ * h5out_abort(h), else h5out_commit(h); either failure is one message,
+ * "OPT PATH: why" ("PATH: why" when opt is NULL: a path the program chose),
+ * and EXIT_OUTPUT.  EXIT_OK when PATH is in place.  h is freed in every
+ * case. */
+int run_commit(struct h5out *h, int failed, const char *opt, const char *path);
+
 /* The progress line of a sweep on stderr, at most twice a second (always
  * when final): "LABEL: DONE / TOTAL UNIT, E s elapsed, ~R s left", the
  * estimate from the FINISHED_NOW of TODO values done by this run. */
@@ -43,5 +50,8 @@ void run_sweep_progress(const char *label, const char *unit, size_t done, size_t
 
 double run_cpu_seconds(void);
 double run_wall_seconds(void);
+/* The calling thread's CPU time: what one value of a sweep, or one run of
+ * several on worker threads, cost. */
+double run_thread_cpu_seconds(void);
 
 #endif

@@ -78,7 +78,7 @@ static const struct {
  * chaotic transient lasted 6.5e4 (RK4, h = 0.001) and 9.5e4 (CVODE, rtol
  * 1e-6) time units from the zero state in our runs.  Over 20 states 1e-13
  * apart it lasted from 8.5e3 to 2.3e5, and 3 were still chaotic at 3e5
- * (README, "What Table 1 is"): 3e5 is ~2.7 mean lifetimes, so a state
+ * (README, "What Table 1 is"): 3e5 is ~2.3 mean lifetimes, so a state
  * other than zero (or a build whose roundings differ) may still be chaotic
  * there; the half-window term of the zero band (and the row's verdict)
  * shows it when it is. */
@@ -384,16 +384,7 @@ write_file(const scene_state *s, const char *path, const char *command_line)
 	e |= h5out_attr_double(h, "/table1", "single_t_transient", j1.spec.t_transient);
 	e |= h5out_attr_double(h, "/table1", "z", j0.spec.z);
 	e |= h5out_attr_double(h, "/table1", "close_units", 5);
-	if (e) {
-		opts_error("%s: %s", path, h5out_error(h));
-		h5out_abort(h);
-		return EXIT_OUTPUT;
-	}
-	if (h5out_commit(h, err, sizeof err) != 0) {
-		opts_error("%s: %s", path, err);
-		return EXIT_OUTPUT;
-	}
-	return EXIT_OK;
+	return run_commit(h, e, NULL, path);
 }
 
 int

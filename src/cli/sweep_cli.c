@@ -1,0 +1,72 @@
+/* sweep_cli.c -- see sweep_cli.h. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dist.h"
+#include "opts.h"
+#include "run.h"
+#include "sweep_cli.h"
+
+int
+sweep_main(const char *command, int (*body)(int, char **, const char *), int argc,
+	   char **argv, const char *command_line)
+{
+	int code = dist_begin(command);
+	if (code == EXIT_OK)
+		code = body(argc, argv, command_line);
+	return dist_end(code);
+}
+
+int
+sweep_check_stepper(const ss_stepper_type *type, const ss_params *p,
+		    const ss_stepper_config *cfg)
+{
+	char err[1024];
+	ss_params q = *p;   /* the system points at its parameters */
+	ss_system sys = ss_model_system(&q);
+	ss_stepper *s = ss_stepper_alloc(type, &sys, cfg, err, sizeof err);
+	if (!s) {
+		opts_error("%s", err);
+		return -1;
+	}
+	ss_stepper_free(s);
+	return 0;
+}
+
+int
+sweep_stop_requested(void *data)
+{
+	(void)data;
+	return run_interrupted();
+}
+
+char *
+sweep_journal_path(const char *out)
+{
+	size_t len = strlen(out) + 16;
+	char *path = malloc(len);
+	if (path)
+		snprintf(path, len, "%s.partial", out);
+	return path;
+}
+
+int
+sweep_journal_failed(const char *err)
+{
+	opts_error("%s", err);
+	/* "cannot create/repair" (journal.c): the disk; anything else (the file
+	 * is another sweep's, or no journal): the options */
+	return strstr(err, "cannot ") ? EXIT_OUTPUT : EXIT_USAGE;
+}
+
+size_t
+sweep_todo(const unsigned char *done, size_t n, unsigned char *todo)
+{
+	size_t count = 0;
+	for (size_t i = 0; i < n; i++) {
+		todo[i] = !done[i];
+		count += todo[i];
+	}
+	return count;
+}
