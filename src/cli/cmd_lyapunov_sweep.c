@@ -83,7 +83,8 @@ COMMON_USAGE_MODEL
 "  --ortho O         cgs (default), mgs, householder\n"
 "  --exponents K     the K leading exponents, 1..8 (default 8)\n"
 "  --last L          trace (default: lambda_8 by the sum rule, 7 vectors) or qr\n"
-"  --blocks B        batches for the standard errors (default min(32, T/dt-ortho))\n"
+"  --blocks B        batches for the standard errors (default\n"
+"                    min(32, T/dt-ortho))\n"
 "  --z Z             error-bar multiplier of the classification (default 3)\n";
 
 static const char usage2[] =

@@ -41,7 +41,7 @@ enum {
 
 #define COMMON_USAGE_INTEGRATOR                                                     \
 	"Integrator:\n"                                                             \
-	"  --method M        rk4 (fixed step, the paper's), cvode (BDF), rkck,\n"   \
+	"  --method M        rk4 (default: fixed step, the paper's), cvode (BDF), rkck,\n" \
 	"                    rk8pd, rkf45 (GSL's adaptive explicit pairs), dopri5\n" \
 	"                    (Dormand-Prince 5(4), hand-written, GSL's error norm),\n" \
 	"                    rodas4 (Rosenbrock 4(3), L-stable: for eps <= 1e-5),\n" \

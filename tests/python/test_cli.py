@@ -30,6 +30,21 @@ def test_help_and_version(run):
     assert r.returncode == 0 and r.stdout.startswith("stickslip ")
 
 
+COMMANDS = ("trajectory", "section", "bifurcation", "reproduce", "lyapunov", "fixed-point",
+            "lyapunov-sweep")
+
+
+@pytest.mark.parametrize("cmd", COMMANDS)
+def test_help_fits_a_terminal(run, cmd):
+    """Defect: a --help line wider than 80 columns, which a terminal wraps
+    (the GNU convention: 79 characters at most), or a command whose help
+    does not say its usage."""
+    r = run(cmd, "--help")
+    assert r.returncode == 0 and r.stdout.startswith("Usage: stickslip " + cmd)
+    wide = [line for line in r.stdout.splitlines() if len(line) > 79]
+    assert not wide, wide
+
+
 def test_no_command_and_unknown_command(run):
     r = run()
     assert r.returncode == 2 and "Usage" in r.stderr
