@@ -168,6 +168,49 @@ lyap_exponents_parse(const char *arg, long *k)
 	return 0;
 }
 
+int
+lyap_job_check(lyap_job *job, long kexp, long *blocks)
+{
+	job->spec.k = (size_t)kexp;
+	if (job->spec.last_from_trace && kexp != SS_MODEL_DIM) {
+		opts_error("--last: trace needs all 8 exponents (--exponents 8), got %ld; add "
+			   "--last qr", kexp);
+		return -1;
+	}
+	if (job->method.base == ss_stepper_rk4) {
+		/* an interval's end between two grid points costs a partial step,
+		 * and from there the grid restarts: the trajectory would depend
+		 * on dt-ortho */
+		double q = job->spec.dt_ortho / job->cfg.h;
+		if (fabs(q - nearbyint(q)) > 1e-9 * q) {
+			opts_error("--dt-ortho: with --method rk4 expected a whole multiple of --h = "
+				   "%g, got %g", job->cfg.h, job->spec.dt_ortho);
+			return -1;
+		}
+	}
+	if (job->cfg.jac != SS_JAC_ANALYTIC && job->method.ext == ss_stepper_cvode_block) {
+		opts_error("--jacobian: the cvode method needs the analytic Jacobian (its block "
+			   "solver uses the model's); fd is accepted with cvode-dense");
+		return -1;
+	}
+	double m = job->spec.t_total / job->spec.dt_ortho;
+	if (fabs(m - nearbyint(m)) > 1e-9 * m || m > 1e12) {
+		opts_error("--t-total: expected a whole multiple of --dt-ortho = %g (at most 1e12 "
+			   "intervals), got %g", job->spec.dt_ortho, job->spec.t_total);
+		return -1;
+	}
+	long M = (long)nearbyint(m);
+	if (*blocks == 0)   /* the default, 32 batches, or one per interval when fewer */
+		*blocks = M < 32 ? M : 32;
+	if (*blocks < 2 || *blocks > M || *blocks > 1000000) {
+		opts_error("--blocks: expected a whole number in 2..min(1e6, T/dt-ortho = %ld), "
+			   "got %ld", M, *blocks);
+		return -1;
+	}
+	job->spec.n_blocks = (size_t)*blocks;
+	return 0;
+}
+
 typedef struct {
 	const lyap_job *job;
 	double wall0, next_report;
@@ -636,46 +679,12 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 	job.params = cs.params;
 	job.cfg = cs.cfg;
 	memcpy(job.y0, cs.y0, sizeof job.y0);
-	job.spec.k = (size_t)kexp;
-	if (job.spec.last_from_trace && kexp != SS_MODEL_DIM) {
-		opts_error("--last: trace needs all 8 exponents (--exponents 8), got %ld", kexp);
+	if (lyap_job_check(&job, kexp, &blocks) != 0)
 		return EXIT_USAGE;
-	}
-	if (job.method.base == ss_stepper_rk4) {
-		/* an interval's end between two grid points costs a partial step,
-		 * and from there the grid restarts: the trajectory would depend
-		 * on dt-ortho */
-		double q = job.spec.dt_ortho / job.cfg.h;
-		if (fabs(q - nearbyint(q)) > 1e-9 * q) {
-			opts_error("--dt-ortho: with --method rk4 expected a whole multiple of --h = "
-				   "%g, got %g", job.cfg.h, job.spec.dt_ortho);
-			return EXIT_USAGE;
-		}
-	}
-	if (job.cfg.jac != SS_JAC_ANALYTIC && job.method.ext == ss_stepper_cvode_block) {
-		opts_error("--jacobian: the cvode method needs the analytic Jacobian (its block "
-			   "solver uses the model's); fd is accepted with cvode-dense");
-		return EXIT_USAGE;
-	}
-	double m = job.spec.t_total / job.spec.dt_ortho;
-	if (fabs(m - nearbyint(m)) > 1e-9 * m || m > 1e12) {
-		opts_error("--t-total: expected a whole multiple of --dt-ortho = %g (at most 1e12 "
-			   "intervals), got %g", job.spec.dt_ortho, job.spec.t_total);
-		return EXIT_USAGE;
-	}
-	long M = (long)nearbyint(m);
-	if (blocks == 0)   /* the default, 32 batches, or one per interval when fewer */
-		blocks = M < 32 ? M : 32;
-	if (blocks < 2 || blocks > M || blocks > 1000000) {
-		opts_error("--blocks: expected a whole number in 2..min(1e6, T/dt-ortho = %ld), "
-			   "got %ld", M, blocks);
-		return EXIT_USAGE;
-	}
 	if (running > 1000000) {
 		opts_error("--running: expected a whole number in 1..1e6, got %ld", running);
 		return EXIT_USAGE;
 	}
-	job.spec.n_blocks = (size_t)blocks;
 	job.spec.n_running = (size_t)running;
 	job.progress = !quiet && isatty(STDERR_FILENO);
 	job.label = NULL;   /* messages: "stickslip lyapunov: ..." already */

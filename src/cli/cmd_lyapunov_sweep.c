@@ -707,42 +707,9 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	job->params = cs.params;
 	job->cfg = cs.cfg;
 	memcpy(job->y0, cs.y0, sizeof job->y0);
-	job->spec.k = (size_t)kexp;
 	job->spec.n_running = 1;   /* a map keeps no running estimates */
-	if (job->spec.last_from_trace && kexp != SS_MODEL_DIM) {
-		opts_error("--last: trace needs all 8 exponents (--exponents 8), got %ld; add "
-			   "--last qr", kexp);
+	if (lyap_job_check(job, kexp, &blocks) != 0)
 		return EXIT_USAGE;
-	}
-	if (job->method.base == ss_stepper_rk4) {
-		/* as `stickslip lyapunov`: interval ends on RK4's grid */
-		double q = job->spec.dt_ortho / job->cfg.h;
-		if (fabs(q - nearbyint(q)) > 1e-9 * q) {
-			opts_error("--dt-ortho: with --method rk4 expected a whole multiple of --h = "
-				   "%g, got %g", job->cfg.h, job->spec.dt_ortho);
-			return EXIT_USAGE;
-		}
-	}
-	if (job->cfg.jac != SS_JAC_ANALYTIC && job->method.ext == ss_stepper_cvode_block) {
-		opts_error("--jacobian: the cvode method needs the analytic Jacobian (its block "
-			   "solver uses the model's); fd is accepted with cvode-dense");
-		return EXIT_USAGE;
-	}
-	double mm = job->spec.t_total / job->spec.dt_ortho;
-	if (fabs(mm - nearbyint(mm)) > 1e-9 * mm || mm > 1e12) {
-		opts_error("--t-total: expected a whole multiple of --dt-ortho = %g (at most 1e12 "
-			   "intervals), got %g", job->spec.dt_ortho, job->spec.t_total);
-		return EXIT_USAGE;
-	}
-	long M = (long)nearbyint(mm);
-	if (blocks == 0)
-		blocks = M < 32 ? M : 32;
-	if (blocks < 2 || blocks > M || blocks > 1000000) {
-		opts_error("--blocks: expected a whole number in 2..min(1e6, T/dt-ortho = %ld), "
-			   "got %ld", M, blocks);
-		return EXIT_USAGE;
-	}
-	job->spec.n_blocks = (size_t)blocks;
 	if (!out) {
 		opts_error("missing -o FILE.h5 (try 'stickslip lyapunov-sweep --help')");
 		return EXIT_USAGE;

@@ -42,6 +42,13 @@ typedef struct {
 int lyap_ortho_parse(const char *arg, int *ortho);
 int lyap_exponents_parse(const char *arg, long *k);
 
+/* The checks that need all of lyapunov's and lyapunov-sweep's options:
+ * --last trace with K = 8, dt-ortho on RK4's grid, the analytic Jacobian for
+ * the block solver, T a whole multiple of dt-ortho and the batch count
+ * (*blocks 0: the default, 32 or one per interval when fewer; set here).
+ * Sets job->spec.k and n_blocks; 0, or -1 after a message. */
+int lyap_job_check(lyap_job *job, long kexp, long *blocks);
+
 /* Run it: an exit code (EXIT_OK, EXIT_USAGE, EXIT_SOLVER, EXIT_INTERRUPT)
  * after printing any error; *out the result on EXIT_OK; *cpu the CPU
  * seconds (of the calling thread). */
