@@ -24,8 +24,8 @@
  *        row, |G fk'| |u| for the rounding of u = V0 - V2.  The inputs
  *        y +- h e_j are exact doubles, so only the evaluation rounds;
  *   K    = 16: each evaluation of the longest row (V2') rounds ~25 times,
- *        each time by <= macheps/2 relative to F_i, tanh within 3 ulps
- *        (the library's, 2 of libm's: part 3 below), so
+ *        each time by <= macheps/2 relative to F_i, tanh within 2.5 ulps
+ *        of the exact value (check_tanh), so
  *        one f_i is within 16 macheps F_i; the difference of two such values
  *        divided by 2h gives 16 macheps F_i / h.
  * With two steps h and h/2 (Richardson) c h^2/4 is eliminated:
@@ -50,15 +50,17 @@
  * error of 1e-4 max(|J_ij|, 1) in every nonlinear entry of the V2' row.
  *
  * The model's tanh (ss_model_tanh, src/model_impl.h: libm's below 0.55, one
- * exp up to 20, +-1 beyond) against libm's tanh on a grid of 5e6 points
- * over [-25, 25] plus 0, tiny and huge arguments: within 2 ulps of libm's
- * (its derivation: the roundings of exp, 1 - e, 1 + e and the quotient),
- * libm's bit for bit where it is libm's or rounds to +-1, odd exactly.  A
- * wrong branch (1 + e for 1 - e, exp(-a) for exp(-2a)) is off by O(1).
- * Where the tests below compare the model with eqs. (8)-(9) typed in with
- * libm's tanh, each tanh value contributes <= 2 ulps <= 2 macheps relative
- * (the values compared are >= 0.5 in magnitude wherever the library's
- * branch differs from libm's), which their tolerances add.
+ * exp up to 20, +-1 beyond) on a grid of 5e6 points over [-25, 25] plus 0,
+ * tiny and huge arguments: within 2.5 ulps of the exact value (tanhl; see
+ * check_tanh for the derivation and the fallback), libm's bit for bit where
+ * it is libm's or rounds to +-1, odd exactly.  A wrong branch (1 + e for
+ * 1 - e, exp(-a) for exp(-2a)) is off by O(1); a threshold of 0.1 instead
+ * of 0.55 leaves libm's range.  Where the tests below compare the model with
+ * eqs. (8)-(9) typed in with libm's tanh, each tanh value contributes its
+ * distance from libm's, <= 2.5 + 2 (glibc's own, documented and seen here:
+ * 2.07) = 4.5 ulps <= 4.5 macheps relative (an ulp is <= macheps relative
+ * for values >= 0.5 in magnitude, which they are wherever the branch
+ * differs from libm's), which their tolerances add.
  */
 #include <stdlib.h>
 
@@ -177,15 +179,16 @@ check_state(const char *name, double N, double u)
 		double fk = P.mu0 * tanh(uu / P.eps) - P.alpha * uu + P.beta * uu * uu * uu;
 		double th = tanh(Nget / P.eps);
 		/* Stribeck sum: 8 roundings over its terms' magnitudes, plus
-		 * 2 macheps mu0 for its tanh (see the opening comment);
-		 * the contact's cube: 4 roundings plus 3 x 2 macheps. */
+		 * 4.5 macheps mu0 for its tanh (see the opening comment);
+		 * the contact's cube: 4 roundings plus 3 x 4.5 macheps; the
+		 * friction both and 8 roundings of its own. */
 		double fk_mag = P.mu0 + P.alpha * fabs(uu) + P.beta * fabs(uu * uu * uu);
 		CHECK_CLOSE("eq. (8) stribeck", ss_model_stribeck(&P, uu), fk,
-			    10 * DBL_EPSILON * fk_mag);
+			    12.5 * DBL_EPSILON * fk_mag);
 		CHECK_CLOSE("eq. (9) contact", ss_model_contact(&P, Nget), th * th * th,
-			    10 * DBL_EPSILON * th * th * th);
+			    17.5 * DBL_EPSILON * th * th * th);
 		CHECK_CLOSE("friction = fk N fn", fr, fk * Nget * th * th * th,
-			    16 * DBL_EPSILON * fk_mag * Nget * th * th * th);
+			    26 * DBL_EPSILON * fk_mag * Nget * th * th * th);
 	}
 	/* N by definition; four roundings in each of two orderings. */
 	CHECK_CLOSE("normal force", Nget, P.fg - P.e1 * y[SS_Y1] + P.e2 * y[SS_PHI],
@@ -257,35 +260,58 @@ ulps_apart(double a, double b)
 	return (double)llabs(ia - ib);
 }
 
+/* |got - ref| in ulps of the double nearest ref (ref in long double). */
+static double
+ulps_off(double got, long double ref)
+{
+	double r = (double)ref;
+	double ulp = nextafter(fabs(r), INFINITY) - fabs(r);
+	return (double)(fabsl((long double)got - ref) / ulp);
+}
+
 static void
 check_tanh(void)
 {
-	double worst = 0, x_worst = 0;
+	/* Against the exact value where long double carries >= 8 more bits
+	 * (x86's 64-bit significand, quad elsewhere): ss_model_tanh's own
+	 * error, whatever the platform's libm.  Bound 2.5 ulps: exp within
+	 * 1 ulp of e, which 1 - e and 1 + e scale by e/(1 - e) <= 1/2 and
+	 * e/(1 + e) <= 1/4 (e <= 1/3), plus half an ulp for each of the two
+	 * roundings and the quotient (measured: 1.49).  Where long double is
+	 * no wider, against libm's tanh with 2.5 plus libm's own error,
+	 * <= 2 ulps on glibc's own account. */
+	const int exact = LDBL_MANT_DIG >= DBL_MANT_DIG + 8;
+	const double bound = exact ? 2.5 : 4.5;
+	double worst = 0, x_worst = 0, worst_libm = 0;
 	long libm_changed = 0, odd_broken = 0;
 	for (long i = -2500000; i <= 2500000; i++) {
 		double x = 1e-5 * (double)i + 3.7e-7;   /* off the grid's round numbers */
 		double got = ss_model_tanh(x), want = tanh(x);
-		double d = ulps_apart(got, want);
+		int ours = fabs(x) >= 0.55 && fabs(x) < 20;   /* elsewhere it is libm's */
+		double d = !ours ? 0 : exact ? ulps_off(got, tanhl((long double)x))
+					     : ulps_apart(got, want);
 		if (d > worst) {
 			worst = d;
 			x_worst = x;
 		}
+		worst_libm = fmax(worst_libm, ulps_apart(got, want));
 		if ((fabs(x) < 0.55 || fabs(x) >= 20) && got != want)
 			libm_changed++;
 		if (ss_model_tanh(-x) != -got)
 			odd_broken++;
 	}
-	printf("ss_model_tanh vs libm over [-25, 25]: at most %.0f ulp apart (x = %.6g)\n",
-	       worst, x_worst);
-	CHECK(worst <= 2, "ss_model_tanh is %.0f ulps off libm's tanh at x = %.17g", worst,
-	      x_worst);
+	printf("ss_model_tanh over 0.55 <= |x| < 20: at most %.2f ulps off %s (x = %.6g); "
+	       "%.0f off libm's over [-25, 25]\n", worst, exact ? "the exact value" : "libm's",
+	       x_worst, worst_libm);
+	CHECK(worst <= bound, "ss_model_tanh is %.2f ulps off at x = %.17g (bound %.1f)", worst,
+	      x_worst, bound);
 	CHECK(libm_changed == 0, "ss_model_tanh differs from libm where it should be libm's "
 	      "(|x| < 0.55 or >= 20): %ld points", libm_changed);
 	CHECK(odd_broken == 0, "ss_model_tanh not odd at %ld points", odd_broken);
 	const double special[] = { 0.0, 1e-300, 1e-10, 0.55, 19.06, 20.0, 1e3, INFINITY };
 	for (size_t k = 0; k < sizeof special / sizeof special[0]; k++) {
 		double x = special[k];
-		CHECK(ulps_apart(ss_model_tanh(x), tanh(x)) <= 2,
+		CHECK(ulps_apart(ss_model_tanh(x), tanh(x)) <= bound,
 		      "ss_model_tanh(%.17g) = %.17g, libm %.17g", x, ss_model_tanh(x), tanh(x));
 	}
 	CHECK_SAME("ss_model_tanh(-0) keeps the sign", copysign(1.0, ss_model_tanh(-0.0)), -1.0);

@@ -62,6 +62,29 @@ def agrees(x_natural, band_natural, text):
     return abs(x_natural / LN2 - p) <= math.sqrt(2) * band_natural / LN2 + u / 2
 
 
+# Chaotic rows (V0 = 0.002): the paper's value and ours are each one
+# realisation of a finite-T average, and which realisation a run gives depends
+# on the platform's last bits (FMA contraction, libm's variant), so the test
+# may not rest on the realisation-dependent zero band, whose half-window term
+# is itself noise.  Measured over 30 realisations (3 rounding variants x 10
+# states X1(0) = k 1e-13, T = 1e5): the batch-means std. errors are right (the
+# spread of the runs / mean se = 0.9 .. 1.2), our lambda_2 sits 2.6 spreads
+# below the printed 0.0081, and under table1_scene.c's rule the verdict on
+# lambda_2 came within 3e-5 (2 % of its threshold) of flipping: ~2 % of
+# platforms would fail.  The test therefore uses a threshold that does not
+# shrink with a lucky band: z std. errors of the difference of two runs of
+# the same T (ours and the paper's, whose error is taken equal to ours),
+# z = 5: a false failure ~2e-4 over the row (Gaussian model of the 30 runs);
+# the smallest margin over the 30 was then 5.7e-4.
+Z_CHAOTIC = 5.0
+CHAOTIC_ROWS = {"0.002"}
+
+
+def agrees_chaotic(x_natural, se_natural, text):
+    p, u = float(text), 10.0 ** -decimals(text)
+    return abs(x_natural / LN2 - p) <= Z_CHAOTIC * math.sqrt(2) * se_natural / LN2 + u / 2
+
+
 # --- 1. the command-line contract ---------------------------------------------
 
 def test_help(run):
@@ -280,14 +303,19 @@ CORRECTED = {("0.002", 7): "-0.0100", ("0.032", 4): "-0.0078", ("0.05", 7): "-0.
 def test_table1_row(run, tmp_path, v0, T, differs):
     tab = published()[v0]
     s = spectrum(run, tmp_path, v0, *QUICK, "--t-total", T)
+    chaotic = v0 in CHAOTIC_ROWS
     for i in range(1, 9):
         x, b = s["exponents"][i - 1], s["zero_band"][i - 1]
+        if chaotic:   # one realisation: see agrees_chaotic
+            ok = lambda text: agrees_chaotic(x, s["stderr"][i - 1], text)  # noqa: E731
+        else:         # periodic and fixed-point rows: the same to 5 digits on every platform
+            ok = lambda text: agrees(x, b, text)  # noqa: E731
         if i in differs:
-            assert not agrees(x, b, tab[i - 1]), (v0, i, differs[i])
+            assert not ok(tab[i - 1]), (v0, i, differs[i])
             if (v0, i) in CORRECTED:   # and the corrected value does agree
-                assert agrees(x, b, CORRECTED[(v0, i)]), (v0, i, x / LN2)
+                assert ok(CORRECTED[(v0, i)]), (v0, i, x / LN2)
         else:
-            assert agrees(x, b, tab[i - 1]), (v0, i, tab[i - 1], x / LN2, b / LN2)
+            assert ok(tab[i - 1]), (v0, i, tab[i - 1], x / LN2, b / LN2)
 
 
 def test_chaotic_transient_at_0005(run, tmp_path):
