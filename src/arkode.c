@@ -45,53 +45,41 @@
 #include <string.h>
 
 #include <arkode/arkode_arkstep.h>
-#include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "stickslip/ss_stepper.h"
 #include "stepper_impl.h"
-#include "sun_compat.h"
+#include "sun_common.h"
 
 typedef struct {
+	ss_sun_common sun;     /* first: SUNDIALS' user data is read as either */
 	const char *name;
 	int implicit;
-	ss_system sys;
 	ss_stepper_config cfg;
-	SUNContext ctx;
-	void *mem;
-	N_Vector y;
-	SUNMatrix A;
-	SUNLinearSolver LS;
-	double *jbuf;          /* row-major Jacobian from the system */
-	ss_sun_route route;
-	char last_msg[512];    /* ARKODE's last error message */
-	double t_last;         /* time of the solution in y (reset or output) */
 	double t_acc, *y_acc;  /* the last accepted step (ARKStepSetPostprocessStepFn):
 				  on failure ARKODE's tret is the time of the failed
 				  stage, not of its y */
 	int initialised;
-	ss_event_fn ev_g;
-	int ev_dir;
-	void *ev_data;
-	int roots_on;
 } ark_state;
+
+static const ss_sun_root_api ark_roots = {
+	ARKStepRootInit, ARKStepSetRootDirection, ARKStepSetNoInactiveRootWarn,
+};
 
 static int
 rhs_wrap(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
 {
 	ark_state *s = data;
-	double *f = N_VGetArrayPointer(ydot);
-	if (s->sys.rhs(t, N_VGetArrayPointer(y), f, s->sys.params) != SS_SUCCESS)
-		return -1;
-	if (ss_all_finite(f, s->sys.dim))
-		return 0;
+	int r = ss_sun_rhs_eval(&s->sun, t, y, ydot);
+	if (r <= 0)
+		return r;
 	/* Not finite: recoverable (a smaller step), unless the step tried is
 	 * down to a few ulps of t, where ARKODE would go on cutting it and spin
 	 * at a fixed t until max_steps (it did: 1e5 steps at t = 1.03 in
 	 * test_arkode.c), as CVODE did before the same check in cvode.c. */
 	sunrealtype h = 0;
-	if (ARKStepGetCurrentStep(s->mem, &h) == ARK_SUCCESS
+	if (ARKStepGetCurrentStep(s->sun.mem, &h) == ARK_SUCCESS
 	    && fabs(h) <= 4 * DBL_EPSILON * fabs(t))
 		return -1;
 	return 1;
@@ -102,66 +90,8 @@ post_step(sunrealtype t, N_Vector y, void *data)
 {
 	ark_state *s = data;
 	s->t_acc = t;
-	memcpy(s->y_acc, N_VGetArrayPointer(y), s->sys.dim * sizeof(double));
+	memcpy(s->y_acc, N_VGetArrayPointer(y), s->sun.sys.dim * sizeof(double));
 	return 0;
-}
-
-static int
-jac_wrap(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *data,
-	 N_Vector t1, N_Vector t2, N_Vector t3)
-{
-	ark_state *s = data;
-	const size_t n = s->sys.dim;
-	(void)fy; (void)t1; (void)t2; (void)t3;
-	if (s->sys.jac(t, N_VGetArrayPointer(y), s->jbuf, NULL, s->sys.params) != SS_SUCCESS)
-		return -1;
-	for (size_t i = 0; i < n; i++)
-		for (size_t j = 0; j < n; j++)
-			SM_ELEMENT_D(J, (sunindextype)i, (sunindextype)j) = s->jbuf[i * n + j];
-	return ss_all_finite(s->jbuf, n * n) ? 0 : 1;
-}
-
-static int
-root_wrap(sunrealtype t, N_Vector y, sunrealtype *g, void *data)
-{
-	ark_state *s = data;
-	g[0] = s->ev_g(t, N_VGetArrayPointer(y), s->ev_data);
-	return isfinite(g[0]) ? 0 : -1;
-}
-
-static int
-ark_set_event(void *vs, ss_event_fn g, int direction, void *data)
-{
-	ark_state *s = vs;
-	s->ev_g = g;
-	s->ev_dir = direction;
-	s->ev_data = data;
-	return SS_SUCCESS;
-}
-
-static int
-setup_roots(ark_state *s)
-{
-	if (!s->ev_g) {
-		if (s->roots_on && ARKStepRootInit(s->mem, 0, NULL) != ARK_SUCCESS)
-			return SS_ESOLVER;
-		s->roots_on = 0;
-		return SS_SUCCESS;
-	}
-	int dir = s->ev_dir;
-	if (ARKStepRootInit(s->mem, 1, root_wrap) != ARK_SUCCESS
-	    || ARKStepSetRootDirection(s->mem, &dir) != ARK_SUCCESS
-	    || ARKStepSetNoInactiveRootWarn(s->mem) != ARK_SUCCESS)
-		return SS_ESOLVER;
-	s->roots_on = 1;
-	return SS_SUCCESS;
-}
-
-static void
-keep_msg(const char *msg, void *data)
-{
-	ark_state *s = data;
-	ss_msg(s->last_msg, sizeof s->last_msg, "%s", msg);
 }
 
 static int
@@ -190,17 +120,9 @@ ark_free(void *vs)
 	ark_state *s = vs;
 	if (!s)
 		return;
-	if (s->mem)
-		ARKStepFree(&s->mem);
-	if (s->LS)
-		SUNLinSolFree(s->LS);
-	if (s->A)
-		SUNMatDestroy(s->A);
-	if (s->y)
-		N_VDestroy(s->y);
-	if (s->ctx)
-		SUNContext_Free(&s->ctx);
-	free(s->jbuf);
+	if (s->sun.mem)
+		ARKStepFree(&s->sun.mem);
+	ss_sun_common_free(&s->sun);
 	free(s->y_acc);
 	free(s);
 }
@@ -214,19 +136,14 @@ ark_alloc(const char *name, int implicit, const ss_system *sys, const ss_stepper
 		goto nomem;
 	s->name = name;
 	s->implicit = implicit;
-	s->sys = *sys;
 	s->cfg = *cfg;
 	if (implicit && cfg->jac == SS_JAC_ANALYTIC && !sys->jac) {
 		ss_msg(msg, len, "%s: analytic Jacobian asked for, but the system has none", name);
 		ark_free(s);
 		return NULL;
 	}
-	s->jbuf = malloc(sys->dim * sys->dim * sizeof(double));
 	s->y_acc = malloc(sys->dim * sizeof(double));
-	if (!s->jbuf || !s->y_acc || ss_sun_context_create(&s->ctx) != 0)
-		goto nomem;
-	s->y = N_VNew_Serial((sunindextype)sys->dim, s->ctx);
-	if (!s->y)
+	if (!s->y_acc || ss_sun_common_init(&s->sun, sys, 1) != 0)
 		goto nomem;
 	return s;
 nomem:
@@ -254,42 +171,42 @@ static int
 ark_reset(void *vs, double t0, const double y0[])
 {
 	ark_state *s = vs;
-	memcpy(N_VGetArrayPointer(s->y), y0, s->sys.dim * sizeof(double));
-	memcpy(s->y_acc, y0, s->sys.dim * sizeof(double));
-	s->t_last = s->t_acc = t0;
+	ss_sun_common *c = &s->sun;
+	memcpy(N_VGetArrayPointer(c->y), y0, c->sys.dim * sizeof(double));
+	memcpy(s->y_acc, y0, c->sys.dim * sizeof(double));
+	c->t_last = s->t_acc = t0;
 	ARKRhsFn fe = s->implicit ? NULL : rhs_wrap, fi = s->implicit ? rhs_wrap : NULL;
 	if (s->initialised) {
-		if (ARKStepReInit(s->mem, fe, fi, t0, s->y) != ARK_SUCCESS
-		    || ARKStepSetInitStep(s->mem, s->cfg.h) != ARK_SUCCESS)
+		if (ARKStepReInit(c->mem, fe, fi, t0, c->y) != ARK_SUCCESS
+		    || ARKStepSetInitStep(c->mem, s->cfg.h) != ARK_SUCCESS)
 			return SS_ESOLVER;
-		return setup_roots(s);
+		return ss_sun_setup_roots(c, &ark_roots);
 	}
-	s->mem = ARKStepCreate(fe, fi, t0, s->y, s->ctx);
-	if (!s->mem)
+	c->mem = ARKStepCreate(fe, fi, t0, c->y, c->ctx);
+	if (!c->mem)
 		return SS_ENOMEM;
-	s->route.fn = keep_msg;
-	s->route.data = s;
-	ss_sun_route_arkode_errors(s->ctx, s->mem, &s->route);
-	if (ARKStepSetUserData(s->mem, s) != ARK_SUCCESS
-	    || ARKStepSStolerances(s->mem, s->cfg.rtol, s->cfg.atol) != ARK_SUCCESS
-	    || ARKStepSetMaxNumSteps(s->mem, s->cfg.max_steps) != ARK_SUCCESS
-	    || ARKStepSetPostprocessStepFn(s->mem, post_step) != ARK_SUCCESS
-	    || ARKStepSetInitStep(s->mem, s->cfg.h) != ARK_SUCCESS)
+	ss_sun_route_arkode_errors(c->ctx, c->mem, ss_sun_keep_errors(c));
+	if (ARKStepSetUserData(c->mem, s) != ARK_SUCCESS
+	    || ARKStepSStolerances(c->mem, s->cfg.rtol, s->cfg.atol) != ARK_SUCCESS
+	    || ARKStepSetMaxNumSteps(c->mem, s->cfg.max_steps) != ARK_SUCCESS
+	    || ARKStepSetPostprocessStepFn(c->mem, post_step) != ARK_SUCCESS
+	    || ARKStepSetInitStep(c->mem, s->cfg.h) != ARK_SUCCESS)
 		return SS_ESOLVER;
-	if (s->cfg.h_max > 0 && ARKStepSetMaxStep(s->mem, s->cfg.h_max) != ARK_SUCCESS)
+	if (s->cfg.h_max > 0 && ARKStepSetMaxStep(c->mem, s->cfg.h_max) != ARK_SUCCESS)
 		return SS_ESOLVER;
 	if (s->implicit) {
-		if (ARKStepSetTableNum(s->mem, ARKODE_ESDIRK547L2SA2_7_4_5, ARKODE_ERK_NONE)
+		if (ARKStepSetTableNum(c->mem, ARKODE_ESDIRK547L2SA2_7_4_5, ARKODE_ERK_NONE)
 		    != ARK_SUCCESS)
 			return SS_ESOLVER;
-		sunindextype n = (sunindextype)s->sys.dim;
-		s->A = SUNDenseMatrix(n, n, s->ctx);
-		s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx);
-		if (!s->A || !s->LS)
+		sunindextype n = (sunindextype)c->sys.dim;
+		c->A = SUNDenseMatrix(n, n, c->ctx);
+		c->LS = SUNLinSol_Dense(c->y, c->A, c->ctx);
+		if (!c->A || !c->LS)
 			return SS_ENOMEM;
-		if (ARKStepSetLinearSolver(s->mem, s->LS, s->A) != ARK_SUCCESS)
+		if (ARKStepSetLinearSolver(c->mem, c->LS, c->A) != ARK_SUCCESS)
 			return SS_ESOLVER;
-		if (s->cfg.jac == SS_JAC_ANALYTIC && ARKStepSetJacFn(s->mem, jac_wrap) != ARK_SUCCESS)
+		if (s->cfg.jac == SS_JAC_ANALYTIC
+		    && ARKStepSetJacFn(c->mem, ss_sun_jac_dense) != ARK_SUCCESS)
 			return SS_ESOLVER;
 		/* ARKODE's defaults (trivial predictor, Newton matrix kept up to 20
 		 * steps) let the modified Newton iteration stop short: on the
@@ -299,42 +216,40 @@ ark_reset(void *vs, double t0, const double y0[])
 		 * predictor and a fresh matrix each step (the Jacobian jumps at
 		 * every stick-slip transition; an 8 x 8 LU costs little) bring both
 		 * to the tolerance: 2.9e-10 and 4e-11 (README, "Which integrator"). */
-		if (ARKStepSetPredictorMethod(s->mem, 1) != ARK_SUCCESS
-		    || ARKStepSetLSetupFrequency(s->mem, 1) != ARK_SUCCESS)
+		if (ARKStepSetPredictorMethod(c->mem, 1) != ARK_SUCCESS
+		    || ARKStepSetLSetupFrequency(c->mem, 1) != ARK_SUCCESS)
 			return SS_ESOLVER;
-	} else if (ARKStepSetTableNum(s->mem, ARKODE_DIRK_NONE, ARKODE_DORMAND_PRINCE_7_4_5)
+	} else if (ARKStepSetTableNum(c->mem, ARKODE_DIRK_NONE, ARKODE_DORMAND_PRINCE_7_4_5)
 		   != ARK_SUCCESS) {
 		return SS_ESOLVER;
 	}
 	s->initialised = 1;
-	return setup_roots(s);
+	return ss_sun_setup_roots(c, &ark_roots);
 }
 
 static int
 ark_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
 {
 	ark_state *s = vs;
+	ss_sun_common *c = &s->sun;
 	sunrealtype tret = 0;
-	s->last_msg[0] = '\0';
-	if (t_out == s->t_last) {   /* ARKODE refuses tout == t0 (ARK_TOO_CLOSE) */
-		memcpy(y, N_VGetArrayPointer(s->y), s->sys.dim * sizeof(double));
+	c->last_msg[0] = '\0';
+	if (t_out == c->t_last) {   /* ARKODE refuses tout == t0 (ARK_TOO_CLOSE) */
+		memcpy(y, N_VGetArrayPointer(c->y), c->sys.dim * sizeof(double));
 		*t = t_out;
 		return SS_SUCCESS;
 	}
-	int flag = ARKStepEvolve(s->mem, t_out, s->y, &tret, ARK_NORMAL);
+	int flag = ARKStepEvolve(c->mem, t_out, c->y, &tret, ARK_NORMAL);
 	if (flag >= 0) {
-		memcpy(y, N_VGetArrayPointer(s->y), s->sys.dim * sizeof(double));
+		memcpy(y, N_VGetArrayPointer(c->y), c->sys.dim * sizeof(double));
 		*t = tret;
-		s->t_last = tret;
+		c->t_last = tret;
 		return flag == ARK_ROOT_RETURN ? SS_EVENT : SS_SUCCESS;
 	}
 	/* The failure contract: the last accepted step, as post_step saw it. */
-	memcpy(y, s->y_acc, s->sys.dim * sizeof(double));
+	memcpy(y, s->y_acc, c->sys.dim * sizeof(double));
 	*t = s->t_acc;
-	char *name = ARKStepGetReturnFlagName(flag);   /* malloc'ed by SUNDIALS */
-	ss_msg(reason, len, "%s%s%s", name ? name : "ARKODE error",
-	       s->last_msg[0] ? ": " : "", s->last_msg);
-	free(name);
+	ss_sun_reason(c, ARKStepGetReturnFlagName(flag), "ARKODE error", reason, len);
 	switch (flag) {
 	case ARK_TOO_MUCH_WORK:
 		return SS_EMAXSTEPS;
@@ -355,35 +270,36 @@ ark_stats(const void *vs, ss_stepper_stats *st)
 	const ark_state *s = vs;
 	long v = 0, fe = 0, fi = 0, lrhs = 0;
 	sunrealtype h = 0;
+	void *mem = s->sun.mem;
 	if (!s->initialised)
 		return;
-	ARKStepGetNumSteps(s->mem, &v);
+	ARKStepGetNumSteps(mem, &v);
 	st->steps = v;
-	ARKStepGetNumRhsEvals(s->mem, &fe, &fi);
+	ARKStepGetNumRhsEvals(mem, &fe, &fi);
 	if (s->implicit) {
-		ARKStepGetNumLinRhsEvals(s->mem, &lrhs);   /* difference-quotient Jacobian */
-		ARKStepGetNumJacEvals(s->mem, &v);
+		ARKStepGetNumLinRhsEvals(mem, &lrhs);   /* difference-quotient Jacobian */
+		ARKStepGetNumJacEvals(mem, &v);
 		st->jac_evals = v;
-		ARKStepGetNumLinSolvSetups(s->mem, &v);
+		ARKStepGetNumLinSolvSetups(mem, &v);
 		st->lin_setups = v;
-		ARKStepGetNumNonlinSolvConvFails(s->mem, &v);
+		ARKStepGetNumNonlinSolvConvFails(mem, &v);
 		st->conv_fails = v;
 	}
 	st->rhs_evals = fe + fi + lrhs;
-	ARKStepGetNumErrTestFails(s->mem, &v);
+	ARKStepGetNumErrTestFails(mem, &v);
 	st->err_test_fails = v;
-	ARKStepGetLastStep(s->mem, &h);
+	ARKStepGetLastStep(mem, &h);
 	st->last_h = h;
 }
 
 const ss_stepper_type ss_arkode_erk_type = {
 	"arkode-erk", erk_check, erk_alloc, ark_reset, ark_advance, ark_stats, ark_free,
-	ark_set_event,
+	ss_sun_set_event,
 };
 
 const ss_stepper_type ss_arkode_esdirk_type = {
 	"arkode-esdirk", esdirk_check, esdirk_alloc, ark_reset, ark_advance, ark_stats, ark_free,
-	ark_set_event,
+	ss_sun_set_event,
 };
 
 const ss_stepper_type *const ss_stepper_arkode_erk = &ss_arkode_erk_type;

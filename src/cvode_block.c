@@ -37,18 +37,16 @@
 #include "stickslip/ss_lyapunov.h"
 #include "stepper_impl.h"
 #include "nvector_fast.h"
-#include "sun_compat.h"
+#include "sun_common.h"
 #include "tangent_impl.h"
 
 typedef struct {
-	ss_system sys;          /* the extended system */
+	ss_sun_common sun;      /* first: SUNDIALS' user data is read as either;
+				   sun.sys is the extended system, sun.LS the
+				   block solver below, no sun.A, jbuf or event */
 	const ss_system *base;
 	size_t n, k;
 	ss_stepper_config cfg;
-	SUNContext ctx;
-	void *mem;
-	N_Vector y;
-	SUNLinearSolver LS;
 	double *J;              /* n x n base Jacobian at ypred of the last solve */
 	double *LU;             /* n x n factors of I - gamma J */
 	size_t *piv;
@@ -56,9 +54,6 @@ typedef struct {
 	double gamma_last;      /* ... and gamma; NAN: none yet */
 	long jac_evals;
 	ss_stepper_stats acc;   /* counters of the runs before the last reset */
-	ss_sun_route route;
-	char last_msg[512];
-	double t_last;
 	int initialised;
 } cvb_state;
 
@@ -149,7 +144,7 @@ ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol
 	void *ud;
 	(void)A;
 	(void)tol;
-	if (CVodeGetNonlinearSystemData(s->mem, &tcur, &ypred, &yn, &fn, &gamma, &rl1, &zn1,
+	if (CVodeGetNonlinearSystemData(s->sun.mem, &tcur, &ypred, &yn, &fn, &gamma, &rl1, &zn1,
 					&ud) != CV_SUCCESS)
 		return -1;
 	/* The Newton iterations of one step share ypred and gamma: factor
@@ -176,7 +171,7 @@ ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol
 		s->gamma_last = gamma;
 	}
 	double *xb = N_VGetArrayPointer(x);
-	memcpy(xb, N_VGetArrayPointer(b), s->sys.dim * sizeof(double));
+	memcpy(xb, N_VGetArrayPointer(b), s->sun.sys.dim * sizeof(double));
 	for (size_t blk = 0; blk <= s->k; blk++)
 		lu_solve(n, s->LU, s->piv, xb + blk * n);
 	/* q has a zero row in J_ext: M = 1 there, x = b */
@@ -188,33 +183,6 @@ ls_free(SUNLinearSolver S)
 {
 	SUNLinSolFreeEmpty(S);
 	return 0;
-}
-
-static int
-rhs_wrap(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
-{
-	cvb_state *s = data;
-	double *f = N_VGetArrayPointer(ydot);
-	if (s->sys.rhs(t, N_VGetArrayPointer(y), f, s->sys.params) != SS_SUCCESS)
-		return -1;
-	if (ss_all_finite(f, s->sys.dim))
-		return 0;
-	/* As cvode.c: recoverable unless the step is down to a few ulps of t. */
-	sunrealtype tcur, gamma = 0, rl1 = 0;
-	N_Vector ypred, yn, fn, zn1;
-	void *ud;
-	if (CVodeGetNonlinearSystemData(s->mem, &tcur, &ypred, &yn, &fn, &gamma, &rl1, &zn1,
-					&ud) == CV_SUCCESS
-	    && fabs(gamma) <= 4 * DBL_EPSILON * fabs(t) * fabs(rl1))
-		return -1;
-	return 1;
-}
-
-static void
-keep_msg(const char *msg, void *data)
-{
-	cvb_state *s = data;
-	ss_msg(s->last_msg, sizeof s->last_msg, "%s", msg);
 }
 
 static int
@@ -236,13 +204,8 @@ cvb_free(void *vs)
 	cvb_state *s = vs;
 	if (!s)
 		return;
-	CVodeFree(&s->mem);
-	if (s->LS)
-		SUNLinSolFree(s->LS);
-	if (s->y)
-		N_VDestroy(s->y);
-	if (s->ctx)
-		SUNContext_Free(&s->ctx);
+	CVodeFree(&s->sun.mem);
+	ss_sun_common_free(&s->sun);
 	free(s->J);
 	free(s->LU);
 	free(s->piv);
@@ -261,7 +224,6 @@ cvb_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t 
 	cvb_state *s = calloc(1, sizeof *s);
 	if (!s)
 		goto nomem;
-	s->sys = *sys;
 	s->base = ss_tangent_base(tg);
 	s->n = s->base->dim;
 	s->k = ss_tangent_k(tg);
@@ -271,21 +233,19 @@ cvb_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t 
 	s->piv = malloc(s->n * sizeof(size_t));
 	s->ypred_last = calloc(s->n, sizeof(double));
 	s->gamma_last = NAN;
-	if (!s->J || !s->LU || !s->piv || !s->ypred_last || ss_sun_context_create(&s->ctx) != 0)
+	if (!s->J || !s->LU || !s->piv || !s->ypred_last
+	    || ss_sun_common_init(&s->sun, sys, 0) != 0)
 		goto nomem;
-	s->y = N_VNew_Serial((sunindextype)sys->dim, s->ctx);
-	s->mem = CVodeCreate(CV_BDF, s->ctx);
-	s->LS = SUNLinSolNewEmpty(s->ctx);
-	if (!s->y || !s->mem || !s->LS)
+	s->sun.mem = CVodeCreate(CV_BDF, s->sun.ctx);
+	s->sun.LS = SUNLinSolNewEmpty(s->sun.ctx);
+	if (!s->sun.mem || !s->sun.LS)
 		goto nomem;
-	ss_nvector_fast(s->y);   /* before CVodeInit clones it */
-	s->LS->content = s;
-	s->LS->ops->gettype = ls_type;
-	s->LS->ops->solve = ls_solve;
-	s->LS->ops->free = ls_free;
-	s->route.fn = keep_msg;
-	s->route.data = s;
-	ss_sun_route_errors(s->ctx, s->mem, &s->route);
+	ss_nvector_fast(s->sun.y);   /* before CVodeInit clones it */
+	s->sun.LS->content = s;
+	s->sun.LS->ops->gettype = ls_type;
+	s->sun.LS->ops->solve = ls_solve;
+	s->sun.LS->ops->free = ls_free;
+	ss_sun_route_errors(s->sun.ctx, s->sun.mem, ss_sun_keep_errors(&s->sun));
 	return s;
 nomem:
 	ss_msg(msg, len, "cvode-block: out of memory");
@@ -327,7 +287,7 @@ ewt_fn(N_Vector z, N_Vector w, void *data)
 	cvb_state *s = data;
 	const double *zd = N_VGetArrayPointer(z);
 	double *wd = N_VGetArrayPointer(w);
-	const size_t n = s->n, dim = s->sys.dim;
+	const size_t n = s->n, dim = s->sun.sys.dim;
 	const double rtol = s->cfg.rtol, atol = s->cfg.atol;
 	for (size_t i = 0; i < n; i++)
 		wd[i] = 1.0 / (rtol * fabs(zd[i]) + atol);
@@ -350,8 +310,9 @@ static int
 cvb_reset(void *vs, double t0, const double y0[])
 {
 	cvb_state *s = vs;
-	memcpy(N_VGetArrayPointer(s->y), y0, s->sys.dim * sizeof(double));
-	s->t_last = t0;
+	ss_sun_common *c = &s->sun;
+	memcpy(N_VGetArrayPointer(c->y), y0, c->sys.dim * sizeof(double));
+	c->t_last = t0;
 	if (s->initialised) {
 		ss_stepper_stats now;
 		cvb_stats_now(s, &now);
@@ -360,78 +321,28 @@ cvb_reset(void *vs, double t0, const double y0[])
 		s->acc.lin_setups += now.lin_setups;
 		s->acc.err_test_fails += now.err_test_fails;
 		s->acc.conv_fails += now.conv_fails;
-		return CVodeReInit(s->mem, t0, s->y) == CV_SUCCESS ? SS_SUCCESS : SS_ESOLVER;
+		return CVodeReInit(c->mem, t0, c->y) == CV_SUCCESS ? SS_SUCCESS : SS_ESOLVER;
 	}
-	if (CVodeInit(s->mem, rhs_wrap, t0, s->y) != CV_SUCCESS
-	    || CVodeSetUserData(s->mem, s) != CV_SUCCESS
-	    || CVodeWFtolerances(s->mem, ewt_fn) != CV_SUCCESS
-	    || CVodeSetMaxNumSteps(s->mem, s->cfg.max_steps) != CV_SUCCESS
-	    || CVodeSetInitStep(s->mem, s->cfg.h) != CV_SUCCESS
-	    || CVodeSetLinearSolver(s->mem, s->LS, NULL) != CV_SUCCESS)
+	if (CVodeInit(c->mem, ss_sun_cvode_rhs, t0, c->y) != CV_SUCCESS
+	    || CVodeSetUserData(c->mem, s) != CV_SUCCESS
+	    || CVodeWFtolerances(c->mem, ewt_fn) != CV_SUCCESS
+	    || CVodeSetMaxNumSteps(c->mem, s->cfg.max_steps) != CV_SUCCESS
+	    || CVodeSetInitStep(c->mem, s->cfg.h) != CV_SUCCESS
+	    || CVodeSetLinearSolver(c->mem, c->LS, NULL) != CV_SUCCESS)
 		return SS_ESOLVER;
-	if (s->cfg.h_max > 0 && CVodeSetMaxStep(s->mem, s->cfg.h_max) != CV_SUCCESS)
+	if (s->cfg.h_max > 0 && CVodeSetMaxStep(c->mem, s->cfg.h_max) != CV_SUCCESS)
 		return SS_ESOLVER;
 	s->initialised = 1;
 	return SS_SUCCESS;
-}
-
-static int
-cvb_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
-{
-	cvb_state *s = vs;
-	sunrealtype tret = 0;
-	s->last_msg[0] = '\0';
-	if (t_out == s->t_last) {   /* CVode refuses tout == t0 (CV_TOO_CLOSE) */
-		memcpy(y, N_VGetArrayPointer(s->y), s->sys.dim * sizeof(double));
-		*t = t_out;
-		return SS_SUCCESS;
-	}
-	int flag = CVode(s->mem, t_out, s->y, &tret, CV_NORMAL);
-	memcpy(y, N_VGetArrayPointer(s->y), s->sys.dim * sizeof(double));
-	*t = tret;
-	if (flag >= 0) {
-		s->t_last = tret;
-		return SS_SUCCESS;
-	}
-	char *name = CVodeGetReturnFlagName(flag);   /* malloc'ed by SUNDIALS */
-	ss_msg(reason, len, "%s%s%s", name ? name : "CVODE error",
-	       s->last_msg[0] ? ": " : "", s->last_msg);
-	free(name);
-	switch (flag) {
-	case CV_TOO_MUCH_WORK:
-		return SS_EMAXSTEPS;
-	case CV_RHSFUNC_FAIL:
-	case CV_UNREC_RHSFUNC_ERR:
-	case CV_REPTD_RHSFUNC_ERR:
-	case CV_FIRST_RHSFUNC_ERR:
-	case CV_LSETUP_FAIL:
-		return SS_ERHS;
-	default:
-		return SS_ESOLVER;
-	}
 }
 
 /* CVODE's counters since the last (re)initialisation. */
 static void
 cvb_stats_now(const cvb_state *s, ss_stepper_stats *st)
 {
-	long v = 0;
-	sunrealtype h = 0;
 	memset(st, 0, sizeof *st);
-	if (!s->initialised)
-		return;
-	CVodeGetNumSteps(s->mem, &v);
-	st->steps = v;
-	CVodeGetNumRhsEvals(s->mem, &v);
-	st->rhs_evals = v;
-	CVodeGetNumLinSolvSetups(s->mem, &v);
-	st->lin_setups = v;
-	CVodeGetNumErrTestFails(s->mem, &v);
-	st->err_test_fails = v;
-	CVodeGetNumNonlinSolvConvFails(s->mem, &v);
-	st->conv_fails = v;
-	CVodeGetLastStep(s->mem, &h);
-	st->last_h = h;
+	if (s->initialised)
+		ss_sun_cvode_counters(s->sun.mem, st);
 }
 
 static void
@@ -457,7 +368,7 @@ cvb_set_event(void *vs, ss_event_fn g, int direction, void *data)
 }
 
 static const ss_stepper_type cvb_type = {
-	"cvode-block", cvb_check, cvb_alloc, cvb_reset, cvb_advance, cvb_stats, cvb_free,
+	"cvode-block", cvb_check, cvb_alloc, cvb_reset, ss_sun_cvode_advance, cvb_stats, cvb_free,
 	cvb_set_event,
 };
 

@@ -5,7 +5,7 @@ conf.set_quoted('SS_SOURCE_DIR', meson.project_source_root())
 configure_file(output: 'ss_config.h', configuration: conf)
 
 libstickslip = library('stickslip',
-  'common.c', 'model.c', 'stepper.c', 'rk4.c', 'cvode.c', 'sun_compat.c',
+  'common.c', 'model.c', 'stepper.c', 'rk4.c', 'cvode.c', 'sun_compat.c', 'sun_common.c',
   'trajectory.c', 'section.c', 'event.c', 'gsl_steppers.c', 'sweep.c',
   'tangent.c', 'ortho.c', 'lyapunov.c', 'fixedpoint.c', 'cvode_block.c',
   'nvector_fast.c', 'arkode.c', 'orbit.c', 'dopri5.c', 'rodas4.c', 'onestep.c',
