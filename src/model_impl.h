@@ -10,9 +10,10 @@
  * through expm1 and costs ~30 ns for |x| < 2 where one exp costs ~10 ns, so:
  *   |x| < 0.55:       libm's tanh (where 1 - e below would cancel);
  *   0.55 <= |x| < 20: (1 - e)/(1 + e), e = exp(-2|x|) <= 0.333: the
- *                     roundings of exp, 1 - e, 1 + e and the quotient give a
- *                     relative error <= 2 ulp (tests/c/test_jacobian.c
- *                     measures it against libm's over [-25, 25]);
+ *                     roundings of exp, 1 - e, 1 + e and the quotient give
+ *                     <= 2.5 ulps of the exact value (tests/c/test_jacobian.c
+ *                     derives it and measures 1.50 against tanhl; 2 ulps
+ *                     from glibc's tanh);
  *   |x| >= 20:        +-1, which tanh(x) rounds to exactly (1 - tanh(20) =
  *                     8.5e-18 < 2^-54), without a call.
  * Measured (one section of V0 = 0.015, 1150 crossings, one run each): RK4

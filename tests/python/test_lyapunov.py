@@ -303,19 +303,21 @@ CORRECTED = {("0.002", 7): "-0.0100", ("0.032", 4): "-0.0078", ("0.05", 7): "-0.
 def test_table1_row(run, tmp_path, v0, T, differs):
     tab = published()[v0]
     s = spectrum(run, tmp_path, v0, *QUICK, "--t-total", T)
-    chaotic = v0 in CHAOTIC_ROWS
+    def ok(i, text):
+        x = s["exponents"][i - 1]
+        if v0 in CHAOTIC_ROWS:   # one realisation: see agrees_chaotic
+            return agrees_chaotic(x, s["stderr"][i - 1], text)
+        # periodic and fixed-point rows: the same to 5 digits on every platform
+        return agrees(x, s["zero_band"][i - 1], text)
+
     for i in range(1, 9):
         x, b = s["exponents"][i - 1], s["zero_band"][i - 1]
-        if chaotic:   # one realisation: see agrees_chaotic
-            ok = lambda text: agrees_chaotic(x, s["stderr"][i - 1], text)  # noqa: E731
-        else:         # periodic and fixed-point rows: the same to 5 digits on every platform
-            ok = lambda text: agrees(x, b, text)  # noqa: E731
         if i in differs:
-            assert not ok(tab[i - 1]), (v0, i, differs[i])
+            assert not ok(i, tab[i - 1]), (v0, i, differs[i])
             if (v0, i) in CORRECTED:   # and the corrected value does agree
-                assert ok(CORRECTED[(v0, i)]), (v0, i, x / LN2)
+                assert ok(i, CORRECTED[(v0, i)]), (v0, i, x / LN2)
         else:
-            assert ok(tab[i - 1]), (v0, i, tab[i - 1], x / LN2, b / LN2)
+            assert ok(i, tab[i - 1]), (v0, i, tab[i - 1], x / LN2, b / LN2)
 
 
 def test_chaotic_transient_at_0005(run, tmp_path):
