@@ -46,7 +46,7 @@ static const char usage[] =
 "Cost at the paper's scale (400 values x 1150 crossings, 2 cores, README):\n"
 "RK4 h = 0.001 ~15 min; --method dopri5 --rtol 5e-11 --atol 5e-13 the same\n"
 "section accuracy (~5e-10) in ~3.5 min (4.4x less CPU); --method rkck (rtol\n"
-"1e-8) a plotting accuracy (~5e-7) in ~1.5 min (7x less).\n"
+"1e-8) a plotting accuracy (~5e-7) in ~2 min (7.4x less).\n"
 "\n"
 COMMON_USAGE_MODEL
 COMMON_USAGE_INTEGRATOR
