@@ -131,7 +131,7 @@ steps_report(const char *method, double tol, double v0)
 	if (type == ss_stepper_rk4 || type == ss_stepper_cvode)
 		return;
 	double b = type == ss_stepper_dopri5 ? 3.3 : type == ss_stepper_rkck ? 3.9
-		 : type == ss_stepper_rk8pd ? 6.0 : type == ss_stepper_rodas4 ? INFINITY : 3.0;
+		 : type == ss_stepper_rk8pd ? 6.0 : type == ss_stepper_rodas4 || type == ss_stepper_expo4 ? INFINITY : 3.0;
 	ss_stepper *s = ss_stepper_alloc(type, &sys, &cfg, NULL, 0);
 	double y[SS_MODEL_DIM] = { 0 }, yp[SS_MODEL_DIM] = { 0 }, t = 0, tp = 0;
 	double J[SS_MODEL_DIM * SS_MODEL_DIM], t_stick = 0, q_stick = 0;
@@ -230,6 +230,7 @@ main(int argc, char **argv)
 		{ "dopri5", 1e-8 }, { "dopri5", 1e-9 }, { "dopri5", 1e-10 }, { "dopri5", 5e-11 },
 		{ "dopri5", 2e-11 }, { "dopri5", 1e-11 },
 		{ "rodas4", 1e-8 }, { "rodas4", 1e-9 }, { "rodas4", 1e-10 },
+		{ "expo4", 1e-8 }, { "expo4", 1e-9 }, { "expo4", 1e-10 }, { "expo4", 1e-11 },
 	};
 	printf("stickslip %s bench_sections: V0 = %g, skip %d, keep %d\n", ss_version(), v0, SKIP,
 	       KEEP);

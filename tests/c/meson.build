@@ -36,3 +36,10 @@ test('test_rodas4', executable('test_rodas4', 'test_rodas4.c',
     dependencies: [stickslip_dep, libm],
     build_by_default: true),
   suite: 'c', timeout: 40)
+
+# The exponential Runge-Kutta stepper (src/expo4.c): order stiff and
+# non-stiff, the model, events and its contract.
+test('test_expo4', executable('test_expo4', 'test_expo4.c',
+    dependencies: [stickslip_dep, libm],
+    build_by_default: true),
+  suite: 'c', timeout: 40)

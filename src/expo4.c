@@ -1,0 +1,387 @@
+/* expo4.c -- an explicit exponential Runge-Kutta method of stiff order 4
+ * with a diagonal linear part (the "expo4" stepper type).
+ *
+ * Why: while the body sticks, the friction row's own derivative
+ * J88 = dV2'/dV2 = -G(N) fk'(V0 - V2) is large (mu0 N / eps, up to ~1e3)
+ * and every other entry of the Jacobian is O(1).  Explicit methods then
+ * lose accuracy on V2 (their stage order is 1) and dopri5 takes 83 % of
+ * its steps there at h ~ 3e-3 (bench_sections, part 3).  An exponential
+ * integrator treats the stiff linear part exactly: with
+ *   y' = L y + g(y),   L = diag(J(y_n)) frozen over the step,
+ *   g(y) = f(y) - L y,
+ * Hochbruck & Ostermann's method (SIAM J. Numer. Anal. 43 (2005) 1069,
+ * eq. (5.19); stiff order 4, five stages, c = 0, 1/2, 1/2, 1, 1/2) is, in
+ * terms of D_j = g(Y_j) - g(y_n) = f(Y_j) - f(y_n) - L (Y_j - y_n) and
+ * phi_k = phi_k(h L), phi_k' = phi_k(h L / 2), applied per component
+ * (L is diagonal, so every phi is a scalar function):
+ *   Y2 = y_n + h (phi_1'/2 f_n)
+ *   Y3 = y_n + h (phi_1'/2 f_n + phi_2' D2)
+ *   Y4 = y_n + h (phi_1 f_n + phi_2 (D2 + D3))
+ *   Y5 = y_n + h (phi_1'/2 f_n + a52 (D2 + D3) + a54 D4)
+ *        a52 = phi_2'/2 - phi_3 + phi_2/4 - phi_3'/2,  a54 = phi_2'/4 - a52
+ *   y_{n+1} = y_n + h (phi_1 f_n + (4 phi_3 - phi_2) D4 + (4 phi_2 - 8 phi_3) D5)
+ * The embedded solution uses Y2 and Y3 in place of Y5 (weights
+ * 2 phi_2 - 4 phi_3 each, Y4's unchanged); it satisfies the stiff order-3
+ * conditions of Hochbruck & Ostermann's Table 5.1 (sum b = phi_1,
+ * sum b c = phi_2, sum b c^2 / 2 = phi_3, sum b psi_2 = 0), so
+ *   err = h (2 phi_2 - 4 phi_3) (2 D5 - D2 - D3)
+ * is of order 3, and the step controller is ss_pi_control with q = 3.
+ * With L = 0 the method is a classical explicit RK of order 4(3).
+ *
+ * Cost a step: 4 new evaluations of f (f(y_n) is the last step's end,
+ * computed once), one Jacobian (its diagonal is L), and for each component
+ * with L_ii != 0 two exp (phi at h L_ii and h L_ii / 2).
+ *
+ * Error norm, step controller, output times and events: as dopri5.c (GSL's
+ * "y" norm, the PI controller of onestep.c, partial steps of the method
+ * from (t_n, y_n) for output times and events, the onestep.c loop).
+ * Needs the system's Jacobian (sys->jac).
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stickslip/ss_stepper.h"
+#include "stepper_impl.h"
+
+#define EX4_MAX_REJECT 1000
+#define EX4_RICH (1.0 / 7.0)
+#define EX4_Q 3
+
+typedef struct {
+	double p1, p1h, p2, p2h, a52, a54, b4, b5, e;
+} ex4_coef;
+
+typedef struct {
+	ss_system sys;
+	ss_stepper_config cfg;
+	ss_onestep os;
+	double h;
+	double *y, *fn, *ynext, *lam, *tmp, *k, *d2, *d3, *d4, *d5, *out, *ev_y, *jac;
+	ex4_coef *co_full, *co_half;   /* per component, for co_full_h, co_half_h */
+	double co_full_h, co_half_h;
+	double *yfull, *ymid, *fmid;
+	ex4_coef zero;        /* the coefficients where L_ii = 0 */
+	int have_fn, have_lam;
+	ss_pi_control pi;
+	long rhs_evals, jac_evals;
+	double last_h;
+} ex4_state;
+
+/* phi_1..phi_3 of z: Taylor for |z| < 1 (phi_3 by Horner, the others by
+ * phi_{k-1} = 1/(k-1)! + z phi_k, no cancellation), else from exp(z). */
+static void
+phis(double z, double *p1, double *p2, double *p3)
+{
+	if (fabs(z) < 1.0) {
+		/* phi_3 = sum_{k>=0} z^k / (k+3)!; 17 terms: |z|^17/20! < 5e-19 */
+		static const double inv_fact[] = {
+			1.0 / 6.0, 1.0 / 24.0, 1.0 / 120.0, 1.0 / 720.0, 1.0 / 5040.0,
+			1.0 / 40320.0, 1.0 / 362880.0, 1.0 / 3628800.0, 1.0 / 39916800.0,
+			1.0 / 479001600.0, 1.0 / 6227020800.0, 1.0 / 87178291200.0,
+			1.0 / 1307674368000.0, 1.0 / 20922789888000.0,
+			1.0 / 355687428096000.0, 1.0 / 6402373705728000.0,
+		};
+		double s = 1.0 / 121645100408832000.0;   /* 1/19! */
+		for (int k = 15; k >= 0; k--)
+			s = inv_fact[k] + z * s;
+		*p3 = s;
+		*p2 = 0.5 + z * s;
+		*p1 = 1.0 + z * *p2;
+		return;
+	}
+	double e = exp(z);
+	*p1 = (e - 1.0) / z;
+	*p2 = (*p1 - 1.0) / z;
+	*p3 = (*p2 - 0.5) / z;
+}
+
+static void
+coef_one(double z, ex4_coef *c)
+{
+	double p1, p2, p3, q1, q2, q3;
+	phis(z, &p1, &p2, &p3);
+	phis(0.5 * z, &q1, &q2, &q3);
+	c->p1 = p1;
+	c->p1h = 0.5 * q1;
+	c->p2 = p2;
+	c->p2h = q2;
+	c->a52 = 0.5 * q2 - p3 + 0.25 * p2 - 0.5 * q3;
+	c->a54 = 0.25 * q2 - c->a52;
+	c->b4 = 4.0 * p3 - p2;
+	c->b5 = 4.0 * p2 - 8.0 * p3;
+	c->e = 2.0 * p2 - 4.0 * p3;
+}
+
+static void
+coefs(ex4_state *s, ex4_coef *co, double *co_h, double h)
+{
+	if (h == *co_h)
+		return;
+	for (size_t i = 0; i < s->sys.dim; i++) {
+		if (s->lam[i] == 0)
+			co[i] = s->zero;
+		else
+			coef_one(h * s->lam[i], &co[i]);
+	}
+	*co_h = h;
+}
+
+/* The diagonal of the Jacobian at (t, y) into d. */
+static int
+diag_jac(ex4_state *s, double t, const double *y, double *d)
+{
+	const size_t n = s->sys.dim;
+	int st = s->sys.jac(t, y, s->jac, NULL, s->sys.params);
+	if (st != SS_SUCCESS)
+		return st;
+	s->jac_evals++;
+	for (size_t i = 0; i < n; i++)
+		d[i] = isfinite(s->jac[i * n + i]) ? s->jac[i * n + i] : 0.0;
+	return SS_SUCCESS;
+}
+
+static int
+ex4_check(const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	return ss_check_adaptive("expo4", cfg, msg, len);
+}
+
+static int take_step(void *ctx, char *reason, size_t len);
+static void commit(void *ctx);
+static int partial(void *ctx, double tau, double *out);
+static const ss_onestep_ops ex4_ops = { take_step, commit, partial };
+
+static void *
+ex4_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	const size_t n = sys->dim;
+	if (!sys->jac) {
+		ss_msg(msg, len, "expo4: needs the system's Jacobian (its diagonal is the "
+		       "method's linear part)");
+		return NULL;
+	}
+	ex4_state *s = calloc(1, sizeof *s);
+	double *mem = calloc(15 * n + n * n, sizeof(double));
+	ex4_coef *co = calloc(2 * n, sizeof *co);
+	if (!s || !mem || !co) {
+		free(s);
+		free(mem);
+		free(co);
+		ss_msg(msg, len, "expo4: out of memory");
+		return NULL;
+	}
+	s->sys = *sys;
+	s->cfg = *cfg;
+	s->co_full = co;
+	s->co_half = co + n;
+	coef_one(0.0, &s->zero);
+	double **v[] = { &s->y, &s->fn, &s->ynext, &s->lam, &s->tmp, &s->k, &s->d2, &s->d3,
+			 &s->d4, &s->d5, &s->out, &s->ev_y,
+			 &s->yfull, &s->ymid, &s->fmid };
+	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+		*v[i] = mem + i * n;
+	s->jac = mem + 15 * n;
+	ss_onestep_init(&s->os, &ex4_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
+			s->ev_y);
+	return s;
+}
+
+static void
+ex4_free(void *vs)
+{
+	ex4_state *s = vs;
+	if (!s)
+		return;
+	free(s->y < s->ynext ? s->y : s->ynext);
+	free(s->co_full);
+	free(s);
+}
+
+static int
+ex4_reset(void *vs, double t0, const double y0[])
+{
+	ex4_state *s = vs;
+	s->h = s->cfg.h;
+	s->have_fn = s->have_lam = 0;
+	s->co_full_h = s->co_half_h = 0;
+	ss_pi_reset(&s->pi, EX4_Q);
+	memcpy(s->y, y0, s->sys.dim * sizeof(double));
+	ss_onestep_reset(&s->os, t0);
+	return SS_SUCCESS;
+}
+
+static int
+ex4_set_event(void *vs, ss_event_fn g, int direction, void *data)
+{
+	ex4_state *s = vs;
+	ss_onestep_set_event(&s->os, g, direction, data);
+	return SS_SUCCESS;
+}
+
+/* d = f(Y) - f0 - lam (Y - y0), f(Y) into k. */
+static int
+stage_d(ex4_state *s, double t, const double *Y, const double *y0, const double *f0, double *d)
+{
+	const size_t n = s->sys.dim;
+	int st = s->sys.rhs(t, Y, s->k, s->sys.params);
+	if (st != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		d[i] = s->k[i] - f0[i] - s->lam[i] * (Y[i] - y0[i]);
+	return SS_SUCCESS;
+}
+
+/* One step of the method of length h from (t, y, f = f(y)) with the
+ * coefficients c (for h), the order-4 solution into out. */
+static int
+one_step(ex4_state *s, const ex4_coef *c, double t, const double *y, const double *f,
+	 double h, double *out)
+{
+	const size_t n = s->sys.dim;
+	double *Y = s->tmp, *d2 = s->d2, *d3 = s->d3, *d4 = s->d4, *d5 = s->d5;
+	int st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * c[i].p1h * f[i];
+	if ((st = stage_d(s, t + 0.5 * h, Y, y, f, d2)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * (c[i].p1h * f[i] + c[i].p2h * d2[i]);
+	if ((st = stage_d(s, t + 0.5 * h, Y, y, f, d3)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * (c[i].p1 * f[i] + c[i].p2 * (d2[i] + d3[i]));
+	if ((st = stage_d(s, t + h, Y, y, f, d4)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * (c[i].p1h * f[i] + c[i].a52 * (d2[i] + d3[i]) + c[i].a54 * d4[i]);
+	if ((st = stage_d(s, t + 0.5 * h, Y, y, f, d5)) != SS_SUCCESS)
+		return st;
+	s->rhs_evals += 4;
+	for (size_t i = 0; i < n; i++)
+		out[i] = y[i] + h * (c[i].p1 * f[i] + c[i].b4 * d4[i] + c[i].b5 * d5[i]);
+	return SS_SUCCESS;
+}
+
+/* Two steps of length h/2 from (t_n, y_n) into out (the method's solution;
+ * the midpoint into s->ymid, f there into s->fmid). */
+static int
+two_halves(ex4_state *s, double h, double *out)
+{
+	int st;
+	const double t = s->os.t_n;
+	coefs(s, s->co_half, &s->co_half_h, 0.5 * h);
+	if ((st = one_step(s, s->co_half, t, s->y, s->fn, 0.5 * h, s->ymid)) != SS_SUCCESS)
+		return st;
+	if ((st = s->sys.rhs(t + 0.5 * h, s->ymid, s->fmid, s->sys.params)) != SS_SUCCESS)
+		return st;
+	s->rhs_evals++;
+	return one_step(s, s->co_half, t + 0.5 * h, s->ymid, s->fmid, 0.5 * h, out);
+}
+
+static int
+partial(void *ctx, double tau, double *out)
+{
+	ex4_state *s = ctx;
+	int st = two_halves(s, tau, out);
+	if (st != SS_SUCCESS)
+		return st;
+	return ss_all_finite(out, s->sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
+}
+
+static int
+take_step(void *ctx, char *reason, size_t len)
+{
+	ex4_state *s = ctx;
+	const size_t n = s->sys.dim;
+	const double rtol = s->cfg.rtol, atol = s->cfg.atol;
+	int st, nonfinite = 0;
+	if (!s->have_fn) {
+		if ((st = s->sys.rhs(s->os.t_n, s->y, s->fn, s->sys.params)) != SS_SUCCESS)
+			goto rhs_fail;
+		s->rhs_evals++;
+		s->have_fn = 1;
+	}
+	if (!s->have_lam) {
+		if ((st = diag_jac(s, s->os.t_n, s->y, s->lam)) != SS_SUCCESS) {
+			ss_msg(reason, len, "the Jacobian failed (%s)", ss_status_name(st));
+			return SS_ERHS;
+		}
+		s->have_lam = 1;
+		s->co_full_h = s->co_half_h = 0;
+	}
+	for (int tries = 0;; tries++) {
+		double h = s->h;
+		if (s->cfg.h_max > 0 && h > s->cfg.h_max)
+			h = s->h = s->cfg.h_max;
+		if (tries >= EX4_MAX_REJECT || h < 4.0 * DBL_EPSILON * fabs(s->os.t_n)
+		    || !(s->os.t_n + h > s->os.t_n)) {
+			ss_msg(reason, len, nonfinite
+			       ? "expo4: step size too small (h = %.3g) after non-finite trial "
+				 "states (unstable, or the right-hand side gave NaN or inf)"
+			       : "expo4: step size too small (h = %.3g): the error test keeps failing",
+			       h);
+			return nonfinite ? SS_ENONFINITE : SS_ESOLVER;
+		}
+		double *yn = s->ynext, *yf = s->yfull;
+		coefs(s, s->co_full, &s->co_full_h, h);
+		if ((st = one_step(s, s->co_full, s->os.t_n, s->y, s->fn, h, yf)) != SS_SUCCESS)
+			goto rhs_fail;
+		if ((st = two_halves(s, h, yn)) != SS_SUCCESS)
+			goto rhs_fail;
+		double err = 0, fin = 0;
+		for (size_t i = 0; i < n; i++) {
+			double e = (yn[i] - yf[i]) * EX4_RICH;
+			double r = fabs(e) / (atol + rtol * fabs(yn[i]));
+			if (!(r <= err))
+				err = r;
+			fin += 0.0 * yn[i] + 0.0 * yf[i];
+		}
+		int ok = ss_pi_judge(&s->pi, h, fin != 0 ? INFINITY : err, &s->h);
+		if (ok == 1) {
+			s->os.t_next = s->os.t_n + h;
+			s->last_h = h;
+			return SS_SUCCESS;
+		}
+		nonfinite |= ok < 0;
+	}
+rhs_fail:
+	ss_msg(reason, len, "the right-hand side failed (%s)", ss_status_name(st));
+	return SS_ERHS;
+}
+
+static void
+commit(void *ctx)
+{
+	ex4_state *s = ctx;
+	double *p = s->y;
+	s->y = s->ynext;
+	s->ynext = p;
+	s->have_fn = s->have_lam = 0;
+	s->co_full_h = s->co_half_h = 0;
+}
+
+static int
+ex4_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
+{
+	ex4_state *s = vs;
+	return ss_onestep_advance(&s->os, t_out, t, y, reason, len);
+}
+
+static void
+ex4_stats(const void *vs, ss_stepper_stats *st)
+{
+	const ex4_state *s = vs;
+	st->steps = s->os.steps;
+	st->rhs_evals = s->rhs_evals;
+	st->jac_evals = s->jac_evals;
+	st->err_test_fails = s->pi.rejects;
+	st->last_h = s->last_h;
+}
+
+const ss_stepper_type ss_expo4_type = {
+	"expo4", ex4_check, ex4_alloc, ex4_reset, ex4_advance, ex4_stats, ex4_free,
+	ex4_set_event,
+};
+const ss_stepper_type *const ss_stepper_expo4 = &ss_expo4_type;

@@ -1,0 +1,305 @@
+/* test_expo4.c -- the exponential Runge-Kutta stepper (src/expo4.c), through
+ * the public interface.
+ *
+ * 1. Order, stiff and non-stiff: y1' = lambda y1 + cos(y2), y2' = 1,
+ *    y(0) = 0, whose solution is y1 = A cos t + B sin t - A e^(lambda t),
+ *    A = -lambda / (1 + lambda^2), B = 1 / (1 + lambda^2); L = diag(lambda,
+ *    0) and the remainder g = cos(y2) is smooth and non-stiff, the
+ *    setting of Hochbruck & Ostermann's theory.  The stepper is held at a
+ *    fixed step h (h_max = h = the first step, rtol 0.5, atol 1e10: every
+ *    step passes), T = 10.
+ *    (a) lambda = -16 at h = 1/8 .. 1/64: the two half steps see h lambda / 2
+ *        = -1 .. -1/8 and h lambda / 4 = -1/2 .. -1/16, so both branches of
+ *        the phi functions (exp for |z| >= 1, Taylor below) are used.  Each
+ *        ratio err(h) / err(h/2) must lie in [11.3, 22.6] (the geometric
+ *        midpoints between 8, 16, 32: order 4; measured 15.6 .. 16.0).  The
+ *        cost is exact at a fixed step: per step 14 evaluations of f (f(y_n),
+ *        4 for the full step, 4 + 1 + 4 for the two halves) and one
+ *        Jacobian.
+ *    (b) lambda = -1e6 at h = 1/8 (h lambda = -1.25e5: any explicit method
+ *        explodes at once): |y1(T) - exact| <= 1e-8 |A| (measured 1.7e-10
+ *        |A| in a numpy transcription of the method; the stiff-order-4
+ *        bound is C h^4 with C independent of lambda, here ~1e-10 |A|).
+ *        A phi function or a coefficient wrong at large |z| gives an O(1)
+ *        relative error.
+ *    (c) Adaptive, lambda = -1e6, rtol 1e-8, atol 1e-16, to T = 10: fewer
+ *        than 500 steps (an explicit method's stability bound alone would
+ *        need 10 * 1e6 / 3.3 = 3e6), error <= 1e-6 |A| (100 rtol: the
+ *        global error adds local errors of ~rtol |y| over the run's few
+ *        hundred steps, most damped by e^(h lambda)).
+ *
+ * 2. The model at V0 = 0.015, tau = 200, against rk8pd at rtol 1e-13, as
+ *    test_dopri5.c's part 3: if the error falls by >= q = 1.5 per decade of
+ *    rtol, err(r) <= 3 |y(r) - y(r/10)|; checked at r = 1e-9 with the
+ *    reference's own bound added, and the assumption itself.
+ *
+ * 3. Events on the model (V0 = 0.015, V1 = 0 rising, tau <= 2000, rtol
+ *    1e-10), as test_dopri5.c's part 4: the count equals rk8pd's at 1e-13,
+ *    |V1| <= 1e-10 at every crossing, each crossing time within
+ *    3 (|t(r) - t(r/10)| + |t_ref(1e-12) - t_ref(1e-13)|) of rk8pd's, and
+ *    outputs every 0.37 change nothing (bitwise).
+ *
+ * 4. Failure contract (ss_stepper.h), as test_dopri5.c's part 5, on the
+ *    failing system of systems.h (NaN, an error status, and a failing
+ *    Jacobian): a negative status, *t and y the last accepted step, *t in
+ *    [0.5, t_fail] (a failing Jacobian: [0.5, t_fail + h_max], the
+ *    Jacobian being taken at the start of a step).  h_max = 0.01: the
+ *    method is exact on this linear system (L is its Jacobian, g = 0), so
+ *    the controller would grow the step tenfold a step until one stage
+ *    lands past t_fail at once, far from the last accepted point.
+ *
+ * 5. Bad configurations and a system without a Jacobian are refused with
+ *    a message naming the field (or the Jacobian).
+ */
+#include <stdlib.h>
+
+#include "check.h"
+#include "systems.h"
+
+/* ---- 1. order and stiffness ------------------------------------------ */
+
+typedef struct { double lambda; } scal_params;
+
+static int
+scal_rhs(double t, const double y[], double f[], void *data)
+{
+	const scal_params *p = data;
+	(void)t;
+	f[0] = p->lambda * y[0] + cos(y[1]);
+	f[1] = 1.0;
+	return SS_SUCCESS;
+}
+
+static int
+scal_jac(double t, const double y[], double *J, double dfdt[], void *data)
+{
+	const scal_params *p = data;
+	(void)t;
+	J[0] = p->lambda;
+	J[1] = -sin(y[1]);
+	J[2] = 0;
+	J[3] = 0;
+	if (dfdt)
+		dfdt[0] = dfdt[1] = 0;
+	return SS_SUCCESS;
+}
+
+static double
+scal_exact(double lambda, double t)
+{
+	double a = -lambda / (1 + lambda * lambda), b = 1 / (1 + lambda * lambda);
+	return a * cos(t) + b * sin(t) - a * exp(lambda * t);
+}
+
+/* y1 at T from 0 with the fixed step h (h_max = h) or adaptive (h_max = 0);
+ * NAN on failure. */
+static double
+scal_run(double lambda, double h, double h_max, double rtol, double atol, double T,
+	 ss_stepper_stats *stats)
+{
+	scal_params p = { lambda };
+	ss_system sys = { scal_rhs, scal_jac, 2, &p };
+	ss_stepper *s = make_stepper(ss_stepper_expo4, &sys, h, h_max, rtol, atol,
+				     SS_JAC_ANALYTIC, 0);
+	if (!s)
+		return NAN;
+	double y0[2] = { 0, 0 }, y[2], t = -1;
+	int st = solve(s, y0, 2, T, y, &t);
+	CHECK(st == SS_SUCCESS && t == T, "lambda = %g, h = %g: %s at t = %.17g", lambda, h,
+	      ss_status_name(st), t);
+	ss_stepper_get_stats(s, stats);
+	ss_stepper_free(s);
+	return st == SS_SUCCESS ? y[0] : NAN;
+}
+
+static void
+test_order(void)
+{
+	const double T = 10;
+	ss_stepper_stats st;
+	/* (a) */
+	double err[4];
+	for (int k = 0; k < 4; k++) {
+		double h = 1.0 / (8 << k);
+		long n = lround(T / h);
+		err[k] = fabs(scal_run(-16, h, h, 0.5, 1e10, T, &st) - scal_exact(-16, T));
+		CHECK(st.steps == n && st.err_test_fails == 0 && st.rhs_evals == 14 * n
+		      && st.jac_evals == n, "fixed step h = 1/%d: %ld steps (want %ld), %ld "
+		      "rejected, %ld evaluations (want 14 n = %ld), %ld Jacobians (want n)", 8 << k,
+		      st.steps, n, st.err_test_fails, st.rhs_evals, 14 * n, st.jac_evals);
+		printf("lambda = -16, h = 1/%d: error %.3e", 8 << k, err[k]);
+		if (k) {
+			double q = err[k - 1] / err[k];
+			printf(", ratio %.2f", q);
+			CHECK(q >= 11.3 && q <= 22.6, "error ratio at h = 1/%d: %.17g, want 16 "
+			      "(order 4) within [11.3, 22.6]", 8 << k, q);
+		}
+		printf("\n");
+	}
+	/* (b) */
+	const double lam = -1e6, amp = 1e6 / (1 + 1e12);
+	double e = fabs(scal_run(lam, 0.125, 0.125, 0.5, 1e10, T, &st) - scal_exact(lam, T));
+	printf("lambda = -1e6, h = 1/8 (h lambda = -1.25e5): error %.3e = %.3g |A|\n", e, e / amp);
+	CHECK(e <= 1e-8 * amp, "lambda = -1e6, h = 1/8: error %.17g > 1e-8 |A|", e);
+	/* (c) */
+	e = fabs(scal_run(lam, 1e-3, 0, 1e-8, 1e-16, T, &st) - scal_exact(lam, T));
+	printf("lambda = -1e6, adaptive rtol 1e-8: %ld steps, error %.3g |A|\n", st.steps,
+	       e / amp);
+	CHECK(st.steps < 500, "lambda = -1e6: %ld steps: the stiff part limits the step",
+	      st.steps);
+	CHECK(e <= 1e-6 * amp, "lambda = -1e6, rtol 1e-8: error %.17g > 1e-6 |A|", e);
+}
+
+/* ---- 2. the model against rk8pd -------------------------------------- */
+
+static void
+test_model(void)
+{
+	const double T = 200, v0 = 0.015;
+	double y9[8], y10[8], y11[8], yr12[8], yr13[8];
+	ss_stepper_stats st;
+	int ok = 1;
+	ok &= run_model(ss_stepper_expo4, v0, T, 1e-3, 1e-9, 1e-11, y9, &st) == SS_SUCCESS;
+	ok &= run_model(ss_stepper_expo4, v0, T, 1e-3, 1e-10, 1e-12, y10, NULL) == SS_SUCCESS;
+	ok &= run_model(ss_stepper_expo4, v0, T, 1e-3, 1e-11, 1e-13, y11, NULL) == SS_SUCCESS;
+	ok &= run_model(ss_stepper_rk8pd, v0, T, 1e-3, 1e-12, 1e-14, yr12, NULL) == SS_SUCCESS;
+	ok &= run_model(ss_stepper_rk8pd, v0, T, 1e-3, 1e-13, 1e-15, yr13, NULL) == SS_SUCCESS;
+	CHECK(ok, "model runs failed");
+	if (!ok)
+		return;
+	double err = max_abs_diff(y9, yr13, 8);
+	double e9 = CVODE_EST_FACTOR * max_abs_diff(y9, y10, 8);
+	double e10 = CVODE_EST_FACTOR * max_abs_diff(y10, y11, 8);
+	double eref = CVODE_EST_FACTOR * max_abs_diff(yr12, yr13, 8);
+	printf("model V0 = %g, tau = %g: expo4 1e-9 %ld steps %ld evaluations; |y - y_ref| = %.3e "
+	       "<= E = %.3e + E_ref %.3e; E(1e-10) = %.3e\n", v0, T, st.steps, st.rhs_evals, err,
+	       e9, eref, e10);
+	CHECK(err <= e9 + eref, "expo4 rtol 1e-9: |y - y_rk8pd| = %.17g > 3 |y(r) - y(r/10)| "
+	      "+ E_ref = %.17g", err, e9 + eref);
+	CHECK(e9 >= CVODE_Q * e10, "tolerance proportionality: E(1e-9) = %.17g < 1.5 E(1e-10) = "
+	      "%.17g", e9, CVODE_Q * e10);
+	CHECK(eref < e9 / 10, "reference not 10x more accurate: E_ref %.3g, E %.3g", eref, e9);
+}
+
+/* ---- 3. events on the model ------------------------------------------ */
+
+static void
+test_events(void)
+{
+	static crossings d10, d11, r10, r12, dout;
+	sections(ss_stepper_expo4, 1e-10, 0, &d10);
+	sections(ss_stepper_expo4, 1e-11, 0, &d11);
+	sections(ss_stepper_rk8pd, 1e-13, 0, &r10);   /* the reference */
+	sections(ss_stepper_rk8pd, 1e-12, 0, &r12);
+	sections(ss_stepper_expo4, 1e-10, 0.37, &dout);
+	printf("events: expo4 %d crossings (max |V1| %.3g), rk8pd %d\n", d10.n, d10.v1max, r10.n);
+	CHECK(d10.n == r10.n && d10.n > 10 && d10.n <= MAXC, "expo4 %d crossings, rk8pd %d",
+	      d10.n, r10.n);
+	CHECK(d10.v1max <= 1e-10, "|V1| = %.17g at a crossing > 1e-10", d10.v1max);
+	CHECK(r12.n == r10.n, "rk8pd: %d crossings at 1e-12, %d at 1e-13", r12.n, r10.n);
+	double worst = 0;
+	for (int k = 0; k < d10.n && k < r10.n && k < d11.n && k < r12.n && k < MAXC; k++) {
+		double bound = CVODE_EST_FACTOR * (fabs(d10.t[k] - d11.t[k])
+						   + fabs(r12.t[k] - r10.t[k]));
+		double d = fabs(d10.t[k] - r10.t[k]);
+		worst = fmax(worst, d / bound);
+		CHECK(d <= bound, "crossing %d at %.17g, rk8pd %.17g: |diff| > %.3g", k + 1,
+		      d10.t[k], r10.t[k], bound);
+	}
+	printf("events: crossing times within %.2f of their bounds\n", worst);
+	CHECK(dout.n == d10.n, "outputs every 0.37 changed the crossing count: %d, %d", dout.n,
+	      d10.n);
+	for (int k = 0; k < dout.n && k < d10.n && k < MAXC; k++)
+		CHECK_SAME("crossing time with outputs every 0.37", dout.t[k], d10.t[k]);
+	for (int i = 0; i < 8; i++)
+		CHECK_SAME("state at 2000 with outputs every 0.37", dout.y_end[i], d10.y_end[i]);
+}
+
+/* ---- 4. failure contract --------------------------------------------- */
+
+static void
+test_failure(int mode)
+{
+	fail_params p = { 1.03, mode, 0 };
+	ss_system sys = { fail_rhs, fail_jac, 2, &p };
+	const double y0[2] = { 1.0, 2.0 }, t_first = 0.5;
+	const char *what = mode == FAIL_NAN ? "failure (NaN)" : mode == FAIL_JAC
+			   ? "failure (Jacobian)" : "failure (status)";
+	const double h_max = 0.01;
+	ss_stepper *s = make_stepper(ss_stepper_expo4, &sys, 1e-3, h_max, 1e-8, 1e-12,
+				     SS_JAC_ANALYTIC, 100000);
+	ss_stepper *tw = make_stepper(ss_stepper_expo4, &sys, 1e-3, h_max, 1e-8, 1e-12,
+				      SS_JAC_ANALYTIC, 100000);
+	if (!s || !tw)
+		goto out;
+	double y[2], t = -1;
+	CHECK(solve(s, y0, 2, t_first, y, &t) == SS_SUCCESS, "%s: first call: %s", what,
+	      ss_stepper_error(s));
+	int st = ss_stepper_advance(s, 2.0, &t, y);
+	ss_stepper_stats stats;
+	ss_stepper_get_stats(s, &stats);
+	printf("%s: %s at t = %.17g after %ld steps: %s\n", what, ss_status_name(st), t,
+	       stats.steps, ss_stepper_error(s));
+	CHECK(st == (mode == FAIL_NAN ? SS_ENONFINITE : SS_ERHS), "%s: status %s", what,
+	      ss_status_name(st));
+	CHECK(stats.steps < 1000, "%s: %ld steps: the run spun", what, stats.steps);
+	double t_last = p.t_fail + (mode == FAIL_JAC ? h_max : 0);
+	CHECK(t >= t_first && t <= t_last, "%s: t = %.17g outside [%g, %g]", what, t, t_first,
+	      t_last);
+	if (mode == FAIL_JAC)
+		CHECK(strstr(ss_stepper_error(s), "Jacobian") != NULL, "%s: message \"%s\"", what,
+		      ss_stepper_error(s));
+	check_last_step(s, tw, y0, t_first, t, y, what);
+out:
+	ss_stepper_free(tw);
+	ss_stepper_free(s);
+}
+
+/* ---- 5. configuration ------------------------------------------------ */
+
+static void
+test_config(void)
+{
+	ss_params mp;
+	ss_params_default(&mp);
+	ss_system sys = ss_model_system(&mp);
+	const char *field[] = { "rtol", "rtol", "atol", "max_steps", "h", "h", "h_max" };
+	for (size_t i = 0; i < sizeof field / sizeof field[0]; i++) {
+		ss_stepper_config c;
+		ss_stepper_config_default(&c);
+		switch (i) {
+		case 0: c.rtol = 0; break;
+		case 1: c.rtol = 1; break;
+		case 2: c.atol = NAN; break;
+		case 3: c.max_steps = 0; break;
+		case 4: c.h = -1; break;
+		case 5: c.h = INFINITY; break;
+		default: c.h_max = -1; break;
+		}
+		check_config_refused(ss_stepper_expo4, &sys, &c, field[i], i);
+	}
+	ss_stepper_config c;
+	ss_stepper_config_default(&c);
+	CHECK(ss_stepper_expo4->check(&c, NULL, 0) == SS_SUCCESS, "defaults refused");
+	CHECK(ss_stepper_type_by_name("expo4") == ss_stepper_expo4, "expo4 not found by name");
+	ss_system nojac = sys;
+	nojac.jac = NULL;
+	char msg[256] = "";
+	ss_stepper *s = ss_stepper_alloc(ss_stepper_expo4, &nojac, &c, msg, sizeof msg);
+	CHECK(s == NULL && strstr(msg, "Jacobian") != NULL, "a system without a Jacobian: "
+	      "alloc %s, message \"%s\"", s ? "succeeded" : "failed", msg);
+	ss_stepper_free(s);
+}
+
+int
+main(void)
+{
+	test_order();
+	test_model();
+	test_events();
+	test_failure(FAIL_NAN);
+	test_failure(FAIL_STATUS);
+	test_failure(FAIL_JAC);
+	test_config();
+	return check_done("test_expo4");
+}
