@@ -72,7 +72,8 @@ typedef struct {
 	double h;             /* the next trial step */
 	double *y, *k1;       /* y_n and f(t_n, y_n) */
 	double *ynext, *k7;   /* the pending step: y_{n+1}, f(t_{n+1}, y_{n+1}) */
-	double *k2, *k3, *k4, *k5, *k6, *tmp, *out, *ev_y;
+	ss_dp5_work w;        /* k2..k6 and the stage argument */
+	double *out, *ev_y;
 	int have_k1;          /* k1 = f(t_n, y_n) is computed */
 	ss_pi_control pi;     /* the step-size controller, q = 4 */
 	long rhs_evals;
@@ -104,8 +105,8 @@ dp5_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t 
 	}
 	s->sys = *sys;
 	s->cfg = *cfg;
-	double **v[] = { &s->y, &s->k1, &s->ynext, &s->k7, &s->k2, &s->k3, &s->k4, &s->k5,
-			 &s->k6, &s->tmp, &s->out, &s->ev_y };
+	double **v[] = { &s->y, &s->k1, &s->ynext, &s->k7, &s->w.k2, &s->w.k3, &s->w.k4,
+			 &s->w.k5, &s->w.k6, &s->w.tmp, &s->out, &s->ev_y };
 	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
 		*v[i] = mem + i * n;
 	ss_onestep_init(&s->os, &dp5_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
@@ -149,16 +150,15 @@ dp5_set_event(void *vs, ss_event_fn g, int direction, void *data)
 	return SS_SUCCESS;
 }
 
-/* Stages 2..6 of a step of length h from (t_n, y_n), k1 known. */
-static int
-stages(dp5_state *s, double h)
+/* Stages 2..6 of a step of length h from (t, y, k1) into w (stepper_impl.h). */
+int
+ss_dp5_stages(const ss_system *sys, double t, const double *y, const double *k1, double h,
+	      const ss_dp5_work *w)
 {
-	const size_t n = s->sys.dim;
-	const double *y = s->y, *k1 = s->k1;
-	double *k2 = s->k2, *k3 = s->k3, *k4 = s->k4, *k5 = s->k5, *k6 = s->k6, *tmp = s->tmp;
-	const double t = s->os.t_n;
-	ss_rhs_fn f = s->sys.rhs;
-	void *p = s->sys.params;
+	const size_t n = sys->dim;
+	double *k2 = w->k2, *k3 = w->k3, *k4 = w->k4, *k5 = w->k5, *k6 = w->k6, *tmp = w->tmp;
+	ss_rhs_fn f = sys->rhs;
+	void *p = sys->params;
 	int st;
 	for (size_t i = 0; i < n; i++)
 		tmp[i] = y[i] + h * ss_dp5_a[1][0] * k1[i];
@@ -182,24 +182,55 @@ stages(dp5_state *s, double h)
 		tmp[i] = y[i] + h * (ss_dp5_a[5][0] * k1[i] + ss_dp5_a[5][1] * k2[i]
 				     + ss_dp5_a[5][2] * k3[i] + ss_dp5_a[5][3] * k4[i]
 				     + ss_dp5_a[5][4] * k5[i]);
-	if ((st = f(t + ss_dp5_c[5] * h, tmp, k6, p)) != SS_SUCCESS)
-		return st;
-	s->rhs_evals += 5;
-	return SS_SUCCESS;
+	return f(t + ss_dp5_c[5] * h, tmp, k6, p);
 }
 
 /* The order-5 solution of a step of length h (stages done) into out;
  * b_2 = b_7 = 0. */
-static void
-combine(const dp5_state *s, double h, double *out)
+void
+ss_dp5_combine(size_t n, const double *y, const double *k1, const ss_dp5_work *w, double h,
+	       double *out)
 {
-	const size_t n = s->sys.dim;
-	const double *y = s->y, *k1 = s->k1, *k3 = s->k3, *k4 = s->k4, *k5 = s->k5,
-		     *k6 = s->k6;
+	const double *k3 = w->k3, *k4 = w->k4, *k5 = w->k5, *k6 = w->k6;
 	for (size_t i = 0; i < n; i++)
 		out[i] = y[i] + h * (ss_dp5_b[0] * k1[i] + ss_dp5_b[2] * k3[i]
 				     + ss_dp5_b[3] * k4[i] + ss_dp5_b[4] * k5[i]
 				     + ss_dp5_b[5] * k6[i]);
+}
+
+/* GSL's error ratio of the step to yn (k7 = f(yn)); INFINITY when a
+ * component of yn is not finite. */
+double
+ss_dp5_error(size_t n, const double *k1, const ss_dp5_work *w, const double *k7,
+	     const double *yn, double h, double rtol, double atol)
+{
+	const double *k3 = w->k3, *k4 = w->k4, *k5 = w->k5, *k6 = w->k6;
+	double err = 0, fin = 0;
+	for (size_t i = 0; i < n; i++) {
+		double e = h * (ss_dp5_e[0] * k1[i] + ss_dp5_e[2] * k3[i]
+				+ ss_dp5_e[3] * k4[i] + ss_dp5_e[4] * k5[i]
+				+ ss_dp5_e[5] * k6[i] + ss_dp5_e[6] * k7[i]);
+		double r = fabs(e) / (atol + rtol * fabs(yn[i]));
+		if (!(r <= err))   /* also takes up NaN */
+			err = r;
+		fin += 0.0 * yn[i];   /* NaN when a component is not finite */
+	}
+	return fin != 0 ? INFINITY : err;
+}
+
+static int
+stages(dp5_state *s, double h)
+{
+	int st = ss_dp5_stages(&s->sys, s->os.t_n, s->y, s->k1, h, &s->w);
+	if (st == SS_SUCCESS)
+		s->rhs_evals += 5;
+	return st;
+}
+
+static void
+combine(const dp5_state *s, double h, double *out)
+{
+	ss_dp5_combine(s->sys.dim, s->y, s->k1, &s->w, h, out);
 }
 
 /* The method's step of length tau from (t_n, y_n) into out, for output
@@ -249,19 +280,8 @@ take_step(void *ctx, char *reason, size_t len)
 		if ((st = s->sys.rhs(s->os.t_n + h, yn, s->k7, s->sys.params)) != SS_SUCCESS)
 			goto rhs_fail;
 		s->rhs_evals++;
-		const double *k1 = s->k1, *k3 = s->k3, *k4 = s->k4, *k5 = s->k5, *k6 = s->k6,
-			     *k7 = s->k7;
-		double err = 0, fin = 0;
-		for (size_t i = 0; i < n; i++) {
-			double e = h * (ss_dp5_e[0] * k1[i] + ss_dp5_e[2] * k3[i]
-					+ ss_dp5_e[3] * k4[i] + ss_dp5_e[4] * k5[i]
-					+ ss_dp5_e[5] * k6[i] + ss_dp5_e[6] * k7[i]);
-			double r = fabs(e) / (atol + rtol * fabs(yn[i]));
-			if (!(r <= err))   /* also takes up NaN */
-				err = r;
-			fin += 0.0 * yn[i];   /* NaN when a component is not finite */
-		}
-		int ok = ss_pi_judge(&s->pi, h, fin != 0 ? INFINITY : err, &s->h);
+		double err = ss_dp5_error(n, s->k1, &s->w, s->k7, yn, h, rtol, atol);
+		int ok = ss_pi_judge(&s->pi, h, err, &s->h);
 		if (ok == 1) {
 			s->os.t_next = s->os.t_n + h;
 			s->last_h = h;

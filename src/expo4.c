@@ -25,12 +25,30 @@
  * conditions of Hochbruck & Ostermann's Table 5.1 (sum b = phi_1,
  * sum b c = phi_2, sum b c^2 / 2 = phi_3, sum b psi_2 = 0), so
  *   err = h (2 phi_2 - 4 phi_3) (2 D5 - D2 - D3)
- * is of order 3, and the step controller is ss_pi_control with q = 3.
- * With L = 0 the method is a classical explicit RK of order 4(3).
+ * is of order 3.  With L = 0 the method is a classical explicit RK of
+ * order 4(3).
  *
- * Cost a step: 4 new evaluations of f (f(y_n) is the last step's end,
- * computed once), one Jacobian (its diagonal is L), and for each component
- * with L_ii != 0 two exp (phi at h L_ii and h L_ii / 2).
+ * Error estimate: step doubling, not that embedded pair.  Both solutions
+ * above use the abscissae 0, 1/2, 1 and the same stages but Y5, so when the
+ * solution changes on a time scale close to h -- the relative velocity
+ * passing through zero without sticking, u/eps from +14 to -10 in 0.1 --
+ * both make the same quadrature error, and their distance misses it:
+ * measured (one step from points of an accurate trajectory, V0 = 0.015,
+ * tau ~ 1002.57, h = 2.5e-3): true local error 9.3e-10, estimate 8.1e-13;
+ * with it as the controller's estimate the sections at rtol 1e-10 were
+ * 1.7e-7 off (dopri5's at 1e-10: 9.6e-11).  So a step of length h is two
+ * steps of h/2 (the solution kept), and the same step of length h once;
+ *   err = |y_(h/2, h/2) - y_(h)| / (2^3 - 1)
+ * (Richardson, assuming order >= 3: the stiff order of an exponential
+ * method with a frozen linear part can fall below 4 where L varies within
+ * the step; measured ~3.3 while sticking), and the controller is
+ * ss_pi_control with q = 3.  The two halves freeze L at y_n (one Jacobian
+ * a step).
+ *
+ * Cost a step: 14 evaluations of f (f(y_n), 4 for the step h, 4 + 1 + 4
+ * for the halves), one Jacobian, and for each component with L_ii != 0
+ * four exp (phi at h L_ii / 2, h L_ii / 4 and, for the full step, h L_ii,
+ * h L_ii / 2).
  *
  * Error norm, step controller, output times and events: as dopri5.c (GSL's
  * "y" norm, the PI controller of onestep.c, partial steps of the method
@@ -46,31 +64,27 @@
 #include "stepper_impl.h"
 
 #define EX4_MAX_REJECT 1000
-#define EX4_RICH (1.0 / 7.0)
+#define EX4_RICH (1.0 / 7.0)   /* 1 / (2^q - 1), q = 3: see the opening comment */
 #define EX4_Q 3
 
 typedef struct {
-	double p1, p1h, p2, p2h, a52, a54, b4, b5, e;
+	double p1, p1h, p2, p2h, a52, a54, b4, b5;
 } ex4_coef;
 
-typedef struct {
-	ss_system sys;
-	ss_stepper_config cfg;
-	ss_onestep os;
-	double h;
-	double *y, *fn, *ynext, *lam, *tmp, *k, *d2, *d3, *d4, *d5, *out, *ev_y, *jac;
-	ex4_coef *co_full, *co_half;   /* per component, for co_full_h, co_half_h */
+/* The method's work space and linear part (stepper_impl.h). */
+struct ss_ex4_work {
+	size_t n;
+	double *lam, *tmp, *k, *d2, *d3, *d4, *d5, *yfull, *ymid, *fmid, *jac;
+	ex4_coef *co_full, *co_half;   /* per component, for the lengths co_full_h, co_half_h */
 	double co_full_h, co_half_h;
-	double *yfull, *ymid, *fmid;
-	ex4_coef zero;        /* the coefficients where L_ii = 0 */
-	int have_fn, have_lam;
-	ss_pi_control pi;
+	ex4_coef zero;                 /* the coefficients where L_ii = 0 */
 	long rhs_evals, jac_evals;
-	double last_h;
-} ex4_state;
+};
 
 /* phi_1..phi_3 of z: Taylor for |z| < 1 (phi_3 by Horner, the others by
- * phi_{k-1} = 1/(k-1)! + z phi_k, no cancellation), else from exp(z). */
+ * phi_{k-1} = 1/(k-1)! + z phi_k, no cancellation), else from exp(z) (the
+ * recurrence phi_k = (phi_{k-1} - 1/(k-1)!) / z loses at most ~2 bits at
+ * |z| = 1). */
 static void
 phis(double z, double *p1, double *p2, double *p3)
 {
@@ -111,36 +125,181 @@ coef_one(double z, ex4_coef *c)
 	c->a54 = 0.25 * q2 - c->a52;
 	c->b4 = 4.0 * p3 - p2;
 	c->b5 = 4.0 * p2 - 8.0 * p3;
-	c->e = 2.0 * p2 - 4.0 * p3;
 }
 
 static void
-coefs(ex4_state *s, ex4_coef *co, double *co_h, double h)
+coefs(ss_ex4_work *w, ex4_coef *co, double *co_h, double h)
 {
 	if (h == *co_h)
 		return;
-	for (size_t i = 0; i < s->sys.dim; i++) {
-		if (s->lam[i] == 0)
-			co[i] = s->zero;
+	for (size_t i = 0; i < w->n; i++) {
+		if (w->lam[i] == 0)
+			co[i] = w->zero;
 		else
-			coef_one(h * s->lam[i], &co[i]);
+			coef_one(h * w->lam[i], &co[i]);
 	}
 	*co_h = h;
 }
 
-/* The diagonal of the Jacobian at (t, y) into d. */
-static int
-diag_jac(ex4_state *s, double t, const double *y, double *d)
+ss_ex4_work *
+ss_ex4_work_new(size_t n)
 {
-	const size_t n = s->sys.dim;
-	int st = s->sys.jac(t, y, s->jac, NULL, s->sys.params);
+	ss_ex4_work *w = calloc(1, sizeof *w);
+	double *mem = calloc(10 * n + n * n, sizeof(double));
+	ex4_coef *co = calloc(2 * n, sizeof *co);
+	if (!w || !mem || !co) {
+		free(w);
+		free(mem);
+		free(co);
+		return NULL;
+	}
+	w->n = n;
+	double **v[] = { &w->lam, &w->tmp, &w->k, &w->d2, &w->d3, &w->d4, &w->d5, &w->yfull,
+			 &w->ymid, &w->fmid };
+	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+		*v[i] = mem + i * n;
+	w->jac = mem + 10 * n;
+	w->co_full = co;
+	w->co_half = co + n;
+	coef_one(0.0, &w->zero);
+	return w;
+}
+
+void
+ss_ex4_work_free(ss_ex4_work *w)
+{
+	if (!w)
+		return;
+	free(w->lam);
+	free(w->co_full);
+	free(w);
+}
+
+int
+ss_ex4_linear_part(ss_ex4_work *w, const ss_system *sys, double t, const double *y)
+{
+	const size_t n = w->n;
+	int st = sys->jac(t, y, w->jac, NULL, sys->params);
 	if (st != SS_SUCCESS)
 		return st;
-	s->jac_evals++;
+	w->jac_evals++;
 	for (size_t i = 0; i < n; i++)
-		d[i] = isfinite(s->jac[i * n + i]) ? s->jac[i * n + i] : 0.0;
+		w->lam[i] = isfinite(w->jac[i * n + i]) ? w->jac[i * n + i] : 0.0;
+	w->co_full_h = w->co_half_h = 0;
 	return SS_SUCCESS;
 }
+
+double
+ss_ex4_lambda_max(const ss_ex4_work *w)
+{
+	double m = 0;
+	for (size_t i = 0; i < w->n; i++)
+		m = fmax(m, fabs(w->lam[i]));
+	return m;
+}
+
+void
+ss_ex4_counts(const ss_ex4_work *w, long *rhs_evals, long *jac_evals)
+{
+	*rhs_evals = w->rhs_evals;
+	*jac_evals = w->jac_evals;
+}
+
+/* d = f(Y) - f0 - lam (Y - y0), f(Y) into k. */
+static int
+stage_d(ss_ex4_work *w, const ss_system *sys, double t, const double *Y, const double *y0,
+	const double *f0, double *d)
+{
+	const size_t n = w->n;
+	int st = sys->rhs(t, Y, w->k, sys->params);
+	if (st != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		d[i] = w->k[i] - f0[i] - w->lam[i] * (Y[i] - y0[i]);
+	return SS_SUCCESS;
+}
+
+/* One step of the method of length h from (t, y, f = f(y)) with the
+ * coefficients c (for h), the order-4 solution into out. */
+static int
+one_step(ss_ex4_work *w, const ss_system *sys, const ex4_coef *c, double t, const double *y,
+	 const double *f, double h, double *out)
+{
+	const size_t n = w->n;
+	double *Y = w->tmp, *d2 = w->d2, *d3 = w->d3, *d4 = w->d4, *d5 = w->d5;
+	int st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * c[i].p1h * f[i];
+	if ((st = stage_d(w, sys, t + 0.5 * h, Y, y, f, d2)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * (c[i].p1h * f[i] + c[i].p2h * d2[i]);
+	if ((st = stage_d(w, sys, t + 0.5 * h, Y, y, f, d3)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * (c[i].p1 * f[i] + c[i].p2 * (d2[i] + d3[i]));
+	if ((st = stage_d(w, sys, t + h, Y, y, f, d4)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * (c[i].p1h * f[i] + c[i].a52 * (d2[i] + d3[i]) + c[i].a54 * d4[i]);
+	if ((st = stage_d(w, sys, t + 0.5 * h, Y, y, f, d5)) != SS_SUCCESS)
+		return st;
+	w->rhs_evals += 4;
+	for (size_t i = 0; i < n; i++)
+		out[i] = y[i] + h * (c[i].p1 * f[i] + c[i].b4 * d4[i] + c[i].b5 * d5[i]);
+	return SS_SUCCESS;
+}
+
+int
+ss_ex4_halves(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
+	      const double *f, double h, double *out)
+{
+	int st;
+	coefs(w, w->co_half, &w->co_half_h, 0.5 * h);
+	if ((st = one_step(w, sys, w->co_half, t, y, f, 0.5 * h, w->ymid)) != SS_SUCCESS)
+		return st;
+	if ((st = sys->rhs(t + 0.5 * h, w->ymid, w->fmid, sys->params)) != SS_SUCCESS)
+		return st;
+	w->rhs_evals++;
+	return one_step(w, sys, w->co_half, t + 0.5 * h, w->ymid, w->fmid, 0.5 * h, out);
+}
+
+int
+ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
+	     const double *f, double h, double rtol, double atol, double *out, double *err)
+{
+	const size_t n = w->n;
+	int st;
+	coefs(w, w->co_full, &w->co_full_h, h);
+	if ((st = one_step(w, sys, w->co_full, t, y, f, h, w->yfull)) != SS_SUCCESS)
+		return st;
+	if ((st = ss_ex4_halves(w, sys, t, y, f, h, out)) != SS_SUCCESS)
+		return st;
+	double e = 0, fin = 0;
+	for (size_t i = 0; i < n; i++) {
+		double r = fabs((out[i] - w->yfull[i]) * EX4_RICH) / (atol + rtol * fabs(out[i]));
+		if (!(r <= e))   /* also takes up NaN */
+			e = r;
+		fin += 0.0 * out[i] + 0.0 * w->yfull[i];   /* NaN when not finite */
+	}
+	*err = fin != 0 ? INFINITY : e;
+	return SS_SUCCESS;
+}
+
+/* ---- the "expo4" stepper type ----------------------------------------- */
+
+typedef struct {
+	ss_system sys;
+	ss_stepper_config cfg;
+	ss_onestep os;
+	double h;
+	double *y, *fn, *ynext, *out, *ev_y;
+	ss_ex4_work *w;
+	int have_fn, have_lam;
+	ss_pi_control pi;
+	long rhs_evals;
+	double last_h;
+} ex4_state;
 
 static int
 ex4_check(const ss_stepper_config *cfg, char *msg, size_t len)
@@ -163,26 +322,21 @@ ex4_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t 
 		return NULL;
 	}
 	ex4_state *s = calloc(1, sizeof *s);
-	double *mem = calloc(15 * n + n * n, sizeof(double));
-	ex4_coef *co = calloc(2 * n, sizeof *co);
-	if (!s || !mem || !co) {
+	double *mem = calloc(5 * n, sizeof(double));
+	ss_ex4_work *w = ss_ex4_work_new(n);
+	if (!s || !mem || !w) {
 		free(s);
 		free(mem);
-		free(co);
+		ss_ex4_work_free(w);
 		ss_msg(msg, len, "expo4: out of memory");
 		return NULL;
 	}
 	s->sys = *sys;
 	s->cfg = *cfg;
-	s->co_full = co;
-	s->co_half = co + n;
-	coef_one(0.0, &s->zero);
-	double **v[] = { &s->y, &s->fn, &s->ynext, &s->lam, &s->tmp, &s->k, &s->d2, &s->d3,
-			 &s->d4, &s->d5, &s->out, &s->ev_y,
-			 &s->yfull, &s->ymid, &s->fmid };
+	s->w = w;
+	double **v[] = { &s->y, &s->fn, &s->ynext, &s->out, &s->ev_y };
 	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
 		*v[i] = mem + i * n;
-	s->jac = mem + 15 * n;
 	ss_onestep_init(&s->os, &ex4_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
 			s->ev_y);
 	return s;
@@ -194,8 +348,8 @@ ex4_free(void *vs)
 	ex4_state *s = vs;
 	if (!s)
 		return;
-	free(s->y < s->ynext ? s->y : s->ynext);
-	free(s->co_full);
+	free(s->y < s->ynext ? s->y : s->ynext);   /* y and ynext swap at commits */
+	ss_ex4_work_free(s->w);
 	free(s);
 }
 
@@ -205,7 +359,6 @@ ex4_reset(void *vs, double t0, const double y0[])
 	ex4_state *s = vs;
 	s->h = s->cfg.h;
 	s->have_fn = s->have_lam = 0;
-	s->co_full_h = s->co_half_h = 0;
 	ss_pi_reset(&s->pi, EX4_Q);
 	memcpy(s->y, y0, s->sys.dim * sizeof(double));
 	ss_onestep_reset(&s->os, t0);
@@ -220,71 +373,12 @@ ex4_set_event(void *vs, ss_event_fn g, int direction, void *data)
 	return SS_SUCCESS;
 }
 
-/* d = f(Y) - f0 - lam (Y - y0), f(Y) into k. */
-static int
-stage_d(ex4_state *s, double t, const double *Y, const double *y0, const double *f0, double *d)
-{
-	const size_t n = s->sys.dim;
-	int st = s->sys.rhs(t, Y, s->k, s->sys.params);
-	if (st != SS_SUCCESS)
-		return st;
-	for (size_t i = 0; i < n; i++)
-		d[i] = s->k[i] - f0[i] - s->lam[i] * (Y[i] - y0[i]);
-	return SS_SUCCESS;
-}
-
-/* One step of the method of length h from (t, y, f = f(y)) with the
- * coefficients c (for h), the order-4 solution into out. */
-static int
-one_step(ex4_state *s, const ex4_coef *c, double t, const double *y, const double *f,
-	 double h, double *out)
-{
-	const size_t n = s->sys.dim;
-	double *Y = s->tmp, *d2 = s->d2, *d3 = s->d3, *d4 = s->d4, *d5 = s->d5;
-	int st;
-	for (size_t i = 0; i < n; i++)
-		Y[i] = y[i] + h * c[i].p1h * f[i];
-	if ((st = stage_d(s, t + 0.5 * h, Y, y, f, d2)) != SS_SUCCESS)
-		return st;
-	for (size_t i = 0; i < n; i++)
-		Y[i] = y[i] + h * (c[i].p1h * f[i] + c[i].p2h * d2[i]);
-	if ((st = stage_d(s, t + 0.5 * h, Y, y, f, d3)) != SS_SUCCESS)
-		return st;
-	for (size_t i = 0; i < n; i++)
-		Y[i] = y[i] + h * (c[i].p1 * f[i] + c[i].p2 * (d2[i] + d3[i]));
-	if ((st = stage_d(s, t + h, Y, y, f, d4)) != SS_SUCCESS)
-		return st;
-	for (size_t i = 0; i < n; i++)
-		Y[i] = y[i] + h * (c[i].p1h * f[i] + c[i].a52 * (d2[i] + d3[i]) + c[i].a54 * d4[i]);
-	if ((st = stage_d(s, t + 0.5 * h, Y, y, f, d5)) != SS_SUCCESS)
-		return st;
-	s->rhs_evals += 4;
-	for (size_t i = 0; i < n; i++)
-		out[i] = y[i] + h * (c[i].p1 * f[i] + c[i].b4 * d4[i] + c[i].b5 * d5[i]);
-	return SS_SUCCESS;
-}
-
-/* Two steps of length h/2 from (t_n, y_n) into out (the method's solution;
- * the midpoint into s->ymid, f there into s->fmid). */
-static int
-two_halves(ex4_state *s, double h, double *out)
-{
-	int st;
-	const double t = s->os.t_n;
-	coefs(s, s->co_half, &s->co_half_h, 0.5 * h);
-	if ((st = one_step(s, s->co_half, t, s->y, s->fn, 0.5 * h, s->ymid)) != SS_SUCCESS)
-		return st;
-	if ((st = s->sys.rhs(t + 0.5 * h, s->ymid, s->fmid, s->sys.params)) != SS_SUCCESS)
-		return st;
-	s->rhs_evals++;
-	return one_step(s, s->co_half, t + 0.5 * h, s->ymid, s->fmid, 0.5 * h, out);
-}
-
+/* The method's solution at t_n + tau (two halves, as an accepted step). */
 static int
 partial(void *ctx, double tau, double *out)
 {
 	ex4_state *s = ctx;
-	int st = two_halves(s, tau, out);
+	int st = ss_ex4_halves(s->w, &s->sys, s->os.t_n, s->y, s->fn, tau, out);
 	if (st != SS_SUCCESS)
 		return st;
 	return ss_all_finite(out, s->sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
@@ -294,8 +388,6 @@ static int
 take_step(void *ctx, char *reason, size_t len)
 {
 	ex4_state *s = ctx;
-	const size_t n = s->sys.dim;
-	const double rtol = s->cfg.rtol, atol = s->cfg.atol;
 	int st, nonfinite = 0;
 	if (!s->have_fn) {
 		if ((st = s->sys.rhs(s->os.t_n, s->y, s->fn, s->sys.params)) != SS_SUCCESS)
@@ -304,12 +396,11 @@ take_step(void *ctx, char *reason, size_t len)
 		s->have_fn = 1;
 	}
 	if (!s->have_lam) {
-		if ((st = diag_jac(s, s->os.t_n, s->y, s->lam)) != SS_SUCCESS) {
+		if ((st = ss_ex4_linear_part(s->w, &s->sys, s->os.t_n, s->y)) != SS_SUCCESS) {
 			ss_msg(reason, len, "the Jacobian failed (%s)", ss_status_name(st));
 			return SS_ERHS;
 		}
 		s->have_lam = 1;
-		s->co_full_h = s->co_half_h = 0;
 	}
 	for (int tries = 0;; tries++) {
 		double h = s->h;
@@ -324,21 +415,11 @@ take_step(void *ctx, char *reason, size_t len)
 			       h);
 			return nonfinite ? SS_ENONFINITE : SS_ESOLVER;
 		}
-		double *yn = s->ynext, *yf = s->yfull;
-		coefs(s, s->co_full, &s->co_full_h, h);
-		if ((st = one_step(s, s->co_full, s->os.t_n, s->y, s->fn, h, yf)) != SS_SUCCESS)
+		double err;
+		if ((st = ss_ex4_trial(s->w, &s->sys, s->os.t_n, s->y, s->fn, h, s->cfg.rtol,
+				       s->cfg.atol, s->ynext, &err)) != SS_SUCCESS)
 			goto rhs_fail;
-		if ((st = two_halves(s, h, yn)) != SS_SUCCESS)
-			goto rhs_fail;
-		double err = 0, fin = 0;
-		for (size_t i = 0; i < n; i++) {
-			double e = (yn[i] - yf[i]) * EX4_RICH;
-			double r = fabs(e) / (atol + rtol * fabs(yn[i]));
-			if (!(r <= err))
-				err = r;
-			fin += 0.0 * yn[i] + 0.0 * yf[i];
-		}
-		int ok = ss_pi_judge(&s->pi, h, fin != 0 ? INFINITY : err, &s->h);
+		int ok = ss_pi_judge(&s->pi, h, err, &s->h);
 		if (ok == 1) {
 			s->os.t_next = s->os.t_n + h;
 			s->last_h = h;
@@ -359,7 +440,6 @@ commit(void *ctx)
 	s->y = s->ynext;
 	s->ynext = p;
 	s->have_fn = s->have_lam = 0;
-	s->co_full_h = s->co_half_h = 0;
 }
 
 static int
@@ -373,9 +453,11 @@ static void
 ex4_stats(const void *vs, ss_stepper_stats *st)
 {
 	const ex4_state *s = vs;
+	long rhs, jac;
+	ss_ex4_counts(s->w, &rhs, &jac);
 	st->steps = s->os.steps;
-	st->rhs_evals = s->rhs_evals;
-	st->jac_evals = s->jac_evals;
+	st->rhs_evals = s->rhs_evals + rhs;
+	st->jac_evals = jac;
 	st->err_test_fails = s->pi.rejects;
 	st->last_h = s->last_h;
 }

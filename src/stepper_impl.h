@@ -106,6 +106,38 @@ void ss_pi_reset(ss_pi_control *c, int q);
  * step either way. */
 int ss_pi_judge(ss_pi_control *c, double h, double err, double *h_next);
 
+/* The Dormand-Prince step of dopri5.c, for the types that take its steps
+ * (dopri5, dopri5-exp): stages 2..6 of a step of length h from (t, y,
+ * k1 = f(t, y)) into w (5 evaluations; the stage-6 argument, at t + h, is
+ * left in w->tmp), the order-5 solution, and GSL's error ratio of the step
+ * given k7 = f(t + h, y_{n+1}) (INFINITY when y_{n+1} is not finite). */
+typedef struct {
+	double *k2, *k3, *k4, *k5, *k6, *tmp;
+} ss_dp5_work;
+int ss_dp5_stages(const ss_system *sys, double t, const double *y, const double *k1, double h,
+		  const ss_dp5_work *w);
+void ss_dp5_combine(size_t n, const double *y, const double *k1, const ss_dp5_work *w,
+		    double h, double *out);
+double ss_dp5_error(size_t n, const double *k1, const ss_dp5_work *w, const double *k7,
+		    const double *yn, double h, double rtol, double atol);
+
+/* The exponential Runge-Kutta method of expo4.c, for the types that take
+ * its steps (expo4, dopri5-exp): a work space for systems of dimension n,
+ * the linear part L = diag J(t, y) (sys->jac required), a trial step of
+ * length h from (t, y, f = f(t, y)) with its error ratio (INFINITY when not
+ * finite), and the method's solution at t + h alone (for output times and
+ * events).  The counters add the evaluations made here. */
+typedef struct ss_ex4_work ss_ex4_work;
+ss_ex4_work *ss_ex4_work_new(size_t n);
+void ss_ex4_work_free(ss_ex4_work *w);
+int ss_ex4_linear_part(ss_ex4_work *w, const ss_system *sys, double t, const double *y);
+double ss_ex4_lambda_max(const ss_ex4_work *w);   /* max_i |L_ii| */
+int ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
+		 const double *f, double h, double rtol, double atol, double *out, double *err);
+int ss_ex4_halves(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
+		  const double *f, double h, double *out);
+void ss_ex4_counts(const ss_ex4_work *w, long *rhs_evals, long *jac_evals);
+
 /* The type instances, one per stepper file. */
 extern const ss_stepper_type ss_rk4_type;
 extern const ss_stepper_type ss_cvode_type;
