@@ -147,6 +147,7 @@ extern const ss_stepper_type ss_rkf45_type;
 extern const ss_stepper_type ss_dopri5_type;
 extern const ss_stepper_type ss_rodas4_type;
 extern const ss_stepper_type ss_expo4_type;
+extern const ss_stepper_type ss_dopri5_exp_type;
 extern const ss_stepper_type ss_arkode_erk_type, ss_arkode_esdirk_type;
 
 #endif

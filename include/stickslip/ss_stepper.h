@@ -116,6 +116,7 @@ SS_API extern const ss_stepper_type *const ss_stepper_rkf45;
 SS_API extern const ss_stepper_type *const ss_stepper_dopri5;
 SS_API extern const ss_stepper_type *const ss_stepper_rodas4;
 SS_API extern const ss_stepper_type *const ss_stepper_expo4;
+SS_API extern const ss_stepper_type *const ss_stepper_dopri5_exp;
 SS_API extern const ss_stepper_type *const ss_stepper_arkode_erk;
 SS_API extern const ss_stepper_type *const ss_stepper_arkode_esdirk;
 

@@ -1,0 +1,313 @@
+/* dopri5_exp.c -- Dormand-Prince 5(4) steps while the problem is not stiff,
+ * exponential steps (expo4.c's method) while it is: the "dopri5-exp"
+ * stepper type.  A type switching between an explicit and a stiff method
+ * by a stiffness estimate, as LSODA (Petzold 1983) does between Adams and
+ * BDF, and as Hairer's DOPRI5 detects stiffness.
+ *
+ * Why: on the sliding system the two phases want different methods.
+ * Slipping, dopri5 (order 5, 6 evaluations a step) takes h ~ 0.025 at
+ * rtol 5e-11; sticking, the friction row's J88 ~ -1e3 holds it at h ~ 3e-3
+ * (83 % of its steps in 40 % of the time, bench_sections part 3), where
+ * expo4 (stiff order 4, the stiff part J88 treated exactly, 14 evaluations
+ * and one Jacobian a step) is not bound by it.  Alone, expo4 pays its 14
+ * evaluations and order 4 while slipping too.
+ *
+ * Switching (the step after an accepted step):
+ *   dopri5 -> expo4 when h rho > SW_UP = 1, rho = |k7 - k6| / |y_{n+1} - Y6|
+ *     (2-norms; k6 and k7 are f at the two points Y6 and y_{n+1} of the
+ *     step that share c = 1, so rho estimates the dominant eigenvalue's
+ *     modulus for free: Hairer, Norsett & Wanner II, Section IV.2,
+ *     DOPRI5's stiffness detection, which flags h rho > 3.25);
+ *   expo4 -> dopri5 when h max_i |L_ii| < SW_DOWN = 0.25, L the diagonal
+ *     of the Jacobian at the step's start (computed for the expo4 step
+ *     anyway).
+ * SW_DOWN < SW_UP keeps the switch from chattering.  A switch resets the
+ * PI controller's history (orders 4 and 3 differ) and keeps h.
+ *
+ * Tolerances: dopri5's steps test rtol, atol on its embedded order-4
+ * solution while keeping the order-5 one (local extrapolation), whose
+ * error is much smaller; expo4's step doubling estimates the error of the
+ * solution it keeps.  So the exponential steps test EXP_TOL = 0.1 of rtol
+ * and atol, to give both phases a similar actual accuracy for one rtol.
+ * Measured (sections of V0 = 0.015, the 150 points after 1000 crossings
+ * against RK4 h = 2.5e-4; SW_UP, SW_DOWN = 1, 0.25 unless said; CPU s, one
+ * run each, RK4 h = 1e-3: 4.3 s, error 4.9e-10):
+ *   EXP_TOL 1:    rtol 1e-10 1.7e-9 (1.02 s; SW 2, 1)
+ *   EXP_TOL 0.3:  rtol 1e-10 7.9e-10 (0.95 s), 3e-10 1.9e-9 (0.75 s)
+ *   EXP_TOL 0.1:  rtol 1e-10 3.3e-10 (1.14 s), 3e-10 8.7e-10 (0.91 s)
+ *   EXP_TOL 0.03: rtol 1e-10 2.2e-10 (1.40 s)
+ *   SW 2, 1 at EXP_TOL 0.1: rtol 1e-10 2.9e-10 (1.23 s); SW 0.5, 0.25 as 1,
+ *   0.25; dopri5 alone: rtol 1e-10 9.6e-11 (1.45 s), 5e-11 2.5e-10 (1.64 s).
+ * Taking expo4's Richardson-extrapolated solution instead made it worse
+ * (1.2e-9 at rtol 1e-10, EXP_TOL 0.3): the stiff error is not of the
+ * asymptotic h^5 form there.  The exponential steps' embedded order-3
+ * estimate (5 evaluations, no doubling; see expo4.c) overestimates the
+ * error 20-100x while sticking: h ~ 4.6e-3 there, no gain (1.49 s).
+ *
+ * Output times and events: the pending step's own method from (t_n, y_n)
+ * (onestep.c's loop), as dopri5 and expo4.  Needs the system's Jacobian.
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stickslip/ss_stepper.h"
+#include "stepper_impl.h"
+
+#define SW_UP 1.0
+#define SW_DOWN 0.25
+#define EXP_TOL 0.1   /* the exponential steps' share of rtol and atol */
+#define DX_MAX_REJECT 1000
+
+enum { MODE_DP5 = 0, MODE_EXP = 1 };
+
+typedef struct {
+	ss_system sys;
+	ss_stepper_config cfg;
+	ss_onestep os;
+	double h;
+	double *y, *k1, *ynext, *k7, *out, *ev_y;
+	ss_dp5_work w;
+	ss_ex4_work *ex;
+	int have_k1, have_lam;
+	int mode;             /* the method of the next step */
+	int pend_mode;        /* the method of the pending step */
+	ss_pi_control pi;
+	long rhs_evals, exp_steps;
+	double last_h;
+} dx_state;
+
+static int
+dx_check(const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	return ss_check_adaptive("dopri5-exp", cfg, msg, len);
+}
+
+static int take_step(void *ctx, char *reason, size_t len);
+static void commit(void *ctx);
+static int partial(void *ctx, double tau, double *out);
+static const ss_onestep_ops dx_ops = { take_step, commit, partial };
+
+static void *
+dx_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	const size_t n = sys->dim;
+	if (!sys->jac) {
+		ss_msg(msg, len, "dopri5-exp: needs the system's Jacobian (its diagonal is the "
+		       "linear part of the exponential steps)");
+		return NULL;
+	}
+	dx_state *s = calloc(1, sizeof *s);
+	double *mem = calloc(12 * n, sizeof(double));
+	ss_ex4_work *ex = ss_ex4_work_new(n);
+	if (!s || !mem || !ex) {
+		free(s);
+		free(mem);
+		ss_ex4_work_free(ex);
+		ss_msg(msg, len, "dopri5-exp: out of memory");
+		return NULL;
+	}
+	s->sys = *sys;
+	s->cfg = *cfg;
+	s->ex = ex;
+	double **v[] = { &s->y, &s->k1, &s->ynext, &s->k7, &s->w.k2, &s->w.k3, &s->w.k4,
+			 &s->w.k5, &s->w.k6, &s->w.tmp, &s->out, &s->ev_y };
+	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+		*v[i] = mem + i * n;
+	ss_onestep_init(&s->os, &dx_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
+			s->ev_y);
+	return s;
+}
+
+static void
+dx_free(void *vs)
+{
+	dx_state *s = vs;
+	if (!s)
+		return;
+	/* y, k1, ynext and k7 are swapped by commits: free the block's start. */
+	double *base = s->y;
+	double *cand[] = { s->k1, s->ynext, s->k7 };
+	for (size_t i = 0; i < 3; i++)
+		if (cand[i] < base)
+			base = cand[i];
+	free(base);
+	ss_ex4_work_free(s->ex);
+	free(s);
+}
+
+static void
+set_mode(dx_state *s, int mode)
+{
+	s->mode = mode;
+	ss_pi_reset(&s->pi, mode == MODE_DP5 ? 4 : 3);
+}
+
+static int
+dx_reset(void *vs, double t0, const double y0[])
+{
+	dx_state *s = vs;
+	s->h = s->cfg.h;
+	s->have_k1 = s->have_lam = 0;
+	set_mode(s, MODE_DP5);
+	memcpy(s->y, y0, s->sys.dim * sizeof(double));
+	ss_onestep_reset(&s->os, t0);
+	return SS_SUCCESS;
+}
+
+static int
+dx_set_event(void *vs, ss_event_fn g, int direction, void *data)
+{
+	dx_state *s = vs;
+	ss_onestep_set_event(&s->os, g, direction, data);
+	return SS_SUCCESS;
+}
+
+static int
+partial(void *ctx, double tau, double *out)
+{
+	dx_state *s = ctx;
+	int st;
+	if (s->pend_mode == MODE_EXP) {
+		st = ss_ex4_halves(s->ex, &s->sys, s->os.t_n, s->y, s->k1, tau, out);
+	} else {
+		st = ss_dp5_stages(&s->sys, s->os.t_n, s->y, s->k1, tau, &s->w);
+		if (st == SS_SUCCESS) {
+			s->rhs_evals += 5;
+			ss_dp5_combine(s->sys.dim, s->y, s->k1, &s->w, tau, out);
+		}
+	}
+	if (st != SS_SUCCESS)
+		return st;
+	return ss_all_finite(out, s->sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
+}
+
+/* h rho of an accepted dopri5 step of length h (see the opening comment). */
+static double
+stiffness(const dx_state *s, double h)
+{
+	double num = 0, den = 0;
+	for (size_t i = 0; i < s->sys.dim; i++) {
+		double a = s->k7[i] - s->w.k6[i], b = s->ynext[i] - s->w.tmp[i];
+		num += a * a;
+		den += b * b;
+	}
+	return den > 0 ? h * sqrt(num / den) : 0.0;
+}
+
+static int
+take_step(void *ctx, char *reason, size_t len)
+{
+	dx_state *s = ctx;
+	const size_t n = s->sys.dim;
+	const double rtol = s->cfg.rtol, atol = s->cfg.atol;
+	int st, nonfinite = 0;
+	if (!s->have_k1) {
+		if ((st = s->sys.rhs(s->os.t_n, s->y, s->k1, s->sys.params)) != SS_SUCCESS)
+			goto rhs_fail;
+		s->rhs_evals++;
+		s->have_k1 = 1;
+	}
+	if (s->mode == MODE_EXP) {
+		if (!s->have_lam) {
+			if ((st = ss_ex4_linear_part(s->ex, &s->sys, s->os.t_n, s->y)) != SS_SUCCESS) {
+				ss_msg(reason, len, "the Jacobian failed (%s)", ss_status_name(st));
+				return SS_ERHS;
+			}
+			s->have_lam = 1;
+		}
+		double h = s->cfg.h_max > 0 ? fmin(s->h, s->cfg.h_max) : s->h;
+		if (h * ss_ex4_lambda_max(s->ex) < SW_DOWN)
+			set_mode(s, MODE_DP5);
+	}
+	for (int tries = 0;; tries++) {
+		double h = s->h;
+		if (s->cfg.h_max > 0 && h > s->cfg.h_max)
+			h = s->h = s->cfg.h_max;
+		if (tries >= DX_MAX_REJECT || h < 4.0 * DBL_EPSILON * fabs(s->os.t_n)
+		    || !(s->os.t_n + h > s->os.t_n)) {
+			ss_msg(reason, len, nonfinite
+			       ? "dopri5-exp: step size too small (h = %.3g) after non-finite trial "
+				 "states (unstable, or the right-hand side gave NaN or inf)"
+			       : "dopri5-exp: step size too small (h = %.3g): the error test keeps "
+				 "failing", h);
+			return nonfinite ? SS_ENONFINITE : SS_ESOLVER;
+		}
+		double err;
+		double *yn = s->ynext;
+		if (s->mode == MODE_EXP) {
+			if ((st = ss_ex4_trial(s->ex, &s->sys, s->os.t_n, s->y, s->k1, h,
+					       EXP_TOL * rtol, EXP_TOL * atol, yn, &err)) != SS_SUCCESS)
+				goto rhs_fail;
+		} else {
+			if ((st = ss_dp5_stages(&s->sys, s->os.t_n, s->y, s->k1, h, &s->w))
+			    != SS_SUCCESS)
+				goto rhs_fail;
+			ss_dp5_combine(n, s->y, s->k1, &s->w, h, yn);
+			if ((st = s->sys.rhs(s->os.t_n + h, yn, s->k7, s->sys.params)) != SS_SUCCESS)
+				goto rhs_fail;
+			s->rhs_evals += 6;
+			err = ss_dp5_error(n, s->k1, &s->w, s->k7, yn, h, rtol, atol);
+		}
+		int ok = ss_pi_judge(&s->pi, h, err, &s->h);
+		if (ok == 1) {
+			s->os.t_next = s->os.t_n + h;
+			s->last_h = h;
+			s->pend_mode = s->mode;
+			if (s->mode == MODE_EXP)
+				s->exp_steps++;
+			else if (stiffness(s, h) > SW_UP)
+				set_mode(s, MODE_EXP);
+			return SS_SUCCESS;
+		}
+		nonfinite |= ok < 0;
+	}
+rhs_fail:
+	ss_msg(reason, len, "the right-hand side failed (%s)", ss_status_name(st));
+	return SS_ERHS;
+}
+
+/* Make the pending step the current point: pointer swaps, no copies. */
+static void
+commit(void *ctx)
+{
+	dx_state *s = ctx;
+	double *p = s->y;
+	s->y = s->ynext;
+	s->ynext = p;
+	if (s->pend_mode == MODE_DP5) {   /* FSAL: k7 = f(y_{n+1}) */
+		p = s->k1;
+		s->k1 = s->k7;
+		s->k7 = p;
+	} else {
+		s->have_k1 = 0;
+	}
+	s->have_lam = 0;
+}
+
+static int
+dx_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
+{
+	dx_state *s = vs;
+	return ss_onestep_advance(&s->os, t_out, t, y, reason, len);
+}
+
+static void
+dx_stats(const void *vs, ss_stepper_stats *st)
+{
+	const dx_state *s = vs;
+	long rhs, jac;
+	ss_ex4_counts(s->ex, &rhs, &jac);
+	st->steps = s->os.steps;
+	st->rhs_evals = s->rhs_evals + rhs;
+	st->jac_evals = jac;
+	st->err_test_fails = s->pi.rejects;
+	st->last_h = s->last_h;
+}
+
+const ss_stepper_type ss_dopri5_exp_type = {
+	"dopri5-exp", dx_check, dx_alloc, dx_reset, dx_advance, dx_stats, dx_free,
+	dx_set_event,
+};
+const ss_stepper_type *const ss_stepper_dopri5_exp = &ss_dopri5_exp_type;
