@@ -1,5 +1,7 @@
-/* test_expo4.c -- the exponential Runge-Kutta stepper (src/expo4.c), through
- * the public interface.
+/* test_expo4.c -- the exponential Runge-Kutta stepper (src/expo4.c) and the
+ * type that switches between it and Dormand-Prince (src/dopri5_exp.c),
+ * through the public interface.  Parts 1 and 6 are expo4's and
+ * dopri5-exp's own; parts 2-5 run for both types.
  *
  * 1. Order, stiff and non-stiff: y1' = lambda y1 + cos(y2), y2' = 1,
  *    y(0) = 0, whose solution is y1 = A cos t + B sin t - A e^(lambda t),
@@ -41,15 +43,27 @@
  *
  * 4. Failure contract (ss_stepper.h), as test_dopri5.c's part 5, on the
  *    failing system of systems.h (NaN, an error status, and a failing
- *    Jacobian): a negative status, *t and y the last accepted step, *t in
- *    [0.5, t_fail] (a failing Jacobian: [0.5, t_fail + h_max], the
- *    Jacobian being taken at the start of a step).  h_max = 0.01: the
+ *    Jacobian; expo4 only: dopri5-exp takes no Jacobian on a system this
+ *    far from stiff, see 6 (a)): a negative status, *t and y the last
+ *    accepted step, *t in [0.5, t_fail] (a failing Jacobian: [0.5, t_fail +
+ *    h_max], the Jacobian being taken at the start of a step).  h_max = 0.01: the
  *    method is exact on this linear system (L is its Jacobian, g = 0), so
  *    the controller would grow the step tenfold a step until one stage
  *    lands past t_fail at once, far from the last accepted point.
  *
  * 5. Bad configurations and a system without a Jacobian are refused with
  *    a message naming the field (or the Jacobian).
+ *
+ * 6. dopri5-exp's switching.
+ *    (a) Where it never switches it is dopri5: the linear system of
+ *        systems.h (eigenvalues -0.1 +- i, -2) at rtol 1e-8 to T = 10,
+ *        with outputs every 0.5: h rho stays below SW_UP = 1 (h <~ 0.2
+ *        there), so every step is a Dormand-Prince step and the states and
+ *        statistics must equal dopri5's bitwise, and no Jacobian is taken.
+ *    (b) Where it is stiff it switches: part 1 (c)'s problem (lambda =
+ *        -1e6, rtol 1e-8, atol 1e-16): fewer than 1000 steps (dopri5 alone
+ *        needs > 3e6 for stability), error <= 1e-6 |A| as there, and
+ *        Jacobians taken (exponential steps).
  */
 #include <stdlib.h>
 
@@ -94,13 +108,12 @@ scal_exact(double lambda, double t)
 /* y1 at T from 0 with the fixed step h (h_max = h) or adaptive (h_max = 0);
  * NAN on failure. */
 static double
-scal_run(double lambda, double h, double h_max, double rtol, double atol, double T,
-	 ss_stepper_stats *stats)
+scal_run(const ss_stepper_type *type, double lambda, double h, double h_max, double rtol,
+	 double atol, double T, ss_stepper_stats *stats)
 {
 	scal_params p = { lambda };
 	ss_system sys = { scal_rhs, scal_jac, 2, &p };
-	ss_stepper *s = make_stepper(ss_stepper_expo4, &sys, h, h_max, rtol, atol,
-				     SS_JAC_ANALYTIC, 0);
+	ss_stepper *s = make_stepper(type, &sys, h, h_max, rtol, atol, SS_JAC_ANALYTIC, 0);
 	if (!s)
 		return NAN;
 	double y0[2] = { 0, 0 }, y[2], t = -1;
@@ -122,7 +135,7 @@ test_order(void)
 	for (int k = 0; k < 4; k++) {
 		double h = 1.0 / (8 << k);
 		long n = lround(T / h);
-		err[k] = fabs(scal_run(-16, h, h, 0.5, 1e10, T, &st) - scal_exact(-16, T));
+		err[k] = fabs(scal_run(ss_stepper_expo4, -16, h, h, 0.5, 1e10, T, &st) - scal_exact(-16, T));
 		CHECK(st.steps == n && st.err_test_fails == 0 && st.rhs_evals == 14 * n
 		      && st.jac_evals == n, "fixed step h = 1/%d: %ld steps (want %ld), %ld "
 		      "rejected, %ld evaluations (want 14 n = %ld), %ld Jacobians (want n)", 8 << k,
@@ -138,11 +151,11 @@ test_order(void)
 	}
 	/* (b) */
 	const double lam = -1e6, amp = 1e6 / (1 + 1e12);
-	double e = fabs(scal_run(lam, 0.125, 0.125, 0.5, 1e10, T, &st) - scal_exact(lam, T));
+	double e = fabs(scal_run(ss_stepper_expo4, lam, 0.125, 0.125, 0.5, 1e10, T, &st) - scal_exact(lam, T));
 	printf("lambda = -1e6, h = 1/8 (h lambda = -1.25e5): error %.3e = %.3g |A|\n", e, e / amp);
 	CHECK(e <= 1e-8 * amp, "lambda = -1e6, h = 1/8: error %.17g > 1e-8 |A|", e);
 	/* (c) */
-	e = fabs(scal_run(lam, 1e-3, 0, 1e-8, 1e-16, T, &st) - scal_exact(lam, T));
+	e = fabs(scal_run(ss_stepper_expo4, lam, 1e-3, 0, 1e-8, 1e-16, T, &st) - scal_exact(lam, T));
 	printf("lambda = -1e6, adaptive rtol 1e-8: %ld steps, error %.3g |A|\n", st.steps,
 	       e / amp);
 	CHECK(st.steps < 500, "lambda = -1e6: %ld steps: the stiff part limits the step",
@@ -153,15 +166,15 @@ test_order(void)
 /* ---- 2. the model against rk8pd -------------------------------------- */
 
 static void
-test_model(void)
+test_model(const ss_stepper_type *type)
 {
 	const double T = 200, v0 = 0.015;
 	double y9[8], y10[8], y11[8], yr12[8], yr13[8];
 	ss_stepper_stats st;
 	int ok = 1;
-	ok &= run_model(ss_stepper_expo4, v0, T, 1e-3, 1e-9, 1e-11, y9, &st) == SS_SUCCESS;
-	ok &= run_model(ss_stepper_expo4, v0, T, 1e-3, 1e-10, 1e-12, y10, NULL) == SS_SUCCESS;
-	ok &= run_model(ss_stepper_expo4, v0, T, 1e-3, 1e-11, 1e-13, y11, NULL) == SS_SUCCESS;
+	ok &= run_model(type, v0, T, 1e-3, 1e-9, 1e-11, y9, &st) == SS_SUCCESS;
+	ok &= run_model(type, v0, T, 1e-3, 1e-10, 1e-12, y10, NULL) == SS_SUCCESS;
+	ok &= run_model(type, v0, T, 1e-3, 1e-11, 1e-13, y11, NULL) == SS_SUCCESS;
 	ok &= run_model(ss_stepper_rk8pd, v0, T, 1e-3, 1e-12, 1e-14, yr12, NULL) == SS_SUCCESS;
 	ok &= run_model(ss_stepper_rk8pd, v0, T, 1e-3, 1e-13, 1e-15, yr13, NULL) == SS_SUCCESS;
 	CHECK(ok, "model runs failed");
@@ -171,11 +184,11 @@ test_model(void)
 	double e9 = CVODE_EST_FACTOR * max_abs_diff(y9, y10, 8);
 	double e10 = CVODE_EST_FACTOR * max_abs_diff(y10, y11, 8);
 	double eref = CVODE_EST_FACTOR * max_abs_diff(yr12, yr13, 8);
-	printf("model V0 = %g, tau = %g: expo4 1e-9 %ld steps %ld evaluations; |y - y_ref| = %.3e "
-	       "<= E = %.3e + E_ref %.3e; E(1e-10) = %.3e\n", v0, T, st.steps, st.rhs_evals, err,
-	       e9, eref, e10);
-	CHECK(err <= e9 + eref, "expo4 rtol 1e-9: |y - y_rk8pd| = %.17g > 3 |y(r) - y(r/10)| "
-	      "+ E_ref = %.17g", err, e9 + eref);
+	printf("model V0 = %g, tau = %g: %s 1e-9 %ld steps %ld evaluations %ld Jacobians; "
+	       "|y - y_ref| = %.3e <= E = %.3e + E_ref %.3e; E(1e-10) = %.3e\n", v0, T, type->name,
+	       st.steps, st.rhs_evals, st.jac_evals, err, e9, eref, e10);
+	CHECK(err <= e9 + eref, "%s rtol 1e-9: |y - y_rk8pd| = %.17g > 3 |y(r) - y(r/10)| "
+	      "+ E_ref = %.17g", type->name, err, e9 + eref);
 	CHECK(e9 >= CVODE_Q * e10, "tolerance proportionality: E(1e-9) = %.17g < 1.5 E(1e-10) = "
 	      "%.17g", e9, CVODE_Q * e10);
 	CHECK(eref < e9 / 10, "reference not 10x more accurate: E_ref %.3g, E %.3g", eref, e9);
@@ -184,17 +197,18 @@ test_model(void)
 /* ---- 3. events on the model ------------------------------------------ */
 
 static void
-test_events(void)
+test_events(const ss_stepper_type *type)
 {
 	static crossings d10, d11, r10, r12, dout;
-	sections(ss_stepper_expo4, 1e-10, 0, &d10);
-	sections(ss_stepper_expo4, 1e-11, 0, &d11);
+	sections(type, 1e-10, 0, &d10);
+	sections(type, 1e-11, 0, &d11);
 	sections(ss_stepper_rk8pd, 1e-13, 0, &r10);   /* the reference */
 	sections(ss_stepper_rk8pd, 1e-12, 0, &r12);
-	sections(ss_stepper_expo4, 1e-10, 0.37, &dout);
-	printf("events: expo4 %d crossings (max |V1| %.3g), rk8pd %d\n", d10.n, d10.v1max, r10.n);
-	CHECK(d10.n == r10.n && d10.n > 10 && d10.n <= MAXC, "expo4 %d crossings, rk8pd %d",
-	      d10.n, r10.n);
+	sections(type, 1e-10, 0.37, &dout);
+	printf("events: %s %d crossings (max |V1| %.3g), rk8pd %d\n", type->name, d10.n,
+	       d10.v1max, r10.n);
+	CHECK(d10.n == r10.n && d10.n > 10 && d10.n <= MAXC, "%s %d crossings, rk8pd %d",
+	      type->name, d10.n, r10.n);
 	CHECK(d10.v1max <= 1e-10, "|V1| = %.17g at a crossing > 1e-10", d10.v1max);
 	CHECK(r12.n == r10.n, "rk8pd: %d crossings at 1e-12, %d at 1e-13", r12.n, r10.n);
 	double worst = 0;
@@ -206,7 +220,7 @@ test_events(void)
 		CHECK(d <= bound, "crossing %d at %.17g, rk8pd %.17g: |diff| > %.3g", k + 1,
 		      d10.t[k], r10.t[k], bound);
 	}
-	printf("events: crossing times within %.2f of their bounds\n", worst);
+	printf("events: %s crossing times within %.2f of their bounds\n", type->name, worst);
 	CHECK(dout.n == d10.n, "outputs every 0.37 changed the crossing count: %d, %d", dout.n,
 	      d10.n);
 	for (int k = 0; k < dout.n && k < d10.n && k < MAXC; k++)
@@ -218,7 +232,7 @@ test_events(void)
 /* ---- 4. failure contract --------------------------------------------- */
 
 static void
-test_failure(int mode)
+test_failure(const ss_stepper_type *type, int mode)
 {
 	fail_params p = { 1.03, mode, 0 };
 	ss_system sys = { fail_rhs, fail_jac, 2, &p };
@@ -226,10 +240,10 @@ test_failure(int mode)
 	const char *what = mode == FAIL_NAN ? "failure (NaN)" : mode == FAIL_JAC
 			   ? "failure (Jacobian)" : "failure (status)";
 	const double h_max = 0.01;
-	ss_stepper *s = make_stepper(ss_stepper_expo4, &sys, 1e-3, h_max, 1e-8, 1e-12,
-				     SS_JAC_ANALYTIC, 100000);
-	ss_stepper *tw = make_stepper(ss_stepper_expo4, &sys, 1e-3, h_max, 1e-8, 1e-12,
-				      SS_JAC_ANALYTIC, 100000);
+	ss_stepper *s = make_stepper(type, &sys, 1e-3, h_max, 1e-8, 1e-12, SS_JAC_ANALYTIC,
+				     100000);
+	ss_stepper *tw = make_stepper(type, &sys, 1e-3, h_max, 1e-8, 1e-12, SS_JAC_ANALYTIC,
+				      100000);
 	if (!s || !tw)
 		goto out;
 	double y[2], t = -1;
@@ -238,8 +252,8 @@ test_failure(int mode)
 	int st = ss_stepper_advance(s, 2.0, &t, y);
 	ss_stepper_stats stats;
 	ss_stepper_get_stats(s, &stats);
-	printf("%s: %s at t = %.17g after %ld steps: %s\n", what, ss_status_name(st), t,
-	       stats.steps, ss_stepper_error(s));
+	printf("%s %s: %s at t = %.17g after %ld steps: %s\n", type->name, what,
+	       ss_status_name(st), t, stats.steps, ss_stepper_error(s));
 	CHECK(st == (mode == FAIL_NAN ? SS_ENONFINITE : SS_ERHS), "%s: status %s", what,
 	      ss_status_name(st));
 	CHECK(stats.steps < 1000, "%s: %ld steps: the run spun", what, stats.steps);
@@ -258,7 +272,7 @@ out:
 /* ---- 5. configuration ------------------------------------------------ */
 
 static void
-test_config(void)
+test_config(const ss_stepper_type *type)
 {
 	ss_params mp;
 	ss_params_default(&mp);
@@ -276,30 +290,82 @@ test_config(void)
 		case 5: c.h = INFINITY; break;
 		default: c.h_max = -1; break;
 		}
-		check_config_refused(ss_stepper_expo4, &sys, &c, field[i], i);
+		check_config_refused(type, &sys, &c, field[i], i);
 	}
 	ss_stepper_config c;
 	ss_stepper_config_default(&c);
-	CHECK(ss_stepper_expo4->check(&c, NULL, 0) == SS_SUCCESS, "defaults refused");
-	CHECK(ss_stepper_type_by_name("expo4") == ss_stepper_expo4, "expo4 not found by name");
+	CHECK(type->check(&c, NULL, 0) == SS_SUCCESS, "%s: defaults refused", type->name);
+	CHECK(ss_stepper_type_by_name(type->name) == type, "%s not found by name", type->name);
 	ss_system nojac = sys;
 	nojac.jac = NULL;
 	char msg[256] = "";
-	ss_stepper *s = ss_stepper_alloc(ss_stepper_expo4, &nojac, &c, msg, sizeof msg);
-	CHECK(s == NULL && strstr(msg, "Jacobian") != NULL, "a system without a Jacobian: "
-	      "alloc %s, message \"%s\"", s ? "succeeded" : "failed", msg);
+	ss_stepper *s = ss_stepper_alloc(type, &nojac, &c, msg, sizeof msg);
+	CHECK(s == NULL && strstr(msg, "Jacobian") != NULL, "%s, a system without a Jacobian: "
+	      "alloc %s, message \"%s\"", type->name, s ? "succeeded" : "failed", msg);
 	ss_stepper_free(s);
+}
+
+/* ---- 6. dopri5-exp's switching ---------------------------------------- */
+
+static void
+test_switching(void)
+{
+	/* (a) */
+	lin_params lp = { 0.1, 1, 2 };
+	ss_system sys = { lin_rhs, lin_jac, 3, &lp };
+	const ss_stepper_type *types[2] = { ss_stepper_dopri5, ss_stepper_dopri5_exp };
+	double y[2][3], t[2];
+	ss_stepper_stats st[2];
+	for (int k = 0; k < 2; k++) {
+		ss_stepper *s = make_stepper(types[k], &sys, 1e-3, 0, 1e-8, 1e-12,
+					     SS_JAC_ANALYTIC, 0);
+		if (!s)
+			return;
+		y[k][0] = 1;
+		y[k][1] = 0.5;
+		y[k][2] = 1;
+		int stt = ss_stepper_reset(s, 0.0, y[k]);
+		for (int j = 1; j <= 20 && stt == SS_SUCCESS; j++)
+			stt = ss_stepper_advance(s, 0.5 * j, &t[k], y[k]);
+		CHECK(stt == SS_SUCCESS, "%s: %s", types[k]->name, ss_stepper_error(s));
+		ss_stepper_get_stats(s, &st[k]);
+		ss_stepper_free(s);
+	}
+	for (int i = 0; i < 3; i++)
+		CHECK_SAME("dopri5-exp = dopri5 on a non-stiff system, state", y[1][i], y[0][i]);
+	CHECK(st[1].steps == st[0].steps && st[1].rhs_evals == st[0].rhs_evals
+	      && st[1].err_test_fails == st[0].err_test_fails && st[1].jac_evals == 0,
+	      "dopri5-exp on a non-stiff system: %ld steps, %ld evaluations, %ld rejected, %ld "
+	      "Jacobians; dopri5: %ld, %ld, %ld", st[1].steps, st[1].rhs_evals,
+	      st[1].err_test_fails, st[1].jac_evals, st[0].steps, st[0].rhs_evals,
+	      st[0].err_test_fails);
+	printf("dopri5-exp on the linear system: %ld steps, bitwise dopri5's\n", st[1].steps);
+	/* (b) */
+	const double lam = -1e6, amp = 1e6 / (1 + 1e12), T = 10;
+	ss_stepper_stats sb;
+	double e = fabs(scal_run(ss_stepper_dopri5_exp, lam, 1e-3, 0, 1e-8, 1e-16, T, &sb)
+			- scal_exact(lam, T));
+	printf("dopri5-exp, lambda = -1e6, rtol 1e-8: %ld steps, %ld Jacobians, error %.3g |A|\n",
+	       sb.steps, sb.jac_evals, e / amp);
+	CHECK(sb.steps < 1000 && sb.jac_evals > 0, "dopri5-exp, lambda = -1e6: %ld steps, %ld "
+	      "Jacobians: it did not switch to exponential steps", sb.steps, sb.jac_evals);
+	CHECK(e <= 1e-6 * amp, "dopri5-exp, lambda = -1e6, rtol 1e-8: error %.17g > 1e-6 |A|", e);
 }
 
 int
 main(void)
 {
+	const ss_stepper_type *types[] = { ss_stepper_expo4, ss_stepper_dopri5_exp };
 	test_order();
-	test_model();
-	test_events();
-	test_failure(FAIL_NAN);
-	test_failure(FAIL_STATUS);
-	test_failure(FAIL_JAC);
-	test_config();
+	for (size_t k = 0; k < 2; k++) {
+		test_model(types[k]);
+		test_events(types[k]);
+		test_failure(types[k], FAIL_NAN);
+		test_failure(types[k], FAIL_STATUS);
+		if (types[k] == ss_stepper_expo4)   /* dopri5-exp never takes a Jacobian on */
+			test_failure(types[k], FAIL_JAC);   /* this non-stiff system: 6 (a) */
+		test_config(types[k]);
+	}
+	test_switching();
 	return check_done("test_expo4");
 }
