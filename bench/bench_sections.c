@@ -20,7 +20,10 @@
  *    spent sticking (|V0 - V2| < 5e-4 = 5 eps at the step's start), and
  *    there h against the explicit stability limit b / |J88|, J88 = dV2'/dV2
  *    from ss_model_jac, b the method's real stability interval (3.3 for
- *    Dormand-Prince 5(4), 3.9 for Cash-Karp, 6.0 for rk8pd, 2.785 for RK4).
+ *    Dormand-Prince 5(4) and dopri5-exp's Dormand-Prince steps, 3.9 for
+ *    Cash-Karp, 6.0 for rk8pd, 2.785 for RK4; none for rodas4 and expo4);
+ *    for expo4 and dopri5-exp the share of steps that took a Jacobian
+ *    (the exponential ones).
  *
  * Usage: bench_sections [threads] [fast-method rtol] [sections]
  *   (default: 2, rkck 1e-8; "sections": parts 1 and 3 only, no diagram)
@@ -130,20 +133,26 @@ steps_report(const char *method, double tol, double v0)
 	const ss_stepper_type *type = ss_stepper_type_by_name(method);
 	if (type == ss_stepper_rk4 || type == ss_stepper_cvode)
 		return;
-	double b = type == ss_stepper_dopri5 ? 3.3 : type == ss_stepper_rkck ? 3.9
+	double b = type == ss_stepper_dopri5 || type == ss_stepper_dopri5_exp ? 3.3
+		 : type == ss_stepper_rkck ? 3.9
 		 : type == ss_stepper_rk8pd ? 6.0 : type == ss_stepper_rodas4 || type == ss_stepper_expo4 ? INFINITY : 3.0;
 	ss_stepper *s = ss_stepper_alloc(type, &sys, &cfg, NULL, 0);
 	double y[SS_MODEL_DIM] = { 0 }, yp[SS_MODEL_DIM] = { 0 }, t = 0, tp = 0;
 	double J[SS_MODEL_DIM * SS_MODEL_DIM], t_stick = 0, q_stick = 0;
-	long n = 0, n_stick = 0, n_limit = 0;
+	long n = 0, n_stick = 0, n_limit = 0, n_jac = 0, jac_prev = 0;
 	ss_stepper_reset(s, 0.0, y);
 	while (t < t_b) {
 		int st = ss_stepper_advance(s, 2 * t_b, &t, y);
 		if (st != SS_EMAXSTEPS && st != SS_SUCCESS)
 			break;
 		double h = t - tp;
+		ss_stepper_stats sj;
+		ss_stepper_get_stats(s, &sj);
+		int with_jac = sj.jac_evals > jac_prev;
+		jac_prev = sj.jac_evals;
 		if (tp >= t_a && t <= t_b) {
 			n++;
+			n_jac += with_jac;
 			if (fabs(v0 - yp[SS_V2]) < stick_u) {
 				ss_model_jac(0, yp, J, NULL, &p);
 				double q = h * fabs(J[SS_MODEL_DIM * SS_MODEL_DIM - 1]) / b;
@@ -170,6 +179,9 @@ steps_report(const char *method, double tol, double v0)
 	       "elsewhere mean h = %.3g\n", method, tol, v0, t_a, t_b, n, stick_u,
 	       100.0 * n_stick / n, 100.0 * t_stick / span, t_stick / n_stick, b, q_stick / n_stick,
 	       100.0 * n_limit / n_stick, (span - t_stick) / (n - n_stick));
+	if (n_jac > 0)
+		printf("  steps that took a Jacobian (expo4, dopri5-exp: the exponential steps): "
+		       "%.1f%%\n", 100.0 * n_jac / n);
 	printf("  rk4 h = 1e-3 over the same stretch: %.0f steps, %.1f%% of them sticking; "
 	       "rhs evaluations rk4 / %s = %.1f (%.2f a step)\n", span / 1e-3,
 	       100.0 * t_stick / span, method, 4 * span / 1e-3 / (per_step * n), per_step);
@@ -231,6 +243,8 @@ main(int argc, char **argv)
 		{ "dopri5", 2e-11 }, { "dopri5", 1e-11 },
 		{ "rodas4", 1e-8 }, { "rodas4", 1e-9 }, { "rodas4", 1e-10 },
 		{ "expo4", 1e-8 }, { "expo4", 1e-9 }, { "expo4", 1e-10 }, { "expo4", 1e-11 },
+		{ "dopri5-exp", 1e-9 }, { "dopri5-exp", 3e-10 }, { "dopri5-exp", 1e-10 },
+		{ "dopri5-exp", 5e-11 },
 	};
 	printf("stickslip %s bench_sections: V0 = %g, skip %d, keep %d\n", ss_version(), v0, SKIP,
 	       KEEP);

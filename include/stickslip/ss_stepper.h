@@ -21,6 +21,15 @@
  *                     Jacobian (analytic or differences) and one LU a step,
  *                     no Newton iteration; dopri5's error norm and
  *                     controller.
+ *   ss_stepper_expo4  an exponential Runge-Kutta method of stiff order 4
+ *                     (Hochbruck & Ostermann 2005, five stages) with the
+ *                     linear part L = diag of the Jacobian at each step's
+ *                     start, so a stiff diagonal entry (the friction row's
+ *                     J88 while sticking) is integrated exactly; error by
+ *                     step doubling (expo4.c).  Needs sys->jac.
+ *   ss_stepper_dopri5_exp  dopri5's steps while not stiff, expo4's while
+ *                     stiff, switched on Hairer's stiffness estimate
+ *                     (dopri5_exp.c).  Needs sys->jac.
  *   ss_stepper_arkode_erk     SUNDIALS ARKODE, explicit Dormand-Prince 5(4);
  *   ss_stepper_arkode_esdirk  ARKODE, implicit ESDIRK 5(4) (Kennedy-Carpenter
  *                     ESDIRK547L2SA2), Newton with a dense solver; analytic or
