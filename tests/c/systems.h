@@ -151,6 +151,50 @@ check_last_step(const ss_stepper *s, ss_stepper *tw, const double y0[2], double 
 	CHECK_SAME(what, yt[1], y[1]);
 }
 
+/* The failure contract (ss_stepper.h) of an adaptive one-step type on the
+ * failure system with mode (FAIL_NAN, FAIL_STATUS or FAIL_JAC; sys->jac is
+ * fail_jac): run to t_first = 0.5, then on to 2: the status (SS_ENONFINITE
+ * for NaN, else SS_ERHS), fewer than 1000 steps (no spinning), *t in
+ * [t_first, t_fail] ([t_first, t_fail + h_max] for a failing Jacobian,
+ * taken at the start of a step), and check_last_step.  h_max as the
+ * stepper's (0: none). */
+static inline void
+check_failure_contract(const ss_stepper_type *type, int mode, double h_max)
+{
+	fail_params p = { 1.03, mode, 0 };
+	ss_system sys = { fail_rhs, fail_jac, 2, &p };
+	const double y0[2] = { 1.0, 2.0 }, t_first = 0.5;
+	char what[96];
+	snprintf(what, sizeof what, "%s failure (%s)", type->name, mode == FAIL_NAN ? "NaN"
+		 : mode == FAIL_JAC ? "Jacobian" : "status");
+	ss_stepper *s = make_stepper(type, &sys, 1e-3, h_max, 1e-8, 1e-12, SS_JAC_ANALYTIC,
+				     100000);
+	ss_stepper *tw = make_stepper(type, &sys, 1e-3, h_max, 1e-8, 1e-12, SS_JAC_ANALYTIC,
+				      100000);
+	if (s && tw) {
+		double y[2], t = -1;
+		CHECK(solve(s, y0, 2, t_first, y, &t) == SS_SUCCESS, "%s: first call: %s", what,
+		      ss_stepper_error(s));
+		int st = ss_stepper_advance(s, 2.0, &t, y);
+		ss_stepper_stats stats;
+		ss_stepper_get_stats(s, &stats);
+		printf("%s: %s at t = %.17g after %ld steps: %s\n", what, ss_status_name(st), t,
+		       stats.steps, ss_stepper_error(s));
+		CHECK(st == (mode == FAIL_NAN ? SS_ENONFINITE : SS_ERHS), "%s: status %s", what,
+		      ss_status_name(st));
+		CHECK(stats.steps < 1000, "%s: %ld steps: the run spun", what, stats.steps);
+		double t_last = p.t_fail + (mode == FAIL_JAC ? h_max : 0);
+		CHECK(t >= t_first && t <= t_last, "%s: t = %.17g outside [%g, %g]", what, t,
+		      t_first, t_last);
+		if (mode == FAIL_JAC)
+			CHECK(strstr(ss_stepper_error(s), "Jacobian") != NULL, "%s: message \"%s\"",
+			      what, ss_stepper_error(s));
+		check_last_step(s, tw, y0, t_first, t, y, what);
+	}
+	ss_stepper_free(tw);
+	ss_stepper_free(s);
+}
+
 /* A bad configuration c (case i of a test's list, on sys): type's check
  * gives SS_EINVAL and a message naming field; alloc refuses it with the
  * same message. */
@@ -165,6 +209,39 @@ check_config_refused(const ss_stepper_type *type, const ss_system *sys,
 	ss_stepper *s = ss_stepper_alloc(type, sys, c, msg2, sizeof msg2);
 	CHECK(s == NULL && strcmp(msg, msg2) == 0, "alloc with bad %s: \"%s\"", field, msg2);
 	ss_stepper_free(s);
+}
+
+/* The settings every adaptive type refuses (ss_check_adaptive: rtol not in
+ * (0, 1), atol not > 0, max_steps < 1, h not finite > 0, h_max not finite
+ * >= 0), on the model; the defaults accepted; the type found by name. */
+static inline void
+check_adaptive_config(const ss_stepper_type *type)
+{
+	ss_params mp;
+	ss_params_default(&mp);
+	ss_system sys = ss_model_system(&mp);
+	const char *field[] = { "rtol", "rtol", "atol", "atol", "max_steps", "h", "h", "h_max",
+				"h_max" };
+	for (size_t i = 0; i < sizeof field / sizeof field[0]; i++) {
+		ss_stepper_config c;
+		ss_stepper_config_default(&c);
+		switch (i) {
+		case 0: c.rtol = 0; break;
+		case 1: c.rtol = 1; break;
+		case 2: c.atol = NAN; break;
+		case 3: c.atol = 0; break;
+		case 4: c.max_steps = 0; break;
+		case 5: c.h = -1; break;
+		case 6: c.h = INFINITY; break;
+		case 7: c.h_max = -1; break;
+		default: c.h_max = INFINITY; break;
+		}
+		check_config_refused(type, &sys, &c, field[i], i);
+	}
+	ss_stepper_config c;
+	ss_stepper_config_default(&c);
+	CHECK(type->check(&c, NULL, 0) == SS_SUCCESS, "%s: defaults refused", type->name);
+	CHECK(ss_stepper_type_by_name(type->name) == type, "%s not found by name", type->name);
 }
 
 /* ---- events on the model ---------------------------------------------- */

@@ -69,7 +69,8 @@
  *    message naming max_steps, and a further call goes on.
  *
  * 6. Bad configurations: check() gives SS_EINVAL and a message naming the
- *    field; alloc gives NULL with that message.
+ *    field; alloc gives NULL with that message (check_adaptive_config,
+ *    systems.h; part 5 is its check_failure_contract).
  *
  * Defects caught: a wrong coefficient (1), a stage or weight wrongly coded
  * in dopri5.c (2a, 2b), a broken error control or FSAL bookkeeping on a
@@ -383,36 +384,6 @@ test_events(void)
 /* ---- 5. failure contract --------------------------------------------- */
 
 static void
-test_failure(int mode)
-{
-	fail_params p = { 1.03, mode, 0 };
-	ss_system sys = { fail_rhs, NULL, 2, &p };
-	const double y0[2] = { 1.0, 2.0 }, t_first = 0.5;
-	const char *what = mode == FAIL_NAN ? "failure (NaN)" : "failure (status)";
-	ss_stepper *s = make(&sys, 1e-3, 0, 1e-8, 1e-12, 100000);
-	ss_stepper *tw = make(&sys, 1e-3, 0, 1e-8, 1e-12, 100000);
-	if (!s || !tw)
-		goto out;
-	double y[2], t = -1;
-	CHECK(solve(s, y0, 2, t_first, y, &t) == SS_SUCCESS, "%s: first call: %s", what,
-	      ss_stepper_error(s));
-	int st = ss_stepper_advance(s, 2.0, &t, y);
-	ss_stepper_stats stats;
-	ss_stepper_get_stats(s, &stats);
-	printf("%s: %s at t = %.17g after %ld steps: %s\n", what, ss_status_name(st), t,
-	       stats.steps, ss_stepper_error(s));
-	CHECK(st == (mode == FAIL_NAN ? SS_ENONFINITE : SS_ERHS), "%s: status %s", what,
-	      ss_status_name(st));
-	CHECK(stats.steps < 1000, "%s: %ld steps: the run spun", what, stats.steps);
-	CHECK(t >= t_first && t <= p.t_fail, "%s: t = %.17g outside [%g, %g]", what, t, t_first,
-	      p.t_fail);
-	check_last_step(s, tw, y0, t_first, t, y, what);
-out:
-	ss_stepper_free(tw);
-	ss_stepper_free(s);
-}
-
-static void
 test_max_steps(void)
 {
 	lin_params p = { 0.1, 1, 2 };
@@ -432,35 +403,6 @@ test_max_steps(void)
 	ss_stepper_free(s);
 }
 
-/* ---- 6. configuration ------------------------------------------------ */
-
-static void
-test_config(void)
-{
-	ss_params mp;
-	ss_params_default(&mp);
-	ss_system sys = ss_model_system(&mp);
-	const char *field[] = { "rtol", "rtol", "atol", "max_steps", "h", "h", "h_max" };
-	for (size_t i = 0; i < sizeof field / sizeof field[0]; i++) {
-		ss_stepper_config c;
-		ss_stepper_config_default(&c);
-		switch (i) {
-		case 0: c.rtol = 0; break;
-		case 1: c.rtol = 1; break;
-		case 2: c.atol = NAN; break;
-		case 3: c.max_steps = 0; break;
-		case 4: c.h = -1; break;
-		case 5: c.h = INFINITY; break;
-		default: c.h_max = -1; break;
-		}
-		check_config_refused(ss_stepper_dopri5, &sys, &c, field[i], i);
-	}
-	ss_stepper_config c;
-	ss_stepper_config_default(&c);
-	CHECK(ss_stepper_dopri5->check(&c, NULL, 0) == SS_SUCCESS, "defaults refused");
-	CHECK(ss_stepper_type_by_name("dopri5") == ss_stepper_dopri5, "dopri5 not found by name");
-}
-
 int
 main(void)
 {
@@ -468,9 +410,9 @@ main(void)
 	test_linear();
 	test_model();
 	test_events();
-	test_failure(FAIL_NAN);
-	test_failure(FAIL_STATUS);
+	check_failure_contract(ss_stepper_dopri5, FAIL_NAN, 0);
+	check_failure_contract(ss_stepper_dopri5, FAIL_STATUS, 0);
 	test_max_steps();
-	test_config();
+	check_adaptive_config(ss_stepper_dopri5);
 	return check_done("test_dopri5");
 }

@@ -41,8 +41,8 @@
  *    3 (|t(r) - t(r/10)| + |t_ref(1e-12) - t_ref(1e-13)|) of rk8pd's, and
  *    outputs every 0.37 change nothing (bitwise).
  *
- * 4. Failure contract (ss_stepper.h), as test_dopri5.c's part 5, on the
- *    failing system of systems.h (NaN, an error status, and a failing
+ * 4. Failure contract (ss_stepper.h), as test_dopri5.c's part 5
+ *    (check_failure_contract, systems.h), on the failing system of systems.h (NaN, an error status, and a failing
  *    Jacobian; expo4 only: dopri5-exp takes no Jacobian on a system this
  *    far from stiff, see 6 (a)): a negative status, *t and y the last
  *    accepted step, *t in [0.5, t_fail] (a failing Jacobian: [0.5, t_fail +
@@ -229,75 +229,18 @@ test_events(const ss_stepper_type *type)
 		CHECK_SAME("state at 2000 with outputs every 0.37", dout.y_end[i], d10.y_end[i]);
 }
 
-/* ---- 4. failure contract --------------------------------------------- */
-
-static void
-test_failure(const ss_stepper_type *type, int mode)
-{
-	fail_params p = { 1.03, mode, 0 };
-	ss_system sys = { fail_rhs, fail_jac, 2, &p };
-	const double y0[2] = { 1.0, 2.0 }, t_first = 0.5;
-	const char *what = mode == FAIL_NAN ? "failure (NaN)" : mode == FAIL_JAC
-			   ? "failure (Jacobian)" : "failure (status)";
-	const double h_max = 0.01;
-	ss_stepper *s = make_stepper(type, &sys, 1e-3, h_max, 1e-8, 1e-12, SS_JAC_ANALYTIC,
-				     100000);
-	ss_stepper *tw = make_stepper(type, &sys, 1e-3, h_max, 1e-8, 1e-12, SS_JAC_ANALYTIC,
-				      100000);
-	if (!s || !tw)
-		goto out;
-	double y[2], t = -1;
-	CHECK(solve(s, y0, 2, t_first, y, &t) == SS_SUCCESS, "%s: first call: %s", what,
-	      ss_stepper_error(s));
-	int st = ss_stepper_advance(s, 2.0, &t, y);
-	ss_stepper_stats stats;
-	ss_stepper_get_stats(s, &stats);
-	printf("%s %s: %s at t = %.17g after %ld steps: %s\n", type->name, what,
-	       ss_status_name(st), t, stats.steps, ss_stepper_error(s));
-	CHECK(st == (mode == FAIL_NAN ? SS_ENONFINITE : SS_ERHS), "%s: status %s", what,
-	      ss_status_name(st));
-	CHECK(stats.steps < 1000, "%s: %ld steps: the run spun", what, stats.steps);
-	double t_last = p.t_fail + (mode == FAIL_JAC ? h_max : 0);
-	CHECK(t >= t_first && t <= t_last, "%s: t = %.17g outside [%g, %g]", what, t, t_first,
-	      t_last);
-	if (mode == FAIL_JAC)
-		CHECK(strstr(ss_stepper_error(s), "Jacobian") != NULL, "%s: message \"%s\"", what,
-		      ss_stepper_error(s));
-	check_last_step(s, tw, y0, t_first, t, y, what);
-out:
-	ss_stepper_free(tw);
-	ss_stepper_free(s);
-}
-
 /* ---- 5. configuration ------------------------------------------------ */
 
 static void
 test_config(const ss_stepper_type *type)
 {
+	check_adaptive_config(type);
 	ss_params mp;
 	ss_params_default(&mp);
-	ss_system sys = ss_model_system(&mp);
-	const char *field[] = { "rtol", "rtol", "atol", "max_steps", "h", "h", "h_max" };
-	for (size_t i = 0; i < sizeof field / sizeof field[0]; i++) {
-		ss_stepper_config c;
-		ss_stepper_config_default(&c);
-		switch (i) {
-		case 0: c.rtol = 0; break;
-		case 1: c.rtol = 1; break;
-		case 2: c.atol = NAN; break;
-		case 3: c.max_steps = 0; break;
-		case 4: c.h = -1; break;
-		case 5: c.h = INFINITY; break;
-		default: c.h_max = -1; break;
-		}
-		check_config_refused(type, &sys, &c, field[i], i);
-	}
+	ss_system nojac = ss_model_system(&mp);
+	nojac.jac = NULL;
 	ss_stepper_config c;
 	ss_stepper_config_default(&c);
-	CHECK(type->check(&c, NULL, 0) == SS_SUCCESS, "%s: defaults refused", type->name);
-	CHECK(ss_stepper_type_by_name(type->name) == type, "%s not found by name", type->name);
-	ss_system nojac = sys;
-	nojac.jac = NULL;
 	char msg[256] = "";
 	ss_stepper *s = ss_stepper_alloc(type, &nojac, &c, msg, sizeof msg);
 	CHECK(s == NULL && strstr(msg, "Jacobian") != NULL, "%s, a system without a Jacobian: "
@@ -360,10 +303,11 @@ main(void)
 	for (size_t k = 0; k < 2; k++) {
 		test_model(types[k]);
 		test_events(types[k]);
-		test_failure(types[k], FAIL_NAN);
-		test_failure(types[k], FAIL_STATUS);
+		/* h_max = 0.01: part 4 of the opening comment */
+		check_failure_contract(types[k], FAIL_NAN, 0.01);
+		check_failure_contract(types[k], FAIL_STATUS, 0.01);
 		if (types[k] == ss_stepper_expo4)   /* dopri5-exp never takes a Jacobian on */
-			test_failure(types[k], FAIL_JAC);   /* this non-stiff system: 6 (a) */
+			check_failure_contract(types[k], FAIL_JAC, 0.01);   /* this system: 6 (a) */
 		test_config(types[k]);
 	}
 	test_switching();
