@@ -303,4 +303,74 @@ sections(const ss_stepper_type *type, double rtol, double dt_out, crossings *c)
 	return st;
 }
 
+/* The model at V0 = 0.015, tau = 200 with type at rtol 1e-9, 1e-10, 1e-11
+ * against rk8pd at 1e-13 (test_dopri5.c's part 3 says why): |y - y_ref| <=
+ * 3 |y(r) - y(r/10)| + E_ref, the assumption E(1e-9) >= 1.5 E(1e-10), and
+ * the reference 10x more accurate. */
+static inline void
+check_model_against_rk8pd(const ss_stepper_type *type)
+{
+	const double T = 200, v0 = 0.015;
+	double y9[8], y10[8], y11[8], yr12[8], yr13[8];
+	ss_stepper_stats st;
+	int ok = 1;
+	ok &= run_model(type, v0, T, 1e-3, 1e-9, 1e-11, y9, &st) == SS_SUCCESS;
+	ok &= run_model(type, v0, T, 1e-3, 1e-10, 1e-12, y10, NULL) == SS_SUCCESS;
+	ok &= run_model(type, v0, T, 1e-3, 1e-11, 1e-13, y11, NULL) == SS_SUCCESS;
+	ok &= run_model(ss_stepper_rk8pd, v0, T, 1e-3, 1e-12, 1e-14, yr12, NULL) == SS_SUCCESS;
+	ok &= run_model(ss_stepper_rk8pd, v0, T, 1e-3, 1e-13, 1e-15, yr13, NULL) == SS_SUCCESS;
+	CHECK(ok, "model runs failed");
+	if (!ok)
+		return;
+	double err = max_abs_diff(y9, yr13, 8);
+	double e9 = CVODE_EST_FACTOR * max_abs_diff(y9, y10, 8);
+	double e10 = CVODE_EST_FACTOR * max_abs_diff(y10, y11, 8);
+	double eref = CVODE_EST_FACTOR * max_abs_diff(yr12, yr13, 8);
+	printf("model V0 = %g, tau = %g: %s 1e-9 %ld steps %ld evaluations %ld Jacobians; "
+	       "|y - y_ref| = %.3e <= E = %.3e + E_ref %.3e; E(1e-10) = %.3e\n", v0, T, type->name,
+	       st.steps, st.rhs_evals, st.jac_evals, err, e9, eref, e10);
+	CHECK(err <= e9 + eref, "%s rtol 1e-9: |y - y_rk8pd| = %.17g > 3 |y(r) - y(r/10)| "
+	      "+ E_ref = %.17g", type->name, err, e9 + eref);
+	CHECK(e9 >= CVODE_Q * e10, "tolerance proportionality: E(1e-9) = %.17g < 1.5 E(1e-10) = "
+	      "%.17g", e9, CVODE_Q * e10);
+	CHECK(eref < e9 / 10, "reference not 10x more accurate: E_ref %.3g, E %.3g", eref, e9);
+}
+
+/* Events on the model (V0 = 0.015, V1 = 0 rising, tau <= 2000) with type at
+ * rtol 1e-10 (test_dopri5.c's part 4 says why): the count equals rk8pd's at
+ * 1e-13, |V1| <= 1e-10, crossing times within 3 (|t(r) - t(r/10)| +
+ * |t_ref(1e-12) - t_ref(1e-13)|), outputs every 0.37 change nothing. */
+static inline void
+check_model_events(const ss_stepper_type *type)
+{
+	static crossings d10, d11, r10, r12, dout;
+	sections(type, 1e-10, 0, &d10);
+	sections(type, 1e-11, 0, &d11);
+	sections(ss_stepper_rk8pd, 1e-13, 0, &r10);   /* the reference */
+	sections(ss_stepper_rk8pd, 1e-12, 0, &r12);
+	sections(type, 1e-10, 0.37, &dout);
+	printf("events: %s %d crossings (max |V1| %.3g), rk8pd %d\n", type->name, d10.n,
+	       d10.v1max, r10.n);
+	CHECK(d10.n == r10.n && d10.n > 10 && d10.n <= MAXC, "%s %d crossings, rk8pd %d",
+	      type->name, d10.n, r10.n);
+	CHECK(d10.v1max <= 1e-10, "|V1| = %.17g at a crossing > 1e-10", d10.v1max);
+	CHECK(r12.n == r10.n, "rk8pd: %d crossings at 1e-12, %d at 1e-13", r12.n, r10.n);
+	double worst = 0;
+	for (int k = 0; k < d10.n && k < r10.n && k < d11.n && k < r12.n && k < MAXC; k++) {
+		double bound = CVODE_EST_FACTOR * (fabs(d10.t[k] - d11.t[k])
+						   + fabs(r12.t[k] - r10.t[k]));
+		double d = fabs(d10.t[k] - r10.t[k]);
+		worst = fmax(worst, d / bound);
+		CHECK(d <= bound, "crossing %d at %.17g, rk8pd %.17g: |diff| > %.3g", k + 1,
+		      d10.t[k], r10.t[k], bound);
+	}
+	printf("events: %s crossing times within %.2f of their bounds\n", type->name, worst);
+	CHECK(dout.n == d10.n, "outputs every 0.37 changed the crossing count: %d, %d", dout.n,
+	      d10.n);
+	for (int k = 0; k < dout.n && k < d10.n && k < MAXC; k++)
+		CHECK_SAME("crossing time with outputs every 0.37", dout.t[k], d10.t[k]);
+	for (int i = 0; i < 8; i++)
+		CHECK_SAME("state at 2000 with outputs every 0.37", dout.y_end[i], d10.y_end[i]);
+}
+
 #endif

@@ -316,71 +316,6 @@ test_linear(void)
 	}
 }
 
-/* ---- 3. the model against rk8pd -------------------------------------- */
-
-static void
-test_model(void)
-{
-	const double T = 200, v0 = 0.015;
-	double yd9[8], yd10[8], yd11[8], yr12[8], yr13[8];
-	ss_stepper_stats st;
-	int ok = 1;
-	ok &= run_model(ss_stepper_dopri5, v0, T, 1e-3, 1e-9, 1e-11, yd9, &st) == SS_SUCCESS;
-	ok &= run_model(ss_stepper_dopri5, v0, T, 1e-3, 1e-10, 1e-12, yd10, NULL) == SS_SUCCESS;
-	ok &= run_model(ss_stepper_dopri5, v0, T, 1e-3, 1e-11, 1e-13, yd11, NULL) == SS_SUCCESS;
-	ok &= run_model(ss_stepper_rk8pd, v0, T, 1e-3, 1e-12, 1e-14, yr12, NULL) == SS_SUCCESS;
-	ok &= run_model(ss_stepper_rk8pd, v0, T, 1e-3, 1e-13, 1e-15, yr13, NULL) == SS_SUCCESS;
-	CHECK(ok, "model runs failed");
-	if (!ok)
-		return;
-	double err = max_abs_diff(yd9, yr13, 8);
-	double e9 = CVODE_EST_FACTOR * max_abs_diff(yd9, yd10, 8);
-	double e10 = CVODE_EST_FACTOR * max_abs_diff(yd10, yd11, 8);
-	double eref = CVODE_EST_FACTOR * max_abs_diff(yr12, yr13, 8);
-	printf("model V0 = %g, tau = %g: dopri5 1e-9 %ld steps %ld evaluations; |y - y_ref| = %.3e "
-	       "<= E = %.3e + E_ref %.3e; E(1e-10) = %.3e\n", v0, T, st.steps, st.rhs_evals, err,
-	       e9, eref, e10);
-	CHECK(err <= e9 + eref, "dopri5 rtol 1e-9: |y - y_rk8pd| = %.17g > 3 |y(r) - y(r/10)| "
-	      "+ E_ref = %.17g", err, e9 + eref);
-	CHECK(e9 >= CVODE_Q * e10, "tolerance proportionality: E(1e-9) = %.17g < 1.5 E(1e-10) = "
-	      "%.17g", e9, CVODE_Q * e10);
-	CHECK(eref < e9 / 10, "reference not 10x more accurate: E_ref %.3g, E %.3g", eref, e9);
-}
-
-/* ---- 4. events on the model ------------------------------------------ */
-
-static void
-test_events(void)
-{
-	static crossings d10, d11, r10, r12, dout;
-	sections(ss_stepper_dopri5, 1e-10, 0, &d10);
-	sections(ss_stepper_dopri5, 1e-11, 0, &d11);
-	sections(ss_stepper_rk8pd, 1e-13, 0, &r10);   /* the reference */
-	sections(ss_stepper_rk8pd, 1e-12, 0, &r12);
-	sections(ss_stepper_dopri5, 1e-10, 0.37, &dout);
-	printf("events: dopri5 %d crossings (max |V1| %.3g), rk8pd %d\n", d10.n, d10.v1max, r10.n);
-	CHECK(d10.n == r10.n && d10.n > 10 && d10.n <= MAXC, "dopri5 %d crossings, rk8pd %d",
-	      d10.n, r10.n);
-	CHECK(d10.v1max <= 1e-10, "|V1| = %.17g at a crossing > 1e-10", d10.v1max);
-	double worst = 0;
-	CHECK(r12.n == r10.n, "rk8pd: %d crossings at 1e-12, %d at 1e-13", r12.n, r10.n);
-	for (int k = 0; k < d10.n && k < r10.n && k < d11.n && k < r12.n && k < MAXC; k++) {
-		double bound = CVODE_EST_FACTOR * (fabs(d10.t[k] - d11.t[k])
-						   + fabs(r12.t[k] - r10.t[k]));
-		double d = fabs(d10.t[k] - r10.t[k]);
-		worst = fmax(worst, d / bound);
-		CHECK(d <= bound, "crossing %d at %.17g, rk8pd %.17g: |diff| > %.3g", k + 1,
-		      d10.t[k], r10.t[k], bound);
-	}
-	printf("events: crossing times within %.2f of their bounds\n", worst);
-	CHECK(dout.n == d10.n, "outputs every 0.37 changed the crossing count: %d, %d", dout.n,
-	      d10.n);
-	for (int k = 0; k < dout.n && k < d10.n && k < MAXC; k++)
-		CHECK_SAME("crossing time with outputs every 0.37", dout.t[k], d10.t[k]);
-	for (int i = 0; i < 8; i++)
-		CHECK_SAME("state at 2000 with outputs every 0.37", dout.y_end[i], d10.y_end[i]);
-}
-
 /* ---- 5. failure contract --------------------------------------------- */
 
 static void
@@ -408,8 +343,8 @@ main(void)
 {
 	test_tableau();
 	test_linear();
-	test_model();
-	test_events();
+	check_model_against_rk8pd(ss_stepper_dopri5);
+	check_model_events(ss_stepper_dopri5);
 	check_failure_contract(ss_stepper_dopri5, FAIL_NAN, 0);
 	check_failure_contract(ss_stepper_dopri5, FAIL_STATUS, 0);
 	test_max_steps();
