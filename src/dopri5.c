@@ -63,7 +63,6 @@
 #include "dopri5_tableau.h"
 
 /* The controller is ss_pi_control (onestep.c), with q = 4. */
-#define DP5_MAX_REJECT 1000 /* see the opening comment */
 
 typedef struct {
 	ss_system sys;
@@ -261,18 +260,10 @@ take_step(void *ctx, char *reason, size_t len)
 		s->have_k1 = 1;
 	}
 	for (int tries = 0;; tries++) {
-		double h = s->h;
-		if (s->cfg.h_max > 0 && h > s->cfg.h_max)
-			h = s->h = s->cfg.h_max;
-		if (tries >= DP5_MAX_REJECT || h < 4.0 * DBL_EPSILON * fabs(s->os.t_n)
-		    || !(s->os.t_n + h > s->os.t_n)) {
-			ss_msg(reason, len, nonfinite
-			       ? "dopri5: step size too small (h = %.3g) after non-finite trial "
-				 "states (unstable, or the right-hand side gave NaN or inf)"
-			       : "dopri5: step size too small (h = %.3g): the error test keeps failing",
-			       h);
-			return nonfinite ? SS_ENONFINITE : SS_ESOLVER;
-		}
+		double h;
+		if ((st = ss_onestep_trial_h("dopri5", &s->cfg, s->os.t_n, &s->h, tries, nonfinite,
+					     NULL, &h, reason, len)) != SS_SUCCESS)
+			return st;
 		if ((st = stages(s, h)) != SS_SUCCESS)
 			goto rhs_fail;
 		double *yn = s->ynext;

@@ -58,7 +58,6 @@
 #define SW_UP 1.0
 #define SW_DOWN 0.25
 #define EXP_TOL 0.1   /* the exponential steps' share of rtol and atol */
-#define DX_MAX_REJECT 1000
 
 enum { MODE_DP5 = 0, MODE_EXP = 1 };
 
@@ -222,18 +221,10 @@ take_step(void *ctx, char *reason, size_t len)
 			set_mode(s, MODE_DP5);
 	}
 	for (int tries = 0;; tries++) {
-		double h = s->h;
-		if (s->cfg.h_max > 0 && h > s->cfg.h_max)
-			h = s->h = s->cfg.h_max;
-		if (tries >= DX_MAX_REJECT || h < 4.0 * DBL_EPSILON * fabs(s->os.t_n)
-		    || !(s->os.t_n + h > s->os.t_n)) {
-			ss_msg(reason, len, nonfinite
-			       ? "dopri5-exp: step size too small (h = %.3g) after non-finite trial "
-				 "states (unstable, or the right-hand side gave NaN or inf)"
-			       : "dopri5-exp: step size too small (h = %.3g): the error test keeps "
-				 "failing", h);
-			return nonfinite ? SS_ENONFINITE : SS_ESOLVER;
-		}
+		double h;
+		if ((st = ss_onestep_trial_h("dopri5-exp", &s->cfg, s->os.t_n, &s->h, tries, nonfinite,
+					     NULL, &h, reason, len)) != SS_SUCCESS)
+			return st;
 		double err;
 		double *yn = s->ynext;
 		if (s->mode == MODE_EXP) {

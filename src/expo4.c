@@ -63,7 +63,6 @@
 #include "stickslip/ss_stepper.h"
 #include "stepper_impl.h"
 
-#define EX4_MAX_REJECT 1000
 #define EX4_RICH (1.0 / 7.0)   /* 1 / (2^q - 1), q = 3: see the opening comment */
 #define EX4_Q 3
 
@@ -403,18 +402,10 @@ take_step(void *ctx, char *reason, size_t len)
 		s->have_lam = 1;
 	}
 	for (int tries = 0;; tries++) {
-		double h = s->h;
-		if (s->cfg.h_max > 0 && h > s->cfg.h_max)
-			h = s->h = s->cfg.h_max;
-		if (tries >= EX4_MAX_REJECT || h < 4.0 * DBL_EPSILON * fabs(s->os.t_n)
-		    || !(s->os.t_n + h > s->os.t_n)) {
-			ss_msg(reason, len, nonfinite
-			       ? "expo4: step size too small (h = %.3g) after non-finite trial "
-				 "states (unstable, or the right-hand side gave NaN or inf)"
-			       : "expo4: step size too small (h = %.3g): the error test keeps failing",
-			       h);
-			return nonfinite ? SS_ENONFINITE : SS_ESOLVER;
-		}
+		double h;
+		if ((st = ss_onestep_trial_h("expo4", &s->cfg, s->os.t_n, &s->h, tries, nonfinite,
+					     NULL, &h, reason, len)) != SS_SUCCESS)
+			return st;
 		double err;
 		if ((st = ss_ex4_trial(s->w, &s->sys, s->os.t_n, s->y, s->fn, h, s->cfg.rtol,
 				       s->cfg.atol, s->ynext, &err)) != SS_SUCCESS)

@@ -147,6 +147,29 @@ fail:
 	return st;
 }
 
+/* ---- the trial loop's step and give-up test (stepper_impl.h) --------- */
+
+int
+ss_onestep_trial_h(const char *name, const ss_stepper_config *cfg, double t_n, double *h_trial,
+		   int tries, int nonfinite, const char *nonfinite_why, double *h, char *reason,
+		   size_t len)
+{
+	if (cfg->h_max > 0 && *h_trial > cfg->h_max)
+		*h_trial = cfg->h_max;
+	*h = *h_trial;
+	if (tries < SS_ONESTEP_MAX_REJECT && *h >= 4.0 * DBL_EPSILON * fabs(t_n)
+	    && t_n + *h > t_n)
+		return SS_SUCCESS;
+	if (nonfinite)
+		ss_msg(reason, len, "%s: step size too small (h = %.3g) after non-finite trial "
+		       "states (%s)", name, *h, nonfinite_why ? nonfinite_why
+		       : "unstable, or the right-hand side gave NaN or inf");
+	else
+		ss_msg(reason, len, "%s: step size too small (h = %.3g): the error test keeps "
+		       "failing", name, *h);
+	return nonfinite ? SS_ENONFINITE : SS_ESOLVER;
+}
+
 /* ---- the PI controller (stepper_impl.h) ------------------------------ */
 
 #define PI_SAFETY 0.9

@@ -75,7 +75,6 @@ static const double R_ALPHA[6] = { 0.0, 0.386, 0.21, 0.63, 1.0, 1.0 };
 static const double R_D[6] = { 0.25, -0.1043, 0.1035, -0.3620000000000023e-01, 0.0, 0.0 };
 
 /* The controller is ss_pi_control (onestep.c), with q = 3. */
-#define R_MAX_REJECT 1000
 
 typedef struct {
 	ss_system sys;
@@ -350,18 +349,12 @@ take_step(void *ctx, char *reason, size_t len)
 	if ((st = point_setup(s)) != SS_SUCCESS)
 		goto rhs_fail;
 	for (int tries = 0;; tries++) {
-		double h = s->h;
-		if (s->cfg.h_max > 0 && h > s->cfg.h_max)
-			h = s->h = s->cfg.h_max;
-		if (tries >= R_MAX_REJECT || h < 4.0 * DBL_EPSILON * fabs(s->os.t_n)
-		    || !(s->os.t_n + h > s->os.t_n)) {
-			ss_msg(reason, len, nonfinite
-			       ? "rodas4: step size too small (h = %.3g) after non-finite trial "
-				 "states or a singular iteration matrix"
-			       : "rodas4: step size too small (h = %.3g): the error test keeps failing",
-			       h);
-			return nonfinite ? SS_ENONFINITE : SS_ESOLVER;
-		}
+		double h;
+		if ((st = ss_onestep_trial_h("rodas4", &s->cfg, s->os.t_n, &s->h, tries, nonfinite,
+					     "unstable, NaN or inf from the right-hand side, or a "
+					     "singular iteration matrix", &h, reason,
+					     len)) != SS_SUCCESS)
+			return st;
 		st = ros_step(s, h, s->ynext);
 		if (st != SS_SUCCESS && st != SS_ESOLVER)
 			goto rhs_fail;
