@@ -478,6 +478,8 @@ wp_settings(setting *s)
 		n = add(s, n, "arkode-esdirk", 1e-8, SS_JAC_ANALYTIC);
 		n = add(s, n, "msbdf", 1e-8, 0);
 		n = add(s, n, "rodas4", 1e-8, SS_JAC_ANALYTIC);
+		n = add(s, n, "expo4", 1e-8, SS_JAC_ANALYTIC);
+		n = add(s, n, "dopri5-exp", 1e-8, SS_JAC_ANALYTIC);
 		return n;
 	}
 	static const double hs[] = { 4e-3, 3e-3, 2e-3, 1.5e-3, 7e-4, 5e-4, 3e-4, 2e-4, 1e-4 };
@@ -495,6 +497,8 @@ wp_settings(setting *s)
 	n = add_decades(s, n, "msbdf", 0, 4, 12, step);
 	n = add_decades(s, n, "dopri5", 0, 4, 12, step);
 	n = add_decades(s, n, "rodas4", SS_JAC_ANALYTIC, 4, 12, step);
+	n = add_decades(s, n, "expo4", SS_JAC_ANALYTIC, 4, 12, step);
+	n = add_decades(s, n, "dopri5-exp", SS_JAC_ANALYTIC, 4, 12, step);
 	return n;
 }
 
@@ -769,7 +773,8 @@ mode_section(int argc, char **argv)
 		for (size_t i = 0; i < 3; i++)
 			ns = add(s, ns, "rk4", hs[i], 0);
 		static const char *types[] = { "cvode", "rkck", "rk8pd", "rkf45", "arkode-erk",
-					       "arkode-esdirk", "dopri5", "rodas4" };
+					       "arkode-esdirk", "dopri5", "rodas4", "expo4",
+					       "dopri5-exp" };
 		for (size_t i = 0; i < sizeof types / sizeof types[0]; i++) {
 			int imp = strcmp(types[i], "cvode") == 0 || strcmp(types[i], "arkode-esdirk") == 0
 				  || strcmp(types[i], "rodas4") == 0;
@@ -972,6 +977,7 @@ mode_stability(int argc, char **argv)
 		ns = add(s, ns, "cvode", 1e-6, SS_JAC_ANALYTIC);
 		ns = add(s, ns, "rkck", 1e-6, 0);
 		ns = add(s, ns, "rodas4", 1e-6, SS_JAC_ANALYTIC);
+		ns = add(s, ns, "expo4", 1e-6, SS_JAC_ANALYTIC);
 	} else {
 		static const double hs[] = { 4e-3, 2e-3, 1e-3, 5e-4, 2e-4, 1e-4, 5e-5 };
 		for (size_t i = 0; i < sizeof hs / sizeof hs[0]; i++)
@@ -991,6 +997,9 @@ mode_stability(int argc, char **argv)
 		ns = add(s, ns, "dopri5", 1e-6, 0);
 		ns = add(s, ns, "rodas4", 1e-6, SS_JAC_ANALYTIC);
 		ns = add(s, ns, "rodas4", 1e-8, SS_JAC_ANALYTIC);
+		ns = add(s, ns, "expo4", 1e-6, SS_JAC_ANALYTIC);
+		ns = add(s, ns, "expo4", 1e-8, SS_JAC_ANALYTIC);
+		ns = add(s, ns, "dopri5-exp", 1e-6, SS_JAC_ANALYTIC);
 	}
 	double *ref = malloc(sizeof(double) * (size_t)(ne * D));
 	double *refc = malloc(sizeof(double) * (size_t)(n * D));

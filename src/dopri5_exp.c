@@ -43,6 +43,9 @@
  * asymptotic h^5 form there.  The exponential steps' embedded order-3
  * estimate (5 evaluations, no doubling; see expo4.c) overestimates the
  * error 20-100x while sticking: h ~ 4.6e-3 there, no gain (1.49 s).
+ * Freezing L afresh at the midpoint for the second half step (one more
+ * Jacobian a step) gained nothing either: rtol 1e-10 3.8e-10 (1.27 s)
+ * against 3.3e-10 (1.20 s) in the same session.
  *
  * Output times and events: the pending step's own method from (t_n, y_n)
  * (onestep.c's loop), as dopri5 and expo4.  Needs the system's Jacobian.
