@@ -45,7 +45,10 @@
  * error 20-100x while sticking: h ~ 4.6e-3 there, no gain (1.49 s).
  * Freezing L afresh at the midpoint for the second half step (one more
  * Jacobian a step) gained nothing either: rtol 1e-10 3.8e-10 (1.27 s)
- * against 3.3e-10 (1.20 s) in the same session.
+ * against 3.3e-10 (1.20 s) in the same session.  Krogstad's four-stage
+ * ETDRK4-B in place of Hochbruck & Ostermann's method (stiff order 3; 11
+ * evaluations a doubled step instead of 14): rtol 1e-10 4.3e-10 (2.68 s),
+ * 3e-10 3.8e-8 (1.97 s): its steps while sticking are far less accurate.
  *
  * Output times and events: the pending step's own method from (t_n, y_n)
  * (onestep.c's loop), as dopri5 and expo4.  Needs the system's Jacobian.
