@@ -69,6 +69,7 @@ typedef struct {
 	ss_stepper_config cfg;
 	ss_onestep os;        /* the advance loop; os.t_n is the current time */
 	double h;             /* the next trial step */
+	double *mem;          /* the vectors' block (commits swap the pointers into it) */
 	double *y, *k1;       /* y_n and f(t_n, y_n) */
 	double *ynext, *k7;   /* the pending step: y_{n+1}, f(t_{n+1}, y_{n+1}) */
 	ss_dp5_work w;        /* k2..k6 and the stage argument */
@@ -104,6 +105,7 @@ dp5_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t 
 	}
 	s->sys = *sys;
 	s->cfg = *cfg;
+	s->mem = mem;
 	double **v[] = { &s->y, &s->k1, &s->ynext, &s->k7, &s->w.k2, &s->w.k3, &s->w.k4,
 			 &s->w.k5, &s->w.k6, &s->w.tmp, &s->out, &s->ev_y };
 	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
@@ -119,13 +121,7 @@ dp5_free(void *vs)
 	dp5_state *s = vs;
 	if (!s)
 		return;
-	/* y, k1, ynext and k7 are swapped by commits: free the block's start. */
-	double *base = s->y;
-	double *cand[] = { s->k1, s->ynext, s->k7 };
-	for (size_t i = 0; i < 3; i++)
-		if (cand[i] < base)
-			base = cand[i];
-	free(base);
+	free(s->mem);
 	free(s);
 }
 

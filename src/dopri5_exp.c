@@ -72,6 +72,7 @@ typedef struct {
 	ss_stepper_config cfg;
 	ss_onestep os;
 	double h;
+	double *mem;          /* the vectors' block (commits swap the pointers into it) */
 	double *y, *k1, *ynext, *k7, *out, *ev_y;
 	ss_dp5_work w;
 	ss_ex4_work *ex;
@@ -79,7 +80,7 @@ typedef struct {
 	int mode;             /* the method of the next step */
 	int pend_mode;        /* the method of the pending step */
 	ss_pi_control pi;
-	long rhs_evals, exp_steps;
+	long rhs_evals;
 	double last_h;
 } dx_state;
 
@@ -115,6 +116,7 @@ dx_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t l
 	}
 	s->sys = *sys;
 	s->cfg = *cfg;
+	s->mem = mem;
 	s->ex = ex;
 	double **v[] = { &s->y, &s->k1, &s->ynext, &s->k7, &s->w.k2, &s->w.k3, &s->w.k4,
 			 &s->w.k5, &s->w.k6, &s->w.tmp, &s->out, &s->ev_y };
@@ -131,13 +133,7 @@ dx_free(void *vs)
 	dx_state *s = vs;
 	if (!s)
 		return;
-	/* y, k1, ynext and k7 are swapped by commits: free the block's start. */
-	double *base = s->y;
-	double *cand[] = { s->k1, s->ynext, s->k7 };
-	for (size_t i = 0; i < 3; i++)
-		if (cand[i] < base)
-			base = cand[i];
-	free(base);
+	free(s->mem);
 	ss_ex4_work_free(s->ex);
 	free(s);
 }
@@ -252,9 +248,7 @@ take_step(void *ctx, char *reason, size_t len)
 			s->os.t_next = s->os.t_n + h;
 			s->last_h = h;
 			s->pend_mode = s->mode;
-			if (s->mode == MODE_EXP)
-				s->exp_steps++;
-			else if (stiffness(s, h) > SW_UP)
+			if (s->mode == MODE_DP5 && stiffness(s, h) > SW_UP)
 				set_mode(s, MODE_EXP);
 			return SS_SUCCESS;
 		}

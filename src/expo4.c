@@ -292,6 +292,7 @@ typedef struct {
 	ss_stepper_config cfg;
 	ss_onestep os;
 	double h;
+	double *mem;          /* the vectors' block (commits swap y and ynext in it) */
 	double *y, *fn, *ynext, *out, *ev_y;
 	ss_ex4_work *w;
 	int have_fn, have_lam;
@@ -332,6 +333,7 @@ ex4_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t 
 	}
 	s->sys = *sys;
 	s->cfg = *cfg;
+	s->mem = mem;
 	s->w = w;
 	double **v[] = { &s->y, &s->fn, &s->ynext, &s->out, &s->ev_y };
 	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
@@ -347,7 +349,7 @@ ex4_free(void *vs)
 	ex4_state *s = vs;
 	if (!s)
 		return;
-	free(s->y < s->ynext ? s->y : s->ynext);   /* y and ynext swap at commits */
+	free(s->mem);
 	ss_ex4_work_free(s->w);
 	free(s);
 }

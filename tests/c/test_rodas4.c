@@ -847,35 +847,21 @@ test_singular(void)
 static void
 test_config(void)
 {
+	check_adaptive_config(ss_stepper_rodas4);
 	ss_params mp;
 	ss_params_default(&mp);
 	ss_system sys = ss_model_system(&mp);
-	const char *field[] = { "rtol", "rtol", "atol", "atol", "max_steps", "h", "h", "h_max",
-				"h_max", "jac", "jac" };
-	for (size_t i = 0; i < sizeof field / sizeof field[0]; i++) {
+	const int bad_jac[] = { 7, -1 };
+	for (size_t i = 0; i < 2; i++) {
 		ss_stepper_config c;
 		ss_stepper_config_default(&c);
-		switch (i) {
-		case 0: c.rtol = 0; break;
-		case 1: c.rtol = 1; break;
-		case 2: c.atol = NAN; break;
-		case 3: c.atol = 0; break;
-		case 4: c.max_steps = 0; break;
-		case 5: c.h = -1; break;
-		case 6: c.h = INFINITY; break;
-		case 7: c.h_max = -1; break;
-		case 8: c.h_max = INFINITY; break;
-		case 9: c.jac = 7; break;
-		default: c.jac = -1; break;
-		}
-		check_config_refused(ss_stepper_rodas4, &sys, &c, field[i], i);
+		c.jac = bad_jac[i];
+		check_config_refused(ss_stepper_rodas4, &sys, &c, "jac", 9 + i);
 	}
 	ss_stepper_config c;
 	ss_stepper_config_default(&c);
-	CHECK(ss_stepper_rodas4->check(&c, NULL, 0) == SS_SUCCESS, "defaults refused");
 	c.jac = SS_JAC_FD;
 	CHECK(ss_stepper_rodas4->check(&c, NULL, 0) == SS_SUCCESS, "SS_JAC_FD refused");
-	CHECK(ss_stepper_type_by_name("rodas4") == ss_stepper_rodas4, "rodas4 not found by name");
 }
 
 int
