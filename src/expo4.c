@@ -47,8 +47,10 @@
  *
  * Cost a step: 14 evaluations of f (f(y_n), 4 for the step h, 4 + 1 + 4
  * for the halves), one Jacobian, and for each component with L_ii != 0
- * four exp (phi at h L_ii / 2, h L_ii / 4 and, for the full step, h L_ii,
- * h L_ii / 2).
+ * the phis at h L_ii, h L_ii / 2 and h L_ii / 4 from at most one exp
+ * (phis3).  In this model only L_88 != 0, and the time goes to f: at
+ * V0 = 0.015 (dopri5-exp, rtol 1e-10) f with its tanh takes ~50 % of the
+ * run, the phis ~4 % (perf; four exp a trial before phis3: 3 % more).
  *
  * Error norm, step controller, output times and events: as dopri5.c (GSL's
  * "y" norm, the PI controller of onestep.c, partial steps of the method
@@ -81,11 +83,11 @@ struct ss_ex4_work {
 };
 
 /* phi_1..phi_3 of z: Taylor for |z| < 1 (phi_3 by Horner, the others by
- * phi_{k-1} = 1/(k-1)! + z phi_k, no cancellation), else from exp(z) (the
- * recurrence phi_k = (phi_{k-1} - 1/(k-1)!) / z loses at most ~2 bits at
- * |z| = 1). */
+ * phi_{k-1} = 1/(k-1)! + z phi_k, no cancellation), else from e = exp(z)
+ * (the recurrence phi_k = (phi_{k-1} - 1/(k-1)!) / z loses at most ~2 bits
+ * at |z| = 1); e is not read when |z| < 1. */
 static void
-phis(double z, double *p1, double *p2, double *p3)
+phis(double z, double e, double *p1, double *p2, double *p3)
 {
 	if (fabs(z) < 1.0) {
 		/* phi_3 = sum_{k>=0} z^k / (k+3)!; 17 terms: |z|^17/20! < 5e-19 */
@@ -104,26 +106,56 @@ phis(double z, double *p1, double *p2, double *p3)
 		*p1 = 1.0 + z * *p2;
 		return;
 	}
-	double e = exp(z);
 	*p1 = (e - 1.0) / z;
 	*p2 = (*p1 - 1.0) / z;
 	*p3 = (*p2 - 0.5) / z;
 }
 
+typedef struct {
+	double p1, p2, p3;
+} ex4_phis;
+
+/* The coefficients of a step of length h from the phis at h L_ii (a) and
+ * h L_ii / 2 (b). */
+static void
+coef_from(const ex4_phis *a, const ex4_phis *b, ex4_coef *c)
+{
+	c->p1 = a->p1;
+	c->p1h = 0.5 * b->p1;
+	c->p2 = a->p2;
+	c->p2h = b->p2;
+	c->a52 = 0.5 * b->p2 - a->p3 + 0.25 * a->p2 - 0.5 * b->p3;
+	c->a54 = 0.25 * b->p2 - c->a52;
+	c->b4 = 4.0 * a->p3 - a->p2;
+	c->b5 = 4.0 * a->p2 - 8.0 * a->p3;
+}
+
+/* The phis at z, z/2 and z/4 (the step h and its halves need all three)
+ * from one exp: exp(z/2) = exp(z/4)^2, exp(z) = exp(z/2)^2 where the
+ * Taylor branch does not serve (each squaring doubles the relative error:
+ * ~2.5 ulps of exp(z) at most, far below phis's ~2 bits lost at |z| = 1). */
+static void
+phis3(double z, ex4_phis ph[3])
+{
+	double e[3] = { 0, 0, 0 };
+	if (fabs(0.25 * z) >= 1.0)
+		e[2] = exp(0.25 * z);
+	if (fabs(0.5 * z) >= 1.0)
+		e[1] = e[2] != 0 ? e[2] * e[2] : exp(0.5 * z);
+	if (fabs(z) >= 1.0)
+		e[0] = e[1] != 0 ? e[1] * e[1] : exp(z);
+	for (int k = 0; k < 3; k++) {
+		double zk = k == 0 ? z : k == 1 ? 0.5 * z : 0.25 * z;
+		phis(zk, e[k], &ph[k].p1, &ph[k].p2, &ph[k].p3);
+	}
+}
+
 static void
 coef_one(double z, ex4_coef *c)
 {
-	double p1, p2, p3, q1, q2, q3;
-	phis(z, &p1, &p2, &p3);
-	phis(0.5 * z, &q1, &q2, &q3);
-	c->p1 = p1;
-	c->p1h = 0.5 * q1;
-	c->p2 = p2;
-	c->p2h = q2;
-	c->a52 = 0.5 * q2 - p3 + 0.25 * p2 - 0.5 * q3;
-	c->a54 = 0.25 * q2 - c->a52;
-	c->b4 = 4.0 * p3 - p2;
-	c->b5 = 4.0 * p2 - 8.0 * p3;
+	ex4_phis ph[3];
+	phis3(z, ph);
+	coef_from(&ph[0], &ph[1], c);
 }
 
 static void
@@ -138,6 +170,28 @@ coefs(ss_ex4_work *w, ex4_coef *co, double *co_h, double h)
 			coef_one(h * w->lam[i], &co[i]);
 	}
 	*co_h = h;
+}
+
+/* Both caches for a trial of length h (the step h and its halves): three
+ * phis and at most one exp per component with L_ii != 0, where coefs() for
+ * each would take four phis. */
+static void
+coefs_both(ss_ex4_work *w, double h)
+{
+	if (h == w->co_full_h && 0.5 * h == w->co_half_h)
+		return;
+	for (size_t i = 0; i < w->n; i++) {
+		if (w->lam[i] == 0) {
+			w->co_full[i] = w->co_half[i] = w->zero;
+		} else {
+			ex4_phis ph[3];
+			phis3(h * w->lam[i], ph);
+			coef_from(&ph[0], &ph[1], &w->co_full[i]);
+			coef_from(&ph[1], &ph[2], &w->co_half[i]);
+		}
+	}
+	w->co_full_h = h;
+	w->co_half_h = 0.5 * h;
 }
 
 ss_ex4_work *
@@ -269,7 +323,7 @@ ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
 {
 	const size_t n = w->n;
 	int st;
-	coefs(w, w->co_full, &w->co_full_h, h);
+	coefs_both(w, h);
 	if ((st = one_step(w, sys, w->co_full, t, y, f, h, w->yfull)) != SS_SUCCESS)
 		return st;
 	if ((st = ss_ex4_halves(w, sys, t, y, f, h, out)) != SS_SUCCESS)
