@@ -23,7 +23,9 @@
  *    Dormand-Prince 5(4) and dopri5-exp's Dormand-Prince steps, 3.9 for
  *    Cash-Karp, 6.0 for rk8pd, 2.785 for RK4; none for rodas4 and expo4);
  *    for expo4 and dopri5-exp the share of steps that took a Jacobian
- *    (the exponential ones).
+ *    (the exponential ones), and for those and the others their share of
+ *    the evaluations of f, of the time span, and evaluations per unit of
+ *    tau (what the exponential steps cost against the rest).
  *
  * Usage: bench_sections [threads] [fast-method rtol] [sections]
  *   (default: 2, rkck 1e-8; "sections": parts 1 and 3 only, no diagram)
@@ -139,7 +141,8 @@ steps_report(const char *method, double tol, double v0)
 	ss_stepper *s = ss_stepper_alloc(type, &sys, &cfg, NULL, 0);
 	double y[SS_MODEL_DIM] = { 0 }, yp[SS_MODEL_DIM] = { 0 }, t = 0, tp = 0;
 	double J[SS_MODEL_DIM * SS_MODEL_DIM], t_stick = 0, q_stick = 0;
-	long n = 0, n_stick = 0, n_limit = 0, n_jac = 0, jac_prev = 0;
+	long n = 0, n_stick = 0, n_limit = 0, n_jac = 0, jac_prev = 0, rhs_prev = 0;
+	double ev_jac = 0, ev_all = 0, t_jac = 0, t_all = 0;   /* evaluations, time: Jacobian steps, all */
 	ss_stepper_reset(s, 0.0, y);
 	while (t < t_b) {
 		int st = ss_stepper_advance(s, 2 * t_b, &t, y);
@@ -149,10 +152,18 @@ steps_report(const char *method, double tol, double v0)
 		ss_stepper_stats sj;
 		ss_stepper_get_stats(s, &sj);
 		int with_jac = sj.jac_evals > jac_prev;
+		double evals = (double)(sj.rhs_evals - rhs_prev);   /* rejected trials included */
 		jac_prev = sj.jac_evals;
+		rhs_prev = sj.rhs_evals;
 		if (tp >= t_a && t <= t_b) {
 			n++;
 			n_jac += with_jac;
+			ev_all += evals;
+			t_all += h;
+			if (with_jac) {
+				ev_jac += evals;
+				t_jac += h;
+			}
 			if (fabs(v0 - yp[SS_V2]) < stick_u) {
 				ss_model_jac(0, yp, J, NULL, &p);
 				double q = h * fabs(J[SS_MODEL_DIM * SS_MODEL_DIM - 1]) / b;
@@ -173,15 +184,22 @@ steps_report(const char *method, double tol, double v0)
 	/* The explicit ceiling: every sticking step at the stability limit
 	 * (h = b / |J88|) is sum q steps instead of n_stick. */
 	double n_ceil = (double)(n - n_stick) + q_stick;
-	printf("\nwhere the steps go (%s rtol %.0e, V0 = %g, tau in [%g, %g]): %ld steps; sticking "
+	printf("\nwhere the steps go (%s rtol %.2g, V0 = %g, tau in [%g, %g]): %ld steps; sticking "
 	       "(|V0 - V2| < %g): %.1f%% of the steps in %.1f%% of the time; there mean h = %.3g, "
 	       "mean h |J88| / %.2f = %.2f, %.1f%% of them at > 0.9 of the stability limit; "
 	       "elsewhere mean h = %.3g\n", method, tol, v0, t_a, t_b, n, stick_u,
 	       100.0 * n_stick / n, 100.0 * t_stick / span, t_stick / n_stick, b, q_stick / n_stick,
 	       100.0 * n_limit / n_stick, (span - t_stick) / (n - n_stick));
-	if (n_jac > 0)
+	if (n_jac > 0) {
 		printf("  steps that took a Jacobian (expo4, dopri5-exp: the exponential steps): "
-		       "%.1f%%\n", 100.0 * n_jac / n);
+		       "%.1f%%, with %.1f%% of the evaluations of f over %.1f%% of the time (mean h "
+		       "%.3g, %.0f evaluations per unit of tau)", 100.0 * n_jac / n,
+		       100.0 * ev_jac / ev_all, 100.0 * t_jac / t_all, t_jac / n_jac, ev_jac / t_jac);
+		if (n_jac < n)
+			printf("; the other steps: mean h %.3g, %.0f evaluations per unit of tau",
+			       (t_all - t_jac) / (n - n_jac), (ev_all - ev_jac) / (t_all - t_jac));
+		printf("\n");
+	}
 	printf("  rk4 h = 1e-3 over the same stretch: %.0f steps, %.1f%% of them sticking; "
 	       "rhs evaluations rk4 / %s = %.1f (%.2f a step)\n", span / 1e-3,
 	       100.0 * t_stick / span, method, 4 * span / 1e-3 / (per_step * n), per_step);
@@ -243,7 +261,8 @@ main(int argc, char **argv)
 		{ "dopri5", 2e-11 }, { "dopri5", 1e-11 },
 		{ "rodas4", 1e-8 }, { "rodas4", 1e-9 }, { "rodas4", 1e-10 },
 		{ "expo4", 1e-8 }, { "expo4", 1e-9 }, { "expo4", 1e-10 }, { "expo4", 1e-11 },
-		{ "dopri5-exp", 1e-9 }, { "dopri5-exp", 3e-10 }, { "dopri5-exp", 1e-10 },
+		{ "dopri5-exp", 1e-9 }, { "dopri5-exp", 3e-10 }, { "dopri5-exp", 2e-10 },
+		{ "dopri5-exp", 1.5e-10 }, { "dopri5-exp", 1e-10 },
 		{ "dopri5-exp", 5e-11 },
 	};
 	printf("stickslip %s bench_sections: V0 = %g, skip %d, keep %d\n", ss_version(), v0, SKIP,
@@ -270,7 +289,7 @@ main(int argc, char **argv)
 		}
 	}
 	if (best_m)
-		printf("\nfastest method at rk4(1e-3)'s section accuracy (%.2e): %s %.0e, "
+		printf("\nfastest method at rk4(1e-3)'s section accuracy (%.2e): %s %.2g, "
 		       "CPU ratio rk4/it = %.2f\n", e_rk4, best_m, best_tol, c_rk4 / best_c);
 	else
 		printf("\nno candidate reaches rk4(1e-3)'s section accuracy (%.2e) with less CPU "
@@ -291,7 +310,7 @@ main(int argc, char **argv)
 	double c_r400 = c_r * 400.0 / 16.0, w_r400 = w_r * 400.0 / 16.0;
 	printf("\nFig. 5 at paper scale (400 values x %d crossings), %d threads:\n", SKIP + KEEP,
 	       threads);
-	printf("  %s rtol %.0e: all 400 values: %.1f s wall, %.1f s CPU\n", fast, fast_tol, w_f, c_f);
+	printf("  %s rtol %.2g: all 400 values: %.1f s wall, %.1f s CPU\n", fast, fast_tol, w_f, c_f);
 	printf("  rk4 h = 1e-3: 16 values (every 25th): %.1f s wall, %.1f s CPU; "
 	       "extrapolated x25 to 400: %.0f s wall, %.0f s CPU\n", w_r, c_r, w_r400, c_r400);
 	printf("  CPU ratio rk4 / %s = %.2f (rk4 extrapolated from 16 values)\n", fast, c_r400 / c_f);
