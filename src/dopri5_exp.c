@@ -1,6 +1,6 @@
 /* dopri5_exp.c -- Dormand-Prince 5(4) steps while the problem is not stiff,
- * exponential steps (expo4.c's method) while it is: the "dopri5-exp"
- * stepper type.  A type switching between an explicit and a stiff method
+ * exponential steps (expo4.c's order-5 method, expo5's) while it is: the
+ * "dopri5-exp" stepper type.  A type switching between an explicit and a stiff method
  * by a stiffness estimate, as LSODA (Petzold 1983) does between Adams and
  * BDF, and as Hairer's DOPRI5 detects stiffness.
  *
@@ -8,9 +8,9 @@
  * Slipping, dopri5 (order 5, 6 evaluations a step) takes h ~ 0.025 at
  * rtol 5e-11; sticking, the friction row's J88 ~ -1e3 holds it at h ~ 3e-3
  * (83 % of its steps in 40 % of the time, bench_sections part 3), where
- * expo4 (stiff order 4, the stiff part J88 treated exactly, 14 evaluations
- * and one Jacobian a step) is not bound by it.  Alone, expo4 pays its 14
- * evaluations and order 4 while slipping too.
+ * the exponential methods (the stiff part J88 treated exactly, one
+ * Jacobian a step) are not bound by it.  Alone, they pay their 14 (expo4)
+ * or 23 (expo5) evaluations a step while slipping too.
  *
  * Switching (the step after an accepted step):
  *   dopri5 -> expo4 when h rho > SW_UP = 1, rho = |k7 - k6| / |y_{n+1} - Y6|
@@ -49,6 +49,17 @@
  * ETDRK4-B in place of Hochbruck & Ostermann's method (stiff order 3; 11
  * evaluations a doubled step instead of 14): rtol 1e-10 4.3e-10 (2.68 s),
  * 3e-10 3.8e-8 (1.97 s): its steps while sticking are far less accurate.
+ *
+ * All of the above was measured with expo4's method (Hochbruck &
+ * Ostermann, stiff order 4, 14 evaluations a step) in the exponential
+ * steps.  They now take expo5's (Luan & Ostermann, stiff order 5, 23
+ * evaluations a step), with the same EXP_TOL, switches and controller
+ * (q = 3): same V0 = 0.015 section, CPU s / max error of the 150 points
+ * (median): rtol 5e-11 1.00 / 3.5e-11 (4.5e-12), 1e-10 0.86 / 4.0e-10
+ * (8.8e-11), 2e-10 0.75 / 9.0e-10 (6.9e-11), against expo4's steps 1e-10
+ * 1.10 / 3.3e-10 (2.4e-10).  The maxima are single crossings 10x off the
+ * median: a local error of a Dormand-Prince step across the contact band
+ * (model.c, ss_model_h_limit), not of the exponential steps.
  *
  * Output times and events: the pending step's own method from (t_n, y_n)
  * (onestep.c's loop), as dopri5 and expo4.  Needs the system's Jacobian.
@@ -106,7 +117,7 @@ dx_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t l
 	}
 	dx_state *s = calloc(1, sizeof *s);
 	double *mem = calloc(12 * n, sizeof(double));
-	ss_ex4_work *ex = ss_ex4_work_new(n);
+	ss_ex4_work *ex = ss_ex4_work_new(n, 5);
 	if (!s || !mem || !ex) {
 		free(s);
 		free(mem);

@@ -1,5 +1,5 @@
-/* expo4.c -- an explicit exponential Runge-Kutta method of stiff order 4
- * with a diagonal linear part (the "expo4" stepper type).
+/* expo4.c -- explicit exponential Runge-Kutta methods of stiff order 4 and
+ * 5 with a diagonal linear part (the "expo4" and "expo5" stepper types).
  *
  * Why: while the body sticks, the friction row's own derivative
  * J88 = dV2'/dV2 = -G(N) fk'(V0 - V2) is large (mu0 N / eps, up to ~1e3)
@@ -52,6 +52,20 @@
  * V0 = 0.015 (dopri5-exp, rtol 1e-10) f with its tanh takes ~50 % of the
  * run, the phis ~4 % (perf; four exp a trial before phis3: 3 % more).
  *
+ * expo5: Luan & Ostermann's method of stiff order 5 with eight stages
+ * (J. Comput. Appl. Math. 256 (2014) 168; c = 0, 1/2, 1/2, 1/4, 1/2, 1/5,
+ * 2/3, 1; coefficients in coef5_one, checked against a Python transcription:
+ * order 5 at L = 0 and on test_expo4's problem, part 1) in the same frame:
+ * the same L, D_j, step doubling (23 evaluations a step: f(y_n), 7, 7 + 1
+ * + 7) and the same err = |y_(h/2, h/2) - y_(h)| / 7 with q = 3 (the
+ * asymptotic 1 / 31 of order 5 let sections at rtol 1e-10 go 5e-7 off
+ * while sticking; 1 / 15 gave 3e-9).  Why: at equal evaluations it is far
+ * more accurate while sticking, so its steps there are ~2.6x longer
+ * (bench_sections part 3, dopri5-exp at rtol 1e-10: mean exponential step
+ * 0.040 against 0.015, 579 evaluations per unit of tau against 905); alone
+ * at rtol 1e-10 the V0 = 0.015 section is 1.1e-10 off against expo4's
+ * 3.1e-9 for the same CPU time.
+ *
  * Error norm, step controller, output times and events: as dopri5.c (GSL's
  * "y" norm, the PI controller of onestep.c, partial steps of the method
  * from (t_n, y_n) for output times and events, the onestep.c loop).
@@ -72,12 +86,22 @@ typedef struct {
 	double p1, p1h, p2, p2h, a52, a54, b4, b5;
 } ex4_coef;
 
+/* Luan & Ostermann's expRK5s8: c = 0, 1/2, 1/2, 1/4, 1/2, 1/5, 2/3, 1;
+ * p1c = c phi_1(c z) for c = 1/2 (h), 1/4 (q), 1/5 (f), 2/3 (t), 1. */
+typedef struct {
+	double p1, p1h, p1q, p1f, p1t;
+	double a32, a43, a53, a54, a64, a65, a74, a75, a76, a85, a86, a87, b6, b7, b8;
+} ex5_coef;
+
 /* The method's work space and linear part (stepper_impl.h). */
 struct ss_ex4_work {
 	size_t n;
-	double *lam, *tmp, *k, *d2, *d3, *d4, *d5, *yfull, *ymid, *fmid, *jac;
+	double *lam, *tmp, *k, *d2, *d3, *d4, *d5, *d6, *d7, *d8, *yfull, *ymid, *fmid, *jac;
+	int order;                     /* 4: Hochbruck & Ostermann; 5: Luan & Ostermann */
 	ex4_coef *co_full, *co_half;   /* per component, for the lengths co_full_h, co_half_h */
-	double co_full_h, co_half_h;
+	ex5_coef *c5_full, *c5_half;   /* the same for order 5 */
+	ex5_coef zero5;
+	double co_full_h, co_half_h, c5_full_h, c5_half_h;
 	ex4_coef zero;                 /* the coefficients where L_ii = 0 */
 	long rhs_evals, jac_evals;
 };
@@ -158,6 +182,90 @@ coef_one(double z, ex4_coef *c)
 	coef_from(&ph[0], &ph[1], c);
 }
 
+/* phi_1..phi_4 of z, as phis() (phi_4's recurrence from exp loses ~3
+ * bits more at |z| = 1). */
+static void
+phis4(double z, double p[4])
+{
+	if (fabs(z) < 1.0) {
+		/* phi_4 = sum_{k>=0} z^k / (k+4)!; 17 terms: |z|^17/21! < 2e-20 */
+		double s = 0;
+		double fact = 1;   /* (k+4)! for k = 16 */
+		for (int j = 2; j <= 20; j++)
+			fact *= j;
+		for (int k = 16; k >= 0; k--) {
+			s = 1.0 / fact + z * s;
+			fact /= (k + 4);
+		}
+		p[3] = s;
+		p[2] = 1.0 / 6.0 + z * p[3];
+		p[1] = 0.5 + z * p[2];
+		p[0] = 1.0 + z * p[1];
+		return;
+	}
+	double e = exp(z);
+	p[0] = (e - 1.0) / z;
+	p[1] = (p[0] - 1.0) / z;
+	p[2] = (p[1] - 0.5) / z;
+	p[3] = (p[2] - 1.0 / 6.0) / z;
+}
+
+/* expRK5s8's coefficients for z = h L_ii (Luan & Ostermann, J. Comput.
+ * Appl. Math. 256 (2014) 168, the method of stiff order 5 with 8 stages),
+ * with pt(k, c) = c^k phi_k(c z). */
+static void
+coef5_one(double z, ex5_coef *c)
+{
+	static const double cs[5] = { 1.0, 0.5, 0.25, 0.2, 2.0 / 3.0 };
+	double pt[5][5];   /* pt[m][k] = cs[m]^k phi_k(cs[m] z), k = 1..4 */
+	for (int m = 0; m < 5; m++) {
+		double p[4], ck = cs[m];
+		phis4(cs[m] * z, p);
+		for (int k = 1; k <= 4; k++) {
+			pt[m][k] = ck * p[k - 1];
+			ck *= cs[m];
+		}
+	}
+	const double *P = pt[0], *H = pt[1], *Q = pt[2], *F = pt[3], *T = pt[4];
+	c->p1 = P[1];
+	c->p1h = H[1];
+	c->p1q = Q[1];
+	c->p1f = F[1];
+	c->p1t = T[1];
+	c->a32 = 2 * H[2];
+	c->a43 = 2 * Q[2];
+	c->a53 = -2 * H[2] + 16 * H[3];
+	c->a54 = 8 * H[2] - 32 * H[3];
+	c->a64 = 8 * F[2] - 32 * F[3];
+	c->a65 = -2 * F[2] + 16 * F[3];
+	c->a74 = -(125.0 / 162.0) * c->a64;
+	c->a75 = (125.0 / 1944.0) * c->a64 - (4.0 / 3.0) * T[2] + (40.0 / 3.0) * T[3];
+	c->a76 = (3125.0 / 3888.0) * c->a64 + (25.0 / 3.0) * T[2] - (100.0 / 3.0) * T[3];
+	double ph = (5.0 / 32.0) * c->a64 - (25.0 / 28.0) * F[2] + (81.0 / 175.0) * T[2]
+		    - (162.0 / 25.0) * T[3] + (150.0 / 7.0) * F[4] + (972.0 / 35.0) * T[4]
+		    + 6 * P[4];
+	c->a85 = -(16.0 / 3.0) * P[2] + (208.0 / 3.0) * P[3] - 40 * ph;
+	c->a86 = (250.0 / 21.0) * P[2] - (250.0 / 3.0) * P[3] + (250.0 / 7.0) * ph;
+	c->a87 = (27.0 / 14.0) * P[2] - 27 * P[3] + (135.0 / 7.0) * ph;
+	c->b6 = (125.0 / 14.0) * P[2] - (625.0 / 14.0) * P[3] + (1125.0 / 14.0) * P[4];
+	c->b7 = -(27.0 / 14.0) * P[2] + (162.0 / 7.0) * P[3] - (405.0 / 7.0) * P[4];
+	c->b8 = 0.5 * P[2] - 6.5 * P[3] + 22.5 * P[4];
+}
+
+static void
+coefs5(ss_ex4_work *w, ex5_coef *co, double *co_h, double h)
+{
+	if (h == *co_h)
+		return;
+	for (size_t i = 0; i < w->n; i++) {
+		if (w->lam[i] == 0)
+			co[i] = w->zero5;
+		else
+			coef5_one(h * w->lam[i], &co[i]);
+	}
+	*co_h = h;
+}
+
 static void
 coefs(ss_ex4_work *w, ex4_coef *co, double *co_h, double h)
 {
@@ -195,23 +303,29 @@ coefs_both(ss_ex4_work *w, double h)
 }
 
 ss_ex4_work *
-ss_ex4_work_new(size_t n)
+ss_ex4_work_new(size_t n, int order)
 {
 	ss_ex4_work *w = calloc(1, sizeof *w);
-	double *mem = calloc(10 * n + n * n, sizeof(double));
+	double *mem = calloc(13 * n + n * n, sizeof(double));
 	ex4_coef *co = calloc(2 * n, sizeof *co);
-	if (!w || !mem || !co) {
+	ex5_coef *c5 = calloc(2 * n, sizeof *c5);
+	if (!w || !mem || !co || !c5) {
 		free(w);
 		free(mem);
 		free(co);
+		free(c5);
 		return NULL;
 	}
 	w->n = n;
-	double **v[] = { &w->lam, &w->tmp, &w->k, &w->d2, &w->d3, &w->d4, &w->d5, &w->yfull,
-			 &w->ymid, &w->fmid };
+	w->order = order;
+	double **v[] = { &w->lam, &w->tmp, &w->k, &w->d2, &w->d3, &w->d4, &w->d5, &w->d6,
+			 &w->d7, &w->d8, &w->yfull, &w->ymid, &w->fmid };
 	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
 		*v[i] = mem + i * n;
-	w->jac = mem + 10 * n;
+	w->jac = mem + 13 * n;
+	w->c5_full = c5;
+	w->c5_half = c5 + n;
+	coef5_one(0.0, &w->zero5);
 	w->co_full = co;
 	w->co_half = co + n;
 	coef_one(0.0, &w->zero);
@@ -225,6 +339,7 @@ ss_ex4_work_free(ss_ex4_work *w)
 		return;
 	free(w->lam);
 	free(w->co_full);
+	free(w->c5_full);
 	free(w);
 }
 
@@ -239,6 +354,7 @@ ss_ex4_linear_part(ss_ex4_work *w, const ss_system *sys, double t, const double 
 	for (size_t i = 0; i < n; i++)
 		w->lam[i] = isfinite(w->jac[i * n + i]) ? w->jac[i * n + i] : 0.0;
 	w->co_full_h = w->co_half_h = 0;
+	w->c5_full_h = w->c5_half_h = 0;
 	return SS_SUCCESS;
 }
 
@@ -303,11 +419,66 @@ one_step(ss_ex4_work *w, const ss_system *sys, const ex4_coef *c, double t, cons
 	return SS_SUCCESS;
 }
 
+/* One step of expRK5s8 (see coef5_one), as one_step. */
+static int
+one_step5(ss_ex4_work *w, const ss_system *sys, const ex5_coef *c, double t, const double *y,
+	  const double *f, double h, double *out)
+{
+	const size_t n = w->n;
+	double *Y = w->tmp, *d2 = w->d2, *d3 = w->d3, *d4 = w->d4, *d5 = w->d5, *d6 = w->d6,
+	       *d7 = w->d7, *d8 = w->d8;
+	int st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * c[i].p1h * f[i];
+	if ((st = stage_d(w, sys, t + 0.5 * h, Y, y, f, d2)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * (c[i].p1h * f[i] + c[i].a32 * d2[i]);
+	if ((st = stage_d(w, sys, t + 0.5 * h, Y, y, f, d3)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * (c[i].p1q * f[i] + c[i].a43 * d3[i]);
+	if ((st = stage_d(w, sys, t + 0.25 * h, Y, y, f, d4)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * (c[i].p1h * f[i] + c[i].a53 * d3[i] + c[i].a54 * d4[i]);
+	if ((st = stage_d(w, sys, t + 0.5 * h, Y, y, f, d5)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * (c[i].p1f * f[i] + c[i].a64 * d4[i] + c[i].a65 * d5[i]);
+	if ((st = stage_d(w, sys, t + 0.2 * h, Y, y, f, d6)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * (c[i].p1t * f[i] + c[i].a74 * d4[i] + c[i].a75 * d5[i]
+				   + c[i].a76 * d6[i]);
+	if ((st = stage_d(w, sys, t + (2.0 / 3.0) * h, Y, y, f, d7)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		Y[i] = y[i] + h * (c[i].p1 * f[i] + c[i].a85 * d5[i] + c[i].a86 * d6[i]
+				   + c[i].a87 * d7[i]);
+	if ((st = stage_d(w, sys, t + h, Y, y, f, d8)) != SS_SUCCESS)
+		return st;
+	w->rhs_evals += 7;
+	for (size_t i = 0; i < n; i++)
+		out[i] = y[i] + h * (c[i].p1 * f[i] + c[i].b6 * d6[i] + c[i].b7 * d7[i]
+				     + c[i].b8 * d8[i]);
+	return SS_SUCCESS;
+}
+
 int
 ss_ex4_halves(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
 	      const double *f, double h, double *out)
 {
 	int st;
+	if (w->order == 5) {
+		coefs5(w, w->c5_half, &w->c5_half_h, 0.5 * h);
+		if ((st = one_step5(w, sys, w->c5_half, t, y, f, 0.5 * h, w->ymid)) != SS_SUCCESS)
+			return st;
+		if ((st = sys->rhs(t + 0.5 * h, w->ymid, w->fmid, sys->params)) != SS_SUCCESS)
+			return st;
+		w->rhs_evals++;
+		return one_step5(w, sys, w->c5_half, t + 0.5 * h, w->ymid, w->fmid, 0.5 * h, out);
+	}
 	coefs(w, w->co_half, &w->co_half_h, 0.5 * h);
 	if ((st = one_step(w, sys, w->co_half, t, y, f, 0.5 * h, w->ymid)) != SS_SUCCESS)
 		return st;
@@ -323,9 +494,15 @@ ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
 {
 	const size_t n = w->n;
 	int st;
-	coefs_both(w, h);
-	if ((st = one_step(w, sys, w->co_full, t, y, f, h, w->yfull)) != SS_SUCCESS)
-		return st;
+	if (w->order == 5) {
+		coefs5(w, w->c5_full, &w->c5_full_h, h);
+		if ((st = one_step5(w, sys, w->c5_full, t, y, f, h, w->yfull)) != SS_SUCCESS)
+			return st;
+	} else {
+		coefs_both(w, h);
+		if ((st = one_step(w, sys, w->co_full, t, y, f, h, w->yfull)) != SS_SUCCESS)
+			return st;
+	}
 	if ((st = ss_ex4_halves(w, sys, t, y, f, h, out)) != SS_SUCCESS)
 		return st;
 	double e = 0, fin = 0;
@@ -353,6 +530,7 @@ typedef struct {
 	ss_pi_control pi;
 	long rhs_evals;
 	double last_h;
+	const char *name;     /* "expo4" or "expo5" */
 } ex4_state;
 
 static int
@@ -361,30 +539,39 @@ ex4_check(const ss_stepper_config *cfg, char *msg, size_t len)
 	return ss_check_adaptive("expo4", cfg, msg, len);
 }
 
+static int
+ex5_check(const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	return ss_check_adaptive("expo5", cfg, msg, len);
+}
+
 static int take_step(void *ctx, char *reason, size_t len);
 static void commit(void *ctx);
 static int partial(void *ctx, double tau, double *out);
 static const ss_onestep_ops ex4_ops = { take_step, commit, partial };
 
 static void *
-ex4_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+alloc_order(const ss_system *sys, const ss_stepper_config *cfg, int order, char *msg,
+	    size_t len)
 {
 	const size_t n = sys->dim;
+	const char *name = order == 5 ? "expo5" : "expo4";
 	if (!sys->jac) {
-		ss_msg(msg, len, "expo4: needs the system's Jacobian (its diagonal is the "
-		       "method's linear part)");
+		ss_msg(msg, len, "%s: needs the system's Jacobian (its diagonal is the "
+		       "method's linear part)", name);
 		return NULL;
 	}
 	ex4_state *s = calloc(1, sizeof *s);
 	double *mem = calloc(5 * n, sizeof(double));
-	ss_ex4_work *w = ss_ex4_work_new(n);
+	ss_ex4_work *w = ss_ex4_work_new(n, order);
 	if (!s || !mem || !w) {
 		free(s);
 		free(mem);
 		ss_ex4_work_free(w);
-		ss_msg(msg, len, "expo4: out of memory");
+		ss_msg(msg, len, "%s: out of memory", name);
 		return NULL;
 	}
+	s->name = name;
 	s->sys = *sys;
 	s->cfg = *cfg;
 	s->mem = mem;
@@ -395,6 +582,18 @@ ex4_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t 
 	ss_onestep_init(&s->os, &ex4_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
 			s->ev_y);
 	return s;
+}
+
+static void *
+ex4_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	return alloc_order(sys, cfg, 4, msg, len);
+}
+
+static void *
+ex5_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	return alloc_order(sys, cfg, 5, msg, len);
 }
 
 static void
@@ -459,7 +658,7 @@ take_step(void *ctx, char *reason, size_t len)
 	}
 	for (int tries = 0;; tries++) {
 		double h;
-		if ((st = ss_onestep_trial_h("expo4", &s->cfg, s->os.t_n, &s->h, tries, nonfinite,
+		if ((st = ss_onestep_trial_h(s->name, &s->cfg, s->os.t_n, &s->h, tries, nonfinite,
 					     NULL, &h, reason, len)) != SS_SUCCESS)
 			return st;
 		double err;
@@ -513,4 +712,10 @@ const ss_stepper_type ss_expo4_type = {
 	"expo4", ex4_check, ex4_alloc, ex4_reset, ex4_advance, ex4_stats, ex4_free,
 	ex4_set_event,
 };
+
+const ss_stepper_type ss_expo5_type = {
+	"expo5", ex5_check, ex5_alloc, ex4_reset, ex4_advance, ex4_stats, ex4_free,
+	ex4_set_event,
+};
 const ss_stepper_type *const ss_stepper_expo4 = &ss_expo4_type;
+const ss_stepper_type *const ss_stepper_expo5 = &ss_expo5_type;

@@ -28,7 +28,7 @@ static const ss_stepper_type *const all_types[] = {
 	&ss_rkf45_type,
 	&ss_dopri5_type,                               /* dopri5.c */
 	&ss_rodas4_type,                               /* rodas4.c */
-	&ss_expo4_type,                                /* expo4.c */
+	&ss_expo4_type, &ss_expo5_type,                /* expo4.c */
 	&ss_dopri5_exp_type,                           /* dopri5_exp.c */
 	&ss_arkode_erk_type, &ss_arkode_esdirk_type,   /* arkode.c */
 	NULL,

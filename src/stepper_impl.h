@@ -140,7 +140,7 @@ double ss_dp5_error(size_t n, const double *k1, const ss_dp5_work *w, const doub
  * finite), and the method's solution at t + h alone (for output times and
  * events).  The counters add the evaluations made here. */
 typedef struct ss_ex4_work ss_ex4_work;
-ss_ex4_work *ss_ex4_work_new(size_t n);
+ss_ex4_work *ss_ex4_work_new(size_t n, int order);   /* order 4 or 5 (expo4.c) */
 void ss_ex4_work_free(ss_ex4_work *w);
 int ss_ex4_linear_part(ss_ex4_work *w, const ss_system *sys, double t, const double *y);
 double ss_ex4_lambda_max(const ss_ex4_work *w);   /* max_i |L_ii| */
@@ -158,7 +158,7 @@ extern const ss_stepper_type ss_rk8pd_type;
 extern const ss_stepper_type ss_rkf45_type;
 extern const ss_stepper_type ss_dopri5_type;
 extern const ss_stepper_type ss_rodas4_type;
-extern const ss_stepper_type ss_expo4_type;
+extern const ss_stepper_type ss_expo4_type, ss_expo5_type;
 extern const ss_stepper_type ss_dopri5_exp_type;
 extern const ss_stepper_type ss_arkode_erk_type, ss_arkode_esdirk_type;
 

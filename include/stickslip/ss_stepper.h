@@ -27,7 +27,9 @@
  *                     start, so a stiff diagonal entry (the friction row's
  *                     J88 while sticking) is integrated exactly; error by
  *                     step doubling (expo4.c).  Needs sys->jac.
- *   ss_stepper_dopri5_exp  dopri5's steps while not stiff, expo4's while
+ *   ss_stepper_expo5  the same with Luan & Ostermann's method of stiff
+ *                     order 5 (2014, eight stages; expo4.c).  Needs sys->jac.
+ *   ss_stepper_dopri5_exp  dopri5's steps while not stiff, expo5's while
  *                     stiff, switched on Hairer's stiffness estimate
  *                     (dopri5_exp.c).  Needs sys->jac.
  *   ss_stepper_arkode_erk     SUNDIALS ARKODE, explicit Dormand-Prince 5(4);
@@ -125,6 +127,7 @@ SS_API extern const ss_stepper_type *const ss_stepper_rkf45;
 SS_API extern const ss_stepper_type *const ss_stepper_dopri5;
 SS_API extern const ss_stepper_type *const ss_stepper_rodas4;
 SS_API extern const ss_stepper_type *const ss_stepper_expo4;
+SS_API extern const ss_stepper_type *const ss_stepper_expo5;
 SS_API extern const ss_stepper_type *const ss_stepper_dopri5_exp;
 SS_API extern const ss_stepper_type *const ss_stepper_arkode_erk;
 SS_API extern const ss_stepper_type *const ss_stepper_arkode_esdirk;

@@ -42,9 +42,9 @@ COMMON_USAGE_MODEL
 "                    block linear solver for the tangent system, the fast one),\n"
 "                    cvode-dense (BDF, dense solver of the whole system), rkck,\n"
 "                    rk8pd, rkf45 (GSL's adaptive explicit pairs); also dopri5,\n"
-"                    rodas4, expo4, dopri5-exp, arkode-erk, arkode-esdirk (the\n"
-"                    implicit and exponential ones on the tangent system's dense\n"
-"                    (8 + 8k)^2 Jacobian: slow)\n"
+"                    rodas4, expo4, expo5, dopri5-exp, arkode-erk,\n"
+"                    arkode-esdirk (the implicit and exponential ones on the\n"
+"                    tangent system's dense (8 + 8k)^2 Jacobian: slow)\n"
 "  --h H             rk4 step, > 0 (default 0.001, the paper's); first step of\n"
 "                    the adaptive methods after each re-orthonormalisation\n"
 "  --rtol R          relative tolerance of the adaptive methods, in (0, 1)\n"
@@ -145,7 +145,7 @@ lyap_method_parse(const char *arg, lyap_method *m)
 		return 0;
 	}
 	opts_error("--method: expected rk4, cvode, cvode-dense, rkck, rk8pd, rkf45, dopri5, "
-		   "rodas4, expo4, dopri5-exp, arkode-erk or arkode-esdirk, got '%s'", arg);
+		   "rodas4, expo4, expo5, dopri5-exp, arkode-erk or arkode-esdirk, got '%s'", arg);
 	return -1;
 }
 

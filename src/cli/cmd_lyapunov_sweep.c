@@ -58,7 +58,7 @@ COMMON_USAGE_MODEL
 "Integrator:\n"
 "  --method M        cvode (default: BDF, block solver for the tangent system),\n"
 "                    cvode-dense, rk4 (the paper's), rkck, rk8pd, rkf45; also\n"
-"                    dopri5, rodas4, expo4, dopri5-exp, arkode-erk and\n"
+"                    dopri5, rodas4, expo4, expo5, dopri5-exp, arkode-erk and\n"
 "                    arkode-esdirk (see stickslip lyapunov --help)\n"
 "  --h H             rk4 step, > 0 (default 0.001); first step of the adaptive\n"
 "                    methods after each re-orthonormalisation\n"

@@ -45,9 +45,9 @@ enum {
 	"                    rk8pd, rkf45 (GSL's adaptive explicit pairs), dopri5\n" \
 	"                    (Dormand-Prince 5(4), hand-written, GSL's error norm),\n" \
 	"                    rodas4 (Rosenbrock 4(3), L-stable: for eps <= 1e-5),\n" \
-	"                    expo4 (exponential RK, stiff order 4: the friction's\n" \
-	"                    stiffness exactly), dopri5-exp (dopri5, and expo4's\n" \
-	"                    steps while stiff: sticking), arkode-erk,\n"            \
+	"                    expo4, expo5 (exponential RK, stiff order 4 and 5: the\n" \
+	"                    friction's stiffness exactly), dopri5-exp (dopri5, and\n" \
+	"                    expo5's steps while stiff: sticking), arkode-erk,\n"    \
 	"                    arkode-esdirk (ARKODE)\n"                               \
 	"  --h H             rk4 step, > 0 (default 0.001, the paper's); first trial\n" \
 	"                    step of the adaptive pairs\n"                          \
@@ -56,8 +56,8 @@ enum {
 	"  --atol A          absolute tolerance of the adaptive methods, > 0\n"     \
 	"                    (default 1e-10)\n"                                     \
 	"  --jacobian J      Jacobian of the implicit methods (cvode, rodas4,\n"    \
-	"                    arkode-esdirk): analytic (default) or fd; expo4 and\n" \
-	"                    dopri5-exp always use the analytic one\n"             \
+	"                    arkode-esdirk): analytic (default) or fd; expo4, expo5\n" \
+	"                    and dopri5-exp always use the analytic one\n"         \
 	"  --max-steps N     adaptive steps allowed between two outputs (default 1e7)\n"
 
 /* The paper's model, RK4 at h = 0.001, zero initial conditions. */

@@ -1,7 +1,8 @@
-/* test_expo4.c -- the exponential Runge-Kutta stepper (src/expo4.c) and the
- * type that switches between it and Dormand-Prince (src/dopri5_exp.c),
- * through the public interface.  Parts 1 and 6 are expo4's and
- * dopri5-exp's own; parts 2-5 run for both types.
+/* test_expo4.c -- the exponential Runge-Kutta steppers (src/expo4.c: expo4,
+ * stiff order 4, and expo5, stiff order 5) and the type that switches
+ * between expo5's steps and Dormand-Prince (src/dopri5_exp.c), through the
+ * public interface.  Part 1 is expo4's and expo5's, part 6 dopri5-exp's;
+ * parts 2-5 run for all three types.
  *
  * 1. Order, stiff and non-stiff: y1' = lambda y1 + cos(y2), y2' = 1,
  *    y(0) = 0, whose solution is y1 = A cos t + B sin t - A e^(lambda t),
@@ -17,11 +18,15 @@
  *        midpoints between 8, 16, 32: order 4; measured 15.6 .. 16.0).  The
  *        cost is exact at a fixed step: per step 14 evaluations of f (f(y_n),
  *        4 for the full step, 4 + 1 + 4 for the two halves) and one
- *        Jacobian.
+ *        Jacobian.  expo5 at h = 1/4 .. 1/32 (at 1/64 its error, ~1e-15,
+ *        nears the rounding of the run): each ratio in [22.6, 45.3] around
+ *        32 (order 5; measured 33.5 .. 35.3), 23 evaluations a step (f(y_n),
+ *        7, 7 + 1 + 7).
  *    (b) lambda = -1e6 at h = 1/8 (h lambda = -1.25e5: any explicit method
  *        explodes at once): |y1(T) - exact| <= 1e-8 |A| (measured 1.7e-10
  *        |A| in a numpy transcription of the method; the stiff-order-4
- *        bound is C h^4 with C independent of lambda, here ~1e-10 |A|).
+ *        bound is C h^4 with C independent of lambda, here ~1e-10 |A|;
+ *        expo5: 2.3e-12 |A| measured).
  *        A phi function or a coefficient wrong at large |z| gives an O(1)
  *        relative error.
  *    (c) Adaptive, lambda = -1e6, rtol 1e-8, atol 1e-16, to T = 10: fewer
@@ -126,41 +131,55 @@ scal_run(const ss_stepper_type *type, double lambda, double h, double h_max, dou
 }
 
 static void
-test_order(void)
+test_order(const ss_stepper_type *type, int order)
 {
 	const double T = 10;
+	/* evaluations a fixed step: f(y_n), the step h (stages 2..s), the
+	 * halves (2 (s - 1) + 1); s = 5 (expo4) or 8 (expo5) */
+	const long evals = order == 4 ? 14 : 23;
+	/* the error ratio err(h) / err(h/2) = 2^order within the geometric
+	 * midpoints to the neighbouring orders */
+	const double q_lo = pow(2, order - 0.5), q_hi = pow(2, order + 0.5);
 	ss_stepper_stats st;
 	/* (a) */
+	/* expo5 from h = 1/4: at 1/64 its error (~1e-15) nears the rounding
+	 * of 640 steps */
+	const int n0 = order == 4 ? 8 : 4;
 	double err[4];
 	for (int k = 0; k < 4; k++) {
-		double h = 1.0 / (8 << k);
+		double h = 1.0 / (n0 << k);
 		long n = lround(T / h);
-		err[k] = fabs(scal_run(ss_stepper_expo4, -16, h, h, 0.5, 1e10, T, &st) - scal_exact(-16, T));
-		CHECK(st.steps == n && st.err_test_fails == 0 && st.rhs_evals == 14 * n
-		      && st.jac_evals == n, "fixed step h = 1/%d: %ld steps (want %ld), %ld "
-		      "rejected, %ld evaluations (want 14 n = %ld), %ld Jacobians (want n)", 8 << k,
-		      st.steps, n, st.err_test_fails, st.rhs_evals, 14 * n, st.jac_evals);
-		printf("lambda = -16, h = 1/%d: error %.3e", 8 << k, err[k]);
+		err[k] = fabs(scal_run(type, -16, h, h, 0.5, 1e10, T, &st) - scal_exact(-16, T));
+		CHECK(st.steps == n && st.err_test_fails == 0 && st.rhs_evals == evals * n
+		      && st.jac_evals == n, "%s, fixed step h = 1/%d: %ld steps (want %ld), %ld "
+		      "rejected, %ld evaluations (want %ld n = %ld), %ld Jacobians (want n)",
+		      type->name, n0 << k, st.steps, n, st.err_test_fails, st.rhs_evals, evals,
+		      evals * n, st.jac_evals);
+		printf("%s, lambda = -16, h = 1/%d: error %.3e", type->name, n0 << k, err[k]);
 		if (k) {
 			double q = err[k - 1] / err[k];
 			printf(", ratio %.2f", q);
-			CHECK(q >= 11.3 && q <= 22.6, "error ratio at h = 1/%d: %.17g, want 16 "
-			      "(order 4) within [11.3, 22.6]", 8 << k, q);
+			CHECK(q >= q_lo && q <= q_hi, "%s, error ratio at h = 1/%d: %.17g, want "
+			      "%g (order %d) within [%.3g, %.3g]", type->name, n0 << k, q,
+			      pow(2, order), order, q_lo, q_hi);
 		}
 		printf("\n");
 	}
 	/* (b) */
 	const double lam = -1e6, amp = 1e6 / (1 + 1e12);
-	double e = fabs(scal_run(ss_stepper_expo4, lam, 0.125, 0.125, 0.5, 1e10, T, &st) - scal_exact(lam, T));
-	printf("lambda = -1e6, h = 1/8 (h lambda = -1.25e5): error %.3e = %.3g |A|\n", e, e / amp);
-	CHECK(e <= 1e-8 * amp, "lambda = -1e6, h = 1/8: error %.17g > 1e-8 |A|", e);
+	double e = fabs(scal_run(type, lam, 0.125, 0.125, 0.5, 1e10, T, &st) - scal_exact(lam, T));
+	printf("%s, lambda = -1e6, h = 1/8 (h lambda = -1.25e5): error %.3e = %.3g |A|\n",
+	       type->name, e, e / amp);
+	CHECK(e <= 1e-8 * amp, "%s, lambda = -1e6, h = 1/8: error %.17g > 1e-8 |A|", type->name,
+	      e);
 	/* (c) */
-	e = fabs(scal_run(ss_stepper_expo4, lam, 1e-3, 0, 1e-8, 1e-16, T, &st) - scal_exact(lam, T));
-	printf("lambda = -1e6, adaptive rtol 1e-8: %ld steps, error %.3g |A|\n", st.steps,
-	       e / amp);
-	CHECK(st.steps < 500, "lambda = -1e6: %ld steps: the stiff part limits the step",
-	      st.steps);
-	CHECK(e <= 1e-6 * amp, "lambda = -1e6, rtol 1e-8: error %.17g > 1e-6 |A|", e);
+	e = fabs(scal_run(type, lam, 1e-3, 0, 1e-8, 1e-16, T, &st) - scal_exact(lam, T));
+	printf("%s, lambda = -1e6, adaptive rtol 1e-8: %ld steps, error %.3g |A|\n", type->name,
+	       st.steps, e / amp);
+	CHECK(st.steps < 500, "%s, lambda = -1e6: %ld steps: the stiff part limits the step",
+	      type->name, st.steps);
+	CHECK(e <= 1e-6 * amp, "%s, lambda = -1e6, rtol 1e-8: error %.17g > 1e-6 |A|",
+	      type->name, e);
 }
 
 /* ---- 5. configuration ------------------------------------------------ */
@@ -232,16 +251,18 @@ test_switching(void)
 int
 main(void)
 {
-	const ss_stepper_type *types[] = { ss_stepper_expo4, ss_stepper_dopri5_exp };
-	test_order();
-	for (size_t k = 0; k < 2; k++) {
+	const ss_stepper_type *types[] = { ss_stepper_expo4, ss_stepper_expo5,
+					   ss_stepper_dopri5_exp };
+	test_order(ss_stepper_expo4, 4);
+	test_order(ss_stepper_expo5, 5);
+	for (size_t k = 0; k < 3; k++) {
 		check_model_against_rk8pd(types[k]);
 		check_model_events(types[k]);
 		/* h_max = 0.01: part 4 of the opening comment */
 		check_failure_contract(types[k], FAIL_NAN, 0.01);
 		check_failure_contract(types[k], FAIL_STATUS, 0.01);
-		if (types[k] == ss_stepper_expo4)   /* dopri5-exp never takes a Jacobian on */
-			check_failure_contract(types[k], FAIL_JAC, 0.01);   /* this system: 6 (a) */
+		if (types[k] != ss_stepper_dopri5_exp)   /* dopri5-exp never takes a */
+			check_failure_contract(types[k], FAIL_JAC, 0.01);   /* Jacobian here: 6 (a) */
 		test_config(types[k]);
 	}
 	test_switching();

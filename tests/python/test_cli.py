@@ -72,7 +72,7 @@ BAD_TRAJECTORY = [
     (["--dt-out", "0"], "--dt-out: expected a finite number > 0"),
     (["--dt-out", "1e-12", "--t-end", "1e4"], "--dt-out: "),
     (["--method", "euler"], "--method: expected rk4, cvode, rkck, rk8pd, rkf45, dopri5, rodas4, "
-                           "expo4, dopri5-exp, arkode-erk or arkode-esdirk, got 'euler'"),
+                           "expo4, expo5, dopri5-exp, arkode-erk or arkode-esdirk, got 'euler'"),
     (["--jacobian", "exact"], "--jacobian: expected analytic or fd"),
     (["--max-steps", "0"], "--max-steps: expected a whole number >= 1"),
     (["--y0", "1,2,3"], "--y0: expected 8 finite numbers"),

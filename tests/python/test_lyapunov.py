@@ -111,7 +111,7 @@ BAD = [
     (["--t-total", "10", "--blocks", "100"], "--blocks: expected a whole number in 2..min(1e6, T/dt-ortho = 20)"),
     (["--z", "0"], "--z: expected a finite number > 0"),
     (["--method", "euler"], "--method: expected rk4, cvode, cvode-dense, rkck, rk8pd, rkf45, "
-                            "dopri5, rodas4, expo4, dopri5-exp, arkode-erk or arkode-esdirk"),
+                            "dopri5, rodas4, expo4, expo5, dopri5-exp, arkode-erk or arkode-esdirk"),
     (["--dt-ortho", "0.0015"], "--dt-ortho: with --method rk4 expected a whole multiple of --h"),
     (["--method", "cvode", "--jacobian", "fd"], "--jacobian: the cvode method needs the analytic"),
     (["--rtol", "2"], "--rtol: expected a number in (0, 1)"),
