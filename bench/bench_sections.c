@@ -137,7 +137,8 @@ steps_report(const char *method, double tol, double v0)
 		return;
 	double b = type == ss_stepper_dopri5 || type == ss_stepper_dopri5_exp ? 3.3
 		 : type == ss_stepper_rkck ? 3.9
-		 : type == ss_stepper_rk8pd ? 6.0 : type == ss_stepper_rodas4 || type == ss_stepper_expo4 ? INFINITY : 3.0;
+		 : type == ss_stepper_rk8pd ? 6.0 : type == ss_stepper_rodas4 || type == ss_stepper_expo4
+		   || type == ss_stepper_expo5 ? INFINITY : 3.0;
 	ss_stepper *s = ss_stepper_alloc(type, &sys, &cfg, NULL, 0);
 	double y[SS_MODEL_DIM] = { 0 }, yp[SS_MODEL_DIM] = { 0 }, t = 0, tp = 0;
 	double J[SS_MODEL_DIM * SS_MODEL_DIM], t_stick = 0, q_stick = 0;
@@ -261,9 +262,9 @@ main(int argc, char **argv)
 		{ "dopri5", 2e-11 }, { "dopri5", 1e-11 },
 		{ "rodas4", 1e-8 }, { "rodas4", 1e-9 }, { "rodas4", 1e-10 },
 		{ "expo4", 1e-8 }, { "expo4", 1e-9 }, { "expo4", 1e-10 }, { "expo4", 1e-11 },
-		{ "dopri5-exp", 1e-9 }, { "dopri5-exp", 3e-10 }, { "dopri5-exp", 2e-10 },
-		{ "dopri5-exp", 1.5e-10 }, { "dopri5-exp", 1e-10 },
-		{ "dopri5-exp", 5e-11 },
+		{ "expo5", 1e-8 }, { "expo5", 1e-9 }, { "expo5", 1e-10 },
+		{ "dopri5-exp", 2e-9 }, { "dopri5-exp", 1e-9 }, { "dopri5-exp", 5e-10 },
+		{ "dopri5-exp", 2e-10 }, { "dopri5-exp", 1e-10 }, { "dopri5-exp", 5e-11 },
 	};
 	printf("stickslip %s bench_sections: V0 = %g, skip %d, keep %d\n", ss_version(), v0, SKIP,
 	       KEEP);

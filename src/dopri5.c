@@ -257,8 +257,8 @@ take_step(void *ctx, char *reason, size_t len)
 	}
 	for (int tries = 0;; tries++) {
 		double h;
-		if ((st = ss_onestep_trial_h("dopri5", &s->cfg, s->os.t_n, &s->h, tries, nonfinite,
-					     NULL, &h, reason, len)) != SS_SUCCESS)
+		if ((st = ss_onestep_trial_h("dopri5", &s->cfg, &s->sys, s->y, s->os.t_n, &s->h,
+					     tries, nonfinite, NULL, &h, reason, len)) != SS_SUCCESS)
 			return st;
 		if ((st = stages(s, h)) != SS_SUCCESS)
 			goto rhs_fail;

@@ -658,8 +658,8 @@ take_step(void *ctx, char *reason, size_t len)
 	}
 	for (int tries = 0;; tries++) {
 		double h;
-		if ((st = ss_onestep_trial_h(s->name, &s->cfg, s->os.t_n, &s->h, tries, nonfinite,
-					     NULL, &h, reason, len)) != SS_SUCCESS)
+		if ((st = ss_onestep_trial_h(s->name, &s->cfg, &s->sys, s->y, s->os.t_n, &s->h,
+					     tries, nonfinite, NULL, &h, reason, len)) != SS_SUCCESS)
 			return st;
 		double err;
 		if ((st = ss_ex4_trial(s->w, &s->sys, s->os.t_n, s->y, s->fn, h, s->cfg.rtol,

@@ -117,8 +117,36 @@ ss_params_check(const ss_params *p, const char **bad_name)
 ss_system
 ss_model_system(ss_params *p)
 {
-	ss_system sys = { ss_model_rhs, ss_model_jac, SS_MODEL_DIM, p };
+	ss_system sys = { ss_model_rhs, ss_model_jac, SS_MODEL_DIM, p, ss_model_h_limit };
 	return sys;
+}
+
+/* Why: without it dopri5 and dopri5-exp stepped across the band in one
+ * step of ~7e-3 (N / eps from <= 0 to ~2) with local errors up to 6e-9 at
+ * rtol 2e-10 that their error estimates did not see (bench_sections'
+ * V0 = 0.015 section, each step checked against rk8pd at rtol 1e-14): the
+ * one source of the sections' occasional 10x errors at rtol 1e-10..3e-10.
+ * Where N crosses the band a few steps of ~1e-3 resolve it, a handful a
+ * stick-slip cycle. */
+#define BAND_WIDTH 4.0   /* tanh(4)^3 = 0.9980: the contact is on */
+
+double
+ss_model_h_limit(double t, const double y[], void *params)
+{
+	const ss_params *p = params;
+	(void)t;
+	double n = p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);
+	double dn = -(p->e1 * y[SS_Z1] - p->e2 * y[SS_OMEGA]);
+	double lo = 0.0, hi = BAND_WIDTH * p->eps, step = SS_MODEL_BAND_STEP * p->eps;
+	if (!(fabs(dn) > 0))
+		return INFINITY;
+	if (n >= lo && n <= hi)
+		return step / fabs(dn);
+	if (n < lo && dn > 0)
+		return (lo - n + step) / dn;
+	if (n > hi && dn < 0)
+		return (n - hi + step) / -dn;
+	return INFINITY;
 }
 
 double

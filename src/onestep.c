@@ -150,13 +150,18 @@ fail:
 /* ---- the trial loop's step and give-up test (stepper_impl.h) --------- */
 
 int
-ss_onestep_trial_h(const char *name, const ss_stepper_config *cfg, double t_n, double *h_trial,
-		   int tries, int nonfinite, const char *nonfinite_why, double *h, char *reason,
-		   size_t len)
+ss_onestep_trial_h(const char *name, const ss_stepper_config *cfg, const ss_system *sys,
+		   const double *y_n, double t_n, double *h_trial, int tries, int nonfinite,
+		   const char *nonfinite_why, double *h, char *reason, size_t len)
 {
 	if (cfg->h_max > 0 && *h_trial > cfg->h_max)
 		*h_trial = cfg->h_max;
 	*h = *h_trial;
+	if (sys->h_limit) {
+		double cap = sys->h_limit(t_n, y_n, sys->params);
+		if (cap > 0 && cap < *h)   /* NaN or <= 0: no cap */
+			*h = cap;
+	}
 	if (tries < SS_ONESTEP_MAX_REJECT && *h >= 4.0 * DBL_EPSILON * fabs(t_n)
 	    && t_n + *h > t_n)
 		return SS_SUCCESS;

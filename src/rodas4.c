@@ -350,7 +350,8 @@ take_step(void *ctx, char *reason, size_t len)
 		goto rhs_fail;
 	for (int tries = 0;; tries++) {
 		double h;
-		if ((st = ss_onestep_trial_h("rodas4", &s->cfg, s->os.t_n, &s->h, tries, nonfinite,
+		if ((st = ss_onestep_trial_h("rodas4", &s->cfg, &s->sys, s->y, s->os.t_n, &s->h,
+					     tries, nonfinite,
 					     "unstable, NaN or inf from the right-hand side, or a "
 					     "singular iteration matrix", &h, reason,
 					     len)) != SS_SUCCESS)

@@ -85,14 +85,17 @@ int ss_onestep_advance(ss_onestep *os, double t_out, double *t, double y[], char
 		       size_t len);
 
 /* The adaptive one-step types' trial step (onestep.c): *h_trial bounded by
- * cfg->h_max, into *h; SS_SUCCESS, or, after SS_ONESTEP_MAX_REJECT rejected
+ * cfg->h_max, into *h, and *h capped by sys->h_limit at (t_n, y_n) when
+ * set (the cap is not stored in *h_trial: the controller's proposal
+ * resumes beyond it); SS_SUCCESS, or, after SS_ONESTEP_MAX_REJECT rejected
  * trials in a row (each cuts h by >= 10 %, so h has fallen by >= 1e-45) or
  * when h is below a few ulps of t_n, SS_ENONFINITE (nonfinite: the trials
  * were non-finite; nonfinite_why says what that means, NULL for "unstable,
  * or the right-hand side gave NaN or inf") or SS_ESOLVER, with "NAME: step
  * size too small (h = ...) ..." in reason. */
 #define SS_ONESTEP_MAX_REJECT 1000
-int ss_onestep_trial_h(const char *name, const ss_stepper_config *cfg, double t_n,
+int ss_onestep_trial_h(const char *name, const ss_stepper_config *cfg, const ss_system *sys,
+		       const double *y_n, double t_n,
 		       double *h_trial, int tries, int nonfinite, const char *nonfinite_why,
 		       double *h, char *reason, size_t len);
 

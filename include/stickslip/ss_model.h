@@ -57,6 +57,13 @@ SS_API ss_system ss_model_system(ss_params *p);
 SS_API int ss_model_rhs(double t, const double y[], double dydt[], void *params);
 SS_API int ss_model_jac(double t, const double y[], double *dfdy, double dfdt[],
 			void *params);
+/* The system's h_limit (ss_system.h): the contact function N tanh(N/eps)^3
+ * turns on over 0 < N < 4 eps, with a kink (a jump of its fourth
+ * derivative) at N = 0; a step may cross that band by at most
+ * SS_MODEL_BAND_STEP eps of N at the rate N' = -(e1 Z1 - e2 omega).
+ * INFINITY when N stays clear of the band. */
+#define SS_MODEL_BAND_STEP 0.5
+SS_API double ss_model_h_limit(double t, const double y[], void *params);
 
 /* Normal force N = fg - (e1 Y1 - e2 phi), in units of (k1x + k2x) l1. */
 SS_API double ss_model_normal_force(const ss_params *p, const double y[]);

@@ -22,11 +22,22 @@ typedef int (*ss_rhs_fn)(double t, const double y[], double dydt[], void *params
 typedef int (*ss_jac_fn)(double t, const double y[], double *dfdy, double dfdt[],
 			 void *params);
 
+/* The longest step a one-step method should take from (t, y): where f
+ * changes on a time scale shorter than the step, between the nodes of a
+ * Runge-Kutta pair, the pair's error estimate can miss the error (the
+ * model's contact band, ss_model_h_limit).  INFINITY for no limit. */
+typedef double (*ss_h_limit_fn)(double t, const double y[], void *params);
+
 typedef struct {
 	ss_rhs_fn rhs;   /* required */
 	ss_jac_fn jac;   /* may be NULL: implicit steppers then difference f */
 	size_t dim;      /* number of first-order equations, >= 1 */
 	void *params;    /* passed through untouched; owned by the caller */
+	ss_h_limit_fn h_limit;   /* may be NULL (no limit); each trial step of the
+				    hand-written adaptive types (dopri5,
+				    rodas4, expo4, expo5, dopri5-exp) is
+				    capped by it, GSL's, CVODE's and ARKODE's
+				    are not */
 } ss_system;
 
 #ifdef __cplusplus

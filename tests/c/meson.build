@@ -37,6 +37,12 @@ test('test_rodas4', executable('test_rodas4', 'test_rodas4.c',
     build_by_default: true),
   suite: 'c', timeout: 40)
 
+# The systems' step limit (ss_system.h's h_limit) and the model's.
+test('test_h_limit', executable('test_h_limit', 'test_h_limit.c',
+    dependencies: [stickslip_dep, libm],
+    build_by_default: true),
+  suite: 'c', timeout: 30)
+
 # The exponential Runge-Kutta stepper (src/expo4.c): order stiff and
 # non-stiff, the model, events and its contract.
 test('test_expo4', executable('test_expo4', 'test_expo4.c',

@@ -102,7 +102,7 @@ static void
 test_linear(void)
 {
 	lin_params p = { 0.1, 1.0, 2.0 };
-	ss_system sys = { lin_rhs, lin_jac, 3, &p };
+	ss_system sys = { lin_rhs, lin_jac, 3, &p, NULL };
 	const double y0[3] = { 1.0, 0.5, 1.0 };
 	const double T = 10.0, h = 1.0 / 128;
 	const long n = 1280;
@@ -209,7 +209,7 @@ static void
 test_failure_rk4(int mode, double t_out)
 {
 	fail_params p = { 1.03, mode, 0 };
-	ss_system sys = { fail_rhs_y2, fail_jac, 2, &p };
+	ss_system sys = { fail_rhs_y2, fail_jac, 2, &p, NULL };
 	const double y0[2] = { 1.0, 2.0 };
 	const double h = 1.0 / 8;
 	char what[80];
@@ -240,7 +240,7 @@ static void
 test_failure_cvode(int mode)
 {
 	fail_params p = { 1.03, mode, 0 };
-	ss_system sys = { fail_rhs_y2, fail_jac, 2, &p };
+	ss_system sys = { fail_rhs_y2, fail_jac, 2, &p, NULL };
 	const double y0[2] = { 1.0, 2.0 };
 	const double t_first = 0.5, t_out = 2.0;
 	char what[80];
@@ -357,7 +357,7 @@ test_bad_configs(void)
 
 	/* An analytic Jacobian asked of a system without one. */
 	lin_params p = { 0.1, 1, 2 };
-	ss_system nojac = { lin_rhs, NULL, 3, &p };
+	ss_system nojac = { lin_rhs, NULL, 3, &p, NULL };
 	char msg[256] = "";
 	ss_stepper *s = ss_stepper_alloc(ss_stepper_cvode, &nojac, &c0, msg, sizeof msg);
 	CHECK(s == NULL && strstr(msg, "Jacobian"), "cvode without jac: %p \"%s\"", (void *)s,
@@ -369,8 +369,8 @@ test_bad_configs(void)
 	CHECK(s != NULL, "cvode fd without jac: %s", msg);
 	ss_stepper_free(s);
 	/* Empty systems and no type. */
-	ss_system empty = { lin_rhs, NULL, 0, &p };
-	ss_system norhs = { NULL, NULL, 3, &p };
+	ss_system empty = { lin_rhs, NULL, 0, &p, NULL };
+	ss_system norhs = { NULL, NULL, 3, &p, NULL };
 	CHECK(ss_stepper_alloc(ss_stepper_rk4, &empty, &c0, msg, sizeof msg) == NULL,
 	      "dim 0 accepted");
 	CHECK(ss_stepper_alloc(ss_stepper_rk4, &norhs, &c0, msg, sizeof msg) == NULL,
@@ -416,7 +416,7 @@ static void
 test_reset_and_advance_args(void)
 {
 	lin_params p = { 0.1, 1, 2 };
-	ss_system sys = { lin_rhs, lin_jac, 3, &p };
+	ss_system sys = { lin_rhs, lin_jac, 3, &p, NULL };
 	for (const ss_stepper_type *const *ty = ss_stepper_types(); *ty; ty++) {
 		ss_stepper *s = make(*ty, &sys, 1e-2, 1e-8, 1e-10, SS_JAC_ANALYTIC);
 		if (!s)
@@ -462,7 +462,7 @@ test_names(void)
 	}
 	CHECK(saw_rk4 && saw_cvode, "ss_stepper_types() misses rk4 or cvode");
 	lin_params p = { 0.1, 1, 2 };
-	ss_system sys = { lin_rhs, lin_jac, 3, &p };
+	ss_system sys = { lin_rhs, lin_jac, 3, &p, NULL };
 	ss_stepper *s = make(ss_stepper_cvode, &sys, CV_H0, 1e-8, 1e-10, SS_JAC_ANALYTIC);
 	if (s) {
 		CHECK(strcmp(ss_stepper_name(s), "cvode") == 0, "name %s", ss_stepper_name(s));

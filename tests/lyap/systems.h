@@ -48,7 +48,7 @@ lorenz_jac(double t, const double y[], double *J, double dfdt[], void *p)
 static inline ss_system
 lorenz_system(void)
 {
-	ss_system s = { lorenz_rhs, lorenz_jac, 3, NULL };
+	ss_system s = { lorenz_rhs, lorenz_jac, 3, NULL, NULL };
 	return s;
 }
 
@@ -104,7 +104,7 @@ linear_jac(double t, const double y[], double *J, double dfdt[], void *p)
 static inline ss_system
 linear_system(linear_sys *L)
 {
-	ss_system s = { linear_rhs, linear_jac, L->n, L };
+	ss_system s = { linear_rhs, linear_jac, L->n, L, NULL };
 	return s;
 }
 

@@ -152,7 +152,7 @@ test_extended(void)
 		CHECK(bad == 0, "extended Jacobian: %d entries differ from block-diagonal J", bad);
 		ss_tangent_free(tg);
 	}
-	ss_system nojac = { ss_model_rhs, NULL, N, &p };
+	ss_system nojac = { ss_model_rhs, NULL, N, &p, NULL };
 	CHECK(ss_tangent_create(&nojac, 2, NULL, msg, sizeof msg) == NULL,
 	      "a system without a Jacobian was accepted");
 	CHECK(ss_tangent_create(&base, 0, NULL, msg, sizeof msg) == NULL, "k = 0 was accepted");

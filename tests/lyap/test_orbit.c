@@ -116,7 +116,7 @@ test_hopf(size_t m, const double *a, int expect_qr)
 	for (size_t j = 0; j < m; j++)
 		p.a[j] = a[j];
 	size_t n = 2 + m;
-	ss_system sys = { hopf_rhs, hopf_jac, n, &p };
+	ss_system sys = { hopf_rhs, hopf_jac, n, &p, NULL };
 	ss_stepper_config sc, oc;
 	configs(&sc, &oc);
 	ss_orbit_spec sp;
@@ -202,7 +202,7 @@ focus_jac(double t, const double y[], double *J, double dfdt[], void *p)
 static void
 test_focus(void)
 {
-	ss_system sys = { focus_rhs, focus_jac, 3, NULL };
+	ss_system sys = { focus_rhs, focus_jac, 3, NULL, NULL };
 	ss_stepper_config sc, oc;
 	configs(&sc, &oc);
 	ss_orbit_spec sp;
