@@ -479,6 +479,7 @@ wp_settings(setting *s)
 		n = add(s, n, "msbdf", 1e-8, 0);
 		n = add(s, n, "rodas4", 1e-8, SS_JAC_ANALYTIC);
 		n = add(s, n, "expo4", 1e-8, SS_JAC_ANALYTIC);
+		n = add(s, n, "expo5", 1e-8, SS_JAC_ANALYTIC);
 		n = add(s, n, "dopri5-exp", 1e-8, SS_JAC_ANALYTIC);
 		return n;
 	}
@@ -498,6 +499,7 @@ wp_settings(setting *s)
 	n = add_decades(s, n, "dopri5", 0, 4, 12, step);
 	n = add_decades(s, n, "rodas4", SS_JAC_ANALYTIC, 4, 12, step);
 	n = add_decades(s, n, "expo4", SS_JAC_ANALYTIC, 4, 12, step);
+	n = add_decades(s, n, "expo5", SS_JAC_ANALYTIC, 4, 12, step);
 	n = add_decades(s, n, "dopri5-exp", SS_JAC_ANALYTIC, 4, 12, step);
 	return n;
 }
@@ -999,6 +1001,8 @@ mode_stability(int argc, char **argv)
 		ns = add(s, ns, "rodas4", 1e-8, SS_JAC_ANALYTIC);
 		ns = add(s, ns, "expo4", 1e-6, SS_JAC_ANALYTIC);
 		ns = add(s, ns, "expo4", 1e-8, SS_JAC_ANALYTIC);
+		ns = add(s, ns, "expo5", 1e-6, SS_JAC_ANALYTIC);
+		ns = add(s, ns, "expo5", 1e-8, SS_JAC_ANALYTIC);
 		ns = add(s, ns, "dopri5-exp", 1e-6, SS_JAC_ANALYTIC);
 	}
 	double *ref = malloc(sizeof(double) * (size_t)(ne * D));

@@ -292,7 +292,7 @@ FAMILY_STYLE = {
     "msbdf": ("tab:olive", "X"), "scipy-LSODA": ("tab:green", "h"),
     "scipy-DOP853": ("tab:gray", "*"), "scipy-Radau": ("darkgreen", "p"),
     "scipy-RK45": ("gold", "d"), "dopri5": ("tab:gray", "o"), "rodas4": ("magenta", "s"),
-    "expo4": ("teal", "P"), "dopri5-exp": ("navy", "X"),
+    "expo4": ("teal", "P"), "expo5": ("darkcyan", "p"), "dopri5-exp": ("navy", "X"),
 }
 
 

@@ -44,10 +44,9 @@ static const char usage[] =
 "the next KEEP stored.\n"
 "\n"
 "Cost at the paper's scale (400 values x 1150 crossings, 2 cores, README):\n"
-"RK4 h = 0.001 ~15 min; --method dopri5-exp --rtol 1e-10 --atol 1e-12 the\n"
-"same section accuracy (~5e-10) in ~2.2 min (6.8x less CPU; dopri5 at\n"
-"5e-11: 4.4x); --method expo4 (rtol 1e-8) a plotting accuracy (~1e-7) in\n"
-"~50 s (18x less); --method rkck (rtol 1e-8) ~5e-7 in ~2 min (7.4x less).\n"
+"RK4 h = 0.001 ~15 min, sections ~5e-10 off; --method dopri5-exp --rtol 1e-9\n"
+"--atol 1e-11 ~2e-10 off in ~65 s (13.6x less CPU than RK4); --method rkck\n"
+"(rtol 1e-8) ~5e-7 off in ~2 min (7.4x less).\n"
 "\n"
 COMMON_USAGE_MODEL
 COMMON_USAGE_INTEGRATOR
