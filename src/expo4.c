@@ -465,27 +465,32 @@ one_step5(ss_ex4_work *w, const ss_system *sys, const ex5_coef *c, double t, con
 	return SS_SUCCESS;
 }
 
+/* One step of length h of the work space's method, with the coefficients
+ * for h (full) or for the halves' h (half) already in place. */
+static int
+method_step(ss_ex4_work *w, const ss_system *sys, int half, double t, const double *y,
+	    const double *f, double h, double *out)
+{
+	if (w->order == 5)
+		return one_step5(w, sys, half ? w->c5_half : w->c5_full, t, y, f, h, out);
+	return one_step(w, sys, half ? w->co_half : w->co_full, t, y, f, h, out);
+}
+
 int
 ss_ex4_halves(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
 	      const double *f, double h, double *out)
 {
 	int st;
-	if (w->order == 5) {
+	if (w->order == 5)
 		coefs5(w, w->c5_half, &w->c5_half_h, 0.5 * h);
-		if ((st = one_step5(w, sys, w->c5_half, t, y, f, 0.5 * h, w->ymid)) != SS_SUCCESS)
-			return st;
-		if ((st = sys->rhs(t + 0.5 * h, w->ymid, w->fmid, sys->params)) != SS_SUCCESS)
-			return st;
-		w->rhs_evals++;
-		return one_step5(w, sys, w->c5_half, t + 0.5 * h, w->ymid, w->fmid, 0.5 * h, out);
-	}
-	coefs(w, w->co_half, &w->co_half_h, 0.5 * h);
-	if ((st = one_step(w, sys, w->co_half, t, y, f, 0.5 * h, w->ymid)) != SS_SUCCESS)
+	else
+		coefs(w, w->co_half, &w->co_half_h, 0.5 * h);
+	if ((st = method_step(w, sys, 1, t, y, f, 0.5 * h, w->ymid)) != SS_SUCCESS)
 		return st;
 	if ((st = sys->rhs(t + 0.5 * h, w->ymid, w->fmid, sys->params)) != SS_SUCCESS)
 		return st;
 	w->rhs_evals++;
-	return one_step(w, sys, w->co_half, t + 0.5 * h, w->ymid, w->fmid, 0.5 * h, out);
+	return method_step(w, sys, 1, t + 0.5 * h, w->ymid, w->fmid, 0.5 * h, out);
 }
 
 int
@@ -494,15 +499,12 @@ ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
 {
 	const size_t n = w->n;
 	int st;
-	if (w->order == 5) {
+	if (w->order == 5)
 		coefs5(w, w->c5_full, &w->c5_full_h, h);
-		if ((st = one_step5(w, sys, w->c5_full, t, y, f, h, w->yfull)) != SS_SUCCESS)
-			return st;
-	} else {
+	else
 		coefs_both(w, h);
-		if ((st = one_step(w, sys, w->co_full, t, y, f, h, w->yfull)) != SS_SUCCESS)
-			return st;
-	}
+	if ((st = method_step(w, sys, 0, t, y, f, h, w->yfull)) != SS_SUCCESS)
+		return st;
 	if ((st = ss_ex4_halves(w, sys, t, y, f, h, out)) != SS_SUCCESS)
 		return st;
 	double e = 0, fin = 0;

@@ -136,8 +136,9 @@ void ss_dp5_combine(size_t n, const double *y, const double *k1, const ss_dp5_wo
 double ss_dp5_error(size_t n, const double *k1, const ss_dp5_work *w, const double *k7,
 		    const double *yn, double h, double rtol, double atol);
 
-/* The exponential Runge-Kutta method of expo4.c, for the types that take
- * its steps (expo4, dopri5-exp): a work space for systems of dimension n,
+/* The exponential Runge-Kutta methods of expo4.c (order 4: expo4's; order
+ * 5: expo5's and dopri5-exp's exponential steps): a work space for systems
+ * of dimension n and the method's order,
  * the linear part L = diag J(t, y) (sys->jac required), a trial step of
  * length h from (t, y, f = f(t, y)) with its error ratio (INFINITY when not
  * finite), and the method's solution at t + h alone (for output times and
