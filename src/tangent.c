@@ -66,6 +66,15 @@ ext_rhs(double t, const double z[], double dz[], void *data)
 }
 
 /* Block diagonal of the extended Jacobian; see the comment at the top. */
+/* The base system's step limit at the base state (the first n components
+ * of z): the tangent vectors follow the base trajectory's steps. */
+static double
+ext_h_limit(double t, const double z[], void *data)
+{
+	ss_tangent *tg = data;
+	return tg->base.h_limit(t, z, tg->base.params);
+}
+
 static int
 ext_jac(double t, const double z[], double *dfdz, double dfdt[], void *data)
 {
@@ -117,6 +126,7 @@ ss_tangent_create(const ss_system *base, size_t k, ss_tangent_fn fused, char *ms
 	tg->ext.jac = ext_jac;
 	tg->ext.dim = base->dim * (1 + k) + 1;
 	tg->ext.params = tg;
+	tg->ext.h_limit = base->h_limit ? ext_h_limit : NULL;
 	return tg;
 }
 

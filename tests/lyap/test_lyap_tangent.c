@@ -10,6 +10,8 @@
  * 2. The extended system (ss_tangent_system): its right-hand side is
  *    (f, J v_1 .. J v_k, tr J) in the documented layout, dense and fused
  *    alike, and its Jacobian is J in every diagonal block, 0 elsewhere.
+ *    Its h_limit is the base's at the base state (the first N components),
+ *    NULL when the base has none.
  * 3. ss_tangent_create refuses a system without a Jacobian and bad k.
  *
  * Defects caught: a wrong or missing entry of the structured row 8 (e.g.
@@ -150,8 +152,22 @@ test_extended(void)
 					bad++;
 			}
 		CHECK(bad == 0, "extended Jacobian: %d entries differ from block-diagonal J", bad);
+		/* the base's step limit at the base state, bitwise (here inside the
+		 * contact band, where it is finite) */
+		z[SS_Y1] = (p.fg - 2 * p.eps) / p.e1;
+		z[SS_PHI] = 0;
+		double want_lim = ss_model_h_limit(0, z, &p);
+		CHECK(ext->h_limit && isfinite(want_lim)
+		      && ext->h_limit(0, z, ext->params) == want_lim,
+		      "extended: h_limit is not the base's at the base state");
 		ss_tangent_free(tg);
 	}
+	ss_system nolim = base;
+	nolim.h_limit = NULL;
+	ss_tangent *tn = ss_tangent_create(&nolim, 1, NULL, msg, sizeof msg);
+	CHECK(tn && ss_tangent_system(tn)->h_limit == NULL,
+	      "extended: a base without h_limit gave one");
+	ss_tangent_free(tn);
 	ss_system nojac = { ss_model_rhs, NULL, N, &p, NULL };
 	CHECK(ss_tangent_create(&nojac, 2, NULL, msg, sizeof msg) == NULL,
 	      "a system without a Jacobian was accepted");
