@@ -106,6 +106,17 @@ struct ss_ex4_work {
 	long rhs_evals, jac_evals;
 };
 
+/* inv_fact[k] = 1/(k+3)!, k = 0..17 (each factorial exact in a double, so
+ * each entry the correctly rounded reciprocal) */
+static const double inv_fact[] = {
+	1.0 / 6.0, 1.0 / 24.0, 1.0 / 120.0, 1.0 / 720.0, 1.0 / 5040.0,
+	1.0 / 40320.0, 1.0 / 362880.0, 1.0 / 3628800.0, 1.0 / 39916800.0,
+	1.0 / 479001600.0, 1.0 / 6227020800.0, 1.0 / 87178291200.0,
+	1.0 / 1307674368000.0, 1.0 / 20922789888000.0,
+	1.0 / 355687428096000.0, 1.0 / 6402373705728000.0,
+	1.0 / 121645100408832000.0, 1.0 / 2432902008176640000.0,
+};
+
 /* phi_1..phi_3 of z: Taylor for |z| < 1 (phi_3 by Horner, the others by
  * phi_{k-1} = 1/(k-1)! + z phi_k, no cancellation), else from e = exp(z)
  * (the recurrence phi_k = (phi_{k-1} - 1/(k-1)!) / z loses at most ~2 bits
@@ -115,14 +126,7 @@ phis(double z, double e, double *p1, double *p2, double *p3)
 {
 	if (fabs(z) < 1.0) {
 		/* phi_3 = sum_{k>=0} z^k / (k+3)!; 17 terms: |z|^17/20! < 5e-19 */
-		static const double inv_fact[] = {
-			1.0 / 6.0, 1.0 / 24.0, 1.0 / 120.0, 1.0 / 720.0, 1.0 / 5040.0,
-			1.0 / 40320.0, 1.0 / 362880.0, 1.0 / 3628800.0, 1.0 / 39916800.0,
-			1.0 / 479001600.0, 1.0 / 6227020800.0, 1.0 / 87178291200.0,
-			1.0 / 1307674368000.0, 1.0 / 20922789888000.0,
-			1.0 / 355687428096000.0, 1.0 / 6402373705728000.0,
-		};
-		double s = 1.0 / 121645100408832000.0;   /* 1/19! */
+		double s = inv_fact[16];   /* 1/19! */
 		for (int k = 15; k >= 0; k--)
 			s = inv_fact[k] + z * s;
 		*p3 = s;
@@ -189,14 +193,9 @@ phis4(double z, double p[4])
 {
 	if (fabs(z) < 1.0) {
 		/* phi_4 = sum_{k>=0} z^k / (k+4)!; 17 terms: |z|^17/21! < 2e-20 */
-		double s = 0;
-		double fact = 1;   /* (k+4)! for k = 16 */
-		for (int j = 2; j <= 20; j++)
-			fact *= j;
-		for (int k = 16; k >= 0; k--) {
-			s = 1.0 / fact + z * s;
-			fact /= (k + 4);
-		}
+		double s = inv_fact[17];   /* 1/20! */
+		for (int k = 15; k >= 0; k--)
+			s = inv_fact[k + 1] + z * s;
 		p[3] = s;
 		p[2] = 1.0 / 6.0 + z * p[3];
 		p[1] = 0.5 + z * p[2];

@@ -135,8 +135,8 @@ ss_model_h_limit(double t, const double y[], void *params)
 {
 	const ss_params *p = params;
 	(void)t;
-	double n = p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);
-	double dn = -(p->e1 * y[SS_Z1] - p->e2 * y[SS_OMEGA]);
+	double n = ss_model_normal_force(p, y);
+	double dn = -(p->e1 * y[SS_Z1] - p->e2 * y[SS_OMEGA]);   /* its rate: Y1' = Z1, phi' = omega */
 	double lo = 0.0, hi = BAND_WIDTH * p->eps, step = SS_MODEL_BAND_STEP * p->eps;
 	if (!(fabs(dn) > 0))
 		return INFINITY;

@@ -7,6 +7,7 @@ c_tests = {
   'test_agreement': 120,
   'test_stepper': 30,
   'test_arkode': 10,
+  'test_h_limit': 30,   # the systems' step limit (ss_system.h's h_limit) and the model's
 }
 foreach name, timeout : c_tests
   exe = executable(name, name + '.c',
@@ -36,12 +37,6 @@ test('test_rodas4', executable('test_rodas4', 'test_rodas4.c',
     dependencies: [stickslip_dep, libm],
     build_by_default: true),
   suite: 'c', timeout: 40)
-
-# The systems' step limit (ss_system.h's h_limit) and the model's.
-test('test_h_limit', executable('test_h_limit', 'test_h_limit.c',
-    dependencies: [stickslip_dep, libm],
-    build_by_default: true),
-  suite: 'c', timeout: 30)
 
 # The exponential Runge-Kutta stepper (src/expo4.c): order stiff and
 # non-stiff, the model, events and its contract.

@@ -98,12 +98,10 @@ run_lin(const ss_stepper_type *type, ss_h_limit_fn lim, double *h_big, double y[
 	long n = 0;
 	*h_big = 0;
 	int st = ss_stepper_reset(s, 0.0, y);
-	while (st == SS_SUCCESS || st == SS_EMAXSTEPS) {
-		if (t >= 2.0)
-			break;
+	while (st == SS_SUCCESS && t < 2.0) {
 		st = ss_stepper_advance(s, 2.0, &t, y);
-		if (st != SS_SUCCESS && st != SS_EMAXSTEPS)
-			break;
+		if (st == SS_EMAXSTEPS)   /* one step taken: max_steps = 1 */
+			st = SS_SUCCESS;
 		n++;
 		*h_big = fmax(*h_big, t - tp);
 		tp = t;
