@@ -15,7 +15,7 @@ import os
 import sys
 from pathlib import Path
 
-from . import EXIT_OK, EXIT_OUTPUT, __version__
+from . import EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, __version__
 
 EPILOG = "Exit status: 0 success, 2 bad usage or input, 4 output error."
 
@@ -80,9 +80,15 @@ def write_figure(prog: str, fig, target) -> int:
 
 
 def run_main(main) -> None:
-    """sys.exit(main()), a closed stdout (| head) not being an error of ours."""
+    """sys.exit(main()), a closed stdout (| head) not being an error of ours,
+    an unreadable input a message and EXIT_USAGE."""
     try:
         sys.exit(main())
     except BrokenPipeError:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         sys.exit(EXIT_OK)
+    except OSError as e:
+        # the last resort for a read of a damaged input that no reader
+        # turned into its own message: a message and status 2, no traceback
+        print(f"python -m {main.__module__}: {e}", file=sys.stderr)
+        sys.exit(EXIT_USAGE)

@@ -32,6 +32,7 @@ import numpy as np
 
 from . import EXIT_USAGE
 from ._cli import add_common, h5_parser, overwrites_input, run_main, write_figure
+from .h5read import open_file, text
 
 PROG = "python -m stickslip_tools.plot_lyapmap"
 GROUP = "lyapunov_sweep"
@@ -68,30 +69,19 @@ class LyapMap:
                 f"{g.get('t_transient', float('nan')):g}, dt_ortho {g.get('dt_ortho', '?'):g}")
 
 
-def _plain(v):
-    if isinstance(v, bytes):
-        return v.decode()
-    if isinstance(v, np.generic):
-        return v.item()
-    return v
-
-
 def read_lyapmap(path) -> LyapMap:
     import h5py
 
     path = Path(path)
-    try:
-        f = h5py.File(path, "r")
-    except (OSError, ValueError) as e:
-        raise LyapMapError(f"{path}: cannot open as HDF5 ({e})") from None
+    f = open_file(path, LyapMapError)
     with f:
         if GROUP not in f:
-            kind = _plain(f.attrs.get("kind", "?"))
+            kind = text(f.attrs.get("kind", "?"))
             raise LyapMapError(f"{path}: not a `stickslip lyapunov-sweep` file "
                                f"(no /{GROUP}; kind = {kind})")
         g = f[GROUP]
-        attrs = {k: _plain(v) for k, v in f.attrs.items()}
-        group = {k: _plain(v) for k, v in g.attrs.items()}
+        attrs = {k: text(v) for k, v in f.attrs.items()}
+        group = {k: text(v) for k, v in g.attrs.items()}
         try:
             lam = g["lambda_max"][...]
             exps, zb = g["exponents"][...], g["zero_band"][...]
@@ -106,6 +96,8 @@ def read_lyapmap(path) -> LyapMap:
                            g["status"][...], attrs, group)
         except KeyError as e:
             raise LyapMapError(f"{path}: /{GROUP} lacks a dataset ({e})") from None
+        except (OSError, ValueError) as e:   # a damaged chunk fails its checksum
+            raise LyapMapError(f"{path}: cannot read /{GROUP} ({e})") from None
 
 
 def _edges(v: np.ndarray) -> np.ndarray:

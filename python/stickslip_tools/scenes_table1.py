@@ -16,6 +16,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from . import table1
+from .h5read import open_file, text
 from .scenes import Context, ManifestError, SceneKind, SceneResult, _string, register
 
 
@@ -37,9 +38,8 @@ def run_table1(scene: dict, ctx: Context) -> SceneResult:
     res.lines += [("#" + line if line.startswith("###") else line) if i else line
                   for i, line in enumerate(lines)] + [""]
     try:
-        import h5py
-        with h5py.File(Path(ctx.dir) / scene["file"], "r") as f:
-            rows = [str(s) for s in f["table1/v0"].attrs["verdict"]]
+        with open_file(Path(ctx.dir) / scene["file"]) as f:
+            rows = text(f["table1/v0"].attrs["verdict"])
             f_v0 = f["table1/v0"][:]
     except (OSError, KeyError) as e:
         res.measured = "not measured"

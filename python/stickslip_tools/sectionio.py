@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .h5read import open_file
 from .trajio import COLUMNS, _plain
 
 COMPLETE, SHORT, FAILED = "complete", "short", "failed"
@@ -203,14 +204,7 @@ def read_section_file(path, want: str | None = None) -> SectionFile:
     import h5py  # here, so `--help` works without touching HDF5
 
     path = Path(path)
-    if not path.exists():
-        raise SectionFileError(f"{path}: no such file")
-    if not path.is_file():
-        raise SectionFileError(f"{path}: not a regular file")
-    try:
-        f = h5py.File(path, "r")
-    except OSError as e:
-        raise SectionFileError(f"{path}: not a readable HDF5 file ({e})") from None
+    f = open_file(path, SectionFileError)
     try:
         with f:
             kinds = [k for k in ("bifurcation", "section") if isinstance(f.get(k), h5py.Group)]
@@ -236,7 +230,7 @@ def file_kind(path) -> str | None:
     import h5py
 
     try:
-        with h5py.File(path, "r") as f:
+        with open_file(path) as f:
             for k in ("trajectory", "bifurcation", "section"):
                 if isinstance(f.get(k), h5py.Group):
                     return k

@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .h5read import open_file, text
 from .plotting import save_png
 
 LN2 = math.log(2)
@@ -123,46 +124,47 @@ def _attractor_section(names, pub, dec, ex, sig, akind, aex, aerr, aper, across,
 
 
 def render(scene: dict, dirpath) -> str:
-    import h5py
-
     d = Path(dirpath)
     path = d / scene.get("file", "table1.h5")
     out = [f"## {scene.get('figure', 'Table 1')}: Lyapunov spectra", ""]
     try:
-        f = h5py.File(path, "r")
+        f = open_file(path)
     except OSError as e:
+        return "\n".join(out + [f"**{e}; scene not assessed.**", ""])
+    try:
+        with f:
+            g = f["table1"]
+            v0 = g["v0"][:]
+            rowv = text(g["v0"].attrs["verdict"])
+            cls = text(g["v0"].attrs["classification"])
+            pub = g["published"][:]
+            dec = g["published_decimals"][:].astype(int)
+            ex = g["exponents"][:] / LN2
+            sig = g["stderr"][:] / LN2
+            dev = g["deviation_sigma"][:]
+            ver = g["verdict"][:].astype(int)
+            div = g["mean_divergence"][:] / LN2
+            l8qr = g["lambda8_qr"][:] / LN2
+            l8s = g["lambda8_single"][:] / LN2
+            l8s_se = g["lambda8_single_stderr"][:] / LN2
+            fpre = (g["fixed_point_eig_re"][:] / LN2 if "fixed_point_eig_re" in g
+                    else np.full_like(pub, np.nan))
+            tt, ttr, cpu = g["t_total"][:], g["t_transient"][:], g["cpu_seconds"][:]
+            if "attractor_kind" in g:
+                akind = g["attractor_kind"][:].astype(int)
+                aex = g["attractor_exponents"][:] / LN2
+                aerr = g["attractor_error"][:] / LN2
+                aper = g["attractor_period"][:]
+                across = g["attractor_crossings"][:]
+                afound = g["attractor_t_found"][:]
+                acpu = g["attractor_cpu_seconds"][:]
+            else:
+                akind = None
+            settings = text(g.attrs.get("settings", ""))
+            scale = text(g.attrs.get("scale", ""))
+            s_T, s_tr = g.attrs.get("single_t_total"), g.attrs.get("single_t_transient")
+    except (OSError, KeyError, ValueError) as e:   # a damaged file or an incomplete one
         return "\n".join(out + [f"**{path}: cannot read ({e}); scene not assessed.**", ""])
-    with f:
-        g = f["table1"]
-        v0 = g["v0"][:]
-        rowv = [str(s) for s in g["v0"].attrs["verdict"]]
-        cls = [str(s) for s in g["v0"].attrs["classification"]]
-        pub = g["published"][:]
-        dec = g["published_decimals"][:].astype(int)
-        ex = g["exponents"][:] / LN2
-        sig = g["stderr"][:] / LN2
-        dev = g["deviation_sigma"][:]
-        ver = g["verdict"][:].astype(int)
-        div = g["mean_divergence"][:] / LN2
-        l8qr = g["lambda8_qr"][:] / LN2
-        l8s = g["lambda8_single"][:] / LN2
-        l8s_se = g["lambda8_single_stderr"][:] / LN2
-        fpre = (g["fixed_point_eig_re"][:] / LN2 if "fixed_point_eig_re" in g
-                else np.full_like(pub, np.nan))
-        tt, ttr, cpu = g["t_total"][:], g["t_transient"][:], g["cpu_seconds"][:]
-        if "attractor_kind" in g:
-            akind = g["attractor_kind"][:].astype(int)
-            aex = g["attractor_exponents"][:] / LN2
-            aerr = g["attractor_error"][:] / LN2
-            aper = g["attractor_period"][:]
-            across = g["attractor_crossings"][:]
-            afound = g["attractor_t_found"][:]
-            acpu = g["attractor_cpu_seconds"][:]
-        else:
-            akind = None
-        settings = str(g.attrs.get("settings", ""))
-        scale = str(g.attrs.get("scale", ""))
-        s_T, s_tr = g.attrs.get("single_t_total"), g.attrs.get("single_t_transient")
     names = [f"{x:g}" for x in v0]
     out += [f"Scale {scale}: {settings}; zero initial conditions, transient "
             f"{ttr.min():g} ({', '.join(f'{ttr[r]:g} at V0 = {names[r]}' for r in range(len(v0)) if ttr[r] != ttr.min())}); "

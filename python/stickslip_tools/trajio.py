@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .h5read import open_file, text
+
 COLUMNS = ("X1", "Y1", "phi", "X2", "V1", "Z1", "omega", "V2")
 
 
@@ -22,15 +24,7 @@ class TrajectoryError(Exception):
     """A file that is missing, unreadable or not a trajectory; names the file."""
 
 
-def _plain(value):
-    """HDF5 attribute -> a plain Python value (str, float, int, list)."""
-    if isinstance(value, bytes):
-        return value.decode("utf-8", "replace")
-    if isinstance(value, np.ndarray):
-        return [_plain(v) for v in value.tolist()] if value.dtype == object else value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
+_plain = text   # the name the other readers import
 
 
 @dataclass
@@ -50,14 +44,18 @@ class TrajectoryFile:
         import h5py  # here, so `--help` works without touching HDF5
 
         self.path = Path(path)
-        if not self.path.exists():
-            raise TrajectoryError(f"{self.path}: no such file")
-        if not self.path.is_file():
-            raise TrajectoryError(f"{self.path}: not a regular file")
+        f = open_file(self.path, TrajectoryError)
         try:
-            f = h5py.File(self.path, "r")
-        except OSError as e:
-            raise TrajectoryError(f"{self.path}: not a readable HDF5 file ({e})") from None
+            t, cols = self._read(f, h5py)
+        except TrajectoryError:
+            raise
+        except (OSError, KeyError, ValueError, TypeError) as e:   # damaged data or metadata
+            raise TrajectoryError(f"{self.path}: cannot read ({e})") from None
+        self.t = t
+        self.columns = cols
+
+    def _read(self, f, h5py):
+        """The checks and reads of __init__, on the open file f (closed after)."""
         with f:
             g = f.get("trajectory")
             if not isinstance(g, h5py.Group):
@@ -83,8 +81,7 @@ class TrajectoryFile:
                 raise TrajectoryError(f"{self.path}: /trajectory/t is not increasing "
                                       f"({len(t)} samples)")
             self.attrs = {k: _plain(v) for k, v in f.attrs.items()}
-        self.t = t
-        self.columns = cols
+            return t, cols
 
     @property
     def t_first(self) -> float:

@@ -65,7 +65,14 @@ h5out_create(const char *path, char *err, size_t len)
 		return NULL;
 	}
 	snprintf(h->tmp, n, "%s.tmp-%ld", path, (long)getpid());
-	h->file = H5Fcreate(h->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+	/* The 1.10 file format, not the library's default of the oldest one:
+	 * its superblock, object headers, heaps and chunk indexes carry
+	 * checksums, so that a damaged file is an error for every reader
+	 * instead of a wrong value or an endless loop (see the header). */
+	hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+	H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
+	h->file = H5Fcreate(h->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+	H5Pclose(fapl);
 	if (h->file < 0) {
 		snprintf(err, len, "cannot create '%s' (is its directory writable?)", h->tmp);
 		free(h->path);
@@ -207,11 +214,16 @@ group_attr(h5out *h, const char *group, const char *name, hid_t type, hsize_t n,
 	return r;
 }
 
+/* Strings are fixed-length UTF-8, NUL-terminated, `size` bytes with the NUL:
+ * a variable-length string would live in HDF5's global heap, the one
+ * structure of the format without a checksum, and a damaged global heap
+ * makes HDF5 loop forever (measured with HDF5 1.14.2 and 2.0.0). */
 static hid_t
-vlen_utf8(void)
+fixed_utf8(size_t size)
 {
 	hid_t t = H5Tcopy(H5T_C_S1);
-	H5Tset_size(t, H5T_VARIABLE);
+	H5Tset_size(t, size ? size : 1);
+	H5Tset_strpad(t, H5T_STR_NULLTERM);
 	H5Tset_cset(t, H5T_CSET_UTF8);
 	return t;
 }
@@ -238,8 +250,8 @@ h5out_attr_doubles(h5out *h, const char *group, const char *name, const double *
 int
 h5out_attr_string(h5out *h, const char *group, const char *name, const char *v)
 {
-	hid_t t = vlen_utf8();
-	int r = group_attr(h, group, name, t, 0, &v);
+	hid_t t = fixed_utf8(strlen(v) + 1);
+	int r = group_attr(h, group, name, t, 0, v);
 	H5Tclose(t);
 	return r;
 }
@@ -251,28 +263,64 @@ h5out_attr_strings(h5out *h, const char *dset, const char *name, const char *con
 	hid_t d = H5Dopen2(h->file, dset, H5P_DEFAULT);
 	if (d < 0)
 		return fail(h, "open dataset", dset);
-	hid_t t = vlen_utf8();
+	size_t width = 1;
+	for (size_t i = 0; i < n; i++)
+		if (strlen(v[i]) + 1 > width)
+			width = strlen(v[i]) + 1;
+	char *buf = calloc(n ? n : 1, width);   /* n strings of width bytes, NUL-padded */
+	if (!buf) {
+		H5Dclose(d);
+		return fail(h, "allocate attribute", name);
+	}
+	for (size_t i = 0; i < n; i++)
+		memcpy(buf + i * width, v[i], strlen(v[i]));
+	hid_t t = fixed_utf8(width);
 	hsize_t dims = n;
 	hid_t sp = H5Screate_simple(1, &dims, NULL);
-	int r = put_attr(h, d, name, t, sp, v);
+	int r = put_attr(h, d, name, t, sp, buf);
 	H5Sclose(sp);
 	H5Tclose(t);
 	H5Dclose(d);
+	free(buf);
 	return r;
 }
 
+/* At most 1 MiB a chunk: what one read of a slice costs, and far below
+ * HDF5's 4 GiB limit on a chunk. */
+#define CHUNK_BYTES (1u << 20)
+
+/* Every dataset is chunked, with a Fletcher-32 checksum on each chunk, so
+ * that a damaged value is a read error rather than a wrong number.  chunk
+ * (may be NULL: the whole dataset) is shrunk, first dimension first, until
+ * it fits CHUNK_BYTES.  A dataset with a zero dimension and no unlimited
+ * one has no chunk to hold and is written contiguous (it holds nothing). */
 static hid_t
-create_dataset(h5out *h, const char *path, int rank, const hsize_t *dims,
+create_dataset(h5out *h, const char *path, hid_t type, int rank, const hsize_t *dims,
 	       const hsize_t *maxdims, const hsize_t *chunk)
 {
 	errno = 0;   /* so that fail() reports only this call's errno */
+	hsize_t c[3];
+	int empty = 0;
+	size_t bytes = H5Tget_size(type);
+	for (int i = 0; i < rank; i++) {
+		c[i] = chunk ? chunk[i] : dims[i];
+		empty |= c[i] == 0;
+		bytes *= c[i] ? c[i] : 1;
+	}
+	for (int i = 0; i < rank && !empty; i++)
+		while (bytes > CHUNK_BYTES && c[i] > 1) {
+			bytes = bytes / c[i] * ((c[i] + 1) / 2);
+			c[i] = (c[i] + 1) / 2;
+		}
 	hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
 	H5Pset_create_intermediate_group(lcpl, 1);
 	hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-	if (chunk)
-		H5Pset_chunk(dcpl, rank, chunk);
+	if (!empty) {
+		H5Pset_chunk(dcpl, rank, c);
+		H5Pset_fletcher32(dcpl);
+	}
 	hid_t sp = H5Screate_simple(rank, dims, maxdims);
-	hid_t d = H5Dcreate2(h->file, path, H5T_IEEE_F64LE, sp, lcpl, dcpl, H5P_DEFAULT);
+	hid_t d = H5Dcreate2(h->file, path, type, sp, lcpl, dcpl, H5P_DEFAULT);
 	H5Sclose(sp);
 	H5Pclose(dcpl);
 	H5Pclose(lcpl);
@@ -290,7 +338,7 @@ h5out_series(h5out *h, const char *path, size_t ncols, size_t rows_hint)
 	hsize_t dims[2] = { 0, ncols }, maxd[2] = { H5S_UNLIMITED, ncols };
 	hsize_t chunk[2] = { rows_hint > 0 && rows_hint < BLOCK_ROWS ? rows_hint : BLOCK_ROWS,
 			     ncols };
-	hid_t d = create_dataset(h, path, rank, dims, maxd, chunk);
+	hid_t d = create_dataset(h, path, H5T_IEEE_F64LE, rank, dims, maxd, chunk);
 	if (d < 0) {
 		fail(h, "create dataset", path);
 		return NULL;
@@ -324,7 +372,7 @@ int
 h5out_dataset(h5out *h, const char *path, const double *v, size_t n)
 {
 	hsize_t dims = n;
-	hid_t d = create_dataset(h, path, 1, &dims, NULL, NULL);
+	hid_t d = create_dataset(h, path, H5T_IEEE_F64LE, 1, &dims, NULL, NULL);
 	if (d < 0)
 		return fail(h, "create dataset", path);
 	herr_t r = n ? H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : 0;
@@ -340,13 +388,13 @@ h5out_dataset_nd(h5out *h, const char *path, int rank, const size_t *dims, const
 		return fail(h, "create (rank 1-3 only)", path);
 	for (int i = 0; i < rank; i++)
 		d[i] = dims[i];
-	/* chunked, so that h5py slices of a large sweep read only what they need */
-	hsize_t chunk[3] = { d[0] < 64 ? (d[0] ? d[0] : 1) : 64, rank > 1 ? d[1] : 0,
-			     rank > 2 ? d[2] : 0 };
+	/* 64 rows a chunk, so that h5py slices of a large sweep read only what
+	 * they need */
+	hsize_t chunk[3] = { d[0] < 64 ? d[0] : 64, rank > 1 ? d[1] : 0, rank > 2 ? d[2] : 0 };
 	int any_zero = 0;
 	for (int i = 0; i < rank; i++)
 		any_zero |= d[i] == 0;
-	hid_t ds = create_dataset(h, path, rank, d, NULL, any_zero ? NULL : chunk);
+	hid_t ds = create_dataset(h, path, H5T_IEEE_F64LE, rank, d, NULL, chunk);
 	if (ds < 0)
 		return fail(h, "create dataset", path);
 	herr_t r = any_zero ? 0 : H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
@@ -369,13 +417,7 @@ h5out_dataset_long_nd(h5out *h, const char *path, int rank, const size_t *dims, 
 	size_t total = 1;
 	for (int i = 0; i < rank; i++)
 		total *= (d[i] = dims[i]);
-	errno = 0;
-	hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
-	H5Pset_create_intermediate_group(lcpl, 1);
-	hid_t sp = H5Screate_simple(rank, d, NULL);
-	hid_t ds = H5Dcreate2(h->file, path, H5T_STD_I64LE, sp, lcpl, H5P_DEFAULT, H5P_DEFAULT);
-	H5Sclose(sp);
-	H5Pclose(lcpl);
+	hid_t ds = create_dataset(h, path, H5T_STD_I64LE, rank, d, NULL, NULL);
 	if (ds < 0)
 		return fail(h, "create dataset", path);
 	herr_t r = total ? H5Dwrite(ds, H5T_NATIVE_LONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : 0;

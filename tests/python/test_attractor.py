@@ -18,6 +18,7 @@ import math
 
 import h5py
 import pytest
+from stickslip_tools.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
 
 LN2 = math.log(2)
 
@@ -29,8 +30,8 @@ def test_fixed_point_row(run, tmp_path):
     assert "stable fixed point" in p.stdout
     with h5py.File(out) as f:
         g = f["lyapunov"]
-        assert g.attrs["attractor_search"] == "auto: fixed point, eigenvalues"
-        assert g.attrs["classification"] == "fixed point"
+        assert text(g.attrs["attractor_search"]) == "auto: fixed point, eigenvalues"
+        assert text(g.attrs["classification"]) == "fixed point"
         ex = g["exponents"][:]
         assert g["stderr"][:].max() < 1e-9
     fp = run("fixed-point", "--v0", "0.05", "-o", tmp_path / "fp2.h5")
@@ -51,8 +52,8 @@ def test_periodic_row(run, tmp_path):
     assert "stable periodic orbit" in p.stdout
     with h5py.File(out) as f:
         g = f["lyapunov"]
-        assert g.attrs["attractor_search"] == "auto: periodic orbit, Floquet exponents"
-        assert g.attrs["classification"] == "periodic"
+        assert text(g.attrs["attractor_search"]) == "auto: periodic orbit, Floquet exponents"
+        assert text(g.attrs["classification"]) == "periodic"
         assert g.attrs["crossings"] >= 1 and g.attrs["period"] > 0
         ex = g["exponents"][:]
         err = g["stderr"][:]
@@ -75,7 +76,7 @@ def test_chaotic_falls_back(run, tmp_path):
     assert p.returncode == 0, p.stderr
     assert "the time average follows" in p.stdout
     with h5py.File(out) as f:
-        assert f["lyapunov"].attrs["attractor_search"] == "auto: nothing found, time average"
+        assert text(f["lyapunov"].attrs["attractor_search"]) == "auto: nothing found, time average"
 
 
 @pytest.mark.parametrize("opt,val,word", [
@@ -133,7 +134,7 @@ def test_sweep_attractor(run, tmp_path):
         ga, gb = fa["lyapunov_sweep"], fb["lyapunov_sweep"]
         assert list(ga["attractor"][:]) == [2, 2, 1]      # periodic, periodic, fixed point
         assert list(ga["kind"][:]) == [1, 1, 0]           # SS_LYAP_PERIODIC, .., FIXED_POINT
-        assert ga.attrs["attractor_search"] == "auto"
+        assert text(ga.attrs["attractor_search"]) == "auto"
         for name in ("exponents", "stderr", "zero_band", "attractor", "kind"):
             assert (ga[name][:] == gb[name][:]).all(), name
         assert (ga["exponents"][1] == fs["lyapunov/exponents"][:]).all()

@@ -14,6 +14,7 @@ import time
 import h5py
 import numpy as np
 import pytest
+from stickslip_tools.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
 
 
 def leftovers(directory):
@@ -175,7 +176,7 @@ def test_file_records_everything_needed_to_rerun(run, tmp_path):
             "--rtol", "1e-7", "--t-end", "20", "--dt-out", "0.5", "-q", "-o", out)
     assert r.returncode == 0, r.stderr
     with h5py.File(out) as f:
-        a = f.attrs
+        a = {k: text(v) for k, v in f.attrs.items()}
         assert a["kind"] == "trajectory" and a["method"] == "cvode"
         assert a["v0"] == 0.02 and a["mu0"] == 0.7 and a["rtol"] == 1e-7
         assert a["eps"] == 1e-4 and a["alpha"] == 15.59 and a["e2"] == 0.47237
@@ -185,7 +186,7 @@ def test_file_records_everything_needed_to_rerun(run, tmp_path):
                     "stats_steps", "stats_rhs_evals", "stats_jac_evals"):
             assert key in a, key
         assert "--set mu0=0.7" in a["command_line"]
-        assert list(f["trajectory/y"].attrs["columns"]) == \
+        assert text(f["trajectory/y"].attrs["columns"]) == \
             ["X1", "Y1", "phi", "X2", "V1", "Z1", "omega", "V2"]
         t = f["trajectory/t"][:]
         assert len(t) == 41 and t[0] == 0 and t[-1] == 20

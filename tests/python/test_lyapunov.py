@@ -29,6 +29,7 @@ import time
 import h5py
 import numpy as np
 import pytest
+from stickslip_tools.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 LN2 = math.log(2)
@@ -184,7 +185,7 @@ def test_file_layout_and_table(run, tmp_path):
             "--dt-ortho", "0.5", "--blocks", "8", "--running", "20", "-o", out)
     assert r.returncode == 0, r.stderr
     with h5py.File(out) as f:
-        a, g = f.attrs, f["lyapunov"]
+        a, g = {k: text(v) for k, v in f.attrs.items()}, f["lyapunov"]
         assert a["kind"] == "lyapunov" and a["method"] == "rk4" and a["h"] == 0.001
         assert a["v0"] == 0.025 and "command_line" in a and "stats_steps" in a
         for name, shape in (("exponents", (8,)), ("stderr", (8,)), ("second_half", (8,)),
@@ -196,7 +197,7 @@ def test_file_layout_and_table(run, tmp_path):
                     "kaplan_yorke_dimension", "classification", "t_total", "dt_ortho",
                     "ortho", "last", "precision", "units", "max_log_spread"):
             assert key in g.attrs, key
-        assert g.attrs["units"] == "natural logarithm per unit of tau"
+        assert text(g.attrs["units"]) == "natural logarithm per unit of tau"
         e = g["exponents"][:]
         # the mean of the batch means (equal batches here) is the estimate
         assert np.allclose(g["block_means"][:].mean(axis=0), e, rtol=1e-12, atol=1e-15)
@@ -266,7 +267,7 @@ def test_spectrum_at_the_fixed_point_from_zero_initial_conditions(run, tmp_path)
     e, b = s["exponents"], s["zero_band"]
     for i in range(0, 8, 2):
         assert abs(e[i] + e[i + 1] - 2 * re05[i]) <= b[i] + b[i + 1], i
-    assert s["attrs"]["classification"] == "fixed point"
+    assert text(s["attrs"]["classification"]) == "fixed point"
 
 
 # --- 3. Table 1 rows ------------------------------------------------------------

@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 from test_sections import leftovers
+from stickslip_tools.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
 
 # short spectra: the tests are about distribution and bookkeeping, not accuracy
 SHORT = ["--t-transient", "300", "--t-total", "300", "-q"]
@@ -69,8 +70,8 @@ def test_line_layout_and_consistency(run, tmp_path):
     out = lsweep(run, tmp_path, "l.h5", "--n", "5")
     with h5py.File(out) as f:
         g = f["lyapunov_sweep"]
-        assert f.attrs["kind"] == "lyapunov-sweep" and np.isnan(f.attrs["v0"])
-        assert f.attrs["swept_parameter"] == "v0" and g.attrs["p1_name"] == "v0"
+        assert text(f.attrs["kind"]) == "lyapunov-sweep" and np.isnan(f.attrs["v0"])
+        assert text(f.attrs["swept_parameter"]) == "v0" and text(g.attrs["p1_name"]) == "v0"
         assert np.array_equal(g["p1"][:], np.linspace(0.001, 0.05, 5))
         assert g["p1"][0] == 0.001 and g["p1"][-1] == 0.05
         ex, zb = g["exponents"][:], g["zero_band"][:]
@@ -82,7 +83,7 @@ def test_line_layout_and_consistency(run, tmp_path):
         assert np.all(g["n_positive"][:] + g["n_zero"][:] + g["n_negative"][:] == 8)
         # lambda_8 by the sum rule (the default --last trace): the sum is <tr J>
         assert np.allclose(ex.sum(axis=1), g["mean_divergence"][:], rtol=1e-12, atol=1e-12)
-        assert g.attrs["t_total"] == 300 and g.attrs["last"] == "trace"
+        assert g.attrs["t_total"] == 300 and text(g.attrs["last"]) == "trace"
     assert leftovers(tmp_path) == ["l.h5"]
 
 
@@ -200,7 +201,8 @@ def test_solver_failure_is_recorded_and_exit_3(run, tmp_path):
         g = f["lyapunov_sweep"]
         assert list(g["status"][:]) == [-5, -5] and list(g["n_positive"][:]) == [-1, -1]
         assert np.all(np.isnan(g["lambda_max"][:]))
-        assert "CV_TOO_MUCH_WORK" in g.attrs["failures"] and "v0 = 0.001" in g.attrs["failures"]
+        failures = text(g.attrs["failures"])
+        assert "CV_TOO_MUCH_WORK" in failures and "v0 = 0.001" in failures
 
 
 def test_map_plots(run, tmp_path):

@@ -12,6 +12,7 @@ import time
 import h5py
 import numpy as np
 import pytest
+from stickslip_tools.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
 
 
 def leftovers(d):
@@ -27,7 +28,7 @@ def section(run, tmp_path, name, *args):
 
 def read_section(path):
     with h5py.File(path) as f:
-        return f["section/t"][:], f["section/y"][:], dict(f["section"].attrs)
+        return f["section/t"][:], f["section/y"][:], {k: text(v) for k, v in f["section"].attrs.items()}
 
 
 def test_section_file_layout(run, tmp_path):
@@ -143,9 +144,9 @@ def test_bifurcation_layout(run, tmp_path):
         assert g["v0"].shape == (6,) and g["t"].shape == (6, 10) and g["y"].shape == (6, 10, 8)
         assert np.allclose(g["v0"][:], np.linspace(0.005, 0.05, 6), rtol=0, atol=1e-17)
         assert list(g["found"][:]) == [30] * 6 and list(g["status"][:]) == [0] * 6
-        assert list(g["y"].attrs["columns"])[4] == "V1"
+        assert text(g["y"].attrs["columns"])[4] == "V1"
         assert np.max(np.abs(g["y"][:, :, 4])) < 1e-10
-        assert f.attrs["kind"] == "bifurcation" and f.attrs["skip"] if "skip" in f.attrs else True
+        assert text(f.attrs["kind"]) == "bifurcation"
         assert g.attrs["skip"] == 20 and g.attrs["keep"] == 10
     assert leftovers(tmp_path) == ["b.h5"]
 
