@@ -7,6 +7,7 @@
  * caller, so the caller's I/O needs no locks.
  */
 #include <pthread.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -82,7 +83,7 @@ compute(pool *p, size_t i, const double y0[], int *err)
 {
 	const ss_sweep_spec *sp = p->spec;
 	item *it = calloc(1, sizeof *it);
-	double *buf = malloc(sp->keep * (SS_MODEL_DIM + 1) * sizeof(double));
+	double *buf = malloc((size_t)sp->keep * (SS_MODEL_DIM + 1) * sizeof(double));
 	if (!it || !buf) {
 		free(it);
 		free(buf);
@@ -184,6 +185,11 @@ check_spec(const ss_sweep_spec *sp, const unsigned char *todo)
 	if (!sp->type || sp->n == 0 || !sp->values || sp->param >= ss_params_count()
 	    || sp->component >= SS_MODEL_DIM || sp->skip < 0 || sp->keep < 1 || sp->threads < 1
 	    || (sp->start != SS_START_ZERO && sp->start != SS_START_CONTINUE))
+		return SS_EINVAL;
+	/* a value's buffer, keep x (1 + SS_MODEL_DIM) doubles (compute()),
+	 * must have a size that size_t holds: a wrapped size would be a short
+	 * buffer written past its end */
+	if ((unsigned long)sp->keep > SIZE_MAX / ((SS_MODEL_DIM + 1) * sizeof(double)))
 		return SS_EINVAL;
 	/* A chain resumes only from its end: no done value after one to do. */
 	if (sp->start == SS_START_CONTINUE && todo)

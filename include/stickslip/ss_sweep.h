@@ -64,7 +64,8 @@ typedef int (*ss_sweep_stop_fn)(void *data);
 /* Run the values whose todo[i] is non-zero (todo NULL: all).  Returns
  * SS_SUCCESS when every value was reported (solver failures of single
  * values are reported through done, not here), SS_EINVAL for a bad spec
- * (with SS_START_CONTINUE the values to do must follow all those done), or
+ * (with SS_START_CONTINUE the values to do must follow all those done; a
+ * keep whose buffer of keep x 9 doubles would not fit in size_t), or
  * the non-zero value of done/stop. */
 SS_API int ss_sweep_run(const ss_sweep_spec *spec, const unsigned char *todo,
 			ss_sweep_done_fn done, ss_sweep_stop_fn stop, void *data);

@@ -52,9 +52,12 @@ COMMON_USAGE_MODEL
 COMMON_USAGE_INTEGRATOR
 "Sweep:\n"
 "  --v0-min V        first V0 (default 0.001)\n"
-"  --v0-max V        last V0, >= v0-min (default 0.05)\n"
-"  --n N             number of values, >= 1 (default 400, the paper's)\n"
-"  --values A,B,...  explicit V0 values instead of the range (any order)\n"
+"  --v0-max V        last V0 (default 0.05); below --v0-min the sweep runs\n"
+"                    downwards (hysteresis, with --start continue); equal to\n"
+"                    it only with --n 1\n"
+"  --n N             number of values, 1..1e8 (default 400, the paper's)\n"
+"  --values A,B,...  explicit V0 values in this order, instead of --v0-min,\n"
+"                    --v0-max and --n\n"
 "  --start S         zero (default: every V0 from Y0, as the paper) or\n"
 "                    continue (each V0 from the last state of the previous:\n"
 "                    sequential, --threads does not apply)\n"
@@ -65,8 +68,9 @@ COMMON_USAGE_INTEGRATOR
 "Section:\n"
 "  --var VAR         X1 Y1 phi X2 V1 Z1 omega V2 (default V1)\n"
 "  --direction D     rising (default), falling or either\n"
-"  --skip N          crossings dropped first, >= 0 (default 1000)\n"
-"  --keep N          crossings kept, >= 1 (default 150)\n"
+"  --skip N          crossings dropped first, 0..1e9 (default 1000)\n"
+"  --keep N          crossings kept, 1..1e9 (default 150); --n x --keep x 72\n"
+"                    bytes must fit in memory\n"
 "  --max-time T      give up on a value at this time, > 0 (default 1e5)\n"
 "Output:\n"
 "  -o, --output F    the HDF5 file to write (required)\n"
@@ -277,7 +281,7 @@ farm_done(const double *rec, const char *msg, void *data)
 
 static int
 write_result(const char *out, bif_ctx *c, const common_settings *cs, const double *v0,
-	     double vmin, double vmax, int nthreads, double cpu, const char *command_line)
+	     double vmin, double vmax, int explicit_values, int nthreads, double cpu, const char *command_line)
 {
 	const ss_sweep_spec *sp = c->sp;
 	char err[1024];
@@ -305,8 +309,15 @@ write_result(const char *out, bif_ctx *c, const common_settings *cs, const doubl
 	/* V0 is swept: the single value in the provenance would mislead */
 	r |= h5out_attr_double(h, "/", "v0", NAN);
 	r |= h5out_attr_string(h, "/", "swept_parameter", "v0");
-	r |= h5out_attr_double(h, "/", "v0_min", vmin);
-	r |= h5out_attr_double(h, "/", "v0_max", vmax);
+	/* v0_min <= v0_max whatever the order; the order is v0[]'s, and
+	 * v0_first, v0_last and sweep_direction say it */
+	r |= h5out_attr_double(h, "/", "v0_min", fmin(vmin, vmax));
+	r |= h5out_attr_double(h, "/", "v0_max", fmax(vmin, vmax));
+	r |= h5out_attr_double(h, "/", "v0_first", v0[0]);
+	r |= h5out_attr_double(h, "/", "v0_last", v0[n - 1]);
+	r |= h5out_attr_string(h, "/", "sweep_direction",
+			       explicit_values ? "as listed" : vmax < vmin ? "descending"
+			       : n == 1 ? "single" : "ascending");
 	r |= h5out_attr_long(h, "/", "n", (long)n);
 	r |= h5out_attr_string(h, "/", "start", sp->start == SS_START_CONTINUE ? "continue" : "zero");
 	r |= h5out_attr_doubles(h, "/", "y0", sp->y0, SS_MODEL_DIM);
@@ -327,6 +338,35 @@ write_result(const char *out, bif_ctx *c, const common_settings *cs, const doubl
 
 static int bifurcation(int argc, char **argv, const char *command_line);
 
+/* The largest --n: 1e8 values (with the default keep, 1e8 x 150 x 72
+ * bytes is 1 TB of results: no machine here holds more). */
+#define MAX_VALUES 100000000L
+
+/* The results rank 0 holds, t and y of every kept crossing, n x keep x
+ * (1 + SS_MODEL_DIM) doubles, must fit in size_t and in the machine's
+ * memory: a size that overflows would wrap (and the NaN fill write past
+ * the buffer), one beyond the memory fail late or be killed.  0, or -1
+ * after the message. */
+static int
+check_memory(size_t n, long keep)
+{
+	size_t bytes;
+	if (__builtin_mul_overflow(n, (size_t)keep, &bytes)
+	    || __builtin_mul_overflow(bytes, (1 + SS_MODEL_DIM) * sizeof(double), &bytes)) {
+		opts_error("--n x --keep: %zu values x %ld crossings do not fit in memory", n, keep);
+		return -1;
+	}
+	long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
+	double phys = pages > 0 && psize > 0 ? (double)pages * (double)psize : 0;
+	if (phys > 0 && (double)bytes > phys) {
+		opts_error("--n x --keep: %zu values x %ld crossings need %.3g GB for the "
+			   "sections, more than this machine's %.3g GB of memory", n, keep,
+			   1e-9 * (double)bytes, 1e-9 * phys);
+		return -1;
+	}
+	return 0;
+}
+
 int
 cmd_bifurcation(int argc, char **argv, const char *command_line)
 {
@@ -342,7 +382,8 @@ bifurcation(int argc, char **argv, const char *command_line)
 	memset(&sp, 0, sizeof sp);
 	double vmin = 0.001, vmax = 0.05;
 	long n = 400, threads = farm_default_threads();
-	int resume = 0, quiet = 0, c, bad = 0, v0_given = 0, cont = 0;
+	int resume = 0, quiet = 0, c, bad = 0, cont = 0;
+	const char *range_opt = NULL;   /* --v0-min, --v0-max or --n, if given */
 	const char *out = NULL, *values_arg = NULL;
 	sp.component = SS_V1;
 	sp.direction = SS_EVENT_RISING;
@@ -353,17 +394,15 @@ bifurcation(int argc, char **argv, const char *command_line)
 	opts_set_command("bifurcation");
 	optind = 1;
 	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
-		if (c == O_V0)
-			v0_given = 1;
 		int r = common_option(c, optarg, &cs);
 		if (r) {
 			bad = r < 0;
 			continue;
 		}
 		switch (c) {
-		case O_VMIN: bad = opts_double("--v0-min", optarg, &vmin); break;
-		case O_VMAX: bad = opts_double("--v0-max", optarg, &vmax); break;
-		case O_N: bad = opts_long_ge("--n", optarg, 1, &n); break;
+		case O_VMIN: bad = opts_double("--v0-min", optarg, &vmin); range_opt = "--v0-min"; break;
+		case O_VMAX: bad = opts_double("--v0-max", optarg, &vmax); range_opt = "--v0-max"; break;
+		case O_N: bad = opts_long_range("--n", optarg, 1, MAX_VALUES, &n); range_opt = "--n"; break;
 		case O_VALUES: values_arg = optarg; break;
 		case O_START:
 			bad = opts_choice("--start", optarg, "zero", "continue", &cont);
@@ -373,8 +412,8 @@ bifurcation(int argc, char **argv, const char *command_line)
 		case O_RESUME: resume = 1; break;
 		case O_VAR: bad = opts_section_var(optarg, &sp.component); break;
 		case O_DIR: bad = opts_direction(optarg, &sp.direction); break;
-		case O_SKIP: bad = opts_long_ge("--skip", optarg, 0, &sp.skip); break;
-		case O_KEEP: bad = opts_long_ge("--keep", optarg, 1, &sp.keep); break;
+		case O_SKIP: bad = opts_long_range("--skip", optarg, 0, SECTION_MAX_COUNT, &sp.skip); break;
+		case O_KEEP: bad = opts_long_range("--keep", optarg, 1, SECTION_MAX_COUNT, &sp.keep); break;
 		case O_MAXTIME: bad = opts_double_gt("--max-time", optarg, 0, &sp.t_max); break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
@@ -386,45 +425,55 @@ bifurcation(int argc, char **argv, const char *command_line)
 		return EXIT_USAGE;
 	if (common_validate(&cs))
 		return EXIT_USAGE;
-	if (v0_given) {
-		opts_error("--v0: V0 is the swept parameter here; give its range with --v0-min "
-			   "and --v0-max");
+	const char *v0_opt = common_param_given(&cs, "v0");
+	if (v0_opt) {
+		opts_error("%s%s: V0 is the swept parameter here; give its range with --v0-min "
+			   "and --v0-max (or --values)", v0_opt, strcmp(v0_opt, "--set") ? "" : " v0");
 		return EXIT_USAGE;
 	}
-	if (vmax < vmin) {
-		opts_error("--v0-max: expected a value >= --v0-min = %g, got %g", vmin, vmax);
+	if (values_arg && range_opt) {
+		opts_error("--values and %s: give the values either as a list (--values) or as a "
+			   "range (--v0-min, --v0-max, --n), not both", range_opt);
 		return EXIT_USAGE;
 	}
-	if (n > 100000000L || threads > 1024) {
-		opts_error("%s: at most %s", n > 100000000L ? "--n" : "--threads",
-			   n > 100000000L ? "1e8 values" : "1024 threads");
+	if (threads > 1024) {
+		opts_error("--threads: at most 1024 threads");
 		return EXIT_USAGE;
 	}
 	double *given = NULL;
 	if (values_arg) {
-		size_t count = 1;
-		for (const char *c2 = values_arg; *c2; c2++)
-			count += *c2 == ',';
+		size_t count = opts_list_fields(values_arg);
+		if (count > (size_t)MAX_VALUES) {
+			opts_error("--values: at most 1e8 values, got %zu", count);
+			return EXIT_USAGE;
+		}
 		given = malloc(count * sizeof(double));
 		if (!given || opts_double_list("--values", values_arg, given, count)) {
 			free(given);
 			return EXIT_USAGE;
 		}
 		n = (long)count;
-		vmin = vmax = given[0];
+		vmin = vmax = given[0];   /* their range, for the record */
 		for (size_t i = 0; i < count; i++) {
 			vmin = fmin(vmin, given[i]);
 			vmax = fmax(vmax, given[i]);
 		}
-	}
-	if (n == 1 && vmax != vmin) {
+	} else if (n == 1 && vmax != vmin) {
 		opts_error("--n: 1 value needs --v0-min = --v0-max");
+		return EXIT_USAGE;
+	} else if (n > 1 && vmax == vmin) {
+		opts_error("--n: %ld values need --v0-min != --v0-max (both %g); above or below, "
+			   "the sweep runs up or down", n, vmin);
 		return EXIT_USAGE;
 	}
 	if (!out) {
 		opts_error("missing -o FILE.h5 (try 'stickslip bifurcation --help')");
 		return EXIT_USAGE;
 	}
+	if (sweep_check_output(out))
+		return EXIT_USAGE;
+	if (check_memory((size_t)n, sp.keep))
+		return EXIT_USAGE;
 	if (sp.start == SS_START_CONTINUE && dist_size() > 1) {
 		opts_error("--start continue: a sequential chain, one value after the other; run "
 			   "it without mpirun/srun");
@@ -458,7 +507,7 @@ bifurcation(int argc, char **argv, const char *command_line)
 	memcpy(sp.y0, cs.y0, sizeof sp.y0);
 	sp.threads = sp.start == SS_START_CONTINUE ? 1 : (int)threads;
 	ctx.sp = &sp;
-	header = settings_text(&sp, vmin, vmax);
+	header = settings_text(&sp, fmin(vmin, vmax), fmax(vmin, vmax));
 	if (!header) {
 		opts_error("out of memory");
 		code = EXIT_USAGE;
@@ -553,7 +602,7 @@ bifurcation(int argc, char **argv, const char *command_line)
 		ctx.j = NULL;
 		goto out;
 	}
-	code = write_result(out, &ctx, &cs, v0, vmin, vmax, sp.threads, cpu, command_line);
+	code = write_result(out, &ctx, &cs, v0, vmin, vmax, given != NULL, sp.threads, cpu, command_line);
 	journal_close(ctx.j, code == EXIT_OK);
 	ctx.j = NULL;
 	if (code == EXIT_OK) {

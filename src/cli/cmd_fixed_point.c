@@ -34,6 +34,8 @@ COMMON_USAGE_MODEL
 "  --max-iter N      iterations allowed, >= 1 (default 1000)\n"
 "Output:\n"
 "  -o, --output F    an HDF5 file with /fixed_point/y, eigenvalues_re, _im\n"
+"  -q, --quiet       no table on stdout (the result only in -o; errors still\n"
+"                    on stderr)\n"
 "  -h, --help        this text\n"
 "\n"
 "Exit status: 0 success, 2 bad usage or input, 3 no root found or the\n"
@@ -46,6 +48,7 @@ static const struct option longopts[] = {
 	{ "tol", required_argument, NULL, O_TOL },
 	{ "max-iter", required_argument, NULL, O_MAXITER },
 	{ "output", required_argument, NULL, 'o' },
+	{ "quiet", no_argument, NULL, 'q' },
 	{ "help", no_argument, NULL, 'h' },
 	{ NULL, 0, NULL, 0 },
 };
@@ -58,10 +61,10 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 	ss_fp_config fc;
 	ss_fp_config_default(&fc);
 	const char *out = NULL;
-	int c, bad = 0;
+	int c, bad = 0, quiet = 0;
 	opts_set_command("fixed-point");
 	optind = 1;
-	while (!bad && (c = getopt_long(argc, argv, "o:h", longopts, NULL)) != -1) {
+	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
 		if (c >= O_METHOD && c <= O_MAXSTEPS) {
 			opts_error("--method, --h, --rtol, --atol, --jacobian and --max-steps do "
 				   "not apply: fixed-point integrates nothing");
@@ -77,11 +80,14 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 		case O_TOL: bad = opts_double_gt("--tol", optarg, 0, &fc.tol_f); break;
 		case O_MAXITER: bad = opts_long_ge("--max-iter", optarg, 1, &fc.max_iter); break;
 		case 'o': out = optarg; break;
+		case 'q': quiet = 1; break;
 		case 'h': fputs(usage, stdout); return EXIT_OK;
 		default: bad = 1; break;
 		}
 	}
 	if (opts_end(bad, argc, argv))
+		return EXIT_USAGE;
+	if (out && run_check_output("-o", out))
 		return EXIT_USAGE;
 	char msg[1024];
 	h5out *h = NULL;
@@ -102,20 +108,22 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 		return st == SS_EINVAL ? EXIT_USAGE : EXIT_SOLVER;
 	}
 	double n = ss_model_normal_force(&cs.params, y);
-	printf("Fixed point of eq. (7), V0 = %g: %ld iterations, residual sum|f| = %.3g\n\n",
-	       cs.params.v0, iters, res);
-	for (size_t i = 0; i < SS_MODEL_DIM; i++)
-		printf("  %-6s = %+.17g\n", ss_cli_columns[i], y[i]);
-	printf("  N      = %+.17g (normal force; %s)\n\n", n,
-	       n > 0 ? "in contact" : "contact lost");
-	printf("   i   Re(mu_i)          Im(mu_i)          Re(mu_i)/ln2\n");
-	for (size_t i = 0; i < SS_MODEL_DIM; i++)
-		printf("  %2zu  %+.10e  %+.10e  %+.6f\n", i + 1, re[i], im[i], re[i] / M_LN2);
-	double tr = 0;
-	for (size_t i = 0; i < SS_MODEL_DIM; i++)
-		tr += re[i];
-	printf("\n  trace (sum of Re) = %+.10e\n  %s: the largest real part is %+.3e\n", tr,
-	       re[0] < 0 ? "stable" : "unstable", re[0]);
+	if (!quiet) {
+		printf("Fixed point of eq. (7), V0 = %g: %ld iterations, residual sum|f| = %.3g\n\n",
+		       cs.params.v0, iters, res);
+		for (size_t i = 0; i < SS_MODEL_DIM; i++)
+			printf("  %-6s = %+.17g\n", ss_cli_columns[i], y[i]);
+		printf("  N      = %+.17g (normal force; %s)\n\n", n,
+		       n > 0 ? "in contact" : "contact lost");
+		printf("   i   Re(mu_i)          Im(mu_i)          Re(mu_i)/ln2\n");
+		for (size_t i = 0; i < SS_MODEL_DIM; i++)
+			printf("  %2zu  %+.10e  %+.10e  %+.6f\n", i + 1, re[i], im[i], re[i] / M_LN2);
+		double tr = 0;
+		for (size_t i = 0; i < SS_MODEL_DIM; i++)
+			tr += re[i];
+		printf("\n  trace (sum of Re) = %+.10e\n  %s: the largest real part is %+.3e\n", tr,
+		       re[0] < 0 ? "stable" : "unstable", re[0]);
+	}
 	if (h) {
 		int e = h5out_attr_string(h, "/", "kind", "fixed_point");
 		e |= h5out_attr_string(h, "/", "stickslip_version", ss_version());

@@ -688,6 +688,8 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		opts_error("--running: expected a whole number in 1..1e6, got %ld", running);
 		return EXIT_USAGE;
 	}
+	if (out && run_check_output("-o", out))
+		return EXIT_USAGE;
 	job.spec.n_running = (size_t)running;
 	job.progress = !quiet && isatty(STDERR_FILENO);
 	job.label = NULL;   /* messages: "stickslip lyapunov: ..." already */

@@ -70,7 +70,8 @@ COMMON_USAGE_MODEL
 "  --param NAME      the swept parameter (default v0): a1 a2 a3 b1 b2 c1 c2 c3\n"
 "                    c4 fg e1 e2 mu0 alpha beta eps v0\n"
 "  --from A --to B   its range, ends included (default 0.001 .. 0.05 for v0;\n"
-"                    required for any other)\n"
+"                    required for any other); B < A runs downwards; A = B\n"
+"                    only with --n 1\n"
 "  --n N             number of values, >= 1 (default 50)\n"
 "  --param2 NAME     a second parameter for a 2-D map, with --from2 A --to2 B\n"
 "                    (required) and --n2 N (default 10)\n"
@@ -684,10 +685,26 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		m.n[1] = 1;
 	}
 	for (int a = 0; a < 1 + m.two; a++) {
+		const char *set = common_param_given(&cs, pname[a]);
+		if (set) {
+			opts_error("%s%s%s and %s %s: %s is swept; give its range with %s and %s, "
+				   "not a value", set, strcmp(set, "--set") ? "" : " ",
+				   strcmp(set, "--set") ? "" : pname[a], a ? "--param2" : "--param",
+				   pname[a], pname[a], a ? "--from2" : "--from", a ? "--to2" : "--to");
+			return EXIT_USAGE;
+		}
+	}
+	for (int a = 0; a < 1 + m.two; a++) {
 		ss_params probe = cs.params;
 		if (n[a] == 1 && from[a] != to[a]) {
 			opts_error("%s: 1 value needs %s", a ? "--n2" : "--n",
 				   a ? "--from2 = --to2" : "--from = --to");
+			return EXIT_USAGE;
+		}
+		if (n[a] > 1 && from[a] == to[a]) {
+			opts_error("%s: %ld values need %s (both %g); B < A runs downwards",
+				   a ? "--n2" : "--n", n[a], a ? "--from2 != --to2" : "--from != --to",
+				   from[a]);
 			return EXIT_USAGE;
 		}
 		if (ss_params_set(&probe, pname[a], from[a]) != SS_SUCCESS
@@ -716,6 +733,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		opts_error("missing -o FILE.h5 (try 'stickslip lyapunov-sweep --help')");
 		return EXIT_USAGE;
 	}
+	if (sweep_check_output(out))
+		return EXIT_USAGE;
 	if (sweep_check_stepper(job->method.base, &job->params, &job->cfg))
 		return EXIT_USAGE;
 

@@ -40,6 +40,7 @@
 #include "opts.h"
 #include "run.h"
 #include "ss_config.h"
+#include "sweep_cli.h"
 
 extern char **environ;
 
@@ -143,6 +144,39 @@ make_dirs(const char *path)
 	free(p);
 	struct stat st;
 	return r == 0 && stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
+}
+
+/* Every file reproduce writes in dir, under h5out.h's contract (-o's),
+ * before any work: a FIFO or a directory in the way fails now, not after
+ * the scenes.  0, or -1 after the message. */
+static int
+check_outputs(const char *dir)
+{
+	static const char *const fixed[] = { "table1.h5", "manifest.json" };
+	char path[4096];
+	for (size_t i = 0; i < N_SCENES + 2; i++) {
+		snprintf(path, sizeof path, "%s/%s.h5", dir, i < N_SCENES ? scenes[i].id : "");
+		if (i >= N_SCENES)
+			snprintf(path, sizeof path, "%s/%s", dir, fixed[i - N_SCENES]);
+		if (run_check_output("--out", path) != 0)
+			return -1;
+	}
+	for (int k = 0; k < 2; k++) {
+		snprintf(path, sizeof path, "%s/%s", dir, k ? "table1_sections.h5" : "fig5_bifurcation.h5");
+		if (sweep_check_output(path) != 0)
+			return -1;
+	}
+	return 0;
+}
+
+/* remove(path) when it names a regular file (not what a link points at,
+ * not a device): the old result of a rerun. */
+static void
+remove_regular(const char *path)
+{
+	struct stat st;
+	if (lstat(path, &st) == 0 && S_ISREG(st.st_mode))
+		unlink(path);
 }
 
 static void
@@ -283,10 +317,16 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 		python = getenv("STICKSLIP_PYTHON");
 	if (!python || !*python)
 		python = SS_DEFAULT_PYTHON;
+	if (!*out) {
+		opts_error("--out: expected a directory name, got ''");
+		return EXIT_USAGE;
+	}
 	if (make_dirs(out) != 0) {
 		opts_error("--out: cannot create directory '%s': %s", out, strerror(errno));
 		return EXIT_OUTPUT;
 	}
+	if (check_outputs(out) != 0)
+		return EXIT_USAGE;
 	int paper = strcmp(scale, "paper") == 0;
 	traj_job job;
 	memset(&job, 0, sizeof job);
@@ -344,10 +384,12 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 			av[ac++] = "-q";
 		av[ac++] = "-o"; av[ac++] = path;
 		av[ac] = NULL;
-		remove(path);   /* a rerun replaces the old result, not resumes it */
+		/* a rerun replaces the old result, not resumes it; check_outputs
+		 * let only regular files (or links to them) through */
+		remove_regular(path);
 		char partial[4200];
 		snprintf(partial, sizeof partial, "%s.partial", path);
-		remove(partial);
+		remove_regular(partial);
 		if (!quiet)
 			fprintf(stderr, "[%s] %s: %s, %s\n", job2 ? "7/7" : "6/7",
 				job2 ? "sections at Table 1's V0" : "Fig. 5 bifurcation diagram",

@@ -30,8 +30,9 @@ COMMON_USAGE_INTEGRATOR
 "  --var VAR         the state variable that defines the section: X1 Y1 phi\n"
 "                    X2 V1 Z1 omega V2 (default V1, as the paper's Fig. 5)\n"
 "  --direction D     rising (default), falling or either\n"
-"  --skip N          crossings dropped first, >= 0 (default 1000, the paper's)\n"
-"  --keep N          crossings kept, >= 1 (default 150, the paper's)\n"
+"  --skip N          crossings dropped first, 0..1e9 (default 1000, the\n"
+"                    paper's)\n"
+"  --keep N          crossings kept, 1..1e9 (default 150, the paper's)\n"
 "  --max-time T      stop at this time if fewer crossings came, > 0\n"
 "                    (default 1e5; the file then says status = short)\n"
 "Output:\n"
@@ -150,8 +151,8 @@ cmd_section(int argc, char **argv, const char *command_line)
 		switch (c) {
 		case O_VAR: bad = opts_section_var(optarg, &comp); break;
 		case O_DIR: bad = opts_direction(optarg, &dir); break;
-		case O_SKIP: bad = opts_long_ge("--skip", optarg, 0, &skip); break;
-		case O_KEEP: bad = opts_long_ge("--keep", optarg, 1, &keep); break;
+		case O_SKIP: bad = opts_long_range("--skip", optarg, 0, SECTION_MAX_COUNT, &skip); break;
+		case O_KEEP: bad = opts_long_range("--keep", optarg, 1, SECTION_MAX_COUNT, &keep); break;
 		case O_MAXTIME: bad = opts_double_gt("--max-time", optarg, 0, &t_max); break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
@@ -167,6 +168,8 @@ cmd_section(int argc, char **argv, const char *command_line)
 		opts_error("missing -o FILE.h5 (try 'stickslip section --help')");
 		return EXIT_USAGE;
 	}
+	if (run_check_output("-o", out))
+		return EXIT_USAGE;
 	char err[1024];
 	ss_system sys = ss_model_system(&cs.params);
 	ss_stepper *s = ss_stepper_alloc(cs.type, &sys, &cs.cfg, err, sizeof err);

@@ -1,4 +1,5 @@
 /* common.c -- see common.h. */
+#include <assert.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -13,6 +14,24 @@ common_defaults(common_settings *cs)
 	ss_params_default(&cs->params);
 	ss_stepper_config_default(&cs->cfg);
 	cs->type = ss_stepper_rk4;
+	assert(ss_params_count() <= COMMON_MAX_PARAMS);
+}
+
+static void
+mark_given(common_settings *cs, const char *name, size_t n, const char *opt)
+{
+	for (size_t i = 0; i < ss_params_count(); i++)
+		if (strlen(ss_params_name(i)) == n && strncmp(ss_params_name(i), name, n) == 0)
+			cs->given[i] = opt;
+}
+
+const char *
+common_param_given(const common_settings *cs, const char *name)
+{
+	for (size_t i = 0; i < ss_params_count(); i++)
+		if (strcmp(ss_params_name(i), name) == 0)
+			return cs->given[i];
+	return NULL;
 }
 
 int
@@ -32,6 +51,12 @@ common_option(int c, const char *arg, common_settings *cs)
 	case O_MAXSTEPS: bad = opts_long_ge("--max-steps", arg, 1, &cs->cfg.max_steps); break;
 	default: return 0;
 	}
+	if (!bad && c == O_V0)
+		mark_given(cs, "v0", 2, "--v0");
+	else if (!bad && c == O_EPS)
+		mark_given(cs, "eps", 3, "--eps");
+	else if (!bad && c == O_SET)
+		mark_given(cs, arg, strcspn(arg, "="), "--set");
 	return bad ? -1 : 1;
 }
 

@@ -6,11 +6,18 @@
 #include <getopt.h>
 #include "stickslip/stickslip.h"
 
+/* Room for ss_params_count() (17 today); common_defaults checks it. */
+#define COMMON_MAX_PARAMS 32
+
 typedef struct {
 	ss_params params;
 	const ss_stepper_type *type;
 	ss_stepper_config cfg;
 	double y0[SS_MODEL_DIM];
+	/* given[i]: the option that set parameter i ("--v0", "--eps", "--set"),
+	 * NULL when left at its default; the sweeps refuse a swept parameter
+	 * that was also set. */
+	const char *given[COMMON_MAX_PARAMS];
 } common_settings;
 
 enum {
@@ -66,6 +73,9 @@ void common_defaults(common_settings *cs);
 /* Handle option c if it is a common one: 1 handled, -1 bad (message
  * printed), 0 not a common option. */
 int common_option(int c, const char *arg, common_settings *cs);
+
+/* The option that set the parameter called name, or NULL. */
+const char *common_param_given(const common_settings *cs, const char *name);
 
 /* Checks that need all options: 0 or -1 after a message. */
 int common_validate(const common_settings *cs);

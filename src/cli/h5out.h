@@ -1,9 +1,32 @@
 /* h5out.h -- HDF5 output that never leaves a file that looks complete.
  *
  * h5out_create() writes to "PATH.tmp-PID" next to PATH; h5out_commit()
- * flushes, closes and renames it to PATH; h5out_abort() removes it.  Until
- * the rename nothing named PATH is touched, so a failed or interrupted run
- * leaves the previous PATH (if any) as it was.
+ * flushes, closes, fsyncs and renames it to PATH, then fsyncs PATH's
+ * directory, so that a finished file (and its name) survives a crash or a
+ * power loss once the command has exited 0; h5out_abort() removes it.
+ * Until the rename nothing named PATH is touched, so a failed or
+ * interrupted run leaves the previous PATH (if any) as it was.  When
+ * "BASE.tmp-PID" would be longer than the file system's longest name
+ * (NAME_MAX, 255 bytes), BASE is shortened in the temporary name only, so
+ * that every legal PATH can be written.
+ *
+ * What PATH may name (h5out_check_path; the commands check it before they
+ * compute, and h5out_create checks it again):
+ *   - nothing yet, in an existing directory we may write in: created;
+ *   - a regular file: replaced (by the rename, so atomically);
+ *   - a symbolic link: followed (up to 40 links), and the rules apply to
+ *     its target, as `cp` writes through a link: a regular file there is
+ *     replaced, a missing target in an existing directory is created, and
+ *     the link itself stays a link.  A link is how a user points an output
+ *     elsewhere on purpose; replacing the link by a file would silently
+ *     break that, and refusing it would make links to results useless;
+ *   - anything else -- a directory, a device node (/dev/null), a FIFO, a
+ *     socket -- is refused: renaming a file over it would destroy it (as
+ *     root, /dev/null itself), and no one means an HDF5 file by it;
+ *   - the empty name, and a name longer than the file system takes
+ *     (ENAMETOOLONG), are refused.
+ * The temporary file is made next to the name that is finally written (the
+ * link's target), so the rename never crosses file systems.
  *
  * Every call returns 0 on success or -1 with a message in h5out_error().
  */
@@ -15,8 +38,14 @@
 typedef struct h5out h5out;
 typedef struct h5series h5series;
 
+/* 0 when path may be written under the contract above, else -1 with the
+ * reason in err[len] ("'x' exists and is a character device, not a regular
+ * file; refusing to replace it"). */
+int h5out_check_path(const char *path, char *err, size_t len);
 h5out *h5out_create(const char *path, char *err, size_t len);
-/* Frees h, also on failure (then err[len] says why and no file is left). */
+/* Frees h, also on failure (then err[len] says why and no file is left --
+ * except when only the fsync of the directory after the rename failed: the
+ * file is then in place, err says so). */
 int h5out_commit(h5out *h, char *err, size_t len);
 void h5out_abort(h5out *h);          /* frees h; accepts NULL */
 const char *h5out_error(const h5out *h);

@@ -1,5 +1,6 @@
 /* opts.c -- strict option parsing; see opts.h. */
 #include <errno.h>
+#include <limits.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdarg.h>
@@ -84,13 +85,52 @@ opts_double_ge(const char *opt, const char *text, double lo, double *out)
 	return -1;
 }
 
-int
-opts_long_ge(const char *opt, const char *text, long lo, long *out)
+/* A whole number: decimal digits (strtol), or a number in exponent form
+ * whose value is an exact integer ("1e7", "2.5e3": --help shows defaults
+ * that way).  Hexadecimal, which strtod would take, is refused: only
+ * [0-9+-.eE] may appear.  |v| < 2^63 keeps the conversion to long exact
+ * and defined (on LP64; the ranges the options accept are far smaller). */
+static int
+parse_whole(const char *text, long *out)
 {
 	char *end;
 	errno = 0;
 	long v = strtol(text, &end, 10);
-	if (end != text && *end == '\0' && errno == 0 && v >= lo) {
+	if (end != text && *end == '\0' && errno == 0) {
+		*out = v;
+		return 0;
+	}
+	if (text[strspn(text, "0123456789+-.eE")] != '\0')
+		return -1;
+	double d;
+	if (parse_finite(text, &d) != 0 || d != floor(d) || fabs(d) >= 0x1p63
+	    || d > (double)LONG_MAX || d < (double)LONG_MIN)
+		return -1;
+	*out = (long)d;
+	return 0;
+}
+
+/* hi as the help texts write it: "1e9" for a power of ten, else digits. */
+static void
+format_bound(long hi, char *s, size_t len)
+{
+	int k = 0;
+	long p = hi;
+	while (p >= 10 && p % 10 == 0) {
+		p /= 10;
+		k++;
+	}
+	if (p == 1 && k >= 4)
+		snprintf(s, len, "1e%d", k);
+	else
+		snprintf(s, len, "%ld", hi);
+}
+
+int
+opts_long_ge(const char *opt, const char *text, long lo, long *out)
+{
+	long v;
+	if (parse_whole(text, &v) == 0 && v >= lo) {
 		*out = v;
 		return 0;
 	}
@@ -99,23 +139,64 @@ opts_long_ge(const char *opt, const char *text, long lo, long *out)
 }
 
 int
+opts_long_range(const char *opt, const char *text, long lo, long hi, long *out)
+{
+	long v;
+	char h[32];
+	if (parse_whole(text, &v) == 0 && v >= lo && v <= hi) {
+		*out = v;
+		return 0;
+	}
+	format_bound(hi, h, sizeof h);
+	opts_error("%s: expected a whole number in %ld..%s, got '%s'", opt, lo, h, text);
+	return -1;
+}
+
+int
 opts_double_list(const char *opt, const char *text, double *out, size_t n)
 {
-	char *copy = strdup(text);
+	/* Fields split at every comma, empty ones included ("1,,2", "1,2,"
+	 * and "" are refused; strtok would have swallowed them). */
 	size_t k = 0;
-	int bad = copy == NULL;
-	char *save = NULL;
-	for (char *tok = copy ? strtok_r(copy, ",", &save) : NULL; tok && !bad;
-	     tok = strtok_r(NULL, ",", &save)) {
-		if (k >= n || parse_finite(tok, &out[k]) != 0)
+	int bad = 0;
+	const char *f = text;
+	char field[512];
+	for (;;) {
+		size_t w = strcspn(f, ",");
+		double v;
+		if (w == 0) {
+			opts_error("%s: empty field %zu in '%s' (expected %zu finite numbers "
+				   "separated by single commas)", opt, k + 1, text, n);
+			return -1;
+		}
+		if (w >= sizeof field) {
 			bad = 1;
+		} else {
+			memcpy(field, f, w);
+			field[w] = '\0';
+			if (parse_finite(field, &v) != 0)
+				bad = 1;
+			else if (k < n)
+				out[k] = v;
+		}
 		k++;
+		if (f[w] == '\0')
+			break;
+		f += w + 1;
 	}
-	free(copy);
 	if (!bad && k == n)
 		return 0;
 	opts_error("%s: expected %zu finite numbers separated by commas, got '%s'", opt, n, text);
 	return -1;
+}
+
+size_t
+opts_list_fields(const char *text)
+{
+	size_t count = 1;
+	for (; *text; text++)
+		count += *text == ',';
+	return count;
 }
 
 int

@@ -29,9 +29,16 @@ void opts_set_silent(int silent);
 int opts_double(const char *opt, const char *text, double *out);
 int opts_double_gt(const char *opt, const char *text, double lo, double *out);
 int opts_double_ge(const char *opt, const char *text, double lo, double *out);
+/* A whole number, in decimal digits or in exponent form when its value is
+ * an exact integer ("1e7", "2.5e3"; not "1.5", "0x10"). */
 int opts_long_ge(const char *opt, const char *text, long lo, long *out);
-/* Exactly n finite numbers separated by commas. */
+/* The same in lo..hi, both included. */
+int opts_long_range(const char *opt, const char *text, long lo, long hi, long *out);
+/* Exactly n finite numbers separated by commas; an empty field ("1,,2",
+ * a leading or trailing comma, "") is refused, naming its position. */
 int opts_double_list(const char *opt, const char *text, double *out, size_t n);
+/* The fields of a comma-separated list: commas + 1. */
+size_t opts_list_fields(const char *text);
 /* One of two words: *out = 0 for a, 1 for b. */
 int opts_choice(const char *opt, const char *text, const char *a, const char *b, int *out);
 

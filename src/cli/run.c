@@ -134,6 +134,16 @@ run_commit(struct h5out *h, int failed, const char *opt, const char *path)
 }
 
 int
+run_check_output(const char *opt, const char *path)
+{
+	char err[1024];
+	if (h5out_check_path(path, err, sizeof err) == 0)
+		return 0;
+	opts_error("%s '%s': %s", opt, path, err);
+	return -1;
+}
+
+int
 run_write_stats(struct h5out *h, const ss_stepper_stats *st, double cpu_s)
 {
 	int r = 0;

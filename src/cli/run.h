@@ -41,6 +41,10 @@ int run_write_stats(struct h5out *h, const ss_stepper_stats *st, double cpu_s);
  * case. */
 int run_commit(struct h5out *h, int failed, const char *opt, const char *path);
 
+/* The output path given as opt (-o), before any work: 0 when it may be
+ * written (h5out.h's contract), else -1 after "OPT PATH: why". */
+int run_check_output(const char *opt, const char *path);
+
 /* The progress line of a sweep on stderr, at most twice a second (always
  * when final): "LABEL: DONE / TOTAL UNIT, E s elapsed, ~R s left", the
  * estimate from the FINISHED_NOW of TODO values done by this run. */

@@ -21,6 +21,11 @@ int sweep_check_stepper(const ss_stepper_type *type, const ss_params *p,
 /* The stop of farm_spec and ss_sweep_run: an interrupt came (run.h). */
 int sweep_stop_requested(void *data);
 
+/* -o out of a sweep, before any work: out under h5out.h's contract, and
+ * its journal's name OUT.partial within the file system's longest name.
+ * 0, or -1 after the message. */
+int sweep_check_output(const char *out);
+
 /* The journal of the output out: "OUT.partial"; transfer full, NULL when
  * out of memory. */
 char *sweep_journal_path(const char *out);
