@@ -470,8 +470,9 @@ bifurcation(int argc, char **argv, const char *command_line)
 		opts_error("missing -o FILE.h5 (try 'stickslip bifurcation --help')");
 		return EXIT_USAGE;
 	}
-	if (sweep_check_output(out))
-		return EXIT_USAGE;
+	int oc = sweep_check_output(out);
+	if (oc != EXIT_OK)
+		return oc;
 	if (check_memory((size_t)n, sp.keep))
 		return EXIT_USAGE;
 	if (sp.start == SS_START_CONTINUE && dist_size() > 1) {

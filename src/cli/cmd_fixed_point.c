@@ -87,8 +87,9 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 	}
 	if (opts_end(bad, argc, argv))
 		return EXIT_USAGE;
-	if (out && run_check_output("-o", out))
-		return EXIT_USAGE;
+	int oc = out ? run_check_output("-o", out) : EXIT_OK;
+	if (oc != EXIT_OK)
+		return oc;
 	char msg[1024];
 	h5out *h = NULL;
 	if (out && !(h = h5out_create(out, msg, sizeof msg))) {

@@ -688,8 +688,9 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		opts_error("--running: expected a whole number in 1..1e6, got %ld", running);
 		return EXIT_USAGE;
 	}
-	if (out && run_check_output("-o", out))
-		return EXIT_USAGE;
+	int oc = out ? run_check_output("-o", out) : EXIT_OK;
+	if (oc != EXIT_OK)
+		return oc;
 	job.spec.n_running = (size_t)running;
 	job.progress = !quiet && isatty(STDERR_FILENO);
 	job.label = NULL;   /* messages: "stickslip lyapunov: ..." already */

@@ -733,8 +733,9 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		opts_error("missing -o FILE.h5 (try 'stickslip lyapunov-sweep --help')");
 		return EXIT_USAGE;
 	}
-	if (sweep_check_output(out))
-		return EXIT_USAGE;
+	int oc = sweep_check_output(out);
+	if (oc != EXIT_OK)
+		return oc;
 	if (sweep_check_stepper(job->method.base, &job->params, &job->cfg))
 		return EXIT_USAGE;
 

@@ -148,7 +148,7 @@ make_dirs(const char *path)
 
 /* Every file reproduce writes in dir, under h5out.h's contract (-o's),
  * before any work: a FIFO or a directory in the way fails now, not after
- * the scenes.  0, or -1 after the message. */
+ * the scenes.  An exit code (run_check_output). */
 static int
 check_outputs(const char *dir)
 {
@@ -158,15 +158,17 @@ check_outputs(const char *dir)
 		snprintf(path, sizeof path, "%s/%s.h5", dir, i < N_SCENES ? scenes[i].id : "");
 		if (i >= N_SCENES)
 			snprintf(path, sizeof path, "%s/%s", dir, fixed[i - N_SCENES]);
-		if (run_check_output("--out", path) != 0)
-			return -1;
+		int oc = run_check_output("--out", path);
+		if (oc != EXIT_OK)
+			return oc;
 	}
 	for (int k = 0; k < 2; k++) {
 		snprintf(path, sizeof path, "%s/%s", dir, k ? "table1_sections.h5" : "fig5_bifurcation.h5");
-		if (sweep_check_output(path) != 0)
-			return -1;
+		int oc = sweep_check_output(path);
+		if (oc != EXIT_OK)
+			return oc;
 	}
-	return 0;
+	return EXIT_OK;
 }
 
 /* remove(path) when it names a regular file (not what a link points at,
@@ -325,8 +327,9 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 		opts_error("--out: cannot create directory '%s': %s", out, strerror(errno));
 		return EXIT_OUTPUT;
 	}
-	if (check_outputs(out) != 0)
-		return EXIT_USAGE;
+	int oc = check_outputs(out);
+	if (oc != EXIT_OK)
+		return oc;
 	int paper = strcmp(scale, "paper") == 0;
 	traj_job job;
 	memset(&job, 0, sizeof job);

@@ -168,8 +168,9 @@ cmd_section(int argc, char **argv, const char *command_line)
 		opts_error("missing -o FILE.h5 (try 'stickslip section --help')");
 		return EXIT_USAGE;
 	}
-	if (run_check_output("-o", out))
-		return EXIT_USAGE;
+	int oc = run_check_output("-o", out);
+	if (oc != EXIT_OK)
+		return oc;
 	char err[1024];
 	ss_system sys = ss_model_system(&cs.params);
 	ss_stepper *s = ss_stepper_alloc(cs.type, &sys, &cs.cfg, err, sizeof err);

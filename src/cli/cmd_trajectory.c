@@ -151,8 +151,9 @@ cmd_trajectory(int argc, char **argv, const char *command_line)
 		opts_error("missing -o FILE.h5 (try 'stickslip trajectory --help')");
 		return EXIT_USAGE;
 	}
-	if (run_check_output("-o", job.out_path))
-		return EXIT_USAGE;
+	int oc = run_check_output("-o", job.out_path);
+	if (oc != EXIT_OK)
+		return oc;
 	job.params = cs.params;
 	job.type = cs.type;
 	job.cfg = cs.cfg;

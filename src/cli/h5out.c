@@ -90,14 +90,17 @@ name_max(const char *dir)
 /* path through its symbolic links to the name the file will have (the
  * contract in h5out.h); transfer full, or NULL with err. */
 static char *
-resolve(const char *path, char *err, size_t len)
+resolve(const char *path, char *err, size_t len, int *kind)
 {
+	*kind = H5OUT_CANNOT_WRITE;
 	char *cur = strdup(path);
 	for (int hop = 0; cur; hop++) {
 		struct stat st;
 		if (lstat(cur, &st) != 0) {
 			if (errno == ENOENT)
 				return cur;   /* a new name: its directory is checked next */
+			if (errno == ELOOP || errno == ENAMETOOLONG || errno == ENOTDIR)
+				*kind = H5OUT_BAD_NAME;
 			snprintf(err, len, "cannot look up '%s': %s", cur, strerror(errno));
 			free(cur);
 			return NULL;
@@ -107,6 +110,8 @@ resolve(const char *path, char *err, size_t len)
 		char target[PATH_MAX];
 		ssize_t n = hop < MAX_LINKS ? readlink(cur, target, sizeof target - 1) : -1;
 		if (n < 0) {
+			if (hop >= MAX_LINKS)
+				*kind = H5OUT_BAD_NAME;
 			snprintf(err, len, "cannot follow the symbolic link '%s': %s", cur,
 				 strerror(hop < MAX_LINKS ? errno : ELOOP));
 			free(cur);
@@ -139,36 +144,40 @@ check_resolved(const char *p, char *err, size_t len)
 	if (stat(p, &st) == 0) {
 		if (S_ISDIR(st.st_mode)) {
 			snprintf(err, len, "'%s' is a directory; expected a file name", p);
-			return -1;
+			return H5OUT_BAD_NAME;
 		}
 		if (!S_ISREG(st.st_mode)) {
 			snprintf(err, len, "'%s' exists and is %s, not a regular file; refusing to "
 				 "replace it", p, file_type(st.st_mode));
-			return -1;
+			return H5OUT_BAD_NAME;
 		}
 	} else if (errno != ENOENT) {
-		snprintf(err, len, "cannot look up '%s': %s", p, strerror(errno));
-		return -1;
+		int e = errno;
+		snprintf(err, len, "cannot look up '%s': %s", p, strerror(e));
+		return e == ENOTDIR || e == ENAMETOOLONG || e == ELOOP ? H5OUT_BAD_NAME
+								       : H5OUT_CANNOT_WRITE;
 	}
 	const char *base = base_of(p);
 	if (!*base) {
 		snprintf(err, len, "'%s' names a directory; expected a file name", p);
-		return -1;
+		return H5OUT_BAD_NAME;
 	}
 	char *dir = dir_of(p);
 	if (!dir) {
 		snprintf(err, len, "out of memory");
-		return -1;
+		return H5OUT_CANNOT_WRITE;
 	}
-	int r = -1;
+	int r = H5OUT_CANNOT_WRITE;
 	if (stat(dir, &st) != 0)
 		snprintf(err, len, "directory '%s': %s", dir, strerror(errno));
-	else if (!S_ISDIR(st.st_mode))
+	else if (!S_ISDIR(st.st_mode)) {
 		snprintf(err, len, "'%s' is not a directory", dir);
-	else if (strlen(base) > name_max(dir))
+		r = H5OUT_BAD_NAME;
+	} else if (strlen(base) > name_max(dir)) {
 		snprintf(err, len, "the file name is %zu bytes, more than the %zu its file system "
 			 "takes (%s)", strlen(base), name_max(dir), strerror(ENAMETOOLONG));
-	else if (access(dir, W_OK | X_OK) != 0)
+		r = H5OUT_BAD_NAME;
+	} else if (access(dir, W_OK | X_OK) != 0)
 		snprintf(err, len, "cannot write in directory '%s': %s", dir, strerror(errno));
 	else
 		r = 0;
@@ -181,10 +190,11 @@ h5out_check_path(const char *path, char *err, size_t len)
 {
 	if (!*path) {
 		snprintf(err, len, "the file name is empty");
-		return -1;
+		return H5OUT_BAD_NAME;
 	}
-	char *p = resolve(path, err, len);
-	int r = p ? check_resolved(p, err, len) : -1;
+	int kind;
+	char *p = resolve(path, err, len, &kind);
+	int r = p ? check_resolved(p, err, len) : kind;
 	free(p);
 	return r;
 }
@@ -228,7 +238,8 @@ h5out_create(const char *path, char *err, size_t len)
 	if (h5out_check_path(path, err, len) != 0)
 		return NULL;
 	h5out *h = calloc(1, sizeof *h);
-	if (!h || !(h->path = resolve(path, err, len)) || !(h->tmp = tmp_name(h->path))) {
+	int kind;
+	if (!h || !(h->path = resolve(path, err, len, &kind)) || !(h->tmp = tmp_name(h->path))) {
 		if (h)
 			free(h->path);
 		free(h);

@@ -38,9 +38,13 @@
 typedef struct h5out h5out;
 typedef struct h5series h5series;
 
-/* 0 when path may be written under the contract above, else -1 with the
- * reason in err[len] ("'x' exists and is a character device, not a regular
- * file; refusing to replace it"). */
+/* 0 when path may be written under the contract above, else, with the
+ * reason in err[len], H5OUT_BAD_NAME when the name itself is wrong (empty,
+ * too long, a directory, "'x' exists and is a character device, not a
+ * regular file; refusing to replace it": the commands exit 2) or
+ * H5OUT_CANNOT_WRITE when the place is (a missing directory, one we may
+ * not write in: exit 4, as a failed write). */
+enum { H5OUT_BAD_NAME = -1, H5OUT_CANNOT_WRITE = -2 };
 int h5out_check_path(const char *path, char *err, size_t len);
 h5out *h5out_create(const char *path, char *err, size_t len);
 /* Frees h, also on failure (then err[len] says why and no file is left --

@@ -137,10 +137,11 @@ int
 run_check_output(const char *opt, const char *path)
 {
 	char err[1024];
-	if (h5out_check_path(path, err, sizeof err) == 0)
-		return 0;
+	int r = h5out_check_path(path, err, sizeof err);
+	if (r == 0)
+		return EXIT_OK;
 	opts_error("%s '%s': %s", opt, path, err);
-	return -1;
+	return r == H5OUT_BAD_NAME ? EXIT_USAGE : EXIT_OUTPUT;
 }
 
 int

@@ -41,8 +41,11 @@ int run_write_stats(struct h5out *h, const ss_stepper_stats *st, double cpu_s);
  * case. */
 int run_commit(struct h5out *h, int failed, const char *opt, const char *path);
 
-/* The output path given as opt (-o), before any work: 0 when it may be
- * written (h5out.h's contract), else -1 after "OPT PATH: why". */
+/* The output path given as opt (-o), before any work: EXIT_OK when it may
+ * be written (h5out.h's contract), else, after "OPT 'PATH': why",
+ * EXIT_USAGE for a name that is wrong in itself (empty, a directory, a
+ * device, a FIFO, too long) or EXIT_OUTPUT for a place that cannot be
+ * written (no such directory, no permission). */
 int run_check_output(const char *opt, const char *path);
 
 /* The progress line of a sweep on stderr, at most twice a second (always

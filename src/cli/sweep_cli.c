@@ -46,23 +46,23 @@ sweep_stop_requested(void *data)
 int
 sweep_check_output(const char *out)
 {
-	if (run_check_output("-o", out) != 0)
-		return -1;
+	int r = run_check_output("-o", out);
+	if (r != EXIT_OK)
+		return r;
 	char *j = sweep_journal_path(out);
 	if (!j) {
 		opts_error("out of memory");
-		return -1;
+		return EXIT_USAGE;
 	}
 	const char *slash = strrchr(j, '/'), *base = slash ? slash + 1 : j;
 	char *dir = slash ? strndup(j, (size_t)(slash - j)) : strdup(".");
 	long m = dir ? pathconf(dir, _PC_NAME_MAX) : -1;
 	size_t nmax = m > 0 ? (size_t)m : NAME_MAX;
-	int r = 0;
 	if (strlen(base) > nmax) {
 		opts_error("-o '%s': the sweep's journal '%s' would be a name of %zu bytes, more "
 			   "than the %zu its file system takes; use a shorter -o", out, base,
 			   strlen(base), nmax);
-		r = -1;
+		r = EXIT_USAGE;
 	}
 	free(dir);
 	free(j);

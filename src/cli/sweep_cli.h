@@ -23,7 +23,7 @@ int sweep_stop_requested(void *data);
 
 /* -o out of a sweep, before any work: out under h5out.h's contract, and
  * its journal's name OUT.partial within the file system's longest name.
- * 0, or -1 after the message. */
+ * An exit code, as run_check_output's. */
 int sweep_check_output(const char *out);
 
 /* The journal of the output out: "OUT.partial"; transfer full, NULL when
