@@ -97,8 +97,8 @@ resolve(const char *path, char *err, size_t len, int *kind)
 	for (int hop = 0; cur; hop++) {
 		struct stat st;
 		if (lstat(cur, &st) != 0) {
-			if (errno == ENOENT)
-				return cur;   /* a new name: its directory is checked next */
+			if (errno == ENOENT || errno == ENAMETOOLONG)
+				return cur;   /* a new name (or too long): check_resolved says */
 			if (errno == ELOOP || errno == ENAMETOOLONG || errno == ENOTDIR)
 				*kind = H5OUT_BAD_NAME;
 			snprintf(err, len, "cannot look up '%s': %s", cur, strerror(errno));
@@ -151,7 +151,7 @@ check_resolved(const char *p, char *err, size_t len)
 				 "replace it", p, file_type(st.st_mode));
 			return H5OUT_BAD_NAME;
 		}
-	} else if (errno != ENOENT) {
+	} else if (errno != ENOENT && errno != ENAMETOOLONG) {
 		int e = errno;
 		snprintf(err, len, "cannot look up '%s': %s", p, strerror(e));
 		return e == ENOTDIR || e == ENAMETOOLONG || e == ELOOP ? H5OUT_BAD_NAME
