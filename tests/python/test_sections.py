@@ -68,14 +68,15 @@ def test_max_time_stops_cleanly_and_says_so(run, tmp_path):
 
 
 BAD = [
-    (["section", "--skip", "-1"], "--skip: expected a whole number >= 0"),
-    (["section", "--keep", "0"], "--keep: expected a whole number >= 1"),
+    (["section", "--skip", "-1"], "--skip: expected a whole number in 0..1e9"),
+    (["section", "--keep", "0"], "--keep: expected a whole number in 1..1e9"),
     (["section", "--max-time", "0"], "--max-time: expected a finite number > 0"),
     (["section", "--var", "V3"], "--var: expected one of X1 Y1 phi X2 V1 Z1 omega V2"),
     (["section", "--direction", "up"], "--direction: expected rising, falling or either"),
     (["section", "--h", "nan"], "--h: expected a finite number > 0"),
-    (["bifurcation", "--n", "0"], "--n: expected a whole number >= 1"),
-    (["bifurcation", "--v0-min", "0.02", "--v0-max", "0.01"], "--v0-max: expected a value >= --v0-min"),
+    (["bifurcation", "--n", "0"], "--n: expected a whole number in 1..1e8"),
+    # --v0-max < --v0-min is a descending sweep since issue 13; equal ends need --n 1
+    (["bifurcation", "--v0-min", "0.02", "--v0-max", "0.02"], "--n: 400 values need --v0-min != --v0-max"),
     (["bifurcation", "--threads", "0"], "--threads: expected a whole number >= 1"),
     (["bifurcation", "--start", "random"], "--start: expected zero or continue"),
     (["bifurcation", "--v0", "0.01"], "--v0: V0 is the swept parameter"),
