@@ -190,7 +190,7 @@ def test_reproduce_refuses_a_fifo_in_its_directory_before_computing(run, tmp_pat
     assert r.returncode == 2, r.stderr
     assert "fig5_bifurcation.h5" in r.stderr and "a FIFO" in r.stderr
     assert leftovers(out) == ["fig5_bifurcation.h5"]
-    r = run("reproduce", "--no-plots", "-q", "--out", "", timeout=60)
+    r = run("reproduce", "--no-plots", "-q", "--out", "", timeout=60, cwd=tmp_path)
     assert r.returncode == 2 and "--out" in r.stderr
 
 
@@ -200,7 +200,7 @@ def test_bad_output_name_refused_before_computing(run, tmp_path, cmd, kind):
     """Defect: -o '' and -o DIR ran the whole computation and only then
     failed (exit 4); the name is now checked first: exit 2 naming -o."""
     out = "" if kind == "empty" else tmp_path
-    r = run(*cheap(cmd, out), timeout=60)
+    r = run(*cheap(cmd, out), timeout=60, cwd=tmp_path)   # the old code's ".partial" here
     assert r.returncode == 2, (r.returncode, r.stderr)
     assert "-o ''" in r.stderr if kind == "empty" else "is a directory" in r.stderr
     assert leftovers(tmp_path) == []
