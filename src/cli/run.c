@@ -134,6 +134,17 @@ run_commit(struct h5out *h, int failed, const char *opt, const char *path)
 }
 
 int
+run_check_output(const char *opt, const char *path)
+{
+	char err[1024];
+	int r = h5out_check_path(path, err, sizeof err);
+	if (r == 0)
+		return EXIT_OK;
+	opts_error("%s '%s': %s", opt, path, err);
+	return r == H5OUT_BAD_NAME ? EXIT_USAGE : EXIT_OUTPUT;
+}
+
+int
 run_write_stats(struct h5out *h, const ss_stepper_stats *st, double cpu_s)
 {
 	int r = 0;
