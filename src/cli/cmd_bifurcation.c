@@ -111,24 +111,17 @@ settings_text(const ss_sweep_spec *sp, double vmin, double vmax)
 	char *s = malloc(cap);
 	if (!s)
 		return NULL;
-#define ADD(...) len += (size_t)snprintf(s + len, cap - len, __VA_ARGS__)
+#define ADD(...) len += (size_t)snprintf(s + len, len < cap ? cap - len : 0, __VA_ARGS__)
 	for (size_t i = 0; i < ss_params_count(); i++)
 		if (i != sp->param)
 			ADD("%s = %.17g\n", ss_params_name(i), ss_params_get(&sp->base, i));
 	ADD("swept = %s\nmin = %.17g\nmax = %.17g\nn = %zu\n", ss_params_name(sp->param), vmin,
 	    vmax, sp->n);
-	/* the values themselves (explicit lists need them; cheap for ranges) */
-	for (size_t i = 0; i < sp->n; i++) {
-		if (cap - len < 1024) {   /* room for this value and the rest */
-			char *bigger = realloc(s, cap *= 2);
-			if (!bigger) {
-				free(s);
-				return NULL;
-			}
-			s = bigger;
-		}
-		ADD("%s%.17g%s", i ? " " : "values = ", sp->values[i], i + 1 == sp->n ? "\n" : "");
-	}
+	/* the values themselves (an explicit list, or the range as computed),
+	 * as their digest: a header of a few KiB whatever n (journal.h) */
+	char digest[256];
+	journal_values_digest(sp->values, sp->n, digest, sizeof digest);
+	ADD("values = %s\n", digest);
 	ADD("method = %s\nh = %.17g\nrtol = %.17g\natol = %.17g\njacobian = %d\n",
 	    sp->type->name, sp->cfg.h, sp->cfg.rtol, sp->cfg.atol, sp->cfg.jac);
 	ADD("max_steps = %ld\nh_max = %.17g\n", sp->cfg.max_steps, sp->cfg.h_max);
@@ -140,6 +133,10 @@ settings_text(const ss_sweep_spec *sp, double vmin, double vmax)
 		ADD(" %.17g", sp->y0[i]);
 	ADD("\n");
 #undef ADD
+	if (len >= cap) {   /* ~1 KiB of settings: cannot happen */
+		free(s);
+		return NULL;
+	}
 	return s;
 }
 
@@ -505,10 +502,9 @@ bifurcation(int argc, char **argv, const char *command_line)
 	}
 	if (dist_size() > 1)   /* the appends of every rank: group commit (journal.h) */
 		journal_set_sync_interval(ctx.j, 1.0);
-	if (resume && !quiet)
-		fprintf(stderr, "bifurcation: resuming, %zu of %zu values already in %s\n",
-			journal_loaded(ctx.j), nn, jpath);
 	ctx.total_todo = sweep_todo(ctx.done, nn, todo);
+	sweep_journal_opened("bifurcation", "values", ctx.j, jpath, nn, ctx.total_todo, resume,
+			     quiet);
 	if (sp.start == SS_START_CONTINUE) {
 		/* the chain goes on from the last value done */
 		for (size_t i = nn; i-- > 0;)

@@ -771,10 +771,9 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	}
 	if (dist_size() > 1)   /* the appends of every rank: group commit (journal.h) */
 		journal_set_sync_interval(ctx.j, 1.0);
-	if (resume && !quiet)
-		fprintf(stderr, "lyapunov-sweep: resuming, %zu of %zu points already in %s\n",
-			journal_loaded(ctx.j), np, jpath);
 	ctx.total_todo = sweep_todo(ctx.done, np, todo);
+	sweep_journal_opened("lyapunov-sweep", "points", ctx.j, jpath, np, ctx.total_todo, resume,
+			     quiet);
 	farm.todo = todo;
 	ctx.progress = !quiet && isatty(STDERR_FILENO);
 	ctx.wall0 = run_wall_seconds();

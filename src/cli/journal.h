@@ -1,14 +1,77 @@
 /* journal.h -- the append-only checkpoint of a long sweep.
  *
  * A sweep writes each finished value as one fixed-size record to
- * FILE.h5.partial, flushed to disk (fdatasync) before the next is taken, so
- * a killed job loses at most the values under way.  The journal opens with
- * the sweep's full settings as text; a resume checks them line by line.
- * Each record ends with an FNV-1a checksum: a torn last record (the job
- * died mid-write) is detected and cut off.
+ * FILE.h5.partial; --resume reads the records back and computes only the
+ * values that have none.  The file, format 2:
  *
- * Record: index, status, found, kept, t_reached, cpu_seconds, y_end[8],
- * t[keep], y[keep][8] -- all as 8-byte fields.
+ *   u64 L | header text, L bytes | u64 FNV-1a of the text | record | record ...
+ *
+ * all integers and doubles in the machine's byte order.  The text is
+ * "stickslip sweep journal 2\n", then the build that wrote it (stickslip
+ * version, compiler, C library, byte order, record size: one "key = value"
+ * a line), then the caller's settings (everything the results depend on,
+ * %.17g; a long list of values appears as its count, ends and digest, so the
+ * header is a few KiB whatever the number of values).  A record is rec_len
+ * 8-byte fields, the first the value's index, and a 64-bit FNV-1a checksum
+ * of them.  The bifurcation's record: index, status, found, kept, t_reached,
+ * cpu_seconds, y_end[8], t[keep], y[keep][8].
+ *
+ * FAILURE CONTRACT (what a --resume finds after ...)
+ *
+ * - a kill, SIGKILL or a crash of the process: every record whose write(2)
+ *   returned is kept; only the values under way are computed again.  A
+ *   record the process died in the middle of writing is torn: shorter than
+ *   a record, at the end; it is cut off at the resume.
+ * - a power loss or a crash of the machine: every record appended before
+ *   the last fdatasync is kept.  By default that is after every record (a
+ *   power loss loses at most the value being written); with group commit
+ *   (journal_set_sync_interval: the master rank of an MPI job, 1 s) the
+ *   records of the last interval may be lost, and are computed again.  The
+ *   journal's name is on disk (directory fsync) before its first record.
+ *   A disk that acknowledges a flush it has not done voids this.
+ * - a full disk (or any failed write): the append fails (the sweep stops
+ *   with exit 4 and says so), the file is cut back to its last whole record
+ *   and stays a valid journal; free space, then resume.
+ * - a damaged record (a wrong checksum or an impossible index, anywhere in
+ *   the file): it is skipped, every other record is kept, and the resume
+ *   says on stderr how many records were damaged (their values are computed
+ *   again).  The file is compacted at once (the good records moved over the
+ *   damaged ones, then cut to length; every good record exists at least once
+ *   at every moment of it, and a duplicate left by a crash mid-compaction is
+ *   identical and read once), so a further resume finds a clean journal.
+ *   Damage that adds or removes bytes in the middle misaligns every record
+ *   after it: they are counted damaged and computed again.
+ * - a damaged header (its checksum): the resume is refused with a message
+ *   (exit 2), the file is left as it is; remove it to start again.
+ * - a concurrent run: the journal is locked (flock, exclusive, for as long
+ *   as it is open).  A second --resume of it is refused at once (exit 2,
+ *   naming the file and that another run holds it) and changes nothing; a
+ *   second run without --resume is refused because the file exists.  A new
+ *   journal is written under a temporary name (FILE.h5.partial.XXXXXX),
+ *   locked, and linked to its name only once its header is complete, so no
+ *   run ever sees a half-written header; a run killed during that can leave
+ *   the temporary file (empty or header only), safe to remove.  Lock and
+ *   link need a local file system or NFS v4 (flock over NFS is emulated
+ *   with fcntl locks since Linux 2.6.12).
+ * - a resume with other settings (options, values, record size): refused
+ *   with the first line that differs, now and in the journal (exit 2); the
+ *   journal is kept.
+ * - a resume by another build: refused, naming both.  A journal of another
+ *   format (format 1: before this header had versions) cannot be read by
+ *   this build.  A different stickslip version, compiler or C library is
+ *   refused too, not warned about: the steppers' results are bitwise
+ *   reproducible only within one build (a new stickslip may change a
+ *   stepper, a new libm its last bits), the finished file names one
+ *   stickslip_version in its provenance, and the promise of --resume is the
+ *   file an uninterrupted run would have written; a file mixing two builds
+ *   would break that silently.  The journal is kept: finish the sweep with
+ *   the build that wrote it, or remove the file.  Not in the header, so not
+ *   checked: the SUNDIALS and GSL versions (libstickslip does not report
+ *   them) and two builds of one stickslip version from different sources.
+ *
+ * Messages that begin "cannot " (journal_open*) are input/output errors
+ * (exit 4, sweep_journal_failed); the others are the user's to resolve
+ * (exit 2).
  */
 #ifndef SS_CLI_JOURNAL_H
 #define SS_CLI_JOURNAL_H
@@ -18,22 +81,28 @@
 
 typedef struct journal journal;
 
+/* The journal format this build reads and writes (the header's first line). */
+#define JOURNAL_FORMAT 2
+
 /* Open path for a sweep whose settings are `header` with n values of
- * `keep` crossings.  resume = 0: the file must not exist (else -1 with a
- * message); resume = 1: an existing journal is read (its header must equal
- * `header`), a missing one is created.  For every valid record, load() is
- * called (it may be NULL).  Returns NULL with err[len] on failure. */
+ * `keep` crossings.  resume = 0: the file must not exist (else NULL with a
+ * message); resume = 1: an existing journal is read (its build and header
+ * must equal this build's and `header`), a missing one is created.  For
+ * every valid record, load() is called once per index (it may be NULL).
+ * The journal is locked until journal_close.  Returns NULL with err[len] on
+ * failure (the file is then left as it was, but for a torn tail). */
 journal *journal_open(const char *path, const char *header, size_t n, long keep, int resume,
 		      void (*load)(const ss_sweep_result *r, void *data), void *data,
 		      char *err, size_t len);
 
-/* Append a result and flush it to disk; 0 or -1 (errno set). */
+/* Append a result and flush it to disk; 0 or -1 (errno set; the file is
+ * then cut back to its last whole record). */
 int journal_append(journal *j, const ss_sweep_result *r);
 
 /* The same journal for any sweep: records of rec_len doubles (the
- * checksum comes on top), the first the value's index (< n).  load() gets
- * each valid record.  journal_open above is this with the bifurcation's
- * record (journal_sweep_encode). */
+ * checksum comes on top), the first the value's index (an integer < n).
+ * load() gets each valid record.  journal_open above is this with the
+ * bifurcation's record (journal_sweep_encode). */
 journal *journal_open_records(const char *path, const char *header, size_t n, size_t rec_len,
 			      int resume, void (*load)(const double *rec, void *data), void *data,
 			      char *err, size_t len);
@@ -46,6 +115,12 @@ size_t journal_sweep_fields(long keep);
 void journal_sweep_encode(long keep, const ss_sweep_result *r, double *rec);
 void journal_sweep_decode(long keep, const double *rec, ss_sweep_result *r);
 
+/* A list of values in a header: "count, first, last, FNV-1a of their bits"
+ * into out[len] (no newline), so that a header does not grow with n and a
+ * different list still differs.  FNV-1a's 64 bits make an accidental
+ * collision of two lists a 2^-64 event. */
+void journal_values_digest(const double *v, size_t n, char *out, size_t len);
+
 /* Group commit: fdatasync after an append only when `seconds` have passed
  * since the last one (0, the default: after every append).  A record is
  * written (write(2)) at once either way, so a killed or interrupted process
@@ -55,10 +130,15 @@ void journal_sweep_decode(long keep, const double *rec, ss_sweep_result *r);
  * which would cap the job at ~250 values a second. */
 void journal_set_sync_interval(journal *j, double seconds);
 
-/* Number of records read at open. */
+/* What journal_open found: the values read back (distinct indices), the
+ * records skipped as damaged (their values are to be computed again; the
+ * file has been compacted), and the bytes of a torn last record cut off. */
 size_t journal_loaded(const journal *j);
+size_t journal_damaged(const journal *j);
+size_t journal_torn_bytes(const journal *j);
 
-/* Close; remove the file when `remove_file` (the sweep completed). */
+/* Close (and unlock); remove the file when `remove_file` (the sweep
+ * completed).  NULL is accepted. */
 void journal_close(journal *j, int remove_file);
 
 #endif

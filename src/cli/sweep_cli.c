@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "dist.h"
+#include "journal.h"
 #include "opts.h"
 #include "run.h"
 #include "sweep_cli.h"
@@ -58,6 +59,25 @@ sweep_journal_failed(const char *err)
 	/* "cannot create/repair" (journal.c): the disk; anything else (the file
 	 * is another sweep's, or no journal): the options */
 	return strstr(err, "cannot ") ? EXIT_OUTPUT : EXIT_USAGE;
+}
+
+void
+sweep_journal_opened(const char *command, const char *unit, const journal *j, const char *path,
+		     size_t n, size_t todo, int resume, int quiet)
+{
+	if (!resume)
+		return;
+	size_t bad = journal_damaged(j), torn = journal_torn_bytes(j);
+	if (bad)
+		fprintf(stderr, "%s: %zu damaged record%s in %s skipped (the file is repaired); "
+			"their %s are computed again\n", command, bad, bad == 1 ? "" : "s", path,
+			unit);
+	if (torn && !quiet)
+		fprintf(stderr, "%s: a torn last record (%zu bytes, a write cut short) cut off "
+			"from %s\n", command, torn, path);
+	if (!quiet)
+		fprintf(stderr, "%s: resumed %zu of %zu %s from the journal %s; computing %zu\n",
+			command, journal_loaded(j), n, unit, path, todo);
 }
 
 size_t
