@@ -44,3 +44,13 @@ test('test_expo4', executable('test_expo4', 'test_expo4.c',
     dependencies: [stickslip_dep, libm],
     build_by_default: true),
   suite: 'c', timeout: 40)
+
+# The sweep journal (src/cli/journal.c, compiled in: it belongs to the CLI,
+# not the library) against the failure contract in its header: records
+# read back bitwise, a damaged one skipped, a torn tail cut, a damaged
+# header, other settings or builds refused, the lock.
+test('test_journal', executable('test_journal', 'test_journal.c', '../../src/cli/journal.c',
+    include_directories: include_directories('../../src/cli'),
+    dependencies: [stickslip_dep, libm],
+    build_by_default: true),
+  suite: 'c', timeout: 30)
