@@ -78,7 +78,7 @@ fnv1a_more(uint64_t h, const void *p, size_t len)
 static uint64_t
 fnv1a(const void *p, size_t len)
 {
-	return fnv1a_more(1469598103934665603ULL, p, len);
+	return fnv1a_more(14695981039346656037ULL, p, len);
 }
 
 void
