@@ -235,3 +235,22 @@ def test_a_resume_by_another_build_is_refused_naming_both(exe, run, tmp_path):
     assert "another build" in r.stderr and f"stickslip = {ours}" in r.stderr \
         and f"stickslip = {theirs}" in r.stderr, r.stderr
     assert journal.read_bytes() == bytes(data) and not out.exists()
+
+
+def test_a_resume_with_other_values_is_refused(exe, run, tmp_path):
+    """An explicit --values list is in the header as its count, ends and
+    digest: a list differing in one middle value (same count and ends) is
+    refused, the journal kept.  Catches a header digest that misses the
+    values between the ends."""
+    vals = [0.005, 0.01, 0.015, 0.02, 0.025, 0.03, 0.04, 0.05]
+    base = [a for a in SMALL if a not in ("--v0-min", "0.005", "--v0-max", "0.05")]
+    base = base[:1] + base[3:]   # without --n 8
+    args = base + ["--values", ",".join(map(repr, vals))]
+    out = tmp_path / "v.h5"
+    journal, _ = interrupted(exe, args, out, 1)
+    before = journal.read_bytes()
+    vals[3] = 0.0200000000000001
+    r = run(*base, "--values", ",".join(map(repr, vals)), "--resume", "-o", out)
+    assert r.returncode == 2 and "settings differ" in r.stderr and "values = 8 values" in r.stderr, \
+        r.stderr
+    assert journal.read_bytes() == before and not out.exists()
