@@ -340,7 +340,7 @@ patch_header(const char *path, const char *from, const char *to)
 		return;
 	}
 	memcpy(at, to, strlen(to));
-	uint64_t h = 1469598103934665603ULL;   /* FNV-1a, as journal.c */
+	uint64_t h = 14695981039346656037ULL;   /* FNV-1a, as journal.c */
 	for (size_t i = 0; i < hl; i++) {
 		h ^= (unsigned char)b[8 + i];
 		h *= 1099511628211ULL;
