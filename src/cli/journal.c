@@ -184,9 +184,10 @@ free_journal(journal *j)
 }
 
 /* The build part of the header, after the first line: what, besides the
- * settings, decides the bits of a result (journal.h). */
+ * settings, decides the bits of a result (journal.h).  The record size
+ * comes after the settings (it follows from them). */
 static void
-build_text(size_t rec_bytes, char *out, size_t len)
+build_text(char *out, size_t len)
 {
 	const uint64_t probe = 1;
 	unsigned char first;
@@ -203,9 +204,8 @@ build_text(size_t rec_bytes, char *out, size_t len)
 #else
 	const char *libc = "unknown";
 #endif
-	snprintf(out, len, "stickslip = %s\ncompiler = %s\nlibc = %s\nbyte_order = %s\n"
-		 "record = %zu bytes\n", ss_version(), cc, libc,
-		 first ? "little-endian" : "big-endian", rec_bytes);
+	snprintf(out, len, "stickslip = %s\ncompiler = %s\nlibc = %s\nbyte_order = %s\n",
+		 ss_version(), cc, libc, first ? "little-endian" : "big-endian");
 }
 
 /* The first line where a and b differ, quoted, into out[len]; returns its
@@ -506,17 +506,20 @@ journal_open_records(const char *path, const char *header, size_t n, size_t rec_
 	j->n = n;
 	j->rec_doubles = rec_len + 1;
 	j->buf = malloc(j->rec_doubles * sizeof(double));
-	char build[1024];
-	build_text(j->rec_doubles * sizeof(double), build, sizeof build);
+	char build[1024], record[64];
+	build_text(build, sizeof build);
 	char magic[64];
 	snprintf(magic, sizeof magic, MAGIC_PREFIX "%d\n", JOURNAL_FORMAT);
-	size_t hlen = strlen(magic) + strlen(build) + strlen(header);
+	snprintf(record, sizeof record, "record = %zu bytes\n", j->rec_doubles * sizeof(double));
+	size_t hlen = strlen(magic) + strlen(build) + strlen(record) + strlen(header);
 	if (!j->buf || !(full = malloc(hlen + 1))) {
 		snprintf(err, len, "out of memory");
 		free_journal(j);
 		return NULL;
 	}
-	snprintf(full, hlen + 1, "%s%s%s", magic, build, header);
+	/* the record size last: a difference in the settings that changes it is
+	 * found, and named, first */
+	snprintf(full, hlen + 1, "%s%s%s%s", magic, build, header, record);
 	if (hlen > HEADER_MAX) {   /* a caller's bug: settings are a few KiB */
 		snprintf(err, len, "cannot create '%s': its header would be %zu bytes, over the "
 			 "limit of %zu", path, hlen, HEADER_MAX);

@@ -8,20 +8,23 @@
  *
  * all integers and doubles in the machine's byte order.  The text is
  * "stickslip sweep journal 2\n", then the build that wrote it (stickslip
- * version, compiler, C library, byte order, record size: one "key = value"
- * a line), then the caller's settings (everything the results depend on,
- * %.17g; a long list of values appears as its count, ends and digest, so the
- * header is a few KiB whatever the number of values).  A record is rec_len
+ * version, compiler, C library, byte order: one "key = value" a line), then
+ * the caller's settings (everything the results depend on, %.17g; a long
+ * list of values appears as its count, ends and digest, so the header is a
+ * few KiB whatever the number of values), then the record size.  A record is rec_len
  * 8-byte fields, the first the value's index, and a 64-bit FNV-1a checksum
  * of them.  The bifurcation's record: index, status, found, kept, t_reached,
  * cpu_seconds, y_end[8], t[keep], y[keep][8].
  *
- * FAILURE CONTRACT (what a --resume finds after ...)
+ * FAILURE CONTRACT (what a --resume finds after ...).  A resume says
+ * "resumed K of N values from the journal FILE; computing M" (N - K = M);
+ * --resume with no journal starts one.
  *
- * - a kill, SIGKILL or a crash of the process: every record whose write(2)
- *   returned is kept; only the values under way are computed again.  A
- *   record the process died in the middle of writing is torn: shorter than
- *   a record, at the end; it is cut off at the resume.
+ * - an interrupt (SIGINT, SIGTERM), a kill, SIGKILL or a crash of the
+ *   process: every record whose write(2) returned is kept; only the values
+ *   under way are computed again.  A record the process died in the middle
+ *   of writing is torn: shorter than a record, at the end; it is cut off at
+ *   the resume (which says so unless -q).
  * - a power loss or a crash of the machine: every record appended before
  *   the last fdatasync is kept.  By default that is after every record (a
  *   power loss loses at most the value being written); with group commit
@@ -29,9 +32,9 @@
  *   records of the last interval may be lost, and are computed again.  The
  *   journal's name is on disk (directory fsync) before its first record.
  *   A disk that acknowledges a flush it has not done voids this.
- * - a full disk (or any failed write): the append fails (the sweep stops
- *   with exit 4 and says so), the file is cut back to its last whole record
- *   and stays a valid journal; free space, then resume.
+ * - a full disk (or any failed write or fdatasync): the append fails, the
+ *   sweep stops with exit 4 and says so; a partial record is cut back to the
+ *   last whole one, so the file stays a valid journal; free space, resume.
  * - a damaged record (a wrong checksum or an impossible index, anywhere in
  *   the file): it is skipped, every other record is kept, and the resume
  *   says on stderr how many records were damaged (their values are computed
@@ -50,9 +53,9 @@
  *   journal is written under a temporary name (FILE.h5.partial.XXXXXX),
  *   locked, and linked to its name only once its header is complete, so no
  *   run ever sees a half-written header; a run killed during that can leave
- *   the temporary file (empty or header only), safe to remove.  Lock and
- *   link need a local file system or NFS v4 (flock over NFS is emulated
- *   with fcntl locks since Linux 2.6.12).
+ *   the temporary file (empty or header only), safe to remove.  This needs
+ *   a file system with hard links and locks: local ones, or NFS (where
+ *   Linux has emulated flock with fcntl locks since 2.6.12).
  * - a resume with other settings (options, values, record size): refused
  *   with the first line that differs, now and in the journal (exit 2); the
  *   journal is kept.

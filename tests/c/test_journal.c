@@ -363,7 +363,8 @@ test_other_settings_and_builds(void)
 	      && strstr(err, "'skip = 100' in the journal"), "other settings: %s", err);
 	journal_close(j, 0);
 	j = journal_open_records(path, HEADER, NVAL, REC + 1, 1, load, &l, err, sizeof err);
-	CHECK(!j && strstr(err, "record"), "another record size: %s", err);
+	CHECK(!j && strstr(err, "settings differ") && strstr(err, "record = "),
+	      "another record size: %s", err);
 	journal_close(j, 0);
 
 	/* another stickslip version: the same length, so only the text differs */
