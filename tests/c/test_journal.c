@@ -26,8 +26,13 @@
  *     journal at once: exactly one gets it, every other is told it is in
  *     use (none sees a half-written header).  Catches two runs that both
  *     compute every value, and the create path racing a resume.
- *  7. a header as large as n = 1e8 would have made it (values as a digest):
- *     a few KiB.  Catches a header that grows with n.
+ *  7. the values digest: bounded in length for 1e6 values, and changed by
+ *     one ulp of one value.  Catches a header that grows with n, or a digest
+ *     blind to the values between the ends.
+ *  8. a full disk (RLIMIT_FSIZE in a child: the write that crosses it is cut
+ *     short, the next fails with EFBIG): the append fails, and the file is
+ *     back at its last whole record, a valid journal with nothing torn.
+ *     Catches an append that leaves a partial record behind.
  */
 #include <errno.h>
 #include <dirent.h>
@@ -36,6 +41,7 @@
 #include <signal.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -513,6 +519,47 @@ test_header_size(void)
 	free(v);
 }
 
+/* 8 */
+static void
+test_full_disk(void)
+{
+	char path[512], err[1024];
+	loaded l;
+	off_t h = 0;
+	path_of("full.partial", path, sizeof path);
+	write_journal(path, order, 0, &h);
+	pid_t pid = fork();
+	if (pid == 0) {
+		char e[1024];
+		signal(SIGXFSZ, SIG_IGN);   /* EFBIG instead of the signal */
+		journal *j = journal_open_records(path, HEADER, NVAL, REC, 1, NULL, NULL, e, sizeof e);
+		struct rlimit rl = { (rlim_t)h + 2 * rec_bytes + rec_bytes / 2,
+				     (rlim_t)h + 2 * rec_bytes + rec_bytes / 2 };
+		if (!j || setrlimit(RLIMIT_FSIZE, &rl) != 0)
+			_exit(12);
+		double rec[REC];
+		int fails = 0;
+		for (int r = 0; r < 3; r++) {
+			fill(order[r], rec);
+			fails += journal_append_record(j, rec) != 0;
+		}
+		journal_close(j, 0);
+		_exit(fails == 1 ? 0 : 11);
+	}
+	int status = 0;
+	waitpid(pid, &status, 0);
+	CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0,
+	      "the third append past the limit must fail, the first two not (status %d)", status);
+	CHECK(file_size(path) == h + 2 * (off_t)rec_bytes,
+	      "after a failed append: %lld bytes, want the last whole record's end %lld",
+	      (long long)file_size(path), (long long)(h + 2 * (off_t)rec_bytes));
+	journal *j = reopen(path, HEADER, &l, err, sizeof err);
+	CHECK(j && journal_loaded(j) == 2 && journal_torn_bytes(j) == 0 && l.bad_content == 0,
+	      "after a full disk: %s loaded %zu torn %zu", err, j ? journal_loaded(j) : 0,
+	      j ? journal_torn_bytes(j) : 0);
+	journal_close(j, 1);
+}
+
 int
 main(void)
 {
@@ -529,6 +576,7 @@ main(void)
 	test_other_settings_and_builds();
 	test_lock();
 	test_header_size();
+	test_full_disk();
 	char cmd[512];
 	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
 	if (system(cmd) != 0)
