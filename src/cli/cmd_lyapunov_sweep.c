@@ -78,7 +78,8 @@ COMMON_USAGE_MODEL
 "  --threads N       worker threads, >= 1 (default: all cores; under\n"
 "                    mpirun/srun per rank: the cores it is bound to); the\n"
 "                    results do not depend on N, nor on the number of ranks\n"
-"  --resume          continue the interrupted sweep in FILE.h5.partial\n"
+"  --resume          continue the interrupted sweep in FILE.h5.partial (same\n"
+"                    options and build; refused while another run holds it)\n"
 "Spectrum (as 'stickslip lyapunov'):\n"
 "  --t-transient T   time before the tangent starts, >= 0 (default 5e3)\n"
 "  --t-total T       averaging time, a multiple of dt-ortho (default 5e3)\n"
@@ -791,10 +792,9 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	}
 	if (dist_size() > 1)   /* the appends of every rank: group commit (journal.h) */
 		journal_set_sync_interval(ctx.j, 1.0);
-	if (resume && !quiet)
-		fprintf(stderr, "lyapunov-sweep: resuming, %zu of %zu points already in %s\n",
-			journal_loaded(ctx.j), np, jpath);
 	ctx.total_todo = sweep_todo(ctx.done, np, todo);
+	sweep_journal_opened("lyapunov-sweep", "points", ctx.j, jpath, np, ctx.total_todo, resume,
+			     quiet);
 	farm.todo = todo;
 	ctx.progress = !quiet && isatty(STDERR_FILENO);
 	ctx.wall0 = run_wall_seconds();
