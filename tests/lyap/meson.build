@@ -10,6 +10,7 @@ lyap_tests = [
   'test_lyap_fixedpoint',
   'test_lyap_methods',
   'test_orbit',
+  'test_lyap_stats',   # running estimates, batch means and error bars, row by row
 ]
 foreach t : lyap_tests
   test(t, executable(t, t + '.c', dependencies: [stickslip_dep, libm]),
