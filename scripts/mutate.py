@@ -296,25 +296,42 @@ def check_applies(m):
     return n
 
 
+def failed_names(text):
+    """The failing meson tests and pytest node ids in a command's output."""
+    names = []
+    for line in text.splitlines():
+        w = line.split()
+        if len(w) >= 4 and "/" in w[0] and w[0][0].isdigit() and (
+                "FAIL" in w or "TIMEOUT" in w):
+            names.append(w[w.index("/", 1) + 1] if "/" in w[1:] else w[2])
+        elif line.startswith("FAILED ") or line.startswith("ERROR "):
+            names.append(w[1].split("::")[-1])
+    return sorted(set(names))
+
+
 def tests_for(m, build, python, timeout, log):
-    """(caught, why): run the selection; the first failure stops it."""
+    """(caught, why): run the selection; the first failing command stops it."""
     sel = SEL[m["sel"]]
+    cmds = []
     if sel["meson"]:
-        rc, _ = run(["meson", "test", "-C", str(build), "--no-rebuild", "--print-errorlogs",
-                     *sel["meson"]], timeout=timeout, log=log)
-        if rc is None:
-            return True, "timeout (C)"
-        if rc != 0:
-            return True, "C: " + ",".join(sel["meson"])
+        cmds.append(("C", ["meson", "test", "-C", str(build), "--no-rebuild", "--print-errorlogs",
+                           *sel["meson"]], None))
     if sel["py"]:
         env = dict(os.environ, STICKSLIP_EXE=str(build / "src/cli/stickslip"),
                    PYTHONPATH=str(ROOT / "python"))
-        rc, _ = run([python, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *sel["py"]],
-                    timeout=timeout, env=env, log=log)
+        cmds.append(("pytest", [python, "-m", "pytest", "-x", "-q", "-rfE", "-p", "no:cacheprovider",
+                                *sel["py"]], env))
+    out = build / "mutate-last.out"
+    for kind, cmd, env in cmds:
+        with open(out, "w") as f:
+            rc, _ = run(cmd, timeout=timeout, env=env, log=f)
+        text = out.read_text(errors="replace")
+        log.write(text)
+        log.flush()
         if rc is None:
-            return True, "timeout (pytest)"
+            return True, f"timeout ({kind})"
         if rc != 0:
-            return True, "pytest"
+            return True, f"{kind}: " + (", ".join(failed_names(text)) or f"exit {rc}")
     return False, ""
 
 
