@@ -26,6 +26,8 @@
  * 3. Lorenz (chaotic): no stable orbit; with t_quiet the search gives up
  *    (or runs out) and says SS_ORBIT_NONE -- the unstable periodic orbits
  *    Newton may find there must be rejected.
+ *    3b. The same for a Hopf cycle with one direction of multiplier 1.27:
+ *    weakly unstable, which Lorenz's orbits (|mu| ~ 4) do not probe.
  * 4. The sliding model at V0 = 0.015 (Table 1: periodic): the search from
  *    zero finds the 5-crossing cycle of period 101.9 (not the 10-crossing
  *    double traversal its multiplier -0.935 suggests first); its Floquet
@@ -248,6 +250,35 @@ test_lorenz(void)
 	ss_orbit_result_free(r);
 }
 
+/* 3b. A Hopf cycle with one weakly unstable direction, u' = +0.05 u: its
+ * multipliers are 1, e^(-2 T) and e^(0.05 T) = 1.27 (T = 2 pi / 1.3).
+ * Newton finds the cycle (u = 0 exactly on it) but it is not an attractor:
+ * the search must reject it and report none.  A stability test that lets a
+ * multiplier a little outside the unit circle pass (Lorenz's unstable
+ * orbits, |mu| ~ 4, do not show that) accepts it as periodic.  u starts
+ * at 1e-9, so within t_search = 150 it grows only to 2e-6: the state stays
+ * near the cycle, where Newton's candidates come from. */
+static void
+test_hopf_unstable(void)
+{
+	hopf_p p = { 1, { -0.05 } };
+	ss_system sys = { hopf_rhs, hopf_jac, 3, &p, NULL };
+	ss_stepper_config sc, oc;
+	configs(&sc, &oc);
+	ss_orbit_spec sp;
+	spec_for(&sp, 1);
+	sp.t_search = 150;
+	double y0[3] = { 0.5, 0, 1e-9 };
+	ss_orbit_result *r = NULL;
+	char msg[1024];
+	int st = ss_orbit_spectrum(&sys, NULL, ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp,
+				   3.0, 0, y0, &r, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS && r && r->kind == SS_ORBIT_NONE,
+	      "hopf with an unstable direction (multiplier %.3f): status %d kind %s (%s)",
+	      exp(0.05 * 2 * M_PI / OMEGA), st, r ? ss_orbit_kind_name(r->kind) : "-", msg);
+	ss_orbit_result_free(r);
+}
+
 static void
 test_model(void)
 {
@@ -427,6 +458,7 @@ main(void)
 	test_hopf(2, a2, 1);
 	test_focus();
 	test_lorenz();
+	test_hopf_unstable();
 	test_model();
 	test_progress();
 	test_bad_spec();
