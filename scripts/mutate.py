@@ -39,7 +39,8 @@ caught), 0 otherwise.
 Usage (from the repository root; Python 3 stdlib only):
   .venv/bin/python scripts/mutate.py --list          the mutants, checked to apply
   .venv/bin/python scripts/mutate.py                 all of them (~25 min on 2 cores)
-  .venv/bin/python scripts/mutate.py --only L1,L2    some
+  .venv/bin/python scripts/mutate.py --only LY1,LY2  some
+  .venv/bin/python scripts/mutate.py --only LY1 --sel lyapfile   with another selection
   .venv/bin/python scripts/mutate.py --build-dir build-mut --timeout 300
 docs/testing.md says more.
 """
@@ -114,7 +115,7 @@ MUTANTS = [
       "rhs: eq. (9) tanh^2 instead of tanh^3", "model"),
     M("MD8", "src/model.c", "if (n > 0) {   /* eq. (9): no contact", "if (n >= 0) {   /* eq. (9): no contact",
       "rhs: contact test n >= 0", "model",
-      equivalent="at n == 0 exactly th = tanh(0) = 0, so fr = 0 either way"),
+      equivalent="at n == 0 exactly th = tanh(0) = 0, so fr = 0 either way (at most the sign of a zero)"),
     M("MD9", "src/model.c", "JE(SS_OMEGA, SS_Y1) = p->c2;", "JE(SS_OMEGA, SS_Y1) = -p->c2;",
       "Jacobian: d omega'/dY1 sign", "model"),
     M("MD10", "src/model.c", "JE(SS_V2, SS_PHI) += p->e2 * dg * fk;", "JE(SS_V2, SS_PHI) = p->e2 * dg * fk;",
@@ -146,8 +147,9 @@ MUTANTS = [
     M("EV5", "src/event.c", "\t\t\tif (side == 1)\n\t\t\t\tfa *= 0.5;",
       "\t\t\tif (side == 1)\n\t\t\t\tfa *= 1.0;",
       "locator: plain regula falsi (no Illinois halving)", "event",
-      equivalent="only the convergence speed: regula falsi still converges to the same "
-                 "few-ulp bracket within the 100 iterations, and the far end is returned"),
+      equivalent="only the convergence speed: with the bisection fallback plain regula falsi "
+                 "still closes the bracket to its 4 ulps within the 100 iterations, so event "
+                 "times move only inside the locator's stated accuracy"),
     # --- sections (src/section.c)
     M("SE1", "src/section.c", "if (r.found++ >= sp->skip)", "if (r.found++ > sp->skip)",
       "section skips one crossing too many", "section"),
@@ -351,6 +353,8 @@ def main():
     ap.add_argument("--timeout", type=float, default=300, help="seconds per test command")
     ap.add_argument("--log", default=None, help="build and test output (default BUILD/mutate.log)")
     ap.add_argument("--no-baseline", action="store_true", help="skip the unmutated run")
+    ap.add_argument("--sel", choices=sorted(SEL),
+                    help="run this selection instead of each mutant's own (to see which tests catch it)")
     a = ap.parse_args()
     ids = [m["id"] for m in MUTANTS]
     assert len(set(ids)) == len(ids), "duplicate mutant ids"
@@ -375,6 +379,8 @@ def main():
             print("unknown mutant ids:", ", ".join(unknown))
             return 2
         todo = [m for m in MUTANTS if m["id"] in want]
+    if a.sel:
+        todo = [dict(m, sel=a.sel) for m in todo]
     dirty = sorted({m["file"] for m in todo if not git_clean(m["file"])})
     if dirty:
         print("uncommitted changes in", ", ".join(dirty), "-- commit or stash them first")
