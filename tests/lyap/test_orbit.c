@@ -270,7 +270,7 @@ test_hopf_unstable(void)
 	sp.t_search = 150;
 	double y0[3] = { 0.5, 0, 1e-9 };
 	ss_orbit_result *r = NULL;
-	char msg[1024];
+	char msg[1024] = "";
 	int st = ss_orbit_spectrum(&sys, NULL, ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp,
 				   3.0, 0, y0, &r, msg, sizeof msg);
 	CHECK(st == SS_SUCCESS && r && r->kind == SS_ORBIT_NONE,
