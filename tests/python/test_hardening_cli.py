@@ -18,6 +18,8 @@ import h5py
 import numpy as np
 import pytest
 
+from stickslip_tools.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "python"))
 
@@ -101,7 +103,7 @@ def test_section_at_the_bounds_sums_correctly(run, tmp_path):
     assert r.returncode == 0, r.stderr
     assert "skip + keep = 2000000000" in r.stderr
     with h5py.File(out) as f:
-        assert f["/section"].attrs["status"] == "short"
+        assert text(f["/section"].attrs["status"]) == "short"
 
 
 # ---- 3, 4: what -o may name ----
@@ -163,13 +165,13 @@ def test_symlink_is_written_through(run, tmp_path):
     assert r.returncode == 0, r.stderr
     assert os.path.islink(link) and os.readlink(link) == "d/target.h5"
     with h5py.File(tmp_path / "d" / "target.h5") as f:
-        assert f.attrs["kind"] == "trajectory"
+        assert text(f.attrs["kind"]) == "trajectory"
     (tmp_path / "d" / "target.h5").write_bytes(b"old")   # an existing target: replaced
     r = run("section", "--skip", "0", "--keep", "1", "--max-time", "10", "-q", "-o", link)
     assert r.returncode == 0, r.stderr
     assert os.path.islink(link)
     with h5py.File(tmp_path / "d" / "target.h5") as f:
-        assert f.attrs["kind"] == "section"
+        assert text(f.attrs["kind"]) == "section"
     os.mkfifo(tmp_path / "d" / "fifo")
     os.symlink("d/fifo", tmp_path / "tofifo")
     r = run("trajectory", "--t-end", "1", "-q", "-o", tmp_path / "tofifo")
@@ -216,7 +218,7 @@ def test_longest_legal_name_is_written(run, tmp_path):
     assert r.returncode == 0, r.stderr
     assert leftovers(tmp_path) == [name]
     with h5py.File(tmp_path / name) as f:
-        assert f.attrs["kind"] == "trajectory"
+        assert text(f.attrs["kind"]) == "trajectory"
     r = run("trajectory", "--t-end", "1", "-q", "-o", tmp_path / ("b" + name))
     assert r.returncode == 2, r.stderr
     assert "File name too long" in r.stderr and "256 bytes" in r.stderr
@@ -333,7 +335,7 @@ def test_descending_bifurcation(run, tmp_path):
     assert r.returncode == 0, r.stderr
     with h5py.File(out) as f:
         np.testing.assert_array_equal(f["/bifurcation/v0"][:], [0.03, 0.025, 0.02])
-        assert f.attrs["sweep_direction"] == "descending"
+        assert text(f.attrs["sweep_direction"]) == "descending"
         assert (f.attrs["v0_min"], f.attrs["v0_max"]) == (0.02, 0.03)
         assert (f.attrs["v0_first"], f.attrs["v0_last"]) == (0.03, 0.02)
     from stickslip_tools import plot_bifurcation

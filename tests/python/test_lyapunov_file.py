@@ -41,6 +41,8 @@ import h5py
 import numpy as np
 import pytest
 
+from stickslip_tools.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
+
 EPS = np.finfo(float).eps
 ARGS = ["--v0", "0.025", "--t-transient", "50", "--t-total", "50", "--dt-ortho", "0.25",
         "--blocks", "7", "--running", "200", "--z", "3"]
@@ -54,7 +56,7 @@ def trace_run(exe, tmp_path_factory):
     assert r.returncode == 0, r.stderr
     with h5py.File(out) as f:
         g = f["lyapunov"]
-        return {k: g[k][:] for k in g} | {"attrs": dict(g.attrs)}
+        return {k: g[k][:] for k in g} | {"attrs": {k: text(v) for k, v in g.attrs.items()}}
 
 
 def cumulative(d):
