@@ -475,7 +475,11 @@ def run_case(exe, case, rundir, sanitized):
         problems.append("exit 130 without an interrupt")
     if rc != 0 and not err.strip():
         problems.append(f"exit {rc} without a message on stderr")
-    if rc == 2 and not any(b in err for b in case.blame if isinstance(b, str) and b) \
+    # exit 2 names what it refuses: an option, or the argument ("unexpected
+    # argument 'x'"); any option of the command counts (a derived bound
+    # names the option it bounds, which may be a default)
+    named = [a for a in case.args if isinstance(a, str) and len(a) >= 2] + sorted(case.blame)
+    if rc == 2 and not any(b in err for b in named) \
             and not re.search(r"(^|[\s'(])(-[a-zA-Z]\b|--[a-z0-9-]+)", err):
         problems.append("exit 2 but the message names no option")
 
