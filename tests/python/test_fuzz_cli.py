@@ -438,8 +438,12 @@ def h5_readable(path):
         return False
 
 
+_last_err = ""
+
+
 def run_case(exe, case, rundir, sanitized):
-    """Run one case; returns (exit code or a description, list of problems)."""
+    """Run one case; returns (exit code or "hang", list of problems, time taken)."""
+    global _last_err
     before = snapshot(rundir)
     argv = [exe, case.cmd, *case.args]
     t0 = time.monotonic()
@@ -457,8 +461,10 @@ def run_case(exe, case, rundir, sanitized):
         except subprocess.TimeoutExpired:
             p.kill()
             out, err = p.communicate()
+            _last_err = err.decode(errors="replace")
             return "hang", [f"hang: no exit {GRACE:g} s after SIGINT (sent at {TIMEOUT:g} s)"], ""
     err = err.decode(errors="replace")
+    _last_err = err
     rc = p.returncode
     elapsed = time.monotonic() - t0
     if rc < 0:
@@ -590,3 +596,210 @@ def test_fuzz_cli(exe, tmp_path, options):
     print(summary)
     assert not failures, f"{len(failures)} of {n} fuzz runs broke the contract " \
         f"(rerun one with STICKSLIP_FUZZ_CASE=I):\n" + "\n".join(failures) + "\n" + summary
+
+
+# --- the systematic part: each known edge on every command that has it ------------------
+# The random cases above hit an edge on one command at a time; these go
+# through the edges that have broken before (issue 13's list) on every
+# command, each with the checks of run_case and the expectation noted.
+
+def run_table(exe, tmp_path, rows, title):
+    """rows: (cmd, args, setup kind/name or None, expect(rc, err, rundir) -> problem or None)."""
+    with open(exe, "rb") as f:
+        sanitized = b"__asan_init" in f.read()
+    failures, codes = [], collections.Counter()
+    for i, (cmd, args, node, expect) in enumerate(rows):
+        rundir = tmp_path / f"row{i:03d}"
+        rundir.mkdir()
+        setup, special = [], {}
+        if node:
+            kind, name = node
+            setup.append(make_special(rundir, kind, name))
+            if kind not in ("file", "garbage"):
+                special[name] = kind
+        case = Case(i, cmd, args, setup, [title], {"-o", "--output"}, special)
+        rc, problems, took = run_case_full(exe, case, rundir, sanitized)
+        codes[rc] += 1
+        if not problems and expect:
+            p = expect(rc, case.err, rundir)
+            if p:
+                problems.append(p)
+        if problems:
+            failures.append(f"{command_text(exe, case, rundir)}\n    exit {rc} after {took}: "
+                            + "; ".join(problems))
+    summary = f"{title}: {len(rows)} runs, exit codes {dict(sorted(codes.items(), key=str))}, " \
+              f"{len(failures)} failing"
+    sys.stderr.write("\n" + summary + "\n")
+    assert not failures, f"{len(failures)} of {len(rows)} runs failed:\n" + "\n".join(failures)
+
+
+def run_case_full(exe, case, rundir, sanitized):
+    """run_case, keeping stderr on the case for the expectations."""
+    rc, problems, took = run_case(exe, case, rundir, sanitized)
+    case.err = _last_err
+    return rc, problems, took
+
+
+def with_output(cmd, out, extra=()):
+    """BASE[cmd] with -o (or reproduce's --out) set to out, extra appended."""
+    args = list(BASE[cmd])
+    o = "--out" if cmd == "reproduce" else "-o"
+    args[args.index(o) + 1] = out
+    return args + list(extra)
+
+
+H5_COMMANDS = [c for c in BASE if c != "reproduce"]
+# Settings that make each run take minutes: an -o that cannot be written must
+# be refused before this work, not after (exit 4 within TIMEOUT).
+LONG = {"trajectory": ["--t-end", "1e5"], "section": ["--max-time", "1e6", "--keep", "100000"],
+        "bifurcation": ["--n", "100", "--skip", "1000"],
+        "lyapunov": ["--t-total", "1e5", "--t-transient", "1e4"],
+        "fixed-point": [], "lyapunov-sweep": ["--n", "50", "--t-total", "1e4"]}
+
+
+def test_edges_integers(exe, tmp_path, options):
+    """Defects: an integer option near 2^61..2^63 overflowing a size or a
+    sum (bifurcation --keep 2^61: keep * 9 * 8 bytes wraps, a segfault;
+    section --keep 2^63-1: skip + keep, a signed overflow), accepted
+    negatives.  Any exit in the contract is fine; crashes, sanitizer
+    reports, hangs and leftovers are not."""
+    values = ["9223372036854775807", "2305843009213693952", "4611686018427387904",
+              "1152921504606846976", "-1", "0"]
+    rows = []
+    for cmd in H5_COMMANDS:
+        for o, k in sorted(KINDS.items()):
+            if o in options[cmd] and k in ("int0", "int1"):
+                for v in values:
+                    rows.append((cmd, set_option(BASE[cmd], o, v), None, None))
+    run_table(exe, tmp_path, rows, "integer edges")
+
+
+REPRODUCE_BAD_OUT = ("empty", "fifo", "device-null", "existing-file", "file-as-dir",
+                     "dangling-symlink", "name-256", "long-path")
+
+
+def test_edges_output_paths(exe, tmp_path, options):
+    """Defects: -o onto a FIFO, a device node or a symlink replaced by a
+    regular file (the rename of the temporary over it), a journal left
+    behind when -o is a directory, a crash on an odd path."""
+    rows = []
+    for cmd in BASE:
+        for label, value, node in OUTPUTS:
+            # a valid --out DIR runs reproduce to the timeout: only the bad ones
+            if cmd == "reproduce" and label not in REPRODUCE_BAD_OUT:
+                continue
+            rows.append((cmd, with_output(cmd, value),
+                         (node, value.split("/")[0]) if node else None, None))
+    run_table(exe, tmp_path, rows, "output paths")
+
+
+def test_unwritable_output_refused_before_computing(exe, tmp_path):
+    """Defect: -o '' or -o DIR (or a missing directory, a name too long)
+    found out only when the result is renamed into place, after all the
+    work: the run must end with exit 4 (or 2) before TIMEOUT, not be
+    interrupted there."""
+    def refused(rc, err, d):
+        return None if rc in (2, 4) else f"exit {rc}: expected 2 or 4 before any computing"
+    rows = []
+    for cmd in H5_COMMANDS:
+        for label, value, node in [("empty", "", None), ("dir", "d.h5", "dir"),
+                                   ("missing-dir", "no/such/x.h5", None),
+                                   ("name-256", "n" * 253 + ".h5", None),
+                                   ("fifo", "f.h5", "fifo")]:
+            rows.append((cmd, with_output(cmd, value, LONG[cmd]),
+                         (node, value) if node else None, refused))
+    run_table(exe, tmp_path, rows, "unwritable -o")
+
+
+def test_long_file_names_are_written(exe, tmp_path):
+    """Defect: a legal name of 246-255 characters refused because the
+    temporary name (NAME.tmp-PID) is longer than NAME_MAX = 255."""
+    def written(rc, err, d):
+        return None if rc == 0 else f"exit {rc}: a legal file name must be written"
+    rows = [(cmd, with_output(cmd, "n" * (n - 3) + ".h5"), None, written)
+            for cmd in H5_COMMANDS for n in (246, 250, 255)]
+    run_table(exe, tmp_path, rows, "long names")
+
+
+def test_documented_defaults_are_accepted(exe, tmp_path, options):
+    """Defect: an option refusing the value its own --help gives as the
+    default (--max-steps 1e7: 'expected a whole number').  The default may
+    make the run long: then SIGINT at TIMEOUT and exit 130 is fine; exit 2
+    is not."""
+    def accepted(rc, err, d):
+        return f"exit 2: the documented default refused: {err.strip()[:200]}" if rc == 2 \
+            else None
+    rows = []
+    for cmd in H5_COMMANDS:   # reproduce's only default is its --out directory
+        r = subprocess.run([exe, cmd, "--help"], capture_output=True, text=True, timeout=30)
+        text = re.sub(r"\n {4,}", " ", r.stdout)   # one line per option
+        for m in re.finditer(r"^  (--[a-z0-9-]+) .*?\(default ([^,;)\s]+)[,;)\s]", text, re.M):
+            o, v = m.group(1), m.group(2)
+            if o in DEFAULT_DEPENDS or (cmd, o) == ("bifurcation", "--v0") or not re.match(r"^[-+0-9.e]+$|^[A-Za-z][A-Za-z0-9-]*$", v):
+                continue
+            rows.append((cmd, set_option(BASE[cmd], o, v), None, accepted))
+    assert len(rows) > 20, rows
+    run_table(exe, tmp_path, rows, "documented defaults")
+
+
+# Defaults that hold only with other settings: --blocks' is "32, or
+# T/dt-ortho when that is smaller"; --n2 belongs to --param2 (and its
+# "(default 10)" is on --param2's line); bifurcation's shared Model help
+# lists --v0, but V0 is the swept parameter there (refused, rightly).
+DEFAULT_DEPENDS = {"--blocks", "--n2", "--param2"}
+
+
+def test_every_command_takes_quiet(exe, tmp_path):
+    """Defect: a command without -q/--quiet (fixed-point), so a script that
+    passes -q to every command gets exit 2."""
+    def ok(rc, err, d):
+        return None if rc == 0 else f"exit {rc}: -q/--quiet refused: {err.strip()[:200]}"
+    rows = []
+    for cmd in H5_COMMANDS:
+        base = [a for a in BASE[cmd] if a != "-q"]
+        rows += [(cmd, base + ["-q"], None, ok), (cmd, base + ["--quiet"], None, ok)]
+    run_table(exe, tmp_path, rows, "-q everywhere")
+
+
+# Lists that strtok would read as the right count by skipping an empty field.
+EMPTY_FIELDS = ["0,,0,0,0,0,0,0,0", ",0,0,0,0,0,0,0,0", "0,0,0,0,0,0,0,0,", "0,0,0,0,0,0,0,0,,"]
+
+
+def test_lists_with_empty_fields_refused(exe, tmp_path, options):
+    """Defect: --y0 '0,,0,0,0,0,0,0,0' (9 fields, one empty) or --values
+    '0.01,,0.02' accepted as if the empty field were not there."""
+    def refused(rc, err, d):
+        return None if rc == 2 else f"exit {rc}: a list with an empty field must be refused"
+    rows = []
+    for cmd in H5_COMMANDS:
+        if "--y0" in options[cmd]:
+            rows += [(cmd, BASE[cmd] + ["--y0", v], None, refused) for v in EMPTY_FIELDS]
+    rows += [("bifurcation", BASE["bifurcation"] + ["--values", v], None, refused)
+             for v in ("0.01,,0.02", ",0.01", "0.01,", "0.01,0.02,,")]
+    run_table(exe, tmp_path, rows, "empty list fields")
+
+
+# Options that contradict each other: the run must refuse (exit 2, naming
+# both), not quietly use one of them.
+CONFLICTS = [
+    ("bifurcation", ["--values", "0.01,0.02", "--n", "5"]),
+    ("bifurcation", ["--values", "0.01,0.02", "--v0-min", "0.03"]),
+    ("bifurcation", ["--values", "0.01,0.02", "--v0-max", "0.03"]),
+    ("bifurcation", ["--v0", "0.02"]),   # the swept parameter set as well
+    ("bifurcation", ["--set", "v0=0.02"]),
+    ("bifurcation", ["--start", "continue", "--threads", "2"]),
+    ("lyapunov-sweep", ["--v0", "0.02"]),   # the swept v0
+    ("lyapunov-sweep", ["--param", "mu0", "--param2", "mu0", "--from", "0.3", "--to", "0.4",
+                        "--from2", "0.3", "--to2", "0.4"]),
+    ("trajectory", ["--v0", "0.01", "--set", "v0=0.02"]),
+    ("trajectory", ["--eps", "1e-4", "--set", "eps=1e-3"]),
+]
+
+
+def test_conflicting_options_refused(exe, tmp_path):
+    """Defect: two options that say different things and one silently wins
+    (--values and --n: the --n ignored)."""
+    def refused(rc, err, d):
+        return None if rc == 2 else f"exit {rc}: conflicting options must be refused (exit 2)"
+    rows = [(cmd, BASE[cmd] + extra, None, refused) for cmd, extra in CONFLICTS]
+    run_table(exe, tmp_path, rows, "conflicts")
