@@ -28,6 +28,14 @@ Each case runs alone in its own directory and must:
   - when it is still running at TIMEOUT: answer SIGINT with exit 130 within
     GRACE seconds, leaving nothing behind (no answer: a hang).
 
+Then the systematic part (test_edges_* and the tests after them): each
+edge that has broken before, on every command that has it -- integer
+options at 2^60..2^63 - 1, -1 and 0; every special -o path; an unwritable
+-o refused before the work (exit 4 before TIMEOUT); legal names of 246-255
+characters written; every default that --help documents accepted as a
+value; -q on every command; lists with an empty field refused; options that
+contradict each other refused.
+
 A failure prints the command exactly (shell-quoted, with the setup of its
 directory) so that it can be rerun; STICKSLIP_FUZZ_CASE=I runs case I only.
 The closing line counts the runs by exit code and by mutation category.
@@ -549,7 +557,7 @@ def test_help_lists_options(options):
             assert o in KINDS, f"{cmd} {o}: a new option? give it a kind in KINDS"
 
 
-def test_base_settings_are_valid_and_short(exe, tmp_path, options):
+def test_base_settings_are_valid_and_short(exe, tmp_path, options, pytestconfig):
     """The BASE settings must succeed quickly, else every case measures them."""
     for cmd, args in BASE.items():
         if cmd == "reproduce":
@@ -563,7 +571,16 @@ def test_base_settings_are_valid_and_short(exe, tmp_path, options):
         assert time.monotonic() - t < TIMEOUT, cmd
 
 
-def test_fuzz_cli(exe, tmp_path, options):
+def say(pytestconfig, text):
+    """A line in the log even when the test passes (pytest captures print)."""
+    tr = pytestconfig.pluginmanager.get_plugin("terminalreporter")
+    if tr is not None:
+        tr.write_line(text)
+    else:
+        sys.stderr.write(text + "\n")
+
+
+def test_fuzz_cli(exe, tmp_path, options, pytestconfig):
     with open(exe, "rb") as f:
         sanitized = b"__asan_init" in f.read()
     names = list(BASE)
@@ -592,8 +609,7 @@ def test_fuzz_cli(exe, tmp_path, options):
                f"{dict(sorted(codes.items(), key=str))}, {crashes} crashes, {hangs} hangs, "
                f"{len(failures)} failing\n  mutations: "
                + ", ".join(f"{k} {v}" for k, v in sorted(cats.items())))
-    sys.stderr.write("\n" + summary + "\n")
-    print(summary)
+    say(pytestconfig, "\n" + summary)
     assert not failures, f"{len(failures)} of {n} fuzz runs broke the contract " \
         f"(rerun one with STICKSLIP_FUZZ_CASE=I):\n" + "\n".join(failures) + "\n" + summary
 
@@ -603,7 +619,7 @@ def test_fuzz_cli(exe, tmp_path, options):
 # through the edges that have broken before (issue 13's list) on every
 # command, each with the checks of run_case and the expectation noted.
 
-def run_table(exe, tmp_path, rows, title):
+def run_table(exe, tmp_path, rows, title, pytestconfig=None):
     """rows: (cmd, args, setup kind/name or None, expect(rc, err, rundir) -> problem or None)."""
     with open(exe, "rb") as f:
         sanitized = b"__asan_init" in f.read()
@@ -629,7 +645,8 @@ def run_table(exe, tmp_path, rows, title):
                             + "; ".join(problems))
     summary = f"{title}: {len(rows)} runs, exit codes {dict(sorted(codes.items(), key=str))}, " \
               f"{len(failures)} failing"
-    sys.stderr.write("\n" + summary + "\n")
+    if pytestconfig is not None:
+        say(pytestconfig, "\n" + summary)
     assert not failures, f"{len(failures)} of {len(rows)} runs failed:\n" + "\n".join(failures)
 
 
@@ -657,7 +674,7 @@ LONG = {"trajectory": ["--t-end", "1e5"], "section": ["--max-time", "1e6", "--ke
         "fixed-point": [], "lyapunov-sweep": ["--n", "50", "--t-total", "1e4"]}
 
 
-def test_edges_integers(exe, tmp_path, options):
+def test_edges_integers(exe, tmp_path, options, pytestconfig):
     """Defects: an integer option near 2^61..2^63 overflowing a size or a
     sum (bifurcation --keep 2^61: keep * 9 * 8 bytes wraps, a segfault;
     section --keep 2^63-1: skip + keep, a signed overflow), accepted
@@ -671,14 +688,14 @@ def test_edges_integers(exe, tmp_path, options):
             if o in options[cmd] and k in ("int0", "int1"):
                 for v in values:
                     rows.append((cmd, set_option(BASE[cmd], o, v), None, None))
-    run_table(exe, tmp_path, rows, "integer edges")
+    run_table(exe, tmp_path, rows, "integer edges", pytestconfig)
 
 
 REPRODUCE_BAD_OUT = ("empty", "fifo", "device-null", "existing-file", "file-as-dir",
                      "dangling-symlink", "name-256", "long-path")
 
 
-def test_edges_output_paths(exe, tmp_path, options):
+def test_edges_output_paths(exe, tmp_path, options, pytestconfig):
     """Defects: -o onto a FIFO, a device node or a symlink replaced by a
     regular file (the rename of the temporary over it), a journal left
     behind when -o is a directory, a crash on an odd path."""
@@ -690,10 +707,10 @@ def test_edges_output_paths(exe, tmp_path, options):
                 continue
             rows.append((cmd, with_output(cmd, value),
                          (node, value.split("/")[0]) if node else None, None))
-    run_table(exe, tmp_path, rows, "output paths")
+    run_table(exe, tmp_path, rows, "output paths", pytestconfig)
 
 
-def test_unwritable_output_refused_before_computing(exe, tmp_path):
+def test_unwritable_output_refused_before_computing(exe, tmp_path, pytestconfig):
     """Defect: -o '' or -o DIR (or a missing directory, a name too long)
     found out only when the result is renamed into place, after all the
     work: the run must end with exit 4 (or 2) before TIMEOUT, not be
@@ -708,20 +725,20 @@ def test_unwritable_output_refused_before_computing(exe, tmp_path):
                                    ("fifo", "f.h5", "fifo")]:
             rows.append((cmd, with_output(cmd, value, LONG[cmd]),
                          (node, value) if node else None, refused))
-    run_table(exe, tmp_path, rows, "unwritable -o")
+    run_table(exe, tmp_path, rows, "unwritable -o", pytestconfig)
 
 
-def test_long_file_names_are_written(exe, tmp_path):
+def test_long_file_names_are_written(exe, tmp_path, pytestconfig):
     """Defect: a legal name of 246-255 characters refused because the
     temporary name (NAME.tmp-PID) is longer than NAME_MAX = 255."""
     def written(rc, err, d):
         return None if rc == 0 else f"exit {rc}: a legal file name must be written"
     rows = [(cmd, with_output(cmd, "n" * (n - 3) + ".h5"), None, written)
             for cmd in H5_COMMANDS for n in (246, 250, 255)]
-    run_table(exe, tmp_path, rows, "long names")
+    run_table(exe, tmp_path, rows, "long names", pytestconfig)
 
 
-def test_documented_defaults_are_accepted(exe, tmp_path, options):
+def test_documented_defaults_are_accepted(exe, tmp_path, options, pytestconfig):
     """Defect: an option refusing the value its own --help gives as the
     default (--max-steps 1e7: 'expected a whole number').  The default may
     make the run long: then SIGINT at TIMEOUT and exit 130 is fine; exit 2
@@ -739,7 +756,7 @@ def test_documented_defaults_are_accepted(exe, tmp_path, options):
                 continue
             rows.append((cmd, set_option(BASE[cmd], o, v), None, accepted))
     assert len(rows) > 20, rows
-    run_table(exe, tmp_path, rows, "documented defaults")
+    run_table(exe, tmp_path, rows, "documented defaults", pytestconfig)
 
 
 # Defaults that hold only with other settings: --blocks' is "32, or
@@ -749,7 +766,7 @@ def test_documented_defaults_are_accepted(exe, tmp_path, options):
 DEFAULT_DEPENDS = {"--blocks", "--n2", "--param2"}
 
 
-def test_every_command_takes_quiet(exe, tmp_path):
+def test_every_command_takes_quiet(exe, tmp_path, pytestconfig):
     """Defect: a command without -q/--quiet (fixed-point), so a script that
     passes -q to every command gets exit 2."""
     def ok(rc, err, d):
@@ -758,14 +775,14 @@ def test_every_command_takes_quiet(exe, tmp_path):
     for cmd in H5_COMMANDS:
         base = [a for a in BASE[cmd] if a != "-q"]
         rows += [(cmd, base + ["-q"], None, ok), (cmd, base + ["--quiet"], None, ok)]
-    run_table(exe, tmp_path, rows, "-q everywhere")
+    run_table(exe, tmp_path, rows, "-q everywhere", pytestconfig)
 
 
 # Lists that strtok would read as the right count by skipping an empty field.
 EMPTY_FIELDS = ["0,,0,0,0,0,0,0,0", ",0,0,0,0,0,0,0,0", "0,0,0,0,0,0,0,0,", "0,0,0,0,0,0,0,0,,"]
 
 
-def test_lists_with_empty_fields_refused(exe, tmp_path, options):
+def test_lists_with_empty_fields_refused(exe, tmp_path, options, pytestconfig):
     """Defect: --y0 '0,,0,0,0,0,0,0,0' (9 fields, one empty) or --values
     '0.01,,0.02' accepted as if the empty field were not there."""
     def refused(rc, err, d):
@@ -776,7 +793,7 @@ def test_lists_with_empty_fields_refused(exe, tmp_path, options):
             rows += [(cmd, BASE[cmd] + ["--y0", v], None, refused) for v in EMPTY_FIELDS]
     rows += [("bifurcation", BASE["bifurcation"] + ["--values", v], None, refused)
              for v in ("0.01,,0.02", ",0.01", "0.01,", "0.01,0.02,,")]
-    run_table(exe, tmp_path, rows, "empty list fields")
+    run_table(exe, tmp_path, rows, "empty list fields", pytestconfig)
 
 
 # Options that contradict each other: the run must refuse (exit 2, naming
@@ -796,10 +813,10 @@ CONFLICTS = [
 ]
 
 
-def test_conflicting_options_refused(exe, tmp_path):
+def test_conflicting_options_refused(exe, tmp_path, pytestconfig):
     """Defect: two options that say different things and one silently wins
     (--values and --n: the --n ignored)."""
     def refused(rc, err, d):
         return None if rc == 2 else f"exit {rc}: conflicting options must be refused (exit 2)"
     rows = [(cmd, BASE[cmd] + extra, None, refused) for cmd, extra in CONFLICTS]
-    run_table(exe, tmp_path, rows, "conflicts")
+    run_table(exe, tmp_path, rows, "conflicts", pytestconfig)
