@@ -25,7 +25,6 @@ Each test's docstring names the defect it would catch.
 import os
 import random
 import re
-import shutil
 import signal
 import struct
 import subprocess
