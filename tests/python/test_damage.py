@@ -43,6 +43,13 @@ TOOL_TIMEOUT = 20.0
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
+def say(pytestconfig, text):
+    """A line in the log even when the test passes (pytest captures print)."""
+    tr = pytestconfig.pluginmanager.get_plugin("terminalreporter")
+    if tr is not None:
+        tr.write_line(text)
+
+
 def tool(name, *args, cwd, timeout=None):
     """(exit code or "hang", stderr) of `python -m stickslip_tools.NAME args`."""
     env = dict(os.environ, PYTHONPATH=str(ROOT / "python"), MPLBACKEND="Agg")
@@ -129,7 +136,7 @@ def judge(label, rc, err, d, png, src_name):
 
 
 @pytest.mark.parametrize("kind", list(SOURCES))
-def test_damaged_file_is_read_or_refused(originals, tmp_path, kind):
+def test_damaged_file_is_read_or_refused(originals, tmp_path, kind, pytestconfig):
     """Defects: a reader that hangs on a damaged file (h5py reading a root
     attribute of a file with bytes flipped past the first 2 KiB), one that
     dies with a bare traceback, or one that writes a PNG from garbage and
@@ -151,10 +158,12 @@ def test_damaged_file_is_read_or_refused(originals, tmp_path, kind):
                      f"PYTHONPATH={ROOT / 'python'} {sys.executable} -m "
                      f"stickslip_tools.{tool_name} {f.name} -o out.png]"
                      for p in judge(label, rc, err, d, png, f.name)]
+    say(pytestconfig, f"\ndamage: {tool_name} on {i + 1} damaged {kind} files, "
+                      f"{len(problems)} problems")
     assert not problems, f"{tool_name} on damaged {kind} files:\n" + "\n".join(problems)
 
 
-def test_report_on_damaged_trajectory(originals, tmp_path):
+def test_report_on_damaged_trajectory(originals, tmp_path, pytestconfig):
     """Defect: report hanging or crashing on a scene whose data file is
     damaged; it must mark the scene (exit 0, report.md says so) or refuse
     with a message."""
@@ -186,6 +195,8 @@ def test_report_on_damaged_trajectory(originals, tmp_path):
             problems.append(f"{label}: exit {rc} without a message{where}")
         if list(d.glob("*.tmp-*")) or list(d.glob(".*.tmp*")):
             problems.append(f"{label}: temporaries left: {sorted(p.name for p in d.iterdir())}")
+    say(pytestconfig, f"\ndamage: report on {i + 1} damaged trajectory files, "
+                      f"{len(problems)} problems")
     assert not problems, "report on damaged trajectory files:\n" + "\n".join(problems)
 
 
@@ -324,7 +335,7 @@ def resume_case(exe, tmp_path, journal, label, keep):
 
 
 @pytest.mark.parametrize("how", ["sigint", "sigkill"])
-def test_damaged_journal_resume(exe, tmp_path, sweep, how):
+def test_damaged_journal_resume(exe, tmp_path, sweep, how, pytestconfig):
     """Defects: a resume that drops every record after a damaged one (the
     read stops at the first bad checksum and the file is cut there), that
     counts a duplicated record twice, that crashes or silently restarts on
@@ -337,6 +348,8 @@ def test_damaged_journal_resume(exe, tmp_path, sweep, how):
         d = tmp_path / f"j{i:02d}"
         d.mkdir()
         problems += resume_case(exe, d, damaged, f"{how}, {label}", keep)
+    say(pytestconfig, f"\ndamage: {i + 1} damaged journals ({how}) resumed, "
+                      f"{len(problems)} problems")
     assert not problems, f"resume from damaged journals ({how}):\n" + "\n".join(problems)
 
 
@@ -446,7 +459,7 @@ def sweep_flips(kind, src, d, offsets):
 
 
 @pytest.mark.parametrize("kind", ["trajectory", "section", "bifurcation"])
-def test_every_metadata_field_flipped(originals, tmp_path, kind):
+def test_every_metadata_field_flipped(originals, tmp_path, kind, pytestconfig):
     """Defect: a reader that hangs (h5py reading a root attribute of a
     trajectory file with one address byte flipped) or dies with a traceback
     on a file damaged in one byte of its metadata."""
@@ -457,8 +470,8 @@ def test_every_metadata_field_flipped(originals, tmp_path, kind):
     hangs = sorted(o for o, r in res.items() if r == "hang")
     crashes = sorted((o, r) for o, r in res.items() if r.startswith("crash"))
     counts = collections_counter(r.split(":")[0] for r in res.values())
-    sys.stderr.write(f"\n{kind}: {len(res)} one-byte flips at 8-aligned offsets "
-                     f"{offsets[0]}..{offsets[-1]}: {dict(counts)}\n")
+    say(pytestconfig, f"\ndamage: {kind}: {len(res)} one-byte flips at 8-aligned offsets "
+                      f"{offsets[0]}..{offsets[-1]}: {dict(counts)}")
     problems = []
     if hangs:
         # the real tool on the first one, as a user would run it
