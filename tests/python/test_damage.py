@@ -55,7 +55,8 @@ def tool(name, *args, cwd, timeout=None):
     env = dict(os.environ, PYTHONPATH=str(ROOT / "python"), MPLBACKEND="Agg")
     try:
         r = subprocess.run([sys.executable, "-m", f"stickslip_tools.{name}", *map(str, args)],
-                           cwd=cwd, capture_output=True, text=True, timeout=timeout or TOOL_TIMEOUT, env=env)
+                           cwd=cwd, capture_output=True, text=True,
+                           timeout=timeout or TOOL_TIMEOUT, env=env)
     except subprocess.TimeoutExpired as e:
         err = e.stderr.decode(errors="replace") if isinstance(e.stderr, bytes) else (e.stderr or "")
         return "hang", err
@@ -100,7 +101,8 @@ def damages(size, rng):
                     lambda b, offs=offs: bytes(x ^ 0xFF if i in set(offs) else x
                                                for i, x in enumerate(b))))
     z = rng.randrange(2048, max(2049, size - 4096))
-    out.append((f"zero4096@{z}", lambda b, z=z: b[:z] + bytes(min(4096, len(b) - z)) + b[z + 4096:]))
+    out.append((f"zero4096@{z}",
+                lambda b, z=z: b[:z] + bytes(min(4096, len(b) - z)) + b[z + 4096:]))
     out.append(("append-garbage", lambda b: b + bytes(rng.getrandbits(8) for _ in range(3000))))
     return out
 

@@ -752,7 +752,8 @@ def test_documented_defaults_are_accepted(exe, tmp_path, options, pytestconfig):
         text = re.sub(r"\n {4,}", " ", r.stdout)   # one line per option
         for m in re.finditer(r"^  (--[a-z0-9-]+) .*?\(default ([^,;)\s]+)[,;)\s]", text, re.M):
             o, v = m.group(1), m.group(2)
-            if o in DEFAULT_DEPENDS or (cmd, o) == ("bifurcation", "--v0") or not re.match(r"^[-+0-9.e]+$|^[A-Za-z][A-Za-z0-9-]*$", v):
+            if o in DEFAULT_DEPENDS or (cmd, o) == ("bifurcation", "--v0") \
+                    or not re.match(r"^[-+0-9.e]+$|^[A-Za-z][A-Za-z0-9-]*$", v):
                 continue
             rows.append((cmd, set_option(BASE[cmd], o, v), None, accepted))
     assert len(rows) > 20, rows
