@@ -258,7 +258,7 @@ OUTPUTS = [
     ("name-246", "n" * 243 + ".h5", None), ("name-250", "n" * 247 + ".h5", None),
     ("name-255", "n" * 252 + ".h5", None), ("name-256", "n" * 253 + ".h5", None),
     ("unicode", "\u00e9t\u00e9-\U0001f642.h5", None), ("newline", "a\nb.h5", None),
-    ("dash", "-o", None), ("long-path", "/".join(["d"] * 2100) + "/x.h5", None),
+    ("dash", "-o", None), ("long-path", "/".join(["d" * 200] * 25) + "/x.h5", None),   # > PATH_MAX
 ]
 JOURNAL_NODES = ["dir", "fifo", "null", "zero", "symlink", "dangling", "garbage", "file"]
 
