@@ -87,7 +87,7 @@ def run_main(main) -> None:
     except BrokenPipeError:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         sys.exit(EXIT_OK)
-    except OSError as e:
+    except (OSError, RuntimeError) as e:
         # the last resort for a read of a damaged input that no reader
         # turned into its own message: a message and status 2, no traceback
         print(f"python -m {main.__module__}: {e}", file=sys.stderr)

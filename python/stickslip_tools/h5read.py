@@ -26,6 +26,13 @@ import numpy as np
 
 SIGNATURE = b"\x89HDF\r\n\x1a\n"
 
+# What h5py raises on a damaged file, by where HDF5 noticed: OSError for
+# most reads, RuntimeError while iterating (attributes, links) or on a
+# failed checksum there, KeyError for a damaged object header ("message not
+# aligned"), ValueError / TypeError for impossible shapes and types.  A
+# reader catches these around its whole read and names the file.
+READ_ERRORS = (OSError, RuntimeError, KeyError, ValueError, TypeError)
+
 # Seconds the probe of an old-format file may take: it reads every
 # attribute and every dataset's shape, which for a sound file of any size
 # stickslip writes takes well under a second here; a minute leaves room for
@@ -96,7 +103,7 @@ def open_file(path, error=OSError):
         _probe(path, error)
     try:
         return h5py.File(path, "r")
-    except OSError as e:
+    except READ_ERRORS as e:
         raise error(f"{path}: not a readable HDF5 file ({e})") from None
 
 

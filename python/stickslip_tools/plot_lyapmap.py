@@ -32,7 +32,7 @@ import numpy as np
 
 from . import EXIT_USAGE
 from ._cli import add_common, h5_parser, overwrites_input, run_main, write_figure
-from .h5read import open_file, text
+from .h5read import READ_ERRORS, open_file, text
 
 PROG = "python -m stickslip_tools.plot_lyapmap"
 GROUP = "lyapunov_sweep"
@@ -70,34 +70,35 @@ class LyapMap:
 
 
 def read_lyapmap(path) -> LyapMap:
-    import h5py
-
     path = Path(path)
     f = open_file(path, LyapMapError)
-    with f:
-        if GROUP not in f:
-            kind = text(f.attrs.get("kind", "?"))
-            raise LyapMapError(f"{path}: not a `stickslip lyapunov-sweep` file "
-                               f"(no /{GROUP}; kind = {kind})")
-        g = f[GROUP]
-        attrs = {k: text(v) for k, v in f.attrs.items()}
-        group = {k: text(v) for k, v in g.attrs.items()}
-        try:
-            lam = g["lambda_max"][...]
-            exps, zb = g["exponents"][...], g["zero_band"][...]
-            two = "p2" in g
-            # the zero band of the exponent that is lambda_max
-            idx = np.argmax(np.where(np.isfinite(exps), exps, -np.inf), axis=-1)
-            zb_max = np.take_along_axis(zb, idx[..., None], axis=-1)[..., 0]
-            zb_max = np.where(np.isfinite(lam), zb_max, np.nan)
-            return LyapMap(path, group.get("p1_name", "p1"), g["p1"][:],
-                           group.get("p2_name") if two else None, g["p2"][:] if two else None,
-                           lam, g["lambda_max_stderr"][...], zb_max, g["n_positive"][...],
-                           g["status"][...], attrs, group)
-        except KeyError as e:
-            raise LyapMapError(f"{path}: /{GROUP} lacks a dataset ({e})") from None
-        except (OSError, ValueError) as e:   # a damaged chunk fails its checksum
-            raise LyapMapError(f"{path}: cannot read /{GROUP} ({e})") from None
+    try:
+        with f:
+            if GROUP not in f:
+                kind = text(f.attrs.get("kind", "?"))
+                raise LyapMapError(f"{path}: not a `stickslip lyapunov-sweep` file "
+                                   f"(no /{GROUP}; kind = {kind})")
+            g = f[GROUP]
+            attrs = {k: text(v) for k, v in f.attrs.items()}
+            group = {k: text(v) for k, v in g.attrs.items()}
+            try:
+                lam = g["lambda_max"][...]
+                exps, zb = g["exponents"][...], g["zero_band"][...]
+                two = "p2" in g
+                # the zero band of the exponent that is lambda_max
+                idx = np.argmax(np.where(np.isfinite(exps), exps, -np.inf), axis=-1)
+                zb_max = np.take_along_axis(zb, idx[..., None], axis=-1)[..., 0]
+                zb_max = np.where(np.isfinite(lam), zb_max, np.nan)
+                return LyapMap(path, group.get("p1_name", "p1"), g["p1"][:],
+                               group.get("p2_name") if two else None, g["p2"][:] if two else None,
+                               lam, g["lambda_max_stderr"][...], zb_max, g["n_positive"][...],
+                               g["status"][...], attrs, group)
+            except KeyError as e:
+                raise LyapMapError(f"{path}: /{GROUP} lacks a dataset ({e})") from None
+    except LyapMapError:
+        raise
+    except READ_ERRORS as e:   # a damaged file: a failed checksum, an unreadable header
+        raise LyapMapError(f"{path}: cannot read ({e})") from None
 
 
 def _edges(v: np.ndarray) -> np.ndarray:

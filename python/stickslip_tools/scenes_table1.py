@@ -16,7 +16,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from . import table1
-from .h5read import open_file, text
+from .h5read import READ_ERRORS, open_file, text
 from .scenes import Context, ManifestError, SceneKind, SceneResult, _string, register
 
 
@@ -41,7 +41,7 @@ def run_table1(scene: dict, ctx: Context) -> SceneResult:
         with open_file(Path(ctx.dir) / scene["file"]) as f:
             rows = text(f["table1/v0"].attrs["verdict"])
             f_v0 = f["table1/v0"][:]
-    except (OSError, KeyError) as e:
+    except READ_ERRORS as e:
         res.measured = "not measured"
         res.error = f"{scene['file']}: {e}"
         return res

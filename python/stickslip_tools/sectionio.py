@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .h5read import open_file
+from .h5read import READ_ERRORS, open_file
 from .trajio import COLUMNS, _plain
 
 COMPLETE, SHORT, FAILED = "complete", "short", "failed"
@@ -221,7 +221,7 @@ def read_section_file(path, want: str | None = None) -> SectionFile:
             return reader(path, f, f[kind], h5py)
     except SectionFileError:
         raise
-    except (OSError, KeyError, ValueError, TypeError) as e:
+    except READ_ERRORS as e:
         raise SectionFileError(f"{path}: cannot read ({e})") from None
 
 
@@ -234,6 +234,6 @@ def file_kind(path) -> str | None:
             for k in ("trajectory", "bifurcation", "section"):
                 if isinstance(f.get(k), h5py.Group):
                     return k
-    except OSError:
+    except READ_ERRORS:
         return None
     return None

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .h5read import open_file, text
+from .h5read import READ_ERRORS, open_file, text
 from .plotting import save_png
 
 LN2 = math.log(2)
@@ -163,7 +163,7 @@ def render(scene: dict, dirpath) -> str:
             settings = text(g.attrs.get("settings", ""))
             scale = text(g.attrs.get("scale", ""))
             s_T, s_tr = g.attrs.get("single_t_total"), g.attrs.get("single_t_transient")
-    except (OSError, KeyError, ValueError) as e:   # a damaged file or an incomplete one
+    except READ_ERRORS as e:   # a damaged file or an incomplete one
         return "\n".join(out + [f"**{path}: cannot read ({e}); scene not assessed.**", ""])
     names = [f"{x:g}" for x in v0]
     out += [f"Scale {scale}: {settings}; zero initial conditions, transient "

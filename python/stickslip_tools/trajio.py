@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .h5read import open_file, text
+from .h5read import READ_ERRORS, open_file, text
 
 COLUMNS = ("X1", "Y1", "phi", "X2", "V1", "Z1", "omega", "V2")
 
@@ -49,7 +49,7 @@ class TrajectoryFile:
             t, cols = self._read(f, h5py)
         except TrajectoryError:
             raise
-        except (OSError, KeyError, ValueError, TypeError) as e:   # damaged data or metadata
+        except READ_ERRORS as e:   # damaged data or metadata
             raise TrajectoryError(f"{self.path}: cannot read ({e})") from None
         self.t = t
         self.columns = cols
@@ -113,7 +113,7 @@ class TrajectoryFile:
         try:
             with h5py.File(self.path, "r") as f:
                 y = f["trajectory/y"][i0:i1]
-        except OSError as e:
+        except READ_ERRORS as e:
             raise TrajectoryError(f"{self.path}: cannot read /trajectory/y ({e})") from None
         if not np.all(np.isfinite(y)):
             raise TrajectoryError(f"{self.path}: /trajectory/y has NaN or infinite values "
@@ -134,7 +134,7 @@ class TrajectoryFile:
                     blk = d[i:i + step]
                     lo = np.minimum(lo, blk.min(axis=0))
                     hi = np.maximum(hi, blk.max(axis=0))
-        except OSError as e:
+        except READ_ERRORS as e:
             raise TrajectoryError(f"{self.path}: cannot read /trajectory/y ({e})") from None
         if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
             raise TrajectoryError(f"{self.path}: /trajectory/y has NaN or infinite values")

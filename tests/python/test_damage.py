@@ -214,8 +214,9 @@ RESUMED = re.compile(r"(?:resumed|resuming,) (\d+) of (\d+) values")
 
 
 def header_end(j):
+    """journal.h: u64 L | header text, L bytes | u64 checksum of the text | records."""
     (hl,) = struct.unpack("<Q", j[:8])
-    return 8 + hl
+    return 16 + hl
 
 
 def datasets(path):
@@ -403,19 +404,27 @@ for line in sys.stdin:
 
 
 def metadata_offsets(path):
-    """8-aligned offsets from 2 KiB to the first raw data chunk."""
-    first = os.path.getsize(path)
+    """8-aligned offsets from 2 KiB to the end of the file outside the raw
+    data chunks: the metadata, wherever the format put it (the 1.10 format
+    writes some at the head and the rest, attributes and heaps, at the tail)."""
+    size = os.path.getsize(path)
+    data = []
     with h5py.File(path, "r") as f:
         def visit(name, obj):
-            nonlocal first
             if isinstance(obj, h5py.Dataset):
                 off = obj.id.get_offset()
                 if off is not None:
-                    first = min(first, off)
+                    data.append((off, off + obj.id.get_storage_size()))
                 for i in range(obj.id.get_num_chunks() if obj.chunks else 0):
-                    first = min(first, obj.id.get_chunk_info(i).byte_offset)
+                    c = obj.id.get_chunk_info(i)
+                    data.append((c.byte_offset, c.byte_offset + c.size))
         f.visititems(visit)
-    return list(range(2048, first, 8))
+    data.sort()
+    out, at = [], 2048
+    for lo, hi in data + [(size, size)]:
+        out += range(at + (-at) % 8, lo, 8)
+        at = max(at, hi)
+    return out
 
 
 def sweep_flips(kind, src, d, offsets):
