@@ -380,6 +380,7 @@ bifurcation(int argc, char **argv, const char *command_line)
 	memset(&sp, 0, sizeof sp);
 	double vmin = 0.001, vmax = 0.05;
 	long n = 400, threads = farm_default_threads();
+	int threads_given = 0;
 	int resume = 0, quiet = 0, c, bad = 0, cont = 0;
 	const char *range_opt = NULL;   /* --v0-min, --v0-max or --n, if given */
 	const char *out = NULL, *values_arg = NULL;
@@ -406,7 +407,10 @@ bifurcation(int argc, char **argv, const char *command_line)
 			bad = opts_choice("--start", optarg, "zero", "continue", &cont);
 			sp.start = cont ? SS_START_CONTINUE : SS_START_ZERO;
 			break;
-		case O_THREADS: bad = opts_long_ge("--threads", optarg, 1, &threads); break;
+		case O_THREADS:
+			bad = opts_long_ge("--threads", optarg, 1, &threads);
+			threads_given = 1;
+			break;
 		case O_RESUME: resume = 1; break;
 		case O_VAR: bad = opts_section_var(optarg, &sp.component); break;
 		case O_DIR: bad = opts_direction(optarg, &sp.direction); break;
@@ -473,6 +477,11 @@ bifurcation(int argc, char **argv, const char *command_line)
 		return oc;
 	if (check_memory((size_t)n, sp.keep))
 		return EXIT_USAGE;
+	if (sp.start == SS_START_CONTINUE && threads_given && threads > 1) {
+		opts_error("--start continue and --threads %ld: the chain is sequential, one value "
+			   "after the other, on one thread; drop --threads", threads);
+		return EXIT_USAGE;
+	}
 	if (sp.start == SS_START_CONTINUE && dist_size() > 1) {
 		opts_error("--start continue: a sequential chain, one value after the other; run "
 			   "it without mpirun/srun");

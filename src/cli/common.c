@@ -17,12 +17,24 @@ common_defaults(common_settings *cs)
 	assert(ss_params_count() <= COMMON_MAX_PARAMS);
 }
 
-static void
+/* Record that opt set the parameter name[n]; two different options setting
+ * one parameter (--v0 0.01 --set v0=0.02) is refused, since one of them
+ * would be ignored silently.  The same option twice: the last one holds,
+ * as getopt's convention is. */
+static int
 mark_given(common_settings *cs, const char *name, size_t n, const char *opt)
 {
-	for (size_t i = 0; i < ss_params_count(); i++)
-		if (strlen(ss_params_name(i)) == n && strncmp(ss_params_name(i), name, n) == 0)
-			cs->given[i] = opt;
+	for (size_t i = 0; i < ss_params_count(); i++) {
+		if (strlen(ss_params_name(i)) != n || strncmp(ss_params_name(i), name, n) != 0)
+			continue;
+		if (cs->given[i] && strcmp(cs->given[i], opt) != 0) {
+			opts_error("%s and %s both set %s: give it once", cs->given[i], opt,
+				   ss_params_name(i));
+			return -1;
+		}
+		cs->given[i] = opt;
+	}
+	return 0;
 }
 
 const char *
@@ -52,11 +64,11 @@ common_option(int c, const char *arg, common_settings *cs)
 	default: return 0;
 	}
 	if (!bad && c == O_V0)
-		mark_given(cs, "v0", 2, "--v0");
+		bad = mark_given(cs, "v0", 2, "--v0");
 	else if (!bad && c == O_EPS)
-		mark_given(cs, "eps", 3, "--eps");
+		bad = mark_given(cs, "eps", 3, "--eps");
 	else if (!bad && c == O_SET)
-		mark_given(cs, arg, strcspn(arg, "="), "--set");
+		bad = mark_given(cs, arg, strcspn(arg, "="), "--set");
 	return bad ? -1 : 1;
 }
 

@@ -6,10 +6,16 @@ The binary under test comes from $STICKSLIP_EXE (set by ./test.sh and by
 import os
 import pathlib
 import subprocess
+import sys
 
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+# The tests read files with the project's own readers (stickslip_tools),
+# also when PYTHONPATH does not name python/ (the sanitizer run in .ci/run).
+if str(ROOT / "python") not in sys.path:
+    sys.path.insert(0, str(ROOT / "python"))
 
 
 @pytest.fixture(scope="session")

@@ -752,7 +752,7 @@ def test_documented_defaults_are_accepted(exe, tmp_path, options, pytestconfig):
         text = re.sub(r"\n {4,}", " ", r.stdout)   # one line per option
         for m in re.finditer(r"^  (--[a-z0-9-]+) .*?\(default ([^,;)\s]+)[,;)\s]", text, re.M):
             o, v = m.group(1), m.group(2)
-            if o in DEFAULT_DEPENDS or (cmd, o) == ("bifurcation", "--v0") \
+            if o in DEFAULT_DEPENDS or (cmd, o) in SWEPT_BY_DEFAULT \
                     or not re.match(r"^[-+0-9.e]+$|^[A-Za-z][A-Za-z0-9-]*$", v):
                 continue
             rows.append((cmd, set_option(BASE[cmd], o, v), None, accepted))
@@ -763,8 +763,10 @@ def test_documented_defaults_are_accepted(exe, tmp_path, options, pytestconfig):
 # Defaults that hold only with other settings: --blocks' is "32, or
 # T/dt-ortho when that is smaller"; --n2 belongs to --param2 (and its
 # "(default 10)" is on --param2's line); bifurcation's shared Model help
-# lists --v0, but V0 is the swept parameter there (refused, rightly).
+# lists --v0, but V0 is the swept parameter there (refused, rightly), and
+# so it is in lyapunov-sweep, whose --param defaults to v0.
 DEFAULT_DEPENDS = {"--blocks", "--n2", "--param2"}
+SWEPT_BY_DEFAULT = {("bifurcation", "--v0"), ("lyapunov-sweep", "--v0")}
 
 
 def test_every_command_takes_quiet(exe, tmp_path, pytestconfig):

@@ -8,6 +8,9 @@ issue 13 that it catches (every one of them fails on that code, commit
 90008c2).
 """
 import os
+import time
+import signal
+import re
 import resource
 import shutil
 import stat
@@ -225,14 +228,37 @@ def test_longest_legal_name_is_written(run, tmp_path):
     assert leftovers(tmp_path) == [name]
 
 
-def test_sweep_journal_name_too_long_refused_before_computing(run, tmp_path):
-    """Defect: a sweep's -o whose journal NAME.partial is longer than 255
-    bytes failed at the journal with a bare "cannot create"; now refused
-    first, naming the journal."""
-    name = "c" * (NAME_MAX - 5) + ".h5"
+def test_sweep_with_the_longest_name_journals_and_resumes(run, exe, tmp_path):
+    """Defect: a sweep's -o whose journal NAME.partial (and its temporary
+    NAME.partial.XXXXXX) is longer than 255 bytes failed with a bare
+    "cannot create", so a legal -o could not be swept.  Now the journal's
+    name is shortened with a digest of the whole name: the sweep runs, and
+    an interrupted one resumes from that same journal."""
+    name = "c" * (NAME_MAX - 3) + ".h5"
     r = run("bifurcation", "--n", "2", *BIF, "-o", tmp_path / name)
-    assert r.returncode == 2 and "journal" in r.stderr and "shorter -o" in r.stderr
-    assert leftovers(tmp_path) == []
+    assert r.returncode == 0, r.stderr
+    assert leftovers(tmp_path) == [name]
+    (tmp_path / name).unlink()
+    args = [exe, "bifurcation", "--n", "40", "--skip", "200", "--keep", "3", "--threads", "1",
+            "-q", "-o", str(tmp_path / name)]
+    p = subprocess.Popen(args, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    journal = []
+    while time.monotonic() < deadline and p.poll() is None:
+        journal = [f for f in tmp_path.iterdir() if f.name.endswith(".partial")]
+        # a record is ~ 8 * 58 bytes; the header ~1.5 KiB: wait for a few
+        if journal and journal[0].stat().st_size > 4000:
+            break
+        time.sleep(0.05)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 130, err
+    assert len(journal) == 1 and "~" in journal[0].name, journal
+    assert len(journal[0].name.encode()) <= NAME_MAX - 7   # room for .XXXXXX
+    r = run(*[a for a in args[1:] if a != "-q"], "--resume")   # -q would hide the report
+    m = re.search(r"resumed (\d+) of 40", r.stderr)
+    assert r.returncode == 0 and m and int(m.group(1)) >= 1, r.stderr
+    assert leftovers(tmp_path) == [name]
 
 
 # ---- 5: fsync before the rename ----
