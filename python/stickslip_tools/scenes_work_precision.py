@@ -79,7 +79,7 @@ def run_work_precision(scene: dict, ctx: Context) -> SceneResult:
     except (OSError, ValueError) as e:
         res.measured = "not available"
         L += [f"The committed results are not available ({e}); run "
-              "`bench/work_precision.py` (README, \"Which integrator\").", ""]
+              "`bench/work_precision.py` (docs/integrators.md).", ""]
         return res
     res.measured = "defaults per scene chosen by measurement (see the scene)"
     L += [f"Committed run: `{meta.get('command', '?')}`, {meta.get('date_utc', '?')}, "

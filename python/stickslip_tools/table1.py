@@ -3,14 +3,14 @@
 Reads DIR/<scene["file"]> (table1.h5, written by the Table 1 scene of
 `stickslip reproduce`, src/cli/table1_scene.c) and returns Markdown: the
 published exponents beside ours, in the table's units (log2 per unit of tau:
-README, "Lyapunov spectra"), the deviation of each in units of our standard
+docs/table1.md), the deviation of each in units of our standard
 error, the verdict per value and per row as the scene computed them, and
 lambda_8 on its own.  It also writes DIR/table1.png (published against
 ours, lambda_1..7), whole or not at all.
 
 The verdict rules are the scene's (see table1_scene.c); the notes below are
 the explanations found for the values that do not agree, each with the
-evidence in README's "Lyapunov spectra" section.  A note is shown only when
+evidence in docs/table1.md.  A note is shown only when
 its value does not agree, so a note that stops applying disappears.
 """
 
@@ -27,7 +27,7 @@ from .plotting import save_png
 LN2 = math.log(2)
 MARK = {0: "ok", 1: "close", 2: "DIFFERS"}
 
-# (V0 as printed, exponent 1..8) -> why it does not agree (evidence: README).
+# (V0 as printed, exponent 1..8) -> why it does not agree (evidence: docs/table1.md).
 NOTES = {
     ("0.002", 7): "printed -0.0010 is out of order (lambda_6 = -0.0014 would have to be "
                   ">= lambda_7); ours is -0.0100 with both methods: a misprint of -0.0100, "
