@@ -9,13 +9,14 @@ directory in README order, so that a file made by one line is what the next
 one reads.  The ``python`` blocks run afterwards in the same directory.
 
 Lines the test does not run, and why:
-- ``./reproduce.sh`` and ``./test.sh``, the two set-up commands: CI runs them
-  itself; the test only checks that they are there, exactly.
+- ``./reproduce.sh`` and ``./test.sh``, the two set-up commands (./test.sh is
+  what runs this file; .ci/run runs ./test.sh): the test only checks that they
+  are there, exactly.
 - the environment lines of the tour (``. .venv/bin/activate``, ``export``,
   ``mkdir``, ``cd``): the test provides what they provide (the binary, the
   venv's python, python/ on the path, a fresh directory).
-- ``stickslip reproduce ...`` takes minutes (it is what ./reproduce.sh runs in
-  CI).  By default the test runs it with ``--help`` appended: every option of
+- ``stickslip reproduce ...`` takes minutes at its quick scale (it is what
+  ./reproduce.sh runs).  By default the test runs it with ``--help`` appended: every option of
   the line is parsed and checked, nothing is computed; the line after it that
   needs its output (``python -m stickslip_tools.report DIR``) is then skipped.
   With STICKSLIP_README_FULL=1 both run as printed.
