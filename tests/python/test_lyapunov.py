@@ -373,7 +373,10 @@ def test_published_lambda8_is_a_rounding_floor(run, tmp_path):
 def test_table1_render(tmp_path):
     """python/stickslip_tools/table1.py on a table1.h5 of the scene's layout:
     the rows, the verdicts, a note only where its value does not agree, the
-    figure written whole."""
+    figure written whole; and the report's table1 scene on it (defect: the
+    scene's rendered Markdown, named `text`, shadowed h5read's `text` decoder,
+    so `stickslip reproduce` failed in the report with "'str' object is not
+    callable")."""
     from stickslip_tools import table1
 
     tab = published()
@@ -410,6 +413,12 @@ def test_table1_render(tmp_path):
     assert not [p for p in tmp_path.iterdir() if ".tmp-" in p.name]
     # without the attractor datasets (older files) no such section
     assert "attractors' exact exponents" not in md
+    # the report's scene wrapper on the same file: the summary reads the row verdicts
+    from stickslip_tools.scenes import Context
+    from stickslip_tools.scenes_table1 import run_table1
+    res = run_table1({"id": "table1", "file": "table1.h5", "figure": "Table 1"},
+                     Context(tmp_path, {}))
+    assert res.agree and res.measured.startswith(f"{n} of {n} rows reproduce"), res.measured
 
 
 def test_table1_render_attractors(tmp_path):
