@@ -180,3 +180,25 @@ def test_links_point_at_files(page):
         if not path.exists() and rel not in PENDING_PAGES:
             missing.append(target)
     assert not missing, f"{page}: links to missing files: {missing}"
+
+
+def _without_build_line(text):
+    # `lyapunov-sweep --help` ends with what this binary was built with (MPI or not)
+    return re.sub(r"^This build: .*(\n  .*)*$", "", text, flags=re.M)
+
+
+def test_cli_doc_quotes_the_current_help(exe):
+    """Defect: docs/cli.md's option reference drifts from the binary (an option
+    or default changed, the quoted --help not refreshed; fix with
+    `.venv/bin/python scripts/update_cli_help.py`)."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    try:
+        import update_cli_help
+    finally:
+        sys.path.pop(0)
+    doc = (ROOT / "docs/cli.md").read_text()
+    assert len(update_cli_help.BLOCK.findall(doc)) == 12   # 7 commands, 5 Python tools
+    stale = [m.group(1) for m in update_cli_help.BLOCK.finditer(doc)
+             if _without_build_line(m.group(2)) != _without_build_line(
+                 update_cli_help.help_text(m.group(1), exe))]
+    assert not stale, f"docs/cli.md quotes an old --help of {stale}: run scripts/update_cli_help.py"
