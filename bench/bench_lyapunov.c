@@ -373,26 +373,28 @@ methods(void)
 	static const struct {
 		const char *name;
 		method m;
+		int block;   /* the tangent on cvode's tangent type (its block solver) */
 	} M[] = {
 		{ "rk4 h=0.001, cgs/0.5, 8 vectors, dense J v (generic)",
-		  { "", NULL, NULL, 0, 0.5, 0, 1 } },
+		  { "", NULL, NULL, 0, 0.5, 0, 1 }, 0 },
 		{ "rk4 h=0.001, cgs/0.5, 8 vectors, structured J v (paper)",
-		  { "", NULL, NULL, 0, 0.5, 0, 0 } },
+		  { "", NULL, NULL, 0, 0.5, 0, 0 }, 0 },
 		{ "rk4 h=0.001, cgs/0.5, 7 vectors + sum rule",
-		  { "", NULL, NULL, 0, 0.5, 1, 0 } },
+		  { "", NULL, NULL, 0, 0.5, 1, 0 }, 0 },
 		{ "cvode dense solver, rtol 1e-8, cgs/0.5, 8 vectors (a restart each 0.5)",
-		  { "", NULL, NULL, 1e-8, 0.5, 0, 0 } },
+		  { "", NULL, NULL, 1e-8, 0.5, 0, 0 }, 0 },
 		{ "cvode dense solver, rtol 1e-8, cgs/10, 7 vectors + sum rule",
-		  { "", NULL, NULL, 1e-8, 10, 1, 0 } },
-		{ "cvode-block, rtol 1e-8, cgs/0.5, 8 vectors", { "", NULL, NULL, 1e-8, 0.5, 0, 0 } },
+		  { "", NULL, NULL, 1e-8, 10, 1, 0 }, 0 },
+		{ "cvode-block, rtol 1e-8, cgs/0.5, 8 vectors",
+		  { "", NULL, NULL, 1e-8, 0.5, 0, 0 }, 1 },
 		{ "cvode-block, rtol 1e-7, cgs/50, 7 vectors + sum rule",
-		  { "", NULL, NULL, 1e-7, 50, 1, 0 } },
+		  { "", NULL, NULL, 1e-7, 50, 1, 0 }, 1 },
 		{ "cvode-block, rtol 1e-6, cgs/10, 7 vectors + sum rule",
-		  { "", NULL, NULL, 1e-6, 10, 1, 0 } },
+		  { "", NULL, NULL, 1e-6, 10, 1, 0 }, 1 },
 		{ "cvode-block, rtol 1e-6, cgs/50, 7 vectors + sum rule",
-		  { "", NULL, NULL, 1e-6, 50, 1, 0 } },
+		  { "", NULL, NULL, 1e-6, 50, 1, 0 }, 1 },
 		{ "cvode-block, rtol 1e-8, cgs/10, 7 vectors + sum rule (fast)",
-		  { "", NULL, NULL, 1e-8, 10, 1, 0 } },
+		  { "", NULL, NULL, 1e-8, 10, 1, 0 }, 1 },
 	};
 	printf("Cost of the spectrum at V0 = 0.002, T = 2000 after a transient of 1000\n\n");
 	printf("  %-72s %9s %9s %9s %8s\n", "method", "cpu", "ms/tau", "steps", "lambda_1");
@@ -401,8 +403,7 @@ methods(void)
 		m.name = M[i].name;
 		if (m.rtol > 0) {
 			m.base = ss_stepper_cvode;
-			m.ext = strncmp(m.name, "cvode-block", 11) == 0 ? ss_stepper_cvode_block
-									 : ss_stepper_cvode;
+			m.ext = M[i].block ? ss_stepper_type_tangent(ss_stepper_cvode) : ss_stepper_cvode;
 		}
 		double cpu, T = 2000;
 		ss_lyap_result *r = run_average(&m, 0.002, T, 1000, &cpu);

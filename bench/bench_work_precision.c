@@ -145,10 +145,12 @@ typedef struct {
 	char msg[1024];
 } outcome;
 
+/* A fixed-step type (rk4): its parameter is h, not rtol. */
 static int
 is_rk4(const setting *m)
 {
-	return strcmp(m->type, "rk4") == 0;
+	const ss_stepper_type *t = ss_stepper_type_by_name(m->type);
+	return t && ss_stepper_type_has(t, SS_STEPPER_FIXED_STEP);
 }
 
 static const char *

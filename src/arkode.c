@@ -94,24 +94,13 @@ post_step(sunrealtype t, N_Vector y, void *data)
 	return 0;
 }
 
+/* Both types read jac (the explicit one ignores its value). */
 static int
-check_common(const char *name, const ss_stepper_config *cfg, char *msg, size_t len)
+ark_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)
 {
-	if (ss_check_adaptive(name, cfg, msg, len) != SS_SUCCESS)
+	if (ss_check_adaptive(T->name, cfg, msg, len) != SS_SUCCESS)
 		return SS_EINVAL;
-	return ss_check_jac(name, cfg, msg, len);
-}
-
-static int
-erk_check(const ss_stepper_config *cfg, char *msg, size_t len)
-{
-	return check_common("arkode-erk", cfg, msg, len);
-}
-
-static int
-esdirk_check(const ss_stepper_config *cfg, char *msg, size_t len)
-{
-	return check_common("arkode-esdirk", cfg, msg, len);
+	return ss_check_jac(T->name, cfg, msg, len);
 }
 
 static void
@@ -127,10 +116,13 @@ ark_free(void *vs)
 	free(s);
 }
 
+/* The implicit type is the one that uses a Jacobian. */
 static void *
-ark_alloc(const char *name, int implicit, const ss_system *sys, const ss_stepper_config *cfg,
+ark_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
 	  char *msg, size_t len)
 {
+	const char *name = T->name;
+	const int implicit = (T->flags & SS_STEPPER_JACOBIAN) != 0;
 	ark_state *s = calloc(1, sizeof *s);
 	if (!s)
 		goto nomem;
@@ -150,18 +142,6 @@ nomem:
 	ss_msg(msg, len, "%s: out of memory", name);
 	ark_free(s);
 	return NULL;
-}
-
-static void *
-erk_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
-{
-	return ark_alloc("arkode-erk", 0, sys, cfg, msg, len);
-}
-
-static void *
-esdirk_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
-{
-	return ark_alloc("arkode-esdirk", 1, sys, cfg, msg, len);
 }
 
 /* ARKStepCreate needs y0, so the integrator is made on the first reset and
@@ -292,15 +272,26 @@ ark_stats(const void *vs, ss_stepper_stats *st)
 	st->last_h = h;
 }
 
-const ss_stepper_type ss_arkode_erk_type = {
-	"arkode-erk", erk_check, erk_alloc, ark_reset, ark_advance, ark_stats, ark_free,
-	ss_sun_set_event,
+static const ss_stepper_type erk_type = {
+	.name = "arkode-erk",
+	.summary = "SUNDIALS ARKODE, explicit Dormand-Prince 5(4)",
+	.cost = "6 f a step",
+	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_EVENTS,
+	.order = 5,
+	.check = ark_check, .alloc = ark_alloc, .reset = ark_reset, .advance = ark_advance,
+	.stats = ark_stats, .free = ark_free, .set_event = ss_sun_set_event,
 };
 
-const ss_stepper_type ss_arkode_esdirk_type = {
-	"arkode-esdirk", esdirk_check, esdirk_alloc, ark_reset, ark_advance, ark_stats, ark_free,
-	ss_sun_set_event,
+static const ss_stepper_type esdirk_type = {
+	.name = "arkode-esdirk",
+	.summary = "ARKODE, implicit ESDIRK 5(4) (Kennedy-Carpenter 547L2SA2), Newton, dense LU",
+	.cost = "7 stages (6 implicit) a step, Newton iterations of 1 f each; a J and an LU "
+		"every few steps",
+	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_JACOBIAN | SS_STEPPER_STIFF | SS_STEPPER_EVENTS,
+	.order = 5,
+	.check = ark_check, .alloc = ark_alloc, .reset = ark_reset, .advance = ark_advance,
+	.stats = ark_stats, .free = ark_free, .set_event = ss_sun_set_event,
 };
 
-const ss_stepper_type *const ss_stepper_arkode_erk = &ss_arkode_erk_type;
-const ss_stepper_type *const ss_stepper_arkode_esdirk = &ss_arkode_esdirk_type;
+const ss_stepper_type *const ss_stepper_arkode_erk = &erk_type;
+const ss_stepper_type *const ss_stepper_arkode_esdirk = &esdirk_type;

@@ -30,6 +30,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "stickslip/ss_lyapunov.h"   /* ss_stepper_cvode_block */
 #include "stickslip/ss_stepper.h"
 #include "stepper_impl.h"
 #include "sun_common.h"
@@ -45,11 +46,11 @@ static const ss_sun_root_api cvode_roots = {
 };
 
 static int
-cvode_check(const ss_stepper_config *cfg, char *msg, size_t len)
+cvode_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)
 {
-	if (ss_check_adaptive("cvode", cfg, msg, len) != SS_SUCCESS)
+	if (ss_check_adaptive(T->name, cfg, msg, len) != SS_SUCCESS)
 		return SS_EINVAL;
-	return ss_check_jac("cvode", cfg, msg, len);
+	return ss_check_jac(T->name, cfg, msg, len);
 }
 
 static void
@@ -64,14 +65,15 @@ cvode_free(void *vs)
 }
 
 static void *
-cvode_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+cvode_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
+	    char *msg, size_t len)
 {
 	cvode_state *s = calloc(1, sizeof *s);
 	if (!s)
 		goto nomem;
 	s->cfg = *cfg;
 	if (cfg->jac == SS_JAC_ANALYTIC && !sys->jac) {
-		ss_msg(msg, len, "cvode: analytic Jacobian asked for, but the system has none");
+		ss_msg(msg, len, "%s: analytic Jacobian asked for, but the system has none", T->name);
 		cvode_free(s);
 		return NULL;
 	}
@@ -83,7 +85,7 @@ cvode_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_
 	ss_sun_route_errors(s->sun.ctx, s->sun.mem, ss_sun_keep_errors(&s->sun));
 	return s;
 nomem:
-	ss_msg(msg, len, "cvode: out of memory");
+	ss_msg(msg, len, "%s: out of memory", T->name);
 	cvode_free(s);
 	return NULL;
 }
@@ -138,9 +140,16 @@ cvode_stats(const void *vs, ss_stepper_stats *st)
 	st->jac_evals = v;
 }
 
-const ss_stepper_type ss_cvode_type = {
-	"cvode", cvode_check, cvode_alloc, cvode_reset, ss_sun_cvode_advance, cvode_stats,
-	cvode_free, ss_sun_set_event,
+static const ss_stepper_type cvode_type = {
+	.name = "cvode",
+	.summary = "SUNDIALS CVODE: BDF orders 1-5, Newton, dense LU",
+	.cost = "1 f a Newton iteration, 1-3 iterations a step; a J and an LU every few steps",
+	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_JACOBIAN | SS_STEPPER_STIFF | SS_STEPPER_EVENTS
+		 | SS_STEPPER_VARIABLE_ORDER,
+	.order = 5,
+	.tangent = &ss_stepper_cvode_block,   /* its block linear solver */
+	.check = cvode_check, .alloc = cvode_alloc, .reset = cvode_reset,
+	.advance = ss_sun_cvode_advance, .stats = cvode_stats, .free = cvode_free,
+	.set_event = ss_sun_set_event,
 };
-
-const ss_stepper_type *const ss_stepper_cvode = &ss_cvode_type;
+const ss_stepper_type *const ss_stepper_cvode = &cvode_type;

@@ -186,13 +186,13 @@ ls_free(SUNLinearSolver S)
 }
 
 static int
-cvb_check(const ss_stepper_config *cfg, char *msg, size_t len)
+cvb_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)
 {
-	if (ss_check_adaptive("cvode-block", cfg, msg, len) != SS_SUCCESS)
+	if (ss_check_adaptive(T->name, cfg, msg, len) != SS_SUCCESS)
 		return SS_EINVAL;
 	if (cfg->jac != SS_JAC_ANALYTIC) {
-		ss_msg(msg, len, "cvode-block: the Jacobian must be analytic (its blocks are "
-		       "the base system's jac)");
+		ss_msg(msg, len, "%s: the Jacobian must be analytic (its blocks are the base "
+		       "system's jac)", T->name);
 		return SS_EINVAL;
 	}
 	return SS_SUCCESS;
@@ -214,11 +214,12 @@ cvb_free(void *vs)
 }
 
 static void *
-cvb_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+cvb_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
+	  char *msg, size_t len)
 {
 	const ss_tangent *tg = ss_tangent_of_system(sys);
 	if (!tg) {
-		ss_msg(msg, len, "cvode-block: integrates only systems made by ss_tangent_create");
+		ss_msg(msg, len, "%s: integrates only systems made by ss_tangent_create", T->name);
 		return NULL;
 	}
 	cvb_state *s = calloc(1, sizeof *s);
@@ -248,7 +249,7 @@ cvb_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t 
 	ss_sun_route_errors(s->sun.ctx, s->sun.mem, ss_sun_keep_errors(&s->sun));
 	return s;
 nomem:
-	ss_msg(msg, len, "cvode-block: out of memory");
+	ss_msg(msg, len, "%s: out of memory", T->name);
 	cvb_free(s);
 	return NULL;
 }
@@ -358,18 +359,17 @@ cvb_stats(const void *vs, ss_stepper_stats *st)
 	st->jac_evals = s->jac_evals;
 }
 
-static int
-cvb_set_event(void *vs, ss_event_fn g, int direction, void *data)
-{
-	(void)vs;
-	(void)direction;
-	(void)data;
-	return g ? SS_EINVAL : SS_SUCCESS;
-}
-
+/* No set_event: the tangent runs have no events (ss_stepper_set_event
+ * refuses one). */
 static const ss_stepper_type cvb_type = {
-	"cvode-block", cvb_check, cvb_alloc, cvb_reset, ss_sun_cvode_advance, cvb_stats, cvb_free,
-	cvb_set_event,
+	.name = "cvode-block",
+	.summary = "CVODE BDF for tangent systems, one n x n LU for all k + 1 blocks",
+	.cost = "as cvode, the Newton matrix's LU n^3 instead of ((k + 1) n)^3",
+	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_NEEDS_JAC | SS_STEPPER_STIFF
+		 | SS_STEPPER_VARIABLE_ORDER | SS_STEPPER_TANGENT_ONLY,
+	.order = 5,
+	.check = cvb_check, .alloc = cvb_alloc, .reset = cvb_reset,
+	.advance = ss_sun_cvode_advance, .stats = cvb_stats, .free = cvb_free,
 };
 
 const ss_stepper_type *const ss_stepper_cvode_block = &cvb_type;

@@ -65,84 +65,50 @@
 /* The controller is ss_pi_control (onestep.c), with q = 4. */
 
 typedef struct {
-	ss_system sys;
-	ss_stepper_config cfg;
-	ss_onestep os;        /* the advance loop; os.t_n is the current time */
-	double h;             /* the next trial step */
-	double *mem;          /* the vectors' block (commits swap the pointers into it) */
+	ss_onestep_base b;    /* first: sys, cfg, the loop, h, the controller (q = 4) */
 	double *y, *k1;       /* y_n and f(t_n, y_n) */
 	double *ynext, *k7;   /* the pending step: y_{n+1}, f(t_{n+1}, y_{n+1}) */
 	ss_dp5_work w;        /* k2..k6 and the stage argument */
 	double *out, *ev_y;
 	int have_k1;          /* k1 = f(t_n, y_n) is computed */
-	ss_pi_control pi;     /* the step-size controller, q = 4 */
-	long rhs_evals;
-	double last_h;
 } dp5_state;
 
 static int
-dp5_check(const ss_stepper_config *cfg, char *msg, size_t len)
+dp5_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)
 {
-	return ss_check_adaptive("dopri5", cfg, msg, len);
+	return ss_check_adaptive(T->name, cfg, msg, len);
 }
 
 static int take_step(void *ctx, char *reason, size_t len);
 static void commit(void *ctx);
 static int partial(void *ctx, double tau, double *out);
-static const ss_onestep_ops dp5_ops = { take_step, commit, partial };
+static void restart(void *ctx);
+static const ss_onestep_ops dp5_ops = {
+	.take_step = take_step, .commit = commit, .partial = partial, .restart = restart,
+};
 
 static void *
-dp5_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+dp5_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
+	  char *msg, size_t len)
 {
 	const size_t n = sys->dim;
-	dp5_state *s = calloc(1, sizeof *s);
-	double *mem = calloc(14 * n, sizeof(double));
-	if (!s || !mem) {
-		free(s);
-		free(mem);
-		ss_msg(msg, len, "dopri5: out of memory");
+	dp5_state *s = ss_onestep_base_new(T, sys, cfg, sizeof *s, 14 * n, 4, msg, len);
+	if (!s)
 		return NULL;
-	}
-	s->sys = *sys;
-	s->cfg = *cfg;
-	s->mem = mem;
 	double **v[] = { &s->y, &s->k1, &s->ynext, &s->k7, &s->w.k2, &s->w.k3, &s->w.k4,
 			 &s->w.k5, &s->w.k6, &s->w.tmp, &s->out, &s->ev_y };
 	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
-		*v[i] = mem + i * n;
-	ss_onestep_init(&s->os, &dp5_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
+		*v[i] = s->b.mem + i * n;
+	ss_onestep_init(&s->b.os, &dp5_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
 			s->ev_y);
 	return s;
 }
 
 static void
-dp5_free(void *vs)
+restart(void *ctx)
 {
-	dp5_state *s = vs;
-	if (!s)
-		return;
-	free(s->mem);
-	free(s);
-}
-
-static int
-dp5_reset(void *vs, double t0, const double y0[])
-{
-	dp5_state *s = vs;
-	s->h = s->cfg.h;   /* first trial step; the controller adapts it */
+	dp5_state *s = ctx;
 	s->have_k1 = 0;
-	ss_pi_reset(&s->pi, 4);
-	memcpy(s->y, y0, s->sys.dim * sizeof(double));
-	ss_onestep_reset(&s->os, t0);
-	return SS_SUCCESS;
-}
-
-static int
-dp5_set_event(void *vs, ss_event_fn g, int direction, void *data)
-{
-	dp5_state *s = vs;
-	ss_onestep_set_event(&s->os, g, direction, data);
-	return SS_SUCCESS;
 }
 
 /* Stages 2..6 of a step of length h from (t, y, k1) into w (stepper_impl.h). */
@@ -216,16 +182,16 @@ ss_dp5_error(size_t n, const double *k1, const ss_dp5_work *w, const double *k7,
 static int
 stages(dp5_state *s, double h)
 {
-	int st = ss_dp5_stages(&s->sys, s->os.t_n, s->y, s->k1, h, &s->w);
+	int st = ss_dp5_stages(&s->b.sys, s->b.os.t_n, s->y, s->k1, h, &s->w);
 	if (st == SS_SUCCESS)
-		s->rhs_evals += 5;
+		s->b.rhs_evals += 5;
 	return st;
 }
 
 static void
 combine(const dp5_state *s, double h, double *out)
 {
-	ss_dp5_combine(s->sys.dim, s->y, s->k1, &s->w, h, out);
+	ss_dp5_combine(s->b.sys.dim, s->y, s->k1, &s->w, h, out);
 }
 
 /* The method's step of length tau from (t_n, y_n) into out, for output
@@ -238,7 +204,7 @@ partial(void *ctx, double tau, double *out)
 	if (st != SS_SUCCESS)
 		return st;
 	combine(s, tau, out);
-	return ss_all_finite(out, s->sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
+	return ss_all_finite(out, s->b.sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
 }
 
 /* Take the next accepted step into ynext, k7 and t_next. */
@@ -246,35 +212,30 @@ static int
 take_step(void *ctx, char *reason, size_t len)
 {
 	dp5_state *s = ctx;
-	const size_t n = s->sys.dim;
-	const double rtol = s->cfg.rtol, atol = s->cfg.atol;
+	const size_t n = s->b.sys.dim;
+	const double rtol = s->b.cfg.rtol, atol = s->b.cfg.atol;
 	int st, nonfinite = 0;
 	if (!s->have_k1) {
-		if ((st = s->sys.rhs(s->os.t_n, s->y, s->k1, s->sys.params)) != SS_SUCCESS)
+		if ((st = s->b.sys.rhs(s->b.os.t_n, s->y, s->k1, s->b.sys.params)) != SS_SUCCESS)
 			goto rhs_fail;
-		s->rhs_evals++;
+		s->b.rhs_evals++;
 		s->have_k1 = 1;
 	}
 	for (int tries = 0;; tries++) {
 		double h;
-		if ((st = ss_onestep_trial_h("dopri5", &s->cfg, &s->sys, s->y, s->os.t_n, &s->h,
-					     tries, nonfinite, NULL, &h, reason, len)) != SS_SUCCESS)
+		if ((st = ss_onestep_base_trial(&s->b, s->y, tries, nonfinite, NULL, &h, reason,
+						len)) != SS_SUCCESS)
 			return st;
 		if ((st = stages(s, h)) != SS_SUCCESS)
 			goto rhs_fail;
 		double *yn = s->ynext;
 		combine(s, h, yn);
-		if ((st = s->sys.rhs(s->os.t_n + h, yn, s->k7, s->sys.params)) != SS_SUCCESS)
+		if ((st = s->b.sys.rhs(s->b.os.t_n + h, yn, s->k7, s->b.sys.params)) != SS_SUCCESS)
 			goto rhs_fail;
-		s->rhs_evals++;
+		s->b.rhs_evals++;
 		double err = ss_dp5_error(n, s->k1, &s->w, s->k7, yn, h, rtol, atol);
-		int ok = ss_pi_judge(&s->pi, h, err, &s->h);
-		if (ok == 1) {
-			s->os.t_next = s->os.t_n + h;
-			s->last_h = h;
+		if (ss_onestep_base_judge(&s->b, h, err, &nonfinite))
 			return SS_SUCCESS;
-		}
-		nonfinite |= ok < 0;
 	}
 rhs_fail:
 	ss_msg(reason, len, "the right-hand side failed (%s)", ss_status_name(st));
@@ -294,25 +255,14 @@ commit(void *ctx)
 	s->k7 = p;
 }
 
-static int
-dp5_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
-{
-	dp5_state *s = vs;
-	return ss_onestep_advance(&s->os, t_out, t, y, reason, len);
-}
-
-static void
-dp5_stats(const void *vs, ss_stepper_stats *st)
-{
-	const dp5_state *s = vs;
-	st->steps = s->os.steps;
-	st->rhs_evals = s->rhs_evals;
-	st->err_test_fails = s->pi.rejects;
-	st->last_h = s->last_h;
-}
-
-const ss_stepper_type ss_dopri5_type = {
-	"dopri5", dp5_check, dp5_alloc, dp5_reset, dp5_advance, dp5_stats, dp5_free,
-	dp5_set_event,
+static const ss_stepper_type dopri5_type = {
+	.name = "dopri5",
+	.summary = "Dormand-Prince 5(4), hand-written, GSL's error norm, PI control",
+	.cost = "6 f a step (FSAL)",
+	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_EVENTS | SS_STEPPER_H_LIMIT,
+	.order = 5,
+	.check = dp5_check, .alloc = dp5_alloc, .reset = ss_onestep_type_reset,
+	.advance = ss_onestep_type_advance, .stats = ss_onestep_type_stats,
+	.free = ss_onestep_type_free, .set_event = ss_onestep_type_set_event,
 };
-const ss_stepper_type *const ss_stepper_dopri5 = &ss_dopri5_type;
+const ss_stepper_type *const ss_stepper_dopri5 = &dopri5_type;

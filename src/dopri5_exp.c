@@ -79,101 +79,81 @@
 enum { MODE_DP5 = 0, MODE_EXP = 1 };
 
 typedef struct {
-	ss_system sys;
-	ss_stepper_config cfg;
-	ss_onestep os;
-	double h;
-	double *mem;          /* the vectors' block (commits swap the pointers into it) */
+	ss_onestep_base b;    /* first: sys, cfg, the loop, h, the controller */
 	double *y, *k1, *ynext, *k7, *out, *ev_y;
 	ss_dp5_work w;
 	ss_ex4_work *ex;
 	int have_k1, have_lam;
 	int mode;             /* the method of the next step */
 	int pend_mode;        /* the method of the pending step */
-	ss_pi_control pi;
-	long rhs_evals;
-	double last_h;
 } dx_state;
 
 static int
-dx_check(const ss_stepper_config *cfg, char *msg, size_t len)
+dx_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)
 {
-	return ss_check_adaptive("dopri5-exp", cfg, msg, len);
+	return ss_check_adaptive(T->name, cfg, msg, len);
 }
 
 static int take_step(void *ctx, char *reason, size_t len);
 static void commit(void *ctx);
 static int partial(void *ctx, double tau, double *out);
-static const ss_onestep_ops dx_ops = { take_step, commit, partial };
+static void restart(void *ctx);
+static void more_stats(const void *ctx, ss_stepper_stats *st);
+static void release(void *ctx);
+static const ss_onestep_ops dx_ops = {
+	.take_step = take_step, .commit = commit, .partial = partial, .restart = restart,
+	.stats = more_stats, .release = release,
+};
 
 static void *
-dx_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+dx_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
+	 char *msg, size_t len)
 {
 	const size_t n = sys->dim;
 	if (!sys->jac) {
-		ss_msg(msg, len, "dopri5-exp: needs the system's Jacobian (its diagonal is the "
-		       "linear part of the exponential steps)");
+		ss_msg(msg, len, "%s: needs the system's Jacobian (its diagonal is the "
+		       "linear part of the exponential steps)", T->name);
 		return NULL;
 	}
-	dx_state *s = calloc(1, sizeof *s);
-	double *mem = calloc(12 * n, sizeof(double));
-	ss_ex4_work *ex = ss_ex4_work_new(n, 5);
-	if (!s || !mem || !ex) {
-		free(s);
-		free(mem);
-		ss_ex4_work_free(ex);
-		ss_msg(msg, len, "dopri5-exp: out of memory");
+	/* the controller's q: 4 in MODE_DP5, where each reset starts */
+	dx_state *s = ss_onestep_base_new(T, sys, cfg, sizeof *s, 12 * n, 4, msg, len);
+	if (!s)
+		return NULL;
+	s->ex = ss_ex4_work_new(n, 5);
+	if (!s->ex) {
+		ss_msg(msg, len, "%s: out of memory", T->name);
+		ss_onestep_type_free(s);
 		return NULL;
 	}
-	s->sys = *sys;
-	s->cfg = *cfg;
-	s->mem = mem;
-	s->ex = ex;
 	double **v[] = { &s->y, &s->k1, &s->ynext, &s->k7, &s->w.k2, &s->w.k3, &s->w.k4,
 			 &s->w.k5, &s->w.k6, &s->w.tmp, &s->out, &s->ev_y };
 	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
-		*v[i] = mem + i * n;
-	ss_onestep_init(&s->os, &dx_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
+		*v[i] = s->b.mem + i * n;
+	ss_onestep_init(&s->b.os, &dx_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
 			s->ev_y);
 	return s;
 }
 
 static void
-dx_free(void *vs)
+release(void *ctx)
 {
-	dx_state *s = vs;
-	if (!s)
-		return;
-	free(s->mem);
+	dx_state *s = ctx;
 	ss_ex4_work_free(s->ex);
-	free(s);
 }
 
 static void
 set_mode(dx_state *s, int mode)
 {
 	s->mode = mode;
-	ss_pi_reset(&s->pi, mode == MODE_DP5 ? 4 : 3);
+	ss_pi_reset(&s->b.pi, mode == MODE_DP5 ? 4 : 3);
 }
 
-static int
-dx_reset(void *vs, double t0, const double y0[])
+static void
+restart(void *ctx)
 {
-	dx_state *s = vs;
-	s->h = s->cfg.h;
+	dx_state *s = ctx;
 	s->have_k1 = s->have_lam = 0;
 	set_mode(s, MODE_DP5);
-	memcpy(s->y, y0, s->sys.dim * sizeof(double));
-	ss_onestep_reset(&s->os, t0);
-	return SS_SUCCESS;
-}
-
-static int
-dx_set_event(void *vs, ss_event_fn g, int direction, void *data)
-{
-	dx_state *s = vs;
-	ss_onestep_set_event(&s->os, g, direction, data);
-	return SS_SUCCESS;
 }
 
 static int
@@ -182,17 +162,17 @@ partial(void *ctx, double tau, double *out)
 	dx_state *s = ctx;
 	int st;
 	if (s->pend_mode == MODE_EXP) {
-		st = ss_ex4_halves(s->ex, &s->sys, s->os.t_n, s->y, s->k1, tau, out);
+		st = ss_ex4_halves(s->ex, &s->b.sys, s->b.os.t_n, s->y, s->k1, tau, out);
 	} else {
-		st = ss_dp5_stages(&s->sys, s->os.t_n, s->y, s->k1, tau, &s->w);
+		st = ss_dp5_stages(&s->b.sys, s->b.os.t_n, s->y, s->k1, tau, &s->w);
 		if (st == SS_SUCCESS) {
-			s->rhs_evals += 5;
-			ss_dp5_combine(s->sys.dim, s->y, s->k1, &s->w, tau, out);
+			s->b.rhs_evals += 5;
+			ss_dp5_combine(s->b.sys.dim, s->y, s->k1, &s->w, tau, out);
 		}
 	}
 	if (st != SS_SUCCESS)
 		return st;
-	return ss_all_finite(out, s->sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
+	return ss_all_finite(out, s->b.sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
 }
 
 /* h rho of an accepted dopri5 step of length h (see the opening comment). */
@@ -200,7 +180,7 @@ static double
 stiffness(const dx_state *s, double h)
 {
 	double num = 0, den = 0;
-	for (size_t i = 0; i < s->sys.dim; i++) {
+	for (size_t i = 0; i < s->b.sys.dim; i++) {
 		double a = s->k7[i] - s->w.k6[i], b = s->ynext[i] - s->w.tmp[i];
 		num += a * a;
 		den += b * b;
@@ -212,58 +192,54 @@ static int
 take_step(void *ctx, char *reason, size_t len)
 {
 	dx_state *s = ctx;
-	const size_t n = s->sys.dim;
-	const double rtol = s->cfg.rtol, atol = s->cfg.atol;
+	const size_t n = s->b.sys.dim;
+	const double rtol = s->b.cfg.rtol, atol = s->b.cfg.atol;
 	int st, nonfinite = 0;
 	if (!s->have_k1) {
-		if ((st = s->sys.rhs(s->os.t_n, s->y, s->k1, s->sys.params)) != SS_SUCCESS)
+		if ((st = s->b.sys.rhs(s->b.os.t_n, s->y, s->k1, s->b.sys.params)) != SS_SUCCESS)
 			goto rhs_fail;
-		s->rhs_evals++;
+		s->b.rhs_evals++;
 		s->have_k1 = 1;
 	}
 	if (s->mode == MODE_EXP) {
 		if (!s->have_lam) {
-			if ((st = ss_ex4_linear_part(s->ex, &s->sys, s->os.t_n, s->y)) != SS_SUCCESS) {
+			if ((st = ss_ex4_linear_part(s->ex, &s->b.sys, s->b.os.t_n, s->y)) != SS_SUCCESS) {
 				ss_msg(reason, len, "the Jacobian failed (%s)", ss_status_name(st));
 				return SS_ERHS;
 			}
 			s->have_lam = 1;
 		}
-		double h = s->cfg.h_max > 0 ? fmin(s->h, s->cfg.h_max) : s->h;
+		double h = s->b.cfg.h_max > 0 ? fmin(s->b.h, s->b.cfg.h_max) : s->b.h;
 		if (h * ss_ex4_lambda_max(s->ex) < SW_DOWN)
 			set_mode(s, MODE_DP5);
 	}
 	for (int tries = 0;; tries++) {
 		double h;
-		if ((st = ss_onestep_trial_h("dopri5-exp", &s->cfg, &s->sys, s->y, s->os.t_n, &s->h,
-					     tries, nonfinite, NULL, &h, reason, len)) != SS_SUCCESS)
+		if ((st = ss_onestep_base_trial(&s->b, s->y, tries, nonfinite, NULL, &h, reason,
+						len)) != SS_SUCCESS)
 			return st;
 		double err;
 		double *yn = s->ynext;
 		if (s->mode == MODE_EXP) {
-			if ((st = ss_ex4_trial(s->ex, &s->sys, s->os.t_n, s->y, s->k1, h,
+			if ((st = ss_ex4_trial(s->ex, &s->b.sys, s->b.os.t_n, s->y, s->k1, h,
 					       EXP_TOL * rtol, EXP_TOL * atol, yn, &err)) != SS_SUCCESS)
 				goto rhs_fail;
 		} else {
-			if ((st = ss_dp5_stages(&s->sys, s->os.t_n, s->y, s->k1, h, &s->w))
+			if ((st = ss_dp5_stages(&s->b.sys, s->b.os.t_n, s->y, s->k1, h, &s->w))
 			    != SS_SUCCESS)
 				goto rhs_fail;
 			ss_dp5_combine(n, s->y, s->k1, &s->w, h, yn);
-			if ((st = s->sys.rhs(s->os.t_n + h, yn, s->k7, s->sys.params)) != SS_SUCCESS)
+			if ((st = s->b.sys.rhs(s->b.os.t_n + h, yn, s->k7, s->b.sys.params)) != SS_SUCCESS)
 				goto rhs_fail;
-			s->rhs_evals += 6;
+			s->b.rhs_evals += 6;
 			err = ss_dp5_error(n, s->k1, &s->w, s->k7, yn, h, rtol, atol);
 		}
-		int ok = ss_pi_judge(&s->pi, h, err, &s->h);
-		if (ok == 1) {
-			s->os.t_next = s->os.t_n + h;
-			s->last_h = h;
+		if (ss_onestep_base_judge(&s->b, h, err, &nonfinite)) {
 			s->pend_mode = s->mode;
 			if (s->mode == MODE_DP5 && stiffness(s, h) > SW_UP)
 				set_mode(s, MODE_EXP);
 			return SS_SUCCESS;
 		}
-		nonfinite |= ok < 0;
 	}
 rhs_fail:
 	ss_msg(reason, len, "the right-hand side failed (%s)", ss_status_name(st));
@@ -288,28 +264,26 @@ commit(void *ctx)
 	s->have_lam = 0;
 }
 
-static int
-dx_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
-{
-	dx_state *s = vs;
-	return ss_onestep_advance(&s->os, t_out, t, y, reason, len);
-}
-
+/* The exponential steps' evaluations are counted in their work space. */
 static void
-dx_stats(const void *vs, ss_stepper_stats *st)
+more_stats(const void *ctx, ss_stepper_stats *st)
 {
-	const dx_state *s = vs;
+	const dx_state *s = ctx;
 	long rhs, jac;
 	ss_ex4_counts(s->ex, &rhs, &jac);
-	st->steps = s->os.steps;
-	st->rhs_evals = s->rhs_evals + rhs;
+	st->rhs_evals += rhs;
 	st->jac_evals = jac;
-	st->err_test_fails = s->pi.rejects;
-	st->last_h = s->last_h;
 }
 
-const ss_stepper_type ss_dopri5_exp_type = {
-	"dopri5-exp", dx_check, dx_alloc, dx_reset, dx_advance, dx_stats, dx_free,
-	dx_set_event,
+static const ss_stepper_type dopri5_exp_type = {
+	.name = "dopri5-exp",
+	.summary = "dopri5, and expo5's steps while stiff (sticking), on Hairer's estimate",
+	.cost = "6 f a step (dopri5), 23 f and 1 J (expo5)",
+	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_NEEDS_JAC | SS_STEPPER_STIFF | SS_STEPPER_EVENTS
+		 | SS_STEPPER_H_LIMIT,
+	.order = 5,
+	.check = dx_check, .alloc = dx_alloc, .reset = ss_onestep_type_reset,
+	.advance = ss_onestep_type_advance, .stats = ss_onestep_type_stats,
+	.free = ss_onestep_type_free, .set_event = ss_onestep_type_set_event,
 };
-const ss_stepper_type *const ss_stepper_dopri5_exp = &ss_dopri5_exp_type;
+const ss_stepper_type *const ss_stepper_dopri5_exp = &dopri5_exp_type;

@@ -520,112 +520,69 @@ ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
 /* ---- the "expo4" stepper type ----------------------------------------- */
 
 typedef struct {
-	ss_system sys;
-	ss_stepper_config cfg;
-	ss_onestep os;
-	double h;
-	double *mem;          /* the vectors' block (commits swap y and ynext in it) */
+	ss_onestep_base b;    /* first: sys, cfg, the loop, h, the controller */
 	double *y, *fn, *ynext, *out, *ev_y;
 	ss_ex4_work *w;
 	int have_fn, have_lam;
-	ss_pi_control pi;
-	long rhs_evals;
-	double last_h;
-	const char *name;     /* "expo4" or "expo5" */
 } ex4_state;
 
 static int
-ex4_check(const ss_stepper_config *cfg, char *msg, size_t len)
+ex4_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)
 {
-	return ss_check_adaptive("expo4", cfg, msg, len);
-}
-
-static int
-ex5_check(const ss_stepper_config *cfg, char *msg, size_t len)
-{
-	return ss_check_adaptive("expo5", cfg, msg, len);
+	return ss_check_adaptive(T->name, cfg, msg, len);
 }
 
 static int take_step(void *ctx, char *reason, size_t len);
 static void commit(void *ctx);
 static int partial(void *ctx, double tau, double *out);
-static const ss_onestep_ops ex4_ops = { take_step, commit, partial };
+static void restart(void *ctx);
+static void more_stats(const void *ctx, ss_stepper_stats *st);
+static void release(void *ctx);
+static const ss_onestep_ops ex4_ops = {
+	.take_step = take_step, .commit = commit, .partial = partial, .restart = restart,
+	.stats = more_stats, .release = release,
+};
 
+/* expo4 or expo5: the type's order is the method's (4 or 5). */
 static void *
-alloc_order(const ss_system *sys, const ss_stepper_config *cfg, int order, char *msg,
-	    size_t len)
+ex4_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
+	  char *msg, size_t len)
 {
 	const size_t n = sys->dim;
-	const char *name = order == 5 ? "expo5" : "expo4";
 	if (!sys->jac) {
 		ss_msg(msg, len, "%s: needs the system's Jacobian (its diagonal is the "
-		       "method's linear part)", name);
+		       "method's linear part)", T->name);
 		return NULL;
 	}
-	ex4_state *s = calloc(1, sizeof *s);
-	double *mem = calloc(5 * n, sizeof(double));
-	ss_ex4_work *w = ss_ex4_work_new(n, order);
-	if (!s || !mem || !w) {
-		free(s);
-		free(mem);
-		ss_ex4_work_free(w);
-		ss_msg(msg, len, "%s: out of memory", name);
+	ex4_state *s = ss_onestep_base_new(T, sys, cfg, sizeof *s, 5 * n, EX4_Q, msg, len);
+	if (!s)
+		return NULL;
+	s->w = ss_ex4_work_new(n, T->order);
+	if (!s->w) {
+		ss_msg(msg, len, "%s: out of memory", T->name);
+		ss_onestep_type_free(s);
 		return NULL;
 	}
-	s->name = name;
-	s->sys = *sys;
-	s->cfg = *cfg;
-	s->mem = mem;
-	s->w = w;
 	double **v[] = { &s->y, &s->fn, &s->ynext, &s->out, &s->ev_y };
 	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
-		*v[i] = mem + i * n;
-	ss_onestep_init(&s->os, &ex4_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
+		*v[i] = s->b.mem + i * n;
+	ss_onestep_init(&s->b.os, &ex4_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
 			s->ev_y);
 	return s;
 }
 
-static void *
-ex4_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+static void
+release(void *ctx)
 {
-	return alloc_order(sys, cfg, 4, msg, len);
-}
-
-static void *
-ex5_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
-{
-	return alloc_order(sys, cfg, 5, msg, len);
+	ex4_state *s = ctx;
+	ss_ex4_work_free(s->w);
 }
 
 static void
-ex4_free(void *vs)
+restart(void *ctx)
 {
-	ex4_state *s = vs;
-	if (!s)
-		return;
-	free(s->mem);
-	ss_ex4_work_free(s->w);
-	free(s);
-}
-
-static int
-ex4_reset(void *vs, double t0, const double y0[])
-{
-	ex4_state *s = vs;
-	s->h = s->cfg.h;
+	ex4_state *s = ctx;
 	s->have_fn = s->have_lam = 0;
-	ss_pi_reset(&s->pi, EX4_Q);
-	memcpy(s->y, y0, s->sys.dim * sizeof(double));
-	ss_onestep_reset(&s->os, t0);
-	return SS_SUCCESS;
-}
-
-static int
-ex4_set_event(void *vs, ss_event_fn g, int direction, void *data)
-{
-	ex4_state *s = vs;
-	ss_onestep_set_event(&s->os, g, direction, data);
-	return SS_SUCCESS;
 }
 
 /* The method's solution at t_n + tau (two halves, as an accepted step). */
@@ -633,10 +590,10 @@ static int
 partial(void *ctx, double tau, double *out)
 {
 	ex4_state *s = ctx;
-	int st = ss_ex4_halves(s->w, &s->sys, s->os.t_n, s->y, s->fn, tau, out);
+	int st = ss_ex4_halves(s->w, &s->b.sys, s->b.os.t_n, s->y, s->fn, tau, out);
 	if (st != SS_SUCCESS)
 		return st;
-	return ss_all_finite(out, s->sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
+	return ss_all_finite(out, s->b.sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
 }
 
 static int
@@ -645,13 +602,13 @@ take_step(void *ctx, char *reason, size_t len)
 	ex4_state *s = ctx;
 	int st, nonfinite = 0;
 	if (!s->have_fn) {
-		if ((st = s->sys.rhs(s->os.t_n, s->y, s->fn, s->sys.params)) != SS_SUCCESS)
+		if ((st = s->b.sys.rhs(s->b.os.t_n, s->y, s->fn, s->b.sys.params)) != SS_SUCCESS)
 			goto rhs_fail;
-		s->rhs_evals++;
+		s->b.rhs_evals++;
 		s->have_fn = 1;
 	}
 	if (!s->have_lam) {
-		if ((st = ss_ex4_linear_part(s->w, &s->sys, s->os.t_n, s->y)) != SS_SUCCESS) {
+		if ((st = ss_ex4_linear_part(s->w, &s->b.sys, s->b.os.t_n, s->y)) != SS_SUCCESS) {
 			ss_msg(reason, len, "the Jacobian failed (%s)", ss_status_name(st));
 			return SS_ERHS;
 		}
@@ -659,20 +616,15 @@ take_step(void *ctx, char *reason, size_t len)
 	}
 	for (int tries = 0;; tries++) {
 		double h;
-		if ((st = ss_onestep_trial_h(s->name, &s->cfg, &s->sys, s->y, s->os.t_n, &s->h,
-					     tries, nonfinite, NULL, &h, reason, len)) != SS_SUCCESS)
+		if ((st = ss_onestep_base_trial(&s->b, s->y, tries, nonfinite, NULL, &h, reason,
+						len)) != SS_SUCCESS)
 			return st;
 		double err;
-		if ((st = ss_ex4_trial(s->w, &s->sys, s->os.t_n, s->y, s->fn, h, s->cfg.rtol,
-				       s->cfg.atol, s->ynext, &err)) != SS_SUCCESS)
+		if ((st = ss_ex4_trial(s->w, &s->b.sys, s->b.os.t_n, s->y, s->fn, h, s->b.cfg.rtol,
+				       s->b.cfg.atol, s->ynext, &err)) != SS_SUCCESS)
 			goto rhs_fail;
-		int ok = ss_pi_judge(&s->pi, h, err, &s->h);
-		if (ok == 1) {
-			s->os.t_next = s->os.t_n + h;
-			s->last_h = h;
+		if (ss_onestep_base_judge(&s->b, h, err, &nonfinite))
 			return SS_SUCCESS;
-		}
-		nonfinite |= ok < 0;
 	}
 rhs_fail:
 	ss_msg(reason, len, "the right-hand side failed (%s)", ss_status_name(st));
@@ -689,34 +641,40 @@ commit(void *ctx)
 	s->have_fn = s->have_lam = 0;
 }
 
-static int
-ex4_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
-{
-	ex4_state *s = vs;
-	return ss_onestep_advance(&s->os, t_out, t, y, reason, len);
-}
-
+/* The work space's evaluations are counted there. */
 static void
-ex4_stats(const void *vs, ss_stepper_stats *st)
+more_stats(const void *ctx, ss_stepper_stats *st)
 {
-	const ex4_state *s = vs;
+	const ex4_state *s = ctx;
 	long rhs, jac;
 	ss_ex4_counts(s->w, &rhs, &jac);
-	st->steps = s->os.steps;
-	st->rhs_evals = s->rhs_evals + rhs;
+	st->rhs_evals += rhs;
 	st->jac_evals = jac;
-	st->err_test_fails = s->pi.rejects;
-	st->last_h = s->last_h;
 }
 
-const ss_stepper_type ss_expo4_type = {
-	"expo4", ex4_check, ex4_alloc, ex4_reset, ex4_advance, ex4_stats, ex4_free,
-	ex4_set_event,
+static const ss_stepper_type expo4_type = {
+	.name = "expo4",
+	.summary = "exponential RK of stiff order 4 (Hochbruck-Ostermann), L = diag J: "
+		   "the friction's stiffness exactly",
+	.cost = "14 f and 1 J a step (step doubling)",
+	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_NEEDS_JAC | SS_STEPPER_STIFF | SS_STEPPER_EVENTS
+		 | SS_STEPPER_H_LIMIT,
+	.order = 4,
+	.check = ex4_check, .alloc = ex4_alloc, .reset = ss_onestep_type_reset,
+	.advance = ss_onestep_type_advance, .stats = ss_onestep_type_stats,
+	.free = ss_onestep_type_free, .set_event = ss_onestep_type_set_event,
 };
 
-const ss_stepper_type ss_expo5_type = {
-	"expo5", ex5_check, ex5_alloc, ex4_reset, ex4_advance, ex4_stats, ex4_free,
-	ex4_set_event,
+static const ss_stepper_type expo5_type = {
+	.name = "expo5",
+	.summary = "exponential RK of stiff order 5 (Luan-Ostermann), L = diag J",
+	.cost = "23 f and 1 J a step (step doubling)",
+	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_NEEDS_JAC | SS_STEPPER_STIFF | SS_STEPPER_EVENTS
+		 | SS_STEPPER_H_LIMIT,
+	.order = 5,
+	.check = ex4_check, .alloc = ex4_alloc, .reset = ss_onestep_type_reset,
+	.advance = ss_onestep_type_advance, .stats = ss_onestep_type_stats,
+	.free = ss_onestep_type_free, .set_event = ss_onestep_type_set_event,
 };
-const ss_stepper_type *const ss_stepper_expo4 = &ss_expo4_type;
-const ss_stepper_type *const ss_stepper_expo5 = &ss_expo5_type;
+const ss_stepper_type *const ss_stepper_expo4 = &expo4_type;
+const ss_stepper_type *const ss_stepper_expo5 = &expo5_type;

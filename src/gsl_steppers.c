@@ -33,7 +33,7 @@
 typedef struct {
 	ss_system sys;
 	ss_stepper_config cfg;
-	const gsl_odeiv2_step_type *T;
+	const ss_stepper_type *type;
 	gsl_odeiv2_system gsys;
 	gsl_odeiv2_step *step;
 	gsl_odeiv2_control *control;
@@ -74,11 +74,13 @@ gsl_free_state(void *vs)
 static int take_step(void *ctx, char *reason, size_t len);
 static void commit(void *ctx);
 static int partial(void *ctx, double tau, double *out);
-static const ss_onestep_ops gsl_ops = { take_step, commit, partial };
+static const ss_onestep_ops gsl_ops = {
+	.take_step = take_step, .commit = commit, .partial = partial,
+};
 
 static void *
-gsl_alloc_common(const gsl_odeiv2_step_type *T, const ss_system *sys,
-		 const ss_stepper_config *cfg, char *msg, size_t len)
+gsl_alloc_common(const ss_stepper_type *type, const gsl_odeiv2_step_type *T,
+		 const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
 {
 	gsl_set_error_handler_off();   /* statuses, never abort() */
 	gsl_state *s = calloc(1, sizeof *s);
@@ -86,12 +88,12 @@ gsl_alloc_common(const gsl_odeiv2_step_type *T, const ss_system *sys,
 	if (!s || !mem) {
 		free(s);
 		free(mem);
-		ss_msg(msg, len, "%s: out of memory", T->name);
+		ss_msg(msg, len, "%s: out of memory", type->name);
 		return NULL;
 	}
 	s->sys = *sys;
 	s->cfg = *cfg;
-	s->T = T;
+	s->type = type;
 	s->y = mem;
 	s->ynext = mem + sys->dim;
 	s->yerr = mem + 2 * sys->dim;
@@ -109,7 +111,7 @@ gsl_alloc_common(const gsl_odeiv2_step_type *T, const ss_system *sys,
 							 cfg->rtol, 1.0, 0.0);
 	if (!s->driver) {
 		gsl_free_state(s);
-		ss_msg(msg, len, "%s: out of memory", T->name);
+		ss_msg(msg, len, "%s: out of memory", type->name);
 		return NULL;
 	}
 	s->step = s->driver->s;
@@ -171,7 +173,7 @@ take_step(void *ctx, char *reason, size_t len)
 	}
 	if (st != GSL_SUCCESS || !ss_all_finite(s->ynext, s->sys.dim)) {
 		ss_msg(reason, len, "%s could not take a step (GSL status %d: %s, h = %.3g)",
-		       s->T->name, st, gsl_strerror(st), s->h);
+		       s->type->name, st, gsl_strerror(st), s->h);
 		return st == GSL_SUCCESS ? SS_ENONFINITE : SS_ESOLVER;
 	}
 	s->last_h = t - s->os.t_n;
@@ -204,22 +206,30 @@ gsl_stats(const void *vs, ss_stepper_stats *st)
 	st->last_h = s->last_h;
 }
 
-#define GSL_TYPE(NAME, STEP)                                                        \
-	static int NAME##_check(const ss_stepper_config *cfg, char *msg, size_t len) \
-	{                                                                           \
-		return ss_check_adaptive(#NAME, cfg, msg, len);                     \
-	}                                                                           \
-	static void *NAME##_alloc(const ss_system *sys, const ss_stepper_config *cfg, \
-				  char *msg, size_t len)                              \
-	{                                                                           \
-		return gsl_alloc_common(STEP, sys, cfg, msg, len);                  \
-	}                                                                           \
-	const ss_stepper_type ss_##NAME##_type = {                                  \
-		#NAME, NAME##_check, NAME##_alloc, gsl_reset, gsl_advance, gsl_stats,  \
-		gsl_free_state, gsl_set_event,                                      \
-	};                                                                          \
-	const ss_stepper_type *const ss_stepper_##NAME = &ss_##NAME##_type;
+static int
+gsl_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)
+{
+	return ss_check_adaptive(T->name, cfg, msg, len);
+}
 
-GSL_TYPE(rkck, gsl_odeiv2_step_rkck)
-GSL_TYPE(rk8pd, gsl_odeiv2_step_rk8pd)
-GSL_TYPE(rkf45, gsl_odeiv2_step_rkf45)
+/* One type per GSL pair: NAME is its name (GSL's own), ORDER GSL's
+ * gsl_odeiv2_step_order() of it. */
+#define GSL_TYPE(NAME, STEP, ORDER, SUMMARY, COST)                                 \
+	static void *NAME##_alloc(const ss_stepper_type *T, const ss_system *sys,    \
+				  const ss_stepper_config *cfg, char *msg, size_t len) \
+	{                                                                           \
+		return gsl_alloc_common(T, STEP, sys, cfg, msg, len);               \
+	}                                                                           \
+	static const ss_stepper_type NAME##_type = {                                \
+		.name = #NAME, .summary = SUMMARY, .cost = COST,                    \
+		.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_EVENTS, .order = ORDER,   \
+		.check = gsl_check, .alloc = NAME##_alloc, .reset = gsl_reset,      \
+		.advance = gsl_advance, .stats = gsl_stats, .free = gsl_free_state, \
+		.set_event = gsl_set_event,                                         \
+	};                                                                          \
+	const ss_stepper_type *const ss_stepper_##NAME = &NAME##_type;
+
+GSL_TYPE(rkck, gsl_odeiv2_step_rkck, 5, "GSL's Cash-Karp 5(4) pair, explicit", "6 f a step")
+GSL_TYPE(rk8pd, gsl_odeiv2_step_rk8pd, 8, "GSL's Prince-Dormand 8(7) pair, explicit",
+	 "13 f a step")
+GSL_TYPE(rkf45, gsl_odeiv2_step_rkf45, 5, "GSL's Fehlberg 4(5) pair, explicit", "6 f a step")

@@ -5,6 +5,7 @@
  * stepper_impl.h for the contract between a stepper and this loop. */
 #include <float.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "stickslip/ss_stepper.h"
@@ -221,4 +222,99 @@ ss_pi_judge(ss_pi_control *c, double h, double err, double *h_next)
 	c->rejects++;
 	*h_next = h / fmin(1.0 / PI_FAC_MIN, exp(c->expo * lerr) / PI_SAFETY);
 	return 0;
+}
+
+/* ---- the glue of the types built on ss_onestep_base -------------------- */
+
+void *
+ss_onestep_base_new(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
+		    size_t state_size, size_t mem_len, int pi_q, char *msg, size_t len)
+{
+	ss_onestep_base *b = calloc(1, state_size);
+	double *mem = calloc(mem_len, sizeof(double));
+	if (!b || !mem) {
+		free(b);
+		free(mem);
+		ss_msg(msg, len, "%s: out of memory", T->name);
+		return NULL;
+	}
+	b->type = T;
+	b->sys = *sys;
+	b->cfg = *cfg;
+	b->mem = mem;
+	b->pi_q = pi_q;
+	return b;
+}
+
+int
+ss_onestep_base_trial(ss_onestep_base *b, const double *y_n, int tries, int nonfinite,
+		      const char *nonfinite_why, double *h, char *reason, size_t len)
+{
+	return ss_onestep_trial_h(b->type->name, &b->cfg, &b->sys, y_n, b->os.t_n, &b->h, tries,
+				  nonfinite, nonfinite_why, h, reason, len);
+}
+
+int
+ss_onestep_base_judge(ss_onestep_base *b, double h, double err, int *nonfinite)
+{
+	int ok = ss_pi_judge(&b->pi, h, err, &b->h);
+	if (ok == 1) {
+		b->os.t_next = b->os.t_n + h;
+		b->last_h = h;
+		return 1;
+	}
+	*nonfinite |= ok < 0;
+	return 0;
+}
+
+int
+ss_onestep_type_reset(void *vs, double t0, const double y0[])
+{
+	ss_onestep_base *b = vs;
+	b->h = b->cfg.h;   /* first trial step; the controller adapts it */
+	ss_pi_reset(&b->pi, b->pi_q);
+	if (b->os.ops->restart)
+		b->os.ops->restart(vs);
+	memcpy(*b->os.y, y0, b->sys.dim * sizeof(double));
+	ss_onestep_reset(&b->os, t0);
+	return SS_SUCCESS;
+}
+
+int
+ss_onestep_type_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
+{
+	ss_onestep_base *b = vs;
+	return ss_onestep_advance(&b->os, t_out, t, y, reason, len);
+}
+
+void
+ss_onestep_type_stats(const void *vs, ss_stepper_stats *st)
+{
+	const ss_onestep_base *b = vs;
+	st->steps = b->os.steps;
+	st->rhs_evals = b->rhs_evals;
+	st->err_test_fails = b->pi.rejects;
+	st->last_h = b->last_h;
+	if (b->os.ops->stats)
+		b->os.ops->stats(vs, st);
+}
+
+void
+ss_onestep_type_free(void *vs)
+{
+	ss_onestep_base *b = vs;
+	if (!b)
+		return;
+	if (b->os.ops && b->os.ops->release)
+		b->os.ops->release(vs);
+	free(b->mem);
+	free(b);
+}
+
+int
+ss_onestep_type_set_event(void *vs, ss_event_fn g, int direction, void *data)
+{
+	ss_onestep_base *b = vs;
+	ss_onestep_set_event(&b->os, g, direction, data);
+	return SS_SUCCESS;
 }

@@ -52,24 +52,25 @@ typedef struct {
 #define GRID_SNAP 1e-9
 
 static int
-rk4_check(const ss_stepper_config *cfg, char *msg, size_t len)
+rk4_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)
 {
 	if (!(cfg->h > 0) || !isfinite(cfg->h)) {
-		ss_msg(msg, len, "rk4: h = %g must be a finite number > 0", cfg->h);
+		ss_msg(msg, len, "%s: h = %g must be a finite number > 0", T->name, cfg->h);
 		return SS_EINVAL;
 	}
 	return SS_SUCCESS;
 }
 
 static void *
-rk4_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+rk4_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
+	  char *msg, size_t len)
 {
 	rk4_state *s = calloc(1, sizeof *s);
 	double *mem = calloc(8 * sys->dim, sizeof(double));
 	if (!s || !mem) {
 		free(s);
 		free(mem);
-		ss_msg(msg, len, "rk4: out of memory");
+		ss_msg(msg, len, "%s: out of memory", T->name);
 		return NULL;
 	}
 	s->sys = *sys;
@@ -246,9 +247,13 @@ rk4_free(void *vs)
 	free(s);
 }
 
-const ss_stepper_type ss_rk4_type = {
-	"rk4", rk4_check, rk4_alloc, rk4_reset, rk4_advance, rk4_stats, rk4_free,
-	rk4_set_event,
+static const ss_stepper_type rk4_type = {
+	.name = "rk4",
+	.summary = "classical Runge-Kutta, fixed step h (the paper's)",
+	.cost = "4 f a step",
+	.flags = SS_STEPPER_FIXED_STEP | SS_STEPPER_EVENTS,
+	.order = 4,
+	.check = rk4_check, .alloc = rk4_alloc, .reset = rk4_reset, .advance = rk4_advance,
+	.stats = rk4_stats, .free = rk4_free, .set_event = rk4_set_event,
 };
-
-const ss_stepper_type *const ss_stepper_rk4 = &ss_rk4_type;
+const ss_stepper_type *const ss_stepper_rk4 = &rk4_type;

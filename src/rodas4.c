@@ -77,10 +77,7 @@ static const double R_D[6] = { 0.25, -0.1043, 0.1035, -0.3620000000000023e-01, 0
 /* The controller is ss_pi_control (onestep.c), with q = 3. */
 
 typedef struct {
-	ss_system sys;
-	ss_stepper_config cfg;
-	ss_onestep os;         /* the advance loop; os.t_n is the current time */
-	double h;
+	ss_onestep_base b;     /* first: sys, cfg, the loop, h, the controller (q = 3) */
 	double *y, *f0;        /* y_n and f(t_n, y_n) */
 	double *jac;           /* J at (t_n, y_n), row-major */
 	double *ft;            /* df/dt there */
@@ -89,129 +86,114 @@ typedef struct {
 	double lu_h;           /* 0: no valid LU */
 	double *u[6], *tmp, *fs, *ynext, *out, *ev_y, *err;
 	int have_f0, have_jac;
-	ss_pi_control pi;      /* the step-size controller, q = 3 */
-	long rhs_evals, jac_evals, lin_setups;
-	double last_h;
+	long jac_evals, lin_setups;
 } ros_state;
 
 static int
-ros_check(const ss_stepper_config *cfg, char *msg, size_t len)
+ros_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)
 {
-	if (ss_check_adaptive("rodas4", cfg, msg, len) != SS_SUCCESS)
+	if (ss_check_adaptive(T->name, cfg, msg, len) != SS_SUCCESS)
 		return SS_EINVAL;
-	return ss_check_jac("rodas4", cfg, msg, len);
+	return ss_check_jac(T->name, cfg, msg, len);
 }
 
 static int take_step(void *ctx, char *reason, size_t len);
 static void commit(void *ctx);
 static int partial(void *ctx, double tau, double *out);
-static const ss_onestep_ops ros_ops = { take_step, commit, partial };
+static void restart(void *ctx);
+static void more_stats(const void *ctx, ss_stepper_stats *st);
+static void release(void *ctx);
+static const ss_onestep_ops ros_ops = {
+	.take_step = take_step, .commit = commit, .partial = partial, .restart = restart,
+	.stats = more_stats, .release = release,
+};
 
 static void *
-ros_alloc(const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
+ros_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
+	  char *msg, size_t len)
 {
 	const size_t n = sys->dim;
-	ros_state *s = calloc(1, sizeof *s);
-	double *mem = calloc(15 * n + 2 * n * n, sizeof(double));
-	size_t *perm = calloc(n, sizeof(size_t));
-	if (!s || !mem || !perm) {
-		free(s);
-		free(mem);
-		free(perm);
-		ss_msg(msg, len, "rodas4: out of memory");
+	ros_state *s = ss_onestep_base_new(T, sys, cfg, sizeof *s, 15 * n + 2 * n * n, 3, msg,
+					   len);
+	if (!s)
+		return NULL;
+	s->perm = calloc(n, sizeof(size_t));
+	if (!s->perm) {
+		ss_msg(msg, len, "%s: out of memory", T->name);
+		ss_onestep_type_free(s);
 		return NULL;
 	}
-	s->sys = *sys;
-	s->cfg = *cfg;
 	if (!sys->jac)
-		s->cfg.jac = SS_JAC_FD;
-	s->perm = perm;
-	s->jac = mem;
-	s->lu = mem + n * n;
-	double *v = mem + 2 * n * n;
+		s->b.cfg.jac = SS_JAC_FD;
+	s->jac = s->b.mem;
+	s->lu = s->b.mem + n * n;
+	double *v = s->b.mem + 2 * n * n;
 	double **vec[] = { &s->y, &s->f0, &s->u[0], &s->u[1], &s->u[2], &s->u[3], &s->u[4],
 			   &s->u[5], &s->tmp, &s->fs, &s->ynext, &s->out, &s->ev_y, &s->err,
 			   &s->ft };
 	for (size_t i = 0; i < sizeof vec / sizeof vec[0]; i++)
 		*vec[i] = v + i * n;
-	ss_onestep_init(&s->os, &ros_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
+	ss_onestep_init(&s->b.os, &ros_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
 			s->ev_y);
 	return s;
 }
 
 static void
-ros_free(void *vs)
+release(void *ctx)
 {
-	ros_state *s = vs;
-	if (!s)
-		return;
-	free(s->jac);   /* the block's start: jac is never swapped */
+	ros_state *s = ctx;
 	free(s->perm);
-	free(s);
 }
 
-static int
-ros_reset(void *vs, double t0, const double y0[])
+static void
+restart(void *ctx)
 {
-	ros_state *s = vs;
-	s->h = s->cfg.h;
+	ros_state *s = ctx;
 	s->have_f0 = s->have_jac = 0;
 	s->lu_h = 0;
-	ss_pi_reset(&s->pi, 3);
-	memcpy(s->y, y0, s->sys.dim * sizeof(double));
-	ss_onestep_reset(&s->os, t0);
-	return SS_SUCCESS;
-}
-
-static int
-ros_set_event(void *vs, ss_event_fn g, int direction, void *data)
-{
-	ros_state *s = vs;
-	ss_onestep_set_event(&s->os, g, direction, data);
-	return SS_SUCCESS;
 }
 
 /* f(t_n, y_n) and J there, once per point. */
 static int
 point_setup(ros_state *s)
 {
-	const size_t n = s->sys.dim;
+	const size_t n = s->b.sys.dim;
 	int st;
 	if (!s->have_f0) {
-		if ((st = s->sys.rhs(s->os.t_n, s->y, s->f0, s->sys.params)) != SS_SUCCESS)
+		if ((st = s->b.sys.rhs(s->b.os.t_n, s->y, s->f0, s->b.sys.params)) != SS_SUCCESS)
 			return st;
-		s->rhs_evals++;
+		s->b.rhs_evals++;
 		s->have_f0 = 1;
 	}
 	if (s->have_jac)
 		return SS_SUCCESS;
 	memset(s->ft, 0, n * sizeof(double));
-	if (s->cfg.jac == SS_JAC_ANALYTIC) {
-		if ((st = s->sys.jac(s->os.t_n, s->y, s->jac, s->ft, s->sys.params)) != SS_SUCCESS)
+	if (s->b.cfg.jac == SS_JAC_ANALYTIC) {
+		if ((st = s->b.sys.jac(s->b.os.t_n, s->y, s->jac, s->ft, s->b.sys.params)) != SS_SUCCESS)
 			return st;
 	} else {
 		/* f_t: a forward difference in t (exactly 0 when f ignores t). */
-		double dt = sqrt(DBL_EPSILON) * fmax(fabs(s->os.t_n), 1.0);
-		double t1 = s->os.t_n + dt;
-		dt = t1 - s->os.t_n;
-		if ((st = s->sys.rhs(t1, s->y, s->fs, s->sys.params)) != SS_SUCCESS)
+		double dt = sqrt(DBL_EPSILON) * fmax(fabs(s->b.os.t_n), 1.0);
+		double t1 = s->b.os.t_n + dt;
+		dt = t1 - s->b.os.t_n;
+		if ((st = s->b.sys.rhs(t1, s->y, s->fs, s->b.sys.params)) != SS_SUCCESS)
 			return st;
 		for (size_t i = 0; i < n; i++)
 			s->ft[i] = (s->fs[i] - s->f0[i]) / dt;
-		s->rhs_evals++;
+		s->b.rhs_evals++;
 		/* Forward differences, column j: (f(y + d e_j) - f(y)) / d. */
 		for (size_t j = 0; j < n; j++) {
 			double yj = s->y[j];
-			double d = sqrt(DBL_EPSILON) * fmax(fabs(yj), s->cfg.atol / s->cfg.rtol);
+			double d = sqrt(DBL_EPSILON) * fmax(fabs(yj), s->b.cfg.atol / s->b.cfg.rtol);
 			memcpy(s->tmp, s->y, n * sizeof(double));
 			s->tmp[j] = yj + d;
 			d = s->tmp[j] - yj;   /* the representable increment */
-			if ((st = s->sys.rhs(s->os.t_n, s->tmp, s->fs, s->sys.params)) != SS_SUCCESS)
+			if ((st = s->b.sys.rhs(s->b.os.t_n, s->tmp, s->fs, s->b.sys.params)) != SS_SUCCESS)
 				return st;
 			for (size_t i = 0; i < n; i++)
 				s->jac[i * n + j] = (s->fs[i] - s->f0[i]) / d;
 		}
-		s->rhs_evals += (long)n;
+		s->b.rhs_evals += (long)n;
 	}
 	s->jac_evals++;
 	s->have_jac = 1;
@@ -224,7 +206,7 @@ point_setup(ros_state *s)
 static int
 factor(ros_state *s, double h)
 {
-	const size_t n = s->sys.dim;
+	const size_t n = s->b.sys.dim;
 	double *a = s->lu;
 	const double d = 1.0 / (R_GAMMA * h);
 	for (size_t i = 0; i < n * n; i++)
@@ -266,7 +248,7 @@ factor(ros_state *s, double h)
 static void
 solve(const ros_state *s, double *x)
 {
-	const size_t n = s->sys.dim;
+	const size_t n = s->b.sys.dim;
 	const double *a = s->lu;
 	for (size_t k = 0; k < n; k++) {
 		size_t p = s->perm[k];
@@ -292,7 +274,7 @@ solve(const ros_state *s, double *x)
 static int
 ros_step(ros_state *s, double h, double *out)
 {
-	const size_t n = s->sys.dim;
+	const size_t n = s->b.sys.dim;
 	int st;
 	if (s->lu_h != h && factor(s, h) != 0) {
 		s->lu_h = 0;
@@ -310,7 +292,7 @@ ros_step(ros_state *s, double h, double *out)
 				v += R_A[i][j] * u[j][k];
 			tmp[k] = v;
 		}
-		if ((st = s->sys.rhs(s->os.t_n + R_ALPHA[i] * h, tmp, fs, s->sys.params)) != SS_SUCCESS)
+		if ((st = s->b.sys.rhs(s->b.os.t_n + R_ALPHA[i] * h, tmp, fs, s->b.sys.params)) != SS_SUCCESS)
 			return st;
 		for (size_t k = 0; k < n; k++) {
 			double v = 0;
@@ -320,7 +302,7 @@ ros_step(ros_state *s, double h, double *out)
 		}
 		solve(s, u[i]);
 	}
-	s->rhs_evals += 5;
+	s->b.rhs_evals += 5;
 	/* tmp holds the stage-6 argument y_n + sum a_6j u_j. */
 	for (size_t k = 0; k < n; k++) {
 		out[k] = tmp[k] + u[5][k];
@@ -336,25 +318,24 @@ partial(void *ctx, double tau, double *out)
 	int st = ros_step(s, tau, out);
 	if (st != SS_SUCCESS)
 		return st == SS_ESOLVER ? SS_ENONFINITE : st;
-	return ss_all_finite(out, s->sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
+	return ss_all_finite(out, s->b.sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
 }
 
 static int
 take_step(void *ctx, char *reason, size_t len)
 {
 	ros_state *s = ctx;
-	const size_t n = s->sys.dim;
-	const double rtol = s->cfg.rtol, atol = s->cfg.atol;
+	const size_t n = s->b.sys.dim;
+	const double rtol = s->b.cfg.rtol, atol = s->b.cfg.atol;
 	int st, nonfinite = 0;
 	if ((st = point_setup(s)) != SS_SUCCESS)
 		goto rhs_fail;
 	for (int tries = 0;; tries++) {
 		double h;
-		if ((st = ss_onestep_trial_h("rodas4", &s->cfg, &s->sys, s->y, s->os.t_n, &s->h,
-					     tries, nonfinite,
-					     "unstable, NaN or inf from the right-hand side, or a "
-					     "singular iteration matrix", &h, reason,
-					     len)) != SS_SUCCESS)
+		if ((st = ss_onestep_base_trial(&s->b, s->y, tries, nonfinite,
+						"unstable, NaN or inf from the right-hand side, or "
+						"a singular iteration matrix", &h, reason,
+						len)) != SS_SUCCESS)
 			return st;
 		st = ros_step(s, h, s->ynext);
 		if (st != SS_SUCCESS && st != SS_ESOLVER)
@@ -368,13 +349,9 @@ take_step(void *ctx, char *reason, size_t len)
 				fin += 0.0 * s->ynext[i];
 			}
 		/* A singular W counts as a non-finite trial: retried with h / 5. */
-		int ok = ss_pi_judge(&s->pi, h, st != SS_SUCCESS || fin != 0 ? INFINITY : err, &s->h);
-		if (ok == 1) {
-			s->os.t_next = s->os.t_n + h;
-			s->last_h = h;
+		if (ss_onestep_base_judge(&s->b, h, st != SS_SUCCESS || fin != 0 ? INFINITY : err,
+					  &nonfinite))
 			return SS_SUCCESS;
-		}
-		nonfinite |= ok < 0;
 	}
 rhs_fail:
 	ss_msg(reason, len, "the right-hand side or Jacobian failed (%s)", ss_status_name(st));
@@ -392,27 +369,23 @@ commit(void *ctx)
 	s->lu_h = 0;
 }
 
-static int
-ros_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
-{
-	ros_state *s = vs;
-	return ss_onestep_advance(&s->os, t_out, t, y, reason, len);
-}
-
 static void
-ros_stats(const void *vs, ss_stepper_stats *st)
+more_stats(const void *ctx, ss_stepper_stats *st)
 {
-	const ros_state *s = vs;
-	st->steps = s->os.steps;
-	st->rhs_evals = s->rhs_evals;
+	const ros_state *s = ctx;
 	st->jac_evals = s->jac_evals;
 	st->lin_setups = s->lin_setups;
-	st->err_test_fails = s->pi.rejects;
-	st->last_h = s->last_h;
 }
 
-const ss_stepper_type ss_rodas4_type = {
-	"rodas4", ros_check, ros_alloc, ros_reset, ros_advance, ros_stats, ros_free,
-	ros_set_event,
+static const ss_stepper_type rodas4_type = {
+	.name = "rodas4",
+	.summary = "Rosenbrock RODAS4 4(3), L-stable, hand-written (for eps <= 1e-5)",
+	.cost = "6 f, 1 J and 1 dense LU a step",
+	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_JACOBIAN | SS_STEPPER_STIFF | SS_STEPPER_EVENTS
+		 | SS_STEPPER_H_LIMIT,
+	.order = 4,
+	.check = ros_check, .alloc = ros_alloc, .reset = ss_onestep_type_reset,
+	.advance = ss_onestep_type_advance, .stats = ss_onestep_type_stats,
+	.free = ss_onestep_type_free, .set_event = ss_onestep_type_set_event,
 };
-const ss_stepper_type *const ss_stepper_rodas4 = &ss_rodas4_type;
+const ss_stepper_type *const ss_stepper_rodas4 = &rodas4_type;

@@ -19,20 +19,17 @@ struct ss_stepper {
 	char err[ERR_LEN];
 };
 
-/* The table of types: adding a stepper is one file and one line here. */
-static const ss_stepper_type *const all_types[] = {
-	&ss_rk4_type,
-	&ss_cvode_type,
-	&ss_rkck_type,
-	&ss_rk8pd_type,
-	&ss_rkf45_type,
-	&ss_dopri5_type,                               /* dopri5.c */
-	&ss_rodas4_type,                               /* rodas4.c */
-	&ss_expo4_type, &ss_expo5_type,                /* expo4.c */
-	&ss_dopri5_exp_type,                           /* dopri5_exp.c */
-	&ss_arkode_erk_type, &ss_arkode_esdirk_type,   /* arkode.c */
-	NULL,
+/* The registry (stepper_types.def): pointers to the exported pointers,
+ * constants, so that each type's instance stays static in its file. */
+#define SS_STEPPER_TYPE(P) extern const ss_stepper_type *const P;
+#include "stepper_types.def"
+#undef SS_STEPPER_TYPE
+static const ss_stepper_type *const *const all_types[] = {
+#define SS_STEPPER_TYPE(P) &P,
+#include "stepper_types.def"
+#undef SS_STEPPER_TYPE
 };
+#define N_TYPES (sizeof all_types / sizeof all_types[0])
 
 void
 ss_msg(char *msg, size_t len, const char *fmt, ...)
@@ -103,19 +100,78 @@ ss_stepper_config_default(ss_stepper_config *cfg)
 	cfg->h_max = 0.0;
 }
 
+size_t
+ss_stepper_type_count(void)
+{
+	return N_TYPES;
+}
+
+const ss_stepper_type *
+ss_stepper_type_at(size_t i)
+{
+	return i < N_TYPES ? *all_types[i] : NULL;
+}
+
 const ss_stepper_type *
 ss_stepper_type_by_name(const char *name)
 {
-	for (const ss_stepper_type *const *t = all_types; *t; t++)
-		if (strcmp((*t)->name, name) == 0)
-			return *t;
+	for (size_t i = 0; name && i < N_TYPES; i++)
+		if (strcmp((*all_types[i])->name, name) == 0)
+			return *all_types[i];
 	return NULL;
 }
 
-const ss_stepper_type *const *
-ss_stepper_types(void)
+const char *
+ss_stepper_type_name(const ss_stepper_type *type)
 {
-	return all_types;
+	return type->name;
+}
+
+const char *
+ss_stepper_type_summary(const ss_stepper_type *type)
+{
+	return type->summary;
+}
+
+const char *
+ss_stepper_type_cost(const ss_stepper_type *type)
+{
+	return type->cost;
+}
+
+unsigned
+ss_stepper_type_flags(const ss_stepper_type *type)
+{
+	return type->flags;
+}
+
+int
+ss_stepper_type_has(const ss_stepper_type *type, unsigned flags)
+{
+	return (type->flags & flags) == flags;
+}
+
+int
+ss_stepper_type_order(const ss_stepper_type *type)
+{
+	return type->order;
+}
+
+const ss_stepper_type *
+ss_stepper_type_tangent(const ss_stepper_type *type)
+{
+	return type->tangent ? *type->tangent : type;
+}
+
+int
+ss_stepper_type_check(const ss_stepper_type *type, const ss_stepper_config *cfg, char *msg,
+		      size_t len)
+{
+	if (!type || !cfg) {
+		ss_msg(msg, len, "stepper: no type or no configuration");
+		return SS_EINVAL;
+	}
+	return type->check(type, cfg, msg, len);
 }
 
 ss_stepper *
@@ -131,7 +187,7 @@ ss_stepper_alloc(const ss_stepper_type *type, const ss_system *sys,
 		ss_stepper_config_default(&def);
 		cfg = &def;
 	}
-	if (type->check(cfg, msg, len) != SS_SUCCESS)
+	if (type->check(type, cfg, msg, len) != SS_SUCCESS)
 		return NULL;
 	ss_stepper *s = calloc(1, sizeof *s);
 	if (!s) {
@@ -140,7 +196,7 @@ ss_stepper_alloc(const ss_stepper_type *type, const ss_system *sys,
 	}
 	s->type = type;
 	s->sys = *sys;
-	s->state = type->alloc(&s->sys, cfg, msg, len);
+	s->state = type->alloc(type, &s->sys, cfg, msg, len);
 	if (!s->state) {
 		free(s);
 		return NULL;
@@ -222,6 +278,12 @@ ss_stepper_set_event(ss_stepper *s, ss_event_fn g, int direction, void *data)
 		       direction);
 		return SS_EINVAL;
 	}
+	if (!s->type->set_event) {
+		if (!g)
+			return SS_SUCCESS;
+		ss_msg(s->err, sizeof s->err, "set_event: %s has no events", s->type->name);
+		return SS_EINVAL;
+	}
 	s->ready = 0;   /* an event changes the problem: reset before advancing */
 	return s->type->set_event(s->state, g, direction, data);
 }
@@ -237,6 +299,12 @@ const char *
 ss_stepper_name(const ss_stepper *s)
 {
 	return s->type->name;
+}
+
+const ss_stepper_type *
+ss_stepper_get_type(const ss_stepper *s)
+{
+	return s->type;
 }
 
 const ss_system *

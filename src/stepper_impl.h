@@ -6,6 +6,37 @@
 #include <stddef.h>
 #include "stickslip/ss_stepper.h"
 
+/* A stepper type (opaque in ss_stepper.h): the method's name, what --help
+ * says of it and its capabilities, written once, in the type's static
+ * instance at the end of its file (GSL's rk4.c), then its methods.  The
+ * registry (stepper_types.def) lists the exported pointers. */
+struct ss_stepper_type {
+	const char *name;      /* "rk4": the only place the name is written */
+	const char *summary;   /* one line: the method and its source */
+	const char *cost;      /* what a step costs */
+	unsigned flags;        /* SS_STEPPER_* capabilities */
+	int order;             /* of the propagated solution (the highest) */
+	/* The type for tangent systems when this one drives the base (NULL:
+	 * itself); a pointer to the exported pointer, a constant. */
+	const ss_stepper_type *const *tangent;
+	/* Validate cfg: SS_SUCCESS, or SS_EINVAL with a message naming the
+	 * field and its accepted range in msg[len]. */
+	int (*check)(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg,
+		     size_t len);
+	void *(*alloc)(const ss_stepper_type *T, const ss_system *sys,
+		       const ss_stepper_config *cfg, char *msg, size_t len);
+	int (*reset)(void *state, double t0, const double y0[]);
+	/* Integrate up to t_out; on return y is the solution at *t = t_out, or
+	 * on error at the last accepted point; reason[len] says why. */
+	int (*advance)(void *state, double t_out, double *t, double y[], char *reason,
+		       size_t len);
+	void (*stats)(const void *state, ss_stepper_stats *st);
+	void (*free)(void *state);
+	/* Install (g != NULL) or remove the event; takes effect at the next
+	 * reset.  NULL: no events (SS_STEPPER_EVENTS unset). */
+	int (*set_event)(void *state, ss_event_fn g, int direction, void *data);
+};
+
 /* snprintf into msg[len], ignoring truncation (messages are diagnostics). */
 void ss_msg(char *msg, size_t len, const char *fmt, ...)
 	__attribute__((format(printf, 3, 4)));
@@ -53,6 +84,15 @@ typedef struct {
 	 * the y and ynext buffers); the loop then sets t_n = t_next. */
 	void (*commit)(void *ctx);
 	ss_partial_fn partial;   /* the method's step of length tau from t_n */
+	/* For the types built on ss_onestep_base (below); each may be NULL.
+	 * restart: the method's own part of a reset (cached f, J, mode), after
+	 * the base has reset h and the controller and before y0 is copied;
+	 * stats: the counters the base does not keep (Jacobians, LUs, work
+	 * spaces' evaluations), added to st; release: free what the method
+	 * allocated beyond the base's block. */
+	void (*restart)(void *ctx);
+	void (*stats)(const void *ctx, ss_stepper_stats *st);
+	void (*release)(void *ctx);
 } ss_onestep_ops;
 
 typedef struct {
@@ -121,6 +161,50 @@ void ss_pi_reset(ss_pi_control *c, int q);
  * step either way. */
 int ss_pi_judge(ss_pi_control *c, double h, double err, double *h_next);
 
+/* The glue the hand-written adaptive one-step types (dopri5, rodas4,
+ * expo4, expo5, dopri5-exp) share (onestep.c): their state starts with an
+ * ss_onestep_base, and their type's reset, advance, stats, free and
+ * set_event are the ss_onestep_type_* functions below, so that a type's
+ * file holds only its method: check, alloc, the step, commit and partial. */
+typedef struct {
+	const ss_stepper_type *type;   /* its name, for messages */
+	ss_system sys;
+	ss_stepper_config cfg;
+	ss_onestep os;        /* the advance loop; os.t_n is the current time */
+	double h;             /* the next trial step */
+	double *mem;          /* the type's vectors, one block (commits swap
+				 pointers into it) */
+	ss_pi_control pi;     /* the step-size controller */
+	int pi_q;             /* its error estimate's order, set at each reset */
+	long rhs_evals;       /* evaluations of f made by the type's own code */
+	double last_h;        /* the last accepted step */
+} ss_onestep_base;
+
+/* A state of state_size bytes (an ss_onestep_base first) with sys, cfg and
+ * type copied in and a zeroed block of mem_len doubles in base->mem; NULL
+ * with "NAME: out of memory" in msg.  The type then points its vectors
+ * into the block and calls ss_onestep_init(&base->os, ...); free it (also
+ * half made) with ss_onestep_type_free. */
+void *ss_onestep_base_new(const ss_stepper_type *T, const ss_system *sys,
+			  const ss_stepper_config *cfg, size_t state_size, size_t mem_len,
+			  int pi_q, char *msg, size_t len);
+/* The trial step from (t_n, y_n) (ss_onestep_trial_h with the base's
+ * name, settings, system, time and h). */
+int ss_onestep_base_trial(ss_onestep_base *b, const double *y_n, int tries, int nonfinite,
+			  const char *nonfinite_why, double *h, char *reason, size_t len);
+/* The controller's verdict on a trial of length h with error ratio err
+ * (ss_pi_judge): 1 accepted, and then the pending step ends at t_n + h and
+ * last_h = h; 0 rejected, *nonfinite set when err was not finite. */
+int ss_onestep_base_judge(ss_onestep_base *b, double h, double err, int *nonfinite);
+
+/* The ss_stepper_type methods of such a type. */
+int ss_onestep_type_reset(void *state, double t0, const double y0[]);
+int ss_onestep_type_advance(void *state, double t_out, double *t, double y[], char *reason,
+			    size_t len);
+void ss_onestep_type_stats(const void *state, ss_stepper_stats *st);
+void ss_onestep_type_free(void *state);
+int ss_onestep_type_set_event(void *state, ss_event_fn g, int direction, void *data);
+
 /* The Dormand-Prince step of dopri5.c, for the types that take its steps
  * (dopri5, dopri5-exp): stages 2..6 of a step of length h from (t, y,
  * k1 = f(t, y)) into w (5 evaluations; the stage-6 argument, at t + h, is
@@ -153,17 +237,5 @@ int ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, double t, const double *y
 int ss_ex4_halves(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
 		  const double *f, double h, double *out);
 void ss_ex4_counts(const ss_ex4_work *w, long *rhs_evals, long *jac_evals);
-
-/* The type instances, one per stepper file. */
-extern const ss_stepper_type ss_rk4_type;
-extern const ss_stepper_type ss_cvode_type;
-extern const ss_stepper_type ss_rkck_type;
-extern const ss_stepper_type ss_rk8pd_type;
-extern const ss_stepper_type ss_rkf45_type;
-extern const ss_stepper_type ss_dopri5_type;
-extern const ss_stepper_type ss_rodas4_type;
-extern const ss_stepper_type ss_expo4_type, ss_expo5_type;
-extern const ss_stepper_type ss_dopri5_exp_type;
-extern const ss_stepper_type ss_arkode_erk_type, ss_arkode_esdirk_type;
 
 #endif

@@ -100,24 +100,36 @@ enum {
 	SS_EVENT_EITHER = 0
 };
 
-typedef struct {
-	const char *name;
-	/* Validate cfg for this type: SS_SUCCESS, or SS_EINVAL with a message
-	 * naming the field and its accepted range in msg[len]. */
-	int (*check)(const ss_stepper_config *cfg, char *msg, size_t len);
-	void *(*alloc)(const ss_system *sys, const ss_stepper_config *cfg,
-		       char *msg, size_t len);
-	int (*reset)(void *state, double t0, const double y0[]);
-	/* Integrate up to t_out; on return y is the solution at *t = t_out, or
-	 * on error at the last accepted point; reason[len] says why. */
-	int (*advance)(void *state, double t_out, double *t, double y[],
-		       char *reason, size_t len);
-	void (*stats)(const void *state, ss_stepper_stats *st);
-	void (*free)(void *state);
-	/* Install (g != NULL) or remove the event; takes effect at the next
-	 * reset. */
-	int (*set_event)(void *state, ss_event_fn g, int direction, void *data);
-} ss_stepper_type;
+/* A stepper type: opaque, one static instance per method (GSL's
+ * gsl_odeiv2_step_rk4), reached through the exported pointers below, the
+ * registry (ss_stepper_type_at, _by_name) and queried with the functions
+ * below.  Its layout is private (src/stepper_impl.h), so a type can gain a
+ * method or a capability without breaking callers. */
+typedef struct ss_stepper_type ss_stepper_type;
+
+/* Capabilities of a type (ss_stepper_type_flags): ask the type, never its
+ * name. */
+enum {
+	SS_STEPPER_FIXED_STEP = 1u << 0,   /* steps of exactly cfg->h (rtol, atol,
+					      max_steps, h_max unused) */
+	SS_STEPPER_ADAPTIVE = 1u << 1,     /* error control by rtol and atol;
+					      cfg->h the first trial step;
+					      max_steps and h_max honoured */
+	SS_STEPPER_JACOBIAN = 1u << 2,     /* uses a Jacobian, analytic or its own
+					      difference quotients as cfg->jac
+					      says (implicit types) */
+	SS_STEPPER_NEEDS_JAC = 1u << 3,    /* needs sys->jac: always the analytic
+					      Jacobian */
+	SS_STEPPER_STIFF = 1u << 4,        /* made for stiff systems (implicit,
+					      Rosenbrock or exponential) */
+	SS_STEPPER_EVENTS = 1u << 5,       /* ss_stepper_set_event() is supported */
+	SS_STEPPER_H_LIMIT = 1u << 6,      /* each trial step is capped by
+					      sys->h_limit */
+	SS_STEPPER_VARIABLE_ORDER = 1u << 7,   /* the order changes; _order() is
+						  the highest */
+	SS_STEPPER_TANGENT_ONLY = 1u << 8  /* integrates ss_tangent_system()'s
+					      extended systems only */
+};
 
 SS_API extern const ss_stepper_type *const ss_stepper_rk4;
 SS_API extern const ss_stepper_type *const ss_stepper_cvode;
@@ -132,10 +144,31 @@ SS_API extern const ss_stepper_type *const ss_stepper_dopri5_exp;
 SS_API extern const ss_stepper_type *const ss_stepper_arkode_erk;
 SS_API extern const ss_stepper_type *const ss_stepper_arkode_esdirk;
 
+/* The registry: every type, in a fixed order.  ss_stepper_type_at(i) for
+ * i < ss_stepper_type_count(), NULL past the end; transfer none (static). */
+SS_API size_t ss_stepper_type_count(void);
+SS_API const ss_stepper_type *ss_stepper_type_at(size_t i);
 /* Look a type up by its name ("rk4", "cvode"); NULL if unknown. */
 SS_API const ss_stepper_type *ss_stepper_type_by_name(const char *name);
-/* NULL-terminated list of every type; transfer none. */
-SS_API const ss_stepper_type *const *ss_stepper_types(void);
+
+/* What a type is (never NULL for a valid type; static strings). */
+SS_API const char *ss_stepper_type_name(const ss_stepper_type *type);
+SS_API const char *ss_stepper_type_summary(const ss_stepper_type *type);  /* one line */
+SS_API const char *ss_stepper_type_cost(const ss_stepper_type *type);     /* a step's cost */
+SS_API unsigned ss_stepper_type_flags(const ss_stepper_type *type);      /* SS_STEPPER_* */
+/* 1 when the type has every capability in flags, else 0. */
+SS_API int ss_stepper_type_has(const ss_stepper_type *type, unsigned flags);
+/* Order of accuracy of the solution it propagates (the highest when
+ * SS_STEPPER_VARIABLE_ORDER). */
+SS_API int ss_stepper_type_order(const ss_stepper_type *type);
+/* The type to integrate a tangent system (ss_tangent_system) with when this
+ * one drives the base system: ss_stepper_cvode_block for cvode (its block
+ * linear solver), the type itself for the others. */
+SS_API const ss_stepper_type *ss_stepper_type_tangent(const ss_stepper_type *type);
+/* Validate cfg for type: SS_SUCCESS, or SS_EINVAL with "NAME: FIELD = ...
+ * must ..." in msg[len] (msg may be NULL). */
+SS_API int ss_stepper_type_check(const ss_stepper_type *type, const ss_stepper_config *cfg,
+				 char *msg, size_t len);
 
 /* The defaults above. */
 SS_API void ss_stepper_config_default(ss_stepper_config *cfg);
@@ -162,6 +195,7 @@ SS_API int ss_stepper_advance(ss_stepper *s, double t_out, double *t, double y[]
 
 SS_API void ss_stepper_get_stats(const ss_stepper *s, ss_stepper_stats *st);
 SS_API const char *ss_stepper_name(const ss_stepper *s);
+SS_API const ss_stepper_type *ss_stepper_get_type(const ss_stepper *s);
 SS_API const ss_system *ss_stepper_system(const ss_stepper *s);
 /* Message of the last failure ("" when none): time, state and reason.
  * Transfer none; valid until the next call on s. */

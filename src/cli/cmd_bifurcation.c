@@ -128,7 +128,7 @@ settings_text(const ss_sweep_spec *sp, double vmin, double vmax)
 	journal_values_digest(sp->values, sp->n, digest, sizeof digest);
 	ADD("values = %s\n", digest);
 	ADD("method = %s\nh = %.17g\nrtol = %.17g\natol = %.17g\njacobian = %d\n",
-	    sp->type->name, sp->cfg.h, sp->cfg.rtol, sp->cfg.atol, sp->cfg.jac);
+	    ss_stepper_type_name(sp->type), sp->cfg.h, sp->cfg.rtol, sp->cfg.atol, sp->cfg.jac);
 	ADD("max_steps = %ld\nh_max = %.17g\n", sp->cfg.max_steps, sp->cfg.h_max);
 	ADD("var = %s\ndirection = %d\nskip = %ld\nkeep = %ld\nmax_time = %.17g\nstart = %s\n",
 	    ss_cli_columns[sp->component], sp->direction, sp->skip, sp->keep, sp->t_max,
@@ -415,7 +415,7 @@ bifurcation(int argc, char **argv, const char *command_line)
 		case O_MAXTIME: bad = opts_double_gt("--max-time", optarg, 0, &sp.t_max); break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
-		case 'h': fputs(usage, stdout); return EXIT_OK;
+		case 'h': common_usage(stdout, usage); return EXIT_OK;
 		default: bad = 1; break;
 		}
 	}

@@ -81,7 +81,7 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 		case O_MAXITER: bad = opts_long_ge("--max-iter", optarg, 1, &fc.max_iter); break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
-		case 'h': fputs(usage, stdout); return EXIT_OK;
+		case 'h': common_usage(stdout, usage); return EXIT_OK;
 		default: bad = 1; break;
 		}
 	}

@@ -38,13 +38,10 @@ static const char usage[] =
 "\n"
 COMMON_USAGE_MODEL
 "Integrator:\n"
-"  --method M        rk4 (default: fixed step, the paper's), cvode (BDF with a\n"
-"                    block linear solver for the tangent system, the fast one),\n"
-"                    cvode-dense (BDF, dense solver of the whole system), rkck,\n"
-"                    rk8pd, rkf45 (GSL's adaptive explicit pairs); also dopri5,\n"
-"                    rodas4, expo4, expo5, dopri5-exp, arkode-erk,\n"
-"                    arkode-esdirk (the implicit and exponential ones on the\n"
-"                    tangent system's dense (8 + 8k)^2 Jacobian: slow)\n"
+"  --method M        the integrator (default rk4, the paper's; cvode is the fast\n"
+"                    one; the other implicit and exponential ones work on the\n"
+"                    tangent system's dense (8 + 8k)^2 Jacobian: slow), one of:\n"
+COMMON_USAGE_TANGENT_METHODS
 "  --h H             rk4 step, > 0 (default 0.001, the paper's); first step of\n"
 "                    the adaptive methods after each re-orthonormalisation\n"
 "  --rtol R          relative tolerance of the adaptive methods, in (0, 1)\n"
@@ -130,22 +127,28 @@ int
 lyap_method_parse(const char *arg, lyap_method *m)
 {
 	m->name = arg;
-	if (strcmp(arg, "cvode") == 0) {
-		m->base = ss_stepper_cvode;
-		m->ext = ss_stepper_cvode_block;
-		return 0;
-	}
-	if (strcmp(arg, "cvode-dense") == 0) {
-		m->base = m->ext = ss_stepper_cvode;
-		return 0;
-	}
+	/* NAME: the type, its tangent type on the tangent system; NAME-dense
+	 * (for a type whose tangent type is another): the type on both */
 	const ss_stepper_type *t = ss_stepper_type_by_name(arg);
-	if (t) {
-		m->base = m->ext = t;
+	if (t && !ss_stepper_type_has(t, SS_STEPPER_TANGENT_ONLY)) {
+		m->base = t;
+		m->ext = ss_stepper_type_tangent(t);
 		return 0;
 	}
-	opts_error("--method: expected rk4, cvode, cvode-dense, rkck, rk8pd, rkf45, dopri5, "
-		   "rodas4, expo4, expo5, dopri5-exp, arkode-erk or arkode-esdirk, got '%s'", arg);
+	size_t n = strlen(arg), nd = strlen(OPTS_DENSE_SUFFIX);
+	if (n > nd && strcmp(arg + n - nd, OPTS_DENSE_SUFFIX) == 0) {
+		char base[64];
+		snprintf(base, sizeof base, "%.*s", (int)(n - nd), arg);
+		t = ss_stepper_type_by_name(base);
+		if (t && !ss_stepper_type_has(t, SS_STEPPER_TANGENT_ONLY)
+		    && ss_stepper_type_tangent(t) != t) {
+			m->base = m->ext = t;
+			return 0;
+		}
+	}
+	char names[768];
+	opts_method_names(names, sizeof names, 1);
+	opts_error("--method: expected %s, got '%s'", names, arg);
 	return -1;
 }
 
@@ -180,7 +183,7 @@ lyap_job_check(lyap_job *job, long kexp, long *blocks)
 			   "--last qr", kexp);
 		return -1;
 	}
-	if (job->method.base == ss_stepper_rk4) {
+	if (ss_stepper_type_has(job->method.base, SS_STEPPER_FIXED_STEP)) {
 		/* an interval's end between two grid points costs a partial step,
 		 * and from there the grid restarts: the trajectory would depend
 		 * on dt-ortho */
@@ -191,7 +194,8 @@ lyap_job_check(lyap_job *job, long kexp, long *blocks)
 			return -1;
 		}
 	}
-	if (job->cfg.jac != SS_JAC_ANALYTIC && job->method.ext == ss_stepper_cvode_block) {
+	if (job->cfg.jac != SS_JAC_ANALYTIC && job->method.ext != job->method.base
+	    && ss_stepper_type_has(job->method.ext, SS_STEPPER_NEEDS_JAC)) {
 		opts_error("--jacobian: the cvode method needs the analytic Jacobian (its block "
 			   "solver uses the model's); fd is accepted with cvode-dense");
 		return -1;
@@ -290,8 +294,8 @@ lyap_print(FILE *f, const lyap_job *job, const ss_lyap_result *r, double cpu)
 {
 	const ss_lyap_spec *sp = &job->spec;
 	char meth[96];
-	if (strcmp(job->method.name, "rk4") == 0)
-		snprintf(meth, sizeof meth, "rk4 h = %g", job->cfg.h);
+	if (ss_stepper_type_has(job->method.base, SS_STEPPER_FIXED_STEP))
+		snprintf(meth, sizeof meth, "%s h = %g", job->method.name, job->cfg.h);
 	else
 		snprintf(meth, sizeof meth, "%s rtol = %g atol = %g", job->method.name,
 			 job->cfg.rtol, job->cfg.atol);
@@ -380,7 +384,7 @@ lyap_write(h5out *h, const char *group, const lyap_job *job, const ss_lyap_resul
 	e |= h5out_attr_long(h, group, "n_blocks", (long)sp->n_blocks);
 	e |= h5out_attr_double(h, group, "z", sp->z);
 	e |= h5out_attr_string(h, group, "method", job->method.name);
-	e |= h5out_attr_string(h, group, "tangent_stepper", job->method.ext->name);
+	e |= h5out_attr_string(h, group, "tangent_stepper", ss_stepper_type_name(job->method.ext));
 	e |= h5out_attr_string(h, group, "tangent", job->dense_tangent ? "dense" : "structured");
 	e |= h5out_attr_double(h, group, "v0", job->params.v0);
 	e |= h5out_attr_doubles(h, group, "y0", job->y0, SS_MODEL_DIM);
@@ -668,7 +672,7 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
 		case 'h':
-			fputs(usage, stdout);
+			common_usage(stdout, usage);
 			fputs(lyap_attractor_usage, stdout);
 			fputs(usage2, stdout);
 			return EXIT_OK;

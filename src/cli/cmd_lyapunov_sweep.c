@@ -56,10 +56,8 @@ static const char usage[] =
 "\n"
 COMMON_USAGE_MODEL
 "Integrator:\n"
-"  --method M        cvode (default: BDF, block solver for the tangent system),\n"
-"                    cvode-dense, rk4 (the paper's), rkck, rk8pd, rkf45; also\n"
-"                    dopri5, rodas4, expo4, expo5, dopri5-exp, arkode-erk and\n"
-"                    arkode-esdirk (see stickslip lyapunov --help)\n"
+"  --method M        the integrator (default cvode; rk4 the paper's), one of:\n"
+COMMON_USAGE_TANGENT_METHODS
 "  --h H             rk4 step, > 0 (default 0.001); first step of the adaptive\n"
 "                    methods after each re-orthonormalisation\n"
 "  --rtol R          relative tolerance, in (0, 1) (default 1e-8)\n"
@@ -357,7 +355,7 @@ settings_text(const map_spec *m)
 		ADD("swept%d = %s\nfrom%d = %.17g\nto%d = %.17g\nn%d = %zu\n", a + 1,
 		    ss_params_name(m->param[a]), a + 1, m->from[a], a + 1, m->to[a], a + 1, m->n[a]);
 	ADD("method = %s\ntangent_stepper = %s\nh = %.17g\nrtol = %.17g\natol = %.17g\n",
-	    j->method.name, j->method.ext->name, j->cfg.h, j->cfg.rtol, j->cfg.atol);
+	    j->method.name, ss_stepper_type_name(j->method.ext), j->cfg.h, j->cfg.rtol, j->cfg.atol);
 	ADD("jacobian = %d\nmax_steps = %ld\nh_max = %.17g\ntangent = %s\n", j->cfg.jac,
 	    j->cfg.max_steps, j->cfg.h_max, j->dense_tangent ? "dense" : "structured");
 	ADD("t_transient = %.17g\nt_total = %.17g\ndt_ortho = %.17g\nexponents = %zu\n",
@@ -545,7 +543,7 @@ write_result(const char *out, map_ctx *c, int threads, const char *command_line)
 	}
 	r |= h5out_attr_string(h, g, "units", "natural logarithm per unit of tau");
 	r |= h5out_attr_string(h, g, "method", job->method.name);
-	r |= h5out_attr_string(h, g, "tangent_stepper", job->method.ext->name);
+	r |= h5out_attr_string(h, g, "tangent_stepper", ss_stepper_type_name(job->method.ext));
 	r |= h5out_attr_string(h, g, "tangent", job->dense_tangent ? "dense" : "structured");
 	r |= h5out_attr_double(h, g, "t_transient", sp->t_transient);
 	r |= h5out_attr_double(h, g, "t_total", sp->t_total);
@@ -647,7 +645,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
 		case 'h':
-			fputs(usage, stdout);
+			common_usage(stdout, usage);
 			fputs(lyap_attractor_usage, stdout);
 			fputs(usage2, stdout);
 			printf("\nThis build: %s.\n", dist_build());

@@ -414,7 +414,7 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 	else
 		snprintf(settings, sizeof settings, "rtol=%g atol=%g dt_out=%g",
 			 job.cfg.rtol, job.cfg.atol, job.spec.dt_out);
-	if (write_manifest(out, scale, job.type->name, settings, command_line) != 0) {
+	if (write_manifest(out, scale, ss_stepper_type_name(job.type), settings, command_line) != 0) {
 		opts_error("--out: cannot write '%s/manifest.json'", out);
 		return EXIT_OUTPUT;
 	}

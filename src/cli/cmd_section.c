@@ -156,7 +156,7 @@ cmd_section(int argc, char **argv, const char *command_line)
 		case O_MAXTIME: bad = opts_double_gt("--max-time", optarg, 0, &t_max); break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
-		case 'h': fputs(usage, stdout); return EXIT_OK;
+		case 'h': common_usage(stdout, usage); return EXIT_OK;
 		default: bad = 1; break;
 		}
 	}

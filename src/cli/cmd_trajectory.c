@@ -76,13 +76,10 @@ int
 opts_method(const char *arg, const ss_stepper_type **type)
 {
 	*type = ss_stepper_type_by_name(arg);
-	if (*type)
+	if (*type && !ss_stepper_type_has(*type, SS_STEPPER_TANGENT_ONLY))
 		return 0;
-	char names[256] = "";
-	const ss_stepper_type *const *t = ss_stepper_types();
-	for (size_t i = 0; t[i]; i++)
-		snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
-			 i == 0 ? "" : t[i + 1] ? ", " : " or ", t[i]->name);
+	char names[512];
+	opts_method_names(names, sizeof names, 0);
 	opts_error("--method: expected %s, got '%s'", names, arg);
 	return -1;
 }
@@ -128,7 +125,7 @@ cmd_trajectory(int argc, char **argv, const char *command_line)
 		case O_DTOUT: bad = opts_double_gt("--dt-out", optarg, 0, &job.spec.dt_out); break;
 		case 'o': job.out_path = optarg; break;
 		case 'q': job.quiet = 1; break;
-		case 'h': fputs(usage, stdout); return EXIT_OK;
+		case 'h': common_usage(stdout, usage); return EXIT_OK;
 		default: bad = 1; break;   /* getopt printed the reason */
 		}
 	}

@@ -7,6 +7,115 @@
 #include "common.h"
 #include "opts.h"
 
+/* The names --method accepts: every registered type but the tangent-only
+ * ones, and with tangent the NAME-dense variants (lyap_method_parse). */
+static size_t
+method_list(const char **names, char dense[][64], size_t max, int tangent)
+{
+	size_t n = 0;
+	for (size_t i = 0; i < ss_stepper_type_count() && n < max; i++) {
+		const ss_stepper_type *t = ss_stepper_type_at(i);
+		if (ss_stepper_type_has(t, SS_STEPPER_TANGENT_ONLY))
+			continue;
+		names[n++] = ss_stepper_type_name(t);
+		if (tangent && ss_stepper_type_tangent(t) != t && n < max) {
+			snprintf(dense[n], 64, "%s%s", ss_stepper_type_name(t), OPTS_DENSE_SUFFIX);
+			names[n] = dense[n];
+			n++;
+		}
+	}
+	return n;
+}
+
+#define MAX_METHODS 64
+
+void
+opts_method_names(char *buf, size_t len, int tangent)
+{
+	const char *names[MAX_METHODS];
+	char dense[MAX_METHODS][64];
+	size_t n = method_list(names, dense, MAX_METHODS, tangent);
+	buf[0] = '\0';
+	for (size_t i = 0; i < n; i++) {
+		size_t used = strlen(buf);
+		snprintf(buf + used, len - used, "%s%s", i == 0 ? "" : i + 1 < n ? ", " : " or ",
+			 names[i]);
+	}
+}
+
+/* text wrapped at 79 columns, the first line after `first` (padded to the
+ * indent), the others indented by `indent` columns. */
+static void
+print_wrapped(FILE *f, const char *first, const char *text, int indent)
+{
+	int col = fprintf(f, "%-*s", indent, first);
+	const char *p = text;
+	while (*p) {
+		while (*p == ' ')
+			p++;
+		size_t w = strcspn(p, " ");
+		if (w == 0)
+			break;
+		if (col > indent && col + 1 + (int)w > 79) {
+			fprintf(f, "\n%*s", indent, "");
+			col = indent;
+		} else if (col > indent) {
+			fputc(' ', f);
+			col++;
+		}
+		fprintf(f, "%.*s", (int)w, p);
+		col += (int)w;
+		p += w;
+	}
+	fputc('\n', f);
+}
+
+static void
+print_methods(FILE *f, int tangent)
+{
+	char line[512], first[64];
+	for (size_t i = 0; i < ss_stepper_type_count(); i++) {
+		const ss_stepper_type *t = ss_stepper_type_at(i);
+		if (ss_stepper_type_has(t, SS_STEPPER_TANGENT_ONLY))
+			continue;
+		const ss_stepper_type *tt = ss_stepper_type_tangent(t);
+		snprintf(first, sizeof first, "    %s", ss_stepper_type_name(t));
+		if (tangent && tt != t)
+			snprintf(line, sizeof line, "%s; %s; the tangent system by %s (%s)",
+				 ss_stepper_type_summary(t), ss_stepper_type_cost(t),
+				 ss_stepper_type_name(tt), ss_stepper_type_summary(tt));
+		else
+			snprintf(line, sizeof line, "%s; %s", ss_stepper_type_summary(t),
+				 ss_stepper_type_cost(t));
+		print_wrapped(f, first, line, 20);
+		if (tangent && tt != t) {
+			snprintf(first, sizeof first, "    %s%s", ss_stepper_type_name(t),
+				 OPTS_DENSE_SUFFIX);
+			snprintf(line, sizeof line, "%s with its own dense solver on the tangent "
+				 "system", ss_stepper_type_name(t));
+			print_wrapped(f, first, line, 20);
+		}
+	}
+}
+
+void
+common_usage(FILE *f, const char *text)
+{
+	const char *p = text;
+	while (*p) {
+		size_t n = strcspn(p, "\n");
+		if (n == strlen("@METHODS@") && strncmp(p, "@METHODS@", n) == 0)
+			print_methods(f, 0);
+		else if (n == strlen("@TANGENT_METHODS@") && strncmp(p, "@TANGENT_METHODS@", n) == 0)
+			print_methods(f, 1);
+		else
+			fprintf(f, "%.*s\n", (int)n, p);
+		p += n;
+		if (*p == '\n')
+			p++;
+	}
+}
+
 void
 common_defaults(common_settings *cs)
 {

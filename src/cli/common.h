@@ -4,6 +4,7 @@
 #define SS_CLI_COMMON_H
 
 #include <getopt.h>
+#include <stdio.h>
 #include "stickslip/stickslip.h"
 
 /* Room for ss_params_count() (17 today); common_defaults checks it. */
@@ -48,14 +49,8 @@ enum {
 
 #define COMMON_USAGE_INTEGRATOR                                                     \
 	"Integrator:\n"                                                             \
-	"  --method M        rk4 (default: fixed step, the paper's), cvode (BDF), rkck,\n" \
-	"                    rk8pd, rkf45 (GSL's adaptive explicit pairs), dopri5\n" \
-	"                    (Dormand-Prince 5(4), hand-written, GSL's error norm),\n" \
-	"                    rodas4 (Rosenbrock 4(3), L-stable: for eps <= 1e-5),\n" \
-	"                    expo4, expo5 (exponential RK, stiff order 4 and 5: the\n" \
-	"                    friction's stiffness exactly), dopri5-exp (dopri5, and\n" \
-	"                    expo5's steps while stiff: sticking), arkode-erk,\n"    \
-	"                    arkode-esdirk (ARKODE)\n"                               \
+	"  --method M        the integrator (default rk4, the paper's), one of:\n"  \
+	COMMON_USAGE_METHODS                                                        \
 	"  --h H             rk4 step, > 0 (default 0.001, the paper's); first trial\n" \
 	"                    step of the adaptive pairs\n"                          \
 	"  --rtol R          relative tolerance of the adaptive methods, in (0, 1)\n" \
@@ -66,6 +61,23 @@ enum {
 	"                    arkode-esdirk): analytic (default) or fd; expo4, expo5\n" \
 	"                    and dopri5-exp always use the analytic one\n"         \
 	"  --max-steps N     adaptive steps allowed between two outputs (default 1e7)\n"
+
+/* A usage text's line that is exactly this stands for the list of the
+ * registered stepper types (ss_stepper_type_at), each with its summary and
+ * cost, written out by common_usage; COMMON_USAGE_TANGENT_METHODS adds
+ * the NAME-dense variants of the tangent commands (lyap_method_parse). */
+#define COMMON_USAGE_METHODS "@METHODS@\n"
+#define COMMON_USAGE_TANGENT_METHODS "@TANGENT_METHODS@\n"
+/* NAME-dense: a type whose tangent type is another on the tangent system
+ * too (cvode-dense: CVODE's dense solver instead of cvode-block's). */
+#define OPTS_DENSE_SUFFIX "-dense"
+
+/* Print a usage text to f with the method lists expanded. */
+void common_usage(FILE *f, const char *text);
+
+/* "rk4, cvode, ... or arkode-esdirk" (tangent: with the NAME-dense
+ * variants) into buf[len], for --method's messages. */
+void opts_method_names(char *buf, size_t len, int tangent);
 
 /* The paper's model, RK4 at h = 0.001, zero initial conditions. */
 void common_defaults(common_settings *cs);

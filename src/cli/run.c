@@ -100,12 +100,12 @@ run_write_provenance(struct h5out *h, const char *kind, const ss_params *p,
 			       "Grzelczyk, Awrejcewicz & Kudra eq. (7) with eqs. (8)-(9)");
 	for (size_t i = 0; i < ss_params_count(); i++)
 		r |= h5out_attr_double(h, "/", ss_params_name(i), ss_params_get(p, i));
-	r |= h5out_attr_string(h, "/", "method", type->name);
-	r |= h5out_attr_double(h, "/", "h", cfg->h);   /* rk4's step, else the first */
-	if (strcmp(type->name, "rk4") != 0) {
+	r |= h5out_attr_string(h, "/", "method", ss_stepper_type_name(type));
+	r |= h5out_attr_double(h, "/", "h", cfg->h);   /* the fixed step, else the first */
+	if (ss_stepper_type_has(type, SS_STEPPER_ADAPTIVE)) {
 		r |= h5out_attr_double(h, "/", "rtol", cfg->rtol);
 		r |= h5out_attr_double(h, "/", "atol", cfg->atol);
-		if (strcmp(type->name, "cvode") == 0)
+		if (ss_stepper_type_has(type, SS_STEPPER_JACOBIAN))
 			r |= h5out_attr_string(h, "/", "jacobian",
 					       cfg->jac == SS_JAC_FD ? "fd" : "analytic");
 		r |= h5out_attr_long(h, "/", "max_steps", cfg->max_steps);

@@ -109,7 +109,7 @@ make_stepper(const ss_stepper_type *type, const ss_system *sys, double h, double
 	if (max_steps > 0)
 		cfg.max_steps = max_steps;
 	ss_stepper *s = ss_stepper_alloc(type, sys, &cfg, msg, sizeof msg);
-	CHECK(s != NULL, "%s: alloc failed: %s", type->name, msg);
+	CHECK(s != NULL, "%s: alloc failed: %s", ss_stepper_type_name(type), msg);
 	return s;
 }
 
@@ -165,7 +165,7 @@ check_failure_contract(const ss_stepper_type *type, int mode, double h_max)
 	ss_system sys = { fail_rhs, fail_jac, 2, &p, NULL };
 	const double y0[2] = { 1.0, 2.0 }, t_first = 0.5;
 	char what[96];
-	snprintf(what, sizeof what, "%s failure (%s)", type->name, mode == FAIL_NAN ? "NaN"
+	snprintf(what, sizeof what, "%s failure (%s)", ss_stepper_type_name(type), mode == FAIL_NAN ? "NaN"
 		 : mode == FAIL_JAC ? "Jacobian" : "status");
 	ss_stepper *s = make_stepper(type, &sys, 1e-3, h_max, 1e-8, 1e-12, SS_JAC_ANALYTIC,
 				     100000);
@@ -203,7 +203,7 @@ check_config_refused(const ss_stepper_type *type, const ss_system *sys,
 		     const ss_stepper_config *c, const char *field, size_t i)
 {
 	char msg[256] = "", msg2[256] = "";
-	int st = type->check(c, msg, sizeof msg);
+	int st = ss_stepper_type_check(type, c, msg, sizeof msg);
 	CHECK(st == SS_EINVAL && strstr(msg, field), "bad %s (case %zu): %s \"%s\"", field, i,
 	      ss_status_name(st), msg);
 	ss_stepper *s = ss_stepper_alloc(type, sys, c, msg2, sizeof msg2);
@@ -240,8 +240,8 @@ check_adaptive_config(const ss_stepper_type *type)
 	}
 	ss_stepper_config c;
 	ss_stepper_config_default(&c);
-	CHECK(type->check(&c, NULL, 0) == SS_SUCCESS, "%s: defaults refused", type->name);
-	CHECK(ss_stepper_type_by_name(type->name) == type, "%s not found by name", type->name);
+	CHECK(ss_stepper_type_check(type, &c, NULL, 0) == SS_SUCCESS, "%s: defaults refused", ss_stepper_type_name(type));
+	CHECK(ss_stepper_type_by_name(ss_stepper_type_name(type)) == type, "%s not found by name", ss_stepper_type_name(type));
 }
 
 /* ---- events on the model ---------------------------------------------- */
@@ -273,7 +273,7 @@ sections(const ss_stepper_type *type, double rtol, double dt_out, crossings *c)
 	cfg.atol = 1e-2 * rtol;
 	char msg[256] = "";
 	ss_stepper *s = ss_stepper_alloc(type, &sys, &cfg, msg, sizeof msg);
-	CHECK(s != NULL, "%s: %s", type->name, msg);
+	CHECK(s != NULL, "%s: %s", ss_stepper_type_name(type), msg);
 	if (!s)
 		return -1;
 	size_t v1 = SS_V1;
@@ -294,7 +294,7 @@ sections(const ss_stepper_type *type, double rtol, double dt_out, crossings *c)
 			k++;
 		}
 	}
-	CHECK(st == SS_SUCCESS, "%s events: %s", type->name, ss_stepper_error(s));
+	CHECK(st == SS_SUCCESS, "%s events: %s", ss_stepper_type_name(type), ss_stepper_error(s));
 	memcpy(c->y_end, y, sizeof y);
 	ss_stepper_stats S;
 	ss_stepper_get_stats(s, &S);
@@ -327,10 +327,10 @@ check_model_against_rk8pd(const ss_stepper_type *type)
 	double e10 = CVODE_EST_FACTOR * max_abs_diff(y10, y11, 8);
 	double eref = CVODE_EST_FACTOR * max_abs_diff(yr12, yr13, 8);
 	printf("model V0 = %g, tau = %g: %s 1e-9 %ld steps %ld evaluations %ld Jacobians; "
-	       "|y - y_ref| = %.3e <= E = %.3e + E_ref %.3e; E(1e-10) = %.3e\n", v0, T, type->name,
+	       "|y - y_ref| = %.3e <= E = %.3e + E_ref %.3e; E(1e-10) = %.3e\n", v0, T, ss_stepper_type_name(type),
 	       st.steps, st.rhs_evals, st.jac_evals, err, e9, eref, e10);
 	CHECK(err <= e9 + eref, "%s rtol 1e-9: |y - y_rk8pd| = %.17g > 3 |y(r) - y(r/10)| "
-	      "+ E_ref = %.17g", type->name, err, e9 + eref);
+	      "+ E_ref = %.17g", ss_stepper_type_name(type), err, e9 + eref);
 	CHECK(e9 >= CVODE_Q * e10, "tolerance proportionality: E(1e-9) = %.17g < 1.5 E(1e-10) = "
 	      "%.17g", e9, CVODE_Q * e10);
 	CHECK(eref < e9 / 10, "reference not 10x more accurate: E_ref %.3g, E %.3g", eref, e9);
@@ -349,10 +349,10 @@ check_model_events(const ss_stepper_type *type)
 	sections(ss_stepper_rk8pd, 1e-13, 0, &r10);   /* the reference */
 	sections(ss_stepper_rk8pd, 1e-12, 0, &r12);
 	sections(type, 1e-10, 0.37, &dout);
-	printf("events: %s %d crossings (max |V1| %.3g), rk8pd %d\n", type->name, d10.n,
+	printf("events: %s %d crossings (max |V1| %.3g), rk8pd %d\n", ss_stepper_type_name(type), d10.n,
 	       d10.v1max, r10.n);
 	CHECK(d10.n == r10.n && d10.n > 10 && d10.n <= MAXC, "%s %d crossings, rk8pd %d",
-	      type->name, d10.n, r10.n);
+	      ss_stepper_type_name(type), d10.n, r10.n);
 	CHECK(d10.v1max <= 1e-10, "|V1| = %.17g at a crossing > 1e-10", d10.v1max);
 	CHECK(r12.n == r10.n, "rk8pd: %d crossings at 1e-12, %d at 1e-13", r12.n, r10.n);
 	double worst = 0;
@@ -364,7 +364,7 @@ check_model_events(const ss_stepper_type *type)
 		CHECK(d <= bound, "crossing %d at %.17g, rk8pd %.17g: |diff| > %.3g", k + 1,
 		      d10.t[k], r10.t[k], bound);
 	}
-	printf("events: %s crossing times within %.2f of their bounds\n", type->name, worst);
+	printf("events: %s crossing times within %.2f of their bounds\n", ss_stepper_type_name(type), worst);
 	CHECK(dout.n == d10.n, "outputs every 0.37 changed the crossing count: %d, %d", dout.n,
 	      d10.n);
 	for (int k = 0; k < dout.n && k < d10.n && k < MAXC; k++)

@@ -68,16 +68,16 @@ test_linear(const ss_stepper_type *type, int jac)
 	if (!s1 || !s2)
 		goto out;
 	double y1[3], y2[3], t = -1;
-	CHECK(solve(s1, y0, 3, T, y1, &t) == SS_SUCCESS, "%s: %s", type->name, ss_stepper_error(s1));
+	CHECK(solve(s1, y0, 3, T, y1, &t) == SS_SUCCESS, "%s: %s", ss_stepper_type_name(type), ss_stepper_error(s1));
 	CHECK_SAME("final time", t, T);
-	CHECK(solve(s2, y0, 3, T, y2, &t) == SS_SUCCESS, "%s: %s", type->name, ss_stepper_error(s2));
+	CHECK(solve(s2, y0, 3, T, y2, &t) == SS_SUCCESS, "%s: %s", ss_stepper_type_name(type), ss_stepper_error(s2));
 	double d = max_abs_diff(y1, exact, 3), e = 3 * max_abs_diff(y1, y2, 3);
-	printf("linear %s (%s): |y - exp(AT) y0| = %.3e <= %.3e\n", type->name,
+	printf("linear %s (%s): |y - exp(AT) y0| = %.3e <= %.3e\n", ss_stepper_type_name(type),
 	       jac == SS_JAC_FD ? "fd" : "analytic", d, e);
-	CHECK(d <= e, "%s linear: error %.17g > 3 |y(r) - y(r/10)| = %.17g", type->name, d, e);
+	CHECK(d <= e, "%s linear: error %.17g > 3 |y(r) - y(r/10)| = %.17g", ss_stepper_type_name(type), d, e);
 	ss_stepper_stats st;
 	ss_stepper_get_stats(s1, &st);
-	CHECK(st.steps > 0 && st.rhs_evals >= st.steps, "%s: stats %ld steps %ld rhs", type->name,
+	CHECK(st.steps > 0 && st.rhs_evals >= st.steps, "%s: stats %ld steps %ld rhs", ss_stepper_type_name(type),
 	      st.steps, st.rhs_evals);
 out:
 	ss_stepper_free(s1);
@@ -133,7 +133,7 @@ events(const ss_stepper_type *type, double rtol, double tk[3], double yk[3])
 			break;
 		}
 	}
-	CHECK(st == SS_SUCCESS, "%s events: %s", type->name, ss_stepper_error(s));
+	CHECK(st == SS_SUCCESS, "%s events: %s", ss_stepper_type_name(type), ss_stepper_error(s));
 	ss_stepper_free(s);
 	return n;
 }
@@ -144,17 +144,17 @@ test_events(const ss_stepper_type *type)
 	double t1[3], y1[3], t2[3], y2[3];
 	int n1 = events(type, 1e-9, t1, y1), n2 = events(type, 1e-10, t2, y2);
 	CHECK(n1 == 3 && n2 == 3, "%s: %d and %d rising crossings of sin t in (0, 20], want 3",
-	      type->name, n1, n2);
+	      ss_stepper_type_name(type), n1, n2);
 	for (int k = 0; k < 3 && k < n1 && k < n2; k++) {
 		double want = 2 * M_PI * (k + 1);
 		double bound = 3 * fabs(t1[k] - t2[k]) + 1e-12;
 		CHECK(fabs(t1[k] - want) <= bound, "%s: crossing %d at %.17g, want %.17g +- %.3g",
-		      type->name, k + 1, t1[k], want, bound);
+		      ss_stepper_type_name(type), k + 1, t1[k], want, bound);
 		CHECK(y1[k] <= bound + fabs(t1[k] - want), "%s: |y1| = %.3g at crossing %d",
-		      type->name, y1[k], k + 1);
+		      ss_stepper_type_name(type), y1[k], k + 1);
 	}
 	if (n1 >= 1)
-		printf("events %s: t_1 - 2 pi = %.3e\n", type->name, t1[0] - 2 * M_PI);
+		printf("events %s: t_1 - 2 pi = %.3e\n", ss_stepper_type_name(type), t1[0] - 2 * M_PI);
 }
 
 /* ---- 3. failure contract ------------------------------------------- */
@@ -166,7 +166,7 @@ test_failure(const ss_stepper_type *type, int mode)
 	ss_system sys = { fail_rhs, fail_jac, 2, &p, NULL };
 	const double y0[2] = { 1.0, 2.0 }, t_first = 0.5;
 	char what[80];
-	snprintf(what, sizeof what, "%s failure (%s)", type->name,
+	snprintf(what, sizeof what, "%s failure (%s)", ss_stepper_type_name(type),
 		 mode == FAIL_NAN ? "NaN" : "status");
 	ss_stepper *s = make(type, &sys, 1e-8, 1e-12, SS_JAC_ANALYTIC, 100000);
 	ss_stepper *tw = make(type, &sys, 1e-8, 1e-12, SS_JAC_ANALYTIC, 100000);
@@ -216,10 +216,10 @@ test_config(const ss_stepper_type *type)
 		char msg[256] = "";
 		ss_stepper *s = ss_stepper_alloc(type, &sys, &c, msg, sizeof msg);
 		CHECK(s == NULL && strstr(msg, bad[i].field), "%s: bad %s accepted or unnamed (\"%s\")",
-		      type->name, bad[i].field, msg);
+		      ss_stepper_type_name(type), bad[i].field, msg);
 		ss_stepper_free(s);
 	}
-	CHECK(ss_stepper_type_by_name(type->name) == type, "%s not found by name", type->name);
+	CHECK(ss_stepper_type_by_name(ss_stepper_type_name(type)) == type, "%s not found by name", ss_stepper_type_name(type));
 }
 
 int

@@ -153,14 +153,14 @@ test_order(const ss_stepper_type *type, int order)
 		CHECK(st.steps == n && st.err_test_fails == 0 && st.rhs_evals == evals * n
 		      && st.jac_evals == n, "%s, fixed step h = 1/%d: %ld steps (want %ld), %ld "
 		      "rejected, %ld evaluations (want %ld n = %ld), %ld Jacobians (want n)",
-		      type->name, n0 << k, st.steps, n, st.err_test_fails, st.rhs_evals, evals,
+		      ss_stepper_type_name(type), n0 << k, st.steps, n, st.err_test_fails, st.rhs_evals, evals,
 		      evals * n, st.jac_evals);
-		printf("%s, lambda = -16, h = 1/%d: error %.3e", type->name, n0 << k, err[k]);
+		printf("%s, lambda = -16, h = 1/%d: error %.3e", ss_stepper_type_name(type), n0 << k, err[k]);
 		if (k) {
 			double q = err[k - 1] / err[k];
 			printf(", ratio %.2f", q);
 			CHECK(q >= q_lo && q <= q_hi, "%s, error ratio at h = 1/%d: %.17g, want "
-			      "%g (order %d) within [%.3g, %.3g]", type->name, n0 << k, q,
+			      "%g (order %d) within [%.3g, %.3g]", ss_stepper_type_name(type), n0 << k, q,
 			      pow(2, order), order, q_lo, q_hi);
 		}
 		printf("\n");
@@ -169,17 +169,17 @@ test_order(const ss_stepper_type *type, int order)
 	const double lam = -1e6, amp = 1e6 / (1 + 1e12);
 	double e = fabs(scal_run(type, lam, 0.125, 0.125, 0.5, 1e10, T, &st) - scal_exact(lam, T));
 	printf("%s, lambda = -1e6, h = 1/8 (h lambda = -1.25e5): error %.3e = %.3g |A|\n",
-	       type->name, e, e / amp);
-	CHECK(e <= 1e-8 * amp, "%s, lambda = -1e6, h = 1/8: error %.17g > 1e-8 |A|", type->name,
+	       ss_stepper_type_name(type), e, e / amp);
+	CHECK(e <= 1e-8 * amp, "%s, lambda = -1e6, h = 1/8: error %.17g > 1e-8 |A|", ss_stepper_type_name(type),
 	      e);
 	/* (c) */
 	e = fabs(scal_run(type, lam, 1e-3, 0, 1e-8, 1e-16, T, &st) - scal_exact(lam, T));
-	printf("%s, lambda = -1e6, adaptive rtol 1e-8: %ld steps, error %.3g |A|\n", type->name,
+	printf("%s, lambda = -1e6, adaptive rtol 1e-8: %ld steps, error %.3g |A|\n", ss_stepper_type_name(type),
 	       st.steps, e / amp);
 	CHECK(st.steps < 500, "%s, lambda = -1e6: %ld steps: the stiff part limits the step",
-	      type->name, st.steps);
+	      ss_stepper_type_name(type), st.steps);
 	CHECK(e <= 1e-6 * amp, "%s, lambda = -1e6, rtol 1e-8: error %.17g > 1e-6 |A|",
-	      type->name, e);
+	      ss_stepper_type_name(type), e);
 }
 
 /* ---- 5. configuration ------------------------------------------------ */
@@ -197,7 +197,7 @@ test_config(const ss_stepper_type *type)
 	char msg[256] = "";
 	ss_stepper *s = ss_stepper_alloc(type, &nojac, &c, msg, sizeof msg);
 	CHECK(s == NULL && strstr(msg, "Jacobian") != NULL, "%s, a system without a Jacobian: "
-	      "alloc %s, message \"%s\"", type->name, s ? "succeeded" : "failed", msg);
+	      "alloc %s, message \"%s\"", ss_stepper_type_name(type), s ? "succeeded" : "failed", msg);
 	ss_stepper_free(s);
 }
 
@@ -223,7 +223,7 @@ test_switching(void)
 		int stt = ss_stepper_reset(s, 0.0, y[k]);
 		for (int j = 1; j <= 20 && stt == SS_SUCCESS; j++)
 			stt = ss_stepper_advance(s, 0.5 * j, &t[k], y[k]);
-		CHECK(stt == SS_SUCCESS, "%s: %s", types[k]->name, ss_stepper_error(s));
+		CHECK(stt == SS_SUCCESS, "%s: %s", ss_stepper_type_name(types[k]), ss_stepper_error(s));
 		ss_stepper_get_stats(s, &st[k]);
 		ss_stepper_free(s);
 	}

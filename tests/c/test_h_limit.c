@@ -106,7 +106,7 @@ run_lin(const ss_stepper_type *type, ss_h_limit_fn lim, double *h_big, double y[
 		*h_big = fmax(*h_big, t - tp);
 		tp = t;
 	}
-	CHECK(t == 2.0, "%s: stopped at t = %.17g: %s", type->name, t, ss_stepper_error(s));
+	CHECK(t == 2.0, "%s: stopped at t = %.17g: %s", ss_stepper_type_name(type), t, ss_stepper_error(s));
 	ss_stepper_free(s);
 	return n;
 }
@@ -119,16 +119,16 @@ test_cap(const ss_stepper_type *type)
 	cap_value = 0.01;
 	long n_cap = run_lin(type, const_limit, &hb_cap, y_cap);
 	printf("%s: %ld steps (largest %.3g) uncapped, %ld (largest %.3g) with h_limit 0.01\n",
-	       type->name, n_free, hb_free, n_cap, hb_cap);
-	CHECK(n_free < 100, "%s: %ld steps uncapped: the test needs fewer than 100", type->name,
+	       ss_stepper_type_name(type), n_free, hb_free, n_cap, hb_cap);
+	CHECK(n_free < 100, "%s: %ld steps uncapped: the test needs fewer than 100", ss_stepper_type_name(type),
 	      n_free);
 	CHECK(n_cap >= 200 && hb_cap <= 0.01 * (1 + 1e-12), "%s, h_limit 0.01: %ld steps, "
-	      "largest %.17g", type->name, n_cap, hb_cap);
+	      "largest %.17g", ss_stepper_type_name(type), n_cap, hb_cap);
 	const double bad[3] = { NAN, 0.0, -1.0 };
 	for (int k = 0; k < 3; k++) {
 		cap_value = bad[k];
 		long n_nan = run_lin(type, const_limit, &hb_nan, y_nan);
-		CHECK(n_nan == n_free, "%s, h_limit %g: %ld steps, uncapped %ld", type->name,
+		CHECK(n_nan == n_free, "%s, h_limit %g: %ld steps, uncapped %ld", ss_stepper_type_name(type),
 		      bad[k], n_nan, n_free);
 		for (int i = 0; i < 3; i++)
 			CHECK_SAME("h_limit that caps nothing, state", y_nan[i], y_free[i]);

@@ -861,7 +861,7 @@ test_config(void)
 	ss_stepper_config c;
 	ss_stepper_config_default(&c);
 	c.jac = SS_JAC_FD;
-	CHECK(ss_stepper_rodas4->check(&c, NULL, 0) == SS_SUCCESS, "SS_JAC_FD refused");
+	CHECK(ss_stepper_type_check(ss_stepper_rodas4, &c, NULL, 0) == SS_SUCCESS, "SS_JAC_FD refused");
 }
 
 int

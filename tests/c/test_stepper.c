@@ -318,13 +318,13 @@ expect_bad_config(const ss_stepper_type *type, const ss_stepper_config *cfg,
 	ss_system sys = ss_model_system(&mp);
 	char msg[256] = "";
 	ss_stepper *s = ss_stepper_alloc(type, &sys, cfg, msg, sizeof msg);
-	CHECK(s == NULL, "%s %s: accepted", type->name, what);
-	CHECK(strstr(msg, field) != NULL, "%s %s: message \"%s\" does not name %s", type->name,
+	CHECK(s == NULL, "%s %s: accepted", ss_stepper_type_name(type), what);
+	CHECK(strstr(msg, field) != NULL, "%s %s: message \"%s\" does not name %s", ss_stepper_type_name(type),
 	      what, msg, field);
 	ss_stepper_free(s);
 	/* msg may be NULL */
 	s = ss_stepper_alloc(type, &sys, cfg, NULL, 0);
-	CHECK(s == NULL, "%s %s (msg NULL): accepted", type->name, what);
+	CHECK(s == NULL, "%s %s (msg NULL): accepted", ss_stepper_type_name(type), what);
 	ss_stepper_free(s);
 }
 
@@ -417,29 +417,32 @@ test_reset_and_advance_args(void)
 {
 	lin_params p = { 0.1, 1, 2 };
 	ss_system sys = { lin_rhs, lin_jac, 3, &p, NULL };
-	for (const ss_stepper_type *const *ty = ss_stepper_types(); *ty; ty++) {
-		ss_stepper *s = make(*ty, &sys, 1e-2, 1e-8, 1e-10, SS_JAC_ANALYTIC);
+	for (size_t i = 0; i < ss_stepper_type_count(); i++) {
+		const ss_stepper_type *ty = ss_stepper_type_at(i);
+		if (ss_stepper_type_has(ty, SS_STEPPER_TANGENT_ONLY))
+			continue;   /* not for this system: test_conformance.c */
+		ss_stepper *s = make(ty, &sys, 1e-2, 1e-8, 1e-10, SS_JAC_ANALYTIC);
 		if (!s)
 			continue;
 		double y[3] = { 1, 0, 1 }, t = -1;
 		CHECK(ss_stepper_advance(s, 1.0, &t, y) == SS_EINVAL,
-		      "%s: advance before reset accepted", (*ty)->name);
+		      "%s: advance before reset accepted", ss_stepper_type_name(ty));
 		const double bad[] = { NAN, INFINITY, -INFINITY };
 		for (int k = 0; k < 3; k++) {
 			double yb[3] = { 1, bad[k], 1 };
 			CHECK(ss_stepper_reset(s, 0.0, yb) == SS_EINVAL,
-			      "%s: reset with y0[1] = %g accepted", (*ty)->name, bad[k]);
-			CHECK(ss_stepper_error(s)[0] != '\0', "%s: no message", (*ty)->name);
+			      "%s: reset with y0[1] = %g accepted", ss_stepper_type_name(ty), bad[k]);
+			CHECK(ss_stepper_error(s)[0] != '\0', "%s: no message", ss_stepper_type_name(ty));
 			CHECK(ss_stepper_reset(s, bad[k], y) == SS_EINVAL,
-			      "%s: reset with t0 = %g accepted", (*ty)->name, bad[k]);
+			      "%s: reset with t0 = %g accepted", ss_stepper_type_name(ty), bad[k]);
 		}
-		CHECK(ss_stepper_reset(s, 0.0, y) == SS_SUCCESS, "%s: reset", (*ty)->name);
+		CHECK(ss_stepper_reset(s, 0.0, y) == SS_SUCCESS, "%s: reset", ss_stepper_type_name(ty));
 		CHECK(ss_stepper_advance(s, 0.5, &t, y) == SS_SUCCESS, "%s: advance: %s",
-		      (*ty)->name, ss_stepper_error(s));
+		      ss_stepper_type_name(ty), ss_stepper_error(s));
 		CHECK(ss_stepper_advance(s, 0.25, &t, y) == SS_EINVAL,
-		      "%s: backwards advance accepted", (*ty)->name);
+		      "%s: backwards advance accepted", ss_stepper_type_name(ty));
 		CHECK(ss_stepper_advance(s, NAN, &t, y) == SS_EINVAL,
-		      "%s: advance to NaN accepted", (*ty)->name);
+		      "%s: advance to NaN accepted", ss_stepper_type_name(ty));
 		ss_stepper_free(s);
 	}
 }
@@ -454,13 +457,14 @@ test_names(void)
 	CHECK(ss_stepper_type_by_name("rk") == NULL, "prefix found");
 	CHECK(ss_stepper_type_by_name("nope") == NULL, "unknown name found");
 	int n = 0, saw_rk4 = 0, saw_cvode = 0;
-	for (const ss_stepper_type *const *ty = ss_stepper_types(); *ty; ty++, n++) {
-		CHECK(ss_stepper_type_by_name((*ty)->name) == *ty, "type %s not found by name",
-		      (*ty)->name);
-		saw_rk4 |= *ty == ss_stepper_rk4;
-		saw_cvode |= *ty == ss_stepper_cvode;
+	for (size_t i = 0; i < ss_stepper_type_count(); i++, n++) {
+		const ss_stepper_type *ty = ss_stepper_type_at(i);
+		CHECK(ss_stepper_type_by_name(ss_stepper_type_name(ty)) == ty,
+		      "type %s not found by name", ss_stepper_type_name(ty));
+		saw_rk4 |= ty == ss_stepper_rk4;
+		saw_cvode |= ty == ss_stepper_cvode;
 	}
-	CHECK(saw_rk4 && saw_cvode, "ss_stepper_types() misses rk4 or cvode");
+	CHECK(saw_rk4 && saw_cvode, "the registry misses rk4 or cvode");
 	lin_params p = { 0.1, 1, 2 };
 	ss_system sys = { lin_rhs, lin_jac, 3, &p, NULL };
 	ss_stepper *s = make(ss_stepper_cvode, &sys, CV_H0, 1e-8, 1e-10, SS_JAC_ANALYTIC);

@@ -57,7 +57,7 @@ run(double v0, const ss_stepper_type *base, const ss_stepper_type *ext, int dens
 	char msg[2048];
 	int st = ss_lyapunov_compute(base, ext, &cfg, &sys, dense ? NULL : ss_model_tangent, &sp, 0,
 				     y0, NULL, NULL, &r, msg, sizeof msg);
-	CHECK(st == SS_SUCCESS, "V0 = %g, %s: %s", v0, ext->name, msg);
+	CHECK(st == SS_SUCCESS, "V0 = %g, %s: %s", v0, ss_stepper_type_name(ext), msg);
 	return r;
 }
 
