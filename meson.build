@@ -2,7 +2,7 @@
 # Grzelczyk, Awrejcewicz & Kudra: eq. (7) with the smoothing of eqs. (8)-(9),
 # integrated by classical RK4 and SUNDIALS CVODE behind one stepper interface.
 project('stickslip', 'c',
-  version: '0.1.0',
+  version: '0.2.0',   # docs/c-api.md, "Versions": the API and ABI policy
   license: 'MIT',
   meson_version: '>= 1.0.0',   # Debian 12 ships 1.0.1
   default_options: [
@@ -42,7 +42,14 @@ mpi = dependency('mpi', language: 'c', required: get_option('mpi'))
 # README's scripts point it at the pinned virtual environment.
 python_prog = find_program(get_option('python'), required: true)
 
-inc = include_directories('include')
+# The soname's number (libstickslip.so.N): + 1 at every ABI break, whatever
+# the project version says (docs/c-api.md, "Versions").  0.1.0 was .so.0;
+# 0.2.0 made ss_stepper_type opaque and the configs growable: .so.1.
+ss_abi_version = '1'
+
+# The public headers, and the generated ss_version.h beside them in the
+# build tree (found as "ss_version.h" from ss_common.h).
+inc = include_directories('include', 'include/stickslip')
 
 subdir('include')
 subdir('src')

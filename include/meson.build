@@ -1,3 +1,5 @@
+subdir('stickslip')   # ss_version.h
+
 install_headers(
   'stickslip/stickslip.h', 'stickslip/ss_common.h', 'stickslip/ss_system.h',
   'stickslip/ss_model.h', 'stickslip/ss_stepper.h', 'stickslip/ss_trajectory.h',

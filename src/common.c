@@ -7,6 +7,8 @@ ss_status_name(int status)
 {
 	switch (status) {
 	case SS_SUCCESS: return "SS_SUCCESS";
+	case SS_EVENT: return "SS_EVENT";
+	case SS_SECTION_SHORT: return "SS_SECTION_SHORT";
 	case SS_EINVAL: return "SS_EINVAL";
 	case SS_ENOMEM: return "SS_ENOMEM";
 	case SS_ESOLVER: return "SS_ESOLVER";
@@ -21,5 +23,11 @@ ss_status_name(int status)
 const char *
 ss_version(void)
 {
-	return SS_VERSION;
+	return SS_VERSION_STRING;
+}
+
+int
+ss_version_number(void)
+{
+	return SS_VERSION_NUMBER;
 }

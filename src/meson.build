@@ -13,7 +13,8 @@ libstickslip = library('stickslip',
   c_args: ['-DSS_BUILDING_LIBRARY'],
   gnu_symbol_visibility: 'hidden',
   dependencies: [sundials, gsl, libm, dependency('threads')],
-  version: meson.project_version(),
+  version: ss_abi_version + '.0.0',   # libstickslip.so.N.0.0, soname .so.N
+  soversion: ss_abi_version,
   install: true)
 
 stickslip_dep = declare_dependency(link_with: libstickslip,

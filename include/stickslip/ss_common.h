@@ -3,8 +3,10 @@
  *
  * Status convention (after SUNDIALS' CV_SUCCESS / CV_ROOT_RETURN / CV_*_FAIL):
  *   0          success
- *   positive   information (for example an event was found)
- *   negative   error; ss_status_name() names it.
+ *   positive   information (an event was found, a section came up short)
+ *   negative   error; ss_status_name() names each.
+ * These are the library's statuses, not a program's exit codes: the CLI
+ * maps them to its own (src/cli/opts.h); never return one from main().
  */
 #ifndef STICKSLIP_SS_COMMON_H
 #define STICKSLIP_SS_COMMON_H
@@ -15,12 +17,17 @@
 #define SS_API
 #endif
 
+#include "ss_version.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
 
 enum {
 	SS_SUCCESS = 0,
+	SS_EVENT = 1,       /* ss_stepper_advance() stopped at an event */
+	SS_SECTION_SHORT = 2, /* ss_section_run(): t_max reached before skip + keep
+				 crossings */
 	SS_EINVAL = -1,     /* an argument is out of its accepted range */
 	SS_ENOMEM = -2,     /* allocation failed */
 	SS_ESOLVER = -3,    /* the integrator failed (error test, convergence) */
@@ -33,8 +40,11 @@ enum {
 /* Name of a status code ("SS_SUCCESS", "SS_EINVAL", ...); never NULL. */
 SS_API const char *ss_status_name(int status);
 
-/* Library version, "MAJOR.MINOR.PATCH"; transfer none. */
+/* The library's version at run time: "MAJOR.MINOR.PATCH" (transfer none)
+ * and MAJOR * 1000000 + MINOR * 1000 + PATCH (SS_VERSION_NUMBER of the
+ * library's own build). */
 SS_API const char *ss_version(void);
+SS_API int ss_version_number(void);
 
 #ifdef __cplusplus
 }

@@ -19,9 +19,8 @@
 extern "C" {
 #endif
 
-enum {
-	SS_SECTION_SHORT = 2   /* t_max reached before skip + keep crossings */
-};
+/* SS_SECTION_SHORT (ss_common.h): t_max reached before skip + keep
+ * crossings. */
 
 /* g(t, y) = y[*(const size_t *)data]: a section on one state component. */
 SS_API double ss_event_component(double t, const double y[], void *data);

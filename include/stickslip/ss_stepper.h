@@ -93,8 +93,9 @@ typedef struct ss_stepper ss_stepper;
 /* An event function; crossings of g = 0 are located. */
 typedef double (*ss_event_fn)(double t, const double y[], void *data);
 
+/* Directions; ss_stepper_advance() returns SS_EVENT (ss_common.h) at a
+ * crossing. */
 enum {
-	SS_EVENT = 1,          /* ss_stepper_advance() stopped at an event */
 	SS_EVENT_RISING = 1,   /* g goes from < 0 to >= 0 */
 	SS_EVENT_FALLING = -1, /* g goes from > 0 to <= 0 */
 	SS_EVENT_EITHER = 0

@@ -481,6 +481,7 @@ test_names(void)
 		{ SS_ENOMEM, "SS_ENOMEM" }, { SS_ESOLVER, "SS_ESOLVER" },
 		{ SS_ENONFINITE, "SS_ENONFINITE" }, { SS_EMAXSTEPS, "SS_EMAXSTEPS" },
 		{ SS_ERHS, "SS_ERHS" }, { SS_EIO, "SS_EIO" },
+		{ SS_EVENT, "SS_EVENT" }, { SS_SECTION_SHORT, "SS_SECTION_SHORT" },
 	};
 	for (size_t k = 0; k < sizeof codes / sizeof codes[0]; k++)
 		CHECK(strcmp(ss_status_name(codes[k].code), codes[k].name) == 0,
@@ -494,6 +495,14 @@ test_names(void)
 			CHECK(strcmp(ss_status_name(a), ss_status_name(b)) != 0,
 			      "codes %d and %d share the name %s", a, b, ss_status_name(a));
 	}
+	/* The headers' version is the library's (a stale installed header or
+	 * library shows here). */
+	CHECK(ss_version_number() == SS_VERSION_NUMBER
+	      && strcmp(ss_version(), SS_VERSION_STRING) == 0
+	      && SS_VERSION_NUMBER == SS_VERSION_MAJOR * 1000000 + SS_VERSION_MINOR * 1000
+				      + SS_VERSION_PATCH,
+	      "version: library %s (%d), headers %s (%d)", ss_version(), ss_version_number(),
+	      SS_VERSION_STRING, SS_VERSION_NUMBER);
 	CHECK(ss_status_name(SS_EIO - 1) != NULL && ss_status_name(-1000) != NULL
 	      && ss_status_name(1000) != NULL, "ss_status_name returned NULL");
 }
