@@ -117,7 +117,7 @@ ss_params_check(const ss_params *p, const char **bad_name)
 ss_system
 ss_model_system(ss_params *p)
 {
-	ss_system sys = { ss_model_rhs, ss_model_jac, SS_MODEL_DIM, p, ss_model_h_limit };
+	ss_system sys = { .rhs = ss_model_rhs, .jac = ss_model_jac, .dim = SS_MODEL_DIM, .params = p, .h_limit = ss_model_h_limit };
 	return sys;
 }
 

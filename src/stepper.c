@@ -89,15 +89,13 @@ ss_all_finite(const double y[], size_t n)
 	return 1;
 }
 
+/* SS_STEPPER_CONFIG_INIT (ss_stepper.h) holds the values, written once:
+ * h = 1e-3 the paper's RK4 step; atol = 1e-10 because the states are
+ * O(1e-3..1e-1), far above it. */
 void
 ss_stepper_config_default(ss_stepper_config *cfg)
 {
-	cfg->h = 1e-3;          /* the paper's RK4 step */
-	cfg->rtol = 1e-8;
-	cfg->atol = 1e-10;      /* states are O(1e-3..1e-1): atol far below them */
-	cfg->jac = SS_JAC_ANALYTIC;
-	cfg->max_steps = 10000000L;
-	cfg->h_max = 0.0;
+	*cfg = (ss_stepper_config)SS_STEPPER_CONFIG_INIT;
 }
 
 size_t

@@ -105,8 +105,9 @@ compute(pool *p, size_t i, const double y0[], int *err)
 	}
 	size_t comp = sp->component;
 	ss_section_spec sec = {
-		ss_event_component, sp->direction, &comp, sp->skip, sp->keep, sp->t_max,
-		0, poll_stop, p,
+		.g = ss_event_component, .direction = sp->direction, .g_data = &comp,
+		.skip = sp->skip, .keep = sp->keep, .t_max = sp->t_max,
+		.progress = poll_stop, .progress_data = p,
 	};
 	sink_ctx c = { it, 0, p };
 	ss_section_result res;

@@ -171,7 +171,15 @@ SS_API const ss_stepper_type *ss_stepper_type_tangent(const ss_stepper_type *typ
 SS_API int ss_stepper_type_check(const ss_stepper_type *type, const ss_stepper_config *cfg,
 				 char *msg, size_t len);
 
-/* The defaults above. */
+/* The defaults above, as a designated initialiser and as a function (the
+ * same values; the test suite checks that they agree).  Callers start from
+ * one of them and set what they change by name, so that a field added at
+ * the end (docs/c-api.md, "Growing a struct") keeps its default:
+ *   ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
+ *   cfg.rtol = 1e-10; */
+#define SS_STEPPER_CONFIG_INIT                                                  \
+	{ .h = 1e-3, .rtol = 1e-8, .atol = 1e-10, .jac = SS_JAC_ANALYTIC,       \
+	  .max_steps = 10000000L, .h_max = 0.0 }
 SS_API void ss_stepper_config_default(ss_stepper_config *cfg);
 
 /* Create a stepper for sys (borrowed: it and its params must outlive the

@@ -198,9 +198,10 @@ cmd_section(int argc, char **argv, const char *command_line)
 		opts_error("-o %s: %s", out, h5out_error(h));
 		code = EXIT_OUTPUT;
 	}
-	ss_section_spec spec = { ss_event_component, dir, &comp, skip, keep, t_max, 0,
-				 progress, &ctx };
-	ss_section_result res = { 0, 0, 0 };
+	ss_section_spec spec = { .g = ss_event_component, .direction = dir, .g_data = &comp,
+				 .skip = skip, .keep = keep, .t_max = t_max,
+				 .progress = progress, .progress_data = &ctx };
+	ss_section_result res = { 0 };
 	double cpu0 = run_cpu_seconds();
 	int st = code ? code : ss_section_run(s, 0.0, cs.y0, &spec, keep_crossing, &ctx, &res, NULL);
 	double cpu = run_cpu_seconds() - cpu0;

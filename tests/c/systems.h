@@ -162,7 +162,7 @@ static inline void
 check_failure_contract(const ss_stepper_type *type, int mode, double h_max)
 {
 	fail_params p = { 1.03, mode, 0 };
-	ss_system sys = { fail_rhs, fail_jac, 2, &p, NULL };
+	ss_system sys = { .rhs = fail_rhs, .jac = fail_jac, .dim = 2, .params = &p };
 	const double y0[2] = { 1.0, 2.0 }, t_first = 0.5;
 	char what[96];
 	snprintf(what, sizeof what, "%s failure (%s)", ss_stepper_type_name(type), mode == FAIL_NAN ? "NaN"

@@ -58,7 +58,7 @@ static void
 test_linear(const ss_stepper_type *type, int jac)
 {
 	lin_params p = { 0.1, 1, 2 };
-	ss_system sys = { lin_rhs, lin_jac, 3, &p, NULL };
+	ss_system sys = { .rhs = lin_rhs, .jac = lin_jac, .dim = 3, .params = &p };
 	const double T = 10, y0[3] = { 1, 0.5, 1 };
 	double complex w = (y0[0] + I * y0[1]) * cexp((-p.a - I * p.b) * T);
 	double exact[3] = { creal(w), cimag(w), y0[2] * exp(-p.c * T) };
@@ -114,7 +114,7 @@ g_y1(double t, const double y[], void *data)
 static int
 events(const ss_stepper_type *type, double rtol, double tk[3], double yk[3])
 {
-	ss_system sys = { osc_rhs, osc_jac, 2, NULL, NULL };
+	ss_system sys = { .rhs = osc_rhs, .jac = osc_jac, .dim = 2 };
 	ss_stepper *s = make(type, &sys, rtol, 1e-5 * rtol, SS_JAC_ANALYTIC, 0);
 	if (!s)
 		return -1;
@@ -163,7 +163,7 @@ static void
 test_failure(const ss_stepper_type *type, int mode)
 {
 	fail_params p = { 1.03, mode, 0 };
-	ss_system sys = { fail_rhs, fail_jac, 2, &p, NULL };
+	ss_system sys = { .rhs = fail_rhs, .jac = fail_jac, .dim = 2, .params = &p };
 	const double y0[2] = { 1.0, 2.0 }, t_first = 0.5;
 	char what[80];
 	snprintf(what, sizeof what, "%s failure (%s)", ss_stepper_type_name(type),

@@ -234,7 +234,7 @@ static int
 fixed_run(double h, double T, const double *y0, double *y)
 {
 	lin_params p = { 0.1, 1, 2 };
-	ss_system sys = { lin_rhs, NULL, 3, &p, NULL };
+	ss_system sys = { .rhs = lin_rhs, .dim = 3, .params = &p };
 	ss_stepper *s = make(&sys, h, h, 0.5, 1e10, 0);
 	if (!s)
 		return -1;
@@ -322,7 +322,7 @@ static void
 test_max_steps(void)
 {
 	lin_params p = { 0.1, 1, 2 };
-	ss_system sys = { lin_rhs, NULL, 3, &p, NULL };
+	ss_system sys = { .rhs = lin_rhs, .dim = 3, .params = &p };
 	ss_stepper *s = make(&sys, 1e-3, 0, 1e-8, 1e-12, 10);
 	if (!s)
 		return;

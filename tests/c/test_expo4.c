@@ -117,7 +117,7 @@ scal_run(const ss_stepper_type *type, double lambda, double h, double h_max, dou
 	 double atol, double T, ss_stepper_stats *stats)
 {
 	scal_params p = { lambda };
-	ss_system sys = { scal_rhs, scal_jac, 2, &p, NULL };
+	ss_system sys = { .rhs = scal_rhs, .jac = scal_jac, .dim = 2, .params = &p };
 	ss_stepper *s = make_stepper(type, &sys, h, h_max, rtol, atol, SS_JAC_ANALYTIC, 0);
 	if (!s)
 		return NAN;
@@ -208,7 +208,7 @@ test_switching(void)
 {
 	/* (a) */
 	lin_params lp = { 0.1, 1, 2 };
-	ss_system sys = { lin_rhs, lin_jac, 3, &lp, NULL };
+	ss_system sys = { .rhs = lin_rhs, .jac = lin_jac, .dim = 3, .params = &lp };
 	const ss_stepper_type *types[2] = { ss_stepper_dopri5, ss_stepper_dopri5_exp };
 	double y[2][3], t[2];
 	ss_stepper_stats st[2];

@@ -87,7 +87,7 @@ static long
 run_lin(const ss_stepper_type *type, ss_h_limit_fn lim, double *h_big, double y[3])
 {
 	lin_params lp = { 0.1, 1, 2 };
-	ss_system sys = { lin_rhs, lin_jac, 3, &lp, lim };
+	ss_system sys = { .rhs = lin_rhs, .jac = lin_jac, .dim = 3, .params = &lp, .h_limit = lim };
 	ss_stepper *s = make_stepper(type, &sys, 1e-3, 0, 1e-6, 1e-9, SS_JAC_ANALYTIC, 1);
 	if (!s)
 		return -1;

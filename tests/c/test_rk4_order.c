@@ -54,7 +54,7 @@ static int
 run(monitor *m, double h, double t_end, double y[SS_MODEL_DIM])
 {
 	char msg[256] = "";
-	ss_system sys = { monitored_rhs, NULL, SS_MODEL_DIM, m, NULL };
+	ss_system sys = { .rhs = monitored_rhs, .dim = SS_MODEL_DIM, .params = m };
 	ss_stepper_config cfg;
 	ss_stepper_config_default(&cfg);
 	cfg.h = h;

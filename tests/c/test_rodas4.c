@@ -200,7 +200,7 @@ static int
 fixed_run(double h, double T, const double *y0, double *y)
 {
 	lin_params p = { 0.1, 1, 2 };
-	ss_system sys = { lin_rhs, lin_jac, 3, &p, NULL };
+	ss_system sys = { .rhs = lin_rhs, .jac = lin_jac, .dim = 3, .params = &p };
 	ss_stepper *s = make(&sys, h, h, 0.5, 1e10, SS_JAC_ANALYTIC, 0);
 	if (!s)
 		return -1;
@@ -271,7 +271,7 @@ static void
 test_stage_times(void)
 {
 	stage_log L = { 0 };
-	ss_system sys = { log_rhs, log_jac, 2, &L, NULL };
+	ss_system sys = { .rhs = log_rhs, .jac = log_jac, .dim = 2, .params = &L };
 	const double h = 0.5, y0[2] = { 1, 0 };
 	ss_stepper *s = make(&sys, h, h, 0.5, 1e10, SS_JAC_ANALYTIC, 0);
 	if (!s)
@@ -327,7 +327,7 @@ test_nonautonomous(void)
 		double err[4], y[1];
 		for (int k = 0; k < 4; k++) {
 			double hk = 1.0 / (8 << k), t = -1;
-			ss_system sys = { nat_rhs, nat_jac, 1, NULL, NULL };
+			ss_system sys = { .rhs = nat_rhs, .jac = nat_jac, .dim = 1 };
 			ss_stepper *s = make(&sys, hk, hk, 0.5, 1e10, SS_JAC_ANALYTIC, 0);
 			if (!s)
 				return;
@@ -378,7 +378,7 @@ static double
 stab_fn(double z)
 {
 	double lam = z, y = 1, t = -1;
-	ss_system sys = { scal_rhs, scal_jac, 1, &lam, NULL };
+	ss_system sys = { .rhs = scal_rhs, .jac = scal_jac, .dim = 1, .params = &lam };
 	ss_stepper *s = make(&sys, 1.0, 1.0, 0.5, 1e10, SS_JAC_ANALYTIC, 0);
 	if (!s)
 		return NAN;
@@ -447,7 +447,7 @@ static int
 stiff_run(stiff_params *p, double rtol, double atol, double T, const double *y0, double *y,
 	  ss_stepper_stats *S)
 {
-	ss_system sys = { stiff_rhs, stiff_jac, 4, p, NULL };
+	ss_system sys = { .rhs = stiff_rhs, .jac = stiff_jac, .dim = 4, .params = p };
 	ss_stepper *s = make(&sys, 1e-3, 0, rtol, atol, SS_JAC_ANALYTIC, 0);
 	if (!s)
 		return -1;
@@ -541,7 +541,7 @@ test_prothero_robinson(void)
 {
 	double lam = -1e5;
 	const double T = 10, rtol = 1e-8, atol = 1e-10, y0[2] = { 0, 0 };
-	ss_system sys = { pr_rhs, pr_jac, 2, &lam, NULL };
+	ss_system sys = { .rhs = pr_rhs, .jac = pr_jac, .dim = 2, .params = &lam };
 	ss_stepper *s = make(&sys, 1e-3, 0, rtol, atol, SS_JAC_ANALYTIC, 0);
 	if (!s)
 		return;
@@ -735,7 +735,7 @@ static void
 test_failure(int mode)
 {
 	fail_params p = { 1.03, mode, 0 };
-	ss_system sys = { fail_rhs, fail_jac, 2, &p, NULL };
+	ss_system sys = { .rhs = fail_rhs, .jac = fail_jac, .dim = 2, .params = &p };
 	const double y0[2] = { 1.0, 2.0 }, t_first = 0.5;
 	const char *what = mode == FAIL_NAN ? "failure (NaN)" : mode == FAIL_STATUS
 			   ? "failure (status)" : mode == FAIL_JAC ? "failure (Jacobian)"
@@ -783,7 +783,7 @@ static void
 test_max_steps(void)
 {
 	lin_params p = { 0.1, 1, 2 };
-	ss_system sys = { lin_rhs, lin_jac, 3, &p, NULL };
+	ss_system sys = { .rhs = lin_rhs, .jac = lin_jac, .dim = 3, .params = &p };
 	ss_stepper *s = make(&sys, 1e-3, 0, 1e-8, 1e-12, SS_JAC_ANALYTIC, 10);
 	if (!s)
 		return;
@@ -806,7 +806,7 @@ test_max_steps(void)
 static int
 singular_run(double lam, double *rel, ss_stepper_stats *S)
 {
-	ss_system sys = { scal_rhs, scal_jac, 1, &lam, NULL };
+	ss_system sys = { .rhs = scal_rhs, .jac = scal_jac, .dim = 1, .params = &lam };
 	const double T = 1.0 / 512;
 	ss_stepper *s = make(&sys, 1.0 / 1024, 0, 1e-8, 1e-10, SS_JAC_ANALYTIC, 0);
 	if (!s)

@@ -102,7 +102,7 @@ static void
 test_linear(void)
 {
 	lin_params p = { 0.1, 1.0, 2.0 };
-	ss_system sys = { lin_rhs, lin_jac, 3, &p, NULL };
+	ss_system sys = { .rhs = lin_rhs, .jac = lin_jac, .dim = 3, .params = &p };
 	const double y0[3] = { 1.0, 0.5, 1.0 };
 	const double T = 10.0, h = 1.0 / 128;
 	const long n = 1280;
@@ -209,7 +209,7 @@ static void
 test_failure_rk4(int mode, double t_out)
 {
 	fail_params p = { 1.03, mode, 0 };
-	ss_system sys = { fail_rhs_y2, fail_jac, 2, &p, NULL };
+	ss_system sys = { .rhs = fail_rhs_y2, .jac = fail_jac, .dim = 2, .params = &p };
 	const double y0[2] = { 1.0, 2.0 };
 	const double h = 1.0 / 8;
 	char what[80];
@@ -240,7 +240,7 @@ static void
 test_failure_cvode(int mode)
 {
 	fail_params p = { 1.03, mode, 0 };
-	ss_system sys = { fail_rhs_y2, fail_jac, 2, &p, NULL };
+	ss_system sys = { .rhs = fail_rhs_y2, .jac = fail_jac, .dim = 2, .params = &p };
 	const double y0[2] = { 1.0, 2.0 };
 	const double t_first = 0.5, t_out = 2.0;
 	char what[80];
@@ -357,7 +357,7 @@ test_bad_configs(void)
 
 	/* An analytic Jacobian asked of a system without one. */
 	lin_params p = { 0.1, 1, 2 };
-	ss_system nojac = { lin_rhs, NULL, 3, &p, NULL };
+	ss_system nojac = { .rhs = lin_rhs, .dim = 3, .params = &p };
 	char msg[256] = "";
 	ss_stepper *s = ss_stepper_alloc(ss_stepper_cvode, &nojac, &c0, msg, sizeof msg);
 	CHECK(s == NULL && strstr(msg, "Jacobian"), "cvode without jac: %p \"%s\"", (void *)s,
@@ -369,8 +369,8 @@ test_bad_configs(void)
 	CHECK(s != NULL, "cvode fd without jac: %s", msg);
 	ss_stepper_free(s);
 	/* Empty systems and no type. */
-	ss_system empty = { lin_rhs, NULL, 0, &p, NULL };
-	ss_system norhs = { NULL, NULL, 3, &p, NULL };
+	ss_system empty = { .rhs = lin_rhs, .dim = 0, .params = &p };
+	ss_system norhs = { .rhs = NULL, .dim = 3, .params = &p };
 	CHECK(ss_stepper_alloc(ss_stepper_rk4, &empty, &c0, msg, sizeof msg) == NULL,
 	      "dim 0 accepted");
 	CHECK(ss_stepper_alloc(ss_stepper_rk4, &norhs, &c0, msg, sizeof msg) == NULL,
@@ -416,7 +416,7 @@ static void
 test_reset_and_advance_args(void)
 {
 	lin_params p = { 0.1, 1, 2 };
-	ss_system sys = { lin_rhs, lin_jac, 3, &p, NULL };
+	ss_system sys = { .rhs = lin_rhs, .jac = lin_jac, .dim = 3, .params = &p };
 	for (size_t i = 0; i < ss_stepper_type_count(); i++) {
 		const ss_stepper_type *ty = ss_stepper_type_at(i);
 		if (ss_stepper_type_has(ty, SS_STEPPER_TANGENT_ONLY))
@@ -466,7 +466,7 @@ test_names(void)
 	}
 	CHECK(saw_rk4 && saw_cvode, "the registry misses rk4 or cvode");
 	lin_params p = { 0.1, 1, 2 };
-	ss_system sys = { lin_rhs, lin_jac, 3, &p, NULL };
+	ss_system sys = { .rhs = lin_rhs, .jac = lin_jac, .dim = 3, .params = &p };
 	ss_stepper *s = make(ss_stepper_cvode, &sys, CV_H0, 1e-8, 1e-10, SS_JAC_ANALYTIC);
 	if (s) {
 		CHECK(strcmp(ss_stepper_name(s), "cvode") == 0, "name %s", ss_stepper_name(s));
@@ -495,6 +495,14 @@ test_names(void)
 			CHECK(strcmp(ss_status_name(a), ss_status_name(b)) != 0,
 			      "codes %d and %d share the name %s", a, b, ss_status_name(a));
 	}
+	/* The initialiser and the function give the same defaults (one of them
+	 * edited alone shows here). */
+	ss_stepper_config ci = SS_STEPPER_CONFIG_INIT, cd;
+	memset(&cd, 0xff, sizeof cd);
+	ss_stepper_config_default(&cd);
+	CHECK(ci.h == cd.h && ci.rtol == cd.rtol && ci.atol == cd.atol && ci.jac == cd.jac
+	      && ci.max_steps == cd.max_steps && ci.h_max == cd.h_max,
+	      "SS_STEPPER_CONFIG_INIT and ss_stepper_config_default() differ");
 	/* The headers' version is the library's (a stale installed header or
 	 * library shows here). */
 	CHECK(ss_version_number() == SS_VERSION_NUMBER

@@ -92,8 +92,8 @@ direct(size_t i, const double y0[SS_MODEL_DIM], sec *out)
 	if (!s)
 		return;
 	size_t comp = SS_V1;
-	ss_section_spec sp = { ss_event_component, SS_EVENT_RISING, &comp, SKIP, KEEP, T_MAX,
-			       0, NULL, NULL };
+	ss_section_spec sp = { .g = ss_event_component, .direction = SS_EVENT_RISING,
+			       .g_data = &comp, .skip = SKIP, .keep = KEEP, .t_max = T_MAX };
 	ss_section_result res;
 	memset(out, 0, sizeof *out);
 	for (int k = 0; k < KEEP; k++)

@@ -48,7 +48,7 @@ lorenz_jac(double t, const double y[], double *J, double dfdt[], void *p)
 static inline ss_system
 lorenz_system(void)
 {
-	ss_system s = { lorenz_rhs, lorenz_jac, 3, NULL, NULL };
+	ss_system s = { .rhs = lorenz_rhs, .jac = lorenz_jac, .dim = 3 };
 	return s;
 }
 
@@ -104,7 +104,7 @@ linear_jac(double t, const double y[], double *J, double dfdt[], void *p)
 static inline ss_system
 linear_system(linear_sys *L)
 {
-	ss_system s = { linear_rhs, linear_jac, L->n, L, NULL };
+	ss_system s = { .rhs = linear_rhs, .jac = linear_jac, .dim = L->n, .params = L };
 	return s;
 }
 

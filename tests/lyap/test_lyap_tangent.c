@@ -168,7 +168,7 @@ test_extended(void)
 	CHECK(tn && ss_tangent_system(tn)->h_limit == NULL,
 	      "extended: a base without h_limit gave one");
 	ss_tangent_free(tn);
-	ss_system nojac = { ss_model_rhs, NULL, N, &p, NULL };
+	ss_system nojac = { .rhs = ss_model_rhs, .dim = N, .params = &p };
 	CHECK(ss_tangent_create(&nojac, 2, NULL, msg, sizeof msg) == NULL,
 	      "a system without a Jacobian was accepted");
 	CHECK(ss_tangent_create(&base, 0, NULL, msg, sizeof msg) == NULL, "k = 0 was accepted");

@@ -118,7 +118,7 @@ test_hopf(size_t m, const double *a, int expect_qr)
 	for (size_t j = 0; j < m; j++)
 		p.a[j] = a[j];
 	size_t n = 2 + m;
-	ss_system sys = { hopf_rhs, hopf_jac, n, &p, NULL };
+	ss_system sys = { .rhs = hopf_rhs, .jac = hopf_jac, .dim = n, .params = &p };
 	ss_stepper_config sc, oc;
 	configs(&sc, &oc);
 	ss_orbit_spec sp;
@@ -204,7 +204,7 @@ focus_jac(double t, const double y[], double *J, double dfdt[], void *p)
 static void
 test_focus(void)
 {
-	ss_system sys = { focus_rhs, focus_jac, 3, NULL, NULL };
+	ss_system sys = { .rhs = focus_rhs, .jac = focus_jac, .dim = 3 };
 	ss_stepper_config sc, oc;
 	configs(&sc, &oc);
 	ss_orbit_spec sp;
@@ -262,7 +262,7 @@ static void
 test_hopf_unstable(void)
 {
 	hopf_p p = { 1, { -0.05 } };
-	ss_system sys = { hopf_rhs, hopf_jac, 3, &p, NULL };
+	ss_system sys = { .rhs = hopf_rhs, .jac = hopf_jac, .dim = 3, .params = &p };
 	ss_stepper_config sc, oc;
 	configs(&sc, &oc);
 	ss_orbit_spec sp;

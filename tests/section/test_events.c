@@ -80,8 +80,8 @@ section(const char *method, double v0, double h_or_rtol, double atol, long keep,
 		exit(1);
 	}
 	double y0[SS_MODEL_DIM] = { 0 };
-	ss_section_spec spec = { ss_event_component, SS_EVENT_RISING, &v1, 0, keep, t_max, 0,
-				 NULL, NULL };
+	ss_section_spec spec = { .g = ss_event_component, .direction = SS_EVENT_RISING,
+				 .g_data = &v1, .skip = 0, .keep = keep, .t_max = t_max };
 	ss_section_result res;
 	int st = ss_section_run(s, 0.0, y0, &spec, collect, &c, &res, NULL);
 	if (st < 0) {
