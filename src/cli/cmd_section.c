@@ -156,7 +156,7 @@ cmd_section(int argc, char **argv, const char *command_line)
 		case O_MAXTIME: bad = opts_double_gt("--max-time", optarg, 0, &t_max); break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
-		case 'h': fputs(usage, stdout); return EXIT_OK;
+		case 'h': common_usage(stdout, usage); return EXIT_OK;
 		default: bad = 1; break;
 		}
 	}
@@ -198,9 +198,10 @@ cmd_section(int argc, char **argv, const char *command_line)
 		opts_error("-o %s: %s", out, h5out_error(h));
 		code = EXIT_OUTPUT;
 	}
-	ss_section_spec spec = { ss_event_component, dir, &comp, skip, keep, t_max, 0,
-				 progress, &ctx };
-	ss_section_result res = { 0, 0, 0 };
+	ss_section_spec spec = { .g = ss_event_component, .direction = dir, .g_data = &comp,
+				 .skip = skip, .keep = keep, .t_max = t_max,
+				 .progress = progress, .progress_data = &ctx };
+	ss_section_result res = { 0 };
 	double cpu0 = run_cpu_seconds();
 	int st = code ? code : ss_section_run(s, 0.0, cs.y0, &spec, keep_crossing, &ctx, &res, NULL);
 	double cpu = run_cpu_seconds() - cpu0;

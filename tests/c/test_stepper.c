@@ -102,7 +102,7 @@ static void
 test_linear(void)
 {
 	lin_params p = { 0.1, 1.0, 2.0 };
-	ss_system sys = { lin_rhs, lin_jac, 3, &p, NULL };
+	ss_system sys = { .rhs = lin_rhs, .jac = lin_jac, .dim = 3, .params = &p };
 	const double y0[3] = { 1.0, 0.5, 1.0 };
 	const double T = 10.0, h = 1.0 / 128;
 	const long n = 1280;
@@ -209,7 +209,7 @@ static void
 test_failure_rk4(int mode, double t_out)
 {
 	fail_params p = { 1.03, mode, 0 };
-	ss_system sys = { fail_rhs_y2, fail_jac, 2, &p, NULL };
+	ss_system sys = { .rhs = fail_rhs_y2, .jac = fail_jac, .dim = 2, .params = &p };
 	const double y0[2] = { 1.0, 2.0 };
 	const double h = 1.0 / 8;
 	char what[80];
@@ -240,7 +240,7 @@ static void
 test_failure_cvode(int mode)
 {
 	fail_params p = { 1.03, mode, 0 };
-	ss_system sys = { fail_rhs_y2, fail_jac, 2, &p, NULL };
+	ss_system sys = { .rhs = fail_rhs_y2, .jac = fail_jac, .dim = 2, .params = &p };
 	const double y0[2] = { 1.0, 2.0 };
 	const double t_first = 0.5, t_out = 2.0;
 	char what[80];
@@ -318,13 +318,13 @@ expect_bad_config(const ss_stepper_type *type, const ss_stepper_config *cfg,
 	ss_system sys = ss_model_system(&mp);
 	char msg[256] = "";
 	ss_stepper *s = ss_stepper_alloc(type, &sys, cfg, msg, sizeof msg);
-	CHECK(s == NULL, "%s %s: accepted", type->name, what);
-	CHECK(strstr(msg, field) != NULL, "%s %s: message \"%s\" does not name %s", type->name,
+	CHECK(s == NULL, "%s %s: accepted", ss_stepper_type_name(type), what);
+	CHECK(strstr(msg, field) != NULL, "%s %s: message \"%s\" does not name %s", ss_stepper_type_name(type),
 	      what, msg, field);
 	ss_stepper_free(s);
 	/* msg may be NULL */
 	s = ss_stepper_alloc(type, &sys, cfg, NULL, 0);
-	CHECK(s == NULL, "%s %s (msg NULL): accepted", type->name, what);
+	CHECK(s == NULL, "%s %s (msg NULL): accepted", ss_stepper_type_name(type), what);
 	ss_stepper_free(s);
 }
 
@@ -357,7 +357,7 @@ test_bad_configs(void)
 
 	/* An analytic Jacobian asked of a system without one. */
 	lin_params p = { 0.1, 1, 2 };
-	ss_system nojac = { lin_rhs, NULL, 3, &p, NULL };
+	ss_system nojac = { .rhs = lin_rhs, .dim = 3, .params = &p };
 	char msg[256] = "";
 	ss_stepper *s = ss_stepper_alloc(ss_stepper_cvode, &nojac, &c0, msg, sizeof msg);
 	CHECK(s == NULL && strstr(msg, "Jacobian"), "cvode without jac: %p \"%s\"", (void *)s,
@@ -369,8 +369,8 @@ test_bad_configs(void)
 	CHECK(s != NULL, "cvode fd without jac: %s", msg);
 	ss_stepper_free(s);
 	/* Empty systems and no type. */
-	ss_system empty = { lin_rhs, NULL, 0, &p, NULL };
-	ss_system norhs = { NULL, NULL, 3, &p, NULL };
+	ss_system empty = { .rhs = lin_rhs, .dim = 0, .params = &p };
+	ss_system norhs = { .rhs = NULL, .dim = 3, .params = &p };
 	CHECK(ss_stepper_alloc(ss_stepper_rk4, &empty, &c0, msg, sizeof msg) == NULL,
 	      "dim 0 accepted");
 	CHECK(ss_stepper_alloc(ss_stepper_rk4, &norhs, &c0, msg, sizeof msg) == NULL,
@@ -416,30 +416,33 @@ static void
 test_reset_and_advance_args(void)
 {
 	lin_params p = { 0.1, 1, 2 };
-	ss_system sys = { lin_rhs, lin_jac, 3, &p, NULL };
-	for (const ss_stepper_type *const *ty = ss_stepper_types(); *ty; ty++) {
-		ss_stepper *s = make(*ty, &sys, 1e-2, 1e-8, 1e-10, SS_JAC_ANALYTIC);
+	ss_system sys = { .rhs = lin_rhs, .jac = lin_jac, .dim = 3, .params = &p };
+	for (size_t i = 0; i < ss_stepper_type_count(); i++) {
+		const ss_stepper_type *ty = ss_stepper_type_at(i);
+		if (ss_stepper_type_has(ty, SS_STEPPER_TANGENT_ONLY))
+			continue;   /* not for this system: test_conformance.c */
+		ss_stepper *s = make(ty, &sys, 1e-2, 1e-8, 1e-10, SS_JAC_ANALYTIC);
 		if (!s)
 			continue;
 		double y[3] = { 1, 0, 1 }, t = -1;
 		CHECK(ss_stepper_advance(s, 1.0, &t, y) == SS_EINVAL,
-		      "%s: advance before reset accepted", (*ty)->name);
+		      "%s: advance before reset accepted", ss_stepper_type_name(ty));
 		const double bad[] = { NAN, INFINITY, -INFINITY };
 		for (int k = 0; k < 3; k++) {
 			double yb[3] = { 1, bad[k], 1 };
 			CHECK(ss_stepper_reset(s, 0.0, yb) == SS_EINVAL,
-			      "%s: reset with y0[1] = %g accepted", (*ty)->name, bad[k]);
-			CHECK(ss_stepper_error(s)[0] != '\0', "%s: no message", (*ty)->name);
+			      "%s: reset with y0[1] = %g accepted", ss_stepper_type_name(ty), bad[k]);
+			CHECK(ss_stepper_error(s)[0] != '\0', "%s: no message", ss_stepper_type_name(ty));
 			CHECK(ss_stepper_reset(s, bad[k], y) == SS_EINVAL,
-			      "%s: reset with t0 = %g accepted", (*ty)->name, bad[k]);
+			      "%s: reset with t0 = %g accepted", ss_stepper_type_name(ty), bad[k]);
 		}
-		CHECK(ss_stepper_reset(s, 0.0, y) == SS_SUCCESS, "%s: reset", (*ty)->name);
+		CHECK(ss_stepper_reset(s, 0.0, y) == SS_SUCCESS, "%s: reset", ss_stepper_type_name(ty));
 		CHECK(ss_stepper_advance(s, 0.5, &t, y) == SS_SUCCESS, "%s: advance: %s",
-		      (*ty)->name, ss_stepper_error(s));
+		      ss_stepper_type_name(ty), ss_stepper_error(s));
 		CHECK(ss_stepper_advance(s, 0.25, &t, y) == SS_EINVAL,
-		      "%s: backwards advance accepted", (*ty)->name);
+		      "%s: backwards advance accepted", ss_stepper_type_name(ty));
 		CHECK(ss_stepper_advance(s, NAN, &t, y) == SS_EINVAL,
-		      "%s: advance to NaN accepted", (*ty)->name);
+		      "%s: advance to NaN accepted", ss_stepper_type_name(ty));
 		ss_stepper_free(s);
 	}
 }
@@ -454,15 +457,16 @@ test_names(void)
 	CHECK(ss_stepper_type_by_name("rk") == NULL, "prefix found");
 	CHECK(ss_stepper_type_by_name("nope") == NULL, "unknown name found");
 	int n = 0, saw_rk4 = 0, saw_cvode = 0;
-	for (const ss_stepper_type *const *ty = ss_stepper_types(); *ty; ty++, n++) {
-		CHECK(ss_stepper_type_by_name((*ty)->name) == *ty, "type %s not found by name",
-		      (*ty)->name);
-		saw_rk4 |= *ty == ss_stepper_rk4;
-		saw_cvode |= *ty == ss_stepper_cvode;
+	for (size_t i = 0; i < ss_stepper_type_count(); i++, n++) {
+		const ss_stepper_type *ty = ss_stepper_type_at(i);
+		CHECK(ss_stepper_type_by_name(ss_stepper_type_name(ty)) == ty,
+		      "type %s not found by name", ss_stepper_type_name(ty));
+		saw_rk4 |= ty == ss_stepper_rk4;
+		saw_cvode |= ty == ss_stepper_cvode;
 	}
-	CHECK(saw_rk4 && saw_cvode, "ss_stepper_types() misses rk4 or cvode");
+	CHECK(saw_rk4 && saw_cvode, "the registry misses rk4 or cvode");
 	lin_params p = { 0.1, 1, 2 };
-	ss_system sys = { lin_rhs, lin_jac, 3, &p, NULL };
+	ss_system sys = { .rhs = lin_rhs, .jac = lin_jac, .dim = 3, .params = &p };
 	ss_stepper *s = make(ss_stepper_cvode, &sys, CV_H0, 1e-8, 1e-10, SS_JAC_ANALYTIC);
 	if (s) {
 		CHECK(strcmp(ss_stepper_name(s), "cvode") == 0, "name %s", ss_stepper_name(s));
@@ -477,6 +481,7 @@ test_names(void)
 		{ SS_ENOMEM, "SS_ENOMEM" }, { SS_ESOLVER, "SS_ESOLVER" },
 		{ SS_ENONFINITE, "SS_ENONFINITE" }, { SS_EMAXSTEPS, "SS_EMAXSTEPS" },
 		{ SS_ERHS, "SS_ERHS" }, { SS_EIO, "SS_EIO" },
+		{ SS_EVENT, "SS_EVENT" }, { SS_SECTION_SHORT, "SS_SECTION_SHORT" },
 	};
 	for (size_t k = 0; k < sizeof codes / sizeof codes[0]; k++)
 		CHECK(strcmp(ss_status_name(codes[k].code), codes[k].name) == 0,
@@ -490,6 +495,22 @@ test_names(void)
 			CHECK(strcmp(ss_status_name(a), ss_status_name(b)) != 0,
 			      "codes %d and %d share the name %s", a, b, ss_status_name(a));
 	}
+	/* The initialiser and the function give the same defaults (one of them
+	 * edited alone shows here). */
+	ss_stepper_config ci = SS_STEPPER_CONFIG_INIT, cd;
+	memset(&cd, 0xff, sizeof cd);
+	ss_stepper_config_default(&cd);
+	CHECK(ci.h == cd.h && ci.rtol == cd.rtol && ci.atol == cd.atol && ci.jac == cd.jac
+	      && ci.max_steps == cd.max_steps && ci.h_max == cd.h_max,
+	      "SS_STEPPER_CONFIG_INIT and ss_stepper_config_default() differ");
+	/* The headers' version is the library's (a stale installed header or
+	 * library shows here). */
+	CHECK(ss_version_number() == SS_VERSION_NUMBER
+	      && strcmp(ss_version(), SS_VERSION_STRING) == 0
+	      && SS_VERSION_NUMBER == SS_VERSION_MAJOR * 1000000 + SS_VERSION_MINOR * 1000
+				      + SS_VERSION_PATCH,
+	      "version: library %s (%d), headers %s (%d)", ss_version(), ss_version_number(),
+	      SS_VERSION_STRING, SS_VERSION_NUMBER);
 	CHECK(ss_status_name(SS_EIO - 1) != NULL && ss_status_name(-1000) != NULL
 	      && ss_status_name(1000) != NULL, "ss_status_name returned NULL");
 }
