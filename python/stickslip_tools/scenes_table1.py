@@ -30,8 +30,8 @@ def validate_table1(scene: dict, where: str) -> None:
 def run_table1(scene: dict, ctx: Context) -> SceneResult:
     res = SceneResult(id=scene["id"], kind="table1", figure=scene.get("figure", "Table 1"),
                       paper="published Lyapunov exponents")
-    text = table1.render(scene, ctx.dir)
-    lines = text.splitlines()
+    md = table1.render(scene, ctx.dir)   # not `text`: that is h5read's, used below
+    lines = md.splitlines()
     if lines and lines[0].startswith("## "):
         lines[0] = "#" + lines[0]   # the report's scenes are '###' sections
     # and their subsections '####'
