@@ -44,12 +44,14 @@ static const char usage[] =
 "the next KEEP stored.\n"
 "\n"
 "Cost at the paper's scale (400 values x 1150 crossings, 2 cores, README):\n"
-"RK4 h = 0.001 ~15 min, sections ~5e-10 off; --method dopri5-exp --rtol 1e-9\n"
-"--atol 1e-11 ~2e-10 off in ~65 s (13.6x less CPU than RK4); --method rkck\n"
-"(rtol 1e-8) ~5e-7 off in ~2 min (7.4x less).\n"
+"the default (the cheapest measured at RK4's accuracy), dopri5-exp rtol 1e-9\n"
+"atol 1e-11, sections ~2e-10 off in ~65 s;\n"
+"--paper-method (RK4 h = 0.001) ~5e-10 off in ~15 min (13.6x the CPU);\n"
+"--method rkck --rtol 1e-8 --atol 1e-10 ~5e-7 off in ~2 min.\n"
 "\n"
 COMMON_USAGE_MODEL
 COMMON_USAGE_INTEGRATOR
+COMMON_USAGE_PAPER_METHOD
 "Sweep:\n"
 "  --v0-min V        first V0 (default 0.001)\n"
 "  --v0-max V        last V0 (default 0.05); below --v0-min the sweep runs\n"
@@ -376,6 +378,20 @@ bifurcation(int argc, char **argv, const char *command_line)
 {
 	common_settings cs;
 	common_defaults(&cs);
+	/* The default integrator: the cheapest setting measured at least as
+	 * accurate as the paper's RK4 h = 0.001 on a section (README "Poincare
+	 * sections and Fig. 5", `bench_sections 2 dopri5-exp 1e-9`, V0 = 0.015,
+	 * 150 points after 1000, error in X1, X2 against RK4 h = 2.5e-4):
+	 *   dopri5-exp rtol 1e-9 (atol 1e-11)  1.6e-10 at 0.13 of RK4's CPU;
+	 *   RK4 h = 0.001                      4.9e-10;
+	 *   dopri5-exp rtol 2e-9               6.9e-10 (less accurate, 0.11);
+	 * over the whole diagram 125.0 s CPU against RK4's 1702 s (13.6x); at
+	 * V0 = 0.025 1.6e-10 against 1.0e-9 at 0.090.  (data/work_precision/
+	 * section.csv, decades of rtol only: dopri5-exp 1e-8 2.3e-9, worse than
+	 * RK4's 5.0e-10; 1e-10 8.9e-12 at 0.23.)  --paper-method: RK4 h = 0.001. */
+	cs.type = ss_stepper_dopri5_exp;
+	cs.cfg.rtol = 1e-9;
+	cs.cfg.atol = 1e-11;
 	ss_sweep_spec sp;
 	memset(&sp, 0, sizeof sp);
 	double vmin = 0.001, vmax = 0.05;

@@ -29,6 +29,8 @@ static const char usage[] =
 "\n"
 COMMON_USAGE_MODEL
 "  (--y0 is the starting guess of the root finder here)\n"
+"  --paper-method    accepted, as by every command, and changes nothing here:\n"
+"                    the root finder integrates nothing\n"
 "Root finder:\n"
 "  --tol T           accepted residual sum_i |f_i(y)|, > 0 (default 1e-14)\n"
 "  --max-iter N      iterations allowed, >= 1 (default 1000)\n"

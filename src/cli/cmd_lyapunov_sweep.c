@@ -13,14 +13,14 @@
  * line); each finished one is a record of the journal FILE.h5.partial
  * (journal.h) at once, and the HDF5 file is written from them at the end.
  *
- * Quick defaults (a map, not Table 1): CVODE with the block solver at
- * rtol 1e-8, 7 tangent vectors with lambda_8 from the sum rule, Gram-Schmidt
- * every 10, T = 5e3 after a transient of 5e3.  That is the quick scale of
- * Table 1 (table1_scene.c; README "Which integrator": the cheapest method
- * for lambda_1 within its error bars) with T halved; the error bars and
- * zero bands stored with each point say what the short T costs.  The
- * paper's settings: --method rk4 --dt-ortho 0.5 --last qr --t-total 1e5
- * --t-transient 1e4.
+ * Defaults: the method of `stickslip lyapunov` (lyap_default_method in
+ * cmd_lyapunov.c, with the measurements that chose it: --attractor auto,
+ * else CVODE with the block solver at rtol 1e-9, 7 tangent vectors with
+ * lambda_8 from the sum rule, Gram-Schmidt every 10), over a map's shorter
+ * window, T = 5e3 after a transient of 5e3; the error bars and zero bands
+ * stored with each point say what the short T costs.  --paper-method: the
+ * paper's settings, RK4 h = 0.001, Gram-Schmidt every 0.5 on 8 vectors, no
+ * attractor shortcut, T = 1e5 after 1e4 (lyap_paper_method).
  */
 #include <errno.h>
 #include <getopt.h>
@@ -49,10 +49,11 @@ static const char usage[] =
 "positive exponents (python -m stickslip_tools.plot_lyapmap FILE.h5).\n"
 "Every point starts from Y0 (zero by default, as the paper).\n"
 "\n"
-"The defaults are quick (about 0.1-1.5 s a point here), not the paper's:\n"
-"cvode rtol 1e-8, --last trace, --dt-ortho 10, --t-total 5e3 after\n"
-"--t-transient 5e3.  The paper's: --method rk4 --dt-ortho 0.5 --last qr\n"
-"--t-total 1e5 --t-transient 1e4.\n"
+"The defaults: the method of 'stickslip lyapunov' (--attractor auto, else\n"
+"cvode rtol 1e-9, --last trace, --dt-ortho 10) over --t-total 5e3 after\n"
+"--t-transient 5e3.  --paper-method: the paper's, rk4 h = 0.001,\n"
+"--dt-ortho 0.5 --last qr --attractor off --t-total 1e5 --t-transient 1e4\n"
+"(an explicit --h, --dt-ortho, --last, --t-total, --t-transient is kept).\n"
 "\n"
 COMMON_USAGE_MODEL
 "Integrator:\n"
@@ -62,10 +63,12 @@ COMMON_USAGE_MODEL
 "                    arkode-esdirk (see stickslip lyapunov --help)\n"
 "  --h H             rk4 step, > 0 (default 0.001); first step of the adaptive\n"
 "                    methods after each re-orthonormalisation\n"
-"  --rtol R          relative tolerance, in (0, 1) (default 1e-8)\n"
+"  --rtol R          relative tolerance, in (0, 1) (default 1e-9)\n"
 "  --atol A          absolute tolerance of the state, > 0 (default 1e-10)\n"
 "  --max-steps N     adaptive steps allowed per interval (default 1e7)\n"
 "  --tangent T       structured (default) or dense J v\n"
+COMMON_USAGE_PAPER_METHOD
+"                    and the paper's spectrum settings (above)\n"
 "Sweep:\n"
 "  --param NAME      the swept parameter (default v0): a1 a2 a3 b1 b2 c1 c2 c3\n"
 "                    c4 fg e1 e2 mu0 alpha beta eps v0\n"
@@ -599,12 +602,11 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	memset(&m, 0, sizeof m);
 	lyap_job *job = &m.job;
 	ss_lyap_spec_default(&job->spec, SS_MODEL_DIM);
-	lyap_method_parse("cvode", &job->method);
 	lyap_attractor_defaults(job);
+	lyap_default_method(job, &cs.cfg);   /* as `lyapunov`'s; a map's shorter window: */
 	job->spec.t_transient = 5e3;
 	job->spec.t_total = 5e3;
-	job->spec.dt_ortho = 10;
-	job->spec.last_from_trace = 1;
+	lyap_given given = { 0 };
 	const char *out = NULL, *pname[2] = { "v0", NULL };
 	int quiet = 0, c, bad = 0, resume = 0, have_from[2] = { 0, 0 }, have_to[2] = { 0, 0 };
 	int have_n2 = 0;
@@ -613,6 +615,12 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	opts_set_command("lyapunov-sweep");
 	optind = 1;
 	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+		given.method |= c == O_METHOD;
+		given.attractor |= c == O_ATTRACTOR;
+		given.dt_ortho |= c == O_DTORTHO;
+		given.last |= c == O_LAST;
+		given.t_total |= c == O_TTOTAL;
+		given.t_transient |= c == O_TTRANS;
 		if (c == O_METHOD) {
 			bad = lyap_method_parse(optarg, &job->method);
 			continue;
@@ -658,6 +666,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	if (opts_end(bad, argc, argv))
 		return EXIT_USAGE;
 	if (common_validate(&cs))
+		return EXIT_USAGE;
+	if (cs.paper_method && lyap_paper_method(job, &given))
 		return EXIT_USAGE;
 	m.two = pname[1] != NULL;
 	if (param_index("--param", pname[0], &m.param[0])

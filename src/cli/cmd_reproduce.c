@@ -2,24 +2,27 @@
  *
  * Each scene is one run of eq. (7) from zero initial conditions, as the
  * paper's Section 5.  The scale chooses the integrator:
- *   paper  RK4, h = 0.001, output every 0.01: the paper's own method;
- *   quick  GSL's Cash-Karp pair, rtol 1e-8, atol 1e-10, output every 0.02:
- *          at V0 = 0.015 over tau in [0, 200] it reaches RK4 (h = 0.001)'s
- *          accuracy at 0.20 of its CPU, CVODE needs 1.65
- *          (data/work_precision/, README "Which integrator").
+ *   paper  RK4, h = 0.001, output every 0.01: the paper's own method
+ *          (--paper-method, the same);
+ *   quick  `stickslip trajectory`'s default, dopri5-exp rtol 1e-10, atol
+ *          1e-13, output every 0.02: more accurate than RK4 (h = 0.001) at
+ *          0.20 of its CPU at V0 = 0.015 and 0.16 on the chaotic V0 = 0.002
+ *          (cmd_trajectory.c; data/work_precision/, README "Which
+ *          integrator").
  * The windows are the paper's; Fig. 3 gives none, we use [10000, 12000] as
  * Fig. 2, far past the transient.
  *
  * Fig. 5 and the sections at Table 1's V0 values are `stickslip
  * bifurcation` runs (400 values of V0 in [0.001, 0.05], skip 1000, keep
  * 150, zero initial conditions, as the paper):
- *   paper  RK4, h = 0.001, all 400 values;
- *   quick  GSL's Cash-Karp pair, rtol 1e-8, 100 values (4x less CPU per
- *          value than RK4, section error ~6e-7 against RK4's 5e-10: enough
- *          for a picture; bench/bench_sections measures both).
+ *   paper  RK4, h = 0.001 (bifurcation --paper-method), all 400 values;
+ *   quick  bifurcation's default, dopri5-exp rtol 1e-9, atol 1e-11, 100
+ *          values (section error 1.6e-10 against RK4's 4.9e-10 at 0.13 of
+ *          its CPU per value: cmd_bifurcation.c, bench/bench_sections).
  *
  * Table 1 (table1_scene.c): the Lyapunov spectra at its 12 values of V0,
- * the paper's method at the paper scale, the fast one at the quick scale.
+ * the paper's method at the paper scale, the fast one (`lyapunov`'s
+ * default, cvode rtol 1e-9) at the quick scale.
  *
  * Output in DIR: one HDF5 file per scene, manifest.json (the scene list the
  * report reads), and, unless --no-plots, PNG figures and report.md made by
@@ -97,10 +100,13 @@ static const char usage[] =
 "on 2 cores).\n"
 "\n"
 "Options:\n"
-"  --scale S      quick (default: GSL's Cash-Karp pair, rtol 1e-8, for the\n"
-"                 trajectories and Fig. 5 with 100 values; a few minutes)\n"
-"                 or paper (RK4, h = 0.001, 400 values: the paper's method;\n"
-"                 tens of minutes on 2 cores)\n"
+"  --scale S      quick (default: the commands' defaults, dopri5-exp rtol\n"
+"                 1e-10 for the trajectories and rtol 1e-9 for Fig. 5 with\n"
+"                 100 values, both more accurate than RK4 h = 0.001; a few\n"
+"                 minutes) or paper (RK4, h = 0.001, 400 values: the\n"
+"                 paper's method; tens of minutes on 2 cores)\n"
+"  --paper-method the same as --scale paper (every command's switch for the\n"
+"                 paper's method)\n"
 "  --out DIR      output directory, created if missing (default reproduce-out)\n"
 "  --no-plots     only the HDF5 files and manifest.json, no Python needed\n"
 "  --python P     interpreter for the plots and report (default:\n"
@@ -111,13 +117,14 @@ static const char usage[] =
 "Exit status: 0 success, 2 bad usage, 3 solver failure, 4 output error\n"
 "(including a failed report), 130 interrupted.\n";
 
-enum { O_SCALE = 256, O_OUT, O_NOPLOTS, O_PYTHON };
+enum { O_SCALE = 256, O_OUT, O_NOPLOTS, O_PYTHON, O_PAPER_METHOD };
 
 static const struct option longopts[] = {
 	{ "scale", required_argument, NULL, O_SCALE },
 	{ "out", required_argument, NULL, O_OUT },
 	{ "no-plots", no_argument, NULL, O_NOPLOTS },
 	{ "python", required_argument, NULL, O_PYTHON },
+	{ "paper-method", no_argument, NULL, O_PAPER_METHOD },
 	{ "quiet", no_argument, NULL, 'q' },
 	{ "help", no_argument, NULL, 'h' },
 	{ NULL, 0, NULL, 0 },
@@ -293,13 +300,14 @@ int
 cmd_reproduce(int argc, char **argv, const char *command_line)
 {
 	const char *scale = "quick", *out = "reproduce-out", *python = NULL;
-	int plots = 1, quiet = 0, c, bad = 0;
+	int plots = 1, quiet = 0, c, bad = 0, paper_method = 0, scale_given = 0;
 	opts_set_command("reproduce");
 	optind = 1;
 	while (!bad && (c = getopt_long(argc, argv, "qh", longopts, NULL)) != -1) {
 		switch (c) {
 		case O_SCALE:
 			scale = optarg;
+			scale_given = 1;
 			if (strcmp(scale, "quick") != 0 && strcmp(scale, "paper") != 0) {
 				opts_error("--scale: expected quick or paper, got '%s'", scale);
 				bad = 1;
@@ -308,6 +316,7 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 		case O_OUT: out = optarg; break;
 		case O_NOPLOTS: plots = 0; break;
 		case O_PYTHON: python = optarg; break;
+		case O_PAPER_METHOD: paper_method = 1; break;
 		case 'q': quiet = 1; break;
 		case 'h': fputs(usage, stdout); return EXIT_OK;
 		default: bad = 1; break;
@@ -315,6 +324,14 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 	}
 	if (opts_end(bad, argc, argv))
 		return EXIT_USAGE;
+	if (paper_method) {
+		if (scale_given && strcmp(scale, "paper") != 0) {
+			opts_error("--paper-method and --scale %s: the paper's method is --scale "
+				   "paper; give one of them", scale);
+			return EXIT_USAGE;
+		}
+		scale = "paper";
+	}
 	if (!python)
 		python = getenv("STICKSLIP_PYTHON");
 	if (!python || !*python)
@@ -334,11 +351,11 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 	traj_job job;
 	memset(&job, 0, sizeof job);
 	ss_params_default(&job.params);
-	ss_stepper_config_default(&job.cfg);
-	job.type = paper ? ss_stepper_rk4 : ss_stepper_rkck;
-	job.cfg.h = 1e-3;
-	job.cfg.rtol = 1e-8;
-	job.cfg.atol = 1e-10;
+	ss_stepper_config_default(&job.cfg);   /* h = 0.001, the paper's */
+	if (paper)
+		job.type = ss_stepper_rk4;
+	else
+		trajectory_default_integrator(&job.type, &job.cfg);
 	job.spec.dt_out = paper ? 0.01 : 0.02;
 	job.command_line = command_line;
 	job.quiet = quiet;
@@ -358,7 +375,7 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 		if (!quiet)
 			fprintf(stderr, "[%zu/%zu] %s: V0 = %g, tau in [%g, %g], %s\n", i + 1,
 				N_SCENES + 2, sc->figure, sc->v0, sc->t_start, sc->t_end,
-				paper ? "rk4 h = 0.001" : "rkck rtol 1e-8");
+				paper ? "rk4 h = 0.001" : "dopri5-exp rtol 1e-10");
 		int code = run_trajectory(&job);
 		if (code != EXIT_OK)
 			return code;
@@ -372,12 +389,8 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 			snprintf(values + strlen(values), sizeof values - strlen(values), "%s%s",
 				 i ? "," : "", table1[i].v0);
 		av[ac++] = "bifurcation";
-		if (paper) {
-			av[ac++] = "--method"; av[ac++] = "rk4"; av[ac++] = "--h"; av[ac++] = "0.001";
-		} else {
-			av[ac++] = "--method"; av[ac++] = "rkck"; av[ac++] = "--rtol"; av[ac++] = "1e-8";
-			av[ac++] = "--atol"; av[ac++] = "1e-10";
-		}
+		if (paper)   /* else bifurcation's default: dopri5-exp rtol 1e-9 atol 1e-11 */
+			av[ac++] = "--paper-method";
 		if (job2) {
 			av[ac++] = "--values"; av[ac++] = values;
 		} else {
@@ -396,7 +409,7 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 		if (!quiet)
 			fprintf(stderr, "[%s] %s: %s, %s\n", job2 ? "7/7" : "6/7",
 				job2 ? "sections at Table 1's V0" : "Fig. 5 bifurcation diagram",
-				paper ? "rk4 h = 0.001" : "rkck rtol 1e-8",
+				paper ? "rk4 h = 0.001" : "dopri5-exp rtol 1e-9",
 				job2 ? "12 values" : paper ? "400 values" : "100 values");
 		int code = cmd_bifurcation(ac, av, command_line);
 		opts_set_command("reproduce");

@@ -26,6 +26,11 @@ static const char usage[] =
 "\n"
 COMMON_USAGE_MODEL
 COMMON_USAGE_INTEGRATOR
+COMMON_USAGE_PAPER_METHOD
+"  Default: dopri5-exp, rtol 1e-9, atol 1e-11: the cheapest setting measured\n"
+"  at least as accurate as the paper's RK4 h = 0.001 on a section (V0 = 0.015,\n"
+"  150 points after 1000: 1.6e-10 against RK4's 4.9e-10 at 0.13 of its CPU;\n"
+"  README, bench/bench_sections).\n"
 "Section:\n"
 "  --var VAR         the state variable that defines the section: X1 Y1 phi\n"
 "                    X2 V1 Z1 omega V2 (default V1, as the paper's Fig. 5)\n"
@@ -135,6 +140,12 @@ cmd_section(int argc, char **argv, const char *command_line)
 {
 	common_settings cs;
 	common_defaults(&cs);
+	/* The default integrator, as `bifurcation`'s (cmd_bifurcation.c has the
+	 * evidence): dopri5-exp rtol 1e-9 atol 1e-11, the cheapest setting
+	 * measured at least as accurate as RK4 h = 0.001 on a section. */
+	cs.type = ss_stepper_dopri5_exp;
+	cs.cfg.rtol = 1e-9;
+	cs.cfg.atol = 1e-11;
 	size_t comp = SS_V1;
 	int dir = SS_EVENT_RISING, quiet = 0, c, bad = 0;
 	long skip = 1000, keep = 150;

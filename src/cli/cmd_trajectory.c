@@ -18,6 +18,11 @@ static const char usage[] =
 "\n"
 COMMON_USAGE_MODEL
 COMMON_USAGE_INTEGRATOR
+COMMON_USAGE_PAPER_METHOD
+"  Default: dopri5-exp, rtol 1e-10, atol 1e-13: the cheapest setting measured\n"
+"  at least as accurate as the paper's RK4 h = 0.001 (data/work_precision:\n"
+"  V0 = 0.015 error 5e-11 against RK4's 8e-9 at 0.20 of its CPU; chaotic\n"
+"  V0 = 0.002 4e-12 against 6e-11 at 0.16).\n"
 "Output:\n"
 "  --t-out-start T   first output time, >= 0 (default 0)\n"
 "  --t-end T         last output time, > t-out-start (default 1000)\n"
@@ -101,6 +106,26 @@ opts_jacobian(const char *arg, int *jac)
 	return 0;
 }
 
+/* The default integrator: the cheapest setting of data/work_precision
+ * at least as accurate as the paper's RK4 h = 0.001 in both trajectory
+ * scenes (summary.md; CSV rows "dopri5-exp,rtol,1e-10", atol = 1e-3
+ * rtol as measured):
+ *   trajectory_v0_0.015.csv, tau in [0, 200]: error 5.03e-11 (RK4
+ *     8.08e-9), CPU 0.201 of RK4's;
+ *   trajectory_v0_0.002.csv (chaotic, one Lyapunov time): 4.05e-12
+ *     (RK4 6.15e-11), CPU 0.157.
+ * rtol 1e-9 is cheaper at V0 = 0.015 (0.131, 3.97e-10) but 1.98e-10 on
+ * the chaotic window, 3x RK4's error.  The next single setting at RK4's
+ * error on both: dopri5 rtol 1e-9, 0.230 / 0.241 (expo5 needs 1e-11 on
+ * the chaotic window: 0.401 / 0.178).  --paper-method: RK4 h = 0.001. */
+void
+trajectory_default_integrator(const ss_stepper_type **type, ss_stepper_config *cfg)
+{
+	*type = ss_stepper_dopri5_exp;
+	cfg->rtol = 1e-10;
+	cfg->atol = 1e-13;
+}
+
 int
 cmd_trajectory(int argc, char **argv, const char *command_line)
 {
@@ -108,6 +133,7 @@ cmd_trajectory(int argc, char **argv, const char *command_line)
 	common_settings cs;
 	memset(&job, 0, sizeof job);
 	common_defaults(&cs);
+	trajectory_default_integrator(&cs.type, &cs.cfg);
 	job.spec.t0 = 0;
 	job.spec.t_out_start = 0;
 	job.spec.t_end = 1000;

@@ -13,6 +13,10 @@ int cmd_lyapunov(int argc, char **argv, const char *command_line);
 int cmd_fixed_point(int argc, char **argv, const char *command_line);
 int cmd_lyapunov_sweep(int argc, char **argv, const char *command_line);
 
+/* `stickslip trajectory`'s default integrator, also `reproduce --scale
+ * quick`'s (cmd_trajectory.c has the measurements that chose it). */
+void trajectory_default_integrator(const ss_stepper_type **type, ss_stepper_config *cfg);
+
 /* --set NAME=VALUE, --method, --jacobian; 0 or -1 after a message. */
 int opts_model_set(ss_params *p, const char *arg);
 int opts_method(const char *arg, const ss_stepper_type **type);

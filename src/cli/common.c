@@ -43,12 +43,13 @@ common_option(int c, const char *arg, common_settings *cs)
 	case O_EPS: bad = opts_double_gt("--eps", arg, 0, &cs->params.eps); break;
 	case O_SET: bad = opts_model_set(&cs->params, arg); break;
 	case O_Y0: bad = opts_double_list("--y0", arg, cs->y0, SS_MODEL_DIM); break;
-	case O_METHOD: bad = opts_method(arg, &cs->type); break;
-	case O_H: bad = opts_double_gt("--h", arg, 0, &cs->cfg.h); break;
+	case O_METHOD: bad = opts_method(arg, &cs->type); cs->method_given = 1; break;
+	case O_H: bad = opts_double_gt("--h", arg, 0, &cs->cfg.h); cs->h_given = 1; break;
 	case O_RTOL: bad = opts_double_gt("--rtol", arg, 0, &cs->cfg.rtol); break;
 	case O_ATOL: bad = opts_double_gt("--atol", arg, 0, &cs->cfg.atol); break;
 	case O_JAC: bad = opts_jacobian(arg, &cs->cfg.jac); break;
 	case O_MAXSTEPS: bad = opts_long_ge("--max-steps", arg, 1, &cs->cfg.max_steps); break;
+	case O_PAPER: bad = 0; cs->paper_method = 1; break;
 	default: return 0;
 	}
 	if (!bad && c == O_V0)
@@ -61,11 +62,21 @@ common_option(int c, const char *arg, common_settings *cs)
 }
 
 int
-common_validate(const common_settings *cs)
+common_validate(common_settings *cs)
 {
 	if (cs->cfg.rtol >= 1) {
 		opts_error("--rtol: expected a number in (0, 1), got %g", cs->cfg.rtol);
 		return -1;
+	}
+	if (cs->paper_method) {
+		if (cs->method_given) {
+			opts_error("--paper-method and --method: the paper's method is rk4; give "
+				   "one of them");
+			return -1;
+		}
+		cs->type = ss_stepper_rk4;
+		if (!cs->h_given)
+			cs->cfg.h = COMMON_PAPER_H;
 	}
 	return 0;
 }

@@ -1,5 +1,6 @@
 /* common.h -- the model and integrator options every subcommand shares:
- * --v0 --eps --set --y0 --method --h --rtol --atol --jacobian --max-steps. */
+ * --v0 --eps --set --y0 --method --h --rtol --atol --jacobian --max-steps
+ * --paper-method. */
 #ifndef SS_CLI_COMMON_H
 #define SS_CLI_COMMON_H
 
@@ -18,10 +19,14 @@ typedef struct {
 	 * NULL when left at its default; the sweeps refuse a swept parameter
 	 * that was also set. */
 	const char *given[COMMON_MAX_PARAMS];
+	/* --paper-method was given; and which integrator options were (the
+	 * switch refuses --method, keeps an explicit --h) */
+	int paper_method, method_given, h_given;
 } common_settings;
 
 enum {
 	O_V0 = 256, O_EPS, O_SET, O_Y0, O_METHOD, O_H, O_RTOL, O_ATOL, O_JAC, O_MAXSTEPS,
+	O_PAPER,
 	O_COMMON_END   /* first value free for a command's own options */
 };
 
@@ -35,7 +40,8 @@ enum {
 	{ "rtol", required_argument, NULL, O_RTOL },                \
 	{ "atol", required_argument, NULL, O_ATOL },                \
 	{ "jacobian", required_argument, NULL, O_JAC },             \
-	{ "max-steps", required_argument, NULL, O_MAXSTEPS }
+	{ "max-steps", required_argument, NULL, O_MAXSTEPS },        \
+	{ "paper-method", no_argument, NULL, O_PAPER }
 
 #define COMMON_USAGE_MODEL                                                          \
 	"Model:\n"                                                                  \
@@ -46,9 +52,12 @@ enum {
 	"  --y0 A,B,...      the 8 initial values X1,Y1,phi,X2,V1,Z1,omega,V2\n"   \
 	"                    (default: all zero, as the paper)\n"
 
+/* The integrator options; each command states its own default method and
+ * tolerances (chosen from data/work_precision: see the command's file)
+ * above this text, and COMMON_USAGE_PAPER_METHOD below it. */
 #define COMMON_USAGE_INTEGRATOR                                                     \
 	"Integrator:\n"                                                             \
-	"  --method M        rk4 (default: fixed step, the paper's), cvode (BDF), rkck,\n" \
+	"  --method M        rk4 (fixed step, the paper's), cvode (BDF), rkck,\n"   \
 	"                    rk8pd, rkf45 (GSL's adaptive explicit pairs), dopri5\n" \
 	"                    (Dormand-Prince 5(4), hand-written, GSL's error norm),\n" \
 	"                    rodas4 (Rosenbrock 4(3), L-stable: for eps <= 1e-5),\n" \
@@ -59,15 +68,19 @@ enum {
 	"  --h H             rk4 step, > 0 (default 0.001, the paper's); first trial\n" \
 	"                    step of the adaptive pairs\n"                          \
 	"  --rtol R          relative tolerance of the adaptive methods, in (0, 1)\n" \
-	"                    (default 1e-8)\n"                                      \
 	"  --atol A          absolute tolerance of the adaptive methods, > 0\n"     \
-	"                    (default 1e-10)\n"                                     \
 	"  --jacobian J      Jacobian of the implicit methods (cvode, rodas4,\n"    \
 	"                    arkode-esdirk): analytic (default) or fd; expo4, expo5\n" \
 	"                    and dopri5-exp always use the analytic one\n"         \
 	"  --max-steps N     adaptive steps allowed between two outputs (default 1e7)\n"
 
-/* The paper's model, RK4 at h = 0.001, zero initial conditions. */
+/* --paper-method, the same switch in every command. */
+#define COMMON_USAGE_PAPER_METHOD                                                   \
+	"  --paper-method    the paper's own method instead of the default: rk4 with\n" \
+	"                    h = 0.001 (an explicit --h is kept; --method is refused)\n"
+
+/* The paper's model, RK4 at h = 0.001, zero initial conditions; each
+ * command then sets its own default method and tolerances. */
 void common_defaults(common_settings *cs);
 
 /* Handle option c if it is a common one: 1 handled, -1 bad (message
@@ -77,7 +90,12 @@ int common_option(int c, const char *arg, common_settings *cs);
 /* The option that set the parameter called name, or NULL. */
 const char *common_param_given(const common_settings *cs, const char *name);
 
-/* Checks that need all options: 0 or -1 after a message. */
-int common_validate(const common_settings *cs);
+/* Checks that need all options, and --paper-method applied (RK4, h =
+ * 0.001 unless --h was given; with --method: an error): 0 or -1 after a
+ * message. */
+int common_validate(common_settings *cs);
+
+/* The paper's integrator, RK4 at h = 0.001 (Section 4 of the paper). */
+#define COMMON_PAPER_H 0.001
 
 #endif

@@ -65,6 +65,28 @@ enum { O_ATTRACTOR = 1000, O_ORBIT_RTOL, O_MAX_PERIOD, O_QUIET };
 	{ "quiet-time", required_argument, NULL, O_QUIET }
 extern const char lyap_attractor_usage[];
 
+/* The default method of `lyapunov` and `lyapunov-sweep` into job (the
+ * evidence is beside the function in cmd_lyapunov.c): --attractor auto,
+ * then where no attractor is found the time average by cvode (block
+ * solver) at rtol 1e-9, 7 vectors with lambda_8 by the sum rule, Gram-
+ * Schmidt every 10; the tolerance into *cfg (the command's common
+ * settings, copied to the job after parsing).  The caller sets T and the
+ * transient. */
+void lyap_default_method(lyap_job *job, ss_stepper_config *cfg);
+
+/* Which of the options --paper-method touches were given. */
+typedef struct {
+	int method, attractor, dt_ortho, last, t_total, t_transient;
+} lyap_given;
+
+/* --paper-method in `lyapunov` and `lyapunov-sweep` (common.h's switch):
+ * the paper's Section 4 -- RK4 at h = 0.001, classical Gram-Schmidt every
+ * 0.5 on all 8 vectors (--last qr), no attractor shortcut, T = 1e5 after
+ * 1e4 -- each unless its own option was given; with --method or
+ * --attractor: an error (h = 0.001 unless --h: common_validate, which
+ * must have run).  0, or -1 after a message. */
+int lyap_paper_method(lyap_job *job, const lyap_given *given);
+
 /* Their defaults into job: off, 1e-11, 400, 5000. */
 void lyap_attractor_defaults(lyap_job *job);
 /* One of them: 1 handled, 0 not one of them, -1 bad (after a message). */

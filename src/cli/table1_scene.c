@@ -8,7 +8,8 @@
  *                every 0.5, all 8 exponents from the QR, T = 1e5 (5e5 for
  *                V0 = 0.03, as the paper); lambda_8 also by the sum rule.
  *   quick scale  the fast method (bench/bench_lyapunov.c: the same exponents
- *                within error bars): CVODE with the block solver, rtol 1e-8,
+ *                within error bars; `lyapunov`'s default time average,
+ *                lyap_default_method): CVODE with the block solver, rtol 1e-9,
  *                7 vectors every 10 and lambda_8 by the sum rule, T = 1e4
  *                (5e4 for V0 = 0.03).  dt = 10 keeps the spread of the 7
  *                vectors within an interval, (lambda_1 - lambda_7) dt, at
@@ -128,10 +129,8 @@ make_job(const scene_state *s, size_t r, int single, lyap_job *job)
 		lyap_method_parse("rk4", &job->method);
 		job->spec.t_total = is03 ? 5e5 : 1e5;
 	} else {
-		lyap_method_parse("cvode", &job->method);
-		job->cfg.rtol = 1e-8;
-		job->spec.last_from_trace = 1;
-		job->spec.dt_ortho = 10;
+		lyap_default_method(job, &job->cfg);
+		job->attractor = 0;   /* the search runs on its own (item 2 NROWS + r) */
 		job->spec.t_total = is03 ? 5e4 : 1e4;
 	}
 	job->label = published[r].v0;
