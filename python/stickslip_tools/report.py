@@ -31,8 +31,8 @@ from . import EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, __version__
 from . import classify as cl
 from ._cli import run_main
 from .atomic import write_text
-from .scenes import (DEFAULT_KIND, ID_PATTERN, KINDS, Context, ManifestError, OutputError,
-                     SceneResult, fmt)
+from .scenes import (CATEGORIES, DEFAULT_KIND, ID_PATTERN, KINDS, MISPRINT, REPRODUCES,
+                     UNEXPLAINED, Context, ManifestError, OutputError, SceneResult, fmt)
 
 PROG = "python -m stickslip_tools.report"
 HEADER_FIELDS = (("stickslip version", "stickslip_version"), ("scale", "scale"),
@@ -117,8 +117,52 @@ def _method_text() -> list:
     ]
 
 
+def findings(r) -> list:
+    """The scene's [(category, text)] for the summary: its own findings, or
+    one derived from its agreement (none when it is not assessed)."""
+    if r.findings:
+        return list(r.findings)
+    if r.agree is None:
+        return []
+    where = r.figure + (f", V0 = {fmt(r.v0, 6)}" if r.v0 is not None else "")
+    if r.agree:
+        return [(REPRODUCES, f"{where}: {r.paper}; measured {r.measured}")]
+    return [(UNEXPLAINED, f"{where}: the paper says {r.paper}; we measured {r.measured}")]
+
+
+def summary_lines(m: dict, results: list, skipped: list) -> list:
+    """The report's first screen: what reproduces, what differs where the paper
+    apparently misprinted (with the reason), and what differs unexplained."""
+    by = {c: [] for c in CATEGORIES}
+    for r in results:
+        for cat, t in findings(r):
+            by[cat].append(t)
+    n = {c: len(v) for c, v in by.items()}
+    L = ["## Summary", ""]
+    L.append(f"Scale {_code(m.get('scale', '?'))}. **{n[REPRODUCES]} reproduce, "
+             f"{n[MISPRINT]} differ where the paper apparently misprinted, "
+             f"{n[UNEXPLAINED]} differ unexplained.** Where an exact attractor is found "
+             "(`lyapunov --attractor auto`: a stable fixed point or periodic orbit), its class "
+             "is the row's class.")
+    L.append("")
+    titles = {REPRODUCES: "Reproduces", MISPRINT: "Differs: the paper's apparent misprint "
+              "(reason)", UNEXPLAINED: "Differs: unexplained"}
+    for c in CATEGORIES:
+        L.append(f"**{titles[c]}** ({n[c]}){':' if by[c] else ': none.'}")
+        L += [f"- {t}" for t in by[c]]
+        L.append("")
+    extra = [f"**Not measured:** `{r.id}`: {r.error}" for r in results if r.error]
+    extra += [f"**Not assessed:** `{sid}` has kind \"{kind}\", which this report does not "
+              f"know (it knows: {', '.join(sorted(KINDS))}); skipped." for sid, kind in skipped]
+    if extra:
+        L += extra + [""]
+    return L
+
+
 def build_report(m: dict, results: list, skipped: list) -> str:
     L = ["# stickslip: reproduction of Grzelczyk, Awrejcewicz & Kudra, figures and claims", ""]
+    L += summary_lines(m, results, skipped)
+    L += ["## Run", ""]
     L += ["| | |", "|---|---|"]
     for label, key in HEADER_FIELDS:
         v = m.get(key)
@@ -126,26 +170,29 @@ def build_report(m: dict, results: list, skipped: list) -> str:
     L.append(f"| report by | `stickslip_tools.report` {__version__} |")
     L.append("")
 
-    L += ["## Summary", ""]
+    L += ["## Scenes at a glance", ""]
     L += ["| scene | figure | V0 | paper | measured | agree |", "|---|---|---|---|---|---|"]
     for r in results:
-        agree = "n/a" if r.agree is None else ("yes" if r.agree else "**NO**")
+        cats = {c for c, _ in findings(r)}
+        if r.agree is None and not cats:
+            agree = "n/a"
+        elif UNEXPLAINED in cats or r.agree is False:
+            agree = "**NO**"
+        elif MISPRINT in cats:
+            agree = "yes, but for the paper's apparent misprints"
+        else:
+            agree = "yes"
         L.append(f"| `{r.id}` | {r.figure} | {fmt(r.v0, 6) if r.v0 is not None else ''} | "
                  f"{r.paper} | {r.measured.replace('|', '/')} | {agree} |")
     assessed = [r for r in results if r.agree is not None]
     L.append("")
-    L.append(f"{sum(r.agree for r in assessed)} of {len(assessed)} assessed scenes agree with "
-             "the paper.")
+    L.append(f"{sum(bool(r.agree) for r in assessed)} of {len(assessed)} assessed scenes agree "
+             "with the paper (a scene whose only differences are the paper's apparent misprints "
+             "agrees).")
     for r in assessed:
         if not r.agree:
             L.append(f"**Disagreement:** `{r.id}` ({r.figure}): the paper says {r.paper}, "
                      f"we measured {r.measured}.")
-    for r in results:
-        if r.error:
-            L.append(f"**Not measured:** `{r.id}`: {r.error}")
-    for sid, kind in skipped:
-        L.append(f"**Not assessed:** `{sid}` has kind \"{kind}\", which this report does not "
-                 f"know (it knows: {', '.join(sorted(KINDS))}); skipped.")
     L.append("")
     L += _method_text()
     L += ["## Scenes", ""]

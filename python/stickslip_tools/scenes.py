@@ -53,6 +53,16 @@ class Context:
             raise OutputError(f"{self.dir / name}: cannot write ({e.strerror or e})") from None
 
 
+# The summary's three categories (report.build_report): a finding is
+# (category, text).  MISPRINT: it differs, and the paper's printed value is
+# an apparent misprint, the reason given (data/table1.md lists the printed
+# oddities); UNEXPLAINED: it differs and no reason is established.
+REPRODUCES = "reproduces"
+MISPRINT = "differs: the paper's apparent misprint"
+UNEXPLAINED = "differs: unexplained"
+CATEGORIES = (REPRODUCES, MISPRINT, UNEXPLAINED)
+
+
 @dataclass
 class SceneResult:
     id: str
@@ -64,6 +74,9 @@ class SceneResult:
     agree: bool | None = None       # None: not assessed
     lines: list = field(default_factory=list)
     error: str | None = None        # an input problem, also printed on stderr
+    # [(category, text)] for the summary; empty: derived from agree (True
+    # reproduces, False unexplained, None not listed)
+    findings: list = field(default_factory=list)
 
 
 @dataclass

@@ -25,10 +25,11 @@ import math
 
 import numpy as np
 
+from . import exact
 from . import section_classify as sc
 from .bifplot import bifurcation_figure, section_pages, sections_figure
-from .scenes import (Context, ManifestError, SceneKind, SceneResult, _string, _table, fmt,
-                     input_error, register)
+from .scenes import (REPRODUCES, UNEXPLAINED, Context, ManifestError, SceneKind, SceneResult,
+                     _string, _table, fmt, input_error, register)
 from .sectionio import FAILED, SHORT, SectionFileError, read_section_file
 
 CLAIM_KINDS = {"chaotic": sc.CHAOTIC, "periodic": sc.PERIODIC,
@@ -203,13 +204,20 @@ def run_bifurcation(scene: dict, ctx: Context) -> SceneResult:
     L += [f"![{res.figure} bifurcation diagram]({png})", ""]
     L += ["**Reading of the diagram** (computed per value with the section rule below, "
           f"from at most {fmt(g.get('keep'))} crossings per value):", ""]
-    reads = [_reading(c) for c in classes]
+    ex = exact.from_context(ctx)
+    exacts = [exact.lookup(ex, s.v0) for s in sf.sets]
+    reads = [(e.label if e else _reading(c)) for c, e in zip(classes, exacts)]
     reg = regions(v0, reads)
     L += _table(["V0 from", "to", "values", "reading"],
                 [[fmt(a, 6), fmt(b, 6), m, r] for a, b, m, r in reg]) + [""]
     counts = {}
-    for c in classes:
-        counts[c.kind] = counts.get(c.kind, 0) + 1
+    for c, e in zip(classes, exacts):
+        k = CLAIM_KINDS[e.cls] if e else c.kind   # the class rule (exact.py)
+        counts[k] = counts.get(k, 0) + 1
+    if any(exacts):
+        L += [f"At {sum(1 for e in exacts if e)} of these values the Table 1 scene's attractor "
+              "search found a stable fixed point or periodic orbit: its class is the value's "
+              "class (\"exact\").", ""]
     summary = ", ".join(f"{m} {k}" for k, m in sorted(counts.items(), key=lambda kv: -kv[1]))
     conv = sum(1 for c in classes if c.converging)
     L += [f"In all: {summary}" + (f" ({conv} of the periodic ones still converging)"
@@ -298,6 +306,20 @@ def _explain(claim: str, c, s, sf) -> str:
     return "see the numbers."
 
 
+def _exact_note(s, c, e, sf) -> str:
+    """Why the section rule reads the kept crossings otherwise than the exact
+    attractor at the same V0."""
+    g = sf.group
+    head = f"V0 = {fmt(s.v0, 6)}: {e.label}; the section rule reads {c.label}"
+    if s.kept and math.isfinite(e.t_found) and s.t[-1] < e.t_found:
+        return (f"{head}: its kept crossings (tau {s.t[0]:.0f} to {s.t[-1]:.0f}, after "
+                f"{fmt(g.get('skip'))} skipped) come before the trajectory reaches the "
+                f"attractor (by tau = {e.t_found:.3g}): a transient longer than the skipped "
+                "crossings.")
+    return (f"{head}: the kept crossings do not resolve it (a period longer than the shifts "
+            "tried, or a multiplier near 1: a slow approach).")
+
+
 def run_sections(scene: dict, ctx: Context) -> SceneResult:
     sid = scene["id"]
     claims = scene["paper_claims"]
@@ -309,7 +331,9 @@ def run_sections(scene: dict, ctx: Context) -> SceneResult:
     if sf is None:
         return res
     classes = _classify_all(sf)
-    labels = {s.v0: c.label for s, c in zip(sf.sets, classes)}
+    ex = exact.from_context(ctx)
+    exacts = [exact.lookup(ex, s.v0) for s in sf.sets]
+    labels = {s.v0: (e.label if e else c.label) for s, c, e in zip(sf.sets, classes, exacts)}
     pages = section_pages(sf.sets)
     pngs = []
     for p, page in enumerate(pages, 1):
@@ -324,25 +348,44 @@ def run_sections(scene: dict, ctx: Context) -> SceneResult:
     rows, agree_rows, seen = [], [], set()
     disagreements = []
     order = sorted(range(len(sf.sets)), key=lambda i: sf.sets[i].v0)
+    exact_notes = []
     for i in order:
-        s, c = sf.sets[i], classes[i]
+        s, c, e = sf.sets[i], classes[i], exacts[i]
         key, claim = _match(s.v0, claims)
         if key is not None:
             seen.add(key)
+        # the class rule (exact.py): an exact attractor's class is the row's
+        kind = CLAIM_KINDS[e.cls] if e else c.kind
+        label = e.label if e else c.label
+        evidence = (f"section rule: {c.label} ({c.evidence})" if e else c.evidence)
+        if e and c.kind != kind:
+            exact_notes.append(_exact_note(s, c, e, sf))
         if claim is None:
             ag = "n/a (no claim)"
-        elif c.kind in (sc.UNDETERMINED, sc.SOLVER_FAILURE):
+        elif kind in (sc.UNDETERMINED, sc.SOLVER_FAILURE):
             ag = "n/a (not classified)"
             agree_rows.append(False)
             disagreements.append((s, c, claim))
         else:
-            ok = c.kind == CLAIM_KINDS[claim]
+            ok = kind == CLAIM_KINDS[claim]
             agree_rows.append(ok)
-            ag = ("yes" + (" (converging)" if c.converging else "")) if ok else "**NO**"
+            ag = ("yes" + (" (converging)" if c.converging and not e else "")) if ok else "**NO**"
             if not ok:
                 disagreements.append((s, c, claim))
-        rows.append([fmt(s.v0, 6), claim or "", f"**{c.label}**", c.evidence, ag])
+        if claim is not None:
+            where = f"{res.figure or sid}, V0 = {fmt(s.v0, 6)}"
+            if ag.startswith("yes"):
+                res.findings.append((REPRODUCES, f"{where}: {claim}; ours {label}"))
+            else:
+                res.findings.append((UNEXPLAINED, f"{where}: the paper says {claim}; ours "
+                                                  f"{label}"))
+        rows.append([fmt(s.v0, 6), claim or "", f"**{label}**", evidence, ag])
     L += _table(["V0", "paper", "ours", "supporting numbers", "agree"], rows) + [""]
+    if any(exacts):
+        L += ["Where the Table 1 scene's attractor search (`lyapunov --attractor auto`) found "
+              "a stable fixed point or periodic orbit at a V0, its class is the row's class "
+              "(\"exact\"); the section rule's reading of the kept crossings is beside it.", ""]
+        L += [f"- {t}" for t in exact_notes] + ([""] if exact_notes else [])
     missing = [k for k in claims if k not in seen]
     n_ok = sum(agree_rows)
     L += [f"{n_ok} of {len(agree_rows)} claimed values agree with the paper"
@@ -363,6 +406,18 @@ def run_sections(scene: dict, ctx: Context) -> SceneResult:
         L += [f"![{res.figure} sections]({png})", ""]
     L += _rule_text(ctx)
     L += [_run_line(scene, sf), ""]
+    for k in missing:
+        res.findings.append((UNEXPLAINED, f"{res.figure or sid}, V0 = {k}: claimed, not in "
+                                          "the file"))
+    if res.findings and all(c == REPRODUCES for c, _ in res.findings):
+        n_ex = sum(1 for e in exacts if e)   # one line when all agree: the summary is short
+        res.findings = [(REPRODUCES, f"{res.figure or sid}: the class at all {n_ok} claimed "
+                                     f"V0 values" + (f" ({n_ex} by their exact attractor)"
+                                                     if n_ex else ""))]
+    else:
+        res.findings = [f for f in res.findings if f[0] != REPRODUCES] + [
+            (REPRODUCES, f"{res.figure or sid}: the class at {n_ok} of {len(agree_rows)} "
+                         "claimed V0 values")]
     res.agree = all(agree_rows) if agree_rows else None
     res.measured = (f"{n_ok} of {len(agree_rows)} agree"
                     + ("; differ at V0 = " + ", ".join(fmt(s.v0, 6) for s, _, _ in disagreements)

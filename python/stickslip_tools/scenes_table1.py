@@ -6,9 +6,11 @@ Manifest entry (written by src/cli/table1_scene.c):
  "published": <path of data/table1.csv>, "paper_text": ...}
 
 The Markdown comes from table1.render(); this module only wraps it as a
-scene and reads the verdicts for the summary table: the scene agrees when
-every row's verdict is "reproduces" (table1_scene.c decides the verdicts;
-values that differ are listed with their explanations in the scene).
+scene and gives the summary its findings (table1.assess): values that
+differ are the paper's apparent misprints when table1.MISPRINTS gives the
+reason, else unexplained, and a row's class (its exact attractor's where one
+was found) unlike the paper's is unexplained.  The scene agrees when nothing
+differs unexplained (table1_scene.c decides the per-value verdicts).
 """
 
 from __future__ import annotations
@@ -16,8 +18,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from . import table1
-from .h5read import open_file, text
-from .scenes import Context, ManifestError, SceneKind, SceneResult, _string, register
+from .scenes import (UNEXPLAINED, Context, ManifestError, SceneKind, SceneResult, _string,
+                     register)
 
 
 def validate_table1(scene: dict, where: str) -> None:
@@ -38,18 +40,12 @@ def run_table1(scene: dict, ctx: Context) -> SceneResult:
     res.lines += [("#" + line if line.startswith("###") else line) if i else line
                   for i, line in enumerate(lines)] + [""]
     try:
-        with open_file(Path(ctx.dir) / scene["file"]) as f:
-            rows = text(f["table1/v0"].attrs["verdict"])
-            f_v0 = f["table1/v0"][:]
-    except (OSError, KeyError) as e:
+        res.findings, res.measured, _, _ = table1.assess(Path(ctx.dir) / scene["file"])
+    except (OSError, KeyError, ValueError) as e:
         res.measured = "not measured"
         res.error = f"{scene['file']}: {e}"
         return res
-    ok = sum(r.startswith("reproduces") for r in rows)
-    bad = [f"{v:g}: {r}" for v, r in zip(f_v0, rows) if not r.startswith("reproduces")]
-    res.measured = (f"{ok} of {len(rows)} rows reproduce"
-                    + (f"; {'; '.join(bad)}" if bad else "") + " (per-value verdicts in the scene)")
-    res.agree = ok == len(rows)
+    res.agree = not any(c == UNEXPLAINED for c, _ in res.findings)
     return res
 
 

@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import exact
 from .h5read import open_file, text
 from .plotting import save_png
 
@@ -39,6 +40,19 @@ NOTES = {
                  "transient: -0.889 with one digit misprinted, as far as we can tell",
     ("0.05", 8): "as lambda_7: printed -0.899 against -0.8887",
 }
+# The values of NOTES whose printed number is an apparent misprint, with the
+# reason in a line (data/table1.md, "What is printed oddly"; the summary's
+# "differs: the paper's apparent misprint").  A differing value not here is
+# "differs: unexplained".
+MISPRINTS = {
+    ("0.002", 7): "printed out of order (lambda_6 = -0.0014 > lambda_7); -0.0100 with a "
+                  "digit dropped",
+    ("0.032", 4): "3 decimals where the row has 4, and out of order (|lambda_4| > |lambda_5| "
+                  "= 0.0250); -0.0078 with a zero lost",
+    ("0.05", 7): "the fixed point's fast pair has Re(mu)/ln 2 = -0.888703 and the rest of the "
+                 "row agrees: -0.889 with one digit misprinted",
+    ("0.05", 8): "as lambda_7, the same printed -0.899",
+}
 ROW_NOTES = {
     "0.005": "from zero initial conditions the motion is chaotic for ~1e5 time units (6.5e4 "
              "with RK4, 9.5e4 with CVODE in our runs) before it settles on the periodic "
@@ -55,6 +69,94 @@ LAMBDA8_NOTE = (
     "'QR, dt 0.5' column of the paper-scale run).  The printed values follow the single-"
     "precision floor, scaled down on the rows that stick less: Table 1's lambda_8 comes "
     "from a single-precision computation, and the true lambda_8 is the sum-rule column.")
+
+
+def row_classes(cls, akind, aper=None, across=None, afound=None, v0=None) -> list:
+    """Each row's class by the report's rule (exact.py): the exact attractor's
+    class where the search found one, else the time average's (the
+    classification attribute: "<kind> (<n> positive, <m> zero); paper: ...").
+    [(class in the paper's words, label)], class one of "chaotic", "periodic",
+    "quasi-periodic", "fixed point"."""
+    out = []
+    for r in range(len(cls)):
+        ta = cls[r].split("; paper")[0]
+        kind = ta.split(" (")[0]
+        ta_class = "chaotic" if kind in ("chaotic", "hyper-chaotic") else kind
+        k = int(akind[r]) if akind is not None and math.isfinite(akind[r]) else 0
+        if k in (exact.FIXED_POINT, exact.PERIODIC):
+            e = exact.Exact(float(v0[r]) if v0 is not None else math.nan, k,
+                            float(aper[r]) if aper is not None else math.nan,
+                            float(across[r]) if across is not None else math.nan,
+                            float(afound[r]) if afound is not None else math.nan)
+            out.append((e.cls, f"{e.label}; time average: {ta}"))
+        else:
+            out.append((ta_class, ta))
+    return out
+
+
+def assess(path):
+    """The summary's findings for a table1.h5 (scenes.REPRODUCES, MISPRINT,
+    UNEXPLAINED): per differing value of lambda_1..7, a misprint when
+    MISPRINTS gives its reason, else unexplained; per row whose class (the
+    rule of row_classes) is not the paper's, unexplained; and one line for
+    what reproduces.  Returns (findings, measured text, n rows, n rows
+    reproduced); raises OSError, KeyError, ValueError on a damaged file."""
+    from .scenes import MISPRINT, REPRODUCES, UNEXPLAINED
+    with open_file(Path(path)) as f:
+        g = f["table1"]
+        v0 = g["v0"][:]
+        rowv = text(g["v0"].attrs["verdict"])
+        cls = text(g["v0"].attrs["classification"])
+        claims = text(g["v0"].attrs["paper_claim"])
+        pub = g["published"][:]
+        dec = g["published_decimals"][:].astype(int)
+        ex = g["exponents"][:] / LN2
+        sig = g["stderr"][:] / LN2
+        dev = g["deviation_sigma"][:]
+        ver = g["verdict"][:].astype(int)
+        tt = g["t_total"][:]
+        akind = g["attractor_kind"][:] if "attractor_kind" in g else None
+        aper = g["attractor_period"][:] if "attractor_period" in g else None
+        across = g["attractor_crossings"][:] if "attractor_crossings" in g else None
+    names = [f"{x:g}" for x in v0]
+    classes = row_classes(cls, akind, aper, across, None, v0)
+    found, mis_rows, unexpl_rows = [], set(), set()
+    for r in range(len(v0)):
+        for i in range(7):
+            if ver[r, i] != 2:
+                continue
+            what = (f"Table 1, V0 = {names[r]}, lambda_{i + 1}: printed "
+                    f"{pub[r, i]:.{dec[r, i]}f}, ours {ex[r, i]:+.{max(dec[r, i], 4)}f} "
+                    f"+- {sig[r, i]:.1e}")
+            reason = MISPRINTS.get((names[r], i + 1))
+            if reason:
+                found.append((MISPRINT, f"{what}: {reason}"))
+                mis_rows.add(r)
+            else:
+                found.append((UNEXPLAINED, f"{what} ({dev[r, i]:+.1f} standard errors; beyond "
+                                           "the error bars and 5 units of the last printed "
+                                           f"digit, T = {tt[r]:g})"))
+                unexpl_rows.add(r)
+    n_exact = 0
+    same = 0
+    for r, (c, label) in enumerate(classes):
+        n_exact += label.startswith(("fixed point (exact", "periodic (exact"))
+        if c == claims[r]:
+            same += 1
+        else:
+            found.append((UNEXPLAINED, f"Table 1, V0 = {names[r]}: class {label}, the paper "
+                                       f"says {claims[r]}"))
+    ok = sum(v.startswith("reproduces") for v in rowv)
+    but = len(mis_rows - unexpl_rows)
+    found.insert(0, (REPRODUCES, f"Table 1: the exponents lambda_1..7 of {ok} of {len(v0)} rows"
+                                 + (f" ({but} more but for the apparent misprints below)"
+                                    if but else "")
+                                 + f"; the class of {same} of {len(v0)} rows ({n_exact} by "
+                                 "their exact attractor)"))
+    measured = (f"exponents: {ok} of {len(v0)} rows reproduce"
+                + (f", {but} more but for apparent misprints" if but else "")
+                + f"; classes: {same} of {len(v0)} as the paper")
+    return found, measured, len(v0), ok
 
 
 def _cell(x: float, digits: int = 5) -> str:
@@ -193,10 +295,20 @@ def render(scene: dict, dirpath) -> str:
                        f"{', '.join(f'{x * LN2 / math.log(10):.4f}' for x in fpre[r])} |")
         out.append("")
 
-    out += ["| V0 | paper | ours | row verdict | T |", "| --- | --- | --- | --- | --- |"]
+    claims = [c.split("paper: ")[-1].split(" --")[0] for c in cls]
+    classes = row_classes(cls, akind, aper if akind is not None else None,
+                          across if akind is not None else None,
+                          afound if akind is not None else None, v0)
+    out += ["Class: where the attractor search below found a stable fixed point or periodic "
+            "orbit, its class is the row's class (the time average's zero bands cannot tell a "
+            "Floquet multiplier near 1 from a second zero exponent at this T); elsewhere the "
+            "time average's.", ""]
+    out += ["| V0 | paper | ours | class agrees | row verdict | T |",
+            "| --- | --- | --- | --- | --- | --- |"]
     for r in range(len(v0)):
-        out.append(f"| {names[r]} | {cls[r].split('paper: ')[-1].split(' --')[0]} | "
-                   f"{cls[r].split('; paper')[0]} | {rowv[r]} | {tt[r]:g} |")
+        out.append(f"| {names[r]} | {claims[r]} | {classes[r][1]} | "
+                   f"{'yes' if classes[r][0] == claims[r] else '**NO**'} | {rowv[r]} | "
+                   f"{tt[r]:g} |")
     out.append("")
 
     out += ["### lambda_1 .. lambda_7: printed / ours +- standard error (deviation in "
