@@ -107,7 +107,8 @@ def assess(path):
         v0 = g["v0"][:]
         rowv = text(g["v0"].attrs["verdict"])
         cls = text(g["v0"].attrs["classification"])
-        claims = text(g["v0"].attrs["paper_claim"])
+        claims = (text(g["v0"].attrs["paper_claim"]) if "paper_claim" in g["v0"].attrs
+                  else [c.split("paper: ")[-1].split(" --")[0] for c in cls])
         pub = g["published"][:]
         dec = g["published_decimals"][:].astype(int)
         ex = g["exponents"][:] / LN2

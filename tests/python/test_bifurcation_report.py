@@ -576,3 +576,197 @@ def test_real_bifurcation_and_section_files(tmp_path):
     assert report_cli.main([str(tmp_path)]) == 0
     md = (tmp_path / "report.md").read_text()
     assert "2 of 2 claimed values agree" in md and (tmp_path / "t1.png").exists()
+
+
+# --- the summary's three categories and the exact-attractor class rule ------------
+
+PAPER_CLASS = {"0.001": "chaotic", "0.002": "chaotic", "0.004": "chaotic", "0.005": "periodic",
+               "0.01": "chaotic", "0.015": "periodic", "0.02": "periodic", "0.025": "periodic",
+               "0.03": "periodic", "0.032": "periodic", "0.04": "fixed point",
+               "0.05": "fixed point"}
+
+
+def table1_csv():
+    rows = (ROOT / "data/table1.csv").read_text().splitlines()[1:]
+    return {r.split(",")[0]: r.split(",")[1:] for r in rows}
+
+
+def write_table1(path, differs=(), ta_class=None, attractors=None):
+    """A table1.h5 of the Table 1 scene's layout (src/cli/table1_scene.c): ours
+    equal to the printed values except the (v0, lambda index 1..7) in differs,
+    verdict 2 there; ta_class {v0: time-average class}; attractors {v0: (kind,
+    period, crossings, t_found)}."""
+    tab = table1_csv()
+    names = list(tab)
+    n = len(names)
+    pub = np.array([[float(x) for x in tab[v]] for v in names])
+    dec = np.array([[len(x.split(".")[1]) for x in tab[v]] for v in names], dtype=float)
+    ex = pub.copy()
+    ver = np.zeros_like(pub)
+    rowv = ["reproduces (lambda_1..7 within error bars)"] * n
+    for v, i in differs:
+        r = names.index(v)
+        ex[r, i - 1] = pub[r, i - 1] * 1.7 - 0.01
+        ver[r, i - 1] = 2
+        rowv[r] = f"differs (lambda_{i})"
+    ta = ta_class or {}
+    cls = []
+    for v in names:
+        c = ta.get(v, "hyper-chaotic" if PAPER_CLASS[v] == "chaotic" else PAPER_CLASS[v])
+        cls.append(f"{c} (1 positive, 1 zero); paper: {PAPER_CLASS[v]}"
+                   + ("" if c.replace("hyper-", "") == PAPER_CLASS[v] else " -- differs"))
+    kind = np.zeros(n)
+    per, cr, tf = (np.full(n, np.nan) for _ in range(3))
+    for v, (k, p, c, t) in (attractors or {}).items():
+        r = names.index(v)
+        kind[r], per[r], cr[r], tf[r] = k, p, c, t
+    with h5py.File(path, "w") as f:
+        g = f.create_group("table1")
+        d = g.create_dataset("v0", data=np.array([float(v) for v in names]))
+        d.attrs["verdict"] = rowv
+        d.attrs["classification"] = cls
+        d.attrs["paper_claim"] = [PAPER_CLASS[v] for v in names]
+        for name, val in (("published", pub), ("published_decimals", dec),
+                          ("exponents", ex * LN2), ("stderr", np.full_like(pub, 1e-4)),
+                          ("zero_band", np.full_like(pub, 3e-4)), ("verdict", ver),
+                          ("deviation_sigma", np.where(ver > 0, 9.0, 0.0)),
+                          ("fixed_point_eig_re", np.full_like(pub, np.nan)),
+                          ("attractor_exponents", np.where(kind[:, None] > 0, pub * LN2, np.nan)),
+                          ("attractor_error", np.where(kind[:, None] > 0, 1e-9, np.nan))):
+            g[name] = val
+        for name in ("mean_divergence", "lambda8_qr", "lambda8_single", "lambda8_single_stderr",
+                     "t_transient", "cpu_seconds", "attractor_cpu_seconds"):
+            g[name] = np.ones(n)
+        g["t_total"] = np.full(n, 1e4)
+        g["attractor_kind"] = kind
+        g["attractor_period"], g["attractor_crossings"], g["attractor_t_found"] = per, cr, tf
+        g.attrs.update({"settings": "synthetic", "scale": "quick", "single_t_total": 500.0,
+                        "single_t_transient": 1000.0})
+
+
+ROOT = Path(__file__).resolve().parents[2]
+LN2 = math.log(2)
+
+
+@pytest.fixture
+def summary_dir(bif_dir):
+    """bif_dir plus a Table 1 scene: 0.002 lambda_7 and 0.032 lambda_4 differ
+    (both apparent misprints, data/table1.md), 0.01 lambda_7 differs (no
+    reason known); an exact periodic orbit at 0.018 and 0.015, a fixed point
+    at 0.04 whose time average reads periodic."""
+    m = json.loads((bif_dir / "manifest.json").read_text())
+    m["scenes"].append({"kind": "table1", "id": "table1", "figure": "Table 1",
+                        "file": "table1.h5"})
+    (bif_dir / "manifest.json").write_text(json.dumps(m))
+    write_table1(bif_dir / "table1.h5", differs=[("0.002", 7), ("0.032", 4), ("0.01", 7)],
+                 ta_class={"0.015": "quasi-periodic", "0.04": "periodic"},
+                 attractors={"0.015": (2, 101.902, 5, 9.7e3), "0.04": (1, np.nan, np.nan, 1.1e4)})
+    return bif_dir
+
+
+def summary_of(md):
+    head = md.split("## Run")[0]
+    parts = {}
+    for block in head.split("\n**")[1:]:
+        title, _, body = block.partition("**")
+        parts[title] = [ln[2:] for ln in body.splitlines() if ln.startswith("- ")]
+    return head, parts
+
+
+def test_summary_separates_reproduces_misprints_and_unexplained(summary_dir):
+    """Catches the defect of issue 14 item 7: the report opening with **NO**
+    for Table 1 although the differing values are the paper's apparent
+    misprints.  The first screen must list what reproduces, each misprint
+    with its reason, and each unexplained difference, in three separate
+    categories; a misprint filed as unexplained (or the reverse), a
+    differing value left out, or the summary not coming first all fail."""
+    assert report_cli.main([str(summary_dir)]) == 0
+    md = (summary_dir / "report.md").read_text()
+    head, parts = summary_of(md)
+    assert md.index("## Summary") < md.index("## Run") < md.index("## Scenes at a glance")
+    assert len(head.splitlines()) <= 40                     # one screen
+    mis = parts["Differs: the paper's apparent misprint (reason)"]
+    une = parts["Differs: unexplained"]
+    rep = parts["Reproduces"]
+    assert len(mis) == 2 and len([u for u in une if "Table 1, V0 = 0.01," in u]) == 1
+    assert any("V0 = 0.002, lambda_7: printed -0.0010" in t and "out of order" in t for t in mis)
+    assert any("V0 = 0.032, lambda_4: printed -0.078" in t and "3 decimals" in t for t in mis)
+    assert not any("0.01," in t for t in mis) and not any("0.002," in t for t in une)
+    assert any(t.startswith("Table 1: the exponents lambda_1..7 of 9 of 12 rows (2 more but "
+                            "for the apparent misprints") for t in rep)
+    # the sections scene: 0.018 (quasi-periodic section, no attractor) stays unexplained
+    assert any("V0 = 0.018: the paper says periodic" in t for t in une)
+    assert f"{len(mis)} differ where the paper apparently misprinted, {len(une)} differ " \
+        "unexplained" in head
+    table1_row = [ln for ln in md.splitlines() if ln.startswith("| `table1` |")][0]
+    assert table1_row.rstrip().endswith("**NO** |")         # 0.01 is unexplained
+
+
+def test_summary_misprints_only_is_not_a_disagreement(summary_dir):
+    """Catches a scene whose only differences are the paper's apparent
+    misprints being marked **NO** (or counted as unexplained): with 0.01
+    agreeing, Table 1 says 'yes, but for the paper's apparent misprints'."""
+    write_table1(summary_dir / "table1.h5", differs=[("0.002", 7), ("0.05", 7)],
+                 attractors={"0.015": (2, 101.902, 5, 9.7e3), "0.04": (1, np.nan, np.nan, 1.1e4)})
+    assert report_cli.main([str(summary_dir)]) == 0
+    md = (summary_dir / "report.md").read_text()
+    _, parts = summary_of(md)
+    assert not any(t.startswith("Table 1, ") for t in parts["Differs: unexplained"])
+    assert any("V0 = 0.05, lambda_7: printed -0.899" in t and "-0.888703" in t
+               for t in parts["Differs: the paper's apparent misprint (reason)"])
+    row = [ln for ln in md.splitlines() if ln.startswith("| `table1` |")][0]
+    assert row.rstrip().endswith("| yes, but for the paper's apparent misprints |")
+    assert "**Disagreement:** `table1`" not in md
+
+
+def test_exact_attractor_class_is_the_rows_class(summary_dir):
+    """Catches the defect of issue 14 item 7: at the quick scale the row
+    classes contradicted the exact attractors (V0 = 0.04 called 'periodic'
+    while --attractor auto finds the stable fixed point; 0.015
+    'quasi-periodic' while the period-5 orbit is found exactly).  Where the
+    attractor search found one, its class must be the row's class in Table 1
+    and in the sections scene (the window's reading kept beside it); where it
+    found none the window's class stays."""
+    # the closed curve of sample_sets() at V0 = 0.03, as the real 88-crossing cycle
+    # reads at the quick scale
+    sets = [s for s in sample_sets() if s["v0"] != 0.03]
+    for s in sets:
+        s["v0"] = 0.03 if s["v0"] == 0.018 else s["v0"]
+    write_bif(summary_dir / "fig5.h5", sets)
+    write_table1(summary_dir / "table1.h5", ta_class={"0.015": "quasi-periodic",
+                                                      "0.04": "periodic",
+                                                      "0.02": "quasi-periodic"},
+                 attractors={"0.015": (2, 101.902, 5, 9.7e3), "0.04": (1, np.nan, np.nan, 1.1e4),
+                             "0.03": (2, 1954.43, 88, 1e6)})
+    assert report_cli.main([str(summary_dir)]) == 0
+    md = (summary_dir / "report.md").read_text()
+    t1 = md.split("| V0 | paper | ours | class agrees |")[1].split("\n\n")[0]
+    rows = {ln.split("|")[1].strip(): ln for ln in t1.splitlines() if ln.startswith("| 0.0")}
+    assert "| fixed point (exact: stable fixed point); time average: periodic" in rows["0.04"]
+    assert "| periodic (exact: 5-crossing orbit, T = 101.902); time average: quasi-periodic" \
+        in rows["0.015"]
+    assert "| yes |" in rows["0.04"] and "| yes |" in rows["0.015"]
+    assert "| quasi-periodic (1 positive, 1 zero) | **NO** |" in rows["0.02"]   # none found
+    # the sections scene: 0.03's closed curve is an exact 88-crossing cycle, reached late
+    sec = {r.split("|")[1].strip(): r for r in md.split("(`t1`)")[1].splitlines()
+           if r.startswith("| 0.0") and r.count("|") == 6}
+    assert "**periodic (exact: 88-crossing orbit, T = 1954.43)**" in sec["0.03"]
+    assert "section rule: quasi-periodic" in sec["0.03"] and sec["0.03"].rstrip().endswith(
+        "| yes |")
+    assert "**chaotic**" in sec["0.001"]                     # no attractor there: unchanged
+    assert "come before the trajectory reaches the attractor (by tau = 1e+06)" in md
+    _, parts = summary_of(md)
+    une = parts["Differs: unexplained"]
+    assert not any("V0 = 0.04:" in t or "V0 = 0.015:" in t or "V0 = 0.03:" in t for t in une)
+    assert any("Table 1, V0 = 0.02: class quasi-periodic" in t for t in une)
+
+
+def test_misprint_reasons_have_their_evidence():
+    """Catches a value filed as the paper's misprint without being among the
+    printed oddities of data/table1.md (or without the long note the Table 1
+    scene shows)."""
+    from stickslip_tools import table1
+    doc = (ROOT / "data/table1.md").read_text()
+    for (v0, i), reason in table1.MISPRINTS.items():
+        assert (v0, i) in table1.NOTES and reason
+        assert f"V0 = {v0}, λ{i}" in doc or f"V0 = {v0}, λ{i - 1} = λ{i}" in doc
