@@ -42,12 +42,9 @@ static const char usage[] =
 "\n"
 COMMON_USAGE_MODEL
 "Defaults: --attractor auto (the exact exponents of a stable fixed point or\n"
-"periodic orbit), else the time average by cvode rtol 1e-9 with 7 vectors,\n"
-"lambda_8 by the sum rule and Gram-Schmidt every 10, T = 1e5 after 1e4:\n"
-"on Table 1's rows 14x cheaper than the paper's method with the same\n"
-"exponents within the error bars (README, \"The fast method\").\n"
-"--paper-method: the paper's, rk4 h = 0.001, Gram-Schmidt every 0.5 on all 8\n"
-"vectors (--last qr), no attractor shortcut.\n"
+"periodic orbit), else the time average by cvode rtol 1e-9, 7 vectors and\n"
+"the sum rule, Gram-Schmidt every 10, T = 1e5 after 1e4: on Table 1 14x\n"
+"cheaper than the paper's method, the same exponents within error bars.\n"
 "\n"
 "Integrator:\n"
 "  --method M        cvode (default: BDF with a block linear solver for the\n"
@@ -78,7 +75,8 @@ COMMON_USAGE_PAPER_METHOD
 "                    paper's 0.5 with --paper-method)\n"
 "  --ortho O         cgs (default, the paper's Gram-Schmidt), mgs, householder\n"
 "  --exponents K     the K leading exponents, 1..8 (default 8)\n"
-"  --last L          trace (default: lambda_8 = <tr J> - sum of the others; 7\n"
+"  --last L          trace (default with all 8 exponents, else qr: lambda_8 =\n"
+"                    <tr J> - sum of the others; 7\n"
 "                    vectors, and dt-ortho no longer limited by lambda_8's\n"
 "                    contraction) or qr (lambda_8 from the 8th tangent vector,\n"
 "                    the paper's; with --paper-method)\n"
@@ -759,6 +757,8 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		return EXIT_USAGE;
 	if (cs.paper_method && lyap_paper_method(&job, &given))
 		return EXIT_USAGE;
+	if (!given.last && kexp != SS_MODEL_DIM)   /* the default trace needs all 8 */
+		job.spec.last_from_trace = 0;
 	job.params = cs.params;
 	job.cfg = cs.cfg;
 	memcpy(job.y0, cs.y0, sizeof job.y0);

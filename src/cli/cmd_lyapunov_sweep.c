@@ -89,7 +89,8 @@ COMMON_USAGE_PAPER_METHOD
 "  --dt-ortho D      re-orthonormalisation interval, > 0 (default 10)\n"
 "  --ortho O         cgs (default), mgs, householder\n"
 "  --exponents K     the K leading exponents, 1..8 (default 8)\n"
-"  --last L          trace (default: lambda_8 by the sum rule, 7 vectors) or qr\n"
+"  --last L          trace (default with all 8 exponents, else qr: lambda_8 by\n"
+"                    the sum rule, 7 vectors) or qr\n"
 "  --blocks B        batches for the standard errors (default\n"
 "                    min(32, T/dt-ortho))\n"
 "  --z Z             error-bar multiplier of the classification (default 3)\n";
@@ -669,6 +670,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		return EXIT_USAGE;
 	if (cs.paper_method && lyap_paper_method(job, &given))
 		return EXIT_USAGE;
+	if (!given.last && kexp != SS_MODEL_DIM)   /* the default trace needs all 8 */
+		job->spec.last_from_trace = 0;
 	m.two = pname[1] != NULL;
 	if (param_index("--param", pname[0], &m.param[0])
 	    || (m.two && param_index("--param2", pname[1], &m.param[1])))
