@@ -215,3 +215,45 @@ def test_derived_columns_match_the_model(run, tmp_path):
         # same three operations in C and numpy, |N| < 0.1: 1e-15 is a few ulp
         assert np.max(np.abs(n - expect)) < 1e-15
         assert np.all(fr[n <= 0] == 0)
+
+
+# --- the defaults and --paper-method (issue 14 item 6) -------------------------------
+
+@pytest.mark.parametrize("cmd, extra, method, rtol, atol", [
+    ("trajectory", ["--t-end", "5", "--dt-out", "1"], "dopri5-exp", 1e-10, 1e-13),
+    ("section", ["--skip", "0", "--keep", "2"], "dopri5-exp", 1e-9, 1e-11),
+    ("bifurcation", ["--values", "0.02", "--skip", "0", "--keep", "2", "--threads", "1"],
+     "dopri5-exp", 1e-9, 1e-11),
+])
+def test_defaults_and_paper_method(run, tmp_path, cmd, extra, method, rtol, atol):
+    """Catches a default that is not the measured one (the cheapest setting at
+    least as accurate as RK4 h = 0.001: cmd_trajectory.c, cmd_bifurcation.c),
+    and a --paper-method that does not give the paper's RK4 h = 0.001 in
+    every command, or that lets --method contradict it silently."""
+    out = tmp_path / "d.h5"
+    r = run(cmd, *extra, "-q", "-o", out)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out) as f:
+        a = {k: text(v) for k, v in f.attrs.items()}
+        assert (a["method"], a["rtol"], a["atol"]) == (method, rtol, atol)
+    out.unlink()
+    r = run(cmd, *extra, "--paper-method", "-q", "-o", out)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out) as f:
+        assert text(f.attrs["method"]) == "rk4" and f.attrs["h"] == 0.001
+    out.unlink()
+    r = run(cmd, *extra, "--paper-method", "--method", "cvode", "-q", "-o", out)
+    assert r.returncode == 2 and "--paper-method and --method" in r.stderr
+    assert not out.exists()
+    assert "--paper-method" in run(cmd, "--help").stdout
+
+
+def test_fixed_point_and_reproduce_take_paper_method(run, tmp_path):
+    """Catches the one switch missing from a command: fixed-point accepts it
+    (nothing to integrate), reproduce takes it as --scale paper and refuses
+    it beside --scale quick."""
+    r = run("fixed-point", "--v0", "0.05", "--paper-method", "-q")
+    assert r.returncode == 0, r.stderr
+    r = run("reproduce", "--paper-method", "--scale", "quick", "--out", tmp_path / "r")
+    assert r.returncode == 2 and "--paper-method and --scale quick" in r.stderr
+    assert "--paper-method" in run("reproduce", "--help").stdout

@@ -33,8 +33,10 @@ from stickslip_tools.h5read import text  # stickslip writes fixed-length strings
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 LN2 = math.log(2)
+# The fast method's time average as measured (README "The fast method"):
+# explicit, so that it stays this whatever lyapunov's defaults are.
 QUICK = ["--method", "cvode", "--rtol", "1e-8", "--last", "trace", "--dt-ortho", "10",
-         "--t-transient", "1e4", "--t-total", "1e4", "-q"]
+         "--attractor", "off", "--t-transient", "1e4", "--t-total", "1e4", "-q"]
 
 
 def published():
@@ -109,11 +111,14 @@ BAD = [
     (["--precision", "half"], "--precision: expected double or single"),
     (["--tangent", "sparse"], "--tangent: expected structured or dense"),
     (["--blocks", "1"], "--blocks: expected a whole number >= 2"),
-    (["--t-total", "10", "--blocks", "100"], "--blocks: expected a whole number in 2..min(1e6, T/dt-ortho = 20)"),
+    (["--paper-method", "--t-total", "10", "--blocks", "100"], "--blocks: expected a whole number in 2..min(1e6, T/dt-ortho = 20)"),
     (["--z", "0"], "--z: expected a finite number > 0"),
     (["--method", "euler"], "--method: expected rk4, cvode, cvode-dense, rkck, rk8pd, rkf45, "
                             "dopri5, rodas4, expo4, expo5, dopri5-exp, arkode-erk or arkode-esdirk"),
-    (["--dt-ortho", "0.0015"], "--dt-ortho: with --method rk4 expected a whole multiple of --h"),
+    (["--method", "rk4", "--dt-ortho", "0.0015"], "--dt-ortho: with --method rk4 expected a whole multiple of --h"),
+    (["--paper-method", "--dt-ortho", "0.0015"], "--dt-ortho: with --method rk4 expected a whole multiple of --h"),
+    (["--paper-method", "--method", "cvode"], "--paper-method and --method"),
+    (["--paper-method", "--attractor", "auto"], "--paper-method and --attractor"),
     (["--method", "cvode", "--jacobian", "fd"], "--jacobian: the cvode method needs the analytic"),
     (["--rtol", "2"], "--rtol: expected a number in (0, 1)"),
     (["--bogus"], "unrecognized option"),
@@ -156,7 +161,8 @@ def test_unwritable_output_exit_4_before_computing(run, tmp_path):
 
 def test_solver_failure_exit_3_with_time_and_state(run, tmp_path):
     """CVODE allowed one step per interval: CV_TOO_MUCH_WORK at the first."""
-    r = run("lyapunov", "--method", "cvode", "--max-steps", "1", "--t-transient", "0",
+    r = run("lyapunov", "--method", "cvode", "--attractor", "off", "--max-steps", "1",
+            "--t-transient", "0",
             "--t-total", "10", "--dt-ortho", "1", "-o", tmp_path / "x.h5")
     assert r.returncode == 3, r.stderr
     assert re.search(r"failed at t = [0-9.e+-]+, y = \[", r.stderr), r.stderr
@@ -181,8 +187,9 @@ def test_interrupt_leaves_nothing(exe, tmp_path):
 def test_file_layout_and_table(run, tmp_path):
     """The file holds what the table prints, and what is needed to rerun."""
     out = tmp_path / "l.h5"
-    r = run("lyapunov", "--v0", "0.025", "--t-transient", "100", "--t-total", "100",
-            "--dt-ortho", "0.5", "--blocks", "8", "--running", "20", "-o", out)
+    r = run("lyapunov", "--paper-method", "--v0", "0.025", "--t-transient", "100",
+            "--t-total", "100", "--dt-ortho", "0.5", "--blocks", "8", "--running", "20",
+            "-o", out)
     assert r.returncode == 0, r.stderr
     with h5py.File(out) as f:
         a, g = {k: text(v) for k, v in f.attrs.items()}, f["lyapunov"]
@@ -355,7 +362,7 @@ def test_published_lambda8_is_a_rounding_floor(run, tmp_path):
     precision floor (within 2 of our emulation, whose floor depends on how a
     program stores Q, README) and 10 times smaller than the rate."""
     p8 = float(published()["0.001"][7])
-    args = ["--t-transient", "1000", "--t-total", "500", "-q"]
+    args = ["--paper-method", "--t-transient", "1000", "--t-total", "500", "-q"]
     dbl = spectrum(run, tmp_path, "0.001", *args)
     sgl = spectrum(run, tmp_path, "0.001", "--precision", "single", *args, name="single")
     rate = dbl["attrs"]["last_from_trace"] / LN2

@@ -57,7 +57,8 @@ def assert_same(a, b):
 def test_help_states_the_quick_defaults_and_the_build(run):
     r = run("lyapunov-sweep", "--help")
     assert r.returncode == 0 and "Usage: stickslip lyapunov-sweep" in r.stdout
-    assert "--t-total 5e3" in r.stdout and "The paper's" in r.stdout
+    assert "--t-total 5e3" in r.stdout and "--paper-method: the paper's" in r.stdout
+    assert "cvode rtol 1e-9" in r.stdout and "--attractor auto" in r.stdout   # lyapunov's
     assert "This build: " in r.stdout
     assert "lyapunov-sweep" in run("--help").stdout
 
@@ -196,7 +197,8 @@ def test_solver_failure_is_recorded_and_exit_3(run, tmp_path):
     """--max-steps 50 makes CVODE give up at every point: the file is still
     written, each point has a negative status, counts -1, NaN numbers and
     its message (time and state) in `failures`; exit 3."""
-    out = lsweep(run, tmp_path, "f.h5", "--n", "2", "--max-steps", "50", expect=3)
+    out = lsweep(run, tmp_path, "f.h5", "--n", "2", "--max-steps", "50", "--attractor", "off",
+                 expect=3)
     with h5py.File(out) as f:
         g = f["lyapunov_sweep"]
         assert list(g["status"][:]) == [-5, -5] and list(g["n_positive"][:]) == [-1, -1]
