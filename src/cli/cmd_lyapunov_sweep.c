@@ -18,7 +18,11 @@
  * else CVODE with the block solver at rtol 1e-9, 7 tangent vectors with
  * lambda_8 from the sum rule, Gram-Schmidt every 10), over a map's shorter
  * window, T = 5e3 after a transient of 5e3; the error bars and zero bands
- * stored with each point say what the short T costs.  --paper-method: the
+ * stored with each point say what the short T costs.  --attractor auto
+ * costs a map nothing and makes it exact where it can (README "Lyapunov
+ * maps": `--n 24 --threads 1` 20.2 s of CPU with and without it, 14 of
+ * the 24 values then exact, 10 of them called quasi-periodic by the short
+ * time average).  --paper-method: the
  * paper's settings, RK4 h = 0.001, Gram-Schmidt every 0.5 on 8 vectors, no
  * attractor shortcut, T = 1e5 after 1e4 (lyap_paper_method).
  */
