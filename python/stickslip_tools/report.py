@@ -9,7 +9,13 @@ Reads DIR/manifest.json (written by `stickslip reproduce`):
    "paper_text": ...}, ...]}
 
 and writes DIR/report.md plus the figures of each scene (for trajectory
-scenes DIR/<id>_<t0>_<t1>.png).  Scenes of kind "bifurcation" (Fig. 5) and
+scenes DIR/<id>_<t0>_<t1>.png).  The report opens with a one-screen summary
+in three categories (scenes.REPRODUCES, MISPRINT, UNEXPLAINED): what
+reproduces, what differs where the paper apparently misprinted (the reason
+given; data/table1.md lists the printed oddities), and what differs
+unexplained; then the run's settings and a table of the scenes.  Where the
+Table 1 scene found an exact attractor (exact.py), its class is the row's
+class in every scene that classifies that V0.  Scenes of kind "bifurcation" (Fig. 5) and
 "sections" (the sections at Table 1's V0, with "paper_claims") are described
 in scenes_bifurcation.py.  Every output is written to a temporary name
 in DIR and renamed into place, so none is ever half-written.

@@ -17,6 +17,11 @@
   (X1, V2); and a table of V0, the paper's class, ours with its numbers, and
   whether they agree; each disagreement is said plainly with what might
   explain it.  The scene agrees when every claimed value agrees.
+
+In both, where the report's Table 1 scene found an exact attractor at a V0
+(exact.py: a stable fixed point or periodic orbit by `lyapunov --attractor
+auto`), its class is that value's class; the section rule's reading stays
+beside it, with the reason when the two differ.
 """
 
 from __future__ import annotations
