@@ -20,7 +20,8 @@
  * float: ss_ortho_qr), T = 1e4 after 1e4 (paper) or 500 after 1000 (quick),
  * and the attractor shortcut (`lyapunov --attractor auto`: the exact
  * exponents of a stable fixed point or periodic orbit reached within the
- * same transient + T; none on the chaotic rows), reported beside.
+ * same transient + T, T at least the paper's 1e5 as `lyapunov`'s default;
+ * none on the chaotic rows), reported beside.
  * V0 = 0.005 gets a transient of 3e5 instead of 1e4: from zero initial
  * conditions its motion is chaotic for ~1e5 time units before it settles
  * on the periodic orbit the paper reports (README, "Lyapunov spectra").
@@ -153,8 +154,17 @@ worker(void *data)
 		ss_lyap_result *res = NULL;
 		double cpu = 0;
 		if (i >= 2 * NROWS) {
-			/* the attractor shortcut, as `lyapunov --attractor auto`
-			 * with its defaults, over the same transient + T */
+			/* the attractor shortcut, as `lyapunov` with its defaults
+			 * (--attractor auto), over the transient + at least the
+			 * paper's T = 1e5 (lyapunov's default) at either scale: the
+			 * search stops when it finds the attractor or after
+			 * quiet_time without a near-return (the chaotic rows: ~0.7 s
+			 * each), so the window costs only where an orbit is reached
+			 * late -- V0 = 0.02's cycle, approached with a multiplier
+			 * 0.995 a return, is found at tau = 4.97e4, beyond the quick
+			 * time average's 2e4 */
+			if (job.spec.t_total < 1e5)
+				job.spec.t_total = 1e5;
 			job.attractor = 1;
 			job.orbit_rtol = 1e-11;
 			job.max_period = 400;
@@ -397,7 +407,7 @@ table1_scene(const char *dir, int paper, int quiet, const char *command_line)
 	if (!quiet)
 		fprintf(stderr, "[Table 1] 12 rows and a single-precision check of lambda_8, "
 			"on 2 threads: %s\n", paper ? "rk4 h = 0.001, cgs every 0.5, T = 1e5 (the "
-			"paper's method; ~8 min on 2 cores)" : "cvode rtol 1e-8, T = 1e4 (~30 s)");
+			"paper's method; ~8 min on 2 cores)" : "cvode rtol 1e-9, T = 1e4 (~30 s)");
 	pthread_t th[2];
 	int nth = 0;
 	for (int i = 0; i < 2; i++)
