@@ -85,13 +85,15 @@ SEL = {
                   py=[PY + "test_sections.py::test_threads_do_not_change_the_result"]),
     "farm": dict(meson=["test_farm"],
                  py=[PY + "test_mpi_sweeps.py::test_threads_do_not_change_the_result"]),
-    "journal": dict(meson=[],
+    "journal": dict(meson=["test_journal"],
                     py=[PY + "test_sections.py::test_resume_after_kill_gives_the_uninterrupted_result",
-                        PY + "test_sections.py::test_existing_journal_needs_resume_and_same_settings"]),
+                        PY + "test_sections.py::test_existing_journal_needs_resume_and_same_settings",
+                        PY + "test_hardening_journal.py::test_resume_does_not_recompute_finished_values"]),
     "lyapfile": dict(meson=[], py=[PY + "test_lyapunov_file.py",
                                    PY + "test_lyapunov.py::test_file_layout_and_table"]),
     "h5out": dict(meson=[], py=[PY + "test_golden.py", PY + "test_sections.py::test_section_file_layout",
-                                PY + "test_cli.py::test_derived_columns_match_the_model"]),
+                                PY + "test_cli.py::test_derived_columns_match_the_model",
+                                PY + "test_h5_format.py"]),
 }
 
 
@@ -248,11 +250,10 @@ MUTANTS = [
       equivalent="a throughput throttle only: the values handed out, their records and "
                  "the order they are stored in (by index) do not change"),
     # --- the journal (src/cli/journal.c)
-    M("JO1", "src/cli/journal.c", "if (sum != fnv1a(j->buf, rec_bytes - sizeof sum))",
-      "if (sum != fnv1a(j->buf, rec_bytes - 2 * sizeof sum))",
+    M("JO1", "src/cli/journal.c", "if (sum != fnv1a(rec, rec_bytes - sizeof sum)",
+      "if (sum != fnv1a(rec, rec_bytes - 2 * sizeof sum)",
       "journal reader checks 8 bytes too few: --resume redoes every finished value (issue 13)",
-      "journal", expect="the test that finished values are not redone is written in another "
-                        "worktree (issue 13, the journal engineer); until it merges this survives"),
+      "journal"),
     M("JO2", "src/cli/journal.c", "\tr->t = b + 6 + SS_MODEL_DIM;", "\tr->t = b + 6;",
       "journal: resumed crossing times read from y_end's slots", "journal"),
     # --- the output writers (src/cli/cmd_lyapunov.c, src/cli/h5out.c)
@@ -267,6 +268,14 @@ MUTANTS = [
     M("WR4", "src/cli/h5out.c", "hsize_t newdims[2] = { s->rows + s->nbuf, s->ncols };",
       "hsize_t newdims[2] = { s->rows + s->nbuf - 1, s->ncols };",
       "HDF5: each flushed block of a series loses its last row", "h5out"),
+    M("WR5", "src/cli/h5out.c", "\t\tH5Pset_fletcher32(dcpl);\n", "",
+      "HDF5: datasets without a checksum (a damaged value reads as a number; issue 13)", "h5out"),
+    M("WR6", "src/cli/h5out.c", "H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);",
+      "H5Pset_libver_bounds(fapl, H5F_LIBVER_EARLIEST, H5F_LIBVER_V110);",
+      "HDF5: the original format, no metadata checksums (a damaged file can hang readers)", "h5out"),
+    M("WR7", "src/cli/h5out.c", "\tH5Tset_size(t, size ? size : 1);",
+      "\tH5Tset_size(t, H5T_VARIABLE);",
+      "HDF5: variable-length strings in the unchecksummed global heap (issue 13)", "h5out"),
 ]
 
 
