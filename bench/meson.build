@@ -2,7 +2,7 @@
 # build/bench/bench_engine directly.  The loop to compare against is
 # compiled with the same flags as the library (the project's buildtype).
 bench_engine = executable('bench_engine', 'bench_engine.c',
-  include_directories: include_directories('../src'),   # model_impl.h
+  include_directories: include_directories('../src/model'),   # model_impl.h
   dependencies: [stickslip_dep, libm],
   build_by_default: true)
 benchmark('bench_engine', bench_engine, timeout: 300)

@@ -1,13 +1,13 @@
 # How sweeps spread their values (dist.h): over MPI ranks with -Dmpi=enabled
 # (mpi_sweep.c, the only file that includes mpi.h), else threads only.
-dist_src = mpi.found() ? ['mpi_sweep.c'] : ['dist_local.c']
+dist_src = mpi.found() ? ['../parallel/mpi_sweep.c'] : ['../parallel/dist_local.c']
 
 stickslip_exe = executable('stickslip',
-  'main.c', 'opts.c', 'common.c', 'h5out.c', 'run.c', 'cmd_trajectory.c', 'cmd_reproduce.c',
-  'cmd_section.c', 'cmd_bifurcation.c', 'journal.c',
+  'main.c', 'opts.c', 'common.c', '../io/h5out.c', 'run.c', 'cmd_trajectory.c', 'cmd_reproduce.c',
+  'cmd_section.c', 'cmd_bifurcation.c', '../io/journal.c',
   'cmd_lyapunov.c', 'cmd_fixed_point.c', 'table1_scene.c',
-  'farm.c', 'cmd_lyapunov_sweep.c', 'sweep_cli.c', dist_src,
+  '../parallel/farm.c', 'cmd_lyapunov_sweep.c', 'sweep_cli.c', dist_src,
   c_args: ['-DSS_DEFAULT_PYTHON="' + python_prog.full_path() + '"'],
-  include_directories: include_directories('..'),
+  include_directories: include_directories('..', '.', '../io', '../parallel'),
   dependencies: [stickslip_dep, hdf5, dependency('threads'), mpi],
   install: true)

@@ -8,7 +8,7 @@ c_tests = {
   'test_stepper': 30,
   'test_arkode': 10,
   'test_h_limit': 30,   # the systems' step limit (ss_system.h's h_limit) and the model's
-  'test_sweep': 60,     # the sweep hand-out (src/sweep.c) against one section at a time
+  'test_sweep': 60,     # the sweep hand-out (src/analyses/sweep.c) against one section at a time
 }
 foreach name, timeout : c_tests
   exe = executable(name, name + '.c',
@@ -17,41 +17,40 @@ foreach name, timeout : c_tests
   test(name, exe, suite: 'c', timeout: timeout)
 endforeach
 
-# The model: its right-hand side, Jacobian and tanh (src/model_impl.h, internal).
+# The model: its right-hand side, Jacobian and tanh (src/model/model_impl.h, internal).
 test('test_jacobian', executable('test_jacobian', 'test_jacobian.c',
-    include_directories: include_directories('../../src'),
+    include_directories: include_directories('../../src/model'),
     dependencies: [stickslip_dep, libm],
     build_by_default: true),
   suite: 'c', timeout: 10)
 
 # The Dormand-Prince stepper: its test evaluates the order conditions from
-# the tableau the stepper computes with (src/dopri5_tableau.h, internal).
+# the tableau the stepper computes with (src/steppers/dopri5_tableau.h, internal).
 test('test_dopri5', executable('test_dopri5', 'test_dopri5.c',
-    include_directories: include_directories('../../src'),
+    include_directories: include_directories('../../src/steppers'),
     dependencies: [stickslip_dep, libm],
     build_by_default: true),
   suite: 'c', timeout: 30)
 
-# The Rosenbrock stepper RODAS4 (src/rodas4.c): order, stiffness, the model,
+# The Rosenbrock stepper RODAS4 (src/steppers/rodas4.c): order, stiffness, the model,
 # events, Jacobians and its contract, through the public interface.
 test('test_rodas4', executable('test_rodas4', 'test_rodas4.c',
     dependencies: [stickslip_dep, libm],
     build_by_default: true),
   suite: 'c', timeout: 40)
 
-# The exponential Runge-Kutta stepper (src/expo4.c): order stiff and
+# The exponential Runge-Kutta stepper (src/steppers/expo4.c): order stiff and
 # non-stiff, the model, events and its contract.
 test('test_expo4', executable('test_expo4', 'test_expo4.c',
     dependencies: [stickslip_dep, libm],
     build_by_default: true),
   suite: 'c', timeout: 40)
 
-# The sweep journal (src/cli/journal.c, compiled in: it belongs to the CLI,
-# not the library) against the failure contract in its header: records
+# The sweep journal (src/io/journal.c, compiled in) against the failure contract in its header: records
 # read back bitwise, a damaged one skipped, a torn tail cut, a damaged
 # header, other settings or builds refused, the lock.
-test('test_journal', executable('test_journal', 'test_journal.c', '../../src/cli/journal.c',
-    include_directories: include_directories('../../src/cli'),
+test('test_journal', executable('test_journal', 'test_journal.c', '../../src/io/journal.c',
+    include_directories: include_directories('../../src/io'),
     dependencies: [stickslip_dep, libm],
     build_by_default: true),
   suite: 'c', timeout: 30)

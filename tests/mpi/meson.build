@@ -1,20 +1,20 @@
 # How sweeps spread their values (issue 6): the worker threads of one
-# process (src/cli/farm.c) always; with -Dmpi=enabled the MPI hand-out
-# (src/cli/mpi_sweep.c) under `mpirun -n 2`, one test per mode of
+# process (src/parallel/farm.c) always; with -Dmpi=enabled the MPI hand-out
+# (src/parallel/mpi_sweep.c) under `mpirun -n 2`, one test per mode of
 # test_mpi_farm.c (what each catches is in its opening comment).  The
-# sources come from src/cli: these layers belong to the program, not the
-# library.
+# sources come from src/parallel.
 cli = meson.project_source_root() / 'src' / 'cli'
-cli_inc = include_directories('../../src/cli')
+par = meson.project_source_root() / 'src' / 'parallel'
+cli_inc = include_directories('../../src/cli', '../../src/parallel')
 
-test('test_farm', executable('test_farm', 'test_farm.c', cli / 'farm.c', cli / 'opts.c',
+test('test_farm', executable('test_farm', 'test_farm.c', par / 'farm.c', cli / 'opts.c',
     include_directories: cli_inc, dependencies: [stickslip_dep, dependency('threads')]),
   suite: 'mpi', timeout: 60)
 
 if mpi.found()
   mpirun = find_program('mpirun', 'mpiexec', required: false)
-  test_mpi_farm = executable('test_mpi_farm', 'test_mpi_farm.c', cli / 'farm.c',
-    cli / 'opts.c', cli / 'mpi_sweep.c',
+  test_mpi_farm = executable('test_mpi_farm', 'test_mpi_farm.c', par / 'farm.c',
+    cli / 'opts.c', par / 'mpi_sweep.c',
     include_directories: cli_inc, dependencies: [stickslip_dep, mpi, dependency('threads')])
   if mpirun.found()
     # Open MPI refuses root without these; --oversubscribe: 2 ranks on what
