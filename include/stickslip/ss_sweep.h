@@ -70,6 +70,17 @@ typedef int (*ss_sweep_stop_fn)(void *data);
 SS_API int ss_sweep_run(const ss_sweep_spec *spec, const unsigned char *todo,
 			ss_sweep_done_fn done, ss_sweep_stop_fn stop, void *data);
 
+/* One value's result as a flat record of doubles, the form the thread pool
+ * (ss_pool.h), the sweep journal (ss_journal.h) and the MPI ranks carry:
+ * index, status, found, kept, t_reached, cpu_seconds, y_end[8], t[keep],
+ * y[keep][8], integers exact as doubles below 2^53, the crossings past
+ * `kept` NaN.  The record's length for `keep` crossings; encode r into
+ * rec; decode rec into r (r->t and r->y then point into rec, r->value is 0
+ * and r->message ""). */
+SS_API size_t ss_sweep_record_len(long keep);
+SS_API void ss_sweep_record_encode(long keep, const ss_sweep_result *r, double *rec);
+SS_API void ss_sweep_record_decode(long keep, const double *rec, ss_sweep_result *r);
+
 #ifdef __cplusplus
 }
 #endif

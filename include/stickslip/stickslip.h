@@ -12,5 +12,6 @@
 #include "ss_lyapunov.h"
 #include "ss_fixedpoint.h"
 #include "ss_orbit.h"
+#include "ss_pool.h"
 
 #endif

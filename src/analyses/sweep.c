@@ -1,54 +1,85 @@
 /* sweep.c -- bifurcation sweeps over threads (ss_sweep.h).
  *
- * Workers take the next value to do from a shared counter (values differ
- * in cost: a chaotic V0 crosses the section at other rates than a periodic
- * one), compute its section with their own stepper into a fresh result, and
- * queue it; the calling thread pops the queue and hands each result to the
- * caller, so the caller's I/O needs no locks.
+ * Each value is one work item of the library's thread pool (ss_pool.h):
+ * workers take the next value to do on demand (values differ in cost: a
+ * chaotic V0 crosses the section at other rates than a periodic one),
+ * compute its section with their own stepper straight into the value's
+ * record (ss_sweep_record_encode's layout), and the pool hands each record
+ * to the calling thread, which decodes it for the caller, so the caller's
+ * I/O needs no locks.  The record is also what the sweep journal stores
+ * and an MPI rank sends, so a value is the same bytes on every path.
  */
-#include <pthread.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
+#include "stickslip/ss_pool.h"
 #include "stickslip/ss_sweep.h"
 
-typedef struct item {
-	ss_sweep_result r;
-	double *buf;            /* t and y of r */
-	char message[1024];
-	struct item *next;
-} item;
+/* The record: index, status, found, kept, t_reached, cpu_seconds,
+ * y_end[8], t[keep], y[keep][8]; integers as doubles, exact below 2^53. */
+enum { R_INDEX, R_STATUS, R_FOUND, R_KEPT, R_TREACHED, R_CPU, R_YEND };
+#define R_T (R_YEND + SS_MODEL_DIM)
+
+size_t
+ss_sweep_record_len(long keep)
+{
+	return R_T + (size_t)keep * (1 + SS_MODEL_DIM);
+}
+
+void
+ss_sweep_record_encode(long keep, const ss_sweep_result *r, double *b)
+{
+	memset(b, 0, ss_sweep_record_len(keep) * sizeof(double));
+	b[R_INDEX] = (double)r->index;
+	b[R_STATUS] = r->status;
+	b[R_FOUND] = (double)r->found;
+	b[R_KEPT] = (double)r->kept;
+	b[R_TREACHED] = r->t_reached;
+	b[R_CPU] = r->cpu_seconds;
+	memcpy(b + R_YEND, r->y_end, sizeof r->y_end);
+	double *t = b + R_T, *y = t + keep;
+	for (long k = 0; k < keep; k++) {
+		t[k] = k < r->kept ? r->t[k] : NAN;
+		for (int c = 0; c < SS_MODEL_DIM; c++)
+			y[k * SS_MODEL_DIM + c] = k < r->kept ? r->y[k * SS_MODEL_DIM + c] : NAN;
+	}
+}
+
+void
+ss_sweep_record_decode(long keep, const double *b, ss_sweep_result *r)
+{
+	memset(r, 0, sizeof *r);
+	r->index = (size_t)b[R_INDEX];
+	r->status = (int)b[R_STATUS];
+	r->found = (long)b[R_FOUND];
+	r->kept = (long)b[R_KEPT];
+	r->t_reached = b[R_TREACHED];
+	r->cpu_seconds = b[R_CPU];
+	memcpy(r->y_end, b + R_YEND, sizeof r->y_end);
+	r->t = b + R_T;
+	r->y = r->t + keep;
+	r->message = "";
+}
 
 typedef struct {
 	const ss_sweep_spec *spec;
-	const unsigned char *todo;
+	double *t, *y;          /* keep times, keep x SS_MODEL_DIM states */
+	ss_pool_poll_fn poll;   /* NULL: the caller's stop hook */
+	void *poll_data;
 	ss_sweep_stop_fn stop;
-	void *data;
-	pthread_mutex_t lock;
-	pthread_cond_t ready;
-	size_t next;            /* next index to hand out */
-	item *head, *tail;      /* finished, not yet reported */
-	int abandon;            /* the caller stopped the sweep */
-	int running;            /* workers still alive */
-} pool;
-
-typedef struct {
-	item *it;
-	long kept;
-	pool *p;
+	void *stop_data;
 } sink_ctx;
 
 static int
 keep_crossing(long k, double t, const double y[], void *data)
 {
 	sink_ctx *c = data;
-	item *it = c->it;
-	it->buf[k] = t;
-	memcpy(it->buf + c->p->spec->keep + k * SS_MODEL_DIM, y, SS_MODEL_DIM * sizeof(double));
-	c->kept = k + 1;
+	c->t[k] = t;
+	memcpy(c->y + k * SS_MODEL_DIM, y, SS_MODEL_DIM * sizeof(double));
 	return 0;
 }
 
@@ -58,14 +89,9 @@ keep_crossing(long k, double t, const double y[], void *data)
 static int
 poll_stop(double t, long found, void *data)
 {
-	pool *p = data;
+	sink_ctx *c = data;
 	(void)t; (void)found;
-	int a;
-	pthread_mutex_lock(&p->lock);
-	a = p->abandon;
-	pthread_mutex_unlock(&p->lock);
-	if (!a && p->stop && p->stop(p->data))
-		a = 1;
+	int a = c->poll ? c->poll(c->poll_data) : c->stop && c->stop(c->stop_data);
 	return a ? STOPPED : 0;
 }
 
@@ -77,106 +103,91 @@ cpu_now(void)
 	return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* One value from y0; NULL when abandoned or out of memory (then *err). */
-static item *
-compute(pool *p, size_t i, const double y0[], int *err)
+/* Value i from y0 into r (its t and y into c->t, c->y; the stepper's error
+ * into msg[len]): SS_SUCCESS, STOPPED when abandoned, SS_EINVAL when its
+ * stepper cannot be made (msg says why). */
+static int
+compute(sink_ctx *c, size_t i, const double y0[], ss_sweep_result *r, char *msg, size_t len)
 {
-	const ss_sweep_spec *sp = p->spec;
-	item *it = calloc(1, sizeof *it);
-	double *buf = malloc((size_t)sp->keep * (SS_MODEL_DIM + 1) * sizeof(double));
-	if (!it || !buf) {
-		free(it);
-		free(buf);
-		*err = SS_ENOMEM;
-		return NULL;
-	}
+	const ss_sweep_spec *sp = c->spec;
 	double cpu0 = cpu_now();
-	it->buf = buf;
 	ss_params prm = sp->base;
 	ss_params_set(&prm, ss_params_name(sp->param), sp->values[i]);
 	ss_system sys = ss_model_system(&prm);
-	char msg[512];
-	ss_stepper *s = ss_stepper_alloc(sp->type, &sys, &sp->cfg, msg, sizeof msg);
-	if (!s) {
-		free(it);
-		free(buf);
-		*err = SS_EINVAL;
-		return NULL;
-	}
+	ss_stepper *s = ss_stepper_alloc(sp->type, &sys, &sp->cfg, msg, len);
+	if (!s)
+		return SS_EINVAL;
 	size_t comp = sp->component;
 	ss_section_spec sec = {
 		ss_event_component, sp->direction, &comp, sp->skip, sp->keep, sp->t_max,
-		0, poll_stop, p,
+		0, poll_stop, c,
 	};
-	sink_ctx c = { it, 0, p };
 	ss_section_result res;
-	int st = ss_section_run(s, 0.0, y0, &sec, keep_crossing, &c, &res, it->r.y_end);
+	memset(r, 0, sizeof *r);
+	int st = ss_section_run(s, 0.0, y0, &sec, keep_crossing, c, &res, r->y_end);
 	if (st == STOPPED) {
 		ss_stepper_free(s);
-		free(it);
-		free(buf);
-		*err = STOPPED;
-		return NULL;
+		return STOPPED;
 	}
-	snprintf(it->message, sizeof it->message, "%s", st < 0 ? ss_stepper_error(s) : "");
+	snprintf(msg, len, "%s", st < 0 ? ss_stepper_error(s) : "");
 	ss_stepper_free(s);
-	it->r.index = i;
-	it->r.value = sp->values[i];
-	it->r.status = st;
-	it->r.found = res.found;
-	it->r.kept = res.kept;
-	it->r.t_reached = res.t_reached;
-	it->r.t = buf;
-	it->r.y = buf + sp->keep;
-	it->r.message = it->message;
-	it->r.cpu_seconds = cpu_now() - cpu0;
-	return it;
+	r->index = i;
+	r->value = sp->values[i];
+	r->status = st;
+	r->found = res.found;
+	r->kept = res.kept;
+	r->t_reached = res.t_reached;
+	r->t = c->t;
+	r->y = c->y;
+	r->message = msg;
+	r->cpu_seconds = cpu_now() - cpu0;
+	return SS_SUCCESS;
 }
 
-static void
-push(pool *p, item *it)
+/* ss_pool_compute_fn: value i from the spec's y0, into its record. */
+static int
+pool_compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data, void *ctx)
 {
-	pthread_mutex_lock(&p->lock);
-	if (p->tail)
-		p->tail->next = it;
-	else
-		p->head = it;
-	p->tail = it;
-	pthread_cond_signal(&p->ready);
-	pthread_mutex_unlock(&p->lock);
-}
-
-static void *
-worker(void *arg)
-{
-	pool *p = arg;
-	const ss_sweep_spec *sp = p->spec;
-	for (;;) {
-		pthread_mutex_lock(&p->lock);
-		while (p->next < sp->n && p->todo && !p->todo[p->next])
-			p->next++;
-		size_t i = p->next < sp->n && !p->abandon ? p->next++ : sp->n;
-		pthread_mutex_unlock(&p->lock);
-		if (i == sp->n)
-			break;
-		int err = 0;
-		item *it = compute(p, i, sp->y0, &err);
-		if (!it)
-			break;   /* abandoned or out of memory: the caller is told */
-		push(p, it);
+	const ss_sweep_spec *sp = ctx;
+	long keep = sp->keep;
+	sink_ctx c = { sp, rec + R_T, rec + R_T + keep, poll, poll_data, NULL, NULL };
+	ss_sweep_result r;
+	int st = compute(&c, i, sp->y0, &r, msg, SS_POOL_MSG);
+	if (st == STOPPED)
+		return SS_POOL_ABANDONED;
+	if (st != SS_SUCCESS)
+		return st;
+	rec[R_INDEX] = (double)r.index;
+	rec[R_STATUS] = r.status;
+	rec[R_FOUND] = (double)r.found;
+	rec[R_KEPT] = (double)r.kept;
+	rec[R_TREACHED] = r.t_reached;
+	rec[R_CPU] = r.cpu_seconds;
+	memcpy(rec + R_YEND, r.y_end, sizeof r.y_end);
+	for (long k = r.kept; k < keep; k++) {   /* as ss_sweep_record_encode */
+		c.t[k] = NAN;
+		for (int j = 0; j < SS_MODEL_DIM; j++)
+			c.y[k * SS_MODEL_DIM + j] = NAN;
 	}
-	pthread_mutex_lock(&p->lock);
-	p->running--;
-	pthread_cond_signal(&p->ready);
-	pthread_mutex_unlock(&p->lock);
-	return NULL;
+	return SS_SUCCESS;
 }
 
-static void
-free_item(item *it)
+typedef struct {
+	const ss_sweep_spec *spec;
+	ss_sweep_done_fn done;
+	void *data;
+} done_ctx;
+
+/* ss_pool_done_fn: a record back to a result for the caller. */
+static int
+pool_done(const double *rec, const char *msg, void *data)
 {
-	free(it->buf);
-	free(it);
+	done_ctx *d = data;
+	ss_sweep_result r;
+	ss_sweep_record_decode(d->spec->keep, rec, &r);
+	r.value = d->spec->values[r.index];
+	r.message = msg;
+	return d->done(&r, d->data);
 }
 
 static int
@@ -201,25 +212,31 @@ check_spec(const ss_sweep_spec *sp, const unsigned char *todo)
 
 /* SS_START_CONTINUE: one chain on the calling thread. */
 static int
-run_chain(pool *p, const unsigned char *todo, ss_sweep_done_fn done, void *data)
+run_chain(const ss_sweep_spec *sp, const unsigned char *todo, ss_sweep_done_fn done,
+	  ss_sweep_stop_fn stop, void *data)
 {
-	const ss_sweep_spec *sp = p->spec;
+	double *buf = malloc((size_t)sp->keep * (SS_MODEL_DIM + 1) * sizeof(double));
+	if (!buf)
+		return SS_ENOMEM;
+	sink_ctx c = { sp, buf, buf + sp->keep, NULL, NULL, stop, data };
 	double y0[SS_MODEL_DIM];
+	char msg[SS_POOL_MSG];
 	memcpy(y0, sp->y0, sizeof y0);
-	for (size_t i = 0; i < sp->n; i++) {
+	int r = SS_SUCCESS;
+	for (size_t i = 0; i < sp->n && r == SS_SUCCESS; i++) {
 		if (todo && !todo[i])
 			continue;
-		int err = 0;
-		item *it = compute(p, i, y0, &err);
-		if (!it)
-			return err == STOPPED ? 1 : err;
-		memcpy(y0, it->r.y_end, sizeof y0);
-		int r = done(&it->r, data);
-		free_item(it);
-		if (r)
-			return r;
+		ss_sweep_result res;
+		int st = compute(&c, i, y0, &res, msg, sizeof msg);
+		if (st != SS_SUCCESS) {
+			r = st == STOPPED ? 1 : st;
+			break;
+		}
+		memcpy(y0, res.y_end, sizeof y0);
+		r = done(&res, data);
 	}
-	return SS_SUCCESS;
+	free(buf);
+	return r;
 }
 
 int
@@ -228,72 +245,15 @@ ss_sweep_run(const ss_sweep_spec *sp, const unsigned char *todo, ss_sweep_done_f
 {
 	if (check_spec(sp, todo) != SS_SUCCESS || !done)
 		return SS_EINVAL;
-	pool p;
-	memset(&p, 0, sizeof p);
-	p.spec = sp;
-	p.todo = todo;
-	p.stop = stop;
-	p.data = data;
-	pthread_mutex_init(&p.lock, NULL);
-	pthread_cond_init(&p.ready, NULL);
-	if (sp->start == SS_START_CONTINUE) {
-		int r = run_chain(&p, todo, done, data);
-		pthread_mutex_destroy(&p.lock);
-		pthread_cond_destroy(&p.ready);
-		return r;
-	}
-	size_t remaining = 0;
-	for (size_t i = 0; i < sp->n; i++)
-		remaining += !todo || todo[i];
-	int nt = sp->threads;
-	pthread_t *tid = calloc((size_t)nt, sizeof *tid);
-	if (!tid)
-		return SS_ENOMEM;
-	p.running = 0;
-	/* under the lock: a worker may finish its values, and decrement running,
-	 * before pthread_create returns here */
-	pthread_mutex_lock(&p.lock);
-	for (int k = 0; k < nt; k++)
-		if (pthread_create(&tid[k], NULL, worker, &p) == 0)
-			p.running++;
-		else
-			tid[k] = 0;
-	int result = p.running ? SS_SUCCESS : SS_ENOMEM;
-	while (remaining > 0 && result == SS_SUCCESS) {
-		while (!p.head && p.running > 0)
-			pthread_cond_wait(&p.ready, &p.lock);
-		item *it = p.head;
-		if (!it)
-			break;   /* every worker ended without finishing: stopped */
-		p.head = it->next;
-		if (!p.head)
-			p.tail = NULL;
-		pthread_mutex_unlock(&p.lock);
-		int r = done(&it->r, data);
-		free_item(it);
-		remaining--;
-		pthread_mutex_lock(&p.lock);
-		if (r) {
-			result = r;
-			p.abandon = 1;
-		}
-	}
-	if (result == SS_SUCCESS && remaining > 0) {
-		/* the workers stopped early: the stop hook fired, or memory ran out */
-		result = stop && stop(data) ? 1 : SS_ENOMEM;
-	}
-	p.abandon = 1;
-	pthread_mutex_unlock(&p.lock);
-	for (int k = 0; k < nt; k++)
-		if (tid[k])
-			pthread_join(tid[k], NULL);
-	while (p.head) {
-		item *it = p.head;
-		p.head = it->next;
-		free_item(it);
-	}
-	free(tid);
-	pthread_mutex_destroy(&p.lock);
-	pthread_cond_destroy(&p.ready);
-	return result;
+	if (sp->start == SS_START_CONTINUE)
+		return run_chain(sp, todo, done, stop, data);
+	done_ctx d = { sp, done, data };
+	ss_pool_spec f = {
+		.n = sp->n, .rec_len = ss_sweep_record_len(sp->keep), .todo = todo,
+		.threads = sp->threads, .compute = pool_compute, .ctx = (void *)sp,
+		.done = pool_done, .data = &d, .stop = stop, .fingerprint = NULL,
+	};
+	char msg[SS_POOL_MSG];
+	int r = ss_pool_run(&f, msg, sizeof msg);
+	return r == SS_POOL_STOPPED ? 1 : r;
 }

@@ -224,7 +224,7 @@ typedef struct {
 	char *msg;
 	long keep;
 	size_t index;
-	farm_poll_fn poll;
+	ss_pool_poll_fn poll;
 	void *poll_data;
 } one_value;
 
@@ -235,7 +235,7 @@ one_done(const ss_sweep_result *r, void *data)
 	ss_sweep_result copy = *r;
 	copy.index = o->index;
 	journal_sweep_encode(o->keep, &copy, o->rec);
-	snprintf(o->msg, FARM_MSG, "%s", r->message);
+	snprintf(o->msg, SS_POOL_MSG, "%s", r->message);
 	return 0;
 }
 
@@ -249,7 +249,7 @@ one_stop(void *data)
 /* Value i alone: the sweep of one value, exactly what ss_sweep_run computes
  * for it within the whole sweep (values are independent from Y0). */
 static int
-farm_compute(size_t i, double *rec, char *msg, farm_poll_fn poll, void *poll_data, void *ctx)
+farm_compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data, void *ctx)
 {
 	const ss_sweep_spec *sp = ctx;
 	ss_sweep_spec one = *sp;
@@ -261,8 +261,8 @@ farm_compute(size_t i, double *rec, char *msg, farm_poll_fn poll, void *poll_dat
 	if (st == SS_SUCCESS)
 		return 0;
 	if (poll(poll_data))
-		return FARM_ABANDONED;
-	snprintf(msg, FARM_MSG, "V0 = %.17g: %s", sp->values[i], ss_status_name(st));
+		return SS_POOL_ABANDONED;
+	snprintf(msg, SS_POOL_MSG, "V0 = %.17g: %s", sp->values[i], ss_status_name(st));
 	return EXIT_SOLVER;
 }
 
@@ -379,7 +379,7 @@ bifurcation(int argc, char **argv, const char *command_line)
 	ss_sweep_spec sp;
 	memset(&sp, 0, sizeof sp);
 	double vmin = 0.001, vmax = 0.05;
-	long n = 400, threads = farm_default_threads();
+	long n = 400, threads = ss_pool_default_threads();
 	int resume = 0, quiet = 0, c, bad = 0, cont = 0;
 	const char *range_opt = NULL;   /* --v0-min, --v0-max or --n, if given */
 	const char *out = NULL, *values_arg = NULL;
@@ -512,7 +512,7 @@ bifurcation(int argc, char **argv, const char *command_line)
 		code = EXIT_USAGE;
 		goto out;
 	}
-	farm_spec farm = { nn, journal_sweep_fields(sp.keep), NULL, sp.threads, farm_compute, &sp,
+	ss_pool_spec farm = { nn, journal_sweep_fields(sp.keep), NULL, sp.threads, farm_compute, &sp,
 			   farm_done, &ctx, sweep_stop_requested, header };
 	if (dist_rank() > 0) {   /* an MPI worker rank: compute what rank 0 hands out */
 		run_install_signals();

@@ -191,7 +191,7 @@ point_label(const map_spec *m, size_t p, char *s, size_t len)
 }
 
 typedef struct {
-	farm_poll_fn poll;
+	ss_pool_poll_fn poll;
 	void *poll_data;
 } poll_ctx;
 
@@ -255,9 +255,9 @@ orbit_point(const lyap_job *job, const ss_system *sys, poll_ctx *pc, double *rec
 	return 1;
 }
 
-/* Point p into its record (farm_compute_fn). */
+/* Point p into its record (ss_pool_compute_fn). */
 static int
-compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_data, void *ctx)
+compute_point(size_t p, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data, void *ctx)
 {
 	const map_spec *m = ctx;
 	const lyap_job *job = &m->job;
@@ -267,13 +267,13 @@ compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_da
 	ss_system sys = ss_model_system(&prm);
 	poll_ctx pc = { poll, poll_data };
 	ss_lyap_result *r = NULL;
-	char emsg[FARM_MSG - 128];
+	char emsg[SS_POOL_MSG - 128];
 	emsg[0] = '\0';
 	double c0 = run_thread_cpu_seconds();
 	if (job->attractor) {
 		int so = orbit_point(job, &sys, &pc, rec, emsg, sizeof emsg);
 		if (so == ABANDON)
-			return FARM_ABANDONED;
+			return SS_POOL_ABANDONED;
 		if (so == 1) {   /* found: the record is filled */
 			rec[R_INDEX] = (double)p;
 			rec[R_CPU] = run_thread_cpu_seconds() - c0;
@@ -288,7 +288,7 @@ compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_da
 			rec[R_INDEX] = (double)p;
 			rec[R_STATUS] = so;
 			rec[R_CPU] = run_thread_cpu_seconds() - c0;
-			snprintf(msg, FARM_MSG, "%s: attractor search: %s (%s)", label, emsg,
+			snprintf(msg, SS_POOL_MSG, "%s: attractor search: %s (%s)", label, emsg,
 				 ss_status_name(so));
 			return so == SS_EINVAL ? EXIT_USAGE : 0;
 		}
@@ -299,7 +299,7 @@ compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_da
 	double cpu = run_thread_cpu_seconds() - c0;
 	if (st == ABANDON) {
 		ss_lyap_result_free(r);
-		return FARM_ABANDONED;
+		return SS_POOL_ABANDONED;
 	}
 	for (size_t i = 0; i < REC_LEN(k); i++)
 		rec[i] = NAN;
@@ -332,7 +332,7 @@ compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_da
 	char label[128];
 	point_label(m, p, label, sizeof label);
 	const char *e = strncmp(emsg, "lyapunov: ", 10) == 0 ? emsg + 10 : emsg;
-	snprintf(msg, FARM_MSG, "%s: %s (%s)", label, e, ss_status_name(st));
+	snprintf(msg, SS_POOL_MSG, "%s: %s (%s)", label, e, ss_status_name(st));
 	/* a spec the checks let through would fail at every point: stop */
 	return st == SS_EINVAL ? EXIT_USAGE : 0;
 }
@@ -608,7 +608,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	const char *out = NULL, *pname[2] = { "v0", NULL };
 	int quiet = 0, c, bad = 0, resume = 0, have_from[2] = { 0, 0 }, have_to[2] = { 0, 0 };
 	int have_n2 = 0;
-	long kexp = SS_MODEL_DIM, blocks = 0, n[2] = { 50, 10 }, threads = farm_default_threads();
+	long kexp = SS_MODEL_DIM, blocks = 0, n[2] = { 50, 10 }, threads = ss_pool_default_threads();
 	double from[2] = { 0.001, 0 }, to[2] = { 0.05, 0 };
 	opts_set_command("lyapunov-sweep");
 	optind = 1;
@@ -761,7 +761,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 				  : m.from[a] + (m.to[a] - m.from[a]) * (double)i / (double)(m.n[a] - 1);
 	if (!m.two)
 		m.v[1][0] = NAN;
-	farm_spec farm = { m.npts, REC_LEN(ctx.k), NULL, (int)threads, compute_point, &m,
+	ss_pool_spec farm = { m.npts, REC_LEN(ctx.k), NULL, (int)threads, compute_point, &m,
 			   on_done, &ctx, sweep_stop_requested, header };
 	run_install_signals();
 	if (dist_rank() > 0) {   /* an MPI worker rank: compute what rank 0 hands out */

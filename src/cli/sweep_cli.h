@@ -18,7 +18,7 @@ int sweep_main(const char *command, int (*body)(int, char **, const char *), int
 int sweep_check_stepper(const ss_stepper_type *type, const ss_params *p,
 			const ss_stepper_config *cfg);
 
-/* The stop of farm_spec and ss_sweep_run: an interrupt came (run.h). */
+/* The stop of ss_pool_spec and ss_sweep_run: an interrupt came (run.h). */
 int sweep_stop_requested(void *data);
 
 /* -o out of a sweep, before any work: out under h5out.h's contract, and

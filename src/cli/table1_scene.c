@@ -98,9 +98,8 @@ typedef struct {
 	ss_orbit_result *orbit[NROWS];
 	double cpu[NROWS], cpu_single[NROWS], cpu_orbit[NROWS];
 	int code[NROWS];
-	/* the work queue: item i < NROWS is row i's main run, NROWS + i its
-	 * single-precision check, 2 NROWS + i its attractor search */
-	size_t next;
+	/* the work items (ss_pool.h): i < NROWS is row i's main run, NROWS + i
+	 * its single-precision check, 2 NROWS + i its attractor search */
 	int stop;
 	pthread_mutex_t lock;
 	int quiet;
@@ -137,16 +136,17 @@ make_job(const scene_state *s, size_t r, int single, lyap_job *job)
 	job->label = published[r].v0;
 }
 
-static void *
-worker(void *data)
+/* Work item i (ss_pool_compute_fn): each writes only its own slots of the
+ * state; a failure is kept in code[r] and stops the hand-out through the
+ * pool's stop hook (scene_stopped), so the rows under way finish. */
+static int
+compute_item(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data,
+	     void *data)
 {
 	scene_state *s = data;
-	for (;;) {
-		pthread_mutex_lock(&s->lock);
-		size_t i = s->stop ? 3 * NROWS : s->next++;
-		pthread_mutex_unlock(&s->lock);
-		if (i >= 3 * NROWS)
-			return NULL;
+	(void)msg; (void)poll; (void)poll_data;
+	rec[0] = (double)i;
+	{
 		size_t r = i % NROWS;
 		int single = i >= NROWS && i < 2 * NROWS;
 		lyap_job job;
@@ -173,7 +173,7 @@ worker(void *data)
 					published[r].v0, cpu, ss_orbit_kind_name(o->kind));
 			}
 			pthread_mutex_unlock(&s->lock);
-			continue;
+			return 0;
 		}
 		int code = lyap_job_run(&job, &res, &cpu);
 		pthread_mutex_lock(&s->lock);
@@ -196,6 +196,26 @@ worker(void *data)
 		}
 		pthread_mutex_unlock(&s->lock);
 	}
+	return 0;
+}
+
+static int
+scene_stopped(void *data)
+{
+	scene_state *s = data;
+	pthread_mutex_lock(&s->lock);
+	int stop = s->stop;
+	pthread_mutex_unlock(&s->lock);
+	return stop;
+}
+
+/* A finished item: nothing to store (compute_item did); a failure ends the
+ * hand-out at once. */
+static int
+item_done(const double *rec, const char *msg, void *data)
+{
+	(void)rec; (void)msg;
+	return scene_stopped(data) ? SS_POOL_STOPPED : 0;
 }
 
 static int
@@ -399,17 +419,18 @@ table1_scene(const char *dir, int paper, int quiet, const char *command_line)
 		fprintf(stderr, "[Table 1] 12 rows and a single-precision check of lambda_8, "
 			"on 2 threads: %s\n", paper ? "rk4 h = 0.001, cgs every 0.5, T = 1e5 (the "
 			"paper's method; ~8 min on 2 cores)" : "cvode rtol 1e-8, T = 1e4 (~30 s)");
-	pthread_t th[2];
-	int nth = 0;
-	for (int i = 0; i < 2; i++)
-		if (pthread_create(&th[i], NULL, worker, &s) == 0)
-			nth++;
-	if (nth == 0)
-		worker(&s);
-	for (int i = 0; i < nth; i++)
-		pthread_join(th[i], NULL);
+	ss_pool_spec f = {
+		.n = 3 * NROWS, .rec_len = 1, .threads = 2, .compute = compute_item, .ctx = &s,
+		.done = item_done, .data = &s, .stop = scene_stopped,
+	};
+	char msg[SS_POOL_MSG];
+	int pr = ss_pool_run(&f, msg, sizeof msg);
 	pthread_mutex_destroy(&s.lock);
 	int code = EXIT_OK;
+	if (pr < 0) {   /* no thread could start */
+		opts_error("Table 1: %s", msg);
+		code = EXIT_SOLVER;
+	}
 	for (size_t r = 0; r < NROWS && code == EXIT_OK; r++)
 		if (s.code[r] != EXIT_OK)
 			code = s.code[r];

@@ -93,45 +93,23 @@ journal_values_digest(const double *v, size_t n, char *out, size_t len)
 }
 
 /* 6 scalars + y_end + t[keep] + y[keep][8]; the checksum comes on top */
+/* The bifurcation's record is the sweep's own (ss_sweep.h). */
 size_t
 journal_sweep_fields(long keep)
 {
-	return 6 + SS_MODEL_DIM + (size_t)keep * (1 + SS_MODEL_DIM);
+	return ss_sweep_record_len(keep);
 }
 
 void
 journal_sweep_encode(long keep, const ss_sweep_result *r, double *b)
 {
-	memset(b, 0, journal_sweep_fields(keep) * sizeof(double));
-	b[0] = (double)r->index;   /* exact: indices < 2^53 */
-	b[1] = r->status;
-	b[2] = (double)r->found;
-	b[3] = (double)r->kept;
-	b[4] = r->t_reached;
-	b[5] = r->cpu_seconds;
-	memcpy(b + 6, r->y_end, sizeof r->y_end);
-	double *t = b + 6 + SS_MODEL_DIM, *y = t + keep;
-	for (long k = 0; k < keep; k++) {
-		t[k] = k < r->kept ? r->t[k] : NAN;
-		for (int c = 0; c < SS_MODEL_DIM; c++)
-			y[k * SS_MODEL_DIM + c] = k < r->kept ? r->y[k * SS_MODEL_DIM + c] : NAN;
-	}
+	ss_sweep_record_encode(keep, r, b);
 }
 
 void
 journal_sweep_decode(long keep, const double *b, ss_sweep_result *r)
 {
-	memset(r, 0, sizeof *r);
-	r->index = (size_t)b[0];
-	r->status = (int)b[1];
-	r->found = (long)b[2];
-	r->kept = (long)b[3];
-	r->t_reached = b[4];
-	r->cpu_seconds = b[5];
-	memcpy(r->y_end, b + 6, sizeof r->y_end);
-	r->t = b + 6 + SS_MODEL_DIM;
-	r->y = r->t + keep;
-	r->message = "";
+	ss_sweep_record_decode(keep, b, r);
 }
 
 static int

@@ -49,6 +49,6 @@ const char *dist_build(void);
  * failure of another rank, its exit code after a message naming the rank
  * (an interrupted rank: EXIT_INTERRUPT); on ranks > 0, EXIT_OK unless that
  * rank failed itself.  Not in an MPI job: farm_run(f). */
-int dist_run(const farm_spec *f);
+int dist_run(const ss_pool_spec *f);
 
 #endif

@@ -40,7 +40,7 @@ dist_build(void)
 }
 
 int
-dist_run(const farm_spec *f)
+dist_run(const ss_pool_spec *f)
 {
 	return farm_run(f);
 }

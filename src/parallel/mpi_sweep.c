@@ -185,7 +185,7 @@ fnv1a(uint64_t h, const void *p, size_t len)
 }
 
 static uint64_t
-fingerprint(const farm_spec *f)
+fingerprint(const ss_pool_spec *f)
 {
 	uint64_t h = 1469598103934665603ULL;
 	const char *v = ss_version(), *s = f->fingerprint ? f->fingerprint : "";
@@ -207,7 +207,7 @@ handshake(uint64_t b[2])
 /* An ERROR message: the exit code, then the text. */
 typedef struct {
 	double code;
-	char msg[FARM_MSG + sizeof where];
+	char msg[SS_POOL_MSG + sizeof where];
 } error_msg;
 
 static void
@@ -221,14 +221,14 @@ send_error(int code, const char *msg)
 }
 
 static int
-worker(const farm_spec *f, uint64_t hash)
+worker(const ss_pool_spec *f, uint64_t hash)
 {
 	if (hash != fingerprint(f)) {
 		send_error(EXIT_USAGE, "its settings or version differ from rank 0's (another "
 			   "stickslip binary, or other options?): its values would not be the "
 			   "single-process ones");
 	}
-	farm_pool *p = hash == fingerprint(f) ? farm_pool_start(f) : NULL;
+	ss_pool *p = hash == fingerprint(f) ? ss_pool_start(f) : NULL;
 	int failed = hash != fingerprint(f) ? EXIT_USAGE : 0;
 	if (!p && !failed) {
 		send_error(EXIT_SOLVER, "cannot start its worker threads");
@@ -241,7 +241,7 @@ worker(const farm_spec *f, uint64_t hash)
 	int nomore = 0;
 	const size_t want = (size_t)f->threads + 1;
 	for (;;) {
-		while (!nomore && !failed && inflight + farm_pool_pending(p) < want) {
+		while (!nomore && !failed && inflight + ss_pool_pending(p) < want) {
 			send_wait(&empty, 0, 0, T_REQ);
 			inflight++;
 		}
@@ -253,12 +253,12 @@ worker(const farm_spec *f, uint64_t hash)
 				break;
 			inflight--;
 			if (st.MPI_TAG == T_WORK && !failed)
-				farm_pool_give(p, (size_t)ctl);
+				ss_pool_give(p, (size_t)ctl);
 			else if (st.MPI_TAG == T_STOP && !nomore) {
 				/* replies come in order: none after the first STOP */
 				nomore = 1;
 				if (p)
-					farm_pool_close(p);
+					ss_pool_close(p);
 			}
 			MPI_Irecv(&ctl, sizeof ctl, MPI_BYTE, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &rq);
 			continue;
@@ -267,30 +267,30 @@ worker(const farm_spec *f, uint64_t hash)
 			nap(POLL);
 			continue;
 		}
-		farm_item *it = NULL;
+		ss_pool_item *it = NULL;
 		const char *msg = "";
-		int r = farm_pool_next(p, POLL, &it);
-		if (r == FARM_GOT) {
+		int r = ss_pool_next(p, POLL, &it);
+		if (r == SS_POOL_GOT) {
 			send_wait(it, sizeof *it + f->rec_len * sizeof(double), 0, T_RESULT);
-			farm_item_free(it);
-		} else if (r == FARM_STOPPED || (f->stop && f->stop(f->data))) {
+			ss_pool_item_free(it);
+		} else if (r == SS_POOL_STOP || (f->stop && f->stop(f->data))) {
 			failed = EXIT_INTERRUPT;
-			farm_pool_abandon(p);
+			ss_pool_abandon(p);
 			send_error(EXIT_INTERRUPT, "interrupted (SIGINT or SIGTERM)");
-		} else if (r == FARM_FAILED) {
-			failed = farm_pool_error(p, &msg);
-			farm_pool_abandon(p);
+		} else if (r == SS_POOL_FAILED) {
+			failed = ss_pool_error(p, &msg);
+			ss_pool_abandon(p);
 			send_error(failed, msg);
-		} else if (r == FARM_IDLE)
+		} else if (r == SS_POOL_IDLE)
 			nap(POLL);
 	}
-	farm_pool_free(p);
+	ss_pool_free(p);
 	send_wait(&empty, 0, 0, T_BYE);
 	return failed ? failed : EXIT_OK;
 }
 
 typedef struct {
-	const farm_spec *f;
+	const ss_pool_spec *f;
 	size_t next;          /* next index to consider */
 	size_t remaining;     /* values to do not yet received */
 	int code;             /* first failure, an exit code */
@@ -301,7 +301,7 @@ typedef struct {
 static size_t
 next_index(master_state *m)
 {
-	const farm_spec *f = m->f;
+	const ss_pool_spec *f = m->f;
 	while (m->next < f->n && f->todo && !f->todo[m->next])
 		m->next++;
 	return m->next < f->n ? m->next++ : f->n;
@@ -332,8 +332,8 @@ fail(master_state *m, int code, const char *msg)
 static void
 handle(master_state *m, int src, int tag, const void *buf, int bytes, int ending)
 {
-	const farm_spec *f = m->f;
-	char text[2 * FARM_MSG];
+	const ss_pool_spec *f = m->f;
+	char text[2 * SS_POOL_MSG];
 	if (tag == T_REQ) {
 		if (ending)
 			return;   /* END is on its way to it */
@@ -341,7 +341,7 @@ handle(master_state *m, int src, int tag, const void *buf, int bytes, int ending
 		uint64_t v = i;
 		send_wait(&v, sizeof v, src, i < f->n ? T_WORK : T_STOP);
 	} else if (tag == T_RESULT) {
-		const farm_item *it = buf;
+		const ss_pool_item *it = buf;
 		size_t want = sizeof *it + f->rec_len * sizeof(double);
 		double idx = it->rec[0];
 		if ((size_t)bytes != want || !(idx >= 0 && idx < (double)f->n)) {
@@ -350,9 +350,9 @@ handle(master_state *m, int src, int tag, const void *buf, int bytes, int ending
 			fail(m, EXIT_SOLVER, text);
 			return;
 		}
-		char msg[FARM_MSG];
+		char msg[SS_POOL_MSG];
 		memcpy(msg, it->msg, sizeof msg);
-		msg[FARM_MSG - 1] = '\0';
+		msg[SS_POOL_MSG - 1] = '\0';
 		deliver(m, it->rec, msg);
 	} else if (tag == T_ERROR) {
 		const error_msg *e = buf;
@@ -365,16 +365,16 @@ handle(master_state *m, int src, int tag, const void *buf, int bytes, int ending
 }
 
 static int
-master(const farm_spec *f)
+master(const ss_pool_spec *f)
 {
 	master_state m = { f, 0, 0, 0, 0, 0 };
 	for (size_t i = 0; i < f->n; i++)
 		m.remaining += !f->todo || f->todo[i];
-	size_t cap = sizeof(farm_item) + f->rec_len * sizeof(double);
+	size_t cap = sizeof(ss_pool_item) + f->rec_len * sizeof(double);
 	if (cap < sizeof(error_msg))
 		cap = sizeof(error_msg);
 	void *buf = malloc(cap);
-	farm_pool *p = buf ? farm_pool_start(f) : NULL;
+	ss_pool *p = buf ? ss_pool_start(f) : NULL;
 	if (!p)
 		fail(&m, EXIT_SOLVER, "rank 0 cannot start its worker threads");
 	MPI_Request rq = MPI_REQUEST_NULL;
@@ -383,13 +383,13 @@ master(const farm_spec *f)
 	const size_t want = (size_t)f->threads + 1;
 	int closed = 0;
 	while (buf && m.remaining > 0 && !m.code) {
-		while (!closed && farm_pool_pending(p) < want) {
+		while (!closed && ss_pool_pending(p) < want) {
 			size_t i = next_index(&m);
 			if (i == f->n) {
-				farm_pool_close(p);
+				ss_pool_close(p);
 				closed = 1;
 			} else
-				farm_pool_give(p, i);
+				ss_pool_give(p, i);
 		}
 		int flag = 0, bytes = 0;
 		MPI_Status st;
@@ -401,31 +401,31 @@ master(const farm_spec *f)
 				  MPI_COMM_WORLD, &rq);
 			continue;
 		}
-		farm_item *it = NULL;
+		ss_pool_item *it = NULL;
 		const char *msg = "";
-		int r = farm_pool_next(p, POLL, &it);
-		if (r == FARM_GOT) {
+		int r = ss_pool_next(p, POLL, &it);
+		if (r == SS_POOL_GOT) {
 			deliver(&m, it->rec, it->msg);
-			farm_item_free(it);
-		} else if (r == FARM_STOPPED)
+			ss_pool_item_free(it);
+		} else if (r == SS_POOL_STOP)
 			m.code = EXIT_INTERRUPT;
-		else if (r == FARM_FAILED) {
-			int e = farm_pool_error(p, &msg);
-			char text[2 * FARM_MSG];
+		else if (r == SS_POOL_FAILED) {
+			int e = ss_pool_error(p, &msg);
+			char text[2 * SS_POOL_MSG];
 			snprintf(text, sizeof text, "%s: %s", where, msg);
 			fail(&m, e, text);
-		} else if (r == FARM_IDLE)
+		} else if (r == SS_POOL_IDLE)
 			nap(POLL);
 		if (!m.code && f->stop && f->stop(f->data))
 			m.code = EXIT_INTERRUPT;
 	}
 	/* the end, whatever brought it: stop everyone, keep what comes in */
 	if (p) {
-		farm_pool_abandon(p);
-		farm_item *it = NULL;
-		while (farm_pool_next(p, 0, &it) == FARM_GOT) {
+		ss_pool_abandon(p);
+		ss_pool_item *it = NULL;
+		while (ss_pool_next(p, 0, &it) == SS_POOL_GOT) {
 			deliver(&m, it->rec, it->msg);
-			farm_item_free(it);
+			ss_pool_item_free(it);
 		}
 	}
 	uint64_t zero = 0;
@@ -451,7 +451,7 @@ master(const farm_spec *f)
 		MPI_Cancel(&rq);
 		MPI_Wait(&rq, MPI_STATUS_IGNORE);
 	}
-	farm_pool_free(p);
+	ss_pool_free(p);
 	free(buf);
 	if (!m.code && m.remaining > 0) {
 		opts_error("the sweep ended with %zu values not received", m.remaining);
@@ -487,7 +487,7 @@ leave(int code)
 }
 
 int
-dist_run(const farm_spec *f)
+dist_run(const ss_pool_spec *f)
 {
 	if (!in_mpi || size == 1)
 		return farm_run(f);

@@ -1,9 +1,10 @@
-/* farm.c -- worker threads taking a sweep's values on demand; see farm.h.
+/* pool.c -- the library's worker threads taking items on demand; see
+ * ss_pool.h.
  *
  * The pool keeps a queue of indices given by its owner and a list of
  * finished records; workers pop an index, compute it outside the lock and
  * push the record.  A compute failure or an interrupt seen by a worker
- * makes every worker abandon its value (farm_pool_abandon), so a failing
+ * makes every worker abandon its value (ss_pool_abandon), so a failing
  * sweep stops within one poll interval of its values, not at their end.
  */
 #define _GNU_SOURCE   /* sched_getaffinity, CPU_COUNT */
@@ -16,21 +17,20 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "farm.h"
-#include "opts.h"
+#include "stickslip/ss_pool.h"
 
-struct farm_pool {
-	const farm_spec *f;
+struct ss_pool {
+	const ss_pool_spec *f;
 	pthread_mutex_t lock;
 	pthread_cond_t work;     /* an index was queued, or the end */
 	pthread_cond_t ready;    /* a record finished, or a worker ended */
 	size_t *queue, qcap, qhead, qlen;
 	int closed, abandon, stopped;
 	int error;               /* first compute failure, an exit code */
-	char errmsg[FARM_MSG];
+	char errmsg[SS_POOL_MSG];
 	size_t busy;             /* values under way */
 	int alive;               /* workers not yet ended */
-	farm_item *head, *tail;  /* finished, not yet taken */
+	ss_pool_item *head, *tail;  /* finished, not yet taken */
 	pthread_t *tid;
 	int nthreads;
 };
@@ -38,7 +38,7 @@ struct farm_pool {
 static int
 poll_abandon(void *data)
 {
-	farm_pool *p = data;
+	ss_pool *p = data;
 	pthread_mutex_lock(&p->lock);
 	int a = p->abandon;
 	pthread_mutex_unlock(&p->lock);
@@ -46,7 +46,7 @@ poll_abandon(void *data)
 }
 
 void
-farm_item_free(farm_item *it)
+ss_pool_item_free(ss_pool_item *it)
 {
 	free(it);
 }
@@ -54,8 +54,8 @@ farm_item_free(farm_item *it)
 static void *
 worker(void *arg)
 {
-	farm_pool *p = arg;
-	const farm_spec *f = p->f;
+	ss_pool *p = arg;
+	const ss_pool_spec *f = p->f;
 	for (;;) {
 		pthread_mutex_lock(&p->lock);
 		while (p->qlen == 0 && !p->closed && !p->abandon)
@@ -70,13 +70,13 @@ worker(void *arg)
 		p->busy++;
 		pthread_mutex_unlock(&p->lock);
 
-		farm_item *it = calloc(1, sizeof *it + f->rec_len * sizeof(double));
+		ss_pool_item *it = calloc(1, sizeof *it + f->rec_len * sizeof(double));
 		int st;
 		if (it) {
 			st = f->compute(i, it->rec, it->msg, poll_abandon, p, f->ctx);
-			it->msg[FARM_MSG - 1] = '\0';
+			it->msg[SS_POOL_MSG - 1] = '\0';
 		} else
-			st = EXIT_SOLVER;
+			st = SS_ENOMEM;
 
 		pthread_mutex_lock(&p->lock);
 		p->busy--;
@@ -87,7 +87,7 @@ worker(void *arg)
 				p->head = it;
 			p->tail = it;
 		} else {
-			if (st == FARM_ABANDONED) {
+			if (st == SS_POOL_ABANDONED) {
 				if (!p->abandon)   /* not told to: the stop hook fired */
 					p->stopped = 1;
 			} else if (!p->error) {
@@ -109,10 +109,10 @@ worker(void *arg)
 	return NULL;
 }
 
-farm_pool *
-farm_pool_start(const farm_spec *f)
+ss_pool *
+ss_pool_start(const ss_pool_spec *f)
 {
-	farm_pool *p = calloc(1, sizeof *p);
+	ss_pool *p = calloc(1, sizeof *p);
 	if (!p)
 		return NULL;
 	p->f = f;
@@ -139,21 +139,21 @@ farm_pool_start(const farm_spec *f)
 	}
 	p->alive = p->nthreads;
 	if (p->nthreads == 0) {
-		farm_pool_free(p);
+		ss_pool_free(p);
 		return NULL;
 	}
 	return p;
 }
 
 void
-farm_pool_give(farm_pool *p, size_t i)
+ss_pool_give(ss_pool *p, size_t i)
 {
 	pthread_mutex_lock(&p->lock);
 	if (p->qlen == p->qcap) {   /* grow the ring, keeping its order */
 		size_t *q = malloc(2 * p->qcap * sizeof *q);
 		if (!q) {
 			if (!p->error) {
-				p->error = EXIT_SOLVER;
+				p->error = SS_ENOMEM;
 				snprintf(p->errmsg, sizeof p->errmsg, "out of memory for the queue");
 			}
 			p->abandon = 1;
@@ -176,7 +176,7 @@ farm_pool_give(farm_pool *p, size_t i)
 }
 
 void
-farm_pool_close(farm_pool *p)
+ss_pool_close(ss_pool *p)
 {
 	pthread_mutex_lock(&p->lock);
 	p->closed = 1;
@@ -185,7 +185,7 @@ farm_pool_close(farm_pool *p)
 }
 
 size_t
-farm_pool_pending(farm_pool *p)
+ss_pool_pending(ss_pool *p)
 {
 	pthread_mutex_lock(&p->lock);
 	size_t n = p->qlen + p->busy;
@@ -194,7 +194,7 @@ farm_pool_pending(farm_pool *p)
 }
 
 int
-farm_pool_next(farm_pool *p, double timeout, farm_item **item)
+ss_pool_next(ss_pool *p, double timeout, ss_pool_item **item)
 {
 	struct timespec until;
 	clock_gettime(CLOCK_MONOTONIC, &until);
@@ -210,23 +210,23 @@ farm_pool_next(farm_pool *p, double timeout, farm_item **item)
 			if (!p->head)
 				p->tail = NULL;
 			(*item)->next = NULL;
-			r = FARM_GOT;
+			r = SS_POOL_GOT;
 			break;
 		}
 		if (p->error) {
-			r = FARM_FAILED;
+			r = SS_POOL_FAILED;
 			break;
 		}
 		if (p->stopped) {
-			r = FARM_STOPPED;
+			r = SS_POOL_STOP;
 			break;
 		}
 		if (p->alive == 0 || (p->closed && p->qlen == 0 && p->busy == 0)) {
-			r = FARM_IDLE;
+			r = SS_POOL_IDLE;
 			break;
 		}
 		if (timeout <= 0 || timed_out) {
-			r = FARM_TIMEOUT;
+			r = SS_POOL_TIMEOUT;
 			break;
 		}
 		/* then look once more: a record may have come with the timeout */
@@ -237,7 +237,7 @@ farm_pool_next(farm_pool *p, double timeout, farm_item **item)
 }
 
 int
-farm_pool_error(farm_pool *p, const char **msg)
+ss_pool_error(ss_pool *p, const char **msg)
 {
 	pthread_mutex_lock(&p->lock);
 	int e = p->error;
@@ -248,7 +248,7 @@ farm_pool_error(farm_pool *p, const char **msg)
 }
 
 void
-farm_pool_abandon(farm_pool *p)
+ss_pool_abandon(ss_pool *p)
 {
 	pthread_mutex_lock(&p->lock);
 	p->abandon = 1;
@@ -257,15 +257,15 @@ farm_pool_abandon(farm_pool *p)
 }
 
 void
-farm_pool_free(farm_pool *p)
+ss_pool_free(ss_pool *p)
 {
 	if (!p)
 		return;
-	farm_pool_abandon(p);
+	ss_pool_abandon(p);
 	for (int k = 0; k < p->nthreads; k++)
 		pthread_join(p->tid[k], NULL);
 	while (p->head) {
-		farm_item *it = p->head;
+		ss_pool_item *it = p->head;
 		p->head = it->next;
 		free(it);
 	}
@@ -278,7 +278,7 @@ farm_pool_free(farm_pool *p)
 }
 
 int
-farm_default_threads(void)
+ss_pool_default_threads(void)
 {
 	cpu_set_t set;
 	if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0)
@@ -295,51 +295,57 @@ farm_default_threads(void)
 #define IDLE_WAIT 0.25
 
 int
-farm_run(const farm_spec *f)
+ss_pool_run(const ss_pool_spec *f, char *msg, size_t len)
 {
-	farm_pool *p = farm_pool_start(f);
+	if (msg && len)
+		msg[0] = '\0';
+	ss_pool *p = ss_pool_start(f);
 	if (!p) {
-		opts_error("cannot start %d worker threads", f->threads);
-		return EXIT_SOLVER;
+		if (msg && len)
+			snprintf(msg, len, "cannot start %d worker threads", f->threads);
+		return SS_ENOMEM;
 	}
 	size_t next = 0, remaining = 0;
 	for (size_t i = 0; i < f->n; i++)
 		remaining += !f->todo || f->todo[i];
-	int code = EXIT_OK;
-	while (remaining > 0 && code == EXIT_OK) {
+	int code = SS_SUCCESS;
+	while (remaining > 0 && code == SS_SUCCESS) {
 		/* one value queued beyond the workers, so none waits for the next */
-		while (next < f->n && farm_pool_pending(p) < (size_t)f->threads + 1) {
+		while (next < f->n && ss_pool_pending(p) < (size_t)f->threads + 1) {
 			if (!f->todo || f->todo[next])
-				farm_pool_give(p, next);
+				ss_pool_give(p, next);
 			next++;
 		}
 		if (next == f->n)
-			farm_pool_close(p);
-		farm_item *it = NULL;
-		const char *msg;
-		switch (farm_pool_next(p, IDLE_WAIT, &it)) {
-		case FARM_GOT:
+			ss_pool_close(p);
+		ss_pool_item *it = NULL;
+		const char *why;
+		switch (ss_pool_next(p, IDLE_WAIT, &it)) {
+		case SS_POOL_GOT:
 			code = f->done(it->rec, it->msg, f->data);
-			farm_item_free(it);
+			ss_pool_item_free(it);
 			remaining--;
 			break;
-		case FARM_STOPPED:
-			code = EXIT_INTERRUPT;
+		case SS_POOL_STOP:
+			code = SS_POOL_STOPPED;
 			break;
-		case FARM_FAILED:
-			code = farm_pool_error(p, &msg);
-			opts_error("%s", msg);
+		case SS_POOL_FAILED:
+			code = ss_pool_error(p, &why);
+			if (msg && len)
+				snprintf(msg, len, "%s", why);
 			break;
-		case FARM_IDLE:   /* every worker ended with values left: cannot be */
-			opts_error("the worker threads ended with %zu values to do", remaining);
-			code = EXIT_SOLVER;
+		case SS_POOL_IDLE:   /* every worker ended with values left: cannot be */
+			if (msg && len)
+				snprintf(msg, len, "the worker threads ended with %zu items to do",
+					 remaining);
+			code = SS_ENOMEM;
 			break;
 		default:
 			if (f->stop && f->stop(f->data))
-				code = EXIT_INTERRUPT;
+				code = SS_POOL_STOPPED;
 			break;
 		}
 	}
-	farm_pool_free(p);
+	ss_pool_free(p);
 	return code;
 }

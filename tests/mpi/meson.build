@@ -7,13 +7,13 @@ cli = meson.project_source_root() / 'src' / 'cli'
 par = meson.project_source_root() / 'src' / 'parallel'
 cli_inc = include_directories('../../src/cli', '../../src/parallel')
 
-test('test_farm', executable('test_farm', 'test_farm.c', par / 'pool.c', cli / 'opts.c',
+test('test_farm', executable('test_farm', 'test_farm.c', par / 'farm.c', cli / 'opts.c',
     include_directories: cli_inc, dependencies: [stickslip_dep, dependency('threads')]),
   suite: 'mpi', timeout: 60)
 
 if mpi.found()
   mpirun = find_program('mpirun', 'mpiexec', required: false)
-  test_mpi_farm = executable('test_mpi_farm', 'test_mpi_farm.c', par / 'pool.c',
+  test_mpi_farm = executable('test_mpi_farm', 'test_mpi_farm.c', par / 'farm.c',
     cli / 'opts.c', par / 'mpi_sweep.c',
     include_directories: cli_inc, dependencies: [stickslip_dep, mpi, dependency('threads')])
   if mpirun.found()

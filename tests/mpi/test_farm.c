@@ -44,17 +44,17 @@ wall(void)
 }
 
 static int
-compute(size_t i, double *rec, char *msg, farm_poll_fn poll, void *pd, void *ctx)
+compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *pd, void *ctx)
 {
 	tctx *c = ctx;
 	int ms = c->cost_ms > 0 ? (int)c->cost_ms : (int)(i % 5);
 	for (int k = 0; k < ms; k++) {
 		if (poll(pd))
-			return FARM_ABANDONED;
+			return SS_POOL_ABANDONED;
 		usleep(1000);
 	}
 	if ((long)i == c->fail_at) {
-		snprintf(msg, FARM_MSG, "value %zu: injected failure", i);
+		snprintf(msg, SS_POOL_MSG, "value %zu: injected failure", i);
 		return EXIT_SOLVER;
 	}
 	rec[0] = (double)i;
@@ -86,10 +86,10 @@ stop(void *data)
 	return c->stop_after && __atomic_load_n(&c->delivered, __ATOMIC_RELAXED) >= c->stop_after;
 }
 
-static farm_spec
+static ss_pool_spec
 spec(tctx *c, int threads, const unsigned char *todo)
 {
-	farm_spec f = { c->n, 3, todo, threads, compute, c, done, c, stop, "test" };
+	ss_pool_spec f = { c->n, 3, todo, threads, compute, c, done, c, stop, "test" };
 	return f;
 }
 
@@ -103,7 +103,7 @@ main(void)
 		int threads = (int[]){ 1, 3, 8 }[t];
 		memset(count, 0, sizeof count);
 		tctx c = { N, count, 0, 0, -1, 0, 0, 0 };
-		farm_spec f = spec(&c, threads, NULL);
+		ss_pool_spec f = spec(&c, threads, NULL);
 		int r = farm_run(&f);
 		CHECK(r == EXIT_OK, "%d threads: farm_run returned %d", threads, r);
 		CHECK(c.bad_record == 0, "%d threads: %d records of another value", threads,
@@ -118,7 +118,7 @@ main(void)
 			todo[i] = i % 3 == 1;
 		memset(count, 0, sizeof count);
 		tctx c = { N, count, 0, 0, -1, 0, 0, 0 };
-		farm_spec f = spec(&c, 4, todo);
+		ss_pool_spec f = spec(&c, 4, todo);
 		CHECK(farm_run(&f) == EXIT_OK, "todo mask: farm_run failed");
 		for (int i = 0; i < N; i++)
 			CHECK(count[i] == todo[i], "todo mask: value %d delivered %d times, todo %d", i,
@@ -127,7 +127,7 @@ main(void)
 	{   /* 3. 100 values of 50 ms on 4 threads: 1.25 s if it ran on */
 		memset(count, 0, sizeof count);
 		tctx c = { 100, count, 0, 0, 5, 0, 0, 50 };
-		farm_spec f = spec(&c, 4, NULL);
+		ss_pool_spec f = spec(&c, 4, NULL);
 		double t0 = wall();
 		int r = farm_run(&f);
 		double el = wall() - t0;
@@ -139,7 +139,7 @@ main(void)
 	{   /* 4. */
 		memset(count, 0, sizeof count);
 		tctx c = { 100, count, 0, 0, -1, 10, 0, 50 };
-		farm_spec f = spec(&c, 4, NULL);
+		ss_pool_spec f = spec(&c, 4, NULL);
 		double t0 = wall();
 		int r = farm_run(&f);
 		double el = wall() - t0;
@@ -149,7 +149,7 @@ main(void)
 	{   /* 5. */
 		memset(count, 0, sizeof count);
 		tctx c = { N, count, 0, 0, -1, 0, 3, 0 };
-		farm_spec f = spec(&c, 4, NULL);
+		ss_pool_spec f = spec(&c, 4, NULL);
 		int r = farm_run(&f);
 		CHECK(r == EXIT_OUTPUT, "done failing: farm_run returned %d, want %d", r, EXIT_OUTPUT);
 		CHECK(c.delivered == 3, "done failing: done called %zu times, want 3", c.delivered);

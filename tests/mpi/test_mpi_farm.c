@@ -43,17 +43,17 @@ wall(void)
 }
 
 static int
-compute(size_t i, double *rec, char *msg, farm_poll_fn poll, void *pd, void *ctx)
+compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *pd, void *ctx)
 {
 	tctx *c = ctx;
 	for (int k = 0; k < (int)(i % 4) * 5; k++) {
 		if (poll(pd))
-			return FARM_ABANDONED;
+			return SS_POOL_ABANDONED;
 		usleep(1000);
 	}
 	/* one thread a rank in this test: no race on seen */
 	if (c->fail && dist_rank() == 1 && ++c->seen == 3) {
-		snprintf(msg, FARM_MSG, "value %zu: injected failure", i);
+		snprintf(msg, SS_POOL_MSG, "value %zu: injected failure", i);
 		return EXIT_SOLVER;
 	}
 	rec[0] = (double)i;
@@ -93,7 +93,7 @@ main(int argc, char **argv)
 	tctx c;
 	memset(&c, 0, sizeof c);
 	c.fail = strcmp(mode, "fail") == 0;
-	farm_spec f = { N, 3, NULL, 1, compute, &c, done, &c, NULL, "settings" };
+	ss_pool_spec f = { N, 3, NULL, 1, compute, &c, done, &c, NULL, "settings" };
 	if (strcmp(mode, "mismatch") == 0 && rank == 1)
 		f.fingerprint = "other settings";
 	if ((strcmp(mode, "leave0") == 0 && rank == 0) || (strcmp(mode, "leave1") == 0 && rank == 1))
