@@ -15,11 +15,12 @@ libstickslip = library('stickslip',
   'analyses/trajectory.c', 'analyses/section.c', 'analyses/sweep.c', 'analyses/ortho.c',
   'analyses/lyapunov.c', 'analyses/fixedpoint.c', 'analyses/orbit.c',
   'parallel/pool.c',
+  'io/h5out.c', 'io/journal.c', 'io/provenance.c',
   include_directories: [inc, include_directories('core', 'model', 'steppers',
     'steppers/sundials')],
   c_args: ['-DSS_BUILDING_LIBRARY'],
   gnu_symbol_visibility: 'hidden',
-  dependencies: [sundials, gsl, libm, dependency('threads')],
+  dependencies: [sundials, gsl, hdf5, libm, dependency('threads')],
   version: meson.project_version(),
   install: true)
 

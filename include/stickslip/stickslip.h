@@ -13,5 +13,7 @@
 #include "ss_fixedpoint.h"
 #include "ss_orbit.h"
 #include "ss_pool.h"
+#include "ss_io.h"
+#include "ss_journal.h"
 
 #endif

@@ -14,7 +14,7 @@
  * Started by an MPI launcher (a -Dmpi=enabled build; dist.h), every rank
  * parses the same options, rank 0 alone keeps the journal and writes the
  * file, and the values go to the ranks' threads on demand as farm records
- * (the journal's own record, journal_sweep_encode): each value is the same
+ * (the journal's own record, ss_sweep_record_encode): each value is the same
  * ss_sweep_run computation as without MPI, so the datasets are identical.
  */
 #include <errno.h>
@@ -29,8 +29,8 @@
 #include "common.h"
 #include "dist.h"
 #include "farm.h"
-#include "h5out.h"
-#include "journal.h"
+#include "stickslip/ss_io.h"
+#include "stickslip/ss_journal.h"
 #include "opts.h"
 #include "run.h"
 #include "sweep_cli.h"
@@ -125,7 +125,7 @@ settings_text(const ss_sweep_spec *sp, double vmin, double vmax)
 	/* the values themselves (an explicit list, or the range as computed),
 	 * as their digest: a header of a few KiB whatever n (journal.h) */
 	char digest[256];
-	journal_values_digest(sp->values, sp->n, digest, sizeof digest);
+	ss_journal_values_digest(sp->values, sp->n, digest, sizeof digest);
 	ADD("values = %s\n", digest);
 	ADD("method = %s\nh = %.17g\nrtol = %.17g\natol = %.17g\njacobian = %d\n",
 	    sp->type->name, sp->cfg.h, sp->cfg.rtol, sp->cfg.atol, sp->cfg.jac);
@@ -147,7 +147,7 @@ settings_text(const ss_sweep_spec *sp, double vmin, double vmax)
 
 typedef struct {
 	const ss_sweep_spec *sp;
-	journal *j;
+	ss_journal *j;
 	/* all results, filled from the journal and as values finish */
 	double *t, *y, *t_reached, *y_end, *cpu;
 	long *found, *kept, *status;
@@ -208,7 +208,7 @@ on_done(const ss_sweep_result *r, void *data)
 		snprintf(c->failures + l, sizeof c->failures - l, "%sV0 = %.17g: %s",
 			 l ? "; " : "", r->value, r->message);
 	}
-	if (journal_append(c->j, r) != 0)
+	if (ss_journal_append(c->j, r) != 0)
 		return EXIT_OUTPUT;
 	store(c, r);
 	c->finished_now++;
@@ -234,7 +234,7 @@ one_done(const ss_sweep_result *r, void *data)
 	one_value *o = data;
 	ss_sweep_result copy = *r;
 	copy.index = o->index;
-	journal_sweep_encode(o->keep, &copy, o->rec);
+	ss_sweep_record_encode(o->keep, &copy, o->rec);
 	snprintf(o->msg, SS_POOL_MSG, "%s", r->message);
 	return 0;
 }
@@ -271,7 +271,7 @@ farm_done(const double *rec, const char *msg, void *data)
 {
 	bif_ctx *c = data;
 	ss_sweep_result r;
-	journal_sweep_decode(c->sp->keep, rec, &r);
+	ss_sweep_record_decode(c->sp->keep, rec, &r);
 	r.value = c->sp->values[r.index];
 	r.message = msg;
 	return on_done(&r, c);
@@ -283,7 +283,7 @@ write_result(const char *out, bif_ctx *c, const common_settings *cs, const doubl
 {
 	const ss_sweep_spec *sp = c->sp;
 	char err[1024];
-	h5out *h = h5out_create(out, err, sizeof err);
+	ss_h5out *h = ss_h5out_create(out, err, sizeof err);
 	if (!h) {
 		opts_error("-o %s: %s", out, err);
 		return EXIT_OUTPUT;
@@ -293,44 +293,44 @@ write_result(const char *out, bif_ctx *c, const common_settings *cs, const doubl
 	double total_cpu = 0;
 	for (size_t i = 0; i < n; i++)
 		total_cpu += c->cpu[i];
-	int r = h5out_dataset(h, "/bifurcation/v0", v0, n);
-	r |= h5out_dataset_nd(h, "/bifurcation/t", 2, d2, c->t);
-	r |= h5out_dataset_nd(h, "/bifurcation/y", 3, d3, c->y);
-	r |= h5out_attr_strings(h, "/bifurcation/y", "columns", ss_cli_columns, SS_MODEL_DIM);
-	r |= h5out_dataset_long(h, "/bifurcation/found", c->found, n);
-	r |= h5out_dataset_long(h, "/bifurcation/kept", c->kept, n);
-	r |= h5out_dataset_long(h, "/bifurcation/status", c->status, n);
-	r |= h5out_dataset(h, "/bifurcation/t_reached", c->t_reached, n);
-	r |= h5out_dataset_nd(h, "/bifurcation/y_end", 2, de, c->y_end);
-	r |= h5out_dataset(h, "/bifurcation/cpu_seconds", c->cpu, n);
-	r |= run_write_provenance(h, "bifurcation", &cs->params, cs->type, &cs->cfg, command_line);
+	int r = ss_h5out_dataset(h, "/bifurcation/v0", v0, n);
+	r |= ss_h5out_dataset_nd(h, "/bifurcation/t", 2, d2, c->t);
+	r |= ss_h5out_dataset_nd(h, "/bifurcation/y", 3, d3, c->y);
+	r |= ss_h5out_attr_strings(h, "/bifurcation/y", "columns", ss_cli_columns, SS_MODEL_DIM);
+	r |= ss_h5out_dataset_long(h, "/bifurcation/found", c->found, n);
+	r |= ss_h5out_dataset_long(h, "/bifurcation/kept", c->kept, n);
+	r |= ss_h5out_dataset_long(h, "/bifurcation/status", c->status, n);
+	r |= ss_h5out_dataset(h, "/bifurcation/t_reached", c->t_reached, n);
+	r |= ss_h5out_dataset_nd(h, "/bifurcation/y_end", 2, de, c->y_end);
+	r |= ss_h5out_dataset(h, "/bifurcation/cpu_seconds", c->cpu, n);
+	r |= ss_io_write_provenance(h, "bifurcation", &cs->params, cs->type, &cs->cfg, command_line);
 	/* V0 is swept: the single value in the provenance would mislead */
-	r |= h5out_attr_double(h, "/", "v0", NAN);
-	r |= h5out_attr_string(h, "/", "swept_parameter", "v0");
+	r |= ss_h5out_attr_double(h, "/", "v0", NAN);
+	r |= ss_h5out_attr_string(h, "/", "swept_parameter", "v0");
 	/* v0_min <= v0_max whatever the order; the order is v0[]'s, and
 	 * v0_first, v0_last and sweep_direction say it */
-	r |= h5out_attr_double(h, "/", "v0_min", fmin(vmin, vmax));
-	r |= h5out_attr_double(h, "/", "v0_max", fmax(vmin, vmax));
-	r |= h5out_attr_double(h, "/", "v0_first", v0[0]);
-	r |= h5out_attr_double(h, "/", "v0_last", v0[n - 1]);
-	r |= h5out_attr_string(h, "/", "sweep_direction",
+	r |= ss_h5out_attr_double(h, "/", "v0_min", fmin(vmin, vmax));
+	r |= ss_h5out_attr_double(h, "/", "v0_max", fmax(vmin, vmax));
+	r |= ss_h5out_attr_double(h, "/", "v0_first", v0[0]);
+	r |= ss_h5out_attr_double(h, "/", "v0_last", v0[n - 1]);
+	r |= ss_h5out_attr_string(h, "/", "sweep_direction",
 			       explicit_values ? "as listed" : vmax < vmin ? "descending"
 			       : n == 1 ? "single" : "ascending");
-	r |= h5out_attr_long(h, "/", "n", (long)n);
-	r |= h5out_attr_string(h, "/", "start", sp->start == SS_START_CONTINUE ? "continue" : "zero");
-	r |= h5out_attr_doubles(h, "/", "y0", sp->y0, SS_MODEL_DIM);
-	r |= h5out_attr_long(h, "/", "threads", nthreads);
-	r |= h5out_attr_long(h, "/", "ranks", dist_size());
-	r |= h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
-	r |= h5out_attr_double(h, "/", "cpu_seconds_this_run", cpu);
-	r |= h5out_attr_string(h, "/bifurcation", "variable", ss_cli_columns[sp->component]);
-	r |= h5out_attr_string(h, "/bifurcation", "direction", direction_name(sp->direction));
-	r |= h5out_attr_long(h, "/bifurcation", "skip", sp->skip);
-	r |= h5out_attr_long(h, "/bifurcation", "keep", sp->keep);
-	r |= h5out_attr_double(h, "/bifurcation", "max_time", sp->t_max);
-	r |= h5out_attr_string(h, "/bifurcation", "status_codes",
+	r |= ss_h5out_attr_long(h, "/", "n", (long)n);
+	r |= ss_h5out_attr_string(h, "/", "start", sp->start == SS_START_CONTINUE ? "continue" : "zero");
+	r |= ss_h5out_attr_doubles(h, "/", "y0", sp->y0, SS_MODEL_DIM);
+	r |= ss_h5out_attr_long(h, "/", "threads", nthreads);
+	r |= ss_h5out_attr_long(h, "/", "ranks", dist_size());
+	r |= ss_h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
+	r |= ss_h5out_attr_double(h, "/", "cpu_seconds_this_run", cpu);
+	r |= ss_h5out_attr_string(h, "/bifurcation", "variable", ss_cli_columns[sp->component]);
+	r |= ss_h5out_attr_string(h, "/bifurcation", "direction", direction_name(sp->direction));
+	r |= ss_h5out_attr_long(h, "/bifurcation", "skip", sp->skip);
+	r |= ss_h5out_attr_long(h, "/bifurcation", "keep", sp->keep);
+	r |= ss_h5out_attr_double(h, "/bifurcation", "max_time", sp->t_max);
+	r |= ss_h5out_attr_string(h, "/bifurcation", "status_codes",
 			       "0 complete, 2 short (max_time reached first), < 0 solver failure");
-	r |= h5out_attr_string(h, "/bifurcation", "failures", c->failures);
+	r |= ss_h5out_attr_string(h, "/bifurcation", "failures", c->failures);
 	return run_commit(h, r, "-o", out);
 }
 
@@ -512,7 +512,7 @@ bifurcation(int argc, char **argv, const char *command_line)
 		code = EXIT_USAGE;
 		goto out;
 	}
-	ss_pool_spec farm = { nn, journal_sweep_fields(sp.keep), NULL, sp.threads, farm_compute, &sp,
+	ss_pool_spec farm = { nn, ss_sweep_record_len(sp.keep), NULL, sp.threads, farm_compute, &sp,
 			   farm_done, &ctx, sweep_stop_requested, header };
 	if (dist_rank() > 0) {   /* an MPI worker rank: compute what rank 0 hands out */
 		run_install_signals();
@@ -546,13 +546,13 @@ bifurcation(int argc, char **argv, const char *command_line)
 		goto out;
 	}
 	char err[1024];
-	ctx.j = journal_open(jpath, header, nn, sp.keep, resume, load, &ctx, err, sizeof err);
+	ctx.j = ss_journal_open(jpath, header, nn, sp.keep, resume, load, &ctx, err, sizeof err);
 	if (!ctx.j) {
 		code = sweep_journal_failed(err);
 		goto out;
 	}
 	if (dist_size() > 1)   /* the appends of every rank: group commit (journal.h) */
-		journal_set_sync_interval(ctx.j, 1.0);
+		ss_journal_set_sync_interval(ctx.j, 1.0);
 	ctx.total_todo = sweep_todo(ctx.done, nn, todo);
 	sweep_journal_opened("bifurcation", "values", ctx.j, jpath, nn, ctx.total_todo, resume,
 			     quiet);
@@ -596,12 +596,12 @@ bifurcation(int argc, char **argv, const char *command_line)
 			opts_error("the sweep failed: %s", ss_status_name(st));
 			code = EXIT_SOLVER;
 		}
-		journal_close(ctx.j, 0);
+		ss_journal_close(ctx.j, 0);
 		ctx.j = NULL;
 		goto out;
 	}
 	code = write_result(out, &ctx, &cs, v0, vmin, vmax, given != NULL, sp.threads, cpu, command_line);
-	journal_close(ctx.j, code == EXIT_OK);
+	ss_journal_close(ctx.j, code == EXIT_OK);
 	ctx.j = NULL;
 	if (code == EXIT_OK) {
 		if (!quiet && dist_mpi())
@@ -618,7 +618,7 @@ bifurcation(int argc, char **argv, const char *command_line)
 			code = EXIT_SOLVER;
 	}
 out:
-	journal_close(ctx.j, 0);
+	ss_journal_close(ctx.j, 0);
 	free(given);
 	free(header);
 	free(jpath);

@@ -16,7 +16,7 @@
 
 #include "cmds.h"
 #include "common.h"
-#include "h5out.h"
+#include "stickslip/ss_io.h"
 #include "opts.h"
 #include "run.h"
 
@@ -91,8 +91,8 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 	if (oc != EXIT_OK)
 		return oc;
 	char msg[1024];
-	h5out *h = NULL;
-	if (out && !(h = h5out_create(out, msg, sizeof msg))) {
+	ss_h5out *h = NULL;
+	if (out && !(h = ss_h5out_create(out, msg, sizeof msg))) {
 		opts_error("-o %s: %s", out, msg);
 		return EXIT_OUTPUT;
 	}
@@ -105,7 +105,7 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 		st = ss_jacobian_eigenvalues(&sys, 0.0, y, re, im, msg, sizeof msg);
 	if (st != SS_SUCCESS) {
 		opts_error("V0 = %g: %s (%s)", cs.params.v0, msg, ss_status_name(st));
-		h5out_abort(h);
+		ss_h5out_abort(h);
 		return st == SS_EINVAL ? EXIT_USAGE : EXIT_SOLVER;
 	}
 	double n = ss_model_normal_force(&cs.params, y);
@@ -126,19 +126,19 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 		       re[0] < 0 ? "stable" : "unstable", re[0]);
 	}
 	if (h) {
-		int e = h5out_attr_string(h, "/", "kind", "fixed_point");
-		e |= h5out_attr_string(h, "/", "stickslip_version", ss_version());
-		e |= h5out_attr_string(h, "/", "command_line", command_line);
+		int e = ss_h5out_attr_string(h, "/", "kind", "fixed_point");
+		e |= ss_h5out_attr_string(h, "/", "stickslip_version", ss_version());
+		e |= ss_h5out_attr_string(h, "/", "command_line", command_line);
 		for (size_t i = 0; i < ss_params_count(); i++)
-			e |= h5out_attr_double(h, "/", ss_params_name(i), ss_params_get(&cs.params, i));
-		e |= h5out_dataset(h, "/fixed_point/y", y, SS_MODEL_DIM);
-		e |= h5out_dataset(h, "/fixed_point/eigenvalues_re", re, SS_MODEL_DIM);
-		e |= h5out_dataset(h, "/fixed_point/eigenvalues_im", im, SS_MODEL_DIM);
-		e |= h5out_attr_double(h, "/fixed_point", "residual", res);
-		e |= h5out_attr_long(h, "/fixed_point", "iterations", iters);
-		e |= h5out_attr_double(h, "/fixed_point", "normal_force", n);
-		e |= h5out_attr_doubles(h, "/fixed_point", "y0_guess", cs.y0, SS_MODEL_DIM);
-		e |= h5out_attr_double(h, "/fixed_point", "tol", fc.tol_f);
+			e |= ss_h5out_attr_double(h, "/", ss_params_name(i), ss_params_get(&cs.params, i));
+		e |= ss_h5out_dataset(h, "/fixed_point/y", y, SS_MODEL_DIM);
+		e |= ss_h5out_dataset(h, "/fixed_point/eigenvalues_re", re, SS_MODEL_DIM);
+		e |= ss_h5out_dataset(h, "/fixed_point/eigenvalues_im", im, SS_MODEL_DIM);
+		e |= ss_h5out_attr_double(h, "/fixed_point", "residual", res);
+		e |= ss_h5out_attr_long(h, "/fixed_point", "iterations", iters);
+		e |= ss_h5out_attr_double(h, "/fixed_point", "normal_force", n);
+		e |= ss_h5out_attr_doubles(h, "/fixed_point", "y0_guess", cs.y0, SS_MODEL_DIM);
+		e |= ss_h5out_attr_double(h, "/fixed_point", "tol", fc.tol_f);
 		return run_commit(h, e, "-o", out);
 	}
 	return EXIT_OK;

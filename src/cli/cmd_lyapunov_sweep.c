@@ -34,8 +34,8 @@
 #include "common.h"
 #include "dist.h"
 #include "farm.h"
-#include "h5out.h"
-#include "journal.h"
+#include "stickslip/ss_io.h"
+#include "stickslip/ss_journal.h"
 #include "lyap_cli.h"
 #include "opts.h"
 #include "run.h"
@@ -384,7 +384,7 @@ settings_text(const map_spec *m)
 typedef struct {
 	const map_spec *m;
 	size_t k;
-	journal *j;
+	ss_journal *j;
 	double *cpu, *ky, *div, *div_se, *sumres, *spread, *yend, *exp, *se, *zb;
 	long *status, *kind, *npos, *nzero, *nneg, *sat, *steps, *how;
 	unsigned char *done;
@@ -446,7 +446,7 @@ on_done(const double *rec, const char *msg, void *data)
 		size_t l = strlen(c->failures);
 		snprintf(c->failures + l, sizeof c->failures - l, "%s%s", l ? "; " : "", msg);
 	}
-	if (journal_append_record(c->j, rec) != 0)
+	if (ss_journal_append_record(c->j, rec) != 0)
 		return EXIT_OUTPUT;
 	store(c, rec);
 	c->finished_now++;
@@ -463,7 +463,7 @@ write_result(const char *out, map_ctx *c, int threads, const char *command_line)
 	const ss_lyap_spec *sp = &job->spec;
 	size_t np = m->npts, k = c->k;
 	char err[1024];
-	h5out *h = h5out_create(out, err, sizeof err);
+	ss_h5out *h = ss_h5out_create(out, err, sizeof err);
 	if (!h) {
 		opts_error("-o %s: %s", out, err);
 		return EXIT_OUTPUT;
@@ -472,7 +472,7 @@ write_result(const char *out, map_ctx *c, int threads, const char *command_line)
 	if (!lmax || !lmax_se) {
 		free(lmax);
 		free(lmax_se);
-		h5out_abort(h);
+		ss_h5out_abort(h);
 		opts_error("out of memory");
 		return EXIT_OUTPUT;
 	}
@@ -490,14 +490,14 @@ write_result(const char *out, map_ctx *c, int threads, const char *command_line)
 	size_t d[3] = { m->n[0], m->n[1], 0 }, dk[3] = { m->n[0], m->two ? m->n[1] : k, k },
 	       dy[3] = { m->n[0], m->two ? m->n[1] : SS_MODEL_DIM, SS_MODEL_DIM };
 	const char *g = "/lyapunov_sweep";
-	int r = h5out_dataset(h, "/lyapunov_sweep/p1", m->v[0], m->n[0]);
-	r |= h5out_attr_string(h, g, "p1_name", ss_params_name(m->param[0]));
+	int r = ss_h5out_dataset(h, "/lyapunov_sweep/p1", m->v[0], m->n[0]);
+	r |= ss_h5out_attr_string(h, g, "p1_name", ss_params_name(m->param[0]));
 	if (m->two) {
-		r |= h5out_dataset(h, "/lyapunov_sweep/p2", m->v[1], m->n[1]);
-		r |= h5out_attr_string(h, g, "p2_name", ss_params_name(m->param[1]));
+		r |= ss_h5out_dataset(h, "/lyapunov_sweep/p2", m->v[1], m->n[1]);
+		r |= ss_h5out_attr_string(h, g, "p2_name", ss_params_name(m->param[1]));
 	}
-#define D(name, v) r |= h5out_dataset_nd(h, "/lyapunov_sweep/" name, rank, d, v)
-#define L(name, v) r |= h5out_dataset_long_nd(h, "/lyapunov_sweep/" name, rank, d, v)
+#define D(name, v) r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/" name, rank, d, v)
+#define L(name, v) r |= ss_h5out_dataset_long_nd(h, "/lyapunov_sweep/" name, rank, d, v)
 	D("lambda_max", lmax);
 	D("lambda_max_stderr", lmax_se);
 	L("n_positive", c->npos);
@@ -516,60 +516,60 @@ write_result(const char *out, map_ctx *c, int threads, const char *command_line)
 	D("cpu_seconds", c->cpu);
 #undef D
 #undef L
-	r |= h5out_dataset_nd(h, "/lyapunov_sweep/exponents", rank + 1, dk, c->exp);
-	r |= h5out_dataset_nd(h, "/lyapunov_sweep/stderr", rank + 1, dk, c->se);
-	r |= h5out_dataset_nd(h, "/lyapunov_sweep/zero_band", rank + 1, dk, c->zb);
-	r |= h5out_dataset_nd(h, "/lyapunov_sweep/y_end", rank + 1, dy, c->yend);
-	r |= h5out_attr_strings(h, "/lyapunov_sweep/y_end", "columns", ss_cli_columns,
+	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/exponents", rank + 1, dk, c->exp);
+	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/stderr", rank + 1, dk, c->se);
+	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/zero_band", rank + 1, dk, c->zb);
+	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/y_end", rank + 1, dy, c->yend);
+	r |= ss_h5out_attr_strings(h, "/lyapunov_sweep/y_end", "columns", ss_cli_columns,
 				SS_MODEL_DIM);
 	free(lmax);
 	free(lmax_se);
-	r |= run_write_provenance(h, "lyapunov-sweep", &job->params, job->method.ext, &job->cfg,
+	r |= ss_io_write_provenance(h, "lyapunov-sweep", &job->params, job->method.ext, &job->cfg,
 				  command_line);
 	for (int a = 0; a < 1 + m->two; a++)   /* swept: the single value would mislead */
-		r |= h5out_attr_double(h, "/", ss_params_name(m->param[a]), NAN);
-	r |= h5out_attr_string(h, "/", "swept_parameter", ss_params_name(m->param[0]));
+		r |= ss_h5out_attr_double(h, "/", ss_params_name(m->param[a]), NAN);
+	r |= ss_h5out_attr_string(h, "/", "swept_parameter", ss_params_name(m->param[0]));
 	if (m->two)
-		r |= h5out_attr_string(h, "/", "swept_parameter2", ss_params_name(m->param[1]));
-	r |= h5out_attr_doubles(h, "/", "y0", job->y0, SS_MODEL_DIM);
-	r |= h5out_attr_long(h, "/", "threads", threads);
-	r |= h5out_attr_long(h, "/", "ranks", dist_size());
-	r |= h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
-	r |= h5out_attr_double(h, g, "p1_from", m->from[0]);
-	r |= h5out_attr_double(h, g, "p1_to", m->to[0]);
-	r |= h5out_attr_long(h, g, "n1", (long)m->n[0]);
+		r |= ss_h5out_attr_string(h, "/", "swept_parameter2", ss_params_name(m->param[1]));
+	r |= ss_h5out_attr_doubles(h, "/", "y0", job->y0, SS_MODEL_DIM);
+	r |= ss_h5out_attr_long(h, "/", "threads", threads);
+	r |= ss_h5out_attr_long(h, "/", "ranks", dist_size());
+	r |= ss_h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
+	r |= ss_h5out_attr_double(h, g, "p1_from", m->from[0]);
+	r |= ss_h5out_attr_double(h, g, "p1_to", m->to[0]);
+	r |= ss_h5out_attr_long(h, g, "n1", (long)m->n[0]);
 	if (m->two) {
-		r |= h5out_attr_double(h, g, "p2_from", m->from[1]);
-		r |= h5out_attr_double(h, g, "p2_to", m->to[1]);
-		r |= h5out_attr_long(h, g, "n2", (long)m->n[1]);
+		r |= ss_h5out_attr_double(h, g, "p2_from", m->from[1]);
+		r |= ss_h5out_attr_double(h, g, "p2_to", m->to[1]);
+		r |= ss_h5out_attr_long(h, g, "n2", (long)m->n[1]);
 	}
-	r |= h5out_attr_string(h, g, "units", "natural logarithm per unit of tau");
-	r |= h5out_attr_string(h, g, "method", job->method.name);
-	r |= h5out_attr_string(h, g, "tangent_stepper", job->method.ext->name);
-	r |= h5out_attr_string(h, g, "tangent", job->dense_tangent ? "dense" : "structured");
-	r |= h5out_attr_double(h, g, "t_transient", sp->t_transient);
-	r |= h5out_attr_double(h, g, "t_total", sp->t_total);
-	r |= h5out_attr_double(h, g, "dt_ortho", sp->dt_ortho);
-	r |= h5out_attr_long(h, g, "exponents", (long)sp->k);
-	r |= h5out_attr_string(h, g, "ortho", ss_ortho_name(sp->ortho));
-	r |= h5out_attr_string(h, g, "last", sp->last_from_trace ? "trace" : "qr");
-	r |= h5out_attr_long(h, g, "n_blocks", (long)sp->n_blocks);
-	r |= h5out_attr_double(h, g, "z", sp->z);
-	r |= h5out_attr_string(h, g, "attractor_search", job->attractor ? "auto" : "off");
-	r |= h5out_attr_string(h, g, "attractor_meaning", "per point: 0 time average, 1 stable "
+	r |= ss_h5out_attr_string(h, g, "units", "natural logarithm per unit of tau");
+	r |= ss_h5out_attr_string(h, g, "method", job->method.name);
+	r |= ss_h5out_attr_string(h, g, "tangent_stepper", job->method.ext->name);
+	r |= ss_h5out_attr_string(h, g, "tangent", job->dense_tangent ? "dense" : "structured");
+	r |= ss_h5out_attr_double(h, g, "t_transient", sp->t_transient);
+	r |= ss_h5out_attr_double(h, g, "t_total", sp->t_total);
+	r |= ss_h5out_attr_double(h, g, "dt_ortho", sp->dt_ortho);
+	r |= ss_h5out_attr_long(h, g, "exponents", (long)sp->k);
+	r |= ss_h5out_attr_string(h, g, "ortho", ss_ortho_name(sp->ortho));
+	r |= ss_h5out_attr_string(h, g, "last", sp->last_from_trace ? "trace" : "qr");
+	r |= ss_h5out_attr_long(h, g, "n_blocks", (long)sp->n_blocks);
+	r |= ss_h5out_attr_double(h, g, "z", sp->z);
+	r |= ss_h5out_attr_string(h, g, "attractor_search", job->attractor ? "auto" : "off");
+	r |= ss_h5out_attr_string(h, g, "attractor_meaning", "per point: 0 time average, 1 stable "
 			       "fixed point (eigenvalues), 2 stable periodic orbit (Floquet), -1 "
 			       "failed; stderr then holds the error bars (lyapunov --attractor auto)");
 	if (job->attractor) {
-		r |= h5out_attr_double(h, g, "orbit_rtol", job->orbit_rtol);
-		r |= h5out_attr_long(h, g, "max_period", job->max_period);
-		r |= h5out_attr_double(h, g, "quiet_time", job->quiet_time);
+		r |= ss_h5out_attr_double(h, g, "orbit_rtol", job->orbit_rtol);
+		r |= ss_h5out_attr_long(h, g, "max_period", job->max_period);
+		r |= ss_h5out_attr_double(h, g, "quiet_time", job->quiet_time);
 	}
-	r |= h5out_attr_string(h, g, "point_order", "p1 major: point (i, j) is p1[i], p2[j]");
-	r |= h5out_attr_string(h, g, "kind_codes", "-1 failed, 0 fixed point, 1 periodic, "
+	r |= ss_h5out_attr_string(h, g, "point_order", "p1 major: point (i, j) is p1[i], p2[j]");
+	r |= ss_h5out_attr_string(h, g, "kind_codes", "-1 failed, 0 fixed point, 1 periodic, "
 			       "2 quasi-periodic, 3 chaotic, 4 hyper-chaotic");
-	r |= h5out_attr_string(h, g, "status_codes", "0 complete, < 0 solver failure "
+	r |= ss_h5out_attr_string(h, g, "status_codes", "0 complete, < 0 solver failure "
 			       "(ss_status_name; the counts are -1, the numbers NaN)");
-	r |= h5out_attr_string(h, g, "failures", c->failures);
+	r |= ss_h5out_attr_string(h, g, "failures", c->failures);
 	return run_commit(h, r, "-o", out);
 }
 
@@ -784,14 +784,14 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		goto out;
 	}
 	char err[1024];
-	ctx.j = journal_open_records(jpath, header, np, REC_LEN(k), resume, load, &ctx, err,
+	ctx.j = ss_journal_open_records(jpath, header, np, REC_LEN(k), resume, load, &ctx, err,
 				     sizeof err);
 	if (!ctx.j) {
 		code = sweep_journal_failed(err);
 		goto out;
 	}
 	if (dist_size() > 1)   /* the appends of every rank: group commit (journal.h) */
-		journal_set_sync_interval(ctx.j, 1.0);
+		ss_journal_set_sync_interval(ctx.j, 1.0);
 	ctx.total_todo = sweep_todo(ctx.done, np, todo);
 	sweep_journal_opened("lyapunov-sweep", "points", ctx.j, jpath, np, ctx.total_todo, resume,
 			     quiet);
@@ -814,7 +814,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		goto out;
 	}
 	code = write_result(out, &ctx, (int)threads, command_line);
-	journal_close(ctx.j, code == EXIT_OK);
+	ss_journal_close(ctx.j, code == EXIT_OK);
 	ctx.j = NULL;
 	if (code == EXIT_OK) {
 		double cpu = 0;
@@ -830,7 +830,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 			code = EXIT_SOLVER;
 	}
 out:
-	journal_close(ctx.j, 0);
+	ss_journal_close(ctx.j, 0);
 	free_ctx(&ctx);
 	free(todo);
 	free(header);

@@ -13,7 +13,7 @@
 
 #include "cmds.h"
 #include "common.h"
-#include "h5out.h"
+#include "stickslip/ss_io.h"
 #include "opts.h"
 #include "run.h"
 
@@ -98,7 +98,7 @@ direction_name(int dir)
 }
 
 typedef struct {
-	h5series *t, *y;
+	ss_h5series *t, *y;
 	double wall0, next_report, t_max;
 	long need;
 	int progress;
@@ -111,7 +111,7 @@ keep_crossing(long k, double t, const double y[], void *data)
 	(void)k;
 	if (run_interrupted())
 		return EXIT_INTERRUPT;
-	return h5series_append(c->t, &t) || h5series_append(c->y, y) ? EXIT_OUTPUT : 0;
+	return ss_h5series_append(c->t, &t) || ss_h5series_append(c->y, y) ? EXIT_OUTPUT : 0;
 }
 
 static int
@@ -179,23 +179,23 @@ cmd_section(int argc, char **argv, const char *command_line)
 		return EXIT_USAGE;
 	}
 	run_install_signals();
-	h5out *h = h5out_create(out, err, sizeof err);
+	ss_h5out *h = ss_h5out_create(out, err, sizeof err);
 	if (!h) {
 		opts_error("-o %s: %s", out, err);
 		ss_stepper_free(s);
 		return EXIT_OUTPUT;
 	}
 	sec_ctx ctx = { 0 };
-	ctx.t = h5out_series(h, "/section/t", 1, (size_t)keep);
-	ctx.y = h5out_series(h, "/section/y", SS_MODEL_DIM, (size_t)keep);
+	ctx.t = ss_h5out_series(h, "/section/t", 1, (size_t)keep);
+	ctx.y = ss_h5out_series(h, "/section/y", SS_MODEL_DIM, (size_t)keep);
 	ctx.wall0 = run_wall_seconds();
 	ctx.need = skip + keep;
 	ctx.t_max = t_max;
 	ctx.progress = !quiet && isatty(STDERR_FILENO);
 	int code = EXIT_OK;
 	if (!ctx.t || !ctx.y
-	    || h5out_attr_strings(h, "/section/y", "columns", ss_cli_columns, SS_MODEL_DIM)) {
-		opts_error("-o %s: %s", out, h5out_error(h));
+	    || ss_h5out_attr_strings(h, "/section/y", "columns", ss_cli_columns, SS_MODEL_DIM)) {
+		opts_error("-o %s: %s", out, ss_h5out_error(h));
 		code = EXIT_OUTPUT;
 	}
 	ss_section_spec spec = { ss_event_component, dir, &comp, skip, keep, t_max, 0,
@@ -210,32 +210,32 @@ cmd_section(int argc, char **argv, const char *command_line)
 		opts_error("interrupted; no output written");
 		code = EXIT_INTERRUPT;
 	} else if (st == EXIT_OUTPUT) {
-		opts_error("-o %s: %s", out, h5out_error(h));
+		opts_error("-o %s: %s", out, ss_h5out_error(h));
 		code = EXIT_OUTPUT;
 	} else if (st < 0) {
 		opts_error("%s (%s)", ss_stepper_error(s), ss_status_name(st));
 		code = EXIT_SOLVER;
 	}
 	if (code != EXIT_OK) {
-		h5out_abort(h);
+		ss_h5out_abort(h);
 		ss_stepper_free(s);
 		return code;
 	}
 	ss_stepper_stats stats;
 	ss_stepper_get_stats(s, &stats);
 	ss_stepper_free(s);
-	int r = run_write_provenance(h, "section", &cs.params, cs.type, &cs.cfg, command_line);
-	r |= run_write_stats(h, &stats, cpu);
-	r |= h5out_attr_string(h, "/section", "variable", ss_cli_columns[comp]);
-	r |= h5out_attr_string(h, "/section", "direction", direction_name(dir));
-	r |= h5out_attr_long(h, "/section", "skip", skip);
-	r |= h5out_attr_long(h, "/section", "keep", keep);
-	r |= h5out_attr_double(h, "/section", "max_time", t_max);
-	r |= h5out_attr_long(h, "/section", "found", res.found);
-	r |= h5out_attr_long(h, "/section", "kept", res.kept);
-	r |= h5out_attr_double(h, "/section", "t_reached", res.t_reached);
-	r |= h5out_attr_string(h, "/section", "status", st == SS_SECTION_SHORT ? "short" : "complete");
-	r |= h5out_attr_doubles(h, "/", "y0", cs.y0, SS_MODEL_DIM);
+	int r = ss_io_write_provenance(h, "section", &cs.params, cs.type, &cs.cfg, command_line);
+	r |= ss_io_write_stats(h, &stats, cpu);
+	r |= ss_h5out_attr_string(h, "/section", "variable", ss_cli_columns[comp]);
+	r |= ss_h5out_attr_string(h, "/section", "direction", direction_name(dir));
+	r |= ss_h5out_attr_long(h, "/section", "skip", skip);
+	r |= ss_h5out_attr_long(h, "/section", "keep", keep);
+	r |= ss_h5out_attr_double(h, "/section", "max_time", t_max);
+	r |= ss_h5out_attr_long(h, "/section", "found", res.found);
+	r |= ss_h5out_attr_long(h, "/section", "kept", res.kept);
+	r |= ss_h5out_attr_double(h, "/section", "t_reached", res.t_reached);
+	r |= ss_h5out_attr_string(h, "/section", "status", st == SS_SECTION_SHORT ? "short" : "complete");
+	r |= ss_h5out_attr_doubles(h, "/", "y0", cs.y0, SS_MODEL_DIM);
 	if (run_commit(h, r, "-o", out) != EXIT_OK)
 		return EXIT_OUTPUT;
 	if (st == SS_SECTION_SHORT)

@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include "stickslip/stickslip.h"
 
-struct h5out;
+struct ss_h5out;
 
 /* The method as the user names it, and the stepper types behind it: the
  * transient runs on `base`, the tangent system on `ext`. */
@@ -81,14 +81,14 @@ void lyap_orbit_settings(const lyap_job *job, ss_orbit_spec *sp, ss_stepper_conf
  * SS_ORBIT_NONE; *cpu its CPU seconds. */
 int lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu);
 void lyap_orbit_print(FILE *f, const lyap_job *job, const ss_orbit_result *r, double cpu);
-int lyap_orbit_write(struct h5out *h, const char *group, const lyap_job *job,
+int lyap_orbit_write(struct ss_h5out *h, const char *group, const lyap_job *job,
 		     const ss_orbit_result *r);
 
 /* The readable table. */
 void lyap_print(FILE *f, const lyap_job *job, const ss_lyap_result *r, double cpu);
 
 /* The result as datasets and attributes under `group` ("/lyapunov"). */
-int lyap_write(struct h5out *h, const char *group, const lyap_job *job,
+int lyap_write(struct ss_h5out *h, const char *group, const lyap_job *job,
 	       const ss_lyap_result *r);
 
 /* The Table 1 scene of `stickslip reproduce` (table1_scene.c): DIR/table1.h5;

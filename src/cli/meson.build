@@ -3,11 +3,11 @@
 dist_src = mpi.found() ? ['../parallel/mpi_sweep.c'] : ['../parallel/dist_local.c']
 
 stickslip_exe = executable('stickslip',
-  'main.c', 'opts.c', 'common.c', '../io/h5out.c', 'run.c', 'cmd_trajectory.c', 'cmd_reproduce.c',
-  'cmd_section.c', 'cmd_bifurcation.c', '../io/journal.c',
+  'main.c', 'opts.c', 'common.c', 'run.c', 'cmd_trajectory.c', 'cmd_reproduce.c',
+  'cmd_section.c', 'cmd_bifurcation.c',
   'cmd_lyapunov.c', 'cmd_fixed_point.c', 'table1_scene.c',
   '../parallel/farm.c', 'cmd_lyapunov_sweep.c', 'sweep_cli.c', dist_src,
   c_args: ['-DSS_DEFAULT_PYTHON="' + python_prog.full_path() + '"'],
-  include_directories: include_directories('..', '.', '../io', '../parallel'),
-  dependencies: [stickslip_dep, hdf5, dependency('threads'), mpi],
+  include_directories: include_directories('..', '.', '../parallel'),
+  dependencies: [stickslip_dep, dependency('threads'), mpi],
   install: true)

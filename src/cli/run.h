@@ -26,20 +26,15 @@ int run_interrupted(void);
  * EXIT_INTERRUPT) after printing any error. */
 int run_trajectory(const traj_job *job);
 
-/* Common root attributes of every output file: version, command line,
- * creation time, every model parameter, the method and its settings. */
-struct h5out;
-int run_write_provenance(struct h5out *h, const char *kind, const ss_params *p,
-			 const ss_stepper_type *type, const ss_stepper_config *cfg,
-			 const char *command_line);
-int run_write_stats(struct h5out *h, const ss_stepper_stats *st, double cpu_s);
+/* The root attributes of every file: ss_io_write_provenance (ss_io.h). */
+struct ss_h5out;
 
 /* The end of every output file: when failed (a write into h went wrong)
- * h5out_abort(h), else h5out_commit(h); either failure is one message,
+ * ss_h5out_abort(h), else ss_h5out_commit(h); either failure is one message,
  * "OPT PATH: why" ("PATH: why" when opt is NULL: a path the program chose),
  * and EXIT_OUTPUT.  EXIT_OK when PATH is in place.  h is freed in every
  * case. */
-int run_commit(struct h5out *h, int failed, const char *opt, const char *path);
+int run_commit(struct ss_h5out *h, int failed, const char *opt, const char *path);
 
 /* The output path given as opt (-o), before any work: EXIT_OK when it may
  * be written (h5out.h's contract), else, after "OPT 'PATH': why",

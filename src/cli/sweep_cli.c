@@ -6,7 +6,7 @@
 #include <unistd.h>
 
 #include "dist.h"
-#include "journal.h"
+#include "stickslip/ss_journal.h"
 #include "opts.h"
 #include "run.h"
 #include "sweep_cli.h"
@@ -90,12 +90,12 @@ sweep_journal_failed(const char *err)
 }
 
 void
-sweep_journal_opened(const char *command, const char *unit, const journal *j, const char *path,
+sweep_journal_opened(const char *command, const char *unit, const ss_journal *j, const char *path,
 		     size_t n, size_t todo, int resume, int quiet)
 {
 	if (!resume)
 		return;
-	size_t bad = journal_damaged(j), torn = journal_torn_bytes(j);
+	size_t bad = ss_journal_damaged(j), torn = ss_journal_torn_bytes(j);
 	if (bad)
 		fprintf(stderr, "%s: %zu damaged record%s in %s skipped (the file is repaired); "
 			"their %s are computed again\n", command, bad, bad == 1 ? "" : "s", path,
@@ -105,7 +105,7 @@ sweep_journal_opened(const char *command, const char *unit, const journal *j, co
 			"from %s\n", command, torn, path);
 	if (!quiet)
 		fprintf(stderr, "%s: resumed %zu of %zu %s from the journal %s; computing %zu\n",
-			command, journal_loaded(j), n, unit, path, todo);
+			command, ss_journal_loaded(j), n, unit, path, todo);
 }
 
 size_t

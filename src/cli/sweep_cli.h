@@ -29,14 +29,14 @@ int sweep_check_output(const char *out);
 /* The journal of the output out: "OUT.partial"; transfer full, NULL when
  * out of memory. */
 char *sweep_journal_path(const char *out);
-/* journal_open*() failed with err: the message, and the exit code. */
+/* ss_journal_open*() failed with err: the message, and the exit code. */
 int sweep_journal_failed(const char *err);
-/* After journal_open*() with --resume (`resume`): on stderr "COMMAND:
+/* After ss_journal_open*() with --resume (`resume`): on stderr "COMMAND:
  * resumed K of N UNIT from the journal PATH; computing M" (unless quiet),
  * and, even when quiet, how many records were damaged (their values are
  * among the M); a torn last record cut off is said unless quiet. */
-struct journal;
-void sweep_journal_opened(const char *command, const char *unit, const struct journal *j,
+struct ss_journal;
+void sweep_journal_opened(const char *command, const char *unit, const struct ss_journal *j,
 			  const char *path, size_t n, size_t todo, int resume, int quiet);
 /* todo[i] = !done[i] over the n values; returns how many are to do. */
 size_t sweep_todo(const unsigned char *done, size_t n, unsigned char *todo);

@@ -46,7 +46,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "h5out.h"
+#include "stickslip/ss_io.h"
 #include "lyap_cli.h"
 #include "opts.h"
 #include "run.h"
@@ -248,7 +248,7 @@ static int
 write_file(const scene_state *s, const char *path, const char *command_line)
 {
 	char err[1024];
-	h5out *h = h5out_create(path, err, sizeof err);
+	ss_h5out *h = ss_h5out_create(path, err, sizeof err);
 	if (!h) {
 		opts_error("%s: %s", path, err);
 		return EXIT_OUTPUT;
@@ -345,45 +345,45 @@ write_file(const scene_state *s, const char *path, const char *command_line)
 	}
 	size_t d2[2] = { NROWS, NE };
 	int e = 0;
-	e |= h5out_attr_string(h, "/", "kind", "table1");
-	e |= h5out_attr_string(h, "/", "stickslip_version", ss_version());
-	e |= h5out_attr_string(h, "/", "command_line", command_line);
-	e |= h5out_dataset(h, "/table1/v0", v0, NROWS);
-	e |= h5out_attr_strings(h, "/table1/v0", "verdict", rowv_p, NROWS);
-	e |= h5out_attr_strings(h, "/table1/v0", "classification", cls_p, NROWS);
-	e |= h5out_attr_strings(h, "/table1/v0", "paper_claim", claim_p, NROWS);
-	e |= h5out_dataset_nd(h, "/table1/published", 2, d2, pub);
-	e |= h5out_dataset_nd(h, "/table1/published_decimals", 2, d2, dec);
-	e |= h5out_dataset_nd(h, "/table1/exponents", 2, d2, ex);
-	e |= h5out_dataset_nd(h, "/table1/stderr", 2, d2, se);
-	e |= h5out_dataset_nd(h, "/table1/zero_band", 2, d2, band);
-	e |= h5out_dataset_nd(h, "/table1/deviation_sigma", 2, d2, dev);
-	e |= h5out_dataset_nd(h, "/table1/verdict", 2, d2, verd);
-	e |= h5out_dataset(h, "/table1/mean_divergence", div, NROWS);
-	e |= h5out_dataset_nd(h, "/table1/fixed_point_eig_re", 2, d2, fpre);
-	e |= h5out_dataset_nd(h, "/table1/fixed_point_eig_im", 2, d2, fpim);
-	e |= h5out_dataset(h, "/table1/lambda8_qr", l8qr, NROWS);
-	e |= h5out_dataset(h, "/table1/lambda8_single", l8s, NROWS);
-	e |= h5out_dataset(h, "/table1/lambda8_single_stderr", l8s_se, NROWS);
-	e |= h5out_dataset(h, "/table1/lambda8_single_verdict", l8s_verd, NROWS);
-	e |= h5out_dataset(h, "/table1/n_positive", npos, NROWS);
-	e |= h5out_dataset(h, "/table1/kaplan_yorke_dimension", ky, NROWS);
-	e |= h5out_dataset(h, "/table1/t_total", tt, NROWS);
-	e |= h5out_dataset(h, "/table1/t_transient", ttr, NROWS);
-	e |= h5out_dataset(h, "/table1/cpu_seconds", cpu, NROWS);
-	e |= h5out_attr_strings(h, "/table1/verdict", "names", verdict_names, 3);
-	e |= h5out_dataset(h, "/table1/attractor_kind", akind, NROWS);
+	e |= ss_h5out_attr_string(h, "/", "kind", "table1");
+	e |= ss_h5out_attr_string(h, "/", "stickslip_version", ss_version());
+	e |= ss_h5out_attr_string(h, "/", "command_line", command_line);
+	e |= ss_h5out_dataset(h, "/table1/v0", v0, NROWS);
+	e |= ss_h5out_attr_strings(h, "/table1/v0", "verdict", rowv_p, NROWS);
+	e |= ss_h5out_attr_strings(h, "/table1/v0", "classification", cls_p, NROWS);
+	e |= ss_h5out_attr_strings(h, "/table1/v0", "paper_claim", claim_p, NROWS);
+	e |= ss_h5out_dataset_nd(h, "/table1/published", 2, d2, pub);
+	e |= ss_h5out_dataset_nd(h, "/table1/published_decimals", 2, d2, dec);
+	e |= ss_h5out_dataset_nd(h, "/table1/exponents", 2, d2, ex);
+	e |= ss_h5out_dataset_nd(h, "/table1/stderr", 2, d2, se);
+	e |= ss_h5out_dataset_nd(h, "/table1/zero_band", 2, d2, band);
+	e |= ss_h5out_dataset_nd(h, "/table1/deviation_sigma", 2, d2, dev);
+	e |= ss_h5out_dataset_nd(h, "/table1/verdict", 2, d2, verd);
+	e |= ss_h5out_dataset(h, "/table1/mean_divergence", div, NROWS);
+	e |= ss_h5out_dataset_nd(h, "/table1/fixed_point_eig_re", 2, d2, fpre);
+	e |= ss_h5out_dataset_nd(h, "/table1/fixed_point_eig_im", 2, d2, fpim);
+	e |= ss_h5out_dataset(h, "/table1/lambda8_qr", l8qr, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/lambda8_single", l8s, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/lambda8_single_stderr", l8s_se, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/lambda8_single_verdict", l8s_verd, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/n_positive", npos, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/kaplan_yorke_dimension", ky, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/t_total", tt, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/t_transient", ttr, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/cpu_seconds", cpu, NROWS);
+	e |= ss_h5out_attr_strings(h, "/table1/verdict", "names", verdict_names, 3);
+	e |= ss_h5out_dataset(h, "/table1/attractor_kind", akind, NROWS);
 	static const char *const kind_meaning[] = {
 		"0: none found (time average only), 1: stable fixed point, 2: stable periodic "
 		"orbit (ss_orbit.h; `lyapunov --attractor auto`)"
 	};
-	e |= h5out_attr_strings(h, "/table1/attractor_kind", "meaning", kind_meaning, 1);
-	e |= h5out_dataset_nd(h, "/table1/attractor_exponents", 2, d2, aex);
-	e |= h5out_dataset_nd(h, "/table1/attractor_error", 2, d2, aerr);
-	e |= h5out_dataset(h, "/table1/attractor_period", aper, NROWS);
-	e |= h5out_dataset(h, "/table1/attractor_crossings", across, NROWS);
-	e |= h5out_dataset(h, "/table1/attractor_t_found", afound, NROWS);
-	e |= h5out_dataset(h, "/table1/attractor_cpu_seconds", acpu, NROWS);
+	e |= ss_h5out_attr_strings(h, "/table1/attractor_kind", "meaning", kind_meaning, 1);
+	e |= ss_h5out_dataset_nd(h, "/table1/attractor_exponents", 2, d2, aex);
+	e |= ss_h5out_dataset_nd(h, "/table1/attractor_error", 2, d2, aerr);
+	e |= ss_h5out_dataset(h, "/table1/attractor_period", aper, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/attractor_crossings", across, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/attractor_t_found", afound, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/attractor_cpu_seconds", acpu, NROWS);
 	lyap_job j0, j1;
 	make_job(s, 0, 0, &j0);
 	make_job(s, 0, 1, &j1);
@@ -395,15 +395,15 @@ write_file(const scene_state *s, const char *path, const char *command_line)
 		snprintf(settings, sizeof settings, "cvode (block solver) rtol = %g atol = %g, cgs "
 			 "every %g, 7 vectors + sum rule, T = 1e4 (5e4 at V0 = 0.03)", j0.cfg.rtol,
 			 j0.cfg.atol, j0.spec.dt_ortho);
-	e |= h5out_attr_string(h, "/table1", "settings", settings);
-	e |= h5out_attr_string(h, "/table1", "scale", s->paper ? "paper" : "quick");
-	e |= h5out_attr_string(h, "/table1", "units", "exponents, stderr, zero_band, "
+	e |= ss_h5out_attr_string(h, "/table1", "settings", settings);
+	e |= ss_h5out_attr_string(h, "/table1", "scale", s->paper ? "paper" : "quick");
+	e |= ss_h5out_attr_string(h, "/table1", "units", "exponents, stderr, zero_band, "
 			       "mean_divergence, lambda8_*: natural log per unit of tau; published: "
 			       "as printed (log2 per unit of tau, see README)");
-	e |= h5out_attr_double(h, "/table1", "single_t_total", j1.spec.t_total);
-	e |= h5out_attr_double(h, "/table1", "single_t_transient", j1.spec.t_transient);
-	e |= h5out_attr_double(h, "/table1", "z", j0.spec.z);
-	e |= h5out_attr_double(h, "/table1", "close_units", 5);
+	e |= ss_h5out_attr_double(h, "/table1", "single_t_total", j1.spec.t_total);
+	e |= ss_h5out_attr_double(h, "/table1", "single_t_transient", j1.spec.t_transient);
+	e |= ss_h5out_attr_double(h, "/table1", "z", j0.spec.z);
+	e |= ss_h5out_attr_double(h, "/table1", "close_units", 5);
 	return run_commit(h, e, NULL, path);
 }
 

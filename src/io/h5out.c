@@ -1,4 +1,4 @@
-/* h5out.c -- see h5out.h. */
+/* h5out.c -- see ss_io.h. */
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -10,7 +10,7 @@
 
 #include <hdf5.h>
 
-#include "h5out.h"
+#include "stickslip/ss_io.h"
 
 /* Rows per chunk and per write: 4096 rows x 8 doubles = 256 KiB, large
  * enough to amortise the HDF5 call, small enough to stay in cache. */
@@ -18,8 +18,8 @@
 
 #define MAX_SERIES 16
 
-struct h5series {
-	h5out *owner;
+struct ss_h5series {
+	ss_h5out *owner;
 	hid_t dset;
 	size_t ncols;
 	hsize_t rows;        /* rows written to the file */
@@ -28,17 +28,17 @@ struct h5series {
 	char name[128];      /* dataset path, for messages */
 };
 
-struct h5out {
+struct ss_h5out {
 	hid_t file;
 	char *path, *tmp;
 	char err[512];
-	h5series series[MAX_SERIES];
+	ss_h5series series[MAX_SERIES];
 	size_t nseries;
 	int failed;
 };
 
 static int
-fail(h5out *h, const char *what, const char *name)
+fail(ss_h5out *h, const char *what, const char *name)
 {
 	/* errno from the failing write(2), when HDF5 left it: "No space left
 	 * on device", "File too large", ... */
@@ -92,7 +92,7 @@ name_max(const char *dir)
 static char *
 resolve(const char *path, char *err, size_t len, int *kind)
 {
-	*kind = H5OUT_CANNOT_WRITE;
+	*kind = SS_H5OUT_CANNOT_WRITE;
 	char *cur = strdup(path);
 	for (int hop = 0; cur; hop++) {
 		struct stat st;
@@ -100,7 +100,7 @@ resolve(const char *path, char *err, size_t len, int *kind)
 			if (errno == ENOENT || errno == ENAMETOOLONG)
 				return cur;   /* a new name (or too long): check_resolved says */
 			if (errno == ELOOP || errno == ENAMETOOLONG || errno == ENOTDIR)
-				*kind = H5OUT_BAD_NAME;
+				*kind = SS_H5OUT_BAD_NAME;
 			snprintf(err, len, "cannot look up '%s': %s", cur, strerror(errno));
 			free(cur);
 			return NULL;
@@ -111,7 +111,7 @@ resolve(const char *path, char *err, size_t len, int *kind)
 		ssize_t n = hop < MAX_LINKS ? readlink(cur, target, sizeof target - 1) : -1;
 		if (n < 0) {
 			if (hop >= MAX_LINKS)
-				*kind = H5OUT_BAD_NAME;
+				*kind = SS_H5OUT_BAD_NAME;
 			snprintf(err, len, "cannot follow the symbolic link '%s': %s", cur,
 				 strerror(hop < MAX_LINKS ? errno : ELOOP));
 			free(cur);
@@ -144,39 +144,39 @@ check_resolved(const char *p, char *err, size_t len)
 	if (stat(p, &st) == 0) {
 		if (S_ISDIR(st.st_mode)) {
 			snprintf(err, len, "'%s' is a directory; expected a file name", p);
-			return H5OUT_BAD_NAME;
+			return SS_H5OUT_BAD_NAME;
 		}
 		if (!S_ISREG(st.st_mode)) {
 			snprintf(err, len, "'%s' exists and is %s, not a regular file; refusing to "
 				 "replace it", p, file_type(st.st_mode));
-			return H5OUT_BAD_NAME;
+			return SS_H5OUT_BAD_NAME;
 		}
 	} else if (errno != ENOENT && errno != ENAMETOOLONG) {
 		int e = errno;
 		snprintf(err, len, "cannot look up '%s': %s", p, strerror(e));
-		return e == ENOTDIR || e == ENAMETOOLONG || e == ELOOP ? H5OUT_BAD_NAME
-								       : H5OUT_CANNOT_WRITE;
+		return e == ENOTDIR || e == ENAMETOOLONG || e == ELOOP ? SS_H5OUT_BAD_NAME
+								       : SS_H5OUT_CANNOT_WRITE;
 	}
 	const char *base = base_of(p);
 	if (!*base) {
 		snprintf(err, len, "'%s' names a directory; expected a file name", p);
-		return H5OUT_BAD_NAME;
+		return SS_H5OUT_BAD_NAME;
 	}
 	char *dir = dir_of(p);
 	if (!dir) {
 		snprintf(err, len, "out of memory");
-		return H5OUT_CANNOT_WRITE;
+		return SS_H5OUT_CANNOT_WRITE;
 	}
-	int r = H5OUT_CANNOT_WRITE;
+	int r = SS_H5OUT_CANNOT_WRITE;
 	if (stat(dir, &st) != 0)
 		snprintf(err, len, "directory '%s': %s", dir, strerror(errno));
 	else if (!S_ISDIR(st.st_mode)) {
 		snprintf(err, len, "'%s' is not a directory", dir);
-		r = H5OUT_BAD_NAME;
+		r = SS_H5OUT_BAD_NAME;
 	} else if (strlen(base) > name_max(dir)) {
 		snprintf(err, len, "the file name is %zu bytes, more than the %zu its file system "
 			 "takes (%s)", strlen(base), name_max(dir), strerror(ENAMETOOLONG));
-		r = H5OUT_BAD_NAME;
+		r = SS_H5OUT_BAD_NAME;
 	} else if (access(dir, W_OK | X_OK) != 0)
 		snprintf(err, len, "cannot write in directory '%s': %s", dir, strerror(errno));
 	else
@@ -186,11 +186,11 @@ check_resolved(const char *p, char *err, size_t len)
 }
 
 int
-h5out_check_path(const char *path, char *err, size_t len)
+ss_h5out_check_path(const char *path, char *err, size_t len)
 {
 	if (!*path) {
 		snprintf(err, len, "the file name is empty");
-		return H5OUT_BAD_NAME;
+		return SS_H5OUT_BAD_NAME;
 	}
 	int kind;
 	char *p = resolve(path, err, len, &kind);
@@ -226,8 +226,8 @@ tmp_name(const char *p)
 	return t;
 }
 
-h5out *
-h5out_create(const char *path, char *err, size_t len)
+ss_h5out *
+ss_h5out_create(const char *path, char *err, size_t len)
 {
 	/* HDF5 1.10.8 crashes in its atexit handler (H5F__close_cb) when a file
 	 * whose close failed on a full disk is still registered; the files are
@@ -235,9 +235,9 @@ h5out_create(const char *path, char *err, size_t len)
 	 * come before the first call that initialises the library. */
 	H5dont_atexit();
 	H5Eset_auto2(H5E_DEFAULT, NULL, NULL);   /* our messages, not HDF5's stack */
-	if (h5out_check_path(path, err, len) != 0)
+	if (ss_h5out_check_path(path, err, len) != 0)
 		return NULL;
-	h5out *h = calloc(1, sizeof *h);
+	ss_h5out *h = calloc(1, sizeof *h);
 	int kind;
 	if (!h || !(h->path = resolve(path, err, len, &kind)) || !(h->tmp = tmp_name(h->path))) {
 		if (h)
@@ -286,19 +286,19 @@ sync_path(const char *path, int directory)
 }
 
 const char *
-h5out_error(const h5out *h)
+ss_h5out_error(const ss_h5out *h)
 {
 	return h->err;
 }
 
 const char *
-h5out_tmp_path(const h5out *h)
+ss_h5out_tmp_path(const ss_h5out *h)
 {
 	return h->tmp;
 }
 
 static int
-flush_series(h5series *s)
+flush_series(ss_h5series *s)
 {
 	errno = 0;   /* so that fail() reports only this call's errno */
 	if (s->nbuf == 0)
@@ -323,7 +323,7 @@ flush_series(h5series *s)
 }
 
 static void
-close_all(h5out *h)
+close_all(ss_h5out *h)
 {
 	for (size_t i = 0; i < h->nseries; i++) {
 		H5Dclose(h->series[i].dset);
@@ -333,7 +333,7 @@ close_all(h5out *h)
 }
 
 static void
-destroy(h5out *h)
+destroy(ss_h5out *h)
 {
 	free(h->path);
 	free(h->tmp);
@@ -341,7 +341,7 @@ destroy(h5out *h)
 }
 
 int
-h5out_commit(h5out *h, char *err, size_t len)
+ss_h5out_commit(ss_h5out *h, char *err, size_t len)
 {
 	int bad = h->failed;
 	for (size_t i = 0; i < h->nseries && !bad; i++)
@@ -379,7 +379,7 @@ h5out_commit(h5out *h, char *err, size_t len)
 }
 
 void
-h5out_abort(h5out *h)
+ss_h5out_abort(ss_h5out *h)
 {
 	if (!h)
 		return;
@@ -391,7 +391,7 @@ h5out_abort(h5out *h)
 
 /* Open the group at path, creating it and its parents when missing. */
 static hid_t
-open_group(h5out *h, const char *path)
+open_group(ss_h5out *h, const char *path)
 {
 	errno = 0;   /* so that fail() reports only this call's errno */
 	if (strcmp(path, "/") == 0)
@@ -406,7 +406,7 @@ open_group(h5out *h, const char *path)
 }
 
 static int
-put_attr(h5out *h, hid_t obj, const char *name, hid_t type, hid_t space, const void *v)
+put_attr(ss_h5out *h, hid_t obj, const char *name, hid_t type, hid_t space, const void *v)
 {
 	errno = 0;   /* so that fail() reports only this call's errno */
 	if (H5Aexists(obj, name) > 0)
@@ -419,7 +419,7 @@ put_attr(h5out *h, hid_t obj, const char *name, hid_t type, hid_t space, const v
 }
 
 static int
-group_attr(h5out *h, const char *group, const char *name, hid_t type, hsize_t n,
+group_attr(ss_h5out *h, const char *group, const char *name, hid_t type, hsize_t n,
 	   const void *v)
 {
 	hid_t g = open_group(h, group);
@@ -447,26 +447,26 @@ fixed_utf8(size_t size)
 }
 
 int
-h5out_attr_double(h5out *h, const char *group, const char *name, double v)
+ss_h5out_attr_double(ss_h5out *h, const char *group, const char *name, double v)
 {
 	return group_attr(h, group, name, H5T_NATIVE_DOUBLE, 0, &v);
 }
 
 int
-h5out_attr_long(h5out *h, const char *group, const char *name, long v)
+ss_h5out_attr_long(ss_h5out *h, const char *group, const char *name, long v)
 {
 	return group_attr(h, group, name, H5T_NATIVE_LONG, 0, &v);
 }
 
 int
-h5out_attr_doubles(h5out *h, const char *group, const char *name, const double *v,
+ss_h5out_attr_doubles(ss_h5out *h, const char *group, const char *name, const double *v,
 		   size_t n)
 {
 	return group_attr(h, group, name, H5T_NATIVE_DOUBLE, n, v);
 }
 
 int
-h5out_attr_string(h5out *h, const char *group, const char *name, const char *v)
+ss_h5out_attr_string(ss_h5out *h, const char *group, const char *name, const char *v)
 {
 	hid_t t = fixed_utf8(strlen(v) + 1);
 	int r = group_attr(h, group, name, t, 0, v);
@@ -475,7 +475,7 @@ h5out_attr_string(h5out *h, const char *group, const char *name, const char *v)
 }
 
 int
-h5out_attr_strings(h5out *h, const char *dset, const char *name, const char *const *v,
+ss_h5out_attr_strings(ss_h5out *h, const char *dset, const char *name, const char *const *v,
 		   size_t n)
 {
 	hid_t d = H5Dopen2(h->file, dset, H5P_DEFAULT);
@@ -513,7 +513,7 @@ h5out_attr_strings(h5out *h, const char *dset, const char *name, const char *con
  * it fits CHUNK_BYTES.  A dataset with a zero dimension and no unlimited
  * one has no chunk to hold and is written contiguous (it holds nothing). */
 static hid_t
-create_dataset(h5out *h, const char *path, hid_t type, int rank, const hsize_t *dims,
+create_dataset(ss_h5out *h, const char *path, hid_t type, int rank, const hsize_t *dims,
 	       const hsize_t *maxdims, const hsize_t *chunk)
 {
 	errno = 0;   /* so that fail() reports only this call's errno */
@@ -545,8 +545,8 @@ create_dataset(h5out *h, const char *path, hid_t type, int rank, const hsize_t *
 	return d;
 }
 
-h5series *
-h5out_series(h5out *h, const char *path, size_t ncols, size_t rows_hint)
+ss_h5series *
+ss_h5out_series(ss_h5out *h, const char *path, size_t ncols, size_t rows_hint)
 {
 	if (h->nseries == MAX_SERIES) {
 		fail(h, "create (too many series)", path);
@@ -561,7 +561,7 @@ h5out_series(h5out *h, const char *path, size_t ncols, size_t rows_hint)
 		fail(h, "create dataset", path);
 		return NULL;
 	}
-	h5series *s = &h->series[h->nseries];
+	ss_h5series *s = &h->series[h->nseries];
 	memset(s, 0, sizeof *s);
 	s->owner = h;
 	s->dset = d;
@@ -578,7 +578,7 @@ h5out_series(h5out *h, const char *path, size_t ncols, size_t rows_hint)
 }
 
 int
-h5series_append(h5series *s, const double *row)
+ss_h5series_append(ss_h5series *s, const double *row)
 {
 	memcpy(s->buf + s->nbuf * s->ncols, row, s->ncols * sizeof(double));
 	if (++s->nbuf == BLOCK_ROWS && flush_series(s) < 0)
@@ -587,7 +587,7 @@ h5series_append(h5series *s, const double *row)
 }
 
 int
-h5out_dataset(h5out *h, const char *path, const double *v, size_t n)
+ss_h5out_dataset(ss_h5out *h, const char *path, const double *v, size_t n)
 {
 	hsize_t dims = n;
 	hid_t d = create_dataset(h, path, H5T_IEEE_F64LE, 1, &dims, NULL, NULL);
@@ -599,7 +599,7 @@ h5out_dataset(h5out *h, const char *path, const double *v, size_t n)
 }
 
 int
-h5out_dataset_nd(h5out *h, const char *path, int rank, const size_t *dims, const double *v)
+ss_h5out_dataset_nd(ss_h5out *h, const char *path, int rank, const size_t *dims, const double *v)
 {
 	hsize_t d[3];
 	if (rank < 1 || rank > 3)
@@ -621,13 +621,13 @@ h5out_dataset_nd(h5out *h, const char *path, int rank, const size_t *dims, const
 }
 
 int
-h5out_dataset_long(h5out *h, const char *path, const long *v, size_t n)
+ss_h5out_dataset_long(ss_h5out *h, const char *path, const long *v, size_t n)
 {
-	return h5out_dataset_long_nd(h, path, 1, &n, v);   /* one dimension of n */
+	return ss_h5out_dataset_long_nd(h, path, 1, &n, v);   /* one dimension of n */
 }
 
 int
-h5out_dataset_long_nd(h5out *h, const char *path, int rank, const size_t *dims, const long *v)
+ss_h5out_dataset_long_nd(ss_h5out *h, const char *path, int rank, const size_t *dims, const long *v)
 {
 	hsize_t d[3];
 	if (rank < 1 || rank > 3)

@@ -1,4 +1,4 @@
-/* journal.c -- see journal.h (the file format and its failure contract).
+/* journal.c -- see ss_journal.h (the file format and its failure contract).
  *
  * Checksums are 64-bit FNV-1a (Fowler, Noll & Vo; the offset basis and
  * prime below are its published 64-bit constants): a checksum against
@@ -23,12 +23,12 @@
 #include <gnu/libc-version.h>
 #endif
 
-#include "journal.h"
+#include "stickslip/ss_journal.h"
 
 #define MAGIC_PREFIX "stickslip sweep journal "
 
 /* Headers are a few KiB (the settings, one line each; values as a digest,
- * journal_values_digest).  The bound keeps a damaged length field from
+ * ss_journal_values_digest).  The bound keeps a damaged length field from
  * allocating gigabytes, and is checked when writing too, so that no build
  * writes a header it would refuse to read. */
 #define HEADER_MAX ((size_t)1 << 20)
@@ -42,16 +42,16 @@
  * than a few such races in a row mean something else is wrong. */
 #define OPEN_RETRIES 5
 
-struct journal {
+struct ss_journal {
 	int fd;
 	char *path;
 	size_t n;
-	long keep;            /* journal_open's records; 0 for journal_open_records */
+	long keep;            /* ss_journal_open's records; 0 for ss_journal_open_records */
 	size_t rec_doubles;   /* 8-byte fields per record, checksum included */
 	double *buf;
 	off_t end;            /* the end of the last whole record: appends go here */
 	size_t loaded, damaged, torn;
-	double sync_interval; /* journal_set_sync_interval; 0: every record */
+	double sync_interval; /* ss_journal_set_sync_interval; 0: every record */
 	double last_sync;     /* CLOCK_MONOTONIC seconds */
 	int dirty;            /* written since the last fdatasync */
 };
@@ -82,7 +82,7 @@ fnv1a(const void *p, size_t len)
 }
 
 void
-journal_values_digest(const double *v, size_t n, char *out, size_t len)
+ss_journal_values_digest(const double *v, size_t n, char *out, size_t len)
 {
 	uint64_t h = fnv1a(v, n * sizeof *v);
 	if (n == 0)
@@ -93,25 +93,6 @@ journal_values_digest(const double *v, size_t n, char *out, size_t len)
 }
 
 /* 6 scalars + y_end + t[keep] + y[keep][8]; the checksum comes on top */
-/* The bifurcation's record is the sweep's own (ss_sweep.h). */
-size_t
-journal_sweep_fields(long keep)
-{
-	return ss_sweep_record_len(keep);
-}
-
-void
-journal_sweep_encode(long keep, const ss_sweep_result *r, double *b)
-{
-	ss_sweep_record_encode(keep, r, b);
-}
-
-void
-journal_sweep_decode(long keep, const double *b, ss_sweep_result *r)
-{
-	ss_sweep_record_decode(keep, b, r);
-}
-
 static int
 pwrite_all(int fd, const void *p, size_t len, off_t at)
 {
@@ -150,7 +131,7 @@ pread_all(int fd, void *p, size_t len, off_t at)
 }
 
 static void
-free_journal(journal *j)
+free_journal(ss_journal *j)
 {
 	if (!j)
 		return;
@@ -162,7 +143,7 @@ free_journal(journal *j)
 }
 
 /* The build part of the header, after the first line: what, besides the
- * settings, decides the bits of a result (journal.h).  The record size
+ * settings, decides the bits of a result (ss_journal.h).  The record size
  * comes after the settings (it follows from them). */
 static void
 build_text(char *out, size_t len)
@@ -236,7 +217,7 @@ enum { OPENED, RETRY, FAILED };
  * path (link(2) fails if path exists: the O_EXCL of a name that appears
  * with its header complete).  RETRY: path appeared meanwhile. */
 static int
-create_journal(journal *j, const char *full, size_t hlen, char *err, size_t len)
+create_journal(ss_journal *j, const char *full, size_t hlen, char *err, size_t len)
 {
 	size_t tl = strlen(j->path) + 8;
 	char *tmp = malloc(tl);
@@ -279,9 +260,9 @@ create_journal(journal *j, const char *full, size_t hlen, char *err, size_t len)
 	return OPENED;
 }
 
-/* Is text (len bytes) a header of format JOURNAL_FORMAT?  Else the message. */
+/* Is text (len bytes) a header of format SS_JOURNAL_FORMAT?  Else the message. */
 static int
-check_format(const journal *j, const char *text, size_t tlen, char *err, size_t len)
+check_format(const ss_journal *j, const char *text, size_t tlen, char *err, size_t len)
 {
 	size_t pl = strlen(MAGIC_PREFIX);
 	if (tlen <= pl || memcmp(text, MAGIC_PREFIX, pl) != 0) {
@@ -296,7 +277,7 @@ check_format(const journal *j, const char *text, size_t tlen, char *err, size_t 
 			 "start again", j->path);
 		return -1;
 	}
-	if (format == JOURNAL_FORMAT)
+	if (format == SS_JOURNAL_FORMAT)
 		return 0;
 	char writer[128] = "a build from before journals named their build";
 	const char *v = strstr(text, "\nstickslip = ");
@@ -307,7 +288,7 @@ check_format(const journal *j, const char *text, size_t tlen, char *err, size_t 
 	snprintf(err, len, "'%s' is a sweep journal of format %ld, written by %s; this build "
 		 "(stickslip %s) reads format %d: finish the sweep with the build that wrote it, "
 		 "or remove the file to start again", j->path, format, writer, ss_version(),
-		 JOURNAL_FORMAT);
+		 SS_JOURNAL_FORMAT);
 	return -1;
 }
 
@@ -315,7 +296,7 @@ check_format(const journal *j, const char *text, size_t tlen, char *err, size_t 
  * ones and repeated indices dropped by moving the rest down over them, a
  * torn tail cut off.  0 or -1 with the message. */
 static int
-scan_records(journal *j, off_t at, void (*load)(const double *rec, void *data), void *data,
+scan_records(ss_journal *j, off_t at, void (*load)(const double *rec, void *data), void *data,
 	     char *err, size_t len)
 {
 	struct stat st;
@@ -393,7 +374,7 @@ scan_records(journal *j, off_t at, void (*load)(const double *rec, void *data), 
 /* An existing journal: locked, its header checked, its records read.
  * RETRY: it vanished or was replaced (see OPEN_RETRIES). */
 static int
-open_existing(journal *j, const char *full, size_t hlen, size_t build_lines,
+open_existing(ss_journal *j, const char *full, size_t hlen, size_t build_lines,
 	      void (*load)(const double *rec, void *data), void *data, char *err, size_t len)
 {
 	j->fd = open(j->path, O_RDWR | O_CLOEXEC);
@@ -468,12 +449,12 @@ open_existing(journal *j, const char *full, size_t hlen, size_t build_lines,
 										   : OPENED;
 }
 
-journal *
-journal_open_records(const char *path, const char *header, size_t n, size_t rec_len,
+ss_journal *
+ss_journal_open_records(const char *path, const char *header, size_t n, size_t rec_len,
 		     int resume, void (*load)(const double *rec, void *data), void *data,
 		     char *err, size_t len)
 {
-	journal *j = calloc(1, sizeof *j);
+	ss_journal *j = calloc(1, sizeof *j);
 	char *full = NULL;
 	if (!j || !(j->path = strdup(path))) {
 		snprintf(err, len, "out of memory");
@@ -487,7 +468,7 @@ journal_open_records(const char *path, const char *header, size_t n, size_t rec_
 	char build[1024], record[64];
 	build_text(build, sizeof build);
 	char magic[64];
-	snprintf(magic, sizeof magic, MAGIC_PREFIX "%d\n", JOURNAL_FORMAT);
+	snprintf(magic, sizeof magic, MAGIC_PREFIX "%d\n", SS_JOURNAL_FORMAT);
 	snprintf(record, sizeof record, "record = %zu bytes\n", j->rec_doubles * sizeof(double));
 	size_t hlen = strlen(magic) + strlen(build) + strlen(record) + strlen(header);
 	if (!j->buf || !(full = malloc(hlen + 1))) {
@@ -541,17 +522,17 @@ load_sweep_record(const double *rec, void *data)
 {
 	sweep_loader *l = data;
 	ss_sweep_result r;
-	journal_sweep_decode(l->keep, rec, &r);
+	ss_sweep_record_decode(l->keep, rec, &r);
 	l->load(&r, l->data);
 }
 
-journal *
-journal_open(const char *path, const char *header, size_t n, long keep, int resume,
+ss_journal *
+ss_journal_open(const char *path, const char *header, size_t n, long keep, int resume,
 	     void (*load)(const ss_sweep_result *r, void *data), void *data, char *err,
 	     size_t len)
 {
 	sweep_loader l = { keep, load, data };
-	journal *j = journal_open_records(path, header, n, journal_sweep_fields(keep), resume,
+	ss_journal *j = ss_journal_open_records(path, header, n, ss_sweep_record_len(keep), resume,
 					  load ? load_sweep_record : NULL, &l, err, len);
 	if (j)
 		j->keep = keep;
@@ -559,14 +540,14 @@ journal_open(const char *path, const char *header, size_t n, long keep, int resu
 }
 
 int
-journal_append(journal *j, const ss_sweep_result *r)
+ss_journal_append(ss_journal *j, const ss_sweep_result *r)
 {
-	journal_sweep_encode(j->keep, r, j->buf);
-	return journal_append_record(j, j->buf);
+	ss_sweep_record_encode(j->keep, r, j->buf);
+	return ss_journal_append_record(j, j->buf);
 }
 
 int
-journal_append_record(journal *j, const double *rec)
+ss_journal_append_record(ss_journal *j, const double *rec)
 {
 	double *b = j->buf;
 	if (rec != b)
@@ -582,7 +563,7 @@ journal_append_record(journal *j, const double *rec)
 		return -1;
 	}
 	j->end += (off_t)rec_bytes;
-	if (j->sync_interval > 0) {   /* group commit: see journal_set_sync_interval */
+	if (j->sync_interval > 0) {   /* group commit: see ss_journal_set_sync_interval */
 		double now = monotonic();
 		if (now - j->last_sync < j->sync_interval) {
 			j->dirty = 1;
@@ -595,32 +576,32 @@ journal_append_record(journal *j, const double *rec)
 }
 
 void
-journal_set_sync_interval(journal *j, double seconds)
+ss_journal_set_sync_interval(ss_journal *j, double seconds)
 {
 	j->sync_interval = seconds;
 	j->last_sync = monotonic();
 }
 
 size_t
-journal_loaded(const journal *j)
+ss_journal_loaded(const ss_journal *j)
 {
 	return j->loaded;
 }
 
 size_t
-journal_damaged(const journal *j)
+ss_journal_damaged(const ss_journal *j)
 {
 	return j->damaged;
 }
 
 size_t
-journal_torn_bytes(const journal *j)
+ss_journal_torn_bytes(const ss_journal *j)
 {
 	return j->torn;
 }
 
 void
-journal_close(journal *j, int remove_file)
+ss_journal_close(ss_journal *j, int remove_file)
 {
 	if (!j)
 		return;

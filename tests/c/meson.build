@@ -46,11 +46,11 @@ test('test_expo4', executable('test_expo4', 'test_expo4.c',
     build_by_default: true),
   suite: 'c', timeout: 40)
 
-# The sweep journal (src/io/journal.c, compiled in) against the failure contract in its header: records
+# The sweep journal (src/io/journal.c, in the library) against the failure
+# contract in its header (include/stickslip/ss_journal.h): records
 # read back bitwise, a damaged one skipped, a torn tail cut, a damaged
 # header, other settings or builds refused, the lock.
-test('test_journal', executable('test_journal', 'test_journal.c', '../../src/io/journal.c',
-    include_directories: include_directories('../../src/io'),
+test('test_journal', executable('test_journal', 'test_journal.c',
     dependencies: [stickslip_dep, libm],
     build_by_default: true),
   suite: 'c', timeout: 30)

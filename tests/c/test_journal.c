@@ -48,7 +48,7 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "journal.h"
+#include "stickslip/ss_journal.h"
 
 #define REC 5          /* fields a record: index and four values */
 #define NVAL 10        /* values of the sweep */
@@ -110,7 +110,7 @@ write_journal(const char *path, const size_t *idx, size_t k, off_t *header_bytes
 {
 	char err[1024] = "";
 	unlink(path);
-	journal *j = journal_open_records(path, HEADER, NVAL, REC, 0, NULL, NULL, err, sizeof err);
+	ss_journal *j = ss_journal_open_records(path, HEADER, NVAL, REC, 0, NULL, NULL, err, sizeof err);
 	CHECK(j != NULL, "create %s: %s", path, err);
 	if (!j)
 		return -1;
@@ -119,18 +119,18 @@ write_journal(const char *path, const size_t *idx, size_t k, off_t *header_bytes
 	for (size_t r = 0; r < k; r++) {
 		double rec[REC];
 		fill(idx[r], rec);
-		CHECK(journal_append_record(j, rec) == 0, "append %zu: %s", idx[r], strerror(errno));
+		CHECK(ss_journal_append_record(j, rec) == 0, "append %zu: %s", idx[r], strerror(errno));
 	}
-	journal_close(j, 0);
+	ss_journal_close(j, 0);
 	return 0;
 }
 
-static journal *
+static ss_journal *
 reopen(const char *path, const char *header, loaded *l, char *err, size_t len)
 {
 	memset(l, 0, sizeof *l);
 	err[0] = '\0';
-	return journal_open_records(path, header, NVAL, REC, 1, load, l, err, len);
+	return ss_journal_open_records(path, header, NVAL, REC, 1, load, l, err, len);
 }
 
 static void
@@ -184,27 +184,27 @@ test_roundtrip(void)
 	loaded l;
 	path_of("round.partial", path, sizeof path);
 	write_journal(path, order, NVAL, NULL);
-	journal *j = reopen(path, HEADER, &l, err, sizeof err);
+	ss_journal *j = reopen(path, HEADER, &l, err, sizeof err);
 	CHECK(j != NULL, "reopen: %s", err);
 	if (!j)
 		return;
-	CHECK(journal_loaded(j) == NVAL, "loaded %zu of %d records", journal_loaded(j), NVAL);
+	CHECK(ss_journal_loaded(j) == NVAL, "loaded %zu of %d records", ss_journal_loaded(j), NVAL);
 	CHECK(l.calls == NVAL && l.bad_content == 0, "load() %zu calls, %d not bitwise", l.calls,
 	      l.bad_content);
 	for (size_t i = 0; i < NVAL; i++)
 		CHECK(l.count[i] == 1, "index %zu loaded %d times", i, l.count[i]);
-	CHECK(journal_damaged(j) == 0 && journal_torn_bytes(j) == 0, "damaged %zu, torn %zu",
-	      journal_damaged(j), journal_torn_bytes(j));
-	journal_close(j, 1);
-	CHECK(file_size(path) < 0, "journal_close(j, 1) left %s", path);
+	CHECK(ss_journal_damaged(j) == 0 && ss_journal_torn_bytes(j) == 0, "damaged %zu, torn %zu",
+	      ss_journal_damaged(j), ss_journal_torn_bytes(j));
+	ss_journal_close(j, 1);
+	CHECK(file_size(path) < 0, "ss_journal_close(j, 1) left %s", path);
 	/* without resume, an existing journal is not touched */
 	write_journal(path, order, 2, NULL);
 	off_t before = file_size(path);
-	j = journal_open_records(path, HEADER, NVAL, REC, 0, NULL, NULL, err, sizeof err);
+	j = ss_journal_open_records(path, HEADER, NVAL, REC, 0, NULL, NULL, err, sizeof err);
 	CHECK(!j && strstr(err, "exists") && strstr(err, "--resume"), "no resume: %s", err);
 	CHECK(file_size(path) == before, "size %lld, was %lld", (long long)file_size(path),
 	      (long long)before);
-	journal_close(j, 0);
+	ss_journal_close(j, 0);
 }
 
 /* 2 */
@@ -218,13 +218,13 @@ test_damaged_middle(void)
 	write_journal(path, order, 6, &h);   /* indices 3 0 9 1 7 2 */
 	CHECK(file_size(path) == h + 6 * (off_t)rec_bytes, "size %lld", (long long)file_size(path));
 	flip_byte(path, h + 2 * (off_t)rec_bytes + 20);   /* the third record: index 9 */
-	journal *j = reopen(path, HEADER, &l, err, sizeof err);
+	ss_journal *j = reopen(path, HEADER, &l, err, sizeof err);
 	CHECK(j != NULL, "reopen: %s", err);
 	if (!j)
 		return;
-	CHECK(journal_loaded(j) == 5 && journal_damaged(j) == 1,
+	CHECK(ss_journal_loaded(j) == 5 && ss_journal_damaged(j) == 1,
 	      "a damaged middle record: loaded %zu (want 5), damaged %zu (want 1)",
-	      journal_loaded(j), journal_damaged(j));
+	      ss_journal_loaded(j), ss_journal_damaged(j));
 	CHECK(l.bad_content == 0 && l.count[9] == 0, "bad %d, index 9 loaded %d times",
 	      l.bad_content, l.count[9]);
 	for (size_t r = 0; r < 6; r++)
@@ -235,28 +235,28 @@ test_damaged_middle(void)
 	      (long long)file_size(path), (long long)(h + 5 * (off_t)rec_bytes));
 	double rec[REC];
 	fill(9, rec);
-	CHECK(journal_append_record(j, rec) == 0, "append: %s", strerror(errno));
-	journal_close(j, 0);
+	CHECK(ss_journal_append_record(j, rec) == 0, "append: %s", strerror(errno));
+	ss_journal_close(j, 0);
 	j = reopen(path, HEADER, &l, err, sizeof err);
-	CHECK(j && journal_loaded(j) == 6 && journal_damaged(j) == 0 && l.bad_content == 0,
-	      "after the repair: %s loaded %zu damaged %zu", err, j ? journal_loaded(j) : 0,
-	      j ? journal_damaged(j) : 0);
-	journal_close(j, 1);
+	CHECK(j && ss_journal_loaded(j) == 6 && ss_journal_damaged(j) == 0 && l.bad_content == 0,
+	      "after the repair: %s loaded %zu damaged %zu", err, j ? ss_journal_loaded(j) : 0,
+	      j ? ss_journal_damaged(j) : 0);
+	ss_journal_close(j, 1);
 
 	/* the first and the last record damaged, and an index out of range */
 	write_journal(path, order, 4, &h);
 	flip_byte(path, h + 3);
 	flip_byte(path, h + 4 * (off_t)rec_bytes - 1);   /* the last one's checksum */
 	j = reopen(path, HEADER, &l, err, sizeof err);
-	CHECK(j && journal_loaded(j) == 2 && journal_damaged(j) == 2 && l.count[0] == 1
+	CHECK(j && ss_journal_loaded(j) == 2 && ss_journal_damaged(j) == 2 && l.count[0] == 1
 	      && l.count[9] == 1, "first and last damaged: %s loaded %zu damaged %zu", err,
-	      j ? journal_loaded(j) : 0, j ? journal_damaged(j) : 0);
-	journal_close(j, 0);
-	j = journal_open_records(path, HEADER, 5, REC, 1, load, &l, err, sizeof err);
-	CHECK(j && journal_loaded(j) == 1 && journal_damaged(j) == 1,
+	      j ? ss_journal_loaded(j) : 0, j ? ss_journal_damaged(j) : 0);
+	ss_journal_close(j, 0);
+	j = ss_journal_open_records(path, HEADER, 5, REC, 1, load, &l, err, sizeof err);
+	CHECK(j && ss_journal_loaded(j) == 1 && ss_journal_damaged(j) == 1,
 	      "n = 5: index 9 must count as damaged: loaded %zu damaged %zu",
-	      j ? journal_loaded(j) : 0, j ? journal_damaged(j) : 0);
-	journal_close(j, 1);
+	      j ? ss_journal_loaded(j) : 0, j ? ss_journal_damaged(j) : 0);
+	ss_journal_close(j, 1);
 }
 
 /* 3 */
@@ -269,21 +269,21 @@ test_torn_tail(void)
 	path_of("torn.partial", path, sizeof path);
 	write_journal(path, order, 4, &h);
 	CHECK(truncate(path, h + 3 * (off_t)rec_bytes + 17) == 0, "truncate");
-	journal *j = reopen(path, HEADER, &l, err, sizeof err);
-	CHECK(j && journal_loaded(j) == 3 && journal_damaged(j) == 0
-	      && journal_torn_bytes(j) == 17 && l.bad_content == 0,
-	      "torn: %s loaded %zu damaged %zu torn %zu", err, j ? journal_loaded(j) : 0,
-	      j ? journal_damaged(j) : 0, j ? journal_torn_bytes(j) : 0);
+	ss_journal *j = reopen(path, HEADER, &l, err, sizeof err);
+	CHECK(j && ss_journal_loaded(j) == 3 && ss_journal_damaged(j) == 0
+	      && ss_journal_torn_bytes(j) == 17 && l.bad_content == 0,
+	      "torn: %s loaded %zu damaged %zu torn %zu", err, j ? ss_journal_loaded(j) : 0,
+	      j ? ss_journal_damaged(j) : 0, j ? ss_journal_torn_bytes(j) : 0);
 	CHECK(file_size(path) == h + 3 * (off_t)rec_bytes, "the torn tail is not cut: %lld",
 	      (long long)file_size(path));
 	double rec[REC];
 	fill(order[3], rec);
-	CHECK(j && journal_append_record(j, rec) == 0, "append");
-	journal_close(j, 0);
+	CHECK(j && ss_journal_append_record(j, rec) == 0, "append");
+	ss_journal_close(j, 0);
 	j = reopen(path, HEADER, &l, err, sizeof err);
-	CHECK(j && journal_loaded(j) == 4 && journal_torn_bytes(j) == 0 && l.bad_content == 0,
-	      "appended after a cut: loaded %zu", j ? journal_loaded(j) : 0);
-	journal_close(j, 1);
+	CHECK(j && ss_journal_loaded(j) == 4 && ss_journal_torn_bytes(j) == 0 && l.bad_content == 0,
+	      "appended after a cut: loaded %zu", j ? ss_journal_loaded(j) : 0);
+	ss_journal_close(j, 1);
 }
 
 /* 4 */
@@ -306,23 +306,23 @@ test_damaged_header(void)
 	flip_byte(path, (off_t)(at - orig) + 7);   /* "skip = 100" -> "skip = !00" */
 	size_t len1;
 	char *damaged = slurp(path, &len1);
-	journal *j = reopen(path, HEADER, &l, err, sizeof err);
+	ss_journal *j = reopen(path, HEADER, &l, err, sizeof err);
 	CHECK(!j && strstr(err, "damaged") && !strstr(err, "settings differ"),
 	      "a damaged header must read as damaged: %s", err);
 	size_t len2;
 	char *after = slurp(path, &len2);
 	CHECK(after && len2 == len1 && memcmp(after, damaged, len1) == 0,
 	      "a refused journal was changed");
-	journal_close(j, 0);
+	ss_journal_close(j, 0);
 	/* a length field over the limit: not a journal, no huge allocation */
 	spit(path, "\xff\xff\xff\xff\xff\xff\xff\x7f" "stickslip", 17);
 	j = reopen(path, HEADER, &l, err, sizeof err);
 	CHECK(!j && strstr(err, "not a stickslip sweep journal"), "huge length: %s", err);
-	journal_close(j, 0);
+	ss_journal_close(j, 0);
 	spit(path, "", 0);
 	j = reopen(path, HEADER, &l, err, sizeof err);
 	CHECK(!j && strstr(err, "not a stickslip sweep journal"), "empty file: %s", err);
-	journal_close(j, 0);
+	ss_journal_close(j, 0);
 	unlink(path);
 	free(orig);
 	free(damaged);
@@ -364,14 +364,14 @@ test_other_settings_and_builds(void)
 	loaded l;
 	path_of("build.partial", path, sizeof path);
 	write_journal(path, order, 3, NULL);
-	journal *j = reopen(path, "kind = test\nskip = 101\n", &l, err, sizeof err);
+	ss_journal *j = reopen(path, "kind = test\nskip = 101\n", &l, err, sizeof err);
 	CHECK(!j && strstr(err, "settings differ") && strstr(err, "'skip = 101' now")
 	      && strstr(err, "'skip = 100' in the journal"), "other settings: %s", err);
-	journal_close(j, 0);
-	j = journal_open_records(path, HEADER, NVAL, REC + 1, 1, load, &l, err, sizeof err);
+	ss_journal_close(j, 0);
+	j = ss_journal_open_records(path, HEADER, NVAL, REC + 1, 1, load, &l, err, sizeof err);
 	CHECK(!j && strstr(err, "settings differ") && strstr(err, "record = "),
 	      "another record size: %s", err);
-	journal_close(j, 0);
+	ss_journal_close(j, 0);
 
 	/* another stickslip version: the same length, so only the text differs */
 	snprintf(line, sizeof line, "stickslip = %s\n", ss_version());
@@ -385,20 +385,20 @@ test_other_settings_and_builds(void)
 	char ours[64];
 	snprintf(ours, sizeof ours, "'%.*s' now", (int)strcspn(line, "\n"), line);
 	CHECK(strstr(err, ours) != NULL, "our version is not named: %s", err);
-	journal_close(j, 0);
+	ss_journal_close(j, 0);
 
 	/* another format (the first line), and format 1 (no build, no checksum) */
 	write_journal(path, order, 3, NULL);
 	char magic[64], magic3[64];
-	snprintf(magic, sizeof magic, "stickslip sweep journal %d\n", JOURNAL_FORMAT);
-	snprintf(magic3, sizeof magic3, "stickslip sweep journal %d\n", JOURNAL_FORMAT + 1);
+	snprintf(magic, sizeof magic, "stickslip sweep journal %d\n", SS_JOURNAL_FORMAT);
+	snprintf(magic3, sizeof magic3, "stickslip sweep journal %d\n", SS_JOURNAL_FORMAT + 1);
 	patch_header(path, magic, magic3);
 	j = reopen(path, HEADER, &l, err, sizeof err);
-	snprintf(magic, sizeof magic, "format %d", JOURNAL_FORMAT);
-	snprintf(magic3, sizeof magic3, "format %d", JOURNAL_FORMAT + 1);
+	snprintf(magic, sizeof magic, "format %d", SS_JOURNAL_FORMAT);
+	snprintf(magic3, sizeof magic3, "format %d", SS_JOURNAL_FORMAT + 1);
 	CHECK(!j && strstr(err, magic) && strstr(err, magic3) && strstr(err, ss_version()),
 	      "another format must be refused naming both: %s", err);
-	journal_close(j, 0);
+	ss_journal_close(j, 0);
 	const char *v1 = "stickslip sweep journal 1\n" HEADER;
 	uint64_t hl = strlen(v1);
 	char b[256];
@@ -407,7 +407,7 @@ test_other_settings_and_builds(void)
 	spit(path, b, 8 + hl);
 	j = reopen(path, HEADER, &l, err, sizeof err);
 	CHECK(!j && strstr(err, "format 1") && strstr(err, magic), "format 1: %s", err);
-	journal_close(j, 0);
+	ss_journal_close(j, 0);
 	unlink(path);
 }
 
@@ -419,22 +419,22 @@ test_lock(void)
 	loaded l;
 	path_of("lock.partial", path, sizeof path);
 	write_journal(path, order, 3, NULL);
-	journal *a = reopen(path, HEADER, &l, err, sizeof err);
+	ss_journal *a = reopen(path, HEADER, &l, err, sizeof err);
 	CHECK(a != NULL, "first: %s", err);
 	off_t before = file_size(path);
-	journal *b = reopen(path, HEADER, &l, err, sizeof err);
+	ss_journal *b = reopen(path, HEADER, &l, err, sizeof err);
 	CHECK(!b && strstr(err, "in use") && strstr(err, path) && strstr(err, "another"),
 	      "a second resume of a held journal must be refused: %s", err);
 	CHECK(file_size(path) == before, "the refused resume changed the journal");
-	journal_close(b, 0);
+	ss_journal_close(b, 0);
 	double rec[REC];
 	fill(order[3], rec);
-	CHECK(a && journal_append_record(a, rec) == 0, "the first run cannot go on");
-	journal_close(a, 0);
+	CHECK(a && ss_journal_append_record(a, rec) == 0, "the first run cannot go on");
+	ss_journal_close(a, 0);
 	b = reopen(path, HEADER, &l, err, sizeof err);
-	CHECK(b && journal_loaded(b) == 4, "after the first closed: %s loaded %zu", err,
-	      b ? journal_loaded(b) : 0);
-	journal_close(b, 1);
+	CHECK(b && ss_journal_loaded(b) == 4, "after the first closed: %s loaded %zu", err,
+	      b ? ss_journal_loaded(b) : 0);
+	ss_journal_close(b, 1);
 
 	/* 8 processes open one new journal at once */
 	enum { P = 8 };
@@ -449,13 +449,13 @@ test_lock(void)
 			close(release[1]);
 			if (read(go[0], &c, 1) < 0)
 				_exit(13);
-			journal *j = journal_open_records(path, HEADER, NVAL, REC, 1, NULL, NULL, e,
+			ss_journal *j = ss_journal_open_records(path, HEADER, NVAL, REC, 1, NULL, NULL, e,
 							  sizeof e);
 			if (!j)
 				_exit(strstr(e, "in use") ? 10 : 11);
 			if (read(release[0], &c, 1) < 0)   /* hold it until the parent says */
 				_exit(13);
-			journal_close(j, 0);
+			ss_journal_close(j, 0);
 			_exit(0);
 		}
 	}
@@ -483,9 +483,9 @@ test_lock(void)
 	close(release[1]);   /* the holder closes */
 	while (waitpid(-1, &status, 0) > 0)
 		;
-	journal *j = reopen(path, HEADER, &l, err, sizeof err);
-	CHECK(j && journal_loaded(j) == 0, "the new journal: %s", err);
-	journal_close(j, 1);
+	ss_journal *j = reopen(path, HEADER, &l, err, sizeof err);
+	CHECK(j && ss_journal_loaded(j) == 0, "the new journal: %s", err);
+	ss_journal_close(j, 1);
 	/* no temporary file (lock.partial.XXXXXX) left behind by the losers */
 	DIR *d = opendir(dir);
 	struct dirent *e;
@@ -511,10 +511,10 @@ test_header_size(void)
 		return;
 	for (size_t i = 0; i < n; i++)
 		v[i] = 0.001 + 0.049 * (double)i / (double)(n - 1);
-	journal_values_digest(v, n, digest, sizeof digest);
+	ss_journal_values_digest(v, n, digest, sizeof digest);
 	CHECK(strlen(digest) < 128 && strstr(digest, "1000000 values"), "digest '%s'", digest);
 	v[n / 2] = nextafter(v[n / 2], 1.0);   /* one ulp in the middle: another list */
-	journal_values_digest(v, n, other, sizeof other);
+	ss_journal_values_digest(v, n, other, sizeof other);
 	CHECK(strcmp(other, digest) != 0, "one ulp apart, the same digest '%s'", other);
 	free(v);
 }
@@ -532,7 +532,7 @@ test_full_disk(void)
 	if (pid == 0) {
 		char e[1024];
 		signal(SIGXFSZ, SIG_IGN);   /* EFBIG instead of the signal */
-		journal *j = journal_open_records(path, HEADER, NVAL, REC, 1, NULL, NULL, e, sizeof e);
+		ss_journal *j = ss_journal_open_records(path, HEADER, NVAL, REC, 1, NULL, NULL, e, sizeof e);
 		struct rlimit rl = { (rlim_t)h + 2 * rec_bytes + rec_bytes / 2,
 				     (rlim_t)h + 2 * rec_bytes + rec_bytes / 2 };
 		if (!j || setrlimit(RLIMIT_FSIZE, &rl) != 0)
@@ -541,9 +541,9 @@ test_full_disk(void)
 		int fails = 0;
 		for (int r = 0; r < 3; r++) {
 			fill(order[r], rec);
-			fails += journal_append_record(j, rec) != 0;
+			fails += ss_journal_append_record(j, rec) != 0;
 		}
-		journal_close(j, 0);
+		ss_journal_close(j, 0);
 		_exit(fails == 1 ? 0 : 11);
 	}
 	int status = 0;
@@ -553,11 +553,11 @@ test_full_disk(void)
 	CHECK(file_size(path) == h + 2 * (off_t)rec_bytes,
 	      "after a failed append: %lld bytes, want the last whole record's end %lld",
 	      (long long)file_size(path), (long long)(h + 2 * (off_t)rec_bytes));
-	journal *j = reopen(path, HEADER, &l, err, sizeof err);
-	CHECK(j && journal_loaded(j) == 2 && journal_torn_bytes(j) == 0 && l.bad_content == 0,
-	      "after a full disk: %s loaded %zu torn %zu", err, j ? journal_loaded(j) : 0,
-	      j ? journal_torn_bytes(j) : 0);
-	journal_close(j, 1);
+	ss_journal *j = reopen(path, HEADER, &l, err, sizeof err);
+	CHECK(j && ss_journal_loaded(j) == 2 && ss_journal_torn_bytes(j) == 0 && l.bad_content == 0,
+	      "after a full disk: %s loaded %zu torn %zu", err, j ? ss_journal_loaded(j) : 0,
+	      j ? ss_journal_torn_bytes(j) : 0);
+	ss_journal_close(j, 1);
 }
 
 int

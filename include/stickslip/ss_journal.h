@@ -1,4 +1,4 @@
-/* journal.h -- the append-only checkpoint of a long sweep.
+/* ss_journal.h -- the append-only checkpoint of a long sweep.
  *
  * A sweep writes each finished value as one fixed-size record to
  * FILE.h5.partial; --resume reads the records back and computes only the
@@ -28,7 +28,7 @@
  * - a power loss or a crash of the machine: every record appended before
  *   the last fdatasync is kept.  By default that is after every record (a
  *   power loss loses at most the value being written); with group commit
- *   (journal_set_sync_interval: the master rank of an MPI job, 1 s) the
+ *   (ss_journal_set_sync_interval: the master rank of an MPI job, 1 s) the
  *   records of the last interval may be lost, and are computed again.  The
  *   journal's name is on disk (directory fsync) before its first record.
  *   A disk that acknowledges a flush it has not done voids this.
@@ -72,57 +72,61 @@
  *   checked: the SUNDIALS and GSL versions (libstickslip does not report
  *   them) and two builds of one stickslip version from different sources.
  *
- * Messages that begin "cannot " (journal_open*) are input/output errors
+ * Messages that begin "cannot " (ss_journal_open*) are input/output errors
  * (exit 4, sweep_journal_failed); the others are the user's to resolve
  * (exit 2).
  */
-#ifndef SS_CLI_JOURNAL_H
-#define SS_CLI_JOURNAL_H
+#ifndef STICKSLIP_SS_JOURNAL_H
+#define STICKSLIP_SS_JOURNAL_H
 
 #include <stddef.h>
-#include "stickslip/ss_sweep.h"
+#include "ss_common.h"
+#include "ss_sweep.h"
 
-typedef struct journal journal;
+#ifdef __cplusplus
+extern "C" {
+#ifdef __cplusplus
+}
+#endif
+#endif
+
+typedef struct ss_journal ss_journal;
 
 /* The journal format this build reads and writes (the header's first line). */
-#define JOURNAL_FORMAT 2
+#define SS_JOURNAL_FORMAT 2
 
 /* Open path for a sweep whose settings are `header` with n values of
  * `keep` crossings.  resume = 0: the file must not exist (else NULL with a
  * message); resume = 1: an existing journal is read (its build and header
  * must equal this build's and `header`), a missing one is created.  For
  * every valid record, load() is called once per index (it may be NULL).
- * The journal is locked until journal_close.  Returns NULL with err[len] on
+ * The journal is locked until ss_journal_close.  Returns NULL with err[len] on
  * failure (the file is then left as it was, but for a torn tail). */
-journal *journal_open(const char *path, const char *header, size_t n, long keep, int resume,
+SS_API ss_journal *ss_journal_open(const char *path, const char *header, size_t n, long keep, int resume,
 		      void (*load)(const ss_sweep_result *r, void *data), void *data,
 		      char *err, size_t len);
 
 /* Append a result and flush it to disk; 0 or -1 (errno set; the file is
  * then cut back to its last whole record). */
-int journal_append(journal *j, const ss_sweep_result *r);
+SS_API int ss_journal_append(ss_journal *j, const ss_sweep_result *r);
 
 /* The same journal for any sweep: records of rec_len doubles (the
  * checksum comes on top), the first the value's index (an integer < n).
- * load() gets each valid record.  journal_open above is this with the
- * bifurcation's record (journal_sweep_encode). */
-journal *journal_open_records(const char *path, const char *header, size_t n, size_t rec_len,
+ * load() gets each valid record.  ss_journal_open above is this with the
+ * bifurcation's record (ss_sweep_record_encode). */
+SS_API ss_journal *ss_journal_open_records(const char *path, const char *header, size_t n, size_t rec_len,
 			      int resume, void (*load)(const double *rec, void *data), void *data,
 			      char *err, size_t len);
-int journal_append_record(journal *j, const double *rec);
+SS_API int ss_journal_append_record(ss_journal *j, const double *rec);
 
-/* The bifurcation's record, as listed at the top: its length for `keep`
- * crossings, and the result to and from it (decode: r->t and r->y point
- * into rec, r->message is ""). */
-size_t journal_sweep_fields(long keep);
-void journal_sweep_encode(long keep, const ss_sweep_result *r, double *rec);
-void journal_sweep_decode(long keep, const double *rec, ss_sweep_result *r);
+/* The bifurcation's record, as listed at the top, is the sweep's own:
+ * ss_sweep_record_len, _encode, _decode (ss_sweep.h). */
 
 /* A list of values in a header: "count, first, last, FNV-1a of their bits"
  * into out[len] (no newline), so that a header does not grow with n and a
  * different list still differs.  FNV-1a's 64 bits make an accidental
  * collision of two lists a 2^-64 event. */
-void journal_values_digest(const double *v, size_t n, char *out, size_t len);
+SS_API void ss_journal_values_digest(const double *v, size_t n, char *out, size_t len);
 
 /* Group commit: fdatasync after an append only when `seconds` have passed
  * since the last one (0, the default: after every append).  A record is
@@ -131,17 +135,20 @@ void journal_values_digest(const double *v, size_t n, char *out, size_t len);
  * since the last sync.  For the master rank of an MPI job, whose appends
  * come at the rate of all ranks together: one fdatasync costs ~4 ms here,
  * which would cap the job at ~250 values a second. */
-void journal_set_sync_interval(journal *j, double seconds);
+SS_API void ss_journal_set_sync_interval(ss_journal *j, double seconds);
 
-/* What journal_open found: the values read back (distinct indices), the
+/* What ss_journal_open found: the values read back (distinct indices), the
  * records skipped as damaged (their values are to be computed again; the
  * file has been compacted), and the bytes of a torn last record cut off. */
-size_t journal_loaded(const journal *j);
-size_t journal_damaged(const journal *j);
-size_t journal_torn_bytes(const journal *j);
+SS_API size_t ss_journal_loaded(const ss_journal *j);
+SS_API size_t ss_journal_damaged(const ss_journal *j);
+SS_API size_t ss_journal_torn_bytes(const ss_journal *j);
 
 /* Close (and unlock); remove the file when `remove_file` (the sweep
  * completed).  NULL is accepted. */
-void journal_close(journal *j, int remove_file);
+SS_API void ss_journal_close(ss_journal *j, int remove_file);
 
+#ifdef __cplusplus
+}
+#endif
 #endif

@@ -1,0 +1,63 @@
+/* provenance.c -- what every stickslip file says about how it was made
+ * (ss_io.h): the build, the command, the time, the model and every one of
+ * its parameters, the method and its settings, the stepper's counters.
+ * The commands and a C program that writes files through ss_io.h write the
+ * same attributes. */
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include <hdf5.h>
+
+#include "stickslip/ss_io.h"
+
+int
+ss_io_write_provenance(ss_h5out *h, const char *kind, const ss_params *p,
+		       const ss_stepper_type *type, const ss_stepper_config *cfg,
+		       const char *command_line)
+{
+	char when[64];
+	time_t now = time(NULL);
+	unsigned maj, min, rel;
+	char hdf5v[32];
+	H5get_libversion(&maj, &min, &rel);
+	snprintf(hdf5v, sizeof hdf5v, "%u.%u.%u", maj, min, rel);
+	strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", gmtime(&now));
+	int r = 0;
+	r |= ss_h5out_attr_string(h, "/", "kind", kind);
+	r |= ss_h5out_attr_string(h, "/", "stickslip_version", ss_version());
+	r |= ss_h5out_attr_string(h, "/", "hdf5_version", hdf5v);
+	r |= ss_h5out_attr_string(h, "/", "command_line", command_line ? command_line : "");
+	r |= ss_h5out_attr_string(h, "/", "created_utc", when);
+	r |= ss_h5out_attr_string(h, "/", "model",
+			       "Grzelczyk, Awrejcewicz & Kudra eq. (7) with eqs. (8)-(9)");
+	for (size_t i = 0; i < ss_params_count(); i++)
+		r |= ss_h5out_attr_double(h, "/", ss_params_name(i), ss_params_get(p, i));
+	r |= ss_h5out_attr_string(h, "/", "method", type->name);
+	r |= ss_h5out_attr_double(h, "/", "h", cfg->h);   /* rk4's step, else the first */
+	if (strcmp(type->name, "rk4") != 0) {
+		r |= ss_h5out_attr_double(h, "/", "rtol", cfg->rtol);
+		r |= ss_h5out_attr_double(h, "/", "atol", cfg->atol);
+		if (strcmp(type->name, "cvode") == 0)
+			r |= ss_h5out_attr_string(h, "/", "jacobian",
+					       cfg->jac == SS_JAC_FD ? "fd" : "analytic");
+		r |= ss_h5out_attr_long(h, "/", "max_steps", cfg->max_steps);
+		r |= ss_h5out_attr_double(h, "/", "h_max", cfg->h_max);
+	}
+	return r ? -1 : 0;
+}
+
+int
+ss_io_write_stats(ss_h5out *h, const ss_stepper_stats *st, double cpu_s)
+{
+	int r = 0;
+	r |= ss_h5out_attr_long(h, "/", "stats_steps", st->steps);
+	r |= ss_h5out_attr_long(h, "/", "stats_rhs_evals", st->rhs_evals);
+	r |= ss_h5out_attr_long(h, "/", "stats_jac_evals", st->jac_evals);
+	r |= ss_h5out_attr_long(h, "/", "stats_lin_setups", st->lin_setups);
+	r |= ss_h5out_attr_long(h, "/", "stats_err_test_fails", st->err_test_fails);
+	r |= ss_h5out_attr_long(h, "/", "stats_conv_fails", st->conv_fails);
+	r |= ss_h5out_attr_double(h, "/", "stats_last_h", st->last_h);
+	r |= ss_h5out_attr_double(h, "/", "cpu_seconds", cpu_s);
+	return r ? -1 : 0;
+}
