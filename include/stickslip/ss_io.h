@@ -53,21 +53,6 @@
 
 #ifdef __cplusplus
 extern "C" {
-/* ---- provenance ------------------------------------------------------ */
-
-/* The root attributes of every stickslip file: kind, stickslip_version,
- * hdf5_version, command_line (may be NULL: ""), created_utc, model, every
- * model parameter by its ss_params_name, the method and its settings.
- * 0 or -1 (ss_h5out_error says why). */
-SS_API int ss_io_write_provenance(ss_h5out *h, const char *kind, const ss_params *p,
-				  const ss_stepper_type *type, const ss_stepper_config *cfg,
-				  const char *command_line);
-/* The stepper's counters as root attributes stats_* and cpu_seconds. */
-SS_API int ss_io_write_stats(ss_h5out *h, const ss_stepper_stats *st, double cpu_s);
-
-#ifdef __cplusplus
-}
-#endif
 #endif
 
 typedef struct ss_h5out ss_h5out;
