@@ -44,12 +44,21 @@ SS_API size_t ss_params_count(void);
 SS_API const char *ss_params_name(size_t i);        /* "a1", ..., "v0" */
 SS_API const char *ss_params_describe(size_t i);    /* one line of text */
 SS_API double ss_params_get(const ss_params *p, size_t i);
+/* 1 when parameter i must be > 0 (eps), 0 when any finite value will do
+ * (and for i out of range): what ss_params_set and ss_params_check
+ * enforce, for callers that check input before. */
+SS_API int ss_params_positive(size_t i);
 /* Sets parameter NAME; SS_EINVAL for an unknown name or a value that is not
  * finite (and, for eps, not > 0). */
 SS_API int ss_params_set(ss_params *p, const char *name, double value);
 /* SS_SUCCESS if every value is finite and eps > 0; else SS_EINVAL and, when
  * bad_name is not NULL, the offending parameter's name in *bad_name. */
 SS_API int ss_params_check(const ss_params *p, const char **bad_name);
+
+/* The names of the state's SS_MODEL_DIM components in order, "X1", "Y1",
+ * "phi", "X2", "V1", "Z1", "omega", "V2": the `columns` attribute of every
+ * state dataset and the names --var and --y0 take.  Static; transfer none. */
+SS_API const char *const *ss_model_state_names(void);
 
 /* The model as a generic system; p is borrowed and must outlive the result. */
 SS_API ss_system ss_model_system(ss_params *p);

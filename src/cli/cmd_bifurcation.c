@@ -67,7 +67,7 @@ COMMON_USAGE_INTEGRATOR
 "  --resume          continue the interrupted sweep in FILE.h5.partial (same\n"
 "                    options and build; refused while another run holds it)\n"
 "Section:\n"
-"  --var VAR         X1 Y1 phi X2 V1 Z1 omega V2 (default V1)\n"
+"  --var VAR         " OPTS_STATES " (default V1)\n"
 "  --direction D     rising (default), falling or either\n"
 "  --skip N          crossings dropped first, 0..1e9 (default 1000)\n"
 "  --keep N          crossings kept, 1..1e9 (default 150); --n x --keep x 72\n"
@@ -131,7 +131,7 @@ settings_text(const ss_sweep_spec *sp, double vmin, double vmax)
 	    sp->type->name, sp->cfg.h, sp->cfg.rtol, sp->cfg.atol, sp->cfg.jac);
 	ADD("max_steps = %ld\nh_max = %.17g\n", sp->cfg.max_steps, sp->cfg.h_max);
 	ADD("var = %s\ndirection = %d\nskip = %ld\nkeep = %ld\nmax_time = %.17g\nstart = %s\n",
-	    ss_cli_columns[sp->component], sp->direction, sp->skip, sp->keep, sp->t_max,
+	    ss_model_state_names()[sp->component], sp->direction, sp->skip, sp->keep, sp->t_max,
 	    sp->start == SS_START_CONTINUE ? "continue" : "zero");
 	ADD("y0 =");
 	for (int i = 0; i < SS_MODEL_DIM; i++)
@@ -296,7 +296,7 @@ write_result(const char *out, bif_ctx *c, const common_settings *cs, const doubl
 	int r = ss_h5out_dataset(h, "/bifurcation/v0", v0, n);
 	r |= ss_h5out_dataset_nd(h, "/bifurcation/t", 2, d2, c->t);
 	r |= ss_h5out_dataset_nd(h, "/bifurcation/y", 3, d3, c->y);
-	r |= ss_h5out_attr_strings(h, "/bifurcation/y", "columns", ss_cli_columns, SS_MODEL_DIM);
+	r |= ss_h5out_attr_strings(h, "/bifurcation/y", "columns", ss_model_state_names(), SS_MODEL_DIM);
 	r |= ss_h5out_dataset_long(h, "/bifurcation/found", c->found, n);
 	r |= ss_h5out_dataset_long(h, "/bifurcation/kept", c->kept, n);
 	r |= ss_h5out_dataset_long(h, "/bifurcation/status", c->status, n);
@@ -323,7 +323,7 @@ write_result(const char *out, bif_ctx *c, const common_settings *cs, const doubl
 	r |= ss_h5out_attr_long(h, "/", "ranks", dist_size());
 	r |= ss_h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
 	r |= ss_h5out_attr_double(h, "/", "cpu_seconds_this_run", cpu);
-	r |= ss_h5out_attr_string(h, "/bifurcation", "variable", ss_cli_columns[sp->component]);
+	r |= ss_h5out_attr_string(h, "/bifurcation", "variable", ss_model_state_names()[sp->component]);
 	r |= ss_h5out_attr_string(h, "/bifurcation", "direction", direction_name(sp->direction));
 	r |= ss_h5out_attr_long(h, "/bifurcation", "skip", sp->skip);
 	r |= ss_h5out_attr_long(h, "/bifurcation", "keep", sp->keep);
@@ -415,7 +415,7 @@ bifurcation(int argc, char **argv, const char *command_line)
 		case O_MAXTIME: bad = opts_double_gt("--max-time", optarg, 0, &sp.t_max); break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
-		case 'h': fputs(usage, stdout); return EXIT_OK;
+		case 'h': opts_usage(usage, stdout); return EXIT_OK;
 		default: bad = 1; break;
 		}
 	}

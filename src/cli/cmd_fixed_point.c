@@ -81,7 +81,7 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 		case O_MAXITER: bad = opts_long_ge("--max-iter", optarg, 1, &fc.max_iter); break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
-		case 'h': fputs(usage, stdout); return EXIT_OK;
+		case 'h': opts_usage(usage, stdout); return EXIT_OK;
 		default: bad = 1; break;
 		}
 	}
@@ -113,7 +113,7 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 		printf("Fixed point of eq. (7), V0 = %g: %ld iterations, residual sum|f| = %.3g\n\n",
 		       cs.params.v0, iters, res);
 		for (size_t i = 0; i < SS_MODEL_DIM; i++)
-			printf("  %-6s = %+.17g\n", ss_cli_columns[i], y[i]);
+			printf("  %-6s = %+.17g\n", ss_model_state_names()[i], y[i]);
 		printf("  N      = %+.17g (normal force; %s)\n\n", n,
 		       n > 0 ? "in contact" : "contact lost");
 		printf("   i   Re(mu_i)          Im(mu_i)          Re(mu_i)/ln2\n");

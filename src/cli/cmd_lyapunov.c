@@ -668,9 +668,9 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
 		case 'h':
-			fputs(usage, stdout);
-			fputs(lyap_attractor_usage, stdout);
-			fputs(usage2, stdout);
+			opts_usage(usage, stdout);
+			opts_usage(lyap_attractor_usage, stdout);
+			opts_usage(usage2, stdout);
 			return EXIT_OK;
 		default: bad = 1; break;
 		}

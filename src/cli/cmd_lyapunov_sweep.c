@@ -67,8 +67,7 @@ COMMON_USAGE_MODEL
 "  --max-steps N     adaptive steps allowed per interval (default 1e7)\n"
 "  --tangent T       structured (default) or dense J v\n"
 "Sweep:\n"
-"  --param NAME      the swept parameter (default v0): a1 a2 a3 b1 b2 c1 c2 c3\n"
-"                    c4 fg e1 e2 mu0 alpha beta eps v0\n"
+"  --param NAME      the swept parameter (default v0): " OPTS_PARAMS "\n"
 "  --from A --to B   its range, ends included (default 0.001 .. 0.05 for v0;\n"
 "                    required for any other); B < A runs downwards; A = B\n"
 "                    only with --n 1\n"
@@ -158,19 +157,6 @@ typedef struct {
 	double *v[2];
 	size_t npts;           /* n[0] n[1] */
 } map_spec;
-
-static int
-param_index(const char *opt, const char *name, size_t *out)
-{
-	for (size_t i = 0; i < ss_params_count(); i++)
-		if (strcmp(ss_params_name(i), name) == 0) {
-			*out = i;
-			return 0;
-		}
-	opts_error("%s: unknown parameter '%s' (known: a1 a2 a3 b1 b2 c1 c2 c3 c4 fg e1 e2 "
-		   "mu0 alpha beta eps v0)", opt, name);
-	return -1;
-}
 
 static void
 point_params(const map_spec *m, size_t p, ss_params *prm)
@@ -520,7 +506,7 @@ write_result(const char *out, map_ctx *c, int threads, const char *command_line)
 	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/stderr", rank + 1, dk, c->se);
 	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/zero_band", rank + 1, dk, c->zb);
 	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/y_end", rank + 1, dy, c->yend);
-	r |= ss_h5out_attr_strings(h, "/lyapunov_sweep/y_end", "columns", ss_cli_columns,
+	r |= ss_h5out_attr_strings(h, "/lyapunov_sweep/y_end", "columns", ss_model_state_names(),
 				SS_MODEL_DIM);
 	free(lmax);
 	free(lmax_se);
@@ -647,9 +633,9 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
 		case 'h':
-			fputs(usage, stdout);
-			fputs(lyap_attractor_usage, stdout);
-			fputs(usage2, stdout);
+			opts_usage(usage, stdout);
+			opts_usage(lyap_attractor_usage, stdout);
+			opts_usage(usage2, stdout);
 			printf("\nThis build: %s.\n", dist_build());
 			return EXIT_OK;
 		default: bad = 1; break;
@@ -660,8 +646,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	if (common_validate(&cs))
 		return EXIT_USAGE;
 	m.two = pname[1] != NULL;
-	if (param_index("--param", pname[0], &m.param[0])
-	    || (m.two && param_index("--param2", pname[1], &m.param[1])))
+	if (opts_param_index("--param", pname[0], &m.param[0])
+	    || (m.two && opts_param_index("--param2", pname[1], &m.param[1])))
 		return EXIT_USAGE;
 	if (strcmp(pname[0], "v0") != 0 && !(have_from[0] && have_to[0])) {
 		opts_error("--param %s: give its range with --from and --to (the defaults are V0's)",

@@ -309,7 +309,7 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 		case O_NOPLOTS: plots = 0; break;
 		case O_PYTHON: python = optarg; break;
 		case 'q': quiet = 1; break;
-		case 'h': fputs(usage, stdout); return EXIT_OK;
+		case 'h': opts_usage(usage, stdout); return EXIT_OK;
 		default: bad = 1; break;
 		}
 	}

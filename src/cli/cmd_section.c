@@ -27,8 +27,8 @@ static const char usage[] =
 COMMON_USAGE_MODEL
 COMMON_USAGE_INTEGRATOR
 "Section:\n"
-"  --var VAR         the state variable that defines the section: X1 Y1 phi\n"
-"                    X2 V1 Z1 omega V2 (default V1, as the paper's Fig. 5)\n"
+"  --var VAR         the state variable that defines the section: " OPTS_STATES
+" (default V1, as the paper's Fig. 5)\n"
 "  --direction D     rising (default), falling or either\n"
 "  --skip N          crossings dropped first, 0..1e9 (default 1000, the\n"
 "                    paper's)\n"
@@ -59,19 +59,17 @@ static const struct option longopts[] = {
 	{ NULL, 0, NULL, 0 },
 };
 
-const char *const ss_cli_columns[SS_MODEL_DIM] = {
-	"X1", "Y1", "phi", "X2", "V1", "Z1", "omega", "V2",
-};
-
 int
 opts_section_var(const char *arg, size_t *comp)
 {
 	for (size_t i = 0; i < SS_MODEL_DIM; i++)
-		if (strcmp(arg, ss_cli_columns[i]) == 0) {
+		if (strcmp(arg, ss_model_state_names()[i]) == 0) {
 			*comp = i;
 			return 0;
 		}
-	opts_error("--var: expected one of X1 Y1 phi X2 V1 Z1 omega V2, got '%s'", arg);
+	char names[128];
+	opts_state_names(" ", names, sizeof names);
+	opts_error("--var: expected one of %s, got '%s'", names, arg);
 	return -1;
 }
 
@@ -156,7 +154,7 @@ cmd_section(int argc, char **argv, const char *command_line)
 		case O_MAXTIME: bad = opts_double_gt("--max-time", optarg, 0, &t_max); break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
-		case 'h': fputs(usage, stdout); return EXIT_OK;
+		case 'h': opts_usage(usage, stdout); return EXIT_OK;
 		default: bad = 1; break;
 		}
 	}
@@ -194,7 +192,7 @@ cmd_section(int argc, char **argv, const char *command_line)
 	ctx.progress = !quiet && isatty(STDERR_FILENO);
 	int code = EXIT_OK;
 	if (!ctx.t || !ctx.y
-	    || ss_h5out_attr_strings(h, "/section/y", "columns", ss_cli_columns, SS_MODEL_DIM)) {
+	    || ss_h5out_attr_strings(h, "/section/y", "columns", ss_model_state_names(), SS_MODEL_DIM)) {
 		opts_error("-o %s: %s", out, ss_h5out_error(h));
 		code = EXIT_OUTPUT;
 	}
@@ -226,7 +224,7 @@ cmd_section(int argc, char **argv, const char *command_line)
 	ss_stepper_free(s);
 	int r = ss_io_write_provenance(h, "section", &cs.params, cs.type, &cs.cfg, command_line);
 	r |= ss_io_write_stats(h, &stats, cpu);
-	r |= ss_h5out_attr_string(h, "/section", "variable", ss_cli_columns[comp]);
+	r |= ss_h5out_attr_string(h, "/section", "variable", ss_model_state_names()[comp]);
 	r |= ss_h5out_attr_string(h, "/section", "direction", direction_name(dir));
 	r |= ss_h5out_attr_long(h, "/section", "skip", skip);
 	r |= ss_h5out_attr_long(h, "/section", "keep", keep);
@@ -241,7 +239,7 @@ cmd_section(int argc, char **argv, const char *command_line)
 	if (st == SS_SECTION_SHORT)
 		opts_error("only %ld crossings of %s = 0 (%s) by --max-time %g, fewer than skip + "
 			   "keep = %ld (a fixed point, or a motion that does not cross the section?); "
-			   "%s holds the %ld kept, status = short", res.found, ss_cli_columns[comp],
+			   "%s holds the %ld kept, status = short", res.found, ss_model_state_names()[comp],
 			   direction_name(dir), t_max, skip + keep, out, res.kept);
 	return EXIT_OK;
 }

@@ -56,18 +56,12 @@ opts_model_set(ss_params *p, const char *arg)
 	}
 	memcpy(name, arg, n);
 	name[n] = '\0';
-	int known = 0;
-	for (size_t i = 0; i < ss_params_count(); i++)
-		known |= strcmp(name, ss_params_name(i)) == 0;
-	if (!known) {
-		opts_error("--set: unknown parameter '%s' (known: a1 a2 a3 b1 b2 c1 c2 c3 "
-			   "c4 fg e1 e2 mu0 alpha beta eps v0)", name);
+	size_t i;
+	if (opts_param_index("--set", name, &i))
 		return -1;
-	}
 	char optname[48];
 	snprintf(optname, sizeof optname, "--set %s", name);
-	if (strcmp(name, "eps") == 0 ? opts_double_gt(optname, eq + 1, 0, &v)
-				     : opts_double(optname, eq + 1, &v))
+	if (opts_param_value(optname, i, eq + 1, &v))
 		return -1;
 	return ss_params_set(p, name, v) == SS_SUCCESS ? 0 : -1;
 }
@@ -128,7 +122,7 @@ cmd_trajectory(int argc, char **argv, const char *command_line)
 		case O_DTOUT: bad = opts_double_gt("--dt-out", optarg, 0, &job.spec.dt_out); break;
 		case 'o': job.out_path = optarg; break;
 		case 'q': job.quiet = 1; break;
-		case 'h': fputs(usage, stdout); return EXIT_OK;
+		case 'h': opts_usage(usage, stdout); return EXIT_OK;
 		default: bad = 1; break;   /* getopt printed the reason */
 		}
 	}

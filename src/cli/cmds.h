@@ -30,7 +30,4 @@ int opts_section_var(const char *arg, size_t *comp);
 int opts_direction(const char *arg, int *dir);
 const char *direction_name(int dir);
 
-/* "X1", "Y1", ..., "V2": the `columns` attribute of every state dataset. */
-extern const char *const ss_cli_columns[SS_MODEL_DIM];
-
 #endif

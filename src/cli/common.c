@@ -34,13 +34,24 @@ common_param_given(const common_settings *cs, const char *name)
 	return NULL;
 }
 
+/* --v0 V, --eps E: the parameter called name, checked as the library does. */
+static int
+param_option(common_settings *cs, const char *name, const char *opt, const char *arg)
+{
+	size_t i;
+	double v;
+	if (opts_param_index(opt, name, &i) || opts_param_value(opt, i, arg, &v))
+		return -1;
+	return ss_params_set(&cs->params, name, v) == SS_SUCCESS ? 0 : -1;
+}
+
 int
 common_option(int c, const char *arg, common_settings *cs)
 {
 	int bad;
 	switch (c) {
-	case O_V0: bad = opts_double("--v0", arg, &cs->params.v0); break;
-	case O_EPS: bad = opts_double_gt("--eps", arg, 0, &cs->params.eps); break;
+	case O_V0: bad = param_option(cs, "v0", "--v0", arg); break;
+	case O_EPS: bad = param_option(cs, "eps", "--eps", arg); break;
 	case O_SET: bad = opts_model_set(&cs->params, arg); break;
 	case O_Y0: bad = opts_double_list("--y0", arg, cs->y0, SS_MODEL_DIM); break;
 	case O_METHOD: bad = opts_method(arg, &cs->type); break;

@@ -1,10 +1,12 @@
-/* common.h -- the model and integrator options every subcommand shares:
+/* common.h -- the model and integrator options every subcommand shares
+ * (their help: print it with opts_usage, which fills in the names):
  * --v0 --eps --set --y0 --method --h --rtol --atol --jacobian --max-steps. */
 #ifndef SS_CLI_COMMON_H
 #define SS_CLI_COMMON_H
 
 #include <getopt.h>
 #include "stickslip/stickslip.h"
+#include "opts.h"   /* OPTS_PARAMS, OPTS_STATES_CSV in the usage */
 
 /* Room for ss_params_count() (17 today); common_defaults checks it. */
 #define COMMON_MAX_PARAMS 32
@@ -41,9 +43,8 @@ enum {
 	"Model:\n"                                                                  \
 	"  --v0 V            belt velocity V0 (default 0.015)\n"                    \
 	"  --eps E           smoothing width of eqs. (8)-(9), > 0 (default 1e-4)\n" \
-	"  --set NAME=VALUE  any model parameter (a1 a2 a3 b1 b2 c1 c2 c3 c4 fg e1 e2\n" \
-	"                    mu0 alpha beta eps v0); repeatable\n"                  \
-	"  --y0 A,B,...      the 8 initial values X1,Y1,phi,X2,V1,Z1,omega,V2\n"   \
+	"  --set NAME=VALUE  any model parameter (" OPTS_PARAMS "); repeatable\n"   \
+	"  --y0 A,B,...      the 8 initial values " OPTS_STATES_CSV "\n"             \
 	"                    (default: all zero, as the paper)\n"
 
 #define COMMON_USAGE_INTEGRATOR                                                     \

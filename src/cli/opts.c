@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "opts.h"
+#include "stickslip/ss_model.h"
 
 static const char *command = "";
 
@@ -267,4 +268,120 @@ opts_command_line(int argc, char **argv)
 	}
 	*p = '\0';
 	return out;
+}
+
+/* ---- the model's names, from the library (ss_model.h) ---------------- */
+
+/* names[0..n-1] joined by sep into out[len]. */
+static void
+join(const char *const *names, size_t n, const char *sep, char *out, size_t len)
+{
+	size_t l = 0;
+	out[0] = '\0';
+	for (size_t i = 0; i < n && l < len; i++)
+		l += (size_t)snprintf(out + l, len - l, "%s%s", i ? sep : "", names[i]);
+}
+
+void
+opts_param_names(char *out, size_t len)
+{
+	const char *names[64];
+	size_t n = ss_params_count() < 64 ? ss_params_count() : 64;
+	for (size_t i = 0; i < n; i++)
+		names[i] = ss_params_name(i);
+	join(names, n, " ", out, len);
+}
+
+void
+opts_state_names(const char *sep, char *out, size_t len)
+{
+	join(ss_model_state_names(), SS_MODEL_DIM, sep, out, len);
+}
+
+int
+opts_param_index(const char *opt, const char *name, size_t *out)
+{
+	for (size_t i = 0; i < ss_params_count(); i++)
+		if (strcmp(ss_params_name(i), name) == 0) {
+			*out = i;
+			return 0;
+		}
+	char known[512];
+	opts_param_names(known, sizeof known);
+	opts_error("%s: unknown parameter '%s' (known: %s)", opt, name, known);
+	return -1;
+}
+
+int
+opts_param_value(const char *opt, size_t i, const char *text, double *out)
+{
+	return ss_params_positive(i) ? opts_double_gt(opt, text, 0, out)
+				     : opts_double(opt, text, out);
+}
+
+/* Help lines are at most this wide; a longer one is wrapped at spaces,
+ * its continuation indented to the descriptions' column. */
+#define USAGE_WIDTH 79
+#define USAGE_INDENT 20
+
+static void
+put_wrapped(const char *line, size_t n, FILE *f)
+{
+	size_t start = 0;
+	int first = 1;
+	while (start < n) {
+		size_t room = USAGE_WIDTH - (first ? 0 : USAGE_INDENT);
+		if (!first)
+			while (start < n && line[start] == ' ')
+				start++;
+		size_t end = n;
+		if (n - start > room) {   /* the last space that keeps it in room */
+			end = start + room;
+			while (end > start && line[end] != ' ')
+				end--;
+			if (end == start)   /* one word longer than a line */
+				end = start + room;
+		}
+		if (!first)
+			fprintf(f, "%*s", USAGE_INDENT, "");
+		fwrite(line + start, 1, end - start, f);
+		fputc('\n', f);
+		start = end;
+		first = 0;
+	}
+}
+
+void
+opts_usage(const char *text, FILE *f)
+{
+	char params[512], states[128], states_csv[128];
+	opts_param_names(params, sizeof params);
+	opts_state_names(" ", states, sizeof states);
+	opts_state_names(",", states_csv, sizeof states_csv);
+	const char *p = text;
+	while (*p) {
+		const char *nl = strchr(p, '\n');
+		size_t n = nl ? (size_t)(nl - p) : strlen(p);
+		char line[1024];
+		size_t l = 0;
+		for (size_t i = 0; i < n && l + 1 < sizeof line; i++) {
+			const char *put = p[i] == OPTS_PARAMS[0] ? params
+					: p[i] == OPTS_STATES[0] ? states
+					: p[i] == OPTS_STATES_CSV[0] ? states_csv : NULL;
+			if (put)
+				l += (size_t)snprintf(line + l, sizeof line - l, "%s", put);
+			else
+				line[l++] = p[i];
+			if (l >= sizeof line)
+				l = sizeof line - 1;
+		}
+		if (l > USAGE_WIDTH)
+			put_wrapped(line, l, f);
+		else {
+			fwrite(line, 1, l, f);
+			if (nl)
+				fputc('\n', f);
+		}
+		p += n + (nl != NULL);
+	}
 }

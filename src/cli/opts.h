@@ -8,6 +8,7 @@
 #define SS_CLI_OPTS_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 enum {
 	EXIT_OK = 0,
@@ -46,6 +47,25 @@ int opts_choice(const char *opt, const char *text, const char *a, const char *b,
  * message printed) adds "Try 'stickslip CMD --help'."; left-over operands
  * (from optind on) are refused, no command takes any.  0, or -1. */
 int opts_end(int bad, int argc, char **argv);
+
+/* The model's names, asked of the library (ss_params_name,
+ * ss_model_state_names), never typed again: in a help text passed to
+ * opts_usage these markers stand for the parameters' names ("a1 a2 ...
+ * v0"), the state's ("X1 Y1 ... V2") and the state's with commas. */
+#define OPTS_PARAMS "\001"
+#define OPTS_STATES "\002"
+#define OPTS_STATES_CSV "\003"
+/* Print a help text to f with the markers above filled in; a line that
+ * then exceeds 79 columns is wrapped at spaces, continued at column 21. */
+void opts_usage(const char *text, FILE *f);
+void opts_param_names(char *out, size_t len);                 /* "a1 a2 ... v0" */
+void opts_state_names(const char *sep, char *out, size_t len); /* "X1<sep>Y1..." */
+/* The index of the model parameter called name, or -1 after "OPT: unknown
+ * parameter 'NAME' (known: ...)". */
+int opts_param_index(const char *opt, const char *name, size_t *out);
+/* A value for parameter i, checked as the library checks it (finite; > 0
+ * where ss_params_positive says so): 0, or -1 after a message. */
+int opts_param_value(const char *opt, size_t i, const char *text, double *out);
 
 /* The full command line, quoted for a shell where needed; transfer full. */
 char *opts_command_line(int argc, char **argv);

@@ -177,7 +177,7 @@ run_trajectory(const traj_job *job)
 	c.nf = ss_h5out_series(h, "/trajectory/normal_force", 1, rows);
 	c.fr = ss_h5out_series(h, "/trajectory/friction", 1, rows);
 	if (!c.t || !c.y || !c.nf || !c.fr
-	    || ss_h5out_attr_strings(h, "/trajectory/y", "columns", ss_cli_columns, SS_MODEL_DIM)) {
+	    || ss_h5out_attr_strings(h, "/trajectory/y", "columns", ss_model_state_names(), SS_MODEL_DIM)) {
 		opts_error("%s", ss_h5out_error(h));
 		ss_h5out_abort(h);
 		ss_stepper_free(s);

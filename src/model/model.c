@@ -30,12 +30,18 @@ static const ss_params paper_defaults = {
 	.v0 = 0.015,
 };
 
+/* Every parameter's name, place and meaning; `positive`: it must be > 0
+ * (eps, the smoothing width: eqs. (8)-(9) divide by it), where any other
+ * takes any finite value.  The one place that says so: ss_params_set,
+ * ss_params_check and the CLI (through ss_params_positive) ask here. */
 static const struct {
 	const char *name;
 	size_t offset;
 	const char *text;
+	int positive;
 } param_table[] = {
-#define P(n, t) { #n, offsetof(ss_params, n), t }
+#define P(n, t) { #n, offsetof(ss_params, n), t, 0 }
+#define P_POSITIVE(n, t) { #n, offsetof(ss_params, n), t, 1 }
 	P(a1, "eq. (7) X1 stiffness"), P(a2, "eq. (7) X1-phi coupling"),
 	P(a3, "eq. (7) X1-X2 coupling"), P(b1, "eq. (7) Y1 stiffness"),
 	P(b2, "eq. (7) Y1-phi coupling"), P(c1, "eq. (7) phi-X1 coupling"),
@@ -43,9 +49,10 @@ static const struct {
 	P(c4, "eq. (7) phi-X2 coupling"), P(fg, "eq. (7) weight of body 2"),
 	P(e1, "eq. (7) normal force from Y1"), P(e2, "eq. (7) normal force from phi"),
 	P(mu0, "eq. (8) static friction level"), P(alpha, "eq. (8) linear Stribeck term"),
-	P(beta, "eq. (8) cubic Stribeck term"), P(eps, "eqs. (8)-(9) smoothing width, > 0"),
+	P(beta, "eq. (8) cubic Stribeck term"), P_POSITIVE(eps, "eqs. (8)-(9) smoothing width, > 0"),
 	P(v0, "belt velocity V0"),
 #undef P
+#undef P_POSITIVE
 };
 
 #define N_PARAMS (sizeof param_table / sizeof param_table[0])
@@ -80,6 +87,19 @@ param_slot(ss_params *p, size_t i)
 	return (double *)((char *)p + param_table[i].offset);
 }
 
+int
+ss_params_positive(size_t i)
+{
+	return i < N_PARAMS && param_table[i].positive;
+}
+
+/* A value parameter i accepts: finite, and > 0 where it must be. */
+static int
+value_ok(size_t i, double v)
+{
+	return isfinite(v) && (!param_table[i].positive || v > 0);
+}
+
 double
 ss_params_get(const ss_params *p, size_t i)
 {
@@ -92,7 +112,7 @@ ss_params_set(ss_params *p, const char *name, double value)
 	for (size_t i = 0; i < N_PARAMS; i++) {
 		if (strcmp(name, param_table[i].name) != 0)
 			continue;
-		if (!isfinite(value) || (param_slot(p, i) == &p->eps && !(value > 0)))
+		if (!value_ok(i, value))
 			return SS_EINVAL;
 		*param_slot(p, i) = value;
 		return SS_SUCCESS;
@@ -105,13 +125,24 @@ ss_params_check(const ss_params *p, const char **bad_name)
 {
 	for (size_t i = 0; i < N_PARAMS; i++) {
 		double v = ss_params_get(p, i);
-		if (!isfinite(v) || (param_slot((ss_params *)p, i) == &p->eps && !(v > 0))) {
+		if (!value_ok(i, v)) {
 			if (bad_name)
 				*bad_name = param_table[i].name;
 			return SS_EINVAL;
 		}
 	}
 	return SS_SUCCESS;
+}
+
+/* The state's names, in SS_X1 .. SS_V2 order (the paper's Section 4). */
+static const char *const state_names[SS_MODEL_DIM] = {
+	"X1", "Y1", "phi", "X2", "V1", "Z1", "omega", "V2",
+};
+
+const char *const *
+ss_model_state_names(void)
+{
+	return state_names;
 }
 
 ss_system
@@ -152,13 +183,13 @@ ss_model_h_limit(double t, const double y[], void *params)
 double
 ss_model_normal_force(const ss_params *p, const double y[])
 {
-	return p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);
+	return ss_friction_normal(p, y);
 }
 
 double
 ss_model_stribeck(const ss_params *p, double u)
 {
-	return p->mu0 * ss_model_tanh(u / p->eps) - p->alpha * u + p->beta * u * u * u;
+	return ss_friction_stribeck(p, u, ss_model_tanh(u / p->eps));
 }
 
 double
@@ -184,14 +215,10 @@ ss_model_rhs(double t, const double y[], double dydt[], void *params)
 {
 	const ss_params *p = params;
 	(void)t;
-	double n = p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);
+	ss_friction f;
 	double fr = 0.0;
-	if (n > 0) {   /* eq. (9): no contact, no friction, no tanh to pay */
-		double th = ss_model_tanh(n / p->eps);
-		double u = p->v0 - y[SS_V2];
-		fr = (p->mu0 * ss_model_tanh(u / p->eps) - p->alpha * u + p->beta * u * u * u)
-		     * n * th * th * th;
-	}
+	if (ss_friction_at(p, y, &f))   /* eq. (9): no contact, no friction */
+		fr = f.fk * f.n * f.th * f.th * f.th;
 	dydt[SS_X1] = y[SS_V1];
 	dydt[SS_Y1] = y[SS_Z1];
 	dydt[SS_PHI] = y[SS_OMEGA];
@@ -228,18 +255,12 @@ ss_model_jac(double t, const double y[], double *J, double dfdt[], void *params)
 	JE(SS_V2, SS_X1) = 1.0;
 	JE(SS_V2, SS_PHI) = 1.0;
 	JE(SS_V2, SS_X2) = -1.0;
-	double n = p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);
-	if (n > 0) {
-		double th = ss_model_tanh(n / p->eps);
-		double g = n * th * th * th;
-		double dg = th * th * (th + 3.0 * (n / p->eps) * (1.0 - th * th));
-		double u = p->v0 - y[SS_V2];
-		double tu = ss_model_tanh(u / p->eps);
-		double fk = p->mu0 * tu - p->alpha * u + p->beta * u * u * u;
-		double dfk = p->mu0 / p->eps * (1.0 - tu * tu) - p->alpha + 3.0 * p->beta * u * u;
-		JE(SS_V2, SS_Y1) = -p->e1 * dg * fk;
-		JE(SS_V2, SS_PHI) += p->e2 * dg * fk;
-		JE(SS_V2, SS_V2) = -g * dfk;
+	ss_friction f;
+	if (ss_friction_at(p, y, &f)) {
+		double dg = ss_friction_dg(p, &f);
+		JE(SS_V2, SS_Y1) = -p->e1 * dg * f.fk;
+		JE(SS_V2, SS_PHI) += p->e2 * dg * f.fk;
+		JE(SS_V2, SS_V2) = -ss_friction_g(&f) * ss_friction_dfk(p, &f);
 	}
 #undef JE
 	if (dfdt)

@@ -1,9 +1,12 @@
-/* model_impl.h -- what the library's fused right-hand sides share with
- * model.c (tangent.c; bench/bench_engine.c's hand-inlined RK4). */
+/* model_impl.h -- what the library's right-hand sides share: the tanh of
+ * the smoothings and the friction law of eqs. (8)-(9) (model.c, tangent.c;
+ * bench/bench_engine.c's hand-inlined RK4 uses the tanh). */
 #ifndef SS_MODEL_IMPL_H
 #define SS_MODEL_IMPL_H
 
 #include <math.h>
+
+#include "stickslip/ss_model.h"
 
 /* tanh(x) for the two smoothings of eqs. (8)-(9), tanh(u/eps) and
  * tanh(N/eps): the right-hand side's dearest part.  glibc's tanh goes
@@ -29,6 +32,73 @@ ss_model_tanh(double x)
 		return copysign(1.0, x);
 	double e = exp(-2.0 * a);
 	return copysign((1.0 - e) / (1.0 + e), x);
+}
+
+/* The friction law of eqs. (8)-(9) at state y, written once for every
+ * right-hand side of the library (ss_model_rhs, ss_model_jac, the fused
+ * tangent ss_model_tangent, the public ss_model_friction and its parts):
+ *   N  = fg - (e1 Y1 - e2 phi)                 the normal force
+ *   th = tanh(N/eps), u = V0 - V2, tu = tanh(u/eps)
+ *   fk = mu0 tu - alpha u + beta u^3            eq. (8)
+ *   G  = N th^3 (N > 0), 0 otherwise            N fn(N), eq. (9)
+ * and the derivatives the Jacobians need,
+ *   G' = th^2 (th + 3 (N/eps)(1 - th^2)),  fk' = (mu0/eps)(1 - tu^2) - alpha + 3 beta u^2.
+ * ss_friction_at fills what the contact needs and returns 0 out of contact
+ * (N <= 0: no friction, no tanh to pay).  Each caller multiplies the pieces
+ * in the order it always has (ss_model_rhs: fk N th th th left to right,
+ * the tangent: fk G), so that every result stays bitwise what it was; the
+ * two orders may differ in the last bit of the force. */
+typedef struct {
+	double n;        /* N */
+	double th;       /* tanh(N/eps) */
+	double u, tu;    /* V0 - V2, tanh(u/eps) */
+	double fk;       /* eq. (8) at u */
+} ss_friction;
+
+static inline double
+ss_friction_normal(const ss_params *p, const double y[])
+{
+	return p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);
+}
+
+/* eq. (8) at u, given tu = tanh(u/eps). */
+static inline double
+ss_friction_stribeck(const ss_params *p, double u, double tu)
+{
+	return p->mu0 * tu - p->alpha * u + p->beta * u * u * u;
+}
+
+static inline int
+ss_friction_at(const ss_params *p, const double y[], ss_friction *f)
+{
+	f->n = ss_friction_normal(p, y);
+	if (!(f->n > 0))
+		return 0;
+	f->th = ss_model_tanh(f->n / p->eps);
+	f->u = p->v0 - y[SS_V2];
+	f->tu = ss_model_tanh(f->u / p->eps);
+	f->fk = ss_friction_stribeck(p, f->u, f->tu);
+	return 1;
+}
+
+/* G = N th^3 and G' (for N > 0). */
+static inline double
+ss_friction_g(const ss_friction *f)
+{
+	return f->n * f->th * f->th * f->th;
+}
+
+static inline double
+ss_friction_dg(const ss_params *p, const ss_friction *f)
+{
+	return f->th * f->th * (f->th + 3.0 * (f->n / p->eps) * (1.0 - f->th * f->th));
+}
+
+/* fk'(u). */
+static inline double
+ss_friction_dfk(const ss_params *p, const ss_friction *f)
+{
+	return p->mu0 / p->eps * (1.0 - f->tu * f->tu) - p->alpha + 3.0 * p->beta * f->u * f->u;
 }
 
 #endif

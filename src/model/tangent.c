@@ -165,7 +165,7 @@ ss_tangent_of_system(const ss_system *sys)
 }
 
 /* The sliding model, fused.  With th = tanh(N/eps), tu = tanh(u/eps),
- * u = V0 - V2, N = fg - e1 Y1 + e2 phi and, for N > 0 (model.c):
+ * u = V0 - V2, N = fg - e1 Y1 + e2 phi and, for N > 0 (model_impl.h):
  *   G = N th^3,  G' = th^2 (th + 3 (N/eps)(1 - th^2)),
  *   fk = mu0 tu - alpha u + beta u^3,  fk' = (mu0/eps)(1 - tu^2) - alpha + 3 beta u^2,
  * the rows of J v are
@@ -182,20 +182,14 @@ ss_model_tangent(double t, const double y[], size_t k, const double *V, double d
 {
 	const ss_params *p = params;
 	(void)t;
-	double n = p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);
+	ss_friction f;
 	double fr = 0, j_y1 = 0, j_phi = 1.0, j_v2 = 0;
-	if (n > 0) {   /* eq. (9): out of contact the friction row is constant */
-		double th = ss_model_tanh(n / p->eps);
-		double u = p->v0 - y[SS_V2];
-		double tu = ss_model_tanh(u / p->eps);
-		double g = n * th * th * th;
-		double dg = th * th * (th + 3.0 * (n / p->eps) * (1.0 - th * th));
-		double fk = p->mu0 * tu - p->alpha * u + p->beta * u * u * u;
-		double dfk = p->mu0 / p->eps * (1.0 - tu * tu) - p->alpha + 3.0 * p->beta * u * u;
-		fr = fk * g;
-		j_y1 = -p->e1 * dg * fk;
-		j_phi = 1.0 + p->e2 * dg * fk;
-		j_v2 = -g * dfk;
+	if (ss_friction_at(p, y, &f)) {   /* eq. (9): out of contact the row is constant */
+		double g = ss_friction_g(&f), dg = ss_friction_dg(p, &f);
+		fr = f.fk * g;
+		j_y1 = -p->e1 * dg * f.fk;
+		j_phi = 1.0 + p->e2 * dg * f.fk;
+		j_v2 = -g * ss_friction_dfk(p, &f);
 	}
 	dydt[SS_X1] = y[SS_V1];
 	dydt[SS_Y1] = y[SS_Z1];
