@@ -78,6 +78,15 @@ SS_API int ss_sweep_run(const ss_sweep_spec *spec, const unsigned char *todo,
  * rec; decode rec into r (r->t and r->y then point into rec, r->value is 0
  * and r->message ""). */
 SS_API size_t ss_sweep_record_len(long keep);
+/* Value i alone, from spec->y0 (spec->start and spec->threads are not
+ * used), into its record rec[ss_sweep_record_len(keep)], exactly as
+ * ss_sweep_run computes it within the whole sweep: for a caller that hands
+ * the values out itself (an MPI rank, a pool of its own).  SS_SUCCESS when
+ * the record is filled (a solver failure of the value is a record too,
+ * with its status, and its message in msg[len]), 1 when stop fired (may
+ * be NULL), SS_EINVAL for a bad spec or i (msg may then say why). */
+SS_API int ss_sweep_value(const ss_sweep_spec *spec, size_t i, double *rec, char *msg,
+			  size_t len, ss_sweep_stop_fn stop, void *data);
 SS_API void ss_sweep_record_encode(long keep, const ss_sweep_result *r, double *rec);
 SS_API void ss_sweep_record_decode(long keep, const double *rec, ss_sweep_result *r);
 

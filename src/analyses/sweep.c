@@ -144,15 +144,17 @@ compute(sink_ctx *c, size_t i, const double y0[], ss_sweep_result *r, char *msg,
 	return SS_SUCCESS;
 }
 
-/* ss_pool_compute_fn: value i from the spec's y0, into its record. */
+static int check_spec(const ss_sweep_spec *sp, const unsigned char *todo);
+
+/* Value i from the spec's y0 straight into its record; msg[len]. */
 static int
-pool_compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data, void *ctx)
+value_record(const ss_sweep_spec *sp, size_t i, double *rec, char *msg, size_t len,
+	     ss_pool_poll_fn poll, void *poll_data)
 {
-	const ss_sweep_spec *sp = ctx;
 	long keep = sp->keep;
 	sink_ctx c = { sp, rec + R_T, rec + R_T + keep, poll, poll_data, NULL, NULL };
 	ss_sweep_result r;
-	int st = compute(&c, i, sp->y0, &r, msg, SS_POOL_MSG);
+	int st = compute(&c, i, sp->y0, &r, msg, len);
 	if (st == STOPPED)
 		return SS_POOL_ABANDONED;
 	if (st != SS_SUCCESS)
@@ -170,6 +172,22 @@ pool_compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_
 			c.y[k * SS_MODEL_DIM + j] = NAN;
 	}
 	return SS_SUCCESS;
+}
+
+/* ss_pool_compute_fn: value i, into its record. */
+static int
+pool_compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data, void *ctx)
+{
+	return value_record(ctx, i, rec, msg, SS_POOL_MSG, poll, poll_data);
+}
+
+int
+ss_sweep_value(const ss_sweep_spec *sp, size_t i, double *rec, char *msg, size_t len,
+	       ss_sweep_stop_fn stop, void *data)
+{
+	if (check_spec(sp, NULL) != SS_SUCCESS || i >= sp->n || !rec || !msg || !len)
+		return SS_EINVAL;
+	return value_record(sp, i, rec, msg, len, stop, data);
 }
 
 typedef struct {

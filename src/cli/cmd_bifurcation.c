@@ -38,10 +38,10 @@
 static const char usage[] =
 "Usage: stickslip bifurcation [OPTIONS] -o FILE.h5\n"
 "\n"
-"A bifurcation diagram of eq. (7) over V0 (the paper's Fig. 5): for each of N\n"
-"values in [V0_MIN, V0_MAX], a Poincare section from the initial state Y0\n"
-"(zero by default, as the paper); the first SKIP crossings are dropped and\n"
-"the next KEEP stored.\n"
+"A bifurcation diagram of eq. (7) over V0 (the paper's Fig. 5) or any other\n"
+"model parameter: for each of N values from A to B (or those listed), a\n"
+"Poincare section from the initial state Y0 (zero by default, as the\n"
+"paper); the first SKIP crossings are dropped and the next KEEP stored.\n"
 "\n"
 "Cost at the paper's scale (400 values x 1150 crossings, 2 cores, README):\n"
 "RK4 h = 0.001 ~15 min, sections ~5e-10 off; --method dopri5-exp --rtol 1e-9\n"
@@ -51,13 +51,16 @@ static const char usage[] =
 COMMON_USAGE_MODEL
 COMMON_USAGE_INTEGRATOR
 "Sweep:\n"
-"  --v0-min V        first V0 (default 0.001)\n"
-"  --v0-max V        last V0 (default 0.05); below --v0-min the sweep runs\n"
-"                    downwards (hysteresis, with --start continue); equal to\n"
-"                    it only with --n 1\n"
+"  --param P         the swept parameter (default v0): " OPTS_PARAMS "\n"
+"  --from A --to B   its range, ends included (default 0.001 .. 0.05 for v0;\n"
+"                    required for any other); B < A runs downwards\n"
+"                    (hysteresis, with --start continue); A = B only with\n"
+"                    --n 1\n"
 "  --n N             number of values, 1..1e8 (default 400, the paper's)\n"
-"  --values A,B,...  explicit V0 values in this order, instead of --v0-min,\n"
-"                    --v0-max and --n\n"
+"  --values A,B,...  explicit values in this order, instead of --from, --to\n"
+"                    and --n\n"
+"  --v0-min V, --v0-max V\n"
+"                    --from and --to of V0 (the older spelling)\n"
 "  --start S         zero (default: every V0 from Y0, as the paper) or\n"
 "                    continue (each V0 from the last state of the previous:\n"
 "                    sequential, --threads does not apply)\n"
@@ -65,14 +68,13 @@ COMMON_USAGE_INTEGRATOR
 "                    do not depend on N; under mpirun/srun, per rank (default:\n"
 "                    the cores the rank is bound to)\n"
 "  --resume          continue the interrupted sweep in FILE.h5.partial (same\n"
-"                    options and build; refused while another run holds it)\n"
+"                    options and build; refused while another run holds it)\n";
+
+/* the rest of the help (one string of it would pass C's 4095 bytes) */
+static const char usage2[] =
 "Section:\n"
-"  --var VAR         " OPTS_STATES " (default V1)\n"
-"  --direction D     rising (default), falling or either\n"
-"  --skip N          crossings dropped first, 0..1e9 (default 1000)\n"
-"  --keep N          crossings kept, 1..1e9 (default 150); --n x --keep x 72\n"
-"                    bytes must fit in memory\n"
-"  --max-time T      give up on a value at this time, > 0 (default 1e5)\n"
+SECTION_USAGE
+"  (--n x --keep x 72 bytes of sections must fit in memory)\n"
 "Output:\n"
 "  -o, --output F    the HDF5 file to write (required)\n"
 "  -q, --quiet       no progress on stderr\n"
@@ -83,24 +85,19 @@ COMMON_USAGE_INTEGRATOR
 "interrupted (finished values are kept in FILE.h5.partial: add --resume).\n";
 
 enum {
-	O_VMIN = O_COMMON_END, O_VMAX, O_N, O_VALUES, O_START, O_THREADS, O_RESUME, O_VAR, O_DIR,
-	O_SKIP, O_KEEP, O_MAXTIME
+	O_AXIS = O_COMMON_END, O_VMIN = O_AXIS + SWEEP_AXIS_NOPTS, O_VMAX, O_START, O_THREADS,
+	O_RESUME, O_SECTION
 };
 
 static const struct option longopts[] = {
 	COMMON_LONGOPTS,
+	SWEEP_AXIS_LONGOPTS("", O_AXIS),
 	{ "v0-min", required_argument, NULL, O_VMIN },
 	{ "v0-max", required_argument, NULL, O_VMAX },
-	{ "n", required_argument, NULL, O_N },
-	{ "values", required_argument, NULL, O_VALUES },
 	{ "start", required_argument, NULL, O_START },
 	{ "threads", required_argument, NULL, O_THREADS },
 	{ "resume", no_argument, NULL, O_RESUME },
-	{ "var", required_argument, NULL, O_VAR },
-	{ "direction", required_argument, NULL, O_DIR },
-	{ "skip", required_argument, NULL, O_SKIP },
-	{ "keep", required_argument, NULL, O_KEEP },
-	{ "max-time", required_argument, NULL, O_MAXTIME },
+	SECTION_LONGOPTS(O_SECTION),
 	{ "output", required_argument, NULL, 'o' },
 	{ "quiet", no_argument, NULL, 'q' },
 	{ "help", no_argument, NULL, 'h' },
@@ -145,144 +142,124 @@ settings_text(const ss_sweep_spec *sp, double vmin, double vmax)
 	return s;
 }
 
+/* The results rank 0 holds, filled from the journal and as values finish. */
 typedef struct {
 	const ss_sweep_spec *sp;
-	ss_journal *j;
-	/* all results, filled from the journal and as values finish */
+	const char *name;        /* the swept parameter */
 	double *t, *y, *t_reached, *y_end, *cpu;
 	long *found, *kept, *status;
-	unsigned char *done;
-	size_t ndone, nfailed, nshort, total_todo, finished_now;
-	int progress;
-	double wall0, next_report;
-	char failures[4096];
+	size_t nshort;
 } bif_ctx;
 
+/* A record (ss_sweep_record_encode) into the arrays (sweep_run.store). */
 static void
-store(bif_ctx *c, const ss_sweep_result *r)
-{
-	const long keep = c->sp->keep;
-	size_t i = r->index;
-	for (long k = 0; k < keep; k++) {
-		c->t[i * keep + k] = k < r->kept ? r->t[k] : NAN;
-		for (int d = 0; d < SS_MODEL_DIM; d++)
-			c->y[(i * keep + k) * SS_MODEL_DIM + d] =
-				k < r->kept ? r->y[k * SS_MODEL_DIM + d] : NAN;
-	}
-	memcpy(c->y_end + i * SS_MODEL_DIM, r->y_end, sizeof r->y_end);
-	c->t_reached[i] = r->t_reached;
-	c->cpu[i] = r->cpu_seconds;
-	c->found[i] = r->found;
-	c->kept[i] = r->kept;
-	c->status[i] = r->status;
-	if (!c->done[i])
-		c->ndone++;
-	c->done[i] = 1;
-	if (r->status < 0)
-		c->nfailed++;
-	if (r->status == SS_SECTION_SHORT)
-		c->nshort++;
-}
-
-static void
-load(const ss_sweep_result *r, void *data)
-{
-	store(data, r);
-}
-
-static void
-report_progress(bif_ctx *c, int final)
-{
-	run_sweep_progress("bifurcation", "values", c->ndone, c->sp->n, c->finished_now, c->total_todo,
-			   c->wall0, &c->next_report, final);
-}
-
-static int
-on_done(const ss_sweep_result *r, void *data)
-{
-	bif_ctx *c = data;
-	if (r->status < 0) {
-		fprintf(stderr, "%sstickslip bifurcation: V0 = %.17g: %s\n", c->progress ? "\n" : "",
-			r->value, r->message);
-		size_t l = strlen(c->failures);
-		snprintf(c->failures + l, sizeof c->failures - l, "%sV0 = %.17g: %s",
-			 l ? "; " : "", r->value, r->message);
-	}
-	if (ss_journal_append(c->j, r) != 0)
-		return EXIT_OUTPUT;
-	store(c, r);
-	c->finished_now++;
-	if (c->progress)
-		report_progress(c, 0);
-	return run_interrupted() ? EXIT_INTERRUPT : 0;
-}
-
-/* ---- values as farm records, for MPI ranks (dist.h) ---- */
-
-typedef struct {
-	double *rec;
-	char *msg;
-	long keep;
-	size_t index;
-	ss_pool_poll_fn poll;
-	void *poll_data;
-} one_value;
-
-static int
-one_done(const ss_sweep_result *r, void *data)
-{
-	one_value *o = data;
-	ss_sweep_result copy = *r;
-	copy.index = o->index;
-	ss_sweep_record_encode(o->keep, &copy, o->rec);
-	snprintf(o->msg, SS_POOL_MSG, "%s", r->message);
-	return 0;
-}
-
-static int
-one_stop(void *data)
-{
-	one_value *o = data;
-	return o->poll(o->poll_data);
-}
-
-/* Value i alone: the sweep of one value, exactly what ss_sweep_run computes
- * for it within the whole sweep (values are independent from Y0). */
-static int
-farm_compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data, void *ctx)
-{
-	const ss_sweep_spec *sp = ctx;
-	ss_sweep_spec one = *sp;
-	one.values = sp->values + i;
-	one.n = 1;
-	one.threads = 1;
-	one_value o = { rec, msg, sp->keep, i, poll, poll_data };
-	int st = ss_sweep_run(&one, NULL, one_done, one_stop, &o);
-	if (st == SS_SUCCESS)
-		return 0;
-	if (poll(poll_data))
-		return SS_POOL_ABANDONED;
-	snprintf(msg, SS_POOL_MSG, "V0 = %.17g: %s", sp->values[i], ss_status_name(st));
-	return EXIT_SOLVER;
-}
-
-static int
-farm_done(const double *rec, const char *msg, void *data)
+store(const double *rec, void *data)
 {
 	bif_ctx *c = data;
 	ss_sweep_result r;
 	ss_sweep_record_decode(c->sp->keep, rec, &r);
-	r.value = c->sp->values[r.index];
-	r.message = msg;
-	return on_done(&r, c);
+	const long keep = c->sp->keep;
+	size_t i = r.index;
+	for (long k = 0; k < keep; k++) {
+		c->t[i * keep + k] = k < r.kept ? r.t[k] : NAN;
+		for (int d = 0; d < SS_MODEL_DIM; d++)
+			c->y[(i * keep + k) * SS_MODEL_DIM + d] =
+				k < r.kept ? r.y[k * SS_MODEL_DIM + d] : NAN;
+	}
+	memcpy(c->y_end + i * SS_MODEL_DIM, r.y_end, sizeof r.y_end);
+	c->t_reached[i] = r.t_reached;
+	c->cpu[i] = r.cpu_seconds;
+	c->found[i] = r.found;
+	c->kept[i] = r.kept;
+	c->status[i] = r.status;
+	if (r.status == SS_SECTION_SHORT)
+		c->nshort++;
+}
+
+/* "V0 = 0.015: why" (sweep_run.failure); V0 spelt as the paper does. */
+static void
+failure(const double *rec, const char *msg, char *out, size_t len, void *data)
+{
+	bif_ctx *c = data;
+	snprintf(out, len, "%s = %.17g: %s", strcmp(c->name, "v0") == 0 ? "V0" : c->name,
+		 c->sp->values[(size_t)rec[0]], msg);
+}
+
+/* Value i into its record (ss_pool_compute_fn), on any thread or rank:
+ * exactly what ss_sweep_run computes for it within the whole sweep. */
+static int
+compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data, void *ctx)
+{
+	const ss_sweep_spec *sp = ctx;
+	int st = ss_sweep_value(sp, i, rec, msg, SS_POOL_MSG, poll, poll_data);
+	if (st == SS_SUCCESS)
+		return 0;
+	if (st == SS_POOL_ABANDONED)
+		return SS_POOL_ABANDONED;
+	snprintf(msg, SS_POOL_MSG, "%s = %.17g: %s", ss_params_name(sp->param), sp->values[i],
+		 ss_status_name(st));
+	return EXIT_SOLVER;
+}
+
+/* --start continue: the chain on this thread, each result as a record. */
+typedef struct {
+	sweep_run *run;
+	double *rec;
+} chain_ctx;
+
+static int
+chain_done(const ss_sweep_result *r, void *data)
+{
+	chain_ctx *c = data;
+	const ss_sweep_spec *sp = ((bif_ctx *)c->run->data)->sp;
+	ss_sweep_record_encode(sp->keep, r, c->rec);
+	return sweep_record(c->rec, r->message, c->run);
 }
 
 static int
-write_result(const char *out, bif_ctx *c, const common_settings *cs, const double *v0,
-	     double vmin, double vmax, int explicit_values, int nthreads, double cpu, const char *command_line)
+chain(sweep_run *run, const unsigned char *todo)
+{
+	bif_ctx *bc = run->data;
+	chain_ctx c = { run, malloc(run->farm.rec_len * sizeof(double)) };
+	if (!c.rec) {
+		opts_error("out of memory");
+		return EXIT_SOLVER;
+	}
+	int st = ss_sweep_run(bc->sp, todo, chain_done, sweep_stop_requested, &c);
+	free(c.rec);
+	if (st == 1)
+		return EXIT_INTERRUPT;
+	if (st < 0) {
+		opts_error("the sweep failed: %s", ss_status_name(st));
+		return EXIT_SOLVER;
+	}
+	return st;
+}
+
+/* The chain goes on from the last value done (sweep_run.prepare). */
+static void
+chain_resume(sweep_run *run)
+{
+	bif_ctx *bc = run->data;
+	ss_sweep_spec *sp = (ss_sweep_spec *)bc->sp;
+	for (size_t i = sp->n; i-- > 0;)
+		if (run->done[i]) {
+			memcpy(sp->y0, bc->y_end + i * SS_MODEL_DIM, sizeof sp->y0);
+			break;
+		}
+}
+
+/* The file: /bifurcation/P (the swept values, P the parameter: v0 for
+ * Fig. 5), t, y, found, kept, status, t_reached, y_end, cpu_seconds. */
+static int
+write_result(const bif_settings *b, const bif_ctx *c, const sweep_run *run,
+	     const char *command_line)
 {
 	const ss_sweep_spec *sp = c->sp;
-	char err[1024];
+	const common_settings *cs = &b->cs;
+	const sweep_axis *ax = &b->axis;
+	const char *out = b->out, *p = c->name;
+	char err[1024], path[64], attr[64];
 	ss_h5out *h = ss_h5out_create(out, err, sizeof err);
 	if (!h) {
 		opts_error("-o %s: %s", out, err);
@@ -293,10 +270,12 @@ write_result(const char *out, bif_ctx *c, const common_settings *cs, const doubl
 	double total_cpu = 0;
 	for (size_t i = 0; i < n; i++)
 		total_cpu += c->cpu[i];
-	int r = ss_h5out_dataset(h, "/bifurcation/v0", v0, n);
+	snprintf(path, sizeof path, "/bifurcation/%s", p);
+	int r = ss_h5out_dataset(h, path, sp->values, n);
 	r |= ss_h5out_dataset_nd(h, "/bifurcation/t", 2, d2, c->t);
 	r |= ss_h5out_dataset_nd(h, "/bifurcation/y", 3, d3, c->y);
-	r |= ss_h5out_attr_strings(h, "/bifurcation/y", "columns", ss_model_state_names(), SS_MODEL_DIM);
+	r |= ss_h5out_attr_strings(h, "/bifurcation/y", "columns", ss_model_state_names(),
+				   SS_MODEL_DIM);
 	r |= ss_h5out_dataset_long(h, "/bifurcation/found", c->found, n);
 	r |= ss_h5out_dataset_long(h, "/bifurcation/kept", c->kept, n);
 	r |= ss_h5out_dataset_long(h, "/bifurcation/status", c->status, n);
@@ -304,41 +283,36 @@ write_result(const char *out, bif_ctx *c, const common_settings *cs, const doubl
 	r |= ss_h5out_dataset_nd(h, "/bifurcation/y_end", 2, de, c->y_end);
 	r |= ss_h5out_dataset(h, "/bifurcation/cpu_seconds", c->cpu, n);
 	r |= ss_io_write_provenance(h, "bifurcation", &cs->params, cs->type, &cs->cfg, command_line);
-	/* V0 is swept: the single value in the provenance would mislead */
-	r |= ss_h5out_attr_double(h, "/", "v0", NAN);
-	r |= ss_h5out_attr_string(h, "/", "swept_parameter", "v0");
-	/* v0_min <= v0_max whatever the order; the order is v0[]'s, and
-	 * v0_first, v0_last and sweep_direction say it */
-	r |= ss_h5out_attr_double(h, "/", "v0_min", fmin(vmin, vmax));
-	r |= ss_h5out_attr_double(h, "/", "v0_max", fmax(vmin, vmax));
-	r |= ss_h5out_attr_double(h, "/", "v0_first", v0[0]);
-	r |= ss_h5out_attr_double(h, "/", "v0_last", v0[n - 1]);
-	r |= ss_h5out_attr_string(h, "/", "sweep_direction",
-			       explicit_values ? "as listed" : vmax < vmin ? "descending"
-			       : n == 1 ? "single" : "ascending");
+	/* the swept parameter: the single value in the provenance would mislead */
+	r |= ss_h5out_attr_double(h, "/", p, NAN);
+	r |= ss_h5out_attr_string(h, "/", "swept_parameter", p);
+	/* P_min <= P_max whatever the order; the order is the dataset's, and
+	 * P_first, P_last and sweep_direction say it */
+#define NAMED(suffix) (snprintf(attr, sizeof attr, "%s_" suffix, p), attr)
+	r |= ss_h5out_attr_double(h, "/", NAMED("min"), ax->lo);
+	r |= ss_h5out_attr_double(h, "/", NAMED("max"), ax->hi);
+	r |= ss_h5out_attr_double(h, "/", NAMED("first"), sp->values[0]);
+	r |= ss_h5out_attr_double(h, "/", NAMED("last"), sp->values[n - 1]);
+#undef NAMED
+	r |= ss_h5out_attr_string(h, "/", "sweep_direction", sweep_axis_direction(ax));
 	r |= ss_h5out_attr_long(h, "/", "n", (long)n);
 	r |= ss_h5out_attr_string(h, "/", "start", sp->start == SS_START_CONTINUE ? "continue" : "zero");
 	r |= ss_h5out_attr_doubles(h, "/", "y0", sp->y0, SS_MODEL_DIM);
-	r |= ss_h5out_attr_long(h, "/", "threads", nthreads);
+	r |= ss_h5out_attr_long(h, "/", "threads", sp->threads);
 	r |= ss_h5out_attr_long(h, "/", "ranks", dist_size());
 	r |= ss_h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
-	r |= ss_h5out_attr_double(h, "/", "cpu_seconds_this_run", cpu);
-	r |= ss_h5out_attr_string(h, "/bifurcation", "variable", ss_model_state_names()[sp->component]);
+	r |= ss_h5out_attr_double(h, "/", "cpu_seconds_this_run", run->cpu);
+	r |= ss_h5out_attr_string(h, "/bifurcation", "variable",
+				  ss_model_state_names()[sp->component]);
 	r |= ss_h5out_attr_string(h, "/bifurcation", "direction", direction_name(sp->direction));
 	r |= ss_h5out_attr_long(h, "/bifurcation", "skip", sp->skip);
 	r |= ss_h5out_attr_long(h, "/bifurcation", "keep", sp->keep);
 	r |= ss_h5out_attr_double(h, "/bifurcation", "max_time", sp->t_max);
 	r |= ss_h5out_attr_string(h, "/bifurcation", "status_codes",
 			       "0 complete, 2 short (max_time reached first), < 0 solver failure");
-	r |= ss_h5out_attr_string(h, "/bifurcation", "failures", c->failures);
+	r |= ss_h5out_attr_string(h, "/bifurcation", "failures", run->failures);
 	return run_commit(h, r, "-o", out);
 }
-
-static int bifurcation(int argc, char **argv, const char *command_line);
-
-/* The largest --n: 1e8 values (with the default keep, 1e8 x 150 x 72
- * bytes is 1 TB of results: no machine here holds more). */
-#define MAX_VALUES 100000000L
 
 /* The results rank 0 holds, t and y of every kept crossing, n x keep x
  * (1 + SS_MODEL_DIM) doubles, must fit in size_t and in the machine's
@@ -365,264 +339,113 @@ check_memory(size_t n, long keep)
 	return 0;
 }
 
-int
-cmd_bifurcation(int argc, char **argv, const char *command_line)
+void
+bif_defaults(bif_settings *b)
 {
-	return sweep_main("bifurcation", bifurcation, argc, argv, command_line);
+	memset(b, 0, sizeof *b);
+	common_defaults(&b->cs);
+	/* the paper gives no range; [0.001, 0.05] spans every V0 of its
+	 * Table 1, and 400 is its count */
+	sweep_axis_init(&b->axis, "", "v0", 0.001, 0.05, 400);
+	section_opts_defaults(&b->sec);
+	b->start = SS_START_ZERO;
+	b->threads = ss_pool_default_threads();
 }
 
-static int
-bifurcation(int argc, char **argv, const char *command_line)
+int
+bif_run(bif_settings *b, const char *command_line)
 {
-	common_settings cs;
-	common_defaults(&cs);
-	ss_sweep_spec sp;
-	memset(&sp, 0, sizeof sp);
-	double vmin = 0.001, vmax = 0.05;
-	long n = 400, threads = ss_pool_default_threads();
-	int resume = 0, quiet = 0, c, bad = 0, cont = 0;
-	const char *range_opt = NULL;   /* --v0-min, --v0-max or --n, if given */
-	const char *out = NULL, *values_arg = NULL;
-	sp.component = SS_V1;
-	sp.direction = SS_EVENT_RISING;
-	sp.skip = 1000;
-	sp.keep = 150;
-	sp.t_max = 1e5;
-	sp.start = SS_START_ZERO;
-	opts_set_command("bifurcation");
-	optind = 1;
-	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
-		int r = common_option(c, optarg, &cs);
-		if (r) {
-			bad = r < 0;
-			continue;
-		}
-		switch (c) {
-		case O_VMIN: bad = opts_double("--v0-min", optarg, &vmin); range_opt = "--v0-min"; break;
-		case O_VMAX: bad = opts_double("--v0-max", optarg, &vmax); range_opt = "--v0-max"; break;
-		case O_N: bad = opts_long_range("--n", optarg, 1, MAX_VALUES, &n); range_opt = "--n"; break;
-		case O_VALUES: values_arg = optarg; break;
-		case O_START:
-			bad = opts_choice("--start", optarg, "zero", "continue", &cont);
-			sp.start = cont ? SS_START_CONTINUE : SS_START_ZERO;
-			break;
-		case O_THREADS: bad = opts_long_ge("--threads", optarg, 1, &threads); break;
-		case O_RESUME: resume = 1; break;
-		case O_VAR: bad = opts_section_var(optarg, &sp.component); break;
-		case O_DIR: bad = opts_direction(optarg, &sp.direction); break;
-		case O_SKIP: bad = opts_long_range("--skip", optarg, 0, SECTION_MAX_COUNT, &sp.skip); break;
-		case O_KEEP: bad = opts_long_range("--keep", optarg, 1, SECTION_MAX_COUNT, &sp.keep); break;
-		case O_MAXTIME: bad = opts_double_gt("--max-time", optarg, 0, &sp.t_max); break;
-		case 'o': out = optarg; break;
-		case 'q': quiet = 1; break;
-		case 'h': opts_usage(usage, stdout); return EXIT_OK;
-		default: bad = 1; break;
-		}
-	}
-	if (opts_end(bad, argc, argv))
-		return EXIT_USAGE;
-	if (common_validate(&cs))
-		return EXIT_USAGE;
-	const char *v0_opt = common_param_given(&cs, "v0");
-	if (v0_opt) {
-		opts_error("%s%s: V0 is the swept parameter here; give its range with --v0-min "
-			   "and --v0-max (or --values)", v0_opt, strcmp(v0_opt, "--set") ? "" : " v0");
-		return EXIT_USAGE;
-	}
-	if (values_arg && range_opt) {
-		opts_error("--values and %s: give the values either as a list (--values) or as a "
-			   "range (--v0-min, --v0-max, --n), not both", range_opt);
-		return EXIT_USAGE;
-	}
-	if (threads > 1024) {
+	if (b->threads > 1024) {
 		opts_error("--threads: at most 1024 threads");
 		return EXIT_USAGE;
 	}
-	double *given = NULL;
-	if (values_arg) {
-		size_t count = opts_list_fields(values_arg);
-		if (count > (size_t)MAX_VALUES) {
-			opts_error("--values: at most 1e8 values, got %zu", count);
-			return EXIT_USAGE;
-		}
-		given = malloc(count * sizeof(double));
-		if (!given || opts_double_list("--values", values_arg, given, count)) {
-			free(given);
-			return EXIT_USAGE;
-		}
-		n = (long)count;
-		vmin = vmax = given[0];   /* their range, for the record */
-		for (size_t i = 0; i < count; i++) {
-			vmin = fmin(vmin, given[i]);
-			vmax = fmax(vmax, given[i]);
-		}
-	} else if (n == 1 && vmax != vmin) {
-		opts_error("--n: 1 value needs --v0-min = --v0-max");
+	if (sweep_axis_finish(&b->axis, &b->cs))
 		return EXIT_USAGE;
-	} else if (n > 1 && vmax == vmin) {
-		opts_error("--n: %ld values need --v0-min != --v0-max (both %g); above or below, "
-			   "the sweep runs up or down", n, vmin);
-		return EXIT_USAGE;
-	}
-	if (!out) {
+	if (!b->out) {
 		opts_error("missing -o FILE.h5 (try 'stickslip bifurcation --help')");
 		return EXIT_USAGE;
 	}
-	int oc = sweep_check_output(out);
+	int oc = sweep_check_output(b->out);
 	if (oc != EXIT_OK)
 		return oc;
-	if (check_memory((size_t)n, sp.keep))
+	size_t nn = b->axis.count, keep = (size_t)b->sec.keep;
+	if (check_memory(nn, b->sec.keep))
 		return EXIT_USAGE;
-	if (sp.start == SS_START_CONTINUE && dist_size() > 1) {
+	if (b->start == SS_START_CONTINUE && dist_size() > 1) {
 		opts_error("--start continue: a sequential chain, one value after the other; run "
 			   "it without mpirun/srun");
 		return EXIT_USAGE;
 	}
-	if (sweep_check_stepper(cs.type, &cs.params, &cs.cfg))
+	if (sweep_check_stepper(b->cs.type, &b->cs.params, &b->cs.cfg))
 		return EXIT_USAGE;
-	double *v0 = malloc((size_t)n * sizeof(double));
-	bif_ctx ctx;
-	memset(&ctx, 0, sizeof ctx);
-	size_t keep = (size_t)sp.keep, nn = (size_t)n;
-	unsigned char *todo = NULL;
-	int code = EXIT_OK;
-	char *header = NULL, *jpath = NULL;
-	if (!v0) {
-		opts_error("out of memory for %ld values", n);
-		code = EXIT_USAGE;
-		goto out;
+	ss_sweep_spec sp = {
+		.type = b->cs.type, .cfg = b->cs.cfg, .base = b->cs.params,
+		.param = b->axis.param, .values = b->axis.v, .n = nn,
+		.component = b->sec.comp, .direction = b->sec.dir, .skip = b->sec.skip,
+		.keep = b->sec.keep, .t_max = b->sec.t_max, .start = b->start,
+		.threads = b->start == SS_START_CONTINUE ? 1 : (int)b->threads,
+	};
+	memcpy(sp.y0, b->cs.y0, sizeof sp.y0);
+	bif_ctx ctx = { .sp = &sp, .name = b->axis.name };
+	sweep_run run = {
+		.command = "bifurcation", .unit = "values", .out = b->out, .resume = b->resume,
+		.quiet = b->quiet, .store = store, .failure = failure, .data = &ctx,
+		.farm = { .n = nn, .rec_len = ss_sweep_record_len(sp.keep), .threads = sp.threads,
+			  .compute = compute, .ctx = &sp },
+	};
+	if (sp.start == SS_START_CONTINUE) {
+		run.local = chain;
+		run.prepare = chain_resume;
 	}
-	for (size_t i = 0; i < nn; i++)   /* i (vmax - vmin) / (n - 1): both ends exact */
-		v0[i] = given ? given[i]
-			      : n == 1 ? vmin : vmin + (vmax - vmin) * (double)i / (double)(n - 1);
-	sp.type = cs.type;
-	sp.cfg = cs.cfg;
-	sp.base = cs.params;
-	for (size_t i = 0; i < ss_params_count(); i++)
-		if (strcmp(ss_params_name(i), "v0") == 0)
-			sp.param = i;
-	sp.values = v0;
-	sp.n = nn;
-	memcpy(sp.y0, cs.y0, sizeof sp.y0);
-	sp.threads = sp.start == SS_START_CONTINUE ? 1 : (int)threads;
-	ctx.sp = &sp;
-	header = settings_text(&sp, fmin(vmin, vmax), fmax(vmin, vmax));
+	char *header = settings_text(&sp, b->axis.lo, b->axis.hi);
+	int code = EXIT_OK;
 	if (!header) {
 		opts_error("out of memory");
 		code = EXIT_USAGE;
 		goto out;
 	}
-	ss_pool_spec farm = { nn, ss_sweep_record_len(sp.keep), NULL, sp.threads, farm_compute, &sp,
-			   farm_done, &ctx, sweep_stop_requested, header };
-	if (dist_rank() > 0) {   /* an MPI worker rank: compute what rank 0 hands out */
-		run_install_signals();
-		code = dist_run(&farm);
-		goto out;
-	}
-	ctx.t = malloc(nn * keep * sizeof(double));
-	ctx.y = malloc(nn * keep * SS_MODEL_DIM * sizeof(double));
-	ctx.t_reached = calloc(nn, sizeof(double));
-	ctx.y_end = calloc(nn * SS_MODEL_DIM, sizeof(double));
-	ctx.cpu = calloc(nn, sizeof(double));
-	ctx.found = calloc(nn, sizeof(long));
-	ctx.kept = calloc(nn, sizeof(long));
-	ctx.status = calloc(nn, sizeof(long));
-	ctx.done = calloc(nn, 1);
-	todo = calloc(nn, 1);
-	if (!ctx.t || !ctx.y || !ctx.t_reached || !ctx.y_end || !ctx.cpu || !ctx.found
-	    || !ctx.kept || !ctx.status || !ctx.done || !todo) {
-		opts_error("out of memory for %ld values of %ld crossings", n, sp.keep);
-		code = EXIT_USAGE;
-		goto out;
-	}
-	for (size_t i = 0; i < nn * keep; i++)
-		ctx.t[i] = NAN;
-	for (size_t i = 0; i < nn * keep * SS_MODEL_DIM; i++)
-		ctx.y[i] = NAN;
-	jpath = sweep_journal_path(out);
-	if (!jpath) {
-		opts_error("out of memory");
-		code = EXIT_USAGE;
-		goto out;
-	}
-	char err[1024];
-	ctx.j = ss_journal_open(jpath, header, nn, sp.keep, resume, load, &ctx, err, sizeof err);
-	if (!ctx.j) {
-		code = sweep_journal_failed(err);
-		goto out;
-	}
-	if (dist_size() > 1)   /* the appends of every rank: group commit (journal.h) */
-		ss_journal_set_sync_interval(ctx.j, 1.0);
-	ctx.total_todo = sweep_todo(ctx.done, nn, todo);
-	sweep_journal_opened("bifurcation", "values", ctx.j, jpath, nn, ctx.total_todo, resume,
-			     quiet);
-	if (sp.start == SS_START_CONTINUE) {
-		/* the chain goes on from the last value done */
-		for (size_t i = nn; i-- > 0;)
-			if (ctx.done[i]) {
-				memcpy(sp.y0, ctx.y_end + i * SS_MODEL_DIM, sizeof sp.y0);
-				break;
-			}
-	}
-	ctx.progress = !quiet && isatty(STDERR_FILENO);
-	ctx.wall0 = run_wall_seconds();
-	run_install_signals();
-	double cpu0 = run_cpu_seconds();
-	int st, mpi_code = EXIT_OK;
-	if (dist_mpi()) {   /* rank 0 of an MPI job: the master */
-		farm.todo = todo;
-		mpi_code = dist_run(&farm);
-		st = mpi_code == EXIT_OK ? SS_SUCCESS : mpi_code;
-	} else
-		st = ctx.total_todo ? ss_sweep_run(&sp, todo, on_done, sweep_stop_requested, &ctx)
-				    : SS_SUCCESS;
-	double cpu = run_cpu_seconds() - cpu0;
-	if (ctx.progress)
-		report_progress(&ctx, 1);
-	if (st != SS_SUCCESS) {
-		if (mpi_code != EXIT_OK && mpi_code != EXIT_INTERRUPT && mpi_code != EXIT_OUTPUT) {
-			/* a rank failed; the message named it */
-			opts_error("the sweep stopped: %zu of %zu values are kept in %s; rerun with "
-				   "--resume to finish", ctx.ndone, nn, jpath);
-			code = mpi_code;
-		} else if (st == EXIT_INTERRUPT || run_interrupted()) {
-			opts_error("interrupted: %zu of %zu values are kept in %s; rerun with --resume "
-				   "to finish", ctx.ndone, nn, jpath);
-			code = EXIT_INTERRUPT;
-		} else if (st == EXIT_OUTPUT) {
-			opts_error("cannot write the journal %s: %s", jpath, strerror(errno));
-			code = EXIT_OUTPUT;
-		} else {
-			opts_error("the sweep failed: %s", ss_status_name(st));
-			code = EXIT_SOLVER;
+	run.header = header;
+	if (dist_rank() == 0) {
+		ctx.t = malloc(nn * keep * sizeof(double));
+		ctx.y = malloc(nn * keep * SS_MODEL_DIM * sizeof(double));
+		ctx.t_reached = calloc(nn, sizeof(double));
+		ctx.y_end = calloc(nn * SS_MODEL_DIM, sizeof(double));
+		ctx.cpu = calloc(nn, sizeof(double));
+		ctx.found = calloc(nn, sizeof(long));
+		ctx.kept = calloc(nn, sizeof(long));
+		ctx.status = calloc(nn, sizeof(long));
+		if (!ctx.t || !ctx.y || !ctx.t_reached || !ctx.y_end || !ctx.cpu || !ctx.found
+		    || !ctx.kept || !ctx.status) {
+			opts_error("out of memory for %zu values of %ld crossings", nn, sp.keep);
+			code = EXIT_USAGE;
+			goto out;
 		}
-		ss_journal_close(ctx.j, 0);
-		ctx.j = NULL;
-		goto out;
+		for (size_t i = 0; i < nn * keep; i++)
+			ctx.t[i] = NAN;
+		for (size_t i = 0; i < nn * keep * SS_MODEL_DIM; i++)
+			ctx.y[i] = NAN;
 	}
-	code = write_result(out, &ctx, &cs, v0, vmin, vmax, given != NULL, sp.threads, cpu, command_line);
-	ss_journal_close(ctx.j, code == EXIT_OK);
-	ctx.j = NULL;
+	code = sweep_drive(&run);
+	if (code != EXIT_OK || dist_rank() > 0)
+		goto out;
+	code = write_result(b, &ctx, &run, command_line);
 	if (code == EXIT_OK) {
-		if (!quiet && dist_mpi())
+		if (!b->quiet && dist_mpi())
 			fprintf(stderr, "bifurcation: %zu values in %.1f s on %d ranks x %d thread%s, "
-				"%zu short, %zu failed: %s\n", nn, run_wall_seconds() - ctx.wall0,
+				"%zu short, %zu failed: %s\n", nn, run_wall_seconds() - run.wall0,
 				dist_size(), sp.threads, sp.threads == 1 ? "" : "s", ctx.nshort,
-				ctx.nfailed, out);
-		else if (!quiet)
+				run.nfailed, b->out);
+		else if (!b->quiet)
 			fprintf(stderr, "bifurcation: %zu values in %.1f s (CPU %.1f s on %d "
 				"thread%s), %zu short, %zu failed: %s\n", nn,
-				run_wall_seconds() - ctx.wall0, cpu, sp.threads,
-				sp.threads == 1 ? "" : "s", ctx.nshort, ctx.nfailed, out);
-		if (ctx.nfailed)
-			code = EXIT_SOLVER;
+				run_wall_seconds() - run.wall0, run.cpu, sp.threads,
+				sp.threads == 1 ? "" : "s", ctx.nshort, run.nfailed, b->out);
 	}
 out:
-	ss_journal_close(ctx.j, 0);
-	free(given);
+	sweep_finish(&run, code);
+	if (code == EXIT_OK && run.nfailed)
+		code = EXIT_SOLVER;
 	free(header);
-	free(jpath);
-	free(v0);
 	free(ctx.t);
 	free(ctx.y);
 	free(ctx.t_reached);
@@ -631,7 +454,62 @@ out:
 	free(ctx.found);
 	free(ctx.kept);
 	free(ctx.status);
-	free(ctx.done);
-	free(todo);
+	sweep_axis_free(&b->axis);
 	return code;
+}
+
+static int
+bifurcation(int argc, char **argv, const char *command_line)
+{
+	bif_settings b;
+	bif_defaults(&b);
+	int c, bad = 0, cont = 0;
+	opts_set_command("bifurcation");
+	optind = 1;
+	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+		int r = common_option(c, optarg, &b.cs);
+		if (!r)
+			r = sweep_axis_option(&b.axis, O_AXIS, c, optarg);
+		if (!r)
+			r = section_option(&b.sec, O_SECTION, c, optarg);
+		if (r) {
+			bad = r < 0;
+			continue;
+		}
+		switch (c) {
+		case O_VMIN: bad = sweep_axis_alias(&b.axis, "--v0-min", 0, optarg) < 0; break;
+		case O_VMAX: bad = sweep_axis_alias(&b.axis, "--v0-max", 1, optarg) < 0; break;
+		case O_START:
+			bad = opts_choice("--start", optarg, "zero", "continue", &cont);
+			b.start = cont ? SS_START_CONTINUE : SS_START_ZERO;
+			break;
+		case O_THREADS: bad = opts_long_ge("--threads", optarg, 1, &b.threads); break;
+		case O_RESUME: b.resume = 1; break;
+		case 'o': b.out = optarg; break;
+		case 'q': b.quiet = 1; break;
+		case 'h':
+			opts_usage(usage, stdout);
+			opts_usage(usage2, stdout);
+			return EXIT_OK;
+		default: bad = 1; break;
+		}
+	}
+	if (opts_end(bad, argc, argv))
+		return EXIT_USAGE;
+	if (common_validate(&b.cs))
+		return EXIT_USAGE;
+	if ((b.axis.range_opt && (strcmp(b.axis.range_opt, "--v0-min") == 0
+				  || strcmp(b.axis.range_opt, "--v0-max") == 0))
+	    && strcmp(b.axis.name, "v0") != 0) {
+		opts_error("%s: the range of V0 only; with --param %s give --from and --to",
+			   b.axis.range_opt, b.axis.name);
+		return EXIT_USAGE;
+	}
+	return bif_run(&b, command_line);
+}
+
+int
+cmd_bifurcation(int argc, char **argv, const char *command_line)
+{
+	return sweep_main("bifurcation", bifurcation, argc, argv, command_line);
 }

@@ -363,30 +363,24 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 		if (code != EXIT_OK)
 			return code;
 	}
-	/* Fig. 5 and the Table 1 sections: `stickslip bifurcation` runs. */
+	/* Fig. 5 and the Table 1 sections: the bifurcation sweep (bif_run),
+	 * with its defaults but for the method and the values. */
 	for (int job2 = 0; job2 < 2; job2++) {
-		char path[4096], values[256] = "", *av[32];
-		int ac = 0;
+		char path[4096], values[256] = "";
 		snprintf(path, sizeof path, "%s/%s", out, job2 ? "table1_sections.h5" : "fig5_bifurcation.h5");
 		for (size_t i = 0; i < N_TABLE1; i++)
 			snprintf(values + strlen(values), sizeof values - strlen(values), "%s%s",
 				 i ? "," : "", table1[i].v0);
-		av[ac++] = "bifurcation";
-		if (paper) {
-			av[ac++] = "--method"; av[ac++] = "rk4"; av[ac++] = "--h"; av[ac++] = "0.001";
-		} else {
-			av[ac++] = "--method"; av[ac++] = "rkck"; av[ac++] = "--rtol"; av[ac++] = "1e-8";
-			av[ac++] = "--atol"; av[ac++] = "1e-10";
-		}
-		if (job2) {
-			av[ac++] = "--values"; av[ac++] = values;
-		} else {
-			av[ac++] = "--n"; av[ac++] = paper ? "400" : "100";
-		}
-		if (quiet)
-			av[ac++] = "-q";
-		av[ac++] = "-o"; av[ac++] = path;
-		av[ac] = NULL;
+		bif_settings b;
+		bif_defaults(&b);
+		b.cs.type = job.type;
+		b.cs.cfg = job.cfg;
+		if (job2)
+			b.axis.values_arg = values;
+		else
+			b.axis.n = paper ? 400 : 100;
+		b.quiet = quiet;
+		b.out = path;
 		/* a rerun replaces the old result, not resumes it; check_outputs
 		 * let only regular files (or links to them) through */
 		remove_regular(path);
@@ -398,7 +392,8 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 				job2 ? "sections at Table 1's V0" : "Fig. 5 bifurcation diagram",
 				paper ? "rk4 h = 0.001" : "rkck rtol 1e-8",
 				job2 ? "12 values" : paper ? "400 values" : "100 values");
-		int code = cmd_bifurcation(ac, av, command_line);
+		opts_set_command("bifurcation");
+		int code = bif_run(&b, command_line);
 		opts_set_command("reproduce");
 		if (code != EXIT_OK)
 			return code;

@@ -27,14 +27,7 @@ static const char usage[] =
 COMMON_USAGE_MODEL
 COMMON_USAGE_INTEGRATOR
 "Section:\n"
-"  --var VAR         the state variable that defines the section: " OPTS_STATES
-" (default V1, as the paper's Fig. 5)\n"
-"  --direction D     rising (default), falling or either\n"
-"  --skip N          crossings dropped first, 0..1e9 (default 1000, the\n"
-"                    paper's)\n"
-"  --keep N          crossings kept, 1..1e9 (default 150, the paper's)\n"
-"  --max-time T      stop at this time if fewer crossings came, > 0\n"
-"                    (default 1e5; the file then says status = short)\n"
+SECTION_USAGE
 "Output:\n"
 "  -o, --output F    the HDF5 file to write (required)\n"
 "  -q, --quiet       no progress on stderr\n"
@@ -44,15 +37,11 @@ COMMON_USAGE_INTEGRATOR
 "2 bad usage or input, 3 solver failure (time and state given), 4 output\n"
 "error, 130 interrupted.\n";
 
-enum { O_VAR = O_COMMON_END, O_DIR, O_SKIP, O_KEEP, O_MAXTIME };
+enum { O_SECTION = O_COMMON_END };
 
 static const struct option longopts[] = {
 	COMMON_LONGOPTS,
-	{ "var", required_argument, NULL, O_VAR },
-	{ "direction", required_argument, NULL, O_DIR },
-	{ "skip", required_argument, NULL, O_SKIP },
-	{ "keep", required_argument, NULL, O_KEEP },
-	{ "max-time", required_argument, NULL, O_MAXTIME },
+	SECTION_LONGOPTS(O_SECTION),
 	{ "output", required_argument, NULL, 'o' },
 	{ "quiet", no_argument, NULL, 'q' },
 	{ "help", no_argument, NULL, 'h' },
@@ -71,6 +60,31 @@ opts_section_var(const char *arg, size_t *comp)
 	opts_state_names(" ", names, sizeof names);
 	opts_error("--var: expected one of %s, got '%s'", names, arg);
 	return -1;
+}
+
+void
+section_opts_defaults(section_opts *s)
+{
+	s->comp = SS_V1;            /* the paper's Fig. 5: V1 = 0, rising */
+	s->dir = SS_EVENT_RISING;
+	s->skip = 1000;             /* and its 1000 dropped, 150 kept */
+	s->keep = 150;
+	s->t_max = 1e5;
+}
+
+int
+section_option(section_opts *s, int base, int c, const char *arg)
+{
+	switch (c - base) {
+	case SECTION_VAR: return opts_section_var(arg, &s->comp) ? -1 : 1;
+	case SECTION_DIR: return opts_direction(arg, &s->dir) ? -1 : 1;
+	case SECTION_SKIP:
+		return opts_long_range("--skip", arg, 0, SECTION_MAX_COUNT, &s->skip) ? -1 : 1;
+	case SECTION_KEEP:
+		return opts_long_range("--keep", arg, 1, SECTION_MAX_COUNT, &s->keep) ? -1 : 1;
+	case SECTION_MAXTIME: return opts_double_gt("--max-time", arg, 0, &s->t_max) ? -1 : 1;
+	default: return 0;
+	}
 }
 
 int
@@ -133,25 +147,21 @@ cmd_section(int argc, char **argv, const char *command_line)
 {
 	common_settings cs;
 	common_defaults(&cs);
-	size_t comp = SS_V1;
-	int dir = SS_EVENT_RISING, quiet = 0, c, bad = 0;
-	long skip = 1000, keep = 150;
-	double t_max = 1e5;
+	section_opts so;
+	section_opts_defaults(&so);
+	int quiet = 0, c, bad = 0;
 	const char *out = NULL;
 	opts_set_command("section");
 	optind = 1;
 	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
 		int r = common_option(c, optarg, &cs);
+		if (!r)
+			r = section_option(&so, O_SECTION, c, optarg);
 		if (r) {
 			bad = r < 0;
 			continue;
 		}
 		switch (c) {
-		case O_VAR: bad = opts_section_var(optarg, &comp); break;
-		case O_DIR: bad = opts_direction(optarg, &dir); break;
-		case O_SKIP: bad = opts_long_range("--skip", optarg, 0, SECTION_MAX_COUNT, &skip); break;
-		case O_KEEP: bad = opts_long_range("--keep", optarg, 1, SECTION_MAX_COUNT, &keep); break;
-		case O_MAXTIME: bad = opts_double_gt("--max-time", optarg, 0, &t_max); break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
 		case 'h': opts_usage(usage, stdout); return EXIT_OK;
@@ -162,6 +172,10 @@ cmd_section(int argc, char **argv, const char *command_line)
 		return EXIT_USAGE;
 	if (common_validate(&cs))
 		return EXIT_USAGE;
+	size_t comp = so.comp;
+	int dir = so.dir;
+	long skip = so.skip, keep = so.keep;
+	double t_max = so.t_max;
 	if (!out) {
 		opts_error("missing -o FILE.h5 (try 'stickslip section --help')");
 		return EXIT_USAGE;
