@@ -86,6 +86,15 @@ CASES = [
                 "--to2", "2e-4", "--n2", "2", "--threads", "2"] + SWEEP_LYAP),
     ("lsw_attractor", ["lyapunov-sweep", "--n", "2", "--from", "0.045", "--to", "0.05",
                        "--attractor", "auto", "--threads", "2"] + SWEEP_LYAP),
+    # the sweep vocabulary: the old spelling with A, the new with B
+    ("bif_spelling", (["bifurcation", "--method", "rkck", "--n", "3", "--v0-min", "0.01",
+                       "--v0-max", "0.04", "--threads", "2"] + QUICK_SEC,
+                      ["bifurcation", "--method", "rkck", "--n", "3", "--param", "v0", "--from",
+                       "0.01", "--to", "0.04", "--threads", "2"] + QUICK_SEC)),
+    ("bif_spelling_down", (["bifurcation", "--method", "rkck", "--n", "3", "--v0-min", "0.04",
+                            "--v0-max", "0.01", "--start", "continue"] + QUICK_SEC,
+                           ["bifurcation", "--method", "rkck", "--n", "3", "--from", "0.04",
+                            "--to", "0.01", "--start", "continue"] + QUICK_SEC)),
     ("fp_default", ["fixed-point"]),
     ("fp_guess", ["fixed-point", "--v0", "0.05", "--y0", "0.1,0,0,0,0,0,0,0"]),
 ]
@@ -148,6 +157,9 @@ def main():
     ap.add_argument("--reproduce", action="store_true",
                     help="also reproduce --no-plots (minutes)")
     ap.add_argument("--only", help="comma-separated case names")
+    ap.add_argument("--same-args", action="store_true",
+                    help="give B the same arguments as A (two binaries from before the "
+                    "sweep vocabulary)")
     ap.add_argument("--keep", help="keep the outputs in this directory")
     opt = ap.parse_args()
     cases = list(CASES) + ([REPRODUCE] if opt.reproduce else [])
@@ -162,6 +174,8 @@ def main():
     failed = 0
     for name, args in cases:
         both = args if isinstance(args, tuple) else (args, args)
+        if opt.same_args:
+            both = (both[0], both[0])
         files, codes = [], []
         for side in range(2):
             argv = list(both[side])

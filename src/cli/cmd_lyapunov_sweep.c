@@ -71,9 +71,11 @@ COMMON_USAGE_MODEL
 "  --from A --to B   its range, ends included (default 0.001 .. 0.05 for v0;\n"
 "                    required for any other); B < A runs downwards; A = B\n"
 "                    only with --n 1\n"
-"  --n N             number of values, >= 1 (default 50)\n"
+"  --n N             number of values, 1..1e8 (default 50)\n"
+"  --values A,B,...  explicit values in this order, instead of --from, --to\n"
+"                    and --n\n"
 "  --param2 NAME     a second parameter for a 2-D map, with --from2 A --to2 B\n"
-"                    (required) and --n2 N (default 10)\n"
+"                    (required) and --n2 N (default 10), or --values2 LIST\n"
 "  --threads N       worker threads, >= 1 (default: all cores; under\n"
 "                    mpirun/srun per rank: the cores it is bound to); the\n"
 "                    results do not depend on N, nor on the number of ranks\n"
@@ -103,8 +105,8 @@ static const char usage2[] =
 
 enum {
 	O_TTRANS = O_COMMON_END, O_TTOTAL, O_DTORTHO, O_ORTHO, O_EXPONENTS, O_LAST, O_BLOCKS,
-	O_Z, O_TANGENT, O_PARAM, O_FROM, O_TO, O_N, O_PARAM2, O_FROM2, O_TO2, O_N2, O_THREADS,
-	O_RESUME
+	O_Z, O_TANGENT, O_AXIS1, O_AXIS2 = O_AXIS1 + SWEEP_AXIS_NOPTS,
+	O_THREADS = O_AXIS2 + SWEEP_AXIS_NOPTS, O_RESUME
 };
 
 static const struct option longopts[] = {
@@ -118,14 +120,8 @@ static const struct option longopts[] = {
 	{ "blocks", required_argument, NULL, O_BLOCKS },
 	{ "z", required_argument, NULL, O_Z },
 	{ "tangent", required_argument, NULL, O_TANGENT },
-	{ "param", required_argument, NULL, O_PARAM },
-	{ "from", required_argument, NULL, O_FROM },
-	{ "to", required_argument, NULL, O_TO },
-	{ "n", required_argument, NULL, O_N },
-	{ "param2", required_argument, NULL, O_PARAM2 },
-	{ "from2", required_argument, NULL, O_FROM2 },
-	{ "to2", required_argument, NULL, O_TO2 },
-	{ "n2", required_argument, NULL, O_N2 },
+	SWEEP_AXIS_LONGOPTS("", O_AXIS1),
+	SWEEP_AXIS_LONGOPTS("2", O_AXIS2),
 	{ "threads", required_argument, NULL, O_THREADS },
 	{ "resume", no_argument, NULL, O_RESUME },
 	LYAP_ATTRACTOR_LONGOPTS,
@@ -152,9 +148,10 @@ typedef struct {
 	lyap_job job;          /* the base parameters, integrator and spectrum */
 	int two;               /* a 2-D map */
 	size_t param[2];       /* the swept parameters */
-	double from[2], to[2];
+	double from[2], to[2]; /* the ends (of a list: its first and last) */
 	size_t n[2];           /* values of each; n[1] = 1 for a line */
 	double *v[2];
+	const char *listed[2]; /* --values, --values2 (NULL: a range) */
 	size_t npts;           /* n[0] n[1] */
 } map_spec;
 
@@ -339,9 +336,15 @@ settings_text(const map_spec *m)
 	for (size_t i = 0; i < ss_params_count(); i++)
 		if (i != m->param[0] && !(m->two && i == m->param[1]))
 			ADD("%s = %.17g\n", ss_params_name(i), ss_params_get(&j->params, i));
-	for (int a = 0; a < 1 + m->two; a++)
+	for (int a = 0; a < 1 + m->two; a++) {
 		ADD("swept%d = %s\nfrom%d = %.17g\nto%d = %.17g\nn%d = %zu\n", a + 1,
 		    ss_params_name(m->param[a]), a + 1, m->from[a], a + 1, m->to[a], a + 1, m->n[a]);
+		if (m->listed[a]) {   /* a list: its digest (ss_journal.h) */
+			char digest[256];
+			ss_journal_values_digest(m->v[a], m->n[a], digest, sizeof digest);
+			ADD("values%d = %s\n", a + 1, digest);
+		}
+	}
 	ADD("method = %s\ntangent_stepper = %s\nh = %.17g\nrtol = %.17g\natol = %.17g\n",
 	    j->method.name, j->method.ext->name, j->cfg.h, j->cfg.rtol, j->cfg.atol);
 	ADD("jacobian = %d\nmax_steps = %ld\nh_max = %.17g\ntangent = %s\n", j->cfg.jac,
@@ -370,19 +373,15 @@ settings_text(const map_spec *m)
 typedef struct {
 	const map_spec *m;
 	size_t k;
-	ss_journal *j;
 	double *cpu, *ky, *div, *div_se, *sumres, *spread, *yend, *exp, *se, *zb;
 	long *status, *kind, *npos, *nzero, *nneg, *sat, *steps, *how;
-	unsigned char *done;
-	size_t ndone, nfailed, total_todo, finished_now;
-	int progress;
-	double wall0, next_report;
-	char failures[4096];
 } map_ctx;
 
+/* A point's record into the arrays (sweep_run.store). */
 static void
-store(map_ctx *c, const double *rec)
+store(const double *rec, void *data)
 {
+	map_ctx *c = data;
 	size_t p = (size_t)rec[R_INDEX], k = c->k;
 	c->status[p] = (long)rec[R_STATUS];
 	c->cpu[p] = rec[R_CPU];
@@ -403,46 +402,19 @@ store(map_ctx *c, const double *rec)
 	memcpy(c->exp + p * k, rec + R_EXP, k * sizeof(double));
 	memcpy(c->se + p * k, rec + R_EXP + k, k * sizeof(double));
 	memcpy(c->zb + p * k, rec + R_EXP + 2 * k, k * sizeof(double));
-	if (!c->done[p])
-		c->ndone++;
-	c->done[p] = 1;
-	if (!ok)
-		c->nfailed++;
 }
 
+/* The message names the point already (sweep_run.failure). */
 static void
-load(const double *rec, void *data)
+failure(const double *rec, const char *msg, char *out, size_t len, void *data)
 {
-	store(data, rec);
-}
-
-static void
-report_progress(map_ctx *c, int final)
-{
-	run_sweep_progress("lyapunov-sweep", "points", c->ndone, c->m->npts, c->finished_now,
-			   c->total_todo, c->wall0, &c->next_report, final);
+	(void)rec; (void)data;
+	snprintf(out, len, "%s", msg);
 }
 
 static int
-on_done(const double *rec, const char *msg, void *data)
-{
-	map_ctx *c = data;
-	if (rec[R_STATUS] < 0) {
-		fprintf(stderr, "%sstickslip lyapunov-sweep: %s\n", c->progress ? "\n" : "", msg);
-		size_t l = strlen(c->failures);
-		snprintf(c->failures + l, sizeof c->failures - l, "%s%s", l ? "; " : "", msg);
-	}
-	if (ss_journal_append_record(c->j, rec) != 0)
-		return EXIT_OUTPUT;
-	store(c, rec);
-	c->finished_now++;
-	if (c->progress)
-		report_progress(c, 0);
-	return run_interrupted() ? EXIT_INTERRUPT : 0;
-}
-
-static int
-write_result(const char *out, map_ctx *c, int threads, const char *command_line)
+write_result(const char *out, map_ctx *c, const sweep_run *run, int threads,
+	     const char *command_line)
 {
 	const map_spec *m = c->m;
 	const lyap_job *job = &m->job;
@@ -555,7 +527,7 @@ write_result(const char *out, map_ctx *c, int threads, const char *command_line)
 			       "2 quasi-periodic, 3 chaotic, 4 hyper-chaotic");
 	r |= ss_h5out_attr_string(h, g, "status_codes", "0 complete, < 0 solver failure "
 			       "(ss_status_name; the counts are -1, the numbers NaN)");
-	r |= ss_h5out_attr_string(h, g, "failures", c->failures);
+	r |= ss_h5out_attr_string(h, g, "failures", run->failures);
 	return run_commit(h, r, "-o", out);
 }
 
@@ -573,7 +545,7 @@ free_ctx(map_ctx *c)
 	free(c->cpu); free(c->ky); free(c->div); free(c->div_se); free(c->sumres);
 	free(c->spread); free(c->yend); free(c->exp); free(c->se); free(c->zb);
 	free(c->status); free(c->kind); free(c->npos); free(c->nzero); free(c->nneg);
-	free(c->sat); free(c->steps); free(c->done); free(c->how);
+	free(c->sat); free(c->steps); free(c->how);
 }
 
 static int
@@ -591,11 +563,12 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	job->spec.t_total = 5e3;
 	job->spec.dt_ortho = 10;
 	job->spec.last_from_trace = 1;
-	const char *out = NULL, *pname[2] = { "v0", NULL };
-	int quiet = 0, c, bad = 0, resume = 0, have_from[2] = { 0, 0 }, have_to[2] = { 0, 0 };
-	int have_n2 = 0;
-	long kexp = SS_MODEL_DIM, blocks = 0, n[2] = { 50, 10 }, threads = ss_pool_default_threads();
-	double from[2] = { 0.001, 0 }, to[2] = { 0.05, 0 };
+	const char *out = NULL;
+	int quiet = 0, c, bad = 0, resume = 0;
+	long kexp = SS_MODEL_DIM, blocks = 0, threads = ss_pool_default_threads();
+	sweep_axis ax[2];
+	sweep_axis_init(&ax[0], "", "v0", 0.001, 0.05, 50);
+	sweep_axis_init(&ax[1], "2", NULL, 0, 0, 10);
 	opts_set_command("lyapunov-sweep");
 	optind = 1;
 	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
@@ -606,6 +579,10 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		int r = common_option(c, optarg, &cs);
 		if (!r)
 			r = lyap_attractor_option(c, optarg, job);
+		if (!r)
+			r = sweep_axis_option(&ax[0], O_AXIS1, c, optarg);
+		if (!r)
+			r = sweep_axis_option(&ax[1], O_AXIS2, c, optarg);
 		if (r) {
 			bad = r < 0;
 			continue;
@@ -620,14 +597,6 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		case O_TANGENT: bad = opts_choice("--tangent", optarg, "structured", "dense", &job->dense_tangent); break;
 		case O_BLOCKS: bad = opts_long_ge("--blocks", optarg, 2, &blocks); break;
 		case O_Z: bad = opts_double_gt("--z", optarg, 0, &job->spec.z); break;
-		case O_PARAM: pname[0] = optarg; break;
-		case O_PARAM2: pname[1] = optarg; break;
-		case O_FROM: bad = opts_double("--from", optarg, &from[0]); have_from[0] = 1; break;
-		case O_TO: bad = opts_double("--to", optarg, &to[0]); have_to[0] = 1; break;
-		case O_FROM2: bad = opts_double("--from2", optarg, &from[1]); have_from[1] = 1; break;
-		case O_TO2: bad = opts_double("--to2", optarg, &to[1]); have_to[1] = 1; break;
-		case O_N: bad = opts_long_ge("--n", optarg, 1, &n[0]); break;
-		case O_N2: bad = opts_long_ge("--n2", optarg, 1, &n[1]); have_n2 = 1; break;
 		case O_THREADS: bad = opts_long_ge("--threads", optarg, 1, &threads); break;
 		case O_RESUME: resume = 1; break;
 		case 'o': out = optarg; break;
@@ -645,183 +614,120 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		return EXIT_USAGE;
 	if (common_validate(&cs))
 		return EXIT_USAGE;
-	m.two = pname[1] != NULL;
-	if (opts_param_index("--param", pname[0], &m.param[0])
-	    || (m.two && opts_param_index("--param2", pname[1], &m.param[1])))
-		return EXIT_USAGE;
-	if (strcmp(pname[0], "v0") != 0 && !(have_from[0] && have_to[0])) {
-		opts_error("--param %s: give its range with --from and --to (the defaults are V0's)",
-			   pname[0]);
+	m.two = ax[1].have_param;
+	if (!m.two && (ax[1].range_opt || ax[1].values_arg)) {
+		opts_error("--from2/--to2/--n2/--values2: they belong to --param2, which is not "
+			   "given");
 		return EXIT_USAGE;
 	}
-	if (!m.two && (have_from[1] || have_to[1] || have_n2)) {
-		opts_error("--from2/--to2/--n2: they belong to --param2, which is not given");
-		return EXIT_USAGE;
+	int code = EXIT_OK;
+	char *header = NULL;
+	map_ctx ctx;
+	memset(&ctx, 0, sizeof ctx);
+	sweep_run run;
+	memset(&run, 0, sizeof run);
+	if (sweep_axis_finish(&ax[0], &cs) || (m.two && sweep_axis_finish(&ax[1], &cs))) {
+		code = EXIT_USAGE;
+		goto out;
 	}
-	if (m.two && !(have_from[1] && have_to[1])) {
-		opts_error("--param2 %s: give its range with --from2 and --to2", pname[1]);
-		return EXIT_USAGE;
-	}
-	if (m.two && m.param[0] == m.param[1]) {
+	if (m.two && ax[0].param == ax[1].param) {
 		opts_error("--param2: expected another parameter than --param, got '%s' twice",
-			   pname[1]);
-		return EXIT_USAGE;
+			   ax[1].name);
+		code = EXIT_USAGE;
+		goto out;
+	}
+	for (int a = 0; a < 1 + m.two; a++) {
+		m.param[a] = ax[a].param;
+		m.from[a] = ax[a].from;
+		m.to[a] = ax[a].to;
+		m.n[a] = ax[a].count;
+		m.v[a] = ax[a].v;
+		m.listed[a] = ax[a].listed ? ax[a].values_arg : NULL;
 	}
 	if (!m.two) {
-		n[1] = 1;
 		m.n[1] = 1;
+		ax[1].v = m.v[1] = malloc(sizeof(double));
+		if (m.v[1])
+			m.v[1][0] = NAN;
 	}
-	for (int a = 0; a < 1 + m.two; a++) {
-		const char *set = common_param_given(&cs, pname[a]);
-		if (set) {
-			opts_error("%s%s%s and %s %s: %s is swept; give its range with %s and %s, "
-				   "not a value", set, strcmp(set, "--set") ? "" : " ",
-				   strcmp(set, "--set") ? "" : pname[a], a ? "--param2" : "--param",
-				   pname[a], pname[a], a ? "--from2" : "--from", a ? "--to2" : "--to");
-			return EXIT_USAGE;
-		}
-	}
-	for (int a = 0; a < 1 + m.two; a++) {
-		ss_params probe = cs.params;
-		if (n[a] == 1 && from[a] != to[a]) {
-			opts_error("%s: 1 value needs %s", a ? "--n2" : "--n",
-				   a ? "--from2 = --to2" : "--from = --to");
-			return EXIT_USAGE;
-		}
-		if (n[a] > 1 && from[a] == to[a]) {
-			opts_error("%s: %ld values need %s (both %g); B < A runs downwards",
-				   a ? "--n2" : "--n", n[a], a ? "--from2 != --to2" : "--from != --to",
-				   from[a]);
-			return EXIT_USAGE;
-		}
-		if (ss_params_set(&probe, pname[a], from[a]) != SS_SUCCESS
-		    || ss_params_set(&probe, pname[a], to[a]) != SS_SUCCESS) {
-			opts_error("%s: %s must be > 0 at both ends, got %g and %g",
-				   a ? "--from2/--to2" : "--from/--to", pname[a], from[a], to[a]);
-			return EXIT_USAGE;
-		}
-		m.from[a] = from[a];
-		m.to[a] = to[a];
-		m.n[a] = (size_t)n[a];
-	}
-	if ((double)n[0] * (double)n[1] > 1e8 || threads > 1024) {
+	if ((double)m.n[0] * (double)m.n[1] > 1e8 || threads > 1024) {
 		opts_error("%s", threads > 1024 ? "--threads: at most 1024"
 						: "--n x --n2: at most 1e8 points");
-		return EXIT_USAGE;
+		code = EXIT_USAGE;
+		goto out;
 	}
 	m.npts = m.n[0] * m.n[1];
 	job->params = cs.params;
 	job->cfg = cs.cfg;
 	memcpy(job->y0, cs.y0, sizeof job->y0);
 	job->spec.n_running = 1;   /* a map keeps no running estimates */
-	if (lyap_job_check(job, kexp, &blocks) != 0)
-		return EXIT_USAGE;
+	if (lyap_job_check(job, kexp, &blocks) != 0) {
+		code = EXIT_USAGE;
+		goto out;
+	}
 	if (!out) {
 		opts_error("missing -o FILE.h5 (try 'stickslip lyapunov-sweep --help')");
-		return EXIT_USAGE;
+		code = EXIT_USAGE;
+		goto out;
 	}
-	int oc = sweep_check_output(out);
-	if (oc != EXIT_OK)
-		return oc;
-	if (sweep_check_stepper(job->method.base, &job->params, &job->cfg))
-		return EXIT_USAGE;
-
-	map_ctx ctx;
-	memset(&ctx, 0, sizeof ctx);
+	if ((code = sweep_check_output(out)) != EXIT_OK)
+		goto out;
+	if (sweep_check_stepper(job->method.base, &job->params, &job->cfg)) {
+		code = EXIT_USAGE;
+		goto out;
+	}
 	ctx.m = &m;
 	ctx.k = job->spec.k;
-	int code = EXIT_OK;
-	char *header = NULL, *jpath = NULL;
-	unsigned char *todo = NULL;
-	m.v[0] = malloc(m.n[0] * sizeof(double));
-	m.v[1] = malloc(m.n[1] * sizeof(double));
-	header = m.v[0] && m.v[1] ? settings_text(&m) : NULL;
+	header = m.v[1] ? settings_text(&m) : NULL;
 	if (!header) {
 		opts_error("out of memory");
 		code = EXIT_USAGE;
 		goto out;
 	}
-	for (int a = 0; a < 2; a++)   /* from + (to - from) i / (n - 1): both ends exact */
-		for (size_t i = 0; i < m.n[a]; i++)
-			m.v[a][i] = m.n[a] == 1 ? m.from[a]
-				  : m.from[a] + (m.to[a] - m.from[a]) * (double)i / (double)(m.n[a] - 1);
-	if (!m.two)
-		m.v[1][0] = NAN;
-	ss_pool_spec farm = { m.npts, REC_LEN(ctx.k), NULL, (int)threads, compute_point, &m,
-			   on_done, &ctx, sweep_stop_requested, header };
-	run_install_signals();
-	if (dist_rank() > 0) {   /* an MPI worker rank: compute what rank 0 hands out */
-		code = dist_run(&farm);
-		goto out;
-	}
 	size_t np = m.npts, k = ctx.k;
+	run = (sweep_run){
+		.command = "lyapunov-sweep", .unit = "points", .out = out, .resume = resume,
+		.quiet = quiet, .header = header, .store = store, .failure = failure,
+		.data = &ctx,
+		.farm = { .n = np, .rec_len = REC_LEN(k), .threads = (int)threads,
+			  .compute = compute_point, .ctx = &m },
+	};
+	if (dist_rank() == 0) {
 #define A(p, count) ((p) = calloc((count), sizeof *(p)))
-	int ok = A(ctx.cpu, np) && A(ctx.ky, np) && A(ctx.div, np) && A(ctx.div_se, np)
-		 && A(ctx.sumres, np) && A(ctx.spread, np) && A(ctx.yend, np * SS_MODEL_DIM)
-		 && A(ctx.exp, np * k) && A(ctx.se, np * k) && A(ctx.zb, np * k)
-		 && A(ctx.status, np) && A(ctx.kind, np) && A(ctx.npos, np) && A(ctx.nzero, np)
-		 && A(ctx.nneg, np) && A(ctx.sat, np) && A(ctx.steps, np) && A(ctx.done, np)
-		 && A(ctx.how, np)
-		 && A(todo, np);
+		int ok = A(ctx.cpu, np) && A(ctx.ky, np) && A(ctx.div, np) && A(ctx.div_se, np)
+			 && A(ctx.sumres, np) && A(ctx.spread, np) && A(ctx.yend, np * SS_MODEL_DIM)
+			 && A(ctx.exp, np * k) && A(ctx.se, np * k) && A(ctx.zb, np * k)
+			 && A(ctx.status, np) && A(ctx.kind, np) && A(ctx.npos, np)
+			 && A(ctx.nzero, np) && A(ctx.nneg, np) && A(ctx.sat, np)
+			 && A(ctx.steps, np) && A(ctx.how, np);
 #undef A
-	if (!ok || !(jpath = sweep_journal_path(out))) {
-		opts_error("out of memory for %zu points", np);
-		code = EXIT_USAGE;
-		goto out;
+		if (!ok) {
+			opts_error("out of memory for %zu points", np);
+			code = EXIT_USAGE;
+			goto out;
+		}
 	}
-	char err[1024];
-	ctx.j = ss_journal_open_records(jpath, header, np, REC_LEN(k), resume, load, &ctx, err,
-				     sizeof err);
-	if (!ctx.j) {
-		code = sweep_journal_failed(err);
+	code = sweep_drive(&run);
+	if (code != EXIT_OK || dist_rank() > 0)
 		goto out;
-	}
-	if (dist_size() > 1)   /* the appends of every rank: group commit (journal.h) */
-		ss_journal_set_sync_interval(ctx.j, 1.0);
-	ctx.total_todo = sweep_todo(ctx.done, np, todo);
-	sweep_journal_opened("lyapunov-sweep", "points", ctx.j, jpath, np, ctx.total_todo, resume,
-			     quiet);
-	farm.todo = todo;
-	ctx.progress = !quiet && isatty(STDERR_FILENO);
-	ctx.wall0 = run_wall_seconds();
-	int st = dist_run(&farm);
-	if (ctx.progress)
-		report_progress(&ctx, 1);
-	if (st != EXIT_OK) {
-		if (st == EXIT_INTERRUPT)
-			opts_error("interrupted: %zu of %zu points are kept in %s; rerun with --resume "
-				   "to finish", ctx.ndone, np, jpath);
-		else if (st == EXIT_OUTPUT)
-			opts_error("cannot write the journal %s: %s", jpath, strerror(errno));
-		else
-			opts_error("the sweep stopped: %zu of %zu points are kept in %s; rerun with "
-				   "--resume to finish", ctx.ndone, np, jpath);
-		code = st;
-		goto out;
-	}
-	code = write_result(out, &ctx, (int)threads, command_line);
-	ss_journal_close(ctx.j, code == EXIT_OK);
-	ctx.j = NULL;
-	if (code == EXIT_OK) {
+	code = write_result(out, &ctx, &run, (int)threads, command_line);
+	if (code == EXIT_OK && !quiet) {
 		double cpu = 0;
 		for (size_t p = 0; p < np; p++)
 			cpu += ctx.cpu[p];
-		if (!quiet)
-			fprintf(stderr, "lyapunov-sweep: %zu points in %.1f s (CPU %.1f s in the "
-				"points; %d rank%s x %ld thread%s), %zu failed: %s\n", np,
-				run_wall_seconds() - ctx.wall0, cpu, dist_size(),
-				dist_size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s",
-				ctx.nfailed, out);
-		if (ctx.nfailed)
-			code = EXIT_SOLVER;
+		fprintf(stderr, "lyapunov-sweep: %zu points in %.1f s (CPU %.1f s in the "
+			"points; %d rank%s x %ld thread%s), %zu failed: %s\n", np,
+			run_wall_seconds() - run.wall0, cpu, dist_size(),
+			dist_size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s",
+			run.nfailed, out);
 	}
 out:
-	ss_journal_close(ctx.j, 0);
+	sweep_finish(&run, code);
+	if (code == EXIT_OK && run.nfailed)
+		code = EXIT_SOLVER;
 	free_ctx(&ctx);
-	free(todo);
 	free(header);
-	free(jpath);
-	free(m.v[0]);
-	free(m.v[1]);
+	sweep_axis_free(&ax[0]);
+	sweep_axis_free(&ax[1]);
 	return code;
 }
