@@ -95,6 +95,8 @@ CASES = [
                             "--v0-max", "0.01", "--start", "continue"] + QUICK_SEC,
                            ["bifurcation", "--method", "rkck", "--n", "3", "--from", "0.04",
                             "--to", "0.01", "--start", "continue"] + QUICK_SEC)),
+    ("lsw_values", (["lyapunov-sweep", "--n", "2", "--threads", "2"] + SWEEP_LYAP,
+                    ["lyapunov-sweep", "--values", "0.001,0.05", "--threads", "2"] + SWEEP_LYAP)),
     ("fp_default", ["fixed-point"]),
     ("fp_guess", ["fixed-point", "--v0", "0.05", "--y0", "0.1,0,0,0,0,0,0,0"]),
 ]
