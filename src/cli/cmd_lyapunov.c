@@ -101,30 +101,41 @@ static const char usage2[] =
 "gives time and state), 4 output error, 130 interrupted.  Nothing is written\n"
 "to FILE.h5 unless the run succeeds.\n";
 
-enum {
-	O_TTRANS = O_COMMON_END, O_TTOTAL, O_DTORTHO, O_ORTHO, O_EXPONENTS, O_LAST,
-	O_PRECISION, O_BLOCKS, O_RUNNING, O_Z, O_TANGENT
-};
+enum { O_PRECISION = O_COMMON_END, O_RUNNING };
 
 static const struct option longopts[] = {
 	COMMON_LONGOPTS,
-	{ "t-transient", required_argument, NULL, O_TTRANS },
-	{ "t-total", required_argument, NULL, O_TTOTAL },
-	{ "dt-ortho", required_argument, NULL, O_DTORTHO },
-	{ "ortho", required_argument, NULL, O_ORTHO },
-	{ "exponents", required_argument, NULL, O_EXPONENTS },
-	{ "last", required_argument, NULL, O_LAST },
+	LYAP_SPECTRUM_LONGOPTS,
 	{ "precision", required_argument, NULL, O_PRECISION },
-	{ "blocks", required_argument, NULL, O_BLOCKS },
 	{ "running", required_argument, NULL, O_RUNNING },
-	{ "z", required_argument, NULL, O_Z },
-	{ "tangent", required_argument, NULL, O_TANGENT },
 	LYAP_ATTRACTOR_LONGOPTS,
 	{ "output", required_argument, NULL, 'o' },
 	{ "quiet", no_argument, NULL, 'q' },
 	{ "help", no_argument, NULL, 'h' },
 	{ NULL, 0, NULL, 0 },
 };
+
+int
+lyap_spectrum_option(int c, const char *arg, lyap_job *job, long *kexp, long *blocks)
+{
+	ss_lyap_spec *sp = &job->spec;
+	int bad;
+	switch (c) {
+	case O_TTRANS: bad = opts_double_ge("--t-transient", arg, 0, &sp->t_transient); break;
+	case O_TTOTAL: bad = opts_double_gt("--t-total", arg, 0, &sp->t_total); break;
+	case O_DTORTHO: bad = opts_double_gt("--dt-ortho", arg, 0, &sp->dt_ortho); break;
+	case O_ORTHO: bad = lyap_ortho_parse(arg, &sp->ortho); break;
+	case O_EXPONENTS: bad = lyap_exponents_parse(arg, kexp); break;
+	case O_LAST: bad = opts_choice("--last", arg, "qr", "trace", &sp->last_from_trace); break;
+	case O_TANGENT:
+		bad = opts_choice("--tangent", arg, "structured", "dense", &job->dense_tangent);
+		break;
+	case O_BLOCKS: bad = opts_long_ge("--blocks", arg, 2, blocks); break;
+	case O_Z: bad = opts_double_gt("--z", arg, 0, &sp->z); break;
+	default: return 0;
+	}
+	return bad ? -1 : 1;
+}
 
 int
 lyap_method_parse(const char *arg, lyap_method *m)
@@ -648,23 +659,16 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		}
 		int r = common_option(c, optarg, &cs);
 		if (!r)
+			r = lyap_spectrum_option(c, optarg, &job, &kexp, &blocks);
+		if (!r)
 			r = lyap_attractor_option(c, optarg, &job);
 		if (r) {
 			bad = r < 0;
 			continue;
 		}
 		switch (c) {
-		case O_TTRANS: bad = opts_double_ge("--t-transient", optarg, 0, &job.spec.t_transient); break;
-		case O_TTOTAL: bad = opts_double_gt("--t-total", optarg, 0, &job.spec.t_total); break;
-		case O_DTORTHO: bad = opts_double_gt("--dt-ortho", optarg, 0, &job.spec.dt_ortho); break;
-		case O_ORTHO: bad = lyap_ortho_parse(optarg, &job.spec.ortho); break;
-		case O_EXPONENTS: bad = lyap_exponents_parse(optarg, &kexp); break;
-		case O_LAST: bad = opts_choice("--last", optarg, "qr", "trace", &job.spec.last_from_trace); break;
 		case O_PRECISION: bad = opts_choice("--precision", optarg, "double", "single", &job.spec.single_precision); break;
-		case O_TANGENT: bad = opts_choice("--tangent", optarg, "structured", "dense", &job.dense_tangent); break;
-		case O_BLOCKS: bad = opts_long_ge("--blocks", optarg, 2, &blocks); break;
 		case O_RUNNING: bad = opts_long_ge("--running", optarg, 1, &running); break;
-		case O_Z: bad = opts_double_gt("--z", optarg, 0, &job.spec.z); break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
 		case 'h':

@@ -104,22 +104,13 @@ static const char usage2[] =
 "FILE.h5.partial: add --resume).\n";
 
 enum {
-	O_TTRANS = O_COMMON_END, O_TTOTAL, O_DTORTHO, O_ORTHO, O_EXPONENTS, O_LAST, O_BLOCKS,
-	O_Z, O_TANGENT, O_AXIS1, O_AXIS2 = O_AXIS1 + SWEEP_AXIS_NOPTS,
+	O_AXIS1 = O_COMMON_END, O_AXIS2 = O_AXIS1 + SWEEP_AXIS_NOPTS,
 	O_THREADS = O_AXIS2 + SWEEP_AXIS_NOPTS, O_RESUME
 };
 
 static const struct option longopts[] = {
 	COMMON_LONGOPTS,
-	{ "t-transient", required_argument, NULL, O_TTRANS },
-	{ "t-total", required_argument, NULL, O_TTOTAL },
-	{ "dt-ortho", required_argument, NULL, O_DTORTHO },
-	{ "ortho", required_argument, NULL, O_ORTHO },
-	{ "exponents", required_argument, NULL, O_EXPONENTS },
-	{ "last", required_argument, NULL, O_LAST },
-	{ "blocks", required_argument, NULL, O_BLOCKS },
-	{ "z", required_argument, NULL, O_Z },
-	{ "tangent", required_argument, NULL, O_TANGENT },
+	LYAP_SPECTRUM_LONGOPTS,
 	SWEEP_AXIS_LONGOPTS("", O_AXIS1),
 	SWEEP_AXIS_LONGOPTS("2", O_AXIS2),
 	{ "threads", required_argument, NULL, O_THREADS },
@@ -578,6 +569,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		}
 		int r = common_option(c, optarg, &cs);
 		if (!r)
+			r = lyap_spectrum_option(c, optarg, job, &kexp, &blocks);
+		if (!r)
 			r = lyap_attractor_option(c, optarg, job);
 		if (!r)
 			r = sweep_axis_option(&ax[0], O_AXIS1, c, optarg);
@@ -588,15 +581,6 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 			continue;
 		}
 		switch (c) {
-		case O_TTRANS: bad = opts_double_ge("--t-transient", optarg, 0, &job->spec.t_transient); break;
-		case O_TTOTAL: bad = opts_double_gt("--t-total", optarg, 0, &job->spec.t_total); break;
-		case O_DTORTHO: bad = opts_double_gt("--dt-ortho", optarg, 0, &job->spec.dt_ortho); break;
-		case O_ORTHO: bad = lyap_ortho_parse(optarg, &job->spec.ortho); break;
-		case O_EXPONENTS: bad = lyap_exponents_parse(optarg, &kexp); break;
-		case O_LAST: bad = opts_choice("--last", optarg, "qr", "trace", &job->spec.last_from_trace); break;
-		case O_TANGENT: bad = opts_choice("--tangent", optarg, "structured", "dense", &job->dense_tangent); break;
-		case O_BLOCKS: bad = opts_long_ge("--blocks", optarg, 2, &blocks); break;
-		case O_Z: bad = opts_double_gt("--z", optarg, 0, &job->spec.z); break;
 		case O_THREADS: bad = opts_long_ge("--threads", optarg, 1, &threads); break;
 		case O_RESUME: resume = 1; break;
 		case 'o': out = optarg; break;

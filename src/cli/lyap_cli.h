@@ -54,6 +54,28 @@ int lyap_job_check(lyap_job *job, long kexp, long *blocks);
  * seconds (of the calling thread). */
 int lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu);
 
+/* The spectrum options, shared by `lyapunov` and `lyapunov-sweep`:
+ * --t-transient --t-total --dt-ortho --ortho --exponents --last --blocks
+ * --z --tangent (each command's help says its own defaults); kexp and
+ * blocks are what lyap_job_check takes.  Their getopt values lie above any
+ * command's own, as the attractor options below. */
+enum {
+	O_TTRANS = 1100, O_TTOTAL, O_DTORTHO, O_ORTHO, O_EXPONENTS, O_LAST, O_BLOCKS, O_Z,
+	O_TANGENT
+};
+#define LYAP_SPECTRUM_LONGOPTS                                          \
+	{ "t-transient", required_argument, NULL, O_TTRANS },           \
+	{ "t-total", required_argument, NULL, O_TTOTAL },               \
+	{ "dt-ortho", required_argument, NULL, O_DTORTHO },             \
+	{ "ortho", required_argument, NULL, O_ORTHO },                  \
+	{ "exponents", required_argument, NULL, O_EXPONENTS },          \
+	{ "last", required_argument, NULL, O_LAST },                    \
+	{ "blocks", required_argument, NULL, O_BLOCKS },                \
+	{ "z", required_argument, NULL, O_Z },                          \
+	{ "tangent", required_argument, NULL, O_TANGENT }
+/* One of them: 1 handled, 0 not one of them, -1 bad (after a message). */
+int lyap_spectrum_option(int c, const char *arg, lyap_job *job, long *kexp, long *blocks);
+
 /* The attractor options, shared by `lyapunov` and `lyapunov-sweep`: their
  * getopt values lie above any command's own (which start at
  * O_COMMON_END, < 100). */
