@@ -228,40 +228,24 @@ ark_reset(void *vs, double t0, const double y0[])
 }
 
 static int
+ark_evolve(void *mem, sunrealtype t_out, N_Vector y, sunrealtype *tret)
+{
+	return ARKStepEvolve(mem, t_out, y, tret, ARK_NORMAL);
+}
+
+static const ss_sun_advance_api ark_api = {
+	ark_evolve, ARKStepGetReturnFlagName, "ARKODE error", ARK_ROOT_RETURN, ARK_TOO_MUCH_WORK,
+	{ ARK_RHSFUNC_FAIL, ARK_UNREC_RHSFUNC_ERR, ARK_REPTD_RHSFUNC_ERR, ARK_FIRST_RHSFUNC_ERR,
+	  ARK_LSETUP_FAIL },
+};
+
+/* The failure contract: the last accepted step, as post_step saw it
+ * (ARKODE's own output on failure is not it). */
+static int
 ark_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t len)
 {
 	ark_state *s = vs;
-	ss_sun_common *c = &s->sun;
-	sunrealtype tret = 0;
-	c->last_msg[0] = '\0';
-	if (t_out == c->t_last) {   /* ARKODE refuses tout == t0 (ARK_TOO_CLOSE) */
-		memcpy(y, N_VGetArrayPointer(c->y), c->sys.dim * sizeof(double));
-		*t = t_out;
-		return SS_SUCCESS;
-	}
-	int flag = ARKStepEvolve(c->mem, t_out, c->y, &tret, ARK_NORMAL);
-	if (flag >= 0) {
-		memcpy(y, N_VGetArrayPointer(c->y), c->sys.dim * sizeof(double));
-		*t = tret;
-		c->t_last = tret;
-		return flag == ARK_ROOT_RETURN ? SS_EVENT : SS_SUCCESS;
-	}
-	/* The failure contract: the last accepted step, as post_step saw it. */
-	memcpy(y, s->y_acc, c->sys.dim * sizeof(double));
-	*t = s->t_acc;
-	ss_sun_reason(c, ARKStepGetReturnFlagName(flag), "ARKODE error", reason, len);
-	switch (flag) {
-	case ARK_TOO_MUCH_WORK:
-		return SS_EMAXSTEPS;
-	case ARK_RHSFUNC_FAIL:
-	case ARK_UNREC_RHSFUNC_ERR:
-	case ARK_REPTD_RHSFUNC_ERR:
-	case ARK_FIRST_RHSFUNC_ERR:
-	case ARK_LSETUP_FAIL:
-		return SS_ERHS;
-	default:
-		return SS_ESOLVER;
-	}
+	return ss_sun_advance(&s->sun, &ark_api, t_out, t, y, s->y_acc, &s->t_acc, reason, len);
 }
 
 static void

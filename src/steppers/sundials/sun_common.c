@@ -81,6 +81,52 @@ ss_sun_cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
 	return 1;
 }
 
+/* The one advance of every SUNDIALS stepper; see sun_common.h. */
+int
+ss_sun_advance(ss_sun_common *c, const ss_sun_advance_api *api, double t_out, double *t,
+	       double y[], const double *fail_y, const double *fail_t, char *reason, size_t len)
+{
+	sunrealtype tret = 0;
+	c->last_msg[0] = '\0';
+	if (t_out == c->t_last) {   /* both refuse tout == t0 (CV_TOO_CLOSE, ARK_TOO_CLOSE) */
+		memcpy(y, N_VGetArrayPointer(c->y), c->sys.dim * sizeof(double));
+		*t = t_out;
+		return SS_SUCCESS;
+	}
+	int flag = api->evolve(c->mem, t_out, c->y, &tret);
+	if (flag >= 0 || !fail_y) {
+		memcpy(y, N_VGetArrayPointer(c->y), c->sys.dim * sizeof(double));
+		*t = tret;
+	}
+	if (flag >= 0) {
+		c->t_last = tret;
+		return flag == api->root_return ? SS_EVENT : SS_SUCCESS;
+	}
+	if (fail_y) {   /* the failure contract: the last accepted step */
+		memcpy(y, fail_y, c->sys.dim * sizeof(double));
+		*t = *fail_t;
+	}
+	ss_sun_reason(c, api->flag_name(flag), api->fallback, reason, len);
+	if (flag == api->too_much_work)
+		return SS_EMAXSTEPS;
+	for (size_t i = 0; i < sizeof api->rhs_flags / sizeof api->rhs_flags[0]; i++)
+		if (flag == api->rhs_flags[i])
+			return SS_ERHS;
+	return SS_ESOLVER;
+}
+
+static int
+cvode_evolve(void *mem, sunrealtype t_out, N_Vector y, sunrealtype *tret)
+{
+	return CVode(mem, t_out, y, tret, CV_NORMAL);
+}
+
+static const ss_sun_advance_api cvode_api = {
+	cvode_evolve, CVodeGetReturnFlagName, "CVODE error", CV_ROOT_RETURN, CV_TOO_MUCH_WORK,
+	{ CV_RHSFUNC_FAIL, CV_UNREC_RHSFUNC_ERR, CV_REPTD_RHSFUNC_ERR, CV_FIRST_RHSFUNC_ERR,
+	  CV_LSETUP_FAIL },
+};
+
 /* Both CVODE steppers' advance: output by the interpolant, and on failure
  * CVODE leaves (tret, y) at the last step it accepted, which is the
  * stepper interface's failure contract as it stands. */
@@ -88,34 +134,7 @@ int
 ss_sun_cvode_advance(void *vs, double t_out, double *t, double y[], char *reason,
 		     size_t len)
 {
-	ss_sun_common *c = vs;
-	sunrealtype tret = 0;
-	c->last_msg[0] = '\0';
-	if (t_out == c->t_last) {   /* CVode refuses tout == t0 (CV_TOO_CLOSE) */
-		memcpy(y, N_VGetArrayPointer(c->y), c->sys.dim * sizeof(double));
-		*t = t_out;
-		return SS_SUCCESS;
-	}
-	int flag = CVode(c->mem, t_out, c->y, &tret, CV_NORMAL);
-	memcpy(y, N_VGetArrayPointer(c->y), c->sys.dim * sizeof(double));
-	*t = tret;
-	if (flag >= 0) {
-		c->t_last = tret;
-		return flag == CV_ROOT_RETURN ? SS_EVENT : SS_SUCCESS;
-	}
-	ss_sun_reason(c, CVodeGetReturnFlagName(flag), "CVODE error", reason, len);
-	switch (flag) {
-	case CV_TOO_MUCH_WORK:
-		return SS_EMAXSTEPS;
-	case CV_RHSFUNC_FAIL:
-	case CV_UNREC_RHSFUNC_ERR:
-	case CV_REPTD_RHSFUNC_ERR:
-	case CV_FIRST_RHSFUNC_ERR:
-	case CV_LSETUP_FAIL:
-		return SS_ERHS;
-	default:
-		return SS_ESOLVER;
-	}
+	return ss_sun_advance(vs, &cvode_api, t_out, t, y, NULL, NULL, reason, len);
 }
 
 /* What both CVODE steppers count alike; the plain one adds the

@@ -75,6 +75,24 @@ ss_sun_rhs_eval(const ss_sun_common *c, sunrealtype t, N_Vector y, N_Vector ydot
  * the stepper's state. */
 int ss_sun_cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *data);
 
+/* One advance of a SUNDIALS integrator to t_out, for every SUNDIALS
+ * stepper: output by the interpolant, SS_SUCCESS or SS_EVENT at a root;
+ * on failure (*t, y[]) the last accepted step -- the integrator's own
+ * output when fail_y is NULL (CVODE leaves it there), else (*fail_t,
+ * fail_y) (ARKODE's, kept by its post-step hook) -- and the error with
+ * the reason.  api: the integrator's evolve call and its flags. */
+typedef struct {
+	int (*evolve)(void *mem, sunrealtype t_out, N_Vector y, sunrealtype *tret);
+	char *(*flag_name)(long flag);   /* malloc'ed name (freed by ss_sun_reason) */
+	const char *fallback;            /* when it has none */
+	int root_return;                 /* CV_ROOT_RETURN, ARK_ROOT_RETURN */
+	int too_much_work;               /* -> SS_EMAXSTEPS */
+	int rhs_flags[5];                /* -> SS_ERHS: the right-hand side or linear setup failed */
+} ss_sun_advance_api;
+int ss_sun_advance(ss_sun_common *c, const ss_sun_advance_api *api, double t_out, double *t,
+		   double y[], const double *fail_y, const double *fail_t, char *reason,
+		   size_t len);
+
 /* The stepper interface's advance for cvode.c and cvode_block.c (vs is the
  * stepper's state): CVode to t_out into (*t, y[]); SS_SUCCESS, SS_EVENT at
  * a root, or an error with the reason. */
