@@ -40,31 +40,10 @@
 #include <time.h>
 
 #include "stickslip/stickslip.h"
+#include "bench_util.h"
 #include "model_impl.h"   /* the tanh the library's right-hand side uses */
 
 #define D SS_MODEL_DIM
-
-static double
-cpu_now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int
-cmp_double(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-	return (x > y) - (x < y);
-}
-
-static double
-median(double *v, int n)
-{
-	qsort(v, (size_t)n, sizeof *v, cmp_double);
-	return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 static double
 max_abs_diff(const double *a, const double *b)
@@ -137,7 +116,7 @@ run_stepper(const ss_stepper_type *type, double v0, double t_end, double h, doub
 	cfg.h = h;
 	cfg.rtol = rtol;
 	cfg.atol = 1e-5 * rtol;
-	double t0 = cpu_now();
+	double t0 = bench_cpu_now();
 	ss_stepper *s = ss_stepper_alloc(type, &sys, &cfg, msg, sizeof msg);
 	if (!s) {
 		fprintf(stderr, "bench_engine: %s\n", msg);
@@ -148,7 +127,7 @@ run_stepper(const ss_stepper_type *type, double v0, double t_end, double h, doub
 	int st = ss_stepper_reset(s, 0.0, y);
 	if (st == SS_SUCCESS)
 		st = ss_stepper_advance(s, t_end, &t, y);
-	double dt = cpu_now() - t0;
+	double dt = bench_cpu_now() - t0;
 	if (st != SS_SUCCESS)
 		fprintf(stderr, "bench_engine: %s\n", ss_stepper_error(s));
 	if (stats)
@@ -171,15 +150,15 @@ part_overhead(int reps)
 	p.v0 = v0;
 	for (int r = 0; r < reps; r++) {
 		t_lib[r] = run_stepper(ss_stepper_rk4, v0, t_end, h, 1e-8, y_lib, &st);
-		double t0 = cpu_now();
+		double t0 = bench_cpu_now();
 		memset(y_hand, 0, sizeof y_hand);
 		rk4_hand(&p, h, nsteps, y_hand);
-		t_hand[r] = cpu_now() - t0;
+		t_hand[r] = bench_cpu_now() - t0;
 	}
 	if (st.steps != nsteps)
 		fprintf(stderr, "bench_engine: the stepper took %ld steps, the loop %ld\n",
 			st.steps, nsteps);
-	double ml = median(t_lib, reps), mh = median(t_hand, reps);
+	double ml = bench_median(t_lib, reps), mh = bench_median(t_hand, reps);
 	double diff = max_abs_diff(y_lib, y_hand);
 	int same = memcmp(y_lib, y_hand, sizeof y_lib) == 0;
 	printf("(1) RK4 step rate, V0 = %g, tau 0..%g, h = %g (%ld steps), median of %d\n",
@@ -213,7 +192,7 @@ measure(const ss_stepper_type *type, double h, double rtol, const double yref[D]
 	ss_stepper_stats st = { 0 };
 	for (int k = 0; k < reps; k++)
 		t[k] = run_stepper(type, 0.015, 200.0, h, rtol, y, &st);
-	r.cpu = median(t, reps);
+	r.cpu = bench_median(t, reps);
 	r.err = max_abs_diff(y, yref);
 	r.steps = st.steps;
 	r.rhs = st.rhs_evals;

@@ -52,6 +52,7 @@
 #include <time.h>
 
 #include "stickslip/stickslip.h"
+#include "bench_util.h"
 
 #define NROWS 12
 #define NE SS_MODEL_DIM
@@ -59,22 +60,6 @@
 static const double V0S[NROWS] = { 0.001, 0.002, 0.004, 0.005, 0.01, 0.015, 0.02, 0.025,
 				   0.03, 0.032, 0.04, 0.05 };
 static const int CHAOTIC[NROWS] = { 1, 1, 1, 0, 1, 0, 0, 0, 0, 0, 0, 0 };
-
-static double
-thread_cpu(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static double
-wall(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct {
 	const char *name;
@@ -133,10 +118,10 @@ run_orbit(double v0, double T, double t_tr, double *cpu)
 	double y0[NE] = { 0 };
 	ss_orbit_result *r = NULL;
 	char msg[2048];
-	double c0 = thread_cpu();
+	double c0 = bench_thread_cpu();
 	int st = ss_orbit_spectrum(&sys, ss_model_tangent, ss_stepper_rkck, &sc, ss_stepper_rk8pd,
 				   &oc, &sp, 3.0, 0, y0, &r, msg, sizeof msg);
-	*cpu = thread_cpu() - c0;
+	*cpu = bench_thread_cpu() - c0;
 	answer *a = NULL;
 	if (st != SS_SUCCESS)
 		fprintf(stderr, "V0 = %g, attractor search: %s\n", v0, msg);
@@ -208,10 +193,10 @@ run_average(const method *m, double v0, double T, double t_tr, double *cpu)
 	double y0[NE] = { 0 };
 	ss_lyap_result *r = NULL;
 	char msg[2048];
-	double c0 = thread_cpu();
+	double c0 = bench_thread_cpu();
 	int st = ss_lyapunov_compute(base, ext, &cfg, &sys, m->dense ? NULL : ss_model_tangent,
 				     &sp, 0, y0, NULL, NULL, &r, msg, sizeof msg);
-	*cpu = thread_cpu() - c0;
+	*cpu = bench_thread_cpu() - c0;
 	if (st != SS_SUCCESS)
 		fprintf(stderr, "V0 = %g, %s: %s\n", v0, m->name, msg);
 	return r;
@@ -283,25 +268,25 @@ table(double frac)
 	memset(&s, 0, sizeof s);
 	s.frac = frac;
 	pthread_mutex_init(&s.lock, NULL);
-	double w0 = wall();
+	double w0 = bench_wall_now();
 	pthread_t th[2];
 	for (int i = 0; i < 2; i++)
 		pthread_create(&th[i], NULL, table_worker, &s);
 	for (int i = 0; i < 2; i++)
 		pthread_join(th[i], NULL);
-	double w_all = wall() - w0;
+	double w_all = bench_wall_now() - w0;
 	/* the fast table alone on 2 threads: its own wall time */
 	table_state f;
 	memset(&f, 0, sizeof f);
 	f.frac = 0;
 	f.next = NROWS;   /* fast items only */
 	pthread_mutex_init(&f.lock, NULL);
-	double w1 = wall();
+	double w1 = bench_wall_now();
 	for (int i = 0; i < 2; i++)
 		pthread_create(&th[i], NULL, table_worker, &f);
 	for (int i = 0; i < 2; i++)
 		pthread_join(th[i], NULL);
-	double w_fast = wall() - w1;
+	double w_fast = bench_wall_now() - w1;
 
 	printf("\nTable 1 at the paper's settings (T = 1e5, 5e5 at V0 = 0.03), %s\n",
 	       frac < 1 ? "the paper method on a subset, extrapolated" : "both methods in full");

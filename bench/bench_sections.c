@@ -37,25 +37,10 @@
 #include <time.h>
 
 #include <stickslip/stickslip.h>
+#include "bench_util.h"
 
 #define SKIP 1000
 #define KEEP 150
-
-static double
-cpu_now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static double
-wall_now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 typedef struct {
 	double x[KEEP][2];
@@ -93,9 +78,9 @@ one_section(const char *method, double tol, double v0, sec_out *o)
 	ss_section_spec spec = { ss_event_component, SS_EVENT_RISING, &v1, SKIP, KEEP, 1e5, 0,
 				 NULL, NULL };
 	ss_section_result r;
-	double c0 = cpu_now();
+	double c0 = bench_cpu_now();
 	int st = ss_section_run(s, 0.0, y0, &spec, keep_x, o, &r, NULL);
-	double c = cpu_now() - c0;
+	double c = bench_cpu_now() - c0;
 	ss_stepper_free(s);
 	return st == SS_SUCCESS ? c : -1;
 }
@@ -236,10 +221,10 @@ sweep(const char *method, double tol, const double *values, size_t n, int thread
 	sp.t_max = 1e5;
 	sp.threads = threads;
 	long done = 0;
-	double w0 = wall_now(), c0 = cpu_now();
+	double w0 = bench_wall_now(), c0 = bench_cpu_now();
 	ss_sweep_run(&sp, NULL, count_done, NULL, &done);
-	*wall = wall_now() - w0;
-	*cpu = cpu_now() - c0;
+	*wall = bench_wall_now() - w0;
+	*cpu = bench_cpu_now() - c0;
 }
 
 int

@@ -98,6 +98,7 @@
 #include <gsl/gsl_odeiv2.h>
 
 #include "stickslip/stickslip.h"
+#include "bench_util.h"
 
 #define D SS_MODEL_DIM
 #define ATOL_REL 1e-3      /* atol = ATOL_REL rtol: see the header */
@@ -105,28 +106,6 @@
 
 enum { SCALE_TINY, SCALE_QUICK, SCALE_FULL };
 static int g_scale = SCALE_FULL;
-
-static double
-cpu_now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int
-cmp_double(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-	return (x > y) - (x < y);
-}
-
-static double
-median(double *v, int n)
-{
-	qsort(v, (size_t)n, sizeof *v, cmp_double);
-	return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 /* ---- one method and setting ------------------------------------------- */
 
@@ -258,10 +237,10 @@ run_grid(const setting *m, double eps, double v0, const double y0[], double dt_o
 	ss_params_default(&p);
 	p.v0 = v0;
 	p.eps = eps;
-	double c0 = cpu_now();
+	double c0 = bench_cpu_now();
 	if (strcmp(m->type, "msbdf") == 0) {
 		o->status = run_msbdf(m, &p, y0, dt_out, n_out, grid, max_steps, o);
-		o->cpu = cpu_now() - c0;
+		o->cpu = bench_cpu_now() - c0;
 		return;
 	}
 	ss_system sys = ss_model_system(&p);
@@ -282,7 +261,7 @@ run_grid(const setting *m, double eps, double v0, const double y0[], double dt_o
 		if (st == SS_SUCCESS)
 			memcpy(grid + k * D, y, sizeof y);
 	}
-	o->cpu = cpu_now() - c0;
+	o->cpu = bench_cpu_now() - c0;
 	o->status = st;
 	if (st != SS_SUCCESS) {
 		snprintf(o->msg, sizeof o->msg, "%s", ss_stepper_error(s));
@@ -630,7 +609,7 @@ mode_trajectory(int argc, char **argv)
 		row_init(&r, "trajectory", scene, v0, 1e-4, &s[i]);
 		r.status = o.status;
 		r.reps = o.status == SS_SUCCESS ? reps : 1;
-		r.cpu_med = median(times, r.reps);
+		r.cpu_med = bench_median(times, r.reps);
 		r.cpu_min = times[0];
 		r.cpu_max = times[r.reps - 1];
 		if (i == 0)
@@ -678,7 +657,7 @@ run_section(const setting *m, long skip, long keep, sec_pts *out, outcome *o)
 	config_for(m, &cfg, 0);
 	for (long i = 0; i < 2 * keep; i++)
 		out->x[i] = NAN;
-	double c0 = cpu_now();
+	double c0 = bench_cpu_now();
 	ss_stepper *s = ss_stepper_alloc(ss_stepper_type_by_name(m->type), &sys, &cfg, o->msg,
 					 sizeof o->msg);
 	if (!s)
@@ -689,7 +668,7 @@ run_section(const setting *m, long skip, long keep, sec_pts *out, outcome *o)
 				 NULL, NULL };
 	ss_section_result res;
 	o->status = ss_section_run(s, 0.0, y0, &spec, keep_pt, out, &res, NULL);
-	o->cpu = cpu_now() - c0;
+	o->cpu = bench_cpu_now() - c0;
 	if (o->status < 0)
 		snprintf(o->msg, sizeof o->msg, "%s", ss_stepper_error(s));
 	ss_stepper_get_stats(s, &o->st);
@@ -794,7 +773,7 @@ mode_section(int argc, char **argv)
 		row_init(&r, "section", scene, 0.015, 1e-4, &s[i]);
 		r.status = o.status;
 		r.reps = reps;
-		r.cpu_med = median(times, reps);
+		r.cpu_med = bench_median(times, reps);
 		r.cpu_min = times[0];
 		r.cpu_max = times[reps - 1];
 		if (i == 0)
@@ -839,10 +818,10 @@ run_lyap(const setting *m, double v0, double T, double t_tr, double *l1, double 
 	const ss_stepper_type *ext = strcmp(m->type, "cvode") == 0 ? ss_stepper_cvode_block : ty;
 	double y0[D] = { 0 };
 	ss_lyap_result *res = NULL;
-	double c0 = cpu_now();
+	double c0 = bench_cpu_now();
 	o->status = ss_lyapunov_compute(ty, ext, &cfg, &sys, ss_model_tangent, &sp, 0, y0, NULL,
 					NULL, &res, o->msg, sizeof o->msg);
-	o->cpu = cpu_now() - c0;
+	o->cpu = bench_cpu_now() - c0;
 	*l1 = *se = NAN;
 	if (res) {
 		*l1 = res->exponents[0];
@@ -1142,7 +1121,7 @@ mode_baseline(int argc, char **argv)
 		mn = fmin(mn, t[k]);
 		mx = fmax(mx, t[k]);
 	}
-	printf("cpu_median,cpu_min,cpu_max,reps\n%.6g,%.6g,%.6g,%d\n", median(t, reps), mn, mx,
+	printf("cpu_median,cpu_min,cpu_max,reps\n%.6g,%.6g,%.6g,%d\n", bench_median(t, reps), mn, mx,
 	       reps);
 	free(g);
 	free(t);

@@ -16,6 +16,7 @@
 #include "stickslip/stickslip.h"
 
 #include "check.h"
+#include "../common/linear_sys.h"
 
 /* ---- the linear system ----------------------------------------------- */
 
@@ -24,27 +25,30 @@
  * Autonomous: lin_jac zeroes dfdt when asked for it. */
 typedef struct { double a, b, c; } lin_params;
 
+/* That A as the general linear system (../common/linear_sys.h). */
+static inline linear_sys
+lin_as_linear(const lin_params *p, double A[9])
+{
+	const double a[9] = { -p->a, p->b, 0, -p->b, -p->a, 0, 0, 0, -p->c };
+	memcpy(A, a, sizeof a);
+	linear_sys L = { 3, A, NULL };
+	return L;
+}
+
 static inline int
 lin_rhs(double t, const double y[], double f[], void *data)
 {
-	const lin_params *p = data;
-	(void)t;
-	f[0] = -p->a * y[0] + p->b * y[1];
-	f[1] = -p->b * y[0] - p->a * y[1];
-	f[2] = -p->c * y[2];
-	return SS_SUCCESS;
+	double A[9];
+	linear_sys L = lin_as_linear(data, A);
+	return linear_rhs(t, y, f, &L);
 }
 
 static inline int
 lin_jac(double t, const double y[], double *J, double dfdt[], void *data)
 {
-	const lin_params *p = data;
-	(void)t; (void)y;
-	const double A[9] = { -p->a, p->b, 0, -p->b, -p->a, 0, 0, 0, -p->c };
-	memcpy(J, A, sizeof A);
-	if (dfdt)
-		dfdt[0] = dfdt[1] = dfdt[2] = 0;
-	return SS_SUCCESS;
+	double A[9];
+	linear_sys L = lin_as_linear(data, A);
+	return linear_jac(t, y, J, dfdt, &L);
 }
 
 /* ---- the failure contract's system ------------------------------------ */

@@ -15,6 +15,7 @@
 #include <math.h>
 #include <string.h>
 #include "stickslip/stickslip.h"
+#include "../common/linear_sys.h"   /* linear_sys: y' = A y + c */
 
 #define LORENZ_SIGMA 10.0
 #define LORENZ_RHO 28.0
@@ -66,46 +67,6 @@ lorenz_sum_rule_bound(double h)
 {
 	const double rho = 51;
 	return 2 * 3 * pow(h * rho, 5) / (120 * h);
-}
-
-/* y' = A y + c with A n x n row-major (c may be NULL: 0). */
-typedef struct {
-	size_t n;
-	const double *A;
-	const double *c;
-} linear_sys;
-
-static inline int
-linear_rhs(double t, const double y[], double f[], void *p)
-{
-	const linear_sys *L = p;
-	(void)t;
-	for (size_t i = 0; i < L->n; i++) {
-		double s = L->c ? L->c[i] : 0;
-		for (size_t j = 0; j < L->n; j++)
-			s += L->A[i * L->n + j] * y[j];
-		f[i] = s;
-	}
-	return SS_SUCCESS;
-}
-
-static inline int
-linear_jac(double t, const double y[], double *J, double dfdt[], void *p)
-{
-	const linear_sys *L = p;
-	(void)t;
-	(void)y;
-	memcpy(J, L->A, L->n * L->n * sizeof(double));
-	if (dfdt)
-		memset(dfdt, 0, L->n * sizeof(double));
-	return SS_SUCCESS;
-}
-
-static inline ss_system
-linear_system(linear_sys *L)
-{
-	ss_system s = { linear_rhs, linear_jac, L->n, L, NULL };
-	return s;
 }
 
 /* RK4's stability function R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24: one RK4
