@@ -1,0 +1,78 @@
+/* orbit_impl.h -- what the parts of the orbit analysis share (ss_orbit.h):
+ *   orbit.c           the result, the spec, the shared helpers
+ *   orbit_map.c       the return map P^k and its derivative (monodromy,
+ *                     the pieces for the periodic QR)
+ *   orbit_floquet.c   Floquet multipliers and exponents, stability
+ *   orbit_newton.c    Newton's method on P^k(x) = x, ss_orbit_solve
+ *   orbit_search.c    the search for a cycle along a trajectory, ss_orbit_find
+ *   orbit_spectrum.c  the exponents with error bars from a looser rerun,
+ *                     ss_orbit_spectrum
+ * Internal to the library (hidden symbols). */
+#ifndef SS_ORBIT_IMPL_H
+#define SS_ORBIT_IMPL_H
+
+#include "stickslip/ss_fixedpoint.h"
+#include "stickslip/ss_orbit.h"
+#include "stickslip/ss_section.h"
+#include "stepper_impl.h"
+
+/* The trivial multiplier (the flow direction) is 1 up to the integration
+ * error of M, ~1e3 rtol at the tolerances used (1e-9 .. 1e-12); one that
+ * misses 1 by more than this says the "orbit" is not a closed one. */
+#define TRIVIAL_SLACK 1e-4
+
+/* Candidates are compared with the state at the same phase 4 periods
+ * later: long enough for a contraction of |mu_2|^4 to show above the
+ * integration error, short next to t_search. */
+#define LATER_PERIODS 4
+
+/* A map whose k crossings do not come within this factor of the time the
+ * first took has left the cycle (a fixed point, an escape). */
+#define MAP_TIME_FACTOR 100.0
+
+/* The search calls spec->progress every this many time units: ~40
+ * oscillations of eq. (7), a few hundredths of a second of CPU. */
+#define PROGRESS_CHUNK 1000.0
+
+/* Each return is cut into this many pieces of equal length for the
+ * periodic QR: a direction that contracts by more than the resolution
+ * within one piece cannot be resolved from maps started at I (its column
+ * is below the integration's error), so the pieces should be short next
+ * to 1 / |lambda_i| ln(1 / resolution); 16 a return is ~1.4 time units on
+ * the sliding model (returns ~22). */
+#define PIECES 16
+
+/* A result for dimension n, zeroed, its arrays allocated; NULL when out of memory. */
+ss_orbit_result *ss_orbit_result_alloc(size_t n);
+/* max_i |a_i - b_i| relative to max_i |b_i| (absolute when b = 0). */
+double ss_orbit_dist(const double *a, const double *b, size_t n);
+/* The spec for dimension n: SS_SUCCESS or SS_EINVAL with the reason. */
+int ss_orbit_spec_check(const ss_orbit_spec *sp, size_t n, char *msg, size_t len);
+/* The counters s gained since *before added to acc. */
+void ss_orbit_add_stats(ss_stepper_stats *acc, const ss_stepper *s, ss_stepper_stats *before);
+/* "orbit: STEPPER: why" into msg; returns st. */
+int ss_orbit_stepper_fail(ss_stepper *s, int st, char *msg, size_t len);
+/* P^k(x): the k-th return to the section (orbit_map.c). */
+int ss_orbit_return_map(ss_stepper *base, const ss_orbit_spec *sp, const double *x, long k,
+		double t_first, double *T, double *p, double *times, ss_orbit_result *r, char *msg,
+		size_t len);
+/* The monodromy matrix over [0, T] by the tangent system (orbit_map.c). */
+int ss_orbit_monodromy(ss_stepper *ext, const double *x, double T, double *z, double *M,
+		double *trint, ss_orbit_result *r, char *msg, size_t len);
+/* The pieces of the returns for the periodic QR (orbit_map.c). */
+int ss_orbit_segments(ss_stepper *ext, const double *x, const double *times, long k,
+		double *z, double *phis, double *M, double *trint, ss_orbit_result *r, char *msg,
+		size_t len);
+/* The exponents by the periodic QR algorithm (orbit_floquet.c). */
+int ss_orbit_periodic_qr(ss_orbit_result *r, const double *phis, long k, double T,
+		double trint, double resolution, char *msg, size_t len);
+/* Multipliers and exponents from the monodromy matrix (orbit_floquet.c). */
+int ss_orbit_floquet(ss_orbit_result *r, const double *M, double T, double trint,
+		double resolution, char *msg, size_t len);
+/* Every multiplier but the trivial one inside the unit circle (orbit_floquet.c). */
+int ss_orbit_stable(const ss_orbit_result *r);
+/* ext drives the tangent system of base with all n vectors (orbit_newton.c). */
+int ss_orbit_tangent_check(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
+		char *msg, size_t len);
+
+#endif
