@@ -4,23 +4,61 @@ conf.set_quoted('SS_PYTHON_DIR', meson.project_source_root() / 'python')
 conf.set_quoted('SS_SOURCE_DIR', meson.project_source_root())
 configure_file(output: 'ss_config.h', configuration: conf)
 
-libstickslip = library('stickslip',
+# The library, one static part a layer, each compiled with the internal
+# headers of the layers below it only, so an include that talks upwards
+# does not compile (docs/architecture.md has the map):
+#   core      status codes, the stepper interface, the one-step driver, events
+#   model     the sliding model, its friction law, the tangent system   (core)
+#   steppers  one method a file; sundials/ the SUNDIALS ones        (core, model)
+#   parallel  the one thread pool                                      (core)
+#   analyses  trajectory, section, sweep, Lyapunov, fixed points, orbits (core)
+#   io        the HDF5 writer, provenance, the sweep journal     (public only)
+# Public headers (include/stickslip) are open to every layer: they are the
+# interfaces between them.
+core_inc = include_directories('core')
+model_inc = include_directories('model')
+layer_args = ['-DSS_BUILDING_LIBRARY']
+# no implicit src/ include: a layer reaches another's internals only as the
+# lists below allow (ss_config.h, the build's version, is core's alone)
+layer_kw = { 'c_args': layer_args, 'gnu_symbol_visibility': 'hidden', 'pic': true,
+             'implicit_include_directories': false }
+config_inc = include_directories('.')   # ss_config.h in the build dir
+
+ss_core = static_library('ss_core',
   'core/common.c', 'core/stepper.c', 'core/onestep.c', 'core/event.c',
+  include_directories: [inc, core_inc, config_inc], dependencies: [libm], kwargs: layer_kw)
+
+ss_model = static_library('ss_model',
   'model/model.c', 'model/tangent.c',
+  include_directories: [inc, core_inc, model_inc], dependencies: [libm], kwargs: layer_kw)
+
+ss_steppers = static_library('ss_steppers',
   'steppers/rk4.c', 'steppers/gsl_steppers.c', 'steppers/dopri5.c', 'steppers/rodas4.c',
   'steppers/expo4.c', 'steppers/dopri5_exp.c',
   'steppers/sundials/cvode.c', 'steppers/sundials/cvode_block.c', 'steppers/sundials/arkode.c',
   'steppers/sundials/sun_compat.c', 'steppers/sundials/sun_common.c',
   'steppers/sundials/nvector_fast.c',
+  include_directories: [inc, core_inc, model_inc,
+    include_directories('steppers', 'steppers/sundials')],
+  dependencies: [sundials, gsl, libm], kwargs: layer_kw)
+
+ss_parallel = static_library('ss_parallel',
+  'parallel/pool.c',
+  include_directories: [inc], dependencies: [dependency('threads')], kwargs: layer_kw)
+
+ss_analyses = static_library('ss_analyses',
   'analyses/trajectory.c', 'analyses/section.c', 'analyses/sweep.c', 'analyses/ortho.c',
   'analyses/lyapunov.c', 'analyses/fixedpoint.c', 'analyses/orbit.c',
   'analyses/orbit_map.c', 'analyses/orbit_floquet.c', 'analyses/orbit_newton.c',
   'analyses/orbit_search.c', 'analyses/orbit_spectrum.c',
-  'parallel/pool.c',
+  include_directories: [inc, core_inc], dependencies: [gsl, libm], kwargs: layer_kw)
+
+ss_io = static_library('ss_io',
   'io/h5out.c', 'io/journal.c', 'io/provenance.c',
-  include_directories: [inc, include_directories('core', 'model', 'steppers',
-    'steppers/sundials')],
-  c_args: ['-DSS_BUILDING_LIBRARY'],
+  include_directories: [inc], dependencies: [hdf5], kwargs: layer_kw)
+
+libstickslip = library('stickslip',
+  link_whole: [ss_core, ss_model, ss_steppers, ss_parallel, ss_analyses, ss_io],
   gnu_symbol_visibility: 'hidden',
   dependencies: [sundials, gsl, hdf5, libm, dependency('threads')],
   version: meson.project_version(),
