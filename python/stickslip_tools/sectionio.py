@@ -1,7 +1,8 @@
 """Reading stickslip Poincare-section files (HDF5): `stickslip bifurcation`
 and `stickslip section`.
 
-Bifurcation file, n values of V0, KEEP = the group's `keep`:
+Bifurcation file, n values of V0 (or of the parameter P the root attribute
+swept_parameter names; then /bifurcation/P), KEEP = the group's `keep`:
   /bifurcation/v0 (n), /bifurcation/t (n x KEEP), /bifurcation/y (n x KEEP x 8,
   attribute `columns` = X1 Y1 phi X2 V1 Z1 omega V2; NaN past the kept
   crossings), /bifurcation/found, kept, status (n, int64: 0 complete, 2 short
@@ -124,8 +125,13 @@ def _check_kept(path, v0, t, y):
 
 
 def _read_bifurcation(path, f, g, h5py) -> SectionFile:
-    names = ("v0", "t", "y", "found", "kept", "status", "t_reached")
+    # the swept parameter's values: /bifurcation/v0 for V0 (Fig. 5), else
+    # /bifurcation/P with the root attribute swept_parameter = P; they are
+    # read into the sets' v0 field either way
+    swept = _plain(f.attrs["swept_parameter"]) if "swept_parameter" in f.attrs else "v0"
+    names = (str(swept), "t", "y", "found", "kept", "status", "t_reached")
     d = {k: _dataset(g, k, path, h5py) for k in names}
+    d["v0"] = d[str(swept)]
     n = d["v0"].shape[0] if d["v0"].ndim == 1 else -1
     if n < 0:
         raise SectionFileError(f"{path}: /bifurcation/v0 is not one-dimensional")
