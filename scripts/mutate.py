@@ -102,10 +102,10 @@ def M(id, file, orig, repl, desc, sel, equivalent=None, expect=None):
 
 MUTANTS = [
     # --- the model, eq. (7)-(9), and its Jacobian (src/model/model.c, model_impl.h: the friction law, tangent.c)
-    M("MD1", "src/model/model.c", "dydt[SS_OMEGA] = -p->c1 * y[SS_X1] + p->c2 * y[SS_Y1]",
+    M("MD1", "src/model/model_impl.h", "dydt[SS_OMEGA] = -p->c1 * y[SS_X1] + p->c2 * y[SS_Y1]",
       "dydt[SS_OMEGA] = -p->c1 * y[SS_X1] - p->c2 * y[SS_Y1]",
       "omega' row of eq. (7): the sign of c2 Y1", "model"),
-    M("MD4", "src/model/model.c", "dydt[SS_V2] = y[SS_X1] + y[SS_PHI] - y[SS_X2] + fr;",
+    M("MD4", "src/model/model_impl.h", "dydt[SS_V2] = y[SS_X1] + y[SS_PHI] - y[SS_X2] + fr;",
       "dydt[SS_V2] = y[SS_X1] + y[SS_PHI] - y[SS_X2] - fr;",
       "V2' row: friction with the wrong sign", "model"),
     M("MD5", "src/model/model_impl.h", "return p->fg - (p->e1 * y[SS_Y1] - p->e2 * y[SS_PHI]);",
@@ -130,9 +130,9 @@ MUTANTS = [
       "tanh: loses its sign for x <= -0.55", "model"),
     M("MD14", "src/model/tangent.c", "\t\tj_phi = 1.0 + p->e2 * dg * f.fk;", "\t\tj_phi = 1.0 - p->e2 * dg * f.fk;",
       "fused tangent: dV2'/dphi sign of the friction part", "tangent"),
-    M("MD15", "src/model/tangent.c", "dydt[SS_OMEGA] = -p->c1 * y[SS_X1] + p->c2 * y[SS_Y1] - p->c3 * y[SS_PHI]",
-      "dydt[SS_OMEGA] = -p->c1 * y[SS_X1] + p->c2 * y[SS_Y1] + p->c3 * y[SS_PHI]",
-      "fused tangent: omega' row, sign of c3 phi", "tangent"),
+    M("MD15", "src/model/tangent.c", "w[SS_OMEGA] = -p->c1 * v[SS_X1] + p->c2 * v[SS_Y1] - p->c3 * v[SS_PHI]",
+      "w[SS_OMEGA] = -p->c1 * v[SS_X1] + p->c2 * v[SS_Y1] + p->c3 * v[SS_PHI]",
+      "fused tangent: (J v) omega row, sign of c3 (its f rows are the model's own now)", "tangent"),
     # --- event location (src/core/event.c)
     M("EV1", "src/core/event.c", "return dir > 0 ? rising : dir < 0 ? falling : rising || falling;",
       "return dir > 0 ? falling : dir < 0 ? rising : rising || falling;",

@@ -219,15 +219,7 @@ ss_model_rhs(double t, const double y[], double dydt[], void *params)
 	double fr = 0.0;
 	if (ss_friction_at(p, y, &f))   /* eq. (9): no contact, no friction */
 		fr = f.fk * f.n * f.th * f.th * f.th;
-	dydt[SS_X1] = y[SS_V1];
-	dydt[SS_Y1] = y[SS_Z1];
-	dydt[SS_PHI] = y[SS_OMEGA];
-	dydt[SS_X2] = y[SS_V2];
-	dydt[SS_V1] = -p->a1 * y[SS_X1] - p->a2 * y[SS_PHI] + p->a3 * y[SS_X2];
-	dydt[SS_Z1] = -p->b1 * y[SS_Y1] + p->b2 * y[SS_PHI] - p->fg;
-	dydt[SS_OMEGA] = -p->c1 * y[SS_X1] + p->c2 * y[SS_Y1] - p->c3 * y[SS_PHI]
-			 + p->c4 * y[SS_X2];
-	dydt[SS_V2] = y[SS_X1] + y[SS_PHI] - y[SS_X2] + fr;
+	ss_model_rows(p, y, fr, dydt);
 	return SS_SUCCESS;
 }
 

@@ -34,6 +34,22 @@ ss_model_tanh(double x)
 	return copysign((1.0 - e) / (1.0 + e), x);
 }
 
+/* Eq. (7) at y with the friction term fr in the last row: the one place its
+ * rows are written (ss_model_rhs, ss_model_tangent). */
+static inline void
+ss_model_rows(const ss_params *p, const double y[], double fr, double dydt[])
+{
+	dydt[SS_X1] = y[SS_V1];
+	dydt[SS_Y1] = y[SS_Z1];
+	dydt[SS_PHI] = y[SS_OMEGA];
+	dydt[SS_X2] = y[SS_V2];
+	dydt[SS_V1] = -p->a1 * y[SS_X1] - p->a2 * y[SS_PHI] + p->a3 * y[SS_X2];
+	dydt[SS_Z1] = -p->b1 * y[SS_Y1] + p->b2 * y[SS_PHI] - p->fg;
+	dydt[SS_OMEGA] = -p->c1 * y[SS_X1] + p->c2 * y[SS_Y1] - p->c3 * y[SS_PHI]
+			 + p->c4 * y[SS_X2];
+	dydt[SS_V2] = y[SS_X1] + y[SS_PHI] - y[SS_X2] + fr;
+}
+
 /* The friction law of eqs. (8)-(9) at state y, written once for every
  * right-hand side of the library (ss_model_rhs, ss_model_jac, the fused
  * tangent ss_model_tangent, the public ss_model_friction and its parts):

@@ -191,15 +191,7 @@ ss_model_tangent(double t, const double y[], size_t k, const double *V, double d
 		j_phi = 1.0 + p->e2 * dg * f.fk;
 		j_v2 = -g * ss_friction_dfk(p, &f);
 	}
-	dydt[SS_X1] = y[SS_V1];
-	dydt[SS_Y1] = y[SS_Z1];
-	dydt[SS_PHI] = y[SS_OMEGA];
-	dydt[SS_X2] = y[SS_V2];
-	dydt[SS_V1] = -p->a1 * y[SS_X1] - p->a2 * y[SS_PHI] + p->a3 * y[SS_X2];
-	dydt[SS_Z1] = -p->b1 * y[SS_Y1] + p->b2 * y[SS_PHI] - p->fg;
-	dydt[SS_OMEGA] = -p->c1 * y[SS_X1] + p->c2 * y[SS_Y1] - p->c3 * y[SS_PHI]
-			 + p->c4 * y[SS_X2];
-	dydt[SS_V2] = y[SS_X1] + y[SS_PHI] - y[SS_X2] + fr;
+	ss_model_rows(p, y, fr, dydt);
 	for (size_t c = 0; c < k; c++) {
 		const double *v = V + c * SS_MODEL_DIM;
 		double *w = JV + c * SS_MODEL_DIM;
