@@ -347,6 +347,7 @@ bif_defaults(bif_settings *b)
 	/* the paper gives no range; [0.001, 0.05] spans every V0 of its
 	 * Table 1, and 400 is its count */
 	sweep_axis_init(&b->axis, "", "v0", 0.001, 0.05, 400);
+	b->axis.aliases = "--v0-min and --v0-max";
 	section_opts_defaults(&b->sec);
 	b->start = SS_START_ZERO;
 	b->threads = ss_pool_default_threads();

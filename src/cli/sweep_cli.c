@@ -179,10 +179,13 @@ sweep_axis_option(sweep_axis *ax, int base, int c, const char *arg)
 int
 sweep_axis_alias(sweep_axis *ax, const char *opt, int to, const char *arg)
 {
-	if (to)
+	if (to) {
 		ax->have_to = 1;
-	else
+		ax->to_opt = opt;
+	} else {
 		ax->have_from = 1;
+		ax->from_opt = opt;
+	}
 	if (!ax->range_opt)
 		ax->range_opt = opt;
 	return opts_double(opt, arg, to ? &ax->to : &ax->from) ? -1 : 1;
@@ -195,6 +198,8 @@ sweep_axis_finish(sweep_axis *ax, const common_settings *cs)
 	opt_name(ax, "param", op, sizeof op);
 	opt_name(ax, "from", of, sizeof of);
 	opt_name(ax, "to", ot, sizeof ot);
+	/* the ends as the user spelt them, in messages about them */
+	const char *ef = ax->from_opt ? ax->from_opt : of, *et = ax->to_opt ? ax->to_opt : ot;
 	opt_name(ax, "n", on, sizeof on);
 	opt_name(ax, "values", ov, sizeof ov);
 	if (!ax->name) {
@@ -205,12 +210,12 @@ sweep_axis_finish(sweep_axis *ax, const common_settings *cs)
 		return -1;
 	const char *set = common_param_given(cs, ax->name);
 	if (set) {
-		int is_set = strcmp(set, "--set") == 0;
-		opts_error("%s%s%s and %s %s: %s is swept; give its range with %s and %s%s, or "
-			   "%s, not a value", set, is_set ? " " : "", is_set ? ax->name : "", op,
-			   ax->name, ax->name, of, ot,
-			   strcmp(ax->name, "v0") == 0 && !ax->suffix[0] ? " (--v0-min and --v0-max "
-			   "in bifurcation)" : "", ov);
+		int is_set = strcmp(set, "--set") == 0, v0 = strcmp(ax->name, "v0") == 0;
+		opts_error("%s%s%s: %s is the swept parameter here (%s %s); give its range with "
+			   "%s and %s%s%s%s, or %s, not a value", set, is_set ? " " : "",
+			   is_set ? ax->name : "", v0 ? "V0" : ax->name, op, ax->name, of, ot,
+			   v0 && ax->aliases ? " (or " : "", v0 && ax->aliases ? ax->aliases : "",
+			   v0 && ax->aliases ? ")" : "", ov);
 		return -1;
 	}
 	if (ax->values_arg && ax->range_opt) {
@@ -251,17 +256,17 @@ sweep_axis_finish(sweep_axis *ax, const common_settings *cs)
 		return -1;
 	}
 	if (ax->n == 1 && ax->from != ax->to) {
-		opts_error("%s: 1 value needs %s = %s", on, of, ot);
+		opts_error("%s: 1 value needs %s = %s", on, ef, et);
 		return -1;
 	}
 	if (ax->n > 1 && ax->from == ax->to) {
 		opts_error("%s: %ld values need %s != %s (both %g); B < A runs downwards", on,
-			   ax->n, of, ot, ax->from);
+			   ax->n, ef, et, ax->from);
 		return -1;
 	}
 	if (ss_params_set(&probe, ax->name, ax->from) != SS_SUCCESS
 	    || ss_params_set(&probe, ax->name, ax->to) != SS_SUCCESS) {
-		opts_error("%s/%s: %s must be > 0 at both ends, got %g and %g", of, ot, ax->name,
+		opts_error("%s/%s: %s must be > 0 at both ends, got %g and %g", ef, et, ax->name,
 			   ax->from, ax->to);
 		return -1;
 	}

@@ -32,6 +32,8 @@ typedef struct {
 	int have_from, have_to, have_param;
 	const char *range_opt;   /* the first range option given (--from, --n, ...) */
 	const char *default_for; /* the parameter whose range is the default (NULL: none) */
+	const char *aliases;     /* "--v0-min and --v0-max" where the command has them */
+	const char *from_opt, *to_opt;   /* the spellings given (for messages) */
 	/* after sweep_axis_finish */
 	size_t param;            /* ss_params_name index */
 	size_t count;            /* values */
