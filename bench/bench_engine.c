@@ -56,7 +56,7 @@ max_abs_diff(const double *a, const double *b)
 }
 
 /* ---- (1) the hand-written loop ---------------------------------------
- * The right-hand side as in src/model.c, operation for operation. */
+ * The right-hand side as in src/model/model.c, operation for operation. */
 static inline void
 rhs_inline(const ss_params *p, const double *restrict y, double *restrict f)
 {
@@ -79,7 +79,7 @@ rhs_inline(const ss_params *p, const double *restrict y, double *restrict f)
 	f[SS_V2] = y[SS_X1] + y[SS_PHI] - y[SS_X2] + fr;
 }
 
-/* Abramowitz & Stegun 25.5.10, the stages written as in src/rk4.c. */
+/* Abramowitz & Stegun 25.5.10, the stages written as in src/steppers/rk4.c. */
 static void
 rk4_hand(const ss_params *p, double h, long nsteps, double y[D])
 {

@@ -5,7 +5,7 @@
                                              [--bench build/bench/bench_work_precision]
 
 Runs, in this order, and writes to DIR (default data/work_precision):
-  model_check.csv      the numpy model below against the C model (src/model.c) on
+  model_check.csv      the numpy model below against the C model (src/model/model.c) on
                        states of the reference trajectories and around them; the
                        run stops if they differ (tolerance in check_model());
   trajectory_v0_0.015.csv, trajectory_v0_0.002.csv
@@ -52,7 +52,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-# The paper's parameters (Section 4), as src/model.c.
+# The paper's parameters (Section 4), as src/model/model.c.
 P = dict(a1=0.07836, a2=0.03344, a3=0.04058, b1=0.09375, b2=0.03314, c1=0.02689,
          c2=0.02666, c3=0.06181, c4=0.03264, fg=0.00529, e1=1.37931, e2=0.47237,
          mu0=0.8, alpha=15.59, beta=4252.12)
@@ -75,7 +75,7 @@ HOLDS, WRONG = 1e-3, 1e-1   # stability verdict thresholds, as the C half
 
 def make_model(v0: float, eps: float):
     """rhs(t, y) and jac(t, y) of eq. (7), written afresh from the paper (not
-    translated from src/model.c line by line), in plain floats: an 8-vector is
+    translated from src/model/model.c line by line), in plain floats: an 8-vector is
     faster as Python floats than as numpy operations."""
     a1, a2, a3 = P["a1"], P["a2"], P["a3"]
     b1, b2 = P["b1"], P["b2"]
@@ -85,7 +85,7 @@ def make_model(v0: float, eps: float):
     tanh = math.tanh
 
     def ctanh(x):
-        """The C library's tanh (src/model_impl.h), within 2 ulps of libm's:
+        """The C library's tanh (src/model/model_impl.h), within 2 ulps of libm's:
         the Jacobian's 1 - tanh^2 cancels those ulps into mu0/eps times
         them, which check_model would see; the rhs keeps libm's (faster in
         Python, and there 2 ulps move f by < 1e-16, see check_model)."""
@@ -182,7 +182,7 @@ def check_model(bench: str, states: list, out: Path) -> dict:
     Tolerance: |f_py - f_c| <= MODEL_RTOL * (1 + |f_c|) per component, the
     same for J.  Both evaluate the same formula in double precision, the
     Jacobians with the same tanh; the rhs here takes libm's, which the C
-    library's is within 2 ulps of (src/model_impl.h), moving f_8 by at most
+    library's is within 2 ulps of (src/model/model_impl.h), moving f_8 by at most
     2 macheps mu0 N, < 1e-16.  The order of the operations differs in places (u ** 3
     against u * u * u), which moves a result by a few roundings of its
     largest term (terms are O(1): fk is at most mu0 + ~1 here), i.e. ~1e-15.

@@ -7,7 +7,7 @@
  * Table 1 (0.001 ... 0.05) and N = 400 is its count.
  *
  * Values are shared out to threads (ss_sweep.h); each finished value goes to
- * the journal FILE.h5.partial at once (journal.h), and when all are done the
+ * the journal FILE.h5.partial at once (ss_journal.h), and when all are done the
  * HDF5 file is written from it and the journal removed.  --resume picks up
  * a journal left by a killed or interrupted run.
  *
@@ -120,7 +120,7 @@ settings_text(const ss_sweep_spec *sp, double vmin, double vmax)
 	ADD("swept = %s\nmin = %.17g\nmax = %.17g\nn = %zu\n", ss_params_name(sp->param), vmin,
 	    vmax, sp->n);
 	/* the values themselves (an explicit list, or the range as computed),
-	 * as their digest: a header of a few KiB whatever n (journal.h) */
+	 * as their digest: a header of a few KiB whatever n (ss_journal.h) */
 	char digest[256];
 	ss_journal_values_digest(sp->values, sp->n, digest, sizeof digest);
 	ADD("values = %s\n", digest);

@@ -11,7 +11,7 @@
  * result does not depend on how many threads or ranks there are.  Points
  * are numbered p = i n2 + j over (P1[i], P2[j]) (row-major; n2 = 1 for a
  * line); each finished one is a record of the journal FILE.h5.partial
- * (journal.h) at once, and the HDF5 file is written from them at the end.
+ * (ss_journal.h) at once, and the HDF5 file is written from them at the end.
  *
  * Quick defaults (a map, not Table 1): CVODE with the block solver at
  * rtol 1e-8, 7 tangent vectors with lambda_8 from the sum rule, Gram-Schmidt
@@ -122,7 +122,7 @@ static const struct option longopts[] = {
 	{ NULL, 0, NULL, 0 },
 };
 
-/* A point's record (farm.h, journal.h): these scalars, y_end, then
+/* A point's record (farm.h, ss_journal.h): these scalars, y_end, then
  * exponents[k], stderr[k], zero_band[k].  R_HOW: SS_ORBIT_* of the
  * attractor shortcut (0: the time average). */
 enum {

@@ -146,7 +146,7 @@ make_dirs(const char *path)
 	return r == 0 && stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
 }
 
-/* Every file reproduce writes in dir, under h5out.h's contract (-o's),
+/* Every file reproduce writes in dir, under ss_io.h's contract (-o's),
  * before any work: a FIFO or a directory in the way fails now, not after
  * the scenes.  An exit code (run_check_output). */
 static int

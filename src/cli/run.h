@@ -37,7 +37,7 @@ struct ss_h5out;
 int run_commit(struct ss_h5out *h, int failed, const char *opt, const char *path);
 
 /* The output path given as opt (-o), before any work: EXIT_OK when it may
- * be written (h5out.h's contract), else, after "OPT 'PATH': why",
+ * be written (ss_io.h's contract), else, after "OPT 'PATH': why",
  * EXIT_USAGE for a name that is wrong in itself (empty, a directory, a
  * device, a FIFO, too long) or EXIT_OUTPUT for a place that cannot be
  * written (no such directory, no permission). */

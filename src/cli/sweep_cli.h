@@ -87,7 +87,7 @@ int sweep_check_stepper(const ss_stepper_type *type, const ss_params *p,
 /* The stop of ss_pool_spec and ss_sweep_run: an interrupt came (run.h). */
 int sweep_stop_requested(void *data);
 
-/* -o out of a sweep, before any work: out under h5out.h's contract, and
+/* -o out of a sweep, before any work: out under ss_io.h's contract, and
  * its journal's name OUT.partial within the file system's longest name.
  * An exit code, as run_check_output's. */
 int sweep_check_output(const char *out);

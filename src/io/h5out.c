@@ -88,7 +88,7 @@ name_max(const char *dir)
 }
 
 /* path through its symbolic links to the name the file will have (the
- * contract in h5out.h); transfer full, or NULL with err. */
+ * contract in ss_io.h); transfer full, or NULL with err. */
 static char *
 resolve(const char *path, char *err, size_t len, int *kind)
 {

@@ -1,4 +1,4 @@
-/* test_arkode.c -- the two ARKODE stepper types (src/arkode.c): accuracy on
+/* test_arkode.c -- the two ARKODE stepper types (src/steppers/sundials/arkode.c): accuracy on
  * a problem with a known answer, events, the failure contract, and the
  * argument checks.
  *

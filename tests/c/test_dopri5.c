@@ -1,5 +1,5 @@
-/* test_dopri5.c -- the hand-written Dormand-Prince 5(4) stepper (src/dopri5.c,
- * tableau in src/dopri5_tableau.h, included here: the test evaluates the
+/* test_dopri5.c -- the hand-written Dormand-Prince 5(4) stepper (src/steppers/dopri5.c,
+ * tableau in src/steppers/dopri5_tableau.h, included here: the test evaluates the
  * very arrays the stepper computes with).
  *
  * 1. Order conditions (Butcher; Hairer, Norsett & Wanner I, Table II.2.2):

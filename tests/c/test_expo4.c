@@ -1,4 +1,4 @@
-/* test_expo4.c -- the exponential Runge-Kutta steppers (src/expo4.c: expo4,
+/* test_expo4.c -- the exponential Runge-Kutta steppers (src/steppers/expo4.c: expo4,
  * stiff order 4, and expo5, stiff order 5) and the type that switches
  * between expo5's steps and Dormand-Prince (src/dopri5_exp.c), through the
  * public interface.  Part 1 is expo4's and expo5's, part 6 dopri5-exp's;

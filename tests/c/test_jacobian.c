@@ -49,7 +49,7 @@
  * A guard checks that the derived tolerances are tight enough to see an
  * error of 1e-4 max(|J_ij|, 1) in every nonlinear entry of the V2' row.
  *
- * The model's tanh (ss_model_tanh, src/model_impl.h: libm's below 0.55, one
+ * The model's tanh (ss_model_tanh, src/model/model_impl.h: libm's below 0.55, one
  * exp up to 20, +-1 beyond) on a grid of 5e6 points over [-25, 25] plus 0,
  * tiny and huge arguments: within 2.5 ulps of the exact value (tanhl; see
  * check_tanh for the derivation and the fallback), libm's bit for bit where

@@ -1,5 +1,5 @@
-/* test_journal.c -- the sweep journal (src/cli/journal.c, compiled in
- * directly) against its failure contract in journal.h.
+/* test_journal.c -- the sweep journal (src/io/journal.c, in the library)
+ * against its failure contract in ss_journal.h.
  *
  * Records of REC = 5 fields whose contents are a function of the index
  * (with a NaN payload, -0.0 and a subnormal, so that any rounding or
@@ -330,7 +330,7 @@ test_damaged_header(void)
 }
 
 /* Rewrite the header text of path with `from` replaced by `to` (same
- * length), its checksum recomputed as journal.h describes. */
+ * length), its checksum recomputed as ss_journal.h describes. */
 static void
 patch_header(const char *path, const char *from, const char *to)
 {

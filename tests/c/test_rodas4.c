@@ -1,4 +1,4 @@
-/* test_rodas4.c -- the hand-written Rosenbrock stepper RODAS4 (src/rodas4.c,
+/* test_rodas4.c -- the hand-written Rosenbrock stepper RODAS4 (src/steppers/rodas4.c,
  * coefficients of Hairer's rodas.f, METH = 1).  The coefficients are static
  * in rodas4.c, so the method is tested through the stepper: its order, its
  * stage times, its stability function, its error control, its events and

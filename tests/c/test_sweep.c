@@ -1,4 +1,4 @@
-/* test_sweep.c -- the library's sweep hand-out (src/sweep.c, ss_sweep_run),
+/* test_sweep.c -- the library's sweep hand-out (src/analyses/sweep.c, ss_sweep_run),
  * against sections computed here one value at a time with ss_section_run.
  *
  * Six values of V0 (periodic, chaotic, and V0 = 0.05 on its way to the

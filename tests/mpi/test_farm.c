@@ -1,4 +1,5 @@
-/* test_farm.c -- the worker threads of a sweep (src/cli/farm.c).
+/* test_farm.c -- the worker threads of a sweep (src/parallel/pool.c, through
+ * farm_run, src/parallel/farm.c).
  *
  * Values with a synthetic, deterministic record (rec[1] = i^2 + 0.5) and
  * costs that differ (0-4 ms of sleep, in 1 ms polls), so that completion

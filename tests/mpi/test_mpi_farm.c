@@ -1,4 +1,4 @@
-/* test_mpi_farm.c -- the MPI hand-out of a sweep (src/cli/mpi_sweep.c), run
+/* test_mpi_farm.c -- the MPI hand-out of a sweep (src/parallel/mpi_sweep.c), run
  * as `mpirun -n 2 test_mpi_farm MODE` (ranks may share cores).
  *
  * Synthetic values as test_farm.c (rec[1] = i^2 + 0.5; rec[2] = the rank

@@ -4,7 +4,7 @@ data/golden/rk4_v0_0.015_t100.h5 was written by
     stickslip trajectory --method rk4 --v0 0.015 --t-end 100 --dt-out 0.5
 (the command is in its `command_line` attribute).  RK4 with a fixed step is
 deterministic, so on the same platform and build the rerun is bitwise equal;
-the golden predates ss_model_tanh (2 ulps from libm's tanh, src/model_impl.h),
+the golden predates ss_model_tanh (2 ulps from libm's tanh, src/model/model_impl.h),
 which moves the rerun by 6.3e-15 (measured 2026-12-18), and was kept so.
 
 Tolerance on the state, ATOL = 1e-12: a build with FMA contraction

@@ -155,7 +155,7 @@ def test_device_node_is_not_replaced(run, tmp_path):
 
 def test_symlink_is_written_through(run, tmp_path):
     """Defect: a symbolic link given to -o was replaced by a regular file
-    (the link lost).  The contract (h5out.h): the link is followed, like
+    (the link lost).  The contract (ss_io.h): the link is followed, like
     cp; its target is created (a dangling link) or replaced (a regular
     file), the link stays; a link to a FIFO is refused."""
     (tmp_path / "d").mkdir()

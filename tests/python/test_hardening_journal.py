@@ -1,8 +1,8 @@
 """The sweep journal FILE.h5.partial as `stickslip bifurcation --resume`
-meets it (issue 13; the contract is in src/cli/journal.h, its unit test
+meets it (issue 13; the contract is in include/stickslip/ss_journal.h, its unit test
 tests/c/test_journal.c).
 
-The journal is read here with the layout journal.h documents: a u64 length
+The journal is read here with the layout ss_journal.h documents: a u64 length
 L, L bytes of header text, a u64 checksum, then records of (6 + 8 + 9 keep)
 doubles and a u64 checksum, the index first and cpu_seconds sixth.  What each
 test would catch is in its docstring.
