@@ -10,7 +10,7 @@ dataset by dataset and attribute by attribute, every value by its bytes
 because they differ between any two runs: the attributes created_utc,
 command_line (it names the binary), those about time (cpu_seconds,
 cpu_seconds_this_run, wall_seconds and any name with "seconds" or "timing")
-and the datasets of CPU time (cpu_seconds).  Both sides must also agree on
+and the datasets of CPU time (any name with "cpu_seconds").  Both sides must also agree on
 the exit status and on which objects and attributes exist.
 
 The set covers every subcommand, several methods (fixed step, the GSL and
@@ -107,6 +107,11 @@ SKIP_ATTRS = {"created_utc", "command_line"}
 SKIP_DATASETS = {"cpu_seconds"}
 
 
+def skip_dataset(name):
+    """CPU times (cpu_seconds, attractor_cpu_seconds, ...): never the same twice."""
+    return name in SKIP_DATASETS or "cpu_seconds" in name
+
+
 def skip_attr(name):
     return name in SKIP_ATTRS or "seconds" in name or "timing" in name
 
@@ -138,7 +143,7 @@ def compare_files(fa, fb, where):
                 if as_bytes(xa.attrs[k]) != as_bytes(xb.attrs[k]):
                     diffs.append(f"{where}: {name} attribute {k}: {xa.attrs[k]!r} != {xb.attrs[k]!r}")
             if hasattr(xa, "shape") and hasattr(xb, "shape"):
-                if name.rsplit("/", 1)[-1] in SKIP_DATASETS:
+                if skip_dataset(name.rsplit("/", 1)[-1]):
                     continue
                 va, vb = xa[()], xb[()]
                 if as_bytes(va) != as_bytes(vb):
