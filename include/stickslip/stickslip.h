@@ -12,5 +12,8 @@
 #include "ss_lyapunov.h"
 #include "ss_fixedpoint.h"
 #include "ss_orbit.h"
+#include "ss_pool.h"
+#include "ss_io.h"
+#include "ss_journal.h"
 
 #endif

@@ -11,7 +11,7 @@
  * result does not depend on how many threads or ranks there are.  Points
  * are numbered p = i n2 + j over (P1[i], P2[j]) (row-major; n2 = 1 for a
  * line); each finished one is a record of the journal FILE.h5.partial
- * (journal.h) at once, and the HDF5 file is written from them at the end.
+ * (ss_journal.h) at once, and the HDF5 file is written from them at the end.
  *
  * Defaults: the method of `stickslip lyapunov` (lyap_default_method in
  * cmd_lyapunov.c, with the measurements that chose it: --attractor auto,
@@ -38,8 +38,8 @@
 #include "common.h"
 #include "dist.h"
 #include "farm.h"
-#include "h5out.h"
-#include "journal.h"
+#include "stickslip/ss_io.h"
+#include "stickslip/ss_journal.h"
 #include "lyap_cli.h"
 #include "opts.h"
 #include "run.h"
@@ -72,14 +72,15 @@ COMMON_USAGE_TANGENT_METHODS
 COMMON_USAGE_PAPER_METHOD
 "                    and the paper's spectrum settings (above)\n"
 "Sweep:\n"
-"  --param NAME      the swept parameter (default v0): a1 a2 a3 b1 b2 c1 c2 c3\n"
-"                    c4 fg e1 e2 mu0 alpha beta eps v0\n"
+"  --param NAME      the swept parameter (default v0): " OPTS_PARAMS "\n"
 "  --from A --to B   its range, ends included (default 0.001 .. 0.05 for v0;\n"
 "                    required for any other); B < A runs downwards; A = B\n"
 "                    only with --n 1\n"
-"  --n N             number of values, >= 1 (default 50)\n"
+"  --n N             number of values, 1..1e8 (default 50)\n"
+"  --values A,B,...  explicit values in this order, instead of --from, --to\n"
+"                    and --n\n"
 "  --param2 NAME     a second parameter for a 2-D map, with --from2 A --to2 B\n"
-"                    (required) and --n2 N (default 10)\n"
+"                    (required) and --n2 N (default 10), or --values2 LIST\n"
 "  --threads N       worker threads, >= 1 (default: all cores; under\n"
 "                    mpirun/srun per rank: the cores it is bound to); the\n"
 "                    results do not depend on N, nor on the number of ranks\n"
@@ -109,30 +110,15 @@ static const char usage2[] =
 "FILE.h5.partial: add --resume).\n";
 
 enum {
-	O_TTRANS = O_COMMON_END, O_TTOTAL, O_DTORTHO, O_ORTHO, O_EXPONENTS, O_LAST, O_BLOCKS,
-	O_Z, O_TANGENT, O_PARAM, O_FROM, O_TO, O_N, O_PARAM2, O_FROM2, O_TO2, O_N2, O_THREADS,
-	O_RESUME
+	O_AXIS1 = O_COMMON_END, O_AXIS2 = O_AXIS1 + SWEEP_AXIS_NOPTS,
+	O_THREADS = O_AXIS2 + SWEEP_AXIS_NOPTS, O_RESUME
 };
 
 static const struct option longopts[] = {
 	COMMON_LONGOPTS,
-	{ "t-transient", required_argument, NULL, O_TTRANS },
-	{ "t-total", required_argument, NULL, O_TTOTAL },
-	{ "dt-ortho", required_argument, NULL, O_DTORTHO },
-	{ "ortho", required_argument, NULL, O_ORTHO },
-	{ "exponents", required_argument, NULL, O_EXPONENTS },
-	{ "last", required_argument, NULL, O_LAST },
-	{ "blocks", required_argument, NULL, O_BLOCKS },
-	{ "z", required_argument, NULL, O_Z },
-	{ "tangent", required_argument, NULL, O_TANGENT },
-	{ "param", required_argument, NULL, O_PARAM },
-	{ "from", required_argument, NULL, O_FROM },
-	{ "to", required_argument, NULL, O_TO },
-	{ "n", required_argument, NULL, O_N },
-	{ "param2", required_argument, NULL, O_PARAM2 },
-	{ "from2", required_argument, NULL, O_FROM2 },
-	{ "to2", required_argument, NULL, O_TO2 },
-	{ "n2", required_argument, NULL, O_N2 },
+	LYAP_SPECTRUM_LONGOPTS,
+	SWEEP_AXIS_LONGOPTS("", O_AXIS1),
+	SWEEP_AXIS_LONGOPTS("2", O_AXIS2),
 	{ "threads", required_argument, NULL, O_THREADS },
 	{ "resume", no_argument, NULL, O_RESUME },
 	LYAP_ATTRACTOR_LONGOPTS,
@@ -142,7 +128,7 @@ static const struct option longopts[] = {
 	{ NULL, 0, NULL, 0 },
 };
 
-/* A point's record (farm.h, journal.h): these scalars, y_end, then
+/* A point's record (farm.h, ss_journal.h): these scalars, y_end, then
  * exponents[k], stderr[k], zero_band[k].  R_HOW: SS_ORBIT_* of the
  * attractor shortcut (0: the time average). */
 enum {
@@ -159,24 +145,12 @@ typedef struct {
 	lyap_job job;          /* the base parameters, integrator and spectrum */
 	int two;               /* a 2-D map */
 	size_t param[2];       /* the swept parameters */
-	double from[2], to[2];
+	double from[2], to[2]; /* the ends (of a list: its first and last) */
 	size_t n[2];           /* values of each; n[1] = 1 for a line */
 	double *v[2];
+	const char *listed[2]; /* --values, --values2 (NULL: a range) */
 	size_t npts;           /* n[0] n[1] */
 } map_spec;
-
-static int
-param_index(const char *opt, const char *name, size_t *out)
-{
-	for (size_t i = 0; i < ss_params_count(); i++)
-		if (strcmp(ss_params_name(i), name) == 0) {
-			*out = i;
-			return 0;
-		}
-	opts_error("%s: unknown parameter '%s' (known: a1 a2 a3 b1 b2 c1 c2 c3 c4 fg e1 e2 "
-		   "mu0 alpha beta eps v0)", opt, name);
-	return -1;
-}
 
 static void
 point_params(const map_spec *m, size_t p, ss_params *prm)
@@ -197,7 +171,7 @@ point_label(const map_spec *m, size_t p, char *s, size_t len)
 }
 
 typedef struct {
-	farm_poll_fn poll;
+	ss_pool_poll_fn poll;
 	void *poll_data;
 } poll_ctx;
 
@@ -261,9 +235,9 @@ orbit_point(const lyap_job *job, const ss_system *sys, poll_ctx *pc, double *rec
 	return 1;
 }
 
-/* Point p into its record (farm_compute_fn). */
+/* Point p into its record (ss_pool_compute_fn). */
 static int
-compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_data, void *ctx)
+compute_point(size_t p, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data, void *ctx)
 {
 	const map_spec *m = ctx;
 	const lyap_job *job = &m->job;
@@ -273,13 +247,13 @@ compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_da
 	ss_system sys = ss_model_system(&prm);
 	poll_ctx pc = { poll, poll_data };
 	ss_lyap_result *r = NULL;
-	char emsg[FARM_MSG - 128];
+	char emsg[SS_POOL_MSG - 128];
 	emsg[0] = '\0';
 	double c0 = run_thread_cpu_seconds();
 	if (job->attractor) {
 		int so = orbit_point(job, &sys, &pc, rec, emsg, sizeof emsg);
 		if (so == ABANDON)
-			return FARM_ABANDONED;
+			return SS_POOL_ABANDONED;
 		if (so == 1) {   /* found: the record is filled */
 			rec[R_INDEX] = (double)p;
 			rec[R_CPU] = run_thread_cpu_seconds() - c0;
@@ -294,7 +268,7 @@ compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_da
 			rec[R_INDEX] = (double)p;
 			rec[R_STATUS] = so;
 			rec[R_CPU] = run_thread_cpu_seconds() - c0;
-			snprintf(msg, FARM_MSG, "%s: attractor search: %s (%s)", label, emsg,
+			snprintf(msg, SS_POOL_MSG, "%s: attractor search: %s (%s)", label, emsg,
 				 ss_status_name(so));
 			return so == SS_EINVAL ? EXIT_USAGE : 0;
 		}
@@ -305,7 +279,7 @@ compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_da
 	double cpu = run_thread_cpu_seconds() - c0;
 	if (st == ABANDON) {
 		ss_lyap_result_free(r);
-		return FARM_ABANDONED;
+		return SS_POOL_ABANDONED;
 	}
 	for (size_t i = 0; i < REC_LEN(k); i++)
 		rec[i] = NAN;
@@ -338,7 +312,7 @@ compute_point(size_t p, double *rec, char *msg, farm_poll_fn poll, void *poll_da
 	char label[128];
 	point_label(m, p, label, sizeof label);
 	const char *e = strncmp(emsg, "lyapunov: ", 10) == 0 ? emsg + 10 : emsg;
-	snprintf(msg, FARM_MSG, "%s: %s (%s)", label, e, ss_status_name(st));
+	snprintf(msg, SS_POOL_MSG, "%s: %s (%s)", label, e, ss_status_name(st));
 	/* a spec the checks let through would fail at every point: stop */
 	return st == SS_EINVAL ? EXIT_USAGE : 0;
 }
@@ -359,9 +333,15 @@ settings_text(const map_spec *m)
 	for (size_t i = 0; i < ss_params_count(); i++)
 		if (i != m->param[0] && !(m->two && i == m->param[1]))
 			ADD("%s = %.17g\n", ss_params_name(i), ss_params_get(&j->params, i));
-	for (int a = 0; a < 1 + m->two; a++)
+	for (int a = 0; a < 1 + m->two; a++) {
 		ADD("swept%d = %s\nfrom%d = %.17g\nto%d = %.17g\nn%d = %zu\n", a + 1,
 		    ss_params_name(m->param[a]), a + 1, m->from[a], a + 1, m->to[a], a + 1, m->n[a]);
+		if (m->listed[a]) {   /* a list: its digest (ss_journal.h) */
+			char digest[256];
+			ss_journal_values_digest(m->v[a], m->n[a], digest, sizeof digest);
+			ADD("values%d = %s\n", a + 1, digest);
+		}
+	}
 	ADD("method = %s\ntangent_stepper = %s\nh = %.17g\nrtol = %.17g\natol = %.17g\n",
 	    j->method.name, ss_stepper_type_name(j->method.ext), j->cfg.h, j->cfg.rtol, j->cfg.atol);
 	ADD("jacobian = %d\nmax_steps = %ld\nh_max = %.17g\ntangent = %s\n", j->cfg.jac,
@@ -390,19 +370,15 @@ settings_text(const map_spec *m)
 typedef struct {
 	const map_spec *m;
 	size_t k;
-	journal *j;
 	double *cpu, *ky, *div, *div_se, *sumres, *spread, *yend, *exp, *se, *zb;
 	long *status, *kind, *npos, *nzero, *nneg, *sat, *steps, *how;
-	unsigned char *done;
-	size_t ndone, nfailed, total_todo, finished_now;
-	int progress;
-	double wall0, next_report;
-	char failures[4096];
 } map_ctx;
 
+/* A point's record into the arrays (sweep_run.store). */
 static void
-store(map_ctx *c, const double *rec)
+store(const double *rec, void *data)
 {
+	map_ctx *c = data;
 	size_t p = (size_t)rec[R_INDEX], k = c->k;
 	c->status[p] = (long)rec[R_STATUS];
 	c->cpu[p] = rec[R_CPU];
@@ -423,53 +399,26 @@ store(map_ctx *c, const double *rec)
 	memcpy(c->exp + p * k, rec + R_EXP, k * sizeof(double));
 	memcpy(c->se + p * k, rec + R_EXP + k, k * sizeof(double));
 	memcpy(c->zb + p * k, rec + R_EXP + 2 * k, k * sizeof(double));
-	if (!c->done[p])
-		c->ndone++;
-	c->done[p] = 1;
-	if (!ok)
-		c->nfailed++;
 }
 
+/* The message names the point already (sweep_run.failure). */
 static void
-load(const double *rec, void *data)
+failure(const double *rec, const char *msg, char *out, size_t len, void *data)
 {
-	store(data, rec);
-}
-
-static void
-report_progress(map_ctx *c, int final)
-{
-	run_sweep_progress("lyapunov-sweep", "points", c->ndone, c->m->npts, c->finished_now,
-			   c->total_todo, c->wall0, &c->next_report, final);
+	(void)rec; (void)data;
+	snprintf(out, len, "%s", msg);
 }
 
 static int
-on_done(const double *rec, const char *msg, void *data)
-{
-	map_ctx *c = data;
-	if (rec[R_STATUS] < 0) {
-		fprintf(stderr, "%sstickslip lyapunov-sweep: %s\n", c->progress ? "\n" : "", msg);
-		size_t l = strlen(c->failures);
-		snprintf(c->failures + l, sizeof c->failures - l, "%s%s", l ? "; " : "", msg);
-	}
-	if (journal_append_record(c->j, rec) != 0)
-		return EXIT_OUTPUT;
-	store(c, rec);
-	c->finished_now++;
-	if (c->progress)
-		report_progress(c, 0);
-	return run_interrupted() ? EXIT_INTERRUPT : 0;
-}
-
-static int
-write_result(const char *out, map_ctx *c, int threads, const char *command_line)
+write_result(const char *out, map_ctx *c, const sweep_run *run, int threads,
+	     const char *command_line)
 {
 	const map_spec *m = c->m;
 	const lyap_job *job = &m->job;
 	const ss_lyap_spec *sp = &job->spec;
 	size_t np = m->npts, k = c->k;
 	char err[1024];
-	h5out *h = h5out_create(out, err, sizeof err);
+	ss_h5out *h = ss_h5out_create(out, err, sizeof err);
 	if (!h) {
 		opts_error("-o %s: %s", out, err);
 		return EXIT_OUTPUT;
@@ -478,7 +427,7 @@ write_result(const char *out, map_ctx *c, int threads, const char *command_line)
 	if (!lmax || !lmax_se) {
 		free(lmax);
 		free(lmax_se);
-		h5out_abort(h);
+		ss_h5out_abort(h);
 		opts_error("out of memory");
 		return EXIT_OUTPUT;
 	}
@@ -496,14 +445,14 @@ write_result(const char *out, map_ctx *c, int threads, const char *command_line)
 	size_t d[3] = { m->n[0], m->n[1], 0 }, dk[3] = { m->n[0], m->two ? m->n[1] : k, k },
 	       dy[3] = { m->n[0], m->two ? m->n[1] : SS_MODEL_DIM, SS_MODEL_DIM };
 	const char *g = "/lyapunov_sweep";
-	int r = h5out_dataset(h, "/lyapunov_sweep/p1", m->v[0], m->n[0]);
-	r |= h5out_attr_string(h, g, "p1_name", ss_params_name(m->param[0]));
+	int r = ss_h5out_dataset(h, "/lyapunov_sweep/p1", m->v[0], m->n[0]);
+	r |= ss_h5out_attr_string(h, g, "p1_name", ss_params_name(m->param[0]));
 	if (m->two) {
-		r |= h5out_dataset(h, "/lyapunov_sweep/p2", m->v[1], m->n[1]);
-		r |= h5out_attr_string(h, g, "p2_name", ss_params_name(m->param[1]));
+		r |= ss_h5out_dataset(h, "/lyapunov_sweep/p2", m->v[1], m->n[1]);
+		r |= ss_h5out_attr_string(h, g, "p2_name", ss_params_name(m->param[1]));
 	}
-#define D(name, v) r |= h5out_dataset_nd(h, "/lyapunov_sweep/" name, rank, d, v)
-#define L(name, v) r |= h5out_dataset_long_nd(h, "/lyapunov_sweep/" name, rank, d, v)
+#define D(name, v) r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/" name, rank, d, v)
+#define L(name, v) r |= ss_h5out_dataset_long_nd(h, "/lyapunov_sweep/" name, rank, d, v)
 	D("lambda_max", lmax);
 	D("lambda_max_stderr", lmax_se);
 	L("n_positive", c->npos);
@@ -522,60 +471,60 @@ write_result(const char *out, map_ctx *c, int threads, const char *command_line)
 	D("cpu_seconds", c->cpu);
 #undef D
 #undef L
-	r |= h5out_dataset_nd(h, "/lyapunov_sweep/exponents", rank + 1, dk, c->exp);
-	r |= h5out_dataset_nd(h, "/lyapunov_sweep/stderr", rank + 1, dk, c->se);
-	r |= h5out_dataset_nd(h, "/lyapunov_sweep/zero_band", rank + 1, dk, c->zb);
-	r |= h5out_dataset_nd(h, "/lyapunov_sweep/y_end", rank + 1, dy, c->yend);
-	r |= h5out_attr_strings(h, "/lyapunov_sweep/y_end", "columns", ss_cli_columns,
+	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/exponents", rank + 1, dk, c->exp);
+	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/stderr", rank + 1, dk, c->se);
+	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/zero_band", rank + 1, dk, c->zb);
+	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/y_end", rank + 1, dy, c->yend);
+	r |= ss_h5out_attr_strings(h, "/lyapunov_sweep/y_end", "columns", ss_model_state_names(),
 				SS_MODEL_DIM);
 	free(lmax);
 	free(lmax_se);
-	r |= run_write_provenance(h, "lyapunov-sweep", &job->params, job->method.ext, &job->cfg,
+	r |= ss_io_write_provenance(h, "lyapunov-sweep", &job->params, job->method.ext, &job->cfg,
 				  command_line);
 	for (int a = 0; a < 1 + m->two; a++)   /* swept: the single value would mislead */
-		r |= h5out_attr_double(h, "/", ss_params_name(m->param[a]), NAN);
-	r |= h5out_attr_string(h, "/", "swept_parameter", ss_params_name(m->param[0]));
+		r |= ss_h5out_attr_double(h, "/", ss_params_name(m->param[a]), NAN);
+	r |= ss_h5out_attr_string(h, "/", "swept_parameter", ss_params_name(m->param[0]));
 	if (m->two)
-		r |= h5out_attr_string(h, "/", "swept_parameter2", ss_params_name(m->param[1]));
-	r |= h5out_attr_doubles(h, "/", "y0", job->y0, SS_MODEL_DIM);
-	r |= h5out_attr_long(h, "/", "threads", threads);
-	r |= h5out_attr_long(h, "/", "ranks", dist_size());
-	r |= h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
-	r |= h5out_attr_double(h, g, "p1_from", m->from[0]);
-	r |= h5out_attr_double(h, g, "p1_to", m->to[0]);
-	r |= h5out_attr_long(h, g, "n1", (long)m->n[0]);
+		r |= ss_h5out_attr_string(h, "/", "swept_parameter2", ss_params_name(m->param[1]));
+	r |= ss_h5out_attr_doubles(h, "/", "y0", job->y0, SS_MODEL_DIM);
+	r |= ss_h5out_attr_long(h, "/", "threads", threads);
+	r |= ss_h5out_attr_long(h, "/", "ranks", dist_size());
+	r |= ss_h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
+	r |= ss_h5out_attr_double(h, g, "p1_from", m->from[0]);
+	r |= ss_h5out_attr_double(h, g, "p1_to", m->to[0]);
+	r |= ss_h5out_attr_long(h, g, "n1", (long)m->n[0]);
 	if (m->two) {
-		r |= h5out_attr_double(h, g, "p2_from", m->from[1]);
-		r |= h5out_attr_double(h, g, "p2_to", m->to[1]);
-		r |= h5out_attr_long(h, g, "n2", (long)m->n[1]);
+		r |= ss_h5out_attr_double(h, g, "p2_from", m->from[1]);
+		r |= ss_h5out_attr_double(h, g, "p2_to", m->to[1]);
+		r |= ss_h5out_attr_long(h, g, "n2", (long)m->n[1]);
 	}
-	r |= h5out_attr_string(h, g, "units", "natural logarithm per unit of tau");
-	r |= h5out_attr_string(h, g, "method", job->method.name);
-	r |= h5out_attr_string(h, g, "tangent_stepper", ss_stepper_type_name(job->method.ext));
-	r |= h5out_attr_string(h, g, "tangent", job->dense_tangent ? "dense" : "structured");
-	r |= h5out_attr_double(h, g, "t_transient", sp->t_transient);
-	r |= h5out_attr_double(h, g, "t_total", sp->t_total);
-	r |= h5out_attr_double(h, g, "dt_ortho", sp->dt_ortho);
-	r |= h5out_attr_long(h, g, "exponents", (long)sp->k);
-	r |= h5out_attr_string(h, g, "ortho", ss_ortho_name(sp->ortho));
-	r |= h5out_attr_string(h, g, "last", sp->last_from_trace ? "trace" : "qr");
-	r |= h5out_attr_long(h, g, "n_blocks", (long)sp->n_blocks);
-	r |= h5out_attr_double(h, g, "z", sp->z);
-	r |= h5out_attr_string(h, g, "attractor_search", job->attractor ? "auto" : "off");
-	r |= h5out_attr_string(h, g, "attractor_meaning", "per point: 0 time average, 1 stable "
+	r |= ss_h5out_attr_string(h, g, "units", "natural logarithm per unit of tau");
+	r |= ss_h5out_attr_string(h, g, "method", job->method.name);
+	r |= ss_h5out_attr_string(h, g, "tangent_stepper", ss_stepper_type_name(job->method.ext));
+	r |= ss_h5out_attr_string(h, g, "tangent", job->dense_tangent ? "dense" : "structured");
+	r |= ss_h5out_attr_double(h, g, "t_transient", sp->t_transient);
+	r |= ss_h5out_attr_double(h, g, "t_total", sp->t_total);
+	r |= ss_h5out_attr_double(h, g, "dt_ortho", sp->dt_ortho);
+	r |= ss_h5out_attr_long(h, g, "exponents", (long)sp->k);
+	r |= ss_h5out_attr_string(h, g, "ortho", ss_ortho_name(sp->ortho));
+	r |= ss_h5out_attr_string(h, g, "last", sp->last_from_trace ? "trace" : "qr");
+	r |= ss_h5out_attr_long(h, g, "n_blocks", (long)sp->n_blocks);
+	r |= ss_h5out_attr_double(h, g, "z", sp->z);
+	r |= ss_h5out_attr_string(h, g, "attractor_search", job->attractor ? "auto" : "off");
+	r |= ss_h5out_attr_string(h, g, "attractor_meaning", "per point: 0 time average, 1 stable "
 			       "fixed point (eigenvalues), 2 stable periodic orbit (Floquet), -1 "
 			       "failed; stderr then holds the error bars (lyapunov --attractor auto)");
 	if (job->attractor) {
-		r |= h5out_attr_double(h, g, "orbit_rtol", job->orbit_rtol);
-		r |= h5out_attr_long(h, g, "max_period", job->max_period);
-		r |= h5out_attr_double(h, g, "quiet_time", job->quiet_time);
+		r |= ss_h5out_attr_double(h, g, "orbit_rtol", job->orbit_rtol);
+		r |= ss_h5out_attr_long(h, g, "max_period", job->max_period);
+		r |= ss_h5out_attr_double(h, g, "quiet_time", job->quiet_time);
 	}
-	r |= h5out_attr_string(h, g, "point_order", "p1 major: point (i, j) is p1[i], p2[j]");
-	r |= h5out_attr_string(h, g, "kind_codes", "-1 failed, 0 fixed point, 1 periodic, "
+	r |= ss_h5out_attr_string(h, g, "point_order", "p1 major: point (i, j) is p1[i], p2[j]");
+	r |= ss_h5out_attr_string(h, g, "kind_codes", "-1 failed, 0 fixed point, 1 periodic, "
 			       "2 quasi-periodic, 3 chaotic, 4 hyper-chaotic");
-	r |= h5out_attr_string(h, g, "status_codes", "0 complete, < 0 solver failure "
+	r |= ss_h5out_attr_string(h, g, "status_codes", "0 complete, < 0 solver failure "
 			       "(ss_status_name; the counts are -1, the numbers NaN)");
-	r |= h5out_attr_string(h, g, "failures", c->failures);
+	r |= ss_h5out_attr_string(h, g, "failures", run->failures);
 	return run_commit(h, r, "-o", out);
 }
 
@@ -593,7 +542,7 @@ free_ctx(map_ctx *c)
 	free(c->cpu); free(c->ky); free(c->div); free(c->div_se); free(c->sumres);
 	free(c->spread); free(c->yend); free(c->exp); free(c->se); free(c->zb);
 	free(c->status); free(c->kind); free(c->npos); free(c->nzero); free(c->nneg);
-	free(c->sat); free(c->steps); free(c->done); free(c->how);
+	free(c->sat); free(c->steps); free(c->how);
 }
 
 static int
@@ -610,11 +559,12 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	job->spec.t_transient = 5e3;
 	job->spec.t_total = 5e3;
 	lyap_given given = { 0 };
-	const char *out = NULL, *pname[2] = { "v0", NULL };
-	int quiet = 0, c, bad = 0, resume = 0, have_from[2] = { 0, 0 }, have_to[2] = { 0, 0 };
-	int have_n2 = 0;
-	long kexp = SS_MODEL_DIM, blocks = 0, n[2] = { 50, 10 }, threads = farm_default_threads();
-	double from[2] = { 0.001, 0 }, to[2] = { 0.05, 0 };
+	const char *out = NULL;
+	int quiet = 0, c, bad = 0, resume = 0;
+	long kexp = SS_MODEL_DIM, blocks = 0, threads = ss_pool_default_threads();
+	sweep_axis ax[2];
+	sweep_axis_init(&ax[0], "", "v0", 0.001, 0.05, 50);
+	sweep_axis_init(&ax[1], "2", NULL, 0, 0, 10);
 	opts_set_command("lyapunov-sweep");
 	optind = 1;
 	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
@@ -630,37 +580,26 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		}
 		int r = common_option(c, optarg, &cs);
 		if (!r)
+			r = lyap_spectrum_option(c, optarg, job, &kexp, &blocks);
+		if (!r)
 			r = lyap_attractor_option(c, optarg, job);
+		if (!r)
+			r = sweep_axis_option(&ax[0], O_AXIS1, c, optarg);
+		if (!r)
+			r = sweep_axis_option(&ax[1], O_AXIS2, c, optarg);
 		if (r) {
 			bad = r < 0;
 			continue;
 		}
 		switch (c) {
-		case O_TTRANS: bad = opts_double_ge("--t-transient", optarg, 0, &job->spec.t_transient); break;
-		case O_TTOTAL: bad = opts_double_gt("--t-total", optarg, 0, &job->spec.t_total); break;
-		case O_DTORTHO: bad = opts_double_gt("--dt-ortho", optarg, 0, &job->spec.dt_ortho); break;
-		case O_ORTHO: bad = lyap_ortho_parse(optarg, &job->spec.ortho); break;
-		case O_EXPONENTS: bad = lyap_exponents_parse(optarg, &kexp); break;
-		case O_LAST: bad = opts_choice("--last", optarg, "qr", "trace", &job->spec.last_from_trace); break;
-		case O_TANGENT: bad = opts_choice("--tangent", optarg, "structured", "dense", &job->dense_tangent); break;
-		case O_BLOCKS: bad = opts_long_ge("--blocks", optarg, 2, &blocks); break;
-		case O_Z: bad = opts_double_gt("--z", optarg, 0, &job->spec.z); break;
-		case O_PARAM: pname[0] = optarg; break;
-		case O_PARAM2: pname[1] = optarg; break;
-		case O_FROM: bad = opts_double("--from", optarg, &from[0]); have_from[0] = 1; break;
-		case O_TO: bad = opts_double("--to", optarg, &to[0]); have_to[0] = 1; break;
-		case O_FROM2: bad = opts_double("--from2", optarg, &from[1]); have_from[1] = 1; break;
-		case O_TO2: bad = opts_double("--to2", optarg, &to[1]); have_to[1] = 1; break;
-		case O_N: bad = opts_long_ge("--n", optarg, 1, &n[0]); break;
-		case O_N2: bad = opts_long_ge("--n2", optarg, 1, &n[1]); have_n2 = 1; break;
 		case O_THREADS: bad = opts_long_ge("--threads", optarg, 1, &threads); break;
 		case O_RESUME: resume = 1; break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
 		case 'h':
 			common_usage(stdout, usage);
-			fputs(lyap_attractor_usage, stdout);
-			fputs(usage2, stdout);
+			common_usage(stdout, lyap_attractor_usage);
+			common_usage(stdout, usage2);
 			printf("\nThis build: %s.\n", dist_build());
 			return EXIT_OK;
 		default: bad = 1; break;
@@ -674,183 +613,120 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		return EXIT_USAGE;
 	if (!given.last && kexp != SS_MODEL_DIM)   /* the default trace needs all 8 */
 		job->spec.last_from_trace = 0;
-	m.two = pname[1] != NULL;
-	if (param_index("--param", pname[0], &m.param[0])
-	    || (m.two && param_index("--param2", pname[1], &m.param[1])))
-		return EXIT_USAGE;
-	if (strcmp(pname[0], "v0") != 0 && !(have_from[0] && have_to[0])) {
-		opts_error("--param %s: give its range with --from and --to (the defaults are V0's)",
-			   pname[0]);
+	m.two = ax[1].have_param;
+	if (!m.two && (ax[1].range_opt || ax[1].values_arg)) {
+		opts_error("--from2/--to2/--n2/--values2: they belong to --param2, which is not "
+			   "given");
 		return EXIT_USAGE;
 	}
-	if (!m.two && (have_from[1] || have_to[1] || have_n2)) {
-		opts_error("--from2/--to2/--n2: they belong to --param2, which is not given");
-		return EXIT_USAGE;
+	int code = EXIT_OK;
+	char *header = NULL;
+	map_ctx ctx;
+	memset(&ctx, 0, sizeof ctx);
+	sweep_run run;
+	memset(&run, 0, sizeof run);
+	if (sweep_axis_finish(&ax[0], &cs) || (m.two && sweep_axis_finish(&ax[1], &cs))) {
+		code = EXIT_USAGE;
+		goto out;
 	}
-	if (m.two && !(have_from[1] && have_to[1])) {
-		opts_error("--param2 %s: give its range with --from2 and --to2", pname[1]);
-		return EXIT_USAGE;
-	}
-	if (m.two && m.param[0] == m.param[1]) {
+	if (m.two && ax[0].param == ax[1].param) {
 		opts_error("--param2: expected another parameter than --param, got '%s' twice",
-			   pname[1]);
-		return EXIT_USAGE;
+			   ax[1].name);
+		code = EXIT_USAGE;
+		goto out;
+	}
+	for (int a = 0; a < 1 + m.two; a++) {
+		m.param[a] = ax[a].param;
+		m.from[a] = ax[a].from;
+		m.to[a] = ax[a].to;
+		m.n[a] = ax[a].count;
+		m.v[a] = ax[a].v;
+		m.listed[a] = ax[a].listed ? ax[a].values_arg : NULL;
 	}
 	if (!m.two) {
-		n[1] = 1;
 		m.n[1] = 1;
+		ax[1].v = m.v[1] = malloc(sizeof(double));
+		if (m.v[1])
+			m.v[1][0] = NAN;
 	}
-	for (int a = 0; a < 1 + m.two; a++) {
-		const char *set = common_param_given(&cs, pname[a]);
-		if (set) {
-			opts_error("%s%s%s and %s %s: %s is swept; give its range with %s and %s, "
-				   "not a value", set, strcmp(set, "--set") ? "" : " ",
-				   strcmp(set, "--set") ? "" : pname[a], a ? "--param2" : "--param",
-				   pname[a], pname[a], a ? "--from2" : "--from", a ? "--to2" : "--to");
-			return EXIT_USAGE;
-		}
-	}
-	for (int a = 0; a < 1 + m.two; a++) {
-		ss_params probe = cs.params;
-		if (n[a] == 1 && from[a] != to[a]) {
-			opts_error("%s: 1 value needs %s", a ? "--n2" : "--n",
-				   a ? "--from2 = --to2" : "--from = --to");
-			return EXIT_USAGE;
-		}
-		if (n[a] > 1 && from[a] == to[a]) {
-			opts_error("%s: %ld values need %s (both %g); B < A runs downwards",
-				   a ? "--n2" : "--n", n[a], a ? "--from2 != --to2" : "--from != --to",
-				   from[a]);
-			return EXIT_USAGE;
-		}
-		if (ss_params_set(&probe, pname[a], from[a]) != SS_SUCCESS
-		    || ss_params_set(&probe, pname[a], to[a]) != SS_SUCCESS) {
-			opts_error("%s: %s must be > 0 at both ends, got %g and %g",
-				   a ? "--from2/--to2" : "--from/--to", pname[a], from[a], to[a]);
-			return EXIT_USAGE;
-		}
-		m.from[a] = from[a];
-		m.to[a] = to[a];
-		m.n[a] = (size_t)n[a];
-	}
-	if ((double)n[0] * (double)n[1] > 1e8 || threads > 1024) {
+	if ((double)m.n[0] * (double)m.n[1] > 1e8 || threads > 1024) {
 		opts_error("%s", threads > 1024 ? "--threads: at most 1024"
 						: "--n x --n2: at most 1e8 points");
-		return EXIT_USAGE;
+		code = EXIT_USAGE;
+		goto out;
 	}
 	m.npts = m.n[0] * m.n[1];
 	job->params = cs.params;
 	job->cfg = cs.cfg;
 	memcpy(job->y0, cs.y0, sizeof job->y0);
 	job->spec.n_running = 1;   /* a map keeps no running estimates */
-	if (lyap_job_check(job, kexp, &blocks) != 0)
-		return EXIT_USAGE;
+	if (lyap_job_check(job, kexp, &blocks) != 0) {
+		code = EXIT_USAGE;
+		goto out;
+	}
 	if (!out) {
 		opts_error("missing -o FILE.h5 (try 'stickslip lyapunov-sweep --help')");
-		return EXIT_USAGE;
+		code = EXIT_USAGE;
+		goto out;
 	}
-	int oc = sweep_check_output(out);
-	if (oc != EXIT_OK)
-		return oc;
-	if (sweep_check_stepper(job->method.base, &job->params, &job->cfg))
-		return EXIT_USAGE;
-
-	map_ctx ctx;
-	memset(&ctx, 0, sizeof ctx);
+	if ((code = sweep_check_output(out)) != EXIT_OK)
+		goto out;
+	if (sweep_check_stepper(job->method.base, &job->params, &job->cfg)) {
+		code = EXIT_USAGE;
+		goto out;
+	}
 	ctx.m = &m;
 	ctx.k = job->spec.k;
-	int code = EXIT_OK;
-	char *header = NULL, *jpath = NULL;
-	unsigned char *todo = NULL;
-	m.v[0] = malloc(m.n[0] * sizeof(double));
-	m.v[1] = malloc(m.n[1] * sizeof(double));
-	header = m.v[0] && m.v[1] ? settings_text(&m) : NULL;
+	header = m.v[1] ? settings_text(&m) : NULL;
 	if (!header) {
 		opts_error("out of memory");
 		code = EXIT_USAGE;
 		goto out;
 	}
-	for (int a = 0; a < 2; a++)   /* from + (to - from) i / (n - 1): both ends exact */
-		for (size_t i = 0; i < m.n[a]; i++)
-			m.v[a][i] = m.n[a] == 1 ? m.from[a]
-				  : m.from[a] + (m.to[a] - m.from[a]) * (double)i / (double)(m.n[a] - 1);
-	if (!m.two)
-		m.v[1][0] = NAN;
-	farm_spec farm = { m.npts, REC_LEN(ctx.k), NULL, (int)threads, compute_point, &m,
-			   on_done, &ctx, sweep_stop_requested, header };
-	run_install_signals();
-	if (dist_rank() > 0) {   /* an MPI worker rank: compute what rank 0 hands out */
-		code = dist_run(&farm);
-		goto out;
-	}
 	size_t np = m.npts, k = ctx.k;
+	run = (sweep_run){
+		.command = "lyapunov-sweep", .unit = "points", .out = out, .resume = resume,
+		.quiet = quiet, .header = header, .store = store, .failure = failure,
+		.data = &ctx,
+		.farm = { .n = np, .rec_len = REC_LEN(k), .threads = (int)threads,
+			  .compute = compute_point, .ctx = &m },
+	};
+	if (dist_rank() == 0) {
 #define A(p, count) ((p) = calloc((count), sizeof *(p)))
-	int ok = A(ctx.cpu, np) && A(ctx.ky, np) && A(ctx.div, np) && A(ctx.div_se, np)
-		 && A(ctx.sumres, np) && A(ctx.spread, np) && A(ctx.yend, np * SS_MODEL_DIM)
-		 && A(ctx.exp, np * k) && A(ctx.se, np * k) && A(ctx.zb, np * k)
-		 && A(ctx.status, np) && A(ctx.kind, np) && A(ctx.npos, np) && A(ctx.nzero, np)
-		 && A(ctx.nneg, np) && A(ctx.sat, np) && A(ctx.steps, np) && A(ctx.done, np)
-		 && A(ctx.how, np)
-		 && A(todo, np);
+		int ok = A(ctx.cpu, np) && A(ctx.ky, np) && A(ctx.div, np) && A(ctx.div_se, np)
+			 && A(ctx.sumres, np) && A(ctx.spread, np) && A(ctx.yend, np * SS_MODEL_DIM)
+			 && A(ctx.exp, np * k) && A(ctx.se, np * k) && A(ctx.zb, np * k)
+			 && A(ctx.status, np) && A(ctx.kind, np) && A(ctx.npos, np)
+			 && A(ctx.nzero, np) && A(ctx.nneg, np) && A(ctx.sat, np)
+			 && A(ctx.steps, np) && A(ctx.how, np);
 #undef A
-	if (!ok || !(jpath = sweep_journal_path(out))) {
-		opts_error("out of memory for %zu points", np);
-		code = EXIT_USAGE;
-		goto out;
+		if (!ok) {
+			opts_error("out of memory for %zu points", np);
+			code = EXIT_USAGE;
+			goto out;
+		}
 	}
-	char err[1024];
-	ctx.j = journal_open_records(jpath, header, np, REC_LEN(k), resume, load, &ctx, err,
-				     sizeof err);
-	if (!ctx.j) {
-		code = sweep_journal_failed(err);
+	code = sweep_drive(&run);
+	if (code != EXIT_OK || dist_rank() > 0)
 		goto out;
-	}
-	if (dist_size() > 1)   /* the appends of every rank: group commit (journal.h) */
-		journal_set_sync_interval(ctx.j, 1.0);
-	ctx.total_todo = sweep_todo(ctx.done, np, todo);
-	sweep_journal_opened("lyapunov-sweep", "points", ctx.j, jpath, np, ctx.total_todo, resume,
-			     quiet);
-	farm.todo = todo;
-	ctx.progress = !quiet && isatty(STDERR_FILENO);
-	ctx.wall0 = run_wall_seconds();
-	int st = dist_run(&farm);
-	if (ctx.progress)
-		report_progress(&ctx, 1);
-	if (st != EXIT_OK) {
-		if (st == EXIT_INTERRUPT)
-			opts_error("interrupted: %zu of %zu points are kept in %s; rerun with --resume "
-				   "to finish", ctx.ndone, np, jpath);
-		else if (st == EXIT_OUTPUT)
-			opts_error("cannot write the journal %s: %s", jpath, strerror(errno));
-		else
-			opts_error("the sweep stopped: %zu of %zu points are kept in %s; rerun with "
-				   "--resume to finish", ctx.ndone, np, jpath);
-		code = st;
-		goto out;
-	}
-	code = write_result(out, &ctx, (int)threads, command_line);
-	journal_close(ctx.j, code == EXIT_OK);
-	ctx.j = NULL;
-	if (code == EXIT_OK) {
+	code = write_result(out, &ctx, &run, (int)threads, command_line);
+	if (code == EXIT_OK && !quiet) {
 		double cpu = 0;
 		for (size_t p = 0; p < np; p++)
 			cpu += ctx.cpu[p];
-		if (!quiet)
-			fprintf(stderr, "lyapunov-sweep: %zu points in %.1f s (CPU %.1f s in the "
-				"points; %d rank%s x %ld thread%s), %zu failed: %s\n", np,
-				run_wall_seconds() - ctx.wall0, cpu, dist_size(),
-				dist_size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s",
-				ctx.nfailed, out);
-		if (ctx.nfailed)
-			code = EXIT_SOLVER;
+		fprintf(stderr, "lyapunov-sweep: %zu points in %.1f s (CPU %.1f s in the "
+			"points; %d rank%s x %ld thread%s), %zu failed: %s\n", np,
+			run_wall_seconds() - run.wall0, cpu, dist_size(),
+			dist_size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s",
+			run.nfailed, out);
 	}
 out:
-	journal_close(ctx.j, 0);
+	sweep_finish(&run, code);
+	if (code == EXIT_OK && run.nfailed)
+		code = EXIT_SOLVER;
 	free_ctx(&ctx);
-	free(todo);
 	free(header);
-	free(jpath);
-	free(m.v[0]);
-	free(m.v[1]);
+	sweep_axis_free(&ax[0]);
+	sweep_axis_free(&ax[1]);
 	return code;
 }

@@ -153,7 +153,7 @@ make_dirs(const char *path)
 	return r == 0 && stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
 }
 
-/* Every file reproduce writes in dir, under h5out.h's contract (-o's),
+/* Every file reproduce writes in dir, under ss_io.h's contract (-o's),
  * before any work: a FIFO or a directory in the way fails now, not after
  * the scenes.  An exit code (run_check_output). */
 static int
@@ -318,7 +318,7 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 		case O_PYTHON: python = optarg; break;
 		case O_PAPER_METHOD: paper_method = 1; break;
 		case 'q': quiet = 1; break;
-		case 'h': fputs(usage, stdout); return EXIT_OK;
+		case 'h': common_usage(stdout, usage); return EXIT_OK;
 		default: bad = 1; break;
 		}
 	}
@@ -380,26 +380,26 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 		if (code != EXIT_OK)
 			return code;
 	}
-	/* Fig. 5 and the Table 1 sections: `stickslip bifurcation` runs. */
+	/* Fig. 5 and the Table 1 sections: the bifurcation sweep (bif_run),
+	 * with its defaults but for the method and the values. */
 	for (int job2 = 0; job2 < 2; job2++) {
-		char path[4096], values[256] = "", *av[32];
-		int ac = 0;
+		char path[4096], values[256] = "";
 		snprintf(path, sizeof path, "%s/%s", out, job2 ? "table1_sections.h5" : "fig5_bifurcation.h5");
 		for (size_t i = 0; i < N_TABLE1; i++)
 			snprintf(values + strlen(values), sizeof values - strlen(values), "%s%s",
 				 i ? "," : "", table1[i].v0);
-		av[ac++] = "bifurcation";
-		if (paper)   /* else bifurcation's default: dopri5-exp rtol 1e-9 atol 1e-11 */
-			av[ac++] = "--paper-method";
-		if (job2) {
-			av[ac++] = "--values"; av[ac++] = values;
-		} else {
-			av[ac++] = "--n"; av[ac++] = paper ? "400" : "100";
+		bif_settings b;
+		bif_defaults(&b);   /* bifurcation's default: dopri5-exp rtol 1e-9 atol 1e-11 */
+		if (paper) {        /* bifurcation --paper-method: RK4 h = 0.001 */
+			b.cs.type = ss_stepper_rk4;
+			ss_stepper_config_default(&b.cs.cfg);
 		}
-		if (quiet)
-			av[ac++] = "-q";
-		av[ac++] = "-o"; av[ac++] = path;
-		av[ac] = NULL;
+		if (job2)
+			b.axis.values_arg = values;
+		else
+			b.axis.n = paper ? 400 : 100;
+		b.quiet = quiet;
+		b.out = path;
 		/* a rerun replaces the old result, not resumes it; check_outputs
 		 * let only regular files (or links to them) through */
 		remove_regular(path);
@@ -411,7 +411,8 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 				job2 ? "sections at Table 1's V0" : "Fig. 5 bifurcation diagram",
 				paper ? "rk4 h = 0.001" : "dopri5-exp rtol 1e-9",
 				job2 ? "12 values" : paper ? "400 values" : "100 values");
-		int code = cmd_bifurcation(ac, av, command_line);
+		opts_set_command("bifurcation");
+		int code = bif_run(&b, command_line);
 		opts_set_command("reproduce");
 		if (code != EXIT_OK)
 			return code;

@@ -13,7 +13,7 @@
 
 #include "cmds.h"
 #include "common.h"
-#include "h5out.h"
+#include "stickslip/ss_io.h"
 #include "opts.h"
 #include "run.h"
 
@@ -32,14 +32,7 @@ COMMON_USAGE_PAPER_METHOD
 "  150 points after 1000: 1.6e-10 against RK4's 4.9e-10 at 0.13 of its CPU;\n"
 "  README, bench/bench_sections).\n"
 "Section:\n"
-"  --var VAR         the state variable that defines the section: X1 Y1 phi\n"
-"                    X2 V1 Z1 omega V2 (default V1, as the paper's Fig. 5)\n"
-"  --direction D     rising (default), falling or either\n"
-"  --skip N          crossings dropped first, 0..1e9 (default 1000, the\n"
-"                    paper's)\n"
-"  --keep N          crossings kept, 1..1e9 (default 150, the paper's)\n"
-"  --max-time T      stop at this time if fewer crossings came, > 0\n"
-"                    (default 1e5; the file then says status = short)\n"
+SECTION_USAGE
 "Output:\n"
 "  -o, --output F    the HDF5 file to write (required)\n"
 "  -q, --quiet       no progress on stderr\n"
@@ -49,35 +42,54 @@ COMMON_USAGE_PAPER_METHOD
 "2 bad usage or input, 3 solver failure (time and state given), 4 output\n"
 "error, 130 interrupted.\n";
 
-enum { O_VAR = O_COMMON_END, O_DIR, O_SKIP, O_KEEP, O_MAXTIME };
+enum { O_SECTION = O_COMMON_END };
 
 static const struct option longopts[] = {
 	COMMON_LONGOPTS,
-	{ "var", required_argument, NULL, O_VAR },
-	{ "direction", required_argument, NULL, O_DIR },
-	{ "skip", required_argument, NULL, O_SKIP },
-	{ "keep", required_argument, NULL, O_KEEP },
-	{ "max-time", required_argument, NULL, O_MAXTIME },
+	SECTION_LONGOPTS(O_SECTION),
 	{ "output", required_argument, NULL, 'o' },
 	{ "quiet", no_argument, NULL, 'q' },
 	{ "help", no_argument, NULL, 'h' },
 	{ NULL, 0, NULL, 0 },
 };
 
-const char *const ss_cli_columns[SS_MODEL_DIM] = {
-	"X1", "Y1", "phi", "X2", "V1", "Z1", "omega", "V2",
-};
-
 int
 opts_section_var(const char *arg, size_t *comp)
 {
 	for (size_t i = 0; i < SS_MODEL_DIM; i++)
-		if (strcmp(arg, ss_cli_columns[i]) == 0) {
+		if (strcmp(arg, ss_model_state_names()[i]) == 0) {
 			*comp = i;
 			return 0;
 		}
-	opts_error("--var: expected one of X1 Y1 phi X2 V1 Z1 omega V2, got '%s'", arg);
+	char names[128];
+	opts_state_names(" ", names, sizeof names);
+	opts_error("--var: expected one of %s, got '%s'", names, arg);
 	return -1;
+}
+
+void
+section_opts_defaults(section_opts *s)
+{
+	s->comp = SS_V1;            /* the paper's Fig. 5: V1 = 0, rising */
+	s->dir = SS_EVENT_RISING;
+	s->skip = 1000;             /* and its 1000 dropped, 150 kept */
+	s->keep = 150;
+	s->t_max = 1e5;
+}
+
+int
+section_option(section_opts *s, int base, int c, const char *arg)
+{
+	switch (c - base) {
+	case SECTION_VAR: return opts_section_var(arg, &s->comp) ? -1 : 1;
+	case SECTION_DIR: return opts_direction(arg, &s->dir) ? -1 : 1;
+	case SECTION_SKIP:
+		return opts_long_range("--skip", arg, 0, SECTION_MAX_COUNT, &s->skip) ? -1 : 1;
+	case SECTION_KEEP:
+		return opts_long_range("--keep", arg, 1, SECTION_MAX_COUNT, &s->keep) ? -1 : 1;
+	case SECTION_MAXTIME: return opts_double_gt("--max-time", arg, 0, &s->t_max) ? -1 : 1;
+	default: return 0;
+	}
 }
 
 int
@@ -103,7 +115,7 @@ direction_name(int dir)
 }
 
 typedef struct {
-	h5series *t, *y;
+	ss_h5series *t, *y;
 	double wall0, next_report, t_max;
 	long need;
 	int progress;
@@ -116,7 +128,7 @@ keep_crossing(long k, double t, const double y[], void *data)
 	(void)k;
 	if (run_interrupted())
 		return EXIT_INTERRUPT;
-	return h5series_append(c->t, &t) || h5series_append(c->y, y) ? EXIT_OUTPUT : 0;
+	return ss_h5series_append(c->t, &t) || ss_h5series_append(c->y, y) ? EXIT_OUTPUT : 0;
 }
 
 static int
@@ -146,25 +158,21 @@ cmd_section(int argc, char **argv, const char *command_line)
 	cs.type = ss_stepper_dopri5_exp;
 	cs.cfg.rtol = 1e-9;
 	cs.cfg.atol = 1e-11;
-	size_t comp = SS_V1;
-	int dir = SS_EVENT_RISING, quiet = 0, c, bad = 0;
-	long skip = 1000, keep = 150;
-	double t_max = 1e5;
+	section_opts so;
+	section_opts_defaults(&so);
+	int quiet = 0, c, bad = 0;
 	const char *out = NULL;
 	opts_set_command("section");
 	optind = 1;
 	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
 		int r = common_option(c, optarg, &cs);
+		if (!r)
+			r = section_option(&so, O_SECTION, c, optarg);
 		if (r) {
 			bad = r < 0;
 			continue;
 		}
 		switch (c) {
-		case O_VAR: bad = opts_section_var(optarg, &comp); break;
-		case O_DIR: bad = opts_direction(optarg, &dir); break;
-		case O_SKIP: bad = opts_long_range("--skip", optarg, 0, SECTION_MAX_COUNT, &skip); break;
-		case O_KEEP: bad = opts_long_range("--keep", optarg, 1, SECTION_MAX_COUNT, &keep); break;
-		case O_MAXTIME: bad = opts_double_gt("--max-time", optarg, 0, &t_max); break;
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
 		case 'h': common_usage(stdout, usage); return EXIT_OK;
@@ -175,6 +183,10 @@ cmd_section(int argc, char **argv, const char *command_line)
 		return EXIT_USAGE;
 	if (common_validate(&cs))
 		return EXIT_USAGE;
+	size_t comp = so.comp;
+	int dir = so.dir;
+	long skip = so.skip, keep = so.keep;
+	double t_max = so.t_max;
 	if (!out) {
 		opts_error("missing -o FILE.h5 (try 'stickslip section --help')");
 		return EXIT_USAGE;
@@ -190,23 +202,23 @@ cmd_section(int argc, char **argv, const char *command_line)
 		return EXIT_USAGE;
 	}
 	run_install_signals();
-	h5out *h = h5out_create(out, err, sizeof err);
+	ss_h5out *h = ss_h5out_create(out, err, sizeof err);
 	if (!h) {
 		opts_error("-o %s: %s", out, err);
 		ss_stepper_free(s);
 		return EXIT_OUTPUT;
 	}
 	sec_ctx ctx = { 0 };
-	ctx.t = h5out_series(h, "/section/t", 1, (size_t)keep);
-	ctx.y = h5out_series(h, "/section/y", SS_MODEL_DIM, (size_t)keep);
+	ctx.t = ss_h5out_series(h, "/section/t", 1, (size_t)keep);
+	ctx.y = ss_h5out_series(h, "/section/y", SS_MODEL_DIM, (size_t)keep);
 	ctx.wall0 = run_wall_seconds();
 	ctx.need = skip + keep;
 	ctx.t_max = t_max;
 	ctx.progress = !quiet && isatty(STDERR_FILENO);
 	int code = EXIT_OK;
 	if (!ctx.t || !ctx.y
-	    || h5out_attr_strings(h, "/section/y", "columns", ss_cli_columns, SS_MODEL_DIM)) {
-		opts_error("-o %s: %s", out, h5out_error(h));
+	    || ss_h5out_attr_strings(h, "/section/y", "columns", ss_model_state_names(), SS_MODEL_DIM)) {
+		opts_error("-o %s: %s", out, ss_h5out_error(h));
 		code = EXIT_OUTPUT;
 	}
 	ss_section_spec spec = { .g = ss_event_component, .direction = dir, .g_data = &comp,
@@ -222,38 +234,38 @@ cmd_section(int argc, char **argv, const char *command_line)
 		opts_error("interrupted; no output written");
 		code = EXIT_INTERRUPT;
 	} else if (st == EXIT_OUTPUT) {
-		opts_error("-o %s: %s", out, h5out_error(h));
+		opts_error("-o %s: %s", out, ss_h5out_error(h));
 		code = EXIT_OUTPUT;
 	} else if (st < 0) {
 		opts_error("%s (%s)", ss_stepper_error(s), ss_status_name(st));
 		code = EXIT_SOLVER;
 	}
 	if (code != EXIT_OK) {
-		h5out_abort(h);
+		ss_h5out_abort(h);
 		ss_stepper_free(s);
 		return code;
 	}
 	ss_stepper_stats stats;
 	ss_stepper_get_stats(s, &stats);
 	ss_stepper_free(s);
-	int r = run_write_provenance(h, "section", &cs.params, cs.type, &cs.cfg, command_line);
-	r |= run_write_stats(h, &stats, cpu);
-	r |= h5out_attr_string(h, "/section", "variable", ss_cli_columns[comp]);
-	r |= h5out_attr_string(h, "/section", "direction", direction_name(dir));
-	r |= h5out_attr_long(h, "/section", "skip", skip);
-	r |= h5out_attr_long(h, "/section", "keep", keep);
-	r |= h5out_attr_double(h, "/section", "max_time", t_max);
-	r |= h5out_attr_long(h, "/section", "found", res.found);
-	r |= h5out_attr_long(h, "/section", "kept", res.kept);
-	r |= h5out_attr_double(h, "/section", "t_reached", res.t_reached);
-	r |= h5out_attr_string(h, "/section", "status", st == SS_SECTION_SHORT ? "short" : "complete");
-	r |= h5out_attr_doubles(h, "/", "y0", cs.y0, SS_MODEL_DIM);
+	int r = ss_io_write_provenance(h, "section", &cs.params, cs.type, &cs.cfg, command_line);
+	r |= ss_io_write_stats(h, &stats, cpu);
+	r |= ss_h5out_attr_string(h, "/section", "variable", ss_model_state_names()[comp]);
+	r |= ss_h5out_attr_string(h, "/section", "direction", direction_name(dir));
+	r |= ss_h5out_attr_long(h, "/section", "skip", skip);
+	r |= ss_h5out_attr_long(h, "/section", "keep", keep);
+	r |= ss_h5out_attr_double(h, "/section", "max_time", t_max);
+	r |= ss_h5out_attr_long(h, "/section", "found", res.found);
+	r |= ss_h5out_attr_long(h, "/section", "kept", res.kept);
+	r |= ss_h5out_attr_double(h, "/section", "t_reached", res.t_reached);
+	r |= ss_h5out_attr_string(h, "/section", "status", st == SS_SECTION_SHORT ? "short" : "complete");
+	r |= ss_h5out_attr_doubles(h, "/", "y0", cs.y0, SS_MODEL_DIM);
 	if (run_commit(h, r, "-o", out) != EXIT_OK)
 		return EXIT_OUTPUT;
 	if (st == SS_SECTION_SHORT)
 		opts_error("only %ld crossings of %s = 0 (%s) by --max-time %g, fewer than skip + "
 			   "keep = %ld (a fixed point, or a motion that does not cross the section?); "
-			   "%s holds the %ld kept, status = short", res.found, ss_cli_columns[comp],
+			   "%s holds the %ld kept, status = short", res.found, ss_model_state_names()[comp],
 			   direction_name(dir), t_max, skip + keep, out, res.kept);
 	return EXIT_OK;
 }

@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include "stickslip/stickslip.h"
 
-struct h5out;
+struct ss_h5out;
 
 /* The method as the user names it, and the stepper types behind it: the
  * transient runs on `base`, the tangent system on `ext`. */
@@ -53,6 +53,28 @@ int lyap_job_check(lyap_job *job, long kexp, long *blocks);
  * after printing any error; *out the result on EXIT_OK; *cpu the CPU
  * seconds (of the calling thread). */
 int lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu);
+
+/* The spectrum options, shared by `lyapunov` and `lyapunov-sweep`:
+ * --t-transient --t-total --dt-ortho --ortho --exponents --last --blocks
+ * --z --tangent (each command's help says its own defaults); kexp and
+ * blocks are what lyap_job_check takes.  Their getopt values lie above any
+ * command's own, as the attractor options below. */
+enum {
+	O_TTRANS = 1100, O_TTOTAL, O_DTORTHO, O_ORTHO, O_EXPONENTS, O_LAST, O_BLOCKS, O_Z,
+	O_TANGENT
+};
+#define LYAP_SPECTRUM_LONGOPTS                                          \
+	{ "t-transient", required_argument, NULL, O_TTRANS },           \
+	{ "t-total", required_argument, NULL, O_TTOTAL },               \
+	{ "dt-ortho", required_argument, NULL, O_DTORTHO },             \
+	{ "ortho", required_argument, NULL, O_ORTHO },                  \
+	{ "exponents", required_argument, NULL, O_EXPONENTS },          \
+	{ "last", required_argument, NULL, O_LAST },                    \
+	{ "blocks", required_argument, NULL, O_BLOCKS },                \
+	{ "z", required_argument, NULL, O_Z },                          \
+	{ "tangent", required_argument, NULL, O_TANGENT }
+/* One of them: 1 handled, 0 not one of them, -1 bad (after a message). */
+int lyap_spectrum_option(int c, const char *arg, lyap_job *job, long *kexp, long *blocks);
 
 /* The attractor options, shared by `lyapunov` and `lyapunov-sweep`: their
  * getopt values lie above any command's own (which start at
@@ -103,14 +125,14 @@ void lyap_orbit_settings(const lyap_job *job, ss_orbit_spec *sp, ss_stepper_conf
  * SS_ORBIT_NONE; *cpu its CPU seconds. */
 int lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu);
 void lyap_orbit_print(FILE *f, const lyap_job *job, const ss_orbit_result *r, double cpu);
-int lyap_orbit_write(struct h5out *h, const char *group, const lyap_job *job,
+int lyap_orbit_write(struct ss_h5out *h, const char *group, const lyap_job *job,
 		     const ss_orbit_result *r);
 
 /* The readable table. */
 void lyap_print(FILE *f, const lyap_job *job, const ss_lyap_result *r, double cpu);
 
 /* The result as datasets and attributes under `group` ("/lyapunov"). */
-int lyap_write(struct h5out *h, const char *group, const lyap_job *job,
+int lyap_write(struct ss_h5out *h, const char *group, const lyap_job *job,
 	       const ss_lyap_result *r);
 
 /* The Table 1 scene of `stickslip reproduce` (table1_scene.c): DIR/table1.h5;

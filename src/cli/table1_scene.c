@@ -48,7 +48,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "h5out.h"
+#include "stickslip/ss_io.h"
 #include "lyap_cli.h"
 #include "opts.h"
 #include "run.h"
@@ -100,9 +100,8 @@ typedef struct {
 	ss_orbit_result *orbit[NROWS];
 	double cpu[NROWS], cpu_single[NROWS], cpu_orbit[NROWS];
 	int code[NROWS];
-	/* the work queue: item i < NROWS is row i's main run, NROWS + i its
-	 * single-precision check, 2 NROWS + i its attractor search */
-	size_t next;
+	/* the work items (ss_pool.h): i < NROWS is row i's main run, NROWS + i
+	 * its single-precision check, 2 NROWS + i its attractor search */
 	int stop;
 	pthread_mutex_t lock;
 	int quiet;
@@ -137,16 +136,17 @@ make_job(const scene_state *s, size_t r, int single, lyap_job *job)
 	job->label = published[r].v0;
 }
 
-static void *
-worker(void *data)
+/* Work item i (ss_pool_compute_fn): each writes only its own slots of the
+ * state; a failure is kept in code[r] and stops the hand-out through the
+ * pool's stop hook (scene_stopped), so the rows under way finish. */
+static int
+compute_item(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data,
+	     void *data)
 {
 	scene_state *s = data;
-	for (;;) {
-		pthread_mutex_lock(&s->lock);
-		size_t i = s->stop ? 3 * NROWS : s->next++;
-		pthread_mutex_unlock(&s->lock);
-		if (i >= 3 * NROWS)
-			return NULL;
+	(void)msg; (void)poll; (void)poll_data;
+	rec[0] = (double)i;
+	{
 		size_t r = i % NROWS;
 		int single = i >= NROWS && i < 2 * NROWS;
 		lyap_job job;
@@ -182,7 +182,7 @@ worker(void *data)
 					published[r].v0, cpu, ss_orbit_kind_name(o->kind));
 			}
 			pthread_mutex_unlock(&s->lock);
-			continue;
+			return 0;
 		}
 		int code = lyap_job_run(&job, &res, &cpu);
 		pthread_mutex_lock(&s->lock);
@@ -205,6 +205,26 @@ worker(void *data)
 		}
 		pthread_mutex_unlock(&s->lock);
 	}
+	return 0;
+}
+
+static int
+scene_stopped(void *data)
+{
+	scene_state *s = data;
+	pthread_mutex_lock(&s->lock);
+	int stop = s->stop;
+	pthread_mutex_unlock(&s->lock);
+	return stop;
+}
+
+/* A finished item: nothing to store (compute_item did); a failure ends the
+ * hand-out at once. */
+static int
+item_done(const double *rec, const char *msg, void *data)
+{
+	(void)rec; (void)msg;
+	return scene_stopped(data) ? SS_POOL_STOPPED : 0;
 }
 
 static int
@@ -237,7 +257,7 @@ static int
 write_file(const scene_state *s, const char *path, const char *command_line)
 {
 	char err[1024];
-	h5out *h = h5out_create(path, err, sizeof err);
+	ss_h5out *h = ss_h5out_create(path, err, sizeof err);
 	if (!h) {
 		opts_error("%s: %s", path, err);
 		return EXIT_OUTPUT;
@@ -334,45 +354,45 @@ write_file(const scene_state *s, const char *path, const char *command_line)
 	}
 	size_t d2[2] = { NROWS, NE };
 	int e = 0;
-	e |= h5out_attr_string(h, "/", "kind", "table1");
-	e |= h5out_attr_string(h, "/", "stickslip_version", ss_version());
-	e |= h5out_attr_string(h, "/", "command_line", command_line);
-	e |= h5out_dataset(h, "/table1/v0", v0, NROWS);
-	e |= h5out_attr_strings(h, "/table1/v0", "verdict", rowv_p, NROWS);
-	e |= h5out_attr_strings(h, "/table1/v0", "classification", cls_p, NROWS);
-	e |= h5out_attr_strings(h, "/table1/v0", "paper_claim", claim_p, NROWS);
-	e |= h5out_dataset_nd(h, "/table1/published", 2, d2, pub);
-	e |= h5out_dataset_nd(h, "/table1/published_decimals", 2, d2, dec);
-	e |= h5out_dataset_nd(h, "/table1/exponents", 2, d2, ex);
-	e |= h5out_dataset_nd(h, "/table1/stderr", 2, d2, se);
-	e |= h5out_dataset_nd(h, "/table1/zero_band", 2, d2, band);
-	e |= h5out_dataset_nd(h, "/table1/deviation_sigma", 2, d2, dev);
-	e |= h5out_dataset_nd(h, "/table1/verdict", 2, d2, verd);
-	e |= h5out_dataset(h, "/table1/mean_divergence", div, NROWS);
-	e |= h5out_dataset_nd(h, "/table1/fixed_point_eig_re", 2, d2, fpre);
-	e |= h5out_dataset_nd(h, "/table1/fixed_point_eig_im", 2, d2, fpim);
-	e |= h5out_dataset(h, "/table1/lambda8_qr", l8qr, NROWS);
-	e |= h5out_dataset(h, "/table1/lambda8_single", l8s, NROWS);
-	e |= h5out_dataset(h, "/table1/lambda8_single_stderr", l8s_se, NROWS);
-	e |= h5out_dataset(h, "/table1/lambda8_single_verdict", l8s_verd, NROWS);
-	e |= h5out_dataset(h, "/table1/n_positive", npos, NROWS);
-	e |= h5out_dataset(h, "/table1/kaplan_yorke_dimension", ky, NROWS);
-	e |= h5out_dataset(h, "/table1/t_total", tt, NROWS);
-	e |= h5out_dataset(h, "/table1/t_transient", ttr, NROWS);
-	e |= h5out_dataset(h, "/table1/cpu_seconds", cpu, NROWS);
-	e |= h5out_attr_strings(h, "/table1/verdict", "names", verdict_names, 3);
-	e |= h5out_dataset(h, "/table1/attractor_kind", akind, NROWS);
+	e |= ss_h5out_attr_string(h, "/", "kind", "table1");
+	e |= ss_h5out_attr_string(h, "/", "stickslip_version", ss_version());
+	e |= ss_h5out_attr_string(h, "/", "command_line", command_line);
+	e |= ss_h5out_dataset(h, "/table1/v0", v0, NROWS);
+	e |= ss_h5out_attr_strings(h, "/table1/v0", "verdict", rowv_p, NROWS);
+	e |= ss_h5out_attr_strings(h, "/table1/v0", "classification", cls_p, NROWS);
+	e |= ss_h5out_attr_strings(h, "/table1/v0", "paper_claim", claim_p, NROWS);
+	e |= ss_h5out_dataset_nd(h, "/table1/published", 2, d2, pub);
+	e |= ss_h5out_dataset_nd(h, "/table1/published_decimals", 2, d2, dec);
+	e |= ss_h5out_dataset_nd(h, "/table1/exponents", 2, d2, ex);
+	e |= ss_h5out_dataset_nd(h, "/table1/stderr", 2, d2, se);
+	e |= ss_h5out_dataset_nd(h, "/table1/zero_band", 2, d2, band);
+	e |= ss_h5out_dataset_nd(h, "/table1/deviation_sigma", 2, d2, dev);
+	e |= ss_h5out_dataset_nd(h, "/table1/verdict", 2, d2, verd);
+	e |= ss_h5out_dataset(h, "/table1/mean_divergence", div, NROWS);
+	e |= ss_h5out_dataset_nd(h, "/table1/fixed_point_eig_re", 2, d2, fpre);
+	e |= ss_h5out_dataset_nd(h, "/table1/fixed_point_eig_im", 2, d2, fpim);
+	e |= ss_h5out_dataset(h, "/table1/lambda8_qr", l8qr, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/lambda8_single", l8s, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/lambda8_single_stderr", l8s_se, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/lambda8_single_verdict", l8s_verd, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/n_positive", npos, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/kaplan_yorke_dimension", ky, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/t_total", tt, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/t_transient", ttr, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/cpu_seconds", cpu, NROWS);
+	e |= ss_h5out_attr_strings(h, "/table1/verdict", "names", verdict_names, 3);
+	e |= ss_h5out_dataset(h, "/table1/attractor_kind", akind, NROWS);
 	static const char *const kind_meaning[] = {
 		"0: none found (time average only), 1: stable fixed point, 2: stable periodic "
 		"orbit (ss_orbit.h; `lyapunov --attractor auto`)"
 	};
-	e |= h5out_attr_strings(h, "/table1/attractor_kind", "meaning", kind_meaning, 1);
-	e |= h5out_dataset_nd(h, "/table1/attractor_exponents", 2, d2, aex);
-	e |= h5out_dataset_nd(h, "/table1/attractor_error", 2, d2, aerr);
-	e |= h5out_dataset(h, "/table1/attractor_period", aper, NROWS);
-	e |= h5out_dataset(h, "/table1/attractor_crossings", across, NROWS);
-	e |= h5out_dataset(h, "/table1/attractor_t_found", afound, NROWS);
-	e |= h5out_dataset(h, "/table1/attractor_cpu_seconds", acpu, NROWS);
+	e |= ss_h5out_attr_strings(h, "/table1/attractor_kind", "meaning", kind_meaning, 1);
+	e |= ss_h5out_dataset_nd(h, "/table1/attractor_exponents", 2, d2, aex);
+	e |= ss_h5out_dataset_nd(h, "/table1/attractor_error", 2, d2, aerr);
+	e |= ss_h5out_dataset(h, "/table1/attractor_period", aper, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/attractor_crossings", across, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/attractor_t_found", afound, NROWS);
+	e |= ss_h5out_dataset(h, "/table1/attractor_cpu_seconds", acpu, NROWS);
 	lyap_job j0, j1;
 	make_job(s, 0, 0, &j0);
 	make_job(s, 0, 1, &j1);
@@ -384,15 +404,15 @@ write_file(const scene_state *s, const char *path, const char *command_line)
 		snprintf(settings, sizeof settings, "cvode (block solver) rtol = %g atol = %g, cgs "
 			 "every %g, 7 vectors + sum rule, T = 1e4 (5e4 at V0 = 0.03)", j0.cfg.rtol,
 			 j0.cfg.atol, j0.spec.dt_ortho);
-	e |= h5out_attr_string(h, "/table1", "settings", settings);
-	e |= h5out_attr_string(h, "/table1", "scale", s->paper ? "paper" : "quick");
-	e |= h5out_attr_string(h, "/table1", "units", "exponents, stderr, zero_band, "
+	e |= ss_h5out_attr_string(h, "/table1", "settings", settings);
+	e |= ss_h5out_attr_string(h, "/table1", "scale", s->paper ? "paper" : "quick");
+	e |= ss_h5out_attr_string(h, "/table1", "units", "exponents, stderr, zero_band, "
 			       "mean_divergence, lambda8_*: natural log per unit of tau; published: "
 			       "as printed (log2 per unit of tau, see README)");
-	e |= h5out_attr_double(h, "/table1", "single_t_total", j1.spec.t_total);
-	e |= h5out_attr_double(h, "/table1", "single_t_transient", j1.spec.t_transient);
-	e |= h5out_attr_double(h, "/table1", "z", j0.spec.z);
-	e |= h5out_attr_double(h, "/table1", "close_units", 5);
+	e |= ss_h5out_attr_double(h, "/table1", "single_t_total", j1.spec.t_total);
+	e |= ss_h5out_attr_double(h, "/table1", "single_t_transient", j1.spec.t_transient);
+	e |= ss_h5out_attr_double(h, "/table1", "z", j0.spec.z);
+	e |= ss_h5out_attr_double(h, "/table1", "close_units", 5);
 	return run_commit(h, e, NULL, path);
 }
 
@@ -408,17 +428,18 @@ table1_scene(const char *dir, int paper, int quiet, const char *command_line)
 		fprintf(stderr, "[Table 1] 12 rows and a single-precision check of lambda_8, "
 			"on 2 threads: %s\n", paper ? "rk4 h = 0.001, cgs every 0.5, T = 1e5 (the "
 			"paper's method; ~8 min on 2 cores)" : "cvode rtol 1e-9, T = 1e4 (~30 s)");
-	pthread_t th[2];
-	int nth = 0;
-	for (int i = 0; i < 2; i++)
-		if (pthread_create(&th[i], NULL, worker, &s) == 0)
-			nth++;
-	if (nth == 0)
-		worker(&s);
-	for (int i = 0; i < nth; i++)
-		pthread_join(th[i], NULL);
+	ss_pool_spec f = {
+		.n = 3 * NROWS, .rec_len = 1, .threads = 2, .compute = compute_item, .ctx = &s,
+		.done = item_done, .data = &s, .stop = scene_stopped,
+	};
+	char msg[SS_POOL_MSG];
+	int pr = ss_pool_run(&f, msg, sizeof msg);
 	pthread_mutex_destroy(&s.lock);
 	int code = EXIT_OK;
+	if (pr < 0) {   /* no thread could start */
+		opts_error("Table 1: %s", msg);
+		code = EXIT_SOLVER;
+	}
 	for (size_t r = 0; r < NROWS && code == EXIT_OK; r++)
 		if (s.code[r] != EXIT_OK)
 			code = s.code[r];
