@@ -32,7 +32,7 @@
 
 #include "cmds.h"
 #include "common.h"
-#include "dist.h"
+#include "stickslip/ss_dist.h"
 #include "farm.h"
 #include "stickslip/ss_io.h"
 #include "stickslip/ss_journal.h"

@@ -1,6 +1,6 @@
 # How sweeps spread their values (dist.h): over MPI ranks with -Dmpi=enabled
 # (mpi_sweep.c, the only file that includes mpi.h), else threads only.
-dist_src = mpi.found() ? ['../parallel/mpi_sweep.c'] : ['../parallel/dist_local.c']
+dist_src = mpi.found() ? ['../parallel/dist_mpi.c'] : ['../parallel/dist_local.c']
 
 stickslip_exe = executable('stickslip',
   'main.c', 'opts.c', 'common.c', 'run.c', 'cmd_trajectory.c', 'cmd_reproduce.c',

@@ -7,7 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "dist.h"
+#include "stickslip/ss_dist.h"
 #include "stickslip/ss_journal.h"
 #include "opts.h"
 #include "run.h"

@@ -1,5 +1,5 @@
 /* dist_local.c -- dist.h without MPI: one process, its worker threads. */
-#include "dist.h"
+#include "stickslip/ss_dist.h"
 #include "opts.h"
 
 int

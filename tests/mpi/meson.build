@@ -14,7 +14,7 @@ test('test_farm', executable('test_farm', 'test_farm.c', par / 'farm.c', cli / '
 if mpi.found()
   mpirun = find_program('mpirun', 'mpiexec', required: false)
   test_mpi_farm = executable('test_mpi_farm', 'test_mpi_farm.c', par / 'farm.c',
-    cli / 'opts.c', par / 'mpi_sweep.c',
+    cli / 'opts.c', par / 'dist_mpi.c',
     include_directories: cli_inc, dependencies: [stickslip_dep, mpi, dependency('threads')])
   if mpirun.found()
     # Open MPI refuses root without these; --oversubscribe: 2 ranks on what

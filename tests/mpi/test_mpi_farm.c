@@ -22,7 +22,7 @@
 #include <unistd.h>
 
 #include "../c/check.h"
-#include "dist.h"
+#include "stickslip/ss_dist.h"
 #include "farm.h"
 #include "opts.h"
 

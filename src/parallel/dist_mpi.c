@@ -39,7 +39,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "dist.h"
+#include "stickslip/ss_dist.h"
 #include "opts.h"
 #include "stickslip/stickslip.h"
 
