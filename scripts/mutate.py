@@ -227,7 +227,7 @@ MUTANTS = [
     M("FP3", "src/analyses/fixedpoint.c", "if (gsl_multiroot_test_residual(s->f, cfg->tol_f) == GSL_SUCCESS)",
       "if (gsl_multiroot_test_residual(s->f, 1e6 * cfg->tol_f) == GSL_SUCCESS)",
       "fixed point accepted at a residual 1e6 times the tolerance", "fixedpoint"),
-    # --- the sweep hand-outs (src/analyses/sweep.c, src/parallel/farm.c)
+    # --- the sweep hand-outs (src/analyses/sweep.c, src/parallel/pool.c)
     M("SW1", "src/analyses/sweep.c", "\t\tif (todo && !todo[i])\n\t\t\tcontinue;",
       "\t\tif (todo && todo[i])\n\t\t\tcontinue;",
       "library sweep: the chain's todo mask inverted", "sweep"),

@@ -10,7 +10,7 @@ configure_file(output: 'ss_config.h', configuration: conf)
 #   core      status codes, the stepper interface, the one-step driver, events
 #   model     the sliding model, its friction law, the tangent system   (core)
 #   steppers  one method a file; sundials/ the SUNDIALS ones        (core, model)
-#   parallel  the one thread pool                                      (core)
+#   parallel  the one thread pool, the MPI hand-out                (public only)
 #   analyses  trajectory, section, sweep, Lyapunov, fixed points, orbits (core)
 #   io        the HDF5 writer, provenance, the sweep journal     (public only)
 # Public headers (include/stickslip) are open to every layer: they are the
@@ -42,9 +42,11 @@ ss_steppers = static_library('ss_steppers',
     include_directories('steppers', 'steppers/sundials')],
   dependencies: [sundials, gsl, libm], kwargs: layer_kw)
 
+# The hand-out over MPI ranks with -Dmpi=enabled (dist_mpi.c, the only file
+# that includes mpi.h), else threads only (dist_local.c).
 ss_parallel = static_library('ss_parallel',
-  'parallel/pool.c',
-  include_directories: [inc], dependencies: [dependency('threads')], kwargs: layer_kw)
+  'parallel/pool.c', mpi.found() ? 'parallel/dist_mpi.c' : 'parallel/dist_local.c',
+  include_directories: [inc], dependencies: [dependency('threads'), mpi], kwargs: layer_kw)
 
 ss_analyses = static_library('ss_analyses',
   'analyses/trajectory.c', 'analyses/section.c', 'analyses/sweep.c', 'analyses/ortho.c',
@@ -60,7 +62,7 @@ ss_io = static_library('ss_io',
 libstickslip = library('stickslip',
   link_whole: [ss_core, ss_model, ss_steppers, ss_parallel, ss_analyses, ss_io],
   gnu_symbol_visibility: 'hidden',
-  dependencies: [sundials, gsl, hdf5, libm, dependency('threads')],
+  dependencies: [sundials, gsl, hdf5, libm, dependency('threads'), mpi],
   version: meson.project_version(),
   install: true)
 

@@ -15,5 +15,6 @@
 #include "ss_pool.h"
 #include "ss_io.h"
 #include "ss_journal.h"
+#include "ss_dist.h"
 
 #endif

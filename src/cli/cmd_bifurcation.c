@@ -11,7 +11,7 @@
  * HDF5 file is written from it and the journal removed.  --resume picks up
  * a journal left by a killed or interrupted run.
  *
- * Started by an MPI launcher (a -Dmpi=enabled build; dist.h), every rank
+ * Started by an MPI launcher (a -Dmpi=enabled build; ss_dist.h), every rank
  * parses the same options, rank 0 alone keeps the journal and writes the
  * file, and the values go to the ranks' threads on demand as farm records
  * (the journal's own record, ss_sweep_record_encode): each value is the same
@@ -28,7 +28,6 @@
 #include "cmds.h"
 #include "common.h"
 #include "stickslip/ss_dist.h"
-#include "farm.h"
 #include "stickslip/ss_io.h"
 #include "stickslip/ss_journal.h"
 #include "opts.h"
@@ -299,7 +298,7 @@ write_result(const bif_settings *b, const bif_ctx *c, const sweep_run *run,
 	r |= ss_h5out_attr_string(h, "/", "start", sp->start == SS_START_CONTINUE ? "continue" : "zero");
 	r |= ss_h5out_attr_doubles(h, "/", "y0", sp->y0, SS_MODEL_DIM);
 	r |= ss_h5out_attr_long(h, "/", "threads", sp->threads);
-	r |= ss_h5out_attr_long(h, "/", "ranks", dist_size());
+	r |= ss_h5out_attr_long(h, "/", "ranks", ss_dist_size());
 	r |= ss_h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
 	r |= ss_h5out_attr_double(h, "/", "cpu_seconds_this_run", run->cpu);
 	r |= ss_h5out_attr_string(h, "/bifurcation", "variable",
@@ -372,7 +371,7 @@ bif_run(bif_settings *b, const char *command_line)
 	size_t nn = b->axis.count, keep = (size_t)b->sec.keep;
 	if (check_memory(nn, b->sec.keep))
 		return EXIT_USAGE;
-	if (b->start == SS_START_CONTINUE && dist_size() > 1) {
+	if (b->start == SS_START_CONTINUE && ss_dist_size() > 1) {
 		opts_error("--start continue: a sequential chain, one value after the other; run "
 			   "it without mpirun/srun");
 		return EXIT_USAGE;
@@ -406,7 +405,7 @@ bif_run(bif_settings *b, const char *command_line)
 		goto out;
 	}
 	run.header = header;
-	if (dist_rank() == 0) {
+	if (ss_dist_rank() == 0) {
 		ctx.t = malloc(nn * keep * sizeof(double));
 		ctx.y = malloc(nn * keep * SS_MODEL_DIM * sizeof(double));
 		ctx.t_reached = calloc(nn, sizeof(double));
@@ -427,14 +426,14 @@ bif_run(bif_settings *b, const char *command_line)
 			ctx.y[i] = NAN;
 	}
 	code = sweep_drive(&run);
-	if (code != EXIT_OK || dist_rank() > 0)
+	if (code != EXIT_OK || ss_dist_rank() > 0)
 		goto out;
 	code = write_result(b, &ctx, &run, command_line);
 	if (code == EXIT_OK) {
-		if (!b->quiet && dist_mpi())
+		if (!b->quiet && ss_dist_mpi())
 			fprintf(stderr, "bifurcation: %zu values in %.1f s on %d ranks x %d thread%s, "
 				"%zu short, %zu failed: %s\n", nn, run_wall_seconds() - run.wall0,
-				dist_size(), sp.threads, sp.threads == 1 ? "" : "s", ctx.nshort,
+				ss_dist_size(), sp.threads, sp.threads == 1 ? "" : "s", ctx.nshort,
 				run.nfailed, b->out);
 		else if (!b->quiet)
 			fprintf(stderr, "bifurcation: %zu values in %.1f s (CPU %.1f s on %d "

@@ -7,7 +7,7 @@
  * paper) with the swept parameters set: an independent problem.  Points go
  * to worker threads on demand (their costs differ 10x: a fixed point is
  * cheap for CVODE, a chaotic orbit is not) -- and under mpirun/srun with a
- * -Dmpi=enabled build to the threads of every rank (dist.h) -- so the
+ * -Dmpi=enabled build to the threads of every rank (ss_dist.h) -- so the
  * result does not depend on how many threads or ranks there are.  Points
  * are numbered p = i n2 + j over (P1[i], P2[j]) (row-major; n2 = 1 for a
  * line); each finished one is a record of the journal FILE.h5.partial
@@ -33,7 +33,6 @@
 #include "cmds.h"
 #include "common.h"
 #include "stickslip/ss_dist.h"
-#include "farm.h"
 #include "stickslip/ss_io.h"
 #include "stickslip/ss_journal.h"
 #include "lyap_cli.h"
@@ -122,7 +121,7 @@ static const struct option longopts[] = {
 	{ NULL, 0, NULL, 0 },
 };
 
-/* A point's record (farm.h, ss_journal.h): these scalars, y_end, then
+/* A point's record (ss_pool.h, ss_journal.h): these scalars, y_end, then
  * exponents[k], stderr[k], zero_band[k].  R_HOW: SS_ORBIT_* of the
  * attractor shortcut (0: the time average). */
 enum {
@@ -482,7 +481,7 @@ write_result(const char *out, map_ctx *c, const sweep_run *run, int threads,
 		r |= ss_h5out_attr_string(h, "/", "swept_parameter2", ss_params_name(m->param[1]));
 	r |= ss_h5out_attr_doubles(h, "/", "y0", job->y0, SS_MODEL_DIM);
 	r |= ss_h5out_attr_long(h, "/", "threads", threads);
-	r |= ss_h5out_attr_long(h, "/", "ranks", dist_size());
+	r |= ss_h5out_attr_long(h, "/", "ranks", ss_dist_size());
 	r |= ss_h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
 	r |= ss_h5out_attr_double(h, g, "p1_from", m->from[0]);
 	r |= ss_h5out_attr_double(h, g, "p1_to", m->to[0]);
@@ -589,7 +588,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 			opts_usage(usage, stdout);
 			opts_usage(lyap_attractor_usage, stdout);
 			opts_usage(usage2, stdout);
-			printf("\nThis build: %s.\n", dist_build());
+			printf("\nThis build: %s.\n", ss_dist_build());
 			return EXIT_OK;
 		default: bad = 1; break;
 		}
@@ -676,7 +675,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		.farm = { .n = np, .rec_len = REC_LEN(k), .threads = (int)threads,
 			  .compute = compute_point, .ctx = &m },
 	};
-	if (dist_rank() == 0) {
+	if (ss_dist_rank() == 0) {
 #define A(p, count) ((p) = calloc((count), sizeof *(p)))
 		int ok = A(ctx.cpu, np) && A(ctx.ky, np) && A(ctx.div, np) && A(ctx.div_se, np)
 			 && A(ctx.sumres, np) && A(ctx.spread, np) && A(ctx.yend, np * SS_MODEL_DIM)
@@ -692,7 +691,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		}
 	}
 	code = sweep_drive(&run);
-	if (code != EXIT_OK || dist_rank() > 0)
+	if (code != EXIT_OK || ss_dist_rank() > 0)
 		goto out;
 	code = write_result(out, &ctx, &run, (int)threads, command_line);
 	if (code == EXIT_OK && !quiet) {
@@ -701,8 +700,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 			cpu += ctx.cpu[p];
 		fprintf(stderr, "lyapunov-sweep: %zu points in %.1f s (CPU %.1f s in the "
 			"points; %d rank%s x %ld thread%s), %zu failed: %s\n", np,
-			run_wall_seconds() - run.wall0, cpu, dist_size(),
-			dist_size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s",
+			run_wall_seconds() - run.wall0, cpu, ss_dist_size(),
+			ss_dist_size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s",
 			run.nfailed, out);
 	}
 out:

@@ -23,7 +23,7 @@ void opts_set_command(const char *cmd);
 /* "stickslip CMD: " + message, on stderr. */
 void opts_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* Non-zero: opts_error prints nothing (the MPI ranks other than the master,
- * which parse the same options; dist.h). */
+ * which parse the same options; ss_dist.h). */
 void opts_set_silent(int silent);
 
 /* A finite number; lo/hi bounds with open (excl) or closed ends. */

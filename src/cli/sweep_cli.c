@@ -13,14 +13,32 @@
 #include "run.h"
 #include "sweep_cli.h"
 
+/* The program's codes for the ways the hand-out itself ends (ss_dist.h). */
+static const ss_dist_codes cli_codes = { EXIT_USAGE, EXIT_SOLVER, EXIT_INTERRUPT };
+
 int
 sweep_main(const char *command, int (*body)(int, char **, const char *), int argc,
 	   char **argv, const char *command_line)
 {
-	int code = dist_begin(command);
+	char msg[1024];
+	int code = ss_dist_begin(&cli_codes, msg, sizeof msg);
+	if (ss_dist_rank() > 0)
+		opts_set_silent(1);   /* the master speaks for the job */
+	if (code != EXIT_OK)
+		opts_error("%s", msg);
 	if (code == EXIT_OK)
 		code = body(argc, argv, command_line);
-	return dist_end(code);
+	return ss_dist_end(code);
+}
+
+int
+sweep_dist_run(const ss_pool_spec *f)
+{
+	char msg[2 * SS_POOL_MSG + 256];
+	int code = ss_dist_run(f, &cli_codes, msg, sizeof msg);
+	if (code != EXIT_OK && msg[0])
+		opts_error("%s", msg);
+	return code;
 }
 
 int
@@ -348,8 +366,8 @@ sweep_drive(sweep_run *r)
 	r->farm.stop = sweep_stop_requested;
 	r->farm.fingerprint = r->header;
 	run_install_signals();
-	if (dist_rank() > 0)   /* an MPI worker rank: compute what rank 0 hands out */
-		return dist_run(&r->farm);
+	if (ss_dist_rank() > 0)   /* an MPI worker rank: compute what rank 0 hands out */
+		return sweep_dist_run(&r->farm);
 	size_t n = r->farm.n;
 	r->done = calloc(n, 1);
 	r->todo = calloc(n, 1);
@@ -363,7 +381,7 @@ sweep_drive(sweep_run *r)
 				       load_record, r, err, sizeof err);
 	if (!r->j)
 		return sweep_journal_failed(err);
-	if (dist_size() > 1)   /* the appends of every rank: group commit (ss_journal.h) */
+	if (ss_dist_size() > 1)   /* the appends of every rank: group commit (ss_journal.h) */
 		ss_journal_set_sync_interval(r->j, 1.0);
 	r->total_todo = sweep_todo(r->done, n, r->todo);
 	sweep_journal_opened(r->command, r->unit, r->j, r->jpath, n, r->total_todo, r->resume,
@@ -374,8 +392,8 @@ sweep_drive(sweep_run *r)
 	r->progress = !r->quiet && isatty(STDERR_FILENO);
 	r->wall0 = run_wall_seconds();
 	double cpu0 = run_cpu_seconds();
-	int st = r->local && !dist_mpi() ? (r->total_todo ? r->local(r, r->todo) : EXIT_OK)
-					 : dist_run(&r->farm);
+	int st = r->local && !ss_dist_mpi() ? (r->total_todo ? r->local(r, r->todo) : EXIT_OK)
+					 : sweep_dist_run(&r->farm);
 	r->cpu = run_cpu_seconds() - cpu0;
 	if (r->progress)
 		report_progress(r, 1);

@@ -1,6 +1,6 @@
 /* sweep_cli.h -- what `stickslip bifurcation` and `stickslip lyapunov-sweep`
  * share around their own values and records: the sweep vocabulary (which
- * parameter, which values), the MPI job the command runs in (dist.h), the
+ * parameter, which values), the MPI job the command runs in (ss_dist.h), the
  * one check of the integrator settings, the journal FILE.h5.partial
  * (ss_journal.h), the interrupt poll, and the run itself from the journal
  * to the last record (sweep_drive). */
@@ -74,10 +74,14 @@ void sweep_axis_free(sweep_axis *ax);
   * "single" for one value, else "ascending" or "descending". */
 const char *sweep_axis_direction(const sweep_axis *ax);
 
-/* body (the command) between dist_begin(command) and dist_end(): every way
+/* body (the command) between ss_dist_begin and ss_dist_end: every way
  * out of it, bad options included, then releases the other ranks. */
 int sweep_main(const char *command, int (*body)(int, char **, const char *), int argc,
 	       char **argv, const char *command_line);
+
+/* ss_dist_run (ss_dist.h) with the program's exit codes: EXIT_OK, or an
+ * exit code after its message. */
+int sweep_dist_run(const ss_pool_spec *f);
 
 /* The integrator settings, once before any work: settings the stepper
  * refuses would fail at every value.  0, or -1 after the message. */
@@ -113,7 +117,7 @@ size_t sweep_todo(const unsigned char *done, size_t n, unsigned char *todo);
  * command: its values are records (ss_pool.h) whose field 0 is the index
  * and field 1 the status (< 0: the value failed).  sweep_drive opens (or
  * resumes) the journal OUT.partial, hands the values to do to the threads
- * or MPI ranks (dist_run) -- or to `local` when set and not in an MPI job
+ * or MPI ranks (sweep_dist_run) -- or to `local` when set and not in an MPI job
  * -- appends each finished record to the journal, gives it to `store`,
  * lists the failures and shows progress.  The command then writes its file
  * from what store kept and calls sweep_finish. */
@@ -127,7 +131,7 @@ typedef struct sweep_run {
 	void (*store)(const double *rec, void *data);
 	/* the failure's text for the list and stderr ("V0 = ...: why") */
 	void (*failure)(const double *rec, const char *msg, char *out, size_t len, void *data);
-	/* the values to do on this process, instead of dist_run (may be NULL):
+	/* the values to do on this process, instead of ss_dist_run (may be NULL):
 	 * an exit code; call sweep_record for each finished one */
 	int (*local)(struct sweep_run *run, const unsigned char *todo);
 	/* before the run, after the journal was read (may be NULL) */

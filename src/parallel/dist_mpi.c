@@ -1,8 +1,8 @@
-/* mpi_sweep.c -- dist.h over MPI: the sweep's values handed out by the
+/* dist_mpi.c -- ss_dist.h over MPI: a pool job's items handed out by the
  * master rank on demand to worker threads in every rank (meson -Dmpi=enabled).
  *
  * Only the main thread of each rank calls MPI (MPI_THREAD_FUNNELED); the
- * computing threads are a farm pool (farm.h) that the main thread feeds.
+ * computing threads are a pool (ss_pool.h) that the main thread feeds.
  * The main thread never blocks inside MPI: it posts non-blocking calls and
  * waits on its pool with a short timeout (POLL), because a blocking MPI
  * call spins and would take a core from the computing threads when ranks
@@ -40,7 +40,6 @@
 #include <unistd.h>
 
 #include "stickslip/ss_dist.h"
-#include "opts.h"
 #include "stickslip/stickslip.h"
 
 enum { T_REQ = 1, T_RESULT, T_ERROR, T_BYE, T_WORK = 11, T_STOP, T_END };
@@ -52,6 +51,14 @@ enum { T_REQ = 1, T_RESULT, T_ERROR, T_BYE, T_WORK = 11, T_STOP, T_END };
 static int in_mpi, rank, size = 1;
 static int joined;   /* this rank took part in the handshake of dist_run */
 static char where[MPI_MAX_PROCESSOR_NAME + 64];   /* "rank 1 (host, pid 123)" */
+static const ss_dist_codes *begun;   /* ss_dist_begin's, for ss_dist_end */
+
+static void
+say(char *msg, size_t len, const char *text)
+{
+	if (msg && len)
+		snprintf(msg, len, "%s", text);
+}
 
 static int
 launched(void)
@@ -67,45 +74,45 @@ launched(void)
 }
 
 int
-dist_begin(const char *command)
+ss_dist_begin(const ss_dist_codes *codes, char *msg, size_t len)
 {
-	(void)command;
+	begun = codes;
+	say(msg, len, "");
 	if (!launched()) {
 		const char *st = getenv("SLURM_STEP_NUM_TASKS");
 		if (st && atol(st) > 1) {
-			opts_error("srun started %s tasks that cannot see each other (no PMI in "
-				   "their environment), and each would run the whole sweep: use "
-				   "srun --mpi=pmix (or --mpi=pmi2), or mpirun", st);
-			return EXIT_USAGE;
+			if (msg && len)
+				snprintf(msg, len, "srun started %s tasks that cannot see each other "
+					 "(no PMI in their environment), and each would run the whole "
+					 "sweep: use srun --mpi=pmix (or --mpi=pmi2), or mpirun", st);
+			return codes->usage;
 		}
-		return EXIT_OK;
+		return SS_SUCCESS;
 	}
 	int provided = 0;
 	if (MPI_Init_thread(NULL, NULL, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) {
-		opts_error("cannot start MPI");
-		return EXIT_USAGE;
+		say(msg, len, "cannot start MPI");
+		return codes->usage;
 	}
 	in_mpi = 1;
 	MPI_Comm_rank(MPI_COMM_WORLD, &rank);
 	MPI_Comm_size(MPI_COMM_WORLD, &size);
 	char host[MPI_MAX_PROCESSOR_NAME];
-	int len = 0;
-	MPI_Get_processor_name(host, &len);
+	int hlen = 0;
+	MPI_Get_processor_name(host, &hlen);
 	snprintf(where, sizeof where, "rank %d (%s, pid %ld)", rank, host, (long)getpid());
-	if (rank > 0)
-		opts_set_silent(1);
 	if (provided < MPI_THREAD_FUNNELED) {
-		opts_error("the MPI library gives no thread support (MPI_THREAD_FUNNELED), "
-			   "which the worker threads need");
-		return EXIT_USAGE;
+		say(msg, len, "the MPI library gives no thread support (MPI_THREAD_FUNNELED), "
+		    "which the worker threads need");
+		return codes->usage;
 	}
-	return EXIT_OK;
+	return SS_SUCCESS;
 }
 
 static void leave(int code);
 
 int
-dist_end(int code)
+ss_dist_end(int code)
 {
 	if (in_mpi && size > 1 && !joined)
 		leave(code);
@@ -116,25 +123,25 @@ dist_end(int code)
 }
 
 int
-dist_rank(void)
+ss_dist_rank(void)
 {
 	return rank;
 }
 
 int
-dist_size(void)
+ss_dist_size(void)
 {
 	return size;
 }
 
 int
-dist_mpi(void)
+ss_dist_mpi(void)
 {
 	return in_mpi;
 }
 
 const char *
-dist_build(void)
+ss_dist_build(void)
 {
 	static char s[MPI_MAX_LIBRARY_VERSION_STRING + 32];
 	char v[MPI_MAX_LIBRARY_VERSION_STRING];
@@ -221,18 +228,18 @@ send_error(int code, const char *msg)
 }
 
 static int
-worker(const ss_pool_spec *f, uint64_t hash)
+worker(const ss_pool_spec *f, const ss_dist_codes *codes, uint64_t hash)
 {
 	if (hash != fingerprint(f)) {
-		send_error(EXIT_USAGE, "its settings or version differ from rank 0's (another "
+		send_error(codes->usage, "its settings or version differ from rank 0's (another "
 			   "stickslip binary, or other options?): its values would not be the "
 			   "single-process ones");
 	}
 	ss_pool *p = hash == fingerprint(f) ? ss_pool_start(f) : NULL;
-	int failed = hash != fingerprint(f) ? EXIT_USAGE : 0;
+	int failed = hash != fingerprint(f) ? codes->usage : 0;
 	if (!p && !failed) {
-		send_error(EXIT_SOLVER, "cannot start its worker threads");
-		failed = EXIT_SOLVER;
+		send_error(codes->failure, "cannot start its worker threads");
+		failed = codes->failure;
 	}
 	uint64_t ctl = 0, empty = 0;
 	MPI_Request rq;
@@ -274,9 +281,9 @@ worker(const ss_pool_spec *f, uint64_t hash)
 			send_wait(it, sizeof *it + f->rec_len * sizeof(double), 0, T_RESULT);
 			ss_pool_item_free(it);
 		} else if (r == SS_POOL_STOP || (f->stop && f->stop(f->data))) {
-			failed = EXIT_INTERRUPT;
+			failed = codes->interrupt;
 			ss_pool_abandon(p);
-			send_error(EXIT_INTERRUPT, "interrupted (SIGINT or SIGTERM)");
+			send_error(codes->interrupt, "interrupted (SIGINT or SIGTERM)");
 		} else if (r == SS_POOL_FAILED) {
 			failed = ss_pool_error(p, &msg);
 			ss_pool_abandon(p);
@@ -286,11 +293,14 @@ worker(const ss_pool_spec *f, uint64_t hash)
 	}
 	ss_pool_free(p);
 	send_wait(&empty, 0, 0, T_BYE);
-	return failed ? failed : EXIT_OK;
+	return failed ? failed : SS_SUCCESS;
 }
 
 typedef struct {
 	const ss_pool_spec *f;
+	const ss_dist_codes *codes;
+	char *msg;            /* the first failure's message, msg[len] */
+	size_t len;
 	size_t next;          /* next index to consider */
 	size_t remaining;     /* values to do not yet received */
 	int code;             /* first failure, an exit code */
@@ -316,16 +326,18 @@ deliver(master_state *m, const double *rec, const char *msg)
 	m->remaining--;
 	if (r && !m->code)
 		m->code = r;
-	if (r && r != EXIT_INTERRUPT)
+	if (r && r != m->codes->interrupt)
 		m->done_failed = 1;   /* the journal cannot be written */
 }
 
+/* The first failure ends the job; its message is the one returned. */
 static void
 fail(master_state *m, int code, const char *msg)
 {
-	opts_error("%s", msg);
-	if (!m->code)
+	if (!m->code) {
 		m->code = code;
+		say(m->msg, m->len, msg);
+	}
 }
 
 /* One message from a worker, in buf (bytes of it). */
@@ -347,7 +359,7 @@ handle(master_state *m, int src, int tag, const void *buf, int bytes, int ending
 		if ((size_t)bytes != want || !(idx >= 0 && idx < (double)f->n)) {
 			snprintf(text, sizeof text, "rank %d sent a damaged record (%d bytes, value "
 				 "%g of %zu)", src, bytes, idx, f->n);
-			fail(m, EXIT_SOLVER, text);
+			fail(m, m->codes->failure, text);
 			return;
 		}
 		char msg[SS_POOL_MSG];
@@ -365,9 +377,9 @@ handle(master_state *m, int src, int tag, const void *buf, int bytes, int ending
 }
 
 static int
-master(const ss_pool_spec *f)
+master(const ss_pool_spec *f, const ss_dist_codes *codes, char *msg, size_t len)
 {
-	master_state m = { f, 0, 0, 0, 0, 0 };
+	master_state m = { f, codes, msg, len, 0, 0, 0, 0, 0 };
 	for (size_t i = 0; i < f->n; i++)
 		m.remaining += !f->todo || f->todo[i];
 	size_t cap = sizeof(ss_pool_item) + f->rec_len * sizeof(double);
@@ -376,7 +388,7 @@ master(const ss_pool_spec *f)
 	void *buf = malloc(cap);
 	ss_pool *p = buf ? ss_pool_start(f) : NULL;
 	if (!p)
-		fail(&m, EXIT_SOLVER, "rank 0 cannot start its worker threads");
+		fail(&m, codes->failure, "rank 0 cannot start its worker threads");
 	MPI_Request rq = MPI_REQUEST_NULL;
 	if (buf)
 		MPI_Irecv(buf, (int)cap, MPI_BYTE, MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &rq);
@@ -402,22 +414,22 @@ master(const ss_pool_spec *f)
 			continue;
 		}
 		ss_pool_item *it = NULL;
-		const char *msg = "";
+		const char *why = "";
 		int r = ss_pool_next(p, POLL, &it);
 		if (r == SS_POOL_GOT) {
 			deliver(&m, it->rec, it->msg);
 			ss_pool_item_free(it);
 		} else if (r == SS_POOL_STOP)
-			m.code = EXIT_INTERRUPT;
+			m.code = codes->interrupt;
 		else if (r == SS_POOL_FAILED) {
-			int e = ss_pool_error(p, &msg);
+			int e = ss_pool_error(p, &why);
 			char text[2 * SS_POOL_MSG];
-			snprintf(text, sizeof text, "%s: %s", where, msg);
+			snprintf(text, sizeof text, "%s: %s", where, why);
 			fail(&m, e, text);
 		} else if (r == SS_POOL_IDLE)
 			nap(POLL);
 		if (!m.code && f->stop && f->stop(f->data))
-			m.code = EXIT_INTERRUPT;
+			m.code = codes->interrupt;
 	}
 	/* the end, whatever brought it: stop everyone, keep what comes in */
 	if (p) {
@@ -454,8 +466,10 @@ master(const ss_pool_spec *f)
 	ss_pool_free(p);
 	free(buf);
 	if (!m.code && m.remaining > 0) {
-		opts_error("the sweep ended with %zu values not received", m.remaining);
-		m.code = EXIT_SOLVER;
+		char text[128];
+		snprintf(text, sizeof text, "the sweep ended with %zu values not received",
+			 m.remaining);
+		fail(&m, codes->failure, text);
 	}
 	return m.code;
 }
@@ -473,7 +487,7 @@ leave(int code)
 	char msg[128];
 	snprintf(msg, sizeof msg, "stopped before the sweep began (exit status %d; its "
 		 "messages are silenced: rerun without mpirun to see them)", code);
-	send_error(code ? code : EXIT_SOLVER, msg);
+	send_error(code ? code : begun ? begun->failure : 1, msg);
 	uint64_t ctl;
 	MPI_Status st;
 	MPI_Request rq;
@@ -486,15 +500,26 @@ leave(int code)
 	send_wait(&ctl, 0, 0, T_BYE);
 }
 
-int
-dist_run(const ss_pool_spec *f)
+/* Not in an MPI job: the pool's own ends as the caller's codes. */
+static int
+local_run(const ss_pool_spec *f, const ss_dist_codes *codes, char *msg, size_t len)
 {
+	int r = ss_pool_run(f, msg, len);
+	if (r == SS_POOL_STOPPED)
+		return codes->interrupt;
+	return r < 0 ? codes->failure : r;
+}
+
+int
+ss_dist_run(const ss_pool_spec *f, const ss_dist_codes *codes, char *msg, size_t len)
+{
+	say(msg, len, "");
 	if (!in_mpi || size == 1)
-		return farm_run(f);
+		return local_run(f, codes, msg, len);
 	uint64_t b[2] = { 1, rank == 0 ? fingerprint(f) : 0 };
 	handshake(b);
 	joined = 1;
 	if (rank > 0)
-		return b[0] ? worker(f, b[1]) : EXIT_OK;
-	return master(f);
+		return b[0] ? worker(f, codes, b[1]) : SS_SUCCESS;
+	return master(f, codes, msg, len);
 }

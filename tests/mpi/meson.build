@@ -1,21 +1,16 @@
-# How sweeps spread their values (issue 6): the worker threads of one
-# process (src/parallel/farm.c) always; with -Dmpi=enabled the MPI hand-out
-# (src/parallel/mpi_sweep.c) under `mpirun -n 2`, one test per mode of
-# test_mpi_farm.c (what each catches is in its opening comment).  The
-# sources come from src/parallel.
-cli = meson.project_source_root() / 'src' / 'cli'
-par = meson.project_source_root() / 'src' / 'parallel'
-cli_inc = include_directories('../../src/cli', '../../src/parallel')
-
-test('test_farm', executable('test_farm', 'test_farm.c', par / 'farm.c', cli / 'opts.c',
-    include_directories: cli_inc, dependencies: [stickslip_dep, dependency('threads')]),
+# How sweeps spread their values (issue 6): the library's worker threads
+# (src/parallel/pool.c, ss_pool.h) always; with -Dmpi=enabled the library's
+# MPI hand-out (src/parallel/dist_mpi.c, ss_dist.h) under `mpirun -n 2`, one
+# test per mode of test_mpi_farm.c (what each catches is in its opening
+# comment).  Through the public API only.
+test('test_farm', executable('test_farm', 'test_farm.c',
+    dependencies: [stickslip_dep, dependency('threads')]),
   suite: 'mpi', timeout: 60)
 
 if mpi.found()
   mpirun = find_program('mpirun', 'mpiexec', required: false)
-  test_mpi_farm = executable('test_mpi_farm', 'test_mpi_farm.c', par / 'farm.c',
-    cli / 'opts.c', par / 'dist_mpi.c',
-    include_directories: cli_inc, dependencies: [stickslip_dep, mpi, dependency('threads')])
+  test_mpi_farm = executable('test_mpi_farm', 'test_mpi_farm.c',
+    dependencies: [stickslip_dep, dependency('threads')])
   if mpirun.found()
     # Open MPI refuses root without these; --oversubscribe: 2 ranks on what
     # may be fewer free cores (the ranks poll without spinning).  Under

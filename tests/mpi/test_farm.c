@@ -1,5 +1,5 @@
 /* test_farm.c -- the worker threads of a sweep (src/parallel/pool.c, through
- * farm_run, src/parallel/farm.c).
+ * ss_pool_run, src/parallel/farm.c).
  *
  * Values with a synthetic, deterministic record (rec[1] = i^2 + 0.5) and
  * costs that differ (0-4 ms of sleep, in 1 ms polls), so that completion
@@ -12,7 +12,7 @@
  *  3. a compute failure stops the sweep with its exit code within a few
  *     poll intervals, not after the remaining values: a failing sweep that
  *     runs on (or hangs);
- *  4. the stop hook (SIGINT/SIGTERM) gives EXIT_INTERRUPT promptly;
+ *  4. the stop hook (SIGINT/SIGTERM) gives SS_POOL_STOPPED promptly;
  *  5. done's non-zero return stops the sweep and done is not called again:
  *     records written after the journal failed.
  * Times are sleeps, not CPU, so a loaded machine stretches them little; the
@@ -22,8 +22,11 @@
 #include <unistd.h>
 
 #include "../c/check.h"
-#include "farm.h"
-#include "opts.h"
+#include "stickslip/ss_pool.h"
+
+/* The owner's codes, as the program's exit codes: compute's failure and
+ * done's, passed through by the pool. */
+enum { CODE_SOLVER = 3, CODE_OUTPUT = 4 };
 
 typedef struct {
 	size_t n;
@@ -56,7 +59,7 @@ compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *pd, void *
 	}
 	if ((long)i == c->fail_at) {
 		snprintf(msg, SS_POOL_MSG, "value %zu: injected failure", i);
-		return EXIT_SOLVER;
+		return CODE_SOLVER;
 	}
 	rec[0] = (double)i;
 	rec[1] = (double)i * (double)i + 0.5;
@@ -76,7 +79,7 @@ done(const double *rec, const char *msg, void *data)
 		c->count[i]++;
 	__atomic_store_n(&c->delivered, c->delivered + 1, __ATOMIC_RELAXED);   /* stop() reads it */
 	if (c->done_fail_at && c->delivered == c->done_fail_at)
-		return EXIT_OUTPUT;
+		return CODE_OUTPUT;
 	return 0;
 }
 
@@ -85,6 +88,13 @@ stop(void *data)
 {
 	tctx *c = data;
 	return c->stop_after && __atomic_load_n(&c->delivered, __ATOMIC_RELAXED) >= c->stop_after;
+}
+
+static int
+run_pool(const ss_pool_spec *f)
+{
+	char msg[SS_POOL_MSG];
+	return ss_pool_run(f, msg, sizeof msg);
 }
 
 static ss_pool_spec
@@ -97,7 +107,6 @@ spec(tctx *c, int threads, const unsigned char *todo)
 int
 main(void)
 {
-	opts_set_command("test_farm");
 	enum { N = 200 };
 	int count[N];
 	for (int t = 0; t < 3; t++) {   /* 1. */
@@ -105,8 +114,8 @@ main(void)
 		memset(count, 0, sizeof count);
 		tctx c = { N, count, 0, 0, -1, 0, 0, 0 };
 		ss_pool_spec f = spec(&c, threads, NULL);
-		int r = farm_run(&f);
-		CHECK(r == EXIT_OK, "%d threads: farm_run returned %d", threads, r);
+		int r = run_pool(&f);
+		CHECK(r == SS_SUCCESS, "%d threads: ss_pool_run returned %d", threads, r);
 		CHECK(c.bad_record == 0, "%d threads: %d records of another value", threads,
 		      c.bad_record);
 		for (int i = 0; i < N; i++)
@@ -120,7 +129,7 @@ main(void)
 		memset(count, 0, sizeof count);
 		tctx c = { N, count, 0, 0, -1, 0, 0, 0 };
 		ss_pool_spec f = spec(&c, 4, todo);
-		CHECK(farm_run(&f) == EXIT_OK, "todo mask: farm_run failed");
+		CHECK(run_pool(&f) == SS_SUCCESS, "todo mask: ss_pool_run failed");
 		for (int i = 0; i < N; i++)
 			CHECK(count[i] == todo[i], "todo mask: value %d delivered %d times, todo %d", i,
 			      count[i], todo[i]);
@@ -130,10 +139,10 @@ main(void)
 		tctx c = { 100, count, 0, 0, 5, 0, 0, 50 };
 		ss_pool_spec f = spec(&c, 4, NULL);
 		double t0 = wall();
-		int r = farm_run(&f);
+		int r = run_pool(&f);
 		double el = wall() - t0;
-		CHECK(r == EXIT_SOLVER, "failure: farm_run returned %d, want %d", r, EXIT_SOLVER);
-		CHECK(el < 0.6, "failure: farm_run took %.3f s, want < 0.6 (it ran on)", el);
+		CHECK(r == CODE_SOLVER, "failure: ss_pool_run returned %d, want %d", r, CODE_SOLVER);
+		CHECK(el < 0.6, "failure: ss_pool_run took %.3f s, want < 0.6 (it ran on)", el);
 		CHECK(c.delivered < 20, "failure: %zu values delivered after a failure at the 6th",
 		      c.delivered);
 	}
@@ -142,17 +151,19 @@ main(void)
 		tctx c = { 100, count, 0, 0, -1, 10, 0, 50 };
 		ss_pool_spec f = spec(&c, 4, NULL);
 		double t0 = wall();
-		int r = farm_run(&f);
+		int r = run_pool(&f);
 		double el = wall() - t0;
-		CHECK(r == EXIT_INTERRUPT, "stop: farm_run returned %d, want %d", r, EXIT_INTERRUPT);
-		CHECK(el < 0.9, "stop: farm_run took %.3f s, want < 0.9", el);
+		CHECK(r == SS_POOL_STOPPED, "stop: ss_pool_run returned %d, want %d", r,
+		      SS_POOL_STOPPED);
+		CHECK(el < 0.9, "stop: ss_pool_run took %.3f s, want < 0.9", el);
 	}
 	{   /* 5. */
 		memset(count, 0, sizeof count);
 		tctx c = { N, count, 0, 0, -1, 0, 3, 0 };
 		ss_pool_spec f = spec(&c, 4, NULL);
-		int r = farm_run(&f);
-		CHECK(r == EXIT_OUTPUT, "done failing: farm_run returned %d, want %d", r, EXIT_OUTPUT);
+		int r = run_pool(&f);
+		CHECK(r == CODE_OUTPUT, "done failing: ss_pool_run returned %d, want %d", r,
+		      CODE_OUTPUT);
 		CHECK(c.delivered == 3, "done failing: done called %zu times, want 3", c.delivered);
 	}
 	return check_done("test_farm");
