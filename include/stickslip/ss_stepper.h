@@ -76,7 +76,21 @@ typedef struct {
 	long max_steps;    /* steps allowed per advance call (adaptive types);
 			      default 1e7 */
 	double h_max;      /* largest step (adaptive types); 0 = unlimited */
+	/* May be NULL (the default).  The adaptive one-step types (dopri5,
+	 * rodas4, expo4, expo5, dopri5-exp and GSL's pairs) call it every
+	 * SS_STOP_POLL_STEPS steps inside one advance call; a non-zero return
+	 * ends the call with that value, t and y at the last accepted step (as
+	 * on any failure).  How a caller stops a single advance that takes
+	 * millions of tiny steps (a Ctrl-C in a program); the analyses pass the
+	 * value on, as they do their progress functions'. */
+	int (*stop)(void *data);
+	void *stop_data;
 } ss_stepper_config;
+
+/* Steps between two calls of ss_stepper_config.stop: 256 steps of an
+ * explicit pair on eq. (7) cost ~0.1 ms here, so a stop is seen within a
+ * millisecond and the check costs nothing measurable. */
+#define SS_STOP_POLL_STEPS 256
 
 typedef struct {
 	long steps;           /* accepted steps */

@@ -73,11 +73,11 @@ COMMON_USAGE_PAPER_METHOD
 "                    paper's 0.5 with --paper-method)\n"
 "  --ortho O         cgs (default, the paper's Gram-Schmidt), mgs, householder\n"
 "  --exponents K     the K leading exponents, 1..8 (default 8)\n"
-"  --last L          trace (default with all 8 exponents, else qr: lambda_8 =\n"
-"                    <tr J> - sum of the others; 7\n"
-"                    vectors, and dt-ortho no longer limited by lambda_8's\n"
-"                    contraction) or qr (lambda_8 from the 8th tangent vector,\n"
-"                    the paper's; with --paper-method)\n"
+"  --last L          trace or qr (default trace when all 8 exponents are\n"
+"                    asked, else qr).  trace: lambda_8 = <tr J> - the sum of\n"
+"                    the others, from 7 vectors, and dt-ortho no longer\n"
+"                    limited by lambda_8's contraction; qr: lambda_8 from the\n"
+"                    8th tangent vector (the paper's; with --paper-method)\n"
 "  --precision P     double (default) or single: store the tangent vectors in\n"
 "                    float at each re-orthonormalisation (an emulation, to\n"
 "                    show what a single-precision program reports)\n"
@@ -552,6 +552,16 @@ orbit_progress(double t, double t_end, long candidates, void *data)
 	return 0;
 }
 
+/* The steppers' stop (ss_stepper_config.stop): a single advance of the
+ * search can take millions of tiny steps (an absurd --v0), far more than
+ * the time between two calls of orbit_progress. */
+static int
+orbit_stop(void *data)
+{
+	(void)data;
+	return run_interrupted() ? EXIT_INTERRUPT : 0;
+}
+
 int
 lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu)
 {
@@ -561,6 +571,7 @@ lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu)
 	ss_stepper_config sc, oc;
 	ss_orbit_spec sp;
 	lyap_orbit_settings(job, &sp, &sc, &oc);
+	sc.stop = oc.stop = orbit_stop;
 	progress_ctx pc = { job, run_wall_seconds(), 0 };
 	sp.progress = orbit_progress;
 	sp.progress_data = &pc;

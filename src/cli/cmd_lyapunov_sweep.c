@@ -91,8 +91,9 @@ COMMON_USAGE_PAPER_METHOD
 "  --dt-ortho D      re-orthonormalisation interval, > 0 (default 10)\n"
 "  --ortho O         cgs (default), mgs, householder\n"
 "  --exponents K     the K leading exponents, 1..8 (default 8)\n"
-"  --last L          trace (default with all 8 exponents, else qr: lambda_8 by\n"
-"                    the sum rule, 7 vectors) or qr\n"
+"  --last L          trace or qr (default trace when all 8 exponents are\n"
+"                    asked, else qr; trace: lambda_8 by the sum rule, 7\n"
+"                    vectors)\n"
 "  --blocks B        batches for the standard errors (default\n"
 "                    min(32, T/dt-ortho))\n"
 "  --z Z             error-bar multiplier of the classification (default 3)\n";

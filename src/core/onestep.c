@@ -13,13 +13,16 @@
 
 void
 ss_onestep_init(ss_onestep *os, const ss_onestep_ops *ops, void *ctx, size_t dim,
-		long max_steps, double **y, double **ynext, double *out, double *ev_y)
+		const ss_stepper_config *cfg, double **y, double **ynext, double *out,
+		double *ev_y)
 {
 	memset(os, 0, sizeof *os);
 	os->ops = ops;
 	os->ctx = ctx;
 	os->dim = dim;
-	os->max_steps = max_steps;
+	os->max_steps = cfg->max_steps;
+	os->stop = cfg->stop;
+	os->stop_data = cfg->stop_data;
 	os->y = y;
 	os->ynext = ynext;
 	os->out = out;
@@ -82,6 +85,11 @@ ss_onestep_advance(ss_onestep *os, double t_out, double *t, double y[], char *re
 	int st;
 	for (;;) {
 		if (!os->have_next) {
+			if (os->stop && taken > 0 && taken % SS_STOP_POLL_STEPS == 0
+			    && (st = os->stop(os->stop_data)) != 0) {
+				ss_msg(reason, len, "stopped by the caller at t = %.17g", os->t_n);
+				goto fail;
+			}
 			if (taken++ >= os->max_steps) {
 				ss_msg(reason, len, "max_steps = %ld steps taken before t_out = %.17g",
 				       os->max_steps, t_out);

@@ -101,6 +101,8 @@ typedef struct {
 	void *ctx;               /* the stepper's state, passed to ops */
 	size_t dim;
 	long max_steps;          /* steps allowed per advance call */
+	int (*stop)(void *data);   /* ss_stepper_config.stop, may be NULL */
+	void *stop_data;
 	double **y, **ynext;     /* where the stepper keeps y_n and the pending step */
 	double *out, *ev_y;      /* scratch, dim each */
 	/* the loop's state */
@@ -115,7 +117,8 @@ typedef struct {
 } ss_onestep;
 
 void ss_onestep_init(ss_onestep *os, const ss_onestep_ops *ops, void *ctx, size_t dim,
-		     long max_steps, double **y, double **ynext, double *out, double *ev_y);
+		     const ss_stepper_config *cfg, double **y, double **ynext, double *out,
+		     double *ev_y);
 /* After the stepper has put y0 into *y. */
 void ss_onestep_reset(ss_onestep *os, double t0);
 void ss_onestep_set_event(ss_onestep *os, ss_event_fn g, int direction, void *data);

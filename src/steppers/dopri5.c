@@ -99,7 +99,7 @@ dp5_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_confi
 			 &s->w.k5, &s->w.k6, &s->w.tmp, &s->out, &s->ev_y };
 	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
 		*v[i] = s->b.mem + i * n;
-	ss_onestep_init(&s->b.os, &dp5_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
+	ss_onestep_init(&s->b.os, &dp5_ops, s, n, cfg, &s->y, &s->ynext, s->out,
 			s->ev_y);
 	return s;
 }

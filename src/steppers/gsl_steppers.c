@@ -99,7 +99,7 @@ gsl_alloc_common(const ss_stepper_type *type, const gsl_odeiv2_step_type *T,
 	s->yerr = mem + 2 * sys->dim;
 	s->out = mem + 3 * sys->dim;
 	s->ev_y = mem + 4 * sys->dim;
-	ss_onestep_init(&s->os, &gsl_ops, s, sys->dim, cfg->max_steps, &s->y, &s->ynext, s->out,
+	ss_onestep_init(&s->os, &gsl_ops, s, sys->dim, cfg, &s->y, &s->ynext, s->out,
 			s->ev_y);
 	s->gsys.function = rhs_wrap;
 	s->gsys.jacobian = NULL;

@@ -133,7 +133,7 @@ ros_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_confi
 			   &s->ft };
 	for (size_t i = 0; i < sizeof vec / sizeof vec[0]; i++)
 		*vec[i] = v + i * n;
-	ss_onestep_init(&s->b.os, &ros_ops, s, n, cfg->max_steps, &s->y, &s->ynext, s->out,
+	ss_onestep_init(&s->b.os, &ros_ops, s, n, cfg, &s->y, &s->ynext, s->out,
 			s->ev_y);
 	return s;
 }

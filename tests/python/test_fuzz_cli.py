@@ -78,7 +78,7 @@ BASE = {
     "section": ["--skip", "2", "--keep", "3", "--max-time", "200", "-q", "-o", OUT],
     "bifurcation": ["--n", "2", "--skip", "2", "--keep", "3", "--max-time", "200",
                     "--threads", "1", "-q", "-o", OUT],
-    "lyapunov": ["--t-transient", "10", "--t-total", "10", "--dt-ortho", "0.5", "-q",
+    "lyapunov": ["--t-transient", "10", "--t-total", "20", "--dt-ortho", "0.5", "-q",
                  "-o", OUT],
     "fixed-point": ["-o", OUT],
     "lyapunov-sweep": ["--n", "2", "--t-transient", "10", "--t-total", "20", "--dt-ortho",
@@ -114,6 +114,7 @@ KINDS = {
     "--to": "num", "--from2": "num", "--to2": "num", "--n2": "int1",
     "--scale": ("choice", ["quick", "paper"]), "--out": "dir", "--no-plots": "flag",
     "--python": "path", "-o": "path", "--output": "path", "-q": "flag", "--quiet": "flag",
+    "--paper-method": "flag", "--values2": "values",
 }
 # Valid values that keep a run short, per option (any command).
 VALID = {
