@@ -1,5 +1,11 @@
 /* fixedpoint.c -- equilibria by GSL's hybridsj and the eigenvalues of the
- * Jacobian there by gsl_eigen_nonsymm (ss_fixedpoint.h). */
+ * Jacobian there by gsl_eigen_nonsymm (ss_fixedpoint.h).
+ *
+ * GSL's error handler is the host's and is never set here (gsl_steppers.c
+ * says why): hybridsj returns its failures (GSL_ENOPROG, GSL_ENOPROGJ, the
+ * function's status) as codes, gsl_multiroot_test_residual calls GSL_ERROR
+ * only for tol_f < 0 (refused above it), gsl_eigen_nonsymm only for sizes
+ * that do not match (they do by construction). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -102,7 +108,6 @@ ss_fixed_point_solve(const ss_system *sys, double t, double y[], const ss_fp_con
 		gsl_multiroot_fdfsolver_hybridsj, n);
 	int st = SS_SUCCESS;
 	long it = 0;
-	gsl_error_handler_t *old = gsl_set_error_handler_off();
 	if (!c.jbuf || !x || !fbuf || !s) {
 		st = SS_ENOMEM;
 		ss_msg(msg, len, "fixed point: out of memory");
@@ -136,7 +141,6 @@ ss_fixed_point_solve(const ss_system *sys, double t, double y[], const ss_fp_con
 		       : gsl_strerror(g));
 	}
 out:
-	gsl_set_error_handler(old);
 	if (iterations)
 		*iterations = it;
 	gsl_multiroot_fdfsolver_free(s);
@@ -173,7 +177,6 @@ ss_jacobian_eigenvalues(const ss_system *sys, double t, const double y[], double
 	gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc(n);
 	eig_pair *pairs = malloc(n * sizeof *pairs);
 	int st = SS_SUCCESS;
-	gsl_error_handler_t *old = gsl_set_error_handler_off();
 	if (!J || !ev || !w || !pairs) {
 		st = SS_ENOMEM;
 		ss_msg(msg, len, "eigenvalues: out of memory");
@@ -202,7 +205,6 @@ ss_jacobian_eigenvalues(const ss_system *sys, double t, const double y[], double
 		im[i] = pairs[i].im;
 	}
 out:
-	gsl_set_error_handler(old);
 	gsl_matrix_free(J);
 	gsl_vector_complex_free(ev);
 	gsl_eigen_nonsymm_free(w);

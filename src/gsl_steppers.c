@@ -19,6 +19,23 @@
  * eigenvalue -mu0 N / eps (|lambda| up to ~200 when N is large) bounds the
  * step by stability, h |lambda| <~ 3-5, which the error control finds by
  * itself (more steps, not wrong answers).
+ *
+ * GSL's error handler is the host's: this file never sets it (STYLE.md, "a
+ * library leaves the process as it found it"; gsl_set_error_handler is one
+ * process-wide pointer, not thread-safe).  Every failure is read from a
+ * return code instead, and the calls made here reach GSL_ERROR (which calls
+ * the handler, by default abort()) only on inputs that never get here:
+ *   driver_alloc_standard_new  sys->dim == 0, hstart == 0, epsabs or
+ *                              epsrel < 0: ss_stepper_alloc refuses dim 0,
+ *                              ss_check_adaptive wants h, atol, rtol > 0;
+ *   evolve_apply               h and t1 - t of opposite signs: the target is
+ *                              always ahead and h stays > 0 (the control
+ *                              only scales it by factors in [0.2, 5]);
+ *   step_apply (rkck, rk8pd,   none: the rhs status is returned as it is.
+ *   rkf45), control hadjust
+ * The one exception is an allocation failure inside GSL (GSL_ENOMEM), which
+ * GSL reports through the handler the host has installed, as it does for
+ * the host's own GSL calls.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -82,7 +99,6 @@ static void *
 gsl_alloc_common(const ss_stepper_type *type, const gsl_odeiv2_step_type *T,
 		 const ss_system *sys, const ss_stepper_config *cfg, char *msg, size_t len)
 {
-	gsl_set_error_handler_off();   /* statuses, never abort() */
 	gsl_state *s = calloc(1, sizeof *s);
 	double *mem = calloc(5 * sys->dim, sizeof(double));
 	if (!s || !mem) {

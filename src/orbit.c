@@ -562,8 +562,11 @@ newton(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp, double *x, lo
 			gsl_vector_set(b, ii, x[i] - p[i]);
 			ii++;
 		}
+		/* A zero pivot is tested before LU_solve, which would report it
+		 * through GSL_ERROR, i.e. the host's GSL handler (by default
+		 * abort()); sgndet is 0 exactly when a pivot is 0. */
 		int sg;
-		if (gsl_linalg_LU_decomp(A, perm, &sg) != 0
+		if (gsl_linalg_LU_decomp(A, perm, &sg) != 0 || gsl_linalg_LU_sgndet(A, sg) == 0
 		    || gsl_linalg_LU_solve(A, perm, b, dx) != 0) {
 			ss_msg(msg, len, "orbit: a multiplier is 1 (singular Newton matrix)");
 			st = SS_ESOLVER;

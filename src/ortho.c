@@ -114,11 +114,12 @@ householder(size_t n, size_t k, double *V, double logr[])
 	for (size_t c = 0; c < k; c++)
 		for (size_t i = 0; i < n; i++)
 			gsl_matrix_set(A, i, c, V[c * n + i]);
-	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	/* GSL_ERROR in these two only on mismatched sizes, which the
+	 * allocations above rule out: the host's GSL handler is left alone
+	 * (gsl_steppers.c says why). */
 	int g = gsl_linalg_QR_decomp(A, tau);
 	if (g == GSL_SUCCESS)
 		g = gsl_linalg_QR_unpack(A, tau, Q, R);
-	gsl_set_error_handler(old);
 	if (g != GSL_SUCCESS) {
 		st = SS_ENONFINITE;
 		goto out;

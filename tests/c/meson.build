@@ -56,3 +56,12 @@ test('test_journal', executable('test_journal', 'test_journal.c', '../../src/cli
     dependencies: [stickslip_dep, libm],
     build_by_default: true),
   suite: 'c', timeout: 30)
+
+# The process state the library must leave alone (STYLE.md): the host's GSL
+# error handler, SIGINT's disposition and the locale, after every stepper
+# type, the fixed point and the Lyapunov runs, also from two threads at
+# once.  GSL directly: the test sets and reads the handler itself.
+test('test_process_state', executable('test_process_state', 'test_process_state.c',
+    dependencies: [stickslip_dep, gsl, dependency('threads'), libm],
+    build_by_default: true),
+  suite: 'c', timeout: 60)
