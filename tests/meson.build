@@ -3,5 +3,6 @@ subdir('c')
 subdir('lyap')
 subdir('mpi')
 subdir('python')
-test('example_api', executable('example_api', 'example_api.c', dependencies: stickslip_dep),
+test('example_api', executable('example_api', '../examples/api.c', dependencies: stickslip_dep),
   suite: 'c')
+subdir('install')

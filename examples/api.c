@@ -1,5 +1,11 @@
-/* example_api.c -- the C API example of the README, compiled and run as a
- * test so that the README cannot drift from the library.
+/* api.c -- the C API example of the README, compiled and run as a test so
+ * that the README cannot drift from the library: once in the build tree
+ * (tests/meson.build, 'example_api') and once as an outside program would
+ * be, against an installed copy through pkg-config alone
+ * (tests/install/test_install.sh):
+ *   cc api.c $(pkg-config --cflags --libs stickslip)
+ * It lives outside tests/ and include/ so that nothing of the source tree
+ * is on its include path but what the flags say.
  *
  * Integrates eq. (7) at V0 = 0.05 with CVODE to tau = 2000 and checks what
  * Fig. 4 shows there: the body has settled into steady sliding on the belt,
