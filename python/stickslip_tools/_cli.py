@@ -1,16 +1,19 @@
 """What the `python -m stickslip_tools.<module>` entry points share: the
 argument parser of the plot modules (FILE.h5, -o, --title, --classify,
---version), reading a section or bifurcation file with the message on
-failure, the refusal to overwrite the input, writing a figure with the
-message and exit status on failure, and the `__main__` wrapper.
+--dpi, --size, --version), reading a section or bifurcation file with the
+message on failure, the refusals of an output that would overwrite the
+input or whose extension names no format we write, writing a figure in the
+format its name asks for with the message and exit status on failure, and
+the `__main__` wrapper.
 
-Imports neither matplotlib nor h5py: plotting.save_png and sectionio are
-imported when used, so --help and usage errors stay quick.
+Imports neither matplotlib nor h5py: plotting and sectionio are imported
+when used, so --help and usage errors stay quick.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 from pathlib import Path
@@ -26,16 +29,46 @@ def h5_parser(prog: str, description: str, file_help: str,
     options and ends with add_common()."""
     ap = argparse.ArgumentParser(prog=prog, description=description, epilog=EPILOG)
     ap.add_argument("file", metavar="FILE.h5", help=file_help)
-    ap.add_argument("-o", "--output", metavar="OUT.png", help=output_help)
+    ap.add_argument("-o", "--output", metavar="OUT.png", help=output_help
+                    + "; the extension says the format: " + ", ".join(FORMATS))
     return ap
+
+
+# The output formats by extension: plotting.FORMATS, repeated here so that a
+# refusal needs no matplotlib (test_plot_outputs checks that they agree).
+FORMATS = (".png", ".pdf", ".svg")
+
+
+def _positive(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        v = math.nan
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"{text!r}: need a finite number > 0")
+    return v
+
+
+def _size(text: str) -> tuple:
+    parts = text.split(",")
+    if len(parts) != 2:
+        raise argparse.ArgumentTypeError(f"{text!r}: need W,H in inches, e.g. 8,6")
+    return tuple(_positive(p.strip()) for p in parts)
 
 
 def add_common(ap: argparse.ArgumentParser, title_help: str,
                classify_help: str | None = None) -> argparse.ArgumentParser:
-    """--title, --classify (when classify_help is given) and --version, in that order."""
+    """--title, --classify (when classify_help is given), --dpi, --size and
+    --version, in that order."""
     ap.add_argument("--title", help=title_help)
     if classify_help is not None:
         ap.add_argument("--classify", action="store_true", help=classify_help)
+    ap.add_argument("--dpi", type=_positive, metavar="N",
+                    help="resolution in dots per inch of a PNG (of the images embedded "
+                         "in a PDF or SVG; default: the figure's own, 100 or 110)")
+    ap.add_argument("--size", type=_size, metavar="W,H",
+                    help="the figure's width and height in inches (default: the "
+                         "figure's own, fitted to its panels)")
     ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     return ap
 
@@ -65,13 +98,32 @@ def overwrites_input(prog: str, src: Path, out: Path, targets=None) -> bool:
     return False
 
 
-def write_figure(prog: str, fig, target) -> int:
-    """Write fig as PNG to target (whole or not at all) and print target:
-    EXIT_OK; on an OSError the message on stderr and EXIT_OUTPUT."""
-    from .plotting import save_png
+def unknown_format(prog: str, targets) -> bool:
+    """True, with the message on stderr, when a target's extension is not
+    one we write (FORMATS): checked before anything is drawn."""
+    for t in targets:
+        if Path(t).suffix.lower() not in FORMATS:
+            what = f"extension {Path(t).suffix!r}" if Path(t).suffix else "no extension"
+            print(f"{prog}: {t}: {what}: the figure format comes from the extension, "
+                  f"one of {', '.join(FORMATS)}", file=sys.stderr)
+            return True
+    return False
+
+
+def output_refused(prog: str, src: Path, out: Path, targets=None) -> bool:
+    """unknown_format or overwrites_input: True when out is refused."""
+    return unknown_format(prog, targets or [out]) or overwrites_input(prog, src, out, targets)
+
+
+def write_figure(prog: str, fig, target, dpi: float | None = None,
+                 size: tuple | None = None) -> int:
+    """Write fig to target in the format its extension names (whole or not at
+    all), at dpi and size (inches) when given, and print target: EXIT_OK; on
+    an OSError the message on stderr and EXIT_OUTPUT."""
+    from .plotting import save_figure
 
     try:
-        save_png(fig, target)
+        save_figure(fig, target, dpi=dpi, size=size)
     except OSError as e:
         print(f"{prog}: {target}: cannot write ({e.strerror or e})", file=sys.stderr)
         return EXIT_OUTPUT

@@ -70,8 +70,8 @@ def bifurcation_figure(sf, variables=("X1", "V2"), title: str = "") -> Figure:
             ax.plot([lo, hi], [lo, hi], "--", lw=0.6, color="0.55",
                     label="V\u2082 = V\u2080 (stick)")
         top = ax.get_xaxis_transform()
-        if short:
-            ax.plot([s.v0 for s in short], [0.985] * len(short), "v", ms=4, color="C1",
+        if short:   # its own colour: C1 is the open circles' above
+            ax.plot([s.v0 for s in short], [0.985] * len(short), "v", ms=4, color="C4",
                     transform=top, clip_on=False, label="short (max_time first)")
         if failed:
             ax.plot([s.v0 for s in failed], [0.985] * len(failed), "x", ms=5, color="C3",

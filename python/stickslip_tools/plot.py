@@ -3,13 +3,15 @@
 Phase portraits (X1, V1), (Y1, Z1), (phi, omega), (X2, V2) of one trajectory
 file from `stickslip trajectory`.  A file of `stickslip section` or
 `stickslip bifurcation` is handed to plot_section or plot_bifurcation (with
--o, --title and --classify; --window does not apply).  Without -o the figure goes next to the
-file: FILE.png, or FILE_<T0>_<T1>.png with --window.  --classify also prints
+-o, --title, --classify, --dpi and --size; --window does not apply).
+Without -o the figure goes next to the file: FILE.png, or FILE_<T0>_<T1>.png with --window.  --classify also prints
 the class of the motion in the window (see classify.py) and its numbers.
 
 Exit status: 0 success, 2 bad usage or input (the message names the file), 4
-the output could not be written.  The PNG is written to a temporary name and
-renamed, so it is never half-written.
+the output could not be written.  The figure is written to a temporary name
+and renamed, so it is never half-written.  The format is the output's extension:
+.png, .pdf or .svg (another is refused, exit 2, before anything is drawn);
+--dpi N sets a PNG's resolution, --size W,H the figure's size in inches.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ import sys
 from pathlib import Path
 
 from . import EXIT_USAGE
-from ._cli import add_common, h5_parser, overwrites_input, run_main, write_figure
+from ._cli import add_common, h5_parser, output_refused, run_main, write_figure
 from .classify import classify_motion
 from .plotting import phase_portraits
 from .scenes import fmt, fmt_time
@@ -59,7 +61,9 @@ def main(argv=None) -> int:
         from . import plot_bifurcation, plot_section
         forward = [str(src)] + (["-o", args.output] if args.output else []) \
             + (["--title", args.title] if args.title else []) \
-            + (["--classify"] if args.classify else [])
+            + (["--classify"] if args.classify else []) \
+            + (["--dpi", repr(args.dpi)] if args.dpi else []) \
+            + (["--size", f"{args.size[0]!r},{args.size[1]!r}"] if args.size else [])
         return (plot_section if kind == "section" else plot_bifurcation).main(forward)
     try:
         tf = TrajectoryFile(src)
@@ -74,7 +78,7 @@ def main(argv=None) -> int:
         out = src.with_name(f"{src.stem}_{fmt_time(args.window[0])}_{fmt_time(args.window[1])}.png")
     else:
         out = src.with_suffix(".png")
-    if overwrites_input(PROG, src, out):
+    if output_refused(PROG, src, out):
         return EXIT_USAGE
     title = args.title or (f"V\u2080 = {fmt(tf.attrs.get('v0'), 6)},   "
                            f"\u03c4 \u2208 [{fmt_time(t0)}, {fmt_time(t1)}],   "
@@ -96,7 +100,8 @@ def main(argv=None) -> int:
               f"[{fmt(c.return_min, 4)}, {fmt(c.return_max, 4)}]")
         for n in c.notes:
             print(f"  note: {n}")
-    return write_figure(PROG, phase_portraits(win, title), out)
+    return write_figure(PROG, phase_portraits(win, title), out,
+                        dpi=args.dpi, size=args.size)
 
 
 if __name__ == "__main__":

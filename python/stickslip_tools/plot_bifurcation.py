@@ -7,8 +7,10 @@ file as FILE.png.  --classify also prints, per V0, the class of its section
 (section_classify.py) and the numbers behind it.
 
 Exit status: 0 success, 2 bad usage or input (the message names the file), 4
-the output could not be written.  The PNG is written to a temporary name and
-renamed, so it is never half-written.
+the output could not be written.  The figure is written to a temporary name
+and renamed, so it is never half-written.  The format is the output's extension:
+.png, .pdf or .svg (another is refused, exit 2, before anything is drawn);
+--dpi N sets a PNG's resolution, --size W,H the figure's size in inches.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ import sys
 from pathlib import Path
 
 from . import EXIT_USAGE
-from ._cli import (add_common, h5_parser, overwrites_input, read_sections, run_main,
+from ._cli import (add_common, h5_parser, output_refused, read_sections, run_main,
                    write_figure)
 
 PROG = "python -m stickslip_tools.plot_bifurcation"
@@ -59,7 +61,7 @@ def main(argv=None) -> int:
     if sf is None:
         return EXIT_USAGE
     out = Path(args.output) if args.output else src.with_suffix(".png")
-    if overwrites_input(PROG, src, out):
+    if output_refused(PROG, src, out):
         return EXIT_USAGE
     g = sf.group
     title = args.title or (f"{len(sf.sets)} values of V\u2080, section {g.get('variable', 'V1')}"
@@ -67,7 +69,8 @@ def main(argv=None) -> int:
                            f"keep {g.get('keep', '?')},   {sf.method} ({sf.settings()})")
     if args.classify:
         print_classes(sf, [classify_set(s, sf) for s in sf.sets])
-    return write_figure(PROG, bifurcation_figure(sf, tuple(args.var or ("X1",)), title), out)
+    return write_figure(PROG, bifurcation_figure(sf, tuple(args.var or ("X1",)), title), out,
+                        dpi=args.dpi, size=args.size)
 
 
 if __name__ == "__main__":

@@ -18,8 +18,10 @@ inside its band is shown red on the map but counts 0.
 
 Without -o the figure goes next to the file as FILE.png.  Exit status: 0
 success, 2 bad usage or input (the message names the file), 4 the output
-could not be written.  The PNG is written to a temporary name and renamed,
-so it is never half-written.
+could not be written.  The figure is written to a temporary name and
+renamed, so it is never half-written.  The format is the output's extension:
+.png, .pdf or .svg (another is refused, exit 2, before anything is drawn);
+--dpi N sets a PNG's resolution, --size W,H the figure's size in inches.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from . import EXIT_USAGE
-from ._cli import add_common, h5_parser, overwrites_input, run_main, write_figure
+from ._cli import add_common, h5_parser, output_refused, run_main, write_figure
 from .h5read import READ_ERRORS, open_file, text
 
 PROG = "python -m stickslip_tools.plot_lyapmap"
@@ -179,7 +181,7 @@ def main(argv=None) -> int:
         print(f"{PROG}: {e}", file=sys.stderr)
         return EXIT_USAGE
     out = Path(args.output) if args.output else src.with_suffix(".png")
-    if overwrites_input(PROG, src, out):
+    if output_refused(PROG, src, out):
         return EXIT_USAGE
     failed = int(np.count_nonzero(m.status < 0))
     shape = " x ".join(str(s) for s in m.lambda_max.shape)
@@ -187,7 +189,8 @@ def main(argv=None) -> int:
                            + (f" x {m.p2_name}" if m.two else "")
                            + f" ({shape} points{f', {failed} failed' if failed else ''}),  "
                            + m.settings())
-    return write_figure(PROG, lyapmap_figure(m, title), out)
+    return write_figure(PROG, lyapmap_figure(m, title), out,
+                        dpi=args.dpi, size=args.size)
 
 
 if __name__ == "__main__":

@@ -8,8 +8,10 @@ one PNG per 12 (OUT_1.png, OUT_2.png, ...).  --classify also prints the class
 of each section (section_classify.py) and the numbers behind it.
 
 Exit status: 0 success, 2 bad usage or input (the message names the file), 4
-an output could not be written.  Each PNG is written to a temporary name and
-renamed, so it is never half-written.
+an output could not be written.  Each figure is written to a temporary name
+and renamed, so it is never half-written.  The format is the output's extension:
+.png, .pdf or .svg (another is refused, exit 2, before anything is drawn);
+--dpi N sets a PNG's resolution, --size W,H the figure's size in inches.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from . import EXIT_OK, EXIT_USAGE
-from ._cli import (add_common, h5_parser, overwrites_input, read_sections, run_main,
+from ._cli import (add_common, h5_parser, output_refused, read_sections, run_main,
                    write_figure)
 
 PROG = "python -m stickslip_tools.plot_section"
@@ -47,7 +49,7 @@ def main(argv=None) -> int:
     pages = section_pages(sf.sets)
     targets = [out] if len(pages) == 1 else \
         [out.with_name(f"{out.stem}_{p}{out.suffix or '.png'}") for p in range(1, len(pages) + 1)]
-    if overwrites_input(PROG, src, out, targets):
+    if output_refused(PROG, src, out, targets):
         return EXIT_USAGE
     classes = [classify_set(s, sf) for s in sf.sets]
     if args.classify:
@@ -60,7 +62,8 @@ def main(argv=None) -> int:
                            f"({sf.group.get('direction', 'rising')}),   {sf.method} "
                            f"({sf.settings()}),   colour = time order (dark first)")
     for page, target in zip(pages, targets):
-        status = write_figure(PROG, sections_figure(sf, page, labels, title), target)
+        status = write_figure(PROG, sections_figure(sf, page, labels, title), target,
+                              dpi=args.dpi, size=args.size)
         if status != EXIT_OK:
             return status
     return EXIT_OK

@@ -7,6 +7,8 @@ no global figure state.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
@@ -36,7 +38,50 @@ def phase_portraits(window, title: str) -> Figure:
     return fig
 
 
+# The formats a figure is written in, by the output's extension (any case).
+# Each is one of matplotlib's own backends, no extra package: PNG from Agg,
+# PDF and SVG from their vector backends.
+FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg"}
+
+
+def figure_format(target) -> str | None:
+    """The format target's extension asks for ("png", "pdf", "svg"), or None."""
+    return FORMATS.get(Path(target).suffix.lower())
+
+
+def save_figure(fig: Figure, target, dpi: float | None = None,
+                size: tuple[float, float] | None = None) -> None:
+    """Write fig to target in the format its extension names, whole or not at
+    all.  dpi: the raster resolution (PNG; in PDF and SVG only embedded
+    images), default the figure's own; size: (width, height) in inches,
+    default the figure's.  ValueError for an extension not in FORMATS."""
+    fmt = figure_format(target)
+    if fmt is None:
+        raise ValueError(f"{target}: unknown figure format {Path(target).suffix!r} "
+                         f"(use {', '.join(FORMATS)})")
+    if size is not None:
+        fig.set_size_inches(*size)
+    with atomic_path(target) as tmp:
+        fig.savefig(tmp, format=fmt, dpi=dpi if dpi is not None else "figure")
+
+
 def save_png(fig: Figure, target) -> None:
-    """Write fig as PNG to target, whole or not at all."""
+    """Write fig as PNG to target, whole or not at all (the report's figures,
+    whatever the name says)."""
     with atomic_path(target) as tmp:
         fig.savefig(tmp, format="png")
+
+
+def distinct_colors(n: int) -> list:
+    """n colours, no two alike, for the n series of one figure: the 10 of
+    matplotlib's tab10 cycle while they last, then tab20's 10 lighter
+    shades, then evenly spaced hues of HSV (where neighbours get close, so
+    a figure with that many series should also vary the marker)."""
+    from matplotlib import colormaps
+
+    tab20 = colormaps["tab20"].colors
+    palette = list(colormaps["tab10"].colors) + [tab20[2 * i + 1] for i in range(10)]
+    if n <= len(palette):
+        return palette[:n]
+    hsv = colormaps["hsv"]
+    return [hsv(i / n) for i in range(n)]

@@ -164,18 +164,28 @@ def _cell(x: float, digits: int = 5) -> str:
     return "n/a" if x is None or not math.isfinite(x) else f"{x:+.{digits}f}"
 
 
-def _plot(v0, pub, ours, sig, path: Path) -> None:
+# Markers cycled with the colours, so that two rows stay apart also where
+# the palette's shades are close (and in grey print).
+MARKERS = ("o", "s", "^", "D", "v", "P")
+
+
+def table1_figure(v0, pub, ours, sig):
+    """Ours against the published exponents, one series per row (V0), each
+    in its own colour: 12 rows outrun matplotlib's 10-colour cycle, which
+    drew V0 = 0.001 and 0.01 alike (plotting.distinct_colors)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
+
+    from .plotting import distinct_colors
 
     fig = Figure(figsize=(7, 6.5), dpi=110, layout="constrained")
     FigureCanvasAgg(fig)
     ax = fig.subplots()
     lo = min(np.nanmin(pub[:, :7]), np.nanmin(ours[:, :7]))
     ax.plot([lo, 0.03], [lo, 0.03], lw=0.5, color="0.5")
-    for r in range(len(v0)):
-        ax.errorbar(pub[r, :7], ours[r, :7], yerr=3 * sig[r, :7], fmt="o", ms=3, lw=0.7,
-                    label=f"V0 = {v0[r]:g}")
+    for r, color in enumerate(distinct_colors(len(v0))):
+        ax.errorbar(pub[r, :7], ours[r, :7], yerr=3 * sig[r, :7], fmt=MARKERS[r % len(MARKERS)],
+                    ms=3, lw=0.7, color=color, label=f"V0 = {v0[r]:g}")
     ax.set_xscale("symlog", linthresh=1e-3)
     ax.set_yscale("symlog", linthresh=1e-3)
     ax.set_xlabel("Table 1 as printed (log2 / tau)")
@@ -183,7 +193,11 @@ def _plot(v0, pub, ours, sig, path: Path) -> None:
     ax.set_title("Table 1, lambda_1 .. lambda_7", fontsize="medium")
     ax.legend(fontsize="x-small", ncol=2, frameon=False)
     ax.grid(True, lw=0.3, alpha=0.5)
-    save_png(fig, path)
+    return fig
+
+
+def _plot(v0, pub, ours, sig, path: Path) -> None:
+    save_png(table1_figure(v0, pub, ours, sig), path)
 
 
 def _attractor_section(names, pub, dec, ex, sig, akind, aex, aerr, aper, across, afound,
