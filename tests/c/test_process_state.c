@@ -111,11 +111,16 @@ run_type(const ss_stepper_type *T, int mode)
 	CHECK(s != NULL, "%s: alloc: %s", ss_stepper_type_name(T), msg);
 	int st = SS_ENOMEM;
 	if (s) {
-		double y[SS_MODEL_DIM + SS_MODEL_DIM] = { 0 }, t;
-		if (run->dim > SS_MODEL_DIM)
-			y[SS_MODEL_DIM] = 1;   /* the tangent vector e1 */
-		ss_stepper_reset(s, 0.0, y);
-		st = ss_stepper_advance(s, 2.0, &t, y);
+		/* the system's own dimension: the tangent system's is not 8 + 8 */
+		double *y = calloc(run->dim, sizeof *y), t;
+		CHECK(y != NULL, "%s: out of memory", ss_stepper_type_name(T));
+		if (y) {
+			if (run->dim > SS_MODEL_DIM)
+				y[SS_MODEL_DIM] = 1;   /* the tangent vector e1 */
+			ss_stepper_reset(s, 0.0, y);
+			st = ss_stepper_advance(s, 2.0, &t, y);
+		}
+		free(y);
 	}
 	ss_stepper_free(s);
 	ss_tangent_free(tg);
