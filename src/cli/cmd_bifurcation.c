@@ -368,15 +368,10 @@ bif_defaults(bif_settings *b)
 	b->threads = ss_pool_default_threads();
 }
 
-int
-bif_run(bif_settings *b, const char *command_line)
+/* bif_run after its axis is made (b->axis.v allocated; bif_run frees it). */
+static int
+bif_run_values(bif_settings *b, const char *command_line)
 {
-	if (b->threads > 1024) {
-		opts_error("--threads: at most 1024 threads");
-		return EXIT_USAGE;
-	}
-	if (sweep_axis_finish(&b->axis, &b->cs))
-		return EXIT_USAGE;
 	if (!b->out) {
 		opts_error("missing -o FILE.h5 (try 'stickslip bifurcation --help')");
 		return EXIT_USAGE;
@@ -470,7 +465,22 @@ out:
 	free(ctx.found);
 	free(ctx.kept);
 	free(ctx.status);
-	sweep_axis_free(&b->axis);
+	return code;
+}
+
+int
+bif_run(bif_settings *b, const char *command_line)
+{
+	if (b->threads > 1024) {
+		opts_error("--threads: at most 1024 threads");
+		return EXIT_USAGE;
+	}
+	if (sweep_axis_finish(&b->axis, &b->cs)) {
+		sweep_axis_free(&b->axis);   /* a --values list refused after its parse */
+		return EXIT_USAGE;
+	}
+	int code = bif_run_values(b, command_line);
+	sweep_axis_free(&b->axis);   /* on every path, the early refusals included */
 	return code;
 }
 
