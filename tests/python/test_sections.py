@@ -138,6 +138,24 @@ def datasets(path):
         return {k: g[k][:] for k in g if k != "cpu_seconds"}
 
 
+def test_bifurcation_value_equals_its_section(run, tmp_path):
+    """A bifurcation value is the section of that V0, bitwise: the same
+    stepper from the same state, only stored through the sweep's record
+    (ss_sweep_record_encode/decode).  Catches a record that misplaces the
+    crossing times or states (e.g. the times read from y_end's slots),
+    which two runs of one binary compared with each other cannot see."""
+    common = ["--skip", "20", "--keep", "10", "--method", "rkck"]
+    b = tmp_path / "b.h5"
+    r = run("bifurcation", "-q", "--values", "0.015,0.032", "--threads", "1", *common, "-o", b)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(b) as f:
+        bt, by = f["bifurcation/t"][:], f["bifurcation/y"][:]
+    for i, v0 in enumerate(("0.015", "0.032")):
+        out, _ = section(run, tmp_path, f"s{i}.h5", "--v0", v0, *common)
+        t, y, _ = read_section(out)
+        assert np.array_equal(bt[i], t) and np.array_equal(by[i], y), v0
+
+
 def test_bifurcation_layout(run, tmp_path):
     out = sweep(run, tmp_path, "b.h5", "--threads", "2")
     with h5py.File(out) as f:
