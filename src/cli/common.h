@@ -59,8 +59,8 @@ enum {
  * above this text, and COMMON_USAGE_PAPER_METHOD below it. */
 #define COMMON_USAGE_INTEGRATOR                                                     \
 	"Integrator:\n"                                                             \
-	"  --method M        the integrator (each command's default is above), one\n" \
-	"                    of:\n"                                                 \
+	"  --method M        the integrator (this command's default is named in\n"  \
+	"                    this text), one of:\n"                                \
 	COMMON_USAGE_METHODS                                                        \
 	"  --h H             rk4 step, > 0 (default 0.001, the paper's); first trial\n" \
 	"                    step of the adaptive pairs\n"                          \
