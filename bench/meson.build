@@ -29,3 +29,9 @@ benchmark('work_precision', python_prog,
          '--bench', bench_work_precision.full_path(),
          '--out', meson.current_build_dir() / 'work_precision'],
   depends: bench_work_precision, timeout: 1800)
+
+# The work-precision chart of Lyapunov spectra on Table 1's chaotic rows and
+# the calibration of their error bars (issue 16; ~25 min of CPU; data/lyap_chart).
+bench_lyap_chart = executable('bench_lyap_chart', 'bench_lyap_chart.c',
+  dependencies: [stickslip_dep, libm, dependency('threads')],
+  build_by_default: true)

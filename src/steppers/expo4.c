@@ -73,11 +73,13 @@
  */
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "stickslip/ss_stepper.h"
 #include "stepper_impl.h"
+#include "tangent_impl.h"
 
 #define EX4_RICH (1.0 / 7.0)   /* 1 / (2^q - 1), q = 3: see the opening comment */
 #define EX4_Q 3
@@ -251,16 +253,28 @@ coef5_one(double z, ex5_coef *c)
 	c->b8 = 0.5 * P[2] - 6.5 * P[3] + 22.5 * P[4];
 }
 
+/* The coefficient tables below are computed once per distinct L_ii: a
+ * component whose L_ii equals the last nonzero one's copies its
+ * coefficients (the same function of the same argument, so the same
+ * bits).  On a tangent system (ss_tangent_create) L repeats the base
+ * system's diagonal in every block, and the sliding model's only nonzero
+ * L_88 would otherwise cost k + 1 evaluations of the phis (with k = 7:
+ * 15 % of a Lyapunov run's time, perf). */
 static void
 coefs5(ss_ex4_work *w, ex5_coef *co, double *co_h, double h)
 {
 	if (h == *co_h)
 		return;
+	size_t last = SIZE_MAX;
 	for (size_t i = 0; i < w->n; i++) {
-		if (w->lam[i] == 0)
+		if (w->lam[i] == 0) {
 			co[i] = w->zero5;
-		else
+		} else if (last != SIZE_MAX && w->lam[i] == w->lam[last]) {
+			co[i] = co[last];
+		} else {
 			coef5_one(h * w->lam[i], &co[i]);
+			last = i;
+		}
 	}
 	*co_h = h;
 }
@@ -270,11 +284,16 @@ coefs(ss_ex4_work *w, ex4_coef *co, double *co_h, double h)
 {
 	if (h == *co_h)
 		return;
+	size_t last = SIZE_MAX;
 	for (size_t i = 0; i < w->n; i++) {
-		if (w->lam[i] == 0)
+		if (w->lam[i] == 0) {
 			co[i] = w->zero;
-		else
+		} else if (last != SIZE_MAX && w->lam[i] == w->lam[last]) {
+			co[i] = co[last];
+		} else {
 			coef_one(h * w->lam[i], &co[i]);
+			last = i;
+		}
 	}
 	*co_h = h;
 }
@@ -287,14 +306,19 @@ coefs_both(ss_ex4_work *w, double h)
 {
 	if (h == w->co_full_h && 0.5 * h == w->co_half_h)
 		return;
+	size_t last = SIZE_MAX;
 	for (size_t i = 0; i < w->n; i++) {
 		if (w->lam[i] == 0) {
 			w->co_full[i] = w->co_half[i] = w->zero;
+		} else if (last != SIZE_MAX && w->lam[i] == w->lam[last]) {
+			w->co_full[i] = w->co_full[last];
+			w->co_half[i] = w->co_half[last];
 		} else {
 			ex4_phis ph[3];
 			phis3(h * w->lam[i], ph);
 			coef_from(&ph[0], &ph[1], &w->co_full[i]);
 			coef_from(&ph[1], &ph[2], &w->co_half[i]);
+			last = i;
 		}
 	}
 	w->co_full_h = h;
@@ -346,6 +370,27 @@ int
 ss_ex4_linear_part(ss_ex4_work *w, const ss_system *sys, double t, const double *y)
 {
 	const size_t n = w->n;
+	const ss_tangent *tg = ss_tangent_of_system(sys);
+	if (tg) {
+		/* The diagonal of a tangent system's Jacobian (tangent.c's
+		 * ext_jac: the base J in each of the k + 1 blocks, 0 for q) from
+		 * the base Jacobian alone: the same values without the dense
+		 * (n (1 + k) + 1)^2 matrix. */
+		const ss_system *base = ss_tangent_base(tg);
+		const size_t nb = base->dim;
+		int st = base->jac(t, y, w->jac, NULL, base->params);
+		if (st != SS_SUCCESS)
+			return st;
+		w->jac_evals++;
+		for (size_t i = 0; i < nb; i++)
+			w->lam[i] = isfinite(w->jac[i * nb + i]) ? w->jac[i * nb + i] : 0.0;
+		for (size_t i = nb; i + 1 < n; i++)
+			w->lam[i] = w->lam[i % nb];
+		w->lam[n - 1] = 0.0;
+		w->co_full_h = w->co_half_h = 0;
+		w->c5_full_h = w->c5_half_h = 0;
+		return SS_SUCCESS;
+	}
 	int st = sys->jac(t, y, w->jac, NULL, sys->params);
 	if (st != SS_SUCCESS)
 		return st;
