@@ -21,9 +21,9 @@
  * time in ten and rms d ~1.  d_trace does the same for the mean divergence
  * <tr J> (a statistic of the trajectory alone, which shows a wrong
  * trajectory before the exponents do) and d_8 for lambda_8 by the sum rule.
- * Why this scale: the references cost ~50 s each (the paper's method, a
- * fixed step), the candidates 1-15 s at T = 2e4, so the whole chart is
- * ~25 min of CPU (~15 min wall on 2 threads); the candidates' error bars
+ * Why this scale: the references cost ~50-80 s each (the paper's method, a
+ * fixed step), the candidates 1-25 s at T = 2e4, so the whole chart is
+ * ~12 min of CPU (~6 min wall on 2 free threads); the candidates' error bars
  * at 2e4 are sqrt(5) times the references', so a bias shows once it
  * exceeds ~3 sqrt(6) = 7 reference standard errors: a screen for the
  * gross biases (the issue's CVODE rtol 1e-8 lambda_7 at V0 = 0.01 was
@@ -78,6 +78,14 @@ typedef struct {
  * sample differs). */
 static const config PAPER = { "rk4 h=1e-3 cgs/0.5 8qr (paper)", "rk4", NULL, 0, 1e-3, 0.5, 0 };
 
+/* ext NULL: the base type's tangent type (cvode: cvode-block; dopri5-exp,
+ * expo4, expo5: their -tangent types, each tangent vector's error relative
+ * to its own size); the types named twice run the generic type on the
+ * extended system (GSL's componentwise norm).  Left out: rodas4 (on the
+ * extended system its Jacobian leaves out the second-derivative blocks,
+ * which a Rosenbrock method cannot absorb: 321 s of CPU for 300 of tau,
+ * 7.9e6 steps, at rtol 1e-8) and arkode-esdirk (its dense Newton on the
+ * extended system: 7 ms of CPU per unit of tau, 17x the paper's method). */
 static const config CONFIGS[] = {
 	{ "rk4 h=1e-3 cgs/0.5 8qr (paper)", "rk4", NULL, 0, 1e-3, 0.5, 0 },
 	{ "rk4 h=1e-3 cgs/10 7+tr", "rk4", NULL, 0, 1e-3, 10, 1 },
@@ -89,22 +97,26 @@ static const config CONFIGS[] = {
 	{ "cvode-block 1e-10 cgs/10 7+tr", "cvode", NULL, 1e-10, 1e-3, 10, 1 },
 	{ "cvode-block 1e-9 cgs/50 7+tr", "cvode", NULL, 1e-9, 1e-3, 50, 1 },
 	{ "cvode-block 1e-8 cgs/0.5 8qr", "cvode", NULL, 1e-8, 1e-3, 0.5, 0 },
-	{ "dopri5 1e-7 cgs/10 7+tr", "dopri5", NULL, 1e-7, 1e-3, 10, 1 },
-	{ "dopri5 1e-9 cgs/10 7+tr", "dopri5", NULL, 1e-9, 1e-3, 10, 1 },
+	{ "dopri5 1e-8 cgs/10 7+tr", "dopri5", NULL, 1e-8, 1e-3, 10, 1 },
 	{ "rkck 1e-8 cgs/10 7+tr", "rkck", NULL, 1e-8, 1e-3, 10, 1 },
-	{ "rodas4 1e-8 cgs/10 7+tr", "rodas4", NULL, 1e-8, 1e-3, 10, 1 },
-	{ "expo4 1e-8 cgs/10 7+tr", "expo4", NULL, 1e-8, 1e-3, 10, 1 },
-	{ "expo5 1e-6 cgs/10 7+tr", "expo5", NULL, 1e-6, 1e-3, 10, 1 },
-	{ "expo5 1e-7 cgs/10 7+tr", "expo5", NULL, 1e-7, 1e-3, 10, 1 },
-	{ "expo5 1e-8 cgs/10 7+tr", "expo5", NULL, 1e-8, 1e-3, 10, 1 },
-	{ "expo5 1e-9 cgs/10 7+tr", "expo5", NULL, 1e-9, 1e-3, 10, 1 },
-	{ "dopri5-exp 1e-5 cgs/10 7+tr", "dopri5-exp", NULL, 1e-5, 1e-3, 10, 1 },
-	{ "dopri5-exp 1e-6 cgs/10 7+tr", "dopri5-exp", NULL, 1e-6, 1e-3, 10, 1 },
-	{ "dopri5-exp 1e-7 cgs/10 7+tr", "dopri5-exp", NULL, 1e-7, 1e-3, 10, 1 },
-	{ "dopri5-exp 1e-8 cgs/10 7+tr", "dopri5-exp", NULL, 1e-8, 1e-3, 10, 1 },
-	{ "dopri5-exp 1e-9 cgs/10 7+tr", "dopri5-exp", NULL, 1e-9, 1e-3, 10, 1 },
-	{ "dopri5-exp 1e-7 cgs/50 7+tr", "dopri5-exp", NULL, 1e-7, 1e-3, 50, 1 },
-	{ "dopri5-exp 1e-7 cgs/0.5 8qr", "dopri5-exp", NULL, 1e-7, 1e-3, 0.5, 0 },
+	{ "rk8pd 1e-9 cgs/10 7+tr", "rk8pd", NULL, 1e-9, 1e-3, 10, 1 },
+	{ "expo5 (componentwise) 1e-7 cgs/10", "expo5", "expo5", 1e-7, 1e-3, 10, 1 },
+	{ "dopri5-exp (componentwise) 1e-7", "dopri5-exp", "dopri5-exp", 1e-7, 1e-3, 10, 1 },
+	{ "expo4-tangent 1e-7 cgs/10 7+tr", "expo4", NULL, 1e-7, 1e-3, 10, 1 },
+	{ "expo4-tangent 1e-8 cgs/10 7+tr", "expo4", NULL, 1e-8, 1e-3, 10, 1 },
+	{ "expo5-tangent 1e-6 cgs/10 7+tr", "expo5", NULL, 1e-6, 1e-3, 10, 1 },
+	{ "expo5-tangent 1e-7 cgs/10 7+tr", "expo5", NULL, 1e-7, 1e-3, 10, 1 },
+	{ "expo5-tangent 1e-8 cgs/10 7+tr", "expo5", NULL, 1e-8, 1e-3, 10, 1 },
+	{ "expo5-tangent 1e-9 cgs/10 7+tr", "expo5", NULL, 1e-9, 1e-3, 10, 1 },
+	{ "dopri5-exp-tangent 1e-5 cgs/10 7+tr", "dopri5-exp", NULL, 1e-5, 1e-3, 10, 1 },
+	{ "dopri5-exp-tangent 1e-6 cgs/10 7+tr", "dopri5-exp", NULL, 1e-6, 1e-3, 10, 1 },
+	{ "dopri5-exp-tangent 1e-7 cgs/10 7+tr", "dopri5-exp", NULL, 1e-7, 1e-3, 10, 1 },
+	{ "dopri5-exp-tangent 1e-8 cgs/10 7+tr", "dopri5-exp", NULL, 1e-8, 1e-3, 10, 1 },
+	{ "dopri5-exp-tangent 1e-9 cgs/10 7+tr", "dopri5-exp", NULL, 1e-9, 1e-3, 10, 1 },
+	{ "dopri5-exp-tangent 1e-10 cgs/10 7+tr", "dopri5-exp", NULL, 1e-10, 1e-3, 10, 1 },
+	{ "dopri5-exp-tangent 1e-8 cgs/2 7+tr", "dopri5-exp", NULL, 1e-8, 1e-3, 2, 1 },
+	{ "dopri5-exp-tangent 1e-8 cgs/50 7+tr", "dopri5-exp", NULL, 1e-8, 1e-3, 50, 1 },
+	{ "dopri5-exp-tangent 1e-8 cgs/0.5 8qr", "dopri5-exp", NULL, 1e-8, 1e-3, 0.5, 0 },
 };
 #define NCONFIGS (sizeof CONFIGS / sizeof CONFIGS[0])
 
@@ -276,7 +288,7 @@ worker(void *data)
 		run_config(j->c, j->v0, j->T, j->y0, &j->out);
 		if (q->verbose) {
 			pthread_mutex_lock(&q->lock);
-			fprintf(stderr, "  [%zu/%zu] V0 = %-6g T = %-6g %-34s %7.2f s cpu%s\n", i + 1,
+			fprintf(stderr, "  [%zu/%zu] V0 = %-6g T = %-6g %-38s %7.2f s cpu%s\n", i + 1,
 				q->n, j->v0, j->T, j->c->name, j->out.cpu, j->out.ok ? "" : " FAILED");
 			pthread_mutex_unlock(&q->lock);
 		}
@@ -408,6 +420,17 @@ deviations(const run_out *c, const run_out *r)
 	return d;
 }
 
+/* The paper's method's CPU per unit of tau among the candidates at v0 (0:
+ * not run). */
+static double
+paper_us(const job *jobs, size_t n, double v0)
+{
+	for (size_t j = 0; j < n; j++)
+		if (jobs[j].c == &CONFIGS[0] && jobs[j].v0 == v0 && jobs[j].out.ok)
+			return 1e6 * jobs[j].out.cpu / (jobs[j].T + T_TRANSIENT);
+	return 0;
+}
+
 static int
 parse_rows(const char *s, double *rows, size_t *n)
 {
@@ -483,8 +506,13 @@ chart(const char *ref_path, const char *csv_path, double T, int threads, const d
 		if (!R->ok)
 			continue;
 		double us_ref = 1e6 * R->cpu / (R->T + T_TRANSIENT);
-		printf("V0 = %g: reference cpu %.1f s (%.1f us/tau), lambda_1..7 = ", rows[r], R->cpu,
-		       us_ref);
+		/* the ratios: against the paper's method run in this run, at the
+		 * candidates' T (the reference's CPU was measured in another run,
+		 * under another load) */
+		double us_paper = paper_us(jobs + nref, nj - nref, rows[r]);
+		if (us_paper > 0)
+			us_ref = us_paper;
+		printf("V0 = %g: reference cpu %.1f s, lambda_1..7 = ", rows[r], R->cpu);
 		for (int i = 0; i < NE - 1; i++)
 			printf("%+.5f%s", R->ex[i], i < NE - 2 ? " " : "");
 		printf("\n  se = ");
@@ -492,19 +520,21 @@ chart(const char *ref_path, const char *csv_path, double T, int threads, const d
 			printf("%.5f%s", R->se[i], i < NE - 2 ? " " : "");
 		printf("; <tr J> = %.2f +- %.2f, lambda_8 = %.2f +- %.2f\n", R->trace, R->trace_se,
 		       R->ex[NE - 1], R->se[NE - 1]);
-		printf("  %-34s %8s %8s %6s %9s %6s %7s %7s\n", "method", "cpu s", "us/tau",
+		printf("  paper's method in this run: %.1f us of CPU per unit of tau (ratio = it / "
+		       "the method's)\n", us_ref);
+		printf("  %-38s %8s %8s %6s %9s %6s %7s %7s\n", "method", "cpu s", "us/tau",
 		       "ratio", "max|d|", "rms d", "d_trJ", "d_l8");
 		for (size_t j = nref; j < nj; j++) {
 			const job *J = &jobs[j];
 			if (J->v0 != rows[r])
 				continue;
 			if (!J->out.ok) {
-				printf("  %-34s FAILED\n", J->c->name);
+				printf("  %-38s FAILED\n", J->c->name);
 				continue;
 			}
 			devs d = deviations(&J->out, R);
 			double us = 1e6 * J->out.cpu / (J->T + T_TRANSIENT);
-			printf("  %-34s %8.2f %8.1f %6.1f %+6.2f(%d) %6.2f %+7.2f %+7.2f%s\n",
+			printf("  %-38s %8.2f %8.1f %6.1f %+6.2f(%d) %6.2f %+7.2f %+7.2f%s\n",
 			       J->c->name, J->out.cpu, us, us_ref / us, d.maxd, d.imax, d.rmsd, d.dtr,
 			       d.d8, fabs(d.maxd) > 3 || fabs(d.dtr) > 3 ? "  <-- off" : "");
 			if (csv)
@@ -514,8 +544,8 @@ chart(const char *ref_path, const char *csv_path, double T, int threads, const d
 	}
 	/* per config over the rows */
 	printf("Summary over the rows: worst max|d|, rms d over all rows' lambda_1..7, worst "
-	       "|d_trJ|, CPU per unit of tau against the paper's method (reference runs)\n");
-	printf("  %-34s %8s %7s %7s %8s\n", "method", "max|d|", "rms d", "|d_trJ|", "ratio");
+	       "|d_trJ|, the paper's method's CPU / the method's (both in this run)\n");
+	printf("  %-38s %8s %7s %7s %8s\n", "method", "max|d|", "rms d", "|d_trJ|", "ratio");
 	for (size_t c = 0; c < NCONFIGS; c++) {
 		if (only && !strstr(CONFIGS[c].name, only))
 			continue;
@@ -538,11 +568,13 @@ chart(const char *ref_path, const char *csv_path, double T, int threads, const d
 			n += NE - 1;
 			wtr = fmax(wtr, fabs(d.dtr));
 			cpu += J->out.cpu;
-			cpu_ref += ref[r].cpu * (J->T + T_TRANSIENT) / (ref[r].T + T_TRANSIENT);
+			double us_paper = paper_us(jobs + nref, nj - nref, J->v0);
+			cpu_ref += us_paper > 0 ? 1e-6 * us_paper * (J->T + T_TRANSIENT)
+				   : ref[r].cpu * (J->T + T_TRANSIENT) / (ref[r].T + T_TRANSIENT);
 		}
 		if (n == 0)
 			continue;
-		printf("  %-34s %8.2f %7.2f %7.2f %8.1f%s\n", CONFIGS[c].name, worst,
+		printf("  %-38s %8.2f %7.2f %7.2f %8.1f%s\n", CONFIGS[c].name, worst,
 		       sqrt(s2 / n), wtr, cpu_ref / cpu, failed ? "  (a row failed)" : "");
 	}
 	printf("\nwall %.0f s on %d threads\n", wall, threads);
