@@ -98,6 +98,15 @@ SS_API const ss_system *ss_tangent_base(const ss_tangent *tg);
  * analytic Jacobian only; no events).  Counters are summed over resets. */
 SS_API extern const ss_stepper_type *const ss_stepper_cvode_block;
 
+/* dopri5-exp for tangent systems only (dopri5_exp.c): the same steps, with
+ * each tangent vector's error measured relative to the vector's own size
+ * (as cvode-block's) instead of componentwise, and the switch between its
+ * two methods decided on the state alone. */
+SS_API extern const ss_stepper_type *const ss_stepper_dopri5_exp_tangent;
+/* expo4 and expo5 for tangent systems, the same way (expo4.c). */
+SS_API extern const ss_stepper_type *const ss_stepper_expo4_tangent;
+SS_API extern const ss_stepper_type *const ss_stepper_expo5_tangent;
+
 /* Re-orthonormalisation. */
 enum {
 	SS_ORTHO_CGS = 0,          /* classical Gram-Schmidt (the paper's) */

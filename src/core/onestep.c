@@ -326,3 +326,22 @@ ss_onestep_type_set_event(void *vs, ss_event_fn g, int direction, void *data)
 	ss_onestep_set_event(&b->os, g, direction, data);
 	return SS_SUCCESS;
 }
+
+/* ---- the tangent types' error scales (stepper_impl.h) ----------------- */
+
+void
+ss_tangent_scales(size_t nb, size_t m, const double *z, double rtol, double factor,
+		  double *scale)
+{
+	memset(scale, 0, nb * sizeof(double));
+	for (size_t c = 0; c < m; c++) {
+		const double *v = z + nb + c * nb;
+		double mx = 0;
+		for (size_t i = 0; i < nb; i++)
+			mx = fmax(mx, fabs(v[i]));
+		double sc = fmax(factor * rtol * mx, DBL_MIN);
+		for (size_t i = 0; i < nb; i++)
+			scale[nb + c * nb + i] = sc;
+	}
+	scale[nb * (1 + m)] = 0;   /* q: GSL's term */
+}

@@ -221,7 +221,21 @@ int ss_dp5_stages(const ss_system *sys, double t, const double *y, const double 
 void ss_dp5_combine(size_t n, const double *y, const double *k1, const ss_dp5_work *w,
 		    double h, double *out);
 double ss_dp5_error(size_t n, const double *k1, const ss_dp5_work *w, const double *k7,
-		    const double *yn, double h, double rtol, double atol);
+		    const double *yn, double h, double rtol, double atol, const double *scale);
+
+/* The error scales of the tangent types (dopri5_exp.c, expo4.c), for an
+ * extended system z = (y[nb], v_1 .. v_m, q) of ss_tangent_create: GSL's
+ * norm tests |e_i| against atol + rtol |z_i|, which holds every decayed,
+ * tiny component of a tangent vector to atol absolute; the tangent types
+ * test each vector's components against factor rtol max_j |v_c,j| instead
+ * (its size at the step's start: a step changes it by a factor
+ * exp(O(h |J|)), which the factor's choice covers), as cvode_block.c's
+ * error weights do.  scale[i] > 0 replaces atol + rtol |y_i| in the error
+ * ratio of ss_dp5_error and ss_ex4_trial; scale[i] = 0 (the state and q)
+ * keeps GSL's term; scale = NULL is GSL's norm throughout.  The floor
+ * DBL_MIN keeps a vector that underflowed from dividing by zero. */
+void ss_tangent_scales(size_t nb, size_t m, const double *z, double rtol, double factor,
+		       double *scale);
 
 /* The exponential Runge-Kutta methods of expo4.c (order 4: expo4's; order
  * 5: expo5's and dopri5-exp's exponential steps): a work space for systems
@@ -236,7 +250,8 @@ void ss_ex4_work_free(ss_ex4_work *w);
 int ss_ex4_linear_part(ss_ex4_work *w, const ss_system *sys, double t, const double *y);
 double ss_ex4_lambda_max(const ss_ex4_work *w);   /* max_i |L_ii| */
 int ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
-		 const double *f, double h, double rtol, double atol, double *out, double *err);
+		 const double *f, double h, double rtol, double atol, const double *scale,
+		 double *out, double *err);
 int ss_ex4_halves(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
 		  const double *f, double h, double *out);
 void ss_ex4_counts(const ss_ex4_work *w, long *rhs_evals, long *jac_evals);

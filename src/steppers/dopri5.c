@@ -163,7 +163,7 @@ ss_dp5_combine(size_t n, const double *y, const double *k1, const ss_dp5_work *w
  * component of yn is not finite. */
 double
 ss_dp5_error(size_t n, const double *k1, const ss_dp5_work *w, const double *k7,
-	     const double *yn, double h, double rtol, double atol)
+	     const double *yn, double h, double rtol, double atol, const double *scale)
 {
 	const double *k3 = w->k3, *k4 = w->k4, *k5 = w->k5, *k6 = w->k6;
 	double err = 0, fin = 0;
@@ -171,7 +171,7 @@ ss_dp5_error(size_t n, const double *k1, const ss_dp5_work *w, const double *k7,
 		double e = h * (ss_dp5_e[0] * k1[i] + ss_dp5_e[2] * k3[i]
 				+ ss_dp5_e[3] * k4[i] + ss_dp5_e[4] * k5[i]
 				+ ss_dp5_e[5] * k6[i] + ss_dp5_e[6] * k7[i]);
-		double r = fabs(e) / (atol + rtol * fabs(yn[i]));
+		double r = fabs(e) / (scale && scale[i] > 0 ? scale[i] : atol + rtol * fabs(yn[i]));
 		if (!(r <= err))   /* also takes up NaN */
 			err = r;
 		fin += 0.0 * yn[i];   /* NaN when a component is not finite */
@@ -233,7 +233,7 @@ take_step(void *ctx, char *reason, size_t len)
 		if ((st = s->b.sys.rhs(s->b.os.t_n + h, yn, s->k7, s->b.sys.params)) != SS_SUCCESS)
 			goto rhs_fail;
 		s->b.rhs_evals++;
-		double err = ss_dp5_error(n, s->k1, &s->w, s->k7, yn, h, rtol, atol);
+		double err = ss_dp5_error(n, s->k1, &s->w, s->k7, yn, h, rtol, atol, NULL);
 		if (ss_onestep_base_judge(&s->b, h, err, &nonfinite))
 			return SS_SUCCESS;
 	}

@@ -69,12 +69,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stickslip/ss_lyapunov.h"
 #include "stickslip/ss_stepper.h"
 #include "stepper_impl.h"
+#include "tangent_impl.h"
 
 #define SW_UP 1.0
 #define SW_DOWN 0.25
 #define EXP_TOL 0.1   /* the exponential steps' share of rtol and atol */
+static double TANGENT_FACTOR = 10.0;
 
 enum { MODE_DP5 = 0, MODE_EXP = 1 };
 
@@ -86,6 +89,11 @@ typedef struct {
 	int have_k1, have_lam;
 	int mode;             /* the method of the next step */
 	int pend_mode;        /* the method of the pending step */
+	/* the tangent type: the extended system's base dimension and vectors,
+	 * the error scales of its vectors (ss_tangent_scales) */
+	int tangent;
+	size_t nb, m;
+	double *scale;
 } dx_state;
 
 static int
@@ -115,10 +123,24 @@ dx_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config
 		       "linear part of the exponential steps)", T->name);
 		return NULL;
 	}
+	const ss_tangent *tg = ss_tangent_of_system(sys);
+	int tangent = ss_stepper_type_has(T, SS_STEPPER_TANGENT_ONLY);
+	if (tangent && !tg) {
+		ss_msg(msg, len, "%s: integrates only systems made by ss_tangent_create", T->name);
+		return NULL;
+	}
 	/* the controller's q: 4 in MODE_DP5, where each reset starts */
-	dx_state *s = ss_onestep_base_new(T, sys, cfg, sizeof *s, 12 * n, 4, msg, len);
+	dx_state *s = ss_onestep_base_new(T, sys, cfg, sizeof *s, 13 * n, 4, msg, len);
 	if (!s)
 		return NULL;
+	s->tangent = tangent;
+	if (getenv("SS_TANGENT_FACTOR"))
+		TANGENT_FACTOR = atof(getenv("SS_TANGENT_FACTOR"));
+	if (tangent) {
+		s->nb = ss_tangent_base(tg)->dim;
+		s->m = ss_tangent_k(tg);
+		s->scale = s->b.mem + 12 * n;
+	}
 	s->ex = ss_ex4_work_new(n, 5);
 	if (!s->ex) {
 		ss_msg(msg, len, "%s: out of memory", T->name);
@@ -180,7 +202,10 @@ static double
 stiffness(const dx_state *s, double h)
 {
 	double num = 0, den = 0;
-	for (size_t i = 0; i < s->b.sys.dim; i++) {
+	/* the tangent type: the state's own estimate (the tangent blocks share
+	 * its Jacobian), so that it switches where the base system would */
+	const size_t n = s->tangent ? s->nb : s->b.sys.dim;
+	for (size_t i = 0; i < n; i++) {
 		double a = s->k7[i] - s->w.k6[i], b = s->ynext[i] - s->w.tmp[i];
 		num += a * a;
 		den += b * b;
@@ -213,6 +238,12 @@ take_step(void *ctx, char *reason, size_t len)
 		if (h * ss_ex4_lambda_max(s->ex) < SW_DOWN)
 			set_mode(s, MODE_DP5);
 	}
+	const double *scale = NULL;
+	if (s->tangent) {
+		ss_tangent_scales(s->nb, s->m, s->y, s->mode == MODE_EXP ? EXP_TOL * rtol : rtol,
+				  TANGENT_FACTOR, s->scale);
+		scale = s->scale;
+	}
 	for (int tries = 0;; tries++) {
 		double h;
 		if ((st = ss_onestep_base_trial(&s->b, s->y, tries, nonfinite, NULL, &h, reason,
@@ -222,7 +253,8 @@ take_step(void *ctx, char *reason, size_t len)
 		double *yn = s->ynext;
 		if (s->mode == MODE_EXP) {
 			if ((st = ss_ex4_trial(s->ex, &s->b.sys, s->b.os.t_n, s->y, s->k1, h,
-					       EXP_TOL * rtol, EXP_TOL * atol, yn, &err)) != SS_SUCCESS)
+					       EXP_TOL * rtol, EXP_TOL * atol, scale, yn, &err))
+			    != SS_SUCCESS)
 				goto rhs_fail;
 		} else {
 			if ((st = ss_dp5_stages(&s->b.sys, s->b.os.t_n, s->y, s->k1, h, &s->w))
@@ -232,7 +264,7 @@ take_step(void *ctx, char *reason, size_t len)
 			if ((st = s->b.sys.rhs(s->b.os.t_n + h, yn, s->k7, s->b.sys.params)) != SS_SUCCESS)
 				goto rhs_fail;
 			s->b.rhs_evals += 6;
-			err = ss_dp5_error(n, s->k1, &s->w, s->k7, yn, h, rtol, atol);
+			err = ss_dp5_error(n, s->k1, &s->w, s->k7, yn, h, rtol, atol, scale);
 		}
 		if (ss_onestep_base_judge(&s->b, h, err, &nonfinite)) {
 			s->pend_mode = s->mode;
@@ -282,8 +314,23 @@ static const ss_stepper_type dopri5_exp_type = {
 	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_NEEDS_JAC | SS_STEPPER_STIFF | SS_STEPPER_EVENTS
 		 | SS_STEPPER_H_LIMIT,
 	.order = 5,
+	.tangent = &ss_stepper_dopri5_exp_tangent,
 	.check = dx_check, .alloc = dx_alloc, .reset = ss_onestep_type_reset,
 	.advance = ss_onestep_type_advance, .stats = ss_onestep_type_stats,
 	.free = ss_onestep_type_free, .set_event = ss_onestep_type_set_event,
 };
+
+static const ss_stepper_type dopri5_exp_tangent_type = {
+	.name = "dopri5-exp-tangent",
+	.summary = "dopri5-exp for tangent systems: each tangent vector's error relative to "
+		   "its own size",
+	.cost = "as dopri5-exp",
+	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_NEEDS_JAC | SS_STEPPER_STIFF
+		 | SS_STEPPER_H_LIMIT | SS_STEPPER_TANGENT_ONLY,
+	.order = 5,
+	.check = dx_check, .alloc = dx_alloc, .reset = ss_onestep_type_reset,
+	.advance = ss_onestep_type_advance, .stats = ss_onestep_type_stats,
+	.free = ss_onestep_type_free,
+};
 const ss_stepper_type *const ss_stepper_dopri5_exp = &dopri5_exp_type;
+const ss_stepper_type *const ss_stepper_dopri5_exp_tangent = &dopri5_exp_tangent_type;

@@ -77,6 +77,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stickslip/ss_lyapunov.h"
 #include "stickslip/ss_stepper.h"
 #include "stepper_impl.h"
 #include "tangent_impl.h"
@@ -539,7 +540,8 @@ ss_ex4_halves(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
 
 int
 ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
-	     const double *f, double h, double rtol, double atol, double *out, double *err)
+	     const double *f, double h, double rtol, double atol, const double *scale,
+	     double *out, double *err)
 {
 	const size_t n = w->n;
 	int st;
@@ -553,7 +555,8 @@ ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
 		return st;
 	double e = 0, fin = 0;
 	for (size_t i = 0; i < n; i++) {
-		double r = fabs((out[i] - w->yfull[i]) * EX4_RICH) / (atol + rtol * fabs(out[i]));
+		double r = fabs((out[i] - w->yfull[i]) * EX4_RICH)
+			   / (scale && scale[i] > 0 ? scale[i] : atol + rtol * fabs(out[i]));
 		if (!(r <= e))   /* also takes up NaN */
 			e = r;
 		fin += 0.0 * out[i] + 0.0 * w->yfull[i];   /* NaN when not finite */
@@ -569,7 +572,16 @@ typedef struct {
 	double *y, *fn, *ynext, *out, *ev_y;
 	ss_ex4_work *w;
 	int have_fn, have_lam;
+	/* the tangent types: the extended system's base dimension and vectors,
+	 * the error scales of its vectors (ss_tangent_scales) */
+	int tangent;
+	size_t nb, m;
+	double *scale;
 } ex4_state;
+
+/* The tangent types' error scale of a vector: TANGENT_FACTOR rtol times its
+ * largest component (ss_tangent_scales; dopri5_exp.c measures it). */
+static double TANGENT_FACTOR = 10.0;
 
 static int
 ex4_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)
@@ -599,9 +611,23 @@ ex4_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_confi
 		       "method's linear part)", T->name);
 		return NULL;
 	}
-	ex4_state *s = ss_onestep_base_new(T, sys, cfg, sizeof *s, 5 * n, EX4_Q, msg, len);
+	const ss_tangent *tg = ss_tangent_of_system(sys);
+	int tangent = ss_stepper_type_has(T, SS_STEPPER_TANGENT_ONLY);
+	if (tangent && !tg) {
+		ss_msg(msg, len, "%s: integrates only systems made by ss_tangent_create", T->name);
+		return NULL;
+	}
+	ex4_state *s = ss_onestep_base_new(T, sys, cfg, sizeof *s, 6 * n, EX4_Q, msg, len);
 	if (!s)
 		return NULL;
+	s->tangent = tangent;
+	if (getenv("SS_TANGENT_FACTOR"))
+		TANGENT_FACTOR = atof(getenv("SS_TANGENT_FACTOR"));
+	if (tangent) {
+		s->nb = ss_tangent_base(tg)->dim;
+		s->m = ss_tangent_k(tg);
+		s->scale = s->b.mem + 5 * n;
+	}
 	s->w = ss_ex4_work_new(n, T->order);
 	if (!s->w) {
 		ss_msg(msg, len, "%s: out of memory", T->name);
@@ -659,6 +685,11 @@ take_step(void *ctx, char *reason, size_t len)
 		}
 		s->have_lam = 1;
 	}
+	const double *scale = NULL;
+	if (s->tangent) {
+		ss_tangent_scales(s->nb, s->m, s->y, s->b.cfg.rtol, TANGENT_FACTOR, s->scale);
+		scale = s->scale;
+	}
 	for (int tries = 0;; tries++) {
 		double h;
 		if ((st = ss_onestep_base_trial(&s->b, s->y, tries, nonfinite, NULL, &h, reason,
@@ -666,7 +697,7 @@ take_step(void *ctx, char *reason, size_t len)
 			return st;
 		double err;
 		if ((st = ss_ex4_trial(s->w, &s->b.sys, s->b.os.t_n, s->y, s->fn, h, s->b.cfg.rtol,
-				       s->b.cfg.atol, s->ynext, &err)) != SS_SUCCESS)
+				       s->b.cfg.atol, scale, s->ynext, &err)) != SS_SUCCESS)
 			goto rhs_fail;
 		if (ss_onestep_base_judge(&s->b, h, err, &nonfinite))
 			return SS_SUCCESS;
@@ -705,6 +736,7 @@ static const ss_stepper_type expo4_type = {
 	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_NEEDS_JAC | SS_STEPPER_STIFF | SS_STEPPER_EVENTS
 		 | SS_STEPPER_H_LIMIT,
 	.order = 4,
+	.tangent = &ss_stepper_expo4_tangent,
 	.check = ex4_check, .alloc = ex4_alloc, .reset = ss_onestep_type_reset,
 	.advance = ss_onestep_type_advance, .stats = ss_onestep_type_stats,
 	.free = ss_onestep_type_free, .set_event = ss_onestep_type_set_event,
@@ -717,9 +749,38 @@ static const ss_stepper_type expo5_type = {
 	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_NEEDS_JAC | SS_STEPPER_STIFF | SS_STEPPER_EVENTS
 		 | SS_STEPPER_H_LIMIT,
 	.order = 5,
+	.tangent = &ss_stepper_expo5_tangent,
 	.check = ex4_check, .alloc = ex4_alloc, .reset = ss_onestep_type_reset,
 	.advance = ss_onestep_type_advance, .stats = ss_onestep_type_stats,
 	.free = ss_onestep_type_free, .set_event = ss_onestep_type_set_event,
 };
+
+static const ss_stepper_type expo4_tangent_type = {
+	.name = "expo4-tangent",
+	.summary = "expo4 for tangent systems: each tangent vector's error relative to its "
+		   "own size",
+	.cost = "as expo4",
+	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_NEEDS_JAC | SS_STEPPER_STIFF
+		 | SS_STEPPER_H_LIMIT | SS_STEPPER_TANGENT_ONLY,
+	.order = 4,
+	.check = ex4_check, .alloc = ex4_alloc, .reset = ss_onestep_type_reset,
+	.advance = ss_onestep_type_advance, .stats = ss_onestep_type_stats,
+	.free = ss_onestep_type_free,
+};
+
+static const ss_stepper_type expo5_tangent_type = {
+	.name = "expo5-tangent",
+	.summary = "expo5 for tangent systems: each tangent vector's error relative to its "
+		   "own size",
+	.cost = "as expo5",
+	.flags = SS_STEPPER_ADAPTIVE | SS_STEPPER_NEEDS_JAC | SS_STEPPER_STIFF
+		 | SS_STEPPER_H_LIMIT | SS_STEPPER_TANGENT_ONLY,
+	.order = 5,
+	.check = ex4_check, .alloc = ex4_alloc, .reset = ss_onestep_type_reset,
+	.advance = ss_onestep_type_advance, .stats = ss_onestep_type_stats,
+	.free = ss_onestep_type_free,
+};
 const ss_stepper_type *const ss_stepper_expo4 = &expo4_type;
 const ss_stepper_type *const ss_stepper_expo5 = &expo5_type;
+const ss_stepper_type *const ss_stepper_expo4_tangent = &expo4_tangent_type;
+const ss_stepper_type *const ss_stepper_expo5_tangent = &expo5_tangent_type;
