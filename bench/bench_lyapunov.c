@@ -67,12 +67,23 @@ typedef struct {
 	double rtol;
 	double dt;
 	int last_trace, dense;
+	int attractor;           /* the attractor shortcut first */
+	const char *base_name;   /* the time average's types by name (NULL: rk4, or as
+				    base/ext) */
+	const char *ext_name;
 } method;
 
-static const method PAPER = { "paper: rk4 h=0.001, cgs/0.5, 8 vectors", NULL, NULL, 0, 0.5, 0, 0 };
-static const method FAST = { "fast: attractor shortcut (rk8pd 1e-11 maps, rkck 1e-8 search), "
-			     "else cvode-block rtol 1e-8, cgs/10, 7 vectors + sum rule", NULL,
-			     NULL, 1e-8, 10, 1, 0 };
+static const method PAPER = { "paper: rk4 h=0.001, cgs/0.5, 8 vectors", NULL, NULL, 0, 0.5, 0, 0,
+			      0, NULL, NULL };
+static const method FAST = { "fast (cvode): attractor shortcut (rk8pd 1e-11 maps, rkck 1e-8 "
+			     "search), else cvode-block rtol 1e-8, cgs/10, 7 vectors + sum rule",
+			     NULL, NULL, 1e-8, 10, 1, 0, 1, "cvode", "cvode-block" };
+static const method NEW = { "fast (dopri5-exp): attractor shortcut (rk8pd 1e-11 maps, rkck "
+			    "1e-8 search), else dopri5-exp-tangent rtol 1e-8, cgs/10, 7 vectors "
+			    "+ sum rule", NULL, NULL, 1e-8, 10, 1, 0, 1, "dopri5-exp",
+			    "dopri5-exp-tangent" };
+/* the fast method the table compares (--fast cvode|dopri5-exp) */
+static const method *fast = &NEW;
 
 /* A row's answer, from either path. */
 typedef struct {
@@ -95,7 +106,7 @@ static ss_lyap_result *run_average(const method *m, double v0, double T, double 
 /* The fast method's attractor shortcut; NULL when it found nothing (or
  * failed, with a message). */
 static answer *
-run_orbit(double v0, double T, double t_tr, double *cpu)
+run_orbit(double v0, double T, double t_tr, double rtol, double *cpu)
 {
 	ss_params p;
 	ss_params_default(&p);
@@ -103,7 +114,7 @@ run_orbit(double v0, double T, double t_tr, double *cpu)
 	ss_system sys = ss_model_system(&p);
 	ss_stepper_config sc, oc;
 	ss_stepper_config_default(&sc);
-	sc.rtol = 1e-8;
+	sc.rtol = rtol;
 	sc.atol = 1e-10;
 	oc = sc;
 	oc.rtol = 1e-11;
@@ -141,8 +152,8 @@ static answer *
 run(const method *m, double v0, double T, double t_tr, double *cpu)
 {
 	double c_orbit = 0;
-	if (m == &FAST) {
-		answer *a = run_orbit(v0, T, t_tr, &c_orbit);
+	if (m->attractor) {
+		answer *a = run_orbit(v0, T, t_tr, m->rtol, &c_orbit);
 		if (a) {
 			*cpu = c_orbit;
 			return a;
@@ -186,9 +197,9 @@ run_average(const method *m, double v0, double T, double t_tr, double *cpu)
 	sp.last_from_trace = m->last_trace;
 	const ss_stepper_type *base = m->base ? m->base : ss_stepper_rk4;
 	const ss_stepper_type *ext = m->ext ? m->ext : base;
-	if (m == &FAST) {
-		base = ss_stepper_cvode;
-		ext = ss_stepper_cvode_block;
+	if (m->base_name) {
+		base = ss_stepper_type_by_name(m->base_name);
+		ext = ss_stepper_type_by_name(m->ext_name);
 	}
 	double y0[NE] = { 0 };
 	ss_lyap_result *r = NULL;
@@ -203,6 +214,7 @@ run_average(const method *m, double v0, double T, double t_tr, double *cpu)
 }
 
 typedef struct {
+	int chaotic_only;       /* the four chaotic rows only (--chaotic) */
 	double frac;            /* the paper method's share of T (1: full) */
 	answer *res[2][NROWS];
 	double cpu[2][NROWS];
@@ -241,7 +253,9 @@ table_worker(void *data)
 		 * cost (linear in the time integrated: a fixed step) extrapolates
 		 * by 1 / frac as a whole */
 		double t_tr = row_transient(r) * (which == 0 ? s->frac : 1);
-		answer *res = run(which == 0 ? &PAPER : &FAST, V0S[r], T, t_tr, &cpu);
+		if (s->chaotic_only && !CHAOTIC[r])
+			continue;
+		answer *res = run(which == 0 ? &PAPER : fast, V0S[r], T, t_tr, &cpu);
 		pthread_mutex_lock(&s->lock);
 		s->res[which][r] = res;
 		s->cpu[which][r] = cpu;
@@ -256,17 +270,22 @@ table_worker(void *data)
 static const char *
 how(const answer *b)
 {
-	return b->orbit == SS_ORBIT_PERIODIC ? "periodic orbit (Floquet)"
-	       : b->orbit == SS_ORBIT_FIXED_POINT ? "fixed point (eigenvalues)"
-	       : "time average (cvode-block)";
+	static char buf[96];
+	if (b->orbit == SS_ORBIT_PERIODIC)
+		return "periodic orbit (Floquet)";
+	if (b->orbit == SS_ORBIT_FIXED_POINT)
+		return "fixed point (eigenvalues)";
+	snprintf(buf, sizeof buf, "time average (%s)", fast->ext_name);
+	return buf;
 }
 
 static int
-table(double frac)
+table(double frac, int chaotic_only)
 {
 	table_state s;
 	memset(&s, 0, sizeof s);
 	s.frac = frac;
+	s.chaotic_only = chaotic_only;
 	pthread_mutex_init(&s.lock, NULL);
 	double w0 = bench_wall_now();
 	pthread_t th[2];
@@ -279,6 +298,7 @@ table(double frac)
 	table_state f;
 	memset(&f, 0, sizeof f);
 	f.frac = 0;
+	f.chaotic_only = chaotic_only;
 	f.next = NROWS;   /* fast items only */
 	pthread_mutex_init(&f.lock, NULL);
 	double w1 = bench_wall_now();
@@ -288,14 +308,20 @@ table(double frac)
 		pthread_join(th[i], NULL);
 	double w_fast = bench_wall_now() - w1;
 
-	printf("\nTable 1 at the paper's settings (T = 1e5, 5e5 at V0 = 0.03), %s\n",
+	printf("\nTable 1 at the paper's settings (T = 1e5, 5e5 at V0 = 0.03)%s, %s\n",
+	       chaotic_only ? ", its chaotic rows" : "",
 	       frac < 1 ? "the paper method on a subset, extrapolated" : "both methods in full");
-	printf("  %s\n  %s\n\n", PAPER.name, FAST.name);
-	printf("  V0      cpu paper   cpu fast   ratio   max |dev| (units of the combined error)"
-	       "   fast by\n");
+	printf("  %s\n  %s\n\n", PAPER.name, fast->name);
+	printf("  max |dev|: the largest |lambda_paper - lambda_fast| over lambda_1..8 (8: the sum "
+	       "rule's) in units of\n  3 combined standard errors (chaotic rows) or of the combined "
+	       "zero bands (the others): <= 1 is the same;\n  d_trJ: the mean divergence <tr J>'s "
+	       "difference in combined standard errors (chaotic rows)\n\n");
+	printf("  V0      cpu paper   cpu fast   ratio   max |dev|          d_trJ   fast by\n");
 	double cp = 0, cf = 0;
 	int all_same = 1;
 	for (size_t r = 0; r < NROWS; r++) {
+		if (chaotic_only && !CHAOTIC[r])
+			continue;
 		ss_lyap_result *a = s.res[0][r] ? s.res[0][r]->lyap : NULL;
 		answer *b = s.res[1][r];
 		if (!a || !b) {
@@ -320,27 +346,31 @@ table(double frac)
 				}
 			}
 			all_same &= worst <= 1;
-			printf("  %-6g %9.1f s %9.1f s %7.1f   %.2f (lambda_%d)%s   %s\n", V0S[r],
+			char dtr[32] = "";
+			if (b->lyap)
+				snprintf(dtr, sizeof dtr, "%+6.2f", (b->lyap->mean_div - a->mean_div)
+					 / hypot(b->lyap->mean_div_se, a->mean_div_se));
+			printf("  %-6g %9.1f s %9.1f s %7.1f   %.2f (lambda_%d)%s %8s   %s\n", V0S[r],
 			       cpu_p, cpu_f, cpu_p / cpu_f, worst, worst_i,
-			       worst <= 1 ? "" : "  DIFFERS", how(b));
+			       worst <= 1 ? "        " : " DIFFERS", dtr, how(b));
 		} else {
 			printf("  %-6g %9.1f s %9.1f s %7.1f   (not compared: subset)   %s\n", V0S[r],
 			       cpu_p, cpu_f, cpu_p / cpu_f, how(b));
 		}
 	}
 	printf("\n  total  %9.1f s %9.1f s %7.1f   CPU ratio paper / fast\n", cp, cf, cp / cf);
-	printf("  wall time of the fast table alone on 2 threads: %.1f s (goal: < 60 s)\n",
-	       w_fast);
+	printf("  wall time of the fast table alone on 2 threads: %.1f s\n", w_fast);
 	printf("  wall time of this run: %.1f s\n", w_all + w_fast);
 	if (frac >= 1) {
 		printf("  exponents: %s\n", all_same ? "the same within error bars in every row"
 			       : "DIFFER in a row (see above)");
 		printf("\n  lambda_8 (log2 units): paper method QR | paper sum rule | fast sum rule\n");
 		for (size_t r = 0; r < NROWS; r++)
-			printf("  %-6g %9.2f %12.2f %12.2f\n", V0S[r],
-			       s.res[0][r]->lyap->exponents[NE - 1] / M_LN2,
-			       s.res[0][r]->lyap->last_from_trace / M_LN2,
-			       s.res[1][r]->ex[NE - 1] / M_LN2);
+			if (!chaotic_only || CHAOTIC[r])
+				printf("  %-6g %9.2f %12.2f %12.2f\n", V0S[r],
+				       s.res[0][r]->lyap->exponents[NE - 1] / M_LN2,
+				       s.res[0][r]->lyap->last_from_trace / M_LN2,
+				       s.res[1][r]->ex[NE - 1] / M_LN2);
 	}
 	for (size_t r = 0; r < NROWS; r++) {
 		answer_free(s.res[0][r]);
@@ -361,25 +391,29 @@ methods(void)
 		int block;   /* the tangent on cvode's tangent type (its block solver) */
 	} M[] = {
 		{ "rk4 h=0.001, cgs/0.5, 8 vectors, dense J v (generic)",
-		  { "", NULL, NULL, 0, 0.5, 0, 1 }, 0 },
+		  { "", NULL, NULL, 0, 0.5, 0, 1, 0, NULL, NULL }, 0 },
 		{ "rk4 h=0.001, cgs/0.5, 8 vectors, structured J v (paper)",
-		  { "", NULL, NULL, 0, 0.5, 0, 0 }, 0 },
+		  { "", NULL, NULL, 0, 0.5, 0, 0, 0, NULL, NULL }, 0 },
 		{ "rk4 h=0.001, cgs/0.5, 7 vectors + sum rule",
-		  { "", NULL, NULL, 0, 0.5, 1, 0 }, 0 },
+		  { "", NULL, NULL, 0, 0.5, 1, 0, 0, NULL, NULL }, 0 },
 		{ "cvode dense solver, rtol 1e-8, cgs/0.5, 8 vectors (a restart each 0.5)",
-		  { "", NULL, NULL, 1e-8, 0.5, 0, 0 }, 0 },
+		  { "", NULL, NULL, 1e-8, 0.5, 0, 0, 0, NULL, NULL }, 0 },
 		{ "cvode dense solver, rtol 1e-8, cgs/10, 7 vectors + sum rule",
-		  { "", NULL, NULL, 1e-8, 10, 1, 0 }, 0 },
+		  { "", NULL, NULL, 1e-8, 10, 1, 0, 0, NULL, NULL }, 0 },
 		{ "cvode-block, rtol 1e-8, cgs/0.5, 8 vectors",
-		  { "", NULL, NULL, 1e-8, 0.5, 0, 0 }, 1 },
+		  { "", NULL, NULL, 1e-8, 0.5, 0, 0, 0, NULL, NULL }, 1 },
 		{ "cvode-block, rtol 1e-7, cgs/50, 7 vectors + sum rule",
-		  { "", NULL, NULL, 1e-7, 50, 1, 0 }, 1 },
+		  { "", NULL, NULL, 1e-7, 50, 1, 0, 0, NULL, NULL }, 1 },
 		{ "cvode-block, rtol 1e-6, cgs/10, 7 vectors + sum rule",
-		  { "", NULL, NULL, 1e-6, 10, 1, 0 }, 1 },
+		  { "", NULL, NULL, 1e-6, 10, 1, 0, 0, NULL, NULL }, 1 },
 		{ "cvode-block, rtol 1e-6, cgs/50, 7 vectors + sum rule",
-		  { "", NULL, NULL, 1e-6, 50, 1, 0 }, 1 },
-		{ "cvode-block, rtol 1e-8, cgs/10, 7 vectors + sum rule (fast)",
-		  { "", NULL, NULL, 1e-8, 10, 1, 0 }, 1 },
+		  { "", NULL, NULL, 1e-6, 50, 1, 0, 0, NULL, NULL }, 1 },
+		{ "cvode-block, rtol 1e-8, cgs/10, 7 vectors + sum rule (fast until issue 16)",
+		  { "", NULL, NULL, 1e-8, 10, 1, 0, 0, NULL, NULL }, 1 },
+		{ "dopri5-exp-tangent, rtol 1e-8, cgs/10, 7 vectors + sum rule",
+		  { "", NULL, NULL, 1e-8, 10, 1, 0, 0, "dopri5-exp", "dopri5-exp-tangent" }, 0 },
+		{ "expo5-tangent, rtol 1e-8, cgs/10, 7 vectors + sum rule",
+		  { "", NULL, NULL, 1e-8, 10, 1, 0, 0, "expo5", "expo5-tangent" }, 0 },
 	};
 	printf("Cost of the spectrum at V0 = 0.002, T = 2000 after a transient of 1000\n\n");
 	printf("  %-72s %9s %9s %9s %8s\n", "method", "cpu", "ms/tau", "steps", "lambda_1");
@@ -404,20 +438,36 @@ methods(void)
 int
 main(int argc, char **argv)
 {
+	int a = 1, chaotic = 0;
+	double frac = 1.0;
 	if (argc > 1 && strcmp(argv[1], "--methods") == 0)
 		return methods();
-	if (argc > 2 && strcmp(argv[1], "--subset") == 0) {
-		double f = atof(argv[2]);
-		if (!(f > 0 && f <= 1)) {
-			fprintf(stderr, "bench_lyapunov: --subset: expected a fraction in (0, 1], "
-				"got '%s'\n", argv[2]);
-			return 2;
+	for (; a < argc; a++) {
+		if (strcmp(argv[a], "--chaotic") == 0) {
+			chaotic = 1;
+		} else if (strcmp(argv[a], "--fast") == 0 && a + 1 < argc) {
+			a++;
+			if (strcmp(argv[a], "cvode") == 0)
+				fast = &FAST;
+			else if (strcmp(argv[a], "dopri5-exp") == 0)
+				fast = &NEW;
+			else
+				break;
+		} else if (strcmp(argv[a], "--subset") == 0 && a + 1 < argc) {
+			frac = atof(argv[++a]);
+			if (!(frac > 0 && frac <= 1)) {
+				fprintf(stderr, "bench_lyapunov: --subset: expected a fraction in (0, 1], "
+					"got '%s'\n", argv[a]);
+				return 2;
+			}
+		} else {
+			break;
 		}
-		return table(f);
 	}
-	if (argc > 1) {
-		fprintf(stderr, "Usage: bench_lyapunov [--subset F | --methods]\n");
+	if (a < argc) {
+		fprintf(stderr, "Usage: bench_lyapunov [--chaotic] [--fast cvode|dopri5-exp] "
+			"[--subset F] | --methods\n");
 		return 2;
 	}
-	return table(1.0);
+	return table(frac, chaotic);
 }

@@ -148,7 +148,33 @@ typedef struct {
 	size_t n_running;     /* running estimates recorded, 1 <= R <= 1e6; at most
 				 one per interval (R > T / dt_ortho records each) */
 	double z;             /* error-bar multiplier of the classification, > 0 */
+	/* The stopping rule (issue 16; all zero: off, the whole t_total).
+	 * target_stderr > 0: the run ends at the first check at which the
+	 * standard error of each of the target_count leading exponents is
+	 * <= target_stderr (natural log per unit of time, the exponents' own
+	 * unit) and at least target_min_time of the window is done, or at
+	 * t_total, whichever comes first; the result then is exactly that of a
+	 * run with t_total = the window done (the same batches, second half,
+	 * running rows; tested).  Checks come after every interval that takes
+	 * the window 2 % beyond the last check (so the stop overshoots the
+	 * crossing by at most 2 %), each recomputing the statistics from the
+	 * intervals kept: 8 (k + 1) bytes an interval, so at most
+	 * SS_LYAP_TARGET_MAX_INTERVALS intervals.  target_count 0: every
+	 * exponent from the QR (k, or k - 1 with last_from_trace: lambda_n by
+	 * the sum rule carries the fluctuations of tr J, ~1e3 times the
+	 * others' on the sliding model).  The batch means are valid error
+	 * bars only when a batch, window / n_blocks, is much longer than the
+	 * correlation time of the local rates: target_min_time is where the
+	 * caller says so (>= 0; a stop before the window holds n_blocks
+	 * intervals is never taken). */
+	double target_stderr;
+	size_t target_count;
+	double target_min_time;
 } ss_lyap_spec;
+
+/* The most intervals a run with a target keeps (8 (k + 1) bytes each:
+ * 0.6 GB at k = 8). */
+#define SS_LYAP_TARGET_MAX_INTERVALS 10000000L
 
 /* The paper's settings: T = 1e5, dt_ortho = 0.5, classical Gram-Schmidt,
  * all n exponents; t_transient = 1e4 (the paper says only "after ignoring
@@ -186,6 +212,8 @@ typedef struct {
 	double *y_end;           /* [n] the state at t_end */
 	ss_stepper_stats transient_stats;   /* the base stepper over the transient */
 	ss_stepper_stats stats;  /* the extended stepper, summed over the intervals */
+	int target_reached;      /* 1: the run ended by spec->target_stderr, before t_total;
+				    0: at t_total (also without a target) */
 } ss_lyap_result;
 
 /* ln(1 / DBL_EPSILON) - ln(1e3) = 29.1: beyond this spread within one

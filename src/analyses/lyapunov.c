@@ -271,6 +271,183 @@ batch_stats(const double *means, const double *edges, size_t nb, size_t stride,
 	*se = sqrt(v * (double)nb / (double)(nb - 1));
 }
 
+/* The sums over a window of M intervals, interval by interval: what the
+ * statistics of the result are made of.  A run without a target adds each
+ * interval as it comes; a run with one keeps the intervals and adds them
+ * again here once its window is known (the same additions in the same
+ * order, so the same bits as a run of that length). */
+typedef struct {
+	size_t k, m, B, R;      /* exponents, vectors, batches, running rows wanted */
+	long M;                 /* intervals in the window */
+	double dt, t_start;
+	double *sum, *sum2;     /* [k] over the window, over its second half */
+	double *bsum;           /* [B (k + 1)] per batch; [k] = the divergence */
+	double div_sum, spread_max;
+	size_t next_run;        /* running rows recorded */
+	double *running_t, *running;   /* [R], [R k]; NULL: none recorded */
+} accum;
+
+static void
+accum_start(accum *a, long M)
+{
+	a->M = M;
+	memset(a->sum, 0, a->k * sizeof(double));
+	memset(a->sum2, 0, a->k * sizeof(double));
+	memset(a->bsum, 0, a->B * (a->k + 1) * sizeof(double));
+	a->div_sum = a->spread_max = 0;
+	a->next_run = 0;
+}
+
+/* Interval j's ln|R_ii| (logr[k], lambda_n's by the sum rule at k - 1 when
+ * m < k) and the integral d of tr J over it. */
+static void
+accum_add(accum *a, long j, const double *logr, double d)
+{
+	const size_t k = a->k, B = a->B;
+	const long M = a->M;
+	double lo = logr[0], hi = logr[0];
+	for (size_t i = 1; i < a->m; i++) {
+		lo = fmin(lo, logr[i]);
+		hi = fmax(hi, logr[i]);
+	}
+	a->spread_max = fmax(a->spread_max, hi - lo);
+	size_t b = (size_t)((long long)j * (long long)B / M);
+	for (size_t i = 0; i < k; i++) {
+		a->sum[i] += logr[i];
+		if (j >= M / 2)
+			a->sum2[i] += logr[i];
+		a->bsum[b * (k + 1) + i] += logr[i];
+	}
+	a->bsum[b * (k + 1) + k] += d;
+	a->div_sum += d;
+	const size_t R = a->R;
+	if (a->running && a->next_run < R) {
+		long long jr = ((long long)(a->next_run + 1) * M + (long long)R - 1)
+			       / (long long)R - 1;
+		if (j >= jr) {
+			double el = (double)(j + 1) * a->dt;
+			a->running_t[a->next_run] = a->t_start + el;
+			for (size_t i = 0; i < k; i++)
+				a->running[a->next_run * k + i] = a->sum[i] / el;
+			a->next_run++;
+		}
+	}
+}
+
+/* The window's statistics into r (ss_lyapunov.h) from the sums of a. */
+static int
+accum_finish(const accum *a, const ss_lyap_spec *sp, size_t n, ss_lyap_result *r)
+{
+	const size_t k = a->k, B = a->B;
+	const long M = a->M;
+	const double T = (double)M * a->dt, t_start = a->t_start;
+	r->t_start = t_start;
+	r->t_end = t_start + T;
+	r->intervals = M;
+	for (size_t b = 0; b <= B; b++) {
+		/* the first interval of batch b: the smallest j with
+		 * floor(j B / M) >= b, i.e. ceil(b M / B) */
+		long long jb = ((long long)b * M + (long long)B - 1) / (long long)B;
+		r->block_edges[b] = t_start + (double)jb * a->dt;
+	}
+	double half = (double)(M - M / 2) * a->dt;
+	for (size_t i = 0; i < k; i++) {
+		for (size_t b = 0; b < B; b++) {
+			double tb = r->block_edges[b + 1] - r->block_edges[b];
+			r->block_means[b * k + i] = a->bsum[b * (k + 1) + i] / tb;
+		}
+		double mean;
+		batch_stats(r->block_means + i, r->block_edges, B, k, T, &mean, &r->se[i]);
+		r->exponents[i] = a->sum[i] / T;
+		r->second_half[i] = a->sum2[i] / half;
+		r->tolerance[i] = sp->z * r->se[i] + fabs(r->exponents[i] - r->second_half[i]);
+	}
+	{
+		double *dm = calloc(B, sizeof(double));
+		if (!dm)
+			return SS_ENOMEM;
+		for (size_t b = 0; b < B; b++)
+			dm[b] = a->bsum[b * (k + 1) + k]
+				/ (r->block_edges[b + 1] - r->block_edges[b]);
+		double mean;
+		batch_stats(dm, r->block_edges, B, 1, T, &mean, &r->mean_div_se);
+		free(dm);
+	}
+	r->mean_div = a->div_sum / T;
+	r->sum_residual = NAN;
+	r->last_from_trace = NAN;
+	r->last_from_trace_se = NAN;
+	if (k == n) {
+		double s = 0;
+		for (size_t i = 0; i < k; i++)
+			s += r->exponents[i];
+		r->sum_residual = s - r->mean_div;
+		r->last_from_trace = r->mean_div - (s - r->exponents[k - 1]);
+		/* its batch means, for an error bar of its own */
+		double *lm = calloc(B, sizeof(double));
+		if (!lm)
+			return SS_ENOMEM;
+		for (size_t b = 0; b < B; b++) {
+			double tb = r->block_edges[b + 1] - r->block_edges[b];
+			double v = a->bsum[b * (k + 1) + k];
+			for (size_t i = 0; i + 1 < k; i++)
+				v -= a->bsum[b * (k + 1) + i];
+			lm[b] = v / tb;
+		}
+		double mean;
+		batch_stats(lm, r->block_edges, B, 1, T, &mean, &r->last_from_trace_se);
+		free(lm);
+	}
+	r->max_log_spread = a->spread_max;
+	r->saturated = a->spread_max > (sp->single_precision ? SS_LYAP_SPREAD_LIMIT_SINGLE
+							  : SS_LYAP_SPREAD_LIMIT);
+	r->ky_dim = ss_kaplan_yorke(r->exponents, k);
+	r->kind = ss_lyap_classify(r->exponents, r->tolerance, k, &r->n_positive, &r->n_zero,
+				   &r->n_negative);
+	if (a->running)
+		r->n_running = a->next_run;
+	return SS_SUCCESS;
+}
+
+/* The target's checks (spec->target_stderr): the kept intervals' sums
+ * over the window of the first M, into a (no running rows). */
+static void
+accum_replay(accum *a, const double *kept, long M)
+{
+	accum_start(a, M);
+	for (long j = 0; j < M; j++)
+		accum_add(a, j, kept + (size_t)j * (a->k + 1), kept[(size_t)j * (a->k + 1) + a->k]);
+}
+
+/* The target's own checks of the spec. */
+static int
+check_target(const ss_lyap_spec *sp, size_t m, long M, char *msg, size_t len)
+{
+	if (sp->target_stderr == 0)
+		return SS_SUCCESS;
+	if (!(sp->target_stderr > 0) || !isfinite(sp->target_stderr)) {
+		ss_msg(msg, len, "lyapunov: target_stderr = %g must be a finite number >= 0 (0: no "
+		       "target)", sp->target_stderr);
+		return SS_EINVAL;
+	}
+	if (sp->target_count > m) {
+		ss_msg(msg, len, "lyapunov: target_count = %zu must lie in [0, %zu] (the exponents "
+		       "from the QR; 0: all of them)", sp->target_count, m);
+		return SS_EINVAL;
+	}
+	if (!(sp->target_min_time >= 0) || !isfinite(sp->target_min_time)) {
+		ss_msg(msg, len, "lyapunov: target_min_time = %g must be a finite number >= 0",
+		       sp->target_min_time);
+		return SS_EINVAL;
+	}
+	if (M > SS_LYAP_TARGET_MAX_INTERVALS) {
+		ss_msg(msg, len, "lyapunov: with a target, t_total / dt_ortho = %ld intervals must "
+		       "be at most %ld (each is kept)", M, SS_LYAP_TARGET_MAX_INTERVALS);
+		return SS_EINVAL;
+	}
+	return SS_SUCCESS;
+}
+
 int
 ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tangent *tg,
 		const ss_lyap_spec *sp, double t0, const double y0[],
@@ -286,6 +463,8 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 		*failed_stepper = NULL;
 	if ((st = check_spec(sp, n, &M, msg, len)) != SS_SUCCESS)
 		return st;
+	if ((st = check_target(sp, m, M, msg, len)) != SS_SUCCESS)
+		return st;
 	if (ss_tangent_k(tg) != m || ss_stepper_system(ext_stepper)->dim != n * (1 + m) + 1) {
 		ss_msg(msg, len, "lyapunov: the extended stepper must integrate %zu tangent "
 		       "vectors (dimension %zu)", m, n * (1 + m) + 1);
@@ -299,20 +478,34 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 		ss_msg(msg, len, "lyapunov: the initial time and state must be finite");
 		return SS_EINVAL;
 	}
+	const int target = sp->target_stderr > 0;
+	const size_t n_target = sp->target_count ? sp->target_count : m;
 	/* at most one running estimate per interval */
 	const size_t B = sp->n_blocks, dim = n * (1 + m) + 1;
 	const size_t R = (long)sp->n_running > M ? (size_t)M : sp->n_running;
 	ss_lyap_result *r = result_alloc(n, k, B, R);
+	ss_lyap_result *scratch = target ? result_alloc(n, k, B, 1) : NULL;
 	double *z = calloc(dim, sizeof(double));
 	double *logr = calloc(k, sizeof(double));
-	double *sum = calloc(k, sizeof(double));      /* over the window */
-	double *sum2 = calloc(k, sizeof(double));     /* over its second half */
-	double *bsum = calloc(B * (k + 1), sizeof(double));   /* per batch; [k] = div */
-	if (!r || !z || !logr || !sum || !sum2 || !bsum) {
+	double *live = calloc(k, sizeof(double));   /* the running sums the progress shows */
+	accum acc = { .k = k, .m = m, .B = B, .R = R, .dt = sp->dt_ortho };
+	acc.sum = calloc(k, sizeof(double));
+	acc.sum2 = calloc(k, sizeof(double));
+	acc.bsum = calloc(B * (k + 1), sizeof(double));
+	accum chk = acc;   /* the target's checks: their own sums, no running rows */
+	chk.sum = target ? calloc(k, sizeof(double)) : NULL;
+	chk.sum2 = target ? calloc(k, sizeof(double)) : NULL;
+	chk.bsum = target ? calloc(B * (k + 1), sizeof(double)) : NULL;
+	double *kept = NULL;   /* with a target: each interval's logr[k] and d */
+	size_t kept_cap = 0;
+	if (!r || !z || !logr || !live || !acc.sum || !acc.sum2 || !acc.bsum
+	    || (target && (!scratch || !chk.sum || !chk.sum2 || !chk.bsum))) {
 		st = SS_ENOMEM;
 		ss_msg(msg, len, "lyapunov: out of memory");
 		goto fail;
 	}
+	acc.running_t = r->running_t;
+	acc.running = r->running;
 	double t = t0;
 	memcpy(z, y0, n * sizeof(double));
 	if (sp->t_transient > 0) {
@@ -338,7 +531,8 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 	if (sp->t_transient > 0)
 		ss_stepper_get_stats(base_stepper, &r->transient_stats);
 	const double t_start = t;
-	const double T = (double)M * sp->dt_ortho;
+	acc.t_start = chk.t_start = t_start;
+	accum_start(&acc, M);
 	for (size_t c = 0; c < m; c++)
 		z[n + c * n + c] = 1.0;
 	if ((st = ss_stepper_reset(ext_stepper, t_start, z)) != SS_SUCCESS) {
@@ -347,13 +541,19 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 		ss_msg(msg, len, "lyapunov: %s", ss_stepper_error(ext_stepper));
 		goto fail;
 	}
-	double div_sum = 0, spread_max = 0;
-	size_t next_run = 0;
+	/* the first check: when the window holds n_blocks intervals and
+	 * target_min_time */
+	long next_check = (long)B, M_done = M;
+	if (target) {
+		double mi = ceil(sp->target_min_time / sp->dt_ortho - WHOLE_SLACK);
+		if (mi > (double)next_check)
+			next_check = mi < (double)M ? (long)mi : M;
+	}
 	/* Counters over resets: some types zero theirs at a reset (cvode),
 	 * some do not (rk4); the difference from just after each reset is the
 	 * interval's work either way. */
-	ss_stepper_stats st_reset, st_now, acc;
-	memset(&acc, 0, sizeof acc);
+	ss_stepper_stats st_reset, st_now, stats_acc;
+	memset(&stats_acc, 0, sizeof stats_acc);
 	ss_stepper_get_stats(ext_stepper, &st_reset);
 	for (long j = 0; j < M; j++) {
 		double t_next = t_start + (double)(j + 1) * sp->dt_ortho;
@@ -365,13 +565,13 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 			goto fail;
 		}
 		ss_stepper_get_stats(ext_stepper, &st_now);
-		acc.steps += st_now.steps - st_reset.steps;
-		acc.rhs_evals += st_now.rhs_evals - st_reset.rhs_evals;
-		acc.jac_evals += st_now.jac_evals - st_reset.jac_evals;
-		acc.lin_setups += st_now.lin_setups - st_reset.lin_setups;
-		acc.err_test_fails += st_now.err_test_fails - st_reset.err_test_fails;
-		acc.conv_fails += st_now.conv_fails - st_reset.conv_fails;
-		acc.last_h = st_now.last_h;
+		stats_acc.steps += st_now.steps - st_reset.steps;
+		stats_acc.rhs_evals += st_now.rhs_evals - st_reset.rhs_evals;
+		stats_acc.jac_evals += st_now.jac_evals - st_reset.jac_evals;
+		stats_acc.lin_setups += st_now.lin_setups - st_reset.lin_setups;
+		stats_acc.err_test_fails += st_now.err_test_fails - st_reset.err_test_fails;
+		stats_acc.conv_fails += st_now.conv_fails - st_reset.conv_fails;
+		stats_acc.last_h = st_now.last_h;
 		st = ss_ortho_qr(sp->ortho, sp->single_precision, n, m, z + n, logr);
 		if (st != SS_SUCCESS) {
 			ss_msg(msg, len, "lyapunov: the tangent vectors degenerated (a zero or "
@@ -385,32 +585,43 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 				s += logr[i];
 			logr[k - 1] = d - s;
 		}
-		double lo = logr[0], hi = logr[0];
-		for (size_t i = 1; i < m; i++) {
-			lo = fmin(lo, logr[i]);
-			hi = fmax(hi, logr[i]);
-		}
-		spread_max = fmax(spread_max, hi - lo);
-		size_t b = (size_t)((long long)j * (long long)B / M);
-		for (size_t i = 0; i < k; i++) {
-			sum[i] += logr[i];
-			if (j >= M / 2)
-				sum2[i] += logr[i];
-			bsum[b * (k + 1) + i] += logr[i];
-		}
-		bsum[b * (k + 1) + k] += d;
-		div_sum += d;
-		z[dim - 1] = 0;
-		if (next_run < R) {
-			long long jr = ((long long)(next_run + 1) * M + (long long)R - 1)
-				       / (long long)R - 1;
-			if (j >= jr) {
-				double el = (double)(j + 1) * sp->dt_ortho;
-				r->running_t[next_run] = t_start + el;
-				for (size_t i = 0; i < k; i++)
-					r->running[next_run * k + i] = sum[i] / el;
-				next_run++;
+		int stop = 0;
+		if (!target) {
+			accum_add(&acc, j, logr, d);
+		} else {
+			if ((size_t)j + 1 > kept_cap) {
+				size_t cap = kept_cap ? 2 * kept_cap : 1024;
+				if (cap > (size_t)M)
+					cap = (size_t)M;
+				double *nk = realloc(kept, cap * (k + 1) * sizeof(double));
+				if (!nk) {
+					st = SS_ENOMEM;
+					ss_msg(msg, len, "lyapunov: out of memory for the intervals kept");
+					goto fail;
+				}
+				kept = nk;
+				kept_cap = cap;
 			}
+			memcpy(kept + (size_t)j * (k + 1), logr, k * sizeof(double));
+			kept[(size_t)j * (k + 1) + k] = d;
+			for (size_t i = 0; i < k; i++)
+				live[i] += logr[i];
+			if (j + 1 >= next_check && j + 1 < M) {
+				accum_replay(&chk, kept, j + 1);
+				if ((st = accum_finish(&chk, sp, n, scratch)) != SS_SUCCESS)
+					goto fail;
+				stop = 1;
+				for (size_t i = 0; i < n_target; i++)
+					stop &= scratch->se[i] <= sp->target_stderr;
+				long nx = (long)ceil((double)(j + 1) * 1.02);
+				next_check = nx > j + 2 ? nx : j + 2;
+			}
+		}
+		z[dim - 1] = 0;
+		if (stop) {
+			M_done = j + 1;
+			r->target_reached = 1;
+			break;
 		}
 		if (j + 1 < M) {
 			if ((st = ss_stepper_reset(ext_stepper, t_next, z)) != SS_SUCCESS) {
@@ -423,95 +634,49 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 		}
 		if (progress) {
 			double el = (double)(j + 1) * sp->dt_ortho;
+			const double *sums = target ? live : acc.sum;
 			for (size_t i = 0; i < k; i++)
-				logr[i] = sum[i] / el;
-			if ((st = progress(el, T, logr, k, data)) != 0)
+				logr[i] = sums[i] / el;
+			if ((st = progress(el, sp->t_total, logr, k, data)) != 0)
 				goto fail;
 		}
 	}
-	r->t_start = t_start;
-	r->t_end = t_start + T;
-	r->intervals = M;
-	for (size_t b = 0; b <= B; b++) {
-		/* the first interval of batch b: the smallest j with
-		 * floor(j B / M) >= b, i.e. ceil(b M / B) */
-		long long jb = ((long long)b * M + (long long)B - 1) / (long long)B;
-		r->block_edges[b] = t_start + (double)jb * sp->dt_ortho;
+	if (target) {   /* the window is known now: its sums, as a run of that length */
+		acc.R = (long)sp->n_running > M_done ? (size_t)M_done : sp->n_running;
+		accum_start(&acc, M_done);
+		for (long j = 0; j < M_done; j++)
+			accum_add(&acc, j, kept + (size_t)j * (k + 1), kept[(size_t)j * (k + 1) + k]);
 	}
-	double half = (double)(M - M / 2) * sp->dt_ortho;
-	for (size_t i = 0; i < k; i++) {
-		for (size_t b = 0; b < B; b++) {
-			double tb = r->block_edges[b + 1] - r->block_edges[b];
-			r->block_means[b * k + i] = bsum[b * (k + 1) + i] / tb;
-		}
-		double mean;
-		batch_stats(r->block_means + i, r->block_edges, B, k, T, &mean, &r->se[i]);
-		r->exponents[i] = sum[i] / T;
-		r->second_half[i] = sum2[i] / half;
-		r->tolerance[i] = sp->z * r->se[i] + fabs(r->exponents[i] - r->second_half[i]);
-	}
-	{
-		double *dm = calloc(B, sizeof(double));
-		if (!dm) {
-			st = SS_ENOMEM;
-			goto fail;
-		}
-		for (size_t b = 0; b < B; b++)
-			dm[b] = bsum[b * (k + 1) + k]
-				/ (r->block_edges[b + 1] - r->block_edges[b]);
-		double mean;
-		batch_stats(dm, r->block_edges, B, 1, T, &mean, &r->mean_div_se);
-		free(dm);
-	}
-	r->mean_div = div_sum / T;
-	r->sum_residual = NAN;
-	r->last_from_trace = NAN;
-	r->last_from_trace_se = NAN;
-	if (k == n) {
-		double s = 0;
-		for (size_t i = 0; i < k; i++)
-			s += r->exponents[i];
-		r->sum_residual = s - r->mean_div;
-		r->last_from_trace = r->mean_div - (s - r->exponents[k - 1]);
-		/* its batch means, for an error bar of its own */
-		double *lm = calloc(B, sizeof(double));
-		if (!lm) {
-			st = SS_ENOMEM;
-			goto fail;
-		}
-		for (size_t b = 0; b < B; b++) {
-			double tb = r->block_edges[b + 1] - r->block_edges[b];
-			double v = bsum[b * (k + 1) + k];
-			for (size_t i = 0; i + 1 < k; i++)
-				v -= bsum[b * (k + 1) + i];
-			lm[b] = v / tb;
-		}
-		double mean;
-		batch_stats(lm, r->block_edges, B, 1, T, &mean, &r->last_from_trace_se);
-		free(lm);
-	}
-	r->stats = acc;
-	r->max_log_spread = spread_max;
-	r->saturated = spread_max > (sp->single_precision ? SS_LYAP_SPREAD_LIMIT_SINGLE
-							 : SS_LYAP_SPREAD_LIMIT);
-	r->ky_dim = ss_kaplan_yorke(r->exponents, k);
-	r->kind = ss_lyap_classify(r->exponents, r->tolerance, k, &r->n_positive, &r->n_zero,
-				   &r->n_negative);
+	if ((st = accum_finish(&acc, sp, n, r)) != SS_SUCCESS)
+		goto fail;
+	r->stats = stats_acc;
 	memcpy(r->y_end, z, n * sizeof(double));
+	ss_lyap_result_free(scratch);
 	free(z);
 	free(logr);
-	free(sum);
-	free(sum2);
-	free(bsum);
+	free(live);
+	free(acc.sum);
+	free(acc.sum2);
+	free(acc.bsum);
+	free(chk.sum);
+	free(chk.sum2);
+	free(chk.bsum);
+	free(kept);
 	*out = r;
 	return SS_SUCCESS;
 fail:
 	ss_lyap_result_free(r);
+	ss_lyap_result_free(scratch);
 	free(z);
 	free(logr);
-	free(sum);
-	free(sum2);
-	free(bsum);
+	free(live);
+	free(acc.sum);
+	free(acc.sum2);
+	free(acc.bsum);
+	free(chk.sum);
+	free(chk.sum2);
+	free(chk.bsum);
+	free(kept);
 	return st;
 }
 

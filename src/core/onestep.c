@@ -337,9 +337,12 @@ ss_tangent_scales(size_t nb, size_t m, const double *z, double rtol, double fact
 	for (size_t c = 0; c < m; c++) {
 		const double *v = z + nb + c * nb;
 		double mx = 0;
-		for (size_t i = 0; i < nb; i++)
-			mx = fmax(mx, fabs(v[i]));
-		double sc = fmax(factor * rtol * mx, DBL_MIN);
+		for (size_t i = 0; i < nb; i++) {
+			double a = fabs(v[i]);
+			mx = a > mx ? a : mx;   /* NaN ignored: the step's own test sees it */
+		}
+		double sc = factor * rtol * mx;
+		sc = sc > DBL_MIN ? sc : DBL_MIN;
 		for (size_t i = 0; i < nb; i++)
 			scale[nb + c * nb + i] = sc;
 	}

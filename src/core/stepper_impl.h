@@ -249,9 +249,14 @@ ss_ex4_work *ss_ex4_work_new(size_t n, int order);   /* order 4 or 5 (expo4.c) *
 void ss_ex4_work_free(ss_ex4_work *w);
 int ss_ex4_linear_part(ss_ex4_work *w, const ss_system *sys, double t, const double *y);
 double ss_ex4_lambda_max(const ss_ex4_work *w);   /* max_i |L_ii| */
-int ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
-		 const double *f, double h, double rtol, double atol, const double *scale,
-		 double *out, double *err);
+/* full_sys (NULL: sys) is the system of the step doubling's single step of
+ * length h, whose distance from the two halves is the error estimate: for
+ * a tangent system its base system, so that the estimate covers the state
+ * alone and the tangent vectors are integrated by the halves only (7 of
+ * expo5's 23 evaluations a step on the base system). */
+int ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, const ss_system *full_sys, double t,
+		 const double *y, const double *f, double h, double rtol, double atol,
+		 const double *scale, double *out, double *err);
 int ss_ex4_halves(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
 		  const double *f, double h, double *out);
 void ss_ex4_counts(const ss_ex4_work *w, long *rhs_evals, long *jac_evals);

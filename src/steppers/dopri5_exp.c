@@ -77,7 +77,18 @@
 #define SW_UP 1.0
 #define SW_DOWN 0.25
 #define EXP_TOL 0.1   /* the exponential steps' share of rtol and atol */
-static double TANGENT_FACTOR = 10.0;
+/* The tangent type's error scale of a tangent vector: TANGENT_FACTOR rtol
+ * times its largest component (ss_tangent_scales), as cvode_block.c's
+ * TANGENT_RTOL_FACTOR.  Measured with bench_lyap_chart on Table 1's
+ * chaotic rows (rtol 1e-8, dt-ortho 10, T = 2e4 after 1e4, 2026-12-21):
+ * factors 10, 100 and 1e6 (the state's error alone) cost 0.80-1.25,
+ * 0.79-1.23 and 0.81-1.19 s of CPU a row and give exponents within
+ * their error bars of the paper's method's at T = 1e5 in all three (max
+ * |d| 2.8, 3.6 and 2.8 combined standard errors over 28 exponents, the
+ * 3.6 at V0 = 0.01, whose error bars at this T are optimistic:
+ * data/lyap_chart): the steps follow the state, the vectors ride along.
+ * 10 keeps a vector's error well below the state's own. */
+#define TANGENT_FACTOR 10.0
 
 enum { MODE_DP5 = 0, MODE_EXP = 1 };
 
@@ -94,6 +105,9 @@ typedef struct {
 	int tangent;
 	size_t nb, m;
 	double *scale;
+	const ss_system *full_sys;   /* the exponential steps' single step of the
+					step doubling: the base system (the tangent
+					type), NULL: the system */
 } dx_state;
 
 static int
@@ -134,12 +148,11 @@ dx_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config
 	if (!s)
 		return NULL;
 	s->tangent = tangent;
-	if (getenv("SS_TANGENT_FACTOR"))
-		TANGENT_FACTOR = atof(getenv("SS_TANGENT_FACTOR"));
 	if (tangent) {
 		s->nb = ss_tangent_base(tg)->dim;
 		s->m = ss_tangent_k(tg);
 		s->scale = s->b.mem + 12 * n;
+		s->full_sys = ss_tangent_base(tg);
 	}
 	s->ex = ss_ex4_work_new(n, 5);
 	if (!s->ex) {
@@ -252,7 +265,7 @@ take_step(void *ctx, char *reason, size_t len)
 		double err;
 		double *yn = s->ynext;
 		if (s->mode == MODE_EXP) {
-			if ((st = ss_ex4_trial(s->ex, &s->b.sys, s->b.os.t_n, s->y, s->k1, h,
+			if ((st = ss_ex4_trial(s->ex, &s->b.sys, s->full_sys, s->b.os.t_n, s->y, s->k1, h,
 					       EXP_TOL * rtol, EXP_TOL * atol, scale, yn, &err))
 			    != SS_SUCCESS)
 				goto rhs_fail;

@@ -424,7 +424,7 @@ static int
 stage_d(ss_ex4_work *w, const ss_system *sys, double t, const double *Y, const double *y0,
 	const double *f0, double *d)
 {
-	const size_t n = w->n;
+	const size_t n = sys->dim;   /* w->n, or the base of a tangent system's (trial) */
 	int st = sys->rhs(t, Y, w->k, sys->params);
 	if (st != SS_SUCCESS)
 		return st;
@@ -439,7 +439,7 @@ static int
 one_step(ss_ex4_work *w, const ss_system *sys, const ex4_coef *c, double t, const double *y,
 	 const double *f, double h, double *out)
 {
-	const size_t n = w->n;
+	const size_t n = sys->dim;
 	double *Y = w->tmp, *d2 = w->d2, *d3 = w->d3, *d4 = w->d4, *d5 = w->d5;
 	int st;
 	for (size_t i = 0; i < n; i++)
@@ -469,7 +469,7 @@ static int
 one_step5(ss_ex4_work *w, const ss_system *sys, const ex5_coef *c, double t, const double *y,
 	  const double *f, double h, double *out)
 {
-	const size_t n = w->n;
+	const size_t n = sys->dim;
 	double *Y = w->tmp, *d2 = w->d2, *d3 = w->d3, *d4 = w->d4, *d5 = w->d5, *d6 = w->d6,
 	       *d7 = w->d7, *d8 = w->d8;
 	int st;
@@ -539,28 +539,33 @@ ss_ex4_halves(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
 }
 
 int
-ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
-	     const double *f, double h, double rtol, double atol, const double *scale,
-	     double *out, double *err)
+ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, const ss_system *full_sys, double t,
+	     const double *y, const double *f, double h, double rtol, double atol,
+	     const double *scale, double *out, double *err)
 {
 	const size_t n = w->n;
 	int st;
+	if (!full_sys)
+		full_sys = sys;
+	const size_t nf = full_sys->dim;   /* the components the estimate covers */
 	if (w->order == 5)
 		coefs5(w, w->c5_full, &w->c5_full_h, h);
 	else
 		coefs_both(w, h);
-	if ((st = method_step(w, sys, 0, t, y, f, h, w->yfull)) != SS_SUCCESS)
+	if ((st = method_step(w, full_sys, 0, t, y, f, h, w->yfull)) != SS_SUCCESS)
 		return st;
 	if ((st = ss_ex4_halves(w, sys, t, y, f, h, out)) != SS_SUCCESS)
 		return st;
 	double e = 0, fin = 0;
-	for (size_t i = 0; i < n; i++) {
+	for (size_t i = 0; i < nf; i++) {
 		double r = fabs((out[i] - w->yfull[i]) * EX4_RICH)
 			   / (scale && scale[i] > 0 ? scale[i] : atol + rtol * fabs(out[i]));
 		if (!(r <= e))   /* also takes up NaN */
 			e = r;
-		fin += 0.0 * out[i] + 0.0 * w->yfull[i];   /* NaN when not finite */
+		fin += 0.0 * w->yfull[i];   /* NaN when not finite */
 	}
+	for (size_t i = 0; i < n; i++)
+		fin += 0.0 * out[i];
 	*err = fin != 0 ? INFINITY : e;
 	return SS_SUCCESS;
 }
@@ -577,11 +582,13 @@ typedef struct {
 	int tangent;
 	size_t nb, m;
 	double *scale;
+	const ss_system *full_sys;   /* the step doubling's single step: the base
+					system (tangent types), NULL: the system */
 } ex4_state;
 
 /* The tangent types' error scale of a vector: TANGENT_FACTOR rtol times its
- * largest component (ss_tangent_scales; dopri5_exp.c measures it). */
-static double TANGENT_FACTOR = 10.0;
+ * largest component (ss_tangent_scales; dopri5_exp.c says why 10). */
+#define TANGENT_FACTOR 10.0
 
 static int
 ex4_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)
@@ -621,12 +628,11 @@ ex4_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_confi
 	if (!s)
 		return NULL;
 	s->tangent = tangent;
-	if (getenv("SS_TANGENT_FACTOR"))
-		TANGENT_FACTOR = atof(getenv("SS_TANGENT_FACTOR"));
 	if (tangent) {
 		s->nb = ss_tangent_base(tg)->dim;
 		s->m = ss_tangent_k(tg);
 		s->scale = s->b.mem + 5 * n;
+		s->full_sys = ss_tangent_base(tg);
 	}
 	s->w = ss_ex4_work_new(n, T->order);
 	if (!s->w) {
@@ -696,8 +702,9 @@ take_step(void *ctx, char *reason, size_t len)
 						len)) != SS_SUCCESS)
 			return st;
 		double err;
-		if ((st = ss_ex4_trial(s->w, &s->b.sys, s->b.os.t_n, s->y, s->fn, h, s->b.cfg.rtol,
-				       s->b.cfg.atol, scale, s->ynext, &err)) != SS_SUCCESS)
+		if ((st = ss_ex4_trial(s->w, &s->b.sys, s->full_sys, s->b.os.t_n, s->y, s->fn, h,
+				       s->b.cfg.rtol, s->b.cfg.atol, scale, s->ynext, &err))
+		    != SS_SUCCESS)
 			goto rhs_fail;
 		if (ss_onestep_base_judge(&s->b, h, err, &nonfinite))
 			return SS_SUCCESS;
