@@ -99,6 +99,17 @@ typedef struct {
 	void *progress_data;
 	double resolution;   /* relative accuracy of the tangent maps, in (0, 1):
 				multipliers below it (times ||M||_F) are noise */
+	/* > 0: the candidates' maps (return maps, monodromy matrices and the
+	 * pieces of the returns) may take at most this many evaluations of
+	 * the right-hand side (of the base or the tangent system) in all; a
+	 * Newton iteration that would go beyond it (estimated from the last
+	 * one; the first from the map to the first crossing) is not begun, and
+	 * the search gives up (gave_up = 2).  A motion with near-returns that
+	 * are not a stable orbit (a chaotic attractor close to periodic
+	 * windows) makes candidates whose maps span up to max_period
+	 * crossings each for up to max_newton iterations: on the sliding model
+	 * one such candidate can take minutes.  0: no bound (the default). */
+	long map_evals;
 } ss_orbit_spec;
 
 /* index 0, rising, max_period 32, t_search 5000, detect_tol 1e-3,
@@ -118,7 +129,7 @@ typedef struct {
 	double residual;       /* Newton's d(P^k(x), x), or the fixed point's residual */
 	int iterations;        /* Newton's (or the fixed-point solver's) */
 	long candidates;       /* candidates tried */
-	int gave_up;           /* the search ended by t_quiet */
+	int gave_up;           /* the search gave up: 1 by t_quiet, 2 by map_evals */
 	double *x;             /* [n] the orbit's point on the section, or y* */
 	double *mult_re, *mult_im;  /* [n] multipliers (periodic, by |mu| decreasing)
 				       or eigenvalues (fixed point, by Re decreasing) */
@@ -137,6 +148,8 @@ typedef struct {
 	int lyap_kind;         /* SS_LYAP_* by ss_lyap_classify with tolerance */
 	int n_positive, n_zero, n_negative;
 	double ky_dim;         /* Kaplan-Yorke dimension */
+	long map_evals;        /* the maps' right-hand-side evaluations (of all
+				  candidates, in the search's result) */
 } ss_orbit_result;
 
 SS_API void ss_orbit_result_free(ss_orbit_result *r);   /* accepts NULL */

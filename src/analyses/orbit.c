@@ -126,6 +126,10 @@ ss_orbit_spec_check(const ss_orbit_spec *sp, size_t n, char *msg, size_t len)
 		       "numbers >= 0", sp->t_quiet, sp->t_quiet_after);
 		return SS_EINVAL;
 	}
+	if (sp->map_evals < 0) {
+		ss_msg(msg, len, "orbit: map_evals = %ld must be >= 0 (0: no bound)", sp->map_evals);
+		return SS_EINVAL;
+	}
 	if (!(sp->resolution > 0 && sp->resolution < 1)) {
 		ss_msg(msg, len, "orbit: resolution = %g must lie in (0, 1)", sp->resolution);
 		return SS_EINVAL;

@@ -71,6 +71,12 @@ int ss_orbit_floquet(ss_orbit_result *r, const double *M, double T, double trint
 		double resolution, char *msg, size_t len);
 /* Every multiplier but the trivial one inside the unit circle (orbit_floquet.c). */
 int ss_orbit_stable(const ss_orbit_result *r);
+/* ss_orbit_solve for the search: `used` evaluations of the budget
+ * spec->map_evals are spent already; the result's map_evals is the total
+ * after it, gave_up 2 when the budget stopped Newton (orbit_newton.c). */
+int ss_orbit_solve_from(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
+			const ss_orbit_spec *spec, const double x0[], long k, long used,
+			ss_orbit_result **out, char *msg, size_t len);
 /* ext drives the tangent system of base with all n vectors (orbit_newton.c). */
 int ss_orbit_tangent_check(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
 		char *msg, size_t len);

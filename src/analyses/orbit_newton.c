@@ -36,6 +36,7 @@ newton(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp, double *x, lo
 	/* The first crossing's time sets the bound for the maps: any finite
 	 * bound would do for a cycle, none for a motion that stopped
 	 * crossing; the first may take up to t_search / 100. */
+	long e_first = r->stats.rhs_evals;
 	{
 		double tb;
 		st = ss_orbit_return_map(base, sp, x, 1, sp->t_search / MAP_TIME_FACTOR, &tb, p, NULL, r, msg,
@@ -44,9 +45,27 @@ newton(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp, double *x, lo
 			goto done;
 		t_first = tb;
 	}
+	e_first = r->stats.rhs_evals - e_first;
 	r->residual = INFINITY;
 	double prev_res = INFINITY;
+	/* the budget (spec->map_evals; r->stats counts the maps alone): an
+	 * iteration is begun when the evaluations used (r->map_evals holds
+	 * those of the caller's earlier candidates) and its cost, estimated
+	 * by the last iteration's (the first by k maps to the first crossing
+	 * for the return map and as many, times the tangent system's n + 1
+	 * blocks, for the monodromy), fit */
+	double cost = (double)k * (double)e_first * (2.0 + (double)n);
 	for (r->iterations = 0; r->iterations <= sp->max_newton; r->iterations++) {
+		long e_iter = r->stats.rhs_evals;
+		if (sp->map_evals > 0
+		    && (double)(r->map_evals + r->stats.rhs_evals) + cost > (double)sp->map_evals) {
+			ss_msg(msg, len, "orbit: the maps' budget map_evals = %ld is spent (%ld used, "
+			       "an iteration needs ~%.3g)", sp->map_evals,
+			       r->map_evals + r->stats.rhs_evals, cost);
+			r->gave_up = 2;
+			st = SS_EMAXSTEPS;
+			goto done;
+		}
 		st = ss_orbit_return_map(base, sp, x, k, t_first * (double)k, &T, p, times, r, msg, len);
 		if (st != SS_SUCCESS)
 			goto done;
@@ -107,6 +126,10 @@ newton(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp, double *x, lo
 		for (size_t i = 0, ii = 0; i < n; i++)
 			if (i != ix)
 				x[i] += gsl_vector_get(dx, ii++);
+		/* the next iteration's cost: this one's, with its monodromy (the
+		 * chord method may skip it, the estimate does not) */
+		double used = (double)(r->stats.rhs_evals - e_iter);
+		cost = fmax(cost * (r->iterations == 0 ? 0.0 : 1.0), used);
 	}
 	r->period = T;
 	r->crossings = k;
@@ -152,6 +175,14 @@ ss_orbit_solve(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
 	       const ss_orbit_spec *spec, const double x0[], long k, ss_orbit_result **out,
 	       char *msg, size_t len)
 {
+	return ss_orbit_solve_from(base, ext, tg, spec, x0, k, 0, out, msg, len);
+}
+
+int
+ss_orbit_solve_from(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
+		    const ss_orbit_spec *spec, const double x0[], long k, long used,
+		    ss_orbit_result **out, char *msg, size_t len)
+{
 	const ss_system *sys = ss_stepper_system(base);
 	*out = NULL;
 	int st = ss_orbit_spec_check(spec, sys->dim, msg, len);
@@ -168,6 +199,7 @@ ss_orbit_solve(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
 	if (!r)
 		return SS_ENOMEM;
 	memcpy(r->x, x0, sys->dim * sizeof(double));
+	r->map_evals = used;   /* while Newton runs: the evaluations before it */
 	size_t ix = spec->index;
 	st = ss_stepper_set_event(base, ss_event_component, spec->direction, &ix);
 	if (st == SS_SUCCESS)
@@ -193,6 +225,7 @@ ss_orbit_solve(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
 	}
 	ss_stepper_set_event(base, NULL, 0, NULL);
 	r->kind = st == SS_SUCCESS ? SS_ORBIT_PERIODIC : SS_ORBIT_NONE;
+	r->map_evals += r->stats.rhs_evals;   /* r->stats: the maps alone */
 	*out = r;
 	return st;
 }

@@ -159,7 +159,12 @@ ss_orbit_find(ss_stepper *search, ss_stepper *base, ss_stepper *ext, const ss_ta
 		ss_orbit_add_stats(&r->stats, search, &before);
 		ss_orbit_result_free(trial);
 		trial = NULL;
-		int s2 = ss_orbit_solve(base, ext, tg, spec, cand, k, &trial, m2, sizeof m2);
+		/* the candidate's maps get what is left of the budget (its
+		 * result's map_evals starts at what the others used) */
+		int s2 = ss_orbit_solve_from(base, ext, tg, spec, cand, k, r->map_evals, &trial, m2,
+					     sizeof m2);
+		if (trial)
+			r->map_evals = trial->map_evals;
 		ss_stepper_get_stats(search, &before);
 		if (trial) {
 			r->stats.steps += trial->stats.steps;
@@ -172,6 +177,12 @@ ss_orbit_find(ss_stepper *search, ss_stepper *base, ss_stepper *ext, const ss_ta
 		}
 		int accepted = s2 == SS_SUCCESS && ss_orbit_stable(trial) && trial->unresolved == 0
 			       && ss_orbit_dist(cand, trial->x, n) <= spec->basin_tol;
+		if (!accepted && spec->map_evals > 0 && r->map_evals >= spec->map_evals) {
+			r->gave_up = 2;   /* the maps' budget is spent: no more candidates */
+			t = t_cand;
+			memcpy(y, cand, n * sizeof(double));
+			break;
+		}
 		/* resume the search from the candidate, with the event again */
 		st = ss_stepper_set_event(search, ss_event_component, spec->direction, &ix);
 		if (st == SS_SUCCESS)
@@ -202,11 +213,13 @@ ss_orbit_find(ss_stepper *search, ss_stepper *base, ss_stepper *ext, const ss_ta
 		if (d1 <= d0) {
 			ss_stepper_stats keep = r->stats;
 			long cands = r->candidates;
+			long maps = r->map_evals;
 			ss_orbit_result *tmp = r;
 			r = trial;
 			trial = tmp;
 			r->stats = keep;
 			r->candidates = cands;
+			r->map_evals = maps;
 			r->kind = SS_ORBIT_PERIODIC;
 			r->t_found = t_cand;
 			r->distance = d0;

@@ -28,6 +28,37 @@ trivial_exponent(const ss_orbit_result *r)
 	return fabs(r->exponents[triv]);
 }
 
+/* The maps' budget (spec->map_evals) as a stop hook of the maps' steppers
+ * (ss_stepper_config.stop, polled every SS_STOP_POLL_STEPS steps): Newton
+ * checks it before each iteration, from an estimate of the iteration's
+ * cost; this ends an iteration that costs far more than estimated (the
+ * tangent maps of a candidate on a chaotic motion) within 256 steps of
+ * the budget.  The caller's own stop is asked first. */
+typedef struct {
+	int (*user)(void *data);
+	void *user_data;
+	ss_stepper *maps[2];
+	long budget;
+} budget_stop;
+
+static int
+budget_stop_fn(void *data)
+{
+	budget_stop *b = data;
+	int u = b->user ? b->user(b->user_data) : 0;
+	if (u)
+		return u;
+	long used = 0;
+	for (int i = 0; i < 2; i++) {
+		ss_stepper_stats st;
+		if (!b->maps[i])
+			return 0;
+		ss_stepper_get_stats(b->maps[i], &st);
+		used += st.rhs_evals;
+	}
+	return used > b->budget ? SS_EMAXSTEPS : 0;
+}
+
 int
 ss_orbit_spectrum(const ss_system *sys, ss_tangent_fn fused, const ss_stepper_type *search_type,
 		  const ss_stepper_config *search_cfg, const ss_stepper_type *orbit_type,
@@ -53,9 +84,16 @@ ss_orbit_spectrum(const ss_system *sys, ss_tangent_fn fused, const ss_stepper_ty
 	ss_stepper *srch = NULL, *base = NULL, *ext = NULL, *base2 = NULL, *ext2 = NULL;
 	ss_orbit_result *r = NULL, *r2 = NULL;
 	int st = SS_EINVAL;
+	budget_stop bs = { orbit_cfg->stop, orbit_cfg->stop_data, { NULL, NULL },
+			   spec->map_evals };
+	ss_stepper_config mcfg = *orbit_cfg;
+	if (spec->map_evals > 0) {
+		mcfg.stop = budget_stop_fn;
+		mcfg.stop_data = &bs;
+	}
 	if (!(srch = ss_stepper_alloc(search_type, sys, search_cfg, msg, len))
-	    || !(base = ss_stepper_alloc(orbit_type, sys, orbit_cfg, msg, len))
-	    || !(ext = ss_stepper_alloc(orbit_type, ts, orbit_cfg, msg, len))
+	    || !(base = bs.maps[0] = ss_stepper_alloc(orbit_type, sys, &mcfg, msg, len))
+	    || !(ext = bs.maps[1] = ss_stepper_alloc(orbit_type, ts, &mcfg, msg, len))
 	    || !(base2 = ss_stepper_alloc(orbit_type, sys, &loose, msg, len))
 	    || !(ext2 = ss_stepper_alloc(orbit_type, ts, &loose, msg, len)))
 		goto done;
@@ -88,6 +126,7 @@ ss_orbit_spectrum(const ss_system *sys, ss_tangent_fn fused, const ss_stepper_ty
 		ss_orbit_spec sp2 = *spec;
 		sp2.newton_tol = fmin(0.1, fmax(spec->newton_tol, 100 * loose.rtol));
 		sp2.resolution = fmin(0.1, fmax(spec->resolution, 100 * loose.rtol));
+		sp2.map_evals = 0;   /* the orbit is found: its error bar is one more solve */
 		int s2 = ss_orbit_solve(base2, ext2, tg, &sp2, r->x, r->crossings, &r2, m2, sizeof m2);
 		if (s2 != SS_SUCCESS) {
 			ss_msg(msg, len, "orbit: the error-bar run (rtol %g) failed: %s", loose.rtol, m2);

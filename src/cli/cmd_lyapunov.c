@@ -88,6 +88,22 @@ COMMON_USAGE_PAPER_METHOD
 "  --z Z             error-bar multiplier of the classification, > 0 (default 3)\n"
 "";
 
+const char lyap_target_usage[] =
+"Stopping rule:\n"
+"  --target-stderr S run until the standard error of every exponent from the QR\n"
+"                    (lambda_1..7 with --last trace) is <= S, > 0, in the\n"
+"                    table's lambda_i units (natural log per unit of tau),\n"
+"                    checked each time the window has grown by 2 %, or until\n"
+"                    --t-total, whichever comes first; which one is said (on\n"
+"                    stdout; attribute stopped_by).  A stopped run is the run\n"
+"                    with --t-total set to its window\n"
+"  --target-exponents J  hold only lambda_1..lambda_J to it (default: all from\n"
+"                    the QR)\n"
+"  --target-min-time T  no stop before T of the window, >= 0 and below\n"
+"                    --t-total (default 1e4: on the model's chaotic rows the\n"
+"                    batch means of a shorter window are not to be trusted)\n"
+"";
+
 const char lyap_attractor_usage[] =
 "Attractor shortcut:\n"
 "  --attractor A     auto (default; off with --paper-method): first look\n"
@@ -104,6 +120,12 @@ const char lyap_attractor_usage[] =
 "  --max-period K    longest cycle sought, in crossings, 1..1000 (default 400)\n"
 "  --quiet-time Q    give up the search when no near-return has come for Q\n"
 "                    after t-transient, >= 0, 0 = never (default 5000)\n"
+"  --orbit-evals N   give up the search when the candidates' maps have taken N\n"
+"                    evaluations of the right-hand side in all, a whole number\n"
+"                    >= 0, 0 = never (default 5e7: ~8 s of CPU here; Table 1's\n"
+"                    periodic rows need <= 2.4e7).  The search is so bounded by\n"
+"                    its trajectory (t-transient + t-total of rkck) and its\n"
+"                    maps (N evaluations), and then the time average runs\n"
 "";
 
 static const char usage2[] =
@@ -147,6 +169,20 @@ lyap_spectrum_option(int c, const char *arg, lyap_job *job, long *kexp, long *bl
 		break;
 	case O_BLOCKS: bad = opts_long_ge("--blocks", arg, 2, blocks); break;
 	case O_Z: bad = opts_double_gt("--z", arg, 0, &sp->z); break;
+	case O_TARGET: bad = opts_double_gt("--target-stderr", arg, 0, &sp->target_stderr); break;
+	case O_TARGET_EXP: {
+		long cnt = 0;
+		bad = opts_long_ge("--target-exponents", arg, 1, &cnt);
+		if (!bad && cnt > SS_MODEL_DIM) {
+			opts_error("--target-exponents: expected a whole number in 1..8, got '%s'", arg);
+			bad = 1;
+		}
+		sp->target_count = (size_t)cnt;
+		break;
+	}
+	case O_TARGET_MIN:
+		bad = opts_double_ge("--target-min-time", arg, 0, &sp->target_min_time);
+		break;
 	default: return 0;
 	}
 	return bad ? -1 : 1;
@@ -236,6 +272,28 @@ lyap_job_check(lyap_job *job, long kexp, long *blocks)
 		return -1;
 	}
 	long M = (long)nearbyint(m);
+	ss_lyap_spec *sp = &job->spec;
+	size_t from_qr = ss_lyap_spec_vectors(sp);
+	if (sp->target_count && sp->target_stderr == 0) {
+		opts_error("--target-exponents: it belongs to --target-stderr, which is not given");
+		return -1;
+	}
+	if (sp->target_count > from_qr) {
+		opts_error("--target-exponents: expected a whole number in 1..%zu (the exponents from "
+			   "the QR%s), got %zu", from_qr, sp->last_from_trace
+			   ? "; lambda_8 is the sum rule's" : "", sp->target_count);
+		return -1;
+	}
+	if (sp->target_stderr > 0 && sp->target_min_time >= sp->t_total) {
+		opts_error("--target-min-time: expected a time below --t-total = %g (the target is "
+			   "checked only after it), got %g", sp->t_total, sp->target_min_time);
+		return -1;
+	}
+	if (sp->target_stderr > 0 && M > SS_LYAP_TARGET_MAX_INTERVALS) {
+		opts_error("--target-stderr: --t-total / --dt-ortho = %ld intervals, at most %ld with "
+			   "a target (each is kept: 8 (K + 1) bytes)", M, SS_LYAP_TARGET_MAX_INTERVALS);
+		return -1;
+	}
 	if (*blocks == 0)   /* the default, 32 batches, or one per interval when fewer */
 		*blocks = M < 32 ? M : 32;
 	if (*blocks < 2 || *blocks > M || *blocks > 1000000) {
@@ -361,6 +419,20 @@ lyap_print(FILE *f, const lyap_job *job, const ss_lyap_result *r, double cpu)
 	fprintf(f, "  Kaplan-Yorke dimension      = %.4f\n", r->ky_dim);
 	fprintf(f, "  classification: %s (%d positive, %d zero, %d negative)\n",
 		ss_lyap_kind_name(r->kind), r->n_positive, r->n_zero, r->n_negative);
+	if (sp->target_stderr > 0) {
+		double worst = 0;
+		size_t nt = sp->target_count ? sp->target_count : ss_lyap_spec_vectors(sp);
+		for (size_t i = 0; i < nt; i++)
+			worst = fmax(worst, r->se[i]);
+		if (r->target_reached)
+			fprintf(f, "  stopped by the target: every std. error of lambda_1..%zu <= %g "
+				"(largest %.3e)\n  after T = %g of --t-total %g\n", nt,
+				sp->target_stderr, worst, r->t_end - r->t_start, sp->t_total);
+		else
+			fprintf(f, "  stopped at --t-total %g: the target %g not reached (largest "
+				"std. error of\n  lambda_1..%zu %.3e)\n", sp->t_total,
+				sp->target_stderr, nt, worst);
+	}
 	fprintf(f, "  cpu %.2f s; %ld steps, %ld rhs evaluations, %ld intervals\n", cpu,
 		r->stats.steps + r->transient_stats.steps,
 		r->stats.rhs_evals + r->transient_stats.rhs_evals, r->intervals);
@@ -406,6 +478,16 @@ lyap_write(ss_h5out *h, const char *group, const lyap_job *job, const ss_lyap_re
 	e |= ss_h5out_attr_long(h, group, "intervals", r->intervals);
 	e |= ss_h5out_attr_double(h, group, "t_transient", sp->t_transient);
 	e |= ss_h5out_attr_double(h, group, "t_total", sp->t_total);
+	if (sp->target_stderr > 0) {   /* without one, the file is as before it existed */
+		e |= ss_h5out_attr_double(h, group, "t_averaged", r->t_end - r->t_start);
+		e |= ss_h5out_attr_double(h, group, "target_stderr", sp->target_stderr);
+		e |= ss_h5out_attr_long(h, group, "target_exponents",
+				     (long)(sp->target_count ? sp->target_count
+							     : ss_lyap_spec_vectors(sp)));
+		e |= ss_h5out_attr_double(h, group, "target_min_time", sp->target_min_time);
+		e |= ss_h5out_attr_string(h, group, "stopped_by",
+				       r->target_reached ? "target_stderr" : "t_total");
+	}
 	e |= ss_h5out_attr_double(h, group, "dt_ortho", sp->dt_ortho);
 	e |= ss_h5out_attr_string(h, group, "ortho", ss_ortho_name(sp->ortho));
 	e |= ss_h5out_attr_string(h, group, "last", sp->last_from_trace ? "trace" : "qr");
@@ -433,6 +515,13 @@ lyap_attractor_defaults(lyap_job *job)
 	job->orbit_rtol = 1e-11;
 	job->max_period = 400;
 	job->quiet_time = 5000;
+	/* The maps' budget: the periodic rows of Table 1 use at most 2.4e7
+	 * evaluations (V0 = 0.03, an 88-crossing cycle of period 1954; the
+	 * others <= 2.8e6), a chaotic motion near periodic windows (V0 =
+	 * 0.0108) more than 1.8e8 on one candidate (85 s of CPU and on)
+	 * before this bound; 5e7 gives up there after ~8.5 s of CPU on this
+	 * machine (rk8pd on the tangent system: ~0.15 us an evaluation). */
+	job->orbit_evals = 50000000L;
 }
 
 /* The default method, chosen by the measurements (README "The fast
@@ -511,6 +600,17 @@ lyap_attractor_option(int c, const char *arg, lyap_job *job)
 		return 1;
 	case O_QUIET:
 		return opts_double_ge("--quiet-time", arg, 0, &job->quiet_time) ? -1 : 1;
+	case O_ORBIT_EVALS: {
+		double v;
+		if (opts_double_ge("--orbit-evals", arg, 0, &v))
+			return -1;
+		if (v > 1e15 || v != floor(v)) {
+			opts_error("--orbit-evals: expected a whole number in 0..1e15, got '%s'", arg);
+			return -1;
+		}
+		job->orbit_evals = (long)v;
+		return 1;
+	}
 	default:
 		return 0;
 	}
@@ -530,6 +630,7 @@ lyap_orbit_settings(const lyap_job *job, ss_orbit_spec *sp, ss_stepper_config *s
 	sp->max_period = job->max_period;
 	sp->t_search = job->spec.t_transient + job->spec.t_total;
 	sp->t_quiet = job->quiet_time;
+	sp->map_evals = job->orbit_evals;
 	sp->t_quiet_after = job->spec.t_transient;
 }
 
@@ -730,6 +831,7 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 	lyap_job job;
 	memset(&job, 0, sizeof job);
 	ss_lyap_spec_default(&job.spec, SS_MODEL_DIM);   /* T = 1e5 after 1e4, the paper's */
+	job.spec.target_min_time = LYAP_TARGET_MIN_TIME;   /* used only with --target-stderr */
 	lyap_attractor_defaults(&job);
 	lyap_default_method(&job, &cs.cfg);
 	lyap_given given = { 0 };
@@ -765,6 +867,7 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		case 'q': quiet = 1; break;
 		case 'h':
 			common_usage(stdout, usage);
+			common_usage(stdout, lyap_target_usage);
 			common_usage(stdout, lyap_attractor_usage);
 			common_usage(stdout, usage2);
 			return EXIT_OK;
@@ -819,7 +922,8 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		}
 		fprintf(stdout, "attractor search: no stable fixed point or periodic orbit by tau = "
 			"%.6g (%s; %.2f s): the time average follows\n\n", orb->t_end,
-			orb->gave_up ? "no near-return for --quiet-time" : "t-transient + t-total",
+			orb->gave_up == 2 ? "the candidates' maps spent --orbit-evals"
+			: orb->gave_up ? "no near-return for --quiet-time" : "t-transient + t-total",
 			cpu_orbit);
 		ss_orbit_result_free(orb);
 	}

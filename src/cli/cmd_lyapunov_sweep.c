@@ -130,10 +130,12 @@ static const struct option longopts[] = {
 
 /* A point's record (ss_pool.h, ss_journal.h): these scalars, y_end, then
  * exponents[k], stderr[k], zero_band[k].  R_HOW: SS_ORBIT_* of the
- * attractor shortcut (0: the time average). */
+ * attractor shortcut (0: the time average); R_TAVG the time averaged (NaN
+ * for an attractor's exact exponents), R_STOP 1 when --target-stderr ended
+ * it. */
 enum {
 	R_INDEX, R_STATUS, R_CPU, R_KIND, R_NPOS, R_NZERO, R_NNEG, R_KY, R_DIV, R_DIV_SE,
-	R_SUMRES, R_SPREAD, R_SAT, R_STEPS, R_RHS, R_HOW, R_YEND,
+	R_SUMRES, R_SPREAD, R_SAT, R_STEPS, R_RHS, R_HOW, R_TAVG, R_STOP, R_YEND,
 	R_EXP = R_YEND + SS_MODEL_DIM
 };
 #define REC_LEN(k) ((size_t)R_EXP + 3 * (k))
@@ -227,6 +229,7 @@ orbit_point(const lyap_job *job, const ss_system *sys, poll_ctx *pc, double *rec
 	rec[R_STEPS] = (double)o->stats.steps;
 	rec[R_RHS] = (double)o->stats.rhs_evals;
 	rec[R_HOW] = o->kind;
+	rec[R_STOP] = 0;
 	memcpy(rec + R_YEND, o->y_end, SS_MODEL_DIM * sizeof(double));
 	memcpy(rec + R_EXP, o->exponents, k * sizeof(double));
 	memcpy(rec + R_EXP + k, o->error, k * sizeof(double));
@@ -301,6 +304,8 @@ compute_point(size_t p, double *rec, char *msg, ss_pool_poll_fn poll, void *poll
 		rec[R_STEPS] = (double)(r->stats.steps + r->transient_stats.steps);
 		rec[R_RHS] = (double)(r->stats.rhs_evals + r->transient_stats.rhs_evals);
 		rec[R_HOW] = SS_ORBIT_NONE;
+		rec[R_TAVG] = r->t_end - r->t_start;
+		rec[R_STOP] = r->target_reached;
 		memcpy(rec + R_YEND, r->y_end, SS_MODEL_DIM * sizeof(double));
 		memcpy(rec + R_EXP, r->exponents, k * sizeof(double));
 		memcpy(rec + R_EXP + k, r->se, k * sizeof(double));
@@ -350,8 +355,11 @@ settings_text(const map_spec *m)
 	    sp->t_transient, sp->t_total, sp->dt_ortho, sp->k);
 	ADD("attractor = %s\n", j->attractor ? "auto" : "off");
 	if (j->attractor)
-		ADD("orbit_rtol = %.17g\nmax_period = %ld\nquiet_time = %.17g\n", j->orbit_rtol,
-		    j->max_period, j->quiet_time);
+		ADD("orbit_rtol = %.17g\nmax_period = %ld\nquiet_time = %.17g\norbit_evals = %ld\n",
+		    j->orbit_rtol, j->max_period, j->quiet_time, j->orbit_evals);
+	if (sp->target_stderr > 0)
+		ADD("target_stderr = %.17g\ntarget_exponents = %zu\ntarget_min_time = %.17g\n",
+		    sp->target_stderr, sp->target_count, sp->target_min_time);
 	ADD("ortho = %s\nlast = %s\nblocks = %zu\nz = %.17g\ny0 =", ss_ortho_name(sp->ortho),
 	    sp->last_from_trace ? "trace" : "qr", sp->n_blocks, sp->z);
 	for (int i = 0; i < SS_MODEL_DIM; i++)
@@ -370,8 +378,8 @@ settings_text(const map_spec *m)
 typedef struct {
 	const map_spec *m;
 	size_t k;
-	double *cpu, *ky, *div, *div_se, *sumres, *spread, *yend, *exp, *se, *zb;
-	long *status, *kind, *npos, *nzero, *nneg, *sat, *steps, *how;
+	double *cpu, *ky, *div, *div_se, *sumres, *spread, *yend, *exp, *se, *zb, *tavg;
+	long *status, *kind, *npos, *nzero, *nneg, *sat, *steps, *how, *stop;
 } map_ctx;
 
 /* A point's record into the arrays (sweep_run.store). */
@@ -390,6 +398,8 @@ store(const double *rec, void *data)
 	c->sat[p] = ok ? (long)rec[R_SAT] : -1;
 	c->steps[p] = ok ? (long)rec[R_STEPS] : -1;
 	c->how[p] = ok ? (long)rec[R_HOW] : -1;
+	c->stop[p] = ok ? (long)rec[R_STOP] : -1;
+	c->tavg[p] = rec[R_TAVG];
 	c->ky[p] = rec[R_KY];
 	c->div[p] = rec[R_DIV];
 	c->div_se[p] = rec[R_DIV_SE];
@@ -469,6 +479,10 @@ write_result(const char *out, map_ctx *c, const sweep_run *run, int threads,
 	D("sum_rule_residual", c->sumres);
 	D("max_log_spread", c->spread);
 	D("cpu_seconds", c->cpu);
+	if (sp->target_stderr > 0) {   /* without one, the file is as before it existed */
+		D("t_averaged", c->tavg);
+		L("stopped_by_target", c->stop);
+	}
 #undef D
 #undef L
 	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/exponents", rank + 1, dk, c->exp);
@@ -510,6 +524,17 @@ write_result(const char *out, map_ctx *c, const sweep_run *run, int threads,
 	r |= ss_h5out_attr_string(h, g, "last", sp->last_from_trace ? "trace" : "qr");
 	r |= ss_h5out_attr_long(h, g, "n_blocks", (long)sp->n_blocks);
 	r |= ss_h5out_attr_double(h, g, "z", sp->z);
+	if (sp->target_stderr > 0) {
+		r |= ss_h5out_attr_double(h, g, "target_stderr", sp->target_stderr);
+		r |= ss_h5out_attr_long(h, g, "target_exponents",
+				     (long)(sp->target_count ? sp->target_count
+							     : ss_lyap_spec_vectors(sp)));
+		r |= ss_h5out_attr_double(h, g, "target_min_time", sp->target_min_time);
+		r |= ss_h5out_attr_string(h, g, "stopped_by_meaning", "per point: 1 the time "
+				       "average ended by --target-stderr, 0 at --t-total or an "
+				       "attractor's exact exponents, -1 failed; t_averaged: the "
+				       "window averaged (NaN: exact exponents)");
+	}
 	r |= ss_h5out_attr_string(h, g, "attractor_search", job->attractor ? "auto" : "off");
 	r |= ss_h5out_attr_string(h, g, "attractor_meaning", "per point: 0 time average, 1 stable "
 			       "fixed point (eigenvalues), 2 stable periodic orbit (Floquet), -1 "
@@ -542,7 +567,7 @@ free_ctx(map_ctx *c)
 	free(c->cpu); free(c->ky); free(c->div); free(c->div_se); free(c->sumres);
 	free(c->spread); free(c->yend); free(c->exp); free(c->se); free(c->zb);
 	free(c->status); free(c->kind); free(c->npos); free(c->nzero); free(c->nneg);
-	free(c->sat); free(c->steps); free(c->how);
+	free(c->sat); free(c->steps); free(c->how); free(c->stop); free(c->tavg);
 }
 
 static int
@@ -554,6 +579,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	memset(&m, 0, sizeof m);
 	lyap_job *job = &m.job;
 	ss_lyap_spec_default(&job->spec, SS_MODEL_DIM);
+	job->spec.target_min_time = LYAP_TARGET_MIN_TIME;   /* used only with --target-stderr */
 	lyap_attractor_defaults(job);
 	lyap_default_method(job, &cs.cfg);   /* as `lyapunov`'s; a map's shorter window: */
 	job->spec.t_transient = 5e3;
@@ -598,6 +624,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		case 'q': quiet = 1; break;
 		case 'h':
 			common_usage(stdout, usage);
+			common_usage(stdout, lyap_target_usage);
 			common_usage(stdout, lyap_attractor_usage);
 			common_usage(stdout, usage2);
 			printf("\nThis build: %s.\n", ss_dist_build());
@@ -698,7 +725,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 			 && A(ctx.exp, np * k) && A(ctx.se, np * k) && A(ctx.zb, np * k)
 			 && A(ctx.status, np) && A(ctx.kind, np) && A(ctx.npos, np)
 			 && A(ctx.nzero, np) && A(ctx.nneg, np) && A(ctx.sat, np)
-			 && A(ctx.steps, np) && A(ctx.how, np);
+			 && A(ctx.steps, np) && A(ctx.how, np) && A(ctx.stop, np)
+			 && A(ctx.tavg, np);
 #undef A
 		if (!ok) {
 			opts_error("out of memory for %zu points", np);

@@ -49,6 +49,10 @@ static void
 print_wrapped(FILE *f, const char *first, const char *text, int indent)
 {
 	int col = fprintf(f, "%-*s", indent, first);
+	if (col >= indent && (int)strlen(first) >= indent) {   /* a long name: text below */
+		fprintf(f, "\n%*s", indent, "");
+		col = indent;
+	}
 	const char *p = text;
 	while (*p) {
 		while (*p == ' ')
@@ -91,8 +95,13 @@ print_methods(FILE *f, int tangent)
 		if (tangent && tt != t) {
 			snprintf(first, sizeof first, "    %s%s", ss_stepper_type_name(t),
 				 OPTS_DENSE_SUFFIX);
-			snprintf(line, sizeof line, "%s with its own dense solver on the tangent "
-				 "system", ss_stepper_type_name(t));
+			if (ss_stepper_type_has(t, SS_STEPPER_JACOBIAN))
+				snprintf(line, sizeof line, "%s with its own dense solver on the "
+					 "tangent system", ss_stepper_type_name(t));
+			else
+				snprintf(line, sizeof line, "%s itself on the tangent system: every "
+					 "component's error against atol + rtol |z_i|",
+					 ss_stepper_type_name(t));
 			print_wrapped(f, first, line, 20);
 		}
 	}

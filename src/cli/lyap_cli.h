@@ -35,6 +35,7 @@ typedef struct {
 	double orbit_rtol;       /* its maps' rtol (atol = 1e-2 rtol) */
 	long max_period;         /* its longest cycle, in crossings */
 	double quiet_time;       /* its t_quiet */
+	long orbit_evals;        /* its maps' budget, ss_orbit_spec.map_evals (0: none) */
 } lyap_job;
 
 /* --ortho (cgs, mgs, householder) and --exponents (the K leading ones,
@@ -61,7 +62,7 @@ int lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu);
  * command's own, as the attractor options below. */
 enum {
 	O_TTRANS = 1100, O_TTOTAL, O_DTORTHO, O_ORTHO, O_EXPONENTS, O_LAST, O_BLOCKS, O_Z,
-	O_TANGENT
+	O_TANGENT, O_TARGET, O_TARGET_EXP, O_TARGET_MIN
 };
 #define LYAP_SPECTRUM_LONGOPTS                                          \
 	{ "t-transient", required_argument, NULL, O_TTRANS },           \
@@ -72,19 +73,29 @@ enum {
 	{ "last", required_argument, NULL, O_LAST },                    \
 	{ "blocks", required_argument, NULL, O_BLOCKS },                \
 	{ "z", required_argument, NULL, O_Z },                          \
-	{ "tangent", required_argument, NULL, O_TANGENT }
+	{ "tangent", required_argument, NULL, O_TANGENT },             \
+	{ "target-stderr", required_argument, NULL, O_TARGET },         \
+	{ "target-exponents", required_argument, NULL, O_TARGET_EXP },  \
+	{ "target-min-time", required_argument, NULL, O_TARGET_MIN }
 /* One of them: 1 handled, 0 not one of them, -1 bad (after a message). */
 int lyap_spectrum_option(int c, const char *arg, lyap_job *job, long *kexp, long *blocks);
+
+/* The stopping rule's help lines (--target-stderr, --target-exponents,
+ * --target-min-time), shared by both commands, and its default
+ * target_min_time (lyap_default_method sets it; cmd_lyapunov.c says why). */
+extern const char lyap_target_usage[];
+#define LYAP_TARGET_MIN_TIME 1e4
 
 /* The attractor options, shared by `lyapunov` and `lyapunov-sweep`: their
  * getopt values lie above any command's own (which start at
  * O_COMMON_END, < 100). */
-enum { O_ATTRACTOR = 1000, O_ORBIT_RTOL, O_MAX_PERIOD, O_QUIET };
+enum { O_ATTRACTOR = 1000, O_ORBIT_RTOL, O_MAX_PERIOD, O_QUIET, O_ORBIT_EVALS };
 #define LYAP_ATTRACTOR_LONGOPTS                                         \
 	{ "attractor", required_argument, NULL, O_ATTRACTOR },          \
 	{ "orbit-rtol", required_argument, NULL, O_ORBIT_RTOL },        \
 	{ "max-period", required_argument, NULL, O_MAX_PERIOD },        \
-	{ "quiet-time", required_argument, NULL, O_QUIET }
+	{ "quiet-time", required_argument, NULL, O_QUIET },             \
+	{ "orbit-evals", required_argument, NULL, O_ORBIT_EVALS }
 extern const char lyap_attractor_usage[];
 
 /* The default method of `lyapunov` and `lyapunov-sweep` into job (the
@@ -109,7 +120,7 @@ typedef struct {
  * must have run).  0, or -1 after a message. */
 int lyap_paper_method(lyap_job *job, const lyap_given *given);
 
-/* Their defaults into job: off, 1e-11, 400, 5000. */
+/* Their defaults into job: off, 1e-11, 400, 5000, 5e7. */
 void lyap_attractor_defaults(lyap_job *job);
 /* One of them: 1 handled, 0 not one of them, -1 bad (after a message). */
 int lyap_attractor_option(int c, const char *arg, lyap_job *job);

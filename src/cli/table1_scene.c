@@ -165,10 +165,8 @@ compute_item(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_
 			 * time average's 2e4 */
 			if (job.spec.t_total < 1e5)
 				job.spec.t_total = 1e5;
+			lyap_attractor_defaults(&job);   /* lyapunov's: 1e-11, 400, 5000, 5e7 */
 			job.attractor = 1;
-			job.orbit_rtol = 1e-11;
-			job.max_period = 400;
-			job.quiet_time = 5000;
 			ss_orbit_result *o = NULL;
 			int code = lyap_orbit_run(&job, &o, &cpu);
 			pthread_mutex_lock(&s->lock);
