@@ -20,7 +20,9 @@ and the mean of each estimator against the realizations' spread ("sd runs").
 
   .venv/bin/python bench/lyap_calib.py --exe build/src/cli/stickslip \\
       --v0 0.01 --n 32 --t 1e5 --out data/lyap_chart/calib_T1e5_v0.01.txt
-Extra `stickslip lyapunov` arguments after `--`.
+Extra `stickslip lyapunov` arguments after `--`.  Two methods' pooled means
+over the same realizations (each run with --save FILE.npz):
+  .venv/bin/python bench/lyap_calib.py --compare A.npz B.npz [OUT.txt]
 """
 import argparse
 import concurrent.futures as cf
@@ -88,7 +90,32 @@ def se_sokal(x, c=5.0):
     return np.sqrt(v * tau / F), tau
 
 
+def compare(a_path, b_path, out):
+    """Two methods' pooled means over the same realizations (npz of --save):
+    the difference in units of its standard error, sqrt(sd_a^2 + sd_b^2) /
+    sqrt(N) (the realizations are independent: the honest error bar, whatever
+    the runs' own batch means say)."""
+    a, b = np.load(a_path), np.load(b_path)
+    lines = ["pooled comparison: A = %s, B = %s" % (a_path, b_path)]
+    k = a["ex"].shape[1]
+    lines.append("%-4s %13s %11s %13s %11s %7s" % ("i", "mean A", "se A", "mean B", "se B", "z"))
+    for i in range(k):
+        xa, xb = a["ex"][:, i], b["ex"][:, i]
+        sa, sb = xa.std(ddof=1) / np.sqrt(len(xa)), xb.std(ddof=1) / np.sqrt(len(xb))
+        z = (xa.mean() - xb.mean()) / np.hypot(sa, sb)
+        lines.append("%-4d %+13.6g %11.3g %+13.6g %11.3g %+7.2f" % (i + 1, xa.mean(), sa, xb.mean(),
+                                                                 sb, z))
+    text = "\n".join(lines) + "\n"
+    sys.stdout.write(text)
+    if out:
+        with open(out, "w") as f:
+            f.write(text)
+
+
 def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "--compare":
+        compare(sys.argv[2], sys.argv[3], sys.argv[4] if len(sys.argv) > 4 else None)
+        return
     ap = argparse.ArgumentParser()
     ap.add_argument("--exe", default="build/src/cli/stickslip")
     ap.add_argument("--v0", type=float, default=0.01)

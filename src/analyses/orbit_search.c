@@ -177,7 +177,10 @@ ss_orbit_find(ss_stepper *search, ss_stepper *base, ss_stepper *ext, const ss_ta
 		}
 		int accepted = s2 == SS_SUCCESS && ss_orbit_stable(trial) && trial->unresolved == 0
 			       && ss_orbit_dist(cand, trial->x, n) <= spec->basin_tol;
-		if (!accepted && spec->map_evals > 0 && r->map_evals >= spec->map_evals) {
+		/* the budget is spent, or the candidate's Newton would have spent
+		 * it (ss_orbit_solve_from: gave_up 2) */
+		if (!accepted && spec->map_evals > 0
+		    && (r->map_evals >= spec->map_evals || (trial && trial->gave_up == 2))) {
 			r->gave_up = 2;   /* the maps' budget is spent: no more candidates */
 			t = t_cand;
 			memcpy(y, cand, n * sizeof(double));

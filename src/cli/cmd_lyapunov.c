@@ -4,9 +4,9 @@
  * HDF5 file.
  *
  * Defaults: the fast method at the paper's T (lyap_default_method, with
- * the measurements that chose it): --attractor auto, else CVODE with the
- * block solver at rtol 1e-9, 7 vectors and lambda_8 by the sum rule,
- * classical Gram-Schmidt every 10; T = 1e5, zero initial conditions; the
+ * the measurements that chose it): --attractor auto, else dopri5-exp on the
+ * tangent system (dopri5-exp-tangent) at rtol 1e-8, 7 vectors and lambda_8
+ * by the sum rule, classical Gram-Schmidt every 10; T = 1e5, zero initial conditions; the
  * transient (the paper: "after ignoring the initial motion", no length) is
  * 1e4, where its Fig. 2 window starts.  --paper-method: the paper's Section
  * 4/5 settings, RK4 with h = 0.001, all 8 exponents from the QR, Gram-
@@ -42,20 +42,21 @@ static const char usage[] =
 "\n"
 COMMON_USAGE_MODEL
 "Defaults: --attractor auto (the exact exponents of a stable fixed point or\n"
-"periodic orbit), else the time average by cvode rtol 1e-9, 7 vectors and\n"
-"the sum rule, Gram-Schmidt every 10, T = 1e5 after 1e4: on Table 1 14x\n"
-"cheaper than the paper's method, the same exponents within error bars.\n"
+"periodic orbit), else the time average by dopri5-exp rtol 1e-8, 7 vectors\n"
+"and the sum rule, Gram-Schmidt every 10, T = 1e5 after 1e4: on Table 1's\n"
+"chaotic rows @CHAOTIC_RATIO@ cheaper than the paper's method, the same exponents within\n"
+"error bars (docs/table1.md).\n"
 "\n"
 "Integrator:\n"
-"  --method M        the integrator (default cvode: BDF with a block linear\n"
-"                    solver for the tangent system; rk4 is the paper's; the\n"
-"                    other implicit and exponential ones work on the tangent\n"
-"                    system's dense (8 + 8k)^2 Jacobian: slow), one of:\n"
+"  --method M        the integrator (default dopri5-exp, on the tangent system\n"
+"                    dopri5-exp-tangent; rk4 is the paper's; the implicit ones\n"
+"                    but cvode work on the tangent system's dense (8 + 8k)^2\n"
+"                    Jacobian: slow), one of:\n"
 COMMON_USAGE_TANGENT_METHODS
 "  --h H             rk4 step, > 0 (default 0.001, the paper's); first step of\n"
 "                    the adaptive methods after each re-orthonormalisation\n"
 "  --rtol R          relative tolerance of the adaptive methods, in (0, 1)\n"
-"                    (default 1e-9)\n"
+"                    (default 1e-8)\n"
 "  --atol A          absolute tolerance of the state, > 0 (default 1e-10)\n"
 "  --max-steps N     adaptive steps allowed per interval (and per dt-ortho of\n"
 "                    the transient; default 1e7)\n"
@@ -524,32 +525,37 @@ lyap_attractor_defaults(lyap_job *job)
 	job->orbit_evals = 50000000L;
 }
 
-/* The default method, chosen by the measurements (README "The fast
- * method", bench/bench_lyapunov.c; data/work_precision "lambda_1"):
+/* The default method, chosen by the measurements (docs/table1.md, "The
+ * fast method"; bench/bench_lyap_chart.c, bench/bench_lyapunov.c,
+ * data/lyap_chart):
  *  - periodic and fixed-point motion: --attractor auto, the exact
  *    exponents (Floquet multipliers, eigenvalues; error bars <= 4e-7 in
  *    log2 units, data/table1.md) where the paper's time average carries
  *    its O(1/T) bias; on Table 1's 8 such rows 0.0-6.7 s against 37-199 s
  *    for the paper's method (bench_lyapunov, 2026-12-12), every row within
  *    the error bars;
- *  - chaotic motion (nothing found): the time average by CVODE with the
- *    block solver, 7 vectors, lambda_8 by the sum rule, Gram-Schmidt every
- *    10: 0.052 ms CPU per unit of tau at rtol 1e-8 against 0.395 for the
- *    paper's method (bench_lyapunov --methods, V0 = 0.002).  rtol 1e-9,
- *    not 1e-8: at 1e-8 the chaotic rows' time average is biased and at
- *    1e-9 every exponent agrees with the paper's method again (issue 16;
- *    its own measurement of the chaotic rows is to come).  The cost of
- *    1e-9 (2026-12-21, shared machine, V0 = 0.002, T = 2e4 after 1e4,
- *    --attractor off): 3.50 s CPU against 2.94 s at 1e-8 and 19.8 s for
- *    --paper-method.  lambda_1 alone
- *    agrees at any rtol down to 1e-6 (data/work_precision/lyapunov.csv:
- *    cvode rtol 1e-6 z = 0.27, 1e-8 z = 1.08, at 0.068 / 0.145 of RK4).
+ *  - chaotic motion (nothing found): the time average by dopri5-exp on the
+ *    tangent system (dopri5-exp-tangent: each tangent vector's error
+ *    relative to its own size), rtol 1e-8, 7 vectors, lambda_8 by the sum
+ *    rule, Gram-Schmidt every 10.  The work-precision chart of the four
+ *    chaotic rows (bench_lyap_chart, T = 2e4 against the paper's method at
+ *    1e5): 29-45 us of CPU per unit of tau against 400-460 for the paper's
+ *    method and 68-189 for CVODE at rtol 1e-9 (the default before), every
+ *    exponent and <tr J> within the error bars; at the paper's T side by
+ *    side (bench_lyapunov --chaotic) 16-25x less CPU than the paper's
+ *    method with the attractor search included.  rtol 1e-8 and not 1e-7
+ *    (1.5x cheaper, as good on the chaotic rows: 32 realizations each at
+ *    V0 = 0.01, every exponent within 0.4 standard errors of the paper's
+ *    method's pooled mean, data/lyap_chart/pooled_*): the margin for the
+ *    motions the search misses, where the time average must resolve zero
+ *    bands of ~1e-4 (at the fixed point V0 = 0.05, --attractor off, every
+ *    exponent within 0.6 bands of the eigenvalues at 1e-8).
  * --paper-method: the paper's own (lyap_paper_method). */
 void
 lyap_default_method(lyap_job *job, ss_stepper_config *cfg)
 {
-	lyap_method_parse("cvode", &job->method);
-	cfg->rtol = 1e-9;
+	lyap_method_parse("dopri5-exp", &job->method);
+	cfg->rtol = 1e-8;
 	job->attractor = 1;
 	job->spec.last_from_trace = 1;
 	job->spec.dt_ortho = 10;

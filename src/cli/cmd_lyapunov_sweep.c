@@ -15,8 +15,9 @@
  *
  * Defaults: the method of `stickslip lyapunov` (lyap_default_method in
  * cmd_lyapunov.c, with the measurements that chose it: --attractor auto,
- * else CVODE with the block solver at rtol 1e-9, 7 tangent vectors with
- * lambda_8 from the sum rule, Gram-Schmidt every 10), over a map's shorter
+ * else dopri5-exp (dopri5-exp-tangent on the tangent system) at rtol 1e-8,
+ * 7 tangent vectors with lambda_8 from the sum rule, Gram-Schmidt every
+ * 10), over a map's shorter
  * window, T = 5e3 after a transient of 5e3; the error bars and zero bands
  * stored with each point say what the short T costs.  --attractor auto
  * costs a map nothing and makes it exact where it can (README "Lyapunov
@@ -53,18 +54,19 @@ static const char usage[] =
 "Every point starts from Y0 (zero by default, as the paper).\n"
 "\n"
 "The defaults: the method of 'stickslip lyapunov' (--attractor auto, else\n"
-"cvode rtol 1e-9, --last trace, --dt-ortho 10) over --t-total 5e3 after\n"
+"dopri5-exp rtol 1e-8, --last trace, --dt-ortho 10) over --t-total 5e3 after\n"
 "--t-transient 5e3.  --paper-method: the paper's, rk4 h = 0.001,\n"
 "--dt-ortho 0.5 --last qr --attractor off --t-total 1e5 --t-transient 1e4\n"
 "(an explicit --h, --dt-ortho, --last, --t-total, --t-transient is kept).\n"
 "\n"
 COMMON_USAGE_MODEL
 "Integrator:\n"
-"  --method M        the integrator (default cvode; rk4 the paper's), one of:\n"
+"  --method M        the integrator (default dopri5-exp; rk4 the paper's), one\n"
+"                    of:\n"
 COMMON_USAGE_TANGENT_METHODS
 "  --h H             rk4 step, > 0 (default 0.001); first step of the adaptive\n"
 "                    methods after each re-orthonormalisation\n"
-"  --rtol R          relative tolerance, in (0, 1) (default 1e-9)\n"
+"  --rtol R          relative tolerance, in (0, 1) (default 1e-8)\n"
 "  --atol A          absolute tolerance of the state, > 0 (default 1e-10)\n"
 "  --max-steps N     adaptive steps allowed per interval (default 1e7)\n"
 "  --tangent T       structured (default) or dense J v\n"

@@ -22,7 +22,7 @@
  *
  * Table 1 (table1_scene.c): the Lyapunov spectra at its 12 values of V0,
  * the paper's method at the paper scale, the fast one (`lyapunov`'s
- * default, cvode rtol 1e-9) at the quick scale.
+ * default, dopri5-exp rtol 1e-8) at the quick scale.
  *
  * Output in DIR: one HDF5 file per scene, manifest.json (the scene list the
  * report reads), and, unless --no-plots, PNG figures and report.md made by

@@ -100,8 +100,8 @@ extern const char lyap_attractor_usage[];
 
 /* The default method of `lyapunov` and `lyapunov-sweep` into job (the
  * evidence is beside the function in cmd_lyapunov.c): --attractor auto,
- * then where no attractor is found the time average by cvode (block
- * solver) at rtol 1e-9, 7 vectors with lambda_8 by the sum rule, Gram-
+ * then where no attractor is found the time average by dopri5-exp
+ * (dopri5-exp-tangent) at rtol 1e-8, 7 vectors with lambda_8 by the sum rule, Gram-
  * Schmidt every 10; the tolerance into *cfg (the command's common
  * settings, copied to the job after parsing).  The caller sets T and the
  * transient. */

@@ -9,8 +9,8 @@
  *                V0 = 0.03, as the paper); lambda_8 also by the sum rule.
  *   quick scale  the fast method (bench/bench_lyapunov.c: the same exponents
  *                within error bars; `lyapunov`'s default time average,
- *                lyap_default_method): CVODE with the block solver, rtol 1e-9,
- *                7 vectors every 10 and lambda_8 by the sum rule, T = 1e4
+ *                lyap_default_method): dopri5-exp (dopri5-exp-tangent), rtol
+ *                1e-8, 7 vectors every 10 and lambda_8 by the sum rule, T = 1e4
  *                (5e4 for V0 = 0.03).  dt = 10 keeps the spread of the 7
  *                vectors within an interval, (lambda_1 - lambda_7) dt, at
  *                most 6 (at V0 = 0.05; ~1 on the moving rows), far from the
@@ -425,7 +425,7 @@ table1_scene(const char *dir, int paper, int quiet, const char *command_line)
 	if (!quiet)
 		fprintf(stderr, "[Table 1] 12 rows and a single-precision check of lambda_8, "
 			"on 2 threads: %s\n", paper ? "rk4 h = 0.001, cgs every 0.5, T = 1e5 (the "
-			"paper's method; ~8 min on 2 cores)" : "cvode rtol 1e-9, T = 1e4 (~30 s)");
+			"paper's method; ~8 min on 2 cores)" : "dopri5-exp rtol 1e-8, T = 1e4 (~20 s)");
 	ss_pool_spec f = {
 		.n = 3 * NROWS, .rec_len = 1, .threads = 2, .compute = compute_item, .ctx = &s,
 		.done = item_done, .data = &s, .stop = scene_stopped,

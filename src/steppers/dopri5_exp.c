@@ -79,16 +79,21 @@
 #define EXP_TOL 0.1   /* the exponential steps' share of rtol and atol */
 /* The tangent type's error scale of a tangent vector: TANGENT_FACTOR rtol
  * times its largest component (ss_tangent_scales), as cvode_block.c's
- * TANGENT_RTOL_FACTOR.  Measured with bench_lyap_chart on Table 1's
- * chaotic rows (rtol 1e-8, dt-ortho 10, T = 2e4 after 1e4, 2026-12-21):
- * factors 10, 100 and 1e6 (the state's error alone) cost 0.80-1.25,
- * 0.79-1.23 and 0.81-1.19 s of CPU a row and give exponents within
- * their error bars of the paper's method's at T = 1e5 in all three (max
- * |d| 2.8, 3.6 and 2.8 combined standard errors over 28 exponents, the
- * 3.6 at V0 = 0.01, whose error bars at this T are optimistic:
- * data/lyap_chart): the steps follow the state, the vectors ride along.
- * 10 keeps a vector's error well below the state's own. */
-#define TANGENT_FACTOR 10.0
+ * TANGENT_RTOL_FACTOR.  Measured (rtol 1e-8, dt-ortho 10, 2026-12-21):
+ * on Table 1's chaotic rows the steps follow the state -- factors 10, 100
+ * and 1e6 (the state's error alone) cost the same within 10 % and give
+ * the same exponents within error bars (bench_lyap_chart, T = 2e4, every
+ * row within 3.6 combined standard errors of the paper's method at 1e5,
+ * data/lyap_chart) -- but where the state hardly moves the vectors set
+ * the steps: at the fixed point V0 = 0.05 (lyapunov --attractor off, T =
+ * 1e5) the fast conjugate pair lambda_7, lambda_8 splits to -0.614664 /
+ * -0.617327 with factor 10 (1.1 zero bands; its sum is right to 1e-5),
+ * -0.616012 / -0.615979 with 3, -0.616026 / -0.615964 with 1, against the
+ * exact -0.616002 (both within 0.6 bands), and at V0 = 0.002 factor 1
+ * costs 9 % more than 10 (T = 2e4: 0.48 s against 0.44 s of CPU, 2.71e5
+ * steps against 2.21e5).  So 1: every tangent vector is held to rtol
+ * relative to its own size, as the state is to rtol. */
+#define TANGENT_FACTOR 1.0
 
 enum { MODE_DP5 = 0, MODE_EXP = 1 };
 

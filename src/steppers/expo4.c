@@ -587,8 +587,8 @@ typedef struct {
 } ex4_state;
 
 /* The tangent types' error scale of a vector: TANGENT_FACTOR rtol times its
- * largest component (ss_tangent_scales; dopri5_exp.c says why 10). */
-#define TANGENT_FACTOR 10.0
+ * largest component (ss_tangent_scales; dopri5_exp.c says why 1). */
+#define TANGENT_FACTOR 1.0
 
 static int
 ex4_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)

@@ -11,6 +11,7 @@ lyap_tests = [
   'test_lyap_methods',
   'test_orbit',
   'test_lyap_stats',   # running estimates, batch means and error bars, row by row
+  'test_orbit_budget', # the attractor search's bound on its maps (map_evals)
   'test_lyap_target',  # the stopping rule (target_stderr): stops at its target, is the run of that length
 ]
 foreach t : lyap_tests

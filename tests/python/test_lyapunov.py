@@ -114,13 +114,28 @@ BAD = [
     (["--paper-method", "--t-total", "10", "--blocks", "100"], "--blocks: expected a whole number in 2..min(1e6, T/dt-ortho = 20)"),
     (["--z", "0"], "--z: expected a finite number > 0"),
     (["--method", "euler"], "--method: expected rk4, cvode, cvode-dense, rkck, rk8pd, rkf45, "
-                            "dopri5, rodas4, expo4, expo5, dopri5-exp, arkode-erk or arkode-esdirk"),
+                            "dopri5, rodas4, expo4, expo4-dense, expo5, expo5-dense, dopri5-exp, "
+                            "dopri5-exp-dense, arkode-erk or arkode-esdirk"),
     (["--method", "rk4", "--dt-ortho", "0.0015"], "--dt-ortho: with --method rk4 expected a whole multiple of --h"),
     (["--paper-method", "--dt-ortho", "0.0015"], "--dt-ortho: with --method rk4 expected a whole multiple of --h"),
     (["--paper-method", "--method", "cvode"], "--paper-method and --method"),
     (["--paper-method", "--attractor", "auto"], "--paper-method and --attractor"),
     (["--method", "cvode", "--jacobian", "fd"], "--jacobian: the cvode method needs the analytic"),
     (["--rtol", "2"], "--rtol: expected a number in (0, 1)"),
+    (["--target-stderr", "0"], "--target-stderr: expected a finite number > 0"),
+    (["--target-stderr", "inf"], "--target-stderr: expected a finite number > 0"),
+    (["--target-exponents", "3"], "--target-exponents: it belongs to --target-stderr"),
+    (["--target-stderr", "1e-3", "--target-exponents", "8"],
+     "--target-exponents: expected a whole number in 1..7 (the exponents from the QR; lambda_8 "
+     "is the sum rule's)"),
+    (["--target-stderr", "1e-3", "--target-exponents", "0"],
+     "--target-exponents: expected a whole number >= 1"),
+    (["--target-stderr", "1e-3", "--target-min-time", "-1"],
+     "--target-min-time: expected a finite number >= 0"),
+    (["--target-stderr", "1e-3", "--t-total", "5000"],
+     "--target-min-time: expected a time below --t-total = 5000"),
+    (["--orbit-evals", "-1"], "--orbit-evals: expected a finite number >= 0"),
+    (["--orbit-evals", "1.5"], "--orbit-evals: expected a whole number in 0..1e15"),
     (["--bogus"], "unrecognized option"),
     (["extra"], "unexpected argument 'extra'"),
 ]
@@ -212,6 +227,68 @@ def test_file_layout_and_table(run, tmp_path):
         assert g["block_edges"][0] == 100 and g["block_edges"][-1] == 200
     for i, line in enumerate(l for l in r.stdout.splitlines() if re.match(r"^ +[1-8] ", l)):
         assert float(line.split()[1]) == pytest.approx(e[i], rel=1e-7)
+
+
+# The stopping rule (issue 16): the library's rule is tested in
+# tests/lyap/test_lyap_target.c (it stops at the first check at or below the
+# target and is then the run of that length); here the command's side: it
+# says which ended the run, on stdout and in the file, and the file is the
+# run of --t-total = the window averaged (defect caught: a CLI that reports
+# t_total's window, or drops the attributes).  V0 = 0.002 from zero: se_1
+# ~1.4e-3 at T = 1e4, so 2e-3 is reached after a few thousand (min 1000).
+BASE = ["--v0", "0.002", "--attractor", "off", "--t-transient", "1000", "-q"]
+TARGET = BASE + ["--target-min-time", "1000", "--t-total", "2e4"]
+
+
+def test_target_stderr_stops_and_says_so(run, tmp_path):
+    out = tmp_path / "t.h5"
+    r = run("lyapunov", *TARGET, "--target-stderr", "2e-3", "-o", out)
+    assert r.returncode == 0, r.stderr
+    assert "stopped by the target: every std. error of lambda_1..7 <= 0.002" in r.stdout
+    with h5py.File(out) as f:
+        g = f["lyapunov"]
+        assert text(g.attrs["stopped_by"]) == "target_stderr"
+        T = g.attrs["t_averaged"]
+        assert 1000 <= T < 2e4 and g.attrs["target_stderr"] == 2e-3
+        assert g.attrs["target_exponents"] == 7
+        assert np.all(g["stderr"][:7] <= 2e-3)
+        ex = g["exponents"][:]
+    # the run of that length, without a target: the same numbers
+    out2 = tmp_path / "same.h5"
+    r = run("lyapunov", *BASE, "--t-total", repr(float(T)), "-o", out2)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out2) as f:
+        assert "stopped_by" not in f["lyapunov"].attrs   # no target: the file as before
+        assert np.array_equal(f["lyapunov/exponents"][:], ex)
+
+
+def test_target_stderr_not_reached(run, tmp_path):
+    out = tmp_path / "t.h5"
+    r = run("lyapunov", *BASE, "--t-total", "3000", "--target-min-time", "1000",
+            "--target-stderr", "1e-6", "--target-exponents", "1", "-o", out)
+    assert r.returncode == 0, r.stderr
+    assert "stopped at --t-total 3000: the target 1e-06 not reached" in r.stdout
+    with h5py.File(out) as f:
+        g = f["lyapunov"]
+        assert text(g.attrs["stopped_by"]) == "t_total" and g.attrs["t_averaged"] == 3000
+        assert g.attrs["target_exponents"] == 1
+
+
+def test_sweep_target_stderr(run, tmp_path):
+    """A map spends its time on the chaotic point; the exact one is exact."""
+    out = tmp_path / "m.h5"
+    r = run("lyapunov-sweep", "--values", "0.002,0.05", "--t-transient", "1000",
+            "--t-total", "2e4", "--target-stderr", "2e-3", "--target-min-time", "1000",
+            "--threads", "2", "-q", "-o", out)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out) as f:
+        g = f["lyapunov_sweep"]
+        assert list(g["stopped_by_target"][:]) == [1, 0]
+        assert list(g["attractor"][:]) == [0, 1]   # time average, fixed point
+        t = g["t_averaged"][:]
+        assert 1000 <= t[0] < 2e4 and np.isnan(t[1])
+        assert np.all(g["stderr"][0, :7] <= 2e-3)
+        assert g.attrs["target_stderr"] == 2e-3
 
 
 # --- 2. the log base ------------------------------------------------------------
