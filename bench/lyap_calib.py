@@ -23,6 +23,7 @@ and the mean of each estimator against the realizations' spread ("sd runs").
 Extra `stickslip lyapunov` arguments after `--`.  Two methods' pooled means
 over the same realizations (each run with --save FILE.npz):
   .venv/bin/python bench/lyap_calib.py --compare A.npz B.npz [OUT.txt]
+(A and B may each be several files joined by '+': their realizations pooled.)
 """
 import argparse
 import concurrent.futures as cf
@@ -90,13 +91,20 @@ def se_sokal(x, c=5.0):
     return np.sqrt(v * tau / F), tau
 
 
+def load_pooled(paths):
+    """The realizations of one method: npz files joined ("A.npz+B.npz")."""
+    ex = [np.load(p)["ex"] for p in paths.split("+")]
+    return np.concatenate(ex)
+
+
 def compare(a_path, b_path, out):
     """Two methods' pooled means over the same realizations (npz of --save):
     the difference in units of its standard error, sqrt(sd_a^2 + sd_b^2) /
     sqrt(N) (the realizations are independent: the honest error bar, whatever
     the runs' own batch means say)."""
-    a, b = np.load(a_path), np.load(b_path)
-    lines = ["pooled comparison: A = %s, B = %s" % (a_path, b_path)]
+    a, b = {"ex": load_pooled(a_path)}, {"ex": load_pooled(b_path)}
+    lines = ["pooled comparison: A = %s (%d runs), B = %s (%d runs)"
+             % (a_path, len(a["ex"]), b_path, len(b["ex"]))]
     k = a["ex"].shape[1]
     lines.append("%-4s %13s %11s %13s %11s %7s" % ("i", "mean A", "se A", "mean B", "se B", "z"))
     for i in range(k):
@@ -120,6 +128,7 @@ def main():
     ap.add_argument("--exe", default="build/src/cli/stickslip")
     ap.add_argument("--v0", type=float, default=0.01)
     ap.add_argument("--n", type=int, default=32)
+    ap.add_argument("--first", type=int, default=0, help="the first realization's r")
     ap.add_argument("--t", type=float, default=1e5)
     ap.add_argument("--blocks", type=int, default=1024)
     ap.add_argument("--jobs", type=int, default=2)
@@ -131,7 +140,7 @@ def main():
     with tempfile.TemporaryDirectory(prefix="lyap_calib_") as tmp:
         with cf.ThreadPoolExecutor(a.jobs) as ex:
             futs = [ex.submit(run_one, a.exe, a.v0, a.t, a.blocks, r, extra, tmp)
-                    for r in range(a.n)]
+                    for r in range(a.first, a.first + a.n)]
             runs = [f.result() for f in futs]
     runs = [r for r in runs if r is not None]
     N = len(runs)

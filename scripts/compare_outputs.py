@@ -72,6 +72,7 @@ CASES = [
                           "either", "--threads", "2"] + QUICK_SEC),
     ("lyap_cvode", ["lyapunov"] + LYAP),
     ("lyap_rk4_qr", ["lyapunov", "--method", "rk4", "--last", "qr", "--ortho", "mgs"] + LYAP),
+    ("lyap_paper", ["lyapunov", "--paper-method", "--v0", "0.002"] + LYAP),
     ("lyap_rkck_house", ["lyapunov", "--method", "rkck", "--ortho", "householder",
                          "--exponents", "4", "--tangent", "dense"] + LYAP),
     ("lyap_single", ["lyapunov", "--method", "cvode-dense", "--precision", "single",
