@@ -46,7 +46,7 @@
  * one run stay fair.
  *
  *   bench_lyap_chart [--ref FILE] [--csv FILE] [--t T] [--threads N]
- *                    [--rows 0.002,0.01] [--only SUBSTRING]
+ *                    [--rows 0.002,0.01] [--only SUBSTRING,SUBSTRING,...]
  *   bench_lyap_chart --calib [--only NAME] [--t T] [--n N] [--rows ...]
  */
 #include <math.h>
@@ -258,6 +258,27 @@ run_config(const config *c, double v0, double T, const double y0in[NE], run_out 
 	ss_lyap_result_free(r);
 }
 
+/* --only: a comma-separated list of substrings of the configurations' names
+ * (NULL: all). */
+static int
+selected(const char *name, const char *only)
+{
+	if (!only)
+		return 1;
+	const char *p = only;
+	while (*p) {
+		size_t n = strcspn(p, ",");
+		char part[128];
+		snprintf(part, sizeof part, "%.*s", (int)n, p);
+		if (n > 0 && strstr(name, part))
+			return 1;
+		p += n;
+		if (*p == ',')
+			p++;
+	}
+	return 0;
+}
+
 /* ---- the job queue: two threads take jobs in order ---- */
 
 typedef struct {
@@ -454,7 +475,7 @@ chart(const char *ref_path, const char *csv_path, double T, int threads, const d
 	int have = ref_path ? read_refs(ref_path, ref, rows, nrows) : 0;
 	size_t ncand = 0;
 	for (size_t c = 0; c < NCONFIGS; c++)
-		ncand += !only || strstr(CONFIGS[c].name, only);
+		ncand += selected(CONFIGS[c].name, only);
 	job *jobs = calloc(nrows * (ncand + 1), sizeof *jobs);
 	size_t nj = 0;
 	if (!jobs)
@@ -466,7 +487,7 @@ chart(const char *ref_path, const char *csv_path, double T, int threads, const d
 	size_t nref = nj;
 	for (size_t c = 0; c < NCONFIGS; c++)
 		for (size_t r = 0; r < nrows; r++)
-			if (!only || strstr(CONFIGS[c].name, only))
+			if (selected(CONFIGS[c].name, only))
 				jobs[nj++] = (job){ .c = &CONFIGS[c], .v0 = rows[r], .T = T };
 	fprintf(stderr, "bench_lyap_chart: %d of %zu references read from %s; %zu runs on %d "
 		"threads\n", have, nrows, ref_path ? ref_path : "(none)", nj, threads);
@@ -547,7 +568,7 @@ chart(const char *ref_path, const char *csv_path, double T, int threads, const d
 	       "|d_trJ|, the paper's method's CPU / the method's (both in this run)\n");
 	printf("  %-38s %8s %7s %7s %8s\n", "method", "max|d|", "rms d", "|d_trJ|", "ratio");
 	for (size_t c = 0; c < NCONFIGS; c++) {
-		if (only && !strstr(CONFIGS[c].name, only))
+		if (!selected(CONFIGS[c].name, only))
 			continue;
 		double worst = 0, s2 = 0, wtr = 0, cpu = 0, cpu_ref = 0;
 		int n = 0, failed = 0;

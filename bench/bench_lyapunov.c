@@ -4,20 +4,21 @@
  *   paper  RK4, h = 0.001, classical Gram-Schmidt every 0.5, 8 tangent
  *          vectors with the model's structured J v (tangent.c), the state
  *          transient 1e4 by RK4;
- *   fast   first the attractor shortcut (ss_orbit_spectrum, as
- *          `stickslip lyapunov --attractor auto`): the trajectory by rkck
- *          at rtol 1e-8 from zero, looking for a stable fixed point or
- *          periodic orbit (section V1 = 0 rising, cycles of up to 400
- *          crossings) within the transient + T, giving up when no
- *          near-return comes for 5000 after the transient; when one is
- *          found, its exact exponents (Jacobian eigenvalues, Floquet
- *          multipliers by rk8pd at rtol 1e-11) are the answer.  Otherwise:
- *          CVODE (BDF) with the block linear solver on the tangent system
- *          (cvode_block.c) and compiled vector kernels (nvector_fast.c),
- *          rtol 1e-8 (the tangent vectors 1e-6 relative to their norms),
- *          atol 1e-10, 7 vectors re-orthonormalised every 10 and
- *          lambda_8 by the sum rule, the transient by CVODE (dt = 10: the
- *          7 vectors spread by at most e^6 in an interval, at V0 = 0.05).
+ *   fast   `stickslip lyapunov`'s default: first the attractor shortcut
+ *          (ss_orbit_spectrum, as `stickslip lyapunov --attractor auto`):
+ *          the trajectory by rkck at rtol 1e-8 from zero, looking for a
+ *          stable fixed point or periodic orbit (section V1 = 0 rising,
+ *          cycles of up to 400 crossings) within the transient + T, giving
+ *          up when no near-return comes for 5000 after the transient; when
+ *          one is found, its exact exponents (Jacobian eigenvalues, Floquet
+ *          multipliers by rk8pd at rtol 1e-11) are the answer.  Otherwise
+ *          the time average by dopri5-exp on the tangent system
+ *          (dopri5-exp-tangent: every tangent vector held to rtol of its own
+ *          size), rtol 1e-8, atol 1e-10, 7 vectors re-orthonormalised every
+ *          10 and lambda_8 by the sum rule, the transient by dopri5-exp.
+ *          --fast cvode: the same with CVODE and the block linear solver
+ *          (cvode_block.c) at rtol 1e-8 in the time average, the default
+ *          until issue 16.
  * Both at the paper's T = 1e5 (5e5 for V0 = 0.03), zero initial conditions;
  * V0 = 0.005 with a transient of 3e5 (its chaotic transient, README).  The
  * rows run on 2 threads (this machine's cores); CPU time is per thread
@@ -40,9 +41,11 @@
  *                             time integrated: a fixed step), the
  *                             CPU extrapolated by 1/F and its exponents not
  *                             compared; the fast method as in full mode
+ *   bench_lyapunov --chaotic  both methods on the four chaotic rows only
+ *                             (0.001, 0.002, 0.004, 0.01; ~6 min of CPU)
  *   bench_lyapunov --methods  the cost per unit time of every way to get
  *                             the spectrum, at V0 = 0.002 over 2000
- *                             (the measurements behind the choice above)
+ *                             (bench_lyap_chart.c measures their accuracy)
  */
 #include <math.h>
 #include <pthread.h>

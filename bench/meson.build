@@ -13,7 +13,8 @@ bench_sections = executable('bench_sections', 'bench_sections.c',
 benchmark('bench_sections', bench_sections, timeout: 1800)
 
 # Table 1 at the paper's settings: the paper's method against the fast one
-# (issue 4).  Full run ~15 min on 2 cores; --subset 0.1 ~3 min; --methods.
+# (issue 4; issue 16: the default's dopri5-exp).  Full run ~15-20 min on 2 cores;
+# --chaotic the four chaotic rows; --subset 0.1 ~3 min; --methods.
 bench_lyapunov = executable('bench_lyapunov', 'bench_lyapunov.c',
   dependencies: [stickslip_dep, libm, dependency('threads')],
   build_by_default: true)
