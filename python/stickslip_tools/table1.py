@@ -289,10 +289,13 @@ def render(scene: dict, dirpath) -> str:
             "below); ours are lambda / ln 2.  Verdict per value: **ok** within the error bars "
             "of two estimates at the same T plus the printed rounding, **close** within 5 "
             "more units of the last printed digit, **DIFFERS** beyond.", ""]
-    if scale == "quick":
+    if scale == "quick" and tt.min() < 1e5:
         out += ["At the quick scale T is a tenth of the paper's: the zero bands are ~3 times "
                 "wider, so fewer exponents can be told from zero (the classification) or from "
                 "the printed values; `--scale paper` runs the paper's T.", ""]
+    elif scale == "quick":
+        out += ["At the quick scale the time average is the fast method's at the paper's T; "
+                "`--scale paper` runs the paper's own method.", ""]
     if scene.get("paper_text"):
         out += [f"> {scene['paper_text']}", ""]
 

@@ -10,8 +10,17 @@
  *   quick scale  the fast method (bench/bench_lyapunov.c: the same exponents
  *                within error bars; `lyapunov`'s default time average,
  *                lyap_default_method): dopri5-exp (dopri5-exp-tangent), rtol
- *                1e-8, 7 vectors every 10 and lambda_8 by the sum rule, T = 1e4
- *                (5e4 for V0 = 0.03).  dt = 10 keeps the spread of the 7
+ *                1e-8, 7 vectors every 10 and lambda_8 by the sum rule, at the
+ *                paper's T, 1e5, on every row (the paper ran 5e5 at V0 = 0.03,
+ *                whose Floquet exponents the attractor search gives exactly;
+ *                at 5e5 our zero bands there, ~1e-5, are ten times finer than
+ *                the printed lambda_6's distance from them): at T = 1e4 the batch
+ *                means of V0 = 0.01 are 3.5x too small an error bar (its
+ *                episodes of ~1e4 in a second regime, docs/table1.md "How far
+ *                the error bars go"), so its verdict at 1e4 was the luck of
+ *                the window (lambda_7 "differs unexplained" by 5.3 of them on
+ *                one build and agreed on another), and the fast method costs
+ *                ~5 s a row at 1e5.  dt = 10 keeps the spread of the 7
  *                vectors within an interval, (lambda_1 - lambda_7) dt, at
  *                most 6 (at V0 = 0.05; ~1 on the moving rows), far from the
  *                rounding limit ~30: dt = 50 at V0 = 0.05 reaches 31 and
@@ -131,7 +140,7 @@ make_job(const scene_state *s, size_t r, int single, lyap_job *job)
 	} else {
 		lyap_default_method(job, &job->cfg);
 		job->attractor = 0;   /* the search runs on its own (item 2 NROWS + r) */
-		job->spec.t_total = is03 ? 5e4 : 1e4;
+		job->spec.t_total = 1e5;
 	}
 	job->label = published[r].v0;
 }
@@ -399,9 +408,10 @@ write_file(const scene_state *s, const char *path, const char *command_line)
 		snprintf(settings, sizeof settings, "rk4 h = %g, cgs every %g, 8 vectors, T = 1e5 "
 			 "(5e5 at V0 = 0.03)", j0.cfg.h, j0.spec.dt_ortho);
 	else
-		snprintf(settings, sizeof settings, "cvode (block solver) rtol = %g atol = %g, cgs "
-			 "every %g, 7 vectors + sum rule, T = 1e4 (5e4 at V0 = 0.03)", j0.cfg.rtol,
-			 j0.cfg.atol, j0.spec.dt_ortho);
+		snprintf(settings, sizeof settings, "%s (on the tangent system %s) rtol = %g atol = "
+			 "%g, cgs every %g, 7 vectors + sum rule, T = 1e5",
+			 j0.method.name, ss_stepper_type_name(j0.method.ext), j0.cfg.rtol, j0.cfg.atol,
+			 j0.spec.dt_ortho);
 	e |= ss_h5out_attr_string(h, "/table1", "settings", settings);
 	e |= ss_h5out_attr_string(h, "/table1", "scale", s->paper ? "paper" : "quick");
 	e |= ss_h5out_attr_string(h, "/table1", "units", "exponents, stderr, zero_band, "
@@ -425,7 +435,7 @@ table1_scene(const char *dir, int paper, int quiet, const char *command_line)
 	if (!quiet)
 		fprintf(stderr, "[Table 1] 12 rows and a single-precision check of lambda_8, "
 			"on 2 threads: %s\n", paper ? "rk4 h = 0.001, cgs every 0.5, T = 1e5 (the "
-			"paper's method; ~8 min on 2 cores)" : "dopri5-exp rtol 1e-8, T = 1e4 (~20 s)");
+			"paper's method; ~8 min on 2 cores)" : "dopri5-exp rtol 1e-8, T = 1e5 (~40 s)");
 	ss_pool_spec f = {
 		.n = 3 * NROWS, .rec_len = 1, .threads = 2, .compute = compute_item, .ctx = &s,
 		.done = item_done, .data = &s, .stop = scene_stopped,
