@@ -110,6 +110,8 @@ KINDS = {
     "--precision": ("choice", ["double", "single"]), "--blocks": "int1", "--running": "int1",
     "--z": "pos", "--attractor": ("choice", ["off", "auto"]), "--orbit-rtol": "tol",
     "--max-period": "int1", "--quiet-time": "nonneg", "--tol": "pos", "--max-iter": "int1",
+    "--target-stderr": "pos", "--target-exponents": "int1", "--target-min-time": "nonneg",
+    "--orbit-evals": "nonneg",
     "--param": ("choice", PARAMS), "--param2": ("choice", PARAMS), "--from": "num",
     "--to": "num", "--from2": "num", "--to2": "num", "--n2": "int1",
     "--scale": ("choice", ["quick", "paper"]), "--out": "dir", "--no-plots": "flag",
@@ -130,6 +132,8 @@ VALID = {
     "--exponents": ["1", "3", "8"], "--blocks": ["2", "4"], "--running": ["1", "5"],
     "--z": ["1", "3"], "--orbit-rtol": ["1e-11", "1e-8"], "--max-period": ["1", "10"],
     "--quiet-time": ["0", "100"], "--tol": ["1e-14", "1e-8"], "--max-iter": ["1", "10", "1000"],
+    "--target-stderr": ["1e-3", "1"], "--target-exponents": ["1", "7"],
+    "--target-min-time": ["0", "5"], "--orbit-evals": ["0", "1000", "50000000"],
     "--from": ["0.01"], "--to": ["0.02"], "--from2": ["0.4"], "--to2": ["0.5"], "--n2": ["1", "2"],
     "--y0": ["0,0,0,0,0,0,0,0", "0.01,0,0,0,0,0,0,0", "1e-3,-1e-3,0,0,0.01,0,0,0"],
     "--set": ["v0=0.01", "mu0=0.7", "eps=1e-3", "alpha=15.59"],
@@ -327,7 +331,11 @@ def make_case(index, cmd, opts, rundir):
                 args = args + [x]
                 blame.add(x)
         elif cat == "equals":   # --opt=value and unique prefixes (getopt_long's)
-            o = rng.choice([o for o in with_arg if o.startswith("--")])
+            # not the output (the "output" mutations' business): given as -o
+            # beside it, --outpu=X would be a second output, the last winning,
+            # where this harness looks for the first
+            o = rng.choice([o for o in with_arg if o.startswith("--")
+                            and o not in ("--output", "--out")])
             v = valid_value(rng, o) if rng.random() < 0.5 else hostile_value(rng, o)
             if isinstance(v, bytes):
                 v = "1"

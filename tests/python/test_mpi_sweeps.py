@@ -58,7 +58,7 @@ def test_help_states_the_quick_defaults_and_the_build(run):
     r = run("lyapunov-sweep", "--help")
     assert r.returncode == 0 and "Usage: stickslip lyapunov-sweep" in r.stdout
     assert "--t-total 5e3" in r.stdout and "--paper-method: the paper's" in r.stdout
-    assert "cvode rtol 1e-9" in r.stdout and "--attractor auto" in r.stdout   # lyapunov's
+    assert "dopri5-exp rtol 1e-8" in r.stdout and "--attractor auto" in r.stdout   # lyapunov's
     assert "This build: " in r.stdout
     assert "lyapunov-sweep" in run("--help").stdout
 
@@ -114,7 +114,7 @@ def test_a_point_equals_the_lyapunov_command(run, tmp_path):
                          "1e-4", "--to", "3e-4"), "lyapunov_sweep")
     eps = sw["p1"][1]
     one = tmp_path / "one.h5"
-    r = run("lyapunov", "--method", "cvode", "--last", "trace", "--dt-ortho", "10",
+    r = run("lyapunov", "--method", "dopri5-exp", "--last", "trace", "--dt-ortho", "10",
             "--t-transient", "300", "--t-total", "300", "--eps", repr(eps), "-q", "-o", one)
     assert r.returncode == 0, r.stderr
     with h5py.File(one) as f:
@@ -194,9 +194,9 @@ def test_bad_input(run, tmp_path, args, msg):
 
 
 def test_solver_failure_is_recorded_and_exit_3(run, tmp_path):
-    """--max-steps 50 makes CVODE give up at every point: the file is still
-    written, each point has a negative status, counts -1, NaN numbers and
-    its message (time and state) in `failures`; exit 3."""
+    """--max-steps 50 makes the default stepper give up at every point: the
+    file is still written, each point has a negative status, counts -1, NaN
+    numbers and its message (time and state) in `failures`; exit 3."""
     out = lsweep(run, tmp_path, "f.h5", "--n", "2", "--max-steps", "50", "--attractor", "off",
                  expect=3)
     with h5py.File(out) as f:
@@ -204,7 +204,8 @@ def test_solver_failure_is_recorded_and_exit_3(run, tmp_path):
         assert list(g["status"][:]) == [-5, -5] and list(g["n_positive"][:]) == [-1, -1]
         assert np.all(np.isnan(g["lambda_max"][:]))
         failures = text(g.attrs["failures"])
-        assert "CV_TOO_MUCH_WORK" in failures and "v0 = 0.001" in failures
+        assert "max_steps = 50 steps taken" in failures and "v0 = 0.001" in failures
+        assert "(SS_EMAXSTEPS)" in failures and "failed at t = " in failures
 
 
 def test_map_plots(run, tmp_path):
