@@ -29,3 +29,10 @@ benchmark('work_precision', python_prog,
          '--bench', bench_work_precision.full_path(),
          '--out', meson.current_build_dir() / 'work_precision'],
   depends: bench_work_precision, timeout: 1800)
+
+# The writer's cost on a sweep or a map (docs/hdf5-layout.md, "Compression"):
+# bench_h5write IN.h5 OUT.h5 [REPS], IN.h5 from `stickslip bifurcation` or
+# `lyapunov-sweep`.
+bench_h5write = executable('bench_h5write', 'bench_h5write.c',
+  dependencies: [stickslip_dep, hdf5],
+  build_by_default: true)

@@ -9,9 +9,14 @@ dataset by dataset and attribute by attribute, every value by its bytes
 (so -0.0 differs from 0.0 and NaN equals NaN of the same bits).  Left out,
 because they differ between any two runs: the attributes created_utc,
 command_line (it names the binary), those about time (cpu_seconds,
-cpu_seconds_this_run, wall_seconds and any name with "seconds" or "timing")
-and the datasets of CPU time (any name with "cpu_seconds").  Both sides must also agree on
-the exit status and on which objects and attributes exist.
+cpu_seconds_this_run, wall_seconds and any name with "seconds" or "timing"),
+source_revision (it names each binary's commit) and the datasets of CPU time (any name
+with "cpu_seconds").  Both sides must also agree on the exit status and on which objects
+and attributes exist -- except the attributes a newer writer adds (NEW_ATTRS: `units` and
+`columns` on every dataset, the library versions and the source revision in the
+provenance): one of those on B's side only is not a difference, and where both sides have
+it, it is compared.  The storage (chunks, compression filters) is not compared: a value
+reads the same whatever the filters; test_h5_format.py checks the filters.
 
 The set covers every subcommand, several methods (fixed step, the GSL and
 hand-written adaptive pairs, Rosenbrock, exponential, CVODE, ARKODE), both
@@ -103,7 +108,10 @@ CASES = [
 
 REPRODUCE = ("reproduce", ["reproduce", "--no-plots"])
 
-SKIP_ATTRS = {"created_utc", "command_line"}
+SKIP_ATTRS = {"created_utc", "command_line", "source_revision"}
+# Attributes B may have and A not: what the writer added since (issue 15).
+NEW_ATTRS = {"units", "columns", "sundials_version", "gsl_version",
+             "hdf5_version"}
 SKIP_DATASETS = {"cpu_seconds"}
 
 
@@ -138,6 +146,8 @@ def compare_files(fa, fb, where):
             ka = {k for k in xa.attrs if not skip_attr(k)}
             kb = {k for k in xb.attrs if not skip_attr(k)}
             for k in sorted(ka ^ kb):
+                if k in kb and k in NEW_ATTRS:
+                    continue   # added by B's newer writer
                 diffs.append(f"{where}: {name} attribute {k} only in {'A' if k in ka else 'B'}")
             for k in sorted(ka & kb):
                 if as_bytes(xa.attrs[k]) != as_bytes(xb.attrs[k]):

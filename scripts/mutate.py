@@ -92,9 +92,10 @@ SEL = {
                         PY + "test_sections.py::test_bifurcation_value_equals_its_section"]),
     "lyapfile": dict(meson=[], py=[PY + "test_lyapunov_file.py",
                                    PY + "test_lyapunov.py::test_file_layout_and_table"]),
-    "h5out": dict(meson=[], py=[PY + "test_golden.py", PY + "test_sections.py::test_section_file_layout",
-                                PY + "test_cli.py::test_derived_columns_match_the_model",
-                                PY + "test_h5_format.py"]),
+    "h5out": dict(meson=["test_h5out"],
+                  py=[PY + "test_golden.py", PY + "test_sections.py::test_section_file_layout",
+                      PY + "test_cli.py::test_derived_columns_match_the_model",
+                      PY + "test_h5_format.py", PY + "test_h5_units.py"]),
 }
 
 
@@ -261,8 +262,9 @@ MUTANTS = [
     M("WR1", "src/cli/cmd_lyapunov.c", "\"last_from_trace_stderr\", r->last_from_trace_se);",
       "\"last_from_trace_stderr\", r->mean_div_se);",
       "HDF5: last_from_trace_stderr written from the divergence's error (issue 13)", "lyapfile"),
-    M("WR2", "src/cli/cmd_lyapunov.c", "e |= DSET(\"stderr\", r->se, r->k);",
-      "e |= DSET(\"stderr\", r->tolerance, r->k);", "HDF5: stderr written from the zero band", "lyapfile"),
+    M("WR2", "src/cli/cmd_lyapunov.c", "e |= DSET(\"stderr\", r->se, r->k, \"1/tau\");",
+      "e |= DSET(\"stderr\", r->tolerance, r->k, \"1/tau\");", "HDF5: stderr written from the zero band",
+      "lyapfile"),
     M("WR3", "src/cli/cmd_lyapunov.c", "\"mean_divergence\", r->mean_div);\n\te |= ss_h5out_attr_double(h, group, \"mean_divergence_stderr\"",
       "\"mean_divergence\", r->last_from_trace);\n\te |= ss_h5out_attr_double(h, group, \"mean_divergence_stderr\"",
       "HDF5: mean_divergence written from last_from_trace", "lyapfile"),
@@ -277,6 +279,27 @@ MUTANTS = [
     M("WR7", "src/io/h5out.c", "\tH5Tset_size(t, size ? size : 1);",
       "\tH5Tset_size(t, H5T_VARIABLE);",
       "HDF5: variable-length strings in the unchecksummed global heap (issue 13)", "h5out"),
+    # --- units, compression, provenance (issue 15)
+    M("WR8", "src/io/h5out.c", "\tif (!bad)\n\t\tbad = check_units(h);\n", "",
+      "HDF5: a dataset without units committed", "h5out"),
+    M("WR9", "src/io/h5out.c", "\t\tif (compress && can_deflate()) {",
+      "\t\tif (0 && compress && can_deflate()) {",
+      "HDF5: sweeps and maps written uncompressed", "h5out"),
+    M("WR10", "src/io/h5out.c", "\t\t\tH5Pset_shuffle(dcpl);\n",
+      "\t\t\tH5Pset_fletcher32(dcpl);\n\t\t\tH5Pset_shuffle(dcpl);\n",
+      "HDF5: the checksum before shuffle and deflate (it does not cover the bytes on disk)",
+      "h5out"),
+    M("WR11", "src/io/h5out.c", "rank, dims, maxd, chunk, 0);", "rank, dims, maxd, chunk, 1);",
+      "HDF5: the streamed series compressed too (against the measured trade-off)", "h5out"),
+    M("WR12", "src/cli/run.c", "ss_h5out_units(h, \"/trajectory/t\", \"tau\")",
+      "ss_h5out_units(h, \"/trajectory/t\", \"1\")", "HDF5: the trajectory's times labelled \"1\"",
+      "h5out"),
+    M("WR13", "src/io/provenance.c", "\"source_revision\", ss_source_revision());",
+      "\"source_revision\", \"unknown\");", "HDF5: no source revision in the provenance",
+      "h5out"),
+    M("WR14", "src/model/model.c", "\"1\", \"1\", \"rad\", \"1\", \"1/tau\", \"1/tau\", \"rad/tau\", \"1/tau\",",
+      "\"1\", \"1\", \"rad\", \"1\", \"1/tau\", \"1/tau\", \"1/tau\", \"rad/tau\",",
+      "HDF5: the state's units out of the columns' order (omega and V2 swapped)", "h5out"),
 ]
 
 

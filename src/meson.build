@@ -24,7 +24,16 @@ layer_kw = { 'c_args': layer_args, 'gnu_symbol_visibility': 'hidden', 'pic': tru
              'implicit_include_directories': false }
 config_inc = include_directories('.')   # ss_config.h in the build dir
 
-ss_core = static_library('ss_core',
+# The source revision (ss_source_revision()): `git describe --always --dirty`
+# at build time, rerun by every build; "unknown" outside git.  The tree must
+# be a checkout of its own: an exported copy unpacked inside another
+# repository would otherwise name that repository's commit.
+ss_revision_h = vcs_tag(input: 'core/ss_revision.h.in', output: 'ss_revision.h',
+  command: ['sh', '-c', 'cd "$1" && test "$(git rev-parse --show-toplevel 2>/dev/null)" = '
+            + '"$(pwd -P)" && git describe --always --dirty', 'sh', meson.project_source_root()],
+  fallback: 'unknown')
+
+ss_core = static_library('ss_core', ss_revision_h,
   'core/common.c', 'core/stepper.c', 'core/onestep.c', 'core/event.c',
   include_directories: [inc, core_inc, config_inc], dependencies: [libm], kwargs: layer_kw)
 
@@ -55,9 +64,10 @@ ss_analyses = static_library('ss_analyses',
   'analyses/orbit_search.c', 'analyses/orbit_spectrum.c',
   include_directories: [inc, core_inc], dependencies: [gsl, libm], kwargs: layer_kw)
 
+# provenance.c asks SUNDIALS, GSL and HDF5 for their versions at run time
 ss_io = static_library('ss_io',
   'io/h5out.c', 'io/journal.c', 'io/provenance.c',
-  include_directories: [inc], dependencies: [hdf5], kwargs: layer_kw)
+  include_directories: [inc], dependencies: [hdf5, sundials, gsl], kwargs: layer_kw)
 
 libstickslip = library('stickslip',
   link_whole: [ss_core, ss_model, ss_steppers, ss_parallel, ss_analyses, ss_io],

@@ -1,5 +1,6 @@
 subdir('section')
 subdir('c')
+subdir('io')
 subdir('lyap')
 subdir('mpi')
 subdir('python')

@@ -45,6 +45,10 @@ SS_API const char *ss_status_name(int status);
  * library's own build). */
 SS_API const char *ss_version(void);
 SS_API int ss_version_number(void);
+/* The source revision the library was built from: `git describe --always
+ * --dirty` at build time ("v0.2.0-12-gabc1234", "abc1234-dirty"), or
+ * "unknown" when it was not built from a git checkout.  Transfer none. */
+SS_API const char *ss_source_revision(void);
 
 #ifdef __cplusplus
 }

@@ -40,6 +40,16 @@
  * variable-length ones live in HDF5's global heap, which has no checksum
  * (a few damaged bytes there make HDF5 loop forever in the read).  So a
  * damaged file is a read error in every reader, not a wrong value or a hang.
+ * The fixed datasets (ss_h5out_dataset*: sweeps, maps, spectra) are also
+ * compressed, shuffle then deflate (level 4) before the checksum, which
+ * thus covers the bytes on disk; the series (a trajectory, a section,
+ * streamed) are not.  Any HDF5 reader with zlib reads them (h5py, HDFView,
+ * MATLAB, netCDF-4).
+ *
+ * Units: every dataset carries a `units` attribute (a string; for a
+ * dataset of states, one string per column, ss_model_state_units()), set
+ * through ss_h5out_attr_string / ss_h5out_attr_strings on the dataset's
+ * path.  ss_h5out_commit refuses a file with a dataset that has none.
  *
  * Every call returns 0 on success or -1 with a message in ss_h5out_error().
  */
@@ -69,21 +79,29 @@ SS_API int ss_h5out_check_path(const char *path, char *err, size_t len);
 SS_API ss_h5out *ss_h5out_create(const char *path, char *err, size_t len);
 /* Frees h, also on failure (then err[len] says why and no file is left --
  * except when only the fsync of the directory after the rename failed: the
- * file is then in place, err says so). */
+ * file is then in place, err says so).  Fails, leaving no file, when a
+ * dataset has no `units` attribute ("dataset /x has no 'units' ..."). */
 SS_API int ss_h5out_commit(ss_h5out *h, char *err, size_t len);
 SS_API void ss_h5out_abort(ss_h5out *h);          /* frees h; accepts NULL */
 SS_API const char *ss_h5out_error(const ss_h5out *h);
 SS_API const char *ss_h5out_tmp_path(const ss_h5out *h);
 
-/* Attributes on the group at path ("/" for the root); groups are created
- * as needed. */
+/* Attributes on the object at path: a dataset written before, else the
+ * group there ("/" for the root; groups are created as needed).
+ * ss_h5out_attr_strings wants an object that exists. */
 SS_API int ss_h5out_attr_double(ss_h5out *h, const char *group, const char *name, double v);
 SS_API int ss_h5out_attr_long(ss_h5out *h, const char *group, const char *name, long v);
 SS_API int ss_h5out_attr_string(ss_h5out *h, const char *group, const char *name, const char *v);
 SS_API int ss_h5out_attr_doubles(ss_h5out *h, const char *group, const char *name,
 		       const double *v, size_t n);
 SS_API int ss_h5out_attr_strings(ss_h5out *h, const char *dset, const char *name,
-		       const char *const *v, size_t n);   /* on a dataset */
+		       const char *const *v, size_t n);
+
+/* The `units` attribute of the dataset at path: "tau" (a time), "1/tau"
+ * (a velocity, a rate, a Lyapunov exponent), "1" (a number without unit:
+ * lengths in l1, forces, counts, codes), "s" (CPU time): the vocabulary of
+ * docs/hdf5-layout.md. */
+SS_API int ss_h5out_units(ss_h5out *h, const char *path, const char *units);
 
 /* A growing dataset of rows of ncols doubles (ncols = 1: a 1-D dataset),
  * chunked, written in blocks; owned by h, closed at commit.  rows_hint, the
@@ -104,13 +122,23 @@ SS_API int ss_h5out_dataset_long_nd(ss_h5out *h, const char *path, int rank, con
 
 /* ---- provenance ------------------------------------------------------ */
 
-/* The root attributes of every stickslip file: kind, stickslip_version,
- * hdf5_version, command_line (may be NULL: ""), created_utc, model, every
- * model parameter by its ss_params_name, the method and its settings.
+/* The build, as root attributes: stickslip_version, source_revision
+ * (ss_source_revision()), and sundials_version, gsl_version, hdf5_version,
+ * each asked of the library loaded at run time.  Part of
+ * ss_io_write_provenance; alone for a file without a model run.
  * 0 or -1 (ss_h5out_error says why). */
+SS_API int ss_io_write_versions(ss_h5out *h);
+/* The root attributes of every stickslip file: kind, the build
+ * (ss_io_write_versions), command_line (may be NULL: ""), created_utc,
+ * model, every model parameter by its ss_params_name, the method and its
+ * settings.  0 or -1 (ss_h5out_error says why). */
 SS_API int ss_io_write_provenance(ss_h5out *h, const char *kind, const ss_params *p,
 				  const ss_stepper_type *type, const ss_stepper_config *cfg,
 				  const char *command_line);
+/* A dataset of states (its last dimension SS_MODEL_DIM): the attributes
+ * `columns` (ss_model_state_names()) and `units` (ss_model_state_units(),
+ * one a column). */
+SS_API int ss_io_state_columns(ss_h5out *h, const char *path);
 /* The stepper's counters as root attributes stats_* and cpu_seconds. */
 SS_API int ss_io_write_stats(ss_h5out *h, const ss_stepper_stats *st, double cpu_s);
 

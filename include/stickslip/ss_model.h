@@ -43,6 +43,10 @@ SS_API void ss_params_default(ss_params *p);
 SS_API size_t ss_params_count(void);
 SS_API const char *ss_params_name(size_t i);        /* "a1", ..., "v0" */
 SS_API const char *ss_params_describe(size_t i);    /* one line of text */
+/* Its unit, as the `units` attribute of a dataset of its values writes it:
+ * "1/tau" for v0 (a velocity, as V2), "1" for the others (the paper's
+ * Section 3 makes them ratios); NULL for i out of range.  Transfer none. */
+SS_API const char *ss_params_units(size_t i);
 SS_API double ss_params_get(const ss_params *p, size_t i);
 /* 1 when parameter i must be > 0 (eps), 0 when any finite value will do
  * (and for i out of range): what ss_params_set and ss_params_check
@@ -59,6 +63,11 @@ SS_API int ss_params_check(const ss_params *p, const char **bad_name);
  * "phi", "X2", "V1", "Z1", "omega", "V2": the `columns` attribute of every
  * state dataset and the names --var and --y0 take.  Static; transfer none. */
 SS_API const char *const *ss_model_state_names(void);
+/* Their units, in the same order: "1" for X1, Y1, X2 (lengths in units of
+ * l1, the paper's Section 3), "rad" for phi, "1/tau" for V1, Z1, V2 (d/dtau
+ * of a length in l1), "rad/tau" for omega; tau is the non-dimensional time.
+ * The `units` attribute of every state dataset.  Static; transfer none. */
+SS_API const char *const *ss_model_state_units(void);
 
 /* The model as a generic system; p is borrowed and must outlive the result. */
 SS_API ss_system ss_model_system(ss_params *p);

@@ -272,17 +272,25 @@ write_result(const bif_settings *b, const bif_ctx *c, const sweep_run *run,
 	for (size_t i = 0; i < n; i++)
 		total_cpu += c->cpu[i];
 	snprintf(path, sizeof path, "/bifurcation/%s", p);
+	/* each dataset, then its unit (docs/hdf5-layout.md) */
 	int r = ss_h5out_dataset(h, path, sp->values, n);
+	r |= ss_h5out_units(h, path, ss_params_units(sp->param));
 	r |= ss_h5out_dataset_nd(h, "/bifurcation/t", 2, d2, c->t);
+	r |= ss_h5out_units(h, "/bifurcation/t", "tau");
 	r |= ss_h5out_dataset_nd(h, "/bifurcation/y", 3, d3, c->y);
-	r |= ss_h5out_attr_strings(h, "/bifurcation/y", "columns", ss_model_state_names(),
-				   SS_MODEL_DIM);
+	r |= ss_io_state_columns(h, "/bifurcation/y");
 	r |= ss_h5out_dataset_long(h, "/bifurcation/found", c->found, n);
+	r |= ss_h5out_units(h, "/bifurcation/found", "1");
 	r |= ss_h5out_dataset_long(h, "/bifurcation/kept", c->kept, n);
+	r |= ss_h5out_units(h, "/bifurcation/kept", "1");
 	r |= ss_h5out_dataset_long(h, "/bifurcation/status", c->status, n);
+	r |= ss_h5out_units(h, "/bifurcation/status", "1");
 	r |= ss_h5out_dataset(h, "/bifurcation/t_reached", c->t_reached, n);
+	r |= ss_h5out_units(h, "/bifurcation/t_reached", "tau");
 	r |= ss_h5out_dataset_nd(h, "/bifurcation/y_end", 2, de, c->y_end);
+	r |= ss_io_state_columns(h, "/bifurcation/y_end");
 	r |= ss_h5out_dataset(h, "/bifurcation/cpu_seconds", c->cpu, n);
+	r |= ss_h5out_units(h, "/bifurcation/cpu_seconds", "s");
 	r |= ss_io_write_provenance(h, "bifurcation", &cs->params, cs->type, &cs->cfg, command_line);
 	/* the swept parameter: the single value in the provenance would mislead */
 	r |= ss_h5out_attr_double(h, "/", p, NAN);

@@ -129,13 +129,16 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 	}
 	if (h) {
 		int e = ss_h5out_attr_string(h, "/", "kind", "fixed_point");
-		e |= ss_h5out_attr_string(h, "/", "stickslip_version", ss_version());
+		e |= ss_io_write_versions(h);
 		e |= ss_h5out_attr_string(h, "/", "command_line", command_line);
 		for (size_t i = 0; i < ss_params_count(); i++)
 			e |= ss_h5out_attr_double(h, "/", ss_params_name(i), ss_params_get(&cs.params, i));
 		e |= ss_h5out_dataset(h, "/fixed_point/y", y, SS_MODEL_DIM);
+		e |= ss_io_state_columns(h, "/fixed_point/y");
 		e |= ss_h5out_dataset(h, "/fixed_point/eigenvalues_re", re, SS_MODEL_DIM);
+		e |= ss_h5out_units(h, "/fixed_point/eigenvalues_re", "1/tau");
 		e |= ss_h5out_dataset(h, "/fixed_point/eigenvalues_im", im, SS_MODEL_DIM);
+		e |= ss_h5out_units(h, "/fixed_point/eigenvalues_im", "1/tau");
 		e |= ss_h5out_attr_double(h, "/fixed_point", "residual", res);
 		e |= ss_h5out_attr_long(h, "/fixed_point", "iterations", iters);
 		e |= ss_h5out_attr_double(h, "/fixed_point", "normal_force", n);

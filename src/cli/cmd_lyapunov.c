@@ -372,22 +372,28 @@ lyap_write(ss_h5out *h, const char *group, const lyap_job *job, const ss_lyap_re
 	char path[256];
 	const ss_lyap_spec *sp = &job->spec;
 	int e = 0;
-#define DSET(name, v, n) \
-	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, n))
-	e |= DSET("exponents", r->exponents, r->k);
-	e |= DSET("stderr", r->se, r->k);
-	e |= DSET("second_half", r->second_half, r->k);
-	e |= DSET("zero_band", r->tolerance, r->k);
-	e |= DSET("block_edges", r->block_edges, r->n_blocks + 1);
-	e |= DSET("running_t", r->running_t, r->n_running);
-	e |= DSET("y_end", r->y_end, r->n);
+	/* each dataset with its unit (docs/hdf5-layout.md) */
+#define DSET(name, v, n, u) \
+	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, n) \
+	 | ss_h5out_units(h, path, u))
+	e |= DSET("exponents", r->exponents, r->k, "1/tau");
+	e |= DSET("stderr", r->se, r->k, "1/tau");
+	e |= DSET("second_half", r->second_half, r->k, "1/tau");
+	e |= DSET("zero_band", r->tolerance, r->k, "1/tau");
+	e |= DSET("block_edges", r->block_edges, r->n_blocks + 1, "tau");
+	e |= DSET("running_t", r->running_t, r->n_running, "tau");
 #undef DSET
+	snprintf(path, sizeof path, "%s/y_end", group);
+	e |= ss_h5out_dataset(h, path, r->y_end, r->n);
+	e |= ss_io_state_columns(h, path);
 	size_t d2[2] = { r->n_blocks, r->k };
 	snprintf(path, sizeof path, "%s/block_means", group);
 	e |= ss_h5out_dataset_nd(h, path, 2, d2, r->block_means);
+	e |= ss_h5out_units(h, path, "1/tau");
 	size_t d3[2] = { r->n_running, r->k };
 	snprintf(path, sizeof path, "%s/running", group);
 	e |= ss_h5out_dataset_nd(h, path, 2, d3, r->running);
+	e |= ss_h5out_units(h, path, "1/tau");
 	e |= ss_h5out_attr_string(h, group, "units", "natural logarithm per unit of tau");
 	e |= ss_h5out_attr_double(h, group, "mean_divergence", r->mean_div);
 	e |= ss_h5out_attr_double(h, group, "mean_divergence_stderr", r->mean_div_se);
@@ -648,16 +654,24 @@ lyap_orbit_write(ss_h5out *h, const char *group, const lyap_job *job, const ss_o
 {
 	char path[256];
 	int e = 0;
-#define DSET(name, v, n) \
-	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, n))
-	e |= DSET("exponents", r->exponents, r->n);
-	e |= DSET("stderr", r->error, r->n);
-	e |= DSET("zero_band", r->tolerance, r->n);
-	e |= DSET("multipliers_re", r->mult_re, r->n);
-	e |= DSET("multipliers_im", r->mult_im, r->n);
-	e |= DSET("orbit_point", r->x, r->n);
-	e |= DSET("y_end", r->y_end, r->n);
+	/* each dataset with its unit (docs/hdf5-layout.md): Floquet multipliers
+	 * are ratios, a fixed point's eigenvalues rates */
+	const char *mult_u = r->kind == SS_ORBIT_PERIODIC ? "1" : "1/tau";
+#define DSET(name, v, n, u) \
+	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, n) \
+	 | ss_h5out_units(h, path, u))
+	e |= DSET("exponents", r->exponents, r->n, "1/tau");
+	e |= DSET("stderr", r->error, r->n, "1/tau");
+	e |= DSET("zero_band", r->tolerance, r->n, "1/tau");
+	e |= DSET("multipliers_re", r->mult_re, r->n, mult_u);
+	e |= DSET("multipliers_im", r->mult_im, r->n, mult_u);
 #undef DSET
+#define STATE(name, v) \
+	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, r->n) \
+	 | ss_io_state_columns(h, path))
+	e |= STATE("orbit_point", r->x);
+	e |= STATE("y_end", r->y_end);
+#undef STATE
 	e |= ss_h5out_attr_string(h, group, "units", "natural logarithm per unit of tau");
 	e |= ss_h5out_attr_string(h, group, "attractor_search",
 			       r->kind == SS_ORBIT_PERIODIC ? "auto: periodic orbit, Floquet exponents"

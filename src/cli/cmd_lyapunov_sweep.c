@@ -445,16 +445,21 @@ write_result(const char *out, map_ctx *c, const sweep_run *run, int threads,
 	size_t d[3] = { m->n[0], m->n[1], 0 }, dk[3] = { m->n[0], m->two ? m->n[1] : k, k },
 	       dy[3] = { m->n[0], m->two ? m->n[1] : SS_MODEL_DIM, SS_MODEL_DIM };
 	const char *g = "/lyapunov_sweep";
+	/* each dataset with its unit (docs/hdf5-layout.md) */
 	int r = ss_h5out_dataset(h, "/lyapunov_sweep/p1", m->v[0], m->n[0]);
+	r |= ss_h5out_units(h, "/lyapunov_sweep/p1", ss_params_units(m->param[0]));
 	r |= ss_h5out_attr_string(h, g, "p1_name", ss_params_name(m->param[0]));
 	if (m->two) {
 		r |= ss_h5out_dataset(h, "/lyapunov_sweep/p2", m->v[1], m->n[1]);
+		r |= ss_h5out_units(h, "/lyapunov_sweep/p2", ss_params_units(m->param[1]));
 		r |= ss_h5out_attr_string(h, g, "p2_name", ss_params_name(m->param[1]));
 	}
-#define D(name, v) r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/" name, rank, d, v)
-#define L(name, v) r |= ss_h5out_dataset_long_nd(h, "/lyapunov_sweep/" name, rank, d, v)
-	D("lambda_max", lmax);
-	D("lambda_max_stderr", lmax_se);
+#define D(name, v, u) (r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/" name, rank, d, v), \
+		       r |= ss_h5out_units(h, "/lyapunov_sweep/" name, u))
+#define L(name, v) (r |= ss_h5out_dataset_long_nd(h, "/lyapunov_sweep/" name, rank, d, v), \
+		    r |= ss_h5out_units(h, "/lyapunov_sweep/" name, "1"))
+	D("lambda_max", lmax, "1/tau");
+	D("lambda_max_stderr", lmax_se, "1/tau");
 	L("n_positive", c->npos);
 	L("n_zero", c->nzero);
 	L("n_negative", c->nneg);
@@ -463,20 +468,22 @@ write_result(const char *out, map_ctx *c, const sweep_run *run, int threads,
 	L("saturated", c->sat);
 	L("steps", c->steps);
 	L("attractor", c->how);
-	D("ky_dim", c->ky);
-	D("mean_divergence", c->div);
-	D("mean_divergence_stderr", c->div_se);
-	D("sum_rule_residual", c->sumres);
-	D("max_log_spread", c->spread);
-	D("cpu_seconds", c->cpu);
+	D("ky_dim", c->ky, "1");
+	D("mean_divergence", c->div, "1/tau");
+	D("mean_divergence_stderr", c->div_se, "1/tau");
+	D("sum_rule_residual", c->sumres, "1/tau");
+	D("max_log_spread", c->spread, "1");   /* a difference of natural logarithms */
+	D("cpu_seconds", c->cpu, "s");
 #undef D
 #undef L
 	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/exponents", rank + 1, dk, c->exp);
+	r |= ss_h5out_units(h, "/lyapunov_sweep/exponents", "1/tau");
 	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/stderr", rank + 1, dk, c->se);
+	r |= ss_h5out_units(h, "/lyapunov_sweep/stderr", "1/tau");
 	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/zero_band", rank + 1, dk, c->zb);
+	r |= ss_h5out_units(h, "/lyapunov_sweep/zero_band", "1/tau");
 	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/y_end", rank + 1, dy, c->yend);
-	r |= ss_h5out_attr_strings(h, "/lyapunov_sweep/y_end", "columns", ss_model_state_names(),
-				SS_MODEL_DIM);
+	r |= ss_io_state_columns(h, "/lyapunov_sweep/y_end");
 	free(lmax);
 	free(lmax_se);
 	r |= ss_io_write_provenance(h, "lyapunov-sweep", &job->params, job->method.ext, &job->cfg,

@@ -216,8 +216,8 @@ cmd_section(int argc, char **argv, const char *command_line)
 	ctx.t_max = t_max;
 	ctx.progress = !quiet && isatty(STDERR_FILENO);
 	int code = EXIT_OK;
-	if (!ctx.t || !ctx.y
-	    || ss_h5out_attr_strings(h, "/section/y", "columns", ss_model_state_names(), SS_MODEL_DIM)) {
+	if (!ctx.t || !ctx.y || ss_io_state_columns(h, "/section/y")
+	    || ss_h5out_units(h, "/section/t", "tau")) {
 		opts_error("-o %s: %s", out, ss_h5out_error(h));
 		code = EXIT_OUTPUT;
 	}

@@ -176,8 +176,10 @@ run_trajectory(const traj_job *job)
 	c.y = ss_h5out_series(h, "/trajectory/y", SS_MODEL_DIM, rows);
 	c.nf = ss_h5out_series(h, "/trajectory/normal_force", 1, rows);
 	c.fr = ss_h5out_series(h, "/trajectory/friction", 1, rows);
-	if (!c.t || !c.y || !c.nf || !c.fr
-	    || ss_h5out_attr_strings(h, "/trajectory/y", "columns", ss_model_state_names(), SS_MODEL_DIM)) {
+	if (!c.t || !c.y || !c.nf || !c.fr || ss_io_state_columns(h, "/trajectory/y")
+	    || ss_h5out_units(h, "/trajectory/t", "tau")
+	    || ss_h5out_units(h, "/trajectory/normal_force", "1")
+	    || ss_h5out_units(h, "/trajectory/friction", "1")) {
 		opts_error("%s", ss_h5out_error(h));
 		ss_h5out_abort(h);
 		ss_stepper_free(s);

@@ -253,6 +253,16 @@ class_of(int kind)
 	}
 }
 
+/* V0's unit, the model's (ss_params_units). */
+static const char *
+v0_units(void)
+{
+	for (size_t i = 0; i < ss_params_count(); i++)
+		if (strcmp(ss_params_name(i), "v0") == 0)
+			return ss_params_units(i);
+	return "1/tau";   /* not reached: the model has v0 */
+}
+
 static int
 write_file(const scene_state *s, const char *path, const char *command_line)
 {
@@ -355,44 +365,52 @@ write_file(const scene_state *s, const char *path, const char *command_line)
 	size_t d2[2] = { NROWS, NE };
 	int e = 0;
 	e |= ss_h5out_attr_string(h, "/", "kind", "table1");
-	e |= ss_h5out_attr_string(h, "/", "stickslip_version", ss_version());
+	e |= ss_io_write_versions(h);
 	e |= ss_h5out_attr_string(h, "/", "command_line", command_line);
-	e |= ss_h5out_dataset(h, "/table1/v0", v0, NROWS);
+	/* each dataset with its unit (docs/hdf5-layout.md); published: as
+	 * printed, log2 per unit of tau */
+#define D1(name, v, u) (e |= ss_h5out_dataset(h, "/table1/" name, v, NROWS), \
+			e |= ss_h5out_units(h, "/table1/" name, u))
+#define D2(name, v, u) (e |= ss_h5out_dataset_nd(h, "/table1/" name, 2, d2, v), \
+			e |= ss_h5out_units(h, "/table1/" name, u))
+	D1("v0", v0, v0_units());
 	e |= ss_h5out_attr_strings(h, "/table1/v0", "verdict", rowv_p, NROWS);
 	e |= ss_h5out_attr_strings(h, "/table1/v0", "classification", cls_p, NROWS);
 	e |= ss_h5out_attr_strings(h, "/table1/v0", "paper_claim", claim_p, NROWS);
-	e |= ss_h5out_dataset_nd(h, "/table1/published", 2, d2, pub);
-	e |= ss_h5out_dataset_nd(h, "/table1/published_decimals", 2, d2, dec);
-	e |= ss_h5out_dataset_nd(h, "/table1/exponents", 2, d2, ex);
-	e |= ss_h5out_dataset_nd(h, "/table1/stderr", 2, d2, se);
-	e |= ss_h5out_dataset_nd(h, "/table1/zero_band", 2, d2, band);
-	e |= ss_h5out_dataset_nd(h, "/table1/deviation_sigma", 2, d2, dev);
-	e |= ss_h5out_dataset_nd(h, "/table1/verdict", 2, d2, verd);
-	e |= ss_h5out_dataset(h, "/table1/mean_divergence", div, NROWS);
-	e |= ss_h5out_dataset_nd(h, "/table1/fixed_point_eig_re", 2, d2, fpre);
-	e |= ss_h5out_dataset_nd(h, "/table1/fixed_point_eig_im", 2, d2, fpim);
-	e |= ss_h5out_dataset(h, "/table1/lambda8_qr", l8qr, NROWS);
-	e |= ss_h5out_dataset(h, "/table1/lambda8_single", l8s, NROWS);
-	e |= ss_h5out_dataset(h, "/table1/lambda8_single_stderr", l8s_se, NROWS);
-	e |= ss_h5out_dataset(h, "/table1/lambda8_single_verdict", l8s_verd, NROWS);
-	e |= ss_h5out_dataset(h, "/table1/n_positive", npos, NROWS);
-	e |= ss_h5out_dataset(h, "/table1/kaplan_yorke_dimension", ky, NROWS);
-	e |= ss_h5out_dataset(h, "/table1/t_total", tt, NROWS);
-	e |= ss_h5out_dataset(h, "/table1/t_transient", ttr, NROWS);
-	e |= ss_h5out_dataset(h, "/table1/cpu_seconds", cpu, NROWS);
+	D2("published", pub, "1/tau (log2)");
+	D2("published_decimals", dec, "1");
+	D2("exponents", ex, "1/tau");
+	D2("stderr", se, "1/tau");
+	D2("zero_band", band, "1/tau");
+	D2("deviation_sigma", dev, "1");   /* in units of the error bar */
+	D2("verdict", verd, "1");
+	D1("mean_divergence", div, "1/tau");
+	D2("fixed_point_eig_re", fpre, "1/tau");
+	D2("fixed_point_eig_im", fpim, "1/tau");
+	D1("lambda8_qr", l8qr, "1/tau");
+	D1("lambda8_single", l8s, "1/tau");
+	D1("lambda8_single_stderr", l8s_se, "1/tau");
+	D1("lambda8_single_verdict", l8s_verd, "1");
+	D1("n_positive", npos, "1");
+	D1("kaplan_yorke_dimension", ky, "1");
+	D1("t_total", tt, "tau");
+	D1("t_transient", ttr, "tau");
+	D1("cpu_seconds", cpu, "s");
 	e |= ss_h5out_attr_strings(h, "/table1/verdict", "names", verdict_names, 3);
-	e |= ss_h5out_dataset(h, "/table1/attractor_kind", akind, NROWS);
+	D1("attractor_kind", akind, "1");
 	static const char *const kind_meaning[] = {
 		"0: none found (time average only), 1: stable fixed point, 2: stable periodic "
 		"orbit (ss_orbit.h; `lyapunov --attractor auto`)"
 	};
 	e |= ss_h5out_attr_strings(h, "/table1/attractor_kind", "meaning", kind_meaning, 1);
-	e |= ss_h5out_dataset_nd(h, "/table1/attractor_exponents", 2, d2, aex);
-	e |= ss_h5out_dataset_nd(h, "/table1/attractor_error", 2, d2, aerr);
-	e |= ss_h5out_dataset(h, "/table1/attractor_period", aper, NROWS);
-	e |= ss_h5out_dataset(h, "/table1/attractor_crossings", across, NROWS);
-	e |= ss_h5out_dataset(h, "/table1/attractor_t_found", afound, NROWS);
-	e |= ss_h5out_dataset(h, "/table1/attractor_cpu_seconds", acpu, NROWS);
+	D2("attractor_exponents", aex, "1/tau");
+	D2("attractor_error", aerr, "1/tau");
+	D1("attractor_period", aper, "tau");
+	D1("attractor_crossings", across, "1");
+	D1("attractor_t_found", afound, "tau");
+	D1("attractor_cpu_seconds", acpu, "s");
+#undef D1
+#undef D2
 	lyap_job j0, j1;
 	make_job(s, 0, 0, &j0);
 	make_job(s, 0, 1, &j1);

@@ -1,6 +1,7 @@
-/* common.c -- status names and the library version. */
+/* common.c -- status names, the library version and its source revision. */
 #include "stickslip/ss_common.h"
 #include "ss_config.h"
+#include "ss_revision.h"
 
 const char *
 ss_status_name(int status)
@@ -30,4 +31,10 @@ int
 ss_version_number(void)
 {
 	return SS_VERSION_NUMBER;
+}
+
+const char *
+ss_source_revision(void)
+{
+	return SS_SOURCE_REVISION;
 }

@@ -34,6 +34,8 @@ struct ss_h5out {
 	char err[512];
 	ss_h5series series[MAX_SERIES];
 	size_t nseries;
+	char **datasets;     /* every dataset's path, for the units check at commit */
+	size_t ndatasets, cap_datasets;
 	int failed;
 };
 
@@ -335,15 +337,41 @@ close_all(ss_h5out *h)
 static void
 destroy(ss_h5out *h)
 {
+	for (size_t i = 0; i < h->ndatasets; i++)
+		free(h->datasets[i]);
+	free(h->datasets);
 	free(h->path);
 	free(h->tmp);
 	free(h);
+}
+
+/* The contract of ss_io.h: every dataset says its unit.  0, or -1 with the
+ * first dataset that does not. */
+static int
+check_units(ss_h5out *h)
+{
+	for (size_t i = 0; i < h->ndatasets; i++) {
+		hid_t d = H5Dopen2(h->file, h->datasets[i], H5P_DEFAULT);
+		htri_t has = d < 0 ? -1 : H5Aexists(d, "units");
+		if (d >= 0)
+			H5Dclose(d);
+		if (has <= 0) {
+			snprintf(h->err, sizeof h->err, "dataset %s has no 'units' attribute "
+				 "(every dataset of a stickslip file says its unit: ss_io.h)",
+				 h->datasets[i]);
+			h->failed = 1;
+			return -1;
+		}
+	}
+	return 0;
 }
 
 int
 ss_h5out_commit(ss_h5out *h, char *err, size_t len)
 {
 	int bad = h->failed;
+	if (!bad)
+		bad = check_units(h);
 	for (size_t i = 0; i < h->nseries && !bad; i++)
 		if (flush_series(&h->series[i]) < 0)
 			bad = fail(h, "write", h->series[i].name);
@@ -418,17 +446,28 @@ put_attr(ss_h5out *h, hid_t obj, const char *name, hid_t type, hid_t space, cons
 	return r < 0 ? fail(h, "write attribute", name) : 0;
 }
 
-static int
-group_attr(ss_h5out *h, const char *group, const char *name, hid_t type, hsize_t n,
-	   const void *v)
+/* The object at path, a dataset or a group, the group created (with its
+ * parents) when nothing is there yet; close with H5Oclose. */
+static hid_t
+open_object(ss_h5out *h, const char *path)
 {
-	hid_t g = open_group(h, group);
-	if (g < 0)
-		return fail(h, "open group", group);
+	errno = 0;
+	if (strcmp(path, "/") != 0 && H5Lexists(h->file, path, H5P_DEFAULT) > 0)
+		return H5Oopen(h->file, path, H5P_DEFAULT);
+	return open_group(h, path);
+}
+
+static int
+object_attr(ss_h5out *h, const char *path, const char *name, hid_t type, hsize_t n,
+	    const void *v)
+{
+	hid_t o = open_object(h, path);
+	if (o < 0)
+		return fail(h, "open", path);
 	hid_t sp = n == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, NULL);
-	int r = put_attr(h, g, name, type, sp, v);
+	int r = put_attr(h, o, name, type, sp, v);
 	H5Sclose(sp);
-	H5Gclose(g);
+	H5Oclose(o);
 	return r;
 }
 
@@ -449,27 +488,27 @@ fixed_utf8(size_t size)
 int
 ss_h5out_attr_double(ss_h5out *h, const char *group, const char *name, double v)
 {
-	return group_attr(h, group, name, H5T_NATIVE_DOUBLE, 0, &v);
+	return object_attr(h, group, name, H5T_NATIVE_DOUBLE, 0, &v);
 }
 
 int
 ss_h5out_attr_long(ss_h5out *h, const char *group, const char *name, long v)
 {
-	return group_attr(h, group, name, H5T_NATIVE_LONG, 0, &v);
+	return object_attr(h, group, name, H5T_NATIVE_LONG, 0, &v);
 }
 
 int
 ss_h5out_attr_doubles(ss_h5out *h, const char *group, const char *name, const double *v,
 		   size_t n)
 {
-	return group_attr(h, group, name, H5T_NATIVE_DOUBLE, n, v);
+	return object_attr(h, group, name, H5T_NATIVE_DOUBLE, n, v);
 }
 
 int
 ss_h5out_attr_string(ss_h5out *h, const char *group, const char *name, const char *v)
 {
 	hid_t t = fixed_utf8(strlen(v) + 1);
-	int r = group_attr(h, group, name, t, 0, v);
+	int r = object_attr(h, group, name, t, 0, v);
 	H5Tclose(t);
 	return r;
 }
@@ -478,16 +517,17 @@ int
 ss_h5out_attr_strings(ss_h5out *h, const char *dset, const char *name, const char *const *v,
 		   size_t n)
 {
-	hid_t d = H5Dopen2(h->file, dset, H5P_DEFAULT);
+	errno = 0;
+	hid_t d = H5Lexists(h->file, dset, H5P_DEFAULT) > 0 ? H5Oopen(h->file, dset, H5P_DEFAULT) : -1;
 	if (d < 0)
-		return fail(h, "open dataset", dset);
+		return fail(h, "open", dset);
 	size_t width = 1;
 	for (size_t i = 0; i < n; i++)
 		if (strlen(v[i]) + 1 > width)
 			width = strlen(v[i]) + 1;
 	char *buf = calloc(n ? n : 1, width);   /* n strings of width bytes, NUL-padded */
 	if (!buf) {
-		H5Dclose(d);
+		H5Oclose(d);
 		return fail(h, "allocate attribute", name);
 	}
 	for (size_t i = 0; i < n; i++)
@@ -498,23 +538,78 @@ ss_h5out_attr_strings(ss_h5out *h, const char *dset, const char *name, const cha
 	int r = put_attr(h, d, name, t, sp, buf);
 	H5Sclose(sp);
 	H5Tclose(t);
-	H5Dclose(d);
+	H5Oclose(d);
 	free(buf);
 	return r;
+}
+
+int
+ss_h5out_units(ss_h5out *h, const char *path, const char *units)
+{
+	/* a dataset written before: a mistyped path must not make a group */
+	errno = 0;
+	if (H5Lexists(h->file, path, H5P_DEFAULT) <= 0)
+		return fail(h, "find the dataset", path);
+	return ss_h5out_attr_string(h, path, "units", units);
 }
 
 /* At most 1 MiB a chunk: what one read of a slice costs, and far below
  * HDF5's 4 GiB limit on a chunk. */
 #define CHUNK_BYTES (1u << 20)
 
+/* The deflate level of the fixed datasets (docs/hdf5-layout.md has the
+ * measurement): on a Fig. 5-like bifurcation file and a lyapunov-sweep map,
+ * level 4 is within 1 % of the smallest file (level 9) at less than half of
+ * level 9's time, while level 1 leaves the files 2 % larger for 10 % less
+ * time; every level costs milliseconds against the seconds of computing. */
+#define DEFLATE_LEVEL 4
+
+/* Whether this HDF5 can deflate both ways (a build without zlib cannot):
+ * without it the datasets are written uncompressed, as before. */
+static int
+can_deflate(void)
+{
+	unsigned cfg = 0;
+	return H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0
+	       && H5Zget_filter_info(H5Z_FILTER_DEFLATE, &cfg) >= 0
+	       && (cfg & H5Z_FILTER_CONFIG_ENCODE_ENABLED) && (cfg & H5Z_FILTER_CONFIG_DECODE_ENABLED);
+}
+
+static int
+remember(ss_h5out *h, const char *path)
+{
+	if (h->ndatasets == h->cap_datasets) {
+		size_t cap = h->cap_datasets ? 2 * h->cap_datasets : 32;
+		char **d = realloc(h->datasets, cap * sizeof *d);
+		if (!d)
+			return -1;
+		h->datasets = d;
+		h->cap_datasets = cap;
+	}
+	if (!(h->datasets[h->ndatasets] = strdup(path)))
+		return -1;
+	h->ndatasets++;
+	return 0;
+}
+
 /* Every dataset is chunked, with a Fletcher-32 checksum on each chunk, so
  * that a damaged value is a read error rather than a wrong number.  chunk
  * (may be NULL: the whole dataset) is shrunk, first dimension first, until
  * it fits CHUNK_BYTES.  A dataset with a zero dimension and no unlimited
- * one has no chunk to hold and is written contiguous (it holds nothing). */
+ * one has no chunk to hold and is written contiguous (it holds nothing).
+ *
+ * compress: the filters run shuffle, then deflate, then Fletcher-32 on
+ * write (HDF5 applies them in the order set, and the reverse on read).
+ * Shuffle groups the bytes of equal significance of the doubles (exponent
+ * bytes together), which deflate compresses far better (the NaN padding of
+ * a bifurcation file becomes long runs); the checksum comes last so that it
+ * covers the bytes on disk: a damaged chunk fails its checksum before
+ * inflate reads it, the same error as an uncompressed chunk's.  Deflate is
+ * HDF5's optional kind: a chunk it cannot shrink is stored as it is (the
+ * chunk's filter mask says so), never made larger. */
 static hid_t
 create_dataset(ss_h5out *h, const char *path, hid_t type, int rank, const hsize_t *dims,
-	       const hsize_t *maxdims, const hsize_t *chunk)
+	       const hsize_t *maxdims, const hsize_t *chunk, int compress)
 {
 	errno = 0;   /* so that fail() reports only this call's errno */
 	hsize_t c[3];
@@ -530,11 +625,17 @@ create_dataset(ss_h5out *h, const char *path, hid_t type, int rank, const hsize_
 			bytes = bytes / c[i] * ((c[i] + 1) / 2);
 			c[i] = (c[i] + 1) / 2;
 		}
+	if (remember(h, path) != 0)
+		return -1;
 	hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
 	H5Pset_create_intermediate_group(lcpl, 1);
 	hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
 	if (!empty) {
 		H5Pset_chunk(dcpl, rank, c);
+		if (compress && can_deflate()) {
+			H5Pset_shuffle(dcpl);
+			H5Pset_deflate(dcpl, DEFLATE_LEVEL);
+		}
 		H5Pset_fletcher32(dcpl);
 	}
 	hid_t sp = H5Screate_simple(rank, dims, maxdims);
@@ -556,7 +657,10 @@ ss_h5out_series(ss_h5out *h, const char *path, size_t ncols, size_t rows_hint)
 	hsize_t dims[2] = { 0, ncols }, maxd[2] = { H5S_UNLIMITED, ncols };
 	hsize_t chunk[2] = { rows_hint > 0 && rows_hint < BLOCK_ROWS ? rows_hint : BLOCK_ROWS,
 			     ncols };
-	hid_t d = create_dataset(h, path, H5T_IEEE_F64LE, rank, dims, maxd, chunk);
+	/* a series is not compressed: it streams a trajectory or a section, and
+	 * a trajectory's states shrink by 30 % only, for 40 % more CPU time of
+	 * a Fig. 2 run (docs/hdf5-layout.md, "Compression") */
+	hid_t d = create_dataset(h, path, H5T_IEEE_F64LE, rank, dims, maxd, chunk, 0);
 	if (d < 0) {
 		fail(h, "create dataset", path);
 		return NULL;
@@ -590,7 +694,7 @@ int
 ss_h5out_dataset(ss_h5out *h, const char *path, const double *v, size_t n)
 {
 	hsize_t dims = n;
-	hid_t d = create_dataset(h, path, H5T_IEEE_F64LE, 1, &dims, NULL, NULL);
+	hid_t d = create_dataset(h, path, H5T_IEEE_F64LE, 1, &dims, NULL, NULL, 1);
 	if (d < 0)
 		return fail(h, "create dataset", path);
 	herr_t r = n ? H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : 0;
@@ -612,7 +716,7 @@ ss_h5out_dataset_nd(ss_h5out *h, const char *path, int rank, const size_t *dims,
 	int any_zero = 0;
 	for (int i = 0; i < rank; i++)
 		any_zero |= d[i] == 0;
-	hid_t ds = create_dataset(h, path, H5T_IEEE_F64LE, rank, d, NULL, chunk);
+	hid_t ds = create_dataset(h, path, H5T_IEEE_F64LE, rank, d, NULL, chunk, 1);
 	if (ds < 0)
 		return fail(h, "create dataset", path);
 	herr_t r = any_zero ? 0 : H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
@@ -635,7 +739,7 @@ ss_h5out_dataset_long_nd(ss_h5out *h, const char *path, int rank, const size_t *
 	size_t total = 1;
 	for (int i = 0; i < rank; i++)
 		total *= (d[i] = dims[i]);
-	hid_t ds = create_dataset(h, path, H5T_STD_I64LE, rank, d, NULL, NULL);
+	hid_t ds = create_dataset(h, path, H5T_STD_I64LE, rank, d, NULL, NULL, 1);
 	if (ds < 0)
 		return fail(h, "create dataset", path);
 	herr_t r = total ? H5Dwrite(ds, H5T_NATIVE_LONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : 0;

@@ -1,15 +1,39 @@
 /* provenance.c -- what every stickslip file says about how it was made
- * (ss_io.h): the build, the command, the time, the model and every one of
- * its parameters, the method and its settings, the stepper's counters.
- * The commands and a C program that writes files through ss_io.h write the
- * same attributes. */
+ * (ss_io.h): the build (stickslip's version and source revision, the
+ * versions of SUNDIALS, GSL and HDF5 it runs on), the command, the time,
+ * the model and every one of its parameters, the method and its settings,
+ * the stepper's counters.  The commands and a C program that writes files
+ * through ss_io.h write the same attributes. */
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
 
+#include <gsl/gsl_version.h>
 #include <hdf5.h>
+#include <sundials/sundials_version.h>
 
 #include "stickslip/ss_io.h"
+
+int
+ss_io_write_versions(ss_h5out *h)
+{
+	/* All three at run time, from the libraries loaded: what computed and
+	 * wrote this file, which may be newer than what stickslip was built
+	 * against (a shared library upgraded under the same soname). */
+	unsigned maj, min, rel;
+	char hdf5v[32], sunv[64] = "";
+	H5get_libversion(&maj, &min, &rel);
+	snprintf(hdf5v, sizeof hdf5v, "%u.%u.%u", maj, min, rel);
+	if (SUNDIALSGetVersion(sunv, (int)sizeof sunv) != 0)
+		snprintf(sunv, sizeof sunv, "%s", "unknown");   /* the buffer too short */
+	int r = 0;
+	r |= ss_h5out_attr_string(h, "/", "stickslip_version", ss_version());
+	r |= ss_h5out_attr_string(h, "/", "source_revision", ss_source_revision());
+	r |= ss_h5out_attr_string(h, "/", "sundials_version", sunv);
+	r |= ss_h5out_attr_string(h, "/", "gsl_version", gsl_version);
+	r |= ss_h5out_attr_string(h, "/", "hdf5_version", hdf5v);
+	return r ? -1 : 0;
+}
 
 int
 ss_io_write_provenance(ss_h5out *h, const char *kind, const ss_params *p,
@@ -18,15 +42,10 @@ ss_io_write_provenance(ss_h5out *h, const char *kind, const ss_params *p,
 {
 	char when[64];
 	time_t now = time(NULL);
-	unsigned maj, min, rel;
-	char hdf5v[32];
-	H5get_libversion(&maj, &min, &rel);
-	snprintf(hdf5v, sizeof hdf5v, "%u.%u.%u", maj, min, rel);
 	strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", gmtime(&now));
 	int r = 0;
 	r |= ss_h5out_attr_string(h, "/", "kind", kind);
-	r |= ss_h5out_attr_string(h, "/", "stickslip_version", ss_version());
-	r |= ss_h5out_attr_string(h, "/", "hdf5_version", hdf5v);
+	r |= ss_io_write_versions(h);
 	r |= ss_h5out_attr_string(h, "/", "command_line", command_line ? command_line : "");
 	r |= ss_h5out_attr_string(h, "/", "created_utc", when);
 	r |= ss_h5out_attr_string(h, "/", "model",
@@ -44,6 +63,14 @@ ss_io_write_provenance(ss_h5out *h, const char *kind, const ss_params *p,
 		r |= ss_h5out_attr_long(h, "/", "max_steps", cfg->max_steps);
 		r |= ss_h5out_attr_double(h, "/", "h_max", cfg->h_max);
 	}
+	return r ? -1 : 0;
+}
+
+int
+ss_io_state_columns(ss_h5out *h, const char *path)
+{
+	int r = ss_h5out_attr_strings(h, path, "columns", ss_model_state_names(), SS_MODEL_DIM);
+	r |= ss_h5out_attr_strings(h, path, "units", ss_model_state_units(), SS_MODEL_DIM);
 	return r ? -1 : 0;
 }
 

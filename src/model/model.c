@@ -30,18 +30,22 @@ static const ss_params paper_defaults = {
 	.v0 = 0.015,
 };
 
-/* Every parameter's name, place and meaning; `positive`: it must be > 0
- * (eps, the smoothing width: eqs. (8)-(9) divide by it), where any other
- * takes any finite value.  The one place that says so: ss_params_set,
- * ss_params_check and the CLI (through ss_params_positive) ask here. */
+/* Every parameter's name, place, meaning and unit; `positive`: it must be
+ * > 0 (eps, the smoothing width: eqs. (8)-(9) divide by it), where any
+ * other takes any finite value.  The one place that says so: ss_params_set,
+ * ss_params_check and the CLI (through ss_params_positive) ask here.
+ * Units: the paper's Section 3 makes every parameter a ratio ("1"); V0 is
+ * a velocity, compared with V2 in eq. (8), so it is in V2's unit, 1/tau.
+ * eps scales a velocity in eq. (8) and the normal force in eq. (9): "1". */
 static const struct {
 	const char *name;
 	size_t offset;
 	const char *text;
 	int positive;
+	const char *units;
 } param_table[] = {
-#define P(n, t) { #n, offsetof(ss_params, n), t, 0 }
-#define P_POSITIVE(n, t) { #n, offsetof(ss_params, n), t, 1 }
+#define P(n, t) { #n, offsetof(ss_params, n), t, 0, "1" }
+#define P_POSITIVE(n, t) { #n, offsetof(ss_params, n), t, 1, "1" }
 	P(a1, "eq. (7) X1 stiffness"), P(a2, "eq. (7) X1-phi coupling"),
 	P(a3, "eq. (7) X1-X2 coupling"), P(b1, "eq. (7) Y1 stiffness"),
 	P(b2, "eq. (7) Y1-phi coupling"), P(c1, "eq. (7) phi-X1 coupling"),
@@ -50,7 +54,7 @@ static const struct {
 	P(e1, "eq. (7) normal force from Y1"), P(e2, "eq. (7) normal force from phi"),
 	P(mu0, "eq. (8) static friction level"), P(alpha, "eq. (8) linear Stribeck term"),
 	P(beta, "eq. (8) cubic Stribeck term"), P_POSITIVE(eps, "eqs. (8)-(9) smoothing width, > 0"),
-	P(v0, "belt velocity V0"),
+	{ "v0", offsetof(ss_params, v0), "belt velocity V0", 0, "1/tau" },
 #undef P
 #undef P_POSITIVE
 };
@@ -79,6 +83,12 @@ const char *
 ss_params_describe(size_t i)
 {
 	return i < N_PARAMS ? param_table[i].text : NULL;
+}
+
+const char *
+ss_params_units(size_t i)
+{
+	return i < N_PARAMS ? param_table[i].units : NULL;
 }
 
 static double *
@@ -143,6 +153,18 @@ const char *const *
 ss_model_state_names(void)
 {
 	return state_names;
+}
+
+/* Their units (ss_model.h): the paper's Section 3 measures X1, Y1, X2 in
+ * units of the length l1 and time in tau; phi is an angle. */
+static const char *const state_units[SS_MODEL_DIM] = {
+	"1", "1", "rad", "1", "1/tau", "1/tau", "rad/tau", "1/tau",
+};
+
+const char *const *
+ss_model_state_units(void)
+{
+	return state_units;
 }
 
 ss_system

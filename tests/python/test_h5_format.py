@@ -143,6 +143,44 @@ def test_damaged_data_is_an_error(outputs, tmp_path):
     assert ref.shape[1] == 8
 
 
+def test_damaged_compressed_chunk_is_an_error(exe, tmp_path):
+    """Defect: compression that lets damage through -- Fletcher-32 applied
+    before deflate (it would check the inflated bytes, after inflate had
+    read damaged input), or no checksum on a compressed dataset -- so that a
+    flipped byte of a sweep's compressed chunk reads as other numbers.
+    Every byte of the chunk is flipped in turn; each read must fail (a
+    Fletcher-32 sum detects any change of one byte)."""
+    # A sweep cut short (13-17 of 30 crossings): NaN padding, which deflates;
+    # the 3-crossing file of `outputs` does not (HDF5 then stores the chunk
+    # as it is, deflate being an optional filter).
+    path = tmp_path / "bif.h5"
+    r = subprocess.run([exe, "bifurcation", "--n", "3", "--skip", "2", "--keep", "30",
+                        "--max-time", "400", "--threads", "1", "-q", "-o", str(path)],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(path, "r") as f:
+        d = f["bifurcation/y"]
+        assert d.compression == "gzip" and d.shuffle and d.fletcher32
+        info = d.id.get_chunk_info(0)
+        ref = d[()]
+    # stored deflated: no filter skipped (mask 0), fewer bytes than the values
+    assert info.filter_mask == 0 and info.size < ref.nbytes, (info, ref.nbytes)
+    data = path.read_bytes()
+    bad = tmp_path / "bad.h5"
+    read_back = []
+    for off in range(info.byte_offset, info.byte_offset + info.size):
+        b = bytearray(data)
+        b[off] ^= 0xFF
+        bad.write_bytes(bytes(b))
+        with h5py.File(bad, "r") as f:
+            try:
+                f["bifurcation/y"][()]
+                read_back.append(off)
+            except OSError:
+                pass
+    assert not read_back, f"flips at {read_back[:10]} read without an error"
+
+
 def old_format_file_that_hangs(path):
     """A file in HDF5's original format with variable-length string
     attributes, its second global-heap object's size field damaged: the
