@@ -2,8 +2,8 @@
 """Refresh the --help blocks of docs/cli.md from the binary.
 
 docs/cli.md quotes each command's `--help` in a fenced block that starts with
-the line `$ stickslip COMMAND --help` (or `$ python -m stickslip_tools.TOOL
---help`); this rewrites every such block's body with the current output and
+the line `$ stickslip COMMAND --help` (or `$ python -m stickslip.TOOL
+--help`, stickslip.plot, stickslip.plot.section, ...); this rewrites every such block's body with the current output and
 leaves the prose around them alone.  Run it after a change of options or
 defaults:
 
@@ -19,7 +19,7 @@ import sys
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs/cli.md"
-BLOCK = re.compile(r"^```\n\$ (stickslip [\w-]+|python -m stickslip_tools\.\w+) --help\n(.*?)^```$",
+BLOCK = re.compile(r"^```\n\$ (stickslip [\w-]+|python -m stickslip(?:\.\w+)+) --help\n(.*?)^```$",
                    re.M | re.S)
 
 

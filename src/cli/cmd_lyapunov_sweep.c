@@ -1,7 +1,7 @@
 /* cmd_lyapunov_sweep.c -- `stickslip lyapunov-sweep`: the Lyapunov spectrum
  * of eq. (7) (ss_lyapunov.h) over a line or a grid of one or two model
  * parameters, for maps of the largest exponent and of the number of
- * positive exponents (python -m stickslip_tools.plot_lyapmap).
+ * positive exponents (python -m stickslip.plot.lyapmap).
  *
  * Each point is one ss_lyapunov_compute() from Y0 (zero by default, as the
  * paper) with the swept parameters set: an independent problem.  Points go
@@ -49,7 +49,7 @@ static const char usage[] =
 "\n"
 "Lyapunov spectra of eq. (7) over N values of one model parameter, or an\n"
 "N x N2 grid of two: for maps of the largest exponent and of the number of\n"
-"positive exponents (python -m stickslip_tools.plot_lyapmap FILE.h5).\n"
+"positive exponents (python -m stickslip.plot.lyapmap FILE.h5).\n"
 "Every point starts from Y0 (zero by default, as the paper).\n"
 "\n"
 "The defaults: the method of 'stickslip lyapunov' (--attractor auto, else\n"

@@ -26,7 +26,7 @@
  *
  * Output in DIR: one HDF5 file per scene, manifest.json (the scene list the
  * report reads), and, unless --no-plots, PNG figures and report.md made by
- * python -m stickslip_tools.report.
+ * python -m stickslip.report.
  */
 #include <errno.h>
 #include <getopt.h>
@@ -271,7 +271,7 @@ write_manifest(const char *dir, const char *scale, const char *method,
 	return 0;
 }
 
-/* PYTHONPATH=<source>/python PY -m stickslip_tools.report DIR */
+/* PYTHONPATH=<source>/python PY -m stickslip.report DIR */
 static int
 run_report(const char *python, const char *dir)
 {
@@ -283,7 +283,7 @@ run_report(const char *python, const char *dir)
 	snprintf(pp, n, "%s%s%s", SS_PYTHON_DIR, old && *old ? ":" : "", old && *old ? old : "");
 	setenv("PYTHONPATH", pp, 1);
 	free(pp);
-	char *argv[] = { (char *)python, "-m", "stickslip_tools.report", (char *)dir, NULL };
+	char *argv[] = { (char *)python, "-m", "stickslip.report", (char *)dir, NULL };
 	pid_t pid;
 	if (posix_spawnp(&pid, python, NULL, NULL, argv, environ) != 0) {
 		opts_error("--python: cannot run '%s'", python);
@@ -434,7 +434,7 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 	}
 	if (plots) {
 		if (!quiet)
-			fprintf(stderr, "report: %s -m stickslip_tools.report %s\n", python, out);
+			fprintf(stderr, "report: %s -m stickslip.report %s\n", python, out);
 		if (run_report(python, out) != 0) {
 			opts_error("the report failed (the HDF5 files and manifest.json in '%s' "
 				   "are complete; rerun with --no-plots to skip it)", out);

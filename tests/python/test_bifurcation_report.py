@@ -1,4 +1,4 @@
-"""Tests of the Poincare-section side of python/stickslip_tools: the section
+"""Tests of the Poincare-section side of python/stickslip: the section
 classifier (section_classify) on point sets whose class is known, the
 reader of bifurcation and section files (sectionio), the "bifurcation" and
 "sections" report kinds, and the entry points plot_bifurcation, plot_section
@@ -29,16 +29,16 @@ if str(PYDIR) not in sys.path:
 # pyparsing >= 3.3 warns about the old names matplotlib 3.8 uses: not ours.
 warnings.filterwarnings("ignore", category=DeprecationWarning, module=r"matplotlib\..*")
 
-from stickslip_tools import plot as plot_cli  # noqa: E402
-from stickslip_tools import plot_bifurcation as bif_cli  # noqa: E402
-from stickslip_tools import plot_section as sec_cli  # noqa: E402
-from stickslip_tools import report as report_cli  # noqa: E402
-from stickslip_tools import section_classify as sc  # noqa: E402
-from stickslip_tools.scenes import KINDS  # noqa: E402
-from stickslip_tools.scenes_bifurcation import regions  # noqa: E402
-from stickslip_tools.sectionio import (COMPLETE, FAILED, SHORT, SectionFileError,  # noqa: E402
+from stickslip.plot import trajectory as plot_cli  # noqa: E402
+from stickslip.plot import bifurcation as bif_cli  # noqa: E402
+from stickslip.plot import section as sec_cli  # noqa: E402
+from stickslip.report import build as report_cli  # noqa: E402
+from stickslip.report import section_classify as sc  # noqa: E402
+from stickslip.report.scenes import KINDS  # noqa: E402
+from stickslip.report.scenes_bifurcation import regions  # noqa: E402
+from stickslip._files.sectionio import (COMPLETE, FAILED, SHORT, SectionFileError,  # noqa: E402
                                        read_section_file)
-from stickslip_tools.trajio import COLUMNS  # noqa: E402
+from stickslip._files.trajio import COLUMNS  # noqa: E402
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0      # the most irrational rotation number
@@ -523,12 +523,12 @@ def run_module(*args):
 def test_entry_points_help_and_usage(tmp_path):
     """Catches broken `python -m` entry points: --help exits 0 and says the
     exit statuses, no argument exits 2 with the usage, a bad file exits 2."""
-    for mod in ("stickslip_tools.plot_bifurcation", "stickslip_tools.plot_section"):
+    for mod in ("stickslip.plot.bifurcation", "stickslip.plot.section"):
         r = run_module(mod, "--help")
         assert r.returncode == 0 and "usage:" in r.stdout and "Exit status" in r.stdout
         r = run_module(mod)
         assert r.returncode == 2 and "usage:" in r.stderr
-    r = run_module("stickslip_tools.plot_section", str(tmp_path / "x.h5"))
+    r = run_module("stickslip.plot.section", str(tmp_path / "x.h5"))
     assert r.returncode == 2 and "x.h5: no such file" in r.stderr
 
 
@@ -765,7 +765,7 @@ def test_misprint_reasons_have_their_evidence():
     """Catches a value filed as the paper's misprint without being among the
     printed oddities of data/table1.md (or without the long note the Table 1
     scene shows)."""
-    from stickslip_tools import table1
+    from stickslip.report import table1
     doc = (ROOT / "data/table1.md").read_text()
     for (v0, i), reason in table1.MISPRINTS.items():
         assert (v0, i) in table1.NOTES and reason

@@ -51,10 +51,10 @@ def say(pytestconfig, text):
 
 
 def tool(name, *args, cwd, timeout=None):
-    """(exit code or "hang", stderr) of `python -m stickslip_tools.NAME args`."""
+    """(exit code or "hang", stderr) of `python -m NAME args`."""
     env = dict(os.environ, PYTHONPATH=str(ROOT / "python"), MPLBACKEND="Agg")
     try:
-        r = subprocess.run([sys.executable, "-m", f"stickslip_tools.{name}", *map(str, args)],
+        r = subprocess.run([sys.executable, "-m", name, *map(str, args)],
                            cwd=cwd, capture_output=True, text=True,
                            timeout=timeout or TOOL_TIMEOUT, env=env)
     except subprocess.TimeoutExpired as e:
@@ -67,13 +67,13 @@ def tool(name, *args, cwd, timeout=None):
 
 SOURCES = {
     # kind: (command line, the tool that reads it)
-    "trajectory": (["trajectory", "--t-end", "50", "--dt-out", "0.05"], "plot"),
+    "trajectory": (["trajectory", "--t-end", "50", "--dt-out", "0.05"], "stickslip.plot"),
     "section": (["section", "--skip", "2", "--keep", "20", "--max-time", "2000"],
-                "plot_section"),
+                "stickslip.plot.section"),
     "bifurcation": (["bifurcation", "--n", "4", "--skip", "2", "--keep", "10", "--max-time",
-                     "2000", "--threads", "1"], "plot_bifurcation"),
+                     "2000", "--threads", "1"], "stickslip.plot.bifurcation"),
     "lyapunov-sweep": (["lyapunov-sweep", "--n", "3", "--t-transient", "10", "--t-total", "20",
-                        "--dt-ortho", "1", "--threads", "1"], "plot_lyapmap"),
+                        "--dt-ortho", "1", "--threads", "1"], "stickslip.plot.lyapmap"),
 }
 
 
@@ -158,7 +158,7 @@ def test_damaged_file_is_read_or_refused(originals, tmp_path, kind, pytestconfig
         rc, err = tool(tool_name, f.name, "-o", png.name, cwd=d)
         problems += [p + f"  [{time.monotonic() - t0:.1f} s; rerun: cd {d} && "
                      f"PYTHONPATH={ROOT / 'python'} {sys.executable} -m "
-                     f"stickslip_tools.{tool_name} {f.name} -o out.png]"
+                     f"{tool_name} {f.name} -o out.png]"
                      for p in judge(label, rc, err, d, png, f.name)]
     say(pytestconfig, f"\ndamage: {tool_name} on {i + 1} damaged {kind} files, "
                       f"{len(problems)} problems")
@@ -183,9 +183,9 @@ def test_report_on_damaged_trajectory(originals, tmp_path, pytestconfig):
              "scenes": [{"id": "real", "figure": "Fig. 4", "v0": 0.015, "file": "run.h5",
                          "windows": [[0, 25], [25, 50]], "paper_claim": "periodic"}]}
         (d / "manifest.json").write_text(json.dumps(m))
-        rc, err = tool("report", ".", cwd=d)
+        rc, err = tool("stickslip.report", ".", cwd=d)
         where = f"  [rerun: cd {d} && PYTHONPATH={ROOT / 'python'} {sys.executable} -m " \
-                f"stickslip_tools.report .]"
+                f"stickslip.report .]"
         if rc == "hang":
             problems.append(f"{label}: no exit within {TOOL_TIMEOUT:g} s (a hang){where}")
         elif "Traceback (most recent call last)" in err:
@@ -373,8 +373,8 @@ WORKER = r"""
 import json, os, sys, warnings
 warnings.simplefilter("ignore")
 sys.path.insert(0, sys.argv[1])
-from stickslip_tools.sectionio import SectionFileError, file_kind, read_section_file
-from stickslip_tools.trajio import TrajectoryError, TrajectoryFile
+from stickslip._files.sectionio import SectionFileError, file_kind, read_section_file
+from stickslip._files.trajio import TrajectoryError, TrajectoryFile
 kind, src, out = sys.argv[2], sys.argv[3], sys.argv[4]
 data = open(src, "rb").read()
 with open(out, "wb") as f:   # afresh: a killed worker may have left a byte flipped
@@ -495,7 +495,7 @@ def test_every_metadata_field_flipped(originals, tmp_path, kind, pytestconfig):
         problems.append(f"{len(hangs)} flips make the reader hang (no answer in "
                         f"{READ_TIMEOUT:g} s), at offsets {hangs[:20]}; the real tool on the "
                         f"first: exit {rc}  [rerun: cd {d} && PYTHONPATH={ROOT / 'python'} "
-                        f"{sys.executable} -m stickslip_tools.{SOURCES[kind][1]} {src.name} "
+                        f"{sys.executable} -m {SOURCES[kind][1]} {src.name} "
                         f"-o out.png]")
     if crashes:
         problems.append(f"{len(crashes)} flips make the reader raise an exception the tool "

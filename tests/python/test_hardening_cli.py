@@ -21,7 +21,7 @@ import h5py
 import numpy as np
 import pytest
 
-from stickslip_tools.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
+from stickslip._files.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "python"))
@@ -364,7 +364,7 @@ def test_descending_bifurcation(run, tmp_path):
         assert text(f.attrs["sweep_direction"]) == "descending"
         assert (f.attrs["v0_min"], f.attrs["v0_max"]) == (0.02, 0.03)
         assert (f.attrs["v0_first"], f.attrs["v0_last"]) == (0.03, 0.02)
-    from stickslip_tools import plot_bifurcation
+    from stickslip.plot import bifurcation as plot_bifurcation
     assert plot_bifurcation.main([str(out), "-o", str(tmp_path / "down.png")]) == 0
     assert (tmp_path / "down.png").stat().st_size > 0
     assert "downwards" in run("bifurcation", "--help").stdout
@@ -380,7 +380,7 @@ def test_descending_lyapunov_sweep_plots(run, tmp_path):
         g = f["/lyapunov_sweep"]
         np.testing.assert_array_equal(g["p1"][:], [0.03, 0.02])
         assert (g.attrs["p1_from"], g.attrs["p1_to"]) == (0.03, 0.02)
-    from stickslip_tools import plot_lyapmap
+    from stickslip.plot import lyapmap as plot_lyapmap
     assert plot_lyapmap.main([str(out), "-o", str(tmp_path / "down.png")]) == 0
     assert "downwards" in run("lyapunov-sweep", "--help").stdout
 

@@ -29,7 +29,7 @@ import time
 import h5py
 import numpy as np
 import pytest
-from stickslip_tools.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
+from stickslip._files.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 LN2 = math.log(2)
@@ -378,13 +378,13 @@ def test_published_lambda8_is_a_rounding_floor(run, tmp_path):
 # --- 5. the report section --------------------------------------------------------
 
 def test_table1_render(tmp_path):
-    """python/stickslip_tools/table1.py on a table1.h5 of the scene's layout:
+    """python/stickslip/report/table1.py on a table1.h5 of the scene's layout:
     the rows, the verdicts, a note only where its value does not agree, the
     figure written whole; and the report's table1 scene on it (defect: the
     scene's rendered Markdown, named `text`, shadowed h5read's `text` decoder,
     so `stickslip reproduce` failed in the report with "'str' object is not
     callable")."""
-    from stickslip_tools import table1
+    from stickslip.report import table1
 
     tab = published()
     v0 = np.array([float(v) for v in tab])
@@ -421,8 +421,8 @@ def test_table1_render(tmp_path):
     # without the attractor datasets (older files) no such section
     assert "attractors' exact exponents" not in md
     # the report's scene wrapper on the same file: the summary reads the row verdicts
-    from stickslip_tools.scenes import Context
-    from stickslip_tools.scenes_table1 import run_table1
+    from stickslip.report.scenes import Context
+    from stickslip.report.scenes_table1 import run_table1
     res = run_table1({"id": "table1", "file": "table1.h5", "figure": "Table 1"},
                      Context(tmp_path, {}))
     assert res.agree and res.measured.startswith(f"exponents: {n} of {n} rows reproduce"), \
@@ -433,7 +433,7 @@ def test_table1_render_attractors(tmp_path):
     """The attractor section: rows with a fixed point or periodic orbit get the
     exact exponents beside the printed values (difference in printed units),
     rows without one say so."""
-    from stickslip_tools import table1
+    from stickslip.report import table1
 
     tab = published()
     v0 = np.array([float(v) for v in tab])

@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 
 from test_sections import leftovers
-from stickslip_tools.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
+from stickslip._files.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
 
 # short spectra: the tests are about distribution and bookkeeping, not accuracy
 SHORT = ["--t-transient", "300", "--t-total", "300", "-q"]
@@ -210,7 +210,7 @@ def test_solver_failure_is_recorded_and_exit_3(run, tmp_path):
 def test_map_plots(run, tmp_path):
     """The plot module draws a line and a map, and refuses other files with
     exit 2 naming the file."""
-    from stickslip_tools import plot_lyapmap
+    from stickslip.plot import lyapmap as plot_lyapmap
     line = lsweep(run, tmp_path, "line.h5", "--n", "3")
     grid = lsweep(run, tmp_path, "grid.h5", "--n", "2", "--param2", "eps", "--from2",
                   "1e-4", "--to2", "2e-4", "--n2", "2")
@@ -221,10 +221,10 @@ def test_map_plots(run, tmp_path):
     other = tmp_path / "b.h5"
     assert run("bifurcation", "-q", "--n", "1", "--v0-min", "0.01", "--v0-max", "0.01",
                "--skip", "0", "--keep", "1", "-o", other).returncode == 0
-    r = subprocess.run([sys.executable, "-m", "stickslip_tools.plot_lyapmap", str(other)],
+    r = subprocess.run([sys.executable, "-m", "stickslip.plot.lyapmap", str(other)],
                        capture_output=True, text=True,
                        env={**os.environ, "PYTHONPATH": str(plot_lyapmap.__file__)
-                            .rsplit("/stickslip_tools/", 1)[0]})
+                            .rsplit("/stickslip/", 1)[0]})
     assert r.returncode == 2 and "not a `stickslip lyapunov-sweep` file" in r.stderr
     assert str(other) in r.stderr
 

@@ -22,13 +22,16 @@ PYDIR = Path(__file__).resolve().parents[2] / "python"
 if str(PYDIR) not in sys.path:
     sys.path.insert(0, str(PYDIR))
 
-from stickslip_tools import _cli, bifplot, plotting, table1  # noqa: E402
-from stickslip_tools import plot as plot_cli  # noqa: E402
-from stickslip_tools import plot_bifurcation as bif_cli  # noqa: E402
-from stickslip_tools import plot_lyapmap as lyap_cli  # noqa: E402
-from stickslip_tools import plot_section as sec_cli  # noqa: E402
-from stickslip_tools.bifplot import bifurcation_figure, sections_figure  # noqa: E402
-from stickslip_tools.sectionio import read_section_file  # noqa: E402
+from stickslip.plot import _cli  # noqa: E402
+from stickslip.plot import bifplot  # noqa: E402
+from stickslip.plot import plotting  # noqa: E402
+from stickslip.report import table1  # noqa: E402
+from stickslip.plot import trajectory as plot_cli  # noqa: E402
+from stickslip.plot import bifurcation as bif_cli  # noqa: E402
+from stickslip.plot import lyapmap as lyap_cli  # noqa: E402
+from stickslip.plot import section as sec_cli  # noqa: E402
+from stickslip.plot.bifplot import bifurcation_figure, sections_figure  # noqa: E402
+from stickslip._files.sectionio import read_section_file  # noqa: E402
 from test_bifurcation_report import (period_states, sample_sets, write_bif,  # noqa: E402
                                      write_section)
 from test_report import periodic_state, write_traj  # noqa: E402
@@ -256,8 +259,8 @@ def test_other_figures_colours_do_not_repeat(tmp_path):
     """Catches two series of one panel sharing a colour in the other
     figures: the bifurcation diagram drew 'last state (no crossing kept)'
     and 'short (max_time first)' both in orange."""
-    from stickslip_tools.plotting import phase_portraits
-    from stickslip_tools.trajio import TrajectoryFile
+    from stickslip.plot.plotting import phase_portraits
+    from stickslip._files.trajio import TrajectoryFile
 
     write_bif(tmp_path / "b.h5", sample_sets())
     sf = read_section_file(tmp_path / "b.h5")

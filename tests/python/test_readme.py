@@ -3,7 +3,7 @@
 README.md promises that every line of its tour runs as printed, in order, each
 in a few seconds.  This file parses README.md's fenced ``sh`` blocks and runs
 them: each ``stickslip ...`` line with the binary under test ($STICKSLIP_EXE,
-as conftest.py), each ``python -m stickslip_tools...`` line with this
+as conftest.py), each ``python -m stickslip...`` line with this
 interpreter (the venv's) and python/ on PYTHONPATH, all in one temporary
 directory in README order, so that a file made by one line is what the next
 one reads.  The ``python`` blocks run afterwards in the same directory.
@@ -18,7 +18,7 @@ Lines the test does not run, and why:
 - ``stickslip reproduce ...`` takes minutes at its quick scale (it is what
   ./reproduce.sh runs).  By default the test runs it with ``--help`` appended: every option of
   the line is parsed and checked, nothing is computed; the line after it that
-  needs its output (``python -m stickslip_tools.report DIR``) is then skipped.
+  needs its output (``python -m stickslip.report DIR``) is then skipped.
   With STICKSLIP_README_FULL=1 both run as printed.
 Any other line fails the test, so that no README line goes untested silently.
 
@@ -74,7 +74,8 @@ def kind_of(words):
         return "env"
     if words[0] == "stickslip":
         return "stickslip"
-    if words[:2] == ["python", "-m"] and len(words) > 2 and words[2].startswith("stickslip_tools"):
+    if words[:2] == ["python", "-m"] and len(words) > 2 and (words[2] == "stickslip"
+                                                            or words[2].startswith("stickslip.")):
         return "python"
     return "unknown"
 
@@ -107,9 +108,9 @@ def test_tour_has_one_example_per_command(readme):
     tools = {w[2] for w in words if kind_of(w) == "python"}
     assert cmds >= {"trajectory", "section", "bifurcation", "lyapunov", "fixed-point",
                     "lyapunov-sweep", "reproduce"}, cmds
-    assert tools >= {"stickslip_tools.plot", "stickslip_tools.plot_section",
-                     "stickslip_tools.plot_bifurcation", "stickslip_tools.plot_lyapmap",
-                     "stickslip_tools.report"}, tools
+    assert tools >= {"stickslip.plot", "stickslip.plot.section",
+                     "stickslip.plot.bifurcation", "stickslip.plot.lyapmap",
+                     "stickslip.report"}, tools
 
 
 def test_tour_runs_as_printed(readme, exe, tmp_path):
@@ -130,7 +131,7 @@ def test_tour_runs_as_printed(readme, exe, tmp_path):
                 else:
                     argv.append("--help")
         elif kind == "python":
-            if words[2] == "stickslip_tools.report" and not reproduce_ran:
+            if words[2] == "stickslip.report" and not reproduce_ran:
                 skipped.append(line)
                 continue
             argv = [sys.executable, *words[1:]]

@@ -1,4 +1,4 @@
-"""Tests of python/stickslip_tools: the motion classifier on signals whose
+"""Tests of python/stickslip: the motion classifier on signals whose
 class is known, the trajectory reader, the two entry points (report, plot),
 their exit statuses and their all-or-nothing outputs.
 
@@ -29,11 +29,11 @@ if str(PYDIR) not in sys.path:
 # old names matplotlib uses when it parses font patterns on import: not ours.
 warnings.filterwarnings("ignore", category=DeprecationWarning, module=r"matplotlib\..*")
 
-from stickslip_tools import classify as cl  # noqa: E402
-from stickslip_tools import plot as plot_cli  # noqa: E402
-from stickslip_tools import report as report_cli  # noqa: E402
-from stickslip_tools.atomic import atomic_path  # noqa: E402
-from stickslip_tools.trajio import COLUMNS, TrajectoryError, TrajectoryFile  # noqa: E402
+from stickslip.report import classify as cl  # noqa: E402
+from stickslip.plot import trajectory as plot_cli  # noqa: E402
+from stickslip.report import build as report_cli  # noqa: E402
+from stickslip._files.atomic import atomic_path  # noqa: E402
+from stickslip._files.trajio import COLUMNS, TrajectoryError, TrajectoryFile  # noqa: E402
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0      # the most irrational rotation number
@@ -397,12 +397,12 @@ def run_module(*args, env_extra=None):
 def test_entry_points_help_and_usage(tmp_path):
     """Catches broken `python -m` entry points: --help exits 0, no argument
     exits 2 with the usage."""
-    for mod in ("stickslip_tools.report", "stickslip_tools.plot"):
+    for mod in ("stickslip.report", "stickslip.plot"):
         r = run_module(mod, "--help")
         assert r.returncode == 0 and "usage:" in r.stdout and "Exit status" in r.stdout
         r = run_module(mod)
         assert r.returncode == 2 and "usage:" in r.stderr
-    r = run_module("stickslip_tools.plot", str(tmp_path / "x.h5"))
+    r = run_module("stickslip.plot", str(tmp_path / "x.h5"))
     assert r.returncode == 2 and "x.h5: no such file" in r.stderr
 
 

@@ -153,8 +153,8 @@ def test_invariants(tiny):
 def test_scene_kind(tmp_path):
     """Defect: the report's work_precision scene not embedding the committed
     charts, or failing the whole report when they are missing."""
-    from stickslip_tools import report
-    from stickslip_tools.scenes import KINDS
+    from stickslip.report import build as report
+    from stickslip.report.scenes import KINDS
     assert "work_precision" in KINDS
     d = tmp_path / "rep"
     d.mkdir()

@@ -32,10 +32,10 @@ import numpy as np
 
 from . import exact
 from . import section_classify as sc
-from .bifplot import bifurcation_figure, section_pages, sections_figure
+from ..plot.bifplot import bifurcation_figure, section_pages, sections_figure
 from .scenes import (REPRODUCES, UNEXPLAINED, Context, ManifestError, SceneKind, SceneResult,
                      _string, _table, fmt, input_error, register)
-from .sectionio import FAILED, SHORT, SectionFileError, read_section_file
+from .._files.sectionio import FAILED, SHORT, SectionFileError, read_section_file
 
 CLAIM_KINDS = {"chaotic": sc.CHAOTIC, "periodic": sc.PERIODIC,
                "quasi-periodic": sc.QUASI_PERIODIC, "fixed point": sc.FIXED_POINT}
@@ -92,7 +92,7 @@ def _rule_text(ctx) -> list:
     ctx._section_rule_shown = True
     return [
         "How a section is classified (the rule and the reason for every threshold are in "
-        "`python/stickslip_tools/section_classify.py`), first match wins; P = the 7 "
+        "`python/stickslip/report/section_classify.py`), first match wins; P = the 7 "
         "coordinates other than the section variable, size = the diagonal of their "
         "bounding box, velocities compared with U = V0:",
         "",

@@ -1,4 +1,4 @@
-"""python -m stickslip_tools.plot_section FILE.h5 [-o OUT.png] [--classify]
+"""python -m stickslip.plot.section FILE.h5 [-o OUT.png] [--classify]
 
 The Poincare-section points of a `stickslip section` file (one V0), or of
 every V0 of a `stickslip bifurcation` file, in the (X1, X2) and (X1, V2)
@@ -18,11 +18,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from . import EXIT_OK, EXIT_USAGE
-from ._cli import (add_common, h5_parser, output_refused, read_sections, run_main,
-                   write_figure)
+from ._cli import (EXIT_OK, EXIT_USAGE, add_common, h5_parser, output_refused, read_sections,
+                   run_main, write_figure)
 
-PROG = "python -m stickslip_tools.plot_section"
+PROG = "python -m stickslip.plot.section"
 
 
 def _parser():
@@ -39,7 +38,7 @@ def _parser():
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     from .bifplot import section_pages, sections_figure
-    from .section_classify import classify_set
+    from ..report.section_classify import classify_set
 
     src = Path(args.file)
     sf = read_sections(PROG, src)

@@ -131,8 +131,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import classify as cl
-from .sectionio import COMPLETE, FAILED, SHORT
-from .trajio import COLUMNS
+from .._files.sectionio import COMPLETE, FAILED, SHORT
+from .._files.state import NAMES as COLUMNS, VELOCITIES
 
 FP_VEL_REL = 1e-3
 CONVERGE_RATIO = 0.8
@@ -152,8 +152,6 @@ LIN_RES = 1e-2
 LIN_SV_REL = 1e-3
 LIN_MAX_DIM = 4
 LIN_EQ_PER_UNKNOWN = 3
-
-VELOCITIES = ("V1", "Z1", "omega", "V2")
 
 FIXED_POINT = "fixed point"
 PERIODIC = "periodic"

@@ -1,4 +1,4 @@
-"""python -m stickslip_tools.plot_bifurcation FILE.h5 [-o OUT.png] [--var X1 ...] [--classify]
+"""python -m stickslip.plot.bifurcation FILE.h5 [-o OUT.png] [--var X1 ...] [--classify]
 
 The bifurcation diagram of one file from `stickslip bifurcation`: the chosen
 coordinate(s) at the section against V0, small dots, as the paper's Fig. 5
@@ -18,12 +18,12 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from . import EXIT_USAGE
-from ._cli import (add_common, h5_parser, output_refused, read_sections, run_main,
+from .._files.state import NAMES
+from ._cli import (EXIT_USAGE, add_common, h5_parser, output_refused, read_sections, run_main,
                    write_figure)
 
-PROG = "python -m stickslip_tools.plot_bifurcation"
-VARIABLES = ("X1", "Y1", "phi", "X2", "V1", "Z1", "omega", "V2")
+PROG = "python -m stickslip.plot.bifurcation"
+VARIABLES = NAMES   # --var's choices, before the file is open
 
 
 def _parser():
@@ -40,7 +40,7 @@ def _parser():
 
 
 def print_classes(sf, classes, out=None) -> None:
-    from .scenes_bifurcation import _reading, regions
+    from ..report.scenes_bifurcation import _reading, regions
 
     out = out or sys.stdout
     for s, c in zip(sf.sets, classes):
@@ -54,7 +54,7 @@ def print_classes(sf, classes, out=None) -> None:
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     from .bifplot import bifurcation_figure
-    from .section_classify import classify_set
+    from ..report.section_classify import classify_set
 
     src = Path(args.file)
     sf = read_sections(PROG, src, want="bifurcation")

@@ -1,8 +1,8 @@
-"""python -m stickslip_tools.plot FILE.h5 [-o OUT.png] [--window T0 T1] [--classify]
+"""python -m stickslip.plot FILE.h5 [-o OUT.png] [--window T0 T1] [--classify]
 
 Phase portraits (X1, V1), (Y1, Z1), (phi, omega), (X2, V2) of one trajectory
 file from `stickslip trajectory`.  A file of `stickslip section` or
-`stickslip bifurcation` is handed to plot_section or plot_bifurcation (with
+`stickslip bifurcation` is handed to stickslip.plot.section or .bifurcation (with
 -o, --title, --classify, --dpi and --size; --window does not apply).
 Without -o the figure goes next to the file: FILE.png, or FILE_<T0>_<T1>.png with --window.  --classify also prints
 the class of the motion in the window (see classify.py) and its numbers.
@@ -20,21 +20,21 @@ import math
 import sys
 from pathlib import Path
 
-from . import EXIT_USAGE
-from ._cli import add_common, h5_parser, output_refused, run_main, write_figure
-from .classify import classify_motion
+from ._cli import EXIT_USAGE, add_common, h5_parser, output_refused, run_main, write_figure
+from ..report.classify import classify_motion
 from .plotting import phase_portraits
-from .scenes import fmt, fmt_time
-from .sectionio import file_kind
-from .trajio import TrajectoryError, TrajectoryFile
+from ..report.scenes import fmt, fmt_time
+from .._files.sectionio import file_kind
+from .._files.trajio import TrajectoryError, TrajectoryFile
 
-PROG = "python -m stickslip_tools.plot"
+PROG = "python -m stickslip.plot"
 
 
 def _parser():
     ap = h5_parser(PROG,
                    "Draw the phase portraits of a stickslip trajectory file (HDF5); a "
-                   "section or bifurcation file is drawn by plot_section or plot_bifurcation.",
+                   "section or bifurcation file is drawn by stickslip.plot.section or "
+                   "stickslip.plot.bifurcation.",
                    "a file written by `stickslip trajectory`",
                    "the PNG to write (default: FILE.png next to FILE.h5, "
                    "or FILE_T0_T1.png with --window)")
@@ -58,7 +58,8 @@ def main(argv=None) -> int:
             print(f"{PROG}: {src}: --window applies to trajectory files; this is a "
                   f"{kind} file", file=sys.stderr)
             return EXIT_USAGE
-        from . import plot_bifurcation, plot_section
+        from . import bifurcation as plot_bifurcation
+        from . import section as plot_section
         forward = [str(src)] + (["-o", args.output] if args.output else []) \
             + (["--title", args.title] if args.title else []) \
             + (["--classify"] if args.classify else []) \

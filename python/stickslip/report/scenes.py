@@ -25,8 +25,8 @@ from pathlib import Path
 from typing import Callable
 
 from . import classify as cl
-from .plotting import phase_portraits, save_png
-from .trajio import TrajectoryError, TrajectoryFile
+from ..plot.plotting import phase_portraits, save_png
+from .._files.trajio import TrajectoryError, TrajectoryFile
 
 DEFAULT_KIND = "trajectory"
 CLAIMS = {"irregular": cl.IRREGULAR, "periodic": cl.PERIODIC, "fixed point": cl.FIXED_POINT}

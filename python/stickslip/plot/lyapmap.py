@@ -1,4 +1,4 @@
-"""python -m stickslip_tools.plot_lyapmap FILE.h5 [-o OUT.png] [--title T]
+"""python -m stickslip.plot.lyapmap FILE.h5 [-o OUT.png] [--title T]
 
 The maps of one file from `stickslip lyapunov-sweep`: the largest Lyapunov
 exponent and the number of positive exponents over the swept parameter(s).
@@ -32,11 +32,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import EXIT_USAGE
-from ._cli import add_common, h5_parser, output_refused, run_main, write_figure
-from .h5read import READ_ERRORS, open_file, text
+from ._cli import EXIT_USAGE, add_common, h5_parser, output_refused, run_main, write_figure
+from .._files.h5read import READ_ERRORS, open_file, text
 
-PROG = "python -m stickslip_tools.plot_lyapmap"
+PROG = "python -m stickslip.plot.lyapmap"
 GROUP = "lyapunov_sweep"
 # discrete colours of the positive count: 0 (no chaos), 1 (chaotic), 2, 3+
 COUNT_COLORS = ("#f0f0f0", "#fdae61", "#d7191c", "#7b0011")

@@ -1,5 +1,6 @@
-"""What the `python -m stickslip_tools.<module>` entry points share: the
-argument parser of the plot modules (FILE.h5, -o, --title, --classify,
+"""What the `python -m stickslip.plot...` and `python -m stickslip.report`
+entry points share: their exit statuses and version, the argument parser
+of the plot modules (FILE.h5, -o, --title, --classify,
 --dpi, --size, --version), reading a section or bifurcation file with the
 message on failure, the refusals of an output that would overwrite the
 input or whose extension names no format we write, writing a figure in the
@@ -18,7 +19,13 @@ import os
 import sys
 from pathlib import Path
 
-from . import EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, __version__
+# The tools' version (--version, the report's footer).
+__version__ = "0.1.0"
+
+# Exit statuses, the same as the C command line's where they overlap.
+EXIT_OK = 0
+EXIT_USAGE = 2      # bad usage or input; the message names the input
+EXIT_OUTPUT = 4     # an output could not be written
 
 EPILOG = "Exit status: 0 success, 2 bad usage or input, 4 output error."
 
@@ -76,7 +83,7 @@ def add_common(ap: argparse.ArgumentParser, title_help: str,
 def read_sections(prog: str, src: Path, want: str | None = None):
     """The section or bifurcation file src (sectionio.read_section_file), or
     None, with the message on stderr, when it is unusable or holds no V0."""
-    from .sectionio import SectionFileError, read_section_file
+    from .._files.sectionio import SectionFileError, read_section_file
 
     try:
         sf = read_section_file(src, want=want)
@@ -142,5 +149,6 @@ def run_main(main) -> None:
     except (OSError, RuntimeError) as e:
         # the last resort for a read of a damaged input that no reader
         # turned into its own message: a message and status 2, no traceback
-        print(f"python -m {main.__module__}: {e}", file=sys.stderr)
+        prog = getattr(sys.modules.get(main.__module__), "PROG", f"python -m {main.__module__}")
+        print(f"{prog}: {e}", file=sys.stderr)
         sys.exit(EXIT_USAGE)

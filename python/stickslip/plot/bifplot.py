@@ -14,8 +14,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .plotting import LABELS
-from .sectionio import FAILED, SHORT
+from .._files.sectionio import FAILED, SHORT
+from .._files.state import label
 
 DOT_SIZE = 1.2            # points: 150 dots per value stay apart at 400 values
 PROJECTIONS = (("X1", "X2"), ("X1", "V2"))
@@ -24,7 +24,7 @@ V0_PER_PAGE = 12          # one PNG holds at most 12 values (4 rows)
 
 
 def _label(name: str) -> str:
-    return LABELS.get(name, name)
+    return label(name)
 
 
 def _relative(x: np.ndarray, name: str):

@@ -29,7 +29,8 @@ from pathlib import Path
 import numpy as np
 
 from .h5read import READ_ERRORS, open_file
-from .trajio import COLUMNS, _plain
+from .state import NAMES as COLUMNS   # a file without `columns` (older ones)
+from .trajio import _plain
 
 COMPLETE, SHORT, FAILED = "complete", "short", "failed"
 STATUS_CODES = {0: COMPLETE, 2: SHORT}       # < 0: FAILED (the solver's code)

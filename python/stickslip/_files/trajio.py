@@ -16,8 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .h5read import READ_ERRORS, open_file, text
-
-COLUMNS = ("X1", "Y1", "phi", "X2", "V1", "Z1", "omega", "V2")
+from .state import NAMES as COLUMNS   # a file without `columns` (older ones)
 
 
 class TrajectoryError(Exception):

@@ -12,12 +12,11 @@ from pathlib import Path
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .atomic import atomic_path
+from .._files.atomic import atomic_path
+from .._files.state import NAMES, PHASE_PAIRS, label
 
-PANELS = (("X1", "V1"), ("Y1", "Z1"), ("phi", "omega"), ("X2", "V2"))
-# Unicode, not mathtext: no TeX parsing (pyparsing) for a handful of symbols.
-LABELS = {"X1": "X\u2081", "V1": "V\u2081", "Y1": "Y\u2081", "Z1": "Z\u2081",
-          "phi": "\u03c6", "omega": "\u03c9", "X2": "X\u2082", "V2": "V\u2082"}
+PANELS = PHASE_PAIRS   # (X1, V1), (Y1, Z1), (phi, omega), (X2, V2)
+LABELS = {name: label(name) for name in NAMES}
 LINE_WIDTH = 0.3   # points: thin enough that dense orbits stay readable
 
 

@@ -22,8 +22,8 @@ from pathlib import Path
 import numpy as np
 
 from . import exact
-from .h5read import READ_ERRORS, open_file, text
-from .plotting import save_png
+from .._files.h5read import READ_ERRORS, open_file, text
+from ..plot.plotting import save_png
 
 LN2 = math.log(2)
 MARK = {0: "ok", 1: "close", 2: "DIFFERS"}
@@ -176,7 +176,7 @@ def table1_figure(v0, pub, ours, sig):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from .plotting import distinct_colors
+    from ..plot.plotting import distinct_colors
 
     fig = Figure(figsize=(7, 6.5), dpi=110, layout="constrained")
     FigureCanvasAgg(fig)

@@ -1,4 +1,4 @@
-"""python -m stickslip_tools.report DIR: the reproduction report.
+"""python -m stickslip.report DIR: the reproduction report.
 
 Reads DIR/manifest.json (written by `stickslip reproduce`):
 
@@ -33,14 +33,13 @@ import json
 import sys
 from pathlib import Path
 
-from . import EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, __version__
+from .._files.atomic import write_text
+from ..plot._cli import EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, __version__, run_main
 from . import classify as cl
-from ._cli import run_main
-from .atomic import write_text
 from .scenes import (CATEGORIES, DEFAULT_KIND, ID_PATTERN, KINDS, MISPRINT, REPRODUCES,
                      UNEXPLAINED, Context, ManifestError, OutputError, SceneResult, fmt)
 
-PROG = "python -m stickslip_tools.report"
+PROG = "python -m stickslip.report"
 HEADER_FIELDS = (("stickslip version", "stickslip_version"), ("scale", "scale"),
                  ("command line", "command_line"), ("method", "method"),
                  ("settings", "settings"))
@@ -95,7 +94,7 @@ def _method_text() -> list:
         "## How the motion is classified",
         "",
         "Per window, in this order (the rule and the reasons for each threshold are in "
-        "`python/stickslip_tools/classify.py`):",
+        "`python/stickslip/report/classify.py`):",
         "",
         f"1. **fixed point**: the state's spread in the last of {cl.N_BLOCKS} blocks of the "
         f"window is at most {cl.FIXED_POINT_TAIL_RATIO:g} of the motion scale (per component, "
@@ -173,7 +172,7 @@ def build_report(m: dict, results: list, skipped: list) -> str:
     for label, key in HEADER_FIELDS:
         v = m.get(key)
         L.append(f"| {label} | {_code(v) if v is not None else '(not given)'} |")
-    L.append(f"| report by | `stickslip_tools.report` {__version__} |")
+    L.append(f"| report by | `stickslip.report` {__version__} |")
     L.append("")
 
     L += ["## Scenes at a glance", ""]
