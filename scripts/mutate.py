@@ -92,6 +92,9 @@ SEL = {
                         PY + "test_sections.py::test_bifurcation_value_equals_its_section"]),
     "lyapfile": dict(meson=[], py=[PY + "test_lyapunov_file.py",
                                    PY + "test_lyapunov.py::test_file_layout_and_table"]),
+    "atomic": dict(meson=["test_h5out"],
+                   py=[PY + "test_report.py::test_atomic_path_writes_through_links",
+                       PY + "test_report.py::test_report_through_a_linked_report_md"]),
     "h5out": dict(meson=["test_h5out"],
                   py=[PY + "test_golden.py", PY + "test_sections.py::test_section_file_layout",
                       PY + "test_cli.py::test_derived_columns_match_the_model",
@@ -300,6 +303,12 @@ MUTANTS = [
     M("WR14", "src/model/model.c", "\"1\", \"1\", \"rad\", \"1\", \"1/tau\", \"1/tau\", \"rad/tau\", \"1/tau\",",
       "\"1\", \"1\", \"rad\", \"1\", \"1/tau\", \"1/tau\", \"1/tau\", \"rad/tau\",",
       "HDF5: the state's units out of the columns' order (omega and V2 swapped)", "h5out"),
+    # --- other outputs written whole, through links (issue 15)
+    M("AT1", "src/io/outpath.c", "else if (rename(tmp, final) != 0)", "else if (rename(tmp, path) != 0)",
+      "manifest.json renamed over the link given instead of into its target", "atomic"),
+    M("AT2", "python/stickslip/_files/atomic.py", "        os.replace(tmp, final)\n",
+      "        os.replace(tmp, target)\n",
+      "report.md and the figures renamed over a link instead of into its target", "atomic"),
 ]
 
 

@@ -76,6 +76,15 @@ typedef struct ss_h5series ss_h5series;
  * not write in: exit 4, as a failed write). */
 enum { SS_H5OUT_BAD_NAME = -1, SS_H5OUT_CANNOT_WRITE = -2 };
 SS_API int ss_h5out_check_path(const char *path, char *err, size_t len);
+/* Any other file the program writes (reproduce's manifest.json): the n
+ * bytes of data written to path whole or not at all, under the same
+ * contract -- checked as above, written to the temporary next to the name
+ * finally written (through links), synced, renamed, the directory synced.
+ * 0, or SS_H5OUT_BAD_NAME / SS_H5OUT_CANNOT_WRITE with the reason in
+ * err[len]; nothing named path is touched unless it succeeds (except when
+ * only the directory's sync failed: the file is then in place, err says
+ * so). */
+SS_API int ss_io_write_file(const char *path, const void *data, size_t n, char *err, size_t len);
 SS_API ss_h5out *ss_h5out_create(const char *path, char *err, size_t len);
 /* Frees h, also on failure (then err[len] says why and no file is left --
  * except when only the fsync of the directory after the rename failed: the

@@ -203,16 +203,22 @@ json_string(FILE *f, const char *s)
 	fputc('"', f);
 }
 
+/* DIR/manifest.json, composed in memory and written whole through
+ * ss_io_write_file (ss_io.h: through a link, never over one; synced): 0, or
+ * -1 with the reason in err[len]. */
 static int
 write_manifest(const char *dir, const char *scale, const char *method,
-	       const char *settings, const char *command_line)
+	       const char *settings, const char *command_line, char *err, size_t len)
 {
-	char path[4096], tmp[4200];
+	char path[4096];
 	snprintf(path, sizeof path, "%s/manifest.json", dir);
-	snprintf(tmp, sizeof tmp, "%s.tmp-%ld", path, (long)getpid());
-	FILE *f = fopen(tmp, "w");
-	if (!f)
+	char *text = NULL;
+	size_t size = 0;
+	FILE *f = open_memstream(&text, &size);
+	if (!f) {
+		snprintf(err, len, "out of memory");
 		return -1;
+	}
 	fprintf(f, "{\n  \"stickslip_version\": ");
 	json_string(f, ss_version());
 	fprintf(f, ",\n  \"scale\": ");
@@ -264,11 +270,14 @@ write_manifest(const char *dir, const char *scale, const char *method,
 	json_string(f, SS_SOURCE_DIR "/data/work_precision");
 	fprintf(f, "}");
 	fprintf(f, "\n  ]\n}\n");
-	if (fclose(f) != 0 || rename(tmp, path) != 0) {
-		unlink(tmp);
+	if (fclose(f) != 0) {
+		free(text);
+		snprintf(err, len, "out of memory");
 		return -1;
 	}
-	return 0;
+	int r = ss_io_write_file(path, text, size, err, len);
+	free(text);
+	return r == 0 ? 0 : -1;
 }
 
 /* PYTHONPATH=<source>/python PY -m stickslip.report DIR */
@@ -428,8 +437,10 @@ cmd_reproduce(int argc, char **argv, const char *command_line)
 	else
 		snprintf(settings, sizeof settings, "rtol=%g atol=%g dt_out=%g",
 			 job.cfg.rtol, job.cfg.atol, job.spec.dt_out);
-	if (write_manifest(out, scale, ss_stepper_type_name(job.type), settings, command_line) != 0) {
-		opts_error("--out: cannot write '%s/manifest.json'", out);
+	char err[1024];
+	if (write_manifest(out, scale, ss_stepper_type_name(job.type), settings, command_line, err,
+			   sizeof err) != 0) {
+		opts_error("--out: %s/manifest.json: %s", out, err);
 		return EXIT_OUTPUT;
 	}
 	if (plots) {

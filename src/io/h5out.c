@@ -11,6 +11,7 @@
 #include <hdf5.h>
 
 #include "stickslip/ss_io.h"
+#include "outpath.h"
 
 /* Rows per chunk and per write: 4096 rows x 8 doubles = 256 KiB, large
  * enough to amortise the HDF5 call, small enough to stay in cache. */
@@ -51,183 +52,6 @@ fail(ss_h5out *h, const char *what, const char *name)
 	return -1;
 }
 
-/* Symbolic links followed at most: Linux's MAXSYMLINKS (ELOOP after 40). */
-#define MAX_LINKS 40
-
-/* The directory part of path ("." when it has none); transfer full. */
-static char *
-dir_of(const char *path)
-{
-	const char *slash = strrchr(path, '/');
-	if (!slash)
-		return strdup(".");
-	if (slash == path)
-		return strdup("/");
-	return strndup(path, (size_t)(slash - path));
-}
-
-static const char *
-base_of(const char *path)
-{
-	const char *slash = strrchr(path, '/');
-	return slash ? slash + 1 : path;
-}
-
-static const char *
-file_type(mode_t m)
-{
-	return S_ISCHR(m) ? "a character device" : S_ISBLK(m) ? "a block device"
-	     : S_ISFIFO(m) ? "a FIFO" : S_ISSOCK(m) ? "a socket" : "not a regular file";
-}
-
-/* The longest file name the directory's file system takes (NAME_MAX, 255,
- * when it does not say). */
-static size_t
-name_max(const char *dir)
-{
-	long m = pathconf(dir, _PC_NAME_MAX);
-	return m > 0 ? (size_t)m : NAME_MAX;
-}
-
-/* path through its symbolic links to the name the file will have (the
- * contract in ss_io.h); transfer full, or NULL with err. */
-static char *
-resolve(const char *path, char *err, size_t len, int *kind)
-{
-	*kind = SS_H5OUT_CANNOT_WRITE;
-	char *cur = strdup(path);
-	for (int hop = 0; cur; hop++) {
-		struct stat st;
-		if (lstat(cur, &st) != 0) {
-			if (errno == ENOENT || errno == ENAMETOOLONG)
-				return cur;   /* a new name (or too long): check_resolved says */
-			if (errno == ELOOP || errno == ENAMETOOLONG || errno == ENOTDIR)
-				*kind = SS_H5OUT_BAD_NAME;
-			snprintf(err, len, "cannot look up '%s': %s", cur, strerror(errno));
-			free(cur);
-			return NULL;
-		}
-		if (!S_ISLNK(st.st_mode))
-			return cur;
-		char target[PATH_MAX];
-		ssize_t n = hop < MAX_LINKS ? readlink(cur, target, sizeof target - 1) : -1;
-		if (n < 0) {
-			if (hop >= MAX_LINKS)
-				*kind = SS_H5OUT_BAD_NAME;
-			snprintf(err, len, "cannot follow the symbolic link '%s': %s", cur,
-				 strerror(hop < MAX_LINKS ? errno : ELOOP));
-			free(cur);
-			return NULL;
-		}
-		target[n] = '\0';
-		char *next;
-		if (target[0] == '/' || !strchr(cur, '/')) {
-			next = strdup(target);
-		} else {   /* relative to the link's own directory */
-			char *d = dir_of(cur);
-			size_t l = (d ? strlen(d) : 0) + (size_t)n + 2;
-			next = d ? malloc(l) : NULL;
-			if (next)
-				snprintf(next, l, "%s/%s", d, target);
-			free(d);
-		}
-		free(cur);
-		cur = next;
-	}
-	snprintf(err, len, "out of memory");
-	return NULL;
-}
-
-/* The checks of the contract on the resolved name p. */
-static int
-check_resolved(const char *p, char *err, size_t len)
-{
-	struct stat st;
-	if (stat(p, &st) == 0) {
-		if (S_ISDIR(st.st_mode)) {
-			snprintf(err, len, "'%s' is a directory; expected a file name", p);
-			return SS_H5OUT_BAD_NAME;
-		}
-		if (!S_ISREG(st.st_mode)) {
-			snprintf(err, len, "'%s' exists and is %s, not a regular file; refusing to "
-				 "replace it", p, file_type(st.st_mode));
-			return SS_H5OUT_BAD_NAME;
-		}
-	} else if (errno != ENOENT && errno != ENAMETOOLONG) {
-		int e = errno;
-		snprintf(err, len, "cannot look up '%s': %s", p, strerror(e));
-		return e == ENOTDIR || e == ENAMETOOLONG || e == ELOOP ? SS_H5OUT_BAD_NAME
-								       : SS_H5OUT_CANNOT_WRITE;
-	}
-	const char *base = base_of(p);
-	if (!*base) {
-		snprintf(err, len, "'%s' names a directory; expected a file name", p);
-		return SS_H5OUT_BAD_NAME;
-	}
-	char *dir = dir_of(p);
-	if (!dir) {
-		snprintf(err, len, "out of memory");
-		return SS_H5OUT_CANNOT_WRITE;
-	}
-	int r = SS_H5OUT_CANNOT_WRITE;
-	if (stat(dir, &st) != 0)
-		snprintf(err, len, "directory '%s': %s", dir, strerror(errno));
-	else if (!S_ISDIR(st.st_mode)) {
-		snprintf(err, len, "'%s' is not a directory", dir);
-		r = SS_H5OUT_BAD_NAME;
-	} else if (strlen(base) > name_max(dir)) {
-		snprintf(err, len, "the file name is %zu bytes, more than the %zu its file system "
-			 "takes (%s)", strlen(base), name_max(dir), strerror(ENAMETOOLONG));
-		r = SS_H5OUT_BAD_NAME;
-	} else if (access(dir, W_OK | X_OK) != 0)
-		snprintf(err, len, "cannot write in directory '%s': %s", dir, strerror(errno));
-	else
-		r = 0;
-	free(dir);
-	return r;
-}
-
-int
-ss_h5out_check_path(const char *path, char *err, size_t len)
-{
-	if (!*path) {
-		snprintf(err, len, "the file name is empty");
-		return SS_H5OUT_BAD_NAME;
-	}
-	int kind;
-	char *p = resolve(path, err, len, &kind);
-	int r = p ? check_resolved(p, err, len) : kind;
-	free(p);
-	return r;
-}
-
-/* "DIR/BASE.tmp-PID" next to the resolved name p; BASE is shortened (at a
- * UTF-8 character boundary) when the whole would be longer than the file
- * system's longest name, so that every name the contract accepts can be
- * written.  Transfer full. */
-static char *
-tmp_name(const char *p)
-{
-	char suffix[32];
-	snprintf(suffix, sizeof suffix, ".tmp-%ld", (long)getpid());
-	char *dir = dir_of(p);
-	if (!dir)
-		return NULL;
-	const char *base = base_of(p);
-	size_t nmax = name_max(dir), keep = strlen(base);
-	if (keep + strlen(suffix) > nmax) {
-		keep = nmax > strlen(suffix) ? nmax - strlen(suffix) : 1;
-		while (keep > 1 && ((unsigned char)base[keep] & 0xC0) == 0x80)
-			keep--;   /* not inside a multi-byte character */
-	}
-	size_t n = (size_t)(base - p) + keep + strlen(suffix) + 1;
-	char *t = malloc(n);
-	if (t)
-		snprintf(t, n, "%.*s%.*s%s", (int)(base - p), p, (int)keep, base, suffix);
-	free(dir);
-	return t;
-}
-
 ss_h5out *
 ss_h5out_create(const char *path, char *err, size_t len)
 {
@@ -241,7 +65,8 @@ ss_h5out_create(const char *path, char *err, size_t len)
 		return NULL;
 	ss_h5out *h = calloc(1, sizeof *h);
 	int kind;
-	if (!h || !(h->path = resolve(path, err, len, &kind)) || !(h->tmp = tmp_name(h->path))) {
+	if (!h || !(h->path = ss_outpath_resolve(path, err, len, &kind))
+	    || !(h->tmp = ss_outpath_tmp_name(h->path))) {
 		if (h)
 			free(h->path);
 		free(h);
@@ -267,24 +92,6 @@ ss_h5out_create(const char *path, char *err, size_t len)
 		return NULL;
 	}
 	return h;
-}
-
-/* fsync(2) of the file or directory at path: 0, or -1 with errno.  A
- * directory that cannot be synced (EINVAL: some file systems) counts as
- * synced, there is nothing more to do. */
-static int
-sync_path(const char *path, int directory)
-{
-	int fd = open(path, O_RDONLY | (directory ? O_DIRECTORY : 0));
-	if (fd < 0)
-		return -1;
-	int r = fsync(fd);
-	if (r != 0 && directory && (errno == EINVAL || errno == ENOTSUP))
-		r = 0;
-	int e = errno;
-	close(fd);
-	errno = e;
-	return r;
 }
 
 const char *
@@ -379,7 +186,7 @@ ss_h5out_commit(ss_h5out *h, char *err, size_t len)
 	if (H5Fclose(h->file) < 0 && !bad)
 		bad = fail(h, "close", "the file");
 	errno = 0;
-	if (!bad && sync_path(h->tmp, 0) != 0) {
+	if (!bad && ss_outpath_sync(h->tmp, 0) != 0) {
 		snprintf(h->err, sizeof h->err, "cannot sync '%s' to disk: %s", h->tmp,
 			 strerror(errno));
 		bad = -1;
@@ -394,8 +201,8 @@ ss_h5out_commit(ss_h5out *h, char *err, size_t len)
 		snprintf(err, len, "%s", h->err);
 	} else {
 		/* the rename itself, on disk: the directory's entry */
-		char *dir = dir_of(h->path);
-		if (!dir || sync_path(dir, 1) != 0) {
+		char *dir = ss_outpath_dir(h->path);
+		if (!dir || ss_outpath_sync(dir, 1) != 0) {
 			snprintf(err, len, "'%s' is in place, but syncing its directory failed: %s",
 				 h->path, dir ? strerror(errno) : "out of memory");
 			bad = -1;

@@ -12,7 +12,10 @@
  *   - ss_io_write_versions writes the source revision and the versions of
  *     SUNDIALS, GSL and HDF5, the latter the one loaded (H5get_libversion);
  *   - ss_model_state_units and ss_params_units: one unit per state
- *     component, "1/tau" for the velocities and V0.
+ *     component, "1/tau" for the velocities and V0;
+ *   - ss_io_write_file (reproduce's manifest.json) under the same path
+ *     contract as the HDF5 files: a link written through (the link stays), a
+ *     regular file replaced whole, a FIFO refused, no temporary left.
  * Each check names the defect it catches.
  */
 #include <dirent.h>
@@ -20,6 +23,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <hdf5.h>
@@ -195,6 +199,55 @@ test_model_units(void)
 	CHECK(ss_source_revision() && *ss_source_revision(), "empty source revision");
 }
 
+static int
+read_back(const char *path, char *buf, size_t n)
+{
+	FILE *f = fopen(path, "r");
+	size_t got = f ? fread(buf, 1, n - 1, f) : 0;
+	buf[got] = '\0';
+	if (f)
+		fclose(f);
+	return f ? 0 : -1;
+}
+
+static void
+test_write_file(void)
+{
+	char path[256], target[256], link[256], fifo[256], err[512], buf[64];
+	snprintf(target, sizeof target, "%s/target.json", dir);
+	snprintf(link, sizeof link, "%s/link.json", dir);
+	snprintf(fifo, sizeof fifo, "%s/fifo.json", dir);
+	snprintf(path, sizeof path, "%s/plain.json", dir);
+	CHECK(ss_io_write_file(path, "one", 3, err, sizeof err) == 0, "plain: %s", err);
+	CHECK(read_back(path, buf, sizeof buf) == 0 && strcmp(buf, "one") == 0, "plain: '%s'", buf);
+	/* defect: a second write appending, or leaving the first */
+	CHECK(ss_io_write_file(path, "two", 3, err, sizeof err) == 0, "replace: %s", err);
+	CHECK(read_back(path, buf, sizeof buf) == 0 && strcmp(buf, "two") == 0, "replace: '%s'", buf);
+	/* defect: a link replaced by a file (the plain rename of the old
+	 * manifest.json writer), its target left as it was */
+	CHECK(symlink("target.json", link) == 0, "symlink");
+	CHECK(ss_io_write_file(link, "three", 5, err, sizeof err) == 0, "dangling link: %s", err);
+	struct stat st;
+	CHECK(lstat(link, &st) == 0 && S_ISLNK(st.st_mode), "the link is not a link any more");
+	CHECK(read_back(target, buf, sizeof buf) == 0 && strcmp(buf, "three") == 0,
+	      "the link's target: '%s'", buf);
+	CHECK(ss_io_write_file(link, "four", 4, err, sizeof err) == 0, "link to a file: %s", err);
+	CHECK(lstat(link, &st) == 0 && S_ISLNK(st.st_mode)
+	      && read_back(target, buf, sizeof buf) == 0 && strcmp(buf, "four") == 0,
+	      "link to a file: the link or its target wrong ('%s')", buf);
+	/* defect: a FIFO renamed over (or written into: a hang) */
+	CHECK(mkfifo(fifo, 0600) == 0, "mkfifo");
+	err[0] = '\0';
+	CHECK(ss_io_write_file(fifo, "x", 1, err, sizeof err) == SS_H5OUT_BAD_NAME
+	      && strstr(err, "FIFO"), "a FIFO: '%s'", err);
+	CHECK(lstat(fifo, &st) == 0 && S_ISFIFO(st.st_mode), "the FIFO is gone");
+	CHECK(entries() == 4, "%d entries (plain, link, target, fifo): a temporary left?", entries());
+	unlink(path);
+	unlink(link);
+	unlink(target);
+	unlink(fifo);
+}
+
 int
 main(void)
 {
@@ -205,6 +258,7 @@ main(void)
 	test_units_required();
 	test_layout();
 	test_model_units();
+	test_write_file();
 	rmdir(dir);
 	if (failures)
 		fprintf(stderr, "test_h5out: %d failures\n", failures);

@@ -335,6 +335,78 @@ def test_atomic_path_leaves_nothing_on_failure(tmp_path):
     assert target.read_bytes() == b"old" and no_temporaries(tmp_path)
 
 
+def test_atomic_path_writes_through_links(tmp_path):
+    """Catches an output written over a symbolic link (the link replaced by a
+    file: os.replace on the link's own name), a link's target left stale, or
+    a FIFO or directory in the way renamed over -- the contract of the
+    program's own outputs (include/stickslip/ss_io.h)."""
+    import stat
+    from stickslip._files.atomic import write_text
+    (tmp_path / "d").mkdir()
+    link = tmp_path / "report.md"
+    os.symlink("d/real.md", link)                 # dangling: its target is created
+    write_text(link, "one")
+    assert link.is_symlink() and os.readlink(link) == "d/real.md"
+    assert (tmp_path / "d" / "real.md").read_text() == "one"
+    write_text(link, "two")                       # an existing target: replaced
+    assert link.is_symlink() and (tmp_path / "d" / "real.md").read_text() == "two"
+    os.symlink("report.md", tmp_path / "chain.md")   # a link to a link
+    write_text(tmp_path / "chain.md", "three")
+    assert (tmp_path / "d" / "real.md").read_text() == "three"
+    os.mkfifo(tmp_path / "d" / "fifo")
+    os.symlink("d/fifo", tmp_path / "tofifo")
+    with pytest.raises(OSError, match="FIFO"):
+        write_text(tmp_path / "tofifo", "x")
+    assert stat.S_ISFIFO(os.lstat(tmp_path / "d" / "fifo").st_mode)
+    with pytest.raises(IsADirectoryError):
+        write_text(tmp_path / "d", "x")
+    os.symlink("loop2", tmp_path / "loop1")
+    os.symlink("loop1", tmp_path / "loop2")
+    with pytest.raises(OSError, match="symbolic link"):
+        write_text(tmp_path / "loop1", "x")
+    assert no_temporaries(tmp_path) and no_temporaries(tmp_path / "d")
+    assert sorted(p.name for p in (tmp_path / "d").iterdir()) == ["fifo", "real.md"]
+
+
+def test_atomic_path_mode_without_touching_the_umask(tmp_path, monkeypatch):
+    """Catches the os.umask(0) dance (it changes the umask of every thread
+    of the process for a moment: a file another thread creates then is
+    world-writable) and an output that keeps mkstemp's 0600 instead of the
+    mode a plain open() would give."""
+    def forbidden(*a):
+        raise AssertionError("atomic_path changed the umask")
+    old = os.umask(0o027)
+    try:
+        monkeypatch.setattr(os, "umask", forbidden)
+        with atomic_path(tmp_path / "out.txt") as tmp:
+            tmp.write_text("x")
+    finally:
+        monkeypatch.undo()
+        os.umask(old)
+    assert (tmp_path / "out.txt").stat().st_mode & 0o777 == 0o640
+
+
+def test_long_name_gets_a_shortened_temporary(tmp_path):
+    """Catches a name the file system takes that cannot be written because
+    "<name>.tmp-XXXXXXXX" is too long for it."""
+    from stickslip._files.atomic import write_text
+    name = "r" * 250 + ".md"   # 253 bytes: legal, its temporary would not be
+    write_text(tmp_path / name, "ok")
+    assert (tmp_path / name).read_text() == "ok" and no_temporaries(tmp_path)
+
+
+def test_report_through_a_linked_report_md(scene_dir):
+    """Catches report.md (or a figure) linked elsewhere by the user and
+    replaced by a plain file."""
+    elsewhere = scene_dir / "keep"
+    elsewhere.mkdir()
+    os.symlink("keep/report.md", scene_dir / "report.md")
+    assert report_cli.main([str(scene_dir)]) == 0
+    assert (scene_dir / "report.md").is_symlink()
+    assert (elsewhere / "report.md").read_text().startswith("#")
+    assert no_temporaries(scene_dir) and no_temporaries(elsewhere)
+
+
 # --- the reader and the plot entry point ---------------------------------------
 
 def test_reader_refuses_non_trajectories(tmp_path):
