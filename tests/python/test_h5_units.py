@@ -15,9 +15,11 @@ Every file kind the CLI writes is made small here, and then:
 Each test's docstring names the defect it would catch.
 """
 import json
+import os
 import pathlib
 import re
 import subprocess
+import sys
 
 import h5py
 import numpy as np
@@ -216,3 +218,46 @@ def test_provenance_names_versions_and_revision(files, kind, exe):
     r = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--verify", "--quiet",
                         name + "^{commit}"], capture_output=True, text=True)
     assert r.returncode == 0, f"source_revision {rev!r} names no commit of {ROOT}"
+
+
+def test_files_written_before_still_read(files, tmp_path):
+    """Defect: a reader that needs what only the new writer gives -- the
+    `units`, the versions, compressed chunks -- so that the files written
+    before (data/golden, any user's old results) no longer open: the golden
+    trajectory through the trajectory reader and `python -m stickslip.plot`,
+    and a bifurcation file rewritten as the old writer wrote it (no filter
+    but Fletcher-32, no units, no versions) through the section reader, to
+    the same numbers as the new file."""
+    from stickslip._files.sectionio import read_section_file
+    from stickslip._files.trajio import TrajectoryFile
+    golden = ROOT / "data/golden/rk4_v0_0.015_t100.h5"
+    with h5py.File(golden) as f:
+        assert "units" not in f["trajectory/t"].attrs and "gsl_version" not in f.attrs
+    w = TrajectoryFile(golden).window(None, None)
+    assert w.y.shape == (201, 8)
+    r = subprocess.run([sys.executable, "-m", "stickslip.plot", str(golden), "-o",
+                        str(tmp_path / "g.png")], capture_output=True, text=True, timeout=120,
+                       env={**os.environ, "PYTHONPATH": str(ROOT / "python"), "MPLBACKEND": "Agg"})
+    assert r.returncode == 0 and (tmp_path / "g.png").read_bytes()[:4] == b"\x89PNG", r.stderr
+    new = files["bifurcation"]
+    old = tmp_path / "old.h5"
+    skip = {"units", "sundials_version", "gsl_version", "source_revision"}
+    with h5py.File(new) as src, h5py.File(old, "w", libver=("v110", "v110")) as dst:
+        for k, v in src.attrs.items():
+            if k not in skip:
+                dst.attrs[k] = v
+        def copy(name, obj):
+            if isinstance(obj, h5py.Group):
+                g = dst.require_group(name)
+            else:
+                g = dst.create_dataset(name, data=obj[()], chunks=obj.chunks, fletcher32=True)
+            for k, v in obj.attrs.items():
+                if k not in skip:
+                    g.attrs[k] = v
+        src.visititems(copy)
+    with h5py.File(old) as f:
+        assert f["bifurcation/y"].compression is None and "units" not in f["bifurcation/y"].attrs
+    a, b = read_section_file(new), read_section_file(old)
+    assert len(a.sets) == len(b.sets) == 3
+    for x, y in zip(a.sets, b.sets):
+        assert np.array_equal(x.y, y.y, equal_nan=True) and x.v0 == y.v0
