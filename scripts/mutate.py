@@ -306,7 +306,7 @@ MUTANTS = [
     # --- other outputs written whole, through links (issue 15)
     M("AT1", "src/io/outpath.c", "else if (rename(tmp, final) != 0)", "else if (rename(tmp, path) != 0)",
       "manifest.json renamed over the link given instead of into its target", "atomic"),
-    M("AT2", "python/stickslip/_files/atomic.py", "        os.replace(tmp, final)\n",
+    M("AT2", "python/stickslip/_h5/atomic.py", "        os.replace(tmp, final)\n",
       "        os.replace(tmp, target)\n",
       "report.md and the figures renamed over a link instead of into its target", "atomic"),
 ]

@@ -12,7 +12,7 @@ call them and for `stickslip` binaries built before the move (their
   python -m stickslip_tools.report            -> python -m stickslip.report
 
 The old modules' functions are not kept: import them from stickslip.plot,
-stickslip.report and stickslip._files.
+stickslip.report and stickslip._h5.
 """
 
 import runpy

@@ -12,7 +12,7 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
-# The tests read files with the project's own readers (stickslip._files),
+# The tests read files with the project's own readers (stickslip._h5),
 # also when PYTHONPATH does not name python/ (the sanitizer run in .ci/run).
 if str(ROOT / "python") not in sys.path:
     sys.path.insert(0, str(ROOT / "python"))

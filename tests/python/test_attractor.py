@@ -18,7 +18,7 @@ import math
 
 import h5py
 import pytest
-from stickslip._files.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
+from stickslip._h5.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
 
 LN2 = math.log(2)
 

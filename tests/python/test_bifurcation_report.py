@@ -36,9 +36,9 @@ from stickslip.report import build as report_cli  # noqa: E402
 from stickslip.report import section_classify as sc  # noqa: E402
 from stickslip.report.scenes import KINDS  # noqa: E402
 from stickslip.report.scenes_bifurcation import regions  # noqa: E402
-from stickslip._files.sectionio import (COMPLETE, FAILED, SHORT, SectionFileError,  # noqa: E402
+from stickslip._h5.sectionio import (COMPLETE, FAILED, SHORT, SectionFileError,  # noqa: E402
                                        read_section_file)
-from stickslip._files.trajio import COLUMNS  # noqa: E402
+from stickslip._h5.trajio import COLUMNS  # noqa: E402
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0      # the most irrational rotation number

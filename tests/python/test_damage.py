@@ -373,8 +373,8 @@ WORKER = r"""
 import json, os, sys, warnings
 warnings.simplefilter("ignore")
 sys.path.insert(0, sys.argv[1])
-from stickslip._files.sectionio import SectionFileError, file_kind, read_section_file
-from stickslip._files.trajio import TrajectoryError, TrajectoryFile
+from stickslip._h5.sectionio import SectionFileError, file_kind, read_section_file
+from stickslip._h5.trajio import TrajectoryError, TrajectoryFile
 kind, src, out = sys.argv[2], sys.argv[3], sys.argv[4]
 data = open(src, "rb").read()
 with open(out, "wb") as f:   # afresh: a killed worker may have left a byte flipped

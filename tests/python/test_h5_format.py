@@ -16,8 +16,8 @@ import h5py
 import numpy as np
 import pytest
 
-from stickslip._files import h5read
-from stickslip._files.h5read import text
+from stickslip._h5 import h5read
+from stickslip._h5.h5read import text
 
 # Reads every attribute and every dataset in full: what any reader may touch.
 READ_ALL = r"""
@@ -206,7 +206,7 @@ def test_old_format_damage_is_an_error_not_a_hang(tmp_path):
     assert h5read.superblock_version(bad) == 0
     # The tool in a child process, with the probe's limit cut to 3 s so
     # that the test is quick; the damaged read itself never ends.
-    code = ("import sys; from stickslip._files import h5read; "
+    code = ("import sys; from stickslip._h5 import h5read; "
             "from stickslip.plot import trajectory; h5read.PROBE_SECONDS = 3; "
             "sys.exit(trajectory.main([sys.argv[1], '-o', sys.argv[2]]))")
     r = subprocess.run([sys.executable, "-c", code, str(bad), str(tmp_path / "o.png")],

@@ -228,8 +228,8 @@ def test_files_written_before_still_read(files, tmp_path):
     and a bifurcation file rewritten as the old writer wrote it (no filter
     but Fletcher-32, no units, no versions) through the section reader, to
     the same numbers as the new file."""
-    from stickslip._files.sectionio import read_section_file
-    from stickslip._files.trajio import TrajectoryFile
+    from stickslip._h5.sectionio import read_section_file
+    from stickslip._h5.trajio import TrajectoryFile
     golden = ROOT / "data/golden/rk4_v0_0.015_t100.h5"
     with h5py.File(golden) as f:
         assert "units" not in f["trajectory/t"].attrs and "gsl_version" not in f.attrs

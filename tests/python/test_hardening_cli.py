@@ -21,7 +21,7 @@ import h5py
 import numpy as np
 import pytest
 
-from stickslip._files.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
+from stickslip._h5.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "python"))

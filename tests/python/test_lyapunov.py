@@ -29,7 +29,7 @@ import time
 import h5py
 import numpy as np
 import pytest
-from stickslip._files.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
+from stickslip._h5.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 LN2 = math.log(2)

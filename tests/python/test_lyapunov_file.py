@@ -41,7 +41,7 @@ import h5py
 import numpy as np
 import pytest
 
-from stickslip._files.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
+from stickslip._h5.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
 
 EPS = np.finfo(float).eps
 ARGS = ["--v0", "0.025", "--t-transient", "50", "--t-total", "50", "--dt-ortho", "0.25",

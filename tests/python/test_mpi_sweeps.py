@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 
 from test_sections import leftovers
-from stickslip._files.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
+from stickslip._h5.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
 
 # short spectra: the tests are about distribution and bookkeeping, not accuracy
 SHORT = ["--t-transient", "300", "--t-total", "300", "-q"]

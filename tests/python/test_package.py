@@ -1,13 +1,13 @@
 """The tools as subpackages of one package `stickslip` (issue 15, item 1's
 last bullet): stickslip.plot, stickslip.report and the private
-stickslip._files (docs/architecture.md, "The Python package").
+stickslip._h5 (docs/architecture.md, "The Python package").
 
   - the subpackages import with python/ on the path, also while
     python/stickslip has no __init__.py of its own (a namespace package until
     the engine's lands), and importing them pulls in neither matplotlib nor
     h5py (every command's --help stays quick);
   - every command runs as `python -m stickslip.plot ...`;
-  - the state's names are one list (stickslip._files.state), equal to the
+  - the state's names are one list (stickslip._h5.state), equal to the
     program's (the `columns` a file carries, the choices --var takes), and no
     other module of the tools types them again;
   - the old commands `python -m stickslip_tools.X` still run, with a
@@ -45,8 +45,8 @@ def test_subpackages_import_light():
     """Defects: a subpackage that needs python/stickslip/__init__.py (not ours
     to write: the engine's), or one whose import drags in matplotlib or h5py
     (a slow --help, and a dependency for what only reads)."""
-    code = ("import sys; import stickslip.plot, stickslip.report, stickslip._files, "
-            "stickslip._files.state, stickslip.plot.section, stickslip.plot.bifurcation, "
+    code = ("import sys; import stickslip.plot, stickslip.report, stickslip._h5, "
+            "stickslip._h5.state, stickslip.plot.section, stickslip.plot.bifurcation, "
             "stickslip.plot.lyapmap, stickslip.report.build; "
             "heavy = sorted(m for m in ('matplotlib', 'h5py') if m in sys.modules); "
             "print(','.join(heavy) or 'none')")
@@ -55,7 +55,7 @@ def test_subpackages_import_light():
     # plot.lyapmap imports numpy only; report.build imports the scenes, which draw
     assert r.stdout.strip() in ("none", "matplotlib"), r.stdout
     r = python("-c", "import stickslip.plot, stickslip.plot.section, stickslip.plot.bifurcation, "
-                     "stickslip._files.state, sys; "
+                     "stickslip._h5.state, sys; "
                      "print(sorted(m for m in ('matplotlib', 'h5py') if m in sys.modules))")
     assert r.returncode == 0 and r.stdout.strip() == "[]", (r.stdout, r.stderr)
 
@@ -90,7 +90,7 @@ def test_state_names_are_the_programs(exe, tmp_path):
     """Defect: the tools' list of the state drifting from the library's
     (ss_model_state_names: the `columns` of every file, the names --var
     takes), in names or in order."""
-    from stickslip._files import state
+    from stickslip._h5 import state
     out = tmp_path / "t.h5"
     r = subprocess.run([exe, "trajectory", "--t-end", "1", "-q", "-o", str(out)],
                        capture_output=True, text=True, timeout=60)

@@ -31,7 +31,7 @@ from stickslip.plot import bifurcation as bif_cli  # noqa: E402
 from stickslip.plot import lyapmap as lyap_cli  # noqa: E402
 from stickslip.plot import section as sec_cli  # noqa: E402
 from stickslip.plot.bifplot import bifurcation_figure, sections_figure  # noqa: E402
-from stickslip._files.sectionio import read_section_file  # noqa: E402
+from stickslip._h5.sectionio import read_section_file  # noqa: E402
 from test_bifurcation_report import (period_states, sample_sets, write_bif,  # noqa: E402
                                      write_section)
 from test_report import periodic_state, write_traj  # noqa: E402
@@ -260,7 +260,7 @@ def test_other_figures_colours_do_not_repeat(tmp_path):
     figures: the bifurcation diagram drew 'last state (no crossing kept)'
     and 'short (max_time first)' both in orange."""
     from stickslip.plot.plotting import phase_portraits
-    from stickslip._files.trajio import TrajectoryFile
+    from stickslip._h5.trajio import TrajectoryFile
 
     write_bif(tmp_path / "b.h5", sample_sets())
     sf = read_section_file(tmp_path / "b.h5")

@@ -32,8 +32,8 @@ warnings.filterwarnings("ignore", category=DeprecationWarning, module=r"matplotl
 from stickslip.report import classify as cl  # noqa: E402
 from stickslip.plot import trajectory as plot_cli  # noqa: E402
 from stickslip.report import build as report_cli  # noqa: E402
-from stickslip._files.atomic import atomic_path  # noqa: E402
-from stickslip._files.trajio import COLUMNS, TrajectoryError, TrajectoryFile  # noqa: E402
+from stickslip._h5.atomic import atomic_path  # noqa: E402
+from stickslip._h5.trajio import COLUMNS, TrajectoryError, TrajectoryFile  # noqa: E402
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0      # the most irrational rotation number
@@ -341,7 +341,7 @@ def test_atomic_path_writes_through_links(tmp_path):
     a FIFO or directory in the way renamed over -- the contract of the
     program's own outputs (include/stickslip/ss_io.h)."""
     import stat
-    from stickslip._files.atomic import write_text
+    from stickslip._h5.atomic import write_text
     (tmp_path / "d").mkdir()
     link = tmp_path / "report.md"
     os.symlink("d/real.md", link)                 # dangling: its target is created
@@ -389,7 +389,7 @@ def test_atomic_path_mode_without_touching_the_umask(tmp_path, monkeypatch):
 def test_long_name_gets_a_shortened_temporary(tmp_path):
     """Catches a name the file system takes that cannot be written because
     "<name>.tmp-XXXXXXXX" is too long for it."""
-    from stickslip._files.atomic import write_text
+    from stickslip._h5.atomic import write_text
     name = "r" * 250 + ".md"   # 253 bytes: legal, its temporary would not be
     write_text(tmp_path / name, "ok")
     assert (tmp_path / name).read_text() == "ok" and no_temporaries(tmp_path)

@@ -12,7 +12,7 @@ import time
 import h5py
 import numpy as np
 import pytest
-from stickslip._files.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
+from stickslip._h5.h5read import text  # stickslip writes fixed-length strings: bytes in h5py
 
 
 def leftovers(d):

@@ -7,8 +7,8 @@ import h5py
 import numpy as np
 import pytest
 
-from stickslip._files.h5read import text
-from stickslip._files import sectionio
+from stickslip._h5.h5read import text
+from stickslip._h5 import sectionio
 
 BIF = ["--threads", "2", "--skip", "5", "--keep", "4", "--max-time", "500", "-q",
        "--method", "rkck"]

@@ -15,7 +15,7 @@ stickslip.plot` runs trajectory), plotting (phase portraits, writing a figure
 in the format its name asks for, colours), bifplot (bifurcation diagrams and
 section figures), _cli (what the commands of stickslip.plot and
 stickslip.report share: options, messages, exit statuses).  The files are
-read by stickslip._files; the classifiers the --classify options print are
+read by stickslip._h5; the classifiers the --classify options print are
 stickslip.report's.
 
 Importing this package imports nothing heavy: matplotlib and h5py come with

@@ -83,7 +83,7 @@ def add_common(ap: argparse.ArgumentParser, title_help: str,
 def read_sections(prog: str, src: Path, want: str | None = None):
     """The section or bifurcation file src (sectionio.read_section_file), or
     None, with the message on stderr, when it is unusable or holds no V0."""
-    from .._files.sectionio import SectionFileError, read_section_file
+    from .._h5.sectionio import SectionFileError, read_section_file
 
     try:
         sf = read_section_file(src, want=want)

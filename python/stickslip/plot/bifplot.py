@@ -14,8 +14,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .._files.sectionio import FAILED, SHORT
-from .._files.state import label
+from .._h5.sectionio import FAILED, SHORT
+from .._h5.state import label
 
 DOT_SIZE = 1.2            # points: 150 dots per value stay apart at 400 values
 PROJECTIONS = (("X1", "X2"), ("X1", "V2"))

@@ -18,7 +18,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from .._files.state import NAMES
+from .._h5.state import NAMES
 from ._cli import (EXIT_USAGE, add_common, h5_parser, output_refused, read_sections, run_main,
                    write_figure)
 

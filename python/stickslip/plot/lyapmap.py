@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from ._cli import EXIT_USAGE, add_common, h5_parser, output_refused, run_main, write_figure
-from .._files.h5read import READ_ERRORS, open_file, text
+from .._h5.h5read import READ_ERRORS, open_file, text
 
 PROG = "python -m stickslip.plot.lyapmap"
 GROUP = "lyapunov_sweep"

@@ -12,8 +12,8 @@ from pathlib import Path
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .._files.atomic import atomic_path
-from .._files.state import NAMES, PHASE_PAIRS, label
+from .._h5.atomic import atomic_path
+from .._h5.state import NAMES, PHASE_PAIRS, label
 
 PANELS = PHASE_PAIRS   # (X1, V1), (Y1, Z1), (phi, omega), (X2, V2)
 LABELS = {name: label(name) for name in NAMES}

@@ -24,8 +24,8 @@ from ._cli import EXIT_USAGE, add_common, h5_parser, output_refused, run_main, w
 from ..report.classify import classify_motion
 from .plotting import phase_portraits
 from ..report.scenes import fmt, fmt_time
-from .._files.sectionio import file_kind
-from .._files.trajio import TrajectoryError, TrajectoryFile
+from .._h5.sectionio import file_kind
+from .._h5.trajio import TrajectoryError, TrajectoryFile
 
 PROG = "python -m stickslip.plot"
 

@@ -33,7 +33,7 @@ import json
 import sys
 from pathlib import Path
 
-from .._files.atomic import write_text
+from .._h5.atomic import write_text
 from ..plot._cli import EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, __version__, run_main
 from . import classify as cl
 from .scenes import (CATEGORIES, DEFAULT_KIND, ID_PATTERN, KINDS, MISPRINT, REPRODUCES,

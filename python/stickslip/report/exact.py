@@ -24,7 +24,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from .._files.h5read import open_file
+from .._h5.h5read import open_file
 
 FIXED_POINT = 1
 PERIODIC = 2

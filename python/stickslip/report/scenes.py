@@ -26,7 +26,7 @@ from typing import Callable
 
 from . import classify as cl
 from ..plot.plotting import phase_portraits, save_png
-from .._files.trajio import TrajectoryError, TrajectoryFile
+from .._h5.trajio import TrajectoryError, TrajectoryFile
 
 DEFAULT_KIND = "trajectory"
 CLAIMS = {"irregular": cl.IRREGULAR, "periodic": cl.PERIODIC, "fixed point": cl.FIXED_POINT}

@@ -35,7 +35,7 @@ from . import section_classify as sc
 from ..plot.bifplot import bifurcation_figure, section_pages, sections_figure
 from .scenes import (REPRODUCES, UNEXPLAINED, Context, ManifestError, SceneKind, SceneResult,
                      _string, _table, fmt, input_error, register)
-from .._files.sectionio import FAILED, SHORT, SectionFileError, read_section_file
+from .._h5.sectionio import FAILED, SHORT, SectionFileError, read_section_file
 
 CLAIM_KINDS = {"chaotic": sc.CHAOTIC, "periodic": sc.PERIODIC,
                "quasi-periodic": sc.QUASI_PERIODIC, "fixed point": sc.FIXED_POINT}

@@ -18,7 +18,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from . import table1
-from .._files.h5read import READ_ERRORS
+from .._h5.h5read import READ_ERRORS
 from .scenes import (UNEXPLAINED, Context, ManifestError, SceneKind, SceneResult, _string,
                      register)
 

@@ -131,8 +131,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import classify as cl
-from .._files.sectionio import COMPLETE, FAILED, SHORT
-from .._files.state import NAMES as COLUMNS, VELOCITIES
+from .._h5.sectionio import COMPLETE, FAILED, SHORT
+from .._h5.state import NAMES as COLUMNS, VELOCITIES
 
 FP_VEL_REL = 1e-3
 CONVERGE_RATIO = 0.8

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from . import exact
-from .._files.h5read import READ_ERRORS, open_file, text
+from .._h5.h5read import READ_ERRORS, open_file, text
 from ..plot.plotting import save_png
 
 LN2 = math.log(2)
