@@ -2,6 +2,7 @@ subdir('section')
 subdir('c')
 subdir('io')
 subdir('lyap')
+subdir('cont')
 subdir('mpi')
 subdir('python')
 test('example_api', executable('example_api', '../examples/api.c', dependencies: stickslip_dep),

@@ -1,0 +1,191 @@
+/* ss_continue.h -- continuation: a branch of equilibria or of periodic
+ * orbits followed through a parameter, its stability at every point, and
+ * the points where that changes.
+ *
+ * Pseudo-arclength continuation (Keller 1977; Allgower & Georg,
+ * "Introduction to Numerical Continuation Methods", ch. 2; the scheme of
+ * AUTO and MatCont).  The unknowns are u = (x, p) in R^(m+1): x the state
+ * (an equilibrium: m = n; a periodic orbit: its point on the section
+ * without the section's own coordinate, m = n - 1) and p the parameter.
+ * The branch is the curve F(u) = 0, F = f(x; p) for equilibria and
+ * F = P^k(x; p) - x on the section for periodic orbits.  From a point u_j
+ * with unit tangent t_j (the null vector of DF = [F_x F_p], oriented as
+ * t_(j-1)) the predictor is u_j + ds t_j; Newton's method on
+ *     F(u) = 0,  t_j . (u - u_j) = ds
+ * (the bordered matrix [DF; t_j^T], regular at folds) corrects it.  A step
+ * that does not converge within max_newton iterations, or whose tangent
+ * turns by more than 30 degrees (another branch came near), is retried at
+ * half the step; below ds_min the branch ends with a failure that says
+ * where and why.  A step that converged in at most 3 iterations makes the
+ * next 1.5 times longer, up to ds_max.  The metric is Euclidean in (x, p):
+ * give ds in the units of the state and the parameter together.
+ *
+ * Stability: the eigenvalues of f_x (equilibria; stable when every real
+ * part is < 0) or the Floquet multipliers, the eigenvalues of DP, the
+ * derivative of the k-th return map restricted to the section (periodic
+ * orbits: the trivial multiplier 1 of the flow direction is not among
+ * them; stable when every |mu| < 1).  Special points are detected as a
+ * change of the number of unstable eigenvalues between two points and
+ * located on the arc between them (the corrector at arclength s from u_j,
+ * the test function min_i |Re lambda_i| (equilibria) or min_i ||mu_i| - 1|
+ * (orbits), signed by whether the unstable count is still that of u_j,
+ * driven to 0 by the Illinois secant method, one bisection every third
+ * iteration) until the bracket in s is shorter than locate_tol; the
+ * crossing eigenvalue classifies it:
+ *   fold            a real eigenvalue through 0 (a multiplier through +1)
+ *                   with a turning point of p (the tangent's p component
+ *                   changes sign on the arc); without one: a branch point
+ *   Hopf            a complex pair through the imaginary axis (equilibria)
+ *   period doubling a real multiplier through -1
+ *   Neimark-Sacker  a complex pair of multipliers through the unit circle.
+ * Error of a located parameter: the true crossing lies in the final
+ * bracket, so |p - p*| <= locate_tol |t_p| + the corrector's error
+ * (newton_tol), plus the error of the eigenvalues themselves (for orbits
+ * the integration's, ~ 1e3 rtol of the maps, divided by |dmu/dp|).
+ * A step whose unstable count changes by more than 2 is retried at half
+ * length (two events in one step would be located as one), down to
+ * 10 locate_tol: crossings closer than that are one point, whose
+ * `changes` counts them (the sliding model's equilibria lose stability
+ * by all four pairs at once, where fk'(V0) = 0 removes the only damping).
+ *
+ * The parameter is set through cfg->set_param on the system's params
+ * (ss_cont_model_param for the sliding model's ss_params by name); the
+ * continuation restores p0 before it returns.
+ */
+#ifndef STICKSLIP_SS_CONTINUE_H
+#define STICKSLIP_SS_CONTINUE_H
+
+#include "ss_fixedpoint.h"
+#include "ss_orbit.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The kinds of branch. */
+enum { SS_CONT_EQUILIBRIA = 1, SS_CONT_PERIODIC = 2 };
+
+/* Special points. */
+enum {
+	SS_CONT_FOLD = 1,
+	SS_CONT_HOPF = 2,
+	SS_CONT_PERIOD_DOUBLING = 3,
+	SS_CONT_NEIMARK_SACKER = 4,
+	SS_CONT_BRANCH_POINT = 5
+};
+/* "fold", "Hopf", "period doubling", "Neimark-Sacker", "branch point";
+ * "unknown" otherwise.  Static; transfer none. */
+SS_API const char *ss_cont_point_name(int type);
+
+/* Why a branch ended. */
+enum {
+	SS_CONT_END_BOUND = 1,       /* the parameter reached p_min or p_max */
+	SS_CONT_END_MAX_POINTS = 2,  /* max_points computed */
+	SS_CONT_END_FAILURE = 3,     /* the corrector failed below ds_min (msg says
+					where and why; end_status the status) */
+	SS_CONT_END_STOPPED = 4,     /* the progress hook returned non-zero */
+	SS_CONT_END_MAX_PERIOD = 5   /* a periodic orbit's period passed max_period */
+};
+/* "parameter bound", "max points", "failure", "stopped", "max period". */
+SS_API const char *ss_cont_end_name(int end);
+
+/* Sets the continued parameter to value in the system's params (params:
+ * the ss_system's, data: cfg->set_data).  Returns SS_SUCCESS or
+ * SS_EINVAL. */
+typedef int (*ss_cont_param_fn)(void *params, double value, void *data);
+
+/* The sliding model's setter: params an ss_params *, data the parameter's
+ * name (a const char *, as ss_params_name gives). */
+SS_API int ss_cont_model_param(void *params, double value, void *data);
+
+typedef struct {
+	ss_cont_param_fn set_param;   /* required */
+	void *set_data;
+	double p0;          /* the parameter's value at the start, finite */
+	double p_min, p_max;   /* the branch ends at either, p_min < p0 < p_max
+				  (p0 may equal one of them) */
+	int direction;      /* +1: start towards larger p, -1: smaller */
+	double ds;          /* first step, in (ds_min, ds_max] */
+	double ds_min, ds_max;   /* > 0 */
+	long max_points;    /* points of the branch, >= 2 */
+	double newton_tol;  /* the corrector's max-norm step accepted, in (0, 1) */
+	int max_newton;     /* corrector iterations a step, >= 1 */
+	double locate_tol;  /* arclength bracket of a located point, in (0, 1) */
+	double fd_step;     /* F_p by central differences with the step
+			       fd_step (1 + |p|), in (0, 1) */
+	double max_period;  /* periodic: the branch ends when T exceeds it (0: never) */
+	/* called after each point with its index and parameter; a non-zero
+	 * return stops the continuation, which returns it.  May be NULL. */
+	int (*progress)(long point, double p, void *data);
+	void *progress_data;
+} ss_cont_config;
+
+/* The defaults but set_param, p0 and the bounds (which the caller gives):
+ * direction -1, ds 1e-3, ds_min 1e-9, ds_max 1e-2, max_points 1000,
+ * newton_tol 1e-9, max_newton 8, locate_tol 1e-7, fd_step 1e-6 (central
+ * differences: error ~ fd_step^2 f''' against the roundings' eps / fd_step),
+ * max_period 0. */
+#define SS_CONT_CONFIG_INIT { .set_param = NULL, .set_data = NULL, .p0 = 0, .p_min = 0, \
+	.p_max = 0, .direction = -1, .ds = 1e-3, .ds_min = 1e-9, .ds_max = 1e-2, \
+	.max_points = 1000, .newton_tol = 1e-9, .max_newton = 8, .locate_tol = 1e-7, \
+	.fd_step = 1e-6, .max_period = 0, .progress = NULL, .progress_data = NULL }
+SS_API void ss_cont_config_default(ss_cont_config *cfg);
+/* SS_SUCCESS, or SS_EINVAL with "continuation: FIELD = V must ..." in msg. */
+SS_API int ss_cont_config_check(const ss_cont_config *cfg, char *msg, size_t len);
+
+typedef struct {
+	int type;           /* SS_CONT_* above */
+	size_t after;       /* it lies between branch points after and after + 1 */
+	double p;           /* the parameter there */
+	double *x;          /* [n] the state there (on the section for orbits) */
+	double period;      /* periodic: T there; 0 for equilibria */
+	double ev_re, ev_im;   /* the crossing eigenvalue or multiplier there */
+	double bracket;     /* the final bracket's arclength */
+	int changes;        /* eigenvalues that changed side there: 1 (real), 2 (a
+			       pair), more at a degenerate point where several
+			       cross within 10 locate_tol of arclength */
+} ss_cont_point;
+
+typedef struct {
+	int kind;           /* SS_CONT_EQUILIBRIA or SS_CONT_PERIODIC */
+	size_t n;           /* state dimension */
+	size_t m;           /* eigenvalues a point: n (equilibria), n - 1 (orbits) */
+	long crossings;     /* periodic: k; 0 for equilibria */
+	size_t count;       /* points */
+	double *p;          /* [count] the parameter */
+	double *x;          /* [count * n] the state (equilibria) or the point on
+			       the section, the section's coordinate 0 (orbits) */
+	double *period;     /* [count] T (0 for equilibria) */
+	double *ev_re, *ev_im;   /* [count * m] eigenvalues sorted by Re decreasing
+				    (equilibria) or multipliers by |mu| decreasing */
+	int *n_unstable;    /* [count] eigenvalues with Re > 0 / |mu| > 1 */
+	int *iterations;    /* [count] corrector iterations */
+	double *ds;         /* [count] the step that reached the point (0 at the first) */
+	size_t n_points;
+	ss_cont_point *points;   /* [n_points] the special points in branch order */
+	int end;            /* SS_CONT_END_* */
+	int end_status;     /* the failure's status (SS_CONT_END_FAILURE), else 0 */
+	ss_stepper_stats stats;   /* periodic: the steppers', summed */
+	void *priv_;        /* the arrays' capacity; internal */
+} ss_cont_branch;
+
+SS_API void ss_cont_branch_free(ss_cont_branch *b);   /* accepts NULL */
+/* 1 when point i is stable (n_unstable[i] == 0). */
+SS_API int ss_cont_stable(const ss_cont_branch *b, size_t i);
+
+/* Equilibria of sys (rhs and Jacobian required) from the guess y0 at
+ * p = cfg->p0: the first point by ss_fixed_point_solve (fc, NULL:
+ * defaults), then the branch.  *out (transfer full): the branch, also when
+ * it ended in a failure after its first point (SS_SUCCESS then, with end
+ * SS_CONT_END_FAILURE and msg saying where and why).  Returns SS_SUCCESS,
+ * SS_EINVAL (bad config or system, msg says which), the first point's
+ * failure (*out NULL), SS_ENOMEM, or the progress hook's non-zero value
+ * (*out then holds the branch so far). */
+SS_API int ss_continue_equilibria(const ss_system *sys, const ss_cont_config *cfg,
+				  const ss_fp_config *fc, const double y0[],
+				  ss_cont_branch **out, char *msg, size_t len);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

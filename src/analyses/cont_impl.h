@@ -1,0 +1,45 @@
+/* cont_impl.h -- what the parts of the continuation share (ss_continue.h):
+ *   continue.c        the pseudo-arclength predictor-corrector, the
+ *                     detection and location of special points, the branch
+ *   continue_eq.c     the problem of equilibria, ss_continue_equilibria
+ * A problem is F(u) = 0, u = (x, p) in R^(m+1), with its Jacobian and the
+ * eigenvalues whose crossings make the special points.  Internal to the
+ * library (hidden symbols). */
+#ifndef SS_CONT_IMPL_H
+#define SS_CONT_IMPL_H
+
+#include "stickslip/ss_continue.h"
+#include "stepper_impl.h"
+
+typedef struct cont_problem cont_problem;
+struct cont_problem {
+	size_t m;        /* equations; the unknowns are m + 1, u[m] the parameter */
+	size_t n;        /* the state a point stores */
+	int discrete;    /* 1: multipliers (unit circle), 0: eigenvalues (imaginary axis) */
+	int chord;       /* 1: keep the Jacobian through the corrector while the
+			    step at least halves (an expensive one: orbits) */
+	/* F(u) into F[m]; when J is not NULL also DF into J (m x (m+1),
+	 * row-major).  SS_SUCCESS or a negative status with msg. */
+	int (*eval)(cont_problem *pb, const double *u, double *F, double *J, char *msg,
+		    size_t len);
+	/* The m eigenvalues at a converged u, J = DF(u) just evaluated there,
+	 * sorted (Re decreasing, or |mu| decreasing). */
+	int (*spectrum)(cont_problem *pb, const double *u, const double *J, double *re,
+			double *im, char *msg, size_t len);
+	/* The full state x[n] of u. */
+	void (*state)(cont_problem *pb, const double *u, double *x);
+	/* The period at the last u evaluated (0: equilibria). */
+	double (*period)(cont_problem *pb);
+	void *data;
+};
+
+ss_cont_branch *ss_cont_branch_alloc(int kind, size_t n, size_t m);
+
+/* From u0[m + 1] (a guess of the first point at p = u0[m] = cfg->p0) the
+ * branch into b (points appended).  Returns SS_SUCCESS (b->end says how
+ * it ended), the first point's failure, SS_ENOMEM or the progress hook's
+ * value. */
+int ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0,
+		ss_cont_branch *b, char *msg, size_t len);
+
+#endif
