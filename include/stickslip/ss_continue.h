@@ -185,6 +185,22 @@ SS_API int ss_continue_equilibria(const ss_system *sys, const ss_cont_config *cf
 				  const ss_fp_config *fc, const double y0[],
 				  ss_cont_branch **out, char *msg, size_t len);
 
+/* Periodic orbits of k crossings of the section spec->index = 0 (in
+ * spec->direction) from x0 (on the section, or near it: x0[index] is set
+ * to 0) at p = cfg->p0: the first orbit by ss_orbit_solve (base, ext, tg
+ * and spec as there; its newton_tol and max_newton for that Newton; k may
+ * come out as a divisor when the orbit closes sooner), then the branch.
+ * The map's bound on the time of k crossings is MAP_TIME_FACTOR (100)
+ * times the first orbit's period.  Each point stores the point on the
+ * section (x[index] = 0), the period and the n - 1 multipliers; the
+ * branch ends also when the period exceeds cfg->max_period (> 0).
+ * Returns as ss_continue_equilibria; the first orbit's failure says so
+ * (with ss_orbit_solve's message). */
+SS_API int ss_continue_orbits(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
+			      const ss_orbit_spec *spec, const ss_cont_config *cfg,
+			      const double x0[], long k, ss_cont_branch **out, char *msg,
+			      size_t len);
+
 #ifdef __cplusplus
 }
 #endif

@@ -2,6 +2,7 @@
  *   continue.c        the pseudo-arclength predictor-corrector, the
  *                     detection and location of special points, the branch
  *   continue_eq.c     the problem of equilibria, ss_continue_equilibria
+ *   continue_orbit.c  periodic orbits on the return map, ss_continue_orbits
  * A problem is F(u) = 0, u = (x, p) in R^(m+1), with its Jacobian and the
  * eigenvalues whose crossings make the special points.  Internal to the
  * library (hidden symbols). */

@@ -4,6 +4,7 @@
 # tolerances in its opening comment.
 cont_tests = [
   'test_cont_equilibria',
+  'test_cont_orbits',
 ]
 foreach t : cont_tests
   test(t, executable(t, t + '.c', dependencies: [stickslip_dep, libm]),

@@ -1,0 +1,329 @@
+/* test_cont_orbits.c -- continuation of periodic orbits on the return map
+ * (ss_continue_orbits) on systems with explicit orbits whose multiplier
+ * crosses -1 and +1 at known parameters.
+ *
+ * 1. Period doubling (a Moebius band).  Around the circle R = R0(p) =
+ *    1 + p/2, Z = 0 (R, theta cylindrical coordinates of (X, Y), theta' =
+ *    w = 1 + p/4) the transverse (u, v) = (R - R0, Z) evolve in a frame
+ *    turning by theta/2: (a, b) = Rot(-theta/2)(u, v), a' = l1 a, b' = l2 b,
+ *    l1 = p - 0.3, l2 = -1.  In (u, v) that is the single-valued field
+ *    (u, v)' = (al I + be S(theta)) (u, v) + (w/2) (-v, u), al = (l1+l2)/2,
+ *    be = (l1-l2)/2, S = [[cos, sin], [sin, -cos]].  One turn takes T =
+ *    2 pi / w and turns the frame by pi, so on the section Y = 0 rising
+ *    DP = -diag(e^(l1 T), e^(l2 T)): multipliers -e^(2 pi (p - 0.3) / w)
+ *    and -e^(-2 pi / w), a period doubling at p = 0.3 exactly.  From p = 0
+ *    to 0.6: one special point, a period doubling, at 0.3; the orbit's
+ *    point (R0(p), 0, 0), period 2 pi / w and both multipliers along it.
+ * 2. A fold of cycles.  x' = x g - y, y' = y g + x, z' = -z, g = p + 2 s -
+ *    s^2, s = x^2 + y^2: cycles r^2 = s = 1 +- sqrt(1 + p), period 2 pi,
+ *    nontrivial multipliers e^(2 pi 4 s (1 - s)) (d(r g)/dr = 4 s (1 - s)
+ *    on a cycle) and e^(-2 pi).  From the outer cycle at p = 0 (s = 2),
+ *    p decreasing: the fold at p = -1 (s = 1, the multiplier through +1,
+ *    p turning), then the inner cycles up to the bound p = -0.2.
+ * Tolerances.  The maps and monodromy by rk8pd at rtol 1e-11: M is good
+ * to ~1e3 rtol = 1e-8 (orbit_impl.h's TRIVIAL_SLACK reasoning), DP is
+ * diagonal in these coordinates (condition 1), so each multiplier is
+ * within 1e-8 (checked within 1e-7: the maps' error grows over the
+ * period by the contraction's e^(|l| T) <= e^4).  A located p: the
+ * bracket's arclength (locate_tol, |dp/ds| <= 1), the corrector's last
+ * step (newton_tol), and the multiplier's error 1e-8 over |dmu/dp| at the
+ * crossing (2 pi / w >= 5 for the doubling; for the fold the crossing is
+ * in s, |dmu/ds| = 8 pi, and p - p* = (s - s*)^2 adds nothing):
+ * |p - p*| <= locate_tol + newton_tol + 1e-8 / 5.  On the branch: the
+ * point within newton_tol + 1e-8 (the map's error) of the explicit orbit,
+ * times the curve's slope <= 2 where a residual is checked.
+ * Defects caught: the trivial multiplier counted (it would sit at +1 and
+ * make every point a fold), DP without the section projection (wrong
+ * multipliers), a period doubling called a fold or Neimark-Sacker, a
+ * fold not passed (the branch does not come back on the inner cycles),
+ * a wrong F_p sign (the branch runs the wrong way).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "../c/check.h"
+
+#define RTOL 1e-11
+#define MU_ERR 1e-8
+
+typedef struct {
+	double p;
+} pp;
+
+static int
+set_p(void *params, double value, void *data)
+{
+	(void)data;
+	((pp *)params)->p = value;
+	return SS_SUCCESS;
+}
+
+/* 1. the Moebius band */
+#define P_PD 0.3
+static void
+mb_coef(double p, double *al, double *be, double *w, double *R0)
+{
+	double l1 = p - P_PD, l2 = -1.0;
+	*al = 0.5 * (l1 + l2);
+	*be = 0.5 * (l1 - l2);
+	*w = 1.0 + 0.25 * p;
+	*R0 = 1.0 + 0.5 * p;
+}
+
+static int
+mb_rhs(double t, const double y[], double f[], void *vp)
+{
+	(void)t;
+	double al, be, w, R0;
+	mb_coef(((pp *)vp)->p, &al, &be, &w, &R0);
+	double R = hypot(y[0], y[1]), c = y[0] / R, s = y[1] / R;
+	double u = R - R0, v = y[2];
+	double du = al * u + be * (c * u + s * v) - 0.5 * w * v;
+	double dv = al * v + be * (s * u - c * v) + 0.5 * w * u;
+	f[0] = du * c - w * y[1];
+	f[1] = du * s + w * y[0];
+	f[2] = dv;
+	return SS_SUCCESS;
+}
+
+static int
+mb_jac(double t, const double y[], double *J, double dfdt[], void *vp)
+{
+	(void)t;
+	double al, be, w, R0;
+	mb_coef(((pp *)vp)->p, &al, &be, &w, &R0);
+	double R = hypot(y[0], y[1]), c = y[0] / R, s = y[1] / R;
+	double u = R - R0, v = y[2];
+	double du = al * u + be * (c * u + s * v) - 0.5 * w * v;
+	/* d/dX, d/dY, d/dZ of the pieces */
+	double dU[3] = { c, s, 0 }, dV[3] = { 0, 0, 1 };
+	double dc[3] = { s * s / R, -c * s / R, 0 }, ds[3] = { -c * s / R, c * c / R, 0 };
+	for (int q = 0; q < 3; q++) {
+		double ddu = (al + be * c) * dU[q] + be * u * dc[q] + be * v * ds[q]
+			     + (be * s - 0.5 * w) * dV[q];
+		double ddv = (al - be * c) * dV[q] + be * u * ds[q] - be * v * dc[q]
+			     + (be * s + 0.5 * w) * dU[q];
+		J[0 * 3 + q] = c * ddu + du * dc[q] - (q == 1 ? w : 0);
+		J[1 * 3 + q] = s * ddu + du * ds[q] + (q == 0 ? w : 0);
+		J[2 * 3 + q] = ddv;
+	}
+	if (dfdt)
+		memset(dfdt, 0, 3 * sizeof(double));
+	return SS_SUCCESS;
+}
+
+/* 2. the fold of cycles */
+static int
+fc_rhs(double t, const double y[], double f[], void *vp)
+{
+	(void)t;
+	double p = ((pp *)vp)->p, s = y[0] * y[0] + y[1] * y[1], g = p + 2 * s - s * s;
+	f[0] = y[0] * g - y[1];
+	f[1] = y[1] * g + y[0];
+	f[2] = -y[2];
+	return SS_SUCCESS;
+}
+
+static int
+fc_jac(double t, const double y[], double *J, double dfdt[], void *vp)
+{
+	(void)t;
+	double p = ((pp *)vp)->p, s = y[0] * y[0] + y[1] * y[1], g = p + 2 * s - s * s;
+	double gs = 2 - 2 * s, x = y[0], yy = y[1];
+	const double j[9] = { g + 2 * x * x * gs, 2 * x * yy * gs - 1, 0,
+			      2 * x * yy * gs + 1, g + 2 * yy * yy * gs, 0,
+			      0, 0, -1 };
+	memcpy(J, j, sizeof j);
+	if (dfdt)
+		memset(dfdt, 0, 3 * sizeof(double));
+	return SS_SUCCESS;
+}
+
+/* The analytic Jacobians against central differences (h = 1e-6: error
+ * h^2 |f'''| ~ 1e-12 plus eps |f| / h ~ 1e-10). */
+static void
+check_jacobian(const char *name, ss_system *sys, const double *y)
+{
+	double J[9], fp[3], fm[3], yy[3];
+	sys->jac(0, y, J, NULL, sys->params);
+	for (int q = 0; q < 3; q++) {
+		memcpy(yy, y, sizeof yy);
+		yy[q] += 1e-6;
+		sys->rhs(0, yy, fp, sys->params);
+		yy[q] -= 2e-6;
+		sys->rhs(0, yy, fm, sys->params);
+		for (int i = 0; i < 3; i++)
+			CHECK(fabs(J[i * 3 + q] - (fp[i] - fm[i]) / 2e-6) < 1e-8,
+			      "%s: J[%d][%d] = %g, differences %g", name, i, q, J[i * 3 + q],
+			      (fp[i] - fm[i]) / 2e-6);
+	}
+}
+
+typedef struct {
+	ss_tangent *tg;
+	ss_stepper *base, *ext;
+} rig;
+
+static int
+rig_make(rig *g, ss_system *sys)
+{
+	ss_stepper_config oc;
+	ss_stepper_config_default(&oc);
+	oc.rtol = RTOL;
+	oc.atol = 1e-13;
+	char msg[512];
+	g->tg = ss_tangent_create(sys, sys->dim, NULL, msg, sizeof msg);
+	g->base = g->tg ? ss_stepper_alloc(ss_stepper_rk8pd, sys, &oc, msg, sizeof msg) : NULL;
+	g->ext = g->base ? ss_stepper_alloc(ss_stepper_rk8pd, ss_tangent_system(g->tg), &oc, msg,
+					    sizeof msg) : NULL;
+	CHECK(g->ext, "steppers: %s", msg);
+	return g->ext != NULL;
+}
+
+static void
+rig_free(rig *g)
+{
+	ss_stepper_free(g->base);
+	ss_stepper_free(g->ext);
+	ss_tangent_free(g->tg);
+}
+
+static void
+test_period_doubling(void)
+{
+	pp q = { 0.0 };
+	ss_system sys = { .rhs = mb_rhs, .jac = mb_jac, .dim = 3, .params = &q };
+	const double yj[3] = { 1.1, 0.3, -0.05 };
+	check_jacobian("moebius", &sys, yj);
+	rig g;
+	if (!rig_make(&g, &sys))
+		return;
+	ss_orbit_spec sp;
+	ss_orbit_spec_default(&sp);
+	sp.index = 1;
+	sp.t_search = 200;
+	ss_cont_config cfg = SS_CONT_CONFIG_INIT;
+	cfg.set_param = set_p;
+	cfg.p0 = 0.0;
+	cfg.p_min = -0.1;
+	cfg.p_max = 0.6;
+	cfg.direction = 1;
+	cfg.ds = 0.02;
+	cfg.ds_max = 0.05;
+	double x0[3] = { 1.02, 0, 0.01 };
+	ss_cont_branch *b = NULL;
+	char msg[1024];
+	int st = ss_continue_orbits(g.base, g.ext, g.tg, &sp, &cfg, x0, 1, &b, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS && b, "moebius: %s", msg);
+	if (b) {
+		CHECK(q.p == 0.0, "p not restored: %g", q.p);
+		CHECK(b->end == SS_CONT_END_BOUND, "moebius ended by %s (%s)", ss_cont_end_name(b->end),
+		      msg);
+		CHECK(b->m == 2 && b->crossings == 1, "m = %zu, k = %ld", b->m, b->crossings);
+		for (size_t i = 0; i < b->count; i++) {
+			double p = b->p[i], w = 1 + 0.25 * p, T = 2 * M_PI / w;
+			const double *x = b->x + 3 * i;
+			CHECK(fabs(x[0] - (1 + 0.5 * p)) <= cfg.newton_tol + MU_ERR && x[1] == 0
+			      && fabs(x[2]) <= cfg.newton_tol + MU_ERR,
+			      "point %zu (p = %g): (%g, %g, %g), want (%g, 0, 0)", i, p, x[0], x[1],
+			      x[2], 1 + 0.5 * p);
+			CHECK_CLOSE("moebius period", b->period[i], T, 1e3 * RTOL * T);
+			double m1 = -exp((p - P_PD) * T), m2 = -exp(-T);
+			/* sorted by modulus: m1 first (|m1| >= e^-0.4 T > |m2|) */
+			CHECK_CLOSE("moebius multiplier 1", b->ev_re[2 * i], m1, 10 * MU_ERR);
+			CHECK_CLOSE("moebius multiplier 2", b->ev_re[2 * i + 1], m2, 10 * MU_ERR);
+			CHECK(b->ev_im[2 * i] == 0 && b->ev_im[2 * i + 1] == 0, "complex multipliers");
+			if (fabs(p - P_PD) > 1e-6)
+				CHECK(b->n_unstable[i] == (p > P_PD), "point %zu (p = %g): %d unstable", i,
+				      p, b->n_unstable[i]);
+		}
+		CHECK(b->n_points == 1, "%zu special points, want 1", b->n_points);
+		if (b->n_points >= 1) {
+			const ss_cont_point *pt = &b->points[0];
+			CHECK(pt->type == SS_CONT_PERIOD_DOUBLING, "a %s, want a period doubling",
+			      ss_cont_point_name(pt->type));
+			CHECK_CLOSE("period doubling p", pt->p, P_PD,
+				    cfg.locate_tol + cfg.newton_tol + MU_ERR / 5);
+			CHECK_CLOSE("multiplier there", pt->ev_re, -1.0, 1e-6);
+			printf("moebius: %zu points, period doubling at p = %.12f (want 0.3), "
+			       "mu = %.9f, %ld steps\n", b->count, pt->p, pt->ev_re, b->stats.steps);
+		}
+	}
+	ss_cont_branch_free(b);
+	rig_free(&g);
+}
+
+static void
+test_fold_cycles(void)
+{
+	pp q = { -0.2 };
+	ss_system sys = { .rhs = fc_rhs, .jac = fc_jac, .dim = 3, .params = &q };
+	const double yj[3] = { 1.1, 0.3, -0.05 };
+	check_jacobian("fold", &sys, yj);
+	rig g;
+	if (!rig_make(&g, &sys))
+		return;
+	ss_orbit_spec sp;
+	ss_orbit_spec_default(&sp);
+	sp.index = 1;
+	sp.t_search = 200;
+	ss_cont_config cfg = SS_CONT_CONFIG_INIT;
+	cfg.set_param = set_p;
+	/* from p = -0.2 and back to it on the inner cycle (s = 0.106; at p = 0
+	 * the inner cycle shrinks onto the equilibrium) */
+	cfg.p0 = -0.2;
+	cfg.p_min = -2.0;
+	cfg.p_max = -0.2;
+	cfg.direction = -1;
+	cfg.ds = 0.02;
+	cfg.ds_max = 0.05;
+	double x0[3] = { 1.38, 0, 0.02 };
+	ss_cont_branch *b = NULL;
+	char msg[1024];
+	int st = ss_continue_orbits(g.base, g.ext, g.tg, &sp, &cfg, x0, 1, &b, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS && b, "fold: %s", msg);
+	if (b) {
+		CHECK(b->end == SS_CONT_END_BOUND, "fold ended by %s (%s)", ss_cont_end_name(b->end), msg);
+		int inner = 0;
+		for (size_t i = 0; i < b->count; i++) {
+			double p = b->p[i], s = b->x[3 * i] * b->x[3 * i];
+			CHECK(fabs(p + 2 * s - s * s) <= 4 * (cfg.newton_tol + MU_ERR),
+			      "point %zu: p + 2s - s^2 = %g", i, p + 2 * s - s * s);
+			CHECK_CLOSE("fold period", b->period[i], 2 * M_PI, 1e3 * RTOL * 2 * M_PI);
+			/* the two multipliers e^(8 pi s (1 - s)) and e^(-2 pi), in
+			 * either order (by modulus) */
+			double want = exp(2 * M_PI * 4 * s * (1 - s)), w2 = exp(-2 * M_PI);
+			const double *mr = b->ev_re + 2 * i;
+			int direct = fabs(mr[0] - want) <= fabs(mr[1] - want);
+			CHECK_CLOSE("fold multiplier", mr[direct ? 0 : 1], want, 10 * MU_ERR * fmax(1, want));
+			CHECK_CLOSE("z multiplier", mr[direct ? 1 : 0], w2, 10 * MU_ERR);
+			if (s < 1 - 1e-3)
+				inner = 1;
+			if (fabs(s - 1) > 1e-6)
+				CHECK(b->n_unstable[i] == (s < 1), "point %zu (s = %g): %d unstable", i, s,
+				      b->n_unstable[i]);
+		}
+		CHECK(inner, "the branch did not pass the fold onto the inner cycles");
+		CHECK_CLOSE("last p on the bound", b->p[b->count - 1], -0.2, 0.0);
+		CHECK(b->n_points == 1, "%zu special points, want 1", b->n_points);
+		if (b->n_points >= 1) {
+			const ss_cont_point *pt = &b->points[0];
+			CHECK(pt->type == SS_CONT_FOLD, "a %s, want a fold", ss_cont_point_name(pt->type));
+			CHECK_CLOSE("fold p", pt->p, -1.0, cfg.locate_tol + cfg.newton_tol + MU_ERR / 5);
+			CHECK_CLOSE("fold multiplier", pt->ev_re, 1.0, 1e-6);
+			printf("fold of cycles: %zu points, fold at p = %.12f (want -1), r = %.9f "
+			       "(want 1)\n", b->count, pt->p, pt->x[0]);
+		}
+	}
+	ss_cont_branch_free(b);
+	rig_free(&g);
+}
+
+int
+main(void)
+{
+	test_period_doubling();
+	test_fold_cycles();
+	return check_done("test_cont_orbits");
+}
