@@ -94,6 +94,7 @@ ss_continue_equilibria(const ss_system *sys, const ss_cont_config *cfg, const ss
 		       const double y0[], ss_cont_branch **out, char *msg, size_t len)
 {
 	*out = NULL;
+	ss_msg(msg, len, "%s", "");   /* empty unless something is to be said */
 	if (!sys || !sys->rhs || !sys->jac || sys->dim == 0) {
 		ss_msg(msg, len, "continuation: the system needs a right-hand side and a Jacobian");
 		return SS_EINVAL;

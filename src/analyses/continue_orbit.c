@@ -157,6 +157,7 @@ ss_continue_orbits(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
 		   ss_cont_branch **out, char *msg, size_t len)
 {
 	*out = NULL;
+	ss_msg(msg, len, "%s", "");   /* empty unless something is to be said */
 	int st = ss_cont_config_check(cfg, msg, len);
 	if (st != SS_SUCCESS)
 		return st;

@@ -32,6 +32,29 @@
  * |p - p*| <= locate_tol + newton_tol + 1e-8 / 5.  On the branch: the
  * point within newton_tol + 1e-8 (the map's error) of the explicit orbit,
  * times the curve's slope <= 2 where a residual is checked.
+ * 3. The sliding model: the period-1 orbit at V0 = 0.02 found by the
+ *    attractor search (ss_orbit_find, the `--attractor` route), continued
+ *    down to V0 = 0.015.  It must lose stability once, at a
+ *    Neimark-Sacker point (a complex pair |mu| = 1 within 1e-6: the
+ *    location's bracket times |d|mu|/dV0| ~ 2 plus the maps' error)
+ *    between 0.015 and 0.02 (the run finds 0.01576).  The Poincare
+ *    section of a plain trajectory (what the Fig. 5 sweep records) is
+ *    checked against it on both sides, from the paper's initial state
+ *    y = 0 at V0 = 0.02 and from the neighbouring branch point near the
+ *    NS point (from y = 0 the motion goes to another attractor there,
+ *    V0 = 0.0171: the stable orbit coexists with it):
+ *    at the branch's stable point nearest the NS point with |mu_1| <=
+ *    0.998 (closer, the transient outlasts any test) and at its start
+ *    (V0 = 0.02) the crossings after the transient lie on the
+ *    branch's point, within 10 * 0.1 |mu_1|^skip (the initial distance
+ *    <= 0.1 contracted by the leading multiplier over the skipped
+ *    returns, a factor 10 for the spiral's eigenvector conditioning)
+ *    + 1e-6 (the trajectory's rkck at rtol 1e-9, accumulated over the
+ *    run); with skip chosen from the branch's own |mu_1| so that this is
+ *    <= 1e-5, and the branch's point at a neighbouring V0 must lie
+ *    outside it (not vacuous); on the unstable side (V0 = 0.015) the
+ *    crossings from the neighbouring point end farther from the orbit
+ *    than they started.
  * Defects caught: the trivial multiplier counted (it would sit at +1 and
  * make every point a fold), DP without the section projection (wrong
  * multipliers), a period doubling called a fold or Neimark-Sacker, a
@@ -320,10 +343,168 @@ test_fold_cycles(void)
 	rig_free(&g);
 }
 
+typedef struct {
+	double *y;
+	long n;
+} sect_buf;
+
+static int
+sect_sink(long k, double t, const double y[], void *data)
+{
+	(void)t;
+	sect_buf *b = data;
+	memcpy(b->y + k * SS_MODEL_DIM, y, SS_MODEL_DIM * sizeof(double));
+	b->n = k + 1;
+	return 0;
+}
+
+/* The largest distance of the kept section crossings at v0 from x (max-norm). */
+static double
+section_distance(ss_params *p, double v0, const double *start, const double *x, long skip,
+		 long keep)
+{
+	ss_params_set(p, "v0", v0);
+	ss_system sys = ss_model_system(p);
+	ss_stepper_config sc;
+	ss_stepper_config_default(&sc);
+	sc.rtol = 1e-9;
+	sc.atol = 1e-11;
+	char msg[512];
+	ss_stepper *s = ss_stepper_alloc(ss_stepper_rkck, &sys, &sc, msg, sizeof msg);
+	size_t v1 = SS_V1;
+	ss_section_spec spec = { .g = ss_event_component, .direction = SS_EVENT_RISING,
+				 .g_data = &v1, .skip = skip, .keep = keep, .t_max = 1e6 };
+	sect_buf b = { malloc((size_t)keep * SS_MODEL_DIM * sizeof(double)), 0 };
+	double d = NAN;
+	ss_section_result res;
+	int st = s && b.y ? ss_section_run(s, 0.0, start, &spec, sect_sink, &b, &res, NULL) : SS_ENOMEM;
+	CHECK(st == SS_SUCCESS && b.n == keep, "section at V0 = %g: %d, %ld crossings", v0, st, b.n);
+	if (st == SS_SUCCESS)
+		d = 0;
+	for (long k = 0; k < b.n; k++)
+		d = fmax(d, max_abs_diff(b.y + k * SS_MODEL_DIM, x, SS_MODEL_DIM));
+	free(b.y);
+	ss_stepper_free(s);
+	return d;
+}
+
+static void
+test_model(void)
+{
+	ss_params p;
+	ss_params_default(&p);
+	ss_params_set(&p, "v0", 0.02);
+	ss_system sys = ss_model_system(&p);
+	ss_stepper_config sc, oc;
+	ss_stepper_config_default(&sc);
+	sc.rtol = 1e-9;
+	sc.atol = 1e-11;
+	oc = sc;
+	oc.rtol = RTOL;
+	oc.atol = 1e-13;
+	char msg[2048] = "";
+	ss_tangent *tg = ss_tangent_create(&sys, SS_MODEL_DIM, ss_model_tangent, msg, sizeof msg);
+	ss_stepper *srch = ss_stepper_alloc(ss_stepper_rkck, &sys, &sc, msg, sizeof msg);
+	ss_stepper *base = ss_stepper_alloc(ss_stepper_rk8pd, &sys, &oc, msg, sizeof msg);
+	ss_stepper *ext = tg ? ss_stepper_alloc(ss_stepper_rk8pd, ss_tangent_system(tg), &oc, msg,
+						sizeof msg) : NULL;
+	ss_orbit_spec sp;
+	ss_orbit_spec_default(&sp);
+	sp.index = SS_V1;
+	sp.t_search = 1e5;
+	double y0[SS_MODEL_DIM] = { 0 };
+	ss_orbit_result *r = NULL;
+	int st = srch && base && ext ? ss_orbit_find(srch, base, ext, tg, &sp, 0, y0, &r, msg,
+						     sizeof msg) : SS_ENOMEM;
+	CHECK(st == SS_SUCCESS && r && r->kind == SS_ORBIT_PERIODIC && r->crossings == 1,
+	      "the attractor at V0 = 0.02: %d %s", st, msg);
+	ss_cont_branch *b = NULL;
+	if (st == SS_SUCCESS && r && r->kind == SS_ORBIT_PERIODIC) {
+		ss_cont_config cfg = SS_CONT_CONFIG_INIT;
+		cfg.set_param = ss_cont_model_param;
+		cfg.set_data = (void *)"v0";
+		cfg.p0 = 0.02;
+		cfg.p_min = 0.015;
+		cfg.p_max = 0.02;
+		cfg.direction = -1;
+		cfg.ds = 1e-4;
+		cfg.ds_max = 1e-3;
+		cfg.newton_tol = 1e-8;   /* the maps' noise ~1e3 rtol = 1e-8 */
+		st = ss_continue_orbits(base, ext, tg, &sp, &cfg, r->x, r->crossings, &b, msg,
+					sizeof msg);
+		CHECK(st == SS_SUCCESS && b && b->end == SS_CONT_END_BOUND, "model orbits: %d %s", st,
+		      msg);
+	}
+	if (b) {
+		CHECK(b->n_points == 1, "%zu special points between 0.02 and 0.015, want 1 (NS)",
+		      b->n_points);
+		const size_t m = b->m, n = SS_MODEL_DIM;
+		if (b->n_points >= 1) {
+			const ss_cont_point *ns = &b->points[0];
+			CHECK(ns->type == SS_CONT_NEIMARK_SACKER, "a %s", ss_cont_point_name(ns->type));
+			CHECK(fabs(hypot(ns->ev_re, ns->ev_im) - 1) < 1e-6, "|mu| = %.9f there",
+			      hypot(ns->ev_re, ns->ev_im));
+			printf("model: %zu points from V0 = 0.02 to 0.015, Neimark-Sacker at V0 = %.9f "
+			       "(mu = %.6f %+.6fi, period %.6f)\n", b->count, ns->p, ns->ev_re, ns->ev_im,
+			       ns->period);
+			size_t last = ns->after;   /* the last stable point */
+			CHECK(last >= 1 && b->n_unstable[last] == 0 && b->n_unstable[last + 1] == 2,
+			      "stability around the NS point");
+			/* the stable point nearest the NS point whose transient is
+			 * short enough to run out: |mu_1| <= 0.998 (~5000 returns) */
+			while (last > 0 && hypot(b->ev_re[last * m], b->ev_im[last * m]) > 0.998)
+				last--;
+			size_t idx[2] = { 0, last };
+			const double zero[SS_MODEL_DIM] = { 0 };
+			for (int j = 0; j < 2 && last >= 1; j++) {
+				size_t i = idx[j];
+				size_t nb = i == 0 ? 1 : i - 1;
+				double mu1 = hypot(b->ev_re[i * m], b->ev_im[i * m]);
+				long skip = (long)ceil(log(1e-6 / 0.1) / log(mu1));   /* 0.1 mu1^skip = 1e-6 */
+				double tol = 10 * 0.1 * pow(mu1, (double)skip) + 1e-6;
+				/* V0 = 0.02: from the paper's y = 0 (the Fig. 5 sweep's
+				 * start); near the NS point from the neighbouring branch
+				 * point (y = 0 goes to another attractor there) */
+				const double *start = j == 0 ? zero : b->x + nb * n;
+				double d = section_distance(&p, b->p[i], start, b->x + i * n, skip, 20);
+				CHECK(d <= tol, "V0 = %.6f: section %.3g from the branch's point > %.3g", b->p[i],
+				      d, tol);
+				double dn = max_abs_diff(b->x + nb * n, b->x + i * n, n);
+				CHECK(dn > tol, "not vacuous: the neighbour's point %.3g away, within %.3g",
+				      dn, tol);
+				printf("  V0 = %.6f, |mu1| = %.6f: from %s, %ld returns skipped, section %.2e "
+				       "from the branch (tol %.2e; neighbour %.2e)\n", b->p[i], mu1,
+				       j == 0 ? "y = 0" : "the neighbour", skip, d, tol, dn);
+			}
+			/* unstable side: the end of the branch, V0 = 0.015, from its
+			 * neighbour: the crossings leave the orbit */
+			size_t e = b->count - 1;
+			double d0 = max_abs_diff(b->x + (e - 1) * n, b->x + e * n, n);
+			double d = section_distance(&p, b->p[e], b->x + (e - 1) * n, b->x + e * n, 2000, 20);
+			CHECK(d > d0, "V0 = %g (unstable orbit): the section came closer (%.3g < %.3g)",
+			      b->p[e], d, d0);
+			printf("  V0 = %.6f (unstable): from %.2e away, section %.2e from the branch\n",
+			       b->p[e], d0, d);
+			/* where y = 0 goes at the stable point near NS (information:
+			 * a coexisting attractor when far) */
+			double dz = section_distance(&p, b->p[last], zero, b->x + last * n, 2000, 20);
+			printf("  V0 = %.6f: from y = 0 the section is %.2e from the stable orbit\n",
+			       b->p[last], dz);
+		}
+	}
+	ss_cont_branch_free(b);
+	ss_orbit_result_free(r);
+	ss_stepper_free(srch);
+	ss_stepper_free(base);
+	ss_stepper_free(ext);
+	ss_tangent_free(tg);
+}
+
 int
 main(void)
 {
 	test_period_doubling();
 	test_fold_cycles();
+	test_model();
 	return check_done("test_cont_orbits");
 }
