@@ -7,12 +7,13 @@ configure_file(output: 'ss_config.h', configuration: conf)
 # The library, one static part a layer, each compiled with the internal
 # headers of the layers below it only, so an include that talks upwards
 # does not compile (docs/architecture.md has the map):
-#   core      status codes, the stepper interface, the one-step driver, events
+#   core      status codes, the stepper interface, the one-step driver, events,
+#             the FNV-1a digest
 #   model     the sliding model, its friction law, the tangent system   (core)
 #   steppers  one method a file; sundials/ the SUNDIALS ones        (core, model)
-#   parallel  the one thread pool, the MPI hand-out                (public only)
+#   parallel  the one thread pool, the MPI hand-out                       (core)
 #   analyses  trajectory, section, sweep, Lyapunov, fixed points, orbits (core)
-#   io        the HDF5 writer, provenance, the sweep journal     (public only)
+#   io        the HDF5 writer, provenance, the sweep journal            (core)
 # Public headers (include/stickslip) are open to every layer: they are the
 # interfaces between them.
 core_inc = include_directories('core')
@@ -25,7 +26,7 @@ layer_kw = { 'c_args': layer_args, 'gnu_symbol_visibility': 'hidden', 'pic': tru
 config_inc = include_directories('.')   # ss_config.h in the build dir
 
 ss_core = static_library('ss_core',
-  'core/common.c', 'core/stepper.c', 'core/onestep.c', 'core/event.c',
+  'core/common.c', 'core/stepper.c', 'core/onestep.c', 'core/event.c', 'core/digest.c',
   include_directories: [inc, core_inc, config_inc], dependencies: [libm], kwargs: layer_kw)
 
 ss_model = static_library('ss_model',
@@ -46,7 +47,8 @@ ss_steppers = static_library('ss_steppers',
 # that includes mpi.h), else threads only (dist_local.c).
 ss_parallel = static_library('ss_parallel',
   'parallel/pool.c', mpi.found() ? 'parallel/dist_mpi.c' : 'parallel/dist_local.c',
-  include_directories: [inc], dependencies: [dependency('threads'), mpi], kwargs: layer_kw)
+  include_directories: [inc, core_inc], dependencies: [dependency('threads'), mpi],
+  kwargs: layer_kw)
 
 ss_analyses = static_library('ss_analyses',
   'analyses/trajectory.c', 'analyses/section.c', 'analyses/sweep.c', 'analyses/ortho.c',
@@ -57,7 +59,7 @@ ss_analyses = static_library('ss_analyses',
 
 ss_io = static_library('ss_io',
   'io/h5out.c', 'io/journal.c', 'io/provenance.c',
-  include_directories: [inc], dependencies: [hdf5], kwargs: layer_kw)
+  include_directories: [inc, core_inc], dependencies: [hdf5], kwargs: layer_kw)
 
 libstickslip = library('stickslip',
   link_whole: [ss_core, ss_model, ss_steppers, ss_parallel, ss_analyses, ss_io],

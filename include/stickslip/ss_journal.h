@@ -119,6 +119,13 @@ SS_API int ss_journal_append_record(ss_journal *j, const double *rec);
 /* The bifurcation's record, as listed at the top, is the sweep's own:
  * ss_sweep_record_len, _encode, _decode (ss_sweep.h). */
 
+/* The journal of the output file out: "OUT.partial", or, when OUT's base
+ * name is too long for that (and the temporary OUT.partial.XXXXXX) to fit
+ * in NAME_MAX, its first bytes, "~" and a 16-hex digest of the whole base
+ * name, then ".partial" (the same for the same out, so a resume finds it).
+ * Transfer full (free() it); NULL when out of memory. */
+SS_API char *ss_journal_path(const char *out);
+
 /* A list of values in a header: "count, first, last, FNV-1a of their bits"
  * into out[len] (no newline), so that a header does not grow with n and a
  * different list still differs.  FNV-1a's 64 bits make an accidental

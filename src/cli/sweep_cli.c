@@ -70,7 +70,7 @@ sweep_check_output(const char *out)
 	int r = run_check_output("-o", out);
 	if (r != EXIT_OK)
 		return r;
-	char *j = sweep_journal_path(out);
+	char *j = ss_journal_path(out);
 	if (!j) {
 		opts_error("out of memory");
 		return EXIT_USAGE;
@@ -88,50 +88,6 @@ sweep_check_output(const char *out)
 	free(dir);
 	free(j);
 	return r;
-}
-
-/* FNV-1a, 64 bits: the name's digest in a shortened journal name. */
-static unsigned long long
-name_digest(const char *s)
-{
-	unsigned long long h = 14695981039346656037ULL;
-	for (; *s; s++) {
-		h ^= (unsigned char)*s;
-		h *= 1099511628211ULL;
-	}
-	return h;
-}
-
-/* The journal's name is OUT.partial, and journal.c first writes it as
- * OUT.partial.XXXXXX: so a base name of up to NAME_MAX - 15 bytes keeps it.
- * A longer one (every legal -o must work) is cut to leave room for
- * "~" + 16 hex digits of the whole base name's digest: deterministic, so
- * that the same -o finds the same journal on --resume, and distinct for
- * names that share the kept prefix.  The cut backs off to a UTF-8
- * character boundary. */
-#define JOURNAL_SUFFIX ".partial"
-#define JOURNAL_TMP_SUFFIX 7   /* ".XXXXXX", journal.c's temporary name */
-
-char *
-sweep_journal_path(const char *out)
-{
-	const char *slash = strrchr(out, '/'), *base = slash ? slash + 1 : out;
-	size_t dirlen = (size_t)(base - out), blen = strlen(base);
-	size_t room = NAME_MAX - JOURNAL_TMP_SUFFIX - strlen(JOURNAL_SUFFIX);   /* 240 */
-	size_t len = strlen(out) + strlen(JOURNAL_SUFFIX) + 1;
-	char *path = malloc(len);
-	if (!path)
-		return NULL;
-	if (blen <= room) {
-		snprintf(path, len, "%s" JOURNAL_SUFFIX, out);
-		return path;
-	}
-	size_t keep = room - 17;   /* "~" and 16 hex digits */
-	while (keep > 0 && ((unsigned char)base[keep] & 0xC0) == 0x80)
-		keep--;   /* not inside a UTF-8 sequence */
-	snprintf(path, len, "%.*s%.*s~%016llx" JOURNAL_SUFFIX, (int)dirlen, out, (int)keep, base,
-		 name_digest(base));
-	return path;
 }
 
 int
@@ -405,7 +361,7 @@ sweep_drive(sweep_run *r)
 	size_t n = r->farm.n;
 	r->done = calloc(n, 1);
 	r->todo = calloc(n, 1);
-	r->jpath = sweep_journal_path(r->out);
+	r->jpath = ss_journal_path(r->out);
 	if (!r->done || !r->todo || !r->jpath) {
 		opts_error("out of memory for %zu %s", n, r->unit);
 		return EXIT_USAGE;

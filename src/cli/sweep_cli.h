@@ -96,12 +96,6 @@ int sweep_stop_requested(void *data);
  * An exit code, as run_check_output's. */
 int sweep_check_output(const char *out);
 
-/* The journal of the output out: "OUT.partial", or, when OUT's base name is
- * too long for that (and journal.c's temporary OUT.partial.XXXXXX) to fit
- * in NAME_MAX, its first bytes, "~" and a 16-hex digest of the whole base
- * name, then ".partial" (the same for the same out, so --resume finds it);
- * transfer full, NULL when out of memory. */
-char *sweep_journal_path(const char *out);
 /* ss_journal_open*() failed with err: the message, and the exit code. */
 int sweep_journal_failed(const char *err);
 /* After ss_journal_open*() with --resume (`resume`): on stderr "COMMAND:

@@ -1,15 +1,15 @@
 /* journal.c -- see ss_journal.h (the file format and its failure contract).
  *
- * Checksums are 64-bit FNV-1a (Fowler, Noll & Vo; the offset basis and
- * prime below are its published 64-bit constants): a checksum against
- * accidental damage (torn writes, bit rot), not against tampering, at about
- * one multiply a byte, far below the cost of the fdatasync that follows
- * each record.
+ * Checksums are 64-bit FNV-1a (src/core/digest.h, the library's one
+ * copy): a checksum against accidental damage (torn writes, bit rot), not
+ * against tampering, at about one multiply a byte, far below the cost of
+ * the fdatasync that follows each record.
  */
 #define _GNU_SOURCE   /* mkostemp, strndup */
 #include <errno.h>
 #include <fcntl.h>
 #include <inttypes.h>
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -24,8 +24,14 @@
 #endif
 
 #include "stickslip/ss_journal.h"
+#include "digest.h"
 
 #define MAGIC_PREFIX "stickslip sweep journal "
+
+/* A journal's name is OUT.partial (ss_journal_path); a new one is first
+ * written as NAME.XXXXXX (mkostemp), linked to NAME when complete. */
+#define JOURNAL_SUFFIX ".partial"
+#define TMP_SUFFIX ".XXXXXX"
 
 /* Headers are a few KiB (the settings, one line each; values as a digest,
  * ss_journal_values_digest).  The bound keeps a damaged length field from
@@ -64,32 +70,45 @@ monotonic(void)
 	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static uint64_t
-fnv1a_more(uint64_t h, const void *p, size_t len)
-{
-	const unsigned char *c = p;
-	for (size_t i = 0; i < len; i++) {
-		h ^= c[i];
-		h *= 1099511628211ULL;
-	}
-	return h;
-}
-
-static uint64_t
-fnv1a(const void *p, size_t len)
-{
-	return fnv1a_more(14695981039346656037ULL, p, len);
-}
-
 void
 ss_journal_values_digest(const double *v, size_t n, char *out, size_t len)
 {
-	uint64_t h = fnv1a(v, n * sizeof *v);
+	uint64_t h = ss_fnv1a(v, n * sizeof *v);
 	if (n == 0)
 		snprintf(out, len, "0 values");
 	else
 		snprintf(out, len, "%zu values, first %.17g, last %.17g, FNV-1a %016" PRIx64, n,
 			 v[0], v[n - 1], h);
+}
+
+/* A base name of up to NAME_MAX - 15 bytes keeps OUT.partial and its
+ * temporary OUT.partial.XXXXXX within NAME_MAX.  A longer one (every legal
+ * -o must work) is cut to leave room for "~" + 16 hex digits of the whole
+ * base name's digest: deterministic, so that the same out finds the same
+ * journal on a resume, and distinct for names that share the kept prefix.
+ * The cut backs off to a UTF-8 character boundary.  The digest is on disk,
+ * in the names of journals already written: it stays FNV-1a of the base
+ * name's bytes (digest.h). */
+char *
+ss_journal_path(const char *out)
+{
+	const char *slash = strrchr(out, '/'), *base = slash ? slash + 1 : out;
+	size_t dirlen = (size_t)(base - out), blen = strlen(base);
+	size_t room = NAME_MAX - strlen(TMP_SUFFIX) - strlen(JOURNAL_SUFFIX);   /* 240 */
+	size_t len = strlen(out) + strlen(JOURNAL_SUFFIX) + 1;
+	char *path = malloc(len);
+	if (!path)
+		return NULL;
+	if (blen <= room) {
+		snprintf(path, len, "%s" JOURNAL_SUFFIX, out);
+		return path;
+	}
+	size_t keep = room - 17;   /* "~" and 16 hex digits */
+	while (keep > 0 && ((unsigned char)base[keep] & 0xC0) == 0x80)
+		keep--;   /* not inside a UTF-8 sequence */
+	snprintf(path, len, "%.*s%.*s~%016" PRIx64 JOURNAL_SUFFIX, (int)dirlen, out, (int)keep,
+		 base, ss_fnv1a(base, blen));
+	return path;
 }
 
 /* 6 scalars + y_end + t[keep] + y[keep][8]; the checksum comes on top */
@@ -219,15 +238,15 @@ enum { OPENED, RETRY, FAILED };
 static int
 create_journal(ss_journal *j, const char *full, size_t hlen, char *err, size_t len)
 {
-	size_t tl = strlen(j->path) + 8;
+	size_t tl = strlen(j->path) + sizeof TMP_SUFFIX;
 	char *tmp = malloc(tl);
 	if (!tmp) {
 		snprintf(err, len, "out of memory");
 		return FAILED;
 	}
-	snprintf(tmp, tl, "%s.XXXXXX", j->path);
+	snprintf(tmp, tl, "%s" TMP_SUFFIX, j->path);
 	j->fd = mkostemp(tmp, O_CLOEXEC);
-	uint64_t hl = hlen, sum = fnv1a(full, hlen);
+	uint64_t hl = hlen, sum = ss_fnv1a(full, hlen);
 	if (j->fd < 0 || flock(j->fd, LOCK_EX | LOCK_NB) != 0 || fchmod(j->fd, 0644) != 0
 	    || pwrite_all(j->fd, &hl, sizeof hl, 0) || pwrite_all(j->fd, full, hlen, sizeof hl)
 	    || pwrite_all(j->fd, &sum, sizeof sum, (off_t)(sizeof hl + hlen)) || fdatasync(j->fd)) {
@@ -333,7 +352,7 @@ scan_records(ss_journal *j, off_t at, void (*load)(const double *rec, void *data
 			uint64_t sum;
 			memcpy(&sum, &rec[j->rec_doubles - 1], sizeof sum);
 			double x = rec[0];
-			if (sum != fnv1a(rec, rec_bytes - sizeof sum) || !(x >= 0 && x < (double)j->n)
+			if (sum != ss_fnv1a(rec, rec_bytes - sizeof sum) || !(x >= 0 && x < (double)j->n)
 			    || x != floor(x)) {
 				j->damaged++;
 				continue;
@@ -423,7 +442,7 @@ open_existing(ss_journal *j, const char *full, size_t hlen, size_t build_lines,
 		return FAILED;
 	}
 	if (pread_all(j->fd, &sum, sizeof sum, (off_t)(sizeof hl + hl)) != (ssize_t)sizeof sum
-	    || memchr(old, '\0', hl) || sum != fnv1a(old, hl)) {
+	    || memchr(old, '\0', hl) || sum != ss_fnv1a(old, hl)) {
 		snprintf(err, len, "'%s' is damaged in its header (its checksum is wrong); remove "
 			 "it to start again", j->path);
 		free(old);
@@ -553,7 +572,7 @@ ss_journal_append_record(ss_journal *j, const double *rec)
 	if (rec != b)
 		memcpy(b, rec, (j->rec_doubles - 1) * sizeof(double));
 	size_t rec_bytes = j->rec_doubles * sizeof(double);
-	uint64_t sum = fnv1a(b, rec_bytes - sizeof sum);
+	uint64_t sum = ss_fnv1a(b, rec_bytes - sizeof sum);
 	memcpy(&b[j->rec_doubles - 1], &sum, sizeof sum);
 	if (pwrite_all(j->fd, b, rec_bytes, j->end) != 0) {
 		int e = errno;   /* a partial write (a full disk): back to the last record */

@@ -41,6 +41,7 @@
 
 #include "stickslip/ss_dist.h"
 #include "stickslip/stickslip.h"
+#include "digest.h"
 
 enum { T_REQ = 1, T_RESULT, T_ERROR, T_BYE, T_WORK = 11, T_STOP, T_END };
 
@@ -180,26 +181,16 @@ send_wait(const void *buf, size_t bytes, int dest, int tag)
 	wait_req(&rq);
 }
 
-static uint64_t
-fnv1a(uint64_t h, const void *p, size_t len)
-{
-	const unsigned char *c = p;
-	for (size_t i = 0; i < len; i++) {
-		h ^= c[i];
-		h *= 1099511628211ULL;
-	}
-	return h;
-}
-
+/* The handshake's hash (FNV-1a, digest.h): compared between the ranks of
+ * one job only, never stored. */
 static uint64_t
 fingerprint(const ss_pool_spec *f)
 {
-	uint64_t h = 1469598103934665603ULL;
 	const char *v = ss_version(), *s = f->fingerprint ? f->fingerprint : "";
 	uint64_t nums[2] = { f->n, f->rec_len };
-	h = fnv1a(h, v, strlen(v) + 1);
-	h = fnv1a(h, s, strlen(s) + 1);
-	return fnv1a(h, nums, sizeof nums);
+	uint64_t h = ss_fnv1a(v, strlen(v) + 1);
+	h = ss_fnv1a_more(h, s, strlen(s) + 1);
+	return ss_fnv1a_more(h, nums, sizeof nums);
 }
 
 /* The master's go/no-go and hash, to every rank. */

@@ -50,10 +50,12 @@ test('test_expo4', executable('test_expo4', 'test_expo4.c',
 # The sweep journal (src/io/journal.c, in the library) against the failure
 # contract in its header (include/stickslip/ss_journal.h): records
 # read back bitwise, a damaged one skipped, a torn tail cut, a damaged
-# header, other settings or builds refused, the lock.
+# header, other settings or builds refused, the lock, a journal written by
+# an earlier build (data/journal_format2.partial) resumed.
 test('test_journal', executable('test_journal', 'test_journal.c',
     dependencies: [stickslip_dep, libm],
     build_by_default: true),
+  args: files('data/journal_format2.partial'),
   suite: 'c', timeout: 30)
 
 # The process state the library must leave alone (STYLE.md): the host's GSL

@@ -33,6 +33,22 @@
  *     short, the next fails with EFBIG): the append fails, and the file is
  *     back at its last whole record, a valid journal with nothing torn.
  *     Catches an append that leaves a partial record behind.
+ *  9. a journal written by an earlier build (data/journal_format2.partial:
+ *     records of indices 7, 0, 3, 9, 4 filled as fill() does, written by
+ *     ss_journal_open_records/ss_journal_append_record of commit 786d5db,
+ *     the last with its own copy of FNV-1a): the test's own FNV-1a gives
+ *     the header checksum stored in it; its build lines replaced by this
+ *     build's (another compiler or C library would otherwise refuse it, as
+ *     case 5 wants) and the header checksum recomputed, it resumes with all
+ *     five records loaded bitwise and none damaged.  Catches a change of
+ *     the checksum (constants, byte order, the bytes covered) that makes
+ *     every journal written before unreadable: its records would all count
+ *     as damaged and be computed again, or its header be refused.
+ * 10. the journal's name (ss_journal_path): OUT.partial, and for a base
+ *     name too long for NAME_MAX the name an earlier build gave (the kept
+ *     prefix cut at a UTF-8 boundary, "~" and the FNV-1a of the base name,
+ *     as computed by the CLI's copy of commit 786d5db).  Catches a resume
+ *     that no longer finds the journal of a long -o.
  */
 #include <errno.h>
 #include <dirent.h>
@@ -411,6 +427,18 @@ test_other_settings_and_builds(void)
 	unlink(path);
 }
 
+/* FNV-1a over p[len] from h, written here apart from the library's, so
+ * that the test checks the library against the published algorithm. */
+static uint64_t
+fnv1a_ref(uint64_t h, const unsigned char *p, size_t len)
+{
+	for (size_t i = 0; i < len; i++) {
+		h ^= p[i];
+		h *= 1099511628211ULL;
+	}
+	return h;
+}
+
 /* 6 */
 static void
 test_lock(void)
@@ -560,8 +588,94 @@ test_full_disk(void)
 	ss_journal_close(j, 1);
 }
 
+/* 9 */
+static void
+test_earlier_build(const char *fixture)
+{
+	char path[512], fresh[512], err[1024];
+	size_t len = 0, flen = 0;
+	char *b = slurp(fixture, &len);
+	CHECK(b != NULL, "cannot read the fixture %s", fixture);
+	if (!b)
+		return;
+	uint64_t hl = 0, sum = 0;
+	memcpy(&hl, b, sizeof hl);
+	CHECK(hl + 16 + 5 * rec_bytes == len, "fixture: %zu bytes, header %" PRIu64, len, hl);
+	if (hl + 16 + 5 * rec_bytes != len) {
+		free(b);
+		return;
+	}
+	memcpy(&sum, b + 8 + hl, sizeof sum);
+	CHECK(sum == fnv1a_ref(14695981039346656037ULL, (unsigned char *)b + 8, hl),
+	      "the fixture's header checksum %016" PRIx64 " is not FNV-1a of its text", sum);
+
+	/* this build's lines: those of a journal it writes now, between the
+	 * format line and the caller's header */
+	path_of("fresh.partial", fresh, sizeof fresh);
+	write_journal(fresh, order, 0, NULL);
+	char *f = slurp(fresh, &flen);
+	const char *old_from = strchr(b + 8, '\n'), *old_to = strstr(b + 8, HEADER);
+	const char *new_from = f ? strchr(f + 8, '\n') : NULL;
+	const char *new_to = f ? strstr(f + 8, HEADER) : NULL;
+	CHECK(old_from && old_to && new_from && new_to, "build lines not found");
+	if (old_from && old_to && new_from && new_to) {
+		size_t head = (size_t)(old_from - b), nb = (size_t)(new_to - new_from);
+		size_t tail = len - (size_t)(old_to - b);
+		size_t out_len = head + nb + tail;
+		char *o = malloc(out_len);
+		memcpy(o, b, head);
+		memcpy(o + head, new_from, nb);
+		memcpy(o + head + nb, old_to, tail);
+		uint64_t nhl = hl - (uint64_t)(old_to - old_from) + nb;
+		memcpy(o, &nhl, sizeof nhl);
+		uint64_t nsum = fnv1a_ref(14695981039346656037ULL, (unsigned char *)o + 8, nhl);
+		memcpy(o + 8 + nhl, &nsum, sizeof nsum);
+		path_of("earlier.partial", path, sizeof path);
+		spit(path, o, out_len);
+		free(o);
+
+		loaded l;
+		ss_journal *j = reopen(path, HEADER, &l, err, sizeof err);
+		CHECK(j != NULL, "a journal of an earlier build does not resume: %s", err);
+		if (j) {
+			CHECK(ss_journal_loaded(j) == 5 && ss_journal_damaged(j) == 0
+			      && l.bad_content == 0, "earlier build: loaded %zu, damaged %zu, "
+			      "%d not bitwise", ss_journal_loaded(j), ss_journal_damaged(j),
+			      l.bad_content);
+			static const size_t want[] = { 7, 0, 3, 9, 4 };
+			for (size_t r = 0; r < 5; r++)
+				CHECK(l.count[want[r]] == 1, "index %zu loaded %d times", want[r],
+				      l.count[want[r]]);
+		}
+		ss_journal_close(j, 1);
+	}
+	free(f);
+	free(b);
+	unlink(fresh);
+}
+
+/* 10 */
+static void
+test_journal_path(void)
+{
+	char *p = ss_journal_path("short.h5");
+	CHECK(p && strcmp(p, "short.h5.partial") == 0, "short name: '%s'", p ? p : "(null)");
+	free(p);
+	/* a base name of 252 bytes (124 two-byte characters, "x.h5") */
+	char out[400] = "some/dir/", want[400] = "some/dir/";
+	for (int i = 0; i < 124; i++)
+		strcat(out, "\xc3\xa9");
+	strcat(out, "x.h5");
+	for (int i = 0; i < 111; i++)   /* 240 - 17 bytes kept, backed off to 222 */
+		strcat(want, "\xc3\xa9");
+	strcat(want, "~a72cb7dc92376774.partial");   /* the earlier build's name */
+	p = ss_journal_path(out);
+	CHECK(p && strcmp(p, want) == 0, "long name: '%s', want '%s'", p ? p : "(null)", want);
+	free(p);
+}
+
 int
-main(void)
+main(int argc, char **argv)
 {
 	const char *tmp = getenv("TMPDIR");
 	snprintf(dir, sizeof dir, "%s/test_journal.XXXXXX", tmp && *tmp ? tmp : "/tmp");
@@ -577,6 +691,11 @@ main(void)
 	test_lock();
 	test_header_size();
 	test_full_disk();
+	if (argc > 1)
+		test_earlier_build(argv[1]);
+	else
+		CHECK(0, "usage: test_journal FIXTURE (data/journal_format2.partial)");
+	test_journal_path();
 	char cmd[512];
 	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
 	if (system(cmd) != 0)
