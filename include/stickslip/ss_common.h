@@ -7,6 +7,19 @@
  *   negative   error; ss_status_name() names each.
  * These are the library's statuses, not a program's exit codes: the CLI
  * maps them to its own (src/cli/opts.h); never return one from main().
+ *
+ * Hooks.  Every function a caller hands to a stepper or an analysis to hear
+ * from it while it runs -- a stop or progress hook, a sink receiving
+ * samples or crossings, a sweep's done -- returns 0 to go on and non-zero
+ * to stop.  The run then returns SS_STOPPED, whatever the non-zero value
+ * (as SQLite's sqlite3_exec returns SQLITE_ABORT for its callback's): why
+ * it stopped -- an interrupt, a full disk -- is the caller's to keep in the
+ * hook's data.  A stopped run has freed what it allocated, leaves the
+ * objects it was given usable (a stepper: reset it before advancing it
+ * again) and reports how far it came where its header says so.  The
+ * thread pool and the MPI hand-out (ss_pool.h, ss_dist.h) are no analyses:
+ * they carry their owner's codes through unchanged, as a code may come
+ * from another rank.
  */
 #ifndef STICKSLIP_SS_COMMON_H
 #define STICKSLIP_SS_COMMON_H
@@ -28,6 +41,7 @@ enum {
 	SS_EVENT = 1,       /* ss_stepper_advance() stopped at an event */
 	SS_SECTION_SHORT = 2, /* ss_section_run(): t_max reached before skip + keep
 				 crossings */
+	SS_STOPPED = 3,     /* a hook of the caller asked the run to stop (above) */
 	SS_EINVAL = -1,     /* an argument is out of its accepted range */
 	SS_ENOMEM = -2,     /* allocation failed */
 	SS_ESOLVER = -3,    /* the integrator failed (error test, convergence) */

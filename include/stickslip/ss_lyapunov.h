@@ -188,7 +188,7 @@ typedef struct {
 /* Called once per interval with the time done and the running exponents,
  * and during the transient once per dt_ortho with t_done = minus the
  * transient time left and running = NULL; a non-zero return stops the run
- * with that value. */
+ * (SS_STOPPED; ss_common.h, "Hooks"). */
 typedef int (*ss_lyap_progress_fn)(double t_done, double t_total, const double *running,
 				   size_t k, void *data);
 
@@ -201,8 +201,9 @@ typedef int (*ss_lyap_progress_fn)(double t_done, double t_total, const double *
  * result (transfer full, ss_lyap_result_free).  Returns SS_SUCCESS,
  * SS_EINVAL with the reason in msg, a stepper's negative status (see
  * ss_stepper_error of the stepper that failed; *failed_stepper says which),
- * SS_ENONFINITE when the tangent vectors degenerate, or the progress
- * function's value. */
+ * SS_ENONFINITE when the tangent vectors degenerate, SS_ENOMEM, or
+ * SS_STOPPED when progress or a stepper's stop hook asked to stop (*out
+ * NULL, msg saying when; the steppers are left to be reset). */
 SS_API int ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper,
 			   const ss_tangent *tg, const ss_lyap_spec *spec, double t0,
 			   const double y0[], ss_lyap_progress_fn progress, void *data,

@@ -94,7 +94,8 @@ typedef struct {
 	double t_quiet_after;   /* >= 0 */
 	/* called every 1000 time units of the search with the time reached,
 	 * the search's end and the candidates tried; a non-zero return
-	 * stops the search, which returns it (an interrupt).  May be NULL. */
+	 * stops the search: SS_STOPPED (an interrupt; ss_common.h, "Hooks").
+	 * May be NULL. */
 	int (*progress)(double t, double t_end, long candidates, void *data);
 	void *progress_data;
 	double resolution;   /* relative accuracy of the tangent maps, in (0, 1):
@@ -148,8 +149,9 @@ SS_API void ss_orbit_result_free(ss_orbit_result *r);   /* accepts NULL */
  * *out: the result, also when nothing was found (kind SS_ORBIT_NONE);
  * transfer full.  Returns SS_SUCCESS (whatever was found), SS_EINVAL (bad
  * spec or tg, msg says which), a stepper's negative status (msg gives its
- * message: time and state), SS_ENOMEM, or the progress function's
- * non-zero value (*out then holds what the search had reached). */
+ * message: time and state), SS_ENOMEM, or SS_STOPPED when progress or a
+ * stepper's stop hook asked to stop (*out then holds what the search had
+ * reached). */
 SS_API int ss_orbit_find(ss_stepper *search, ss_stepper *base, ss_stepper *ext,
 			 const ss_tangent *tg,
 			 const ss_orbit_spec *spec, double t0, const double y0[],
@@ -160,7 +162,8 @@ SS_API int ss_orbit_find(ss_stepper *search, ss_stepper *base, ss_stepper *ext,
  * SS_ORBIT_PERIODIC on convergence (SS_SUCCESS), SS_ORBIT_NONE with the
  * last iterate when Newton did not converge (SS_EMAXSTEPS) or the map left
  * the section (SS_ESOLVER: fewer than k crossings within 100 times the
- * time of the first); other negative statuses as ss_orbit_find. */
+ * time of the first); other negative statuses and SS_STOPPED as
+ * ss_orbit_find. */
 SS_API int ss_orbit_solve(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
 			  const ss_orbit_spec *spec, const double x0[], long k,
 			  ss_orbit_result **out, char *msg, size_t len);

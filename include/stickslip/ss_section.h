@@ -25,11 +25,12 @@ extern "C" {
 /* g(t, y) = y[*(const size_t *)data]: a section on one state component. */
 SS_API double ss_event_component(double t, const double y[], void *data);
 
-/* Receives kept crossing k (0 .. keep-1); non-zero stops the run with it. */
+/* Receives kept crossing k (0 .. keep-1); non-zero stops the run
+ * (SS_STOPPED). */
 typedef int (*ss_crossing_fn)(long k, double t, const double y[], void *data);
 
 /* Called about every `chunk` time units (and at the end); non-zero stops the
- * run with it (an interrupt). */
+ * run (SS_STOPPED: an interrupt). */
 typedef int (*ss_section_progress_fn)(double t, long found, void *data);
 
 typedef struct {
@@ -51,9 +52,11 @@ typedef struct {
 } ss_section_result;
 
 /* Run it.  Returns SS_SUCCESS (keep crossings delivered), SS_SECTION_SHORT,
- * SS_EINVAL (bad spec), a stepper's negative status (ss_stepper_error()), or
- * the sink's or progress' non-zero value.  res and y_end[dim] (may be NULL)
- * receive the counts and the final state in every case. */
+ * SS_EINVAL (bad spec), SS_ENOMEM, a stepper's negative status
+ * (ss_stepper_error()), or SS_STOPPED when the sink, progress or the
+ * stepper's stop hook asked to stop (ss_common.h, "Hooks").  res and
+ * y_end[dim] (may be NULL) receive the counts and the final state in every
+ * case but SS_EINVAL and SS_ENOMEM. */
 SS_API int ss_section_run(ss_stepper *s, double t0, const double y0[],
 			  const ss_section_spec *spec, ss_crossing_fn sink, void *data,
 			  ss_section_result *res, double y_end[]);

@@ -79,10 +79,11 @@ typedef struct {
 	/* May be NULL (the default).  The adaptive one-step types (dopri5,
 	 * rodas4, expo4, expo5, dopri5-exp and GSL's pairs) call it every
 	 * SS_STOP_POLL_STEPS steps inside one advance call; a non-zero return
-	 * ends the call with that value, t and y at the last accepted step (as
-	 * on any failure).  How a caller stops a single advance that takes
-	 * millions of tiny steps (a Ctrl-C in a program); the analyses pass the
-	 * value on, as they do their progress functions'. */
+	 * ends the call with SS_STOPPED (ss_common.h, "Hooks"), t and y at
+	 * the last accepted step (as on any failure), ss_stepper_error()
+	 * saying where.  How a caller stops a single advance that takes
+	 * millions of tiny steps (a Ctrl-C in a program); an analysis driving
+	 * the stepper then returns SS_STOPPED too. */
 	int (*stop)(void *data);
 	void *stop_data;
 } ss_stepper_config;

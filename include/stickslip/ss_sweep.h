@@ -53,20 +53,21 @@ typedef struct {
 
 /* Receives each finished value, on the calling thread, one at a time, in
  * completion order; a non-zero return stops the sweep (values under way are
- * abandoned, not reported) and ss_sweep_run returns it.  r is valid only
- * during the call. */
+ * abandoned, not reported): ss_sweep_run returns SS_STOPPED.  r is valid
+ * only during the call. */
 typedef int (*ss_sweep_done_fn)(const ss_sweep_result *r, void *data);
 
 /* Polled by the workers about every 1000 time units; non-zero abandons the
- * sweep (an interrupt).  May be NULL. */
+ * sweep (an interrupt): SS_STOPPED.  May be NULL. */
 typedef int (*ss_sweep_stop_fn)(void *data);
 
 /* Run the values whose todo[i] is non-zero (todo NULL: all).  Returns
  * SS_SUCCESS when every value was reported (solver failures of single
  * values are reported through done, not here), SS_EINVAL for a bad spec
  * (with SS_START_CONTINUE the values to do must follow all those done; a
- * keep whose buffer of keep x 9 doubles would not fit in size_t), or
- * the non-zero value of done/stop. */
+ * keep whose buffer of keep x 9 doubles would not fit in size_t),
+ * SS_ENOMEM, or SS_STOPPED when done, stop or the configuration's stepper
+ * stop hook (spec->cfg.stop) asked to stop (ss_common.h, "Hooks"). */
 SS_API int ss_sweep_run(const ss_sweep_spec *spec, const unsigned char *todo,
 			ss_sweep_done_fn done, ss_sweep_stop_fn stop, void *data);
 
@@ -83,8 +84,9 @@ SS_API size_t ss_sweep_record_len(long keep);
  * ss_sweep_run computes it within the whole sweep: for a caller that hands
  * the values out itself (an MPI rank, a pool of its own).  SS_SUCCESS when
  * the record is filled (a solver failure of the value is a record too,
- * with its status, and its message in msg[len]), 1 when stop fired (may
- * be NULL), SS_EINVAL for a bad spec or i (msg may then say why). */
+ * with its status, and its message in msg[len]), SS_STOPPED when stop
+ * (may be NULL) or spec->cfg.stop fired (the record is then not filled),
+ * SS_EINVAL for a bad spec or i (msg may then say why). */
 SS_API int ss_sweep_value(const ss_sweep_spec *spec, size_t i, double *rec, char *msg,
 			  size_t len, ss_sweep_stop_fn stop, void *data);
 SS_API void ss_sweep_record_encode(long keep, const ss_sweep_result *r, double *rec);

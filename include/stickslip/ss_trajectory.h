@@ -15,8 +15,8 @@
 extern "C" {
 #endif
 
-/* Receives one sample; a non-zero return stops the run with that value
- * (use it for I/O errors or an interrupt). */
+/* Receives one sample; a non-zero return stops the run: SS_STOPPED (an
+ * I/O error, an interrupt: the sink's data says which). */
 typedef int (*ss_sample_fn)(double t, const double y[], void *data);
 
 typedef struct {
@@ -30,8 +30,8 @@ typedef struct {
 SS_API long ss_trajectory_count(const ss_trajectory_spec *spec);
 
 /* Run it.  Returns SS_SUCCESS, a stepper's negative status (see
- * ss_stepper_error()), SS_EINVAL for a bad spec, or the sink's non-zero
- * value. */
+ * ss_stepper_error()), SS_EINVAL for a bad spec, SS_ENOMEM, or SS_STOPPED
+ * when the sink or the stepper's stop hook asked to stop. */
 SS_API int ss_trajectory_run(ss_stepper *s, const ss_trajectory_spec *spec,
 			     const double y0[], ss_sample_fn sink, void *data);
 

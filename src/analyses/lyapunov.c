@@ -255,6 +255,15 @@ stepper_failure(char *msg, size_t len, ss_stepper *s, int st, double t, const do
 			 : ss_status_name(st));
 }
 
+/* A hook asked to stop at t (ss_common.h, "Hooks"): the message, and
+ * SS_STOPPED. */
+static int
+stopped(char *msg, size_t len, double t)
+{
+	ss_msg(msg, len, "lyapunov: stopped by the caller at t = %.17g", t);
+	return SS_STOPPED;
+}
+
 /* Batch means: mean, and the standard error with weights w_b = T_b / T. */
 static void
 batch_stats(const double *means, const double *edges, size_t nb, size_t stride,
@@ -324,9 +333,12 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 			double tj = j == pieces ? t0 + sp->t_transient : t0 + (double)j * sp->dt_ortho;
 			st = ss_stepper_advance(base_stepper, tj, &t, z);
 			if (st == SS_SUCCESS && progress
-			    && (st = progress(-(t0 + sp->t_transient - tj), sp->t_total, NULL, k, data))
-			    != 0)
-				goto fail;
+			    && progress(-(t0 + sp->t_transient - tj), sp->t_total, NULL, k, data) != 0)
+				st = SS_STOPPED;
+		}
+		if (st == SS_STOPPED) {
+			st = stopped(msg, len, t);
+			goto fail;
 		}
 		if (st != SS_SUCCESS) {
 			if (failed_stepper)
@@ -358,6 +370,10 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 	for (long j = 0; j < M; j++) {
 		double t_next = t_start + (double)(j + 1) * sp->dt_ortho;
 		st = ss_stepper_advance(ext_stepper, t_next, &t, z);
+		if (st == SS_STOPPED) {
+			st = stopped(msg, len, t);
+			goto fail;
+		}
 		if (st != SS_SUCCESS) {
 			if (failed_stepper)
 				*failed_stepper = ext_stepper;
@@ -425,8 +441,10 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 			double el = (double)(j + 1) * sp->dt_ortho;
 			for (size_t i = 0; i < k; i++)
 				logr[i] = sum[i] / el;
-			if ((st = progress(el, T, logr, k, data)) != 0)
+			if (progress(el, T, logr, k, data) != 0) {
+				st = stopped(msg, len, t);
 				goto fail;
+			}
 		}
 	}
 	r->t_start = t_start;

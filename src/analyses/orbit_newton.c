@@ -186,6 +186,10 @@ ss_orbit_solve(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
 		int s2 = ss_orbit_return_map(base, spec, r->x, d, r->period, &Td, pd, NULL, r, msg, len);
 		double dd = s2 == SS_SUCCESS ? ss_orbit_dist(pd, r->x, sys->dim) : INFINITY;
 		free(pd);
+		if (s2 == SS_STOPPED) {
+			st = s2;
+			break;
+		}
 		if (dd <= 1e3 * spec->newton_tol) {
 			st = newton(base, ext, spec, r->x, d, r, msg, len);
 			break;

@@ -111,7 +111,10 @@ ss_orbit_find(ss_stepper *search, ss_stepper *base, ss_stepper *ext, const ss_ta
 		int a = ss_stepper_advance(search, target, &t, y);
 		if (a == SS_SUCCESS && at_prog) {
 			k_prog++;
-			st = spec->progress(t, t_end, r->candidates, spec->progress_data);
+			if (spec->progress(t, t_end, r->candidates, spec->progress_data) != 0) {
+				ss_msg(msg, len, "orbit: stopped by the caller at t = %.17g", t);
+				st = SS_STOPPED;
+			}
 			continue;
 		}
 		if (a == SS_SUCCESS && target < t_end) {
@@ -161,6 +164,11 @@ ss_orbit_find(ss_stepper *search, ss_stepper *base, ss_stepper *ext, const ss_ta
 		trial = NULL;
 		int s2 = ss_orbit_solve(base, ext, tg, spec, cand, k, &trial, m2, sizeof m2);
 		ss_stepper_get_stats(search, &before);
+		if (s2 == SS_STOPPED) {   /* a stepper's stop hook, inside Newton */
+			ss_msg(msg, len, "%s", m2);
+			st = SS_STOPPED;
+			break;
+		}
 		if (trial) {
 			r->stats.steps += trial->stats.steps;
 			r->stats.rhs_evals += trial->stats.rhs_evals;

@@ -89,6 +89,11 @@ ss_orbit_spectrum(const ss_system *sys, ss_tangent_fn fused, const ss_stepper_ty
 		sp2.newton_tol = fmin(0.1, fmax(spec->newton_tol, 100 * loose.rtol));
 		sp2.resolution = fmin(0.1, fmax(spec->resolution, 100 * loose.rtol));
 		int s2 = ss_orbit_solve(base2, ext2, tg, &sp2, r->x, r->crossings, &r2, m2, sizeof m2);
+		if (s2 == SS_STOPPED) {
+			ss_msg(msg, len, "%s", m2);
+			st = s2;
+			goto done;
+		}
 		if (s2 != SS_SUCCESS) {
 			ss_msg(msg, len, "orbit: the error-bar run (rtol %g) failed: %s", loose.rtol, m2);
 			st = s2;

@@ -42,14 +42,14 @@ ss_section_run(ss_stepper *s, double t0, const double y0[], const ss_section_spe
 		double target = fmin(sp->t_max, t0 + (double)k_next * chunk);
 		int a = ss_stepper_advance(s, target, &t, y);
 		if (a == SS_EVENT) {
-			if (r.found++ >= sp->skip)
-				st = sink(r.kept++, t, y, data);
+			if (r.found++ >= sp->skip && sink(r.kept++, t, y, data) != 0)
+				st = SS_STOPPED;
 		} else if (a != SS_SUCCESS) {
 			st = a;
 		} else {
 			k_next++;
-			if (sp->progress)
-				st = sp->progress(t, r.found, sp->progress_data);
+			if (sp->progress && sp->progress(t, r.found, sp->progress_data) != 0)
+				st = SS_STOPPED;
 		}
 	}
 	if (st == SS_SUCCESS && r.kept < sp->keep)

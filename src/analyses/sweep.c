@@ -83,16 +83,14 @@ keep_crossing(long k, double t, const double y[], void *data)
 	return 0;
 }
 
-/* Returned through the section's progress hook to abandon a value. */
-#define STOPPED 77
-
+/* The section's progress hook: non-zero (the section then returns
+ * SS_STOPPED) abandons the value. */
 static int
 poll_stop(double t, long found, void *data)
 {
 	sink_ctx *c = data;
 	(void)t; (void)found;
-	int a = c->poll ? c->poll(c->poll_data) : c->stop && c->stop(c->stop_data);
-	return a ? STOPPED : 0;
+	return c->poll ? c->poll(c->poll_data) : c->stop && c->stop(c->stop_data);
 }
 
 static double
@@ -104,8 +102,9 @@ cpu_now(void)
 }
 
 /* Value i from y0 into r (its t and y into c->t, c->y; the stepper's error
- * into msg[len]): SS_SUCCESS, STOPPED when abandoned, SS_EINVAL when its
- * stepper cannot be made (msg says why). */
+ * into msg[len]): SS_SUCCESS, SS_STOPPED when abandoned (the poll, the
+ * stop hook or the stepper's own stop hook), SS_EINVAL when its stepper
+ * cannot be made (msg says why). */
 static int
 compute(sink_ctx *c, size_t i, const double y0[], ss_sweep_result *r, char *msg, size_t len)
 {
@@ -126,9 +125,9 @@ compute(sink_ctx *c, size_t i, const double y0[], ss_sweep_result *r, char *msg,
 	ss_section_result res;
 	memset(r, 0, sizeof *r);
 	int st = ss_section_run(s, 0.0, y0, &sec, keep_crossing, c, &res, r->y_end);
-	if (st == STOPPED) {
+	if (st == SS_STOPPED) {
 		ss_stepper_free(s);
-		return STOPPED;
+		return SS_STOPPED;
 	}
 	snprintf(msg, len, "%s", st < 0 ? ss_stepper_error(s) : "");
 	ss_stepper_free(s);
@@ -156,8 +155,6 @@ value_record(const ss_sweep_spec *sp, size_t i, double *rec, char *msg, size_t l
 	sink_ctx c = { sp, rec + R_T, rec + R_T + keep, poll, poll_data, NULL, NULL };
 	ss_sweep_result r;
 	int st = compute(&c, i, sp->y0, &r, msg, len);
-	if (st == STOPPED)
-		return SS_POOL_ABANDONED;
 	if (st != SS_SUCCESS)
 		return st;
 	rec[R_INDEX] = (double)r.index;
@@ -179,7 +176,8 @@ value_record(const ss_sweep_spec *sp, size_t i, double *rec, char *msg, size_t l
 static int
 pool_compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data, void *ctx)
 {
-	return value_record(ctx, i, rec, msg, SS_POOL_MSG, poll, poll_data);
+	int st = value_record(ctx, i, rec, msg, SS_POOL_MSG, poll, poll_data);
+	return st == SS_STOPPED ? SS_POOL_ABANDONED : st;
 }
 
 int
@@ -206,7 +204,7 @@ pool_done(const double *rec, const char *msg, void *data)
 	ss_sweep_record_decode(d->spec->keep, rec, &r);
 	r.value = d->spec->values[r.index];
 	r.message = msg;
-	return d->done(&r, d->data);
+	return d->done(&r, d->data) ? SS_POOL_STOPPED : 0;
 }
 
 static int
@@ -248,11 +246,12 @@ run_chain(const ss_sweep_spec *sp, const unsigned char *todo, ss_sweep_done_fn d
 		ss_sweep_result res;
 		int st = compute(&c, i, y0, &res, msg, sizeof msg);
 		if (st != SS_SUCCESS) {
-			r = st == STOPPED ? 1 : st;
+			r = st;
 			break;
 		}
 		memcpy(y0, res.y_end, sizeof y0);
-		r = done(&res, data);
+		if (done(&res, data) != 0)
+			r = SS_STOPPED;
 	}
 	free(buf);
 	return r;
@@ -274,5 +273,5 @@ ss_sweep_run(const ss_sweep_spec *sp, const unsigned char *todo, ss_sweep_done_f
 	};
 	char msg[SS_POOL_MSG];
 	int r = ss_pool_run(&f, msg, sizeof msg);
-	return r == SS_POOL_STOPPED ? 1 : r;
+	return r == SS_POOL_STOPPED ? SS_STOPPED : r;
 }

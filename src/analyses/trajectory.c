@@ -36,8 +36,8 @@ ss_trajectory_run(ss_stepper *s, const ss_trajectory_spec *sp, const double y0[]
 		do   /* an installed event only interrupts the way to tk */
 			st = ss_stepper_advance(s, tk, &t, y);
 		while (st == SS_EVENT);
-		if (st == SS_SUCCESS)
-			st = sink(t, y, data);
+		if (st == SS_SUCCESS && sink(t, y, data) != 0)
+			st = SS_STOPPED;
 	}
 	free(y);
 	return st;

@@ -195,7 +195,7 @@ compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data,
 	int st = ss_sweep_value(sp, i, rec, msg, SS_POOL_MSG, poll, poll_data);
 	if (st == SS_SUCCESS)
 		return 0;
-	if (st == SS_POOL_ABANDONED)
+	if (st == SS_STOPPED)   /* poll said so */
 		return SS_POOL_ABANDONED;
 	snprintf(msg, SS_POOL_MSG, "%s = %.17g: %s", ss_params_name(sp->param), sp->values[i],
 		 ss_status_name(st));
@@ -206,6 +206,7 @@ compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data,
 typedef struct {
 	sweep_run *run;
 	double *rec;
+	int code;   /* sweep_record's exit code when it stopped the chain */
 } chain_ctx;
 
 static int
@@ -214,22 +215,23 @@ chain_done(const ss_sweep_result *r, void *data)
 	chain_ctx *c = data;
 	const ss_sweep_spec *sp = ((bif_ctx *)c->run->data)->sp;
 	ss_sweep_record_encode(sp->keep, r, c->rec);
-	return sweep_record(c->rec, r->message, c->run);
+	c->code = sweep_record(c->rec, r->message, c->run);
+	return c->code;   /* non-zero: ss_sweep_run returns SS_STOPPED */
 }
 
 static int
 chain(sweep_run *run, const unsigned char *todo)
 {
 	bif_ctx *bc = run->data;
-	chain_ctx c = { run, malloc(run->farm.rec_len * sizeof(double)) };
+	chain_ctx c = { run, malloc(run->farm.rec_len * sizeof(double)), EXIT_OK };
 	if (!c.rec) {
 		opts_error("out of memory");
 		return EXIT_SOLVER;
 	}
 	int st = ss_sweep_run(bc->sp, todo, chain_done, sweep_stop_requested, &c);
 	free(c.rec);
-	if (st == 1)
-		return EXIT_INTERRUPT;
+	if (st == SS_STOPPED)   /* chain_done's code, or the stop hook: an interrupt */
+		return c.code != EXIT_OK ? c.code : EXIT_INTERRUPT;
 	if (st < 0) {
 		opts_error("the sweep failed: %s", ss_status_name(st));
 		return EXIT_SOLVER;

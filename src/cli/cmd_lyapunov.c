@@ -258,7 +258,7 @@ on_progress(double done, double total, const double *run, size_t k, void *data)
 	progress_ctx *c = data;
 	(void)k;
 	if (run_interrupted())
-		return EXIT_INTERRUPT;
+		return 1;   /* stop: ss_lyapunov_compute returns SS_STOPPED */
 	if (!c->job->progress)
 		return 0;
 	double now = run_wall_seconds();
@@ -299,7 +299,7 @@ lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu)
 		*cpu = run_thread_cpu_seconds() - c0;
 	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";
 	const char *m = strncmp(msg, "lyapunov: ", 10) == 0 ? msg + 10 : msg;
-	if (st == EXIT_INTERRUPT) {
+	if (st == SS_STOPPED) {   /* on_progress: an interrupt */
 		if (job->progress)
 			fputc('\n', stderr);
 		opts_error("%s%sinterrupted; no output written", pre, sep);
@@ -538,7 +538,7 @@ orbit_progress(double t, double t_end, long candidates, void *data)
 {
 	progress_ctx *c = data;
 	if (run_interrupted())
-		return EXIT_INTERRUPT;
+		return 1;   /* stop: ss_orbit_spectrum returns SS_STOPPED */
 	if (!c->job->progress)
 		return 0;
 	double now = run_wall_seconds();
@@ -559,7 +559,7 @@ static int
 orbit_stop(void *data)
 {
 	(void)data;
-	return run_interrupted() ? EXIT_INTERRUPT : 0;
+	return run_interrupted();
 }
 
 int
@@ -584,7 +584,7 @@ lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu)
 	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";
 	if (job->progress)
 		fputc('\n', stderr);
-	if (st == EXIT_INTERRUPT) {
+	if (st == SS_STOPPED) {   /* orbit_progress or orbit_stop: an interrupt */
 		opts_error("%s%sinterrupted; no output written", pre, sep);
 		ss_orbit_result_free(*out);
 		*out = NULL;

@@ -138,9 +138,6 @@ enum {
 };
 #define REC_LEN(k) ((size_t)R_EXP + 3 * (k))
 
-/* Returned by the interval hook to abandon a point. */
-#define ABANDON 77
-
 typedef struct {
 	lyap_job job;          /* the base parameters, integrator and spectrum */
 	int two;               /* a 2-D map */
@@ -180,7 +177,7 @@ on_interval(double done, double total, const double *running, size_t k, void *da
 {
 	poll_ctx *pc = data;
 	(void)done; (void)total; (void)running; (void)k;
-	return pc->poll(pc->poll_data) ? ABANDON : 0;
+	return pc->poll(pc->poll_data);
 }
 
 static int
@@ -188,12 +185,13 @@ orbit_poll(double t, double t_end, long candidates, void *data)
 {
 	poll_ctx *pc = data;
 	(void)t; (void)t_end; (void)candidates;
-	return pc->poll(pc->poll_data) ? ABANDON : 0;
+	return pc->poll(pc->poll_data);
 }
 
 /* The attractor shortcut for one point: 1 when it found one (rec filled
  * but for R_INDEX and R_CPU), 0 when not (the time average follows),
- * ABANDON, or a negative status with the reason in emsg. */
+ * SS_STOPPED (the poll said to abandon it), or a negative status with the
+ * reason in emsg. */
 static int
 orbit_point(const lyap_job *job, const ss_system *sys, poll_ctx *pc, double *rec, char *emsg,
 	    size_t elen)
@@ -208,7 +206,7 @@ orbit_point(const lyap_job *job, const ss_system *sys, poll_ctx *pc, double *rec
 	int st = ss_orbit_spectrum(sys, job->dense_tangent ? NULL : ss_model_tangent,
 				   ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp, job->spec.z,
 				   0.0, job->y0, &o, emsg, elen);
-	if (st == ABANDON || st != SS_SUCCESS || o->kind == SS_ORBIT_NONE) {
+	if (st != SS_SUCCESS || o->kind == SS_ORBIT_NONE) {
 		ss_orbit_result_free(o);
 		return st == SS_SUCCESS ? 0 : st;
 	}
@@ -252,7 +250,7 @@ compute_point(size_t p, double *rec, char *msg, ss_pool_poll_fn poll, void *poll
 	double c0 = run_thread_cpu_seconds();
 	if (job->attractor) {
 		int so = orbit_point(job, &sys, &pc, rec, emsg, sizeof emsg);
-		if (so == ABANDON)
+		if (so == SS_STOPPED)
 			return SS_POOL_ABANDONED;
 		if (so == 1) {   /* found: the record is filled */
 			rec[R_INDEX] = (double)p;
@@ -277,7 +275,7 @@ compute_point(size_t p, double *rec, char *msg, ss_pool_poll_fn poll, void *poll
 				     job->dense_tangent ? NULL : ss_model_tangent, &job->spec, 0.0,
 				     job->y0, on_interval, &pc, &r, emsg, sizeof emsg);
 	double cpu = run_thread_cpu_seconds() - c0;
-	if (st == ABANDON) {
+	if (st == SS_STOPPED) {
 		ss_lyap_result_free(r);
 		return SS_POOL_ABANDONED;
 	}

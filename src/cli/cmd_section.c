@@ -119,7 +119,17 @@ typedef struct {
 	double wall0, next_report, t_max;
 	long need;
 	int progress;
+	int stop_code;   /* why a hook stopped the run (SS_STOPPED): an exit code */
 } sec_ctx;
+
+/* The hooks stop the run (ss_section_run then returns SS_STOPPED) with
+ * the reason in c->stop_code. */
+static int
+stop_with(sec_ctx *c, int code)
+{
+	c->stop_code = code;
+	return 1;
+}
 
 static int
 keep_crossing(long k, double t, const double y[], void *data)
@@ -127,8 +137,10 @@ keep_crossing(long k, double t, const double y[], void *data)
 	sec_ctx *c = data;
 	(void)k;
 	if (run_interrupted())
-		return EXIT_INTERRUPT;
-	return ss_h5series_append(c->t, &t) || ss_h5series_append(c->y, y) ? EXIT_OUTPUT : 0;
+		return stop_with(c, EXIT_INTERRUPT);
+	if (ss_h5series_append(c->t, &t) || ss_h5series_append(c->y, y))
+		return stop_with(c, EXIT_OUTPUT);
+	return 0;
 }
 
 static int
@@ -136,7 +148,7 @@ progress(double t, long found, void *data)
 {
 	sec_ctx *c = data;
 	if (run_interrupted())
-		return EXIT_INTERRUPT;
+		return stop_with(c, EXIT_INTERRUPT);
 	double now = run_wall_seconds();
 	if (c->progress && now >= c->next_report) {
 		c->next_report = now + 0.5;
@@ -226,16 +238,19 @@ cmd_section(int argc, char **argv, const char *command_line)
 				 .progress = progress, .progress_data = &ctx };
 	ss_section_result res = { 0 };
 	double cpu0 = run_cpu_seconds();
-	int st = code ? code : ss_section_run(s, 0.0, cs.y0, &spec, keep_crossing, &ctx, &res, NULL);
+	int st = code ? SS_SUCCESS
+		      : ss_section_run(s, 0.0, cs.y0, &spec, keep_crossing, &ctx, &res, NULL);
 	double cpu = run_cpu_seconds() - cpu0;
 	if (ctx.progress)
 		fputc('\n', stderr);
-	if (st == EXIT_INTERRUPT) {
-		opts_error("interrupted; no output written");
-		code = EXIT_INTERRUPT;
-	} else if (st == EXIT_OUTPUT) {
+	if (code) {
+		/* the output could not be prepared: said above */
+	} else if (st == SS_STOPPED && ctx.stop_code == EXIT_OUTPUT) {
 		opts_error("-o %s: %s", out, ss_h5out_error(h));
 		code = EXIT_OUTPUT;
+	} else if (st == SS_STOPPED) {
+		opts_error("interrupted; no output written");
+		code = EXIT_INTERRUPT;
 	} else if (st < 0) {
 		opts_error("%s (%s)", ss_stepper_error(s), ss_status_name(st));
 		code = EXIT_SOLVER;

@@ -108,14 +108,12 @@ run_check_output(const char *opt, const char *path)
 }
 
 
-/* Sink codes: positive, so that they never collide with stepper errors. */
-enum { SINK_IO = 1, SINK_INTERRUPT = 2 };
-
 typedef struct {
 	const traj_job *job;
 	ss_h5out *h;
 	ss_h5series *t, *y, *nf, *fr;
 	int progress;
+	int io_failed;   /* the sink stopped the run (SS_STOPPED) on a write error */
 	double t_start, wall0, next_report;
 } sink_ctx;
 
@@ -142,10 +140,12 @@ sink(double t, const double y[], void *data)
 	const ss_params *p = &c->job->params;
 	double n = ss_model_normal_force(p, y), f = ss_model_friction(p, y);
 	if (interrupted)
-		return SINK_INTERRUPT;
+		return 1;   /* stop: ss_trajectory_run returns SS_STOPPED */
 	if (ss_h5series_append(c->t, &t) || ss_h5series_append(c->y, y)
-	    || ss_h5series_append(c->nf, &n) || ss_h5series_append(c->fr, &f))
-		return SINK_IO;
+	    || ss_h5series_append(c->nf, &n) || ss_h5series_append(c->fr, &f)) {
+		c->io_failed = 1;
+		return 1;
+	}
 	if (c->progress)
 		report_progress(c, t, 0);
 	return 0;
@@ -188,12 +188,12 @@ run_trajectory(const traj_job *job)
 	int st = ss_trajectory_run(s, &job->spec, job->y0, sink, &c);
 	double cpu = run_cpu_seconds() - cpu0;
 	int code = EXIT_OK;
-	if (st == SINK_INTERRUPT) {
-		opts_error("%s%sinterrupted; no output written", pre, sep);
-		code = EXIT_INTERRUPT;
-	} else if (st == SINK_IO) {
+	if (st == SS_STOPPED && c.io_failed) {
 		opts_error("-o %s: %s", job->out_path, ss_h5out_error(h));
 		code = EXIT_OUTPUT;
+	} else if (st == SS_STOPPED) {
+		opts_error("%s%sinterrupted; no output written", pre, sep);
+		code = EXIT_INTERRUPT;
 	} else if (st != SS_SUCCESS) {
 		opts_error("%s%s%s (%s)", pre, sep, ss_stepper_error(s), ss_status_name(st));
 		code = EXIT_SOLVER;

@@ -9,6 +9,7 @@ ss_status_name(int status)
 	case SS_SUCCESS: return "SS_SUCCESS";
 	case SS_EVENT: return "SS_EVENT";
 	case SS_SECTION_SHORT: return "SS_SECTION_SHORT";
+	case SS_STOPPED: return "SS_STOPPED";
 	case SS_EINVAL: return "SS_EINVAL";
 	case SS_ENOMEM: return "SS_ENOMEM";
 	case SS_ESOLVER: return "SS_ESOLVER";

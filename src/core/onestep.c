@@ -86,8 +86,9 @@ ss_onestep_advance(ss_onestep *os, double t_out, double *t, double y[], char *re
 	for (;;) {
 		if (!os->have_next) {
 			if (os->stop && taken > 0 && taken % SS_STOP_POLL_STEPS == 0
-			    && (st = os->stop(os->stop_data)) != 0) {
+			    && os->stop(os->stop_data) != 0) {
 				ss_msg(reason, len, "stopped by the caller at t = %.17g", os->t_n);
+				st = SS_STOPPED;
 				goto fail;
 			}
 			if (taken++ >= os->max_steps) {

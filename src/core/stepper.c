@@ -260,10 +260,13 @@ ss_stepper_advance(ss_stepper *s, double t_out, double *t, double y[])
 		return SS_EINVAL;
 	}
 	int status = s->type->advance(s->state, t_out, t, y, reason, sizeof reason);
-	if (status < 0)
+	if (status < 0) {
 		format_failure(s, *t, y, reason[0] ? reason : ss_status_name(status));
-	else
+	} else {
 		s->t = *t;
+		if (status == SS_STOPPED)
+			ss_msg(s->err, sizeof s->err, "%s", reason);
+	}
 	return status;
 }
 

@@ -10,6 +10,7 @@ c_tests = {
   'test_h_limit': 30,   # the systems' step limit (ss_system.h's h_limit) and the model's
   'test_sweep': 60,     # the sweep hand-out (src/analyses/sweep.c) against one section at a time
   'test_conformance': 60,   # every registered stepper type against ss_stepper.h's contract
+  'test_stop': 60,      # every hook's stop: SS_STOPPED, nothing leaked, the objects reusable
 }
 foreach name, timeout : c_tests
   exe = executable(name, name + '.c',

@@ -15,8 +15,8 @@
  *  3. SS_START_CONTINUE: value i starts from y_end of value i - 1 (a chain
  *     computed here), whatever `threads` says; with a todo mask of the
  *     chain's tail it starts at the first value to do from spec.y0.
- *  4. done's non-zero return stops the sweep, is returned, and done is not
- *     called again.
+ *  4. done's non-zero return (42) stops the sweep, which returns SS_STOPPED,
+ *     and done is not called again.
  * Defects caught: a value computed twice or never (a lost increment of the
  * shared counter, an inverted or ignored todo mask, a miscount of the
  * values remaining), a value computed with another value's parameter, a
@@ -277,7 +277,7 @@ main(void)
 	k.stop_at = 2;
 	sp = spec(3, SS_START_ZERO);
 	st = ss_sweep_run(&sp, NULL, on_done, NULL, &k);
-	CHECK(st == 42 && k.calls == 2, "done's stop: status %d after %d calls, want 42 after 2",
-	      st, k.calls);
+	CHECK(st == SS_STOPPED && k.calls == 2, "done's stop (42): status %d after %d calls, "
+	      "want SS_STOPPED after 2", st, k.calls);
 	return check_done("test_sweep");
 }

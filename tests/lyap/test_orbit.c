@@ -371,7 +371,8 @@ count_progress(double t, double t_end, long candidates, void *data)
 }
 
 /* 6. The progress function: called on the grid of 1000 time units, and a
- * non-zero return ends the search with that status (the CLI's interrupt). */
+ * non-zero return (7) ends the search with SS_STOPPED (the CLI's
+ * interrupt), what it had reached in *out. */
 static void
 test_progress(void)
 {
@@ -399,7 +400,7 @@ test_progress(void)
 			CHECK(c.calls == 3 && c.last_t == 3000, "progress: %d calls, last at %g; want "
 			      "3, at 3000", c.calls, c.last_t);
 		} else {
-			CHECK(st == 7 && c.calls == 2 && r && r->t_end == 2000,
+			CHECK(st == SS_STOPPED && c.calls == 2 && r && r->t_end == 2000,
 			      "progress stop: status %d after %d calls, search ended at %g", st,
 			      c.calls, r ? r->t_end : -1);
 		}
