@@ -75,8 +75,8 @@ one_section(const char *method, double tol, double v0, sec_out *o)
 	ss_stepper *s = ss_stepper_alloc(ss_stepper_type_by_name(method), &sys, &cfg, NULL, 0);
 	size_t v1 = SS_V1;
 	double y0[SS_MODEL_DIM] = { 0 };
-	ss_section_spec spec = { ss_event_component, SS_EVENT_RISING, &v1, SKIP, KEEP, 1e5, 0,
-				 NULL, NULL };
+	ss_section_spec spec = { .g = ss_event_component, .direction = SS_EVENT_RISING,
+				 .g_data = &v1, .skip = SKIP, .keep = KEEP, .t_max = 1e5 };
 	ss_section_result r;
 	double c0 = bench_cpu_now();
 	int st = ss_section_run(s, 0.0, y0, &spec, keep_x, o, &r, NULL);

@@ -666,8 +666,8 @@ run_section(const setting *m, long skip, long keep, sec_pts *out, outcome *o)
 		return o->status = SS_EINVAL;
 	size_t v1 = SS_V1;
 	double y0[D] = { 0 };
-	ss_section_spec spec = { ss_event_component, SS_EVENT_RISING, &v1, skip, keep, 1e6, 0,
-				 NULL, NULL };
+	ss_section_spec spec = { .g = ss_event_component, .direction = SS_EVENT_RISING,
+				 .g_data = &v1, .skip = skip, .keep = keep, .t_max = 1e6 };
 	ss_section_result res;
 	o->status = ss_section_run(s, 0.0, y0, &spec, keep_pt, out, &res, NULL);
 	o->cpu = bench_cpu_now() - c0;

@@ -25,7 +25,12 @@ typedef struct {
 } ss_fp_config;
 
 /* tol_f = 1e-14: the sliding model's terms are O(1e-3 .. 1e-1), so this is
- * ~100 roundings of them; max_iter = 1000. */
+ * ~100 roundings of them; max_iter = 1000.  As a designated initialiser
+ * and as a function (the same values, written once in the macro; the tests
+ * check that they agree):
+ *   ss_fp_config fc = SS_FP_CONFIG_INIT;
+ *   fc.max_iter = 100; */
+#define SS_FP_CONFIG_INIT { .tol_f = 1e-14, .max_iter = 1000 }
 SS_API void ss_fp_config_default(ss_fp_config *cfg);
 
 /* y[dim]: the starting guess in, the fixed point out (also on failure: the

@@ -144,7 +144,16 @@ typedef struct {
 /* The paper's settings: T = 1e5, dt_ortho = 0.5, classical Gram-Schmidt,
  * all n exponents; t_transient = 1e4 (the paper says only "after ignoring
  * the initial motion"; 1e4 is where its Fig. 2 window starts); B = 32,
- * R = 1000, z = 3. */
+ * R = 1000, z = 3.  As a designated initialiser and as a function (the
+ * same values, written once in the macro; the tests check that they
+ * agree).  One default depends on the system, k = n (all exponents), so
+ * both take n:
+ *   ss_lyap_spec sp = SS_LYAP_SPEC_INIT(SS_MODEL_DIM);
+ *   sp.t_total = 1e4; */
+#define SS_LYAP_SPEC_INIT(n)                                                    \
+	{ .t_transient = 1e4, .t_total = 1e5, .dt_ortho = 0.5, .k = (n),         \
+	  .ortho = SS_ORTHO_CGS, .last_from_trace = 0, .single_precision = 0,   \
+	  .n_blocks = 32, .n_running = 1000, .z = 3.0 }
 SS_API void ss_lyap_spec_default(ss_lyap_spec *spec, size_t n);
 
 /* Number of tangent vectors the spec integrates (k, or n - 1 with

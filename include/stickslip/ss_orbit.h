@@ -104,8 +104,17 @@ typedef struct {
 
 /* index 0, rising, max_period 32, t_search 5000, detect_tol 1e-3,
  * basin_tol 0.05, newton_tol 1e-10, max_newton 20, t_quiet 0 (never give
- * up early), resolution 1e-9 (ss_orbit_spectrum raises it to 100 times
- * the maps' rtol).  Set index (SS_V1 for the paper's section). */
+ * up early), no progress, resolution 1e-9 (ss_orbit_spectrum raises it to
+ * 100 times the maps' rtol).  Set index (SS_V1 for the paper's section).
+ * As a designated initialiser and as a function (the same values, written
+ * once in the macro; the tests check that they agree):
+ *   ss_orbit_spec sp = SS_ORBIT_SPEC_INIT;
+ *   sp.index = SS_V1; */
+#define SS_ORBIT_SPEC_INIT                                                      \
+	{ .index = 0, .direction = SS_EVENT_RISING, .max_period = 32,            \
+	  .t_search = 5000, .detect_tol = 1e-3, .basin_tol = 0.05,               \
+	  .newton_tol = 1e-10, .max_newton = 20, .t_quiet = 0, .t_quiet_after = 0, \
+	  .progress = NULL, .progress_data = NULL, .resolution = 1e-9 }
 SS_API void ss_orbit_spec_default(ss_orbit_spec *spec);
 
 typedef struct {

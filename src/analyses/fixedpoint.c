@@ -21,8 +21,7 @@
 void
 ss_fp_config_default(ss_fp_config *cfg)
 {
-	cfg->tol_f = 1e-14;
-	cfg->max_iter = 1000;
+	*cfg = (ss_fp_config)SS_FP_CONFIG_INIT;
 }
 
 typedef struct {

@@ -39,15 +39,7 @@
 void
 ss_lyap_spec_default(ss_lyap_spec *spec, size_t n)
 {
-	memset(spec, 0, sizeof *spec);
-	spec->t_transient = 1e4;
-	spec->t_total = 1e5;
-	spec->dt_ortho = 0.5;
-	spec->k = n;
-	spec->ortho = SS_ORTHO_CGS;
-	spec->n_blocks = 32;
-	spec->n_running = 1000;
-	spec->z = 3.0;
+	*spec = (ss_lyap_spec)SS_LYAP_SPEC_INIT(n);
 }
 
 size_t

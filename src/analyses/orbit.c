@@ -32,19 +32,7 @@ ss_orbit_kind_name(int kind)
 void
 ss_orbit_spec_default(ss_orbit_spec *spec)
 {
-	spec->index = 0;
-	spec->direction = SS_EVENT_RISING;
-	spec->max_period = 32;
-	spec->t_search = 5000;
-	spec->detect_tol = 1e-3;
-	spec->basin_tol = 0.05;
-	spec->newton_tol = 1e-10;
-	spec->max_newton = 20;
-	spec->t_quiet = 0;
-	spec->t_quiet_after = 0;
-	spec->resolution = 1e-9;
-	spec->progress = NULL;
-	spec->progress_data = NULL;
+	*spec = (ss_orbit_spec)SS_ORBIT_SPEC_INIT;
 }
 
 void

@@ -14,7 +14,8 @@
 #include "sweep_cli.h"
 
 /* The program's codes for the ways the hand-out itself ends (ss_dist.h). */
-static const ss_dist_codes cli_codes = { EXIT_USAGE, EXIT_SOLVER, EXIT_INTERRUPT };
+static const ss_dist_codes cli_codes = { .usage = EXIT_USAGE, .failure = EXIT_SOLVER,
+					 .interrupt = EXIT_INTERRUPT };
 
 int
 sweep_main(const char *command, int (*body)(int, char **, const char *), int argc,

@@ -109,8 +109,7 @@ run_model(const ss_stepper_type *type, double v0, double t_end, double h, double
 	ss_params_default(&p);
 	p.v0 = v0;
 	ss_system sys = ss_model_system(&p);
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 	cfg.h = h;
 	cfg.rtol = rtol;
 	cfg.atol = atol;

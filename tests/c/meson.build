@@ -11,6 +11,7 @@ c_tests = {
   'test_sweep': 60,     # the sweep hand-out (src/analyses/sweep.c) against one section at a time
   'test_conformance': 60,   # every registered stepper type against ss_stepper.h's contract
   'test_stop': 60,      # every hook's stop: SS_STOPPED, nothing leaked, the objects reusable
+  'test_api': 10,       # status names, versions, every config's _INIT against its _default()
 }
 foreach name, timeout : c_tests
   exe = executable(name, name + '.c',

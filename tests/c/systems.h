@@ -103,8 +103,7 @@ make_stepper(const ss_stepper_type *type, const ss_system *sys, double h, double
 	     double rtol, double atol, int jac, long max_steps)
 {
 	char msg[256] = "";
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 	cfg.h = h;
 	cfg.h_max = h_max;
 	cfg.rtol = rtol;
@@ -227,8 +226,7 @@ check_adaptive_config(const ss_stepper_type *type)
 	const char *field[] = { "rtol", "rtol", "atol", "atol", "max_steps", "h", "h", "h_max",
 				"h_max" };
 	for (size_t i = 0; i < sizeof field / sizeof field[0]; i++) {
-		ss_stepper_config c;
-		ss_stepper_config_default(&c);
+		ss_stepper_config c = SS_STEPPER_CONFIG_INIT;
 		switch (i) {
 		case 0: c.rtol = 0; break;
 		case 1: c.rtol = 1; break;
@@ -242,8 +240,7 @@ check_adaptive_config(const ss_stepper_type *type)
 		}
 		check_config_refused(type, &sys, &c, field[i], i);
 	}
-	ss_stepper_config c;
-	ss_stepper_config_default(&c);
+	ss_stepper_config c = SS_STEPPER_CONFIG_INIT;
 	CHECK(ss_stepper_type_check(type, &c, NULL, 0) == SS_SUCCESS, "%s: defaults refused", ss_stepper_type_name(type));
 	CHECK(ss_stepper_type_by_name(ss_stepper_type_name(type)) == type, "%s not found by name", ss_stepper_type_name(type));
 }
@@ -271,8 +268,7 @@ sections(const ss_stepper_type *type, double rtol, double dt_out, crossings *c)
 	ss_params_default(&p);
 	p.v0 = 0.015;
 	ss_system sys = ss_model_system(&p);
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 	cfg.rtol = rtol;
 	cfg.atol = 1e-2 * rtol;
 	char msg[256] = "";

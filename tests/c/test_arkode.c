@@ -203,8 +203,7 @@ test_config(const ss_stepper_type *type)
 		{ "h_max", NULL }, { "jac", NULL },
 	};
 	for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-		ss_stepper_config c;
-		ss_stepper_config_default(&c);
+		ss_stepper_config c = SS_STEPPER_CONFIG_INIT;
 		switch (i) {
 		case 0: c.rtol = 0; break;
 		case 1: c.atol = NAN; break;

@@ -192,8 +192,7 @@ test_config(const ss_stepper_type *type)
 	ss_params_default(&mp);
 	ss_system nojac = ss_model_system(&mp);
 	nojac.jac = NULL;
-	ss_stepper_config c;
-	ss_stepper_config_default(&c);
+	ss_stepper_config c = SS_STEPPER_CONFIG_INIT;
 	char msg[256] = "";
 	ss_stepper *s = ss_stepper_alloc(type, &nojac, &c, msg, sizeof msg);
 	CHECK(s == NULL && strstr(msg, "Jacobian") != NULL, "%s, a system without a Jacobian: "

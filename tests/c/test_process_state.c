@@ -142,8 +142,7 @@ run_others(void)
 	ss_fixed_point_solve(&sys, 0.0, y, NULL, &res, &it, msg, sizeof msg);
 	ss_jacobian_eigenvalues(&sys, 0.0, y, re, im, msg, sizeof msg);
 	for (int ortho = SS_ORTHO_CGS; ortho <= SS_ORTHO_HOUSEHOLDER; ortho++) {
-		ss_lyap_spec spec;
-		ss_lyap_spec_default(&spec, SS_MODEL_DIM);
+		ss_lyap_spec spec = SS_LYAP_SPEC_INIT(SS_MODEL_DIM);
 		spec.t_transient = 0;
 		spec.t_total = 2;
 		spec.dt_ortho = 0.5;

@@ -55,8 +55,7 @@ run(monitor *m, double h, double t_end, double y[SS_MODEL_DIM])
 {
 	char msg[256] = "";
 	ss_system sys = { .rhs = monitored_rhs, .dim = SS_MODEL_DIM, .params = m };
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 	cfg.h = h;
 	ss_stepper *s = ss_stepper_alloc(ss_stepper_rk4, &sys, &cfg, msg, sizeof msg);
 	CHECK(s != NULL, "alloc: %s", msg);

@@ -853,13 +853,11 @@ test_config(void)
 	ss_system sys = ss_model_system(&mp);
 	const int bad_jac[] = { 7, -1 };
 	for (size_t i = 0; i < 2; i++) {
-		ss_stepper_config c;
-		ss_stepper_config_default(&c);
+		ss_stepper_config c = SS_STEPPER_CONFIG_INIT;
 		c.jac = bad_jac[i];
 		check_config_refused(ss_stepper_rodas4, &sys, &c, "jac", 9 + i);
 	}
-	ss_stepper_config c;
-	ss_stepper_config_default(&c);
+	ss_stepper_config c = SS_STEPPER_CONFIG_INIT;
 	c.jac = SS_JAC_FD;
 	CHECK(ss_stepper_type_check(ss_stepper_rodas4, &c, NULL, 0) == SS_SUCCESS, "SS_JAC_FD refused");
 }

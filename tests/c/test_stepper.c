@@ -53,8 +53,8 @@
  *    CVODE with max_steps too small gives SS_EMAXSTEPS at a time before
  *    t_out, and a further call goes on; reset with a non-finite t0 or y0
  *    gives SS_EINVAL; advance before reset or backwards gives SS_EINVAL;
- *    ss_stepper_type_by_name() finds every type by its name;
- *    ss_status_name() names every code.
+ *    ss_stepper_type_by_name() finds every type by its name (the status
+ *    names, versions and defaults are test_api.c's).
  *
  * 4. RK4 output times do not move its grid: the model (V0 = 0.015) to
  *    tau = 20 with outputs every 20, 1, 0.3, 0.0123 and 0.001 ends on the
@@ -248,8 +248,7 @@ test_failure_cvode(int mode)
 
 	/* max_steps 1e5, not 1e7: should the run spin (see below), it fails in
 	 * 0.2 s instead of 20. */
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 	cfg.h = CV_H0;
 	cfg.rtol = 1e-8;
 	cfg.atol = 1e-12;
@@ -331,8 +330,8 @@ expect_bad_config(const ss_stepper_type *type, const ss_stepper_config *cfg,
 static void
 test_bad_configs(void)
 {
-	ss_stepper_config c0, c;
-	ss_stepper_config_default(&c0);
+	const ss_stepper_config c0 = SS_STEPPER_CONFIG_INIT;
+	ss_stepper_config c;
 	const double bad_pos[] = { 0.0, -1e-3, NAN, INFINITY, -INFINITY };
 	for (size_t k = 0; k < sizeof bad_pos / sizeof bad_pos[0]; k++) {
 		char what[64];
@@ -385,8 +384,7 @@ test_max_steps(void)
 	ss_params mp;
 	ss_params_default(&mp);
 	ss_system sys = ss_model_system(&mp);
-	ss_stepper_config c;
-	ss_stepper_config_default(&c);
+	ss_stepper_config c = SS_STEPPER_CONFIG_INIT;
 	c.max_steps = 50;
 	char msg[256] = "";
 	ss_stepper *s = ss_stepper_alloc(ss_stepper_cvode, &sys, &c, msg, sizeof msg);
@@ -475,44 +473,6 @@ test_names(void)
 		CHECK(ss_stepper_error(s)[0] == '\0', "fresh stepper has an error message");
 	}
 	ss_stepper_free(s);
-
-	static const struct { int code; const char *name; } codes[] = {
-		{ SS_SUCCESS, "SS_SUCCESS" }, { SS_EINVAL, "SS_EINVAL" },
-		{ SS_ENOMEM, "SS_ENOMEM" }, { SS_ESOLVER, "SS_ESOLVER" },
-		{ SS_ENONFINITE, "SS_ENONFINITE" }, { SS_EMAXSTEPS, "SS_EMAXSTEPS" },
-		{ SS_ERHS, "SS_ERHS" }, { SS_EIO, "SS_EIO" },
-		{ SS_EVENT, "SS_EVENT" }, { SS_SECTION_SHORT, "SS_SECTION_SHORT" },
-	};
-	for (size_t k = 0; k < sizeof codes / sizeof codes[0]; k++)
-		CHECK(strcmp(ss_status_name(codes[k].code), codes[k].name) == 0,
-		      "ss_status_name(%d) = %s, want %s", codes[k].code,
-		      ss_status_name(codes[k].code), codes[k].name);
-	/* Every negative code from SS_EINVAL to the last is named, none as
-	 * unknown, all distinct. */
-	for (int a = SS_EIO; a <= SS_SUCCESS; a++) {
-		CHECK(strcmp(ss_status_name(a), "SS_EUNKNOWN") != 0, "code %d unnamed", a);
-		for (int b = a + 1; b <= SS_SUCCESS; b++)
-			CHECK(strcmp(ss_status_name(a), ss_status_name(b)) != 0,
-			      "codes %d and %d share the name %s", a, b, ss_status_name(a));
-	}
-	/* The initialiser and the function give the same defaults (one of them
-	 * edited alone shows here). */
-	ss_stepper_config ci = SS_STEPPER_CONFIG_INIT, cd;
-	memset(&cd, 0xff, sizeof cd);
-	ss_stepper_config_default(&cd);
-	CHECK(ci.h == cd.h && ci.rtol == cd.rtol && ci.atol == cd.atol && ci.jac == cd.jac
-	      && ci.max_steps == cd.max_steps && ci.h_max == cd.h_max,
-	      "SS_STEPPER_CONFIG_INIT and ss_stepper_config_default() differ");
-	/* The headers' version is the library's (a stale installed header or
-	 * library shows here). */
-	CHECK(ss_version_number() == SS_VERSION_NUMBER
-	      && strcmp(ss_version(), SS_VERSION_STRING) == 0
-	      && SS_VERSION_NUMBER == SS_VERSION_MAJOR * 1000000 + SS_VERSION_MINOR * 1000
-				      + SS_VERSION_PATCH,
-	      "version: library %s (%d), headers %s (%d)", ss_version(), ss_version_number(),
-	      SS_VERSION_STRING, SS_VERSION_NUMBER);
-	CHECK(ss_status_name(SS_EIO - 1) != NULL && ss_status_name(-1000) != NULL
-	      && ss_status_name(1000) != NULL, "ss_status_name returned NULL");
 }
 
 /* ---- 4. RK4 output times -------------------------------------------- */

@@ -339,8 +339,7 @@ lyap_progress(double t_done, double t_total, const double *running, size_t k, vo
 static ss_lyap_spec
 lorenz_spec(void)
 {
-	ss_lyap_spec sp;
-	ss_lyap_spec_default(&sp, 3);
+	ss_lyap_spec sp = SS_LYAP_SPEC_INIT(3);
 	sp.t_transient = 2;
 	sp.t_total = 5;
 	sp.dt_ortho = 0.5;
@@ -411,7 +410,7 @@ orbit_progress(double t, double t_end, long candidates, void *data)
 static void
 orbit_setup(ss_orbit_spec *sp, ss_stepper_config *sc, ss_stepper_config *oc)
 {
-	ss_orbit_spec_default(sp);
+	*sp = (ss_orbit_spec)SS_ORBIT_SPEC_INIT;
 	sp->index = 0;          /* Lorenz's x = 0, crossed at each switch of lobe */
 	sp->t_search = 2500;    /* chaotic: the search runs to its end */
 	*sc = (ss_stepper_config)SS_STEPPER_CONFIG_INIT;

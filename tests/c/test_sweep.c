@@ -52,8 +52,7 @@ typedef struct {
 static ss_stepper_config
 config(void)
 {
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 	cfg.rtol = 1e-7;
 	cfg.atol = 1e-9;
 	return cfg;

@@ -44,7 +44,7 @@ linear_jac(double t, const double y[], double *J, double dfdt[], void *p)
 static inline ss_system
 linear_system(linear_sys *L)
 {
-	ss_system s = { linear_rhs, linear_jac, L->n, L, NULL };
+	ss_system s = { .rhs = linear_rhs, .jac = linear_jac, .dim = L->n, .params = L };
 	return s;
 }
 

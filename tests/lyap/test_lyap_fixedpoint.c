@@ -77,8 +77,7 @@ test_lorenz(void)
 	char msg[256];
 	/* At C+ the terms of f reach r x = 233: f rounds to ~3 x 233 eps =
 	 * 1.6e-13, so the model's tol_f = 1e-14 is out of reach; 1e-12. */
-	ss_fp_config fc;
-	ss_fp_config_default(&fc);
+	ss_fp_config fc = SS_FP_CONFIG_INIT;
 	fc.tol_f = 1e-12;
 	int st = ss_fixed_point_solve(&sys, 0, y, &fc, NULL, NULL, msg, sizeof msg);
 	CHECK(st == SS_SUCCESS, "Lorenz C+: %s", msg);
@@ -114,8 +113,7 @@ test_model(double v0)
 	ss_params_default(&p);
 	p.v0 = v0;
 	ss_system sys = ss_model_system(&p);
-	ss_fp_config fc;
-	ss_fp_config_default(&fc);
+	ss_fp_config fc = SS_FP_CONFIG_INIT;
 	double y[N] = { 0 }, re[N], im[N], res;
 	char msg[1024];
 	int st = ss_fixed_point_solve(&sys, 0, y, &fc, &res, NULL, msg, sizeof msg);
@@ -131,11 +129,9 @@ test_model(double v0)
 		      "V0 = %g: eigenvalues %d, %d are not a conjugate pair", v0, i + 1, i + 2);
 	CHECK(re[0] < 0, "V0 = %g: the fixed point is not stable (Re mu_1 = %.3g)", v0, re[0]);
 
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 	cfg.h = 0.1;
-	ss_lyap_spec sp;
-	ss_lyap_spec_default(&sp, N);
+	ss_lyap_spec sp = SS_LYAP_SPEC_INIT(N);
 	sp.t_transient = 0;
 	sp.t_total = 1e5;
 	sp.dt_ortho = 1;

@@ -31,11 +31,9 @@ static ss_lyap_result *
 run_linear(linear_sys *L, double h, double T, double dt, int ortho)
 {
 	ss_system sys = linear_system(L);
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 	cfg.h = h;
-	ss_lyap_spec sp;
-	ss_lyap_spec_default(&sp, L->n);
+	ss_lyap_spec sp = SS_LYAP_SPEC_INIT(L->n);
 	sp.t_transient = 0;
 	sp.t_total = T;
 	sp.dt_ortho = dt;
@@ -190,8 +188,7 @@ test_bad_spec(void)
 	const double A[1] = { -1 };
 	linear_sys L = { 1, A, NULL };
 	ss_system sys = linear_system(&L);
-	ss_lyap_spec sp;
-	ss_lyap_spec_default(&sp, 1);
+	ss_lyap_spec sp = SS_LYAP_SPEC_INIT(1);
 	sp.t_transient = 0;
 	sp.t_total = 10;
 	sp.dt_ortho = 0.3;   /* 10 / 0.3 is not whole */

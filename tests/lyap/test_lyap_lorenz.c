@@ -31,11 +31,9 @@ int
 main(void)
 {
 	ss_system sys = lorenz_system();
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 	cfg.h = 0.005;
-	ss_lyap_spec sp;
-	ss_lyap_spec_default(&sp, 3);
+	ss_lyap_spec sp = SS_LYAP_SPEC_INIT(3);
 	sp.t_transient = 100;
 	sp.t_total = 4000;
 	sp.dt_ortho = 0.1;

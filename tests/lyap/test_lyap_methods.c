@@ -44,10 +44,8 @@ run(double v0, const ss_stepper_type *base, const ss_stepper_type *ext, int dens
 	ss_params_default(&p);
 	p.v0 = v0;
 	ss_system sys = ss_model_system(&p);
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
-	ss_lyap_spec sp;
-	ss_lyap_spec_default(&sp, N);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
+	ss_lyap_spec sp = SS_LYAP_SPEC_INIT(N);
 	sp.t_transient = t_tr;
 	sp.t_total = T;
 	sp.dt_ortho = dt;

@@ -62,11 +62,9 @@ static ss_lyap_result *
 run(ss_system *sys, double h, double t_transient, double T, double dt, size_t blocks,
     size_t running, const double *y0)
 {
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 	cfg.h = h;
-	ss_lyap_spec sp;
-	ss_lyap_spec_default(&sp, sys->dim);
+	ss_lyap_spec sp = SS_LYAP_SPEC_INIT(sys->dim);
 	sp.t_transient = t_transient;
 	sp.t_total = T;
 	sp.dt_ortho = dt;

@@ -41,11 +41,9 @@ static ss_lyap_result *
 run(double h, double dt, double T)
 {
 	ss_system sys = lorenz_system();
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 	cfg.h = h;
-	ss_lyap_spec sp;
-	ss_lyap_spec_default(&sp, 3);
+	ss_lyap_spec sp = SS_LYAP_SPEC_INIT(3);
 	sp.t_transient = 50;
 	sp.t_total = T;
 	sp.dt_ortho = dt;

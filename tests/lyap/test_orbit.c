@@ -95,7 +95,7 @@ hopf_jac(double t, const double y[], double *J, double dfdt[], void *params)
 static void
 spec_for(ss_orbit_spec *sp, size_t index)
 {
-	ss_orbit_spec_default(sp);
+	*sp = (ss_orbit_spec)SS_ORBIT_SPEC_INIT;
 	sp->index = index;
 	sp->t_search = 200;
 }
@@ -103,7 +103,7 @@ spec_for(ss_orbit_spec *sp, size_t index)
 static void
 configs(ss_stepper_config *sc, ss_stepper_config *oc)
 {
-	ss_stepper_config_default(sc);
+	*sc = (ss_stepper_config)SS_STEPPER_CONFIG_INIT;
 	sc->rtol = 1e-8;
 	sc->atol = 1e-10;
 	*oc = *sc;
@@ -310,8 +310,7 @@ test_model(void)
 	 * its second half (periods 101-200) has neither the alignment bias
 	 * (done after 100 periods: the slowest gap, lambda_2 - lambda_3 =
 	 * 2.4e-3, aligns by e^-24) nor a phase term (whole periods) */
-	ss_lyap_spec ls;
-	ss_lyap_spec_default(&ls, SS_MODEL_DIM);
+	ss_lyap_spec ls = SS_LYAP_SPEC_INIT(SS_MODEL_DIM);
 	ls.t_transient = 0;
 	ls.dt_ortho = r->period / 10;
 	ls.t_total = 200 * r->period;

@@ -100,7 +100,9 @@ run_pool(const ss_pool_spec *f)
 static ss_pool_spec
 spec(tctx *c, int threads, const unsigned char *todo)
 {
-	ss_pool_spec f = { c->n, 3, todo, threads, compute, c, done, c, stop, "test" };
+	ss_pool_spec f = { .n = c->n, .rec_len = 3, .todo = todo, .threads = threads,
+			   .compute = compute, .ctx = c, .done = done, .data = c, .stop = stop,
+			   .fingerprint = "test" };
 	return f;
 }
 

@@ -26,7 +26,8 @@
 
 /* The program's exit codes, as the caller's codes of ss_dist.h. */
 enum { EXIT_OK = 0, EXIT_USAGE = 2, EXIT_SOLVER = 3, EXIT_INTERRUPT = 130 };
-static const ss_dist_codes codes = { EXIT_USAGE, EXIT_SOLVER, EXIT_INTERRUPT };
+static const ss_dist_codes codes = { .usage = EXIT_USAGE, .failure = EXIT_SOLVER,
+				     .interrupt = EXIT_INTERRUPT };
 
 enum { N = 60 };
 
@@ -97,7 +98,8 @@ main(int argc, char **argv)
 	tctx c;
 	memset(&c, 0, sizeof c);
 	c.fail = strcmp(mode, "fail") == 0;
-	ss_pool_spec f = { N, 3, NULL, 1, compute, &c, done, &c, NULL, "settings" };
+	ss_pool_spec f = { .n = N, .rec_len = 3, .threads = 1, .compute = compute, .ctx = &c,
+			   .done = done, .data = &c, .fingerprint = "settings" };
 	if (strcmp(mode, "mismatch") == 0 && rank == 1)
 		f.fingerprint = "other settings";
 	if ((strcmp(mode, "leave0") == 0 && rank == 0) || (strcmp(mode, "leave1") == 0 && rank == 1))

@@ -64,8 +64,7 @@ section(const char *method, double v0, double h_or_rtol, double atol, long keep,
 	ss_params_default(&p);
 	p.v0 = v0;
 	ss_system sys = ss_model_system(&p);
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 	if (strcmp(method, "rk4") == 0)
 		cfg.h = h_or_rtol;
 	else {
@@ -103,8 +102,7 @@ brute_count(const char *method, double v0, double h_or_rtol, double atol, double
 	ss_params_default(&p);
 	p.v0 = v0;
 	ss_system sys = ss_model_system(&p);
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 	if (strcmp(method, "rk4") == 0)
 		cfg.h = h_or_rtol;
 	else {
@@ -159,8 +157,7 @@ crossings_with_outputs(const char *method, double dt, double *tc, long max, doub
 	ss_params p;
 	ss_params_default(&p);
 	ss_system sys = ss_model_system(&p);
-	ss_stepper_config cfg;
-	ss_stepper_config_default(&cfg);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 	cfg.rtol = 1e-10;
 	cfg.atol = 1e-12;
 	ss_stepper *s = ss_stepper_alloc(ss_stepper_type_by_name(method), &sys, &cfg, NULL, 0);
@@ -290,8 +287,7 @@ main(void)
 		ss_params_default(&p);
 		p.v0 = v0;
 		ss_system sys = ss_model_system(&p);
-		ss_stepper_config cfg;
-		ss_stepper_config_default(&cfg);
+		ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
 		cfg.rtol = 1e-10;
 		cfg.atol = 1e-12;
 		ss_stepper *s = ss_stepper_alloc(ss_stepper_cvode, &sys, &cfg, NULL, 0);
