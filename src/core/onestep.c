@@ -1,7 +1,10 @@
-/* onestep.c -- the advance loop shared by the adaptive one-step steppers
- * (dopri5.c, rodas4.c, gsl_steppers.c): steps chosen by the error control
- * alone, output times and events served by partial steps from the last
- * accepted point, at most one event per internal step.  See
+/* onestep.c -- what the adaptive one-step steppers share (GSL's evolve and
+ * control): the advance loop (dopri5.c, dopri5_exp.c, rodas4.c, expo4.c,
+ * gsl_steppers.c), with steps chosen by the error control alone, output
+ * times and events served by partial steps from the last accepted point, at
+ * most one event per internal step; the trial step's bounds; the PI
+ * step-size controller; and the base of the hand-written types (their
+ * vectors, their trial loop under the controller, their type methods).  See
  * stepper_impl.h for the contract between a stepper and this loop. */
 #include <float.h>
 #include <math.h>
@@ -235,12 +238,17 @@ ss_pi_judge(ss_pi_control *c, double h, double err, double *h_next)
 
 /* ---- the glue of the types built on ss_onestep_base -------------------- */
 
+/* The base's own vectors in mem: y, ynext, out, ev_y. */
+#define BASE_VECTORS 4
+
 void *
 ss_onestep_base_new(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
-		    size_t state_size, size_t mem_len, int pi_q, char *msg, size_t len)
+		    const ss_onestep_ops *ops, int pi_q, size_t state_size, size_t mem_len,
+		    char *msg, size_t len)
 {
+	const size_t n = sys->dim;
 	ss_onestep_base *b = calloc(1, state_size);
-	double *mem = calloc(mem_len, sizeof(double));
+	double *mem = calloc(BASE_VECTORS * n + mem_len, sizeof(double));
 	if (!b || !mem) {
 		free(b);
 		free(mem);
@@ -252,28 +260,82 @@ ss_onestep_base_new(const ss_stepper_type *T, const ss_system *sys, const ss_ste
 	b->cfg = *cfg;
 	b->mem = mem;
 	b->pi_q = pi_q;
+	b->y = mem;
+	b->ynext = mem + n;
+	b->out = mem + 2 * n;
+	b->ev_y = mem + 3 * n;
+	ss_onestep_init(&b->os, ops, b, n, cfg, &b->y, &b->ynext, b->out, b->ev_y);
 	return b;
 }
 
-int
-ss_onestep_base_trial(ss_onestep_base *b, const double *y_n, int tries, int nonfinite,
-		      const char *nonfinite_why, double *h, char *reason, size_t len)
+double *
+ss_onestep_base_vectors(ss_onestep_base *b, double **const v[], size_t count)
 {
-	return ss_onestep_trial_h(b->type->name, &b->cfg, &b->sys, y_n, b->os.t_n, &b->h, tries,
-				  nonfinite, nonfinite_why, h, reason, len);
+	const size_t n = b->sys.dim;
+	double *at = b->mem + BASE_VECTORS * n;
+	for (size_t i = 0; i < count; i++, at += n)
+		*v[i] = at;
+	return at;
+}
+
+void *
+ss_onestep_base_oom(void *state, char *msg, size_t len)
+{
+	ss_onestep_base *b = state;
+	ss_msg(msg, len, "%s: out of memory", b->type->name);
+	ss_onestep_type_free(state);
+	return NULL;
 }
 
 int
-ss_onestep_base_judge(ss_onestep_base *b, double h, double err, int *nonfinite)
+ss_onestep_base_f_n(ss_onestep_base *b, double *f, int *have)
 {
-	int ok = ss_pi_judge(&b->pi, h, err, &b->h);
-	if (ok == 1) {
-		b->os.t_next = b->os.t_n + h;
-		b->last_h = h;
-		return 1;
+	if (*have)
+		return SS_SUCCESS;
+	int st = b->sys.rhs(b->os.t_n, b->y, f, b->sys.params);
+	if (st != SS_SUCCESS)
+		return st;
+	b->rhs_evals++;
+	*have = 1;
+	return SS_SUCCESS;
+}
+
+int
+ss_onestep_failed(char *reason, size_t len, const char *what, int st)
+{
+	ss_msg(reason, len, "%s failed (%s)", what, ss_status_name(st));
+	return SS_ERHS;
+}
+
+int
+ss_onestep_base_steps(ss_onestep_base *b, ss_onestep_trial_fn trial, void *ctx,
+		      const char *what, const char *nonfinite_why, char *reason, size_t len)
+{
+	int nonfinite = 0;
+	for (int tries = 0;; tries++) {
+		double h, err;
+		int st = ss_onestep_trial_h(b->type->name, &b->cfg, &b->sys, b->y, b->os.t_n, &b->h,
+					    tries, nonfinite, nonfinite_why, &h, reason, len);
+		if (st != SS_SUCCESS)
+			return st;
+		if ((st = trial(ctx, h, &err)) != SS_SUCCESS)
+			return ss_onestep_failed(reason, len, what, st);
+		int ok = ss_pi_judge(&b->pi, h, err, &b->h);
+		if (ok == 1) {
+			b->os.t_next = b->os.t_n + h;
+			b->last_h = h;
+			return SS_SUCCESS;
+		}
+		nonfinite |= ok < 0;
 	}
-	*nonfinite |= ok < 0;
-	return 0;
+}
+
+void
+ss_onestep_base_swap(ss_onestep_base *b)
+{
+	double *p = b->y;
+	b->y = b->ynext;
+	b->ynext = p;
 }
 
 int
@@ -284,7 +346,7 @@ ss_onestep_type_reset(void *vs, double t0, const double y0[])
 	ss_pi_reset(&b->pi, b->pi_q);
 	if (b->os.ops->restart)
 		b->os.ops->restart(vs);
-	memcpy(*b->os.y, y0, b->sys.dim * sizeof(double));
+	memcpy(b->y, y0, b->sys.dim * sizeof(double));
 	ss_onestep_reset(&b->os, t0);
 	return SS_SUCCESS;
 }

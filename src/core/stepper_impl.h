@@ -166,17 +166,22 @@ int ss_pi_judge(ss_pi_control *c, double h, double err, double *h_next);
 
 /* The glue the hand-written adaptive one-step types (dopri5, rodas4,
  * expo4, expo5, dopri5-exp) share (onestep.c): their state starts with an
- * ss_onestep_base, and their type's reset, advance, stats, free and
- * set_event are the ss_onestep_type_* functions below, so that a type's
- * file holds only its method: check, alloc, the step, commit and partial. */
+ * ss_onestep_base, which holds the loop's vectors and allocates theirs;
+ * their trials run in ss_onestep_base_steps under the PI controller; and
+ * their type's reset, advance, stats, free and set_event are the
+ * ss_onestep_type_* functions below.  So a type's file holds only its
+ * method: check, alloc (its vectors and work spaces), the trial step,
+ * commit and partial. */
 typedef struct {
 	const ss_stepper_type *type;   /* its name, for messages */
 	ss_system sys;
 	ss_stepper_config cfg;
 	ss_onestep os;        /* the advance loop; os.t_n is the current time */
+	double *y, *ynext;    /* y_n and the pending step's state (commits swap them) */
+	double *out, *ev_y;   /* the loop's scratch */
 	double h;             /* the next trial step */
-	double *mem;          /* the type's vectors, one block (commits swap
-				 pointers into it) */
+	double *mem;          /* every vector, one block: the four above, then the
+				 type's (ss_onestep_base_vectors) */
 	ss_pi_control pi;     /* the step-size controller */
 	int pi_q;             /* its error estimate's order, set at each reset */
 	long rhs_evals;       /* evaluations of f made by the type's own code */
@@ -184,21 +189,43 @@ typedef struct {
 } ss_onestep_base;
 
 /* A state of state_size bytes (an ss_onestep_base first) with sys, cfg and
- * type copied in and a zeroed block of mem_len doubles in base->mem; NULL
- * with "NAME: out of memory" in msg.  The type then points its vectors
- * into the block and calls ss_onestep_init(&base->os, ...); free it (also
- * half made) with ss_onestep_type_free. */
+ * type copied in, and a zeroed block of 4 dim + mem_len doubles: the base's
+ * y, ynext, out and ev_y, then mem_len for the type (pointed at by
+ * ss_onestep_base_vectors); the loop is set up with ops (ctx: the state).
+ * NULL with "NAME: out of memory" in msg.  Free it (also half made) with
+ * ss_onestep_type_free. */
 void *ss_onestep_base_new(const ss_stepper_type *T, const ss_system *sys,
-			  const ss_stepper_config *cfg, size_t state_size, size_t mem_len,
-			  int pi_q, char *msg, size_t len);
-/* The trial step from (t_n, y_n) (ss_onestep_trial_h with the base's
- * name, settings, system, time and h). */
-int ss_onestep_base_trial(ss_onestep_base *b, const double *y_n, int tries, int nonfinite,
-			  const char *nonfinite_why, double *h, char *reason, size_t len);
-/* The controller's verdict on a trial of length h with error ratio err
- * (ss_pi_judge): 1 accepted, and then the pending step ends at t_n + h and
- * last_h = h; 0 rejected, *nonfinite set when err was not finite. */
-int ss_onestep_base_judge(ss_onestep_base *b, double h, double err, int *nonfinite);
+			  const ss_stepper_config *cfg, const ss_onestep_ops *ops, int pi_q,
+			  size_t state_size, size_t mem_len, char *msg, size_t len);
+/* Point *v[i], i < count, at consecutive vectors of dim doubles of the
+ * type's part of mem; returns the first double after them. */
+double *ss_onestep_base_vectors(ss_onestep_base *b, double **const v[], size_t count);
+/* After an allocation of the type's own failed: "NAME: out of memory" in
+ * msg, the state freed; returns NULL (for alloc to return). */
+void *ss_onestep_base_oom(void *state, char *msg, size_t len);
+/* f(t_n, y_n) into f unless *have says it is there (then set; counted in
+ * rhs_evals): SS_SUCCESS or the right-hand side's status. */
+int ss_onestep_base_f_n(ss_onestep_base *b, double *f, int *have);
+/* A trial step of length h from (t_n, y_n): its state into b->ynext and its
+ * error ratio (GSL's, max_i |e_i| / (atol + rtol |y_i|)) into *err,
+ * INFINITY when it is not finite (the controller then retries with h / 5).
+ * SS_SUCCESS, or the status of a failed right-hand side or Jacobian. */
+typedef int (*ss_onestep_trial_fn)(void *ctx, double h, double *err);
+/* The next accepted step: trials from the controller's h (bounded by h_max
+ * and the system's h_limit, ss_onestep_trial_h) judged by the PI
+ * controller until one is accepted: SS_SUCCESS, the pending step ending at
+ * t_n + b->last_h.  A trial that fails: SS_ERHS with "WHAT failed (STATUS)"
+ * in reason (what: "the right-hand side", ...); the step fallen too small:
+ * SS_ENONFINITE or SS_ESOLVER as ss_onestep_trial_h says (nonfinite_why
+ * there). */
+int ss_onestep_base_steps(ss_onestep_base *b, ss_onestep_trial_fn trial, void *ctx,
+			  const char *what, const char *nonfinite_why, char *reason,
+			  size_t len);
+/* "WHAT failed (STATUS)" in reason; returns SS_ERHS. */
+int ss_onestep_failed(char *reason, size_t len, const char *what, int st);
+/* The pending step becomes y_n (its state; the type keeps its own caches
+ * in commit). */
+void ss_onestep_base_swap(ss_onestep_base *b);
 
 /* The ss_stepper_type methods of such a type. */
 int ss_onestep_type_reset(void *state, double t0, const double y0[]);

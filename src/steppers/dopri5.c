@@ -65,11 +65,11 @@
 /* The controller is ss_pi_control (onestep.c), with q = 4. */
 
 typedef struct {
-	ss_onestep_base b;    /* first: sys, cfg, the loop, h, the controller (q = 4) */
-	double *y, *k1;       /* y_n and f(t_n, y_n) */
-	double *ynext, *k7;   /* the pending step: y_{n+1}, f(t_{n+1}, y_{n+1}) */
+	ss_onestep_base b;    /* first: sys, cfg, the loop, y_n, the pending y_{n+1}, h,
+				 the controller (q = 4) */
+	double *k1;           /* f(t_n, y_n) */
+	double *k7;           /* the pending step's f(t_{n+1}, y_{n+1}) */
 	ss_dp5_work w;        /* k2..k6 and the stage argument */
-	double *out, *ev_y;
 	int have_k1;          /* k1 = f(t_n, y_n) is computed */
 } dp5_state;
 
@@ -77,31 +77,6 @@ static int
 dp5_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)
 {
 	return ss_check_adaptive(T->name, cfg, msg, len);
-}
-
-static int take_step(void *ctx, char *reason, size_t len);
-static void commit(void *ctx);
-static int partial(void *ctx, double tau, double *out);
-static void restart(void *ctx);
-static const ss_onestep_ops dp5_ops = {
-	.take_step = take_step, .commit = commit, .partial = partial, .restart = restart,
-};
-
-static void *
-dp5_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
-	  char *msg, size_t len)
-{
-	const size_t n = sys->dim;
-	dp5_state *s = ss_onestep_base_new(T, sys, cfg, sizeof *s, 14 * n, 4, msg, len);
-	if (!s)
-		return NULL;
-	double **v[] = { &s->y, &s->k1, &s->ynext, &s->k7, &s->w.k2, &s->w.k3, &s->w.k4,
-			 &s->w.k5, &s->w.k6, &s->w.tmp, &s->out, &s->ev_y };
-	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
-		*v[i] = s->b.mem + i * n;
-	ss_onestep_init(&s->b.os, &dp5_ops, s, n, cfg, &s->y, &s->ynext, s->out,
-			s->ev_y);
-	return s;
 }
 
 static void
@@ -182,7 +157,7 @@ ss_dp5_error(size_t n, const double *k1, const ss_dp5_work *w, const double *k7,
 static int
 stages(dp5_state *s, double h)
 {
-	int st = ss_dp5_stages(&s->b.sys, s->b.os.t_n, s->y, s->k1, h, &s->w);
+	int st = ss_dp5_stages(&s->b.sys, s->b.os.t_n, s->b.y, s->k1, h, &s->w);
 	if (st == SS_SUCCESS)
 		s->b.rhs_evals += 5;
 	return st;
@@ -191,7 +166,7 @@ stages(dp5_state *s, double h)
 static void
 combine(const dp5_state *s, double h, double *out)
 {
-	ss_dp5_combine(s->b.sys.dim, s->y, s->k1, &s->w, h, out);
+	ss_dp5_combine(s->b.sys.dim, s->b.y, s->k1, &s->w, h, out);
 }
 
 /* The method's step of length tau from (t_n, y_n) into out, for output
@@ -207,39 +182,32 @@ partial(void *ctx, double tau, double *out)
 	return ss_all_finite(out, s->b.sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
 }
 
+/* A trial step of length h into ynext and k7 (ss_onestep_trial_fn). */
+static int
+trial(void *ctx, double h, double *err)
+{
+	dp5_state *s = ctx;
+	int st = stages(s, h);
+	if (st != SS_SUCCESS)
+		return st;
+	combine(s, h, s->b.ynext);
+	if ((st = s->b.sys.rhs(s->b.os.t_n + h, s->b.ynext, s->k7, s->b.sys.params)) != SS_SUCCESS)
+		return st;
+	s->b.rhs_evals++;
+	*err = ss_dp5_error(s->b.sys.dim, s->k1, &s->w, s->k7, s->b.ynext, h, s->b.cfg.rtol,
+			    s->b.cfg.atol);
+	return SS_SUCCESS;
+}
+
 /* Take the next accepted step into ynext, k7 and t_next. */
 static int
 take_step(void *ctx, char *reason, size_t len)
 {
 	dp5_state *s = ctx;
-	const size_t n = s->b.sys.dim;
-	const double rtol = s->b.cfg.rtol, atol = s->b.cfg.atol;
-	int st, nonfinite = 0;
-	if (!s->have_k1) {
-		if ((st = s->b.sys.rhs(s->b.os.t_n, s->y, s->k1, s->b.sys.params)) != SS_SUCCESS)
-			goto rhs_fail;
-		s->b.rhs_evals++;
-		s->have_k1 = 1;
-	}
-	for (int tries = 0;; tries++) {
-		double h;
-		if ((st = ss_onestep_base_trial(&s->b, s->y, tries, nonfinite, NULL, &h, reason,
-						len)) != SS_SUCCESS)
-			return st;
-		if ((st = stages(s, h)) != SS_SUCCESS)
-			goto rhs_fail;
-		double *yn = s->ynext;
-		combine(s, h, yn);
-		if ((st = s->b.sys.rhs(s->b.os.t_n + h, yn, s->k7, s->b.sys.params)) != SS_SUCCESS)
-			goto rhs_fail;
-		s->b.rhs_evals++;
-		double err = ss_dp5_error(n, s->k1, &s->w, s->k7, yn, h, rtol, atol);
-		if (ss_onestep_base_judge(&s->b, h, err, &nonfinite))
-			return SS_SUCCESS;
-	}
-rhs_fail:
-	ss_msg(reason, len, "the right-hand side failed (%s)", ss_status_name(st));
-	return SS_ERHS;
+	int st = ss_onestep_base_f_n(&s->b, s->k1, &s->have_k1);
+	if (st != SS_SUCCESS)
+		return ss_onestep_failed(reason, len, "the right-hand side", st);
+	return ss_onestep_base_steps(&s->b, trial, s, "the right-hand side", NULL, reason, len);
 }
 
 /* Make the pending step the current point: pointer swaps, no copies. */
@@ -247,12 +215,28 @@ static void
 commit(void *ctx)
 {
 	dp5_state *s = ctx;
-	double *p = s->y;
-	s->y = s->ynext;
-	s->ynext = p;
-	p = s->k1;
+	ss_onestep_base_swap(&s->b);
+	double *p = s->k1;
 	s->k1 = s->k7;
 	s->k7 = p;
+}
+
+static const ss_onestep_ops dp5_ops = {
+	.take_step = take_step, .commit = commit, .partial = partial, .restart = restart,
+};
+
+static void *
+dp5_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
+	  char *msg, size_t len)
+{
+	dp5_state *s = ss_onestep_base_new(T, sys, cfg, &dp5_ops, 4, sizeof *s, 8 * sys->dim,
+					   msg, len);
+	if (!s)
+		return NULL;
+	double **v[] = { &s->k1, &s->k7, &s->w.k2, &s->w.k3, &s->w.k4, &s->w.k5, &s->w.k6,
+			 &s->w.tmp };
+	ss_onestep_base_vectors(&s->b, v, sizeof v / sizeof v[0]);
+	return s;
 }
 
 static const ss_stepper_type dopri5_type = {

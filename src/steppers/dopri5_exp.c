@@ -79,8 +79,9 @@
 enum { MODE_DP5 = 0, MODE_EXP = 1 };
 
 typedef struct {
-	ss_onestep_base b;    /* first: sys, cfg, the loop, h, the controller */
-	double *y, *k1, *ynext, *k7, *out, *ev_y;
+	ss_onestep_base b;    /* first: sys, cfg, the loop, y_n, the pending step, h, the
+				 controller */
+	double *k1, *k7;      /* f(t_n, y_n); the pending dopri5 step's f(t_{n+1}, y_{n+1}) */
 	ss_dp5_work w;
 	ss_ex4_work *ex;
 	int have_k1, have_lam;
@@ -92,46 +93,6 @@ static int
 dx_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)
 {
 	return ss_check_adaptive(T->name, cfg, msg, len);
-}
-
-static int take_step(void *ctx, char *reason, size_t len);
-static void commit(void *ctx);
-static int partial(void *ctx, double tau, double *out);
-static void restart(void *ctx);
-static void more_stats(const void *ctx, ss_stepper_stats *st);
-static void release(void *ctx);
-static const ss_onestep_ops dx_ops = {
-	.take_step = take_step, .commit = commit, .partial = partial, .restart = restart,
-	.stats = more_stats, .release = release,
-};
-
-static void *
-dx_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
-	 char *msg, size_t len)
-{
-	const size_t n = sys->dim;
-	if (!sys->jac) {
-		ss_msg(msg, len, "%s: needs the system's Jacobian (its diagonal is the "
-		       "linear part of the exponential steps)", T->name);
-		return NULL;
-	}
-	/* the controller's q: 4 in MODE_DP5, where each reset starts */
-	dx_state *s = ss_onestep_base_new(T, sys, cfg, sizeof *s, 12 * n, 4, msg, len);
-	if (!s)
-		return NULL;
-	s->ex = ss_ex4_work_new(n, 5);
-	if (!s->ex) {
-		ss_msg(msg, len, "%s: out of memory", T->name);
-		ss_onestep_type_free(s);
-		return NULL;
-	}
-	double **v[] = { &s->y, &s->k1, &s->ynext, &s->k7, &s->w.k2, &s->w.k3, &s->w.k4,
-			 &s->w.k5, &s->w.k6, &s->w.tmp, &s->out, &s->ev_y };
-	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
-		*v[i] = s->b.mem + i * n;
-	ss_onestep_init(&s->b.os, &dx_ops, s, n, cfg, &s->y, &s->ynext, s->out,
-			s->ev_y);
-	return s;
 }
 
 static void
@@ -162,12 +123,12 @@ partial(void *ctx, double tau, double *out)
 	dx_state *s = ctx;
 	int st;
 	if (s->pend_mode == MODE_EXP) {
-		st = ss_ex4_halves(s->ex, &s->b.sys, s->b.os.t_n, s->y, s->k1, tau, out);
+		st = ss_ex4_halves(s->ex, &s->b.sys, s->b.os.t_n, s->b.y, s->k1, tau, out);
 	} else {
-		st = ss_dp5_stages(&s->b.sys, s->b.os.t_n, s->y, s->k1, tau, &s->w);
+		st = ss_dp5_stages(&s->b.sys, s->b.os.t_n, s->b.y, s->k1, tau, &s->w);
 		if (st == SS_SUCCESS) {
 			s->b.rhs_evals += 5;
-			ss_dp5_combine(s->b.sys.dim, s->y, s->k1, &s->w, tau, out);
+			ss_dp5_combine(s->b.sys.dim, s->b.y, s->k1, &s->w, tau, out);
 		}
 	}
 	if (st != SS_SUCCESS)
@@ -181,69 +142,60 @@ stiffness(const dx_state *s, double h)
 {
 	double num = 0, den = 0;
 	for (size_t i = 0; i < s->b.sys.dim; i++) {
-		double a = s->k7[i] - s->w.k6[i], b = s->ynext[i] - s->w.tmp[i];
+		double a = s->k7[i] - s->w.k6[i], b = s->b.ynext[i] - s->w.tmp[i];
 		num += a * a;
 		den += b * b;
 	}
 	return den > 0 ? h * sqrt(num / den) : 0.0;
 }
 
+/* A trial step of length h of the current mode's method into ynext
+ * (ss_onestep_trial_fn). */
 static int
-take_step(void *ctx, char *reason, size_t len)
+trial(void *ctx, double h, double *err)
 {
 	dx_state *s = ctx;
 	const size_t n = s->b.sys.dim;
 	const double rtol = s->b.cfg.rtol, atol = s->b.cfg.atol;
-	int st, nonfinite = 0;
-	if (!s->have_k1) {
-		if ((st = s->b.sys.rhs(s->b.os.t_n, s->y, s->k1, s->b.sys.params)) != SS_SUCCESS)
-			goto rhs_fail;
-		s->b.rhs_evals++;
-		s->have_k1 = 1;
-	}
+	double *yn = s->b.ynext;
+	int st;
+	if (s->mode == MODE_EXP)
+		return ss_ex4_trial(s->ex, &s->b.sys, s->b.os.t_n, s->b.y, s->k1, h, EXP_TOL * rtol,
+				    EXP_TOL * atol, yn, err);
+	if ((st = ss_dp5_stages(&s->b.sys, s->b.os.t_n, s->b.y, s->k1, h, &s->w)) != SS_SUCCESS)
+		return st;
+	ss_dp5_combine(n, s->b.y, s->k1, &s->w, h, yn);
+	if ((st = s->b.sys.rhs(s->b.os.t_n + h, yn, s->k7, s->b.sys.params)) != SS_SUCCESS)
+		return st;
+	s->b.rhs_evals += 6;
+	*err = ss_dp5_error(n, s->k1, &s->w, s->k7, yn, h, rtol, atol);
+	return SS_SUCCESS;
+}
+
+static int
+take_step(void *ctx, char *reason, size_t len)
+{
+	dx_state *s = ctx;
+	int st = ss_onestep_base_f_n(&s->b, s->k1, &s->have_k1);
+	if (st != SS_SUCCESS)
+		return ss_onestep_failed(reason, len, "the right-hand side", st);
 	if (s->mode == MODE_EXP) {
 		if (!s->have_lam) {
-			if ((st = ss_ex4_linear_part(s->ex, &s->b.sys, s->b.os.t_n, s->y)) != SS_SUCCESS) {
-				ss_msg(reason, len, "the Jacobian failed (%s)", ss_status_name(st));
-				return SS_ERHS;
-			}
+			if ((st = ss_ex4_linear_part(s->ex, &s->b.sys, s->b.os.t_n, s->b.y)) != SS_SUCCESS)
+				return ss_onestep_failed(reason, len, "the Jacobian", st);
 			s->have_lam = 1;
 		}
 		double h = s->b.cfg.h_max > 0 ? fmin(s->b.h, s->b.cfg.h_max) : s->b.h;
 		if (h * ss_ex4_lambda_max(s->ex) < SW_DOWN)
 			set_mode(s, MODE_DP5);
 	}
-	for (int tries = 0;; tries++) {
-		double h;
-		if ((st = ss_onestep_base_trial(&s->b, s->y, tries, nonfinite, NULL, &h, reason,
-						len)) != SS_SUCCESS)
-			return st;
-		double err;
-		double *yn = s->ynext;
-		if (s->mode == MODE_EXP) {
-			if ((st = ss_ex4_trial(s->ex, &s->b.sys, s->b.os.t_n, s->y, s->k1, h,
-					       EXP_TOL * rtol, EXP_TOL * atol, yn, &err)) != SS_SUCCESS)
-				goto rhs_fail;
-		} else {
-			if ((st = ss_dp5_stages(&s->b.sys, s->b.os.t_n, s->y, s->k1, h, &s->w))
-			    != SS_SUCCESS)
-				goto rhs_fail;
-			ss_dp5_combine(n, s->y, s->k1, &s->w, h, yn);
-			if ((st = s->b.sys.rhs(s->b.os.t_n + h, yn, s->k7, s->b.sys.params)) != SS_SUCCESS)
-				goto rhs_fail;
-			s->b.rhs_evals += 6;
-			err = ss_dp5_error(n, s->k1, &s->w, s->k7, yn, h, rtol, atol);
-		}
-		if (ss_onestep_base_judge(&s->b, h, err, &nonfinite)) {
-			s->pend_mode = s->mode;
-			if (s->mode == MODE_DP5 && stiffness(s, h) > SW_UP)
-				set_mode(s, MODE_EXP);
-			return SS_SUCCESS;
-		}
-	}
-rhs_fail:
-	ss_msg(reason, len, "the right-hand side failed (%s)", ss_status_name(st));
-	return SS_ERHS;
+	st = ss_onestep_base_steps(&s->b, trial, s, "the right-hand side", NULL, reason, len);
+	if (st != SS_SUCCESS)
+		return st;
+	s->pend_mode = s->mode;
+	if (s->mode == MODE_DP5 && stiffness(s, s->b.last_h) > SW_UP)
+		set_mode(s, MODE_EXP);
+	return SS_SUCCESS;
 }
 
 /* Make the pending step the current point: pointer swaps, no copies. */
@@ -251,11 +203,9 @@ static void
 commit(void *ctx)
 {
 	dx_state *s = ctx;
-	double *p = s->y;
-	s->y = s->ynext;
-	s->ynext = p;
+	ss_onestep_base_swap(&s->b);
 	if (s->pend_mode == MODE_DP5) {   /* FSAL: k7 = f(y_{n+1}) */
-		p = s->k1;
+		double *p = s->k1;
 		s->k1 = s->k7;
 		s->k7 = p;
 	} else {
@@ -273,6 +223,33 @@ more_stats(const void *ctx, ss_stepper_stats *st)
 	ss_ex4_counts(s->ex, &rhs, &jac);
 	st->rhs_evals += rhs;
 	st->jac_evals = jac;
+}
+
+static const ss_onestep_ops dx_ops = {
+	.take_step = take_step, .commit = commit, .partial = partial, .restart = restart,
+	.stats = more_stats, .release = release,
+};
+
+static void *
+dx_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
+	 char *msg, size_t len)
+{
+	if (!sys->jac) {
+		ss_msg(msg, len, "%s: needs the system's Jacobian (its diagonal is the "
+		       "linear part of the exponential steps)", T->name);
+		return NULL;
+	}
+	/* the controller's q: 4 in MODE_DP5, where each reset starts */
+	dx_state *s = ss_onestep_base_new(T, sys, cfg, &dx_ops, 4, sizeof *s, 8 * sys->dim, msg,
+					  len);
+	if (!s)
+		return NULL;
+	if (!(s->ex = ss_ex4_work_new(sys->dim, 5)))
+		return ss_onestep_base_oom(s, msg, len);
+	double **v[] = { &s->k1, &s->k7, &s->w.k2, &s->w.k3, &s->w.k4, &s->w.k5, &s->w.k6,
+			 &s->w.tmp };
+	ss_onestep_base_vectors(&s->b, v, sizeof v / sizeof v[0]);
+	return s;
 }
 
 static const ss_stepper_type dopri5_exp_type = {

@@ -520,8 +520,9 @@ ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
 /* ---- the "expo4" stepper type ----------------------------------------- */
 
 typedef struct {
-	ss_onestep_base b;    /* first: sys, cfg, the loop, h, the controller */
-	double *y, *fn, *ynext, *out, *ev_y;
+	ss_onestep_base b;    /* first: sys, cfg, the loop, y_n, the pending step, h, the
+				 controller */
+	double *fn;           /* f(t_n, y_n) */
 	ss_ex4_work *w;
 	int have_fn, have_lam;
 } ex4_state;
@@ -530,45 +531,6 @@ static int
 ex4_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, size_t len)
 {
 	return ss_check_adaptive(T->name, cfg, msg, len);
-}
-
-static int take_step(void *ctx, char *reason, size_t len);
-static void commit(void *ctx);
-static int partial(void *ctx, double tau, double *out);
-static void restart(void *ctx);
-static void more_stats(const void *ctx, ss_stepper_stats *st);
-static void release(void *ctx);
-static const ss_onestep_ops ex4_ops = {
-	.take_step = take_step, .commit = commit, .partial = partial, .restart = restart,
-	.stats = more_stats, .release = release,
-};
-
-/* expo4 or expo5: the type's order is the method's (4 or 5). */
-static void *
-ex4_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
-	  char *msg, size_t len)
-{
-	const size_t n = sys->dim;
-	if (!sys->jac) {
-		ss_msg(msg, len, "%s: needs the system's Jacobian (its diagonal is the "
-		       "method's linear part)", T->name);
-		return NULL;
-	}
-	ex4_state *s = ss_onestep_base_new(T, sys, cfg, sizeof *s, 5 * n, EX4_Q, msg, len);
-	if (!s)
-		return NULL;
-	s->w = ss_ex4_work_new(n, T->order);
-	if (!s->w) {
-		ss_msg(msg, len, "%s: out of memory", T->name);
-		ss_onestep_type_free(s);
-		return NULL;
-	}
-	double **v[] = { &s->y, &s->fn, &s->ynext, &s->out, &s->ev_y };
-	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
-		*v[i] = s->b.mem + i * n;
-	ss_onestep_init(&s->b.os, &ex4_ops, s, n, cfg, &s->y, &s->ynext, s->out,
-			s->ev_y);
-	return s;
 }
 
 static void
@@ -590,54 +552,41 @@ static int
 partial(void *ctx, double tau, double *out)
 {
 	ex4_state *s = ctx;
-	int st = ss_ex4_halves(s->w, &s->b.sys, s->b.os.t_n, s->y, s->fn, tau, out);
+	int st = ss_ex4_halves(s->w, &s->b.sys, s->b.os.t_n, s->b.y, s->fn, tau, out);
 	if (st != SS_SUCCESS)
 		return st;
 	return ss_all_finite(out, s->b.sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
+}
+
+/* A trial step of length h into ynext (ss_onestep_trial_fn). */
+static int
+trial(void *ctx, double h, double *err)
+{
+	ex4_state *s = ctx;
+	return ss_ex4_trial(s->w, &s->b.sys, s->b.os.t_n, s->b.y, s->fn, h, s->b.cfg.rtol,
+			    s->b.cfg.atol, s->b.ynext, err);
 }
 
 static int
 take_step(void *ctx, char *reason, size_t len)
 {
 	ex4_state *s = ctx;
-	int st, nonfinite = 0;
-	if (!s->have_fn) {
-		if ((st = s->b.sys.rhs(s->b.os.t_n, s->y, s->fn, s->b.sys.params)) != SS_SUCCESS)
-			goto rhs_fail;
-		s->b.rhs_evals++;
-		s->have_fn = 1;
-	}
+	int st = ss_onestep_base_f_n(&s->b, s->fn, &s->have_fn);
+	if (st != SS_SUCCESS)
+		return ss_onestep_failed(reason, len, "the right-hand side", st);
 	if (!s->have_lam) {
-		if ((st = ss_ex4_linear_part(s->w, &s->b.sys, s->b.os.t_n, s->y)) != SS_SUCCESS) {
-			ss_msg(reason, len, "the Jacobian failed (%s)", ss_status_name(st));
-			return SS_ERHS;
-		}
+		if ((st = ss_ex4_linear_part(s->w, &s->b.sys, s->b.os.t_n, s->b.y)) != SS_SUCCESS)
+			return ss_onestep_failed(reason, len, "the Jacobian", st);
 		s->have_lam = 1;
 	}
-	for (int tries = 0;; tries++) {
-		double h;
-		if ((st = ss_onestep_base_trial(&s->b, s->y, tries, nonfinite, NULL, &h, reason,
-						len)) != SS_SUCCESS)
-			return st;
-		double err;
-		if ((st = ss_ex4_trial(s->w, &s->b.sys, s->b.os.t_n, s->y, s->fn, h, s->b.cfg.rtol,
-				       s->b.cfg.atol, s->ynext, &err)) != SS_SUCCESS)
-			goto rhs_fail;
-		if (ss_onestep_base_judge(&s->b, h, err, &nonfinite))
-			return SS_SUCCESS;
-	}
-rhs_fail:
-	ss_msg(reason, len, "the right-hand side failed (%s)", ss_status_name(st));
-	return SS_ERHS;
+	return ss_onestep_base_steps(&s->b, trial, s, "the right-hand side", NULL, reason, len);
 }
 
 static void
 commit(void *ctx)
 {
 	ex4_state *s = ctx;
-	double *p = s->y;
-	s->y = s->ynext;
-	s->ynext = p;
+	ss_onestep_base_swap(&s->b);
 	s->have_fn = s->have_lam = 0;
 }
 
@@ -650,6 +599,32 @@ more_stats(const void *ctx, ss_stepper_stats *st)
 	ss_ex4_counts(s->w, &rhs, &jac);
 	st->rhs_evals += rhs;
 	st->jac_evals = jac;
+}
+
+static const ss_onestep_ops ex4_ops = {
+	.take_step = take_step, .commit = commit, .partial = partial, .restart = restart,
+	.stats = more_stats, .release = release,
+};
+
+/* expo4 or expo5: the type's order is the method's (4 or 5). */
+static void *
+ex4_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
+	  char *msg, size_t len)
+{
+	if (!sys->jac) {
+		ss_msg(msg, len, "%s: needs the system's Jacobian (its diagonal is the "
+		       "method's linear part)", T->name);
+		return NULL;
+	}
+	ex4_state *s = ss_onestep_base_new(T, sys, cfg, &ex4_ops, EX4_Q, sizeof *s, sys->dim, msg,
+					   len);
+	if (!s)
+		return NULL;
+	if (!(s->w = ss_ex4_work_new(sys->dim, T->order)))
+		return ss_onestep_base_oom(s, msg, len);
+	double **v[] = { &s->fn };
+	ss_onestep_base_vectors(&s->b, v, 1);
+	return s;
 }
 
 static const ss_stepper_type expo4_type = {

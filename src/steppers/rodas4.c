@@ -77,14 +77,15 @@ static const double R_D[6] = { 0.25, -0.1043, 0.1035, -0.3620000000000023e-01, 0
 /* The controller is ss_pi_control (onestep.c), with q = 3. */
 
 typedef struct {
-	ss_onestep_base b;     /* first: sys, cfg, the loop, h, the controller (q = 3) */
-	double *y, *f0;        /* y_n and f(t_n, y_n) */
+	ss_onestep_base b;     /* first: sys, cfg, the loop, y_n, the pending step, h,
+				  the controller (q = 3) */
+	double *f0;            /* f(t_n, y_n) */
 	double *jac;           /* J at (t_n, y_n), row-major */
 	double *ft;            /* df/dt there */
 	double *lu;            /* LU of W for the step length lu_h */
 	size_t *perm;
 	double lu_h;           /* 0: no valid LU */
-	double *u[6], *tmp, *fs, *ynext, *out, *ev_y, *err;
+	double *u[6], *tmp, *fs, *err;
 	int have_f0, have_jac;
 	long jac_evals, lin_setups;
 } ros_state;
@@ -95,47 +96,6 @@ ros_check(const ss_stepper_type *T, const ss_stepper_config *cfg, char *msg, siz
 	if (ss_check_adaptive(T->name, cfg, msg, len) != SS_SUCCESS)
 		return SS_EINVAL;
 	return ss_check_jac(T->name, cfg, msg, len);
-}
-
-static int take_step(void *ctx, char *reason, size_t len);
-static void commit(void *ctx);
-static int partial(void *ctx, double tau, double *out);
-static void restart(void *ctx);
-static void more_stats(const void *ctx, ss_stepper_stats *st);
-static void release(void *ctx);
-static const ss_onestep_ops ros_ops = {
-	.take_step = take_step, .commit = commit, .partial = partial, .restart = restart,
-	.stats = more_stats, .release = release,
-};
-
-static void *
-ros_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
-	  char *msg, size_t len)
-{
-	const size_t n = sys->dim;
-	ros_state *s = ss_onestep_base_new(T, sys, cfg, sizeof *s, 15 * n + 2 * n * n, 3, msg,
-					   len);
-	if (!s)
-		return NULL;
-	s->perm = calloc(n, sizeof(size_t));
-	if (!s->perm) {
-		ss_msg(msg, len, "%s: out of memory", T->name);
-		ss_onestep_type_free(s);
-		return NULL;
-	}
-	if (!sys->jac)
-		s->b.cfg.jac = SS_JAC_FD;
-	s->jac = s->b.mem;
-	s->lu = s->b.mem + n * n;
-	double *v = s->b.mem + 2 * n * n;
-	double **vec[] = { &s->y, &s->f0, &s->u[0], &s->u[1], &s->u[2], &s->u[3], &s->u[4],
-			   &s->u[5], &s->tmp, &s->fs, &s->ynext, &s->out, &s->ev_y, &s->err,
-			   &s->ft };
-	for (size_t i = 0; i < sizeof vec / sizeof vec[0]; i++)
-		*vec[i] = v + i * n;
-	ss_onestep_init(&s->b.os, &ros_ops, s, n, cfg, &s->y, &s->ynext, s->out,
-			s->ev_y);
-	return s;
 }
 
 static void
@@ -158,34 +118,30 @@ static int
 point_setup(ros_state *s)
 {
 	const size_t n = s->b.sys.dim;
-	int st;
-	if (!s->have_f0) {
-		if ((st = s->b.sys.rhs(s->b.os.t_n, s->y, s->f0, s->b.sys.params)) != SS_SUCCESS)
-			return st;
-		s->b.rhs_evals++;
-		s->have_f0 = 1;
-	}
+	int st = ss_onestep_base_f_n(&s->b, s->f0, &s->have_f0);
+	if (st != SS_SUCCESS)
+		return st;
 	if (s->have_jac)
 		return SS_SUCCESS;
 	memset(s->ft, 0, n * sizeof(double));
 	if (s->b.cfg.jac == SS_JAC_ANALYTIC) {
-		if ((st = s->b.sys.jac(s->b.os.t_n, s->y, s->jac, s->ft, s->b.sys.params)) != SS_SUCCESS)
+		if ((st = s->b.sys.jac(s->b.os.t_n, s->b.y, s->jac, s->ft, s->b.sys.params)) != SS_SUCCESS)
 			return st;
 	} else {
 		/* f_t: a forward difference in t (exactly 0 when f ignores t). */
 		double dt = sqrt(DBL_EPSILON) * fmax(fabs(s->b.os.t_n), 1.0);
 		double t1 = s->b.os.t_n + dt;
 		dt = t1 - s->b.os.t_n;
-		if ((st = s->b.sys.rhs(t1, s->y, s->fs, s->b.sys.params)) != SS_SUCCESS)
+		if ((st = s->b.sys.rhs(t1, s->b.y, s->fs, s->b.sys.params)) != SS_SUCCESS)
 			return st;
 		for (size_t i = 0; i < n; i++)
 			s->ft[i] = (s->fs[i] - s->f0[i]) / dt;
 		s->b.rhs_evals++;
 		/* Forward differences, column j: (f(y + d e_j) - f(y)) / d. */
 		for (size_t j = 0; j < n; j++) {
-			double yj = s->y[j];
+			double yj = s->b.y[j];
 			double d = sqrt(DBL_EPSILON) * fmax(fabs(yj), s->b.cfg.atol / s->b.cfg.rtol);
-			memcpy(s->tmp, s->y, n * sizeof(double));
+			memcpy(s->tmp, s->b.y, n * sizeof(double));
 			s->tmp[j] = yj + d;
 			d = s->tmp[j] - yj;   /* the representable increment */
 			if ((st = s->b.sys.rhs(s->b.os.t_n, s->tmp, s->fs, s->b.sys.params)) != SS_SUCCESS)
@@ -287,7 +243,7 @@ ros_step(ros_state *s, double h, double *out)
 	solve(s, u[0]);
 	for (int i = 1; i < 6; i++) {
 		for (size_t k = 0; k < n; k++) {
-			double v = s->y[k];
+			double v = s->b.y[k];
 			for (int j = 0; j < i; j++)
 				v += R_A[i][j] * u[j][k];
 			tmp[k] = v;
@@ -321,50 +277,49 @@ partial(void *ctx, double tau, double *out)
 	return ss_all_finite(out, s->b.sys.dim) ? SS_SUCCESS : SS_ENONFINITE;
 }
 
+/* A trial step of length h into ynext (ss_onestep_trial_fn); a singular
+ * W counts as a non-finite trial (err = INFINITY: retried with h / 5). */
 static int
-take_step(void *ctx, char *reason, size_t len)
+trial(void *ctx, double h, double *err)
 {
 	ros_state *s = ctx;
 	const size_t n = s->b.sys.dim;
 	const double rtol = s->b.cfg.rtol, atol = s->b.cfg.atol;
-	int st, nonfinite = 0;
-	if ((st = point_setup(s)) != SS_SUCCESS)
-		goto rhs_fail;
-	for (int tries = 0;; tries++) {
-		double h;
-		if ((st = ss_onestep_base_trial(&s->b, s->y, tries, nonfinite,
-						"unstable, NaN or inf from the right-hand side, or "
-						"a singular iteration matrix", &h, reason,
-						len)) != SS_SUCCESS)
-			return st;
-		st = ros_step(s, h, s->ynext);
-		if (st != SS_SUCCESS && st != SS_ESOLVER)
-			goto rhs_fail;
-		double err = 0, fin = 0;
-		if (st == SS_SUCCESS)
-			for (size_t i = 0; i < n; i++) {
-				double r = fabs(s->err[i]) / (atol + rtol * fabs(s->ynext[i]));
-				if (!(r <= err))
-					err = r;
-				fin += 0.0 * s->ynext[i];
-			}
-		/* A singular W counts as a non-finite trial: retried with h / 5. */
-		if (ss_onestep_base_judge(&s->b, h, st != SS_SUCCESS || fin != 0 ? INFINITY : err,
-					  &nonfinite))
-			return SS_SUCCESS;
+	int st = ros_step(s, h, s->b.ynext);
+	if (st == SS_ESOLVER) {
+		*err = INFINITY;
+		return SS_SUCCESS;
 	}
-rhs_fail:
-	ss_msg(reason, len, "the right-hand side or Jacobian failed (%s)", ss_status_name(st));
-	return SS_ERHS;
+	if (st != SS_SUCCESS)
+		return st;
+	double e = 0, fin = 0;
+	for (size_t i = 0; i < n; i++) {
+		double r = fabs(s->err[i]) / (atol + rtol * fabs(s->b.ynext[i]));
+		if (!(r <= e))
+			e = r;
+		fin += 0.0 * s->b.ynext[i];
+	}
+	*err = fin != 0 ? INFINITY : e;
+	return SS_SUCCESS;
+}
+
+static int
+take_step(void *ctx, char *reason, size_t len)
+{
+	ros_state *s = ctx;
+	int st = point_setup(s);
+	if (st != SS_SUCCESS)
+		return ss_onestep_failed(reason, len, "the right-hand side or Jacobian", st);
+	return ss_onestep_base_steps(&s->b, trial, s, "the right-hand side or Jacobian",
+				     "unstable, NaN or inf from the right-hand side, or a singular "
+				     "iteration matrix", reason, len);
 }
 
 static void
 commit(void *ctx)
 {
 	ros_state *s = ctx;
-	double *p = s->y;
-	s->y = s->ynext;
-	s->ynext = p;
+	ss_onestep_base_swap(&s->b);
 	s->have_f0 = s->have_jac = 0;
 	s->lu_h = 0;
 }
@@ -375,6 +330,31 @@ more_stats(const void *ctx, ss_stepper_stats *st)
 	const ros_state *s = ctx;
 	st->jac_evals = s->jac_evals;
 	st->lin_setups = s->lin_setups;
+}
+
+static const ss_onestep_ops ros_ops = {
+	.take_step = take_step, .commit = commit, .partial = partial, .restart = restart,
+	.stats = more_stats, .release = release,
+};
+
+static void *
+ros_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_config *cfg,
+	  char *msg, size_t len)
+{
+	const size_t n = sys->dim;
+	ros_state *s = ss_onestep_base_new(T, sys, cfg, &ros_ops, 3, sizeof *s, 11 * n + 2 * n * n,
+					   msg, len);
+	if (!s)
+		return NULL;
+	if (!(s->perm = calloc(n, sizeof(size_t))))
+		return ss_onestep_base_oom(s, msg, len);
+	if (!sys->jac)
+		s->b.cfg.jac = SS_JAC_FD;
+	double **v[] = { &s->f0, &s->u[0], &s->u[1], &s->u[2], &s->u[3], &s->u[4], &s->u[5],
+			 &s->tmp, &s->fs, &s->err, &s->ft };
+	s->jac = ss_onestep_base_vectors(&s->b, v, sizeof v / sizeof v[0]);
+	s->lu = s->jac + n * n;
+	return s;
 }
 
 static const ss_stepper_type rodas4_type = {
