@@ -487,6 +487,49 @@ lyap_paper_method(lyap_job *job, const lyap_given *given)
 	return 0;
 }
 
+void
+lyap_job_defaults(lyap_job *job, lyap_given *given, common_settings *cs)
+{
+	common_defaults(cs);
+	memset(job, 0, sizeof *job);
+	memset(given, 0, sizeof *given);
+	ss_lyap_spec_default(&job->spec, SS_MODEL_DIM);
+	lyap_attractor_defaults(job);
+	lyap_default_method(job, &cs->cfg);
+}
+
+int
+lyap_option(int c, const char *arg, common_settings *cs, lyap_job *job, lyap_given *given,
+	    long *kexp, long *blocks)
+{
+	given->method |= c == O_METHOD;
+	given->attractor |= c == O_ATTRACTOR;
+	given->dt_ortho |= c == O_DTORTHO;
+	given->last |= c == O_LAST;
+	given->t_total |= c == O_TTOTAL;
+	given->t_transient |= c == O_TTRANS;
+	if (c == O_METHOD)
+		return lyap_method_parse(arg, &job->method) ? -1 : 1;
+	int r = common_option(c, arg, cs);
+	if (!r)
+		r = lyap_spectrum_option(c, arg, job, kexp, blocks);
+	if (!r)
+		r = lyap_attractor_option(c, arg, job);
+	return r;
+}
+
+int
+lyap_options_done(common_settings *cs, lyap_job *job, const lyap_given *given, long kexp)
+{
+	if (common_validate(cs))
+		return -1;
+	if (cs->paper_method && lyap_paper_method(job, given))
+		return -1;
+	if (!given->last && kexp != SS_MODEL_DIM)   /* the default trace needs all 8 */
+		job->spec.last_from_trace = 0;
+	return 0;
+}
+
 int
 lyap_attractor_option(int c, const char *arg, lyap_job *job)
 {
@@ -726,34 +769,16 @@ int
 cmd_lyapunov(int argc, char **argv, const char *command_line)
 {
 	common_settings cs;
-	common_defaults(&cs);
 	lyap_job job;
-	memset(&job, 0, sizeof job);
-	ss_lyap_spec_default(&job.spec, SS_MODEL_DIM);   /* T = 1e5 after 1e4, the paper's */
-	lyap_attractor_defaults(&job);
-	lyap_default_method(&job, &cs.cfg);
-	lyap_given given = { 0 };
+	lyap_given given;
+	lyap_job_defaults(&job, &given, &cs);   /* T = 1e5 after 1e4, the paper's */
 	const char *out = NULL;
 	int quiet = 0, c, bad = 0;
 	long kexp = SS_MODEL_DIM, blocks = 0, running = 1000;   /* blocks 0: the default */
 	opts_set_command("lyapunov");
 	optind = 1;
 	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
-		given.method |= c == O_METHOD;
-		given.attractor |= c == O_ATTRACTOR;
-		given.dt_ortho |= c == O_DTORTHO;
-		given.last |= c == O_LAST;
-		given.t_total |= c == O_TTOTAL;
-		given.t_transient |= c == O_TTRANS;
-		if (c == O_METHOD) {
-			bad = lyap_method_parse(optarg, &job.method);
-			continue;
-		}
-		int r = common_option(c, optarg, &cs);
-		if (!r)
-			r = lyap_spectrum_option(c, optarg, &job, &kexp, &blocks);
-		if (!r)
-			r = lyap_attractor_option(c, optarg, &job);
+		int r = lyap_option(c, optarg, &cs, &job, &given, &kexp, &blocks);
 		if (r) {
 			bad = r < 0;
 			continue;
@@ -771,14 +796,8 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		default: bad = 1; break;
 		}
 	}
-	if (opts_end(bad, argc, argv))
+	if (opts_end(bad, argc, argv) || lyap_options_done(&cs, &job, &given, kexp))
 		return EXIT_USAGE;
-	if (common_validate(&cs))
-		return EXIT_USAGE;
-	if (cs.paper_method && lyap_paper_method(&job, &given))
-		return EXIT_USAGE;
-	if (!given.last && kexp != SS_MODEL_DIM)   /* the default trace needs all 8 */
-		job.spec.last_from_trace = 0;
 	job.params = cs.params;
 	job.cfg = cs.cfg;
 	memcpy(job.y0, cs.y0, sizeof job.y0);

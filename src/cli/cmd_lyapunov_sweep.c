@@ -547,16 +547,13 @@ static int
 lyapunov_sweep(int argc, char **argv, const char *command_line)
 {
 	common_settings cs;
-	common_defaults(&cs);
 	map_spec m;
 	memset(&m, 0, sizeof m);
 	lyap_job *job = &m.job;
-	ss_lyap_spec_default(&job->spec, SS_MODEL_DIM);
-	lyap_attractor_defaults(job);
-	lyap_default_method(job, &cs.cfg);   /* as `lyapunov`'s; a map's shorter window: */
+	lyap_given given;
+	lyap_job_defaults(job, &given, &cs);   /* as `lyapunov`'s; a map's shorter window: */
 	job->spec.t_transient = 5e3;
 	job->spec.t_total = 5e3;
-	lyap_given given = { 0 };
 	const char *out = NULL;
 	int quiet = 0, c, bad = 0, resume = 0;
 	long kexp = SS_MODEL_DIM, blocks = 0, threads = ss_pool_default_threads();
@@ -566,21 +563,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	opts_set_command("lyapunov-sweep");
 	optind = 1;
 	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
-		given.method |= c == O_METHOD;
-		given.attractor |= c == O_ATTRACTOR;
-		given.dt_ortho |= c == O_DTORTHO;
-		given.last |= c == O_LAST;
-		given.t_total |= c == O_TTOTAL;
-		given.t_transient |= c == O_TTRANS;
-		if (c == O_METHOD) {
-			bad = lyap_method_parse(optarg, &job->method);
-			continue;
-		}
-		int r = common_option(c, optarg, &cs);
-		if (!r)
-			r = lyap_spectrum_option(c, optarg, job, &kexp, &blocks);
-		if (!r)
-			r = lyap_attractor_option(c, optarg, job);
+		int r = lyap_option(c, optarg, &cs, job, &given, &kexp, &blocks);
 		if (!r)
 			r = sweep_axis_option(&ax[0], O_AXIS1, c, optarg);
 		if (!r)
@@ -603,14 +586,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		default: bad = 1; break;
 		}
 	}
-	if (opts_end(bad, argc, argv))
+	if (opts_end(bad, argc, argv) || lyap_options_done(&cs, job, &given, kexp))
 		return EXIT_USAGE;
-	if (common_validate(&cs))
-		return EXIT_USAGE;
-	if (cs.paper_method && lyap_paper_method(job, &given))
-		return EXIT_USAGE;
-	if (!given.last && kexp != SS_MODEL_DIM)   /* the default trace needs all 8 */
-		job->spec.last_from_trace = 0;
 	m.two = ax[1].have_param;
 	if (!m.two && (ax[1].range_opt || ax[1].values_arg)) {
 		opts_error("--from2/--to2/--n2/--values2: they belong to --param2, which is not "

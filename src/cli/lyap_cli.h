@@ -6,6 +6,7 @@
 
 #include <stdio.h>
 #include "stickslip/stickslip.h"
+#include "common.h"
 
 struct ss_h5out;
 
@@ -108,6 +109,22 @@ typedef struct {
  * --attractor: an error (h = 0.001 unless --h: common_validate, which
  * must have run).  0, or -1 after a message. */
 int lyap_paper_method(lyap_job *job, const lyap_given *given);
+
+/* The start of `lyapunov`'s and `lyapunov-sweep`'s parsing: job zeroed
+ * with the paper's spectrum spec (T = 1e5 after 1e4, the command then sets
+ * its own window), the attractor options' defaults and the default method
+ * (lyap_default_method), nothing given. */
+void lyap_job_defaults(lyap_job *job, lyap_given *given, common_settings *cs);
+/* One option of the two commands: the model and integrator options
+ * (common_option), --method, the spectrum's and the attractor's, noting in
+ * *given those --paper-method touches.  1 handled, 0 not one of them, -1
+ * bad (after a message). */
+int lyap_option(int c, const char *arg, common_settings *cs, lyap_job *job, lyap_given *given,
+		long *kexp, long *blocks);
+/* After the last option: common_validate, --paper-method, and --last's
+ * default for fewer than 8 exponents (qr: the trace needs all 8).  0, or
+ * -1 after a message. */
+int lyap_options_done(common_settings *cs, lyap_job *job, const lyap_given *given, long kexp);
 
 /* Their defaults into job: off, 1e-11, 400, 5000. */
 void lyap_attractor_defaults(lyap_job *job);
