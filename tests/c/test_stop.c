@@ -443,29 +443,22 @@ test_orbit(void)
 	      ss_status_name(st), c.calls, r ? r->t_end : -1, msg);
 	ss_orbit_result_free(r);
 
-	/* the search stepper's stop */
-	orbit_setup(&sp, &sc, &oc);
-	counter s = { 0, 4 };
-	sc.stop = stop_hook;
-	sc.stop_data = &s;
-	r = NULL;
-	st = ss_orbit_spectrum(&sys, NULL, ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp, 3.0, 0,
-			       y0, &r, msg, sizeof msg);
-	CHECK(st == SS_STOPPED && s.calls == 4, "orbit: stepper stop: status %s after %d calls "
-	      "(%s)", ss_status_name(st), s.calls, msg);
-	ss_orbit_result_free(r);
-
-	/* the maps' stepper's stop, inside a Newton step of the search */
-	orbit_setup(&sp, &sc, &oc);
-	counter m = { 0, 1 };
-	oc.stop = stop_hook;
-	oc.stop_data = &m;
-	r = NULL;
-	st = ss_orbit_spectrum(&sys, NULL, ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp, 3.0, 0,
-			       y0, &r, msg, sizeof msg);
-	CHECK(st == SS_STOPPED && m.calls == 1, "orbit: the maps' stepper stop: status %s after "
-	      "%d calls (%s)", ss_status_name(st), m.calls, msg);
-	ss_orbit_result_free(r);
+	/* a stepper's stop: the search's (at its 4th poll), and the maps' (at
+	 * its 1st: inside a Newton step of the search) */
+	for (int maps = 0; maps <= 1; maps++) {
+		orbit_setup(&sp, &sc, &oc);
+		counter k = { 0, maps ? 1 : 4 };
+		ss_stepper_config *which = maps ? &oc : &sc;
+		which->stop = stop_hook;
+		which->stop_data = &k;
+		r = NULL;
+		st = ss_orbit_spectrum(&sys, NULL, ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp,
+				       3.0, 0, y0, &r, msg, sizeof msg);
+		CHECK(st == SS_STOPPED && k.calls == k.stop_at, "orbit: the %s stepper's stop: "
+		      "status %s after %d calls (%s)", maps ? "maps'" : "search's",
+		      ss_status_name(st), k.calls, msg);
+		ss_orbit_result_free(r);
+	}
 
 	/* ss_orbit_find with the caller's steppers: they search again */
 	orbit_setup(&sp, &sc, &oc);
