@@ -1,0 +1,20 @@
+# The analyses (src/analyses): the sweep hand-out against one section at a
+# time; Lyapunov spectra, their statistics and the sum rule on known answers
+# (linear systems, Lorenz, fixed points of the model); periodic orbits and
+# fixed points found directly; every hook's stop (SS_STOPPED).  Together a
+# few seconds (and within the CI budget under ASan + UBSan, ~3x slower).
+analysis_tests = {
+  'test_sweep': 60,            # ss_sweep_run against one section at a time
+  'test_stop': 60,             # every hook's stop: SS_STOPPED, nothing leaked, objects reusable
+  'test_lyap_linear': 120,
+  'test_lyap_lorenz': 120,
+  'test_lyap_sumrule': 120,
+  'test_lyap_fixedpoint': 120,
+  'test_lyap_methods': 120,
+  'test_orbit': 120,
+  'test_lyap_stats': 120,      # running estimates, batch means and error bars, row by row
+}
+foreach name, timeout : analysis_tests
+  test(name, executable(name, name + '.c', dependencies: [stickslip_dep, libm]),
+    suite: 'analyses', timeout: timeout)
+endforeach
