@@ -20,7 +20,7 @@
  *
  * (2) Work at equal error.  V0 = 0.015, tau = 200, zero initial conditions.
  *     Error: max-norm of the state at tau = 200 against RK4 with h = 4e-5
- *     (its error is ~2e-12, see tests/c/test_agreement.c, far below every
+ *     (its error is ~2e-12, see tests/steppers/test_agreement.c, far below every
  *     error in the table).  RK4 at h = 0.004, 0.002, 0.001, 0.0005; CVODE
  *     (BDF, analytic Jacobian, first step 1e-3 as the library's default)
  *     at rtol = 1e-6 .. 1e-12 with atol = 1e-5

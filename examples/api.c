@@ -1,6 +1,6 @@
 /* api.c -- the C API example of the README, compiled and run as a test so
  * that the README cannot drift from the library: once in the build tree
- * (tests/meson.build, 'example_api') and once as an outside program would
+ * (tests/api/meson.build, 'example_api') and once as an outside program would
  * be, against an installed copy through pkg-config alone
  * (tests/install/test_install.sh):
  *   cc api.c $(pkg-config --cflags --libs stickslip)
@@ -14,7 +14,11 @@
  * contact closed (N > 0); and that this state is the fixed point of steady
  * sliding, which ss_fixed_point_solve finds from it: within 0.1 V0 in every
  * component (the same decay bound: what is left of the motion is ~1e-3 of
- * its O(V0) start).  The failure paths print the library's message. */
+ * its O(V0) start).  The failure paths print the library's message.
+ * Catches: a README example that no longer compiles, links or runs as
+ * printed against the library (a renamed function, a changed signature or
+ * default), a model or default integrator that no longer settles at V0 =
+ * 0.05 as Fig. 4 does, and a fixed point that is not the settled state. */
 #include <math.h>
 #include <stdio.h>
 #include <stickslip/stickslip.h>

@@ -154,7 +154,7 @@ MUTANTS = [
                  "still closes the bracket to its 4 ulps within the 100 iterations, so event "
                  "times move only inside the locator's stated accuracy"),
     # --- sections (src/analyses/section.c)
-    M("SE1", "src/analyses/section.c", "if (r.found++ >= sp->skip)", "if (r.found++ > sp->skip)",
+    M("SE1", "src/analyses/section.c", "if (r.found++ >= sp->skip && sink(", "if (r.found++ > sp->skip && sink(",
       "section skips one crossing too many", "section"),
     M("SE2", "src/analyses/section.c", "\tif (st == SS_SUCCESS && r.kept < sp->keep)\n\t\tst = SS_SECTION_SHORT;",
       "\tif (st == SS_SUCCESS && r.kept < 0)\n\t\tst = SS_SECTION_SHORT;",
@@ -213,7 +213,8 @@ MUTANTS = [
       "dopri5: stage 6 uses k4 for k5", "dopri5"),
     M("DP5", "src/steppers/dopri5.c", "\t\t\t\t+ ss_dp5_e[5] * k6[i] + ss_dp5_e[6] * k7[i]);",
       "\t\t\t\t+ ss_dp5_e[5] * k6[i]);", "dopri5: error estimate without its k7 term", "dopri5"),
-    M("DP6", "src/steppers/dopri5.c", "\tp = s->k1;\n\ts->k1 = s->k7;\n\ts->k7 = p;", "\tp = s->k1;\n\ts->k7 = p;",
+    M("DP6", "src/steppers/dopri5.c", "\tdouble *p = s->k1;\n\ts->k1 = s->k7;\n\ts->k7 = p;",
+      "\tdouble *p = s->k1;\n\ts->k7 = p;",
       "dopri5: FSAL broken, k1 of the next step stale", "dopri5"),
     # --- orbits and fixed points (src/analyses/orbit_*.c, src/analyses/fixedpoint.c)
     M("OB1", "src/analyses/orbit_floquet.c", "\t\t\tr->exponents[i] = log(m[i].mod) / T;", "\t\t\tr->exponents[i] = log(m[i].mod);",
@@ -251,8 +252,8 @@ MUTANTS = [
       equivalent="a throughput throttle only: the values handed out, their records and "
                  "the order they are stored in (by index) do not change"),
     # --- the journal (src/io/journal.c)
-    M("JO1", "src/io/journal.c", "if (sum != fnv1a(rec, rec_bytes - sizeof sum)",
-      "if (sum != fnv1a(rec, rec_bytes - 2 * sizeof sum)",
+    M("JO1", "src/io/journal.c", "if (sum != ss_fnv1a(rec, rec_bytes - sizeof sum)",
+      "if (sum != ss_fnv1a(rec, rec_bytes - 2 * sizeof sum)",
       "journal reader checks 8 bytes too few: --resume redoes every finished value (issue 13)",
       "journal"),
     M("JO2", "src/analyses/sweep.c", "\tr->t = b + R_T;", "\tr->t = b + R_YEND;",

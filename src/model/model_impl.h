@@ -14,7 +14,7 @@
  *   |x| < 0.55:       libm's tanh (where 1 - e below would cancel);
  *   0.55 <= |x| < 20: (1 - e)/(1 + e), e = exp(-2|x|) <= 0.333: the
  *                     roundings of exp, 1 - e, 1 + e and the quotient give
- *                     <= 2.5 ulps of the exact value (tests/c/test_jacobian.c
+ *                     <= 2.5 ulps of the exact value (tests/model/test_jacobian.c
  *                     derives it and measures 1.50 against tanhl; 2 ulps
  *                     from glibc's tanh);
  *   |x| >= 20:        +-1, which tanh(x) rounds to exactly (1 - tanh(20) =

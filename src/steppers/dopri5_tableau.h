@@ -8,7 +8,7 @@
  *   bhat (order 4) only estimates the error, e = b - bhat.
  *
  * Internal (src/): dopri5.c computes with these constants, and
- * tests/c/test_dopri5.c evaluates the order conditions from the very same
+ * tests/steppers/test_dopri5.c evaluates the order conditions from the very same
  * arrays, so a wrong digit here fails that test.
  */
 #ifndef SS_DOPRI5_TABLEAU_H

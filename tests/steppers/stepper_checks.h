@@ -1,13 +1,13 @@
-/* systems.h -- the test systems, run and check helpers the stepper tests share.
+/* stepper_checks.h -- the run and check helpers the stepper tests share.
  *
- * test_stepper.c, test_arkode.c, test_dopri5.c and test_rodas4.c put their
- * steppers through the same problems: the linear system with a known answer,
- * the failure contract's system, the model's V1 crossings.  One copy here, so
- * that the problem a test's opening comment derives its tolerances from is
- * the same in every file.  The tolerances stay with the tests.
+ * test_stepper.c, test_arkode.c, test_dopri5.c, test_rodas4.c, test_expo4.c,
+ * test_conformance.c and test_h_limit.c put their steppers through the same
+ * problems (the systems of ../common/systems.h and the model's V1
+ * crossings) with the same checks: one copy here.  The tolerances stay with
+ * the tests.
  */
-#ifndef SS_TEST_SYSTEMS_H
-#define SS_TEST_SYSTEMS_H
+#ifndef SS_TEST_STEPPER_CHECKS_H
+#define SS_TEST_STEPPER_CHECKS_H
 
 #include <math.h>
 #include <stdio.h>
@@ -16,81 +16,55 @@
 #include "stickslip/stickslip.h"
 
 #include "../common/check.h"
-#include "../common/linear_sys.h"
+#include "../common/systems.h"
 
-/* ---- the linear system ----------------------------------------------- */
+/* ---- the model -------------------------------------------------------- */
 
-/* y' = A y, dim 3, A = [[-a, b, 0], [-b, -a, 0], [0, 0, -c]]: w = y1 + i y2
- * obeys w' = (-a - i b) w and y3' = -c y3, so y(T) = exp(AT) y0 is known.
- * Autonomous: lin_jac zeroes dfdt when asked for it. */
-typedef struct { double a, b, c; } lin_params;
+/* CVODE's error estimate from tolerance proportionality (derived in
+ * test_agreement.c): if the global error falls by at least a factor q when
+ * rtol and atol fall by 10, then err(r) <= |y(r) - y(r/10)| q/(q - 1).
+ * q = 1.5 is below every per-decade factor measured on the sliding model
+ * (V0 = 0.015 and 0.002, tau = 200, atol = 1e-5 rtol, rtol 1e-6 .. 1e-14:
+ * 16 factors from 1.77 to 55); q/(q - 1) = 3. */
+#define CVODE_Q 1.5
+#define CVODE_EST_FACTOR (CVODE_Q / (CVODE_Q - 1))
 
-/* That A as the general linear system (../common/linear_sys.h). */
-static inline linear_sys
-lin_as_linear(const lin_params *p, double A[9])
-{
-	const double a[9] = { -p->a, p->b, 0, -p->b, -p->a, 0, 0, 0, -p->c };
-	memcpy(A, a, sizeof a);
-	linear_sys L = { 3, A, NULL };
-	return L;
-}
-
+/* The sliding model at belt velocity v0 from zero initial conditions (the
+ * paper's Section 4 set-up) integrated to t_end in one advance; y[8] out.
+ * Returns the stepper status; on failure prints ss_stepper_error().  h is
+ * rk4's step and cvode's first step, rtol and atol are cvode's. */
 static inline int
-lin_rhs(double t, const double y[], double f[], void *data)
+run_model(const ss_stepper_type *type, double v0, double t_end, double h, double rtol,
+	  double atol, double y[SS_MODEL_DIM], ss_stepper_stats *stats)
 {
-	double A[9];
-	linear_sys L = lin_as_linear(data, A);
-	return linear_rhs(t, y, f, &L);
-}
-
-static inline int
-lin_jac(double t, const double y[], double *J, double dfdt[], void *data)
-{
-	double A[9];
-	linear_sys L = lin_as_linear(data, A);
-	return linear_jac(t, y, J, dfdt, &L);
-}
-
-/* ---- the failure contract's system ------------------------------------ */
-
-/* y1' = -y1, y2' = -y2/2, J = diag(-1, -1/2), failing for t > t_fail as mode
- * says: FAIL_NAN, f gives NaN; FAIL_STATUS, f returns SS_ERHS; FAIL_JAC, the
- * Jacobian returns SS_ERHS.  While armed is nonzero f returns SS_ERHS at any
- * t (test_rodas4.c's FAIL_PARTIAL sets it).  Autonomous: dfdt zeroed. */
-enum { FAIL_NAN, FAIL_STATUS, FAIL_JAC, FAIL_PARTIAL };
-typedef struct { double t_fail; int mode, armed; } fail_params;
-
-static inline int
-fail_rhs(double t, const double y[], double f[], void *data)
-{
-	const fail_params *p = data;
-	if (p->armed)
-		return SS_ERHS;
-	if (t > p->t_fail && (p->mode == FAIL_NAN || p->mode == FAIL_STATUS)) {
-		if (p->mode == FAIL_STATUS)
-			return SS_ERHS;
-		f[0] = f[1] = NAN;
-		return SS_SUCCESS;
+	char msg[256] = "";
+	ss_params p;
+	ss_params_default(&p);
+	p.v0 = v0;
+	ss_system sys = ss_model_system(&p);
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
+	cfg.h = h;
+	cfg.rtol = rtol;
+	cfg.atol = atol;
+	if (stats)
+		memset(stats, 0, sizeof *stats);
+	ss_stepper *s = ss_stepper_alloc(type, &sys, &cfg, msg, sizeof msg);
+	if (!s) {
+		fprintf(stderr, "run_model: %s\n", msg);
+		return SS_EINVAL;
 	}
-	f[0] = -y[0];
-	f[1] = -0.5 * y[1];
-	return SS_SUCCESS;
-}
-
-static inline int
-fail_jac(double t, const double y[], double *J, double dfdt[], void *data)
-{
-	const fail_params *p = data;
-	(void)y;
-	if (t > p->t_fail && p->mode == FAIL_JAC)
-		return SS_ERHS;
-	J[0] = -1;
-	J[1] = 0;
-	J[2] = 0;
-	J[3] = -0.5;
-	if (dfdt)
-		dfdt[0] = dfdt[1] = 0;
-	return SS_SUCCESS;
+	double t = 0;
+	for (int i = 0; i < SS_MODEL_DIM; i++)
+		y[i] = 0;
+	int st = ss_stepper_reset(s, 0.0, y);
+	if (st == SS_SUCCESS)
+		st = ss_stepper_advance(s, t_end, &t, y);
+	if (st != SS_SUCCESS)
+		fprintf(stderr, "run_model: %s\n", ss_stepper_error(s));
+	if (stats)
+		ss_stepper_get_stats(s, stats);
+	ss_stepper_free(s);
+	return st;
 }
 
 /* ---- running a stepper ------------------------------------------------ */

@@ -190,7 +190,7 @@ ark_reset(void *vs, double t0, const double y0[])
 			return SS_ESOLVER;
 		/* ARKODE's defaults (trivial predictor, Newton matrix kept up to 20
 		 * steps) let the modified Newton iteration stop short: on the
-		 * linear oscillator of tests/c/test_arkode.c at rtol 1e-8 the error
+		 * linear oscillator of tests/steppers/test_arkode.c at rtol 1e-8 the error
 		 * was 1.3e-4, 1e4 times the tolerance, and the V0 = 0.015 section
 		 * drifted by 1e-4 (bench_work_precision).  The maximum-order
 		 * predictor and a fresh matrix each step (the Jacobian jumps at
