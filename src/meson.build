@@ -46,8 +46,10 @@ ss_steppers = static_library('ss_steppers',
 # The hand-out over MPI ranks with -Dmpi=enabled (dist_mpi.c, the only file
 # that includes mpi.h), else threads only (dist_local.c).
 ss_parallel = static_library('ss_parallel',
-  'parallel/pool.c', mpi.found() ? 'parallel/dist_mpi.c' : 'parallel/dist_local.c',
-  include_directories: [inc, core_inc], dependencies: [dependency('threads'), mpi],
+  'parallel/pool.c', 'parallel/dist_common.c',
+  mpi.found() ? 'parallel/dist_mpi.c' : 'parallel/dist_local.c',
+  include_directories: [inc, core_inc, include_directories('parallel')],
+  dependencies: [dependency('threads'), mpi],
   kwargs: layer_kw)
 
 ss_analyses = static_library('ss_analyses',

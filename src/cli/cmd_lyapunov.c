@@ -175,10 +175,7 @@ lyap_method_parse(const char *arg, lyap_method *m)
 			return 0;
 		}
 	}
-	char names[768];
-	opts_method_names(names, sizeof names, 1);
-	opts_error("--method: expected %s, got '%s'", names, arg);
-	return -1;
+	return opts_method_refused(arg, 1);
 }
 
 int

@@ -77,10 +77,7 @@ opts_method(const char *arg, const ss_stepper_type **type)
 	*type = ss_stepper_type_by_name(arg);
 	if (*type && !ss_stepper_type_has(*type, SS_STEPPER_TANGENT_ONLY))
 		return 0;
-	char names[512];
-	opts_method_names(names, sizeof names, 0);
-	opts_error("--method: expected %s, got '%s'", names, arg);
-	return -1;
+	return opts_method_refused(arg, 0);
 }
 
 int

@@ -43,6 +43,15 @@ opts_method_names(char *buf, size_t len, int tangent)
 	}
 }
 
+int
+opts_method_refused(const char *arg, int tangent)
+{
+	char names[768];
+	opts_method_names(names, sizeof names, tangent);
+	opts_error("--method: expected %s, got '%s'", names, arg);
+	return -1;
+}
+
 /* text wrapped at 79 columns, the first line after `first` (padded to the
  * indent), the others indented by `indent` columns. */
 static void

@@ -87,6 +87,8 @@ void common_usage(FILE *f, const char *text);
 /* "rk4, cvode, ... or arkode-esdirk" (tangent: with the NAME-dense
  * variants) into buf[len], for --method's messages. */
 void opts_method_names(char *buf, size_t len, int tangent);
+/* "--method: expected NAMES, got 'arg'" (opts_error); returns -1. */
+int opts_method_refused(const char *arg, int tangent);
 
 /* --paper-method, the same switch in every command. */
 #define COMMON_USAGE_PAPER_METHOD                                                   \

@@ -2,6 +2,7 @@
 #include <stdio.h>
 
 #include "stickslip/ss_dist.h"
+#include "dist_impl.h"
 
 int
 ss_dist_begin(const ss_dist_codes *codes, char *msg, size_t len)
@@ -42,18 +43,8 @@ ss_dist_build(void)
 	return "threads only (built without MPI; meson -Dmpi=enabled adds it)";
 }
 
-/* The pool's own ends as the caller's codes; the items' pass through. */
-static int
-local_run(const ss_pool_spec *f, const ss_dist_codes *codes, char *msg, size_t len)
-{
-	int r = ss_pool_run(f, msg, len);
-	if (r == SS_POOL_STOPPED)
-		return codes->interrupt;
-	return r < 0 ? codes->failure : r;
-}
-
 int
 ss_dist_run(const ss_pool_spec *f, const ss_dist_codes *codes, char *msg, size_t len)
 {
-	return local_run(f, codes, msg, len);
+	return ss_dist_local_run(f, codes, msg, len);
 }

@@ -42,6 +42,7 @@
 #include "stickslip/ss_dist.h"
 #include "stickslip/stickslip.h"
 #include "digest.h"
+#include "dist_impl.h"
 
 enum { T_REQ = 1, T_RESULT, T_ERROR, T_BYE, T_WORK = 11, T_STOP, T_END };
 
@@ -491,22 +492,12 @@ leave(int code)
 	send_wait(&ctl, 0, 0, T_BYE);
 }
 
-/* Not in an MPI job: the pool's own ends as the caller's codes. */
-static int
-local_run(const ss_pool_spec *f, const ss_dist_codes *codes, char *msg, size_t len)
-{
-	int r = ss_pool_run(f, msg, len);
-	if (r == SS_POOL_STOPPED)
-		return codes->interrupt;
-	return r < 0 ? codes->failure : r;
-}
-
 int
 ss_dist_run(const ss_pool_spec *f, const ss_dist_codes *codes, char *msg, size_t len)
 {
 	say(msg, len, "");
 	if (!in_mpi || size == 1)
-		return local_run(f, codes, msg, len);
+		return ss_dist_local_run(f, codes, msg, len);
 	uint64_t b[2] = { 1, rank == 0 ? fingerprint(f) : 0 };
 	handshake(b);
 	joined = 1;
