@@ -144,7 +144,16 @@ typedef struct {
 /* The paper's settings: T = 1e5, dt_ortho = 0.5, classical Gram-Schmidt,
  * all n exponents; t_transient = 1e4 (the paper says only "after ignoring
  * the initial motion"; 1e4 is where its Fig. 2 window starts); B = 32,
- * R = 1000, z = 3. */
+ * R = 1000, z = 3.  As a designated initialiser and as a function (the
+ * same values, written once in the macro; the tests check that they
+ * agree).  One default depends on the system, k = n (all exponents), so
+ * both take n:
+ *   ss_lyap_spec sp = SS_LYAP_SPEC_INIT(SS_MODEL_DIM);
+ *   sp.t_total = 1e4; */
+#define SS_LYAP_SPEC_INIT(n)                                                    \
+	{ .t_transient = 1e4, .t_total = 1e5, .dt_ortho = 0.5, .k = (n),         \
+	  .ortho = SS_ORTHO_CGS, .last_from_trace = 0, .single_precision = 0,   \
+	  .n_blocks = 32, .n_running = 1000, .z = 3.0 }
 SS_API void ss_lyap_spec_default(ss_lyap_spec *spec, size_t n);
 
 /* Number of tangent vectors the spec integrates (k, or n - 1 with
@@ -188,7 +197,7 @@ typedef struct {
 /* Called once per interval with the time done and the running exponents,
  * and during the transient once per dt_ortho with t_done = minus the
  * transient time left and running = NULL; a non-zero return stops the run
- * with that value. */
+ * (SS_STOPPED; ss_common.h, "Hooks"). */
 typedef int (*ss_lyap_progress_fn)(double t_done, double t_total, const double *running,
 				   size_t k, void *data);
 
@@ -201,8 +210,9 @@ typedef int (*ss_lyap_progress_fn)(double t_done, double t_total, const double *
  * result (transfer full, ss_lyap_result_free).  Returns SS_SUCCESS,
  * SS_EINVAL with the reason in msg, a stepper's negative status (see
  * ss_stepper_error of the stepper that failed; *failed_stepper says which),
- * SS_ENONFINITE when the tangent vectors degenerate, or the progress
- * function's value. */
+ * SS_ENONFINITE when the tangent vectors degenerate, SS_ENOMEM, or
+ * SS_STOPPED when progress or a stepper's stop hook asked to stop (*out
+ * NULL, msg saying when; the steppers are left to be reset). */
 SS_API int ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper,
 			   const ss_tangent *tg, const ss_lyap_spec *spec, double t0,
 			   const double y0[], ss_lyap_progress_fn progress, void *data,

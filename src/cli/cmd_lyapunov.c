@@ -175,10 +175,7 @@ lyap_method_parse(const char *arg, lyap_method *m)
 			return 0;
 		}
 	}
-	char names[768];
-	opts_method_names(names, sizeof names, 1);
-	opts_error("--method: expected %s, got '%s'", names, arg);
-	return -1;
+	return opts_method_refused(arg, 1);
 }
 
 int
@@ -258,7 +255,7 @@ on_progress(double done, double total, const double *run, size_t k, void *data)
 	progress_ctx *c = data;
 	(void)k;
 	if (run_interrupted())
-		return EXIT_INTERRUPT;
+		return 1;   /* stop: ss_lyapunov_compute returns SS_STOPPED */
 	if (!c->job->progress)
 		return 0;
 	double now = run_wall_seconds();
@@ -299,7 +296,7 @@ lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu)
 		*cpu = run_thread_cpu_seconds() - c0;
 	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";
 	const char *m = strncmp(msg, "lyapunov: ", 10) == 0 ? msg + 10 : msg;
-	if (st == EXIT_INTERRUPT) {
+	if (st == SS_STOPPED) {   /* on_progress: an interrupt */
 		if (job->progress)
 			fputc('\n', stderr);
 		opts_error("%s%sinterrupted; no output written", pre, sep);
@@ -493,6 +490,49 @@ lyap_paper_method(lyap_job *job, const lyap_given *given)
 	return 0;
 }
 
+void
+lyap_job_defaults(lyap_job *job, lyap_given *given, common_settings *cs)
+{
+	common_defaults(cs);
+	memset(job, 0, sizeof *job);
+	memset(given, 0, sizeof *given);
+	ss_lyap_spec_default(&job->spec, SS_MODEL_DIM);
+	lyap_attractor_defaults(job);
+	lyap_default_method(job, &cs->cfg);
+}
+
+int
+lyap_option(int c, const char *arg, common_settings *cs, lyap_job *job, lyap_given *given,
+	    long *kexp, long *blocks)
+{
+	given->method |= c == O_METHOD;
+	given->attractor |= c == O_ATTRACTOR;
+	given->dt_ortho |= c == O_DTORTHO;
+	given->last |= c == O_LAST;
+	given->t_total |= c == O_TTOTAL;
+	given->t_transient |= c == O_TTRANS;
+	if (c == O_METHOD)
+		return lyap_method_parse(arg, &job->method) ? -1 : 1;
+	int r = common_option(c, arg, cs);
+	if (!r)
+		r = lyap_spectrum_option(c, arg, job, kexp, blocks);
+	if (!r)
+		r = lyap_attractor_option(c, arg, job);
+	return r;
+}
+
+int
+lyap_options_done(common_settings *cs, lyap_job *job, const lyap_given *given, long kexp)
+{
+	if (common_validate(cs))
+		return -1;
+	if (cs->paper_method && lyap_paper_method(job, given))
+		return -1;
+	if (!given->last && kexp != SS_MODEL_DIM)   /* the default trace needs all 8 */
+		job->spec.last_from_trace = 0;
+	return 0;
+}
+
 int
 lyap_attractor_option(int c, const char *arg, lyap_job *job)
 {
@@ -544,7 +584,7 @@ orbit_progress(double t, double t_end, long candidates, void *data)
 {
 	progress_ctx *c = data;
 	if (run_interrupted())
-		return EXIT_INTERRUPT;
+		return 1;   /* stop: ss_orbit_spectrum returns SS_STOPPED */
 	if (!c->job->progress)
 		return 0;
 	double now = run_wall_seconds();
@@ -565,7 +605,7 @@ static int
 orbit_stop(void *data)
 {
 	(void)data;
-	return run_interrupted() ? EXIT_INTERRUPT : 0;
+	return run_interrupted();
 }
 
 int
@@ -590,7 +630,7 @@ lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu)
 	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";
 	if (job->progress)
 		fputc('\n', stderr);
-	if (st == EXIT_INTERRUPT) {
+	if (st == SS_STOPPED) {   /* orbit_progress or orbit_stop: an interrupt */
 		opts_error("%s%sinterrupted; no output written", pre, sep);
 		ss_orbit_result_free(*out);
 		*out = NULL;
@@ -740,34 +780,16 @@ int
 cmd_lyapunov(int argc, char **argv, const char *command_line)
 {
 	common_settings cs;
-	common_defaults(&cs);
 	lyap_job job;
-	memset(&job, 0, sizeof job);
-	ss_lyap_spec_default(&job.spec, SS_MODEL_DIM);   /* T = 1e5 after 1e4, the paper's */
-	lyap_attractor_defaults(&job);
-	lyap_default_method(&job, &cs.cfg);
-	lyap_given given = { 0 };
+	lyap_given given;
+	lyap_job_defaults(&job, &given, &cs);   /* T = 1e5 after 1e4, the paper's */
 	const char *out = NULL;
 	int quiet = 0, c, bad = 0;
 	long kexp = SS_MODEL_DIM, blocks = 0, running = 1000;   /* blocks 0: the default */
 	opts_set_command("lyapunov");
 	optind = 1;
 	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
-		given.method |= c == O_METHOD;
-		given.attractor |= c == O_ATTRACTOR;
-		given.dt_ortho |= c == O_DTORTHO;
-		given.last |= c == O_LAST;
-		given.t_total |= c == O_TTOTAL;
-		given.t_transient |= c == O_TTRANS;
-		if (c == O_METHOD) {
-			bad = lyap_method_parse(optarg, &job.method);
-			continue;
-		}
-		int r = common_option(c, optarg, &cs);
-		if (!r)
-			r = lyap_spectrum_option(c, optarg, &job, &kexp, &blocks);
-		if (!r)
-			r = lyap_attractor_option(c, optarg, &job);
+		int r = lyap_option(c, optarg, &cs, &job, &given, &kexp, &blocks);
 		if (r) {
 			bad = r < 0;
 			continue;
@@ -785,14 +807,8 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 		default: bad = 1; break;
 		}
 	}
-	if (opts_end(bad, argc, argv))
+	if (opts_end(bad, argc, argv) || lyap_options_done(&cs, &job, &given, kexp))
 		return EXIT_USAGE;
-	if (common_validate(&cs))
-		return EXIT_USAGE;
-	if (cs.paper_method && lyap_paper_method(&job, &given))
-		return EXIT_USAGE;
-	if (!given.last && kexp != SS_MODEL_DIM)   /* the default trace needs all 8 */
-		job.spec.last_from_trace = 0;
 	job.params = cs.params;
 	job.cfg = cs.cfg;
 	memcpy(job.y0, cs.y0, sizeof job.y0);

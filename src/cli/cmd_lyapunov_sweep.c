@@ -138,9 +138,6 @@ enum {
 };
 #define REC_LEN(k) ((size_t)R_EXP + 3 * (k))
 
-/* Returned by the interval hook to abandon a point. */
-#define ABANDON 77
-
 typedef struct {
 	lyap_job job;          /* the base parameters, integrator and spectrum */
 	int two;               /* a 2-D map */
@@ -180,7 +177,7 @@ on_interval(double done, double total, const double *running, size_t k, void *da
 {
 	poll_ctx *pc = data;
 	(void)done; (void)total; (void)running; (void)k;
-	return pc->poll(pc->poll_data) ? ABANDON : 0;
+	return pc->poll(pc->poll_data);
 }
 
 static int
@@ -188,12 +185,13 @@ orbit_poll(double t, double t_end, long candidates, void *data)
 {
 	poll_ctx *pc = data;
 	(void)t; (void)t_end; (void)candidates;
-	return pc->poll(pc->poll_data) ? ABANDON : 0;
+	return pc->poll(pc->poll_data);
 }
 
 /* The attractor shortcut for one point: 1 when it found one (rec filled
  * but for R_INDEX and R_CPU), 0 when not (the time average follows),
- * ABANDON, or a negative status with the reason in emsg. */
+ * SS_STOPPED (the poll said to abandon it), or a negative status with the
+ * reason in emsg. */
 static int
 orbit_point(const lyap_job *job, const ss_system *sys, poll_ctx *pc, double *rec, char *emsg,
 	    size_t elen)
@@ -208,7 +206,7 @@ orbit_point(const lyap_job *job, const ss_system *sys, poll_ctx *pc, double *rec
 	int st = ss_orbit_spectrum(sys, job->dense_tangent ? NULL : ss_model_tangent,
 				   ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp, job->spec.z,
 				   0.0, job->y0, &o, emsg, elen);
-	if (st == ABANDON || st != SS_SUCCESS || o->kind == SS_ORBIT_NONE) {
+	if (st != SS_SUCCESS || o->kind == SS_ORBIT_NONE) {
 		ss_orbit_result_free(o);
 		return st == SS_SUCCESS ? 0 : st;
 	}
@@ -252,7 +250,7 @@ compute_point(size_t p, double *rec, char *msg, ss_pool_poll_fn poll, void *poll
 	double c0 = run_thread_cpu_seconds();
 	if (job->attractor) {
 		int so = orbit_point(job, &sys, &pc, rec, emsg, sizeof emsg);
-		if (so == ABANDON)
+		if (so == SS_STOPPED)
 			return SS_POOL_ABANDONED;
 		if (so == 1) {   /* found: the record is filled */
 			rec[R_INDEX] = (double)p;
@@ -277,7 +275,7 @@ compute_point(size_t p, double *rec, char *msg, ss_pool_poll_fn poll, void *poll
 				     job->dense_tangent ? NULL : ss_model_tangent, &job->spec, 0.0,
 				     job->y0, on_interval, &pc, &r, emsg, sizeof emsg);
 	double cpu = run_thread_cpu_seconds() - c0;
-	if (st == ABANDON) {
+	if (st == SS_STOPPED) {
 		ss_lyap_result_free(r);
 		return SS_POOL_ABANDONED;
 	}
@@ -556,16 +554,13 @@ static int
 lyapunov_sweep(int argc, char **argv, const char *command_line)
 {
 	common_settings cs;
-	common_defaults(&cs);
 	map_spec m;
 	memset(&m, 0, sizeof m);
 	lyap_job *job = &m.job;
-	ss_lyap_spec_default(&job->spec, SS_MODEL_DIM);
-	lyap_attractor_defaults(job);
-	lyap_default_method(job, &cs.cfg);   /* as `lyapunov`'s; a map's shorter window: */
+	lyap_given given;
+	lyap_job_defaults(job, &given, &cs);   /* as `lyapunov`'s; a map's shorter window: */
 	job->spec.t_transient = 5e3;
 	job->spec.t_total = 5e3;
-	lyap_given given = { 0 };
 	const char *out = NULL;
 	int quiet = 0, c, bad = 0, resume = 0;
 	long kexp = SS_MODEL_DIM, blocks = 0, threads = ss_pool_default_threads();
@@ -575,21 +570,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	opts_set_command("lyapunov-sweep");
 	optind = 1;
 	while (!bad && (c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
-		given.method |= c == O_METHOD;
-		given.attractor |= c == O_ATTRACTOR;
-		given.dt_ortho |= c == O_DTORTHO;
-		given.last |= c == O_LAST;
-		given.t_total |= c == O_TTOTAL;
-		given.t_transient |= c == O_TTRANS;
-		if (c == O_METHOD) {
-			bad = lyap_method_parse(optarg, &job->method);
-			continue;
-		}
-		int r = common_option(c, optarg, &cs);
-		if (!r)
-			r = lyap_spectrum_option(c, optarg, job, &kexp, &blocks);
-		if (!r)
-			r = lyap_attractor_option(c, optarg, job);
+		int r = lyap_option(c, optarg, &cs, job, &given, &kexp, &blocks);
 		if (!r)
 			r = sweep_axis_option(&ax[0], O_AXIS1, c, optarg);
 		if (!r)
@@ -612,14 +593,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		default: bad = 1; break;
 		}
 	}
-	if (opts_end(bad, argc, argv))
+	if (opts_end(bad, argc, argv) || lyap_options_done(&cs, job, &given, kexp))
 		return EXIT_USAGE;
-	if (common_validate(&cs))
-		return EXIT_USAGE;
-	if (cs.paper_method && lyap_paper_method(job, &given))
-		return EXIT_USAGE;
-	if (!given.last && kexp != SS_MODEL_DIM)   /* the default trace needs all 8 */
-		job->spec.last_from_trace = 0;
 	m.two = ax[1].have_param;
 	if (!m.two && (ax[1].range_opt || ax[1].values_arg)) {
 		opts_error("--from2/--to2/--n2/--values2: they belong to --param2, which is not "

@@ -97,7 +97,7 @@ def test_rk4_and_cvode_give_the_same_periodic_section(run, tmp_path):
     crossings (tau ~ 1e4) the transient has decayed below 1e-10.  Each
     method's error is estimated from its own convergence: RK4 by Richardson
     ((16/15) |x(h) - x(h/2)|, order 4), CVODE by |x(r) - x(r/100)| / 0.9
-    (e = C r^p with p >= 0.5, see tests/section/test_events.c).  The two
+    (e = C r^p with p >= 0.5, see tests/steppers/test_events.c).  The two
     sections must agree within the sum of those estimates, times 1.5 for the
     estimates' own error.  Catches a section that depends on the integrator
     beyond its accuracy (a crossing skipped or located on the wrong step)."""
