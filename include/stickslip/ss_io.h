@@ -60,6 +60,7 @@
 #include "ss_common.h"
 #include "ss_model.h"
 #include "ss_stepper.h"
+#include "ss_continue.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -150,6 +151,15 @@ SS_API int ss_io_write_provenance(ss_h5out *h, const char *kind, const ss_params
 SS_API int ss_io_state_columns(ss_h5out *h, const char *path);
 /* The stepper's counters as root attributes stats_* and cpu_seconds. */
 SS_API int ss_io_write_stats(ss_h5out *h, const ss_stepper_stats *st, double cpu_s);
+
+/* A continuation's branch b under group (the datasets, units and
+ * attributes of docs/hdf5-layout.md's `continue`; src/io/cont_out.c):
+ * the parameter as a dataset named param with param_units (the model's:
+ * ss_params_units), cfg's settings as attributes (cfg may be NULL).
+ * 0 or -1 (ss_h5out_error says why). */
+SS_API int ss_io_write_branch(ss_h5out *h, const char *group, const ss_cont_branch *b,
+			      const ss_cont_config *cfg, const char *param,
+			      const char *param_units);
 
 #ifdef __cplusplus
 }

@@ -19,6 +19,8 @@ static const char usage[] =
 "  lyapunov     the Lyapunov spectrum with error bars (Table 1)\n"
 "  lyapunov-sweep  Lyapunov spectra over one or two parameters (maps) to HDF5\n"
 "  fixed-point  an equilibrium and the eigenvalues of the Jacobian there\n"
+"  continue     follow equilibria or periodic orbits through a parameter:\n"
+"               stability and bifurcation points along the branch\n"
 "  reproduce    regenerate the paper's scenes, plots and a report\n"
 "\n"
 "Options:\n"
@@ -36,6 +38,7 @@ static const struct {
 	{ "lyapunov", cmd_lyapunov },
 	{ "fixed-point", cmd_fixed_point },
 	{ "lyapunov-sweep", cmd_lyapunov_sweep },
+	{ "continue", cmd_continue },
 };
 
 int
