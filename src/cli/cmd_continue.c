@@ -350,6 +350,11 @@ cmd_continue(int argc, char **argv, const char *command_line)
 	}
 	if (common_validate(&cs))
 		return EXIT_USAGE;
+	if (!(cfg.ds > cfg.ds_min && cfg.ds <= cfg.ds_max)) {
+		opts_error("--ds %g: expected a step in (--ds-min, --ds-max] = (%g, %g]", cfg.ds,
+			   cfg.ds_min, cfg.ds_max);
+		return EXIT_USAGE;
+	}
 	cfg.set_param = ss_cont_model_param;
 	cfg.set_data = (void *)param;
 	cfg.p0 = from;

@@ -1,0 +1,189 @@
+"""`stickslip continue`: the branches of the sliding model against their
+known special points, the file's layout, bad input and the help.
+
+Known answers (tests/cont has the library's own tests on analytic systems):
+  equilibria  the branch from V0 = 0.05 down to 0.02 loses stability at the
+              Hopf point V0* = sqrt(alpha / (3 beta)), where fk'(V0) = 0
+              removes the only damping (all four pairs cross at once).
+              Located within locate_tol + newton_tol: ss_continue.h's bound
+              |p - p*| <= locate_tol |t_p| + newton_tol, |t_p| <= 1 (t is
+              a unit tangent), the eigenvalues exact up to rounding here
+              (the analytic Jacobian, no integration).
+  orbits      the period-1 orbit found by the attractor search at V0 = 0.02,
+              continued down to 0.0155, loses stability once, at a
+              Neimark-Sacker point near 0.015757 (tests/cont/
+              test_cont_orbits); the command must find it between 0.0155
+              and 0.0160 with a complex pair on the unit circle.
+Defects caught: the parameter written under another name or without units,
+stability or n_unstable not what the written multipliers say, a special
+point placed outside the pair of branch points it claims to lie between,
+the Hopf point misclassified or off, an orbit branch without its NS point,
+bad input that runs anyway or leaves a file, an interrupt that leaves one.
+"""
+import math
+import os
+import signal
+import subprocess
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+UNIT_WORDS = {"tau", "1/tau", "rad", "rad/tau", "1", "s"}
+
+
+def _s(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def check_layout(f, kind):
+    """Every dataset has units from the vocabulary; states have columns."""
+    names = []
+    f.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)
+    assert names
+    for n in names:
+        d = f[n]
+        assert "units" in d.attrs, f"{n} has no units"
+        u = d.attrs["units"]
+        units = [_s(x) for x in np.atleast_1d(u)]
+        assert set(units) <= UNIT_WORDS, (n, units)
+    g = f["continuation"]
+    for name in ("x", "points/x"):
+        cols = [_s(c) for c in g[name].attrs["columns"]]
+        assert cols == ["X1", "Y1", "phi", "X2", "V1", "Z1", "omega", "V2"]
+        assert [_s(u) for u in g[name].attrs["units"]] == \
+            ["1", "1", "rad", "1", "1/tau", "1/tau", "rad/tau", "1/tau"]
+    assert _s(g["v0"].attrs["units"]) == "1/tau"
+    assert _s(f.attrs["kind"]) == "continuation"
+    assert _s(f.attrs["continued_parameter"]) == "v0"
+    assert math.isnan(f.attrs["v0"])          # it varies along the branch
+    assert _s(g.attrs["branch"]) == kind
+    for a in ("command_line", "stickslip_version", "source_revision", "alpha", "beta"):
+        assert a in f.attrs, a
+
+
+def check_consistent(g, ev, unstable_test):
+    """n_unstable and stable recomputed from the written eigenvalues; each
+    special point lies between the two branch points it names."""
+    p = g["v0"][()]
+    re, im = g[ev + "_re"][()], g[ev + "_im"][()]
+    nu = g["n_unstable"][()]
+    assert len(p) == len(nu) == re.shape[0] >= 2
+    np.testing.assert_array_equal(nu, unstable_test(re, im).sum(axis=1))
+    np.testing.assert_array_equal(g["stable"][()], (nu == 0).astype(int))
+    after = g["points/after"][()]
+    pp = g["points/v0"][()]
+    for a, v in zip(after, pp):
+        lo, hi = sorted((p[a], p[a + 1]))
+        assert lo <= v <= hi, (a, v, lo, hi)
+        assert nu[a] != nu[a + 1]
+
+
+def test_equilibria_hopf(run, tmp_path):
+    out = tmp_path / "eq.h5"
+    r = run("continue", "--from", 0.05, "--to", 0.02, "-o", out)
+    assert r.returncode == 0, r.stderr
+    assert "Hopf" in r.stdout and "parameter bound" in r.stdout
+    with h5py.File(out) as f:
+        check_layout(f, "equilibria")
+        g = f["continuation"]
+        check_consistent(g, "eigenvalues", lambda re, im: re > 0)
+        types = [_s(t) for t in g["points/type"].attrs["names"]]
+        assert types == ["Hopf"], types
+        vstar = math.sqrt(f.attrs["alpha"] / (3 * f.attrs["beta"]))
+        tol = g.attrs["locate_tol"] + g.attrs["newton_tol"]   # ss_continue.h's bound
+        assert abs(g["points/v0"][0] - vstar) <= tol, (g["points/v0"][0], vstar, tol)
+        assert abs(vstar - 0.03495905) < 1e-8          # the value the issue quotes
+        # the crossing pair is on the imaginary axis there
+        assert abs(g["points/ev_re"][0]) < 1e-6 and g["points/ev_im"][0] != 0
+        p, nu = g["v0"][()], g["n_unstable"][()]
+        assert (nu[p > vstar] == 0).all() and (nu[p < vstar] > 0).all()
+        assert p[0] == 0.05 and p[-1] == 0.02 and _s(g.attrs["end"]) == "parameter bound"
+        assert (g["period"][()] == 0).all()
+
+
+def test_orbits_neimark_sacker(run, tmp_path):
+    out = tmp_path / "orb.h5"
+    t0 = time.monotonic()
+    r = run("continue", "--branch", "orbit", "--from", 0.02, "--to", 0.0155, "-q", "-o", out)
+    wall = time.monotonic() - t0
+    assert r.returncode == 0, r.stderr
+    assert r.stdout == "" and r.stderr == ""     # -q: nothing on either
+    with h5py.File(out) as f:
+        check_layout(f, "periodic")
+        g = f["continuation"]
+        check_consistent(g, "multipliers", lambda re, im: np.hypot(re, im) > 1)
+        assert g["multipliers_re"].shape[1] == 7     # n - 1: no trivial multiplier
+        types = [_s(t) for t in g["points/type"].attrs["names"]]
+        assert types == ["Neimark-Sacker"], types
+        v = g["points/v0"][0]
+        assert 0.0155 < v < 0.0160, v
+        mu = math.hypot(g["points/ev_re"][0], g["points/ev_im"][0])
+        # |mu| = 1 within 1e-6: the bracket (locate_tol) times |d|mu|/dV0| ~ 2
+        # plus the maps' error ~1e3 orbit_rtol = 1e-8 (test_cont_orbits.c)
+        assert abs(mu - 1) < 1e-6 and g["points/ev_im"][0] != 0
+        assert g.attrs["crossings"] == 1 and (g["period"][()] > 0).all()
+        assert _s(f.attrs["method"]) == "rk8pd"
+    print(f"orbit branch 0.02 -> 0.0155: NS at {v:.9f}, {wall:.1f} s wall")
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--branch", "foo"], ["--branch", "equilibrium or orbit"]),
+    (["--from", "0.02", "--to", "0.02"], ["--from", "--to", "different"]),
+    (["--ds", "-1"], ["--ds", "> 0"]),
+    (["--ds", "0.5"], ["--ds", "(1e-09, 0.01]"]),
+    (["--max-points", "1"], ["--max-points", "2..1e7"]),
+    (["--newton-tol", "2"], ["--newton-tol", "(0, 1)"]),
+    (["--orbit-rtol", "1e-3"], ["--orbit-rtol", "[1e-14, 1e-6]"]),
+    (["--param", "zz"], ["--param", "unknown parameter 'zz'"]),
+    (["--param", "eps", "--from", "1e-4"], ["--param eps", "--from and --to"]),
+    (["--param", "eps", "--from", "0", "--to", "1e-4"], ["--from", "> 0"]),
+    (["--v0", "0.03"], ["--v0", "--from"]),
+    (["--crossings", "2"], ["--crossings", "--start y0"]),
+    (["--max-period", "10"], ["--max-period", "orbit"]),
+    (["--method", "rk4"], ["--method", "do not apply"]),
+    (["--from", "0.05", "extra"], ["extra"]),
+])
+def test_bad_input(run, tmp_path, args, words):
+    out = tmp_path / "bad.h5"
+    r = run("continue", *args, "-o", out)
+    assert r.returncode == 2, (args, r.returncode, r.stderr)
+    for w in words:
+        assert w in r.stderr, (w, r.stderr)
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_first_point_wrong_kind(run, tmp_path):
+    """At V0 = 0.05 the attractor is the stable equilibrium: an orbit branch
+    cannot start there, and says which branch to ask for."""
+    out = tmp_path / "x.h5"
+    r = run("continue", "--branch", "orbit", "--from", 0.05, "--to", 0.04, "-q", "-o", out)
+    assert r.returncode == 3, r.stderr
+    assert "fixed point" in r.stderr and "--branch equilibrium" in r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_sigint_leaves_no_file(exe, tmp_path):
+    out = tmp_path / "int.h5"
+    p = subprocess.Popen([exe, "continue", "--branch", "orbit", "--from", "0.02", "--to", "0.001",
+                          "-o", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    time.sleep(1.0)     # inside the attractor search (~3 s at V0 = 0.02)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 130, err
+    assert "interrupted" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_help(run):
+    r = run("continue", "--help")
+    assert r.returncode == 0 and r.stderr == ""
+    for w in ("Usage: stickslip continue", "--branch", "--param", "--from", "--to", "--start",
+              "--ds", "--max-points", "--max-period", "--orbit-rtol", "-o, --output",
+              "Exit status", "a1 a2"):
+        assert w in r.stdout, w
+    assert max(len(line) for line in r.stdout.splitlines()) <= 79
+    top = run("--help")
+    assert "continue" in top.stdout
