@@ -51,15 +51,42 @@ ss_abi_version = '1'
 # build tree (found as "ss_version.h" from ss_common.h).
 inc = include_directories('include', 'include/stickslip')
 
+# The Python package (python/stickslip) and its compiled engine
+# (src/python, Cython): with the interpreter of -Dpython (the venv's, as
+# scripts/setup.sh configures it), else the one that runs Meson (the wheel
+# build: meson-python passes it).  The engine needs the Python headers
+# (Debian: python3-dev) and Cython (pinned: requirements.txt, pyproject.toml).
+py_engine = get_option('python_engine')
+if not py_engine.disabled()
+  py_engine = py_engine.require(add_languages('cython', native: false, required: py_engine),
+    error_message: 'Cython not found (scripts/setup.sh gives meson the venv\'s)')
+endif
+if py_engine.allowed()
+  if get_option('python') == 'python3'
+    py = import('python').find_installation(pure: false)
+  else
+    py = import('python').find_installation(get_option('python'), pure: false,
+      required: py_engine)
+  endif
+  py_engine = py_engine.require(py.found() and py.language_version().version_compare('>= 3.9'),
+    error_message: 'Python >= 3.9 with its headers needed')
+endif
+
 subdir('include')
 subdir('src')
-subdir('tests')
-subdir('bench')
+subdir('python')
+if get_option('tests')
+  subdir('tests')
+endif
+if get_option('bench')
+  subdir('bench')
+endif
 
 summary({
   'SUNDIALS': sundials.version(),
   'GSL': gsl.version(),
   'HDF5 (serial)': hdf5.version(),
   'MPI sweeps': mpi.found() ? mpi.version() : 'no (-Dmpi=enabled)',
+  'Python engine (stickslip._core)': py_engine.allowed() ? py.language_version() : 'no',
   'Python for plots and tests': python_prog.full_path(),
 }, section: 'Dependencies')

@@ -95,3 +95,7 @@ stickslip_dep = declare_dependency(link_with: libstickslip,
   include_directories: inc, dependencies: [libm])
 
 subdir('cli')
+
+# The Python binding (stickslip._core): a layer above the library like the
+# program, public headers only (src/python/meson.build).
+subdir('python')

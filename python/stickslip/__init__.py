@@ -1,0 +1,2 @@
+"""stickslip (skeleton)"""
+from ._core import __version__, library_version
