@@ -52,7 +52,7 @@ ss_analyses = static_library('ss_analyses',
   'analyses/trajectory.c', 'analyses/section.c', 'analyses/sweep.c', 'analyses/ortho.c',
   'analyses/lyapunov.c', 'analyses/fixedpoint.c', 'analyses/orbit.c',
   'analyses/orbit_map.c', 'analyses/orbit_floquet.c', 'analyses/orbit_newton.c',
-  'analyses/orbit_search.c', 'analyses/orbit_spectrum.c',
+  'analyses/orbit_search.c', 'analyses/orbit_spectrum.c', 'analyses/analysis.c',
   include_directories: [inc, core_inc], dependencies: [gsl, libm], kwargs: layer_kw)
 
 ss_io = static_library('ss_io',

@@ -51,6 +51,11 @@ SS_API int ss_params_positive(size_t i);
 /* Sets parameter NAME; SS_EINVAL for an unknown name or a value that is not
  * finite (and, for eps, not > 0). */
 SS_API int ss_params_set(ss_params *p, const char *name, double value);
+/* ss_params_set with the reason of a refusal in msg[len] (msg may be
+ * NULL): "unknown parameter 'NAME' (known: a1 a2 ... v0)", "eps = 0 must be
+ * a finite number > 0", "v0 = inf must be a finite number". */
+SS_API int ss_params_set_msg(ss_params *p, const char *name, double value, char *msg,
+			     size_t len);
 /* SS_SUCCESS if every value is finite and eps > 0; else SS_EINVAL and, when
  * bad_name is not NULL, the offending parameter's name in *bad_name. */
 SS_API int ss_params_check(const ss_params *p, const char **bad_name);

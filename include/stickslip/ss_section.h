@@ -50,6 +50,11 @@ typedef struct {
 	double t_reached;    /* time at the end of the run */
 } ss_section_result;
 
+/* The spec's checks of ss_section_run for a run from t0: SS_SUCCESS, or
+ * SS_EINVAL with "section: FIELD = ... must ..." in msg[len] (msg may be
+ * NULL). */
+SS_API int ss_section_check(const ss_section_spec *spec, double t0, char *msg, size_t len);
+
 /* Run it.  Returns SS_SUCCESS (keep crossings delivered), SS_SECTION_SHORT,
  * SS_EINVAL (bad spec), a stepper's negative status (ss_stepper_error()), or
  * the sink's or progress' non-zero value.  res and y_end[dim] (may be NULL)

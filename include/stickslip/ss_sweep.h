@@ -61,6 +61,17 @@ typedef int (*ss_sweep_done_fn)(const ss_sweep_result *r, void *data);
  * sweep (an interrupt).  May be NULL. */
 typedef int (*ss_sweep_stop_fn)(void *data);
 
+/* n values from `from` to `to`, both ends exact: v[i] = from + (to - from)
+ * i / (n - 1) (v[0] = from when n = 1); to < from runs downwards.  The
+ * values of every sweep over a range (the commands' --from --to --n). */
+SS_API void ss_sweep_values(double from, double to, size_t n, double *v);
+
+/* The spec's checks of ss_sweep_run (todo NULL) with the reason in msg[len]
+ * (may be NULL): "sweep: FIELD = ... must ...", a value the parameter does
+ * not take ("sweep: values[3]: eps = -1 must be a finite number > 0"), the
+ * stepper's settings (ss_stepper_type_check).  SS_SUCCESS or SS_EINVAL. */
+SS_API int ss_sweep_check(const ss_sweep_spec *spec, char *msg, size_t len);
+
 /* Run the values whose todo[i] is non-zero (todo NULL: all).  Returns
  * SS_SUCCESS when every value was reported (solver failures of single
  * values are reported through done, not here), SS_EINVAL for a bad spec

@@ -29,6 +29,11 @@ typedef struct {
 /* Number of samples the spec produces, or 0 if the spec is invalid. */
 SS_API long ss_trajectory_count(const ss_trajectory_spec *spec);
 
+/* SS_SUCCESS when the spec is valid (ss_trajectory_count > 0), else
+ * SS_EINVAL with "trajectory: FIELD = ... must ..." in msg[len] (msg may be
+ * NULL). */
+SS_API int ss_trajectory_check(const ss_trajectory_spec *spec, char *msg, size_t len);
+
 /* Run it.  Returns SS_SUCCESS, a stepper's negative status (see
  * ss_stepper_error()), SS_EINVAL for a bad spec, or the sink's non-zero
  * value. */

@@ -16,5 +16,6 @@
 #include "ss_io.h"
 #include "ss_journal.h"
 #include "ss_dist.h"
+#include "ss_analysis.h"
 
 #endif

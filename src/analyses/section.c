@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "stickslip/ss_section.h"
+#include "stepper_impl.h"   /* ss_msg */
 
 double
 ss_event_component(double t, const double y[], void *data)
@@ -17,13 +18,44 @@ ss_event_component(double t, const double y[], void *data)
 #define DEFAULT_CHUNK 1000.0
 
 int
+ss_section_check(const ss_section_spec *sp, double t0, char *msg, size_t len)
+{
+	if (!sp->g) {
+		ss_msg(msg, len, "section: no event function g");
+		return SS_EINVAL;
+	}
+	if (sp->direction < -1 || sp->direction > 1) {
+		ss_msg(msg, len, "section: direction = %d must be SS_EVENT_RISING (1), "
+		       "SS_EVENT_FALLING (-1) or SS_EVENT_EITHER (0)", sp->direction);
+		return SS_EINVAL;
+	}
+	if (sp->skip < 0) {
+		ss_msg(msg, len, "section: skip = %ld must be >= 0", sp->skip);
+		return SS_EINVAL;
+	}
+	if (sp->keep < 1) {
+		ss_msg(msg, len, "section: keep = %ld must be >= 1", sp->keep);
+		return SS_EINVAL;
+	}
+	if (!(sp->t_max > t0) || !isfinite(sp->t_max)) {
+		ss_msg(msg, len, "section: t_max = %g must be a finite number > t0 = %g", sp->t_max,
+		       t0);
+		return SS_EINVAL;
+	}
+	if (!(sp->chunk >= 0)) {
+		ss_msg(msg, len, "section: chunk = %g must be >= 0 (0: the default)", sp->chunk);
+		return SS_EINVAL;
+	}
+	return SS_SUCCESS;
+}
+
+int
 ss_section_run(ss_stepper *s, double t0, const double y0[], const ss_section_spec *sp,
 	       ss_crossing_fn sink, void *data, ss_section_result *res, double y_end[])
 {
 	const ss_system *sys = ss_stepper_system(s);
 	ss_section_result r = { 0, 0, t0 };
-	if (!sp->g || sp->skip < 0 || sp->keep < 1 || !(sp->t_max > t0) || !isfinite(sp->t_max)
-	    || sp->chunk < 0 || !sink)
+	if (ss_section_check(sp, t0, NULL, 0) != SS_SUCCESS || !sink)
 		return SS_EINVAL;
 	double *y = malloc(sys->dim * sizeof(double));
 	if (!y)

@@ -18,6 +18,7 @@
 
 #include "stickslip/ss_pool.h"
 #include "stickslip/ss_sweep.h"
+#include "stepper_impl.h"   /* ss_msg */
 
 /* The record: index, status, found, kept, t_reached, cpu_seconds,
  * y_end[8], t[keep], y[keep][8]; integers as doubles, exact below 2^53. */
@@ -227,6 +228,84 @@ check_spec(const ss_sweep_spec *sp, const unsigned char *todo)
 			if (todo[i - 1] && !todo[i])
 				return SS_EINVAL;
 	return SS_SUCCESS;
+}
+
+void
+ss_sweep_values(double from, double to, size_t n, double *v)
+{
+	for (size_t i = 0; i < n; i++)   /* both ends exact */
+		v[i] = n == 1 ? from : from + (to - from) * (double)i / (double)(n - 1);
+}
+
+int
+ss_sweep_check(const ss_sweep_spec *sp, char *msg, size_t len)
+{
+	if (!sp->type) {
+		ss_msg(msg, len, "sweep: no stepper type");
+		return SS_EINVAL;
+	}
+	if (sp->param >= ss_params_count()) {
+		ss_msg(msg, len, "sweep: param = %zu must be a parameter's index (< %zu)", sp->param,
+		       ss_params_count());
+		return SS_EINVAL;
+	}
+	if (sp->n == 0 || !sp->values) {
+		ss_msg(msg, len, "sweep: no values (n = %zu)", sp->n);
+		return SS_EINVAL;
+	}
+	if (sp->component >= SS_MODEL_DIM) {
+		ss_msg(msg, len, "sweep: component = %zu must be < %d", sp->component, SS_MODEL_DIM);
+		return SS_EINVAL;
+	}
+	if (sp->direction < -1 || sp->direction > 1) {
+		ss_msg(msg, len, "sweep: direction = %d must be -1, 0 or 1", sp->direction);
+		return SS_EINVAL;
+	}
+	if (sp->skip < 0 || sp->keep < 1) {
+		ss_msg(msg, len, "sweep: skip = %ld must be >= 0 and keep = %ld >= 1", sp->skip,
+		       sp->keep);
+		return SS_EINVAL;
+	}
+	if (!(sp->t_max > 0) || !isfinite(sp->t_max)) {
+		ss_msg(msg, len, "sweep: t_max = %g must be a finite number > 0", sp->t_max);
+		return SS_EINVAL;
+	}
+	if (sp->threads < 1) {
+		ss_msg(msg, len, "sweep: threads = %d must be >= 1", sp->threads);
+		return SS_EINVAL;
+	}
+	if (sp->start != SS_START_ZERO && sp->start != SS_START_CONTINUE) {
+		ss_msg(msg, len, "sweep: start = %d must be SS_START_ZERO or SS_START_CONTINUE",
+		       sp->start);
+		return SS_EINVAL;
+	}
+	if (!ss_all_finite(sp->y0, SS_MODEL_DIM)) {
+		ss_msg(msg, len, "sweep: y0 must be finite");
+		return SS_EINVAL;
+	}
+	if (check_spec(sp, NULL) != SS_SUCCESS) {   /* what is left: keep's buffer size */
+		ss_msg(msg, len, "sweep: keep = %ld crossings do not fit in memory", sp->keep);
+		return SS_EINVAL;
+	}
+	const char *name = ss_params_name(sp->param);
+	char why[256];
+	for (size_t i = 0; i < sp->n; i++) {
+		ss_params q = sp->base;
+		if (ss_params_set_msg(&q, name, sp->values[i], why, sizeof why) != SS_SUCCESS) {
+			ss_msg(msg, len, "sweep: values[%zu]: %s", i, why);
+			return SS_EINVAL;
+		}
+	}
+	for (size_t i = 0; i < ss_params_count(); i++) {
+		ss_params q = sp->base;
+		if (i != sp->param && ss_params_set_msg(&q, ss_params_name(i),
+							 ss_params_get(&sp->base, i), why,
+							 sizeof why) != SS_SUCCESS) {
+			ss_msg(msg, len, "sweep: %s", why);
+			return SS_EINVAL;
+		}
+	}
+	return ss_stepper_type_check(sp->type, &sp->cfg, msg, len);
 }
 
 /* SS_START_CONTINUE: one chain on the calling thread. */

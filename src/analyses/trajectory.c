@@ -3,6 +3,7 @@
 #include <stdlib.h>
 
 #include "stickslip/ss_trajectory.h"
+#include "stepper_impl.h"   /* ss_msg */
 
 /* Rounding allowance in the sample count: see ss_trajectory.h. */
 #define COUNT_SLACK 1e-9
@@ -16,6 +17,35 @@ ss_trajectory_count(const ss_trajectory_spec *sp)
 		return 0;
 	double n = floor((sp->t_end - sp->t_out_start) / sp->dt_out + COUNT_SLACK) + 1;
 	return n < 1e15 ? (long)n : 0;
+}
+
+int
+ss_trajectory_check(const ss_trajectory_spec *sp, char *msg, size_t len)
+{
+	if (!isfinite(sp->t0)) {
+		ss_msg(msg, len, "trajectory: t0 = %g must be finite", sp->t0);
+		return SS_EINVAL;
+	}
+	if (!isfinite(sp->t_out_start) || sp->t_out_start < sp->t0) {
+		ss_msg(msg, len, "trajectory: t_out_start = %g must be a finite number >= t0 = %g",
+		       sp->t_out_start, sp->t0);
+		return SS_EINVAL;
+	}
+	if (!isfinite(sp->t_end) || !(sp->t_end > sp->t_out_start)) {
+		ss_msg(msg, len, "trajectory: t_end = %g must be a finite number > t_out_start = %g",
+		       sp->t_end, sp->t_out_start);
+		return SS_EINVAL;
+	}
+	if (!isfinite(sp->dt_out) || !(sp->dt_out > 0)) {
+		ss_msg(msg, len, "trajectory: dt_out = %g must be a finite number > 0", sp->dt_out);
+		return SS_EINVAL;
+	}
+	if (ss_trajectory_count(sp) == 0) {
+		ss_msg(msg, len, "trajectory: dt_out = %g gives too many samples over [%g, %g] "
+		       "(at most 1e15)", sp->dt_out, sp->t_out_start, sp->t_end);
+		return SS_EINVAL;
+	}
+	return SS_SUCCESS;
 }
 
 int

@@ -345,23 +345,15 @@ bif_defaults(bif_settings *b)
 {
 	memset(b, 0, sizeof *b);
 	common_defaults(&b->cs);
-	/* The default integrator: the cheapest setting measured at least as
-	 * accurate as the paper's RK4 h = 0.001 on a section (docs/integrators.md,
-	 * `bench_sections 2 dopri5-exp 1e-9`, V0 = 0.015, 150 points after
-	 * 1000, error in X1, X2 against RK4 h = 2.5e-4):
-	 *   dopri5-exp rtol 1e-9 (atol 1e-11)  1.6e-10 at 0.13 of RK4's CPU;
-	 *   RK4 h = 0.001                      4.9e-10;
-	 *   dopri5-exp rtol 2e-9               6.9e-10 (less accurate, 0.11);
-	 * over the whole diagram 125.0 s CPU against RK4's 1702 s (13.6x); at
-	 * V0 = 0.025 1.6e-10 against 1.0e-9 at 0.090.  (data/work_precision/
-	 * section.csv, decades of rtol only: dopri5-exp 1e-8 2.3e-9, worse than
-	 * RK4's 5.0e-10; 1e-10 8.9e-12 at 0.23.)  --paper-method: RK4 h = 0.001. */
-	b->cs.type = ss_stepper_dopri5_exp;
-	b->cs.cfg.rtol = 1e-9;
-	b->cs.cfg.atol = 1e-11;
+	/* The default integrator, the library's (ss_analysis_integrator: the
+	 * cheapest setting measured at least as accurate as the paper's RK4 h =
+	 * 0.001 on a section, dopri5-exp rtol 1e-9 atol 1e-11; the measurements
+	 * are in analysis.c).  --paper-method: RK4 h = 0.001. */
+	ss_analysis_integrator(SS_ANALYSIS_BIFURCATION, &b->cs.type, &b->cs.cfg);
 	/* the paper gives no range; [0.001, 0.05] spans every V0 of its
-	 * Table 1, and 400 is its count */
-	sweep_axis_init(&b->axis, "", "v0", 0.001, 0.05, 400);
+	 * Table 1, and 400 is its count (ss_analysis.h) */
+	sweep_axis_init(&b->axis, "", "v0", SS_SWEEP_DEFAULT_FROM, SS_SWEEP_DEFAULT_TO,
+			SS_SWEEP_DEFAULT_N);
 	b->axis.aliases = "--v0-min and --v0-max";
 	section_opts_defaults(&b->sec);
 	b->start = SS_START_ZERO;

@@ -157,24 +157,10 @@ lyap_method_parse(const char *arg, lyap_method *m)
 {
 	m->name = arg;
 	/* NAME: the type, its tangent type on the tangent system; NAME-dense
-	 * (for a type whose tangent type is another): the type on both */
-	const ss_stepper_type *t = ss_stepper_type_by_name(arg);
-	if (t && !ss_stepper_type_has(t, SS_STEPPER_TANGENT_ONLY)) {
-		m->base = t;
-		m->ext = ss_stepper_type_tangent(t);
+	 * (for a type whose tangent type is another): the type on both
+	 * (ss_lyap_method) */
+	if (ss_lyap_method(arg, &m->base, &m->ext) == SS_SUCCESS)
 		return 0;
-	}
-	size_t n = strlen(arg), nd = strlen(OPTS_DENSE_SUFFIX);
-	if (n > nd && strcmp(arg + n - nd, OPTS_DENSE_SUFFIX) == 0) {
-		char base[64];
-		snprintf(base, sizeof base, "%.*s", (int)(n - nd), arg);
-		t = ss_stepper_type_by_name(base);
-		if (t && !ss_stepper_type_has(t, SS_STEPPER_TANGENT_ONLY)
-		    && ss_stepper_type_tangent(t) != t) {
-			m->base = m->ext = t;
-			return 0;
-		}
-	}
 	char names[768];
 	opts_method_names(names, sizeof names, 1);
 	opts_error("--method: expected %s, got '%s'", names, arg);
@@ -252,6 +238,22 @@ typedef struct {
 	double wall0, next_report;
 } progress_ctx;
 
+/* The library's job (ss_analysis.h) of the command's. */
+static void
+core_job(const lyap_job *j, ss_lyap_job *c)
+{
+	memset(c, 0, sizeof *c);
+	c->type = j->method.base;
+	c->tangent_type = j->method.ext;
+	c->cfg = j->cfg;
+	c->spec = j->spec;
+	c->dense_tangent = j->dense_tangent;
+	c->attractor = j->attractor;
+	c->orbit_rtol = j->orbit_rtol;
+	c->max_period = j->max_period;
+	c->quiet_time = j->quiet_time;
+}
+
 static int
 on_progress(double done, double total, const double *run, size_t k, void *data)
 {
@@ -289,12 +291,13 @@ lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu)
 {
 	char msg[2048];
 	ss_params p = job->params;
-	ss_system sys = ss_model_system(&p);
 	progress_ctx pc = { job, run_wall_seconds(), 0 };
+	ss_lyap_job cj;
+	core_job(job, &cj);
+	cj.progress = on_progress;
+	cj.progress_data = &pc;
 	double c0 = run_thread_cpu_seconds();
-	int st = ss_lyapunov_compute(job->method.base, job->method.ext, &job->cfg, &sys,
-				     job->dense_tangent ? NULL : ss_model_tangent, &job->spec, 0.0,
-				     job->y0, on_progress, &pc, out, msg, sizeof msg);
+	int st = ss_lyap_job_average(&cj, &p, job->y0, out, msg, sizeof msg);
 	if (cpu)
 		*cpu = run_thread_cpu_seconds() - c0;
 	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";
@@ -429,41 +432,31 @@ lyap_write(ss_h5out *h, const char *group, const lyap_job *job, const ss_lyap_re
 void
 lyap_attractor_defaults(lyap_job *job)
 {
+	ss_lyap_job d;
+	ss_lyap_job_default(&d);   /* the library's (ss_analysis.h) */
 	job->attractor = 0;
-	job->orbit_rtol = 1e-11;
-	job->max_period = 400;
-	job->quiet_time = 5000;
+	job->orbit_rtol = d.orbit_rtol;
+	job->max_period = d.max_period;
+	job->quiet_time = d.quiet_time;
 }
 
-/* The default method, chosen by the measurements (README "The fast
- * method", bench/bench_lyapunov.c; data/work_precision "lambda_1"):
- *  - periodic and fixed-point motion: --attractor auto, the exact
- *    exponents (Floquet multipliers, eigenvalues; error bars <= 4e-7 in
- *    log2 units, data/table1.md) where the paper's time average carries
- *    its O(1/T) bias; on Table 1's 8 such rows 0.0-6.7 s against 37-199 s
- *    for the paper's method (bench_lyapunov, 2026-12-12), every row within
- *    the error bars;
- *  - chaotic motion (nothing found): the time average by CVODE with the
- *    block solver, 7 vectors, lambda_8 by the sum rule, Gram-Schmidt every
- *    10: 0.052 ms CPU per unit of tau at rtol 1e-8 against 0.395 for the
- *    paper's method (bench_lyapunov --methods, V0 = 0.002).  rtol 1e-9,
- *    not 1e-8: at 1e-8 the chaotic rows' time average is biased and at
- *    1e-9 every exponent agrees with the paper's method again (issue 16;
- *    its own measurement of the chaotic rows is to come).  The cost of
- *    1e-9 (2026-12-21, shared machine, V0 = 0.002, T = 2e4 after 1e4,
- *    --attractor off): 3.50 s CPU against 2.94 s at 1e-8 and 19.8 s for
- *    --paper-method.  lambda_1 alone
- *    agrees at any rtol down to 1e-6 (data/work_precision/lyapunov.csv:
- *    cvode rtol 1e-6 z = 0.27, 1e-8 z = 1.08, at 0.068 / 0.145 of RK4).
- * --paper-method: the paper's own (lyap_paper_method). */
+/* The default method, the library's (ss_lyap_job_default; analysis.c has
+ * the measurements that chose it): --attractor auto, else the time average
+ * by cvode (block solver) at rtol 1e-9, 7 vectors and lambda_8 by the sum
+ * rule, Gram-Schmidt every 10.  --paper-method: the paper's own
+ * (lyap_paper_method). */
 void
 lyap_default_method(lyap_job *job, ss_stepper_config *cfg)
 {
-	lyap_method_parse("cvode", &job->method);
-	cfg->rtol = 1e-9;
-	job->attractor = 1;
-	job->spec.last_from_trace = 1;
-	job->spec.dt_ortho = 10;
+	ss_lyap_job d;
+	ss_lyap_job_default(&d);
+	/* a type by its name (its tangent type on the tangent system): the
+	 * name is the type's own, static */
+	lyap_method_parse(ss_stepper_type_name(d.type), &job->method);
+	cfg->rtol = d.cfg.rtol;
+	job->attractor = d.attractor;
+	job->spec.last_from_trace = d.spec.last_from_trace;
+	job->spec.dt_ortho = d.spec.dt_ortho;
 }
 
 int
@@ -474,16 +467,16 @@ lyap_paper_method(lyap_job *job, const lyap_given *given)
 			   "give one of them", given->method ? "--method" : "--attractor");
 		return -1;
 	}
-	lyap_method_parse("rk4", &job->method);
-	job->attractor = 0;
-	if (!given->dt_ortho)
-		job->spec.dt_ortho = 0.5;
-	if (!given->last)
-		job->spec.last_from_trace = 0;
-	if (!given->t_total)
-		job->spec.t_total = 1e5;
-	if (!given->t_transient)
-		job->spec.t_transient = 1e4;
+	/* the library's (ss_lyap_job_paper); h: common_validate's */
+	ss_lyap_job c;
+	core_job(job, &c);
+	ss_lyap_job_paper(&c, SS_LYAP_KEEP_H | (given->dt_ortho ? SS_LYAP_KEEP_DT_ORTHO : 0)
+			      | (given->last ? SS_LYAP_KEEP_LAST : 0)
+			      | (given->t_total ? SS_LYAP_KEEP_T_TOTAL : 0)
+			      | (given->t_transient ? SS_LYAP_KEEP_T_TRANSIENT : 0));
+	lyap_method_parse(ss_stepper_type_name(c.type), &job->method);
+	job->attractor = c.attractor;
+	job->spec = c.spec;
 	return 0;
 }
 
@@ -520,17 +513,9 @@ void
 lyap_orbit_settings(const lyap_job *job, ss_orbit_spec *sp, ss_stepper_config *search,
 		    ss_stepper_config *maps)
 {
-	*search = job->cfg;
-	*maps = job->cfg;
-	maps->rtol = job->orbit_rtol;
-	maps->atol = 1e-2 * job->orbit_rtol;
-	ss_orbit_spec_default(sp);
-	sp->index = SS_V1;
-	sp->direction = SS_EVENT_RISING;
-	sp->max_period = job->max_period;
-	sp->t_search = job->spec.t_transient + job->spec.t_total;
-	sp->t_quiet = job->quiet_time;
-	sp->t_quiet_after = job->spec.t_transient;
+	ss_lyap_job c;
+	core_job(job, &c);
+	ss_lyap_job_orbit(&c, sp, search, maps);   /* the library's */
 }
 
 static int
@@ -567,18 +552,14 @@ lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu)
 {
 	char msg[2048];
 	ss_params p = job->params;
-	ss_system sys = ss_model_system(&p);
-	ss_stepper_config sc, oc;
-	ss_orbit_spec sp;
-	lyap_orbit_settings(job, &sp, &sc, &oc);
-	sc.stop = oc.stop = orbit_stop;
+	ss_lyap_job cj;
+	core_job(job, &cj);
+	cj.cfg.stop = orbit_stop;   /* the search's trajectory and its maps */
 	progress_ctx pc = { job, run_wall_seconds(), 0 };
-	sp.progress = orbit_progress;
-	sp.progress_data = &pc;
+	cj.search_progress = orbit_progress;
+	cj.progress_data = &pc;
 	double c0 = run_thread_cpu_seconds();
-	int st = ss_orbit_spectrum(&sys, job->dense_tangent ? NULL : ss_model_tangent,
-				   ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp, job->spec.z,
-				   0.0, job->y0, out, msg, sizeof msg);
+	int st = ss_lyap_job_search(&cj, &p, job->y0, out, msg, sizeof msg);
 	if (cpu)
 		*cpu = run_thread_cpu_seconds() - c0;
 	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";

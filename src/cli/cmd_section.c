@@ -70,11 +70,11 @@ opts_section_var(const char *arg, size_t *comp)
 void
 section_opts_defaults(section_opts *s)
 {
-	s->comp = SS_V1;            /* the paper's Fig. 5: V1 = 0, rising */
-	s->dir = SS_EVENT_RISING;
-	s->skip = 1000;             /* and its 1000 dropped, 150 kept */
-	s->keep = 150;
-	s->t_max = 1e5;
+	s->comp = SS_SECTION_DEFAULT_COMPONENT;   /* the paper's Fig. 5 (ss_analysis.h) */
+	s->dir = SS_SECTION_DEFAULT_DIRECTION;
+	s->skip = SS_SECTION_DEFAULT_SKIP;
+	s->keep = SS_SECTION_DEFAULT_KEEP;
+	s->t_max = SS_SECTION_DEFAULT_T_MAX;
 }
 
 int
@@ -152,12 +152,11 @@ cmd_section(int argc, char **argv, const char *command_line)
 {
 	common_settings cs;
 	common_defaults(&cs);
-	/* The default integrator, as `bifurcation`'s (cmd_bifurcation.c has the
-	 * evidence): dopri5-exp rtol 1e-9 atol 1e-11, the cheapest setting
-	 * measured at least as accurate as RK4 h = 0.001 on a section. */
-	cs.type = ss_stepper_dopri5_exp;
-	cs.cfg.rtol = 1e-9;
-	cs.cfg.atol = 1e-11;
+	/* The default integrator, the library's (ss_analysis_integrator; the
+	 * evidence is in analysis.c): dopri5-exp rtol 1e-9 atol 1e-11, the
+	 * cheapest setting measured at least as accurate as RK4 h = 0.001 on a
+	 * section. */
+	ss_analysis_integrator(SS_ANALYSIS_SECTION, &cs.type, &cs.cfg);
 	section_opts so;
 	section_opts_defaults(&so);
 	int quiet = 0, c, bad = 0;

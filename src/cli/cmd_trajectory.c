@@ -97,24 +97,14 @@ opts_jacobian(const char *arg, int *jac)
 	return 0;
 }
 
-/* The default integrator: the cheapest setting of data/work_precision
- * at least as accurate as the paper's RK4 h = 0.001 in both trajectory
- * scenes (summary.md; CSV rows "dopri5-exp,rtol,1e-10", atol = 1e-3
- * rtol as measured):
- *   trajectory_v0_0.015.csv, tau in [0, 200]: error 5.03e-11 (RK4
- *     8.08e-9), CPU 0.201 of RK4's;
- *   trajectory_v0_0.002.csv (chaotic, one Lyapunov time): 4.05e-12
- *     (RK4 6.15e-11), CPU 0.157.
- * rtol 1e-9 is cheaper at V0 = 0.015 (0.131, 3.97e-10) but 1.98e-10 on
- * the chaotic window, 3x RK4's error.  The next single setting at RK4's
- * error on both: dopri5 rtol 1e-9, 0.230 / 0.241 (expo5 needs 1e-11 on
- * the chaotic window: 0.401 / 0.178).  --paper-method: RK4 h = 0.001. */
+/* The default integrator, the library's (ss_analysis_integrator: the
+ * cheapest setting of data/work_precision at least as accurate as the
+ * paper's RK4 h = 0.001 in both trajectory scenes; analysis.c has the
+ * measurements).  --paper-method: RK4 h = 0.001. */
 void
 trajectory_default_integrator(const ss_stepper_type **type, ss_stepper_config *cfg)
 {
-	*type = ss_stepper_dopri5_exp;
-	cfg->rtol = 1e-10;
-	cfg->atol = 1e-13;
+	ss_analysis_integrator(SS_ANALYSIS_TRAJECTORY, type, cfg);
 }
 
 int
@@ -127,8 +117,8 @@ cmd_trajectory(int argc, char **argv, const char *command_line)
 	trajectory_default_integrator(&cs.type, &cs.cfg);
 	job.spec.t0 = 0;
 	job.spec.t_out_start = 0;
-	job.spec.t_end = 1000;
-	job.spec.dt_out = 0.01;
+	job.spec.t_end = SS_TRAJECTORY_DEFAULT_T_END;
+	job.spec.dt_out = SS_TRAJECTORY_DEFAULT_DT_OUT;
 	job.command_line = command_line;
 	opts_set_command("trajectory");
 	int c, bad = 0;

@@ -110,6 +110,6 @@ const char *common_param_given(const common_settings *cs, const char *name);
 int common_validate(common_settings *cs);
 
 /* The paper's integrator, RK4 at h = 0.001 (Section 4 of the paper). */
-#define COMMON_PAPER_H 0.001
+#define COMMON_PAPER_H SS_PAPER_H
 
 #endif

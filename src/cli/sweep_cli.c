@@ -328,9 +328,7 @@ sweep_axis_finish(sweep_axis *ax, const common_settings *cs)
 		opts_error("out of memory for %zu values", ax->count);
 		return -1;
 	}
-	for (size_t i = 0; i < ax->count; i++)   /* from + (to - from) i / (n - 1): both ends exact */
-		ax->v[i] = ax->count == 1 ? ax->from
-			 : ax->from + (ax->to - ax->from) * (double)i / (double)(ax->count - 1);
+	ss_sweep_values(ax->from, ax->to, ax->count, ax->v);   /* both ends exact */
 	ax->lo = fmin(ax->from, ax->to);
 	ax->hi = fmax(ax->from, ax->to);
 	return 0;

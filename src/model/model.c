@@ -15,10 +15,12 @@
  */
 #include <math.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "stickslip/ss_model.h"
 #include "model_impl.h"
+#include "stepper_impl.h"   /* ss_msg */
 
 /* Section 4 of the paper; V0 = 0.015 is one of its periodic cases (Fig. 3). */
 static const ss_params paper_defaults = {
@@ -117,6 +119,28 @@ ss_params_set(ss_params *p, const char *name, double value)
 		*param_slot(p, i) = value;
 		return SS_SUCCESS;
 	}
+	return SS_EINVAL;
+}
+
+int
+ss_params_set_msg(ss_params *p, const char *name, double value, char *msg, size_t len)
+{
+	for (size_t i = 0; i < N_PARAMS; i++) {
+		if (strcmp(name, param_table[i].name) != 0)
+			continue;
+		if (!value_ok(i, value)) {
+			ss_msg(msg, len, "%s = %g must be a finite number%s", name, value,
+			       param_table[i].positive ? " > 0" : "");
+			return SS_EINVAL;
+		}
+		*param_slot(p, i) = value;
+		return SS_SUCCESS;
+	}
+	char known[256] = "";
+	for (size_t i = 0, off = 0; i < N_PARAMS && off < sizeof known; i++)
+		off += (size_t)snprintf(known + off, sizeof known - off, "%s%s", i ? " " : "",
+					param_table[i].name);
+	ss_msg(msg, len, "unknown parameter '%s' (known: %s)", name, known);
 	return SS_EINVAL;
 }
 
