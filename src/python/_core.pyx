@@ -1,11 +1,1046 @@
-# cython: boundscheck=False, wraparound=False, cdivision=True
-"""stickslip._core: the engine (libstickslip's layers linked in)."""
+# cython: boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
+"""stickslip._core -- the engine: libstickslip's layers, linked in, called in-process.
 
-cdef extern from "stickslip/stickslip.h":
-    const char *ss_version()
-    const char *SS_VERSION_STRING
+The package's public API (python/stickslip) is built on these functions; they
+take plain values (the 17 model parameters in the library's order, a stepper
+configuration as a dict, ...) and return dicts of numpy arrays.  Every long
+call releases the GIL; while it runs, the calling thread takes the GIL back at
+most every POLL_SECONDS to run the Python signal handlers (a Ctrl-C becomes a
+KeyboardInterrupt) and the progress callback, through the library's own stop
+and progress hooks (ss_stepper_config.stop, polled every SS_STOP_POLL_STEPS
+steps, and each analysis' progress function).  Worker threads of a sweep never
+touch Python: they read the stop flag the calling thread sets.
+"""
 
-__version__ = SS_VERSION_STRING.decode()
+from libc.string cimport memcpy, memset, strlen
+from libc.stdlib cimport malloc, free
+from libc.math cimport NAN
+from cpython.exc cimport PyErr_CheckSignals
+from cpython.ref cimport PyObject
+
+from libstickslip cimport *
+
+import re as _re
+import numpy as _np
+
+cdef extern from *:
+    """
+    #include <pthread.h>
+    #include <time.h>
+
+    /* What a run's hooks share: the thread that called (the only one that
+     * may take the GIL), the stop flag every thread reads, the time of the
+     * next poll and the progress to report (the calling thread's alone). */
+    typedef struct {
+        pthread_t owner;
+        int stop;
+        double next_poll;
+        double done, total;
+        int phase;
+        PyObject *runner;
+    } ss_py_ctx;
+
+    static inline double ss_py_monotonic(void)
+    {
+        struct timespec ts;
+        clock_gettime(CLOCK_MONOTONIC, &ts);
+        return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    }
+    static inline double ss_py_thread_cpu(void)
+    {
+        struct timespec ts;
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+        return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    }
+    static inline void ss_py_ctx_init(ss_py_ctx *c, PyObject *runner)
+    {
+        c->owner = pthread_self();
+        __atomic_store_n(&c->stop, 0, __ATOMIC_RELEASE);
+        c->next_poll = 0;
+        c->done = c->total = 0;
+        c->phase = 0;
+        c->runner = runner;
+    }
+    static inline int ss_py_is_owner(const ss_py_ctx *c)
+    {
+        return pthread_equal(pthread_self(), c->owner);
+    }
+    static inline int ss_py_stopped(ss_py_ctx *c)
+    {
+        return __atomic_load_n(&c->stop, __ATOMIC_ACQUIRE);
+    }
+    static inline void ss_py_set_stop(ss_py_ctx *c)
+    {
+        __atomic_store_n(&c->stop, 1, __ATOMIC_RELEASE);
+    }
+    """
+    ctypedef struct ss_py_ctx:
+        double next_poll
+        double done
+        double total
+        int phase
+        PyObject *runner
+    double ss_py_monotonic() nogil
+    double ss_py_thread_cpu() nogil
+    void ss_py_ctx_init(ss_py_ctx *c, PyObject *runner) nogil
+    int ss_py_is_owner(const ss_py_ctx *c) nogil
+    int ss_py_stopped(ss_py_ctx *c) nogil
+    void ss_py_set_stop(ss_py_ctx *c) nogil
+
+# How often the calling thread looks at Python during a run: a Ctrl-C is
+# seen within this time (plus the wait for the GIL, at most the interpreter's
+# switch interval, 5 ms, when another thread runs Python), and a progress
+# callback runs at most this often.  Each look costs ~1 us: 20 a second are
+# nothing against a run.
+POLL_SECONDS = 0.05
+cdef double _poll_seconds = POLL_SECONDS
+
+# What the hooks return to the library to stop a run: positive (not an
+# error status), and none of the information codes (SS_EVENT = 1,
+# SS_SECTION_SHORT = 2), so that every analysis passes it straight back.
+cdef int STOP_CODE = 9130
+
+__version__ = SS_VERSION_STRING.decode()   # the build's (meson's project version)
+
+cdef enum:
+    MSGLEN = 4096   # a message buffer: the longest the library writes is ~2 KiB
+
 
 def library_version():
+    """The linked library's version at run time (ss_version())."""
     return ss_version().decode()
+
+
+# ---- errors -------------------------------------------------------------
+
+class SolverError(RuntimeError):
+    """An integrator or solver of the library failed.
+
+    The message is the library's.  Attributes: ``status`` (the library's
+    status name, e.g. ``'SS_EMAXSTEPS'``), ``t`` and ``y`` (the time and state
+    of the last accepted step: the failure contract of ss_stepper.h; None
+    when the message names none), ``reason`` (the library's why).
+    """
+
+    def __init__(self, message, status=None, t=None, y=None, reason=None):
+        super().__init__(message)
+        self.status = status
+        self.t = t
+        self.y = y
+        self.reason = reason
+
+
+SolverError.__module__ = "stickslip"
+
+_FAILED_AT = _re.compile(r"failed at t = ([^,]+), y = \[([^\]]*)\][^:]*: (.*)", _re.S)
+
+
+cdef object _error(int st, const char *msg):
+    """The exception of a library status st with its message."""
+    text = msg.decode("utf-8", "replace") if msg != NULL else ""
+    if st == SS_EINVAL:
+        return ValueError(text)
+    if st == SS_ENOMEM:
+        return MemoryError(text)
+    name = ss_status_name(st).decode()
+    m = _FAILED_AT.search(text)
+    t = y = None
+    reason = text
+    if m:
+        try:
+            t = float(m.group(1))
+            y = _np.array([float(v) for v in m.group(2).split(",")])
+        except ValueError:
+            t = y = None
+        reason = m.group(3)
+    return SolverError(f"{text} ({name})" if text else name, status=name, t=t, y=y,
+                       reason=reason)
+
+
+# ---- the run context: Ctrl-C, progress, stop ------------------------------
+
+cdef class _Runner:
+    """One call's hooks: the progress callback, the exception that stopped it."""
+    cdef ss_py_ctx ctx
+    cdef object progress
+    cdef object exc
+    cdef list failures
+
+    def __cinit__(self, progress=None):
+        self.progress = progress
+        self.exc = None
+        self.failures = []
+        ss_py_ctx_init(&self.ctx, <PyObject *>self)
+
+    cdef int check(self) noexcept:
+        """With the GIL, on the calling thread: signals, then progress."""
+        try:
+            PyErr_CheckSignals()
+            if self.progress is not None:
+                self.progress(self.ctx.done, self.ctx.total, self.ctx.phase)
+        except BaseException as e:
+            self.exc = e
+            return 1
+        return 0
+
+    cdef raise_stop(self):
+        if self.exc is not None:
+            e, self.exc = self.exc, None
+            raise e
+        raise KeyboardInterrupt
+
+
+cdef int _poll(ss_py_ctx *c, bint force) noexcept nogil:
+    """STOP_CODE once the run is to stop, else 0; looks at Python on the
+    calling thread at most every POLL_SECONDS (always when force)."""
+    cdef int r
+    cdef double now
+    if ss_py_stopped(c):
+        return STOP_CODE
+    if not ss_py_is_owner(c):
+        return 0
+    now = ss_py_monotonic()
+    if not force and now < c.next_poll:
+        return 0
+    c.next_poll = now + _poll_seconds
+    with gil:
+        r = (<_Runner>(<object>c.runner)).check()
+    if r:
+        ss_py_set_stop(c)
+        return STOP_CODE
+    return 0
+
+
+cdef int _stop_hook(void *data) noexcept nogil:
+    """ss_stepper_config.stop: every SS_STOP_POLL_STEPS steps of an advance."""
+    return _poll(<ss_py_ctx *>data, 0)
+
+
+# ---- the model ------------------------------------------------------------
+
+def param_names():
+    return tuple([ss_params_name(i).decode() for i in range(ss_params_count())])
+
+
+def param_descriptions():
+    return tuple([ss_params_describe(i).decode() for i in range(ss_params_count())])
+
+
+def param_positive():
+    return tuple([bool(ss_params_positive(i)) for i in range(ss_params_count())])
+
+
+def param_defaults():
+    cdef ss_params p
+    ss_params_default(&p)
+    return tuple([ss_params_get(&p, i) for i in range(ss_params_count())])
+
+
+def state_names():
+    cdef const char *const *names
+    names = ss_model_state_names()
+    return tuple([names[i].decode() for i in range(SS_MODEL_DIM)])
+
+
+def check_param(str name, double value):
+    """value for parameter name, as ss_params_set_msg checks it: ValueError
+    (a bad value) or KeyError (an unknown name) with the library's message."""
+    cdef ss_params p
+    cdef char msg[512]
+    ss_params_default(&p)
+    b = name.encode()
+    if ss_params_set_msg(&p, b, value, msg, sizeof(msg)) != SS_SUCCESS:
+        text = msg.decode()
+        if text.startswith("unknown parameter"):
+            raise KeyError(text)
+        raise ValueError(text)
+
+
+cdef int _fill_params(ss_params *p, values) except -1:
+    cdef char msg[512]
+    cdef size_t n = ss_params_count()
+    if len(values) != n:
+        raise ValueError(f"expected {n} parameter values, got {len(values)}")
+    ss_params_default(p)
+    for i in range(n):
+        if ss_params_set_msg(p, ss_params_name(i), float(values[i]), msg, sizeof(msg)) != SS_SUCCESS:
+            raise ValueError(msg.decode())
+    return 0
+
+
+cdef int _fill_state(double *y, values, str what) except -1:
+    if len(values) != SS_MODEL_DIM:
+        raise ValueError(f"{what}: expected {SS_MODEL_DIM} values "
+                         f"({', '.join(state_names())}), got {len(values)}")
+    for i in range(SS_MODEL_DIM):
+        y[i] = float(values[i])
+    return 0
+
+
+def rhs(params, y, double t=0.0):
+    """f(t, y) of eq. (7) (ss_model_rhs)."""
+    cdef ss_params p
+    cdef double yy[8]
+    cdef double f[8]
+    _fill_params(&p, params)
+    _fill_state(yy, y, "y")
+    st = ss_model_rhs(t, yy, f, &p)
+    if st != SS_SUCCESS:
+        raise _error(st, b"the right-hand side failed")
+    return _np.array([f[i] for i in range(SS_MODEL_DIM)])
+
+
+def jacobian(params, y, double t=0.0):
+    """df/dy of eq. (7) at (t, y), row-major (ss_model_jac)."""
+    cdef ss_params p
+    cdef double yy[8]
+    out = _np.empty((SS_MODEL_DIM, SS_MODEL_DIM))
+    cdef double[:, ::1] J = out
+    _fill_params(&p, params)
+    _fill_state(yy, y, "y")
+    st = ss_model_jac(t, yy, &J[0, 0], NULL, &p)
+    if st != SS_SUCCESS:
+        raise _error(st, b"the Jacobian failed")
+    return out
+
+
+def normal_force_friction(params, y):
+    """N and the friction term of eq. (7) at each row of y (n x 8)."""
+    cdef ss_params p
+    _fill_params(&p, params)
+    arr = _np.ascontiguousarray(y, dtype=float).reshape(-1, SS_MODEL_DIM)
+    cdef double[:, ::1] Y = arr
+    cdef Py_ssize_t n = arr.shape[0]
+    nf = _np.empty(n)
+    fr = _np.empty(n)
+    cdef double[::1] N = nf
+    cdef double[::1] F = fr
+    for i in range(n):
+        N[i] = ss_model_normal_force(&p, &Y[i, 0])
+        F[i] = ss_model_friction(&p, &Y[i, 0])
+    return nf, fr
+
+
+# ---- the integrators ------------------------------------------------------
+
+_FLAGS = (
+    ("fixed_step", SS_STEPPER_FIXED_STEP), ("adaptive", SS_STEPPER_ADAPTIVE),
+    ("jacobian", SS_STEPPER_JACOBIAN), ("needs_jacobian", SS_STEPPER_NEEDS_JAC),
+    ("stiff", SS_STEPPER_STIFF), ("events", SS_STEPPER_EVENTS),
+    ("h_limit", SS_STEPPER_H_LIMIT), ("variable_order", SS_STEPPER_VARIABLE_ORDER),
+    ("tangent_only", SS_STEPPER_TANGENT_ONLY),
+)
+
+
+def methods():
+    """Every registered stepper type as a dict (the library's registry)."""
+    out = []
+    cdef const ss_stepper_type *t
+    for i in range(ss_stepper_type_count()):
+        t = ss_stepper_type_at(i)
+        flags = ss_stepper_type_flags(t)
+        out.append({
+            "name": ss_stepper_type_name(t).decode(),
+            "summary": ss_stepper_type_summary(t).decode(),
+            "cost": ss_stepper_type_cost(t).decode(),
+            "order": ss_stepper_type_order(t),
+            "tangent": ss_stepper_type_name(ss_stepper_type_tangent(t)).decode(),
+            "flags": tuple([n for n, f in _FLAGS if flags & f]),
+        })
+    return out
+
+
+def config_default():
+    """ss_stepper_config_default as a dict."""
+    cdef ss_stepper_config c
+    ss_stepper_config_default(&c)
+    return {"h": c.h, "rtol": c.rtol, "atol": c.atol,
+            "jacobian": "analytic" if c.jac == SS_JAC_ANALYTIC else "fd",
+            "max_steps": c.max_steps, "h_max": c.h_max}
+
+
+_ANALYSES = {"trajectory": SS_ANALYSIS_TRAJECTORY, "section": SS_ANALYSIS_SECTION,
+             "bifurcation": SS_ANALYSIS_BIFURCATION, "lyapunov": SS_ANALYSIS_LYAPUNOV}
+
+
+def integrator_default(str analysis):
+    """The analysis' default integrator (ss_analysis_integrator): method, rtol, atol."""
+    cdef ss_stepper_config c
+    cdef const ss_stepper_type *t = NULL
+    ss_stepper_config_default(&c)
+    ss_analysis_integrator(_ANALYSES[analysis], &t, &c)
+    return ss_stepper_type_name(t).decode(), c.rtol, c.atol
+
+
+PAPER_H = SS_PAPER_H
+SECTION_DEFAULTS = {
+    "var": state_names()[SS_SECTION_DEFAULT_COMPONENT],
+    "direction": {SS_EVENT_RISING: "rising", SS_EVENT_FALLING: "falling",
+                  SS_EVENT_EITHER: "either"}[SS_SECTION_DEFAULT_DIRECTION],
+    "skip": SS_SECTION_DEFAULT_SKIP, "keep": SS_SECTION_DEFAULT_KEEP,
+    "max_time": SS_SECTION_DEFAULT_T_MAX,
+}
+SWEEP_DEFAULTS = {"from": SS_SWEEP_DEFAULT_FROM, "to": SS_SWEEP_DEFAULT_TO,
+                  "n": SS_SWEEP_DEFAULT_N}
+TRAJECTORY_DEFAULTS = {"t_end": SS_TRAJECTORY_DEFAULT_T_END,
+                       "dt_out": SS_TRAJECTORY_DEFAULT_DT_OUT}
+DIRECTIONS = {"rising": SS_EVENT_RISING, "falling": SS_EVENT_FALLING,
+              "either": SS_EVENT_EITHER}
+
+
+def method_names(bint tangent=False):
+    """The names `method` takes: every type but the tangent-only ones (with
+    tangent, also NAME-dense for a type whose tangent type is another)."""
+    out = []
+    cdef const ss_stepper_type *t
+    for i in range(ss_stepper_type_count()):
+        t = ss_stepper_type_at(i)
+        if ss_stepper_type_has(t, SS_STEPPER_TANGENT_ONLY):
+            continue
+        out.append(ss_stepper_type_name(t).decode())
+        if tangent and ss_stepper_type_tangent(t) != t:
+            out.append(ss_stepper_type_name(t).decode() + "-dense")
+    return out
+
+
+cdef const ss_stepper_type *_method(str name) except NULL:
+    cdef const ss_stepper_type *t = ss_stepper_type_by_name(name.encode())
+    if t == NULL or ss_stepper_type_has(t, SS_STEPPER_TANGENT_ONLY):
+        raise ValueError(f"method: unknown method {name!r} (known: {', '.join(method_names())})")
+    return t
+
+
+cdef int _fill_config(ss_stepper_config *c, dict cfg) except -1:
+    ss_stepper_config_default(c)
+    c.h = float(cfg["h"])
+    c.rtol = float(cfg["rtol"])
+    c.atol = float(cfg["atol"])
+    jac = cfg["jacobian"]
+    if jac == "analytic":
+        c.jac = SS_JAC_ANALYTIC
+    elif jac == "fd":
+        c.jac = SS_JAC_FD
+    else:
+        raise ValueError(f"jacobian: expected 'analytic' or 'fd', got {jac!r}")
+    c.max_steps = int(cfg["max_steps"])
+    c.h_max = float(cfg["h_max"])
+    return 0
+
+
+cdef int _check_config(const ss_stepper_type *t, const ss_stepper_config *c) except -1:
+    cdef char msg[MSGLEN]
+    if ss_stepper_type_check(t, c, msg, sizeof(msg)) != SS_SUCCESS:
+        raise ValueError(msg.decode())
+    return 0
+
+
+cdef dict _stats(const ss_stepper_stats *s):
+    return {"steps": s.steps, "rhs_evals": s.rhs_evals, "jac_evals": s.jac_evals,
+            "lin_setups": s.lin_setups, "err_test_fails": s.err_test_fails,
+            "conv_fails": s.conv_fails, "last_h": s.last_h}
+
+
+cdef object _vec(const double *v, Py_ssize_t n):
+    out = _np.empty(n)
+    cdef double[::1] o = out
+    if n > 0:
+        memcpy(&o[0], v, n * sizeof(double))
+    return out
+
+
+cdef object _mat(const double *v, Py_ssize_t r, Py_ssize_t c):
+    out = _np.empty((r, c))
+    cdef double[:, ::1] o = out
+    if r > 0 and c > 0:
+        memcpy(&o[0, 0], v, r * c * sizeof(double))
+    return out
+
+
+def status_name(int st):
+    return ss_status_name(st).decode()
+
+
+# ---- trajectory -----------------------------------------------------------
+
+cdef struct _traj_sink:
+    ss_py_ctx *ctx
+    const ss_params *p
+    double *t
+    double *y
+    double *nf
+    double *fr
+    long k
+
+
+cdef int _traj_sample(double t, const double *y, void *data) noexcept nogil:
+    cdef _traj_sink *s = <_traj_sink *>data
+    s.t[s.k] = t
+    memcpy(s.y + SS_MODEL_DIM * s.k, y, SS_MODEL_DIM * sizeof(double))
+    s.nf[s.k] = ss_model_normal_force(s.p, y)
+    s.fr[s.k] = ss_model_friction(s.p, y)
+    s.k += 1
+    s.ctx.done = t
+    return _poll(s.ctx, 0)
+
+
+def trajectory(params, y0, str method, dict cfg, double t0, double t_out_start, double t_end,
+               double dt_out, progress=None):
+    """ss_trajectory_run with the CLI's sink: t, y, normal force, friction."""
+    cdef ss_params p
+    cdef double y0c[8]
+    cdef ss_stepper_config c
+    cdef ss_trajectory_spec sp
+    cdef char msg[MSGLEN]
+    cdef const ss_stepper_type *t = _method(method)
+    _fill_params(&p, params)
+    _fill_state(y0c, y0, "y0")
+    _fill_config(&c, cfg)
+    _check_config(t, &c)
+    sp.t0 = t0
+    sp.t_out_start = t_out_start
+    sp.t_end = t_end
+    sp.dt_out = dt_out
+    if ss_trajectory_check(&sp, msg, sizeof(msg)) != SS_SUCCESS:
+        raise ValueError(msg.decode())
+    cdef long n = ss_trajectory_count(&sp)
+    tt = _np.empty(n)
+    yy = _np.empty((n, SS_MODEL_DIM))
+    nf = _np.empty(n)
+    fr = _np.empty(n)
+    cdef double[::1] tv = tt
+    cdef double[:, ::1] yv = yy
+    cdef double[::1] nv = nf
+    cdef double[::1] fv = fr
+    cdef _Runner run = _Runner(progress)
+    run.ctx.total = t_end
+    run.ctx.done = t0
+    cdef _traj_sink sink
+    sink.ctx = &run.ctx
+    sink.p = &p
+    sink.t = &tv[0]
+    sink.y = &yv[0, 0]
+    sink.nf = &nv[0]
+    sink.fr = &fv[0]
+    sink.k = 0
+    c.stop = _stop_hook
+    c.stop_data = &run.ctx
+    cdef ss_system sys = ss_model_system(&p)
+    cdef ss_stepper *s = ss_stepper_alloc(t, &sys, &c, msg, sizeof(msg))
+    if s == NULL:
+        raise ValueError(msg.decode())
+    cdef int st
+    cdef double cpu0, cpu
+    cdef ss_stepper_stats stats
+    with nogil:
+        cpu0 = ss_py_thread_cpu()
+        st = ss_trajectory_run(s, &sp, y0c, _traj_sample, &sink)
+        cpu = ss_py_thread_cpu() - cpu0
+        ss_stepper_get_stats(s, &stats)
+    if run.exc is not None or st == STOP_CODE:
+        ss_stepper_free(s)
+        run.raise_stop()
+    if st != SS_SUCCESS:
+        err = _error(st, ss_stepper_error(s))
+        ss_stepper_free(s)
+        raise err
+    ss_stepper_free(s)
+    return {"t": tt, "y": yy, "normal_force": nf, "friction": fr, "stats": _stats(&stats),
+            "cpu_seconds": cpu}
+
+
+# ---- section --------------------------------------------------------------
+
+cdef struct _sec_sink:
+    ss_py_ctx *ctx
+    double *t
+    double *y
+    long need
+
+
+cdef int _sec_crossing(long k, double t, const double *y, void *data) noexcept nogil:
+    cdef _sec_sink *s = <_sec_sink *>data
+    s.t[k] = t
+    memcpy(s.y + SS_MODEL_DIM * k, y, SS_MODEL_DIM * sizeof(double))
+    return _poll(s.ctx, 0)
+
+
+cdef int _sec_progress(double t, long found, void *data) noexcept nogil:
+    cdef _sec_sink *s = <_sec_sink *>data
+    s.ctx.done = found
+    return _poll(s.ctx, 0)
+
+
+cdef size_t _component(str var) except? 9999:
+    names = state_names()
+    if var not in names:
+        raise ValueError(f"var: expected one of {' '.join(names)}, got {var!r}")
+    return names.index(var)
+
+
+cdef int _direction(str d) except? 9:
+    if d not in DIRECTIONS:
+        raise ValueError(f"direction: expected rising, falling or either, got {d!r}")
+    return DIRECTIONS[d]
+
+
+def section(params, y0, str method, dict cfg, str var, str direction, long skip, long keep,
+            double max_time, progress=None):
+    """ss_section_run from t0 = 0 with the CLI's settings."""
+    cdef ss_params p
+    cdef double y0c[8]
+    cdef double y_end[8]
+    cdef ss_stepper_config c
+    cdef char msg[MSGLEN]
+    cdef const ss_stepper_type *t = _method(method)
+    cdef size_t comp = _component(var)
+    _fill_params(&p, params)
+    _fill_state(y0c, y0, "y0")
+    _fill_config(&c, cfg)
+    _check_config(t, &c)
+    cdef _Runner run = _Runner(progress)
+    cdef _sec_sink sink
+    cdef ss_section_spec spec
+    memset(&spec, 0, sizeof(spec))
+    spec.g = ss_event_component
+    spec.direction = _direction(direction)
+    spec.g_data = &comp
+    spec.skip = skip
+    spec.keep = keep
+    spec.t_max = max_time
+    spec.progress = _sec_progress
+    spec.progress_data = &sink
+    if ss_section_check(&spec, 0.0, msg, sizeof(msg)) != SS_SUCCESS:
+        raise ValueError(msg.decode())
+    tt = _np.empty(keep)
+    yy = _np.empty((keep, SS_MODEL_DIM))
+    cdef double[::1] tv = tt
+    cdef double[:, ::1] yv = yy
+    sink.ctx = &run.ctx
+    sink.t = &tv[0]
+    sink.y = &yv[0, 0]
+    sink.need = skip + keep
+    run.ctx.total = skip + keep
+    c.stop = _stop_hook
+    c.stop_data = &run.ctx
+    cdef ss_system sys = ss_model_system(&p)
+    cdef ss_stepper *s = ss_stepper_alloc(t, &sys, &c, msg, sizeof(msg))
+    if s == NULL:
+        raise ValueError(msg.decode())
+    cdef int st
+    cdef double cpu0, cpu
+    cdef ss_section_result res
+    cdef ss_stepper_stats stats
+    memset(&res, 0, sizeof(res))
+    with nogil:
+        cpu0 = ss_py_thread_cpu()
+        st = ss_section_run(s, 0.0, y0c, &spec, _sec_crossing, &sink, &res, y_end)
+        cpu = ss_py_thread_cpu() - cpu0
+        ss_stepper_get_stats(s, &stats)
+    if run.exc is not None or st == STOP_CODE:
+        ss_stepper_free(s)
+        run.raise_stop()
+    if st < 0:
+        err = _error(st, ss_stepper_error(s))
+        ss_stepper_free(s)
+        raise err
+    ss_stepper_free(s)
+    return {"t": tt[:res.kept].copy() if res.kept < keep else tt,
+            "y": yy[:res.kept].copy() if res.kept < keep else yy,
+            "found": res.found, "kept": res.kept, "t_reached": res.t_reached,
+            "status": "short" if st == SS_SECTION_SHORT else "complete",
+            "y_end": _vec(y_end, SS_MODEL_DIM), "stats": _stats(&stats), "cpu_seconds": cpu}
+
+
+# ---- bifurcation sweeps ---------------------------------------------------
+
+cdef struct _sweep_out:
+    ss_py_ctx *ctx
+    long keep
+    double *t
+    double *y
+    double *t_reached
+    double *y_end
+    double *cpu
+    long *found
+    long *kept
+    long *status
+
+
+cdef int _sweep_done(const ss_sweep_result *r, void *data) noexcept nogil:
+    """Each finished value, on the calling thread (ss_sweep.h): into the
+    arrays as the CLI's store() puts it into its file (NaN past kept)."""
+    cdef _sweep_out *o = <_sweep_out *>data
+    cdef size_t i = r.index
+    cdef long keep = o.keep, k
+    cdef int d
+    for k in range(keep):
+        o.t[i * keep + k] = r.t[k] if k < r.kept else NAN
+        for d in range(SS_MODEL_DIM):
+            o.y[(i * keep + k) * SS_MODEL_DIM + d] = r.y[k * SS_MODEL_DIM + d] if k < r.kept else NAN
+    memcpy(o.y_end + i * SS_MODEL_DIM, r.y_end, SS_MODEL_DIM * sizeof(double))
+    o.t_reached[i] = r.t_reached
+    o.cpu[i] = r.cpu_seconds
+    o.found[i] = r.found
+    o.kept[i] = r.kept
+    o.status[i] = r.status
+    if r.status < 0:
+        with gil:
+            (<_Runner>(<object>o.ctx.runner)).failures.append(
+                (int(i), r.value, ss_status_name(r.status).decode(),
+                 r.message.decode("utf-8", "replace")))
+    o.ctx.done += 1
+    return _poll(o.ctx, 0)
+
+
+cdef int _sweep_stop(void *data) noexcept nogil:
+    """The sweep's stop: called by the workers (the flag alone) and by the
+    calling thread while it waits (then Python is looked at)."""
+    return _poll((<_sweep_out *>data).ctx, 0) != 0
+
+
+def bifurcation(params, str param, values, str method, dict cfg, str var, str direction,
+                long skip, long keep, double max_time, str start, y0, int threads,
+                progress=None):
+    """ss_sweep_run: one section per value of parameter `param`."""
+    cdef ss_sweep_spec sp
+    cdef char msg[MSGLEN]
+    memset(&sp, 0, sizeof(sp))
+    sp.type = _method(method)
+    _fill_config(&sp.cfg, cfg)
+    _fill_params(&sp.base, params)
+    names = param_names()
+    if param not in names:
+        raise ValueError(f"param: unknown parameter {param!r} (known: {' '.join(names)})")
+    sp.param = names.index(param)
+    v = _np.ascontiguousarray(values, dtype=float).ravel()
+    cdef double[::1] vv = v
+    cdef size_t n = v.shape[0]
+    if n == 0:
+        raise ValueError("values: no values")
+    sp.values = &vv[0]
+    sp.n = n
+    sp.component = _component(var)
+    sp.direction = _direction(direction)
+    sp.skip = skip
+    sp.keep = keep
+    sp.t_max = max_time
+    if start == "zero":
+        sp.start = SS_START_ZERO
+    elif start == "continue":
+        sp.start = SS_START_CONTINUE
+    else:
+        raise ValueError(f"start: expected 'zero' or 'continue', got {start!r}")
+    _fill_state(sp.y0, y0, "y0")
+    sp.threads = 1 if sp.start == SS_START_CONTINUE else threads
+    if ss_sweep_check(&sp, msg, sizeof(msg)) != SS_SUCCESS:
+        raise ValueError(msg.decode())
+    tt = _np.full((n, keep), _np.nan)
+    yy = _np.full((n, keep, SS_MODEL_DIM), _np.nan)
+    t_reached = _np.zeros(n)
+    y_end = _np.zeros((n, SS_MODEL_DIM))
+    cpu = _np.zeros(n)
+    found = _np.zeros(n, dtype=_np.int64)
+    kept = _np.zeros(n, dtype=_np.int64)
+    status = _np.zeros(n, dtype=_np.int64)
+    cdef double[:, ::1] tv = tt
+    cdef double[:, :, ::1] yv = yy
+    cdef double[::1] trv = t_reached
+    cdef double[:, ::1] yev = y_end
+    cdef double[::1] cv = cpu
+    cdef long[::1] fv = found
+    cdef long[::1] kv = kept
+    cdef long[::1] sv = status
+    cdef _Runner run = _Runner(progress)
+    run.ctx.total = n
+    cdef _sweep_out o
+    o.ctx = &run.ctx
+    o.keep = keep
+    o.t = &tv[0, 0]
+    o.y = &yv[0, 0, 0]
+    o.t_reached = &trv[0]
+    o.y_end = &yev[0, 0]
+    o.cpu = &cv[0]
+    o.found = &fv[0]
+    o.kept = &kv[0]
+    o.status = &sv[0]
+    cdef int st
+    with nogil:
+        st = ss_sweep_run(&sp, NULL, _sweep_done, _sweep_stop, &o)
+    if run.exc is not None or st == 1 or st == STOP_CODE:
+        run.raise_stop()
+    if st != SS_SUCCESS:
+        raise _error(st, b"the sweep failed")
+    return {"values": v, "t": tt, "y": yy, "found": found, "kept": kept, "status": status,
+            "t_reached": t_reached, "y_end": y_end, "cpu_seconds": cpu,
+            "threads": sp.threads, "failures": run.failures}
+
+
+def default_threads():
+    """ss_pool_default_threads(): the CPUs this process may run on."""
+    return ss_pool_default_threads()
+
+
+def sweep_values(double frm, double to, size_t n):
+    """ss_sweep_values: n values from frm to to, both ends exact."""
+    out = _np.empty(n)
+    cdef double[::1] o = out
+    if n > 0:
+        ss_sweep_values(frm, to, n, &o[0])
+    return out
+
+
+# ---- Lyapunov spectra and attractors -------------------------------------
+
+def lyap_job_default():
+    """ss_lyap_job_default as a dict (the lyapunov command's defaults)."""
+    cdef ss_lyap_job j
+    ss_lyap_job_default(&j)
+    return _job_dict(&j)
+
+
+cdef dict _job_dict(ss_lyap_job *j):
+    cdef char name[64]
+    ss_lyap_method_name(j.type, j.tangent_type, name, sizeof(name))
+    return {
+        "method": name.decode(), "h": j.cfg.h, "rtol": j.cfg.rtol, "atol": j.cfg.atol,
+        "jacobian": "analytic" if j.cfg.jac == SS_JAC_ANALYTIC else "fd",
+        "max_steps": j.cfg.max_steps, "h_max": j.cfg.h_max,
+        "t_transient": j.spec.t_transient, "t_total": j.spec.t_total,
+        "dt_ortho": j.spec.dt_ortho, "exponents": j.spec.k,
+        "ortho": ss_ortho_name(j.spec.ortho).decode(),
+        "last": "trace" if j.spec.last_from_trace else "qr",
+        "precision": "single" if j.spec.single_precision else "double",
+        "blocks": j.spec.n_blocks if j.spec.n_blocks else None,
+        "running": j.spec.n_running, "z": j.spec.z,
+        "tangent": "dense" if j.dense_tangent else "structured",
+        "attractor": "auto" if j.attractor else "off",
+        "orbit_rtol": j.orbit_rtol, "max_period": j.max_period, "quiet_time": j.quiet_time,
+    }
+
+
+cdef int _fill_job(ss_lyap_job *j, dict d) except -1:
+    ss_lyap_job_default(j)
+    if ss_lyap_method(d["method"].encode(), &j.type, &j.tangent_type) != SS_SUCCESS:
+        raise ValueError(f"method: unknown method {d['method']!r} (known: "
+                         f"{', '.join(method_names(True))})")
+    _fill_config(&j.cfg, d)
+    j.spec.t_transient = float(d["t_transient"])
+    j.spec.t_total = float(d["t_total"])
+    j.spec.dt_ortho = float(d["dt_ortho"])
+    k = int(d["exponents"])
+    if not 1 <= k <= SS_MODEL_DIM:
+        raise ValueError(f"exponents: expected a whole number in 1..{SS_MODEL_DIM}, got {k}")
+    j.spec.k = k
+    o = ss_ortho_by_name(d["ortho"].encode())
+    if o < 0:
+        raise ValueError(f"ortho: expected cgs, mgs or householder, got {d['ortho']!r}")
+    j.spec.ortho = o
+    if d["last"] not in ("trace", "qr"):
+        raise ValueError(f"last: expected 'trace' or 'qr', got {d['last']!r}")
+    j.spec.last_from_trace = d["last"] == "trace"
+    if d["precision"] not in ("double", "single"):
+        raise ValueError(f"precision: expected 'double' or 'single', got {d['precision']!r}")
+    j.spec.single_precision = d["precision"] == "single"
+    blocks = d["blocks"]
+    if blocks is not None and int(blocks) < 1:
+        raise ValueError(f"blocks: expected a whole number >= 2, got {blocks}")
+    j.spec.n_blocks = 0 if blocks is None else int(blocks)
+    j.spec.n_running = int(d["running"])
+    j.spec.z = float(d["z"])
+    if d["tangent"] not in ("structured", "dense"):
+        raise ValueError(f"tangent: expected 'structured' or 'dense', got {d['tangent']!r}")
+    j.dense_tangent = d["tangent"] == "dense"
+    if d["attractor"] not in ("auto", "off"):
+        raise ValueError(f"attractor: expected 'auto' or 'off', got {d['attractor']!r}")
+    j.attractor = d["attractor"] == "auto"
+    j.orbit_rtol = float(d["orbit_rtol"])
+    j.max_period = int(d["max_period"])
+    j.quiet_time = float(d["quiet_time"])
+    return 0
+
+
+def lyap_job_paper(dict d, keep=()):
+    """ss_lyap_job_paper on the job d: the paper's method but for the
+    settings named in keep (h, dt_ortho, last, t_total, t_transient)."""
+    cdef ss_lyap_job j
+    _fill_job(&j, d)
+    cdef unsigned flags = 0
+    bits = {"h": SS_LYAP_KEEP_H, "dt_ortho": SS_LYAP_KEEP_DT_ORTHO, "last": SS_LYAP_KEEP_LAST,
+            "t_total": SS_LYAP_KEEP_T_TOTAL, "t_transient": SS_LYAP_KEEP_T_TRANSIENT}
+    for k in keep:
+        flags |= bits[k]
+    ss_lyap_job_paper(&j, flags)
+    out = _job_dict(&j)
+    out["blocks"] = d["blocks"]
+    return out
+
+
+def lyap_job_check(dict d):
+    """ss_lyap_job_check: ValueError with the library's message, else the
+    job with its defaults filled in (blocks)."""
+    cdef ss_lyap_job j
+    cdef char msg[MSGLEN]
+    _fill_job(&j, d)
+    if ss_lyap_job_check(&j, msg, sizeof(msg)) != SS_SUCCESS:
+        raise ValueError(msg.decode())
+    out = dict(d)
+    out["blocks"] = j.spec.n_blocks
+    return out
+
+
+cdef dict _lyap_dict(const ss_lyap_result *r):
+    return {
+        "n": r.n, "k": r.k, "t_start": r.t_start, "t_end": r.t_end, "intervals": r.intervals,
+        "exponents": _vec(r.exponents, r.k), "stderr": _vec(r.se, r.k),
+        "second_half": _vec(r.second_half, r.k), "zero_band": _vec(r.tolerance, r.k),
+        "block_means": _mat(r.block_means, r.n_blocks, r.k),
+        "block_edges": _vec(r.block_edges, r.n_blocks + 1),
+        "running_t": _vec(r.running_t, r.n_running),
+        "running": _mat(r.running, r.n_running, r.k),
+        "mean_divergence": r.mean_div, "mean_divergence_stderr": r.mean_div_se,
+        "sum_rule_residual": r.sum_residual, "last_from_trace": r.last_from_trace,
+        "last_from_trace_stderr": r.last_from_trace_se, "max_log_spread": r.max_log_spread,
+        "saturated": bool(r.saturated), "kaplan_yorke_dimension": r.ky_dim,
+        "n_positive": r.n_positive, "n_zero": r.n_zero, "n_negative": r.n_negative,
+        "classification": ss_lyap_kind_name(r.kind).decode(), "y_end": _vec(r.y_end, r.n),
+        "stats": _stats(&r.stats), "transient_stats": _stats(&r.transient_stats),
+    }
+
+
+cdef dict _orbit_dict(const ss_orbit_result *r):
+    cdef size_t n = r.n
+    cdef bint bars = r.error != NULL
+    return {
+        "kind": ss_orbit_kind_name(r.kind).decode(), "n": n, "crossings": r.crossings,
+        "period": r.period, "t_found": r.t_found, "distance": r.distance,
+        "distance_later": r.distance_later, "residual": r.residual,
+        "iterations": r.iterations, "candidates": r.candidates, "gave_up": bool(r.gave_up),
+        "orbit_point": _vec(r.x, n) if r.x != NULL else None,
+        "multipliers_re": _vec(r.mult_re, n) if r.mult_re != NULL else None,
+        "multipliers_im": _vec(r.mult_im, n) if r.mult_im != NULL else None,
+        "exponents": _vec(r.exponents, n) if r.exponents != NULL else None,
+        "last_from_trace": bool(r.last_from_trace), "unresolved": r.unresolved,
+        "resolution": r.resolution, "qr_repetitions": r.qr_repetitions,
+        "mean_divergence": r.mean_div, "t_end": r.t_end,
+        "y_end": _vec(r.y_end, n) if r.y_end != NULL else None, "stats": _stats(&r.stats),
+        "stderr": _vec(r.error, n) if bars else None,
+        "zero_band": _vec(r.tolerance, n) if r.tolerance != NULL else None,
+        "classification": ss_lyap_kind_name(r.lyap_kind).decode() if bars else None,
+        "n_positive": r.n_positive, "n_zero": r.n_zero, "n_negative": r.n_negative,
+        "kaplan_yorke_dimension": r.ky_dim,
+    }
+
+
+# phases of a Lyapunov run, as the progress callback gets them
+cdef enum:
+    _PHASE_SEARCH = 0
+    _PHASE_TRANSIENT = 1
+    _PHASE_AVERAGE = 2
+PHASE_SEARCH, PHASE_TRANSIENT, PHASE_AVERAGE = _PHASE_SEARCH, _PHASE_TRANSIENT, _PHASE_AVERAGE
+
+
+cdef int _lyap_progress(double t_done, double t_total, const double *running, size_t k,
+                        void *data) noexcept nogil:
+    cdef ss_py_ctx *c = <ss_py_ctx *>data
+    c.phase = _PHASE_TRANSIENT if running == NULL else _PHASE_AVERAGE
+    # the transient's t_done is minus the transient time left
+    c.done = c.total - t_total + t_done if running != NULL else t_done
+    return _poll(c, 0)
+
+
+cdef int _search_progress(double t, double t_end, long candidates, void *data) noexcept nogil:
+    cdef ss_py_ctx *c = <ss_py_ctx *>data
+    c.phase = _PHASE_SEARCH
+    c.done = t
+    return _poll(c, 0)
+
+
+def lyapunov(params, y0, dict job, bint search_only=False, progress=None):
+    """ss_lyap_job_run (or, search_only, ss_lyap_job_search after the
+    checks): {'orbit': dict or None, 'average': dict or None, 'blocks',
+    'cpu_seconds', 'cpu_search', 'cpu_average'}."""
+    cdef ss_params p
+    cdef double y0c[8]
+    cdef ss_lyap_job j
+    cdef char msg[MSGLEN]
+    _fill_params(&p, params)
+    _fill_state(y0c, y0, "y0")
+    _fill_job(&j, job)
+    if search_only:
+        j.attractor = 1
+    if ss_lyap_job_check(&j, msg, sizeof(msg)) != SS_SUCCESS:
+        raise ValueError(msg.decode())
+    cdef _Runner run = _Runner(progress)
+    run.ctx.total = j.spec.t_transient + j.spec.t_total
+    j.cfg.stop = _stop_hook
+    j.cfg.stop_data = &run.ctx
+    j.progress = _lyap_progress
+    j.search_progress = _search_progress
+    j.progress_data = &run.ctx
+    cdef ss_orbit_result *orb = NULL
+    cdef ss_lyap_result *avg = NULL
+    cdef int st, phase = 0
+    cdef double cpu0, cpu_search = 0, cpu_average = 0
+    msg[0] = 0
+    with nogil:
+        cpu0 = ss_py_thread_cpu()
+        if search_only:
+            phase = 1
+            st = ss_lyap_job_search(&j, &p, y0c, &orb, msg, sizeof(msg))
+            cpu_search = ss_py_thread_cpu() - cpu0
+        else:
+            st = ss_lyap_job_run(&j, &p, y0c, &orb, &avg, &phase, msg, sizeof(msg))
+            if phase == 2:
+                cpu_average = ss_py_thread_cpu() - cpu0
+            else:
+                cpu_search = ss_py_thread_cpu() - cpu0
+    try:
+        if run.exc is not None or st == STOP_CODE:
+            run.raise_stop()
+        if st != SS_SUCCESS:
+            text = msg.decode("utf-8", "replace")
+            if text.startswith("lyapunov: "):   # the CLI's messages drop it too
+                text = text[len("lyapunov: "):]
+            if phase == 1 and st != SS_EINVAL:
+                text = "attractor search: " + text
+            raise _error(st, text.encode())
+        return {"orbit": _orbit_dict(orb) if orb != NULL else None,
+                "average": _lyap_dict(avg) if avg != NULL else None,
+                "blocks": j.spec.n_blocks, "cpu_search": cpu_search,
+                "cpu_average": cpu_average}
+    finally:
+        ss_orbit_result_free(orb)
+        ss_lyap_result_free(avg)
+
+
+# ---- fixed points ---------------------------------------------------------
+
+def fixed_point(params, y0, double tol, long max_iter):
+    """ss_fixed_point_solve from the guess y0, then ss_jacobian_eigenvalues."""
+    cdef ss_params p
+    cdef double y[8]
+    cdef double re[8]
+    cdef double im[8]
+    cdef double res = NAN
+    cdef long iters = 0
+    cdef ss_fp_config fc
+    cdef char msg[MSGLEN]
+    _fill_params(&p, params)
+    _fill_state(y, y0, "y0")
+    ss_fp_config_default(&fc)
+    fc.tol_f = tol
+    fc.max_iter = max_iter
+    cdef ss_system sys = ss_model_system(&p)
+    cdef int st
+    with nogil:
+        st = ss_fixed_point_solve(&sys, 0.0, y, &fc, &res, &iters, msg, sizeof(msg))
+        if st == SS_SUCCESS:
+            st = ss_jacobian_eigenvalues(&sys, 0.0, y, re, im, msg, sizeof(msg))
+    if st != SS_SUCCESS:
+        e = _error(st, msg)
+        if isinstance(e, SolverError):
+            e.y = _vec(y, SS_MODEL_DIM)
+        raise e
+    return {"y": _vec(y, SS_MODEL_DIM), "eigenvalues_re": _vec(re, SS_MODEL_DIM),
+            "eigenvalues_im": _vec(im, SS_MODEL_DIM), "residual": res, "iterations": iters,
+            "normal_force": ss_model_normal_force(&p, y)}

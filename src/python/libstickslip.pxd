@@ -1,0 +1,339 @@
+# libstickslip.pxd -- the public C API (include/stickslip) as the engine
+# module uses it: declarations only, each as its header has it.  Every
+# function here is thread-safe on distinct objects and may run without the GIL.
+
+cdef extern from "stickslip/stickslip.h" nogil:
+    # ss_common.h
+    enum:
+        SS_SUCCESS
+        SS_EVENT
+        SS_SECTION_SHORT
+        SS_EINVAL
+        SS_ENOMEM
+        SS_ESOLVER
+        SS_ENONFINITE
+        SS_EMAXSTEPS
+        SS_ERHS
+        SS_EIO
+    const char *ss_status_name(int status)
+    const char *ss_version()
+    int ss_version_number()
+    const char *SS_VERSION_STRING
+    int SS_VERSION_NUMBER
+
+    # ss_system.h
+    ctypedef int (*ss_rhs_fn)(double t, const double *y, double *dydt, void *params)
+    ctypedef int (*ss_jac_fn)(double t, const double *y, double *dfdy, double *dfdt,
+                              void *params)
+    ctypedef double (*ss_h_limit_fn)(double t, const double *y, void *params)
+    ctypedef struct ss_system:
+        ss_rhs_fn rhs
+        ss_jac_fn jac
+        size_t dim
+        void *params
+        ss_h_limit_fn h_limit
+
+    # ss_model.h
+    enum:
+        SS_MODEL_DIM
+        SS_V1
+    ctypedef struct ss_params:
+        double v0
+        double eps
+    void ss_params_default(ss_params *p)
+    size_t ss_params_count()
+    const char *ss_params_name(size_t i)
+    const char *ss_params_describe(size_t i)
+    double ss_params_get(const ss_params *p, size_t i)
+    int ss_params_positive(size_t i)
+    int ss_params_set(ss_params *p, const char *name, double value)
+    int ss_params_set_msg(ss_params *p, const char *name, double value, char *msg, size_t len)
+    int ss_params_check(const ss_params *p, const char **bad_name)
+    const char *const *ss_model_state_names()
+    ss_system ss_model_system(ss_params *p)
+    int ss_model_rhs(double t, const double *y, double *dydt, void *params)
+    int ss_model_jac(double t, const double *y, double *dfdy, double *dfdt, void *params)
+    double ss_model_normal_force(const ss_params *p, const double *y)
+    double ss_model_friction(const ss_params *p, const double *y)
+
+    # ss_stepper.h
+    enum:
+        SS_JAC_ANALYTIC
+        SS_JAC_FD
+        SS_EVENT_RISING
+        SS_EVENT_FALLING
+        SS_EVENT_EITHER
+        SS_STOP_POLL_STEPS
+        SS_STEPPER_FIXED_STEP
+        SS_STEPPER_ADAPTIVE
+        SS_STEPPER_JACOBIAN
+        SS_STEPPER_NEEDS_JAC
+        SS_STEPPER_STIFF
+        SS_STEPPER_EVENTS
+        SS_STEPPER_H_LIMIT
+        SS_STEPPER_VARIABLE_ORDER
+        SS_STEPPER_TANGENT_ONLY
+    ctypedef struct ss_stepper_config:
+        double h
+        double rtol
+        double atol
+        int jac
+        long max_steps
+        double h_max
+        int (*stop)(void *data)
+        void *stop_data
+    ctypedef struct ss_stepper_stats:
+        long steps
+        long rhs_evals
+        long jac_evals
+        long lin_setups
+        long err_test_fails
+        long conv_fails
+        double last_h
+    ctypedef struct ss_stepper:
+        pass
+    ctypedef struct ss_stepper_type:
+        pass
+    ctypedef double (*ss_event_fn)(double t, const double *y, void *data)
+    const ss_stepper_type *ss_stepper_rk4
+    const ss_stepper_type *ss_stepper_rkck
+    const ss_stepper_type *ss_stepper_rk8pd
+    size_t ss_stepper_type_count()
+    const ss_stepper_type *ss_stepper_type_at(size_t i)
+    const ss_stepper_type *ss_stepper_type_by_name(const char *name)
+    const char *ss_stepper_type_name(const ss_stepper_type *t)
+    const char *ss_stepper_type_summary(const ss_stepper_type *t)
+    const char *ss_stepper_type_cost(const ss_stepper_type *t)
+    unsigned ss_stepper_type_flags(const ss_stepper_type *t)
+    int ss_stepper_type_has(const ss_stepper_type *t, unsigned flags)
+    int ss_stepper_type_order(const ss_stepper_type *t)
+    const ss_stepper_type *ss_stepper_type_tangent(const ss_stepper_type *t)
+    int ss_stepper_type_check(const ss_stepper_type *t, const ss_stepper_config *cfg,
+                              char *msg, size_t len)
+    void ss_stepper_config_default(ss_stepper_config *cfg)
+    ss_stepper *ss_stepper_alloc(const ss_stepper_type *t, const ss_system *sys,
+                                 const ss_stepper_config *cfg, char *msg, size_t len)
+    void ss_stepper_free(ss_stepper *s)
+    void ss_stepper_get_stats(const ss_stepper *s, ss_stepper_stats *st)
+    const char *ss_stepper_error(const ss_stepper *s)
+
+    # ss_trajectory.h
+    ctypedef int (*ss_sample_fn)(double t, const double *y, void *data)
+    ctypedef struct ss_trajectory_spec:
+        double t0
+        double t_out_start
+        double t_end
+        double dt_out
+    long ss_trajectory_count(const ss_trajectory_spec *spec)
+    int ss_trajectory_check(const ss_trajectory_spec *spec, char *msg, size_t len)
+    int ss_trajectory_run(ss_stepper *s, const ss_trajectory_spec *spec, const double *y0,
+                          ss_sample_fn sink, void *data)
+
+    # ss_section.h
+    double ss_event_component(double t, const double *y, void *data)
+    ctypedef int (*ss_crossing_fn)(long k, double t, const double *y, void *data)
+    ctypedef int (*ss_section_progress_fn)(double t, long found, void *data)
+    ctypedef struct ss_section_spec:
+        ss_event_fn g
+        int direction
+        void *g_data
+        long skip
+        long keep
+        double t_max
+        double chunk
+        ss_section_progress_fn progress
+        void *progress_data
+    ctypedef struct ss_section_result:
+        long found
+        long kept
+        double t_reached
+    int ss_section_check(const ss_section_spec *spec, double t0, char *msg, size_t len)
+    int ss_section_run(ss_stepper *s, double t0, const double *y0, const ss_section_spec *spec,
+                       ss_crossing_fn sink, void *data, ss_section_result *res, double *y_end)
+
+    # ss_sweep.h
+    enum:
+        SS_START_ZERO
+        SS_START_CONTINUE
+    ctypedef struct ss_sweep_spec:
+        const ss_stepper_type *type
+        ss_stepper_config cfg
+        ss_params base
+        size_t param
+        const double *values
+        size_t n
+        size_t component
+        int direction
+        long skip
+        long keep
+        double t_max
+        int start
+        double y0[8]
+        int threads
+    ctypedef struct ss_sweep_result:
+        size_t index
+        double value
+        int status
+        long found
+        long kept
+        double t_reached
+        double y_end[8]
+        const double *t
+        const double *y
+        const char *message
+        double cpu_seconds
+    ctypedef int (*ss_sweep_done_fn)(const ss_sweep_result *r, void *data)
+    ctypedef int (*ss_sweep_stop_fn)(void *data)
+    void ss_sweep_values(double frm, double to, size_t n, double *v)
+    int ss_sweep_check(const ss_sweep_spec *spec, char *msg, size_t len)
+    int ss_sweep_run(const ss_sweep_spec *spec, const unsigned char *todo, ss_sweep_done_fn done,
+                     ss_sweep_stop_fn stop, void *data)
+
+    # ss_pool.h
+    int ss_pool_default_threads()
+
+    # ss_lyapunov.h
+    enum:
+        SS_ORTHO_CGS
+        SS_ORTHO_MGS
+        SS_ORTHO_HOUSEHOLDER
+    const char *ss_ortho_name(int method)
+    int ss_ortho_by_name(const char *name)
+    const char *ss_lyap_kind_name(int kind)
+    ctypedef struct ss_lyap_spec:
+        double t_transient
+        double t_total
+        double dt_ortho
+        size_t k
+        int ortho
+        int last_from_trace
+        int single_precision
+        size_t n_blocks
+        size_t n_running
+        double z
+    ctypedef struct ss_lyap_result:
+        size_t n, k, n_blocks, n_running
+        double t_start, t_end
+        long intervals
+        double *exponents
+        double *se
+        double *second_half
+        double *tolerance
+        double *block_means
+        double *block_edges
+        double *running_t
+        double *running
+        double mean_div, mean_div_se
+        double sum_residual
+        double last_from_trace
+        double last_from_trace_se
+        double max_log_spread
+        int saturated
+        double ky_dim
+        int n_positive, n_zero, n_negative
+        int kind
+        double *y_end
+        ss_stepper_stats transient_stats
+        ss_stepper_stats stats
+    ctypedef int (*ss_lyap_progress_fn)(double t_done, double t_total, const double *running,
+                                        size_t k, void *data)
+    void ss_lyap_result_free(ss_lyap_result *r)
+    double ss_kaplan_yorke(const double *lam, size_t k)
+
+    # ss_orbit.h
+    enum:
+        SS_ORBIT_NONE
+        SS_ORBIT_FIXED_POINT
+        SS_ORBIT_PERIODIC
+    const char *ss_orbit_kind_name(int kind)
+    ctypedef struct ss_orbit_result:
+        int kind
+        size_t n
+        long crossings
+        double period
+        double t_found
+        double distance
+        double distance_later
+        double residual
+        int iterations
+        long candidates
+        int gave_up
+        double *x
+        double *mult_re
+        double *mult_im
+        double *exponents
+        int last_from_trace
+        int unresolved
+        double resolution
+        long qr_repetitions
+        double mean_div
+        double t_end
+        double *y_end
+        ss_stepper_stats stats
+        double *error
+        double *tolerance
+        int lyap_kind
+        int n_positive, n_zero, n_negative
+        double ky_dim
+    void ss_orbit_result_free(ss_orbit_result *r)
+
+    # ss_fixedpoint.h
+    ctypedef struct ss_fp_config:
+        double tol_f
+        long max_iter
+    void ss_fp_config_default(ss_fp_config *cfg)
+    int ss_fixed_point_solve(const ss_system *sys, double t, double *y, const ss_fp_config *cfg,
+                             double *residual, long *iterations, char *msg, size_t len)
+    int ss_jacobian_eigenvalues(const ss_system *sys, double t, const double *y, double *re,
+                                double *im, char *msg, size_t len)
+
+    # ss_analysis.h
+    enum:
+        SS_ANALYSIS_TRAJECTORY
+        SS_ANALYSIS_SECTION
+        SS_ANALYSIS_BIFURCATION
+        SS_ANALYSIS_LYAPUNOV
+        SS_LYAP_KEEP_H
+        SS_LYAP_KEEP_DT_ORTHO
+        SS_LYAP_KEEP_LAST
+        SS_LYAP_KEEP_T_TOTAL
+        SS_LYAP_KEEP_T_TRANSIENT
+    double SS_PAPER_H
+    long SS_SECTION_DEFAULT_COMPONENT
+    int SS_SECTION_DEFAULT_DIRECTION
+    long SS_SECTION_DEFAULT_SKIP
+    long SS_SECTION_DEFAULT_KEEP
+    double SS_SECTION_DEFAULT_T_MAX
+    double SS_SWEEP_DEFAULT_FROM
+    double SS_SWEEP_DEFAULT_TO
+    long SS_SWEEP_DEFAULT_N
+    double SS_TRAJECTORY_DEFAULT_T_END
+    double SS_TRAJECTORY_DEFAULT_DT_OUT
+    int ss_analysis_integrator(int analysis, const ss_stepper_type **t, ss_stepper_config *cfg)
+    ctypedef struct ss_lyap_job:
+        const ss_stepper_type *type
+        const ss_stepper_type *tangent_type
+        ss_stepper_config cfg
+        ss_lyap_spec spec
+        int dense_tangent
+        int attractor
+        double orbit_rtol
+        long max_period
+        double quiet_time
+        ss_lyap_progress_fn progress
+        int (*search_progress)(double t, double t_end, long candidates, void *data)
+        void *progress_data
+    void ss_lyap_job_default(ss_lyap_job *job)
+    void ss_lyap_job_paper(ss_lyap_job *job, unsigned keep)
+    int ss_lyap_method(const char *name, const ss_stepper_type **t,
+                       const ss_stepper_type **tangent_type)
+    void ss_lyap_method_name(const ss_stepper_type *t, const ss_stepper_type *tangent_type,
+                             char *buf, size_t len)
+    int ss_lyap_job_check(ss_lyap_job *job, char *msg, size_t len)
+    int ss_lyap_job_search(const ss_lyap_job *job, ss_params *p, const double *y0,
+                           ss_orbit_result **out, char *msg, size_t len)
+    int ss_lyap_job_average(const ss_lyap_job *job, ss_params *p, const double *y0,
+                            ss_lyap_result **out, char *msg, size_t len)
+    int ss_lyap_job_run(ss_lyap_job *job, ss_params *p, const double *y0,
+                        ss_orbit_result **orbit, ss_lyap_result **average, int *phase,
+                        char *msg, size_t len)
