@@ -56,7 +56,7 @@ ss_analyses = static_library('ss_analyses',
   include_directories: [inc, core_inc], dependencies: [gsl, libm], kwargs: layer_kw)
 
 ss_io = static_library('ss_io',
-  'io/h5out.c', 'io/journal.c', 'io/provenance.c',
+  'io/h5out.c', 'io/journal.c', 'io/provenance.c', 'io/files.c',
   include_directories: [inc], dependencies: [hdf5], kwargs: layer_kw)
 
 libstickslip = library('stickslip',

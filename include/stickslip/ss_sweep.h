@@ -61,9 +61,11 @@ typedef int (*ss_sweep_done_fn)(const ss_sweep_result *r, void *data);
  * sweep (an interrupt).  May be NULL. */
 typedef int (*ss_sweep_stop_fn)(void *data);
 
-/* n values from `from` to `to`, both ends exact: v[i] = from + (to - from)
- * i / (n - 1) (v[0] = from when n = 1); to < from runs downwards.  The
- * values of every sweep over a range (the commands' --from --to --n). */
+/* n values from `from` to `to`: v[i] = from + (to - from) i / (n - 1)
+ * (v[0] = from when n = 1); to < from runs downwards.  v[0] is `from`
+ * exactly; v[n-1] = from + (to - from), which can differ from `to` in its
+ * last bit (0.001 + (0.05 - 0.001) = 0.05000000000000001).  The values of
+ * every sweep over a range (the commands' --from --to --n). */
 SS_API void ss_sweep_values(double from, double to, size_t n, double *v);
 
 /* The spec's checks of ss_sweep_run (todo NULL) with the reason in msg[len]

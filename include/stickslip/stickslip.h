@@ -17,5 +17,6 @@
 #include "ss_journal.h"
 #include "ss_dist.h"
 #include "ss_analysis.h"
+#include "ss_files.h"
 
 #endif

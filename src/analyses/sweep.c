@@ -233,7 +233,7 @@ check_spec(const ss_sweep_spec *sp, const unsigned char *todo)
 void
 ss_sweep_values(double from, double to, size_t n, double *v)
 {
-	for (size_t i = 0; i < n; i++)   /* both ends exact */
+	for (size_t i = 0; i < n; i++)   /* v[0] = from exactly (ss_sweep.h) */
 		v[i] = n == 1 ? from : from + (to - from) * (double)i / (double)(n - 1);
 }
 

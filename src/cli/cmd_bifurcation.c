@@ -260,58 +260,24 @@ write_result(const bif_settings *b, const bif_ctx *c, const sweep_run *run,
 	const common_settings *cs = &b->cs;
 	const sweep_axis *ax = &b->axis;
 	const char *out = b->out, *p = c->name;
-	char err[1024], path[64], attr[64];
+	char err[1024];
 	ss_h5out *h = ss_h5out_create(out, err, sizeof err);
 	if (!h) {
 		opts_error("-o %s: %s", out, err);
 		return EXIT_OUTPUT;
 	}
-	size_t n = sp->n, keep = (size_t)sp->keep;
-	size_t d2[2] = { n, keep }, d3[3] = { n, keep, SS_MODEL_DIM }, de[2] = { n, SS_MODEL_DIM };
-	double total_cpu = 0;
-	for (size_t i = 0; i < n; i++)
-		total_cpu += c->cpu[i];
-	snprintf(path, sizeof path, "/bifurcation/%s", p);
-	int r = ss_h5out_dataset(h, path, sp->values, n);
-	r |= ss_h5out_dataset_nd(h, "/bifurcation/t", 2, d2, c->t);
-	r |= ss_h5out_dataset_nd(h, "/bifurcation/y", 3, d3, c->y);
-	r |= ss_h5out_attr_strings(h, "/bifurcation/y", "columns", ss_model_state_names(),
-				   SS_MODEL_DIM);
-	r |= ss_h5out_dataset_long(h, "/bifurcation/found", c->found, n);
-	r |= ss_h5out_dataset_long(h, "/bifurcation/kept", c->kept, n);
-	r |= ss_h5out_dataset_long(h, "/bifurcation/status", c->status, n);
-	r |= ss_h5out_dataset(h, "/bifurcation/t_reached", c->t_reached, n);
-	r |= ss_h5out_dataset_nd(h, "/bifurcation/y_end", 2, de, c->y_end);
-	r |= ss_h5out_dataset(h, "/bifurcation/cpu_seconds", c->cpu, n);
-	r |= ss_io_write_provenance(h, "bifurcation", &cs->params, cs->type, &cs->cfg, command_line);
-	/* the swept parameter: the single value in the provenance would mislead */
-	r |= ss_h5out_attr_double(h, "/", p, NAN);
-	r |= ss_h5out_attr_string(h, "/", "swept_parameter", p);
-	/* P_min <= P_max whatever the order; the order is the dataset's, and
-	 * P_first, P_last and sweep_direction say it */
-#define NAMED(suffix) (snprintf(attr, sizeof attr, "%s_" suffix, p), attr)
-	r |= ss_h5out_attr_double(h, "/", NAMED("min"), ax->lo);
-	r |= ss_h5out_attr_double(h, "/", NAMED("max"), ax->hi);
-	r |= ss_h5out_attr_double(h, "/", NAMED("first"), sp->values[0]);
-	r |= ss_h5out_attr_double(h, "/", NAMED("last"), sp->values[n - 1]);
-#undef NAMED
-	r |= ss_h5out_attr_string(h, "/", "sweep_direction", sweep_axis_direction(ax));
-	r |= ss_h5out_attr_long(h, "/", "n", (long)n);
-	r |= ss_h5out_attr_string(h, "/", "start", sp->start == SS_START_CONTINUE ? "continue" : "zero");
-	r |= ss_h5out_attr_doubles(h, "/", "y0", sp->y0, SS_MODEL_DIM);
-	r |= ss_h5out_attr_long(h, "/", "threads", sp->threads);
-	r |= ss_h5out_attr_long(h, "/", "ranks", ss_dist_size());
-	r |= ss_h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
-	r |= ss_h5out_attr_double(h, "/", "cpu_seconds_this_run", run->cpu);
-	r |= ss_h5out_attr_string(h, "/bifurcation", "variable",
-				  ss_model_state_names()[sp->component]);
-	r |= ss_h5out_attr_string(h, "/bifurcation", "direction", direction_name(sp->direction));
-	r |= ss_h5out_attr_long(h, "/bifurcation", "skip", sp->skip);
-	r |= ss_h5out_attr_long(h, "/bifurcation", "keep", sp->keep);
-	r |= ss_h5out_attr_double(h, "/bifurcation", "max_time", sp->t_max);
-	r |= ss_h5out_attr_string(h, "/bifurcation", "status_codes",
-			       "0 complete, 2 short (max_time reached first), < 0 solver failure");
-	r |= ss_h5out_attr_string(h, "/bifurcation", "failures", run->failures);
+	ss_file_run fr = { .params = &cs->params, .type = cs->type, .cfg = &cs->cfg,
+			   .command_line = command_line };
+	ss_file_bifurcation fb = {
+		.param = p, .values = sp->values, .n = sp->n, .lo = ax->lo, .hi = ax->hi,
+		.order = sweep_axis_direction(ax),
+		.start = sp->start, .y0 = sp->y0, .threads = sp->threads, .ranks = ss_dist_size(),
+		.cpu_this_run = run->cpu, .component = sp->component, .direction = sp->direction,
+		.skip = sp->skip, .keep = sp->keep, .t_max = sp->t_max, .failures = run->failures,
+		.t = c->t, .y = c->y, .t_reached = c->t_reached, .y_end = c->y_end, .cpu = c->cpu,
+		.found = c->found, .kept = c->kept, .status = c->status,
+	};
+	int r = ss_file_bifurcation_write(h, &fr, &fb);
 	return run_commit(h, r, "-o", out);
 }
 

@@ -128,19 +128,8 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 		       re[0] < 0 ? "stable" : "unstable", re[0]);
 	}
 	if (h) {
-		int e = ss_h5out_attr_string(h, "/", "kind", "fixed_point");
-		e |= ss_h5out_attr_string(h, "/", "stickslip_version", ss_version());
-		e |= ss_h5out_attr_string(h, "/", "command_line", command_line);
-		for (size_t i = 0; i < ss_params_count(); i++)
-			e |= ss_h5out_attr_double(h, "/", ss_params_name(i), ss_params_get(&cs.params, i));
-		e |= ss_h5out_dataset(h, "/fixed_point/y", y, SS_MODEL_DIM);
-		e |= ss_h5out_dataset(h, "/fixed_point/eigenvalues_re", re, SS_MODEL_DIM);
-		e |= ss_h5out_dataset(h, "/fixed_point/eigenvalues_im", im, SS_MODEL_DIM);
-		e |= ss_h5out_attr_double(h, "/fixed_point", "residual", res);
-		e |= ss_h5out_attr_long(h, "/fixed_point", "iterations", iters);
-		e |= ss_h5out_attr_double(h, "/fixed_point", "normal_force", n);
-		e |= ss_h5out_attr_doubles(h, "/fixed_point", "y0_guess", cs.y0, SS_MODEL_DIM);
-		e |= ss_h5out_attr_double(h, "/fixed_point", "tol", fc.tol_f);
+		int e = ss_file_fixed_point_write(h, command_line, &cs.params, y, re, im, res, iters,
+						  cs.y0, fc.tol_f);
 		return run_commit(h, e, "-o", out);
 	}
 	return EXIT_OK;

@@ -369,66 +369,6 @@ lyap_print(FILE *f, const lyap_job *job, const ss_lyap_result *r, double cpu)
 		r->stats.rhs_evals + r->transient_stats.rhs_evals, r->intervals);
 }
 
-int
-lyap_write(ss_h5out *h, const char *group, const lyap_job *job, const ss_lyap_result *r)
-{
-	char path[256];
-	const ss_lyap_spec *sp = &job->spec;
-	int e = 0;
-#define DSET(name, v, n) \
-	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, n))
-	e |= DSET("exponents", r->exponents, r->k);
-	e |= DSET("stderr", r->se, r->k);
-	e |= DSET("second_half", r->second_half, r->k);
-	e |= DSET("zero_band", r->tolerance, r->k);
-	e |= DSET("block_edges", r->block_edges, r->n_blocks + 1);
-	e |= DSET("running_t", r->running_t, r->n_running);
-	e |= DSET("y_end", r->y_end, r->n);
-#undef DSET
-	size_t d2[2] = { r->n_blocks, r->k };
-	snprintf(path, sizeof path, "%s/block_means", group);
-	e |= ss_h5out_dataset_nd(h, path, 2, d2, r->block_means);
-	size_t d3[2] = { r->n_running, r->k };
-	snprintf(path, sizeof path, "%s/running", group);
-	e |= ss_h5out_dataset_nd(h, path, 2, d3, r->running);
-	e |= ss_h5out_attr_string(h, group, "units", "natural logarithm per unit of tau");
-	e |= ss_h5out_attr_double(h, group, "mean_divergence", r->mean_div);
-	e |= ss_h5out_attr_double(h, group, "mean_divergence_stderr", r->mean_div_se);
-	e |= ss_h5out_attr_double(h, group, "sum_rule_residual", r->sum_residual);
-	e |= ss_h5out_attr_double(h, group, "last_from_trace", r->last_from_trace);
-	e |= ss_h5out_attr_double(h, group, "last_from_trace_stderr", r->last_from_trace_se);
-	e |= ss_h5out_attr_double(h, group, "max_log_spread", r->max_log_spread);
-	e |= ss_h5out_attr_long(h, group, "saturated", r->saturated);
-	e |= ss_h5out_attr_double(h, group, "kaplan_yorke_dimension", r->ky_dim);
-	e |= ss_h5out_attr_string(h, group, "classification", ss_lyap_kind_name(r->kind));
-	e |= ss_h5out_attr_long(h, group, "n_positive", r->n_positive);
-	e |= ss_h5out_attr_long(h, group, "n_zero", r->n_zero);
-	e |= ss_h5out_attr_long(h, group, "n_negative", r->n_negative);
-	e |= ss_h5out_attr_double(h, group, "t_start", r->t_start);
-	e |= ss_h5out_attr_double(h, group, "t_end", r->t_end);
-	e |= ss_h5out_attr_long(h, group, "intervals", r->intervals);
-	e |= ss_h5out_attr_double(h, group, "t_transient", sp->t_transient);
-	e |= ss_h5out_attr_double(h, group, "t_total", sp->t_total);
-	e |= ss_h5out_attr_double(h, group, "dt_ortho", sp->dt_ortho);
-	e |= ss_h5out_attr_string(h, group, "ortho", ss_ortho_name(sp->ortho));
-	e |= ss_h5out_attr_string(h, group, "last", sp->last_from_trace ? "trace" : "qr");
-	e |= ss_h5out_attr_string(h, group, "precision", sp->single_precision ? "single" : "double");
-	e |= ss_h5out_attr_long(h, group, "n_blocks", (long)sp->n_blocks);
-	e |= ss_h5out_attr_double(h, group, "z", sp->z);
-	e |= ss_h5out_attr_string(h, group, "method", job->method.name);
-	e |= ss_h5out_attr_string(h, group, "tangent_stepper", ss_stepper_type_name(job->method.ext));
-	e |= ss_h5out_attr_string(h, group, "tangent", job->dense_tangent ? "dense" : "structured");
-	e |= ss_h5out_attr_double(h, group, "v0", job->params.v0);
-	e |= ss_h5out_attr_doubles(h, group, "y0", job->y0, SS_MODEL_DIM);
-	e |= ss_h5out_attr_long(h, group, "stats_steps", r->stats.steps);
-	e |= ss_h5out_attr_long(h, group, "stats_rhs_evals", r->stats.rhs_evals);
-	e |= ss_h5out_attr_long(h, group, "stats_jac_evals", r->stats.jac_evals);
-	e |= ss_h5out_attr_long(h, group, "stats_err_test_fails", r->stats.err_test_fails);
-	e |= ss_h5out_attr_long(h, group, "stats_conv_fails", r->stats.conv_fails);
-	e |= ss_h5out_attr_long(h, group, "transient_steps", r->transient_stats.steps);
-	return e ? -1 : 0;
-}
-
 void
 lyap_attractor_defaults(lyap_job *job)
 {
@@ -624,81 +564,16 @@ lyap_orbit_print(FILE *f, const lyap_job *job, const ss_orbit_result *r, double 
 		r->stats.steps, r->stats.rhs_evals, r->candidates);
 }
 
-int
-lyap_orbit_write(ss_h5out *h, const char *group, const lyap_job *job, const ss_orbit_result *r)
-{
-	char path[256];
-	int e = 0;
-#define DSET(name, v, n) \
-	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, n))
-	e |= DSET("exponents", r->exponents, r->n);
-	e |= DSET("stderr", r->error, r->n);
-	e |= DSET("zero_band", r->tolerance, r->n);
-	e |= DSET("multipliers_re", r->mult_re, r->n);
-	e |= DSET("multipliers_im", r->mult_im, r->n);
-	e |= DSET("orbit_point", r->x, r->n);
-	e |= DSET("y_end", r->y_end, r->n);
-#undef DSET
-	e |= ss_h5out_attr_string(h, group, "units", "natural logarithm per unit of tau");
-	e |= ss_h5out_attr_string(h, group, "attractor_search",
-			       r->kind == SS_ORBIT_PERIODIC ? "auto: periodic orbit, Floquet exponents"
-							    : "auto: fixed point, eigenvalues");
-	e |= ss_h5out_attr_string(h, group, "stderr_meaning",
-			       r->kind == SS_ORBIT_PERIODIC
-			       ? "error bar: change when the maps' rtol and atol are 100x looser"
-			       : "error bar: 1e3 DBL_EPSILON ||J||_F");
-	e |= ss_h5out_attr_double(h, group, "period", r->period);
-	e |= ss_h5out_attr_long(h, group, "crossings", r->crossings);
-	e |= ss_h5out_attr_double(h, group, "t_found", r->t_found);
-	e |= ss_h5out_attr_double(h, group, "distance", r->distance);
-	e |= ss_h5out_attr_double(h, group, "distance_later", r->distance_later);
-	e |= ss_h5out_attr_double(h, group, "residual", r->residual);
-	e |= ss_h5out_attr_long(h, group, "iterations", r->iterations);
-	e |= ss_h5out_attr_long(h, group, "candidates", r->candidates);
-	e |= ss_h5out_attr_long(h, group, "qr_repetitions", r->qr_repetitions);
-	e |= ss_h5out_attr_long(h, group, "last_from_trace", r->last_from_trace);
-	e |= ss_h5out_attr_double(h, group, "mean_divergence", r->mean_div);
-	e |= ss_h5out_attr_double(h, group, "kaplan_yorke_dimension", r->ky_dim);
-	e |= ss_h5out_attr_string(h, group, "classification", ss_lyap_kind_name(r->lyap_kind));
-	e |= ss_h5out_attr_long(h, group, "n_positive", r->n_positive);
-	e |= ss_h5out_attr_long(h, group, "n_zero", r->n_zero);
-	e |= ss_h5out_attr_long(h, group, "n_negative", r->n_negative);
-	e |= ss_h5out_attr_double(h, group, "t_transient", job->spec.t_transient);
-	e |= ss_h5out_attr_double(h, group, "t_total", job->spec.t_total);
-	e |= ss_h5out_attr_double(h, group, "z", job->spec.z);
-	e |= ss_h5out_attr_double(h, group, "orbit_rtol", job->orbit_rtol);
-	e |= ss_h5out_attr_long(h, group, "max_period", job->max_period);
-	e |= ss_h5out_attr_double(h, group, "quiet_time", job->quiet_time);
-	e |= ss_h5out_attr_string(h, group, "method", job->method.name);
-	e |= ss_h5out_attr_double(h, group, "v0", job->params.v0);
-	e |= ss_h5out_attr_doubles(h, group, "y0", job->y0, SS_MODEL_DIM);
-	return e ? -1 : 0;
-}
-
-/* The file of either answer (exactly one of r, orb non-NULL): provenance,
- * counters, the /lyapunov group, commit; an exit code after any message. */
+/* The file of either answer (exactly one of r, orb non-NULL): the
+ * library's layout (ss_file_lyapunov_write), commit; an exit code after
+ * any message. */
 static int
 write_file(ss_h5out *h, const char *out, const lyap_job *job, const ss_lyap_result *r,
 	   const ss_orbit_result *orb, double cpu, const char *command_line)
 {
-	ss_stepper_stats st;
-	if (r) {
-		st = r->stats;
-		st.steps += r->transient_stats.steps;
-		st.rhs_evals += r->transient_stats.rhs_evals;
-	} else {
-		st = orb->stats;
-	}
-	int e = ss_io_write_provenance(h, "lyapunov", &job->params,
-				     r ? job->method.ext : ss_stepper_rk8pd, &job->cfg, command_line);
-	e |= ss_io_write_stats(h, &st, cpu);
-	if (r) {
-		e |= lyap_write(h, "/lyapunov", job, r);
-		e |= ss_h5out_attr_string(h, "/lyapunov", "attractor_search",
-				       job->attractor ? "auto: nothing found, time average" : "off");
-	} else {
-		e |= lyap_orbit_write(h, "/lyapunov", job, orb);
-	}
+	ss_lyap_job cj;
+	core_job(job, &cj);
+	int e = ss_file_lyapunov_write(h, command_line, &cj, &job->params, job->y0, r, orb, cpu);
 	return run_commit(h, e, "-o", out);
 }
 

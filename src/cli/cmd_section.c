@@ -115,7 +115,7 @@ direction_name(int dir)
 }
 
 typedef struct {
-	ss_h5series *t, *y;
+	ss_file_section w;   /* the file's rows (ss_files.h) */
 	double wall0, next_report, t_max;
 	long need;
 	int progress;
@@ -128,7 +128,7 @@ keep_crossing(long k, double t, const double y[], void *data)
 	(void)k;
 	if (run_interrupted())
 		return EXIT_INTERRUPT;
-	return ss_h5series_append(c->t, &t) || ss_h5series_append(c->y, y) ? EXIT_OUTPUT : 0;
+	return ss_file_section_crossing(&c->w, t, y) ? EXIT_OUTPUT : 0;
 }
 
 static int
@@ -208,15 +208,13 @@ cmd_section(int argc, char **argv, const char *command_line)
 		return EXIT_OUTPUT;
 	}
 	sec_ctx ctx = { 0 };
-	ctx.t = ss_h5out_series(h, "/section/t", 1, (size_t)keep);
-	ctx.y = ss_h5out_series(h, "/section/y", SS_MODEL_DIM, (size_t)keep);
+	int opened = ss_file_section_open(h, (size_t)keep, &ctx.w);
 	ctx.wall0 = run_wall_seconds();
 	ctx.need = skip + keep;
 	ctx.t_max = t_max;
 	ctx.progress = !quiet && isatty(STDERR_FILENO);
 	int code = EXIT_OK;
-	if (!ctx.t || !ctx.y
-	    || ss_h5out_attr_strings(h, "/section/y", "columns", ss_model_state_names(), SS_MODEL_DIM)) {
+	if (opened) {
 		opts_error("-o %s: %s", out, ss_h5out_error(h));
 		code = EXIT_OUTPUT;
 	}
@@ -247,18 +245,11 @@ cmd_section(int argc, char **argv, const char *command_line)
 	ss_stepper_stats stats;
 	ss_stepper_get_stats(s, &stats);
 	ss_stepper_free(s);
-	int r = ss_io_write_provenance(h, "section", &cs.params, cs.type, &cs.cfg, command_line);
-	r |= ss_io_write_stats(h, &stats, cpu);
-	r |= ss_h5out_attr_string(h, "/section", "variable", ss_model_state_names()[comp]);
-	r |= ss_h5out_attr_string(h, "/section", "direction", direction_name(dir));
-	r |= ss_h5out_attr_long(h, "/section", "skip", skip);
-	r |= ss_h5out_attr_long(h, "/section", "keep", keep);
-	r |= ss_h5out_attr_double(h, "/section", "max_time", t_max);
-	r |= ss_h5out_attr_long(h, "/section", "found", res.found);
-	r |= ss_h5out_attr_long(h, "/section", "kept", res.kept);
-	r |= ss_h5out_attr_double(h, "/section", "t_reached", res.t_reached);
-	r |= ss_h5out_attr_string(h, "/section", "status", st == SS_SECTION_SHORT ? "short" : "complete");
-	r |= ss_h5out_attr_doubles(h, "/", "y0", cs.y0, SS_MODEL_DIM);
+	ss_file_run fr = { .params = &cs.params, .type = cs.type, .cfg = &cs.cfg,
+			   .command_line = command_line, .stats = &stats, .cpu_seconds = cpu };
+	ss_file_section_info info = { .component = comp, .direction = dir, .skip = skip,
+				      .keep = keep, .t_max = t_max, .res = res, .status = st };
+	int r = ss_file_section_close(h, &fr, &info, cs.y0);
 	if (run_commit(h, r, "-o", out) != EXIT_OK)
 		return EXIT_OUTPUT;
 	if (st == SS_SECTION_SHORT)

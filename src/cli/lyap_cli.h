@@ -125,15 +125,11 @@ void lyap_orbit_settings(const lyap_job *job, ss_orbit_spec *sp, ss_stepper_conf
  * SS_ORBIT_NONE; *cpu its CPU seconds. */
 int lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu);
 void lyap_orbit_print(FILE *f, const lyap_job *job, const ss_orbit_result *r, double cpu);
-int lyap_orbit_write(struct ss_h5out *h, const char *group, const lyap_job *job,
-		     const ss_orbit_result *r);
 
 /* The readable table. */
 void lyap_print(FILE *f, const lyap_job *job, const ss_lyap_result *r, double cpu);
 
-/* The result as datasets and attributes under `group` ("/lyapunov"). */
-int lyap_write(struct ss_h5out *h, const char *group, const lyap_job *job,
-	       const ss_lyap_result *r);
+/* The file's layout: the library's (ss_files.h, ss_file_lyapunov_write). */
 
 /* The Table 1 scene of `stickslip reproduce` (table1_scene.c): DIR/table1.h5;
  * an exit code after printing any error. */

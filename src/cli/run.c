@@ -114,7 +114,7 @@ enum { SINK_IO = 1, SINK_INTERRUPT = 2 };
 typedef struct {
 	const traj_job *job;
 	ss_h5out *h;
-	ss_h5series *t, *y, *nf, *fr;
+	ss_file_trajectory w;   /* the file's rows (ss_files.h) */
 	int progress;
 	double t_start, wall0, next_report;
 } sink_ctx;
@@ -139,12 +139,9 @@ static int
 sink(double t, const double y[], void *data)
 {
 	sink_ctx *c = data;
-	const ss_params *p = &c->job->params;
-	double n = ss_model_normal_force(p, y), f = ss_model_friction(p, y);
 	if (interrupted)
 		return SINK_INTERRUPT;
-	if (ss_h5series_append(c->t, &t) || ss_h5series_append(c->y, y)
-	    || ss_h5series_append(c->nf, &n) || ss_h5series_append(c->fr, &f))
+	if (ss_file_trajectory_row(&c->w, t, y))
 		return SINK_IO;
 	if (c->progress)
 		report_progress(c, t, 0);
@@ -172,12 +169,7 @@ run_trajectory(const traj_job *job)
 	c.progress = !job->quiet && isatty(STDERR_FILENO);
 	c.wall0 = run_wall_seconds();
 	size_t rows = (size_t)ss_trajectory_count(&job->spec);
-	c.t = ss_h5out_series(h, "/trajectory/t", 1, rows);
-	c.y = ss_h5out_series(h, "/trajectory/y", SS_MODEL_DIM, rows);
-	c.nf = ss_h5out_series(h, "/trajectory/normal_force", 1, rows);
-	c.fr = ss_h5out_series(h, "/trajectory/friction", 1, rows);
-	if (!c.t || !c.y || !c.nf || !c.fr
-	    || ss_h5out_attr_strings(h, "/trajectory/y", "columns", ss_model_state_names(), SS_MODEL_DIM)) {
+	if (ss_file_trajectory_open(h, &p, rows, &c.w)) {
 		opts_error("%s", ss_h5out_error(h));
 		ss_h5out_abort(h);
 		ss_stepper_free(s);
@@ -208,13 +200,8 @@ run_trajectory(const traj_job *job)
 	ss_stepper_stats stats;
 	ss_stepper_get_stats(s, &stats);
 	ss_stepper_free(s);
-	const ss_trajectory_spec *sp = &job->spec;
-	int r = ss_io_write_provenance(h, "trajectory", &p, job->type, &job->cfg, job->command_line);
-	r |= ss_io_write_stats(h, &stats, cpu);
-	r |= ss_h5out_attr_double(h, "/", "t0", sp->t0);
-	r |= ss_h5out_attr_double(h, "/", "t_out_start", sp->t_out_start);
-	r |= ss_h5out_attr_double(h, "/", "t_end", sp->t_end);
-	r |= ss_h5out_attr_double(h, "/", "dt_out", sp->dt_out);
-	r |= ss_h5out_attr_doubles(h, "/", "y0", job->y0, SS_MODEL_DIM);
+	ss_file_run fr = { .params = &p, .type = job->type, .cfg = &job->cfg,
+			   .command_line = job->command_line, .stats = &stats, .cpu_seconds = cpu };
+	int r = ss_file_trajectory_close(h, &fr, &job->spec, job->y0);
 	return run_commit(h, r, "-o", job->out_path);
 }

@@ -328,7 +328,7 @@ sweep_axis_finish(sweep_axis *ax, const common_settings *cs)
 		opts_error("out of memory for %zu values", ax->count);
 		return -1;
 	}
-	ss_sweep_values(ax->from, ax->to, ax->count, ax->v);   /* both ends exact */
+	ss_sweep_values(ax->from, ax->to, ax->count, ax->v);
 	ax->lo = fmin(ax->from, ax->to);
 	ax->hi = fmax(ax->from, ax->to);
 	return 0;

@@ -781,7 +781,7 @@ def default_threads():
 
 
 def sweep_values(double frm, double to, size_t n):
-    """ss_sweep_values: n values from frm to to, both ends exact."""
+    """ss_sweep_values: n values from frm to to (v[0] = frm exactly, ss_sweep.h)."""
     out = _np.empty(n)
     cdef double[::1] o = out
     if n > 0:
@@ -1014,6 +1014,13 @@ def lyapunov(params, y0, dict job, bint search_only=False, progress=None):
 
 
 # ---- fixed points ---------------------------------------------------------
+
+def fp_config_default():
+    """ss_fp_config_default as a dict: tol, max_iter."""
+    cdef ss_fp_config fc
+    ss_fp_config_default(&fc)
+    return {"tol": fc.tol_f, "max_iter": fc.max_iter}
+
 
 def fixed_point(params, y0, double tol, long max_iter):
     """ss_fixed_point_solve from the guess y0, then ss_jacobian_eigenvalues."""

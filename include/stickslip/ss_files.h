@@ -1,0 +1,119 @@
+/* ss_files.h -- each analysis' HDF5 file: one layout, one writer.
+ *
+ * The stickslip commands write their files through these calls, and so
+ * does the Python package's save(): a file of one kind has the same
+ * datasets and attributes whoever wrote it (docs/hdf5-layout.md).  Each
+ * call writes into an open ss_h5out (ss_io.h: the file is complete or
+ * absent); the caller commits or aborts it.  Every call returns 0, or -1
+ * with the reason in ss_h5out_error(h).
+ *
+ * The trajectory and the section stream their rows (a run of 1e9 samples
+ * is not held in memory): _open, a _row/_crossing per row, then _close with
+ * the attributes, which need the whole run.
+ */
+#ifndef STICKSLIP_SS_FILES_H
+#define STICKSLIP_SS_FILES_H
+
+#include "ss_analysis.h"
+#include "ss_io.h"
+#include "ss_section.h"
+#include "ss_sweep.h"
+#include "ss_trajectory.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* What every file of a run records: the model, the integrator as run, the
+ * command line (NULL: ""), the stepper's counters (NULL: none written) and
+ * the CPU time. */
+typedef struct {
+	const ss_params *params;
+	const ss_stepper_type *type;
+	const ss_stepper_config *cfg;
+	const char *command_line;
+	const ss_stepper_stats *stats;
+	double cpu_seconds;
+} ss_file_run;
+
+/* ---- trajectory: /trajectory/t, y (columns), normal_force, friction --- */
+typedef struct {
+	ss_h5series *t, *y, *normal_force, *friction;
+	const ss_params *params;   /* borrowed: N and the friction of each row */
+} ss_file_trajectory;
+/* rows: the rows to come (0: unknown), for the chunks' size. */
+SS_API int ss_file_trajectory_open(ss_h5out *h, const ss_params *p, size_t rows,
+				   ss_file_trajectory *w);
+SS_API int ss_file_trajectory_row(ss_file_trajectory *w, double t, const double y[]);
+/* The provenance (kind "trajectory"), the counters, the grid and y0. */
+SS_API int ss_file_trajectory_close(ss_h5out *h, const ss_file_run *run,
+				    const ss_trajectory_spec *spec, const double y0[]);
+
+/* ---- section: /section/t, y (columns) and its attributes -------------- */
+typedef struct {
+	ss_h5series *t, *y;
+} ss_file_section;
+SS_API int ss_file_section_open(ss_h5out *h, size_t rows, ss_file_section *w);
+SS_API int ss_file_section_crossing(ss_file_section *w, double t, const double y[]);
+/* The section's settings and outcome: the variable (component), the
+ * direction (SS_EVENT_*), skip, keep, t_max, what ss_section_run found
+ * (res) and its status (SS_SECTION_SHORT: "short", else "complete"). */
+typedef struct {
+	size_t component;
+	int direction;
+	long skip, keep;
+	double t_max;
+	ss_section_result res;
+	int status;
+} ss_file_section_info;
+SS_API int ss_file_section_close(ss_h5out *h, const ss_file_run *run,
+				 const ss_file_section_info *info, const double y0[]);
+
+/* ---- bifurcation: a sweep's sections ---------------------------------- */
+typedef struct {
+	const char *param;        /* the swept parameter's name (the dataset /bifurcation/P) */
+	const double *values;     /* n, in the order computed */
+	size_t n;
+	double lo, hi;            /* the range's ends, lo <= hi: P_min, P_max (a list's
+				     smallest and largest) */
+	const char *order;        /* sweep_direction: "ascending", "descending", "single",
+				     "as listed" */
+	int start;                /* SS_START_ZERO or SS_START_CONTINUE */
+	const double *y0;         /* [SS_MODEL_DIM] */
+	long threads, ranks;
+	double cpu_this_run;
+	size_t component;         /* the section's */
+	int direction;
+	long skip, keep;
+	double t_max;
+	const char *failures;     /* the failed values, described ("" for none) */
+	/* the results: t n x keep, y n x keep x SS_MODEL_DIM (NaN past kept),
+	 * t_reached, cpu n, y_end n x SS_MODEL_DIM; found, kept, status n */
+	const double *t, *y, *t_reached, *y_end, *cpu;
+	const long *found, *kept, *status;
+} ss_file_bifurcation;
+/* run->stats is not used (each value has its own stepper); cpu_seconds is
+ * the sum of cpu[]. */
+SS_API int ss_file_bifurcation_write(ss_h5out *h, const ss_file_run *run,
+				     const ss_file_bifurcation *b);
+
+/* ---- lyapunov: the spectrum of the job, time average or attractor ------ */
+/* Exactly one of average (the time average) and orbit (what the attractor
+ * shortcut found) is non-NULL.  The provenance names the tangent stepper
+ * of a time average, rk8pd (the maps) for an orbit; the counters are the
+ * tangent stepper's and the transient's (time average) or the search's. */
+SS_API int ss_file_lyapunov_write(ss_h5out *h, const char *command_line, const ss_lyap_job *job,
+				  const ss_params *p, const double y0[],
+				  const ss_lyap_result *average, const ss_orbit_result *orbit,
+				  double cpu_seconds);
+
+/* ---- fixed point: /fixed_point/y, eigenvalues_re, _im ------------------ */
+SS_API int ss_file_fixed_point_write(ss_h5out *h, const char *command_line, const ss_params *p,
+				     const double y[], const double re[], const double im[],
+				     double residual, long iterations, const double y0_guess[],
+				     double tol);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

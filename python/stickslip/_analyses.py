@@ -1,0 +1,862 @@
+"""The analyses, each as its ``stickslip`` command runs it: the same library
+calls with the same defaults (the library's: ss_analysis.h)."""
+
+from __future__ import annotations
+
+import warnings
+from typing import Any, Dict, Optional, Sequence, Tuple
+
+import numpy as np
+
+from . import _core
+from ._model import PARAMETERS, STATE, Model, _model, _state
+from ._progress import ProgressArg, _Reporter
+from ._results import Attractor, Bifurcation, FixedPoint, Lyapunov, Section, Trajectory
+
+SolverError = _core.SolverError
+
+# The library's defaults (ss_analysis.h, ss_stepper.h), read once.
+_CFG = _core.config_default()
+_TRAJ = _core.integrator_default("trajectory")
+_SEC = _core.integrator_default("section")
+_BIF = _core.integrator_default("bifurcation")
+_LYAP = _core.lyap_job_default()
+_SECTION = _core.SECTION_DEFAULTS
+_SWEEP = _core.SWEEP_DEFAULTS
+_TRAJ_GRID = _core.TRAJECTORY_DEFAULTS
+PAPER_H: float = _core.PAPER_H
+
+
+def methods(tangent: bool = False) -> list:
+    """The integrators the analyses take, from the library's registry.
+
+    Parameters
+    ----------
+    tangent : bool, optional
+        Also the ``NAME-dense`` variants `lyapunov` takes (a type whose
+        tangent-system type is another, e.g. ``cvode-dense``: CVODE's dense
+        solver on the tangent system instead of the block solver).
+
+    Returns
+    -------
+    list of dict
+        One per method: ``name``, ``summary``, ``cost`` (a step's), ``order``,
+        ``tangent`` (the type that integrates its tangent system), ``flags``
+        (``'adaptive'``, ``'stiff'``, ``'events'``, ...).
+    """
+    out = [m for m in _core.methods() if "tangent_only" not in m["flags"]]
+    if tangent:
+        for m in list(out):
+            if m["tangent"] != m["name"]:
+                out.append(dict(m, name=m["name"] + "-dense", tangent=m["name"],
+                                summary=f"{m['name']} with its own dense solver on the "
+                                        f"tangent system"))
+    return out
+
+
+def _int(name: str, value: Any, lo: int | None = None) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        if isinstance(value, (float, np.floating)) and float(value).is_integer():
+            value = int(value)
+        else:
+            raise TypeError(f"{name}: expected a whole number, got {value!r}")
+    value = int(value)
+    if lo is not None and value < lo:
+        raise ValueError(f"{name}: expected a whole number >= {lo}, got {value}")
+    return value
+
+
+def _float(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name}: expected a real number, got {value!r}")
+    return float(value)
+
+
+def _choice(name: str, value: Any, choices: Sequence[str]) -> str:
+    if not isinstance(value, str) or value not in choices:
+        raise ValueError(f"{name}: expected {' or '.join(repr(c) for c in choices)}, got "
+                         f"{value!r}")
+    return value
+
+
+def _integrator(analysis: Tuple[str, float, float], method: Optional[str], rtol: float,
+                atol: float, h: Optional[float], jacobian: str, max_steps: int,
+                paper_method: bool) -> Dict[str, Any]:
+    """The integrator as the commands' common options resolve it
+    (common_validate): the analysis' default method unless given, the
+    paper's (rk4, h = 0.001 unless h is given) with paper_method."""
+    if method is not None and not isinstance(method, str):
+        raise TypeError(f"method: expected a method's name, got {method!r}")
+    if paper_method and method is not None:
+        raise ValueError("paper_method and method: the paper's method is rk4; give one of them")
+    cfg = dict(_CFG)
+    cfg.update(rtol=_float("rtol", rtol), atol=_float("atol", atol),
+               jacobian=_choice("jacobian", jacobian, ("analytic", "fd")),
+               max_steps=_int("max_steps", max_steps, 1))
+    if h is not None:
+        cfg["h"] = _float("h", h)
+    if paper_method:
+        method = "rk4"
+        if h is None:
+            cfg["h"] = PAPER_H
+    cfg["method"] = analysis[0] if method is None else method
+    cfg["paper_method"] = bool(paper_method)
+    return cfg
+
+
+_INTEGRATOR_DOC = """    method : str, optional
+        The integrator (`methods` lists them), default {method!r}: {why}.
+    rtol, atol : float, optional
+        Tolerances of the adaptive methods (defaults {rtol:g}, {atol:g}, also
+        for another `method`, as the command's).
+    h : float, optional
+        rk4's step, the first trial step of the adaptive ones (default
+        0.001, the paper's).
+    jacobian : {{'analytic', 'fd'}}, optional
+        The Jacobian of the implicit methods (cvode, rodas4, arkode-esdirk).
+    max_steps : int, optional
+        Adaptive steps allowed per advance (default 1e7).
+    paper_method : bool, optional
+        The paper's own method instead of the default: rk4 with h = 0.001
+        (an explicit `h` is kept; with `method`: ValueError).
+    progress : None, True or callable, optional
+        None (the default): nothing.  True: a bar on stderr (a terminal or a
+        notebook).  A callable: called with a `Progress` at most 20 times a
+        second, and once at the end; an exception it raises stops the run
+        and propagates."""
+
+
+def _doc(template: str, **kw: Any) -> str:
+    return template.replace("{INTEGRATOR}", _INTEGRATOR_DOC.format(**kw))
+
+
+def _section_warning(var: str, direction: str, max_time: float, skip: int, keep: int,
+                     found: int, kept: int) -> None:
+    warnings.warn(f"only {found} crossings of {var} = 0 ({direction}) by max_time {max_time:g}, "
+                  f"fewer than skip + keep = {skip + keep} (a fixed point, or a motion that "
+                  f"does not cross the section?); the result holds the {kept} kept, status = "
+                  f"'short'", RuntimeWarning, stacklevel=3)
+
+
+# ---- trajectory -------------------------------------------------------------
+
+def trajectory(model: Optional[Model] = None, *, y0: Optional[Sequence[float]] = None,
+               t_out_start: float = 0.0, t_end: float = _TRAJ_GRID["t_end"],
+               dt_out: float = _TRAJ_GRID["dt_out"], method: Optional[str] = None,
+               rtol: float = _TRAJ[1], atol: float = _TRAJ[2], h: Optional[float] = None,
+               jacobian: str = "analytic", max_steps: int = _CFG["max_steps"],
+               paper_method: bool = False, progress: ProgressArg = None) -> Trajectory:
+    m = _model(model)
+    y = _state(y0)
+    cfg = _integrator(_TRAJ, method, rtol, atol, h, jacobian, max_steps, paper_method)
+    grid = {"t0": 0.0, "t_out_start": _float("t_out_start", t_out_start),
+            "t_end": _float("t_end", t_end), "dt_out": _float("dt_out", dt_out)}
+    rep = _Reporter(progress, "trajectory", "tau", "integration")
+    out = _core.trajectory(m.values, y, cfg["method"], cfg, grid["t0"], grid["t_out_start"],
+                           grid["t_end"], grid["dt_out"], progress=rep.engine)
+    rep.finish(grid["t_end"])
+    settings = dict(cfg, **grid, y0=y)
+    return Trajectory(t=out["t"], y=out["y"], normal_force=out["normal_force"],
+                      friction=out["friction"], model=m, settings=settings, stats=out["stats"],
+                      cpu_seconds=out["cpu_seconds"])
+
+
+trajectory.__doc__ = _doc("""Integrate eq. (7) and sample the state on a uniform grid.
+
+    From `y0` at tau = 0 the state is integrated silently to `t_out_start`,
+    then sampled every `dt_out` up to `t_end` (included when on the grid):
+    what ``stickslip trajectory`` computes, with the same defaults.
+
+    Parameters
+    ----------
+    model : Model, optional
+        The model (default: the paper's parameters, V0 = 0.015).
+    y0 : array_like, shape (8,), optional
+        The initial state (X1, Y1, phi, X2, V1, Z1, omega, V2); default zero,
+        as the paper.
+    t_out_start : float, optional
+        The first output time, >= 0 (default 0).
+    t_end : float, optional
+        The last output time, > t_out_start (default 1000).
+    dt_out : float, optional
+        The output interval, > 0 (default 0.01).
+{INTEGRATOR}
+
+    Returns
+    -------
+    Trajectory
+        ``t`` (n,), ``y`` (n, 8) with named columns (``traj['V1']``),
+        ``normal_force``, ``friction``, the model and the settings.
+
+    Raises
+    ------
+    ValueError
+        A setting the library refuses, with its message (``"trajectory:
+        dt_out = 0 must be a finite number > 0"``).
+    SolverError
+        The integrator failed; it carries the time and state of the last
+        accepted step and the library's reason.
+    KeyboardInterrupt
+        Ctrl-C (within ~50 ms): the run stops, nothing is kept.
+
+    See Also
+    --------
+    section, Model.rhs
+
+    Notes
+    -----
+    The GIL is released during the integration.  The default method is the
+    cheapest measured at least as accurate as the paper's RK4 h = 0.001 on
+    both of the paper's trajectory scenes (docs/integrators.md).
+
+    Examples
+    --------
+    >>> import stickslip
+    >>> traj = stickslip.trajectory(stickslip.Model(v0=0.015), t_end=100)
+    >>> traj.y.shape, traj.columns[4]
+    ((10001, 8), 'V1')
+    """, method=_TRAJ[0], rtol=_TRAJ[1], atol=_TRAJ[2],
+    why="the cheapest measured at least as accurate as the paper's RK4 on a trajectory")
+
+
+# ---- section ----------------------------------------------------------------
+
+def section(model: Optional[Model] = None, *, y0: Optional[Sequence[float]] = None,
+            var: str = _SECTION["var"], direction: str = _SECTION["direction"],
+            skip: int = _SECTION["skip"], keep: int = _SECTION["keep"],
+            max_time: float = _SECTION["max_time"], method: Optional[str] = None,
+            rtol: float = _SEC[1], atol: float = _SEC[2], h: Optional[float] = None,
+            jacobian: str = "analytic", max_steps: int = _CFG["max_steps"],
+            paper_method: bool = False, progress: ProgressArg = None) -> Section:
+    m = _model(model)
+    y = _state(y0)
+    cfg = _integrator(_SEC, method, rtol, atol, h, jacobian, max_steps, paper_method)
+    sec = {"var": _choice("var", var, STATE),
+           "direction": _choice("direction", direction, ("rising", "falling", "either")),
+           "skip": _int("skip", skip), "keep": _int("keep", keep),
+           "max_time": _float("max_time", max_time)}
+    rep = _Reporter(progress, "section", "crossings", "crossings")
+    out = _core.section(m.values, y, cfg["method"], cfg, sec["var"], sec["direction"],
+                        sec["skip"], sec["keep"], sec["max_time"], progress=rep.engine)
+    rep.finish(sec["skip"] + sec["keep"])
+    if out["status"] == "short":
+        _section_warning(sec["var"], sec["direction"], sec["max_time"], sec["skip"],
+                         sec["keep"], out["found"], out["kept"])
+    return Section(t=out["t"], y=out["y"], found=out["found"], kept=out["kept"],
+                   t_reached=out["t_reached"], status=out["status"], y_end=out["y_end"],
+                   model=m, settings=dict(cfg, **sec, y0=y), stats=out["stats"],
+                   cpu_seconds=out["cpu_seconds"])
+
+
+_SECTION_DOC = """    var : str, optional
+        The state variable whose zero is the section (default 'V1', as the
+        paper's Fig. 5).
+    direction : {'rising', 'falling', 'either'}, optional
+        The direction of the crossings (default 'rising').
+    skip : int, optional
+        Crossings dropped first, >= 0 (default 1000, the paper's).
+    keep : int, optional
+        Crossings kept, >= 1 (default 150, the paper's).
+    max_time : float, optional
+        Stop at this time if fewer crossings came, > 0 (default 1e5; the
+        result then says ``status = 'short'``)."""
+
+section.__doc__ = _doc("""A Poincare section of eq. (7): the crossings of `var` = 0.
+
+    From `y0` at tau = 0 every crossing of ``var = 0`` in `direction` is
+    located exactly (event location on the integrator's own solution); the
+    first `skip` are dropped and the next `keep` returned, each with its
+    time and full state: what ``stickslip section`` computes.
+
+    Parameters
+    ----------
+    model : Model, optional
+        The model (default: the paper's parameters, V0 = 0.015).
+    y0 : array_like, shape (8,), optional
+        The initial state; default zero, as the paper.
+""" + _SECTION_DOC + """
+{INTEGRATOR}
+
+    Returns
+    -------
+    Section
+        ``t`` (kept,), ``y`` (kept, 8) with named columns, ``found``,
+        ``status``, the model and the settings.
+
+    Raises
+    ------
+    ValueError
+        A setting the library refuses, with its message.
+    SolverError
+        The integrator failed (time, state and reason attached).
+    KeyboardInterrupt
+        Ctrl-C: the run stops within ~50 ms.
+
+    Warns
+    -----
+    RuntimeWarning
+        Fewer than skip + keep crossings by `max_time` (``status ==
+        'short'``).
+
+    See Also
+    --------
+    bifurcation : the same section over values of a parameter.
+
+    Examples
+    --------
+    >>> import stickslip
+    >>> sec = stickslip.section(stickslip.Model(v0=0.015), skip=100, keep=20)
+    >>> sec.y.shape, sec.status
+    ((20, 8), 'complete')
+    """, method=_SEC[0], rtol=_SEC[1], atol=_SEC[2],
+    why="the cheapest measured at least as accurate as the paper's RK4 on a section")
+
+
+# ---- bifurcation ------------------------------------------------------------
+
+def bifurcation(model: Optional[Model] = None, *, param: str = "v0",
+                values: Optional[Sequence[float]] = None,
+                span: Optional[Tuple[float, float]] = None, n: Optional[int] = None,
+                start: str = "zero", threads: Optional[int] = None,
+                y0: Optional[Sequence[float]] = None, var: str = _SECTION["var"],
+                direction: str = _SECTION["direction"], skip: int = _SECTION["skip"],
+                keep: int = _SECTION["keep"], max_time: float = _SECTION["max_time"],
+                method: Optional[str] = None, rtol: float = _BIF[1], atol: float = _BIF[2],
+                h: Optional[float] = None, jacobian: str = "analytic",
+                max_steps: int = _CFG["max_steps"], paper_method: bool = False,
+                progress: ProgressArg = None) -> Bifurcation:
+    m = _model(model)
+    y = _state(y0)
+    cfg = _integrator(_BIF, method, rtol, atol, h, jacobian, max_steps, paper_method)
+    if not isinstance(param, str) or param not in PARAMETERS:
+        raise ValueError(f"param: unknown parameter {param!r} (known: {' '.join(PARAMETERS)})")
+    v, how = _axis(param, values, span, n)
+    sec = {"var": _choice("var", var, STATE),
+           "direction": _choice("direction", direction, ("rising", "falling", "either")),
+           "skip": _int("skip", skip), "keep": _int("keep", keep),
+           "max_time": _float("max_time", max_time)}
+    start = _choice("start", start, ("zero", "continue"))
+    if start == "continue" and threads is not None and threads != 1:
+        raise ValueError(f"start='continue' and threads={threads}: the chain is sequential, one "
+                         "value after the other, on one thread; drop threads")
+    nthreads = _core.default_threads() if threads is None else _int("threads", threads, 1)
+    if nthreads > 1024:
+        raise ValueError("threads: at most 1024 threads")
+    rep = _Reporter(progress, "bifurcation", "values", "values")
+    out = _core.bifurcation(m.values, param, v, cfg["method"], cfg, sec["var"], sec["direction"],
+                            sec["skip"], sec["keep"], sec["max_time"], start, y, nthreads,
+                            progress=rep.engine)
+    rep.finish(len(v))
+    if out["failures"]:
+        what = "; ".join(f"{param} = {val!r}: {msg}" for _, val, _, msg in out["failures"][:3])
+        warnings.warn(f"bifurcation: the solver failed at {len(out['failures'])} of {len(v)} "
+                      f"values ({what}{'; ...' if len(out['failures']) > 3 else ''}); their "
+                      f"status is < 0", RuntimeWarning, stacklevel=2)
+    settings = dict(cfg, **sec, param=param, direction_of_values=how, start=start,
+                    threads=out["threads"], y0=y)
+    return Bifurcation(param=param, values=out["values"], t=out["t"], y=out["y"],
+                       found=out["found"], kept=out["kept"], status=out["status"],
+                       t_reached=out["t_reached"], y_end=out["y_end"],
+                       cpu_seconds=out["cpu_seconds"], model=m, settings=settings,
+                       failures=out["failures"])
+
+
+def _axis(param: str, values, span, n) -> Tuple[np.ndarray, str]:
+    """The values of a sweep as the commands' axis makes them (sweep_cli.c):
+    a list as given, or n values over span, both ends exact."""
+    if values is not None:
+        if span is not None or n is not None:
+            raise ValueError("values and span/n: give the values either as a list (values) or "
+                             "as a range (span, n), not both")
+        try:
+            v = np.array(values, dtype=float).ravel()
+        except (TypeError, ValueError):
+            raise TypeError(f"values: expected real numbers, got {values!r}") from None
+        if v.size == 0:
+            raise ValueError("values: no values")
+        for i, x in enumerate(v):
+            try:
+                _core.check_param(param, float(x))
+            except (ValueError, KeyError) as e:
+                raise ValueError(f"values[{i}]: {e.args[0]}") from None
+        return v, "as listed"
+    if span is None:
+        if param != "v0":
+            raise ValueError(f"param {param!r}: give its range with span=(from, to) and n, or "
+                             "values (the default range is V0's)")
+        span = (_SWEEP["from"], _SWEEP["to"])
+    try:
+        a, b = (_float("span", s) for s in span)
+    except (TypeError, ValueError):
+        raise TypeError(f"span: expected (from, to), got {span!r}") from None
+    count = _SWEEP["n"] if n is None else _int("n", n, 1)
+    if count == 1 and a != b:
+        raise ValueError(f"n: 1 value needs span[0] = span[1], got {span!r}")
+    if count > 1 and a == b:
+        raise ValueError(f"n: {count} values need span[0] != span[1] (both {a:g}); span[1] < "
+                         "span[0] runs downwards")
+    for end in (a, b):
+        try:
+            _core.check_param(param, end)
+        except (ValueError, KeyError) as e:
+            raise ValueError(f"span: {e.args[0]}") from None
+    how = "single" if count == 1 else "descending" if b < a else "ascending"
+    return _core.sweep_values(a, b, count), how
+
+
+bifurcation.__doc__ = _doc("""A bifurcation diagram: a Poincare section per value of a parameter.
+
+    For each value of `param` (V0 for the paper's Fig. 5) a section from
+    `y0` (or, with ``start='continue'``, from the last state of the
+    previous value): the first `skip` crossings dropped, the next `keep`
+    kept.  Values are shared out to `threads` worker threads of the
+    library's pool; the results do not depend on their number (each value
+    is bitwise the same whichever thread computes it).  What ``stickslip
+    bifurcation`` computes, with the same defaults.
+
+    Parameters
+    ----------
+    model : Model, optional
+        Every parameter but the swept one (default: the paper's).
+    param : str, optional
+        The swept parameter (default 'v0'); any of `PARAMETERS`.
+    values : array_like, optional
+        The values, in this order (instead of `span` and `n`).
+    span : (float, float), optional
+        The range (from, to), ends included; to < from runs downwards
+        (default (0.001, 0.05) for v0: every V0 of the paper's Table 1;
+        required for any other parameter).
+    n : int, optional
+        The number of values over `span` (default 400, the paper's).
+    start : {'zero', 'continue'}, optional
+        'zero' (default): every value from `y0`, as the paper; 'continue':
+        each from the previous value's last state (sequential: hysteresis
+        runs up and down `span`).
+    threads : int, optional
+        Worker threads (default: the CPUs this process may use).
+    y0 : array_like, shape (8,), optional
+        The initial state (default zero).
+""" + _SECTION_DOC + """
+{INTEGRATOR}
+
+    Returns
+    -------
+    Bifurcation
+        ``values`` (n,), ``t`` (n, keep), ``y`` (n, keep, 8) (NaN where a
+        value had fewer crossings), ``found``, ``kept``, ``status``,
+        ``failures``, the model and the settings.
+
+    Raises
+    ------
+    ValueError
+        A setting or value the library refuses, with its message.
+    KeyboardInterrupt
+        Ctrl-C: every worker stops within its next poll; nothing is kept.
+
+    Warns
+    -----
+    RuntimeWarning
+        The solver failed at some values (their status < 0; `failures`).
+
+    Examples
+    --------
+    >>> import stickslip
+    >>> b = stickslip.bifurcation(span=(0.01, 0.04), n=4, skip=100, keep=10)
+    >>> b.y.shape
+    (4, 10, 8)
+    """, method=_BIF[0], rtol=_BIF[1], atol=_BIF[2],
+    why="as `section`'s")
+
+
+# ---- Lyapunov spectra and attractors ---------------------------------------
+
+def _job(method, rtol, atol, h, jacobian, max_steps, paper_method, t_transient, t_total,
+         dt_ortho, ortho, exponents, last, precision, blocks, running, z, tangent, attractor,
+         orbit_rtol, max_period, quiet_time) -> Dict[str, Any]:
+    """The lyapunov command's job, resolved as cmd_lyapunov.c does: the
+    library's defaults, the given settings, then the paper's method."""
+    if method is not None and not isinstance(method, str):
+        raise TypeError(f"method: expected a method's name, got {method!r}")
+    if paper_method and (method is not None or attractor is not None):
+        raise ValueError(f"paper_method and {'method' if method is not None else 'attractor'}: "
+                         "the paper's method is rk4 with the time average; give one of them")
+    job = dict(_LYAP)
+    job.update(rtol=_float("rtol", rtol), atol=_float("atol", atol),
+               jacobian=_choice("jacobian", jacobian, ("analytic", "fd")),
+               max_steps=_int("max_steps", max_steps, 1), t_transient=_float("t_transient",
+                                                                            t_transient),
+               t_total=_float("t_total", t_total), ortho=_choice("ortho", ortho,
+                                                                ("cgs", "mgs", "householder")),
+               exponents=_int("exponents", exponents, 1),
+               precision=_choice("precision", precision, ("double", "single")),
+               running=_int("running", running, 1), z=_float("z", z),
+               tangent=_choice("tangent", tangent, ("structured", "dense")),
+               orbit_rtol=_float("orbit_rtol", orbit_rtol),
+               max_period=_int("max_period", max_period, 1),
+               quiet_time=_float("quiet_time", quiet_time))
+    if job["exponents"] > len(STATE):
+        raise ValueError(f"exponents: expected a whole number in 1..{len(STATE)}, got "
+                         f"{job['exponents']}")
+    if job["running"] > 1_000_000:
+        raise ValueError(f"running: expected a whole number in 1..1e6, got {job['running']}")
+    if method is not None:
+        job["method"] = method
+    if h is not None:
+        job["h"] = _float("h", h)
+    if dt_ortho is not None:
+        job["dt_ortho"] = _float("dt_ortho", dt_ortho)
+    if last is not None:
+        job["last"] = _choice("last", last, ("trace", "qr"))
+    if blocks is not None:
+        job["blocks"] = _int("blocks", blocks, 2)
+    if attractor is not None:
+        job["attractor"] = _choice("attractor", attractor, ("auto", "off"))
+    if paper_method:
+        keep = [k for k, v in (("h", h), ("dt_ortho", dt_ortho), ("last", last)) if v is not None]
+        # t_total and t_transient stand as given: their defaults here are
+        # the paper's (1e5 after 1e4), so the paper's method changes neither
+        keep += ["t_total", "t_transient"]
+        job = _core.lyap_job_paper(job, keep)
+        if h is None:
+            job["h"] = PAPER_H
+    if last is None and job["exponents"] != len(STATE):   # the default trace needs all 8
+        job["last"] = "qr"
+    job["paper_method"] = bool(paper_method)
+    return job
+
+
+def _attractor_result(o: Dict[str, Any], m: Model, settings: Dict[str, Any],
+                      cpu: float) -> Attractor:
+    mult = None
+    if o["multipliers_re"] is not None:
+        mult = o["multipliers_re"] + 1j * o["multipliers_im"]
+    found = o["kind"] != "none"
+    return Attractor(kind=o["kind"], exponents=o["exponents"] if found else None,
+                     stderr=o["stderr"], zero_band=o["zero_band"], multipliers=mult,
+                     period=o["period"], crossings=o["crossings"], orbit_point=o["orbit_point"],
+                     classification=o["classification"],
+                     kaplan_yorke_dimension=o["kaplan_yorke_dimension"],
+                     n_positive=o["n_positive"], n_zero=o["n_zero"], n_negative=o["n_negative"],
+                     mean_divergence=o["mean_divergence"], model=m, settings=settings,
+                     t_found=o["t_found"], distance=o["distance"],
+                     distance_later=o["distance_later"], residual=o["residual"],
+                     iterations=o["iterations"], candidates=o["candidates"],
+                     qr_repetitions=o["qr_repetitions"], last_from_trace=o["last_from_trace"],
+                     unresolved=o["unresolved"], resolution=o["resolution"],
+                     gave_up=o["gave_up"], t_end=o["t_end"], y_end=o["y_end"],
+                     stats=o["stats"], cpu_seconds=cpu)
+
+
+def lyapunov(model: Optional[Model] = None, *, y0: Optional[Sequence[float]] = None,
+             t_transient: float = _LYAP["t_transient"], t_total: float = _LYAP["t_total"],
+             dt_ortho: Optional[float] = None, ortho: str = _LYAP["ortho"],
+             exponents: int = _LYAP["exponents"], last: Optional[str] = None,
+             precision: str = "double", blocks: Optional[int] = None,
+             running: int = _LYAP["running"], z: float = _LYAP["z"],
+             tangent: str = "structured", attractor: Optional[str] = None,
+             orbit_rtol: float = _LYAP["orbit_rtol"], max_period: int = _LYAP["max_period"],
+             quiet_time: float = _LYAP["quiet_time"], method: Optional[str] = None,
+             rtol: float = _LYAP["rtol"], atol: float = _LYAP["atol"],
+             h: Optional[float] = None, jacobian: str = "analytic",
+             max_steps: int = _LYAP["max_steps"], paper_method: bool = False,
+             progress: ProgressArg = None) -> Lyapunov:
+    m = _model(model)
+    y = _state(y0)
+    job = _job(method, rtol, atol, h, jacobian, max_steps, paper_method, t_transient, t_total,
+               dt_ortho, ortho, exponents, last, precision, blocks, running, z, tangent,
+               attractor, orbit_rtol, max_period, quiet_time)
+    rep = _Reporter(progress, "lyapunov", "tau", "time average")
+    out = _core.lyapunov(m.values, y, job, progress=rep.engine)
+    rep.finish()
+    settings = dict(job, blocks=out["blocks"], y0=y)
+    cpu = out["cpu_search"] + out["cpu_average"]
+    search = None
+    if out["orbit"] is not None:
+        search = _attractor_result(out["orbit"], m, settings, out["cpu_search"])
+    if out["average"] is None:   # the shortcut answered
+        a = search
+        return Lyapunov(source="periodic orbit" if a.kind == "periodic" else "fixed point",
+                        exponents=a.exponents, stderr=a.stderr, zero_band=a.zero_band,
+                        classification=a.classification,
+                        kaplan_yorke_dimension=a.kaplan_yorke_dimension,
+                        n_positive=a.n_positive, n_zero=a.n_zero, n_negative=a.n_negative,
+                        mean_divergence=a.mean_divergence, model=m, settings=settings,
+                        sum_rule_residual=0.0, attractor=a, search=a,
+                        last_from_trace=float("nan"), y_end=a.y_end, stats=a.stats,
+                        cpu_seconds=cpu)
+    r = out["average"]
+    return Lyapunov(source="time average", exponents=r["exponents"], stderr=r["stderr"],
+                    zero_band=r["zero_band"], classification=r["classification"],
+                    kaplan_yorke_dimension=r["kaplan_yorke_dimension"],
+                    n_positive=r["n_positive"], n_zero=r["n_zero"], n_negative=r["n_negative"],
+                    mean_divergence=r["mean_divergence"], model=m, settings=settings,
+                    sum_rule_residual=r["sum_rule_residual"], attractor=None, search=search,
+                    running_t=r["running_t"], running=r["running"],
+                    block_means=r["block_means"], block_edges=r["block_edges"],
+                    second_half=r["second_half"],
+                    mean_divergence_stderr=r["mean_divergence_stderr"],
+                    last_from_trace=r["last_from_trace"],
+                    last_from_trace_stderr=r["last_from_trace_stderr"],
+                    max_log_spread=r["max_log_spread"], saturated=r["saturated"],
+                    t_start=r["t_start"], t_end=r["t_end"], intervals=r["intervals"],
+                    y_end=r["y_end"], stats=r["stats"], transient_stats=r["transient_stats"],
+                    cpu_seconds=cpu)
+
+
+lyapunov.__doc__ = _doc("""The Lyapunov spectrum of eq. (7), with error bars.
+
+    As ``stickslip lyapunov`` computes it, with its defaults: first the
+    attractor shortcut (``attractor='auto'``): a stable fixed point or
+    periodic orbit reached from `y0` within ``t_transient + t_total``, whose
+    exact exponents (the Jacobian's eigenvalues, the Floquet multipliers)
+    are the answer, with error bars from a rerun 100x looser; where none is
+    found (chaotic motion), the time average by re-orthonormalised tangent
+    vectors (Benettin et al. 1980; the paper's Table 1) with batch-means
+    standard errors, the sum rule, the Kaplan-Yorke dimension and a
+    classification.
+
+    Parameters
+    ----------
+    model : Model, optional
+        The model (default: the paper's parameters, V0 = 0.015).
+    y0 : array_like, shape (8,), optional
+        The initial state (default zero, as the paper).
+    t_transient : float, optional
+        Time integrated before the tangent vectors start, >= 0 (default 1e4).
+    t_total : float, optional
+        The averaging time T, a whole multiple of `dt_ortho` (default 1e5).
+    dt_ortho : float, optional
+        The re-orthonormalisation interval (default 10; 0.5 with
+        `paper_method`).
+    ortho : {'cgs', 'mgs', 'householder'}, optional
+        Classical Gram-Schmidt (default, the paper's), modified, Householder.
+    exponents : int, optional
+        The k leading exponents, 1..8 (default 8).
+    last : {'trace', 'qr'}, optional
+        lambda_8 from the sum rule with 7 vectors ('trace', the default with
+        8 exponents) or from the 8th vector ('qr': the paper's; the default
+        with fewer exponents and with `paper_method`).
+    precision : {'double', 'single'}, optional
+        'single' stores the tangent vectors in float at each
+        re-orthonormalisation: an emulation of a single-precision program.
+    blocks : int, optional
+        Batches for the standard errors (default 32, or T / dt_ortho when
+        fewer).
+    running : int, optional
+        Running estimates kept (the history), 1..1e6 (default 1000).
+    z : float, optional
+        The error-bar multiplier of the classification (default 3).
+    tangent : {'structured', 'dense'}, optional
+        The model's 15-term J v (default) or the generic dense product.
+    attractor : {'auto', 'off'}, optional
+        The attractor shortcut (default 'auto'; 'off' with `paper_method`).
+    orbit_rtol : float, optional
+        rtol of the orbit's maps (rk8pd), in [1e-14, 1e-6] (default 1e-11).
+    max_period : int, optional
+        The longest cycle sought, in crossings, 1..1000 (default 400).
+    quiet_time : float, optional
+        The search gives up when no near-return came for this long after
+        the transient, >= 0, 0 = never (default 5000).
+{INTEGRATOR}
+
+    Returns
+    -------
+    Lyapunov
+        ``exponents`` and ``stderr`` (k,), ``zero_band``, ``classification``,
+        ``kaplan_yorke_dimension``, ``mean_divergence`` and
+        ``sum_rule_residual``, ``source`` ('time average', 'periodic orbit',
+        'fixed point'), ``attractor`` (the `Attractor` when the shortcut
+        answered), the history ``running_t``/``running`` (time average), the
+        model and the settings.
+
+    Raises
+    ------
+    ValueError
+        A setting the library refuses, with its message (``"lyapunov:
+        t_total = 15 must be a whole multiple of dt_ortho = 10 ..."``).
+    SolverError
+        An integrator failed (time, state and reason attached).
+    KeyboardInterrupt
+        Ctrl-C: the run stops within ~50 ms.
+
+    See Also
+    --------
+    attractor : the shortcut alone.
+    fixed_point : an equilibrium and its eigenvalues.
+
+    Notes
+    -----
+    Exponents are natural logarithms per unit of tau; the paper's Table 1
+    prints them divided by ln 2 (`Lyapunov.exponents_log2`).  The time
+    average's standard error is that of batch means (B = `blocks` batches
+    of whole intervals); a non-chaotic orbit's O(1/T) bias is covered by
+    the zero band (z standard errors + the change from the window's second
+    half).
+
+    References
+    ----------
+    .. [1] G. Benettin, L. Galgani, A. Giorgilli, J.-M. Strelcyn, Meccanica
+       15 (1980) 9-20.
+    .. [2] D. Grzelczyk, J. Awrejcewicz, G. Kudra, "Dynamics of mechanical
+       sliding system with dry friction", Table 1.
+
+    Examples
+    --------
+    >>> import stickslip
+    >>> r = stickslip.lyapunov(stickslip.Model(v0=0.015))
+    >>> r.source, r.classification
+    ('periodic orbit', 'periodic')
+    """, method=_LYAP["method"], rtol=_LYAP["rtol"], atol=_LYAP["atol"],
+    why="CVODE (BDF) with a block linear solver on the tangent system; rk4 is the paper's")
+
+
+def attractor(model: Optional[Model] = None, *, y0: Optional[Sequence[float]] = None,
+              t_transient: float = _LYAP["t_transient"], t_total: float = _LYAP["t_total"],
+              orbit_rtol: float = _LYAP["orbit_rtol"], max_period: int = _LYAP["max_period"],
+              quiet_time: float = _LYAP["quiet_time"], z: float = _LYAP["z"],
+              tangent: str = "structured", rtol: float = _LYAP["rtol"],
+              atol: float = _LYAP["atol"], h: Optional[float] = None,
+              max_steps: int = _LYAP["max_steps"], progress: ProgressArg = None) -> Attractor:
+    m = _model(model)
+    y = _state(y0)
+    job = _job(None, rtol, atol, h, "analytic", max_steps, False, t_transient, t_total, None,
+               "cgs", len(STATE), None, "double", None, _LYAP["running"], z, tangent, "auto",
+               orbit_rtol, max_period, quiet_time)
+    rep = _Reporter(progress, "attractor", "tau", "attractor search")
+    out = _core.lyapunov(m.values, y, job, search_only=True, progress=rep.engine)
+    rep.finish()
+    settings = {k: job[k] for k in ("t_transient", "t_total", "orbit_rtol", "max_period",
+                                    "quiet_time", "z", "tangent", "rtol", "atol", "h",
+                                    "max_steps", "h_max", "jacobian")}
+    settings.update(method="rkck", maps_method="rk8pd", blocks=out["blocks"], y0=y,
+                    attractor="auto")
+    return _attractor_result(out["orbit"], m, settings, out["cpu_search"])
+
+
+attractor.__doc__ = """The attractor found directly: a stable fixed point or periodic orbit.
+
+    The shortcut of `lyapunov` alone (ss_orbit.h): from `y0` the state is
+    integrated (rkck at `rtol`, `atol`) with the section V1 = 0 rising for
+    at most ``t_transient + t_total``; near-returns are candidates, and a
+    candidate is the answer when a stable fixed point lies at it, or when
+    Newton's method on the return map (the maps by rk8pd at `orbit_rtol`)
+    converges to a cycle whose multipliers but the trivial one are inside
+    the unit circle and which the trajectory is converging on.  Its exact
+    exponents (the Floquet exponents ln|mu_i| / T, or the eigenvalues' real
+    parts) come with error bars from a rerun 100x looser.  What ``stickslip
+    lyapunov`` reports when it finds one.
+
+    Parameters
+    ----------
+    model : Model, optional
+        The model (default: the paper's parameters, V0 = 0.015).
+    y0 : array_like, shape (8,), optional
+        The initial state (default zero).
+    t_transient, t_total : float, optional
+        The search runs for at most their sum (defaults 1e4, 1e5, as
+        `lyapunov`'s); `quiet_time` counts from t_transient on.
+    orbit_rtol : float, optional
+        rtol of the return maps (rk8pd; atol 1e-2 of it), in [1e-14, 1e-6]
+        (default 1e-11).
+    max_period : int, optional
+        The longest cycle sought, in crossings, 1..1000 (default 400).
+    quiet_time : float, optional
+        Give up when no near-return came for this long after the transient,
+        >= 0, 0 = never (default 5000).
+    z : float, optional
+        The error-bar multiplier of the classification (default 3).
+    tangent : {'structured', 'dense'}, optional
+        The model's fused J v (default) or the dense product.
+    rtol, atol, h, max_steps : optional
+        The search trajectory's integrator settings (rkck; defaults as
+        `lyapunov`'s: 1e-9, 1e-10, 0.001, 1e7).
+    progress : None, True or callable, optional
+        As `lyapunov`'s.
+
+    Returns
+    -------
+    Attractor
+        ``kind`` ('periodic', 'fixed point' or 'none'), ``exponents``,
+        ``stderr``, ``multipliers`` (complex), ``period``, ``crossings``,
+        ``orbit_point``, the classification, the search's record.
+
+    Raises
+    ------
+    ValueError
+        A setting the library refuses, with its message.
+    SolverError
+        An integrator failed (time, state and reason attached).
+    KeyboardInterrupt
+        Ctrl-C: the search stops within ~50 ms.
+
+    See Also
+    --------
+    lyapunov : the shortcut, else the time average.
+
+    Examples
+    --------
+    >>> import stickslip
+    >>> a = stickslip.attractor(stickslip.Model(v0=0.015))
+    >>> a.kind, a.crossings
+    ('periodic', 1)
+    """
+
+
+# ---- fixed points -----------------------------------------------------------
+
+_FP = _core.fp_config_default()
+
+
+def fixed_point(model: Optional[Model] = None, *, y0: Optional[Sequence[float]] = None,
+                tol: float = _FP["tol"], max_iter: int = _FP["max_iter"]) -> FixedPoint:
+    """An equilibrium of eq. (7) and the Jacobian's eigenvalues there.
+
+    Powell's hybrid method (GSL's hybridsj with the analytic Jacobian) from
+    the guess `y0`, converged when sum_i |f_i(y)| < `tol`; then the
+    eigenvalues of the Jacobian at the root, by decreasing real part: at a
+    stable fixed point their real parts are the Lyapunov exponents.  What
+    ``stickslip fixed-point`` computes.
+
+    Parameters
+    ----------
+    model : Model, optional
+        The model (default: the paper's parameters, V0 = 0.015).
+    y0 : array_like, shape (8,), optional
+        The starting guess (default zero).
+    tol : float, optional
+        The residual accepted, > 0 (default 1e-14).
+    max_iter : int, optional
+        Iterations allowed, >= 1 (default 1000).
+
+    Returns
+    -------
+    FixedPoint
+        ``y`` (8,) (by name: ``fp['X1']``), ``eigenvalues`` (complex, 8),
+        ``residual``, ``iterations``, ``normal_force``, ``stable``.
+
+    Raises
+    ------
+    ValueError
+        A setting the library refuses.
+    SolverError
+        No root near the guess, or not within max_iter (the last iterate in
+        ``y``).
+
+    Examples
+    --------
+    >>> import stickslip
+    >>> fp = stickslip.fixed_point(stickslip.Model(v0=0.05))
+    >>> fp.stable
+    True
+    """
+    m = _model(model)
+    y = _state(y0)
+    tol = _float("tol", tol)
+    if not tol > 0:
+        raise ValueError(f"tol: expected a number > 0, got {tol!r}")
+    max_iter = _int("max_iter", max_iter, 1)
+    out = _core.fixed_point(m.values, y, tol, max_iter)
+    return FixedPoint(y=out["y"], eigenvalues=out["eigenvalues_re"] + 1j * out["eigenvalues_im"],
+                      residual=out["residual"], iterations=out["iterations"],
+                      normal_force=out["normal_force"], model=m,
+                      settings={"y0": y, "tol": tol, "max_iter": max_iter})

@@ -1,0 +1,467 @@
+"""The result objects: numpy arrays with named columns, the model and the
+settings that produced them, and save() through the library's writer."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from dataclasses import dataclass, field
+from typing import Any, ClassVar, Dict, List, Optional, Tuple
+
+import numpy as np
+
+from ._model import STATE, Model
+
+PathLike = "str | os.PathLike[str]"
+
+
+class _StateColumns:
+    """Named columns: ``r['V1']`` or ``r.V1`` is the V1 column of the state
+    array `y` (the last axis: `STATE` order)."""
+
+    _state_field: ClassVar[str] = "y"
+
+    @property
+    def columns(self) -> Tuple[str, ...]:
+        """The names of the state array's columns (last axis), in order."""
+        return STATE
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name not in STATE:
+            raise KeyError(f"{name!r} is not a state variable ({', '.join(STATE)})")
+        return getattr(self, self._state_field)[..., STATE.index(name)]
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        if name in STATE:
+            return self[name]
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+
+def _short(a: Any) -> str:
+    if isinstance(a, np.ndarray):
+        return f"array{a.shape}"
+    return repr(a)
+
+
+class _Result:
+    kind: ClassVar[str] = ""
+
+    def __repr__(self) -> str:
+        shown = [f"{f.name}={_short(getattr(self, f.name))}" for f in dataclasses.fields(self)
+                 if f.repr]
+        return f"{type(self).__name__}({', '.join(shown)})"
+
+    def save(self, path: "str | os.PathLike[str]") -> None:
+        """Write the result to an HDF5 file through the library's writer: the
+        layout the ``stickslip`` command of this kind writes
+        (docs/hdf5-layout.md), complete or absent (a failed write leaves no
+        file and an existing one untouched).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file to write; its directory must exist.
+
+        Raises
+        ------
+        ValueError
+            A name the library refuses to write to (a directory, a device).
+        OSError
+            The write failed (the library's message).
+        """
+        from ._files import save
+        save(self, path)
+
+
+@dataclass(eq=False, repr=False)
+class Trajectory(_StateColumns, _Result):
+    """A trajectory on a uniform output grid (`trajectory`).
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,)
+        The output times ``t_out_start + k dt_out``.
+    y : ndarray, shape (n, 8)
+        The state; columns `columns` (``traj['V1']`` or ``traj.V1``).
+    normal_force : ndarray, shape (n,)
+        N = fg - (e1 Y1 - e2 phi).
+    friction : ndarray, shape (n,)
+        The friction term fk(V0 - V2) N fn(N) of eq. (7).
+    model : Model
+    settings : dict
+        Every setting that produced it (method and tolerances as run, the
+        grid, y0).
+    stats : dict
+        The integrator's counters (steps, rhs_evals, ...).
+    cpu_seconds : float
+    attrs : dict
+        The file's root attributes when loaded (`load`), else empty.
+    """
+
+    kind: ClassVar[str] = "trajectory"
+    t: np.ndarray
+    y: np.ndarray
+    normal_force: np.ndarray
+    friction: np.ndarray
+    model: Model
+    settings: Dict[str, Any]
+    stats: Dict[str, Any] = field(default_factory=dict)
+    cpu_seconds: float = float("nan")
+    attrs: Dict[str, Any] = field(default_factory=dict, repr=False)
+
+
+@dataclass(eq=False, repr=False)
+class Section(_StateColumns, _Result):
+    """A Poincare section (`section`): the kept crossings of VAR = 0.
+
+    Attributes
+    ----------
+    t : ndarray, shape (kept,)
+        The crossing times, located on the integrator's own solution.
+    y : ndarray, shape (kept, 8)
+        The state at each crossing; columns `columns`.
+    found : int
+        Crossings found, the skipped ones included.
+    kept : int
+    t_reached : float
+        The time the run ended at.
+    status : str
+        ``'complete'``, or ``'short'`` when `max_time` came before skip + keep
+        crossings (a fixed point, a motion that does not cross).
+    y_end : ndarray, shape (8,)
+        The state at `t_reached`.
+    model, settings, stats, cpu_seconds, attrs
+        As `Trajectory`'s.
+    """
+
+    kind: ClassVar[str] = "section"
+    t: np.ndarray
+    y: np.ndarray
+    found: int
+    kept: int
+    t_reached: float
+    status: str
+    y_end: Optional[np.ndarray]
+    model: Model
+    settings: Dict[str, Any]
+    stats: Dict[str, Any] = field(default_factory=dict)
+    cpu_seconds: float = float("nan")
+    attrs: Dict[str, Any] = field(default_factory=dict, repr=False)
+
+
+@dataclass(eq=False, repr=False)
+class Bifurcation(_StateColumns, _Result):
+    """A bifurcation diagram (`bifurcation`): one section per value of a
+    model parameter.
+
+    Attributes
+    ----------
+    param : str
+        The swept parameter (``'v0'`` for the paper's Fig. 5).
+    values : ndarray, shape (n,)
+        Its values, in the order computed.
+    t : ndarray, shape (n, keep)
+        Crossing times; NaN where a value had fewer crossings.
+    y : ndarray, shape (n, keep, 8)
+        The states at the crossings (columns `columns`; ``b['X1']`` is
+        shape (n, keep)); NaN where fewer came.
+    found, kept : ndarray of int, shape (n,)
+    status : ndarray of int, shape (n,)
+        0 complete, 2 short (max_time first), < 0 the solver failed at that
+        value (`failures` says why).
+    t_reached : ndarray, shape (n,)
+    y_end : ndarray, shape (n, 8)
+        The last state of each value.
+    cpu_seconds : ndarray, shape (n,)
+        CPU time per value.
+    failures : list of tuple
+        ``(index, value, status name, message)`` of each failed value.
+    model, settings, attrs
+        `model` holds every parameter but the swept one's value.
+    """
+
+    kind: ClassVar[str] = "bifurcation"
+    param: str
+    values: np.ndarray
+    t: np.ndarray
+    y: np.ndarray
+    found: np.ndarray
+    kept: np.ndarray
+    status: np.ndarray
+    t_reached: np.ndarray
+    y_end: np.ndarray
+    cpu_seconds: np.ndarray
+    model: Model
+    settings: Dict[str, Any]
+    failures: List[Tuple[int, float, str, str]] = field(default_factory=list)
+    attrs: Dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def points(self, i: int) -> Tuple[np.ndarray, np.ndarray]:
+        """The kept crossings of value `i` without the NaN padding: (t, y)."""
+        k = int(self.kept[i])
+        return self.t[i, :k], self.y[i, :k]
+
+
+@dataclass(eq=False, repr=False)
+class Attractor(_Result):
+    """A stable fixed point or periodic orbit found directly (`attractor`), and
+    its exact Lyapunov exponents, or nothing found (`kind` ``'none'``).
+
+    Attributes
+    ----------
+    kind : str
+        ``'periodic'``, ``'fixed point'`` or ``'none'``.
+    exponents : ndarray, shape (8,)
+        Floquet exponents ln|mu_i| / T (periodic, by decreasing multiplier
+        modulus) or the Jacobian's eigenvalues' real parts (fixed point);
+        natural log per unit of tau.  None when nothing was found.
+    stderr : ndarray, shape (8,)
+        Their error bars: the change when the maps' tolerances are 100x
+        looser (periodic), 1e3 DBL_EPSILON ||J||_F (fixed point).
+    zero_band : ndarray, shape (8,)
+        |lambda_i| within it counts as 0 in the classification.
+    multipliers : ndarray of complex, shape (8,)
+        The Floquet multipliers mu_i (periodic) or the eigenvalues (fixed
+        point).
+    period : float
+        T (0 at a fixed point).
+    crossings : int
+        Crossings of the section V1 = 0 (rising) per period.
+    orbit_point : ndarray, shape (8,)
+        The orbit's point on the section, or the fixed point.
+    classification : str
+        ``'fixed point'``, ``'periodic'``, ... (from the exponents and their
+        bands).
+    kaplan_yorke_dimension : float
+    n_positive, n_zero, n_negative : int
+    mean_divergence : float
+        <tr J> over the orbit (or tr J at the fixed point).
+    t_found, distance, distance_later, residual, iterations, candidates,
+    qr_repetitions, last_from_trace, unresolved, resolution, gave_up, t_end
+        The search's record (ss_orbit.h).
+    y_end : ndarray, shape (8,)
+        The state where the search stopped.
+    model, settings, stats, cpu_seconds, attrs
+    """
+
+    kind: str
+    exponents: Optional[np.ndarray]
+    stderr: Optional[np.ndarray]
+    zero_band: Optional[np.ndarray]
+    multipliers: Optional[np.ndarray]
+    period: float
+    crossings: int
+    orbit_point: Optional[np.ndarray]
+    classification: Optional[str]
+    kaplan_yorke_dimension: float
+    n_positive: int
+    n_zero: int
+    n_negative: int
+    mean_divergence: float
+    model: Model
+    settings: Dict[str, Any]
+    t_found: float = float("nan")
+    distance: float = float("nan")
+    distance_later: float = float("nan")
+    residual: float = float("nan")
+    iterations: int = 0
+    candidates: int = 0
+    qr_repetitions: int = 0
+    last_from_trace: bool = False
+    unresolved: int = 0
+    resolution: float = float("nan")
+    gave_up: bool = False
+    t_end: float = float("nan")
+    y_end: Optional[np.ndarray] = None
+    stats: Dict[str, Any] = field(default_factory=dict, repr=False)
+    cpu_seconds: float = float("nan")
+    attrs: Dict[str, Any] = field(default_factory=dict, repr=False)
+
+    @property
+    def found(self) -> bool:
+        """A stable fixed point or periodic orbit was found."""
+        return self.kind != "none"
+
+
+@dataclass(eq=False, repr=False)
+class Lyapunov(_Result):
+    """A Lyapunov spectrum (`lyapunov`): from the attractor the shortcut found
+    (`source` ``'periodic orbit'`` or ``'fixed point'``: exact exponents with
+    error bars), else from the time average by re-orthonormalised tangent
+    vectors (``'time average'``: batch-means standard errors).
+
+    Attributes
+    ----------
+    source : str
+        ``'time average'``, ``'periodic orbit'`` or ``'fixed point'``.
+    exponents : ndarray, shape (k,)
+        Natural log per unit of tau (divide by ln 2 for the paper's Table 1
+        units).
+    stderr : ndarray, shape (k,)
+        Batch-means standard errors (time average) or the attractor's error
+        bars.
+    zero_band : ndarray, shape (k,)
+        |lambda_i| within it counts as 0 in the classification.
+    classification : str
+        ``'fixed point'``, ``'periodic'``, ``'quasi-periodic'``,
+        ``'chaotic'`` or ``'hyper-chaotic'``.
+    kaplan_yorke_dimension : float
+    n_positive, n_zero, n_negative : int
+    mean_divergence : float
+        <tr J>, the sum the exponents obey (the sum rule).
+    sum_rule_residual : float
+        sum_i lambda_i - <tr J> (all 8 exponents; 0 by construction with
+        ``last='trace'``; NaN with fewer).
+    attractor : Attractor or None
+        The shortcut's answer when it found one; `search` is the search's
+        result whenever it ran (kind ``'none'`` when it found nothing).
+    running_t, running : ndarray, shapes (R,), (R, k)
+        The history: running estimates of the exponents (time average).
+    block_means, block_edges : ndarray, shapes (B, k), (B + 1,)
+        The batches behind the standard errors (time average).
+    second_half : ndarray, shape (k,)
+        The estimate from the window's second half (time average).
+    mean_divergence_stderr, last_from_trace, last_from_trace_stderr,
+    max_log_spread, saturated, t_start, t_end, intervals
+        As in a ``lyapunov`` file (docs/hdf5-layout.md; time average).
+    y_end : ndarray, shape (8,)
+    model, settings, stats, cpu_seconds, attrs
+    """
+
+    kind: ClassVar[str] = "lyapunov"
+    source: str
+    exponents: np.ndarray
+    stderr: np.ndarray
+    zero_band: np.ndarray
+    classification: str
+    kaplan_yorke_dimension: float
+    n_positive: int
+    n_zero: int
+    n_negative: int
+    mean_divergence: float
+    model: Model
+    settings: Dict[str, Any]
+    sum_rule_residual: float = float("nan")
+    attractor: Optional[Attractor] = field(default=None, repr=False)
+    search: Optional[Attractor] = field(default=None, repr=False)
+    running_t: Optional[np.ndarray] = None
+    running: Optional[np.ndarray] = None
+    block_means: Optional[np.ndarray] = None
+    block_edges: Optional[np.ndarray] = None
+    second_half: Optional[np.ndarray] = None
+    mean_divergence_stderr: float = float("nan")
+    last_from_trace: float = float("nan")
+    last_from_trace_stderr: float = float("nan")
+    max_log_spread: float = float("nan")
+    saturated: bool = False
+    t_start: float = float("nan")
+    t_end: float = float("nan")
+    intervals: int = 0
+    y_end: Optional[np.ndarray] = None
+    stats: Dict[str, Any] = field(default_factory=dict, repr=False)
+    transient_stats: Dict[str, Any] = field(default_factory=dict, repr=False)
+    cpu_seconds: float = float("nan")
+    attrs: Dict[str, Any] = field(default_factory=dict, repr=False)
+
+    @property
+    def exponents_log2(self) -> np.ndarray:
+        """The exponents divided by ln 2: the units the paper's Table 1 is
+        printed in."""
+        return self.exponents / np.log(2.0)
+
+
+@dataclass(eq=False, repr=False)
+class FixedPoint(_Result):
+    """An equilibrium f(y*) = 0 (`fixed_point`) and the Jacobian's
+    eigenvalues there.
+
+    Attributes
+    ----------
+    y : ndarray, shape (8,)
+        The fixed point; ``fp['X1']`` by name.
+    eigenvalues : ndarray of complex, shape (8,)
+        By decreasing real part: at a stable fixed point the real parts are
+        the Lyapunov exponents.
+    residual : float
+        sum_i |f_i(y*)|.
+    iterations : int
+    normal_force : float
+        N at the fixed point (> 0: in contact).
+    model, settings, attrs
+    """
+
+    kind: ClassVar[str] = "fixed_point"
+    y: np.ndarray
+    eigenvalues: np.ndarray
+    residual: float
+    iterations: int
+    normal_force: float
+    model: Model
+    settings: Dict[str, Any]
+    attrs: Dict[str, Any] = field(default_factory=dict, repr=False)
+
+    @property
+    def stable(self) -> bool:
+        """Every eigenvalue has a negative real part."""
+        return bool(self.eigenvalues.real[0] < 0)
+
+    @property
+    def columns(self) -> Tuple[str, ...]:
+        return STATE
+
+    def __getitem__(self, name: str) -> float:
+        if name not in STATE:
+            raise KeyError(f"{name!r} is not a state variable ({', '.join(STATE)})")
+        return float(self.y[STATE.index(name)])
+
+
+@dataclass(eq=False, repr=False)
+class LyapunovSweep(_Result):
+    """Lyapunov spectra over a line or grid of parameters, as
+    ``stickslip lyapunov-sweep`` writes them (read by `load`).
+
+    Attributes
+    ----------
+    params : tuple of str
+        The swept parameters (one for a line, two for a map).
+    values : tuple of ndarray
+        Their values (p1, and p2 for a map).
+    data : dict of ndarray
+        Every dataset of ``/lyapunov_sweep`` by name (``lambda_max``,
+        ``exponents``, ``kind``, ... : docs/hdf5-layout.md), shape (n1, k)
+        or (n1, n2, k).
+    model, settings, attrs
+    """
+
+    kind: ClassVar[str] = "lyapunov-sweep"
+    params: Tuple[str, ...]
+    values: Tuple[np.ndarray, ...]
+    data: Dict[str, np.ndarray]
+    model: Model
+    settings: Dict[str, Any]
+    attrs: Dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.data[name]
+
+    def save(self, path):  # pragma: no cover - documented refusal
+        raise NotImplementedError("a lyapunov-sweep file is written by the stickslip "
+                                  "program (`stickslip lyapunov-sweep`)")
+
+
+@dataclass(eq=False, repr=False)
+class Table1(_Result):
+    """The Table 1 scene of ``stickslip reproduce`` (``table1.h5``, read by
+    `load`): every dataset of ``/table1`` by name in `data`
+    (docs/hdf5-layout.md)."""
+
+    kind: ClassVar[str] = "table1"
+    data: Dict[str, np.ndarray]
+    settings: Dict[str, Any]
+    attrs: Dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.data[name]
+
+    def save(self, path):  # pragma: no cover - documented refusal
+        raise NotImplementedError("table1.h5 is written by `stickslip reproduce`")

@@ -1,0 +1,331 @@
+/* files.c -- each analysis' HDF5 file (ss_files.h): the one place that
+ * knows a file's layout (docs/hdf5-layout.md), written through ss_io.h. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "stickslip/ss_files.h"
+
+static const char *
+direction_name(int dir)
+{
+	return dir > 0 ? "rising" : dir < 0 ? "falling" : "either";
+}
+
+/* The provenance and, when given, the counters. */
+static int
+run_attrs(ss_h5out *h, const char *kind, const ss_file_run *run)
+{
+	int r = ss_io_write_provenance(h, kind, run->params, run->type, run->cfg,
+				       run->command_line);
+	if (run->stats)
+		r |= ss_io_write_stats(h, run->stats, run->cpu_seconds);
+	return r ? -1 : 0;
+}
+
+/* ---- trajectory ------------------------------------------------------- */
+
+int
+ss_file_trajectory_open(ss_h5out *h, const ss_params *p, size_t rows, ss_file_trajectory *w)
+{
+	memset(w, 0, sizeof *w);
+	w->params = p;
+	w->t = ss_h5out_series(h, "/trajectory/t", 1, rows);
+	w->y = ss_h5out_series(h, "/trajectory/y", SS_MODEL_DIM, rows);
+	w->normal_force = ss_h5out_series(h, "/trajectory/normal_force", 1, rows);
+	w->friction = ss_h5out_series(h, "/trajectory/friction", 1, rows);
+	if (!w->t || !w->y || !w->normal_force || !w->friction
+	    || ss_h5out_attr_strings(h, "/trajectory/y", "columns", ss_model_state_names(),
+				     SS_MODEL_DIM))
+		return -1;
+	return 0;
+}
+
+int
+ss_file_trajectory_row(ss_file_trajectory *w, double t, const double y[])
+{
+	double n = ss_model_normal_force(w->params, y), f = ss_model_friction(w->params, y);
+	if (ss_h5series_append(w->t, &t) || ss_h5series_append(w->y, y)
+	    || ss_h5series_append(w->normal_force, &n) || ss_h5series_append(w->friction, &f))
+		return -1;
+	return 0;
+}
+
+int
+ss_file_trajectory_close(ss_h5out *h, const ss_file_run *run, const ss_trajectory_spec *sp,
+			 const double y0[])
+{
+	int r = run_attrs(h, "trajectory", run);
+	r |= ss_h5out_attr_double(h, "/", "t0", sp->t0);
+	r |= ss_h5out_attr_double(h, "/", "t_out_start", sp->t_out_start);
+	r |= ss_h5out_attr_double(h, "/", "t_end", sp->t_end);
+	r |= ss_h5out_attr_double(h, "/", "dt_out", sp->dt_out);
+	r |= ss_h5out_attr_doubles(h, "/", "y0", y0, SS_MODEL_DIM);
+	return r ? -1 : 0;
+}
+
+/* ---- section ---------------------------------------------------------- */
+
+int
+ss_file_section_open(ss_h5out *h, size_t rows, ss_file_section *w)
+{
+	w->t = ss_h5out_series(h, "/section/t", 1, rows);
+	w->y = ss_h5out_series(h, "/section/y", SS_MODEL_DIM, rows);
+	if (!w->t || !w->y
+	    || ss_h5out_attr_strings(h, "/section/y", "columns", ss_model_state_names(),
+				     SS_MODEL_DIM))
+		return -1;
+	return 0;
+}
+
+int
+ss_file_section_crossing(ss_file_section *w, double t, const double y[])
+{
+	return ss_h5series_append(w->t, &t) || ss_h5series_append(w->y, y) ? -1 : 0;
+}
+
+int
+ss_file_section_close(ss_h5out *h, const ss_file_run *run, const ss_file_section_info *s,
+		      const double y0[])
+{
+	int r = run_attrs(h, "section", run);
+	r |= ss_h5out_attr_string(h, "/section", "variable", ss_model_state_names()[s->component]);
+	r |= ss_h5out_attr_string(h, "/section", "direction", direction_name(s->direction));
+	r |= ss_h5out_attr_long(h, "/section", "skip", s->skip);
+	r |= ss_h5out_attr_long(h, "/section", "keep", s->keep);
+	r |= ss_h5out_attr_double(h, "/section", "max_time", s->t_max);
+	r |= ss_h5out_attr_long(h, "/section", "found", s->res.found);
+	r |= ss_h5out_attr_long(h, "/section", "kept", s->res.kept);
+	r |= ss_h5out_attr_double(h, "/section", "t_reached", s->res.t_reached);
+	r |= ss_h5out_attr_string(h, "/section", "status",
+				  s->status == SS_SECTION_SHORT ? "short" : "complete");
+	r |= ss_h5out_attr_doubles(h, "/", "y0", y0, SS_MODEL_DIM);
+	return r ? -1 : 0;
+}
+
+/* ---- bifurcation ------------------------------------------------------ */
+
+int
+ss_file_bifurcation_write(ss_h5out *h, const ss_file_run *run, const ss_file_bifurcation *b)
+{
+	const char *p = b->param;
+	char path[64], attr[64];
+	size_t n = b->n, keep = (size_t)b->keep;
+	size_t d2[2] = { n, keep }, d3[3] = { n, keep, SS_MODEL_DIM }, de[2] = { n, SS_MODEL_DIM };
+	double total_cpu = 0;
+	for (size_t i = 0; i < n; i++)
+		total_cpu += b->cpu[i];
+	snprintf(path, sizeof path, "/bifurcation/%s", p);
+	int r = ss_h5out_dataset(h, path, b->values, n);
+	r |= ss_h5out_dataset_nd(h, "/bifurcation/t", 2, d2, b->t);
+	r |= ss_h5out_dataset_nd(h, "/bifurcation/y", 3, d3, b->y);
+	r |= ss_h5out_attr_strings(h, "/bifurcation/y", "columns", ss_model_state_names(),
+				   SS_MODEL_DIM);
+	r |= ss_h5out_dataset_long(h, "/bifurcation/found", b->found, n);
+	r |= ss_h5out_dataset_long(h, "/bifurcation/kept", b->kept, n);
+	r |= ss_h5out_dataset_long(h, "/bifurcation/status", b->status, n);
+	r |= ss_h5out_dataset(h, "/bifurcation/t_reached", b->t_reached, n);
+	r |= ss_h5out_dataset_nd(h, "/bifurcation/y_end", 2, de, b->y_end);
+	r |= ss_h5out_dataset(h, "/bifurcation/cpu_seconds", b->cpu, n);
+	r |= ss_io_write_provenance(h, "bifurcation", run->params, run->type, run->cfg,
+				    run->command_line);
+	/* the swept parameter: the single value in the provenance would mislead */
+	r |= ss_h5out_attr_double(h, "/", p, NAN);
+	r |= ss_h5out_attr_string(h, "/", "swept_parameter", p);
+	/* P_min <= P_max whatever the order; the order is the dataset's, and
+	 * P_first, P_last and sweep_direction say it */
+#define NAMED(suffix) (snprintf(attr, sizeof attr, "%s_" suffix, p), attr)
+	r |= ss_h5out_attr_double(h, "/", NAMED("min"), b->lo);
+	r |= ss_h5out_attr_double(h, "/", NAMED("max"), b->hi);
+	r |= ss_h5out_attr_double(h, "/", NAMED("first"), b->values[0]);
+	r |= ss_h5out_attr_double(h, "/", NAMED("last"), b->values[n - 1]);
+#undef NAMED
+	r |= ss_h5out_attr_string(h, "/", "sweep_direction", b->order);
+	r |= ss_h5out_attr_long(h, "/", "n", (long)n);
+	r |= ss_h5out_attr_string(h, "/", "start",
+				  b->start == SS_START_CONTINUE ? "continue" : "zero");
+	r |= ss_h5out_attr_doubles(h, "/", "y0", b->y0, SS_MODEL_DIM);
+	r |= ss_h5out_attr_long(h, "/", "threads", b->threads);
+	r |= ss_h5out_attr_long(h, "/", "ranks", b->ranks);
+	r |= ss_h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
+	r |= ss_h5out_attr_double(h, "/", "cpu_seconds_this_run", b->cpu_this_run);
+	r |= ss_h5out_attr_string(h, "/bifurcation", "variable",
+				  ss_model_state_names()[b->component]);
+	r |= ss_h5out_attr_string(h, "/bifurcation", "direction", direction_name(b->direction));
+	r |= ss_h5out_attr_long(h, "/bifurcation", "skip", b->skip);
+	r |= ss_h5out_attr_long(h, "/bifurcation", "keep", b->keep);
+	r |= ss_h5out_attr_double(h, "/bifurcation", "max_time", b->t_max);
+	r |= ss_h5out_attr_string(h, "/bifurcation", "status_codes",
+				  "0 complete, 2 short (max_time reached first), < 0 solver failure");
+	r |= ss_h5out_attr_string(h, "/bifurcation", "failures", b->failures ? b->failures : "");
+	return r ? -1 : 0;
+}
+
+/* ---- lyapunov --------------------------------------------------------- */
+
+/* The time average under group. */
+static int
+lyap_average(ss_h5out *h, const char *group, const ss_lyap_job *job, const char *method,
+	     const ss_params *p, const double y0[], const ss_lyap_result *r)
+{
+	char path[256];
+	const ss_lyap_spec *sp = &job->spec;
+	int e = 0;
+#define DSET(name, v, n) \
+	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, n))
+	e |= DSET("exponents", r->exponents, r->k);
+	e |= DSET("stderr", r->se, r->k);
+	e |= DSET("second_half", r->second_half, r->k);
+	e |= DSET("zero_band", r->tolerance, r->k);
+	e |= DSET("block_edges", r->block_edges, r->n_blocks + 1);
+	e |= DSET("running_t", r->running_t, r->n_running);
+	e |= DSET("y_end", r->y_end, r->n);
+#undef DSET
+	size_t d2[2] = { r->n_blocks, r->k };
+	snprintf(path, sizeof path, "%s/block_means", group);
+	e |= ss_h5out_dataset_nd(h, path, 2, d2, r->block_means);
+	size_t d3[2] = { r->n_running, r->k };
+	snprintf(path, sizeof path, "%s/running", group);
+	e |= ss_h5out_dataset_nd(h, path, 2, d3, r->running);
+	e |= ss_h5out_attr_string(h, group, "units", "natural logarithm per unit of tau");
+	e |= ss_h5out_attr_double(h, group, "mean_divergence", r->mean_div);
+	e |= ss_h5out_attr_double(h, group, "mean_divergence_stderr", r->mean_div_se);
+	e |= ss_h5out_attr_double(h, group, "sum_rule_residual", r->sum_residual);
+	e |= ss_h5out_attr_double(h, group, "last_from_trace", r->last_from_trace);
+	e |= ss_h5out_attr_double(h, group, "last_from_trace_stderr", r->last_from_trace_se);
+	e |= ss_h5out_attr_double(h, group, "max_log_spread", r->max_log_spread);
+	e |= ss_h5out_attr_long(h, group, "saturated", r->saturated);
+	e |= ss_h5out_attr_double(h, group, "kaplan_yorke_dimension", r->ky_dim);
+	e |= ss_h5out_attr_string(h, group, "classification", ss_lyap_kind_name(r->kind));
+	e |= ss_h5out_attr_long(h, group, "n_positive", r->n_positive);
+	e |= ss_h5out_attr_long(h, group, "n_zero", r->n_zero);
+	e |= ss_h5out_attr_long(h, group, "n_negative", r->n_negative);
+	e |= ss_h5out_attr_double(h, group, "t_start", r->t_start);
+	e |= ss_h5out_attr_double(h, group, "t_end", r->t_end);
+	e |= ss_h5out_attr_long(h, group, "intervals", r->intervals);
+	e |= ss_h5out_attr_double(h, group, "t_transient", sp->t_transient);
+	e |= ss_h5out_attr_double(h, group, "t_total", sp->t_total);
+	e |= ss_h5out_attr_double(h, group, "dt_ortho", sp->dt_ortho);
+	e |= ss_h5out_attr_string(h, group, "ortho", ss_ortho_name(sp->ortho));
+	e |= ss_h5out_attr_string(h, group, "last", sp->last_from_trace ? "trace" : "qr");
+	e |= ss_h5out_attr_string(h, group, "precision", sp->single_precision ? "single" : "double");
+	e |= ss_h5out_attr_long(h, group, "n_blocks", (long)sp->n_blocks);
+	e |= ss_h5out_attr_double(h, group, "z", sp->z);
+	e |= ss_h5out_attr_string(h, group, "method", method);
+	e |= ss_h5out_attr_string(h, group, "tangent_stepper", ss_stepper_type_name(job->tangent_type));
+	e |= ss_h5out_attr_string(h, group, "tangent", job->dense_tangent ? "dense" : "structured");
+	e |= ss_h5out_attr_double(h, group, "v0", p->v0);
+	e |= ss_h5out_attr_doubles(h, group, "y0", y0, SS_MODEL_DIM);
+	e |= ss_h5out_attr_long(h, group, "stats_steps", r->stats.steps);
+	e |= ss_h5out_attr_long(h, group, "stats_rhs_evals", r->stats.rhs_evals);
+	e |= ss_h5out_attr_long(h, group, "stats_jac_evals", r->stats.jac_evals);
+	e |= ss_h5out_attr_long(h, group, "stats_err_test_fails", r->stats.err_test_fails);
+	e |= ss_h5out_attr_long(h, group, "stats_conv_fails", r->stats.conv_fails);
+	e |= ss_h5out_attr_long(h, group, "transient_steps", r->transient_stats.steps);
+	e |= ss_h5out_attr_string(h, group, "attractor_search",
+				  job->attractor ? "auto: nothing found, time average" : "off");
+	return e ? -1 : 0;
+}
+
+/* What the attractor shortcut found, under group. */
+static int
+lyap_orbit(ss_h5out *h, const char *group, const ss_lyap_job *job, const char *method,
+	   const ss_params *p, const double y0[], const ss_orbit_result *r)
+{
+	char path[256];
+	int e = 0;
+#define DSET(name, v, n) \
+	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, n))
+	e |= DSET("exponents", r->exponents, r->n);
+	e |= DSET("stderr", r->error, r->n);
+	e |= DSET("zero_band", r->tolerance, r->n);
+	e |= DSET("multipliers_re", r->mult_re, r->n);
+	e |= DSET("multipliers_im", r->mult_im, r->n);
+	e |= DSET("orbit_point", r->x, r->n);
+	e |= DSET("y_end", r->y_end, r->n);
+#undef DSET
+	e |= ss_h5out_attr_string(h, group, "units", "natural logarithm per unit of tau");
+	e |= ss_h5out_attr_string(h, group, "attractor_search",
+				  r->kind == SS_ORBIT_PERIODIC ? "auto: periodic orbit, Floquet exponents"
+							       : "auto: fixed point, eigenvalues");
+	e |= ss_h5out_attr_string(h, group, "stderr_meaning",
+				  r->kind == SS_ORBIT_PERIODIC
+				  ? "error bar: change when the maps' rtol and atol are 100x looser"
+				  : "error bar: 1e3 DBL_EPSILON ||J||_F");
+	e |= ss_h5out_attr_double(h, group, "period", r->period);
+	e |= ss_h5out_attr_long(h, group, "crossings", r->crossings);
+	e |= ss_h5out_attr_double(h, group, "t_found", r->t_found);
+	e |= ss_h5out_attr_double(h, group, "distance", r->distance);
+	e |= ss_h5out_attr_double(h, group, "distance_later", r->distance_later);
+	e |= ss_h5out_attr_double(h, group, "residual", r->residual);
+	e |= ss_h5out_attr_long(h, group, "iterations", r->iterations);
+	e |= ss_h5out_attr_long(h, group, "candidates", r->candidates);
+	e |= ss_h5out_attr_long(h, group, "qr_repetitions", r->qr_repetitions);
+	e |= ss_h5out_attr_long(h, group, "last_from_trace", r->last_from_trace);
+	e |= ss_h5out_attr_double(h, group, "mean_divergence", r->mean_div);
+	e |= ss_h5out_attr_double(h, group, "kaplan_yorke_dimension", r->ky_dim);
+	e |= ss_h5out_attr_string(h, group, "classification", ss_lyap_kind_name(r->lyap_kind));
+	e |= ss_h5out_attr_long(h, group, "n_positive", r->n_positive);
+	e |= ss_h5out_attr_long(h, group, "n_zero", r->n_zero);
+	e |= ss_h5out_attr_long(h, group, "n_negative", r->n_negative);
+	e |= ss_h5out_attr_double(h, group, "t_transient", job->spec.t_transient);
+	e |= ss_h5out_attr_double(h, group, "t_total", job->spec.t_total);
+	e |= ss_h5out_attr_double(h, group, "z", job->spec.z);
+	e |= ss_h5out_attr_double(h, group, "orbit_rtol", job->orbit_rtol);
+	e |= ss_h5out_attr_long(h, group, "max_period", job->max_period);
+	e |= ss_h5out_attr_double(h, group, "quiet_time", job->quiet_time);
+	e |= ss_h5out_attr_string(h, group, "method", method);
+	e |= ss_h5out_attr_double(h, group, "v0", p->v0);
+	e |= ss_h5out_attr_doubles(h, group, "y0", y0, SS_MODEL_DIM);
+	return e ? -1 : 0;
+}
+
+int
+ss_file_lyapunov_write(ss_h5out *h, const char *command_line, const ss_lyap_job *job,
+		       const ss_params *p, const double y0[], const ss_lyap_result *r,
+		       const ss_orbit_result *orb, double cpu)
+{
+	ss_stepper_stats st;
+	char method[64];
+	if ((r == NULL) == (orb == NULL))
+		return -1;
+	ss_lyap_method_name(job->type, job->tangent_type, method, sizeof method);
+	if (r) {
+		st = r->stats;
+		st.steps += r->transient_stats.steps;
+		st.rhs_evals += r->transient_stats.rhs_evals;
+	} else {
+		st = orb->stats;
+	}
+	int e = ss_io_write_provenance(h, "lyapunov", p, r ? job->tangent_type : ss_stepper_rk8pd,
+				       &job->cfg, command_line);
+	e |= ss_io_write_stats(h, &st, cpu);
+	if (r)
+		e |= lyap_average(h, "/lyapunov", job, method, p, y0, r);
+	else
+		e |= lyap_orbit(h, "/lyapunov", job, method, p, y0, orb);
+	return e ? -1 : 0;
+}
+
+/* ---- fixed point ------------------------------------------------------ */
+
+int
+ss_file_fixed_point_write(ss_h5out *h, const char *command_line, const ss_params *p,
+			  const double y[], const double re[], const double im[], double res,
+			  long iters, const double y0_guess[], double tol)
+{
+	int e = ss_h5out_attr_string(h, "/", "kind", "fixed_point");
+	e |= ss_h5out_attr_string(h, "/", "stickslip_version", ss_version());
+	e |= ss_h5out_attr_string(h, "/", "command_line", command_line ? command_line : "");
+	for (size_t i = 0; i < ss_params_count(); i++)
+		e |= ss_h5out_attr_double(h, "/", ss_params_name(i), ss_params_get(p, i));
+	e |= ss_h5out_dataset(h, "/fixed_point/y", y, SS_MODEL_DIM);
+	e |= ss_h5out_dataset(h, "/fixed_point/eigenvalues_re", re, SS_MODEL_DIM);
+	e |= ss_h5out_dataset(h, "/fixed_point/eigenvalues_im", im, SS_MODEL_DIM);
+	e |= ss_h5out_attr_double(h, "/fixed_point", "residual", res);
+	e |= ss_h5out_attr_long(h, "/fixed_point", "iterations", iters);
+	e |= ss_h5out_attr_double(h, "/fixed_point", "normal_force", ss_model_normal_force(p, y));
+	e |= ss_h5out_attr_doubles(h, "/fixed_point", "y0_guess", y0_guess, SS_MODEL_DIM);
+	e |= ss_h5out_attr_double(h, "/fixed_point", "tol", tol);
+	return e ? -1 : 0;
+}
