@@ -330,7 +330,7 @@ def bifurcation(model: Optional[Model] = None, *, param: str = "v0",
     cfg = _integrator(_BIF, method, rtol, atol, h, jacobian, max_steps, paper_method)
     if not isinstance(param, str) or param not in PARAMETERS:
         raise ValueError(f"param: unknown parameter {param!r} (known: {' '.join(PARAMETERS)})")
-    v, how = _axis(param, values, span, n)
+    v, how, ends = _axis(param, values, span, n)
     sec = {"var": _choice("var", var, STATE),
            "direction": _choice("direction", direction, ("rising", "falling", "either")),
            "skip": _int("skip", skip), "keep": _int("keep", keep),
@@ -352,8 +352,9 @@ def bifurcation(model: Optional[Model] = None, *, param: str = "v0",
         warnings.warn(f"bifurcation: the solver failed at {len(out['failures'])} of {len(v)} "
                       f"values ({what}{'; ...' if len(out['failures']) > 3 else ''}); their "
                       f"status is < 0", RuntimeWarning, stacklevel=2)
-    settings = dict(cfg, **sec, param=param, direction_of_values=how, start=start,
-                    threads=out["threads"], y0=y)
+    settings = dict(cfg, **sec, param=param, span=ends, direction_of_values=how, start=start,
+                    threads=out["threads"], ranks=1, cpu_seconds_this_run=out["cpu_this_run"],
+                    y0=y)
     return Bifurcation(param=param, values=out["values"], t=out["t"], y=out["y"],
                        found=out["found"], kept=out["kept"], status=out["status"],
                        t_reached=out["t_reached"], y_end=out["y_end"],
@@ -361,9 +362,10 @@ def bifurcation(model: Optional[Model] = None, *, param: str = "v0",
                        failures=out["failures"])
 
 
-def _axis(param: str, values, span, n) -> Tuple[np.ndarray, str]:
+def _axis(param: str, values, span, n):
     """The values of a sweep as the commands' axis makes them (sweep_cli.c):
-    a list as given, or n values over span, both ends exact."""
+    a list as given, or n values over span (ss_sweep_values); with the
+    order's name and the span (None for a list)."""
     if values is not None:
         if span is not None or n is not None:
             raise ValueError("values and span/n: give the values either as a list (values) or "
@@ -379,7 +381,7 @@ def _axis(param: str, values, span, n) -> Tuple[np.ndarray, str]:
                 _core.check_param(param, float(x))
             except (ValueError, KeyError) as e:
                 raise ValueError(f"values[{i}]: {e.args[0]}") from None
-        return v, "as listed"
+        return v, "as listed", None
     if span is None:
         if param != "v0":
             raise ValueError(f"param {param!r}: give its range with span=(from, to) and n, or "
@@ -401,7 +403,7 @@ def _axis(param: str, values, span, n) -> Tuple[np.ndarray, str]:
         except (ValueError, KeyError) as e:
             raise ValueError(f"span: {e.args[0]}") from None
     how = "single" if count == 1 else "descending" if b < a else "ascending"
-    return _core.sweep_values(a, b, count), how
+    return _core.sweep_values(a, b, count), how, (a, b)
 
 
 bifurcation.__doc__ = _doc("""A bifurcation diagram: a Poincare section per value of a parameter.

@@ -44,7 +44,7 @@ def _short(a: Any) -> str:
 
 
 class _Result:
-    kind: ClassVar[str] = ""
+    analysis: ClassVar[str] = ""   # the function that makes it
 
     def __repr__(self) -> str:
         shown = [f"{f.name}={_short(getattr(self, f.name))}" for f in dataclasses.fields(self)
@@ -99,6 +99,7 @@ class Trajectory(_StateColumns, _Result):
     """
 
     kind: ClassVar[str] = "trajectory"
+    analysis: ClassVar[str] = "trajectory"
     t: np.ndarray
     y: np.ndarray
     normal_force: np.ndarray
@@ -135,6 +136,7 @@ class Section(_StateColumns, _Result):
     """
 
     kind: ClassVar[str] = "section"
+    analysis: ClassVar[str] = "section"
     t: np.ndarray
     y: np.ndarray
     found: int
@@ -181,6 +183,7 @@ class Bifurcation(_StateColumns, _Result):
     """
 
     kind: ClassVar[str] = "bifurcation"
+    analysis: ClassVar[str] = "bifurcation"
     param: str
     values: np.ndarray
     t: np.ndarray
@@ -244,6 +247,7 @@ class Attractor(_Result):
     model, settings, stats, cpu_seconds, attrs
     """
 
+    analysis: ClassVar[str] = "attractor"
     kind: str
     exponents: Optional[np.ndarray]
     stderr: Optional[np.ndarray]
@@ -329,6 +333,7 @@ class Lyapunov(_Result):
     """
 
     kind: ClassVar[str] = "lyapunov"
+    analysis: ClassVar[str] = "lyapunov"
     source: str
     exponents: np.ndarray
     stderr: np.ndarray
@@ -391,6 +396,7 @@ class FixedPoint(_Result):
     """
 
     kind: ClassVar[str] = "fixed_point"
+    analysis: ClassVar[str] = "fixed_point"
     y: np.ndarray
     eigenvalues: np.ndarray
     residual: float
@@ -434,6 +440,7 @@ class LyapunovSweep(_Result):
     """
 
     kind: ClassVar[str] = "lyapunov-sweep"
+    analysis: ClassVar[str] = "lyapunov_sweep"
     params: Tuple[str, ...]
     values: Tuple[np.ndarray, ...]
     data: Dict[str, np.ndarray]
@@ -456,6 +463,7 @@ class Table1(_Result):
     (docs/hdf5-layout.md)."""
 
     kind: ClassVar[str] = "table1"
+    analysis: ClassVar[str] = "table1"
     data: Dict[str, np.ndarray]
     settings: Dict[str, Any]
     attrs: Dict[str, Any] = field(default_factory=dict, repr=False)

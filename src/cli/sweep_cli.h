@@ -21,8 +21,7 @@
  *   --values A,B,...                    these values, in this order
  * (the second axis of a 2-D map: --param2 --from2 --to2 --n2 --values2).
  * V0 is the default parameter, with a default range; any other needs its
- * own.  The values are computed as from + (to - from) i / (n - 1), both
- * ends exact. */
+ * own.  The values are ss_sweep_values': from + (to - from) i / (n - 1). */
 typedef struct {
 	const char *suffix;      /* "" or "2": the options' names */
 	const char *name;        /* --param (default "v0" on the first axis) */

@@ -52,6 +52,12 @@ cdef extern from *:
         clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
         return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
     }
+    static inline double ss_py_process_cpu(void)
+    {
+        struct timespec ts;
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+        return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    }
     static inline void ss_py_ctx_init(ss_py_ctx *c, PyObject *runner)
     {
         c->owner = pthread_self();
@@ -82,6 +88,7 @@ cdef extern from *:
         PyObject *runner
     double ss_py_monotonic() nogil
     double ss_py_thread_cpu() nogil
+    double ss_py_process_cpu() nogil
     void ss_py_ctx_init(ss_py_ctx *c, PyObject *runner) nogil
     int ss_py_is_owner(const ss_py_ctx *c) nogil
     int ss_py_stopped(ss_py_ctx *c) nogil
@@ -764,15 +771,18 @@ def bifurcation(params, str param, values, str method, dict cfg, str var, str di
     o.kept = &kv[0]
     o.status = &sv[0]
     cdef int st
+    cdef double cpu0, cpu_run
     with nogil:
+        cpu0 = ss_py_process_cpu()
         st = ss_sweep_run(&sp, NULL, _sweep_done, _sweep_stop, &o)
+        cpu_run = ss_py_process_cpu() - cpu0
     if run.exc is not None or st == 1 or st == STOP_CODE:
         run.raise_stop()
     if st != SS_SUCCESS:
         raise _error(st, b"the sweep failed")
     return {"values": v, "t": tt, "y": yy, "found": found, "kept": kept, "status": status,
             "t_reached": t_reached, "y_end": y_end, "cpu_seconds": cpu,
-            "threads": sp.threads, "failures": run.failures}
+            "threads": sp.threads, "failures": run.failures, "cpu_this_run": cpu_run}
 
 
 def default_threads():
@@ -1051,3 +1061,299 @@ def fixed_point(params, y0, double tol, long max_iter):
     return {"y": _vec(y, SS_MODEL_DIM), "eigenvalues_re": _vec(re, SS_MODEL_DIM),
             "eigenvalues_im": _vec(im, SS_MODEL_DIM), "residual": res, "iterations": iters,
             "normal_force": ss_model_normal_force(&p, y)}
+
+
+# ---- files: the library's writer (ss_files.h) -----------------------------
+
+cdef class _Out:
+    """An ss_h5out for one save(): committed by commit(), else aborted
+    (nothing left behind)."""
+    cdef ss_h5out *h
+    cdef bytes path
+
+    def __cinit__(self, path):
+        cdef char err[MSGLEN]
+        self.h = NULL
+        self.path = str(path).encode()
+        r = ss_h5out_check_path(self.path, err, sizeof(err))
+        if r == SS_H5OUT_BAD_NAME:
+            raise ValueError(f"{path}: {err.decode()}")
+        if r != 0:
+            raise OSError(f"{path}: {err.decode()}")
+        self.h = ss_h5out_create(self.path, err, sizeof(err))
+        if self.h == NULL:
+            raise OSError(f"{path}: {err.decode()}")
+
+    cdef int check(self, int r) except -1:
+        if r != 0:
+            msg = ss_h5out_error(self.h).decode("utf-8", "replace")
+            ss_h5out_abort(self.h)
+            self.h = NULL
+            raise OSError(f"{self.path.decode()}: {msg}")
+        return 0
+
+    def commit(self):
+        cdef char err[MSGLEN]
+        cdef ss_h5out *h = self.h
+        self.h = NULL
+        if ss_h5out_commit(h, err, sizeof(err)) != 0:
+            raise OSError(f"{self.path.decode()}: {err.decode()}")
+
+    def __dealloc__(self):
+        if self.h != NULL:
+            ss_h5out_abort(self.h)
+
+
+cdef int _fill_stats(ss_stepper_stats *s, stats) except -1:
+    memset(s, 0, sizeof(ss_stepper_stats))
+    if stats:
+        s.steps = stats.get("steps", 0)
+        s.rhs_evals = stats.get("rhs_evals", 0)
+        s.jac_evals = stats.get("jac_evals", 0)
+        s.lin_setups = stats.get("lin_setups", 0)
+        s.err_test_fails = stats.get("err_test_fails", 0)
+        s.conv_fails = stats.get("conv_fails", 0)
+        s.last_h = stats.get("last_h", 0.0)
+    return 0
+
+
+cdef object _c_doubles(values, Py_ssize_t n, str what):
+    """values as a C-contiguous float64 array of n elements (a copy kept alive
+    by the caller)."""
+    a = _np.ascontiguousarray(values, dtype=float).ravel()
+    if a.shape[0] != n:
+        raise ValueError(f"{what}: expected {n} values, got {a.shape[0]}")
+    return a
+
+
+cdef const double *_ptr(double[::1] v):
+    return &v[0] if v.shape[0] > 0 else NULL
+
+
+def save_trajectory(path, params, str method, dict cfg, str command_line, stats,
+                    double cpu, double t0, double t_out_start, double t_end, double dt_out, y0,
+                    t, y):
+    cdef ss_params p
+    cdef ss_stepper_config c
+    cdef ss_stepper_stats st
+    cdef ss_trajectory_spec sp
+    cdef double y0c[8]
+    cdef const ss_stepper_type *ty = _method(method)
+    _fill_params(&p, params)
+    _fill_config(&c, cfg)
+    _fill_stats(&st, stats)
+    _fill_state(y0c, y0, "y0")
+    sp.t0, sp.t_out_start, sp.t_end, sp.dt_out = t0, t_out_start, t_end, dt_out
+    tt = _np.ascontiguousarray(t, dtype=float).ravel()
+    cdef Py_ssize_t n = tt.shape[0]
+    yy = _c_doubles(y, n * SS_MODEL_DIM, "y")
+    cdef double[::1] tv = tt
+    cdef double[::1] yv = yy
+    cmd = command_line.encode()
+    cdef ss_file_run run
+    run.params, run.type, run.cfg, run.command_line = &p, ty, &c, cmd
+    run.stats, run.cpu_seconds = &st, cpu
+    cdef ss_file_trajectory w
+    out = _Out(path)
+    out.check(ss_file_trajectory_open(out.h, &p, n, &w))
+    cdef int r = 0
+    cdef Py_ssize_t i
+    with nogil:
+        for i in range(n):
+            r = ss_file_trajectory_row(&w, tv[i], &yv[i * SS_MODEL_DIM])
+            if r:
+                break
+    out.check(r)
+    out.check(ss_file_trajectory_close(out.h, &run, &sp, y0c))
+    out.commit()
+
+
+def save_section(path, params, str method, dict cfg, str command_line, stats, double cpu,
+                 str var, str direction, long skip, long keep, double max_time, long found,
+                 long kept, double t_reached, str status, y0, t, y):
+    cdef ss_params p
+    cdef ss_stepper_config c
+    cdef ss_stepper_stats st
+    cdef double y0c[8]
+    cdef const ss_stepper_type *ty = _method(method)
+    _fill_params(&p, params)
+    _fill_config(&c, cfg)
+    _fill_stats(&st, stats)
+    _fill_state(y0c, y0, "y0")
+    tt = _np.ascontiguousarray(t, dtype=float).ravel()
+    cdef Py_ssize_t n = tt.shape[0]
+    yy = _c_doubles(y, n * SS_MODEL_DIM, "y")
+    cdef double[::1] tv = tt
+    cdef double[::1] yv = yy
+    cmd = command_line.encode()
+    cdef ss_file_run run
+    run.params, run.type, run.cfg, run.command_line = &p, ty, &c, cmd
+    run.stats, run.cpu_seconds = &st, cpu
+    cdef ss_file_section_info info
+    info.component = _component(var)
+    info.direction = _direction(direction)
+    info.skip, info.keep, info.t_max = skip, keep, max_time
+    info.res.found, info.res.kept, info.res.t_reached = found, kept, t_reached
+    info.status = SS_SECTION_SHORT if status == "short" else SS_SUCCESS
+    cdef ss_file_section w
+    out = _Out(path)
+    out.check(ss_file_section_open(out.h, keep, &w))
+    for i in range(n):
+        out.check(ss_file_section_crossing(&w, tv[i], &yv[i * SS_MODEL_DIM]))
+    out.check(ss_file_section_close(out.h, &run, &info, y0c))
+    out.commit()
+
+
+def save_bifurcation(path, params, str method, dict cfg, str command_line, str param, values,
+                     double lo, double hi, str order, str start, y0, long threads, long ranks,
+                     double cpu_this_run, str var, str direction, long skip, long keep,
+                     double max_time, str failures, t, y, t_reached, y_end, cpu, found, kept,
+                     status):
+    cdef ss_params p
+    cdef ss_stepper_config c
+    cdef double y0c[8]
+    cdef const ss_stepper_type *ty = _method(method)
+    _fill_params(&p, params)
+    _fill_config(&c, cfg)
+    _fill_state(y0c, y0, "y0")
+    v = _np.ascontiguousarray(values, dtype=float).ravel()
+    cdef Py_ssize_t n = v.shape[0]
+    if n == 0:
+        raise ValueError("values: no values")
+    arrays = [v, _c_doubles(t, n * keep, "t"), _c_doubles(y, n * keep * SS_MODEL_DIM, "y"),
+              _c_doubles(t_reached, n, "t_reached"), _c_doubles(y_end, n * SS_MODEL_DIM, "y_end"),
+              _c_doubles(cpu, n, "cpu_seconds")]
+    longs = [_np.ascontiguousarray(a, dtype=_np.int64).ravel() for a in (found, kept, status)]
+    for a, name in zip(longs, ("found", "kept", "status")):
+        if a.shape[0] != n:
+            raise ValueError(f"{name}: expected {n} values, got {a.shape[0]}")
+    cdef double[::1] a0 = arrays[0]
+    cdef double[::1] a1 = arrays[1]
+    cdef double[::1] a2 = arrays[2]
+    cdef double[::1] a3 = arrays[3]
+    cdef double[::1] a4 = arrays[4]
+    cdef double[::1] a5 = arrays[5]
+    cdef long[::1] l0 = longs[0]
+    cdef long[::1] l1 = longs[1]
+    cdef long[::1] l2 = longs[2]
+    bparam, border, bfail, cmd = param.encode(), order.encode(), failures.encode(), command_line.encode()
+    cdef ss_file_run run
+    memset(&run, 0, sizeof(run))
+    run.params, run.type, run.cfg, run.command_line = &p, ty, &c, cmd
+    cdef ss_file_bifurcation b
+    b.param, b.values, b.n, b.lo, b.hi, b.order = bparam, &a0[0], n, lo, hi, border
+    b.start = SS_START_CONTINUE if start == "continue" else SS_START_ZERO
+    b.y0, b.threads, b.ranks, b.cpu_this_run = y0c, threads, ranks, cpu_this_run
+    b.component, b.direction = _component(var), _direction(direction)
+    b.skip, b.keep, b.t_max, b.failures = skip, keep, max_time, bfail
+    b.t, b.y, b.t_reached, b.y_end, b.cpu = _ptr(a1), _ptr(a2), &a3[0], &a4[0], &a5[0]
+    b.found, b.kept, b.status = &l0[0], &l1[0], &l2[0]
+    out = _Out(path)
+    out.check(ss_file_bifurcation_write(out.h, &run, &b))
+    out.commit()
+
+
+cdef int _lyap_kind(name) except -1:
+    for k in range(5):
+        if ss_lyap_kind_name(k).decode() == name:
+            return k
+    raise ValueError(f"classification: unknown {name!r}")
+
+
+def save_lyapunov(path, params, y0, dict job, str command_line, average, orbit, double cpu):
+    """ss_file_lyapunov_write of a time average (the dict of _lyap_dict) or
+    an attractor (_orbit_dict's), exactly one of them."""
+    cdef ss_params p
+    cdef double y0c[8]
+    cdef ss_lyap_job j
+    cdef ss_lyap_result r
+    cdef ss_orbit_result o
+    _fill_params(&p, params)
+    _fill_state(y0c, y0, "y0")
+    _fill_job(&j, job)
+    if job.get("blocks"):
+        j.spec.n_blocks = int(job["blocks"])
+    if (average is None) == (orbit is None):
+        raise ValueError("save_lyapunov: exactly one of average and orbit")
+    keep = []   # the arrays whose buffers the structs point into
+    cdef double[::1] mv
+    cmd = command_line.encode()
+    out = _Out(path)
+    memset(&r, 0, sizeof(r))
+    memset(&o, 0, sizeof(o))
+    if average is not None:
+        a = average
+        k = len(a["exponents"])
+        nb = len(a["block_edges"]) - 1
+        nr = len(a["running_t"])
+        r.n, r.k, r.n_blocks, r.n_running = SS_MODEL_DIM, k, nb, nr
+        r.t_start, r.t_end, r.intervals = a["t_start"], a["t_end"], a["intervals"]
+        ptrs = []
+        for name, count in (("exponents", k), ("stderr", k), ("second_half", k),
+                            ("zero_band", k), ("block_means", nb * k), ("block_edges", nb + 1),
+                            ("running_t", nr), ("running", nr * k), ("y_end", SS_MODEL_DIM)):
+            arr = _c_doubles(a[name], count, name)
+            keep.append(arr)
+        mv = keep[0]; r.exponents = <double *>_ptr(mv)
+        mv = keep[1]; r.se = <double *>_ptr(mv)
+        mv = keep[2]; r.second_half = <double *>_ptr(mv)
+        mv = keep[3]; r.tolerance = <double *>_ptr(mv)
+        mv = keep[4]; r.block_means = <double *>_ptr(mv)
+        mv = keep[5]; r.block_edges = <double *>_ptr(mv)
+        mv = keep[6]; r.running_t = <double *>_ptr(mv)
+        mv = keep[7]; r.running = <double *>_ptr(mv)
+        mv = keep[8]; r.y_end = <double *>_ptr(mv)
+        r.mean_div, r.mean_div_se = a["mean_divergence"], a["mean_divergence_stderr"]
+        r.sum_residual = a["sum_rule_residual"]
+        r.last_from_trace, r.last_from_trace_se = a["last_from_trace"], a["last_from_trace_stderr"]
+        r.max_log_spread, r.saturated = a["max_log_spread"], a["saturated"]
+        r.ky_dim = a["kaplan_yorke_dimension"]
+        r.n_positive, r.n_zero, r.n_negative = a["n_positive"], a["n_zero"], a["n_negative"]
+        r.kind = _lyap_kind(a["classification"])
+        _fill_stats(&r.stats, a.get("stats"))
+        _fill_stats(&r.transient_stats, a.get("transient_stats"))
+        out.check(ss_file_lyapunov_write(out.h, cmd, &j, &p, y0c, &r, NULL, cpu))
+    else:
+        b = orbit
+        kinds = {ss_orbit_kind_name(kk).decode(): kk for kk in range(3)}
+        if b["kind"] not in kinds or b["kind"] == "none":
+            raise ValueError("save: nothing was found (kind 'none'): no lyapunov file to write")
+        o.kind = kinds[b["kind"]]
+        o.n = SS_MODEL_DIM
+        o.crossings, o.period, o.t_found = b["crossings"], b["period"], b["t_found"]
+        o.distance, o.distance_later, o.residual = b["distance"], b["distance_later"], b["residual"]
+        o.iterations, o.candidates, o.qr_repetitions = b["iterations"], b["candidates"], b["qr_repetitions"]
+        o.last_from_trace, o.mean_div, o.ky_dim = b["last_from_trace"], b["mean_divergence"], b["kaplan_yorke_dimension"]
+        o.lyap_kind = _lyap_kind(b["classification"])
+        o.n_positive, o.n_zero, o.n_negative = b["n_positive"], b["n_zero"], b["n_negative"]
+        for name in ("exponents", "stderr", "zero_band", "multipliers_re", "multipliers_im",
+                     "orbit_point", "y_end"):
+            keep.append(_c_doubles(b[name], SS_MODEL_DIM, name))
+        mv = keep[0]; o.exponents = <double *>_ptr(mv)
+        mv = keep[1]; o.error = <double *>_ptr(mv)
+        mv = keep[2]; o.tolerance = <double *>_ptr(mv)
+        mv = keep[3]; o.mult_re = <double *>_ptr(mv)
+        mv = keep[4]; o.mult_im = <double *>_ptr(mv)
+        mv = keep[5]; o.x = <double *>_ptr(mv)
+        mv = keep[6]; o.y_end = <double *>_ptr(mv)
+        _fill_stats(&o.stats, b.get("stats"))
+        out.check(ss_file_lyapunov_write(out.h, cmd, &j, &p, y0c, NULL, &o, cpu))
+    out.commit()
+
+
+def save_fixed_point(path, params, str command_line, y, re, im, double residual, long iterations,
+                     y0_guess, double tol):
+    cdef ss_params p
+    cdef double yc[8]
+    cdef double rc[8]
+    cdef double ic[8]
+    cdef double gc[8]
+    _fill_params(&p, params)
+    _fill_state(yc, y, "y")
+    _fill_state(rc, re, "eigenvalues_re")
+    _fill_state(ic, im, "eigenvalues_im")
+    _fill_state(gc, y0_guess, "y0")
+    cmd = command_line.encode()
+    out = _Out(path)
+    out.check(ss_file_fixed_point_write(out.h, cmd, &p, yc, rc, ic, residual, iterations, gc, tol))
+    out.commit()

@@ -337,3 +337,77 @@ cdef extern from "stickslip/stickslip.h" nogil:
     int ss_lyap_job_run(ss_lyap_job *job, ss_params *p, const double *y0,
                         ss_orbit_result **orbit, ss_lyap_result **average, int *phase,
                         char *msg, size_t len)
+
+    # ss_io.h
+    enum:
+        SS_H5OUT_BAD_NAME
+        SS_H5OUT_CANNOT_WRITE
+    ctypedef struct ss_h5out:
+        pass
+    int ss_h5out_check_path(const char *path, char *err, size_t len)
+    ss_h5out *ss_h5out_create(const char *path, char *err, size_t len)
+    int ss_h5out_commit(ss_h5out *h, char *err, size_t len)
+    void ss_h5out_abort(ss_h5out *h)
+    const char *ss_h5out_error(const ss_h5out *h)
+
+    # ss_files.h
+    ctypedef struct ss_file_run:
+        const ss_params *params
+        const ss_stepper_type *type
+        const ss_stepper_config *cfg
+        const char *command_line
+        const ss_stepper_stats *stats
+        double cpu_seconds
+    ctypedef struct ss_file_trajectory:
+        pass
+    int ss_file_trajectory_open(ss_h5out *h, const ss_params *p, size_t rows,
+                                ss_file_trajectory *w)
+    int ss_file_trajectory_row(ss_file_trajectory *w, double t, const double *y)
+    int ss_file_trajectory_close(ss_h5out *h, const ss_file_run *run,
+                                 const ss_trajectory_spec *spec, const double *y0)
+    ctypedef struct ss_file_section:
+        pass
+    int ss_file_section_open(ss_h5out *h, size_t rows, ss_file_section *w)
+    int ss_file_section_crossing(ss_file_section *w, double t, const double *y)
+    ctypedef struct ss_file_section_info:
+        size_t component
+        int direction
+        long skip, keep
+        double t_max
+        ss_section_result res
+        int status
+    int ss_file_section_close(ss_h5out *h, const ss_file_run *run,
+                              const ss_file_section_info *info, const double *y0)
+    ctypedef struct ss_file_bifurcation:
+        const char *param
+        const double *values
+        size_t n
+        double lo, hi
+        const char *order
+        int start
+        const double *y0
+        long threads, ranks
+        double cpu_this_run
+        size_t component
+        int direction
+        long skip, keep
+        double t_max
+        const char *failures
+        const double *t
+        const double *y
+        const double *t_reached
+        const double *y_end
+        const double *cpu
+        const long *found
+        const long *kept
+        const long *status
+    int ss_file_bifurcation_write(ss_h5out *h, const ss_file_run *run,
+                                  const ss_file_bifurcation *b)
+    int ss_file_lyapunov_write(ss_h5out *h, const char *command_line, const ss_lyap_job *job,
+                               const ss_params *p, const double *y0,
+                               const ss_lyap_result *average, const ss_orbit_result *orbit,
+                               double cpu_seconds)
+    int ss_file_fixed_point_write(ss_h5out *h, const char *command_line, const ss_params *p,
+                                  const double *y, const double *re, const double *im,
+                                  double residual, long iterations, const double *y0_guess,
+                                  double tol)

@@ -1,0 +1,382 @@
+"""Files: load() reads what the stickslip program writes into the result
+objects; save() writes them through the library's writer (ss_files.h), the
+one that writes the program's files."""
+
+from __future__ import annotations
+
+import math
+import os
+from typing import Any, Dict, Union
+
+import numpy as np
+
+from . import _core
+from ._model import PARAMETERS, STATE, Model
+from ._results import (Attractor, Bifurcation, FixedPoint, Lyapunov, LyapunovSweep, Section,
+                       Table1, Trajectory, _Result)
+
+AnyResult = Union[Trajectory, Section, Bifurcation, Lyapunov, Attractor, FixedPoint,
+                  LyapunovSweep, Table1]
+
+_CFG = _core.config_default()
+_LYAP = _core.lyap_job_default()
+
+
+def _text(v: Any) -> Any:
+    if isinstance(v, bytes):
+        return v.decode("utf-8", "replace")
+    if isinstance(v, np.ndarray):
+        if v.dtype.kind in "SO":
+            return [_text(x) for x in v.tolist()]
+        return v
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
+
+
+def _attrs(obj) -> Dict[str, Any]:
+    return {k: _text(obj.attrs[k]) for k in obj.attrs}
+
+
+def _model_of(attrs: Dict[str, Any]) -> Model:
+    """The file's model: every parameter it records (a swept one is NaN
+    there: the Model keeps its default for it)."""
+    given = {}
+    for name in PARAMETERS:
+        v = attrs.get(name)
+        if isinstance(v, (int, float)) and math.isfinite(v):
+            given[name] = float(v)
+    return Model(**given)
+
+
+def _integrator(attrs: Dict[str, Any]) -> Dict[str, Any]:
+    """The integrator settings as the provenance records them (the config's
+    defaults for those it leaves out: a fixed-step method's tolerances)."""
+    cfg = dict(_CFG)
+    for k in ("h", "rtol", "atol", "h_max"):
+        if k in attrs:
+            cfg[k] = float(attrs[k])
+    if "max_steps" in attrs:
+        cfg["max_steps"] = int(attrs["max_steps"])
+    if "jacobian" in attrs:
+        cfg["jacobian"] = "fd" if str(attrs["jacobian"]).startswith("fd") else "analytic"
+    cfg["method"] = attrs.get("method", "rk4")
+    return cfg
+
+
+def _stats(attrs: Dict[str, Any], prefix: str = "stats_") -> Dict[str, Any]:
+    out = {}
+    for k in ("steps", "rhs_evals", "jac_evals", "lin_setups", "err_test_fails", "conv_fails",
+              "last_h"):
+        if prefix + k in attrs:
+            out[k] = attrs[prefix + k]
+    return out
+
+
+def load(path: "str | os.PathLike[str]") -> AnyResult:
+    """Read a file the ``stickslip`` program (or `save`) wrote.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A ``trajectory``, ``section``, ``bifurcation``, ``lyapunov``,
+        ``fixed-point`` or ``lyapunov-sweep`` file, or ``reproduce``'s
+        ``table1.h5`` (its scenes' other files are trajectory and bifurcation
+        files).
+
+    Returns
+    -------
+    Trajectory, Section, Bifurcation, Lyapunov, FixedPoint, LyapunovSweep or Table1
+        The result object the analysis of that kind returns, with the model
+        and settings the file records (`settings`), its root attributes
+        (`attrs`) and its arrays, strings decoded.
+
+    Raises
+    ------
+    OSError
+        The file cannot be read (missing, damaged: HDF5's message).
+    ValueError
+        Not a stickslip file (no known ``kind`` attribute).
+
+    Examples
+    --------
+    >>> import stickslip
+    >>> sec = stickslip.section(skip=10, keep=5)
+    >>> sec.save("s.h5")
+    >>> stickslip.load("s.h5").y.shape
+    (5, 8)
+    """
+    import h5py
+    with h5py.File(os.fspath(path), "r") as f:
+        attrs = _attrs(f)
+        kind = attrs.get("kind")
+        reader = _READERS.get(kind)
+        if reader is None:
+            raise ValueError(f"{os.fspath(path)}: not a stickslip file (kind = {kind!r}; known: "
+                             f"{', '.join(sorted(_READERS))})")
+        return reader(f, attrs)
+
+
+def _read_trajectory(f, attrs):
+    g = f["trajectory"]
+    cfg = _integrator(attrs)
+    settings = dict(cfg, t0=attrs.get("t0", 0.0), t_out_start=attrs.get("t_out_start", 0.0),
+                    t_end=attrs.get("t_end"), dt_out=attrs.get("dt_out"),
+                    y0=np.asarray(attrs.get("y0", np.zeros(len(STATE))), dtype=float))
+    return Trajectory(t=g["t"][:], y=g["y"][:], normal_force=g["normal_force"][:],
+                      friction=g["friction"][:], model=_model_of(attrs), settings=settings,
+                      stats=_stats(attrs), cpu_seconds=attrs.get("cpu_seconds", float("nan")),
+                      attrs=attrs)
+
+
+def _read_section(f, attrs):
+    g = f["section"]
+    a = _attrs(g)
+    cfg = _integrator(attrs)
+    settings = dict(cfg, var=a["variable"], direction=a["direction"], skip=int(a["skip"]),
+                    keep=int(a["keep"]), max_time=float(a["max_time"]),
+                    y0=np.asarray(attrs.get("y0", np.zeros(len(STATE))), dtype=float))
+    return Section(t=g["t"][:], y=g["y"][:], found=int(a["found"]), kept=int(a["kept"]),
+                   t_reached=float(a["t_reached"]), status=a["status"], y_end=None,
+                   model=_model_of(attrs), settings=settings, stats=_stats(attrs),
+                   cpu_seconds=attrs.get("cpu_seconds", float("nan")), attrs=attrs)
+
+
+def _read_bifurcation(f, attrs):
+    g = f["bifurcation"]
+    a = _attrs(g)
+    p = attrs.get("swept_parameter", "v0")
+    cfg = _integrator(attrs)
+    settings = dict(cfg, var=a["variable"], direction=a["direction"], skip=int(a["skip"]),
+                    keep=int(a["keep"]), max_time=float(a["max_time"]), param=p,
+                    direction_of_values=attrs.get("sweep_direction"),
+                    start=attrs.get("start", "zero"), threads=attrs.get("threads"),
+                    ranks=attrs.get("ranks", 1),
+                    span=None if attrs.get("sweep_direction") == "as listed" else _span(attrs, p),
+                    y0=np.asarray(attrs.get("y0", np.zeros(len(STATE))), dtype=float),
+                    cpu_seconds_this_run=attrs.get("cpu_seconds_this_run"),
+                    failures_text=a.get("failures", ""))
+    return Bifurcation(param=p, values=g[p][:], t=g["t"][:], y=g["y"][:], found=g["found"][:],
+                       kept=g["kept"][:], status=g["status"][:], t_reached=g["t_reached"][:],
+                       y_end=g["y_end"][:], cpu_seconds=g["cpu_seconds"][:],
+                       model=_model_of(attrs), settings=settings, failures=[], attrs=attrs)
+
+
+def _span(attrs, p):
+    """(from, to) of a range: min and max in the order of the values."""
+    lo, hi = attrs.get(f"{p}_min"), attrs.get(f"{p}_max")
+    return (hi, lo) if attrs.get("sweep_direction") == "descending" else (lo, hi)
+
+
+def _job_of(attrs, a) -> Dict[str, Any]:
+    job = dict(_LYAP)
+    job.update({k: v for k, v in _integrator(attrs).items() if k != "method"})
+    job["method"] = a.get("method", job["method"])
+    for k in ("t_transient", "t_total", "dt_ortho", "z", "orbit_rtol", "quiet_time"):
+        if k in a:
+            job[k] = float(a[k])
+    for k in ("max_period",):
+        if k in a:
+            job[k] = int(a[k])
+    for k in ("ortho", "last", "precision", "tangent"):
+        if k in a:
+            job[k] = a[k]
+    if "n_blocks" in a:
+        job["blocks"] = int(a["n_blocks"])
+    job["attractor"] = "auto" if str(a.get("attractor_search", "off")).startswith("auto") else "off"
+    return job
+
+
+def _read_lyapunov(f, attrs):
+    g = f["lyapunov"]
+    a = _attrs(g)
+    job = _job_of(attrs, a)
+    y0 = np.asarray(a.get("y0", np.zeros(len(STATE))), dtype=float)
+    m = _model_of(attrs)
+    cpu = attrs.get("cpu_seconds", float("nan"))
+    if "multipliers_re" in g:   # the attractor shortcut's answer
+        periodic = str(a["attractor_search"]).startswith("auto: periodic")
+        ex = g["exponents"][:]
+        job["exponents"] = len(ex)
+        settings = dict(job, y0=y0)
+        att = Attractor(kind="periodic" if periodic else "fixed point", exponents=ex,
+                        stderr=g["stderr"][:], zero_band=g["zero_band"][:],
+                        multipliers=g["multipliers_re"][:] + 1j * g["multipliers_im"][:],
+                        period=float(a["period"]), crossings=int(a["crossings"]),
+                        orbit_point=g["orbit_point"][:], classification=a["classification"],
+                        kaplan_yorke_dimension=float(a["kaplan_yorke_dimension"]),
+                        n_positive=int(a["n_positive"]), n_zero=int(a["n_zero"]),
+                        n_negative=int(a["n_negative"]),
+                        mean_divergence=float(a["mean_divergence"]), model=m, settings=settings,
+                        t_found=float(a["t_found"]), distance=float(a["distance"]),
+                        distance_later=float(a["distance_later"]),
+                        residual=float(a["residual"]), iterations=int(a["iterations"]),
+                        candidates=int(a["candidates"]),
+                        qr_repetitions=int(a["qr_repetitions"]),
+                        last_from_trace=bool(a["last_from_trace"]), y_end=g["y_end"][:],
+                        stats=_stats(attrs), cpu_seconds=cpu, attrs=attrs)
+        return Lyapunov(source="periodic orbit" if periodic else "fixed point",
+                        exponents=att.exponents, stderr=att.stderr, zero_band=att.zero_band,
+                        classification=att.classification,
+                        kaplan_yorke_dimension=att.kaplan_yorke_dimension,
+                        n_positive=att.n_positive, n_zero=att.n_zero,
+                        n_negative=att.n_negative, mean_divergence=att.mean_divergence,
+                        model=m, settings=settings, sum_rule_residual=0.0, attractor=att,
+                        search=att, y_end=att.y_end, stats=att.stats, cpu_seconds=cpu,
+                        attrs=attrs)
+    ex = g["exponents"][:]
+    job["exponents"] = len(ex)
+    settings = dict(job, y0=y0)
+    # the tangent stepper's counters are the group's; the root's are theirs
+    # plus the transient's (ss_file_lyapunov_write): the transient's
+    # right-hand sides are the difference
+    root = _stats(attrs)
+    stats = dict(root, **_stats(a))
+    transient = {"steps": a.get("transient_steps", 0),
+                 "rhs_evals": root.get("rhs_evals", 0) - stats.get("rhs_evals", 0)}
+    return Lyapunov(source="time average", exponents=ex, stderr=g["stderr"][:],
+                    zero_band=g["zero_band"][:], classification=a["classification"],
+                    kaplan_yorke_dimension=float(a["kaplan_yorke_dimension"]),
+                    n_positive=int(a["n_positive"]), n_zero=int(a["n_zero"]),
+                    n_negative=int(a["n_negative"]), mean_divergence=float(a["mean_divergence"]),
+                    model=m, settings=settings, sum_rule_residual=float(a["sum_rule_residual"]),
+                    running_t=g["running_t"][:], running=g["running"][:],
+                    block_means=g["block_means"][:], block_edges=g["block_edges"][:],
+                    second_half=g["second_half"][:],
+                    mean_divergence_stderr=float(a["mean_divergence_stderr"]),
+                    last_from_trace=float(a["last_from_trace"]),
+                    last_from_trace_stderr=float(a["last_from_trace_stderr"]),
+                    max_log_spread=float(a["max_log_spread"]), saturated=bool(a["saturated"]),
+                    t_start=float(a["t_start"]), t_end=float(a["t_end"]),
+                    intervals=int(a["intervals"]), y_end=g["y_end"][:], stats=stats,
+                    transient_stats=transient, cpu_seconds=cpu,
+                    attrs=attrs)
+
+
+def _read_fixed_point(f, attrs):
+    g = f["fixed_point"]
+    a = _attrs(g)
+    settings = {"y0": np.asarray(a["y0_guess"], dtype=float), "tol": float(a["tol"])}
+    return FixedPoint(y=g["y"][:], eigenvalues=g["eigenvalues_re"][:] + 1j * g["eigenvalues_im"][:],
+                      residual=float(a["residual"]), iterations=int(a["iterations"]),
+                      normal_force=float(a["normal_force"]), model=_model_of(attrs),
+                      settings=settings, attrs=attrs)
+
+
+def _read_lyapunov_sweep(f, attrs):
+    g = f["lyapunov_sweep"]
+    a = _attrs(g)
+    params = [a["p1_name"]] + ([a["p2_name"]] if "p2_name" in a else [])
+    values = tuple(g[f"p{i + 1}"][:] for i in range(len(params)))
+    data = {k: g[k][:] for k in g if k not in ("p1", "p2")}
+    settings = dict(_integrator(attrs), **{k: v for k, v in a.items()})
+    return LyapunovSweep(params=tuple(params), values=values, data=data, model=_model_of(attrs),
+                         settings=settings, attrs=attrs)
+
+
+def _read_table1(f, attrs):
+    g = f["table1"]
+    data = {k: g[k][:] for k in g}
+    return Table1(data=data, settings=_attrs(g), attrs=attrs)
+
+
+_READERS = {"trajectory": _read_trajectory, "section": _read_section,
+            "bifurcation": _read_bifurcation, "lyapunov": _read_lyapunov,
+            "fixed_point": _read_fixed_point, "lyapunov-sweep": _read_lyapunov_sweep,
+            "table1": _read_table1}
+
+
+# ---- save ---------------------------------------------------------------
+
+def _call_line(r: _Result) -> str:
+    """The provenance's command_line of a file the package writes: the call
+    that made the result (its non-default parameters and its settings)."""
+    model = repr(r.model)
+    s = r.settings
+    shown = ", ".join(f"{k}={v.tolist() if isinstance(v, np.ndarray) else v!r}"
+                      for k, v in s.items() if k not in ("y0",) and v is not None)
+    return f"python: stickslip {_core.__version__}: stickslip.{r.analysis}(stickslip.{model}, {shown})"
+
+
+def save(r: _Result, path: "str | os.PathLike[str]") -> None:
+    """Write r to path through the library's writer (see `_Result.save`)."""
+    s = r.settings
+    cmd = _call_line(r)
+    p = os.fspath(path)
+    y0 = s.get("y0", np.zeros(len(STATE)))
+    if isinstance(r, Trajectory):
+        _core.save_trajectory(p, r.model.values, s["method"], s, cmd, r.stats, r.cpu_seconds,
+                              s["t0"], s["t_out_start"], s["t_end"], s["dt_out"], y0, r.t, r.y)
+    elif isinstance(r, Section):
+        _core.save_section(p, r.model.values, s["method"], s, cmd, r.stats, r.cpu_seconds,
+                           s["var"], s["direction"], s["skip"], s["keep"], s["max_time"],
+                           r.found, r.kept, r.t_reached, r.status, y0, r.t, r.y)
+    elif isinstance(r, Bifurcation):
+        span = s.get("span")   # a range's ends (None for a list: its extremes)
+        lo, hi = (min(span), max(span)) if span is not None and None not in span \
+            else (float(np.min(r.values)), float(np.max(r.values)))
+        failures = s.get("failures_text") or "; ".join(
+            f"{'V0' if r.param == 'v0' else r.param} = {v!r}: {msg}"
+            for _, v, _, msg in r.failures)
+        _core.save_bifurcation(p, r.model.values, s["method"], s, cmd, r.param, r.values, lo,
+                               hi, s.get("direction_of_values") or "as listed", s["start"], y0,
+                               int(s.get("threads") or 1), int(s.get("ranks") or 1),
+                               float(np.sum(r.cpu_seconds)) if s.get("cpu_seconds_this_run")
+                               is None else float(s["cpu_seconds_this_run"]), s["var"],
+                               s["direction"], s["skip"], s["keep"], s["max_time"], failures,
+                               r.t, r.y, r.t_reached, r.y_end, r.cpu_seconds, r.found, r.kept,
+                               r.status)
+    elif isinstance(r, Lyapunov):
+        job = _job(s)
+        if r.source == "time average":
+            avg = {"exponents": r.exponents, "stderr": r.stderr, "second_half": r.second_half,
+                   "zero_band": r.zero_band, "block_means": r.block_means,
+                   "block_edges": r.block_edges, "running_t": r.running_t,
+                   "running": r.running, "y_end": r.y_end, "t_start": r.t_start,
+                   "t_end": r.t_end, "intervals": r.intervals,
+                   "mean_divergence": r.mean_divergence,
+                   "mean_divergence_stderr": r.mean_divergence_stderr,
+                   "sum_rule_residual": r.sum_rule_residual,
+                   "last_from_trace": r.last_from_trace,
+                   "last_from_trace_stderr": r.last_from_trace_stderr,
+                   "max_log_spread": r.max_log_spread, "saturated": r.saturated,
+                   "kaplan_yorke_dimension": r.kaplan_yorke_dimension,
+                   "n_positive": r.n_positive, "n_zero": r.n_zero, "n_negative": r.n_negative,
+                   "classification": r.classification, "stats": r.stats,
+                   "transient_stats": r.transient_stats}
+            _core.save_lyapunov(p, r.model.values, y0, job, cmd, avg, None, r.cpu_seconds)
+        else:
+            _core.save_lyapunov(p, r.model.values, y0, job, cmd, None, _orbit(r.attractor),
+                                r.cpu_seconds)
+    elif isinstance(r, Attractor):
+        _core.save_lyapunov(p, r.model.values, y0, _job(s), cmd, None, _orbit(r),
+                            r.cpu_seconds)
+    elif isinstance(r, FixedPoint):
+        _core.save_fixed_point(p, r.model.values, cmd, r.y, r.eigenvalues.real,
+                               r.eigenvalues.imag, r.residual, r.iterations, y0, s["tol"])
+    else:
+        raise TypeError(f"save: {type(r).__name__} has no file of its own")
+
+
+def _job(s: Dict[str, Any]) -> Dict[str, Any]:
+    job = dict(_LYAP)
+    job.update({k: v for k, v in s.items() if k in job})
+    if s.get("maps_method"):   # an attractor() result: the search's own settings
+        job["method"] = _LYAP["method"]
+    return job
+
+
+def _orbit(a: Attractor) -> Dict[str, Any]:
+    if a is None or a.kind == "none":
+        raise ValueError("save: nothing was found (kind 'none'): no lyapunov file to write")
+    return {"kind": a.kind, "crossings": a.crossings, "period": a.period, "t_found": a.t_found,
+            "distance": a.distance, "distance_later": a.distance_later, "residual": a.residual,
+            "iterations": a.iterations, "candidates": a.candidates,
+            "qr_repetitions": a.qr_repetitions, "last_from_trace": a.last_from_trace,
+            "mean_divergence": a.mean_divergence,
+            "kaplan_yorke_dimension": a.kaplan_yorke_dimension,
+            "classification": a.classification, "n_positive": a.n_positive,
+            "n_zero": a.n_zero, "n_negative": a.n_negative, "exponents": a.exponents,
+            "stderr": a.stderr, "zero_band": a.zero_band,
+            "multipliers_re": a.multipliers.real, "multipliers_im": a.multipliers.imag,
+            "orbit_point": a.orbit_point, "y_end": a.y_end, "stats": a.stats}
