@@ -195,8 +195,18 @@ ss_sweep_value(const ss_sweep_spec *sp, size_t i, double *rec, char *msg, size_t
 typedef struct {
 	const ss_sweep_spec *spec;
 	ss_sweep_done_fn done;
-	void *data;
+	ss_sweep_stop_fn stop;
+	void *data;   /* the caller's, for done and stop */
 } done_ctx;
+
+/* The pool's stop hook gets the pool's data (this done_ctx), on workers
+ * and on the calling thread: the caller's stop gets the caller's data. */
+static int
+pool_stop(void *data)
+{
+	done_ctx *d = data;
+	return d->stop(d->data);
+}
 
 /* ss_pool_done_fn: a record back to a result for the caller. */
 static int
@@ -345,11 +355,11 @@ ss_sweep_run(const ss_sweep_spec *sp, const unsigned char *todo, ss_sweep_done_f
 		return SS_EINVAL;
 	if (sp->start == SS_START_CONTINUE)
 		return run_chain(sp, todo, done, stop, data);
-	done_ctx d = { sp, done, data };
+	done_ctx d = { sp, done, stop, data };
 	ss_pool_spec f = {
 		.n = sp->n, .rec_len = ss_sweep_record_len(sp->keep), .todo = todo,
 		.threads = sp->threads, .compute = pool_compute, .ctx = (void *)sp,
-		.done = pool_done, .data = &d, .stop = stop, .fingerprint = NULL,
+		.done = pool_done, .data = &d, .stop = stop ? pool_stop : NULL, .fingerprint = NULL,
 	};
 	char msg[SS_POOL_MSG];
 	int r = ss_pool_run(&f, msg, sizeof msg);

@@ -17,12 +17,16 @@
  *     chain's tail it starts at the first value to do from spec.y0.
  *  4. done's non-zero return stops the sweep, is returned, and done is not
  *     called again.
+ *  5. The stop hook gets the caller's data (on the workers and the calling
+ *     thread alike) and, once it says stop, ss_sweep_run returns 1.
  * Defects caught: a value computed twice or never (a lost increment of the
  * shared counter, an inverted or ignored todo mask, a miscount of the
  * values remaining), a value computed with another value's parameter, a
  * result filed under another index, crossings stored over the times, a
  * chain that restarts from y0 or runs the values done, results that depend
- * on the thread count, a stop that is not passed on.
+ * on the thread count, a stop that is not passed on, a stop hook called
+ * with the pool's data instead of the caller's (it was: every caller whose
+ * hook reads its data read the sweep's own context).
  */
 #include <stdlib.h>
 
@@ -47,7 +51,22 @@ typedef struct {
 	int count[NV];
 	int bad;          /* index out of range or value not values[index] */
 	int calls, stop_at;
+	int stop_calls, stop_bad;   /* the stop hook's calls, those with foreign data */
 } sink;
+
+/* 5: stop once a value is done; count calls whose data is not the sink */
+static sink *stop_sink;
+static int
+on_stop(void *data)
+{
+	sink *k = stop_sink;
+	__atomic_add_fetch(&k->stop_calls, 1, __ATOMIC_RELAXED);
+	if (data != k) {
+		__atomic_add_fetch(&k->stop_bad, 1, __ATOMIC_RELAXED);
+		return 0;
+	}
+	return __atomic_load_n(&k->calls, __ATOMIC_RELAXED) >= 1;
+}
 
 static ss_stepper_config
 config(void)
@@ -279,5 +298,19 @@ main(void)
 	st = ss_sweep_run(&sp, NULL, on_done, NULL, &k);
 	CHECK(st == 42 && k.calls == 2, "done's stop: status %d after %d calls, want 42 after 2",
 	      st, k.calls);
+
+	/* 5. the stop hook with the caller's data: values long enough for the
+	 * workers' polls (every 1000 time units of a section; 300 crossings
+	 * are ~9000), so that the hook runs there too */
+	memset(&k, 0, sizeof k);
+	stop_sink = &k;
+	sp = spec(2, SS_START_ZERO);
+	sp.skip = 300;
+	sp.t_max = 1e5;
+	st = ss_sweep_run(&sp, NULL, on_done, on_stop, &k);
+	CHECK(k.stop_calls > 0 && k.stop_bad == 0, "stop hook: %d calls, %d with foreign data",
+	      k.stop_calls, k.stop_bad);
+	CHECK(st == 1 && k.calls >= 1 && k.calls < NV, "stop: status %d after %d values, want 1 "
+	      "after 1..%d", st, k.calls, NV - 1);
 	return check_done("test_sweep");
 }
