@@ -1,0 +1,193 @@
+"""The Python API against the stickslip program: the same settings give
+bitwise the same results, save() writes the program's file, load() reads
+every file kind the program writes.
+
+Each test runs one short case both ways (the engine in-process through
+`import stickslip`, the program built from the same tree, $STICKSLIP_EXE)
+and compares every number by its bytes (api_compare.py: tolerance 0, since
+the two run the same object code of the library on the same input: the
+engine links the very static layers libstickslip.so is made of).  Defects
+caught: a default that differs between the package and its command (a
+method, a tolerance, a section, a window, the attractor shortcut), a
+setting passed to the wrong field, a sweep's values computed another way
+(numpy's linspace rounds differently from ss_sweep_values), a record stored
+under another index or with its NaN padding lost, a file layout of the
+package's own (save) or a reader that drops or misreads a dataset (load).
+"""
+import h5py
+import numpy as np
+import pytest
+
+import stickslip
+from api_compare import assert_same, assert_same_file, cli_file, same_bits, saved
+
+QUICK = dict(skip=20, keep=8)
+QUICK_ARGS = ["--skip", "20", "--keep", "8"]
+LYAP = dict(t_transient=200, t_total=400, dt_ortho=1)
+LYAP_ARGS = ["--t-transient", "200", "--t-total", "400", "--dt-ortho", "1"]
+
+
+# ---- trajectory -------------------------------------------------------------
+
+@pytest.mark.parametrize("kw, args", [
+    ({}, []),                                                     # the default method
+    ({"paper_method": True, "t_out_start": 20.0}, ["--paper-method", "--t-out-start", "20"]),
+    ({"method": "cvode", "model": stickslip.Model(v0=0.032, mu0=0.3),
+      "y0": [0.1, 0, 0, 0, 0, 0, 0, 0]},
+     ["--method", "cvode", "--v0", "0.032", "--set", "mu0=0.3", "--y0", "0.1,0,0,0,0,0,0,0"]),
+])
+def test_trajectory(exe, tmp_path, kw, args):
+    model = kw.pop("model", None)
+    r = stickslip.trajectory(model, t_end=40.0, **kw)
+    f = cli_file(exe, tmp_path, "cli", "trajectory", "--t-end", "40", *args)
+    for name in ("t", "y", "normal_force", "friction"):
+        assert_same(getattr(r, name), f, f"trajectory/{name}")
+    assert r["V1"] is not None and same_bits(r["V1"], r.y[:, 4]) and r.columns[4] == "V1"
+    assert_same_file(f, saved(r, tmp_path))           # save(): the program's file
+    back = stickslip.load(f)                           # load(): the same arrays, model, method
+    assert same_bits(back.y, r.y) and back.model == r.model
+    assert back.settings["method"] == r.settings["method"]
+
+
+# ---- section ----------------------------------------------------------------
+
+@pytest.mark.parametrize("kw, args", [
+    ({}, []),
+    ({"method": "rkck", "direction": "falling", "var": "X1"},
+     ["--method", "rkck", "--direction", "falling", "--var", "X1"]),
+    ({"paper_method": True, "model": stickslip.Model(v0=0.032)}, ["--paper-method", "--v0", "0.032"]),
+])
+def test_section(exe, tmp_path, kw, args):
+    model = kw.pop("model", None)
+    r = stickslip.section(model, **QUICK, **kw)
+    f = cli_file(exe, tmp_path, "cli", "section", *QUICK_ARGS, *args)
+    assert_same(r.t, f, "section/t")
+    assert_same(r.y, f, "section/y")
+    with h5py.File(f) as h:
+        assert r.found == h["section"].attrs["found"] and r.status == "complete"
+    assert_same_file(f, saved(r, tmp_path))
+    back = stickslip.load(f)
+    assert same_bits(back.t, r.t) and back.found == r.found and back.settings["var"] == r.settings["var"]
+
+
+def test_section_short(exe, tmp_path):
+    """max_time before skip + keep: status 'short' and a warning, as the
+    program's status = short; the kept crossings still equal its."""
+    with pytest.warns(RuntimeWarning, match="status = 'short'"):
+        r = stickslip.section(method="cvode", max_time=100.0, **QUICK)
+    f = cli_file(exe, tmp_path, "cli", "section", "--method", "cvode", "--max-time", "100",
+                 *QUICK_ARGS)
+    assert r.status == "short" and r.kept < 8
+    assert_same_file(f, saved(r, tmp_path))
+
+
+# ---- bifurcation ------------------------------------------------------------
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_bifurcation_threads(exe, tmp_path, threads):
+    """The default sweep over V0 (4 values) on 1 and 2 threads: the
+    program's values (ss_sweep_values), sections, NaN padding."""
+    r = stickslip.bifurcation(n=4, threads=threads, **QUICK)
+    f = cli_file(exe, tmp_path, "cli", "bifurcation", "--n", "4", "--threads", threads, *QUICK_ARGS)
+    assert_same(r.values, f, "bifurcation/v0")
+    for name in ("t", "y", "found", "kept", "status", "t_reached", "y_end"):
+        assert_same(getattr(r, name), f, f"bifurcation/{name}")
+    assert_same_file(f, saved(r, tmp_path))
+    back = stickslip.load(f)
+    assert same_bits(back.y, r.y) and back.param == "v0"
+    assert_same_file(f, saved(back, tmp_path, "again"))   # a loaded result saves the same file
+
+
+def test_bifurcation_other_parameter_downwards(exe, tmp_path):
+    """Any parameter, downwards, as a chain (--start continue)."""
+    r = stickslip.bifurcation(param="mu0", span=(0.9, 0.7), n=3, start="continue",
+                              method="rkck", **QUICK)
+    f = cli_file(exe, tmp_path, "cli", "bifurcation", "--param", "mu0", "--from", "0.9", "--to",
+                 "0.7", "--n", "3", "--start", "continue", "--method", "rkck", *QUICK_ARGS)
+    assert_same(r.values, f, "bifurcation/mu0")
+    assert np.all(np.diff(r.values) < 0)
+    assert_same_file(f, saved(r, tmp_path))
+
+
+def test_bifurcation_values_list(exe, tmp_path):
+    r = stickslip.bifurcation(values=[0.032, 0.002, 0.015], threads=2, **QUICK)
+    f = cli_file(exe, tmp_path, "cli", "bifurcation", "--values", "0.032,0.002,0.015",
+                 "--threads", "2", *QUICK_ARGS)
+    assert_same_file(f, saved(r, tmp_path))
+
+
+# ---- lyapunov, attractor, fixed point ---------------------------------------
+
+@pytest.mark.parametrize("kw, args", [
+    ({"attractor": "off"}, ["--attractor", "off"]),                        # the time average
+    ({"paper_method": True, "dt_ortho": 1.0, "t_transient": 200, "t_total": 400},
+     ["--paper-method"] + LYAP_ARGS),                                        # rk4, all 8 from QR
+    ({"method": "rkck", "ortho": "householder", "exponents": 4, "tangent": "dense"},
+     ["--method", "rkck", "--ortho", "householder", "--exponents", "4", "--tangent", "dense"]),
+])
+def test_lyapunov_time_average(exe, tmp_path, kw, args):
+    kw = dict(LYAP, **kw)
+    r = stickslip.lyapunov(stickslip.Model(v0=0.002), **kw)
+    f = cli_file(exe, tmp_path, "cli", "lyapunov", "--v0", "0.002", *LYAP_ARGS, *args)
+    assert r.source == "time average"
+    for name in ("exponents", "stderr", "second_half", "zero_band", "block_means",
+                 "block_edges", "running", "running_t", "y_end"):
+        assert_same(getattr(r, name), f, f"lyapunov/{name}")
+    assert_same_file(f, saved(r, tmp_path))
+    back = stickslip.load(f)
+    assert back.source == "time average" and same_bits(back.running, r.running)
+    assert_same_file(f, saved(back, tmp_path, "again"))
+
+
+def test_lyapunov_default_finds_the_periodic_orbit(exe, tmp_path):
+    """V0 = 0.015 with every default: the attractor shortcut finds the
+    periodic orbit; exponents, error bars, Floquet multipliers, the orbit's
+    point as the program's."""
+    r = stickslip.lyapunov(stickslip.Model(v0=0.015))
+    f = cli_file(exe, tmp_path, "cli", "lyapunov", "--v0", "0.015")
+    assert r.source == "periodic orbit" and r.attractor.kind == "periodic"
+    for name in ("exponents", "stderr", "zero_band", "orbit_point", "y_end"):
+        assert_same(getattr(r.attractor, name), f, f"lyapunov/{name}")
+    assert_same(r.attractor.multipliers.real, f, "lyapunov/multipliers_re")
+    assert_same(r.attractor.multipliers.imag, f, "lyapunov/multipliers_im")
+    assert_same_file(f, saved(r, tmp_path))
+    # the shortcut alone: the same orbit, the same file
+    a = stickslip.attractor(stickslip.Model(v0=0.015))
+    assert a.kind == "periodic" and same_bits(a.exponents, r.exponents)
+    assert_same_file(f, saved(a, tmp_path, "attractor"))
+    back = stickslip.load(f)
+    assert back.source == "periodic orbit" and same_bits(back.attractor.multipliers,
+                                                         r.attractor.multipliers)
+
+
+def test_fixed_point(exe, tmp_path):
+    r = stickslip.fixed_point(stickslip.Model(v0=0.05))
+    f = cli_file(exe, tmp_path, "cli", "fixed-point", "--v0", "0.05")
+    assert_same(r.y, f, "fixed_point/y")
+    assert_same(r.eigenvalues.real, f, "fixed_point/eigenvalues_re")
+    assert_same(r.eigenvalues.imag, f, "fixed_point/eigenvalues_im")
+    assert r.stable and r["V2"] == r.y[7]
+    assert_same_file(f, saved(r, tmp_path))
+    assert same_bits(stickslip.load(f).eigenvalues, r.eigenvalues)
+
+
+def test_load_lyapunov_sweep(exe, tmp_path):
+    """A lyapunov-sweep file: its parameters, values and every dataset."""
+    f = cli_file(exe, tmp_path, "cli", "lyapunov-sweep", "--n", "2", "--t-transient", "100",
+                 "--t-total", "200", "--dt-ortho", "2", "--threads", "1")
+    r = stickslip.load(f)
+    assert isinstance(r, stickslip.LyapunovSweep) and r.params == ("v0",)
+    with h5py.File(f) as h:
+        g = h["lyapunov_sweep"]
+        assert same_bits(r.values[0], g["p1"][()])
+        for name in g:
+            if name != "p1":
+                assert same_bits(r[name], g[name][()]), name
+
+
+def test_load_refuses_other_files(tmp_path):
+    p = tmp_path / "other.h5"
+    with h5py.File(p, "w") as f:
+        f["x"] = [1.0]
+    with pytest.raises(ValueError, match="not a stickslip file"):
+        stickslip.load(p)
