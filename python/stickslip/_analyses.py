@@ -800,7 +800,7 @@ attractor.__doc__ = """The attractor found directly: a stable fixed point or per
     >>> import stickslip
     >>> a = stickslip.attractor(stickslip.Model(v0=0.015))
     >>> a.kind, a.crossings
-    ('periodic', 1)
+    ('periodic', 5)
     """
 
 

@@ -191,3 +191,19 @@ def test_load_refuses_other_files(tmp_path):
         f["x"] = [1.0]
     with pytest.raises(ValueError, match="not a stickslip file"):
         stickslip.load(p)
+
+
+def test_load_table1(tmp_path):
+    """reproduce's table1.h5 (written by the Table 1 scene, minutes of work:
+    here a file of its layout, as test_lyapunov.py's table1 tests make one):
+    every dataset of /table1 and its attributes."""
+    p = tmp_path / "table1.h5"
+    with h5py.File(p, "w") as f:
+        f.attrs["kind"] = np.bytes_("table1")
+        g = f.create_group("table1")
+        g["v0"] = np.array([0.002, 0.015])
+        g["exponents"] = np.arange(16.0).reshape(2, 8)
+        g.attrs["scale"] = np.bytes_("quick")
+    r = stickslip.load(p)
+    assert isinstance(r, stickslip.Table1) and r.attrs["kind"] == "table1"
+    assert same_bits(r["exponents"], np.arange(16.0).reshape(2, 8)) and r.settings["scale"] == "quick"
