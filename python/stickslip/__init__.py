@@ -57,6 +57,13 @@ else:
         """The version of the C library the engine runs (ss_version(), at run time)."""
         return _core.library_version()
 
+    # the public names as the package's (help(), repr, pickles name stickslip.X)
+    for _obj in (Model, Progress, TextBar, Attractor, Bifurcation, FixedPoint, Lyapunov,
+                 LyapunovSweep, Section, Table1, Trajectory, attractor, bifurcation,
+                 fixed_point, lyapunov, methods, section, trajectory, load):
+        _obj.__module__ = __name__
+    del _obj
+
     __all__ = [
         "Model", "PARAMETERS", "STATE", "trajectory", "section", "bifurcation", "lyapunov",
         "attractor", "fixed_point", "load", "methods", "Trajectory", "Section",

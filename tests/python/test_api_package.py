@@ -90,13 +90,13 @@ def test_docstring_examples_run_as_printed(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     finder = doctest.DocTestFinder()
     runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
-    tests = []
-    for name in ["__init__"] + stickslip.__all__:
-        obj = stickslip if name == "__init__" else getattr(stickslip, name)
+    tests = {}
+    for name in ["stickslip"] + stickslip.__all__:
+        obj = stickslip if name == "stickslip" else getattr(stickslip, name)
         if inspect.ismodule(obj) or inspect.isfunction(obj) or inspect.isclass(obj):
-            tests += [t for t in finder.find(obj, name) if t.examples]
-    assert len(tests) >= 8
-    for t in tests:
+            tests.update({t.name: t for t in finder.find(obj, name) if t.examples})
+    assert len(tests) >= 8, sorted(tests)
+    for t in tests.values():
         runner.run(t)
     assert runner.failures == 0, f"{runner.failures} docstring examples failed (see above)"
 
