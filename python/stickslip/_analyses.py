@@ -197,7 +197,7 @@ trajectory.__doc__ = _doc("""Integrate eq. (7) and sample the state on a uniform
         The integrator failed; it carries the time and state of the last
         accepted step and the library's reason.
     KeyboardInterrupt
-        Ctrl-C (within ~50 ms): the run stops, nothing is kept.
+        Ctrl-C: the run stops within a fraction of a second, nothing is kept.
 
     See Also
     --------
@@ -290,7 +290,7 @@ section.__doc__ = _doc("""A Poincare section of eq. (7): the crossings of `var` 
     SolverError
         The integrator failed (time, state and reason attached).
     KeyboardInterrupt
-        Ctrl-C: the run stops within ~50 ms.
+        Ctrl-C: the run stops within a fraction of a second.
 
     Warns
     -----
@@ -679,7 +679,7 @@ lyapunov.__doc__ = _doc("""The Lyapunov spectrum of eq. (7), with error bars.
     SolverError
         An integrator failed (time, state and reason attached).
     KeyboardInterrupt
-        Ctrl-C: the run stops within ~50 ms.
+        Ctrl-C: the run stops within a fraction of a second.
 
     See Also
     --------
@@ -789,7 +789,7 @@ attractor.__doc__ = """The attractor found directly: a stable fixed point or per
     SolverError
         An integrator failed (time, state and reason attached).
     KeyboardInterrupt
-        Ctrl-C: the search stops within ~50 ms.
+        Ctrl-C: the search stops within a fraction of a second.
 
     See Also
     --------
