@@ -1064,6 +1064,9 @@ def fixed_point(params, y0, double tol, long max_iter):
 
 
 # ---- files: the library's writer (ss_files.h) -----------------------------
+# Every call here keeps the GIL: the serial HDF5 library is not thread-safe,
+# and the GIL keeps two threads' saves apart (the analyses above touch no
+# HDF5 and release it).
 
 cdef class _Out:
     """An ss_h5out for one save(): committed by commit(), else aborted
@@ -1158,11 +1161,12 @@ def save_trajectory(path, params, str method, dict cfg, str command_line, stats,
     out.check(ss_file_trajectory_open(out.h, &p, n, &w))
     cdef int r = 0
     cdef Py_ssize_t i
-    with nogil:
-        for i in range(n):
-            r = ss_file_trajectory_row(&w, tv[i], &yv[i * SS_MODEL_DIM])
-            if r:
-                break
+    # with the GIL: the HDF5 library (serial) is not thread-safe, and the
+    # GIL is what keeps two threads' saves apart
+    for i in range(n):
+        r = ss_file_trajectory_row(&w, tv[i], &yv[i * SS_MODEL_DIM])
+        if r:
+            break
     out.check(r)
     out.check(ss_file_trajectory_close(out.h, &run, &sp, y0c))
     out.commit()
