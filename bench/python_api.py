@@ -13,22 +13,21 @@ one run:
    1 thread): the same comparison.
 3. The Python peer a user would otherwise write: scipy's solve_ivp with
    eq. (7) as a Python function and the section as an event (direction +1
-   on V1), LSODA and DOP853, on the same section, at equal section accuracy:
-   the error of each is the largest |dX1|, |dX2| of the 150 kept crossings
+   on V1), LSODA and DOP853, at equal section accuracy, on a shorter section
+   (--peer-skip 100, --peer-keep 50 by default: the peer takes ~2 s of CPU
+   per 1000 time units here, ~1 min for the 1150 crossings at rtol 1e-8):
+   the error of each is the largest |dX1|, |dX2| of the kept crossings
    against RK4 at h = 2.5e-4 (whose own error is (1/4)^4 of RK4 at 1e-3's:
-   bench_sections.c), and for each peer the tightest rtol of a decade grid
-   whose error is still above ours is passed over for the next, so that the
-   peer's time is for an error at or below the engine's (or the best it
-   reached, said so).  The peer integrates up to the engine's time of the
-   1150th crossing (scipy 1.13's events cannot stop after N occurrences),
-   its cost per crossing is printed; a peer is given at most PEER_SECONDS
-   of CPU per setting and is reported as slower than that when it takes
-   longer (its partial count extrapolated, said so).
+   bench_sections.c); down a decade grid of rtol, the first whose error is
+   at or below the engine's (section's default) gives the peer's time (or
+   the best it reached, said so).  The peer integrates up to the engine's
+   time of the last kept crossing (scipy 1.13's events cannot stop after N
+   occurrences); it gets at most --peer-seconds of CPU per setting and is
+   reported as slower than that when it takes longer.
 
 Usage: python bench/python_api.py [--repeats N] [--exe build/src/cli/stickslip]
                                    [--no-peer] [--peer-seconds S]
-(~2 minutes without the peer here; the peer adds up to 4 x PEER_SECONDS x the
-grid.)
+                                   [--peer-skip N] [--peer-keep N]
 """
 from __future__ import annotations
 
@@ -110,8 +109,9 @@ def python_rhs(m: stickslip.Model):
     return f
 
 
-def peer_section(method, rtol, t_end, m, budget):
-    """The kept crossings' X1, X2 by solve_ivp; (error input, CPU, complete)."""
+def peer_section(method, rtol, t_end, m, budget, skip, keep):
+    """solve_ivp's crossings of V1 = 0 rising over [0, t_end]: (their states,
+    CPU seconds, finished within budget)."""
     from scipy.integrate import solve_ivp
     f = python_rhs(m)
 
@@ -138,8 +138,8 @@ def peer_section(method, rtol, t_end, m, budget):
     return crossings, time.process_time() - c0, done
 
 
-def peer(m, ref, ours_err, t_end, budget):
-    print(f"\nscipy peer (solve_ivp, Python right-hand side, event on V1 rising) over [0, "
+def peer(m, ref, ours_err, t_end, budget, skip, keep):
+    print(f"\nscipy peer, section of {skip}+{keep} crossings (solve_ivp, Python right-hand side, event on V1 rising) over [0, "
           f"{t_end:.6g}], error against RK4 h = 2.5e-4; the engine's (section's default): "
           f"{ours_err:.2e}")
     f, mm = python_rhs(m), m
@@ -151,17 +151,17 @@ def peer(m, ref, ours_err, t_end, budget):
     results = {}
     for method in ("LSODA", "DOP853"):
         best = None
-        for rtol in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11):
-            ev, cpu, done = peer_section(method, rtol, t_end, m, budget)
+        for rtol in (1e-8, 1e-9, 1e-10, 1e-11, 1e-12):
+            ev, cpu, done = peer_section(method, rtol, t_end, m, budget, skip, keep)
             if not done:
                 print(f"  {method} rtol {rtol:g}: more than {budget:g} s CPU (stopped)")
                 best = best or (rtol, None, cpu, False)
                 break
-            if len(ev) < SKIP + KEEP:
+            if len(ev) < skip + keep:
                 print(f"  {method} rtol {rtol:g}: {len(ev)} crossings by t_end, fewer than "
-                      f"{SKIP + KEEP}: no section to compare")
+                      f"{skip + keep}: no section to compare")
                 continue
-            got = ev[SKIP:SKIP + KEEP][:, [0, 3]]
+            got = ev[skip:skip + keep][:, [0, 3]]
             err = float(np.max(np.abs(got - ref)))
             print(f"  {method} rtol {rtol:g}: error {err:.2e}, {cpu:.2f} s CPU, "
                   f"{1e3 * cpu / len(ev):.2f} ms per crossing")
@@ -178,6 +178,8 @@ def main():
     ap.add_argument("--exe", default=str(ROOT / "build/src/cli/stickslip"))
     ap.add_argument("--no-peer", action="store_true")
     ap.add_argument("--peer-seconds", type=float, default=120.0)
+    ap.add_argument("--peer-skip", type=int, default=100)
+    ap.add_argument("--peer-keep", type=int, default=50)
     a = ap.parse_args()
     m = stickslip.Model(v0=V0)
     print(f"stickslip {stickslip.__version__}, engine {stickslip.library_version()}, "
@@ -194,12 +196,13 @@ def main():
     print(f"\nratios Python / CLI: section {r1:.3f}, sweep {r2:.3f}")
     if a.no_peer:
         return
-    ref_sec = stickslip.section(m, skip=SKIP, keep=KEEP, paper_method=True, h=2.5e-4)
+    ps, pk = a.peer_skip, a.peer_keep
+    ref_sec = stickslip.section(m, skip=ps, keep=pk, paper_method=True, h=2.5e-4)
     ref = ref_sec.y[:, [0, 3]]
-    c, ours = timed(lambda: stickslip.section(m, skip=SKIP, keep=KEEP))
+    c, ours = timed(lambda: stickslip.section(m, skip=ps, keep=pk))
     ours_err = float(np.max(np.abs(ours.y[:, [0, 3]] - ref)))
-    t_end = float(ours.t[-1]) + 1.0   # past the 1150th crossing (the next is ~20 later)
-    res = peer(m, ref, ours_err, t_end, a.peer_seconds)
+    t_end = float(ours.t[-1]) + 1.0   # past the last kept crossing (the next is ~20 later)
+    res = peer(m, ref, ours_err, t_end, a.peer_seconds, ps, pk)
     print(f"\nthe engine: error {ours_err:.2e} in {c:.3f} s CPU")
     for method, (rtol, err, cpu, done) in res.items():
         if not done:

@@ -257,13 +257,13 @@ MUTANTS = [
       "journal"),
     M("JO2", "src/analyses/sweep.c", "\tr->t = b + R_T;", "\tr->t = b + R_YEND;",
       "journal: resumed crossing times read from y_end's slots", "journal"),
-    # --- the output writers (src/cli/cmd_lyapunov.c, src/io/h5out.c)
-    M("WR1", "src/cli/cmd_lyapunov.c", "\"last_from_trace_stderr\", r->last_from_trace_se);",
+    # --- the output writers (src/io/files.c, src/io/h5out.c)
+    M("WR1", "src/io/files.c", "\"last_from_trace_stderr\", r->last_from_trace_se);",
       "\"last_from_trace_stderr\", r->mean_div_se);",
       "HDF5: last_from_trace_stderr written from the divergence's error (issue 13)", "lyapfile"),
-    M("WR2", "src/cli/cmd_lyapunov.c", "e |= DSET(\"stderr\", r->se, r->k);",
+    M("WR2", "src/io/files.c", "e |= DSET(\"stderr\", r->se, r->k);",
       "e |= DSET(\"stderr\", r->tolerance, r->k);", "HDF5: stderr written from the zero band", "lyapfile"),
-    M("WR3", "src/cli/cmd_lyapunov.c", "\"mean_divergence\", r->mean_div);\n\te |= ss_h5out_attr_double(h, group, \"mean_divergence_stderr\"",
+    M("WR3", "src/io/files.c", "\"mean_divergence\", r->mean_div);\n\te |= ss_h5out_attr_double(h, group, \"mean_divergence_stderr\"",
       "\"mean_divergence\", r->last_from_trace);\n\te |= ss_h5out_attr_double(h, group, \"mean_divergence_stderr\"",
       "HDF5: mean_divergence written from last_from_trace", "lyapfile"),
     M("WR4", "src/io/h5out.c", "hsize_t newdims[2] = { s->rows + s->nbuf, s->ncols };",
