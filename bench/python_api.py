@@ -81,11 +81,15 @@ def compare(name, py_call, cli_args, repeats, exe, tmp):
         a, b = run_cli(exe, cli_args, os.path.join(tmp, "cli.h5"))
         cli.append(a)
         inner.append(b)
+    # the median, and the minimum: on a shared machine the same work's CPU
+    # time varies by 10-20 % from run to run (others' load: caches, clock);
+    # the fastest of each side is the least disturbed estimate of its cost
     p, c, i = statistics.median(py), statistics.median(cli), statistics.median(inner)
-    print(f"{name}: Python {p:.3f} s CPU, CLI {c:.3f} s CPU (its run alone: {i:.3f} s); "
-          f"ratio Python / CLI = {p / c:.3f} (/ run alone: {p / i:.3f}); median of {repeats}: "
-          f"Python {[round(x, 3) for x in py]}, CLI {[round(x, 3) for x in cli]}")
-    return p / c
+    print(f"{name}: median of {repeats}: Python {p:.3f} s CPU, CLI {c:.3f} s CPU (its run "
+          f"alone: {i:.3f} s); ratio Python / CLI = {p / c:.3f} (/ run alone: {p / i:.3f}); "
+          f"fastest: {min(py):.3f} / {min(cli):.3f} = {min(py) / min(cli):.3f}\n"
+          f"  Python {[round(x, 3) for x in py]}\n  CLI    {[round(x, 3) for x in cli]}")
+    return p / c, min(py) / min(cli)
 
 
 # ---- the scipy peer ----------------------------------------------------------
@@ -131,7 +135,10 @@ def peer_section(method, rtol, t_end, m, budget, skip, keep):
     try:
         sol = solve_ivp(g, (0.0, t_end), np.zeros(8), method=method, rtol=rtol,
                         atol=rtol * 1e-2, events=v1)
-        crossings = sol.y_events[0]
+        # solve_ivp counts the start as a rising crossing (V1 = 0 there, and
+        # its test is g <= 0 <= g_new); the library counts sign changes
+        # after it: drop the one at t = 0
+        crossings = sol.y_events[0][sol.t_events[0] > 0]
         done = True
     except OutOfTime:
         done = False
@@ -191,9 +198,10 @@ def main():
                      a.repeats, a.exe, tmp)
         r2 = compare("sweep of 20 values (1 thread)",
                      lambda: stickslip.bifurcation(n=20, threads=1),
-                     ["bifurcation", "--n", "20", "--threads", "1"], max(1, a.repeats // 2),
+                     ["bifurcation", "--n", "20", "--threads", "1"], a.repeats,
                      a.exe, tmp)
-    print(f"\nratios Python / CLI: section {r1:.3f}, sweep {r2:.3f}")
+    print(f"\nratios Python / CLI (median, fastest): section {r1[0]:.3f}, {r1[1]:.3f}; "
+          f"sweep {r2[0]:.3f}, {r2[1]:.3f}")
     if a.no_peer:
         return
     ps, pk = a.peer_skip, a.peer_keep
