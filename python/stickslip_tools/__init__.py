@@ -1,29 +1,26 @@
-"""stickslip_tools: plots and the reproduction report for stickslip.
+"""stickslip_tools: the old name of the plot and report tools, now the
+subpackages stickslip.plot and stickslip.report (docs/architecture.md, "The
+Python package").  Deprecated: each of the five old commands is kept as an
+alias that runs the new one with a DeprecationWarning, for the scripts that
+call them and for `stickslip` binaries built before the move (their
+`reproduce` runs `python -m stickslip_tools.report`):
 
-Pure Python on numpy, h5py and matplotlib (pinned in requirements.txt).
+  python -m stickslip_tools.plot              -> python -m stickslip.plot
+  python -m stickslip_tools.plot_section      -> python -m stickslip.plot.section
+  python -m stickslip_tools.plot_bifurcation  -> python -m stickslip.plot.bifurcation
+  python -m stickslip_tools.plot_lyapmap      -> python -m stickslip.plot.lyapmap
+  python -m stickslip_tools.report            -> python -m stickslip.report
 
-  python -m stickslip_tools.report DIR        DIR/manifest.json -> DIR/report.md + PNGs
-  python -m stickslip_tools.plot FILE.h5      phase portraits of one trajectory file
-                                              (a section or bifurcation file is handed
-                                              to the two entry points below)
-  python -m stickslip_tools.plot_bifurcation FILE.h5   a bifurcation diagram (Fig. 5)
-  python -m stickslip_tools.plot_section FILE.h5       section points, (X1, X2) and (X1, V2)
-  python -m stickslip_tools.plot_lyapmap FILE.h5       maps of lambda_max and of the number of
-                                                       positive exponents (lyapunov-sweep)
-
-Modules: classify (the motion classifier), trajio (reading trajectory files),
-plotting (phase portraits), atomic (write-then-rename), scenes (the scene
-kinds a report knows), report and plot (the two entry points), _cli (what
-the entry points share: options, messages, exit statuses); for Poincare
-sections: sectionio (reading bifurcation and section files), section_classify
-(fixed point / period k / quasi-periodic / chaotic), bifplot (their figures),
-scenes_bifurcation (the "bifurcation" and "sections" kinds), plot_bifurcation
-and plot_section (entry points).
+The old modules' functions are not kept: import them from stickslip.plot,
+stickslip.report and stickslip._h5.
 """
 
-__version__ = "0.1.0"
+import runpy
+import warnings
 
-# Exit statuses, the same as the C command line's where they overlap.
-EXIT_OK = 0
-EXIT_USAGE = 2      # bad usage or input; the message names the input
-EXIT_OUTPUT = 4     # an output could not be written
+
+def forward(old: str, new: str) -> None:
+    """Run `python -m new` in place of `python -m old`, after the warning."""
+    warnings.warn(f"python -m {old} is deprecated: use python -m {new}", DeprecationWarning,
+                  stacklevel=2)
+    runpy.run_module(new, run_name="__main__", alter_sys=True)

@@ -35,8 +35,10 @@ ss_file_trajectory_open(ss_h5out *h, const ss_params *p, size_t rows, ss_file_tr
 	w->normal_force = ss_h5out_series(h, "/trajectory/normal_force", 1, rows);
 	w->friction = ss_h5out_series(h, "/trajectory/friction", 1, rows);
 	if (!w->t || !w->y || !w->normal_force || !w->friction
-	    || ss_h5out_attr_strings(h, "/trajectory/y", "columns", ss_model_state_names(),
-				     SS_MODEL_DIM))
+	    || ss_io_state_columns(h, "/trajectory/y")
+	    || ss_h5out_units(h, "/trajectory/t", "tau")
+	    || ss_h5out_units(h, "/trajectory/normal_force", "1")
+	    || ss_h5out_units(h, "/trajectory/friction", "1"))
 		return -1;
 	return 0;
 }
@@ -71,9 +73,8 @@ ss_file_section_open(ss_h5out *h, size_t rows, ss_file_section *w)
 {
 	w->t = ss_h5out_series(h, "/section/t", 1, rows);
 	w->y = ss_h5out_series(h, "/section/y", SS_MODEL_DIM, rows);
-	if (!w->t || !w->y
-	    || ss_h5out_attr_strings(h, "/section/y", "columns", ss_model_state_names(),
-				     SS_MODEL_DIM))
+	if (!w->t || !w->y || ss_io_state_columns(h, "/section/y")
+	    || ss_h5out_units(h, "/section/t", "tau"))
 		return -1;
 	return 0;
 }
@@ -116,17 +117,29 @@ ss_file_bifurcation_write(ss_h5out *h, const ss_file_run *run, const ss_file_bif
 	for (size_t i = 0; i < n; i++)
 		total_cpu += b->cpu[i];
 	snprintf(path, sizeof path, "/bifurcation/%s", p);
+	/* each dataset, then its unit (docs/hdf5-layout.md) */
+	size_t pi = ss_params_count();
+	for (size_t i = 0; i < ss_params_count(); i++)
+		if (strcmp(ss_params_name(i), p) == 0)
+			pi = i;
 	int r = ss_h5out_dataset(h, path, b->values, n);
+	r |= ss_h5out_units(h, path, pi < ss_params_count() ? ss_params_units(pi) : "1");
 	r |= ss_h5out_dataset_nd(h, "/bifurcation/t", 2, d2, b->t);
+	r |= ss_h5out_units(h, "/bifurcation/t", "tau");
 	r |= ss_h5out_dataset_nd(h, "/bifurcation/y", 3, d3, b->y);
-	r |= ss_h5out_attr_strings(h, "/bifurcation/y", "columns", ss_model_state_names(),
-				   SS_MODEL_DIM);
+	r |= ss_io_state_columns(h, "/bifurcation/y");
 	r |= ss_h5out_dataset_long(h, "/bifurcation/found", b->found, n);
+	r |= ss_h5out_units(h, "/bifurcation/found", "1");
 	r |= ss_h5out_dataset_long(h, "/bifurcation/kept", b->kept, n);
+	r |= ss_h5out_units(h, "/bifurcation/kept", "1");
 	r |= ss_h5out_dataset_long(h, "/bifurcation/status", b->status, n);
+	r |= ss_h5out_units(h, "/bifurcation/status", "1");
 	r |= ss_h5out_dataset(h, "/bifurcation/t_reached", b->t_reached, n);
+	r |= ss_h5out_units(h, "/bifurcation/t_reached", "tau");
 	r |= ss_h5out_dataset_nd(h, "/bifurcation/y_end", 2, de, b->y_end);
+	r |= ss_io_state_columns(h, "/bifurcation/y_end");
 	r |= ss_h5out_dataset(h, "/bifurcation/cpu_seconds", b->cpu, n);
+	r |= ss_h5out_units(h, "/bifurcation/cpu_seconds", "s");
 	r |= ss_io_write_provenance(h, "bifurcation", run->params, run->type, run->cfg,
 				    run->command_line);
 	/* the swept parameter: the single value in the provenance would mislead */
@@ -171,22 +184,28 @@ lyap_average(ss_h5out *h, const char *group, const ss_lyap_job *job, const char 
 	char path[256];
 	const ss_lyap_spec *sp = &job->spec;
 	int e = 0;
-#define DSET(name, v, n) \
-	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, n))
-	e |= DSET("exponents", r->exponents, r->k);
-	e |= DSET("stderr", r->se, r->k);
-	e |= DSET("second_half", r->second_half, r->k);
-	e |= DSET("zero_band", r->tolerance, r->k);
-	e |= DSET("block_edges", r->block_edges, r->n_blocks + 1);
-	e |= DSET("running_t", r->running_t, r->n_running);
-	e |= DSET("y_end", r->y_end, r->n);
+	/* each dataset with its unit (docs/hdf5-layout.md) */
+#define DSET(name, v, n, u) \
+	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, n) \
+	 | ss_h5out_units(h, path, u))
+	e |= DSET("exponents", r->exponents, r->k, "1/tau");
+	e |= DSET("stderr", r->se, r->k, "1/tau");
+	e |= DSET("second_half", r->second_half, r->k, "1/tau");
+	e |= DSET("zero_band", r->tolerance, r->k, "1/tau");
+	e |= DSET("block_edges", r->block_edges, r->n_blocks + 1, "tau");
+	e |= DSET("running_t", r->running_t, r->n_running, "tau");
 #undef DSET
+	snprintf(path, sizeof path, "%s/y_end", group);
+	e |= ss_h5out_dataset(h, path, r->y_end, r->n);
+	e |= ss_io_state_columns(h, path);
 	size_t d2[2] = { r->n_blocks, r->k };
 	snprintf(path, sizeof path, "%s/block_means", group);
 	e |= ss_h5out_dataset_nd(h, path, 2, d2, r->block_means);
+	e |= ss_h5out_units(h, path, "1/tau");
 	size_t d3[2] = { r->n_running, r->k };
 	snprintf(path, sizeof path, "%s/running", group);
 	e |= ss_h5out_dataset_nd(h, path, 2, d3, r->running);
+	e |= ss_h5out_units(h, path, "1/tau");
 	e |= ss_h5out_attr_string(h, group, "units", "natural logarithm per unit of tau");
 	e |= ss_h5out_attr_double(h, group, "mean_divergence", r->mean_div);
 	e |= ss_h5out_attr_double(h, group, "mean_divergence_stderr", r->mean_div_se);
@@ -234,16 +253,24 @@ lyap_orbit(ss_h5out *h, const char *group, const ss_lyap_job *job, const char *m
 {
 	char path[256];
 	int e = 0;
-#define DSET(name, v, n) \
-	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, n))
-	e |= DSET("exponents", r->exponents, r->n);
-	e |= DSET("stderr", r->error, r->n);
-	e |= DSET("zero_band", r->tolerance, r->n);
-	e |= DSET("multipliers_re", r->mult_re, r->n);
-	e |= DSET("multipliers_im", r->mult_im, r->n);
-	e |= DSET("orbit_point", r->x, r->n);
-	e |= DSET("y_end", r->y_end, r->n);
+	/* each dataset with its unit (docs/hdf5-layout.md): Floquet multipliers
+	 * are ratios, a fixed point's eigenvalues rates */
+	const char *mult_u = r->kind == SS_ORBIT_PERIODIC ? "1" : "1/tau";
+#define DSET(name, v, n, u) \
+	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, n) \
+	 | ss_h5out_units(h, path, u))
+	e |= DSET("exponents", r->exponents, r->n, "1/tau");
+	e |= DSET("stderr", r->error, r->n, "1/tau");
+	e |= DSET("zero_band", r->tolerance, r->n, "1/tau");
+	e |= DSET("multipliers_re", r->mult_re, r->n, mult_u);
+	e |= DSET("multipliers_im", r->mult_im, r->n, mult_u);
 #undef DSET
+#define STATE(name, v) \
+	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, r->n) \
+	 | ss_io_state_columns(h, path))
+	e |= STATE("orbit_point", r->x);
+	e |= STATE("y_end", r->y_end);
+#undef STATE
 	e |= ss_h5out_attr_string(h, group, "units", "natural logarithm per unit of tau");
 	e |= ss_h5out_attr_string(h, group, "attractor_search",
 				  r->kind == SS_ORBIT_PERIODIC ? "auto: periodic orbit, Floquet exponents"
@@ -315,13 +342,16 @@ ss_file_fixed_point_write(ss_h5out *h, const char *command_line, const ss_params
 			  long iters, const double y0_guess[], double tol)
 {
 	int e = ss_h5out_attr_string(h, "/", "kind", "fixed_point");
-	e |= ss_h5out_attr_string(h, "/", "stickslip_version", ss_version());
+	e |= ss_io_write_versions(h);
 	e |= ss_h5out_attr_string(h, "/", "command_line", command_line ? command_line : "");
 	for (size_t i = 0; i < ss_params_count(); i++)
 		e |= ss_h5out_attr_double(h, "/", ss_params_name(i), ss_params_get(p, i));
 	e |= ss_h5out_dataset(h, "/fixed_point/y", y, SS_MODEL_DIM);
+	e |= ss_io_state_columns(h, "/fixed_point/y");
 	e |= ss_h5out_dataset(h, "/fixed_point/eigenvalues_re", re, SS_MODEL_DIM);
+	e |= ss_h5out_units(h, "/fixed_point/eigenvalues_re", "1/tau");
 	e |= ss_h5out_dataset(h, "/fixed_point/eigenvalues_im", im, SS_MODEL_DIM);
+	e |= ss_h5out_units(h, "/fixed_point/eigenvalues_im", "1/tau");
 	e |= ss_h5out_attr_double(h, "/fixed_point", "residual", res);
 	e |= ss_h5out_attr_long(h, "/fixed_point", "iterations", iters);
 	e |= ss_h5out_attr_double(h, "/fixed_point", "normal_force", ss_model_normal_force(p, y));
