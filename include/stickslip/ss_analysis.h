@@ -14,6 +14,7 @@
 
 #include "ss_lyapunov.h"
 #include "ss_orbit.h"
+#include "ss_pool.h"
 #include "ss_section.h"
 #include "ss_stepper.h"
 
@@ -157,6 +158,85 @@ SS_API int ss_lyap_job_average(const ss_lyap_job *job, ss_params *p, const doubl
 SS_API int ss_lyap_job_run(ss_lyap_job *job, ss_params *p, const double y0[],
 			   ss_orbit_result **orbit, ss_lyap_result **average, int *phase,
 			   char *msg, size_t len);
+
+/* ---- Lyapunov spectra over parameters (stickslip lyapunov-sweep) ----- */
+
+/* The job at every point of a line (n[1] = 1) or a grid (two) of one or
+ * two model parameters, each point from y0 at t0 = 0: point p = i n[1] + j
+ * is (values[0][i], values[1][j]) (row-major).  Each point is an
+ * independent problem, so the points go to the library's pool (ss_pool.h)
+ * and the result does not depend on the threads that computed it. */
+typedef struct {
+	ss_lyap_job job;           /* its progress hooks are not used */
+	ss_params base;            /* every parameter but the swept ones */
+	size_t param[2];           /* the swept parameters' indices */
+	const double *values[2];   /* n[0] and (two) n[1] values; borrowed */
+	size_t n[2];               /* n[1] = 1 for a line (values[1] unused) */
+	int two;                   /* a 2-D map */
+	double y0[SS_MODEL_DIM];
+	int threads;               /* >= 1 */
+} ss_lyap_sweep_spec;
+
+/* A point's record (the pool's, the journal's: ss_pool.h, ss_journal.h):
+ * these fields, then exponents[k], stderr[k], zero_band[k] (k =
+ * job.spec.k); SS_LSW_HOW: SS_ORBIT_* of the attractor shortcut's answer
+ * (SS_ORBIT_NONE: the time average).  A failed point: its status < 0 and
+ * every number NaN. */
+enum {
+	SS_LSW_INDEX, SS_LSW_STATUS, SS_LSW_CPU, SS_LSW_KIND, SS_LSW_NPOS, SS_LSW_NZERO,
+	SS_LSW_NNEG, SS_LSW_KY, SS_LSW_DIV, SS_LSW_DIV_SE, SS_LSW_SUMRES, SS_LSW_SPREAD,
+	SS_LSW_SAT, SS_LSW_STEPS, SS_LSW_RHS, SS_LSW_HOW, SS_LSW_YEND,
+	SS_LSW_EXP = SS_LSW_YEND + SS_MODEL_DIM
+};
+#define SS_LYAP_SWEEP_RECORD_LEN(k) ((size_t)SS_LSW_EXP + 3 * (size_t)(k))
+
+/* The number of points, n[0] n[1]; the parameters of point p into *out;
+ * "v0 = 0.015" or "v0 = 0.015, mu0 = 0.3" (%.17g) into s[len]. */
+SS_API size_t ss_lyap_sweep_points(const ss_lyap_sweep_spec *sp);
+SS_API void ss_lyap_sweep_params(const ss_lyap_sweep_spec *sp, size_t p, ss_params *out);
+SS_API void ss_lyap_sweep_label(const ss_lyap_sweep_spec *sp, size_t p, char *s, size_t len);
+
+/* SS_SUCCESS when the spec is valid (the job's checks of ss_lyap_job_check
+ * at the first point, the swept values each parameter takes, threads),
+ * else SS_EINVAL with the reason in msg[len].  Sets job.spec.n_blocks when
+ * 0 (its default). */
+SS_API int ss_lyap_sweep_check(ss_lyap_sweep_spec *sp, char *msg, size_t len);
+
+/* Point p into rec[SS_LYAP_SWEEP_RECORD_LEN(k)] (an ss_pool_compute_fn's
+ * work; poll may be NULL): the attractor shortcut with job.attractor, else
+ * (and where it finds nothing) the time average.  SS_SUCCESS when the
+ * record is filled -- a solver failure is a record too, its status < 0 and
+ * "LABEL: why (SS_...)" in msg -- SS_POOL_ABANDONED when poll said so, or
+ * SS_EINVAL with msg when the job cannot run at all (the spec is wrong for
+ * every point). */
+SS_API int ss_lyap_sweep_point(const ss_lyap_sweep_spec *sp, size_t p, double *rec, char *msg,
+			       size_t len, ss_pool_poll_fn poll, void *poll_data);
+
+/* The points whose todo[p] is non-zero (todo NULL: all) on sp->threads
+ * threads; done gets each finished record on the calling thread (in
+ * completion order), stop (may be NULL) is polled as the pool's.  Returns
+ * as ss_pool_run: SS_SUCCESS, done's non-zero return, SS_POOL_STOPPED,
+ * SS_EINVAL (msg says why), SS_ENOMEM. */
+SS_API int ss_lyap_sweep_run(const ss_lyap_sweep_spec *sp, const unsigned char *todo,
+			     ss_pool_done_fn done, int (*stop)(void *data), void *data,
+			     char *msg, size_t len);
+
+/* The records of every point (by index, npts x SS_LYAP_SWEEP_RECORD_LEN(k))
+ * as the file's arrays: per point (npts) lambda_max and its stderr (the
+ * largest finite exponent's), ky_dim, mean_divergence(_stderr),
+ * sum_rule_residual, max_log_spread, cpu_seconds; the counts, kind, status,
+ * saturated, steps, attractor (-1 where a point failed); per point and
+ * exponent (npts x k) exponents, std_error (the stderr dataset), zero_band;
+ * y_end (npts x 8).  Any
+ * pointer may be NULL (not wanted). */
+typedef struct {
+	double *lambda_max, *lambda_max_stderr, *ky_dim, *mean_divergence,
+	       *mean_divergence_stderr, *sum_rule_residual, *max_log_spread, *cpu_seconds;
+	long *n_positive, *n_zero, *n_negative, *kind, *status, *saturated, *steps, *attractor;
+	double *exponents, *std_error, *zero_band, *y_end;
+} ss_lyap_sweep_fields;
+SS_API void ss_lyap_sweep_decode(size_t k, size_t npts, const double *records,
+				 const ss_lyap_sweep_fields *f);
 
 #ifdef __cplusplus
 }

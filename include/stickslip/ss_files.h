@@ -107,6 +107,16 @@ SS_API int ss_file_lyapunov_write(ss_h5out *h, const char *command_line, const s
 				  const ss_lyap_result *average, const ss_orbit_result *orbit,
 				  double cpu_seconds);
 
+/* ---- lyapunov-sweep: spectra over a line or a grid ------------------------ */
+/* The records of every point, by index (npts x SS_LYAP_SWEEP_RECORD_LEN(k):
+ * ss_lyap_sweep_decode makes the datasets of them); from[a], to[a] each
+ * axis' ends as given (a list's first and last); failures the failed
+ * points, described; threads and ranks the run's. */
+SS_API int ss_file_lyapunov_sweep_write(ss_h5out *h, const char *command_line,
+					const ss_lyap_sweep_spec *sp, const double from[2],
+					const double to[2], const double *records,
+					const char *failures, long threads, long ranks);
+
 /* ---- fixed point: /fixed_point/y, eigenvalues_re, _im ------------------ */
 SS_API int ss_file_fixed_point_write(ss_h5out *h, const char *command_line, const ss_params *p,
 				     const double y[], const double re[], const double im[],

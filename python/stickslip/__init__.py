@@ -13,6 +13,7 @@ carry the model and settings that produced them:
 `section`          a Poincare section (exact crossings of V1 = 0)
 `bifurcation`      a section per value of any parameter (Fig. 5), threads
 `lyapunov`         the spectrum with error bars, sum rule, Kaplan-Yorke, class
+`lyapunov_sweep`   spectra over a line or grid of one or two parameters, threads
 `attractor`        a stable fixed point or periodic orbit, Floquet multipliers
 `fixed_point`      an equilibrium and the Jacobian's eigenvalues there
 `load`             any file the ``stickslip`` program writes, as these objects
@@ -50,7 +51,7 @@ else:
     from ._results import (Attractor, Bifurcation, FixedPoint, Lyapunov, LyapunovSweep,
                            Section, Table1, Trajectory)
     from ._analyses import (PAPER_H, SolverError, attractor, bifurcation, fixed_point,
-                            lyapunov, methods, section, trajectory)
+                            lyapunov, lyapunov_sweep, methods, section, trajectory)
     from ._files import load
 
     def library_version() -> str:
@@ -60,13 +61,13 @@ else:
     # the public names as the package's (help(), repr, pickles name stickslip.X)
     for _obj in (Model, Progress, TextBar, Attractor, Bifurcation, FixedPoint, Lyapunov,
                  LyapunovSweep, Section, Table1, Trajectory, attractor, bifurcation,
-                 fixed_point, lyapunov, methods, section, trajectory, load):
+                 fixed_point, lyapunov, lyapunov_sweep, methods, section, trajectory, load):
         _obj.__module__ = __name__
     del _obj
 
     __all__ = [
         "Model", "PARAMETERS", "STATE", "trajectory", "section", "bifurcation", "lyapunov",
-        "attractor", "fixed_point", "load", "methods", "Trajectory", "Section",
+        "lyapunov_sweep", "attractor", "fixed_point", "load", "methods", "Trajectory", "Section",
         "Bifurcation", "Lyapunov", "Attractor", "FixedPoint", "LyapunovSweep", "Table1",
         "Progress", "TextBar", "SolverError", "PAPER_H", "library_version", "__version__",
     ]

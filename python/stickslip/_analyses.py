@@ -11,7 +11,8 @@ import numpy as np
 from . import _core
 from ._model import PARAMETERS, STATE, Model, _model, _state
 from ._progress import ProgressArg, _Reporter
-from ._results import Attractor, Bifurcation, FixedPoint, Lyapunov, Section, Trajectory
+from ._results import (Attractor, Bifurcation, FixedPoint, Lyapunov, LyapunovSweep,
+                       Section, Trajectory)
 
 SolverError = _core.SolverError
 
@@ -474,9 +475,11 @@ bifurcation.__doc__ = _doc("""A bifurcation diagram: a Poincare section per valu
 
 def _job(method, rtol, atol, h, jacobian, max_steps, paper_method, t_transient, t_total,
          dt_ortho, ortho, exponents, last, precision, blocks, running, z, tangent, attractor,
-         orbit_rtol, max_period, quiet_time) -> Dict[str, Any]:
+         orbit_rtol, max_period, quiet_time, window_given=("t_total", "t_transient")
+         ) -> Dict[str, Any]:
     """The lyapunov command's job, resolved as cmd_lyapunov.c does: the
-    library's defaults, the given settings, then the paper's method."""
+    library's defaults, the given settings, then the paper's method (which
+    keeps the window's ends named in window_given)."""
     if method is not None and not isinstance(method, str):
         raise TypeError(f"method: expected a method's name, got {method!r}")
     if paper_method and (method is not None or attractor is not None):
@@ -515,9 +518,9 @@ def _job(method, rtol, atol, h, jacobian, max_steps, paper_method, t_transient, 
         job["attractor"] = _choice("attractor", attractor, ("auto", "off"))
     if paper_method:
         keep = [k for k, v in (("h", h), ("dt_ortho", dt_ortho), ("last", last)) if v is not None]
-        # t_total and t_transient stand as given: their defaults here are
-        # the paper's (1e5 after 1e4), so the paper's method changes neither
-        keep += ["t_total", "t_transient"]
+        # lyapunov's window defaults are the paper's (1e5 after 1e4): they
+        # stand, given or not; a sweep's (5e3 after 5e3) only when given
+        keep += list(window_given)
         job = _core.lyap_job_paper(job, keep)
         if h is None:
             job["h"] = PAPER_H
@@ -862,3 +865,142 @@ def fixed_point(model: Optional[Model] = None, *, y0: Optional[Sequence[float]] 
                       residual=out["residual"], iterations=out["iterations"],
                       normal_force=out["normal_force"], model=m,
                       settings={"y0": y, "tol": tol, "max_iter": max_iter})
+
+
+# ---- Lyapunov sweeps ---------------------------------------------------------
+
+_LSW_T = 5e3   # lyapunov-sweep's window: T = 5e3 after a transient of 5e3 (cmd_lyapunov_sweep.c)
+_LSW_N, _LSW_N2 = 50, 10
+
+
+def lyapunov_sweep(model: Optional[Model] = None, *, param: str = "v0",
+                   values: Optional[Sequence[float]] = None,
+                   span: Optional[Tuple[float, float]] = None, n: Optional[int] = None,
+                   param2: Optional[str] = None, values2: Optional[Sequence[float]] = None,
+                   span2: Optional[Tuple[float, float]] = None, n2: Optional[int] = None,
+                   threads: Optional[int] = None, y0: Optional[Sequence[float]] = None,
+                   t_transient: Optional[float] = None, t_total: Optional[float] = None,
+                   dt_ortho: Optional[float] = None, ortho: str = _LYAP["ortho"],
+                   exponents: int = _LYAP["exponents"], last: Optional[str] = None,
+                   blocks: Optional[int] = None, z: float = _LYAP["z"],
+                   tangent: str = "structured", attractor: Optional[str] = None,
+                   orbit_rtol: float = _LYAP["orbit_rtol"],
+                   max_period: int = _LYAP["max_period"],
+                   quiet_time: float = _LYAP["quiet_time"], method: Optional[str] = None,
+                   rtol: float = _LYAP["rtol"], atol: float = _LYAP["atol"],
+                   h: Optional[float] = None, jacobian: str = "analytic",
+                   max_steps: int = _LYAP["max_steps"], paper_method: bool = False,
+                   progress: ProgressArg = None) -> LyapunovSweep:
+    m = _model(model)
+    y = _state(y0)
+    given = [w for w, v in (("t_transient", t_transient), ("t_total", t_total)) if v is not None]
+    job = _job(method, rtol, atol, h, jacobian, max_steps, paper_method,
+               _LSW_T if t_transient is None else t_transient,
+               _LSW_T if t_total is None else t_total, dt_ortho, ortho, exponents, last,
+               "double", blocks, 1, z, tangent, attractor, orbit_rtol, max_period, quiet_time,
+               window_given=given)
+    for name, p in (("param", param), ("param2", param2)):
+        if p is not None and (not isinstance(p, str) or p not in PARAMETERS):
+            raise ValueError(f"{name}: unknown parameter {p!r} (known: {' '.join(PARAMETERS)})")
+    if param2 is None and (values2 is not None or span2 is not None or n2 is not None):
+        raise ValueError("values2/span2/n2: they belong to param2, which is not given")
+    if param2 is not None and param2 == param:
+        raise ValueError(f"param2: expected another parameter than param, got {param2!r} twice")
+    v1, how1, ends1 = _axis(param, values, span, _LSW_N if n is None and values is None
+                            and span is None else n)
+    axes = [(param, v1, ends1)]
+    if param2 is not None:
+        if values2 is None and span2 is None:
+            raise ValueError(f"param2 {param2!r}: give its range with span2=(from, to) and n2, "
+                             "or values2")
+        v2, how2, ends2 = _axis(param2, values2, span2, _LSW_N2 if n2 is None and
+                                values2 is None else n2)
+        axes.append((param2, v2, ends2))
+    nthreads = _core.default_threads() if threads is None else _int("threads", threads, 1)
+    if nthreads > 1024:
+        raise ValueError("threads: at most 1024")
+    npts = len(v1) * (len(axes[1][1]) if len(axes) > 1 else 1)
+    rep = _Reporter(progress, "lyapunov_sweep", "points", "points")
+    out = _core.lyapunov_sweep(m.values, job, param, v1, param2,
+                               axes[1][1] if len(axes) > 1 else None, y, nthreads,
+                               progress=rep.engine)
+    rep.finish(npts)
+    if out["failures"]:
+        what = "; ".join(msg for _, _, msg in out["failures"][:3])
+        warnings.warn(f"lyapunov_sweep: {len(out['failures'])} of {npts} points failed ({what}"
+                      f"{'; ...' if len(out['failures']) > 3 else ''}); their status is < 0",
+                      RuntimeWarning, stacklevel=2)
+    # the ends as given: a range's (from, to), a list's first and last
+    frm = tuple(e[0] if e is not None else float(v[0]) for _, v, e in axes)
+    to = tuple(e[1] if e is not None else float(v[-1]) for _, v, e in axes)
+    settings = dict(job, blocks=out["blocks"], y0=y, threads=nthreads, params=tuple(
+        a[0] for a in axes), from_=frm, to=to, cpu_seconds_this_run=out["cpu_this_run"])
+    return LyapunovSweep(params=tuple(a[0] for a in axes), values=tuple(a[1] for a in axes),
+                         data=out["data"], model=m, settings=settings,
+                         failures=out["failures"], records=out["records"])
+
+
+lyapunov_sweep.__doc__ = _doc("""Lyapunov spectra over a line or a grid of one or two parameters.
+
+    At every point (values of `param`, and of `param2` for a 2-D map) the
+    spectrum as `lyapunov` computes it from `y0` -- the attractor shortcut,
+    else the time average -- over a map's shorter window (T = 5e3 after
+    5e3, the command's); the points go to `threads` workers of the
+    library's pool and the result does not depend on their number.  What
+    ``stickslip lyapunov-sweep`` computes, with its defaults.
+
+    Parameters
+    ----------
+    model : Model, optional
+        Every parameter but the swept ones (default: the paper's).
+    param : str, optional
+        The first swept parameter (default 'v0').
+    values, span, n : optional
+        Its values: a list, or n values over span = (from, to) (default
+        (0.001, 0.05) and 50 for v0; a range is required for another).
+    param2 : str, optional
+        A second parameter for a 2-D map (point (i, j) is (values[i],
+        values2[j])).
+    values2, span2, n2 : optional
+        Its values (a list, or span2 with n2, default 10; required with
+        param2).
+    threads : int, optional
+        Worker threads (default: the CPUs the process may use).
+    y0 : array_like, shape (8,), optional
+        Every point's initial state (default zero).
+    t_transient, t_total : float, optional
+        The window (defaults 5e3 and 5e3; 1e4 and 1e5 with `paper_method`).
+    dt_ortho, ortho, exponents, last, blocks, z, tangent, attractor,
+    orbit_rtol, max_period, quiet_time : optional
+        As `lyapunov`'s (the command has no precision or running options).
+{INTEGRATOR}
+
+    Returns
+    -------
+    LyapunovSweep
+        ``params``, ``values``, and ``data``: the file's datasets by name
+        (``lambda_max``, ``exponents``, ``kind``, ``status``, ``attractor``,
+        ...), shape (n1[, n2][, k]); ``failures``, the model and the
+        settings.
+
+    Raises
+    ------
+    ValueError
+        A setting or value the library refuses, with its message.
+    KeyboardInterrupt
+        Ctrl-C: every worker stops within its next poll; nothing is kept.
+
+    Warns
+    -----
+    RuntimeWarning
+        The solver failed at some points (their status < 0; `failures`).
+
+    Examples
+    --------
+    >>> import stickslip
+    >>> s = stickslip.lyapunov_sweep(span=(0.01, 0.05), n=2, t_transient=100,
+    ...                              t_total=200, dt_ortho=2)
+    >>> s["lambda_max"].shape, s["exponents"].shape
+    ((2,), (2, 8))
+    """, method=_LYAP["method"], rtol=_LYAP["rtol"], atol=_LYAP["atol"],
+    why="as `lyapunov`'s")

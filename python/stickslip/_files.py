@@ -269,9 +269,42 @@ def _read_lyapunov_sweep(f, attrs):
     params = [a["p1_name"]] + ([a["p2_name"]] if "p2_name" in a else [])
     values = tuple(g[f"p{i + 1}"][:] for i in range(len(params)))
     data = {k: g[k][:] for k in g if k not in ("p1", "p2")}
-    settings = dict(_integrator(attrs), **{k: v for k, v in a.items()})
+    job = _job_of(attrs, a)
+    job["exponents"] = int(a["exponents"])
+    job["running"] = 1
+    settings = dict(job, y0=np.asarray(attrs.get("y0", np.zeros(len(STATE))), dtype=float),
+                    threads=attrs.get("threads", 1), params=tuple(params),
+                    from_=tuple(a[f"p{i + 1}_from"] for i in range(len(params))),
+                    to=tuple(a[f"p{i + 1}_to"] for i in range(len(params))),
+                    failures_text=a.get("failures", ""))
     return LyapunovSweep(params=tuple(params), values=values, data=data, model=_model_of(attrs),
-                         settings=settings, attrs=attrs)
+                         settings=settings, records=_sweep_records(data, job["exponents"]),
+                         attrs=attrs)
+
+
+def _sweep_records(data: Dict[str, np.ndarray], k: int) -> np.ndarray:
+    """A sweep file's datasets back into the points' records (ss_analysis.h's
+    layout; the right-hand-side count, which no dataset keeps and no writer
+    reads, NaN)."""
+    F = _core.LSW_FIELDS
+    npts = data["status"].size
+    rec = np.full((npts, _core.lsw_record_len(k)), np.nan)
+    rec[:, F["index"]] = np.arange(npts)
+    for name, slot in (("status", "status"), ("cpu_seconds", "cpu"), ("kind", "kind"),
+                       ("n_positive", "n_positive"), ("n_zero", "n_zero"),
+                       ("n_negative", "n_negative"), ("ky_dim", "ky_dim"),
+                       ("mean_divergence", "mean_divergence"),
+                       ("mean_divergence_stderr", "mean_divergence_stderr"),
+                       ("sum_rule_residual", "sum_rule_residual"),
+                       ("max_log_spread", "max_log_spread"), ("saturated", "saturated"),
+                       ("steps", "steps"), ("attractor", "attractor")):
+        rec[:, F[slot]] = data[name].reshape(npts)
+    e = F["exponents"]
+    rec[:, F["y_end"]:F["y_end"] + len(STATE)] = data["y_end"].reshape(npts, len(STATE))
+    rec[:, e:e + k] = data["exponents"].reshape(npts, k)
+    rec[:, e + k:e + 2 * k] = data["stderr"].reshape(npts, k)
+    rec[:, e + 2 * k:e + 3 * k] = data["zero_band"].reshape(npts, k)
+    return rec
 
 
 def _read_table1(f, attrs):
@@ -351,6 +384,13 @@ def save(r: _Result, path: "str | os.PathLike[str]") -> None:
     elif isinstance(r, Attractor):
         _core.save_lyapunov(p, r.model.values, y0, _job(s), cmd, None, _orbit(r),
                             r.cpu_seconds)
+    elif isinstance(r, LyapunovSweep):
+        two = len(r.params) > 1
+        failures = s.get("failures_text") or "; ".join(msg for _, _, msg in r.failures)
+        _core.save_lyapunov_sweep(p, r.model.values, _job(s), r.params[0], r.values[0],
+                                  r.params[1] if two else None, r.values[1] if two else None,
+                                  y0, int(s.get("threads") or 1), s["from_"], s["to"],
+                                  r.records, failures, cmd)
     elif isinstance(r, FixedPoint):
         _core.save_fixed_point(p, r.model.values, cmd, r.y, r.eigenvalues.real,
                                r.eigenvalues.imag, r.residual, r.iterations, y0, s["tol"])

@@ -423,8 +423,8 @@ class FixedPoint(_Result):
 
 @dataclass(eq=False, repr=False)
 class LyapunovSweep(_Result):
-    """Lyapunov spectra over a line or grid of parameters, as
-    ``stickslip lyapunov-sweep`` writes them (read by `load`).
+    """Lyapunov spectra over a line or grid of parameters (`lyapunov_sweep`,
+    or a ``stickslip lyapunov-sweep`` file read by `load`).
 
     Attributes
     ----------
@@ -436,6 +436,10 @@ class LyapunovSweep(_Result):
         Every dataset of ``/lyapunov_sweep`` by name (``lambda_max``,
         ``exponents``, ``kind``, ... : docs/hdf5-layout.md), shape (n1, k)
         or (n1, n2, k).
+    failures : list of tuple
+        ``(point, status name, message)`` of each failed point.
+    records : ndarray, shape (n1 n2, R)
+        The points' records (ss_analysis.h), what `save` writes from.
     model, settings, attrs
     """
 
@@ -446,14 +450,12 @@ class LyapunovSweep(_Result):
     data: Dict[str, np.ndarray]
     model: Model
     settings: Dict[str, Any]
+    failures: List[Tuple[int, str, str]] = field(default_factory=list)
+    records: Optional[np.ndarray] = field(default=None, repr=False)
     attrs: Dict[str, Any] = field(default_factory=dict, repr=False)
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.data[name]
-
-    def save(self, path):  # pragma: no cover - documented refusal
-        raise NotImplementedError("a lyapunov-sweep file is written by the stickslip "
-                                  "program (`stickslip lyapunov-sweep`)")
 
 
 @dataclass(eq=False, repr=False)

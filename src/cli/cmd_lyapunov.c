@@ -238,9 +238,9 @@ typedef struct {
 	double wall0, next_report;
 } progress_ctx;
 
-/* The library's job (ss_analysis.h) of the command's. */
-static void
-core_job(const lyap_job *j, ss_lyap_job *c)
+/* The library's job (ss_analysis.h) of the command's (lyap_cli.h). */
+void
+lyap_job_core(const lyap_job *j, ss_lyap_job *c)
 {
 	memset(c, 0, sizeof *c);
 	c->type = j->method.base;
@@ -293,7 +293,7 @@ lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu)
 	ss_params p = job->params;
 	progress_ctx pc = { job, run_wall_seconds(), 0 };
 	ss_lyap_job cj;
-	core_job(job, &cj);
+	lyap_job_core(job, &cj);
 	cj.progress = on_progress;
 	cj.progress_data = &pc;
 	double c0 = run_thread_cpu_seconds();
@@ -409,7 +409,7 @@ lyap_paper_method(lyap_job *job, const lyap_given *given)
 	}
 	/* the library's (ss_lyap_job_paper); h: common_validate's */
 	ss_lyap_job c;
-	core_job(job, &c);
+	lyap_job_core(job, &c);
 	ss_lyap_job_paper(&c, SS_LYAP_KEEP_H | (given->dt_ortho ? SS_LYAP_KEEP_DT_ORTHO : 0)
 			      | (given->last ? SS_LYAP_KEEP_LAST : 0)
 			      | (given->t_total ? SS_LYAP_KEEP_T_TOTAL : 0)
@@ -454,7 +454,7 @@ lyap_orbit_settings(const lyap_job *job, ss_orbit_spec *sp, ss_stepper_config *s
 		    ss_stepper_config *maps)
 {
 	ss_lyap_job c;
-	core_job(job, &c);
+	lyap_job_core(job, &c);
 	ss_lyap_job_orbit(&c, sp, search, maps);   /* the library's */
 }
 
@@ -493,7 +493,7 @@ lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu)
 	char msg[2048];
 	ss_params p = job->params;
 	ss_lyap_job cj;
-	core_job(job, &cj);
+	lyap_job_core(job, &cj);
 	cj.cfg.stop = orbit_stop;   /* the search's trajectory and its maps */
 	progress_ctx pc = { job, run_wall_seconds(), 0 };
 	cj.search_progress = orbit_progress;
@@ -572,7 +572,7 @@ write_file(ss_h5out *h, const char *out, const lyap_job *job, const ss_lyap_resu
 	   const ss_orbit_result *orb, double cpu, const char *command_line)
 {
 	ss_lyap_job cj;
-	core_job(job, &cj);
+	lyap_job_core(job, &cj);
 	int e = ss_file_lyapunov_write(h, command_line, &cj, &job->params, job->y0, r, orb, cpu);
 	return run_commit(h, e, "-o", out);
 }

@@ -128,18 +128,10 @@ static const struct option longopts[] = {
 	{ NULL, 0, NULL, 0 },
 };
 
-/* A point's record (ss_pool.h, ss_journal.h): these scalars, y_end, then
- * exponents[k], stderr[k], zero_band[k].  R_HOW: SS_ORBIT_* of the
- * attractor shortcut (0: the time average). */
-enum {
-	R_INDEX, R_STATUS, R_CPU, R_KIND, R_NPOS, R_NZERO, R_NNEG, R_KY, R_DIV, R_DIV_SE,
-	R_SUMRES, R_SPREAD, R_SAT, R_STEPS, R_RHS, R_HOW, R_YEND,
-	R_EXP = R_YEND + SS_MODEL_DIM
-};
-#define REC_LEN(k) ((size_t)R_EXP + 3 * (k))
-
-/* Returned by the interval hook to abandon a point. */
-#define ABANDON 77
+/* A point's record is the library's (ss_analysis.h: SS_LSW_*,
+ * SS_LYAP_SWEEP_RECORD_LEN), and so is its computation
+ * (ss_lyap_sweep_point). */
+#define REC_LEN(k) SS_LYAP_SWEEP_RECORD_LEN(k)
 
 typedef struct {
 	lyap_job job;          /* the base parameters, integrator and spectrum */
@@ -150,171 +142,35 @@ typedef struct {
 	double *v[2];
 	const char *listed[2]; /* --values, --values2 (NULL: a range) */
 	size_t npts;           /* n[0] n[1] */
+	ss_lyap_sweep_spec lsp;   /* the library's spec of the same (lyap_sweep_spec) */
 } map_spec;
 
+/* The library's spec from the command's (after every check). */
 static void
-point_params(const map_spec *m, size_t p, ss_params *prm)
+lyap_sweep_spec(map_spec *m, int threads)
 {
-	*prm = m->job.params;
-	ss_params_set(prm, ss_params_name(m->param[0]), m->v[0][p / m->n[1]]);
-	if (m->two)
-		ss_params_set(prm, ss_params_name(m->param[1]), m->v[1][p % m->n[1]]);
-}
-
-static void
-point_label(const map_spec *m, size_t p, char *s, size_t len)
-{
-	int l = snprintf(s, len, "%s = %.17g", ss_params_name(m->param[0]), m->v[0][p / m->n[1]]);
-	if (m->two && l > 0 && (size_t)l < len)
-		snprintf(s + l, len - (size_t)l, ", %s = %.17g", ss_params_name(m->param[1]),
-			 m->v[1][p % m->n[1]]);
-}
-
-typedef struct {
-	ss_pool_poll_fn poll;
-	void *poll_data;
-} poll_ctx;
-
-static int
-on_interval(double done, double total, const double *running, size_t k, void *data)
-{
-	poll_ctx *pc = data;
-	(void)done; (void)total; (void)running; (void)k;
-	return pc->poll(pc->poll_data) ? ABANDON : 0;
-}
-
-static int
-orbit_poll(double t, double t_end, long candidates, void *data)
-{
-	poll_ctx *pc = data;
-	(void)t; (void)t_end; (void)candidates;
-	return pc->poll(pc->poll_data) ? ABANDON : 0;
-}
-
-/* The attractor shortcut for one point: 1 when it found one (rec filled
- * but for R_INDEX and R_CPU), 0 when not (the time average follows),
- * ABANDON, or a negative status with the reason in emsg. */
-static int
-orbit_point(const lyap_job *job, const ss_system *sys, poll_ctx *pc, double *rec, char *emsg,
-	    size_t elen)
-{
-	size_t k = job->spec.k;
-	ss_orbit_spec sp;
-	ss_stepper_config sc, oc;
-	lyap_orbit_settings(job, &sp, &sc, &oc);
-	sp.progress = orbit_poll;
-	sp.progress_data = pc;
-	ss_orbit_result *o = NULL;
-	int st = ss_orbit_spectrum(sys, job->dense_tangent ? NULL : ss_model_tangent,
-				   ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp, job->spec.z,
-				   0.0, job->y0, &o, emsg, elen);
-	if (st == ABANDON || st != SS_SUCCESS || o->kind == SS_ORBIT_NONE) {
-		ss_orbit_result_free(o);
-		return st == SS_SUCCESS ? 0 : st;
+	ss_lyap_sweep_spec *l = &m->lsp;
+	memset(l, 0, sizeof *l);
+	lyap_job_core(&m->job, &l->job);
+	l->base = m->job.params;
+	for (int a = 0; a < 2; a++) {
+		l->param[a] = m->param[a];
+		l->values[a] = m->v[a];
+		l->n[a] = m->n[a];
 	}
-	for (size_t i = 0; i < REC_LEN(k); i++)
-		rec[i] = NAN;
-	rec[R_STATUS] = SS_SUCCESS;
-	rec[R_KIND] = o->lyap_kind;
-	rec[R_NPOS] = o->n_positive;
-	rec[R_NZERO] = o->n_zero;
-	rec[R_NNEG] = o->n_negative;
-	rec[R_KY] = o->ky_dim;
-	rec[R_DIV] = o->mean_div;
-	rec[R_DIV_SE] = 0;          /* exact, up to the error bars */
-	rec[R_SUMRES] = 0;          /* lambda_n is the sum rule's, or the eigenvalues' sum */
-	rec[R_SAT] = 0;
-	rec[R_STEPS] = (double)o->stats.steps;
-	rec[R_RHS] = (double)o->stats.rhs_evals;
-	rec[R_HOW] = o->kind;
-	memcpy(rec + R_YEND, o->y_end, SS_MODEL_DIM * sizeof(double));
-	memcpy(rec + R_EXP, o->exponents, k * sizeof(double));
-	memcpy(rec + R_EXP + k, o->error, k * sizeof(double));
-	memcpy(rec + R_EXP + 2 * k, o->tolerance, k * sizeof(double));
-	ss_orbit_result_free(o);
-	return 1;
+	l->two = m->two;
+	memcpy(l->y0, m->job.y0, sizeof l->y0);
+	l->threads = threads;
 }
 
-/* Point p into its record (ss_pool_compute_fn). */
+/* Point p into its record (ss_pool_compute_fn): the library's, a spec the
+ * checks let through but the library refuses stopping the job (exit 2). */
 static int
 compute_point(size_t p, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data, void *ctx)
 {
 	const map_spec *m = ctx;
-	const lyap_job *job = &m->job;
-	size_t k = job->spec.k;
-	ss_params prm;
-	point_params(m, p, &prm);
-	ss_system sys = ss_model_system(&prm);
-	poll_ctx pc = { poll, poll_data };
-	ss_lyap_result *r = NULL;
-	char emsg[SS_POOL_MSG - 128];
-	emsg[0] = '\0';
-	double c0 = run_thread_cpu_seconds();
-	if (job->attractor) {
-		int so = orbit_point(job, &sys, &pc, rec, emsg, sizeof emsg);
-		if (so == ABANDON)
-			return SS_POOL_ABANDONED;
-		if (so == 1) {   /* found: the record is filled */
-			rec[R_INDEX] = (double)p;
-			rec[R_CPU] = run_thread_cpu_seconds() - c0;
-			msg[0] = '\0';
-			return 0;
-		}
-		if (so < 0) {
-			char label[128];
-			point_label(m, p, label, sizeof label);
-			for (size_t i = 0; i < REC_LEN(k); i++)
-				rec[i] = NAN;
-			rec[R_INDEX] = (double)p;
-			rec[R_STATUS] = so;
-			rec[R_CPU] = run_thread_cpu_seconds() - c0;
-			snprintf(msg, SS_POOL_MSG, "%s: attractor search: %s (%s)", label, emsg,
-				 ss_status_name(so));
-			return so == SS_EINVAL ? EXIT_USAGE : 0;
-		}
-	}
-	int st = ss_lyapunov_compute(job->method.base, job->method.ext, &job->cfg, &sys,
-				     job->dense_tangent ? NULL : ss_model_tangent, &job->spec, 0.0,
-				     job->y0, on_interval, &pc, &r, emsg, sizeof emsg);
-	double cpu = run_thread_cpu_seconds() - c0;
-	if (st == ABANDON) {
-		ss_lyap_result_free(r);
-		return SS_POOL_ABANDONED;
-	}
-	for (size_t i = 0; i < REC_LEN(k); i++)
-		rec[i] = NAN;
-	rec[R_INDEX] = (double)p;
-	rec[R_STATUS] = st;
-	rec[R_CPU] = cpu;
-	msg[0] = '\0';
-	if (st == SS_SUCCESS) {
-		rec[R_KIND] = r->kind;
-		rec[R_NPOS] = r->n_positive;
-		rec[R_NZERO] = r->n_zero;
-		rec[R_NNEG] = r->n_negative;
-		rec[R_KY] = r->ky_dim;
-		rec[R_DIV] = r->mean_div;
-		rec[R_DIV_SE] = r->mean_div_se;
-		rec[R_SUMRES] = r->sum_residual;
-		rec[R_SPREAD] = r->max_log_spread;
-		rec[R_SAT] = r->saturated;
-		rec[R_STEPS] = (double)(r->stats.steps + r->transient_stats.steps);
-		rec[R_RHS] = (double)(r->stats.rhs_evals + r->transient_stats.rhs_evals);
-		rec[R_HOW] = SS_ORBIT_NONE;
-		memcpy(rec + R_YEND, r->y_end, SS_MODEL_DIM * sizeof(double));
-		memcpy(rec + R_EXP, r->exponents, k * sizeof(double));
-		memcpy(rec + R_EXP + k, r->se, k * sizeof(double));
-		memcpy(rec + R_EXP + 2 * k, r->tolerance, k * sizeof(double));
-		ss_lyap_result_free(r);
-		return 0;
-	}
-	ss_lyap_result_free(r);
-	char label[128];
-	point_label(m, p, label, sizeof label);
-	const char *e = strncmp(emsg, "lyapunov: ", 10) == 0 ? emsg + 10 : emsg;
-	snprintf(msg, SS_POOL_MSG, "%s: %s (%s)", label, e, ss_status_name(st));
-	/* a spec the checks let through would fail at every point: stop */
-	return st == SS_EINVAL ? EXIT_USAGE : 0;
+	int st = ss_lyap_sweep_point(&m->lsp, p, rec, msg, SS_POOL_MSG, poll, poll_data);
+	return st == SS_EINVAL ? EXIT_USAGE : st;
 }
 
 /* Everything the results depend on, one "key = value" a line, %.17g: the
@@ -370,35 +226,17 @@ settings_text(const map_spec *m)
 typedef struct {
 	const map_spec *m;
 	size_t k;
-	double *cpu, *ky, *div, *div_se, *sumres, *spread, *yend, *exp, *se, *zb;
-	long *status, *kind, *npos, *nzero, *nneg, *sat, *steps, *how;
+	double *records;   /* npts x REC_LEN(k), by index */
 } map_ctx;
 
-/* A point's record into the arrays (sweep_run.store). */
+/* A point's record (sweep_run.store), kept by its index: the file's
+ * datasets are made of them (ss_file_lyapunov_sweep_write). */
 static void
 store(const double *rec, void *data)
 {
 	map_ctx *c = data;
-	size_t p = (size_t)rec[R_INDEX], k = c->k;
-	c->status[p] = (long)rec[R_STATUS];
-	c->cpu[p] = rec[R_CPU];
-	int ok = c->status[p] == SS_SUCCESS;
-	c->kind[p] = ok ? (long)rec[R_KIND] : -1;
-	c->npos[p] = ok ? (long)rec[R_NPOS] : -1;
-	c->nzero[p] = ok ? (long)rec[R_NZERO] : -1;
-	c->nneg[p] = ok ? (long)rec[R_NNEG] : -1;
-	c->sat[p] = ok ? (long)rec[R_SAT] : -1;
-	c->steps[p] = ok ? (long)rec[R_STEPS] : -1;
-	c->how[p] = ok ? (long)rec[R_HOW] : -1;
-	c->ky[p] = rec[R_KY];
-	c->div[p] = rec[R_DIV];
-	c->div_se[p] = rec[R_DIV_SE];
-	c->sumres[p] = rec[R_SUMRES];
-	c->spread[p] = rec[R_SPREAD];
-	memcpy(c->yend + p * SS_MODEL_DIM, rec + R_YEND, SS_MODEL_DIM * sizeof(double));
-	memcpy(c->exp + p * k, rec + R_EXP, k * sizeof(double));
-	memcpy(c->se + p * k, rec + R_EXP + k, k * sizeof(double));
-	memcpy(c->zb + p * k, rec + R_EXP + 2 * k, k * sizeof(double));
+	size_t p = (size_t)rec[SS_LSW_INDEX], rl = REC_LEN(c->k);
+	memcpy(c->records + p * rl, rec, rl * sizeof(double));
 }
 
 /* The message names the point already (sweep_run.failure). */
@@ -414,124 +252,14 @@ write_result(const char *out, map_ctx *c, const sweep_run *run, int threads,
 	     const char *command_line)
 {
 	const map_spec *m = c->m;
-	const lyap_job *job = &m->job;
-	const ss_lyap_spec *sp = &job->spec;
-	size_t np = m->npts, k = c->k;
 	char err[1024];
 	ss_h5out *h = ss_h5out_create(out, err, sizeof err);
 	if (!h) {
 		opts_error("-o %s: %s", out, err);
 		return EXIT_OUTPUT;
 	}
-	double *lmax = malloc(np * sizeof(double)), *lmax_se = malloc(np * sizeof(double));
-	if (!lmax || !lmax_se) {
-		free(lmax);
-		free(lmax_se);
-		ss_h5out_abort(h);
-		opts_error("out of memory");
-		return EXIT_OUTPUT;
-	}
-	double total_cpu = 0;
-	for (size_t p = 0; p < np; p++) {   /* the largest exponent and its error bar */
-		lmax[p] = lmax_se[p] = NAN;
-		for (size_t i = 0; i < k; i++)
-			if (isfinite(c->exp[p * k + i]) && !(c->exp[p * k + i] <= lmax[p])) {
-				lmax[p] = c->exp[p * k + i];
-				lmax_se[p] = c->se[p * k + i];
-			}
-		total_cpu += c->cpu[p];
-	}
-	int rank = 1 + m->two;
-	size_t d[3] = { m->n[0], m->n[1], 0 }, dk[3] = { m->n[0], m->two ? m->n[1] : k, k },
-	       dy[3] = { m->n[0], m->two ? m->n[1] : SS_MODEL_DIM, SS_MODEL_DIM };
-	const char *g = "/lyapunov_sweep";
-	/* each dataset with its unit (docs/hdf5-layout.md) */
-	int r = ss_h5out_dataset(h, "/lyapunov_sweep/p1", m->v[0], m->n[0]);
-	r |= ss_h5out_units(h, "/lyapunov_sweep/p1", ss_params_units(m->param[0]));
-	r |= ss_h5out_attr_string(h, g, "p1_name", ss_params_name(m->param[0]));
-	if (m->two) {
-		r |= ss_h5out_dataset(h, "/lyapunov_sweep/p2", m->v[1], m->n[1]);
-		r |= ss_h5out_units(h, "/lyapunov_sweep/p2", ss_params_units(m->param[1]));
-		r |= ss_h5out_attr_string(h, g, "p2_name", ss_params_name(m->param[1]));
-	}
-#define D(name, v, u) (r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/" name, rank, d, v), \
-		       r |= ss_h5out_units(h, "/lyapunov_sweep/" name, u))
-#define L(name, v) (r |= ss_h5out_dataset_long_nd(h, "/lyapunov_sweep/" name, rank, d, v), \
-		    r |= ss_h5out_units(h, "/lyapunov_sweep/" name, "1"))
-	D("lambda_max", lmax, "1/tau");
-	D("lambda_max_stderr", lmax_se, "1/tau");
-	L("n_positive", c->npos);
-	L("n_zero", c->nzero);
-	L("n_negative", c->nneg);
-	L("kind", c->kind);
-	L("status", c->status);
-	L("saturated", c->sat);
-	L("steps", c->steps);
-	L("attractor", c->how);
-	D("ky_dim", c->ky, "1");
-	D("mean_divergence", c->div, "1/tau");
-	D("mean_divergence_stderr", c->div_se, "1/tau");
-	D("sum_rule_residual", c->sumres, "1/tau");
-	D("max_log_spread", c->spread, "1");   /* a difference of natural logarithms */
-	D("cpu_seconds", c->cpu, "s");
-#undef D
-#undef L
-	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/exponents", rank + 1, dk, c->exp);
-	r |= ss_h5out_units(h, "/lyapunov_sweep/exponents", "1/tau");
-	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/stderr", rank + 1, dk, c->se);
-	r |= ss_h5out_units(h, "/lyapunov_sweep/stderr", "1/tau");
-	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/zero_band", rank + 1, dk, c->zb);
-	r |= ss_h5out_units(h, "/lyapunov_sweep/zero_band", "1/tau");
-	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/y_end", rank + 1, dy, c->yend);
-	r |= ss_io_state_columns(h, "/lyapunov_sweep/y_end");
-	free(lmax);
-	free(lmax_se);
-	r |= ss_io_write_provenance(h, "lyapunov-sweep", &job->params, job->method.ext, &job->cfg,
-				  command_line);
-	for (int a = 0; a < 1 + m->two; a++)   /* swept: the single value would mislead */
-		r |= ss_h5out_attr_double(h, "/", ss_params_name(m->param[a]), NAN);
-	r |= ss_h5out_attr_string(h, "/", "swept_parameter", ss_params_name(m->param[0]));
-	if (m->two)
-		r |= ss_h5out_attr_string(h, "/", "swept_parameter2", ss_params_name(m->param[1]));
-	r |= ss_h5out_attr_doubles(h, "/", "y0", job->y0, SS_MODEL_DIM);
-	r |= ss_h5out_attr_long(h, "/", "threads", threads);
-	r |= ss_h5out_attr_long(h, "/", "ranks", ss_dist_size());
-	r |= ss_h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
-	r |= ss_h5out_attr_double(h, g, "p1_from", m->from[0]);
-	r |= ss_h5out_attr_double(h, g, "p1_to", m->to[0]);
-	r |= ss_h5out_attr_long(h, g, "n1", (long)m->n[0]);
-	if (m->two) {
-		r |= ss_h5out_attr_double(h, g, "p2_from", m->from[1]);
-		r |= ss_h5out_attr_double(h, g, "p2_to", m->to[1]);
-		r |= ss_h5out_attr_long(h, g, "n2", (long)m->n[1]);
-	}
-	r |= ss_h5out_attr_string(h, g, "units", "natural logarithm per unit of tau");
-	r |= ss_h5out_attr_string(h, g, "method", job->method.name);
-	r |= ss_h5out_attr_string(h, g, "tangent_stepper", ss_stepper_type_name(job->method.ext));
-	r |= ss_h5out_attr_string(h, g, "tangent", job->dense_tangent ? "dense" : "structured");
-	r |= ss_h5out_attr_double(h, g, "t_transient", sp->t_transient);
-	r |= ss_h5out_attr_double(h, g, "t_total", sp->t_total);
-	r |= ss_h5out_attr_double(h, g, "dt_ortho", sp->dt_ortho);
-	r |= ss_h5out_attr_long(h, g, "exponents", (long)sp->k);
-	r |= ss_h5out_attr_string(h, g, "ortho", ss_ortho_name(sp->ortho));
-	r |= ss_h5out_attr_string(h, g, "last", sp->last_from_trace ? "trace" : "qr");
-	r |= ss_h5out_attr_long(h, g, "n_blocks", (long)sp->n_blocks);
-	r |= ss_h5out_attr_double(h, g, "z", sp->z);
-	r |= ss_h5out_attr_string(h, g, "attractor_search", job->attractor ? "auto" : "off");
-	r |= ss_h5out_attr_string(h, g, "attractor_meaning", "per point: 0 time average, 1 stable "
-			       "fixed point (eigenvalues), 2 stable periodic orbit (Floquet), -1 "
-			       "failed; stderr then holds the error bars (lyapunov --attractor auto)");
-	if (job->attractor) {
-		r |= ss_h5out_attr_double(h, g, "orbit_rtol", job->orbit_rtol);
-		r |= ss_h5out_attr_long(h, g, "max_period", job->max_period);
-		r |= ss_h5out_attr_double(h, g, "quiet_time", job->quiet_time);
-	}
-	r |= ss_h5out_attr_string(h, g, "point_order", "p1 major: point (i, j) is p1[i], p2[j]");
-	r |= ss_h5out_attr_string(h, g, "kind_codes", "-1 failed, 0 fixed point, 1 periodic, "
-			       "2 quasi-periodic, 3 chaotic, 4 hyper-chaotic");
-	r |= ss_h5out_attr_string(h, g, "status_codes", "0 complete, < 0 solver failure "
-			       "(ss_status_name; the counts are -1, the numbers NaN)");
-	r |= ss_h5out_attr_string(h, g, "failures", run->failures);
+	int r = ss_file_lyapunov_sweep_write(h, command_line, &m->lsp, m->from, m->to, c->records,
+					     run->failures, threads, ss_dist_size());
 	return run_commit(h, r, "-o", out);
 }
 
@@ -546,10 +274,7 @@ cmd_lyapunov_sweep(int argc, char **argv, const char *command_line)
 static void
 free_ctx(map_ctx *c)
 {
-	free(c->cpu); free(c->ky); free(c->div); free(c->div_se); free(c->sumres);
-	free(c->spread); free(c->yend); free(c->exp); free(c->se); free(c->zb);
-	free(c->status); free(c->kind); free(c->npos); free(c->nzero); free(c->nneg);
-	free(c->sat); free(c->steps); free(c->how);
+	free(c->records);
 }
 
 static int
@@ -682,6 +407,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		code = EXIT_USAGE;
 		goto out;
 	}
+	lyap_sweep_spec(&m, (int)threads);
 	ctx.m = &m;
 	ctx.k = job->spec.k;
 	header = m.v[1] ? settings_text(&m) : NULL;
@@ -699,15 +425,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 			  .compute = compute_point, .ctx = &m },
 	};
 	if (ss_dist_rank() == 0) {
-#define A(p, count) ((p) = calloc((count), sizeof *(p)))
-		int ok = A(ctx.cpu, np) && A(ctx.ky, np) && A(ctx.div, np) && A(ctx.div_se, np)
-			 && A(ctx.sumres, np) && A(ctx.spread, np) && A(ctx.yend, np * SS_MODEL_DIM)
-			 && A(ctx.exp, np * k) && A(ctx.se, np * k) && A(ctx.zb, np * k)
-			 && A(ctx.status, np) && A(ctx.kind, np) && A(ctx.npos, np)
-			 && A(ctx.nzero, np) && A(ctx.nneg, np) && A(ctx.sat, np)
-			 && A(ctx.steps, np) && A(ctx.how, np);
-#undef A
-		if (!ok) {
+		ctx.records = calloc(np * REC_LEN(k), sizeof(double));
+		if (!ctx.records) {
 			opts_error("out of memory for %zu points", np);
 			code = EXIT_USAGE;
 			goto out;
@@ -720,7 +439,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	if (code == EXIT_OK && !quiet) {
 		double cpu = 0;
 		for (size_t p = 0; p < np; p++)
-			cpu += ctx.cpu[p];
+			cpu += ctx.records[p * REC_LEN(k) + SS_LSW_CPU];
 		fprintf(stderr, "lyapunov-sweep: %zu points in %.1f s (CPU %.1f s in the "
 			"points; %d rank%s x %ld thread%s), %zu failed: %s\n", np,
 			run_wall_seconds() - run.wall0, cpu, ss_dist_size(),

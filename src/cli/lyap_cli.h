@@ -109,6 +109,9 @@ typedef struct {
  * must have run).  0, or -1 after a message. */
 int lyap_paper_method(lyap_job *job, const lyap_given *given);
 
+/* The library's job (ss_analysis.h) of the command's. */
+void lyap_job_core(const lyap_job *job, ss_lyap_job *core);
+
 /* Their defaults into job: off, 1e-11, 400, 5000. */
 void lyap_attractor_defaults(lyap_job *job);
 /* One of them: 1 handled, 0 not one of them, -1 bad (after a message). */

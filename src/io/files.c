@@ -2,6 +2,7 @@
  * knows a file's layout (docs/hdf5-layout.md), written through ss_io.h. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "stickslip/ss_files.h"
@@ -332,6 +333,134 @@ ss_file_lyapunov_write(ss_h5out *h, const char *command_line, const ss_lyap_job 
 	else
 		e |= lyap_orbit(h, "/lyapunov", job, method, p, y0, orb);
 	return e ? -1 : 0;
+}
+
+/* ---- lyapunov-sweep --------------------------------------------------- */
+
+int
+ss_file_lyapunov_sweep_write(ss_h5out *h, const char *command_line, const ss_lyap_sweep_spec *m,
+			     const double from[2], const double to[2], const double *records,
+			     const char *failures, long threads, long ranks)
+{
+	const ss_lyap_job *job = &m->job;
+	const ss_lyap_spec *sp = &job->spec;
+	size_t np = ss_lyap_sweep_points(m), k = sp->k, n1 = m->two ? m->n[1] : 1;
+	double *dbl = malloc(np * (8 + 3 * k + SS_MODEL_DIM) * sizeof(double));
+	long *lng = malloc(np * 8 * sizeof(long));
+	if (!dbl || !lng) {
+		free(dbl);
+		free(lng);
+		return -1;
+	}
+	ss_lyap_sweep_fields f = {
+		.lambda_max = dbl, .lambda_max_stderr = dbl + np, .ky_dim = dbl + 2 * np,
+		.mean_divergence = dbl + 3 * np, .mean_divergence_stderr = dbl + 4 * np,
+		.sum_rule_residual = dbl + 5 * np, .max_log_spread = dbl + 6 * np,
+		.cpu_seconds = dbl + 7 * np, .exponents = dbl + 8 * np,
+		.std_error = dbl + 8 * np + np * k, .zero_band = dbl + 8 * np + 2 * np * k,
+		.y_end = dbl + 8 * np + 3 * np * k,
+		.n_positive = lng, .n_zero = lng + np, .n_negative = lng + 2 * np,
+		.kind = lng + 3 * np, .status = lng + 4 * np, .saturated = lng + 5 * np,
+		.steps = lng + 6 * np, .attractor = lng + 7 * np,
+	};
+	ss_lyap_sweep_decode(k, np, records, &f);
+	double total_cpu = 0;
+	for (size_t p = 0; p < np; p++)
+		total_cpu += f.cpu_seconds[p];
+	char method[64];
+	ss_lyap_method_name(job->type, job->tangent_type, method, sizeof method);
+	int rank = 1 + (m->two != 0);
+	size_t d[3] = { m->n[0], n1, 0 }, dk[3] = { m->n[0], m->two ? n1 : k, k },
+	       dy[3] = { m->n[0], m->two ? n1 : SS_MODEL_DIM, SS_MODEL_DIM };
+	const char *g = "/lyapunov_sweep";
+	/* each dataset with its unit (docs/hdf5-layout.md) */
+	int r = ss_h5out_dataset(h, "/lyapunov_sweep/p1", m->values[0], m->n[0]);
+	r |= ss_h5out_units(h, "/lyapunov_sweep/p1", ss_params_units(m->param[0]));
+	r |= ss_h5out_attr_string(h, g, "p1_name", ss_params_name(m->param[0]));
+	if (m->two) {
+		r |= ss_h5out_dataset(h, "/lyapunov_sweep/p2", m->values[1], m->n[1]);
+		r |= ss_h5out_units(h, "/lyapunov_sweep/p2", ss_params_units(m->param[1]));
+		r |= ss_h5out_attr_string(h, g, "p2_name", ss_params_name(m->param[1]));
+	}
+#define D(name, v, u) (r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/" name, rank, d, v), \
+		       r |= ss_h5out_units(h, "/lyapunov_sweep/" name, u))
+#define L(name, v) (r |= ss_h5out_dataset_long_nd(h, "/lyapunov_sweep/" name, rank, d, v), \
+		    r |= ss_h5out_units(h, "/lyapunov_sweep/" name, "1"))
+	D("lambda_max", f.lambda_max, "1/tau");
+	D("lambda_max_stderr", f.lambda_max_stderr, "1/tau");
+	L("n_positive", f.n_positive);
+	L("n_zero", f.n_zero);
+	L("n_negative", f.n_negative);
+	L("kind", f.kind);
+	L("status", f.status);
+	L("saturated", f.saturated);
+	L("steps", f.steps);
+	L("attractor", f.attractor);
+	D("ky_dim", f.ky_dim, "1");
+	D("mean_divergence", f.mean_divergence, "1/tau");
+	D("mean_divergence_stderr", f.mean_divergence_stderr, "1/tau");
+	D("sum_rule_residual", f.sum_rule_residual, "1/tau");
+	D("max_log_spread", f.max_log_spread, "1");   /* a difference of natural logarithms */
+	D("cpu_seconds", f.cpu_seconds, "s");
+#undef D
+#undef L
+	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/exponents", rank + 1, dk, f.exponents);
+	r |= ss_h5out_units(h, "/lyapunov_sweep/exponents", "1/tau");
+	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/stderr", rank + 1, dk, f.std_error);
+	r |= ss_h5out_units(h, "/lyapunov_sweep/stderr", "1/tau");
+	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/zero_band", rank + 1, dk, f.zero_band);
+	r |= ss_h5out_units(h, "/lyapunov_sweep/zero_band", "1/tau");
+	r |= ss_h5out_dataset_nd(h, "/lyapunov_sweep/y_end", rank + 1, dy, f.y_end);
+	r |= ss_io_state_columns(h, "/lyapunov_sweep/y_end");
+	free(dbl);
+	free(lng);
+	r |= ss_io_write_provenance(h, "lyapunov-sweep", &m->base, job->tangent_type, &job->cfg,
+				    command_line);
+	for (int a = 0; a < rank; a++)   /* swept: the single value would mislead */
+		r |= ss_h5out_attr_double(h, "/", ss_params_name(m->param[a]), NAN);
+	r |= ss_h5out_attr_string(h, "/", "swept_parameter", ss_params_name(m->param[0]));
+	if (m->two)
+		r |= ss_h5out_attr_string(h, "/", "swept_parameter2", ss_params_name(m->param[1]));
+	r |= ss_h5out_attr_doubles(h, "/", "y0", m->y0, SS_MODEL_DIM);
+	r |= ss_h5out_attr_long(h, "/", "threads", threads);
+	r |= ss_h5out_attr_long(h, "/", "ranks", ranks);
+	r |= ss_h5out_attr_double(h, "/", "cpu_seconds", total_cpu);
+	r |= ss_h5out_attr_double(h, g, "p1_from", from[0]);
+	r |= ss_h5out_attr_double(h, g, "p1_to", to[0]);
+	r |= ss_h5out_attr_long(h, g, "n1", (long)m->n[0]);
+	if (m->two) {
+		r |= ss_h5out_attr_double(h, g, "p2_from", from[1]);
+		r |= ss_h5out_attr_double(h, g, "p2_to", to[1]);
+		r |= ss_h5out_attr_long(h, g, "n2", (long)m->n[1]);
+	}
+	r |= ss_h5out_attr_string(h, g, "units", "natural logarithm per unit of tau");
+	r |= ss_h5out_attr_string(h, g, "method", method);
+	r |= ss_h5out_attr_string(h, g, "tangent_stepper", ss_stepper_type_name(job->tangent_type));
+	r |= ss_h5out_attr_string(h, g, "tangent", job->dense_tangent ? "dense" : "structured");
+	r |= ss_h5out_attr_double(h, g, "t_transient", sp->t_transient);
+	r |= ss_h5out_attr_double(h, g, "t_total", sp->t_total);
+	r |= ss_h5out_attr_double(h, g, "dt_ortho", sp->dt_ortho);
+	r |= ss_h5out_attr_long(h, g, "exponents", (long)sp->k);
+	r |= ss_h5out_attr_string(h, g, "ortho", ss_ortho_name(sp->ortho));
+	r |= ss_h5out_attr_string(h, g, "last", sp->last_from_trace ? "trace" : "qr");
+	r |= ss_h5out_attr_long(h, g, "n_blocks", (long)sp->n_blocks);
+	r |= ss_h5out_attr_double(h, g, "z", sp->z);
+	r |= ss_h5out_attr_string(h, g, "attractor_search", job->attractor ? "auto" : "off");
+	r |= ss_h5out_attr_string(h, g, "attractor_meaning", "per point: 0 time average, 1 stable "
+				  "fixed point (eigenvalues), 2 stable periodic orbit (Floquet), -1 "
+				  "failed; stderr then holds the error bars (lyapunov --attractor auto)");
+	if (job->attractor) {
+		r |= ss_h5out_attr_double(h, g, "orbit_rtol", job->orbit_rtol);
+		r |= ss_h5out_attr_long(h, g, "max_period", job->max_period);
+		r |= ss_h5out_attr_double(h, g, "quiet_time", job->quiet_time);
+	}
+	r |= ss_h5out_attr_string(h, g, "point_order", "p1 major: point (i, j) is p1[i], p2[j]");
+	r |= ss_h5out_attr_string(h, g, "kind_codes", "-1 failed, 0 fixed point, 1 periodic, "
+				  "2 quasi-periodic, 3 chaotic, 4 hyper-chaotic");
+	r |= ss_h5out_attr_string(h, g, "status_codes", "0 complete, < 0 solver failure "
+				  "(ss_status_name; the counts are -1, the numbers NaN)");
+	r |= ss_h5out_attr_string(h, g, "failures", failures ? failures : "");
+	return r ? -1 : 0;
 }
 
 /* ---- fixed point ------------------------------------------------------ */

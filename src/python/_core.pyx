@@ -1361,3 +1361,183 @@ def save_fixed_point(path, params, str command_line, y, re, im, double residual,
     out = _Out(path)
     out.check(ss_file_fixed_point_write(out.h, cmd, &p, yc, rc, ic, residual, iterations, gc, tol))
     out.commit()
+
+
+# ---- Lyapunov sweeps (ss_analysis.h) --------------------------------------
+
+# the record's fields (for a file's arrays back into records: save())
+LSW_FIELDS = {"index": SS_LSW_INDEX, "status": SS_LSW_STATUS, "cpu": SS_LSW_CPU,
+              "kind": SS_LSW_KIND, "n_positive": SS_LSW_NPOS, "n_zero": SS_LSW_NZERO,
+              "n_negative": SS_LSW_NNEG, "ky_dim": SS_LSW_KY, "mean_divergence": SS_LSW_DIV,
+              "mean_divergence_stderr": SS_LSW_DIV_SE, "sum_rule_residual": SS_LSW_SUMRES,
+              "max_log_spread": SS_LSW_SPREAD, "saturated": SS_LSW_SAT, "steps": SS_LSW_STEPS,
+              "rhs_evals": SS_LSW_RHS, "attractor": SS_LSW_HOW, "y_end": SS_LSW_YEND,
+              "exponents": SS_LSW_EXP}
+
+
+def lsw_record_len(size_t k):
+    return SS_LYAP_SWEEP_RECORD_LEN(k)
+
+
+cdef struct _lsw_out:
+    ss_py_ctx *ctx
+    double *records
+    size_t rec_len
+
+
+cdef int _lsw_done(const double *rec, const char *msg, void *data) noexcept nogil:
+    """Each finished point, on the calling thread: its record by index."""
+    cdef _lsw_out *o = <_lsw_out *>data
+    cdef size_t p = <size_t>rec[SS_LSW_INDEX]
+    memcpy(o.records + p * o.rec_len, rec, o.rec_len * sizeof(double))
+    if rec[SS_LSW_STATUS] < 0:
+        with gil:
+            (<_Runner>(<object>o.ctx.runner)).failures.append(
+                (int(p), ss_status_name(<int>rec[SS_LSW_STATUS]).decode(),
+                 msg.decode("utf-8", "replace")))
+    o.ctx.done += 1
+    return _poll(o.ctx, 0)
+
+
+cdef int _lsw_stop(void *data) noexcept nogil:
+    return _poll((<_lsw_out *>data).ctx, 0) != 0
+
+
+cdef int _fill_lsw(ss_lyap_sweep_spec *sp, params, dict job, str param1, values1, param2,
+                   values2, y0, int threads, list keep) except -1:
+    memset(sp, 0, sizeof(ss_lyap_sweep_spec))
+    _fill_job(&sp.job, job)
+    sp.job.spec.n_running = 1   # a map keeps no running estimates (as the command)
+    _fill_params(&sp.base, params)
+    names = param_names()
+    cdef double[::1] mv
+    for a, (name, vals) in enumerate(((param1, values1), (param2, values2))):
+        if a == 1 and name is None:
+            break
+        if name not in names:
+            raise ValueError(f"param{'' if a == 0 else '2'}: unknown parameter {name!r} "
+                             f"(known: {' '.join(names)})")
+        sp.param[a] = names.index(name)
+        v = _np.ascontiguousarray(vals, dtype=float).ravel()
+        if v.shape[0] == 0:
+            raise ValueError(f"values{'' if a == 0 else '2'}: no values")
+        keep.append(v)
+        mv = v
+        sp.values[a] = &mv[0]
+        sp.n[a] = v.shape[0]
+    sp.two = param2 is not None
+    if not sp.two:
+        sp.n[1] = 1
+    _fill_state(sp.y0, y0, "y0")
+    sp.threads = threads
+    return 0
+
+
+def lyapunov_sweep(params, dict job, str param1, values1, param2, values2, y0, int threads,
+                   progress=None):
+    """ss_lyap_sweep_run: the job at every point; the records (by index),
+    the file's arrays of them (ss_lyap_sweep_decode), the failures."""
+    cdef ss_lyap_sweep_spec sp
+    cdef char msg[MSGLEN]
+    keep = []
+    _fill_lsw(&sp, params, job, param1, values1, param2, values2, y0, threads, keep)
+    if ss_lyap_sweep_check(&sp, msg, sizeof(msg)) != SS_SUCCESS:
+        raise ValueError(msg.decode())
+    cdef size_t k = sp.job.spec.k, npts = ss_lyap_sweep_points(&sp)
+    cdef size_t rl = SS_LYAP_SWEEP_RECORD_LEN(k)
+    records = _np.full((npts, rl), _np.nan)
+    cdef double[:, ::1] rv = records
+    cdef _Runner run = _Runner(progress)
+    run.ctx.total = npts
+    cdef _lsw_out o
+    o.ctx = &run.ctx
+    o.records = &rv[0, 0]
+    o.rec_len = rl
+    cdef int st
+    cdef double cpu0, cpu_run
+    msg[0] = 0
+    with nogil:
+        cpu0 = ss_py_process_cpu()
+        st = ss_lyap_sweep_run(&sp, NULL, _lsw_done, _lsw_stop, &o, msg, sizeof(msg))
+        cpu_run = ss_py_process_cpu() - cpu0
+    if run.exc is not None or st == SS_POOL_STOPPED or st == STOP_CODE:
+        run.raise_stop()
+    if st != SS_SUCCESS:
+        raise _error(st, msg)
+    out = _lsw_arrays(&sp, records)
+    return {"records": records, "data": out, "failures": run.failures,
+            "blocks": sp.job.spec.n_blocks, "cpu_this_run": cpu_run}
+
+
+cdef dict _lsw_arrays(const ss_lyap_sweep_spec *sp, records):
+    """The file's datasets of the records, shaped (n1[, n2][, k or 8])."""
+    cdef size_t k = sp.job.spec.k, npts = ss_lyap_sweep_points(sp)
+    shape = (int(sp.n[0]),)
+    if sp.two:
+        shape = (int(sp.n[0]), int(sp.n[1]))
+    d = {name: _np.empty(npts) for name in (
+        "lambda_max", "lambda_max_stderr", "ky_dim", "mean_divergence",
+        "mean_divergence_stderr", "sum_rule_residual", "max_log_spread", "cpu_seconds")}
+    for name in ("n_positive", "n_zero", "n_negative", "kind", "status", "saturated", "steps",
+                 "attractor"):
+        d[name] = _np.empty(npts, dtype=_np.int64)
+    for name in ("exponents", "stderr", "zero_band"):
+        d[name] = _np.empty((npts, k))
+    d["y_end"] = _np.empty((npts, SS_MODEL_DIM))
+    rec = _np.ascontiguousarray(records, dtype=float)
+    cdef double[:, ::1] rv = rec
+    cdef ss_lyap_sweep_fields f
+    cdef double[::1] a0 = d["lambda_max"]
+    cdef double[::1] a1 = d["lambda_max_stderr"]
+    cdef double[::1] a2 = d["ky_dim"]
+    cdef double[::1] a3 = d["mean_divergence"]
+    cdef double[::1] a4 = d["mean_divergence_stderr"]
+    cdef double[::1] a5 = d["sum_rule_residual"]
+    cdef double[::1] a6 = d["max_log_spread"]
+    cdef double[::1] a7 = d["cpu_seconds"]
+    cdef long[::1] l0 = d["n_positive"]
+    cdef long[::1] l1 = d["n_zero"]
+    cdef long[::1] l2 = d["n_negative"]
+    cdef long[::1] l3 = d["kind"]
+    cdef long[::1] l4 = d["status"]
+    cdef long[::1] l5 = d["saturated"]
+    cdef long[::1] l6 = d["steps"]
+    cdef long[::1] l7 = d["attractor"]
+    cdef double[:, ::1] e0 = d["exponents"]
+    cdef double[:, ::1] e1 = d["stderr"]
+    cdef double[:, ::1] e2 = d["zero_band"]
+    cdef double[:, ::1] ye = d["y_end"]
+    f.lambda_max, f.lambda_max_stderr, f.ky_dim = &a0[0], &a1[0], &a2[0]
+    f.mean_divergence, f.mean_divergence_stderr = &a3[0], &a4[0]
+    f.sum_rule_residual, f.max_log_spread, f.cpu_seconds = &a5[0], &a6[0], &a7[0]
+    f.n_positive, f.n_zero, f.n_negative, f.kind = &l0[0], &l1[0], &l2[0], &l3[0]
+    f.status, f.saturated, f.steps, f.attractor = &l4[0], &l5[0], &l6[0], &l7[0]
+    f.exponents, f.std_error, f.zero_band, f.y_end = &e0[0, 0], &e1[0, 0], &e2[0, 0], &ye[0, 0]
+    ss_lyap_sweep_decode(k, npts, &rv[0, 0], &f)
+    for name in list(d):
+        tail = d[name].shape[1:]
+        d[name] = d[name].reshape(shape + tail)
+    return d
+
+
+def save_lyapunov_sweep(path, params, dict job, str param1, values1, param2, values2, y0,
+                        int threads, frm, to, records, str failures, str command_line):
+    cdef ss_lyap_sweep_spec sp
+    cdef char msg[MSGLEN]
+    keep = []
+    _fill_lsw(&sp, params, job, param1, values1, param2, values2, y0, threads, keep)
+    if ss_lyap_sweep_check(&sp, msg, sizeof(msg)) != SS_SUCCESS:
+        raise ValueError(msg.decode())
+    cdef size_t k = sp.job.spec.k, npts = ss_lyap_sweep_points(&sp)
+    rec = _c_doubles(records, npts * SS_LYAP_SWEEP_RECORD_LEN(k), "records")
+    cdef double[::1] rv = rec
+    cdef double f2[2]
+    cdef double t2[2]
+    f2[0], t2[0] = frm[0], to[0]
+    f2[1] = t2[1] = NAN
+    if sp.two:
+        f2[1], t2[1] = frm[1], to[1]
+    cmd, bfail = command_line.encode(), failures.encode()
+    out = _Out(path)
+    out.check(ss_file_lyapunov_sweep_write(out.h, cmd, &sp, f2, t2, &rv[0], bfail, threads, 1))
+    out.commit()

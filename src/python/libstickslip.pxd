@@ -411,3 +411,70 @@ cdef extern from "stickslip/stickslip.h" nogil:
                                   const double *y, const double *re, const double *im,
                                   double residual, long iterations, const double *y0_guess,
                                   double tol)
+
+    # ss_analysis.h: Lyapunov sweeps
+    ctypedef int (*ss_pool_poll_fn)(void *poll_data)
+    ctypedef int (*ss_pool_done_fn)(const double *rec, const char *msg, void *data)
+    enum:
+        SS_POOL_MSG
+        SS_POOL_STOPPED
+        SS_LSW_INDEX
+        SS_LSW_STATUS
+        SS_LSW_CPU
+        SS_LSW_KIND
+        SS_LSW_NPOS
+        SS_LSW_NZERO
+        SS_LSW_NNEG
+        SS_LSW_KY
+        SS_LSW_DIV
+        SS_LSW_DIV_SE
+        SS_LSW_SUMRES
+        SS_LSW_SPREAD
+        SS_LSW_SAT
+        SS_LSW_STEPS
+        SS_LSW_RHS
+        SS_LSW_HOW
+        SS_LSW_YEND
+        SS_LSW_EXP
+    size_t SS_LYAP_SWEEP_RECORD_LEN(size_t k)
+    ctypedef struct ss_lyap_sweep_spec:
+        ss_lyap_job job
+        ss_params base
+        size_t param[2]
+        const double *values[2]
+        size_t n[2]
+        int two
+        double y0[8]
+        int threads
+    size_t ss_lyap_sweep_points(const ss_lyap_sweep_spec *sp)
+    int ss_lyap_sweep_check(ss_lyap_sweep_spec *sp, char *msg, size_t len)
+    int ss_lyap_sweep_run(const ss_lyap_sweep_spec *sp, const unsigned char *todo,
+                          ss_pool_done_fn done, int (*stop)(void *data), void *data,
+                          char *msg, size_t len)
+    ctypedef struct ss_lyap_sweep_fields:
+        double *lambda_max
+        double *lambda_max_stderr
+        double *ky_dim
+        double *mean_divergence
+        double *mean_divergence_stderr
+        double *sum_rule_residual
+        double *max_log_spread
+        double *cpu_seconds
+        long *n_positive
+        long *n_zero
+        long *n_negative
+        long *kind
+        long *status
+        long *saturated
+        long *steps
+        long *attractor
+        double *exponents
+        double *std_error
+        double *zero_band
+        double *y_end
+    void ss_lyap_sweep_decode(size_t k, size_t npts, const double *records,
+                              const ss_lyap_sweep_fields *f)
+    int ss_file_lyapunov_sweep_write(ss_h5out *h, const char *command_line,
+                                     const ss_lyap_sweep_spec *sp, const double *frm,
+                                     const double *to, const double *records,
+                                     const char *failures, long threads, long ranks)

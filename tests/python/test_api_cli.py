@@ -171,18 +171,33 @@ def test_fixed_point(exe, tmp_path):
     assert same_bits(stickslip.load(f).eigenvalues, r.eigenvalues)
 
 
-def test_load_lyapunov_sweep(exe, tmp_path):
-    """A lyapunov-sweep file: its parameters, values and every dataset."""
-    f = cli_file(exe, tmp_path, "cli", "lyapunov-sweep", "--n", "2", "--t-transient", "100",
-                 "--t-total", "200", "--dt-ortho", "2", "--threads", "1")
-    r = stickslip.load(f)
-    assert isinstance(r, stickslip.LyapunovSweep) and r.params == ("v0",)
+SWEEP_LYAP = dict(t_transient=100, t_total=200, dt_ortho=2)
+SWEEP_LYAP_ARGS = ["--t-transient", "100", "--t-total", "200", "--dt-ortho", "2"]
+
+
+@pytest.mark.parametrize("kw, args", [
+    ({"n": 3, "threads": 2}, ["--n", "3", "--threads", "2"]),            # a line, the defaults
+    ({"span": (0.01, 0.05), "n": 2, "param2": "mu0", "span2": (0.9, 0.7), "n2": 2,
+      "attractor": "off", "threads": 1},
+     ["--from", "0.01", "--to", "0.05", "--n", "2", "--param2", "mu0", "--from2", "0.9",
+      "--to2", "0.7", "--n2", "2", "--attractor", "off", "--threads", "1"]),   # a 2-D map
+])
+def test_lyapunov_sweep(exe, tmp_path, kw, args):
+    """The sweep against `stickslip lyapunov-sweep`: every dataset of the
+    file bitwise (the records decoded by the library's one decoder), save()
+    the program's file, and a loaded file saved again the same file."""
+    r = stickslip.lyapunov_sweep(**SWEEP_LYAP, **kw)
+    f = cli_file(exe, tmp_path, "cli", "lyapunov-sweep", *SWEEP_LYAP_ARGS, *args)
     with h5py.File(f) as h:
         g = h["lyapunov_sweep"]
         assert same_bits(r.values[0], g["p1"][()])
         for name in g:
-            if name != "p1":
+            if name not in ("p1", "p2") and "cpu" not in name:
                 assert same_bits(r[name], g[name][()]), name
+    assert_same_file(f, saved(r, tmp_path))
+    back = stickslip.load(f)
+    assert isinstance(back, stickslip.LyapunovSweep) and back.params == r.params
+    assert_same_file(f, saved(back, tmp_path, "again"))
 
 
 def test_load_refuses_other_files(tmp_path):

@@ -43,6 +43,8 @@ LONG = {
                                            t_total=1e7),
     "attractor": lambda: stickslip.attractor(stickslip.Model(v0=0.002), quiet_time=0,
                                              t_total=1e7),
+    "lyapunov_sweep_2_threads": lambda: stickslip.lyapunov_sweep(
+        span=(0.002, 0.003), n=4, attractor="off", t_total=1e7, threads=2),
 }
 
 
