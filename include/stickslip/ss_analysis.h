@@ -214,9 +214,10 @@ SS_API int ss_lyap_sweep_point(const ss_lyap_sweep_spec *sp, size_t p, double *r
 
 /* The points whose todo[p] is non-zero (todo NULL: all) on sp->threads
  * threads; done gets each finished record on the calling thread (in
- * completion order), stop (may be NULL) is polled as the pool's.  Returns
- * as ss_pool_run: SS_SUCCESS, done's non-zero return, SS_POOL_STOPPED,
- * SS_EINVAL (msg says why), SS_ENOMEM. */
+ * completion order), stop (may be NULL) is polled by the workers and the
+ * calling thread, both with data.  Returns SS_SUCCESS, SS_STOPPED (done or
+ * stop said to: ss_common.h's hooks), SS_EINVAL (a point the job cannot
+ * run: msg says why), SS_ENOMEM. */
 SS_API int ss_lyap_sweep_run(const ss_lyap_sweep_spec *sp, const unsigned char *todo,
 			     ss_pool_done_fn done, int (*stop)(void *data), void *data,
 			     char *msg, size_t len);

@@ -12,9 +12,6 @@
 #include "stickslip/ss_analysis.h"
 #include "stepper_impl.h"   /* ss_msg */
 
-/* Returned by the hooks to abandon a point (not a status of the library). */
-#define ABANDON 77
-
 size_t
 ss_lyap_sweep_points(const ss_lyap_sweep_spec *sp)
 {
@@ -105,7 +102,7 @@ on_interval(double done, double total, const double *running, size_t k, void *da
 {
 	poll_ctx *pc = data;
 	(void)done; (void)total; (void)running; (void)k;
-	return pc->poll && pc->poll(pc->poll_data) ? ABANDON : 0;
+	return pc->poll && pc->poll(pc->poll_data);   /* non-zero: SS_STOPPED (ss_common.h) */
 }
 
 static int
@@ -113,7 +110,7 @@ on_search(double t, double t_end, long candidates, void *data)
 {
 	poll_ctx *pc = data;
 	(void)t; (void)t_end; (void)candidates;
-	return pc->poll && pc->poll(pc->poll_data) ? ABANDON : 0;
+	return pc->poll && pc->poll(pc->poll_data);
 }
 
 static double
@@ -133,7 +130,8 @@ fill_nan(double *rec, size_t k)
 
 /* The attractor shortcut for one point: 1 when it found one (rec filled
  * but for its index and CPU), 0 when not (the time average follows),
- * ABANDON, or a negative status with the reason in emsg. */
+ * SS_STOPPED (the poll said to abandon it), or a negative status with the
+ * reason in emsg. */
 static int
 orbit_point(const ss_lyap_job *job, ss_params *prm, const double y0[], double *rec, char *emsg,
 	    size_t elen)
@@ -141,7 +139,7 @@ orbit_point(const ss_lyap_job *job, ss_params *prm, const double y0[], double *r
 	size_t k = job->spec.k;
 	ss_orbit_result *o = NULL;
 	int st = ss_lyap_job_search(job, prm, y0, &o, emsg, elen);
-	if (st == ABANDON || st != SS_SUCCESS || o->kind == SS_ORBIT_NONE) {
+	if (st != SS_SUCCESS || o->kind == SS_ORBIT_NONE) {
 		ss_orbit_result_free(o);
 		return st == SS_SUCCESS ? 0 : st;
 	}
@@ -188,7 +186,7 @@ ss_lyap_sweep_point(const ss_lyap_sweep_spec *sp, size_t p, double *rec, char *m
 	double c0 = thread_cpu();
 	if (job.attractor) {
 		int so = orbit_point(&job, &prm, sp->y0, rec, emsg, sizeof emsg);
-		if (so == ABANDON)
+		if (so == SS_STOPPED)
 			return SS_POOL_ABANDONED;
 		if (so == 1) {   /* found: the record is filled */
 			rec[SS_LSW_INDEX] = (double)p;
@@ -209,7 +207,7 @@ ss_lyap_sweep_point(const ss_lyap_sweep_spec *sp, size_t p, double *rec, char *m
 	ss_lyap_result *r = NULL;
 	int st = ss_lyap_job_average(&job, &prm, sp->y0, &r, emsg, sizeof emsg);
 	double cpu = thread_cpu() - c0;
-	if (st == ABANDON) {
+	if (st == SS_STOPPED) {
 		ss_lyap_result_free(r);
 		return SS_POOL_ABANDONED;
 	}
@@ -254,6 +252,28 @@ pool_compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_
 	return ss_lyap_sweep_point(ctx, i, rec, msg, SS_POOL_MSG, poll, poll_data);
 }
 
+/* The caller's hooks under the pool's (whose stop gets the pool's data,
+ * as ss_sweep_run's): a non-zero return of either stops the run. */
+typedef struct {
+	ss_pool_done_fn done;
+	int (*stop)(void *data);
+	void *data;
+} hooks;
+
+static int
+pool_done(const double *rec, const char *msg, void *data)
+{
+	hooks *k = data;
+	return k->done(rec, msg, k->data) ? SS_POOL_STOPPED : 0;
+}
+
+static int
+pool_stop(void *data)
+{
+	hooks *k = data;
+	return k->stop(k->data);
+}
+
 int
 ss_lyap_sweep_run(const ss_lyap_sweep_spec *sp, const unsigned char *todo, ss_pool_done_fn done,
 		  int (*stop)(void *data), void *data, char *msg, size_t len)
@@ -262,12 +282,14 @@ ss_lyap_sweep_run(const ss_lyap_sweep_spec *sp, const unsigned char *todo, ss_po
 		ss_msg(msg, len, "lyapunov sweep: no done function, or threads < 1");
 		return SS_EINVAL;
 	}
+	hooks k = { done, stop, data };
 	ss_pool_spec f = {
 		.n = ss_lyap_sweep_points(sp), .rec_len = SS_LYAP_SWEEP_RECORD_LEN(sp->job.spec.k),
 		.todo = todo, .threads = sp->threads, .compute = pool_compute, .ctx = (void *)sp,
-		.done = done, .data = data, .stop = stop, .fingerprint = NULL,
+		.done = pool_done, .data = &k, .stop = stop ? pool_stop : NULL, .fingerprint = NULL,
 	};
-	return ss_pool_run(&f, msg, len);
+	int r = ss_pool_run(&f, msg, len);
+	return r == SS_POOL_STOPPED ? SS_STOPPED : r;
 }
 
 void

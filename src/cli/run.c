@@ -108,14 +108,12 @@ run_check_output(const char *opt, const char *path)
 }
 
 
-/* Sink codes: positive, so that they never collide with stepper errors. */
-enum { SINK_IO = 1, SINK_INTERRUPT = 2 };
-
 typedef struct {
 	const traj_job *job;
 	ss_h5out *h;
 	ss_file_trajectory w;   /* the file's rows (ss_files.h) */
 	int progress;
+	int io_failed;   /* the sink stopped the run (SS_STOPPED) on a write error */
 	double t_start, wall0, next_report;
 } sink_ctx;
 
@@ -140,9 +138,11 @@ sink(double t, const double y[], void *data)
 {
 	sink_ctx *c = data;
 	if (interrupted)
-		return SINK_INTERRUPT;
-	if (ss_file_trajectory_row(&c->w, t, y))
-		return SINK_IO;
+		return 1;   /* stop: ss_trajectory_run returns SS_STOPPED */
+	if (ss_file_trajectory_row(&c->w, t, y)) {
+		c->io_failed = 1;
+		return 1;
+	}
 	if (c->progress)
 		report_progress(c, t, 0);
 	return 0;
@@ -180,12 +180,12 @@ run_trajectory(const traj_job *job)
 	int st = ss_trajectory_run(s, &job->spec, job->y0, sink, &c);
 	double cpu = run_cpu_seconds() - cpu0;
 	int code = EXIT_OK;
-	if (st == SINK_INTERRUPT) {
-		opts_error("%s%sinterrupted; no output written", pre, sep);
-		code = EXIT_INTERRUPT;
-	} else if (st == SINK_IO) {
+	if (st == SS_STOPPED && c.io_failed) {
 		opts_error("-o %s: %s", job->out_path, ss_h5out_error(h));
 		code = EXIT_OUTPUT;
+	} else if (st == SS_STOPPED) {
+		opts_error("%s%sinterrupted; no output written", pre, sep);
+		code = EXIT_INTERRUPT;
 	} else if (st != SS_SUCCESS) {
 		opts_error("%s%s%s (%s)", pre, sep, ss_stepper_error(s), ss_status_name(st));
 		code = EXIT_SOLVER;

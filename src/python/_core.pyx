@@ -102,10 +102,10 @@ cdef extern from *:
 POLL_SECONDS = 0.05
 cdef double _poll_seconds = POLL_SECONDS
 
-# What the hooks return to the library to stop a run: positive (not an
-# error status), and none of the information codes (SS_EVENT = 1,
-# SS_SECTION_SHORT = 2), so that every analysis passes it straight back.
-cdef int STOP_CODE = 9130
+# What the hooks return to the library to stop a run: any non-zero value;
+# the run then returns SS_STOPPED (ss_common.h's hook contract), and why it
+# stopped is the _Runner's (its exception).
+cdef int STOP_CODE = 1
 
 __version__ = SS_VERSION_STRING.decode()   # the build's (meson's project version)
 
@@ -543,7 +543,7 @@ def trajectory(params, y0, str method, dict cfg, double t0, double t_out_start, 
         st = ss_trajectory_run(s, &sp, y0c, _traj_sample, &sink)
         cpu = ss_py_thread_cpu() - cpu0
         ss_stepper_get_stats(s, &stats)
-    if run.exc is not None or st == STOP_CODE:
+    if run.exc is not None or st == SS_STOPPED:
         ss_stepper_free(s)
         run.raise_stop()
     if st != SS_SUCCESS:
@@ -643,7 +643,7 @@ def section(params, y0, str method, dict cfg, str var, str direction, long skip,
         st = ss_section_run(s, 0.0, y0c, &spec, _sec_crossing, &sink, &res, y_end)
         cpu = ss_py_thread_cpu() - cpu0
         ss_stepper_get_stats(s, &stats)
-    if run.exc is not None or st == STOP_CODE:
+    if run.exc is not None or st == SS_STOPPED:
         ss_stepper_free(s)
         run.raise_stop()
     if st < 0:
@@ -776,7 +776,7 @@ def bifurcation(params, str param, values, str method, dict cfg, str var, str di
         cpu0 = ss_py_process_cpu()
         st = ss_sweep_run(&sp, NULL, _sweep_done, _sweep_stop, &o)
         cpu_run = ss_py_process_cpu() - cpu0
-    if run.exc is not None or st == 1 or st == STOP_CODE:
+    if run.exc is not None or st == SS_STOPPED:
         run.raise_stop()
     if st != SS_SUCCESS:
         raise _error(st, b"the sweep failed")
@@ -1005,7 +1005,7 @@ def lyapunov(params, y0, dict job, bint search_only=False, progress=None):
             else:
                 cpu_search = ss_py_thread_cpu() - cpu0
     try:
-        if run.exc is not None or st == STOP_CODE:
+        if run.exc is not None or st == SS_STOPPED:
             run.raise_stop()
         if st != SS_SUCCESS:
             text = msg.decode("utf-8", "replace")
@@ -1460,7 +1460,7 @@ def lyapunov_sweep(params, dict job, str param1, values1, param2, values2, y0, i
         cpu0 = ss_py_process_cpu()
         st = ss_lyap_sweep_run(&sp, NULL, _lsw_done, _lsw_stop, &o, msg, sizeof(msg))
         cpu_run = ss_py_process_cpu() - cpu0
-    if run.exc is not None or st == SS_POOL_STOPPED or st == STOP_CODE:
+    if run.exc is not None or st == SS_STOPPED:
         run.raise_stop()
     if st != SS_SUCCESS:
         raise _error(st, msg)

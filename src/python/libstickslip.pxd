@@ -8,6 +8,7 @@ cdef extern from "stickslip/stickslip.h" nogil:
         SS_SUCCESS
         SS_EVENT
         SS_SECTION_SHORT
+        SS_STOPPED
         SS_EINVAL
         SS_ENOMEM
         SS_ESOLVER

@@ -1,5 +1,5 @@
 """`stickslip lyapunov --attractor auto`: the attractor shortcut as a user
-runs it (the library's numerics are tested in tests/lyap/test_orbit.c).
+runs it (the library's numerics are tested in tests/analyses/test_orbit.c).
 
 - a fixed-point row (V0 = 0.05) and a periodic row (V0 = 0.02) answer from
   the attractor: the HDF5 file says how and carries the multipliers, the
@@ -8,7 +8,7 @@ runs it (the library's numerics are tested in tests/lyap/test_orbit.c).
   root solves from different starts, each to a residual of 1e-14, and
   eigenvalues of J ~ 1e3 in norm, rounding ~1e-13); the periodic orbit's trivial multiplier is 1 and its
   complex pairs have equal exponents (the comparison with time averages
-  and with Table 1 is in tests/lyap/test_orbit.c and the Table 1 scene);
+  and with Table 1 is in tests/analyses/test_orbit.c and the Table 1 scene);
 - a chaotic row with a short run falls back to the time average and says
   so;
 - bad values of the new options exit 2 with a message naming the option and
