@@ -65,13 +65,14 @@ ss_analyses = static_library('ss_analyses',
   'analyses/trajectory.c', 'analyses/section.c', 'analyses/sweep.c', 'analyses/ortho.c',
   'analyses/lyapunov.c', 'analyses/fixedpoint.c', 'analyses/orbit.c',
   'analyses/orbit_map.c', 'analyses/orbit_floquet.c', 'analyses/orbit_newton.c',
-  'analyses/orbit_search.c', 'analyses/orbit_spectrum.c',
+  'analyses/orbit_search.c', 'analyses/orbit_spectrum.c', 'analyses/analysis.c',
+  'analyses/lyap_sweep.c',
   'analyses/continue.c', 'analyses/continue_eq.c', 'analyses/continue_orbit.c',
   include_directories: [inc, core_inc], dependencies: [gsl, libm], kwargs: layer_kw)
 
 # provenance.c asks SUNDIALS, GSL and HDF5 for their versions at run time
 ss_io = static_library('ss_io',
-  'io/h5out.c', 'io/outpath.c', 'io/journal.c', 'io/provenance.c',
+  'io/h5out.c', 'io/outpath.c', 'io/journal.c', 'io/provenance.c', 'io/files.c',
   'io/cont_out.c',
   include_directories: [inc, core_inc], dependencies: [hdf5, sundials, gsl], kwargs: layer_kw)
 
@@ -111,3 +112,7 @@ stickslip_dep = declare_dependency(link_with: libstickslip,
   include_directories: inc, dependencies: [libm])
 
 subdir('cli')
+
+# The Python binding (stickslip._core): a layer above the library like the
+# program, public headers only (src/python/meson.build).
+subdir('python')

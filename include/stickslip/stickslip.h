@@ -17,5 +17,7 @@
 #include "ss_io.h"
 #include "ss_journal.h"
 #include "ss_dist.h"
+#include "ss_analysis.h"
+#include "ss_files.h"
 
 #endif

@@ -157,24 +157,10 @@ lyap_method_parse(const char *arg, lyap_method *m)
 {
 	m->name = arg;
 	/* NAME: the type, its tangent type on the tangent system; NAME-dense
-	 * (for a type whose tangent type is another): the type on both */
-	const ss_stepper_type *t = ss_stepper_type_by_name(arg);
-	if (t && !ss_stepper_type_has(t, SS_STEPPER_TANGENT_ONLY)) {
-		m->base = t;
-		m->ext = ss_stepper_type_tangent(t);
+	 * (for a type whose tangent type is another): the type on both
+	 * (ss_lyap_method) */
+	if (ss_lyap_method(arg, &m->base, &m->ext) == SS_SUCCESS)
 		return 0;
-	}
-	size_t n = strlen(arg), nd = strlen(OPTS_DENSE_SUFFIX);
-	if (n > nd && strcmp(arg + n - nd, OPTS_DENSE_SUFFIX) == 0) {
-		char base[64];
-		snprintf(base, sizeof base, "%.*s", (int)(n - nd), arg);
-		t = ss_stepper_type_by_name(base);
-		if (t && !ss_stepper_type_has(t, SS_STEPPER_TANGENT_ONLY)
-		    && ss_stepper_type_tangent(t) != t) {
-			m->base = m->ext = t;
-			return 0;
-		}
-	}
 	return opts_method_refused(arg, 1);
 }
 
@@ -249,6 +235,22 @@ typedef struct {
 	double wall0, next_report;
 } progress_ctx;
 
+/* The library's job (ss_analysis.h) of the command's (lyap_cli.h). */
+void
+lyap_job_core(const lyap_job *j, ss_lyap_job *c)
+{
+	memset(c, 0, sizeof *c);
+	c->type = j->method.base;
+	c->tangent_type = j->method.ext;
+	c->cfg = j->cfg;
+	c->spec = j->spec;
+	c->dense_tangent = j->dense_tangent;
+	c->attractor = j->attractor;
+	c->orbit_rtol = j->orbit_rtol;
+	c->max_period = j->max_period;
+	c->quiet_time = j->quiet_time;
+}
+
 static int
 on_progress(double done, double total, const double *run, size_t k, void *data)
 {
@@ -286,12 +288,13 @@ lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu)
 {
 	char msg[2048];
 	ss_params p = job->params;
-	ss_system sys = ss_model_system(&p);
 	progress_ctx pc = { job, run_wall_seconds(), 0 };
+	ss_lyap_job cj;
+	lyap_job_core(job, &cj);
+	cj.progress = on_progress;
+	cj.progress_data = &pc;
 	double c0 = run_thread_cpu_seconds();
-	int st = ss_lyapunov_compute(job->method.base, job->method.ext, &job->cfg, &sys,
-				     job->dense_tangent ? NULL : ss_model_tangent, &job->spec, 0.0,
-				     job->y0, on_progress, &pc, out, msg, sizeof msg);
+	int st = ss_lyap_job_average(&cj, &p, job->y0, out, msg, sizeof msg);
 	if (cpu)
 		*cpu = run_thread_cpu_seconds() - c0;
 	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";
@@ -363,110 +366,34 @@ lyap_print(FILE *f, const lyap_job *job, const ss_lyap_result *r, double cpu)
 		r->stats.rhs_evals + r->transient_stats.rhs_evals, r->intervals);
 }
 
-int
-lyap_write(ss_h5out *h, const char *group, const lyap_job *job, const ss_lyap_result *r)
-{
-	char path[256];
-	const ss_lyap_spec *sp = &job->spec;
-	int e = 0;
-	/* each dataset with its unit (docs/hdf5-layout.md) */
-#define DSET(name, v, n, u) \
-	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, n) \
-	 | ss_h5out_units(h, path, u))
-	e |= DSET("exponents", r->exponents, r->k, "1/tau");
-	e |= DSET("stderr", r->se, r->k, "1/tau");
-	e |= DSET("second_half", r->second_half, r->k, "1/tau");
-	e |= DSET("zero_band", r->tolerance, r->k, "1/tau");
-	e |= DSET("block_edges", r->block_edges, r->n_blocks + 1, "tau");
-	e |= DSET("running_t", r->running_t, r->n_running, "tau");
-#undef DSET
-	snprintf(path, sizeof path, "%s/y_end", group);
-	e |= ss_h5out_dataset(h, path, r->y_end, r->n);
-	e |= ss_io_state_columns(h, path);
-	size_t d2[2] = { r->n_blocks, r->k };
-	snprintf(path, sizeof path, "%s/block_means", group);
-	e |= ss_h5out_dataset_nd(h, path, 2, d2, r->block_means);
-	e |= ss_h5out_units(h, path, "1/tau");
-	size_t d3[2] = { r->n_running, r->k };
-	snprintf(path, sizeof path, "%s/running", group);
-	e |= ss_h5out_dataset_nd(h, path, 2, d3, r->running);
-	e |= ss_h5out_units(h, path, "1/tau");
-	e |= ss_h5out_attr_string(h, group, "units", "natural logarithm per unit of tau");
-	e |= ss_h5out_attr_double(h, group, "mean_divergence", r->mean_div);
-	e |= ss_h5out_attr_double(h, group, "mean_divergence_stderr", r->mean_div_se);
-	e |= ss_h5out_attr_double(h, group, "sum_rule_residual", r->sum_residual);
-	e |= ss_h5out_attr_double(h, group, "last_from_trace", r->last_from_trace);
-	e |= ss_h5out_attr_double(h, group, "last_from_trace_stderr", r->last_from_trace_se);
-	e |= ss_h5out_attr_double(h, group, "max_log_spread", r->max_log_spread);
-	e |= ss_h5out_attr_long(h, group, "saturated", r->saturated);
-	e |= ss_h5out_attr_double(h, group, "kaplan_yorke_dimension", r->ky_dim);
-	e |= ss_h5out_attr_string(h, group, "classification", ss_lyap_kind_name(r->kind));
-	e |= ss_h5out_attr_long(h, group, "n_positive", r->n_positive);
-	e |= ss_h5out_attr_long(h, group, "n_zero", r->n_zero);
-	e |= ss_h5out_attr_long(h, group, "n_negative", r->n_negative);
-	e |= ss_h5out_attr_double(h, group, "t_start", r->t_start);
-	e |= ss_h5out_attr_double(h, group, "t_end", r->t_end);
-	e |= ss_h5out_attr_long(h, group, "intervals", r->intervals);
-	e |= ss_h5out_attr_double(h, group, "t_transient", sp->t_transient);
-	e |= ss_h5out_attr_double(h, group, "t_total", sp->t_total);
-	e |= ss_h5out_attr_double(h, group, "dt_ortho", sp->dt_ortho);
-	e |= ss_h5out_attr_string(h, group, "ortho", ss_ortho_name(sp->ortho));
-	e |= ss_h5out_attr_string(h, group, "last", sp->last_from_trace ? "trace" : "qr");
-	e |= ss_h5out_attr_string(h, group, "precision", sp->single_precision ? "single" : "double");
-	e |= ss_h5out_attr_long(h, group, "n_blocks", (long)sp->n_blocks);
-	e |= ss_h5out_attr_double(h, group, "z", sp->z);
-	e |= ss_h5out_attr_string(h, group, "method", job->method.name);
-	e |= ss_h5out_attr_string(h, group, "tangent_stepper", ss_stepper_type_name(job->method.ext));
-	e |= ss_h5out_attr_string(h, group, "tangent", job->dense_tangent ? "dense" : "structured");
-	e |= ss_h5out_attr_double(h, group, "v0", job->params.v0);
-	e |= ss_h5out_attr_doubles(h, group, "y0", job->y0, SS_MODEL_DIM);
-	e |= ss_h5out_attr_long(h, group, "stats_steps", r->stats.steps);
-	e |= ss_h5out_attr_long(h, group, "stats_rhs_evals", r->stats.rhs_evals);
-	e |= ss_h5out_attr_long(h, group, "stats_jac_evals", r->stats.jac_evals);
-	e |= ss_h5out_attr_long(h, group, "stats_err_test_fails", r->stats.err_test_fails);
-	e |= ss_h5out_attr_long(h, group, "stats_conv_fails", r->stats.conv_fails);
-	e |= ss_h5out_attr_long(h, group, "transient_steps", r->transient_stats.steps);
-	return e ? -1 : 0;
-}
-
 void
 lyap_attractor_defaults(lyap_job *job)
 {
+	ss_lyap_job d;
+	ss_lyap_job_default(&d);   /* the library's (ss_analysis.h) */
 	job->attractor = 0;
-	job->orbit_rtol = 1e-11;
-	job->max_period = 400;
-	job->quiet_time = 5000;
+	job->orbit_rtol = d.orbit_rtol;
+	job->max_period = d.max_period;
+	job->quiet_time = d.quiet_time;
 }
 
-/* The default method, chosen by the measurements (README "The fast
- * method", bench/bench_lyapunov.c; data/work_precision "lambda_1"):
- *  - periodic and fixed-point motion: --attractor auto, the exact
- *    exponents (Floquet multipliers, eigenvalues; error bars <= 4e-7 in
- *    log2 units, data/table1.md) where the paper's time average carries
- *    its O(1/T) bias; on Table 1's 8 such rows 0.0-6.7 s against 37-199 s
- *    for the paper's method (bench_lyapunov, 2026-12-12), every row within
- *    the error bars;
- *  - chaotic motion (nothing found): the time average by CVODE with the
- *    block solver, 7 vectors, lambda_8 by the sum rule, Gram-Schmidt every
- *    10: 0.052 ms CPU per unit of tau at rtol 1e-8 against 0.395 for the
- *    paper's method (bench_lyapunov --methods, V0 = 0.002).  rtol 1e-9,
- *    not 1e-8: at 1e-8 the chaotic rows' time average is biased and at
- *    1e-9 every exponent agrees with the paper's method again (issue 16;
- *    its own measurement of the chaotic rows is to come).  The cost of
- *    1e-9 (2026-12-21, shared machine, V0 = 0.002, T = 2e4 after 1e4,
- *    --attractor off): 3.50 s CPU against 2.94 s at 1e-8 and 19.8 s for
- *    --paper-method.  lambda_1 alone
- *    agrees at any rtol down to 1e-6 (data/work_precision/lyapunov.csv:
- *    cvode rtol 1e-6 z = 0.27, 1e-8 z = 1.08, at 0.068 / 0.145 of RK4).
- * --paper-method: the paper's own (lyap_paper_method). */
+/* The default method, the library's (ss_lyap_job_default; analysis.c has
+ * the measurements that chose it): --attractor auto, else the time average
+ * by cvode (block solver) at rtol 1e-9, 7 vectors and lambda_8 by the sum
+ * rule, Gram-Schmidt every 10.  --paper-method: the paper's own
+ * (lyap_paper_method). */
 void
 lyap_default_method(lyap_job *job, ss_stepper_config *cfg)
 {
-	lyap_method_parse("cvode", &job->method);
-	cfg->rtol = 1e-9;
-	job->attractor = 1;
-	job->spec.last_from_trace = 1;
-	job->spec.dt_ortho = 10;
+	ss_lyap_job d;
+	ss_lyap_job_default(&d);
+	/* a type by its name (its tangent type on the tangent system): the
+	 * name is the type's own, static */
+	lyap_method_parse(ss_stepper_type_name(d.type), &job->method);
+	cfg->rtol = d.cfg.rtol;
+	job->attractor = d.attractor;
+	job->spec.last_from_trace = d.spec.last_from_trace;
+	job->spec.dt_ortho = d.spec.dt_ortho;
 }
 
 int
@@ -477,16 +404,16 @@ lyap_paper_method(lyap_job *job, const lyap_given *given)
 			   "give one of them", given->method ? "--method" : "--attractor");
 		return -1;
 	}
-	lyap_method_parse("rk4", &job->method);
-	job->attractor = 0;
-	if (!given->dt_ortho)
-		job->spec.dt_ortho = 0.5;
-	if (!given->last)
-		job->spec.last_from_trace = 0;
-	if (!given->t_total)
-		job->spec.t_total = 1e5;
-	if (!given->t_transient)
-		job->spec.t_transient = 1e4;
+	/* the library's (ss_lyap_job_paper); h: common_validate's */
+	ss_lyap_job c;
+	lyap_job_core(job, &c);
+	ss_lyap_job_paper(&c, SS_LYAP_KEEP_H | (given->dt_ortho ? SS_LYAP_KEEP_DT_ORTHO : 0)
+			      | (given->last ? SS_LYAP_KEEP_LAST : 0)
+			      | (given->t_total ? SS_LYAP_KEEP_T_TOTAL : 0)
+			      | (given->t_transient ? SS_LYAP_KEEP_T_TRANSIENT : 0));
+	lyap_method_parse(ss_stepper_type_name(c.type), &job->method);
+	job->attractor = c.attractor;
+	job->spec = c.spec;
 	return 0;
 }
 
@@ -566,17 +493,9 @@ void
 lyap_orbit_settings(const lyap_job *job, ss_orbit_spec *sp, ss_stepper_config *search,
 		    ss_stepper_config *maps)
 {
-	*search = job->cfg;
-	*maps = job->cfg;
-	maps->rtol = job->orbit_rtol;
-	maps->atol = 1e-2 * job->orbit_rtol;
-	ss_orbit_spec_default(sp);
-	sp->index = SS_V1;
-	sp->direction = SS_EVENT_RISING;
-	sp->max_period = job->max_period;
-	sp->t_search = job->spec.t_transient + job->spec.t_total;
-	sp->t_quiet = job->quiet_time;
-	sp->t_quiet_after = job->spec.t_transient;
+	ss_lyap_job c;
+	lyap_job_core(job, &c);
+	ss_lyap_job_orbit(&c, sp, search, maps);   /* the library's */
 }
 
 static int
@@ -613,18 +532,14 @@ lyap_orbit_run(const lyap_job *job, ss_orbit_result **out, double *cpu)
 {
 	char msg[2048];
 	ss_params p = job->params;
-	ss_system sys = ss_model_system(&p);
-	ss_stepper_config sc, oc;
-	ss_orbit_spec sp;
-	lyap_orbit_settings(job, &sp, &sc, &oc);
-	sc.stop = oc.stop = orbit_stop;
+	ss_lyap_job cj;
+	lyap_job_core(job, &cj);
+	cj.cfg.stop = orbit_stop;   /* the search's trajectory and its maps */
 	progress_ctx pc = { job, run_wall_seconds(), 0 };
-	sp.progress = orbit_progress;
-	sp.progress_data = &pc;
+	cj.search_progress = orbit_progress;
+	cj.progress_data = &pc;
 	double c0 = run_thread_cpu_seconds();
-	int st = ss_orbit_spectrum(&sys, job->dense_tangent ? NULL : ss_model_tangent,
-				   ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp, job->spec.z,
-				   0.0, job->y0, out, msg, sizeof msg);
+	int st = ss_lyap_job_search(&cj, &p, job->y0, out, msg, sizeof msg);
 	if (cpu)
 		*cpu = run_thread_cpu_seconds() - c0;
 	const char *pre = job->label ? job->label : "", *sep = job->label ? ": " : "";
@@ -689,89 +604,16 @@ lyap_orbit_print(FILE *f, const lyap_job *job, const ss_orbit_result *r, double 
 		r->stats.steps, r->stats.rhs_evals, r->candidates);
 }
 
-int
-lyap_orbit_write(ss_h5out *h, const char *group, const lyap_job *job, const ss_orbit_result *r)
-{
-	char path[256];
-	int e = 0;
-	/* each dataset with its unit (docs/hdf5-layout.md): Floquet multipliers
-	 * are ratios, a fixed point's eigenvalues rates */
-	const char *mult_u = r->kind == SS_ORBIT_PERIODIC ? "1" : "1/tau";
-#define DSET(name, v, n, u) \
-	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, n) \
-	 | ss_h5out_units(h, path, u))
-	e |= DSET("exponents", r->exponents, r->n, "1/tau");
-	e |= DSET("stderr", r->error, r->n, "1/tau");
-	e |= DSET("zero_band", r->tolerance, r->n, "1/tau");
-	e |= DSET("multipliers_re", r->mult_re, r->n, mult_u);
-	e |= DSET("multipliers_im", r->mult_im, r->n, mult_u);
-#undef DSET
-#define STATE(name, v) \
-	(snprintf(path, sizeof path, "%s/%s", group, name), ss_h5out_dataset(h, path, v, r->n) \
-	 | ss_io_state_columns(h, path))
-	e |= STATE("orbit_point", r->x);
-	e |= STATE("y_end", r->y_end);
-#undef STATE
-	e |= ss_h5out_attr_string(h, group, "units", "natural logarithm per unit of tau");
-	e |= ss_h5out_attr_string(h, group, "attractor_search",
-			       r->kind == SS_ORBIT_PERIODIC ? "auto: periodic orbit, Floquet exponents"
-							    : "auto: fixed point, eigenvalues");
-	e |= ss_h5out_attr_string(h, group, "stderr_meaning",
-			       r->kind == SS_ORBIT_PERIODIC
-			       ? "error bar: change when the maps' rtol and atol are 100x looser"
-			       : "error bar: 1e3 DBL_EPSILON ||J||_F");
-	e |= ss_h5out_attr_double(h, group, "period", r->period);
-	e |= ss_h5out_attr_long(h, group, "crossings", r->crossings);
-	e |= ss_h5out_attr_double(h, group, "t_found", r->t_found);
-	e |= ss_h5out_attr_double(h, group, "distance", r->distance);
-	e |= ss_h5out_attr_double(h, group, "distance_later", r->distance_later);
-	e |= ss_h5out_attr_double(h, group, "residual", r->residual);
-	e |= ss_h5out_attr_long(h, group, "iterations", r->iterations);
-	e |= ss_h5out_attr_long(h, group, "candidates", r->candidates);
-	e |= ss_h5out_attr_long(h, group, "qr_repetitions", r->qr_repetitions);
-	e |= ss_h5out_attr_long(h, group, "last_from_trace", r->last_from_trace);
-	e |= ss_h5out_attr_double(h, group, "mean_divergence", r->mean_div);
-	e |= ss_h5out_attr_double(h, group, "kaplan_yorke_dimension", r->ky_dim);
-	e |= ss_h5out_attr_string(h, group, "classification", ss_lyap_kind_name(r->lyap_kind));
-	e |= ss_h5out_attr_long(h, group, "n_positive", r->n_positive);
-	e |= ss_h5out_attr_long(h, group, "n_zero", r->n_zero);
-	e |= ss_h5out_attr_long(h, group, "n_negative", r->n_negative);
-	e |= ss_h5out_attr_double(h, group, "t_transient", job->spec.t_transient);
-	e |= ss_h5out_attr_double(h, group, "t_total", job->spec.t_total);
-	e |= ss_h5out_attr_double(h, group, "z", job->spec.z);
-	e |= ss_h5out_attr_double(h, group, "orbit_rtol", job->orbit_rtol);
-	e |= ss_h5out_attr_long(h, group, "max_period", job->max_period);
-	e |= ss_h5out_attr_double(h, group, "quiet_time", job->quiet_time);
-	e |= ss_h5out_attr_string(h, group, "method", job->method.name);
-	e |= ss_h5out_attr_double(h, group, "v0", job->params.v0);
-	e |= ss_h5out_attr_doubles(h, group, "y0", job->y0, SS_MODEL_DIM);
-	return e ? -1 : 0;
-}
-
-/* The file of either answer (exactly one of r, orb non-NULL): provenance,
- * counters, the /lyapunov group, commit; an exit code after any message. */
+/* The file of either answer (exactly one of r, orb non-NULL): the
+ * library's layout (ss_file_lyapunov_write), commit; an exit code after
+ * any message. */
 static int
 write_file(ss_h5out *h, const char *out, const lyap_job *job, const ss_lyap_result *r,
 	   const ss_orbit_result *orb, double cpu, const char *command_line)
 {
-	ss_stepper_stats st;
-	if (r) {
-		st = r->stats;
-		st.steps += r->transient_stats.steps;
-		st.rhs_evals += r->transient_stats.rhs_evals;
-	} else {
-		st = orb->stats;
-	}
-	int e = ss_io_write_provenance(h, "lyapunov", &job->params,
-				     r ? job->method.ext : ss_stepper_rk8pd, &job->cfg, command_line);
-	e |= ss_io_write_stats(h, &st, cpu);
-	if (r) {
-		e |= lyap_write(h, "/lyapunov", job, r);
-		e |= ss_h5out_attr_string(h, "/lyapunov", "attractor_search",
-				       job->attractor ? "auto: nothing found, time average" : "off");
-	} else {
-		e |= lyap_orbit_write(h, "/lyapunov", job, orb);
-	}
+	ss_lyap_job cj;
+	lyap_job_core(job, &cj);
+	int e = ss_file_lyapunov_write(h, command_line, &cj, &job->params, job->y0, r, orb, cpu);
 	return run_commit(h, e, "-o", out);
 }
 

@@ -70,11 +70,11 @@ opts_section_var(const char *arg, size_t *comp)
 void
 section_opts_defaults(section_opts *s)
 {
-	s->comp = SS_V1;            /* the paper's Fig. 5: V1 = 0, rising */
-	s->dir = SS_EVENT_RISING;
-	s->skip = 1000;             /* and its 1000 dropped, 150 kept */
-	s->keep = 150;
-	s->t_max = 1e5;
+	s->comp = SS_SECTION_DEFAULT_COMPONENT;   /* the paper's Fig. 5 (ss_analysis.h) */
+	s->dir = SS_SECTION_DEFAULT_DIRECTION;
+	s->skip = SS_SECTION_DEFAULT_SKIP;
+	s->keep = SS_SECTION_DEFAULT_KEEP;
+	s->t_max = SS_SECTION_DEFAULT_T_MAX;
 }
 
 int
@@ -115,7 +115,7 @@ direction_name(int dir)
 }
 
 typedef struct {
-	ss_h5series *t, *y;
+	ss_file_section w;   /* the file's rows (ss_files.h) */
 	double wall0, next_report, t_max;
 	long need;
 	int progress;
@@ -138,7 +138,7 @@ keep_crossing(long k, double t, const double y[], void *data)
 	(void)k;
 	if (run_interrupted())
 		return stop_with(c, EXIT_INTERRUPT);
-	if (ss_h5series_append(c->t, &t) || ss_h5series_append(c->y, y))
+	if (ss_file_section_crossing(&c->w, t, y))
 		return stop_with(c, EXIT_OUTPUT);
 	return 0;
 }
@@ -164,12 +164,11 @@ cmd_section(int argc, char **argv, const char *command_line)
 {
 	common_settings cs;
 	common_defaults(&cs);
-	/* The default integrator, as `bifurcation`'s (cmd_bifurcation.c has the
-	 * evidence): dopri5-exp rtol 1e-9 atol 1e-11, the cheapest setting
-	 * measured at least as accurate as RK4 h = 0.001 on a section. */
-	cs.type = ss_stepper_dopri5_exp;
-	cs.cfg.rtol = 1e-9;
-	cs.cfg.atol = 1e-11;
+	/* The default integrator, the library's (ss_analysis_integrator; the
+	 * evidence is in analysis.c): dopri5-exp rtol 1e-9 atol 1e-11, the
+	 * cheapest setting measured at least as accurate as RK4 h = 0.001 on a
+	 * section. */
+	ss_analysis_integrator(SS_ANALYSIS_SECTION, &cs.type, &cs.cfg);
 	section_opts so;
 	section_opts_defaults(&so);
 	int quiet = 0, c, bad = 0;
@@ -221,15 +220,13 @@ cmd_section(int argc, char **argv, const char *command_line)
 		return EXIT_OUTPUT;
 	}
 	sec_ctx ctx = { 0 };
-	ctx.t = ss_h5out_series(h, "/section/t", 1, (size_t)keep);
-	ctx.y = ss_h5out_series(h, "/section/y", SS_MODEL_DIM, (size_t)keep);
+	int opened = ss_file_section_open(h, (size_t)keep, &ctx.w);
 	ctx.wall0 = run_wall_seconds();
 	ctx.need = skip + keep;
 	ctx.t_max = t_max;
 	ctx.progress = !quiet && isatty(STDERR_FILENO);
 	int code = EXIT_OK;
-	if (!ctx.t || !ctx.y || ss_io_state_columns(h, "/section/y")
-	    || ss_h5out_units(h, "/section/t", "tau")) {
+	if (opened) {
 		opts_error("-o %s: %s", out, ss_h5out_error(h));
 		code = EXIT_OUTPUT;
 	}
@@ -263,18 +260,11 @@ cmd_section(int argc, char **argv, const char *command_line)
 	ss_stepper_stats stats;
 	ss_stepper_get_stats(s, &stats);
 	ss_stepper_free(s);
-	int r = ss_io_write_provenance(h, "section", &cs.params, cs.type, &cs.cfg, command_line);
-	r |= ss_io_write_stats(h, &stats, cpu);
-	r |= ss_h5out_attr_string(h, "/section", "variable", ss_model_state_names()[comp]);
-	r |= ss_h5out_attr_string(h, "/section", "direction", direction_name(dir));
-	r |= ss_h5out_attr_long(h, "/section", "skip", skip);
-	r |= ss_h5out_attr_long(h, "/section", "keep", keep);
-	r |= ss_h5out_attr_double(h, "/section", "max_time", t_max);
-	r |= ss_h5out_attr_long(h, "/section", "found", res.found);
-	r |= ss_h5out_attr_long(h, "/section", "kept", res.kept);
-	r |= ss_h5out_attr_double(h, "/section", "t_reached", res.t_reached);
-	r |= ss_h5out_attr_string(h, "/section", "status", st == SS_SECTION_SHORT ? "short" : "complete");
-	r |= ss_h5out_attr_doubles(h, "/", "y0", cs.y0, SS_MODEL_DIM);
+	ss_file_run fr = { .params = &cs.params, .type = cs.type, .cfg = &cs.cfg,
+			   .command_line = command_line, .stats = &stats, .cpu_seconds = cpu };
+	ss_file_section_info info = { .component = comp, .direction = dir, .skip = skip,
+				      .keep = keep, .t_max = t_max, .res = res, .status = st };
+	int r = ss_file_section_close(h, &fr, &info, cs.y0);
 	if (run_commit(h, r, "-o", out) != EXIT_OK)
 		return EXIT_OUTPUT;
 	if (st == SS_SECTION_SHORT)
