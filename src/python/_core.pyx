@@ -1133,6 +1133,15 @@ cdef const double *_ptr(double[::1] v):
     return &v[0] if v.shape[0] > 0 else NULL
 
 
+cdef void _set_run(ss_file_run *run, ss_params *p, const ss_stepper_type *ty,
+                   ss_stepper_config *c, const char *cmd, ss_stepper_stats *st,
+                   double cpu) noexcept:
+    """The run every file's provenance names; st NULL: no counters."""
+    memset(run, 0, sizeof(ss_file_run))
+    run.params, run.type, run.cfg, run.command_line = p, ty, c, cmd
+    run.stats, run.cpu_seconds = st, cpu
+
+
 def save_trajectory(path, params, str method, dict cfg, str command_line, stats,
                     double cpu, double t0, double t_out_start, double t_end, double dt_out, y0,
                     t, y):
@@ -1154,8 +1163,7 @@ def save_trajectory(path, params, str method, dict cfg, str command_line, stats,
     cdef double[::1] yv = yy
     cmd = command_line.encode()
     cdef ss_file_run run
-    run.params, run.type, run.cfg, run.command_line = &p, ty, &c, cmd
-    run.stats, run.cpu_seconds = &st, cpu
+    _set_run(&run, &p, ty, &c, cmd, &st, cpu)
     cdef ss_file_trajectory w
     out = _Out(path)
     out.check(ss_file_trajectory_open(out.h, &p, n, &w))
@@ -1191,8 +1199,7 @@ def save_section(path, params, str method, dict cfg, str command_line, stats, do
     cdef double[::1] yv = yy
     cmd = command_line.encode()
     cdef ss_file_run run
-    run.params, run.type, run.cfg, run.command_line = &p, ty, &c, cmd
-    run.stats, run.cpu_seconds = &st, cpu
+    _set_run(&run, &p, ty, &c, cmd, &st, cpu)
     cdef ss_file_section_info info
     info.component = _component(var)
     info.direction = _direction(direction)
@@ -1242,8 +1249,7 @@ def save_bifurcation(path, params, str method, dict cfg, str command_line, str p
     cdef long[::1] l2 = longs[2]
     bparam, border, bfail, cmd = param.encode(), order.encode(), failures.encode(), command_line.encode()
     cdef ss_file_run run
-    memset(&run, 0, sizeof(run))
-    run.params, run.type, run.cfg, run.command_line = &p, ty, &c, cmd
+    _set_run(&run, &p, ty, &c, cmd, NULL, 0.0)
     cdef ss_file_bifurcation b
     b.param, b.values, b.n, b.lo, b.hi, b.order = bparam, &a0[0], n, lo, hi, border
     b.start = SS_START_CONTINUE if start == "continue" else SS_START_ZERO
