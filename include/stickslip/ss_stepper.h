@@ -76,9 +76,11 @@ typedef struct {
 	long max_steps;    /* steps allowed per advance call (adaptive types);
 			      default 1e7 */
 	double h_max;      /* largest step (adaptive types); 0 = unlimited */
-	/* May be NULL (the default).  The adaptive one-step types (dopri5,
+	/* May be NULL (the default).  The one-step types (rk4, dopri5,
 	 * rodas4, expo4, expo5, dopri5-exp and GSL's pairs) call it every
-	 * SS_STOP_POLL_STEPS steps inside one advance call; a non-zero return
+	 * SS_STOP_POLL_STEPS steps inside one advance call, the SUNDIALS types
+	 * (cvode, cvode-block, arkode-*) every SS_STOP_POLL_STEPS right-hand
+	 * sides (~100-250 steps); a non-zero return
 	 * ends the call with SS_STOPPED (ss_common.h, "Hooks"), t and y at
 	 * the last accepted step (as on any failure), ss_stepper_error()
 	 * saying where.  How a caller stops a single advance that takes

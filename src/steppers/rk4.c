@@ -45,6 +45,8 @@ typedef struct {
 	void *ev_data;
 	double g_n;        /* g at the grid point n */
 	double t_cur;      /* last time reported (reset, output or event) */
+	int (*stop)(void *data);   /* ss_stepper_config.stop, may be NULL */
+	void *stop_data;
 } rk4_state;
 
 /* A grid point within this fraction of h of t_out counts as t_out: far
@@ -75,6 +77,8 @@ rk4_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_confi
 	}
 	s->sys = *sys;
 	s->h = cfg->h;
+	s->stop = cfg->stop;
+	s->stop_data = cfg->stop_data;
 	s->y = mem;
 	s->k1 = mem + sys->dim;
 	s->k2 = mem + 2 * sys->dim;
@@ -179,9 +183,20 @@ rk4_advance(void *vs, double t_out, double *t, double y[], char *reason, size_t 
 	const double h = s->h;
 	int st;
 	double gr = 0;
+	long taken = 0;
 	/* Whole steps while the next grid point is not past t_out. */
 	while (s->t0 + (double)(s->n + 1) * h <= t_out + GRID_SNAP * h) {
 		double tn = s->t0 + (double)s->n * h;
+		if (s->stop && taken > 0 && taken % SS_STOP_POLL_STEPS == 0
+		    && s->stop(s->stop_data) != 0) {
+			/* at the grid point: the state an advance to tn gives */
+			*t = tn;
+			memcpy(y, s->y, dim * sizeof(double));
+			s->t_cur = tn;
+			ss_msg(reason, len, "stopped by the caller at t = %.17g", tn);
+			return SS_STOPPED;
+		}
+		taken++;
 		st = rk4_step(s, tn, s->y, h, s->ynext);
 		if (st == SS_SUCCESS && !ss_all_finite(s->ynext, dim))
 			st = SS_ENONFINITE;

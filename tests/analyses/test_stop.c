@@ -7,7 +7,9 @@
  * a run that passes the hook's value on instead of SS_STOPPED fails) at
  * call k.  For each of
  *   1. a stepper's stop (ss_stepper_config.stop; dopri5 and rodas4, one
- *      explicit and one implicit one-step type on the shared driver),
+ *      explicit and one implicit one-step type on the shared driver; rk4
+ *      with its own loop; cvode and ARKODE's two, polled from the
+ *      right-hand side),
  *   2. ss_trajectory_run's sink,
  *   3. ss_section_run's sink, its progress, and the stepper's stop under it,
  *   4. ss_sweep_run's stop on 2 threads and in a chain, ss_sweep_value's,
@@ -65,8 +67,12 @@ model_params(double v0)
 
 /* ---- 1. the stepper's stop ---------------------------------------------- */
 
+/* per_rhs: the type polls its stop every SS_STOP_POLL_STEPS right-hand
+ * sides (the SUNDIALS types), not steps, so the step count at the stop is
+ * not a fixed multiple of them; still exactly 3 calls, a time inside the
+ * run, and a reset stepper that reproduces a fresh one. */
 static void
-test_stepper_stop(const ss_stepper_type *type)
+test_stepper_stop_as(const ss_stepper_type *type, int per_rhs)
 {
 	const char *name = ss_stepper_type_name(type);
 	ss_params p = *model_params(0.015);
@@ -92,7 +98,9 @@ test_stepper_stop(const ss_stepper_type *type)
 	ss_stepper_get_stats(s, &stats);
 	CHECK(st == SS_STOPPED && c.calls == 3, "%s: stop: status %s after %d calls", name,
 	      ss_status_name(st), c.calls);
-	CHECK(t > 0 && t < 1e4 && stats.steps == 3 * SS_STOP_POLL_STEPS,
+	CHECK(t > 0 && t < 1e4
+	      && (per_rhs ? stats.rhs_evals >= 3 * SS_STOP_POLL_STEPS
+			  : stats.steps == 3 * SS_STOP_POLL_STEPS),
 	      "%s: stopped at t = %.17g after %ld steps, want %d", name, t, stats.steps,
 	      3 * SS_STOP_POLL_STEPS);
 	CHECK(strstr(ss_stepper_error(s), "stopped") != NULL, "%s: message '%s'", name,
@@ -115,6 +123,12 @@ test_stepper_stop(const ss_stepper_type *type)
 	      max_abs_diff(ya, yb, SS_MODEL_DIM));
 	ss_stepper_free(s);
 	ss_stepper_free(fresh);
+}
+
+static void
+test_stepper_stop(const ss_stepper_type *type)
+{
+	test_stepper_stop_as(type, 0);
 }
 
 /* ---- 2. the trajectory's sink ------------------------------------------- */
@@ -507,6 +521,10 @@ main(void)
 	CHECK(SS_STOPPED > 0, "SS_STOPPED = %d: information, not an error", SS_STOPPED);
 	test_stepper_stop(ss_stepper_dopri5);
 	test_stepper_stop(ss_stepper_rodas4);
+	test_stepper_stop(ss_stepper_rk4);   /* fixed steps: polled per step too */
+	test_stepper_stop_as(ss_stepper_cvode, 1);
+	test_stepper_stop_as(ss_stepper_arkode_esdirk, 1);
+	test_stepper_stop_as(ss_stepper_arkode_erk, 1);
 	test_trajectory();
 	test_section();
 	test_sweep();

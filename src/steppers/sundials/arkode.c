@@ -71,6 +71,8 @@ static int
 rhs_wrap(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
 {
 	ark_state *s = data;
+	if (ss_sun_poll_stop(&s->sun))
+		return -1;
 	int r = ss_sun_rhs_eval(&s->sun, t, y, ydot);
 	if (r <= 0)
 		return r;
@@ -135,7 +137,7 @@ ark_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_confi
 		return NULL;
 	}
 	s->y_acc = malloc(sys->dim * sizeof(double));
-	if (!s->y_acc || ss_sun_common_init(&s->sun, sys, 1) != 0)
+	if (!s->y_acc || ss_sun_common_init(&s->sun, sys, cfg, 1) != 0)
 		goto nomem;
 	return s;
 nomem:

@@ -77,7 +77,7 @@ cvode_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_con
 		cvode_free(s);
 		return NULL;
 	}
-	if (ss_sun_common_init(&s->sun, sys, 1) != 0)
+	if (ss_sun_common_init(&s->sun, sys, cfg, 1) != 0)
 		goto nomem;
 	s->sun.mem = CVodeCreate(CV_BDF, s->sun.ctx);
 	if (!s->sun.mem)

@@ -235,7 +235,7 @@ cvb_alloc(const ss_stepper_type *T, const ss_system *sys, const ss_stepper_confi
 	s->ypred_last = calloc(s->n, sizeof(double));
 	s->gamma_last = NAN;
 	if (!s->J || !s->LU || !s->piv || !s->ypred_last
-	    || ss_sun_common_init(&s->sun, sys, 0) != 0)
+	    || ss_sun_common_init(&s->sun, sys, cfg, 0) != 0)
 		goto nomem;
 	s->sun.mem = CVodeCreate(CV_BDF, s->sun.ctx);
 	s->sun.LS = SUNLinSolNewEmpty(s->sun.ctx);

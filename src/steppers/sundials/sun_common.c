@@ -11,9 +11,12 @@
 
 /* One place for what every SUNDIALS stepper allocates the same way. */
 int
-ss_sun_common_init(ss_sun_common *c, const ss_system *sys, int jac_buffer)
+ss_sun_common_init(ss_sun_common *c, const ss_system *sys, const ss_stepper_config *cfg,
+		   int jac_buffer)
 {
 	c->sys = *sys;
+	c->stop = cfg->stop;
+	c->stop_data = cfg->stop_data;
 	if (jac_buffer) {
 		c->jbuf = malloc(sys->dim * sys->dim * sizeof(double));
 		if (!c->jbuf)
@@ -67,7 +70,9 @@ ss_sun_keep_errors(ss_sun_common *c)
 int
 ss_sun_cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
 {
-	const ss_sun_common *c = data;
+	ss_sun_common *c = data;
+	if (ss_sun_poll_stop(c))
+		return -1;
 	int r = ss_sun_rhs_eval(c, t, y, ydot);
 	if (r <= 0)
 		return r;
@@ -88,6 +93,7 @@ ss_sun_advance(ss_sun_common *c, const ss_sun_advance_api *api, double t_out, do
 {
 	sunrealtype tret = 0;
 	c->last_msg[0] = '\0';
+	c->stopped = 0;
 	if (t_out == c->t_last) {   /* both refuse tout == t0 (CV_TOO_CLOSE, ARK_TOO_CLOSE) */
 		memcpy(y, N_VGetArrayPointer(c->y), c->sys.dim * sizeof(double));
 		*t = t_out;
@@ -105,6 +111,10 @@ ss_sun_advance(ss_sun_common *c, const ss_sun_advance_api *api, double t_out, do
 	if (fail_y) {   /* the failure contract: the last accepted step */
 		memcpy(y, fail_y, c->sys.dim * sizeof(double));
 		*t = *fail_t;
+	}
+	if (c->stopped) {
+		ss_msg(reason, len, "stopped by the caller at t = %.17g", *t);
+		return SS_STOPPED;
 	}
 	ss_sun_reason(c, api->flag_name(flag), api->fallback, reason, len);
 	if (flag == api->too_much_work)

@@ -34,6 +34,10 @@ typedef struct {
 	int roots_on;           /* root function installed with the current ev_g */
 	ss_sun_route route;
 	char last_msg[512];     /* SUNDIALS' last error message */
+	int (*stop)(void *data);   /* ss_stepper_config.stop, may be NULL */
+	void *stop_data;
+	unsigned long evals;    /* right-hand sides since the last poll of stop */
+	int stopped;            /* stop said so in this advance */
 } ss_sun_common;
 
 /* The parts of a SUNDIALS root-finding API that setup_roots calls: CVODE's
@@ -46,10 +50,11 @@ typedef struct {
 	int (*set_no_inactive_root_warn)(void *mem);
 } ss_sun_root_api;
 
-/* c->sys = *sys, a context, y of sys->dim and, with jac_buffer, a buffer
- * for the system's Jacobian; 0, or -1 when out of memory (what was made is
- * freed by ss_sun_common_free). */
-int ss_sun_common_init(ss_sun_common *c, const ss_system *sys, int jac_buffer);
+/* c->sys = *sys, cfg's stop hook, a context, y of sys->dim and, with
+ * jac_buffer, a buffer for the system's Jacobian; 0, or -1 when out of
+ * memory (what was made is freed by ss_sun_common_free). */
+int ss_sun_common_init(ss_sun_common *c, const ss_system *sys, const ss_stepper_config *cfg,
+		       int jac_buffer);
 
 /* Frees what ss_sun_common_init and the stepper put in c, but not c->mem:
  * the caller frees the integrator (CVodeFree, ARKStepFree) first. */
@@ -69,6 +74,23 @@ ss_sun_rhs_eval(const ss_sun_common *c, sunrealtype t, N_Vector y, N_Vector ydot
 	if (c->sys.rhs(t, N_VGetArrayPointer(y), f, c->sys.params) != SS_SUCCESS)
 		return -1;
 	return ss_all_finite(f, c->sys.dim) ? 0 : 1;
+}
+
+/* The stop hook, polled from the right-hand side every SS_STOP_POLL_STEPS
+ * evaluations (SUNDIALS takes ~1-3 of them a step; there is no other
+ * callback inside CVode's or ARKStepEvolve's loop): 1 when it said stop
+ * (the right-hand side then fails unrecoverably, the integrator returns with
+ * its last accepted step, and ss_sun_advance says SS_STOPPED), else 0. */
+static inline int
+ss_sun_poll_stop(ss_sun_common *c)
+{
+	if (!c->stop || ++c->evals < SS_STOP_POLL_STEPS)
+		return 0;
+	c->evals = 0;
+	if (c->stop(c->stop_data) == 0)
+		return 0;
+	c->stopped = 1;
+	return 1;
 }
 
 /* CVODE's right-hand side (CVRhsFn) for cvode.c and cvode_block.c; data is
