@@ -16,7 +16,7 @@ from ._results import (Attractor, Basins, Bifurcation, Continuation, FixedPoint,
                        LyapunovSweep, Section, SpecialPoint, Table1, Trajectory, _Result)
 
 AnyResult = Union[Trajectory, Section, Bifurcation, Lyapunov, Attractor, FixedPoint,
-                  LyapunovSweep, Continuation, Table1]
+                  LyapunovSweep, Continuation, Basins, Table1]
 
 _CFG = _core.config_default()
 _LYAP = _core.lyap_job_default()
@@ -80,16 +80,19 @@ def load(path: "str | os.PathLike[str]") -> AnyResult:
     ----------
     path : str or os.PathLike
         A ``trajectory``, ``section``, ``bifurcation``, ``lyapunov``,
-        ``fixed-point``, ``lyapunov-sweep`` or ``continue`` file, or ``reproduce``'s
+        ``fixed-point``, ``lyapunov-sweep``, ``continue`` or ``basins`` file
+        (a grid's or ``--random``'s, the transients), or ``reproduce``'s
         ``table1.h5`` (its scenes' other files are trajectory and bifurcation
         files).
 
     Returns
     -------
-    Trajectory, Section, Bifurcation, Lyapunov, FixedPoint, LyapunovSweep, Continuation or Table1
+    Trajectory, Section, Bifurcation, Lyapunov, FixedPoint, LyapunovSweep, Continuation, Basins or Table1
         The result object the analysis of that kind returns, with the model
         and settings the file records (`settings`), its root attributes
-        (`attrs`) and its arrays, strings decoded.
+        (`attrs`) and its arrays, strings decoded.  A Basins read from a file
+        has no `records` (the file keeps the attractors' fingerprints, not
+        every start's), so it is not saved again: copy the file.
 
     Raises
     ------
@@ -379,10 +382,61 @@ def _read_continuation(f, attrs):
                         attrs=attrs)
 
 
+# the per-start datasets of /basins by the name Basins.data gives them
+_BASINS_DATA = {"label": "label", "x": "start_x", "y": "start_y", "t_settle": "t_settle",
+                "period": "period", "t_end": "t_end", "kind": "kind",
+                "crossings_per_period": "crossings_per_period", "crossings": "crossings",
+                "steps": "steps", "status": "status", "cpu_seconds": "cpu_seconds",
+                "y_end": "y_end"}
+_TRANSIENT_ATTRS = ("n", "n_settled", "n_censored", "t_censor", "t_fit", "mean", "mean_stderr",
+                    "median", "rate", "rate_stderr", "mle_mean", "mle_mean_stderr", "n_tail",
+                    "n_events", "ks", "ks_sqrt_n")
+_SETTLE_KINDS = {1: "cycle", 2: "equilibrium"}   # ss_settle_kind_name
+
+
+def _read_basins(f, attrs):
+    g = f["basins"]
+    a = _attrs(g)
+    data = {name: g[ds][()] for name, ds in _BASINS_DATA.items()}
+    ag = g["attractors"]
+    attractors = []
+    for i in range(int(a["n_attractors"])):
+        k = int(ag["kind"][i])
+        attractors.append({"label": i, "kind": _SETTLE_KINDS.get(k, "unknown"),
+                           "crossings_per_period": int(ag["crossings_per_period"][i]),
+                           "period": float(ag["period"][i]), "point": ag["point"][i],
+                           "min": ag["min"][i], "max": ag["max"][i], "mean": ag["mean"][i],
+                           "first": int(ag["first"][i]), "count": int(ag["count"][i])})
+    transients = None
+    if "transients" in f:   # written when some start did not fail (ss_basins_transients)
+        t = f["transients"]
+        ta = _attrs(t)
+        transients = {k: ta[k] for k in _TRANSIENT_ATTRS}
+        transients.update(lengths=t["lengths"][()], survival=t["survival"][()])
+    random = int(a["random"])
+    settings = dict(_integrator(attrs),
+                    y0=np.asarray(attrs.get("y0", np.zeros(len(STATE))), dtype=float),
+                    x=a["x_variable"], y=a["y_variable"], x_range=(a["x_from"], a["x_to"]),
+                    y_range=(a["y_from"], a["y_to"]), nx=int(a["nx"]), ny=int(a["ny"]),
+                    random=random, seed=int(a["seed"]), var=a["variable"],
+                    direction=a["direction"], max_time=float(a["max_time"]),
+                    max_period=int(a["max_period"]), tol=float(a["tol"]),
+                    confirm=int(a["confirm"]), match_tol=float(a["match_tol"]),
+                    check_time=float(a["check_time"]),
+                    # the fit's start as used (the shortest length when none was given)
+                    fit_from=transients["t_fit"] if transients else -1.0,
+                    threads=attrs.get("threads", 1), ranks=attrs.get("ranks", 1),
+                    failures_text=a.get("failures", ""))
+    return Basins(x=a["x_variable"], y=a["y_variable"], data=data, attractors=attractors,
+                  transients=transients, model=_model_of(attrs), settings=settings,
+                  records=None, attrs=attrs)
+
+
 _READERS = {"trajectory": _read_trajectory, "section": _read_section,
             "bifurcation": _read_bifurcation, "lyapunov": _read_lyapunov,
             "fixed_point": _read_fixed_point, "lyapunov-sweep": _read_lyapunov_sweep,
-            "continuation": _read_continuation, "table1": _read_table1}
+            "continuation": _read_continuation, "basins": _read_basins,
+            "table1": _read_table1}
 
 
 # ---- save ---------------------------------------------------------------

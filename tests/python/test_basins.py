@@ -167,3 +167,137 @@ def test_python_bad_input(tmp_path):
                       (dict(tol=2.0), "tol"), (dict(nx=0), "nx")):
         with pytest.raises(ValueError, match=words):
             stickslip.basins(nx=kw.pop("nx", 2), ny=2, max_time=10, **kw)
+
+
+# the settings a basins file records, which load() must give back as the
+# in-process call had them
+SETTING_KEYS = ("x", "y", "x_range", "y_range", "nx", "ny", "random", "seed", "var",
+                "direction", "max_time", "max_period", "tol", "confirm", "match_tol",
+                "check_time", "method", "rtol", "atol", "max_steps")
+
+
+def assert_loaded_is_computed(back, b):
+    """load()'s Basins against the in-process one of the same starts: every
+    per-start array bitwise but the CPU times (they differ run to run), the
+    attractors and the transient statistics bitwise (doubles stored as
+    doubles), the recorded settings equal."""
+    assert type(back) is type(b) and (back.x, back.y) == (b.x, b.y)
+    assert back.data.keys() == b.data.keys()
+    for name in b.data:
+        if name != "cpu_seconds":
+            assert back.data[name].dtype == b.data[name].dtype, name
+            assert np.array_equal(back.data[name], b.data[name], equal_nan=True), name
+    assert back.data["cpu_seconds"].shape == b.data["cpu_seconds"].shape
+    assert len(back.attractors) == len(b.attractors) >= 1
+    for p, q in zip(back.attractors, b.attractors):
+        assert p.keys() == q.keys()
+        for k in q:
+            assert np.array_equal(p[k], q[k]), k
+    if b.transients is None:
+        assert back.transients is None
+    else:
+        assert back.transients.keys() == b.transients.keys()
+        for k in b.transients:
+            assert np.array_equal(back.transients[k], b.transients[k], equal_nan=True), k
+    for k in SETTING_KEYS:
+        assert back.settings[k] == b.settings[k], (k, back.settings[k], b.settings[k])
+    assert np.array_equal(back.settings["y0"], b.settings["y0"])
+    assert back.model == b.model and back.fractions == b.fractions
+
+
+def test_load_reads_a_grid_file(run, tmp_path):
+    """stickslip.load of the command's grid file gives the Basins that
+    stickslip.basins returns for the same starts.  Catches a dataset read
+    into the wrong field (start_x vs the grid axis x), attractor kinds left
+    as codes, a lost setting."""
+    stickslip = pytest.importorskip("stickslip")
+    out = tmp_path / "cli.h5"
+    r = run("basins", *BASE, "--threads", "1", "-o", out)
+    assert r.returncode == 0, r.stderr
+    back = stickslip.load(out)
+    b = stickslip.basins(stickslip.Model(v0=0.05), nx=3, ny=3, x_range=(0.04, 0.06),
+                         y_range=(0.1, 0.12), threads=1)
+    assert_loaded_is_computed(back, b)
+    assert back.label.shape == (3, 3) and back.attrs["kind"] == "basins"
+    assert back.settings["fit_from"] == b.transients["t_fit"]   # the fit's start as used
+    assert "starts=(3, 3)" in repr(back)
+    with pytest.raises(ValueError, match="no records"):   # nothing to rebuild the file from
+        back.save(tmp_path / "again.h5")
+
+
+def test_load_reads_a_transients_file(run, tmp_path):
+    """--random N (the transients mode), --fit-from given: load() gives the
+    starts, the statistics and the fit's start of the file."""
+    stickslip = pytest.importorskip("stickslip")
+    out = tmp_path / "tr.h5"
+    args = ["--v0", "0.05", "--random", "5", "--seed", "7", "--x-range", "0.04,0.06",
+            "--y-range", "0.1,0.12", "--fit-from", "50", "--threads", "2", "-q"]
+    r = run("basins", *args, "-o", out)
+    assert r.returncode == 0, r.stderr
+    back = stickslip.load(out)
+    b = stickslip.basins(stickslip.Model(v0=0.05), random=5, seed=7, x_range=(0.04, 0.06),
+                         y_range=(0.1, 0.12), fit_from=50, threads=1)
+    assert_loaded_is_computed(back, b)
+    assert back.label.shape == (5, 1) and back.settings["random"] == 5
+    assert back.settings["fit_from"] == 50.0 and back.transients["t_fit"] == 50.0
+    assert back.settings["threads"] == 2 and back.settings["ranks"] == 1
+
+
+# --- under MPI (a -Dmpi=enabled binary and mpirun, else skipped with the reason) ---
+
+from test_mpi_sweeps import MPI_ENV, mpirun, run_mpi  # noqa: E402,F401 (the fixture)
+
+# what differs between two runs of the same starts: the call, the clock, the
+# CPU times and the ranks and threads themselves
+RUN_ATTRS = {"/@command_line", "/@created_utc", "/@cpu_seconds", "/@ranks", "/@threads"}
+
+
+def file_content(path):
+    """Every dataset and attribute of a file by path ('group@attr' for an
+    attribute), the run-dependent ones (RUN_ATTRS, CPU times) left out."""
+    out = {}
+    with h5py.File(path) as f:
+        def visit(name, obj):
+            for k in obj.attrs:
+                out[f"/{name}@{k}"] = obj.attrs[k]
+            if isinstance(obj, h5py.Dataset) and not name.endswith("cpu_seconds"):
+                out["/" + name] = obj[()]
+        for k in f.attrs:
+            out[f"/@{k}"] = f.attrs[k]
+        f.visititems(visit)
+    return {k: v for k, v in out.items() if k not in RUN_ATTRS}
+
+
+def assert_same_content(a, b):
+    assert a.keys() == b.keys(), set(a) ^ set(b)
+    for k in a:
+        x, y = np.asarray(a[k]), np.asarray(b[k])
+        assert x.dtype == y.dtype and x.shape == y.shape, k
+        assert np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), k
+
+
+@pytest.mark.parametrize("starts", [["--nx", "3", "--ny", "4"],
+                                    ["--random", "7", "--seed", "5"]], ids=["grid", "random"])
+def test_one_and_two_ranks_give_the_same_file(exe, run, mpirun, tmp_path, starts):
+    """`mpirun -n 1` and `mpirun -n 2` (1 and 2 threads a rank) against the
+    plain binary: every dataset and attribute of the file identical but the
+    call, the clock, the CPU times and the ranks/threads recorded.  Catches
+    starts misplaced between ranks (a start's record stored at another's
+    index), a start computed twice or never, labels in completion order,
+    a rank with other settings."""
+    args = ["basins", "--v0", "0.05", "--x-range", "0.04,0.06", "--y-range", "0.1,0.12",
+            "--max-time", "2e4", "-q", *starts]
+    ref = tmp_path / "ref.h5"
+    r = run(*args, "--threads", "1", "-o", ref)
+    assert r.returncode == 0, r.stderr
+    want = file_content(ref)
+    assert "/basins/label" in want and "/transients/lengths" in want   # the reader saw them
+    for ranks, threads in ((1, 1), (2, 1), (2, 2)):
+        out = tmp_path / f"mpi{ranks}x{threads}.h5"
+        r = run_mpi(mpirun, exe, ranks, *args, "--threads", threads, "-o", out)
+        assert r.returncode == 0, r.stderr
+        assert_same_content(want, file_content(out))
+        with h5py.File(out) as f:
+            assert f.attrs["ranks"] == ranks and f.attrs["threads"] == threads
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "mpi1x1.h5", "mpi2x1.h5", "mpi2x2.h5", "ref.h5"]    # no journal left
