@@ -9,8 +9,10 @@ lifetime to the 3 printed), so a scene that cites one file and prints
 another's numbers, or a hard-coded value, fails.  Defects caught: a branch
 or special point left out of the table, the V0 = 0.02 distance computed
 from another point than the Neimark-Sacker one, the V0 = 0.005 verdict
-given without the file's settled count, an output half-written on bad
-input, continuation.md not included in report.md.
+given without the file's settled count, the V0 = 0.01712 fractions not
+the file's or an attractor tied to the continued orbit without its file,
+an output half-written on bad input, continuation.md not included in
+report.md.
 """
 
 import json
@@ -32,6 +34,7 @@ from stickslip.report import continuation as cont_cli  # noqa: E402
 
 BRANCHES = ROOT / "data/continuation"
 TRANSIENTS = ROOT / "data/basins/transients_v0_0.005.h5"
+COEXIST = ROOT / "data/basins/basins_v0_0.01712.h5"
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
@@ -103,3 +106,44 @@ def test_report_includes_it(tmp_path):
     rep = (tmp_path / "report.md").read_text()
     assert "### continuation: Fig. 5 with the continued branches" in rep
     assert "#### Special points" in rep and "V0 = 0.005: a chaotic saddle" in rep
+
+
+def test_coexistence_answer_reads_its_files(tmp_path):
+    """V0 = 0.01712: the basin fractions are the file's counts; the cycle
+    is tied to the continued orbit (its T printed from the orbit file) and
+    the unsettled starts to the spectrum from y = 0 only when those files
+    lie beside the basins file; a missing --coexist is refused."""
+    assert cont_cli.main([str(tmp_path)]) == 0
+    md = (tmp_path / "continuation.md").read_text()
+    with h5py.File(COEXIST) as f:
+        label = f["basins/label"][()]
+        counts = f["basins/attractors/count"][()]
+        v0 = f.attrs["v0"]
+    n, nu = label.size, int((label == -1).sum())
+    assert len(counts) >= 1 and nu > 0          # two attractors: a cycle and the rest
+    assert f"**V0 = {v0:g}: coexisting attractors.**" in md
+    for c in counts:
+        assert f"{c} of {n} starts ({100 * c / n:.1f} %)" in md
+    assert f"{nu} starts ({100 * nu / n:.1f} %) are not a cycle" in md
+    with h5py.File(COEXIST) as f:
+        last = np.nanmax(f["basins/t_settle"][()])
+    assert f"every settled start did so by {last:.3g}" in md
+    with h5py.File(COEXIST.parent / "orbit_v0_0.02_to_0.01712.h5") as f:
+        T = f["continuation/period"][-1]
+    assert f"the continued period-1 orbit (`orbit_v0_0.02_to_0.01712.h5`: T = {T:.6f}" in md
+    with h5py.File(COEXIST.parent / "lyapunov_v0_0.01712.h5") as f:
+        cls = _s(f["lyapunov"].attrs["classification"])
+    assert f"classified {cls}" in md
+    alone = tmp_path / "alone"
+    alone.mkdir()
+    (alone / COEXIST.name).write_bytes(COEXIST.read_bytes())
+    out = tmp_path / "out"
+    out.mkdir()
+    assert cont_cli.main([str(out), "--coexist", str(alone / COEXIST.name)]) == 0
+    md = (out / "continuation.md").read_text()
+    assert f"{nu} starts ({100 * nu / n:.1f} %) are not a cycle" in md
+    assert "continued period-1 orbit" not in md and "classified" not in md
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert cont_cli.main([str(empty), "--coexist", str(tmp_path / "none.h5")]) == 2
+    assert list(empty.iterdir()) == []

@@ -1,8 +1,9 @@
-"""python -m stickslip.report.continuation DIR [--branches SRC] [--bifurcation FIG5.h5] [--transients T.h5] [--v003 V003.h5]
+"""python -m stickslip.report.continuation DIR [--branches SRC] [--bifurcation FIG5.h5] [--transients T.h5] [--coexist B.h5] [--v003 V003.h5]
 
 The continuation scene of the report (issue 17, item 3): Fig. 5's diagram
 with the continued branches over it, the table of special points, and the
-answers for V0 = 0.005, 0.02 and 0.03, each with its evidence.  It is a
+answers for V0 = 0.005, 0.02 and 0.03, each with its evidence, and the
+coexisting attractors at V0 = 0.01712 with their basin fractions.  It is a
 command of its own, not a scene of `stickslip reproduce`: the branches
 cost ~40-100 s of CPU (bench/continuation.py --stop-at-instability), far
 more than the ~20 s a quick reproduction may add, so they are computed
@@ -16,6 +17,11 @@ Inputs:
                    else no diagram underneath);
   T.h5             `stickslip basins --random` at V0 = 0.005 with its
                    transients (default data/basins/transients_v0_0.005.h5);
+  B.h5             `stickslip basins` over a grid at V0 = 0.01712 (default
+                   data/basins/basins_v0_0.01712.h5, left out when it is not
+                   there), with, beside it when there, the continued orbit
+                   ending at that V0 (orbit_v0_0.02_to_0.01712.h5) and the
+                   time-average spectrum from y = 0 (lyapunov_v0_0.01712.h5);
   V003.h5          optional: a `stickslip continue --branch orbit --from
                    0.03` file (the 88-crossing orbit), else the answer says
                    what is known without it.
@@ -129,6 +135,123 @@ def answer_0005(path: Path) -> list:
         "orbits does not see it; the cycle it leaves for is the attractor.", ""]
 
 
+COEXIST_DEFAULT = ROOT / "data/basins/basins_v0_0.01712.h5"
+COEXIST_ORBIT = "orbit_v0_0.02_to_0.01712.h5"
+COEXIST_LYAP = "lyapunov_v0_0.01712.h5"
+
+
+def _basins_summary(path: Path) -> dict:
+    """What the coexistence answer cites of a `stickslip basins` grid file."""
+    import h5py
+    from .._h5.h5read import text
+    try:
+        with h5py.File(path, "r") as f:
+            g = f["basins"]
+            a = {k: text(v) for k, v in g.attrs.items()}
+            at = g["attractors"]
+            label = g["label"][()]
+            unset = label == -1
+            ret = g["t_end"][()][unset] / np.maximum(g["crossings"][()][unset], 1)
+            ts = g["t_settle"][()][label >= 0]
+            atts = [{"kind": int(at["kind"][i]), "k": int(at["crossings_per_period"][i]),
+                     "period": float(at["period"][i]), "point": at["point"][i],
+                     "count": int(at["count"][i])} for i in range(int(a["n_attractors"]))]
+            return {"v0": float(f.attrs["v0"]), "a": a, "n": label.size, "atts": atts,
+                    "n_unsettled": int(unset.sum()), "n_failed": int((label == -2).sum()),
+                    "unsettled_return": float(np.median(ret)) if ret.size else float("nan"),
+                    "last_settled": float(ts.max()) if ts.size else float("nan")}
+    except (OSError, KeyError, ValueError) as e:
+        raise InputError(f"{path}: not a `stickslip basins` grid file ({e})") from None
+
+
+def answer_coexist(path: Path) -> list:
+    """V0 = 0.01712: which attractors share the slice and their basin
+    fractions, each attractor tied to what else is known of it: the
+    continued orbit at that V0 (its period and multipliers) and the
+    time-average spectrum of the motion from y = 0."""
+    b = _basins_summary(path)
+    a, n, v0 = b["a"], b["n"], b["v0"]
+    orbit = None
+    op = path.parent / COEXIST_ORBIT
+    if op.exists():
+        from .._h5.contio import ContFileError, read_continuation_file
+        try:
+            o = read_continuation_file(op)
+        except ContFileError as e:
+            raise InputError(str(e)) from None
+        if o.branch == "periodic" and o.p[-1] == v0:
+            orbit = o
+    parts = []
+    for i, t in enumerate(b["atts"]):
+        frac = t["count"] / n
+        if t["kind"] != 1:
+            parts.append(f"attractor {i}, an equilibrium, {100 * frac:.1f} % of the starts")
+            continue
+        desc = (f"attractor {i}, a cycle of {t['k']} crossings and period {t['period']:.6g}, "
+                f"{t['count']} of {n} starts ({100 * frac:.1f} %)")
+        if orbit is not None:
+            T, x = float(orbit.period[-1]), orbit.x[-1]
+            ev = np.asarray(orbit.eigenvalues[-1])
+            lead = ev[int(np.argmax(np.abs(ev)))]
+            turn = abs(math.degrees(math.atan2(lead.imag, lead.real)))
+            m = t["period"] / T
+            d = float(np.max(np.abs(t["point"] - x)) / np.max(np.abs(x)))
+            # the same orbit by basins' own criterion of the same attractor:
+            # period and point within match_tol (relative)
+            mt = float(a["match_tol"])
+            if round(m) >= 1 and abs(t["period"] - round(m) * T) <= mt * t["period"] \
+                    and d <= mt:
+                desc += (f": the continued period-1 orbit (`{op.name}`: T = {T:.6f}, "
+                         f"|mu_1| = {abs(lead):.5f} at V0 = {v0:g}; the period is "
+                         f"{round(m)} T, the section point within {d:.1g} of the orbit's, "
+                         "relative). It shows as " + str(t["k"]) + " crossings because its "
+                         f"slowest multipliers turn by {turn:.1f} degrees a return, so "
+                         f"{round(m)} returns ({round(m) * turn:.1f} degrees, "
+                         f"{(round(m) * turn + 180) % 360 - 180:+.1f} from whole turns) come "
+                         "back within the settling tolerance before one does")
+        parts.append(desc)
+    nu = b["n_unsettled"]
+    L = [f"**V0 = {v0:g}: coexisting attractors.** `{path.name}` (`stickslip basins --v0 {v0:g}"
+         f" --nx {a['nx']} --ny {a['ny']}`, {a['x_variable']}(0) in [{a['x_from']:g}, "
+         f"{a['x_to']:g}], {a['y_variable']}(0) in [{a['y_from']:g}, {a['y_to']:g}], the other "
+         f"components at the orbit's section point, tol {a['tol']:g}, max_time "
+         f"{a['max_time']:g}): " + "; ".join(parts) + "."]
+    if nu:
+        L[0] += (f" {nu} starts ({100 * nu / n:.1f} %) are not a cycle by {a['max_time']:g}, "
+                 f"though every settled start did so by {b['last_settled']:.3g} (none later: "
+                 "not a slower transient); their motion crosses the section every "
+                 f"{b['unsettled_return']:.2f} tau (median over them)")
+        if orbit is not None:
+            L[0] += f", not the orbit's {float(orbit.period[-1]):.2f}: another attractor"
+        lp = path.parent / COEXIST_LYAP
+        if lp.exists():
+            import h5py
+            from .._h5.h5read import text
+            try:
+                with h5py.File(lp, "r") as f:
+                    g = f["lyapunov"]
+                    ex, se, zb = g["exponents"][()], g["stderr"][()], g["zero_band"][()]
+                    y0 = np.asarray(g.attrs.get("y0", np.zeros(8)), dtype=float)
+                    cls = text(g.attrs["classification"])
+                    tt, t0 = float(g.attrs["t_end"]), float(g.attrs["t_start"])
+            except (OSError, KeyError) as e:
+                raise InputError(f"{lp}: not a `stickslip lyapunov` file ({e})") from None
+            shown = ", ".join(f"{ex[i]:.2g} +- {se[i]:.1g} (zero band {zb[i]:.1g})"
+                              for i in range(len(ex)))
+            where = ("y = 0, where Fig. 5's sweep starts" if not np.any(y0)
+                     else "y0 = " + ",".join(f"{v:g}" for v in y0))
+            L[0] += (f". From {where} (`{lp.name}`, window [{t0:g}, {tt:g}]): lambda = "
+                     f"{shown}, classified {cls}")
+            if cls.startswith("quasi-periodic"):
+                L[0] += (": a motion on an invariant torus (zero exponents: the flow's and "
+                         "the torus'), which never repeats, so the settling test cannot call "
+                         "it a cycle")
+        L[0] += "."
+    if b["n_failed"]:
+        L[0] += f" {b['n_failed']} starts failed (label -2)."
+    return L + [""]
+
+
 def answer_002(branches) -> list:
     down = [(p, b) for p, b in branches if b.branch == "periodic" and b.p[0] == 0.02
             and b.p[-1] < 0.02]
@@ -192,7 +315,7 @@ def answer_003(v003) -> list:
     return L + [""]
 
 
-def render(d: Path, branches, sf, trans: Path, v003) -> str:
+def render(d: Path, branches, sf, trans: Path, v003, coexist: Path = None) -> str:
     L = ["### continuation: Fig. 5 with the continued branches", "",
          f"![Fig. 5 with the branches]({PNG_NAME})", "",
          "The equilibrium branch and the periodic branches of the orbits the attractor search "
@@ -205,6 +328,8 @@ def render(d: Path, branches, sf, trans: Path, v003) -> str:
     L += ["#### Answers", ""]
     L += answer_0005(trans)
     L += answer_002(branches)
+    if coexist is not None:
+        L += answer_coexist(coexist)
     L += answer_003(v003)
     # the figure last: a bad input above leaves nothing written
     from ..plot.contplot import continuation_figure
@@ -230,6 +355,9 @@ def main(argv=None) -> int:
     ap.add_argument("--transients", metavar="T.h5",
                     default=str(ROOT / "data/basins/transients_v0_0.005.h5"),
                     help="`stickslip basins --random` at V0 = 0.005")
+    ap.add_argument("--coexist", metavar="B.h5",
+                    help="`stickslip basins` at V0 = 0.01712 (default "
+                    "data/basins/basins_v0_0.01712.h5 when it is there)")
     ap.add_argument("--v003", metavar="V003.h5",
                     help="a `stickslip continue --branch orbit --from 0.03` file")
     ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
@@ -254,7 +382,10 @@ def main(argv=None) -> int:
                 v003 = read_continuation_file(Path(a.v003))
             except ContFileError as e:
                 raise InputError(str(e)) from None
-        text = render(d, branches, sf, Path(a.transients), v003)
+        coexist = Path(a.coexist) if a.coexist else COEXIST_DEFAULT
+        if not a.coexist and not coexist.exists():
+            coexist = None
+        text = render(d, branches, sf, Path(a.transients), v003, coexist)
     except InputError as e:
         print(f"{PROG}: {e}", file=sys.stderr)
         return EXIT_USAGE
