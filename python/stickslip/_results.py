@@ -626,8 +626,10 @@ class Basins(_Result):
         ``mle_mean_stderr``, ``t_fit``, ``ks_sqrt_n``, counts) with the sorted
         ``lengths`` and the ``survival`` just after each; None when no start
         settled.
-    records : ndarray
-        The starts' records (ss_basins.h), what `save` writes from.
+    records : ndarray or None
+        The starts' records (ss_basins.h), what `save` writes from; None
+        when read by `load` (the file keeps the attractors' fingerprints,
+        not every start's).
     model, settings
     """
 

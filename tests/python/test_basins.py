@@ -14,7 +14,13 @@ rate, exact exponential quantiles).  Here:
 - bad input: exit 2, the message names the option and what it accepts, no
   file and no journal left;
 - the layout: labels shaped nx x ny, the attractors' descriptions, the
-  transients' statistics consistent with the labels.
+  transients' statistics consistent with the labels;
+- stickslip.load of a grid file and of a --random (transients) file gives
+  the in-process stickslip.basins result, bitwise but CPU times;
+- under MPI (a -Dmpi=enabled binary and mpirun, else skipped with the
+  reason, as test_mpi_sweeps.py): 1 and 2 ranks of 1 and 2 threads give
+  the plain run's file (every dataset and attribute but the run's own),
+  and a rank interrupted mid-run is resumed to that file.
 """
 import math
 
@@ -245,7 +251,10 @@ def test_load_reads_a_transients_file(run, tmp_path):
 
 # --- under MPI (a -Dmpi=enabled binary and mpirun, else skipped with the reason) ---
 
-from test_mpi_sweeps import MPI_ENV, mpirun, run_mpi  # noqa: E402,F401 (the fixture)
+import signal  # noqa: E402
+
+from test_mpi_sweeps import (MPI_ENV, mpirun, run_mpi,  # noqa: E402,F401 (the fixture)
+                             start_and_hit_rank1)
 
 # what differs between two runs of the same starts: the call, the clock, the
 # CPU times and the ranks and threads themselves
@@ -301,3 +310,25 @@ def test_one_and_two_ranks_give_the_same_file(exe, run, mpirun, tmp_path, starts
             assert f.attrs["ranks"] == ranks and f.attrs["threads"] == threads
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "mpi1x1.h5", "mpi2x1.h5", "mpi2x2.h5", "ref.h5"]    # no journal left
+
+
+def test_interrupted_rank_and_resume_under_mpi(exe, run, mpirun, tmp_path):
+    """SIGTERM to rank 1 while the starts are handed out: the job ends with
+    exit 130 naming rank 1, the journal keeps the finished starts, no file;
+    `mpirun -n 2 ... --resume` completes it to the plain run's file.
+    Catches starts lost or redone across the interruption, a resume that
+    disagrees with the MPI journal's settings."""
+    # chaotic transients at V0 = 0.005 (~1e5 long): each start runs the whole
+    # 2e4, ~0.3 s, so the job is still handing out starts when hit
+    args = ["basins", "--v0", "0.005", "--nx", "6", "--ny", "5", "--max-time", "2e4", "-q"]
+    ref = tmp_path / "ref.h5"
+    r = run(*args, "--threads", "2", "-o", ref)
+    assert r.returncode == 0, r.stderr
+    out = tmp_path / "cut.h5"
+    code, err, secs = start_and_hit_rank1(mpirun, exe, args, out, signal.SIGTERM)
+    assert code == 130, err
+    assert "rank 1 (" in err and "interrupted" in err and "--resume" in err, err
+    assert (tmp_path / "cut.h5.partial").exists() and not out.exists()
+    r = run_mpi(mpirun, exe, 2, *args, "--threads", "1", "--resume", "-o", out)
+    assert r.returncode == 0, r.stderr
+    assert_same_content(file_content(ref), file_content(out))
