@@ -121,7 +121,7 @@ def test_coexistence_answer_reads_its_files(tmp_path):
         v0 = f.attrs["v0"]
     n, nu = label.size, int((label == -1).sum())
     assert len(counts) >= 1 and nu > 0          # two attractors: a cycle and the rest
-    assert f"**V0 = {v0:g}: coexisting attractors.**" in md
+    assert f"**V0 = {v0:g}: coexisting attractors, the stable period-1 orbit (" in md
     for c in counts:
         assert f"{c} of {n} starts ({100 * c / n:.1f} %)" in md
     assert f"{nu} starts ({100 * nu / n:.1f} %) are not a cycle" in md
@@ -143,6 +143,7 @@ def test_coexistence_answer_reads_its_files(tmp_path):
     md = (out / "continuation.md").read_text()
     assert f"{nu} starts ({100 * nu / n:.1f} %) are not a cycle" in md
     assert "continued period-1 orbit" not in md and "classified" not in md
+    assert "coexisting attractors" not in md    # the unsettled ones may be a transient
     empty = tmp_path / "empty"
     empty.mkdir()
     assert cont_cli.main([str(empty), "--coexist", str(tmp_path / "none.h5")]) == 2

@@ -157,6 +157,7 @@ def _basins_summary(path: Path) -> dict:
                      "period": float(at["period"][i]), "point": at["point"][i],
                      "count": int(at["count"][i])} for i in range(int(a["n_attractors"]))]
             return {"v0": float(f.attrs["v0"]), "a": a, "n": label.size, "atts": atts,
+                    "y0": np.asarray(f.attrs["y0"], dtype=float),
                     "n_unsettled": int(unset.sum()), "n_failed": int((label == -2).sum()),
                     "unsettled_return": float(np.median(ret)) if ret.size else float("nan"),
                     "last_settled": float(ts.max()) if ts.size else float("nan")}
@@ -181,12 +182,14 @@ def answer_coexist(path: Path) -> list:
             raise InputError(str(e)) from None
         if o.branch == "periodic" and o.p[-1] == v0:
             orbit = o
-    parts = []
+    parts, names = [], []
     for i, t in enumerate(b["atts"]):
         frac = t["count"] / n
         if t["kind"] != 1:
             parts.append(f"attractor {i}, an equilibrium, {100 * frac:.1f} % of the starts")
+            names.append(f"an equilibrium ({100 * frac:.1f} % of the starts)")
             continue
+        names.append(f"a cycle of {t['k']} crossings ({100 * frac:.1f} %)")
         desc = (f"attractor {i}, a cycle of {t['k']} crossings and period {t['period']:.6g}, "
                 f"{t['count']} of {n} starts ({100 * frac:.1f} %)")
         if orbit is not None:
@@ -209,18 +212,28 @@ def answer_coexist(path: Path) -> list:
                          f"{round(m)} returns ({round(m) * turn:.1f} degrees, "
                          f"{(round(m) * turn + 180) % 360 - 180:+.1f} from whole turns) come "
                          "back within the settling tolerance before one does")
+                names[-1] = f"the stable period-1 orbit ({100 * frac:.1f} % of the starts)"
         parts.append(desc)
     nu = b["n_unsettled"]
-    L = [f"**V0 = {v0:g}: coexisting attractors.** `{path.name}` (`stickslip basins --v0 {v0:g}"
-         f" --nx {a['nx']} --ny {a['ny']}`, {a['x_variable']}(0) in [{a['x_from']:g}, "
-         f"{a['x_to']:g}], {a['y_variable']}(0) in [{a['y_from']:g}, {a['y_to']:g}], the other "
-         f"components at the orbit's section point, tol {a['tol']:g}, max_time "
+    unsettled_name = ""
+    from .._h5.state import NAMES
+    axes = {NAMES.index(a["x_variable"]), NAMES.index(a["y_variable"])}
+    rest = [i for i in range(len(b["y0"])) if i not in axes]
+    base = "the others at " + ", ".join(f"{NAMES[i]} = {b['y0'][i]:g}" for i in rest)
+    if orbit is not None:
+        x = orbit.x[-1]
+        db = float(np.max(np.abs(b["y0"][rest] - x[rest])) / np.max(np.abs(x)))
+        if db <= float(a["match_tol"]):
+            base = f"the other components at the continued orbit's section point (within {db:.0e})"
+    L = [f"{a['x_variable']}(0) in [{a['x_from']:g}, {a['x_to']:g}], {a['y_variable']}(0) in "
+         f"[{a['y_from']:g}, {a['y_to']:g}], {base}; tol {a['tol']:g}, max_time "
          f"{a['max_time']:g}): " + "; ".join(parts) + "."]
     if nu:
         L[0] += (f" {nu} starts ({100 * nu / n:.1f} %) are not a cycle by {a['max_time']:g}, "
                  f"though every settled start did so by {b['last_settled']:.3g} (none later: "
                  "not a slower transient); their motion crosses the section every "
                  f"{b['unsettled_return']:.2f} tau (median over them)")
+        unsettled_name = f"a motion that is not a cycle by {a['max_time']:g}"
         if orbit is not None:
             L[0] += f", not the orbit's {float(orbit.period[-1]):.2f}: another attractor"
         lp = path.parent / COEXIST_LYAP
@@ -243,12 +256,22 @@ def answer_coexist(path: Path) -> list:
             L[0] += (f". From {where} (`{lp.name}`, window [{t0:g}, {tt:g}]): lambda = "
                      f"{shown}, classified {cls}")
             if cls.startswith("quasi-periodic"):
+                unsettled_name = "a quasi-periodic motion on a torus"
                 L[0] += (": a motion on an invariant torus (zero exponents: the flow's and "
                          "the torus'), which never repeats, so the settling test cannot call "
                          "it a cycle")
         L[0] += "."
+        names.append(f"{unsettled_name} ({100 * nu / n:.1f} %)")
     if b["n_failed"]:
         L[0] += f" {b['n_failed']} starts failed (label -2)."
+    # "attractors" only when the unsettled motion is one by its own evidence
+    # (its spectrum); starts not settled may else be a long transient
+    sure = not nu or not unsettled_name.startswith("a motion that is not")
+    head = (f"**V0 = {v0:g}: " + (f"coexisting attractors, {' and '.join(names)}" if
+                                  len(names) > 1 and sure else
+                                  f"the starts end on {' and '.join(names)}") + ".** ")
+    L[0] = (head + f"`{path.name}` (`stickslip basins --v0 {v0:g} --nx {a['nx']} --ny "
+            f"{a['ny']}`, " + L[0])
     return L + [""]
 
 
