@@ -91,8 +91,9 @@ def load(path: "str | os.PathLike[str]") -> AnyResult:
         The result object the analysis of that kind returns, with the model
         and settings the file records (`settings`), its root attributes
         (`attrs`) and its arrays, strings decoded.  A Basins read from a file
-        has no `records` (the file keeps the attractors' fingerprints, not
-        every start's), so it is not saved again: copy the file.
+        has its `records` rebuilt from the file (each settled start with its
+        attractor's fingerprint: the file keeps only those), so that its
+        `save` writes the file again.
 
     Raises
     ------
@@ -429,7 +430,34 @@ def _read_basins(f, attrs):
                     failures_text=a.get("failures", ""))
     return Basins(x=a["x_variable"], y=a["y_variable"], data=data, attractors=attractors,
                   transients=transients, model=_model_of(attrs), settings=settings,
-                  records=None, attrs=attrs)
+                  records=_basins_records(data, attractors), attrs=attrs)
+
+
+def _basins_records(data: Dict[str, np.ndarray], attractors) -> np.ndarray:
+    """The starts' records (ss_basins.h's layout) rebuilt from a file, for
+    save(): every field the file keeps per start, and as a settled start's
+    fingerprint its attractor's (the file keeps only those).  That gives
+    ss_basins_classify the file's labels back: a start matches its own
+    attractor exactly, and no earlier one, since its attractor's first start
+    (with that same fingerprint) matched none of them; the attractors' points
+    are their first starts' y_end."""
+    F = _core.BAS_FIELDS
+    n = len(STATE)
+    lab = data["label"].ravel()
+    N = lab.size
+    rec = np.full((N, _core.basins_record_len()), np.nan)
+    rec[:, F["index"]] = np.arange(N)
+    for name, slot in (("status", "status"), ("kind", "kind"), ("crossings_per_period", "k"),
+                       ("t_settle", "t_settle"), ("t_end", "t_end"), ("crossings", "crossings"),
+                       ("period", "period"), ("cpu_seconds", "cpu"), ("x", "x"), ("y", "y"),
+                       ("steps", "steps")):
+        rec[:, F[slot]] = data[name].ravel()
+    fp = F["fp"]
+    for p in np.flatnonzero(lab >= 0):
+        a = attractors[lab[p]]
+        rec[p, fp:fp + 3 * n] = np.concatenate([a["min"], a["max"], a["mean"]])
+    rec[:, fp + 3 * n:fp + 4 * n] = data["y_end"].reshape(N, n)
+    return rec
 
 
 _READERS = {"trajectory": _read_trajectory, "section": _read_section,
@@ -519,7 +547,8 @@ def save(r: _Result, path: "str | os.PathLike[str]") -> None:
             raise ValueError("save: this Basins result holds no records (one read from a file "
                              "is saved by copying the file)")
         lab = r.data["label"].ravel()
-        failures = "; ".join(f"start {i}: the integrator failed" for i in np.flatnonzero(lab == -2))
+        failures = s.get("failures_text") or "; ".join(
+            f"start {i}: the integrator failed" for i in np.flatnonzero(lab == -2))
         _core.save_basins(p, dict(s, params=r.model.values, cfg=s), r.records, failures, cmd)
     elif isinstance(r, FixedPoint):
         _core.save_fixed_point(p, r.model.values, cmd, r.y, r.eigenvalues.real,

@@ -627,9 +627,10 @@ class Basins(_Result):
         ``lengths`` and the ``survival`` just after each; None when no start
         settled.
     records : ndarray or None
-        The starts' records (ss_basins.h), what `save` writes from; None
-        when read by `load` (the file keeps the attractors' fingerprints,
-        not every start's).
+        The starts' records (ss_basins.h), what `save` writes from; read by
+        `load`, rebuilt from the file, each settled start with its
+        attractor's fingerprint (the file keeps only those), which gives the
+        same labels and the same file.
     model, settings
     """
 

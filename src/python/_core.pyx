@@ -1825,6 +1825,14 @@ def basins_record_len():
     return SS_BASINS_RECORD_LEN(SS_MODEL_DIM)
 
 
+# a start's record's fields (ss_basins.h, SS_BR_*): "fp" is the first of the
+# fingerprint's min, max, mean and then y_end, dim each
+BAS_FIELDS = {"index": SS_BR_INDEX, "status": SS_BR_STATUS, "kind": SS_BR_KIND, "k": SS_BR_K,
+              "t_settle": SS_BR_T_SETTLE, "t_end": SS_BR_T_END, "crossings": SS_BR_CROSSINGS,
+              "period": SS_BR_PERIOD, "cpu": SS_BR_CPU, "x": SS_BR_X, "y": SS_BR_Y,
+              "steps": SS_BR_STEPS, "fp": SS_BR_FP}
+
+
 def basins_spec_default():
     """SS_BASINS_SPEC_INIT's settings."""
     cdef ss_basins_spec sp
@@ -1990,7 +1998,7 @@ def save_basins(path, dict s, records, str failures, str command_line):
     try:
         out = _Out(path)
         out.check(ss_file_basins_write(out.h, cmd, &p, &sp, r, s["fit_from"], bfail,
-                                       s["threads"], 1))
+                                       s["threads"], s.get("ranks", 1)))
         out.commit()
     finally:
         ss_basins_result_free(r)

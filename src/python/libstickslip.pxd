@@ -594,6 +594,17 @@ cdef extern from "stickslip/stickslip.h" nogil:
         SS_BASIN_FAILED
         SS_BR_INDEX
         SS_BR_STATUS
+        SS_BR_KIND
+        SS_BR_K
+        SS_BR_T_SETTLE
+        SS_BR_T_END
+        SS_BR_CROSSINGS
+        SS_BR_PERIOD
+        SS_BR_CPU
+        SS_BR_X
+        SS_BR_Y
+        SS_BR_STEPS
+        SS_BR_FP
     size_t SS_BASINS_RECORD_LEN(size_t dim)
     ctypedef struct ss_basins_spec:
         const ss_system *sys

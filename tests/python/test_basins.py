@@ -16,7 +16,8 @@ rate, exact exponential quantiles).  Here:
 - the layout: labels shaped nx x ny, the attractors' descriptions, the
   transients' statistics consistent with the labels;
 - stickslip.load of a grid file and of a --random (transients) file gives
-  the in-process stickslip.basins result, bitwise but CPU times;
+  the in-process stickslip.basins result, bitwise but CPU times, and its
+  save() writes the file again;
 - under MPI (a -Dmpi=enabled binary and mpirun, else skipped with the
   reason, as test_mpi_sweeps.py): 1 and 2 ranks of 1 and 2 threads give
   the plain run's file (every dataset and attribute but the run's own),
@@ -227,8 +228,19 @@ def test_load_reads_a_grid_file(run, tmp_path):
     assert back.label.shape == (3, 3) and back.attrs["kind"] == "basins"
     assert back.settings["fit_from"] == b.transients["t_fit"]   # the fit's start as used
     assert "starts=(3, 3)" in repr(back)
-    with pytest.raises(ValueError, match="no records"):   # nothing to rebuild the file from
-        back.save(tmp_path / "again.h5")
+    assert_resaved_is_the_file(back, out, tmp_path)
+
+
+def assert_resaved_is_the_file(back, path, tmp_path):
+    """load -> save writes the file again: every dataset and attribute
+    bitwise but the call and the clock (api_compare's rule).  Catches a
+    record field rebuilt from the wrong dataset, labels that come out
+    otherwise from the rebuilt fingerprints, a setting save() reads that
+    load() did not give back (threads, ranks, the fit's start, failures)."""
+    from api_compare import file_differences
+    again = tmp_path / f"again_{path.name}"
+    back.save(again)
+    assert file_differences(path, again) == []
 
 
 def test_load_reads_a_transients_file(run, tmp_path):
@@ -247,6 +259,25 @@ def test_load_reads_a_transients_file(run, tmp_path):
     assert back.label.shape == (5, 1) and back.settings["random"] == 5
     assert back.settings["fit_from"] == 50.0 and back.transients["t_fit"] == 50.0
     assert back.settings["threads"] == 2 and back.settings["ranks"] == 1
+    assert_resaved_is_the_file(back, out, tmp_path)
+
+
+def test_load_and_save_keep_the_labels_of_many_attractors(run, tmp_path):
+    """A file whose labels depend on the fingerprints: with --tol 1e-3 the
+    starts settle early, their fingerprints of the one focus spread by
+    more than --match-tol 1e-6, and the classification splits it into
+    several attractors, some of more than one start (measured: 7 from 9
+    starts, one of 3) -- so a rebuilt fingerprint is not the start's own,
+    and load -> save must still give the file back, labels included."""
+    stickslip = pytest.importorskip("stickslip")
+    out = tmp_path / "split.h5"
+    r = run("basins", *BASE, "--tol", "1e-3", "--match-tol", "1e-6", "--threads", "2",
+            "-o", out)
+    assert r.returncode == 0, r.stderr
+    back = stickslip.load(out)
+    counts = [a["count"] for a in back.attractors]
+    assert len(counts) >= 2 and max(counts) >= 2, counts   # the case described above
+    assert_resaved_is_the_file(back, out, tmp_path)
 
 
 # --- under MPI (a -Dmpi=enabled binary and mpirun, else skipped with the reason) ---
@@ -308,8 +339,12 @@ def test_one_and_two_ranks_give_the_same_file(exe, run, mpirun, tmp_path, starts
         assert_same_content(want, file_content(out))
         with h5py.File(out) as f:
             assert f.attrs["ranks"] == ranks and f.attrs["threads"] == threads
+    stickslip = pytest.importorskip("stickslip")
+    back = stickslip.load(out)     # 2 ranks of 2 threads: kept by load -> save
+    assert back.settings["ranks"] == 2
+    assert_resaved_is_the_file(back, out, tmp_path)
     assert sorted(p.name for p in tmp_path.iterdir()) == [
-        "mpi1x1.h5", "mpi2x1.h5", "mpi2x2.h5", "ref.h5"]    # no journal left
+        "again_mpi2x2.h5", "mpi1x1.h5", "mpi2x1.h5", "mpi2x2.h5", "ref.h5"]   # no journal
 
 
 def test_interrupted_rank_and_resume_under_mpi(exe, run, mpirun, tmp_path):
