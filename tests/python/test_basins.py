@@ -240,7 +240,11 @@ def assert_resaved_is_the_file(back, path, tmp_path):
     from api_compare import file_differences
     again = tmp_path / f"again_{path.name}"
     back.save(again)
-    assert file_differences(path, again) == []
+    # source_revision names the commit each side was built from: the same
+    # for ./test.sh's binary and engine, not for a separate MPI build's binary
+    bad = [d for d in file_differences(path, again) if d[:3] != ("attribute", "/",
+                                                                    "source_revision")]
+    assert bad == []
 
 
 def test_load_reads_a_transients_file(run, tmp_path):
