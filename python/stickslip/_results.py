@@ -626,8 +626,11 @@ class Basins(_Result):
         ``mle_mean_stderr``, ``t_fit``, ``ks_sqrt_n``, counts) with the sorted
         ``lengths`` and the ``survival`` just after each; None when no start
         settled.
-    records : ndarray
-        The starts' records (ss_basins.h), what `save` writes from.
+    records : ndarray or None
+        The starts' records (ss_basins.h), what `save` writes from; read by
+        `load`, rebuilt from the file, each settled start with its
+        attractor's fingerprint (the file keeps only those), which gives the
+        same labels and the same file.
     model, settings
     """
 
