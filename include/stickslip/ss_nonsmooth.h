@@ -167,7 +167,11 @@ SS_API int ss_nonsmooth_flow_jacobian(ss_params *p, const ss_stepper_config *cfg
  * x - P^k(x) on the components other than index, converged when
  * d(P^k(x), x) <= spec->newton_tol, at most spec->max_newton iterations;
  * x0 on the section.  M by ss_nonsmooth_flow_jacobian (cfg), a return
- * allowed at most t_max.  *out (free with ss_orbit_result_free): kind
+ * allowed at most t_max.  When a divisor d of k already closes the orbit
+ * (d(P^d(x), x) <= 1e3 newton_tol at the solution: k a multiple of the
+ * orbit's own period), Newton runs again with the smallest such d, so
+ * `crossings` is the orbit's own (as ss_orbit_solve; k = 1 is unaffected).
+ * *out (free with ss_orbit_result_free): kind
  * SS_ORBIT_PERIODIC, x, period, crossings k, residual, iterations, the
  * multipliers (the eigenvalues of M, by decreasing modulus; a stick phase
  * makes one exactly 0: its exponent is -INFINITY) and exponents ln|mu|/T;

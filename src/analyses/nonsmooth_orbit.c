@@ -303,35 +303,58 @@ done:
 	return st;
 }
 
-int
-ss_nonsmooth_orbit_solve(ss_params *p, const ss_stepper_config *cfg, const ss_orbit_spec *spec,
-			 const double x0[], long k, double t_max, ss_orbit_result **out, char *msg,
-			 size_t len)
+/* The state alone from x over k crossings of the section (index,
+ * direction), all by t_max: pts[k][8] the crossings (may be NULL), *T the
+ * time of the k-th.  SS_ESOLVER when they do not come by t_max. */
+static int
+ns_returns(ss_params *p, const ss_stepper_config *cfg, const double x[], long k, size_t index,
+	   int direction, double t_max, double *pts, double *T, char *msg, size_t len)
 {
-	if (out)
-		*out = NULL;
-	if (!p || !cfg || !spec || !x0 || !out || k < 1 || spec->index >= N8 ||
-	    !(spec->newton_tol > 0) || spec->max_newton < 1 || !(t_max > 0)) {
-		ss_msg(msg, len, "nonsmooth: orbit: bad arguments (k >= 1, index < 8, newton_tol "
-		       "> 0, max_newton >= 1, t_max > 0)");
+	ss_system sys = ss_nonsmooth_system(p);
+	ss_stepper *s = ss_stepper_alloc(ss_stepper_nonsmooth, &sys, cfg, msg, len);
+	if (!s)
 		return SS_EINVAL;
+	double y[N8], t = 0;
+	memcpy(y, x, sizeof y);
+	ss_stepper_set_event(s, section_g, direction, &index);
+	int st = ss_stepper_reset(s, 0.0, y);
+	for (long j = 0; st == SS_SUCCESS && j < k; j++) {
+		int a = ss_stepper_advance(s, t_max, &t, y);
+		if (a == SS_EVENT) {
+			if (pts)
+				memcpy(pts + j * N8, y, sizeof y);
+			continue;
+		}
+		if (a == SS_SUCCESS) {
+			ss_msg(msg, len, "nonsmooth: %ld of %ld crossings of the section by t = %g", j,
+			       k, t_max);
+			st = SS_ESOLVER;
+		} else {
+			ss_msg(msg, len, "nonsmooth: %s", ss_stepper_error(s));
+			st = a;
+		}
 	}
-	ss_orbit_result *r = ss_orbit_result_alloc(N8);
-	gsl_matrix *A = gsl_matrix_alloc(N8 - 1, N8 - 1);
-	gsl_vector *b = gsl_vector_alloc(N8 - 1), *dx = gsl_vector_alloc(N8 - 1);
-	gsl_permutation *perm = gsl_permutation_alloc(N8 - 1);
-	if (!r || !A || !b || !dx || !perm) {
-		ss_orbit_result_free(r);
-		r = NULL;
-		gsl_matrix_free(A);
-		gsl_vector_free(b);
-		gsl_vector_free(dx);
-		gsl_permutation_free(perm);
-		return SS_ENOMEM;
-	}
+	*T = t;
+	ss_stepper_free(s);
+	return st;
+}
+
+typedef struct {
+	gsl_matrix *A;
+	gsl_vector *b, *dx;
+	gsl_permutation *perm;
+} ns_work;
+
+/* Newton on P^k from r->x (in place): r->x, y_end, residual, iterations,
+ * period, crossings and stats set; M[64] the flow's derivative at the last
+ * iterate.  SS_SUCCESS converged, SS_ESOLVER not (msg says why), the flow's
+ * failures. */
+static int
+ns_newton(ss_params *p, const ss_stepper_config *cfg, const ss_orbit_spec *spec, long k,
+	  double t_max, ss_orbit_result *r, double M[], const ns_work *w, char *msg, size_t len)
+{
 	const size_t ix = spec->index;
-	double x[N8], P[N8], M[N8 * N8], DP[N8 * N8], f[N8], T = 0;
-	memcpy(x, x0, sizeof x);
+	double *x = r->x, P[N8], DP[N8 * N8], f[N8], T = 0;
 	int st = SS_SUCCESS, it, conv = 0;
 	for (it = 0; it <= spec->max_newton; it++) {
 		T = t_max;
@@ -359,15 +382,15 @@ ss_nonsmooth_orbit_solve(ss_params *p, const ss_stepper_config *cfg, const ss_or
 			for (size_t c = 0, cc = 0; c < N8; c++) {
 				if (c == ix)
 					continue;
-				gsl_matrix_set(A, ii, cc, DP[i * N8 + c] - (i == c ? 1.0 : 0.0));
+				gsl_matrix_set(w->A, ii, cc, DP[i * N8 + c] - (i == c ? 1.0 : 0.0));
 				cc++;
 			}
-			gsl_vector_set(b, ii, x[i] - P[i]);
+			gsl_vector_set(w->b, ii, x[i] - P[i]);
 			ii++;
 		}
 		int sgn;
-		if (gsl_linalg_LU_decomp(A, perm, &sgn) != 0 ||
-		    gsl_linalg_LU_solve(A, perm, b, dx) != 0) {
+		if (gsl_linalg_LU_decomp(w->A, w->perm, &sgn) != 0 ||
+		    gsl_linalg_LU_solve(w->A, w->perm, w->b, w->dx) != 0) {
 			ss_msg(msg, len, "nonsmooth: orbit: DP - I is singular at Newton iteration %d",
 			       it);
 			st = SS_ESOLVER;
@@ -375,23 +398,68 @@ ss_nonsmooth_orbit_solve(ss_params *p, const ss_stepper_config *cfg, const ss_or
 		}
 		for (size_t i = 0, ii = 0; i < N8; i++)
 			if (i != ix)
-				x[i] += gsl_vector_get(dx, ii++);
+				x[i] += gsl_vector_get(w->dx, ii++);
 	}
 	r->iterations = it;
 	r->crossings = k;
 	r->period = T;
-	memcpy(r->x, x, sizeof x);
 	memcpy(r->y_end, P, sizeof P);
-	r->kind = SS_ORBIT_NONE;
 	if (st == SS_SUCCESS && !conv) {
 		ss_msg(msg, len, "nonsmooth: orbit: Newton did not converge in %d iterations "
 		       "(residual %.3g > newton_tol %.3g)", spec->max_newton, r->residual,
 		       spec->newton_tol);
 		st = SS_ESOLVER;
 	}
+	return st;
+}
+
+int
+ss_nonsmooth_orbit_solve(ss_params *p, const ss_stepper_config *cfg, const ss_orbit_spec *spec,
+			 const double x0[], long k, double t_max, ss_orbit_result **out, char *msg,
+			 size_t len)
+{
+	if (out)
+		*out = NULL;
+	if (!p || !cfg || !spec || !x0 || !out || k < 1 || spec->index >= N8 ||
+	    !(spec->newton_tol > 0) || spec->max_newton < 1 || !(t_max > 0)) {
+		ss_msg(msg, len, "nonsmooth: orbit: bad arguments (k >= 1, index < 8, newton_tol "
+		       "> 0, max_newton >= 1, t_max > 0)");
+		return SS_EINVAL;
+	}
+	ss_orbit_result *r = ss_orbit_result_alloc(N8);
+	ns_work w = { gsl_matrix_alloc(N8 - 1, N8 - 1), gsl_vector_alloc(N8 - 1),
+		      gsl_vector_alloc(N8 - 1), gsl_permutation_alloc(N8 - 1) };
+	double *pts = k > 1 ? malloc((size_t)k * N8 * sizeof(double)) : NULL;
+	double M[N8 * N8];
+	int st = SS_SUCCESS;
+	if (!r || !w.A || !w.b || !w.dx || !w.perm || (k > 1 && !pts)) {
+		ss_orbit_result_free(r);
+		r = NULL;
+		st = SS_ENOMEM;
+		goto out;
+	}
+	memcpy(r->x, x0, N8 * sizeof(double));
+	st = ns_newton(p, cfg, spec, k, t_max, r, M, &w, msg, len);
+	/* The orbit traversed more than once (a multiplier near -1 makes the
+	 * returns after 2 periods closer than after 1; a guess k that is a
+	 * multiple of the true period): the smallest d | k whose map already
+	 * closes within 1e3 newton_tol is the period, as ss_orbit_solve. */
+	if (st == SS_SUCCESS && k > 1) {
+		double Tk;
+		st = ns_returns(p, cfg, r->x, k - 1, spec->index, spec->direction, t_max, pts, &Tk,
+				msg, len);
+		for (long d = 1; st == SS_SUCCESS && d < k; d++) {
+			if (k % d == 0 && ss_orbit_dist(pts + (d - 1) * N8, r->x, N8)
+						  <= 1e3 * spec->newton_tol) {
+				st = ns_newton(p, cfg, spec, d, t_max, r, M, &w, msg, len);
+				break;
+			}
+		}
+	}
+	r->kind = SS_ORBIT_NONE;
 	if (st == SS_SUCCESS) {
 		/* resolution: M's relative accuracy, ~100 rtol of its integrations */
-		st = ss_orbit_floquet(r, M, T, 0.0, 100.0 * cfg->rtol, msg, len);
+		st = ss_orbit_floquet(r, M, r->period, 0.0, 100.0 * cfg->rtol, msg, len);
 		if (st == SS_SUCCESS) {
 			for (size_t i = 0; i < N8; i++)
 				if (hypot(r->mult_re[i], r->mult_im[i]) < r->resolution)
@@ -402,10 +470,13 @@ ss_nonsmooth_orbit_solve(ss_params *p, const ss_stepper_config *cfg, const ss_or
 			r->kind = SS_ORBIT_PERIODIC;
 		}
 	}
-	gsl_matrix_free(A);
-	gsl_vector_free(b);
-	gsl_vector_free(dx);
-	gsl_permutation_free(perm);
-	*out = r;
+out:
+	free(pts);
+	gsl_matrix_free(w.A);
+	gsl_vector_free(w.b);
+	gsl_vector_free(w.dx);
+	gsl_permutation_free(w.perm);
+	if (out)
+		*out = r;
 	return st;
 }
