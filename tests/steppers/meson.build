@@ -43,3 +43,9 @@ test('events', executable('test_events', 'test_events.c', dependencies: [sticksl
 test('test_nonsmooth_floquet', executable('test_nonsmooth_floquet', 'test_nonsmooth_floquet.c',
     dependencies: [stickslip_dep, gsl, libm]),
   suite: 'steppers', timeout: 30)
+
+# The limit's coexisting attractors at V0 = 0.015 and 0.025: each found by Newton on
+# the k-th return map, its multipliers, and a run started on it stays on it.
+test('test_nonsmooth_multistable', executable('test_nonsmooth_multistable',
+    'test_nonsmooth_multistable.c', dependencies: [stickslip_dep, libm]),
+  suite: 'steppers', timeout: 60)
