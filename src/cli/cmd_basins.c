@@ -248,7 +248,8 @@ static void
 print_result(const ss_basins_spec *sp, const ss_basins_result *r, double t_fit)
 {
 	const char *const *nm = ss_model_state_names();
-	printf("Basins of eq. (7) over %s x %s, %zu starts (%s), section %s = 0 %s:\n",
+	printf("Basins of eq. (7)%s over %s x %s, %zu starts (%s), section %s = 0 %s:\n",
+	       ss_stepper_type_has(sp->type, SS_STEPPER_NONSMOOTH) ? " in the limit eps -> 0" : "",
 	       nm[sp->axis[0]], nm[sp->axis[1]], r->n_starts, sp->random ? "random" : "grid",
 	       nm[sp->component], sp->direction > 0 ? "rising" : sp->direction < 0 ? "falling"
 										 : "either");
@@ -297,6 +298,7 @@ basins(int argc, char **argv, const char *command_line)
 	common_settings cs;
 	common_defaults(&cs);
 	ss_analysis_integrator(SS_ANALYSIS_BIFURCATION, &cs.type, &cs.cfg);
+	cs.nonsmooth_ok = 1;   /* --model nonsmooth: the limit's basins */
 	basins_ctx c;
 	memset(&c, 0, sizeof c);
 	ss_basins_spec *sp = &c.sp;
@@ -381,7 +383,7 @@ basins(int argc, char **argv, const char *command_line)
 	sp->confirm = confirm;
 	sp->threads = (int)threads;
 	c.params = cs.params;
-	c.sys = ss_model_system(&c.params);
+	c.sys = ss_model_system_for(cs.type, &c.params);
 	sp->sys = &c.sys;
 	sp->type = cs.type;
 	sp->cfg = cs.cfg;

@@ -1,0 +1,61 @@
+"""`stickslip basins --model nonsmooth`: the basins of the limit's coexisting
+attractors (issue 18; docs/nonsmooth.md).
+
+At V0 = 0.015 the limit has two attractors, a cycle of 10 crossings of V1 = 0
+rising (the one the zero state reaches, T = 203.8685334) and one of 5 (the one
+the paper's eps = 1e-4 attractor continues to, T = 101.9330987): the periods
+of Newton's orbits in tests/steppers/test_nonsmooth_multistable.c.  A 4 x 4
+slice of X1 x X2 in [-0.05, 0.05] around the zero state holds starts of both
+(9 and 7 measured).  Checked:
+- both attractors appear, with those crossings per period and periods within
+  1e-5 relative: a start has settled once its returns are within tol = 1e-6
+  (relative), so its point is within tol / (1 - |mu_2|) = 1e-6 / 0.14 ~ 7e-6
+  of the orbit (B's |mu_2| = 0.86, the slower), and the return time moves
+  with the point at a relative sensitivity of order one (measured 2.8e-9);
+- 1 and 2 threads give the same file (every dataset but CPU times);
+- the file says it is of the limit (model_kind, method).
+"""
+import h5py
+import numpy as np
+
+ARGS = ["--model", "nonsmooth", "--v0", "0.015", "--nx", "4", "--ny", "4", "-q"]
+ORBITS = {10: 203.8685334481, 5: 101.9330986825}   # k: T (test_nonsmooth_multistable)
+
+
+def _attr(f, name):
+    v = f.attrs[name]
+    return v.decode() if isinstance(v, bytes) else v
+
+
+def test_both_attractors_and_threads(run, tmp_path):
+    files = []
+    for n in (1, 2):
+        out = tmp_path / f"t{n}.h5"
+        r = run("basins", *ARGS, "--threads", n, "-o", out)
+        assert r.returncode == 0, r.stderr
+        files.append(out)
+    with h5py.File(files[0]) as a, h5py.File(files[1]) as b:
+        assert _attr(a, "model_kind") == "nonsmooth"
+        assert _attr(a, "method") == "nonsmooth-dopri5"
+        names = []
+        a.visit(names.append)
+        for name in names:
+            if isinstance(a[name], h5py.Dataset) and "cpu" not in name:
+                assert np.array_equal(a[name][()], b[name][()], equal_nan=True), name
+        bas = a["basins"]
+        assert bas.attrs["n_attractors"] == 2
+        at = bas["attractors"]
+        ks = sorted(int(k) for k in at["crossings_per_period"][:])
+        assert ks == [5, 10], ks
+        for k, T in zip(at["crossings_per_period"][:], at["period"][:]):
+            assert abs(T - ORBITS[int(k)]) <= 1e-5 * ORBITS[int(k)], (k, T)
+        labels = bas["label"][:]
+        assert set(np.unique(labels)) == {0, 1}, labels
+
+
+def test_refuses_eps(run, tmp_path):
+    out = tmp_path / "x.h5"
+    r = run("basins", *ARGS, "--eps", "1e-3", "-o", out)
+    assert r.returncode == 2
+    assert "--eps" in r.stderr
+    assert not out.exists()
