@@ -6,7 +6,7 @@ rising (the one the zero state reaches, T = 203.8685334) and one of 5 (the one
 the paper's eps = 1e-4 attractor continues to, T = 101.9330987): the periods
 of Newton's orbits in tests/steppers/test_nonsmooth_multistable.c.  A 4 x 4
 slice of X1 x X2 in [-0.05, 0.05] around the zero state holds starts of both
-(9 and 7 measured).  Checked:
+(7 on the first and 9 on the second measured).  Checked:
 - both attractors appear, with those crossings per period and periods within
   1e-5 relative: a start has settled once its returns are within tol = 1e-6
   (relative), so its point is within tol / (1 - |mu_2|) = 1e-6 / 0.14 ~ 7e-6
