@@ -316,14 +316,41 @@ first_change(const double *b, int n, double lo, double hi, int depth, double *bl
 static int
 poly_root(const double *a, int n, double *lo, double *th)
 {
-	static const double binom[5][5] = {
-		{ 1 }, { 1, 1 }, { 1, 2, 1 }, { 1, 3, 3, 1 }, { 1, 4, 6, 4, 1 },
+	/* w[n][i][j] = C(i, j) / C(n, j): the power basis to Bernstein's on
+	 * [0, 1]; the quotients folded by the compiler (correctly rounded, as
+	 * the division at run time was: the same coefficients bit for bit) */
+	static const double w[5][5][5] = {
+		{ { 1.0 / 1.0, 0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 } },
+		{ { 1.0 / 1.0, 0, 0, 0, 0 },
+		  { 1.0 / 1.0, 1.0 / 1.0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 } },
+		{ { 1.0 / 1.0, 0, 0, 0, 0 },
+		  { 1.0 / 1.0, 1.0 / 2.0, 0, 0, 0 },
+		  { 1.0 / 1.0, 2.0 / 2.0, 1.0 / 1.0, 0, 0 },
+		  { 0, 0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 } },
+		{ { 1.0 / 1.0, 0, 0, 0, 0 },
+		  { 1.0 / 1.0, 1.0 / 3.0, 0, 0, 0 },
+		  { 1.0 / 1.0, 2.0 / 3.0, 1.0 / 3.0, 0, 0 },
+		  { 1.0 / 1.0, 3.0 / 3.0, 3.0 / 3.0, 1.0 / 1.0, 0 },
+		  { 0, 0, 0, 0, 0 } },
+		{ { 1.0 / 1.0, 0, 0, 0, 0 },
+		  { 1.0 / 1.0, 1.0 / 4.0, 0, 0, 0 },
+		  { 1.0 / 1.0, 2.0 / 4.0, 1.0 / 6.0, 0, 0 },
+		  { 1.0 / 1.0, 3.0 / 4.0, 3.0 / 6.0, 1.0 / 4.0, 0 },
+		  { 1.0 / 1.0, 4.0 / 4.0, 6.0 / 6.0, 4.0 / 4.0, 1.0 / 1.0 } },
 	};
 	double b[5];
 	for (int i = 0; i <= n; i++) {
 		b[i] = 0;
 		for (int j = 0; j <= i; j++)
-			b[i] += binom[i][j] / binom[n][j] * a[j];
+			b[i] += w[n][i][j] * a[j];
 	}
 	double x0, x1;
 	if (!first_change(b, n, 0.0, 1.0, 0, &x0, &x1))
