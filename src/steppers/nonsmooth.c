@@ -84,6 +84,10 @@ typedef struct {
 	ss_system msys[SS_NS_MODES];   /* each mode's field, for ss_dp5_stages */
 	int mode, ng;
 	double gc[SS_NS_MAX_GUARDS][N8], gc0[SS_NS_MAX_GUARDS];
+	/* the components each guard depends on (gc[k][nzi[k][..]] != 0): the
+	 * guards' polynomials along a step skip the zero terms (which add only
+	 * zeros: the same sums but for the sign of an exact zero) */
+	int nz[SS_NS_MAX_GUARDS], nzi[SS_NS_MAX_GUARDS][N8];
 	int order[SS_NS_MAX_GUARDS];   /* for the first step after a switch */
 	double t_n, *y, *k1;
 	int have_k1;
@@ -177,6 +181,12 @@ set_mode(ns_state *s, int m, const int order[SS_NS_MAX_GUARDS])
 	s->mode = m;
 	s->counts.mode = m;
 	s->ng = ss_nonsmooth_guards(m, s->p, s->gc, s->gc0);
+	for (int k = 0; k < s->ng; k++) {
+		s->nz[k] = 0;
+		for (int i = 0; i < N8; i++)
+			if (s->gc[k][i] != 0)
+				s->nzi[k][s->nz[k]++] = i;
+	}
 	for (int k = 0; k < SS_NS_MAX_GUARDS; k++)
 		s->order[k] = order ? order[k] : 0;
 	s->have_k1 = 0;
@@ -391,22 +401,17 @@ static void
 find_switch(ns_state *s)
 {
 	s->sw_found = 0;
-	double A[5][N8];
-	for (int i = 0; i < N8; i++) {
-		A[0][i] = s->y[i];
-		A[1][i] = s->r2[i] + s->r3[i];
-		A[2][i] = s->r4[i] + s->r5[i] - s->r3[i];
-		A[3][i] = -(s->r4[i] + 2.0 * s->r5[i]);
-		A[4][i] = s->r5[i];
-	}
 	for (int k = 0; k < s->ng; k++) {
-		double a[5];
-		a[0] = s->gc0[k];
-		for (int j = 0; j < 5; j++) {
-			if (j)
-				a[j] = 0;
-			for (int i = 0; i < N8; i++)
-				a[j] += s->gc[k][i] * A[j][i];
+		/* the guard along the extension, a[0] + a[1] th + ... + a[4] th^4 */
+		double a[5] = { s->gc0[k], 0, 0, 0, 0 };
+		for (int q = 0; q < s->nz[k]; q++) {
+			int i = s->nzi[k][q];
+			double c = s->gc[k][i];
+			a[0] += c * s->y[i];
+			a[1] += c * (s->r2[i] + s->r3[i]);
+			a[2] += c * (s->r4[i] + s->r5[i] - s->r3[i]);
+			a[3] += c * -(s->r4[i] + 2.0 * s->r5[i]);
+			a[4] += c * s->r5[i];
 		}
 		int o = s->order[k];
 		double lo, th;
