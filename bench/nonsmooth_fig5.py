@@ -108,7 +108,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         print("1. section accuracy of the limit against 100x tighter rtol, 1150 crossings "
               "(max |difference|; CPU of the run)")
-        print(f"{'V0':>6s}" + "".join(f"{r:>18.0e}" for r in rtols))
+        print(f"{'V0':>6s}" + "".join(f"{r:>18.2g}" for r in rtols))
         worst = {r: 0.0 for r in rtols}
         at015 = {}
         refs = {}
@@ -143,7 +143,7 @@ def main():
         for r in sorted({chosen, 1e-9}, reverse=True):
             wall, cpu, v0s, y, kept = fig5(a.exe, tmp, r, a.threads, a.n)
             runs[r] = (v0s, y, kept)
-            print(f"rtol {r:7.0e}: wall {wall:7.1f} s  CPU {cpu:7.1f} s  CPU / wall "
+            print(f"rtol {r:7.2g}: wall {wall:7.1f} s  CPU {cpu:7.1f} s  CPU / wall "
                   f"{cpu / wall:4.2f}" + ("  (the chosen)" if r == chosen else ""))
             if r == chosen:
                 chosen_wall = wall
@@ -151,7 +151,7 @@ def main():
         if not a.no_reference:
             rr = chosen / 100
             wall, cpu, v0s, yref, kref = fig5(a.exe, tmp, rr, a.threads, a.n)
-            print(f"reference rtol {rr:7.0e}: wall {wall:7.1f} s  CPU {cpu:7.1f} s")
+            print(f"reference rtol {rr:7.2g}: wall {wall:7.1f} s  CPU {cpu:7.1f} s")
             v0c, yc, kc = runs[chosen]
             errs, nper = [], 0
             for i in range(len(v0s)):

@@ -204,6 +204,25 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
+def runs_from_csv(path) -> list:
+    """write_csv's rows back as Runs (without the points y), for the report
+    scene: the class label gives the kind ("period k ..." periodic, "...
+    (converging)" converging)."""
+    out = []
+    for d in read_csv(path):
+        label = d["class"]
+        kind = "periodic" if label.startswith("period ") else label
+
+        def num(key):
+            return float(d[key]) if d[key] not in ("", "nan") else math.nan
+        out.append(Run(v0=float(d["v0"]), model=d["model"], start=d["start"], label=label,
+                       kind=kind, period=int(d["period"]) if d["period"] else None,
+                       converging="(converging)" in label, points=int(d["points"]),
+                       size=num("size"), dist_limit=num("dist_limit"),
+                       dist_ref=num("dist_eps1e-4"), status=d["status"], cpu=num("cpu_s")))
+    return out
+
+
 def short_label(r: Run) -> str:
     k = {"fixed point": "FP", "periodic": "P", "quasi-periodic": "QP", "chaotic": "chaos",
          "undetermined": "undet.", "solver failure": "FAIL"}.get(r.kind, r.kind)

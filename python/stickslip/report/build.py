@@ -21,7 +21,9 @@ in scenes_bifurcation.py.  Every output is written to a temporary name
 in DIR and renamed into place, so none is ever half-written.  When
 DIR/continuation.md is there (`python -m stickslip.report.continuation DIR`:
 Fig. 5 with the continued branches, the special points, the answers for
-V0 = 0.005, 0.02, 0.03), it is appended after the scenes.
+V0 = 0.005, 0.02, 0.03), it is appended after the scenes, and so is
+DIR/nonsmooth.md (`python -m stickslip.report.nonsmooth DIR`: the smooth
+model at eps = 1e-3 .. 1e-6 against its limit).
 
 Exit status: 0 success; 2 bad usage or input (no DIR, no or malformed
 manifest: nothing is written; a scene's data file missing or unusable: the
@@ -169,7 +171,7 @@ def summary_lines(m: dict, results: list, skipped: list) -> list:
 
 def build_report(m: dict, results: list, skipped: list, extra: str = "") -> str:
     """extra: Markdown appended after the scenes (DIR/continuation.md, from
-    `python -m stickslip.report.continuation DIR`)."""
+    `python -m stickslip.report.continuation DIR`, and DIR/nonsmooth.md)."""
     L = ["# stickslip: reproduction of Grzelczyk, Awrejcewicz & Kudra, figures and claims", ""]
     L += summary_lines(m, results, skipped)
     L += ["## Run", ""]
@@ -232,10 +234,13 @@ def run(d: Path) -> int:
         results.append(r)
     target = d / "report.md"
     extra = ""
-    cont = d / "continuation.md"   # python -m stickslip.report.continuation DIR
-    if cont.is_file():
+    # python -m stickslip.report.continuation DIR, python -m stickslip.report.nonsmooth DIR
+    for name in ("continuation.md", "nonsmooth.md"):
+        cont = d / name
+        if not cont.is_file():
+            continue
         try:
-            extra = cont.read_text(encoding="utf-8")
+            extra += ("\n" if extra else "") + cont.read_text(encoding="utf-8")
         except OSError as e:
             print(f"{PROG}: {cont}: cannot read ({e.strerror or e}); not included",
                   file=sys.stderr)
