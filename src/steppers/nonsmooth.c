@@ -52,6 +52,7 @@
 #include <string.h>
 
 #include "stickslip/ss_nonsmooth.h"
+#include "stickslip/ss_section.h"   /* ss_event_component */
 #include "stickslip/ss_stepper.h"
 #include "stepper_impl.h"
 #include "dopri5_tableau.h"
@@ -250,6 +251,24 @@ dense(const ns_state *s, double th, double *out)
 	double om = 1.0 - th;
 	for (int i = 0; i < N8; i++)
 		out[i] = s->y[i] + th * (s->r2[i] + om * (s->r3[i] + th * (s->r4[i] + om * s->r5[i])));
+}
+
+/* The stepper's event g on the extension at theta (y: room for the state).
+ * A section on one component (ss_event_component, the sweeps' and the
+ * section's) evaluates that component of the extension alone: the same
+ * arithmetic as dense()'s for it, so the same value bit for bit. */
+static double
+ev_at(const ns_state *s, double th, double *y)
+{
+	if (s->ev_g == ss_event_component) {
+		size_t i = *(const size_t *)s->ev_data;
+		if (th >= 1.0)
+			return s->y1[i];
+		double om = 1.0 - th;
+		return s->y[i] + th * (s->r2[i] + om * (s->r3[i] + th * (s->r4[i] + om * s->r5[i])));
+	}
+	dense(s, th, y);
+	return user_g(s, s->t_n + th * s->hs, y);
 }
 
 /* The method's own step of length tau from (t_n, y_n) in the current mode
@@ -506,8 +525,7 @@ find_event(ns_state *s, double th_end, double *te, double *ye, double *th_far, i
 	double tl = s->th_cur, gl = s->ev_gl, *y = s->tmp;
 	for (int j = 1; j <= EV_NODES; j++) {
 		double tr = j == EV_NODES ? th_end : s->th_cur + (th_end - s->th_cur) * j / EV_NODES;
-		dense(s, tr, y);
-		double gr = user_g(s, s->t_n + tr * s->hs, y);
+		double gr = ev_at(s, tr, y);
 		if (ss_event_crossed(s->ev_dir, gl, gr)) {
 			/* Illinois on psi = sign * g(extension): psi(a) < 0 <= psi(b) */
 			double sg = gl < 0 ? 1.0 : -1.0, a = tl, b = tr, fa = sg * gl, fb = sg * gr;
@@ -516,8 +534,7 @@ find_event(ns_state *s, double th_end, double *te, double *ye, double *th_far, i
 				double c = b - fb * (b - a) / (fb - fa);
 				if (!(c > a && c < b))
 					c = 0.5 * (a + b);
-				dense(s, c, y);
-				double fc = sg * user_g(s, s->t_n + c * s->hs, y);
+				double fc = sg * ev_at(s, c, y);
 				if (fc >= 0) {
 					b = c;
 					fb = fc;
@@ -534,10 +551,8 @@ find_event(ns_state *s, double th_end, double *te, double *ye, double *th_far, i
 			}
 			/* Newton on the method's solution, slope from the extension */
 			double d = fmax(1e-7, 4 * (b - a)), ta = fmax(tl, b - d), tb = fmin(tr, b + d);
-			dense(s, ta, y);
-			double g0 = user_g(s, s->t_n + ta * s->hs, y);
-			dense(s, tb, y);
-			double slope = (user_g(s, s->t_n + tb * s->hs, y) - g0) / ((tb - ta) * s->hs);
+			double g0 = ev_at(s, ta, y);
+			double slope = (ev_at(s, tb, y) - g0) / ((tb - ta) * s->hs);
 			double tau = b * s->hs;
 			int st = partial(s, tau, ye);
 			if (st != SS_SUCCESS) {
