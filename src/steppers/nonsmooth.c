@@ -376,11 +376,20 @@ poly_root(const double *a, int n, double *lo, double *th)
 		  { 1.0 / 1.0, 4.0 / 4.0, 6.0 / 6.0, 4.0 / 4.0, 1.0 / 1.0 } },
 	};
 	double b[5];
-	for (int i = 0; i <= n; i++) {
-		b[i] = 0;
-		for (int j = 0; j <= i; j++)
-			b[i] += w[n][i][j] * a[j];
+	/* n a constant in each branch: the loops unrolled, the same sums */
+#define TO_BERNSTEIN(N)                                         \
+	for (int i = 0; i <= (N); i++) {                        \
+		b[i] = 0;                                       \
+		for (int j = 0; j <= i; j++)                    \
+			b[i] += w[(N)][i][j] * a[j];            \
 	}
+	switch (n) {
+	case 4: TO_BERNSTEIN(4) break;
+	case 3: TO_BERNSTEIN(3) break;
+	case 2: TO_BERNSTEIN(2) break;
+	default: TO_BERNSTEIN(n) break;
+	}
+#undef TO_BERNSTEIN
 	double x0, x1;
 	if (!first_change(b, n, 0.0, 1.0, 0, &x0, &x1))
 		return 0;
@@ -435,7 +444,11 @@ find_switch(ns_state *s)
 		int o = s->order[k];
 		double lo, th;
 		int found = poly_root(a + o, 4 - o, &lo, &th);
-		if (!found && !(lin(s->gc[k], s->gc0[k], s->y1) > 0)) {
+		/* g(y1) from its nonzero terms: only its sign is used */
+		double g1 = s->gc0[k];
+		for (int q = 0; q < s->nz[k]; q++)
+			g1 += s->gc[k][s->nzi[k][q]] * s->y1[s->nzi[k][q]];
+		if (!found && !(g1 > 0)) {
 			/* the quartic's end and the state's differ in rounding */
 			found = 1;
 			lo = th = 1.0;
