@@ -103,6 +103,11 @@ CASES = [
                             "--to", "0.01", "--start", "continue"] + QUICK_SEC)),
     ("lsw_values", (["lyapunov-sweep", "--n", "2", "--threads", "2"] + SWEEP_LYAP,
                     ["lyapunov-sweep", "--values", "0.001,0.05", "--threads", "2"] + SWEEP_LYAP)),
+    # the nonsmooth limit (nonsmooth-dopri5: switches, sections on its extension)
+    ("traj_nonsmooth", ["trajectory", "--model", "nonsmooth", "--t-end", "200"]),
+    ("sec_nonsmooth", ["section", "--model", "nonsmooth"] + QUICK_SEC),
+    ("bif_nonsmooth_t2", ["bifurcation", "--model", "nonsmooth", "--values",
+                          "0.002,0.015,0.025,0.032", "--threads", "2"] + QUICK_SEC),
     ("fp_default", ["fixed-point"]),
     ("fp_guess", ["fixed-point", "--v0", "0.05", "--y0", "0.1,0,0,0,0,0,0,0"]),
     ("cont_eq", ["continue", "--from", "0.05", "--to", "0.03"]),
