@@ -1851,9 +1851,9 @@ cdef int _fill_basins(ss_basins_spec *sp, ss_params *p, ss_system *sys, double *
     ss_basins_check's); sys and base are the caller's, alive as long as sp."""
     ss_basins_spec_default(sp)
     _fill_params(p, s["params"])
-    sys[0] = ss_model_system(p)
-    sp.sys = sys
     sp.type = _method(s["method"])
+    sys[0] = ss_model_system_for(sp.type, p)   # the limit's for nonsmooth-dopri5
+    sp.sys = sys
     _fill_config(&sp.cfg, s["cfg"])
     _fill_state(base, s["y0"], "y0")
     sp.base = base

@@ -13,7 +13,9 @@ slice of X1 x X2 in [-0.05, 0.05] around the zero state holds starts of both
   of the orbit (B's |mu_2| = 0.86, the slower), and the return time moves
   with the point at a relative sensitivity of order one (measured 2.8e-9);
 - 1 and 2 threads give the same file (every dataset but CPU times);
-- the file says it is of the limit (model_kind, method).
+- the file says it is of the limit (model_kind, method);
+- stickslip.basins(method="nonsmooth-dopri5") in-process: the command's labels,
+  settle times and periods, bitwise.
 """
 import h5py
 import numpy as np
@@ -51,6 +53,20 @@ def test_both_attractors_and_threads(run, tmp_path):
             assert abs(T - ORBITS[int(k)]) <= 1e-5 * ORBITS[int(k)], (k, T)
         labels = bas["label"][:]
         assert set(np.unique(labels)) == {0, 1}, labels
+
+
+def test_python_basins_nonsmooth_is_the_command(run, tmp_path):
+    import pytest
+    stickslip = pytest.importorskip("stickslip")
+    out = tmp_path / "cli.h5"
+    r = run("basins", "--model", "nonsmooth", "--v0", "0.015", "--nx", "2", "--ny", "2",
+            "-q", "--threads", "1", "-o", out)
+    assert r.returncode == 0, r.stderr
+    b = stickslip.basins(stickslip.Model(v0=0.015), nx=2, ny=2, threads=2,
+                         method="nonsmooth-dopri5")
+    with h5py.File(out) as f:
+        for name in ("label", "t_settle", "period", "crossings", "y_end"):
+            assert np.array_equal(f["basins"][name][()], b[name], equal_nan=True), name
 
 
 def test_refuses_eps(run, tmp_path):
