@@ -14,6 +14,12 @@ slice of X1 x X2 in [-0.05, 0.05] around the zero state holds starts of both
   with the point at a relative sensitivity of order one (measured 2.8e-9);
 - 1 and 2 threads give the same file (every dataset but CPU times);
 - the file says it is of the limit (model_kind, method);
+- at V0 = 0.025 a 3 x 3 slice through the eps = 1e-4 attractor's orbit point (B,
+  11 crossings, T = 243.4268467) holds starts of it and of the zero state's A (1
+  crossing, T = 6.6838260), which `basins` reports as a cycle of 3 crossings:
+  A's slowest multipliers, |mu| = 0.993 at 2.06 rad ~ 2 pi / 3, make the returns
+  after 3 crossings the first within tol (docs/nonsmooth.md); its period 3 T
+  within tol / (1 - 0.993) = 1.4e-4 relative (measured 1e-7);
 - stickslip.basins(method="nonsmooth-dopri5") in-process: the command's labels,
   settle times and periods, bitwise.
 """
@@ -53,6 +59,25 @@ def test_both_attractors_and_threads(run, tmp_path):
             assert abs(T - ORBITS[int(k)]) <= 1e-5 * ORBITS[int(k)], (k, T)
         labels = bas["label"][:]
         assert set(np.unique(labels)) == {0, 1}, labels
+
+
+# B's point on the section at V0 = 0.025 (test_nonsmooth_multistable's Newton orbit)
+B025 = ("0.00560018488062,-0.182277080612,-0.118503854362,0.0513030294865,0,"
+        "-0.0036755765341,0.00745795630997,0.024082771414")
+
+
+def test_both_attractors_at_0025(run, tmp_path):
+    out = tmp_path / "b.h5"
+    r = run("basins", "--model", "nonsmooth", "--v0", "0.025", "--y0", B025, "--x-range",
+            "-0.1,0.1", "--y-range", "-0.05,0.25", "--nx", "3", "--ny", "3", "-q", "--threads",
+            "2", "-o", out)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out) as f:
+        at = f["basins/attractors"]
+        got = sorted(zip(at["crossings_per_period"][:], at["period"][:]))
+    assert [int(k) for k, _ in got] == [3, 11], got
+    assert abs(got[0][1] - 3 * 6.6838260397) <= 1.4e-4 * got[0][1], got
+    assert abs(got[1][1] - 243.4268467470) <= 1e-5 * got[1][1], got
 
 
 def test_python_basins_nonsmooth_is_the_command(run, tmp_path):
