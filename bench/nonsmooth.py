@@ -19,7 +19,9 @@ user + system time, wall = its elapsed time):
    1000 each, 2 threads) with the limit and with the smooth model's default
    (dopri5-exp rtol 1e-9): wall and CPU, their ratio.
 
-Prints a table; the numbers quoted in docs/nonsmooth.md come from it.
+Prints a table; the numbers quoted in docs/nonsmooth.md come from it.  Issue 18's
+goal (Fig. 5 of the limit under 30 s wall at a section accuracy of 1e-9, the
+tolerance chosen by measurement) is bench/nonsmooth_fig5.py's.
 """
 import os
 import resource
