@@ -52,6 +52,7 @@
 #include <string.h>
 
 #include "stickslip/ss_nonsmooth.h"
+#include "stickslip/ss_section.h"   /* ss_event_component */
 #include "stickslip/ss_stepper.h"
 #include "stepper_impl.h"
 #include "dopri5_tableau.h"
@@ -84,6 +85,10 @@ typedef struct {
 	ss_system msys[SS_NS_MODES];   /* each mode's field, for ss_dp5_stages */
 	int mode, ng;
 	double gc[SS_NS_MAX_GUARDS][N8], gc0[SS_NS_MAX_GUARDS];
+	/* the components each guard depends on (gc[k][nzi[k][..]] != 0): the
+	 * guards' polynomials along a step skip the zero terms (which add only
+	 * zeros: the same sums but for the sign of an exact zero) */
+	int nz[SS_NS_MAX_GUARDS], nzi[SS_NS_MAX_GUARDS][N8];
 	int order[SS_NS_MAX_GUARDS];   /* for the first step after a switch */
 	double t_n, *y, *k1;
 	int have_k1;
@@ -177,6 +182,12 @@ set_mode(ns_state *s, int m, const int order[SS_NS_MAX_GUARDS])
 	s->mode = m;
 	s->counts.mode = m;
 	s->ng = ss_nonsmooth_guards(m, s->p, s->gc, s->gc0);
+	for (int k = 0; k < s->ng; k++) {
+		s->nz[k] = 0;
+		for (int i = 0; i < N8; i++)
+			if (s->gc[k][i] != 0)
+				s->nzi[k][s->nz[k]++] = i;
+	}
 	for (int k = 0; k < SS_NS_MAX_GUARDS; k++)
 		s->order[k] = order ? order[k] : 0;
 	s->have_k1 = 0;
@@ -240,6 +251,24 @@ dense(const ns_state *s, double th, double *out)
 	double om = 1.0 - th;
 	for (int i = 0; i < N8; i++)
 		out[i] = s->y[i] + th * (s->r2[i] + om * (s->r3[i] + th * (s->r4[i] + om * s->r5[i])));
+}
+
+/* The stepper's event g on the extension at theta (y: room for the state).
+ * A section on one component (ss_event_component, the sweeps' and the
+ * section's) evaluates that component of the extension alone: the same
+ * arithmetic as dense()'s for it, so the same value bit for bit. */
+static double
+ev_at(const ns_state *s, double th, double *y)
+{
+	if (s->ev_g == ss_event_component) {
+		size_t i = *(const size_t *)s->ev_data;
+		if (th >= 1.0)
+			return s->y1[i];
+		double om = 1.0 - th;
+		return s->y[i] + th * (s->r2[i] + om * (s->r3[i] + th * (s->r4[i] + om * s->r5[i])));
+	}
+	dense(s, th, y);
+	return user_g(s, s->t_n + th * s->hs, y);
 }
 
 /* The method's own step of length tau from (t_n, y_n) in the current mode
@@ -316,15 +345,51 @@ first_change(const double *b, int n, double lo, double hi, int depth, double *bl
 static int
 poly_root(const double *a, int n, double *lo, double *th)
 {
-	static const double binom[5][5] = {
-		{ 1 }, { 1, 1 }, { 1, 2, 1 }, { 1, 3, 3, 1 }, { 1, 4, 6, 4, 1 },
+	/* w[n][i][j] = C(i, j) / C(n, j): the power basis to Bernstein's on
+	 * [0, 1]; the quotients folded by the compiler (correctly rounded, as
+	 * the division at run time was: the same coefficients bit for bit) */
+	static const double w[5][5][5] = {
+		{ { 1.0 / 1.0, 0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 } },
+		{ { 1.0 / 1.0, 0, 0, 0, 0 },
+		  { 1.0 / 1.0, 1.0 / 1.0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 } },
+		{ { 1.0 / 1.0, 0, 0, 0, 0 },
+		  { 1.0 / 1.0, 1.0 / 2.0, 0, 0, 0 },
+		  { 1.0 / 1.0, 2.0 / 2.0, 1.0 / 1.0, 0, 0 },
+		  { 0, 0, 0, 0, 0 },
+		  { 0, 0, 0, 0, 0 } },
+		{ { 1.0 / 1.0, 0, 0, 0, 0 },
+		  { 1.0 / 1.0, 1.0 / 3.0, 0, 0, 0 },
+		  { 1.0 / 1.0, 2.0 / 3.0, 1.0 / 3.0, 0, 0 },
+		  { 1.0 / 1.0, 3.0 / 3.0, 3.0 / 3.0, 1.0 / 1.0, 0 },
+		  { 0, 0, 0, 0, 0 } },
+		{ { 1.0 / 1.0, 0, 0, 0, 0 },
+		  { 1.0 / 1.0, 1.0 / 4.0, 0, 0, 0 },
+		  { 1.0 / 1.0, 2.0 / 4.0, 1.0 / 6.0, 0, 0 },
+		  { 1.0 / 1.0, 3.0 / 4.0, 3.0 / 6.0, 1.0 / 4.0, 0 },
+		  { 1.0 / 1.0, 4.0 / 4.0, 6.0 / 6.0, 4.0 / 4.0, 1.0 / 1.0 } },
 	};
 	double b[5];
-	for (int i = 0; i <= n; i++) {
-		b[i] = 0;
-		for (int j = 0; j <= i; j++)
-			b[i] += binom[i][j] / binom[n][j] * a[j];
+	/* n a constant in each branch: the loops unrolled, the same sums */
+#define TO_BERNSTEIN(N)                                         \
+	for (int i = 0; i <= (N); i++) {                        \
+		b[i] = 0;                                       \
+		for (int j = 0; j <= i; j++)                    \
+			b[i] += w[(N)][i][j] * a[j];            \
 	}
+	switch (n) {
+	case 4: TO_BERNSTEIN(4) break;
+	case 3: TO_BERNSTEIN(3) break;
+	case 2: TO_BERNSTEIN(2) break;
+	default: TO_BERNSTEIN(n) break;
+	}
+#undef TO_BERNSTEIN
 	double x0, x1;
 	if (!first_change(b, n, 0.0, 1.0, 0, &x0, &x1))
 		return 0;
@@ -364,27 +429,26 @@ static void
 find_switch(ns_state *s)
 {
 	s->sw_found = 0;
-	double A[5][N8];
-	for (int i = 0; i < N8; i++) {
-		A[0][i] = s->y[i];
-		A[1][i] = s->r2[i] + s->r3[i];
-		A[2][i] = s->r4[i] + s->r5[i] - s->r3[i];
-		A[3][i] = -(s->r4[i] + 2.0 * s->r5[i]);
-		A[4][i] = s->r5[i];
-	}
 	for (int k = 0; k < s->ng; k++) {
-		double a[5];
-		a[0] = s->gc0[k];
-		for (int j = 0; j < 5; j++) {
-			if (j)
-				a[j] = 0;
-			for (int i = 0; i < N8; i++)
-				a[j] += s->gc[k][i] * A[j][i];
+		/* the guard along the extension, a[0] + a[1] th + ... + a[4] th^4 */
+		double a[5] = { s->gc0[k], 0, 0, 0, 0 };
+		for (int q = 0; q < s->nz[k]; q++) {
+			int i = s->nzi[k][q];
+			double c = s->gc[k][i];
+			a[0] += c * s->y[i];
+			a[1] += c * (s->r2[i] + s->r3[i]);
+			a[2] += c * (s->r4[i] + s->r5[i] - s->r3[i]);
+			a[3] += c * -(s->r4[i] + 2.0 * s->r5[i]);
+			a[4] += c * s->r5[i];
 		}
 		int o = s->order[k];
 		double lo, th;
 		int found = poly_root(a + o, 4 - o, &lo, &th);
-		if (!found && !(lin(s->gc[k], s->gc0[k], s->y1) > 0)) {
+		/* g(y1) from its nonzero terms: only its sign is used */
+		double g1 = s->gc0[k];
+		for (int q = 0; q < s->nz[k]; q++)
+			g1 += s->gc[k][s->nzi[k][q]] * s->y1[s->nzi[k][q]];
+		if (!found && !(g1 > 0)) {
 			/* the quartic's end and the state's differ in rounding */
 			found = 1;
 			lo = th = 1.0;
@@ -474,8 +538,7 @@ find_event(ns_state *s, double th_end, double *te, double *ye, double *th_far, i
 	double tl = s->th_cur, gl = s->ev_gl, *y = s->tmp;
 	for (int j = 1; j <= EV_NODES; j++) {
 		double tr = j == EV_NODES ? th_end : s->th_cur + (th_end - s->th_cur) * j / EV_NODES;
-		dense(s, tr, y);
-		double gr = user_g(s, s->t_n + tr * s->hs, y);
+		double gr = ev_at(s, tr, y);
 		if (ss_event_crossed(s->ev_dir, gl, gr)) {
 			/* Illinois on psi = sign * g(extension): psi(a) < 0 <= psi(b) */
 			double sg = gl < 0 ? 1.0 : -1.0, a = tl, b = tr, fa = sg * gl, fb = sg * gr;
@@ -484,8 +547,7 @@ find_event(ns_state *s, double th_end, double *te, double *ye, double *th_far, i
 				double c = b - fb * (b - a) / (fb - fa);
 				if (!(c > a && c < b))
 					c = 0.5 * (a + b);
-				dense(s, c, y);
-				double fc = sg * user_g(s, s->t_n + c * s->hs, y);
+				double fc = sg * ev_at(s, c, y);
 				if (fc >= 0) {
 					b = c;
 					fb = fc;
@@ -502,10 +564,8 @@ find_event(ns_state *s, double th_end, double *te, double *ye, double *th_far, i
 			}
 			/* Newton on the method's solution, slope from the extension */
 			double d = fmax(1e-7, 4 * (b - a)), ta = fmax(tl, b - d), tb = fmin(tr, b + d);
-			dense(s, ta, y);
-			double g0 = user_g(s, s->t_n + ta * s->hs, y);
-			dense(s, tb, y);
-			double slope = (user_g(s, s->t_n + tb * s->hs, y) - g0) / ((tb - ta) * s->hs);
+			double g0 = ev_at(s, ta, y);
+			double slope = (ev_at(s, tb, y) - g0) / ((tb - ta) * s->hs);
 			double tau = b * s->hs;
 			int st = partial(s, tau, ye);
 			if (st != SS_SUCCESS) {
