@@ -18,6 +18,7 @@
 #ifndef STICKSLIP_SS_NONSMOOTH_H
 #define STICKSLIP_SS_NONSMOOTH_H
 
+#include "ss_lyapunov.h"
 #include "ss_model.h"
 #include "ss_orbit.h"
 #include "ss_stepper.h"
@@ -177,6 +178,36 @@ SS_API int ss_nonsmooth_flow_jacobian(ss_params *p, const ss_stepper_config *cfg
 SS_API int ss_nonsmooth_orbit_solve(ss_params *p, const ss_stepper_config *cfg,
 				    const ss_orbit_spec *spec, const double x0[], long k,
 				    double t_max, ss_orbit_result **out, char *msg, size_t len);
+
+/* ---- Lyapunov spectra of the limit (src/analyses/nonsmooth_lyap.c) ---- */
+
+/* The time average of the limit's Lyapunov spectrum from (0, y0), as
+ * ss_lyapunov_run (ss_lyapunov.h) with the same spec and the same result,
+ * statistics and error bars (batch means), the tangent vectors carried
+ * across each switch by its saltation matrix (docs/nonsmooth.md, "Lyapunov
+ * spectra of the limit").  The state by nonsmooth-dopri5 with cfg (over the
+ * transient too), the variational equations of each mode by rk8pd at cfg's
+ * rtol and atol.  At most 7 tangent vectors are integrated: a stick
+ * projects the 8th direction away (det S = 0), so with k = 8 the eighth
+ * exponent is the 8-dimensional sum rule's, whatever spec->last_from_trace
+ * says: -INFINITY (se and zero band 0) when a stick entered in the window,
+ * else finite.  With k >= 7 the seven finite exponents obey the 7-volume
+ * rule: r->mean_div is the time average of int tr J_mode dt + ln|w_end|
+ * per interval (w the adjoint, the normal of the 7 vectors' span),
+ * r->sum_residual = sum_{i<=7} lambda_i - mean_div (an independent check,
+ * as the smooth model's sum rule); with k < 7 mean_div is the
+ * 8-dimensional divergence (-inf after a stick) and sum_residual NaN;
+ * r->last_from_trace = lambda_8 (k = 8) or NaN.  No stopping rule
+ * (target_stderr must be 0).  progress as ss_lyapunov_run's; cfg->stop
+ * polled by both steppers.  info (may be NULL): the window's switches and
+ * stick entries, the steps of both steppers.  Returns SS_SUCCESS (*out,
+ * transfer full), SS_EINVAL (the spec's checks, msg "lyapunov: FIELD ..."),
+ * SS_STOPPED, SS_ENONFINITE, SS_ENOMEM, a stepper's status (msg: its
+ * message), SS_ESOLVER (a tangential switch with a jump of the field). */
+SS_API int ss_nonsmooth_lyapunov(ss_params *p, const ss_stepper_config *cfg,
+				 const ss_lyap_spec *spec, const double y0[],
+				 ss_lyap_progress_fn progress, void *data, ss_lyap_result **out,
+				 ss_ns_flow_info *info, char *msg, size_t len);
 
 #ifdef __cplusplus
 }

@@ -142,8 +142,8 @@ ss_lyap_result_free(ss_lyap_result *r)
 	free(r);
 }
 
-static ss_lyap_result *
-result_alloc(size_t n, size_t k, size_t nb, size_t nr)
+ss_lyap_result *
+ss_lyap_result_alloc(size_t n, size_t k, size_t nb, size_t nr)
 {
 	ss_lyap_result *r = calloc(1, sizeof *r);
 	if (!r)
@@ -273,24 +273,9 @@ batch_stats(const double *means, const double *edges, size_t nb, size_t stride,
 	*se = sqrt(v * (double)nb / (double)(nb - 1));
 }
 
-/* The sums over a window of M intervals, interval by interval: what the
- * statistics of the result are made of.  A run without a target adds each
- * interval as it comes; a run with one keeps the intervals and adds them
- * again here once its window is known (the same additions in the same
- * order, so the same bits as a run of that length). */
-typedef struct {
-	size_t k, m, B, R;      /* exponents, vectors, batches, running rows wanted */
-	long M;                 /* intervals in the window */
-	double dt, t_start;
-	double *sum, *sum2;     /* [k] over the window, over its second half */
-	double *bsum;           /* [B (k + 1)] per batch; [k] = the divergence */
-	double div_sum, spread_max;
-	size_t next_run;        /* running rows recorded */
-	double *running_t, *running;   /* [R], [R k]; NULL: none recorded */
-} accum;
 
-static void
-accum_start(accum *a, long M)
+void
+ss_lyap_accum_start(ss_lyap_accum *a, long M)
 {
 	a->M = M;
 	memset(a->sum, 0, a->k * sizeof(double));
@@ -302,8 +287,8 @@ accum_start(accum *a, long M)
 
 /* Interval j's ln|R_ii| (logr[k], lambda_n's by the sum rule at k - 1 when
  * m < k) and the integral d of tr J over it. */
-static void
-accum_add(accum *a, long j, const double *logr, double d)
+void
+ss_lyap_accum_add(ss_lyap_accum *a, long j, const double *logr, double d)
 {
 	const size_t k = a->k, B = a->B;
 	const long M = a->M;
@@ -337,8 +322,9 @@ accum_add(accum *a, long j, const double *logr, double d)
 }
 
 /* The window's statistics into r (ss_lyapunov.h) from the sums of a. */
-static int
-accum_finish(const accum *a, const ss_lyap_spec *sp, size_t n, ss_lyap_result *r)
+int
+ss_lyap_accum_finish(const ss_lyap_accum *a, const ss_lyap_spec *sp, size_t n,
+		     ss_lyap_result *r)
 {
 	const size_t k = a->k, B = a->B;
 	const long M = a->M;
@@ -414,11 +400,12 @@ accum_finish(const accum *a, const ss_lyap_spec *sp, size_t n, ss_lyap_result *r
 /* The target's checks (spec->target_stderr): the kept intervals' sums
  * over the window of the first M, into a (no running rows). */
 static void
-accum_replay(accum *a, const double *kept, long M)
+accum_replay(ss_lyap_accum *a, const double *kept, long M)
 {
-	accum_start(a, M);
+	ss_lyap_accum_start(a, M);
 	for (long j = 0; j < M; j++)
-		accum_add(a, j, kept + (size_t)j * (a->k + 1), kept[(size_t)j * (a->k + 1) + a->k]);
+		ss_lyap_accum_add(a, j, kept + (size_t)j * (a->k + 1),
+				  kept[(size_t)j * (a->k + 1) + a->k]);
 }
 
 /* The target's own checks of the spec. */
@@ -485,16 +472,16 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 	/* at most one running estimate per interval */
 	const size_t B = sp->n_blocks, dim = n * (1 + m) + 1;
 	const size_t R = (long)sp->n_running > M ? (size_t)M : sp->n_running;
-	ss_lyap_result *r = result_alloc(n, k, B, R);
-	ss_lyap_result *scratch = target ? result_alloc(n, k, B, 1) : NULL;
+	ss_lyap_result *r = ss_lyap_result_alloc(n, k, B, R);
+	ss_lyap_result *scratch = target ? ss_lyap_result_alloc(n, k, B, 1) : NULL;
 	double *z = calloc(dim, sizeof(double));
 	double *logr = calloc(k, sizeof(double));
 	double *live = calloc(k, sizeof(double));   /* the running sums the progress shows */
-	accum acc = { .k = k, .m = m, .B = B, .R = R, .dt = sp->dt_ortho };
+	ss_lyap_accum acc = { .k = k, .m = m, .B = B, .R = R, .dt = sp->dt_ortho };
 	acc.sum = calloc(k, sizeof(double));
 	acc.sum2 = calloc(k, sizeof(double));
 	acc.bsum = calloc(B * (k + 1), sizeof(double));
-	accum chk = acc;   /* the target's checks: their own sums, no running rows */
+	ss_lyap_accum chk = acc;   /* the target's checks: their own sums, no running rows */
 	chk.sum = target ? calloc(k, sizeof(double)) : NULL;
 	chk.sum2 = target ? calloc(k, sizeof(double)) : NULL;
 	chk.bsum = target ? calloc(B * (k + 1), sizeof(double)) : NULL;
@@ -537,7 +524,7 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 		ss_stepper_get_stats(base_stepper, &r->transient_stats);
 	const double t_start = t;
 	acc.t_start = chk.t_start = t_start;
-	accum_start(&acc, M);
+	ss_lyap_accum_start(&acc, M);
 	for (size_t c = 0; c < m; c++)
 		z[n + c * n + c] = 1.0;
 	if ((st = ss_stepper_reset(ext_stepper, t_start, z)) != SS_SUCCESS) {
@@ -596,7 +583,7 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 		}
 		int stop = 0;
 		if (!target) {
-			accum_add(&acc, j, logr, d);
+			ss_lyap_accum_add(&acc, j, logr, d);
 		} else {
 			if ((size_t)j + 1 > kept_cap) {
 				size_t cap = kept_cap ? 2 * kept_cap : 1024;
@@ -617,7 +604,7 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 				live[i] += logr[i];
 			if (j + 1 >= next_check && j + 1 < M) {
 				accum_replay(&chk, kept, j + 1);
-				if ((st = accum_finish(&chk, sp, n, scratch)) != SS_SUCCESS)
+				if ((st = ss_lyap_accum_finish(&chk, sp, n, scratch)) != SS_SUCCESS)
 					goto fail;
 				stop = 1;
 				for (size_t i = 0; i < n_target; i++)
@@ -654,11 +641,12 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 	}
 	if (target) {   /* the window is known now: its sums, as a run of that length */
 		acc.R = (long)sp->n_running > M_done ? (size_t)M_done : sp->n_running;
-		accum_start(&acc, M_done);
+		ss_lyap_accum_start(&acc, M_done);
 		for (long j = 0; j < M_done; j++)
-			accum_add(&acc, j, kept + (size_t)j * (k + 1), kept[(size_t)j * (k + 1) + k]);
+			ss_lyap_accum_add(&acc, j, kept + (size_t)j * (k + 1),
+					  kept[(size_t)j * (k + 1) + k]);
 	}
-	if ((st = accum_finish(&acc, sp, n, r)) != SS_SUCCESS)
+	if ((st = ss_lyap_accum_finish(&acc, sp, n, r)) != SS_SUCCESS)
 		goto fail;
 	r->stats = stats_acc;
 	memcpy(r->y_end, z, n * sizeof(double));

@@ -34,6 +34,7 @@
 #include <gsl/gsl_linalg.h>
 
 #include "stickslip/ss_nonsmooth.h"
+#include "nonsmooth_impl.h"
 #include "orbit_impl.h"
 
 #define N8 SS_MODEL_DIM
@@ -408,4 +409,15 @@ ss_nonsmooth_orbit_solve(ss_params *p, const ss_stepper_config *cfg, const ss_or
 	gsl_permutation_free(perm);
 	*out = r;
 	return st;
+}
+
+/* The saltation matrix of one switch (nonsmooth_impl.h), for the time
+ * averages of nonsmooth_lyap.c. */
+int
+ss_ns_saltation_at(const ss_params *p, double t, const double y[], int from, int to,
+		   double S[], char *msg, size_t len)
+{
+	sw_rec r = { .t = t, .from = from, .to = to };
+	memcpy(r.y, y, sizeof r.y);
+	return saltation(p, &r, S, msg, len);
 }
