@@ -36,3 +36,9 @@ endforeach
 # system with a known escape rate; 1 and 2 threads bitwise the same.
 test('test_basins', executable('test_basins', 'test_basins.c',
   dependencies: [stickslip_dep, libm]), suite: 'analyses', timeout: 120)
+
+# The limit's time-average Lyapunov spectrum (issue 18): a periodic orbit's
+# Floquet exponents and an equilibrium's eigenvalues (GSL), the sum rule of
+# the seven finite exponents, the smooth model at eps = 1e-5 within error bars.
+test('test_nonsmooth_lyap', executable('test_nonsmooth_lyap', 'test_nonsmooth_lyap.c',
+  dependencies: [stickslip_dep, gsl, libm]), suite: 'analyses', timeout: 120)
