@@ -209,6 +209,24 @@ SS_API int ss_nonsmooth_lyapunov(ss_params *p, const ss_stepper_config *cfg,
 				 ss_lyap_progress_fn progress, void *data, ss_lyap_result **out,
 				 ss_ns_flow_info *info, char *msg, size_t len);
 
+/* The attractor reached from (0, y0) found directly, the limit's
+ * ss_orbit_spectrum (src/analyses/nonsmooth_search.c says how): a stable
+ * equilibrium in a slip mode (exponents the real parts of J_mode's
+ * eigenvalues) or a stable periodic orbit by ss_nonsmooth_orbit_solve
+ * (Floquet exponents; a stick's zero multiplier gives -INFINITY), the
+ * trajectory by nonsmooth-dopri5 with search_cfg, the return maps with
+ * map_cfg; error bars, zero bands (z error bars + |trivial exponent|) and
+ * the classification as ss_orbit_spectrum's.  spec's index, direction,
+ * max_period, t_search, detect_tol, basin_tol, newton_tol, max_newton,
+ * t_quiet, t_quiet_after and progress are used (not map_evals).  *out
+ * (transfer full) also when nothing was found (kind SS_ORBIT_NONE).
+ * Returns SS_SUCCESS, SS_EINVAL, SS_STOPPED (*out what was reached), a
+ * stepper's status (msg says why). */
+SS_API int ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
+				   const ss_stepper_config *map_cfg, const ss_orbit_spec *spec,
+				   double z, const double y0[], ss_orbit_result **out, char *msg,
+				   size_t len);
+
 #ifdef __cplusplus
 }
 #endif

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "stickslip/ss_analysis.h"
+#include "stickslip/ss_nonsmooth.h"
 #include "orbit_impl.h"     /* ss_orbit_spec_check */
 #include "stepper_impl.h"   /* ss_msg */
 
@@ -306,6 +307,8 @@ ss_lyap_job_search(const ss_lyap_job *job, ss_params *p, const double y0[],
 	ss_stepper_config sc, oc;
 	ss_orbit_spec sp;
 	ss_lyap_job_orbit(job, &sp, &sc, &oc);
+	if (ss_stepper_type_has(job->type, SS_STEPPER_NONSMOOTH))   /* the limit's own */
+		return ss_nonsmooth_orbit_find(p, &sc, &oc, &sp, job->spec.z, y0, out, msg, len);
 	return ss_orbit_spectrum(&sys, job->dense_tangent ? NULL : ss_model_tangent,
 				 ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp, job->spec.z, 0.0,
 				 y0, out, msg, len);
@@ -315,6 +318,9 @@ int
 ss_lyap_job_average(const ss_lyap_job *job, ss_params *p, const double y0[],
 		    ss_lyap_result **out, char *msg, size_t len)
 {
+	if (ss_stepper_type_has(job->type, SS_STEPPER_NONSMOOTH))   /* the limit's own */
+		return ss_nonsmooth_lyapunov(p, &job->cfg, &job->spec, y0, job->progress,
+					     job->progress_data, out, NULL, msg, len);
 	ss_system sys = ss_model_system(p);
 	return ss_lyapunov_compute(job->type, job->tangent_type, &job->cfg, &sys,
 				   job->dense_tangent ? NULL : ss_model_tangent, &job->spec, 0.0, y0,
@@ -347,6 +353,11 @@ ss_lyap_job_replicas(ss_lyap_job *job, ss_params *p, const double y0[],
 		st = ss_lyap_job_check(job, msg, len);
 	if (st != SS_SUCCESS)
 		return st;
+	if (ss_stepper_type_has(job->type, SS_STEPPER_NONSMOOTH)) {
+		ss_msg(msg, len, "lyapunov: replicas are not available with the nonsmooth model "
+		       "(its time average is ss_nonsmooth_lyapunov)");
+		return SS_EINVAL;
+	}
 	ss_system sys = ss_model_system(p);
 	return ss_lyapunov_replicas(job->type, job->tangent_type, &job->cfg, &sys,
 				    job->dense_tangent ? NULL : ss_model_tangent, &job->spec, 0.0,

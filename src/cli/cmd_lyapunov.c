@@ -411,22 +411,50 @@ lyap_print(FILE *f, const lyap_job *job, const ss_lyap_result *r, double cpu)
 	else
 		snprintf(meth, sizeof meth, "%s rtol = %g atol = %g", job->method.name,
 			 job->cfg.rtol, job->cfg.atol);
-	fprintf(f, "Lyapunov spectrum of eq. (7), V0 = %g: %s, %s%s every %g,\n"
-		"T = %g after a transient of %g (window [%g, %g]), %s tangent\n\n",
-		job->params.v0, meth, ss_ortho_name(sp->ortho),
-		sp->single_precision ? " (single precision)" : "", sp->dt_ortho, sp->t_total,
-		sp->t_transient, r->t_start, r->t_end,
-		job->dense_tangent ? "dense" : "structured");
+	const int ns = ss_stepper_type_has(job->method.base, SS_STEPPER_NONSMOOTH);
+	if (ns)
+		fprintf(f, "Lyapunov spectrum of the limit eps -> 0 of eq. (7) (--model nonsmooth), "
+			"V0 = %g:\n%s (the tangent vectors by rk8pd, the saltation matrix at each "
+			"switch),\n%s%s every %g, T = %g after a transient of %g (window [%g, %g])\n\n",
+			job->params.v0, meth, ss_ortho_name(sp->ortho),
+			sp->single_precision ? " (single precision)" : "", sp->dt_ortho, sp->t_total,
+			sp->t_transient, r->t_start, r->t_end);
+	else
+		fprintf(f, "Lyapunov spectrum of eq. (7), V0 = %g: %s, %s%s every %g,\n"
+			"T = %g after a transient of %g (window [%g, %g]), %s tangent\n\n",
+			job->params.v0, meth, ss_ortho_name(sp->ortho),
+			sp->single_precision ? " (single precision)" : "", sp->dt_ortho, sp->t_total,
+			sp->t_transient, r->t_start, r->t_end,
+			job->dense_tangent ? "dense" : "structured");
 	fprintf(f, "   i      lambda_i        std. error   zero band     lambda_i/ln2\n");
 	for (size_t i = 0; i < r->k; i++)
 		fprintf(f, "  %2zu  %+14.7e   %.3e   %.3e   %+12.5f%s\n", i + 1, r->exponents[i],
 			r->se[i], r->tolerance[i], r->exponents[i] / M_LN2,
-			sp->last_from_trace && i + 1 == r->k ? "   (sum rule)" : "");
+			ns && i + 1 == SS_MODEL_DIM ? "   (8-dim. rule)"
+			: sp->last_from_trace && i + 1 == r->k ? "   (sum rule)" : "");
 	fprintf(f, "\n  lambda_i: natural log per unit of tau; std. error: batch means over %zu "
 		"batches;\n  zero band: |lambda_i| within it counts as 0 (z = %g std. errors + the "
 		"change\n  from the second half of the window).\n\n", r->n_blocks, sp->z);
-	fprintf(f, "  mean divergence <tr J>      = %+.7e +- %.2e\n", r->mean_div, r->mean_div_se);
-	if (r->k == r->n) {
+	if (ns && r->k >= SS_MODEL_DIM - 1) {
+		/* the limit's rule of the seven (docs/nonsmooth.md) */
+		double s = 0;
+		for (size_t i = 0; i < SS_MODEL_DIM - 1; i++)
+			s += r->exponents[i];
+		fprintf(f, "  7-volume rate (the adjoint)  = %+.7e +- %.2e\n", r->mean_div,
+			r->mean_div_se);
+		fprintf(f, "  sum of lambda_1..7           = %+.7e (residual %+.3e)\n", s,
+			r->sum_residual);
+		if (r->k == r->n)
+			fprintf(f, "  lambda_8 = %s\n", isinf(r->exponents[r->k - 1])
+				? "-inf: each stick entry projects the V2 direction away"
+				: "finite: no stick entry in the window");
+	} else if (ns) {
+		fprintf(f, "  mean divergence              = %+.7e\n", r->mean_div);
+	}
+	if (!ns)
+		fprintf(f, "  mean divergence <tr J>      = %+.7e +- %.2e\n", r->mean_div,
+			r->mean_div_se);
+	if (!ns && r->k == r->n) {
 		double s = 0;
 		for (size_t i = 0; i < r->k; i++)
 			s += r->exponents[i];
@@ -555,6 +583,10 @@ lyap_options_done(common_settings *cs, lyap_job *job, const lyap_given *given, l
 		return -1;
 	if (cs->paper_method && lyap_paper_method(job, given))
 		return -1;
+	if (cs->nonsmooth) {   /* the limit's own time average and search */
+		job->method.name = ss_stepper_type_name(ss_stepper_nonsmooth);
+		job->method.base = job->method.ext = ss_stepper_nonsmooth;
+	}
 	if (!given->last && kexp != SS_MODEL_DIM)   /* the default trace needs all 8 */
 		job->spec.last_from_trace = 0;
 	return 0;
@@ -681,17 +713,20 @@ void
 lyap_orbit_print(FILE *f, const lyap_job *job, const ss_orbit_result *r, double cpu)
 {
 	int periodic = r->kind == SS_ORBIT_PERIODIC;
-	fprintf(f, "Lyapunov spectrum of eq. (7), V0 = %g, from its attractor: a stable %s\n",
+	const int ns = ss_stepper_type_has(job->method.base, SS_STEPPER_NONSMOOTH);
+	fprintf(f, "Lyapunov spectrum of %s, V0 = %g, from its attractor: a stable %s\n",
+		ns ? "the limit eps -> 0 of eq. (7) (--model nonsmooth)" : "eq. (7)",
 		job->params.v0, periodic ? "periodic orbit" : "fixed point");
 	if (periodic)
 		fprintf(f, "of period T = %.10g (%ld crossings of V1 = 0 rising), found at tau = %.6g\n"
 			"(distance %.2e, %.2e four periods later; Newton residual %.2e after %d\n"
 			"iterations); exponents ln|mu_i| / T from its Floquet multipliers mu_i%s.\n"
-			"Maps: rk8pd rtol = %g; trajectory: rkck rtol = %g.\n\n",
+			"Maps: rk8pd rtol = %g; trajectory: %s rtol = %g.\n\n",
 			r->period, r->crossings, r->t_found, r->distance, r->distance_later,
 			r->residual, r->iterations,
 			r->qr_repetitions > 0 ? " (by the periodic QR\nalgorithm: some are below "
-			"the monodromy matrix's resolution)" : "", job->orbit_rtol, job->cfg.rtol);
+			"the monodromy matrix's resolution)" : "", job->orbit_rtol,
+			ns ? "nonsmooth-dopri5" : "rkck", job->cfg.rtol);
 	else
 		fprintf(f, "reached by tau = %.6g (distance %.2e; residual %.2e); exponents: the real\n"
 			"parts of the Jacobian's eigenvalues there.\n\n", r->t_found, r->distance,
@@ -707,7 +742,10 @@ lyap_orbit_print(FILE *f, const lyap_job *job, const ss_orbit_result *r, double 
 		periodic ? "the change when the maps' tolerances are 100x looser"
 			 : "1e3 DBL_EPSILON ||J||_F (the eigenvalues' rounding)",
 		job->spec.z, periodic ? " + |the trivial exponent| (0 in exact arithmetic)" : "");
-	fprintf(f, "  mean divergence <tr J>      = %+.7e\n", r->mean_div);
+	if (ns && periodic)
+		fprintf(f, "  a stick phase a period: its multiplier is exactly 0, lambda = -inf\n");
+	else
+		fprintf(f, "  mean divergence <tr J>      = %+.7e\n", r->mean_div);
 	fprintf(f, "  Kaplan-Yorke dimension      = %.4f\n", r->ky_dim);
 	fprintf(f, "  classification: %s (%d positive, %d zero, %d negative)\n",
 		ss_lyap_kind_name(r->lyap_kind), r->n_positive, r->n_zero, r->n_negative);
@@ -876,6 +914,7 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 	lyap_job job;
 	lyap_given given;
 	lyap_job_defaults(&job, &given, &cs);   /* T = 1e5 after 1e4, the paper's */
+	cs.nonsmooth_ok = 1;   /* the limit: ss_nonsmooth_lyapunov, ss_nonsmooth_orbit_find */
 	const char *out = NULL;
 	int quiet = 0, c, bad = 0;
 	long kexp = SS_MODEL_DIM, blocks = 0, running = 1000;   /* blocks 0: the default */
@@ -921,6 +960,11 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 	if (threads && !replicas) {
 		opts_error("--threads: it belongs to --replicas (one run is one thread), which is "
 			   "not given");
+		return EXIT_USAGE;
+	}
+	if (cs.nonsmooth && (replicas || job.spec.target_stderr > 0)) {
+		opts_error("%s: not available with --model nonsmooth", replicas ? "--replicas"
+			   : "--target-stderr");
 		return EXIT_USAGE;
 	}
 	if (replicas && job.spec.target_stderr > 0) {

@@ -235,7 +235,7 @@ common_validate(common_settings *cs)
 	if (cs->nonsmooth) {
 		if (!cs->nonsmooth_ok) {
 			opts_error("--model nonsmooth: not available in this command (section, "
-				   "bifurcation and trajectory take it)");
+				   "bifurcation, trajectory and lyapunov take it)");
 			return -1;
 		}
 		if (cs->method_given || cs->paper_method) {

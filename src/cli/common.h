@@ -26,7 +26,8 @@ typedef struct {
 	 * switch refuses --method, keeps an explicit --h) */
 	int paper_method, method_given, h_given;
 	/* --model nonsmooth was given; the command takes it (set by the
-	 * command before common_validate: section, bifurcation, trajectory) */
+	 * command before common_validate: section, bifurcation, trajectory,
+	 * lyapunov) */
 	int nonsmooth, nonsmooth_ok;
 } common_settings;
 
@@ -58,8 +59,8 @@ enum {
 	"  --y0 A,B,...      the 8 initial values " OPTS_STATES_CSV "\n"             \
 	"                    (default: all zero, as the paper)\n"                  \
 	"  --model M         smooth (default: eqs. (8)-(9) at --eps) or nonsmooth (the\n" \
-	"                    limit eps -> 0, event-driven: section, bifurcation and\n" \
-	"                    trajectory; docs/nonsmooth.md)\n"
+	"                    limit eps -> 0, event-driven: section, bifurcation,\n" \
+	"                    trajectory and lyapunov; docs/nonsmooth.md)\n"
 
 /* The integrator options; each command states its own default method and
  * tolerances (chosen from data/work_precision: see the command's file)

@@ -360,8 +360,10 @@ ss_file_lyapunov_write(ss_h5out *h, const char *command_line, const ss_lyap_job 
 	} else {
 		st = orb->stats;
 	}
-	int e = ss_io_write_provenance(h, "lyapunov", p, r ? job->tangent_type : ss_stepper_rk8pd,
-				       &job->cfg, command_line);
+	/* the limit's file says so whichever answer it holds (model_kind) */
+	const ss_stepper_type *pt = r || ss_stepper_type_has(job->type, SS_STEPPER_NONSMOOTH)
+				    ? job->tangent_type : ss_stepper_rk8pd;
+	int e = ss_io_write_provenance(h, "lyapunov", p, pt, &job->cfg, command_line);
 	e |= ss_io_write_stats(h, &st, cpu);
 	if (r)
 		e |= lyap_average(h, "/lyapunov", job, method, p, y0, r);
