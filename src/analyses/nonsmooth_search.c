@@ -342,7 +342,7 @@ ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
 			res->distance = ss_orbit_dist(y, o->x, N8);
 			/* four periods later, as ss_orbit_find reports it */
 			double y4[N8];
-			res->distance_later = nth_return(p, search_cfg, spec, y, 4 * kfound,
+			res->distance_later = nth_return(p, search_cfg, spec, x, 4 * kfound,
 							 400.0 * tk, y4) == SS_SUCCESS
 					      ? ss_orbit_dist(y4, o->x, N8) : NAN;
 			ss_orbit_result_free(o);

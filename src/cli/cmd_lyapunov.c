@@ -583,6 +583,11 @@ lyap_options_done(common_settings *cs, lyap_job *job, const lyap_given *given, l
 		return -1;
 	if (cs->paper_method && lyap_paper_method(job, given))
 		return -1;
+	if (cs->nonsmooth && given->method) {
+		opts_error("--model nonsmooth has its own integrator (nonsmooth-dopri5): drop "
+			   "--method");
+		return -1;
+	}
 	if (cs->nonsmooth) {   /* the limit's own time average and search */
 		job->method.name = ss_stepper_type_name(ss_stepper_nonsmooth);
 		job->method.base = job->method.ext = ss_stepper_nonsmooth;
