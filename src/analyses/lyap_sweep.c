@@ -52,6 +52,12 @@ ss_lyap_sweep_check(ss_lyap_sweep_spec *sp, char *msg, size_t len)
 		ss_msg(msg, len, "lyapunov sweep: no values");
 		return SS_EINVAL;
 	}
+	if (sp->job.type && ss_stepper_type_has(sp->job.type, SS_STEPPER_NONSMOOTH)) {
+		/* not built: its records, journal and checks are the smooth job's */
+		ss_msg(msg, len, "lyapunov sweep: not available with the nonsmooth model (one V0 at "
+		       "a time: ss_lyap_job_run)");
+		return SS_EINVAL;
+	}
 	for (int a = 0; a < 1 + (sp->two != 0); a++) {
 		if (sp->param[a] >= ss_params_count()) {
 			ss_msg(msg, len, "lyapunov sweep: param[%d] = %zu must be a parameter's index "

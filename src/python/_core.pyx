@@ -836,7 +836,11 @@ cdef dict _job_dict(ss_lyap_job *j):
 
 cdef int _fill_job(ss_lyap_job *j, dict d) except -1:
     ss_lyap_job_default(j)
-    if ss_lyap_method(d["method"].encode(), &j.type, &j.tangent_type) != SS_SUCCESS:
+    if d["method"] == "nonsmooth-dopri5":
+        # the limit's own time average and search (ss_nonsmooth_lyapunov,
+        # ss_nonsmooth_orbit_find: the library dispatches on the type)
+        j.type = j.tangent_type = ss_stepper_nonsmooth
+    elif ss_lyap_method(d["method"].encode(), &j.type, &j.tangent_type) != SS_SUCCESS:
         raise ValueError(f"method: unknown method {d['method']!r} (known: "
                          f"{', '.join(method_names(True))})")
     _fill_config(&j.cfg, d)

@@ -36,7 +36,10 @@ def test_section_file_says_nonsmooth(run, tmp_path):
     (["section", "--model", "nonsmooth", "--paper-method"], "--paper-method"),
     (["section", "--model", "nonsmooth", "--jacobian", "fd"], "--jacobian"),
     (["section", "--model", "sticky"], "smooth or nonsmooth"),
-    (["lyapunov", "--model", "nonsmooth"], "not available"),
+    (["lyapunov", "--model", "nonsmooth", "--replicas", "4"], "--replicas"),
+    (["lyapunov", "--model", "nonsmooth", "--target-stderr", "1e-3"], "--target-stderr"),
+    (["lyapunov", "--model", "nonsmooth", "--method", "rk4"], "--method"),
+    (["lyapunov", "--model", "nonsmooth", "--eps", "1e-5"], "--eps"),
     (["fixed-point", "--model", "nonsmooth"], "not available"),
     (["lyapunov-sweep", "--model", "nonsmooth", "--param", "v0", "--from", "0.01", "--to",
       "0.02", "--n", "2"], "not available"),
@@ -137,9 +140,58 @@ def test_api_equals_cli(exe, tmp_path):
     f = cli_file(exe, tmp_path, "b", "bifurcation", "--n", "3", "--skip", "20", "--keep", "8",
                  "--threads", "2", "--model", "nonsmooth")
     assert_same(r.y, f, "bifurcation/y")
-    # the limit's integrator cannot drive the smooth-only analyses: a clear error
+    # the limit's time average (attractor off) and its orbit (auto): the program's file
+    for name, args, kw in (
+            ("la", ["--v0", "0.002", "--attractor", "off", "--t-transient", "100",
+                    "--t-total", "500"], dict(attractor="off", t_transient=100.0,
+                                              t_total=500.0)),
+            ("lo", ["--v0", "0.02"], {})):
+        r = stickslip.lyapunov(stickslip.Model(v0=float(args[1])), method="nonsmooth-dopri5",
+                               **kw)
+        f = cli_file(exe, tmp_path, name, "lyapunov", "--model", "nonsmooth", *args)
+        assert_same(r.exponents, f, "lyapunov/exponents")
+        assert_same_file(f, saved(r, tmp_path, name + "2"))
+    # a smooth-only analysis refuses the limit's integrator: a clear error
     with pytest.raises(ValueError, match="nonsmooth"):
-        stickslip.lyapunov(t_transient=10, t_total=20, method="nonsmooth-dopri5")
+        stickslip.lyapunov_sweep(values=[0.01, 0.02], t_transient=10, t_total=20,
+                                 method="nonsmooth-dopri5")
+
+
+def test_lyapunov_of_the_limit(run, tmp_path):
+    """`lyapunov --model nonsmooth`: at V0 = 0.02 the search finds the limit's period-1
+    stick-slip orbit and gives its Floquet exponents (docs/nonsmooth.md's table:
+    T = 7.059294, lambda_2,3 = -7.6059e-4, lambda_4,5 = -7.17888e-3, lambda_6,7 =
+    -1.709271e-2, each printed to the digits given there, so within half a unit of the
+    last: the exponents' own error bars are ~1e-11), lambda_8 = -inf (a stick a
+    period); at V0 = 0.002 (chaotic) the time average, whose seven finite exponents
+    obey the limit's sum rule: the residual is two integrations of one rk8pd system
+    apart, |residual| <= 1e-8 (the C test derives the bound, 1.4e-4 at T = 5e4, and
+    measures 3e-11).  Catches: the search or the average not reaching the limit (the
+    smooth model's lambda_8 is ~ -1/eps, finite), a file without model_kind."""
+    out = tmp_path / "o.h5"
+    r = run("lyapunov", "-q", "--model", "nonsmooth", "--v0", "0.02", "-o", out)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out, "r") as f:
+        assert f.attrs["model_kind"] in (b"nonsmooth", "nonsmooth")
+        lam = f["lyapunov/exponents"][:]
+        g = f["lyapunov"].attrs
+        assert g["period"] == pytest.approx(7.059294, abs=5e-7)
+        assert g["crossings"] == 1
+    assert np.isneginf(lam[7])
+    for i, want, half in ((1, -7.6059e-4, 5e-9), (3, -7.17888e-3, 5e-9),
+                          (5, -1.709271e-2, 5e-9)):
+        assert abs(lam[i] - want) <= half and abs(lam[i + 1] - want) <= half, (i, lam)
+    out = tmp_path / "a.h5"
+    r = run("lyapunov", "-q", "--model", "nonsmooth", "--v0", "0.002", "--attractor", "off",
+            "--t-transient", "1000", "--t-total", "5000", "-o", out)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out, "r") as f:
+        assert f.attrs["model_kind"] in (b"nonsmooth", "nonsmooth")
+        lam = f["lyapunov/exponents"][:]
+        g = f["lyapunov"].attrs
+        assert abs(g["sum_rule_residual"]) <= 1e-8
+        assert g["mean_divergence"] == pytest.approx(lam[:7].sum(), abs=1e-8)
+    assert np.isneginf(lam[7]) and lam[0] > 0
 
 
 def test_limit_bistable_at_0015(run, tmp_path):
