@@ -330,6 +330,62 @@ test_smooth(void)
 	agreement("V0 = 0.002 (chaotic)", 0.002, zero, 1e3, 5e4);
 }
 
+/* 5. The search (ss_nonsmooth_orbit_find) from the zero state finds what 1.
+ * and 2. solved directly: at V0 = 0.02 the period-1 orbit (1 crossing,
+ * period and exponents within Newton's own error bar: both are Newton on
+ * the same map at rtol 1e-11, so within 1e3 newton_tol of each other in
+ * the orbit point and ~100 x 1e-11 / T in the exponents), at V0 = 0.05 the
+ * equilibrium (its eigenvalues' real parts to rounding: the same matrix).
+ * Catches: a search that accepts an unconverged or unstable candidate, the
+ * crossings not reduced to the orbit's own (26 without the divisor check). */
+static void
+test_search(void)
+{
+	ss_params p;
+	ss_orbit_result *o = orbit_002(&p);
+	ss_lyap_job job;
+	ss_lyap_job_default(&job);
+	job.type = job.tangent_type = ss_stepper_nonsmooth;
+	ss_orbit_spec sp;
+	ss_stepper_config sc, oc;
+	ss_lyap_job_orbit(&job, &sp, &sc, &oc);
+	double y0[N8] = { 0 };
+	ss_orbit_result *r = NULL;
+	char msg[512] = "";
+	int st = ss_nonsmooth_orbit_find(&p, &sc, &oc, &sp, 3.0, y0, &r, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS && r && r->kind == SS_ORBIT_PERIODIC && r->crossings == 1,
+	      "V0 = 0.02: the period-1 orbit found: %d %s kind %d crossings %ld", st, msg,
+	      r ? r->kind : -1, r ? r->crossings : -1L);
+	if (o && r && r->kind == SS_ORBIT_PERIODIC) {
+		CHECK_CLOSE("period", r->period, o->period, 1e3 * sp.newton_tol);
+		for (int i = 0; i < 7; i++)
+			CHECK_CLOSE("exponent", r->exponents[i], o->exponents[i], 100 * 1e-11 / o->period);
+		CHECK(isinf(r->exponents[7]) && r->error[7] == 0, "lambda_8 = -inf, error bar 0");
+		CHECK(r->lyap_kind == SS_LYAP_PERIODIC, "classified periodic (%d)", r->lyap_kind);
+	}
+	ss_orbit_result_free(r);
+	ss_orbit_result_free(o);
+	p.v0 = 0.05;
+	double ys[N8], J[N8 * N8];
+	slip_equilibrium(&p, ys, J);
+	r = NULL;
+	st = ss_nonsmooth_orbit_find(&p, &sc, &oc, &sp, 3.0, y0, &r, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS && r && r->kind == SS_ORBIT_FIXED_POINT,
+	      "V0 = 0.05: the equilibrium found: %d %s", st, msg);
+	if (r && r->kind == SS_ORBIT_FIXED_POINT) {
+		CHECK(ss_nonsmooth_mode_of(&p, r->x) == SS_NS_SLIP_POS, "steady sliding");
+		double d = 0, tr = 0, s = 0;
+		for (int i = 0; i < N8; i++) {
+			d = fmax(d, fabs(r->x[i] - ys[i]));
+			tr += J[i * N8 + i];
+			s += r->exponents[i];
+		}
+		CHECK(d <= 1e-12, "the equilibrium within 1e-12 of Newton's: %.3g", d);
+		CHECK_CLOSE("sum of the exponents = tr J", s, tr, 1e-12);
+	}
+	ss_orbit_result_free(r);
+}
+
 static int
 stop_at_3(double t_done, double t_total, const double *running, size_t k, void *data)
 {
@@ -378,5 +434,6 @@ main(void)
 	test_floquet();
 	test_fixed_point();
 	test_smooth();
+	test_search();
 	return check_done("test_nonsmooth_lyap");
 }
