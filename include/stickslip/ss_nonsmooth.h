@@ -198,8 +198,9 @@ SS_API int ss_nonsmooth_orbit_solve(ss_params *p, const ss_stepper_config *cfg,
  * as the smooth model's sum rule); with k < 7 mean_div is the
  * 8-dimensional divergence (-inf after a stick) and sum_residual NaN;
  * r->last_from_trace = lambda_8 (k = 8) or NaN.  No stopping rule
- * (target_stderr must be 0).  progress as ss_lyapunov_run's; cfg->stop
- * polled by both steppers.  info (may be NULL): the window's switches and
+ * (target_stderr must be 0).  ss_lyapunov_replicas with the type
+ * ss_stepper_nonsmooth and ss_nonsmooth_system runs this for each replica.
+ * progress as ss_lyapunov_run's; cfg->stop polled by both steppers.  info (may be NULL): the window's switches and
  * stick entries, the steps of both steppers.  Returns SS_SUCCESS (*out,
  * transfer full), SS_EINVAL (the spec's checks, msg "lyapunov: FIELD ..."),
  * SS_STOPPED, SS_ENONFINITE, SS_ENOMEM, a stepper's status (msg: its

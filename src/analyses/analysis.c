@@ -353,12 +353,7 @@ ss_lyap_job_replicas(ss_lyap_job *job, ss_params *p, const double y0[],
 		st = ss_lyap_job_check(job, msg, len);
 	if (st != SS_SUCCESS)
 		return st;
-	if (ss_stepper_type_has(job->type, SS_STEPPER_NONSMOOTH)) {
-		ss_msg(msg, len, "lyapunov: replicas are not available with the nonsmooth model "
-		       "(its time average is ss_nonsmooth_lyapunov)");
-		return SS_EINVAL;
-	}
-	ss_system sys = ss_model_system(p);
+	ss_system sys = ss_model_system_for(job->type, p);   /* the limit's: nonsmooth-dopri5 */
 	return ss_lyapunov_replicas(job->type, job->tangent_type, &job->cfg, &sys,
 				    job->dense_tangent ? NULL : ss_model_tangent, &job->spec, 0.0,
 				    y0, rs, out, msg, len);

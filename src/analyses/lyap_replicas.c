@@ -1,7 +1,8 @@
 /* lyap_replicas.c -- the Lyapunov spectrum's error bars from independent
  * realizations (ss_lyapunov.h, "replicas"; issue 16).
  *
- * Replica r (0-based) is ss_lyapunov_compute's run from y0 with
+ * Replica r (0-based) is ss_lyapunov_compute's run (the limit's type:
+ * ss_nonsmooth_lyapunov's) from y0 with
  * y0[component] += step (r + 1), each with its own transient.  The R runs
  * are independent problems, so they go to the library's pool (ss_pool.h),
  * each result stored in its own slot by its worker and pooled in index
@@ -31,6 +32,7 @@
 #include <time.h>
 
 #include "stickslip/ss_lyapunov.h"
+#include "stickslip/ss_nonsmooth.h"
 #include "stickslip/ss_pool.h"
 #include "lyap_impl.h"
 #include "stepper_impl.h"   /* ss_msg */
@@ -143,8 +145,12 @@ compute(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_data,
 	char emsg[EMSG_LEN];
 	emsg[0] = '\0';
 	double c0 = thread_cpu();
-	int st = ss_lyapunov_compute(c->type, c->ext_type, c->cfg, c->sys, c->fused, c->spec,
-				     c->t0, y, on_interval, &pc, &c->res[i], emsg, sizeof emsg);
+	int st = ss_stepper_type_has(c->type, SS_STEPPER_NONSMOOTH)
+		 /* the limit's own time average (its system's params are the model's) */
+		 ? ss_nonsmooth_lyapunov(c->sys->params, c->cfg, c->spec, y, on_interval, &pc,
+					 &c->res[i], NULL, emsg, sizeof emsg)
+		 : ss_lyapunov_compute(c->type, c->ext_type, c->cfg, c->sys, c->fused, c->spec,
+				       c->t0, y, on_interval, &pc, &c->res[i], emsg, sizeof emsg);
 	c->cpu[i] = thread_cpu() - c0;
 	rec[0] = (double)i;
 	rec[1] = st;
@@ -265,6 +271,11 @@ pool_results(ss_lyap_result *const *res, const ss_lyap_replica_spec *rs, double 
 		pool_stats(o->exponents + i, o->se + i, R, k, &o->mean[i], &o->mean_se[i],
 			   &o->batch_se[i], &o->ratio[i]);
 		o->tolerance[i] = z * o->mean_se[i] + fabs(o->mean[i] - o->second_half_mean[i]);
+		if (isinf(o->mean[i])) {
+			/* the limit's lambda_8 = -inf (a stick's projection): exact, no spread */
+			o->mean_se[i] = o->batch_se[i] = o->tolerance[i] = 0;
+			o->ratio[i] = NAN;
+		}
 	}
 	pool_stats(o->mean_div, o->mean_div_se, R, 1, &o->div, &o->div_se, &o->div_batch_se,
 		   &o->div_ratio);

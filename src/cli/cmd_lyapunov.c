@@ -847,9 +847,11 @@ lyap_replicas_print(FILE *f, const lyap_job *job, const ss_lyap_replicas *r,
 			 job->cfg.rtol, job->cfg.atol);
 	size_t R = r->replicas;
 	const char *comp = ss_model_state_names()[rs->component];
-	fprintf(f, "Lyapunov spectrum of eq. (7), V0 = %g: %s, %s%s every %g,\n"
+	const int ns = ss_stepper_type_has(job->method.base, SS_STEPPER_NONSMOOTH);
+	fprintf(f, "Lyapunov spectrum of %s, V0 = %g: %s, %s%s every %g,\n"
 		"T = %g after a transient of %g (window [%g, %g]), %s tangent;\n"
 		"%zu replicas: replica r = 0..%zu from Y0 with %s += %g (r + 1)\n\n",
+		ns ? "the limit eps -> 0 of eq. (7) (--model nonsmooth)" : "eq. (7)",
 		job->params.v0, meth, ss_ortho_name(sp->ortho),
 		sp->single_precision ? " (single precision)" : "", sp->dt_ortho, sp->t_total,
 		sp->t_transient, r->t_start, r->t_end, job->dense_tangent ? "dense" : "structured",
@@ -859,7 +861,8 @@ lyap_replicas_print(FILE *f, const lyap_job *job, const ss_lyap_replicas *r,
 	for (size_t i = 0; i < r->k; i++)
 		fprintf(f, "  %2zu  %+14.7e   %.3e    %.3e   %5.2f   %.3e   %+12.5f%s\n", i + 1,
 			r->mean[i], r->mean_se[i], r->batch_se[i], r->ratio[i], r->tolerance[i],
-			r->mean[i] / M_LN2, sp->last_from_trace && i + 1 == r->k ? "   (sum rule)" : "");
+			r->mean[i] / M_LN2, ns && i + 1 == SS_MODEL_DIM ? "   (8-dim. rule)"
+			: sp->last_from_trace && i + 1 == r->k ? "   (sum rule)" : "");
 	fprintf(f, "\n  lambda_i: the mean of the %zu replicas (natural log per unit of tau).\n"
 		"  std. error (the error bar shown): the replicas' standard deviation / sqrt(%zu);\n"
 		"  a 95 %% interval is lambda_i +- %.3f std. errors (Student's t, %zu degrees of\n"
@@ -869,9 +872,16 @@ lyap_replicas_print(FILE *f, const lyap_job *job, const ss_lyap_replicas *r,
 		"  at %zu replicas).  zero band: z = %g std. errors + the change from the second\n"
 		"  half of the window.\n\n", R, R, r->t95, R - 1, r->n_blocks, R,
 		100 / sqrt(2.0 * (double)(R - 1)), R, sp->z);
-	fprintf(f, "  mean divergence <tr J>      = %+.7e +- %.2e (batch means %.2e, ratio %.2f)\n",
-		r->div, r->div_se, r->div_batch_se, r->div_ratio);
-	if (r->k == r->n) {
+	fprintf(f, "  %s = %+.7e +- %.2e (batch means %.2e, ratio %.2f)\n",
+		ns && r->k >= SS_MODEL_DIM - 1 ? "7-volume rate (the adjoint)" :
+		"mean divergence <tr J>     ", r->div, r->div_se, r->div_batch_se, r->div_ratio);
+	if (ns && r->k >= SS_MODEL_DIM - 1) {
+		double s = 0;
+		for (size_t i = 0; i < SS_MODEL_DIM - 1; i++)
+			s += r->mean[i];
+		fprintf(f, "  sum of lambda_1..7          = %+.7e (residual %+.3e)\n", s,
+			r->sum_residual_mean);
+	} else if (r->k == r->n) {
 		double s = 0;
 		for (size_t i = 0; i < r->k; i++)
 			s += r->mean[i];
@@ -967,9 +977,8 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 			   "not given");
 		return EXIT_USAGE;
 	}
-	if (cs.nonsmooth && (replicas || job.spec.target_stderr > 0)) {
-		opts_error("%s: not available with --model nonsmooth", replicas ? "--replicas"
-			   : "--target-stderr");
+	if (cs.nonsmooth && job.spec.target_stderr > 0) {
+		opts_error("--target-stderr: not available with --model nonsmooth");
 		return EXIT_USAGE;
 	}
 	if (replicas && job.spec.target_stderr > 0) {

@@ -36,7 +36,6 @@ def test_section_file_says_nonsmooth(run, tmp_path):
     (["section", "--model", "nonsmooth", "--paper-method"], "--paper-method"),
     (["section", "--model", "nonsmooth", "--jacobian", "fd"], "--jacobian"),
     (["section", "--model", "sticky"], "smooth or nonsmooth"),
-    (["lyapunov", "--model", "nonsmooth", "--replicas", "4"], "--replicas"),
     (["lyapunov", "--model", "nonsmooth", "--target-stderr", "1e-3"], "--target-stderr"),
     (["lyapunov", "--model", "nonsmooth", "--method", "rk4"], "--method"),
     (["lyapunov", "--model", "nonsmooth", "--eps", "1e-5"], "--eps"),
@@ -192,6 +191,28 @@ def test_lyapunov_of_the_limit(run, tmp_path):
         assert abs(g["sum_rule_residual"]) <= 1e-8
         assert g["mean_divergence"] == pytest.approx(lam[:7].sum(), abs=1e-8)
     assert np.isneginf(lam[7]) and lam[0] > 0
+
+
+def test_lyapunov_replicas_of_the_limit(run, tmp_path):
+    """`lyapunov --model nonsmooth --replicas 2`: each replica is bit for bit the single
+    run from its initial state (X1 += 1e-4 (r + 1)), whatever the threads; the pooled
+    lambda_8 is -inf exactly (error bar 0, not NaN, and classified negative).  Catches:
+    replicas of the smooth model in a file that says nonsmooth, a -inf pooled into NaN."""
+    win = ["--v0", "0.002", "--attractor", "off", "--t-transient", "100", "--t-total", "500"]
+    out = tmp_path / "r.h5"
+    r = run("lyapunov", "-q", "--model", "nonsmooth", *win, "--replicas", "2", "--threads", "2",
+            "-o", out)
+    assert r.returncode == 0, r.stderr
+    one = tmp_path / "one.h5"
+    r = run("lyapunov", "-q", "--model", "nonsmooth", *win, "--y0", "2e-4,0,0,0,0,0,0,0",
+            "-o", one)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out, "r") as f, h5py.File(one, "r") as g:
+        assert f.attrs["model_kind"] in (b"nonsmooth", "nonsmooth")
+        rep = f["lyapunov/replicas/exponents"][:]
+        assert rep[1].tobytes() == g["lyapunov/exponents"][:].tobytes()
+        assert np.isneginf(f["lyapunov/exponents"][7]) and f["lyapunov/stderr"][7] == 0
+        assert f["lyapunov"].attrs["n_negative"] >= 1
 
 
 def test_limit_bistable_at_0015(run, tmp_path):
