@@ -187,6 +187,8 @@ ss_nonsmooth_lyapunov(ss_params *p, const ss_stepper_config *cfg, const ss_lyap_
 	long M = 0;
 	int st;
 	ss_ns_flow_info inf = { 0 };
+	if (msg && len)
+		msg[0] = '\0';   /* empty on success */
 	if (out)
 		*out = NULL;
 	if (info)

@@ -198,6 +198,8 @@ ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
 			const ss_stepper_config *map_cfg, const ss_orbit_spec *spec, double z,
 			const double y0[], ss_orbit_result **out, char *msg, size_t len)
 {
+	if (msg && len)
+		msg[0] = '\0';   /* empty on success */
 	if (out)
 		*out = NULL;
 	if (!p || !search_cfg || !map_cfg || !spec || !y0 || !out || !(z > 0)) {

@@ -369,7 +369,7 @@ on_progress(double done, double total, const double *run, size_t k, void *data)
 int
 lyap_job_run(const lyap_job *job, ss_lyap_result **out, double *cpu)
 {
-	char msg[2048];
+	char msg[2048] = "";
 	ss_params p = job->params;
 	progress_ctx pc = { job, run_wall_seconds(), 0 };
 	ss_lyap_job cj;
