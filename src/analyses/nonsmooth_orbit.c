@@ -34,6 +34,7 @@
 #include <gsl/gsl_linalg.h>
 
 #include "stickslip/ss_nonsmooth.h"
+#include "nonsmooth_impl.h"
 #include "orbit_impl.h"
 
 #define N8 SS_MODEL_DIM
@@ -479,4 +480,15 @@ out:
 	if (out)
 		*out = r;
 	return st;
+}
+
+/* The saltation matrix of one switch (nonsmooth_impl.h), for the time
+ * averages of nonsmooth_lyap.c. */
+int
+ss_ns_saltation_at(const ss_params *p, double t, const double y[], int from, int to,
+		   double S[], char *msg, size_t len)
+{
+	sw_rec r = { .t = t, .from = from, .to = to };
+	memcpy(r.y, y, sizeof r.y);
+	return saltation(p, &r, S, msg, len);
 }
