@@ -114,7 +114,7 @@ REPRODUCE = ("reproduce", ["reproduce", "--no-plots"])
 SKIP_ATTRS = {"created_utc", "command_line", "source_revision"}
 # Attributes B may have and A not: what the writer added since (issue 15).
 NEW_ATTRS = {"units", "columns", "sundials_version", "gsl_version",
-             "hdf5_version"}
+             "hdf5_version", "max_halvings"}
 SKIP_DATASETS = {"cpu_seconds"}
 
 

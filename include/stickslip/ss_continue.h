@@ -13,10 +13,13 @@
  * t_(j-1)) the predictor is u_j + ds t_j; Newton's method on
  *     F(u) = 0,  t_j . (u - u_j) = ds
  * (the bordered matrix [DF; t_j^T], regular at folds) corrects it.  A step
- * that does not converge within max_newton iterations, or whose tangent
+ * that does not converge within max_newton iterations, whose iterate moves
+ * farther than ds from the predictor (a point more than 45 degrees off t_j
+ * seen from u_j: Newton has left the branch), or whose tangent
  * turns by more than 30 degrees (another branch came near), is retried at
- * half the step; below ds_min the branch ends with a failure that says
- * where and why.  A step that converged in at most 3 iterations makes the
+ * half the step; below ds_min, or when the step has been halved
+ * max_halvings times since a step last converged at the length it was
+ * first tried at, the branch ends with a failure that says where and why.  A step that converged in at most 3 iterations makes the
  * next 1.5 times longer, up to ds_max.  The metric is Euclidean in (x, p):
  * give ds in the units of the state and the parameter together.
  *
@@ -129,18 +132,30 @@ typedef struct {
 	 * again.  0 (default): the count of unstable eigenvalues never ends a
 	 * branch. */
 	int stop_at_instability;
+	/* the branch ends in a failure (SS_CONT_END_FAILURE, msg saying so)
+	 * at the failed try that halves the step for the (max_halvings + 1)-th
+	 * time since a step last converged at the length it was first tried
+	 * at: a step that converges only after halving does not reset the
+	 * count, so a branch that creeps up to a jump of F in ever shorter
+	 * steps ends too.  0..1000; 0: no cap (ds_min alone).  The halvings
+	 * that separate several crossings in one step are not failures and do
+	 * not count. */
+	int max_halvings;
 } ss_cont_config;
 
 /* The defaults but set_param, p0 and the bounds (which the caller gives):
  * direction -1, ds 1e-3, ds_min 1e-9, ds_max 1e-2, max_points 1000,
  * newton_tol 1e-9, max_newton 8, locate_tol 1e-7, fd_step 1e-6 (central
  * differences: error ~ fd_step^2 f''' against the roundings' eps / fd_step),
- * max_period 0, stop_at_instability 0. */
+ * max_period 0, stop_at_instability 0, max_halvings 4 (a step 16 times
+ * shorter than the last clean one: a corrector that fails at all of them
+ * meets a branch it cannot follow, a grazing or a jump of the map, and
+ * each further try costs up to max_newton maps; bench/continuation.py). */
 #define SS_CONT_CONFIG_INIT { .set_param = NULL, .set_data = NULL, .p0 = 0, .p_min = 0, \
 	.p_max = 0, .direction = -1, .ds = 1e-3, .ds_min = 1e-9, .ds_max = 1e-2, \
 	.max_points = 1000, .newton_tol = 1e-9, .max_newton = 8, .locate_tol = 1e-7, \
 	.fd_step = 1e-6, .max_period = 0, .progress = NULL, .progress_data = NULL, \
-	.stop_at_instability = 0 }
+	.stop_at_instability = 0, .max_halvings = 4 }
 SS_API void ss_cont_config_default(ss_cont_config *cfg);
 /* SS_SUCCESS, or SS_EINVAL with "continuation: FIELD = V must ..." in msg. */
 SS_API int ss_cont_config_check(const ss_cont_config *cfg, char *msg, size_t len);

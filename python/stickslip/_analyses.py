@@ -910,6 +910,7 @@ def continuation(model: Optional[Model] = None, *, branch: str = "equilibrium",
                  fd_step: float = _CONT_EQ["fd_step"],
                  max_period_time: Optional[float] = None,
                  stop_at_instability: bool = False,
+                 max_halvings: int = _CONT_EQ["max_halvings"],
                  orbit_rtol: float = _CONT_PO["orbit_rtol"], rtol: float = _CONT_PO["rtol"],
                  atol: float = _CONT_PO["atol"], max_steps: int = _CONT_PO["max_steps"],
                  progress: ProgressArg = None) -> Continuation:
@@ -980,6 +981,7 @@ def continuation(model: Optional[Model] = None, *, branch: str = "equilibrium",
                search_crossings=_int("search_crossings", search_crossings, 1),
                ds_min=_float("ds_min", ds_min), max_points=_int("max_points", max_points, 2),
                max_newton=_int("max_newton", max_newton, 1),
+               max_halvings=_int("max_halvings", max_halvings, 0),
                locate_tol=_float("locate_tol", locate_tol), fd_step=_float("fd_step", fd_step),
                orbit_rtol=_float("orbit_rtol", orbit_rtol), rtol=_float("rtol", rtol),
                atol=_float("atol", atol), max_steps=_int("max_steps", max_steps, 1))
@@ -1067,6 +1069,10 @@ continuation.__doc__ = """A branch of equilibria or periodic orbits followed thr
     max_period_time : float, optional
         Orbits: the branch ends when the period exceeds this time (tau;
         default never).
+    max_halvings : int, optional
+        The branch ends in a failure when a failed try halves the step for
+        the (max_halvings + 1)-th time since a step last converged at its
+        first length, 0..1000; 0: no cap, `ds_min` alone (default 4).
     stop_at_instability : bool, optional
         End the branch at its first loss of stability (``end`` 'lost
         stability'): the special point is located and the first unstable

@@ -362,6 +362,8 @@ def _read_continuation(f, attrs):
                 "to": to, "crossings": int(a["crossings"]) or 1,
                 "ds": float(a["ds_first"]), "max_period_time": float(a["max_period"]),
                 "stop_at_instability": bool(a.get("stop_at_instability", 0)),
+                # files before the cap: their branches ran without one
+                "max_halvings": int(a.get("max_halvings", 0)),
                 "y0": np.asarray(attrs.get("y0", np.zeros(len(STATE))), dtype=float)}
     for k in _CONT_SETTINGS:
         settings[k] = a[k]

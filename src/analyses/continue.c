@@ -114,6 +114,11 @@ ss_cont_config_check(const ss_cont_config *c, char *msg, size_t len)
 		       c->stop_at_instability);
 		return SS_EINVAL;
 	}
+	if (c->max_halvings < 0 || c->max_halvings > 1000) {
+		ss_msg(msg, len, "continuation: max_halvings = %d must lie in 0..1000 (0: no cap)",
+		       c->max_halvings);
+		return SS_EINVAL;
+	}
 	return SS_SUCCESS;
 }
 
@@ -285,9 +290,10 @@ correct(work *w, double *v, int bound_row, const double *t_ref, const double *u_
 	double target, int *iters, char *msg, size_t len)
 {
 	size_t m = w->m, q = w->q;
-	double c[q], r[q], d[q];
+	double c[q], r[q], d[q], v0[q];
 	double prev = INFINITY;
 	int have_j = 0;
+	memcpy(v0, v, q * sizeof(double));
 	for (int it = 0; it < w->cfg->max_newton; it++) {
 		int need_j = !w->pb->chord || !have_j;
 		int st = w->pb->eval(w->pb, v, w->F, need_j ? w->J : NULL, msg, len);
@@ -318,6 +324,25 @@ correct(work *w, double *v, int bound_row, const double *t_ref, const double *u_
 		*iters = it + 1;
 		if (step <= w->cfg->newton_tol)
 			return SS_SUCCESS;
+		/* the arclength corrector moves on the hyperplane through the
+		 * predictor normal to t_ref; a point farther than the step from
+		 * the predictor lies more than 45 degrees off t_ref seen from
+		 * u_ref, where a branch of any curvature has turned by 90 (a
+		 * circle of radius R meets the plane at a distance <= ds exactly
+		 * when R >= ds): far past the 30 degrees a step may turn, so
+		 * Newton has left this branch.  Stopped here, before the map at
+		 * a far parameter (each costs up to MAP_TIME_FACTOR periods). */
+		if (!bound_row) {
+			double dd = 0;
+			for (size_t j = 0; j < q; j++)
+				dd += (v[j] - v0[j]) * (v[j] - v0[j]);
+			if (sqrt(dd) > fabs(target)) {
+				ss_msg(msg, len, "the corrector diverged at p = %.10g (it moved %.3g "
+				       "from the predictor, farther than the step %.3g)", v[m],
+				       sqrt(dd), fabs(target));
+				return SS_EMAXSTEPS;
+			}
+		}
 		/* the chord method gets a fresh Jacobian when it slows */
 		if (w->pb->chord && step > 0.5 * prev)
 			have_j = 0;
@@ -546,9 +571,12 @@ ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0, ss_co
 		goto done;
 	}
 	double ds = cfg->ds;
+	/* failed tries since a step last converged at the length it was
+	 * first tried at (max_halvings) */
+	int halvings = 0;
 	while (b->count < (size_t)cfg->max_points) {
 		/* one step: shortened until it converges on this branch */
-		int ok = 0, at_bound = 0;
+		int ok = 0, at_bound = 0, fails = 0, capped = 0;
 		for (;;) {
 			for (size_t j = 0; j < q; j++)
 				v[j] = u[j] + ds * t[j];
@@ -567,11 +595,13 @@ ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0, ss_co
 			/* more than a pair at once: shortened until the crossings
 			 * separate, or down to 10 locate_tol, where they are one
 			 * point (a degenerate crossing, located as one) */
+			int split = 0;
 			if (st == SS_SUCCESS && abs(sv.nu - si.nu) > 2
 			    && 0.5 * ds >= 10 * cfg->locate_tol) {
 				ss_msg(why, sizeof why, "%d eigenvalues changed side in one step at "
 				       "p = %.10g", abs(sv.nu - si.nu), v[m]);
 				st = SS_ESOLVER;
+				split = 1;
 			}
 			if (st == SS_SUCCESS) {
 				ok = 1;
@@ -582,7 +612,26 @@ ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0, ss_co
 			ds *= 0.5;
 			if (ds < cfg->ds_min)
 				break;
+			if (!split) {
+				fails++;
+				if (cfg->max_halvings > 0 && ++halvings > cfg->max_halvings) {
+					capped = 1;
+					break;
+				}
+			}
 		}
+		if (!ok && capped) {
+			b->end = SS_CONT_END_FAILURE;
+			b->end_status = st;
+			ss_msg(msg, len, "continuation: stopped after point %zu (p = %.10g): the step "
+			       "was halved %d times (max_halvings = %d) since a step last converged "
+			       "at its first length, down to %.3g; last failure: %s", b->count - 1,
+			       u[m], halvings, cfg->max_halvings, ds, why);
+			st = SS_SUCCESS;
+			goto done;
+		}
+		if (fails == 0)
+			halvings = 0;
 		if (!ok) {
 			b->end = SS_CONT_END_FAILURE;
 			b->end_status = st;

@@ -10,7 +10,8 @@
  * Exit status: a branch that ends at its bound, its maximum number of
  * points, its maximum period or (--stop-at-instability) its first loss of
  * stability is a success (0); one that ends in a
- * failure of the corrector is written (the points so far are a result)
+ * failure of the corrector (below --ds-min or past --max-halvings) is
+ * written (the points so far are a result)
  * and the command says where (the last point's parameter and state) and
  * why, and exits EXIT_SOLVER (3), as when there is no first point.
  */
@@ -58,6 +59,10 @@ static const char usage[] =
 "                    orbits 1e-4)\n"
 "  --ds-min S        smallest step before the branch ends in a failure, > 0\n"
 "                    (default 1e-9)\n"
+"  --max-halvings N  the branch ends in a failure when a failed try halves the\n"
+"                    step for the (N+1)-th time since a step last converged\n"
+"                    at its first length, 0..1000, 0: no cap, --ds-min alone\n"
+"                    (default 4)\n"
 "  --ds-max S        largest step, > 0 (default 1e-2, orbits 1e-3)\n"
 "  --max-points N    points of the branch, 2..1e7 (default 1000)\n"
 "  --newton-tol T    the corrector's accepted step, in (0, 1) (default 1e-9,\n"
@@ -105,7 +110,7 @@ COMMON_USAGE_MODEL
 enum {
 	O_BRANCH = O_COMMON_END, O_PARAM, O_FROM, O_TO, O_START, O_CROSSINGS, O_STIME, O_SCROSS,
 	O_DS, O_DSMIN, O_DSMAX, O_MAXPTS, O_NTOL, O_LTOL, O_MAXPER, O_MAXPERT, O_ORTOL,
-	O_STOPUNST
+	O_STOPUNST, O_MAXHALV
 };
 
 static const struct option longopts[] = {
@@ -128,6 +133,7 @@ static const struct option longopts[] = {
 	{ "max-period", required_argument, NULL, O_MAXPER },   /* deprecated */
 	{ "orbit-rtol", required_argument, NULL, O_ORTOL },
 	{ "stop-at-instability", no_argument, NULL, O_STOPUNST },
+	{ "max-halvings", required_argument, NULL, O_MAXHALV },
 	{ "output", required_argument, NULL, 'o' },
 	{ "quiet", no_argument, NULL, 'q' },
 	{ "help", no_argument, NULL, 'h' },
@@ -328,6 +334,12 @@ cmd_continue(int argc, char **argv, const char *command_line)
 			}
 			break;
 		case O_STOPUNST: cfg.stop_at_instability = 1; break;
+		case O_MAXHALV: {
+			long mh;
+			bad = opts_long_range("--max-halvings", optarg, 0, 1000, &mh);
+			cfg.max_halvings = (int)mh;
+			break;
+		}
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
 		case 'h':

@@ -162,6 +162,7 @@ ss_io_write_branch(ss_h5out *h, const char *group, const ss_cont_branch *b,
 		/* only when on: files of branches run without it stay as they were */
 		if (cfg->stop_at_instability)
 			e |= ss_h5out_attr_long(h, group, "stop_at_instability", 1);
+		e |= ss_h5out_attr_long(h, group, "max_halvings", cfg->max_halvings);
 	}
 done:
 	free(iv);

@@ -1099,6 +1099,7 @@ cdef dict _cont_job_dict(const ss_cont_job *j):
         "max_newton": j.cont.max_newton, "locate_tol": j.cont.locate_tol,
         "fd_step": j.cont.fd_step, "max_period_time": j.cont.max_period,
         "stop_at_instability": bool(j.cont.stop_at_instability),
+        "max_halvings": j.cont.max_halvings,
     }
 
 
@@ -1128,6 +1129,7 @@ cdef int _fill_cont_job(ss_cont_job *j, dict d, bytes param) except -1:
     j.cont.max_newton, j.cont.locate_tol = d["max_newton"], d["locate_tol"]
     j.cont.fd_step, j.cont.max_period = d["fd_step"], d["max_period_time"]
     j.cont.stop_at_instability = 1 if d["stop_at_instability"] else 0
+    j.cont.max_halvings = d["max_halvings"]
     return 0
 
 

@@ -382,6 +382,7 @@ cdef extern from "stickslip/stickslip.h" nogil:
         int (*progress)(long point, double p, void *data)
         void *progress_data
         int stop_at_instability
+        int max_halvings
     ctypedef struct ss_cont_point:
         int type
         size_t after

@@ -59,6 +59,30 @@
  *    point past it with the pair unstable (2), all before it stable; the
  *    same start without the stop runs to the bound p = 1.  (c)
  *    stop_at_instability = 2 is refused, naming the field.
+ * 5. max_halvings on x' = H(p) - x, H the step 0 (p < 1/2), 1 (p >= 1/2):
+ *    the branch x = 0 ends at the jump, where no step of any length
+ *    converges onto it (Newton jumps to x = 1, a distance 1 from the
+ *    predictor: the corrector's divergence test), and where f_p's central
+ *    difference (step h = fd_step (1 + p)) straddles the jump the tangent
+ *    turns to the x axis.  From p = 0 up, f_p = 0 and the tangent is (0, 1)
+ *    exactly, so each step moves p by ds: a try fails exactly when
+ *    p + ds + h >= 1/2, and the steps creep up to 1/2 - h halving ever
+ *    more (each step grows 1.5 x, fails, halves).  (a) max_halvings = 0
+ *    (no cap): the branch ends below ds_min, so its last point p has
+ *    p + h < 1/2 <= p + h + 2 ds_min (the last try, at a length < 2
+ *    ds_min, failed); the message says ds_min.  (b) the default 4: it ends in a
+ *    failure whose message names max_halvings, with fewer right-hand
+ *    sides than (a), its points (a) 's first ones bit for bit (the same
+ *    tries until the cap), the last below 1/2.  Both runs' number of
+ *    points is that of the rule replayed on p alone (a try from p at ds
+ *    converges iff p + ds + h < 1/2; grow 1.5 x to ds_max after each
+ *    point, the corrector taking one iteration), and the last p within
+ *    1e-12 of the replay's (the corrector's rounding moves p by ~1e-17 a
+ *    point).  A cap counted per step (reset by a step that converged only
+ *    after halving) ends 2 points later: the replay catches it.  Also (c)
+ *    max_halvings = 1001 refused, naming the field.  The default's halvings that separate the model's eight
+ *    crossings at its Hopf point (part 3, ~10 of them) do not count: part
+ *    3 runs with the default.
  * Defects caught: a wrong orientation (the branch runs the wrong way), a
  * location that returns a bracket end, folds confused with Hopf points,
  * a fold missed by the unstable count, a corrector that drifts off the
@@ -291,6 +315,150 @@ test_stop_at_instability(void)
 	      && strstr(msg, "stop_at_instability"), "(c) stop_at_instability = 2: '%s'", msg);
 }
 
+typedef struct {
+	double p;
+	long rhs;   /* right-hand sides evaluated */
+} jump_params;
+
+static int
+jump_rhs(double t, const double y[], double f[], void *vp)
+{
+	(void)t;
+	jump_params *q = vp;
+	q->rhs++;
+	f[0] = (q->p < 0.5 ? 0.0 : 1.0) - y[0];
+	return SS_SUCCESS;
+}
+
+static int
+jump_jac(double t, const double y[], double *J, double dfdt[], void *vp)
+{
+	(void)t;
+	(void)y;
+	(void)vp;
+	J[0] = -1.0;
+	if (dfdt)
+		dfdt[0] = 0;
+	return SS_SUCCESS;
+}
+
+static int
+jump_set(void *params, double value, void *data)
+{
+	(void)data;
+	((jump_params *)params)->p = value;
+	return SS_SUCCESS;
+}
+
+static ss_cont_branch *
+jump_run(int max_halvings, long *rhs, char *msg, size_t len)
+{
+	jump_params q = { 0.0, 0 };
+	ss_system sys = { .rhs = jump_rhs, .jac = jump_jac, .dim = 1, .params = &q };
+	ss_cont_config cfg = SS_CONT_CONFIG_INIT;
+	cfg.set_param = jump_set;
+	cfg.p0 = 0.0;
+	cfg.p_min = 0.0;
+	cfg.p_max = 1.0;
+	cfg.direction = 1;
+	cfg.ds = 0.01;
+	cfg.ds_max = 0.05;
+	cfg.max_halvings = max_halvings;
+	double y0[1] = { 0.1 };
+	ss_cont_branch *b = NULL;
+	int st = ss_continue_equilibria(&sys, &cfg, NULL, y0, &b, msg, len);
+	CHECK(st == SS_SUCCESS && b, "jump run (max_halvings %d): %d %s", max_halvings, st, msg);
+	*rhs = q.rhs;
+	return b;
+}
+
+/* The rule of ss_cont_run replayed on the jump system's p alone: the
+ * number of points and the last p. */
+static size_t
+jump_replay(int cap, const ss_cont_config *c, double *last)
+{
+	double p = 0.0, ds = 0.01;
+	size_t count = 1;
+	int halvings = 0;
+	for (;;) {
+		int fails = 0;
+		double v;
+		for (;;) {
+			v = p + ds;
+			if (v + c->fd_step * (1.0 + fabs(v)) < 0.5)
+				break;
+			ds *= 0.5;
+			if (ds < c->ds_min || (cap > 0 && (fails++, ++halvings > cap))) {
+				*last = p;
+				return count;
+			}
+		}
+		if (fails == 0)
+			halvings = 0;
+		p = v;
+		count++;
+		ds = fmin(1.5 * ds, 0.05);
+	}
+}
+
+static void
+test_max_halvings(void)
+{
+	ss_cont_config def = SS_CONT_CONFIG_INIT;
+	CHECK(def.max_halvings == 4, "default max_halvings %d, want 4", def.max_halvings);
+	char ma[1024] = "", mb[1024] = "";
+	long ra = 0, rb = 0;
+	ss_cont_branch *a = jump_run(0, &ra, ma, sizeof ma);
+	ss_cont_branch *b = jump_run(def.max_halvings, &rb, mb, sizeof mb);
+	double la = NAN, lb = NAN;
+	size_t na = jump_replay(0, &def, &la), nb = jump_replay(def.max_halvings, &def, &lb);
+	if (a)
+		CHECK(a->count == na && fabs(a->p[a->count - 1] - la) < 1e-12, "(a) %zu points to "
+		      "%.17g, the replay %zu to %.17g", a->count, a->p[a->count - 1], na, la);
+	if (b)
+		CHECK(b->count == nb && fabs(b->p[b->count - 1] - lb) < 1e-12, "(b) %zu points to "
+		      "%.17g, the replay %zu to %.17g", b->count, b->p[b->count - 1], nb, lb);
+	if (a) {
+		double last = a->p[a->count - 1];
+		CHECK(a->end == SS_CONT_END_FAILURE && strstr(ma, "ds_min")
+		      && !strstr(ma, "max_halvings"), "(a) ended by %s: '%s'",
+		      ss_cont_end_name(a->end), ma);
+		double h = def.fd_step * (1.0 + last);
+		CHECK(last + h < 0.5 && 0.5 <= last + h + 2 * def.ds_min, "(a) last p = %.17g, want "
+		      "within 2 ds_min below 1/2 - h = %.17g", last, 0.5 - h);
+		for (size_t i = 0; i < a->count; i++)
+			CHECK(a->x[i] == 0.0, "(a) point %zu off the branch x = 0: %g", i, a->x[i]);
+	}
+	if (b) {
+		double last = b->p[b->count - 1];
+		CHECK(b->end == SS_CONT_END_FAILURE && strstr(mb, "max_halvings = 4"),
+		      "(b) ended by %s: '%s'", ss_cont_end_name(b->end), mb);
+		CHECK(last < 0.5 - 2 * def.ds_min, "(b) last p = %.17g: not before (a)'s end", last);
+		CHECK(rb < ra, "(b) %ld right-hand sides, (a) %ld: the cap saved nothing", rb, ra);
+		if (a) {
+			CHECK(b->count < a->count, "(b) %zu points, (a) %zu", b->count, a->count);
+			for (size_t i = 0; i < b->count && i < a->count; i++)
+				CHECK(b->p[i] == a->p[i], "(b) point %zu p = %.17g, (a) %.17g", i, b->p[i],
+				      a->p[i]);
+		}
+		printf("max_halvings: no cap %zu points to p = 0.5 - %.3g, %ld rhs; cap 4: %zu "
+		       "points to 0.5 - %.3g, %ld rhs\n", a ? a->count : 0,
+		       a ? 0.5 - a->p[a->count - 1] : NAN, ra, b->count, 0.5 - last, rb);
+	}
+	ss_cont_branch_free(a);
+	ss_cont_branch_free(b);
+	/* (c) */
+	ss_cont_config cfg = SS_CONT_CONFIG_INIT;
+	cfg.set_param = jump_set;
+	cfg.p0 = 0.5;
+	cfg.p_min = 0;
+	cfg.p_max = 1;
+	cfg.max_halvings = 1001;
+	char msg[512] = "";
+	CHECK(ss_cont_config_check(&cfg, msg, sizeof msg) == SS_EINVAL
+	      && strstr(msg, "max_halvings"), "(c) max_halvings = 1001: '%s'", msg);
+}
+
 static void
 test_bad_config(void)
 {
@@ -398,6 +566,7 @@ main(void)
 	test_fold_hopf(1e-7);
 	test_fold_hopf(1e-3);
 	test_stop_at_instability();
+	test_max_halvings();
 	test_bad_config();
 	test_model();
 	return check_done("test_cont_equilibria");

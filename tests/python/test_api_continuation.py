@@ -156,6 +156,30 @@ def test_failure_warns_and_keeps_the_branch(tmp_path):
     assert back.end == "failure" and back.end_message == c.end_message
 
 
+def test_max_halvings_ends_the_branch(tmp_path):
+    """With max_newton=1 no step of the equilibrium branch from V0 = 0.05
+    converges at its first length (the predictor's error ~ ds^2 is above
+    newton_tol after one iteration until ds ~ 1e-4): each step creeps on
+    after halvings.  max_halvings=2 ends the branch at the third halving
+    since the last step that converged at its first length, here before
+    the second point (ds 1e-3 / 2^3); 0 (no cap) runs on to max_points."""
+    with pytest.warns(RuntimeWarning, match="ended in a failure"):
+        c = stickslip.continuation(span=(0.05, 0.04), max_newton=1, max_halvings=2)
+    assert c.end == "failure" and len(c.values) == 1
+    assert "halved 3 times (max_halvings = 2)" in c.end_message and "1.25e-04" not in \
+        c.end_message and "down to 0.000125" in c.end_message, c.end_message
+    assert c.settings["max_halvings"] == 2
+    back = stickslip.load(saved(c, tmp_path))
+    assert back.settings["max_halvings"] == 2 and back.end_message == c.end_message
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")   # no failure: no warning
+        c0 = stickslip.continuation(span=(0.05, 0.04), max_newton=1, max_halvings=0,
+                                    max_points=40)
+    assert c0.end == "max points" and len(c0.values) == 40
+    with pytest.raises(ValueError, match="max_halvings"):
+        stickslip.continuation(span=(0.05, 0.04), max_halvings=1001)
+
+
 def test_stop_at_instability_same_as_cli(exe, tmp_path):
     """stop_at_instability=True is the command's --stop-at-instability: the
     branch ends at the Hopf point V0* ('lost stability', its last point the

@@ -135,6 +135,8 @@ def test_orbits_neimark_sacker(run, tmp_path):
     (["--ds", "0.5"], ["--ds", "(1e-09, 0.01]"]),
     (["--max-points", "1"], ["--max-points", "2..1e7"]),
     (["--newton-tol", "2"], ["--newton-tol", "(0, 1)"]),
+    (["--max-halvings", "1001"], ["--max-halvings", "0..1000"]),
+    (["--max-halvings", "-1"], ["--max-halvings", "0..1000"]),
     (["--orbit-rtol", "1e-3"], ["--orbit-rtol", "[1e-14, 1e-6]"]),
     (["--param", "zz"], ["--param", "unknown parameter 'zz'"]),
     (["--param", "eps", "--from", "1e-4"], ["--param eps", "--from and --to"]),
@@ -178,6 +180,18 @@ def test_corrector_failure_exits_3_and_says_where(run, tmp_path):
         assert f"X1 = {x[0]:.10g}" in err, (x[0], err)
         assert "fell below ds_min" in _s(g.attrs["end_message"])
         assert p[-1] > math.sqrt(f.attrs["alpha"] / (3 * f.attrs["beta"]))   # before the Hopf
+
+
+def test_max_halvings_written(run, tmp_path):
+    """--max-halvings is the branch's setting in the file (default 4,
+    ss_continue.h); the cap itself is tested in test_cont_equilibria.c and
+    test_api_continuation.py."""
+    for args, want in (([], 4), (["--max-halvings", "0"], 0), (["--max-halvings", "7"], 7)):
+        out = tmp_path / f"mh{want}.h5"
+        r = run("continue", "--from", 0.05, "--to", 0.045, *args, "-q", "-o", out)
+        assert r.returncode == 0, r.stderr
+        with h5py.File(out) as f:
+            assert f["continuation"].attrs["max_halvings"] == want
 
 
 def test_stop_at_instability(run, tmp_path):
