@@ -2,9 +2,13 @@
 """The cost of continuation against a Fig. 5 sweep (issue 17), one command:
 
     .venv/bin/python bench/continuation.py [--exe build/src/cli/stickslip]
-        [--max-points 30] [--stop-at-instability] [--sweep] [--out data/continuation]
+        [--max-points 30] [--stop-at-instability] [--jobs 2] [--no-sweep]
+        [--out data/continuation]
 
-Runs, one after the other (one process at a time), with `stickslip continue`:
+The issue's measurement: `--max-points 1000 --stop-at-instability` (each
+branch until it ends or loses stability).  Runs with `stickslip continue`,
+--jobs at a time (default 2: the branches are independent, one core each;
+the longest first):
   1. the equilibrium branch from V0 = 0.05 down to 0.03 (past its loss of
      stability at the Hopf point V0* = 0.0349590542);
   2. the periodic branches of the orbits the attractor search finds at
@@ -16,25 +20,28 @@ Runs, one after the other (one process at a time), with `stickslip continue`:
      With --stop-at-instability every run (the equilibria too, which then
      stop at the Hopf point instead of 0.03) ends there: the issue's
      measurement, "continued until they end or lose stability".
-Each run's wall time (time.monotonic) and CPU (the children's rusage),
-its points, its special points and how it ended; against the cost of a
-Fig. 5 sweep at the paper's scale (400 values of V0, skip 1000, keep 150,
-the default method, 2 threads): measured in the same run with --sweep,
-else docs/cli.md's measurement (125.0 s CPU, 62.7 s wall; December 2026,
-this machine) -- the summary says which.  Writes DIR/*.h5 (every branch),
-DIR/results.json and DIR/summary.md.
+Each run's wall time (time.monotonic) and CPU (its own rusage, os.wait4),
+its points, its special points and how it ended; the whole group's wall
+time (what a user waits for); then, in the same run and after the group,
+the Fig. 5 sweep at the paper's scale (`stickslip bifurcation --threads 2`:
+400 values of V0, skip 1000, keep 150, the default method), so that the
+two costs are measured side by side under the same load (--no-sweep: skip
+it and quote docs/cli.md's measurement, 125.0 s CPU, 62.7 s wall; the
+summary says which).  Writes DIR/*.h5 (every branch), DIR/results.json and
+DIR/summary.md.
 """
 
 from __future__ import annotations
 
 import argparse
+import concurrent.futures
 import datetime
 import json
 import os
 import platform
-import resource
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -48,14 +55,18 @@ KNOWN_SWEEP = {"cpu_seconds": 125.0, "wall_seconds": 62.7,
 
 
 def run(exe, args):
-    """(exit code, wall s, CPU s of the child, stderr)."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    t0 = time.monotonic()
-    r = subprocess.run(["nice", "-n", "5", exe, *map(str, args)], capture_output=True, text=True)
-    wall = time.monotonic() - t0
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return r.returncode, wall, cpu, r.stderr.strip()
+    """(exit code, wall s, CPU s of the child, stderr).  The child's own
+    rusage (os.wait4; nice execs the binary in the same process), so that
+    runs in parallel threads do not count each other's CPU."""
+    with tempfile.TemporaryFile("w+") as err:
+        t0 = time.monotonic()
+        p = subprocess.Popen(["nice", "-n", "5", exe, *map(str, args)],
+                             stdout=subprocess.DEVNULL, stderr=err, text=True)
+        _, status, ru = os.wait4(p.pid, 0)
+        wall = time.monotonic() - t0
+        p.returncode = os.waitstatus_to_exitcode(status)
+        err.seek(0)
+        return p.returncode, wall, ru.ru_utime + ru.ru_stime, err.read().strip()
 
 
 def branch_facts(path):
@@ -90,16 +101,22 @@ def main() -> int:
     ap.add_argument("--max-points", type=int, default=30)
     ap.add_argument("--stop-at-instability", action="store_true",
                     help="end every branch at its first loss of stability")
-    ap.add_argument("--sweep", action="store_true",
-                    help="also run the Fig. 5 sweep at the paper's scale (~125 s CPU)")
+    ap.add_argument("--sweep", action="store_true", default=True,
+                    help="run the Fig. 5 sweep at the paper's scale after the branches "
+                         "(~125 s CPU; the default)")
+    ap.add_argument("--no-sweep", dest="sweep", action="store_false",
+                    help="skip it: quote docs/cli.md's measurement")
+    ap.add_argument("--jobs", type=int, default=2,
+                    help="branches run at a time (default 2, the machine's cores)")
     ap.add_argument("--out", default=str(ROOT / "data/continuation"))
     a = ap.parse_args()
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    runs = []
 
     def one(name, args):
         h5 = out / f"{name}.h5"
+        if h5.exists():
+            h5.unlink()   # a stale file would pass for this run's
         if a.stop_at_instability:
             args = [*args, "--stop-at-instability"]
         code, wall, cpu, err = run(a.exe, ["continue", *args, "-q", "-o", h5])
@@ -107,16 +124,27 @@ def main() -> int:
                "wall_seconds": wall, "cpu_seconds": cpu, "stderr": err[-400:]}
         if h5.exists():
             rec.update(branch_facts(h5))
-        runs.append(rec)
         print(f"{name}: exit {code}, {wall:.1f} s wall, {cpu:.1f} s CPU, "
               f"{rec.get('points', 0)} points, end {rec.get('end')}, "
               f"lost stability at {rec.get('lost_stability')}", flush=True)
+        return rec
 
-    one("equilibria", ["--from", 0.05, "--to", 0.03])
-    for v in ORBITS:
-        for tag, to in (("down", 0.001), ("up", 0.05)):
-            one(f"orbit_{v}_{tag}", ["--branch", "orbit", "--from", v, "--to", to,
-                                     "--max-points", a.max_points])
+    jobs = [(f"orbit_{v}_{tag}", ["--branch", "orbit", "--from", v, "--to", to,
+                                  "--max-points", a.max_points])
+            for v in ORBITS for tag, to in (("down", 0.001), ("up", 0.05))]
+    jobs.append(("equilibria", ["--from", 0.05, "--to", 0.03]))
+    # the longest first (bench measurements: 0.015 and 0.025 up, then the rest)
+    order = ["orbit_0.015_up", "orbit_0.025_up", "orbit_0.015_down", "orbit_0.025_down",
+             "orbit_0.02_down", "orbit_0.032_down", "orbit_0.032_up", "orbit_0.02_up",
+             "equilibria"]
+    jobs.sort(key=lambda j: order.index(j[0]))
+    t_group = time.monotonic()
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+        futs = [pool.submit(one, n, args) for n, args in jobs]
+        runs = [f.result() for f in futs]
+    group_wall = time.monotonic() - t_group
+    runs.sort(key=lambda r: ["equilibria", *(f"orbit_{v}_{t}" for v in ORBITS
+                                              for t in ("down", "up"))].index(r["name"]))
     sweep = dict(KNOWN_SWEEP, measured=False)
     if a.sweep:
         h5 = out / "fig5_paper.h5"
@@ -131,11 +159,13 @@ def main() -> int:
            "machine": platform.node(), "cpus": os.cpu_count(), "loadavg_end": load,
            "command": " ".join([".venv/bin/python", "bench/continuation.py", *sys.argv[1:]]),
            "max_points": a.max_points, "runs": runs, "sweep": sweep,
-           "total_wall_seconds": tot_wall, "total_cpu_seconds": tot_cpu}
+           "jobs": a.jobs, "group_wall_seconds": group_wall,
+           "total_wall_seconds": tot_wall, "total_cpu_seconds": tot_cpu,
+           "total_points": sum(r.get("points", 0) for r in runs)}
     (out / "results.json").write_text(json.dumps(res, indent=1) + "\n")
     lines = [f"# Continuation against a Fig. 5 sweep ({res['date']})", "",
-             f"`{res['command']}`; one process at a time under `nice -n 5` on a 2-core "
-             f"machine shared with other work (load average at the end "
+             f"`{res['command']}`; {a.jobs} process(es) at a time under `nice -n 5` on a "
+             f"{os.cpu_count()}-core machine shared with other work (load average at the end "
              f"{load[0]:.1f}: wall times include waiting for a core; the CPU "
              "column is the honest cost).", "",
              "| run | points | end | special points | lost stability at | points to loss | "
@@ -148,11 +178,14 @@ def main() -> int:
                      f"{(lost['type'] + ' ' + format(lost['v0'], '.9g')) if lost else '-'} | "
                      f"{r.get('points_to_loss') or '-'} | {r['wall_seconds']:.1f} | "
                      f"{r['cpu_seconds']:.1f} |")
-    lines += ["", f"All continuation runs: {tot_wall:.1f} s wall, {tot_cpu:.1f} s CPU, "
-              f"{sum(r.get('points', 0) for r in runs)} points.",
+    lines += ["", f"All continuation runs: {group_wall:.1f} s wall for the group ({a.jobs} at a "
+              f"time; the runs' own walls sum to {tot_wall:.1f} s), {tot_cpu:.1f} s CPU, "
+              f"{res['total_points']} points.",
               f"A Fig. 5 sweep at the paper's scale: {sweep['cpu_seconds']:.1f} s CPU, "
               f"{sweep['wall_seconds']:.1f} s wall ({'measured in this run' if sweep['measured'] else 'not run here'}: "
-              f"{sweep['source']}).", ""]
+              f"{sweep['source']}).",
+              f"Ratio continuation / sweep: {tot_cpu / sweep['cpu_seconds']:.2f} in CPU, "
+              f"{group_wall / sweep['wall_seconds']:.2f} in wall.", ""]
     (out / "summary.md").write_text("\n".join(lines))
     print("\n".join(lines))
     return 0

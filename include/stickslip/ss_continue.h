@@ -228,6 +228,26 @@ SS_API int ss_continue_orbits(ss_stepper *base, ss_stepper *ext, const ss_tangen
 			      const double x0[], long k, ss_cont_branch **out, char *msg,
 			      size_t len);
 
+/* Branch switching at a period doubling: the branch of orbits of 2k
+ * crossings that bifurcates from special point `which` (a period
+ * doubling, SS_CONT_PERIOD_DOUBLING) of the branch `from` of k crossings
+ * (from ss_continue_orbits with the same base, ext and spec).  At the
+ * point, F2 = P^2k - x vanishes on both branches (a branch point of F2):
+ * the doubled branch leaves it along the critical eigenvector e of DP
+ * (DP e = -e, so DP^2 e = e), with p changing to second order only.  The
+ * first point is the corrector's at arclength cfg->ds from the point
+ * along (e, 0) (halved on failure, within ds_min and max_halvings), its
+ * tangent oriented by (e, 0) (of the two signs of e: the same orbit, each
+ * starting at the other of its two points on the section); then the branch
+ * as ss_continue_orbits', with cfg's settings but p0, which is the point's
+ * parameter (cfg's bounds must contain it; direction is not used).  The
+ * maps' time bound: MAP_TIME_FACTOR times 2 T.  *out (transfer full):
+ * crossings 2k, its first point the one off the period doubling.  Returns
+ * as ss_continue_orbits; SS_EINVAL when the point is no period doubling. */
+SS_API int ss_continue_orbits_pd(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *spec,
+				 const ss_cont_config *cfg, const ss_cont_branch *from,
+				 size_t which, ss_cont_branch **out, char *msg, size_t len);
+
 #ifdef __cplusplus
 }
 #endif

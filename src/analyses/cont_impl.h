@@ -37,10 +37,14 @@ struct cont_problem {
 ss_cont_branch *ss_cont_branch_alloc(int kind, size_t n, size_t m);
 
 /* From u0[m + 1] (a guess of the first point at p = u0[m] = cfg->p0) the
- * branch into b (points appended).  Returns SS_SUCCESS (b->end says how
- * it ended), the first point's failure, SS_ENOMEM or the progress hook's
+ * branch into b (points appended).  With t0 (a unit vector, else NULL):
+ * u0 is a point where the branch crosses another (DF singular there) and
+ * t0 the branch's direction at it; the first point is the corrector's at
+ * arclength cfg->ds from u0 along t0 (halved on failure as a step is),
+ * its tangent oriented by t0.  Returns SS_SUCCESS (b->end says how it
+ * ended), the first point's failure, SS_ENOMEM or the progress hook's
  * value. */
 int ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0,
-		ss_cont_branch *b, char *msg, size_t len);
+		const double *t0, ss_cont_branch *b, char *msg, size_t len);
 
 #endif

@@ -516,8 +516,8 @@ add_point(work *w, ss_cont_branch *b, const double *v, const spec_info *si, int 
 }
 
 int
-ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0, ss_cont_branch *b,
-	    char *msg, size_t len)
+ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0, const double *t0,
+	    ss_cont_branch *b, char *msg, size_t len)
 {
 	size_t m = pb->m, q = m + 1;
 	work w = { .pb = pb, .cfg = cfg, .m = m, .q = q };
@@ -544,25 +544,58 @@ ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0, ss_co
 	}
 	/* the first point, at p = p0 */
 	memcpy(u, u0, q * sizeof(double));
-	u[m] = cfg->p0;
 	int iters = 0;
 	spec_info si, sv;
-	st = correct(&w, u, 1, NULL, NULL, cfg->p0, &iters, why, sizeof why);
-	if (st == SS_SUCCESS)
-		st = analyse(&w, u, w.re, w.im, &si, why, sizeof why);
-	if (st == SS_SUCCESS) {
-		double e[q];
-		memset(e, 0, q * sizeof(double));
-		e[m] = cfg->direction;
-		if (tangent(&w, e, t) != SS_SUCCESS) {
-			ss_msg(why, sizeof why, "no unique tangent (a fold or branch point at the "
-			       "start?)");
-			st = SS_ESOLVER;
+	if (t0) {
+		/* off the crossing of two branches: along t0, the step halved on
+		 * failure as along the branch */
+		double ds0 = cfg->ds;
+		for (int h = 1;; h++) {
+			for (size_t j = 0; j < q; j++)
+				u[j] = u0[j] + ds0 * t0[j];
+			st = correct(&w, u, 0, t0, u0, ds0, &iters, why, sizeof why);
+			if (st == SS_SUCCESS)
+				st = analyse(&w, u, w.re, w.im, &si, why, sizeof why);
+			if (st == SS_SUCCESS && tangent(&w, t0, t) != SS_SUCCESS) {
+				ss_msg(why, sizeof why, "no unique tangent at p = %.10g", u[m]);
+				st = SS_ESOLVER;
+			}
+			if (st == SS_SUCCESS && dot(t0, t, q) < COS_MAX_TURN) {
+				ss_msg(why, sizeof why, "the tangent turned by %.0f degrees from the "
+				       "start's direction at p = %.10g",
+				       acos(fmax(-1.0, fmin(1.0, dot(t0, t, q)))) * 180 / M_PI, u[m]);
+				st = SS_ESOLVER;
+			}
+			if (st == SS_SUCCESS || st == SS_ENOMEM)
+				break;
+			ds0 *= 0.5;
+			if (ds0 < cfg->ds_min || (cfg->max_halvings > 0 && h > cfg->max_halvings))
+				break;
 		}
-	}
-	if (st != SS_SUCCESS) {
-		ss_msg(msg, len, "continuation: the first point at p = %.10g: %s", cfg->p0, why);
-		goto done;
+		if (st != SS_SUCCESS) {
+			ss_msg(msg, len, "continuation: the first point off p = %.10g along the start's "
+			       "direction: %s", u0[m], why);
+			goto done;
+		}
+	} else {
+		u[m] = cfg->p0;
+		st = correct(&w, u, 1, NULL, NULL, cfg->p0, &iters, why, sizeof why);
+		if (st == SS_SUCCESS)
+			st = analyse(&w, u, w.re, w.im, &si, why, sizeof why);
+		if (st == SS_SUCCESS) {
+			double e[q];
+			memset(e, 0, q * sizeof(double));
+			e[m] = cfg->direction;
+			if (tangent(&w, e, t) != SS_SUCCESS) {
+				ss_msg(why, sizeof why, "no unique tangent (a fold or branch point at the "
+				       "start?)");
+				st = SS_ESOLVER;
+			}
+		}
+		if (st != SS_SUCCESS) {
+			ss_msg(msg, len, "continuation: the first point at p = %.10g: %s", cfg->p0, why);
+			goto done;
+		}
 	}
 	if ((st = add_point(&w, b, u, &si, iters, 0.0)) != SS_SUCCESS)
 		goto done;

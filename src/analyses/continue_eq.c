@@ -131,7 +131,7 @@ ss_continue_equilibria(const ss_system *sys, const ss_cont_config *cfg, const ss
 	cont_problem pb = { .m = n, .n = n, .discrete = 0, .chord = 0, .eval = eq_eval,
 			    .spectrum = eq_spectrum, .state = eq_state, .period = eq_period,
 			    .data = &d };
-	st = ss_cont_run(&pb, cfg, u, b, msg, len);
+	st = ss_cont_run(&pb, cfg, u, NULL, b, msg, len);
 done:
 	cfg->set_param(sys->params, cfg->p0, cfg->set_data);
 	if (b && b->count > 0 && (st == SS_SUCCESS || b->end == SS_CONT_END_STOPPED))

@@ -14,6 +14,24 @@
  *    and -e^(-2 pi / w), a period doubling at p = 0.3 exactly.  From p = 0
  *    to 0.6: one special point, a period doubling, at 0.3; the orbit's
  *    point (R0(p), 0, 0), period 2 pi / w and both multipliers along it.
+ * 1b. Branch switching at the period doubling (ss_continue_orbits_pd).
+ *    The band of part 1 with a saturation: (u, v)' gains -(u^2 + v^2)
+ *    (u, v), invariant under the frame's rotation, so in the turning
+ *    frame a' = a (l1 - a^2 - b^2), b' = b (l2 - a^2 - b^2).  For p > 0.3
+ *    the frame's fixed point a* = sqrt(p - 0.3), b = 0 is an orbit of two
+ *    turns (the frame turns by pi a turn: u = a* cos(theta/2), v = a*
+ *    sin(theta/2)), period 2 (2 pi / w) exactly, through the section at
+ *    X = R0 +- a*, Z = 0; the multipliers of P^2 there (the frame back
+ *    after two turns): e^(-2 l1 2T) (from a' linearised, l1 - 3 a*^2 =
+ *    -2 l1) and e^(2 (l2 - l1) T), both < 1: a supercritical doubling.
+ *    The base branch of part 1 is unchanged (the term is cubic); from its
+ *    located doubling the doubled branch must have k = 2, every point
+ *    past p = 0.3 with period 2T, a^2 = p - 0.3 (within the map's error
+ *    over the smallest eigenvalue of DP^2 - I, 1 - e^(-4 l1 T), times
+ *    2 a), both multipliers, stable, no special point, ending at the
+ *    bound p = 0.6; asking for a point that is no doubling is refused.  A
+ *    switch that stays on the base branch (a = 0, period T) or starts
+ *    along p fails every check.
  * 2. A fold of cycles.  x' = x g - y, y' = y g + x, z' = -z, g = p + 2 s -
  *    s^2, s = x^2 + y^2: cycles r^2 = s = 1 +- sqrt(1 + p), period 2 pi,
  *    nontrivial multipliers e^(2 pi 4 s (1 - s)) (d(r g)/dr = 4 s (1 - s)
@@ -86,6 +104,7 @@
 
 typedef struct {
 	double p;
+	int cubic;   /* the Moebius band with the saturation of part 1b */
 } pp;
 
 static int
@@ -118,6 +137,11 @@ mb_rhs(double t, const double y[], double f[], void *vp)
 	double u = R - R0, v = y[2];
 	double du = al * u + be * (c * u + s * v) - 0.5 * w * v;
 	double dv = al * v + be * (s * u - c * v) + 0.5 * w * u;
+	if (((pp *)vp)->cubic) {
+		double n2 = u * u + v * v;
+		du -= n2 * u;
+		dv -= n2 * v;
+	}
 	f[0] = du * c - w * y[1];
 	f[1] = du * s + w * y[0];
 	f[2] = dv;
@@ -133,6 +157,10 @@ mb_jac(double t, const double y[], double *J, double dfdt[], void *vp)
 	double R = hypot(y[0], y[1]), c = y[0] / R, s = y[1] / R;
 	double u = R - R0, v = y[2];
 	double du = al * u + be * (c * u + s * v) - 0.5 * w * v;
+	const int cubic = ((pp *)vp)->cubic;
+	double n2 = u * u + v * v;
+	if (cubic)
+		du -= n2 * u;
 	/* d/dX, d/dY, d/dZ of the pieces */
 	double dU[3] = { c, s, 0 }, dV[3] = { 0, 0, 1 };
 	double dc[3] = { s * s / R, -c * s / R, 0 }, ds[3] = { -c * s / R, c * c / R, 0 };
@@ -141,6 +169,11 @@ mb_jac(double t, const double y[], double *J, double dfdt[], void *vp)
 			     + (be * s - 0.5 * w) * dV[q];
 		double ddv = (al - be * c) * dV[q] + be * u * ds[q] - be * v * dc[q]
 			     + (be * s + 0.5 * w) * dU[q];
+		if (cubic) {
+			double dn2 = 2 * u * dU[q] + 2 * v * dV[q];
+			ddu -= dn2 * u + n2 * dU[q];
+			ddv -= dn2 * v + n2 * dV[q];
+		}
 		J[0 * 3 + q] = c * ddu + du * dc[q] - (q == 1 ? w : 0);
 		J[1 * 3 + q] = s * ddu + du * ds[q] + (q == 0 ? w : 0);
 		J[2 * 3 + q] = ddv;
@@ -229,7 +262,7 @@ rig_free(rig *g)
 static void
 test_period_doubling(void)
 {
-	pp q = { 0.0 };
+	pp q = { 0.0, 0 };
 	ss_system sys = { .rhs = mb_rhs, .jac = mb_jac, .dim = 3, .params = &q };
 	const double yj[3] = { 1.1, 0.3, -0.05 };
 	check_jacobian("moebius", &sys, yj);
@@ -292,9 +325,92 @@ test_period_doubling(void)
 }
 
 static void
+test_switch_pd(void)
+{
+	pp q = { 0.0, 1 };
+	ss_system sys = { .rhs = mb_rhs, .jac = mb_jac, .dim = 3, .params = &q };
+	const double yj[3] = { 1.1, 0.3, -0.05 };
+	check_jacobian("moebius, saturated", &sys, yj);
+	rig g;
+	if (!rig_make(&g, &sys))
+		return;
+	ss_orbit_spec sp;
+	ss_orbit_spec_default(&sp);
+	sp.index = 1;
+	sp.t_search = 200;
+	ss_cont_config cfg = SS_CONT_CONFIG_INIT;
+	cfg.set_param = set_p;
+	cfg.p0 = 0.0;
+	cfg.p_min = -0.1;
+	cfg.p_max = 0.6;
+	cfg.direction = 1;
+	cfg.ds = 0.02;
+	cfg.ds_max = 0.05;
+	double x0[3] = { 1.02, 0, 0.01 };
+	ss_cont_branch *b = NULL, *b2 = NULL;
+	char msg[1024];
+	int st = ss_continue_orbits(g.base, g.ext, g.tg, &sp, &cfg, x0, 1, &b, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS && b, "moebius, saturated: %s", msg);
+	if (b)
+		CHECK(b->n_points == 1 && b->points[0].type == SS_CONT_PERIOD_DOUBLING,
+		      "saturated: %zu special points, the first a %s", b->n_points,
+		      b->n_points ? ss_cont_point_name(b->points[0].type) : "-");
+	if (!b || b->n_points != 1) {
+		ss_cont_branch_free(b);
+		rig_free(&g);
+		return;
+	}
+	/* not a period doubling: refused */
+	st = ss_continue_orbits_pd(g.base, g.ext, &sp, &cfg, b, 1, &b2, msg, sizeof msg);
+	CHECK(st == SS_EINVAL && !b2 && strstr(msg, "period doubling"), "point 1: %d '%s'", st,
+	      msg);
+	st = ss_continue_orbits_pd(g.base, g.ext, &sp, &cfg, b, 0, &b2, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS && b2, "doubled branch: %s", msg);
+	CHECK(q.p == 0.0, "p not restored: %g", q.p);
+	if (b2) {
+		CHECK(b2->end == SS_CONT_END_BOUND && b2->p[b2->count - 1] == cfg.p_max,
+		      "doubled branch ended by %s at p = %g (%s)", ss_cont_end_name(b2->end),
+		      b2->p[b2->count - 1], msg);
+		CHECK(b2->crossings == 2 && b2->count >= 5, "doubled: k = %ld, %zu points",
+		      b2->crossings, b2->count);
+		double worst = 0;
+		for (size_t i = 0; i < b2->count; i++) {
+			double p = b2->p[i], w = 1 + 0.25 * p, T = 2 * M_PI / w, l1 = p - P_PD;
+			const double *x = b2->x + 3 * i;
+			double a = x[0] - (1 + 0.5 * p);
+			CHECK(p > P_PD, "doubled point %zu at p = %.12g, not past the doubling", i, p);
+			CHECK_CLOSE("doubled period", b2->period[i], 2 * T, 1e3 * RTOL * 2 * T);
+			CHECK(x[1] == 0 && fabs(x[2]) <= 10 * (cfg.newton_tol + MU_ERR),
+			      "doubled point %zu: (%g, %g, %g)", i, x[0], x[1], x[2]);
+			/* the section's point is R0 +- sqrt(p - 0.3): the residual of
+			 * a^2 = l1 within the map's error over DP^2 - 1's smallest
+			 * eigenvalue, e^(-4 l1 T) - 1 ~ -4 l1 T, times 2 a */
+			double tol = 2 * fabs(a) * 10 * (cfg.newton_tol + MU_ERR)
+				     / (1 - exp(-4 * l1 * T));
+			CHECK(fabs(a * a - l1) <= tol, "doubled point %zu (p = %.12g): a^2 = %.12g, "
+			      "want %.12g (tol %.2g)", i, p, a * a, l1, tol);
+			worst = fmax(worst, fabs(a * a - l1));
+			/* multipliers of P^2 there: e^(-4 l1 T), e^(2 (l2 - l1) T) */
+			double m1 = exp(-4 * l1 * T), m2 = exp(2 * (-1.0 - l1) * T);
+			CHECK_CLOSE("doubled multiplier 1", b2->ev_re[2 * i], m1, 10 * MU_ERR);
+			CHECK_CLOSE("doubled multiplier 2", b2->ev_re[2 * i + 1], m2, 10 * MU_ERR);
+			CHECK(b2->n_unstable[i] == 0, "doubled point %zu unstable", i);
+		}
+		CHECK(b2->n_points == 0, "doubled branch: %zu special points", b2->n_points);
+		printf("doubled branch: %zu points from p = %.9f to %.3f, k = %ld, period at the "
+		       "end %.9f (2 x %.9f), max |a^2 - (p - 0.3)| = %.2e\n", b2->count, b2->p[0],
+		       b2->p[b2->count - 1], b2->crossings, b2->period[b2->count - 1],
+		       2 * M_PI / (1 + 0.25 * b2->p[b2->count - 1]), worst);
+	}
+	ss_cont_branch_free(b);
+	ss_cont_branch_free(b2);
+	rig_free(&g);
+}
+
+static void
 test_fold_cycles(void)
 {
-	pp q = { -0.2 };
+	pp q = { -0.2, 0 };
 	ss_system sys = { .rhs = fc_rhs, .jac = fc_jac, .dim = 3, .params = &q };
 	const double yj[3] = { 1.1, 0.3, -0.05 };
 	check_jacobian("fold", &sys, yj);
@@ -402,7 +518,7 @@ ns_jac(double t, const double y[], double *J, double dfdt[], void *vp)
 static void
 test_neimark_sacker(void)
 {
-	pp q = { 0.0 };
+	pp q = { 0.0, 0 };
 	ss_system sys = { .rhs = ns_rhs, .jac = ns_jac, .dim = 4, .params = &q };
 	/* the analytic Jacobian against central differences (as check_jacobian,
 	 * in 4 dimensions) */
@@ -655,6 +771,7 @@ int
 main(void)
 {
 	test_period_doubling();
+	test_switch_pd();
 	test_fold_cycles();
 	test_neimark_sacker();
 	test_model();
