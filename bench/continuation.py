@@ -150,8 +150,8 @@ def main() -> int:
         h5 = out / "fig5_paper.h5"
         code, wall, cpu, err = run(a.exe, ["bifurcation", "--threads", 2, "-q", "-o", h5])
         sweep = {"cpu_seconds": cpu, "wall_seconds": wall, "exit": code, "measured": True,
-                 "source": "this run: stickslip bifurcation --threads 2 (400 values, skip "
-                           "1000, keep 150)"}
+                 "source": "stickslip bifurcation --threads 2 (400 values, skip 1000, "
+                           "keep 150)"}
     tot_wall = sum(r["wall_seconds"] for r in runs)
     tot_cpu = sum(r["cpu_seconds"] for r in runs)
     load = os.getloadavg()

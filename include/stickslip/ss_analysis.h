@@ -255,6 +255,21 @@ SS_API int ss_cont_job_run(ss_cont_job *job, ss_params *p, const double y0[],
 			   ss_cont_branch **out, ss_orbit_result **found, char *msg,
 			   size_t len);
 
+/* ss_cont_job_run, then, with doubled not NULL, a periodic job and a
+ * period doubling on the branch (its first one, SS_CONT_PERIOD_DOUBLING
+ * in (*out)->points), the doubled branch (2k crossings) from it by
+ * ss_continue_orbits_pd with the same steppers and job->cont (its bounds
+ * from and to): *doubled (transfer full), msg2[len2] its failure's where
+ * and why (as msg for the branch), and *pd_point the special point's
+ * index.  No period doubling on the branch: *doubled NULL and msg2 says
+ * so; the doubled branch cannot start: *doubled NULL, msg2 says why, and
+ * *doubled_status is that status (else SS_SUCCESS).  The return value and
+ * *out are ss_cont_job_run's. */
+SS_API int ss_cont_job_run_pd(ss_cont_job *job, ss_params *p, const double y0[],
+			      ss_cont_branch **out, ss_orbit_result **found, char *msg,
+			      size_t len, ss_cont_branch **doubled, size_t *pd_point,
+			      int *doubled_status, char *msg2, size_t len2);
+
 /* ---- Lyapunov spectra over parameters (stickslip lyapunov-sweep) ----- */
 
 /* The job at every point of a line (n[1] = 1) or a grid (two) of one or

@@ -163,6 +163,16 @@ SS_API int ss_file_continuation_write(ss_h5out *h, const char *command_line,
 				      const ss_cont_job *job, const ss_params *p,
 				      const double y0[], const ss_cont_branch *b,
 				      const char *end_message, double cpu_seconds);
+/* The doubled branch d of ss_cont_job_run_pd (from special point
+ * from_point of the branch from) under /continuation_doubled,
+ * the layout of /continuation (its settings job->cont's with p0 the
+ * period doubling's parameter), with the attributes from_point (the
+ * special point's row in /continuation/points), from_crossings (k; d's
+ * crossings are 2k) and end_message (NULL: ""); after
+ * ss_file_continuation_write into the same file. */
+SS_API int ss_file_continuation_doubled_write(ss_h5out *h, const ss_cont_job *job,
+					      const ss_cont_branch *from, size_t from_point,
+					      const ss_cont_branch *d, const char *end_message);
 
 #ifdef __cplusplus
 }

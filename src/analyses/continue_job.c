@@ -154,7 +154,20 @@ int
 ss_cont_job_run(ss_cont_job *j, ss_params *p, const double y0[], ss_cont_branch **out,
 		ss_orbit_result **found, char *msg, size_t len)
 {
+	return ss_cont_job_run_pd(j, p, y0, out, found, msg, len, NULL, NULL, NULL, NULL, 0);
+}
+
+int
+ss_cont_job_run_pd(ss_cont_job *j, ss_params *p, const double y0[], ss_cont_branch **out,
+		   ss_orbit_result **found, char *msg, size_t len, ss_cont_branch **doubled,
+		   size_t *pd_point, int *doubled_status, char *msg2, size_t len2)
+{
 	*out = NULL;
+	if (doubled)
+		*doubled = NULL;
+	if (doubled_status)
+		*doubled_status = SS_SUCCESS;
+	ss_msg(msg2, len2, "%s", "");
 	if (found)
 		*found = NULL;
 	int st = ss_cont_job_check(j, msg, len);
@@ -212,6 +225,22 @@ ss_cont_job_run(ss_cont_job *j, ss_params *p, const double y0[], ss_cont_branch 
 	}
 	st = orbit ? ss_continue_orbits(base, ext, tg, &sp, &j->cont, x0, k, out, msg, len)
 		   : ss_continue_equilibria(&sys, &j->cont, NULL, x0, out, msg, len);
+	if (st == SS_SUCCESS && orbit && doubled && *out) {
+		const ss_cont_branch *b = *out;
+		size_t w = 0;
+		while (w < b->n_points && b->points[w].type != SS_CONT_PERIOD_DOUBLING)
+			w++;
+		if (w == b->n_points) {
+			ss_msg(msg2, len2, "no period doubling on the branch: no doubled branch");
+		} else {
+			if (pd_point)
+				*pd_point = w;
+			int s2 = ss_continue_orbits_pd(base, ext, &sp, &j->cont, b, w, doubled, msg2,
+						       len2);
+			if (s2 != SS_SUCCESS && doubled_status)
+				*doubled_status = s2;
+		}
+	}
 done:
 	if (found)
 		*found = r;

@@ -77,6 +77,10 @@ static const char usage[] =
 "                    special point is located and the first unstable point is\n"
 "                    the last (a branch that starts unstable runs on until it\n"
 "                    has been stable; default: run on past it)\n"
+"  --switch-pd       orbits: at the branch's first period doubling, also\n"
+"                    continue the doubled branch (2k crossings, from the\n"
+"                    point along the critical eigenvector; same settings and\n"
+"                    --from/--to bounds), written as /continuation_doubled\n"
 "\n";
 
 /* the rest: one literal would pass C99's 4095 characters */
@@ -110,7 +114,7 @@ COMMON_USAGE_MODEL
 enum {
 	O_BRANCH = O_COMMON_END, O_PARAM, O_FROM, O_TO, O_START, O_CROSSINGS, O_STIME, O_SCROSS,
 	O_DS, O_DSMIN, O_DSMAX, O_MAXPTS, O_NTOL, O_LTOL, O_MAXPER, O_MAXPERT, O_ORTOL,
-	O_STOPUNST, O_MAXHALV
+	O_STOPUNST, O_MAXHALV, O_SWITCHPD
 };
 
 static const struct option longopts[] = {
@@ -134,6 +138,7 @@ static const struct option longopts[] = {
 	{ "orbit-rtol", required_argument, NULL, O_ORTOL },
 	{ "stop-at-instability", no_argument, NULL, O_STOPUNST },
 	{ "max-halvings", required_argument, NULL, O_MAXHALV },
+	{ "switch-pd", no_argument, NULL, O_SWITCHPD },
 	{ "output", required_argument, NULL, 'o' },
 	{ "quiet", no_argument, NULL, 'q' },
 	{ "help", no_argument, NULL, 'h' },
@@ -241,6 +246,24 @@ print_branch(const ss_cont_branch *b, const char *param, const ss_cont_config *c
 	printf("\nThe branch ended: %s.\n", ss_cont_end_name(b->end));
 }
 
+/* A branch that ended in a failure: where (its last point, the failure is
+ * the step from it) and why. */
+static void
+report_failure(const ss_cont_branch *b, const char *what, const char *param, const char *msg,
+	       const char *out)
+{
+	const double *x = b->x + (b->count - 1) * b->n;
+	char state[512];
+	size_t w = 0;
+	const char *const *names = ss_model_state_names();
+	for (size_t i = 0; i < b->n && w < sizeof state; i++)
+		w += (size_t)snprintf(state + w, sizeof state - w, "%s%s = %.10g", i ? ", " : "",
+				      names[i], x[i]);
+	opts_error("the %s ended in a failure after %zu points, at %s = %.10g, state (%s): %s "
+		   "(%s)%s", what, b->count, param, b->p[b->count - 1], state, msg,
+		   ss_status_name(b->end_status), out ? "; the points so far are written" : "");
+}
+
 int
 cmd_continue(int argc, char **argv, const char *command_line)
 {
@@ -258,7 +281,7 @@ cmd_continue(int argc, char **argv, const char *command_line)
 	     max_points = cfg.max_points;
 	int c, bad = 0, quiet = 0, orbit = 0, start = -1;   /* start: 0 search, 1 y0 */
 	int have_from = 0, have_to = 0, ds_given = 0, dsmax_given = 0, ntol_given = 0;
-	int crossings_given = 0;
+	int crossings_given = 0, switch_pd = 0;
 	const char *from_text = NULL, *to_text = NULL, *maxper_opt = "--max-period-time";
 	opts_set_command("continue");
 	optind = 1;
@@ -334,6 +357,7 @@ cmd_continue(int argc, char **argv, const char *command_line)
 			}
 			break;
 		case O_STOPUNST: cfg.stop_at_instability = 1; break;
+		case O_SWITCHPD: switch_pd = 1; break;
 		case O_MAXHALV: {
 			long mh;
 			bad = opts_long_range("--max-halvings", optarg, 0, 1000, &mh);
@@ -378,6 +402,11 @@ cmd_continue(int argc, char **argv, const char *command_line)
 		start = orbit ? 0 : 1;
 	if (crossings_given && !(orbit && start == 1)) {
 		opts_error("--crossings applies to --branch orbit --start y0 only");
+		return EXIT_USAGE;
+	}
+	if (switch_pd && !orbit) {
+		opts_error("--switch-pd applies to --branch orbit only (equilibria have no period "
+			   "doubling)");
 		return EXIT_USAGE;
 	}
 	if (cfg.max_period > 0 && !orbit) {
@@ -431,10 +460,13 @@ cmd_continue(int argc, char **argv, const char *command_line)
 	job.search_progress = search_progress;
 	job.search_progress_data = &pc;
 	ss_orbit_result *r = NULL;
-	ss_cont_branch *b = NULL;
-	int code = EXIT_OK;
+	ss_cont_branch *b = NULL, *b2 = NULL;
+	int code = EXIT_OK, st2 = SS_SUCCESS;
+	size_t pd_point = 0;
+	char msg2[2048] = "";
 	msg[0] = '\0';
-	int st = ss_cont_job_run(&job, &cs.params, cs.y0, &b, &r, msg, sizeof msg);
+	int st = ss_cont_job_run_pd(&job, &cs.params, cs.y0, &b, &r, msg, sizeof msg,
+				    switch_pd ? &b2 : NULL, &pd_point, &st2, msg2, sizeof msg2);
 	progress_end(&pc);
 	if (st == EXIT_INTERRUPT || run_interrupted()) {
 		opts_error("interrupted; no output written");
@@ -455,21 +487,38 @@ cmd_continue(int argc, char **argv, const char *command_line)
 		code = st == SS_EINVAL ? EXIT_USAGE : EXIT_SOLVER;
 		goto done;
 	}
+	if (st2 == EXIT_INTERRUPT) {
+		opts_error("interrupted; no output written");
+		code = EXIT_INTERRUPT;
+		goto done;
+	}
 	if (!quiet)
 		print_branch(b, param, &job.cont);
 	if (b->end == SS_CONT_END_FAILURE) {
-		/* where: the last point computed (the failure is the step from it) */
-		const double *x = b->x + (b->count - 1) * b->n;
-		char state[512];
-		size_t w = 0;
-		const char *const *names = ss_model_state_names();
-		for (size_t i = 0; i < b->n && w < sizeof state; i++)
-			w += (size_t)snprintf(state + w, sizeof state - w, "%s%s = %.10g",
-					      i ? ", " : "", names[i], x[i]);
-		opts_error("the branch ended in a failure after %zu points, at %s = %.10g, "
-			   "state (%s): %s (%s)%s", b->count, param, b->p[b->count - 1], state, msg,
-			   ss_status_name(b->end_status), out ? "; the points so far are written" : "");
+		report_failure(b, "branch", param, msg, out);
 		code = EXIT_SOLVER;
+	}
+	if (switch_pd) {
+		if (b2) {
+			ss_cont_config c2 = job.cont;
+			c2.p0 = b->points[pd_point].p;
+			/* the doubled branch leaves the point on either side */
+			c2.direction = b2->p[b2->count - 1] >= c2.p0 ? 1 : -1;
+			if (!quiet) {
+				printf("\nThe doubled branch, from the period doubling at %s = %.10g:\n",
+				       param, c2.p0);
+				print_branch(b2, param, &c2);
+			}
+			if (b2->end == SS_CONT_END_FAILURE) {
+				report_failure(b2, "doubled branch", param, msg2, out);
+				code = EXIT_SOLVER;
+			}
+		} else if (st2 != SS_SUCCESS) {
+			opts_error("--switch-pd: %s (%s)", msg2, ss_status_name(st2));
+			code = EXIT_SOLVER;
+		} else {
+			opts_error("--switch-pd: %s", msg2);
+		}
 	}
 	if (out) {
 		char err[1024];
@@ -481,12 +530,15 @@ cmd_continue(int argc, char **argv, const char *command_line)
 		}
 		int e = ss_file_continuation_write(h, command_line, &job, &cs.params, cs.y0, b, msg,
 						   run_cpu_seconds());
+		if (!e && b2)
+			e = ss_file_continuation_doubled_write(h, &job, b, pd_point, b2, msg2);
 		int cc = run_commit(h, e, "-o", out);
 		if (cc != EXIT_OK)
 			code = cc;
 	}
 done:
 	ss_cont_branch_free(b);
+	ss_cont_branch_free(b2);
 	ss_orbit_result_free(r);
 	return code;
 }

@@ -825,6 +825,27 @@ ss_file_basins_write(ss_h5out *h, const char *command_line, const ss_params *p,
 }
 
 int
+ss_file_continuation_doubled_write(ss_h5out *h, const ss_cont_job *job,
+				   const ss_cont_branch *from, size_t from_point,
+				   const ss_cont_branch *d, const char *end_message)
+{
+	size_t pi = 0;
+	while (pi < ss_params_count() && strcmp(ss_params_name(pi), job->param) != 0)
+		pi++;
+	if (pi == ss_params_count() || !d || d->count == 0 || !from || from_point >= from->n_points)
+		return -1;
+	ss_cont_config c = job->cont;
+	c.p0 = from->points[from_point].p;
+	const char *g = "/continuation_doubled";
+	int e = ss_io_write_branch(h, g, d, &c, ss_params_name(pi), ss_params_units(pi));
+	e |= ss_h5out_attr_long(h, g, "from_point", (long)from_point);
+	e |= ss_h5out_attr_long(h, g, "from_crossings", from->crossings);
+	e |= ss_h5out_attr_string(h, g, "end_message",
+				  d->end == SS_CONT_END_FAILURE && end_message ? end_message : "");
+	return e ? -1 : 0;
+}
+
+int
 ss_file_continuation_write(ss_h5out *h, const char *command_line, const ss_cont_job *job,
 			   const ss_params *p, const double y0[], const ss_cont_branch *b,
 			   const char *end_message, double cpu_seconds)
