@@ -144,6 +144,7 @@ def test_orbits_neimark_sacker(run, tmp_path):
     (["--v0", "0.03"], ["--v0", "--from"]),
     (["--crossings", "2"], ["--crossings", "--start y0"]),
     (["--max-period", "10"], ["--max-period", "orbit"]),
+    (["--switch-pd"], ["--switch-pd", "orbit"]),
     (["--method", "rk4"], ["--method", "do not apply"]),
     (["--from", "0.05", "extra"], ["extra"]),
 ])
@@ -192,6 +193,50 @@ def test_max_halvings_written(run, tmp_path):
         assert r.returncode == 0, r.stderr
         with h5py.File(out) as f:
             assert f["continuation"].attrs["max_halvings"] == want
+
+
+def test_switch_pd(run, tmp_path):
+    """--switch-pd on the 8-crossing orbit at V0 = 0.032, continued down:
+    the branch loses stability at a period doubling (0.03198007, the
+    bench's), and the doubled branch starts there: /continuation_doubled
+    with 16 crossings, its first point's period twice the period at the
+    point (within 1e-6 relative: that point is ds = 1e-4 of arclength off,
+    its V0 3.2e-8 off, where the doubled period moves by |dT2/dV0| ~ 2e3
+    (twice the base branch's slope) times that, 6e-5 = 1.6e-7 relative;
+    measured 7.2e-5), every period within 1e-3 relative of it (the branch
+    moves on; 3.7e-5 over its first 6 points), its first point ds (within 10 %) from the point's state along the
+    critical eigenvector while its V0 moves only to second order (< 1e-2
+    ds), where the base branch, at its own slope, would be within 0.1 ds
+    of the point's state (measured 0.014 ds): so the doubled branch, not the base one.  (The
+    doubled branch itself is checked against an explicit one in
+    test_cont_orbits.c.)"""
+    out = tmp_path / "pd.h5"
+    r = run("continue", "--branch", "orbit", "--from", 0.032, "--to", 0.025,
+            "--stop-at-instability", "--switch-pd", "--max-points", 6, "-o", out)
+    assert r.returncode in (0, 3), r.stderr
+    assert "The doubled branch, from the period doubling at v0 = 0.0319800" in r.stdout
+    assert "16 crossings a period" in r.stdout
+    with h5py.File(out) as f:
+        g, d = f["continuation"], f["continuation_doubled"]
+        check_layout(f, "periodic")
+        ip = int(d.attrs["from_point"])
+        assert _s(g["points/type"].attrs["names"][ip] if g["points/type"].attrs["names"].ndim
+                  else g["points/type"].attrs["names"]) == "period doubling"
+        p_pd, x_pd, t_pd = g["points/v0"][ip], g["points/x"][ip], g["points/period"][ip]
+        assert d.attrs["from_crossings"] == g.attrs["crossings"] == 8
+        assert d.attrs["crossings"] == 16 and d.attrs["p0"] == p_pd
+        per = d["period"][()]
+        assert abs(per[0] - 2 * t_pd) < 1e-6 * 2 * t_pd, (per[0], t_pd)
+        assert np.all(np.abs(per - 2 * t_pd) < 1e-3 * 2 * t_pd), (per, t_pd)
+        ds = g.attrs["ds_first"]
+        p1, x1 = d["v0"][0], d["x"][0]
+        dist = np.linalg.norm(np.r_[x1 - x_pd, p1 - p_pd])
+        assert ds <= dist <= 1.1 * ds, (dist, ds)
+        assert abs(p1 - p_pd) < 1e-2 * ds, (p1, p_pd)
+        a = int(g["points/after"][ip])
+        slope = np.linalg.norm(g["x"][a + 1] - g["x"][a]) / abs(g["v0"][a + 1] - g["v0"][a])
+        assert slope * abs(p1 - p_pd) < 0.1 * ds, (slope, p1 - p_pd)
+        assert d["n_unstable"].shape == d["v0"].shape and len(d["v0"]) >= 2
 
 
 def test_stop_at_instability(run, tmp_path):
