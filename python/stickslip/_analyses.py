@@ -911,6 +911,7 @@ def continuation(model: Optional[Model] = None, *, branch: str = "equilibrium",
                  max_period_time: Optional[float] = None,
                  stop_at_instability: bool = False,
                  max_halvings: int = _CONT_EQ["max_halvings"],
+                 switch_pd: bool = False,
                  orbit_rtol: float = _CONT_PO["orbit_rtol"], rtol: float = _CONT_PO["rtol"],
                  atol: float = _CONT_PO["atol"], max_steps: int = _CONT_PO["max_steps"],
                  progress: ProgressArg = None) -> Continuation:
@@ -1000,8 +1001,13 @@ def continuation(model: Optional[Model] = None, *, branch: str = "equilibrium",
         raise ValueError(f"stop_at_instability: expected True or False, got "
                          f"{stop_at_instability!r}")
     job["stop_at_instability"] = bool(stop_at_instability)
+    if not isinstance(switch_pd, (bool, np.bool_)):
+        raise ValueError(f"switch_pd: expected True or False, got {switch_pd!r}")
+    if switch_pd and kind != "periodic":
+        raise ValueError("switch_pd: applies to branch='orbit' only (equilibria have no period "
+                         "doubling)")
     rep = _Reporter(progress, "continuation", "points", "points")
-    out = _core.continuation(m.values, y, job, progress=rep.engine)
+    out = _core.continuation(m.values, y, job, progress=rep.engine, switch_pd=bool(switch_pd))
     rep.finish(float(len(out["branch"]["p"])))
     settings = dict(out["job"], y0=y)
     r = _branch_result(out, m, settings)
@@ -1009,6 +1015,19 @@ def continuation(model: Optional[Model] = None, *, branch: str = "equilibrium",
         warnings.warn(f"continuation: the branch ended in a failure after {len(r.values)} "
                       f"points, at {param} = {r.values[-1]:.10g}: {r.end_message}",
                       RuntimeWarning, stacklevel=2)
+    if switch_pd:
+        if out["doubled"] is not None:
+            d = _branch_result({"branch": out["doubled"], "message": out["doubled_message"]
+                                if out["doubled"]["end"] == "failure" else "",
+                                "cpu_seconds": float("nan")}, m, settings)
+            r.doubled, r.doubled_from = d, int(out["pd_point"])
+            if d.end == "failure":
+                warnings.warn(f"continuation: the doubled branch ended in a failure after "
+                              f"{len(d.values)} points, at {param} = {d.values[-1]:.10g}: "
+                              f"{d.end_message}", RuntimeWarning, stacklevel=2)
+        elif out["doubled_status"] is not None:
+            warnings.warn(f"continuation: switch_pd: {out['doubled_message']} "
+                          f"({out['doubled_status']})", RuntimeWarning, stacklevel=2)
     return r
 
 
@@ -1069,6 +1088,13 @@ continuation.__doc__ = """A branch of equilibria or periodic orbits followed thr
     max_period_time : float, optional
         Orbits: the branch ends when the period exceeds this time (tau;
         default never).
+    switch_pd : bool, optional
+        Orbits: at the branch's first period doubling, also continue the
+        doubled branch (2k crossings, from the point along the critical
+        eigenvector, the same settings): ``doubled``, ``doubled_from``
+        (None when the branch has no period doubling; a RuntimeWarning when
+        the doubled branch cannot start or ends in a failure).  Default
+        False.
     max_halvings : int, optional
         The branch ends in a failure when a failed try halves the step for
         the (max_halvings + 1)-th time since a step last converged at its

@@ -340,8 +340,8 @@ _CONT_SETTINGS = ("ds_min", "ds_max", "max_points", "newton_tol", "max_newton", 
                   "fd_step")
 
 
-def _read_continuation(f, attrs):
-    g = f["continuation"]
+def _read_continuation(f, attrs, group="continuation"):
+    g = f[group]
     a = _attrs(g)
     p = a.get("parameter", attrs.get("continued_parameter", "v0"))
     kind = a["branch"]
@@ -378,7 +378,17 @@ def _read_continuation(f, attrs):
                         settings=settings, end_status=int(a["end_status"]),
                         end_message=a.get("end_message", ""), crossings=int(a["crossings"]),
                         stats=_stats(attrs), cpu_seconds=attrs.get("cpu_seconds", float("nan")),
-                        attrs=attrs)
+                        attrs=attrs, **_doubled_of(f, attrs, group))
+
+
+def _doubled_of(f, attrs, group):
+    """The doubled branch of a --switch-pd file (/continuation_doubled)."""
+    if group != "continuation" or "continuation_doubled" not in f:
+        return {}
+    d = _read_continuation(f, attrs, "continuation_doubled")
+    d.stats, d.cpu_seconds = {}, float("nan")   # the file's counters are the run's
+    return {"doubled": d,
+            "doubled_from": int(f["continuation_doubled"].attrs["from_point"])}
 
 
 _READERS = {"trajectory": _read_trajectory, "section": _read_section,
@@ -474,26 +484,34 @@ def save(r: _Result, path: "str | os.PathLike[str]") -> None:
                                r.eigenvalues.imag, r.residual, r.iterations, y0, s["tol"])
     elif isinstance(r, Continuation):
         job = {k: v for k, v in s.items() if k != "y0"}
-        ev = np.asarray(r.eigenvalues)
-        pts = r.points
-        branch = {"kind": r.branch, "n": r.x.shape[1], "m": ev.shape[1],
-                  "crossings": r.crossings, "p": r.values, "x": r.x, "period": r.period,
-                  "ev_re": ev.real, "ev_im": ev.imag, "n_unstable": r.n_unstable,
-                  "iterations": r.iterations, "ds": r.ds, "end": r.end,
-                  "end_status_code": r.end_status, "stats": r.stats,
-                  "points": {"type": [_core.CONT_POINT_TYPES[q.type] for q in pts],
-                             "p": [q.value for q in pts],
-                             "x": np.reshape([q.x for q in pts], (len(pts), r.x.shape[1])),
-                             "period": [q.period for q in pts],
-                             "ev_re": [q.eigenvalue.real for q in pts],
-                             "ev_im": [q.eigenvalue.imag for q in pts],
-                             "bracket": [q.bracket for q in pts],
-                             "after": [q.after for q in pts],
-                             "changes": [q.changes for q in pts]}}
+        branch = _branch_dict_of(r)
+        dbl = _branch_dict_of(r.doubled) if r.doubled is not None else None
         _core.save_continuation(p, r.model.values, y0, job, cmd, branch, r.end_message or "",
-                                float(r.cpu_seconds) if r.cpu_seconds == r.cpu_seconds else 0.0)
+                                float(r.cpu_seconds) if r.cpu_seconds == r.cpu_seconds else 0.0,
+                                dbl, int(r.doubled_from or 0),
+                                (r.doubled.end_message or "") if r.doubled is not None else "")
     else:
         raise TypeError(f"save: {type(r).__name__} has no file of its own")
+
+
+def _branch_dict_of(r: Continuation) -> Dict[str, Any]:
+    """A Continuation's branch as the engine's dict (_core._branch_dict's)."""
+    ev = np.asarray(r.eigenvalues)
+    pts = r.points
+    return {"kind": r.branch, "n": r.x.shape[1], "m": ev.shape[1],
+            "crossings": r.crossings, "p": r.values, "x": r.x, "period": r.period,
+            "ev_re": ev.real, "ev_im": ev.imag, "n_unstable": r.n_unstable,
+            "iterations": r.iterations, "ds": r.ds, "end": r.end,
+            "end_status_code": r.end_status, "stats": r.stats,
+            "points": {"type": [_core.CONT_POINT_TYPES[q.type] for q in pts],
+                       "p": [q.value for q in pts],
+                       "x": np.reshape([q.x for q in pts], (len(pts), r.x.shape[1])),
+                       "period": [q.period for q in pts],
+                       "ev_re": [q.eigenvalue.real for q in pts],
+                       "ev_im": [q.eigenvalue.imag for q in pts],
+                       "bracket": [q.bracket for q in pts],
+                       "after": [q.after for q in pts],
+                       "changes": [q.changes for q in pts]}}
 
 
 def _job(s: Dict[str, Any]) -> Dict[str, Any]:

@@ -517,6 +517,12 @@ class Continuation(_StateColumns, _Result):
         Crossings of the section per period (orbits; 0 for equilibria).
     found : Attractor or None
         The attractor search's result, when the first point came from it.
+    doubled : Continuation or None
+        With ``switch_pd=True``: the doubled branch (``2 crossings``) from
+        the branch's first period doubling, ``points[doubled_from]``; its
+        file group is /continuation_doubled.
+    doubled_from : int or None
+        That period doubling's index in `points`.
     model, settings, stats, cpu_seconds, attrs
         ``stats``: the return maps' counters summed (orbits).
     """
@@ -544,6 +550,8 @@ class Continuation(_StateColumns, _Result):
     stats: Dict[str, Any] = field(default_factory=dict, repr=False)
     cpu_seconds: float = float("nan")
     attrs: Dict[str, Any] = field(default_factory=dict, repr=False)
+    doubled: Optional["Continuation"] = field(default=None, repr=False)
+    doubled_from: Optional[int] = None
 
     @property
     def stable(self) -> np.ndarray:

@@ -1204,10 +1204,13 @@ cdef int _cont_search_progress(double t, double t_end, long candidates,
     return _poll(c, 0)
 
 
-def continuation(params, y0, dict job, progress=None):
+def continuation(params, y0, dict job, progress=None, switch_pd=False):
     """ss_cont_job_run: {'branch': _branch_dict, 'found': _orbit_dict or
     None (the search's), 'message' (the failure's where and why, else ''),
-    'job' (as run: the dict of _cont_job_dict), 'cpu_seconds'}."""
+    'job' (as run: the dict of _cont_job_dict), 'cpu_seconds'}; with
+    switch_pd, ss_cont_job_run_pd, and also 'doubled' (_branch_dict or
+    None), 'doubled_message', 'doubled_status' (a status name or None) and
+    'pd_point'."""
     cdef ss_params p
     cdef double y0c[8]
     cdef ss_cont_job j
@@ -1230,16 +1233,23 @@ def continuation(params, y0, dict job, progress=None):
     j.search_progress = _cont_search_progress
     j.search_progress_data = &run.ctx
     cdef ss_cont_branch *b = NULL
+    cdef ss_cont_branch *b2 = NULL
     cdef ss_orbit_result *found = NULL
-    cdef int st
+    cdef int st, st2 = SS_SUCCESS
+    cdef size_t pd_point = 0
+    cdef char msg2[MSGLEN]
+    cdef bint sw = bool(switch_pd)
     cdef double cpu0, cpu
     msg[0] = 0
+    msg2[0] = 0
     with nogil:
         cpu0 = ss_py_thread_cpu()
-        st = ss_cont_job_run(&j, &p, y0c, &b, &found, msg, sizeof(msg))
+        st = ss_cont_job_run_pd(&j, &p, y0c, &b, &found, msg, sizeof(msg),
+                                &b2 if sw else NULL, &pd_point, &st2, msg2, sizeof(msg2))
         cpu = ss_py_thread_cpu() - cpu0
     try:
-        if run.exc is not None or st == SS_STOPPED or ss_py_stopped(&run.ctx):
+        if run.exc is not None or st == SS_STOPPED or st2 == SS_STOPPED \
+                or ss_py_stopped(&run.ctx):
             run.raise_stop()
         where = f"{job['param']} = {j.from_:g}: "
         if st == SS_ESOLVER and found != NULL and found.kind != (
@@ -1251,11 +1261,18 @@ def continuation(params, y0, dict job, progress=None):
             raise SolverError(text, status=ss_status_name(st).decode(), reason=text)
         if st != SS_SUCCESS:
             raise _error(st, (where + msg.decode("utf-8", "replace")).encode())
-        return {"branch": _branch_dict(b), "found": _orbit_dict(found) if found != NULL else None,
-                "message": msg.decode("utf-8", "replace") if b.end == SS_CONT_END_FAILURE else "",
-                "job": _cont_job_dict(&j), "cpu_seconds": cpu}
+        out = {"branch": _branch_dict(b), "found": _orbit_dict(found) if found != NULL else None,
+               "message": msg.decode("utf-8", "replace") if b.end == SS_CONT_END_FAILURE else "",
+               "job": _cont_job_dict(&j), "cpu_seconds": cpu}
+        if sw:
+            out.update(doubled=_branch_dict(b2) if b2 != NULL else None,
+                       doubled_message=msg2.decode("utf-8", "replace"),
+                       doubled_status=ss_status_name(st2).decode() if st2 != SS_SUCCESS
+                       else None, pd_point=pd_point)
+        return out
     finally:
         ss_cont_branch_free(b)
+        ss_cont_branch_free(b2)
         ss_orbit_result_free(found)
 
 
@@ -1566,28 +1583,17 @@ def save_fixed_point(path, params, str command_line, y, re, im, double residual,
     out.commit()
 
 
-def save_continuation(path, params, y0, dict job, str command_line, dict branch, str message,
-                      double cpu):
-    """ss_file_continuation_write of a branch (the dict of _branch_dict) that
-    the job (_cont_job_dict's) computed."""
-    cdef ss_params p
-    cdef double y0c[8]
-    cdef ss_cont_job j
-    cdef ss_cont_branch b
-    cdef char msg[MSGLEN]
-    _fill_params(&p, params)
-    _fill_state(y0c, y0, "y0")
-    pname = str(job["param"]).encode()
-    _fill_cont_job(&j, job, pname)
-    if ss_cont_job_check(&j, msg, sizeof(msg)) != SS_SUCCESS:
-        raise ValueError(msg.decode())
+cdef int _fill_cont_branch(ss_cont_branch *b, dict branch, list keep) except -1:
+    """b's fields from the dict of _branch_dict; the arrays it points into
+    are appended to keep (alive while b is used); b.points malloc'd (the
+    caller frees it; NULL on error)."""
+    memset(b, 0, sizeof(b[0]))
     if branch["kind"] not in _CONT_KINDS or branch["end"] not in CONT_ENDS:
         raise ValueError(f"save: kind {branch['kind']!r} or end {branch['end']!r} unknown")
-    memset(&b, 0, sizeof(b))
     cdef Py_ssize_t c = len(branch["p"]), n = int(branch["n"]), m = int(branch["m"])
     cdef Py_ssize_t npt = len(branch["points"]["p"]), i
     pts = branch["points"]
-    keep = [_c_doubles(branch[k], c * w, k) for k, w in
+    arrs = [_c_doubles(branch[k], c * w, k) for k, w in
             (("p", 1), ("x", n), ("period", 1), ("ev_re", m), ("ev_im", m), ("ds", 1))]
     ints = [_np.ascontiguousarray(branch[k], dtype=_np.intc).ravel()
             for k in ("n_unstable", "iterations")]
@@ -1595,16 +1601,19 @@ def save_continuation(path, params, y0, dict job, str command_line, dict branch,
         if a.shape[0] != c:
             raise ValueError(f"save: expected {c} values of n_unstable and iterations")
     px = _c_doubles(pts["x"], npt * n, "points x")
+    keep.extend(arrs)
+    keep.extend(ints)
+    keep.append(px)
     cdef double[::1] mv
     cdef int[::1] iv
     b.kind = _CONT_KINDS[branch["kind"]]
     b.n, b.m, b.crossings, b.count = n, m, int(branch["crossings"]), c
-    mv = keep[0]; b.p = <double *>_ptr(mv)
-    mv = keep[1]; b.x = <double *>_ptr(mv)
-    mv = keep[2]; b.period = <double *>_ptr(mv)
-    mv = keep[3]; b.ev_re = <double *>_ptr(mv)
-    mv = keep[4]; b.ev_im = <double *>_ptr(mv)
-    mv = keep[5]; b.ds = <double *>_ptr(mv)
+    mv = arrs[0]; b.p = <double *>_ptr(mv)
+    mv = arrs[1]; b.x = <double *>_ptr(mv)
+    mv = arrs[2]; b.period = <double *>_ptr(mv)
+    mv = arrs[3]; b.ev_re = <double *>_ptr(mv)
+    mv = arrs[4]; b.ev_im = <double *>_ptr(mv)
+    mv = arrs[5]; b.ds = <double *>_ptr(mv)
     iv = ints[0]; b.n_unstable = &iv[0] if c > 0 else NULL
     iv = ints[1]; b.iterations = &iv[0] if c > 0 else NULL
     b.end = CONT_ENDS[branch["end"]]
@@ -1614,25 +1623,58 @@ def save_continuation(path, params, y0, dict job, str command_line, dict branch,
     b.points = <ss_cont_point *>malloc((npt if npt > 0 else 1) * sizeof(ss_cont_point))
     if b.points == NULL:
         raise MemoryError()
+    mv = px
+    for i in range(npt):
+        b.points[i].type = int(pts["type"][i])
+        b.points[i].after = int(pts["after"][i])
+        b.points[i].p = float(pts["p"][i])
+        b.points[i].x = &mv[i * n] if n > 0 else NULL
+        b.points[i].period = float(pts["period"][i])
+        b.points[i].ev_re = float(pts["ev_re"][i])
+        b.points[i].ev_im = float(pts["ev_im"][i])
+        b.points[i].bracket = float(pts["bracket"][i])
+        b.points[i].changes = int(pts["changes"][i])
+    return 0
+
+
+def save_continuation(path, params, y0, dict job, str command_line, dict branch, str message,
+                      double cpu, dict doubled=None, long pd_point=0, str doubled_message=""):
+    """ss_file_continuation_write of a branch (the dict of _branch_dict) that
+    the job (_cont_job_dict's) computed; with doubled (the same kind of
+    dict), also ss_file_continuation_doubled_write of it, from special
+    point pd_point."""
+    cdef ss_params p
+    cdef double y0c[8]
+    cdef ss_cont_job j
+    cdef ss_cont_branch b
+    cdef ss_cont_branch b2
+    cdef char msg[MSGLEN]
+    _fill_params(&p, params)
+    _fill_state(y0c, y0, "y0")
+    pname = str(job["param"]).encode()
+    _fill_cont_job(&j, job, pname)
+    if ss_cont_job_check(&j, msg, sizeof(msg)) != SS_SUCCESS:
+        raise ValueError(msg.decode())
+    keep = []
+    b.points = NULL
+    b2.points = NULL
     cmd = command_line.encode()
     emsg = message.encode()
+    dmsg = doubled_message.encode()
     try:
-        mv = px
-        for i in range(npt):
-            b.points[i].type = int(pts["type"][i])
-            b.points[i].after = int(pts["after"][i])
-            b.points[i].p = float(pts["p"][i])
-            b.points[i].x = &mv[i * n] if n > 0 else NULL
-            b.points[i].period = float(pts["period"][i])
-            b.points[i].ev_re = float(pts["ev_re"][i])
-            b.points[i].ev_im = float(pts["ev_im"][i])
-            b.points[i].bracket = float(pts["bracket"][i])
-            b.points[i].changes = int(pts["changes"][i])
+        _fill_cont_branch(&b, branch, keep)
+        if doubled is not None:
+            _fill_cont_branch(&b2, doubled, keep)
+            if not (0 <= pd_point < <long>b.n_points):
+                raise ValueError(f"save: pd_point {pd_point} is not a special point")
         out = _Out(path)
         out.check(ss_file_continuation_write(out.h, cmd, &j, &p, y0c, &b, emsg, cpu))
+        if doubled is not None:
+            out.check(ss_file_continuation_doubled_write(out.h, &j, &b, pd_point, &b2, dmsg))
         out.commit()
     finally:
         free(b.points)
+        free(b2.points)
 
 
 # ---- Lyapunov sweeps (ss_analysis.h) --------------------------------------

@@ -438,6 +438,10 @@ cdef extern from "stickslip/stickslip.h" nogil:
     void ss_cont_job_maps(const ss_cont_job *job, ss_stepper_config *maps)
     int ss_cont_job_run(ss_cont_job *job, ss_params *p, const double *y0,
                         ss_cont_branch **out, ss_orbit_result **found, char *msg, size_t len)
+    int ss_cont_job_run_pd(ss_cont_job *job, ss_params *p, const double *y0,
+                           ss_cont_branch **out, ss_orbit_result **found, char *msg,
+                           size_t len, ss_cont_branch **doubled, size_t *pd_point,
+                           int *doubled_status, char *msg2, size_t len2)
 
     # ss_io.h
     enum:
@@ -513,6 +517,9 @@ cdef extern from "stickslip/stickslip.h" nogil:
                                    const ss_cont_job *job, const ss_params *p,
                                    const double *y0, const ss_cont_branch *b,
                                    const char *end_message, double cpu_seconds)
+    int ss_file_continuation_doubled_write(ss_h5out *h, const ss_cont_job *job,
+                                           const ss_cont_branch *frm, size_t from_point,
+                                           const ss_cont_branch *d, const char *end_message)
     int ss_file_fixed_point_write(ss_h5out *h, const char *command_line, const ss_params *p,
                                   const double *y, const double *re, const double *im,
                                   double residual, long iterations, const double *y0_guess,

@@ -156,6 +156,29 @@ def test_failure_warns_and_keeps_the_branch(tmp_path):
     assert back.end == "failure" and back.end_message == c.end_message
 
 
+def test_switch_pd_same_as_cli(exe, tmp_path):
+    """switch_pd=True is the command's --switch-pd: the doubled branch from
+    the 8-crossing orbit's period doubling near V0 = 0.03198 (16 crossings;
+    its numbers checked in test_continue.py), bitwise the command's file
+    when saved (both groups), and back from load."""
+    args = ("continue", "--branch", "orbit", "--from", "0.032", "--to", "0.025",
+            "--stop-at-instability", "--switch-pd", "--max-points", "6")
+    f = cli_file(exe, tmp_path, "cli", *args)
+    c = stickslip.continuation(branch="orbit", span=(0.032, 0.025), stop_at_instability=True,
+                               switch_pd=True, max_points=6)
+    assert c.crossings == 8 and c.points[c.doubled_from].type == "period doubling"
+    d = c.doubled
+    assert d is not None and d.crossings == 16 and d.branch == "periodic"
+    assert_same(d.values, f, "continuation_doubled/v0")
+    assert_same(d.x, f, "continuation_doubled/x")
+    assert_same_file(f, saved(c, tmp_path))
+    back = stickslip.load(f)
+    assert back.doubled is not None and back.doubled_from == c.doubled_from
+    assert same_bits(back.doubled.eigenvalues, d.eigenvalues)
+    with pytest.raises(ValueError, match="switch_pd"):
+        stickslip.continuation(span=(0.05, 0.04), switch_pd=True)
+
+
 def test_max_halvings_ends_the_branch(tmp_path):
     """With max_newton=1 no step of the equilibrium branch from V0 = 0.05
     converges at its first length (the predictor's error ~ ds^2 is above
