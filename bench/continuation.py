@@ -13,7 +13,8 @@ the longest first):
      stability at the Hopf point V0* = 0.0349590542);
   2. the periodic branches of the orbits the attractor search finds at
      V0 = 0.015, 0.02, 0.025 and 0.032, each continued down (towards 0.001)
-     and up (towards 0.05) for at most --max-points points: each ends at a
+     and then up (towards 0.05, from the orbit the down run found: one
+     search a V0) for at most --max-points points: each ends at a
      bound, a failure, or the point limit; where it loses stability is
      read from its file (the first special point after which n_unstable >
      0), and the points and CPU up to there are reported beside the run's.
@@ -108,6 +109,9 @@ def main() -> int:
                     help="skip it: quote docs/cli.md's measurement")
     ap.add_argument("--jobs", type=int, default=2,
                     help="branches run at a time (default 2, the machine's cores)")
+    ap.add_argument("--search-both", action="store_true",
+                    help="an attractor search for each direction (default: one a V0, the "
+                         "up branch starting from the orbit the down branch's search found)")
     ap.add_argument("--out", default=str(ROOT / "data/continuation"))
     a = ap.parse_args()
     out = Path(a.out)
@@ -129,19 +133,30 @@ def main() -> int:
               f"lost stability at {rec.get('lost_stability')}", flush=True)
         return rec
 
-    jobs = [(f"orbit_{v}_{tag}", ["--branch", "orbit", "--from", v, "--to", to,
-                                  "--max-points", a.max_points])
-            for v in ORBITS for tag, to in (("down", 0.001), ("up", 0.05))]
-    jobs.append(("equilibria", ["--from", 0.05, "--to", 0.03]))
-    # the longest first (bench measurements: 0.015 and 0.025 up, then the rest)
-    order = ["orbit_0.015_up", "orbit_0.025_up", "orbit_0.015_down", "orbit_0.025_down",
-             "orbit_0.02_down", "orbit_0.032_down", "orbit_0.032_up", "orbit_0.02_up",
-             "equilibria"]
-    jobs.sort(key=lambda j: order.index(j[0]))
+    def orbit_pair(v):
+        """The orbit at v both ways: down from the attractor search, then up
+        from the orbit it found (--start y0 --crossings k --y0 its point on
+        the section: Newton starts on the converged orbit), one search a V0
+        (--search-both: a search for each direction, as before)."""
+        base = ["--branch", "orbit", "--from", v, "--max-points", a.max_points]
+        down = one(f"orbit_{v}_down", [*base, "--to", 0.001])
+        up_args = [*base, "--to", 0.05]
+        if not a.search_both and down.get("points"):
+            with h5py.File(out / f"orbit_{v}_down.h5") as f:
+                x0 = f["continuation/x"][0]
+                k = int(f["continuation"].attrs["crossings"])
+            up_args += ["--start", "y0", "--crossings", k,
+                        "--y0", ",".join(repr(float(q)) for q in x0)]
+        return [down, one(f"orbit_{v}_up", up_args)]
+
+    # the longest first (bench measurements), so that 2 workers end together:
+    # 0.015 (~29 s CPU) on one core, the rest (~30 s) on the other
+    tasks = [(orbit_pair, v) for v in (0.015, 0.025, 0.032, 0.02)]
+    tasks.append((lambda _: [one("equilibria", ["--from", 0.05, "--to", 0.03])], None))
     t_group = time.monotonic()
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
-        futs = [pool.submit(one, n, args) for n, args in jobs]
-        runs = [f.result() for f in futs]
+        futs = [pool.submit(fn, arg) for fn, arg in tasks]
+        runs = [r for f in futs for r in f.result()]
     group_wall = time.monotonic() - t_group
     runs.sort(key=lambda r: ["equilibria", *(f"orbit_{v}_{t}" for v in ORBITS
                                               for t in ("down", "up"))].index(r["name"]))
