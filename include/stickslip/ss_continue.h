@@ -17,10 +17,11 @@
  * farther than ds from the predictor (a point more than 45 degrees off t_j
  * seen from u_j: Newton has left the branch), or whose tangent
  * turns by more than 30 degrees (another branch came near), is retried at
- * half the step; below ds_min, or when the step has been halved
- * max_halvings times since a step last converged at the length it was
- * first tried at, the branch ends with a failure that says where and why.  A step that converged in at most 3 iterations makes the
- * next 1.5 times longer, up to ds_max.  The metric is Euclidean in (x, p):
+ * half the step; below ds_min, or when the step has been halved more
+ * than max_halvings times since a step last converged at the length it
+ * was first tried at, the branch ends with a failure that says where and
+ * why.  A step that converged in at most 3 iterations makes the next 1.5
+ * times longer, up to ds_max.  The metric is Euclidean in (x, p):
  * give ds in the units of the state and the parameter together.
  *
  * Stability: the eigenvalues of f_x (equilibria; stable when every real

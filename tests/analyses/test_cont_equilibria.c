@@ -80,9 +80,9 @@
  *    1e-12 of the replay's (the corrector's rounding moves p by ~1e-17 a
  *    point).  A cap counted per step (reset by a step that converged only
  *    after halving) ends 2 points later: the replay catches it.  Also (c)
- *    max_halvings = 1001 refused, naming the field.  The default's halvings that separate the model's eight
- *    crossings at its Hopf point (part 3, ~10 of them) do not count: part
- *    3 runs with the default.
+ *    max_halvings = 1001 refused, naming the field.  The default's
+ *    halvings that separate the model's eight crossings at its Hopf point
+ *    (part 3, ~10 of them) do not count: part 3 runs with the default.
  * Defects caught: a wrong orientation (the branch runs the wrong way), a
  * location that returns a bracket end, folds confused with Hopf points,
  * a fold missed by the unstable count, a corrector that drifts off the
