@@ -487,7 +487,7 @@ cmd_continue(int argc, char **argv, const char *command_line)
 		code = st == SS_EINVAL ? EXIT_USAGE : EXIT_SOLVER;
 		goto done;
 	}
-	if (st2 == EXIT_INTERRUPT) {
+	if (st2 == EXIT_INTERRUPT || run_interrupted()) {
 		opts_error("interrupted; no output written");
 		code = EXIT_INTERRUPT;
 		goto done;
