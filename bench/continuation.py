@@ -156,8 +156,12 @@ def main() -> int:
     t_group = time.monotonic()
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
         futs = [pool.submit(fn, arg) for fn, arg in tasks]
-        runs = [r for f in futs for r in f.result()]
+        done = [f.result() for f in futs]
     group_wall = time.monotonic() - t_group
+    runs = [r for d in done for r in d]
+    # the largest task's CPU: on free cores the group's wall is at least
+    # this and about max(it, total CPU / jobs)
+    task_cpu = max(sum(r["cpu_seconds"] for r in d) for d in done)
     runs.sort(key=lambda r: ["equilibria", *(f"orbit_{v}_{t}" for v in ORBITS
                                               for t in ("down", "up"))].index(r["name"]))
     sweep = dict(KNOWN_SWEEP, measured=False)
@@ -175,6 +179,7 @@ def main() -> int:
            "command": " ".join([".venv/bin/python", "bench/continuation.py", *sys.argv[1:]]),
            "max_points": a.max_points, "runs": runs, "sweep": sweep,
            "jobs": a.jobs, "group_wall_seconds": group_wall,
+           "largest_task_cpu_seconds": task_cpu,
            "total_wall_seconds": tot_wall, "total_cpu_seconds": tot_cpu,
            "total_points": sum(r.get("points", 0) for r in runs)}
     (out / "results.json").write_text(json.dumps(res, indent=1) + "\n")
@@ -195,7 +200,11 @@ def main() -> int:
                      f"{r['cpu_seconds']:.1f} |")
     lines += ["", f"All continuation runs: {group_wall:.1f} s wall for the group ({a.jobs} at a "
               f"time; the runs' own walls sum to {tot_wall:.1f} s), {tot_cpu:.1f} s CPU, "
-              f"{res['total_points']} points.",
+              f"{res['total_points']} points; the largest task (one V0 both ways) "
+              f"{task_cpu:.1f} s CPU, so on {a.jobs} free cores the group would take about "
+              f"max({task_cpu:.1f}, {tot_cpu:.1f} / {a.jobs}) = "
+              f"{max(task_cpu, tot_cpu / max(1, a.jobs)):.1f} s wall (an estimate from CPU "
+              "times, not a measurement).",
               f"A Fig. 5 sweep at the paper's scale: {sweep['cpu_seconds']:.1f} s CPU, "
               f"{sweep['wall_seconds']:.1f} s wall ({'measured in this run' if sweep['measured'] else 'not run here'}: "
               f"{sweep['source']}).",
