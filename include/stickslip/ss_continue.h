@@ -14,8 +14,8 @@
  *     F(u) = 0,  t_j . (u - u_j) = ds
  * (the bordered matrix [DF; t_j^T], regular at folds) corrects it.  A step
  * that does not converge within max_newton iterations, whose iterate moves
- * farther than ds from the predictor (a point more than 45 degrees off t_j
- * seen from u_j: Newton has left the branch), or whose tangent
+ * farther than ds from the predictor (where a branch would have turned by
+ * more than 90 degrees: Newton has left it), or whose tangent
  * turns by more than 30 degrees (another branch came near), is retried at
  * half the step; below ds_min, or when the step has been halved more
  * than max_halvings times since a step last converged at the length it

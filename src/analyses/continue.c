@@ -325,13 +325,15 @@ correct(work *w, double *v, int bound_row, const double *t_ref, const double *u_
 		if (step <= w->cfg->newton_tol)
 			return SS_SUCCESS;
 		/* the arclength corrector moves on the hyperplane through the
-		 * predictor normal to t_ref; a point farther than the step from
-		 * the predictor lies more than 45 degrees off t_ref seen from
-		 * u_ref, where a branch of any curvature has turned by 90 (a
-		 * circle of radius R meets the plane at a distance <= ds exactly
-		 * when R >= ds): far past the 30 degrees a step may turn, so
-		 * Newton has left this branch.  Stopped here, before the map at
-		 * a far parameter (each costs up to MAP_TIME_FACTOR periods). */
+		 * predictor normal to t_ref, at ds = target from u_ref.  A branch
+		 * that is a circle of radius R >= ds through u_ref meets it first
+		 * where it has turned by theta, R sin(theta) = ds, at a distance
+		 * R (1 - cos(theta)) <= R sin(theta) = ds from the predictor for
+		 * every theta <= 90 degrees: a point farther than ds lies where
+		 * the branch has turned by more than 90, far past the 30 a step
+		 * may turn, so Newton has left this branch.  Stopped here, before
+		 * the map at a far parameter (each costs up to MAP_TIME_FACTOR
+		 * periods). */
 		if (!bound_row) {
 			double dd = 0;
 			for (size_t j = 0; j < q; j++)
