@@ -130,7 +130,8 @@ KINDS = {
     "--branch": ("choice", ["equilibrium", "orbit"]), "--crossings": "int1",
     "--search-time": "pos", "--search-crossings": "int1", "--ds": "pos", "--ds-min": "pos",
     "--ds-max": "pos", "--max-points": "int1", "--newton-tol": "tol", "--locate-tol": "tol",
-    "--max-period-time": "pos", "--stop-at-instability": "flag",
+    "--max-period-time": "pos", "--stop-at-instability": "flag", "--max-halvings": "int0",
+    "--switch-pd": "flag",
 }
 # Valid values that keep a run short, per option (any command).
 VALID = {
