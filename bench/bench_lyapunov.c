@@ -43,6 +43,10 @@
  *                             compared; the fast method as in full mode
  *   bench_lyapunov --chaotic  both methods on the four chaotic rows only
  *                             (0.001, 0.002, 0.004, 0.01; ~6 min of CPU)
+ *   bench_lyapunov --fast-only  the fast table alone: each row's CPU and the
+ *                             wall time on 2 threads (~20 s)
+ *   --order table             the rows in table order instead of longest
+ *                             first (ORDER_FAST: the schedule's effect)
  *   bench_lyapunov --methods  the cost per unit time of every way to get
  *                             the spectrum, at V0 = 0.002 over 2000
  *                             (bench_lyap_chart.c measures their accuracy)
@@ -63,6 +67,17 @@
 static const double V0S[NROWS] = { 0.001, 0.002, 0.004, 0.005, 0.01, 0.015, 0.02, 0.025,
 				   0.03, 0.032, 0.04, 0.05 };
 static const int CHAOTIC[NROWS] = { 1, 1, 1, 0, 1, 0, 0, 0, 0, 0, 0, 0 };
+
+/* The order the two threads take the rows in: longest first (the classic
+ * LPT schedule: on 2 threads it ends within 4/3 of the best), by the CPU
+ * each method's rows took (docs/table1.md, "The fast method").  Taken in
+ * table order, the fast table's longest row (V0 = 0.03, 5e5 of tau, ~9 s)
+ * started after 8 others and ended alone: 23.7 s of wall time for 43.6 s of
+ * CPU on 2 threads.  --order table restores that order, for comparison. */
+static const size_t ORDER_PAPER[NROWS] = { 8, 3, 0, 1, 2, 4, 6, 5, 9, 10, 11, 7 };
+static const size_t ORDER_FAST[NROWS] = { 8, 4, 2, 3, 1, 0, 9, 7, 6, 5, 10, 11 };
+static const size_t ORDER_TABLE[NROWS] = { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11 };
+static int table_order;   /* --order table */
 
 typedef struct {
 	const char *name;
@@ -247,9 +262,10 @@ table_worker(void *data)
 		pthread_mutex_unlock(&s->lock);
 		if (i >= 2 * NROWS)
 			return NULL;
-		/* the long paper runs first, so the two threads end together */
+		/* the long paper runs first, so the two threads end together;
+		 * within each method longest first */
 		int which = i < NROWS ? 0 : 1;
-		size_t r = i % NROWS;
+		size_t r = (table_order ? ORDER_TABLE : which ? ORDER_FAST : ORDER_PAPER)[i % NROWS];
 		double T = row_T(r) * (which == 0 ? s->frac : 1);
 		double cpu;
 		/* subset: the transient shrinks with T, so that the paper method's
@@ -282,6 +298,72 @@ how(const answer *b)
 	return buf;
 }
 
+/* The wall time 2 free cores would take for rows costing cpu[] handed out in
+ * the order ord (each row to the thread that comes free first): the measured
+ * wall time under load, with other jobs on the cores, is longer. */
+static double
+makespan(const double cpu[NROWS], const size_t ord[NROWS], int chaotic_only)
+{
+	double th[2] = { 0, 0 };
+	for (size_t i = 0; i < NROWS; i++) {
+		size_t r = ord[i];
+		if (chaotic_only && !CHAOTIC[r])
+			continue;
+		int t = th[1] < th[0];
+		th[t] += cpu[r];
+	}
+	return fmax(th[0], th[1]);
+}
+
+/* The fast table alone on 2 threads: its own wall time and each row's CPU
+ * (--fast-only prints only this). */
+static double
+fast_alone(table_state *f, int chaotic_only)
+{
+	memset(f, 0, sizeof *f);
+	f->frac = 0;
+	f->chaotic_only = chaotic_only;
+	f->next = NROWS;   /* fast items only */
+	pthread_mutex_init(&f->lock, NULL);
+	pthread_t th[2];
+	double w1 = bench_wall_now();
+	for (int i = 0; i < 2; i++)
+		pthread_create(&th[i], NULL, table_worker, f);
+	for (int i = 0; i < 2; i++)
+		pthread_join(th[i], NULL);
+	return bench_wall_now() - w1;
+}
+
+static int
+fast_only(int chaotic_only)
+{
+	table_state f;
+	double w_fast = fast_alone(&f, chaotic_only);
+	printf("\nTable 1 at the paper's settings (T = 1e5, 5e5 at V0 = 0.03)%s, the fast method "
+	       "alone on 2 threads (%s)\n  %s\n\n", chaotic_only ? ", its chaotic rows" : "",
+	       table_order ? "rows in table order" : "rows longest first", fast->name);
+	printf("  V0      cpu fast   fast by\n");
+	double cf = 0;
+	int failed = 0;
+	for (size_t r = 0; r < NROWS; r++) {
+		if (chaotic_only && !CHAOTIC[r])
+			continue;
+		if (!f.res[1][r]) {
+			failed = 1;
+			continue;
+		}
+		cf += f.cpu[1][r];
+		printf("  %-6g %9.1f s   %s\n", V0S[r], f.cpu[1][r], how(f.res[1][r]));
+	}
+	printf("\n  total  %9.1f s of CPU, %.1f s of wall time on 2 threads\n", cf, w_fast);
+	printf("  wall time on 2 free cores from the rows' CPU: %.1f s longest first, %.1f s in "
+	       "table order\n", makespan(f.cpu[1], ORDER_FAST, chaotic_only),
+	       makespan(f.cpu[1], ORDER_TABLE, chaotic_only));
+	for (size_t r = 0; r < NROWS; r++)
+		answer_free(f.res[1][r]);
+	return failed;
+}
+
 static int
 table(double frac, int chaotic_only)
 {
@@ -299,17 +381,7 @@ table(double frac, int chaotic_only)
 	double w_all = bench_wall_now() - w0;
 	/* the fast table alone on 2 threads: its own wall time */
 	table_state f;
-	memset(&f, 0, sizeof f);
-	f.frac = 0;
-	f.chaotic_only = chaotic_only;
-	f.next = NROWS;   /* fast items only */
-	pthread_mutex_init(&f.lock, NULL);
-	double w1 = bench_wall_now();
-	for (int i = 0; i < 2; i++)
-		pthread_create(&th[i], NULL, table_worker, &f);
-	for (int i = 0; i < 2; i++)
-		pthread_join(th[i], NULL);
-	double w_fast = bench_wall_now() - w1;
+	double w_fast = fast_alone(&f, chaotic_only);
 
 	printf("\nTable 1 at the paper's settings (T = 1e5, 5e5 at V0 = 0.03)%s, %s\n",
 	       chaotic_only ? ", its chaotic rows" : "",
@@ -319,8 +391,9 @@ table(double frac, int chaotic_only)
 	       "rule's) in units of\n  3 combined standard errors (chaotic rows) or of the combined "
 	       "zero bands (the others): <= 1 is the same;\n  d_trJ: the mean divergence <tr J>'s "
 	       "difference in combined standard errors (chaotic rows)\n\n");
-	printf("  V0      cpu paper   cpu fast   ratio   max |dev|          d_trJ   fast by\n");
-	double cp = 0, cf = 0;
+	printf("  cpu fast: beside the paper's method (the ratio's); alone: the fast table alone\n\n");
+	printf("  V0      cpu paper   cpu fast   ratio   alone   max |dev|          d_trJ   fast by\n");
+	double cp = 0, cf = 0, ca = 0;
 	int all_same = 1;
 	for (size_t r = 0; r < NROWS; r++) {
 		if (chaotic_only && !CHAOTIC[r])
@@ -334,6 +407,7 @@ table(double frac, int chaotic_only)
 		double cpu_p = s.cpu[0][r] / frac, cpu_f = s.cpu[1][r];
 		cp += cpu_p;
 		cf += cpu_f;
+		ca += f.cpu[1][r];
 		double worst = 0;
 		int worst_i = 0;
 		if (frac >= 1) {
@@ -353,16 +427,21 @@ table(double frac, int chaotic_only)
 			if (b->lyap)
 				snprintf(dtr, sizeof dtr, "%+6.2f", (b->lyap->mean_div - a->mean_div)
 					 / hypot(b->lyap->mean_div_se, a->mean_div_se));
-			printf("  %-6g %9.1f s %9.1f s %7.1f   %.2f (lambda_%d)%s %8s   %s\n", V0S[r],
-			       cpu_p, cpu_f, cpu_p / cpu_f, worst, worst_i,
+			printf("  %-6g %9.1f s %9.1f s %7.1f %5.1f s   %.2f (lambda_%d)%s %8s   %s\n",
+			       V0S[r], cpu_p, cpu_f, cpu_p / cpu_f, f.cpu[1][r], worst, worst_i,
 			       worst <= 1 ? "        " : " DIFFERS", dtr, how(b));
 		} else {
-			printf("  %-6g %9.1f s %9.1f s %7.1f   (not compared: subset)   %s\n", V0S[r],
-			       cpu_p, cpu_f, cpu_p / cpu_f, how(b));
+			printf("  %-6g %9.1f s %9.1f s %7.1f %5.1f s   (not compared: subset)   %s\n",
+			       V0S[r], cpu_p, cpu_f, cpu_p / cpu_f, f.cpu[1][r], how(b));
 		}
 	}
-	printf("\n  total  %9.1f s %9.1f s %7.1f   CPU ratio paper / fast\n", cp, cf, cp / cf);
-	printf("  wall time of the fast table alone on 2 threads: %.1f s\n", w_fast);
+	printf("\n  total  %9.1f s %9.1f s %7.1f %5.1f s   CPU ratio paper / fast\n", cp, cf,
+	       cp / cf, ca);
+	printf("  wall time of the fast table alone on 2 threads (%s): %.1f s\n",
+	       table_order ? "rows in table order" : "rows longest first", w_fast);
+	printf("  wall time on 2 free cores from the rows' CPU alone: %.1f s longest first, %.1f s "
+	       "in table order\n", makespan(f.cpu[1], ORDER_FAST, chaotic_only),
+	       makespan(f.cpu[1], ORDER_TABLE, chaotic_only));
 	printf("  wall time of this run: %.1f s\n", w_all + w_fast);
 	if (frac >= 1) {
 		printf("  exponents: %s\n", all_same ? "the same within error bars in every row"
@@ -441,13 +520,23 @@ methods(void)
 int
 main(int argc, char **argv)
 {
-	int a = 1, chaotic = 0;
+	int a = 1, chaotic = 0, alone = 0;
 	double frac = 1.0;
 	if (argc > 1 && strcmp(argv[1], "--methods") == 0)
 		return methods();
 	for (; a < argc; a++) {
 		if (strcmp(argv[a], "--chaotic") == 0) {
 			chaotic = 1;
+		} else if (strcmp(argv[a], "--fast-only") == 0) {
+			alone = 1;
+		} else if (strcmp(argv[a], "--order") == 0 && a + 1 < argc) {
+			a++;
+			if (strcmp(argv[a], "table") == 0)
+				table_order = 1;
+			else if (strcmp(argv[a], "longest") == 0)
+				table_order = 0;
+			else
+				break;
 		} else if (strcmp(argv[a], "--fast") == 0 && a + 1 < argc) {
 			a++;
 			if (strcmp(argv[a], "cvode") == 0)
@@ -469,8 +558,8 @@ main(int argc, char **argv)
 	}
 	if (a < argc) {
 		fprintf(stderr, "Usage: bench_lyapunov [--chaotic] [--fast cvode|dopri5-exp] "
-			"[--subset F] | --methods\n");
+			"[--order longest|table] [--subset F | --fast-only] | --methods\n");
 		return 2;
 	}
-	return table(frac, chaotic);
+	return alone ? fast_only(chaotic) : table(frac, chaotic);
 }
