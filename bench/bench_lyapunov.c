@@ -5,8 +5,8 @@
  *          vectors with the model's structured J v (tangent.c), the state
  *          transient 1e4 by RK4;
  *   fast   `stickslip lyapunov`'s default: first the attractor shortcut
- *          (ss_orbit_spectrum, as `stickslip lyapunov --attractor auto`):
- *          the trajectory by rkck at rtol 1e-8 from zero, looking for a
+ *          (ss_lyap_job_search, as `stickslip lyapunov --attractor auto`):
+ *          the trajectory by dopri5-exp at rtol 1e-8 from zero, looking for a
  *          stable fixed point or periodic orbit (section V1 = 0 rising,
  *          cycles of up to 400 crossings) within the transient + T, giving
  *          up when no near-return comes for 5000 after the transient; when
@@ -93,10 +93,10 @@ typedef struct {
 
 static const method PAPER = { "paper: rk4 h=0.001, cgs/0.5, 8 vectors", NULL, NULL, 0, 0.5, 0, 0,
 			      0, NULL, NULL };
-static const method FAST = { "fast (cvode): attractor shortcut (rk8pd 1e-11 maps, rkck 1e-8 "
+static const method FAST = { "fast (cvode): attractor shortcut (rk8pd 1e-11 maps, dopri5-exp 1e-8 "
 			     "search), else cvode-block rtol 1e-8, cgs/10, 7 vectors + sum rule",
 			     NULL, NULL, 1e-8, 10, 1, 0, 1, "cvode", "cvode-block" };
-static const method NEW = { "fast (dopri5-exp): attractor shortcut (rk8pd 1e-11 maps, rkck "
+static const method NEW = { "fast (dopri5-exp): attractor shortcut (rk8pd 1e-11 maps, dopri5-exp "
 			    "1e-8 search), else dopri5-exp-tangent rtol 1e-8, cgs/10, 7 vectors "
 			    "+ sum rule", NULL, NULL, 1e-8, 10, 1, 0, 1, "dopri5-exp",
 			    "dopri5-exp-tangent" };
@@ -121,35 +121,27 @@ answer_free(answer *a)
 static ss_lyap_result *run_average(const method *m, double v0, double T, double t_tr,
 				   double *cpu);
 
-/* The fast method's attractor shortcut; NULL when it found nothing (or
- * failed, with a message). */
+/* The fast method's attractor shortcut, `lyapunov`'s (ss_lyap_job_search
+ * with ss_lyap_job_default's settings and the search's rtol); NULL when it
+ * found nothing (or failed, with a message). */
 static answer *
 run_orbit(double v0, double T, double t_tr, double rtol, double *cpu)
 {
 	ss_params p;
 	ss_params_default(&p);
 	p.v0 = v0;
-	ss_system sys = ss_model_system(&p);
-	ss_stepper_config sc, oc;
-	ss_stepper_config_default(&sc);
-	sc.rtol = rtol;
-	sc.atol = 1e-10;
-	oc = sc;
-	oc.rtol = 1e-11;
-	oc.atol = 1e-13;
-	ss_orbit_spec sp;
-	ss_orbit_spec_default(&sp);
-	sp.index = SS_V1;
-	sp.max_period = 400;
-	sp.t_search = t_tr + T;
-	sp.t_quiet = 5000;
-	sp.t_quiet_after = t_tr;
+	ss_lyap_job job;
+	ss_lyap_job_default(&job);
+	job.cfg.rtol = rtol;
+	job.spec.t_total = T;
+	job.spec.t_transient = t_tr;
 	double y0[NE] = { 0 };
 	ss_orbit_result *r = NULL;
 	char msg[2048];
 	double c0 = bench_thread_cpu();
-	int st = ss_orbit_spectrum(&sys, ss_model_tangent, ss_stepper_rkck, &sc, ss_stepper_rk8pd,
-				   &oc, &sp, 3.0, 0, y0, &r, msg, sizeof msg);
+	int st = ss_lyap_job_check(&job, msg, sizeof msg);
+	if (st == SS_SUCCESS)
+		st = ss_lyap_job_search(&job, &p, y0, &r, msg, sizeof msg);
 	*cpu = bench_thread_cpu() - c0;
 	answer *a = NULL;
 	if (st != SS_SUCCESS)

@@ -134,7 +134,7 @@ SS_API int ss_lyap_job_check(ss_lyap_job *job, char *msg, size_t len);
  * rising, t_search = t_transient + t_total, t_quiet after t_transient,
  * max_period) and its steppers' configurations (the trajectory: the job's
  * cfg; the maps: orbit_rtol, atol 1e-2 orbit_rtol); the stepper types are
- * ss_stepper_rkck and ss_stepper_rk8pd. */
+ * ss_stepper_dopri5_exp (the trajectory) and ss_stepper_rk8pd (the maps). */
 SS_API void ss_lyap_job_orbit(const ss_lyap_job *job, ss_orbit_spec *spec,
 			      ss_stepper_config *search, ss_stepper_config *maps);
 

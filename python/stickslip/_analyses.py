@@ -733,7 +733,7 @@ def attractor(model: Optional[Model] = None, *, y0: Optional[Sequence[float]] = 
     settings = {k: job[k] for k in ("t_transient", "t_total", "orbit_rtol", "max_period",
                                     "quiet_time", "z", "tangent", "rtol", "atol", "h",
                                     "max_steps", "h_max", "jacobian")}
-    settings.update(method="rkck", maps_method="rk8pd", blocks=out["blocks"], y0=y,
+    settings.update(method="dopri5-exp", maps_method="rk8pd", blocks=out["blocks"], y0=y,
                     attractor="auto")
     return _attractor_result(out["orbit"], m, settings, out["cpu_search"])
 
@@ -741,7 +741,7 @@ def attractor(model: Optional[Model] = None, *, y0: Optional[Sequence[float]] = 
 attractor.__doc__ = """The attractor found directly: a stable fixed point or periodic orbit.
 
     The shortcut of `lyapunov` alone (ss_orbit.h): from `y0` the state is
-    integrated (rkck at `rtol`, `atol`) with the section V1 = 0 rising for
+    integrated (dopri5-exp at `rtol`, `atol`) with the section V1 = 0 rising for
     at most ``t_transient + t_total``; near-returns are candidates, and a
     candidate is the answer when a stable fixed point lies at it, or when
     Newton's method on the return map (the maps by rk8pd at `orbit_rtol`)
@@ -773,7 +773,7 @@ attractor.__doc__ = """The attractor found directly: a stable fixed point or per
     tangent : {'structured', 'dense'}, optional
         The model's fused J v (default) or the dense product.
     rtol, atol, h, max_steps : optional
-        The search trajectory's integrator settings (rkck; defaults as
+        The search trajectory's integrator settings (dopri5-exp; defaults as
         `lyapunov`'s: 1e-8, 1e-10, 0.001, 1e7).
     progress : None, True or callable, optional
         As `lyapunov`'s.

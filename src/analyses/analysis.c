@@ -84,6 +84,21 @@ ss_analysis_integrator(int analysis, const ss_stepper_type **type, ss_stepper_co
 
 /* ---- the Lyapunov pipeline ------------------------------------------ */
 
+/* The attractor search's trajectory: dopri5-exp at the job's rtol and atol
+ * (ss_lyap_job_orbit), the time average's own method.  Until issue 16's
+ * last step it was rkck, which the friction row's stiffness holds to h ~
+ * 3e-3 while sticking: the search cost ~0.5 s of CPU per 1e4 of tau, as
+ * much as a sixth of a chaotic row's whole time average, and 4.0 s of the
+ * 4.4 s of V0 = 0.005 (transient 3e5; its chaotic transient lasts ~1e5).
+ * Measured (this machine under load, rtol 1e-8, the search alone, CPU s
+ * rkck / dopri5-exp, Table 1's settings): V0 = 0.001 0.65 / 0.11, 0.01
+ * 0.52 / 0.19, 0.005 3.96 / 0.95, 0.015 0.66 / 0.58, 0.02 1.04 / 0.70,
+ * 0.025 1.49 / 1.38, 0.032 2.58 / 2.57, 0.03 7.5 / 8.4 (its maps and the
+ * periodic QR dominate); the same kind found on every row, the same cycles
+ * (periods within 2e-11 relative: the maps' rk8pd at 1e-11 decides them,
+ * not the trajectory) and the same exponents to 7 digits. */
+#define SEARCH_TYPE ss_stepper_dopri5_exp
+
 void
 ss_lyap_job_default(ss_lyap_job *job)
 {
@@ -269,7 +284,7 @@ ss_lyap_job_check(ss_lyap_job *job, char *msg, size_t len)
 			ss_msg(msg, len, "lyapunov: the attractor search: %s", why);
 			return SS_EINVAL;
 		}
-		if (ss_stepper_type_check(ss_stepper_rkck, &sc, why, sizeof why) != SS_SUCCESS
+		if (ss_stepper_type_check(SEARCH_TYPE, &sc, why, sizeof why) != SS_SUCCESS
 		    || ss_stepper_type_check(ss_stepper_rk8pd, &oc, why, sizeof why) != SS_SUCCESS) {
 			ss_msg(msg, len, "lyapunov: the attractor search: %s", why);
 			return SS_EINVAL;
@@ -307,7 +322,7 @@ ss_lyap_job_search(const ss_lyap_job *job, ss_params *p, const double y0[],
 	ss_orbit_spec sp;
 	ss_lyap_job_orbit(job, &sp, &sc, &oc);
 	return ss_orbit_spectrum(&sys, job->dense_tangent ? NULL : ss_model_tangent,
-				 ss_stepper_rkck, &sc, ss_stepper_rk8pd, &oc, &sp, job->spec.z, 0.0,
+				 SEARCH_TYPE, &sc, ss_stepper_rk8pd, &oc, &sp, job->spec.z, 0.0,
 				 y0, out, msg, len);
 }
 

@@ -137,7 +137,7 @@ const char lyap_attractor_usage[] =
 "                    average alone)\n"
 "  --orbit-rtol R    rtol of the orbit's maps (rk8pd), in [1e-14, 1e-6]\n"
 "                    (default 1e-11; atol 1e-2 R); the search's trajectory is\n"
-"                    rkck at --rtol and --atol\n"
+"                    dopri5-exp at --rtol and --atol\n"
 "  --max-period K    longest cycle sought, in crossings, 1..1000 (default 400)\n"
 "  --quiet-time Q    give up the search when no near-return has come for Q\n"
 "                    after t-transient, >= 0, 0 = never (default 5000)\n"
@@ -145,7 +145,7 @@ const char lyap_attractor_usage[] =
 "                    evaluations of the right-hand side in all, a whole number\n"
 "                    >= 0, 0 = never (default 5e7: ~8 s of CPU here; Table 1's\n"
 "                    periodic rows need <= 2.4e7).  The search is so bounded by\n"
-"                    its trajectory (t-transient + t-total of rkck) and its\n"
+"                    its trajectory (t-transient + t-total of dopri5-exp) and its\n"
 "                    maps (N evaluations), and then the time average runs\n"
 "";
 
@@ -687,7 +687,7 @@ lyap_orbit_print(FILE *f, const lyap_job *job, const ss_orbit_result *r, double 
 		fprintf(f, "of period T = %.10g (%ld crossings of V1 = 0 rising), found at tau = %.6g\n"
 			"(distance %.2e, %.2e four periods later; Newton residual %.2e after %d\n"
 			"iterations); exponents ln|mu_i| / T from its Floquet multipliers mu_i%s.\n"
-			"Maps: rk8pd rtol = %g; trajectory: rkck rtol = %g.\n\n",
+			"Maps: rk8pd rtol = %g; trajectory: dopri5-exp rtol = %g.\n\n",
 			r->period, r->crossings, r->t_found, r->distance, r->distance_later,
 			r->residual, r->iterations,
 			r->qr_repetitions > 0 ? " (by the periodic QR\nalgorithm: some are below "
