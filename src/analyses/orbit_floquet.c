@@ -21,6 +21,57 @@
 #define PQR_MIN 64
 #define PQR_STEPS 2e6
 
+/* One step of the periodic QR for the model's n = 8, m = 7 (the sizes
+ * known to the compiler, so that it unrolls the loops and keeps Q in
+ * registers): Z = P Q, then modified Gram-Schmidt on Z with ln|R_cc| into
+ * lr.  The operations of the generic step below (the product, then
+ * ss_ortho_qr's MGS) in the same order, so the same bits: the fixed sizes
+ * only change the code, not the arithmetic.  Measured: the periodic QR at
+ * V0 = 0.03 (88 crossings, 16 pieces each, 1420 repetitions: 2.0e6 steps)
+ * was ~40 % of that row's CPU (perf). */
+#define PQR_N 8
+#define PQR_M 7
+static int
+pqr_step8(const double *P, const double *Q, double *Z, double *lr)
+{
+	for (size_t c = 0; c < PQR_M; c++)
+		for (size_t i = 0; i < PQR_N; i++) {
+			double a = 0;
+			for (size_t j = 0; j < PQR_N; j++)
+				a += P[i * PQR_N + j] * Q[c * PQR_N + j];
+			Z[c * PQR_N + i] = a;
+		}
+	/* MGS right-looking: q_j normalised, then projected out of every later
+	 * column at once.  Each column still gets its projections j = 0, 1, ..
+	 * in order, each on the column as the previous one left it (the
+	 * left-looking loop of ss_ortho_qr, the same bits), but the columns'
+	 * projections no longer wait on each other: the loop's critical path
+	 * is m normalisations instead of m (m - 1) / 2 projections. */
+	for (size_t j = 0; j < PQR_M; j++) {
+		double *q = Z + j * PQR_N;
+		double nn = 0;
+		for (size_t i = 0; i < PQR_N; i++)
+			nn += q[i] * q[i];
+		nn = sqrt(nn);
+		if (!(nn > 0) || !isfinite(nn))
+			return SS_ENONFINITE;
+		for (size_t i = 0; i < PQR_N; i++)
+			q[i] = q[i] / nn;
+		lr[j] = nn;
+		for (size_t c = j + 1; c < PQR_M; c++) {
+			double *v = Z + c * PQR_N;
+			double r = 0;
+			for (size_t i = 0; i < PQR_N; i++)
+				r += q[i] * v[i];
+			for (size_t i = 0; i < PQR_N; i++)
+				v[i] -= r * q[i];
+		}
+	}
+	for (size_t j = 0; j < PQR_M; j++)
+		lr[j] = log(lr[j]);
+	return SS_SUCCESS;
+}
+
 /* The exponents by the periodic QR algorithm: Benettin's method on the
  * exact periodic sequence Phi_1 .. Phi_k repeated R times, n - 1 vectors,
  * averaged over the second half of the repetitions (the alignment done)
@@ -47,16 +98,23 @@ ss_orbit_periodic_qr(ss_orbit_result *r, const double *phis, long k, double T, d
 	for (long rep = 0; rep < R && st == SS_SUCCESS; rep++) {
 		for (long sg = 0; sg < k; sg++) {
 			const double *P = phis + (size_t)sg * n * n;
-			for (size_t c = 0; c < m; c++)
-				for (size_t i = 0; i < n; i++) {
-					double a = 0;
-					for (size_t j = 0; j < n; j++)
-						a += P[i * n + j] * Q[c * n + j];
-					Z[c * n + i] = a;
-				}
-			if ((st = ss_ortho_qr(SS_ORTHO_MGS, 0, n, m, Z, lr)) != SS_SUCCESS)
-				break;
-			memcpy(Q, Z, n * m * sizeof(double));
+			if (n == PQR_N) {
+				if ((st = pqr_step8(P, Q, Z, lr)) != SS_SUCCESS)
+					break;
+			} else {
+				for (size_t c = 0; c < m; c++)
+					for (size_t i = 0; i < n; i++) {
+						double a = 0;
+						for (size_t j = 0; j < n; j++)
+							a += P[i * n + j] * Q[c * n + j];
+						Z[c * n + i] = a;
+					}
+				if ((st = ss_ortho_qr(SS_ORTHO_MGS, 0, n, m, Z, lr)) != SS_SUCCESS)
+					break;
+			}
+			double *sw = Q;   /* Z is the next Q */
+			Q = Z;
+			Z = sw;
 			/* a vector that shrank past the resolution against the
 			 * largest within one piece is integration noise */
 			if (rep == 0) {
