@@ -1,6 +1,7 @@
 /* stepper.c -- the generic stepper handle: argument checks, the failure
  * contract and the error message with time and state, over any type. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -80,11 +81,32 @@ ss_check_jac(const char *name, const ss_stepper_config *cfg, char *msg, size_t l
 	return SS_SUCCESS;
 }
 
+/* A double is not finite exactly when its exponent bits are all ones.  The
+ * test on the bits, or-ed over four components at a time, has no branch a
+ * component: it runs on every right-hand side of GSL's steppers (rhs_wrap)
+ * and on every step, and the branch a component was ~8 % of a periodic
+ * orbit's Floquet run on the 72-dimensional tangent system (perf, V0 =
+ * 0.03). */
+#define EXP_BITS UINT64_C(0x7ff0000000000000)
+
+static inline uint64_t
+not_finite(double x)
+{
+	uint64_t b;
+	memcpy(&b, &x, sizeof b);
+	return (b & EXP_BITS) == EXP_BITS;
+}
+
 int
 ss_all_finite(const double y[], size_t n)
 {
-	for (size_t i = 0; i < n; i++)
-		if (!isfinite(y[i]))
+	size_t i = 0;
+	for (; i + 4 <= n; i += 4)
+		if (not_finite(y[i]) | not_finite(y[i + 1]) | not_finite(y[i + 2])
+		    | not_finite(y[i + 3]))
+			return 0;
+	for (; i < n; i++)
+		if (not_finite(y[i]))
 			return 0;
 	return 1;
 }
