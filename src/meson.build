@@ -25,6 +25,21 @@ layer_kw = { 'c_args': layer_args, 'gnu_symbol_visibility': 'hidden', 'pic': tru
              'implicit_include_directories': false }
 config_inc = include_directories('.')   # ss_config.h in the build dir
 
+# The layers that integrate (core's driver, the model, the steppers, the
+# analyses) at -O3 where the build asks for -O2 (debugoptimized, the
+# default): GCC 12 vectorises their loops over the state's components
+# there (at -O2 only where no remainder loop is needed).  The arithmetic is
+# the same -- no reassociation, no FMA on x86-64's baseline SSE2 -- and so
+# are the results: scripts/compare_outputs.py, 39 of 39 cases bitwise the
+# same between a whole build at -O2 and at -O3.  Measured: the time average
+# of lyapunov (dopri5-exp-tangent, V0 = 0.01, T = 2e4) 0.84 -> 0.75 s of
+# CPU, the best of 5 runs each alternated on the loaded machine.  Other
+# levels (debug's -O0, release's -O3) are left as the build asks.
+compute_kw = layer_kw
+if get_option('optimization') == '2'
+  compute_kw = layer_kw + { 'override_options': ['optimization=3'] }
+endif
+
 # The source revision (ss_source_revision()): `git describe --always --dirty`
 # at build time, rerun by every build; "unknown" outside git.  The tree must
 # be a checkout of its own: an exported copy unpacked inside another
@@ -36,11 +51,11 @@ ss_revision_h = vcs_tag(input: 'core/ss_revision.h.in', output: 'ss_revision.h',
 
 ss_core = static_library('ss_core', ss_revision_h,
   'core/common.c', 'core/stepper.c', 'core/onestep.c', 'core/event.c', 'core/digest.c',
-  include_directories: [inc, core_inc, config_inc], dependencies: [libm], kwargs: layer_kw)
+  include_directories: [inc, core_inc, config_inc], dependencies: [libm], kwargs: compute_kw)
 
 ss_model = static_library('ss_model',
   'model/model.c', 'model/tangent.c', 'model/nonsmooth.c',
-  include_directories: [inc, core_inc, model_inc], dependencies: [libm], kwargs: layer_kw)
+  include_directories: [inc, core_inc, model_inc], dependencies: [libm], kwargs: compute_kw)
 
 ss_steppers = static_library('ss_steppers',
   'steppers/rk4.c', 'steppers/gsl_steppers.c', 'steppers/dopri5.c', 'steppers/rodas4.c',
@@ -50,7 +65,7 @@ ss_steppers = static_library('ss_steppers',
   'steppers/sundials/nvector_fast.c',
   include_directories: [inc, core_inc, model_inc,
     include_directories('steppers', 'steppers/sundials')],
-  dependencies: [sundials, gsl, libm], kwargs: layer_kw)
+  dependencies: [sundials, gsl, libm], kwargs: compute_kw)
 
 # The hand-out over MPI ranks with -Dmpi=enabled (dist_mpi.c, the only file
 # that includes mpi.h), else threads only (dist_local.c).
@@ -70,7 +85,7 @@ ss_analyses = static_library('ss_analyses',
   'analyses/continue.c', 'analyses/continue_eq.c', 'analyses/continue_orbit.c',
   'analyses/basins.c', 'analyses/transients.c',
   'analyses/continue_job.c',
-  include_directories: [inc, core_inc], dependencies: [gsl, libm], kwargs: layer_kw)
+  include_directories: [inc, core_inc], dependencies: [gsl, libm], kwargs: compute_kw)
 
 # provenance.c asks SUNDIALS, GSL and HDF5 for their versions at run time
 ss_io = static_library('ss_io',
