@@ -104,6 +104,7 @@ struct ss_ex4_work {
 	ex4_coef *co_full, *co_half;   /* per component, for the lengths co_full_h, co_half_h */
 	ex5_coef *c5_full, *c5_half;   /* the same for order 5 */
 	ex5_coef zero5;
+	unsigned char *z5_full, *z5_half;   /* 1 where c5_full, c5_half hold zero5 */
 	double co_full_h, co_half_h, c5_full_h, c5_half_h;
 	ex4_coef zero;                 /* the coefficients where L_ii = 0 */
 	long rhs_evals, jac_evals;
@@ -261,16 +262,25 @@ coef5_one(double z, ex5_coef *c)
  * system's diagonal in every block, and the sliding model's only nonzero
  * L_88 would otherwise cost k + 1 evaluations of the phis (with k = 7:
  * 15 % of a Lyapunov run's time, perf). */
+/* zero[i] says co[i] holds zero5 already: the coefficients at L_ii = 0 do
+ * not depend on h, so they are written once, not at every step (the copies
+ * of the 20 coefficients into the 56 of 64 components of a tangent system
+ * whose L_ii are 0 were ~5 % of a Lyapunov run, perf). */
 static void
-coefs5(ss_ex4_work *w, ex5_coef *co, double *co_h, double h)
+coefs5(ss_ex4_work *w, ex5_coef *co, unsigned char *zero, double *co_h, double h)
 {
 	if (h == *co_h)
 		return;
 	size_t last = SIZE_MAX;
 	for (size_t i = 0; i < w->n; i++) {
 		if (w->lam[i] == 0) {
-			co[i] = w->zero5;
-		} else if (last != SIZE_MAX && w->lam[i] == w->lam[last]) {
+			if (!zero[i])
+				co[i] = w->zero5;
+			zero[i] = 1;
+			continue;
+		}
+		zero[i] = 0;
+		if (last != SIZE_MAX && w->lam[i] == w->lam[last]) {
 			co[i] = co[last];
 		} else {
 			coef5_one(h * w->lam[i], &co[i]);
@@ -333,13 +343,17 @@ ss_ex4_work_new(size_t n, int order)
 	double *mem = calloc(13 * n + n * n, sizeof(double));
 	ex4_coef *co = calloc(2 * n, sizeof *co);
 	ex5_coef *c5 = calloc(2 * n, sizeof *c5);
-	if (!w || !mem || !co || !c5) {
+	unsigned char *z5 = calloc(2 * n, 1);
+	if (!w || !mem || !co || !c5 || !z5) {
 		free(w);
 		free(mem);
 		free(co);
 		free(c5);
+		free(z5);
 		return NULL;
 	}
+	w->z5_full = z5;
+	w->z5_half = z5 + n;
 	w->n = n;
 	w->order = order;
 	double **v[] = { &w->lam, &w->tmp, &w->k, &w->d2, &w->d3, &w->d4, &w->d5, &w->d6,
@@ -364,6 +378,7 @@ ss_ex4_work_free(ss_ex4_work *w)
 	free(w->lam);
 	free(w->co_full);
 	free(w->c5_full);
+	free(w->z5_full);
 	free(w);
 }
 
@@ -527,7 +542,7 @@ ss_ex4_halves(ss_ex4_work *w, const ss_system *sys, double t, const double *y,
 {
 	int st;
 	if (w->order == 5)
-		coefs5(w, w->c5_half, &w->c5_half_h, 0.5 * h);
+		coefs5(w, w->c5_half, w->z5_half, &w->c5_half_h, 0.5 * h);
 	else
 		coefs(w, w->co_half, &w->co_half_h, 0.5 * h);
 	if ((st = method_step(w, sys, 1, t, y, f, 0.5 * h, w->ymid)) != SS_SUCCESS)
@@ -549,7 +564,7 @@ ss_ex4_trial(ss_ex4_work *w, const ss_system *sys, const ss_system *full_sys, do
 		full_sys = sys;
 	const size_t nf = full_sys->dim;   /* the components the estimate covers */
 	if (w->order == 5)
-		coefs5(w, w->c5_full, &w->c5_full_h, h);
+		coefs5(w, w->c5_full, w->z5_full, &w->c5_full_h, h);
 	else
 		coefs_both(w, h);
 	if ((st = method_step(w, full_sys, 0, t, y, f, h, w->yfull)) != SS_SUCCESS)
