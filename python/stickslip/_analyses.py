@@ -564,12 +564,15 @@ def lyapunov(model: Optional[Model] = None, *, y0: Optional[Sequence[float]] = N
              rtol: float = _LYAP["rtol"], atol: float = _LYAP["atol"],
              h: Optional[float] = None, jacobian: str = "analytic",
              max_steps: int = _LYAP["max_steps"], paper_method: bool = False,
+             target_stderr: Optional[float] = None, target_exponents: Optional[int] = None,
+             target_min_time: Optional[float] = None,
              progress: ProgressArg = None) -> Lyapunov:
     m = _model(model)
     y = _state(y0)
     job = _job(method, rtol, atol, h, jacobian, max_steps, paper_method, t_transient, t_total,
                dt_ortho, ortho, exponents, last, precision, blocks, running, z, tangent,
                attractor, orbit_rtol, max_period, quiet_time)
+    _target(job, target_stderr, target_exponents, target_min_time)
     rep = _Reporter(progress, "lyapunov", "tau", "time average")
     out = _core.lyapunov(m.values, y, job, progress=rep.engine)
     rep.finish()
@@ -605,7 +608,27 @@ def lyapunov(model: Optional[Model] = None, *, y0: Optional[Sequence[float]] = N
                     max_log_spread=r["max_log_spread"], saturated=r["saturated"],
                     t_start=r["t_start"], t_end=r["t_end"], intervals=r["intervals"],
                     y_end=r["y_end"], stats=r["stats"], transient_stats=r["transient_stats"],
-                    cpu_seconds=cpu)
+                    target_reached=r["target_reached"], cpu_seconds=cpu)
+
+
+def _target(job: Dict[str, Any], target_stderr, target_exponents, target_min_time) -> None:
+    """The stopping rule into job, as `lyapunov --target-stderr S
+    --target-exponents J --target-min-time T` (ss_lyap_spec.target_*; the
+    library checks the values against the window and the exponents)."""
+    if target_stderr is None:
+        for name, v in (("target_exponents", target_exponents),
+                        ("target_min_time", target_min_time)):
+            if v is not None:
+                raise ValueError(f"{name}: it belongs to target_stderr, which is not given")
+        return
+    s = _float("target_stderr", target_stderr)
+    if not (s > 0 and np.isfinite(s)):
+        raise ValueError(f"target_stderr: expected a finite number > 0, got {s!r}")
+    job["target_stderr"] = s
+    if target_exponents is not None:
+        job["target_exponents"] = _int("target_exponents", target_exponents, 1)
+    if target_min_time is not None:
+        job["target_min_time"] = _float("target_min_time", target_min_time)
 
 
 lyapunov.__doc__ = _doc("""The Lyapunov spectrum of eq. (7), with error bars.
@@ -662,6 +685,19 @@ lyapunov.__doc__ = _doc("""The Lyapunov spectrum of eq. (7), with error bars.
     quiet_time : float, optional
         The search gives up when no near-return came for this long after
         the transient, >= 0, 0 = never (default 5000).
+    target_stderr : float, optional
+        The stopping rule (``lyapunov --target-stderr``): the time average
+        ends at the first check at which the standard error of each of the
+        `target_exponents` leading exponents is <= target_stderr (natural
+        log per unit of tau) and `target_min_time` of the window is done,
+        else at `t_total`; ``target_reached`` says which.  Default: none,
+        the whole window.
+    target_exponents : int, optional
+        The exponents held to the target, lambda_1..lambda_J (default: all
+        from the QR; only with `target_stderr`).
+    target_min_time : float, optional
+        No stop before this much of the window, >= 0 and below `t_total`
+        (default 1e4; only with `target_stderr`).
 {INTEGRATOR}
 
     Returns

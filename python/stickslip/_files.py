@@ -175,9 +175,12 @@ def _job_of(attrs, a) -> Dict[str, Any]:
     for k in ("t_transient", "t_total", "dt_ortho", "z", "orbit_rtol", "quiet_time"):
         if k in a:
             job[k] = float(a[k])
-    for k in ("max_period",):
+    for k in ("max_period", "target_exponents"):
         if k in a:
             job[k] = int(a[k])
+    for k in ("target_stderr", "target_min_time"):   # a run with a target
+        if k in a:
+            job[k] = float(a[k])
     for k in ("ortho", "last", "precision", "tangent"):
         if k in a:
             job[k] = a[k]
@@ -273,7 +276,7 @@ def _read_lyapunov(f, attrs):
                     t_start=float(a["t_start"]), t_end=float(a["t_end"]),
                     intervals=int(a["intervals"]), y_end=g["y_end"][:], stats=stats,
                     transient_stats=transient, cpu_seconds=cpu,
-                    attrs=attrs)
+                    target_reached=a.get("stopped_by") == "target_stderr", attrs=attrs)
 
 
 def _read_fixed_point(f, attrs):
@@ -445,7 +448,7 @@ def save(r: _Result, path: "str | os.PathLike[str]") -> None:
                    "kaplan_yorke_dimension": r.kaplan_yorke_dimension,
                    "n_positive": r.n_positive, "n_zero": r.n_zero, "n_negative": r.n_negative,
                    "classification": r.classification, "stats": r.stats,
-                   "transient_stats": r.transient_stats}
+                   "transient_stats": r.transient_stats, "target_reached": r.target_reached}
             _core.save_lyapunov(p, r.model.values, y0, job, cmd, avg, None, r.cpu_seconds)
         else:
             _core.save_lyapunov(p, r.model.values, y0, job, cmd, None, _orbit(r.attractor),

@@ -329,6 +329,9 @@ class Lyapunov(_Result):
     mean_divergence_stderr, last_from_trace, last_from_trace_stderr,
     max_log_spread, saturated, t_start, t_end, intervals
         As in a ``lyapunov`` file (docs/hdf5-layout.md; time average).
+    target_reached : bool
+        The run ended by ``target_stderr`` before ``t_total`` (time average
+        with a target; False otherwise).
     y_end : ndarray, shape (8,)
     model, settings, stats, cpu_seconds, attrs
     replicas : dict or None
@@ -376,6 +379,7 @@ class Lyapunov(_Result):
     cpu_seconds: float = float("nan")
     attrs: Dict[str, Any] = field(default_factory=dict, repr=False)
     replicas: Optional[Dict[str, Any]] = field(default=None, repr=False)
+    target_reached: bool = False
 
     @property
     def exponents_log2(self) -> np.ndarray:

@@ -831,6 +831,8 @@ cdef dict _job_dict(ss_lyap_job *j):
         "tangent": "dense" if j.dense_tangent else "structured",
         "attractor": "auto" if j.attractor else "off",
         "orbit_rtol": j.orbit_rtol, "max_period": j.max_period, "quiet_time": j.quiet_time,
+        "target_stderr": j.spec.target_stderr, "target_exponents": j.spec.target_count,
+        "target_min_time": j.spec.target_min_time,
     }
 
 
@@ -872,6 +874,17 @@ cdef int _fill_job(ss_lyap_job *j, dict d) except -1:
     j.orbit_rtol = float(d["orbit_rtol"])
     j.max_period = int(d["max_period"])
     j.quiet_time = float(d["quiet_time"])
+    # the stopping rule (ss_lyap_spec.target_*; the library checks them):
+    # absent in a job dict of an older caller, the defaults stand
+    if "target_stderr" in d:
+        j.spec.target_stderr = float(d["target_stderr"])
+    if "target_exponents" in d:
+        te = int(d["target_exponents"])
+        if te < 0:
+            raise ValueError(f"target_exponents: expected a whole number >= 0 (0: all), got {te}")
+        j.spec.target_count = te
+    if "target_min_time" in d:
+        j.spec.target_min_time = float(d["target_min_time"])
     return 0
 
 
@@ -920,6 +933,7 @@ cdef dict _lyap_dict(const ss_lyap_result *r):
         "n_positive": r.n_positive, "n_zero": r.n_zero, "n_negative": r.n_negative,
         "classification": ss_lyap_kind_name(r.kind).decode(), "y_end": _vec(r.y_end, r.n),
         "stats": _stats(&r.stats), "transient_stats": _stats(&r.transient_stats),
+        "target_reached": bool(r.target_reached),
     }
 
 
@@ -1512,6 +1526,7 @@ def save_lyapunov(path, params, y0, dict job, str command_line, average, orbit, 
         r.sum_residual = a["sum_rule_residual"]
         r.last_from_trace, r.last_from_trace_se = a["last_from_trace"], a["last_from_trace_stderr"]
         r.max_log_spread, r.saturated = a["max_log_spread"], a["saturated"]
+        r.target_reached = bool(a.get("target_reached", False))
         r.ky_dim = a["kaplan_yorke_dimension"]
         r.n_positive, r.n_zero, r.n_negative = a["n_positive"], a["n_zero"], a["n_negative"]
         r.kind = _lyap_kind(a["classification"])

@@ -218,6 +218,9 @@ cdef extern from "stickslip/stickslip.h" nogil:
         size_t n_blocks
         size_t n_running
         double z
+        double target_stderr
+        size_t target_count
+        double target_min_time
     ctypedef struct ss_lyap_result:
         size_t n, k, n_blocks, n_running
         double t_start, t_end
@@ -240,6 +243,7 @@ cdef extern from "stickslip/stickslip.h" nogil:
         int n_positive, n_zero, n_negative
         int kind
         double *y_end
+        int target_reached
         ss_stepper_stats transient_stats
         ss_stepper_stats stats
     ctypedef int (*ss_lyap_progress_fn)(double t_done, double t_total, const double *running,

@@ -139,6 +139,56 @@ def test_lyapunov_time_average(exe, tmp_path, kw, args):
     assert_same_file(f, saved(back, tmp_path, "again"))
 
 
+TARGET = dict(attractor="off", t_transient=200, t_total=4000, dt_ortho=1,
+              target_min_time=500, target_exponents=3)
+TARGET_ARGS = ["--attractor", "off", "--t-transient", "200", "--t-total", "4000",
+               "--dt-ortho", "1", "--target-min-time", "500", "--target-exponents", "3"]
+
+
+def test_lyapunov_target_stderr(exe, tmp_path):
+    """target_stderr= is `lyapunov --target-stderr`: at V0 = 0.002 the
+    target 3e-3 on lambda_1..3 is reached after ~2500 of the 4000 (the
+    program's own run, 2026-12-21), so the run stops there; the same run,
+    the same file, and load() says it was the target that stopped it.  A
+    target the window cannot reach (1e-4, se_1 ~2.5e-3 at 4000) leaves the
+    run as it is without one, bit for bit."""
+    m = stickslip.Model(v0=0.002)
+    r = stickslip.lyapunov(m, target_stderr=3e-3, **TARGET)
+    f = cli_file(exe, tmp_path, "cli", "lyapunov", "--v0", "0.002", "--target-stderr", "3e-3",
+                 *TARGET_ARGS)
+    assert r.target_reached and r.t_end - r.t_start < 4000
+    assert np.all(r.stderr[:3] <= 3e-3) and r.t_end - r.t_start >= 500
+    for name in ("exponents", "stderr", "block_means", "running", "y_end"):
+        assert_same(getattr(r, name), f, f"lyapunov/{name}")
+    assert_same_file(f, saved(r, tmp_path))
+    back = stickslip.load(f)
+    assert back.target_reached and back.settings["target_stderr"] == 3e-3
+    assert_same_file(f, saved(back, tmp_path, "again"))
+    # never reached: the whole window, the run without a target
+    kw = {k: v for k, v in TARGET.items() if not k.startswith("target")}
+    never = stickslip.lyapunov(m, target_stderr=1e-4, **TARGET)
+    plain = stickslip.lyapunov(m, **kw)
+    assert not never.target_reached and not plain.target_reached
+    assert never.t_end - never.t_start == 4000
+    assert same_bits(never.exponents, plain.exponents) and same_bits(never.stderr, plain.stderr)
+
+
+@pytest.mark.parametrize("kw, msg", [
+    ({"target_exponents": 3}, "target_exponents: it belongs to target_stderr"),
+    ({"target_min_time": 10.0}, "target_min_time: it belongs to target_stderr"),
+    ({"target_stderr": 0.0}, "target_stderr: expected a finite number > 0"),
+    ({"target_stderr": float("inf")}, "target_stderr: expected a finite number > 0"),
+    ({"target_stderr": 1e-3, "target_exponents": 0}, "target_exponents: expected a whole number >= 1"),
+    ({"target_stderr": 1e-3, "target_exponents": 8},   # lambda_8 is the sum rule's
+     "target_count = 8 must lie in [0, 7]"),
+    ({"target_stderr": 1e-3, "target_min_time": -1.0}, "target_min_time = -1"),
+])
+def test_lyapunov_target_refused(kw, msg):
+    with pytest.raises(ValueError, match=msg.replace("[", r"\[").replace("]", r"\]")):
+        stickslip.lyapunov(stickslip.Model(v0=0.002), attractor="off", t_transient=10,
+                           t_total=100, dt_ortho=1, **kw)
+
+
 def test_lyapunov_default_finds_the_periodic_orbit(exe, tmp_path):
     """V0 = 0.015 with every default: the attractor shortcut finds the
     periodic orbit; exponents, error bars, Floquet multipliers, the orbit's
