@@ -114,7 +114,72 @@ typedef struct {
 	int stop;
 	pthread_mutex_t lock;
 	int quiet;
+	size_t order[3 * NROWS];   /* the pool's i-th item is order[i]: make_order */
 } scene_state;
+
+static size_t
+row_of(const char *v0)
+{
+	for (size_t r = 0; r < NROWS; r++)
+		if (strcmp(published[r].v0, v0) == 0)
+			return r;
+	return 0;
+}
+
+/* The order the two threads take the items in: the longest first, so that
+ * the last ones to start are short and both threads end together (the
+ * LPT schedule; table order left the longest, V0 = 0.03's search at the
+ * quick scale or its 5e5 run at the paper's, to start late and end alone).
+ * Longest, as measured: the paper's scale V0 = 0.03's run (5e5 after
+ * 1e4), then 0.005's (1e5 after 3e5), the other runs, the single-precision
+ * checks, the searches; the quick scale V0 = 0.03's search (~8 s of CPU:
+ * its 88-crossing orbit), 0.005's run, the other runs, the searches of
+ * 0.032 and 0.025 (~2.6 and 1.4 s), the other searches, the checks. */
+static void
+make_order(scene_state *s)
+{
+	const size_t S = 2 * NROWS;   /* the searches' first item */
+	size_t lead[2], nl = 0, n = 0;
+	if (s->paper) {
+		lead[nl++] = row_of("0.03");
+		lead[nl++] = row_of("0.005");
+	} else {
+		lead[nl++] = S + row_of("0.03");
+		lead[nl++] = row_of("0.005");
+	}
+	int taken[3 * NROWS] = { 0 };
+	for (size_t i = 0; i < nl; i++) {
+		s->order[n++] = lead[i];
+		taken[lead[i]] = 1;
+	}
+	/* then the runs; at the quick scale the searches (the long ones first)
+	 * before the checks, at the paper's the checks before the searches */
+	size_t rest[3 * NROWS + 2], nr = 0;   /* the two long searches twice */
+	for (size_t r = 0; r < NROWS; r++)
+		rest[nr++] = r;
+	if (s->paper) {
+		for (size_t r = 0; r < NROWS; r++)
+			rest[nr++] = NROWS + r;
+	}
+	if (!s->paper) {
+		rest[nr++] = S + row_of("0.032");
+		rest[nr++] = S + row_of("0.025");
+	}
+	for (size_t r = 0; r < NROWS; r++)
+		rest[nr++] = S + r;
+	if (!s->paper) {
+		for (size_t r = 0; r < NROWS; r++)
+			rest[nr++] = NROWS + r;
+	}
+	for (size_t i = 0; i < nr; i++)
+		if (!taken[rest[i]]) {
+			s->order[n++] = rest[i];
+			taken[rest[i]] = 1;
+		}
+	if (n != 3 * NROWS)   /* every item once, or the table's own order */
+		for (size_t i = 0; i < 3 * NROWS; i++)
+			s->order[i] = i;
+}
 
 static void
 make_job(const scene_state *s, size_t r, int single, lyap_job *job)
@@ -154,6 +219,7 @@ compute_item(size_t i, double *rec, char *msg, ss_pool_poll_fn poll, void *poll_
 {
 	scene_state *s = data;
 	(void)msg; (void)poll; (void)poll_data;
+	i = s->order[i];
 	rec[0] = (double)i;
 	{
 		size_t r = i % NROWS;
@@ -449,6 +515,7 @@ table1_scene(const char *dir, int paper, int quiet, const char *command_line)
 	memset(&s, 0, sizeof s);
 	s.paper = paper;
 	s.quiet = quiet;
+	make_order(&s);
 	pthread_mutex_init(&s.lock, NULL);
 	if (!quiet)
 		fprintf(stderr, "[Table 1] 12 rows and a single-precision check of lambda_8, "
