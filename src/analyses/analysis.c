@@ -63,7 +63,8 @@ ss_analysis_integrator(int analysis, const ss_stepper_type **type, ss_stepper_co
 		 * method and 68-189 for CVODE at rtol 1e-9 (the default before),
 		 * every exponent and <tr J> within the error bars; at the paper's T
 		 * side by side (bench_lyapunov --chaotic) 12-19x less CPU than the
-		 * paper's method with the attractor search included.  rtol 1e-8 and
+		 * paper's method with the attractor search included (12-24x since
+		 * the search by dopri5-exp and -O3, bench_lyapunov --subset 0.1).  rtol 1e-8 and
 		 * not 1e-7 (1.5x cheaper, as good on the chaotic rows: 32
 		 * realizations each at V0 = 0.01, every exponent within 0.4
 		 * standard errors of the paper's method's pooled mean,

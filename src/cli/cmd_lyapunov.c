@@ -50,7 +50,7 @@ COMMON_USAGE_MODEL
 "Defaults: --attractor auto (the exact exponents of a stable fixed point or\n"
 "periodic orbit), else the time average by dopri5-exp rtol 1e-8, 7 vectors\n"
 "and the sum rule, Gram-Schmidt every 10, T = 1e5 after 1e4: on Table 1's\n"
-"chaotic rows 12-19x cheaper than the paper's method, the same exponents\n"
+"chaotic rows 12-24x cheaper than the paper's method, the same exponents\n"
 "within error bars (docs/table1.md).\n"
 "\n"
 "Integrator:\n"
