@@ -430,11 +430,16 @@ def test_lyapunov_sweep_point_far_off_scale_stops_on_sigint(exe, tmp_path):
     without a crossing, and only crossings and intervals polled the pool.
     Now every stepper of a point polls it every SS_STOP_POLL_STEPS steps
     (ss_stepper_config.stop): exit 130 within the 5 s the fuzz allows, the
-    finished point kept in the journal, no final file."""
+    finished point kept in the journal, no final file.  The search now
+    integrates by dopri5-exp, which gives up on that point at once (step
+    size too small at t ~ 29: exit 3, the point named); the slow point is
+    the time average by rkck with the search off (still running after 4 s
+    without the signal, checked 2026-12-21)."""
     out = tmp_path / "out.h5"
     p = subprocess.Popen([exe, "lyapunov-sweep", "--n", "2", "--t-transient", "10",
                           "--t-total", "20", "--dt-ortho", "1", "--threads", "1", "-q",
-                          "-o", str(out), "--to", "2147483647"],
+                          "-o", str(out), "--to", "2147483647", "--attractor", "off",
+                          "--method", "rkck"],
                          stderr=subprocess.PIPE, text=True)
     time.sleep(0.5 * (3 if under_asan(exe) else 1))   # the first point (V0 = 0.001) is done by then
     p.send_signal(signal.SIGINT)
