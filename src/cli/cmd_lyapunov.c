@@ -50,7 +50,7 @@ COMMON_USAGE_MODEL
 "Defaults: --attractor auto (the exact exponents of a stable fixed point or\n"
 "periodic orbit), else the time average by dopri5-exp rtol 1e-8, 7 vectors\n"
 "and the sum rule, Gram-Schmidt every 10, T = 1e5 after 1e4: on Table 1's\n"
-"chaotic rows 12-19x cheaper than the paper's method, the same exponents\n"
+"chaotic rows 12-24x cheaper than the paper's method, the same exponents\n"
 "within error bars (docs/table1.md).\n"
 "\n"
 "Integrator:\n"
@@ -137,7 +137,7 @@ const char lyap_attractor_usage[] =
 "                    average alone)\n"
 "  --orbit-rtol R    rtol of the orbit's maps (rk8pd), in [1e-14, 1e-6]\n"
 "                    (default 1e-11; atol 1e-2 R); the search's trajectory is\n"
-"                    rkck at --rtol and --atol\n"
+"                    dopri5-exp at --rtol and --atol\n"
 "  --max-period K    longest cycle sought, in crossings, 1..1000 (default 400)\n"
 "  --quiet-time Q    give up the search when no near-return has come for Q\n"
 "                    after t-transient, >= 0, 0 = never (default 5000)\n"
@@ -145,7 +145,7 @@ const char lyap_attractor_usage[] =
 "                    evaluations of the right-hand side in all, a whole number\n"
 "                    >= 0, 0 = never (default 5e7: ~8 s of CPU here; Table 1's\n"
 "                    periodic rows need <= 2.4e7).  The search is so bounded by\n"
-"                    its trajectory (t-transient + t-total of rkck) and its\n"
+"                    its trajectory (t-transient + t-total of dopri5-exp) and its\n"
 "                    maps (N evaluations), and then the time average runs\n"
 "";
 
@@ -731,7 +731,7 @@ lyap_orbit_print(FILE *f, const lyap_job *job, const ss_orbit_result *r, double 
 			r->residual, r->iterations,
 			r->qr_repetitions > 0 ? " (by the periodic QR\nalgorithm: some are below "
 			"the monodromy matrix's resolution)" : "", job->orbit_rtol,
-			ns ? "nonsmooth-dopri5" : "rkck", job->cfg.rtol);
+			ns ? "nonsmooth-dopri5" : "dopri5-exp", job->cfg.rtol);
 	else
 		fprintf(f, "reached by tau = %.6g (distance %.2e; residual %.2e); exponents: the real\n"
 			"parts of the Jacobian's eigenvalues there.\n\n", r->t_found, r->distance,
