@@ -293,6 +293,7 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	lyap_job_defaults(job, &given, &cs);   /* as `lyapunov`'s; a map's shorter window: */
 	job->spec.t_transient = 5e3;
 	job->spec.t_total = 5e3;
+	cs.nonsmooth_ok = 1;   /* the limit: each point as `lyapunov --model nonsmooth` */
 	const char *out = NULL;
 	int quiet = 0, c, bad = 0, resume = 0;
 	long kexp = SS_MODEL_DIM, blocks = 0, threads = ss_pool_default_threads();
@@ -376,6 +377,11 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	memcpy(job->y0, cs.y0, sizeof job->y0);
 	job->spec.n_running = 1;   /* a map keeps no running estimates */
 	if (lyap_job_check(job, kexp, &blocks) != 0) {
+		code = EXIT_USAGE;
+		goto out;
+	}
+	if (cs.nonsmooth && job->spec.target_stderr > 0) {   /* as `lyapunov` */
+		opts_error("--target-stderr: not available with --model nonsmooth");
 		code = EXIT_USAGE;
 		goto out;
 	}

@@ -38,10 +38,12 @@ def test_section_file_says_nonsmooth(run, tmp_path):
     (["section", "--model", "sticky"], "smooth or nonsmooth"),
     (["lyapunov", "--model", "nonsmooth", "--target-stderr", "1e-3"], "--target-stderr"),
     (["lyapunov", "--model", "nonsmooth", "--method", "rk4"], "--method"),
+    (["lyapunov-sweep", "--model", "nonsmooth", "--values", "0.002", "--target-stderr", "1e-3",
+      "--target-min-time", "100"], "--target-stderr"),
+    (["lyapunov-sweep", "--model", "nonsmooth", "--values", "0.002", "--method", "rk4"],
+     "--method"),
     (["lyapunov", "--model", "nonsmooth", "--eps", "1e-5"], "--eps"),
     (["fixed-point", "--model", "nonsmooth"], "not available"),
-    (["lyapunov-sweep", "--model", "nonsmooth", "--param", "v0", "--from", "0.01", "--to",
-      "0.02", "--n", "2"], "not available"),
     (["continue", "--model", "nonsmooth"], "not available"),
     (["bifurcation", "--model", "nonsmooth", "--param", "eps", "--from", "1e-4", "--to",
       "1e-3", "--n", "2"], "no eps to sweep"),
@@ -150,10 +152,12 @@ def test_api_equals_cli(exe, tmp_path):
         f = cli_file(exe, tmp_path, name, "lyapunov", "--model", "nonsmooth", *args)
         assert_same(r.exponents, f, "lyapunov/exponents")
         assert_same_file(f, saved(r, tmp_path, name + "2"))
-    # a smooth-only analysis refuses the limit's integrator: a clear error
-    with pytest.raises(ValueError, match="nonsmooth"):
-        stickslip.lyapunov_sweep(values=[0.01, 0.02], t_transient=10, t_total=20,
+    # the sweep of the limit: the program's file
+    r = stickslip.lyapunov_sweep(values=[0.002, 0.025], t_transient=100, t_total=500,
                                  method="nonsmooth-dopri5")
+    f = cli_file(exe, tmp_path, "ls", "lyapunov-sweep", "--model", "nonsmooth", "--values",
+                 "0.002,0.025", "--t-transient", "100", "--t-total", "500")
+    assert_same(r.data["exponents"], f, "lyapunov_sweep/exponents")
 
 
 def test_lyapunov_of_the_limit(run, tmp_path):
@@ -238,3 +242,34 @@ def test_limit_bistable_at_0015(run, tmp_path):
     # eps = 1e-4 orbit and 1.5e-2 from the zero state's limit orbit; 5e-3 splits
     # them with a factor > 2 either side
     assert _hausdorff(again, sm) < 5e-3 < _hausdorff(again, lim)
+
+
+def test_lyapunov_sweep_of_the_limit(run, tmp_path):
+    """`lyapunov-sweep --model nonsmooth`: each point is `lyapunov --model nonsmooth` at
+    that V0 with the same window, bit for bit (the sweep runs the library's job per
+    point: the search, else the time average), whatever the threads; the file says
+    model_kind = nonsmooth.  V0 = 0.002 is chaotic (the time average: lambda_8 = -inf,
+    a stick entry projects V2 away), V0 = 0.025 the limit's period-1 orbit (Newton).
+    Catches: a point run on the smooth model (finite lambda_8 ~ -1/eps), a file
+    without model_kind, a point that differs from the single run."""
+    win = ["--t-transient", "2000", "--t-total", "3000"]
+    files = {}
+    for th in ("1", "2"):
+        out = tmp_path / f"s{th}.h5"
+        r = run("lyapunov-sweep", "-q", "--model", "nonsmooth", "--values", "0.002,0.025",
+                "--threads", th, *win, "-o", out)
+        assert r.returncode == 0, r.stderr
+        files[th] = out
+    with h5py.File(files["1"], "r") as a, h5py.File(files["2"], "r") as b:
+        assert a.attrs["model_kind"] == b"nonsmooth"
+        ex = a["lyapunov_sweep/exponents"][:]
+        assert np.array_equal(ex, b["lyapunov_sweep/exponents"][:])
+        att = a["lyapunov_sweep/attractor"][:]
+    assert att[0] == 0 and att[1] != 0      # 0.002: the time average; 0.025: an orbit
+    assert np.all(np.isneginf(ex[:, 7]))    # the limit's lambda_8 (the smooth: ~ -1/eps)
+    for i, v0 in enumerate(("0.002", "0.025")):
+        out = tmp_path / f"l{i}.h5"
+        r = run("lyapunov", "-q", "--model", "nonsmooth", "--v0", v0, *win, "-o", out)
+        assert r.returncode == 0, r.stderr
+        with h5py.File(out, "r") as f:
+            assert np.array_equal(f["lyapunov/exponents"][:], ex[i])
