@@ -149,6 +149,14 @@ SS_API int ss_file_fixed_point_write(ss_h5out *h, const char *command_line, cons
 				     const double y[], const double re[], const double im[],
 				     double residual, long iterations, const double y0_guess[],
 				     double tol);
+/* The same for an equilibrium of the limit (ss_nonsmooth_fixed_point): the
+ * root attributes model_kind = "nonsmooth" and model as every file of the
+ * limit has, /fixed_point's mode ("slip+", "slip-", "free"). */
+SS_API int ss_file_nonsmooth_fixed_point_write(ss_h5out *h, const char *command_line,
+					       const ss_params *p, const double y[],
+					       const double re[], const double im[],
+					       double residual, long iterations,
+					       const double y0_guess[], double tol, int mode);
 
 /* ---- continuation: /continuation (ss_io_write_branch) and the run ------ */
 /* The branch b that ss_cont_job_run computed with job (checked: its cont

@@ -18,6 +18,7 @@
 #ifndef STICKSLIP_SS_NONSMOOTH_H
 #define STICKSLIP_SS_NONSMOOTH_H
 
+#include "ss_fixedpoint.h"
 #include "ss_lyapunov.h"
 #include "ss_model.h"
 #include "ss_orbit.h"
@@ -231,6 +232,21 @@ SS_API int ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search
 				   const ss_stepper_config *map_cfg, const ss_orbit_spec *spec,
 				   double z, const double y0[], ss_orbit_result **out, char *msg,
 				   size_t len);
+
+/* An equilibrium of the limit (steady sliding): from the guess y[8], the
+ * root of the slip mode's field that V0's sign gives (slip+ for V0 > 0) by
+ * ss_fixed_point_solve (cfg as there), or of the free field when that root
+ * has no contact; the root must lie in the mode whose field it is
+ * (ss_nonsmooth_mode_of).  *mode that mode, re[8] + i im[8] the eigenvalues
+ * of its Jacobian there, sorted by decreasing real part (ss_fixedpoint.h):
+ * the root is inside the mode (u = V0 != 0), so they decide its
+ * stability, and at a stable one their real parts are the Lyapunov
+ * exponents.  Stick has no rest point (it holds V2 = V0).  Returns
+ * SS_SUCCESS, SS_EINVAL (V0 = 0 or not finite; cfg's values), SS_ESOLVER
+ * (no root in its mode: y the guess again; msg says why). */
+SS_API int ss_nonsmooth_fixed_point(const ss_params *p, double y[], const ss_fp_config *cfg,
+				    int *mode, double *residual, long *iterations, double re[],
+				    double im[], char *msg, size_t len);
 
 #ifdef __cplusplus
 }

@@ -25,7 +25,10 @@ static const char usage[] =
 "\n"
 "An equilibrium of eq. (7) (f(y*) = 0, GSL's hybridsj from the guess --y0)\n"
 "and the eigenvalues of the Jacobian there, sorted by decreasing real part:\n"
-"at a stable fixed point these real parts are the Lyapunov exponents.\n"
+"at a stable fixed point these real parts are the Lyapunov exponents.  With\n"
+"--model nonsmooth: the limit's equilibrium, the root of its slip mode's field\n"
+"(slip+ for V0 > 0; free when that root has no contact) and the eigenvalues of\n"
+"that mode's Jacobian (docs/nonsmooth.md).\n"
 "\n"
 COMMON_USAGE_MODEL
 "  (--y0 is the starting guess of the root finder here)\n"
@@ -89,9 +92,9 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 	}
 	if (opts_end(bad, argc, argv))
 		return EXIT_USAGE;
-	if (cs.nonsmooth) {   /* common_validate's refusal; this command has no integrator */
-		opts_error("--model nonsmooth: not available in this command (section, "
-			   "bifurcation and trajectory take it)");
+	if (cs.nonsmooth && common_param_given(&cs, "eps")) {   /* as common_validate */
+		opts_error("%s: the nonsmooth model has no smoothing (the limit eps -> 0); "
+			   "drop it", common_param_given(&cs, "eps"));
 		return EXIT_USAGE;
 	}
 	int oc = out ? run_check_output("-o", out) : EXIT_OK;
@@ -106,10 +109,16 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 	ss_system sys = ss_model_system(&cs.params);
 	double y[SS_MODEL_DIM], re[SS_MODEL_DIM], im[SS_MODEL_DIM], res = NAN;
 	long iters = 0;
+	int mode = -1, st;
 	memcpy(y, cs.y0, sizeof y);
-	int st = ss_fixed_point_solve(&sys, 0.0, y, &fc, &res, &iters, msg, sizeof msg);
-	if (st == SS_SUCCESS)
-		st = ss_jacobian_eigenvalues(&sys, 0.0, y, re, im, msg, sizeof msg);
+	if (cs.nonsmooth) {   /* the limit: the root of its slip (or free) mode's field */
+		st = ss_nonsmooth_fixed_point(&cs.params, y, &fc, &mode, &res, &iters, re, im, msg,
+					      sizeof msg);
+	} else {
+		st = ss_fixed_point_solve(&sys, 0.0, y, &fc, &res, &iters, msg, sizeof msg);
+		if (st == SS_SUCCESS)
+			st = ss_jacobian_eigenvalues(&sys, 0.0, y, re, im, msg, sizeof msg);
+	}
 	if (st != SS_SUCCESS) {
 		opts_error("V0 = %g: %s (%s)", cs.params.v0, msg, ss_status_name(st));
 		ss_h5out_abort(h);
@@ -117,8 +126,13 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 	}
 	double n = ss_model_normal_force(&cs.params, y);
 	if (!quiet) {
-		printf("Fixed point of eq. (7), V0 = %g: %ld iterations, residual sum|f| = %.3g\n\n",
-		       cs.params.v0, iters, res);
+		if (cs.nonsmooth)
+			printf("Fixed point of the limit eps -> 0 of eq. (7) (--model nonsmooth), "
+			       "mode %s,\nV0 = %g: %ld iterations, residual sum|f| = %.3g\n\n",
+			       ss_nonsmooth_mode_name(mode), cs.params.v0, iters, res);
+		else
+			printf("Fixed point of eq. (7), V0 = %g: %ld iterations, residual sum|f| = "
+			       "%.3g\n\n", cs.params.v0, iters, res);
 		for (size_t i = 0; i < SS_MODEL_DIM; i++)
 			printf("  %-6s = %+.17g\n", ss_model_state_names()[i], y[i]);
 		printf("  N      = %+.17g (normal force; %s)\n\n", n,
@@ -133,8 +147,11 @@ cmd_fixed_point(int argc, char **argv, const char *command_line)
 		       re[0] < 0 ? "stable" : "unstable", re[0]);
 	}
 	if (h) {
-		int e = ss_file_fixed_point_write(h, command_line, &cs.params, y, re, im, res, iters,
-						  cs.y0, fc.tol_f);
+		int e = cs.nonsmooth
+			? ss_file_nonsmooth_fixed_point_write(h, command_line, &cs.params, y, re, im,
+							      res, iters, cs.y0, fc.tol_f, mode)
+			: ss_file_fixed_point_write(h, command_line, &cs.params, y, re, im, res,
+						    iters, cs.y0, fc.tol_f);
 		return run_commit(h, e, "-o", out);
 	}
 	return EXIT_OK;

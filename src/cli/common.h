@@ -27,7 +27,7 @@ typedef struct {
 	int paper_method, method_given, h_given;
 	/* --model nonsmooth was given; the command takes it (set by the
 	 * command before common_validate: section, bifurcation, trajectory,
-	 * basins, lyapunov, lyapunov-sweep) */
+	 * basins, lyapunov, lyapunov-sweep; fixed-point reads it itself) */
 	int nonsmooth, nonsmooth_ok;
 } common_settings;
 
@@ -60,8 +60,8 @@ enum {
 	"                    (default: all zero, as the paper)\n"                  \
 	"  --model M         smooth (default: eqs. (8)-(9) at --eps) or nonsmooth (the\n" \
 	"                    limit eps -> 0, event-driven: section, bifurcation,\n" \
-	"                    trajectory, basins, lyapunov and lyapunov-sweep;\n"     \
-	"                    docs/nonsmooth.md)\n"
+	"                    trajectory, basins, lyapunov, lyapunov-sweep and\n"     \
+	"                    fixed-point; docs/nonsmooth.md)\n"
 
 /* The integrator options; each command states its own default method and
  * tolerances (chosen from data/work_precision: see the command's file)

@@ -627,6 +627,23 @@ ss_file_fixed_point_write(ss_h5out *h, const char *command_line, const ss_params
 	return e ? -1 : 0;
 }
 
+int
+ss_file_nonsmooth_fixed_point_write(ss_h5out *h, const char *command_line, const ss_params *p,
+				    const double y[], const double re[], const double im[],
+				    double res, long iters, const double y0_guess[], double tol,
+				    int mode)
+{
+	int e = ss_file_fixed_point_write(h, command_line, p, y, re, im, res, iters, y0_guess,
+					  tol);
+	/* as ss_io_write_provenance says it for the limit; eps is not used */
+	e |= ss_h5out_attr_string(h, "/", "model",
+				  "Grzelczyk, Awrejcewicz & Kudra eq. (7) with eqs. (8)-(9) "
+				  "in the limit eps -> 0 (nonsmooth: slip, stick, no contact)");
+	e |= ss_h5out_attr_string(h, "/", "model_kind", "nonsmooth");
+	e |= ss_h5out_attr_string(h, "/fixed_point", "mode", ss_nonsmooth_mode_name(mode));
+	return e ? -1 : 0;
+}
+
 /* ---- basins ----------------------------------------------------------- */
 
 int

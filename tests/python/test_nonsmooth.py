@@ -43,7 +43,7 @@ def test_section_file_says_nonsmooth(run, tmp_path):
     (["lyapunov-sweep", "--model", "nonsmooth", "--values", "0.002", "--method", "rk4"],
      "--method"),
     (["lyapunov", "--model", "nonsmooth", "--eps", "1e-5"], "--eps"),
-    (["fixed-point", "--model", "nonsmooth"], "not available"),
+    (["fixed-point", "--model", "nonsmooth", "--eps", "1e-3"], "--eps"),
     (["continue", "--model", "nonsmooth"], "not available"),
     (["bifurcation", "--model", "nonsmooth", "--param", "eps", "--from", "1e-4", "--to",
       "1e-3", "--n", "2"], "no eps to sweep"),
@@ -273,3 +273,56 @@ def test_lyapunov_sweep_of_the_limit(run, tmp_path):
         assert r.returncode == 0, r.stderr
         with h5py.File(out, "r") as f:
             assert np.array_equal(f["lyapunov/exponents"][:], ex[i])
+
+
+def test_fixed_point_of_the_limit(run, tmp_path):
+    """`fixed-point --model nonsmooth`: the limit's steady sliding at V0 = 0.05 (mode
+    slip+).  Known answer: there u = V0 = 500 eps and N >> eps, so the smooth model's
+    tanh(u/eps) and tanh(N/eps)^3 are 1 in double precision and its d/dV2 of
+    tanh(u/eps) (sech^2(500) / eps) underflows to 0: the smooth equilibrium at eps =
+    1e-4 and its eigenvalues are the limit's up to the root finder's rounding
+    (1e-12 on a state of size ~0.1, 1e-9 relative on eigenvalues that a 1e-12 change of
+    the state moves by less).  And the limit's own search (`lyapunov --model
+    nonsmooth`) gives the same rest point, exponents = these real parts (to 1e-10: its
+    Newton stops at 1e3 ulp of the field).  Catches: the smooth field solved for the
+    limit (no model_kind), a root outside its mode, the free mode's field."""
+    paths = {}
+    for name, args in (("ns", ["--model", "nonsmooth"]), ("sm", [])):
+        out = tmp_path / f"{name}.h5"
+        r = run("fixed-point", "--v0", "0.05", *args, "-o", out)
+        assert r.returncode == 0, r.stderr
+        paths[name] = out
+    assert "slip+" in run("fixed-point", "--v0", "0.05", "--model", "nonsmooth").stdout
+    with h5py.File(paths["ns"], "r") as a, h5py.File(paths["sm"], "r") as b:
+        assert a.attrs["model_kind"] == b"nonsmooth" and "model_kind" not in b.attrs
+        assert a["fixed_point"].attrs["mode"] == b"slip+"
+        assert a["fixed_point"].attrs["normal_force"] > 0
+        y, re = a["fixed_point/y"][:], a["fixed_point/eigenvalues_re"][:]
+        assert np.allclose(y, b["fixed_point/y"][:], rtol=0, atol=1e-12)
+        assert np.allclose(re, b["fixed_point/eigenvalues_re"][:], rtol=1e-9, atol=1e-13)
+        assert np.allclose(a["fixed_point/eigenvalues_im"][:], b["fixed_point/eigenvalues_im"][:],
+                           rtol=1e-9, atol=1e-13)
+    # at rest on the belt (V2 = 0 to the root finder's rounding: the residual ~1e-17), stable
+    assert abs(y[7]) < 1e-15 and np.all(re < 0)
+    out = tmp_path / "l.h5"
+    r = run("lyapunov", "-q", "--model", "nonsmooth", "--v0", "0.05", "-o", out)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out, "r") as f:
+        assert np.allclose(f["lyapunov/exponents"][:], re, rtol=1e-10, atol=1e-13)
+
+
+def test_fixed_point_of_the_limit_is_not_eps_1e4(run, tmp_path):
+    """At V0 = 0.0003 = 3 eps the paper's smoothing still matters (tanh(3) = 0.995), so the
+    limit's rest point differs from the smooth model's at eps = 1e-4 (by ~5e-4 in X1:
+    over 1e-5, far above rounding); at eps = 1e-7 (u / eps = 3000: tanh = 1 and its
+    derivative 0 in double precision) the smooth one is the limit's to the root
+    finder's rounding (1e-12).  Catches the smooth field solved under --model nonsmooth."""
+    ys = {}
+    for name, args in (("ns", ["--model", "nonsmooth"]), ("e4", []), ("e7", ["--eps", "1e-7"])):
+        out = tmp_path / f"{name}.h5"
+        r = run("fixed-point", "-q", "--v0", "0.0003", *args, "-o", out)
+        assert r.returncode == 0, r.stderr
+        with h5py.File(out, "r") as f:
+            ys[name] = f["fixed_point/y"][:]
+    assert np.max(np.abs(ys["ns"] - ys["e4"])) > 1e-5
+    assert np.allclose(ys["ns"], ys["e7"], rtol=0, atol=1e-12)
