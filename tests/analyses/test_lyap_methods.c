@@ -87,6 +87,59 @@ out:
 	ss_lyap_result_free(b);
 }
 
+/* The default time average of `lyapunov` (ss_lyap_job_default: dopri5-exp
+ * on the tangent system at rtol 1e-8, 7 vectors, lambda_8 by the sum rule,
+ * Gram-Schmidt every 10) against the paper's method (ss_lyap_job_paper: RK4
+ * h = 0.001, every 0.5 on all 8 vectors) at two chaotic rows of Table 1, the
+ * same window (T = 2000 after 2000; the paper's T = 1e5 is
+ * bench/bench_lyapunov's, docs/table1.md): after the transient the two
+ * trajectories are unrelated samples of one attractor, so lambda_1..7 and
+ * the mean trace of the Jacobian <tr J> (a statistic of the trajectory
+ * alone: a wrong trajectory shows there before the exponents, as CVODE at
+ * rtol 1e-8 did, issue 16) differ by less than 3 combined standard errors.
+ * lambda_8 is not compared: the paper's is the QR's, a rounding floor
+ * (docs/table1.md).  Catches a default whose trajectory or tangent
+ * dynamics are not the paper's. */
+static void
+default_vs_paper(double v0)
+{
+	ss_params p;
+	ss_params_default(&p);
+	p.v0 = v0;
+	ss_lyap_job jobs[2];
+	ss_lyap_result *r[2] = { NULL, NULL };
+	double y0[N] = { 0 };
+	char msg[2048];
+	for (int j = 0; j < 2; j++) {
+		ss_lyap_job_default(&jobs[j]);
+		if (j == 1)
+			ss_lyap_job_paper(&jobs[j], 0);
+		jobs[j].attractor = 0;
+		jobs[j].spec.t_transient = 2000;
+		jobs[j].spec.t_total = 2000;
+		int st = ss_lyap_job_check(&jobs[j], msg, sizeof msg);
+		if (st == SS_SUCCESS)
+			st = ss_lyap_job_average(&jobs[j], &p, y0, &r[j], msg, sizeof msg);
+		CHECK(st == SS_SUCCESS, "V0 = %g, %s method: %s", v0, j ? "paper's" : "default",
+		      msg);
+	}
+	if (r[0] && r[1]) {
+		for (int i = 0; i + 1 < N; i++) {
+			char what[96];
+			snprintf(what, sizeof what, "V0 = %g: lambda_%d default vs paper's method", v0,
+				 i + 1);
+			CHECK_CLOSE(what, r[0]->exponents[i], r[1]->exponents[i],
+				    3 * hypot(r[0]->se[i], r[1]->se[i]));
+		}
+		char what[96];
+		snprintf(what, sizeof what, "V0 = %g: <tr J> default vs paper's method", v0);
+		CHECK_CLOSE(what, r[0]->mean_div, r[1]->mean_div,
+			    3 * hypot(r[0]->mean_div_se, r[1]->mean_div_se));
+	}
+	ss_lyap_result_free(r[0]);
+	ss_lyap_result_free(r[1]);
+}
+
 static void
 structured_vs_dense(void)
 {
@@ -112,5 +165,7 @@ main(void)
 	structured_vs_dense();
 	compare(0.025, 0);
 	compare(0.002, 1);
+	default_vs_paper(0.002);
+	default_vs_paper(0.01);
 	return check_done("test_lyap_methods");
 }
