@@ -166,8 +166,9 @@ def main() -> int:
                                               for t in ("down", "up"))].index(r["name"]))
     sweep = dict(KNOWN_SWEEP, measured=False)
     if a.sweep:
-        h5 = out / "fig5_paper.h5"
-        code, wall, cpu, err = run(a.exe, ["bifurcation", "--threads", 2, "-q", "-o", h5])
+        with tempfile.TemporaryDirectory() as tmp:   # the sweep's cost, not its file
+            code, wall, cpu, err = run(a.exe, ["bifurcation", "--threads", 2, "-q", "-o",
+                                               Path(tmp) / "fig5_paper.h5"])
         sweep = {"cpu_seconds": cpu, "wall_seconds": wall, "exit": code, "measured": True,
                  "source": "stickslip bifurcation --threads 2 (400 values, skip 1000, "
                            "keep 150)"}

@@ -158,3 +158,36 @@ def test_help_is_quick_and_imports_no_matplotlib():
                        env={"PYTHONPATH": str(PYDIR), "PATH": "/usr/bin:/bin"}, timeout=60)
     assert r.returncode == 0, r.stderr
     assert "--bifurcation" in r.stdout and "BRANCH.h5" in r.stdout
+
+
+def test_doubled_branch_is_drawn(files, tmp_path):
+    """A `continue --switch-pd` file holds the doubled branch in
+    /continuation_doubled (docs/hdf5-layout.md): the reader returns it after
+    the base branch and the figure draws it as a branch of its own, labelled
+    as the doubled one.  The file here is the fixture's orbit file with a copy
+    of its branch as the doubled one (crossings 2, from 1).  Defects: the
+    doubled branch dropped (the figure of a --switch-pd file without it), or
+    drawn under the base branch's label."""
+    import shutil
+
+    import h5py
+    from stickslip._h5.contio import read_continuation_branches
+
+    src = tmp_path / "pd.h5"
+    shutil.copy(files["orb"], src)
+    with h5py.File(src, "r+") as f:
+        f.copy("continuation", "continuation_doubled")
+        d = f["continuation_doubled"]
+        d.attrs["crossings"] = 2
+        d.attrs["from_crossings"] = 1
+        d.attrs["from_point"] = 0
+    assert len(read_continuation_branches(files["orb"])) == 1
+    base, dbl = read_continuation_branches(src)
+    assert base.crossings == 1 and dbl.crossings == 2
+    fig = continuation_figure([base, dbl], None, "X1")
+    labels = fig.axes[0].get_legend_handles_labels()[1]
+    assert any(lab.startswith("period-1 orbits from") for lab in labels), labels
+    assert any(lab.startswith("period-2 orbits, doubled at PD") for lab in labels), labels
+    out = tmp_path / "pd.png"
+    assert cont_cli.main([str(src), "-o", str(out)]) == 0
+    assert out.read_bytes()[:8] == PNG_MAGIC

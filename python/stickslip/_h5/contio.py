@@ -11,6 +11,8 @@ periodic orbits and its special points (docs/hdf5-layout.md, `continue`).
   /continuation/points/type (Q, attribute `names`), PARAM, x, period, ev_re,
                                  ev_im, after
   group attributes: branch (equilibria / periodic), crossings, end
+  /continuation_doubled          (--switch-pd) the doubled branch, the same layout,
+                                 and from_point, from_crossings
 
 Read into one ContFile, without the engine (the plots and the report read
 files only).  Raises ContFileError naming the file.
@@ -76,22 +78,41 @@ def _ds(g, name, path, h5py):
     return d[()]
 
 
-def read_continuation_file(path) -> ContFile:
+def read_continuation_branches(path) -> list:
+    """The file's branch, and its doubled branch (`--switch-pd`:
+    /continuation_doubled) after it when the file has one."""
+    import h5py
+
+    out = [read_continuation_file(path)]
+    try:
+        with h5py.File(path, "r") as f:
+            has = isinstance(f.get("continuation_doubled"), h5py.Group)
+    except READ_ERRORS as e:
+        raise ContFileError(f"{path}: cannot read ({e})") from None
+    if has:
+        out.append(read_continuation_file(path, group="continuation_doubled"))
+    return out
+
+
+def read_continuation_file(path, group: str = "continuation") -> ContFile:
+    """One branch: /continuation, or with group="continuation_doubled" the
+    doubled branch of `--switch-pd`."""
     import h5py  # here, so `--help` works without touching HDF5
 
     path = Path(path)
     f = open_file(path, ContFileError)
     try:
         with f:
-            g = f.get("continuation")
+            g = f.get(group)
             if not isinstance(g, h5py.Group):
-                raise ContFileError(f"{path}: no /continuation group (not a file of "
-                                    "`stickslip continue`)")
+                raise ContFileError(f"{path}: no /{group} group" + (
+                    " (not a file of `stickslip continue`)" if group == "continuation"
+                    else ""))
             ga = {k: _plain(v) for k, v in g.attrs.items()}
             param = str(ga.get("parameter", "v0"))
             branch = str(ga.get("branch", ""))
             if branch not in ("equilibria", "periodic"):
-                raise ContFileError(f"{path}: /continuation branch {branch!r} is neither "
+                raise ContFileError(f"{path}: /{group} branch {branch!r} is neither "
                                     "'equilibria' nor 'periodic'")
             ev = "eigenvalues" if branch == "equilibria" else "multipliers"
             p = _ds(g, param, path, h5py).astype(float)
@@ -100,14 +121,14 @@ def read_continuation_file(path) -> ContFile:
             cols = g["x"].attrs.get("columns")
             cols = tuple(str(c) for c in _plain(cols)) if cols is not None else COLUMNS
             if n < 1 or x.shape != (n, len(cols)):
-                raise ContFileError(f"{path}: /continuation/x {x.shape} does not match "
+                raise ContFileError(f"{path}: /{group}/x {x.shape} does not match "
                                     f"{n} points of {param} with {len(cols)} columns")
             re, im = _ds(g, ev + "_re", path, h5py), _ds(g, ev + "_im", path, h5py)
             period = _ds(g, "period", path, h5py).astype(float)
             stable = _ds(g, "stable", path, h5py).astype(bool)
             if re.shape != im.shape or re.shape[0] != n or period.shape != (n,) \
                     or stable.shape != (n,):
-                raise ContFileError(f"{path}: the datasets of /continuation do not match "
+                raise ContFileError(f"{path}: the datasets of /{group} do not match "
                                     f"its {n} points")
             if not (np.all(np.isfinite(p)) and np.all(np.isfinite(x))):
                 raise ContFileError(f"{path}: NaN or infinite values on the branch")

@@ -6,7 +6,8 @@ the continued parameter, stable parts solid and unstable parts dashed, the
 special points (fold LP, Hopf H, period doubling PD, Neimark-Sacker NS,
 branch point BP) marked and labelled with their value; with --bifurcation,
 over the section points of a `stickslip bifurcation` file (the Fig. 5
-diagram).  Without -o the figure goes next to the first file as
+diagram).  A file of `continue --switch-pd` adds its doubled branch
+(/continuation_doubled) as a branch of its own.  Without -o the figure goes next to the first file as
 FILE.png.
 
 Exit status: 0 success, 2 bad usage or input (the message names the file),
@@ -49,7 +50,7 @@ def _parser():
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
-    from .._h5.contio import ContFileError, read_continuation_file
+    from .._h5.contio import ContFileError, read_continuation_branches
     from .contplot import continuation_figure
 
     srcs = [Path(f) for f in args.files]
@@ -60,7 +61,7 @@ def main(argv=None) -> int:
     branches = []
     for s in srcs:
         try:
-            branches.append(read_continuation_file(s))
+            branches.extend(read_continuation_branches(s))   # and a --switch-pd branch
         except ContFileError as e:
             print(f"{PROG}: {e}", file=sys.stderr)
             return EXIT_USAGE

@@ -29,6 +29,9 @@ MARKERS = {"fold": ("s", "LP"), "Hopf": ("D", "H"), "period doubling": ("v", "PD
 def branch_label(cf) -> str:
     """'equilibria' or 'period-k orbits', and where the branch starts."""
     what = "equilibria" if cf.branch == "equilibria" else f"period-{cf.crossings} orbits"
+    if "from_crossings" in cf.group:   # --switch-pd's doubled branch
+        return (f"{what}, doubled at PD {_param_label(cf.param)} = {cf.p[0]:.6g} "
+                f"(from period {int(cf.group['from_crossings'])})")
     return f"{what} from {_param_label(cf.param)} = {cf.p[0]:.6g}"
 
 
