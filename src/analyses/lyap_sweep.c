@@ -52,14 +52,6 @@ ss_lyap_sweep_check(ss_lyap_sweep_spec *sp, char *msg, size_t len)
 		ss_msg(msg, len, "lyapunov sweep: no values");
 		return SS_EINVAL;
 	}
-	if (sp->job.type && ss_stepper_type_has(sp->job.type, SS_STEPPER_NONSMOOTH)
-	    && sp->job.spec.target_stderr > 0) {
-		/* before any point runs: ss_nonsmooth_lyapunov refuses it at each */
-		ss_msg(msg, len, "lyapunov sweep: target_stderr = %g: the stopping rule is not "
-		       "available with the nonsmooth model (0: the whole t_total)",
-		       sp->job.spec.target_stderr);
-		return SS_EINVAL;
-	}
 	for (int a = 0; a < 1 + (sp->two != 0); a++) {
 		if (sp->param[a] >= ss_params_count()) {
 			ss_msg(msg, len, "lyapunov sweep: param[%d] = %zu must be a parameter's index "

@@ -58,39 +58,6 @@
 #define N8 SS_MODEL_DIM
 #define NV (N8 - 1)   /* the most tangent vectors: a stick projects the 8th away */
 
-typedef struct {
-	double t, y[N8];
-	int from, to;
-} ns_sw;
-
-typedef struct {
-	ns_sw *v;
-	size_t n, cap;
-	int oom;
-} ns_log;
-
-static int
-log_sw(double t, const double y[], int from, int to, void *data)
-{
-	ns_log *l = data;
-	if (l->n == l->cap) {
-		size_t cap = l->cap ? 2 * l->cap : 16;
-		ns_sw *v = realloc(l->v, cap * sizeof *v);
-		if (!v) {
-			l->oom = 1;
-			return 1;
-		}
-		l->v = v;
-		l->cap = cap;
-	}
-	ns_sw *r = &l->v[l->n++];
-	r->t = t;
-	memcpy(r->y, y, sizeof r->y);
-	r->from = from;
-	r->to = to;
-	return 0;
-}
-
 /* z = (y[8], V[8 m] column by column, w[8], q): one mode's field, J V,
  * -J^T w and tr J. */
 typedef struct {
@@ -221,7 +188,7 @@ ss_nonsmooth_lyapunov(ss_params *p, const ss_stepper_config *cfg, const ss_lyap_
 	double *z = calloc(nz, sizeof(double));
 	double *V = calloc(N8 * m, sizeof(double));
 	double logr[N8], w[N8], y[N8], ya[N8];
-	ns_log lg = { 0 };
+	ss_ns_switch_log lg = { 0 };
 	ss_lyap_accum acc = { .k = k, .m = m, .B = B, .R = R, .dt = sp->dt_ortho };
 	acc.sum = calloc(k, sizeof(double));
 	acc.sum2 = calloc(k, sizeof(double));
@@ -237,7 +204,7 @@ ss_nonsmooth_lyapunov(ss_params *p, const ss_stepper_config *cfg, const ss_lyap_
 	}
 	acc.running_t = r->running_t;
 	acc.running = r->running;
-	ss_nonsmooth_stepper_on_switch(s, log_sw, &lg);
+	ss_nonsmooth_stepper_on_switch(s, ss_ns_log_switch, &lg);
 	double t = 0;
 	memcpy(y, y0, sizeof y);
 	if ((st = ss_stepper_reset(s, 0.0, y)) != SS_SUCCESS)
@@ -319,7 +286,7 @@ ss_nonsmooth_lyapunov(ss_params *p, const ss_stepper_config *cfg, const ss_lyap_
 			}
 			if (i == lg.n)
 				break;
-			const ns_sw *e = &lg.v[i];
+			const ss_ns_switch *e = &lg.v[i];
 			double S[N8 * N8];
 			if ((st = ss_ns_saltation_at(p, e->t, e->y, e->from, e->to, S, msg, len))
 			    != SS_SUCCESS)

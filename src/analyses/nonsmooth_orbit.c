@@ -40,24 +40,13 @@
 #define N8 SS_MODEL_DIM
 #define NZ (N8 + N8 * N8)
 
-typedef struct {
-	double t, y[N8];
-	int from, to;
-} sw_rec;
-
-typedef struct {
-	sw_rec *v;
-	size_t n, cap;
-	int oom;
-} sw_log;
-
-static int
-log_switch(double t, const double y[], int from, int to, void *data)
+int
+ss_ns_log_switch(double t, const double y[], int from, int to, void *data)
 {
-	sw_log *l = data;
+	ss_ns_switch_log *l = data;
 	if (l->n == l->cap) {
 		size_t cap = l->cap ? 2 * l->cap : 64;
-		sw_rec *v = realloc(l->v, cap * sizeof *v);
+		ss_ns_switch *v = realloc(l->v, cap * sizeof *v);
 		if (!v) {
 			l->oom = 1;
 			return 1;
@@ -65,7 +54,7 @@ log_switch(double t, const double y[], int from, int to, void *data)
 		l->v = v;
 		l->cap = cap;
 	}
-	sw_rec *r = &l->v[l->n++];
+	ss_ns_switch *r = &l->v[l->n++];
 	r->t = t;
 	memcpy(r->y, y, sizeof r->y);
 	r->from = from;
@@ -128,7 +117,7 @@ set_identity(double *A)
 
 /* The saltation matrix of the switch r into S. */
 static int
-saltation(const ss_params *p, const sw_rec *r, double *S, char *msg, size_t len)
+saltation(const ss_params *p, const ss_ns_switch *r, double *S, char *msg, size_t len)
 {
 	double fm[N8], fp[N8], c[SS_NS_MAX_GUARDS][N8], c0[SS_NS_MAX_GUARDS];
 	ss_nonsmooth_mode_rhs(r->from, p, r->y, fm);
@@ -200,7 +189,7 @@ ss_nonsmooth_flow_jacobian(ss_params *p, const ss_stepper_config *cfg, const dou
 	ss_system vsys = { .rhs = var_rhs, .jac = NULL, .dim = NZ, .params = &vc };
 	ss_stepper *s = ss_stepper_alloc(ss_stepper_nonsmooth, &sys, cfg, msg, len);
 	ss_stepper *v = s ? ss_stepper_alloc(ss_stepper_rk8pd, &vsys, cfg, msg, len) : NULL;
-	sw_log lg = { 0 };
+	ss_ns_switch_log lg = { 0 };
 	double *z = malloc(NZ * sizeof(double));
 	double y0[N8], t = 0, S[N8 * N8], Phi[N8 * N8];
 	int st = SS_SUCCESS, mode0;
@@ -208,7 +197,7 @@ ss_nonsmooth_flow_jacobian(ss_params *p, const ss_stepper_config *cfg, const dou
 		st = s && v ? SS_ENOMEM : SS_EINVAL;
 		goto done;
 	}
-	ss_nonsmooth_stepper_on_switch(s, log_switch, &lg);
+	ss_nonsmooth_stepper_on_switch(s, ss_ns_log_switch, &lg);
 	if (k > 0)
 		ss_stepper_set_event(s, section_g, direction, &index);
 	if ((st = ss_stepper_reset(s, 0.0, x)) != SS_SUCCESS)
@@ -488,7 +477,7 @@ int
 ss_ns_saltation_at(const ss_params *p, double t, const double y[], int from, int to,
 		   double S[], char *msg, size_t len)
 {
-	sw_rec r = { .t = t, .from = from, .to = to };
+	ss_ns_switch r = { .t = t, .from = from, .to = to };
 	memcpy(r.y, y, sizeof r.y);
 	return saltation(p, &r, S, msg, len);
 }

@@ -588,6 +588,10 @@ lyap_options_done(common_settings *cs, lyap_job *job, const lyap_given *given, l
 			   "--method");
 		return -1;
 	}
+	if (cs->nonsmooth && job->spec.target_stderr > 0) {   /* ss_lyap_job_check's too */
+		opts_error("--target-stderr: not available with --model nonsmooth");
+		return -1;
+	}
 	if (cs->nonsmooth) {   /* the limit's own time average and search */
 		job->method.name = ss_stepper_type_name(ss_stepper_nonsmooth);
 		job->method.base = job->method.ext = ss_stepper_nonsmooth;
@@ -975,10 +979,6 @@ cmd_lyapunov(int argc, char **argv, const char *command_line)
 	if (threads && !replicas) {
 		opts_error("--threads: it belongs to --replicas (one run is one thread), which is "
 			   "not given");
-		return EXIT_USAGE;
-	}
-	if (cs.nonsmooth && job.spec.target_stderr > 0) {
-		opts_error("--target-stderr: not available with --model nonsmooth");
 		return EXIT_USAGE;
 	}
 	if (replicas && job.spec.target_stderr > 0) {

@@ -380,11 +380,6 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		code = EXIT_USAGE;
 		goto out;
 	}
-	if (cs.nonsmooth && job->spec.target_stderr > 0) {   /* as `lyapunov` */
-		opts_error("--target-stderr: not available with --model nonsmooth");
-		code = EXIT_USAGE;
-		goto out;
-	}
 	if (!out) {
 		opts_error("missing -o FILE.h5 (try 'stickslip lyapunov-sweep --help')");
 		code = EXIT_USAGE;
