@@ -214,6 +214,15 @@ typedef struct {
 	 * non-zero return stops the run with SS_STOPPED. */
 	int (*search_progress)(double t, double t_end, long candidates, void *data);
 	void *search_progress_data;
+	/* 0: the smooth model (eqs. (8)-(9) at p's eps); 1: the limit eps -> 0
+	 * (ss_nonsmooth.h, `continue --model nonsmooth`): the search by
+	 * ss_nonsmooth_orbit_find (its trajectory by nonsmooth-dopri5 at
+	 * `search`, the maps at ss_cont_job_maps' tolerances), the branch by
+	 * ss_nonsmooth_continue_orbits or ss_nonsmooth_continue_equilibria
+	 * (the maps' state by nonsmooth-dopri5, each mode's variational
+	 * equations by rk8pd); no doubled branch (ss_cont_job_run_pd refuses
+	 * one: SS_EINVAL before any computing). */
+	int nonsmooth;
 } ss_cont_job;
 
 /* The default of `stickslip continue --branch equilibrium` (kind

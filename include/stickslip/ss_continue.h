@@ -89,11 +89,14 @@ enum {
 					where and why; end_status the status) */
 	SS_CONT_END_STOPPED = 4,     /* the progress hook returned non-zero */
 	SS_CONT_END_MAX_PERIOD = 5,  /* a periodic orbit's period passed max_period */
-	SS_CONT_END_UNSTABLE = 6     /* stop_at_instability: the branch lost its
+	SS_CONT_END_UNSTABLE = 6,    /* stop_at_instability: the branch lost its
 					stability (see ss_cont_config) */
+	SS_CONT_END_LEFT_MODE = 7    /* the limit's equilibria: the next point would
+					lie outside the mode whose field it is a root of
+					(ss_nonsmooth_continue_equilibria; msg says where) */
 };
 /* "parameter bound", "max points", "failure", "stopped", "max period",
- * "lost stability". */
+ * "lost stability", "left its mode". */
 SS_API const char *ss_cont_end_name(int end);
 
 /* Sets the continued parameter to value in the system's params (params:

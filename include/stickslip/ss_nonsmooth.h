@@ -18,6 +18,7 @@
 #ifndef STICKSLIP_SS_NONSMOOTH_H
 #define STICKSLIP_SS_NONSMOOTH_H
 
+#include "ss_continue.h"
 #include "ss_fixedpoint.h"
 #include "ss_lyapunov.h"
 #include "ss_model.h"
@@ -247,6 +248,46 @@ SS_API int ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search
 SS_API int ss_nonsmooth_fixed_point(const ss_params *p, double y[], const ss_fp_config *cfg,
 				    int *mode, double *residual, long *iterations, double re[],
 				    double im[], char *msg, size_t len);
+
+/* ---- continuation of the limit (src/analyses/continue_nonsmooth.c) ---- */
+
+/* Periodic orbits of the limit of k crossings of the section
+ * y[spec->index] = 0 (spec->direction) continued in one parameter of p
+ * (cc->set_param on p, e.g. ss_cont_model_param), as ss_continue_orbits
+ * (ss_continue.h) for the smooth model: F = P^k(x) - x on the section,
+ * DP = (I - f e^T / f_index) M with M by ss_nonsmooth_flow_jacobian (cfg:
+ * nonsmooth-dopri5 for the state, rk8pd for each mode's variational
+ * equations; the saltation matrix at every switch), dP/dp by central
+ * differences (cc->fd_step).  The first orbit by ss_nonsmooth_orbit_solve
+ * from x0 (x0[index] set to 0; spec's newton_tol, max_newton; its returns
+ * allowed spec->t_search, or 1e5 when that is 0; k may come out as a
+ * divisor), each map then bounded by MAP_TIME_FACTOR (100) times the
+ * first orbit's period.  The multipliers are the 7 eigenvalues of DP
+ * (the trivial one not among them); a stick phase makes one exactly 0.
+ * Where the orbit's sequence of modes changes (a stick phase appears or
+ * vanishes, a grazing) the map is only continuous: the corrector may fail
+ * there, and the branch ends in a failure saying where.  b->stats.steps
+ * counts both steppers' steps.  Returns as ss_continue_orbits; p's
+ * parameter is restored to cc->p0. */
+SS_API int ss_nonsmooth_continue_orbits(ss_params *p, const ss_stepper_config *cfg,
+					const ss_orbit_spec *spec, const ss_cont_config *cc,
+					const double x0[], long k, ss_cont_branch **out,
+					char *msg, size_t len);
+
+/* Equilibria of the limit (steady sliding) continued in one parameter of
+ * p: the first one by ss_nonsmooth_fixed_point from the guess y0 (fc as
+ * there; its mode into *mode, may be NULL), then the branch of roots of
+ * that mode's smooth field (ss_nonsmooth_mode_rhs, its Jacobian
+ * ss_nonsmooth_mode_jac, f_p by central differences) with the eigenvalues
+ * of J_mode, the folds and Hopf points located as ss_continue_equilibria's.
+ * The first converged point that lies outside that mode
+ * (ss_nonsmooth_mode_of: contact lost, or u = V0 - V2 through 0) ends the
+ * branch before it: end SS_CONT_END_LEFT_MODE, msg naming the mode, N and
+ * u there.  Returns as ss_continue_equilibria. */
+SS_API int ss_nonsmooth_continue_equilibria(ss_params *p, const ss_cont_config *cc,
+					    const ss_fp_config *fc, const double y0[],
+					    ss_cont_branch **out, int *mode, char *msg,
+					    size_t len);
 
 #ifdef __cplusplus
 }

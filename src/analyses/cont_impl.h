@@ -9,6 +9,7 @@
 #ifndef SS_CONT_IMPL_H
 #define SS_CONT_IMPL_H
 
+#include "stickslip/ss_analysis.h"
 #include "stickslip/ss_continue.h"
 #include "stepper_impl.h"
 
@@ -31,6 +32,11 @@ struct cont_problem {
 	void (*state)(cont_problem *pb, const double *u, double *x);
 	/* The period at the last u evaluated (0: equilibria). */
 	double (*period)(cont_problem *pb);
+	/* May be NULL.  0 when the converged u is not a solution of the
+	 * problem the branch stands for (the limit's equilibria: a root of the
+	 * mode's field outside that mode), msg saying why: the branch ends
+	 * there (SS_CONT_END_LEFT_MODE) without it. */
+	int (*admissible)(cont_problem *pb, const double *u, char *msg, size_t len);
 	void *data;
 };
 
@@ -46,5 +52,11 @@ ss_cont_branch *ss_cont_branch_alloc(int kind, size_t n, size_t m);
  * value. */
 int ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0,
 		const double *t0, ss_cont_branch *b, char *msg, size_t len);
+
+/* ss_cont_job_run for job->nonsmooth (continue_nonsmooth.c): the job is
+ * checked and param set to from in p already. */
+int ss_cont_job_run_nonsmooth(const ss_cont_job *job, ss_params *p, const double y0[],
+			      ss_cont_branch **out, ss_orbit_result **found, char *msg,
+			      size_t len);
 
 #endif

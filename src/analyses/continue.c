@@ -54,6 +54,7 @@ ss_cont_end_name(int end)
 	case SS_CONT_END_STOPPED: return "stopped";
 	case SS_CONT_END_MAX_PERIOD: return "max period";
 	case SS_CONT_END_UNSTABLE: return "lost stability";
+	case SS_CONT_END_LEFT_MODE: return "left its mode";
 	default: return "none";
 	}
 }
@@ -673,6 +674,13 @@ ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0, const
 			ss_msg(msg, len, "continuation: stopped after point %zu (p = %.10g): the step "
 			       "fell below ds_min = %.3g; last failure: %s", b->count - 1, u[m],
 			       cfg->ds_min, why);
+			st = SS_SUCCESS;
+			goto done;
+		}
+		if (pb->admissible && !pb->admissible(pb, v, why, sizeof why)) {
+			b->end = SS_CONT_END_LEFT_MODE;
+			ss_msg(msg, len, "continuation: ended after point %zu (p = %.10g): %s",
+			       b->count - 1, u[m], why);
 			st = SS_SUCCESS;
 			goto done;
 		}

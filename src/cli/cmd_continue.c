@@ -206,12 +206,15 @@ stop_hook(void *data)
 	return run_interrupted() ? EXIT_INTERRUPT : 0;
 }
 
+static int print_nonsmooth;   /* the table's title names the limit */
+
 static void
 print_branch(const ss_cont_branch *b, const char *param, const ss_cont_config *cfg)
 {
 	const int eq = b->kind == SS_CONT_EQUILIBRIA;
-	printf("Continuation of %s of eq. (7) in %s from %g towards %g: %zu points, %zu special\n",
-	       eq ? "equilibria" : "periodic orbits", param, cfg->p0,
+	printf("Continuation of %s of %s in %s from %g towards %g: %zu points, %zu special\n",
+	       eq ? "equilibria" : "periodic orbits",
+	       print_nonsmooth ? "eq. (7) in the limit eps -> 0" : "eq. (7)", param, cfg->p0,
 	       cfg->direction > 0 ? cfg->p_max : cfg->p_min, b->count, b->n_points);
 	if (!eq)
 		printf("(section V1 = 0 rising, %ld crossing%s a period)\n", b->crossings,
@@ -274,6 +277,7 @@ cmd_continue(int argc, char **argv, const char *command_line)
 	ss_cont_job job;
 	ss_cont_job_default(&job, SS_CONT_EQUILIBRIA);
 	ss_cont_config cfg = job.cont;   /* the options' values; the kind's defaults below */
+	cs.nonsmooth_ok = 1;   /* the limit: ss_nonsmooth_continue_orbits, _equilibria */
 	const char *out = NULL, *param = "v0";
 	double from = job.from, to = job.to, orbit_rtol = job.orbit_rtol,
 	       search_time = job.search_time;
@@ -404,6 +408,12 @@ cmd_continue(int argc, char **argv, const char *command_line)
 		opts_error("--crossings applies to --branch orbit --start y0 only");
 		return EXIT_USAGE;
 	}
+	if (switch_pd && cs.nonsmooth) {
+		opts_error("--switch-pd: not available with --model nonsmooth (the limit's doubled "
+			   "branch is not built; continue the doubled orbit with --start y0 "
+			   "--crossings 2K)");
+		return EXIT_USAGE;
+	}
 	if (switch_pd && !orbit) {
 		opts_error("--switch-pd applies to --branch orbit only (equilibria have no period "
 			   "doubling)");
@@ -444,6 +454,7 @@ cmd_continue(int argc, char **argv, const char *command_line)
 	job.search = cs.cfg;
 	job.search.stop = stop_hook;
 	job.cont = cfg;
+	job.nonsmooth = cs.nonsmooth;
 	char msg[2048];
 	if (ss_cont_job_check(&job, msg, sizeof msg) != SS_SUCCESS) {
 		opts_error("%s", msg);
@@ -492,6 +503,7 @@ cmd_continue(int argc, char **argv, const char *command_line)
 		code = EXIT_INTERRUPT;
 		goto done;
 	}
+	print_nonsmooth = job.nonsmooth;
 	if (!quiet)
 		print_branch(b, param, &job.cont);
 	if (b->end == SS_CONT_END_FAILURE) {

@@ -235,8 +235,8 @@ common_validate(common_settings *cs)
 	if (cs->nonsmooth) {
 		if (!cs->nonsmooth_ok) {
 			opts_error("--model nonsmooth: not available in this command (section, "
-				   "bifurcation, trajectory, basins, lyapunov, lyapunov-sweep and "
-				   "fixed-point take it)");
+				   "bifurcation, trajectory, basins, lyapunov, lyapunov-sweep, "
+				   "continue and fixed-point take it)");
 			return -1;
 		}
 		if (cs->method_given || cs->paper_method) {

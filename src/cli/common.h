@@ -60,8 +60,8 @@ enum {
 	"                    (default: all zero, as the paper)\n"                  \
 	"  --model M         smooth (default: eqs. (8)-(9) at --eps) or nonsmooth (the\n" \
 	"                    limit eps -> 0, event-driven: section, bifurcation,\n" \
-	"                    trajectory, basins, lyapunov, lyapunov-sweep and\n"     \
-	"                    fixed-point; docs/nonsmooth.md)\n"
+	"                    trajectory, basins, lyapunov, lyapunov-sweep, continue\n" \
+	"                    and fixed-point; docs/nonsmooth.md)\n"
 
 /* The integrator options; each command states its own default method and
  * tolerances (chosen from data/work_precision: see the command's file)

@@ -880,8 +880,13 @@ ss_file_continuation_write(ss_h5out *h, const char *command_line, const ss_cont_
 	ss_stepper_config mc;
 	ss_cont_job_maps(job, &mc);
 	if (orbit) {
-		e |= ss_io_write_provenance(h, "continuation", p, ss_stepper_rk8pd, &mc,
-					    command_line);
+		/* the limit's maps: the state by nonsmooth-dopri5 (model_kind
+		 * nonsmooth), each mode's variational equations by rk8pd */
+		e |= ss_io_write_provenance(h, "continuation", p,
+					    job->nonsmooth ? ss_stepper_nonsmooth : ss_stepper_rk8pd,
+					    &mc, command_line);
+		if (job->nonsmooth)
+			e |= ss_h5out_attr_string(h, "/", "variational_method", "rk8pd");
 	} else {   /* no integrator: fixed-point's root attributes */
 		e |= ss_h5out_attr_string(h, "/", "kind", "continuation");
 		e |= ss_io_write_versions(h);
@@ -897,7 +902,21 @@ ss_file_continuation_write(ss_h5out *h, const char *command_line, const ss_cont_
 				  job->start == SS_CONT_START_SEARCH ? "search" : "y0");
 	if (orbit)
 		e |= ss_h5out_attr_double(h, "/", "orbit_rtol", job->orbit_rtol);
+	if (job->nonsmooth && !orbit) {
+		/* as ss_io_write_provenance says it for the limit; eps is not used */
+		e |= ss_h5out_attr_string(h, "/", "model",
+					  "Grzelczyk, Awrejcewicz & Kudra eq. (7) with eqs. (8)-(9) "
+					  "in the limit eps -> 0 (nonsmooth: slip, stick, no contact)");
+		e |= ss_h5out_attr_string(h, "/", "model_kind", "nonsmooth");
+	}
 	e |= ss_io_write_branch(h, "/continuation", b, &job->cont, param, ss_params_units(pi));
+	if (job->nonsmooth && !orbit && b->count > 0) {
+		/* the mode whose field the branch's roots are (its first point's) */
+		ss_params q = *p;
+		ss_params_set(&q, param, b->p[0]);
+		e |= ss_h5out_attr_string(h, "/continuation", "mode",
+					  ss_nonsmooth_mode_name(ss_nonsmooth_mode_of(&q, b->x)));
+	}
 	e |= ss_h5out_attr_string(h, "/continuation", "end_message",
 				  b->end == SS_CONT_END_FAILURE && end_message ? end_message : "");
 	if (orbit)

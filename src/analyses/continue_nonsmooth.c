@@ -1,0 +1,510 @@
+/* continue_nonsmooth.c -- continuation of the limit eps -> 0
+ * (ss_nonsmooth.h, "continuation of the limit"; docs/nonsmooth.md):
+ *
+ * Periodic orbits: fixed points of the k-th return map to the section
+ * y[index] = 0, u = the point on the section without its own coordinate,
+ * and p; F = P^k(x) - x; DF = [DP - I, dP/dp], DP = (I - f e_ix^T / f_ix) M
+ * restricted to the section, M the flow's derivative through the saltation
+ * matrices of every switch (ss_nonsmooth_flow_jacobian, the same step as
+ * ss_nonsmooth_orbit_solve's Newton), dP/dp by central differences of the
+ * map (cfg->fd_step); the multipliers are the eigenvalues of DP (7 of them;
+ * a stick phase makes one exactly 0: the projection of entering stick).
+ * The map is smooth in (x, p) while the orbit's sequence of modes stays the
+ * same; where it changes (a stick phase appears or vanishes, a grazing) P
+ * is only continuous and the corrector may fail there: the branch ends in
+ * a failure whose message says where.
+ *
+ * Equilibria (steady sliding): f_m(x; p) = 0 on the field of the mode m of
+ * the first point (ss_nonsmooth_fixed_point: slip+ for V0 > 0, or free),
+ * f_x = J_m (ss_nonsmooth_mode_jac), f_p by central differences, the
+ * eigenvalues of J_m, as continue_eq.c does for the smooth model.  Every
+ * accepted point must lie inside that mode (ss_nonsmooth_mode_of): the
+ * first one that does not ends the branch (SS_CONT_END_LEFT_MODE, the
+ * message naming the mode, the point's N and u): beyond it the root of f_m
+ * is no equilibrium of the limit.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stickslip/ss_nonsmooth.h"
+#include "cont_impl.h"
+#include "orbit_impl.h"
+
+#define N8 SS_MODEL_DIM
+
+static int
+set_param(const ss_cont_config *cc, ss_params *p, double v, char *msg, size_t len)
+{
+	if (cc->set_param(p, v, cc->set_data) != SS_SUCCESS) {
+		ss_msg(msg, len, "the parameter cannot be set to %.10g", v);
+		return SS_EINVAL;
+	}
+	return SS_SUCCESS;
+}
+
+/* ---- periodic orbits -------------------------------------------------- */
+
+typedef struct {
+	ss_params *p;
+	const ss_stepper_config *cfg;
+	const ss_orbit_spec *sp;
+	const ss_cont_config *cc;
+	ss_stepper *s;        /* nonsmooth-dopri5 with the section: the maps alone */
+	long k;
+	size_t ix;
+	double T, T_bound;
+	double x[N8], P[N8], Pp[N8], Pm[N8], M[N8 * N8], f[N8];
+	ss_orbit_result *rm;  /* 7: the multipliers */
+	ss_stepper_stats stats;
+} nso_data;
+
+static void
+nso_expand(const nso_data *d, const double *u, double *x)
+{
+	for (size_t i = 0, ii = 0; i < N8; i++)
+		x[i] = i == d->ix ? 0.0 : u[ii++];
+}
+
+static void
+add_steps(nso_data *d, long steps)
+{
+	d->stats.steps += steps;
+}
+
+/* The k-th return from d->x at parameter value v alone: P, *T. */
+static int
+nso_map(nso_data *d, double v, double *P, double *T, char *msg, size_t len)
+{
+	int st = set_param(d->cc, d->p, v, msg, len);
+	if (st != SS_SUCCESS)
+		return st;
+	double t = 0, t_max = MAP_TIME_FACTOR * d->T_bound;
+	memcpy(P, d->x, N8 * sizeof(double));
+	ss_stepper_stats a, b;
+	ss_stepper_get_stats(d->s, &a);
+	if ((st = ss_stepper_reset(d->s, 0.0, P)) != SS_SUCCESS) {
+		ss_msg(msg, len, "nonsmooth: %s", ss_stepper_error(d->s));
+		return st;
+	}
+	for (long j = 0; j < d->k; j++) {
+		int r = ss_stepper_advance(d->s, t_max, &t, P);
+		if (r == SS_EVENT)
+			continue;
+		if (r == SS_SUCCESS) {
+			ss_msg(msg, len, "%ld of %ld crossings of the section by t = %g at p = %.10g",
+			       j, d->k, t_max, v);
+			st = SS_ESOLVER;
+		} else {
+			ss_msg(msg, len, "nonsmooth: %s (p = %.10g)", ss_stepper_error(d->s), v);
+			st = r;
+		}
+		break;
+	}
+	ss_stepper_get_stats(d->s, &b);
+	add_steps(d, b.steps - a.steps);
+	*T = t;
+	if (st == SS_SUCCESS && !ss_all_finite(P, N8)) {
+		ss_msg(msg, len, "the return map is not finite at p = %.10g", v);
+		st = SS_ENONFINITE;
+	}
+	return st;
+}
+
+static int
+nso_eval(cont_problem *pb, const double *u, double *F, double *J, char *msg, size_t len)
+{
+	nso_data *d = pb->data;
+	const size_t m = N8 - 1, q = N8, ix = d->ix;
+	const double v = u[m];
+	nso_expand(d, u, d->x);
+	int st;
+	double T;
+	if (!J) {
+		if ((st = nso_map(d, v, d->P, &T, msg, len)) != SS_SUCCESS)
+			return st;
+	} else {
+		if ((st = set_param(d->cc, d->p, v, msg, len)) != SS_SUCCESS)
+			return st;
+		T = MAP_TIME_FACTOR * d->T_bound;
+		ss_ns_flow_info inf;
+		char why[384];
+		st = ss_nonsmooth_flow_jacobian(d->p, d->cfg, d->x, d->k, ix, d->sp->direction, &T,
+						d->P, d->M, &inf, why, sizeof why);
+		add_steps(d, inf.steps + inf.var_steps);
+		if (st != SS_SUCCESS) {
+			ss_msg(msg, len, "%s (p = %.10g)", why, v);
+			return st;
+		}
+		if (!ss_all_finite(d->P, N8) || !ss_all_finite(d->M, N8 * N8)) {
+			ss_msg(msg, len, "the return map or its derivative is not finite at p = %.10g",
+			       v);
+			return SS_ENONFINITE;
+		}
+	}
+	d->T = T;
+	for (size_t i = 0, ii = 0; i < N8; i++)
+		if (i != ix)
+			F[ii++] = d->P[i] - d->x[i];
+	if (!J)
+		return SS_SUCCESS;
+	/* the field at the return, in the mode the integrator ended in (V2 =
+	 * V0 bit for bit while sticking; the section's row is friction-free) */
+	ss_nonsmooth_rhs(0.0, d->P, d->f, d->p);
+	if (!(d->f[ix] != 0) || !ss_all_finite(d->f, N8)) {
+		ss_msg(msg, len, "the flow is tangent to the section at the return, p = %.10g", v);
+		return SS_ESOLVER;
+	}
+	double h = d->cc->fd_step * (1.0 + fabs(v)), Tp, Tm;
+	if ((st = nso_map(d, v + h, d->Pp, &Tp, msg, len)) != SS_SUCCESS
+	    || (st = nso_map(d, v - h, d->Pm, &Tm, msg, len)) != SS_SUCCESS) {
+		set_param(d->cc, d->p, v, NULL, 0);
+		return st;
+	}
+	if ((st = set_param(d->cc, d->p, v, msg, len)) != SS_SUCCESS)
+		return st;
+	for (size_t i = 0, ii = 0; i < N8; i++) {
+		if (i == ix)
+			continue;
+		for (size_t j = 0, jj = 0; j < N8; j++) {
+			if (j == ix)
+				continue;
+			double dp = d->M[i * N8 + j] - d->f[i] * d->M[ix * N8 + j] / d->f[ix];
+			J[ii * q + jj] = dp - (i == j ? 1.0 : 0.0);
+			jj++;
+		}
+		J[ii * q + m] = (d->Pp[i] - d->Pm[i]) / (2 * h);
+		ii++;
+	}
+	return SS_SUCCESS;
+}
+
+static int
+nso_spectrum(cont_problem *pb, const double *u, const double *J, double *re, double *im,
+	     char *msg, size_t len)
+{
+	(void)u;
+	nso_data *d = pb->data;
+	const size_t m = N8 - 1, q = N8;
+	double A[(N8 - 1) * (N8 - 1)];
+	for (size_t i = 0; i < m; i++)
+		for (size_t j = 0; j < m; j++)
+			A[i * m + j] = J[i * q + j] + (i == j ? 1.0 : 0.0);
+	/* resolution as ss_nonsmooth_orbit_solve's: M's relative accuracy,
+	 * ~100 rtol of its integrations */
+	int st = ss_orbit_floquet(d->rm, A, d->T, 0.0, 100.0 * d->cfg->rtol, msg, len);
+	if (st != SS_SUCCESS)
+		return st;
+	memcpy(re, d->rm->mult_re, m * sizeof(double));
+	memcpy(im, d->rm->mult_im, m * sizeof(double));
+	return SS_SUCCESS;
+}
+
+static void
+nso_state(cont_problem *pb, const double *u, double *x)
+{
+	nso_expand(pb->data, u, x);
+}
+
+static double
+nso_period(cont_problem *pb)
+{
+	return ((nso_data *)pb->data)->T;
+}
+
+static double
+section_g(double t, const double y[], void *data)
+{
+	(void)t;
+	return y[*(const size_t *)data];
+}
+
+int
+ss_nonsmooth_continue_orbits(ss_params *p, const ss_stepper_config *cfg,
+			     const ss_orbit_spec *spec, const ss_cont_config *cc, const double x0[],
+			     long k, ss_cont_branch **out, char *msg, size_t len)
+{
+	*out = NULL;
+	ss_msg(msg, len, "%s", "");
+	if (!p || !cfg || !spec || !cc || !x0 || k < 1 || spec->index >= N8
+	    || (spec->direction != SS_EVENT_RISING && spec->direction != SS_EVENT_FALLING
+		&& spec->direction != SS_EVENT_EITHER)) {
+		ss_msg(msg, len, "continuation: bad arguments (k >= 1, index < 8, a direction)");
+		return SS_EINVAL;
+	}
+	int st = ss_cont_config_check(cc, msg, len);
+	if (st != SS_SUCCESS)
+		return st;
+	nso_data d = { .p = p, .cfg = cfg, .sp = spec, .cc = cc, .ix = spec->index };
+	ss_system sys = ss_nonsmooth_system(p);
+	ss_cont_branch *b = NULL;
+	ss_orbit_result *first = NULL;
+	char why[512];
+	double u[N8];
+	if ((st = set_param(cc, p, cc->p0, why, sizeof why)) != SS_SUCCESS) {
+		ss_msg(msg, len, "continuation: %s (p0)", why);
+		return st;
+	}
+	d.s = ss_stepper_alloc(ss_stepper_nonsmooth, &sys, cfg, why, sizeof why);
+	d.rm = ss_orbit_result_alloc(N8 - 1);
+	b = ss_cont_branch_alloc(SS_CONT_PERIODIC, N8, N8 - 1);
+	if (!d.s || !d.rm || !b) {
+		st = d.s ? SS_ENOMEM : SS_EINVAL;
+		ss_msg(msg, len, "continuation: %s", d.s ? "out of memory" : why);
+		goto done;
+	}
+	ss_stepper_set_event(d.s, section_g, spec->direction, &d.ix);
+	/* the first orbit by the limit's own Newton on the return map; the
+	 * time of k returns bounded as the search bounds it */
+	double x[N8];
+	memcpy(x, x0, sizeof x);
+	x[d.ix] = 0.0;
+	double t_max = spec->t_search > 0 ? spec->t_search : 1e5;
+	st = ss_nonsmooth_orbit_solve(p, cfg, spec, x, k, t_max, &first, why, sizeof why);
+	if (st != SS_SUCCESS) {
+		ss_msg(msg, len, "continuation: the first orbit at p = %.10g (%ld crossings): %s",
+		       cc->p0, k, why);
+		goto done;
+	}
+	d.k = first->crossings;
+	d.T = d.T_bound = first->period;
+	b->crossings = d.k;
+	for (size_t i = 0, ii = 0; i < N8; i++)
+		if (i != d.ix)
+			u[ii++] = first->x[i];
+	u[N8 - 1] = cc->p0;
+	cont_problem pb = { .m = N8 - 1, .n = N8, .discrete = 1, .chord = 1, .eval = nso_eval,
+			    .spectrum = nso_spectrum, .state = nso_state, .period = nso_period,
+			    .data = &d };
+	st = ss_cont_run(&pb, cc, u, NULL, b, msg, len);
+	b->stats = d.stats;
+	b->stats.steps += first->stats.steps;
+done:
+	cc->set_param(p, cc->p0, cc->set_data);
+	if (b && b->count > 0 && (st == SS_SUCCESS || b->end == SS_CONT_END_STOPPED))
+		*out = b;
+	else
+		ss_cont_branch_free(b);
+	ss_orbit_result_free(first);
+	ss_orbit_result_free(d.rm);
+	ss_stepper_free(d.s);
+	return st;
+}
+
+/* ---- equilibria ------------------------------------------------------- */
+
+typedef struct {
+	ss_params *p;
+	const ss_cont_config *cc;
+	int mode;
+	double jx[N8 * N8], fp[N8], fm[N8];
+} nse_data;
+
+typedef struct {
+	const ss_params *p;
+	int m;
+} mode_ctx;
+
+static int
+mode_rhs(double t, const double y[], double dydt[], void *data)
+{
+	const mode_ctx *c = data;
+	(void)t;
+	return ss_nonsmooth_mode_rhs(c->m, c->p, y, dydt);
+}
+
+static int
+mode_jac(double t, const double y[], double *dfdy, double dfdt[], void *data)
+{
+	const mode_ctx *c = data;
+	(void)t;
+	if (dfdt)
+		memset(dfdt, 0, N8 * sizeof(double));
+	return ss_nonsmooth_mode_jac(c->m, c->p, y, dfdy);
+}
+
+static int
+nse_eval(cont_problem *pb, const double *u, double *F, double *J, char *msg, size_t len)
+{
+	nse_data *d = pb->data;
+	const size_t q = N8 + 1;
+	const double v = u[N8];
+	int st = set_param(d->cc, d->p, v, msg, len);
+	if (st != SS_SUCCESS)
+		return st;
+	if (ss_nonsmooth_mode_rhs(d->mode, d->p, u, F) != SS_SUCCESS || !ss_all_finite(F, N8)) {
+		ss_msg(msg, len, "the %s field is not finite at p = %.10g",
+		       ss_nonsmooth_mode_name(d->mode), v);
+		return SS_ERHS;
+	}
+	if (!J)
+		return SS_SUCCESS;
+	ss_nonsmooth_mode_jac(d->mode, d->p, u, d->jx);
+	double h = d->cc->fd_step * (1.0 + fabs(v));
+	int a = set_param(d->cc, d->p, v + h, msg, len);
+	if (a == SS_SUCCESS)
+		a = ss_nonsmooth_mode_rhs(d->mode, d->p, u, d->fp);
+	int c = set_param(d->cc, d->p, v - h, msg, len);
+	if (c == SS_SUCCESS)
+		c = ss_nonsmooth_mode_rhs(d->mode, d->p, u, d->fm);
+	if (set_param(d->cc, d->p, v, msg, len) != SS_SUCCESS || a != SS_SUCCESS
+	    || c != SS_SUCCESS || !ss_all_finite(d->fp, N8) || !ss_all_finite(d->fm, N8)
+	    || !ss_all_finite(d->jx, N8 * N8)) {
+		ss_msg(msg, len, "the %s field at p +- %.3g around p = %.10g failed",
+		       ss_nonsmooth_mode_name(d->mode), h, v);
+		return SS_ERHS;
+	}
+	for (size_t i = 0; i < N8; i++) {
+		memcpy(J + i * q, d->jx + i * N8, N8 * sizeof(double));
+		J[i * q + N8] = (d->fp[i] - d->fm[i]) / (2 * h);
+	}
+	return SS_SUCCESS;
+}
+
+static int
+nse_spectrum(cont_problem *pb, const double *u, const double *J, double *re, double *im,
+	     char *msg, size_t len)
+{
+	(void)J;
+	nse_data *d = pb->data;
+	int st = set_param(d->cc, d->p, u[N8], msg, len);
+	if (st != SS_SUCCESS)
+		return st;
+	mode_ctx c = { d->p, d->mode };
+	ss_system sys = { .rhs = mode_rhs, .jac = mode_jac, .dim = N8, .params = &c };
+	return ss_jacobian_eigenvalues(&sys, 0.0, u, re, im, msg, len);
+}
+
+static int
+nse_admissible(cont_problem *pb, const double *u, char *msg, size_t len)
+{
+	nse_data *d = pb->data;
+	if (set_param(d->cc, d->p, u[N8], msg, len) != SS_SUCCESS)
+		return 0;
+	int now = ss_nonsmooth_mode_of(d->p, u);
+	if (now == d->mode)
+		return 1;
+	double n = d->p->fg - d->p->e1 * u[SS_Y1] + d->p->e2 * u[SS_PHI];
+	ss_msg(msg, len, "the equilibrium leaves its mode %s at p = %.10g (N = %.6g, u = V0 - V2 "
+	       "= %.6g: the state is in %s there, where the root of the %s field is no "
+	       "equilibrium of the limit)", ss_nonsmooth_mode_name(d->mode), u[N8], n,
+	       d->p->v0 - u[SS_V2], ss_nonsmooth_mode_name(now), ss_nonsmooth_mode_name(d->mode));
+	return 0;
+}
+
+static void
+nse_state(cont_problem *pb, const double *u, double *x)
+{
+	(void)pb;
+	memcpy(x, u, N8 * sizeof(double));
+}
+
+static double
+nse_period(cont_problem *pb)
+{
+	(void)pb;
+	return 0.0;
+}
+
+int
+ss_nonsmooth_continue_equilibria(ss_params *p, const ss_cont_config *cc,
+				 const ss_fp_config *fc, const double y0[], ss_cont_branch **out,
+				 int *mode, char *msg, size_t len)
+{
+	*out = NULL;
+	ss_msg(msg, len, "%s", "");
+	if (!p || !cc || !y0) {
+		ss_msg(msg, len, "continuation: bad arguments");
+		return SS_EINVAL;
+	}
+	int st = ss_cont_config_check(cc, msg, len);
+	if (st != SS_SUCCESS)
+		return st;
+	nse_data d = { .p = p, .cc = cc };
+	char why[512];
+	double u[N8 + 1], res, re[N8], im[N8];
+	long it;
+	ss_cont_branch *b = NULL;
+	if ((st = set_param(cc, p, cc->p0, why, sizeof why)) != SS_SUCCESS) {
+		ss_msg(msg, len, "continuation: %s (p0)", why);
+		return st;
+	}
+	memcpy(u, y0, N8 * sizeof(double));
+	st = ss_nonsmooth_fixed_point(p, u, fc, &d.mode, &res, &it, re, im, why, sizeof why);
+	if (st != SS_SUCCESS) {
+		ss_msg(msg, len, "continuation: the first equilibrium at p = %.10g: %s", cc->p0,
+		       why);
+		goto done;
+	}
+	if (mode)
+		*mode = d.mode;
+	u[N8] = cc->p0;
+	b = ss_cont_branch_alloc(SS_CONT_EQUILIBRIA, N8, N8);
+	if (!b) {
+		st = SS_ENOMEM;
+		ss_msg(msg, len, "continuation: out of memory");
+		goto done;
+	}
+	cont_problem pb = { .m = N8, .n = N8, .discrete = 0, .chord = 0, .eval = nse_eval,
+			    .spectrum = nse_spectrum, .state = nse_state, .period = nse_period,
+			    .admissible = nse_admissible, .data = &d };
+	st = ss_cont_run(&pb, cc, u, NULL, b, msg, len);
+done:
+	cc->set_param(p, cc->p0, cc->set_data);
+	if (b && b->count > 0 && (st == SS_SUCCESS || b->end == SS_CONT_END_STOPPED))
+		*out = b;
+	else
+		ss_cont_branch_free(b);
+	return st;
+}
+
+/* ---- the job (ss_cont_job_run with job->nonsmooth) --------------------- */
+
+int
+ss_cont_job_run_nonsmooth(const ss_cont_job *j, ss_params *p, const double y0[],
+			  ss_cont_branch **out, ss_orbit_result **found, char *msg, size_t len)
+{
+	const int orbit = j->kind == SS_CONT_PERIODIC, search = j->start == SS_CONT_START_SEARCH;
+	ss_stepper_config mc;
+	ss_cont_job_maps(j, &mc);
+	ss_orbit_spec sp;
+	ss_orbit_spec_default(&sp);
+	sp.index = SS_V1;
+	sp.direction = SS_EVENT_RISING;
+	sp.max_period = j->search_crossings;
+	sp.t_search = j->search_time;
+	sp.progress = j->search_progress;
+	sp.progress_data = j->search_progress_data;
+	ss_orbit_result *r = NULL;
+	double x0[N8];
+	long k = j->crossings;
+	int st = SS_SUCCESS;
+	memcpy(x0, y0, sizeof x0);
+	if (search) {
+		/* z only classifies the exponents (the lyapunov job's default) */
+		st = ss_nonsmooth_orbit_find(p, &j->search, &mc, &sp, 3.0, y0, &r, msg, len);
+		if (st == SS_SUCCESS && r->kind != (orbit ? SS_ORBIT_PERIODIC : SS_ORBIT_FIXED_POINT)) {
+			if (r->kind == SS_ORBIT_NONE)
+				ss_msg(msg, len, "the attractor search found no stable fixed point or "
+				       "periodic orbit of the limit by tau = %g", r->t_end);
+			else
+				ss_msg(msg, len, "the attractor is a %s, not %s",
+				       ss_orbit_kind_name(r->kind),
+				       orbit ? "a periodic orbit" : "an equilibrium");
+			st = SS_ESOLVER;
+		}
+		if (st != SS_SUCCESS)
+			goto done;
+		memcpy(x0, r->x, sizeof x0);
+		if (orbit)
+			k = r->crossings;
+	}
+	st = orbit ? ss_nonsmooth_continue_orbits(p, &mc, &sp, &j->cont, x0, k, out, msg, len)
+		   : ss_nonsmooth_continue_equilibria(p, &j->cont, NULL, x0, out, NULL, msg, len);
+done:
+	if (found)
+		*found = r;
+	else
+		ss_orbit_result_free(r);
+	return st;
+}
