@@ -25,8 +25,10 @@ endforeach
 # Continuation (issue 17): branches of equilibria and periodic orbits,
 # their special points located against analytic ones, and the model's
 # branch against the fixed-point solver.  Each test derives its
-# tolerances in its opening comment.
-foreach t : ['test_cont_equilibria', 'test_cont_orbits']
+# tolerances in its opening comment.  test_cont_nonsmooth: the limit's
+# (issue 18): a stick-slip belt oscillator's closed form, the fixed-point
+# and orbit solvers, the smooth model's Hopf point, contact lost.
+foreach t : ['test_cont_equilibria', 'test_cont_orbits', 'test_cont_nonsmooth']
   test(t, executable(t, t + '.c', dependencies: [stickslip_dep, libm]),
     suite: 'analyses', timeout: 120)
 endforeach
