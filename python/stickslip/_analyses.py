@@ -950,6 +950,7 @@ def continuation(model: Optional[Model] = None, *, branch: str = "equilibrium",
                  switch_pd: bool = False,
                  orbit_rtol: float = _CONT_PO["orbit_rtol"], rtol: float = _CONT_PO["rtol"],
                  atol: float = _CONT_PO["atol"], max_steps: int = _CONT_PO["max_steps"],
+                 method: Optional[str] = None,
                  progress: ProgressArg = None) -> Continuation:
     kind = _BRANCHES.get(branch) if isinstance(branch, str) else None
     if kind is None:
@@ -990,9 +991,25 @@ def continuation(model: Optional[Model] = None, *, branch: str = "equilibrium",
     else:
         raise ValueError(f"start: expected 'search', 'y0', a FixedPoint or an Attractor, got "
                          f"{start!r}")
+    # the model: the smooth one (method None), or the limit eps -> 0 by its own
+    # integrator, as lyapunov/bifurcation name it; a start result of the limit
+    # (method nonsmooth-dopri5, or a file with model_kind nonsmooth) implies it
+    if method is None and start_result is not None and (
+            start_result.settings.get("method") == "nonsmooth-dopri5"
+            or (getattr(start_result, "attrs", None) or {}).get("model_kind") == "nonsmooth"):
+        method = "nonsmooth-dopri5"
+    if method not in (None, "nonsmooth-dopri5"):
+        raise ValueError(f"method: expected None (the smooth model: the return maps are rk8pd) "
+                         f"or 'nonsmooth-dopri5' (the limit eps -> 0), got {method!r}")
+    limit = method == "nonsmooth-dopri5"
+    if limit and switch_pd:
+        raise ValueError("switch_pd: not available with method='nonsmooth-dopri5' (the limit's "
+                         "doubled branch is not built; continue the doubled orbit with "
+                         "start='y0' and crossings=2k)")
     m = _model(model)
     y = _state(y0)
     job = dict(_CONT_PO if kind == "periodic" else _CONT_EQ)
+    job["model"] = "nonsmooth" if limit else "smooth"
     if span is None:
         if start_result is not None:
             frm = float(getattr(m, param))
@@ -1145,6 +1162,18 @@ continuation.__doc__ = """A branch of equilibria or periodic orbits followed thr
         (default 1e-11).
     rtol, atol, max_steps : optional
         The search's trajectory (rkck; defaults 1e-9, 1e-11, 1e7).
+    method : {None, 'nonsmooth-dopri5'}, optional
+        None (default): the smooth model of eqs. (8)-(9) at the model's eps.
+        'nonsmooth-dopri5': the limit eps -> 0 (``continue --model
+        nonsmooth``; docs/nonsmooth.md), as `lyapunov` and `bifurcation` name
+        it: the search and the maps' state by the event-driven
+        nonsmooth-dopri5, the maps' derivative through the saltation matrices
+        (each mode's variational equations by rk8pd at `orbit_rtol`); a stick
+        phase gives a multiplier 0; equilibria on the slip mode's field (a
+        branch that leaves it ends, ``end`` 'left its mode').  A start result
+        of the limit (an Attractor of ``lyapunov(method='nonsmooth-dopri5')``,
+        a FixedPoint loaded from ``fixed-point --model nonsmooth``) implies it.
+        `switch_pd` is refused with it.
     progress : None, True or callable, optional
         Progress: the search ('attractor search', tau), then the points.
 

@@ -374,6 +374,7 @@ def _read_continuation(f, attrs, group="continuation"):
                 "y0": np.asarray(attrs.get("y0", np.zeros(len(STATE))), dtype=float)}
     for k in _CONT_SETTINGS:
         settings[k] = a[k]
+    settings["model"] = "nonsmooth" if attrs.get("model_kind") == "nonsmooth" else "smooth"
     dflt = _core.cont_job_default(kind)
     settings["orbit_rtol"] = float(attrs.get("orbit_rtol", dflt["orbit_rtol"]))
     for k in ("search_time", "search_crossings", "rtol", "atol", "max_steps"):

@@ -510,6 +510,8 @@ cmd_continue(int argc, char **argv, const char *command_line)
 		report_failure(b, "branch", param, msg, out);
 		code = EXIT_SOLVER;
 	}
+	if (b->end == SS_CONT_END_LEFT_MODE && !quiet)   /* the limit's equilibria: where, why */
+		printf("%s\n", msg);
 	if (switch_pd) {
 		if (b2) {
 			ss_cont_config c2 = job.cont;

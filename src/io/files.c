@@ -918,7 +918,8 @@ ss_file_continuation_write(ss_h5out *h, const char *command_line, const ss_cont_
 					  ss_nonsmooth_mode_name(ss_nonsmooth_mode_of(&q, b->x)));
 	}
 	e |= ss_h5out_attr_string(h, "/continuation", "end_message",
-				  b->end == SS_CONT_END_FAILURE && end_message ? end_message : "");
+				  (b->end == SS_CONT_END_FAILURE || b->end == SS_CONT_END_LEFT_MODE)
+				  && end_message ? end_message : "");
 	if (orbit)
 		e |= ss_io_write_stats(h, &b->stats, cpu_seconds);
 	return e ? -1 : 0;

@@ -1096,7 +1096,8 @@ CONT_POINT_TYPES = {ss_cont_point_name(t).decode(): t
                               SS_CONT_NEIMARK_SACKER, SS_CONT_BRANCH_POINT)}
 CONT_ENDS = {ss_cont_end_name(e).decode(): e
              for e in (SS_CONT_END_BOUND, SS_CONT_END_MAX_POINTS, SS_CONT_END_FAILURE,
-                       SS_CONT_END_STOPPED, SS_CONT_END_MAX_PERIOD, SS_CONT_END_UNSTABLE)}
+                       SS_CONT_END_STOPPED, SS_CONT_END_MAX_PERIOD, SS_CONT_END_UNSTABLE,
+                       SS_CONT_END_LEFT_MODE)}
 # the phase of a continuation's progress calls after the search's (_PHASE_SEARCH)
 cdef enum:
     _PHASE_POINTS = 3
@@ -1118,6 +1119,7 @@ cdef dict _cont_job_dict(const ss_cont_job *j):
         "fd_step": j.cont.fd_step, "max_period_time": j.cont.max_period,
         "stop_at_instability": bool(j.cont.stop_at_instability),
         "max_halvings": j.cont.max_halvings,
+        "model": "nonsmooth" if j.nonsmooth else "smooth",
     }
 
 
@@ -1148,6 +1150,10 @@ cdef int _fill_cont_job(ss_cont_job *j, dict d, bytes param) except -1:
     j.cont.fd_step, j.cont.max_period = d["fd_step"], d["max_period_time"]
     j.cont.stop_at_instability = 1 if d["stop_at_instability"] else 0
     j.cont.max_halvings = d["max_halvings"]
+    model = d.get("model", "smooth")   # the limit eps -> 0: ss_cont_job.nonsmooth
+    if model not in ("smooth", "nonsmooth"):
+        raise ValueError(f"model: expected 'smooth' or 'nonsmooth', got {model!r}")
+    j.nonsmooth = 1 if model == "nonsmooth" else 0
     return 0
 
 
@@ -1280,7 +1286,8 @@ def continuation(params, y0, dict job, progress=None, switch_pd=False):
         if st != SS_SUCCESS:
             raise _error(st, (where + msg.decode("utf-8", "replace")).encode())
         out = {"branch": _branch_dict(b), "found": _orbit_dict(found) if found != NULL else None,
-               "message": msg.decode("utf-8", "replace") if b.end == SS_CONT_END_FAILURE else "",
+               "message": msg.decode("utf-8", "replace")
+               if b.end == SS_CONT_END_FAILURE or b.end == SS_CONT_END_LEFT_MODE else "",
                "job": _cont_job_dict(&j), "cpu_seconds": cpu}
         if sw:
             out.update(doubled=_branch_dict(b2) if b2 != NULL else None,

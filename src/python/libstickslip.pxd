@@ -364,6 +364,7 @@ cdef extern from "stickslip/stickslip.h" nogil:
         SS_CONT_END_STOPPED
         SS_CONT_END_MAX_PERIOD
         SS_CONT_END_UNSTABLE
+        SS_CONT_END_LEFT_MODE
     const char *ss_cont_point_name(int type)
     const char *ss_cont_end_name(int end)
     ctypedef int (*ss_cont_param_fn)(void *params, double value, void *data)
@@ -437,6 +438,7 @@ cdef extern from "stickslip/stickslip.h" nogil:
         ss_cont_config cont
         int (*search_progress)(double t, double t_end, long candidates, void *data)
         void *search_progress_data
+        int nonsmooth
     void ss_cont_job_default(ss_cont_job *job, int kind)
     int ss_cont_job_check(ss_cont_job *job, char *msg, size_t len)
     void ss_cont_job_maps(const ss_cont_job *job, ss_stepper_config *maps)
