@@ -220,8 +220,8 @@ typedef struct {
 	 * `search`, the maps at ss_cont_job_maps' tolerances), the branch by
 	 * ss_nonsmooth_continue_orbits or ss_nonsmooth_continue_equilibria
 	 * (the maps' state by nonsmooth-dopri5, each mode's variational
-	 * equations by rk8pd); no doubled branch (ss_cont_job_run_pd refuses
-	 * one: SS_EINVAL before any computing). */
+	 * equations by rk8pd); the doubled branch of ss_cont_job_run_pd by
+	 * ss_nonsmooth_continue_orbits_pd. */
 	int nonsmooth;
 } ss_cont_job;
 

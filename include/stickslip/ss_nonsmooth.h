@@ -274,6 +274,19 @@ SS_API int ss_nonsmooth_continue_orbits(ss_params *p, const ss_stepper_config *c
 					const double x0[], long k, ss_cont_branch **out,
 					char *msg, size_t len);
 
+/* Branch switching at a period doubling of the limit: the branch of 2k
+ * crossings from special point `which` (SS_CONT_PERIOD_DOUBLING) of the
+ * branch `from` (of ss_nonsmooth_continue_orbits with the same p, cfg and
+ * spec), as ss_continue_orbits_pd (ss_continue.h) does for the smooth
+ * model: the first point at arclength cc->ds from the point along the
+ * critical eigenvector of DP (DP e = -e), then the branch with cc's
+ * settings but p0 (the point's parameter).  Returns as
+ * ss_continue_orbits_pd. */
+SS_API int ss_nonsmooth_continue_orbits_pd(ss_params *p, const ss_stepper_config *cfg,
+					   const ss_orbit_spec *spec, const ss_cont_config *cc,
+					   const ss_cont_branch *from, size_t which,
+					   ss_cont_branch **out, char *msg, size_t len);
+
 /* Equilibria of the limit (steady sliding) continued in one parameter of
  * p: the first one by ss_nonsmooth_fixed_point from the guess y0 (fc as
  * there; its mode into *mode, may be NULL), then the branch of roots of

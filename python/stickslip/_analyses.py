@@ -1002,10 +1002,6 @@ def continuation(model: Optional[Model] = None, *, branch: str = "equilibrium",
         raise ValueError(f"method: expected None (the smooth model: the return maps are rk8pd) "
                          f"or 'nonsmooth-dopri5' (the limit eps -> 0), got {method!r}")
     limit = method == "nonsmooth-dopri5"
-    if limit and switch_pd:
-        raise ValueError("switch_pd: not available with method='nonsmooth-dopri5' (the limit's "
-                         "doubled branch is not built; continue the doubled orbit with "
-                         "start='y0' and crossings=2k)")
     m = _model(model)
     y = _state(y0)
     job = dict(_CONT_PO if kind == "periodic" else _CONT_EQ)
@@ -1173,7 +1169,6 @@ continuation.__doc__ = """A branch of equilibria or periodic orbits followed thr
         branch that leaves it ends, ``end`` 'left its mode').  A start result
         of the limit (an Attractor of ``lyapunov(method='nonsmooth-dopri5')``,
         a FixedPoint loaded from ``fixed-point --model nonsmooth``) implies it.
-        `switch_pd` is refused with it.
     progress : None, True or callable, optional
         Progress: the search ('attractor search', tau), then the points.
 

@@ -53,10 +53,15 @@ ss_cont_branch *ss_cont_branch_alloc(int kind, size_t n, size_t m);
 int ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0,
 		const double *t0, ss_cont_branch *b, char *msg, size_t len);
 
+/* The real eigenvector (unit norm) of A (m x m, row-major) for its real
+ * eigenvalue nearest -1 into v, *mu that eigenvalue (continue_orbit.c). */
+int ss_cont_pd_vector(const double *A, size_t m, double *v, double *mu, char *msg, size_t len);
+
 /* ss_cont_job_run for job->nonsmooth (continue_nonsmooth.c): the job is
  * checked and param set to from in p already. */
 int ss_cont_job_run_nonsmooth(const ss_cont_job *job, ss_params *p, const double y0[],
 			      ss_cont_branch **out, ss_orbit_result **found, char *msg,
-			      size_t len);
+			      size_t len, ss_cont_branch **doubled, size_t *pd_point,
+			      int *doubled_status, char *msg2, size_t len2);
 
 #endif

@@ -174,15 +174,11 @@ ss_cont_job_run_pd(ss_cont_job *j, ss_params *p, const double y0[], ss_cont_bran
 	int st = ss_cont_job_check(j, msg, len);
 	if (st != SS_SUCCESS)
 		return st;
-	if (j->nonsmooth && doubled) {
-		ss_msg(msg, len, "continuation: the doubled branch (switch_pd) is not available with "
-		       "the nonsmooth model");
-		return SS_EINVAL;
-	}
 	if ((st = ss_params_set_msg(p, j->param, j->from, msg, len)) != SS_SUCCESS)
 		return st;
 	if (j->nonsmooth)   /* the limit's own (continue_nonsmooth.c) */
-		return ss_cont_job_run_nonsmooth(j, p, y0, out, found, msg, len);
+		return ss_cont_job_run_nonsmooth(j, p, y0, out, found, msg, len, doubled, pd_point,
+						 doubled_status, msg2, len2);
 	const int orbit = j->kind == SS_CONT_PERIODIC, search = j->start == SS_CONT_START_SEARCH;
 	ss_system sys = ss_model_system(p);
 	ss_stepper_config mc;

@@ -23,6 +23,7 @@
  * message naming the mode, the point's N and u): beyond it the root of f_m
  * is no equilibrium of the limit.
  */
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -291,6 +292,90 @@ done:
 	return st;
 }
 
+int
+ss_nonsmooth_continue_orbits_pd(ss_params *p, const ss_stepper_config *cfg,
+				const ss_orbit_spec *spec, const ss_cont_config *cc,
+				const ss_cont_branch *from, size_t which, ss_cont_branch **out,
+				char *msg, size_t len)
+{
+	*out = NULL;
+	ss_msg(msg, len, "%s", "");
+	if (!p || !cfg || !spec || !cc || spec->index >= N8 || !from
+	    || from->kind != SS_CONT_PERIODIC || from->n != N8 || which >= from->n_points
+	    || from->points[which].type != SS_CONT_PERIOD_DOUBLING) {
+		ss_msg(msg, len, "continuation: special point %zu of the branch is not a period "
+		       "doubling of the limit's periodic orbits", which);
+		return SS_EINVAL;
+	}
+	const ss_cont_point *pt = &from->points[which];
+	/* the same settings, started at the period doubling */
+	ss_cont_config c2 = *cc;
+	c2.p0 = pt->p;
+	int st = ss_cont_config_check(&c2, msg, len);
+	if (st != SS_SUCCESS)
+		return st;
+	if (from->crossings > LONG_MAX / 2) {
+		ss_msg(msg, len, "continuation: 2 k overflows (k = %ld)", from->crossings);
+		return SS_EINVAL;
+	}
+	const size_t m = N8 - 1;
+	nso_data d = { .p = p, .cfg = cfg, .sp = spec, .cc = &c2, .ix = spec->index,
+		       .k = from->crossings, .T = pt->period, .T_bound = pt->period };
+	ss_system sys = ss_nonsmooth_system(p);
+	ss_cont_branch *b = NULL;
+	char why[512];
+	double u[N8], t0[N8], F[N8 - 1], J[(N8 - 1) * N8], A[(N8 - 1) * (N8 - 1)], vec[N8 - 1];
+	d.s = ss_stepper_alloc(ss_stepper_nonsmooth, &sys, cfg, why, sizeof why);
+	d.rm = ss_orbit_result_alloc(m);
+	b = ss_cont_branch_alloc(SS_CONT_PERIODIC, N8, m);
+	if (!d.s || !d.rm || !b) {
+		st = d.s ? SS_ENOMEM : SS_EINVAL;
+		ss_msg(msg, len, "continuation: %s", d.s ? "out of memory" : why);
+		goto done;
+	}
+	ss_stepper_set_event(d.s, section_g, spec->direction, &d.ix);
+	b->crossings = 2 * from->crossings;
+	for (size_t i = 0, ii = 0; i < N8; i++)
+		if (i != d.ix)
+			u[ii++] = pt->x[i];
+	u[m] = pt->p;
+	cont_problem pb = { .m = m, .n = N8, .discrete = 1, .chord = 1, .eval = nso_eval,
+			    .spectrum = nso_spectrum, .state = nso_state, .period = nso_period,
+			    .data = &d };
+	/* DP of the k-th map there: the 2k-th map's is DP^2, whose eigenvalue
+	 * 1 (mu^2 for mu = -1) has the same eigenvector */
+	double mu = 0;
+	st = nso_eval(&pb, u, F, J, why, sizeof why);
+	if (st == SS_SUCCESS) {
+		for (size_t i = 0; i < m; i++)
+			for (size_t j = 0; j < m; j++)
+				A[i * m + j] = J[i * N8 + j] + (i == j ? 1.0 : 0.0);
+		st = ss_cont_pd_vector(A, m, vec, &mu, why, sizeof why);
+	}
+	if (st != SS_SUCCESS) {
+		ss_msg(msg, len, "continuation: the period doubling at p = %.10g: %s", pt->p, why);
+		goto done;
+	}
+	d.k = 2 * from->crossings;
+	d.T_bound = 2 * pt->period;
+	/* the doubled branch leaves the point along the eigenvector, p
+	 * changing only to second order (the pitchfork of P^2 - I) */
+	for (size_t i = 0; i < m; i++)
+		t0[i] = vec[i];
+	t0[m] = 0;
+	st = ss_cont_run(&pb, &c2, u, t0, b, msg, len);
+	b->stats = d.stats;
+done:
+	cc->set_param(p, cc->p0, cc->set_data);
+	if (b && b->count > 0 && (st == SS_SUCCESS || b->end == SS_CONT_END_STOPPED))
+		*out = b;
+	else
+		ss_cont_branch_free(b);
+	ss_orbit_result_free(d.rm);
+	ss_stepper_free(d.s);
+	return st;
+}
+
 /* ---- equilibria ------------------------------------------------------- */
 
 typedef struct {
@@ -462,7 +547,9 @@ done:
 
 int
 ss_cont_job_run_nonsmooth(const ss_cont_job *j, ss_params *p, const double y0[],
-			  ss_cont_branch **out, ss_orbit_result **found, char *msg, size_t len)
+			  ss_cont_branch **out, ss_orbit_result **found, char *msg, size_t len,
+			  ss_cont_branch **doubled, size_t *pd_point, int *doubled_status,
+			  char *msg2, size_t len2)
 {
 	const int orbit = j->kind == SS_CONT_PERIODIC, search = j->start == SS_CONT_START_SEARCH;
 	ss_stepper_config mc;
@@ -501,6 +588,22 @@ ss_cont_job_run_nonsmooth(const ss_cont_job *j, ss_params *p, const double y0[],
 	}
 	st = orbit ? ss_nonsmooth_continue_orbits(p, &mc, &sp, &j->cont, x0, k, out, msg, len)
 		   : ss_nonsmooth_continue_equilibria(p, &j->cont, NULL, x0, out, NULL, msg, len);
+	if (st == SS_SUCCESS && orbit && doubled && *out) {   /* as ss_cont_job_run_pd */
+		const ss_cont_branch *b = *out;
+		size_t w = 0;
+		while (w < b->n_points && b->points[w].type != SS_CONT_PERIOD_DOUBLING)
+			w++;
+		if (w == b->n_points) {
+			ss_msg(msg2, len2, "no period doubling on the branch: no doubled branch");
+		} else {
+			if (pd_point)
+				*pd_point = w;
+			int s2 = ss_nonsmooth_continue_orbits_pd(p, &mc, &sp, &j->cont, b, w, doubled,
+								 msg2, len2);
+			if (s2 != SS_SUCCESS && doubled_status)
+				*doubled_status = s2;
+		}
+	}
 done:
 	if (found)
 		*found = r;

@@ -358,7 +358,7 @@ ss_continue_orbits_pd(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp
 		       .T_bound = 2 * pt->period };
 	ss_cont_branch *b = NULL;
 	double *u = malloc(n * sizeof(double)), *t0 = malloc(n * sizeof(double));
-	double *J = malloc(m * n * sizeof(double)), *A = malloc(m * m * sizeof(double));
+	double *J = malloc(m * n * sizeof(double)), *A = calloc(m * m, sizeof(double));
 	double *F = malloc(m * sizeof(double)), *vec = malloc(m * sizeof(double));
 	char why[384];
 	int ast = orb_alloc(&d);
@@ -422,4 +422,11 @@ done:
 	free(F);
 	free(vec);
 	return st;
+}
+
+/* pd_vector for the limit's branch switching (cont_impl.h; continue_nonsmooth.c) */
+int
+ss_cont_pd_vector(const double *A, size_t m, double *v, double *mu, char *msg, size_t len)
+{
+	return pd_vector(A, m, v, mu, msg, len);
 }

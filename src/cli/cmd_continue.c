@@ -408,12 +408,6 @@ cmd_continue(int argc, char **argv, const char *command_line)
 		opts_error("--crossings applies to --branch orbit --start y0 only");
 		return EXIT_USAGE;
 	}
-	if (switch_pd && cs.nonsmooth) {
-		opts_error("--switch-pd: not available with --model nonsmooth (the limit's doubled "
-			   "branch is not built; continue the doubled orbit with --start y0 "
-			   "--crossings 2K)");
-		return EXIT_USAGE;
-	}
 	if (switch_pd && !orbit) {
 		opts_error("--switch-pd applies to --branch orbit only (equilibria have no period "
 			   "doubling)");
