@@ -87,6 +87,11 @@ static const char usage[] =
 static const char usage2[] =
 COMMON_USAGE_MODEL
 "  (--v0 or --set of the continued parameter is refused: --from gives it)\n"
+"  (--model nonsmooth: the limit eps -> 0; orbits: the maps' state by\n"
+"                    nonsmooth-dopri5, their derivative through saltation\n"
+"                    matrices (each mode by rk8pd at --orbit-rtol), the search\n"
+"                    the limit's; equilibria: the slip mode's field, the branch\n"
+"                    ends where it leaves the mode; docs/nonsmooth.md)\n"
 "Integrator (orbits; equilibria integrate nothing):\n"
 "  --orbit-rtol R    rtol of the return maps (rk8pd), in [1e-14, 1e-6]\n"
 "                    (default 1e-11; atol 1e-2 R)\n"
