@@ -44,7 +44,7 @@ def test_section_file_says_nonsmooth(run, tmp_path):
      "--method"),
     (["lyapunov", "--model", "nonsmooth", "--eps", "1e-5"], "--eps"),
     (["fixed-point", "--model", "nonsmooth", "--eps", "1e-3"], "--eps"),
-    (["continue", "--model", "nonsmooth"], "not available"),
+    (["continue", "--model", "nonsmooth", "--eps", "1e-3"], "--eps"),
     (["bifurcation", "--model", "nonsmooth", "--param", "eps", "--from", "1e-4", "--to",
       "1e-3", "--n", "2"], "no eps to sweep"),
 ])
