@@ -221,3 +221,18 @@ def test_bad_input(run, tmp_path, args, words):
     for w in words:
         assert w in r.stderr, (w, r.stderr)
     assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_plot_draws_the_limits_branches(run, tmp_path):
+    """python -m stickslip.plot.continuation reads a limit's file as any branch."""
+    import subprocess
+    import sys
+    eq, orb, png = tmp_path / "eq.h5", tmp_path / "orb.h5", tmp_path / "fig.png"
+    assert run("continue", "--model", "nonsmooth", "--from", 0.05, "--to", 0.03, "-q", "-o",
+               eq).returncode == 0
+    assert run("continue", "--model", "nonsmooth", "--branch", "orbit", "--from", 0.02, "--to",
+               0.0205, "-q", "-o", orb).returncode == 0
+    r = subprocess.run([sys.executable, "-m", "stickslip.plot.continuation", str(eq), str(orb),
+                        "--var", "X1", "-o", str(png)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
