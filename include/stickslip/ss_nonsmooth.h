@@ -266,7 +266,9 @@ SS_API int ss_nonsmooth_fixed_point(const ss_params *p, double y[], const ss_fp_
  * (the trivial one not among them); a stick phase makes one exactly 0.
  * Where the orbit's sequence of modes changes (a stick phase appears or
  * vanishes, a grazing) the map is only continuous: the corrector may fail
- * there, and the branch ends in a failure saying where.  b->stats.steps
+ * there, and the branch ends in a failure saying where, its message also
+ * whether the orbit's switches (and entries into stick) over the k
+ * crossings differ between the last point and the last try.  b->stats.steps
  * counts both steppers' steps.  Returns as ss_continue_orbits; p's
  * parameter is restored to cc->p0. */
 SS_API int ss_nonsmooth_continue_orbits(ss_params *p, const ss_stepper_config *cfg,

@@ -58,6 +58,11 @@ typedef struct {
 	double x[N8], P[N8], Pp[N8], Pm[N8], M[N8 * N8], f[N8];
 	ss_orbit_result *rm;  /* 7: the multipliers */
 	ss_stepper_stats stats;
+	/* the orbit's switches and entries into stick over the k returns: at
+	 * the last map of eval's own u (try) and at the last converged point
+	 * (conv, set by the spectrum): a failure says whether they differ */
+	long sw_try, st_try, sw_conv, st_conv;
+	double p_try;
 } nso_data;
 
 static void
@@ -71,6 +76,23 @@ static void
 add_steps(nso_data *d, long steps)
 {
 	d->stats.steps += steps;
+}
+
+/* The counts of d->s since its reset: switches, entries into stick. */
+static void
+nso_counts(const nso_data *d, long *sw, long *st)
+{
+	ss_ns_counts c;
+	*sw = *st = 0;
+	if (ss_nonsmooth_stepper_counts(d->s, &c) != SS_SUCCESS)
+		return;
+	for (int i = 0; i < SS_NS_MODES; i++)
+		for (int j = 0; j < SS_NS_MODES; j++) {
+			*sw += c.switches[i][j];
+			if (j == SS_NS_STICK)
+				*st += c.switches[i][j];
+		}
+	*st += c.mode == SS_NS_STICK && *sw == 0;
 }
 
 /* The k-th return from d->x at parameter value v alone: P, *T. */
@@ -121,8 +143,11 @@ nso_eval(cont_problem *pb, const double *u, double *F, double *J, char *msg, siz
 	nso_expand(d, u, d->x);
 	int st;
 	double T;
+	d->p_try = v;
 	if (!J) {
-		if ((st = nso_map(d, v, d->P, &T, msg, len)) != SS_SUCCESS)
+		st = nso_map(d, v, d->P, &T, msg, len);
+		nso_counts(d, &d->sw_try, &d->st_try);
+		if (st != SS_SUCCESS)
 			return st;
 	} else {
 		if ((st = set_param(d->cc, d->p, v, msg, len)) != SS_SUCCESS)
@@ -133,6 +158,8 @@ nso_eval(cont_problem *pb, const double *u, double *F, double *J, char *msg, siz
 		st = ss_nonsmooth_flow_jacobian(d->p, d->cfg, d->x, d->k, ix, d->sp->direction, &T,
 						d->P, d->M, &inf, why, sizeof why);
 		add_steps(d, inf.steps + inf.var_steps);
+		d->sw_try = inf.switches;
+		d->st_try = inf.sticks;
 		if (st != SS_SUCCESS) {
 			ss_msg(msg, len, "%s (p = %.10g)", why, v);
 			return st;
@@ -196,6 +223,8 @@ nso_spectrum(cont_problem *pb, const double *u, const double *J, double *re, dou
 	int st = ss_orbit_floquet(d->rm, A, d->T, 0.0, 100.0 * d->cfg->rtol, msg, len);
 	if (st != SS_SUCCESS)
 		return st;
+	d->sw_conv = d->sw_try;   /* the eval at this converged u came just before */
+	d->st_conv = d->st_try;
 	memcpy(re, d->rm->mult_re, m * sizeof(double));
 	memcpy(im, d->rm->mult_im, m * sizeof(double));
 	return SS_SUCCESS;
@@ -211,6 +240,30 @@ static double
 nso_period(cont_problem *pb)
 {
 	return ((nso_data *)pb->data)->T;
+}
+
+/* A branch that ended in a failure: whether the orbit's sequence of
+ * modes changed between its last point and the last try (then the map
+ * is not smooth there: a nonsmooth transition the corrector cannot pass),
+ * appended to msg. */
+static void
+nso_failure_note(const nso_data *d, const ss_cont_branch *b, char *msg, size_t len)
+{
+	if (!b || b->end != SS_CONT_END_FAILURE || !msg || len == 0)
+		return;
+	size_t used = strlen(msg);
+	if (used + 1 >= len)
+		return;
+	if (d->sw_try != d->sw_conv || d->st_try != d->st_conv)
+		ss_msg(msg + used, len - used, "; the orbit's modes differ there: %ld switches "
+		       "(%ld into stick) over its %ld crossings at the last point, %ld (%ld) at the "
+		       "last try p = %.10g (a switch or stick phase gained or lost between them: a "
+		       "nonsmooth transition, across which the return map is not smooth)",
+		       d->sw_conv, d->st_conv, d->k, d->sw_try, d->st_try, d->p_try);
+	else
+		ss_msg(msg + used, len - used, "; the orbit's switches are the same at the last "
+		       "point and the last try (%ld, %ld into stick, over %ld crossings)",
+		       d->sw_conv, d->st_conv, d->k);
 }
 
 static double
@@ -278,6 +331,7 @@ ss_nonsmooth_continue_orbits(ss_params *p, const ss_stepper_config *cfg,
 			    .spectrum = nso_spectrum, .state = nso_state, .period = nso_period,
 			    .data = &d };
 	st = ss_cont_run(&pb, cc, u, NULL, b, msg, len);
+	nso_failure_note(&d, b, msg, len);
 	b->stats = d.stats;
 	b->stats.steps += first->stats.steps;
 done:
@@ -364,6 +418,7 @@ ss_nonsmooth_continue_orbits_pd(ss_params *p, const ss_stepper_config *cfg,
 		t0[i] = vec[i];
 	t0[m] = 0;
 	st = ss_cont_run(&pb, &c2, u, t0, b, msg, len);
+	nso_failure_note(&d, b, msg, len);
 	b->stats = d.stats;
 done:
 	cc->set_param(p, cc->p0, cc->set_data);
