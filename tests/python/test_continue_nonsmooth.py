@@ -236,3 +236,21 @@ def test_plot_draws_the_limits_branches(run, tmp_path):
                         "--var", "X1", "-o", str(png)], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_failure_at_a_lost_stick_phase_says_so(run, tmp_path):
+    """The limit's period-1 orbit (A of V0 = 0.025) sticks once a period up to
+    V0 ~ 0.03237, where its stick phase vanishes and it becomes pure slip: the
+    return map is not smooth across that, the corrector cannot pass, and the
+    failure's message says that the switches changed (2, one into stick, at
+    the last point; none beyond)."""
+    out = tmp_path / "a.h5"
+    r = run("continue", "--model", "nonsmooth", "--branch", "orbit", "--from", 0.025, "--to",
+            0.034, "-q", "-o", out)   # the search finds A at 0.025 (not at 0.031: band C)
+    assert r.returncode == 3, r.stderr
+    assert "the orbit's modes differ there: 2 switches (1 into stick)" in r.stderr, r.stderr
+    assert "0 (0) at the last try" in r.stderr
+    with h5py.File(out) as f:
+        g = f["continuation"]
+        assert _s(g.attrs["end"]) == "failure" and 0.0323 < g["v0"][-1] < 0.0325
+        assert "modes differ" in _s(g.attrs["end_message"])
