@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "stickslip/ss_analysis.h"
+#include "cont_impl.h"       /* ss_cont_job_run_nonsmooth */
 #include "stepper_impl.h"   /* ss_msg */
 
 void
@@ -175,6 +176,9 @@ ss_cont_job_run_pd(ss_cont_job *j, ss_params *p, const double y0[], ss_cont_bran
 		return st;
 	if ((st = ss_params_set_msg(p, j->param, j->from, msg, len)) != SS_SUCCESS)
 		return st;
+	if (j->nonsmooth)   /* the limit's own (continue_nonsmooth.c) */
+		return ss_cont_job_run_nonsmooth(j, p, y0, out, found, msg, len, doubled, pd_point,
+						 doubled_status, msg2, len2);
 	const int orbit = j->kind == SS_CONT_PERIODIC, search = j->start == SS_CONT_START_SEARCH;
 	ss_system sys = ss_model_system(p);
 	ss_stepper_config mc;

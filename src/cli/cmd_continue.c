@@ -87,6 +87,11 @@ static const char usage[] =
 static const char usage2[] =
 COMMON_USAGE_MODEL
 "  (--v0 or --set of the continued parameter is refused: --from gives it)\n"
+"  (--model nonsmooth: the limit eps -> 0; orbits: the maps' state by\n"
+"                    nonsmooth-dopri5, their derivative through saltation\n"
+"                    matrices (each mode by rk8pd at --orbit-rtol), the search\n"
+"                    the limit's; equilibria: the slip mode's field, the branch\n"
+"                    ends where it leaves the mode; docs/nonsmooth.md)\n"
 "Integrator (orbits; equilibria integrate nothing):\n"
 "  --orbit-rtol R    rtol of the return maps (rk8pd), in [1e-14, 1e-6]\n"
 "                    (default 1e-11; atol 1e-2 R)\n"
@@ -206,12 +211,15 @@ stop_hook(void *data)
 	return run_interrupted() ? EXIT_INTERRUPT : 0;
 }
 
+static int print_nonsmooth;   /* the table's title names the limit */
+
 static void
 print_branch(const ss_cont_branch *b, const char *param, const ss_cont_config *cfg)
 {
 	const int eq = b->kind == SS_CONT_EQUILIBRIA;
-	printf("Continuation of %s of eq. (7) in %s from %g towards %g: %zu points, %zu special\n",
-	       eq ? "equilibria" : "periodic orbits", param, cfg->p0,
+	printf("Continuation of %s of %s in %s from %g towards %g: %zu points, %zu special\n",
+	       eq ? "equilibria" : "periodic orbits",
+	       print_nonsmooth ? "eq. (7) in the limit eps -> 0" : "eq. (7)", param, cfg->p0,
 	       cfg->direction > 0 ? cfg->p_max : cfg->p_min, b->count, b->n_points);
 	if (!eq)
 		printf("(section V1 = 0 rising, %ld crossing%s a period)\n", b->crossings,
@@ -274,6 +282,7 @@ cmd_continue(int argc, char **argv, const char *command_line)
 	ss_cont_job job;
 	ss_cont_job_default(&job, SS_CONT_EQUILIBRIA);
 	ss_cont_config cfg = job.cont;   /* the options' values; the kind's defaults below */
+	cs.nonsmooth_ok = 1;   /* the limit: ss_nonsmooth_continue_orbits, _equilibria */
 	const char *out = NULL, *param = "v0";
 	double from = job.from, to = job.to, orbit_rtol = job.orbit_rtol,
 	       search_time = job.search_time;
@@ -444,6 +453,7 @@ cmd_continue(int argc, char **argv, const char *command_line)
 	job.search = cs.cfg;
 	job.search.stop = stop_hook;
 	job.cont = cfg;
+	job.nonsmooth = cs.nonsmooth;
 	char msg[2048];
 	if (ss_cont_job_check(&job, msg, sizeof msg) != SS_SUCCESS) {
 		opts_error("%s", msg);
@@ -492,12 +502,15 @@ cmd_continue(int argc, char **argv, const char *command_line)
 		code = EXIT_INTERRUPT;
 		goto done;
 	}
+	print_nonsmooth = job.nonsmooth;
 	if (!quiet)
 		print_branch(b, param, &job.cont);
 	if (b->end == SS_CONT_END_FAILURE) {
 		report_failure(b, "branch", param, msg, out);
 		code = EXIT_SOLVER;
 	}
+	if (b->end == SS_CONT_END_LEFT_MODE && !quiet)   /* the limit's equilibria: where, why */
+		printf("%s\n", msg);
 	if (switch_pd) {
 		if (b2) {
 			ss_cont_config c2 = job.cont;
