@@ -142,6 +142,17 @@ typedef struct {
 	 * that separate several crossings in one step are not failures and do
 	 * not count. */
 	int max_halvings;
+	/* periodic orbits: shooting segments.  0 or 1: single shooting,
+	 * F = P^k(x) - x (the default); S > 1: multiple shooting on
+	 * S' = min(S, k) segments (ss_orbit.h, "Multiple shooting"), the
+	 * unknowns the S' points on the section and p, F the S' (n - 1)
+	 * equations P^(k_i)(x_i) - x_(i+1), DF block-cyclic with the column
+	 * dP^(k_i)/dp of each segment by central differences; the
+	 * multipliers are the eigenvalues of DP_S' ... DP_1; the first orbit
+	 * by ss_orbit_solve with spec->segments = S.  The arclength metric is
+	 * Euclidean in all S' points and p, so a step ds moves p about
+	 * 1 / sqrt(S') as far as single shooting's.  1..1000. */
+	int segments;
 } ss_cont_config;
 
 /* The defaults but set_param, p0 and the bounds (which the caller gives):
@@ -156,7 +167,7 @@ typedef struct {
 	.p_max = 0, .direction = -1, .ds = 1e-3, .ds_min = 1e-9, .ds_max = 1e-2, \
 	.max_points = 1000, .newton_tol = 1e-9, .max_newton = 8, .locate_tol = 1e-7, \
 	.fd_step = 1e-6, .max_period = 0, .progress = NULL, .progress_data = NULL, \
-	.stop_at_instability = 0, .max_halvings = 4 }
+	.stop_at_instability = 0, .max_halvings = 4, .segments = 1 }
 SS_API void ss_cont_config_default(ss_cont_config *cfg);
 /* SS_SUCCESS, or SS_EINVAL with "continuation: FIELD = V must ..." in msg. */
 SS_API int ss_cont_config_check(const ss_cont_config *cfg, char *msg, size_t len);
@@ -194,6 +205,7 @@ typedef struct {
 	int end;            /* SS_CONT_END_* */
 	int end_status;     /* the failure's status (SS_CONT_END_FAILURE), else 0 */
 	ss_stepper_stats stats;   /* periodic: the steppers', summed */
+	long segments;      /* periodic: the shooting segments used (1: single) */
 	void *priv_;        /* the arrays' capacity; internal */
 } ss_cont_branch;
 

@@ -63,6 +63,25 @@
  * noise too: `unresolved` counts those, and the search rejects an orbit
  * with unresolved exponents.
  * The mean divergence comes from the tangent system's trace component.
+ *
+ * Multiple shooting (spec->segments = S > 1).  On a long or strongly
+ * unstable orbit DP spans many orders of magnitude (its largest and
+ * smallest multipliers multiply over the k returns) and the single
+ * Newton step on P^k loses as many digits.  The k crossings are split
+ * into S' = min(S, k) segments of k_i = k / S' or k / S' + 1 crossings
+ * (the longer first), the unknowns are their starting points x_1 .. x_S'
+ * on the section (each without its own coordinate), the equations
+ * P^(k_i)(x_i) = x_(i+1) cyclically (x_(S'+1) = x_1), and the step solves
+ * the block-cyclic system (diagonal blocks DP_i, each segment's own
+ * derivative on the section as above, -I beside them) by GSL's LU of the
+ * dense S' (n - 1) matrix (at S' (n - 1) <= ~700 the O((S'(n-1))^3) LU
+ * costs less than one segment's monodromy; a structured solver would only
+ * matter far beyond).  The guess of x_(i+1) is the map of x_i from x0.
+ * Converged when max_i d(P^(k_i)(x_i), x_(i+1)) <= newton_tol; the chord
+ * method as above.  The result's x is x_1; the multipliers and exponents
+ * come from M = M_S' ... M_1 (each segment's monodromy, from its own
+ * point: no integration runs along more than one segment of an unstable
+ * orbit) and its pieces, as above.
  */
 #ifndef STICKSLIP_SS_ORBIT_H
 #define STICKSLIP_SS_ORBIT_H
@@ -111,12 +130,17 @@ typedef struct {
 	 * crossings each for up to max_newton iterations: on the sliding model
 	 * one such candidate can take minutes.  0: no bound (the default). */
 	long map_evals;
+	/* Newton's shooting segments (ss_orbit_solve, and the search's
+	 * candidates): 0 or 1 single shooting on P^k (the default); S > 1
+	 * multiple shooting, min(S, k) segments (see "Multiple shooting"
+	 * above), 1..1000. */
+	int segments;
 } ss_orbit_spec;
 
 /* index 0, rising, max_period 32, t_search 5000, detect_tol 1e-3,
  * basin_tol 0.05, newton_tol 1e-10, max_newton 20, t_quiet 0 (never give
  * up early), no progress, resolution 1e-9 (ss_orbit_spectrum raises it to
- * 100 times the maps' rtol).  Set index (SS_V1 for the paper's section).
+ * 100 times the maps' rtol), map_evals 0, segments 1.  Set index (SS_V1 for the paper's section).
  * As a designated initialiser and as a function (the same values, written
  * once in the macro; the tests check that they agree):
  *   ss_orbit_spec sp = SS_ORBIT_SPEC_INIT;
@@ -126,7 +150,7 @@ typedef struct {
 	  .t_search = 5000, .detect_tol = 1e-3, .basin_tol = 0.05,               \
 	  .newton_tol = 1e-10, .max_newton = 20, .t_quiet = 0, .t_quiet_after = 0, \
 	  .progress = NULL, .progress_data = NULL, .resolution = 1e-9,          \
-	  .map_evals = 0 }
+	  .map_evals = 0, .segments = 1 }
 SS_API void ss_orbit_spec_default(ss_orbit_spec *spec);
 
 typedef struct {
@@ -161,6 +185,10 @@ typedef struct {
 	double ky_dim;         /* Kaplan-Yorke dimension */
 	long map_evals;        /* the maps' right-hand-side evaluations (of all
 				  candidates, in the search's result) */
+	long segments;         /* Newton's shooting segments (1: single shooting) */
+	double condition;      /* 1 / rcond of Newton's matrix (GSL's QR_rcond: the
+				  1-norm estimate of its R), at the last fresh
+				  Jacobian; 0 when Newton never formed one */
 } ss_orbit_result;
 
 SS_API void ss_orbit_result_free(ss_orbit_result *r);   /* accepts NULL */

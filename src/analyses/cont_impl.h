@@ -3,6 +3,7 @@
  *                     detection and location of special points, the branch
  *   continue_eq.c     the problem of equilibria, ss_continue_equilibria
  *   continue_orbit.c  periodic orbits on the return map, ss_continue_orbits
+ *   continue_shoot.c  the same by multiple shooting (ss_cont_config.segments)
  * A problem is F(u) = 0, u = (x, p) in R^(m+1), with its Jacobian and the
  * eigenvalues whose crossings make the special points.  Internal to the
  * library (hidden symbols). */
@@ -16,6 +17,7 @@ typedef struct cont_problem cont_problem;
 struct cont_problem {
 	size_t m;        /* equations; the unknowns are m + 1, u[m] the parameter */
 	size_t n;        /* the state a point stores */
+	size_t n_ev;     /* eigenvalues a point (spectrum's count); 0: m */
 	int discrete;    /* 1: multipliers (unit circle), 0: eigenvalues (imaginary axis) */
 	int chord;       /* 1: keep the Jacobian through the corrector while the
 			    step at least halves (an expensive one: orbits) */
@@ -46,5 +48,12 @@ ss_cont_branch *ss_cont_branch_alloc(int kind, size_t n, size_t m);
  * value. */
 int ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0,
 		const double *t0, ss_cont_branch *b, char *msg, size_t len);
+
+/* ss_continue_orbits with cfg->segments > 1 (continue_shoot.c): the
+ * arguments and the result as there. */
+int ss_continue_orbits_shoot(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
+			     const ss_orbit_spec *spec, const ss_cont_config *cfg,
+			     const double x0[], long k, ss_cont_branch **out, char *msg,
+			     size_t len);
 
 #endif

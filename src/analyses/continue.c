@@ -119,6 +119,11 @@ ss_cont_config_check(const ss_cont_config *c, char *msg, size_t len)
 		       c->max_halvings);
 		return SS_EINVAL;
 	}
+	if (c->segments < 0 || c->segments > 1000) {
+		ss_msg(msg, len, "continuation: segments = %d must lie in 0..1000 (0 or 1: single "
+		       "shooting)", c->segments);
+		return SS_EINVAL;
+	}
 	return SS_SUCCESS;
 }
 
@@ -148,6 +153,7 @@ ss_cont_branch_alloc(int kind, size_t n, size_t m)
 	b->kind = kind;
 	b->n = n;
 	b->m = m;
+	b->segments = 1;
 	b->priv_ = pv;
 	return b;
 }
@@ -236,8 +242,9 @@ typedef struct {
 	cont_problem *pb;
 	const ss_cont_config *cfg;
 	size_t m, q;          /* q = m + 1 unknowns */
+	size_t e;             /* eigenvalues a point (pb->n_ev, else m) */
 	double *F, *J, *Jc;   /* F[m], J[m q] (the corrector's), Jc (a converged point's) */
-	double *re, *im;      /* [m] */
+	double *re, *im;      /* [e] */
 	double *x;            /* [n] */
 	gsl_matrix *A;
 	gsl_vector *rhs, *sol;
@@ -394,7 +401,7 @@ analyse(work *w, const double *v, double *re, double *im, spec_info *si, char *m
 	si->nu = 0;
 	si->h = INFINITY;
 	si->at = 0;
-	for (size_t i = 0; i < w->m; i++) {
+	for (size_t i = 0; i < w->e; i++) {
 		double d = w->pb->discrete ? hypot(re[i], im[i]) - 1.0 : re[i];
 		if (d > 0)
 			si->nu++;
@@ -413,9 +420,9 @@ static int
 locate(work *w, const double *u, const double *t, const double *v_r, const double *t_r,
        double s_r, int nu_l, ss_cont_branch *b, char *msg, size_t len)
 {
-	size_t q = w->q, m = w->m, n = w->pb->n;
+	size_t q = w->q, m = w->m, n = w->pb->n, e = w->e;
 	double va[q], vb[q], vc[q];
-	double rea[m], ima[m], reb[m], imb[m], rec[m], imc[m];
+	double rea[e], ima[e], reb[e], imb[e], rec[e], imc[e];
 	spec_info sa, sb, sc;
 	memcpy(va, u, q * sizeof(double));
 	memcpy(vb, v_r, q * sizeof(double));
@@ -453,8 +460,8 @@ locate(work *w, const double *u, const double *t, const double *v_r, const doubl
 			ga = gc;
 			fa = gc;
 			memcpy(va, vc, q * sizeof(double));
-			memcpy(rea, rec, m * sizeof(double));
-			memcpy(ima, imc, m * sizeof(double));
+			memcpy(rea, rec, e * sizeof(double));
+			memcpy(ima, imc, e * sizeof(double));
 			sa = sc;
 			if (side == -1)
 				fb *= 0.5;
@@ -464,8 +471,8 @@ locate(work *w, const double *u, const double *t, const double *v_r, const doubl
 			gb = gc;
 			fb = gc;
 			memcpy(vb, vc, q * sizeof(double));
-			memcpy(reb, rec, m * sizeof(double));
-			memcpy(imb, imc, m * sizeof(double));
+			memcpy(reb, rec, e * sizeof(double));
+			memcpy(imb, imc, e * sizeof(double));
 			sb = sc;
 			if (side == 1)
 				fa *= 0.5;
@@ -521,13 +528,13 @@ int
 ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0, const double *t0,
 	    ss_cont_branch *b, char *msg, size_t len)
 {
-	size_t m = pb->m, q = m + 1;
-	work w = { .pb = pb, .cfg = cfg, .m = m, .q = q };
+	size_t m = pb->m, q = m + 1, ne = pb->n_ev ? pb->n_ev : m;
+	work w = { .pb = pb, .cfg = cfg, .m = m, .q = q, .e = ne };
 	w.F = malloc(m * sizeof(double));
 	w.J = malloc(m * q * sizeof(double));
 	w.Jc = malloc(m * q * sizeof(double));
-	w.re = malloc(m * sizeof(double));
-	w.im = malloc(m * sizeof(double));
+	w.re = malloc(ne * sizeof(double));
+	w.im = malloc(ne * sizeof(double));
 	w.x = malloc(pb->n * sizeof(double));
 	w.A = gsl_matrix_alloc(q, q);
 	w.rhs = gsl_vector_alloc(q);
@@ -535,7 +542,7 @@ ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0, const
 	w.perm = gsl_permutation_alloc(q);
 	double *u = malloc(q * sizeof(double)), *v = malloc(q * sizeof(double));
 	double *t = malloc(q * sizeof(double)), *tv = malloc(q * sizeof(double));
-	double *ev_re = malloc(m * sizeof(double)), *ev_im = malloc(m * sizeof(double));
+	double *ev_re = malloc(ne * sizeof(double)), *ev_im = malloc(ne * sizeof(double));
 	int st = SS_SUCCESS;
 	char why[384];
 	if (!w.F || !w.J || !w.Jc || !w.re || !w.im || !w.x || !w.A || !w.rhs || !w.sol || !w.perm
@@ -703,8 +710,8 @@ ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0, const
 		if (sv.nu != si.nu) {
 			/* locate needs the right end's state intact: it re-analyses
 			 * v, so copy what analyse left for the branch first */
-			memcpy(w.re, ev_re, m * sizeof(double));
-			memcpy(w.im, ev_im, m * sizeof(double));
+			memcpy(w.re, ev_re, ne * sizeof(double));
+			memcpy(w.im, ev_im, ne * sizeof(double));
 			st = locate(&w, u, t, v, tv, s_r, si.nu, b, msg, len);
 			if (st != SS_SUCCESS)
 				goto done;
@@ -714,8 +721,8 @@ ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0, const
 				goto done;
 			}
 		}
-		memcpy(w.re, ev_re, m * sizeof(double));
-		memcpy(w.im, ev_im, m * sizeof(double));
+		memcpy(w.re, ev_re, ne * sizeof(double));
+		memcpy(w.im, ev_im, ne * sizeof(double));
 		if ((st = add_point(&w, b, v, &sv, iters, s_r)) != SS_SUCCESS)
 			goto done;
 		if (cfg->progress

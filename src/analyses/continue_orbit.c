@@ -205,6 +205,8 @@ ss_continue_orbits(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
 		ss_msg(msg, len, "continuation: a periodic orbit needs a system of dimension >= 2");
 		return SS_EINVAL;
 	}
+	if (ss_orbit_shoot_count(cfg->segments, k) > 1)   /* multiple shooting: continue_shoot.c */
+		return ss_continue_orbits_shoot(base, ext, tg, spec, cfg, x0, k, out, msg, len);
 	orb_data d = { .base = base, .ext = ext, .sp = spec, .cfg = cfg, .n = n, .ix = spec->index };
 	ss_cont_branch *b = NULL;
 	ss_orbit_result *first = NULL;

@@ -63,6 +63,7 @@ ss_orbit_result_alloc(size_t n)
 	r->exponents = calloc(n, sizeof(double));
 	r->y_end = calloc(n, sizeof(double));
 	r->distance_later = NAN;
+	r->segments = 1;
 	if (!r->x || !r->mult_re || !r->mult_im || !r->exponents || !r->y_end) {
 		ss_orbit_result_free(r);
 		return NULL;
@@ -124,6 +125,11 @@ ss_orbit_spec_check(const ss_orbit_spec *sp, size_t n, char *msg, size_t len)
 	}
 	if (sp->max_newton < 1) {
 		ss_msg(msg, len, "orbit: max_newton = %d must be >= 1", sp->max_newton);
+		return SS_EINVAL;
+	}
+	if (sp->segments < 0 || sp->segments > 1000) {
+		ss_msg(msg, len, "orbit: segments = %d must lie in 0..1000 (0 or 1: single shooting)",
+		       sp->segments);
 		return SS_EINVAL;
 	}
 	return SS_SUCCESS;

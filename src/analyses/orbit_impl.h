@@ -4,6 +4,7 @@
  *                     the pieces for the periodic QR)
  *   orbit_floquet.c   Floquet multipliers and exponents, stability
  *   orbit_newton.c    Newton's method on P^k(x) = x, ss_orbit_solve
+ *   orbit_shoot.c     the same by multiple shooting (spec->segments > 1)
  *   orbit_search.c    the search for a cycle along a trajectory, ss_orbit_find
  *   orbit_spectrum.c  the exponents with error bars from a looser rerun,
  *                     ss_orbit_spectrum
@@ -80,5 +81,39 @@ int ss_orbit_solve_from(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
 /* ext drives the tangent system of base with all n vectors (orbit_newton.c). */
 int ss_orbit_tangent_check(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
 		char *msg, size_t len);
+/* ss_orbit_solve_from, and with xs_out not NULL the segments' points
+ * (*S_out of them, n each, malloc'd: transfer full; NULL when single
+ * shooting solved it) of the final Newton (orbit_newton.c). */
+int ss_orbit_solve_xs(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
+		      const ss_orbit_spec *spec, const double x0[], long k, long used,
+		      ss_orbit_result **out, double **xs_out, long *S_out, char *msg, size_t len);
+
+/* ---- multiple shooting (orbit_shoot.c) ---- */
+#include <gsl/gsl_matrix.h>
+/* The segments used: 1 (single shooting) for segments <= 1 or k = 1, else
+ * min(segments, k). */
+long ss_orbit_shoot_count(int segments, long k);
+/* Crossings of segment i (0-based) of k split into S: k / S, the first
+ * k % S one more. */
+long ss_orbit_shoot_len(long k, long S, long i);
+/* GSL's QR_rcond of A (square N), a copy in work[nw >= N^2 + 4 N]; 0 on
+ * failure. */
+double ss_orbit_shoot_rcond(const gsl_matrix *A, double *work, size_t nw);
+/* The guess xs[S n]: x_1 = x0 on the section, x_(i+1) the map of x_i
+ * over segment i; *t_first the first crossing's time (the maps' bound as
+ * orbit_newton.c's).  The event must be installed on base. */
+int ss_orbit_shoot_start(ss_stepper *base, const ss_orbit_spec *sp, const double *x0, long k,
+			 long S, double *xs, double *t_first, ss_orbit_result *r, char *msg,
+			 size_t len);
+/* Newton on the S segments from xs (in/out), then the multipliers and
+ * exponents into r (r->x = x_1). */
+int ss_orbit_shoot_newton(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp, double *xs,
+			  long k, long S, double t_first, ss_orbit_result *r, char *msg,
+			  size_t len);
+/* start + newton from x (out: x_1), S = ss_orbit_shoot_count(sp->segments,
+ * k); with xs_out the points (transfer full) and *S_out. */
+int ss_orbit_shoot_solve(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp, double *x,
+			 long k, ss_orbit_result *r, double **xs_out, long *S_out, char *msg,
+			 size_t len);
 
 #endif

@@ -47,7 +47,7 @@ newton(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp, double *x, lo
 	}
 	e_first = r->stats.rhs_evals - e_first;
 	r->residual = INFINITY;
-	double prev_res = INFINITY;
+	double prev_res = INFINITY, prev_res_fresh = INFINITY;
 	/* the budget (spec->map_evals; r->stats counts the maps alone): an
 	 * iteration is begun when the evaluations used (r->map_evals holds
 	 * those of the caller's earlier candidates) and its cost, estimated
@@ -113,6 +113,11 @@ newton(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp, double *x, lo
 			gsl_vector_set(b, ii, x[i] - p[i]);
 			ii++;
 		}
+		if (r->iterations == 0 || r->residual > 0.5 * prev_res_fresh) {
+			double wk[(n - 1) * (n - 1) + 4 * (n - 1)];
+			r->condition = 1.0 / ss_orbit_shoot_rcond(A, wk, sizeof wk / sizeof wk[0]);
+		}
+		prev_res_fresh = r->residual;
 		/* A zero pivot is tested before LU_solve, which would report it
 		 * through GSL_ERROR, i.e. the host's GSL handler (by default
 		 * abort()); sgndet is 0 exactly when a pivot is 0. */
@@ -183,6 +188,45 @@ ss_orbit_solve_from(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
 		    const ss_orbit_spec *spec, const double x0[], long k, long used,
 		    ss_orbit_result **out, char *msg, size_t len)
 {
+	return ss_orbit_solve_xs(base, ext, tg, spec, x0, k, used, out, NULL, NULL, msg, len);
+}
+
+/* Newton of k crossings from x (in/out) into r: single shooting, or
+ * multiple shooting when spec->segments makes more than one segment
+ * (orbit_shoot.c; its points into *xs_out, replacing what was there). */
+static int
+solve_k(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp, double *x, long k,
+	ss_orbit_result *r, double **xs_out, long *S_out, char *msg, size_t len)
+{
+	if (ss_orbit_shoot_count(sp->segments, k) == 1) {
+		r->segments = 1;
+		if (xs_out) {
+			free(*xs_out);
+			*xs_out = NULL;
+			*S_out = 1;
+		}
+		return newton(base, ext, sp, x, k, r, msg, len);
+	}
+	double *xs = NULL;
+	long S = 1;
+	int st = ss_orbit_shoot_solve(base, ext, sp, x, k, r, xs_out ? &xs : NULL, &S, msg, len);
+	if (xs_out) {
+		free(*xs_out);
+		*xs_out = xs;
+		*S_out = S;
+	}
+	return st;
+}
+
+int
+ss_orbit_solve_xs(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
+		  const ss_orbit_spec *spec, const double x0[], long k, long used,
+		  ss_orbit_result **out, double **xs_out, long *S_out, char *msg, size_t len)
+{
+	if (xs_out) {
+		*xs_out = NULL;
+		*S_out = 1;
+	}
 	const ss_system *sys = ss_stepper_system(base);
 	*out = NULL;
 	int st = ss_orbit_spec_check(spec, sys->dim, msg, len);
@@ -203,7 +247,7 @@ ss_orbit_solve_from(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
 	size_t ix = spec->index;
 	st = ss_stepper_set_event(base, ss_event_component, spec->direction, &ix);
 	if (st == SS_SUCCESS)
-		st = newton(base, ext, spec, r->x, k, r, msg, len);
+		st = solve_k(base, ext, spec, r->x, k, r, xs_out, S_out, msg, len);
 	/* The orbit traversed more than once (a multiplier near -1 makes the
 	 * returns after 2 periods closer than after 1): the smallest d | k
 	 * whose map already closes within 1e3 newton_tol is the period. */
@@ -223,7 +267,7 @@ ss_orbit_solve_from(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
 			break;
 		}
 		if (dd <= 1e3 * spec->newton_tol) {
-			st = newton(base, ext, spec, r->x, d, r, msg, len);
+			st = solve_k(base, ext, spec, r->x, d, r, xs_out, S_out, msg, len);
 			break;
 		}
 	}

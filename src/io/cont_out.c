@@ -164,6 +164,9 @@ ss_io_write_branch(ss_h5out *h, const char *group, const ss_cont_branch *b,
 			e |= ss_h5out_attr_long(h, group, "stop_at_instability", 1);
 		e |= ss_h5out_attr_long(h, group, "max_halvings", cfg->max_halvings);
 	}
+	/* only for multiple shooting: single-shooting files stay as they were */
+	if (b->kind == SS_CONT_PERIODIC && b->segments > 1)
+		e |= ss_h5out_attr_long(h, group, "segments", b->segments);
 done:
 	free(iv);
 	free(dv);
