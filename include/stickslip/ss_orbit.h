@@ -219,6 +219,17 @@ SS_API int ss_orbit_solve(ss_stepper *base, ss_stepper *ext, const ss_tangent *t
 			  const ss_orbit_spec *spec, const double x0[], long k,
 			  ss_orbit_result **out, char *msg, size_t len);
 
+/* ss_orbit_solve by multiple shooting from guesses of every segment's
+ * starting point: xs0[S n], S = min(spec->segments, k) > 1 (SS_EINVAL
+ * otherwise), segment i starting after the crossings of segments 0 .. i - 1
+ * (k / S each, the first k % S one more).  For strongly unstable orbits,
+ * where the guesses ss_orbit_solve makes by mapping x0 segment after
+ * segment grow away from the orbit (by the expanding multiplier).  No
+ * reduction of k to a divisor.  *out as ss_orbit_solve's. */
+SS_API int ss_orbit_solve_shoot(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
+				const ss_orbit_spec *spec, const double xs0[], long k,
+				ss_orbit_result **out, char *msg, size_t len);
+
 /* The whole procedure: the tangent system of sys (fused may be NULL), a
  * `search_type` stepper with search_cfg for the trajectory, `orbit_type`
  * steppers with orbit_cfg for the maps and the tangent system, the search

@@ -309,3 +309,52 @@ ss_orbit_shoot_solve(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp,
 	}
 	return st;
 }
+
+int
+ss_orbit_solve_shoot(ss_stepper *base, ss_stepper *ext, const ss_tangent *tg,
+		     const ss_orbit_spec *spec, const double xs0[], long k, ss_orbit_result **out,
+		     char *msg, size_t len)
+{
+	const ss_system *sys = ss_stepper_system(base);
+	size_t n = sys->dim;
+	*out = NULL;
+	int st = ss_orbit_spec_check(spec, n, msg, len);
+	if (st == SS_SUCCESS)
+		st = ss_orbit_tangent_check(base, ext, tg, msg, len);
+	long S = ss_orbit_shoot_count(spec->segments, k);
+	if (st == SS_SUCCESS && (k < 1 || k > spec->max_period || S < 2)) {
+		ss_msg(msg, len, "orbit: k = %ld must lie in 1..max_period = %ld and make more than "
+		       "one segment (segments = %d)", k, spec->max_period, spec->segments);
+		st = SS_EINVAL;
+	}
+	if (st != SS_SUCCESS)
+		return st;
+	ss_orbit_result *r = ss_orbit_result_alloc(n);
+	double *xs = malloc((size_t)S * n * sizeof(double)), *p = malloc(n * sizeof(double));
+	if (!r || !xs || !p) {
+		ss_orbit_result_free(r);
+		free(xs);
+		free(p);
+		return SS_ENOMEM;
+	}
+	memcpy(xs, xs0, (size_t)S * n * sizeof(double));
+	size_t ix = spec->index;
+	double t_first = 0;
+	st = ss_stepper_set_event(base, ss_event_component, spec->direction, &ix);
+	if (st == SS_SUCCESS) {
+		xs[ix] = 0.0;
+		st = ss_orbit_return_map(base, spec, xs, 1, spec->t_search / MAP_TIME_FACTOR, &t_first,
+					 p, NULL, r, msg, len);
+	}
+	if (st == SS_SUCCESS)
+		st = ss_orbit_shoot_newton(base, ext, spec, xs, k, S, t_first, r, msg, len);
+	if (st != SS_SUCCESS)
+		memcpy(r->x, xs, n * sizeof(double));
+	ss_stepper_set_event(base, NULL, 0, NULL);
+	r->kind = st == SS_SUCCESS ? SS_ORBIT_PERIODIC : SS_ORBIT_NONE;
+	r->map_evals += r->stats.rhs_evals;
+	free(xs);
+	free(p);
+	*out = r;
+	return st;
+}

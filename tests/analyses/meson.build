@@ -24,9 +24,10 @@ endforeach
 
 # Continuation (issue 17): branches of equilibria and periodic orbits,
 # their special points located against analytic ones, and the model's
-# branch against the fixed-point solver.  Each test derives its
+# branch against the fixed-point solver; multiple shooting on an explicit
+# orbit with a multiplier 1e14 (test_orbit_shoot).  Each test derives its
 # tolerances in its opening comment.
-foreach t : ['test_cont_equilibria', 'test_cont_orbits']
+foreach t : ['test_cont_equilibria', 'test_cont_orbits', 'test_orbit_shoot']
   test(t, executable(t, t + '.c', dependencies: [stickslip_dep, libm]),
     suite: 'analyses', timeout: 120)
 endforeach
