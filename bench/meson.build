@@ -43,3 +43,9 @@ bench_lyap_chart = executable('bench_lyap_chart', 'bench_lyap_chart.c',
 bench_h5write = executable('bench_h5write', 'bench_h5write.c',
   dependencies: [stickslip_dep, hdf5],
   build_by_default: true)
+
+# Single against multiple shooting on the long orbits at V0 = 0.03 (88
+# crossings) and 0.032 (8), side by side in one run (issue 17;
+# docs/cli.md, `continue`): build/bench/bench_shoot [V0 ...] [--segments S,..].
+executable('bench_shoot', 'bench_shoot.c', dependencies: [stickslip_dep, libm],
+  build_by_default: true)

@@ -929,7 +929,8 @@ def _branch_result(out: Dict[str, Any], m: Model, settings: Dict[str, Any]) -> C
                         n_unstable=b["n_unstable"], iterations=b["iterations"], ds=b["ds"],
                         points=points, end=b["end"], model=m, settings=settings,
                         end_status=int(b["end_status_code"]), end_message=out["message"],
-                        crossings=int(b["crossings"]), found=found, stats=b["stats"],
+                        crossings=int(b["crossings"]), segments=int(b.get("segments", 1)),
+                        found=found, stats=b["stats"],
                         cpu_seconds=out["cpu_seconds"])
 
 
@@ -947,6 +948,7 @@ def continuation(model: Optional[Model] = None, *, branch: str = "equilibrium",
                  max_period_time: Optional[float] = None,
                  stop_at_instability: bool = False,
                  max_halvings: int = _CONT_EQ["max_halvings"],
+                 segments: int = 1,
                  switch_pd: bool = False,
                  orbit_rtol: float = _CONT_PO["orbit_rtol"], rtol: float = _CONT_PO["rtol"],
                  atol: float = _CONT_PO["atol"], max_steps: int = _CONT_PO["max_steps"],
@@ -1019,6 +1021,7 @@ def continuation(model: Optional[Model] = None, *, branch: str = "equilibrium",
                ds_min=_float("ds_min", ds_min), max_points=_int("max_points", max_points, 2),
                max_newton=_int("max_newton", max_newton, 1),
                max_halvings=_int("max_halvings", max_halvings, 0),
+               segments=_int("segments", segments, 1),
                locate_tol=_float("locate_tol", locate_tol), fd_step=_float("fd_step", fd_step),
                orbit_rtol=_float("orbit_rtol", orbit_rtol), rtol=_float("rtol", rtol),
                atol=_float("atol", atol), max_steps=_int("max_steps", max_steps, 1))
@@ -1131,6 +1134,10 @@ continuation.__doc__ = """A branch of equilibria or periodic orbits followed thr
         (None when the branch has no period doubling; a RuntimeWarning when
         the doubled branch cannot start or ends in a failure).  Default
         False.
+    segments : int, optional
+        Orbits: multiple shooting on min(segments, k) segments of the k
+        crossings, 1..1000 (default 1: single shooting on P^k; the CLI's
+        ``--segments``).  For long or strongly unstable orbits.
     max_halvings : int, optional
         The branch ends in a failure when a failed try halves the step for
         the (max_halvings + 1)-th time since a step last converged at its

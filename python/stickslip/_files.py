@@ -371,6 +371,7 @@ def _read_continuation(f, attrs, group="continuation"):
                 "stop_at_instability": bool(a.get("stop_at_instability", 0)),
                 # files before the cap: their branches ran without one
                 "max_halvings": int(a.get("max_halvings", 0)),
+                "segments": int(a.get("segments", 1)),
                 "y0": np.asarray(attrs.get("y0", np.zeros(len(STATE))), dtype=float)}
     for k in _CONT_SETTINGS:
         settings[k] = a[k]
@@ -384,6 +385,7 @@ def _read_continuation(f, attrs, group="continuation"):
                         ds=g["ds"][:], points=points, end=a["end"], model=_model_of(attrs),
                         settings=settings, end_status=int(a["end_status"]),
                         end_message=a.get("end_message", ""), crossings=int(a["crossings"]),
+                        segments=int(a.get("segments", 1)),
                         stats=_stats(attrs), cpu_seconds=attrs.get("cpu_seconds", float("nan")),
                         attrs=attrs, **_doubled_of(f, attrs, group))
 
@@ -585,7 +587,7 @@ def _branch_dict_of(r: Continuation) -> Dict[str, Any]:
     ev = np.asarray(r.eigenvalues)
     pts = r.points
     return {"kind": r.branch, "n": r.x.shape[1], "m": ev.shape[1],
-            "crossings": r.crossings, "p": r.values, "x": r.x, "period": r.period,
+            "crossings": r.crossings, "segments": r.segments, "p": r.values, "x": r.x, "period": r.period,
             "ev_re": ev.real, "ev_im": ev.imag, "n_unstable": r.n_unstable,
             "iterations": r.iterations, "ds": r.ds, "end": r.end,
             "end_status_code": r.end_status, "stats": r.stats,

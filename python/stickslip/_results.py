@@ -519,6 +519,8 @@ class Continuation(_StateColumns, _Result):
         Where and why the corrector failed ('' unless it did).
     crossings : int
         Crossings of the section per period (orbits; 0 for equilibria).
+    segments : int
+        The shooting segments of the orbits' Newton (1: single shooting).
     found : Attractor or None
         The attractor search's result, when the first point came from it.
     doubled : Continuation or None
@@ -550,6 +552,7 @@ class Continuation(_StateColumns, _Result):
     end_status: int = 0
     end_message: str = ""
     crossings: int = 0
+    segments: int = 1
     found: Optional["Attractor"] = field(default=None, repr=False)
     stats: Dict[str, Any] = field(default_factory=dict, repr=False)
     cpu_seconds: float = float("nan")

@@ -64,6 +64,10 @@ static const char usage[] =
 "                    at its first length, 0..1000, 0: no cap, --ds-min alone\n"
 "                    (default 4)\n"
 "  --ds-max S        largest step, > 0 (default 1e-2, orbits 1e-3)\n"
+"  --segments S      orbits: multiple shooting on min(S, k) segments of the\n"
+"                    k crossings, 1..1000 (default 1: single shooting on\n"
+"                    P^k; for long or strongly unstable orbits, where one\n"
+"                    Newton step on P^k is ill conditioned)\n"
 "  --max-points N    points of the branch, 2..1e7 (default 1000)\n"
 "  --newton-tol T    the corrector's accepted step, in (0, 1) (default 1e-9,\n"
 "                    orbits 1e3 x orbit-rtol)\n"
@@ -114,7 +118,8 @@ COMMON_USAGE_MODEL
 enum {
 	O_BRANCH = O_COMMON_END, O_PARAM, O_FROM, O_TO, O_START, O_CROSSINGS, O_STIME, O_SCROSS,
 	O_DS, O_DSMIN, O_DSMAX, O_MAXPTS, O_NTOL, O_LTOL, O_MAXPER, O_MAXPERT, O_ORTOL,
-	O_STOPUNST, O_MAXHALV, O_SWITCHPD
+	O_STOPUNST, O_MAXHALV, O_SWITCHPD,
+	O_SEGMENTS
 };
 
 static const struct option longopts[] = {
@@ -139,6 +144,7 @@ static const struct option longopts[] = {
 	{ "stop-at-instability", no_argument, NULL, O_STOPUNST },
 	{ "max-halvings", required_argument, NULL, O_MAXHALV },
 	{ "switch-pd", no_argument, NULL, O_SWITCHPD },
+	{ "segments", required_argument, NULL, O_SEGMENTS },
 	{ "output", required_argument, NULL, 'o' },
 	{ "quiet", no_argument, NULL, 'q' },
 	{ "help", no_argument, NULL, 'h' },
@@ -213,7 +219,10 @@ print_branch(const ss_cont_branch *b, const char *param, const ss_cont_config *c
 	printf("Continuation of %s of eq. (7) in %s from %g towards %g: %zu points, %zu special\n",
 	       eq ? "equilibria" : "periodic orbits", param, cfg->p0,
 	       cfg->direction > 0 ? cfg->p_max : cfg->p_min, b->count, b->n_points);
-	if (!eq)
+	if (!eq && b->segments > 1)
+		printf("(section V1 = 0 rising, %ld crossings a period, multiple shooting on %ld "
+		       "segments)\n", b->crossings, b->segments);
+	else if (!eq)
 		printf("(section V1 = 0 rising, %ld crossing%s a period)\n", b->crossings,
 		       b->crossings == 1 ? "" : "s");
 	printf("\n      i  %-16s  stability     %s%s\n", param,
@@ -364,6 +373,12 @@ cmd_continue(int argc, char **argv, const char *command_line)
 			cfg.max_halvings = (int)mh;
 			break;
 		}
+		case O_SEGMENTS: {
+			long sg;
+			bad = opts_long_range("--segments", optarg, 1, 1000, &sg);
+			cfg.segments = (int)sg;
+			break;
+		}
 		case 'o': out = optarg; break;
 		case 'q': quiet = 1; break;
 		case 'h':
@@ -407,6 +422,10 @@ cmd_continue(int argc, char **argv, const char *command_line)
 	if (switch_pd && !orbit) {
 		opts_error("--switch-pd applies to --branch orbit only (equilibria have no period "
 			   "doubling)");
+		return EXIT_USAGE;
+	}
+	if (cfg.segments > 1 && !orbit) {
+		opts_error("--segments applies to --branch orbit only (equilibria have no return map)");
 		return EXIT_USAGE;
 	}
 	if (cfg.max_period > 0 && !orbit) {

@@ -1118,6 +1118,7 @@ cdef dict _cont_job_dict(const ss_cont_job *j):
         "fd_step": j.cont.fd_step, "max_period_time": j.cont.max_period,
         "stop_at_instability": bool(j.cont.stop_at_instability),
         "max_halvings": j.cont.max_halvings,
+        "segments": j.cont.segments,
     }
 
 
@@ -1148,6 +1149,7 @@ cdef int _fill_cont_job(ss_cont_job *j, dict d, bytes param) except -1:
     j.cont.fd_step, j.cont.max_period = d["fd_step"], d["max_period_time"]
     j.cont.stop_at_instability = 1 if d["stop_at_instability"] else 0
     j.cont.max_halvings = d["max_halvings"]
+    j.cont.segments = d.get("segments", 1)
     return 0
 
 
@@ -1197,6 +1199,7 @@ cdef dict _branch_dict(const ss_cont_branch *b):
         "ds": _vec(b.ds, c), "points": pts, "end": ss_cont_end_name(b.end).decode(),
         "end_status": ss_status_name(b.end_status).decode() if b.end_status else None,
         "end_status_code": b.end_status, "stats": _stats(&b.stats),
+        "segments": b.segments,
     }
 
 
@@ -1627,6 +1630,7 @@ cdef int _fill_cont_branch(ss_cont_branch *b, dict branch, list keep) except -1:
     cdef int[::1] iv
     b.kind = _CONT_KINDS[branch["kind"]]
     b.n, b.m, b.crossings, b.count = n, m, int(branch["crossings"]), c
+    b.segments = int(branch.get("segments", 1))
     mv = arrs[0]; b.p = <double *>_ptr(mv)
     mv = arrs[1]; b.x = <double *>_ptr(mv)
     mv = arrs[2]; b.period = <double *>_ptr(mv)

@@ -387,6 +387,7 @@ cdef extern from "stickslip/stickslip.h" nogil:
         void *progress_data
         int stop_at_instability
         int max_halvings
+        int segments
     ctypedef struct ss_cont_point:
         int type
         size_t after
@@ -416,6 +417,7 @@ cdef extern from "stickslip/stickslip.h" nogil:
         int end
         int end_status
         ss_stepper_stats stats
+        long segments
         void *priv_
     void ss_cont_branch_free(ss_cont_branch *b)
 
