@@ -23,6 +23,7 @@ start result whose point is not used, a failure that passes silently.
 import math
 import warnings
 
+import h5py
 import numpy as np
 import pytest
 
@@ -251,3 +252,39 @@ def test_max_period_time_ends_an_orbit_branch(orbit_branch):
     # the first point: the same orbit the search's Newton found
     np.testing.assert_allclose(c.x[0], orbit_branch.x[0], rtol=0,
                                atol=10 * c.settings["newton_tol"])
+
+
+def test_segments_same_as_cli_and_single_shooting(exe, tmp_path):
+    """Multiple shooting (segments=4 of the 8 crossings at V0 = 0.032): the
+    package's branch is bitwise the command's (`--segments 4`), the file
+    records it (attribute `segments`, read back by load), and its first
+    point is single shooting's orbit: the state within 1e-6 and every
+    multiplier within 1e-6 (both Newtons stop at newton_tol = 1e-8 in the
+    relative max-norm, the maps and monodromies carry ~1e3 orbit_rtol =
+    1e-8 of integration error, and the multipliers move with the point by
+    ||dM/dx|| times that error, <= ~100 on this stiff model: 1e-6).
+    A single-shooting file has no `segments` attribute (files as before)."""
+    kw = dict(branch="orbit", span=(0.032, 0.0321), max_points=3)
+    c = stickslip.continuation(segments=4, **kw)
+    f = cli_file(exe, tmp_path, "cli", "continue", "--branch", "orbit", "--from", "0.032",
+                 "--to", "0.0321", "--max-points", "3", "--segments", "4")
+    assert c.crossings == 8 and c.segments == 4 and c.settings["segments"] == 4
+    with h5py.File(f) as h:
+        assert h["continuation"].attrs["segments"] == 4
+    for name, arr in (("v0", c.values), ("x", c.x), ("period", c.period),
+                      ("multipliers_re", c.eigenvalues.real),
+                      ("multipliers_im", c.eigenvalues.imag)):
+        assert_same(arr, f, f"continuation/{name}")
+    p4 = saved(c, tmp_path, "s4")
+    back = stickslip.load(p4)
+    assert back.segments == 4 and back.settings["segments"] == 4
+    assert_same_file(f, p4)
+    assert_same_file(f, saved(back, tmp_path, "s4back"))
+    c1 = stickslip.continuation(**kw)
+    assert c1.segments == 1 and c1.crossings == 8
+    with h5py.File(saved(c1, tmp_path, "s1")) as h:
+        assert "segments" not in h["continuation"].attrs
+    np.testing.assert_allclose(c.x[0], c1.x[0], rtol=0, atol=1e-6)
+    np.testing.assert_allclose(c.eigenvalues[0], c1.eigenvalues[0], rtol=0, atol=1e-6)
+    with pytest.raises(ValueError, match="segments"):
+        stickslip.continuation(segments=0, **kw)

@@ -145,6 +145,8 @@ def test_orbits_neimark_sacker(run, tmp_path):
     (["--crossings", "2"], ["--crossings", "--start y0"]),
     (["--max-period", "10"], ["--max-period", "orbit"]),
     (["--switch-pd"], ["--switch-pd", "orbit"]),
+    (["--segments", "2"], ["--segments", "orbit"]),
+    (["--branch", "orbit", "--segments", "0"], ["--segments", "1..1000"]),
     (["--method", "rk4"], ["--method", "do not apply"]),
     (["--from", "0.05", "extra"], ["extra"]),
 ])
