@@ -162,7 +162,8 @@ typedef struct {
  * max_period 0, stop_at_instability 0, max_halvings 4 (a step 16 times
  * shorter than the last clean one: a corrector that fails at all of them
  * meets a branch it cannot follow, a grazing or a jump of the map, and
- * each further try costs up to max_newton maps; bench/continuation.py). */
+ * each further try costs up to max_newton maps; bench/continuation.py),
+ * segments 1 (single shooting). */
 #define SS_CONT_CONFIG_INIT { .set_param = NULL, .set_data = NULL, .p0 = 0, .p_min = 0, \
 	.p_max = 0, .direction = -1, .ds = 1e-3, .ds_min = 1e-9, .ds_max = 1e-2, \
 	.max_points = 1000, .newton_tol = 1e-9, .max_newton = 8, .locate_tol = 1e-7, \

@@ -108,10 +108,14 @@ test_orbit_spec_init(void)
 	CHECK(SAME(index) && SAME(direction) && SAME(max_period) && SAME(t_search)
 	      && SAME(detect_tol) && SAME(basin_tol) && SAME(newton_tol) && SAME(max_newton)
 	      && SAME(t_quiet) && SAME(t_quiet_after) && SAME(progress) && SAME(progress_data)
-	      && SAME(resolution) && SAME(map_evals),
+	      && SAME(resolution) && SAME(map_evals) && SAME(segments),
 	      "SS_ORBIT_SPEC_INIT and ss_orbit_spec_default() differ");
 	CHECK(a.map_evals == 0, "SS_ORBIT_SPEC_INIT bounds the maps");
-	CHECK(sizeof a == offsetof(ss_orbit_spec, map_evals) + sizeof(long),
+	CHECK(a.segments == 1, "SS_ORBIT_SPEC_INIT is not single shooting");
+	/* the last field is an int: its end rounded up to the alignment */
+	const size_t al = _Alignof(ss_orbit_spec),
+		     end = offsetof(ss_orbit_spec, segments) + sizeof(int);
+	CHECK(sizeof a == (end + al - 1) / al * al,
 	      "ss_orbit_spec has a field this test does not compare");
 }
 
@@ -156,14 +160,15 @@ test_cont_config_init(void)
 	      && SAME(direction) && SAME(ds) && SAME(ds_min) && SAME(ds_max) && SAME(max_points)
 	      && SAME(newton_tol) && SAME(max_newton) && SAME(locate_tol) && SAME(fd_step)
 	      && SAME(max_period) && SAME(progress) && SAME(progress_data)
-	      && SAME(stop_at_instability),
+	      && SAME(stop_at_instability) && SAME(max_halvings) && SAME(segments),
 	      "SS_CONT_CONFIG_INIT and ss_cont_config_default() differ");
+	CHECK(a.segments == 1, "SS_CONT_CONFIG_INIT is not single shooting");
 	CHECK(a.stop_at_instability == 0 && a.max_period == 0,
 	      "SS_CONT_CONFIG_INIT ends a branch by stability or period (rule 3: off by default)");
 	/* the last field is an int: the size is its end rounded up to the
 	 * struct's alignment (the tail padding) */
 	const size_t al = _Alignof(ss_cont_config),
-		     end = offsetof(ss_cont_config, stop_at_instability) + sizeof(int);
+		     end = offsetof(ss_cont_config, segments) + sizeof(int);
 	CHECK(sizeof a == (end + al - 1) / al * al,
 	      "ss_cont_config has a field this test does not compare");
 }
