@@ -148,7 +148,9 @@ ss_orbit_shoot_newton(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp
 	double prev_res = INFINITY, cost = 0;
 	for (r->iterations = 0; r->iterations <= sp->max_newton; r->iterations++) {
 		long e_iter = r->stats.rhs_evals;
-		/* the budget as single shooting's, the estimate the last iteration's */
+		/* the budget as single shooting's, the estimate the last
+		 * iteration's (the first is begun unbounded: the guesses' maps
+		 * have just spent about a map of the whole orbit) */
 		if (sp->map_evals > 0 && r->iterations > 0
 		    && (double)(r->map_evals + r->stats.rhs_evals) + cost > (double)sp->map_evals) {
 			ss_msg(msg, len, "orbit: the maps' budget map_evals = %ld is spent (%ld used, "
