@@ -131,7 +131,7 @@ KINDS = {
     "--search-time": "pos", "--search-crossings": "int1", "--ds": "pos", "--ds-min": "pos",
     "--ds-max": "pos", "--max-points": "int1", "--newton-tol": "tol", "--locate-tol": "tol",
     "--max-period-time": "pos", "--stop-at-instability": "flag", "--max-halvings": "int0",
-    "--switch-pd": "flag",
+    "--switch-pd": "flag", "--segments": "int1",
 }
 # Valid values that keep a run short, per option (any command).
 VALID = {
