@@ -145,6 +145,17 @@ typedef struct {
 	 * that separate several crossings in one step are not failures and do
 	 * not count. */
 	int max_halvings;
+	/* periodic orbits: shooting segments.  0 or 1: single shooting,
+	 * F = P^k(x) - x (the default); S > 1: multiple shooting on
+	 * S' = min(S, k) segments (ss_orbit.h, "Multiple shooting"), the
+	 * unknowns the S' points on the section and p, F the S' (n - 1)
+	 * equations P^(k_i)(x_i) - x_(i+1), DF block-cyclic with the column
+	 * dP^(k_i)/dp of each segment by central differences; the
+	 * multipliers are the eigenvalues of DP_S' ... DP_1; the first orbit
+	 * by ss_orbit_solve with spec->segments = S.  The arclength metric is
+	 * Euclidean in all S' points and p, so a step ds moves p about
+	 * 1 / sqrt(S') as far as single shooting's.  1..1000. */
+	int segments;
 } ss_cont_config;
 
 /* The defaults but set_param, p0 and the bounds (which the caller gives):
@@ -154,12 +165,13 @@ typedef struct {
  * max_period 0, stop_at_instability 0, max_halvings 4 (a step 16 times
  * shorter than the last clean one: a corrector that fails at all of them
  * meets a branch it cannot follow, a grazing or a jump of the map, and
- * each further try costs up to max_newton maps; bench/continuation.py). */
+ * each further try costs up to max_newton maps; bench/continuation.py),
+ * segments 1 (single shooting). */
 #define SS_CONT_CONFIG_INIT { .set_param = NULL, .set_data = NULL, .p0 = 0, .p_min = 0, \
 	.p_max = 0, .direction = -1, .ds = 1e-3, .ds_min = 1e-9, .ds_max = 1e-2, \
 	.max_points = 1000, .newton_tol = 1e-9, .max_newton = 8, .locate_tol = 1e-7, \
 	.fd_step = 1e-6, .max_period = 0, .progress = NULL, .progress_data = NULL, \
-	.stop_at_instability = 0, .max_halvings = 4 }
+	.stop_at_instability = 0, .max_halvings = 4, .segments = 1 }
 SS_API void ss_cont_config_default(ss_cont_config *cfg);
 /* SS_SUCCESS, or SS_EINVAL with "continuation: FIELD = V must ..." in msg. */
 SS_API int ss_cont_config_check(const ss_cont_config *cfg, char *msg, size_t len);
@@ -197,6 +209,7 @@ typedef struct {
 	int end;            /* SS_CONT_END_* */
 	int end_status;     /* the failure's status (SS_CONT_END_FAILURE), else 0 */
 	ss_stepper_stats stats;   /* periodic: the steppers', summed */
+	long segments;      /* periodic: the shooting segments used (1: single) */
 	void *priv_;        /* the arrays' capacity; internal */
 } ss_cont_branch;
 

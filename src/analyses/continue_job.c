@@ -116,6 +116,13 @@ ss_cont_job_check(ss_cont_job *j, char *msg, size_t len)
 		       "(equilibria have no period)", j->cont.max_period);
 		return SS_EINVAL;
 	}
+	if (j->cont.segments > 1 && (j->kind == SS_CONT_EQUILIBRIA || j->nonsmooth)) {
+		ss_msg(msg, len, "continuation: segments = %d applies to the smooth model's periodic "
+		       "orbits only (%s: single shooting, segments 1)", j->cont.segments,
+		       j->kind == SS_CONT_EQUILIBRIA ? "equilibria have no return map"
+						      : "the limit's continuation");
+		return SS_EINVAL;
+	}
 	j->cont.set_param = ss_cont_model_param;
 	j->cont.set_data = (void *)ss_params_name(i);
 	j->cont.p0 = j->from;

@@ -1120,6 +1120,7 @@ cdef dict _cont_job_dict(const ss_cont_job *j):
         "stop_at_instability": bool(j.cont.stop_at_instability),
         "max_halvings": j.cont.max_halvings,
         "model": "nonsmooth" if j.nonsmooth else "smooth",
+        "segments": j.cont.segments,
     }
 
 
@@ -1154,6 +1155,7 @@ cdef int _fill_cont_job(ss_cont_job *j, dict d, bytes param) except -1:
     if model not in ("smooth", "nonsmooth"):
         raise ValueError(f"model: expected 'smooth' or 'nonsmooth', got {model!r}")
     j.nonsmooth = 1 if model == "nonsmooth" else 0
+    j.cont.segments = d.get("segments", 1)
     return 0
 
 
@@ -1203,6 +1205,7 @@ cdef dict _branch_dict(const ss_cont_branch *b):
         "ds": _vec(b.ds, c), "points": pts, "end": ss_cont_end_name(b.end).decode(),
         "end_status": ss_status_name(b.end_status).decode() if b.end_status else None,
         "end_status_code": b.end_status, "stats": _stats(&b.stats),
+        "segments": b.segments,
     }
 
 
@@ -1634,6 +1637,7 @@ cdef int _fill_cont_branch(ss_cont_branch *b, dict branch, list keep) except -1:
     cdef int[::1] iv
     b.kind = _CONT_KINDS[branch["kind"]]
     b.n, b.m, b.crossings, b.count = n, m, int(branch["crossings"]), c
+    b.segments = int(branch.get("segments", 1))
     mv = arrs[0]; b.p = <double *>_ptr(mv)
     mv = arrs[1]; b.x = <double *>_ptr(mv)
     mv = arrs[2]; b.period = <double *>_ptr(mv)

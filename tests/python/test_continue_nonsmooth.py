@@ -213,6 +213,9 @@ def test_package_start_from_a_limit_fixed_point_file(run, tmp_path):
     (["--method", "rk4"], ["--method", "do not apply"]),
     (["--jacobian", "fd"], ["--jacobian"]),
     (["--model", "limit"], ["--model", "smooth or nonsmooth"]),
+    # multiple shooting is the smooth model's (continue_shoot.c); the
+    # library's job check refuses it for the limit
+    (["--branch", "orbit", "--segments", "4"], ["segments = 4", "single shooting"]),
 ])
 def test_bad_input(run, tmp_path, args, words):
     out = tmp_path / "bad.h5"
