@@ -202,8 +202,11 @@ SS_API int ss_nonsmooth_orbit_solve(ss_params *p, const ss_stepper_config *cfg,
  * r->sum_residual = sum_{i<=7} lambda_i - mean_div (an independent check,
  * as the smooth model's sum rule); with k < 7 mean_div is the
  * 8-dimensional divergence (-inf after a stick) and sum_residual NaN;
- * r->last_from_trace = lambda_8 (k = 8) or NaN.  No stopping rule
- * (target_stderr must be 0).  ss_lyapunov_replicas with the type
+ * r->last_from_trace = lambda_8 (k = 8) or NaN.  The stopping rule
+ * (spec->target_stderr, target_count of the m = min(k, 7) exponents from
+ * the QR, target_min_time) is ss_lyapunov_run's: the same checks, the
+ * same window, the result that of a run of t_total = the window's length
+ * (r->target_reached 1 when it stopped the run).  ss_lyapunov_replicas with the type
  * ss_stepper_nonsmooth and ss_nonsmooth_system runs this for each replica.
  * progress as ss_lyapunov_run's; cfg->stop polled by both steppers.  info (may be NULL): the window's switches and
  * stick entries, the steps of both steppers.  Returns SS_SUCCESS (*out,

@@ -254,12 +254,6 @@ ss_lyap_job_check(ss_lyap_job *job, char *msg, size_t len)
 		       "(at most 1e12 intervals)", sp->t_total, sp->dt_ortho);
 		return SS_EINVAL;
 	}
-	if (ss_stepper_type_has(job->type, SS_STEPPER_NONSMOOTH) && sp->target_stderr != 0) {
-		/* before any run (a sweep's first point): ss_nonsmooth_lyapunov has none */
-		ss_msg(msg, len, "lyapunov: target_stderr = %g: the stopping rule is not available "
-		       "with the nonsmooth model (0: the whole t_total)", sp->target_stderr);
-		return SS_EINVAL;
-	}
 	long M = (long)nearbyint(m);
 	if (sp->n_blocks == 0)   /* the default, 32 batches, or one per interval when fewer */
 		sp->n_blocks = M < 32 ? (size_t)M : 32;

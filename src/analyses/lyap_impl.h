@@ -14,6 +14,11 @@
 int ss_lyap_spec_check(const ss_lyap_spec *sp, size_t n, long *intervals, char *msg,
 		       size_t len);
 
+/* The stopping rule's checks of the spec (target_stderr, target_count
+ * against the m exponents from the QR, target_min_time, the M intervals
+ * kept), as ss_lyapunov_run makes them; SS_SUCCESS without a target. */
+int ss_lyap_target_check(const ss_lyap_spec *sp, size_t m, long M, char *msg, size_t len);
+
 /* The sums over a window of M intervals, interval by interval: what the
  * statistics of the result are made of.  A run without a target adds each
  * interval as it comes; a run with one keeps the intervals and adds them

@@ -408,9 +408,9 @@ accum_replay(ss_lyap_accum *a, const double *kept, long M)
 				  kept[(size_t)j * (a->k + 1) + a->k]);
 }
 
-/* The target's own checks of the spec. */
-static int
-check_target(const ss_lyap_spec *sp, size_t m, long M, char *msg, size_t len)
+/* The target's own checks of the spec (lyap_impl.h). */
+int
+ss_lyap_target_check(const ss_lyap_spec *sp, size_t m, long M, char *msg, size_t len)
 {
 	if (sp->target_stderr == 0)
 		return SS_SUCCESS;
@@ -452,7 +452,7 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 		*failed_stepper = NULL;
 	if ((st = ss_lyap_spec_check(sp, n, &M, msg, len)) != SS_SUCCESS)
 		return st;
-	if ((st = check_target(sp, m, M, msg, len)) != SS_SUCCESS)
+	if ((st = ss_lyap_target_check(sp, m, M, msg, len)) != SS_SUCCESS)
 		return st;
 	if (ss_tangent_k(tg) != m || ss_stepper_system(ext_stepper)->dim != n * (1 + m) + 1) {
 		ss_msg(msg, len, "lyapunov: the extended stepper must integrate %zu tangent "

@@ -42,6 +42,11 @@
  * With fewer than 7 vectors there is no such rule (mean_div is then the
  * 8-dimensional divergence, -infinity once a stick entered).
  *
+ * The stopping rule (spec->target_stderr) is ss_lyapunov_run's: the
+ * intervals kept, the window's statistics checked on them, and at the stop
+ * the sums added again from the kept intervals, so that the result is
+ * bitwise that of a run of t_total = the window.
+ *
  * Cost: per interval, one nonsmooth-dopri5 run of the state and one rk8pd
  * run a segment of the 8 (2 + m) + 1 components (the state again, V, w,
  * the trace), restarted at each switch.
@@ -166,16 +171,13 @@ ss_nonsmooth_lyapunov(ss_params *p, const ss_stepper_config *cfg, const ss_lyap_
 	}
 	if ((st = ss_lyap_spec_check(sp, N8, &M, msg, len)) != SS_SUCCESS)
 		return st;
-	if (sp->target_stderr != 0) {
-		ss_msg(msg, len, "lyapunov: target_stderr = %g: the stopping rule is not available "
-		       "with the nonsmooth model (0: the whole t_total)", sp->target_stderr);
-		return SS_EINVAL;
-	}
 	if (!ss_all_finite(y0, N8)) {
 		ss_msg(msg, len, "lyapunov: the initial state must be finite");
 		return SS_EINVAL;
 	}
 	const size_t k = sp->k, m = k < N8 ? k : NV, B = sp->n_blocks;
+	if ((st = ss_lyap_target_check(sp, m, M, msg, len)) != SS_SUCCESS)
+		return st;
 	const int rule7 = m == NV;   /* the 7-volume rule and its adjoint w */
 	const size_t R = (long)sp->n_running > M ? (size_t)M : sp->n_running;
 	const size_t nz = N8 + m * N8 + N8 + 1;
@@ -193,11 +195,27 @@ ss_nonsmooth_lyapunov(ss_params *p, const ss_stepper_config *cfg, const ss_lyap_
 	acc.sum = calloc(k, sizeof(double));
 	acc.sum2 = calloc(k, sizeof(double));
 	acc.bsum = calloc(B * (k + 1), sizeof(double));
+	/* the stopping rule, as ss_lyapunov_run's (lyapunov.c): each interval
+	 * kept, the window's statistics checked on them at n_blocks intervals
+	 * (target_min_time) and then every 2 %; at the stop, the window's sums
+	 * added again from the kept intervals, as a run of that length */
+	const int target = sp->target_stderr > 0;
+	const size_t n_target = sp->target_count ? sp->target_count : m;
+	ss_lyap_result *scratch = target ? ss_lyap_result_alloc(N8, k, B, 1) : NULL;
+	ss_lyap_accum chk = acc;   /* the target's checks: their own sums, no running rows */
+	chk.sum = target ? calloc(k, sizeof(double)) : NULL;
+	chk.sum2 = target ? calloc(k, sizeof(double)) : NULL;
+	chk.bsum = target ? calloc(B * (k + 1), sizeof(double)) : NULL;
+	double *live = calloc(k, sizeof(double));   /* the running sums the progress shows */
+	double *kept = NULL;   /* with a target: each interval's logr[k] and d */
+	size_t kept_cap = 0;
+	long M_done = M;
 	if (!s || !v) {
 		st = SS_EINVAL;
 		goto fail;
 	}
-	if (!r || !z || !V || !acc.sum || !acc.sum2 || !acc.bsum) {
+	if (!r || !z || !V || !acc.sum || !acc.sum2 || !acc.bsum || !live
+	    || (target && (!scratch || !chk.sum || !chk.sum2 || !chk.bsum))) {
 		st = SS_ENOMEM;
 		ss_msg(msg, len, "lyapunov: out of memory");
 		goto fail;
@@ -228,8 +246,14 @@ ss_nonsmooth_lyapunov(ss_params *p, const ss_stepper_config *cfg, const ss_lyap_
 	}
 	lg.n = 0;
 	const double t_start = t;
-	acc.t_start = t_start;
+	acc.t_start = chk.t_start = t_start;
 	ss_lyap_accum_start(&acc, M);
+	long next_check = (long)B;   /* the first check: n_blocks intervals and target_min_time */
+	if (target) {
+		double mi = ceil(sp->target_min_time / sp->dt_ortho - 1e-9);
+		if (mi > (double)next_check)
+			next_check = mi < (double)M ? (long)mi : M;
+	}
 	/* e_1 .. e_m: V2 (the last component) untouched, so a start in stick
 	 * needs no projection; w = e_V2 the normal of e_1 .. e_7 */
 	for (size_t c = 0; c < m; c++)
@@ -321,16 +345,64 @@ ss_nonsmooth_lyapunov(ss_params *p, const ss_stepper_config *cfg, const ss_lyap_
 		}
 		/* the interval's divergence: the seven's (the rule above), else the
 		 * whole flow's */
-		ss_lyap_accum_add(&acc, j, logr, rule7 ? tr + log(wn) : tr + lndet);
+		const double d = rule7 ? tr + log(wn) : tr + lndet;
+		int stop = 0;
+		if (!target) {
+			ss_lyap_accum_add(&acc, j, logr, d);
+		} else {
+			if ((size_t)j + 1 > kept_cap) {
+				size_t cap = kept_cap ? 2 * kept_cap : 1024;
+				if (cap > (size_t)M)
+					cap = (size_t)M;
+				double *nk = realloc(kept, cap * (k + 1) * sizeof(double));
+				if (!nk) {
+					st = SS_ENOMEM;
+					ss_msg(msg, len, "lyapunov: out of memory for the intervals kept");
+					goto fail;
+				}
+				kept = nk;
+				kept_cap = cap;
+			}
+			memcpy(kept + (size_t)j * (k + 1), logr, k * sizeof(double));
+			kept[(size_t)j * (k + 1) + k] = d;
+			for (size_t i = 0; i < k; i++)
+				live[i] += logr[i];
+			if (j + 1 >= next_check && j + 1 < M) {
+				ss_lyap_accum_start(&chk, j + 1);
+				for (long q = 0; q <= j; q++)
+					ss_lyap_accum_add(&chk, q, kept + (size_t)q * (k + 1),
+							  kept[(size_t)q * (k + 1) + k]);
+				if ((st = ss_lyap_accum_finish(&chk, sp, N8, scratch)) != SS_SUCCESS)
+					goto fail;
+				stop = 1;
+				for (size_t i = 0; i < n_target; i++)
+					stop &= scratch->se[i] <= sp->target_stderr;
+				long nx = (long)ceil((double)(j + 1) * 1.02);
+				next_check = nx > j + 2 ? nx : j + 2;
+			}
+		}
+		if (stop) {
+			M_done = j + 1;
+			r->target_reached = 1;
+			break;
+		}
 		if (progress) {
 			double el = (double)(j + 1) * sp->dt_ortho;
+			const double *sums = target ? live : acc.sum;
 			for (size_t i = 0; i < k; i++)
-				logr[i] = acc.sum[i] / el;
+				logr[i] = sums[i] / el;
 			if (progress(el, sp->t_total, logr, k, data) != 0) {
 				st = stopped_at(msg, len, t);
 				goto fail;
 			}
 		}
+	}
+	if (target) {   /* the window is known now: its sums, as a run of that length */
+		acc.R = (long)sp->n_running > M_done ? (size_t)M_done : sp->n_running;
+		ss_lyap_accum_start(&acc, M_done);
+		for (long j = 0; j < M_done; j++)
+			ss_lyap_accum_add(&acc, j, kept + (size_t)j * (k + 1),
+					  kept[(size_t)j * (k + 1) + k]);
 	}
 	if ((st = ss_lyap_accum_finish(&acc, sp, N8, r)) != SS_SUCCESS)
 		goto fail;
@@ -384,6 +456,12 @@ done:
 	free(acc.sum);
 	free(acc.sum2);
 	free(acc.bsum);
+	ss_lyap_result_free(scratch);
+	free(chk.sum);
+	free(chk.sum2);
+	free(chk.bsum);
+	free(live);
+	free(kept);
 	ss_stepper_free(v);
 	ss_stepper_free(s);
 	return st;

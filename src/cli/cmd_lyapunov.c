@@ -112,12 +112,12 @@ static const char replicas_usage[] =
 const char lyap_target_usage[] =
 "Stopping rule:\n"
 "  --target-stderr S run until the standard error of every exponent from the QR\n"
-"                    (lambda_1..7 with --last trace) is <= S, > 0, in the\n"
-"                    table's lambda_i units (natural log per unit of tau),\n"
-"                    checked each time the window has grown by 2 %, or until\n"
-"                    --t-total, whichever comes first; which one is said (on\n"
-"                    stdout; attribute stopped_by).  A stopped run is the run\n"
-"                    with --t-total set to its window\n"
+"                    (lambda_1..7 with --last trace or --model nonsmooth) is\n"
+"                    <= S, > 0, in the table's lambda_i units (natural log per\n"
+"                    unit of tau), checked each time the window has grown by\n"
+"                    2 %, or until --t-total, whichever comes first; which\n"
+"                    one is said (on stdout; attribute stopped_by).  A\n"
+"                    stopped run is the run with --t-total set to its window\n"
 "  --target-exponents J  hold only lambda_1..lambda_J to it (default: all from\n"
 "                    the QR)\n"
 "  --target-min-time T  no stop before T of the window, >= 0 and below\n"
@@ -245,6 +245,17 @@ lyap_exponents_parse(const char *arg, long *k)
 	return 0;
 }
 
+/* The exponents from the QR, those --target-exponents counts: the
+ * limit's at most 7 (ss_nonsmooth_lyapunov: a stick projects the 8th away),
+ * else k, or k - 1 with --last trace. */
+static size_t
+lyap_from_qr(const lyap_job *job)
+{
+	if (ss_stepper_type_has(job->method.base, SS_STEPPER_NONSMOOTH))
+		return job->spec.k < SS_MODEL_DIM ? job->spec.k : SS_MODEL_DIM - 1;
+	return ss_lyap_spec_vectors(&job->spec);
+}
+
 int
 lyap_job_check(lyap_job *job, long kexp, long *blocks)
 {
@@ -280,14 +291,14 @@ lyap_job_check(lyap_job *job, long kexp, long *blocks)
 	}
 	long M = (long)nearbyint(m);
 	ss_lyap_spec *sp = &job->spec;
-	size_t from_qr = ss_lyap_spec_vectors(sp);
+	size_t from_qr = lyap_from_qr(job);
 	if (sp->target_count && sp->target_stderr == 0) {
 		opts_error("--target-exponents: it belongs to --target-stderr, which is not given");
 		return -1;
 	}
 	if (sp->target_count > from_qr) {
 		opts_error("--target-exponents: expected a whole number in 1..%zu (the exponents from "
-			   "the QR%s), got %zu", from_qr, sp->last_from_trace
+			   "the QR%s), got %zu", from_qr, from_qr < sp->k
 			   ? "; lambda_8 is the sum rule's" : "", sp->target_count);
 		return -1;
 	}
@@ -474,7 +485,7 @@ lyap_print(FILE *f, const lyap_job *job, const ss_lyap_result *r, double cpu)
 		ss_lyap_kind_name(r->kind), r->n_positive, r->n_zero, r->n_negative);
 	if (sp->target_stderr > 0) {
 		double worst = 0;
-		size_t nt = sp->target_count ? sp->target_count : ss_lyap_spec_vectors(sp);
+		size_t nt = sp->target_count ? sp->target_count : lyap_from_qr(job);
 		for (size_t i = 0; i < nt; i++)
 			worst = fmax(worst, r->se[i]);
 		if (r->target_reached)
@@ -586,10 +597,6 @@ lyap_options_done(common_settings *cs, lyap_job *job, const lyap_given *given, l
 	if (cs->nonsmooth && given->method) {
 		opts_error("--model nonsmooth has its own integrator (nonsmooth-dopri5): drop "
 			   "--method");
-		return -1;
-	}
-	if (cs->nonsmooth && job->spec.target_stderr > 0) {   /* ss_lyap_job_check's too */
-		opts_error("--target-stderr: not available with --model nonsmooth");
 		return -1;
 	}
 	if (cs->nonsmooth) {   /* the limit's own time average and search */

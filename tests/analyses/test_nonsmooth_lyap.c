@@ -411,9 +411,15 @@ test_arguments(void)
 	ss_lyap_result *r = NULL;
 	char msg[512] = "";
 	sp.target_stderr = 1e-3;
+	sp.target_count = 8;   /* 7 from the QR: lambda_8 is the rule's */
 	int st = ss_nonsmooth_lyapunov(&p, &cfg, &sp, y, NULL, NULL, &r, NULL, msg, sizeof msg);
-	CHECK(st == SS_EINVAL && !r && strstr(msg, "target_stderr"), "a target is refused: %d %s",
-	      st, msg);
+	CHECK(st == SS_EINVAL && !r && strstr(msg, "target_count = 8"),
+	      "target_count 8 is refused (7 from the QR): %d %s", st, msg);
+	sp.target_count = 0;
+	sp.target_stderr = -1;
+	st = ss_nonsmooth_lyapunov(&p, &cfg, &sp, y, NULL, NULL, &r, NULL, msg, sizeof msg);
+	CHECK(st == SS_EINVAL && !r && strstr(msg, "target_stderr = -1"),
+	      "target_stderr < 0 is refused: %d %s", st, msg);
 	sp.target_stderr = 0;
 	sp.k = 0;
 	st = ss_nonsmooth_lyapunov(&p, &cfg, &sp, y, NULL, NULL, &r, NULL, msg, sizeof msg);
@@ -427,10 +433,105 @@ test_arguments(void)
 	ss_lyap_result_free(r);
 }
 
+/* Two results bitwise the same (every array and scalar the statistics
+ * give; not target_reached). */
+static int
+same_result(const ss_lyap_result *a, const ss_lyap_result *b)
+{
+	size_t k = a->k;
+	if (a->k != b->k || a->n_blocks != b->n_blocks || a->n_running != b->n_running
+	    || a->intervals != b->intervals)
+		return 0;
+#define SAME(x, cnt) (memcmp(a->x, b->x, (cnt) * sizeof(double)) == 0)
+	return SAME(exponents, k) && SAME(se, k) && SAME(second_half, k) && SAME(tolerance, k)
+	       && SAME(block_means, a->n_blocks * k) && SAME(block_edges, a->n_blocks + 1)
+	       && SAME(running_t, a->n_running) && SAME(running, a->n_running * k)
+	       && SAME(y_end, a->n) && memcmp(&a->mean_div, &b->mean_div, sizeof(double)) == 0
+	       && memcmp(&a->sum_residual, &b->sum_residual, sizeof(double)) == 0
+	       && memcmp(&a->t_end, &b->t_end, sizeof(double)) == 0
+	       && a->stats.steps == b->stats.steps && a->kind == b->kind;
+#undef SAME
+}
+
+/* 5. The stopping rule (spec->target_stderr, as ss_lyapunov_run's) at V0 =
+ *    0.002 (the limit's chaotic motion from the zero state), T at most
+ *    4000, the target 3e-3 on lambda_1..3, checked from 500 on: the run
+ *    stops at the first check where each of the three standard errors is
+ *    <= the target (1447 of the 4000 intervals on 2026-12-21's build: the
+ *    test asks only that it stops before t_total and after 500), and its
+ *    result is bitwise that of a run without a target whose t_total is the
+ *    window's length: the state stepper advances interval by interval to
+ *    the same ends, and the window's sums are added again from the kept
+ *    intervals in the same order.  A target the window cannot reach (1e-5)
+ *    leaves the whole t_total, bitwise the run without one.  Catches: a
+ *    stop that ignores a target exponent or target_min_time, a window whose
+ *    statistics include the intervals of the checks twice, running rows
+ *    spread over t_total instead of the window, a target that changes the
+ *    run it does not stop. */
+static void
+test_target(void)
+{
+	ss_params p;
+	ss_params_default(&p);
+	p.v0 = 0.002;
+	ss_stepper_config cfg = SS_STEPPER_CONFIG_INIT;
+	ss_lyap_spec sp = SS_LYAP_SPEC_INIT(N8);
+	sp.t_transient = 200;
+	sp.t_total = 4000;
+	sp.dt_ortho = 1;
+	sp.last_from_trace = 1;
+	sp.target_stderr = 3e-3;
+	sp.target_count = 3;
+	sp.target_min_time = 500;
+	double y[N8] = { 0 };
+	ss_lyap_result *r = NULL, *f = NULL;
+	char msg[512] = "";
+	int st = ss_nonsmooth_lyapunov(&p, &cfg, &sp, y, NULL, NULL, &r, NULL, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS && r, "the run with a target: %d %s", st, msg);
+	if (!r)
+		return;
+	double T = r->t_end - r->t_start;
+	CHECK(r->target_reached == 1, "the target 3e-3 is reached by T = 4000");
+	CHECK(T >= 500 && T < 4000 && r->intervals == (long)T,
+	      "the window %g (%ld intervals) lies in [500, 4000)", T, r->intervals);
+	for (int i = 0; i < 3; i++)
+		CHECK(r->se[i] <= 3e-3, "se[%d] = %.3g <= the target 3e-3", i, r->se[i]);
+	ss_lyap_spec fx = sp;
+	fx.target_stderr = 0;
+	fx.target_count = 0;
+	fx.target_min_time = 0;
+	fx.t_total = (double)r->intervals * sp.dt_ortho;
+	st = ss_nonsmooth_lyapunov(&p, &cfg, &fx, y, NULL, NULL, &f, NULL, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS && f && same_result(r, f) && f->target_reached == 0,
+	      "the stopped run is bitwise the run of t_total = %g without a target: %d %s",
+	      fx.t_total, st, msg);
+	/* one interval less: the statistics differ (the comparison can fail) */
+	ss_lyap_result_free(f);
+	f = NULL;
+	fx.t_total -= sp.dt_ortho;
+	st = ss_nonsmooth_lyapunov(&p, &cfg, &fx, y, NULL, NULL, &f, NULL, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS && f && !same_result(r, f), "one interval less is another result");
+	ss_lyap_result_free(f);
+	ss_lyap_result_free(r);
+	f = r = NULL;
+	/* unreachable: the whole t_total, the run without a target */
+	sp.t_total = 1000;
+	sp.target_stderr = 1e-5;
+	st = ss_nonsmooth_lyapunov(&p, &cfg, &sp, y, NULL, NULL, &r, NULL, msg, sizeof msg);
+	fx.t_total = 1000;
+	int s2 = ss_nonsmooth_lyapunov(&p, &cfg, &fx, y, NULL, NULL, &f, NULL, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS && s2 == SS_SUCCESS && r && f && r->target_reached == 0
+	      && r->intervals == 1000 && same_result(r, f),
+	      "an unreached target: the whole t_total, bitwise the run without one");
+	ss_lyap_result_free(f);
+	ss_lyap_result_free(r);
+}
+
 int
 main(void)
 {
 	test_arguments();
+	test_target();
 	test_floquet();
 	test_fixed_point();
 	test_smooth();

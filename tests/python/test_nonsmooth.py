@@ -36,13 +36,13 @@ def test_section_file_says_nonsmooth(run, tmp_path):
     (["section", "--model", "nonsmooth", "--paper-method"], "--paper-method"),
     (["section", "--model", "nonsmooth", "--jacobian", "fd"], "--jacobian"),
     (["section", "--model", "sticky"], "smooth or nonsmooth"),
-    (["lyapunov", "--model", "nonsmooth", "--target-stderr", "1e-3"], "--target-stderr"),
     (["lyapunov", "--model", "nonsmooth", "--method", "rk4"], "--method"),
-    (["lyapunov-sweep", "--model", "nonsmooth", "--values", "0.002", "--target-stderr", "1e-3",
-      "--target-min-time", "100"], "--target-stderr"),
     (["lyapunov-sweep", "--model", "nonsmooth", "--values", "0.002", "--method", "rk4"],
      "--method"),
     (["lyapunov", "--model", "nonsmooth", "--eps", "1e-5"], "--eps"),
+    # the limit's QR gives 7 exponents whatever --last says (lambda_8 is the rule's)
+    (["lyapunov", "--model", "nonsmooth", "--last", "qr", "--target-stderr", "1e-3",
+      "--target-exponents", "8"], "1..7"),
     (["fixed-point", "--model", "nonsmooth", "--eps", "1e-3"], "--eps"),
     (["continue", "--model", "nonsmooth"], "not available"),
     (["bifurcation", "--model", "nonsmooth", "--param", "eps", "--from", "1e-4", "--to",
@@ -195,6 +195,61 @@ def test_lyapunov_of_the_limit(run, tmp_path):
         assert abs(g["sum_rule_residual"]) <= 1e-8
         assert g["mean_divergence"] == pytest.approx(lam[:7].sum(), abs=1e-8)
     assert np.isneginf(lam[7]) and lam[0] > 0
+
+
+TARGET_WIN = ["--v0", "0.002", "--attractor", "off", "--t-transient", "200", "--t-total",
+              "4000", "--dt-ortho", "1"]
+TARGET_RULE = ["--target-stderr", "3e-3", "--target-min-time", "500", "--target-exponents", "3"]
+
+
+def test_lyapunov_target_of_the_limit(run, exe, tmp_path):
+    """`lyapunov --model nonsmooth --target-stderr 3e-3` (the smooth model's stopping rule):
+    at V0 = 0.002 the limit's lambda_1..3 reach standard errors <= 3e-3 before T = 4000
+    (after 1447 on 2026-12-21's build; asked here: after the 500 of --target-min-time and
+    before 4000), and the file is bitwise the run whose --t-total is that window, but for
+    the stopping rule's own attributes.  lyapunov-sweep --model nonsmooth with the rule:
+    each point is that single run.  Python: the same result and file.  Catches: the
+    refusal left in one of the three doors, a stop that is not a prefix of the run, the
+    sweep's record of the stop lost."""
+    import stickslip
+    from api_compare import assert_same, assert_same_file, cli_file, file_differences, saved
+
+    f = cli_file(exe, tmp_path, "tg", "lyapunov", "--model", "nonsmooth", *TARGET_WIN,
+                 *TARGET_RULE)
+    with h5py.File(f, "r") as h:
+        g = h["lyapunov"].attrs
+        assert g["stopped_by"] in (b"target_stderr", "target_stderr")
+        T = float(g["t_averaged"])
+        assert 500 <= T < 4000 and T == int(T)
+        assert np.all(h["lyapunov/stderr"][:3] <= 3e-3)
+        assert np.isneginf(h["lyapunov/exponents"][7])
+        ex = h["lyapunov/exponents"][:]
+    win = [a if a != "4000" else str(int(T)) for a in TARGET_WIN]
+    g = cli_file(exe, tmp_path, "fx", "lyapunov", "--model", "nonsmooth", *win)
+    diff = file_differences(f, g)
+    # only the rule's attributes and t_total (4000 against the window) may differ
+    rule = {"stopped_by", "t_averaged", "target_stderr", "target_exponents", "target_min_time",
+            "t_total"}
+    for d in diff:
+        if d[0] == "attributes":
+            assert set(d[2]) <= rule, d
+        else:
+            assert d[0] == "attribute" and d[2] in rule, d
+    # the sweep: each point the single run
+    s = cli_file(exe, tmp_path, "sw", "lyapunov-sweep", "--model", "nonsmooth", "--values",
+                 "0.002", *TARGET_WIN[2:], *TARGET_RULE)
+    with h5py.File(s, "r") as h:
+        assert h["lyapunov_sweep/stopped_by_target"][0] == 1
+        assert h["lyapunov_sweep/t_averaged"][0] == T
+        assert h["lyapunov_sweep/exponents"][0].tobytes() == ex.tobytes()
+    # Python: the program's result and file
+    r = stickslip.lyapunov(stickslip.Model(v0=0.002), method="nonsmooth-dopri5",
+                           attractor="off", t_transient=200.0, t_total=4000.0, dt_ortho=1.0,
+                           target_stderr=3e-3, target_min_time=500.0, target_exponents=3)
+    assert r.target_reached and r.t_end - r.t_start == T
+    for name in ("exponents", "stderr", "block_means", "running", "y_end"):
+        assert_same(getattr(r, name), f, f"lyapunov/{name}")
+    assert_same_file(f, saved(r, tmp_path))
 
 
 def test_lyapunov_replicas_of_the_limit(run, tmp_path):
