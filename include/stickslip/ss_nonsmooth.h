@@ -227,7 +227,9 @@ SS_API int ss_nonsmooth_lyapunov(ss_params *p, const ss_stepper_config *cfg,
  * map_cfg; error bars, zero bands (z error bars + |trivial exponent|) and
  * the classification as ss_orbit_spectrum's.  spec's index, direction,
  * max_period, t_search, detect_tol, basin_tol, newton_tol, max_newton,
- * t_quiet, t_quiet_after and progress are used (not map_evals).  *out
+ * t_quiet, t_quiet_after, progress and map_evals (the candidates' maps'
+ * budget, as ss_orbit_find's: gave_up 2 when it ended the search; the
+ * result's map_evals their total) are used.  *out
  * (transfer full) also when nothing was found (kind SS_ORBIT_NONE).
  * Returns SS_SUCCESS, SS_EINVAL, SS_STOPPED (*out what was reached), a
  * stepper's status (msg says why). */

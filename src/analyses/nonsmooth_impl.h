@@ -26,6 +26,40 @@ typedef struct {
  * when out of memory. */
 int ss_ns_log_switch(double t, const double y[], int from, int to, void *data);
 
+/* The maps' budget of the limit's search (ss_orbit_spec.map_evals, the
+ * smooth search's: orbit_spectrum.c, orbit_newton.c): the right-hand-side
+ * evaluations of every map a candidate costs (the state by nonsmooth-dopri5
+ * and the variational equations by rk8pd, one evaluation each), summed over
+ * the candidates.  budget 0: counted, not bounded (no hook: the runs are
+ * those without a budget).  budget > 0: a map's steppers get the stop hook
+ * ss_ns_budget_stop (the caller's own stop asked first), polled every
+ * SS_STOP_POLL_STEPS steps inside an advance, and the budget is checked
+ * again between the segments and crossings of a map and before each
+ * Newton iteration (estimated by the last one's cost); a map cut by it
+ * returns SS_EMAXSTEPS with spent set and msg "orbit: the maps' budget
+ * map_evals = ... is spent (...)".  Zero it before use (budget set). */
+typedef struct {
+	long budget;           /* > 0: the bound; 0: none */
+	long used;             /* the evaluations of the maps finished */
+	ss_stepper *live[2];   /* the steppers of the map running (NULL: none) */
+	int spent;             /* the budget cut a map */
+	int (*user)(void *);   /* the caller's stop hook (the maps' cfg) */
+	void *user_data;
+} ss_ns_budget;
+
+/* ss_nonsmooth_orbit_solve with the maps counted in (and bounded by) b
+ * (NULL: neither); on SS_EMAXSTEPS with b->spent the budget cut it. */
+int ss_ns_orbit_solve_budget(ss_params *p, const ss_stepper_config *cfg,
+			     const ss_orbit_spec *spec, const double x0[], long k, double t_max,
+			     ss_ns_budget *b, ss_orbit_result **out, char *msg, size_t len);
+
+/* The k-th crossing of the section (spec's index and direction) from
+ * (0, x) into P[8] by nonsmooth-dopri5 (cfg), by t_max; counted in b
+ * (may be NULL).  SS_SUCCESS, SS_ESOLVER (not by t_max), SS_EMAXSTEPS (the
+ * budget), the stepper's failure. */
+int ss_ns_nth_return(ss_params *p, const ss_stepper_config *cfg, const ss_orbit_spec *spec,
+		     const double x[], long k, double t_max, ss_ns_budget *b, double P[]);
+
 /* The saltation matrix S[64] (row-major) of the switch from mode `from` to
  * `to` at (t, y): S = I + (f+ - f-) n^T / (n^T f-), n the gradient of the
  * guard that fired (nonsmooth_orbit.c says which).  S - I has rank <= 1.

@@ -172,23 +172,116 @@ section_g(double t, const double y[], void *data)
 	return y[*(const size_t *)data];
 }
 
-int
-ss_nonsmooth_flow_jacobian(ss_params *p, const ss_stepper_config *cfg, const double x[], long k,
-			   size_t index, int direction, double *T, double yT[], double M[],
-			   ss_ns_flow_info *info, char *msg, size_t len)
+/* ---- the maps' budget (nonsmooth_impl.h) ---- */
+
+/* The evaluations used: the finished maps' and those of the map running. */
+static long
+budget_now(const ss_ns_budget *b)
+{
+	long u = b->used;
+	for (int i = 0; i < 2; i++)
+		if (b->live[i]) {
+			ss_stepper_stats st;
+			ss_stepper_get_stats(b->live[i], &st);
+			u += st.rhs_evals;
+		}
+	return u;
+}
+
+static int
+budget_stop(void *data)
+{
+	ss_ns_budget *b = data;
+	int u = b->user ? b->user(b->user_data) : 0;
+	if (u)
+		return u;
+	if (budget_now(b) > b->budget) {
+		b->spent = 1;
+		return 1;
+	}
+	return 0;
+}
+
+/* A map's configuration: cfg, with the budget's hook when it bounds. */
+static ss_stepper_config
+budget_cfg(const ss_stepper_config *cfg, ss_ns_budget *b)
+{
+	ss_stepper_config c = *cfg;
+	if (b && b->budget > 0) {
+		b->user = cfg->stop;
+		b->user_data = cfg->stop_data;
+		c.stop = budget_stop;
+		c.stop_data = b;
+	}
+	return c;
+}
+
+/* 1 (spent set, msg) when the budget is spent now. */
+static int
+budget_over(ss_ns_budget *b, char *msg, size_t len)
+{
+	if (!b || b->budget <= 0)
+		return 0;
+	long u = budget_now(b);
+	if (!b->spent && u <= b->budget)
+		return 0;
+	b->spent = 1;
+	ss_msg(msg, len, "orbit: the maps' budget map_evals = %ld is spent (%ld used)", b->budget,
+	       u);
+	return 1;
+}
+
+/* A map's stepper s (may be NULL) ends: its evaluations into b->used. */
+static void
+budget_end(ss_ns_budget *b, ss_stepper *s)
+{
+	if (!b || !s)
+		return;
+	ss_stepper_stats st;
+	ss_stepper_get_stats(s, &st);
+	b->used += st.rhs_evals;
+	for (int i = 0; i < 2; i++)
+		if (b->live[i] == s)
+			b->live[i] = NULL;
+}
+
+/* A stepper's status st: SS_EMAXSTEPS (msg) when the budget's hook stopped
+ * it, else st. */
+static int
+budget_status(ss_ns_budget *b, int st, char *msg, size_t len)
+{
+	if (st == SS_STOPPED && b && b->spent) {
+		budget_over(b, msg, len);
+		return SS_EMAXSTEPS;
+	}
+	return st;
+}
+
+static int
+flow_jacobian(ss_params *p, const ss_stepper_config *cfg0, const double x[], long k,
+	      size_t index, int direction, double *T, double yT[], double M[],
+	      ss_ns_flow_info *info, ss_ns_budget *b, char *msg, size_t len)
 {
 	ss_ns_flow_info inf = { 0 };
-	if (!p || !cfg || !x || !T || !yT || !M || k < 0 || (k > 0 && index >= N8) ||
+	if (!p || !cfg0 || !x || !T || !yT || !M || k < 0 || (k > 0 && index >= N8) ||
 	    !(*T > 0) || !isfinite(*T)) {
 		ss_msg(msg, len, "nonsmooth: flow jacobian: bad arguments (k >= 0, index < 8, "
 		       "T > 0 finite)");
 		return SS_EINVAL;
 	}
+	if (budget_over(b, msg, len))
+		return SS_EMAXSTEPS;
+	ss_stepper_config bc = budget_cfg(cfg0, b);
+	const ss_stepper_config *cfg = &bc;
 	ss_system sys = ss_nonsmooth_system(p);
 	var_ctx vc = { .p = p, .mode = 0 };
 	ss_system vsys = { .rhs = var_rhs, .jac = NULL, .dim = NZ, .params = &vc };
 	ss_stepper *s = ss_stepper_alloc(ss_stepper_nonsmooth, &sys, cfg, msg, len);
 	ss_stepper *v = s ? ss_stepper_alloc(ss_stepper_rk8pd, &vsys, cfg, msg, len) : NULL;
+	if (b) {
+		b->live[0] = s;
+		b->live[1] = v;
+	}
 	ss_ns_switch_log lg = { 0 };
 	double *z = malloc(NZ * sizeof(double));
 	double y0[N8], t = 0, S[N8 * N8], Phi[N8 * N8];
@@ -213,6 +306,10 @@ ss_nonsmooth_flow_jacobian(ss_params *p, const ss_stepper_config *cfg, const dou
 	memcpy(yT, x, N8 * sizeof(double));
 	for (;;) {
 		int a = ss_stepper_advance(s, *T, &t, yT);
+		if (a == SS_EVENT && budget_over(b, msg, len)) {
+			st = SS_EMAXSTEPS;
+			goto done;
+		}
 		if (a == SS_EVENT && ++found < k)
 			continue;
 		if (a == SS_EVENT || (a == SS_SUCCESS && k == 0))
@@ -223,7 +320,8 @@ ss_nonsmooth_flow_jacobian(ss_params *p, const ss_stepper_config *cfg, const dou
 			st = SS_ESOLVER;
 			goto done;
 		}
-		st = a;
+		if ((st = budget_status(b, a, msg, len)) == SS_EMAXSTEPS)
+			goto done;
 		goto fail_s;
 	}
 	if (lg.oom) {
@@ -258,6 +356,12 @@ ss_nonsmooth_flow_jacobian(ss_params *p, const ss_stepper_config *cfg, const dou
 				st = ss_stepper_advance(v, tb, &tv, z);
 			ss_stepper_get_stats(v, &va);
 			inf.var_steps += va.steps - vb.steps;
+			if ((st = budget_status(b, st, msg, len)) == SS_EMAXSTEPS)
+				goto done;
+			if (st == SS_SUCCESS && budget_over(b, msg, len)) {
+				st = SS_EMAXSTEPS;
+				goto done;
+			}
 			if (st != SS_SUCCESS) {
 				ss_msg(msg, len, "nonsmooth: variational equations in %s on [%.17g, "
 				       "%.17g]: %s", ss_nonsmooth_mode_name(mode), ta, tb,
@@ -288,22 +392,39 @@ done:
 		*info = inf;
 	free(lg.v);
 	free(z);
+	budget_end(b, v);
+	budget_end(b, s);
 	ss_stepper_free(v);
 	ss_stepper_free(s);
 	return st;
 }
 
+int
+ss_nonsmooth_flow_jacobian(ss_params *p, const ss_stepper_config *cfg, const double x[], long k,
+			   size_t index, int direction, double *T, double yT[], double M[],
+			   ss_ns_flow_info *info, char *msg, size_t len)
+{
+	return flow_jacobian(p, cfg, x, k, index, direction, T, yT, M, info, NULL, msg, len);
+}
+
 /* The state alone from x over k crossings of the section (index,
  * direction), all by t_max: pts[k][8] the crossings (may be NULL), *T the
- * time of the k-th.  SS_ESOLVER when they do not come by t_max. */
+ * time of the k-th, yk[8] (may be NULL) the state there.  SS_ESOLVER when
+ * they do not come by t_max; SS_EMAXSTEPS when b's budget cut them. */
 static int
-ns_returns(ss_params *p, const ss_stepper_config *cfg, const double x[], long k, size_t index,
-	   int direction, double t_max, double *pts, double *T, char *msg, size_t len)
+ns_returns(ss_params *p, const ss_stepper_config *cfg0, const double x[], long k, size_t index,
+	   int direction, double t_max, double *pts, double *T, double *yk, ss_ns_budget *b,
+	   char *msg, size_t len)
 {
+	if (budget_over(b, msg, len))
+		return SS_EMAXSTEPS;
+	ss_stepper_config cfg = budget_cfg(cfg0, b);
 	ss_system sys = ss_nonsmooth_system(p);
-	ss_stepper *s = ss_stepper_alloc(ss_stepper_nonsmooth, &sys, cfg, msg, len);
+	ss_stepper *s = ss_stepper_alloc(ss_stepper_nonsmooth, &sys, &cfg, msg, len);
 	if (!s)
 		return SS_EINVAL;
+	if (b)
+		b->live[0] = s;
 	double y[N8], t = 0;
 	memcpy(y, x, sizeof y);
 	ss_stepper_set_event(s, section_g, direction, &index);
@@ -313,20 +434,35 @@ ns_returns(ss_params *p, const ss_stepper_config *cfg, const double x[], long k,
 		if (a == SS_EVENT) {
 			if (pts)
 				memcpy(pts + j * N8, y, sizeof y);
+			if (budget_over(b, msg, len))
+				st = SS_EMAXSTEPS;
 			continue;
 		}
 		if (a == SS_SUCCESS) {
 			ss_msg(msg, len, "nonsmooth: %ld of %ld crossings of the section by t = %g", j,
 			       k, t_max);
 			st = SS_ESOLVER;
-		} else {
+		} else if ((st = budget_status(b, a, msg, len)) != SS_EMAXSTEPS) {
 			ss_msg(msg, len, "nonsmooth: %s", ss_stepper_error(s));
 			st = a;
 		}
 	}
 	*T = t;
+	if (yk)
+		memcpy(yk, y, sizeof y);
+	budget_end(b, s);
 	ss_stepper_free(s);
 	return st;
+}
+
+int
+ss_ns_nth_return(ss_params *p, const ss_stepper_config *cfg, const ss_orbit_spec *spec,
+		 const double x[], long k, double t_max, ss_ns_budget *b, double P[])
+{
+	double T;
+	char why[256];
+	return ns_returns(p, cfg, x, k, spec->index, spec->direction, t_max, NULL, &T, P, b, why,
+			  sizeof why);
 }
 
 typedef struct {
@@ -341,16 +477,29 @@ typedef struct {
  * failures. */
 static int
 ns_newton(ss_params *p, const ss_stepper_config *cfg, const ss_orbit_spec *spec, long k,
-	  double t_max, ss_orbit_result *r, double M[], const ns_work *w, char *msg, size_t len)
+	  double t_max, ss_orbit_result *r, double M[], const ns_work *w, ss_ns_budget *b,
+	  char *msg, size_t len)
 {
 	const size_t ix = spec->index;
-	double *x = r->x, P[N8], DP[N8 * N8], f[N8], T = 0;
+	double *x = r->x, P[N8], DP[N8 * N8], f[N8], T = 0, cost = 0;
 	int st = SS_SUCCESS, it, conv = 0;
 	for (it = 0; it <= spec->max_newton; it++) {
+		/* the budget: an iteration is begun when the evaluations used and
+		 * its cost, estimated by the last one's, fit (the first is bounded
+		 * inside its maps) */
+		if (b && b->budget > 0 && (double)b->used + cost > (double)b->budget) {
+			ss_msg(msg, len, "orbit: the maps' budget map_evals = %ld is spent (%ld used, "
+			       "an iteration needs ~%.3g)", b->budget, b->used, cost);
+			b->spent = 1;
+			st = SS_EMAXSTEPS;
+			break;
+		}
+		long e_iter = b ? b->used : 0;
 		T = t_max;
 		ss_ns_flow_info inf;
-		st = ss_nonsmooth_flow_jacobian(p, cfg, x, k, ix, spec->direction, &T, P, M, &inf,
-						msg, len);
+		st = flow_jacobian(p, cfg, x, k, ix, spec->direction, &T, P, M, &inf, b, msg, len);
+		if (b)
+			cost = (double)(b->used - e_iter);
 		if (st != SS_SUCCESS)
 			break;
 		r->stats.steps += inf.steps + inf.var_steps;
@@ -408,6 +557,15 @@ ss_nonsmooth_orbit_solve(ss_params *p, const ss_stepper_config *cfg, const ss_or
 			 const double x0[], long k, double t_max, ss_orbit_result **out, char *msg,
 			 size_t len)
 {
+	return ss_ns_orbit_solve_budget(p, cfg, spec, x0, k, t_max, NULL, out, msg, len);
+}
+
+int
+ss_ns_orbit_solve_budget(ss_params *p, const ss_stepper_config *cfg, const ss_orbit_spec *spec,
+			 const double x0[], long k, double t_max, ss_ns_budget *b,
+			 ss_orbit_result **out, char *msg, size_t len)
+{
+	const long used0 = b ? b->used : 0;
 	if (out)
 		*out = NULL;
 	if (!p || !cfg || !spec || !x0 || !out || k < 1 || spec->index >= N8 ||
@@ -429,7 +587,7 @@ ss_nonsmooth_orbit_solve(ss_params *p, const ss_stepper_config *cfg, const ss_or
 		goto out;
 	}
 	memcpy(r->x, x0, N8 * sizeof(double));
-	st = ns_newton(p, cfg, spec, k, t_max, r, M, &w, msg, len);
+	st = ns_newton(p, cfg, spec, k, t_max, r, M, &w, b, msg, len);
 	/* The orbit traversed more than once (a multiplier near -1 makes the
 	 * returns after 2 periods closer than after 1; a guess k that is a
 	 * multiple of the true period): the smallest d | k whose map already
@@ -437,11 +595,11 @@ ss_nonsmooth_orbit_solve(ss_params *p, const ss_stepper_config *cfg, const ss_or
 	if (st == SS_SUCCESS && k > 1) {
 		double Tk;
 		st = ns_returns(p, cfg, r->x, k - 1, spec->index, spec->direction, t_max, pts, &Tk,
-				msg, len);
+				NULL, b, msg, len);
 		for (long d = 1; st == SS_SUCCESS && d < k; d++) {
 			if (k % d == 0 && ss_orbit_dist(pts + (d - 1) * N8, r->x, N8)
 						  <= 1e3 * spec->newton_tol) {
-				st = ns_newton(p, cfg, spec, d, t_max, r, M, &w, msg, len);
+				st = ns_newton(p, cfg, spec, d, t_max, r, M, &w, b, msg, len);
 				break;
 			}
 		}
@@ -461,6 +619,8 @@ ss_nonsmooth_orbit_solve(ss_params *p, const ss_stepper_config *cfg, const ss_or
 		}
 	}
 out:
+	if (r && b)
+		r->map_evals = b->used - used0;   /* this solve's maps */
 	free(pts);
 	gsl_matrix_free(w.A);
 	gsl_vector_free(w.b);

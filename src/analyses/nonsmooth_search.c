@@ -18,9 +18,14 @@
  *      the one nearest 1 has |mu| < 1 and d(y_j, x*) <= basin_tol.
  * After the f-th failed candidate none is tried for max_period 2^(f-1)
  * crossings (at most 2^20); t_quiet ends the search as ss_orbit_find's.
- * (Not here: the "closer four periods later" check and the maps' budget
- * map_evals; the limit's maps are cheap, its return maps need no tangent
- * system of 72 components.)
+ * The maps' budget spec->map_evals is ss_orbit_find's: the right-hand-side
+ * evaluations of every candidate's maps (the state and the variational
+ * equations, the divisor checks) summed; a Newton iteration that would go
+ * beyond it is not begun, a map that goes beyond it is cut (nonsmooth_impl.h,
+ * ss_ns_budget), and the search gives up (gave_up 2); res->map_evals is
+ * the total.  The error-bar rerun and the distance four periods later are
+ * not counted (the orbit is found), as ss_orbit_spectrum's.
+ * (Not here: the "closer four periods later" check.)
  * Error bars as ss_orbit_spectrum's: periodic, |lambda_i - lambda_i'|
  * with lambda' from Newton again at 100 times looser rtol and atol (0 for
  * the -inf of a stick's multiplier); at an equilibrium 1e3 DBL_EPSILON
@@ -36,6 +41,7 @@
 #include <gsl/gsl_linalg.h>
 
 #include "stickslip/ss_nonsmooth.h"
+#include "nonsmooth_impl.h"
 #include "orbit_impl.h"
 #include "stepper_impl.h"
 
@@ -145,28 +151,6 @@ done:
 	return ok;
 }
 
-/* The k-th crossing of the section from x into P[8] (t_max at most). */
-static int
-nth_return(ss_params *p, const ss_stepper_config *cfg, const ss_orbit_spec *sp, const double x[],
-	   long k, double t_max, double P[])
-{
-	ss_system sys = ss_nonsmooth_system(p);
-	ss_stepper *s = ss_stepper_alloc(ss_stepper_nonsmooth, &sys, cfg, NULL, 0);
-	if (!s)
-		return SS_ENOMEM;
-	size_t index = sp->index;
-	ss_stepper_set_event(s, section_g, sp->direction, &index);
-	double t = 0;
-	memcpy(P, x, N8 * sizeof(double));
-	int st = ss_stepper_reset(s, 0.0, P);
-	for (long i = 0; i < k && st == SS_SUCCESS; i++) {
-		int a = ss_stepper_advance(s, t_max, &t, P);
-		st = a == SS_EVENT ? SS_SUCCESS : a == SS_SUCCESS ? SS_ESOLVER : a;
-	}
-	ss_stepper_free(s);
-	return st;
-}
-
 /* The multiplier nearest 1 (the flow direction's). */
 static size_t
 trivial_of(const ss_orbit_result *o)
@@ -233,6 +217,7 @@ ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
 		goto fail;
 	}
 	res->kind = SS_ORBIT_NONE;
+	ss_ns_budget bud = { .budget = spec->map_evals };   /* the candidates' maps */
 	long j = 0, failed = 0, skip_until = 0;
 	double t_near = 0;
 	for (;;) {
@@ -284,8 +269,8 @@ ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
 		x[index] = 0.0;
 		ss_orbit_result *o = NULL;
 		char why[512];
-		int so = ss_nonsmooth_orbit_solve(p, map_cfg, spec, x, kfound, 100.0 * tk, &o, why,
-						  sizeof why);
+		int so = ss_ns_orbit_solve_budget(p, map_cfg, spec, x, kfound, 100.0 * tk, &bud, &o,
+						  why, sizeof why);
 		if (so == SS_SUCCESS) {
 			/* the orbit's own crossings: the smallest divisor d of k whose
 			 * d-th return already closes it (ss_orbit.h, "Newton") */
@@ -293,11 +278,12 @@ ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
 				if (kfound % d)
 					continue;
 				double Pd[N8];
-				if (nth_return(p, map_cfg, spec, o->x, d, 100.0 * tk, Pd) == SS_SUCCESS
-				    && ss_orbit_dist(Pd, o->x, N8) <= 1e3 * spec->newton_tol) {
+				if (ss_ns_nth_return(p, map_cfg, spec, o->x, d, 100.0 * tk, &bud, Pd)
+				    == SS_SUCCESS && ss_orbit_dist(Pd, o->x, N8) <= 1e3 * spec->newton_tol) {
 					ss_orbit_result *od = NULL;
-					if (ss_nonsmooth_orbit_solve(p, map_cfg, spec, o->x, d, 100.0 * tk,
-								     &od, why, sizeof why) == SS_SUCCESS) {
+					if (ss_ns_orbit_solve_budget(p, map_cfg, spec, o->x, d, 100.0 * tk,
+								     &bud, &od, why, sizeof why)
+					    == SS_SUCCESS) {
 						od->stats.steps += o->stats.steps;
 						ss_orbit_result_free(o);
 						o = od;
@@ -309,7 +295,19 @@ ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
 				}
 			}
 		}
-		if (so == SS_SUCCESS && stable_orbit(o) && ss_orbit_dist(y, o->x, N8) <= spec->basin_tol) {
+		int accepted = so == SS_SUCCESS && !bud.spent && stable_orbit(o)
+			       && ss_orbit_dist(y, o->x, N8) <= spec->basin_tol;
+		/* the budget is spent, or cut this candidate's maps: no more
+		 * candidates (ss_orbit_find's gave_up 2) */
+		if (!accepted && so != SS_STOPPED && spec->map_evals > 0
+		    && (bud.spent || bud.used >= spec->map_evals)) {
+			if (o)
+				res->stats.steps += o->stats.steps;
+			ss_orbit_result_free(o);
+			res->gave_up = 2;
+			break;
+		}
+		if (accepted) {
 			/* the error bars: Newton again at 100 times looser tolerances */
 			ss_stepper_config loose = *map_cfg;
 			loose.rtol *= 100;
@@ -344,8 +342,8 @@ ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
 			res->distance = ss_orbit_dist(y, o->x, N8);
 			/* four periods later, as ss_orbit_find reports it */
 			double y4[N8];
-			res->distance_later = nth_return(p, search_cfg, spec, x, 4 * kfound,
-							 400.0 * tk, y4) == SS_SUCCESS
+			res->distance_later = ss_ns_nth_return(p, search_cfg, spec, x, 4 * kfound,
+							       400.0 * tk, NULL, y4) == SS_SUCCESS
 					      ? ss_orbit_dist(y4, o->x, N8) : NAN;
 			ss_orbit_result_free(o);
 			break;
@@ -371,6 +369,7 @@ ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
 	res->stats.steps += sst.steps;
 	res->stats.rhs_evals += sst.rhs_evals;
 	res->t_end = t;
+	res->map_evals = bud.used;
 	memcpy(res->y_end, y, sizeof y);
 	ss_stepper_free(s);
 	free(ring);

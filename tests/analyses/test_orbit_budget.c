@@ -28,9 +28,76 @@
 #include "../common/check.h"
 #include "stickslip/stickslip.h"
 
+/* The limit's search (ss_nonsmooth_orbit_find, issue 18) has the same
+ * budget.  At V0 = 0.011 the limit's motion from the zero state is chaotic
+ * near periodic windows: without a budget its search tries 4 candidates
+ * whose maps take 1.04e8 evaluations (24 s of CPU, 2026-12-21) and finds
+ * nothing.  Two budgets: 2e5, below the first Newton iteration's cost
+ * (> 6e5: a budget of 6e5 still cuts it), which only the check inside the
+ * maps can hold, and 1e7, which lets iterations run and stops one by the
+ * estimate of its cost.  Each must give up (gave_up 2, nothing found)
+ * before t_search, having spent at most the budget plus what one advance
+ * lets through between two polls of the hook (SS_STOP_POLL_STEPS steps,
+ * at most 13 evaluations a step for rk8pd and twice that with a rejected
+ * step's retry; the limit's maps check again between segments and
+ * crossings).  Catches: a budget ignored by the limit's search (the 1e8
+ * evaluations), one checked only between candidates (the first candidate
+ * alone takes over 3e7) or only between iterations (2e5), a gave_up that
+ * does not say why. */
+static void
+test_limit(void)
+{
+	ss_params p;
+	ss_params_default(&p);
+	p.v0 = 0.011;
+	ss_stepper_config sc, oc;
+	ss_stepper_config_default(&sc);
+	sc.rtol = 1e-8;
+	sc.atol = 1e-10;
+	oc = sc;
+	oc.rtol = 1e-11;
+	oc.atol = 1e-13;
+	ss_orbit_spec sp;
+	ss_orbit_spec_default(&sp);
+	sp.index = SS_V1;
+	sp.max_period = 400;
+	sp.t_search = 1.1e5;
+	sp.t_quiet = 5000;
+	sp.t_quiet_after = 1e4;
+	const long budgets[2] = { 200000, 10000000 };
+	double y0[SS_MODEL_DIM] = { 0 };
+	char msg[2048];
+	for (int b = 0; b < 2; b++) {
+		ss_orbit_result *r = NULL;
+		sp.map_evals = budgets[b];
+		int st = ss_nonsmooth_orbit_find(&p, &sc, &oc, &sp, 3.0, y0, &r, msg, sizeof msg);
+		CHECK(st == SS_SUCCESS && r, "limit, budget %ld: the search failed: %s", budgets[b],
+		      msg);
+		if (r) {
+			long slack = 2L * 13 * SS_STOP_POLL_STEPS;
+			CHECK(r->kind == SS_ORBIT_NONE && r->gave_up == 2 && r->candidates >= 1,
+			      "limit, budget %ld: kind %s, gave_up %d (expected 2), %ld candidates",
+			      budgets[b], ss_orbit_kind_name(r->kind), r->gave_up, r->candidates);
+			CHECK(r->map_evals > 0 && r->map_evals <= budgets[b] + slack,
+			      "limit, budget %ld: the maps took %ld evaluations (+ %ld allowed)",
+			      budgets[b], r->map_evals, slack);
+			CHECK(r->t_end < sp.t_search, "limit, budget %ld: the search ran on to %g",
+			      budgets[b], sp.t_search);
+		}
+		ss_orbit_result_free(r);
+	}
+	ss_orbit_result *r = NULL;
+	sp.map_evals = -1;
+	int st = ss_nonsmooth_orbit_find(&p, &sc, &oc, &sp, 3.0, y0, &r, msg, sizeof msg);
+	CHECK(st == SS_EINVAL && strstr(msg, "map_evals"), "limit, map_evals = -1: status %d, '%s'",
+	      st, msg);
+	ss_orbit_result_free(r);
+}
+
 int
 main(void)
 {
+	test_limit();
 	ss_params p;
 	ss_params_default(&p);
 	p.v0 = 0.0108;
