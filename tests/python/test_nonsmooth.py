@@ -252,6 +252,23 @@ def test_lyapunov_target_of_the_limit(run, exe, tmp_path):
     assert_same_file(f, saved(r, tmp_path))
 
 
+def test_orbit_evals_bounds_the_limits_search(run, tmp_path):
+    """`lyapunov --model nonsmooth --orbit-evals N`: the smooth search's budget. At V0 =
+    0.011 the limit's first candidate (tau ~8500) needs more than 3e7 evaluations of its
+    maps (test_orbit_budget.c); with 2e5 the search gives up with the smooth model's
+    message and the time average follows, in the same file layout.  Catches the option
+    not reaching the limit's search (it would then spend the 3e7, ~6 s, and report
+    t-transient + t-total)."""
+    out = tmp_path / "b.h5"
+    r = run("lyapunov", "--model", "nonsmooth", "--v0", "0.011", "--orbit-evals", "2e5",
+            "--t-total", "2000", "-o", out)
+    assert r.returncode == 0, r.stderr
+    assert "the candidates' maps spent --orbit-evals" in r.stdout
+    with h5py.File(out, "r") as f:
+        assert f["lyapunov/exponents"].shape == (8,)
+        assert f["lyapunov"].attrs["t_total"] == 2000
+
+
 def test_lyapunov_replicas_of_the_limit(run, tmp_path):
     """`lyapunov --model nonsmooth --replicas 2`: each replica is bit for bit the single
     run from its initial state (X1 += 1e-4 (r + 1)), whatever the threads; the pooled
