@@ -849,14 +849,19 @@ _FP = _core.fp_config_default()
 
 
 def fixed_point(model: Optional[Model] = None, *, y0: Optional[Sequence[float]] = None,
-                tol: float = _FP["tol"], max_iter: int = _FP["max_iter"]) -> FixedPoint:
+                tol: float = _FP["tol"], max_iter: int = _FP["max_iter"],
+                model_kind: str = "smooth") -> FixedPoint:
     """An equilibrium of eq. (7) and the Jacobian's eigenvalues there.
 
     Powell's hybrid method (GSL's hybridsj with the analytic Jacobian) from
     the guess `y0`, converged when sum_i |f_i(y)| < `tol`; then the
     eigenvalues of the Jacobian at the root, by decreasing real part: at a
     stable fixed point their real parts are the Lyapunov exponents.  What
-    ``stickslip fixed-point`` computes.
+    ``stickslip fixed-point`` computes; ``model_kind="nonsmooth"`` is its
+    ``--model nonsmooth``: the equilibrium of the limit eps -> 0, the root of
+    its slip mode's field (slip+ for V0 > 0; free when that root has no
+    contact) and that mode's eigenvalues (docs/nonsmooth.md; `model`'s eps
+    is not used).
 
     Parameters
     ----------
@@ -868,12 +873,16 @@ def fixed_point(model: Optional[Model] = None, *, y0: Optional[Sequence[float]] 
         The residual accepted, > 0 (default 1e-14).
     max_iter : int, optional
         Iterations allowed, >= 1 (default 1000).
+    model_kind : {'smooth', 'nonsmooth'}, optional
+        Eqs. (8)-(9) (default) or their limit eps -> 0 (``--model``).
 
     Returns
     -------
     FixedPoint
         ``y`` (8,) (by name: ``fp['X1']``), ``eigenvalues`` (complex, 8),
-        ``residual``, ``iterations``, ``normal_force``, ``stable``.
+        ``residual``, ``iterations``, ``normal_force``, ``stable``; ``mode``
+        the limit's mode (``'slip+'``, ``'slip-'``, ``'free'``; None for the
+        smooth model).
 
     Raises
     ------
@@ -896,11 +905,17 @@ def fixed_point(model: Optional[Model] = None, *, y0: Optional[Sequence[float]] 
     if not tol > 0:
         raise ValueError(f"tol: expected a number > 0, got {tol!r}")
     max_iter = _int("max_iter", max_iter, 1)
-    out = _core.fixed_point(m.values, y, tol, max_iter)
+    if model_kind not in ("smooth", "nonsmooth"):
+        raise ValueError(f"model_kind: expected 'smooth' or 'nonsmooth', got {model_kind!r}")
+    ns = model_kind == "nonsmooth"
+    out = (_core.fixed_point_nonsmooth if ns else _core.fixed_point)(m.values, y, tol, max_iter)
+    settings = {"y0": y, "tol": tol, "max_iter": max_iter}
+    if ns:
+        settings["model_kind"] = "nonsmooth"
     return FixedPoint(y=out["y"], eigenvalues=out["eigenvalues_re"] + 1j * out["eigenvalues_im"],
                       residual=out["residual"], iterations=out["iterations"],
-                      normal_force=out["normal_force"], model=m,
-                      settings={"y0": y, "tol": tol, "max_iter": max_iter})
+                      normal_force=out["normal_force"], model=m, settings=settings,
+                      mode=out.get("mode"))
 
 
 # ---- continuation -------------------------------------------------------------

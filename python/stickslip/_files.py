@@ -287,10 +287,12 @@ def _read_fixed_point(f, attrs):
     g = f["fixed_point"]
     a = _attrs(g)
     settings = {"y0": np.asarray(a["y0_guess"], dtype=float), "tol": float(a["tol"])}
+    if attrs.get("model_kind") == "nonsmooth":   # fixed-point --model nonsmooth
+        settings["model_kind"] = "nonsmooth"
     return FixedPoint(y=g["y"][:], eigenvalues=g["eigenvalues_re"][:] + 1j * g["eigenvalues_im"][:],
                       residual=float(a["residual"]), iterations=int(a["iterations"]),
                       normal_force=float(a["normal_force"]), model=_model_of(attrs),
-                      settings=settings, attrs=attrs)
+                      settings=settings, attrs=attrs, mode=a.get("mode"))
 
 
 def _read_lyapunov_sweep(f, attrs):
@@ -565,6 +567,10 @@ def save(r: _Result, path: "str | os.PathLike[str]") -> None:
         failures = s.get("failures_text") or "; ".join(
             f"start {i}: the integrator failed" for i in np.flatnonzero(lab == -2))
         _core.save_basins(p, dict(s, params=r.model.values, cfg=s), r.records, failures, cmd)
+    elif isinstance(r, FixedPoint) and r.mode is not None:   # the limit's
+        _core.save_nonsmooth_fixed_point(p, r.model.values, cmd, r.y, r.eigenvalues.real,
+                                         r.eigenvalues.imag, r.residual, r.iterations, y0,
+                                         s["tol"], r.mode)
     elif isinstance(r, FixedPoint):
         _core.save_fixed_point(p, r.model.values, cmd, r.y, r.eigenvalues.real,
                                r.eigenvalues.imag, r.residual, r.iterations, y0, s["tol"])

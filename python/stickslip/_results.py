@@ -405,6 +405,9 @@ class FixedPoint(_Result):
     iterations : int
     normal_force : float
         N at the fixed point (> 0: in contact).
+    mode : str or None
+        The limit's mode there (``fixed_point(model_kind="nonsmooth")``:
+        ``'slip+'``, ``'slip-'``, ``'free'``); None for the smooth model.
     model, settings, attrs
     """
 
@@ -418,6 +421,7 @@ class FixedPoint(_Result):
     model: Model
     settings: Dict[str, Any]
     attrs: Dict[str, Any] = field(default_factory=dict, repr=False)
+    mode: Optional[str] = None
 
     @property
     def stable(self) -> bool:

@@ -1087,6 +1087,40 @@ def fixed_point(params, y0, double tol, long max_iter):
             "normal_force": ss_model_normal_force(&p, y)}
 
 
+def fixed_point_nonsmooth(params, y0, double tol, long max_iter):
+    """ss_nonsmooth_fixed_point from the guess y0: the limit's equilibrium, its
+    mode's name and that mode's eigenvalues (`fixed-point --model nonsmooth`)."""
+    cdef ss_params p
+    cdef double y[8]
+    cdef double re[8]
+    cdef double im[8]
+    cdef double res = NAN
+    cdef long iters = 0
+    cdef int mode = -1
+    cdef ss_fp_config fc
+    cdef char msg[MSGLEN]
+    _fill_params(&p, params)
+    _fill_state(y, y0, "y0")
+    ss_fp_config_default(&fc)
+    fc.tol_f = tol
+    fc.max_iter = max_iter
+    cdef int st
+    with nogil:
+        st = ss_nonsmooth_fixed_point(&p, y, &fc, &mode, &res, &iters, re, im, msg, sizeof(msg))
+    if st != SS_SUCCESS:
+        e = _error(st, msg)
+        if isinstance(e, SolverError):
+            e.y = _vec(y, SS_MODEL_DIM)
+        raise e
+    return {"y": _vec(y, SS_MODEL_DIM), "eigenvalues_re": _vec(re, SS_MODEL_DIM),
+            "eigenvalues_im": _vec(im, SS_MODEL_DIM), "residual": res, "iterations": iters,
+            "normal_force": ss_model_normal_force(&p, y),
+            "mode": ss_nonsmooth_mode_name(mode).decode()}
+
+
+_NS_MODES = {ss_nonsmooth_mode_name(m).decode(): m for m in range(SS_NS_MODES)}
+
+
 # ---- continuation (ss_continue.h, ss_analysis.h's job) --------------------
 
 _CONT_KINDS = {"equilibria": SS_CONT_EQUILIBRIA, "periodic": SS_CONT_PERIODIC}
@@ -1599,6 +1633,28 @@ def save_fixed_point(path, params, str command_line, y, re, im, double residual,
     cmd = command_line.encode()
     out = _Out(path)
     out.check(ss_file_fixed_point_write(out.h, cmd, &p, yc, rc, ic, residual, iterations, gc, tol))
+    out.commit()
+
+
+def save_nonsmooth_fixed_point(path, params, str command_line, y, re, im, double residual,
+                               long iterations, y0_guess, double tol, str mode):
+    """ss_file_nonsmooth_fixed_point_write: `fixed-point --model nonsmooth`'s file."""
+    cdef ss_params p
+    cdef double yc[8]
+    cdef double rc[8]
+    cdef double ic[8]
+    cdef double gc[8]
+    if mode not in _NS_MODES:
+        raise ValueError(f"mode: expected one of {sorted(_NS_MODES)}, got {mode!r}")
+    _fill_params(&p, params)
+    _fill_state(yc, y, "y")
+    _fill_state(rc, re, "eigenvalues_re")
+    _fill_state(ic, im, "eigenvalues_im")
+    _fill_state(gc, y0_guess, "y0")
+    cmd = command_line.encode()
+    out = _Out(path)
+    out.check(ss_file_nonsmooth_fixed_point_write(out.h, cmd, &p, yc, rc, ic, residual,
+                                                  iterations, gc, tol, _NS_MODES[mode]))
     out.commit()
 
 

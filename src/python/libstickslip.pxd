@@ -297,6 +297,13 @@ cdef extern from "stickslip/stickslip.h" nogil:
                              double *residual, long *iterations, char *msg, size_t len)
     int ss_jacobian_eigenvalues(const ss_system *sys, double t, const double *y, double *re,
                                 double *im, char *msg, size_t len)
+    # ss_nonsmooth.h: the limit's equilibrium
+    enum:
+        SS_NS_MODES
+    const char *ss_nonsmooth_mode_name(int mode)
+    int ss_nonsmooth_fixed_point(const ss_params *p, double *y, const ss_fp_config *cfg,
+                                 int *mode, double *residual, long *iterations, double *re,
+                                 double *im, char *msg, size_t len)
 
     # ss_analysis.h
     enum:
@@ -528,6 +535,11 @@ cdef extern from "stickslip/stickslip.h" nogil:
                                   const double *y, const double *re, const double *im,
                                   double residual, long iterations, const double *y0_guess,
                                   double tol)
+    int ss_file_nonsmooth_fixed_point_write(ss_h5out *h, const char *command_line,
+                                            const ss_params *p, const double *y,
+                                            const double *re, const double *im,
+                                            double residual, long iterations,
+                                            const double *y0_guess, double tol, int mode)
 
     # ss_analysis.h: Lyapunov sweeps
     ctypedef int (*ss_pool_poll_fn)(void *poll_data)

@@ -383,6 +383,48 @@ def test_fixed_point_of_the_limit(run, tmp_path):
         assert np.allclose(f["lyapunov/exponents"][:], re, rtol=1e-10, atol=1e-13)
 
 
+@pytest.mark.parametrize("v0, args, kw, stable", [
+    ("0.05", [], {}, True),
+    # a guess and a tolerance; steady sliding at u = 3e-4 is unstable (the falling branch
+    # of the friction law: -alpha u dominates there)
+    ("0.0003", ["--y0", "0.01,0,0.001,0,0,0,0,0", "--tol", "1e-13"],
+     dict(y0=[0.01, 0, 0.001, 0, 0, 0, 0, 0], tol=1e-13), False),
+])
+def test_python_fixed_point_of_the_limit(exe, tmp_path, v0, args, kw, stable):
+    """stickslip.fixed_point(model_kind="nonsmooth") is `fixed-point --model nonsmooth`:
+    the same root, eigenvalues, mode, residual and iterations bitwise (the same library call,
+    ss_nonsmooth_fixed_point), save() writes the program's file (model_kind, mode), and
+    load() of that file saves it again unchanged.  Catches the smooth root finder called for
+    the limit (at 0.0003 the roots differ by 5e-4, test above), a mode lost on the way to
+    the file, and a load() that reads the limit's file as the smooth model's."""
+    import stickslip
+    from api_compare import assert_same, assert_same_file, cli_file, saved
+
+    r = stickslip.fixed_point(stickslip.Model(v0=float(v0)), model_kind="nonsmooth", **kw)
+    f = cli_file(exe, tmp_path, "cli", "fixed-point", "--model", "nonsmooth", "--v0", v0, *args)
+    assert r.mode == "slip+" and r.stable == stable
+    for name, got in (("y", r.y), ("eigenvalues_re", r.eigenvalues.real),
+                      ("eigenvalues_im", r.eigenvalues.imag)):
+        assert_same(got, f, f"fixed_point/{name}")
+    assert_same_file(f, saved(r, tmp_path))
+    back = stickslip.load(f)
+    assert back.mode == "slip+" and back.settings.get("model_kind") == "nonsmooth"
+    assert_same_file(f, saved(back, tmp_path, "again"))
+    smooth = stickslip.fixed_point(stickslip.Model(v0=float(v0)), **kw)
+    assert smooth.mode is None and stickslip.load(saved(smooth, tmp_path, "sm")).mode is None
+
+
+def test_python_fixed_point_of_the_limit_refused():
+    """V0 = 0 (no rest point inside a slip mode) and an unknown model_kind: ValueError,
+    naming the input, as the program's exit 2."""
+    import stickslip
+
+    with pytest.raises(ValueError, match="V0 = 0: expected V0 != 0"):
+        stickslip.fixed_point(stickslip.Model(v0=0.0), model_kind="nonsmooth")
+    with pytest.raises(ValueError, match="model_kind: expected 'smooth' or 'nonsmooth'"):
+        stickslip.fixed_point(model_kind="sticky")
+
+
 def test_fixed_point_of_the_limit_is_not_eps_1e4(run, tmp_path):
     """At V0 = 0.0003 = 3 eps the paper's smoothing still matters (tanh(3) = 0.995), so the
     limit's rest point differs from the smooth model's at eps = 1e-4 (by ~5e-4 in X1:
