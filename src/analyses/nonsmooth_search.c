@@ -7,11 +7,12 @@
  * nonsmooth-dopri5 with the section y[index] = 0; at each crossing y_j
  * the earlier y_{j-1} .. y_{j-max_period} are compared with it, and the
  * first k with d(y_j, y_{j-k}) <= detect_tol makes y_j a candidate:
- *   1. in a slip mode, Newton on that mode's field from y_j (the field is
- *      affine but for N g(u): a few iterations); an equilibrium in the same
- *      mode with every eigenvalue of J_mode at Re < 0 and d(y_j, y*) <=
- *      basin_tol is the answer (a stable focus: the crossings go on with
- *      decaying amplitude);
+ *   1. in a slip mode, the limit's steady sliding from y_j
+ *      (ss_nonsmooth_fixed_point: the root of that slip mode's field by
+ *      GSL's hybridsj, the eigenvalues of its Jacobian); one in the same
+ *      mode with every eigenvalue at Re < 0 and d(y_j, y*) <= basin_tol is
+ *      the answer (a stable focus: the crossings go on with decaying
+ *      amplitude);
  *   2. else Newton on the k-th return map (ss_nonsmooth_orbit_solve, the
  *      maps' configuration), a return allowed 100 times the candidate's
  *      k crossings' time; the answer when it converges, every multiplier but
@@ -37,9 +38,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gsl/gsl_eigen.h>
-#include <gsl/gsl_linalg.h>
-
+#include "stickslip/ss_fixedpoint.h"
 #include "stickslip/ss_nonsmooth.h"
 #include "nonsmooth_impl.h"
 #include "orbit_impl.h"
@@ -54,101 +53,50 @@ section_g(double t, const double y[], void *data)
 	return y[*(const size_t *)data];
 }
 
-/* An equilibrium of mode m near y: Newton on f_m; into r (fixed point)
- * when it converges in mode m with every Re(eig) < 0 and within basin_tol
- * of y.  1: found. */
+/* An equilibrium of mode m near y: the limit's steady sliding by
+ * ss_nonsmooth_fixed_point (nonsmooth_fixed.c, the fixed-point command's)
+ * from y; into r (fixed point) when it is in mode m with every Re(eig) < 0
+ * and within basin_tol of y.  1: found. */
 static int
 try_equilibrium(const ss_params *p, int m, const double y[], const ss_orbit_spec *sp,
 		ss_orbit_result *r)
 {
-	double x[N8], f[N8], J[N8 * N8], res = INFINITY;
+	double x[N8], J[N8 * N8], re[N8], im[N8], res = NAN;
+	long it = 0;
+	int fm = -1;
+	ss_fp_config fc;
+	ss_fp_config_default(&fc);
 	memcpy(x, y, sizeof x);
-	gsl_matrix *A = gsl_matrix_alloc(N8, N8);
-	gsl_permutation *pm = gsl_permutation_alloc(N8);
-	gsl_vector *b = gsl_vector_alloc(N8), *dx = gsl_vector_alloc(N8);
-	gsl_eigen_nonsymm_workspace *ws = gsl_eigen_nonsymm_alloc(N8);
-	gsl_vector_complex *ev = gsl_vector_complex_alloc(N8);
-	int it, ok = 0;
-	if (!A || !pm || !b || !dx || !ws || !ev)
-		goto done;
-	for (it = 0; it < 20; it++) {
-		ss_nonsmooth_mode_rhs(m, p, x, f);
-		double fn = 0, xn = 0;
-		for (int i = 0; i < N8; i++) {
-			fn = fmax(fn, fabs(f[i]));
-			xn = fmax(xn, fabs(x[i]));
-		}
-		res = fn;
-		/* converged: the field at rounding of the state's size */
-		if (fn <= 1e3 * DBL_EPSILON * fmax(xn, 1.0))
-			break;
-		ss_nonsmooth_mode_jac(m, p, x, J);
-		for (int i = 0; i < N8; i++) {
-			gsl_vector_set(b, i, f[i]);
-			for (int j = 0; j < N8; j++)
-				gsl_matrix_set(A, i, j, J[i * N8 + j]);
-		}
-		int sg;
-		if (gsl_linalg_LU_decomp(A, pm, &sg) != 0 || gsl_linalg_LU_solve(A, pm, b, dx) != 0)
-			goto done;
-		for (int i = 0; i < N8; i++)
-			x[i] -= gsl_vector_get(dx, i);
-	}
-	if (it == 20 || ss_nonsmooth_mode_of(p, x) != m || ss_orbit_dist(y, x, N8) > sp->basin_tol)
-		goto done;
-	ss_nonsmooth_mode_jac(m, p, x, J);
-	double fro = 0;
+	if (ss_nonsmooth_fixed_point(p, x, &fc, &fm, &res, &it, re, im, NULL, 0) != SS_SUCCESS
+	    || fm != m || ss_orbit_dist(y, x, N8) > sp->basin_tol)
+		return 0;
 	for (int i = 0; i < N8; i++)
-		for (int j = 0; j < N8; j++) {
-			gsl_matrix_set(A, i, j, J[i * N8 + j]);
-			fro += J[i * N8 + j] * J[i * N8 + j];
-		}
-	gsl_eigen_nonsymm_params(0, 0, ws);
-	if (gsl_eigen_nonsymm(A, ev, ws) != 0)
-		goto done;
-	double re[N8];
-	size_t ord[N8];
-	for (int i = 0; i < N8; i++) {
-		re[i] = GSL_REAL(gsl_vector_complex_get(ev, i));
-		ord[i] = (size_t)i;
 		if (!(re[i] < 0))
-			goto done;
-	}
-	/* by Re decreasing, the eigenvalues with them */
-	for (int i = 1; i < N8; i++)
-		for (int j = i; j > 0 && re[ord[j]] > re[ord[j - 1]]; j--) {
-			size_t t = ord[j];
-			ord[j] = ord[j - 1];
-			ord[j - 1] = t;
-		}
+			return 0;
+	ss_nonsmooth_mode_jac(m, p, x, J);
+	double fro = 0, tr = 0;
 	for (int i = 0; i < N8; i++) {
-		gsl_complex e = gsl_vector_complex_get(ev, ord[i]);
-		r->mult_re[i] = GSL_REAL(e);
-		r->mult_im[i] = GSL_IMAG(e);
-		r->exponents[i] = GSL_REAL(e);
+		tr += J[i * N8 + i];
+		for (int j = 0; j < N8; j++)
+			fro += J[i * N8 + j] * J[i * N8 + j];
+	}
+	/* by Re decreasing (ss_jacobian_eigenvalues' order) */
+	for (int i = 0; i < N8; i++) {
+		r->mult_re[i] = re[i];
+		r->mult_im[i] = im[i];
+		r->exponents[i] = re[i];
 		r->error[i] = 1e3 * DBL_EPSILON * sqrt(fro);
 	}
-	double tr = 0;
-	for (int i = 0; i < N8; i++)
-		tr += J[i * N8 + i];
 	memcpy(r->x, x, sizeof x);
 	r->kind = SS_ORBIT_FIXED_POINT;
 	r->crossings = 0;
 	r->period = 0;
 	r->residual = res;
-	r->iterations = it;
+	r->iterations = (int)it;
 	r->mean_div = tr;
 	r->distance = ss_orbit_dist(y, x, N8);
 	r->distance_later = NAN;
-	ok = 1;
-done:
-	gsl_matrix_free(A);
-	gsl_permutation_free(pm);
-	gsl_vector_free(b);
-	gsl_vector_free(dx);
-	gsl_eigen_nonsymm_free(ws);
-	gsl_vector_complex_free(ev);
-	return ok;
+	return 1;
 }
 
 /* The multiplier nearest 1 (the flow direction's). */

@@ -355,8 +355,10 @@ def test_fixed_point_of_the_limit(run, tmp_path):
     1e-4 and its eigenvalues are the limit's up to the root finder's rounding
     (1e-12 on a state of size ~0.1, 1e-9 relative on eigenvalues that a 1e-12 change of
     the state moves by less).  And the limit's own search (`lyapunov --model
-    nonsmooth`) gives the same rest point, exponents = these real parts (to 1e-10: its
-    Newton stops at 1e3 ulp of the field).  Catches: the smooth field solved for the
+    nonsmooth`) gives the same rest point, exponents = these real parts (the same root
+    finder, ss_nonsmooth_fixed_point, from the search's candidate instead of zero: 8e-16
+    apart on 2026-12-21; 1e-10 relative allows for a root finder that stops at 1e3 ulp of
+    the field).  Catches: the smooth field solved for the
     limit (no model_kind), a root outside its mode, the free mode's field."""
     paths = {}
     for name, args in (("ns", ["--model", "nonsmooth"]), ("sm", [])):
