@@ -1,5 +1,6 @@
 /* nonsmooth_impl.h -- what the limit's analyses share (ss_nonsmooth.h):
- *   nonsmooth_orbit.c  the flow's derivative, periodic orbits
+ *   nonsmooth_orbit.c  the flow's derivative, periodic orbits, the maps' budget
+ *   nonsmooth_search.c the attractor search
  *   nonsmooth_lyap.c   the time-average Lyapunov spectrum
  * Internal to the library (hidden symbols). */
 #ifndef SS_NONSMOOTH_IMPL_H
