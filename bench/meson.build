@@ -43,3 +43,9 @@ bench_lyap_chart = executable('bench_lyap_chart', 'bench_lyap_chart.c',
 bench_h5write = executable('bench_h5write', 'bench_h5write.c',
   dependencies: [stickslip_dep, hdf5],
   build_by_default: true)
+
+# The limit's attractor search with and without the maps' budget (issue 18;
+# Table 1's V0 by default, ~1 s; any V0 as arguments).
+bench_nonsmooth_budget = executable('bench_nonsmooth_budget', 'bench_nonsmooth_budget.c',
+  dependencies: [stickslip_dep],
+  build_by_default: true)
