@@ -49,3 +49,9 @@ bench_h5write = executable('bench_h5write', 'bench_h5write.c',
 # docs/cli.md, `continue`): build/bench/bench_shoot [V0 ...] [--segments S,..].
 executable('bench_shoot', 'bench_shoot.c', dependencies: [stickslip_dep, libm],
   build_by_default: true)
+
+# The limit's attractor search with and without the maps' budget (issue 18;
+# Table 1's V0 by default, ~1 s; any V0 as arguments).
+bench_nonsmooth_budget = executable('bench_nonsmooth_budget', 'bench_nonsmooth_budget.c',
+  dependencies: [stickslip_dep],
+  build_by_default: true)

@@ -203,8 +203,11 @@ SS_API int ss_nonsmooth_orbit_solve(ss_params *p, const ss_stepper_config *cfg,
  * r->sum_residual = sum_{i<=7} lambda_i - mean_div (an independent check,
  * as the smooth model's sum rule); with k < 7 mean_div is the
  * 8-dimensional divergence (-inf after a stick) and sum_residual NaN;
- * r->last_from_trace = lambda_8 (k = 8) or NaN.  No stopping rule
- * (target_stderr must be 0).  ss_lyapunov_replicas with the type
+ * r->last_from_trace = lambda_8 (k = 8) or NaN.  The stopping rule
+ * (spec->target_stderr, target_count of the m = min(k, 7) exponents from
+ * the QR, target_min_time) is ss_lyapunov_run's: the same checks, the
+ * same window, the result that of a run of t_total = the window's length
+ * (r->target_reached 1 when it stopped the run).  ss_lyapunov_replicas with the type
  * ss_stepper_nonsmooth and ss_nonsmooth_system runs this for each replica.
  * progress as ss_lyapunov_run's; cfg->stop polled by both steppers.  info (may be NULL): the window's switches and
  * stick entries, the steps of both steppers.  Returns SS_SUCCESS (*out,
@@ -225,7 +228,9 @@ SS_API int ss_nonsmooth_lyapunov(ss_params *p, const ss_stepper_config *cfg,
  * map_cfg; error bars, zero bands (z error bars + |trivial exponent|) and
  * the classification as ss_orbit_spectrum's.  spec's index, direction,
  * max_period, t_search, detect_tol, basin_tol, newton_tol, max_newton,
- * t_quiet, t_quiet_after and progress are used (not map_evals).  *out
+ * t_quiet, t_quiet_after, progress and map_evals (the candidates' maps'
+ * budget, as ss_orbit_find's: gave_up 2 when it ended the search; the
+ * result's map_evals their total) are used.  *out
  * (transfer full) also when nothing was found (kind SS_ORBIT_NONE).
  * Returns SS_SUCCESS, SS_EINVAL, SS_STOPPED (*out what was reached), a
  * stepper's status (msg says why). */

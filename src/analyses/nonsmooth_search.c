@@ -7,20 +7,26 @@
  * nonsmooth-dopri5 with the section y[index] = 0; at each crossing y_j
  * the earlier y_{j-1} .. y_{j-max_period} are compared with it, and the
  * first k with d(y_j, y_{j-k}) <= detect_tol makes y_j a candidate:
- *   1. in a slip mode, Newton on that mode's field from y_j (the field is
- *      affine but for N g(u): a few iterations); an equilibrium in the same
- *      mode with every eigenvalue of J_mode at Re < 0 and d(y_j, y*) <=
- *      basin_tol is the answer (a stable focus: the crossings go on with
- *      decaying amplitude);
+ *   1. in a slip mode, the limit's steady sliding from y_j
+ *      (ss_nonsmooth_fixed_point: the root of that slip mode's field by
+ *      GSL's hybridsj, the eigenvalues of its Jacobian); one in the same
+ *      mode with every eigenvalue at Re < 0 and d(y_j, y*) <= basin_tol is
+ *      the answer (a stable focus: the crossings go on with decaying
+ *      amplitude);
  *   2. else Newton on the k-th return map (ss_nonsmooth_orbit_solve, the
  *      maps' configuration), a return allowed 100 times the candidate's
  *      k crossings' time; the answer when it converges, every multiplier but
  *      the one nearest 1 has |mu| < 1 and d(y_j, x*) <= basin_tol.
  * After the f-th failed candidate none is tried for max_period 2^(f-1)
  * crossings (at most 2^20); t_quiet ends the search as ss_orbit_find's.
- * (Not here: the "closer four periods later" check and the maps' budget
- * map_evals; the limit's maps are cheap, its return maps need no tangent
- * system of 72 components.)
+ * The maps' budget spec->map_evals is ss_orbit_find's: the right-hand-side
+ * evaluations of every candidate's maps (the state and the variational
+ * equations, the divisor checks) summed; a Newton iteration that would go
+ * beyond it is not begun, a map that goes beyond it is cut (nonsmooth_impl.h,
+ * ss_ns_budget), and the search gives up (gave_up 2); res->map_evals is
+ * the total.  The error-bar rerun and the distance four periods later are
+ * not counted (the orbit is found), as ss_orbit_spectrum's.
+ * (Not here: the "closer four periods later" check.)
  * Error bars as ss_orbit_spectrum's: periodic, |lambda_i - lambda_i'|
  * with lambda' from Newton again at 100 times looser rtol and atol (0 for
  * the -inf of a stick's multiplier); at an equilibrium 1e3 DBL_EPSILON
@@ -32,10 +38,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gsl/gsl_eigen.h>
-#include <gsl/gsl_linalg.h>
-
+#include "stickslip/ss_fixedpoint.h"
 #include "stickslip/ss_nonsmooth.h"
+#include "nonsmooth_impl.h"
 #include "orbit_impl.h"
 #include "stepper_impl.h"
 
@@ -48,123 +53,50 @@ section_g(double t, const double y[], void *data)
 	return y[*(const size_t *)data];
 }
 
-/* An equilibrium of mode m near y: Newton on f_m; into r (fixed point)
- * when it converges in mode m with every Re(eig) < 0 and within basin_tol
- * of y.  1: found. */
+/* An equilibrium of mode m near y: the limit's steady sliding by
+ * ss_nonsmooth_fixed_point (nonsmooth_fixed.c, the fixed-point command's)
+ * from y; into r (fixed point) when it is in mode m with every Re(eig) < 0
+ * and within basin_tol of y.  1: found. */
 static int
 try_equilibrium(const ss_params *p, int m, const double y[], const ss_orbit_spec *sp,
 		ss_orbit_result *r)
 {
-	double x[N8], f[N8], J[N8 * N8], res = INFINITY;
+	double x[N8], J[N8 * N8], re[N8], im[N8], res = NAN;
+	long it = 0;
+	int fm = -1;
+	ss_fp_config fc;
+	ss_fp_config_default(&fc);
 	memcpy(x, y, sizeof x);
-	gsl_matrix *A = gsl_matrix_alloc(N8, N8);
-	gsl_permutation *pm = gsl_permutation_alloc(N8);
-	gsl_vector *b = gsl_vector_alloc(N8), *dx = gsl_vector_alloc(N8);
-	gsl_eigen_nonsymm_workspace *ws = gsl_eigen_nonsymm_alloc(N8);
-	gsl_vector_complex *ev = gsl_vector_complex_alloc(N8);
-	int it, ok = 0;
-	if (!A || !pm || !b || !dx || !ws || !ev)
-		goto done;
-	for (it = 0; it < 20; it++) {
-		ss_nonsmooth_mode_rhs(m, p, x, f);
-		double fn = 0, xn = 0;
-		for (int i = 0; i < N8; i++) {
-			fn = fmax(fn, fabs(f[i]));
-			xn = fmax(xn, fabs(x[i]));
-		}
-		res = fn;
-		/* converged: the field at rounding of the state's size */
-		if (fn <= 1e3 * DBL_EPSILON * fmax(xn, 1.0))
-			break;
-		ss_nonsmooth_mode_jac(m, p, x, J);
-		for (int i = 0; i < N8; i++) {
-			gsl_vector_set(b, i, f[i]);
-			for (int j = 0; j < N8; j++)
-				gsl_matrix_set(A, i, j, J[i * N8 + j]);
-		}
-		int sg;
-		if (gsl_linalg_LU_decomp(A, pm, &sg) != 0 || gsl_linalg_LU_solve(A, pm, b, dx) != 0)
-			goto done;
-		for (int i = 0; i < N8; i++)
-			x[i] -= gsl_vector_get(dx, i);
-	}
-	if (it == 20 || ss_nonsmooth_mode_of(p, x) != m || ss_orbit_dist(y, x, N8) > sp->basin_tol)
-		goto done;
-	ss_nonsmooth_mode_jac(m, p, x, J);
-	double fro = 0;
+	if (ss_nonsmooth_fixed_point(p, x, &fc, &fm, &res, &it, re, im, NULL, 0) != SS_SUCCESS
+	    || fm != m || ss_orbit_dist(y, x, N8) > sp->basin_tol)
+		return 0;
 	for (int i = 0; i < N8; i++)
-		for (int j = 0; j < N8; j++) {
-			gsl_matrix_set(A, i, j, J[i * N8 + j]);
-			fro += J[i * N8 + j] * J[i * N8 + j];
-		}
-	gsl_eigen_nonsymm_params(0, 0, ws);
-	if (gsl_eigen_nonsymm(A, ev, ws) != 0)
-		goto done;
-	double re[N8];
-	size_t ord[N8];
-	for (int i = 0; i < N8; i++) {
-		re[i] = GSL_REAL(gsl_vector_complex_get(ev, i));
-		ord[i] = (size_t)i;
 		if (!(re[i] < 0))
-			goto done;
-	}
-	/* by Re decreasing, the eigenvalues with them */
-	for (int i = 1; i < N8; i++)
-		for (int j = i; j > 0 && re[ord[j]] > re[ord[j - 1]]; j--) {
-			size_t t = ord[j];
-			ord[j] = ord[j - 1];
-			ord[j - 1] = t;
-		}
+			return 0;
+	ss_nonsmooth_mode_jac(m, p, x, J);
+	double fro = 0, tr = 0;
 	for (int i = 0; i < N8; i++) {
-		gsl_complex e = gsl_vector_complex_get(ev, ord[i]);
-		r->mult_re[i] = GSL_REAL(e);
-		r->mult_im[i] = GSL_IMAG(e);
-		r->exponents[i] = GSL_REAL(e);
+		tr += J[i * N8 + i];
+		for (int j = 0; j < N8; j++)
+			fro += J[i * N8 + j] * J[i * N8 + j];
+	}
+	/* by Re decreasing (ss_jacobian_eigenvalues' order) */
+	for (int i = 0; i < N8; i++) {
+		r->mult_re[i] = re[i];
+		r->mult_im[i] = im[i];
+		r->exponents[i] = re[i];
 		r->error[i] = 1e3 * DBL_EPSILON * sqrt(fro);
 	}
-	double tr = 0;
-	for (int i = 0; i < N8; i++)
-		tr += J[i * N8 + i];
 	memcpy(r->x, x, sizeof x);
 	r->kind = SS_ORBIT_FIXED_POINT;
 	r->crossings = 0;
 	r->period = 0;
 	r->residual = res;
-	r->iterations = it;
+	r->iterations = (int)it;
 	r->mean_div = tr;
 	r->distance = ss_orbit_dist(y, x, N8);
 	r->distance_later = NAN;
-	ok = 1;
-done:
-	gsl_matrix_free(A);
-	gsl_permutation_free(pm);
-	gsl_vector_free(b);
-	gsl_vector_free(dx);
-	gsl_eigen_nonsymm_free(ws);
-	gsl_vector_complex_free(ev);
-	return ok;
-}
-
-/* The k-th crossing of the section from x into P[8] (t_max at most). */
-static int
-nth_return(ss_params *p, const ss_stepper_config *cfg, const ss_orbit_spec *sp, const double x[],
-	   long k, double t_max, double P[])
-{
-	ss_system sys = ss_nonsmooth_system(p);
-	ss_stepper *s = ss_stepper_alloc(ss_stepper_nonsmooth, &sys, cfg, NULL, 0);
-	if (!s)
-		return SS_ENOMEM;
-	size_t index = sp->index;
-	ss_stepper_set_event(s, section_g, sp->direction, &index);
-	double t = 0;
-	memcpy(P, x, N8 * sizeof(double));
-	int st = ss_stepper_reset(s, 0.0, P);
-	for (long i = 0; i < k && st == SS_SUCCESS; i++) {
-		int a = ss_stepper_advance(s, t_max, &t, P);
-		st = a == SS_EVENT ? SS_SUCCESS : a == SS_SUCCESS ? SS_ESOLVER : a;
-	}
-	ss_stepper_free(s);
-	return st;
+	return 1;
 }
 
 /* The multiplier nearest 1 (the flow direction's). */
@@ -233,6 +165,7 @@ ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
 		goto fail;
 	}
 	res->kind = SS_ORBIT_NONE;
+	ss_ns_budget bud = { .budget = spec->map_evals };   /* the candidates' maps */
 	long j = 0, failed = 0, skip_until = 0;
 	double t_near = 0;
 	for (;;) {
@@ -284,8 +217,8 @@ ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
 		x[index] = 0.0;
 		ss_orbit_result *o = NULL;
 		char why[512];
-		int so = ss_nonsmooth_orbit_solve(p, map_cfg, spec, x, kfound, 100.0 * tk, &o, why,
-						  sizeof why);
+		int so = ss_ns_orbit_solve_budget(p, map_cfg, spec, x, kfound, 100.0 * tk, &bud, &o,
+						  why, sizeof why);
 		if (so == SS_SUCCESS) {
 			/* the orbit's own crossings: the smallest divisor d of k whose
 			 * d-th return already closes it (ss_orbit.h, "Newton") */
@@ -293,11 +226,12 @@ ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
 				if (kfound % d)
 					continue;
 				double Pd[N8];
-				if (nth_return(p, map_cfg, spec, o->x, d, 100.0 * tk, Pd) == SS_SUCCESS
-				    && ss_orbit_dist(Pd, o->x, N8) <= 1e3 * spec->newton_tol) {
+				if (ss_ns_nth_return(p, map_cfg, spec, o->x, d, 100.0 * tk, &bud, Pd)
+				    == SS_SUCCESS && ss_orbit_dist(Pd, o->x, N8) <= 1e3 * spec->newton_tol) {
 					ss_orbit_result *od = NULL;
-					if (ss_nonsmooth_orbit_solve(p, map_cfg, spec, o->x, d, 100.0 * tk,
-								     &od, why, sizeof why) == SS_SUCCESS) {
+					if (ss_ns_orbit_solve_budget(p, map_cfg, spec, o->x, d, 100.0 * tk,
+								     &bud, &od, why, sizeof why)
+					    == SS_SUCCESS) {
 						od->stats.steps += o->stats.steps;
 						ss_orbit_result_free(o);
 						o = od;
@@ -309,7 +243,19 @@ ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
 				}
 			}
 		}
-		if (so == SS_SUCCESS && stable_orbit(o) && ss_orbit_dist(y, o->x, N8) <= spec->basin_tol) {
+		int accepted = so == SS_SUCCESS && !bud.spent && stable_orbit(o)
+			       && ss_orbit_dist(y, o->x, N8) <= spec->basin_tol;
+		/* the budget is spent, or cut this candidate's maps: no more
+		 * candidates (ss_orbit_find's gave_up 2) */
+		if (!accepted && so != SS_STOPPED && spec->map_evals > 0
+		    && (bud.spent || bud.used >= spec->map_evals)) {
+			if (o)
+				res->stats.steps += o->stats.steps;
+			ss_orbit_result_free(o);
+			res->gave_up = 2;
+			break;
+		}
+		if (accepted) {
 			/* the error bars: Newton again at 100 times looser tolerances */
 			ss_stepper_config loose = *map_cfg;
 			loose.rtol *= 100;
@@ -344,8 +290,8 @@ ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
 			res->distance = ss_orbit_dist(y, o->x, N8);
 			/* four periods later, as ss_orbit_find reports it */
 			double y4[N8];
-			res->distance_later = nth_return(p, search_cfg, spec, x, 4 * kfound,
-							 400.0 * tk, y4) == SS_SUCCESS
+			res->distance_later = ss_ns_nth_return(p, search_cfg, spec, x, 4 * kfound,
+							       400.0 * tk, NULL, y4) == SS_SUCCESS
 					      ? ss_orbit_dist(y4, o->x, N8) : NAN;
 			ss_orbit_result_free(o);
 			break;
@@ -371,6 +317,7 @@ ss_nonsmooth_orbit_find(ss_params *p, const ss_stepper_config *search_cfg,
 	res->stats.steps += sst.steps;
 	res->stats.rhs_evals += sst.rhs_evals;
 	res->t_end = t;
+	res->map_evals = bud.used;
 	memcpy(res->y_end, y, sizeof y);
 	ss_stepper_free(s);
 	free(ring);

@@ -36,13 +36,13 @@ def test_section_file_says_nonsmooth(run, tmp_path):
     (["section", "--model", "nonsmooth", "--paper-method"], "--paper-method"),
     (["section", "--model", "nonsmooth", "--jacobian", "fd"], "--jacobian"),
     (["section", "--model", "sticky"], "smooth or nonsmooth"),
-    (["lyapunov", "--model", "nonsmooth", "--target-stderr", "1e-3"], "--target-stderr"),
     (["lyapunov", "--model", "nonsmooth", "--method", "rk4"], "--method"),
-    (["lyapunov-sweep", "--model", "nonsmooth", "--values", "0.002", "--target-stderr", "1e-3",
-      "--target-min-time", "100"], "--target-stderr"),
     (["lyapunov-sweep", "--model", "nonsmooth", "--values", "0.002", "--method", "rk4"],
      "--method"),
     (["lyapunov", "--model", "nonsmooth", "--eps", "1e-5"], "--eps"),
+    # the limit's QR gives 7 exponents whatever --last says (lambda_8 is the rule's)
+    (["lyapunov", "--model", "nonsmooth", "--last", "qr", "--target-stderr", "1e-3",
+      "--target-exponents", "8"], "1..7"),
     (["fixed-point", "--model", "nonsmooth", "--eps", "1e-3"], "--eps"),
     (["continue", "--model", "nonsmooth", "--eps", "1e-3"], "--eps"),
     (["bifurcation", "--model", "nonsmooth", "--param", "eps", "--from", "1e-4", "--to",
@@ -197,6 +197,78 @@ def test_lyapunov_of_the_limit(run, tmp_path):
     assert np.isneginf(lam[7]) and lam[0] > 0
 
 
+TARGET_WIN = ["--v0", "0.002", "--attractor", "off", "--t-transient", "200", "--t-total",
+              "4000", "--dt-ortho", "1"]
+TARGET_RULE = ["--target-stderr", "3e-3", "--target-min-time", "500", "--target-exponents", "3"]
+
+
+def test_lyapunov_target_of_the_limit(run, exe, tmp_path):
+    """`lyapunov --model nonsmooth --target-stderr 3e-3` (the smooth model's stopping rule):
+    at V0 = 0.002 the limit's lambda_1..3 reach standard errors <= 3e-3 before T = 4000
+    (after 1447 on 2026-12-21's build; asked here: after the 500 of --target-min-time and
+    before 4000), and the file is bitwise the run whose --t-total is that window, but for
+    the stopping rule's own attributes.  lyapunov-sweep --model nonsmooth with the rule:
+    each point is that single run.  Python: the same result and file.  Catches: the
+    refusal left in one of the three doors, a stop that is not a prefix of the run, the
+    sweep's record of the stop lost."""
+    import stickslip
+    from api_compare import assert_same, assert_same_file, cli_file, file_differences, saved
+
+    f = cli_file(exe, tmp_path, "tg", "lyapunov", "--model", "nonsmooth", *TARGET_WIN,
+                 *TARGET_RULE)
+    with h5py.File(f, "r") as h:
+        g = h["lyapunov"].attrs
+        assert g["stopped_by"] in (b"target_stderr", "target_stderr")
+        T = float(g["t_averaged"])
+        assert 500 <= T < 4000 and T == int(T)
+        assert np.all(h["lyapunov/stderr"][:3] <= 3e-3)
+        assert np.isneginf(h["lyapunov/exponents"][7])
+        ex = h["lyapunov/exponents"][:]
+    win = [a if a != "4000" else str(int(T)) for a in TARGET_WIN]
+    g = cli_file(exe, tmp_path, "fx", "lyapunov", "--model", "nonsmooth", *win)
+    diff = file_differences(f, g)
+    # only the rule's attributes and t_total (4000 against the window) may differ
+    rule = {"stopped_by", "t_averaged", "target_stderr", "target_exponents", "target_min_time",
+            "t_total"}
+    for d in diff:
+        if d[0] == "attributes":
+            assert set(d[2]) <= rule, d
+        else:
+            assert d[0] == "attribute" and d[2] in rule, d
+    # the sweep: each point the single run
+    s = cli_file(exe, tmp_path, "sw", "lyapunov-sweep", "--model", "nonsmooth", "--values",
+                 "0.002", *TARGET_WIN[2:], *TARGET_RULE)
+    with h5py.File(s, "r") as h:
+        assert h["lyapunov_sweep/stopped_by_target"][0] == 1
+        assert h["lyapunov_sweep/t_averaged"][0] == T
+        assert h["lyapunov_sweep/exponents"][0].tobytes() == ex.tobytes()
+    # Python: the program's result and file
+    r = stickslip.lyapunov(stickslip.Model(v0=0.002), method="nonsmooth-dopri5",
+                           attractor="off", t_transient=200.0, t_total=4000.0, dt_ortho=1.0,
+                           target_stderr=3e-3, target_min_time=500.0, target_exponents=3)
+    assert r.target_reached and r.t_end - r.t_start == T
+    for name in ("exponents", "stderr", "block_means", "running", "y_end"):
+        assert_same(getattr(r, name), f, f"lyapunov/{name}")
+    assert_same_file(f, saved(r, tmp_path))
+
+
+def test_orbit_evals_bounds_the_limits_search(run, tmp_path):
+    """`lyapunov --model nonsmooth --orbit-evals N`: the smooth search's budget. At V0 =
+    0.011 the limit's first candidate (tau ~8500) needs more than 3e7 evaluations of its
+    maps (test_orbit_budget.c); with 2e5 the search gives up with the smooth model's
+    message and the time average follows, in the same file layout.  Catches the option
+    not reaching the limit's search (it would then spend the 3e7, ~6 s, and report
+    t-transient + t-total)."""
+    out = tmp_path / "b.h5"
+    r = run("lyapunov", "--model", "nonsmooth", "--v0", "0.011", "--orbit-evals", "2e5",
+            "--t-total", "2000", "-o", out)
+    assert r.returncode == 0, r.stderr
+    assert "the candidates' maps spent --orbit-evals" in r.stdout
+    with h5py.File(out, "r") as f:
+        assert f["lyapunov/exponents"].shape == (8,)
+        assert f["lyapunov"].attrs["t_total"] == 2000
+
+
 def test_lyapunov_replicas_of_the_limit(run, tmp_path):
     """`lyapunov --model nonsmooth --replicas 2`: each replica is bit for bit the single
     run from its initial state (X1 += 1e-4 (r + 1)), whatever the threads; the pooled
@@ -283,8 +355,10 @@ def test_fixed_point_of_the_limit(run, tmp_path):
     1e-4 and its eigenvalues are the limit's up to the root finder's rounding
     (1e-12 on a state of size ~0.1, 1e-9 relative on eigenvalues that a 1e-12 change of
     the state moves by less).  And the limit's own search (`lyapunov --model
-    nonsmooth`) gives the same rest point, exponents = these real parts (to 1e-10: its
-    Newton stops at 1e3 ulp of the field).  Catches: the smooth field solved for the
+    nonsmooth`) gives the same rest point, exponents = these real parts (the same root
+    finder, ss_nonsmooth_fixed_point, from the search's candidate instead of zero: 8e-16
+    apart on 2026-12-21; 1e-10 relative allows for a root finder that stops at 1e3 ulp of
+    the field).  Catches: the smooth field solved for the
     limit (no model_kind), a root outside its mode, the free mode's field."""
     paths = {}
     for name, args in (("ns", ["--model", "nonsmooth"]), ("sm", [])):
@@ -309,6 +383,48 @@ def test_fixed_point_of_the_limit(run, tmp_path):
     assert r.returncode == 0, r.stderr
     with h5py.File(out, "r") as f:
         assert np.allclose(f["lyapunov/exponents"][:], re, rtol=1e-10, atol=1e-13)
+
+
+@pytest.mark.parametrize("v0, args, kw, stable", [
+    ("0.05", [], {}, True),
+    # a guess and a tolerance; steady sliding at u = 3e-4 is unstable (the falling branch
+    # of the friction law: -alpha u dominates there)
+    ("0.0003", ["--y0", "0.01,0,0.001,0,0,0,0,0", "--tol", "1e-13"],
+     dict(y0=[0.01, 0, 0.001, 0, 0, 0, 0, 0], tol=1e-13), False),
+])
+def test_python_fixed_point_of_the_limit(exe, tmp_path, v0, args, kw, stable):
+    """stickslip.fixed_point(model_kind="nonsmooth") is `fixed-point --model nonsmooth`:
+    the same root, eigenvalues, mode, residual and iterations bitwise (the same library call,
+    ss_nonsmooth_fixed_point), save() writes the program's file (model_kind, mode), and
+    load() of that file saves it again unchanged.  Catches the smooth root finder called for
+    the limit (at 0.0003 the roots differ by 5e-4, test above), a mode lost on the way to
+    the file, and a load() that reads the limit's file as the smooth model's."""
+    import stickslip
+    from api_compare import assert_same, assert_same_file, cli_file, saved
+
+    r = stickslip.fixed_point(stickslip.Model(v0=float(v0)), model_kind="nonsmooth", **kw)
+    f = cli_file(exe, tmp_path, "cli", "fixed-point", "--model", "nonsmooth", "--v0", v0, *args)
+    assert r.mode == "slip+" and r.stable == stable
+    for name, got in (("y", r.y), ("eigenvalues_re", r.eigenvalues.real),
+                      ("eigenvalues_im", r.eigenvalues.imag)):
+        assert_same(got, f, f"fixed_point/{name}")
+    assert_same_file(f, saved(r, tmp_path))
+    back = stickslip.load(f)
+    assert back.mode == "slip+" and back.settings.get("model_kind") == "nonsmooth"
+    assert_same_file(f, saved(back, tmp_path, "again"))
+    smooth = stickslip.fixed_point(stickslip.Model(v0=float(v0)), **kw)
+    assert smooth.mode is None and stickslip.load(saved(smooth, tmp_path, "sm")).mode is None
+
+
+def test_python_fixed_point_of_the_limit_refused():
+    """V0 = 0 (no rest point inside a slip mode) and an unknown model_kind: ValueError,
+    naming the input, as the program's exit 2."""
+    import stickslip
+
+    with pytest.raises(ValueError, match="V0 = 0: expected V0 != 0"):
+        stickslip.fixed_point(stickslip.Model(v0=0.0), model_kind="nonsmooth")
+    with pytest.raises(ValueError, match="model_kind: expected 'smooth' or 'nonsmooth'"):
+        stickslip.fixed_point(model_kind="sticky")
 
 
 def test_fixed_point_of_the_limit_is_not_eps_1e4(run, tmp_path):
