@@ -86,7 +86,8 @@ ss_analyses = static_library('ss_analyses',
   'analyses/lyap_sweep.c', 'analyses/lyap_replicas.c',
   'analyses/continue.c', 'analyses/continue_eq.c', 'analyses/continue_orbit.c',
   'analyses/basins.c', 'analyses/transients.c',
-  'analyses/continue_job.c',
+  'analyses/continue_job.c', 'analyses/continue_cascade.c',
+  'analyses/continue_job_cascade.c',
   include_directories: [inc, core_inc], dependencies: [gsl, libm], kwargs: compute_kw)
 
 # provenance.c asks SUNDIALS, GSL and HDF5 for their versions at run time

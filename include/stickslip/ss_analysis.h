@@ -270,6 +270,20 @@ SS_API int ss_cont_job_run_pd(ss_cont_job *job, ss_params *p, const double y0[],
 			      size_t len, ss_cont_branch **doubled, size_t *pd_point,
 			      int *doubled_status, char *msg2, size_t len2);
 
+/* ss_cont_job_run, then, for a periodic job whose branch has a point, the
+ * period-doubling cascade from it (ss_continue_orbits_cascade with the
+ * job's steppers and section and job->cont: its bounds from and to):
+ * *cascade (transfer full, ss_cont_cascade_free; its branch[0] is *out,
+ * which the caller frees) with every branch, its parent and the switches'
+ * failures.  An equilibrium job: SS_EINVAL.  cc: the bounds (depth,
+ * max_crossings, max_branches; checked).  The return value is
+ * ss_cont_job_run's, or the cascade's SS_ENOMEM or a hook's stop (then
+ * *cascade holds what was computed). */
+SS_API int ss_cont_job_run_cascade(ss_cont_job *job, ss_params *p, const double y0[],
+				   const ss_cont_cascade_config *cc, ss_cont_branch **out,
+				   ss_orbit_result **found, ss_cont_cascade **cascade,
+				   char *msg, size_t len);
+
 /* ---- Lyapunov spectra over parameters (stickslip lyapunov-sweep) ----- */
 
 /* The job at every point of a line (n[1] = 1) or a grid (two) of one or

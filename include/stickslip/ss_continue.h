@@ -249,6 +249,80 @@ SS_API int ss_continue_orbits_pd(ss_stepper *base, ss_stepper *ext, const ss_orb
 				 const ss_cont_config *cfg, const ss_cont_branch *from,
 				 size_t which, ss_cont_branch **out, char *msg, size_t len);
 
+/* ---- the period-doubling cascade ------------------------------------- */
+
+/* The bounds of a cascade (ss_continue_orbits_cascade). */
+typedef struct {
+	int depth;            /* levels of doubling followed, 1..16: 1 switches at
+				 every period doubling of the start branch, d also
+				 at those of the branches of 2^(d-1) k crossings */
+	long max_crossings;   /* no switch to a branch of more than this many
+				 crossings (2k > max_crossings: skipped), 2..2^20 */
+	size_t max_branches;  /* doubled branches at most, 1..1024 (the switches
+				 past it are skipped) */
+} ss_cont_cascade_config;
+/* depth 1, max_crossings 1024, max_branches 64. */
+#define SS_CONT_CASCADE_INIT { .depth = 1, .max_crossings = 1024, .max_branches = 64 }
+/* SS_SUCCESS, or SS_EINVAL with "cascade: FIELD = V must ..." in msg. */
+SS_API int ss_cont_cascade_config_check(const ss_cont_cascade_config *cc, char *msg,
+					size_t len);
+
+/* One period doubling met on a branch of the cascade: where, and whether a
+ * doubled branch started there. */
+typedef struct {
+	size_t parent;      /* the branch (index in ss_cont_cascade.branch) */
+	size_t point;       /* its special point (index in branch->points) */
+	long branch;        /* the doubled branch's index, -1: none */
+	int status;         /* SS_SUCCESS, or why it could not start (msg) */
+	int skipped;        /* 1: not tried, a bound (depth, max_crossings,
+			       max_branches or cfg->max_period; msg says which) */
+	char msg[320];      /* the switch's failure or skip, or the doubled
+			       branch's end in a failure ("" otherwise) */
+} ss_cont_switch;
+
+typedef struct {
+	size_t count;             /* branches, the start branch first */
+	ss_cont_branch **branch;  /* [count]; branch[0] is the start branch,
+				     borrowed (ss_cont_cascade_free does not
+				     free it); the others in the order they
+				     were computed: breadth first, so the
+				     parents come first and branch[1], when
+				     count > 1, is from the start branch's
+				     first period doubling that started */
+	long *parent;             /* [count] the branch it doubles from (-1 for 0) */
+	size_t *parent_point;     /* [count] that branch's special point (0 for 0) */
+	int *depth;               /* [count] 0 the start, d: 2^d k crossings */
+	size_t *from_switch;      /* [count] its row in switches (0 for 0) */
+	size_t n_switches;
+	ss_cont_switch *switches; /* [n_switches] every period doubling of
+				     every branch, in the order met (those of the
+				     branches at depth cc->depth: skipped, the
+				     depth bound) */
+} ss_cont_cascade;
+
+SS_API void ss_cont_cascade_free(ss_cont_cascade *c);   /* accepts NULL */
+
+/* The period-doubling cascade from the branch `from` (of k crossings, by
+ * ss_continue_orbits with the same base, ext and spec): at every period
+ * doubling of it, the doubled branch by ss_continue_orbits_pd (cfg as
+ * there), and, recursively, at every period doubling of each doubled
+ * branch whose depth is below cc->depth, its own doubled branch.  A switch
+ * is skipped (recorded, not tried) when 2k' would pass cc->max_crossings,
+ * when cfg->max_period > 0 and the doubled orbit's period 2T there would
+ * pass it, or when cc->max_branches branches are doubled already.  A
+ * switch that cannot start, or a doubled branch that ends in a failure,
+ * is recorded with its status and message; the cascade goes on with the
+ * others.  *out (transfer full; ss_cont_cascade_free): the branches and
+ * the switches.  Returns SS_SUCCESS; SS_EINVAL (cfg, cc or from, msg says
+ * which; *out NULL); SS_ENOMEM; or the progress hook's value when it stopped a branch
+ * (a positive value, as SS_STOPPED or an exit code: the cascade stops there, *out holds what was computed, the stopped branch
+ * last).  cfg's p0 is restored in the system's params. */
+SS_API int ss_continue_orbits_cascade(ss_stepper *base, ss_stepper *ext,
+				      const ss_orbit_spec *spec, const ss_cont_config *cfg,
+				      const ss_cont_cascade_config *cc,
+				      const ss_cont_branch *from, ss_cont_cascade **out,
+				      char *msg, size_t len);
+
 #ifdef __cplusplus
 }
 #endif

@@ -26,7 +26,7 @@ endforeach
 # their special points located against analytic ones, and the model's
 # branch against the fixed-point solver.  Each test derives its
 # tolerances in its opening comment.
-foreach t : ['test_cont_equilibria', 'test_cont_orbits']
+foreach t : ['test_cont_equilibria', 'test_cont_orbits', 'test_cont_cascade']
   test(t, executable(t, t + '.c', dependencies: [stickslip_dep, libm]),
     suite: 'analyses', timeout: 120)
 endforeach
