@@ -182,6 +182,22 @@ SS_API int ss_file_continuation_doubled_write(ss_h5out *h, const ss_cont_job *jo
 					      const ss_cont_branch *from, size_t from_point,
 					      const ss_cont_branch *d, const char *end_message);
 
+/* The cascade c of ss_cont_job_run_cascade (bounds cc) after
+ * ss_file_continuation_write of its branch[0] into the same file: branch
+ * 1 as /continuation_doubled (ss_file_continuation_doubled_write's
+ * layout, what --switch-pd writes), branch I >= 2 as
+ * /continuation_cascade/branch_I (the layout of /continuation, its
+ * settings job->cont's with p0 the period doubling's parameter, and
+ * from_point, from_crossings, end_message), each with parent (the
+ * branch's index: 0 /continuation) and depth; /continuation_cascade the
+ * bounds (depth, max_crossings, max_branches), branches (the count with
+ * /continuation) and switches/ (a row per period doubling met: parent,
+ * point, branch or -1, status, skipped, crossings of the parent, the
+ * parameter; the messages an attribute of switches/branch). */
+SS_API int ss_file_continuation_cascade_write(ss_h5out *h, const ss_cont_job *job,
+					      const ss_cont_cascade_config *cc,
+					      const ss_cont_cascade *c);
+
 #ifdef __cplusplus
 }
 #endif

@@ -933,6 +933,56 @@ def _branch_result(out: Dict[str, Any], m: Model, settings: Dict[str, Any]) -> C
                         cpu_seconds=out["cpu_seconds"])
 
 
+def _cascade_config(cascade, max_crossings, max_branches, switch_pd, kind):
+    """continuation()'s cascade arguments checked: the engine's dict, or None
+    (no cascade)."""
+    if isinstance(cascade, (bool, np.bool_)) or not isinstance(cascade, (int, np.integer)):
+        raise ValueError(f"cascade: expected an int 0..16 (0: no cascade), got {cascade!r}")
+    if not 0 <= int(cascade) <= 16:
+        raise ValueError(f"cascade: expected 0..16 levels of doubling, got {cascade}")
+    if int(cascade) == 0:
+        return None
+    if switch_pd:
+        raise ValueError("switch_pd and cascade: give one (cascade=1 switches at every period "
+                         "doubling of the branch, switch_pd at its first)")
+    if kind != "periodic":
+        raise ValueError("cascade: applies to branch='orbit' only (equilibria have no period "
+                         "doubling)")
+    return {"depth": int(cascade),
+            "max_crossings": _int("cascade_max_crossings", max_crossings, 2),
+            "max_branches": _int("cascade_max_branches", max_branches, 1)}
+
+
+def _attach_cascade(r: Continuation, c: Dict[str, Any], m: Model,
+                    settings: Dict[str, Any]) -> None:
+    """The engine's cascade dict onto r: r.cascade_branches (Continuation
+    each, with parent, parent_point, depth), r.cascade_switches,
+    r.cascade_settings; r.doubled and r.doubled_from the first doubled
+    branch (what --switch-pd files hold as /continuation_doubled)."""
+    dbl = []
+    for i, b in enumerate(c["branches"]):
+        d = _branch_result({"branch": b, "message": c["messages"][i],
+                            "cpu_seconds": float("nan")}, m, settings)
+        d.parent, d.parent_point, d.depth = (int(c["parent"][i]), int(c["parent_point"][i]),
+                                             int(c["depth"][i]))
+        dbl.append(d)
+        if d.end == "failure":
+            warnings.warn(f"continuation: doubled branch {i + 1} ended in a failure after "
+                          f"{len(d.values)} points, at {settings['param']} = "
+                          f"{d.values[-1]:.10g}: {d.end_message}", RuntimeWarning,
+                          stacklevel=3)
+    for w in c["switches"]:
+        if w["branch"] < 0 and not w["skipped"]:
+            warnings.warn(f"continuation: cascade: the doubling at special point {w['point']} "
+                          f"of branch {w['parent']}: {w['message']} ({w['status']})",
+                          RuntimeWarning, stacklevel=3)
+    r.cascade_branches = dbl
+    r.cascade_switches = [dict(w) for w in c["switches"]]
+    r.cascade_settings = dict(c["config"])
+    if dbl:
+        r.doubled, r.doubled_from = dbl[0], dbl[0].parent_point
+
+
 def continuation(model: Optional[Model] = None, *, branch: str = "equilibrium",
                  param: str = "v0", span: Optional[Tuple[float, float]] = None,
                  start: Any = None, y0: Optional[Sequence[float]] = None,
@@ -947,7 +997,8 @@ def continuation(model: Optional[Model] = None, *, branch: str = "equilibrium",
                  max_period_time: Optional[float] = None,
                  stop_at_instability: bool = False,
                  max_halvings: int = _CONT_EQ["max_halvings"],
-                 switch_pd: bool = False,
+                 switch_pd: bool = False, cascade: int = 0,
+                 cascade_max_crossings: int = 1024, cascade_max_branches: int = 64,
                  orbit_rtol: float = _CONT_PO["orbit_rtol"], rtol: float = _CONT_PO["rtol"],
                  atol: float = _CONT_PO["atol"], max_steps: int = _CONT_PO["max_steps"],
                  progress: ProgressArg = None) -> Continuation:
@@ -1042,8 +1093,13 @@ def continuation(model: Optional[Model] = None, *, branch: str = "equilibrium",
     if switch_pd and kind != "periodic":
         raise ValueError("switch_pd: applies to branch='orbit' only (equilibria have no period "
                          "doubling)")
+    cc = _cascade_config(cascade, cascade_max_crossings, cascade_max_branches, switch_pd, kind)
     rep = _Reporter(progress, "continuation", "points", "points")
-    out = _core.continuation(m.values, y, job, progress=rep.engine, switch_pd=bool(switch_pd))
+    if cc is not None:
+        out = _core.continuation_cascade(m.values, y, job, cc, progress=rep.engine)
+    else:
+        out = _core.continuation(m.values, y, job, progress=rep.engine,
+                                 switch_pd=bool(switch_pd))
     rep.finish(float(len(out["branch"]["p"])))
     settings = dict(out["job"], y0=y)
     r = _branch_result(out, m, settings)
@@ -1051,6 +1107,9 @@ def continuation(model: Optional[Model] = None, *, branch: str = "equilibrium",
         warnings.warn(f"continuation: the branch ended in a failure after {len(r.values)} "
                       f"points, at {param} = {r.values[-1]:.10g}: {r.end_message}",
                       RuntimeWarning, stacklevel=2)
+    if cc is not None:
+        _attach_cascade(r, out["cascade"], m, settings)
+        return r
     if switch_pd:
         if out["doubled"] is not None:
             d = _branch_result({"branch": out["doubled"], "message": out["doubled_message"]
@@ -1131,6 +1190,19 @@ continuation.__doc__ = """A branch of equilibria or periodic orbits followed thr
         (None when the branch has no period doubling; a RuntimeWarning when
         the doubled branch cannot start or ends in a failure).  Default
         False.
+    cascade : int, optional
+        Orbits: 0 (default) no cascade; N (1..16): switch at every period
+        doubling of the branch and, recursively, of the doubled branches,
+        N levels deep (ss_cont_job_run_cascade, ``stickslip continue
+        --cascade N``): ``branches`` lists them all (this one first; each
+        doubled one has ``parent``, its index there, ``parent_point`` and
+        ``depth``), ``cascade_switches`` every period doubling met (parent,
+        point, branch or -1, status, skipped, message); ``doubled`` is the
+        first doubled branch.  Not with `switch_pd`.
+    cascade_max_crossings, cascade_max_branches : int, optional
+        The cascade's bounds: no switch to a branch of more than this many
+        crossings (default 1024); doubled branches at most (64).
+        `max_period_time` bounds the doubled periods too.
     max_halvings : int, optional
         The branch ends in a failure when a failed try halves the step for
         the (max_halvings + 1)-th time since a step last converged at its

@@ -389,13 +389,61 @@ def _read_continuation(f, attrs, group="continuation"):
 
 
 def _doubled_of(f, attrs, group):
-    """The doubled branch of a --switch-pd file (/continuation_doubled)."""
+    """The doubled branch of a --switch-pd file (/continuation_doubled), and
+    a --cascade file's branches (/continuation_cascade)."""
     if group != "continuation" or "continuation_doubled" not in f:
         return {}
     d = _read_continuation(f, attrs, "continuation_doubled")
     d.stats, d.cpu_seconds = {}, float("nan")   # the file's counters are the run's
-    return {"doubled": d,
-            "doubled_from": int(f["continuation_doubled"].attrs["from_point"])}
+    out = {"doubled": d,
+           "doubled_from": int(f["continuation_doubled"].attrs["from_point"])}
+    if "continuation_cascade" in f:
+        out.update(_cascade_of(f, attrs, d))
+    return out
+
+
+def _cascade_of(f, attrs, first):
+    """A --cascade file's doubled branches (the first is /continuation_doubled,
+    read as `first`), switches and bounds (docs/hdf5-layout.md)."""
+    cg = f["continuation_cascade"]
+    a = _attrs(cg)
+    dbl = [first]
+    for i in range(2, int(a["branches"])):
+        d = _read_continuation(f, attrs, f"continuation_cascade/branch_{i}")
+        d.stats, d.cpu_seconds = {}, float("nan")
+        dbl.append(d)
+    for i, d in enumerate(dbl):
+        g = f["continuation_doubled"] if i == 0 else f[f"continuation_cascade/branch_{i + 1}"]
+        d.parent, d.parent_point, d.depth = (int(g.attrs["parent"]), int(g.attrs["from_point"]),
+                                             int(g.attrs["depth"]))
+    sg = cg["switches"]
+    n = len(sg["parent"])
+    msgs = _text(sg["branch"].attrs["messages"]) if "messages" in sg["branch"].attrs else []
+    if isinstance(msgs, str):
+        msgs = [msgs]
+    sw = []
+    for i in range(n):
+        st = int(sg["status"][i])
+        sw.append({"parent": int(sg["parent"][i]), "point": int(sg["point"][i]),
+                   "branch": int(sg["branch"][i]),
+                   "status": _core.status_name(st) if st != 0 else None,
+                   "skipped": bool(sg["skipped"][i]), "message": str(msgs[i]) if msgs else ""})
+    return {"cascade_branches": dbl, "cascade_switches": sw,
+            "cascade_settings": {"depth": int(a["depth"]),
+                                 "max_crossings": int(a["max_crossings"]),
+                                 "max_branches": int(a["max_branches"])}}
+
+
+def _cascade_dict_of(r: Continuation) -> Dict[str, Any]:
+    """A cascade's Continuation as continuation_cascade's 'cascade' dict."""
+    dbl = r.cascade_branches
+    return {"branches": [_branch_dict_of(d) for d in dbl],
+            "parent": [int(d.parent) for d in dbl],
+            "parent_point": [int(d.parent_point) for d in dbl],
+            "depth": [int(d.depth) for d in dbl],
+            "messages": [d.end_message or "" for d in dbl],
+            "switches": [dict(w) for w in r.cascade_switches],
+            "config": dict(r.cascade_settings)}
 
 
 # the per-start datasets of /basins by the name Basins.data gives them
@@ -571,6 +619,12 @@ def save(r: _Result, path: "str | os.PathLike[str]") -> None:
     elif isinstance(r, Continuation):
         job = {k: v for k, v in s.items() if k != "y0"}
         branch = _branch_dict_of(r)
+        if r.cascade_settings:
+            _core.save_continuation_cascade(
+                p, r.model.values, y0, job, cmd, branch, r.end_message or "",
+                float(r.cpu_seconds) if r.cpu_seconds == r.cpu_seconds else 0.0,
+                _cascade_dict_of(r))
+            return
         dbl = _branch_dict_of(r.doubled) if r.doubled is not None else None
         _core.save_continuation(p, r.model.values, y0, job, cmd, branch, r.end_message or "",
                                 float(r.cpu_seconds) if r.cpu_seconds == r.cpu_seconds else 0.0,

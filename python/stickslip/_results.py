@@ -527,6 +527,21 @@ class Continuation(_StateColumns, _Result):
         file group is /continuation_doubled.
     doubled_from : int or None
         That period doubling's index in `points`.
+    branches : list of Continuation
+        This branch, then the doubled ones of a cascade (``cascade=N``, or
+        a ``--cascade`` file), in the cascade's order; without one, this
+        branch and `doubled` when there is one.
+    parent, parent_point, depth : int or None, int or None, int
+        A doubled branch of a cascade: its parent's index in the root's
+        `branches`, the parent's special point it starts at, and its
+        depth (2^depth k crossings; 0 for the root).
+    cascade_switches : list of dict
+        Every period doubling the cascade met: ``parent``, ``point``,
+        ``branch`` (index in `branches`, -1 none), ``status``, ``skipped``
+        (a bound), ``message``.
+    cascade_settings : dict
+        The cascade's bounds (``depth``, ``max_crossings``,
+        ``max_branches``); empty without a cascade.
     model, settings, stats, cpu_seconds, attrs
         ``stats``: the return maps' counters summed (orbits).
     """
@@ -556,6 +571,19 @@ class Continuation(_StateColumns, _Result):
     attrs: Dict[str, Any] = field(default_factory=dict, repr=False)
     doubled: Optional["Continuation"] = field(default=None, repr=False)
     doubled_from: Optional[int] = None
+    parent: Optional[int] = None
+    parent_point: Optional[int] = None
+    depth: int = 0
+    cascade_branches: List["Continuation"] = field(default_factory=list, repr=False)
+    cascade_switches: List[Dict[str, Any]] = field(default_factory=list, repr=False)
+    cascade_settings: Dict[str, Any] = field(default_factory=dict, repr=False)
+
+    @property
+    def branches(self) -> List["Continuation"]:
+        """This branch, then the cascade's doubled branches (or `doubled`)."""
+        if self.cascade_branches:
+            return [self] + list(self.cascade_branches)
+        return [self] + ([self.doubled] if self.doubled is not None else [])
 
     @property
     def stable(self) -> np.ndarray:

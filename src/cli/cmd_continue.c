@@ -81,6 +81,16 @@ static const char usage[] =
 "                    continue the doubled branch (2k crossings, from the\n"
 "                    point along the critical eigenvector; same settings and\n"
 "                    --from/--to bounds), written as /continuation_doubled\n"
+"  --cascade N       orbits: switch at every period doubling of the branch and,\n"
+"                    recursively, of the doubled branches, N levels deep\n"
+"                    (1..16; 1: every doubling of the branch, 2: also those of\n"
+"                    the 2k branches, ...): the first doubled branch as\n"
+"                    /continuation_doubled, the others under\n"
+"                    /continuation_cascade (instead of --switch-pd)\n"
+"  --cascade-max-crossings M  no switch to a branch of more than M crossings,\n"
+"                    2..1048576 (default 1024); --max-period-time bounds the\n"
+"                    doubled periods too\n"
+"  --cascade-max-branches B  doubled branches at most, 1..1024 (default 64)\n"
 "\n";
 
 /* the rest: one literal would pass C99's 4095 characters */
@@ -114,7 +124,8 @@ COMMON_USAGE_MODEL
 enum {
 	O_BRANCH = O_COMMON_END, O_PARAM, O_FROM, O_TO, O_START, O_CROSSINGS, O_STIME, O_SCROSS,
 	O_DS, O_DSMIN, O_DSMAX, O_MAXPTS, O_NTOL, O_LTOL, O_MAXPER, O_MAXPERT, O_ORTOL,
-	O_STOPUNST, O_MAXHALV, O_SWITCHPD
+	O_STOPUNST, O_MAXHALV, O_SWITCHPD,
+	O_CASCADE, O_CASC_MAXK, O_CASC_MAXB
 };
 
 static const struct option longopts[] = {
@@ -139,6 +150,9 @@ static const struct option longopts[] = {
 	{ "stop-at-instability", no_argument, NULL, O_STOPUNST },
 	{ "max-halvings", required_argument, NULL, O_MAXHALV },
 	{ "switch-pd", no_argument, NULL, O_SWITCHPD },
+	{ "cascade", required_argument, NULL, O_CASCADE },
+	{ "cascade-max-crossings", required_argument, NULL, O_CASC_MAXK },
+	{ "cascade-max-branches", required_argument, NULL, O_CASC_MAXB },
 	{ "output", required_argument, NULL, 'o' },
 	{ "quiet", no_argument, NULL, 'q' },
 	{ "help", no_argument, NULL, 'h' },
@@ -264,6 +278,165 @@ report_failure(const ss_cont_branch *b, const char *what, const char *param, con
 		   ss_status_name(b->end_status), out ? "; the points so far are written" : "");
 }
 
+/* ---- --cascade (ss_cont_job_run_cascade) ------------------------------ */
+
+static int
+cascade_option(int c, const char *arg, ss_cont_cascade_config *cc, int *given)
+{
+	long v;
+	int bad;
+	if (c == O_CASCADE) {
+		bad = opts_long_range("--cascade", arg, 1, 16, &v);
+		cc->depth = (int)v;
+		*given = 1;
+	} else if (c == O_CASC_MAXK) {
+		bad = opts_long_range("--cascade-max-crossings", arg, 2, 1L << 20, &v);
+		cc->max_crossings = v;
+		if (!*given)
+			*given = 2;
+	} else {
+		bad = opts_long_range("--cascade-max-branches", arg, 1, 1024, &v);
+		cc->max_branches = (size_t)v;
+		if (!*given)
+			*given = 2;
+	}
+	return bad;
+}
+
+/* the options' combinations; 0 or 1 (said) */
+static int
+cascade_check(int given, int switch_pd, int orbit)
+{
+	if (given == 2) {
+		opts_error("--cascade-max-crossings and --cascade-max-branches apply with "
+			   "--cascade N only");
+		return 1;
+	}
+	if (switch_pd) {
+		opts_error("--switch-pd and --cascade: give one (--cascade 1 switches at every "
+			   "period doubling of the branch, --switch-pd at its first)");
+		return 1;
+	}
+	if (!orbit) {
+		opts_error("--cascade applies to --branch orbit only (equilibria have no period "
+			   "doubling)");
+		return 1;
+	}
+	return 0;
+}
+
+static void
+print_switches(const ss_cont_cascade *c, const char *param)
+{
+	printf("\nPeriod doublings of the cascade: %zu (branch 0 the start, %zu doubled)\n",
+	       c->n_switches, c->count - 1);
+	if (c->n_switches)
+		printf("  branch  point  crossings  %-16s  doubled  note\n", param);
+	for (size_t i = 0; i < c->n_switches; i++) {
+		const ss_cont_switch *w = &c->switches[i];
+		const ss_cont_branch *b = c->branch[w->parent];
+		char to[32];
+		if (w->branch >= 0)
+			snprintf(to, sizeof to, "%ld", w->branch);
+		else
+			snprintf(to, sizeof to, "-");
+		printf("  %6zu  %5zu  %9ld  %-16.10g  %7s  %s%s%s\n", w->parent, w->point,
+		       b->crossings, b->points[w->point].p, to,
+		       w->branch < 0 && !w->skipped ? ss_status_name(w->status) : "",
+		       w->branch < 0 && !w->skipped && w->msg[0] ? ": " : "", w->msg);
+	}
+}
+
+/* the run, the table, the file; the exit status */
+static int
+run_cascade(ss_cont_job *job, const ss_cont_cascade_config *cc, common_settings *cs,
+	    progress_ctx *pc, const char *out, const char *command_line, int quiet)
+{
+	ss_orbit_result *r = NULL;
+	ss_cont_branch *b = NULL;
+	ss_cont_cascade *c = NULL;
+	char msg[2048] = "";
+	const char *param = job->param;
+	int code = EXIT_OK;
+	int st = ss_cont_job_run_cascade(job, &cs->params, cs->y0, cc, &b, &r, &c, msg,
+					 sizeof msg);
+	progress_end(pc);
+	if (st == EXIT_INTERRUPT || run_interrupted()) {
+		opts_error("interrupted; no output written");
+		code = EXIT_INTERRUPT;
+		goto done;
+	}
+	if (st == SS_ESOLVER && r && r->kind != SS_ORBIT_PERIODIC) {
+		if (r->kind == SS_ORBIT_NONE)
+			opts_error("%s = %g: %s", param, job->from, msg);
+		else
+			opts_error("%s = %g: %s: try --branch equilibrium", param, job->from, msg);
+		code = EXIT_SOLVER;
+		goto done;
+	}
+	if (st != SS_SUCCESS || !c) {
+		opts_error("%s = %g: %s (%s)", param, job->from, msg, ss_status_name(st));
+		code = st == SS_EINVAL ? EXIT_USAGE : EXIT_SOLVER;
+		goto done;
+	}
+	if (!quiet)
+		print_branch(b, param, &job->cont);
+	if (b->end == SS_CONT_END_FAILURE) {
+		report_failure(b, "branch", param, msg, out);
+		code = EXIT_SOLVER;
+	}
+	for (size_t i = 1; i < c->count; i++) {
+		const ss_cont_branch *d = c->branch[i];
+		const ss_cont_switch *w = &c->switches[c->from_switch[i]];
+		ss_cont_config c2 = job->cont;
+		c2.p0 = c->branch[c->parent[i]]->points[c->parent_point[i]].p;
+		c2.direction = d->p[d->count - 1] >= c2.p0 ? 1 : -1;
+		if (!quiet) {
+			printf("\nDoubled branch %zu (depth %d), from special point %zu of branch %ld "
+			       "at %s = %.10g:\n", i, c->depth[i], c->parent_point[i], c->parent[i],
+			       param, c2.p0);
+			print_branch(d, param, &c2);
+		}
+		if (d->end == SS_CONT_END_FAILURE) {
+			char what[64];
+			snprintf(what, sizeof what, "doubled branch %zu", i);
+			report_failure(d, what, param, w->msg, out);
+			code = EXIT_SOLVER;
+		}
+	}
+	for (size_t i = 0; i < c->n_switches; i++) {
+		const ss_cont_switch *w = &c->switches[i];
+		if (w->branch < 0 && !w->skipped) {
+			opts_error("--cascade: the doubling at special point %zu of branch %zu: %s "
+				   "(%s)", w->point, w->parent, w->msg, ss_status_name(w->status));
+			code = EXIT_SOLVER;
+		}
+	}
+	if (!quiet)
+		print_switches(c, param);
+	if (out) {
+		char err[1024];
+		ss_h5out *h = ss_h5out_create(out, err, sizeof err);
+		if (!h) {
+			opts_error("-o %s: %s", out, err);
+			code = EXIT_OUTPUT;
+			goto done;
+		}
+		int e = ss_file_continuation_write(h, command_line, job, &cs->params, cs->y0, b, msg,
+						   run_cpu_seconds());
+		if (!e)
+			e = ss_file_continuation_cascade_write(h, job, cc, c);
+		int cc2 = run_commit(h, e, "-o", out);
+		if (cc2 != EXIT_OK)
+			code = cc2;
+	}
+done:
+	ss_cont_cascade_free(c);
+	ss_cont_branch_free(b);
+	ss_orbit_result_free(r);
+	return code;
+}
+
 int
 cmd_continue(int argc, char **argv, const char *command_line)
 {
@@ -282,6 +455,8 @@ cmd_continue(int argc, char **argv, const char *command_line)
 	int c, bad = 0, quiet = 0, orbit = 0, start = -1;   /* start: 0 search, 1 y0 */
 	int have_from = 0, have_to = 0, ds_given = 0, dsmax_given = 0, ntol_given = 0;
 	int crossings_given = 0, switch_pd = 0;
+	ss_cont_cascade_config casc = SS_CONT_CASCADE_INIT;
+	int casc_given = 0;   /* 1: --cascade, 2: only its bounds */
 	const char *from_text = NULL, *to_text = NULL, *maxper_opt = "--max-period-time";
 	opts_set_command("continue");
 	optind = 1;
@@ -358,6 +533,9 @@ cmd_continue(int argc, char **argv, const char *command_line)
 			break;
 		case O_STOPUNST: cfg.stop_at_instability = 1; break;
 		case O_SWITCHPD: switch_pd = 1; break;
+		case O_CASCADE: case O_CASC_MAXK: case O_CASC_MAXB:
+			bad = cascade_option(c, optarg, &casc, &casc_given);
+			break;
 		case O_MAXHALV: {
 			long mh;
 			bad = opts_long_range("--max-halvings", optarg, 0, 1000, &mh);
@@ -409,6 +587,8 @@ cmd_continue(int argc, char **argv, const char *command_line)
 			   "doubling)");
 		return EXIT_USAGE;
 	}
+	if (casc_given && cascade_check(casc_given, switch_pd, orbit))
+		return EXIT_USAGE;
 	if (cfg.max_period > 0 && !orbit) {
 		opts_error("%s applies to --branch orbit only (equilibria have no period)",
 			   maxper_opt);
@@ -465,6 +645,10 @@ cmd_continue(int argc, char **argv, const char *command_line)
 	size_t pd_point = 0;
 	char msg2[2048] = "";
 	msg[0] = '\0';
+	if (casc_given == 1) {
+		code = run_cascade(&job, &casc, &cs, &pc, out, command_line, quiet);
+		goto done;
+	}
 	int st = ss_cont_job_run_pd(&job, &cs.params, cs.y0, &b, &r, msg, sizeof msg,
 				    switch_pd ? &b2 : NULL, &pd_point, &st2, msg2, sizeof msg2);
 	progress_end(&pc);

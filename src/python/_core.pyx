@@ -13,7 +13,7 @@ touch Python: they read the stop flag the calling thread sets.
 """
 
 from libc.string cimport memcpy, memset, strlen
-from libc.stdlib cimport malloc, free
+from libc.stdlib cimport malloc, calloc, free
 from libc.math cimport NAN
 from cpython.exc cimport PyErr_CheckSignals
 from cpython.ref cimport PyObject
@@ -1294,6 +1294,104 @@ def continuation(params, y0, dict job, progress=None, switch_pd=False):
         ss_orbit_result_free(found)
 
 
+cdef int _fill_cascade_config(ss_cont_cascade_config *cc, dict d) except -1:
+    cc.depth = int(d.get("depth", 1))
+    cc.max_crossings = int(d.get("max_crossings", 1024))
+    cc.max_branches = int(d.get("max_branches", 64))
+    cdef char msg[MSGLEN]
+    if ss_cont_cascade_config_check(cc, msg, sizeof(msg)) != SS_SUCCESS:
+        raise ValueError(msg.decode())
+    return 0
+
+
+# the library's status names back to their codes (ss_status_name of -7..3)
+_STATUS_CODES = {ss_status_name(_i).decode(): _i for _i in range(-7, 4)}
+
+
+def continuation_cascade(params, y0, dict job, dict cascade, progress=None):
+    """ss_cont_job_run_cascade: continuation()'s dict, and 'cascade': {
+    'branches' (the doubled ones, _branch_dict each, in the cascade's
+    order: index i + 1), 'parent', 'parent_point', 'depth', 'messages' (per
+    doubled branch: its failure's, else ''), 'switches' (a dict per period
+    doubling met: parent, point, branch (-1: none), status (a name or
+    None), skipped, message), 'config' (depth, max_crossings,
+    max_branches)}."""
+    cdef ss_params p
+    cdef double y0c[8]
+    cdef ss_cont_job j
+    cdef ss_cont_cascade_config cc
+    cdef char msg[MSGLEN]
+    _fill_params(&p, params)
+    _fill_state(y0c, y0, "y0")
+    _fill_cascade_config(&cc, cascade)
+    param = str(job["param"]).encode()
+    _fill_cont_job(&j, job, param)
+    if ss_cont_job_check(&j, msg, sizeof(msg)) != SS_SUCCESS:
+        raise ValueError(msg.decode())
+    cdef _Runner run = _Runner(progress)
+    cdef _cont_prog cp
+    cp.ctx = &run.ctx
+    cp.max_points = j.cont.max_points
+    run.ctx.total = j.cont.max_points
+    j.search.stop = _stop_hook
+    j.search.stop_data = &run.ctx
+    j.cont.progress = _cont_progress
+    j.cont.progress_data = &cp
+    j.search_progress = _cont_search_progress
+    j.search_progress_data = &run.ctx
+    cdef ss_cont_branch *b = NULL
+    cdef ss_cont_cascade *c = NULL
+    cdef ss_orbit_result *found = NULL
+    cdef int st
+    cdef double cpu0, cpu
+    cdef size_t i
+    msg[0] = 0
+    with nogil:
+        cpu0 = ss_py_thread_cpu()
+        st = ss_cont_job_run_cascade(&j, &p, y0c, &cc, &b, &found, &c, msg, sizeof(msg))
+        cpu = ss_py_thread_cpu() - cpu0
+    try:
+        if run.exc is not None or st == SS_STOPPED or ss_py_stopped(&run.ctx):
+            run.raise_stop()
+        where = f"{job['param']} = {j.from_:g}: "
+        if st == SS_ESOLVER and found != NULL and found.kind != SS_ORBIT_PERIODIC:
+            text = where + msg.decode("utf-8", "replace")
+            if found.kind != SS_ORBIT_NONE:
+                text += ": try branch='equilibrium'"
+            raise SolverError(text, status=ss_status_name(st).decode(), reason=text)
+        if st != SS_SUCCESS or c == NULL:
+            raise _error(st if st != SS_SUCCESS else SS_ESOLVER,
+                         (where + msg.decode("utf-8", "replace")).encode())
+        out = {"branch": _branch_dict(b), "found": _orbit_dict(found) if found != NULL else None,
+               "message": msg.decode("utf-8", "replace") if b.end == SS_CONT_END_FAILURE else "",
+               "job": _cont_job_dict(&j), "cpu_seconds": cpu}
+        sws = []
+        for i in range(c.n_switches):
+            sws.append({"parent": int(c.switches[i].parent), "point": int(c.switches[i].point),
+                        "branch": int(c.switches[i].branch),
+                        "status": ss_status_name(c.switches[i].status).decode()
+                        if c.switches[i].status != SS_SUCCESS else None,
+                        "skipped": bool(c.switches[i].skipped),
+                        "message": c.switches[i].msg.decode("utf-8", "replace")})
+        dbl = [_branch_dict(c.branch[i]) for i in range(1, c.count)]
+        out["cascade"] = {
+            "branches": dbl,
+            "parent": [int(c.parent[i]) for i in range(1, c.count)],
+            "parent_point": [int(c.parent_point[i]) for i in range(1, c.count)],
+            "depth": [int(c.depth[i]) for i in range(1, c.count)],
+            "messages": [sws[c.from_switch[i]]["message"]
+                         if c.branch[i].end == SS_CONT_END_FAILURE else ""
+                         for i in range(1, c.count)],
+            "switches": sws,
+            "config": {"depth": cc.depth, "max_crossings": cc.max_crossings,
+                       "max_branches": cc.max_branches}}
+        return out
+    finally:
+        ss_cont_cascade_free(c)
+        ss_cont_branch_free(b)
+        ss_orbit_result_free(found)
+
+
 # ---- files: the library's writer (ss_files.h) -----------------------------
 # Every call here keeps the GIL: the serial HDF5 library is not thread-safe,
 # and the GIL keeps two threads' saves apart (the analyses above touch no
@@ -1694,6 +1792,97 @@ def save_continuation(path, params, y0, dict job, str command_line, dict branch,
     finally:
         free(b.points)
         free(b2.points)
+
+
+def save_continuation_cascade(path, params, y0, dict job, str command_line, dict branch,
+                              str message, double cpu, dict cascade):
+    """ss_file_continuation_write of the branch, then
+    ss_file_continuation_cascade_write of the cascade (the dict of
+    continuation_cascade's 'cascade')."""
+    cdef ss_params p
+    cdef double y0c[8]
+    cdef ss_cont_job j
+    cdef ss_cont_branch b
+    cdef ss_cont_cascade_config cc
+    cdef ss_cont_cascade c
+    cdef char msg[MSGLEN]
+    cdef Py_ssize_t nd, ns, i
+    _fill_params(&p, params)
+    _fill_state(y0c, y0, "y0")
+    _fill_cascade_config(&cc, cascade["config"])
+    pname = str(job["param"]).encode()
+    _fill_cont_job(&j, job, pname)
+    if ss_cont_job_check(&j, msg, sizeof(msg)) != SS_SUCCESS:
+        raise ValueError(msg.decode())
+    dbl = cascade["branches"]
+    sws = cascade["switches"]
+    nd, ns = len(dbl), len(sws)
+    keep = []
+    memset(&c, 0, sizeof(c))
+    b.points = NULL
+    cmd = command_line.encode()
+    emsg = message.encode()
+    cdef ss_cont_branch *bs = <ss_cont_branch *>calloc(nd + 1, sizeof(ss_cont_branch))
+    c.branch = <ss_cont_branch **>calloc(nd + 1, sizeof(ss_cont_branch *))
+    c.parent = <long *>calloc(nd + 1, sizeof(long))
+    c.parent_point = <size_t *>calloc(nd + 1, sizeof(size_t))
+    c.depth = <int *>calloc(nd + 1, sizeof(int))
+    c.from_switch = <size_t *>calloc(nd + 1, sizeof(size_t))
+    c.switches = <ss_cont_switch *>calloc(ns + 1, sizeof(ss_cont_switch))
+    try:
+        if (bs == NULL or c.branch == NULL or c.parent == NULL or c.parent_point == NULL
+                or c.depth == NULL or c.from_switch == NULL or c.switches == NULL):
+            raise MemoryError()
+        _fill_cont_branch(&b, branch, keep)
+        c.count = nd + 1
+        c.branch[0] = &b
+        c.parent[0] = -1
+        for i in range(nd):
+            _fill_cont_branch(&bs[i + 1], dbl[i], keep)
+            c.branch[i + 1] = &bs[i + 1]
+            c.parent[i + 1] = int(cascade["parent"][i])
+            c.parent_point[i + 1] = int(cascade["parent_point"][i])
+            c.depth[i + 1] = int(cascade["depth"][i])
+        c.n_switches = ns
+        for i in range(ns):
+            w = sws[i]
+            c.switches[i].parent = int(w["parent"])
+            c.switches[i].point = int(w["point"])
+            c.switches[i].branch = int(w["branch"])
+            c.switches[i].status = _STATUS_CODES.get(w["status"], SS_SUCCESS) \
+                if w["status"] else SS_SUCCESS
+            c.switches[i].skipped = 1 if w["skipped"] else 0
+            t = str(w["message"]).encode()[:319]
+            memcpy(c.switches[i].msg, <const char *>t, len(t))
+            c.switches[i].msg[len(t)] = 0
+            if not (0 <= w["parent"] <= nd) or not (
+                    0 <= w["point"] < <long>c.branch[w["parent"]].n_points):
+                raise ValueError(f"save: switch {i}: parent {w['parent']} point {w['point']} "
+                                 "is not a special point of the cascade")
+            if w["branch"] >= 1:
+                if w["branch"] > nd:
+                    raise ValueError(f"save: switch {i}: branch {w['branch']} unknown")
+                c.from_switch[w["branch"]] = i
+        for i in range(1, nd + 1):
+            if not (0 <= c.parent[i] < i) or c.parent_point[i] >= c.branch[c.parent[i]].n_points:
+                raise ValueError(f"save: doubled branch {i}: parent {c.parent[i]} point "
+                                 f"{c.parent_point[i]} is not an earlier branch's point")
+        out = _Out(path)
+        out.check(ss_file_continuation_write(out.h, cmd, &j, &p, y0c, &b, emsg, cpu))
+        out.check(ss_file_continuation_cascade_write(out.h, &j, &cc, &c))
+        out.commit()
+    finally:
+        free(b.points)
+        if bs != NULL:
+            for i in range(1, nd + 1):
+                free(bs[i].points)
+        free(bs)
+        free(c.branch)
+        free(c.parent)
+        free(c.parent_point)
+        free(c.depth)
+        free(c.from_switch)
+        free(c.switches)
 
 
 # ---- Lyapunov sweeps (ss_analysis.h) --------------------------------------

@@ -418,6 +418,28 @@ cdef extern from "stickslip/stickslip.h" nogil:
         ss_stepper_stats stats
         void *priv_
     void ss_cont_branch_free(ss_cont_branch *b)
+    ctypedef struct ss_cont_cascade_config:
+        int depth
+        long max_crossings
+        size_t max_branches
+    ctypedef struct ss_cont_switch:
+        size_t parent
+        size_t point
+        long branch
+        int status
+        int skipped
+        char msg[320]
+    ctypedef struct ss_cont_cascade:
+        size_t count
+        ss_cont_branch **branch
+        long *parent
+        size_t *parent_point
+        int *depth
+        size_t *from_switch
+        size_t n_switches
+        ss_cont_switch *switches
+    int ss_cont_cascade_config_check(const ss_cont_cascade_config *cc, char *msg, size_t len)
+    void ss_cont_cascade_free(ss_cont_cascade *c)
 
     # ss_analysis.h: continuation
     enum:
@@ -446,6 +468,10 @@ cdef extern from "stickslip/stickslip.h" nogil:
                            ss_cont_branch **out, ss_orbit_result **found, char *msg,
                            size_t len, ss_cont_branch **doubled, size_t *pd_point,
                            int *doubled_status, char *msg2, size_t len2)
+    int ss_cont_job_run_cascade(ss_cont_job *job, ss_params *p, const double *y0,
+                                const ss_cont_cascade_config *cc, ss_cont_branch **out,
+                                ss_orbit_result **found, ss_cont_cascade **cascade,
+                                char *msg, size_t len)
 
     # ss_io.h
     enum:
@@ -524,6 +550,9 @@ cdef extern from "stickslip/stickslip.h" nogil:
     int ss_file_continuation_doubled_write(ss_h5out *h, const ss_cont_job *job,
                                            const ss_cont_branch *frm, size_t from_point,
                                            const ss_cont_branch *d, const char *end_message)
+    int ss_file_continuation_cascade_write(ss_h5out *h, const ss_cont_job *job,
+                                           const ss_cont_cascade_config *cc,
+                                           const ss_cont_cascade *c)
     int ss_file_fixed_point_write(ss_h5out *h, const char *command_line, const ss_params *p,
                                   const double *y, const double *re, const double *im,
                                   double residual, long iterations, const double *y0_guess,
