@@ -13,6 +13,8 @@ periodic orbits and its special points (docs/hdf5-layout.md, `continue`).
   group attributes: branch (equilibria / periodic), crossings, end
   /continuation_doubled          (--switch-pd) the doubled branch, the same layout,
                                  and from_point, from_crossings
+  /continuation_cascade/branch_I (--cascade) the cascade's other branches, the same
+                                 layout, and parent, depth; switches/ the table
 
 Read into one ContFile, without the engine (the plots and the report read
 files only).  Raises ContFileError naming the file.
@@ -80,17 +82,23 @@ def _ds(g, name, path, h5py):
 
 def read_continuation_branches(path) -> list:
     """The file's branch, and its doubled branch (`--switch-pd`:
-    /continuation_doubled) after it when the file has one."""
+    /continuation_doubled) after it when the file has one, then those of a
+    `--cascade` file (/continuation_cascade/branch_I, I = 2, 3, ...: the
+    cascade's order, each branch's `group` with its `parent` and `depth`)."""
     import h5py
 
     out = [read_continuation_file(path)]
     try:
         with h5py.File(path, "r") as f:
             has = isinstance(f.get("continuation_doubled"), h5py.Group)
+            cg = f.get("continuation_cascade")
+            n = int(cg.attrs.get("branches", 0)) if isinstance(cg, h5py.Group) else 0
     except READ_ERRORS as e:
         raise ContFileError(f"{path}: cannot read ({e})") from None
     if has:
         out.append(read_continuation_file(path, group="continuation_doubled"))
+    for i in range(2, n):
+        out.append(read_continuation_file(path, group=f"continuation_cascade/branch_{i}"))
     return out
 
 

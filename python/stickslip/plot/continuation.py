@@ -7,7 +7,8 @@ special points (fold LP, Hopf H, period doubling PD, Neimark-Sacker NS,
 branch point BP) marked and labelled with their value; with --bifurcation,
 over the section points of a `stickslip bifurcation` file (the Fig. 5
 diagram).  A file of `continue --switch-pd` adds its doubled branch
-(/continuation_doubled) as a branch of its own.  Without -o the figure goes next to the first file as
+(/continuation_doubled) as a branch of its own, one of `continue --cascade N` every
+branch of the cascade.  Without -o the figure goes next to the first file as
 FILE.png.
 
 Exit status: 0 success, 2 bad usage or input (the message names the file),
@@ -61,7 +62,7 @@ def main(argv=None) -> int:
     branches = []
     for s in srcs:
         try:
-            branches.extend(read_continuation_branches(s))   # and a --switch-pd branch
+            branches.extend(read_continuation_branches(s))   # and doubled branches
         except ContFileError as e:
             print(f"{PROG}: {e}", file=sys.stderr)
             return EXIT_USAGE

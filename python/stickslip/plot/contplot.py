@@ -29,9 +29,10 @@ MARKERS = {"fold": ("s", "LP"), "Hopf": ("D", "H"), "period doubling": ("v", "PD
 def branch_label(cf) -> str:
     """'equilibria' or 'period-k orbits', and where the branch starts."""
     what = "equilibria" if cf.branch == "equilibria" else f"period-{cf.crossings} orbits"
-    if "from_crossings" in cf.group:   # --switch-pd's doubled branch
+    if "from_crossings" in cf.group:   # a doubled branch (--switch-pd, --cascade)
+        depth = f", depth {int(cf.group['depth'])}" if "depth" in cf.group else ""
         return (f"{what}, doubled at PD {_param_label(cf.param)} = {cf.p[0]:.6g} "
-                f"(from period {int(cf.group['from_crossings'])})")
+                f"(from period {int(cf.group['from_crossings'])}{depth})")
     return f"{what} from {_param_label(cf.param)} = {cf.p[0]:.6g}"
 
 
