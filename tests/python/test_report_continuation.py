@@ -148,3 +148,35 @@ def test_coexistence_answer_reads_its_files(tmp_path):
     empty.mkdir()
     assert cont_cli.main([str(empty), "--coexist", str(tmp_path / "none.h5")]) == 2
     assert list(empty.iterdir()) == []
+
+
+def test_doubled_branches_in_the_table(tmp_path):
+    """The scene shows every doubled branch of the files (--switch-pd,
+    --cascade: data/continuation/orbit_0.032_down_cascade.h5, the
+    cascade bench's): a row each after its file's own, labelled with its
+    parent, with its crossings, points, end and special points read from
+    the file, and a line under "Doubled branches" with the period doubling
+    it starts from and whether it leaves stable or unstable.  Defects: the
+    doubled branches dropped (the issue's "doubled branch in the report's
+    scene"), a doubled branch's special points left out, its start not
+    its parent's period doubling."""
+    from stickslip._h5.contio import read_continuation_branches
+    assert cont_cli.main([str(tmp_path)]) == 0
+    md = (tmp_path / "continuation.md").read_text()
+    n = 0
+    for p in sorted(BRANCHES.glob("*.h5")):
+        bs = read_continuation_branches(p)
+        for i, b in enumerate(bs[1:], 1):
+            head = f"| `{p.stem}` doubled {i} (from branch {int(b.group.get('parent', 0))}) |"
+            row = [line for line in md.splitlines() if line.startswith(head)]
+            assert len(row) == 1, head
+            assert f"| {b.crossings} | {len(b.p)} |" in row[0] and f"| {b.end} |" in row[0]
+            for q in b.points:
+                assert f"{q.value:.10f}" in row[0], (head, q.value)
+            line = [x for x in md.splitlines() if x.startswith(f"- `{p.stem}` doubled {i} ")]
+            assert len(line) == 1
+            assert f"at V0 = {float(b.group['p0']):.10f}" in line[0]
+            assert ("unstable at its first point" in line[0]) == (not b.stable[0])
+            n += 1
+    assert n >= 1, "no doubled branch among the files"
+    assert "#### Doubled branches" in md

@@ -57,17 +57,27 @@ class InputError(Exception):
 
 
 def _branches(src: Path) -> list:
-    from .._h5.contio import ContFileError, read_continuation_file
+    """(path, branch) of every file's branch, and after it its doubled
+    branches (--switch-pd, --cascade) as (path, branch) with branch.group
+    holding from_crossings (and for a cascade parent and depth)."""
+    from .._h5.contio import ContFileError, read_continuation_branches
     files = sorted(p for p in src.glob("*.h5") if p.name != "fig5_paper.h5")
     if not files:
         raise InputError(f"{src}: no continuation files (*.h5; run bench/continuation.py)")
     out = []
     for p in files:
         try:
-            out.append((p, read_continuation_file(p)))
+            out.extend((p, b) for b in read_continuation_branches(p))
         except ContFileError as e:
             raise InputError(str(e)) from None
     return out
+
+
+def _doubled_name(b, i: int) -> str:
+    """' doubled I (from branch P)': the row label of a file's doubled branch
+    I (its position after the file's own branch)."""
+    par = int(b.group.get("parent", 0))
+    return f" doubled {i} (from branch {par})"
 
 
 def _fig5_from_manifest(d: Path):
@@ -94,12 +104,45 @@ def _name(p: Path) -> str:
 def special_table(branches) -> list:
     L = ["| branch | k | points | V0 from | V0 to | end | special points (V0, crossing "
          "eigenvalue or multiplier) |", "|---|---|---|---|---|---|---|"]
+    seen = {}
     for p, b in branches:
         sp = "; ".join(f"{q.type} {q.value:.10f} ({q.eigenvalue:.6f})"
                        for q in b.points) or "none"
-        L.append(f"| `{_name(p)}` | {b.crossings} | {len(b.p)} | {b.p[0]:.6f} | "
+        i = seen.get(p, -1) + 1
+        seen[p] = i
+        extra = _doubled_name(b, i) if i else ""
+        L.append(f"| `{_name(p)}`{extra} | {b.crossings} | {len(b.p)} | {b.p[0]:.6f} | "
                  f"{b.p[-1]:.6f} | {b.end} | {sp} |")
     return L
+
+
+def doubled_summary(branches) -> list:
+    """A line per doubled branch (`continue --switch-pd` or `--cascade`
+    files): where it starts, which way it leaves, its stability there and
+    its own special points; nothing when there is none."""
+    seen, L = {}, []
+    for p, b in branches:
+        i = seen.get(p, -1) + 1
+        seen[p] = i
+        if not i:
+            continue
+        k0 = int(b.group.get("from_crossings", b.crossings // 2))
+        p0 = float(b.group.get("p0", b.p[0]))
+        way = "larger" if b.p[-1] > p0 else "smaller"
+        st = "stable" if b.stable[0] else "unstable"
+        kind = ("supercritical (stable where it leaves)" if b.stable[0] else
+                "subcritical (unstable where it leaves)")
+        sp = "; ".join(f"{q.type} at V0 = {q.value:.10f}" for q in b.points) or "none"
+        L.append(f"- `{_name(p)}`{_doubled_name(b, i)}: {b.crossings} crossings, from the "
+                 f"period doubling of the {k0}-crossing branch at V0 = {p0:.10f}, towards "
+                 f"{way} V0, {st} at its first point: {kind}; its special points: {sp}; "
+                 f"{len(b.p)} points, ended: {b.end}.")
+    if not L:
+        return []
+    return ["#### Doubled branches", "",
+            "Branch switching at the period doublings (`stickslip continue --switch-pd` or "
+            "`--cascade N`): each doubled branch starts at its parent's period doubling "
+            "along the critical eigenvector.", ""] + L + [""]
 
 
 def answer_0005(path: Path) -> list:
@@ -348,6 +391,7 @@ def render(d: Path, branches, sf, trans: Path, v003, coexist: Path = None) -> st
                           "no Fig. 5 sweep underneath (none given)."), "",
          "#### Special points", ""]
     L += special_table(branches) + [""]
+    L += doubled_summary(branches)
     L += ["#### Answers", ""]
     L += answer_0005(trans)
     L += answer_002(branches)
