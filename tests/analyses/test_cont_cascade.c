@@ -30,8 +30,9 @@
  * own doubling at a3 listed as a skipped switch (the depth bound); the
  * second branch's points the explicit 2-cycle (period 4 pi, both Henon
  * multipliers and e^(-4 pi g)).  Depth 1: two branches, the second's
- * doubling skipped.  max_crossings 2: the start branch's doubling
- * skipped.  Bad bounds refused with the field named.
+ * doubling skipped.  max_crossings 2: the 2-cycle's doubling skipped
+ * (4 > 2); max_branches 1: the same; max_period 3 pi: the start branch's
+ * doubling (2T = 4 pi) skipped.  Bad bounds refused with the field named.
  * Tolerances.  The maps and monodromy by rk8pd at rtol 1e-11: M good to
  * ~1e3 rtol = 1e-8 a turn (test_cont_orbits.c), grown by the map's
  * expansion over k turns (|DH| <= 2 a |x| + 1 < 4 on these orbits, the
@@ -438,9 +439,10 @@ test_cascade(void)
 				double tol3 = cfg.locate_tol + cfg.newton_tol + MU_ERR / slope;
 				CHECK(fabs(pd2->p - a3) <= tol3, "a3 = %.12f, the Henon map's %.12f "
 				      "(tol %.2g)", pd2->p, a3, tol3);
-				printf("henon flow: a1 %.10f (%.10f), a2 %.10f (%.10f), a3 %.10f "
-				       "(%.10f): delta ~ (a2 - a1) / (a3 - a2) = %.3f\n", pd0->p, a1,
-				       pd1 ? pd1->p : NAN, a2, pd2->p, a3,
+				printf("henon flow: a1 %.10f (error %.1e, tol %.1e), a2 %.10f (error "
+				       "%.1e, tol %.1e), a3 %.10f (error %.1e, tol %.1e): delta ~ "
+				       "(a2 - a1) / (a3 - a2) = %.3f\n", pd0->p, fabs(pd0->p - a1), tol1,
+				       pd1->p, fabs(pd1->p - a2), tol2, pd2->p, fabs(pd2->p - a3), tol3,
 				       (pd1->p - pd0->p) / (pd2->p - pd1->p));
 			} else {
 				CHECK(0, "no period doubling on the 4-cycle branch up to a = 1.93");
@@ -456,6 +458,27 @@ test_cascade(void)
 		ss_cont_cascade_free(cas);
 		cas = NULL;
 	}
+
+	/* max_branches 1 at depth 2: the 2-cycle's doubling skipped by it */
+	cc.depth = 2;
+	cc.max_branches = 1;
+	st = ss_continue_orbits_cascade(g.base, g.ext, &sp, &cfg, &cc, b0, &cas, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS && cas && cas->count == 2 && cas->n_switches == 2
+	      && cas->switches[1].skipped && strstr(cas->switches[1].msg, "max_branches"),
+	      "max_branches 1: %zu branches", cas ? cas->count : 0);
+	ss_cont_cascade_free(cas);
+	cas = NULL;
+	cc.max_branches = 64;
+	/* max_period 3 pi: the start branch (T = 2 pi) runs, its doubling (2T =
+	 * 4 pi) is skipped */
+	ss_cont_config cfg_t = cfg;
+	cfg_t.max_period = 3 * M_PI;
+	st = ss_continue_orbits_cascade(g.base, g.ext, &sp, &cfg_t, &cc, b0, &cas, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS && cas && cas->count == 1 && cas->n_switches == 1
+	      && cas->switches[0].skipped && strstr(cas->switches[0].msg, "max_period"),
+	      "max_period 3 pi: %zu branches", cas ? cas->count : 0);
+	ss_cont_cascade_free(cas);
+	cas = NULL;
 
 	/* depth 1: the 2-cycle's doubling is not followed */
 	cc.depth = 1;
