@@ -112,3 +112,20 @@ def test_more_branches_round_trip(runs, tmp_path):
     bs = read_continuation_branches(p)
     assert [b.crossings for b in bs] == [8, 16, 16]
     assert bs[2].group["parent"] == 0 and bs[2].group["depth"] == 1
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--cascade", "2"], "--branch orbit only"),
+    (["--branch", "orbit", "--cascade", "2", "--switch-pd"], "give one"),
+    (["--branch", "orbit", "--cascade", "0"], "1..16"),
+    (["--branch", "orbit", "--cascade", "17"], "1..16"),
+    (["--branch", "orbit", "--cascade-max-branches", "3"], "with --cascade N only"),
+    (["--branch", "orbit", "--cascade", "1", "--cascade-max-crossings", "1"], "2..1048576"),
+    (["--branch", "orbit", "--cascade", "1", "--cascade-max-branches", "0"], "1..1024"),
+])
+def test_bad_usage(run, tmp_path, args, words):
+    """Bad --cascade usage: exit 2, the option and its range named, no file."""
+    out = tmp_path / "bad.h5"
+    r = run("continue", *args, "-o", out)
+    assert r.returncode == 2 and words in r.stderr, r.stderr
+    assert not out.exists()
