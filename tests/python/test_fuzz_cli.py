@@ -131,7 +131,8 @@ KINDS = {
     "--search-time": "pos", "--search-crossings": "int1", "--ds": "pos", "--ds-min": "pos",
     "--ds-max": "pos", "--max-points": "int1", "--newton-tol": "tol", "--locate-tol": "tol",
     "--max-period-time": "pos", "--stop-at-instability": "flag", "--max-halvings": "int0",
-    "--switch-pd": "flag",
+    "--switch-pd": "flag", "--cascade": "int1", "--cascade-max-crossings": "int1",
+    "--cascade-max-branches": "int1",
 }
 # Valid values that keep a run short, per option (any command).
 VALID = {
@@ -798,8 +799,10 @@ def test_documented_defaults_are_accepted(exe, tmp_path, options, pytestconfig):
 # lists --v0, but V0 is the swept parameter there (refused, rightly), and
 # so it is in lyapunov-sweep, whose --param defaults to v0, and in continue,
 # whose continued parameter is v0 by default; continue's --crossings belongs
-# to --branch orbit --start y0.
-DEFAULT_DEPENDS = {"--blocks", "--n2", "--param2", "--crossings"}
+# to --branch orbit --start y0, its --cascade-max-crossings and
+# --cascade-max-branches to --cascade N.
+DEFAULT_DEPENDS = {"--blocks", "--n2", "--param2", "--crossings", "--cascade-max-crossings",
+                   "--cascade-max-branches"}
 SWEPT_BY_DEFAULT = {("bifurcation", "--v0"), ("lyapunov-sweep", "--v0"), ("continue", "--v0")}
 
 
