@@ -88,12 +88,13 @@ ss_analyses = static_library('ss_analyses',
   'analyses/continue.c', 'analyses/continue_eq.c', 'analyses/continue_orbit.c',
   'analyses/basins.c', 'analyses/transients.c',
   'analyses/continue_job.c', 'analyses/continue_nonsmooth.c',
+  'analyses/continue_cascade.c', 'analyses/continue_job_cascade.c',
   include_directories: [inc, core_inc], dependencies: [gsl, libm], kwargs: compute_kw)
 
 # provenance.c asks SUNDIALS, GSL and HDF5 for their versions at run time
 ss_io = static_library('ss_io',
   'io/h5out.c', 'io/outpath.c', 'io/journal.c', 'io/provenance.c', 'io/files.c',
-  'io/cont_out.c',
+  'io/cont_out.c', 'io/files_cascade.c',
   include_directories: [inc, core_inc], dependencies: [hdf5, sundials, gsl], kwargs: layer_kw)
 
 libstickslip = library('stickslip',
