@@ -26,7 +26,18 @@
  * settle time is the time of the first crossing of that unbroken run's
  * cycle (the crossing k before the run's first), so it is the time after
  * which every section point stays within tol of the point k crossings
- * before it: the transient's length.  A start whose motion stops crossing
+ * before it: the transient's length.  The period check: a start spiralling
+ * in along a slowly turning complex pair of multipliers returns nearer
+ * after a multiple k0 of the cycle's period p than after p (when k0 turns
+ * of the pair come near whole turns), so its run can settle at k0 first;
+ * the true period divides k0, so the run goes on until every proper
+ * divisor q of k0 is either rejected (d(y_j, y_{j-q}) larger than the
+ * cycle's points can still move: 4 D / (1 - rho), D the largest k0-return
+ * of the last k0 crossings and rho their measured ratio over k0 crossings)
+ * or closed (within tol for k0 crossings in a row), and k is the smallest
+ * closed one (k0 if none; at t_max, the smallest closed so far), its settle
+ * time that run's.  On a cycle whose period is k0 every divisor is
+ * rejected at once: no extra integration.  A start whose motion stops crossing
  * is checked every t_check: when no crossing came in the interval and the
  * state moved by d <= tol over it, four times running, it has settled on
  * an equilibrium (settle time: the first of those checks' interval's
@@ -43,10 +54,14 @@
  *
  * The attractors.  After all starts are done, in index order (so the
  * labels do not depend on threads, ranks or completion order): a settled
- * start matches the first attractor of the list with the same kind and k,
- * a period within match_tol (relative) and a fingerprint within match_tol
- * (d of the min, max and mean vectors together); a start matching none
- * appends a new attractor, whose fingerprint is that start's.  Labels are
+ * start matches the first attractor of the list with the same kind, a k
+ * that divides or is a multiple of the attractor's (a cycle's fingerprint
+ * over m p crossings is its p crossings'; equilibria: k = 0 both), the
+ * same time a crossing (period / k) within match_tol (relative) and a
+ * fingerprint within match_tol (d of the min, max and mean vectors
+ * together); a start matching none appends a new attractor, whose
+ * fingerprint is that start's.  An attractor's k and period are the
+ * smallest of its starts' (its own period, however a start was labelled).  Labels are
  * 0, 1, ... in order of first appearance by index; SS_BASIN_UNSETTLED
  * (-1): not settled by t_max; SS_BASIN_FAILED (-2): the integrator failed.
  * match_tol must exceed the spread of settled fingerprints of one
@@ -159,7 +174,8 @@ SS_API int ss_basins_point(const ss_basins_spec *sp, size_t p, double *rec, char
 /* One attractor of the list. */
 typedef struct {
 	int kind;            /* SS_SETTLE_CYCLE or SS_SETTLE_EQUILIBRIUM */
-	long k;              /* crossings per period (0 at an equilibrium) */
+	long k;              /* crossings per period, the smallest of its starts'
+				(0 at an equilibrium) */
 	double period;       /* time of k crossings (0 at an equilibrium) */
 	double *min, *max, *mean;   /* [dim] the fingerprint (its first start's) */
 	double *point;       /* [dim] its first start's last crossing (or state) */

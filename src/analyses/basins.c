@@ -35,6 +35,15 @@
  * on a settled cycle they fall to the integration's noise (rtol 1e-9
  * against tol 1e-6 by default), where they wander rather than shrink. */
 #define CONVERGED_FLOOR 1e-3
+/* The period check after a cycle of k0 crossings has settled (below,
+ * `period_check`): at most this many proper divisors of k0 <= 1000 (840
+ * has 31). */
+#define MAX_DIVISORS 32
+/* A divisor q is rejected when its return d_q exceeds REJECT_MARGIN times
+ * the bound B on how far the points still are from the cycle: a cycle of
+ * period q would have d_q <= 2 B, and B is an estimate (the geometric rate
+ * measured over a window, max-norms): a factor 2 on top. */
+#define REJECT_MARGIN 4
 
 const char *
 ss_settle_kind_name(int kind)
@@ -223,6 +232,18 @@ fingerprint(double *rec, size_t n, const double *ring, long L, long j, long k, c
 		mean[c] /= (double)m;
 }
 
+/* A cycle of k crossings settled at crossing j - 1 (time t, state y), its
+ * run's cycle from t0: rec's k, settle time, period and fingerprint. */
+static void
+settled_cycle(double *rec, size_t n, const double *ring, const double *tring, long L, long j,
+	      long k, double t0, double t, const double *y)
+{
+	rec[SS_BR_K] = (double)k;
+	rec[SS_BR_T_SETTLE] = t0;
+	rec[SS_BR_PERIOD] = t - tring[(j - 1 - k) % L];
+	fingerprint(rec, n, ring, L, j, k, y);
+}
+
 typedef struct {
 	ss_pool_poll_fn poll;
 	void *poll_data;
@@ -235,6 +256,119 @@ polled(const poll_ctx *pc)
 	if (pc->poll)
 		return pc->poll(pc->poll_data);
 	return pc->sp->stop && pc->sp->stop(pc->sp->progress_data);
+}
+
+/* The period check.  A run settles on the smallest k whose returns stay
+ * within tol, but while a start spirals in along a slowly turning complex
+ * pair of multipliers (angle theta a crossing), the returns after a
+ * multiple k0 of the true period p with k0 theta near a whole turn come
+ * back nearer than those after p, by |1 - mu^p| / |1 - mu^k0|: the run
+ * settles at k0 first (the stickslip model's period-1 orbit at V0 =
+ * 0.01712 at 11 crossings: 131.6 degrees a return).  The true period
+ * divides k0, so after the settling crossing the run goes on while some
+ * proper divisor q of k0 is still open:
+ *  - q closes when d(y_j, y_{j-q}) <= tol for k0 crossings in a row (every
+ *    point of the k0-cycle within tol of the one q before it);
+ *  - q is rejected when d_q > REJECT_MARGIN B: the points are within B of
+ *    the cycle they converge to, B = D / (1 - rho) by the telescoping sum of
+ *    the k0-returns still to come, D the largest k0-return of the last k0
+ *    crossings and rho their ratio over k0 crossings (measured over the
+ *    last need / 2 crossings), so that two points q apart on a cycle of
+ *    period q are within 2 B; at the noise floor (D <= CONVERGED_FLOOR tol)
+ *    B = tol; while the k0-returns do not shrink, nothing is rejected.
+ * It ends when no open divisor is smaller than the smallest closed one (or
+ * k0): k is that one.  On a cycle whose period is k0 every divisor is
+ * rejected at the settling crossing itself, so the check costs no
+ * integration there; on a spiralling start it runs until d_p is within
+ * tol, ~ln(|1 - mu^p| / |1 - mu^k0|) / ln(1 / |mu|) crossings more (~1100 at
+ * 0.01712).  It ends at t_max too (the smallest closed one). */
+typedef struct {
+	long k0, need, nq;
+	long q[MAX_DIVISORS];      /* the proper divisors of k0, ascending */
+	long run[MAX_DIVISORS];    /* crossings in a row with d_q <= tol */
+	int state[MAX_DIVISORS];   /* 0 open, 1 closed, -1 rejected */
+	double t0[MAX_DIVISORS];   /* the start of q's run's cycle (its settle time) */
+} period_check;
+
+static void
+period_check_begin(period_check *pk, long k0, long need)
+{
+	pk->k0 = k0;
+	pk->need = need;
+	pk->nq = 0;
+	for (long q = 1; q < k0 && pk->nq < MAX_DIVISORS; q++)
+		if (k0 % q == 0) {
+			pk->q[pk->nq] = q;
+			pk->run[pk->nq] = 0;
+			pk->state[pk->nq] = 0;
+			pk->t0[pk->nq] = NAN;
+			pk->nq++;
+		}
+}
+
+/* The largest of the k distances of dring ending at crossing e (e - k + 1
+ * .. e). */
+static double
+dmax(const double *dring, long LD, long e, long k)
+{
+	double m = 0;
+	for (long q = 0; q < k; q++)
+		m = fmax(m, dring[(e - q) % LD]);
+	return m;
+}
+
+/* One crossing j - 1 (its state y, the k0-returns of the last LD crossings
+ * in dring): update every open divisor; returns the period found, 0 while
+ * a smaller divisor is still open. */
+static long
+period_check_step(period_check *pk, const double *y, const double *ring, const double *tring,
+		  long L, const double *dring, long LD, long j, size_t n, double tol)
+{
+	long k0 = pk->k0, h = pk->need / 2;
+	double D = dmax(dring, LD, j - 1, k0), B = INFINITY;
+	if (D <= CONVERGED_FLOOR * tol) {
+		B = tol;
+	} else {
+		double Dh = dmax(dring, LD, j - 1 - h, k0);
+		double rho = D < Dh ? pow(D / Dh, (double)k0 / (double)h) : 1;
+		if (rho < 1)
+			B = D / (1 - rho);
+	}
+	long found = k0;
+	for (long i = pk->nq - 1; i >= 0; i--) {
+		if (pk->state[i] < 0)
+			continue;
+		long q = pk->q[i];
+		if (pk->state[i] == 0) {
+			double dq = ss_orbit_dist(y, ring + ((j - 1 - q) % L) * (long)n, n);
+			if (dq <= tol) {
+				if (pk->run[i]++ == 0)
+					pk->t0[i] = tring[(j - 1 - q) % L];
+				if (pk->run[i] >= k0)
+					pk->state[i] = 1;
+			} else {
+				pk->run[i] = 0;
+				if (dq > REJECT_MARGIN * B)
+					pk->state[i] = -1;
+			}
+		}
+		if (pk->state[i] == 1)
+			found = q;
+	}
+	for (long i = 0; i < pk->nq && pk->q[i] < found; i++)
+		if (pk->state[i] == 0)
+			return 0;
+	return found;
+}
+
+/* The settle time of period q of the check (q = k0: t0). */
+static double
+period_check_t0(const period_check *pk, long q, double t0)
+{
+	for (long i = 0; i < pk->nq; i++)
+		if (pk->q[i] == q)
+			return pk->t0[i];
+	return t0;
 }
 
 /* The section run of one start from y0 into rec (every field but index
@@ -273,12 +407,26 @@ settle(const ss_basins_spec *sp, ss_stepper *s, const double *y0, double *rec, c
 	double t = 0, t_prev_check = 0, run_t0 = NAN, eq_t0 = NAN;
 	long j = 0, run_k = 0, run_len = 0, eq_len = 0, j_at_check = 0, m = 1;
 	int kind = SS_SETTLE_NONE, status = SS_SUCCESS;
+	period_check pk;
+	int checking = 0;   /* settled at run_k: the period check is under way */
 	while (kind == SS_SETTLE_NONE && t < sp->t_max) {
 		/* checks on the fixed grid m t_check (output times do not perturb
 		 * the integration, ss_stepper.h) */
 		double target = fmin(sp->t_max, (double)m * sp->t_check);
 		int a = ss_stepper_advance(s, target, &t, y);
-		if (a == SS_EVENT) {
+		if (a == SS_EVENT && checking) {
+			memcpy(ring + (j % L) * (long)n, y, n * sizeof(double));
+			tring[j % L] = t;
+			dring[j % LD] = ss_orbit_dist(y, ring + ((j - run_k) % L) * (long)n, n);
+			j++;
+			eq_len = 0;
+			long q = period_check_step(&pk, y, ring, tring, L, dring, LD, j, n, sp->tol);
+			if (q > 0) {
+				kind = SS_SETTLE_CYCLE;
+				settled_cycle(rec, n, ring, tring, L, j, q, period_check_t0(&pk, q, run_t0), t,
+					      y);
+			}
+		} else if (a == SS_EVENT) {
 			memcpy(ring + (j % L) * (long)n, y, n * sizeof(double));
 			tring[j % L] = t;
 			long k = 0;
@@ -313,11 +461,18 @@ settle(const ss_basins_spec *sp, ss_stepper *s, const double *y0, double *rec, c
 			dring[(j - 1) % LD] = d;
 			if (run_k > 0 && run_len >= need
 			    && (d <= dring[(j - 1 - need / 2) % LD] || d <= CONVERGED_FLOOR * sp->tol)) {
-				kind = SS_SETTLE_CYCLE;
-				rec[SS_BR_K] = (double)run_k;
-				rec[SS_BR_T_SETTLE] = run_t0;
-				rec[SS_BR_PERIOD] = t - tring[(j - 1 - run_k) % L];
-				fingerprint(rec, n, ring, L, j, run_k, y);
+				/* settled on run_k: is it the cycle's period, or a
+				 * multiple of it (period_check)? */
+				period_check_begin(&pk, run_k, need);
+				long q = period_check_step(&pk, y, ring, tring, L, dring, LD, j, n,
+							   sp->tol);
+				if (q > 0) {
+					kind = SS_SETTLE_CYCLE;
+					settled_cycle(rec, n, ring, tring, L, j, q,
+						      period_check_t0(&pk, q, run_t0), t, y);
+				} else {
+					checking = 1;
+				}
 			}
 		} else if (a == SS_SUCCESS) {
 			m++;
@@ -348,6 +503,15 @@ settle(const ss_basins_spec *sp, ss_stepper *s, const double *y0, double *rec, c
 			ss_msg(msg, len, "%s", ss_stepper_error(s));
 			break;
 		}
+	}
+	if (checking && kind == SS_SETTLE_NONE && status == SS_SUCCESS) {
+		/* t_max during the period check: the smallest period closed */
+		long q = pk.k0;
+		for (long i = pk.nq - 1; i >= 0; i--)
+			if (pk.state[i] == 1)
+				q = pk.q[i];
+		kind = SS_SETTLE_CYCLE;
+		settled_cycle(rec, n, ring, tring, L, j, q, period_check_t0(&pk, q, run_t0), t, y);
 	}
 	rec[SS_BR_STATUS] = status;
 	rec[SS_BR_KIND] = status < 0 ? -1 : kind;
@@ -440,14 +604,27 @@ ss_basins_result_free(ss_basins_result *r)
 	free(r);
 }
 
-/* Does the record's fingerprint match attractor a (ss_basins.h)? */
+/* Does the record's fingerprint match attractor a (ss_basins.h)?  A cycle
+ * matches at any k that is a multiple or a divisor of the attractor's with
+ * the same time a crossing (period / k): the fingerprint of k = m p
+ * crossings of a cycle of period p is its p crossings' (min, max and mean
+ * over whole turns), so a start labelled at a multiple of the period (the
+ * period check's limit, basins.c) still finds its attractor. */
 static int
 matches(const ss_basin_attractor *a, const double *rec, size_t n, double tol)
 {
-	if ((int)rec[SS_BR_KIND] != a->kind || (long)rec[SS_BR_K] != a->k)
+	long k = (long)rec[SS_BR_K];
+	if ((int)rec[SS_BR_KIND] != a->kind)
 		return 0;
-	if (a->kind == SS_SETTLE_CYCLE && !(fabs(rec[SS_BR_PERIOD] - a->period) <= tol * a->period))
+	if (a->kind == SS_SETTLE_CYCLE) {
+		if (k < 1 || (k % a->k != 0 && a->k % k != 0))
+			return 0;
+		double per = rec[SS_BR_PERIOD] / (double)k, aper = a->period / (double)a->k;
+		if (!(fabs(per - aper) <= tol * aper))
+			return 0;
+	} else if (k != a->k) {
 		return 0;
+	}
 	/* d over the min, max and mean vectors together: a->min is the first
 	 * of three consecutive blocks of n */
 	return ss_orbit_dist(rec + SS_BR_FP, a->min, 3 * n) <= tol;
@@ -548,7 +725,13 @@ ss_basins_classify(const ss_basins_spec *sp, const double *records, ss_basins_re
 			at->period = r->period[p];
 			at->first = p;
 		}
-		r->attractors[a].count++;
+		ss_basin_attractor *at = &r->attractors[a];
+		if (at->kind == SS_SETTLE_CYCLE && r->k[p] < at->k) {
+			/* the attractor's own period: the smallest k of its starts */
+			at->k = r->k[p];
+			at->period = r->period[p];
+		}
+		at->count++;
 		r->label[p] = (int)a;
 	}
 	*out = r;

@@ -49,6 +49,28 @@
  *    and the settle times being crossing times (every P = 2 pi / w, the
  *    start on the section) bias it up by at most kappa^2 P / 2 / (1 -
  *    kappa P / 2); tolerance: those plus 4 standard errors.
+ * 5. A cycle with a slowly turning complex pair of multipliers, where the
+ *    returns after a multiple of the period look settled first.  The
+ *    planar cycle r = 1 of x' = -y + x (1 - s), y' = x + y (1 - s) (s = x^2 +
+ *    y^2; period 2 pi, section y = 0 rising: one crossing a period, radial
+ *    multiplier e^{-4 pi}) times a damped oscillator u' = -a u - b v, v' = b
+ *    u - a v: the cycle's other multipliers are mu = e^{(-a +- i b) 2 pi},
+ *    |mu| = 0.99 a return, turning theta = 131.6 degrees (the stickslip
+ *    model's orbit at V0 = 0.01712 turns so).  A start off the cycle by (u,
+ *    v) returns after k crossings by |1 - mu^k| |(u, v)|: 1.81 at k = 1 but
+ *    0.163 at k = 11 (11 theta is 7.6 degrees past four turns; no k < 11 is
+ *    below 0.47), so its 11-returns are within tol while its 1-returns are
+ *    still ~11 tol away, for the 64 crossings of the settling run and ~180
+ *    more.  Known answer: one attractor, a cycle of k = 1 crossing, period
+ *    2 pi (to the integration's accuracy), at (1, 0, 0, 0) within the
+ *    settling's tol / (1 - |mu|) = 1e-4; the start on the cycle itself
+ *    (settled at k = 1 at once) and the spiralling ones share it.  Without
+ *    the period check the spiralling starts are 11-crossing cycles (the
+ *    premise is checked too: the 11-return is below tol first).
+ * 6. The labels across k (ss_basins_classify on made records): a start
+ *    whose record says k = 11 with 11 times the period and a start with k =
+ *    1 on the same points are one attractor, of k = 1; k = 2 and k = 3 with
+ *    the same time a crossing are two (neither divides the other).
  * Defects caught: labels by completion order (threads differ), a wrong
  * near-return (every start one attractor, or one per start), no
  * equilibrium test (nodes never settle), a settle time taken at the end of
@@ -335,6 +357,168 @@ test_escape_rate(void)
 	ss_basins_result_free(r);
 }
 
+/* ---- 5. a turning pair of multipliers ---- */
+typedef struct { double a, b; } rot_params;
+
+static int
+rot_rhs(double t, const double y[], double f[], void *params)
+{
+	const rot_params *p = params;
+	(void)t;
+	double h = 1 - (y[0] * y[0] + y[1] * y[1]);
+	f[0] = -y[1] + y[0] * h;
+	f[1] = y[0] + y[1] * h;
+	f[2] = -p->a * y[2] - p->b * y[3];
+	f[3] = p->b * y[2] - p->a * y[3];
+	return SS_SUCCESS;
+}
+
+/* The crossing counts after which the k-returns of a run from y0 first
+ * fall within tol, for k = 1 and k = 11 (the test's premise). */
+static void
+rot_first_returns(const ss_system *sys, const ss_stepper_config *cfg, const double *y0,
+		  double tol, long *first1, long *first11)
+{
+	ss_stepper *s = ss_stepper_alloc(ss_stepper_dopri5, sys, cfg, NULL, 0);
+	size_t comp = 1;
+	double ring[12][4], t = 0, y[4];
+	*first1 = *first11 = -1;
+	ss_stepper_set_event(s, ss_event_component, SS_EVENT_RISING, &comp);
+	ss_stepper_reset(s, 0, y0);
+	for (long j = 0; j < 5000 && *first1 < 0;) {
+		if (ss_stepper_advance(s, 1e9, &t, y) != SS_EVENT)
+			break;
+		memcpy(ring[j % 12], y, sizeof y);
+		if (j >= 1 && *first1 < 0) {
+			double d = 0;
+			for (int c = 0; c < 4; c++)
+				d = fmax(d, fabs(y[c] - ring[(j - 1) % 12][c]));
+			if (d <= tol)
+				*first1 = j;
+		}
+		if (j >= 11 && *first11 < 0) {
+			double d = 0;
+			for (int c = 0; c < 4; c++)
+				d = fmax(d, fabs(y[c] - ring[(j - 11) % 12][c]));
+			if (d <= tol)
+				*first11 = j;
+		}
+		j++;
+	}
+	ss_stepper_free(s);
+}
+
+static void
+test_rotating(void)
+{
+	const double theta = 131.6 * M_PI / 180;
+	rot_params prm = { .a = -log(0.99) / TWO_PI, .b = theta / TWO_PI };
+	ss_system sys = { .rhs = rot_rhs, .dim = 4, .params = &prm };
+	double base[4] = { 1, 0, 0, 0 };
+	ss_basins_spec sp = SS_BASINS_SPEC_INIT;
+	sp.sys = &sys;
+	sp.type = ss_stepper_dopri5;
+	sp.cfg.rtol = 1e-11;
+	sp.cfg.atol = 1e-13;
+	sp.base = base;
+	sp.axis[0] = 2;
+	sp.axis[1] = 3;
+	sp.lo[0] = sp.lo[1] = 0;
+	sp.hi[0] = sp.hi[1] = 0.02;
+	sp.n[0] = sp.n[1] = 3;   /* start 0: on the cycle */
+	sp.component = 1;
+	sp.t_max = 2e4;
+	char msg[512];
+	/* the premise: the 11-returns look settled long before the 1-returns */
+	double y0[4] = { 1, 0, 0.02, 0.01 };
+	long f1, f11;
+	rot_first_returns(&sys, &sp.cfg, y0, sp.tol, &f1, &f11);
+	CHECK(f11 > 0 && f1 > f11 + sp.confirm, "rotating: premise: 11-returns within tol from "
+	      "crossing %ld, 1-returns from %ld (want > %ld crossings later)", f11, f1, sp.confirm);
+	ss_basins_result *r1 = NULL, *r2 = NULL;
+	int st = ss_basins_run(&sp, &r1, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS, "rotating: %s", msg);
+	if (st != SS_SUCCESS)
+		return;
+	sp.threads = 2;
+	st = ss_basins_run(&sp, &r2, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS, "rotating, 2 threads: %s", msg);
+	CHECK(r1->n_attractors == 1 && r1->n_unsettled == 0 && r1->n_failed == 0,
+	      "rotating: %zu attractors, %zu unsettled, %zu failed (want 1, 0, 0)",
+	      r1->n_attractors, r1->n_unsettled, r1->n_failed);
+	for (size_t p = 0; p < r1->n_starts; p++)
+		CHECK(r1->label[p] == 0 && r1->k[p] == 1, "rotating: start %zu (%g, %g): label %d, "
+		      "k = %ld (want 0, 1)", p, r1->x[p], r1->y[p], r1->label[p], r1->k[p]);
+	if (r1->n_attractors >= 1) {
+		const ss_basin_attractor *at = &r1->attractors[0];
+		CHECK(at->kind == SS_SETTLE_CYCLE && at->k == 1, "rotating: the attractor is %s k = "
+		      "%ld", ss_settle_kind_name(at->kind), at->k);
+		/* the period: a crossing time located to ~rtol over t ~ 1e4 */
+		CHECK_CLOSE("rotating: period", at->period, TWO_PI, 1e-7 * TWO_PI);
+		double off = fmax(fmax(fabs(at->point[0] - 1), fabs(at->point[1])),
+				  fmax(fabs(at->point[2]), fabs(at->point[3])));
+		CHECK(off < sp.tol / (1 - 0.99), "rotating: the point is %.3g from (1, 0, 0, 0)", off);
+	}
+	if (r2) {
+		int same = r1->n_attractors == r2->n_attractors;
+		for (size_t p = 0; same && p < r1->n_starts; p++)
+			same = r1->label[p] == r2->label[p] && r1->k[p] == r2->k[p]
+			       && memcmp(&r1->t_settle[p], &r2->t_settle[p], sizeof(double)) == 0
+			       && memcmp(r1->y_end + 4 * p, r2->y_end + 4 * p, 4 * sizeof(double)) == 0;
+		CHECK(same, "rotating: 1 and 2 threads differ");
+	}
+	printf("rotating: %zu starts, premise 11-returns from crossing %ld, 1-returns from %ld; "
+	       "k = %ld, period %.12g\n", r1->n_starts, f11, f1,
+	       r1->n_attractors ? r1->attractors[0].k : -1,
+	       r1->n_attractors ? r1->attractors[0].period : NAN);
+	ss_basins_result_free(r1);
+	ss_basins_result_free(r2);
+}
+
+/* ---- 6. labels across k ---- */
+static void
+test_labels_across_k(void)
+{
+	ss_system sys = { .rhs = rot_rhs, .dim = 2 };
+	double base[2] = { 0, 0 };
+	ss_basins_spec sp = SS_BASINS_SPEC_INIT;
+	sp.sys = &sys;
+	sp.type = ss_stepper_dopri5;
+	sp.base = base;
+	sp.n[0] = 1;
+	sp.n[1] = 2;
+	const size_t rl = SS_BASINS_RECORD_LEN(2);
+	double rec[2 * SS_BASINS_RECORD_LEN(2)];
+	const double fp[8] = { 1, 2, 1, 2, 1, 2, 1, 2 };   /* min, max, mean, point */
+	const long ks[2][2] = { { 11, 1 }, { 2, 3 } };
+	const size_t want_n[2] = { 1, 2 };
+	const long want_k[2] = { 1, 2 };
+	for (int c = 0; c < 2; c++) {
+		for (size_t p = 0; p < 2; p++) {
+			double *q = rec + p * rl;
+			for (size_t i = 0; i < rl; i++)
+				q[i] = 0;
+			q[SS_BR_INDEX] = (double)p;
+			q[SS_BR_KIND] = SS_SETTLE_CYCLE;
+			q[SS_BR_K] = (double)ks[c][p];
+			q[SS_BR_PERIOD] = 7.5 * (double)ks[c][p];
+			memcpy(q + SS_BR_FP, fp, sizeof fp);
+		}
+		ss_basins_result *r = NULL;
+		char msg[256];
+		int st = ss_basins_classify(&sp, rec, &r, msg, sizeof msg);
+		CHECK(st == SS_SUCCESS, "labels: %s", msg);
+		if (st != SS_SUCCESS)
+			continue;
+		CHECK(r->n_attractors == want_n[c] && r->attractors[0].k == want_k[c]
+		      && r->attractors[0].period == 7.5 * (double)want_k[c],
+		      "labels: k = %ld and %ld: %zu attractors, the first k = %ld period %g (want %zu, "
+		      "k = %ld)", ks[c][0], ks[c][1], r->n_attractors, r->attractors[0].k,
+		      r->attractors[0].period, want_n[c], want_k[c]);
+		ss_basins_result_free(r);
+	}
+}
+
 /* ---- bad input and the stop hook ---- */
 static int
 stop_now(void *data)
@@ -391,5 +575,7 @@ main(void)
 	test_stats_quantiles();
 	test_cycles();
 	test_escape_rate();
+	test_rotating();
+	test_labels_across_k();
 	return check_done("test_basins");
 }
