@@ -371,3 +371,35 @@ def test_interrupted_rank_and_resume_under_mpi(exe, run, mpirun, tmp_path):
     r = run_mpi(mpirun, exe, 2, *args, "--threads", "1", "--resume", "-o", out)
     assert r.returncode == 0, r.stderr
     assert_same_content(file_content(ref), file_content(out))
+
+
+def test_orbit_at_0_01712_is_period_1(run, tmp_path):
+    """V0 = 0.01712: the stable period-1 orbit, whose slowest multipliers
+    (-0.6619 +- 0.7465i, |mu| = 0.99763) turn 131.6 degrees a return, so a
+    start spiralling in has its 11-returns within tol before its 1-returns
+    (without the period check this start settled as an 11-crossing cycle of
+    period 81.9893 at t = 22988).  Known answer: k = 1 and the continued
+    orbit's period (data/basins/orbit_v0_0.02_to_0.01712.h5, Newton at rtol
+    1e-11), within the period's error from section times located to the
+    integrator's rtol 1e-9 over t ~ 3e4 (1e-9 * 3e4 / 7.45 ~ 4e-6 relative:
+    bound 1e-5); and data/basins/basins_v0_0.01712.h5 (made by the command
+    in docs/cli.md) lists the same attractor at k = 1."""
+    root = __import__("pathlib").Path(__file__).resolve().parents[2]
+    with h5py.File(root / "data/basins/orbit_v0_0.02_to_0.01712.h5") as f:
+        assert float(f["continuation/v0"][-1]) == 0.01712
+        T = float(f["continuation/period"][-1])
+    out = tmp_path / "b.h5"
+    r = run("basins", "--v0", "0.01712", "--y0", "0.0452339,-0.0534987,0.00639834,0.129322,0,"
+            "-4.97e-06,-1.13e-06,0.00878796", "--nx", "1", "--ny", "1", "--x-range", "0.03,0.03",
+            "--y-range", "0.09,0.09", "--threads", "1", "-q", "-o", out)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out) as f:
+        b = f["basins"]
+        assert b["crossings_per_period"][0, 0] == 1
+        assert b["attractors/crossings_per_period"][0] == 1
+        period = float(b["period"][0, 0])
+    assert abs(period - T) <= 1e-5 * T, (period, T)
+    with h5py.File(root / "data/basins/basins_v0_0.01712.h5") as f:
+        a = f["basins/attractors"]
+        assert list(a["crossings_per_period"][:]) == [1]
+        assert abs(float(a["period"][0]) - period) <= 1e-5 * period

@@ -189,8 +189,9 @@ def answer_coexist(path: Path) -> list:
             parts.append(f"attractor {i}, an equilibrium, {100 * frac:.1f} % of the starts")
             names.append(f"an equilibrium ({100 * frac:.1f} % of the starts)")
             continue
-        names.append(f"a cycle of {t['k']} crossings ({100 * frac:.1f} %)")
-        desc = (f"attractor {i}, a cycle of {t['k']} crossings and period {t['period']:.6g}, "
+        cr = "crossing" if t["k"] == 1 else "crossings"
+        names.append(f"a cycle of {t['k']} {cr} ({100 * frac:.1f} %)")
+        desc = (f"attractor {i}, a cycle of {t['k']} {cr} and period {t['period']:.6g}, "
                 f"{t['count']} of {n} starts ({100 * frac:.1f} %)")
         if orbit is not None:
             T, x = float(orbit.period[-1]), orbit.x[-1]
@@ -207,11 +208,13 @@ def answer_coexist(path: Path) -> list:
                 desc += (f": the continued period-1 orbit (`{op.name}`: T = {T:.6f}, "
                          f"|mu_1| = {abs(lead):.5f} at V0 = {v0:g}; the period is "
                          f"{round(m)} T, the section point within {d:.1g} of the orbit's, "
-                         "relative). It shows as " + str(t["k"]) + " crossings because its "
-                         f"slowest multipliers turn by {turn:.1f} degrees a return, so "
-                         f"{round(m)} returns ({round(m) * turn:.1f} degrees, "
-                         f"{(round(m) * turn + 180) % 360 - 180:+.1f} from whole turns) come "
-                         "back within the settling tolerance before one does")
+                         "relative)")
+                if round(m) > 1:   # a file of a build before basins' period check
+                    desc += (". It shows as " + str(t["k"]) + " crossings because its "
+                             f"slowest multipliers turn by {turn:.1f} degrees a return, so "
+                             f"{round(m)} returns ({round(m) * turn:.1f} degrees, "
+                             f"{(round(m) * turn + 180) % 360 - 180:+.1f} from whole turns) "
+                             "come back within the settling tolerance before one does")
                 names[-1] = f"the stable period-1 orbit ({100 * frac:.1f} % of the starts)"
         parts.append(desc)
     nu = b["n_unsettled"]
