@@ -16,10 +16,12 @@ slice of X1 x X2 in [-0.05, 0.05] around the zero state holds starts of both
 - the file says it is of the limit (model_kind, method);
 - at V0 = 0.025 a 3 x 3 slice through the eps = 1e-4 attractor's orbit point (B,
   11 crossings, T = 243.4268467) holds starts of it and of the zero state's A (1
-  crossing, T = 6.6838260), which `basins` reports as a cycle of 3 crossings:
-  A's slowest multipliers, |mu| = 0.993 at 2.06 rad ~ 2 pi / 3, make the returns
-  after 3 crossings the first within tol (docs/nonsmooth.md); its period 3 T
-  within tol / (1 - 0.993) = 1.4e-4 relative (measured 1e-7);
+  crossing, T = 6.6838260), reported at its own period, 1 crossing: A's slowest
+  multipliers, |mu| = 0.993 at 2.06 rad ~ 2 pi / 3, make the returns after 3
+  crossings the first within tol, and basins' period check reduces k = 3 to the
+  divisor 1 once its returns close (docs/nonsmooth.md; before that check the
+  attractor was listed as a cycle of 3 crossings); its period T within tol / (1
+  - 0.993) = 1.4e-4 relative;
 - stickslip.basins(method="nonsmooth-dopri5") in-process: the command's labels,
   settle times and periods, bitwise.
 """
@@ -75,8 +77,8 @@ def test_both_attractors_at_0025(run, tmp_path):
     with h5py.File(out) as f:
         at = f["basins/attractors"]
         got = sorted(zip(at["crossings_per_period"][:], at["period"][:]))
-    assert [int(k) for k, _ in got] == [3, 11], got
-    assert abs(got[0][1] - 3 * 6.6838260397) <= 1.4e-4 * got[0][1], got
+    assert [int(k) for k, _ in got] == [1, 11], got
+    assert abs(got[0][1] - 6.6838260397) <= 1.4e-4 * got[0][1], got
     assert abs(got[1][1] - 243.4268467470) <= 1e-5 * got[1][1], got
 
 
