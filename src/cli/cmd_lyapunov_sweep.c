@@ -165,6 +165,49 @@ lyap_sweep_spec(map_spec *m, int threads)
 	l->threads = threads;
 }
 
+/* The options a message of ss_lyap_sweep_check is about, by the field it
+ * names (the first that occurs in it): the library names its spec's fields,
+ * the user gave options. */
+static const char *
+check_options(const char *msg)
+{
+	static const struct { const char *field, *options; } map[] = {
+		{ "two parameters", "--param, --param2" },
+		{ "param[", "--param, --param2" },
+		{ "values1", "--values, --from, --to" },
+		{ "values2", "--values2, --from2, --to2" },
+		{ "threads", "--threads" },
+		{ "y0", "--y0" },
+		{ "attractor search", "--attractor, --orbit-rtol, --max-period, --quiet-time" },
+		{ "orbit_rtol", "--orbit-rtol" },
+		{ "quiet_time", "--quiet-time" },
+		{ "orbit_evals", "--orbit-evals" },
+		{ "target_stderr", "--target-stderr" },
+		{ "last_from_trace", "--last, --exponents" },
+		{ "k = ", "--exponents" },
+		{ "n_blocks", "--blocks" },
+		{ "t_total", "--t-total, --dt-ortho" },
+		{ "dt_ortho", "--dt-ortho" },
+		{ "analytic Jacobian", "--jacobian, --method" },
+	};
+	for (size_t i = 0; i < sizeof map / sizeof map[0]; i++)
+		if (strstr(msg, map[i].field))
+			return map[i].options;
+	return "the model and integrator options";   /* a parameter's, a stepper's */
+}
+
+/* The library's check of the whole job (ss_lyap_sweep_check): 0, or the
+ * message naming the options, and -1. */
+static int
+check_job(map_spec *m)
+{
+	char msg[1024];
+	if (ss_lyap_sweep_check(&m->lsp, msg, sizeof msg) == SS_SUCCESS)
+		return 0;
+	opts_error("%s: %s", check_options(msg), msg);
+	return -1;
+}
+
 /* Point p into its record (ss_pool_compute_fn): the library's, a spec the
  * checks let through but the library refuses stopping the job (exit 2). */
 static int
@@ -345,12 +388,6 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		code = EXIT_USAGE;
 		goto out;
 	}
-	if (m.two && ax[0].param == ax[1].param) {
-		opts_error("--param2: expected another parameter than --param, got '%s' twice",
-			   ax[1].name);
-		code = EXIT_USAGE;
-		goto out;
-	}
 	for (int a = 0; a < 1 + m.two; a++) {
 		m.param[a] = ax[a].param;
 		m.from[a] = ax[a].from;
@@ -392,6 +429,10 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		goto out;
 	}
 	lyap_sweep_spec(&m, (int)threads);
+	if (check_job(&m)) {
+		code = EXIT_USAGE;
+		goto out;
+	}
 	ctx.m = &m;
 	ctx.k = job->spec.k;
 	header = m.v[1] ? settings_text(&m) : NULL;
