@@ -92,7 +92,7 @@ ss_analyses = static_library('ss_analyses',
 # provenance.c asks SUNDIALS, GSL and HDF5 for their versions at run time
 ss_io = static_library('ss_io',
   'io/h5out.c', 'io/outpath.c', 'io/journal.c', 'io/provenance.c', 'io/files.c',
-  'io/cont_out.c',
+  'io/cont_out.c', 'io/journal_header.c',
   include_directories: [inc, core_inc], dependencies: [hdf5, sundials, gsl], kwargs: layer_kw)
 
 libstickslip = library('stickslip',

@@ -82,6 +82,8 @@
 #include <stddef.h>
 #include "ss_common.h"
 #include "ss_sweep.h"
+#include "ss_analysis.h"
+#include "ss_basins.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -131,6 +133,30 @@ SS_API char *ss_journal_path(const char *out);
  * different list still differs.  FNV-1a's 64 bits make an accidental
  * collision of two lists a 2^-64 event. */
 SS_API void ss_journal_values_digest(const double *v, size_t n, char *out, size_t len);
+
+/* The settings part of the header (the `header` argument of
+ * ss_journal_open*) of each sweep the library runs: everything its records
+ * depend on, one "key = value" a line, %.17g, a list of values as its
+ * digest (ss_journal_values_digest).  The commands build theirs with these,
+ * so a C program or the Python package resuming a sweep gets the same text,
+ * and a journal of other settings is refused the same way (the first line
+ * that differs).  Transfer full (free() it); NULL when out of memory.
+ *  - ss_sweep_journal_header: the bifurcation sweep (ss_sweep_run) over
+ *    sp->values, vmin and vmax the range's ends as the command has them
+ *    (min and max of --from/--to, or of a --values list);
+ *  - ss_lyap_sweep_journal_header: the Lyapunov sweep (ss_lyap_sweep_run),
+ *    from[a], to[a] axis a's ends as given (a list's first and last),
+ *    listed[a] non-zero when its values were a list (its digest is added);
+ *  - ss_basins_journal_header: the basins (ss_basins_run) of the model at
+ *    parameters p (sp->sys's).  Its line "period_check = 1" is newer than
+ *    the others: a journal written before the settling test's period check
+ *    (ss_basins.h) holds records of the older test and is refused; the
+ *    other two texts are unchanged since format 2, so their journals of any
+ *    build of the same version resume. */
+SS_API char *ss_sweep_journal_header(const ss_sweep_spec *sp, double vmin, double vmax);
+SS_API char *ss_lyap_sweep_journal_header(const ss_lyap_sweep_spec *sp, const double from[2],
+					  const double to[2], const int listed[2]);
+SS_API char *ss_basins_journal_header(const ss_basins_spec *sp, const ss_params *p);
 
 /* Group commit: fdatasync after an append only when `seconds` have passed
  * since the last one (0, the default: after every append).  A record is

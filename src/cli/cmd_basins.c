@@ -207,43 +207,6 @@ failure(const double *rec, const char *msg, char *out, size_t len, void *data)
 	snprintf(out, len, "%s", msg);
 }
 
-/* Everything the results depend on, one "key = value" a line (%.17g): the
- * journal's header and the MPI ranks' fingerprint. */
-static char *
-settings_text(const basins_ctx *c, const char *method)
-{
-	size_t cap = 4096, len = 0;
-	char *s = malloc(cap);
-	if (!s)
-		return NULL;
-	const ss_basins_spec *sp = &c->sp;
-	const char *const *nm = ss_model_state_names();
-#define ADD(...) len += (size_t)snprintf(s + len, len < cap ? cap - len : 0, __VA_ARGS__)
-	ADD("kind = basins\n");
-	for (size_t i = 0; i < ss_params_count(); i++)
-		ADD("%s = %.17g\n", ss_params_name(i), ss_params_get(&c->params, i));
-	ADD("x = %s\nx_from = %.17g\nx_to = %.17g\nnx = %zu\n", nm[sp->axis[0]], sp->lo[0],
-	    sp->hi[0], sp->n[0]);
-	ADD("y = %s\ny_from = %.17g\ny_to = %.17g\nny = %zu\n", nm[sp->axis[1]], sp->lo[1],
-	    sp->hi[1], sp->n[1]);
-	ADD("random = %zu\nseed = %llu\n", sp->random, sp->seed);
-	ADD("var = %s\ndirection = %d\nmax_time = %.17g\nmax_period = %ld\ntol = %.17g\n",
-	    nm[sp->component], sp->direction, sp->t_max, sp->max_period, sp->tol);
-	ADD("confirm = %ld\ncheck_time = %.17g\n", sp->confirm, sp->t_check);
-	ADD("method = %s\nh = %.17g\nrtol = %.17g\natol = %.17g\njacobian = %d\n", method,
-	    sp->cfg.h, sp->cfg.rtol, sp->cfg.atol, sp->cfg.jac);
-	ADD("max_steps = %ld\nh_max = %.17g\ny0 =", sp->cfg.max_steps, sp->cfg.h_max);
-	for (int i = 0; i < SS_MODEL_DIM; i++)
-		ADD(" %.17g", sp->base[i]);
-	ADD("\n");
-#undef ADD
-	if (len >= cap) {
-		free(s);
-		return NULL;
-	}
-	return s;
-}
-
 static void
 print_result(const ss_basins_spec *sp, const ss_basins_result *r, double t_fit)
 {
@@ -400,7 +363,7 @@ basins(int argc, char **argv, const char *command_line)
 		return EXIT_USAGE;
 	size_t N = ss_basins_starts(sp);
 	c.rl = SS_BASINS_RECORD_LEN(SS_MODEL_DIM);
-	char *header = settings_text(&c, ss_stepper_type_name(sp->type));
+	char *header = ss_basins_journal_header(sp, &c.params);
 	ss_basins_result *res = NULL;
 	sweep_run run;
 	memset(&run, 0, sizeof run);

@@ -105,44 +105,6 @@ static const struct option longopts[] = {
 	{ NULL, 0, NULL, 0 },
 };
 
-/* Everything the results depend on, one "key = value" a line, %.17g: the
- * journal's header, compared on --resume. */
-static char *
-settings_text(const ss_sweep_spec *sp, double vmin, double vmax)
-{
-	size_t cap = 4096, len = 0;
-	char *s = malloc(cap);
-	if (!s)
-		return NULL;
-#define ADD(...) len += (size_t)snprintf(s + len, len < cap ? cap - len : 0, __VA_ARGS__)
-	for (size_t i = 0; i < ss_params_count(); i++)
-		if (i != sp->param)
-			ADD("%s = %.17g\n", ss_params_name(i), ss_params_get(&sp->base, i));
-	ADD("swept = %s\nmin = %.17g\nmax = %.17g\nn = %zu\n", ss_params_name(sp->param), vmin,
-	    vmax, sp->n);
-	/* the values themselves (an explicit list, or the range as computed),
-	 * as their digest: a header of a few KiB whatever n (ss_journal.h) */
-	char digest[256];
-	ss_journal_values_digest(sp->values, sp->n, digest, sizeof digest);
-	ADD("values = %s\n", digest);
-	ADD("method = %s\nh = %.17g\nrtol = %.17g\natol = %.17g\njacobian = %d\n",
-	    ss_stepper_type_name(sp->type), sp->cfg.h, sp->cfg.rtol, sp->cfg.atol, sp->cfg.jac);
-	ADD("max_steps = %ld\nh_max = %.17g\n", sp->cfg.max_steps, sp->cfg.h_max);
-	ADD("var = %s\ndirection = %d\nskip = %ld\nkeep = %ld\nmax_time = %.17g\nstart = %s\n",
-	    ss_model_state_names()[sp->component], sp->direction, sp->skip, sp->keep, sp->t_max,
-	    sp->start == SS_START_CONTINUE ? "continue" : "zero");
-	ADD("y0 =");
-	for (int i = 0; i < SS_MODEL_DIM; i++)
-		ADD(" %.17g", sp->y0[i]);
-	ADD("\n");
-#undef ADD
-	if (len >= cap) {   /* ~1 KiB of settings: cannot happen */
-		free(s);
-		return NULL;
-	}
-	return s;
-}
-
 /* The results rank 0 holds, filled from the journal and as values finish. */
 typedef struct {
 	const ss_sweep_spec *sp;
@@ -368,7 +330,7 @@ bif_run_values(bif_settings *b, const char *command_line)
 		run.local = chain;
 		run.prepare = chain_resume;
 	}
-	char *header = settings_text(&sp, b->axis.lo, b->axis.hi);
+	char *header = ss_sweep_journal_header(&sp, b->axis.lo, b->axis.hi);
 	int code = EXIT_OK;
 	if (!header) {
 		opts_error("out of memory");

@@ -218,57 +218,6 @@ compute_point(size_t p, double *rec, char *msg, ss_pool_poll_fn poll, void *poll
 	return st == SS_EINVAL ? EXIT_USAGE : st;
 }
 
-/* Everything the results depend on, one "key = value" a line, %.17g: the
- * journal's header (compared on --resume) and the ranks' fingerprint. */
-static char *
-settings_text(const map_spec *m)
-{
-	size_t cap = 8192, len = 0;
-	char *s = malloc(cap);
-	if (!s)
-		return NULL;
-	const lyap_job *j = &m->job;
-	const ss_lyap_spec *sp = &j->spec;
-#define ADD(...) len += (size_t)snprintf(s + len, len < cap ? cap - len : 0, __VA_ARGS__)
-	ADD("kind = lyapunov-sweep\n");
-	for (size_t i = 0; i < ss_params_count(); i++)
-		if (i != m->param[0] && !(m->two && i == m->param[1]))
-			ADD("%s = %.17g\n", ss_params_name(i), ss_params_get(&j->params, i));
-	for (int a = 0; a < 1 + m->two; a++) {
-		ADD("swept%d = %s\nfrom%d = %.17g\nto%d = %.17g\nn%d = %zu\n", a + 1,
-		    ss_params_name(m->param[a]), a + 1, m->from[a], a + 1, m->to[a], a + 1, m->n[a]);
-		if (m->listed[a]) {   /* a list: its digest (ss_journal.h) */
-			char digest[256];
-			ss_journal_values_digest(m->v[a], m->n[a], digest, sizeof digest);
-			ADD("values%d = %s\n", a + 1, digest);
-		}
-	}
-	ADD("method = %s\ntangent_stepper = %s\nh = %.17g\nrtol = %.17g\natol = %.17g\n",
-	    j->method.name, ss_stepper_type_name(j->method.ext), j->cfg.h, j->cfg.rtol, j->cfg.atol);
-	ADD("jacobian = %d\nmax_steps = %ld\nh_max = %.17g\ntangent = %s\n", j->cfg.jac,
-	    j->cfg.max_steps, j->cfg.h_max, j->dense_tangent ? "dense" : "structured");
-	ADD("t_transient = %.17g\nt_total = %.17g\ndt_ortho = %.17g\nexponents = %zu\n",
-	    sp->t_transient, sp->t_total, sp->dt_ortho, sp->k);
-	ADD("attractor = %s\n", j->attractor ? "auto" : "off");
-	if (j->attractor)
-		ADD("orbit_rtol = %.17g\nmax_period = %ld\nquiet_time = %.17g\norbit_evals = %ld\n",
-		    j->orbit_rtol, j->max_period, j->quiet_time, j->orbit_evals);
-	if (sp->target_stderr > 0)
-		ADD("target_stderr = %.17g\ntarget_exponents = %zu\ntarget_min_time = %.17g\n",
-		    sp->target_stderr, sp->target_count, sp->target_min_time);
-	ADD("ortho = %s\nlast = %s\nblocks = %zu\nz = %.17g\ny0 =", ss_ortho_name(sp->ortho),
-	    sp->last_from_trace ? "trace" : "qr", sp->n_blocks, sp->z);
-	for (int i = 0; i < SS_MODEL_DIM; i++)
-		ADD(" %.17g", j->y0[i]);
-	ADD("\n");
-#undef ADD
-	if (len >= cap) {
-		free(s);
-		return NULL;
-	}
-	return s;
-}
-
 /* ---- rank 0: the results, the journal, the file ---- */
 
 typedef struct {
@@ -435,7 +384,8 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 	}
 	ctx.m = &m;
 	ctx.k = job->spec.k;
-	header = m.v[1] ? settings_text(&m) : NULL;
+	int listed[2] = { m.listed[0] != NULL, m.listed[1] != NULL };
+	header = m.v[1] ? ss_lyap_sweep_journal_header(&m.lsp, m.from, m.to, listed) : NULL;
 	if (!header) {
 		opts_error("out of memory");
 		code = EXIT_USAGE;
