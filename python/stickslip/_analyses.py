@@ -3,6 +3,7 @@ calls with the same defaults (the library's: ss_analysis.h)."""
 
 from __future__ import annotations
 
+import os
 import warnings
 from typing import Any, Dict, Optional, Sequence, Tuple
 
@@ -325,7 +326,8 @@ def bifurcation(model: Optional[Model] = None, *, param: str = "v0",
                 method: Optional[str] = None, rtol: float = _BIF[1], atol: float = _BIF[2],
                 h: Optional[float] = None, jacobian: str = "analytic",
                 max_steps: int = _CFG["max_steps"], paper_method: bool = False,
-                progress: ProgressArg = None) -> Bifurcation:
+                progress: ProgressArg = None, journal=None,
+                resume: bool = False) -> Bifurcation:
     m = _model(model)
     y = _state(y0)
     cfg = _integrator(_BIF, method, rtol, atol, h, jacobian, max_steps, paper_method)
@@ -343,10 +345,17 @@ def bifurcation(model: Optional[Model] = None, *, param: str = "v0",
     nthreads = _core.default_threads() if threads is None else _int("threads", threads, 1)
     if nthreads > 1024:
         raise ValueError("threads: at most 1024 threads")
+    if resume and journal is None:
+        raise ValueError("resume: it needs journal=PATH (the journal to resume)")
+    if journal is not None and not isinstance(journal, (str, bytes, os.PathLike)):
+        raise TypeError(f"journal: expected a path, got {journal!r}")
     rep = _Reporter(progress, "bifurcation", "values", "values")
+    # the journal header's ends: the range's, or the list's (as the CLI's axis)
+    lo_hi = (min(ends), max(ends)) if ends is not None else (float(np.min(v)), float(np.max(v)))
     out = _core.bifurcation(m.values, param, v, cfg["method"], cfg, sec["var"], sec["direction"],
                             sec["skip"], sec["keep"], sec["max_time"], start, y, nthreads,
-                            progress=rep.engine)
+                            progress=rep.engine, journal=journal, resume=bool(resume),
+                            ends=lo_hi)
     rep.finish(len(v))
     if out["failures"]:
         what = "; ".join(f"{param} = {val!r}: {msg}" for _, val, _, msg in out["failures"][:3])
@@ -356,6 +365,8 @@ def bifurcation(model: Optional[Model] = None, *, param: str = "v0",
     settings = dict(cfg, **sec, param=param, span=ends, direction_of_values=how, start=start,
                     threads=out["threads"], ranks=1, cpu_seconds_this_run=out["cpu_this_run"],
                     y0=y)
+    if journal is not None:
+        settings["resumed"] = out["resumed"]
     return Bifurcation(param=param, values=out["values"], t=out["t"], y=out["y"],
                        found=out["found"], kept=out["kept"], status=out["status"],
                        t_reached=out["t_reached"], y_end=out["y_end"],
@@ -454,12 +465,27 @@ bifurcation.__doc__ = _doc("""A bifurcation diagram: a Poincare section per valu
     ValueError
         A setting or value the library refuses, with its message.
     KeyboardInterrupt
-        Ctrl-C: every worker stops within its next poll; nothing is kept.
+        Ctrl-C: every worker stops within its next poll; nothing is kept
+        (but in the journal, with `journal`).
+    OSError
+        The journal cannot be created, read or appended to.
 
     Warns
     -----
     RuntimeWarning
         The solver failed at some values (their status < 0; `failures`).
+
+    Notes
+    -----
+    ``journal=PATH`` appends each finished value to the sweep journal
+    PATH (ss_journal.h: the file ``stickslip bifurcation -o OUT.h5``
+    keeps as ``OUT.h5.partial``), removed when the sweep completes; with
+    ``resume=True`` an existing journal's values are read back and only the
+    others computed (a missing one is started).  Its header is the
+    library's (ss_sweep_journal_header), so a journal of the command with
+    the same settings resumes here and one of other settings is refused
+    (ValueError naming the first line that differs), and the other way
+    round.  ``settings['resumed']``: the values read back.
 
     Examples
     --------

@@ -15,11 +15,13 @@ touch Python: they read the stop flag the calling thread sets.
 from libc.string cimport memcpy, memset, strlen
 from libc.stdlib cimport malloc, free
 from libc.math cimport NAN
+from libc.errno cimport errno, EIO
 from cpython.exc cimport PyErr_CheckSignals
 from cpython.ref cimport PyObject
 
 from libstickslip cimport *
 
+import os as _os
 import re as _re
 import numpy as _np
 
@@ -668,6 +670,9 @@ def section(params, y0, str method, dict cfg, str var, str direction, long skip,
 
 cdef struct _sweep_out:
     ss_py_ctx *ctx
+    ss_journal *journal    # NULL: none
+    int append_failed      # errno of a failed append (the sweep then stops)
+    unsigned char *todo    # the values not in the journal
     long keep
     double *t
     double *y
@@ -679,10 +684,9 @@ cdef struct _sweep_out:
     long *status
 
 
-cdef int _sweep_done(const ss_sweep_result *r, void *data) noexcept nogil:
-    """Each finished value, on the calling thread (ss_sweep.h): into the
-    arrays as the CLI's store() puts it into its file (NaN past kept)."""
-    cdef _sweep_out *o = <_sweep_out *>data
+cdef void _sweep_fill(_sweep_out *o, const ss_sweep_result *r) noexcept nogil:
+    """A value's result into the arrays as the CLI's store() puts it into
+    its file (NaN past kept)."""
     cdef size_t i = r.index
     cdef long keep = o.keep, k
     cdef int d
@@ -702,6 +706,24 @@ cdef int _sweep_done(const ss_sweep_result *r, void *data) noexcept nogil:
                 (int(i), r.value, ss_status_name(r.status).decode(),
                  r.message.decode("utf-8", "replace")))
     o.ctx.done += 1
+
+
+cdef void _sweep_load(const ss_sweep_result *r, void *data) noexcept nogil:
+    """A value read back from the journal (ss_journal_open's load)."""
+    cdef _sweep_out *o = <_sweep_out *>data
+    _sweep_fill(o, r)
+    o.todo[r.index] = 0
+
+
+cdef int _sweep_done(const ss_sweep_result *r, void *data) noexcept nogil:
+    """Each finished value, on the calling thread (ss_sweep.h): into the
+    arrays, and into the journal when there is one (a failed append stops
+    the sweep: the journal is then cut back to its last whole record)."""
+    cdef _sweep_out *o = <_sweep_out *>data
+    if o.journal != NULL and ss_journal_append(o.journal, r) != 0:
+        o.append_failed = errno if errno else EIO
+        return 1
+    _sweep_fill(o, r)
     return _poll(o.ctx, 0)
 
 
@@ -713,8 +735,13 @@ cdef int _sweep_stop(void *data) noexcept nogil:
 
 def bifurcation(params, str param, values, str method, dict cfg, str var, str direction,
                 long skip, long keep, double max_time, str start, y0, int threads,
-                progress=None):
-    """ss_sweep_run: one section per value of parameter `param`."""
+                progress=None, journal=None, bint resume=False, ends=None):
+    """ss_sweep_run: one section per value of parameter `param`; with
+    journal (a path), each finished value appended to that sweep journal
+    (ss_journal.h, the CLI's FILE.h5.partial) and, with resume, the values
+    it holds read back and not computed again; the journal's header is
+    ss_sweep_journal_header over `ends` (min, max: the range's or the
+    list's, as the CLI's)."""
     cdef ss_sweep_spec sp
     cdef char msg[MSGLEN]
     memset(&sp, 0, sizeof(sp))
@@ -767,6 +794,11 @@ def bifurcation(params, str param, values, str method, dict cfg, str var, str di
     run.ctx.total = n
     cdef _sweep_out o
     o.ctx = &run.ctx
+    o.journal = NULL
+    o.append_failed = 0
+    todo = bytearray(b"\x01" * n)
+    cdef unsigned char[::1] todov = todo
+    o.todo = &todov[0]
     o.keep = keep
     o.t = &tv[0, 0]
     o.y = &yv[0, 0, 0]
@@ -778,17 +810,44 @@ def bifurcation(params, str param, values, str method, dict cfg, str var, str di
     o.status = &sv[0]
     cdef int st
     cdef double cpu0, cpu_run
-    with nogil:
-        cpu0 = ss_py_process_cpu()
-        st = ss_sweep_run(&sp, NULL, _sweep_done, _sweep_stop, &o)
-        cpu_run = ss_py_process_cpu() - cpu0
+    cdef char *header = NULL
+    cdef size_t loaded = 0, damaged = 0
+    cdef bytes jpath
+    if journal is not None:
+        lo, hi = ends if ends is not None else (float(v.min()), float(v.max()))
+        header = ss_sweep_journal_header(&sp, lo, hi)
+        if header == NULL:
+            raise MemoryError("journal: out of memory for its header")
+        jpath = _os.fsencode(journal)
+        o.journal = ss_journal_open(jpath, header, n, keep, resume, _sweep_load, &o, msg,
+                                    sizeof(msg))
+        free(header)
+        if o.journal == NULL:
+            text = msg.decode("utf-8", "replace")
+            raise (OSError if text.startswith("cannot ") else ValueError)(f"journal: {text}")
+        loaded = ss_journal_loaded(o.journal)
+        damaged = ss_journal_damaged(o.journal)
+    try:
+        with nogil:
+            cpu0 = ss_py_process_cpu()
+            st = ss_sweep_run(&sp, o.todo, _sweep_done, _sweep_stop, &o)
+            cpu_run = ss_py_process_cpu() - cpu0
+    except BaseException:
+        ss_journal_close(o.journal, 0)
+        raise
+    # the journal stays unless the sweep completed (its values are then
+    # all in the result)
+    ss_journal_close(o.journal, st == SS_SUCCESS and run.exc is None)
+    if o.append_failed:
+        raise OSError(o.append_failed, f"journal: cannot append to {journal}")
     if run.exc is not None or st == SS_STOPPED:
         run.raise_stop()
     if st != SS_SUCCESS:
         raise _error(st, b"the sweep failed")
     return {"values": v, "t": tt, "y": yy, "found": found, "kept": kept, "status": status,
             "t_reached": t_reached, "y_end": y_end, "cpu_seconds": cpu,
-            "threads": sp.threads, "failures": run.failures, "cpu_this_run": cpu_run}
+            "threads": sp.threads, "failures": run.failures, "cpu_this_run": cpu_run,
+            "resumed": loaded, "damaged": damaged}
 
 
 def default_threads():

@@ -196,6 +196,18 @@ cdef extern from "stickslip/stickslip.h" nogil:
     int ss_sweep_run(const ss_sweep_spec *spec, const unsigned char *todo, ss_sweep_done_fn done,
                      ss_sweep_stop_fn stop, void *data)
 
+    # ss_journal.h (the bifurcation sweep's journal)
+    ctypedef struct ss_journal:
+        pass
+    ss_journal *ss_journal_open(const char *path, const char *header, size_t n, long keep,
+                                int resume, void (*load)(const ss_sweep_result *r, void *data),
+                                void *data, char *err, size_t len)
+    int ss_journal_append(ss_journal *j, const ss_sweep_result *r)
+    size_t ss_journal_loaded(const ss_journal *j)
+    size_t ss_journal_damaged(const ss_journal *j)
+    void ss_journal_close(ss_journal *j, int remove_file)
+    char *ss_sweep_journal_header(const ss_sweep_spec *sp, double vmin, double vmax)
+
     # ss_pool.h
     int ss_pool_default_threads()
 
