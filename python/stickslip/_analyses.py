@@ -1232,7 +1232,8 @@ def lyapunov_sweep(model: Optional[Model] = None, *, param: str = "v0",
                    rtol: float = _LYAP["rtol"], atol: float = _LYAP["atol"],
                    h: Optional[float] = None, jacobian: str = "analytic",
                    max_steps: int = _LYAP["max_steps"], paper_method: bool = False,
-                   progress: ProgressArg = None) -> LyapunovSweep:
+                   progress: ProgressArg = None, journal=None,
+                   resume: bool = False) -> LyapunovSweep:
     m = _model(model)
     y = _state(y0)
     given = [w for w, v in (("t_transient", t_transient), ("t_total", t_total)) if v is not None]
@@ -1262,21 +1263,29 @@ def lyapunov_sweep(model: Optional[Model] = None, *, param: str = "v0",
     if nthreads > 1024:
         raise ValueError("threads: at most 1024")
     npts = len(v1) * (len(axes[1][1]) if len(axes) > 1 else 1)
+    if resume and journal is None:
+        raise ValueError("resume: it needs journal=PATH (the journal to resume)")
+    if journal is not None and not isinstance(journal, (str, bytes, os.PathLike)):
+        raise TypeError(f"journal: expected a path, got {journal!r}")
+    # the ends as given: a range's (from, to), a list's first and last
+    frm = tuple(e[0] if e is not None else float(v[0]) for _, v, e in axes)
+    to = tuple(e[1] if e is not None else float(v[-1]) for _, v, e in axes)
+    listed = tuple(e is None for _, _, e in axes)
     rep = _Reporter(progress, "lyapunov_sweep", "points", "points")
     out = _core.lyapunov_sweep(m.values, job, param, v1, param2,
                                axes[1][1] if len(axes) > 1 else None, y, nthreads,
-                               progress=rep.engine)
+                               progress=rep.engine, journal=journal, resume=bool(resume),
+                               ends=(frm, to, listed))
     rep.finish(npts)
     if out["failures"]:
         what = "; ".join(msg for _, _, msg in out["failures"][:3])
         warnings.warn(f"lyapunov_sweep: {len(out['failures'])} of {npts} points failed ({what}"
                       f"{'; ...' if len(out['failures']) > 3 else ''}); their status is < 0",
                       RuntimeWarning, stacklevel=2)
-    # the ends as given: a range's (from, to), a list's first and last
-    frm = tuple(e[0] if e is not None else float(v[0]) for _, v, e in axes)
-    to = tuple(e[1] if e is not None else float(v[-1]) for _, v, e in axes)
     settings = dict(job, blocks=out["blocks"], y0=y, threads=nthreads, params=tuple(
         a[0] for a in axes), from_=frm, to=to, cpu_seconds_this_run=out["cpu_this_run"])
+    if journal is not None:
+        settings["resumed"] = out["resumed"]
     return LyapunovSweep(params=tuple(a[0] for a in axes), values=tuple(a[1] for a in axes),
                          data=out["data"], model=m, settings=settings,
                          failures=out["failures"], records=out["records"])
@@ -1330,12 +1339,20 @@ lyapunov_sweep.__doc__ = _doc("""Lyapunov spectra over a line or a grid of one o
     ValueError
         A setting or value the library refuses, with its message.
     KeyboardInterrupt
-        Ctrl-C: every worker stops within its next poll; nothing is kept.
+        Ctrl-C: every worker stops within its next poll; nothing is kept
+        (but in the journal, with `journal`).
+    OSError
+        The journal cannot be created, read or appended to.
 
     Warns
     -----
     RuntimeWarning
         The solver failed at some points (their status < 0; `failures`).
+
+    Notes
+    -----
+    ``journal=PATH``, ``resume=True``: as `bifurcation`'s, the command's
+    journal (``OUT.h5.partial``, header ss_lyap_sweep_journal_header).
 
     Examples
     --------

@@ -1776,12 +1776,28 @@ cdef struct _lsw_out:
     ss_py_ctx *ctx
     double *records
     size_t rec_len
+    ss_journal *journal    # NULL: none
+    int append_failed      # errno of a failed append (the sweep then stops)
+    unsigned char *todo    # the points not in the journal
+
+
+cdef void _lsw_load(const double *rec, void *data) noexcept nogil:
+    """A point read back from the journal (ss_journal_open_records' load)."""
+    cdef _lsw_out *o = <_lsw_out *>data
+    cdef size_t p = <size_t>rec[SS_LSW_INDEX]
+    memcpy(o.records + p * o.rec_len, rec, o.rec_len * sizeof(double))
+    o.todo[p] = 0
+    o.ctx.done += 1
 
 
 cdef int _lsw_done(const double *rec, const char *msg, void *data) noexcept nogil:
-    """Each finished point, on the calling thread: its record by index."""
+    """Each finished point, on the calling thread: its record by index (and
+    into the journal when there is one)."""
     cdef _lsw_out *o = <_lsw_out *>data
     cdef size_t p = <size_t>rec[SS_LSW_INDEX]
+    if o.journal != NULL and ss_journal_append_record(o.journal, rec) != 0:
+        o.append_failed = errno if errno else EIO
+        return 1
     memcpy(o.records + p * o.rec_len, rec, o.rec_len * sizeof(double))
     if rec[SS_LSW_STATUS] < 0:
         with gil:
@@ -1827,9 +1843,13 @@ cdef int _fill_lsw(ss_lyap_sweep_spec *sp, params, dict job, str param1, values1
 
 
 def lyapunov_sweep(params, dict job, str param1, values1, param2, values2, y0, int threads,
-                   progress=None):
+                   progress=None, journal=None, bint resume=False, ends=None):
     """ss_lyap_sweep_run: the job at every point; the records (by index),
-    the file's arrays of them (ss_lyap_sweep_decode), the failures."""
+    the file's arrays of them (ss_lyap_sweep_decode), the failures.  With
+    journal (a path), each finished point appended to that sweep journal
+    (ss_journal.h) and, with resume, the points it holds read back; its
+    header is ss_lyap_sweep_journal_header over ends = (from, to, listed)
+    per axis."""
     cdef ss_lyap_sweep_spec sp
     cdef char msg[MSGLEN]
     keep = []
@@ -1846,20 +1866,60 @@ def lyapunov_sweep(params, dict job, str param1, values1, param2, values2, y0, i
     o.ctx = &run.ctx
     o.records = &rv[0, 0]
     o.rec_len = rl
+    o.journal = NULL
+    o.append_failed = 0
+    todo = bytearray(b"\x01" * npts)
+    cdef unsigned char[::1] todov = todo
+    o.todo = &todov[0]
     cdef int st
     cdef double cpu0, cpu_run
+    cdef char *header = NULL
+    cdef double frm[2]
+    cdef double to[2]
+    cdef int listed[2]
+    cdef size_t loaded = 0
+    cdef bytes jpath
+    if journal is not None:
+        f_, t_, l_ = ends
+        for a in range(2):
+            frm[a] = f_[a] if a < len(f_) else NAN
+            to[a] = t_[a] if a < len(t_) else NAN
+            listed[a] = bool(l_[a]) if a < len(l_) else 0
+        header = ss_lyap_sweep_journal_header(&sp, frm, to, listed)
+        if header == NULL:
+            raise MemoryError("journal: out of memory for its header")
+        jpath = _os.fsencode(journal)
+        o.journal = ss_journal_open_records(jpath, header, npts, rl, resume, _lsw_load, &o,
+                                            msg, sizeof(msg))
+        free(header)
+        if o.journal == NULL:
+            text = msg.decode("utf-8", "replace")
+            raise (OSError if text.startswith("cannot ") else ValueError)(f"journal: {text}")
+        loaded = ss_journal_loaded(o.journal)
     msg[0] = 0
-    with nogil:
-        cpu0 = ss_py_process_cpu()
-        st = ss_lyap_sweep_run(&sp, NULL, _lsw_done, _lsw_stop, &o, msg, sizeof(msg))
-        cpu_run = ss_py_process_cpu() - cpu0
+    try:
+        with nogil:
+            cpu0 = ss_py_process_cpu()
+            st = ss_lyap_sweep_run(&sp, o.todo, _lsw_done, _lsw_stop, &o, msg, sizeof(msg))
+            cpu_run = ss_py_process_cpu() - cpu0
+    except BaseException:
+        ss_journal_close(o.journal, 0)
+        raise
+    ss_journal_close(o.journal, st == SS_SUCCESS and run.exc is None)
+    if o.append_failed:
+        raise OSError(o.append_failed, f"journal: cannot append to {journal}")
     if run.exc is not None or st == SS_STOPPED:
         run.raise_stop()
     if st != SS_SUCCESS:
         raise _error(st, msg)
+    # failures of points read back from the journal (their messages are not kept)
+    for p in range(npts):
+        if not todo[p] and records[p, SS_LSW_STATUS] < 0:
+            run.failures.append((p, ss_status_name(<int>records[p, SS_LSW_STATUS]).decode(),
+                                 "(read back from the journal)"))
     out = _lsw_arrays(&sp, records)
     return {"records": records, "data": out, "failures": run.failures,
-            "blocks": sp.job.spec.n_blocks, "cpu_this_run": cpu_run}
+            "blocks": sp.job.spec.n_blocks, "cpu_this_run": cpu_run, "resumed": loaded}
 
 
 cdef dict _lsw_arrays(const ss_lyap_sweep_spec *sp, records):

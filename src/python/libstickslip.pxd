@@ -207,6 +207,11 @@ cdef extern from "stickslip/stickslip.h" nogil:
     size_t ss_journal_damaged(const ss_journal *j)
     void ss_journal_close(ss_journal *j, int remove_file)
     char *ss_sweep_journal_header(const ss_sweep_spec *sp, double vmin, double vmax)
+    ss_journal *ss_journal_open_records(const char *path, const char *header, size_t n,
+                                        size_t rec_len, int resume,
+                                        void (*load)(const double *rec, void *data), void *data,
+                                        char *err, size_t len)
+    int ss_journal_append_record(ss_journal *j, const double *rec)
 
     # ss_pool.h
     int ss_pool_default_threads()
@@ -579,6 +584,8 @@ cdef extern from "stickslip/stickslip.h" nogil:
         int threads
     size_t ss_lyap_sweep_points(const ss_lyap_sweep_spec *sp)
     int ss_lyap_sweep_check(ss_lyap_sweep_spec *sp, char *msg, size_t len)
+    char *ss_lyap_sweep_journal_header(const ss_lyap_sweep_spec *sp, const double *frm,
+                                       const double *to, const int *listed)
     int ss_lyap_sweep_run(const ss_lyap_sweep_spec *sp, const unsigned char *todo,
                           ss_pool_done_fn done, int (*stop)(void *data), void *data,
                           char *msg, size_t len)
