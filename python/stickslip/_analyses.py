@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import os
 import warnings
-from typing import Any, Dict, Optional, Sequence, Tuple
+from typing import Any, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -326,7 +326,8 @@ def bifurcation(model: Optional[Model] = None, *, param: str = "v0",
                 method: Optional[str] = None, rtol: float = _BIF[1], atol: float = _BIF[2],
                 h: Optional[float] = None, jacobian: str = "analytic",
                 max_steps: int = _CFG["max_steps"], paper_method: bool = False,
-                progress: ProgressArg = None, journal=None,
+                progress: ProgressArg = None,
+                journal: Optional[Union[str, os.PathLike]] = None,
                 resume: bool = False) -> Bifurcation:
     m = _model(model)
     y = _state(y0)
@@ -450,6 +451,10 @@ bifurcation.__doc__ = _doc("""A bifurcation diagram: a Poincare section per valu
         Worker threads (default: the CPUs this process may use).
     y0 : array_like, shape (8,), optional
         The initial state (default zero).
+    journal : path, optional
+        The sweep journal to append each finished value to (Notes).
+    resume : bool, optional
+        Read the values `journal` holds back instead of computing them.
 """ + _SECTION_DOC + """
 {INTEGRATOR}
 
@@ -1232,7 +1237,8 @@ def lyapunov_sweep(model: Optional[Model] = None, *, param: str = "v0",
                    rtol: float = _LYAP["rtol"], atol: float = _LYAP["atol"],
                    h: Optional[float] = None, jacobian: str = "analytic",
                    max_steps: int = _LYAP["max_steps"], paper_method: bool = False,
-                   progress: ProgressArg = None, journal=None,
+                   progress: ProgressArg = None,
+                   journal: Optional[Union[str, os.PathLike]] = None,
                    resume: bool = False) -> LyapunovSweep:
     m = _model(model)
     y = _state(y0)
@@ -1324,6 +1330,10 @@ lyapunov_sweep.__doc__ = _doc("""Lyapunov spectra over a line or a grid of one o
     dt_ortho, ortho, exponents, last, blocks, z, tangent, attractor,
     orbit_rtol, max_period, quiet_time : optional
         As `lyapunov`'s (the command has no precision or running options).
+    journal : path, optional
+        The sweep journal to append each finished point to (Notes).
+    resume : bool, optional
+        Read the points `journal` holds back instead of computing them.
 {INTEGRATOR}
 
     Returns

@@ -176,7 +176,9 @@ BAD = [
     (["--param", "mu0"], "--param mu0: give its range with --from and --to"),
     (["--param", "eps", "--from", "0", "--to", "1e-4"], "eps must be > 0 at both ends"),
     (["--param2", "v0"], "--param2 v0: give its range with --from2 and --to2"),
-    (["--param2", "v0", "--from2", "0.01", "--to2", "0.02"], "expected another parameter"),
+    # the library's check (ss_lyap_sweep_check), the options it is about named first
+    (["--param2", "v0", "--from2", "0.01", "--to2", "0.02"],
+     "--param, --param2: lyapunov sweep: the two parameters must differ (both v0)"),
     (["--n2", "4"], "they belong to --param2"),
     (["--n", "1"], "--n: 1 value needs --from = --to"),
     (["--t-total", "15"], "--t-total: expected a whole multiple of --dt-ortho = 10"),
