@@ -3,8 +3,9 @@ calls with the same defaults (the library's: ss_analysis.h)."""
 
 from __future__ import annotations
 
+import os
 import warnings
-from typing import Any, Dict, Optional, Sequence, Tuple
+from typing import Any, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -325,7 +326,9 @@ def bifurcation(model: Optional[Model] = None, *, param: str = "v0",
                 method: Optional[str] = None, rtol: float = _BIF[1], atol: float = _BIF[2],
                 h: Optional[float] = None, jacobian: str = "analytic",
                 max_steps: int = _CFG["max_steps"], paper_method: bool = False,
-                progress: ProgressArg = None) -> Bifurcation:
+                progress: ProgressArg = None,
+                journal: Optional[Union[str, os.PathLike]] = None,
+                resume: bool = False) -> Bifurcation:
     m = _model(model)
     y = _state(y0)
     cfg = _integrator(_BIF, method, rtol, atol, h, jacobian, max_steps, paper_method)
@@ -343,10 +346,17 @@ def bifurcation(model: Optional[Model] = None, *, param: str = "v0",
     nthreads = _core.default_threads() if threads is None else _int("threads", threads, 1)
     if nthreads > 1024:
         raise ValueError("threads: at most 1024 threads")
+    if resume and journal is None:
+        raise ValueError("resume: it needs journal=PATH (the journal to resume)")
+    if journal is not None and not isinstance(journal, (str, bytes, os.PathLike)):
+        raise TypeError(f"journal: expected a path, got {journal!r}")
     rep = _Reporter(progress, "bifurcation", "values", "values")
+    # the journal header's ends: the range's, or the list's (as the CLI's axis)
+    lo_hi = (min(ends), max(ends)) if ends is not None else (float(np.min(v)), float(np.max(v)))
     out = _core.bifurcation(m.values, param, v, cfg["method"], cfg, sec["var"], sec["direction"],
                             sec["skip"], sec["keep"], sec["max_time"], start, y, nthreads,
-                            progress=rep.engine)
+                            progress=rep.engine, journal=journal, resume=bool(resume),
+                            ends=lo_hi)
     rep.finish(len(v))
     if out["failures"]:
         what = "; ".join(f"{param} = {val!r}: {msg}" for _, val, _, msg in out["failures"][:3])
@@ -356,6 +366,8 @@ def bifurcation(model: Optional[Model] = None, *, param: str = "v0",
     settings = dict(cfg, **sec, param=param, span=ends, direction_of_values=how, start=start,
                     threads=out["threads"], ranks=1, cpu_seconds_this_run=out["cpu_this_run"],
                     y0=y)
+    if journal is not None:
+        settings["resumed"] = out["resumed"]
     return Bifurcation(param=param, values=out["values"], t=out["t"], y=out["y"],
                        found=out["found"], kept=out["kept"], status=out["status"],
                        t_reached=out["t_reached"], y_end=out["y_end"],
@@ -439,6 +451,10 @@ bifurcation.__doc__ = _doc("""A bifurcation diagram: a Poincare section per valu
         Worker threads (default: the CPUs this process may use).
     y0 : array_like, shape (8,), optional
         The initial state (default zero).
+    journal : path, optional
+        The sweep journal to append each finished value to (Notes).
+    resume : bool, optional
+        Read the values `journal` holds back instead of computing them.
 """ + _SECTION_DOC + """
 {INTEGRATOR}
 
@@ -454,12 +470,27 @@ bifurcation.__doc__ = _doc("""A bifurcation diagram: a Poincare section per valu
     ValueError
         A setting or value the library refuses, with its message.
     KeyboardInterrupt
-        Ctrl-C: every worker stops within its next poll; nothing is kept.
+        Ctrl-C: every worker stops within its next poll; nothing is kept
+        (but in the journal, with `journal`).
+    OSError
+        The journal cannot be created, read or appended to.
 
     Warns
     -----
     RuntimeWarning
         The solver failed at some values (their status < 0; `failures`).
+
+    Notes
+    -----
+    ``journal=PATH`` appends each finished value to the sweep journal
+    PATH (ss_journal.h: the file ``stickslip bifurcation -o OUT.h5``
+    keeps as ``OUT.h5.partial``), removed when the sweep completes; with
+    ``resume=True`` an existing journal's values are read back and only the
+    others computed (a missing one is started).  Its header is the
+    library's (ss_sweep_journal_header), so a journal of the command with
+    the same settings resumes here and one of other settings is refused
+    (ValueError naming the first line that differs), and the other way
+    round.  ``settings['resumed']``: the values read back.
 
     Examples
     --------
@@ -1324,7 +1355,9 @@ def lyapunov_sweep(model: Optional[Model] = None, *, param: str = "v0",
                    rtol: float = _LYAP["rtol"], atol: float = _LYAP["atol"],
                    h: Optional[float] = None, jacobian: str = "analytic",
                    max_steps: int = _LYAP["max_steps"], paper_method: bool = False,
-                   progress: ProgressArg = None) -> LyapunovSweep:
+                   progress: ProgressArg = None,
+                   journal: Optional[Union[str, os.PathLike]] = None,
+                   resume: bool = False) -> LyapunovSweep:
     m = _model(model)
     y = _state(y0)
     given = [w for w, v in (("t_transient", t_transient), ("t_total", t_total)) if v is not None]
@@ -1354,21 +1387,29 @@ def lyapunov_sweep(model: Optional[Model] = None, *, param: str = "v0",
     if nthreads > 1024:
         raise ValueError("threads: at most 1024")
     npts = len(v1) * (len(axes[1][1]) if len(axes) > 1 else 1)
+    if resume and journal is None:
+        raise ValueError("resume: it needs journal=PATH (the journal to resume)")
+    if journal is not None and not isinstance(journal, (str, bytes, os.PathLike)):
+        raise TypeError(f"journal: expected a path, got {journal!r}")
+    # the ends as given: a range's (from, to), a list's first and last
+    frm = tuple(e[0] if e is not None else float(v[0]) for _, v, e in axes)
+    to = tuple(e[1] if e is not None else float(v[-1]) for _, v, e in axes)
+    listed = tuple(e is None for _, _, e in axes)
     rep = _Reporter(progress, "lyapunov_sweep", "points", "points")
     out = _core.lyapunov_sweep(m.values, job, param, v1, param2,
                                axes[1][1] if len(axes) > 1 else None, y, nthreads,
-                               progress=rep.engine)
+                               progress=rep.engine, journal=journal, resume=bool(resume),
+                               ends=(frm, to, listed))
     rep.finish(npts)
     if out["failures"]:
         what = "; ".join(msg for _, _, msg in out["failures"][:3])
         warnings.warn(f"lyapunov_sweep: {len(out['failures'])} of {npts} points failed ({what}"
                       f"{'; ...' if len(out['failures']) > 3 else ''}); their status is < 0",
                       RuntimeWarning, stacklevel=2)
-    # the ends as given: a range's (from, to), a list's first and last
-    frm = tuple(e[0] if e is not None else float(v[0]) for _, v, e in axes)
-    to = tuple(e[1] if e is not None else float(v[-1]) for _, v, e in axes)
     settings = dict(job, blocks=out["blocks"], y0=y, threads=nthreads, params=tuple(
         a[0] for a in axes), from_=frm, to=to, cpu_seconds_this_run=out["cpu_this_run"])
+    if journal is not None:
+        settings["resumed"] = out["resumed"]
     return LyapunovSweep(params=tuple(a[0] for a in axes), values=tuple(a[1] for a in axes),
                          data=out["data"], model=m, settings=settings,
                          failures=out["failures"], records=out["records"])
@@ -1407,6 +1448,10 @@ lyapunov_sweep.__doc__ = _doc("""Lyapunov spectra over a line or a grid of one o
     dt_ortho, ortho, exponents, last, blocks, z, tangent, attractor,
     orbit_rtol, max_period, quiet_time : optional
         As `lyapunov`'s (the command has no precision or running options).
+    journal : path, optional
+        The sweep journal to append each finished point to (Notes).
+    resume : bool, optional
+        Read the points `journal` holds back instead of computing them.
 {INTEGRATOR}
 
     Returns
@@ -1422,12 +1467,20 @@ lyapunov_sweep.__doc__ = _doc("""Lyapunov spectra over a line or a grid of one o
     ValueError
         A setting or value the library refuses, with its message.
     KeyboardInterrupt
-        Ctrl-C: every worker stops within its next poll; nothing is kept.
+        Ctrl-C: every worker stops within its next poll; nothing is kept
+        (but in the journal, with `journal`).
+    OSError
+        The journal cannot be created, read or appended to.
 
     Warns
     -----
     RuntimeWarning
         The solver failed at some points (their status < 0; `failures`).
+
+    Notes
+    -----
+    ``journal=PATH``, ``resume=True``: as `bifurcation`'s, the command's
+    journal (``OUT.h5.partial``, header ss_lyap_sweep_journal_header).
 
     Examples
     --------

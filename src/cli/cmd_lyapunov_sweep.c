@@ -165,6 +165,49 @@ lyap_sweep_spec(map_spec *m, int threads)
 	l->threads = threads;
 }
 
+/* The options a message of ss_lyap_sweep_check is about, by the field it
+ * names (the first that occurs in it): the library names its spec's fields,
+ * the user gave options. */
+static const char *
+check_options(const char *msg)
+{
+	static const struct { const char *field, *options; } map[] = {
+		{ "two parameters", "--param, --param2" },
+		{ "param[", "--param, --param2" },
+		{ "values1", "--values, --from, --to" },
+		{ "values2", "--values2, --from2, --to2" },
+		{ "threads", "--threads" },
+		{ "y0", "--y0" },
+		{ "attractor search", "--attractor, --orbit-rtol, --max-period, --quiet-time" },
+		{ "orbit_rtol", "--orbit-rtol" },
+		{ "quiet_time", "--quiet-time" },
+		{ "orbit_evals", "--orbit-evals" },
+		{ "target_stderr", "--target-stderr" },
+		{ "last_from_trace", "--last, --exponents" },
+		{ "k = ", "--exponents" },
+		{ "n_blocks", "--blocks" },
+		{ "t_total", "--t-total, --dt-ortho" },
+		{ "dt_ortho", "--dt-ortho" },
+		{ "analytic Jacobian", "--jacobian, --method" },
+	};
+	for (size_t i = 0; i < sizeof map / sizeof map[0]; i++)
+		if (strstr(msg, map[i].field))
+			return map[i].options;
+	return "the model and integrator options";   /* a parameter's, a stepper's */
+}
+
+/* The library's check of the whole job (ss_lyap_sweep_check): 0, or the
+ * message naming the options, and -1. */
+static int
+check_job(map_spec *m)
+{
+	char msg[1024];
+	if (ss_lyap_sweep_check(&m->lsp, msg, sizeof msg) == SS_SUCCESS)
+		return 0;
+	opts_error("%s: %s", check_options(msg), msg);
+	return -1;
+}
+
 /* Point p into its record (ss_pool_compute_fn): the library's, a spec the
  * checks let through but the library refuses stopping the job (exit 2). */
 static int
@@ -173,57 +216,6 @@ compute_point(size_t p, double *rec, char *msg, ss_pool_poll_fn poll, void *poll
 	const map_spec *m = ctx;
 	int st = ss_lyap_sweep_point(&m->lsp, p, rec, msg, SS_POOL_MSG, poll, poll_data);
 	return st == SS_EINVAL ? EXIT_USAGE : st;
-}
-
-/* Everything the results depend on, one "key = value" a line, %.17g: the
- * journal's header (compared on --resume) and the ranks' fingerprint. */
-static char *
-settings_text(const map_spec *m)
-{
-	size_t cap = 8192, len = 0;
-	char *s = malloc(cap);
-	if (!s)
-		return NULL;
-	const lyap_job *j = &m->job;
-	const ss_lyap_spec *sp = &j->spec;
-#define ADD(...) len += (size_t)snprintf(s + len, len < cap ? cap - len : 0, __VA_ARGS__)
-	ADD("kind = lyapunov-sweep\n");
-	for (size_t i = 0; i < ss_params_count(); i++)
-		if (i != m->param[0] && !(m->two && i == m->param[1]))
-			ADD("%s = %.17g\n", ss_params_name(i), ss_params_get(&j->params, i));
-	for (int a = 0; a < 1 + m->two; a++) {
-		ADD("swept%d = %s\nfrom%d = %.17g\nto%d = %.17g\nn%d = %zu\n", a + 1,
-		    ss_params_name(m->param[a]), a + 1, m->from[a], a + 1, m->to[a], a + 1, m->n[a]);
-		if (m->listed[a]) {   /* a list: its digest (ss_journal.h) */
-			char digest[256];
-			ss_journal_values_digest(m->v[a], m->n[a], digest, sizeof digest);
-			ADD("values%d = %s\n", a + 1, digest);
-		}
-	}
-	ADD("method = %s\ntangent_stepper = %s\nh = %.17g\nrtol = %.17g\natol = %.17g\n",
-	    j->method.name, ss_stepper_type_name(j->method.ext), j->cfg.h, j->cfg.rtol, j->cfg.atol);
-	ADD("jacobian = %d\nmax_steps = %ld\nh_max = %.17g\ntangent = %s\n", j->cfg.jac,
-	    j->cfg.max_steps, j->cfg.h_max, j->dense_tangent ? "dense" : "structured");
-	ADD("t_transient = %.17g\nt_total = %.17g\ndt_ortho = %.17g\nexponents = %zu\n",
-	    sp->t_transient, sp->t_total, sp->dt_ortho, sp->k);
-	ADD("attractor = %s\n", j->attractor ? "auto" : "off");
-	if (j->attractor)
-		ADD("orbit_rtol = %.17g\nmax_period = %ld\nquiet_time = %.17g\norbit_evals = %ld\n",
-		    j->orbit_rtol, j->max_period, j->quiet_time, j->orbit_evals);
-	if (sp->target_stderr > 0)
-		ADD("target_stderr = %.17g\ntarget_exponents = %zu\ntarget_min_time = %.17g\n",
-		    sp->target_stderr, sp->target_count, sp->target_min_time);
-	ADD("ortho = %s\nlast = %s\nblocks = %zu\nz = %.17g\ny0 =", ss_ortho_name(sp->ortho),
-	    sp->last_from_trace ? "trace" : "qr", sp->n_blocks, sp->z);
-	for (int i = 0; i < SS_MODEL_DIM; i++)
-		ADD(" %.17g", j->y0[i]);
-	ADD("\n");
-#undef ADD
-	if (len >= cap) {
-		free(s);
-		return NULL;
-	}
-	return s;
 }
 
 /* ---- rank 0: the results, the journal, the file ---- */
@@ -345,12 +337,6 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		code = EXIT_USAGE;
 		goto out;
 	}
-	if (m.two && ax[0].param == ax[1].param) {
-		opts_error("--param2: expected another parameter than --param, got '%s' twice",
-			   ax[1].name);
-		code = EXIT_USAGE;
-		goto out;
-	}
 	for (int a = 0; a < 1 + m.two; a++) {
 		m.param[a] = ax[a].param;
 		m.from[a] = ax[a].from;
@@ -392,9 +378,14 @@ lyapunov_sweep(int argc, char **argv, const char *command_line)
 		goto out;
 	}
 	lyap_sweep_spec(&m, (int)threads);
+	if (check_job(&m)) {
+		code = EXIT_USAGE;
+		goto out;
+	}
 	ctx.m = &m;
 	ctx.k = job->spec.k;
-	header = m.v[1] ? settings_text(&m) : NULL;
+	int listed[2] = { m.listed[0] != NULL, m.listed[1] != NULL };
+	header = m.v[1] ? ss_lyap_sweep_journal_header(&m.lsp, m.from, m.to, listed) : NULL;
 	if (!header) {
 		opts_error("out of memory");
 		code = EXIT_USAGE;
