@@ -32,6 +32,12 @@ main(int argc, char **argv)
 	double v0s[16];
 	int nv = 0, segs[16] = { 1, 8, 22 }, ns = 3, points = 8;
 	for (int i = 1; i < argc; i++) {
+		if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+			printf("Usage: bench_shoot [V0 ...] [--segments S,S,...] [--points N]\n"
+			       "Single against multiple shooting side by side at each V0 (default\n"
+			       "0.03 0.032; segments 1 and 8,22; 8 continuation points each way).\n");
+			return 0;
+		}
 		if (!strcmp(argv[i], "--points") && i + 1 < argc) {
 			points = atoi(argv[++i]);
 		} else if (!strcmp(argv[i], "--segments") && i + 1 < argc) {
@@ -40,7 +46,14 @@ main(int argc, char **argv)
 			for (char *t = strtok(argv[++i], ","); t && ns < 16; t = strtok(NULL, ","))
 				segs[ns++] = atoi(t);
 		} else if (nv < 16) {
-			v0s[nv++] = atof(argv[i]);
+			char *end;
+			v0s[nv] = strtod(argv[i], &end);
+			if (*end || !(v0s[nv] > 0)) {
+				fprintf(stderr, "bench_shoot: V0 '%s' must be a number > 0 (--help)\n",
+					argv[i]);
+				return 2;
+			}
+			nv++;
 		}
 	}
 	if (nv == 0) {
