@@ -112,6 +112,10 @@ CASES = [
     ("fp_guess", ["fixed-point", "--v0", "0.05", "--y0", "0.1,0,0,0,0,0,0,0"]),
     ("cont_eq", ["continue", "--from", "0.05", "--to", "0.03"]),
     ("cont_orbit", ["continue", "--branch", "orbit", "--from", "0.02", "--to", "0.0199"]),
+    ("cont_orbit_segments", ["continue", "--branch", "orbit", "--from", "0.032", "--to",
+                             "0.0319", "--segments", "4", "--max-points", "3"]),
+    ("cont_nonsmooth", ["continue", "--model", "nonsmooth", "--branch", "orbit", "--from",
+                        "0.02", "--to", "0.0199"]),
 ]
 
 REPRODUCE = ("reproduce", ["reproduce", "--no-plots"])

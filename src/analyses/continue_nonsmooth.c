@@ -191,16 +191,11 @@ nso_eval(cont_problem *pb, const double *u, double *F, double *J, char *msg, siz
 	}
 	if ((st = set_param(d->cc, d->p, v, msg, len)) != SS_SUCCESS)
 		return st;
+	ss_orbit_section_dp(N8, ix, d->M, d->f, J, q);   /* DP, then DP - I and dP/dp */
 	for (size_t i = 0, ii = 0; i < N8; i++) {
 		if (i == ix)
 			continue;
-		for (size_t j = 0, jj = 0; j < N8; j++) {
-			if (j == ix)
-				continue;
-			double dp = d->M[i * N8 + j] - d->f[i] * d->M[ix * N8 + j] / d->f[ix];
-			J[ii * q + jj] = dp - (i == j ? 1.0 : 0.0);
-			jj++;
-		}
+		J[ii * q + ii] -= 1.0;
 		J[ii * q + m] = (d->Pp[i] - d->Pm[i]) / (2 * h);
 		ii++;
 	}

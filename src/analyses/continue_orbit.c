@@ -103,16 +103,11 @@ orb_eval(cont_problem *pb, const double *u, double *F, double *J, char *msg, siz
 	}
 	if ((st = set_p(d, p, msg, len)) != SS_SUCCESS)
 		return st;
+	ss_orbit_section_dp(n, ix, d->M, d->f, J, q);   /* DP, then DP - I and dP/dp */
 	for (size_t i = 0, ii = 0; i < n; i++) {
 		if (i == ix)
 			continue;
-		for (size_t j = 0, jj = 0; j < n; j++) {
-			if (j == ix)
-				continue;
-			double dp = d->M[i * n + j] - d->f[i] * d->M[ix * n + j] / d->f[ix];
-			J[ii * q + jj] = dp - (i == j ? 1.0 : 0.0);
-			jj++;
-		}
+		J[ii * q + ii] -= 1.0;
 		J[ii * q + m] = (d->Pp[i] - d->Pm[i]) / (2 * h);
 		ii++;
 	}

@@ -116,19 +116,9 @@ sh_eval(cont_problem *pb, const double *u, double *F, double *J, char *msg, size
 			       "p = %.10g", s + 1, p);
 			return SS_ESOLVER;
 		}
-		for (size_t i = 0, ii = 0; i < n; i++) {
-			if (i == ix)
-				continue;
-			for (size_t j = 0, jj = 0; j < n; j++) {
-				if (j == ix)
-					continue;
-				J[(r0 + ii) * q + r0 + jj] =
-					d->M[i * n + j] - d->f[i] * d->M[ix * n + j] / d->f[ix];
-				jj++;
-			}
+		ss_orbit_section_dp(n, ix, d->M, d->f, J + r0 * q + r0, q);
+		for (size_t ii = 0; ii < m; ii++)
 			J[(r0 + ii) * q + c1 + ii] -= 1.0;
-			ii++;
-		}
 	}
 	if (!J)
 		return SS_SUCCESS;

@@ -60,6 +60,13 @@ int ss_orbit_return_map(ss_stepper *base, const ss_orbit_spec *sp, const double 
 /* The monodromy matrix over [0, T] by the tangent system (orbit_map.c). */
 int ss_orbit_monodromy(ss_stepper *ext, const double *x, double T, double *z, double *M,
 		double *trint, ss_orbit_result *r, char *msg, size_t len);
+/* The derivative of the return map on the section x[ix] = 0: DP = (I - f
+ * e_ix^T / f[ix]) M (M the flow's derivative over the return, f the field
+ * at the return, f[ix] != 0) with row and column ix left out, into D: row
+ * ii of the (n - 1) x (n - 1) block at D[ii * ld] (orbit_map.c).  Every
+ * Newton step and continuation on a section builds its matrix from it. */
+void ss_orbit_section_dp(size_t n, size_t ix, const double *M, const double *f, double *D,
+		size_t ld);
 /* The pieces of the returns for the periodic QR (orbit_map.c). */
 int ss_orbit_segments(ss_stepper *ext, const double *x, const double *times, long k,
 		double *z, double *phis, double *M, double *trint, ss_orbit_result *r, char *msg,

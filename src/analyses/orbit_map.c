@@ -130,3 +130,19 @@ ss_orbit_segments(ss_stepper *ext, const double *x, const double *times, long k,
 		return ss_orbit_stepper_fail(ext, st, msg, len);
 	return SS_SUCCESS;
 }
+
+void
+ss_orbit_section_dp(size_t n, size_t ix, const double *M, const double *f, double *D, size_t ld)
+{
+	for (size_t i = 0, ii = 0; i < n; i++) {
+		if (i == ix)
+			continue;
+		for (size_t j = 0, jj = 0; j < n; j++) {
+			if (j == ix)
+				continue;
+			D[ii * ld + jj] = M[i * n + j] - f[i] * M[ix * n + j] / f[ix];
+			jj++;
+		}
+		ii++;
+	}
+}

@@ -100,16 +100,11 @@ newton(ss_stepper *base, ss_stepper *ext, const ss_orbit_spec *sp, double *x, lo
 			goto done;
 		}
 		/* (DP - I) on the components other than ix */
+		ss_orbit_section_dp(n, ix, M, f, A->data, A->tda);
 		for (size_t i = 0, ii = 0; i < n; i++) {
 			if (i == ix)
 				continue;
-			for (size_t j = 0, jj = 0; j < n; j++) {
-				if (j == ix)
-					continue;
-				double dp = M[i * n + j] - f[i] * M[ix * n + j] / f[ix];
-				gsl_matrix_set(A, ii, jj, dp - (i == j ? 1.0 : 0.0));
-				jj++;
-			}
+			A->data[ii * A->tda + ii] -= 1.0;
 			gsl_vector_set(b, ii, x[i] - p[i]);
 			ii++;
 		}

@@ -104,17 +104,7 @@ section_block(const ss_system *sys, size_t ix, double T, const double *P, const 
 		ss_msg(msg, len, "orbit: the flow is tangent to the section at a segment's end");
 		return SS_ESOLVER;
 	}
-	for (size_t i = 0, ii = 0; i < n; i++) {
-		if (i == ix)
-			continue;
-		for (size_t j = 0, jj = 0; j < n; j++) {
-			if (j == ix)
-				continue;
-			D[ii * (n - 1) + jj] = M[i * n + j] - f[i] * M[ix * n + j] / f[ix];
-			jj++;
-		}
-		ii++;
-	}
+	ss_orbit_section_dp(n, ix, M, f, D, n - 1);
 	return SS_SUCCESS;
 }
 
