@@ -35,7 +35,9 @@
  * (orbits), signed by whether the unstable count is still that of u_j,
  * driven to 0 by the Illinois secant method, one bisection every third
  * iteration) until the bracket in s is shorter than locate_tol; the
- * crossing eigenvalue classifies it:
+ * crossing eigenvalue (one that changed side between the bracket's ends,
+ * not merely the one nearest the boundary: a multiplier near -1 that does
+ * not cross must not name a fold) classifies it:
  *   fold            a real eigenvalue through 0 (a multiplier through +1)
  *                   with a turning point of p (the tangent's p component
  *                   changes sign on the arc); without one: a branch point

@@ -485,6 +485,47 @@ locate(work *w, const double *u, const double *t, const double *v_r, const doubl
 	int use_a = fabs(ga) <= fabs(gb);
 	const double *vp = use_a ? va : vb, *rp = use_a ? rea : reb, *ip = use_a ? ima : imb;
 	size_t at = use_a ? sa.at : sb.at;
+	/* The eigenvalue that names the point is one that changed side: on the
+	 * unstable side of the boundary at the end with the larger count, on
+	 * the stable side at the other, its nearest there (the ends are
+	 * within locate_tol: the eigenvalues moved little between them).  The
+	 * nearest of all to the boundary (at) could be another, close to it
+	 * without crossing (a multiplier near -1 beside a fold's +1): then the
+	 * crossing one nearest the boundary replaces it. */
+	if (sa.nu != sb.nu) {
+		const double *hr = sa.nu > sb.nu ? rea : reb, *hi = sa.nu > sb.nu ? ima : imb;
+		const double *lr = sa.nu > sb.nu ? reb : rea, *li = sa.nu > sb.nu ? imb : ima;
+		int h_is_chosen = (sa.nu > sb.nu) == use_a, crossing_at = 0;
+		size_t best_i = at;
+		double best = INFINITY;
+		for (size_t i = 0; i < e; i++) {
+			double dh = w->pb->discrete ? hypot(hr[i], hi[i]) - 1.0 : hr[i];
+			if (!(dh > 0))
+				continue;
+			size_t jn = 0;
+			double dist = INFINITY;
+			for (size_t j = 0; j < e; j++) {
+				double dd = hypot(hr[i] - lr[j], hi[i] - li[j]);
+				if (dd < dist) {
+					dist = dd;
+					jn = j;
+				}
+			}
+			double dl = w->pb->discrete ? hypot(lr[jn], li[jn]) - 1.0 : lr[jn];
+			if (dl > 0)
+				continue;   /* unstable at both ends: not this one */
+			size_t idx = h_is_chosen ? i : jn;
+			if (idx == at)
+				crossing_at = 1;
+			double dc = fabs(h_is_chosen ? dh : dl);
+			if (dc < best) {
+				best = dc;
+				best_i = idx;
+			}
+		}
+		if (!crossing_at && best < INFINITY)
+			at = best_i;
+	}
 	ss_cont_point pt = { 0 };
 	pt.x = malloc(n * sizeof(double));
 	if (!pt.x)

@@ -473,6 +473,139 @@ test_fold_cycles(void)
 	rig_free(&g);
 }
 
+/* 2c. A fold beside a multiplier near -1 that does not cross.  The fold of
+ *    cycles of part 2 (x, y; theta' = 1, T = 2 pi) with, instead of z, the
+ *    Moebius transverse (u, v) of part 1 in the frame turning by theta / 2:
+ *    (u, v)' = (al I + be S(theta)) (u, v) + (1/2) (-v, u), al = (l1 +
+ *    l2) / 2, be = (l1 - l2) / 2, S as in part 1 with cos theta = x / r,
+ *    sin theta = y / r, l1 = -FB_EPS / (2 pi), l2 = -1: multipliers
+ *    -e^(2 pi l1) = -(1 - ~FB_EPS) (within FB_EPS of the unit circle at
+ *    every p, never crossing) and -e^(-2 pi), beside the fold's
+ *    e^(8 pi s (1 - s)).  With locate_tol 1e-5 the final bracket's ends lie
+ *    ~|dmu/ds| 1e-5 ~ 1e-4 from the fold's crossing, far farther from the
+ *    circle than the -1 multiplier's FB_EPS = 1e-8 (which is still 100x the
+ *    linear (u, v) part's map error, ~rtol 1e-11 times the period): the
+ *    point must still be a fold at p = -1 named by its +1 multiplier, not
+ *    a period doubling named by the -1 one (the nearest to the circle).
+ *    The fold within locate_tol + newton_tol + MU_ERR / 5 as in part 2. */
+#define FB_EPS 1e-8
+static void
+fb_coef(double *al, double *be)
+{
+	double l1 = -FB_EPS / (2 * M_PI), l2 = -1.0;
+	*al = 0.5 * (l1 + l2);
+	*be = 0.5 * (l1 - l2);
+}
+
+static int
+fb_rhs(double t, const double y[], double f[], void *vp)
+{
+	(void)t;
+	double p = ((pp *)vp)->p, s = y[0] * y[0] + y[1] * y[1], g = p + 2 * s - s * s;
+	double r = sqrt(s), c = y[0] / r, sn = y[1] / r, al, be;
+	fb_coef(&al, &be);
+	f[0] = y[0] * g - y[1];
+	f[1] = y[1] * g + y[0];
+	f[2] = al * y[2] + be * (c * y[2] + sn * y[3]) - 0.5 * y[3];
+	f[3] = al * y[3] + be * (sn * y[2] - c * y[3]) + 0.5 * y[2];
+	return SS_SUCCESS;
+}
+
+static int
+fb_jac(double t, const double y[], double *J, double dfdt[], void *vp)
+{
+	(void)t;
+	double p = ((pp *)vp)->p, x = y[0], yy = y[1], u = y[2], v = y[3];
+	double s = x * x + yy * yy, g = p + 2 * s - s * s, gs = 2 - 2 * s;
+	double r = sqrt(s), r3 = s * r, c = x / r, sn = yy / r, al, be;
+	fb_coef(&al, &be);
+	/* d cos / dx = y^2 / r^3, d cos / dy = -x y / r^3, d sin / dx = -x y /
+	 * r^3, d sin / dy = x^2 / r^3 */
+	double cx = yy * yy / r3, cy = -x * yy / r3, sx = -x * yy / r3, sy = x * x / r3;
+	const double j[16] = {
+		g + 2 * x * x * gs, 2 * x * yy * gs - 1, 0, 0,
+		2 * x * yy * gs + 1, g + 2 * yy * yy * gs, 0, 0,
+		be * (cx * u + sx * v), be * (cy * u + sy * v), al + be * c, be * sn - 0.5,
+		be * (sx * u - cx * v), be * (sy * u - cy * v), be * sn + 0.5, al - be * c };
+	memcpy(J, j, sizeof j);
+	if (dfdt)
+		memset(dfdt, 0, 4 * sizeof(double));
+	return SS_SUCCESS;
+}
+
+static void
+test_fold_beside_pd(void)
+{
+	pp q = { -0.2, 0 };
+	ss_system sys = { .rhs = fb_rhs, .jac = fb_jac, .dim = 4, .params = &q };
+	/* the Jacobian against central differences (h = 1e-6, as check_jacobian) */
+	const double yj[4] = { 1.1, 0.3, -0.05, 0.07 };
+	double J[16], fp[4], fm[4], yv[4];
+	fb_jac(0, yj, J, NULL, &q);
+	for (int c = 0; c < 4; c++) {
+		memcpy(yv, yj, sizeof yv);
+		yv[c] += 1e-6;
+		fb_rhs(0, yv, fp, &q);
+		yv[c] -= 2e-6;
+		fb_rhs(0, yv, fm, &q);
+		for (int i = 0; i < 4; i++)
+			CHECK(fabs(J[i * 4 + c] - (fp[i] - fm[i]) / 2e-6) < 1e-8,
+			      "fold beside -1: J[%d][%d] = %g, differences %g", i, c, J[i * 4 + c],
+			      (fp[i] - fm[i]) / 2e-6);
+	}
+	rig g;
+	if (!rig_make(&g, &sys))
+		return;
+	ss_orbit_spec sp;
+	ss_orbit_spec_default(&sp);
+	sp.index = 1;
+	sp.t_search = 200;
+	ss_cont_config cfg = SS_CONT_CONFIG_INIT;
+	cfg.set_param = set_p;
+	cfg.p0 = -0.2;
+	cfg.p_min = -2.0;
+	cfg.p_max = -0.2;
+	cfg.direction = -1;
+	cfg.ds = 0.02;
+	cfg.ds_max = 0.05;
+	cfg.locate_tol = 1e-5;
+	double x0[4] = { 1.38, 0, 0, 0 };
+	ss_cont_branch *b = NULL;
+	char msg[1024];
+	int st = ss_continue_orbits(g.base, g.ext, g.tg, &sp, &cfg, x0, 1, &b, msg, sizeof msg);
+	CHECK(st == SS_SUCCESS && b, "fold beside -1: %s", msg);
+	if (b) {
+		CHECK(b->end == SS_CONT_END_BOUND, "fold beside -1 ended by %s (%s)",
+		      ss_cont_end_name(b->end), msg);
+		/* the premise: the -1 multiplier within 2 FB_EPS of the circle at
+		 * every point, inside it */
+		for (size_t i = 0; i < b->count; i++) {
+			double dmin = INFINITY;
+			for (size_t k = 0; k < 3; k++) {
+				double re = b->ev_re[3 * i + k], im = b->ev_im[3 * i + k];
+				if (re < 0)
+					dmin = fmin(dmin, 1.0 - hypot(re, im));
+			}
+			CHECK(dmin > 0 && dmin < 2 * FB_EPS, "point %zu: the -1 multiplier %g from "
+			      "the circle", i, dmin);
+		}
+		CHECK(b->n_points == 1, "fold beside -1: %zu special points, want 1", b->n_points);
+		if (b->n_points >= 1) {
+			const ss_cont_point *pt = &b->points[0];
+			CHECK(pt->type == SS_CONT_FOLD, "fold beside -1: a %s (eigenvalue %g%+gi), "
+			      "want a fold", ss_cont_point_name(pt->type), pt->ev_re, pt->ev_im);
+			CHECK_CLOSE("fold beside -1: p", pt->p, -1.0,
+				    cfg.locate_tol + cfg.newton_tol + MU_ERR / 5);
+			/* the bracket's end lies within ~|dmu/ds| locate_tol of mu = 1 */
+			CHECK_CLOSE("fold beside -1: multiplier", pt->ev_re, 1.0, 1e3 * cfg.locate_tol);
+			printf("fold beside a multiplier %.0e inside -1: a %s at p = %.9f, mu = %.9f\n",
+			       FB_EPS, ss_cont_point_name(pt->type), pt->p, pt->ev_re);
+		}
+	}
+	ss_cont_branch_free(b);
+	rig_free(&g);
+}
+
 /* 2b. the Neimark-Sacker product system */
 #define P_NS 0.3
 #define NS_W 1.3
@@ -773,6 +906,7 @@ main(void)
 	test_period_doubling();
 	test_switch_pd();
 	test_fold_cycles();
+	test_fold_beside_pd();
 	test_neimark_sacker();
 	test_model();
 	return check_done("test_cont_orbits");
