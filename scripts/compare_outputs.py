@@ -114,6 +114,13 @@ CASES = [
     ("cont_orbit", ["continue", "--branch", "orbit", "--from", "0.02", "--to", "0.0199"]),
     ("cont_orbit_segments", ["continue", "--branch", "orbit", "--from", "0.032", "--to",
                              "0.0319", "--segments", "4", "--max-points", "3"]),
+    ("lyap_target", ["lyapunov", "--v0", "0.002", "--attractor", "off", "--t-transient", "100",
+                     "--t-total", "4000", "--target-stderr", "3e-3", "--target-exponents", "3",
+                     "--target-min-time", "1000"]),
+    ("lyap_target_nonsmooth", ["lyapunov", "--model", "nonsmooth", "--v0", "0.002",
+                               "--attractor", "off", "--t-transient", "100", "--t-total", "4000",
+                               "--target-stderr", "3e-3", "--target-exponents", "3",
+                               "--target-min-time", "1000"]),
     ("cont_nonsmooth", ["continue", "--model", "nonsmooth", "--branch", "orbit", "--from",
                         "0.02", "--to", "0.0199"]),
 ]

@@ -50,4 +50,21 @@ void ss_lyap_accum_add(ss_lyap_accum *a, long j, const double *logr, double d);
 int ss_lyap_accum_finish(const ss_lyap_accum *a, const ss_lyap_spec *sp, size_t n,
 			 ss_lyap_result *r);
 
+/* The stopping rule (spec->target_stderr > 0), shared by the smooth
+ * model's time average (lyapunov.c) and the limit's (nonsmooth_lyap.c).
+ * At interval j: its logr[k] and d kept in *kept (grown, up to M rows of
+ * k + 1), logr added to live (the running sums the progress shows), and
+ * at a check (j + 1 >= *next_check, j + 1 < M) the kept intervals summed
+ * into chk from its start, its statistics into scratch (n states), *stop
+ * = 1 when the first n_target standard errors are all <= target_stderr;
+ * the next check 2 % later.  SS_SUCCESS, SS_ENOMEM (msg says so) or
+ * ss_lyap_accum_finish's status. */
+int ss_lyap_target_step(double **kept, size_t *kept_cap, double *live, long *next_check, long j,
+			long M, size_t k, const double *logr, double d, ss_lyap_accum *chk,
+			const ss_lyap_spec *sp, size_t n, size_t n_target, ss_lyap_result *scratch,
+			int *stop, char *msg, size_t len);
+/* The first M kept intervals (rows of a->k + 1) summed into a from a new
+ * window: the same additions in the same order as a run of that length. */
+void ss_lyap_kept_replay(ss_lyap_accum *a, const double *kept, long M);
+
 #endif

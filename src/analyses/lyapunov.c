@@ -397,15 +397,52 @@ ss_lyap_accum_finish(const ss_lyap_accum *a, const ss_lyap_spec *sp, size_t n,
 	return SS_SUCCESS;
 }
 
-/* The target's checks (spec->target_stderr): the kept intervals' sums
- * over the window of the first M, into a (no running rows). */
-static void
-accum_replay(ss_lyap_accum *a, const double *kept, long M)
+/* lyap_impl.h */
+void
+ss_lyap_kept_replay(ss_lyap_accum *a, const double *kept, long M)
 {
 	ss_lyap_accum_start(a, M);
 	for (long j = 0; j < M; j++)
 		ss_lyap_accum_add(a, j, kept + (size_t)j * (a->k + 1),
 				  kept[(size_t)j * (a->k + 1) + a->k]);
+}
+
+/* lyap_impl.h */
+int
+ss_lyap_target_step(double **kept, size_t *kept_cap, double *live, long *next_check, long j,
+		    long M, size_t k, const double *logr, double d, ss_lyap_accum *chk,
+		    const ss_lyap_spec *sp, size_t n, size_t n_target, ss_lyap_result *scratch,
+		    int *stop, char *msg, size_t len)
+{
+	*stop = 0;
+	if ((size_t)j + 1 > *kept_cap) {
+		size_t cap = *kept_cap ? 2 * *kept_cap : 1024;
+		if (cap > (size_t)M)
+			cap = (size_t)M;
+		double *nk = realloc(*kept, cap * (k + 1) * sizeof(double));
+		if (!nk) {
+			ss_msg(msg, len, "lyapunov: out of memory for the intervals kept");
+			return SS_ENOMEM;
+		}
+		*kept = nk;
+		*kept_cap = cap;
+	}
+	memcpy(*kept + (size_t)j * (k + 1), logr, k * sizeof(double));
+	(*kept)[(size_t)j * (k + 1) + k] = d;
+	for (size_t i = 0; i < k; i++)
+		live[i] += logr[i];
+	if (j + 1 >= *next_check && j + 1 < M) {
+		ss_lyap_kept_replay(chk, *kept, j + 1);
+		int st = ss_lyap_accum_finish(chk, sp, n, scratch);
+		if (st != SS_SUCCESS)
+			return st;
+		*stop = 1;
+		for (size_t i = 0; i < n_target; i++)
+			*stop &= scratch->se[i] <= sp->target_stderr;
+		long nx = (long)ceil((double)(j + 1) * 1.02);
+		*next_check = nx > j + 2 ? nx : j + 2;
+	}
+	return SS_SUCCESS;
 }
 
 /* The target's own checks of the spec (lyap_impl.h). */
@@ -584,34 +621,10 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 		int stop = 0;
 		if (!target) {
 			ss_lyap_accum_add(&acc, j, logr, d);
-		} else {
-			if ((size_t)j + 1 > kept_cap) {
-				size_t cap = kept_cap ? 2 * kept_cap : 1024;
-				if (cap > (size_t)M)
-					cap = (size_t)M;
-				double *nk = realloc(kept, cap * (k + 1) * sizeof(double));
-				if (!nk) {
-					st = SS_ENOMEM;
-					ss_msg(msg, len, "lyapunov: out of memory for the intervals kept");
-					goto fail;
-				}
-				kept = nk;
-				kept_cap = cap;
-			}
-			memcpy(kept + (size_t)j * (k + 1), logr, k * sizeof(double));
-			kept[(size_t)j * (k + 1) + k] = d;
-			for (size_t i = 0; i < k; i++)
-				live[i] += logr[i];
-			if (j + 1 >= next_check && j + 1 < M) {
-				accum_replay(&chk, kept, j + 1);
-				if ((st = ss_lyap_accum_finish(&chk, sp, n, scratch)) != SS_SUCCESS)
-					goto fail;
-				stop = 1;
-				for (size_t i = 0; i < n_target; i++)
-					stop &= scratch->se[i] <= sp->target_stderr;
-				long nx = (long)ceil((double)(j + 1) * 1.02);
-				next_check = nx > j + 2 ? nx : j + 2;
-			}
+		} else if ((st = ss_lyap_target_step(&kept, &kept_cap, live, &next_check, j, M, k,
+						     logr, d, &chk, sp, n, n_target, scratch, &stop,
+						     msg, len)) != SS_SUCCESS) {
+			goto fail;
 		}
 		z[dim - 1] = 0;
 		if (stop) {
@@ -641,10 +654,7 @@ ss_lyapunov_run(ss_stepper *base_stepper, ss_stepper *ext_stepper, const ss_tang
 	}
 	if (target) {   /* the window is known now: its sums, as a run of that length */
 		acc.R = (long)sp->n_running > M_done ? (size_t)M_done : sp->n_running;
-		ss_lyap_accum_start(&acc, M_done);
-		for (long j = 0; j < M_done; j++)
-			ss_lyap_accum_add(&acc, j, kept + (size_t)j * (k + 1),
-					  kept[(size_t)j * (k + 1) + k]);
+		ss_lyap_kept_replay(&acc, kept, M_done);
 	}
 	if ((st = ss_lyap_accum_finish(&acc, sp, n, r)) != SS_SUCCESS)
 		goto fail;

@@ -349,37 +349,10 @@ ss_nonsmooth_lyapunov(ss_params *p, const ss_stepper_config *cfg, const ss_lyap_
 		int stop = 0;
 		if (!target) {
 			ss_lyap_accum_add(&acc, j, logr, d);
-		} else {
-			if ((size_t)j + 1 > kept_cap) {
-				size_t cap = kept_cap ? 2 * kept_cap : 1024;
-				if (cap > (size_t)M)
-					cap = (size_t)M;
-				double *nk = realloc(kept, cap * (k + 1) * sizeof(double));
-				if (!nk) {
-					st = SS_ENOMEM;
-					ss_msg(msg, len, "lyapunov: out of memory for the intervals kept");
-					goto fail;
-				}
-				kept = nk;
-				kept_cap = cap;
-			}
-			memcpy(kept + (size_t)j * (k + 1), logr, k * sizeof(double));
-			kept[(size_t)j * (k + 1) + k] = d;
-			for (size_t i = 0; i < k; i++)
-				live[i] += logr[i];
-			if (j + 1 >= next_check && j + 1 < M) {
-				ss_lyap_accum_start(&chk, j + 1);
-				for (long q = 0; q <= j; q++)
-					ss_lyap_accum_add(&chk, q, kept + (size_t)q * (k + 1),
-							  kept[(size_t)q * (k + 1) + k]);
-				if ((st = ss_lyap_accum_finish(&chk, sp, N8, scratch)) != SS_SUCCESS)
-					goto fail;
-				stop = 1;
-				for (size_t i = 0; i < n_target; i++)
-					stop &= scratch->se[i] <= sp->target_stderr;
-				long nx = (long)ceil((double)(j + 1) * 1.02);
-				next_check = nx > j + 2 ? nx : j + 2;
-			}
+		} else if ((st = ss_lyap_target_step(&kept, &kept_cap, live, &next_check, j, M, k,
+						     logr, d, &chk, sp, N8, n_target, scratch, &stop,
+						     msg, len)) != SS_SUCCESS) {
+			goto fail;
 		}
 		if (stop) {
 			M_done = j + 1;
@@ -399,10 +372,7 @@ ss_nonsmooth_lyapunov(ss_params *p, const ss_stepper_config *cfg, const ss_lyap_
 	}
 	if (target) {   /* the window is known now: its sums, as a run of that length */
 		acc.R = (long)sp->n_running > M_done ? (size_t)M_done : sp->n_running;
-		ss_lyap_accum_start(&acc, M_done);
-		for (long j = 0; j < M_done; j++)
-			ss_lyap_accum_add(&acc, j, kept + (size_t)j * (k + 1),
-					  kept[(size_t)j * (k + 1) + k]);
+		ss_lyap_kept_replay(&acc, kept, M_done);
 	}
 	if ((st = ss_lyap_accum_finish(&acc, sp, N8, r)) != SS_SUCCESS)
 		goto fail;
