@@ -59,6 +59,13 @@ int ss_cont_run(cont_problem *pb, const ss_cont_config *cfg, const double *u0,
  * eigenvalue nearest -1 into v, *mu that eigenvalue (continue_orbit.c). */
 int ss_cont_pd_vector(const double *A, size_t m, double *v, double *mu, char *msg, size_t len);
 
+/* The job's section (V1 = 0 rising) and its search's settings: the spec
+ * every job runner (continue_job.c, continue_nonsmooth.c,
+ * continue_job_cascade.c) gives its orbits (continue_job.c). */
+void ss_cont_job_spec(const ss_cont_job *j, ss_orbit_spec *sp);
+/* The index of b's first period doubling, b->n_points when none. */
+size_t ss_cont_first_pd(const ss_cont_branch *b);
+
 /* ss_cont_job_run for job->nonsmooth (continue_nonsmooth.c): the job is
  * checked and param set to from in p already. */
 int ss_cont_job_run_nonsmooth(const ss_cont_job *job, ss_params *p, const double y0[],

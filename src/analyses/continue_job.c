@@ -69,6 +69,29 @@ check_value(size_t i, const char *what, double v, char *msg, size_t len)
 	return SS_SUCCESS;
 }
 
+/* cont_impl.h */
+void
+ss_cont_job_spec(const ss_cont_job *j, ss_orbit_spec *sp)
+{
+	ss_orbit_spec_default(sp);
+	sp->index = SS_V1;
+	sp->direction = SS_EVENT_RISING;
+	sp->max_period = j->search_crossings;
+	sp->t_search = j->search_time;
+	sp->progress = j->search_progress;
+	sp->progress_data = j->search_progress_data;
+}
+
+/* cont_impl.h */
+size_t
+ss_cont_first_pd(const ss_cont_branch *b)
+{
+	size_t w = 0;
+	while (w < b->n_points && b->points[w].type != SS_CONT_PERIOD_DOUBLING)
+		w++;
+	return w;
+}
+
 int
 ss_cont_job_check(ss_cont_job *j, char *msg, size_t len)
 {
@@ -191,13 +214,7 @@ ss_cont_job_run_pd(ss_cont_job *j, ss_params *p, const double y0[], ss_cont_bran
 	ss_stepper_config mc;
 	ss_cont_job_maps(j, &mc);
 	ss_orbit_spec sp;
-	ss_orbit_spec_default(&sp);
-	sp.index = SS_V1;
-	sp.direction = SS_EVENT_RISING;
-	sp.max_period = j->search_crossings;
-	sp.t_search = j->search_time;
-	sp.progress = j->search_progress;
-	sp.progress_data = j->search_progress_data;
+	ss_cont_job_spec(j, &sp);
 	ss_tangent *tg = NULL;
 	ss_stepper *srch = NULL, *base = NULL, *ext = NULL;
 	ss_orbit_result *r = NULL;
@@ -238,9 +255,7 @@ ss_cont_job_run_pd(ss_cont_job *j, ss_params *p, const double y0[], ss_cont_bran
 		   : ss_continue_equilibria(&sys, &j->cont, NULL, x0, out, msg, len);
 	if (st == SS_SUCCESS && orbit && doubled && *out) {
 		const ss_cont_branch *b = *out;
-		size_t w = 0;
-		while (w < b->n_points && b->points[w].type != SS_CONT_PERIOD_DOUBLING)
-			w++;
+		size_t w = ss_cont_first_pd(b);
 		if (w == b->n_points) {
 			ss_msg(msg2, len2, "no period doubling on the branch: no doubled branch");
 		} else {

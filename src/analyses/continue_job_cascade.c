@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "stickslip/ss_analysis.h"
+#include "cont_impl.h"       /* ss_cont_job_spec */
 #include "stepper_impl.h"   /* ss_msg */
 
 int
@@ -37,11 +38,7 @@ ss_cont_job_run_cascade(ss_cont_job *j, ss_params *p, const double y0[],
 	ss_stepper_config mc;
 	ss_cont_job_maps(j, &mc);
 	ss_orbit_spec sp;
-	ss_orbit_spec_default(&sp);
-	sp.index = SS_V1;
-	sp.direction = SS_EVENT_RISING;
-	sp.max_period = j->search_crossings;
-	sp.t_search = j->search_time;
+	ss_cont_job_spec(j, &sp);
 	char why[512];
 	ss_tangent *tg = ss_tangent_create(&sys, SS_MODEL_DIM, ss_model_tangent, why, sizeof why);
 	ss_stepper *base = tg ? ss_stepper_alloc(ss_stepper_rk8pd, &sys, &mc, why, sizeof why)

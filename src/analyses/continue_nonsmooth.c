@@ -30,6 +30,7 @@
 
 #include "stickslip/ss_nonsmooth.h"
 #include "cont_impl.h"
+#include "nonsmooth_impl.h"
 #include "orbit_impl.h"
 
 #define N8 SS_MODEL_DIM
@@ -435,29 +436,6 @@ typedef struct {
 	double jx[N8 * N8], fp[N8], fm[N8];
 } nse_data;
 
-typedef struct {
-	const ss_params *p;
-	int m;
-} mode_ctx;
-
-static int
-mode_rhs(double t, const double y[], double dydt[], void *data)
-{
-	const mode_ctx *c = data;
-	(void)t;
-	return ss_nonsmooth_mode_rhs(c->m, c->p, y, dydt);
-}
-
-static int
-mode_jac(double t, const double y[], double *dfdy, double dfdt[], void *data)
-{
-	const mode_ctx *c = data;
-	(void)t;
-	if (dfdt)
-		memset(dfdt, 0, N8 * sizeof(double));
-	return ss_nonsmooth_mode_jac(c->m, c->p, y, dfdy);
-}
-
 static int
 nse_eval(cont_problem *pb, const double *u, double *F, double *J, char *msg, size_t len)
 {
@@ -505,8 +483,8 @@ nse_spectrum(cont_problem *pb, const double *u, const double *J, double *re, dou
 	int st = set_param(d->cc, d->p, u[N8], msg, len);
 	if (st != SS_SUCCESS)
 		return st;
-	mode_ctx c = { d->p, d->mode };
-	ss_system sys = { .rhs = mode_rhs, .jac = mode_jac, .dim = N8, .params = &c };
+	ss_ns_mode_ctx c = { d->p, d->mode };
+	ss_system sys = { .rhs = ss_ns_mode_rhs, .jac = ss_ns_mode_jac, .dim = N8, .params = &c };
 	return ss_jacobian_eigenvalues(&sys, 0.0, u, re, im, msg, len);
 }
 
@@ -605,13 +583,7 @@ ss_cont_job_run_nonsmooth(const ss_cont_job *j, ss_params *p, const double y0[],
 	ss_stepper_config mc;
 	ss_cont_job_maps(j, &mc);
 	ss_orbit_spec sp;
-	ss_orbit_spec_default(&sp);
-	sp.index = SS_V1;
-	sp.direction = SS_EVENT_RISING;
-	sp.max_period = j->search_crossings;
-	sp.t_search = j->search_time;
-	sp.progress = j->search_progress;
-	sp.progress_data = j->search_progress_data;
+	ss_cont_job_spec(j, &sp);
 	ss_orbit_result *r = NULL;
 	double x0[N8];
 	long k = j->crossings;
@@ -640,9 +612,7 @@ ss_cont_job_run_nonsmooth(const ss_cont_job *j, ss_params *p, const double y0[],
 		   : ss_nonsmooth_continue_equilibria(p, &j->cont, NULL, x0, out, NULL, msg, len);
 	if (st == SS_SUCCESS && orbit && doubled && *out) {   /* as ss_cont_job_run_pd */
 		const ss_cont_branch *b = *out;
-		size_t w = 0;
-		while (w < b->n_points && b->points[w].type != SS_CONT_PERIOD_DOUBLING)
-			w++;
+		size_t w = ss_cont_first_pd(b);
 		if (w == b->n_points) {
 			ss_msg(msg2, len2, "no period doubling on the branch: no doubled branch");
 		} else {

@@ -17,25 +17,23 @@
 
 #include "stickslip/ss_fixedpoint.h"
 #include "stickslip/ss_nonsmooth.h"
+#include "nonsmooth_impl.h"
 #include "stepper_impl.h"   /* ss_msg */
 
-typedef struct {
-	const ss_params *p;
-	int m;
-} mode_ctx;
-
-static int
-mode_rhs(double t, const double y[], double dydt[], void *data)
+/* nonsmooth_impl.h */
+int
+ss_ns_mode_rhs(double t, const double y[], double dydt[], void *data)
 {
-	const mode_ctx *c = data;
+	const ss_ns_mode_ctx *c = data;
 	(void)t;
 	return ss_nonsmooth_mode_rhs(c->m, c->p, y, dydt);
 }
 
-static int
-mode_jac(double t, const double y[], double *dfdy, double dfdt[], void *data)
+/* nonsmooth_impl.h */
+int
+ss_ns_mode_jac(double t, const double y[], double *dfdy, double dfdt[], void *data)
 {
-	const mode_ctx *c = data;
+	const ss_ns_mode_ctx *c = data;
 	(void)t;
 	if (dfdt)
 		memset(dfdt, 0, SS_MODEL_DIM * sizeof(double));
@@ -59,8 +57,9 @@ ss_nonsmooth_fixed_point(const ss_params *p, double y[], const ss_fp_config *cfg
 	char why[512] = "";
 	int st = SS_ESOLVER, found = -1;
 	for (int i = 0; i < 2 && found < 0; i++) {
-		mode_ctx c = { p, tries[i] };
-		ss_system sys = { .rhs = mode_rhs, .jac = mode_jac, .dim = SS_MODEL_DIM, .params = &c };
+		ss_ns_mode_ctx c = { p, tries[i] };
+		ss_system sys = { .rhs = ss_ns_mode_rhs, .jac = ss_ns_mode_jac, .dim = SS_MODEL_DIM,
+				  .params = &c };
 		memcpy(y, guess, sizeof guess);
 		st = ss_fixed_point_solve(&sys, 0.0, y, cfg, residual, iterations, why, sizeof why);
 		if (st == SS_SUCCESS && ss_nonsmooth_mode_of(p, y) == tries[i])
@@ -80,8 +79,9 @@ ss_nonsmooth_fixed_point(const ss_params *p, double y[], const ss_fp_config *cfg
 		return st == SS_SUCCESS ? SS_ESOLVER : st;
 	}
 	*mode = found;
-	mode_ctx c = { p, found };
-	ss_system sys = { .rhs = mode_rhs, .jac = mode_jac, .dim = SS_MODEL_DIM, .params = &c };
+	ss_ns_mode_ctx c = { p, found };
+	ss_system sys = { .rhs = ss_ns_mode_rhs, .jac = ss_ns_mode_jac, .dim = SS_MODEL_DIM,
+			  .params = &c };
 	st = ss_jacobian_eigenvalues(&sys, 0.0, y, re, im, why, sizeof why);
 	if (st != SS_SUCCESS)
 		ss_msg(msg, len, "fixed point of the limit: %s", why);

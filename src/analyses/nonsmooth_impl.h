@@ -23,6 +23,15 @@ typedef struct {
 	int oom;
 } ss_ns_switch_log;
 
+/* Mode m's smooth field as a generic system: params an ss_ns_mode_ctx
+ * (nonsmooth_fixed.c; the root finder's and the equilibria's continuation). */
+typedef struct {
+	const ss_params *p;
+	int m;
+} ss_ns_mode_ctx;
+int ss_ns_mode_rhs(double t, const double y[], double dydt[], void *data);
+int ss_ns_mode_jac(double t, const double y[], double *dfdy, double dfdt[], void *data);
+
 /* An ss_ns_switch_fn appending to the ss_ns_switch_log data: 0, or 1 (stop)
  * when out of memory. */
 int ss_ns_log_switch(double t, const double y[], int from, int to, void *data);
